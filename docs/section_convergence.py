@@ -7,9 +7,9 @@ converges from above) for uniform and corner-graded meshes.
 """
 
 from ringsuite.section import library_section, section_properties
-from ringsuite.section_geometry import geometric_properties
-from ringsuite.section_mesh import graded_mesh, quadratic_mesh
-from ringsuite.section_warping import solve_warping
+from ringsuite.section.geometry import geometric_properties
+from ringsuite.section.mesh import graded_mesh, quadratic_mesh
+from ringsuite.section.warping import solve_warping
 
 for name in ("internal_step", "napier"):
     s = library_section(name)

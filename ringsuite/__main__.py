@@ -1,5 +1,5 @@
 """``python -m ringsuite`` is the same as the ``ringsuite`` console script."""
 
-from ringsuite.cli import main
+from ringsuite.cli.main import main
 
 raise SystemExit(main())

@@ -1,4 +1,4 @@
-"""Test-session setup: one BLAS thread per process, as the CLI does (ringsuite/cli.py).
+"""Test-session setup: one BLAS thread per process, as the CLI does (ringsuite/cli/main.py).
 
 On the shared 2-core machine OpenBLAS's default threads oversubscribe the CPUs: a
 dense 800-DOF beam eigensolve took seconds instead of ~0.1 s. Set before numpy is

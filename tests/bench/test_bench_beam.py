@@ -8,9 +8,9 @@ Speed is reported as a ratio measured in the same run, never asserted as wall ti
 import numpy as np
 import pytest
 
-from ringsuite.beam_model import DEFAULT_SIZE, build_model
-from ringsuite.convergence import convergence_table, format_table
-from ringsuite.eigen import solve_modes
+from ringsuite.beam.convergence import convergence_table, format_table
+from ringsuite.beam.model import DEFAULT_SIZE, build_model
+from ringsuite.modal.eigen import solve_modes
 from ringsuite.ring import BeamSection, Ring
 
 pytestmark = pytest.mark.bench

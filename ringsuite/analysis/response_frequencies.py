@@ -1,0 +1,240 @@
+"""Response frequencies of a sweep: wavelet peaks tagged by direction, and H1 next to them.
+
+:func:`response_frequencies` analyses a :class:`~ringsuite.dynamics.base_excitation.SweepResult`
+(``ringsuite sweep`` calls it); :func:`analyse_signals` does the same for any
+excitation/response records (``ringsuite analyse`` calls it).
+
+Tagging: every output's scalogram gives its peaks
+(:func:`~ringsuite.analysis.wavelet.find_spectral_peaks`); peaks of different outputs
+closer than half the wavelet's frequency resolution σ_f are one response frequency. It is
+tagged with the output that carries it more strongly (larger time-maximum |W| at that
+frequency), e.g. ``axial`` (out-of-plane) or ``radial`` (in-plane), and its frequency is
+that output's peak.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ringsuite.analysis.frf import FRF, FRFPeak, frf_peaks, h1_estimate
+from ringsuite.analysis.wavelet import Scalogram, find_spectral_peaks, scalogram, time_marginal
+from ringsuite.errors import RingsuiteError
+
+
+@dataclass(frozen=True)
+class ResponseFrequency:
+    """One response frequency of a record (a Table-5 row).
+
+    Attributes
+    ----------
+    frequency_hz : float
+        Frequency (Hz).
+    direction : str
+        Output that carries it more strongly (``"axial"`` = out-of-plane,
+        ``"radial"`` = in-plane for the ring).
+    magnitude : float
+        Time-maximum |W| at the frequency in that output (signal units, e.g. m).
+    time_s : float
+        Time of that maximum (s).
+    frequency_resolution_hz : float
+        Wavelet frequency resolution σ_f there (Hz).
+    magnitudes : dict[str, float]
+        Time-maximum |W| at the frequency in every output.
+    """
+
+    frequency_hz: float
+    direction: str
+    magnitude: float
+    time_s: float
+    frequency_resolution_hz: float
+    magnitudes: dict = field(default_factory=dict)
+
+    def to_dict(self) -> dict:
+        """JSON-ready dict (SI units)."""
+        return {"frequency_hz": self.frequency_hz, "direction": self.direction,
+                "magnitude": self.magnitude, "time_s": self.time_s,
+                "frequency_resolution_hz": self.frequency_resolution_hz,
+                "magnitudes": dict(self.magnitudes)}
+
+
+@dataclass(frozen=True)
+class SignalAnalysis:
+    """Wavelet and H1 analysis of one or more responses to one excitation.
+
+    Attributes
+    ----------
+    response_frequencies : list of ResponseFrequency
+        Tagged wavelet peaks inside the band, ascending.
+    scalograms : dict[str, Scalogram]
+        Per response.
+    frf : dict[str, FRF]
+        H1 of each response against the excitation (empty without an excitation).
+    frf_peaks : dict[str, list of FRFPeak]
+        Peaks of |H1| inside the band.
+    band : (float, float)
+        Analysed band (Hz).
+    sample_rate : float
+        Sample rate (Hz).
+    """
+
+    response_frequencies: list
+    scalograms: dict
+    frf: dict
+    frf_peaks: dict
+    band: tuple
+    sample_rate: float
+
+
+def tag_peaks(scalograms: Mapping[str, Scalogram], band=None) -> list[ResponseFrequency]:
+    """Merge the scalogram peaks of several outputs and tag each with its strongest output."""
+    if not scalograms:
+        raise RingsuiteError("no responses to analyse")
+    marg = {name: time_marginal(sc, "max") for name, sc in scalograms.items()}
+    cands = []
+    for name, sc in scalograms.items():
+        for p in find_spectral_peaks(sc, band=band):
+            cands.append((p.frequency_hz, name, p))
+    cands.sort(key=lambda c: c[0])
+    clusters: list[list] = []
+    for c in cands:
+        if clusters and (c[0] - clusters[-1][-1][0]) < 0.5 * c[2].frequency_resolution_hz:
+            clusters[-1].append(c)
+        else:
+            clusters.append([c])
+    out = []
+    for cl in clusters:
+        f_ref = max(cl, key=lambda c: c[2].magnitude)[0]
+        mags = {name: float(np.interp(np.log(f_ref), np.log(sc.frequencies_hz), marg[name]))
+                for name, sc in scalograms.items()}
+        direction = max(mags, key=mags.get)
+        own = [c for c in cl if c[1] == direction]
+        peak = (max(own, key=lambda c: c[2].magnitude) if own
+                else max(cl, key=lambda c: c[2].magnitude))[2]
+        out.append(ResponseFrequency(
+            frequency_hz=peak.frequency_hz, direction=direction, magnitude=mags[direction],
+            time_s=peak.time_s, frequency_resolution_hz=peak.frequency_resolution_hz,
+            magnitudes=mags))
+    return out
+
+
+def _check_band(band):
+    if len(band) != 2 or not (0 < band[0] < band[1]):
+        raise RingsuiteError(f"band must be (f_lo, f_hi) with 0 < f_lo < f_hi, got {band!r}")
+    return float(band[0]), float(band[1])
+
+
+def _grid(band, fs, n_freqs):
+    lo, hi = band
+    # analyse a little beyond the band so peaks at its edges are interior maxima
+    f = np.geomspace(lo / 1.15, min(hi * 1.15, 0.45 * fs), n_freqs)
+    return f
+
+
+def analyse_signals(responses: Mapping[str, np.ndarray], fs: float, excitation=None,
+                    band=(1.0, 100.0), n_cycles: float = 12.0, n_freqs: int = 300,
+                    nperseg: int | None = None) -> SignalAnalysis:
+    """Wavelet response frequencies (tagged by response) and H1 of each response.
+
+    Parameters
+    ----------
+    responses : dict[str, ndarray]
+        Response records (same length and sampling), keyed by direction name.
+    fs : float
+        Sample rate (Hz).
+    excitation : ndarray, optional
+        Excitation record for H1 (same length).
+    band : (float, float)
+        Frequency band (Hz) of the analysis.
+    n_cycles : float
+        Morlet parameter (σ_f = f / n_cycles).
+    n_freqs : int
+        Log-spaced analysis frequencies.
+    nperseg : int, optional
+        Welch segment length for H1 (default: record length / 4).
+    """
+    band = _check_band(band)
+    if not responses:
+        raise RingsuiteError("no responses to analyse")
+    if not (np.isfinite(fs) and fs > 0):
+        raise RingsuiteError(f"sample rate must be positive, got {fs}")
+    if band[1] >= fs / 2:
+        raise RingsuiteError(f"band upper edge {band[1]} Hz must be below fs/2 = {fs / 2} Hz")
+    f = _grid(band, fs, n_freqs)
+    scs = {name: scalogram(np.asarray(x, dtype=float), fs, f, n_cycles=n_cycles)
+           for name, x in responses.items()}
+    found = tag_peaks(scs, band=band)
+    frfs: dict[str, FRF] = {}
+    fpk: dict[str, list[FRFPeak]] = {}
+    if excitation is not None:
+        for name, x in responses.items():
+            frfs[name] = h1_estimate(excitation, x, fs, nperseg=nperseg)
+            fpk[name] = frf_peaks(frfs[name], band=band)
+    return SignalAnalysis(found, scs, frfs, fpk, band, float(fs))
+
+
+def _signals_of(sweep_result, quantity: str, frame: str) -> dict:
+    if quantity not in ("displacement", "velocity"):
+        raise RingsuiteError(f"quantity must be 'displacement' or 'velocity', got {quantity!r}")
+    if frame not in ("relative", "absolute"):
+        raise RingsuiteError(f"frame must be 'relative' or 'absolute', got {frame!r}")
+    attr = quantity + ("_relative" if frame == "relative" else "")
+    data = getattr(sweep_result, attr)
+    out = {}
+    for name, x in data.items():
+        x = np.asarray(x)
+        if x.ndim == 1:
+            out[name] = x
+        else:  # a selection matrix: each row is its own signal of that direction
+            for i, row in enumerate(x):
+                out[f"{name}[{i}]"] = row
+    return out
+
+
+def response_frequencies(sweep_result, band=(1.0, 100.0), *, quantity: str = "displacement",
+                         frame: str = "relative", n_cycles: float = 12.0,
+                         n_freqs: int = 300) -> list[ResponseFrequency]:
+    """Response frequencies of a sweep, each tagged by the output that carries it most.
+
+    Parameters
+    ----------
+    sweep_result : SweepResult
+        From :func:`~ringsuite.dynamics.base_excitation.run_base_excitation`, with outputs named
+        by direction (e.g. ``{"axial": ..., "radial": ...}``).
+    band : (float, float)
+        Band (Hz); default the paper's 1–100 Hz.
+    quantity : {"displacement", "velocity"}
+    frame : {"relative", "absolute"}
+        ``relative`` (default) analyses the elastic response without the clamp motion.
+    n_cycles, n_freqs
+        Wavelet parameters.
+
+    Returns
+    -------
+    list of ResponseFrequency, ascending in frequency. Rows of a matrix output are named
+    ``"name[i]"``; their direction is reported as ``"name"``.
+    """
+    sig = _signals_of(sweep_result, quantity, frame)
+    t = np.asarray(sweep_result.t)
+    if t.size < 16:
+        raise RingsuiteError("sweep result too short to analyse")
+    fs = 1.0 / float(t[1] - t[0])
+    res = analyse_signals(sig, fs, band=band, n_cycles=n_cycles, n_freqs=n_freqs)
+    out = []
+    for rf in res.response_frequencies:
+        base = rf.direction.split("[", 1)[0]
+        out.append(ResponseFrequency(rf.frequency_hz, base, rf.magnitude, rf.time_s,
+                                     rf.frequency_resolution_hz, rf.magnitudes))
+    return out
+
+
+def format_table(freqs: list[ResponseFrequency], unit: str = "m") -> str:
+    """Table-5-style text listing of response frequencies."""
+    lines = [f"{'#':>3}  {'f [Hz]':>9}  {'direction':<10}  {'|W| [' + unit + ']':>12}  "
+             f"{'t [s]':>7}  {'±σ_f [Hz]':>9}"]
+    for i, r in enumerate(freqs, 1):
+        lines.append(f"{i:>3}  {r.frequency_hz:>9.2f}  {r.direction:<10}  {r.magnitude:>12.4e}  "
+                     f"{r.time_s:>7.3f}  {r.frequency_resolution_hz:>9.2f}")
+    return "\n".join(lines)

@@ -1,0 +1,111 @@
+"""Discretisation convergence of the beam models: error vs grid size, order, cost."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from ringsuite.beam.model import build_model
+from ringsuite.errors import RingsuiteError
+from ringsuite.modal.eigen import solve_modes
+from ringsuite.ring import Ring
+
+
+@dataclass(frozen=True)
+class ConvergenceTable:
+    """Frequency error of one discretisation against a reference.
+
+    Attributes
+    ----------
+    discretisation, formulation, bc : str
+    sizes : ndarray
+        Grid points (fd) or elements (hermite) [-].
+    ndof : ndarray
+        Reduced DOFs per size [-].
+    h : ndarray
+        Grid spacing / element length [m].
+    frequencies_hz : ndarray, shape (len(sizes), n_modes)
+    errors : ndarray, shape (len(sizes), n_modes)
+        |f / f_ref − 1| [-].
+    seconds : ndarray
+        Wall time of one build + solve per size (best of ``repeat``) [s].
+    reference_hz : ndarray
+        The reference frequencies [Hz].
+    order : float
+        Observed order: log-log slope of the worst mode's error vs h over the
+        sizes whose errors lie in the asymptotic, resolved window
+        [1e-6, 1e-2] (below 1e-6 the eigen solver's round-off floor, ~1e-7,
+        pollutes the error).
+    """
+
+    discretisation: str
+    formulation: str
+    bc: str
+    sizes: np.ndarray
+    ndof: np.ndarray
+    h: np.ndarray
+    frequencies_hz: np.ndarray
+    errors: np.ndarray
+    seconds: np.ndarray
+    reference_hz: np.ndarray
+    order: float
+
+    def size_for(self, tol: float = 1e-3) -> int | None:
+        """Smallest size whose worst-mode error is below ``tol`` (None if none)."""
+        ok = np.flatnonzero(np.nan_to_num(self.errors.max(axis=1), nan=np.inf) < tol)
+        return int(self.sizes[ok[0]]) if ok.size else None
+
+
+def reference_frequencies(ring: Ring, bc: str, formulation: str, n_modes: int) -> np.ndarray:
+    """Reference: quintic Hermite elements, 20 of them (converged to the ~1e-7 round-off
+    floor of the eigen solver, which grows with n beyond that)."""
+    return solve_modes(build_model(ring, bc, formulation, "hermite5", 20), n_modes).frequencies_hz
+
+
+def convergence_table(ring: Ring, bc: str, formulation: str, discretisation: str,
+                      sizes: Sequence[int], n_modes: int = 6,
+                      reference_hz: np.ndarray | None = None, repeat: int = 3
+                      ) -> ConvergenceTable:
+    """Measure error and cost of ``discretisation`` over ``sizes``."""
+    ref = (reference_frequencies(ring, bc, formulation, n_modes) if reference_hz is None
+           else np.asarray(reference_hz)[:n_modes])
+    freqs, secs, ndofs, hs = [], [], [], []
+    for n in sizes:
+        best = np.inf
+        model = build_model(ring, bc, formulation, discretisation, int(n))
+        try:
+            for _ in range(max(1, repeat)):
+                t0 = time.perf_counter()
+                model = build_model(ring, bc, formulation, discretisation, int(n))
+                res = solve_modes(model, n_modes)
+                best = min(best, time.perf_counter() - t0)
+            f = res.frequencies_hz[:n_modes]
+        except RingsuiteError:  # too coarse to separate the rigid-body modes
+            f = np.full(n_modes, np.nan)
+        freqs.append(f)
+        secs.append(best)
+        ndofs.append(model.ndof)
+        hs.append(ring.length / (int(n) - 1 if discretisation == "fd" else int(n)))
+    F = np.array(freqs)
+    err = np.abs(F / ref[None, :] - 1.0)
+    worst = err.max(axis=1)
+    use = np.isfinite(worst) & (worst > 1e-6) & (worst < 1e-2)
+    order = (float(-np.polyfit(np.log(1 / np.array(hs)[use]), np.log(worst[use]), 1)[0])
+             if use.sum() >= 2 else float("nan"))
+    return ConvergenceTable(discretisation=discretisation, formulation=formulation, bc=bc,
+                            sizes=np.asarray(sizes), ndof=np.array(ndofs), h=np.array(hs),
+                            frequencies_hz=F, errors=err, seconds=np.array(secs),
+                            reference_hz=ref, order=order)
+
+
+def format_table(t: ConvergenceTable) -> str:
+    """Plain-text rendering of a convergence table."""
+    lines = [f"{t.discretisation} / {t.formulation} / {t.bc}: observed order {t.order:.2f}, "
+             f"size for 0.1 %: {t.size_for(1e-3)}",
+             f"{'n':>5} {'ndof':>6} {'max err':>10} {'ms/solve':>9}"]
+    for n, d, e, s in zip(t.sizes, t.ndof, t.errors.max(axis=1), t.seconds, strict=True):
+        lines.append(f"{n:>5} {d:>6} {e:>10.2e} {1e3 * s:>9.2f}")
+    return "\n".join(lines)

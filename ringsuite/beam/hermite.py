@@ -1,0 +1,161 @@
+"""Hermite finite elements for the ring beam (cubic or quintic).
+
+Every field (u, v, w, φ) is interpolated with the same Hermite polynomials
+of degree ``p = 2 r + 1``: each node carries the field's value and its first
+``r`` arc-length derivatives (r = 1: cubic, C¹; r = 2: quintic, C²). That is
+the continuity the bending fields u, w need (their curvatures enter the
+energy) and more than v, φ need, which costs nothing in accuracy.
+
+Energy and mass integrals are evaluated by Gauss-Legendre quadrature exact
+for the polynomial integrands. With uniform elements every element matrix
+is the same, so one element matrix is computed and scattered to all
+elements at once. For a 4th-order problem the eigenvalue error of degree-p
+elements is O(h^(2(p-1))): h⁴ for cubics and h⁸ for quintics.
+
+DOF layout: ``q[(4 n + f) (r+1) + j]`` is the j-th derivative of field f at
+node n. The closed ring wraps the last node onto the first.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from math import factorial
+
+import numpy as np
+import scipy.sparse as sp
+
+from ringsuite.beam.discretisation import Discretisation
+from ringsuite.beam.strain_operators import (
+    FIELDS,
+    STIFFNESS_PARTS,
+    STRAINS,
+    BeamCoefficients,
+    strain_measures,
+)
+from ringsuite.errors import RingsuiteError
+
+
+@lru_cache(maxsize=4)
+def hermite_reference(r: int) -> np.ndarray:
+    """Monomial coefficients of the Hermite basis on ξ ∈ [0, 1].
+
+    Returns ``H`` of shape (2(r+1), 2r+2): ``H[a*(r+1)+j]`` are the
+    coefficients (ascending powers) of the function whose j-th derivative is
+    1 at node a (ξ = a) and whose other nodal derivatives vanish.
+    """
+    p1 = 2 * r + 2
+    V = np.zeros((p1, p1))
+    for a, x in enumerate((0.0, 1.0)):
+        for j in range(r + 1):
+            for c in range(j, p1):
+                V[a * (r + 1) + j, c] = factorial(c) / factorial(c - j) * x ** (c - j)
+    return np.linalg.inv(V).T
+
+
+def _basis_derivatives(r: int, xi: np.ndarray, h: float, order: int) -> np.ndarray:
+    """Shape functions for *physical* nodal DOFs: d^order/ds^order at ξ.
+
+    Returns shape (len(xi), 2(r+1)). The DOF of node a, derivative j is the
+    j-th s-derivative, so its shape function is h^j times the reference one.
+    """
+    H = hermite_reference(r)
+    p1 = H.shape[1]
+    c = np.arange(p1)
+    # d^order/dξ^order of ξ^c
+    coef = np.array([factorial(ci) / factorial(ci - order) if ci >= order else 0.0 for ci in c])
+    powers = np.clip(c - order, 0, None)
+    mono = coef * xi[:, None] ** powers  # (nx, p1)
+    ref = mono @ H.T  # (nx, nbasis)
+    j = np.tile(np.arange(r + 1), 2)
+    return ref * h ** (j - order)
+
+
+def _element_field_matrix(r: int, xi: np.ndarray, h: float, field: int, order: int
+                          ) -> np.ndarray:
+    """(len(xi), element ndof) operator of one field's derivative in one element."""
+    nb = r + 1
+    out = np.zeros((xi.size, 2 * 4 * nb))
+    B = _basis_derivatives(r, xi, h, order)
+    for a in range(2):
+        start = (a * 4 + field) * nb
+        out[:, start:start + nb] = B[:, a * nb:(a + 1) * nb]
+    return out
+
+
+def hermite_discretisation(coef: BeamCoefficients, elements: int, degree: int = 5,
+                           periodic: bool = False) -> Discretisation:
+    """Assemble K and M with ``elements`` uniform Hermite elements.
+
+    Parameters
+    ----------
+    coef : BeamCoefficients
+        Per-unit-length stiffness and inertia.
+    elements : int
+        Number of elements (at least 2; 3 for the closed ring).
+    degree : {3, 5}
+        Polynomial degree: cubic (C¹) or quintic (C²).
+    periodic : bool
+        Closed ring.
+    """
+    if degree not in (3, 5):
+        raise RingsuiteError(f"Hermite degree must be 3 or 5, got {degree}")
+    ne = int(elements)
+    if ne < (3 if periodic else 2):
+        raise RingsuiteError(f"Hermite model needs at least {3 if periodic else 2} elements, "
+                             f"got {ne}")
+    r = (degree - 1) // 2
+    nb = r + 1
+    h = coef.length / ne
+    nn = ne if periodic else ne + 1
+    ndof = 4 * nb * nn
+    xg, wg = np.polynomial.legendre.leggauss(degree + 2)
+    xi, wq = 0.5 * (xg + 1.0), 0.5 * wg * h
+    d = {(fld, o): _element_field_matrix(r, xi, h, f, o)
+         for f, fld in enumerate(FIELDS) for o in (0, 1, 2)}
+    eps = strain_measures(coef.curvature, d)
+    B = np.stack([eps[name] for name in STRAINS], axis=1)  # (nq, 4, nde)
+    N = np.stack([d[fld, 0] for fld in FIELDS], axis=1)  # (nq, 4, nde)
+    Me = np.einsum("q,qai,ab,qbj->ij", wq, N, coef.m, N)
+    local = np.arange(2 * 4 * nb)
+    node_of_local = local // (4 * nb)
+    edofs = ((np.arange(ne)[:, None] + node_of_local[None, :]) % nn) * 4 * nb + local % (4 * nb)
+    rows = np.repeat(edofs, edofs.shape[1], axis=1).ravel()
+    cols = np.tile(edofs, (1, edofs.shape[1])).ravel()
+
+    def scatter(Ae: np.ndarray) -> sp.csr_matrix:
+        A = sp.csr_matrix((np.tile(Ae.ravel(), ne), (rows, cols)), shape=(ndof, ndof))
+        return ((A + A.T) * 0.5).tocsr()
+
+    K_parts = {}
+    for name, ab in STIFFNESS_PARTS.items():
+        C_part = np.zeros((4, 4))
+        for a, b in ab:
+            C_part[a, b] = coef.C[a, b]
+        K_parts[name] = scatter(np.einsum("q,qai,ab,qbj->ij", wq, B, C_part, B))
+    K = sum(K_parts.values()).tocsr()
+    M = scatter(Me)
+    s_nodes = h * np.arange(nn)
+
+    def evaluate(s: np.ndarray, field: str, order: int) -> sp.csr_matrix:
+        s = np.atleast_1d(np.asarray(s, dtype=float))
+        f = FIELDS.index(field)
+        x = s / h
+        e = np.clip(np.floor(x).astype(int), 0, ne - 1)
+        t = x - e
+        Bs = _basis_derivatives(r, t, h, order)  # (ns, 2 nb)
+        a = np.repeat(np.arange(2), nb)
+        j = np.tile(np.arange(nb), 2)
+        cols = (((e[:, None] + a[None, :]) % nn) * 4 + f) * nb + j[None, :]
+        rows = np.repeat(np.arange(s.size), 2 * nb)
+        return sp.csr_matrix((Bs.ravel(), (rows, cols.ravel())), shape=(s.size, ndof))
+
+    def interpolate(fields: dict) -> np.ndarray:
+        q = np.zeros(ndof)
+        for f, name in enumerate(FIELDS):
+            if name in fields:
+                for j in range(nb):
+                    q[(4 * np.arange(nn) + f) * nb + j] = fields[name](s_nodes, j)
+        return q
+
+    return Discretisation(K=K, M=M, K_parts=K_parts, name=f"hermite{degree}", nodes=s_nodes,
+                          periodic=periodic, evaluate=evaluate, interpolate=interpolate)

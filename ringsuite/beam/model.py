@@ -1,0 +1,275 @@
+"""Beam model of the ring: discretised M and K with boundary conditions applied.
+
+``build_model(ring, bc, formulation, discretisation, n)`` is the one entry
+point. Boundary conditions:
+
+* ``free-free``: nothing to impose, the free-end conditions are natural;
+* ``clamped-free``: the end s = 0 is clamped. The six clamped quantities are
+  (see :data:`CLAMP_QUANTITIES`) radial, tangential and axial displacement
+  u, v, w; in-plane section rotation ψ = u' − k v; out-of-plane rotation w';
+  twist φ. Each is either rigid (eliminated exactly) or held by a finite
+  spring (translations in N/m, rotations in N·m/rad);
+* ``closed``: periodic ring, gap 0 (verification against closed forms).
+
+Rigid constraints ``C q = 0`` are eliminated with ``q = T x``: a pivoted QR
+of C picks the slave DOFs, ``T = [I; −C_s⁻¹ C_m]`` (permuted) keeps the
+sparsity. The reduced matrices are ``Tᵀ K T`` and ``Tᵀ M T``.
+
+Base excitation (the shaker moves the clamp by ``z_f(t)`` along a unit
+direction): the clamp then prescribes ``C q = g z_f`` (rigid) or loads the
+spring ``½ k (c q − g z_f)²``. Writing ``q = T x + p z_f`` with the static
+lift ``p`` (the K-orthogonal response to a unit clamp displacement, so the
+stiffness coupling vanishes exactly), the relative coordinates obey
+``M_r ẍ + K_r x = −Tᵀ M p z̈_f``. See ``docs/beam_models.md``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.linalg as la
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from ringsuite.beam.discretisation import DISCRETISATIONS, Discretisation
+from ringsuite.beam.fd import fd_discretisation
+from ringsuite.beam.hermite import hermite_discretisation
+from ringsuite.beam.strain_operators import FIELDS, beam_coefficients
+from ringsuite.errors import RingsuiteError
+from ringsuite.ring import Ring
+
+BOUNDARY_CONDITIONS: tuple[str, ...] = ("free-free", "clamped-free", "closed")
+#: Clamped quantities at s = 0, in the order springs are given.
+CLAMP_QUANTITIES: tuple[str, ...] = ("u", "v", "w", "rot_z", "rot_r", "phi")
+CLAMP_UNITS: dict[str, str] = {"u": "N/m", "v": "N/m", "w": "N/m", "rot_z": "N*m/rad",
+                               "rot_r": "N*m/rad", "phi": "N*m/rad"}
+#: Unit clamp displacement of each base-excitation direction (ground values g).
+BASE_DIRECTIONS: dict[str, dict[str, float]] = {"axial": {"w": 1.0}, "radial": {"u": 1.0}}
+
+#: Default discretisation: quintic Hermite elements, converged to 0.1 % (see tests).
+DEFAULT_DISCRETISATION = "hermite5"
+DEFAULT_SIZE = {"fd": 201, "hermite3": 40, "hermite5": 12}
+
+
+@dataclass(frozen=True)
+class BeamModel:
+    """A discretised ring with its boundary conditions applied.
+
+    Attributes
+    ----------
+    ring : Ring
+    formulation : str
+        ``curved`` or ``paper``.
+    bc : str
+        Boundary condition.
+    disc : Discretisation
+        The unconstrained discretisation (full K, M, field evaluation).
+    T : scipy.sparse.csr_matrix
+        Full DOFs from reduced ones, ``q = T x``.
+    K, M : scipy.sparse.csr_matrix
+        Reduced stiffness (including clamp springs) and mass.
+    springs : dict
+        Finite clamp stiffnesses by clamped quantity (SI); rigid ones absent.
+    clamp_rows : dict
+        Sparse row of each clamped quantity at s = 0 over the full DOFs.
+    constrained : tuple of str
+        The clamped quantities eliminated as rigid constraints.
+    masters : ndarray
+        Full-DOF index of each reduced DOF (``T[masters] = I``).
+    """
+
+    ring: Ring
+    formulation: str
+    bc: str
+    disc: Discretisation
+    T: sp.csr_matrix
+    K: sp.csr_matrix
+    M: sp.csr_matrix
+    springs: dict = field(default_factory=dict)
+    clamp_rows: dict = field(default_factory=dict)
+    constrained: tuple = ()
+    masters: np.ndarray | None = None
+
+    @property
+    def ndof(self) -> int:
+        """Number of reduced DOFs."""
+        return self.K.shape[0]
+
+    @property
+    def expected_rigid_modes(self) -> int:
+        """Rigid-body modes this model has: 6 unless a clamp holds it."""
+        return 0 if self.bc == "clamped-free" else 6
+
+    def field_operator(self, s: np.ndarray, field_name: str, order: int = 0) -> sp.csr_matrix:
+        """Operator from reduced DOFs to ``field``'s ``order``-th derivative at ``s`` [m]."""
+        if field_name not in FIELDS:
+            raise RingsuiteError(f"unknown field {field_name!r}; fields are {', '.join(FIELDS)}")
+        return (self.disc.evaluate(s, field_name, order) @ self.T).tocsr()
+
+    def base_lift(self, direction: str) -> np.ndarray:
+        """Static response ``p`` (full DOFs) to a unit clamp displacement along ``direction``.
+
+        ``direction`` is ``axial`` or ``radial``. The lift satisfies the
+        clamp with ground value 1 and is K-orthogonal to every admissible
+        relative motion, so ``Tᵀ K p = 0`` (rigid clamp) or balances the
+        clamp springs exactly.
+        """
+        if self.bc != "clamped-free":
+            raise RingsuiteError("base excitation needs a clamped-free model")
+        if direction not in BASE_DIRECTIONS:
+            raise RingsuiteError(f"unknown excitation direction {direction!r}; "
+                                 f"choose {', '.join(BASE_DIRECTIONS)}")
+        g = BASE_DIRECTIONS[direction]
+        rigid = list(self.constrained)
+        p0 = np.zeros(self.disc.ndof)
+        if rigid:
+            C = sp.vstack([self.clamp_rows[q] for q in rigid]).toarray()
+            gv = np.array([g.get(q, 0.0) for q in rigid])
+            p0 = np.linalg.lstsq(C, gv, rcond=None)[0]
+        Ks = self.disc.K + sum((k * self.clamp_rows[q].T @ self.clamp_rows[q]
+                                for q, k in self.springs.items()), sp.csr_matrix(self.disc.K.shape))
+        rhs = sum((k * g.get(q, 0.0) * np.asarray(self.clamp_rows[q].todense()).ravel()
+                   for q, k in self.springs.items()), np.zeros(self.disc.ndof))
+        rhs = self.T.T @ (rhs - Ks @ p0)
+        x = spla.spsolve(self.K.tocsc(), rhs)
+        return p0 + self.T @ x
+
+    def base_forcing(self, direction: str) -> tuple[np.ndarray, np.ndarray]:
+        """Relative-coordinate forcing of a unit clamp acceleration.
+
+        Returns
+        -------
+        b : ndarray
+            ``M_r ẍ + K_r x = b z̈_f(t)`` with ``b = −Tᵀ M p`` [kg per DOF].
+        p : ndarray
+            The static lift (full DOFs): the absolute motion is
+            ``q = T x + p z_f(t)``.
+        """
+        p = self.base_lift(direction)
+        return -(self.T.T @ (self.disc.M @ p)), p
+
+    def reduced(self, q_full: np.ndarray) -> np.ndarray:
+        """The reduced-DOF values of a full-DOF vector (its master entries).
+
+        For the static lift ``p`` this gives ``r`` with ``(T r)_i = p_i`` at
+        every DOF that is not a clamp slave, i.e. everywhere but s = 0.
+        """
+        masters = np.arange(self.ndof) if self.masters is None else self.masters
+        return np.asarray(q_full)[masters]
+
+
+def _elimination(C: np.ndarray, ndof: int) -> tuple[sp.csr_matrix, np.ndarray]:
+    """Sparse ``T`` with ``C T = 0`` from a pivoted QR of the constraint rows, and the
+    master DOFs (``T[masters] = I``)."""
+    m = C.shape[0]
+    _, R, piv = la.qr(C, pivoting=True, mode="economic")
+    if np.abs(R[m - 1, m - 1]) < 1e-12 * np.abs(R[0, 0]):
+        raise RingsuiteError("clamp constraints are linearly dependent")
+    slaves, masters = piv[:m], np.sort(piv[m:])
+    used = np.flatnonzero(np.any(C != 0.0, axis=0))
+    used_m = np.intersect1d(used, masters)
+    S = -np.linalg.solve(C[:, slaves], C[:, used_m])  # slaves in terms of the used masters
+    col_of = np.full(ndof, -1)
+    col_of[masters] = np.arange(masters.size)
+    rows = np.r_[masters, np.repeat(slaves, used_m.size)]
+    cols = np.r_[np.arange(masters.size), np.tile(col_of[used_m], m)]
+    vals = np.r_[np.ones(masters.size), S.ravel()]
+    keep = vals != 0.0
+    T = sp.csr_matrix((vals[keep], (rows[keep], cols[keep])), shape=(ndof, masters.size))
+    return T, masters
+
+
+def _parse_springs(springs: Mapping[str, float] | None) -> dict[str, float]:
+    out: dict[str, float] = {}
+    for name, k in (springs or {}).items():
+        if name not in CLAMP_QUANTITIES:
+            raise RingsuiteError(f"unknown clamp spring {name!r}; springs are "
+                                 f"{', '.join(CLAMP_QUANTITIES)}")
+        k = float(k)
+        if math.isnan(k) or k < 0.0:
+            raise RingsuiteError(f"clamp spring {name} must be >= 0 ({CLAMP_UNITS[name]}), got {k}")
+        if math.isfinite(k):
+            out[name] = k
+    return out
+
+
+def build_model(ring: Ring, bc: str = "free-free", formulation: str = "curved",
+                discretisation: str = DEFAULT_DISCRETISATION, n: int | None = None,
+                clamp_springs: Mapping[str, float] | None = None) -> BeamModel:
+    """Discretise ``ring`` and apply boundary conditions.
+
+    Parameters
+    ----------
+    ring : Ring
+        Geometry, section and material.
+    bc : {'free-free', 'clamped-free', 'closed'}
+        Boundary condition; ``closed`` requires ``ring.gap == 0``.
+    formulation : {'curved', 'paper'}
+        Strain measures and inertia (see :mod:`ringsuite.beam.strain_operators`).
+    discretisation : {'fd', 'hermite3', 'hermite5'}
+        Finite differences (n = grid points) or Hermite elements
+        (n = elements).
+    n : int, optional
+        Grid size; default :data:`DEFAULT_SIZE`.
+    clamp_springs : mapping, optional
+        Finite clamp stiffnesses for ``clamped-free`` by quantity
+        (``u, v, w`` in N/m; ``rot_z, rot_r, phi`` in N·m/rad); missing or
+        ``inf`` means rigid.
+    """
+    if bc not in BOUNDARY_CONDITIONS:
+        raise RingsuiteError(f"unknown boundary condition {bc!r}; choose one of "
+                             f"{', '.join(BOUNDARY_CONDITIONS)}")
+    if discretisation not in DISCRETISATIONS:
+        raise RingsuiteError(f"unknown discretisation {discretisation!r}; choose one of "
+                             f"{', '.join(DISCRETISATIONS)}")
+    periodic = bc == "closed"
+    if periodic and ring.gap != 0.0:
+        raise RingsuiteError(f"a closed ring has no gap, got gap = {ring.gap:g} m")
+    if not periodic and ring.gap == 0.0 and formulation == "curved":
+        raise RingsuiteError("an incomplete ring needs a gap > 0 (use bc='closed' for gap 0)")
+    if clamp_springs and bc != "clamped-free":
+        raise RingsuiteError("clamp springs apply to the clamped-free boundary condition only")
+    springs = _parse_springs(clamp_springs)
+    coef = beam_coefficients(ring, formulation)
+    size = DEFAULT_SIZE[discretisation] if n is None else int(n)
+    if discretisation == "fd":
+        slopes = {"rot_z", "rot_r"} & set(springs)
+        if slopes:
+            raise RingsuiteError(
+                f"finite differences build the clamp's zero slopes into the stencil; rotation "
+                f"springs ({', '.join(sorted(slopes))}) need a Hermite discretisation")
+        disc = fd_discretisation(coef, size, periodic=periodic,
+                                 clamped_start=bc == "clamped-free")
+    else:
+        disc = hermite_discretisation(coef, size, degree=int(discretisation[-1]),
+                                      periodic=periodic)
+    ndof = disc.ndof
+    T = sp.identity(ndof, format="csr")
+    masters = np.arange(ndof)
+    rows: dict[str, sp.csr_matrix] = {}
+    rigid: list[str] = []
+    K = disc.K
+    if bc == "clamped-free":
+        k = coef.curvature
+        z = np.zeros(1)
+        rows = {
+            "u": disc.evaluate(z, "u", 0), "v": disc.evaluate(z, "v", 0),
+            "w": disc.evaluate(z, "w", 0),
+            "rot_z": (disc.evaluate(z, "u", 1) - k * disc.evaluate(z, "v", 0)).tocsr(),
+            "rot_r": disc.evaluate(z, "w", 1), "phi": disc.evaluate(z, "phi", 0),
+        }
+        for q, kq in springs.items():
+            K = K + kq * (rows[q].T @ rows[q])
+        builtin = {"rot_z", "rot_r"} if disc.clamp_slopes_builtin else set()
+        rigid = [q for q in CLAMP_QUANTITIES if q not in springs and q not in builtin]
+        if rigid:
+            T, masters = _elimination(sp.vstack([rows[q] for q in rigid]).toarray(), ndof)
+    Kr = (T.T @ K @ T).tocsr()
+    Mr = (T.T @ disc.M @ T).tocsr()
+    return BeamModel(ring=ring, formulation=formulation, bc=bc, disc=disc, T=T,
+                     K=((Kr + Kr.T) * 0.5).tocsr(), M=((Mr + Mr.T) * 0.5).tocsr(),
+                     springs=springs, clamp_rows=rows, constrained=tuple(rigid),
+                     masters=masters)

@@ -1,0 +1,113 @@
+"""``ringsuite analyse FILE``: wavelet response frequencies and H1 of a measured record."""
+
+from __future__ import annotations
+
+import json
+import sys
+
+from ringsuite.analysis.records import read_record
+from ringsuite.analysis.response_frequencies import analyse_signals, format_table
+from ringsuite.errors import RingsuiteError
+
+UNIT_NAMES = {"displacement": "m", "velocity": "m/s", "acceleration": "m/s^2"}
+
+
+def _parse_response(spec: str) -> tuple[str, str]:
+    if "=" in spec:
+        name, col = spec.split("=", 1)
+        if not name or not col:
+            raise RingsuiteError(f"--response must be NAME=COLUMN or COLUMN, got {spec!r}")
+        return name, col
+    return "axial", spec
+
+
+def add_parser(subparsers) -> None:
+    """Register ``analyse``."""
+    p = subparsers.add_parser(
+        "analyse", help="scalogram, H1 and response frequencies of a measured record",
+        description="Wavelet (complex Morlet) response frequencies, tagged by the response "
+                    "that carries them, and H1 = S_xy/S_xx of each response against the "
+                    "excitation, from a CSV or HDF5 record.")
+    p.add_argument("file", help="record (.csv with a header row, or .h5)")
+    p.add_argument("--time", default="t", help="time column / dataset (default: t)")
+    p.add_argument("--time-units", default="s", help="s or ms (default: s)")
+    p.add_argument("--excitation", help="excitation column / dataset (for H1)")
+    p.add_argument("--excitation-units", default="m",
+                   help="units of the excitation, e.g. mm, m/s, mm/s^2, g (default: m)")
+    p.add_argument("--response", action="append", required=True, metavar="[NAME=]COLUMN",
+                   help="response column; NAME is its direction (axial|radial, default "
+                        "axial); repeat for several")
+    p.add_argument("--response-units", default="m",
+                   help="units of the responses, e.g. mm, m/s, mm/s (default: m)")
+    p.add_argument("--band", nargs=2, type=float, default=(1.0, 100.0),
+                   metavar=("F_LO", "F_HI"), help="band in Hz (default: 1 100)")
+    p.add_argument("--n-cycles", type=float, default=12.0,
+                   help="Morlet parameter; σ_f = f / n_cycles (default: 12)")
+    p.add_argument("--nperseg", type=int, help="Welch segment length for H1 (default: n/4)")
+    p.add_argument("--plot", metavar="PREFIX",
+                   help="write PREFIX_scalogram_<name>.png and PREFIX_h1.png")
+    p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    """Handler of ``ringsuite analyse``."""
+    pairs = [_parse_response(s) for s in args.response]
+    names = [n for n, _ in pairs]
+    if len(set(names)) != len(names):
+        raise RingsuiteError(f"response names must be distinct (use NAME=COLUMN), got {names}")
+    responses = dict(pairs)
+    columns = {name: (col, args.response_units) for name, col in responses.items()}
+    if args.excitation:
+        if "excitation" in columns:
+            raise RingsuiteError("a response may not be named 'excitation'")
+        columns["excitation"] = (args.excitation, args.excitation_units)
+    print(f"reading {args.file}", file=sys.stderr)
+    rec = read_record(args.file, args.time, columns, time_units=args.time_units)
+    exc = rec.columns.get("excitation")
+    sig = {k: v for k, v in rec.columns.items() if k != "excitation"}
+    print(f"analysing {len(sig)} response(s), {rec.t.size} samples at {rec.sample_rate:g} Hz",
+          file=sys.stderr)
+    res = analyse_signals(sig, rec.sample_rate, excitation=exc, band=tuple(args.band),
+                          n_cycles=args.n_cycles, nperseg=args.nperseg)
+    kind = rec.kinds[next(iter(sig))]
+    unit = UNIT_NAMES[kind]
+    plots = []
+    if args.plot:
+        from ringsuite.report.plot_time import plot_frf, plot_scalogram
+
+        for name, sc in res.scalograms.items():
+            path = f"{args.plot}_scalogram_{name}.png"
+            plot_scalogram(sc, path, title=f"{name} response", unit=unit,
+                           peaks=[r for r in res.response_frequencies if r.direction == name])
+            plots.append(path)
+        if res.frf:
+            path = f"{args.plot}_h1.png"
+            plot_frf(res.frf, path, band=res.band, peaks=res.frf_peaks)
+            plots.append(path)
+    if args.json:
+        out = {
+            "file": str(args.file),
+            "sample_rate_hz": rec.sample_rate,
+            "n_samples": int(rec.t.size),
+            "band_hz": list(res.band),
+            "n_cycles": args.n_cycles,
+            "response_quantity": kind,
+            "response_unit": unit,
+            "response_frequencies": [r.to_dict() for r in res.response_frequencies],
+            "h1_peaks": {name: [{"frequency_hz": p.frequency_hz, "magnitude": p.magnitude,
+                                 "coherence": p.coherence} for p in peaks]
+                         for name, peaks in res.frf_peaks.items()},
+            "plots": plots,
+        }
+        print(json.dumps(out))
+        return 0
+    print(f"Response frequencies of {args.file} (wavelet, {res.band[0]:g}–{res.band[1]:g} Hz, "
+          f"n_cycles = {args.n_cycles:g}):")
+    print(format_table(res.response_frequencies, unit))
+    for name, peaks in res.frf_peaks.items():
+        listed = ", ".join(f"{p.frequency_hz:.2f} Hz (γ² {p.coherence:.2f})" for p in peaks)
+        print(f"H1 peaks, {name}: {listed or 'none'}")
+    for path in plots:
+        print(f"wrote {path}")
+    return 0

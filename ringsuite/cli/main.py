@@ -1,0 +1,64 @@
+"""The ``ringsuite`` command line: a thin shell over the library API.
+
+Each sub-command lives in ``ringsuite/cli/<name>.py`` and exposes
+``add_parser(subparsers)``, which registers the sub-command and sets
+``func(args) -> int`` as its handler. A :class:`~ringsuite.errors.RingsuiteError`
+raised by a handler is printed as ``error: ...`` with exit status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import os
+import sys
+
+from ringsuite import __version__
+from ringsuite.errors import RingsuiteError
+
+# One BLAS thread per process, unless the user says otherwise: studies run their cases
+# in a process pool on every core, and OpenBLAS threads on top of that oversubscribe the
+# CPUs (studies/convergence.toml on the shared 2-core machine: 130 s with the default
+# threads, 17 s with one). Must run before numpy is first imported (the
+# imports above do not import it; the command modules do).
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+#: Sub-command modules, in the order ``ringsuite --help`` lists them.
+COMMAND_MODULES: list[str] = [
+    "section", "modes", "fea", "sweep", "analyse", "study", "reproduce", "report", "kinds",
+]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Return the top-level argument parser with every sub-command registered."""
+    parser = argparse.ArgumentParser(
+        prog="ringsuite",
+        description="Elastodynamics of piston compression rings (SI units throughout).",
+    )
+    parser.add_argument("--version", action="version", version=f"ringsuite {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for name in COMMAND_MODULES:
+        importlib.import_module(f"ringsuite.cli.{name}").add_parser(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the CLI; return the process exit status."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "func", None):
+        parser.print_help()
+        return 1
+    try:
+        return int(args.func(args) or 0)
+    except RingsuiteError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    except FileNotFoundError as exc:
+        print(f"error: file not found: {exc.filename}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

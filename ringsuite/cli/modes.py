@@ -1,0 +1,58 @@
+"""``ringsuite modes``: natural frequencies and mode shapes of the ring beam model."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from ringsuite.beam.model import build_model
+from ringsuite.cli.ring_options import (
+    add_ring_options,
+    clamp_springs_from_options,
+    ring_from_options,
+)
+from ringsuite.modal.eigen import solve_modes
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("modes", help="natural modes of the ring (beam model)",
+                       description="Natural frequencies [Hz] and mode shapes of the incomplete "
+                                   "ring, beam model. Lengths accept units: 44.5mm.")
+    add_ring_options(p)
+    p.add_argument("--modes", type=int, default=8, help="elastic modes to report (default 8)")
+    p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
+    p.add_argument("--plot", metavar="OUT.png", help="draw the mode shapes")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    ring = ring_from_options(args)
+    model = build_model(ring, args.bc, args.formulation, args.discretisation, args.nodes,
+                        clamp_springs=clamp_springs_from_options(args))
+    result = solve_modes(model, args.modes)
+    if args.plot:
+        from ringsuite.report.plot_modes import plot_mode_shapes
+
+        path = plot_mode_shapes(result, args.plot, count=min(args.modes, 6))
+        print(f"wrote {path}", file=sys.stderr)
+    if args.json:
+        payload = result.to_dict()
+        payload["model"] = {"bc": args.bc, "formulation": args.formulation,
+                            "discretisation": model.disc.name, "n": len(model.disc.nodes),
+                            "ndof": model.ndof, "radius": ring.radius, "gap": ring.gap,
+                            "length": ring.length}
+        print(json.dumps(payload, indent=2))
+        return 0
+    print(f"ring: R = {ring.radius * 1e3:.3f} mm (centroid), gap = {ring.gap * 1e3:.3f} mm, "
+          f"L = {ring.length * 1e3:.2f} mm; {args.bc}, {args.formulation} formulation, "
+          f"{model.disc.name} ({model.ndof} DOF)")
+    print(f"rigid-body modes: {result.rigid_body_modes}")
+    print(f"{'mode':>4}  {'f [Hz]':>10}  {'kind':<12}  {'in-plane':>8}  {'op-bend':>9}  "
+          f"{'twist':>6}")
+    for i, mode in enumerate(result.to_dict()["modes"], start=1):
+        fr = mode["fractions"]
+        print(f"{i:>4}  {mode['frequency_hz']:>10.3f}  {mode['kind']:<12}  "
+              f"{100 * fr['in_plane']:>7.1f}%  {100 * fr['bending_out_of_plane']:>8.1f}%  "
+              f"{100 * fr['twist']:>5.1f}%")
+    return 0

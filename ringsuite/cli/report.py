@@ -1,0 +1,25 @@
+"""``ringsuite report results/``: re-render REPORT.md and figures from the stores alone."""
+
+from __future__ import annotations
+
+import json
+
+from ringsuite.report.writer import write_report
+
+
+def add_parser(subparsers) -> None:
+    """Register ``report``."""
+    p = subparsers.add_parser(
+        "report", help="re-render results/REPORT.md and figures from the HDF5 stores",
+        description="Render every study store in DIR into DIR/REPORT.md and PNG figures "
+                    "(nothing is recomputed).")
+    p.add_argument("dir", nargs="?", default="results", help="results directory (default results/)")
+    p.add_argument("--json", action="store_true", help="print a JSON summary on stdout")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    """Handler of ``ringsuite report``."""
+    path = write_report(args.dir)
+    print(json.dumps({"report": str(path)}) if args.json else f"wrote {path}")
+    return 0

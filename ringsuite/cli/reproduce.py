@@ -1,0 +1,69 @@
+"""``ringsuite reproduce``: run the paper set of studies, then write REPORT.md."""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import json
+import os
+from pathlib import Path
+
+from ringsuite.cli.study import add_run_options, summary_dict, summary_line
+from ringsuite.errors import RingsuiteError
+from ringsuite.report.writer import write_report
+from ringsuite.study.file import tomllib
+from ringsuite.study.runner import run_study
+
+#: Where the paper set is listed.
+PAPER_SET = Path("studies") / "paper.toml"
+
+
+def paper_studies(path: str | Path = PAPER_SET) -> list[Path]:
+    """The study files listed in ``[reproduce] studies`` of ``path`` (relative to it)."""
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as exc:
+        raise RingsuiteError(f"{path}: TOML syntax error: {exc}") from None
+    studies = data.get("reproduce", {}).get("studies")
+    if not (isinstance(studies, list) and studies and all(isinstance(s, str) for s in studies)):
+        raise RingsuiteError(f"{path}: needs [reproduce] studies = [\"file.toml\", ...]")
+    return [path.parent / s for s in studies]
+
+
+def add_parser(subparsers) -> None:
+    """Register ``reproduce``."""
+    p = subparsers.add_parser(
+        "reproduce", help="run the paper's studies and write results/REPORT.md",
+        description="Run every study listed in studies/paper.toml (reusing unchanged "
+                    "cases), then render REPORT.md and figures.")
+    add_run_options(p)
+    p.add_argument("--paper", default=str(PAPER_SET),
+                   help="list of studies (default studies/paper.toml)")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    """Handler of ``ringsuite reproduce``."""
+    files = paper_studies(args.paper)
+    if args.jobs is not None and args.jobs < 1:
+        raise RingsuiteError(f"--jobs must be a positive integer, got {args.jobs}")
+    jobs = args.jobs or os.cpu_count() or 1
+    summaries = []
+    executor = cf.ProcessPoolExecutor(max_workers=jobs) if jobs > 1 else None
+    try:
+        for f in files:
+            s = run_study(f, args.out, executor=executor, jobs=jobs, force=args.force,
+                          progress=not args.quiet)
+            summaries.append(s)
+            if not args.json:
+                print(summary_line(s))
+    finally:
+        if executor is not None:
+            executor.shutdown()
+    report = write_report(args.out)
+    if args.json:
+        print(json.dumps({"studies": [summary_dict(s) for s in summaries],
+                          "report": str(report)}))
+    else:
+        print(f"wrote {report}")
+    return 0

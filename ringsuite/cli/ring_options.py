@@ -1,0 +1,73 @@
+"""Options shared by the commands that build a ring (modes, sweep)."""
+
+from __future__ import annotations
+
+import argparse
+
+from ringsuite.beam.discretisation import DISCRETISATIONS
+from ringsuite.beam.model import BOUNDARY_CONDITIONS, CLAMP_QUANTITIES, DEFAULT_DISCRETISATION
+from ringsuite.beam.strain_operators import FORMULATIONS
+from ringsuite.cli.args import parse_key_values, parse_length
+from ringsuite.errors import RingsuiteError
+from ringsuite.materials import Material
+from ringsuite.ring import BeamSection, Ring, centroid_radius_from_outer, load_properties
+
+
+def add_geometry_options(p: argparse.ArgumentParser) -> None:
+    """Section (drawing, shipped name or properties file), radius and gap options."""
+    src = p.add_mutually_exclusive_group(required=True)
+    src.add_argument("--section", metavar="FILE|NAME",
+                     help="section drawing (.json, .csv, .dxf, .svg) or a shipped section name")
+    src.add_argument("--props", metavar="FILE",
+                     help="section properties JSON (the output of 'ringsuite section --json')")
+    p.add_argument("--units", default=None,
+                   help="length units of the section drawing (m, mm, ...; default: the file's)")
+    p.add_argument("--radius", required=True,
+                   help="ring radius, e.g. 44.5mm (bare numbers are metres); the centroid "
+                        "radius unless --radius-is outer")
+    p.add_argument("--radius-is", choices=("centroid", "outer"), default="centroid",
+                   help="what --radius measures (outer needs --section)")
+    p.add_argument("--gap", required=True, help="free gap (arc length at the centroid), e.g. 10mm")
+
+
+def add_ring_options(p: argparse.ArgumentParser) -> None:
+    """Geometry options plus boundary condition, formulation and grid options."""
+    add_geometry_options(p)
+    p.add_argument("--bc", choices=BOUNDARY_CONDITIONS, default="free-free",
+                   help="boundary condition (default free-free)")
+    p.add_argument("--formulation", choices=FORMULATIONS, default="curved",
+                   help="curved beam (default) or the paper's straight-beam eqs. 1-4")
+    p.add_argument("--discretisation", choices=DISCRETISATIONS, default=DEFAULT_DISCRETISATION,
+                   help=f"default {DEFAULT_DISCRETISATION} (quintic Hermite elements)")
+    p.add_argument("--nodes", type=int, default=None,
+                   help="grid points (fd) or elements (hermite); default converged to 0.1 %%")
+    p.add_argument("--clamp-springs", default=None, metavar="Q=K,...",
+                   help="finite clamp stiffnesses, e.g. u=1e6,rot_r=5 "
+                        f"({', '.join(CLAMP_QUANTITIES)}; N/m for u v w, N*m/rad for rotations)")
+
+
+def ring_from_options(args: argparse.Namespace) -> Ring:
+    """Build the :class:`~ringsuite.ring.Ring` the options describe."""
+    radius = parse_length(args.radius)
+    gap = parse_length(args.gap)
+    if args.props:
+        section, material = load_properties(args.props)
+        if args.radius_is == "outer":
+            raise RingsuiteError("--radius-is outer needs --section (the section's radial extent)")
+    else:
+        from ringsuite.section import load_section, section_properties
+        from ringsuite.section.geometry import outer_to_centroid
+
+        sec = load_section(args.section, units=args.units)
+        props = section_properties(sec)
+        section, material = BeamSection.from_properties(props), Material()
+        if args.radius_is == "outer":
+            radius = centroid_radius_from_outer(radius, outer_to_centroid(sec))
+    return Ring(section, material, radius, gap)
+
+
+def clamp_springs_from_options(args: argparse.Namespace) -> dict[str, float] | None:
+    """The ``--clamp-springs`` mapping, or None."""
+    if not getattr(args, "clamp_springs", None):
+        return None
+    return parse_key_values(args.clamp_springs, "--clamp-springs")

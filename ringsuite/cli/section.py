@@ -1,0 +1,79 @@
+"""``ringsuite section FILE``: section properties of a drawing or point list."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+
+from ringsuite.section import load_section, section_properties
+from ringsuite.section.readers import DEFAULT_CHORD_TOL
+
+
+def add_parser(subparsers) -> None:
+    p = subparsers.add_parser(
+        "section",
+        help="section properties (A, I, J, shear centre) of a section file",
+        description="Compute A, centroid, second moments, principal axes, the torsion "
+        "constant J and the shear centre of a section file (.json, .csv, .dxf, .svg).",
+    )
+    p.add_argument("file", help="section file (.json, .csv, .dxf or .svg)")
+    p.add_argument("--units", default=None,
+                   help="length units of the file (m, mm, cm, um, in); default: the file's "
+                   "declared units, else m (JSON/CSV) or mm (DXF/SVG)")
+    p.add_argument("--chord-tol", type=float, default=DEFAULT_CHORD_TOL, metavar="M",
+                   help="chord tolerance for arcs and splines in DXF/SVG drawings [m] "
+                   "(default 1e-6)")
+    p.add_argument("--rtol", type=float, default=1e-6,
+                   help="target relative error of J (default 1e-6)")
+    p.add_argument("--nu", type=float, default=0.3,
+                   help="Poisson's ratio for the elasticity shear centre (default 0.3)")
+    p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
+    p.add_argument("--plot", metavar="OUT.png", default=None,
+                   help="also draw the section, mesh, centroid, shear centre, principal axes")
+    p.set_defaults(func=run)
+
+
+def _table(props) -> str:
+    mm, mm2, mm4 = 1e3, 1e6, 1e12
+    yc, zc = props.centroid
+    ys, zs = props.shear_centre
+    yt, zt = props.shear_centre_trefftz
+    rows = [
+        ("area A", f"{props.area * mm2:.6g}", "mm²"),
+        ("centroid (y, z)", f"({yc * mm:.6g}, {zc * mm:.6g})", "mm"),
+        ("Iyy = ∫z² dA", f"{props.Iyy * mm4:.6g}", "mm⁴"),
+        ("Izz = ∫y² dA", f"{props.Izz * mm4:.6g}", "mm⁴"),
+        ("Iyz = ∫yz dA", f"{props.Iyz * mm4:.6g}", "mm⁴"),
+        ("I11 (major)", f"{props.I11 * mm4:.6g}", "mm⁴"),
+        ("I22 (minor)", f"{props.I22 * mm4:.6g}", "mm⁴"),
+        ("principal angle", f"{math.degrees(props.principal_angle):.6g}", "deg"),
+        ("torsion constant J", f"{props.J * mm4:.7g}", "mm⁴"),
+        ("  J error estimate", f"{props.J_error_estimate / props.J:.1e}", "relative"),
+        ("shear centre (y, z)", f"({ys * mm:.6g}, {zs * mm:.6g})", "mm"),
+        ("  Trefftz (y, z)", f"({yt * mm:.6g}, {zt * mm:.6g})", "mm"),
+        ("y_alpha, z_alpha", f"({props.y_alpha * mm:.6g}, {props.z_alpha * mm:.6g})", "mm"),
+        ("Is (about shear centre)", f"{props.Is * mm4:.6g}", "mm⁴"),
+        ("mesh", f"{props.mesh_elements} P2 triangles, {props.mesh_nodes} nodes", ""),
+    ]
+    width = max(len(r[0]) for r in rows)
+    lines = [f"section {props.name}  (nu = {props.nu:g}; SI values with --json)"]
+    lines += [f"  {name:<{width}}  {value}  {unit}".rstrip() for name, value, unit in rows]
+    return "\n".join(lines)
+
+
+def run(args: argparse.Namespace) -> int:
+    section = load_section(args.file, units=args.units, chord_tol=args.chord_tol)
+    print(f"computing properties of {section.name} ...", file=sys.stderr)
+    props = section_properties(section, rtol=args.rtol, nu=args.nu)
+    if args.json:
+        print(json.dumps(props.to_dict()))
+    else:
+        print(_table(props))
+    if args.plot:
+        from ringsuite.section.plot import plot_section
+
+        out = plot_section(section, props, args.plot)
+        print(f"wrote {out}", file=sys.stderr)
+    return 0

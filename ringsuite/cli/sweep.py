@@ -1,0 +1,127 @@
+"""``ringsuite sweep``: the paper's 1-100 Hz shaker sweep on the clamped-free ring."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+from ringsuite.cli.ring_options import add_geometry_options, ring_from_options
+from ringsuite.errors import RingsuiteError
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "sweep", help="shaker sweep of the clamped-free ring (RKN12) and its wavelet analysis",
+        description="Drive the clamp of the ring with the paper's eq. 5 sweep, integrate "
+                    "with the RKN12 propagator, sample the free end at --rate, write HDF5 "
+                    "and list the response frequencies. Lengths accept units: 44.5mm.")
+    add_geometry_options(p)
+    p.add_argument("--excite", choices=("axial", "radial", "both"), default="both",
+                   help="clamp motion directions (default both)")
+    p.add_argument("--duration", type=float, default=10.0, help="record length [s]")
+    p.add_argument("--rate", type=float, default=8000.0, help="sample rate [Hz]")
+    p.add_argument("--cutoff", type=float, default=2000.0, help="modal cut-off [Hz]")
+    p.add_argument("--check-truncation", type=float, default=None, metavar="SECONDS",
+                   help="measure the modal-truncation error over this window against the "
+                        "full model")
+    p.add_argument("--out", default="results/sweep.h5", help="HDF5 file to write")
+    p.add_argument("--plot", metavar="PREFIX",
+                   help="write PREFIX-scalogram-axial.png, -scalogram-radial.png, "
+                        "-excitation.png")
+    p.add_argument("--json", action="store_true", help="print one JSON object (SI)")
+    p.set_defaults(func=run)
+
+
+def _params(args: argparse.Namespace) -> dict:
+    """The ``ring_sweep`` case the options describe, validated and with defaults filled."""
+    from ringsuite.study.registry import get_case_kind, load_builtin_kinds
+
+    ring = ring_from_options(args)  # the same reading of section, radius and gap as `modes`
+    sec, mat = ring.section, ring.material
+    params = dict(area=sec.area, Iyy=sec.Iyy, Izz=sec.Izz, J=sec.J, Iyz=sec.Iyz,
+                  y_alpha=sec.y_alpha, z_alpha=sec.z_alpha, E=mat.E, G=mat.G, rho=mat.rho,
+                  R=ring.radius, gap=ring.gap, excite=args.excite, duration=args.duration,
+                  rate=args.rate, cutoff_hz=args.cutoff)
+    if args.check_truncation is not None:
+        params["truncation_window"] = args.check_truncation
+    load_builtin_kinds()
+    return get_case_kind("ring_sweep").normalise(params)
+
+
+def run(args: argparse.Namespace) -> int:
+    from ringsuite.study.kinds.sweep import run_sweep_case
+
+    if args.duration <= 0 or args.rate <= 0 or args.cutoff <= 0:
+        raise RingsuiteError("--duration, --rate and --cutoff must be positive")
+    params = _params(args)
+    t0 = time.perf_counter()
+    print(f"sweep: {args.duration:g} s at {args.rate:g} Hz, excite {args.excite} ...",
+          file=sys.stderr)
+    result = run_sweep_case(params)
+    elapsed = time.perf_counter() - t0
+    path = _write(args.out, params, result, elapsed)
+    print(f"wrote {path} ({elapsed:.1f} s)", file=sys.stderr)
+    table = result.tables["response_frequencies"]
+    rows = list(table.rows())
+    if args.plot:
+        _plots(args.plot, result)
+    stats = {k: result.attrs[k].value for k in ("nfev", "nsteps", "wall_time", "eigen_time",
+                                                "modes_kept")}
+    trunc = {k.removeprefix("truncation_error_"): v.value for k, v in result.attrs.items()
+             if k.startswith("truncation_error_")}
+    if args.json:
+        print(json.dumps({
+            "response_frequencies": [{"frequency_hz": float(r["frequency"]),
+                                      "direction": r["direction"],
+                                      "magnitude_m": float(r["magnitude"]),
+                                      "time_s": float(r["time"])} for r in rows],
+            "natural_frequencies_hz": [float(f) for f in
+                                       result.arrays["natural_frequencies"].value
+                                       if f <= 100.0],
+            "integrator": {"method": "RKN12(10) propagator", "nfev": stats["nfev"],
+                           "steps": stats["nsteps"], "wall_time_s": stats["wall_time"],
+                           "eigen_time_s": stats["eigen_time"],
+                           "modes_kept": stats["modes_kept"],
+                           "truncation_error": trunc or None},
+            "store": str(path)}, indent=2))
+        return 0
+    nat = [f for f in result.arrays["natural_frequencies"].value if f <= 100.0]
+    print("clamped-free natural frequencies below 100 Hz: "
+          + ", ".join(f"{f:.2f}" for f in nat) + " Hz")
+    print(f"{'#':>3}  {'f [Hz]':>8}  {'direction':<9}  {'|W| [m]':>10}  {'t [s]':>6}")
+    for i, r in enumerate(rows, 1):
+        print(f"{i:>3}  {r['frequency']:>8.2f}  {r['direction']:<9}  {r['magnitude']:>10.3e}  "
+              f"{r['time']:>6.2f}")
+    print(f"integrator: RKN12 propagator, {stats['nfev']} forcing evaluations, "
+          f"{stats['nsteps']} steps, {stats['wall_time']:.2f} s "
+          f"(+{stats['eigen_time']:.2f} s eigen, {stats['modes_kept']} modes kept)")
+    if trunc:
+        print("modal truncation error vs the full model: "
+              + ", ".join(f"{k} {v:.2e}" for k, v in trunc.items()))
+    return 0
+
+
+def _write(out: str, params: dict, result, elapsed: float) -> Path:
+    from ringsuite.study.registry import get_case_kind, load_builtin_kinds
+    from ringsuite.study.runner import case_hash
+    from ringsuite.study.store import StoredCase, StudyHeader, write_store
+
+    load_builtin_kinds()
+    units = get_case_kind("ring_sweep").units(params)
+    header = StudyHeader(name=Path(out).stem, kinds=("ring_sweep",),
+                         description="ringsuite sweep (command line)")
+    h = case_hash("ring_sweep", params)
+    case = StoredCase(case_id="sweep", kind="ring_sweep", input_hash=h, code_version="cli",
+                      inputs=params, input_units=units, result=result, elapsed_s=elapsed)
+    return write_store(out, header, [case])
+
+
+def _plots(prefix: str, result) -> None:
+    from ringsuite.report.plot_sweep import plot_sweep_figures
+
+    for p in plot_sweep_figures(result, prefix):
+        print(f"wrote {p}", file=sys.stderr)
+

@@ -1,0 +1,96 @@
+"""The paper's numerical experiment: the clamped-free ring driven at its clamp.
+
+Glue between the beam model (:mod:`ringsuite.beam.model`) and the base-excitation
+solver (:mod:`ringsuite.dynamics.base_excitation`): the clamp moves by ``z_f(t)`` along
+the axial direction, the radial direction, or both; the response of the free
+end (s = L) is sampled, axial (w) and radial (u).
+
+The beam model supplies the exact relative-coordinate form (see
+``docs/beam_models.md``, "Base excitation"): ``q = T x + p_d z_d(t)`` with the
+static lift ``p_d``, so the load vector of direction d is ``Tᵀ M p_d`` and the
+influence vector in reduced coordinates is ``p_d`` at the reduced DOFs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ringsuite.beam.model import BeamModel
+from ringsuite.dynamics.base_excitation import SweepResult, run_base_excitation
+from ringsuite.dynamics.excitation import paper_sweep
+from ringsuite.errors import RingsuiteError
+
+EXCITE_CHOICES: dict[str, tuple[str, ...]] = {
+    "axial": ("axial",), "radial": ("radial",), "both": ("axial", "radial")}
+
+
+@dataclass(frozen=True)
+class RingSweep:
+    """A sweep of the ring and what it was run with.
+
+    Attributes
+    ----------
+    result : SweepResult
+        Sampled free-end response; outputs ``axial`` (w) and ``radial`` (u) [m].
+    excite : str
+        ``axial``, ``radial`` or ``both``.
+    natural_frequencies_hz : ndarray
+        Clamped-free natural frequencies of the model below the cut-off [Hz].
+    """
+
+    result: SweepResult
+    excite: str
+    natural_frequencies_hz: np.ndarray
+
+
+def free_end_outputs(model: BeamModel) -> dict[str, np.ndarray]:
+    """Selection rows (reduced DOFs) of the free-end axial and radial displacement."""
+    s = np.array([model.ring.length])
+    return {"axial": model.field_operator(s, "w").toarray().ravel(),
+            "radial": model.field_operator(s, "u").toarray().ravel()}
+
+
+def run_ring_sweep(model: BeamModel, excite: str = "both", excitation=None,
+                   duration: float = 10.0, rate: float = 8000.0, cutoff_hz: float = 2000.0,
+                   truncation_window: float | None = None,
+                   static_correction: bool = True) -> RingSweep:
+    """Drive the clamp of ``model`` with ``excitation`` (default: the paper's eq. 5).
+
+    Parameters
+    ----------
+    model : BeamModel
+        A clamped-free model.
+    excite : {'axial', 'radial', 'both'}
+        Directions the clamp moves in; ``both`` moves it by ``z_f`` in each (the paper's
+        shaker moved the clamp both ways, with amplitudes it does not separate).
+    excitation : object, optional
+        Clamp motion with ``displacement/velocity/acceleration(t)``.
+    duration, rate, cutoff_hz : float
+        Record length [s], sample rate [Hz], modal cut-off [Hz].
+    truncation_window : float, optional
+        Measure the modal-truncation error over this window [s] against the full model.
+    static_correction : bool
+        Add the quasi-static response of the modes above the cut-off (default; measured
+        on the paper ring over 1 s: truncation error 1.8e-5 → 1.2e-6 axial,
+        7.8e-4 → 3.4e-5 radial, relative to the largest response in the window).
+    """
+    if model.bc != "clamped-free":
+        raise RingsuiteError("a sweep drives the clamp: build the model with bc='clamped-free'")
+    if excite not in EXCITE_CHOICES:
+        raise RingsuiteError(f"unknown excitation direction {excite!r}; choose "
+                             f"{', '.join(EXCITE_CHOICES)}")
+    exc = paper_sweep() if excitation is None else excitation
+    r, loads = {}, {}
+    for d in EXCITE_CHOICES[excite]:
+        b, p = model.base_forcing(d)
+        r[d] = model.reduced(p)
+        loads[d] = -b
+    result = run_base_excitation(model.M.toarray(), model.K.toarray(), r,
+                                 free_end_outputs(model), exc, duration=duration, rate=rate,
+                                 cutoff_hz=cutoff_hz, loads=loads,
+                                 truncation_window=truncation_window,
+                                 static_correction=static_correction)
+    return RingSweep(result=result, excite=excite,
+                     natural_frequencies_hz=np.asarray(result.modal_frequencies_hz))

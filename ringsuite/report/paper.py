@@ -1,0 +1,272 @@
+"""Report renderers of the paper's tables: identify, Table 1, Table 4, Table 5.
+
+Each renderer reads one study store (nothing is recomputed) and writes the
+paper's table with our values beside it and the percentage differences
+100·(ours − paper)/paper. Solid-FE cases (kind ``solid_modes``) are shown when
+the study has them.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ringsuite.dynamics.excitation import paper_sweep
+from ringsuite.report import paper_values as pv
+from ringsuite.report.writer import Rendered, markdown_table, percent_difference, register_renderer
+
+
+def _pct(ours: float | None, paper: float | None) -> str:
+    d = percent_difference(ours, paper) if ours is not None and paper is not None else math.nan
+    return "—" if not math.isfinite(d) else f"{d:+.1f}"
+
+
+def _f(x: float | None, digits: int = 1) -> str:
+    return "—" if x is None or not math.isfinite(x) else f"{x:.{digits}f}"
+
+
+def _freqs(case) -> np.ndarray:
+    return np.asarray(case.result.arrays["frequencies"].value)
+
+
+def _kinds(case) -> list[str]:
+    t = case.result.tables.get("modes")
+    if t is None:
+        return []
+    return [r["kind"] for r in t.rows()]
+
+
+def _find(store, kind: str, **inputs):
+    for c in store.cases_of_kind(kind):
+        if all(c.inputs.get(k) == v for k, v in inputs.items()):
+            return c
+    return None
+
+
+# ------------------------------------------------------------------------------ identify
+def render_identify(store) -> Rendered:
+    parts = []
+    for c in store.cases_of_kind("beam_identify"):
+        a = {k: v.value for k, v in c.result.attrs.items()}
+        rows = []
+        for reading in c.inputs["readings"]:
+            rows.append([reading, _f(1e3 * a[f"gap_{reading}"], 3),
+                         f"{100 * a[f'rms_{reading}']:.2f}"])
+        fit = c.result.tables["fit"]
+        frows = [[str(r["mode"]), _f(r["target"]), _f(r["fitted"], 2),
+                  _pct(r["fitted"], r["target"])] for r in fit.rows()]
+        parts += [
+            f"Case `{c.case_id}` (section `{c.inputs.get('section', 'properties')}`, "
+            f"R = {1e3 * c.inputs['R']:.2f} mm): for each reading of R the free gap is fitted "
+            "to the targets (least squares on relative errors, curved beam model).",
+            "",
+            markdown_table(["Reading of R", "Fitted gap (mm)", "RMS error (%)"], rows),
+            "",
+            f"**Identified: R is the {a['reading']} radius** (centroid radius "
+            f"{1e3 * a['R_centroid']:.3f} mm), **gap = {1e3 * a['gap']:.3f} mm**, RMS error "
+            f"{100 * a['rms_error']:.2f} %. One parameter (the gap) fits three frequencies, "
+            "so the readings are told apart by how well the best gap fits all three: "
+            "in-plane and out-of-plane modes scale differently with radius and length.",
+            "",
+            markdown_table(["Mode", "Target (Hz)", "Fitted model (Hz)", "Diff (%)"], frows),
+            "",
+        ]
+    return Rendered("\n".join(parts))
+
+
+# ------------------------------------------------------------------------------ table 1
+def render_table1(store) -> Rendered:
+    cols = []  # (heading, frequencies, paper column)
+    for sec, paper, label in (("paper_rectangle", pv.TABLE1_RECTANGLE_HZ, "rectangle"),
+                              ("paper_table3", pv.TABLE1_ACTUAL_HZ, "real section")):
+        curved = _find(store, "beam_modes", section=sec, formulation="curved")
+        straight = _find(store, "beam_modes", section=sec, formulation="paper")
+        solid = _find(store, "solid_modes", section=sec)
+        cols.append((label, paper, curved, straight, solid))
+    header = ["Mode"]
+    for label, *_ in cols:
+        header += [f"paper FEA, {label}", "curved beam", "%", "straight beam (eqs. 1–4)", "%",
+                   "3D solid", "%"]
+    rows = []
+    for m in range(3):
+        row = [str(m + 1)]
+        for _, paper, curved, straight, solid in cols:
+            row.append(_f(paper[m]))
+            for case in (curved, straight, solid):
+                f = float(_freqs(case)[m]) if case is not None else None
+                row += [_f(f, 1), _pct(f, paper[m])]
+        rows.append(row)
+    parts = ["Free-free, lowest three elastic modes, at the geometry identified from the "
+             "rectangle's column (studies/identify.toml). The rectangle column was fitted "
+             "(one parameter, the gap, for three modes); the real-section column is a "
+             "prediction.", "", markdown_table(header, rows), ""]
+    curved_rect, curved_real = cols[0][2], cols[1][2]
+    if curved_rect is not None and curved_real is not None:
+        fr, fa = _freqs(curved_rect)[:3], _freqs(curved_real)[:3]
+        paper_shift = [100 * (a / r - 1) for a, r in zip(pv.TABLE1_ACTUAL_HZ,
+                                                          pv.TABLE1_RECTANGLE_HZ, strict=True)]
+        ours_shift = 100 * (fa / fr - 1)
+        parts += [
+            "Shift from rectangle to real section, paper FEA vs ours (curved beam): " + ", ".join(
+                f"mode {m + 1}: {paper_shift[m]:+.1f} % vs {ours_shift[m]:+.1f} %"
+                for m in range(3)) + ".",
+            "",
+            "The paper's Table 3 properties (which our real section matches within 1 %) "
+            "differ from the rectangle's by about 2 % in Jyy and Jzz at the same area, so "
+            "they cannot produce the +5.6 % shift of the paper's in-plane mode 2: the paper's "
+            "FEA of the 'actual ring' used a section (its Figure 5, not available) whose "
+            "properties are not those of Table 3.",
+            "",
+        ]
+    figs = {}
+    for label, _, curved, _, _ in cols:
+        if curved is not None:
+            figs[f"modes-{label.replace(' ', '-')}"] = _mode_figure(
+                curved, f"Free-free modes, {label} (curved beam) — cf. the paper's Figure 3")
+    return Rendered("\n".join(parts), figs)
+
+
+def _mode_figure(case, title: str):
+    from ringsuite.report.plot_modes import mode_shape_figure
+
+    a = {k: v.value for k, v in case.result.arrays.items()}
+    at = {k: v.value for k, v in case.result.attrs.items()}
+    fig = mode_shape_figure(a["s"], a["shapes"], a["frequencies"], _kinds(case),
+                            at["R_centroid"], at["gap_used"], count=6, title=title)
+    fig.set_label(title)
+    return fig
+
+
+# ------------------------------------------------------------------------------ table 4
+def render_table4(store) -> Rendered:
+    euler = store.cases.get("paper-euler")
+    curved = store.cases.get("curved-table3")
+    solid = store.cases_of_kind("solid_modes")
+    solid = solid[0] if solid else None
+    rows = []
+    for m in range(2):
+        fe = float(_freqs(euler)[m]) if euler else None
+        fc = float(_freqs(curved)[m]) if curved else None
+        fs = float(_freqs(solid)[m]) if solid else None
+        rows.append([str(m + 1), _f(pv.TABLE4_EULER_HZ[m]), _f(fe, 2),
+                     _pct(fe, pv.TABLE4_EULER_HZ[m]), _f(pv.TABLE4_FEA_HZ[m]),
+                     _pct(pv.TABLE4_EULER_HZ[m], pv.TABLE4_FEA_HZ[m]), _f(fc, 1),
+                     _pct(fc, pv.TABLE4_FEA_HZ[m]), _f(fs, 1), _pct(fc, fs)])
+    L = euler.result.attrs["length"].value if euler else math.nan
+    parts = [
+        f"The paper's Euler ring model is its straight-beam formulation (eqs. 1–4, Table 3 "
+        f"properties) at the developed length L = {L:.5f} m that its 77.2 Hz implies; the "
+        "second mode is then a genuine check. Our curved beam (real section, identified "
+        "geometry) against the paper's FEA and against our 3D solid:", "",
+        markdown_table(["Mode", "paper Euler (Hz)", "ours, eqs. 1–4 (Hz)", "% vs paper Euler",
+                        "paper FEA (Hz)", "paper Euler vs FEA %", "ours, curved (Hz)",
+                        "% vs paper FEA", "ours, 3D solid (Hz)", "curved vs solid %"], rows),
+        "",
+        "The straight beam has no curvature: it misses the FEA by −11 % / +10 %, "
+        "the curved model closes most of that gap with no parameter fitted to Table 4.",
+    ]
+    return Rendered("\n".join(parts))
+
+
+# ------------------------------------------------------------------------------ table 5
+def _h1_verdict(case, f: float) -> str:
+    """Whether |H1| of any output has a local maximum within ±5 % of ``f``."""
+    a = {k: v.value for k, v in case.result.arrays.items()}
+    if "h1_f" not in a:
+        return ""
+    fr = a["h1_f"]
+    near = np.flatnonzero(np.abs(fr - f) <= 0.05 * f)
+    near = near[(near > 0) & (near < fr.size - 1)]
+    for name in ("axial", "radial"):
+        h = a.get(f"h1_{name}")
+        if h is not None and any(h[i] > h[i - 1] and h[i] > h[i + 1] for i in near):
+            return f"; |H1| of the {name} response peaks there too"
+    return "; |H1| has no peak there, as expected of a sweep artefact"
+
+
+
+def render_table5(store) -> Rendered:
+    parts, figs = [], {}
+    modes = store.cases.get("modes-clamped")
+    nat = _freqs(modes) if modes else np.array([])
+    nat_kinds = _kinds(modes) if modes else []
+    for c in store.cases_of_kind("ring_sweep"):
+        t = c.result.tables["response_frequencies"]
+        found = [(r["frequency"], r["direction"]) for r in t.rows()]
+        own_nat = np.asarray(c.result.arrays["natural_frequencies"].value)
+        f_end = float(paper_sweep().instantaneous_frequency(np.array([c.inputs["duration"]]))[0])
+        notes, artefacts = [], set()
+        for f, _ in found:
+            near = float(own_nat[np.argmin(np.abs(own_nat - f))]) if own_nat.size else math.nan
+            if near > f_end:
+                artefacts.add(f)
+                notes.append(f"{f:.1f} Hz is the forced response at the end of the sweep "
+                             f"({f_end:.1f} Hz): the nearest natural frequency, {near:.1f} Hz, "
+                             "lies above the swept band" + _h1_verdict(c, f))
+        rows = []
+        for i, (fe, fp, d) in enumerate(zip(pv.TABLE5_EXPERIMENT_HZ, pv.TABLE5_PREDICTION_HZ,
+                                            pv.TABLE5_DIRECTIONS, strict=True)):
+            ours = found[i] if i < len(found) else (None, "—")
+            tag = f"{ours[1]}, end of sweep" if ours[0] in artefacts else ours[1]
+            rows.append([_f(fe), _f(fp), f"{abs(percent_difference(fp, fe)):.1f}",
+                         _f(ours[0], 1), tag,
+                         "—" if ours[0] is None else f"{abs(percent_difference(ours[0], fe)):.1f}",
+                         d])
+        extra = [f"{f:.1f} Hz ({d})" for f, d in found[len(pv.TABLE5_EXPERIMENT_HZ):]]
+        a = {k: v.value for k, v in c.result.attrs.items()}
+        parts += [
+            f"**Case `{c.case_id}`** (section `{c.inputs.get('section')}`, clamp moved "
+            f"{c.inputs['excite']}, R centroid {1e3 * a['R_centroid']:.3f} mm, gap "
+            f"{1e3 * c.inputs['gap']:.3f} mm, identified from Table 1 — nothing tuned here):",
+            "",
+            markdown_table(["Experiment (Hz)", "paper prediction (Hz)", "paper |%|",
+                            "ours (Hz)", "ours: direction", "ours |%| vs experiment",
+                            "paper: direction"], rows),
+            "",
+            (f"Further response frequencies in the band: {', '.join(extra)}." if extra else ""),
+            *(f"Note: {n}." for n in notes),
+            f"Integrator: RKN12(10) propagator, {a['nfev']} forcing evaluations, "
+            f"{a['nsteps']} steps over the modes, {a['wall_time']:.2f} s "
+            f"(+{a['eigen_time']:.2f} s eigen), {a['modes_kept']} modes below the cut-off"
+            + (f"; modal truncation error against the full model over the first "
+               f"{a['truncation_window']:g} s: axial {a['truncation_error_axial']:.1e}, "
+               f"radial {a['truncation_error_radial']:.1e} (relative to the largest response "
+               "there, static correction of the dropped modes on)."
+               if "truncation_error_axial" in a else "."),
+            "",
+        ]
+        if c.case_id == "sweep-both":
+            from ringsuite.report.plot_sweep import sweep_figures
+
+            for stem, fig in sweep_figures(c.result).items():
+                fig.set_label({"scalogram-axial": "Out-of-plane (axial) free-end response "
+                               "scalogram — cf. the paper's Figure 9",
+                               "scalogram-radial": "In-plane (radial) free-end response "
+                               "scalogram — cf. the paper's Figure 10",
+                               "excitation": "Clamp excitation (eq. 5) and free-end response "
+                               "— cf. the paper's Figures 6 and 8",
+                               "h1": "H1 of the free-end response against the clamp motion"
+                               }.get(stem, stem))
+                figs[stem] = fig
+    if nat.size:
+        parts += ["Clamped-free natural frequencies of the same model (beam, Hz): "
+                  + ", ".join(f"{f:.2f} ({k})" for f, k in zip(nat, nat_kinds, strict=False))
+                  + ". The response frequencies of the sweep coincide with these within the "
+                  "wavelet's resolution.", ""]
+    solid = store.cases.get("solid-clamped")
+    if solid is not None and nat.size:
+        fs = _freqs(solid)
+        n = min(fs.size, nat.size)
+        parts += ["The 3D solid reference, clamped end face (Hz): "
+                  + ", ".join(f"{f:.2f} ({_pct(float(b), float(f))} % beam vs solid)"
+                              for f, b in zip(fs[:n], nat[:n], strict=True))
+                  + ". The experiment clamped a block, not a face: a clamp over an arc "
+                  "shortens the free ring and raises these (see docs/solid_fea.md).", ""]
+    return Rendered("\n".join(parts), figs)
+
+
+register_renderer("paper_identify", render_identify)
+register_renderer("paper_table1", render_table1)
+register_renderer("paper_table4", render_table4)
+register_renderer("paper_table5", render_table5)

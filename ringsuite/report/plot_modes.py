@@ -1,0 +1,77 @@
+"""Mode-shape figures like the paper's Figure 3.
+
+In-plane modes are drawn in plan view (the ring's centre line displaced
+radially and tangentially, exaggerated); out-of-plane modes in developed
+view (axial displacement w and the twist as R·φ along the arc).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ringsuite.modal.eigen import ModalResult
+
+
+def plot_mode_shapes(result: ModalResult, path: str | Path, count: int = 6,
+                     title: str | None = None) -> Path:
+    """Write a PNG with the first ``count`` elastic modes of ``result``."""
+    ring = result.model.ring
+    s = np.linspace(0.0, ring.length, 241)
+    fig = mode_shape_figure(s, result.sample(s), result.frequencies_hz, result.kinds,
+                            ring.radius, ring.gap, count=count,
+                            title=title or f"{result.model.bc}, {result.model.formulation} "
+                            f"model, R = {ring.radius * 1e3:.2f} mm, "
+                            f"gap = {ring.gap * 1e3:.2f} mm")
+    out = Path(path)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=110)
+    return out
+
+
+def mode_shape_figure(s: np.ndarray, shapes: np.ndarray, frequencies_hz, kinds, radius: float,
+                      gap: float, count: int = 6, title: str = ""):
+    """Figure of sampled mode shapes (k, 4, len(s)): u, v, w [m], φ [rad] along s [m].
+
+    Works from stored arrays alone, so reports can redraw it without the model.
+    """
+    from matplotlib.figure import Figure
+
+    R = radius
+    count = min(count, shapes.shape[0])
+    ncol = min(3, count)
+    nrow = int(np.ceil(count / ncol))
+    fig = Figure(figsize=(4.2 * ncol, 3.8 * nrow), layout="constrained")
+    axes = np.atleast_2d(fig.subplots(nrow, ncol, squeeze=False))
+    theta = s / R + gap / (2 * R) - np.pi / 2  # gap centred at the bottom
+    for i, ax in enumerate(axes.ravel()):
+        if i >= count:
+            ax.axis("off")
+            continue
+        u, v, w, phi = shapes[i]
+        f, kind = frequencies_hz[i], kinds[i]
+        if kind == "in-plane":
+            amp = 0.15 * R / max(np.abs(u).max(), np.abs(v).max(), 1e-30)
+            er = np.stack([np.cos(theta), np.sin(theta)])
+            et = np.stack([-np.sin(theta), np.cos(theta)])
+            base = R * er
+            moved = base + amp * (u * er + v * et)
+            ax.plot(*base * 1e3, color="0.7", lw=1.0)
+            ax.plot(*moved * 1e3, color="C0", lw=1.8)
+            ax.plot(*base[:, [0]] * 1e3, "ks", ms=5)  # the end s = 0
+            ax.set_aspect("equal")
+            ax.set_xlabel("x [mm]")
+            ax.set_ylabel("y [mm]")
+        else:
+            scale = max(np.abs(w).max(), np.abs(R * phi).max(), 1e-30)
+            ax.axhline(0.0, color="0.7", lw=1.0)
+            ax.plot(s * 1e3, w / scale, color="C1", lw=1.8, label="w (axial)")
+            ax.plot(s * 1e3, R * phi / scale, color="C2", lw=1.2, ls="--", label="R·φ (twist)")
+            ax.set_xlabel("arc length s [mm]")
+            ax.set_ylabel("normalised")
+            ax.legend(fontsize=8, loc="best")
+        ax.set_title(f"mode {i + 1}: {f:.1f} Hz ({kind})", fontsize=10)
+    if title:
+        fig.suptitle(title, fontsize=11)
+    return fig

@@ -1,0 +1,73 @@
+"""Figures of a stored ``ring_sweep`` case: scalograms (Figures 9/10), excitation
+(Figure 8), H1 — drawn from the stored arrays alone."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from types import SimpleNamespace
+
+from ringsuite.dynamics.excitation import paper_sweep
+from ringsuite.report.plot_time import plot_scalogram, plot_time_history
+
+
+def sweep_figures(result) -> dict:
+    """``{stem: Figure}`` for a ``ring_sweep`` :class:`~ringsuite.study.case_result.CaseResult`."""
+    a = {k: v.value for k, v in result.arrays.items()}
+    table = result.tables["response_frequencies"]
+    peaks = [SimpleNamespace(frequency_hz=r["frequency"], direction=r["direction"])
+             for r in table.rows()]
+    f_inst = paper_sweep().instantaneous_frequency
+    figs = {}
+    for name, label in (("axial", "out-of-plane (axial)"), ("radial", "in-plane (radial)")):
+        key = f"scalogram_{name}"
+        if key not in a:
+            continue
+        sc = SimpleNamespace(t=a["scalogram_t"], frequencies_hz=a["scalogram_f"],
+                             magnitude=a[key])
+        mine = [p for p in peaks if p.direction == name]
+        figs[f"scalogram-{name}"] = plot_scalogram(
+            sc, title=f"free-end {label} response, relative to the clamp",
+            excitation_frequency=f_inst, peaks=mine)
+    if "h1_f" in a:
+        figs["h1"] = _h1_figure(a)
+    figs["excitation"] = plot_time_history(
+        a["t"], {"clamp z_f": a["excitation"], "free end w": a["axial"],
+                 "free end u": a["radial"]}, title="excitation and response",
+        secondary=f_inst)
+    return figs
+
+
+def _h1_figure(a: dict):
+    """|H1| of the free-end responses against the clamp motion, natural frequencies marked:
+    a finite chirp's own spectral ripple shows in a plain response spectrum, not in H1."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(8.0, 4.0), layout="constrained")
+    ax = fig.add_subplot()
+    f = a["h1_f"]
+    band = (f >= 1.0) & (f <= 100.0)
+    for name in ("axial", "radial"):
+        if f"h1_{name}" in a:
+            ax.semilogy(f[band], a[f"h1_{name}"][band], lw=0.9, label=f"|H1| {name}")
+    for fn in a.get("natural_frequencies", []):
+        if fn <= 100.0:
+            ax.axvline(fn, color="k", lw=0.6, ls=":")
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel("|H1| (free end / clamp)")
+    ax.set_title("H1 = S_xy / S_xx (Welch); dotted: clamped-free natural frequencies")
+    ax.legend()
+    return fig
+
+
+def plot_sweep_figures(result, prefix: str | Path) -> list[Path]:
+    """Write ``PREFIX-<stem>.png`` for every sweep figure; return the paths."""
+    paths = []
+    for stem, fig in sweep_figures(result).items():
+        p = Path(f"{prefix}-{stem}.png")
+        p.parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(p, dpi=110)
+        paths.append(p)
+    return paths
+
+
+__all__ = ["plot_sweep_figures", "sweep_figures"]

@@ -1,0 +1,186 @@
+"""Figures of the time-domain analysis (matplotlib, Agg; no pyplot state).
+
+* :func:`plot_scalogram` — a scalogram like the paper's Figures 7, 9 and 10: time on the
+  bottom axis, the excitation's instantaneous frequency on a secondary top axis, frequency
+  (log) up, |W| colour-coded, extracted response frequencies marked.
+* :func:`plot_frf` — |H1| and coherence of one or more responses.
+* :func:`plot_time_history` — records against time.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from pathlib import Path
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.colors import LogNorm
+from matplotlib.figure import Figure
+
+from ringsuite.errors import RingsuiteError
+
+
+def _interp(x, xp, fp):
+    """np.interp with linear extrapolation beyond both ends (for secondary axes)."""
+    x = np.asarray(x, dtype=float)
+    y = np.interp(x, xp, fp)
+    lo, hi = x < xp[0], x > xp[-1]
+    y[lo] = fp[0] + (x[lo] - xp[0]) * (fp[1] - fp[0]) / (xp[1] - xp[0])
+    y[hi] = fp[-1] + (x[hi] - xp[-1]) * (fp[-1] - fp[-2]) / (xp[-1] - xp[-2])
+    return y
+
+
+def _figure(size=(8.0, 4.5)) -> Figure:
+    fig = Figure(figsize=size, layout="constrained")
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def _save(fig: Figure, path) -> Figure:
+    if path is not None:
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(path, dpi=120)
+    return fig
+
+
+def plot_scalogram(sc, path=None, *, title: str = "", excitation_frequency=None,
+                   peaks=None, unit: str = "m", color_scale: str = "log",
+                   dynamic_range: float = 1e3) -> Figure:
+    """Scalogram figure.
+
+    Parameters
+    ----------
+    sc : Scalogram
+    path : str or Path, optional
+        Write a PNG here.
+    title : str
+    excitation_frequency : callable or (t, f) arrays, optional
+        Instantaneous excitation frequency (Hz) against time (s), shown on a secondary
+        top axis (must increase with time), e.g. ``sweep.instantaneous_frequency``.
+    peaks : sequence, optional
+        Objects with ``frequency_hz`` (and optionally ``direction``) to mark.
+    unit : str
+        Unit of |W| for the colour bar label.
+    color_scale : {"log", "linear"}
+        Colour scale of |W|; ``log`` spans ``dynamic_range`` below the maximum.
+    """
+    if color_scale not in ("log", "linear"):
+        raise RingsuiteError(f"color_scale must be 'log' or 'linear', got {color_scale!r}")
+    fig = _figure()
+    ax = fig.add_subplot()
+    top = float(np.max(sc.magnitude)) or 1.0
+    norm = LogNorm(vmin=top / dynamic_range, vmax=top) if color_scale == "log" else None
+    mesh = ax.pcolormesh(sc.t, sc.frequencies_hz, np.maximum(sc.magnitude, top / dynamic_range
+                                                             if norm else 0.0),
+                         shading="auto", cmap="viridis", rasterized=True, norm=norm)
+    ax.set_yscale("log")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("frequency [Hz]")
+    fig.colorbar(mesh, ax=ax, label=f"|W| [{unit}]")
+    if title:
+        ax.set_title(title)
+    if excitation_frequency is not None:
+        if callable(excitation_frequency):
+            tt = np.linspace(sc.t[0], sc.t[-1], 512)
+            ff = np.asarray(excitation_frequency(tt), dtype=float)
+        else:
+            tt, ff = (np.asarray(v, dtype=float) for v in excitation_frequency)
+        if np.all(np.diff(ff) > 0):
+            sec = ax.secondary_xaxis(
+                "top", functions=(lambda t: _interp(t, tt, ff), lambda f: _interp(f, ff, tt)))
+            sec.set_xlabel("excitation frequency [Hz]")
+            ax.plot(tt, ff, color="w", lw=0.8, ls="--", alpha=0.7)
+            ax.set_ylim(sc.frequencies_hz[0], sc.frequencies_hz[-1])
+    for p in peaks or []:
+        ax.axhline(p.frequency_hz, color="r", lw=0.6, ls=":")
+        label = f"{p.frequency_hz:.1f} Hz"
+        if getattr(p, "direction", None):
+            label += f" ({p.direction})"
+        ax.annotate(label, (sc.t[-1], p.frequency_hz), xytext=(-4, 2),
+                    textcoords="offset points", ha="right", color="w", fontsize=7)
+    return _save(fig, path)
+
+
+def plot_frf(frfs: Mapping, path=None, *, band=None, peaks: Mapping | None = None,
+             title: str = "") -> Figure:
+    """|H1| (log) and coherence of each response against the excitation."""
+    if not frfs:
+        raise RingsuiteError("no FRF to plot")
+    fig = _figure((8.0, 5.0))
+    ax, axc = fig.subplots(2, 1, sharex=True, height_ratios=[3, 1])
+    for name, frf in frfs.items():
+        sel = slice(None)
+        if band is not None:
+            sel = (frf.frequencies_hz >= band[0]) & (frf.frequencies_hz <= band[1])
+        ax.semilogy(frf.frequencies_hz[sel], np.abs(frf.h1[sel]), label=name, lw=0.9)
+        axc.plot(frf.frequencies_hz[sel], frf.coherence[sel], lw=0.8)
+        for p in (peaks or {}).get(name, []):
+            ax.plot(p.frequency_hz, p.magnitude, "kv", ms=4)
+    ax.set_ylabel("|H1|")
+    ax.legend()
+    axc.set_ylabel("γ²")
+    axc.set_ylim(0, 1.05)
+    axc.set_xlabel("frequency [Hz]")
+    if title:
+        ax.set_title(title)
+    return _save(fig, path)
+
+
+def plot_time_history(t, signals: Mapping[str, np.ndarray], path=None, *, unit: str = "m",
+                      title: str = "",
+                      secondary: Callable | None = None) -> Figure:
+    """Records against time (one panel per signal)."""
+    if not signals:
+        raise RingsuiteError("no signals to plot")
+    fig = _figure((8.0, 1.8 + 1.4 * len(signals)))
+    axes = np.atleast_1d(fig.subplots(len(signals), 1, sharex=True))
+    for ax, (name, x) in zip(axes, signals.items(), strict=True):
+        ax.plot(t, x, lw=0.4)
+        ax.set_ylabel(f"{name} [{unit}]")
+    axes[-1].set_xlabel("time [s]")
+    if secondary is not None:
+        tt = np.linspace(t[0], t[-1], 512)
+        ff = np.asarray(secondary(tt), dtype=float)
+        if np.all(np.diff(ff) > 0):
+            sec = axes[0].secondary_xaxis(
+                "top", functions=(lambda s: _interp(s, tt, ff), lambda f: _interp(f, ff, tt)))
+            sec.set_xlabel("excitation frequency [Hz]")
+    if title:
+        axes[0].set_title(title)
+    return _save(fig, path)
+
+
+def plot_sweep(result, prefix, *, band=(1.0, 100.0), n_cycles: float = 12.0,
+               quantity: str = "displacement", frame: str = "relative",
+               peaks=None) -> list[str]:
+    """Figures of a :class:`~ringsuite.dynamics.base_excitation.SweepResult` (paper Figs. 8–10).
+
+    Writes ``PREFIX_excitation.png`` (clamp displacement per direction, Fig. 8) and
+    ``PREFIX_scalogram_<output>.png`` per output (Figs. 9, 10), with the excitation's
+    instantaneous frequency on a secondary axis. Returns the paths written.
+    """
+    from ringsuite.analysis.response_frequencies import _grid, _signals_of
+    from ringsuite.analysis.wavelet import scalogram
+
+    t = np.asarray(result.t)
+    fs = 1.0 / float(t[1] - t[0])
+    exc = next(iter(result.excitations.values()), None)
+    inst = getattr(exc, "instantaneous_frequency", None)
+    paths = []
+    path = f"{prefix}_excitation.png"
+    plot_time_history(t, {f"z_f {d}": z for d, z in result.excitation.items()}, path,
+                      unit="m", title="applied excitation", secondary=inst)
+    paths.append(path)
+    sig = _signals_of(result, quantity, frame)
+    f = _grid(band, fs, 300)
+    unit = "m" if quantity == "displacement" else "m/s"
+    for name, x in sig.items():
+        sc = scalogram(x, fs, f, n_cycles=n_cycles)
+        base = name.split("[", 1)[0]
+        mine = [p for p in (peaks or []) if getattr(p, "direction", None) == base]
+        path = f"{prefix}_scalogram_{name}.png"
+        plot_scalogram(sc, path, title=f"{name} response ({frame} {quantity})",
+                       excitation_frequency=inst, peaks=mine, unit=unit)
+        paths.append(path)
+    return paths

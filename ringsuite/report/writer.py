@@ -1,0 +1,311 @@
+"""The reproduced report: Markdown tables and PNG figures rendered from the stores alone.
+
+Each case kind contributes a *renderer*, registered alongside it::
+
+    register_renderer("euler_beam", render_euler)      # func(store) -> Rendered
+
+A renderer receives a :class:`ringsuite.study.store.StudyStore` and returns a
+:class:`Rendered` (or a ``(markdown, figures)`` tuple): Markdown text and a
+mapping ``{stem: matplotlib.figure.Figure}``. Build figures with
+``matplotlib.figure.Figure`` (not ``pyplot``): they render with the Agg canvas,
+need no GUI and keep no global state. :func:`write_report` saves each figure
+as ``<results>/<study>-<stem>.png`` and links it below the renderer's text.
+
+A study uses the renderer named by ``[study] renderer`` if given, else the
+renderer of each of its kinds, else :func:`generic_renderer` (the case summary
+and every case table). Nothing is recomputed: ``ringsuite report results/``
+reads the ``*.h5`` stores only.
+
+Paper comparisons go through :func:`comparison_table`, which computes the
+percentage differences 100·(ours − paper)/paper.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from types import MappingProxyType
+from typing import Any
+
+from ringsuite.errors import RingsuiteError
+from ringsuite.study.store import StudyStore, open_study
+
+REPORT_NAME = "REPORT.md"
+
+
+@dataclass(frozen=True)
+class Rendered:
+    """A study's part of the report.
+
+    Attributes
+    ----------
+    markdown : str
+        Markdown body (no top-level heading; the report adds ``## <study>``).
+    figures : Mapping[str, Any]
+        ``{stem: matplotlib Figure}``; saved as ``<study>-<stem>.png``.
+        A figure's caption is its ``get_label()`` if set, else the stem.
+    """
+
+    markdown: str
+    figures: Mapping[str, Any] = field(default_factory=dict)
+
+
+Renderer = Callable[[StudyStore], "Rendered | tuple[str, Mapping[str, Any]]"]
+_RENDERERS: dict[str, Renderer] = {}
+
+
+def register_renderer(kind: str, func: Renderer, *, replace: bool = False) -> None:
+    """Register the report renderer of a case kind (or a named study renderer).
+
+    Raises
+    ------
+    RingsuiteError
+        If ``kind`` already has a different renderer and ``replace`` is False.
+    """
+    old = _RENDERERS.get(kind)
+    if old is not None and old is not func and not replace:
+        raise RingsuiteError(f"renderer {kind!r} is already registered")
+    _RENDERERS[kind] = func
+
+
+def renderers() -> Mapping[str, Renderer]:
+    """All registered renderers (built-in kinds loaded), read-only."""
+    from ringsuite.study.registry import load_builtin_kinds
+
+    load_builtin_kinds()
+    return MappingProxyType(_RENDERERS)
+
+
+# --------------------------------------------------------------------------- tables
+
+
+def percent_difference(ours: float, paper: float) -> float:
+    """100·(ours − paper)/paper [%]; NaN when either is missing or paper is 0."""
+    if ours is None or paper is None or paper == 0:
+        return math.nan
+    if not (math.isfinite(ours) and math.isfinite(paper)):
+        return math.nan
+    return 100.0 * (ours - paper) / paper
+
+
+@dataclass(frozen=True)
+class ComparisonRow:
+    """One row of a paper comparison: label, our value, the paper's, difference [%]."""
+
+    label: str
+    ours: float | None
+    paper: float | None
+    diff_percent: float
+
+
+@dataclass(frozen=True)
+class ComparisonTable:
+    """Our values beside the paper's with percentage differences.
+
+    Attributes
+    ----------
+    rows : tuple of ComparisonRow
+    ours_label, paper_label, label_header, unit : str
+        Column headings and the unit of the values.
+    absolute : bool
+        Differences shown as |%| (the paper's Table 5 convention).
+    """
+
+    rows: tuple[ComparisonRow, ...]
+    ours_label: str
+    paper_label: str
+    label_header: str = "Mode"
+    unit: str = "Hz"
+    absolute: bool = False
+
+    @property
+    def max_abs_diff_percent(self) -> float:
+        """Largest |difference| [%] over the rows with both values (NaN if none)."""
+        d = [abs(r.diff_percent) for r in self.rows if math.isfinite(r.diff_percent)]
+        return max(d) if d else math.nan
+
+    def to_markdown(self, digits: int = 1, diff_digits: int = 1) -> str:
+        """Render as a Markdown table."""
+        u = f" ({self.unit})" if self.unit else ""
+        diff_head = "|Δ| (%)" if self.absolute else "Δ (%)"
+        header = [self.label_header, f"{self.ours_label}{u}", f"{self.paper_label}{u}", diff_head]
+        body = []
+        for r in self.rows:
+            d = abs(r.diff_percent) if self.absolute else r.diff_percent
+            if not math.isfinite(d):
+                cell = "—"
+            elif self.absolute:
+                cell = f"{d:.{diff_digits}f}"
+            else:
+                cell = f"{d:+.{diff_digits}f}"
+            body.append([r.label, _num(r.ours, digits), _num(r.paper, digits), cell])
+        return markdown_table(header, body)
+
+
+def comparison_table(rows: Iterable[Sequence[Any]], ours_label: str, paper_label: str, *,
+                     label_header: str = "Mode", unit: str = "Hz",
+                     absolute: bool = False) -> ComparisonTable:
+    """Build a paper comparison from ``(label, ours, paper)`` rows.
+
+    Parameters
+    ----------
+    rows : iterable of (label, ours, paper)
+        ``ours``/``paper`` are numbers or None (shown as "—").
+    ours_label, paper_label : str
+        Column headings.
+    label_header, unit : str
+        First column heading and the values' unit.
+    absolute : bool
+        Show |difference|.
+
+    Returns
+    -------
+    ComparisonTable
+        With ``diff_percent`` = 100·(ours − paper)/paper on every row.
+    """
+    out = []
+    for row in rows:
+        if len(row) != 3:
+            raise RingsuiteError(f"comparison rows are (label, ours, paper), got {row!r}")
+        label, ours, paper = row
+        ours = None if ours is None else float(ours)
+        paper = None if paper is None else float(paper)
+        out.append(ComparisonRow(str(label), ours, paper, percent_difference(ours, paper)))
+    return ComparisonTable(tuple(out), ours_label, paper_label, label_header, unit, absolute)
+
+
+def _num(v: Any, digits: int | None = None) -> str:
+    if v is None:
+        return "—"
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        if not math.isfinite(v):
+            return "—"
+        if digits is not None:
+            return f"{v:.{digits}f}"
+        return f"{v:.5g}"
+    return str(v)
+
+
+def markdown_table(header: Sequence[str], rows: Iterable[Sequence[Any]]) -> str:
+    """A Markdown pipe table; cells that are not strings are formatted (floats to 5 digits)."""
+    rows = [[c if isinstance(c, str) else _num(c) for c in r] for r in rows]
+    lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
+    lines += ["| " + " | ".join(c.replace("|", "\\|") for c in r) + " |" for r in rows]
+    return "\n".join(lines)
+
+
+def table_markdown(table: Any) -> str:
+    """Render a :class:`ringsuite.study.case_result.Table` (units in the headings)."""
+    header = [f"{c} ({table.units[c]})" if table.units[c] not in ("", "1") else c
+              for c in table.columns]
+    return markdown_table(header, [[r[c] for c in table.columns] for r in table.rows()])
+
+
+# --------------------------------------------------------------------------- report
+
+
+def generic_renderer(store: StudyStore) -> Rendered:
+    """Fallback: the case summary and every case table, no paper comparison."""
+    parts = ["Cases (inputs and scalar outputs):", "", table_markdown(store.summary())]
+    names = []
+    for c in store.cases.values():
+        names += [t for t in c.result.tables if t not in names]
+    for n in names:
+        try:
+            t = store.table(n)
+        except RingsuiteError:
+            continue
+        parts += ["", f"Table `{n}`:", "", table_markdown(t)]
+    return Rendered("\n".join(parts))
+
+
+def render_study(store: StudyStore) -> list[Rendered]:
+    """Run the renderer(s) that apply to ``store`` (see the module docstring)."""
+    regs = renderers()
+    if store.header.renderer:
+        if store.header.renderer not in regs:
+            raise RingsuiteError(f"study {store.name!r} names renderer "
+                                 f"{store.header.renderer!r}, which is not registered")
+        funcs = [regs[store.header.renderer]]
+    else:
+        funcs = [regs[k] for k in store.header.kinds if k in regs] or [generic_renderer]
+    out = []
+    for f in funcs:
+        r = f(store)
+        if isinstance(r, tuple):
+            r = Rendered(*r)
+        if not isinstance(r, Rendered):
+            raise RingsuiteError(f"renderer {f!r} returned {type(r).__name__}, not Rendered")
+        out.append(r)
+    return out
+
+
+def find_stores(results_dir: str | Path) -> list[Path]:
+    """The study stores in ``results_dir`` (checkpoints and temporary files excluded)."""
+    d = Path(results_dir)
+    if not d.is_dir():
+        raise RingsuiteError(f"results directory {d} does not exist")
+    return sorted(p for p in d.glob("*.h5")
+                  if not p.name.endswith(".partial.h5") and not p.name.startswith("."))
+
+
+def write_report(results_dir: str | Path, *, dpi: int = 110) -> Path:
+    """Render every store in ``results_dir`` into ``results_dir/REPORT.md`` + PNGs.
+
+    Returns the report's path. Stores are ordered by ``[study] order``, then
+    name. Only the stores are read; nothing is recomputed.
+    """
+    d = Path(results_dir)
+    stores, skipped = [], []
+    for p in find_stores(d):
+        try:
+            stores.append(open_study(p))
+        except RingsuiteError as exc:
+            print(f"warning: skipping {p}: {exc}", file=sys.stderr)
+            skipped.append(p.name)
+    if not stores:
+        raise RingsuiteError(f"no valid study stores (*.h5) in {d}; run `ringsuite study` first")
+    stores.sort(key=lambda s: (s.header.order, s.name))
+    prov = stores[0].provenance
+    lines = [
+        "# ringsuite: reproduction of the paper's tables",
+        "",
+        "Generated by `ringsuite report` from the HDF5 stores in this directory "
+        "(nothing recomputed). Percentage differences are 100·(ours − paper)/paper.",
+        "",
+        markdown_table(["Study", "Store", "Cases", "Computed (UTC)", "ringsuite", "git commit"],
+                       [[s.name, s.path.name, str(len(s.cases)), s.provenance.get("date_utc", "?"),
+                         s.provenance.get("ringsuite_version", "?"),
+                         s.provenance.get("git_commit", "?")[:12]
+                         + (" (dirty)" if s.provenance.get("git_dirty") == "true" else "")]
+                        for s in stores]),
+        "",
+        f"numpy {prov.get('numpy_version', '?')}, scipy {prov.get('scipy_version', '?')}, "
+        f"h5py {prov.get('h5py_version', '?')}, Python {prov.get('python_version', '?')}.",
+    ]
+    if skipped:
+        lines += ["", f"Skipped (not valid ringsuite stores): {', '.join(skipped)}."]
+    for s in stores:
+        lines += ["", f"## {s.name}", ""]
+        if s.header.description:
+            lines += [s.header.description.strip(), ""]
+        for r in render_study(s):
+            lines += [r.markdown.rstrip(), ""]
+            for stem, fig in r.figures.items():
+                fname = f"{s.name}-{stem}.png"
+                fig.savefig(d / fname, dpi=dpi, metadata={"Software": None})
+                caption = fig.get_label() or stem
+                lines += [f"![{caption}]({fname})", ""]
+    path = d / REPORT_NAME
+    text = "\n".join(lines).rstrip() + "\n"
+    tmp = path.with_name(f".{REPORT_NAME}.tmp")
+    tmp.write_text(text, encoding="utf-8")
+    tmp.replace(path)
+    return path

@@ -1,0 +1,59 @@
+"""The shipped section library: the drawings in this folder, loaded by name.
+
+The files beside this module are the one copy of every shipped section
+(``tools/make_sections.py`` writes the generated ones). They are located through
+:func:`importlib.resources.files` of this package, so an installed wheel, an
+editable install and a source checkout all find the copy that ships with the
+code that runs.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from importlib import resources
+from pathlib import Path
+
+from ringsuite.errors import RingsuiteError
+from ringsuite.section.readers import load_section
+from ringsuite.section.shape import Section
+
+__all__ = ["library_names", "library_section", "library_version"]
+
+def _library_dir():
+    return resources.files(__name__)
+
+
+def library_names() -> list[str]:
+    """Names of the sections shipped inside the package."""
+    return sorted(
+        Path(str(p.name)).stem for p in _library_dir().iterdir()
+        if Path(str(p.name)).suffix.lower() in (".json", ".csv", ".dxf", ".svg")
+    )
+
+
+def library_section(name: str) -> Section:
+    """Load a shipped section by name (file stem), e.g. ``"paper_rectangle"``.
+
+    Raises
+    ------
+    RingsuiteError
+        If no shipped section has that name.
+    """
+    for p in _library_dir().iterdir():
+        if Path(str(p.name)).stem == name:
+            with resources.as_file(p) as real:
+                return load_section(real)
+    raise RingsuiteError(
+        f"no shipped section named {name!r}; available: {', '.join(library_names())}"
+    )
+
+
+def library_version() -> str:
+    """SHA-256 (first 16 hex digits) of the shipped section files, names and bytes."""
+    h = hashlib.sha256()
+    folder = resources.files(__name__)
+    for p in sorted(folder.iterdir(), key=lambda p: p.name):
+        if p.is_file():
+            h.update(p.name.encode())
+            h.update(p.read_bytes())
+    return "sections-" + h.hexdigest()[:16]

@@ -1,0 +1,61 @@
+"""Plot a section: outline, mesh, centroid, shear centre, principal axes."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ringsuite.section.shape import Section
+
+
+def plot_section(section: Section, props, out: str | Path, mesh_size: float | None = None) -> Path:
+    """Write a PNG of ``section`` with its mesh and property markers (mm axes).
+
+    Parameters
+    ----------
+    section : Section
+    props : SectionProperties
+        Results to mark (centroid, shear centre, principal axes).
+    out : path
+        Output image file.
+    mesh_size : float, optional
+        Element size of the drawn mesh [m]; default about 1/12 of 2A/P.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ringsuite.section.mesh import graded_mesh, thickness_scale
+
+    t = thickness_scale(section)
+    pts, tris = graded_mesh(section, mesh_size or t / 6.0)
+    mm = 1e3
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    ax.triplot(pts[:, 0] * mm, pts[:, 1] * mm, tris, lw=0.3, color="0.6")
+    for ring in section.rings:
+        closed = np.vstack([ring, ring[:1]]) * mm
+        ax.plot(closed[:, 0], closed[:, 1], "k-", lw=1.2)
+    yc, zc = props.centroid
+    ys, zs = props.shear_centre
+    ax.plot(yc * mm, zc * mm, "o", color="tab:blue", label="centroid")
+    ax.plot(ys * mm, zs * mm, "x", color="tab:red", ms=9, mew=2, label="shear centre")
+    span = float(np.ptp(section.outer, axis=0).max()) * 0.35 * mm
+    for ang, style, lab in ((props.principal_angle, "-", "axis 1 (I11)"),
+                            (props.principal_angle + math.pi / 2, "--", "axis 2 (I22)")):
+        dy, dz = math.cos(ang) * span, math.sin(ang) * span
+        ax.plot([yc * mm - dy, yc * mm + dy], [zc * mm - dz, zc * mm + dz], style,
+                color="tab:green", lw=1, label=lab)
+    ax.set_aspect("equal")
+    ax.set_xlabel("y, radial [mm]")
+    ax.set_ylabel("z, axial [mm]")
+    ax.set_title(f"{section.name or 'section'}: J = {props.J:.4e} m$^4$, "
+                 f"A = {props.area:.4e} m$^2$")
+    ax.legend(loc="best", fontsize=8)
+    fig.tight_layout()
+    out = Path(out)
+    fig.savefig(out, dpi=150)
+    plt.close(fig)
+    return out

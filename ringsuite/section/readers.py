@@ -1,0 +1,288 @@
+"""Read sections from files: JSON, CSV, DXF, SVG.
+
+Formats
+-------
+* **JSON** — ``{"units": "mm", "outer": [[y, z], ...], "holes": [[[y, z], ...]],
+  "name": ..., "description": ...}``; ``points`` is accepted for ``outer``.
+* **CSV** — one ``y,z`` pair per line; an optional non-numeric header line;
+  ``#`` comments (``# units: mm`` declares the units); a blank line starts a
+  new ring (the first ring is the outer boundary, later rings are holes).
+  Units from the ``units`` argument, else the declared units, else m.
+* **DXF / SVG** — read with trimesh's path loaders. Lines are taken as they
+  are; arcs are discretised so that no chord deviates from the arc by more
+  than ``chord_tol`` (sagitta R(1 − cos(Δθ/2)) ≤ tol), splines and Bézier
+  curves are sampled with doubling until the midpoints of successive samples
+  lie within ``chord_tol`` of the chords. The closed loop of largest area is
+  the outer boundary, loops inside it are holes. Entities that do not close
+  a loop are an error ("open outline"). SVG's y axis points down the page;
+  it is flipped so that drawing up is +z. Units: the ``units`` argument,
+  else the file's declared units (DXF ``$INSUNITS``), else mm for drawings.
+
+The default chord tolerance is 1 µm (converted into drawing units).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+from shapely.geometry import Polygon
+
+from ringsuite.errors import RingsuiteError
+from ringsuite.section.shape import Section, signed_area
+from ringsuite.units import length_scale
+
+__all__ = [
+    "DEFAULT_CHORD_TOL",
+    "load_section",
+    "read_csv",
+    "read_drawing",
+    "read_json",
+]
+
+#: default chord tolerance for curved drawing entities [m]
+DEFAULT_CHORD_TOL = 1e-6
+
+_TRIMESH_UNITS = {
+    "meters": "m", "m": "m", "millimeters": "mm", "mm": "mm", "centimeters": "cm",
+    "cm": "cm", "inches": "in", "in": "in", "microns": "um", "micrometers": "um",
+}
+
+
+def load_section(
+    path: str | Path, units: str | None = None, chord_tol: float = DEFAULT_CHORD_TOL
+) -> Section:
+    """Read a section file, dispatching on its extension.
+
+    Parameters
+    ----------
+    path : str or Path
+        ``.json``, ``.csv``, ``.dxf`` or ``.svg``; or the name of a shipped
+        section (see :func:`library_names`) when no such file exists.
+    units : str, optional
+        Length units of the file's coordinates; overrides units the file
+        declares. Defaults: JSON its ``units`` key (else m), CSV m,
+        DXF/SVG the declared units, else mm.
+    chord_tol : float
+        Chord tolerance for arcs and splines in drawings [m].
+
+    Raises
+    ------
+    RingsuiteError
+        Unknown extension, unreadable content, invalid polygon, unknown units.
+    FileNotFoundError
+        If the file does not exist.
+    """
+    path = Path(path)
+    if not path.exists():
+        from ringsuite.section.library import library_names, library_section
+
+        if not path.suffix and str(path) in library_names():
+            return library_section(str(path))
+        raise FileNotFoundError(2, "No such file", str(path))
+    ext = path.suffix.lower()
+    if ext == ".json":
+        return read_json(path, units)
+    if ext == ".csv":
+        return read_csv(path, units)
+    if ext in (".dxf", ".svg"):
+        return read_drawing(path, units, chord_tol)
+    raise RingsuiteError(
+        f"{path.name}: unknown section file type {ext!r} (expected .json, .csv, .dxf or .svg)"
+    )
+
+
+def read_json(path: str | Path, units: str | None = None) -> Section:
+    """Read a JSON section file (see module docstring)."""
+    path = Path(path)
+    try:
+        data = json.loads(path.read_text())
+    except json.JSONDecodeError as exc:
+        raise RingsuiteError(f"{path.name}: not valid JSON ({exc})") from exc
+    if not isinstance(data, dict):
+        raise RingsuiteError(f"{path.name}: expected a JSON object with 'outer' and 'units'")
+    outer = data.get("outer", data.get("points"))
+    if outer is None:
+        raise RingsuiteError(f"{path.name}: no 'outer' (or 'points') list of (y, z) pairs")
+    u = units if units is not None else data.get("units", "m")
+    try:
+        return Section.from_points(
+            outer, data.get("holes", []) or [], units=u,
+            name=str(data.get("name", path.stem)),
+            description=str(data.get("description", "")),
+        )
+    except RingsuiteError as exc:
+        raise RingsuiteError(f"{path.name}: {exc}") from exc
+
+
+def read_csv(path: str | Path, units: str | None = None) -> Section:
+    """Read a CSV point list (see module docstring)."""
+    path = Path(path)
+    rings: list[list[list[float]]] = [[]]
+    text = path.read_text()
+    declared = None
+    for lineno, row in enumerate(csv.reader(io.StringIO(text)), start=1):
+        cells = [c.strip() for c in row]
+        if not cells or all(c == "" for c in cells):
+            if rings[-1]:
+                rings.append([])
+            continue
+        if cells[0].startswith("#"):
+            comment = ",".join(cells).lstrip("#").strip()
+            if comment.lower().startswith("units:"):
+                declared = comment.split(":", 1)[1].split()[0]
+            continue
+        cells = [c for c in cells if c != ""]
+        try:
+            vals = [float(c) for c in cells]
+        except ValueError:
+            if lineno == 1 or (len(rings) == 1 and not rings[0]):
+                continue  # header line
+            raise RingsuiteError(
+                f"{path.name}, line {lineno}: expected two numbers 'y,z', got {row!r}"
+            ) from None
+        if len(vals) != 2:
+            raise RingsuiteError(
+                f"{path.name}, line {lineno}: expected two numbers 'y,z', got {len(vals)} values"
+            )
+        rings[-1].append(vals)
+    rings = [r for r in rings if r]
+    if not rings:
+        raise RingsuiteError(f"{path.name}: no points found")
+    try:
+        return Section.from_points(rings[0], rings[1:], units=units or declared or "m",
+                                  name=path.stem)
+    except RingsuiteError as exc:
+        raise RingsuiteError(f"{path.name}: {exc}") from exc
+
+
+# ---------------------------------------------------------------- drawings
+def _arc_points(p: np.ndarray, closed: bool, tol: float) -> np.ndarray:
+    """Discretise a three-point arc (start, mid, end) to chord tolerance ``tol``."""
+    p0, p1, p2 = p
+    # circle through three points
+    a = np.array([[2 * (p1 - p0)[0], 2 * (p1 - p0)[1]], [2 * (p2 - p0)[0], 2 * (p2 - p0)[1]]])
+    b = np.array([p1 @ p1 - p0 @ p0, p2 @ p2 - p0 @ p0])
+    if abs(np.linalg.det(a)) < 1e-300:
+        return np.array([p0, p2])
+    c = np.linalg.solve(a, b)
+    radius = float(np.linalg.norm(p0 - c))
+    t0 = math.atan2(*(p0 - c)[::-1])
+    if closed:
+        sweep = 2 * math.pi
+    else:
+        t1 = math.atan2(*(p1 - c)[::-1])
+        t2 = math.atan2(*(p2 - c)[::-1])
+        ccw = (t2 - t0) % (2 * math.pi)
+        mid = (t1 - t0) % (2 * math.pi)
+        sweep = ccw if mid <= ccw else ccw - 2 * math.pi
+    dtheta = 2 * math.acos(max(1 - tol / radius, -1.0)) if tol < radius else math.pi / 2
+    n = max(2, math.ceil(abs(sweep) / dtheta))
+    ang = t0 + sweep * np.linspace(0.0, 1.0, n + 1)
+    pts = c + radius * np.column_stack([np.cos(ang), np.sin(ang)])
+    if not closed:
+        pts[0], pts[-1] = p0, p2
+    return pts
+
+
+def _curve_points(entity, vertices: np.ndarray, tol: float) -> np.ndarray:
+    count = 9
+    prev = np.asarray(entity.discrete(vertices, count=count))
+    for _ in range(16):
+        finer = np.asarray(entity.discrete(vertices, count=2 * count - 1))
+        a, b, m = finer[:-1:2], finer[2::2], finer[1::2]
+        ab = b - a
+        length = np.maximum(np.linalg.norm(ab, axis=1), 1e-300)
+        dev = np.abs(ab[:, 0] * (m - a)[:, 1] - ab[:, 1] * (m - a)[:, 0]) / length
+        if dev.max() <= tol:
+            return finer
+        prev, count = finer, 2 * count - 1
+    return prev
+
+
+def _entity_points(entity, vertices: np.ndarray, tol: float) -> np.ndarray:
+    kind = type(entity).__name__
+    if kind == "Line":
+        return vertices[entity.points]
+    if kind == "Arc":
+        return _arc_points(vertices[entity.points], bool(entity.closed), tol)
+    if kind in ("BSpline", "Bezier"):
+        return _curve_points(entity, vertices, tol)
+    raise RingsuiteError(f"unsupported drawing entity {kind}")
+
+
+def _chain(pieces: list[np.ndarray]) -> np.ndarray:
+    """Join entity point lists end to end, reversing pieces where needed."""
+    out = [pieces[0]]
+    if len(pieces) > 1:
+        first, second = pieces[0], pieces[1]
+        ends = [np.linalg.norm(first[-1] - second[0]), np.linalg.norm(first[-1] - second[-1]),
+                np.linalg.norm(first[0] - second[0]), np.linalg.norm(first[0] - second[-1])]
+        if int(np.argmin(ends)) >= 2:
+            out = [first[::-1]]
+    for piece in pieces[1:]:
+        tail = out[-1][-1]
+        if np.linalg.norm(piece[-1] - tail) < np.linalg.norm(piece[0] - tail):
+            piece = piece[::-1]
+        out.append(piece[1:])
+    ring = np.vstack(out)
+    return ring
+
+
+def read_drawing(
+    path: str | Path, units: str | None = None, chord_tol: float = DEFAULT_CHORD_TOL
+) -> Section:
+    """Read the closed outline(s) of a DXF or SVG drawing (see module docstring)."""
+    import trimesh
+
+    path = Path(path)
+    if not (math.isfinite(chord_tol) and chord_tol > 0):
+        raise RingsuiteError(f"chord tolerance must be a positive length, got {chord_tol!r}")
+    try:
+        drawing = trimesh.load_path(str(path))
+    except Exception as exc:  # trimesh raises many kinds on bad files
+        raise RingsuiteError(f"{path.name}: cannot read drawing ({exc})") from exc
+    if units is None:
+        declared = getattr(drawing, "units", None)
+        units = _TRIMESH_UNITS.get(str(declared).lower(), "mm") if declared else "mm"
+    scale = length_scale(units)
+    tol = chord_tol / scale
+    if not hasattr(drawing, "entities") or len(drawing.entities) == 0:
+        raise RingsuiteError(f"{path.name}: the drawing contains no curves")
+    vertices = np.asarray(drawing.vertices, dtype=float)[:, :2]
+    dangling = list(getattr(drawing, "dangling", []))
+    if dangling:
+        raise RingsuiteError(
+            f"{path.name}: open outline — {len(dangling)} drawing entities do not form a "
+            f"closed loop (check for gaps between segment ends)"
+        )
+    loops = []
+    for entity_ids in drawing.paths:
+        pieces = [_entity_points(drawing.entities[i], vertices, tol) for i in entity_ids]
+        ring = _chain(pieces)
+        if np.linalg.norm(ring[0] - ring[-1]) <= 1e-9 * max(np.ptp(ring, axis=0).max(), 1e-300):
+            ring = ring[:-1]
+        loops.append(ring)
+    if not loops:
+        raise RingsuiteError(f"{path.name}: open outline — no closed loop in the drawing")
+    if path.suffix.lower() == ".svg":
+        loops = [np.column_stack([r[:, 0], -r[:, 1]]) for r in loops]
+    areas = [abs(signed_area(r)) for r in loops]
+    k = int(np.argmax(areas))
+    outer = loops[k]
+    holes = [r for i, r in enumerate(loops) if i != k]
+    outer_poly = Polygon(outer)
+    apart = sum(1 for h in holes if not outer_poly.intersects(Polygon(h)))
+    if apart:
+        raise RingsuiteError(
+            f"{path.name}: the drawing holds {apart + 1} separate outlines; a section file "
+            "must contain one outline (plus holes inside it)"
+        )
+    try:
+        return Section.from_points(outer, holes, units=units, name=path.stem)
+    except RingsuiteError as exc:
+        raise RingsuiteError(f"{path.name}: {exc}") from exc

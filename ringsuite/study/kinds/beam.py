@@ -1,0 +1,221 @@
+"""Study case kinds of the ring beam models: ``beam_modes``, ``beam_identify``,
+``beam_convergence``.
+
+A ring's section is named from the section library (``section = "paper_table3"``)
+or given by its properties (``area``, ``Iyy``, ``Izz``, ``J`` and optionally
+``Iyz``, ``y_alpha``, ``z_alpha``; SI). ``radius_is = "outer"`` reads ``R`` as
+the outer radius (needs a library section for the radial extent).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.optimize import minimize_scalar
+
+from ringsuite.beam.convergence import convergence_table
+from ringsuite.beam.discretisation import DISCRETISATIONS
+from ringsuite.beam.model import BOUNDARY_CONDITIONS, build_model
+from ringsuite.beam.strain_operators import FORMULATIONS
+from ringsuite.materials import PAPER_MATERIAL, Material
+from ringsuite.modal.eigen import FRACTION_KEYS, solve_modes
+from ringsuite.ring import BeamSection, Ring, centroid_radius_from_outer
+from ringsuite.section.geometry import outer_to_centroid
+from ringsuite.section.library import library_version
+from ringsuite.study.case_result import CaseResult, Table
+from ringsuite.study.registry import Param, ParamError, register_case_kind
+
+SECTION_PARAMS = {
+    "section": Param("str", "", None, "section library name (or give the properties)"),
+    "area": Param("float", "m^2", None, "area", positive=True),
+    "Iyy": Param("float", "m^4", None, "∫z² dA", positive=True),
+    "Izz": Param("float", "m^4", None, "∫y² dA", positive=True),
+    "J": Param("float", "m^4", None, "torsion constant", positive=True),
+    "Iyz": Param("float", "m^4", 0.0, "∫yz dA"),
+    "y_alpha": Param("float", "m", 0.0, "shear centre − centroid, radial"),
+    "z_alpha": Param("float", "m", 0.0, "shear centre − centroid, axial"),
+    "E": Param("float", "Pa", PAPER_MATERIAL.E, "Young's modulus", positive=True),
+    "G": Param("float", "Pa", PAPER_MATERIAL.G, "shear modulus", positive=True),
+    "rho": Param("float", "kg/m^3", PAPER_MATERIAL.rho, "density", positive=True),
+    "R": Param("float", "m", 44.5e-3, "ring radius (see radius_is)", positive=True),
+    "radius_is": Param("str", "", "centroid", "what R measures", choices=("centroid", "outer")),
+    "outer_to_centroid": Param("float", "m", None, "radial distance outer face − centroid "
+                               "(for radius_is = 'outer' without a library section)",
+                               positive=True),
+}
+MODEL_PARAMS = {
+    "formulation": Param("str", "", "curved", "beam formulation", choices=FORMULATIONS),
+    "discretisation": Param("str", "", "hermite5", "discretisation", choices=DISCRETISATIONS),
+    "n": Param("int", "1", None, "grid points (fd) or elements (hermite)", min=2),
+    "n_modes": Param("int", "1", 8, "elastic modes", min=1, max=60),
+}
+N_SAMPLES = 121
+
+
+def _check_section(params: dict) -> None:
+    given = [k for k in ("area", "Iyy", "Izz", "J") if k in params]
+    if "section" in params and given:
+        raise ParamError(f"give either 'section' or the properties, not both ({given})")
+    if "section" not in params and len(given) < 4:
+        missing = sorted({"area", "Iyy", "Izz", "J"} - set(given))
+        raise ParamError(f"section properties missing: {', '.join(missing)} (or name a "
+                         "'section')")
+    wants_outer = params.get("radius_is") == "outer" or "outer" in params.get("readings", ())
+    if wants_outer and "section" not in params and "outer_to_centroid" not in params:
+        raise ParamError("radius_is = 'outer' needs a library 'section' or 'outer_to_centroid'")
+
+
+def section_and_radius(params: dict) -> tuple[BeamSection, float]:
+    """The beam section and the CENTROID radius a case describes."""
+    if "section" in params:
+        from ringsuite.section import library_section, section_properties
+
+        sec = library_section(params["section"])
+        props = section_properties(sec)
+        beam = BeamSection.from_properties(props)
+        R = params["R"]
+        if params.get("radius_is") == "outer":
+            R = centroid_radius_from_outer(R, outer_to_centroid(sec))
+        return beam, R
+    beam = BeamSection(**{k: params[k] for k in ("area", "Iyy", "Izz", "J", "Iyz", "y_alpha",
+                                                 "z_alpha")})
+    R = params["R"]
+    if params.get("radius_is") == "outer":
+        R = centroid_radius_from_outer(R, params["outer_to_centroid"])
+    return beam, R
+
+
+def ring_of(params: dict, gap: float | None = None) -> Ring:
+    """The :class:`Ring` of a case (``gap`` overrides the case's)."""
+    beam, R = section_and_radius(params)
+    mat = Material(E=params["E"], G=params["G"], rho=params["rho"])
+    return Ring(beam, mat, R, params["gap"] if gap is None else gap)
+
+
+def _modes_result(result, ring: Ring, extra: dict | None = None) -> CaseResult:
+    f = result.frequencies_hz
+    s = np.linspace(0.0, ring.length, N_SAMPLES)
+    fr = result.fractions
+    ip = fr[:, 0] + fr[:, 1]
+    table = Table.from_columns([
+        ("mode", np.arange(1, f.size + 1), "1"), ("frequency", f, "Hz"),
+        ("kind", list(result.kinds), ""), ("in_plane", ip, "1"),
+        ("twist", fr[:, FRACTION_KEYS.index("twist")], "1")])
+    attrs = {"ndof": (int(result.model.ndof), "1"),
+             "rigid_body_modes": (int(result.rigid_body_modes), "1"),
+             "R_centroid": (float(ring.radius), "m"), "length": (float(ring.length), "m"),
+             "gap_used": (float(ring.gap), "m")}
+    attrs.update(extra or {})
+    return CaseResult(attrs=attrs,
+                      arrays={"frequencies": (f, "Hz"), "fractions": (fr, "1"),
+                              "s": (s, "m"), "shapes": (result.sample(s), "m")},
+                      tables={"modes": table})
+
+
+def run_beam_modes(params: dict) -> CaseResult:
+    """One beam-model modal solve."""
+    ring = ring_of(params)
+    model = build_model(ring, params["bc"], params["formulation"], params["discretisation"],
+                        params.get("n"))
+    return _modes_result(solve_modes(model, params["n_modes"]), ring)
+
+
+def _fit_gap(params: dict, targets: np.ndarray, modes: np.ndarray) -> tuple[float, float]:
+    """Gap minimising Σ (f_i / f_target,i − 1)² for the radius reading in ``params``."""
+    n_modes = int(modes.max()) + 1
+
+    def cost(gap: float) -> float:
+        model = build_model(ring_of(params, gap=gap), params["bc"], params["formulation"],
+                            params["discretisation"], params.get("n"))
+        return float(np.sum((solve_modes(model, n_modes).frequencies_hz[modes] / targets
+                             - 1.0) ** 2))
+
+    hi = 0.5 * 2 * math.pi * ring_of(params, gap=1e-3).radius
+    grid = np.linspace(0.0, hi, 21)[1:]
+    i = int(np.argmin([cost(g) for g in grid]))
+    bounds = (grid[i - 1] if i > 0 else 1e-6, grid[min(i + 1, grid.size - 1)])
+    opt = minimize_scalar(cost, bounds=bounds, method="bounded", options={"xatol": 1e-7})
+    return float(opt.x), float(np.sqrt(opt.fun / targets.size))
+
+
+def run_beam_identify(params: dict) -> CaseResult:
+    """Identify the radius reading and the free gap from target frequencies.
+
+    For each reading of ``R`` in ``readings`` (``centroid``, ``outer``) the gap
+    minimising Σ (f_i / f_target,i − 1)² is found by a grid scan then a bounded
+    scalar search; the reading with the smaller RMS error wins. ``target_modes``
+    (1-based) say which computed elastic modes the targets are.
+    """
+    targets = np.asarray(params["targets"], dtype=float)
+    modes = np.asarray(params.get("target_modes") or np.arange(1, targets.size + 1)) - 1
+    if modes.size != targets.size:
+        raise ParamError("target_modes must list one mode per target")
+    fits = {reading: _fit_gap({**params, "radius_is": reading}, targets, modes)
+            for reading in params["readings"]}
+    best = min(fits, key=lambda k: fits[k][1])
+    gap = fits[best][0]
+    chosen = {**params, "radius_is": best}
+    ring = ring_of(chosen, gap=gap)
+    model = build_model(ring, params["bc"], params["formulation"], params["discretisation"],
+                        params.get("n"))
+    result = solve_modes(model, max(int(modes.max()) + 1, params["n_modes"]))
+    f = result.frequencies_hz[modes]
+    extra = {"gap": (gap, "m"), "reading": (best, ""), "rms_error": (fits[best][1], "1"),
+             "R_centroid": (float(ring.radius), "m")}
+    for reading, (g, rms) in fits.items():
+        extra[f"gap_{reading}"] = (g, "m")
+        extra[f"rms_{reading}"] = (rms, "1")
+    out = _modes_result(result, ring, extra)
+    tables = dict(out.tables)
+    tables["fit"] = Table.from_columns([("mode", modes + 1, "1"), ("target", targets, "Hz"),
+                                        ("fitted", f, "Hz")])
+    return CaseResult(attrs=out.attrs, arrays=out.arrays, tables=tables)
+
+
+def run_beam_convergence(params: dict) -> CaseResult:
+    """Frequency error and cost vs grid size of one discretisation."""
+    ring = ring_of(params)
+    t = convergence_table(ring, params["bc"], params["formulation"], params["discretisation"],
+                          params["sizes"], n_modes=params["n_modes"], repeat=3)
+    return CaseResult(
+        attrs={"order": (float(t.order), "1"),
+               "size_for_0.1pct": (int(t.size_for(1e-3) or -1), "1")},
+        arrays={"sizes": (t.sizes, "1"), "ndof": (t.ndof, "1"), "h": (t.h, "m"),
+                "frequencies": (t.frequencies_hz, "Hz"), "errors": (t.errors, "1"),
+                "seconds": (t.seconds, "s"), "reference": (t.reference_hz, "Hz")},
+        tables={"convergence": Table.from_columns([
+            ("n", t.sizes, "1"), ("ndof", t.ndof, "1"),
+            ("max_error", np.nan_to_num(t.errors.max(axis=1), nan=-1.0), "1"),
+            ("ms_per_solve", 1e3 * t.seconds, "ms")])})
+
+
+_BC = {"bc": Param("str", "", "free-free", "boundary condition", choices=BOUNDARY_CONDITIONS)}
+_GAP = {"gap": Param("float", "m", 10e-3, "free gap (arc length at the centroid)", min=0.0)}
+
+register_case_kind("beam_modes", run_beam_modes,
+                   {**SECTION_PARAMS, **_GAP, **_BC, **MODEL_PARAMS}, validate=_check_section,
+                   version=library_version(),
+                   outputs=("frequencies", "fractions", "s", "shapes", "modes", "ndof",
+                            "rigid_body_modes", "R_centroid", "length", "gap_used"),
+                   doc="natural modes of the ring, beam model")
+register_case_kind("beam_identify", run_beam_identify,
+                   {**SECTION_PARAMS, **_BC, **MODEL_PARAMS,
+                    "targets": Param("float[]", "Hz", doc="target frequencies", positive=True),
+                    "readings": Param("str[]", "", ["centroid", "outer"],
+                                      "readings of R to try", choices=("centroid", "outer")),
+                    "target_modes": Param("int[]", "1", None, "1-based modes of the targets",
+                                          min=1)},
+                   validate=_check_section, version=library_version(),
+                   outputs=("frequencies", "fractions", "s", "shapes", "modes", "fit", "gap",
+                            "reading", "rms_error", "R_centroid", "length", "ndof",
+                            "rigid_body_modes", "gap_used", "gap_centroid", "gap_outer",
+                            "rms_centroid", "rms_outer"),
+                   doc="identify the radius reading and the free gap from target frequencies")
+register_case_kind("beam_convergence", run_beam_convergence,
+                   {**SECTION_PARAMS, **_GAP, **_BC, **MODEL_PARAMS,
+                    "sizes": Param("int[]", "1", doc="grid sizes", min=2)},
+                   validate=_check_section, version=library_version(),
+                   outputs=("sizes", "ndof", "h", "frequencies", "errors", "seconds",
+                            "reference", "convergence", "order", "size_for_0.1pct"),
+                   doc="discretisation convergence of the beam model")

@@ -1,0 +1,120 @@
+"""Study case kind ``solid_modes``: natural modes of the 3D solid ring.
+
+The section is a library name (``section = "paper_table3"``) or a rectangle
+(``rect_width`` radial × ``rect_height`` axial, m). ``R`` is the centroid
+radius, or the outer radius with ``radius_is = "outer"`` (converted with the
+section's exact centroid through :func:`ringsuite.ring.centroid_radius_from_outer`,
+as the beam kinds do). The solid's shear modulus is E/2(1+ν): there is no ``G``.
+
+Outputs: ``frequencies`` [Hz], ``kinds``, ``fractions`` (k, 4: radial, tangential,
+axial, twist kinetic-energy shares), the centroid-line samples ``s`` [m] and
+``u``, ``v``, ``w`` [kg^-1/2], ``phi`` [rad kg^-1/2] (mass-normalised, k × stations),
+``n_dof``, ``R_centroid``, ``rigid_body_modes``, the wall times ``time_mesh``,
+``time_assemble``, ``time_solve``, ``time_post`` and a ``modes`` table.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ringsuite.materials import PAPER_MATERIAL, Material
+from ringsuite.report.writer import Rendered, markdown_table, register_renderer
+from ringsuite.section.library import library_version
+from ringsuite.section.shape import Section
+from ringsuite.solid.mesh import MESH_PRESETS, rectangle
+from ringsuite.solid.modes import solid_modes_for_section
+from ringsuite.study.case_result import CaseResult, Table
+from ringsuite.study.kinds.beam import _GAP, SECTION_PARAMS
+from ringsuite.study.registry import Param, ParamError, register_case_kind
+
+FRACTION_NAMES = ("radial", "tangential", "axial", "twist")
+
+SOLID_PARAMS = {
+    **{k: SECTION_PARAMS[k] for k in ("section", "R", "radius_is", "E", "rho")},
+    **_GAP,
+    "rect_width": Param("float", "m", None, "rectangle section: radial width", positive=True),
+    "rect_height": Param("float", "m", None, "rectangle section: axial height", positive=True),
+    "nu": Param("float", "1", PAPER_MATERIAL.nu, "Poisson's ratio", min=-0.99, max=0.49),
+    "bc": Param("str", "", "free-free", "boundary condition",
+                choices=("free-free", "clamped-free")),
+    "mesh": Param("str", "", "medium", "mesh preset", choices=tuple(MESH_PRESETS)),
+    "clamp_arc": Param("float", "m", None, "clamped arc length from the end (clamped-free)",
+                       min=0.0),
+    "n_modes": Param("int", "1", 8, "elastic modes", min=1, max=60),
+}
+
+
+def _check(params: dict) -> None:
+    rect = [k for k in ("rect_width", "rect_height") if k in params]
+    if "section" in params and rect:
+        raise ParamError(f"give either 'section' or the rectangle, not both ({rect})")
+    if "section" not in params and len(rect) < 2:
+        raise ParamError("name a library 'section' or give both 'rect_width' and "
+                         "'rect_height'")
+    if "clamp_arc" in params and params.get("bc") != "clamped-free":
+        raise ParamError("clamp_arc applies to bc = 'clamped-free' only")
+
+
+def section_of(params: dict) -> Section:
+    """The section polygon a case describes [m]."""
+    if "section" in params:
+        from ringsuite.section import library_section
+
+        return library_section(params["section"])
+    return Section(rectangle(params["rect_width"], params["rect_height"]), name="rectangle")
+
+
+def run_solid_modes(params: dict) -> CaseResult:
+    """One 3D solid modal solve."""
+    mat = Material(E=params["E"], rho=params["rho"], nu=params["nu"])
+    res = solid_modes_for_section(
+        section_of(params), params["R"], params["gap"], radius_is=params["radius_is"],
+        bc=params["bc"], n_modes=params["n_modes"], mesh=params["mesh"], material=mat,
+        clamp_arc=params.get("clamp_arc"))
+    fr = np.array([[d[k] for k in FRACTION_NAMES] for d in res.fractions])
+    f = res.frequencies_hz
+    table = Table.from_columns([
+        ("mode", np.arange(1, f.size + 1), "1"), ("frequency", f, "Hz"),
+        ("kind", list(res.kinds), ""),
+        *((name, fr[:, i], "1") for i, name in enumerate(FRACTION_NAMES)),
+        ("in_plane", fr[:, 0] + fr[:, 1], "1")])
+    attrs = {"n_dof": (int(res.n_dof), "1"), "R_centroid": (float(res.mesh.radius), "m"),
+             "rigid_body_modes": (int(res.rigid_body_count), "1"),
+             "element_type": (res.element_type, ""), "kinds": (list(res.kinds), "")}
+    attrs.update({f"time_{k}": (float(v), "s") for k, v in res.timings.items()})
+    arrays = {"frequencies": (f, "Hz"), "fractions": (fr, "1"), "s": (res.s, "m"),
+              "u": (res.u, "kg^-1/2"), "v": (res.v, "kg^-1/2"), "w": (res.w, "kg^-1/2"),
+              "phi": (res.phi, "rad kg^-1/2")}
+    return CaseResult(attrs=attrs, arrays=arrays, tables={"modes": table})
+
+
+register_case_kind(
+    "solid_modes", run_solid_modes, SOLID_PARAMS, validate=_check, version=library_version(),
+    outputs=("frequencies", "kinds", "fractions", "s", "u", "v", "w", "phi", "n_dof",
+             "R_centroid", "rigid_body_modes", "element_type", "time_mesh", "time_assemble",
+             "time_solve", "time_post", "modes"),
+    doc="natural modes of the ring, 3D solid finite elements (quadratic)")
+
+
+def render_solid(store) -> Rendered:
+    """One row per case: section, bc, centroid radius, DOF and the frequencies with kinds."""
+    cases = store.cases_of_kind("solid_modes")
+    n_show = max((c.result.arrays["frequencies"].value.size for c in cases), default=0)
+    rows = []
+    for c in cases:
+        f = c.result.arrays["frequencies"].value
+        kinds = c.result.attrs["kinds"].value
+        sec = c.inputs.get("section") or (f"rect {1e3 * c.inputs['rect_width']:.4g} x "
+                                          f"{1e3 * c.inputs['rect_height']:.4g} mm")
+        rows.append([c.case_id, sec, c.inputs["bc"],
+                     f"{1e3 * c.result.attrs['R_centroid'].value:.4f}",
+                     str(c.result.attrs["n_dof"].value)]
+                    + [f"{f[i]:.2f} {'IP' if kinds[i] == 'in-plane' else 'OP'}"
+                       if i < f.size else "—" for i in range(n_show)])
+    head = ["Case", "Section", "Ends", "R centroid (mm)", "DOF"]
+    md = ("3D solid ring (quadratic elements, G = E/2(1+ν)); IP in-plane, OP out-of-plane.\n\n"
+          + markdown_table(head + [f"f{i + 1} (Hz)" for i in range(n_show)], rows))
+    return Rendered(md)
+
+
+register_renderer("solid_modes", render_solid)

@@ -1,0 +1,391 @@
+"""Run a study: hash every case, reuse what is stored, compute the rest in parallel.
+
+Flow of :func:`run_study`:
+
+1. parse the study file (:mod:`ringsuite.study.file`) into cases;
+2. hash each case: SHA-256 of (kind, the kind's ``version``, normalised inputs
+   as canonical JSON, the code version of the kind's module and everything it
+   imports from ringsuite — :func:`ringsuite.study.code_version.code_version`);
+3. reuse every case whose hash is found, complete, in ``<out>/<name>.h5``, in
+   the checkpoint ``<out>/<name>.partial.h5`` or in another study's store in
+   ``<out>`` (unless ``force``; only the stores' attributes are scanned and
+   only matching cases read); cases of one run with identical hashes are
+   computed once;
+4. compute the others through an executor, showing progress on stderr; every
+   ``checkpoint_seconds`` (and on failure or Ctrl-C) the finished cases are
+   written to the checkpoint, so a re-run resumes; the previous
+   ``<name>.h5`` stays untouched until the study is complete;
+5. write ``<name>.h5`` atomically (:func:`ringsuite.study.store.write_store`) and
+   remove the checkpoint. With nothing to compute and nothing changed, the
+   store is left as it is.
+
+Executors
+---------
+``executor`` may be any :class:`concurrent.futures.Executor`
+(``ThreadPoolExecutor``, ``ProcessPoolExecutor``, ...) or any object with a
+compatible ``submit(fn, *args) -> future`` whose futures have ``done()`` and
+``result()``: a ``dask.distributed.Client`` qualifies as it is, and so does
+``client.get_executor()``. Case functions are submitted by reference
+(module-level functions), so they must be importable on the workers. The
+runner never shuts down an executor it was given. By default it creates a
+``ProcessPoolExecutor`` with ``min(jobs or os.cpu_count(), n_cases)`` workers,
+or runs serially in-process when that is 1.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import hashlib
+import json
+import os
+import sys
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+from ringsuite.errors import RingsuiteError
+from ringsuite.study.case_result import CaseResult, Table
+from ringsuite.study.code_version import code_version
+from ringsuite.study.file import CaseSpec, StudySpec, load_study, resolve_case
+from ringsuite.study.progress import Progress
+from ringsuite.study.registry import Param, get_case_kind, register_case_kind
+from ringsuite.study.store import (
+    StoredCase,
+    StoreIndex,
+    StudyHeader,
+    read_cases,
+    read_index,
+    write_store,
+)
+
+__all__ = ["CaseResult", "Param", "RunSummary", "Table", "case_hash", "register_case_kind",
+           "run_study", "store_path"]
+
+
+@dataclass(frozen=True)
+class RunSummary:
+    """What :func:`run_study` did.
+
+    Attributes
+    ----------
+    study : str
+        Study name.
+    store : Path
+        The store file.
+    computed : tuple of str
+        Ids of the cases computed in this run.
+    reused : tuple of str
+        Ids of the cases taken from a previous store or checkpoint.
+    written : bool
+        False when nothing changed and the store was left as it was.
+    elapsed_s : float
+        Wall time of the run [s].
+    """
+
+    study: str
+    store: Path
+    computed: tuple[str, ...]
+    reused: tuple[str, ...]
+    written: bool
+    elapsed_s: float
+
+
+def _canonical(value: Any) -> Any:
+    if isinstance(value, Mapping):
+        return {str(k): _canonical(value[k]) for k in sorted(value)}
+    if isinstance(value, (list, tuple)):
+        return [_canonical(v) for v in value]
+    if hasattr(value, "item"):
+        return value.item()
+    return value
+
+
+def case_hash(kind: str, params: Mapping[str, Any], code: str | None = None,
+              kind_version: str = "") -> str:
+    """Content hash (SHA-256 hex) deciding whether a stored case can be reused.
+
+    Parameters
+    ----------
+    kind : str
+        Case kind.
+    params : Mapping
+        Normalised inputs (floats are hashed by their exact ``repr``).
+    code : str, optional
+        Code version; default :func:`ringsuite.study.code_version.code_version`.
+    kind_version : str
+        The kind's own version string.
+    """
+    payload = {"kind": kind, "kind_version": kind_version, "inputs": _canonical(params),
+               "code": code_version() if code is None else code}
+    text = json.dumps(payload, sort_keys=True, separators=(",", ":"), allow_nan=False)
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+def store_path(out_dir: str | Path, study_name: str) -> Path:
+    """``<out_dir>/<study_name>.h5``."""
+    return Path(out_dir) / f"{study_name}.h5"
+
+
+def _partial_path(path: Path) -> Path:
+    return path.with_name(path.stem + ".partial.h5")
+
+
+def _execute(func: Any, params: dict) -> tuple[CaseResult, float]:
+    t0 = time.perf_counter()
+    result = func(params)
+    if not isinstance(result, CaseResult):
+        raise RingsuiteError(f"case function {getattr(func, '__name__', func)!r} returned "
+                             f"{type(result).__name__}, not a CaseResult")
+    return result, time.perf_counter() - t0
+
+
+def _find_reusable(paths: list[Path], wanted: set[str], log: Any
+                   ) -> tuple[dict[str, StoredCase], list[StoreIndex | None]]:
+    """Stored cases whose input hash is in ``wanted``, looked up in ``paths`` in order.
+
+    Only the indexes (attributes) of the stores are scanned; only matching
+    cases are read. Returns the matches and each path's index (None when the
+    file is missing or invalid; invalid files get a warning on ``log``).
+    """
+    found: dict[str, StoredCase] = {}
+    indexes: list[StoreIndex | None] = []
+    for p in paths:
+        if not p.exists():
+            indexes.append(None)
+            continue
+        try:
+            index = read_index(p)
+        except RingsuiteError as exc:
+            print(f"warning: ignoring unreadable store {p}: {str(exc)[:200]}", file=log)
+            indexes.append(None)
+            continue
+        indexes.append(index)
+        ids = {}
+        for cid, h in index.cases:
+            if h in wanted and h not in found and h not in ids.values():
+                ids[cid] = h
+        for cid, case in read_cases(p, ids).items():
+            found[ids[cid]] = case
+    return found, indexes
+
+
+def _resolve_refs(case: CaseSpec, path: str, out_dir: Path) -> CaseSpec:
+    """Read the referenced values of ``case`` from the stores in ``out_dir``."""
+    values = {}
+    for key, ref in case.refs.items():
+        where = f"{path}:{ref.line}: parameter {key!r} refers to {ref.study}/{ref.case}/" \
+                f"{ref.output}"
+        store = store_path(out_dir, ref.study)
+        if not store.exists():
+            raise RingsuiteError(f"{where}, but {store} does not exist: run study "
+                                 f"{ref.study!r} first")
+        index = read_index(store)
+        if ref.case not in dict(index.cases):
+            raise RingsuiteError(f"{where}, but {store} has no case {ref.case!r} (cases: "
+                                 f"{', '.join(c for c, _ in index.cases)})")
+        stored = read_cases(store, [ref.case])[ref.case]
+        if ref.output in stored.result.attrs:
+            value, unit = stored.result.attrs[ref.output]
+        elif ref.output in stored.inputs:
+            value, unit = stored.inputs[ref.output], stored.input_units[ref.output]
+        else:
+            raise RingsuiteError(f"{where}, but that case has no scalar output or input "
+                                 f"{ref.output!r} (outputs: "
+                                 f"{', '.join(stored.result.attrs) or 'none'})")
+        if unit != case.units[key]:
+            raise RingsuiteError(f"{where}, whose unit {unit!r} is not the parameter's "
+                                 f"unit {case.units[key]!r}")
+        values[key] = value
+    return resolve_case(case, values, path)
+
+
+def _header(spec: StudySpec) -> StudyHeader:
+    return StudyHeader(name=spec.name, kinds=spec.kinds, description=spec.description,
+                       outputs=spec.outputs, renderer=spec.renderer, order=spec.order,
+                       study_file=spec.path, study_text=spec.text, study_sha256=spec.sha256)
+
+
+def _unchanged(old: StoreIndex | None, header: StudyHeader, cases: list[StoredCase]) -> bool:
+    if old is None:
+        return False
+    return old.header == header and list(old.cases) == [(c.case_id, c.input_hash)
+                                                        for c in cases]
+
+
+def run_study(study: StudySpec | str | Path, out_dir: str | Path = "results", *,
+              executor: Any = None, jobs: int | None = None, force: bool = False,
+              progress: bool = True, checkpoint_seconds: float = 5.0,
+              share: bool = True) -> RunSummary:
+    """Run (or resume) a study and write its store ``<out_dir>/<name>.h5``.
+
+    Parameters
+    ----------
+    study : StudySpec or path
+        A parsed study or the path of its TOML file.
+    out_dir : str or Path
+        Directory of the stores.
+    executor : concurrent.futures.Executor or duck-typed equivalent, optional
+        Runs the cases (see the module docstring); not shut down by the runner.
+    jobs : int, optional
+        Worker processes of the default executor (default ``os.cpu_count()``);
+        1 runs serially in-process. Ignored when ``executor`` is given.
+    force : bool
+        Recompute every case even if a stored result matches.
+    progress : bool
+        Show a progress bar on stderr.
+    checkpoint_seconds : float
+        Minimum interval between checkpoint writes while cases finish.
+    share : bool
+        Also reuse identical cases (same input hash) found in the other
+        stores of ``out_dir``, e.g. a case two studies have in common.
+
+    Returns
+    -------
+    RunSummary
+
+    Raises
+    ------
+    RingsuiteError
+        For a bad study file, or when cases failed (the finished ones are
+        checkpointed; the message names the failed cases). An unexpected
+        exception inside a case function is re-raised as it is.
+    """
+    t_start = time.perf_counter()
+    spec = study if isinstance(study, StudySpec) else load_study(study)
+    if jobs is not None and (isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1):
+        raise RingsuiteError(f"jobs must be a positive integer, got {jobs!r}")
+    path = store_path(out_dir, spec.name)
+    partial = _partial_path(path)
+    header = _header(spec)
+    log = sys.stderr
+
+    if any(c.refs for c in spec.cases):
+        spec = replace(spec, cases=tuple(_resolve_refs(c, spec.path, Path(out_dir))
+                                         if c.refs else c for c in spec.cases))
+    hashes: dict[str, str] = {}
+    codes: dict[str, str] = {}
+    for c in spec.cases:
+        kind = get_case_kind(c.kind)
+        codes[c.case_id] = code_version(getattr(kind.func, "__module__", None) or "")
+        hashes[c.case_id] = case_hash(c.kind, c.params, codes[c.case_id], kind.version)
+    old_index = None
+    reusable: dict[str, StoredCase] = {}
+    if not force:
+        others = [p for p in sorted(Path(out_dir).glob("*.h5"))
+                  if p not in (path, partial)] if share else []
+        reusable, indexes = _find_reusable([path, partial, *others], set(hashes.values()), log)
+        old_index = indexes[0]
+
+    done: dict[str, StoredCase] = {}
+    todo: list[CaseSpec] = []
+    for c in spec.cases:
+        old = reusable.get(hashes[c.case_id])
+        if old is None:
+            todo.append(c)
+        else:
+            done[c.case_id] = StoredCase(c.case_id, c.kind, old.input_hash, old.code_version,
+                                         dict(c.params), dict(c.units), old.result,
+                                         old.elapsed_s)
+    reused = tuple(done)
+    bar = Progress(len(spec.cases), label=spec.name, stream=log, enabled=progress)
+    if reused:
+        bar.update(len(reused), note=f"({len(reused)} reused)")
+
+    def ordered() -> list[StoredCase]:
+        return [done[c.case_id] for c in spec.cases if c.case_id in done]
+
+    computed: list[str] = []
+    failures: list[tuple[str, BaseException]] = []
+    last_checkpoint = time.perf_counter()
+
+    groups: dict[str, list[CaseSpec]] = {}        # identical cases are computed once
+    for c in todo:
+        groups.setdefault(hashes[c.case_id], []).append(c)
+    todo = [g[0] for g in groups.values()]
+
+    def record(c: CaseSpec, result: CaseResult, elapsed: float) -> None:
+        nonlocal last_checkpoint
+        for d in groups[hashes[c.case_id]]:
+            done[d.case_id] = StoredCase(d.case_id, d.kind, hashes[d.case_id],
+                                         codes[d.case_id], dict(d.params), dict(d.units),
+                                         result, elapsed)
+            computed.append(d.case_id)
+            bar.update(1, note=d.case_id)
+        if time.perf_counter() - last_checkpoint >= checkpoint_seconds and len(done) < len(
+                spec.cases):
+            write_store(partial, header, ordered())
+            last_checkpoint = time.perf_counter()
+
+    own_executor = None
+    if todo and executor is None:
+        n_workers = min(jobs or os.cpu_count() or 1, len(todo))
+        if n_workers > 1:
+            own_executor = executor = cf.ProcessPoolExecutor(max_workers=n_workers)
+    try:
+        if todo and executor is None:
+            for c in todo:
+                try:
+                    result, elapsed = _execute(get_case_kind(c.kind).func, dict(c.params))
+                except Exception as exc:
+                    failures.append((c.case_id, exc))
+                    continue
+                record(c, result, elapsed)
+        elif todo:
+            futures = {executor.submit(_execute, get_case_kind(c.kind).func, dict(c.params)): c
+                       for c in todo}
+            _collect(futures, record, failures)
+    except BaseException:
+        if computed:
+            write_store(partial, header, ordered())
+        raise
+    finally:
+        if own_executor is not None:
+            own_executor.shutdown(wait=True, cancel_futures=True)
+        bar.close()
+
+    if failures:
+        if computed:
+            write_store(partial, header, ordered())
+        for _, exc in failures:
+            if not isinstance(exc, RingsuiteError):
+                raise exc
+        names = "; ".join(f"{cid}: {exc}" for cid, exc in failures)
+        raise RingsuiteError(f"study {spec.name!r}: {len(failures)} case(s) failed ({names}); "
+                             f"finished cases are checkpointed in {partial}")
+
+    cases = ordered()
+    written = True
+    if not computed and _unchanged(old_index, header, cases):
+        written = False
+    else:
+        write_store(path, header, cases)
+    if partial.exists():
+        partial.unlink()
+    computed_ids = tuple(c.case_id for c in spec.cases if c.case_id in set(computed))
+    return RunSummary(spec.name, path, computed_ids, reused, written,
+                      time.perf_counter() - t_start)
+
+
+def _collect(futures: dict, record: Any, failures: list) -> None:
+    """Wait for the futures (concurrent.futures or duck-typed), recording each as it ends."""
+    pending = set(futures)
+    native = all(isinstance(f, cf.Future) for f in pending)
+    while pending:
+        if native:
+            finished, pending = cf.wait(pending, return_when=cf.FIRST_COMPLETED)
+        else:
+            finished = {f for f in pending if f.done()}
+            pending -= finished
+            if not finished:
+                time.sleep(0.02)
+                continue
+        for f in sorted(finished, key=lambda f: futures[f].case_id):
+            c = futures[f]
+            try:
+                result, elapsed = f.result()
+            except Exception as exc:
+                failures.append((c.case_id, exc))
+                continue
+            record(c, result, elapsed)

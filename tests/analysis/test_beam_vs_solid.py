@@ -1,0 +1,174 @@
+"""Issue 4: a thin ring, 3D solid vs curved beam model, first three modes of each plane.
+
+The paper's ring (R = 44.5 mm read as the OUTER radius, gap 12 mm, R/h ≈ 13 radially,
+40 axially) with the paper rectangle and the asymmetric internal-bevel section of the
+library (Iyz ≠ 0, shear centre off the centroid in y and z). The beam uses G = E/2(1+ν)
+so both models see the same shear modulus. Expected: within 1 % (solid meshes here are
+medium: ≈ 0.3 % above their converged values; the careful table is the slow test).
+"""
+
+import numpy as np
+import pytest
+
+from ringsuite.analysis.beam_vs_solid import beam_ring, compare_beam_solid
+from ringsuite.errors import RingsuiteError
+from ringsuite.materials import Material
+from ringsuite.section import library_section, section_properties
+from ringsuite.solid.mesh import section_centroid_radius
+
+R_OUTER, GAP = 44.5e-3, 12e-3
+THIN = 1.067e-3  # axial height of both sections [m]
+
+
+def _check_pairs(pairs, tol=0.01):
+    idx = pairs.first_of_each_plane(3)
+    assert len(idx) == 6, "three modes of each plane"
+    kinds = np.asarray(pairs.beam_kinds)[idx]
+    solid_kinds = np.asarray(pairs.solid.kinds)[pairs.solid_index[idx]]
+    np.testing.assert_array_equal(kinds, solid_kinds)
+    assert len(set(pairs.solid_index[idx])) == 6  # one-to-one
+    assert np.all(pairs.mac[idx] > 0.99)
+    assert np.all(np.abs(pairs.difference[idx]) < tol), pairs.to_markdown()
+
+
+@pytest.mark.parametrize("bc", ["free-free", "clamped-free"])
+def test_paper_rectangle_ring_beam_vs_solid(bc):
+    sec = library_section("paper_rectangle")
+    R = section_centroid_radius(R_OUTER, sec)
+    pairs = compare_beam_solid(sec, R, GAP, bc, n_beam=8, n_solid=10, mesh="medium")
+    _check_pairs(pairs)
+
+
+@pytest.mark.parametrize("bc", ["free-free", "clamped-free"])
+def test_internal_bevel_ring_beam_vs_solid(bc):
+    sec = library_section("internal_bevel")
+    props = section_properties(sec)
+    assert abs(props.Iyz) > 0.01 * np.sqrt(props.Iyy * props.Izz)  # really asymmetric
+    assert abs(props.y_alpha) > 1e-5 and abs(props.z_alpha) > 1e-5
+    R = section_centroid_radius(R_OUTER, sec)
+    pairs = compare_beam_solid(sec, R, GAP, bc, n_beam=8, n_solid=10, props=props,
+                               size=THIN / 2, n_arc=40)
+    _check_pairs(pairs)
+    # the asymmetry couples the planes in both models (beam: Iyz and the shear-centre
+    # offsets; solid: elasticity): the minor plane's kinetic share of each mode agrees
+    idx = pairs.first_of_each_plane(3)
+    beam_minor, solid_minor = [], []
+    for i in idx:
+        fr = pairs.solid.fractions[pairs.solid_index[i]]
+        solid_ip = fr["radial"] + fr["tangential"]
+        beam_ip = pairs.beam_shares[i, 0] + pairs.beam_shares[i, 1]
+        ip_mode = pairs.beam_kinds[i] == "in-plane"
+        beam_minor.append(1 - beam_ip if ip_mode else beam_ip)
+        solid_minor.append(1 - solid_ip if ip_mode else solid_ip)
+    beam_minor, solid_minor = np.array(beam_minor), np.array(solid_minor)
+    big = solid_minor > 1e-3  # measurable coupling (the first out-of-plane mode has ~1e-4)
+    assert big.sum() >= 3
+    np.testing.assert_allclose(beam_minor[big], solid_minor[big], rtol=0.3)
+
+
+def test_beam_ring_uses_the_isotropic_shear_modulus():
+    sec = library_section("paper_rectangle")
+    ring = beam_ring(sec, 0.04, 0.01, Material())
+    assert ring.material.G == pytest.approx(180e9 / 2.6)
+    assert ring.radius == 0.04 and ring.gap == 0.01
+    with pytest.raises(RingsuiteError, match="n_beam"):
+        compare_beam_solid(sec, 0.04, 0.01, n_beam=0)
+
+
+def test_module_main_prints_the_table(capsys):
+    from ringsuite.analysis.beam_vs_solid import main
+
+    assert main(["--section", "paper_rectangle", "--outer-radius", "--mesh", "coarse",
+                 "--modes", "2"]) == 0
+    out = capsys.readouterr().out
+    assert "R_centroid = 42.8780 mm" in out
+    assert out.count("| out-of-plane |") + out.count("| in-plane |") == 2
+    assert main(["--section", "no_such_section"]) == 2
+    assert "no shipped section" in capsys.readouterr().out
+
+
+# --------------------------------------------------------------------------- slow studies
+# pytest -m slow tests/test_solid_beam_compare.py -s   (prints the tables of docs/solid_fea.md)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["paper_rectangle", "paper_table3"])
+@pytest.mark.parametrize("bc", ["free-free", "clamped-free"])
+def test_paper_ring_table(name, bc):
+    """The paper ring (R = 44.5 mm outer, gap 12 mm), `fine` solid: within 0.5 %."""
+    sec = library_section(name)
+    R = section_centroid_radius(R_OUTER, sec)
+    pairs = compare_beam_solid(sec, R, GAP, bc, n_beam=8, n_solid=10, mesh="fine")
+    print(f"\n{name}, {bc}, R_centroid = {R * 1e3:.4f} mm, solid {pairs.solid.n_dof} DOF")
+    print(pairs.to_markdown())
+    _check_pairs(pairs, tol=0.005)
+
+
+@pytest.mark.slow
+def test_thinner_ring_agrees_better():
+    """Halving the section (R/h ≈ 27 radially) shrinks the free-free differences, which
+    grow like (h/λ)² (shear deformation and rotary inertia the beam neglects), to < 0.05 %."""
+    from ringsuite.section import Section
+    from ringsuite.solid.mesh import rectangle
+
+    b, h = 3.244e-3 / 2, 1.067e-3 / 2
+    pairs = compare_beam_solid(Section(rectangle(b, h)), R_OUTER - b / 2, GAP, "free-free",
+                               n_beam=8, n_solid=10, size=h / 3, n_arc=140)
+    print("\nhalf-size paper rectangle, free-free\n" + pairs.to_markdown())
+    _check_pairs(pairs, tol=5e-4)
+
+
+@pytest.mark.slow
+def test_clamp_warping_restraint_explains_clamped_out_of_plane_gap():
+    """The solid's clamped face also stops the section warping, which the beam (free
+    warping, no EΓ) does not. Releasing the face's tangential displacement except its mean
+    and its two linear moments (a penalty on ∫u_θ dA, ∫u_θ y dA, ∫u_θ z dA) lowers the
+    out-of-plane clamped-free modes by 0.04-0.34 % and leaves the in-plane ones alone; the
+    beam-solid gap of the first three out-of-plane modes falls from 0.2-0.36 % to < 0.1 %."""
+    import math
+
+    import scipy.sparse as sp
+    import scipy.sparse.linalg as sla
+
+    from ringsuite.beam.model import build_model
+    from ringsuite.modal.eigen import solve_modes
+    from ringsuite.solid.mesh import rectangle, sweep_mesh
+    from ringsuite.solid.model import assemble
+    from ringsuite.solid.modes import _section_quadrature
+
+    b, h = 3.244e-3, 1.067e-3
+    R = R_OUTER - b / 2
+    mesh = sweep_mesh(rectangle(b, h), [], R, GAP, n_arc=100, size=h / 3)
+    K, M = assemble(mesh, Material())
+    face = mesh.end_faces[0]  # θ = 0: X radial, Y tangential, Z axial
+
+    def freqs(K, fixed):
+        free = np.setdiff1d(np.arange(K.shape[0]), fixed)
+        Kf, Mf = K[free][:, free].tocsc(), M[free][:, free].tocsc()
+        sigma = -((2 * math.pi * 10) ** 2)
+        lu = sla.splu((Kf - sigma * Mf).tocsc())
+        op = sla.LinearOperator(Kf.shape, matvec=lu.solve, dtype=float)
+        lam = sla.eigsh(Kf, k=6, M=Mf, sigma=sigma, OPinv=op, return_eigenvectors=False)
+        return np.sort(np.sqrt(lam)) / (2 * math.pi)
+
+    full = freqs(K, np.concatenate([3 * face, 3 * face + 1, 3 * face + 2]))
+    P, wq, ez = _section_quadrature(mesh)
+    C = np.stack([P.T @ wq, P.T @ (wq * ez[:, 0]), P.T @ (wq * ez[:, 1])])
+    m = len(face)
+    rows = sp.csr_matrix((C.ravel(), (np.repeat(np.arange(3), m), np.tile(3 * face + 1, 3))),
+                         shape=(3, K.shape[0]))
+    alpha = 1e6 * K.diagonal().max() / np.abs(C).max() ** 2
+    warp_free = freqs((K + alpha * (rows.T @ rows)).tocsr(),
+                      np.concatenate([3 * face, 3 * face + 2]))
+    ring = beam_ring(library_section("paper_rectangle"), R, GAP)
+    beam = solve_modes(build_model(ring, "clamped-free"), 6)
+    op = np.asarray(beam.kinds) == "out-of-plane"
+    print("\nbeam      ", np.round(beam.frequencies_hz, 3))
+    print("face clamp", np.round(full, 3))
+    print("warp-free ", np.round(warp_free, 3))
+    assert np.all(warp_free[op] < full[op] * (1 - 3e-4))
+    np.testing.assert_allclose(warp_free[~op], full[~op], rtol=1e-4)
+    gap_full = np.abs(beam.frequencies_hz / full - 1)[op]
+    gap_free = np.abs(beam.frequencies_hz / warp_free - 1)[op]
+    assert np.all(gap_free[:3] < 0.5 * gap_full[:3])  # first three out-of-plane modes
+    assert np.all(gap_free < 1e-3)

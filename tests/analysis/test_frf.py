@@ -1,0 +1,81 @@
+"""H1 estimate on a known SDOF system."""
+
+import numpy as np
+import pytest
+from scipy import signal
+
+from ringsuite.analysis.frf import frf_peaks, h1_estimate
+from ringsuite.errors import RingsuiteError
+
+FS, F0, ZETA = 1000.0, 40.0, 0.02
+
+
+@pytest.fixture(scope="module")
+def sdof_record():
+    rng = np.random.default_rng(0)
+    n = 200_000
+    u = rng.normal(size=n)
+    w = 2 * np.pi * F0
+    sys = signal.StateSpace([[0, 1], [-w * w, -2 * ZETA * w]], [[0], [1]], [[1, 0]], [[0]])
+    _, y, _ = signal.lsim(sys, u, np.arange(n) / FS)
+    noise = 0.005 * np.std(y) * rng.normal(size=n)  # output noise: H1 stays unbiased
+    return u, y + noise
+
+
+def test_h1_matches_sdof_receptance(sdof_record):
+    u, y = sdof_record
+    frf = h1_estimate(u, y, FS, nperseg=4096)
+    f = frf.frequencies_hz
+    w, om = 2 * np.pi * F0, 2 * np.pi * f
+    exact = 1 / (w * w - om**2 + 2j * ZETA * w * om)
+    # lsim interpolates the input linearly between samples: the effective input is the
+    # sampled one filtered by sinc²(f/fs)
+    exact = exact * np.sinc(f / FS) ** 2
+    sel = (f > 5) & (f < 100)
+    assert np.abs(np.abs(frf.h1[sel]) / np.abs(exact[sel]) - 1).max() < 0.05
+    assert frf.resolution_hz == pytest.approx(FS / 4096)
+    assert np.all(frf.coherence[sel] > 0.8)
+
+
+def test_h1_peak_at_natural_frequency(sdof_record):
+    u, y = sdof_record
+    peaks = frf_peaks(h1_estimate(u, y, FS, nperseg=4096), band=(5, 150))
+    assert len(peaks) == 1
+    # damped peak of the receptance: f0 sqrt(1 - 2ζ²)
+    assert peaks[0].frequency_hz == pytest.approx(F0 * np.sqrt(1 - 2 * ZETA**2), abs=0.25)
+
+
+@pytest.mark.parametrize(
+    "args, match",
+    [
+        ((np.ones(10), np.ones(10), 100.0), "length"),
+        ((np.ones(100), np.ones(99), 100.0), "length"),
+        ((np.ones(100), np.ones(100), -1.0), "sample rate"),
+        ((np.ones(100), np.ones(100), 100.0, 4), "nperseg"),
+    ],
+)
+def test_bad_input(args, match):
+    with pytest.raises(RingsuiteError, match=match):
+        h1_estimate(*args)
+
+
+def test_bad_band():
+    frf = h1_estimate(np.random.default_rng(1).normal(size=256), np.ones(256), 100.0)
+    with pytest.raises(RingsuiteError, match="band"):
+        frf_peaks(frf, band=(200, 300))
+
+
+def test_chirp_artefacts_show_in_the_plain_spectrum_but_not_in_h1():
+    from ringsuite.dynamics.excitation import paper_sweep
+
+    fs = 1000.0
+    t = np.arange(10000) / fs
+    x = paper_sweep().displacement(t)
+    w = 2 * np.pi * F0
+    sys = signal.StateSpace([[0, 1], [-w * w, -2 * ZETA * w]], [[0], [w * w]], [[1, 0]], [[0]])
+    _, y, _ = signal.lsim(sys, x, t)
+    _, syy = signal.welch(y, fs, nperseg=2500)
+    plain, _ = signal.find_peaks(syy, prominence=1e-3 * syy.max())
+    assert len(plain) > 1  # the response spectrum carries the chirp's own structure
+    peaks = frf_peaks(h1_estimate(x, y, fs, nperseg=2500), band=(1, 99))
+    assert len(peaks) == 1 and peaks[0].frequency_hz == pytest.approx(F0, abs=0.5)

@@ -1,0 +1,136 @@
+"""Morlet CWT: tone peaks and magnitudes, PyWavelets cross-check, chirp ridge, bad input."""
+
+import numpy as np
+import pytest
+import pywt
+
+from ringsuite.analysis.wavelet import (
+    find_spectral_peaks,
+    morlet_cwt,
+    ridge,
+    scalogram,
+    time_marginal,
+)
+from ringsuite.errors import RingsuiteError
+
+FS = 8000.0
+T = np.arange(40000) / FS  # 5 s
+
+
+@pytest.mark.parametrize("f0", [3.7, 24.5, 42.1, 76.2, 96.4])
+def test_pure_tone_peak_and_amplitude(f0):
+    x = 2.5e-4 * np.cos(2 * np.pi * f0 * T + 0.4)
+    sc = scalogram(x, FS, band=(1.0, 110.0))
+    peaks = find_spectral_peaks(sc)
+    assert len(peaks) == 1
+    assert peaks[0].frequency_hz == pytest.approx(f0, rel=2e-3)
+    assert peaks[0].magnitude == pytest.approx(2.5e-4, rel=1e-2)
+    # away from the ends |W| at f0 is the amplitude, to the kernel's accuracy
+    W, _ = morlet_cwt(x, FS, [f0])
+    margin = int(6 * 12 / (2 * np.pi * f0) * FS)  # 6 σ_t from the ends
+    inside = np.abs(W[0, margin:-margin])
+    np.testing.assert_allclose(inside, 2.5e-4, rtol=1e-6)
+
+
+def test_two_tones_of_different_amplitude():
+    x = np.cos(2 * np.pi * 30.0 * T) + 0.05 * np.sin(2 * np.pi * 47.0 * T)
+    peaks = find_spectral_peaks(scalogram(x, FS, band=(5.0, 100.0)))
+    assert [round(p.frequency_hz) for p in peaks] == [30, 47]
+    assert peaks[0].frequency_hz == pytest.approx(30.0, rel=2e-3)
+    assert peaks[1].frequency_hz == pytest.approx(47.0, rel=2e-3)
+    assert peaks[1].magnitude / peaks[0].magnitude == pytest.approx(0.05, rel=0.02)
+
+
+def test_gaussian_frequency_response_of_the_kernel():
+    # |W(f)| of a unit tone is exp(-(f - f0)^2 / (2 σ_f^2)), σ_f = f / n_cycles
+    f0, n = 40.0, 12.0
+    f = np.linspace(30, 50, 21)
+    W, _ = morlet_cwt(np.cos(2 * np.pi * f0 * T), FS, f, n_cycles=n)
+    got = np.abs(W[:, 20000])
+    np.testing.assert_allclose(got, np.exp(-0.5 * ((f - f0) / (f / n)) ** 2), rtol=1e-6,
+                               atol=1e-9)
+
+
+def test_agrees_with_pywavelets_after_sqrt_scale_correction():
+    f0 = 40.0
+    x = np.cos(2 * np.pi * f0 * T[:16000])
+    wav = "cmor1.5-1.0"
+    freqs = np.linspace(36, 44, 161)
+    scales = pywt.frequency2scale(wav, freqs / FS)
+    coef, pf = pywt.cwt(x, scales, wav, sampling_period=1 / FS)
+    mid = np.abs(coef[:, 8000])
+    raw_peak = pf[np.argmax(mid)]
+    fixed_peak = pf[np.argmax(mid / np.sqrt(scales))]
+    assert raw_peak < f0 * (1 - 0.01)  # the L2 normalisation biases the ridge low
+    assert fixed_peak == pytest.approx(f0, abs=0.06)
+    # same kernel shape: cmorB-C has σ_t = sqrt(B/2) at scale 1 -> n_cycles = 2π C sqrt(B/2)
+    n_cycles = 2 * np.pi * 1.0 * np.sqrt(1.5 / 2)
+    W, _ = morlet_cwt(x, FS, pf, n_cycles=n_cycles)
+    ours = np.abs(W[:, 8000])
+    theirs = mid / np.sqrt(scales)
+    np.testing.assert_allclose(ours / ours.max(), theirs / theirs.max(), atol=2e-3)
+
+
+def test_chirp_ridge_follows_instantaneous_frequency():
+    x = np.sin(9.9 * np.pi * T**2 + np.pi * T)
+    sc = scalogram(x, FS, band=(2.0, 60.0), n_freqs=400)
+    r = ridge(sc, 2.0, 60.0)
+    inside = (sc.t > 2.0) & (sc.t < 4.5)
+    np.testing.assert_allclose(r[inside], 9.9 * sc.t[inside] + 0.5, rtol=0.02)
+
+
+def test_stride_is_exact_decimation():
+    x = np.cos(2 * np.pi * 20 * T) + 0.3 * np.cos(2 * np.pi * 70 * T)
+    f = [15.0, 20.0, 70.0]
+    full, t1 = morlet_cwt(x, FS, f, stride=1)
+    dec, t8 = morlet_cwt(x, FS, f, stride=8)
+    np.testing.assert_allclose(dec, full[:, ::8], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(t8, t1[::8])
+
+
+def test_resolution_and_cone():
+    sc = scalogram(np.cos(2 * np.pi * 10 * T), FS, band=(5.0, 50.0), n_cycles=10)
+    np.testing.assert_allclose(sc.frequency_resolution_hz, sc.frequencies_hz / 10)
+    np.testing.assert_allclose(sc.time_resolution_s * sc.frequency_resolution_hz,
+                               1 / (2 * np.pi))
+    cone = sc.inside_cone()
+    assert not cone[0, 0] and cone[0, sc.t.size // 2]
+    assert time_marginal(sc, "max").shape == sc.frequencies_hz.shape
+
+
+@pytest.mark.parametrize(
+    "call, match",
+    [
+        (lambda: morlet_cwt(np.ones(4), FS, [10.0]), "at least 8"),
+        (lambda: morlet_cwt(np.ones(100), FS, [5000.0]), "fs/2"),
+        (lambda: morlet_cwt(np.ones(100), FS, [10.0], n_cycles=1), "n_cycles"),
+        (lambda: morlet_cwt(np.ones(100), FS, [10.0], stride=0), "stride"),
+        (lambda: morlet_cwt(np.ones(100), FS, [3000.0], stride=4), "too coarse"),
+        (lambda: morlet_cwt(np.full(100, np.nan), FS, [10.0]), "NaN"),
+        (lambda: morlet_cwt(np.ones(100), -1.0, [10.0]), "sample rate"),
+        (lambda: scalogram(np.ones(100), FS, band=(10.0, 1.0)), "f_min"),
+        (lambda: find_spectral_peaks(scalogram(np.ones(1000), FS, band=(5.0, 50.0)),
+                                     statistic="median"), "statistic"),
+    ],
+)
+def test_bad_input(call, match):
+    with pytest.raises(RingsuiteError, match=match):
+        call()
+
+
+def test_weak_neighbour_needs_resolution():
+    # a 50x stronger line 5.5 Hz away hides a weak one at n_cycles = 12 (σ_f = 2.5 Hz at
+    # 30 Hz; the strong line's Gaussian tail there is ~9x the weak line) but not at 24
+    fs = 1000.0
+    t = np.arange(10000) / fs
+    x = np.cos(2 * np.pi * 24.5 * t) + 0.02 * np.cos(2 * np.pi * 30.0 * t)
+
+    def lines(n):
+        sc = scalogram(x, fs, band=(10, 60), n_freqs=400, n_cycles=n)
+        return find_spectral_peaks(sc, rel_height=0.005, prominence=0.002)
+
+    assert [round(p.frequency_hz, 1) for p in lines(12)] == [24.5]
+    fine = lines(24)
+    assert len(fine) == 2
+    assert fine[1].frequency_hz == pytest.approx(30.0, rel=1e-3)
+    assert fine[1].magnitude == pytest.approx(0.02, rel=0.03)

@@ -1,0 +1,129 @@
+"""``ringsuite fea`` command: JSON schema, section file, exports, errors."""
+
+import json
+
+import meshio
+import pytest
+import trimesh
+
+from ringsuite.cli.main import main
+from tests.paths import LIBRARY
+
+RECT = ["fea", "--rect", "3.244", "1.067", "--units", "mm", "--radius", "44.5", "--gap", "10",
+        "--mesh", "coarse", "--modes", "3"]
+
+
+def test_json_output_free_free(capsys):
+    assert main([*RECT, "--json"]) == 0
+    cap = capsys.readouterr()
+    out = json.loads(cap.out)
+    assert out["rigid_body_modes"] == 6
+    assert len(out["modes"]) == 3
+    assert out["n_dof"] > 0 and out["radius_m"] == pytest.approx(0.0445)
+    m = out["modes"][0]
+    assert set(m["fractions"]) == {"radial", "tangential", "axial", "twist"}
+    assert m["kind"] in ("in-plane", "out-of-plane")
+    assert "assembling" in cap.err and "solving" in cap.err
+
+
+def test_outer_radius_raises_frequencies(capsys):
+    main([*RECT, "--json"])
+    centroid = json.loads(capsys.readouterr().out)
+    main([*RECT, "--json", "--outer-radius"])
+    outer = json.loads(capsys.readouterr().out)
+    assert outer["radius_m"] == pytest.approx(0.0445 - 3.244e-3 / 2)
+    assert outer["modes"][0]["frequency_hz"] > centroid["modes"][0]["frequency_hz"]
+
+
+def test_section_file_with_hole_and_exports(tmp_path, capsys):
+    sec = tmp_path / "sec.json"
+    sec.write_text(json.dumps({
+        "units": "mm",
+        "points": [[-1.6, -0.5], [1.6, -0.5], [1.6, 0.5], [-1.6, 0.5]],
+        "holes": [[[-0.5, -0.2], [0.5, -0.2], [0.5, 0.2], [-0.5, 0.2]]],
+    }))
+    vtu, stl = tmp_path / "m.vtu", tmp_path / "r.stl"
+    code = main(["fea", "--section", str(sec), "--units", "mm", "--radius", "44.5", "--gap", "10",
+                 "--bc", "clamped-free", "--modes", "2", "--size", "0.5", "--n-arc", "16",
+                 "--vtu", str(vtu), "--stl", str(stl)])
+    assert code == 0
+    text = capsys.readouterr().out
+    assert "wedge18" in text and "clamped-free" in text
+    mesh = meshio.read(vtu)
+    assert "mode_1" in mesh.point_data and "mode_2" in mesh.point_data
+    surf = trimesh.load(stl)
+    assert surf.is_watertight
+
+
+@pytest.mark.parametrize(
+    ("extra", "msg"),
+    [
+        (["--gap", "300"], "circumference"),
+        (["--radius", "-1"], "positive"),
+        (["--units", "furlong"], "unknown length units"),
+    ],
+)
+def test_errors_exit_2(extra, msg, capsys):
+    assert main([*RECT, *extra]) == 2
+    assert msg in capsys.readouterr().err
+
+
+def test_bad_section_file(tmp_path, capsys):
+    sec = tmp_path / "bad.json"
+    sec.write_text(json.dumps({"points": [[0, 0], [1, 0], [2, 0]]}))
+    assert main(["fea", "--section", str(sec), "--radius", "0.04", "--gap", "0.01"]) == 2
+    assert "zero area" in capsys.readouterr().err
+    sec.write_text("{not json")
+    assert main(["fea", "--section", str(sec), "--radius", "0.04", "--gap", "0.01"]) == 2
+    assert "not valid JSON" in capsys.readouterr().err
+
+    assert main(["fea", "--section", "no_such_ring", "--radius", "0.04", "--gap", "0.01"]) == 2
+    err = capsys.readouterr().err
+    assert "no such file and not a shipped section" in err and "paper_table3" in err
+    sec = tmp_path / "ring.step"
+    sec.write_text("x")
+    assert main(["fea", "--section", str(sec), "--radius", "0.04", "--gap", "0.01"]) == 2
+    assert "unknown section file type" in capsys.readouterr().err
+
+
+def _fea_json(capsys, *args):
+    assert main(["fea", *args, "--radius", "44.5", "--units", "mm", "--outer-radius",
+                 "--gap", "12", "--mesh", "coarse", "--modes", "3", "--json"]) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+@pytest.mark.parametrize("name", ["keystone", "napier"])
+def test_shipped_dxf_and_svg_drawings(name, capsys):
+    """keystone.dxf and napier.svg through the readers: by file path and by library name,
+    the same modes; the outer radius is converted with the drawing's exact centroid."""
+    from importlib import resources
+
+    from ringsuite.section import library_section, section_properties
+
+    ext = {"keystone": "dxf", "napier": "svg"}[name]
+    path = LIBRARY / f"{name}.{ext}"
+    with resources.as_file(path) as real:
+        by_file = _fea_json(capsys, "--section", str(real), "--n-arc", "20")
+    by_name = _fea_json(capsys, "--section", name, "--n-arc", "20")
+    assert by_file["section"] == by_name["section"] == name
+    f_file = [m["frequency_hz"] for m in by_file["modes"]]
+    f_name = [m["frequency_hz"] for m in by_name["modes"]]
+    assert f_file == pytest.approx(f_name, rel=1e-7)
+    sec = library_section(name)
+    props = section_properties(sec, rtol=1e-3)
+    r_c = 44.5e-3 - (sec.outer[:, 0].max() - props.centroid[0])
+    assert by_file["radius_m"] == pytest.approx(r_c, rel=1e-12)
+    assert by_file["rigid_body_modes"] == 6 and by_file["n_dof"] > 0
+    assert by_file["modes"][0]["kind"] == "out-of-plane"
+
+
+def test_section_units_override(tmp_path, capsys):
+    """The same rectangle written in metres, read with --section-units m from a file that
+    claims mm, and given by --rect: identical modes."""
+    sec = tmp_path / "rect.json"
+    sec.write_text(json.dumps({"units": "mm", "outer": [[0, 0], [3.244e-3, 0],
+                                                         [3.244e-3, 1.067e-3], [0, 1.067e-3]]}))
+    a = _fea_json(capsys, "--section", str(sec), "--section-units", "m")
+    b = _fea_json(capsys, "--rect", "3.244", "1.067")
+    assert [m["frequency_hz"] for m in a["modes"]] == pytest.approx(
+        [m["frequency_hz"] for m in b["modes"]], rel=1e-7)

@@ -1,0 +1,50 @@
+"""The ``ringsuite section`` command."""
+
+import json
+
+import pytest
+
+from ringsuite.cli.main import main
+from ringsuite.section import PROPERTY_KEYS
+from tests.paths import LIBRARY
+
+
+def test_json_output_has_interface_keys(capsys):
+    assert main(["section", str(LIBRARY / "paper_rectangle.json"), "--json", "--rtol", "1e-5"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert set(PROPERTY_KEYS) <= set(data)
+    assert data["area"] == pytest.approx(3.244e-3 * 1.067e-3, rel=1e-12)
+    assert len(data["centroid"]) == 2 and len(data["shear_centre"]) == 2
+
+
+def test_table_output_and_units_flag(capsys):
+    bevel = str(LIBRARY / "internal_bevel.csv")
+    assert main(["section", bevel, "--units", "mm", "--rtol", "1e-4"]) == 0
+    out = capsys.readouterr().out
+    assert "torsion constant J" in out and "mm⁴" in out
+    # --units m reads the same numbers as metres: area 1e6 times larger
+    assert main(["section", str(LIBRARY / "internal_bevel.csv"), "--units", "m", "--json",
+                 "--rtol", "1e-3"]) == 0
+    big = json.loads(capsys.readouterr().out)
+    assert big["area"] == pytest.approx(3.356348, rel=1e-6)
+
+
+def test_plot_writes_png(tmp_path, capsys):
+    out = tmp_path / "napier.png"
+    assert main(["section", str(LIBRARY / "napier.svg"), "--plot", str(out), "--rtol", "1e-4"]) == 0
+    assert out.stat().st_size > 10_000
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["section", str(LIBRARY / "paper_rectangle.json"), "--units", "furlong"],
+         "unknown length units"),
+        (["section", "nonexistent.json"], "file not found"),
+        (["section", "pyproject.toml"], "unknown section file type"),
+    ],
+)
+def test_errors_exit_2(capsys, args, message):
+    assert main(args) == 2
+    assert message in capsys.readouterr().err

@@ -1,0 +1,128 @@
+"""Swept ring mesh: geometry invariants (Pappus volume, centroid placement) and bad input."""
+
+import math
+
+import numpy as np
+import pytest
+
+from ringsuite.errors import RingsuiteError
+from ringsuite.materials import Material
+from ringsuite.solid.mesh import (
+    centroid_radius_from_outer,
+    mesh_section,
+    rectangle,
+    sweep_mesh,
+)
+from ringsuite.solid.model import assemble
+
+B, H = 3.244e-3, 1.067e-3
+R = 44.5e-3
+
+
+def _mesh_volume(mesh):
+    _, M = assemble(mesh, Material(rho=1.0))
+    one = np.zeros(mesh.n_dof)
+    one[0::3] = 1.0
+    return one @ M @ one
+
+
+@pytest.mark.parametrize("cell", ["quad", "tri"])
+def test_volume_is_pappus(cell):
+    gap = 10e-3
+    m = sweep_mesh(rectangle(B, H), [], R, gap, n_arc=24, size=H, cell=cell)
+    theta = 2 * math.pi - gap / R
+    assert m.element_type == ("hex27" if cell == "quad" else "wedge18")
+    assert np.isclose(m.arc_angle, theta)
+    # Pappus: V = A * R_centroid * Θ; quadratic arc interpolation error ~ (Θ/2n)^4
+    assert _mesh_volume(m) == pytest.approx(B * H * R * theta, rel=1e-5)
+
+
+def test_section_with_hole_and_off_origin_centroid():
+    # 4 x 2 mm rectangle with a 1 x 1 mm hole, given far from the origin, holes CCW
+    outer = np.array([[10, 0], [14, 0], [14, 2], [10, 2]]) * 1e-3
+    hole = np.array([[12, 0.5], [13, 0.5], [13, 1.5], [12, 1.5]]) * 1e-3
+    m = sweep_mesh(outer, [hole], R, 0.0, n_arc=24, size=0.4e-3)
+    area = 8e-6 - 1e-6
+    yc = (8e-6 * 12e-3 - 1e-6 * 12.5e-3) / area
+    assert _mesh_volume(m) == pytest.approx(area * 2 * math.pi * R, rel=2e-5)
+    # the centroid sits at R: area-weighted mean of r over the section is R
+    assert m.section_points[:, 0].min() == pytest.approx(10e-3 - yc, rel=1e-12)
+    assert m.closed and len(m.end_faces[0]) == 0
+    assert np.isclose(centroid_radius_from_outer(50e-3, outer, [hole]), 50e-3 - (14e-3 - yc))
+
+
+def test_end_faces_and_arc_coordinates():
+    m = sweep_mesh(rectangle(B, H), [], R, 5e-3, n_arc=10, size=H)
+    f0, f1 = m.end_faces
+    assert np.allclose(m.arc[f0], 0.0)
+    assert np.allclose(m.arc[f1], R * m.arc_angle)
+    ang = np.arctan2(m.nodes[f1, 1], m.nodes[f1, 0]) % (2 * math.pi)
+    assert np.allclose(ang, 2 * math.pi - 5e-3 / R)
+    assert m.n_nodes == (2 * 10 + 1) * len(m.section_points)
+
+
+def test_rectangle_structured_grid_counts():
+    pts, cells = mesh_section(rectangle(B, H), size=H / 2)
+    assert cells.shape == (7 * 2, 9)
+    assert len(pts) == 15 * 5
+
+
+def test_centroid_radius_from_outer_rectangle():
+    assert centroid_radius_from_outer(44.5e-3, rectangle(B, H)) == pytest.approx(44.5e-3 - B / 2)
+
+
+def test_centroid_radius_from_outer_triangle_and_section():
+    """Right triangle with legs b (radial) and h: the centroid is b/3 from the vertical leg."""
+    from ringsuite.section import Section
+    from ringsuite.solid.mesh import section_centroid_radius
+
+    tri = [[0, 0], [B, 0], [0, H]]
+    expected = 44.5e-3 - 2 * B / 3
+    assert centroid_radius_from_outer(44.5e-3, tri) == pytest.approx(expected, rel=1e-13)
+    sec = Section.from_points(tri)
+    assert section_centroid_radius(44.5e-3, sec) == pytest.approx(expected, rel=1e-13)
+    with pytest.raises(RingsuiteError, match="radial extent"):
+        section_centroid_radius(1e-3, sec)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"gap": 2 * math.pi * R}, "smaller than the circumference"),
+        ({"gap": 1.0}, "smaller than the circumference"),
+        ({"gap": -1e-3}, "non-negative"),
+        ({"radius": 0.0}, "positive"),
+        ({"radius": -0.01}, "positive"),
+        ({"radius": 1e-3}, "cross its axis"),
+        ({"outer": [[0, 0], [1e-3, 0], [2e-3, 0]]}, "degenerate"),
+        ({"outer": [[0, 0], [1e-3, 0]]}, "at least 3"),
+        ({"outer": [[0, 0], [2e-3, 2e-3], [2e-3, 0], [0, 1e-3]]}, "invalid section"),
+        ({"outer": [[0, 0], [np.nan, 0], [0, 1]]}, "non-finite"),
+        ({"n_arc": 0}, "n_arc"),
+        ({"size": -1.0}, "positive"),
+        ({"cell": "quad", "outer": [[0, 0], [1e-3, 0], [0, 1e-3]]}, "rectangle"),
+    ],
+)
+def test_bad_input(kwargs, match):
+    args = {"outer": rectangle(B, H), "holes": [], "radius": R, "gap": 1e-3, "n_arc": 8}
+    args.update(kwargs)
+    with pytest.raises(RingsuiteError, match=match):
+        sweep_mesh(**args)
+
+
+def test_triangulation_honours_size():
+    """P2 triangles: refining the size refines the mesh and bounds the triangle area."""
+    outer = np.array([[0, 0], [3e-3, 0], [3e-3, 1e-3], [1e-3, 1.5e-3], [0, 1e-3]])
+    counts = []
+    for size in (0.5e-3, 0.25e-3):
+        pts, cells = mesh_section(outer, size=size, cell="tri")
+        p0, p1, p2 = pts[cells[:, 0]], pts[cells[:, 1]], pts[cells[:, 2]]
+        a, b = p1 - p0, p2 - p0
+        area = 0.5 * (a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0])
+        assert np.all(area > 0)
+        assert area.max() <= math.sqrt(3) / 4 * size**2 * (1 + 1e-9)
+        assert area.sum() == pytest.approx(3e-3 * 1e-3 + 0.5 * 3e-3 * 0.5e-3, rel=1e-12)
+        # mid-edge nodes sit at the edge midpoints
+        np.testing.assert_allclose(pts[cells[:, 3]], 0.5 * (p0 + p1), atol=1e-15)
+        counts.append(len(cells))
+    assert counts[1] > 3 * counts[0]

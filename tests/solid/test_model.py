@@ -1,0 +1,63 @@
+"""Assembly: symmetry, rigid-body null space, exact energy of a uniform strain."""
+
+import numpy as np
+import pytest
+
+from ringsuite.materials import Material
+from ringsuite.solid.mesh import rectangle, sweep_mesh
+from ringsuite.solid.model import assemble, lame
+
+MAT = Material()
+
+
+@pytest.fixture(scope="module", params=["quad", "tri"])
+def system(request):
+    m = sweep_mesh(rectangle(3e-3, 1e-3), [], 40e-3, 20e-3, n_arc=8, size=1e-3,
+                   cell=request.param)
+    K, M = assemble(m, MAT)
+    return m, K, M
+
+
+def _rigid_fields(X):
+    fields = []
+    for i in range(3):
+        u = np.zeros_like(X)
+        u[:, i] = 1.0
+        fields.append(u)
+    for axis in np.eye(3):
+        fields.append(np.cross(axis, X))
+    return [f.ravel() for f in fields]
+
+
+def test_symmetric_and_positive(system):
+    _, K, M = system
+    assert abs(K - K.T).max() <= 1e-12 * abs(K).max()
+    assert abs(M - M.T).max() <= 1e-12 * abs(M).max()
+    x = np.random.default_rng(1).normal(size=K.shape[0])
+    assert x @ M @ x > 0 and x @ K @ x > 0
+
+
+def test_rigid_motions_are_strain_free(system):
+    m, K, _ = system
+    scale = abs(K).max() * np.abs(m.nodes).max()
+    for u in _rigid_fields(m.nodes):
+        assert np.abs(K @ u).max() < 1e-10 * scale
+
+
+def test_uniform_strain_energy_is_exact(system):
+    """A linear displacement field is reproduced exactly: ½uᵀKu = ½ V (λ tr ε² + 2μ ε:ε)."""
+    m, K, M = system
+    eps = np.array([[1.0, 0.3, -0.2], [0.3, -0.5, 0.4], [-0.2, 0.4, 0.7]]) * 1e-4
+    u = (m.nodes @ eps.T).ravel()
+    one = np.zeros(m.n_dof)
+    one[0::3] = 1.0
+    volume = one @ M @ one / MAT.rho
+    lam, mu = lame(MAT)
+    expected = volume * (lam * np.trace(eps) ** 2 + 2 * mu * np.sum(eps * eps))
+    assert u @ K @ u == pytest.approx(expected, rel=1e-10)
+
+
+def test_lame_constants():
+    lam, mu = lame(MAT)
+    assert mu == pytest.approx(180e9 / 2.6)  # 69.23 GPa, not the paper's 69.8 GPa
+    assert lam == pytest.approx(180e9 * 0.3 / (1.3 * 0.4))

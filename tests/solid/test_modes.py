@@ -1,0 +1,231 @@
+"""3D solid ring modes against closed forms: rigid modes, Euler-Bernoulli beams, Hoppe's ring."""
+
+import math
+
+import numpy as np
+import pytest
+
+from ringsuite.errors import RingsuiteError
+from ringsuite.materials import Material
+from ringsuite.solid.mesh import rectangle, sweep_mesh
+from ringsuite.solid.modes import (
+    centroid_line,
+    count_rigid,
+    mac,
+    solid_modes,
+    solid_modes_for_section,
+)
+
+MAT = Material()
+B, H, R_PAPER = 3.244e-3, 1.067e-3, 44.5e-3
+
+# slender, nearly straight beam: L = 0.2 m on an arc of Θ = 0.002 rad (R = 100 m);
+# the curvature parameter Θ·L/r_g (r_g = section gyration radius) is 0.6
+BR, HA, L, THETA = 2e-3, 1e-3, 0.2, 0.002
+BETA_FF = (4.730040745, 7.853204624)
+BETA_CF = (1.875104069, 4.694091133)
+
+
+def _eb(beta, inertia):
+    """Euler-Bernoulli frequency [Hz] of a uniform beam of length L."""
+    return beta**2 / (2 * math.pi * L**2) * math.sqrt(MAT.E * inertia / (MAT.rho * BR * HA))
+
+
+def _by_kind(res, kind):
+    return [f for f, k in zip(res.frequencies_hz, res.kinds, strict=True) if k == kind]
+
+
+@pytest.fixture(scope="module")
+def paper_ring():
+    return solid_modes(rectangle(B, H), [], R_PAPER, 10e-3, mesh="coarse")
+
+
+def test_six_rigid_body_modes_free_free(paper_ring):
+    res = paper_ring
+    assert res.rigid_body_count == 6
+    assert np.all(np.abs(res.rigid_frequencies_hz) < 1e-3 * res.frequencies_hz[0])
+    assert res.frequencies_hz[0] > 50.0
+    assert np.all(np.diff(res.frequencies_hz) >= 0)
+    assert len(res.frequencies_hz) == 8 and res.mode_shapes.shape[0] == 8
+
+
+def test_fractions_and_json(paper_ring):
+    res = paper_ring
+    for fr, kind in zip(res.fractions, res.kinds, strict=True):
+        assert sum(fr.values()) == pytest.approx(1.0)
+        ip = fr["radial"] + fr["tangential"]
+        assert (kind == "in-plane") == (ip > 0.5)
+        # a doubly symmetric section: the planes decouple exactly
+        assert min(ip, 1 - ip) < 1e-6
+    # the beam reduction captures nearly all kinetic energy of these low modes
+    assert np.all(np.abs(res.residual_fraction) < 0.01)
+    js = res.to_json()
+    assert js["rigid_body_modes"] == 6 and js["n_dof"] == res.n_dof
+    assert {"frequency_hz", "kind", "fractions"} <= set(js["modes"][0])
+
+
+@pytest.mark.parametrize(("bc", "betas"), [("free-free", BETA_FF), ("clamped-free", BETA_CF)])
+def test_slender_beam_against_euler_bernoulli(bc, betas):
+    radius = L / THETA
+    res = solid_modes(rectangle(BR, HA), [], radius, 2 * math.pi * radius - L, bc=bc,
+                      n_modes=6, size=HA, n_arc=40)
+    izz, iyy = BR**3 * HA / 12, BR * HA**3 / 12
+    in_plane, out_plane = _by_kind(res, "in-plane"), _by_kind(res, "out-of-plane")
+    for i, beta in enumerate(betas):
+        assert in_plane[i] == pytest.approx(_eb(beta, izz), rel=0.01)
+        assert out_plane[i] == pytest.approx(_eb(beta, iyy), rel=0.01)
+    assert res.rigid_body_count == (6 if bc == "free-free" else 0)
+
+
+def test_free_free_beam_mode_shape_mac():
+    radius = L / THETA
+    res = solid_modes(rectangle(BR, HA), [], radius, 2 * math.pi * radius - L, n_modes=2,
+                      size=HA, n_arc=40)
+    beta = BETA_FF[0] / L
+    x = res.s
+    sig = (math.cosh(BETA_FF[0]) - math.cos(BETA_FF[0])) / (
+        math.sinh(BETA_FF[0]) - math.sin(BETA_FF[0]))
+    shape = np.cosh(beta * x) + np.cos(beta * x) - sig * (np.sinh(beta * x) + np.sin(beta * x))
+    first = int(np.argmax([fr["axial"] for fr in res.fractions]))
+    assert mac(res.w[first], shape)[0, 0] > 0.999
+    assert res.fractions[first]["axial"] > 0.99
+
+
+def _hoppe(radius, n, br, ha):
+    area, izz, iyy = br * ha, br**3 * ha / 12, br * ha**3 / 12
+    a, b = max(br, ha), min(br, ha)
+    series = sum(math.tanh(k * math.pi * a / (2 * b)) / k**5 for k in range(1, 60, 2))
+    j = a * b**3 / 3 * (1 - 192 / math.pi**5 * b / a * series)  # Saint-Venant torsion constant
+    c = MAT.E / (MAT.rho * area * radius**4) * n**2 * (n**2 - 1) ** 2
+    f_ip = math.sqrt(c * izz / (n**2 + 1)) / (2 * math.pi)
+    f_op = math.sqrt(c * iyy / (n**2 + MAT.E * iyy / (MAT.G_isotropic * j))) / (2 * math.pi)
+    return f_ip, f_op
+
+
+def test_closed_thin_ring_against_hoppe():
+    """gap = 0: the periodic closed ring, whose n = 2, 3 modes are double (sin/cos nθ)."""
+    br, ha, radius = 1e-3, 1.5e-3, 40e-3
+    res = solid_modes(rectangle(br, ha), [], radius, 0.0, n_modes=8, size=br / 2, n_arc=72)
+    assert res.rigid_body_count == 6
+    f = res.frequencies_hz
+    np.testing.assert_allclose(f[0::2], f[1::2], rtol=1e-6)  # degenerate pairs
+    ip, op = _by_kind(res, "in-plane"), _by_kind(res, "out-of-plane")
+    for i, n in enumerate((2, 3)):
+        f_ip, f_op = _hoppe(radius, n, br, ha)
+        assert ip[2 * i] == pytest.approx(f_ip, rel=0.01)
+        assert op[2 * i] == pytest.approx(f_op, rel=0.01)
+
+
+def test_arc_refinement_converges_monotonically_with_quadratic_order():
+    freqs = []
+    for n_arc in (16, 32, 64):
+        m = solid_modes(rectangle(B, H), [], R_PAPER, 10e-3, n_modes=4, size=H, n_arc=n_arc)
+        freqs.append(m.frequencies_hz)
+    f = np.array(freqs)
+    kinds = np.array(m.kinds)
+    assert np.all(np.diff(f, axis=0) < 0)  # from above (conforming, consistent mass)
+    order = np.log2((f[0] - f[1]) / (f[1] - f[2]))
+    # quadratic elements: O(h^4) asymptotically. The in-plane modes show it already; the
+    # out-of-plane (bending-twist) modes are still pre-asymptotic here (observed ≈ 2.2,
+    # rising to ≈ 2.6 on the next doubling, docs/solid_fea.md).
+    assert np.all((order[kinds == "in-plane"] > 3.5) & (order[kinds == "in-plane"] < 4.5)), order
+    assert np.all(order > 2.0), order
+
+
+def test_clamp_block_stiffens():
+    kw = {"bc": "clamped-free", "n_modes": 3, "mesh": "coarse"}
+    face = solid_modes(rectangle(B, H), [], R_PAPER, 10e-3, **kw)
+    zero = solid_modes(rectangle(B, H), [], R_PAPER, 10e-3, clamp_arc=0.0, **kw)
+    block = solid_modes(rectangle(B, H), [], R_PAPER, 10e-3, clamp_arc=10e-3, **kw)
+    np.testing.assert_allclose(zero.frequencies_hz, face.frequencies_hz, rtol=1e-7)
+    assert np.all(block.frequencies_hz > face.frequencies_hz)
+    assert face.rigid_body_count == 0
+    assert block.n_dof < face.n_dof
+
+
+def test_centroid_line_sign_convention():
+    """Rigid motions read as in DESIGN.md: X translation u = cos θ, v = -sin θ;
+    rotation about X: w = R sin θ, φ = -sin θ."""
+    m = sweep_mesh(rectangle(B, H), [], R_PAPER, 10e-3, n_arc=8, size=H, cell="tri")
+    tx = np.zeros_like(m.nodes)
+    tx[:, 0] = 1.0
+    rot = np.cross(np.array([1.0, 0.0, 0.0]), m.nodes)
+    s, u, v, w, phi, area, ip = centroid_line(m, np.stack([tx, rot]))
+    th = s / R_PAPER
+    np.testing.assert_allclose(u[0], np.cos(th), atol=1e-12)
+    np.testing.assert_allclose(v[0], -np.sin(th), atol=1e-12)
+    np.testing.assert_allclose(w[1], R_PAPER * np.sin(th), atol=1e-12)
+    np.testing.assert_allclose(phi[1], -np.sin(th), atol=1e-9)
+    assert area == pytest.approx(B * H, rel=1e-12)
+    assert ip == pytest.approx(B * H * (B**2 + H**2) / 12, rel=1e-12)
+
+
+def test_count_rigid_and_mac():
+    assert count_rigid(np.array([1e-3, -2e-3, 1e-3, 0, 0, 2e-3, 80.0, 160.0])) == 6
+    assert count_rigid(np.array([25.0, 42.0, 70.0, 96.0, 120.0, 250.0, 280.0, 490.0])) == 0
+    a = np.random.default_rng(2).normal(size=(3, 10))
+    np.testing.assert_allclose(np.diag(mac(a, -2 * a)), 1.0)
+    assert np.all(mac(a, a) <= 1 + 1e-12)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"bc": "pinned"}, "bc must be"),
+        ({"n_modes": 0}, "n_modes"),
+        ({"mesh": "huge"}, "mesh must be"),
+        ({"size": 0.0}, "size"),
+        ({"gap": 0.0, "bc": "clamped-free"}, "closed ring"),
+        ({"bc": "clamped-free", "clamp_arc": 1.0}, "clamp_arc"),
+        ({"clamp_arc": 1e-3}, "only applies"),
+        ({"gap": 0.3}, "circumference"),
+    ],
+)
+def test_bad_input(kwargs, match):
+    args = {"outer": rectangle(B, H), "holes": [], "radius": R_PAPER, "gap": 10e-3,
+            "mesh": "coarse", "n_modes": 2}
+    args.update(kwargs)
+    with pytest.raises(RingsuiteError, match=match):
+        solid_modes(**args)
+
+
+def test_triangulated_and_structured_sections_agree():
+    kw = {"n_modes": 4, "size": H / 2, "n_arc": 24}
+    quad = solid_modes(rectangle(B, H), [], R_PAPER, 10e-3, cell="quad", **kw)
+    tri = solid_modes(rectangle(B, H), [], R_PAPER, 10e-3, cell="tri", **kw)
+    assert quad.element_type == "hex27" and tri.element_type == "wedge18"
+    assert quad.kinds == tri.kinds
+    ip = np.array(quad.kinds) == "in-plane"
+    # in-plane bending hardly feels the section mesh; out-of-plane (twist) does
+    np.testing.assert_allclose(tri.frequencies_hz[ip], quad.frequencies_hz[ip], rtol=1e-4)
+    np.testing.assert_allclose(tri.frequencies_hz[~ip], quad.frequencies_hz[~ip], rtol=2e-3)
+
+
+def test_asymmetric_section_couples_the_planes():
+    """An internal bevel breaks the z-symmetry: in- and out-of-plane motion mix."""
+    bevel = np.array([[-1.622, -0.5335], [1.622, -0.5335], [1.622, 0.5335], [-0.8, 0.5335],
+                      [-1.622, 0.0]]) * 1e-3
+    res = solid_modes(bevel, [], R_PAPER, 10e-3, n_modes=6, mesh="coarse")
+    ip = np.array([fr["radial"] + fr["tangential"] for fr in res.fractions])
+    assert np.allclose([sum(fr.values()) for fr in res.fractions], 1.0, rtol=0, atol=1e-12)
+    assert np.max(np.minimum(ip, 1 - ip)) > 5e-3
+    assert res.kinds[:2] == ["out-of-plane", "in-plane"]
+
+
+def test_solid_modes_for_section_matches_the_array_api():
+    """A library Section placed off the origin gives the centred rectangle's modes; the
+    outer-radius reading moves the centroid in by B/2."""
+    from ringsuite.section import library_section
+
+    sec = library_section("paper_rectangle")  # corner at the origin, 3.244 x 1.067 mm
+    kw = {"n_modes": 3, "mesh": "coarse"}
+    ref = solid_modes(rectangle(B, H), [], R_PAPER - B / 2, 10e-3, **kw)
+    a = solid_modes_for_section(sec, R_PAPER, 10e-3, radius_is="outer", **kw)
+    b = solid_modes_for_section(sec, R_PAPER - B / 2, 10e-3, **kw)
+    assert a.mesh.radius == pytest.approx(R_PAPER - B / 2, rel=1e-12)
+    np.testing.assert_allclose(a.frequencies_hz, ref.frequencies_hz, rtol=1e-7)
+    np.testing.assert_allclose(b.frequencies_hz, ref.frequencies_hz, rtol=1e-7)
+    with pytest.raises(RingsuiteError, match="radius_is"):
+        solid_modes_for_section(sec, R_PAPER, 10e-3, radius_is="inner")
+    with pytest.raises(RingsuiteError, match="expected a Section"):
+        solid_modes_for_section(rectangle(B, H), R_PAPER, 10e-3)

@@ -1,0 +1,60 @@
+"""The beam case kinds: inverse problem recovers a known gap; parameter checks."""
+
+import numpy as np
+import pytest
+
+from ringsuite.beam.model import build_model
+from ringsuite.modal.eigen import solve_modes
+from ringsuite.study.kinds.beam import ring_of, run_beam_identify, run_beam_modes
+from ringsuite.study.registry import ParamError, load_builtin_kinds
+
+TABLE3 = {"area": 3.461e-6, "Iyy": 3.356e-13, "Izz": 3.097e-12, "J": 1.051e-12}
+
+
+def full(**kw):
+    base = {**TABLE3, "Iyz": 0.0, "y_alpha": 0.0, "z_alpha": 0.0, "E": 180e9, "G": 69.8e9,
+            "rho": 7850.0, "R": 44.5e-3, "radius_is": "centroid", "gap": 10e-3,
+            "bc": "free-free", "formulation": "curved", "discretisation": "hermite5",
+            "n_modes": 4, "n": 8}
+    base.update(kw)
+    return base
+
+
+def test_identify_recovers_a_known_gap():
+    truth = full(gap=7.3e-3)
+    f = solve_modes(build_model(ring_of(truth), "free-free"), 3).frequencies_hz
+    p = full(targets=list(f), readings=["centroid"])
+    res = run_beam_identify(p)
+    assert res.attrs["gap"].value == pytest.approx(7.3e-3, rel=1e-4)
+    assert res.attrs["rms_error"].value < 1e-6
+
+
+def test_identify_tells_the_radius_readings_apart():
+    """Targets made with R as the OUTER radius: the outer reading must win, exactly."""
+    truth = full(R=42.0e-3, gap=9e-3)  # centroid 42 mm = outer 43.622 mm - 1.622 mm
+    f = solve_modes(build_model(ring_of(truth), "free-free"), 3).frequencies_hz
+    res = run_beam_identify(full(R=43.622e-3, targets=list(f), outer_to_centroid=1.622e-3,
+                                 readings=["centroid", "outer"]))
+    assert res.attrs["reading"].value == "outer"
+    assert res.attrs["gap"].value == pytest.approx(9e-3, rel=1e-4)
+    assert res.attrs["R_centroid"].value == pytest.approx(42.0e-3)
+    assert res.attrs["rms_centroid"].value > 100 * res.attrs["rms_outer"].value
+
+
+def test_outer_radius_reading():
+    a = run_beam_modes(full(R=44.5e-3, radius_is="outer", outer_to_centroid=1.622e-3))
+    b = run_beam_modes(full(R=44.5e-3 - 1.622e-3))
+    np.testing.assert_allclose(a.arrays["frequencies"].value, b.arrays["frequencies"].value)
+    assert a.attrs["R_centroid"].value == pytest.approx(42.878e-3)
+
+
+def test_section_parameter_checks():
+    load_builtin_kinds()
+    from ringsuite.study.kinds.beam import _check_section
+
+    with pytest.raises(ParamError, match="missing: J"):
+        _check_section({"area": 1.0, "Iyy": 1.0, "Izz": 1.0})
+    with pytest.raises(ParamError, match="not both"):
+        _check_section({"section": "x", **TABLE3})
+    with pytest.raises(ParamError, match="radius_is = 'outer'"):
+        _check_section({**TABLE3, "radius_is": "outer"})

@@ -1,0 +1,102 @@
+"""The ``solid_modes`` case kind through the study runner (coarse meshes)."""
+
+import numpy as np
+import pytest
+
+from ringsuite.solid.mesh import rectangle
+from ringsuite.solid.modes import mac, solid_modes
+from ringsuite.study.registry import ParamError, load_builtin_kinds
+from ringsuite.study.runner import run_study
+from ringsuite.study.store import open_study
+
+STUDY = """\
+[study]
+name = "solid_check"
+kind = "solid_modes"
+
+[defaults]
+R = 0.0445
+gap = 0.012
+mesh = "coarse"
+n_modes = 3
+
+[[case]]
+id = "rect-outer"
+rect_width = 3.244e-3
+rect_height = 1.067e-3
+radius_is = "outer"
+
+[[case]]
+id = "bevel-clamped"
+section = "internal_bevel"
+bc = "clamped-free"
+clamp_arc = 0.002
+n_modes = 2
+"""
+
+
+@pytest.fixture(scope="module")
+def store(tmp_path_factory):
+    d = tmp_path_factory.mktemp("solid_study")
+    (d / "solid_check.toml").write_text(STUDY)
+    s = run_study(d / "solid_check.toml", d / "results", jobs=1, progress=False)
+    return open_study(s.store)
+
+
+def test_rectangle_case_matches_the_library_call(store):
+    res = store.cases["rect-outer"].result
+    B = 3.244e-3
+    direct = solid_modes(rectangle(B, 1.067e-3), [], 0.0445 - B / 2, 0.012, mesh="coarse",
+                         n_modes=3)
+    np.testing.assert_allclose(res.arrays["frequencies"].value, direct.frequencies_hz,
+                               rtol=1e-7)
+    assert res.attrs["R_centroid"].value == pytest.approx(0.0445 - B / 2)
+    assert res.attrs["n_dof"].value == direct.n_dof
+    assert res.attrs["rigid_body_modes"].value == 6
+    assert list(res.attrs["kinds"].value) == direct.kinds
+    assert res.arrays["frequencies"].unit == "Hz" and res.arrays["s"].unit == "m"
+    fr = res.arrays["fractions"].value
+    np.testing.assert_allclose(fr.sum(axis=1), 1.0, rtol=1e-12)
+    u = res.arrays["u"].value
+    assert u.shape == (3, res.arrays["s"].value.size)
+    shapes = np.stack([res.arrays[k].value for k in ("u", "v", "w", "phi")], axis=1)
+    ref = np.stack([direct.u, direct.v, direct.w, direct.phi], axis=1)
+    np.testing.assert_allclose(np.diag(mac(shapes, ref)), 1.0, rtol=1e-8)
+    assert res.attrs["time_solve"].value > 0
+    table = res.tables["modes"]
+    assert list(table.data["kind"]) == direct.kinds
+    assert table.units["frequency"] == "Hz" and "twist" in table.columns
+
+
+def test_clamped_library_section_case(store):
+    res = store.cases["bevel-clamped"].result
+    assert res.attrs["rigid_body_modes"].value == 0
+    f = res.arrays["frequencies"].value
+    assert f.size == 2 and np.all(np.diff(f) > 0)
+    # a cantilevered ring is far softer than the free one (paper: 27 Hz vs 89 Hz)
+    assert 20.0 < f[0] < 40.0
+    assert res.attrs["element_type"].value == "wedge18"
+
+
+def test_parameter_checks():
+    load_builtin_kinds()
+    from ringsuite.study.kinds.solid import _check
+
+    with pytest.raises(ParamError, match="not both"):
+        _check({"section": "paper_table3", "rect_width": 1e-3})
+    with pytest.raises(ParamError, match="rect_height"):
+        _check({"rect_width": 1e-3})
+    with pytest.raises(ParamError, match="clamp_arc"):
+        _check({"section": "paper_table3", "bc": "free-free", "clamp_arc": 1e-3})
+
+
+def test_renderer_lists_every_case(store):
+    from ringsuite.report.writer import render_study
+
+    (out,) = render_study(store)
+    lines = out.markdown.splitlines()
+    rect = next(ln for ln in lines if ln.startswith("| rect-outer"))
+    bevel = next(ln for ln in lines if ln.startswith("| bevel-clamped"))
+    f = store.cases["rect-outer"].result.arrays["frequencies"].value
+    assert f"{f[0]:.2f} OP" in rect and "rect 3.244 x 1.067 mm" in rect
+    assert "internal_bevel" in bevel and "clamped-free" in bevel and "—" in bevel
