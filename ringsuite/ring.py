@@ -8,7 +8,14 @@ A :class:`Ring` is everything a beam model needs, in SI units:
   (the output of ``ringsuite section --json`` is accepted as it is);
 * :class:`~ringsuite.materials.Material`;
 * the centroid radius ``R`` and the free gap ``g`` (arc length removed,
-  measured on the centroid circle).
+  measured on the centroid circle);
+* the section polygon, when the ring was built from a drawing (the 3D solid
+  meshes it).
+
+:meth:`Ring.from_section` is the one hand-off from the section room to the
+models: every command, study kind and the solid build their ring through it,
+so the radius reading (centroid or outer), the geometry checks and the
+section analysis are written once.
 
 The developed length of the incomplete ring is ``L = 2 pi R - g``.
 """
@@ -19,10 +26,17 @@ import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ringsuite.errors import RingsuiteError
 from ringsuite.materials import Material
+
+if TYPE_CHECKING:
+    from ringsuite.section.properties import SectionProperties
+    from ringsuite.section.shape import Section
+
+#: What a ring radius may measure.
+RADIUS_READINGS = ("centroid", "outer")
 
 
 def _positive(name: str, value: Any) -> float:
@@ -125,8 +139,8 @@ class BeamSection:
         return cls.from_mapping(props.to_dict(), source="section properties")
 
 
-def load_properties(path: str | Path) -> tuple[BeamSection, Material]:
-    """Read a properties JSON file into a section and a material.
+def load_ring_properties(path: str | Path) -> tuple[BeamSection, Material]:
+    """Read a properties JSON file into a beam section and a material.
 
     The file is one JSON object; ``E``, ``G``, ``rho`` and ``nu`` are optional
     and default to the paper's Table 3 values.
@@ -160,12 +174,16 @@ class Ring:
     gap : float
         Free gap g [m], arc length removed on the centroid circle; 0 for a
         closed ring.
+    shape : Section or None
+        The section polygon [m] the properties came from, if known (the 3D
+        solid needs it; beam models do not). Not part of equality.
     """
 
     section: BeamSection
     material: Material = field(default_factory=Material)
     radius: float = 44.5e-3
     gap: float = 0.0
+    shape: Section | None = field(default=None, compare=False, repr=False)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "radius", _positive("ring radius", self.radius))
@@ -179,6 +197,94 @@ class Ring:
                 f"2*pi*R = {circumference:g} m"
             )
         object.__setattr__(self, "gap", g)
+        if self.shape is not None:
+            inner = float(self.shape.outer[:, 0].min())
+            from ringsuite.section.geometry import geometric_properties
+
+            r_in = self.radius - (geometric_properties(self.shape).centroid[0] - inner)
+            if r_in <= 0.0:
+                raise RingsuiteError(
+                    f"ring radius {self.radius:g} m (centroid) is smaller than the section's "
+                    f"radial extent inside the centroid: the ring would cross its axis "
+                    f"(inner radius {r_in:g} m)")
+
+    @classmethod
+    def from_section(
+        cls,
+        section: Section | SectionProperties | BeamSection,
+        radius: float,
+        gap: float,
+        *,
+        radius_is: str = "centroid",
+        material: Material | None = None,
+        properties: SectionProperties | None = None,
+        outer_to_centroid: float | None = None,
+    ) -> Ring:
+        """The ring of a section: the one hand-off from a section to the models.
+
+        Parameters
+        ----------
+        section : Section, SectionProperties or BeamSection
+            A section polygon (its properties are computed, unless ``properties``
+            gives them, and it is kept as :attr:`shape` for the 3D solid), or the
+            properties alone (beam models only).
+        radius : float
+            Ring radius [m]: the centroid radius, or the radius of the outer
+            (running) face when ``radius_is = "outer"``.
+        gap : float
+            Free gap, arc length at the centroid radius [m].
+        radius_is : {"centroid", "outer"}
+            What ``radius`` measures. ``outer`` subtracts the radial distance from
+            the section's outermost point to its centroid (exact polygon centroid),
+            which needs the polygon or ``outer_to_centroid``.
+        material : Material, optional
+            Default: the paper's Table 3 material.
+        properties : SectionProperties, optional
+            Precomputed properties of the polygon ``section`` (skips the analysis).
+        outer_to_centroid : float, optional
+            Outer face to centroid distance [m] for ``radius_is = "outer"`` when only
+            properties are given.
+
+        Raises
+        ------
+        RingsuiteError
+            For an unknown radius reading, an outer radius without the section's
+            radial extent, or a geometry the models refuse (see the attributes).
+        """
+        from ringsuite.section.properties import SectionProperties, section_properties
+        from ringsuite.section.shape import Section
+
+        if radius_is not in RADIUS_READINGS:
+            raise RingsuiteError(f"radius_is must be one of {', '.join(RADIUS_READINGS)}, "
+                                 f"got {radius_is!r}")
+        shape = None
+        if isinstance(section, Section):
+            shape = section
+            props = properties if properties is not None else section_properties(section)
+            beam = BeamSection.from_properties(props)
+            if outer_to_centroid is None:
+                from ringsuite.section.geometry import outer_to_centroid as extent
+
+                outer_to_centroid = extent(section)
+        elif isinstance(section, SectionProperties):
+            beam = BeamSection.from_properties(section)
+        elif isinstance(section, BeamSection):
+            beam = section
+        else:
+            raise RingsuiteError("a ring is built from a Section, SectionProperties or "
+                                 f"BeamSection, got {type(section).__name__}")
+        R = _positive("ring radius", radius)
+        if radius_is == "outer":
+            if outer_to_centroid is None:
+                raise RingsuiteError("an outer radius needs the section's radial extent: give "
+                                     "the section polygon (a drawing or a shipped name)")
+            R = _centroid_radius_from_outer(R, _positive("outer-to-centroid distance",
+                                                          outer_to_centroid))
+        return cls(beam, material if material is not None else Material(), R, gap, shape)
+
+    def with_material(self, material: Material) -> Ring:
+        """The same ring in another material."""
+        return Ring(self.section, material, self.radius, self.gap, self.shape)
 
     @property
     def length(self) -> float:
@@ -191,19 +297,10 @@ class Ring:
         return self.length / self.radius
 
 
-def centroid_radius_from_outer(outer_radius: float, outer_to_centroid: float) -> float:
-    """Centroid radius for a ring whose OUTER radius is given.
-
-    Parameters
-    ----------
-    outer_radius : float
-        Radius of the ring's outer (running) face [m].
-    outer_to_centroid : float
-        Radial distance from the section's outermost point to its centroid
-        [m] (``y_max - y_centroid`` of the section polygon).
-    """
-    r = _positive("outer radius", outer_radius) - _positive("outer-to-centroid distance",
-                                                             outer_to_centroid)
+def _centroid_radius_from_outer(outer_radius: float, outer_to_centroid: float) -> float:
+    """Centroid radius [m] of a ring whose outer face is at ``outer_radius`` [m]."""
+    r = outer_radius - outer_to_centroid
     if r <= 0.0:
-        raise RingsuiteError("outer radius is smaller than the section's radial extent")
+        raise RingsuiteError(f"outer radius {outer_radius:g} m is smaller than the section's "
+                             f"outer-face-to-centroid distance {outer_to_centroid:g} m")
     return r

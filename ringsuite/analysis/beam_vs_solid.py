@@ -24,7 +24,7 @@ from ringsuite.beam.model import build_model
 from ringsuite.errors import RingsuiteError
 from ringsuite.materials import Material
 from ringsuite.modal.eigen import mac, solve_modes
-from ringsuite.ring import BeamSection, Ring
+from ringsuite.ring import Ring
 from ringsuite.section.shape import Section
 from ringsuite.solid.modes import SolidModalResult, solid_modes_for_section
 
@@ -99,14 +99,12 @@ def beam_ring(section: Section, radius: float, gap: float,
               material: Material | None = None, props=None) -> Ring:
     """The beam :class:`Ring` of a section, with G = E/2(1+ν) of ``material``.
 
-    ``props`` (a :class:`ringsuite.section.SectionProperties`) skips the section analysis.
+    ``radius`` is the centroid radius; ``props`` (a
+    :class:`ringsuite.section.SectionProperties`) skips the section analysis.
     """
-    from ringsuite.section import section_properties
-
     mat = material or Material()
-    props = props if props is not None else section_properties(section)
     beam_mat = Material(E=mat.E, G=mat.G_isotropic, rho=mat.rho, nu=mat.nu)
-    return Ring(BeamSection.from_properties(props), beam_mat, radius, gap)
+    return Ring.from_section(section, radius, gap, material=beam_mat, properties=props)
 
 
 def beam_on_stations(result, ring: Ring, s: np.ndarray) -> np.ndarray:
@@ -213,7 +211,6 @@ def main(argv: list[str] | None = None) -> int:
     import argparse
 
     from ringsuite.section import library_section, load_section
-    from ringsuite.solid.mesh import section_centroid_radius
 
     ap = argparse.ArgumentParser(prog="python -m ringsuite.analysis.beam_vs_solid")
     ap.add_argument("--section", default="paper_table3", help="library name or section file")
@@ -229,7 +226,8 @@ def main(argv: list[str] | None = None) -> int:
     try:
         sec = load_section(args.section) if args.section.lower().endswith(
             (".json", ".csv", ".dxf", ".svg")) else library_section(args.section)
-        R = section_centroid_radius(args.radius, sec) if args.outer_radius else args.radius
+        R = Ring.from_section(sec, args.radius, args.gap,
+                              radius_is="outer" if args.outer_radius else "centroid").radius
         pairs = compare_beam_solid(sec, R, args.gap, args.bc, n_beam=args.modes,
                                    mesh=args.mesh, size=args.size, n_arc=args.n_arc)
     except RingsuiteError as exc:

@@ -9,8 +9,7 @@ from ringsuite.beam.model import BOUNDARY_CONDITIONS, CLAMP_QUANTITIES, DEFAULT_
 from ringsuite.beam.strain_operators import FORMULATIONS
 from ringsuite.cli.args import parse_key_values, parse_length
 from ringsuite.errors import RingsuiteError
-from ringsuite.materials import Material
-from ringsuite.ring import BeamSection, Ring, centroid_radius_from_outer, load_properties
+from ringsuite.ring import Ring, load_ring_properties
 
 
 def add_geometry_options(p: argparse.ArgumentParser) -> None:
@@ -47,23 +46,18 @@ def add_ring_options(p: argparse.ArgumentParser) -> None:
 
 
 def ring_from_options(args: argparse.Namespace) -> Ring:
-    """Build the :class:`~ringsuite.ring.Ring` the options describe."""
+    """Build the :class:`~ringsuite.ring.Ring` the options describe (:meth:`Ring.from_section`)."""
     radius = parse_length(args.radius)
     gap = parse_length(args.gap)
     if args.props:
-        section, material = load_properties(args.props)
         if args.radius_is == "outer":
             raise RingsuiteError("--radius-is outer needs --section (the section's radial extent)")
-    else:
-        from ringsuite.section import load_section, section_properties
-        from ringsuite.section.geometry import outer_to_centroid
+        section, material = load_ring_properties(args.props)
+        return Ring.from_section(section, radius, gap, material=material)
+    from ringsuite.section import load_section
 
-        sec = load_section(args.section, units=args.units)
-        props = section_properties(sec)
-        section, material = BeamSection.from_properties(props), Material()
-        if args.radius_is == "outer":
-            radius = centroid_radius_from_outer(radius, outer_to_centroid(sec))
-    return Ring(section, material, radius, gap)
+    return Ring.from_section(load_section(args.section, units=args.units), radius, gap,
+                             radius_is=args.radius_is)
 
 
 def clamp_springs_from_options(args: argparse.Namespace) -> dict[str, float] | None:

@@ -20,7 +20,7 @@ from ringsuite.section.mesh import triangulate_section
 from ringsuite.section.properties import (
     PROPERTY_KEYS,
     SectionProperties,
-    load_properties,
+    load_section_properties,
     section_properties,
 )
 from ringsuite.section.readers import load_section
@@ -32,8 +32,8 @@ __all__ = [
     "SectionProperties",
     "library_names",
     "library_section",
-    "load_properties",
     "load_section",
+    "load_section_properties",
     "section_properties",
     "triangulate_section",
 ]

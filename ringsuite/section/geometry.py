@@ -114,6 +114,6 @@ def outer_to_centroid(section: Section) -> float:
     """Radial distance from the section's outermost point to its centroid [m].
 
     A ring whose OUTER radius is R_o has its centroid at R_o minus this
-    (:func:`ringsuite.ring.centroid_radius_from_outer`).
+    (:meth:`ringsuite.ring.Ring.from_section` with ``radius_is = "outer"``).
     """
     return float(section.outer[:, 0].max()) - geometric_properties(section).centroid[0]

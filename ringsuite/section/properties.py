@@ -39,7 +39,7 @@ from ringsuite.section.mesh import (
 from ringsuite.section.shape import Section
 from ringsuite.section.warping import WarpingSolution, solve_warping
 
-__all__ = ["PROPERTY_KEYS", "SectionProperties", "load_properties", "section_properties"]
+__all__ = ["PROPERTY_KEYS", "SectionProperties", "load_section_properties", "section_properties"]
 
 #: keys every properties file carries (the interface later commands read)
 PROPERTY_KEYS = (
@@ -155,7 +155,7 @@ class SectionProperties:
         return cls(**kw)
 
 
-def load_properties(path: str | Path) -> SectionProperties:
+def load_section_properties(path: str | Path) -> SectionProperties:
     """Read a properties JSON file (as written by ``ringsuite section --json``)."""
     try:
         data = json.loads(Path(path).read_text())

@@ -29,8 +29,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from ringsuite.errors import RingsuiteError
-from ringsuite.ring import centroid_radius_from_outer as _centroid_from_outer
-from ringsuite.section.geometry import outer_to_centroid
 from ringsuite.section.mesh import quadratic_mesh, triangulate_section
 from ringsuite.section.shape import Section
 
@@ -289,24 +287,6 @@ def mesh_section(
     return quadratic_mesh(p1, t1)
 
 
-def centroid_radius_from_outer(
-    outer_radius: float, outer: object, holes: Sequence[object] = ()
-) -> float:
-    """Centroid radius R of a ring whose outermost section point is at ``outer_radius`` [m].
-
-    The centroid is the exact polygon centroid
-    (:func:`ringsuite.section.geometry.geometric_properties`); the conversion is
-    :func:`ringsuite.ring.centroid_radius_from_outer`, the one the beam models use.
-    """
-    out, hs = check_section(outer, holes)
-    return section_centroid_radius(outer_radius, Section(out, tuple(hs)))
-
-
-def section_centroid_radius(outer_radius: float, section: Section) -> float:
-    """Centroid radius of ``section``'s ring whose outer radius is ``outer_radius`` [m]."""
-    return _centroid_from_outer(outer_radius, outer_to_centroid(section))
-
-
 # --------------------------------------------------------------------------- the sweep
 
 
@@ -344,7 +324,7 @@ def sweep_mesh(
     holes : list of arrays (k, 2)
         Holes [m].
     radius : float
-        Centroid radius R [m] (see :func:`centroid_radius_from_outer`).
+        Centroid radius R [m] (see :meth:`ringsuite.ring.Ring.from_section`).
     gap : float
         Gap arc length g at R [m]; 0 gives a closed, periodic ring.
     n_arc : int, optional

@@ -50,7 +50,6 @@ from ringsuite.solid.mesh import (
     MESH_PRESETS,
     SolidMesh,
     check_section,
-    section_centroid_radius,
     sweep_mesh,
 )
 from ringsuite.solid.model import assemble
@@ -431,8 +430,7 @@ def solid_modes_for_section(
     """
     if not isinstance(section, Section):
         raise RingsuiteError(f"expected a Section, got {type(section).__name__}")
-    if radius_is not in ("centroid", "outer"):
-        raise RingsuiteError(f"radius_is must be 'centroid' or 'outer', got {radius_is!r}")
-    if radius_is == "outer":
-        radius = section_centroid_radius(radius, section)
+    from ringsuite.ring import Ring
+
+    radius = Ring.from_section(section, radius, gap, radius_is=radius_is).radius
     return solid_modes(section.outer, list(section.holes), radius, gap, **kwargs)

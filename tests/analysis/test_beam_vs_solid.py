@@ -13,8 +13,8 @@ import pytest
 from ringsuite.analysis.beam_vs_solid import beam_ring, compare_beam_solid
 from ringsuite.errors import RingsuiteError
 from ringsuite.materials import Material
+from ringsuite.ring import Ring
 from ringsuite.section import library_section, section_properties
-from ringsuite.solid.mesh import section_centroid_radius
 
 R_OUTER, GAP = 44.5e-3, 12e-3
 THIN = 1.067e-3  # axial height of both sections [m]
@@ -34,7 +34,7 @@ def _check_pairs(pairs, tol=0.01):
 @pytest.mark.parametrize("bc", ["free-free", "clamped-free"])
 def test_paper_rectangle_ring_beam_vs_solid(bc):
     sec = library_section("paper_rectangle")
-    R = section_centroid_radius(R_OUTER, sec)
+    R = Ring.from_section(sec, R_OUTER, GAP, radius_is="outer").radius
     pairs = compare_beam_solid(sec, R, GAP, bc, n_beam=8, n_solid=10, mesh="medium")
     _check_pairs(pairs)
 
@@ -45,7 +45,7 @@ def test_internal_bevel_ring_beam_vs_solid(bc):
     props = section_properties(sec)
     assert abs(props.Iyz) > 0.01 * np.sqrt(props.Iyy * props.Izz)  # really asymmetric
     assert abs(props.y_alpha) > 1e-5 and abs(props.z_alpha) > 1e-5
-    R = section_centroid_radius(R_OUTER, sec)
+    R = Ring.from_section(sec, R_OUTER, GAP, radius_is="outer").radius
     pairs = compare_beam_solid(sec, R, GAP, bc, n_beam=8, n_solid=10, props=props,
                                size=THIN / 2, n_arc=40)
     _check_pairs(pairs)
@@ -97,7 +97,7 @@ def test_module_main_prints_the_table(capsys):
 def test_paper_ring_table(name, bc):
     """The paper ring (R = 44.5 mm outer, gap 12 mm), `fine` solid: within 0.5 %."""
     sec = library_section(name)
-    R = section_centroid_radius(R_OUTER, sec)
+    R = Ring.from_section(sec, R_OUTER, GAP, radius_is="outer").radius
     pairs = compare_beam_solid(sec, R, GAP, bc, n_beam=8, n_solid=10, mesh="fine")
     print(f"\n{name}, {bc}, R_centroid = {R * 1e3:.4f} mm, solid {pairs.solid.n_dof} DOF")
     print(pairs.to_markdown())

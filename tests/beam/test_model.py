@@ -10,7 +10,7 @@ from ringsuite import Material, RingsuiteError
 from ringsuite.beam.model import build_model
 from ringsuite.beam.strain_operators import strain_measures
 from ringsuite.modal.eigen import mac, solve_modes
-from ringsuite.ring import BeamSection, Ring, centroid_radius_from_outer
+from ringsuite.ring import BeamSection, Ring
 
 B_RAD, H_AX = 3.244e-3, 1.067e-3  # the paper's equivalent rectangle
 MAT = Material()
@@ -392,7 +392,7 @@ def test_bad_input_is_named():
     with pytest.raises(RingsuiteError, match="positive definite"):
         BeamSection(area=1e-6, Iyy=1e-13, Izz=1e-13, Iyz=2e-13, J=1e-13)
     with pytest.raises(RingsuiteError, match="outer radius"):
-        centroid_radius_from_outer(1e-3, 2e-3)
+        Ring.from_section(rect_section(), 1e-3, 0.0, radius_is="outer", outer_to_centroid=2e-3)
 
 
 def test_reduced_lift_reproduces_the_lift_away_from_the_clamp():

@@ -13,7 +13,7 @@ from ringsuite.section import (
     SectionProperties,
     library_names,
     library_section,
-    load_properties,
+    load_section_properties,
     section_properties,
 )
 from ringsuite.section.geometry import geometric_properties
@@ -183,7 +183,7 @@ def test_to_dict_keys_and_round_trip(tmp_path):
     assert d["z_alpha"] == pytest.approx(d["shear_centre"][1] - d["centroid"][1])
     f = tmp_path / "props.json"
     f.write_text(json.dumps(d))
-    assert load_properties(f) == p
+    assert load_section_properties(f) == p
     with pytest.raises(RingsuiteError, match="lacks the keys"):
         SectionProperties.from_dict({"area": 1.0})
 

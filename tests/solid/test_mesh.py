@@ -7,8 +7,9 @@ import pytest
 
 from ringsuite.errors import RingsuiteError
 from ringsuite.materials import Material
+from ringsuite.ring import Ring
+from ringsuite.section import Section
 from ringsuite.solid.mesh import (
-    centroid_radius_from_outer,
     mesh_section,
     rectangle,
     sweep_mesh,
@@ -48,7 +49,8 @@ def test_section_with_hole_and_off_origin_centroid():
     # the centroid sits at R: area-weighted mean of r over the section is R
     assert m.section_points[:, 0].min() == pytest.approx(10e-3 - yc, rel=1e-12)
     assert m.closed and len(m.end_faces[0]) == 0
-    assert np.isclose(centroid_radius_from_outer(50e-3, outer, [hole]), 50e-3 - (14e-3 - yc))
+    ring = Ring.from_section(Section.from_points(outer, [hole]), 50e-3, 0.0, radius_is="outer")
+    assert np.isclose(ring.radius, 50e-3 - (14e-3 - yc))
 
 
 def test_end_faces_and_arc_coordinates():
@@ -65,24 +67,6 @@ def test_rectangle_structured_grid_counts():
     pts, cells = mesh_section(rectangle(B, H), size=H / 2)
     assert cells.shape == (7 * 2, 9)
     assert len(pts) == 15 * 5
-
-
-def test_centroid_radius_from_outer_rectangle():
-    assert centroid_radius_from_outer(44.5e-3, rectangle(B, H)) == pytest.approx(44.5e-3 - B / 2)
-
-
-def test_centroid_radius_from_outer_triangle_and_section():
-    """Right triangle with legs b (radial) and h: the centroid is b/3 from the vertical leg."""
-    from ringsuite.section import Section
-    from ringsuite.solid.mesh import section_centroid_radius
-
-    tri = [[0, 0], [B, 0], [0, H]]
-    expected = 44.5e-3 - 2 * B / 3
-    assert centroid_radius_from_outer(44.5e-3, tri) == pytest.approx(expected, rel=1e-13)
-    sec = Section.from_points(tri)
-    assert section_centroid_radius(44.5e-3, sec) == pytest.approx(expected, rel=1e-13)
-    with pytest.raises(RingsuiteError, match="radial extent"):
-        section_centroid_radius(1e-3, sec)
 
 
 @pytest.mark.parametrize(

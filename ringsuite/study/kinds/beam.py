@@ -10,6 +10,7 @@ the outer radius (needs a library section for the radial extent).
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 from scipy.optimize import minimize_scalar
@@ -20,8 +21,7 @@ from ringsuite.beam.model import BOUNDARY_CONDITIONS, build_model
 from ringsuite.beam.strain_operators import FORMULATIONS
 from ringsuite.materials import PAPER_MATERIAL, Material
 from ringsuite.modal.eigen import FRACTION_KEYS, solve_modes
-from ringsuite.ring import BeamSection, Ring, centroid_radius_from_outer
-from ringsuite.section.geometry import outer_to_centroid
+from ringsuite.ring import BeamSection, Ring
 from ringsuite.section.library import library_version
 from ringsuite.study.case_result import CaseResult, Table
 from ringsuite.study.registry import Param, ParamError, register_case_kind
@@ -66,31 +66,19 @@ def _check_section(params: dict) -> None:
         raise ParamError("radius_is = 'outer' needs a library 'section' or 'outer_to_centroid'")
 
 
-def section_and_radius(params: dict) -> tuple[BeamSection, float]:
-    """The beam section and the CENTROID radius a case describes."""
-    if "section" in params:
-        from ringsuite.section import library_section, section_properties
-
-        sec = library_section(params["section"])
-        props = section_properties(sec)
-        beam = BeamSection.from_properties(props)
-        R = params["R"]
-        if params.get("radius_is") == "outer":
-            R = centroid_radius_from_outer(R, outer_to_centroid(sec))
-        return beam, R
-    beam = BeamSection(**{k: params[k] for k in ("area", "Iyy", "Izz", "J", "Iyz", "y_alpha",
-                                                 "z_alpha")})
-    R = params["R"]
-    if params.get("radius_is") == "outer":
-        R = centroid_radius_from_outer(R, params["outer_to_centroid"])
-    return beam, R
-
-
 def ring_of(params: dict, gap: float | None = None) -> Ring:
-    """The :class:`Ring` of a case (``gap`` overrides the case's)."""
-    beam, R = section_and_radius(params)
+    """The :class:`Ring` of a case (``gap`` overrides the case's), by :meth:`Ring.from_section`."""
+    if "section" in params:
+        from ringsuite.section import library_section
+
+        section = library_section(params["section"])
+    else:
+        section = BeamSection(**{k: params[k] for k in ("area", "Iyy", "Izz", "J", "Iyz",
+                                                        "y_alpha", "z_alpha")})
     mat = Material(E=params["E"], G=params["G"], rho=params["rho"])
-    return Ring(beam, mat, R, params["gap"] if gap is None else gap)
+    return Ring.from_section(section, params["R"], params["gap"] if gap is None else gap,
+                             radius_is=params.get("radius_is", "centroid"), material=mat,
+                             outer_to_centroid=params.get("outer_to_centroid"))
 
 
 def _modes_result(result, ring: Ring, extra: dict | None = None) -> CaseResult:
@@ -124,14 +112,15 @@ def run_beam_modes(params: dict) -> CaseResult:
 def _fit_gap(params: dict, targets: np.ndarray, modes: np.ndarray) -> tuple[float, float]:
     """Gap minimising Σ (f_i / f_target,i − 1)² for the radius reading in ``params``."""
     n_modes = int(modes.max()) + 1
+    ring = ring_of(params, gap=0.0)  # the section analysed once; only the gap varies
 
     def cost(gap: float) -> float:
-        model = build_model(ring_of(params, gap=gap), params["bc"], params["formulation"],
+        model = build_model(replace(ring, gap=gap), params["bc"], params["formulation"],
                             params["discretisation"], params.get("n"))
         return float(np.sum((solve_modes(model, n_modes).frequencies_hz[modes] / targets
                              - 1.0) ** 2))
 
-    hi = 0.5 * 2 * math.pi * ring_of(params, gap=1e-3).radius
+    hi = 0.5 * 2 * math.pi * ring.radius
     grid = np.linspace(0.0, hi, 21)[1:]
     i = int(np.argmin([cost(g) for g in grid]))
     bounds = (grid[i - 1] if i > 0 else 1e-6, grid[min(i + 1, grid.size - 1)])

@@ -3,7 +3,7 @@
 The section is a library name (``section = "paper_table3"``) or a rectangle
 (``rect_width`` radial × ``rect_height`` axial, m). ``R`` is the centroid
 radius, or the outer radius with ``radius_is = "outer"`` (converted with the
-section's exact centroid through :func:`ringsuite.ring.centroid_radius_from_outer`,
+section's exact centroid through :meth:`ringsuite.ring.Ring.from_section`,
 as the beam kinds do). The solid's shear modulus is E/2(1+ν): there is no ``G``.
 
 Outputs: ``frequencies`` [Hz], ``kinds``, ``fractions`` (k, 4: radial, tangential,
