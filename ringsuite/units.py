@@ -1,4 +1,7 @@
-"""Length units accepted at the border (drawings, CLI flags); SI inside."""
+"""Length units accepted at the border (drawings, CLI flags, study files); SI inside."""
+
+import math
+import re
 
 from ringsuite.errors import RingsuiteError
 
@@ -31,3 +34,21 @@ def length_scale(units: str) -> float:
         known = ", ".join(sorted(set(LENGTH_UNITS)))
         raise RingsuiteError(f"unknown length units {units!r}; known units: {known}")
     return LENGTH_UNITS[key]
+
+
+_LENGTH = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([a-zA-Zµ]*)\s*$")
+
+
+def parse_length(text: str, default_units: str = "m") -> float:
+    """Parse ``'44.5mm'``, ``'0.0445'`` or ``'1e-2 m'`` into metres.
+
+    A bare number is in ``default_units``.
+    """
+    m = _LENGTH.match(str(text))
+    if not m:
+        raise RingsuiteError(f"cannot read the length {text!r}: expected a number with optional "
+                             "units, e.g. 44.5mm")
+    value = float(m.group(1)) * length_scale(m.group(2) or default_units)
+    if not math.isfinite(value):
+        raise RingsuiteError(f"length {text!r} is not finite")
+    return value

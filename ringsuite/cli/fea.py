@@ -14,31 +14,11 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from pathlib import Path
 
-from ringsuite.errors import RingsuiteError
-from ringsuite.section import Section, library_names, library_section, load_section
+from ringsuite.section import Section, load_section
 from ringsuite.solid.mesh import MESH_PRESETS, rectangle
 from ringsuite.solid.modes import solid_modes_for_section
 from ringsuite.units import length_scale
-
-
-def read_section(spec: str, units: str | None) -> Section:
-    """A section file (JSON, CSV, DXF, SVG) or a shipped library name -> :class:`Section`.
-
-    ``units`` overrides the units the file declares (None: the file's own, see
-    :func:`ringsuite.section.load_section`). A name that is not an existing file
-    but is one of :func:`ringsuite.section.library_names` loads the shipped section.
-    """
-    path = Path(spec)
-    if not path.exists() and spec in library_names():
-        return library_section(spec)
-    if not path.exists():
-        raise RingsuiteError(
-            f"section {spec!r}: no such file and not a shipped section "
-            f"(shipped: {', '.join(library_names())})"
-        )
-    return load_section(path, units)
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -84,7 +64,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     k = length_scale(args.units)
     if args.section:
-        section = read_section(args.section, args.section_units)
+        section = load_section(args.section, args.section_units)
     else:
         section = Section(rectangle(args.rect[0] * k, args.rect[1] * k), name="rectangle")
 

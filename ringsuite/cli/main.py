@@ -56,7 +56,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: {exc}", file=sys.stderr)
         return 2
     except FileNotFoundError as exc:
-        print(f"error: file not found: {exc.filename}", file=sys.stderr)
+        print(f"error: {exc.filename}: {exc.strerror or 'file not found'}", file=sys.stderr)
         return 2
 
 

@@ -7,7 +7,7 @@ import json
 import sys
 
 from ringsuite.beam.model import build_model
-from ringsuite.cli.ring_options import (
+from ringsuite.cli.options import (
     add_ring_options,
     clamp_springs_from_options,
     ring_from_options,

@@ -8,7 +8,7 @@ import sys
 import time
 from pathlib import Path
 
-from ringsuite.cli.ring_options import add_geometry_options, ring_from_options
+from ringsuite.cli.options import add_geometry_options, ring_from_options
 from ringsuite.errors import RingsuiteError
 
 

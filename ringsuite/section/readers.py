@@ -83,7 +83,11 @@ def load_section(
 
         if not path.suffix and str(path) in library_names():
             return library_section(str(path))
-        raise FileNotFoundError(2, "No such file", str(path))
+        if path.suffix:
+            raise FileNotFoundError(2, "file not found", str(path))
+        raise FileNotFoundError(
+            2, f"no such file and not a shipped section (shipped: {', '.join(library_names())})",
+            str(path))
     ext = path.suffix.lower()
     if ext == ".json":
         return read_json(path, units)

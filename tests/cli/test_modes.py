@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from ringsuite.cli.args import parse_length
 from ringsuite.cli.main import main
+from ringsuite.units import parse_length
 from tests.paths import LIBRARY
 
 

@@ -1,4 +1,9 @@
-"""Options shared by the commands that build a ring (modes, sweep)."""
+"""Options and argument parsing shared by the sub-commands.
+
+The ring options (section, radius, gap, boundary condition, model) of ``modes`` and
+``sweep`` and the parsing of ``key=value`` lists live here, once; lengths with units
+are read by :func:`ringsuite.units.parse_length`.
+"""
 
 from __future__ import annotations
 
@@ -7,9 +12,9 @@ import argparse
 from ringsuite.beam.discretisation import DISCRETISATIONS
 from ringsuite.beam.model import BOUNDARY_CONDITIONS, CLAMP_QUANTITIES, DEFAULT_DISCRETISATION
 from ringsuite.beam.strain_operators import FORMULATIONS
-from ringsuite.cli.args import parse_key_values, parse_length
 from ringsuite.errors import RingsuiteError
 from ringsuite.ring import Ring, load_ring_properties
+from ringsuite.units import parse_length
 
 
 def add_geometry_options(p: argparse.ArgumentParser) -> None:
@@ -65,3 +70,17 @@ def clamp_springs_from_options(args: argparse.Namespace) -> dict[str, float] | N
     if not getattr(args, "clamp_springs", None):
         return None
     return parse_key_values(args.clamp_springs, "--clamp-springs")
+
+
+def parse_key_values(text: str, what: str) -> dict[str, float]:
+    """Parse ``'u=1e6,rot_z=inf'`` into ``{'u': 1e6, 'rot_z': inf}``."""
+    out: dict[str, float] = {}
+    for item in filter(None, (p.strip() for p in str(text).split(","))):
+        key, sep, val = item.partition("=")
+        if not sep:
+            raise RingsuiteError(f"{what}: expected key=value, got {item!r}")
+        try:
+            out[key.strip()] = float(val)
+        except ValueError:
+            raise RingsuiteError(f"{what}: {key.strip()} must be a number, got {val!r}") from None
+    return out
