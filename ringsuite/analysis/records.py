@@ -132,7 +132,7 @@ def read_record(path, time: str, columns: dict[str, tuple[str, str]],
     """
     path = Path(path)
     if not path.exists():
-        raise FileNotFoundError(2, "No such file", str(path))
+        raise FileNotFoundError(2, "file not found", str(path))
     ext = path.suffix.lower()
     wanted = [time] + [c for c, _ in columns.values()]
     if ext in (".csv", ".txt", ".dat"):

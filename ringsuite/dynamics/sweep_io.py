@@ -68,7 +68,7 @@ def load_sweep(path) -> tuple[SweepResult, dict]:
     """
     path = Path(path)
     if not path.exists():
-        raise FileNotFoundError(2, "No such file", str(path))
+        raise FileNotFoundError(2, "file not found", str(path))
     with h5py.File(path, "r") as f:
         if "t" not in f or "outputs" not in f:
             raise RingsuiteError(f"{path} is not a ringsuite sweep file")
