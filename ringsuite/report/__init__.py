@@ -1,1 +1,17 @@
-"""report"""
+"""Report room: Markdown tables and PNG figures rendered from HDF5 stores alone.
+
+:mod:`~ringsuite.report.writer` holds the renderer registry, the table helpers and
+:func:`~ringsuite.report.writer.write_report`; each other module renders one family of
+case kinds (``paper`` the paper's tables, ``euler``, ``section``, ``convergence``,
+``solid``) or draws figures (``plot_modes``, ``plot_sweep``, ``plot_time``). Nothing
+here computes a model: a renderer reads a :class:`~ringsuite.study.store.StudyStore`.
+"""
+
+#: Modules imported to register the built-in renderers.
+RENDERER_MODULES: tuple[str, ...] = (
+    "ringsuite.report.euler",
+    "ringsuite.report.paper",
+    "ringsuite.report.section",
+    "ringsuite.report.convergence",
+    "ringsuite.report.solid",
+)

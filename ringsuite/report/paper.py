@@ -12,8 +12,8 @@ import math
 
 import numpy as np
 
+from ringsuite import paper as pv
 from ringsuite.dynamics.excitation import paper_sweep
-from ringsuite.report import paper_values as pv
 from ringsuite.report.writer import Rendered, markdown_table, percent_difference, register_renderer
 
 

@@ -22,6 +22,7 @@ percentage differences 100·(ours − paper)/paper.
 
 from __future__ import annotations
 
+import importlib
 import math
 import sys
 from collections.abc import Callable, Iterable, Mapping, Sequence
@@ -72,10 +73,11 @@ def register_renderer(kind: str, func: Renderer, *, replace: bool = False) -> No
 
 
 def renderers() -> Mapping[str, Renderer]:
-    """All registered renderers (built-in kinds loaded), read-only."""
-    from ringsuite.study.registry import load_builtin_kinds
+    """All registered renderers (the built-in ones loaded), read-only."""
+    from ringsuite.report import RENDERER_MODULES
 
-    load_builtin_kinds()
+    for mod in RENDERER_MODULES:
+        importlib.import_module(mod)
     return MappingProxyType(_RENDERERS)
 
 

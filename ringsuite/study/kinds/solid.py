@@ -18,7 +18,6 @@ from __future__ import annotations
 import numpy as np
 
 from ringsuite.materials import PAPER_MATERIAL, Material
-from ringsuite.report.writer import Rendered, markdown_table, register_renderer
 from ringsuite.section.library import library_version
 from ringsuite.section.shape import Section
 from ringsuite.solid.mesh import MESH_PRESETS, rectangle
@@ -94,27 +93,3 @@ register_case_kind(
              "R_centroid", "rigid_body_modes", "element_type", "time_mesh", "time_assemble",
              "time_solve", "time_post", "modes"),
     doc="natural modes of the ring, 3D solid finite elements (quadratic)")
-
-
-def render_solid(store) -> Rendered:
-    """One row per case: section, bc, centroid radius, DOF and the frequencies with kinds."""
-    cases = store.cases_of_kind("solid_modes")
-    n_show = max((c.result.arrays["frequencies"].value.size for c in cases), default=0)
-    rows = []
-    for c in cases:
-        f = c.result.arrays["frequencies"].value
-        kinds = c.result.attrs["kinds"].value
-        sec = c.inputs.get("section") or (f"rect {1e3 * c.inputs['rect_width']:.4g} x "
-                                          f"{1e3 * c.inputs['rect_height']:.4g} mm")
-        rows.append([c.case_id, sec, c.inputs["bc"],
-                     f"{1e3 * c.result.attrs['R_centroid'].value:.4f}",
-                     str(c.result.attrs["n_dof"].value)]
-                    + [f"{f[i]:.2f} {'IP' if kinds[i] == 'in-plane' else 'OP'}"
-                       if i < f.size else "—" for i in range(n_show)])
-    head = ["Case", "Section", "Ends", "R centroid (mm)", "DOF"]
-    md = ("3D solid ring (quadratic elements, G = E/2(1+ν)); IP in-plane, OP out-of-plane.\n\n"
-          + markdown_table(head + [f"f{i + 1} (Hz)" for i in range(n_show)], rows))
-    return Rendered(md)
-
-
-register_renderer("solid_modes", render_solid)
