@@ -21,7 +21,7 @@ A clamped start (u'(0) = w'(0) = 0) uses the mirror ghost u₋₁ = u₁ in the
 end curvature, ``κ₀ = 2 (u₁ − u₀)/h²``: the clamp's slopes are then built
 into the stencil and only u, v, w, φ are constrained. (The one-sided end
 stencil with the slope imposed as a constraint converges only as h; this was
-measured, see ``tests/test_beam_models.py::test_observed_convergence_order``.)
+measured, see ``tests/beam/test_model.py::test_observed_convergence_order``.)
 
 All stencils are second-order accurate, so frequencies converge as h².
 """

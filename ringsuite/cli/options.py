@@ -17,13 +17,14 @@ from ringsuite.ring import Ring, load_ring_properties
 from ringsuite.units import parse_length
 
 
-def add_geometry_options(p: argparse.ArgumentParser) -> None:
-    """Section (drawing, shipped name or properties file), radius and gap options."""
+def add_geometry_options(p: argparse.ArgumentParser, *, props: bool = True) -> None:
+    """Section (drawing, shipped name or, with ``props``, a properties file), radius and gap."""
     src = p.add_mutually_exclusive_group(required=True)
     src.add_argument("--section", metavar="FILE|NAME",
                      help="section drawing (.json, .csv, .dxf, .svg) or a shipped section name")
-    src.add_argument("--props", metavar="FILE",
-                     help="section properties JSON (the output of 'ringsuite section --json')")
+    if props:
+        src.add_argument("--props", metavar="FILE",
+                         help="section properties JSON (the output of 'ringsuite section --json')")
     p.add_argument("--units", default=None,
                    help="length units of the section drawing (m, mm, ...; default: the file's)")
     p.add_argument("--radius", required=True,
@@ -54,7 +55,7 @@ def ring_from_options(args: argparse.Namespace) -> Ring:
     """Build the :class:`~ringsuite.ring.Ring` the options describe (:meth:`Ring.from_section`)."""
     radius = parse_length(args.radius)
     gap = parse_length(args.gap)
-    if args.props:
+    if getattr(args, "props", None):
         if args.radius_is == "outer":
             raise RingsuiteError("--radius-is outer needs --section (the section's radial extent)")
         section, material = load_ring_properties(args.props)

@@ -37,7 +37,7 @@ import numpy as np
 import triangle as tr
 
 from ringsuite.errors import RingsuiteError
-from ringsuite.section.shape import Section
+from ringsuite.section.shape import Section, signed_area
 
 __all__ = [
     "graded_mesh",
@@ -74,8 +74,7 @@ def _check_count(area: float, max_area: float) -> None:
 
 def thickness_scale(section: Section) -> float:
     """Characteristic wall thickness 2A/P of a section [m]."""
-    area = abs(sum(0.5 * float(np.sum(r[:, 0] * np.roll(r[:, 1], -1)
-                                      - np.roll(r[:, 0], -1) * r[:, 1])) for r in section.rings))
+    area = abs(sum(signed_area(r) for r in section.rings))
     perim = sum(float(np.linalg.norm(np.roll(r, -1, axis=0) - r, axis=1).sum())
                 for r in section.rings)
     return 2.0 * area / perim

@@ -13,16 +13,12 @@ direction with the other fixed and builds the reference
 
 where A∞ is the Richardson extrapolation of the arc series (order p observed
 from its three finest meshes, bounded to [2, 4]) and S the section series at
-a fixed arc mesh. Run ``python -m ringsuite.solid.convergence`` for the
-paper's rectangle (prints the table; ``--bench`` times one solve and reports
-peak memory).
+a fixed arc mesh. The study kind ``solid_convergence``
+(``studies/convergence.toml``) runs it and the report renders the table.
 """
 
 from __future__ import annotations
 
-import argparse
-import resource
-import sys
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -134,48 +130,3 @@ def convergence_study(
     s = {r.n_thick: r.frequencies_hz for r in sec}
     ref = a_inf + (s[max(s)] - s[base_thick])
     return ConvergenceStudy(arc, sec, ref, order)
-
-
-def _peak_rss_mb() -> float:
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
-
-
-def main(argv: list[str] | None = None) -> int:
-    """Print the convergence table of the paper's rectangle (or time one solve with --bench)."""
-    from ringsuite.solid.mesh import rectangle
-
-    ap = argparse.ArgumentParser(prog="python -m ringsuite.solid.convergence")
-    ap.add_argument("--radius", type=float, default=44.5e-3, help="centroid radius [m]")
-    ap.add_argument("--gap", type=float, default=10e-3, help="gap [m]")
-    ap.add_argument("--bench", action="store_true", help="time one 'fine' solve, report memory")
-    args = ap.parse_args(argv)
-    outer = rectangle(3.244e-3, 1.067e-3)
-    if args.bench:
-        t0 = time.perf_counter()
-        r = solid_modes(outer, [], args.radius, args.gap, mesh="fine")
-        wall = time.perf_counter() - t0
-        print(f"fine mesh: {r.n_dof} DOF, {r.n_elements} {r.element_type}, wall {wall:.2f} s "
-              f"({', '.join(f'{k} {v:.2f}' for k, v in r.timings.items())}), "
-              f"peak RSS {_peak_rss_mb():.0f} MB")
-        print("f [Hz]:", " ".join(f"{x:.3f}" for x in r.frequencies_hz))
-        return 0
-
-    def show(row: ConvergenceRow) -> None:
-        print(f"  t={row.n_thick} n_arc={row.n_arc:4d} dof={row.n_dof:6d} {row.seconds:6.2f}s  "
-              + " ".join(f"{x:9.3f}" for x in row.frequencies_hz), file=sys.stderr, flush=True)
-
-    st = convergence_study(outer, [], args.radius, args.gap, progress=show)
-    print("| t | n_arc | DOF | time [s] | " + " | ".join(f"f{i + 1}" for i in range(8)) + " |")
-    print("|---|---|---|---|" + "---|" * 8)
-    for row in st.arc_series + st.section_series:
-        cells = " | ".join(f"{x:.3f} ({100 * e:+.3f}%)"
-                           for x, e in zip(row.frequencies_hz, st.error(row), strict=True))
-        print(f"| {row.n_thick} | {row.n_arc} | {row.n_dof} | {row.seconds:.2f} | {cells} |")
-    print("| ref | ∞ | | | " + " | ".join(f"{x:.3f}" for x in st.reference_hz) + " |")
-    print("arc order:", " ".join(f"{p:.2f}" for p in st.arc_order))
-    print(f"peak RSS {_peak_rss_mb():.0f} MB")
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -11,7 +11,7 @@ round-off; they are the leading modes whose frequency is below
 
 **Centroid-line samples and energy shares.** At each node station (angle θ,
 arc s = Rθ) the section's displacement field is reduced to the beam DOFs of
-the curved formulation (DESIGN.md): centroid displacement u (radial), v
+the curved formulation (docs/beam_models.md): centroid displacement u (radial), v
 (tangential), w (axial) as area means, and the twist φ as the
 least-squares rotation of the section in its plane,
 
@@ -87,7 +87,7 @@ class SolidModalResult:
     u, v, w : ndarray (k, n_stations)
         Centroid displacement radial / tangential / axial [kg^-1/2].
     phi : ndarray (k, n_stations)
-        Section twist about the tangent [rad kg^-1/2] (sign as in DESIGN.md).
+        Section twist about the tangent [rad kg^-1/2] (sign as in docs/beam_models.md).
     n_dof : int
         Free DOFs of the solved problem.
     element_type : str

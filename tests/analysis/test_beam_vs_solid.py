@@ -75,20 +75,8 @@ def test_beam_ring_uses_the_isotropic_shear_modulus():
         compare_beam_solid(sec, 0.04, 0.01, n_beam=0)
 
 
-def test_module_main_prints_the_table(capsys):
-    from ringsuite.analysis.beam_vs_solid import main
-
-    assert main(["--section", "paper_rectangle", "--outer-radius", "--mesh", "coarse",
-                 "--modes", "2"]) == 0
-    out = capsys.readouterr().out
-    assert "R_centroid = 42.8780 mm" in out
-    assert out.count("| out-of-plane |") + out.count("| in-plane |") == 2
-    assert main(["--section", "no_such_section"]) == 2
-    assert "no shipped section" in capsys.readouterr().out
-
-
 # --------------------------------------------------------------------------- slow studies
-# pytest -m slow tests/test_solid_beam_compare.py -s   (prints the tables of docs/solid_fea.md)
+# pytest -m slow tests/analysis/test_beam_vs_solid.py -s   (prints the tables of docs/solid_fea.md)
 
 
 @pytest.mark.slow

@@ -96,14 +96,14 @@ def hoppe(sec, R, n):
 
 
 def out_of_plane_no_rotary(sec, R, n):
-    """DESIGN.md's closed form, rotary inertia neglected."""
+    """The closed-ring out-of-plane closed form, rotary inertia neglected (Ojalvo-type)."""
     EIy, GJ = MAT.E * sec.Iyy, MAT.G * sec.J
     return math.sqrt(EIy / (MAT.rho * sec.area * R**4) * n**2 * (n**2 - 1) ** 2
                      / (n**2 + EIy / GJ)) / (2 * math.pi)
 
 
 def test_closed_form_oracles_agree():
-    """The 2x2 continuum reduces to DESIGN.md's formula as rotary inertia vanishes."""
+    """The 2x2 continuum reduces to the rotary-inertia-free formula as rotary inertia vanishes."""
     sec = rect_section()
     for n in (2, 3, 4):
         f = closed_out_of_plane(sec, 44.5e-3, n, Is=1e-9 * sec.Is)[0]

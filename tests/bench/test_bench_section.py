@@ -1,12 +1,12 @@
 """Benchmark: ringsuite's section pipeline versus sectionproperties (opt-in).
 
-    /work/venv/bin/python -m pytest -m bench --benchmark-enable tests/test_section_bench.py -s
+    python -m pytest -m bench --benchmark-enable tests/bench/test_bench_section.py -s
 
 Both sides run the full pipeline (mesh + geometric + warping) on the same
 polygon, at meshes that give J to the stated relative accuracy, in the same
 process. The sectionproperties settings (uniform maximum element area, and
 for the re-entrant section a hand-graded compound mesh around the corner) were
-calibrated with ``python tests/test_section_bench.py`` (it prints the error of
+calibrated with ``python tests/bench/test_bench_section.py`` (it prints the error of
 every candidate); ringsuite runs with ``rtol`` equal to the target accuracy.
 Reference J: the series for the rectangle; for the ring sections ringsuite at
 rtol=1e-9, cross-checked against sectionproperties' finest calibration mesh.

@@ -3,7 +3,7 @@
 RKN12 propagator vs scipy DOP853 (t_eval = the 80,000 samples, dense output) vs adaptive
 RKN12 without output, all against the exact per-mode Duhamel solution. Run with
 
-    python -m pytest -m bench --benchmark-enable tests/test_bench_sweep.py -s
+    python -m pytest -m bench --benchmark-enable tests/bench/test_bench_sweep.py -s
 
 Speed is asserted only as ratios measured in the same run.
 """

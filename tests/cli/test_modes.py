@@ -48,7 +48,7 @@ def test_units_on_lengths_are_honoured(props, capsys):
 
 
 def test_paper_formulation_table4_from_cli(props, capsys):
-    L = 0.26225  # the developed length of tests/test_beam_models.py::test_..._table4
+    L = 0.26225  # the developed length of tests/beam/test_model.py::test_..._table4
     gap = 2 * math.pi * 0.0445 - L
     out = run_json(capsys, "--props", str(props), "--radius", "0.0445", "--gap", str(gap),
                    "--formulation", "paper", "--modes", "2")

@@ -144,7 +144,7 @@ def test_clamp_block_stiffens():
 
 
 def test_centroid_line_sign_convention():
-    """Rigid motions read as in DESIGN.md: X translation u = cos θ, v = -sin θ;
+    """Rigid motions read as in docs/beam_models.md: X translation u = cos θ, v = -sin θ;
     rotation about X: w = R sin θ, φ = -sin θ."""
     m = sweep_mesh(rectangle(B, H), [], R_PAPER, 10e-3, n_arc=8, size=H, cell="tri")
     tx = np.zeros_like(m.nodes)

@@ -19,7 +19,7 @@ T = k(φ' + W'): T' = −M and M'' + M = Ω²W; for e^{λθ}, b = φ/W = −μ(1
 
     kμ(μ+1)² − Ω²(kμ − 1) = 0;
 
-free ends: M = 0, T = 0, M' = 0. Integer μ = −n² gives the DESIGN.md closed-ring
+free ends: M = 0, T = 0, M' = 0. Integer μ = −n² gives the closed-ring
 formula Ω² = n²(n²−1)²/(n² + EI/GJ).
 
 Eigenvalues are the Ω where the 6x6 end-condition matrix is singular (minima of its

@@ -1,6 +1,6 @@
 """Uniform versus graded P2 meshes on the re-entrant ring sections.
 
-    PYTHONPATH=. /work/venv/bin/python docs/section_convergence.py
+    python tools/section_convergence.py
 
 Prints nodes and relative J error (reference: ringsuite at rtol=1e-8, which
 converges from above) for uniform and corner-graded meshes.

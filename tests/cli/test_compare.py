@@ -1,0 +1,45 @@
+"""``ringsuite compare``: beam and solid of one ring, side by side."""
+
+import json
+
+import numpy as np
+import pytest
+
+from ringsuite.beam.model import build_model
+from ringsuite.cli.main import main
+from ringsuite.materials import Material
+from ringsuite.modal.eigen import solve_modes
+from ringsuite.ring import Ring
+from ringsuite.section import library_section
+
+ARGS = ["compare", "--section", "paper_rectangle", "--radius", "44.5mm", "--radius-is",
+        "outer", "--gap", "12mm", "--mesh", "coarse", "--modes", "3"]
+
+
+def test_json_pairs_every_beam_mode_with_the_isotropic_beam_of_the_same_ring(capsys):
+    assert main([*ARGS, "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["radius_m"] == pytest.approx(44.5e-3 - 3.244e-3 / 2, rel=1e-12)
+    beam_hz = [p["beam_hz"] for p in out["pairs"]]
+    # independent: the beam of the same ring with G = E/2(1+ν), solved directly
+    ring = Ring.from_section(library_section("paper_rectangle"), 44.5e-3, 12e-3,
+                             radius_is="outer")
+    mat = ring.material
+    ref = solve_modes(build_model(ring.with_material(Material(E=mat.E, G=mat.G_isotropic,
+                                                              rho=mat.rho, nu=mat.nu))), 3)
+    np.testing.assert_allclose(beam_hz, ref.frequencies_hz, rtol=1e-9)
+    for p in out["pairs"]:
+        assert p["mac"] > 0.95 and abs(p["solid_hz"] / p["beam_hz"] - 1) < 0.02
+        assert p["difference"] == pytest.approx(p["beam_hz"] / p["solid_hz"] - 1, rel=1e-12)
+
+
+def test_text_table_and_errors(capsys):
+    assert main(ARGS) == 0
+    out = capsys.readouterr().out
+    assert "R_centroid = 42.8780 mm" in out
+    assert out.count("| out-of-plane |") + out.count("| in-plane |") == 3
+    assert main(["compare", "--section", "no_such_section", "--radius", "44.5mm",
+                 "--gap", "12mm"]) == 2
+    assert "not a shipped section" in capsys.readouterr().err
+    with pytest.raises(SystemExit):  # a properties file cannot make a solid
+        main(["compare", "--props", "x.json", "--radius", "44.5mm", "--gap", "12mm"])
