@@ -14,7 +14,8 @@ from ringsuite.ring import BeamSection, Ring
 from ringsuite.section import library_section, section_properties
 from ringsuite.study.case_result import CaseResult
 from ringsuite.study.runner import run_study
-from ringsuite.study.store import StoredCase, StudyHeader, open_study, validate_store, write_store
+from ringsuite.study.schema import validate_store
+from ringsuite.study.store import StoredCase, StudyHeader, open_study, write_store
 from tests.paths import STUDIES
 
 GAP = 11.8e-3

@@ -8,7 +8,8 @@ import pytest
 from ringsuite.errors import RingsuiteError
 from ringsuite.study import store as store_mod
 from ringsuite.study.case_result import CaseResult, Table
-from ringsuite.study.store import StoredCase, StudyHeader, open_study, validate_store, write_store
+from ringsuite.study.schema import validate_store
+from ringsuite.study.store import StoredCase, StudyHeader, open_study, write_store
 
 HEADER = StudyHeader(name="demo", kinds=("k1", "k2"), description="a demo",
                      outputs=("modes",), renderer="", order=7, study_file="studies/demo.toml",

@@ -18,7 +18,8 @@ from ringsuite.report.writer import render_study
 from ringsuite.study import registry
 from ringsuite.study.file import load_study, parse_study
 from ringsuite.study.runner import run_study
-from ringsuite.study.store import open_study, validate_store
+from ringsuite.study.schema import validate_store
+from ringsuite.study.store import open_study
 from tests.paths import STUDIES
 
 A_RECT, B_RECT = 3.244e-3, 1.067e-3

@@ -12,7 +12,8 @@ from ringsuite.section import library_names
 from ringsuite.study import registry
 from ringsuite.study.file import load_study, parse_study
 from ringsuite.study.runner import run_study
-from ringsuite.study.store import open_study, validate_store
+from ringsuite.study.schema import validate_store
+from ringsuite.study.store import open_study
 from tests.paths import STUDIES
 
 TABLE3 = {"area": 3.461e-6, "Iyy": 3.356e-13, "Izz": 3.097e-12, "J": 1.051e-12}
