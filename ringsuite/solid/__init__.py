@@ -1,1 +1,14 @@
-"""solid"""
+"""Solid room: the 3D solid finite-element reference ("FEA substitute").
+
+* :mod:`~ringsuite.solid.elements` -- quadratic wedge18 / hex27 shape functions and
+  quadrature;
+* :mod:`~ringsuite.solid.mesh` -- a section mesh swept around the ring axis
+  (:class:`~ringsuite.solid.mesh.SolidMesh`);
+* :mod:`~ringsuite.solid.model` -- vectorised assembly of K and M (isotropic elasticity);
+* :mod:`~ringsuite.solid.modes` -- free-free and clamped-free modes, reduced to the beam's
+  centroid-line DOFs;
+* :mod:`~ringsuite.solid.convergence` -- arc and section refinement, Richardson reference;
+* :mod:`~ringsuite.solid.export` -- VTU (mode shapes) and STL (surface) files.
+
+Measured accuracy and cost: ``docs/solid_fea.md``.
+"""
