@@ -9,6 +9,7 @@ code that runs.
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 from importlib import resources
 from pathlib import Path
@@ -41,8 +42,8 @@ def library_section(name: str) -> Section:
     """
     for p in _library_dir().iterdir():
         if Path(str(p.name)).stem == name:
-            with resources.as_file(p) as real:
-                return load_section(real)
+            with resources.as_file(p) as real:  # a temporary copy when zipped: keep the name
+                return dataclasses.replace(load_section(real), name=name)
     raise RingsuiteError(
         f"no shipped section named {name!r}; available: {', '.join(library_names())}"
     )

@@ -1,0 +1,67 @@
+"""An installed wheel carries its data, and nothing outside the repository is needed.
+
+The wheel is built from a copy of the source (no network: the test extra installs
+setuptools) and imported from the zip itself, from a folder that holds a checkout
+named ``ringsuite``: the shipped sections and the RKN12 tableau must come from the
+wheel, not from the working tree.
+"""
+
+import shutil
+import subprocess
+import sys
+import zipfile
+
+import pytest
+
+from tests.paths import LIBRARY, REPO
+
+
+@pytest.fixture(scope="module")
+def wheel(tmp_path_factory):
+    src = tmp_path_factory.mktemp("src")
+    shutil.copytree(REPO / "ringsuite", src / "ringsuite",
+                    ignore=shutil.ignore_patterns("__pycache__"))
+    for name in ("pyproject.toml", "README.md"):
+        shutil.copy(REPO / name, src / name)
+    out = tmp_path_factory.mktemp("wheel")
+    proc = subprocess.run([sys.executable, "-m", "pip", "wheel", "-q", "--no-deps",
+                           "--no-build-isolation", "--no-index", "-w", str(out), str(src)],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    (whl,) = out.glob("ringsuite-*.whl")
+    return whl
+
+
+def test_wheel_holds_every_shipped_data_file(wheel):
+    names = set(zipfile.ZipFile(wheel).namelist())
+    shipped = {f"ringsuite/section/library/{p.name}" for p in LIBRARY.iterdir()
+               if p.suffix in (".json", ".csv", ".dxf", ".svg")}
+    assert len(shipped) >= 9 and shipped <= names
+    assert "ringsuite/dynamics/rkn12_tableau.json" in names
+    py = {p.relative_to(REPO).as_posix() for p in (REPO / "ringsuite").rglob("*.py")}
+    assert py <= names
+
+
+def test_wheel_finds_its_data_beside_a_checkout_named_ringsuite(wheel, tmp_path):
+    (tmp_path / "ringsuite" / "ringsuite").mkdir(parents=True)  # a clone, as a user has it
+    code = ("import ringsuite, ringsuite.section as s, ringsuite.dynamics.rkn12_tableau as t\n"
+            f"assert ringsuite.__file__.startswith({str(wheel)!r}), ringsuite.__file__\n"
+            "assert s.library_section('napier').name == 'napier'\n"
+            "assert len(s.library_names()) >= 9\n"
+            "assert t.rkn12_tableau().c.size == 17\n")
+    env = {"PYTHONPATH": str(wheel), "PATH": "/usr/bin:/bin"}
+    proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env,
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+
+
+def test_nothing_refers_outside_the_repository():
+    bad = ("../shared", "DESIGN.md", "/work/venv")
+    hits = []
+    for p in REPO.rglob("*"):
+        if (p.suffix in (".py", ".md", ".toml", ".txt", ".cfg") and p.is_file()
+                and not {".venv", ".git", "results"} & set(p.relative_to(REPO).parts)
+                and p != REPO / "tests" / "test_packaging.py"):
+            text = p.read_text(encoding="utf-8", errors="replace")
+            hits += [f"{p.relative_to(REPO)}: {b}" for b in bad if b in text]
+    assert not hits, hits
