@@ -22,14 +22,15 @@ The developed length of the incomplete ring is ``L = 2 pi R - g``.
 
 from __future__ import annotations
 
+import difflib
 import json
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from ringsuite.errors import RingsuiteError
-from ringsuite.materials import Material
+from ringsuite.materials import Material, material_from
 
 if TYPE_CHECKING:
     from ringsuite.section.properties import SectionProperties
@@ -142,8 +143,12 @@ class BeamSection:
 def load_ring_properties(path: str | Path) -> tuple[BeamSection, Material]:
     """Read a properties JSON file into a beam section and a material.
 
-    The file is one JSON object; ``E``, ``G``, ``rho`` and ``nu`` are optional
-    and default to the paper's Table 3 values.
+    The file is one JSON object: the keys of ``ringsuite section --json`` (required
+    ``area``, ``Iyy``, ``Izz``, ``J``; ``Iyz``, ``y_alpha``, ``z_alpha`` default to 0, i.e.
+    a doubly symmetric section whose shear centre is its centroid), plus optionally
+    ``material`` (a library name, default the paper's steel) and ``E``, ``G``, ``rho``,
+    ``nu`` overriding it (SI; see :meth:`ringsuite.materials.Material.with_overrides`).
+    An unknown key is an error naming the closest known one.
     """
     p = Path(path)
     try:
@@ -154,9 +159,28 @@ def load_ring_properties(path: str | Path) -> tuple[BeamSection, Material]:
         raise RingsuiteError(f"{p}: not valid JSON ({exc.msg} at line {exc.lineno})") from None
     if not isinstance(data, dict):
         raise RingsuiteError(f"{p}: expected one JSON object of section properties")
+    from ringsuite.section.properties import SectionProperties
+
+    known = {f.name for f in fields(SectionProperties)} | set(_MATERIAL_KEYS) | {"material"}
+    unknown = sorted(set(data) - known)
+    if unknown:
+        hints = [f"{k!r}" + (f" (did you mean {close[0]!r}?)"
+                             if (close := difflib.get_close_matches(k, known, n=1)) else "")
+                 for k in unknown]
+        raise RingsuiteError(f"{p}: unknown key(s) {', '.join(hints)}")
     section = BeamSection.from_mapping(data, source=str(p))
-    mat_kw = {k: float(data[k]) for k in ("E", "G", "rho", "nu") if data.get(k) is not None}
-    return section, Material(**mat_kw)
+    over = {}
+    for k in _MATERIAL_KEYS:
+        if data.get(k) is not None:
+            try:
+                over[k] = float(data[k])
+            except (TypeError, ValueError):
+                raise RingsuiteError(f"{p}: {k} must be a number in SI units, "
+                                     f"got {data[k]!r}") from None
+    return section, material_from(data.get("material")).with_overrides(**over)
+
+
+_MATERIAL_KEYS = ("E", "G", "rho", "nu")
 
 
 @dataclass(frozen=True)

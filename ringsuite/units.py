@@ -1,4 +1,9 @@
-"""Length units accepted at the border (drawings, CLI flags, study files); SI inside."""
+"""Units accepted at the border (drawings, CLI flags, study files); SI inside.
+
+:func:`parse_length` reads ``"44.5mm"``; :func:`parse_quantity` reads any quantity of a
+known dimension (``"180GPa"``, ``"7850kg/m3"``, ``"2kHz"``, ``"10s"``), a bare number
+being in the dimension's SI unit.
+"""
 
 import math
 import re
@@ -52,3 +57,59 @@ def parse_length(text: str, default_units: str = "m") -> float:
     if not math.isfinite(value):
         raise RingsuiteError(f"length {text!r} is not finite")
     return value
+
+
+#: Units of each dimension the border reads, as factors to the SI unit (first entry).
+QUANTITY_UNITS: dict[str, dict[str, float]] = {
+    "length": LENGTH_UNITS,
+    "pressure": {"pa": 1.0, "kpa": 1e3, "mpa": 1e6, "gpa": 1e9, "n/m2": 1.0, "n/m^2": 1.0,
+                 "n/mm2": 1e6, "n/mm^2": 1e6},
+    "density": {"kg/m3": 1.0, "kg/m^3": 1.0, "g/cm3": 1e3, "g/cm^3": 1e3},
+    "frequency": {"hz": 1.0, "khz": 1e3, "mhz": 1e6},
+    "time": {"s": 1.0, "ms": 1e-3, "us": 1e-6, "µs": 1e-6, "min": 60.0},
+    "dimensionless": {"": 1.0},
+}
+
+_QUANTITY = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([^\s\d+-][^\s]*)?\s*$")
+
+
+def parse_quantity(text: str | float, dimension: str) -> float:
+    """Parse a number with optional units of ``dimension`` into SI.
+
+    Parameters
+    ----------
+    text : str or float
+        E.g. ``"180GPa"``, ``"7.85 g/cm3"``, ``"2kHz"``; a bare number is SI
+        (Pa, kg/m³, Hz, s, m).
+    dimension : str
+        A key of :data:`QUANTITY_UNITS`.
+
+    Raises
+    ------
+    RingsuiteError
+        For text that is not a number with units, units of another dimension, or a
+        non-finite value.
+    """
+    if dimension not in QUANTITY_UNITS:
+        raise RingsuiteError(f"unknown dimension {dimension!r}; known: "
+                             f"{', '.join(QUANTITY_UNITS)}")
+    if isinstance(text, (int, float)) and not isinstance(text, bool):
+        value = float(text)
+    else:
+        m = _QUANTITY.match(str(text))
+        if not m:
+            raise RingsuiteError(f"cannot read {text!r} as a {dimension}: expected a number with "
+                                 f"optional units, e.g. {_EXAMPLE[dimension]}")
+        units = (m.group(2) or "").strip()
+        table = QUANTITY_UNITS[dimension]
+        if units and units.lower() not in table:
+            known = ", ".join(k for k in table if k) or "none (a bare number)"
+            raise RingsuiteError(f"unknown {dimension} units {units!r} in {text!r}; known: {known}")
+        value = float(m.group(1)) * (table[units.lower()] if units else 1.0)
+    if not math.isfinite(value):
+        raise RingsuiteError(f"{dimension} {text!r} is not finite")
+    return value
+
+
+_EXAMPLE = {"length": "44.5mm", "pressure": "180GPa", "density": "7850kg/m3",
+            "frequency": "2kHz", "time": "10s", "dimensionless": "0.3"}

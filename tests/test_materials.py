@@ -23,3 +23,95 @@ def test_units():
     assert length_scale(" MM ") == 1e-3
     with pytest.raises(RingsuiteError, match="unknown length units 'furlong'"):
         length_scale("furlong")
+
+
+# --------------------------------------------------------------------------- the library
+
+import json  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+from ringsuite.cli.main import main  # noqa: E402
+from ringsuite.materials import material_entry, material_from, material_names  # noqa: E402
+from ringsuite.units import parse_quantity  # noqa: E402
+
+
+def test_library_entries_are_valid_and_cite_a_source():
+    names = material_names()
+    assert {"paper_steel", "grey_cast_iron", "ductile_iron", "nitrided_steel"} <= set(names)
+    for n in names:
+        entry = material_entry(n)
+        assert entry["source"] and entry["description"]
+        m = material_from(n)
+        assert m.name == n and 50e9 < m.E < 300e9 and 6000 < m.rho < 9000
+        if "G" not in entry:
+            assert m.G == pytest.approx(m.E / (2 * (1 + m.nu)), rel=1e-15)
+    assert material_from("paper_steel") == Material()  # the paper's Table 3, G as quoted
+
+
+def test_overrides_and_the_shear_modulus_rule():
+    steel = material_from(None)
+    assert steel.with_overrides(rho=7800.0).G == 69.8e9  # E, nu unchanged: the quoted G stays
+    assert steel.with_overrides(nu=0.3) is steel or steel.with_overrides(nu=0.3) == steel
+    stiff = steel.with_overrides(E=200e9)
+    assert stiff.G == pytest.approx(200e9 / 2.6) and stiff.name == "paper_steel (modified)"
+    assert steel.with_overrides(E=200e9, G=80e9).G == 80e9
+    with pytest.raises(RingsuiteError, match="did you mean grey_cast_iron"):
+        material_from("grey_cast_irn")
+
+
+@pytest.mark.parametrize(("text", "dim", "si"), [
+    ("180GPa", "pressure", 180e9), ("180000 N/mm2", "pressure", 180e9),
+    ("7.85g/cm3", "density", 7850.0), ("7850", "density", 7850.0),
+    ("2kHz", "frequency", 2000.0), ("250ms", "time", 0.25), ("44.5mm", "length", 0.0445)])
+def test_quantities_with_units(text, dim, si):
+    assert parse_quantity(text, dim) == pytest.approx(si, rel=1e-15)
+
+
+def test_quantity_errors_name_the_problem():
+    with pytest.raises(RingsuiteError, match="unknown pressure units 'mm'"):
+        parse_quantity("3mm", "pressure")
+    with pytest.raises(RingsuiteError, match="not finite"):
+        parse_quantity("1e999", "time")
+
+
+def _modes_json(capsys, *extra):
+    assert main(["modes", "--section", "paper_rectangle", "--radius", "42.878mm", "--gap",
+                 "12mm", "--modes", "4", "--json", *extra]) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_frequencies_scale_with_the_square_root_of_stiffness_over_density(capsys):
+    """Invariant: E, G and rho scaled by one factor leave every frequency unchanged; E and
+    G alone by 4 double them (the beam's frequencies are sqrt(stiffness/inertia))."""
+    base = _modes_json(capsys)
+    same = _modes_json(capsys, "--E", "360GPa", "--G", "139.6GPa", "--rho", "15700kg/m3")
+    four = _modes_json(capsys, "--E", "720GPa", "--G", "279.2GPa")
+    f0 = np.array([m["frequency_hz"] for m in base["modes"]])
+    # to the eigen solver's round-off floor (about 1e-8 relative on the lowest mode)
+    np.testing.assert_allclose([m["frequency_hz"] for m in same["modes"]], f0, rtol=1e-7)
+    np.testing.assert_allclose([m["frequency_hz"] for m in four["modes"]], 2 * f0, rtol=1e-7)
+    assert base["material"]["name"] == "paper_steel" and base["material"]["G"] == 69.8e9
+
+
+def test_material_option_is_the_library_entry(capsys):
+    grey = _modes_json(capsys, "--material", "grey_cast_iron")
+    assert grey["material"] == material_from("grey_cast_iron").to_dict()
+    assert main(["modes", "--section", "paper_rectangle", "--radius", "42.878mm", "--gap",
+                 "12mm", "--material", "unobtainium"]) == 2
+    assert "unknown material 'unobtainium'" in capsys.readouterr().err
+
+
+def test_properties_file_keys_are_checked(tmp_path, capsys):
+    props = {"area": 3.461e-6, "Iyy": 3.356e-13, "Izz": 3.097e-12, "J": 1.051e-12}
+    good = tmp_path / "good.json"
+    good.write_text(json.dumps({**props, "material": "grey_cast_iron", "rho": 7000.0}))
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps({**props, "Rho": 2700.0}))
+    args = ["modes", "--radius", "42.878mm", "--gap", "12mm", "--json", "--props"]
+    assert main([*args, str(good)]) == 0
+    mat = json.loads(capsys.readouterr().out)["material"]
+    assert mat["rho"] == 7000.0 and mat["E"] == material_from("grey_cast_iron").E
+    assert main([*args, str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert "unknown key(s) 'Rho' (did you mean 'rho'?)" in err

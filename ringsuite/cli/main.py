@@ -27,7 +27,7 @@ for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 #: Sub-command modules, in the order ``ringsuite --help`` lists them.
 COMMAND_MODULES: list[str] = [
     "section", "modes", "fea", "compare", "sweep", "analyse", "study", "reproduce", "report",
-    "kinds",
+    "kinds", "materials",
 ]
 
 

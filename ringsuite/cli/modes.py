@@ -42,11 +42,14 @@ def run(args: argparse.Namespace) -> int:
                             "discretisation": model.disc.name, "n": len(model.disc.nodes),
                             "ndof": model.ndof, "radius": ring.radius, "gap": ring.gap,
                             "length": ring.length}
+        payload["material"] = ring.material.to_dict()
         print(json.dumps(payload, indent=2))
         return 0
     print(f"ring: R = {ring.radius * 1e3:.3f} mm (centroid), gap = {ring.gap * 1e3:.3f} mm, "
           f"L = {ring.length * 1e3:.2f} mm; {args.bc}, {args.formulation} formulation, "
-          f"{model.disc.name} ({model.ndof} DOF)")
+          f"{model.disc.name} ({model.ndof} DOF); material {ring.material.name or 'as given'} "
+          f"(E {ring.material.E / 1e9:.4g} GPa, G {ring.material.G / 1e9:.4g} GPa, "
+          f"rho {ring.material.rho:.5g} kg/m3)")
     print(f"rigid-body modes: {result.rigid_body_modes}")
     print(f"{'mode':>4}  {'f [Hz]':>10}  {'kind':<12}  {'in-plane':>8}  {'op-bend':>9}  "
           f"{'twist':>6}")

@@ -13,8 +13,9 @@ from ringsuite.beam.discretisation import DISCRETISATIONS
 from ringsuite.beam.model import BOUNDARY_CONDITIONS, CLAMP_QUANTITIES, DEFAULT_DISCRETISATION
 from ringsuite.beam.strain_operators import FORMULATIONS
 from ringsuite.errors import RingsuiteError
+from ringsuite.materials import Material, material_from
 from ringsuite.ring import Ring, load_ring_properties
-from ringsuite.units import parse_length
+from ringsuite.units import parse_length, parse_quantity
 
 
 def add_geometry_options(p: argparse.ArgumentParser, *, props: bool = True) -> None:
@@ -33,6 +34,32 @@ def add_geometry_options(p: argparse.ArgumentParser, *, props: bool = True) -> N
     p.add_argument("--radius-is", choices=("centroid", "outer"), default="centroid",
                    help="what --radius measures (outer needs --section)")
     p.add_argument("--gap", required=True, help="free gap (arc length at the centroid), e.g. 10mm")
+    add_material_options(p)
+
+
+def add_material_options(p: argparse.ArgumentParser) -> None:
+    """``--material NAME`` and the ``--E --G --rho --nu`` overrides (with units)."""
+    g = p.add_argument_group("material (default: the paper's steel; 'ringsuite materials' "
+                             "lists the library)")
+    g.add_argument("--material", metavar="NAME", default=None,
+                   help="a shipped material, e.g. grey_cast_iron")
+    g.add_argument("--E", default=None, metavar="E", help="Young's modulus, e.g. 180GPa")
+    g.add_argument("--G", default=None, metavar="G",
+                   help="shear modulus, e.g. 69.8GPa (default: the material's, else E/2(1+nu))")
+    g.add_argument("--rho", default=None, metavar="RHO", help="density, e.g. 7850kg/m3")
+    g.add_argument("--nu", default=None, metavar="NU", help="Poisson's ratio, e.g. 0.3")
+
+
+def material_from_options(args: argparse.Namespace, base: Material | None = None) -> Material:
+    """The material the options describe: ``--material`` (else ``base``, else the paper's
+    steel) with the ``--E --G --rho --nu`` overrides."""
+    if getattr(args, "material", None):
+        base = material_from(args.material)
+    base = base if base is not None else material_from(None)
+    over = {k: None if getattr(args, k, None) is None else parse_quantity(getattr(args, k), dim)
+            for k, dim in (("E", "pressure"), ("G", "pressure"), ("rho", "density"),
+                           ("nu", "dimensionless"))}
+    return base.with_overrides(**over)
 
 
 def add_ring_options(p: argparse.ArgumentParser) -> None:
@@ -59,11 +86,12 @@ def ring_from_options(args: argparse.Namespace) -> Ring:
         if args.radius_is == "outer":
             raise RingsuiteError("--radius-is outer needs --section (the section's radial extent)")
         section, material = load_ring_properties(args.props)
-        return Ring.from_section(section, radius, gap, material=material)
+        return Ring.from_section(section, radius, gap,
+                                 material=material_from_options(args, base=material))
     from ringsuite.section import load_section
 
     return Ring.from_section(load_section(args.section, units=args.units), radius, gap,
-                             radius_is=args.radius_is)
+                             radius_is=args.radius_is, material=material_from_options(args))
 
 
 def clamp_springs_from_options(args: argparse.Namespace) -> dict[str, float] | None:
