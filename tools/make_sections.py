@@ -65,11 +65,12 @@ def write_svg(name: str, outer) -> None:
     pts = " ".join(f"{'M' if i == 0 else 'L'} {y:.9g} {-z:.9g}" for i, (y, z) in enumerate(outer))
     ys = [p[0] for p in outer]
     zs = [-p[1] for p in outer]
-    vb = f"{min(ys) - 0.1:.4g} {min(zs) - 0.1:.4g} {max(ys) - min(ys) + 0.2:.4g} " \
-         f"{max(zs) - min(zs) + 0.2:.4g}"
-    svg = (
+    width, height = max(ys) - min(ys) + 0.2, max(zs) - min(zs) + 0.2
+    vb = f"{min(ys) - 0.1:.4g} {min(zs) - 0.1:.4g} {width:.4g} {height:.4g}"
+    svg = (  # width/height in mm over the viewBox: one user unit is 1 mm (the units declared)
         '<?xml version="1.0" encoding="UTF-8"?>\n'
-        f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="{vb}">\n'
+        f'<svg xmlns="http://www.w3.org/2000/svg" width="{width:.4g}mm" height="{height:.4g}mm" '
+        f'viewBox="{vb}">\n'
         f'  <!-- {name}: ring section in mm, (y, -z) on the page -->\n'
         f'  <path d="{pts} Z" fill="none" stroke="black" stroke-width="0.01"/>\n'
         "</svg>\n"

@@ -5,7 +5,7 @@ Lengths on the command line (``--rect``, ``--radius``, ``--gap``, ``--size``,
 file read by :func:`ringsuite.section.load_section` (JSON, CSV, DXF, SVG) or
 a shipped library name (``ringsuite.section.library_names()``); its coordinates are in
 the units the file declares (JSON ``units``, CSV ``# units:``, DXF
-``$INSUNITS``; drawings default to mm, JSON/CSV to m) unless
+``$INSUNITS``, SVG ``width``/``viewBox``; a file that declares none needs them) unless
 ``--section-units`` says otherwise.
 """
 

@@ -2,12 +2,16 @@
 
 Formats
 -------
+Every file must say its length units — the ``units`` argument (``--units``) or a
+declaration in the file — or reading it is an error: a drawing in mm read as metres
+would be a 3 m section with plausible-looking, wrong frequencies.
+
 * **JSON** — ``{"units": "mm", "outer": [[y, z], ...], "holes": [[[y, z], ...]],
   "name": ..., "description": ...}``; ``points`` is accepted for ``outer``.
 * **CSV** — one ``y,z`` pair per line; an optional non-numeric header line;
   ``#`` comments (``# units: mm`` declares the units); a blank line starts a
   new ring (the first ring is the outer boundary, later rings are holes).
-  Units from the ``units`` argument, else the declared units, else m.
+  Units from the ``units`` argument, else the declared units.
 * **DXF / SVG** — read with trimesh's path loaders. Lines are taken as they
   are; arcs are discretised so that no chord deviates from the arc by more
   than ``chord_tol`` (sagitta R(1 − cos(Δθ/2)) ≤ tol), splines and Bézier
@@ -15,8 +19,9 @@ Formats
   lie within ``chord_tol`` of the chords. The closed loop of largest area is
   the outer boundary, loops inside it are holes. Entities that do not close
   a loop are an error ("open outline"). SVG's y axis points down the page;
-  it is flipped so that drawing up is +z. Units: the ``units`` argument,
-  else the file's declared units (DXF ``$INSUNITS``), else mm for drawings.
+  it is flipped so that drawing up is +z. Units: the ``units`` argument (the
+  length of one drawing unit), else the file's declaration: DXF ``$INSUNITS``; SVG
+  the root's physical ``width`` (e.g. ``width="3.444mm"``) over its ``viewBox`` width.
 
 The default chord tolerance is 1 µm (converted into drawing units).
 """
@@ -65,8 +70,8 @@ def load_section(
         section (see :func:`library_names`) when no such file exists.
     units : str, optional
         Length units of the file's coordinates; overrides units the file
-        declares. Defaults: JSON its ``units`` key (else m), CSV m,
-        DXF/SVG the declared units, else mm.
+        declares (JSON ``units``, CSV ``# units:``, DXF ``$INSUNITS``, SVG
+        ``width`` / ``viewBox``). A file that declares none needs it.
     chord_tol : float
         Chord tolerance for arcs and splines in drawings [m].
 
@@ -112,7 +117,9 @@ def read_json(path: str | Path, units: str | None = None) -> Section:
     outer = data.get("outer", data.get("points"))
     if outer is None:
         raise RingsuiteError(f"{path.name}: no 'outer' (or 'points') list of (y, z) pairs")
-    u = units if units is not None else data.get("units", "m")
+    u = units if units is not None else data.get("units")
+    if u is None:
+        raise _no_units(path, "a \"units\" key")
     try:
         return Section.from_points(
             outer, data.get("holes", []) or [], units=u,
@@ -158,8 +165,9 @@ def read_csv(path: str | Path, units: str | None = None) -> Section:
     if not rings:
         raise RingsuiteError(f"{path.name}: no points found")
     try:
-        return Section.from_points(rings[0], rings[1:], units=units or declared or "m",
-                                  name=path.stem)
+        if not (units or declared):
+            raise _no_units(path, "a '# units: mm' comment line")
+        return Section.from_points(rings[0], rings[1:], units=units or declared, name=path.stem)
     except RingsuiteError as exc:
         raise RingsuiteError(f"{path.name}: {exc}") from exc
 
@@ -250,10 +258,18 @@ def read_drawing(
         drawing = trimesh.load_path(str(path))
     except Exception as exc:  # trimesh raises many kinds on bad files
         raise RingsuiteError(f"{path.name}: cannot read drawing ({exc})") from exc
-    if units is None:
+    if units is not None:
+        scale = length_scale(units)
+    elif path.suffix.lower() == ".svg":
+        scale = _svg_unit_length(path)
+        if scale is None:
+            raise _no_units(path, 'a physical root width with its viewBox (width="3.4mm" '
+                            'viewBox="0 0 3.4 1.2")')
+    else:
         declared = getattr(drawing, "units", None)
-        units = _TRIMESH_UNITS.get(str(declared).lower(), "mm") if declared else "mm"
-    scale = length_scale(units)
+        if not declared or str(declared).lower() not in _TRIMESH_UNITS:
+            raise _no_units(path, "$INSUNITS in its header")
+        scale = length_scale(_TRIMESH_UNITS[str(declared).lower()])
     tol = chord_tol / scale
     if not hasattr(drawing, "entities") or len(drawing.entities) == 0:
         raise RingsuiteError(f"{path.name}: the drawing contains no curves")
@@ -287,6 +303,38 @@ def read_drawing(
             "must contain one outline (plus holes inside it)"
         )
     try:
-        return Section.from_points(outer, holes, units=units, name=path.stem)
+        return Section.from_points(outer * scale, [h * scale for h in holes], units="m",
+                                   name=path.stem)
     except RingsuiteError as exc:
         raise RingsuiteError(f"{path.name}: {exc}") from exc
+
+
+def _no_units(path: Path, declaration: str) -> RingsuiteError:
+    return RingsuiteError(f"{path.name} declares no length units: give them (units='mm', "
+                          f"--units mm) or add {declaration} to the file")
+
+
+_SVG_LENGTH = {"mm": 1e-3, "cm": 1e-2, "m": 1.0, "in": 0.0254, "pt": 0.0254 / 72,
+               "pc": 0.0254 / 6}
+
+
+def _svg_unit_length(path: Path) -> float | None:
+    """Metres per SVG user unit from the root's ``width`` and ``viewBox``, if declared."""
+    import re
+    import xml.etree.ElementTree as ET
+
+    try:
+        root = ET.parse(path).getroot()
+    except ET.ParseError as exc:
+        raise RingsuiteError(f"{path.name}: not valid SVG/XML ({exc})") from exc
+    m = re.fullmatch(r"\s*([0-9.eE+-]+)\s*(mm|cm|m|in|pt|pc)\s*", root.get("width", ""))
+    box = root.get("viewBox", "").replace(",", " ").split()
+    if not m or len(box) != 4:
+        return None
+    try:
+        width, box_width = float(m.group(1)), float(box[2])
+    except ValueError:
+        return None
+    if not (width > 0 and box_width > 0):
+        return None
+    return width * _SVG_LENGTH[m.group(2)] / box_width

@@ -70,7 +70,7 @@ def test_errors_exit_2(extra, msg, capsys):
 
 def test_bad_section_file(tmp_path, capsys):
     sec = tmp_path / "bad.json"
-    sec.write_text(json.dumps({"points": [[0, 0], [1, 0], [2, 0]]}))
+    sec.write_text(json.dumps({"units": "m", "points": [[0, 0], [1, 0], [2, 0]]}))
     assert main(["fea", "--section", str(sec), "--radius", "0.04", "--gap", "0.01"]) == 2
     assert "zero area" in capsys.readouterr().err
     sec.write_text("{not json")

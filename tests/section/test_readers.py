@@ -24,11 +24,12 @@ def dxf_text(rings, extra="", insunits=4):
     return out + extra + "0\nENDSEC\n0\nEOF\n"
 
 
-def svg_text(rings):
+def svg_text(rings, width="5mm"):
     paths = "".join(
         '<path d="' + " ".join(f"{'M' if i == 0 else 'L'} {y} {-z}" for i, (y, z) in
                                enumerate(r)) + ' Z"/>' for r in rings)
-    return f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="-1 -2 5 3">{paths}</svg>'
+    return (f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="3mm" '
+            f'viewBox="-1 -2 5 3">{paths}</svg>')
 
 
 @pytest.fixture
@@ -58,14 +59,42 @@ def test_round_trip_same_properties(files):
         assert p.shear_centre == pytest.approx(ref.shear_centre, rel=1e-4), f.suffix
 
 
-def test_units_override_and_defaults(files):
-    j, c, d, _ = files
+def test_units_override_the_declared_ones(files):
+    j, c, d, s = files
     assert load_section(j, units="m").to_shapely().area == pytest.approx(
         load_section(j).to_shapely().area * 1e6)
-    assert load_section(c).to_shapely().area == pytest.approx(
-        load_section(c, units="mm").to_shapely().area * 1e6)  # CSV default m
+    assert load_section(c, units="m").to_shapely().area == pytest.approx(
+        load_section(c, units="mm").to_shapely().area * 1e6)
     assert load_section(d, units="cm").to_shapely().area == pytest.approx(
         load_section(d).to_shapely().area * 100)
+    assert load_section(s, units="cm").to_shapely().area == pytest.approx(
+        load_section(s).to_shapely().area * 100)
+
+
+def test_svg_units_come_from_its_physical_width(tmp_path):
+    """width="10mm" over a viewBox 5 wide: one user unit is 2 mm (the SVG rule)."""
+    one, two = tmp_path / "one.svg", tmp_path / "two.svg"
+    one.write_text(svg_text([SHAPE], width="5mm"))
+    two.write_text(svg_text([SHAPE], width="1cm"))
+    a, b = (load_section(f).to_shapely().area for f in (one, two))
+    assert a == pytest.approx((3.2 * 1.1 - 0.7 * 0.4) * 1e-6, rel=1e-12)
+    assert b == pytest.approx(4 * a, rel=1e-12)
+
+
+@pytest.mark.parametrize(("name", "content"), [
+    ("a.json", json.dumps({"outer": SHAPE})),
+    ("a.csv", "y,z\n" + "\n".join(f"{y},{z}" for y, z in SHAPE) + "\n"),
+    ("a.dxf", dxf_text([SHAPE], insunits=0)),
+    ("a.svg", svg_text([SHAPE], width="100%")),
+])
+def test_a_file_without_units_needs_them(tmp_path, name, content):
+    """No silent metres: a mm drawing read as metres would give a 3 m section."""
+    f = tmp_path / name
+    f.write_text(content)
+    with pytest.raises(RingsuiteError, match="declares no length units"):
+        load_section(f)
+    assert load_section(f, units="mm").to_shapely().area == pytest.approx(
+        (3.2 * 1.1 - 0.7 * 0.4) * 1e-6, rel=1e-12)
 
 
 def test_dxf_circle_respects_chord_tolerance(tmp_path):
@@ -108,7 +137,7 @@ def test_open_dxf_outline_rejected(tmp_path):
 def test_svg_bezier_sampled_to_chord_tolerance(tmp_path):
     # cubic Bézier P0 (2, 1) → P3 (0, 0) with controls (1.5, 2), (0.5, 1), in mm, page y down
     f = tmp_path / "bez.svg"
-    f.write_text('<svg xmlns="http://www.w3.org/2000/svg" viewBox="-1 -3 4 4">'
+    f.write_text('<svg xmlns="http://www.w3.org/2000/svg" width="4mm" viewBox="-1 -3 4 4">'
                  '<path d="M 0 0 L 2 0 L 2 -1 C 1.5 -2 0.5 -1 0 0 Z"/></svg>')
     # exact area by Green's theorem on the cubic (sympy-free: 64-point Gauss rule)
     p = np.array([(2, 1), (1.5, 2), (0.5, 1), (0, 0)], dtype=float)
@@ -147,11 +176,11 @@ def test_svg_flips_page_axis(tmp_path):
         ("bad2.json", '{"units": "mm"}', "no 'outer'"),
         ("bad3.json", '{"units": "parsec", "outer": [[0,0],[1,0],[0,1]]}', "unknown length units"),
         ("bad4.json", '[1, 2]', "expected a JSON object"),
-        ("bad5.json", '{"outer": [[0,0],[1,1],[1,0],[0,1]]}', "self-intersecting"),
+        ("bad5.json", '{"units": "m", "outer": [[0,0],[1,1],[1,0],[0,1]]}', "self-intersecting"),
         ("bad.csv", "y,z\n0,0\n1,0\nx,1\n", "line 4"),
         ("bad2.csv", "0,0,0\n1,0,0\n1,1,1\n", "two numbers"),
         ("bad3.csv", "# nothing\n", "no points"),
-        ("bad4.csv", "0,0\n1,0\nnan,1\n", "non-finite"),
+        ("bad4.csv", "# units: m\n0,0\n1,0\nnan,1\n", "non-finite"),
         ("shape.step", "solid", "unknown section file type"),
         ("bad.dxf", "this is not a dxf", "drawing"),
     ],
