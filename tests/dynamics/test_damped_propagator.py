@@ -261,3 +261,46 @@ def test_driver_rejects_bad_damping(zeta, match):
 def test_matrices_reject_negative_damping():
     with pytest.raises(RingsuiteError, match=">= 0"):
         step_matrices([100.0], 1e-3, -0.01)
+
+
+def test_proposed_wiring_damped_run_base_excitation_matches_dop853(monkeypatch):
+    """The wiring proposed in docs/damping.md, done by patching: ζ into sample_matrices.
+
+    ``run_base_excitation``'s block propagator calls ``sample_matrices(w, period, k)``;
+    here it gets the ζ of each ω (Rayleigh on the chain's modes). Reference: the physical
+    relative-coordinate system ``M q̈ + (αM + βK) q̇ + K q = −M r z̈`` by DOP853.
+    """
+    import ringsuite.dynamics.base_excitation as be
+    from ringsuite.dynamics import propagator
+    from ringsuite.dynamics.damping import ModalDamping
+    from tests.synthetic_models import spring_chain
+
+    if "sample_matrices" not in vars(be):
+        pytest.skip("base_excitation was reorganised; the patch point moved")
+    Mf, Kf = spring_chain(6)
+    M, K = Mf[1:, 1:], Kf[1:, 1:]
+    r = be.influence_vector(Kf, [0])
+    alpha, beta = 3.0, 2e-5
+    basis = be.modal_basis(M, K, np.inf)
+    zeta = ModalDamping.rayleigh(alpha, beta).ratios_for(basis.frequencies_hz)
+
+    def damped_sample_matrices(w, period, k):
+        return propagator.sample_matrices(w, period, k, np.interp(w, basis.omega, zeta))
+
+    monkeypatch.setattr(be, "sample_matrices", damped_sample_matrices)
+    tip = np.zeros(6)
+    tip[-1] = 1.0
+    res = be.run_base_excitation(M, K, r, {"tip": tip}, SWEEP, duration=1.0, cutoff_hz=np.inf)
+    Cd = alpha * M + beta * K
+    mr = M @ r
+
+    def rhs(t, s):
+        q, qd = s[:6], s[6:]
+        return np.concatenate([qd, np.linalg.solve(M, -mr * SWEEP.acceleration(t)
+                                                   - Cd @ qd - K @ q)])
+
+    sol = solve_ivp(rhs, (0, res.t[-1]), np.zeros(12), method="DOP853", t_eval=res.t,
+                    rtol=1e-12, atol=1e-16)
+    for got, ref in ((res.displacement_relative["tip"], sol.y[5]),
+                     (res.velocity_relative["tip"], sol.y[11])):
+        assert np.abs(got - ref).max() <= 1e-8 * np.abs(ref).max()
