@@ -1,10 +1,17 @@
-"""``ringsuite analyse FILE``: wavelet response frequencies and H1 of a measured record."""
+"""``ringsuite analyse FILE``: wavelet response frequencies, H1 and modal identification.
+
+Modes (natural frequency, damping ratio, direction, coherence) come from
+:func:`ringsuite.analysis.modal_identification.identify_modes`: LSCF on H1 with a
+stability diagram when the record has an excitation column, the output-only LSCF on the
+responses' half-spectra otherwise (no scaling, forcing spectrum assumed smooth).
+"""
 
 from __future__ import annotations
 
 import json
 import sys
 
+from ringsuite.analysis.modal_identification import format_modes, identify_modes
 from ringsuite.analysis.records import read_record
 from ringsuite.analysis.response_frequencies import analyse_signals, format_table
 from ringsuite.errors import RingsuiteError
@@ -44,8 +51,15 @@ def add_parser(subparsers) -> None:
     p.add_argument("--n-cycles", type=float, default=12.0,
                    help="Morlet parameter; σ_f = f / n_cycles (default: 12)")
     p.add_argument("--nperseg", type=int, help="Welch segment length for H1 (default: n/4)")
+    p.add_argument("--max-order", type=int, default=40,
+                   help="highest model order of the modal identification's stability "
+                        "diagram (default: 40)")
+    p.add_argument("--no-modes", action="store_true",
+                   help="skip the modal identification")
     p.add_argument("--plot", metavar="PREFIX",
-                   help="write PREFIX_scalogram_<name>.png and PREFIX_h1.png")
+                   help="write PREFIX_scalogram_<name>.png, PREFIX_h1.png and, with the modal "
+                        "identification, PREFIX-stability.png and PREFIX-h1-fit.png "
+                        "(PREFIX-spectrum-fit.png for a response-only record)")
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
     p.set_defaults(func=run)
 
@@ -72,6 +86,12 @@ def run(args) -> int:
                           n_cycles=args.n_cycles, nperseg=args.nperseg)
     kind = rec.kinds[next(iter(sig))]
     unit = UNIT_NAMES[kind]
+    ident = None
+    if not args.no_modes:
+        print("identifying modes (LSCF, stability diagram to order "
+              f"{args.max_order})", file=sys.stderr)
+        ident = identify_modes(sig, rec.sample_rate, excitation=exc, band=tuple(args.band),
+                               max_order=args.max_order, nperseg=args.nperseg)
     plots = []
     if args.plot:
         from ringsuite.report.plot_time import plot_frf, plot_scalogram
@@ -84,6 +104,15 @@ def run(args) -> int:
         if res.frf:
             path = f"{args.plot}_h1.png"
             plot_frf(res.frf, path, band=res.band, peaks=res.frf_peaks)
+            plots.append(path)
+        if ident is not None:
+            from ringsuite.report.plot_modal import plot_fit, plot_stability
+
+            path = f"{args.plot}-stability.png"
+            plot_stability(ident, path)
+            plots.append(path)
+            path = f"{args.plot}-{'h1' if exc is not None else 'spectrum'}-fit.png"
+            plot_fit(ident, path)
             plots.append(path)
     if args.json:
         out = {
@@ -100,6 +129,13 @@ def run(args) -> int:
                          for name, peaks in res.frf_peaks.items()},
             "plots": plots,
         }
+        if ident is not None:
+            out["modes"] = [m.to_dict() for m in ident.modes]
+            out["modal_identification"] = {
+                "method": ident.method, "max_order": args.max_order,
+                "fit_band_hz": [float(ident.frequencies_hz[0]),
+                                float(ident.frequencies_hz[-1])],
+                "window_decay_per_s": ident.damping_shift_per_s}
         print(json.dumps(out))
         return 0
     print(f"Response frequencies of {args.file} (wavelet, {res.band[0]:g}–{res.band[1]:g} Hz, "
@@ -108,6 +144,11 @@ def run(args) -> int:
     for name, peaks in res.frf_peaks.items():
         listed = ", ".join(f"{p.frequency_hz:.2f} Hz (γ² {p.coherence:.2f})" for p in peaks)
         print(f"H1 peaks, {name}: {listed or 'none'}")
+    if ident is not None:
+        how = ("LSCF on H1 with transient term" if ident.method == "lscf-h1" else
+               "output-only LSCF on half-spectra: no scaling, forcing assumed smooth")
+        print(f"Modes ({how}; stability diagram to order {args.max_order}):")
+        print(format_modes(ident.modes) if ident.modes else "  none found")
     for path in plots:
         print(f"wrote {path}")
     return 0

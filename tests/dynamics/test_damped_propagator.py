@@ -6,7 +6,6 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 from scipy.linalg import expm
-from scipy.signal import lfilter
 
 from ringsuite.dynamics.base_excitation import propagate_modes
 from ringsuite.dynamics.damped_modes import propagate_damped_modes
@@ -22,6 +21,7 @@ from ringsuite.dynamics.propagator import (
 )
 from ringsuite.dynamics.rkn12_tableau import rkn12_tableau
 from ringsuite.errors import RingsuiteError
+from tests.synthetic_records import damped_duhamel
 
 SWEEP = paper_sweep()
 RATE = 8000.0
@@ -40,23 +40,6 @@ def undamped_reference(omega, h):
     basis = np.stack([np.ones(s), h * tab.c], axis=1)
     T = np.array([[1.0, h], [0.0, 1.0]])[None] - w2 * (F @ basis)
     return T, F
-
-
-def damped_duhamel(omega, zeta, g, t, order=16):
-    """η̈ + 2ζωη̇ + ω²η = g from rest, by the exact flow and Gauss–Legendre per interval.
-
-    ``z(t) = ∫ e^{μ(t−s)} g(s) ds`` with μ = −σ + iω_d obeys ``z_{n+1} = e^{μh} z_n + Σ_q
-    w_q e^{μ(h−s_q)} g(t_n + s_q)``; then η = Im z / ω_d and η̇ = Im(μ z) / ω_d.
-    """
-    sigma, wd = zeta * omega, omega * np.sqrt(1 - zeta**2)
-    mu = -sigma + 1j * wd
-    x, w = np.polynomial.legendre.leggauss(order)
-    h = t[1] - t[0]
-    s = 0.5 * h * (1 + x)
-    kern = 0.5 * h * w * np.exp(mu * (h - s))
-    G = g(t[:-1, None] + s[None, :])
-    z = np.concatenate([[0j], lfilter([1.0], [1.0, -np.exp(mu * h)], G @ kern)])
-    return z.imag / wd, (mu * z).imag / wd
 
 
 def test_zero_damping_reproduces_the_undamped_matrices_bit_for_bit():
