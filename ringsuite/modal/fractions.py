@@ -1,0 +1,118 @@
+"""Energy fractions every ring model reports: kinetic shares of the centroid line.
+
+Both the beam and the solid reduce a mode to its centroid line: at stations of arc
+length s, the centroid displacement u (radial), v (tangential), w (axial) and the
+section twist φ about the tangent (the beam from its fields moved from the shear centre
+to the centroid, the solid from area means over each section; see
+:mod:`ringsuite.beam.modes` and :mod:`ringsuite.solid.modes`). The kinetic energy of
+that reduction splits as
+
+    E_u = ∫ ρA u² ds,  E_v = ∫ ρA v² ds,  E_w = ∫ ρA w² ds,  E_φ = ∫ ρ I_C φ² ds,
+
+with I_C the polar second moment of the section about its centroid. The shares
+E_i / Σ E are the fractions of :data:`FRACTION_KEYS` (ρ is uniform and cancels), plus
+``in_plane`` = radial + tangential and ``out_of_plane`` = axial + twist.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ringsuite.errors import RingsuiteError
+
+#: The fractions of every mode, beam and solid alike: kinetic-energy shares of the
+#: centroid line, then the in-plane (radial + tangential) and out-of-plane
+#: (axial + twist) sums.
+FRACTION_KEYS: tuple[str, ...] = ("radial", "tangential", "axial", "twist", "in_plane",
+                                  "out_of_plane")
+
+
+@dataclass(frozen=True)
+class CentroidLine:
+    """Mode shapes reduced to the section centroid line, with their quadrature.
+
+    Attributes
+    ----------
+    s : ndarray, shape (n_st,)
+        Arc length of the stations [m].
+    u, v, w : ndarray, shape (k, n_st)
+        Radial, tangential and axial centroid displacement of each mode (mass-normalised
+        shapes) [kg^-1/2].
+    phi : ndarray, shape (k, n_st)
+        Twist of the section about the tangent [rad m^-1 kg^-1/2].
+    weights : ndarray, shape (n_st,)
+        Quadrature weights along the arc: ∫ f ds ≈ Σ weights · f(s) [m].
+    area : float
+        Section area A [m²].
+    polar_moment : float
+        Polar second moment of the section about its centroid, I_C [m⁴] (the twist's
+        rotary inertia per unit ρ and length).
+    """
+
+    s: np.ndarray
+    u: np.ndarray
+    v: np.ndarray
+    w: np.ndarray
+    phi: np.ndarray
+    weights: np.ndarray
+    area: float
+    polar_moment: float
+
+    def kinetic_parts(self) -> np.ndarray:
+        """Kinetic energy per unit ρ of each field, shape (k, 4): A∫u², A∫v², A∫w², I_C∫φ²."""
+        return kinetic_parts(self.u, self.v, self.w, self.phi, self.weights, self.area,
+                             self.polar_moment)
+
+    def fractions(self) -> np.ndarray:
+        """Kinetic shares of each mode, shape (k, 6), columns :data:`FRACTION_KEYS`."""
+        return kinetic_shares(self.kinetic_parts())
+
+
+def kinetic_parts(u: np.ndarray, v: np.ndarray, w: np.ndarray, phi: np.ndarray,
+                  weights: np.ndarray, area: float, polar_moment: float) -> np.ndarray:
+    """Kinetic energy per unit ρ of centroid-line fields, shape (k, 4).
+
+    Parameters
+    ----------
+    u, v, w, phi : ndarray, shape (k, n_st)
+        Radial, tangential, axial centroid displacement [kg^-1/2] and twist
+        [rad m^-1 kg^-1/2] at the stations (mass-normalised shapes).
+    weights : ndarray, shape (n_st,)
+        Arc quadrature weights [m].
+    area, polar_moment : float
+        Section area [m²] and centroidal polar moment I_C [m⁴].
+
+    Returns
+    -------
+    ndarray, shape (k, 4)
+        ``A ∫u² ds, A ∫v² ds, A ∫w² ds, I_C ∫φ² ds`` [m³/kg]. Times ρ they sum to
+        φᵀMφ = 1 when the reduction holds all of a mode's kinetic energy.
+    """
+    wts = np.asarray(weights, dtype=float)
+    fields = [np.atleast_2d(np.asarray(f, dtype=float)) for f in (u, v, w, phi)]
+    if any(f.shape != fields[0].shape or f.shape[-1] != wts.size for f in fields):
+        raise RingsuiteError("centroid-line fields must share one shape (k, stations) "
+                             "matching the quadrature weights")
+    if not (area > 0 and polar_moment > 0):
+        raise RingsuiteError(f"section area and polar moment must be positive, got "
+                             f"{area!r}, {polar_moment!r}")
+    fu, fv, fw, fp = fields
+    return np.stack([area * (fu**2) @ wts, area * (fv**2) @ wts, area * (fw**2) @ wts,
+                     polar_moment * (fp**2) @ wts], axis=1)
+
+
+def kinetic_shares(parts: np.ndarray) -> np.ndarray:
+    """Fractions (k, 6) of :data:`FRACTION_KEYS` from kinetic parts (k, 4).
+
+    The four shares sum to 1 in each row; ``in_plane`` and ``out_of_plane`` are the sums
+    radial + tangential and axial + twist.
+    """
+    parts = np.atleast_2d(np.asarray(parts, dtype=float))
+    total = parts.sum(axis=1)
+    if np.any(total <= 0):
+        raise RingsuiteError("a mode with no kinetic energy on the centroid line has no "
+                             "energy fractions")
+    sh = parts / total[:, None]
+    return np.column_stack([sh, sh[:, 0] + sh[:, 1], sh[:, 2] + sh[:, 3]])

@@ -1,0 +1,282 @@
+"""The one eigensolver: K φ = ω² M φ for the beam, the solid and the sweep.
+
+:func:`solve_eigenproblem` takes dense or sparse symmetric matrices and returns the
+lowest modes, either a number of them or every mode up to a cut-off frequency,
+mass-normalised (φᵀ M φ = 1), with the rigid-body modes the caller expects split off.
+
+**Dense or sparse** (:data:`DENSE_LIMIT`). Dense LAPACK (``scipy.linalg.eigh``) when
+the input is a dense array, when the problem has at most ``DENSE_LIMIT`` DOFs, or when
+every mode is wanted; otherwise sparse shift-invert Lanczos (ARPACK ``eigsh``).
+
+**Scaling.** The dense path solves the symmetrically scaled pencil
+(D K D, D M D) with D = diag(M)^-1/2 and maps the shapes back (φ = D φ̃). DOFs of
+different kinds (Hermite derivative DOFs scale as powers of the element length) would
+otherwise cost LAPACK several digits on the low modes. The sparse path factorises
+K − σM unscaled: its pivoting LU does not need the scaling.
+
+**Shift policy** (sparse path). σ = −ω_s², with ω_s² (``shift_scale``) the scale of
+the problem's lowest elastic ω². σ < 0 makes K − σM positive definite even for the
+singular K of a free-free structure (ω² ≥ 0 > σ), so one sparse LU factorisation
+serves and the eigenvalues nearest σ are the lowest ones, rigid-body modes first;
+|σ| at the scale of the lowest modes keeps them well separated in the shift-inverted
+spectrum. Ring models pass :func:`bending_shift_scale` of their ring, E I_min / (ρ A L⁴);
+a solve by cut-off defaults to the cut-off, ω_s = 2π f_cut. Ill-conditioned problems
+(stiff membrane DOFs next to soft bending ones) are sensitive to the shift in their
+last digits, so it is computed the same way every time.
+
+**Repeatability.** ARPACK starts from a fixed vector (``np.random.default_rng(0)``):
+its own random start makes repeated solves differ in the last digits.
+
+**Rigid-body modes.** How many a model has is the caller's knowledge (six free-free,
+none clamped). The ``rigid_modes`` lowest modes are the rigid ones; the solve checks
+that they are separated from the first elastic mode (:data:`RIGID_RATIO`) and raises a
+:class:`RingsuiteError` naming the problem otherwise. It does not second-guess the
+elastic modes: a very soft support gives genuine modes near 0 Hz (callers that need a
+clamped structure, like base excitation, check that themselves).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as la
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from ringsuite.errors import RingsuiteError
+
+#: Largest problem (DOFs) solved dense. Above it the sparse shift-invert solver is the
+#: faster one for the few lowest modes.
+DENSE_LIMIT = 400
+
+#: The expected rigid-body modes must lie below this fraction of the first elastic
+#: frequency (|f_rigid| < RIGID_RATIO · f_1).
+RIGID_RATIO = 0.05
+
+#: First number of modes tried by a sparse solve by cut-off (doubled until the cut-off
+#: is passed).
+CUTOFF_START = 32
+
+
+@dataclass(frozen=True)
+class Eigenpairs:
+    """Lowest modes of a pencil (K, M), elastic and rigid-body, lowest first.
+
+    Attributes
+    ----------
+    frequencies_hz : ndarray, shape (k,)
+        Elastic natural frequencies, ascending [Hz].
+    shapes : ndarray, shape (k, n)
+        Elastic mode shapes, one per row, mass-normalised (φᵀ M φ = 1) [DOF units · kg^-1/2].
+    rigid_frequencies_hz : ndarray, shape (r,)
+        Frequencies of the rigid-body modes, signed √ω² (round-off around 0) [Hz].
+    rigid_shapes : ndarray, shape (r, n)
+        Rigid-body mode shapes, mass-normalised.
+    cutoff_hz : float
+        Frequency up to which the elastic modes are complete [Hz]: the cut-off of a solve
+        by cut-off (``inf``: every mode), or the highest frequency of a solve by number.
+    method : str
+        ``"dense"`` (LAPACK) or ``"sparse"`` (shift-invert Lanczos).
+    """
+
+    frequencies_hz: np.ndarray
+    shapes: np.ndarray
+    rigid_frequencies_hz: np.ndarray
+    rigid_shapes: np.ndarray
+    cutoff_hz: float
+    method: str
+
+    @property
+    def omega(self) -> np.ndarray:
+        """Elastic circular frequencies ω = 2π f [rad/s]."""
+        return 2 * np.pi * self.frequencies_hz
+
+    @property
+    def n_dof(self) -> int:
+        """Size of the problem solved."""
+        return int(self.shapes.shape[1])
+
+    @property
+    def rigid_body_modes(self) -> int:
+        """Number of rigid-body modes split off."""
+        return int(self.rigid_frequencies_hz.size)
+
+
+def bending_shift_scale(E: float, rho: float, area: float, second_moment: float,
+                        length: float) -> float:
+    """Bending scale E I / (ρ A L⁴) of the lowest ω² of a slender structure [rad²/s²].
+
+    For a beam of length ``length`` [m], section ``area`` [m²], second moment
+    ``second_moment`` [m⁴] (the smaller one), Young's modulus ``E`` [Pa] and density
+    ``rho`` [kg/m³]: the shift scale of a ring model (its lowest bending modes have
+    ω² of this order times (βL)⁴ factors).
+    """
+    vals = (E, rho, area, second_moment, length)
+    if not all(isinstance(v, (int, float, np.floating)) and math.isfinite(v) and v > 0
+               for v in vals):
+        raise RingsuiteError(f"the bending shift scale needs positive, finite E, rho, area, "
+                             f"second moment and length; got {vals}")
+    return E * second_moment / (rho * area * length**4)
+
+
+def as_square_matrix(A, name: str):
+    """``A`` as a CSC sparse matrix or a float array, checked to be square."""
+    A = A.tocsc() if sp.issparse(A) else np.asarray(A, dtype=float)
+    if A.ndim != 2 or A.shape[0] != A.shape[1]:
+        raise RingsuiteError(f"{name} must be a square matrix, got shape {A.shape}")
+    return A
+
+
+def _check_pencil(K, M) -> None:
+    if M.shape != K.shape:
+        raise RingsuiteError(f"M and K differ in shape: {M.shape} vs {K.shape}")
+    for name, A in (("M", M), ("K", K)):
+        if sp.issparse(A):
+            asym, size = spla.norm(A - A.T, 1), spla.norm(A, 1)
+        else:
+            asym, size = np.linalg.norm(A - A.T, 1), np.linalg.norm(A, 1)
+        if asym > 1e-9 * size:
+            raise RingsuiteError(f"{name} is not symmetric (|{name} - {name}^T| / |{name}| = "
+                                 f"{asym / size:.2e})")
+
+
+def _dense(K, M, k: int | None, w2max: float | None) -> tuple[np.ndarray, np.ndarray]:
+    """Dense LAPACK solve of the diagonally scaled pencil: k lowest, or all ω² ≤ w2max."""
+    Kd = K.toarray() if sp.issparse(K) else K
+    Md = M.toarray() if sp.issparse(M) else M
+    dg = np.diag(Md)
+    if np.any(dg <= 0):
+        raise RingsuiteError("mass matrix is not positive definite (non-positive diagonal)")
+    d = 1.0 / np.sqrt(dg)
+    Ks = d[:, None] * Kd * d[None, :]
+    Ms = d[:, None] * Md * d[None, :]
+    try:
+        if k is not None:
+            lam, X = la.eigh(Ks, Ms, subset_by_index=[0, k - 1])
+        elif np.isinf(w2max):
+            lam, X = la.eigh(Ks, Ms)
+        else:
+            lam, X = la.eigh(Ks, Ms, subset_by_value=(-np.inf, w2max))
+    except np.linalg.LinAlgError as exc:
+        raise RingsuiteError(f"generalised eigen solve failed (is M positive definite?): "
+                             f"{exc}") from exc
+    return lam, d[:, None] * X
+
+
+def _sparse(K, M, k: int | None, w2max: float | None, sigma: float,
+            k_min: int) -> tuple[np.ndarray, np.ndarray]:
+    """Shift-invert Lanczos about σ: k lowest, or (growing k) all ω² ≤ w2max."""
+    n = K.shape[0]
+    Kc, Mc = K.tocsc(), M.tocsc()
+    lu = spla.splu((Kc - sigma * Mc).tocsc())
+    opinv = spla.LinearOperator(Kc.shape, matvec=lu.solve, dtype=float)
+    kk = min(k, n - 2) if k is not None else min(n - 2, k_min + CUTOFF_START)
+    while True:
+        v0 = np.random.default_rng(0).standard_normal(n)  # repeatable, unlike ARPACK's own
+        try:
+            lam, X = spla.eigsh(Kc, k=kk, M=Mc, sigma=sigma, which="LM", OPinv=opinv, v0=v0)
+        except spla.ArpackNoConvergence as exc:
+            raise RingsuiteError(f"the sparse eigen solver did not converge for {kk} modes on "
+                                 f"{n} DOF; ask for fewer modes") from exc
+        order = np.argsort(lam)
+        lam, X = lam[order], X[:, order]
+        if k is not None or lam[-1] > w2max or kk >= n - 2:
+            break
+        kk = min(n - 2, 2 * kk)
+    if k is None:
+        keep = lam <= w2max
+        lam, X = lam[keep], X[:, keep]
+    return lam, X
+
+
+def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | None = None,
+                       rigid_modes: int = 0,
+                       shift_scale: float | None = None) -> Eigenpairs:
+    """Lowest modes of K φ = ω² M φ (see the module docstring for the method).
+
+    Parameters
+    ----------
+    K, M : (n, n) array or sparse matrix
+        Symmetric stiffness [N/m per DOF] and positive-definite mass [kg per DOF].
+    n_modes : int, optional
+        Number of elastic modes wanted (beyond the rigid-body ones).
+    cutoff_hz : float, optional
+        Instead of ``n_modes``: every elastic mode up to this frequency [Hz]
+        (``inf``: all modes). Exactly one of ``n_modes`` and ``cutoff_hz`` is given.
+    rigid_modes : int
+        Rigid-body modes the structure has (6 free-free, 0 clamped).
+    shift_scale : float, optional
+        Scale ω_s² of the lowest elastic ω² [rad²/s²], which places the shift of the
+        sparse path, σ = −ω_s² (e.g. :func:`bending_shift_scale`). Needed for a sparse
+        solve by number of modes; defaults to (2π ``cutoff_hz``)² for a solve by cut-off.
+
+    Returns
+    -------
+    Eigenpairs
+
+    Raises
+    ------
+    RingsuiteError
+        For bad matrices (not square, not symmetric, M not positive definite), bad
+        requests, or rigid-body modes that do not come out as the caller expects.
+    """
+    K = as_square_matrix(K, "K")
+    M = as_square_matrix(M, "M")
+    _check_pencil(K, M)
+    n = K.shape[0]
+    r = int(rigid_modes)
+    if r < 0 or r >= n:
+        raise RingsuiteError(f"rigid_modes must be in 0..{n - 1}, got {rigid_modes}")
+    if (n_modes is None) == (cutoff_hz is None):
+        raise RingsuiteError("give either n_modes or cutoff_hz (exactly one)")
+    if n_modes is not None:
+        if not (isinstance(n_modes, (int, np.integer)) and n_modes >= 1):
+            raise RingsuiteError(f"number of modes must be a positive integer, got {n_modes!r}")
+        k = min(int(n_modes) + r, n)
+        w2max = None
+    else:
+        if not (isinstance(cutoff_hz, (int, float, np.floating)) and cutoff_hz > 0):
+            raise RingsuiteError(f"cutoff_hz must be positive, got {cutoff_hz!r}")
+        k = None
+        w2max = (2 * np.pi * cutoff_hz) ** 2
+    every_mode = k >= n - 1 if k is not None else np.isinf(w2max)
+    if not sp.issparse(K) or n <= DENSE_LIMIT or every_mode:
+        lam, X = _dense(K, M, k, w2max)
+        method = "dense"
+    else:
+        scale = shift_scale if shift_scale is not None else w2max
+        if scale is None:
+            raise RingsuiteError("a sparse solve by number of modes needs shift_scale (the "
+                                 "scale of the lowest elastic ω², rad²/s²) to place its shift")
+        if not (math.isfinite(scale) and scale > 0):
+            raise RingsuiteError(f"shift_scale must be positive and finite, got {scale!r}")
+        lam, X = _sparse(K, M, k, w2max, -scale, r)
+        method = "sparse"
+    freqs = np.sign(lam) * np.sqrt(np.abs(lam)) / (2.0 * np.pi)
+    _check_rigid(freqs, r)
+    shapes = X.T  # mode index first (a view: the arithmetic on it is that of X)
+    if cutoff_hz is not None:
+        complete = float(cutoff_hz)
+    else:  # by number: complete to the highest mode found (or beyond, with every mode)
+        complete = np.inf if k == n else float(freqs[-1]) if freqs.size > r else 0.0
+    return Eigenpairs(frequencies_hz=freqs[r:], shapes=shapes[r:],
+                      rigid_frequencies_hz=freqs[:r], rigid_shapes=shapes[:r],
+                      cutoff_hz=complete, method=method)
+
+
+def _check_rigid(freqs: np.ndarray, r: int) -> None:
+    """The one rigid-body rule: the ``r`` lowest modes lie near 0, below the first elastic."""
+    if freqs.size < r:
+        raise RingsuiteError(f"{r} rigid-body modes expected but only {freqs.size} modes lie "
+                             "below the cut-off")
+    if freqs.size == r:
+        return
+    first = freqs[r]
+    if r and np.max(np.abs(freqs[:r])) > RIGID_RATIO * first:
+        raise RingsuiteError(
+            f"rigid-body modes not separated: {r} expected, but the largest is at "
+            f"{np.max(np.abs(freqs[:r])):.3g} Hz against the first elastic mode at "
+            f"{first:.3g} Hz (a grid too coarse to represent rigid motion, or a broken "
+            "model; refine the grid)")

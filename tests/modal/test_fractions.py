@@ -1,0 +1,56 @@
+"""Kinetic shares of the centroid line: closed-form integrals and their invariants."""
+
+import numpy as np
+import pytest
+
+from ringsuite.errors import RingsuiteError
+from ringsuite.modal.fractions import FRACTION_KEYS, CentroidLine, kinetic_parts, kinetic_shares
+
+L, AREA, POLAR = 0.25, 3e-6, 4e-12
+
+
+def gauss_line(n_el=10, order=6):
+    x, w = np.polynomial.legendre.leggauss(order)
+    edges = np.linspace(0.0, L, n_el + 1)
+    a, h = edges[:-1, None], np.diff(edges)[:, None]
+    return (a + 0.5 * h * (x + 1)).ravel(), (0.5 * h * w).ravel()
+
+
+def test_kinetic_parts_are_the_field_integrals():
+    """u = sin(πs/L): A∫u² = A L/2; v = 1: A L; w = s/L: A L/3; φ = cos(2πs/L): I L/2."""
+    s, wts = gauss_line()
+    u, v, w, phi = (np.sin(np.pi * s / L), np.ones_like(s), s / L, np.cos(2 * np.pi * s / L))
+    parts = kinetic_parts(u[None], v[None], w[None], phi[None], wts, AREA, POLAR)
+    np.testing.assert_allclose(parts[0], [AREA * L / 2, AREA * L, AREA * L / 3, POLAR * L / 2],
+                               rtol=1e-10)
+
+
+def test_shares_sum_to_one_and_carry_the_plane_sums():
+    rng = np.random.default_rng(3)
+    parts = rng.uniform(0.0, 1.0, (5, 4))
+    fr = kinetic_shares(parts)
+    assert fr.shape == (5, len(FRACTION_KEYS))
+    np.testing.assert_allclose(fr[:, :4].sum(axis=1), 1.0, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(fr[:, 4], fr[:, 0] + fr[:, 1], rtol=0, atol=1e-15)
+    np.testing.assert_allclose(fr[:, 5], fr[:, 2] + fr[:, 3], rtol=0, atol=1e-15)
+    # shares do not depend on the amplitude of a mode
+    np.testing.assert_allclose(kinetic_shares(7.0 * parts), fr, rtol=1e-14)
+
+
+def test_a_pure_twist_mode_is_out_of_plane():
+    s, wts = gauss_line()
+    zero = np.zeros((1, s.size))
+    line = CentroidLine(s=s, u=zero, v=zero, w=zero, phi=np.ones((1, s.size)), weights=wts,
+                        area=AREA, polar_moment=POLAR)
+    np.testing.assert_allclose(line.fractions()[0], [0, 0, 0, 1, 0, 1], atol=1e-15)
+
+
+def test_bad_input():
+    s, wts = gauss_line()
+    f = np.ones((2, s.size))
+    with pytest.raises(RingsuiteError, match="one shape"):
+        kinetic_parts(f, f, f, f[:, :-1], wts, AREA, POLAR)
+    with pytest.raises(RingsuiteError, match="positive"):
+        kinetic_parts(f, f, f, f, wts, 0.0, POLAR)
+    with pytest.raises(RingsuiteError, match="no kinetic energy"):
+        kinetic_shares(np.zeros((1, 4)))

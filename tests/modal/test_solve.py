@@ -1,0 +1,189 @@
+"""The one eigensolver against closed forms: spring chains (fixed-free and free-free),
+dense and sparse, by number and by cut-off; the rigid-body rule; bad input."""
+
+import math
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+
+from ringsuite.errors import RingsuiteError
+from ringsuite.modal.solve import (
+    DENSE_LIMIT,
+    RIGID_RATIO,
+    bending_shift_scale,
+    solve_eigenproblem,
+)
+from tests.synthetic_models import diagonal_modal_system, spring_chain
+
+M_NODE, K_SPRING = 0.01, 2.0e4  # kg, N/m
+
+
+def chain(n, clamped):
+    """Spring chain of n+1 masses; clamped: node 0 removed (n DOFs, fixed-free)."""
+    M, K = spring_chain(n, M_NODE, K_SPRING)
+    if clamped:
+        M, K = M[1:, 1:], K[1:, 1:]
+    return M, K
+
+
+def fixed_free_hz(n, count):
+    """ω_j² = 4k/m sin²((2j−1)π / (2(2n+1))), j = 1.. (n masses, wall at one end)."""
+    j = np.arange(1, count + 1)
+    return np.sqrt(4 * K_SPRING / M_NODE) * np.sin((2 * j - 1) * np.pi / (2 * (2 * n + 1))) \
+        / (2 * np.pi)
+
+
+def free_free_hz(n_masses, count):
+    """ω_j² = 4k/m sin²(jπ / (2N)), j = 0.. (N masses, both ends free)."""
+    j = np.arange(count)
+    return np.sqrt(4 * K_SPRING / M_NODE) * np.sin(j * np.pi / (2 * n_masses)) / (2 * np.pi)
+
+
+@pytest.mark.parametrize("sparse", [False, True])
+def test_fixed_free_chain_by_number(sparse):
+    n = 2 * DENSE_LIMIT if sparse else 50  # sparse input above the limit: shift-invert
+    M, K = chain(n, clamped=True)
+    if sparse:
+        M, K = sp.csr_matrix(M), sp.csr_matrix(K)
+    ref = fixed_free_hz(n, 6)
+    res = solve_eigenproblem(K, M, n_modes=6, shift_scale=(2 * np.pi * ref[0]) ** 2)
+    assert res.method == ("sparse" if sparse else "dense")
+    np.testing.assert_allclose(res.frequencies_hz, ref, rtol=1e-9)
+    assert res.rigid_body_modes == 0 and res.shapes.shape == (6, n)
+    # mass-normalised and M-orthogonal, mode index first
+    Md = M.toarray() if sparse else M
+    np.testing.assert_allclose(res.shapes @ Md @ res.shapes.T, np.eye(6), atol=1e-10)
+    # K φ = ω² M φ
+    Kd = K.toarray() if sparse else K
+    resid = res.shapes @ Kd - (res.omega**2)[:, None] * (res.shapes @ Md)
+    assert np.abs(resid).max() < 1e-8 * np.abs(Kd).max()
+    assert res.cutoff_hz == res.frequencies_hz[-1]
+
+
+@pytest.mark.parametrize("sparse", [False, True])
+def test_fixed_free_chain_by_cutoff(sparse):
+    """Every mode below the cut-off and none above; the sparse solve has to grow its
+    number of modes past its first try to get there."""
+    n = 2 * DENSE_LIMIT
+    M, K = chain(n, clamped=True)
+    if sparse:
+        M, K = sp.csr_matrix(M), sp.csr_matrix(K)
+    all_hz = fixed_free_hz(n, n)
+    cutoff = 0.5 * (all_hz[79] + all_hz[80])  # 80 modes below it
+    res = solve_eigenproblem(K, M, cutoff_hz=cutoff)
+    assert res.method == ("sparse" if sparse else "dense")
+    assert res.frequencies_hz.size == 80 and res.cutoff_hz == cutoff
+    np.testing.assert_allclose(res.frequencies_hz, all_hz[:80], rtol=1e-9)
+
+
+def test_every_mode_is_a_dense_solve_even_for_sparse_input():
+    n = 2 * DENSE_LIMIT
+    M, K = chain(n, clamped=True)
+    res = solve_eigenproblem(sp.csr_matrix(K), sp.csr_matrix(M), cutoff_hz=np.inf)
+    assert res.method == "dense" and res.frequencies_hz.size == n
+    np.testing.assert_allclose(res.frequencies_hz, fixed_free_hz(n, n), rtol=1e-9)
+
+
+@pytest.mark.parametrize("sparse", [False, True])
+def test_free_free_chain_has_one_rigid_mode(sparse):
+    n_masses = 2 * DENSE_LIMIT + 1
+    M, K = chain(n_masses - 1, clamped=False)
+    if sparse:
+        M, K = sp.csr_matrix(M), sp.csr_matrix(K)
+    ref = free_free_hz(n_masses, 5)
+    res = solve_eigenproblem(K, M, n_modes=4, rigid_modes=1,
+                             shift_scale=(2 * np.pi * ref[1]) ** 2)
+    assert res.rigid_body_modes == 1
+    assert abs(res.rigid_frequencies_hz[0]) < 1e-3 * ref[1]  # round-off of ω² ≈ 0
+    # the rigid mode is the uniform translation, mass-normalised
+    total_mass = M_NODE * n_masses
+    np.testing.assert_allclose(np.abs(res.rigid_shapes[0]), 1 / math.sqrt(total_mass),
+                               rtol=1e-6)
+    np.testing.assert_allclose(res.frequencies_hz, ref[1:], rtol=1e-9)
+
+
+def test_rigid_rule_names_the_problem():
+    M, K = chain(30, clamped=False)  # one rigid mode
+    with pytest.raises(RingsuiteError, match="rigid-body modes not separated: 2 expected"):
+        solve_eigenproblem(K, M, n_modes=3, rigid_modes=2)
+    # the count is the caller's: unexpected, the rigid mode is the first one returned
+    res = solve_eigenproblem(K, M, n_modes=3)
+    assert abs(res.frequencies_hz[0]) < 1e-3 * free_free_hz(31, 2)[1]
+    np.testing.assert_allclose(res.frequencies_hz[1:], free_free_hz(31, 3)[1:], rtol=1e-9)
+    # a soft but genuine first mode is elastic: a mode below RIGID_RATIO x the next is
+    # rigid only if the caller expects it
+    low = diagonal_modal_system([0.5 * RIGID_RATIO * 100.0, 100.0, 200.0])
+    res = solve_eigenproblem(low[1], low[0], n_modes=3)
+    np.testing.assert_allclose(res.frequencies_hz, [2.5, 100.0, 200.0], rtol=1e-12)
+    res = solve_eigenproblem(low[1], low[0], n_modes=2, rigid_modes=1)
+    np.testing.assert_allclose(res.rigid_frequencies_hz, [2.5], rtol=1e-12)
+    with pytest.raises(RingsuiteError, match="only 0 modes"):
+        solve_eigenproblem(low[1], low[0], cutoff_hz=1.0, rigid_modes=1)
+
+
+def test_frequencies_do_not_depend_on_the_dof_units():
+    """A diagonal change of units (DOFs spanning 12 decades) leaves the frequencies and
+    the physical shapes unchanged: the scaling of the dense path takes it out."""
+    M, K = chain(40, clamped=True)
+    d = 10.0 ** np.linspace(-6, 6, 40)
+    Ms, Ks = d[:, None] * M * d[None, :], d[:, None] * K * d[None, :]
+    ref = solve_eigenproblem(K, M, n_modes=5)
+    got = solve_eigenproblem(Ks, Ms, n_modes=5)
+    np.testing.assert_allclose(got.frequencies_hz, ref.frequencies_hz, rtol=1e-12)
+    np.testing.assert_allclose(np.abs(got.shapes * d[None, :]), np.abs(ref.shapes),
+                               rtol=1e-8, atol=1e-12 * np.abs(ref.shapes).max())
+
+
+def test_sparse_solves_repeat_exactly():
+    M, K = (sp.csr_matrix(a) for a in chain(2 * DENSE_LIMIT, clamped=True))
+    a = solve_eigenproblem(K, M, n_modes=4, shift_scale=1e4)
+    b = solve_eigenproblem(K, M, n_modes=4, shift_scale=1e4)
+    np.testing.assert_array_equal(a.frequencies_hz, b.frequencies_hz)
+    np.testing.assert_array_equal(a.shapes, b.shapes)
+
+
+def test_modes_are_mass_normalised_for_a_non_unit_mass():
+    M, K = diagonal_modal_system([10.0, 20.0, 3000.0])
+    b = solve_eigenproblem(K * 2.0, M * 2.0, cutoff_hz=2000.0)
+    np.testing.assert_allclose(b.frequencies_hz, [10.0, 20.0], rtol=1e-12)
+    np.testing.assert_allclose(b.shapes @ (2 * M) @ b.shapes.T, np.eye(2), atol=1e-12)
+
+
+def test_bending_shift_scale_is_the_beam_formula():
+    # E I / (ρ A L⁴) for a steel strip 3 x 1 mm, 0.25 m long, bending about its weak axis
+    E, rho, b, h, L = 2.1e11, 7850.0, 3e-3, 1e-3, 0.25
+    got = bending_shift_scale(E, rho, b * h, b * h**3 / 12, L)
+    assert got == pytest.approx(E * h**2 / (12 * rho * L**4), rel=1e-14)
+    with pytest.raises(RingsuiteError, match="positive, finite"):
+        bending_shift_scale(E, rho, 0.0, 1e-12, L)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"K": np.ones((2, 3))}, "K must be a square matrix"),
+        ({"M": np.eye(3)}, "differ in shape"),
+        ({"K": np.triu(np.ones((4, 4))) + 4 * np.eye(4)}, "K is not symmetric"),
+        ({"M": -np.eye(4)}, "not positive definite"),
+        ({"n_modes": None}, "exactly one"),
+        ({"cutoff_hz": 100.0}, "exactly one"),
+        ({"n_modes": 0}, "positive integer"),
+        ({"n_modes": None, "cutoff_hz": -1.0}, "cutoff_hz must be positive"),
+        ({"rigid_modes": -1}, "rigid_modes"),
+    ],
+)
+def test_bad_input(kwargs, match):
+    M, K = chain(4, clamped=True)
+    args = {"K": K, "M": M, "n_modes": 2}
+    args.update(kwargs)
+    with pytest.raises(RingsuiteError, match=match):
+        solve_eigenproblem(args.pop("K"), args.pop("M"), **args)
+
+
+def test_a_sparse_solve_by_number_needs_its_shift_scale():
+    M, K = (sp.csr_matrix(a) for a in chain(2 * DENSE_LIMIT, clamped=True))
+    with pytest.raises(RingsuiteError, match="needs shift_scale"):
+        solve_eigenproblem(K, M, n_modes=3)
+    with pytest.raises(RingsuiteError, match="shift_scale must be positive"):
+        solve_eigenproblem(K, M, n_modes=3, shift_scale=-1.0)
