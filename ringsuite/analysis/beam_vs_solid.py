@@ -4,13 +4,14 @@ Both models see the same section polygon, centroid radius, gap, E, ρ and the
 same shear modulus: the beam is built with ``G = E/2(1+ν)`` (what 3D
 elasticity implies), not the paper's quoted 69.8 GPa, unless told otherwise.
 
-Pairing. The beam's fields u, w are those of the shear-centre line; the solid
-reduces each section to its centroid (:func:`ringsuite.solid.modes.centroid_line`).
-The beam shapes are moved to the centroid, u_C = u − z_α φ, w_C = w + y_α φ
-(docs/beam_models.md, "Inertia"), sampled at the solid's node stations, and
-both are stacked as (u, v, w, r_g φ) with r_g = √(I_p/A) the section's polar
-radius of gyration (so that the twist enters the MAC with its kinetic-energy
-weight). Each beam mode is paired with the solid mode of largest MAC.
+Pairing. Both models reduce their modes to the section centroid line
+(:class:`ringsuite.modal.fractions.CentroidLine`): the solid by area means over each
+section (:func:`ringsuite.solid.modes.centroid_line`), the beam by moving its
+shear-centre fields to the centroid (:func:`ringsuite.beam.modes.beam_centroid_line`),
+here sampled at the solid's node stations. Both are stacked as (u, v, w, r_g φ) with
+r_g = √(I_p/A) the section's polar radius of gyration (so that the twist enters the MAC
+with its kinetic-energy weight). Each beam mode is paired with the solid mode of largest
+MAC. The kinetic shares of both are their results' ``fractions``.
 """
 
 from __future__ import annotations
@@ -21,12 +22,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from ringsuite.beam.model import build_model
+from ringsuite.beam.modes import beam_centroid_line, solve_modes
 from ringsuite.errors import RingsuiteError
 from ringsuite.materials import Material
-from ringsuite.modal.eigen import mac, solve_modes
+from ringsuite.modal.fractions import CentroidLine
+from ringsuite.modal.mac import mac
+from ringsuite.modal.result import ModalResult
 from ringsuite.ring import BeamSection, Ring
 from ringsuite.section.shape import Section
-from ringsuite.solid.modes import SolidModalResult, solid_modes_for_section
+from ringsuite.solid.modes import solid_modes_for_section
 
 
 @dataclass(frozen=True)
@@ -49,12 +53,11 @@ class ModePairs:
         All beam-vs-solid MAC values.
     radius : float
         Centroid radius both models used [m].
-    solid : SolidModalResult
+    beam : ModalResult
+        The beam solution (its ``fractions``: kinetic shares of the centroid line, by the
+        same formula as the solid's, so the plane coupling of both can be compared).
+    solid : ModalResult
         The solid solution.
-    beam_shares : ndarray (k, 4)
-        Kinetic-energy shares radial, tangential, axial, twist of each beam mode on the
-        centroid line, by the solid's formula (∫ρA u², ..., ∫ρ I_p φ²), so the plane
-        coupling of both models can be compared with ``solid.fractions``.
     """
 
     beam_hz: np.ndarray
@@ -64,8 +67,8 @@ class ModePairs:
     mac: np.ndarray
     mac_matrix: np.ndarray
     radius: float
-    solid: SolidModalResult
-    beam_shares: np.ndarray
+    beam: ModalResult
+    solid: ModalResult
 
     @property
     def difference(self) -> np.ndarray:
@@ -109,52 +112,21 @@ def beam_ring(section: Section, radius: float, gap: float,
     return Ring(BeamSection.from_properties(props), beam_mat, radius, gap)
 
 
-def beam_on_stations(result, ring: Ring, s: np.ndarray) -> np.ndarray:
-    """Beam modes at arc ``s`` moved to the centroid line: (k, 4, ns) u, v, w, φ."""
-    q = result.sample(s)
-    sec = ring.section
-    out = q.copy()
-    out[:, 0] = q[:, 0] - sec.z_alpha * q[:, 3]
-    out[:, 2] = q[:, 2] + sec.y_alpha * q[:, 3]
-    return out
-
-
-def pair_modes(beam_shapes: np.ndarray, solid: SolidModalResult) -> tuple[np.ndarray, ...]:
+def pair_modes(beam_line: CentroidLine, solid_line: CentroidLine) -> tuple[np.ndarray, ...]:
     """MAC matrix and best solid match of each beam mode.
 
-    ``beam_shapes`` (k, 4, ns) at the solid's stations (centroid line).
+    ``beam_line`` sampled at the stations of ``solid_line`` (the centroid line of both).
     Returns (mac_matrix (k, n_solid), best index (k,), best MAC (k,)).
     """
-    rg = _gyration_radius(solid)
-    a = beam_shapes.copy()
-    a[:, 3] *= rg
-    b = np.stack([solid.u, solid.v, solid.w, rg * solid.phi], axis=1)
+    if beam_line.s.shape != solid_line.s.shape or not np.allclose(beam_line.s, solid_line.s):
+        raise RingsuiteError("pair the modes on the same stations (sample the beam at the "
+                             "solid's)")
+    rg = math.sqrt(solid_line.polar_moment / solid_line.area)
+    a = np.stack([beam_line.u, beam_line.v, beam_line.w, rg * beam_line.phi], axis=1)
+    b = np.stack([solid_line.u, solid_line.v, solid_line.w, rg * solid_line.phi], axis=1)
     m = mac(a, b)
     best = np.argmax(m, axis=1)
     return m, best, m[np.arange(len(best)), best]
-
-
-def _area_polar(solid: SolidModalResult) -> tuple[float, float]:
-    from ringsuite.solid.modes import centroid_line
-
-    *_, area, ip = centroid_line(solid.mesh, solid.mode_shapes[:1])
-    return area, ip
-
-
-def _gyration_radius(solid: SolidModalResult) -> float:
-    area, ip = _area_polar(solid)
-    return math.sqrt(ip / area)
-
-
-def kinetic_shares(shapes: np.ndarray, solid: SolidModalResult) -> np.ndarray:
-    """Kinetic shares (k, 4) of centroid-line shapes (k, 4, ns) at the solid's stations."""
-    from ringsuite.solid.modes import _station_weights
-
-    area, ip = _area_polar(solid)
-    wts = _station_weights(solid.mesh)
-    e = np.stack([area * (shapes[:, 0] ** 2) @ wts, area * (shapes[:, 1] ** 2) @ wts,
-                  area * (shapes[:, 2] ** 2) @ wts, ip * (shapes[:, 3] ** 2) @ wts], axis=1)
-    return e / e.sum(axis=1, keepdims=True)
 
 
 def compare_beam_solid(
@@ -200,12 +172,12 @@ def compare_beam_solid(
     beam = solve_modes(build_model(ring, bc, "curved", "hermite5", beam_n), n_beam)
     solid = solid_modes_for_section(section, radius, gap, bc=bc, material=mat,
                                     n_modes=n_solid or n_beam + 4, **solid_kwargs)
-    shapes = beam_on_stations(beam, ring, solid.s)
-    m, best, best_mac = pair_modes(shapes, solid)
+    sl = solid.centroid_line
+    on_solid = beam_centroid_line(beam.extras.model, beam.shapes, sl.s, sl.weights)
+    m, best, best_mac = pair_modes(on_solid, sl)
     return ModePairs(beam_hz=beam.frequencies_hz, beam_kinds=tuple(beam.kinds),
                      solid_index=best, solid_hz=solid.frequencies_hz[best], mac=best_mac,
-                     mac_matrix=m, radius=float(radius), solid=solid,
-                     beam_shares=kinetic_shares(shapes, solid))
+                     mac_matrix=m, radius=float(radius), beam=beam, solid=solid)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -9,8 +9,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ringsuite.beam.model import build_model
+from ringsuite.beam.modes import solve_modes
 from ringsuite.errors import RingsuiteError
-from ringsuite.modal.eigen import solve_modes
 from ringsuite.ring import Ring
 
 

@@ -98,33 +98,33 @@ def run(args: argparse.Namespace) -> int:
         clamp_arc=None if args.clamp_arc is None else args.clamp_arc * k,
         n_arc=args.n_arc, progress=progress,
     )
-    radius = res.mesh.radius
+    ex = res.extras
+    radius = ex.mesh.radius
     if args.vtu:
         from ringsuite.solid.export import write_vtu
 
-        write_vtu(args.vtu, res.mesh, res.mode_shapes, res.frequencies_hz)
+        write_vtu(args.vtu, ex.mesh, res.shapes, res.frequencies_hz)
         progress(f"wrote {args.vtu}")
     if args.stl:
         from ringsuite.solid.export import write_stl
 
-        write_stl(args.stl, res.mesh)
+        write_stl(args.stl, ex.mesh)
         progress(f"wrote {args.stl}")
     if args.json:
-        out = res.to_json()
-        out["radius_m"] = radius
-        out["section"] = section.name
-        out["gap_m"] = args.gap * k
+        out = res.to_dict()  # the keys of `ringsuite modes --json`
+        out["ring"] = {"radius_m": radius, "gap_m": args.gap * k,
+                       "length_m": radius * ex.mesh.arc_angle, "section": section.name}
         print(json.dumps(out))
         return 0
     print(f"3D solid ring, section {section.name or args.section}: "
           f"R = {radius * 1e3:.4g} mm (centroid), "
           f"gap = {args.gap * k * 1e3:.4g} mm, {args.bc}, "
-          f"{res.n_elements} {res.element_type}, {res.n_dof} DOF, "
-          f"{res.rigid_body_count} rigid-body modes")
+          f"{ex.n_elements} {ex.element_type}, {res.n_dof} DOF, "
+          f"{res.rigid_body_modes} rigid-body modes")
     print(f"{'mode':>4} {'f [Hz]':>12} {'kind':>13} {'radial':>7} {'tang.':>7} "
           f"{'axial':>7} {'twist':>7}")
     rows = zip(res.frequencies_hz, res.kinds, res.fractions, strict=True)
     for i, (f, kind, fr) in enumerate(rows):
-        print(f"{i + 1:>4} {f:>12.3f} {kind:>13} {fr['radial']:>7.3f} {fr['tangential']:>7.3f} "
-              f"{fr['axial']:>7.3f} {fr['twist']:>7.3f}")
+        print(f"{i + 1:>4} {f:>12.3f} {kind:>13} {fr[0]:>7.3f} {fr[1]:>7.3f} "
+              f"{fr[2]:>7.3f} {fr[3]:>7.3f}")
     return 0

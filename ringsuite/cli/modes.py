@@ -7,12 +7,12 @@ import json
 import sys
 
 from ringsuite.beam.model import build_model
+from ringsuite.beam.modes import solve_modes
 from ringsuite.cli.ring_options import (
     add_ring_options,
     clamp_springs_from_options,
     ring_from_options,
 )
-from ringsuite.modal.eigen import solve_modes
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -37,11 +37,9 @@ def run(args: argparse.Namespace) -> int:
         path = plot_mode_shapes(result, args.plot, count=min(args.modes, 6))
         print(f"wrote {path}", file=sys.stderr)
     if args.json:
-        payload = result.to_dict()
-        payload["model"] = {"bc": args.bc, "formulation": args.formulation,
-                            "discretisation": model.disc.name, "n": len(model.disc.nodes),
-                            "ndof": model.ndof, "radius": ring.radius, "gap": ring.gap,
-                            "length": ring.length}
+        payload = result.to_dict()  # the keys of `ringsuite fea --json`
+        payload["ring"] = {"radius_m": ring.radius, "gap_m": ring.gap,
+                           "length_m": ring.length, "section": getattr(args, "section", None)}
         print(json.dumps(payload, indent=2))
         return 0
     print(f"ring: R = {ring.radius * 1e3:.3f} mm (centroid), gap = {ring.gap * 1e3:.3f} mm, "
@@ -51,7 +49,7 @@ def run(args: argparse.Namespace) -> int:
     print(f"{'mode':>4}  {'f [Hz]':>10}  {'kind':<12}  {'in-plane':>8}  {'op-bend':>9}  "
           f"{'twist':>6}")
     for i, mode in enumerate(result.to_dict()["modes"], start=1):
-        fr = mode["fractions"]
+        fr = mode["extras"]["strain_energy"]
         print(f"{i:>4}  {mode['frequency_hz']:>10.3f}  {mode['kind']:<12}  "
               f"{100 * fr['in_plane']:>7.1f}%  {100 * fr['bending_out_of_plane']:>8.1f}%  "
               f"{100 * fr['twist']:>5.1f}%")

@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from ringsuite.modal.eigen import DENSE_LIMIT
+from ringsuite.modal.solve import DENSE_LIMIT
 from ringsuite.report.writer import Rendered, markdown_table, register_renderer
 
 
@@ -73,7 +73,7 @@ def beam_detail(store) -> str:
              "solver's ~1e-7 floor); observed order = log-log slope of that error versus "
              "the element length h over the errors in [1e-6, 1e-2]; n is grid points (fd) or "
              "elements (hermite); time = build + solve, best of 3. Above "
-             f"`ringsuite.modal.eigen.DENSE_LIMIT` = {DENSE_LIMIT} DOF the sparse shift-invert "
+             f"`ringsuite.modal.solve.DENSE_LIMIT` = {DENSE_LIMIT} DOF the sparse shift-invert "
              "Lanczos solver replaces dense LAPACK.", ""]
     by_disc: dict[str, list] = {}
     for c in cases:

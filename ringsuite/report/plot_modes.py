@@ -11,17 +11,19 @@ from pathlib import Path
 
 import numpy as np
 
-from ringsuite.modal.eigen import ModalResult
+from ringsuite.beam.modes import sample_shapes
+from ringsuite.modal.result import ModalResult
 
 
 def plot_mode_shapes(result: ModalResult, path: str | Path, count: int = 6,
                      title: str | None = None) -> Path:
-    """Write a PNG with the first ``count`` elastic modes of ``result``."""
-    ring = result.model.ring
+    """Write a PNG with the first ``count`` elastic modes of a beam model's ``result``."""
+    model = result.extras.model
+    ring = model.ring
     s = np.linspace(0.0, ring.length, 241)
-    fig = mode_shape_figure(s, result.sample(s), result.frequencies_hz, result.kinds,
+    fig = mode_shape_figure(s, sample_shapes(result, s), result.frequencies_hz, result.kinds,
                             ring.radius, ring.gap, count=count,
-                            title=title or f"{result.model.bc}, {result.model.formulation} "
+                            title=title or f"{model.bc}, {model.formulation} "
                             f"model, R = {ring.radius * 1e3:.2f} mm, "
                             f"gap = {ring.gap * 1e3:.2f} mm")
     out = Path(path)

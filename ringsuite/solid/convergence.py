@@ -154,8 +154,9 @@ def main(argv: list[str] | None = None) -> int:
         t0 = time.perf_counter()
         r = solid_modes(outer, [], args.radius, args.gap, mesh="fine")
         wall = time.perf_counter() - t0
-        print(f"fine mesh: {r.n_dof} DOF, {r.n_elements} {r.element_type}, wall {wall:.2f} s "
-              f"({', '.join(f'{k} {v:.2f}' for k, v in r.timings.items())}), "
+        ex = r.extras
+        print(f"fine mesh: {r.n_dof} DOF, {ex.n_elements} {ex.element_type}, wall {wall:.2f} s "
+              f"({', '.join(f'{k} {v:.2f}' for k, v in ex.timings.items())}), "
               f"peak RSS {_peak_rss_mb():.0f} MB")
         print("f [Hz]:", " ".join(f"{x:.3f}" for x in r.frequencies_hz))
         return 0

@@ -1,17 +1,14 @@
-"""Natural modes of the 3D solid ring: shift-invert Lanczos, rigid-body separation, classification.
+"""Natural modes of the 3D solid ring: the one eigensolver, centroid-line reduction, classification.
 
-Solve K φ = ω² M φ with ``scipy.sparse.linalg.eigsh`` in shift-invert mode
-around a *negative* shift σ = −(2π·10 Hz)²: K − σM is then positive definite
-even for the singular free-free K, so one sparse LU factorisation serves and
-the eigenvalues nearest σ are the lowest ones (rigid-body modes first).
-
-**Rigid-body modes.** Free-free, the six rigid motions have ω ≈ 0 up to
-round-off; they are the leading modes whose frequency is below
-``RIGID_RATIO`` times the first mode above them (see :func:`count_rigid`).
+K φ = ω² M φ is solved on the free DOFs by :func:`ringsuite.modal.solve.solve_eigenproblem`
+(sparse shift-invert Lanczos; the shift scale is the ring's bending scale
+E I_min / (ρ A L⁴), with A and I_min of the meshed section and L the centroid arc
+length, as for the beam). Free-free the structure has six rigid-body modes and
+clamped none; the solver checks that they come out so and splits them off.
 
 **Centroid-line samples and energy shares.** At each node station (angle θ,
 arc s = Rθ) the section's displacement field is reduced to the beam DOFs of
-the curved formulation (DESIGN.md): centroid displacement u (radial), v
+the curved formulation (docs/beam_models.md): centroid displacement u (radial), v
 (tangential), w (axial) as area means, and the twist φ as the
 least-squares rotation of the section in its plane,
 
@@ -20,14 +17,14 @@ least-squares rotation of the section in its plane,
 with (η, ζ) the radial/axial offsets from the centroid. The sign makes the
 rigid rotation about the X axis read w = R sin θ, φ = −sin θ, which the
 curved strain measures κ_op = w'' − φ/R and τ = φ' + w'/R annihilate.
-The kinetic-energy shares of a mode are those of this beam reduction,
+The kinetic-energy shares of a mode are those of this beam reduction
+(:mod:`ringsuite.modal.fractions`, Simpson's rule on the quadratic stations),
 
     E_u = ∫ ρA u² ds,  E_v = ∫ ρA v² ds,  E_w = ∫ ρA w² ds,  E_φ = ∫ ρ I_p φ² ds,
 
-normalised to sum 1 (Simpson's rule on the quadratic stations). A mode is
-"in-plane" when E_u + E_v > E_w + E_φ, else "out-of-plane". The share of
-the full 3D kinetic energy the beam reduction misses (section deformation,
-warping) is reported as ``residual_fraction``.
+normalised to sum 1. A mode is "in-plane" when E_u + E_v > E_w + E_φ, else
+"out-of-plane". The share of the full 3D kinetic energy the beam reduction misses
+(section deformation, warping) is reported as ``residual_fraction`` in the extras.
 """
 
 from __future__ import annotations
@@ -39,11 +36,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.sparse as sp
-import scipy.sparse.linalg as sla
 
 from ringsuite.errors import RingsuiteError
 from ringsuite.materials import Material
-from ringsuite.modal.eigen import mac  # noqa: F401  (re-exported: pairs solid and beam modes)
+from ringsuite.modal.fractions import CentroidLine
+from ringsuite.modal.result import ModalResult
+from ringsuite.modal.solve import bending_shift_scale, solve_eigenproblem
 from ringsuite.section.shape import Section
 from ringsuite.solid.elements import section_cell
 from ringsuite.solid.mesh import (
@@ -55,104 +53,39 @@ from ringsuite.solid.mesh import (
 )
 from ringsuite.solid.model import assemble
 
-#: A leading mode is rigid if its frequency is below this fraction of the next one's.
-RIGID_RATIO = 1e-2
-
-#: Shift of the shift-invert Lanczos iteration: σ = −(2π · SHIFT_HZ)² [rad²/s²].
-SHIFT_HZ = 10.0
-
 
 @dataclass(frozen=True)
-class SolidModalResult:
-    """Elastic modes of the 3D solid ring, lowest first.
+class SolidExtras:
+    """What only the solid reports about its modes.
 
     Attributes
     ----------
-    frequencies_hz : ndarray (k,)
-        Natural frequencies of the elastic modes [Hz].
-    rigid_body_count : int
-        Leading near-zero modes separated off (6 free-free, 0 clamped).
-    rigid_frequencies_hz : ndarray
-        Their computed frequencies [Hz] (round-off; signed sqrt of ω²).
-    mode_shapes : ndarray (k, n_nodes, 3)
-        Mass-normalised displacement (global X, Y, Z) at the mesh nodes [kg^-1/2].
-    fractions : list of dict
-        Per mode kinetic-energy shares ``radial``, ``tangential``, ``axial``,
-        ``twist`` (sum 1) of the beam reduction.
-    residual_fraction : ndarray (k,)
-        Share of the 3D kinetic energy not captured by the beam reduction.
-    kinds : list of str
-        ``"in-plane"`` or ``"out-of-plane"`` per mode.
-    s : ndarray (n_stations,)
-        Arc coordinate of the centroid-line samples [m].
-    u, v, w : ndarray (k, n_stations)
-        Centroid displacement radial / tangential / axial [kg^-1/2].
-    phi : ndarray (k, n_stations)
-        Section twist about the tangent [rad kg^-1/2] (sign as in DESIGN.md).
-    n_dof : int
-        Free DOFs of the solved problem.
+    mesh : SolidMesh
+        The mesh the modes live on (``mesh.radius`` is the centroid radius used).
+    residual_fraction : ndarray, shape (k,)
+        Share of each mode's 3D kinetic energy the centroid-line reduction misses [-].
     element_type : str
         ``"wedge18"`` or ``"hex27"``.
     n_elements : int
         Solid elements in the mesh.
-    bc : str
-        ``"free-free"`` or ``"clamped-free"``.
     timings : dict
         Wall time [s] of ``mesh``, ``assemble``, ``solve``, ``post``.
-    mesh : SolidMesh
-        The mesh the modes live on.
     """
 
-    frequencies_hz: np.ndarray
-    rigid_body_count: int
-    rigid_frequencies_hz: np.ndarray
-    mode_shapes: np.ndarray
-    fractions: list
+    mesh: SolidMesh
     residual_fraction: np.ndarray
-    kinds: list
-    s: np.ndarray
-    u: np.ndarray
-    v: np.ndarray
-    w: np.ndarray
-    phi: np.ndarray
-    n_dof: int
     element_type: str
     n_elements: int
-    bc: str
     timings: dict = field(default_factory=dict)
-    mesh: SolidMesh | None = None
 
-    def to_json(self) -> dict:
-        """The ``modes`` JSON schema shared with ``ringsuite modes`` (SI units)."""
-        return {
-            "modes": [
-                {
-                    "frequency_hz": float(f),
-                    "kind": k,
-                    "fractions": {a: float(b) for a, b in fr.items()},
-                }
-                for f, k, fr in zip(self.frequencies_hz, self.kinds, self.fractions, strict=True)
-            ],
-            "rigid_body_modes": int(self.rigid_body_count),
-            "n_dof": int(self.n_dof),
-            "element_type": self.element_type,
-            "n_elements": int(self.n_elements),
-            "bc": self.bc,
-            "timings_s": {k: float(v) for k, v in self.timings.items()},
-        }
+    def to_dict(self) -> dict:
+        """Element type, element count and wall times [s]."""
+        return {"element_type": self.element_type, "n_elements": int(self.n_elements),
+                "timings_s": {k: float(v) for k, v in self.timings.items()}}
 
-
-def count_rigid(freqs: np.ndarray, max_rigid: int = 6) -> int:
-    """Number of leading rigid-body modes in ascending ``freqs`` [Hz].
-
-    The largest k ≤ ``max_rigid`` such that every |f_i|, i < k, is below
-    ``RIGID_RATIO`` · f_k (the first elastic frequency).
-    """
-    f = np.abs(np.asarray(freqs, dtype=float))
-    for k in range(min(max_rigid, len(f) - 1), 0, -1):
-        if np.all(f[:k] < RIGID_RATIO * f[k]):
-            return k
-    return 0
+    def mode_dict(self, i: int) -> dict:
+        """The residual kinetic fraction of mode ``i``."""
+        return {"residual_fraction": float(self.residual_fraction[i])}
 
 
 def _station_weights(mesh: SolidMesh) -> np.ndarray:
@@ -181,7 +114,7 @@ def _section_quadrature(mesh: SolidMesh) -> tuple[sp.csr_matrix, np.ndarray, np.
     return P, wq, P @ pts
 
 
-def centroid_line(mesh: SolidMesh, shapes: np.ndarray) -> tuple[np.ndarray, ...]:
+def centroid_line(mesh: SolidMesh, shapes: np.ndarray) -> CentroidLine:
     """Beam reduction of displacement fields at every node station.
 
     Parameters
@@ -192,9 +125,10 @@ def centroid_line(mesh: SolidMesh, shapes: np.ndarray) -> tuple[np.ndarray, ...]
 
     Returns
     -------
-    s, u, v, w, phi, area, ip
-        Arc coordinate (n_st,); radial, tangential, axial centroid displacement
-        and twist (k, n_st); section area A and polar moment I_p about the centroid.
+    CentroidLine
+        Arc coordinate s (n_st,); radial, tangential, axial centroid displacement u, v, w
+        and twist φ (k, n_st); Simpson weights along the arc; the section area A and polar
+        moment I_p about the centroid, by the section mesh's quadrature.
     """
     P, wq, eta_zeta = _section_quadrature(mesh)
     n_st, m = len(mesh.theta), len(mesh.section_points)
@@ -215,7 +149,22 @@ def centroid_line(mesh: SolidMesh, shapes: np.ndarray) -> tuple[np.ndarray, ...]
     v = np.einsum("ksq,q->ks", qt, wq) / area
     w = np.einsum("ksq,q->ks", qz, wq) / area
     phi = np.einsum("ksq,q->ks", zeta[None, None, :] * qr - eta[None, None, :] * qz, wq) / ip
-    return mesh.theta * mesh.radius, u, v, w, phi, area, ip
+    return CentroidLine(s=mesh.theta * mesh.radius, u=u, v=v, w=w, phi=phi,
+                        weights=_station_weights(mesh), area=area, polar_moment=ip)
+
+
+def shift_scale(mesh: SolidMesh, material: Material) -> float:
+    """The ring's bending scale E I_min / (ρ A L⁴) [rad²/s²], the eigensolver's shift scale.
+
+    A and the smaller second moment about the centroid from the section mesh's
+    quadrature; L the arc length of the centroid circle.
+    """
+    _, wq, eta_zeta = _section_quadrature(mesh)
+    area = float(wq.sum())
+    off = eta_zeta - (wq @ eta_zeta) / area
+    i_min = float(min(wq @ off[:, 0] ** 2, wq @ off[:, 1] ** 2))
+    return bending_shift_scale(material.E, material.rho, area, i_min,
+                               mesh.radius * mesh.arc_angle)
 
 
 def _preset(mesh: str | None, size: float | None, outer: np.ndarray) -> tuple[float, int | None]:
@@ -249,7 +198,7 @@ def solid_modes(
     n_arc: int | None = None,
     cell: str = "auto",
     progress=None,
-) -> SolidModalResult:
+) -> ModalResult:
     """Lowest elastic modes of the 3D solid incomplete ring.
 
     Parameters
@@ -286,7 +235,8 @@ def solid_modes(
 
     Returns
     -------
-    SolidModalResult
+    ModalResult
+        ``model = "solid"``; ``extras`` is a :class:`SolidExtras`.
     """
     if bc not in ("free-free", "clamped-free"):
         raise RingsuiteError(f"bc must be 'free-free' or 'clamped-free', got {bc!r}")
@@ -326,77 +276,38 @@ def solid_modes(
         raise RingsuiteError("clamp_arc only applies to bc='clamped-free'")
     free = np.flatnonzero(~np.repeat(fixed, 3))
     Kf, Mf = K[free][:, free].tocsc(), M[free][:, free].tocsc()
-    n_rigid_max = 6 if bc == "free-free" else 0
-    k = n_modes + n_rigid_max
+    n_rigid = 6 if bc == "free-free" else 0
+    k = n_modes + n_rigid
     if k >= len(free) - 1:
         raise RingsuiteError(f"{n_modes} modes requested but the mesh has only {len(free)} DOF")
 
     t0 = time.perf_counter()
     _progress(progress, f"solving for {k} modes (shift-invert Lanczos, {len(free)} DOF) ...")
-    sigma = -((2 * math.pi * SHIFT_HZ) ** 2)
-    lu = sla.splu((Kf - sigma * Mf).tocsc(), permc_spec="MMD_AT_PLUS_A")
-    opinv = sla.LinearOperator(Kf.shape, matvec=lu.solve, dtype=float)
-    try:
-        # a fixed start vector: ARPACK's random one makes repeated solves differ at 1e-7
-        v0 = np.random.default_rng(0).standard_normal(Kf.shape[0])
-        lam, vec = sla.eigsh(Kf, k=k, M=Mf, sigma=sigma, which="LM", OPinv=opinv, v0=v0)
-    except sla.ArpackNoConvergence as exc:
-        raise RingsuiteError(
-            f"the eigen solver did not converge for {k} modes on {len(free)} DOF; "
-            "try fewer modes or a different mesh"
-        ) from exc
-    order = np.argsort(lam)
-    lam, vec = lam[order], vec[:, order]
+    eig = solve_eigenproblem(Kf, Mf, n_modes=n_modes, rigid_modes=n_rigid,
+                             shift_scale=shift_scale(m, material))
     timings["solve"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
-    f_all = np.sign(lam) * np.sqrt(np.abs(lam)) / (2 * math.pi)
-    n_rigid = count_rigid(f_all, n_rigid_max) if n_rigid_max else 0
-    shapes = np.zeros((k, m.n_dof))
-    shapes[:, free] = vec.T
-    elastic = shapes[n_rigid : n_rigid + n_modes].reshape(-1, m.n_nodes, 3)
-    s, u, v, w, phi, area, ip = centroid_line(m, elastic)
-    wts = _station_weights(m)
-    rho = material.rho
-    e_parts = np.stack(
-        [
-            rho * area * (u**2) @ wts,
-            rho * area * (v**2) @ wts,
-            rho * area * (w**2) @ wts,
-            rho * ip * (phi**2) @ wts,
-        ],
-        axis=1,
-    )
-    total_beam = e_parts.sum(axis=1)
+    shapes = np.zeros((eig.frequencies_hz.size, m.n_dof))
+    shapes[:, free] = eig.shapes
+    elastic = shapes.reshape(-1, m.n_nodes, 3)
+    line = centroid_line(m, elastic)
+    parts = line.kinetic_parts()
+    fractions = line.fractions()
     # mass-normalised shapes: full kinetic "energy" φᵀMφ = 1
-    flat = elastic.reshape(len(elastic), -1)
-    full = np.einsum("ki,ki->k", flat, (M @ flat.T).T)
-    shares = e_parts / total_beam[:, None]
-    names = ("radial", "tangential", "axial", "twist")
-    fractions = [dict(zip(names, map(float, row), strict=True)) for row in shares]
-    kinds = ["in-plane" if r[0] + r[1] > r[2] + r[3] else "out-of-plane" for r in shares]
+    full = np.einsum("ki,ki->k", shapes, (M @ shapes.T).T)
+    kinds = tuple("in-plane" if r[0] + r[1] > r[2] + r[3] else "out-of-plane"
+                  for r in fractions)
     timings["post"] = time.perf_counter() - t0
     _progress(progress, "done")
-    return SolidModalResult(
-        frequencies_hz=f_all[n_rigid : n_rigid + n_modes].copy(),
-        rigid_body_count=n_rigid,
-        rigid_frequencies_hz=f_all[:n_rigid].copy(),
-        mode_shapes=elastic,
-        fractions=fractions,
-        residual_fraction=1.0 - total_beam / full,
-        kinds=kinds,
-        s=s,
-        u=u,
-        v=v,
-        w=w,
-        phi=phi,
-        n_dof=len(free),
-        element_type=m.element_type,
-        n_elements=len(m.elements),
-        bc=bc,
-        timings=timings,
-        mesh=m,
-    )
+    extras = SolidExtras(mesh=m, residual_fraction=1.0 - material.rho * parts.sum(axis=1) / full,
+                         element_type=m.element_type, n_elements=len(m.elements),
+                         timings=timings)
+    return ModalResult(model="solid", bc=bc, frequencies_hz=eig.frequencies_hz.copy(),
+                       shapes=elastic, kinds=kinds, kind_rule="kinetic energy",
+                       fractions=fractions, centroid_line=line,
+                       rigid_frequencies_hz=eig.rigid_frequencies_hz.copy(), n_dof=len(free),
+                       cutoff_hz=eig.cutoff_hz, extras=extras)
 
 
 def solid_modes_for_section(
@@ -405,7 +316,7 @@ def solid_modes_for_section(
     gap: float,
     radius_is: str = "centroid",
     **kwargs,
-) -> SolidModalResult:
+) -> ModalResult:
     """:func:`solid_modes` of a :class:`ringsuite.section.Section`.
 
     Parameters
@@ -426,8 +337,8 @@ def solid_modes_for_section(
 
     Returns
     -------
-    SolidModalResult
-        Its ``mesh.radius`` is the centroid radius used.
+    ModalResult
+        Its ``extras.mesh.radius`` is the centroid radius used.
     """
     if not isinstance(section, Section):
         raise RingsuiteError(f"expected a Section, got {type(section).__name__}")

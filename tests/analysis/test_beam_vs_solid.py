@@ -54,9 +54,8 @@ def test_internal_bevel_ring_beam_vs_solid(bc):
     idx = pairs.first_of_each_plane(3)
     beam_minor, solid_minor = [], []
     for i in idx:
-        fr = pairs.solid.fractions[pairs.solid_index[i]]
-        solid_ip = fr["radial"] + fr["tangential"]
-        beam_ip = pairs.beam_shares[i, 0] + pairs.beam_shares[i, 1]
+        solid_ip = pairs.solid.fraction("in_plane")[pairs.solid_index[i]]
+        beam_ip = pairs.beam.fraction("in_plane")[i]
         ip_mode = pairs.beam_kinds[i] == "in-plane"
         beam_minor.append(1 - beam_ip if ip_mode else beam_ip)
         solid_minor.append(1 - solid_ip if ip_mode else solid_ip)
@@ -125,16 +124,15 @@ def test_clamp_warping_restraint_explains_clamped_out_of_plane_gap():
     and its two linear moments (a penalty on ∫u_θ dA, ∫u_θ y dA, ∫u_θ z dA) lowers the
     out-of-plane clamped-free modes by 0.04-0.34 % and leaves the in-plane ones alone; the
     beam-solid gap of the first three out-of-plane modes falls from 0.2-0.36 % to < 0.1 %."""
-    import math
 
     import scipy.sparse as sp
-    import scipy.sparse.linalg as sla
 
     from ringsuite.beam.model import build_model
-    from ringsuite.modal.eigen import solve_modes
+    from ringsuite.beam.modes import solve_modes
+    from ringsuite.modal.solve import solve_eigenproblem
     from ringsuite.solid.mesh import rectangle, sweep_mesh
     from ringsuite.solid.model import assemble
-    from ringsuite.solid.modes import _section_quadrature
+    from ringsuite.solid.modes import _section_quadrature, shift_scale
 
     b, h = 3.244e-3, 1.067e-3
     R = R_OUTER - b / 2
@@ -145,11 +143,8 @@ def test_clamp_warping_restraint_explains_clamped_out_of_plane_gap():
     def freqs(K, fixed):
         free = np.setdiff1d(np.arange(K.shape[0]), fixed)
         Kf, Mf = K[free][:, free].tocsc(), M[free][:, free].tocsc()
-        sigma = -((2 * math.pi * 10) ** 2)
-        lu = sla.splu((Kf - sigma * Mf).tocsc())
-        op = sla.LinearOperator(Kf.shape, matvec=lu.solve, dtype=float)
-        lam = sla.eigsh(Kf, k=6, M=Mf, sigma=sigma, OPinv=op, return_eigenvectors=False)
-        return np.sort(np.sqrt(lam)) / (2 * math.pi)
+        return solve_eigenproblem(Kf, Mf, n_modes=6,
+                                  shift_scale=shift_scale(mesh, Material())).frequencies_hz
 
     full = freqs(K, np.concatenate([3 * face, 3 * face + 1, 3 * face + 2]))
     P, wq, ez = _section_quadrature(mesh)

@@ -8,12 +8,18 @@ from scipy.optimize import brentq
 
 from ringsuite import Material, RingsuiteError
 from ringsuite.beam.model import build_model
+from ringsuite.beam.modes import sample_shapes, solve_modes
 from ringsuite.beam.strain_operators import strain_measures
-from ringsuite.modal.eigen import mac, solve_modes
+from ringsuite.modal.mac import mac
 from ringsuite.ring import BeamSection, Ring, centroid_radius_from_outer
 
 B_RAD, H_AX = 3.244e-3, 1.067e-3  # the paper's equivalent rectangle
 MAT = Material()
+
+
+def _se(result, key):
+    """A strain-energy fraction column of a beam result."""
+    return result.extras.strain_energy_fraction(key)
 
 
 def rect_section(b=B_RAD, h=H_AX, alpha=0.0, **kw):
@@ -254,7 +260,7 @@ def test_observed_convergence_order(disc, ns, expected):
 # ---------------------------------------------------------------- coupling
 def test_symmetric_rectangle_planes_exactly_uncoupled():
     res = solve_modes(build_model(Ring(rect_section(), MAT, R0, 10e-3), "free-free"), 8)
-    ip = res.fraction("extension") + res.fraction("bending_in_plane")
+    ip = _se(res, "extension") + _se(res, "bending_in_plane")
     assert np.all((ip < 1e-10) | (ip > 1 - 1e-10))
 
 
@@ -270,7 +276,7 @@ def test_rotated_rectangle_bends_about_principal_axes():
     assert eb_frequencies("free-free", I22, ring.length, sec, 1)[0] == pytest.approx(
         res.frequencies_hz[2], rel=1e-5)
     # the lowest mode deflects along the rotated thin direction (-sin a, cos a) in (y, z)
-    shape = res.sample(np.array([ring.length]))[0, :, 0]
+    shape = sample_shapes(res, np.array([ring.length]))[0, :, 0]
     assert shape[0] / shape[2] == pytest.approx(-math.tan(alpha), rel=1e-6)
 
 
@@ -285,7 +291,7 @@ def test_product_of_inertia_repels_in_and_out_of_plane_modes():
 
     base, coupled = freqs(0.0), freqs(0.15)
     assert coupled.frequencies_hz[0] < base.frequencies_hz[0]
-    mixed = coupled.fraction("bending_in_plane")[0]
+    mixed = _se(coupled, "bending_in_plane")[0]
     assert 1e-4 < mixed < 0.5
 
 
@@ -299,11 +305,11 @@ def test_shear_centre_offset_couples_bending_and_twist():
     for bc in ("free-free", "clamped-free"):
         a = solve_modes(build_model(straight0, bc, "curved"), 30)
         b = solve_modes(build_model(straight1, bc, "curved"), 30)
-        tw_a = a.frequencies_hz[a.fraction("twist") > 0.5][0]
-        tw_b = b.frequencies_hz[b.fraction("twist") > 0.5][0]
+        tw_a = a.frequencies_hz[_se(a, "twist") > 0.5][0]
+        tw_b = b.frequencies_hz[_se(b, "twist") > 0.5][0]
         assert b.frequencies_hz[0] < a.frequencies_hz[0]
         assert tw_b > tw_a
-        assert b.fraction("twist")[0] > 1e-6 > a.fraction("twist")[0]
+        assert _se(b, "twist")[0] > 1e-6 > _se(a, "twist")[0]
     ring0 = Ring(rect_section(), MAT, R0, 10e-3)
     ring1 = Ring(rect_section(y_alpha=4e-4), MAT, R0, 10e-3)
     ring_neg = Ring(rect_section(y_alpha=-4e-4), MAT, R0, 10e-3)
@@ -360,7 +366,7 @@ def test_mac_pairs_fd_and_hermite_modes():
     a = solve_modes(build_model(ring, "clamped-free", "curved", "fd", 301), 6)
     b = solve_modes(build_model(ring, "clamped-free", "curved", "hermite5", 16), 6)
     scale = np.array([1, 1, 1, R0])[None, :, None]
-    M = mac(a.sample(s) * scale, b.sample(s) * scale)
+    M = mac(sample_shapes(a, s) * scale, sample_shapes(b, s) * scale)
     assert np.all(np.diag(M) > 0.999)
     np.testing.assert_array_equal(M.argmax(axis=1), np.arange(6))  # pairs mode i with mode i
 

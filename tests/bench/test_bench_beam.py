@@ -10,7 +10,7 @@ import pytest
 
 from ringsuite.beam.convergence import convergence_table, format_table
 from ringsuite.beam.model import DEFAULT_SIZE, build_model
-from ringsuite.modal.eigen import solve_modes
+from ringsuite.beam.modes import solve_modes
 from ringsuite.ring import BeamSection, Ring
 
 pytestmark = pytest.mark.bench

@@ -37,10 +37,10 @@ def test_bench_paper_ring_fine_preset(benchmark):
     rss_kb = int(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                                 check=True).stdout.strip())
     benchmark.extra_info.update({
-        "n_dof": res.n_dof, "timings": res.timings, "peak_rss_mb": rss_kb / 1024,
+        "n_dof": res.n_dof, "timings": res.extras.timings, "peak_rss_mb": rss_kb / 1024,
         "max_rel_error": float(np.abs(err).max()), "frequencies_hz": res.frequencies_hz.tolist(),
     })
-    assert res.rigid_body_count == 6
+    assert res.rigid_body_modes == 6
     assert np.all(np.abs(err) < 1e-3), err
     assert rss_kb / 1024 < 2048
 

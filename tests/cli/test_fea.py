@@ -19,9 +19,10 @@ def test_json_output_free_free(capsys):
     out = json.loads(cap.out)
     assert out["rigid_body_modes"] == 6
     assert len(out["modes"]) == 3
-    assert out["n_dof"] > 0 and out["radius_m"] == pytest.approx(0.0445)
+    assert out["n_dof"] > 0 and out["ring"]["radius_m"] == pytest.approx(0.0445)
     m = out["modes"][0]
-    assert set(m["fractions"]) == {"radial", "tangential", "axial", "twist"}
+    assert set(m["fractions"]) == {"radial", "tangential", "axial", "twist", "in_plane",
+                                   "out_of_plane"}
     assert m["kind"] in ("in-plane", "out-of-plane")
     assert "assembling" in cap.err and "solving" in cap.err
 
@@ -31,7 +32,7 @@ def test_outer_radius_raises_frequencies(capsys):
     centroid = json.loads(capsys.readouterr().out)
     main([*RECT, "--json", "--outer-radius"])
     outer = json.loads(capsys.readouterr().out)
-    assert outer["radius_m"] == pytest.approx(0.0445 - 3.244e-3 / 2)
+    assert outer["ring"]["radius_m"] == pytest.approx(0.0445 - 3.244e-3 / 2)
     assert outer["modes"][0]["frequency_hz"] > centroid["modes"][0]["frequency_hz"]
 
 
@@ -105,14 +106,14 @@ def test_shipped_dxf_and_svg_drawings(name, capsys):
     with resources.as_file(path) as real:
         by_file = _fea_json(capsys, "--section", str(real), "--n-arc", "20")
     by_name = _fea_json(capsys, "--section", name, "--n-arc", "20")
-    assert by_file["section"] == by_name["section"] == name
+    assert by_file["ring"]["section"] == by_name["ring"]["section"] == name
     f_file = [m["frequency_hz"] for m in by_file["modes"]]
     f_name = [m["frequency_hz"] for m in by_name["modes"]]
     assert f_file == pytest.approx(f_name, rel=1e-7)
     sec = library_section(name)
     props = section_properties(sec, rtol=1e-3)
     r_c = 44.5e-3 - (sec.outer[:, 0].max() - props.centroid[0])
-    assert by_file["radius_m"] == pytest.approx(r_c, rel=1e-12)
+    assert by_file["ring"]["radius_m"] == pytest.approx(r_c, rel=1e-12)
     assert by_file["rigid_body_modes"] == 6 and by_file["n_dof"] > 0
     assert by_file["modes"][0]["kind"] == "out-of-plane"
 
@@ -127,3 +128,29 @@ def test_section_units_override(tmp_path, capsys):
     b = _fea_json(capsys, "--rect", "3.244", "1.067")
     assert [m["frequency_hz"] for m in a["modes"]] == pytest.approx(
         [m["frequency_hz"] for m in b["modes"]], rel=1e-7)
+
+
+def test_modes_and_fea_print_the_same_keys(capsys):
+    """`ringsuite modes --json` (beam) and `ringsuite fea --json` (solid) share one schema:
+    the same top-level keys, mode keys and fraction keys; model extras under "extras"."""
+    ring = ["--radius", "44.5mm", "--gap", "10mm"]
+    assert main(["modes", "--section", "paper_rectangle", *ring, "--modes", "3",
+                 "--json"]) == 0
+    beam = json.loads(capsys.readouterr().out)
+    assert main(["fea", "--section", "paper_rectangle", "--units", "mm", "--radius", "44.5",
+                 "--gap", "10", "--mesh", "coarse", "--modes", "3", "--json"]) == 0
+    solid = json.loads(capsys.readouterr().out)
+    assert (beam["model"], solid["model"]) == ("beam", "solid")
+    assert set(beam) == set(solid)
+    assert set(beam["ring"]) == set(solid["ring"])
+    assert len(beam["modes"]) == len(solid["modes"]) == 3
+    for mb, ms in zip(beam["modes"], solid["modes"], strict=True):
+        assert set(mb) == set(ms) == {"frequency_hz", "kind", "fractions", "extras"}
+        assert list(mb["fractions"]) == list(ms["fractions"])
+    assert set(beam["modes"][0]["extras"]) == {"strain_energy"}
+    assert set(solid["modes"][0]["extras"]) == {"residual_fraction"}
+    assert "element_type" in solid["extras"] and "discretisation" in beam["extras"]
+    # the same ring, the same physics: the first mode agrees to the solid's coarse mesh
+    assert beam["modes"][0]["kind"] == solid["modes"][0]["kind"]
+    assert beam["modes"][0]["frequency_hz"] == pytest.approx(
+        solid["modes"][0]["frequency_hz"], rel=0.02)

@@ -33,11 +33,18 @@ def test_json_schema_and_rigid_modes(props, capsys):
     assert len(out["modes"]) == 5
     f = [m["frequency_hz"] for m in out["modes"]]
     assert f == sorted(f) and f[0] > 1.0
+    assert out["model"] == "beam" and out["kind_rule"] == "strain energy"
+    assert out["n_dof"] > 0 and out["ring"]["radius_m"] == pytest.approx(0.0445)
     for m in out["modes"]:
         assert m["kind"] in ("in-plane", "out-of-plane")
-        assert sum(m["fractions"][k] for k in ("extension", "bending_in_plane",
-                                               "bending_out_of_plane", "twist", "clamp")) \
+        assert sum(m["fractions"][k] for k in ("radial", "tangential", "axial", "twist")) \
             == pytest.approx(1.0)
+        strain = m["extras"]["strain_energy"]
+        assert sum(strain[k] for k in ("extension", "bending_in_plane",
+                                       "bending_out_of_plane", "twist", "clamp")) \
+            == pytest.approx(1.0)
+        # the kind follows the strain energy (see kind_rule)
+        assert (m["kind"] == "in-plane") == (strain["in_plane"] >= strain["out_of_plane"])
 
 
 def test_units_on_lengths_are_honoured(props, capsys):
@@ -105,7 +112,7 @@ def test_modes_from_a_section_drawing_and_a_library_name(capsys):
     """--section takes a drawing or a shipped name; --radius-is outer uses its extent."""
 
     from ringsuite.beam.model import build_model
-    from ringsuite.modal.eigen import solve_modes
+    from ringsuite.beam.modes import solve_modes
     from ringsuite.ring import BeamSection, Ring
     from ringsuite.section import library_section, section_properties
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from ringsuite.beam.model import build_model
-from ringsuite.modal.eigen import solve_modes
+from ringsuite.beam.modes import solve_modes
 from ringsuite.report.writer import render_study
 from ringsuite.ring import BeamSection, Ring
 from ringsuite.section import library_section, section_properties

@@ -7,14 +7,10 @@ import pytest
 
 from ringsuite.errors import RingsuiteError
 from ringsuite.materials import Material
+from ringsuite.modal.fractions import FRACTION_KEYS
+from ringsuite.modal.mac import mac
 from ringsuite.solid.mesh import rectangle, sweep_mesh
-from ringsuite.solid.modes import (
-    centroid_line,
-    count_rigid,
-    mac,
-    solid_modes,
-    solid_modes_for_section,
-)
+from ringsuite.solid.modes import centroid_line, solid_modes, solid_modes_for_section
 
 MAT = Material()
 B, H, R_PAPER = 3.244e-3, 1.067e-3, 44.5e-3
@@ -42,26 +38,43 @@ def paper_ring():
 
 def test_six_rigid_body_modes_free_free(paper_ring):
     res = paper_ring
-    assert res.rigid_body_count == 6
+    assert res.rigid_body_modes == 6
     assert np.all(np.abs(res.rigid_frequencies_hz) < 1e-3 * res.frequencies_hz[0])
     assert res.frequencies_hz[0] > 50.0
     assert np.all(np.diff(res.frequencies_hz) >= 0)
-    assert len(res.frequencies_hz) == 8 and res.mode_shapes.shape[0] == 8
+    assert len(res.frequencies_hz) == 8 and res.shapes.shape == (8, res.extras.mesh.n_nodes, 3)
 
 
-def test_fractions_and_json(paper_ring):
+def test_shapes_are_mass_normalised_and_orthogonal(paper_ring):
+    """Φᵀ M Φ = I over the whole mesh, by an independent assembly of M."""
+    from ringsuite.solid.model import assemble
+
     res = paper_ring
-    for fr, kind in zip(res.fractions, res.kinds, strict=True):
-        assert sum(fr.values()) == pytest.approx(1.0)
-        ip = fr["radial"] + fr["tangential"]
-        assert (kind == "in-plane") == (ip > 0.5)
+    _, M = assemble(res.extras.mesh, MAT)
+    X = res.shapes.reshape(res.n_modes, -1)
+    np.testing.assert_allclose(X @ (M @ X.T), np.eye(res.n_modes), atol=1e-9)
+
+
+def test_fractions_and_dict(paper_ring):
+    res = paper_ring
+    fr = res.fractions
+    np.testing.assert_allclose(fr[:, :4].sum(axis=1), 1.0, rtol=0, atol=1e-12)
+    ip = res.fraction("in_plane")
+    np.testing.assert_allclose(ip, fr[:, 0] + fr[:, 1], rtol=0, atol=1e-15)
+    np.testing.assert_allclose(res.fraction("out_of_plane"), 1 - ip, rtol=0, atol=1e-12)
+    for kind, x in zip(res.kinds, ip, strict=True):
+        assert (kind == "in-plane") == (x > 0.5)
         # a doubly symmetric section: the planes decouple exactly
-        assert min(ip, 1 - ip) < 1e-6
+        assert min(x, 1 - x) < 1e-6
     # the beam reduction captures nearly all kinetic energy of these low modes
-    assert np.all(np.abs(res.residual_fraction) < 0.01)
-    js = res.to_json()
+    assert np.all(np.abs(res.extras.residual_fraction) < 0.01)
+    js = res.to_dict()
+    assert js["model"] == "solid" and js["kind_rule"] == "kinetic energy"
     assert js["rigid_body_modes"] == 6 and js["n_dof"] == res.n_dof
-    assert {"frequency_hz", "kind", "fractions"} <= set(js["modes"][0])
+    assert set(js["modes"][0]) == {"frequency_hz", "kind", "fractions", "extras"}
+    assert tuple(js["modes"][0]["fractions"]) == FRACTION_KEYS
+    assert set(js["modes"][0]["extras"]) == {"residual_fraction"}
+    assert js["extras"]["element_type"] == res.extras.element_type
 
 
 @pytest.mark.parametrize(("bc", "betas"), [("free-free", BETA_FF), ("clamped-free", BETA_CF)])
@@ -74,7 +87,7 @@ def test_slender_beam_against_euler_bernoulli(bc, betas):
     for i, beta in enumerate(betas):
         assert in_plane[i] == pytest.approx(_eb(beta, izz), rel=0.01)
         assert out_plane[i] == pytest.approx(_eb(beta, iyy), rel=0.01)
-    assert res.rigid_body_count == (6 if bc == "free-free" else 0)
+    assert res.rigid_body_modes == (6 if bc == "free-free" else 0)
 
 
 def test_free_free_beam_mode_shape_mac():
@@ -82,13 +95,17 @@ def test_free_free_beam_mode_shape_mac():
     res = solid_modes(rectangle(BR, HA), [], radius, 2 * math.pi * radius - L, n_modes=2,
                       size=HA, n_arc=40)
     beta = BETA_FF[0] / L
-    x = res.s
+    line = res.centroid_line
+    x = line.s
     sig = (math.cosh(BETA_FF[0]) - math.cos(BETA_FF[0])) / (
         math.sinh(BETA_FF[0]) - math.sin(BETA_FF[0]))
     shape = np.cosh(beta * x) + np.cos(beta * x) - sig * (np.sinh(beta * x) + np.sin(beta * x))
-    first = int(np.argmax([fr["axial"] for fr in res.fractions]))
-    assert mac(res.w[first], shape)[0, 0] > 0.999
-    assert res.fractions[first]["axial"] > 0.99
+    first = int(np.argmax(res.fraction("axial")))
+    other = 1 - first
+    assert mac(line.w[first], shape)[0, 0] > 0.999
+    # the other mode is the first in-plane one: the same shape, radially
+    assert mac(line.u[other], shape)[0, 0] > 0.999
+    assert res.fraction("axial")[first] > 0.99
 
 
 def _hoppe(radius, n, br, ha):
@@ -106,7 +123,7 @@ def test_closed_thin_ring_against_hoppe():
     """gap = 0: the periodic closed ring, whose n = 2, 3 modes are double (sin/cos nθ)."""
     br, ha, radius = 1e-3, 1.5e-3, 40e-3
     res = solid_modes(rectangle(br, ha), [], radius, 0.0, n_modes=8, size=br / 2, n_arc=72)
-    assert res.rigid_body_count == 6
+    assert res.rigid_body_modes == 6
     f = res.frequencies_hz
     np.testing.assert_allclose(f[0::2], f[1::2], rtol=1e-6)  # degenerate pairs
     ip, op = _by_kind(res, "in-plane"), _by_kind(res, "out-of-plane")
@@ -139,7 +156,7 @@ def test_clamp_block_stiffens():
     block = solid_modes(rectangle(B, H), [], R_PAPER, 10e-3, clamp_arc=10e-3, **kw)
     np.testing.assert_allclose(zero.frequencies_hz, face.frequencies_hz, rtol=1e-7)
     assert np.all(block.frequencies_hz > face.frequencies_hz)
-    assert face.rigid_body_count == 0
+    assert face.rigid_body_modes == 0
     assert block.n_dof < face.n_dof
 
 
@@ -150,22 +167,21 @@ def test_centroid_line_sign_convention():
     tx = np.zeros_like(m.nodes)
     tx[:, 0] = 1.0
     rot = np.cross(np.array([1.0, 0.0, 0.0]), m.nodes)
-    s, u, v, w, phi, area, ip = centroid_line(m, np.stack([tx, rot]))
-    th = s / R_PAPER
-    np.testing.assert_allclose(u[0], np.cos(th), atol=1e-12)
-    np.testing.assert_allclose(v[0], -np.sin(th), atol=1e-12)
-    np.testing.assert_allclose(w[1], R_PAPER * np.sin(th), atol=1e-12)
-    np.testing.assert_allclose(phi[1], -np.sin(th), atol=1e-9)
-    assert area == pytest.approx(B * H, rel=1e-12)
-    assert ip == pytest.approx(B * H * (B**2 + H**2) / 12, rel=1e-12)
-
-
-def test_count_rigid_and_mac():
-    assert count_rigid(np.array([1e-3, -2e-3, 1e-3, 0, 0, 2e-3, 80.0, 160.0])) == 6
-    assert count_rigid(np.array([25.0, 42.0, 70.0, 96.0, 120.0, 250.0, 280.0, 490.0])) == 0
-    a = np.random.default_rng(2).normal(size=(3, 10))
-    np.testing.assert_allclose(np.diag(mac(a, -2 * a)), 1.0)
-    assert np.all(mac(a, a) <= 1 + 1e-12)
+    line = centroid_line(m, np.stack([tx, rot]))
+    th = line.s / R_PAPER
+    np.testing.assert_allclose(line.u[0], np.cos(th), atol=1e-12)
+    np.testing.assert_allclose(line.v[0], -np.sin(th), atol=1e-12)
+    np.testing.assert_allclose(line.w[1], R_PAPER * np.sin(th), atol=1e-12)
+    np.testing.assert_allclose(line.phi[1], -np.sin(th), atol=1e-9)
+    assert line.area == pytest.approx(B * H, rel=1e-12)
+    assert line.polar_moment == pytest.approx(B * H * (B**2 + H**2) / 12, rel=1e-12)
+    # Simpson weights integrate the arc: its length exactly, R cos θ within Simpson's
+    # error bound (b - a) h^4 max|f''''| / 180 (h: half an element, in θ)
+    arc = R_PAPER * m.arc_angle
+    assert line.weights.sum() == pytest.approx(arc, rel=1e-12)
+    h = m.arc_angle / m.n_arc / 2
+    assert line.weights @ np.cos(th) == pytest.approx(R_PAPER * math.sin(m.arc_angle),
+                                                      abs=arc * h**4 / 180)
 
 
 @pytest.mark.parametrize(
@@ -193,7 +209,7 @@ def test_triangulated_and_structured_sections_agree():
     kw = {"n_modes": 4, "size": H / 2, "n_arc": 24}
     quad = solid_modes(rectangle(B, H), [], R_PAPER, 10e-3, cell="quad", **kw)
     tri = solid_modes(rectangle(B, H), [], R_PAPER, 10e-3, cell="tri", **kw)
-    assert quad.element_type == "hex27" and tri.element_type == "wedge18"
+    assert quad.extras.element_type == "hex27" and tri.extras.element_type == "wedge18"
     assert quad.kinds == tri.kinds
     ip = np.array(quad.kinds) == "in-plane"
     # in-plane bending hardly feels the section mesh; out-of-plane (twist) does
@@ -206,10 +222,10 @@ def test_asymmetric_section_couples_the_planes():
     bevel = np.array([[-1.622, -0.5335], [1.622, -0.5335], [1.622, 0.5335], [-0.8, 0.5335],
                       [-1.622, 0.0]]) * 1e-3
     res = solid_modes(bevel, [], R_PAPER, 10e-3, n_modes=6, mesh="coarse")
-    ip = np.array([fr["radial"] + fr["tangential"] for fr in res.fractions])
-    assert np.allclose([sum(fr.values()) for fr in res.fractions], 1.0, rtol=0, atol=1e-12)
+    ip = res.fraction("in_plane")
+    assert np.allclose(res.fractions[:, :4].sum(axis=1), 1.0, rtol=0, atol=1e-12)
     assert np.max(np.minimum(ip, 1 - ip)) > 5e-3
-    assert res.kinds[:2] == ["out-of-plane", "in-plane"]
+    assert res.kinds[:2] == ("out-of-plane", "in-plane")
 
 
 def test_solid_modes_for_section_matches_the_array_api():
@@ -222,7 +238,7 @@ def test_solid_modes_for_section_matches_the_array_api():
     ref = solid_modes(rectangle(B, H), [], R_PAPER - B / 2, 10e-3, **kw)
     a = solid_modes_for_section(sec, R_PAPER, 10e-3, radius_is="outer", **kw)
     b = solid_modes_for_section(sec, R_PAPER - B / 2, 10e-3, **kw)
-    assert a.mesh.radius == pytest.approx(R_PAPER - B / 2, rel=1e-12)
+    assert a.extras.mesh.radius == pytest.approx(R_PAPER - B / 2, rel=1e-12)
     np.testing.assert_allclose(a.frequencies_hz, ref.frequencies_hz, rtol=1e-7)
     np.testing.assert_allclose(b.frequencies_hz, ref.frequencies_hz, rtol=1e-7)
     with pytest.raises(RingsuiteError, match="radius_is"):

@@ -17,9 +17,9 @@ from scipy.optimize import minimize_scalar
 from ringsuite.beam.convergence import convergence_table
 from ringsuite.beam.discretisation import DISCRETISATIONS
 from ringsuite.beam.model import BOUNDARY_CONDITIONS, build_model
+from ringsuite.beam.modes import STRAIN_ENERGY_KEYS, sample_shapes, solve_modes
 from ringsuite.beam.strain_operators import FORMULATIONS
 from ringsuite.materials import PAPER_MATERIAL, Material
-from ringsuite.modal.eigen import FRACTION_KEYS, solve_modes
 from ringsuite.ring import BeamSection, Ring, centroid_radius_from_outer
 from ringsuite.section.geometry import outer_to_centroid
 from ringsuite.section.library import library_version
@@ -96,20 +96,20 @@ def ring_of(params: dict, gap: float | None = None) -> Ring:
 def _modes_result(result, ring: Ring, extra: dict | None = None) -> CaseResult:
     f = result.frequencies_hz
     s = np.linspace(0.0, ring.length, N_SAMPLES)
-    fr = result.fractions
+    fr = result.extras.strain_energy
     ip = fr[:, 0] + fr[:, 1]
     table = Table.from_columns([
         ("mode", np.arange(1, f.size + 1), "1"), ("frequency", f, "Hz"),
         ("kind", list(result.kinds), ""), ("in_plane", ip, "1"),
-        ("twist", fr[:, FRACTION_KEYS.index("twist")], "1")])
-    attrs = {"ndof": (int(result.model.ndof), "1"),
+        ("twist", fr[:, STRAIN_ENERGY_KEYS.index("twist")], "1")])
+    attrs = {"ndof": (int(result.n_dof), "1"),
              "rigid_body_modes": (int(result.rigid_body_modes), "1"),
              "R_centroid": (float(ring.radius), "m"), "length": (float(ring.length), "m"),
              "gap_used": (float(ring.gap), "m")}
     attrs.update(extra or {})
     return CaseResult(attrs=attrs,
                       arrays={"frequencies": (f, "Hz"), "fractions": (fr, "1"),
-                              "s": (s, "m"), "shapes": (result.sample(s), "m")},
+                              "s": (s, "m"), "shapes": (sample_shapes(result, s), "m")},
                       tables={"modes": table})
 
 

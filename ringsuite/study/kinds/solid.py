@@ -18,6 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from ringsuite.materials import PAPER_MATERIAL, Material
+from ringsuite.modal.fractions import FRACTION_KEYS
 from ringsuite.report.writer import Rendered, markdown_table, register_renderer
 from ringsuite.section.library import library_version
 from ringsuite.section.shape import Section
@@ -71,20 +72,21 @@ def run_solid_modes(params: dict) -> CaseResult:
         section_of(params), params["R"], params["gap"], radius_is=params["radius_is"],
         bc=params["bc"], n_modes=params["n_modes"], mesh=params["mesh"], material=mat,
         clamp_arc=params.get("clamp_arc"))
-    fr = np.array([[d[k] for k in FRACTION_NAMES] for d in res.fractions])
+    fr = res.fractions[:, [FRACTION_KEYS.index(k) for k in FRACTION_NAMES]]
     f = res.frequencies_hz
+    ex, line = res.extras, res.centroid_line
     table = Table.from_columns([
         ("mode", np.arange(1, f.size + 1), "1"), ("frequency", f, "Hz"),
         ("kind", list(res.kinds), ""),
         *((name, fr[:, i], "1") for i, name in enumerate(FRACTION_NAMES)),
         ("in_plane", fr[:, 0] + fr[:, 1], "1")])
-    attrs = {"n_dof": (int(res.n_dof), "1"), "R_centroid": (float(res.mesh.radius), "m"),
-             "rigid_body_modes": (int(res.rigid_body_count), "1"),
-             "element_type": (res.element_type, ""), "kinds": (list(res.kinds), "")}
-    attrs.update({f"time_{k}": (float(v), "s") for k, v in res.timings.items()})
-    arrays = {"frequencies": (f, "Hz"), "fractions": (fr, "1"), "s": (res.s, "m"),
-              "u": (res.u, "kg^-1/2"), "v": (res.v, "kg^-1/2"), "w": (res.w, "kg^-1/2"),
-              "phi": (res.phi, "rad kg^-1/2")}
+    attrs = {"n_dof": (int(res.n_dof), "1"), "R_centroid": (float(ex.mesh.radius), "m"),
+             "rigid_body_modes": (int(res.rigid_body_modes), "1"),
+             "element_type": (ex.element_type, ""), "kinds": (list(res.kinds), "")}
+    attrs.update({f"time_{k}": (float(v), "s") for k, v in ex.timings.items()})
+    arrays = {"frequencies": (f, "Hz"), "fractions": (fr, "1"), "s": (line.s, "m"),
+              "u": (line.u, "kg^-1/2"), "v": (line.v, "kg^-1/2"), "w": (line.w, "kg^-1/2"),
+              "phi": (line.phi, "rad kg^-1/2")}
     return CaseResult(attrs=attrs, arrays=arrays, tables={"modes": table})
 
 

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from ringsuite.beam.model import build_model
-from ringsuite.modal.eigen import solve_modes
+from ringsuite.beam.modes import solve_modes
 from ringsuite.study.kinds.beam import ring_of, run_beam_identify, run_beam_modes
 from ringsuite.study.registry import ParamError, load_builtin_kinds
 

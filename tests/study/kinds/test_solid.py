@@ -3,8 +3,9 @@
 import numpy as np
 import pytest
 
+from ringsuite.modal.mac import mac
 from ringsuite.solid.mesh import rectangle
-from ringsuite.solid.modes import mac, solid_modes
+from ringsuite.solid.modes import solid_modes
 from ringsuite.study.registry import ParamError, load_builtin_kinds
 from ringsuite.study.runner import run_study
 from ringsuite.study.store import open_study
@@ -53,18 +54,19 @@ def test_rectangle_case_matches_the_library_call(store):
     assert res.attrs["R_centroid"].value == pytest.approx(0.0445 - B / 2)
     assert res.attrs["n_dof"].value == direct.n_dof
     assert res.attrs["rigid_body_modes"].value == 6
-    assert list(res.attrs["kinds"].value) == direct.kinds
+    assert tuple(res.attrs["kinds"].value) == direct.kinds
     assert res.arrays["frequencies"].unit == "Hz" and res.arrays["s"].unit == "m"
     fr = res.arrays["fractions"].value
     np.testing.assert_allclose(fr.sum(axis=1), 1.0, rtol=1e-12)
     u = res.arrays["u"].value
     assert u.shape == (3, res.arrays["s"].value.size)
     shapes = np.stack([res.arrays[k].value for k in ("u", "v", "w", "phi")], axis=1)
-    ref = np.stack([direct.u, direct.v, direct.w, direct.phi], axis=1)
+    line = direct.centroid_line
+    ref = np.stack([line.u, line.v, line.w, line.phi], axis=1)
     np.testing.assert_allclose(np.diag(mac(shapes, ref)), 1.0, rtol=1e-8)
     assert res.attrs["time_solve"].value > 0
     table = res.tables["modes"]
-    assert list(table.data["kind"]) == direct.kinds
+    assert tuple(table.data["kind"]) == direct.kinds
     assert table.units["frequency"] == "Hz" and "twist" in table.columns
 
 
