@@ -13,8 +13,9 @@ give ``k = S⁻¹(G − ω²(1 q + h c q'))`` with ``S = I + ω² h² A``, so::
 ``Tₖ = Tᵏ`` and ``Fₖ = [Tᵏ⁻¹F, Tᵏ⁻²F, …, F]`` (2×17k), so the sampled response obeys the
 first-order recurrence ``xₙ₊₁ = Tₖ xₙ + Fₖ Gₙ``. It is diagonalised (in the scaled state
 ``(q, q'/ω)``): ``x = 2 Re(v ζ)`` with the complex one-pole recurrence
-``ζₙ₊₁ = λ ζₙ + ℓ Fₖ Gₙ``, which :func:`ringsuite.dynamics.base_excitation.propagate_modes` runs for
-all modes at once as a blocked scan (equal to :func:`scipy.signal.lfilter`, tested).
+``ζₙ₊₁ = λ ζₙ + ℓ Fₖ Gₙ``, which
+:func:`ringsuite.dynamics.modal_propagation.propagate_modes` runs for all modes at once
+as a blocked scan (equal to :func:`scipy.signal.lfilter`, tested).
 The result is *exactly* what the RKN12 stepper would produce (up to round-off), with
 no evaluation of the model and no per-sample evaluation of the forcing beyond the stage
 times.

@@ -3,7 +3,9 @@
 Glue between the beam model (:mod:`ringsuite.beam.model`) and the base-excitation
 solver (:mod:`ringsuite.dynamics.base_excitation`): the clamp moves by ``z_f(t)`` along
 the axial direction, the radial direction, or both; the response of the free
-end (s = L) is sampled, axial (w) and radial (u).
+end (s = L) is sampled, axial (w) and radial (u). The modal basis is the model's
+clamped-free :class:`~ringsuite.modal.result.ModalResult` below the cut-off, solved
+once (or given by the caller, who often has it already).
 
 The beam model supplies the exact relative-coordinate form (see
 ``docs/beam_models.md``, "Base excitation"): ``q = T x + p_d z_d(t)`` with the
@@ -18,9 +20,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from ringsuite.beam.model import BeamModel
+from ringsuite.beam.modes import BeamExtras, solve_modes
 from ringsuite.dynamics.base_excitation import SweepResult, run_base_excitation
 from ringsuite.dynamics.excitation import paper_sweep
 from ringsuite.errors import RingsuiteError
+from ringsuite.modal.result import ModalResult
 
 EXCITE_CHOICES: dict[str, tuple[str, ...]] = {
     "axial": ("axial",), "radial": ("radial",), "both": ("axial", "radial")}
@@ -38,11 +42,14 @@ class RingSweep:
         ``axial``, ``radial`` or ``both``.
     natural_frequencies_hz : ndarray
         Clamped-free natural frequencies of the model below the cut-off [Hz].
+    modes : ModalResult
+        The modal basis the sweep ran on (clamped-free, complete to the cut-off).
     """
 
     result: SweepResult
     excite: str
     natural_frequencies_hz: np.ndarray
+    modes: ModalResult
 
 
 def free_end_outputs(model: BeamModel) -> dict[str, np.ndarray]:
@@ -55,7 +62,8 @@ def free_end_outputs(model: BeamModel) -> dict[str, np.ndarray]:
 def run_ring_sweep(model: BeamModel, excite: str = "both", excitation=None,
                    duration: float = 10.0, rate: float = 8000.0, cutoff_hz: float = 2000.0,
                    truncation_window: float | None = None,
-                   static_correction: bool = True) -> RingSweep:
+                   static_correction: bool = True,
+                   modes: ModalResult | None = None) -> RingSweep:
     """Drive the clamp of ``model`` with ``excitation`` (default: the paper's eq. 5).
 
     Parameters
@@ -72,15 +80,24 @@ def run_ring_sweep(model: BeamModel, excite: str = "both", excitation=None,
     truncation_window : float, optional
         Measure the modal-truncation error over this window [s] against the full model.
     static_correction : bool
-        Add the quasi-static response of the modes above the cut-off (default; measured
-        on the paper ring over 1 s: truncation error 1.8e-5 → 1.2e-6 axial,
-        7.8e-4 → 3.4e-5 radial, relative to the largest response in the window).
+        Add the quasi-static response of the modes above the cut-off (default; it
+        shrinks the measured truncation error, see ``docs/base_excitation.md``).
+    modes : ModalResult, optional
+        The clamped-free modes of ``model`` (``solve_modes(model, cutoff_hz=...)``), used as
+        the modal basis instead of solving again; complete to at least ``cutoff_hz``.
+        Default: solved here, once.
     """
     if model.bc != "clamped-free":
         raise RingsuiteError("a sweep drives the clamp: build the model with bc='clamped-free'")
     if excite not in EXCITE_CHOICES:
         raise RingsuiteError(f"unknown excitation direction {excite!r}; choose "
                              f"{', '.join(EXCITE_CHOICES)}")
+    if modes is None:
+        modes = solve_modes(model, cutoff_hz=cutoff_hz)
+    elif not (isinstance(modes, ModalResult) and isinstance(modes.extras, BeamExtras)
+              and modes.extras.model is model):
+        raise RingsuiteError("modes must be the ModalResult of this very model "
+                             "(solve_modes(model, cutoff_hz=...))")
     exc = paper_sweep() if excitation is None else excitation
     r, loads = {}, {}
     for d in EXCITE_CHOICES[excite]:
@@ -91,6 +108,7 @@ def run_ring_sweep(model: BeamModel, excite: str = "both", excitation=None,
                                  free_end_outputs(model), exc, duration=duration, rate=rate,
                                  cutoff_hz=cutoff_hz, loads=loads,
                                  truncation_window=truncation_window,
-                                 static_correction=static_correction)
+                                 static_correction=static_correction, basis=modes)
     return RingSweep(result=result, excite=excite,
-                     natural_frequencies_hz=np.asarray(result.modal_frequencies_hz))
+                     natural_frequencies_hz=np.asarray(result.modal_frequencies_hz),
+                     modes=modes)

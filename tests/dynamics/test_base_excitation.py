@@ -1,113 +1,20 @@
-"""Base excitation: propagator exactness, relative coordinates, modal truncation, errors."""
+"""Base excitation driver: relative coordinates, modal truncation and its static
+correction, a given modal basis, errors (the propagation itself:
+test_modal_propagation.py)."""
 
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
-from scipy.signal import lfilter
 
-from ringsuite.dynamics.base_excitation import (
-    _scan,
-    influence_vector,
-    modal_basis,
-    propagate_modes,
-    run_base_excitation,
-)
+from ringsuite.dynamics.base_excitation import ReducedProblem, run_base_excitation
 from ringsuite.dynamics.excitation import LinearSweep, paper_sweep
-from ringsuite.dynamics.integrator import rkn_step
-from ringsuite.dynamics.propagator import choose_substeps, sample_matrices, step_matrices
-from ringsuite.dynamics.rkn12_tableau import rkn12_tableau
+from ringsuite.dynamics.influence import influence_vector
 from ringsuite.errors import RingsuiteError
+from ringsuite.modal.solve import solve_eigenproblem
 from tests.synthetic_models import diagonal_modal_system, hermite_beam, spring_chain
 
 SWEEP = paper_sweep()
 RATE = 8000.0
-
-
-def duhamel(omega, g, t, order=16):
-    """q'' + ω² q = g, q(0) = q'(0) = 0 by the Duhamel integral, Gauss–Legendre per interval."""
-    x, w = np.polynomial.legendre.leggauss(order)
-    h = np.diff(t)
-    nodes = 0.5 * (t[:-1] + t[1:])[:, None] + 0.5 * h[:, None] * x
-    ww = 0.5 * h[:, None] * w
-    G = g(nodes)
-    cc = np.concatenate([[0.0], np.cumsum(np.sum(np.cos(omega * nodes) * G * ww, axis=1))])
-    ss = np.concatenate([[0.0], np.cumsum(np.sum(np.sin(omega * nodes) * G * ww, axis=1))])
-    q = (np.sin(omega * t) * cc - np.cos(omega * t) * ss) / omega
-    qd = np.cos(omega * t) * cc + np.sin(omega * t) * ss
-    return q, qd
-
-
-def test_step_matrices_reproduce_the_rkn12_step():
-    omega, h = np.array([3.0, 40.0]), 0.02
-
-    def g(t):
-        return np.cos(5 * t) + t**2
-
-    T, F = step_matrices(omega, h)
-    c = rkn12_tableau().c
-    for j, w in enumerate(omega):
-        y, yp, t0 = 0.3, -1.2, 0.7
-        yn, ypn, _, _ = rkn_step(lambda t, y, w=w: -w * w * y + g(t), t0, np.array([y]),
-                                 np.array([yp]), h, rkn12_tableau())
-        pred = T[j] @ [y, yp] + F[j] @ g(t0 + c * h)
-        np.testing.assert_allclose(pred, [yn[0], ypn[0]], rtol=1e-13, atol=1e-15)
-
-
-def test_sample_matrices_compose_substeps():
-    omega, period, k = np.array([700.0]), 1e-3, 3
-    T1, F1 = step_matrices(omega, period / k)
-    Tk, Fk = sample_matrices(omega, period, k)
-    np.testing.assert_allclose(Tk[0], np.linalg.matrix_power(T1[0], k), rtol=1e-13)
-    G = np.random.default_rng(0).normal(size=17 * k)
-    x = np.zeros(2)
-    for j in range(k):
-        x = T1[0] @ x + F1[0] @ G[17 * j:17 * (j + 1)]
-    np.testing.assert_allclose(Fk[0] @ G, x, rtol=1e-12)
-
-
-def test_scan_matches_lfilter():
-    rng = np.random.default_rng(1)
-    lam = np.exp(1j * rng.uniform(0.01, 2.0, 4)) * (1 - 1e-7)
-    w = rng.normal(size=(5000, 4)) + 1j * rng.normal(size=(5000, 4))
-    z0 = rng.normal(size=4) + 0j
-    z = _scan(lam, w, z0)
-    for i in range(4):
-        ref = lfilter([1.0], [1.0, -lam[i]], w[:, i], zi=[lam[i] * z0[i]])[0]
-        np.testing.assert_allclose(z[1:, i], ref, rtol=1e-10, atol=1e-10 * np.abs(ref).max())
-
-
-def test_substep_choice():
-    period, n = 1 / RATE, 80000
-    k = choose_substeps(2 * np.pi * np.array([25.0, 96.0, 1000.0, 2000.0]), period, n)
-    assert k[0] == 1 and k[1] == 1
-    assert k[3] >= 2  # ωΔ = 1.57 is too coarse for a 10 s run at 1e-10 drift
-    assert np.all(np.diff(k) >= 0)
-
-
-@pytest.mark.parametrize("f_hz", [24.5, 42.1, 96.4, 700.0, 1900.0])
-def test_propagator_matches_duhamel_over_10s(f_hz):
-    omega = 2 * np.pi * f_hz
-    n = 80000
-    t = np.arange(n) / RATE
-    d, v, stats = propagate_modes([omega], [[1.0]], [SWEEP.acceleration], 1 / RATE, n, [[1.0]])
-    q, qd = duhamel(omega, lambda s: -SWEEP.acceleration(s), t)
-    assert np.abs(d[0] - q).max() <= 1e-8 * np.abs(q).max()
-    assert np.abs(v[0] - qd).max() <= 1e-8 * np.abs(qd).max()
-    k = stats["substeps"][0]
-    d2, _, fixed = propagate_modes([omega], [[1.0]], [SWEEP.acceleration], 1 / RATE, n, [[1.0]],
-                                   substeps=[k])
-    np.testing.assert_array_equal(d2, d)
-    assert fixed["nfev"] == (n - 1) * 15 * k + 1  # no evaluation beyond the stage times
-
-
-def test_propagator_initial_conditions_free_vibration():
-    omega = np.array([2 * np.pi * 30.0, 2 * np.pi * 300.0])
-    t = np.arange(4000) / RATE
-    d, v, _ = propagate_modes(omega, np.zeros((2, 1)), [SWEEP.acceleration], 1 / RATE, t.size,
-                              np.eye(2), q0=[1.0, 0.0], qd0=[0.0, omega[1]])
-    np.testing.assert_allclose(d[0], np.cos(omega[0] * t), atol=1e-12)
-    np.testing.assert_allclose(d[1], np.sin(omega[1] * t), atol=1e-12)
-    np.testing.assert_allclose(v[1], omega[1] * np.cos(omega[1] * t), atol=1e-12 * omega[1])
 
 
 def _chain_absolute_reference(Mf, Kf, n_free, excitation, t_eval, initial_velocity):
@@ -248,25 +155,6 @@ def test_truncation_error_measured_and_shrinks_with_cutoff():
     assert errs[1] > 0
 
 
-def test_modal_basis_is_mass_normalised():
-    M, K = diagonal_modal_system([10.0, 20.0, 3000.0])
-    b = modal_basis(M * 2.0, K * 2.0, 2000.0)
-    np.testing.assert_allclose(b.frequencies_hz, [10.0, 20.0], rtol=1e-12)
-    np.testing.assert_allclose(b.shapes.T @ (2 * M) @ b.shapes, np.eye(2), atol=1e-12)
-
-
-def test_influence_vector_rejects_non_rigid_clamp_motion():
-    _Mf, Kf = spring_chain(5)
-    with pytest.raises(RingsuiteError, match="not a rigid-body motion"):
-        influence_vector(Kf, [0, 5], [1.0, 0.0])  # both ends clamped, moved differently
-    with pytest.raises(RingsuiteError, match="fixed_motion"):
-        influence_vector(Kf, [0], [1.0, 2.0])
-    with pytest.raises(RingsuiteError, match="fixed_dofs"):
-        influence_vector(Kf, [9])
-    r = influence_vector(Kf, [0, 5], [1.0, 1.0])  # both ends moved together: rigid
-    np.testing.assert_allclose(r, 1.0)
-
-
 @pytest.mark.parametrize(
     "change, match",
     [
@@ -376,17 +264,45 @@ def test_two_directions_with_own_excitations_match_absolute_dop853():
         assert np.abs(res.displacement[name] - refd).max() <= 1e-8 * np.abs(refd).max()
 
 
-def test_propagator_equals_the_rkn12_stepper_run_end_to_end():
-    from ringsuite.dynamics.integrator import solve_rkn
+def test_a_given_basis_is_used_and_checked():
+    """A basis solved beforehand replaces the eigen solve, must be complete to the cut-off
+    and must have the model's size."""
+    M, K = diagonal_modal_system([10.0, 20.0, 3000.0])
+    r = np.ones(3)
+    out = {"x": np.eye(3)[0]}
+    kw = {"duration": 0.2, "rate": 1000.0, "cutoff_hz": 100.0}
+    solved = run_base_excitation(M, K, r, out, SWEEP, **kw)
+    full = solve_eigenproblem(K, M, cutoff_hz=np.inf)
+    given = run_base_excitation(M, K, r, out, SWEEP, basis=full, **kw)
+    # the modes above the cut-off are dropped from the given basis: the same answer
+    np.testing.assert_array_equal(given.modal_frequencies_hz, [10.0, 20.0])
+    np.testing.assert_allclose(given.displacement["x"], solved.displacement["x"], rtol=0,
+                               atol=1e-15 * np.abs(solved.displacement["x"]).max())
+    assert given.truncation.n_modes_kept == 2
+    # it is used, not re-solved: the basis of 1.21 K (frequencies × 1.1, the same shapes)
+    # gives the response of the structure with 1.21 K
+    stiff = solve_eigenproblem(1.21 * K, M, cutoff_hz=100.0)
+    used = run_base_excitation(M, K, r, out, SWEEP, basis=stiff, **kw)
+    ref = run_base_excitation(M, 1.21 * K, r, out, SWEEP, **kw)
+    np.testing.assert_allclose(used.modal_frequencies_hz, [11.0, 22.0], rtol=1e-14)
+    np.testing.assert_allclose(used.displacement["x"], ref.displacement["x"], rtol=0,
+                               atol=1e-14 * np.abs(ref.displacement["x"]).max())
+    assert np.abs(used.displacement_relative["x"]
+                  - solved.displacement_relative["x"]).max() > 0.01 * np.abs(
+                      solved.displacement_relative["x"]).max()
+    # a basis solved by number (one mode, complete to 10 Hz) does not reach the cut-off
+    one = solve_eigenproblem(K, M, n_modes=1)
+    with pytest.raises(RingsuiteError, match="complete only up to 10 Hz"):
+        run_base_excitation(M, K, r, out, SWEEP, basis=one, **kw)
+    with pytest.raises(RingsuiteError, match="one shape of 2 DOFs"):
+        run_base_excitation(M[:2, :2], K[:2, :2], r[:2], {"x": np.eye(2)[0]}, SWEEP,
+                            basis=full, **kw)
 
-    omega = 2 * np.pi * np.array([24.5, 700.0])
-    p = np.array([0.7, -0.2])
-    n, period = 801, 1 / RATE
-    d, v, stats = propagate_modes(omega, p[:, None], [SWEEP.acceleration], period, n, np.eye(2),
-                                  substeps=1)
-    sol = solve_rkn(lambda t, y: -omega**2 * y - p * SWEEP.acceleration(t), (0, (n - 1) * period),
-                    np.zeros(2), np.zeros(2), step=period)
-    assert sol.nsteps == n - 1
-    np.testing.assert_allclose(d, sol.y, rtol=0, atol=1e-12 * np.abs(sol.y).max())
-    np.testing.assert_allclose(v, sol.yp, rtol=0, atol=1e-12 * np.abs(sol.yp).max())
-    assert stats["nfev"] == 15 * (n - 1) + 1 < sol.nfev
+
+def test_reduced_problem_stacks_the_output_rows_in_order():
+    rows = {"a": np.eye(3)[:1], "b": np.eye(3)[1:]}
+    p = ReducedProblem(directions=("base",), influence={"base": np.ones(3)},
+                       loads={"base": np.ones(3)}, excitations={"base": SWEEP}, rows=rows,
+                       period=1e-3, initial="relative_rest", drift_tol=1e-9)
+    np.testing.assert_array_equal(p.output_rows, np.eye(3))
+

@@ -11,6 +11,7 @@ from ringsuite.beam.model import build_model
 from ringsuite.cli.main import main
 from ringsuite.dynamics.excitation import LinearSweep
 from ringsuite.dynamics.ring_sweep import free_end_outputs, run_ring_sweep
+from ringsuite.errors import RingsuiteError
 from ringsuite.ring import BeamSection, Ring
 from ringsuite.study.store import open_study
 
@@ -39,15 +40,16 @@ def test_slow_clamp_motion_carries_the_ring_rigidly(model):
 
 def test_rkn12_matches_independent_modal_dop853(model):
     """Relative free-end response over 0.4 s against the same modes integrated one by one
-    with DOP853 (rtol 1e-13). The modal basis is shared: two LAPACK eigen solves of this
-    model (λ_max/λ_1 ~ 1e9, membrane stiffness) differ by ~1e-8 in the frequencies, which
-    is the eigen problem's uncertainty, not the integrator's."""
-    from ringsuite.dynamics.base_excitation import modal_basis, run_base_excitation
+    with DOP853 (rtol 1e-13). The modal basis is shared: differently computed eigen solves
+    of this model (λ_max/λ_1 ~ 1e9, membrane stiffness) differ by ~1e-8 in the
+    frequencies, which is the eigen problem's uncertainty, not the integrator's."""
+    from ringsuite.dynamics.base_excitation import run_base_excitation
+    from ringsuite.modal.solve import solve_eigenproblem
 
     exc = LinearSweep(f0_hz=15.0, f1_hz=60.0, duration=0.4, envelope=(5e-4,))
     M, K = model.M.toarray(), model.K.toarray()
-    basis = modal_basis(M, K, 2000.0)
-    phi, w2 = basis.shapes, (2 * np.pi * basis.frequencies_hz) ** 2
+    basis = solve_eigenproblem(K, M, cutoff_hz=2000.0)
+    phi, w2 = basis.shapes.T, (2 * np.pi * basis.frequencies_hz) ** 2
     load = sum(-model.base_forcing(d)[0] for d in ("axial", "radial"))
     r = {d: model.reduced(model.base_forcing(d)[1]) for d in ("axial", "radial")}
     loads = {d: -model.base_forcing(d)[0] for d in ("axial", "radial")}
@@ -68,7 +70,7 @@ def test_rkn12_matches_independent_modal_dop853(model):
         ref = (outs[name] @ phi) @ ys
         got = res.displacement_relative[name]
         assert np.abs(got - ref).max() < 1e-8 * np.abs(ref).max()
-    # and run_ring_sweep (its own eigen solve) agrees to the eigen problem's uncertainty
+    # and run_ring_sweep (the beam's modes) agrees to the eigen problem's uncertainty
     sw = run_ring_sweep(model, "both", excitation=exc, duration=0.4, static_correction=False)
     ref = (outs["axial"] @ phi) @ ys
     assert np.abs(sw.result.displacement_relative["axial"] - ref).max() < 1e-6 * np.abs(ref).max()
@@ -138,3 +140,52 @@ def test_sweep_and_modes_read_the_geometry_alike(tmp_path, capsys):
                  "--json"]) == 0
     nat = json.loads(capsys.readouterr().out)["natural_frequencies_hz"]
     np.testing.assert_allclose(nat, [f for f in modes if f <= 100.0], rtol=1e-6)
+
+
+def test_the_sweep_reuses_the_modes_it_is_given(model, monkeypatch):
+    """run_ring_sweep solves no eigenproblem when given the modes; the study kind solves
+    exactly one (none for the truncation reference, which is a full solve of its own)."""
+    from ringsuite.beam.modes import solve_modes
+    from ringsuite.modal import solve as modal_solve
+    from ringsuite.study.kinds.sweep import run_sweep_case
+
+    modes = solve_modes(model, cutoff_hz=2000.0)
+    calls = []
+    real = modal_solve.solve_eigenproblem
+
+    def spy(K, M, **kw):
+        calls.append(kw)
+        return real(K, M, **kw)
+
+    for where in ("ringsuite.modal.solve", "ringsuite.beam.modes",
+                  "ringsuite.dynamics.base_excitation"):
+        monkeypatch.setattr(f"{where}.solve_eigenproblem", spy)
+    exc = LinearSweep(f0_hz=20.0, f1_hz=40.0, duration=0.1, envelope=(5e-4,))
+    sw = run_ring_sweep(model, "axial", excitation=exc, duration=0.1, modes=modes)
+    assert calls == []
+    assert sw.modes is modes
+    np.testing.assert_array_equal(sw.natural_frequencies_hz, modes.frequencies_hz)
+    # without modes: one solve, by cut-off
+    run_ring_sweep(model, "axial", excitation=exc, duration=0.1)
+    assert [c.get("cutoff_hz") for c in calls] == [2000.0]
+    # the study kind: one solve for the sweep
+    calls.clear()
+    params = {"area": TABLE3.area, "Iyy": TABLE3.Iyy, "Izz": TABLE3.Izz, "J": TABLE3.J,
+              "R": RING.radius, "gap": RING.gap, "duration": 0.2, "rate": 2000.0}
+    from ringsuite.study.registry import get_case_kind, load_builtin_kinds
+
+    load_builtin_kinds()
+    res = run_sweep_case(get_case_kind("ring_sweep").normalise(params))
+    assert len(calls) == 1 and calls[0]["cutoff_hz"] == 2000.0
+    assert res.arrays["natural_frequencies"].value.size == modes.n_modes
+
+
+def test_given_modes_must_be_of_the_model(model):
+    other = build_model(RING, "clamped-free", "curved", "hermite5", 8)
+    from ringsuite.beam.modes import solve_modes
+
+    with pytest.raises(RingsuiteError, match="ModalResult of this very model"):
+        run_ring_sweep(model, "axial", duration=0.01, modes=solve_modes(other, 4))
+    # modes by number that stop below the cut-off are incomplete
+    with pytest.raises(RingsuiteError, match="complete only up to"):
+        run_ring_sweep(model, "axial", duration=0.01, modes=solve_modes(model, 4))

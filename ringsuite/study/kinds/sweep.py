@@ -10,10 +10,13 @@ integrator statistics, so figures and tables re-render without recomputation.
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 
 from ringsuite.analysis.response_frequencies import analyse_signals
 from ringsuite.beam.model import build_model
+from ringsuite.beam.modes import solve_modes
 from ringsuite.dynamics.ring_sweep import EXCITE_CHOICES, run_ring_sweep
 from ringsuite.section.library import library_version
 from ringsuite.study.case_result import CaseResult, Table
@@ -43,9 +46,12 @@ def run_sweep_case(params: dict) -> CaseResult:
     ring = ring_of(params)
     model = build_model(ring, "clamped-free", params["formulation"], params["discretisation"],
                         params.get("n"))
+    t0 = time.perf_counter()
+    modes = solve_modes(model, cutoff_hz=params["cutoff_hz"])  # the one modal solve
+    eigen_time = time.perf_counter() - t0
     sw = run_ring_sweep(model, params["excite"], duration=params["duration"],
                         rate=params["rate"], cutoff_hz=params["cutoff_hz"],
-                        truncation_window=params.get("truncation_window"))
+                        truncation_window=params.get("truncation_window"), modes=modes)
     res = sw.result
     z = np.sum([res.excitation[d] for d in res.excitation], axis=0) / len(res.excitation)
     rel = res.displacement_relative
@@ -76,7 +82,7 @@ def run_sweep_case(params: dict) -> CaseResult:
          "Hz")])
     attrs = {"nfev": (int(res.nfev), "1"), "nsteps": (int(res.nsteps), "1"),
              "wall_time": (float(res.wall_time_s), "s"),
-             "eigen_time": (float(res.eigen_time_s), "s"),
+             "eigen_time": (float(eigen_time), "s"),
              "modes_kept": (int(res.truncation.n_modes_kept), "1"),
              "R_centroid": (float(ring.radius), "m"), "length": (float(ring.length), "m")}
     trunc = res.truncation
