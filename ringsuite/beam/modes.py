@@ -2,8 +2,9 @@
 
 :func:`solve_modes` solves the reduced K, M of a :class:`~ringsuite.beam.model.BeamModel`
 with :func:`ringsuite.modal.solve.solve_eigenproblem` (rigid-body modes: the model's
-:attr:`~ringsuite.beam.model.BeamModel.expected_rigid_modes`; shift scale: the ring's
-bending scale E I_min / (ρ A L⁴)) and returns a :class:`ringsuite.modal.result.ModalResult`:
+:attr:`~ringsuite.beam.model.BeamModel.expected_rigid_modes`; shift scale: the first
+Euler–Bernoulli bending mode of the developed ring, :func:`shift_scale`) and returns a
+:class:`ringsuite.modal.result.ModalResult`:
 
 * ``fractions``: kinetic shares of the centroid line (the same as the solid's). The
   beam's fields u, w are those of the shear-centre line; the centroid moves by
@@ -27,7 +28,7 @@ from ringsuite.beam.strain_operators import FIELDS, STIFFNESS_PARTS, beam_coeffi
 from ringsuite.errors import RingsuiteError
 from ringsuite.modal.fractions import CentroidLine
 from ringsuite.modal.result import ModalResult
-from ringsuite.modal.solve import bending_shift_scale, solve_eigenproblem
+from ringsuite.modal.solve import first_bending_omega2, solve_eigenproblem
 
 #: Strain-energy fraction keys of a beam mode (the Iyz cross term is split evenly
 #: between the two bending planes; ``clamp`` is the energy of finite clamp springs).
@@ -76,11 +77,16 @@ class BeamExtras:
 
 
 def shift_scale(model: BeamModel) -> float:
-    """The ring's bending scale E I_min / (ρ A L⁴) [rad²/s²], the eigensolver's shift scale."""
+    """The eigensolver's shift scale [rad²/s²]: the developed ring's first bending ω².
+
+    :func:`~ringsuite.modal.solve.first_bending_omega2` of the section area, its smaller
+    second moment and the length L, clamped-free or (else) free-free.
+    """
     ring = model.ring
     sec = ring.section
-    return bending_shift_scale(ring.material.E, ring.material.rho, sec.area,
-                               min(sec.Iyy, sec.Izz), ring.length)
+    supports = "clamped-free" if model.bc == "clamped-free" else "free-free"
+    return first_bending_omega2(ring.material.E, ring.material.rho, sec.area,
+                                min(sec.Iyy, sec.Izz), ring.length, supports)
 
 
 def solve_modes(model: BeamModel, n_modes: int | None = None, *,

@@ -14,15 +14,16 @@ different kinds (Hermite derivative DOFs scale as powers of the element length) 
 otherwise cost LAPACK several digits on the low modes. The sparse path factorises
 K − σM unscaled: its pivoting LU does not need the scaling.
 
-**Shift policy** (sparse path). σ = −ω_s², with ω_s² (``shift_scale``) the scale of
-the problem's lowest elastic ω². σ < 0 makes K − σM positive definite even for the
+**Shift policy** (sparse path). σ = −ω_s², with ω_s² (``shift_scale``) the caller's
+estimate of its first elastic ω². σ < 0 makes K − σM positive definite even for the
 singular K of a free-free structure (ω² ≥ 0 > σ), so one sparse LU factorisation
-serves and the eigenvalues nearest σ are the lowest ones, rigid-body modes first;
-|σ| at the scale of the lowest modes keeps them well separated in the shift-inverted
-spectrum. Ring models pass :func:`bending_shift_scale` of their ring, E I_min / (ρ A L⁴);
-a solve by cut-off defaults to the cut-off, ω_s = 2π f_cut. Ill-conditioned problems
-(stiff membrane DOFs next to soft bending ones) are sensitive to the shift in their
-last digits, so it is computed the same way every time.
+serves and the eigenvalues nearest σ are the lowest ones, rigid-body modes first.
+|σ| at the scale of the first elastic mode keeps the factorisation well conditioned:
+the rigid-body modes make K − σM nearly singular as σ → 0, and a shift far below the
+first mode costs the low frequencies digits (free-free rings of many DOFs lose ~1e-6
+that way). Ring models, beam and solid alike, pass :func:`first_bending_omega2`, the
+first Euler–Bernoulli bending mode of their developed length with their supports; a
+solve by cut-off defaults to ω_s = 2π f_cut.
 
 **Repeatability.** ARPACK starts from a fixed vector (``np.random.default_rng(0)``):
 its own random start makes repeated solves differ in the last digits.
@@ -104,21 +105,27 @@ class Eigenpairs:
         return int(self.rigid_frequencies_hz.size)
 
 
-def bending_shift_scale(E: float, rho: float, area: float, second_moment: float,
-                        length: float) -> float:
-    """Bending scale E I / (ρ A L⁴) of the lowest ω² of a slender structure [rad²/s²].
+#: β₁L of the first Euler–Bernoulli bending mode of a uniform beam, by its supports.
+BETA1_L: dict[str, float] = {"free-free": 4.730040745, "clamped-free": 1.875104069}
 
-    For a beam of length ``length`` [m], section ``area`` [m²], second moment
-    ``second_moment`` [m⁴] (the smaller one), Young's modulus ``E`` [Pa] and density
-    ``rho`` [kg/m³]: the shift scale of a ring model (its lowest bending modes have
-    ω² of this order times (βL)⁴ factors).
+
+def first_bending_omega2(E: float, rho: float, area: float, second_moment: float,
+                         length: float, supports: str = "free-free") -> float:
+    """ω² of the first Euler–Bernoulli bending mode of a uniform beam [rad²/s²].
+
+    ``(β₁L)⁴ E I / (ρ A L⁴)`` for a beam of length ``length`` [m], section ``area`` [m²],
+    second moment ``second_moment`` [m⁴] (the smaller one), Young's modulus ``E`` [Pa]
+    and density ``rho`` [kg/m³], with β₁L of its ``supports`` (:data:`BETA1_L`). The
+    shift scale of a ring model: the developed ring as a straight beam.
     """
     vals = (E, rho, area, second_moment, length)
     if not all(isinstance(v, (int, float, np.floating)) and math.isfinite(v) and v > 0
                for v in vals):
-        raise RingsuiteError(f"the bending shift scale needs positive, finite E, rho, area, "
+        raise RingsuiteError(f"the first bending mode needs positive, finite E, rho, area, "
                              f"second moment and length; got {vals}")
-    return E * second_moment / (rho * area * length**4)
+    if supports not in BETA1_L:
+        raise RingsuiteError(f"supports must be one of {', '.join(BETA1_L)}, got {supports!r}")
+    return BETA1_L[supports] ** 4 * E * second_moment / (rho * area * length**4)
 
 
 def as_square_matrix(A, name: str):
@@ -208,8 +215,8 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
     rigid_modes : int
         Rigid-body modes the structure has (6 free-free, 0 clamped).
     shift_scale : float, optional
-        Scale ω_s² of the lowest elastic ω² [rad²/s²], which places the shift of the
-        sparse path, σ = −ω_s² (e.g. :func:`bending_shift_scale`). Needed for a sparse
+        Estimate ω_s² of the first elastic ω² [rad²/s²], which places the shift of the
+        sparse path, σ = −ω_s² (e.g. :func:`first_bending_omega2`). Needed for a sparse
         solve by number of modes; defaults to (2π ``cutoff_hz``)² for a solve by cut-off.
 
     Returns
@@ -248,8 +255,9 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
     else:
         scale = shift_scale if shift_scale is not None else w2max
         if scale is None:
-            raise RingsuiteError("a sparse solve by number of modes needs shift_scale (the "
-                                 "scale of the lowest elastic ω², rad²/s²) to place its shift")
+            raise RingsuiteError("a sparse solve by number of modes needs shift_scale (an "
+                                 "estimate of the first elastic ω², rad²/s²) to place its "
+                                 "shift")
         if not (math.isfinite(scale) and scale > 0):
             raise RingsuiteError(f"shift_scale must be positive and finite, got {scale!r}")
         lam, X = _sparse(K, M, k, w2max, -scale, r)

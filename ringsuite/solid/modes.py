@@ -1,8 +1,8 @@
 """Natural modes of the 3D solid ring: the one eigensolver, centroid-line reduction, classification.
 
 K φ = ω² M φ is solved on the free DOFs by :func:`ringsuite.modal.solve.solve_eigenproblem`
-(sparse shift-invert Lanczos; the shift scale is the ring's bending scale
-E I_min / (ρ A L⁴), with A and I_min of the meshed section and L the centroid arc
+(sparse shift-invert Lanczos; the shift scale is the first Euler–Bernoulli bending ω²
+of the developed ring, with A and I_min of the meshed section and L the centroid arc
 length, as for the beam). Free-free the structure has six rigid-body modes and
 clamped none; the solver checks that they come out so and splits them off.
 
@@ -41,7 +41,7 @@ from ringsuite.errors import RingsuiteError
 from ringsuite.materials import Material
 from ringsuite.modal.fractions import CentroidLine
 from ringsuite.modal.result import ModalResult
-from ringsuite.modal.solve import bending_shift_scale, solve_eigenproblem
+from ringsuite.modal.solve import first_bending_omega2, solve_eigenproblem
 from ringsuite.section.shape import Section
 from ringsuite.solid.elements import section_cell
 from ringsuite.solid.mesh import (
@@ -153,18 +153,19 @@ def centroid_line(mesh: SolidMesh, shapes: np.ndarray) -> CentroidLine:
                         weights=_station_weights(mesh), area=area, polar_moment=ip)
 
 
-def shift_scale(mesh: SolidMesh, material: Material) -> float:
-    """The ring's bending scale E I_min / (ρ A L⁴) [rad²/s²], the eigensolver's shift scale.
+def shift_scale(mesh: SolidMesh, material: Material, bc: str = "free-free") -> float:
+    """The eigensolver's shift scale [rad²/s²]: the developed ring's first bending ω².
 
-    A and the smaller second moment about the centroid from the section mesh's
-    quadrature; L the arc length of the centroid circle.
+    :func:`~ringsuite.modal.solve.first_bending_omega2` with A and the smaller second
+    moment about the centroid from the section mesh's quadrature, L the arc length of
+    the centroid circle, and the supports of ``bc``.
     """
     _, wq, eta_zeta = _section_quadrature(mesh)
     area = float(wq.sum())
     off = eta_zeta - (wq @ eta_zeta) / area
     i_min = float(min(wq @ off[:, 0] ** 2, wq @ off[:, 1] ** 2))
-    return bending_shift_scale(material.E, material.rho, area, i_min,
-                               mesh.radius * mesh.arc_angle)
+    return first_bending_omega2(material.E, material.rho, area, i_min,
+                                mesh.radius * mesh.arc_angle, bc)
 
 
 def _preset(mesh: str | None, size: float | None, outer: np.ndarray) -> tuple[float, int | None]:
@@ -284,7 +285,7 @@ def solid_modes(
     t0 = time.perf_counter()
     _progress(progress, f"solving for {k} modes (shift-invert Lanczos, {len(free)} DOF) ...")
     eig = solve_eigenproblem(Kf, Mf, n_modes=n_modes, rigid_modes=n_rigid,
-                             shift_scale=shift_scale(m, material))
+                             shift_scale=shift_scale(m, material, bc))
     timings["solve"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()

@@ -143,8 +143,8 @@ def test_clamp_warping_restraint_explains_clamped_out_of_plane_gap():
     def freqs(K, fixed):
         free = np.setdiff1d(np.arange(K.shape[0]), fixed)
         Kf, Mf = K[free][:, free].tocsc(), M[free][:, free].tocsc()
-        return solve_eigenproblem(Kf, Mf, n_modes=6,
-                                  shift_scale=shift_scale(mesh, Material())).frequencies_hz
+        scale = shift_scale(mesh, Material(), "clamped-free")
+        return solve_eigenproblem(Kf, Mf, n_modes=6, shift_scale=scale).frequencies_hz
 
     full = freqs(K, np.concatenate([3 * face, 3 * face + 1, 3 * face + 2]))
     P, wq, ez = _section_quadrature(mesh)

@@ -11,7 +11,7 @@ from ringsuite.errors import RingsuiteError
 from ringsuite.modal.solve import (
     DENSE_LIMIT,
     RIGID_RATIO,
-    bending_shift_scale,
+    first_bending_omega2,
     solve_eigenproblem,
 )
 from tests.synthetic_models import diagonal_modal_system, spring_chain
@@ -150,13 +150,23 @@ def test_modes_are_mass_normalised_for_a_non_unit_mass():
     np.testing.assert_allclose(b.shapes @ (2 * M) @ b.shapes.T, np.eye(2), atol=1e-12)
 
 
-def test_bending_shift_scale_is_the_beam_formula():
-    # E I / (ρ A L⁴) for a steel strip 3 x 1 mm, 0.25 m long, bending about its weak axis
+def test_first_bending_omega2_is_the_euler_bernoulli_mode():
+    """Against the eigen solve of a finely discretised Euler–Bernoulli beam (cubic
+    Hermite elements, consistent mass): the free-free and the clamped-free first mode."""
+    from tests.synthetic_models import hermite_beam
+
     E, rho, b, h, L = 2.1e11, 7850.0, 3e-3, 1e-3, 0.25
-    got = bending_shift_scale(E, rho, b * h, b * h**3 / 12, L)
-    assert got == pytest.approx(E * h**2 / (12 * rho * L**4), rel=1e-14)
+    area, inertia = b * h, b * h**3 / 12
+    Mf, Kf, _ = hermite_beam(60, L, E * inertia, rho * area)
+    ff = solve_eigenproblem(Kf, Mf, n_modes=1, rigid_modes=2)
+    cf = solve_eigenproblem(Kf[2:, 2:], Mf[2:, 2:], n_modes=1)
+    for res, supports in ((ff, "free-free"), (cf, "clamped-free")):
+        w2 = first_bending_omega2(E, rho, area, inertia, L, supports)
+        assert res.omega[0] ** 2 == pytest.approx(w2, rel=1e-6)
     with pytest.raises(RingsuiteError, match="positive, finite"):
-        bending_shift_scale(E, rho, 0.0, 1e-12, L)
+        first_bending_omega2(E, rho, 0.0, 1e-12, L)
+    with pytest.raises(RingsuiteError, match="supports"):
+        first_bending_omega2(E, rho, area, inertia, L, "pinned")
 
 
 @pytest.mark.parametrize(
