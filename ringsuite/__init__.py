@@ -3,7 +3,7 @@
 Data flow (see ``docs/`` and the README)::
 
     drawing -> Section -> Ring(section, material, radius, gap) -> Model(M, K, dofs, bc)
-                                                               -> modes (eigen)
+                                                               -> modes (modal.solve -> ModalResult)
                                                                -> sweep (RKN12) -> wavelet
 
 All quantities inside the library are SI (m, kg, s, N, Pa, rad).

@@ -122,7 +122,8 @@ class ModalResult:
         """JSON-ready summary, the same keys for beam and solid (SI units).
 
         Top level: ``model``, ``bc``, ``n_dof``, ``kind_rule``, ``rigid_body_modes``,
-        ``rigid_frequencies_hz``, ``cutoff_hz``, ``modes``, ``extras``. Each mode:
+        ``rigid_frequencies_hz``, ``cutoff_hz`` (None when every mode was solved),
+        ``modes``, ``extras``. Each mode:
         ``frequency_hz``, ``kind``, ``fractions`` (the keys of ``FRACTION_KEYS``) and
         ``extras``.
         """
@@ -134,5 +135,6 @@ class ModalResult:
         return {"model": self.model, "bc": self.bc, "n_dof": int(self.n_dof),
                 "kind_rule": self.kind_rule, "rigid_body_modes": self.rigid_body_modes,
                 "rigid_frequencies_hz": [float(x) for x in self.rigid_frequencies_hz],
-                "cutoff_hz": float(self.cutoff_hz), "modes": modes,
+                "cutoff_hz": float(self.cutoff_hz) if np.isfinite(self.cutoff_hz) else None,
+                "modes": modes,
                 "extras": self.extras.to_dict()}

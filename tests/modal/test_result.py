@@ -46,6 +46,10 @@ def test_dict_schema_and_json():
     assert [m["extras"]["index"] for m in d["modes"]] == [0, 1, 2]
     assert list(d["modes"][0]["fractions"]) == list(FRACTION_KEYS)
     assert d["modes"][1]["frequency_hz"] == 2.0
+    # every mode solved: no finite cut-off, and the dictionary stays strict JSON
+    every = result(cutoff_hz=np.inf).to_dict()
+    assert every["cutoff_hz"] is None
+    json.dumps(every, allow_nan=False)
 
 
 def test_fraction_lookup():
