@@ -20,8 +20,8 @@ import numpy as np
 from ringsuite.analysis.frf import frf_peaks, h1_estimate
 from ringsuite.analysis.modal_identification import identify_modes
 from ringsuite.analysis.wavelet import find_spectral_peaks, scalogram
-from ringsuite.dynamics.damped_modes import propagate_damped_modes
 from ringsuite.dynamics.excitation import LinearSweep
+from ringsuite.dynamics.modal_propagation import propagate_modes
 from ringsuite.errors import RingsuiteError
 
 
@@ -78,8 +78,8 @@ def one_mode_sweep_record(frequency_hz: float, damping_ratio: float, sweep_rate_
     duration = (f_end_hz - f_start_hz) / sweep_rate_hz_per_s
     sweep = LinearSweep(f_start_hz, f_end_hz, duration, envelope=envelope)
     n = round(duration * rate)
-    d, _, _ = propagate_damped_modes([2 * np.pi * frequency_hz], damping_ratio, [[1.0]],
-                                     [sweep.acceleration], 1 / rate, n, [[1.0]])
+    d, _, _ = propagate_modes([2 * np.pi * frequency_hz], [[1.0]], [sweep.acceleration],
+                              1 / rate, n, [[1.0]], zeta=damping_ratio, drift_tol=1e-10)
     t = np.arange(n) / rate
     return t, sweep.displacement(t), d[0]
 

@@ -15,6 +15,7 @@ import argparse
 import json
 import sys
 
+from ringsuite.cli.options import add_material_options, material_from_options
 from ringsuite.section import Section, load_section
 from ringsuite.solid.mesh import MESH_PRESETS, rectangle
 from ringsuite.solid.modes import solid_modes_for_section
@@ -58,6 +59,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
     p.add_argument("--vtu", metavar="OUT.vtu", help="write mode shapes for ParaView")
     p.add_argument("--stl", metavar="OUT.stl", help="write the ring surface")
+    add_material_options(p)
     p.set_defaults(func=run)
 
 
@@ -71,40 +73,42 @@ def run(args: argparse.Namespace) -> int:
     def progress(msg: str) -> None:
         print(f"fea: {msg}", file=sys.stderr, flush=True)
 
+    material = material_from_options(args)  # the solid uses E, nu, rho (G = E/2(1+nu))
     res = solid_modes_for_section(
-        section, args.radius * k, args.gap * k,
+        section, args.radius * k, args.gap * k, material=material,
         radius_is="outer" if args.outer_radius else "centroid", bc=args.bc, n_modes=args.modes,
         mesh=args.mesh, size=None if args.size is None else args.size * k,
         clamp_arc=None if args.clamp_arc is None else args.clamp_arc * k,
         n_arc=args.n_arc, progress=progress,
     )
-    radius = res.mesh.radius
+    ex = res.extras
+    radius = ex.mesh.radius
     if args.vtu:
         from ringsuite.solid.export import write_vtu
 
-        write_vtu(args.vtu, res.mesh, res.mode_shapes, res.frequencies_hz)
+        write_vtu(args.vtu, ex.mesh, res.shapes, res.frequencies_hz)
         progress(f"wrote {args.vtu}")
     if args.stl:
         from ringsuite.solid.export import write_stl
 
-        write_stl(args.stl, res.mesh)
+        write_stl(args.stl, ex.mesh)
         progress(f"wrote {args.stl}")
     if args.json:
-        out = res.to_json()
-        out["radius_m"] = radius
-        out["section"] = section.name
-        out["gap_m"] = args.gap * k
+        out = res.to_dict()  # the keys of `ringsuite modes --json`
+        out["ring"] = {"radius_m": radius, "gap_m": args.gap * k,
+                       "length_m": radius * ex.mesh.arc_angle, "section": section.name}
+        out["material"] = material.to_dict()
         print(json.dumps(out))
         return 0
     print(f"3D solid ring, section {section.name or args.section}: "
           f"R = {radius * 1e3:.4g} mm (centroid), "
           f"gap = {args.gap * k * 1e3:.4g} mm, {args.bc}, "
-          f"{res.n_elements} {res.element_type}, {res.n_dof} DOF, "
-          f"{res.rigid_body_count} rigid-body modes")
+          f"{ex.n_elements} {ex.element_type}, {res.n_dof} DOF, "
+          f"{res.rigid_body_modes} rigid-body modes")
     print(f"{'mode':>4} {'f [Hz]':>12} {'kind':>13} {'radial':>7} {'tang.':>7} "
           f"{'axial':>7} {'twist':>7}")
     rows = zip(res.frequencies_hz, res.kinds, res.fractions, strict=True)
     for i, (f, kind, fr) in enumerate(rows):
-        print(f"{i + 1:>4} {f:>12.3f} {kind:>13} {fr['radial']:>7.3f} {fr['tangential']:>7.3f} "
-              f"{fr['axial']:>7.3f} {fr['twist']:>7.3f}")
+        print(f"{i + 1:>4} {f:>12.3f} {kind:>13} {fr[0]:>7.3f} {fr[1]:>7.3f} "
+              f"{fr[2]:>7.3f} {fr[3]:>7.3f}")
     return 0

@@ -24,6 +24,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--duration", type=float, default=10.0, help="record length [s]")
     p.add_argument("--rate", type=float, default=8000.0, help="sample rate [Hz]")
     p.add_argument("--cutoff", type=float, default=2000.0, help="modal cut-off [Hz]")
+    p.add_argument("--damping", default="none", metavar="SPEC",
+                   help="modal damping: none (default, the paper's), zeta=0.005, "
+                        "modes=0.004,0.006,rest=0.01, or rayleigh=ALPHA,BETA (1/s, s)")
     p.add_argument("--check-truncation", type=float, default=None, metavar="SECONDS",
                    help="measure the modal-truncation error over this window against the "
                         "full model")
@@ -44,7 +47,7 @@ def _params(args: argparse.Namespace) -> dict:
     params = dict(area=sec.area, Iyy=sec.Iyy, Izz=sec.Izz, J=sec.J, Iyz=sec.Iyz,
                   y_alpha=sec.y_alpha, z_alpha=sec.z_alpha, E=mat.E, G=mat.G, rho=mat.rho,
                   R=ring.radius, gap=ring.gap, excite=args.excite, duration=args.duration,
-                  rate=args.rate, cutoff_hz=args.cutoff)
+                  rate=args.rate, cutoff_hz=args.cutoff, damping=args.damping)
     if args.check_truncation is not None:
         params["truncation_window"] = args.check_truncation
     load_builtin_kinds()

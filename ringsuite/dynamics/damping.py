@@ -86,6 +86,18 @@ class ModalDamping:
     # ------------------------------------------------------------------ constructors
 
     @classmethod
+    def coerce(cls, damping: ModalDamping | str | None) -> ModalDamping:
+        """A :class:`ModalDamping`, its text form (:meth:`parse`), or None (undamped)."""
+        if damping is None:
+            return cls()
+        if isinstance(damping, cls):
+            return damping
+        if isinstance(damping, str):
+            return cls.parse(damping)
+        raise RingsuiteError(f"damping must be a ModalDamping or its text form, got "
+                             f"{type(damping).__name__}")
+
+    @classmethod
     def uniform(cls, zeta: float) -> ModalDamping:
         """The same ratio ζ for every mode."""
         return cls("ratio", (zeta,))

@@ -150,32 +150,28 @@ def test_project_damped_sweep_gives_back_its_damping():
     Rayleigh law, driven by eq. 5 through the standalone damped propagator: the
     identified ζ is the one put in."""
     from ringsuite.beam.model import build_model
-    from ringsuite.dynamics.base_excitation import modal_basis
-    from ringsuite.dynamics.damped_modes import propagate_damped_modes
     from ringsuite.dynamics.damping import ModalDamping
     from ringsuite.dynamics.excitation import paper_sweep
-    from ringsuite.dynamics.ring_sweep import free_end_outputs
+    from ringsuite.dynamics.ring_sweep import run_ring_sweep
     from ringsuite.ring import BeamSection, Ring
 
     ring = Ring(BeamSection(area=3.461e-6, Iyy=3.356e-13, Izz=3.097e-12, J=1.051e-12),
                 radius=44.5e-3, gap=10e-3)
     model = build_model(ring, "clamped-free")
-    basis = modal_basis(model.M.toarray(), model.K.toarray(), 400.0)
     damping = ModalDamping.rayleigh_through(25.0, 0.005, 100.0, 0.01)
-    zeta = damping.ratios_for(basis.frequencies_hz)
     sweep, rate = paper_sweep(), 2000.0
-    P = np.stack([basis.shapes.T @ -model.base_forcing(d)[0] for d in ("axial", "radial")], 1)
-    out = free_end_outputs(model)
-    Cout = np.stack([out["axial"], out["radial"]]) @ basis.shapes
-    n = round(10 * rate)
-    d, _, _ = propagate_damped_modes(basis.omega, zeta, P, [sweep.acceleration] * 2,
-                                     1 / rate, n, Cout)
-    x = sweep.displacement(np.arange(n) / rate)
+    sw = run_ring_sweep(model, "both", duration=10.0, rate=rate, cutoff_hz=400.0,
+                        damping=damping)
+    freqs, zeta = sw.natural_frequencies_hz, sw.result.damping_ratios
+    np.testing.assert_allclose(zeta, damping.ratios_for(freqs), rtol=1e-15)
+    rel = sw.result.displacement_relative
+    d = np.stack([rel["axial"], rel["radial"]])
+    x = sweep.displacement(np.arange(d.shape[1]) / rate)
     res = identify_modes({"axial": d[0], "radial": d[1]}, rate, excitation=x, band=(5, 95))
-    inband = (basis.frequencies_hz > 5) & (basis.frequencies_hz < 95)
+    inband = (freqs > 5) & (freqs < 95)
     assert inband.sum() >= 3
-    for m, f, z in zip(match(res.modes, basis.frequencies_hz[inband]),
-                       basis.frequencies_hz[inband], zeta[inband], strict=True):
+    for m, f, z in zip(match(res.modes, freqs[inband]), freqs[inband], zeta[inband],
+                       strict=True):
         assert m is not None
         assert m.frequency_hz == pytest.approx(f, rel=1e-4)
         assert m.damping_ratio == pytest.approx(z, rel=0.02)

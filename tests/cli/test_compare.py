@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from ringsuite.beam.model import build_model
+from ringsuite.beam.modes import solve_modes
 from ringsuite.cli.main import main
 from ringsuite.materials import Material
-from ringsuite.modal.eigen import solve_modes
 from ringsuite.ring import Ring
 from ringsuite.section import library_section
 

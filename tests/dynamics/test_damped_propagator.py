@@ -7,10 +7,9 @@ import pytest
 from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
-from ringsuite.dynamics.base_excitation import propagate_modes
-from ringsuite.dynamics.damped_modes import propagate_damped_modes
 from ringsuite.dynamics.excitation import PAPER_ENVELOPE, paper_sweep
 from ringsuite.dynamics.integrator import rkn_step
+from ringsuite.dynamics.modal_propagation import propagate_modes
 from ringsuite.dynamics.propagator import (
     accumulated_drift,
     choose_substeps,
@@ -104,8 +103,8 @@ def free_decay(omega, zeta, eta0, etad0, t):
 def test_free_decay_matches_closed_form_over_10s(f_hz, zeta):
     omega = 2 * np.pi * f_hz
     t = np.arange(N10) / RATE
-    d, v, _ = propagate_damped_modes([omega], zeta, np.zeros((1, 1)), [SWEEP.acceleration],
-                                     1 / RATE, N10, [[1.0]], q0=[1.0], qd0=[0.3 * omega])
+    d, v, _ = propagate_modes([omega], np.zeros((1, 1)), [SWEEP.acceleration], 1 / RATE, N10,
+                              [[1.0]], q0=[1.0], qd0=[0.3 * omega], zeta=zeta, drift_tol=1e-10)
     eta, etad = free_decay(omega, zeta, 1.0, 0.3 * omega, t)
     scale = np.abs(eta).max()
     assert np.abs(d[0] - eta).max() <= 1e-10 * scale
@@ -130,8 +129,8 @@ def test_critical_and_overdamped_sample_maps_match_closed_form(zeta):
 def test_step_forcing_matches_closed_form(f_hz, zeta):
     omega, f0 = 2 * np.pi * f_hz, 3.0
     t = np.arange(N10) / RATE
-    d, v, _ = propagate_damped_modes([omega], zeta, [[-1.0]], [lambda s: np.full_like(s, f0)],
-                                     1 / RATE, N10, [[1.0]])
+    d, v, _ = propagate_modes([omega], [[-1.0]], [lambda s: np.full_like(s, f0)],
+                                     1 / RATE, N10, [[1.0]], zeta=zeta, drift_tol=1e-10)
     eta_h, etad_h = free_decay(omega, zeta, -f0 / omega**2, 0.0, t)
     eta, etad = f0 / omega**2 + eta_h, etad_h
     assert np.abs(d[0] - eta).max() <= 1e-10 * np.abs(eta).max()
@@ -142,8 +141,8 @@ def test_step_forcing_matches_closed_form(f_hz, zeta):
 def test_harmonic_forcing_matches_closed_form(f_hz, zeta, f_drive):
     omega, Om = 2 * np.pi * f_hz, 2 * np.pi * f_drive
     t = np.arange(N10) / RATE
-    d, v, _ = propagate_damped_modes([omega], zeta, [[-1.0]], [lambda s: np.cos(Om * s)],
-                                     1 / RATE, N10, [[1.0]])
+    d, v, _ = propagate_modes([omega], [[-1.0]], [lambda s: np.cos(Om * s)],
+                                     1 / RATE, N10, [[1.0]], zeta=zeta, drift_tol=1e-10)
     H = 1.0 / (omega**2 - Om**2 + 2j * zeta * omega * Om)
     eta_p, etad_p = (H * np.exp(1j * Om * t)).real, (1j * Om * H * np.exp(1j * Om * t)).real
     eta_h, etad_h = free_decay(omega, zeta, -eta_p[0], -etad_p[0], t)
@@ -157,8 +156,8 @@ def test_harmonic_forcing_matches_closed_form(f_hz, zeta, f_drive):
 def test_sweep_response_matches_damped_duhamel_over_10s(f_hz, zeta):
     omega = 2 * np.pi * f_hz
     t = np.arange(N10) / RATE
-    d, v, _ = propagate_damped_modes([omega], zeta, [[1.0]], [SWEEP.acceleration], 1 / RATE,
-                                     N10, [[1.0]])
+    d, v, _ = propagate_modes([omega], [[1.0]], [SWEEP.acceleration], 1 / RATE,
+                                     N10, [[1.0]], zeta=zeta, drift_tol=1e-10)
     q, qd = damped_duhamel(omega, zeta, lambda s: -SWEEP.acceleration(s), t)
     assert np.abs(d[0] - q).max() <= 1e-8 * np.abs(q).max()
     assert np.abs(v[0] - qd).max() <= 1e-8 * np.abs(qd).max()
@@ -184,7 +183,7 @@ def check_against_dop853(f, zeta, rate, rtol):
     n = round(10 * rate)
     t = np.arange(n) / rate
     accs = [SWEEP.acceleration, lambda s: 0.5 * SWEEP.acceleration(s)]
-    d, v, _ = propagate_damped_modes(omega, zeta, P, accs, 1 / rate, n, C)
+    d, v, _ = propagate_modes(omega, P, accs, 1 / rate, n, C, zeta=zeta, drift_tol=1e-10)
     load, tz, w2 = P[:, 0] + 0.5 * P[:, 1], 2 * zeta * omega, omega**2
 
     def rhs(tt, y):
@@ -214,12 +213,12 @@ def test_multimode_damped_sweep_with_modes_above_the_band_matches_dop853():
                          np.array([0.002, 0.005, 0.01, 0.02, 0.05]), 2000.0, 1e-13)
 
 
-def test_driver_at_zero_damping_equals_the_production_propagator():
+def test_zero_damping_equals_the_undamped_propagator():
     omega = 2 * np.pi * np.array([24.5, 76.2, 700.0, 1900.0])
     P, C = np.ones((4, 1)), np.array([[1.0, -0.5, 0.3, 0.2]])
     d0, v0, st = propagate_modes(omega, P, [SWEEP.acceleration], 1 / RATE, N10, C)
-    d1, v1, _ = propagate_damped_modes(omega, 0.0, P, [SWEEP.acceleration], 1 / RATE, N10, C,
-                                       substeps=st["substeps"])
+    d1, v1, _ = propagate_modes(omega, P, [SWEEP.acceleration], 1 / RATE, N10, C,
+                                       substeps=st["substeps"], zeta=0.0, drift_tol=1e-10)
     assert np.abs(d1 - d0).max() <= 1e-12 * np.abs(d0).max()
     assert np.abs(v1 - v0).max() <= 1e-12 * np.abs(v0).max()
 
@@ -234,11 +233,11 @@ def test_damping_reduces_the_drift_bound_and_zero_damping_keeps_the_undamped_one
     assert np.all(accumulated_drift(omega, 0.05, h, n) < accumulated_drift(omega, 0.0, h, n))
 
 
-@pytest.mark.parametrize("zeta, match", [(-0.1, r"\[0, 1\)"), (1.0, "underdamped"),
+@pytest.mark.parametrize("zeta, match", [(-0.1, r"\[0, 1\)"), (1.0, r"\[0, 1\)"),
                                          (np.nan, r"\[0, 1\)")])
 def test_driver_rejects_bad_damping(zeta, match):
     with pytest.raises(RingsuiteError, match=match):
-        propagate_damped_modes([100.0], zeta, [[1.0]], [SWEEP.acceleration], 1e-3, 10, [[1.0]])
+        propagate_modes([100.0], [[1.0]], [SWEEP.acceleration], 1e-3, 10, [[1.0]], zeta=zeta)
 
 
 def test_matrices_reject_negative_damping():
@@ -246,34 +245,26 @@ def test_matrices_reject_negative_damping():
         step_matrices([100.0], 1e-3, -0.01)
 
 
-def test_proposed_wiring_damped_run_base_excitation_matches_dop853(monkeypatch):
-    """The wiring proposed in docs/damping.md, done by patching: ζ into sample_matrices.
-
-    ``run_base_excitation``'s block propagator calls ``sample_matrices(w, period, k)``;
-    here it gets the ζ of each ω (Rayleigh on the chain's modes). Reference: the physical
-    relative-coordinate system ``M q̈ + (αM + βK) q̇ + K q = −M r z̈`` by DOP853.
+def test_damped_run_base_excitation_matches_the_physical_system_by_dop853():
+    """``run_base_excitation(..., damping=Rayleigh α, β)`` on a spring chain against the
+    physical relative-coordinate system ``M q̈ + (αM + βK) q̇ + K q = −M r z̈`` by DOP853
+    (Rayleigh damping is exactly modal, so the two must agree to the integrators' error).
     """
     import ringsuite.dynamics.base_excitation as be
-    from ringsuite.dynamics import propagator
     from ringsuite.dynamics.damping import ModalDamping
+    from ringsuite.dynamics.influence import influence_vector
     from tests.synthetic_models import spring_chain
 
-    if "sample_matrices" not in vars(be):
-        pytest.skip("base_excitation was reorganised; the patch point moved")
     Mf, Kf = spring_chain(6)
     M, K = Mf[1:, 1:], Kf[1:, 1:]
-    r = be.influence_vector(Kf, [0])
+    r = influence_vector(Kf, [0])
     alpha, beta = 3.0, 2e-5
-    basis = be.modal_basis(M, K, np.inf)
-    zeta = ModalDamping.rayleigh(alpha, beta).ratios_for(basis.frequencies_hz)
-
-    def damped_sample_matrices(w, period, k):
-        return propagator.sample_matrices(w, period, k, np.interp(w, basis.omega, zeta))
-
-    monkeypatch.setattr(be, "sample_matrices", damped_sample_matrices)
     tip = np.zeros(6)
     tip[-1] = 1.0
-    res = be.run_base_excitation(M, K, r, {"tip": tip}, SWEEP, duration=1.0, cutoff_hz=np.inf)
+    res = be.run_base_excitation(M, K, r, {"tip": tip}, SWEEP, duration=1.0, cutoff_hz=np.inf,
+                                 damping=ModalDamping.rayleigh(alpha, beta))
+    assert res.damping.kind == "rayleigh" and res.damping_ratios.size == 6
+    assert np.all(res.damping_ratios > 0)
     Cd = alpha * M + beta * K
     mr = M @ r
 

@@ -10,15 +10,20 @@ integrator statistics, so figures and tables re-render without recomputation.
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 
 from ringsuite.analysis.response_frequencies import analyse_signals
 from ringsuite.beam.model import build_model
+from ringsuite.beam.modes import solve_modes
+from ringsuite.dynamics.damping import ModalDamping
 from ringsuite.dynamics.ring_sweep import EXCITE_CHOICES, run_ring_sweep
+from ringsuite.errors import RingsuiteError
 from ringsuite.section.library import library_version
 from ringsuite.study.case_result import CaseResult, Table
 from ringsuite.study.kinds.beam import MODEL_PARAMS, SECTION_PARAMS, _check_section, ring_of
-from ringsuite.study.registry import Param, register_case_kind
+from ringsuite.study.registry import Param, ParamError, register_case_kind
 
 #: Scalogram columns kept in the store (time decimation of the stored map only).
 STORED_COLUMNS = 1000
@@ -35,6 +40,8 @@ SWEEP_PARAMS = {
     "band_hi": Param("float", "Hz", 100.0, "analysis band, high edge", positive=True),
     "truncation_window": Param("float", "s", None, "measure the modal-truncation error over "
                                "this window against the full model", positive=True),
+    "damping": Param("str", "", "none", "modal damping: none, zeta=Z, modes=Z1,Z2[,rest=Z] "
+                     "or rayleigh=ALPHA,BETA (1/s, s)"),
 }
 
 
@@ -43,9 +50,13 @@ def run_sweep_case(params: dict) -> CaseResult:
     ring = ring_of(params)
     model = build_model(ring, "clamped-free", params["formulation"], params["discretisation"],
                         params.get("n"))
+    t0 = time.perf_counter()
+    modes = solve_modes(model, cutoff_hz=params["cutoff_hz"])  # the one modal solve
+    eigen_time = time.perf_counter() - t0
     sw = run_ring_sweep(model, params["excite"], duration=params["duration"],
                         rate=params["rate"], cutoff_hz=params["cutoff_hz"],
-                        truncation_window=params.get("truncation_window"))
+                        truncation_window=params.get("truncation_window"), modes=modes,
+                        damping=params["damping"])
     res = sw.result
     z = np.sum([res.excitation[d] for d in res.excitation], axis=0) / len(res.excitation)
     rel = res.displacement_relative
@@ -57,6 +68,7 @@ def run_sweep_case(params: dict) -> CaseResult:
         "axial_velocity": (res.velocity_relative["axial"], "m/s"),
         "radial_velocity": (res.velocity_relative["radial"], "m/s"),
         "natural_frequencies": (sw.natural_frequencies_hz, "Hz"),
+        "damping_ratios": (np.asarray(res.damping_ratios, dtype=float), "1"),
     }
     for name, sc in analysis.scalograms.items():
         step = max(1, sc.t.size // STORED_COLUMNS)
@@ -76,9 +88,10 @@ def run_sweep_case(params: dict) -> CaseResult:
          "Hz")])
     attrs = {"nfev": (int(res.nfev), "1"), "nsteps": (int(res.nsteps), "1"),
              "wall_time": (float(res.wall_time_s), "s"),
-             "eigen_time": (float(res.eigen_time_s), "s"),
+             "eigen_time": (float(eigen_time), "s"),
              "modes_kept": (int(res.truncation.n_modes_kept), "1"),
-             "R_centroid": (float(ring.radius), "m"), "length": (float(ring.length), "m")}
+             "R_centroid": (float(ring.radius), "m"), "length": (float(ring.length), "m"),
+             "damping": (res.damping.describe(), "")}
     trunc = res.truncation
     if trunc.relative_error:
         for name, err in trunc.relative_error.items():
@@ -87,7 +100,15 @@ def run_sweep_case(params: dict) -> CaseResult:
     return CaseResult(attrs=attrs, arrays=arrays, tables={"response_frequencies": table})
 
 
-register_case_kind("ring_sweep", run_sweep_case, SWEEP_PARAMS, validate=_check_section,
+def _check_sweep(params: dict) -> None:
+    _check_section(params)
+    try:
+        ModalDamping.parse(params.get("damping", "none"))
+    except RingsuiteError as exc:
+        raise ParamError(str(exc), "damping") from None
+
+
+register_case_kind("ring_sweep", run_sweep_case, SWEEP_PARAMS, validate=_check_sweep,
                    version=library_version(),
                    outputs=("t", "excitation", "axial", "radial", "axial_velocity",
                             "radial_velocity", "natural_frequencies", "scalogram_axial",
@@ -95,5 +116,5 @@ register_case_kind("ring_sweep", run_sweep_case, SWEEP_PARAMS, validate=_check_s
                             "h1_radial", "h1_f", "response_frequencies", "nfev", "nsteps",
                             "wall_time", "eigen_time", "modes_kept", "R_centroid", "length",
                             "truncation_error_axial", "truncation_error_radial",
-                            "truncation_window"),
+                            "truncation_window", "damping", "damping_ratios"),
                    doc="the paper's shaker sweep on the clamped-free ring (RKN12)")
