@@ -5,6 +5,8 @@ A ring's section is named from the section library (``section = "paper_table3"``
 or given by its properties (``area``, ``Iyy``, ``Izz``, ``J`` and optionally
 ``Iyz``, ``y_alpha``, ``z_alpha``; SI). ``radius_is = "outer"`` reads ``R`` as
 the outer radius (needs a library section for the radial extent).
+``radial_wall`` (m) or ``wall_ratio`` (outer diameter / radial wall, with
+``radius_is = "outer"``) scales a library section uniformly (:func:`scaled_section`).
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ from ringsuite.materials import PAPER_MATERIAL, Material
 from ringsuite.modal.eigen import FRACTION_KEYS, solve_modes
 from ringsuite.ring import BeamSection, Ring
 from ringsuite.section.library import library_version
+from ringsuite.section.shape import Section
 from ringsuite.study.case_result import CaseResult, Table
 from ringsuite.study.registry import Param, ParamError, register_case_kind
 
@@ -43,6 +46,11 @@ SECTION_PARAMS = {
     "outer_to_centroid": Param("float", "m", None, "radial distance outer face − centroid "
                                "(for radius_is = 'outer' without a library section)",
                                positive=True),
+    "radial_wall": Param("float", "m", None, "scale the library section uniformly to this "
+                         "radial wall (its radial extent)", positive=True),
+    "wall_ratio": Param("float", "1", None, "scale the library section uniformly to a radial "
+                        "wall of outer diameter 2R / wall_ratio (radius_is = 'outer')",
+                        positive=True),
 }
 MODEL_PARAMS = {
     "formulation": Param("str", "", "curved", "beam formulation", choices=FORMULATIONS),
@@ -61,9 +69,36 @@ def _check_section(params: dict) -> None:
         missing = sorted({"area", "Iyy", "Izz", "J"} - set(given))
         raise ParamError(f"section properties missing: {', '.join(missing)} (or name a "
                          "'section')")
+    scaling = [k for k in ("radial_wall", "wall_ratio") if k in params]
+    if len(scaling) > 1:
+        raise ParamError("give either 'radial_wall' or 'wall_ratio', not both")
+    if scaling and "section" not in params:
+        raise ParamError(f"{scaling[0]!r} scales a library 'section': name one")
+    if "wall_ratio" in params and (params.get("radius_is") != "outer"
+                                   or "centroid" in params.get("readings", ())):
+        raise ParamError("'wall_ratio' reads R as the outer radius: set radius_is = 'outer'"
+                         + (" and readings = ['outer']" if "readings" in params else ""))
     wants_outer = params.get("radius_is") == "outer" or "outer" in params.get("readings", ())
     if wants_outer and "section" not in params and "outer_to_centroid" not in params:
         raise ParamError("radius_is = 'outer' needs a library 'section' or 'outer_to_centroid'")
+
+
+def scaled_section(section: Section, params: dict) -> Section:
+    """``section`` scaled uniformly about its origin to the case's radial wall.
+
+    The radial wall is ``params["radial_wall"]`` [m], or ``2 R / wall_ratio``
+    (``R`` the outer radius); the factor is wall / (radial extent of the
+    polygon), applied to both axes (the section keeps its shape). Without
+    either parameter ``section`` is returned as it is.
+    """
+    if "wall_ratio" in params:
+        wall = 2.0 * params["R"] / params["wall_ratio"]
+    elif "radial_wall" in params:
+        wall = params["radial_wall"]
+    else:
+        return section
+    extent = float(np.ptp(section.outer[:, 0]))
+    return section.transformed(np.eye(2) * (wall / extent))
 
 
 def ring_of(params: dict, gap: float | None = None) -> Ring:
@@ -71,7 +106,7 @@ def ring_of(params: dict, gap: float | None = None) -> Ring:
     if "section" in params:
         from ringsuite.section import library_section
 
-        section = library_section(params["section"])
+        section = scaled_section(library_section(params["section"]), params)
     else:
         section = BeamSection(**{k: params[k] for k in ("area", "Iyy", "Izz", "J", "Iyz",
                                                         "y_alpha", "z_alpha")})

@@ -4,7 +4,9 @@ The section is a library name (``section = "paper_table3"``) or a rectangle
 (``rect_width`` radial × ``rect_height`` axial, m). ``R`` is the centroid
 radius, or the outer radius with ``radius_is = "outer"`` (converted with the
 section's exact centroid through :meth:`ringsuite.ring.Ring.from_section`,
-as the beam kinds do). The solid's shear modulus is E/2(1+ν): there is no ``G``.
+as the beam kinds do). ``radial_wall`` / ``wall_ratio`` scale a library section as
+in the beam kinds (:func:`ringsuite.study.kinds.beam.scaled_section`). The solid's
+shear modulus is E/2(1+ν): there is no ``G``.
 
 Outputs: ``frequencies`` [Hz], ``kinds``, ``fractions`` (k, 4: radial, tangential,
 axial, twist kinetic-energy shares), the centroid-line samples ``s`` [m] and
@@ -23,13 +25,14 @@ from ringsuite.section.shape import Section
 from ringsuite.solid.mesh import MESH_PRESETS, rectangle
 from ringsuite.solid.modes import solid_modes_for_section
 from ringsuite.study.case_result import CaseResult, Table
-from ringsuite.study.kinds.beam import _GAP, SECTION_PARAMS
+from ringsuite.study.kinds.beam import _GAP, SECTION_PARAMS, scaled_section
 from ringsuite.study.registry import Param, ParamError, register_case_kind
 
 FRACTION_NAMES = ("radial", "tangential", "axial", "twist")
 
 SOLID_PARAMS = {
-    **{k: SECTION_PARAMS[k] for k in ("section", "R", "radius_is", "E", "rho")},
+    **{k: SECTION_PARAMS[k] for k in ("section", "R", "radius_is", "E", "rho", "radial_wall",
+                                      "wall_ratio")},
     **_GAP,
     "rect_width": Param("float", "m", None, "rectangle section: radial width", positive=True),
     "rect_height": Param("float", "m", None, "rectangle section: axial height", positive=True),
@@ -50,6 +53,12 @@ def _check(params: dict) -> None:
     if "section" not in params and len(rect) < 2:
         raise ParamError("name a library 'section' or give both 'rect_width' and "
                          "'rect_height'")
+    scaling = [k for k in ("radial_wall", "wall_ratio") if k in params]
+    if scaling and ("section" not in params or len(scaling) > 1):
+        raise ParamError("'radial_wall' or 'wall_ratio' (one of them) scales a library "
+                         "'section'")
+    if "wall_ratio" in params and params.get("radius_is") != "outer":
+        raise ParamError("'wall_ratio' reads R as the outer radius: set radius_is = 'outer'")
     if "clamp_arc" in params and params.get("bc") != "clamped-free":
         raise ParamError("clamp_arc applies to bc = 'clamped-free' only")
 
@@ -59,7 +68,7 @@ def section_of(params: dict) -> Section:
     if "section" in params:
         from ringsuite.section import library_section
 
-        return library_section(params["section"])
+        return scaled_section(library_section(params["section"]), params)
     return Section(rectangle(params["rect_width"], params["rect_height"]), name="rectangle")
 
 

@@ -58,3 +58,63 @@ def test_section_parameter_checks():
         _check_section({"section": "x", **TABLE3})
     with pytest.raises(ParamError, match="radius_is = 'outer'"):
         _check_section({**TABLE3, "radius_is": "outer"})
+
+
+def _lib(**kw):
+    base = {k: v for k, v in full(**kw).items() if k not in TABLE3}
+    base.update(section="keystone", radius_is="outer")
+    base.update(kw)
+    return base
+
+
+def test_radial_wall_scales_the_ring_as_dimensional_analysis_says():
+    """Every length × s (section, R, gap), same material: every frequency ÷ s."""
+    from ringsuite.section import library_section
+
+    a0 = float(np.ptp(library_section("keystone").outer[:, 0]))
+    base = run_beam_modes(_lib(R=45e-3, gap=10e-3))
+    for s in (2.5, 0.8):
+        big = run_beam_modes(_lib(R=s * 45e-3, gap=s * 10e-3, radial_wall=s * a0))
+        np.testing.assert_allclose(big.arrays["frequencies"].value * s,
+                                   base.arrays["frequencies"].value, rtol=1e-6)
+        assert big.attrs["R_centroid"].value == pytest.approx(s * base.attrs["R_centroid"]
+                                                              .value, rel=1e-12)
+
+
+def test_wall_ratio_is_outer_diameter_over_radial_wall():
+    by_ratio = run_beam_modes(_lib(R=0.1, wall_ratio=25.0, bc="clamped-free"))
+    by_wall = run_beam_modes(_lib(R=0.1, radial_wall=0.2 / 25.0, bc="clamped-free"))
+    np.testing.assert_array_equal(by_ratio.arrays["frequencies"].value,
+                                  by_wall.arrays["frequencies"].value)
+
+
+def test_scaled_section_keeps_the_shape():
+    from ringsuite.section import library_section
+    from ringsuite.section.geometry import geometric_properties
+    from ringsuite.study.kinds.beam import scaled_section
+
+    sec = library_section("napier")
+    assert scaled_section(sec, {}) is sec
+    big = scaled_section(sec, {"radial_wall": 9e-3})
+    assert float(np.ptp(big.outer[:, 0])) == pytest.approx(9e-3, rel=1e-12)
+    s = 9e-3 / float(np.ptp(sec.outer[:, 0]))
+    assert float(np.ptp(big.outer[:, 1])) == pytest.approx(s * float(np.ptp(sec.outer[:, 1])))
+    assert geometric_properties(big).area == pytest.approx(s**2 * geometric_properties(sec).area)
+    assert scaled_section(sec, {"R": 0.05, "wall_ratio": 20.0}).outer == pytest.approx(
+        scaled_section(sec, {"radial_wall": 0.1 / 20.0}).outer)
+
+
+def test_scaling_parameter_checks():
+    load_builtin_kinds()
+    from ringsuite.study.kinds.beam import _check_section
+
+    with pytest.raises(ParamError, match="not both"):
+        _check_section({"section": "keystone", "radial_wall": 1e-3, "wall_ratio": 20.0,
+                        "radius_is": "outer"})
+    with pytest.raises(ParamError, match="scales a library 'section'"):
+        _check_section({**TABLE3, "radial_wall": 1e-3})
+    with pytest.raises(ParamError, match="radius_is = 'outer'"):
+        _check_section({"section": "keystone", "wall_ratio": 20.0, "radius_is": "centroid"})
+    with pytest.raises(ParamError, match="readings"):
+        _check_section({"section": "keystone", "wall_ratio": 20.0, "radius_is": "outer",
+                        "readings": ["centroid", "outer"]})

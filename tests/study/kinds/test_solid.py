@@ -100,3 +100,22 @@ def test_renderer_lists_every_case(store):
     f = store.cases["rect-outer"].result.arrays["frequencies"].value
     assert f"{f[0]:.2f} OP" in rect and "rect 3.244 x 1.067 mm" in rect
     assert "internal_bevel" in bevel and "clamped-free" in bevel and "—" in bevel
+
+
+def test_solid_radial_wall_scaling_law_and_checks():
+    """Section, R and gap × s with the same material and mesh preset: frequencies ÷ s."""
+    from ringsuite.study.kinds.solid import _check, run_solid_modes
+
+    load_builtin_kinds()
+    base = {"section": "paper_rectangle", "R": 0.0445, "radius_is": "outer", "E": 180e9,
+            "rho": 7850.0, "nu": 0.3, "gap": 0.01, "bc": "free-free", "mesh": "coarse",
+            "n_modes": 3}
+    f0 = run_solid_modes(base).arrays["frequencies"].value
+    s = 3.0
+    big = {**base, "R": s * 0.0445, "gap": s * 0.01, "radial_wall": s * 3.244e-3}
+    np.testing.assert_allclose(run_solid_modes(big).arrays["frequencies"].value * s, f0,
+                               rtol=1e-6)
+    with pytest.raises(ParamError, match="scales a library"):
+        _check({"rect_width": 1e-3, "rect_height": 1e-3, "radial_wall": 1e-3})
+    with pytest.raises(ParamError, match="radius_is = 'outer'"):
+        _check({"section": "keystone", "wall_ratio": 20.0, "radius_is": "centroid"})
