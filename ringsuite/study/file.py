@@ -61,10 +61,18 @@ else:  # pragma: no cover - exercised on Python 3.10 only
 
 from ringsuite.errors import RingsuiteError
 from ringsuite.study.case_result import NAME_RE
+from ringsuite.study.grid import (
+    GRID_KEYS,
+    Axis,
+    bundle_axis,
+    convert,
+    list_axis,
+    range_axis,
+)
 from ringsuite.study.registry import CaseKind, ParamError, _suggest, get_case_kind
 
 STUDY_KEYS = ("name", "kind", "kinds", "description", "outputs", "renderer", "order")
-TOP_KEYS = ("study", "defaults", "case", "sweep")
+TOP_KEYS = ("study", "defaults", "case", "sweep", "grid")
 
 
 @dataclass(frozen=True)
@@ -173,8 +181,9 @@ def key_lines(text: str) -> dict[tuple, int]:
 
     Paths are tuples: a table header ``[study]`` is ``("study",)``, the n-th
     ``[[case]]`` (0-based) is ``("case", n)``, a key ``L`` in it
-    ``("case", n, "L")``; dotted keys extend the path. A plain ``[sweep]`` table
-    is reported as ``("sweep", 0)`` too, so one lookup serves both spellings.
+    ``("case", n, "L")``; dotted keys extend the path. A plain ``[sweep]`` (or
+    ``[grid]``) table is reported as ``("sweep", 0)`` too, so one lookup serves
+    both spellings.
     Lines inside multi-line strings and multi-line arrays are skipped. This is
     a position finder for error messages, not a TOML parser.
     """
@@ -197,7 +206,7 @@ def key_lines(text: str) -> dict[tuple, int]:
                     counts[name] = idx + 1
                     table = (*name, idx)
                 else:
-                    table = (*name, 0) if name == ("sweep",) else name
+                    table = (*name, 0) if name in (("sweep",), ("grid",)) else name
                 lines.setdefault(table, lineno)
                 continue
             m = _KEY_RE.match(raw)
@@ -327,8 +336,18 @@ def parse_study(text: str, path: str = "<study>") -> StudySpec:
         prefix = sweep.get("id", "sweep" if len(raw_sweeps) == 1 else f"sweep{j + 1}")
         cases.extend(_expand_sweep(sweep, j, prefix, kinds, defaults, loc))
 
+    raw_grids = data.get("grid", [])
+    if isinstance(raw_grids, dict):
+        raw_grids = [raw_grids]
+    if not (isinstance(raw_grids, list) and all(isinstance(g, dict) for g in raw_grids)):
+        raise loc.error(("grid",), "'grid' must be a [grid] table or [[grid]] tables")
+    for j, grid in enumerate(raw_grids):
+        prefix = grid.get("id", "grid" if len(raw_grids) == 1 else f"grid{j + 1}")
+        cases.extend(_expand_grid(grid, j, prefix, kinds, defaults, loc))
+
     if not cases:
-        raise loc.error(("study",), "the study has no cases: add [[case]] tables or a [sweep]")
+        raise loc.error(("study",), "the study has no cases: add [[case]] tables, a [sweep] "
+                        "or a [[grid]]")
     seen: dict[str, int] = {}
     for c in cases:
         if c.case_id in seen:
@@ -399,6 +418,11 @@ def _make_case(cid: Any, kind_name: str, params: dict, sources: dict, defaults: 
                                 "reference {from = \"<study>\", case = \"<id>\", output = "
                                 f"\"<name>\"}}, got {v!r}")
             refs[k] = StoreRef(v["from"], v["case"], v["output"], loc.line(*src[k]))
+        elif k in kind.params:
+            try:
+                merged[k] = convert(v, kind.params[k], k)
+            except ParamError as exc:
+                raise loc.error(src[k], f"{context}{exc}") from None
     try:
         if refs:   # check what can be checked now; the runner resolves the rest
             norm = {}
@@ -476,3 +500,111 @@ def _expand_sweep(sweep: dict, j: int, prefix: Any, kinds: Mapping[str, CaseKind
         sources = {k: (*header, k) for k in values}
         cases.append(_make_case(cid, kind_name, values, sources, defaults, loc, header, context))
     return cases
+
+
+def _is_ref(value: Any) -> bool:
+    return isinstance(value, dict) and set(value) == {"from", "case", "output"}
+
+
+def _expand_grid(grid: dict, j: int, prefix: Any, kinds: Mapping[str, CaseKind],
+                 defaults: dict, loc: _Locator) -> list[CaseSpec]:
+    """The cases of one ``[[grid]]`` table (see :mod:`ringsuite.study.grid`)."""
+    header = ("grid", j)
+    if not isinstance(prefix, str) or not NAME_RE.match(prefix):
+        raise loc.error((*header, "id"), f"grid id must be a name of letters, digits, '_', "
+                        f"'.', '-' starting with a letter, got {prefix!r}")
+    kind_value = grid.get("kind")
+    kind_names = kind_value if isinstance(kind_value, list) else [kind_value]
+    if not kind_names:
+        raise loc.error((*header, "kind"), "grid over 'kind' has no values")
+    kind_names = [_case_kind(k, kinds, loc, (*header, "kind")) for k in kind_names]
+    known = sorted({p for k in kinds.values() for p in k.params})
+
+    def check_known(key: str, where: tuple) -> None:   # as [defaults]: some kind knows it
+        if key not in known:
+            raise loc.error(where, f"unknown parameter {key!r} in grid {prefix!r} for kind(s) "
+                            f"{', '.join(kinds)}{_suggest(key, known)}")
+
+    axes: list[Axis] = [Axis("kind", tuple({"kind": k} for k in kind_names),
+                             tuple(kind_names))]
+    fixed: dict[str, Any] = {}
+    sources: dict[str, tuple] = {}
+    for key, value in grid.items():
+        if key in GRID_KEYS:
+            continue
+        where = (*header, key)
+        params = [kinds[k].params[key] for k in kind_names if key in kinds[k].params]
+        try:
+            if isinstance(value, list) and value and all(isinstance(v, dict) for v in value):
+                axis = bundle_axis(key, value)
+                for bundle in axis.values:
+                    for k in bundle:
+                        check_known(k, where)
+                        sources[k] = where
+            else:
+                check_known(key, where)
+                sources[key] = where
+                is_list_param = any(p.is_list for p in params)
+                if isinstance(value, dict) and not _is_ref(value):
+                    axis = range_axis(key, value, params)
+                elif isinstance(value, list) and (not is_list_param or (
+                        bool(value) and all(isinstance(v, list) for v in value))):
+                    axis = list_axis(key, value, params)
+                else:
+                    fixed[key] = value
+                    continue
+        except ParamError as exc:
+            raise loc.error(where, f"grid {prefix!r}: {exc}") from None
+        axes.append(axis)
+
+    groups = _zip_groups(grid.get("zip", []), axes, prefix, loc, (*header, "zip"))
+    cases = []
+    for combo in itertools.product(*(range(len(g[0].values)) for g in groups)):
+        values: dict[str, Any] = {}
+        tokens = [prefix]
+        for group, i in zip(groups, combo, strict=True):
+            for axis in group:
+                values.update(axis.values[i])
+            if len(group[0].values) > 1:
+                tokens.append(group[0].tokens[i])
+        kind_name = values.pop("kind")
+        params = {k: v for k, v in {**fixed, **values}.items() if k in kinds[kind_name].params}
+        cid = "-".join(tokens)
+        cases.append(_make_case(cid, kind_name, params, {k: sources[k] for k in params},
+                                defaults, loc, header, f"grid case {cid!r}: "))
+    return cases
+
+
+def _zip_groups(spec: Any, axes: list[Axis], prefix: str, loc: _Locator,
+                where: tuple) -> list[list[Axis]]:
+    """The axes grouped by ``zip = [["a", "b"], ...]``, each group at its first axis's place."""
+    by_key = {a.key: a for a in axes}
+    if not (isinstance(spec, list) and all(isinstance(g, list) and len(g) >= 2
+                                           and all(isinstance(k, str) for k in g)
+                                           for g in spec)):
+        raise loc.error(where, f"grid {prefix!r}: zip must be a list of lists of two or more "
+                        f"axis names, e.g. zip = [[\"R\", \"gap\"]], got {spec!r}")
+    group_of: dict[str, int] = {}
+    for n, group in enumerate(spec):
+        for k in group:
+            if k not in by_key or k == "kind":
+                raise loc.error(where, f"grid {prefix!r}: zip names {k!r}, which is not a "
+                                f"list, range or bundle axis of the grid (axes: "
+                                f"{', '.join(a.key for a in axes[1:]) or 'none'})")
+            if k in group_of:
+                raise loc.error(where, f"grid {prefix!r}: axis {k!r} is zipped twice")
+            group_of[k] = n
+        sizes = {k: len(by_key[k].values) for k in group}
+        if len(set(sizes.values())) != 1:
+            raise loc.error(where, f"grid {prefix!r}: zipped axes need equal lengths, got "
+                            + ", ".join(f"{k}: {v}" for k, v in sizes.items()))
+    groups: list[list[Axis]] = []
+    placed: dict[int, list[Axis]] = {}
+    for axis in axes:
+        n = group_of.get(axis.key)
+        if n is None:
+            groups.append([axis])
+        elif n not in placed:
+            placed[n] = [by_key[k] for k in spec[n]]
+            groups.append(placed[n])
+    return groups
