@@ -2,32 +2,41 @@
 
 Flow of :func:`run_study`:
 
-1. parse the study file (:mod:`ringsuite.study.file`) into cases;
+1. parse the study file (:mod:`ringsuite.study.file`) into cases and take the
+   output folder's lock (:class:`ringsuite.study.lock.FolderLock`): a second
+   run on the same folder stops with an error naming the holder;
 2. hash each case: SHA-256 of (kind, the kind's ``version``, normalised inputs
    as canonical JSON, the code version of the kind's module and everything it
    imports from ringsuite — :func:`ringsuite.study.code_version.code_version`);
 3. reuse every case whose hash is found, complete, in ``<out>/<name>.h5``, in
-   the checkpoint ``<out>/<name>.partial.h5`` or in another study's store in
-   ``<out>`` (unless ``force``; only the stores' attributes are scanned and
-   only matching cases read); cases of one run with identical hashes are
-   computed once;
+   the checkpoint parts ``<out>/<name>.partial/part-*.h5`` or in another
+   study's store in ``<out>`` (unless ``force``; only the stores' attributes
+   are scanned and only matching cases read); cases of one run with identical
+   hashes are computed once;
 4. compute the others through an executor, showing progress on stderr; every
-   ``checkpoint_seconds`` (and on failure or Ctrl-C) the finished cases are
-   written to the checkpoint, so a re-run resumes; the previous
+   ``checkpoint_seconds`` (and on failure or Ctrl-C) the cases finished since
+   the last checkpoint are written as a new part (each part an atomic store of
+   its own, so a checkpoint costs what it adds, and a run killed with SIGKILL
+   keeps every part written before), so a re-run resumes; the previous
    ``<name>.h5`` stays untouched until the study is complete;
 5. write ``<name>.h5`` atomically (:func:`ringsuite.study.store.write_store`) and
    remove the checkpoint. With nothing to compute and nothing changed, the
    store is left as it is.
 
+Only this process writes HDF5: workers return their :class:`CaseResult` to it
+(see ``docs/studies.md``, "One writer").
+
 Executors
 ---------
 ``executor`` may be any :class:`concurrent.futures.Executor`
 (``ThreadPoolExecutor``, ``ProcessPoolExecutor``, ...) or any object with a
-compatible ``submit(fn, *args) -> future`` whose futures have ``done()`` and
-``result()``: a ``dask.distributed.Client`` qualifies as it is, and so does
-``client.get_executor()``. Case functions are submitted by reference
-(module-level functions), so they must be importable on the workers. The
-runner never shuts down an executor it was given. By default it creates a
+compatible ``submit(fn, *args) -> future`` whose futures have ``done()``,
+``result()`` and ``cancel()``: ``client.get_executor()`` of a
+``dask.distributed.Client`` qualifies, and :func:`ringsuite.study.executors.open_executor`
+makes one. Case functions are submitted by reference (module-level
+functions), so they must be importable on the workers. The runner never shuts
+down an executor it was given, but cancels its outstanding futures when the
+run stops early (Ctrl-C, an exception). By default it creates a
 ``ProcessPoolExecutor`` with ``min(jobs or os.cpu_count(), n_cases)`` workers,
 or runs serially in-process when that is 1.
 """
@@ -38,6 +47,7 @@ import concurrent.futures as cf
 import hashlib
 import json
 import os
+import shutil
 import sys
 import time
 from collections.abc import Mapping
@@ -49,6 +59,7 @@ from ringsuite.errors import RingsuiteError
 from ringsuite.study.case_result import CaseResult, Table
 from ringsuite.study.code_version import code_version
 from ringsuite.study.file import CaseSpec, StudySpec, load_study, resolve_case
+from ringsuite.study.lock import FolderLock
 from ringsuite.study.progress import Progress
 from ringsuite.study.registry import Param, get_case_kind, register_case_kind
 from ringsuite.study.store import (
@@ -60,8 +71,8 @@ from ringsuite.study.store import (
     write_store,
 )
 
-__all__ = ["CaseResult", "Param", "RunSummary", "Table", "case_hash", "register_case_kind",
-           "run_study", "store_path"]
+__all__ = ["CaseResult", "Param", "RunSummary", "Table", "case_hash", "checkpoint_dir",
+           "checkpoint_parts", "register_case_kind", "run_study", "store_path"]
 
 
 @dataclass(frozen=True)
@@ -78,6 +89,8 @@ class RunSummary:
         Ids of the cases computed in this run.
     reused : tuple of str
         Ids of the cases taken from a previous store or checkpoint.
+    resumed : tuple of str
+        Those of ``reused`` that came from the checkpoint of an unfinished run.
     written : bool
         False when nothing changed and the store was left as it was.
     elapsed_s : float
@@ -90,6 +103,7 @@ class RunSummary:
     reused: tuple[str, ...]
     written: bool
     elapsed_s: float
+    resumed: tuple[str, ...] = ()
 
 
 def _canonical(value: Any) -> Any:
@@ -128,8 +142,14 @@ def store_path(out_dir: str | Path, study_name: str) -> Path:
     return Path(out_dir) / f"{study_name}.h5"
 
 
-def _partial_path(path: Path) -> Path:
-    return path.with_name(path.stem + ".partial.h5")
+def checkpoint_dir(out_dir: str | Path, study_name: str) -> Path:
+    """``<out_dir>/<study_name>.partial/``: the checkpoint parts of an unfinished run."""
+    return Path(out_dir) / f"{study_name}.partial"
+
+
+def checkpoint_parts(out_dir: str | Path, study_name: str) -> list[Path]:
+    """The checkpoint part files (``part-0001.h5``, ...) of a study, in order."""
+    return sorted(checkpoint_dir(out_dir, study_name).glob("part-*.h5"))
 
 
 def _execute(func: Any, params: dict) -> tuple[CaseResult, float]:
@@ -142,14 +162,17 @@ def _execute(func: Any, params: dict) -> tuple[CaseResult, float]:
 
 
 def _find_reusable(paths: list[Path], wanted: set[str], log: Any
-                   ) -> tuple[dict[str, StoredCase], list[StoreIndex | None]]:
+                   ) -> tuple[dict[str, StoredCase], list[StoreIndex | None],
+                              dict[str, Path]]:
     """Stored cases whose input hash is in ``wanted``, looked up in ``paths`` in order.
 
     Only the indexes (attributes) of the stores are scanned; only matching
-    cases are read. Returns the matches and each path's index (None when the
-    file is missing or invalid; invalid files get a warning on ``log``).
+    cases are read. Returns the matches, each path's index (None when the
+    file is missing or invalid; invalid files get a warning on ``log``) and
+    the file each match came from.
     """
     found: dict[str, StoredCase] = {}
+    source: dict[str, Path] = {}
     indexes: list[StoreIndex | None] = []
     for p in paths:
         if not p.exists():
@@ -168,7 +191,8 @@ def _find_reusable(paths: list[Path], wanted: set[str], log: Any
                 ids[cid] = h
         for cid, case in read_cases(p, ids).items():
             found[ids[cid]] = case
-    return found, indexes
+            source[ids[cid]] = p
+    return found, indexes, source
 
 
 def _resolve_refs(case: CaseSpec, path: str, out_dir: Path) -> CaseSpec:
@@ -225,9 +249,10 @@ def run_study(study: StudySpec | str | Path, out_dir: str | Path = "results", *,
     study : StudySpec or path
         A parsed study or the path of its TOML file.
     out_dir : str or Path
-        Directory of the stores.
+        Directory of the stores; locked for the run (:class:`FolderLock`).
     executor : concurrent.futures.Executor or duck-typed equivalent, optional
-        Runs the cases (see the module docstring); not shut down by the runner.
+        Runs the cases (see the module docstring); not shut down by the runner
+        (its outstanding futures are cancelled on an exception or Ctrl-C).
     jobs : int, optional
         Worker processes of the default executor (default ``os.cpu_count()``);
         1 runs serially in-process. Ignored when ``executor`` is given.
@@ -236,7 +261,7 @@ def run_study(study: StudySpec | str | Path, out_dir: str | Path = "results", *,
     progress : bool
         Show a progress bar on stderr.
     checkpoint_seconds : float
-        Minimum interval between checkpoint writes while cases finish.
+        Minimum interval between checkpoint writes while cases finish [s].
     share : bool
         Also reuse identical cases (same input hash) found in the other
         stores of ``out_dir``, e.g. a case two studies have in common.
@@ -248,21 +273,32 @@ def run_study(study: StudySpec | str | Path, out_dir: str | Path = "results", *,
     Raises
     ------
     RingsuiteError
-        For a bad study file, or when cases failed (the finished ones are
-        checkpointed; the message names the failed cases). An unexpected
-        exception inside a case function is re-raised as it is.
+        For a bad study file, when another run holds ``out_dir``, or when
+        cases failed (the finished ones are checkpointed; the message names
+        the failed cases). An unexpected exception inside a case function is
+        re-raised as it is; so is KeyboardInterrupt, after the outstanding
+        cases are cancelled and the finished ones checkpointed.
     """
     t_start = time.perf_counter()
     spec = study if isinstance(study, StudySpec) else load_study(study)
     if jobs is not None and (isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1):
         raise RingsuiteError(f"jobs must be a positive integer, got {jobs!r}")
+    with FolderLock(out_dir):
+        return _run(spec, Path(out_dir), executor, jobs, force, progress, checkpoint_seconds,
+                    share, t_start)
+
+
+def _run(spec: StudySpec, out_dir: Path, executor: Any, jobs: int | None, force: bool,
+         progress: bool, checkpoint_seconds: float, share: bool, t_start: float
+         ) -> RunSummary:
     path = store_path(out_dir, spec.name)
-    partial = _partial_path(path)
+    partial = checkpoint_dir(out_dir, spec.name)
+    parts = checkpoint_parts(out_dir, spec.name)
     header = _header(spec)
     log = sys.stderr
 
     if any(c.refs for c in spec.cases):
-        spec = replace(spec, cases=tuple(_resolve_refs(c, spec.path, Path(out_dir))
+        spec = replace(spec, cases=tuple(_resolve_refs(c, spec.path, out_dir)
                                          if c.refs else c for c in spec.cases))
     hashes: dict[str, str] = {}
     codes: dict[str, str] = {}
@@ -272,10 +308,11 @@ def run_study(study: StudySpec | str | Path, out_dir: str | Path = "results", *,
         hashes[c.case_id] = case_hash(c.kind, c.params, codes[c.case_id], kind.version)
     old_index = None
     reusable: dict[str, StoredCase] = {}
+    source: dict[str, Path] = {}
     if not force:
-        others = [p for p in sorted(Path(out_dir).glob("*.h5"))
-                  if p not in (path, partial)] if share else []
-        reusable, indexes = _find_reusable([path, partial, *others], set(hashes.values()), log)
+        others = [p for p in sorted(out_dir.glob("*.h5")) if p != path] if share else []
+        reusable, indexes, source = _find_reusable([path, *parts, *others],
+                                                   set(hashes.values()), log)
         old_index = indexes[0]
 
     done: dict[str, StoredCase] = {}
@@ -289,6 +326,7 @@ def run_study(study: StudySpec | str | Path, out_dir: str | Path = "results", *,
                                          dict(c.params), dict(c.units), old.result,
                                          old.elapsed_s)
     reused = tuple(done)
+    resumed = tuple(cid for cid in reused if source[hashes[cid]] in parts)
     bar = Progress(len(spec.cases), label=spec.name, stream=log, enabled=progress)
     if reused:
         bar.update(len(reused), note=f"({len(reused)} reused)")
@@ -297,8 +335,18 @@ def run_study(study: StudySpec | str | Path, out_dir: str | Path = "results", *,
         return [done[c.case_id] for c in spec.cases if c.case_id in done]
 
     computed: list[str] = []
+    unsaved: list[StoredCase] = []     # computed, not yet in a checkpoint part
     failures: list[tuple[str, BaseException]] = []
     last_checkpoint = time.perf_counter()
+    next_part = 1 + max((int(p.stem.split("-")[1]) for p in parts), default=0)
+
+    def checkpoint() -> None:
+        nonlocal last_checkpoint, next_part
+        if unsaved:
+            write_store(partial / f"part-{next_part:04d}.h5", header, unsaved)
+            next_part += 1
+            unsaved.clear()
+        last_checkpoint = time.perf_counter()
 
     groups: dict[str, list[CaseSpec]] = {}        # identical cases are computed once
     for c in todo:
@@ -306,17 +354,18 @@ def run_study(study: StudySpec | str | Path, out_dir: str | Path = "results", *,
     todo = [g[0] for g in groups.values()]
 
     def record(c: CaseSpec, result: CaseResult, elapsed: float) -> None:
-        nonlocal last_checkpoint
         for d in groups[hashes[c.case_id]]:
+            if d.case_id in done:
+                continue
             done[d.case_id] = StoredCase(d.case_id, d.kind, hashes[d.case_id],
                                          codes[d.case_id], dict(d.params), dict(d.units),
                                          result, elapsed)
+            unsaved.append(done[d.case_id])
             computed.append(d.case_id)
             bar.update(1, note=d.case_id)
         if time.perf_counter() - last_checkpoint >= checkpoint_seconds and len(done) < len(
                 spec.cases):
-            write_store(partial, header, ordered())
-            last_checkpoint = time.perf_counter()
+            checkpoint()
 
     own_executor = None
     if todo and executor is None:
@@ -333,12 +382,17 @@ def run_study(study: StudySpec | str | Path, out_dir: str | Path = "results", *,
                     continue
                 record(c, result, elapsed)
         elif todo:
-            futures = {executor.submit(_execute, get_case_kind(c.kind).func, dict(c.params)): c
-                       for c in todo}
-            _collect(futures, record, failures)
+            futures: dict[Any, CaseSpec] = {}
+            try:
+                for c in todo:
+                    futures[executor.submit(_execute, get_case_kind(c.kind).func,
+                                            dict(c.params))] = c
+                _collect(futures, record, failures)
+            except BaseException:
+                _cancel(futures, record)
+                raise
     except BaseException:
-        if computed:
-            write_store(partial, header, ordered())
+        checkpoint()
         raise
     finally:
         if own_executor is not None:
@@ -346,8 +400,7 @@ def run_study(study: StudySpec | str | Path, out_dir: str | Path = "results", *,
         bar.close()
 
     if failures:
-        if computed:
-            write_store(partial, header, ordered())
+        checkpoint()
         for _, exc in failures:
             if not isinstance(exc, RingsuiteError):
                 raise exc
@@ -362,10 +415,24 @@ def run_study(study: StudySpec | str | Path, out_dir: str | Path = "results", *,
     else:
         write_store(path, header, cases)
     if partial.exists():
-        partial.unlink()
+        shutil.rmtree(partial, ignore_errors=True)
     computed_ids = tuple(c.case_id for c in spec.cases if c.case_id in set(computed))
     return RunSummary(spec.name, path, computed_ids, reused, written,
-                      time.perf_counter() - t_start)
+                      time.perf_counter() - t_start, resumed)
+
+
+def _cancel(futures: dict, record: Any) -> None:
+    """Cancel the outstanding futures; record those that finished meanwhile (best effort)."""
+    for f in futures:
+        if not f.done():
+            f.cancel()
+    for f, c in futures.items():
+        if f.done() and not f.cancelled():
+            try:
+                result, elapsed = f.result()
+            except BaseException:           # failed or interrupted: nothing to keep
+                continue
+            record(c, result, elapsed)
 
 
 def _collect(futures: dict, record: Any, failures: list) -> None:

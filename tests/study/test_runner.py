@@ -9,7 +9,7 @@ from ringsuite.errors import RingsuiteError
 from ringsuite.study.file import parse_study
 from ringsuite.study.progress import Progress
 from ringsuite.study.registry import Param, register_case_kind
-from ringsuite.study.runner import CaseResult, case_hash, run_study
+from ringsuite.study.runner import CaseResult, case_hash, checkpoint_parts, run_study
 from ringsuite.study.store import open_study, validate_store
 from tests.paths import STUDIES
 
@@ -48,6 +48,14 @@ a = 2.0
 [sweep]
 x = [1.0, 2.0, 3.0, 4.0]
 """
+
+
+def checkpointed(out, name="count"):
+    """Every case in the checkpoint parts of ``name``, by id (read independently)."""
+    cases = {}
+    for p in checkpoint_parts(out, name):
+        cases.update(open_study(p).cases)
+    return cases
 
 
 @pytest.fixture(autouse=True)
@@ -149,9 +157,10 @@ def test_failed_case_checkpoints_and_resume(tmp_path):
     assert sorted(CALLS) == [6.0, 13.0]
     # the previous store is intact; finished work sits in the checkpoint
     assert open_study(good.store).cases["sweep-004"] == old.cases["sweep-004"]
-    partial = out / "count.partial.h5"
-    assert validate_store(partial) == []
-    assert sorted(open_study(partial).cases) == ["sweep-001", "sweep-003"]
+    partial = out / "count.partial"
+    assert all(validate_store(p) == [] for p in checkpoint_parts(out, "count"))
+    # the checkpoint holds what this run computed (sweep-001 is reused from count.h5)
+    assert sorted(checkpointed(out)) == ["sweep-003"]
     # fix the bad value: only the fixed case runs (6.0 comes from the checkpoint)
     _write(tmp_path, STUDY.replace("[1.0, 2.0, 3.0, 4.0]", "[1.0, 12.0, 6.0]"))
     CALLS.clear()
@@ -174,8 +183,8 @@ def test_interrupted_study_keeps_old_store_and_resumes(tmp_path):
     again = open_study(first.store)                 # previous store intact and readable
     assert list(again.cases) == list(old.cases)
     assert all(again.cases[k] == old.cases[k] for k in old.cases)
-    assert list(open_study(out / "count.partial.h5").cases) == ["sweep-001"]
-    assert sorted(p.name for p in out.iterdir()) == ["count.h5", "count.partial.h5"]
+    assert list(checkpointed(out)) == ["sweep-001"]
+    assert sorted(p.name for p in out.iterdir()) == ["count.h5", "count.partial"]
     _write(tmp_path, STUDY.replace("[1.0, 2.0, 3.0, 4.0]", "[7.0, 9.0, 8.0]"))
     CALLS.clear()
     s = run_study(study, out, jobs=1, progress=False)
@@ -336,8 +345,8 @@ def test_failure_in_a_worker_process_is_reported(tmp_path):
     text = STUDY.replace("[1.0, 2.0, 3.0, 4.0]", "[1.0, 13.0, 2.0]")
     with pytest.raises(RingsuiteError, match=r"sweep-002: unlucky x"):
         run_study(_write(tmp_path, text), tmp_path / "r", jobs=2, progress=False)
-    part = open_study(tmp_path / "r" / "count.partial.h5")
-    assert sorted(part.cases) == ["sweep-001", "sweep-003"]
+    part = checkpointed(tmp_path / "r")
+    assert sorted(part) == ["sweep-001", "sweep-003"]
 
 
 def list_case(params: dict) -> CaseResult:
@@ -381,8 +390,8 @@ def test_periodic_checkpoints_while_cases_finish(tmp_path, monkeypatch):
 
     monkeypatch.setattr(runner_mod, "write_store", spy)
     run_study(_write(tmp_path), tmp_path / "r", jobs=1, progress=False, checkpoint_seconds=0)
-    assert writes == [("count.partial.h5", ["sweep-001"]),
-                      ("count.partial.h5", ["sweep-001", "sweep-002"]),
-                      ("count.partial.h5", ["sweep-001", "sweep-002", "sweep-003"]),
+    # each checkpoint part holds only what finished since the last one
+    assert writes == [("part-0001.h5", ["sweep-001"]), ("part-0002.h5", ["sweep-002"]),
+                      ("part-0003.h5", ["sweep-003"]),
                       ("count.h5", ["sweep-001", "sweep-002", "sweep-003", "sweep-004"])]
-    assert not (tmp_path / "r" / "count.partial.h5").exists()
+    assert not (tmp_path / "r" / "count.partial").exists()
