@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import concurrent.futures as cf
+import contextlib
 import json
 import os
 from pathlib import Path
@@ -10,7 +11,9 @@ from pathlib import Path
 from ringsuite.cli.study import add_run_options, summary_dict, summary_line
 from ringsuite.errors import RingsuiteError
 from ringsuite.report.writer import write_report
+from ringsuite.study.executors import open_executor
 from ringsuite.study.file import tomllib
+from ringsuite.study.lock import FolderLock
 from ringsuite.study.runner import run_study
 
 #: Where the paper set is listed.
@@ -49,17 +52,19 @@ def run(args) -> int:
         raise RingsuiteError(f"--jobs must be a positive integer, got {args.jobs}")
     jobs = args.jobs or os.cpu_count() or 1
     summaries = []
-    executor = cf.ProcessPoolExecutor(max_workers=jobs) if jobs > 1 else None
-    try:
+    with contextlib.ExitStack() as stack:
+        stack.enter_context(FolderLock(args.out))     # one run on the folder for the whole set
+        executor = stack.enter_context(open_executor(args.executor, jobs=jobs,
+                                                     scheduler=args.scheduler))
+        if executor is None and jobs > 1:
+            executor = cf.ProcessPoolExecutor(max_workers=jobs)
+            stack.callback(executor.shutdown, wait=True, cancel_futures=True)
         for f in files:
             s = run_study(f, args.out, executor=executor, jobs=jobs, force=args.force,
-                          progress=not args.quiet)
+                          progress=not args.quiet, checkpoint_seconds=args.checkpoint_seconds)
             summaries.append(s)
             if not args.json:
                 print(summary_line(s))
-    finally:
-        if executor is not None:
-            executor.shutdown()
     report = write_report(args.out)
     if args.json:
         print(json.dumps({"studies": [summary_dict(s) for s in summaries],

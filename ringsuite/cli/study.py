@@ -3,8 +3,11 @@
 from __future__ import annotations
 
 import json
+import sys
 
-from ringsuite.study.runner import run_study
+from ringsuite.study.executors import EXECUTORS, open_executor
+from ringsuite.study.file import load_study
+from ringsuite.study.runner import checkpoint_dir, run_study
 
 
 def add_parser(subparsers) -> None:
@@ -26,24 +29,51 @@ def add_run_options(p) -> None:
     p.add_argument("--force", action="store_true", help="recompute every case")
     p.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
     p.add_argument("--json", action="store_true", help="print a JSON summary on stdout")
+    p.add_argument("--checkpoint-seconds", type=float, default=5.0, metavar="S",
+                   help="write finished cases to the checkpoint at most every S seconds "
+                        "(default 5)")
+    p.add_argument("--executor", choices=EXECUTORS, default="process",
+                   help="where cases run: a local process pool (default) or dask")
+    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="dask scheduler of an existing cluster (default with --executor dask: "
+                        "a LocalCluster of --jobs workers on this machine)")
 
 
 def summary_dict(s) -> dict:
     """A :class:`ringsuite.study.runner.RunSummary` as a JSON-ready dict."""
     return {"study": s.study, "store": str(s.store), "computed": list(s.computed),
-            "reused": list(s.reused), "written": s.written, "elapsed_s": s.elapsed_s}
+            "reused": list(s.reused), "resumed": list(s.resumed), "written": s.written,
+            "elapsed_s": s.elapsed_s}
 
 
 def summary_line(s) -> str:
     """One human line about a run."""
     state = "wrote" if s.written else "unchanged"
+    resumed = f", {len(s.resumed)} of them from an unfinished run's checkpoint" \
+        if s.resumed else ""
     return (f"{state} {s.store}: {len(s.computed) + len(s.reused)} cases "
-            f"({len(s.computed)} computed, {len(s.reused)} reused) in {s.elapsed_s:.1f} s")
+            f"({len(s.computed)} computed, {len(s.reused)} reused{resumed}) "
+            f"in {s.elapsed_s:.1f} s")
+
+
+def interrupted_note(out: str, study_file: str) -> str:
+    """What a Ctrl-C kept, and how to resume."""
+    try:
+        where = checkpoint_dir(out, load_study(study_file).name)
+    except Exception:   # the note must not fail
+        where = f"{out}/<study>.partial"
+    return (f"interrupted: the finished cases are kept in {where}; run the same command "
+            "again to compute only the rest")
 
 
 def run(args) -> int:
     """Handler of ``ringsuite study``."""
-    s = run_study(args.file, args.out, jobs=args.jobs, force=args.force,
-                  progress=not args.quiet)
+    try:
+        with open_executor(args.executor, jobs=args.jobs, scheduler=args.scheduler) as ex:
+            s = run_study(args.file, args.out, executor=ex, jobs=args.jobs, force=args.force,
+                          progress=not args.quiet, checkpoint_seconds=args.checkpoint_seconds)
+    except KeyboardInterrupt:
+        print(interrupted_note(args.out, args.file), file=sys.stderr)
+        return 130
     print(json.dumps(summary_dict(s)) if args.json else summary_line(s))
     return 0

@@ -98,6 +98,14 @@ def _figure(beams: list[Point], solids: list[Point], E: float, rho: float):
     fig.set_label(f"Design chart, {_material_label(E, rho)}: lines beam model (line style "
                   "= D/a), markers 3D solid")
     axes = fig.subplots(len(bcs), 2, squeeze=False)
+    seen: set[str] = set()
+
+    def once(label: str) -> str | None:      # each legend entry once
+        if label in seen:
+            return None
+        seen.add(label)
+        return label
+
     for r, bc in enumerate(bcs):
         for col, (attr, label) in enumerate((("f_ip", "first in-plane"),
                                              ("f_op", "first out-of-plane"))):
@@ -109,12 +117,12 @@ def _figure(beams: list[Point], solids: list[Point], E: float, rho: float):
                     if pts:
                         ax.plot([1e3 * p.D for p in pts], [getattr(p, attr) for p in pts],
                                 style, color=colour, lw=1.2,
-                                label=f"{s}, D/a = {ratio:g}" if r == col == 0 else None)
+                                label=once(f"{s}, D/a = {ratio:g}"))
                 marks = [p for p in solids if p.bc == bc and p.section == s]
                 if marks:
                     ax.plot([1e3 * p.D for p in marks], [getattr(p, attr) for p in marks],
                             "o", color=colour, mfc="none", ms=8, mew=1.5,
-                            label=f"{s}, 3D solid" if r == col == 0 else None)
+                            label=once(f"{s}, 3D solid"))
             ax.set_xscale("log")
             ax.set_yscale("log")
             ax.set_xlabel("outer diameter D (mm)")

@@ -1,0 +1,91 @@
+"""Executors for the study runner: the local process pool or a dask cluster.
+
+:func:`open_executor` is a context manager giving what
+:func:`ringsuite.study.runner.run_study` takes as ``executor``:
+
+* ``"process"``: ``None`` — the runner makes its own ``ProcessPoolExecutor``
+  (or runs serially for one job);
+* ``"dask"``: ``client.get_executor(pure=False)`` of a ``dask.distributed.Client``
+  connected to ``scheduler`` (an existing cluster, e.g. ``tcp://host:8786``), or,
+  without an address, to a ``LocalCluster`` of ``jobs`` (default: all cores)
+  single-threaded worker processes on this machine, closed on exit. Its futures
+  are :class:`concurrent.futures.Future` objects whose ``cancel()`` cancels the
+  dask task, so the runner's Ctrl-C handling is the same for both.
+
+dask and distributed are an optional dependency: ``pip install 'ringsuite[cluster]'``.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import os
+import sys
+from collections.abc import Iterator
+from typing import Any, TextIO
+
+from ringsuite.errors import RingsuiteError
+
+#: Executor names ``ringsuite study --executor`` accepts.
+EXECUTORS = ("process", "dask")
+
+
+@contextlib.contextmanager
+def open_executor(name: str = "process", *, jobs: int | None = None,
+                  scheduler: str | None = None, log: TextIO | None = None
+                  ) -> Iterator[Any]:
+    """Yield the executor ``name`` (see the module docstring) and close what it opened.
+
+    Parameters
+    ----------
+    name : {"process", "dask"}
+        Which executor.
+    jobs : int, optional
+        Workers of a local pool or LocalCluster (default ``os.cpu_count()``).
+    scheduler : str, optional
+        Address of an existing dask scheduler (``dask`` only).
+    log : TextIO, optional
+        Where to say what was started (default ``sys.stderr``).
+
+    Raises
+    ------
+    RingsuiteError
+        For an unknown name, a scheduler without ``dask``, dask not installed,
+        or a scheduler that cannot be reached.
+    """
+    log = log if log is not None else sys.stderr
+    if name not in EXECUTORS:
+        raise RingsuiteError(f"unknown executor {name!r}; known: {', '.join(EXECUTORS)}")
+    if jobs is not None and (isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1):
+        raise RingsuiteError(f"jobs must be a positive integer, got {jobs!r}")
+    if name == "process":
+        if scheduler:
+            raise RingsuiteError("--scheduler needs --executor dask")
+        yield None
+        return
+    try:
+        from distributed import Client, LocalCluster
+    except ImportError:
+        raise RingsuiteError("--executor dask needs dask and distributed: "
+                             "pip install 'ringsuite[cluster]'") from None
+    cluster = None
+    if scheduler:
+        try:
+            client = Client(scheduler, timeout="10s")
+        except (OSError, TimeoutError) as exc:
+            raise RingsuiteError(f"cannot reach the dask scheduler at {scheduler!r}: "
+                                 f"{exc}") from None
+        where = f"dask scheduler {scheduler}"
+    else:
+        n = jobs or os.cpu_count() or 1
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                               dashboard_address=None, silence_logs=logging.ERROR)
+        client = Client(cluster)
+        where = f"dask LocalCluster, {n} worker process(es) at {cluster.scheduler_address}"
+    print(f"executor: {where}", file=log)
+    try:
+        yield client.get_executor(pure=False)
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
