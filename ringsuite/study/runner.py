@@ -424,7 +424,7 @@ def _run(spec: StudySpec, out_dir: Path, executor: Any, jobs: int | None, force:
 def _cancel(futures: dict, record: Any) -> None:
     """Cancel the outstanding futures; record those that finished meanwhile (best effort)."""
     for f in futures:
-        if not f.done():
+        if not f.done() and hasattr(f, "cancel"):
             f.cancel()
     for f, c in futures.items():
         if f.done() and not f.cancelled():

@@ -1,6 +1,7 @@
 import concurrent.futures as cf
 import io
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -35,6 +36,15 @@ def bad_return_case(params: dict):
     return {"y": 1.0}
 
 
+def slow_case(params: dict) -> CaseResult:
+    """counting_case after 50 ms (cases long enough for a Ctrl-C to find some queued)."""
+    if params["x"] != 99.0:
+        time.sleep(0.05)
+    return counting_case(params)
+
+
+register_case_kind("test_slow", slow_case,
+                   {"x": Param("float", "m"), "a": Param("float", "1", 1.0)}, replace=True)
 register_case_kind("test_bad_return", bad_return_case, {"x": Param("float", "m")}, replace=True)
 register_case_kind("test_counting", counting_case,
                    {"x": Param("float", "m"), "a": Param("float", "1", 1.0)}, replace=True)
@@ -395,3 +405,23 @@ def test_periodic_checkpoints_while_cases_finish(tmp_path, monkeypatch):
                       ("part-0003.h5", ["sweep-003"]),
                       ("count.h5", ["sweep-001", "sweep-002", "sweep-003", "sweep-004"])]
     assert not (tmp_path / "r" / "count.partial").exists()
+
+
+def test_ctrl_c_with_an_executor_cancels_the_queued_cases_and_keeps_the_finished(tmp_path):
+    """A KeyboardInterrupt while collecting: queued futures are cancelled (not run), the
+    finished case is checkpointed, and the rerun computes only the rest."""
+    xs = [1.0, 99.0] + [float(x) for x in range(20, 40)]
+    text = STUDY.replace("[1.0, 2.0, 3.0, 4.0]", str(xs)).replace("test_counting", "test_slow")
+    out = tmp_path / "r"
+    with cf.ThreadPoolExecutor(max_workers=1) as pool:
+        with pytest.raises(KeyboardInterrupt):
+            run_study(_write(tmp_path, text), out, executor=pool, progress=False)
+    assert CALLS[:2] == [1.0, 99.0] and len(CALLS) <= 4      # the 20 queued: cancelled
+    kept = set(checkpointed(out))       # sweep-001, and one that finished meanwhile, if any
+    assert "sweep-001" in kept and "sweep-002" not in kept and len(kept) <= len(CALLS) - 1
+    CALLS.clear()
+    s = run_study(_write(tmp_path, text.replace("99.0", "9.0")), out, jobs=1, progress=False)
+    assert set(s.reused) == set(s.resumed) == kept and len(s.computed) == len(xs) - len(kept)
+    ids = [f"sweep-{i:03d}" for i in range(1, len(xs) + 1)]
+    assert sorted(CALLS) == sorted(x if x != 99.0 else 9.0
+                                   for x, i in zip(xs, ids, strict=True) if i not in kept)
