@@ -161,6 +161,23 @@ def _execute(func: Any, params: dict) -> tuple[CaseResult, float]:
     return result, time.perf_counter() - t0
 
 
+def _exit_with_parent(parent: int) -> None:
+    """Pool-worker initializer: exit when the owner process is gone.
+
+    A ``ProcessPoolExecutor`` worker whose parent is killed with SIGKILL would
+    otherwise wait on its task queue forever (it holds the queue's pipe open
+    itself); a daemon thread checks the parent pid once a second.
+    """
+    import threading
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(1.0)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="exit-with-parent", daemon=True).start()
+
+
 def _find_reusable(paths: list[Path], wanted: set[str], log: Any
                    ) -> tuple[dict[str, StoredCase], list[StoreIndex | None],
                               dict[str, Path]]:
@@ -371,7 +388,8 @@ def _run(spec: StudySpec, out_dir: Path, executor: Any, jobs: int | None, force:
     if todo and executor is None:
         n_workers = min(jobs or os.cpu_count() or 1, len(todo))
         if n_workers > 1:
-            own_executor = executor = cf.ProcessPoolExecutor(max_workers=n_workers)
+            own_executor = executor = cf.ProcessPoolExecutor(
+                max_workers=n_workers, initializer=_exit_with_parent, initargs=(os.getpid(),))
     try:
         if todo and executor is None:
             for c in todo:

@@ -2,6 +2,7 @@
 run killed with SIGKILL resumes computing only the missing cases; the chart obeys the
 scaling laws it must."""
 
+import os
 import re
 import signal
 import subprocess
@@ -123,6 +124,29 @@ def test_chart_obeys_dimensional_analysis_and_renders(tmp_path):
     assert r.markdown.startswith("48 beam cases: 2 sections × 3 outer diameters (60–300 mm)")
 
 
+def _children(pid):
+    """Pids of the live child processes of ``pid`` (from /proc)."""
+    out = []
+    for d in os.listdir("/proc"):
+        if d.isdigit():
+            try:
+                with open(f"/proc/{d}/stat") as f:
+                    fields = f.read().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            if int(fields[1]) == pid:
+                out.append(int(d))
+    return out
+
+
+def _alive(pid):
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            return f.read().rsplit(")", 1)[1].split()[0] not in ("Z", "X")
+    except OSError:
+        return False
+
+
 def _checkpointed(out):
     ids = []
     for p in checkpoint_parts(out, "design_chart"):
@@ -145,6 +169,7 @@ def test_sigkill_halfway_then_rerun_computes_only_the_missing_cases(tmp_path):
         while len(_checkpointed(out)) < n // 3 and proc.poll() is None:
             assert time.monotonic() < deadline, "the run made no progress"
             time.sleep(0.1)
+        workers = _children(proc.pid)
         proc.send_signal(signal.SIGKILL)
         proc.wait()
     finally:
@@ -154,6 +179,11 @@ def test_sigkill_halfway_then_rerun_computes_only_the_missing_cases(tmp_path):
     assert proc.returncode == -signal.SIGKILL, proc.stderr.read().decode()[-2000:]
     kept = set(_checkpointed(out))
     assert n // 3 <= len(kept) < n
+    assert len(workers) >= 2                # the pool's two workers...
+    deadline = time.monotonic() + 10        # ...orphaned, exit by themselves
+    while any(_alive(w) for w in workers) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert not [w for w in workers if _alive(w)]
     assert not (out / "design_chart.h5").exists()
     assert (out / LOCK_NAME).exists()                  # left behind by the killed run
     s = run_study(study, out, jobs=2, progress=False)
