@@ -20,8 +20,9 @@ Quantities
 A number is SI in the parameter's unit (:class:`ringsuite.study.registry.Param`
 ``unit``). A string is a number followed by a unit, converted to the
 parameter's SI unit; a string without a unit, or in a unit of another
-dimension, is an error. Lengths are read by :func:`ringsuite.units.parse_length`;
-the other units accepted are :data:`QUANTITY_UNITS`.
+dimension, is an error. Lengths are read by :func:`ringsuite.units.parse_length`,
+pressures, densities, frequencies and times by :func:`ringsuite.units.parse_quantity`
+(units in any case), areas and second moments by :data:`SECTION_UNITS`.
 
 Ranges
 ------
@@ -56,17 +57,19 @@ from typing import Any
 
 from ringsuite.errors import RingsuiteError
 from ringsuite.study.registry import Param, ParamError
-from ringsuite.units import LENGTH_UNITS, parse_length
+from ringsuite.units import QUANTITY_UNITS as BORDER_UNITS
+from ringsuite.units import parse_length
+from ringsuite.units import parse_quantity as parse_border
 
-#: Units accepted in quantity strings besides lengths, by the SI unit they convert to:
-#: ``{si_unit: {written_unit: factor to SI}}``.
-QUANTITY_UNITS: Mapping[str, Mapping[str, float]] = {
-    "Pa": {"Pa": 1.0, "kPa": 1e3, "MPa": 1e6, "GPa": 1e9, "N/mm^2": 1e6},
-    "kg/m^3": {"kg/m^3": 1.0, "kg/m3": 1.0, "g/cm^3": 1e3, "g/cm3": 1e3},
-    "Hz": {"Hz": 1.0, "kHz": 1e3},
-    "s": {"s": 1.0, "ms": 1e-3, "us": 1e-6, "µs": 1e-6},
-    "m^2": {"m^2": 1.0, "cm^2": 1e-4, "mm^2": 1e-6},
-    "m^4": {"m^4": 1.0, "cm^4": 1e-8, "mm^4": 1e-12},
+#: The dimension of :func:`ringsuite.units.parse_quantity` that reads each parameter unit.
+DIMENSIONS: Mapping[str, str] = {"m": "length", "Pa": "pressure", "kg/m^3": "density",
+                                 "Hz": "frequency", "s": "time"}
+
+#: Units of the section-property parameters, which :mod:`ringsuite.units` does not read:
+#: ``{si_unit: {written unit, lower case: factor to SI}}``.
+SECTION_UNITS: Mapping[str, Mapping[str, float]] = {
+    "m^2": {"m^2": 1.0, "m2": 1.0, "cm^2": 1e-4, "cm2": 1e-4, "mm^2": 1e-6, "mm2": 1e-6},
+    "m^4": {"m^4": 1.0, "m4": 1.0, "cm^4": 1e-8, "cm4": 1e-8, "mm^4": 1e-12, "mm4": 1e-12},
 }
 
 #: Keys of a ``[[grid]]`` table that are not parameters.
@@ -117,20 +120,24 @@ def parse_quantity(text: str, key: str = "") -> Quantity:
     if not unit:
         raise ParamError(f"{what}the quantity {text!r} has no unit: write it with one "
                          "(e.g. '30mm') or as a plain number in SI", key or None)
-    if unit.lower() in LENGTH_UNITS:
-        try:
-            value = parse_length(text)
-        except RingsuiteError as exc:
-            raise ParamError(f"{what}{exc}", key or None) from None
-        return Quantity(value, "m", number, unit)
-    for si, table in QUANTITY_UNITS.items():
-        if unit in table:
-            value = number * table[unit]
+    low = unit.lower()
+    for si, dimension in DIMENSIONS.items():
+        if low in BORDER_UNITS[dimension]:
+            try:
+                value = parse_length(text) if dimension == "length" else \
+                    parse_border(text, dimension)
+            except RingsuiteError as exc:
+                raise ParamError(f"{what}{exc}", key or None) from None
+            return Quantity(value, si, number, unit)
+    for si, table in SECTION_UNITS.items():
+        if low in table:
+            value = number * table[low]
             if not math.isfinite(value):
                 raise ParamError(f"{what}the quantity {text!r} is not finite", key or None)
             return Quantity(value, si, number, unit)
-    known = sorted({*LENGTH_UNITS, *(u for t in QUANTITY_UNITS.values() for u in t)})
-    raise ParamError(f"{what}unknown unit {unit!r} in {text!r}; known units: "
+    known = sorted({*(u for d in DIMENSIONS.values() for u in BORDER_UNITS[d] if u),
+                    *(u for t in SECTION_UNITS.values() for u in t)})
+    raise ParamError(f"{what}unknown unit {unit!r} in {text!r}; known units (any case): "
                      f"{', '.join(known)}", key or None)
 
 

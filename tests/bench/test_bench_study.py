@@ -46,7 +46,7 @@ gap = {from = "6.5mm", to = "32.5mm", steps = 10}
 zip = [["R", "gap"]]
 wall_ratio = [20, 22.5, 25, 27.5, 30]
 material = [{name = "steel", E = "180GPa", G = "69.8GPa", rho = "7850kg/m^3"},
-            {name = "grey_iron", E = "110GPa", G = "43.65GPa", rho = "7200kg/m^3"}]
+            {name = "grey_iron", E = "100GPa", G = "39.6825GPa", rho = "7300kg/m^3"}]
 bc = ["clamped-free", "free-free"]
 """
 WORKERS = 2

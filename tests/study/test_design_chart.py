@@ -53,6 +53,14 @@ def test_the_shipped_chart_has_the_promised_size():
     assert {c.params["radius_is"] for c in spec.cases} == {"outer"}              # D = 2R
     beam_keys = {(c.params["section"], c.params["R"], c.params["wall_ratio"], c.params["E"],
                   c.params["gap"], c.params["bc"]) for c in beams}
+    from ringsuite.materials import material_from
+
+    for name, E in (("paper_steel", 180e9), ("grey_cast_iron", 100e9)):   # the library's
+        m = material_from(name)
+        for c in (c for c in spec.cases if c.params["E"] == E):
+            assert (c.params["E"], c.params["rho"]) == (m.E, m.rho)
+            assert c.params["G" if c.kind == "beam_modes" else "nu"] == pytest.approx(
+                m.G if c.kind == "beam_modes" else m.nu, rel=1e-6)
     for c in solids:     # every solid check sits on a beam grid point
         assert (c.params["section"], c.params["R"], c.params["wall_ratio"], c.params["E"],
                 c.params["gap"], c.params["bc"]) in beam_keys
@@ -113,14 +121,14 @@ def test_chart_obeys_dimensional_analysis_and_renders(tmp_path):
         assert len(g) == 3
         np.testing.assert_allclose([p.f_ip * p.D for p in g], g[0].f_ip * g[0].D, rtol=1e-6)
         np.testing.assert_allclose([p.f_op * p.D for p in g], g[0].f_op * g[0].D, rtol=1e-6)
-    ratio = np.sqrt(110e9 * 7850.0 / (180e9 * 7200.0))
+    ratio = np.sqrt(100e9 * 7850.0 / (180e9 * 7300.0))
     for (sec, wr, E, bc), g in groups.items():
-        if E == 110e9:
+        if E == 100e9:
             steel = groups[(sec, wr, 180e9, bc)]
             np.testing.assert_allclose([p.f_ip for p in g], [ratio * p.f_ip for p in steel],
                                        rtol=1e-6)
     r = render_design_chart(store)
-    assert sorted(r.figures) == ["chart-E110GPa", "chart-E180GPa"]
+    assert sorted(r.figures) == ["chart-E100GPa", "chart-E180GPa"]
     assert r.markdown.startswith("48 beam cases: 2 sections × 3 outer diameters (60–300 mm)")
 
 
