@@ -1,6 +1,7 @@
 import concurrent.futures as cf
 import io
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -9,7 +10,7 @@ from ringsuite.errors import RingsuiteError
 from ringsuite.study.file import parse_study
 from ringsuite.study.progress import Progress
 from ringsuite.study.registry import Param, register_case_kind
-from ringsuite.study.runner import CaseResult, case_hash, run_study
+from ringsuite.study.runner import CaseResult, case_hash, checkpoint_parts, run_study
 from ringsuite.study.store import open_study, validate_store
 from tests.paths import STUDIES
 
@@ -35,6 +36,15 @@ def bad_return_case(params: dict):
     return {"y": 1.0}
 
 
+def slow_case(params: dict) -> CaseResult:
+    """counting_case after 50 ms (cases long enough for a Ctrl-C to find some queued)."""
+    if params["x"] != 99.0:
+        time.sleep(0.05)
+    return counting_case(params)
+
+
+register_case_kind("test_slow", slow_case,
+                   {"x": Param("float", "m"), "a": Param("float", "1", 1.0)}, replace=True)
 register_case_kind("test_bad_return", bad_return_case, {"x": Param("float", "m")}, replace=True)
 register_case_kind("test_counting", counting_case,
                    {"x": Param("float", "m"), "a": Param("float", "1", 1.0)}, replace=True)
@@ -48,6 +58,14 @@ a = 2.0
 [sweep]
 x = [1.0, 2.0, 3.0, 4.0]
 """
+
+
+def checkpointed(out, name="count"):
+    """Every case in the checkpoint parts of ``name``, by id (read independently)."""
+    cases = {}
+    for p in checkpoint_parts(out, name):
+        cases.update(open_study(p).cases)
+    return cases
 
 
 @pytest.fixture(autouse=True)
@@ -149,9 +167,10 @@ def test_failed_case_checkpoints_and_resume(tmp_path):
     assert sorted(CALLS) == [6.0, 13.0]
     # the previous store is intact; finished work sits in the checkpoint
     assert open_study(good.store).cases["sweep-004"] == old.cases["sweep-004"]
-    partial = out / "count.partial.h5"
-    assert validate_store(partial) == []
-    assert sorted(open_study(partial).cases) == ["sweep-001", "sweep-003"]
+    partial = out / "count.partial"
+    assert all(validate_store(p) == [] for p in checkpoint_parts(out, "count"))
+    # the checkpoint holds what this run computed (sweep-001 is reused from count.h5)
+    assert sorted(checkpointed(out)) == ["sweep-003"]
     # fix the bad value: only the fixed case runs (6.0 comes from the checkpoint)
     _write(tmp_path, STUDY.replace("[1.0, 2.0, 3.0, 4.0]", "[1.0, 12.0, 6.0]"))
     CALLS.clear()
@@ -174,8 +193,8 @@ def test_interrupted_study_keeps_old_store_and_resumes(tmp_path):
     again = open_study(first.store)                 # previous store intact and readable
     assert list(again.cases) == list(old.cases)
     assert all(again.cases[k] == old.cases[k] for k in old.cases)
-    assert list(open_study(out / "count.partial.h5").cases) == ["sweep-001"]
-    assert sorted(p.name for p in out.iterdir()) == ["count.h5", "count.partial.h5"]
+    assert list(checkpointed(out)) == ["sweep-001"]
+    assert sorted(p.name for p in out.iterdir()) == ["count.h5", "count.partial"]
     _write(tmp_path, STUDY.replace("[1.0, 2.0, 3.0, 4.0]", "[7.0, 9.0, 8.0]"))
     CALLS.clear()
     s = run_study(study, out, jobs=1, progress=False)
@@ -336,8 +355,8 @@ def test_failure_in_a_worker_process_is_reported(tmp_path):
     text = STUDY.replace("[1.0, 2.0, 3.0, 4.0]", "[1.0, 13.0, 2.0]")
     with pytest.raises(RingsuiteError, match=r"sweep-002: unlucky x"):
         run_study(_write(tmp_path, text), tmp_path / "r", jobs=2, progress=False)
-    part = open_study(tmp_path / "r" / "count.partial.h5")
-    assert sorted(part.cases) == ["sweep-001", "sweep-003"]
+    part = checkpointed(tmp_path / "r")
+    assert sorted(part) == ["sweep-001", "sweep-003"]
 
 
 def list_case(params: dict) -> CaseResult:
@@ -381,8 +400,28 @@ def test_periodic_checkpoints_while_cases_finish(tmp_path, monkeypatch):
 
     monkeypatch.setattr(runner_mod, "write_store", spy)
     run_study(_write(tmp_path), tmp_path / "r", jobs=1, progress=False, checkpoint_seconds=0)
-    assert writes == [("count.partial.h5", ["sweep-001"]),
-                      ("count.partial.h5", ["sweep-001", "sweep-002"]),
-                      ("count.partial.h5", ["sweep-001", "sweep-002", "sweep-003"]),
+    # each checkpoint part holds only what finished since the last one
+    assert writes == [("part-0001.h5", ["sweep-001"]), ("part-0002.h5", ["sweep-002"]),
+                      ("part-0003.h5", ["sweep-003"]),
                       ("count.h5", ["sweep-001", "sweep-002", "sweep-003", "sweep-004"])]
-    assert not (tmp_path / "r" / "count.partial.h5").exists()
+    assert not (tmp_path / "r" / "count.partial").exists()
+
+
+def test_ctrl_c_with_an_executor_cancels_the_queued_cases_and_keeps_the_finished(tmp_path):
+    """A KeyboardInterrupt while collecting: queued futures are cancelled (not run), the
+    finished case is checkpointed, and the rerun computes only the rest."""
+    xs = [1.0, 99.0] + [float(x) for x in range(20, 40)]
+    text = STUDY.replace("[1.0, 2.0, 3.0, 4.0]", str(xs)).replace("test_counting", "test_slow")
+    out = tmp_path / "r"
+    with cf.ThreadPoolExecutor(max_workers=1) as pool:
+        with pytest.raises(KeyboardInterrupt):
+            run_study(_write(tmp_path, text), out, executor=pool, progress=False)
+    assert CALLS[:2] == [1.0, 99.0] and len(CALLS) <= 4      # the 20 queued: cancelled
+    kept = set(checkpointed(out))       # sweep-001, and one that finished meanwhile, if any
+    assert "sweep-001" in kept and "sweep-002" not in kept and len(kept) <= len(CALLS) - 1
+    CALLS.clear()
+    s = run_study(_write(tmp_path, text.replace("99.0", "9.0")), out, jobs=1, progress=False)
+    assert set(s.reused) == set(s.resumed) == kept and len(s.computed) == len(xs) - len(kept)
+    ids = [f"sweep-{i:03d}" for i in range(1, len(xs) + 1)]
+    assert sorted(CALLS) == sorted(x if x != 99.0 else 9.0
+                                   for x, i in zip(xs, ids, strict=True) if i not in kept)
