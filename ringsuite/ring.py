@@ -67,6 +67,15 @@ class BeamSection:
     Is : float
         Polar second moment about the shear centre,
         ``Iyy + Izz + A (y_alpha² + z_alpha²)`` unless given [m⁴].
+    Gamma : float
+        Warping constant about the shear centre [m⁶]; 0 (the default) leaves
+        out the Vlasov warping stiffness E Γ.
+    shear_area_y, shear_area_z : float
+        Shear areas for radial and axial shear [m²]; ``inf`` (the default)
+        is a shear-rigid section (Euler-Bernoulli bending).
+    shear_coupling : float
+        Correlation of the two shear-stress fields [-], in (−1, 1); 0 for
+        sections symmetric about y or z.
     """
 
     area: float
@@ -77,6 +86,10 @@ class BeamSection:
     y_alpha: float = 0.0
     z_alpha: float = 0.0
     Is: float = field(default=float("nan"))
+    Gamma: float = 0.0
+    shear_area_y: float = math.inf
+    shear_area_z: float = math.inf
+    shear_coupling: float = 0.0
 
     def __post_init__(self) -> None:
         for name in ("area", "Iyy", "Izz", "J"):
@@ -88,6 +101,20 @@ class BeamSection:
                 f"section Iyz = {self.Iyz:g} m^4 violates Iyz^2 < Iyy*Izz "
                 "(second-moment tensor not positive definite)"
             )
+        gamma = float(self.Gamma)
+        if not (math.isfinite(gamma) and gamma >= 0.0):
+            raise RingsuiteError(f"section Gamma must be >= 0 and finite, got {self.Gamma!r}")
+        object.__setattr__(self, "Gamma", gamma)
+        for name in ("shear_area_y", "shear_area_z"):
+            a = float(getattr(self, name))
+            if math.isnan(a) or a <= 0.0:
+                raise RingsuiteError(f"section {name} must be positive (inf: shear-rigid), "
+                                     f"got {getattr(self, name)!r}")
+            object.__setattr__(self, name, a)
+        c = _finite("section shear_coupling", self.shear_coupling)
+        if abs(c) >= 1.0:
+            raise RingsuiteError(f"section shear_coupling must lie in (-1, 1), got {c!r}")
+        object.__setattr__(self, "shear_coupling", c)
         if isinstance(self.Is, float) and math.isnan(self.Is):
             object.__setattr__(self, "Is", self.polar_centroid + self.area * self.offset_sq)
         else:
@@ -108,7 +135,9 @@ class BeamSection:
         """Build from a properties mapping (``ringsuite section --json`` keys).
 
         Required keys ``area``, ``Iyy``, ``Izz``, ``J``; optional ``Iyz``,
-        ``y_alpha``, ``z_alpha``, ``Is``. Other keys are ignored.
+        ``y_alpha``, ``z_alpha``, ``Is``, ``Gamma``, ``shear_area_y``,
+        ``shear_area_z``, ``shear_coupling`` (missing or non-finite ones keep
+        their defaults). Other keys are ignored.
         """
         missing = [k for k in ("area", "Iyy", "Izz", "J") if k not in data]
         if missing:
@@ -117,6 +146,10 @@ class BeamSection:
                   if k in data and data[k] is not None}
         if data.get("Is") is not None:
             kwargs["Is"] = data["Is"]
+        for k in ("Gamma", "shear_area_y", "shear_area_z", "shear_coupling"):
+            v = data.get(k)
+            if isinstance(v, (int, float)) and math.isfinite(v):
+                kwargs[k] = v
         return cls(**kwargs)
 
     @classmethod

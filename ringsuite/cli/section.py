@@ -14,9 +14,10 @@ from ringsuite.section.readers import DEFAULT_CHORD_TOL
 def add_parser(subparsers) -> None:
     p = subparsers.add_parser(
         "section",
-        help="section properties (A, I, J, shear centre) of a section file",
+        help="section properties (A, I, J, shear centre, Gamma, shear areas) of a section file",
         description="Compute A, centroid, second moments, principal axes, the torsion "
-        "constant J and the shear centre of a section file (.json, .csv, .dxf, .svg).",
+        "constant J, the shear centre, the warping constant Gamma and the shear areas of a "
+        "section file (.json, .csv, .dxf, .svg).",
     )
     p.add_argument("file", help="section file (.json, .csv, .dxf or .svg)")
     p.add_argument("--units", default=None,
@@ -55,6 +56,10 @@ def _table(props) -> str:
         ("  Trefftz (y, z)", f"({yt * mm:.6g}, {zt * mm:.6g})", "mm"),
         ("y_alpha, z_alpha", f"({props.y_alpha * mm:.6g}, {props.z_alpha * mm:.6g})", "mm"),
         ("Is (about shear centre)", f"{props.Is * mm4:.6g}", "mm⁴"),
+        ("warping constant Gamma", f"{props.Gamma * 1e18:.6g}", "mm⁶"),
+        ("shear area y (radial)", f"{props.shear_area_y * mm2:.6g}", "mm²"),
+        ("shear area z (axial)", f"{props.shear_area_z * mm2:.6g}", "mm²"),
+        ("  shear coupling", f"{props.shear_coupling:.3g}", ""),
         ("mesh", f"{props.mesh_elements} P2 triangles, {props.mesh_nodes} nodes", ""),
     ]
     width = max(len(r[0]) for r in rows)

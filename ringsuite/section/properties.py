@@ -84,6 +84,16 @@ class SectionProperties:
         Trefftz shear centre (y, z) [m].
     J_error_estimate : float
         Estimated absolute error of J [m⁴] (Richardson, two meshes).
+    Gamma : float
+        Warping constant about the shear centre, ∫ ω_S² dA [m⁶] (Vlasov's Γ,
+        the E Γ φ'' term of non-uniform torsion).
+    shear_area_y, shear_area_z : float
+        Shear areas for shear along y (radial) and z (axial) [m²], from the
+        energy of the elasticity shear-stress fields (Δs²/κ, see
+        :mod:`ringsuite.section.warping`).
+    shear_coupling : float
+        Correlation κ_yz/√(κ_yy κ_zz) of the two shear-stress fields [-]
+        (0 for sections symmetric about y or z).
     nu : float
         Poisson's ratio used for the elasticity shear centre [-].
     mesh_nodes, mesh_elements : int
@@ -107,6 +117,10 @@ class SectionProperties:
     Is: float
     shear_centre_trefftz: tuple[float, float] = (math.nan, math.nan)
     J_error_estimate: float = math.nan
+    Gamma: float = math.nan
+    shear_area_y: float = math.nan
+    shear_area_z: float = math.nan
+    shear_coupling: float = 0.0
     nu: float = PAPER_MATERIAL.nu
     mesh_nodes: int = 0
     mesh_elements: int = 0
@@ -251,6 +265,10 @@ def section_properties(
         shear_centre_trefftz=(yc + fine.shear_centre_trefftz[0],
                               zc + fine.shear_centre_trefftz[1]),
         J_error_estimate=est,
+        Gamma=fine.Gamma,
+        shear_area_y=fine.shear_area_y,
+        shear_area_z=fine.shear_area_z,
+        shear_coupling=fine.shear_coupling,
         nu=nu,
         mesh_nodes=fine.n_nodes,
         mesh_elements=fine.n_elements,

@@ -44,6 +44,31 @@ orthogonal to y and z: ∫ y ω_P = ∫ z ω_P = 0, i.e.
 
 For ν = 0 the two definitions coincide.
 
+**Warping constant.** Vlasov's warping constant about the shear centre is
+Γ = ∫ ω_S² dA with ω_S the zero-mean warping function about the Trefftz
+centre (the pole that makes ω_S orthogonal to y and z, i.e. the pole that
+minimises ∫ ω_P² dA; Γ is therefore the same whichever pole one starts from).
+ω is P2, so ω_S² is a quartic and the degree-4 rule integrates it exactly.
+Thin-walled checks: a channel of flange width b, web height h (centre
+lines) and wall t has Γ → t b³ h² (3b + 2h) / (12 (6b + h)); an angle with
+legs b₁, b₂ has no sectorial warping and Γ → t³ (b₁³ + b₂³) / 36 (the
+through-thickness warping of each leg about the corner); a thin b × t strip
+Γ → b³ t³ / 144.
+
+**Shear areas.** The shear stresses of the shear functions are
+τ = G/Δs·[V_y (∇Ψ − d) + V_z (∇Φ − h)]/G, so the complementary shear energy
+per unit length is ½ Vᵀ F V / G with the shear flexibility
+
+    F = [[κ_yy, κ_yz], [κ_yz, κ_zz]] / Δs²,
+    κ_yy = ∫ |∇Ψ − d|² dA,  κ_zz = ∫ |∇Φ − h|² dA,  κ_yz = ∫ (∇Ψ − d)·(∇Φ − h) dA.
+
+The shear areas are A_sy = 1/F_yy = Δs²/κ_yy (radial shear) and
+A_sz = Δs²/κ_zz (axial shear); the coupling κ_yz/√(κ_yy κ_zz) vanishes for a
+section symmetric about y or z. For ν = 0 a rectangle has the parabolic
+shear flow and A_s = 5A/6 exactly in both directions; with ν > 0 the value
+stays 5A/6 for shear along the long side of a thin rectangle and drops for
+shear across a wide one (Poisson's anticlastic stresses).
+
 All element matrices are built at once with ``numpy.einsum`` (a six-point,
 degree-4 Dunavant rule integrates every integrand above exactly on
 straight-sided P2 triangles) and the three right-hand sides share one sparse
@@ -119,6 +144,13 @@ class WarpingSolution:
         Size of the P2 mesh.
     omega : numpy.ndarray
         Warping function at the nodes [m²], zero mean.
+    Gamma : float
+        Warping constant about the (Trefftz) shear centre, ∫ ω_S² dA [m⁶].
+    shear_area_y, shear_area_z : float
+        Shear areas for shear along y (radial) and z (axial) [m²].
+    shear_coupling : float
+        κ_yz / √(κ_yy κ_zz) [-]: correlation of the two shear-stress fields
+        (0 for a section symmetric about y or z).
     """
 
     J: float
@@ -127,6 +159,17 @@ class WarpingSolution:
     n_nodes: int
     n_elements: int
     omega: np.ndarray
+    Gamma: float = float("nan")
+    shear_area_y: float = float("nan")
+    shear_area_z: float = float("nan")
+    shear_coupling: float = 0.0
+
+    @property
+    def shear_flexibility(self) -> np.ndarray:
+        """F (2, 2) with shear energy ½ Vᵀ F V / G per unit length [1/m²]."""
+        fy, fz = 1.0 / self.shear_area_y, 1.0 / self.shear_area_z
+        c = self.shear_coupling * np.sqrt(fy * fz)
+        return np.array([[fy, c], [c, fz]])
 
 
 def solve_warping(
@@ -233,7 +276,25 @@ def solve_warping(
     ys = (nu / 2 * int_y - float(loads[:, 0] @ phi)) / delta_s
     zs = (nu / 2 * int_z + float(loads[:, 0] @ psi)) / delta_s
 
+    # warping constant about the Trefftz centre: ω_S = ω − b y + a z (zero mean already)
+    om_s = om_q - tref[1] * qy + tref[0] * qz
+    gamma_nd = float(np.sum(wa * om_s * om_s))
+
+    # shear flexibility from the shear-stress fields ∇Ψ − d, ∇Φ − h at the quadrature points
+    def grad_at_q(u: np.ndarray) -> np.ndarray:  # (q, m, 2)
+        return np.einsum("qeik,ei->qek", grad, u[elements], optimize=True)
+
+    t_psi = grad_at_q(psi) - dvec
+    t_phi = grad_at_q(phi) - hvec
+    k_yy = float(np.sum(wa * np.sum(t_psi * t_psi, axis=-1)))
+    k_zz = float(np.sum(wa * np.sum(t_phi * t_phi, axis=-1)))
+    k_yz = float(np.sum(wa * np.sum(t_psi * t_phi, axis=-1)))
+
     return WarpingSolution(
+        Gamma=gamma_nd * scale**6,
+        shear_area_y=delta_s**2 / k_yy * scale**2,
+        shear_area_z=delta_s**2 / k_zz * scale**2,
+        shear_coupling=k_yz / np.sqrt(k_yy * k_zz),
         J=j_nd * scale**4,
         shear_centre=(ys * scale, zs * scale),
         shear_centre_trefftz=(tref[0] * scale, tref[1] * scale),

@@ -15,6 +15,16 @@ def test_json_output_has_interface_keys(capsys):
     assert set(PROPERTY_KEYS) <= set(data)
     assert data["area"] == pytest.approx(3.244e-3 * 1.067e-3, rel=1e-12)
     assert len(data["centroid"]) == 2 and len(data["shear_centre"]) == 2
+    # the warping analysis's Γ and shear areas: positive, and A_s below A
+    assert 0 < data["shear_area_z"] < data["shear_area_y"] < data["area"]
+    assert data["Gamma"] > 0
+
+
+def test_table_shows_gamma_and_shear_areas(capsys):
+    assert main(["section", str(LIBRARY / "paper_rectangle.json"), "--rtol", "1e-4"]) == 0
+    out = capsys.readouterr().out
+    assert "warping constant Gamma" in out and "mm⁶" in out
+    assert "shear area y (radial)" in out and "shear area z (axial)" in out
 
 
 def test_table_output_and_units_flag(capsys):

@@ -246,7 +246,20 @@ def test_asymmetric_triangle_against_sectionproperties():
     assert p.shear_centre == pytest.approx(sp.get_sc(), rel=1e-5)
     assert p.shear_centre_trefftz == pytest.approx(sp.get_sc_t(), rel=1e-5)
     assert p.J == pytest.approx(sp.get_ej(), rel=1e-5)
+    assert (p.shear_area_y, p.shear_area_z) == pytest.approx(sp.get_eas(), rel=1e-4)
     assert abs(p.shear_centre[0] - p.shear_centre_trefftz[0]) > 0.01  # ν matters here
+    # Γ: sectionproperties evaluates I_ω − Q_ω²/A − y_s I_zω + z_s I_yω at the elasticity
+    # centre, which is ∫ω_S² only at Trefftz's; the two centres coincide for ν = 0
+    mat0 = Material(name="m", elastic_modulus=1.0, poissons_ratio=0.0, yield_strength=1.0,
+                    density=1.0, color="w")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        geom0 = Geometry(Polygon(pts), material=mat0)
+        geom0.create_mesh(mesh_sizes=[0.003])
+        sp0 = SPSection(geom0)
+        sp0.calculate_geometric_properties()
+        sp0.calculate_warping_properties()
+    assert p.Gamma == pytest.approx(sp0.get_egamma(), rel=1e-4)
 
 
 @pytest.mark.slow
