@@ -76,6 +76,9 @@ class BeamSection:
     shear_coupling : float
         Correlation of the two shear-stress fields [-], in (−1, 1); 0 for
         sections symmetric about y or z.
+    Iyyy, Iyyz, Iyzz : float
+        Third moments ∫y³, ∫y²z, ∫yz² dA about the centroid [m⁵]; 0 by
+        default (a section symmetric about both axes).
     """
 
     area: float
@@ -90,11 +93,14 @@ class BeamSection:
     shear_area_y: float = math.inf
     shear_area_z: float = math.inf
     shear_coupling: float = 0.0
+    Iyyy: float = 0.0
+    Iyyz: float = 0.0
+    Iyzz: float = 0.0
 
     def __post_init__(self) -> None:
         for name in ("area", "Iyy", "Izz", "J"):
             object.__setattr__(self, name, _positive(f"section {name}", getattr(self, name)))
-        for name in ("Iyz", "y_alpha", "z_alpha"):
+        for name in ("Iyz", "y_alpha", "z_alpha", "Iyyy", "Iyyz", "Iyzz"):
             object.__setattr__(self, name, _finite(f"section {name}", getattr(self, name)))
         if self.Iyz**2 >= self.Iyy * self.Izz:
             raise RingsuiteError(
@@ -136,8 +142,9 @@ class BeamSection:
 
         Required keys ``area``, ``Iyy``, ``Izz``, ``J``; optional ``Iyz``,
         ``y_alpha``, ``z_alpha``, ``Is``, ``Gamma``, ``shear_area_y``,
-        ``shear_area_z``, ``shear_coupling`` (missing or non-finite ones keep
-        their defaults). Other keys are ignored.
+        ``shear_area_z``, ``shear_coupling``, ``Iyyy``, ``Iyyz``, ``Iyzz``
+        (missing or non-finite ones keep their defaults). Other keys are
+        ignored.
         """
         missing = [k for k in ("area", "Iyy", "Izz", "J") if k not in data]
         if missing:
@@ -146,7 +153,8 @@ class BeamSection:
                   if k in data and data[k] is not None}
         if data.get("Is") is not None:
             kwargs["Is"] = data["Is"]
-        for k in ("Gamma", "shear_area_y", "shear_area_z", "shear_coupling"):
+        for k in ("Gamma", "shear_area_y", "shear_area_z", "shear_coupling", "Iyyy", "Iyyz",
+                  "Iyzz"):
             v = data.get(k)
             if isinstance(v, (int, float)) and math.isfinite(v):
                 kwargs[k] = v

@@ -2,7 +2,8 @@
 
 Grid: ``N`` points ``s_i = i h`` on [0, L] (``h = L/(N-1)``); for the closed
 ring ``N`` points on [0, L) with ``h = L/N`` and wrap-around stencils.
-DOFs: ``q[4 i + f]`` for field ``f`` in (u, v, w, φ).
+DOFs: ``q[n_f i + f]`` for field ``f`` in (u, v, w, φ) and, with warping
+stiffness, the warping amplitude ψ (n_f = 5).
 
 Instead of discretising the Euler-Lagrange equations (which needs ghost
 points for the free-end conditions M = V = 0), the *energy* is discretised
@@ -33,9 +34,10 @@ import scipy.sparse as sp
 
 from ringsuite.beam.discretisation import Discretisation
 from ringsuite.beam.strain_operators import (
-    FIELDS,
+    MASS_KINEMATICS,
     STIFFNESS_PARTS,
     BeamCoefficients,
+    mass_kinematics,
     strain_measures,
 )
 from ringsuite.errors import RingsuiteError
@@ -85,8 +87,8 @@ def _stencil_matrix(n: int, h: float, periodic: bool, clamped_start: bool = Fals
             "w_node": w_node, "w_mid": w_mid}
 
 
-def _field_selector(n: int, f: int) -> sp.csr_matrix:
-    return sp.csr_matrix((np.ones(n), (np.arange(n), 4 * np.arange(n) + f)), shape=(n, 4 * n))
+def _field_selector(n: int, f: int, nf: int = 4) -> sp.csr_matrix:
+    return sp.csr_matrix((np.ones(n), (np.arange(n), nf * np.arange(n) + f)), shape=(n, nf * n))
 
 
 def fd_discretisation(coef: BeamCoefficients, nodes: int, periodic: bool = False,
@@ -110,23 +112,60 @@ def fd_discretisation(coef: BeamCoefficients, nodes: int, periodic: bool = False
         raise RingsuiteError(f"finite differences need at least {MIN_NODES} grid points, got {n}")
     h = coef.length / (n if periodic else n - 1)
     st = _stencil_matrix(n, h, periodic, clamped_start)
-    sel = {name: _field_selector(n, f) for f, name in enumerate(FIELDS)}
-    at_nodes = {(fld, o): st[f"n{o}"] @ sel[fld] for fld in FIELDS for o in (0, 1, 2)}
-    at_mid = {(fld, o): st[f"m{o}"] @ sel[fld] for fld in FIELDS for o in (0, 1)}
+    fields = coef.fields
+    nf = len(fields)
+    sel = {name: _field_selector(n, f, nf) for f, name in enumerate(fields)}
+    at_nodes = {(fld, o): st[f"n{o}"] @ sel[fld] for fld in fields for o in (0, 1, 2)}
+    at_mid = {(fld, o): st[f"m{o}"] @ sel[fld] for fld in fields for o in (0, 1)}
     # extension and twist need no second derivatives: they are taken from the mid-points
     zero = sp.csr_matrix(at_mid["u", 0].shape)
-    at_mid.update({(fld, 2): zero for fld in FIELDS})
-    k = coef.curvature
-    e_node = strain_measures(k, at_nodes)
-    e_mid = strain_measures(k, at_mid)
-    # curvatures at the grid points, extension and twist at the mid-points
-    ops = [e_mid["extension"], e_node["kappa_ip"], e_node["kappa_op"], e_mid["twist"]]
-    weights = [sp.diags(st["w_mid"]), sp.diags(st["w_node"]), sp.diags(st["w_node"]),
-               sp.diags(st["w_mid"])]
-    K_parts = {name: sum(coef.C[a, b] * (ops[a].T @ weights[a] @ ops[b]) for a, b in ab).tocsr()
-               for name, ab in STIFFNESS_PARTS.items()}
+    at_mid.update({(fld, 2): zero for fld in fields})
+    k, lam = coef.curvature, coef.lam
+    e_node = strain_measures(k, at_nodes, lam)
+    e_mid = strain_measures(k, at_mid, lam)
+    w_node, w_mid = sp.diags(st["w_node"]), sp.diags(st["w_mid"])
+    # Extension lives at the mid-points, curvatures and warping at the grid points. The
+    # centroid's extension ε + c₁ κ_ip + c₂ κ_op (c = C[0, 1:3] / EA) is completed as a
+    # square at the mid-points (curvatures averaged there), the rest of the bending energy
+    # is the Schur complement at the nodes: K stays positive semi-definite.
+    C = coef.C
+    EA = C[0, 0]
+    c1, c2 = C[0, 1] / EA, C[0, 2] / EA
+    ext = e_mid["extension"]
+    k_ext = ext.T @ w_mid @ ext
+    if c1 or c2:
+        # curvatures at the mid-points: averaged second derivatives, mid-point slopes and
+        # values (which annihilate v = c exactly); the square is expanded, not summed first
+        m0 = st["m0"]
+        x = (c1 * lam) * (m0 @ at_nodes["u", 2] - k * at_mid["v", 1]) \
+            + c2 * (lam * (m0 @ at_nodes["w", 2]) - k * at_mid["phi", 0])
+        k_ext = k_ext + ext.T @ w_mid @ x + x.T @ w_mid @ ext + x.T @ w_mid @ x
+    Cb = C[1:3, 1:3] - EA * np.outer([c1, c2], [c1, c2])
+    kip, kop = e_node["kappa_ip"], e_node["kappa_op"]
+    K_parts = {
+        "extension": (EA * k_ext).tocsr(),
+        "bending_in_plane": (Cb[0, 0] * (kip.T @ w_node @ kip)).tocsr(),
+        "bending_out_of_plane": (Cb[1, 1] * (kop.T @ w_node @ kop)).tocsr(),
+        "bending_coupling": (Cb[0, 1] * (kip.T @ w_node @ kop + kop.T @ w_node @ kip)).tocsr(),
+        "twist": (C[3, 3] * (e_mid["twist"].T @ w_mid @ e_mid["twist"])).tocsr(),
+    }
+    if coef.warping:  # ψ' and ψ − τ at the mid-points
+        K_parts["twist"] = (K_parts["twist"]
+                            + C[4, 4] * (e_mid["warping"].T @ w_mid @ e_mid["warping"])
+                            + C[5, 5] * (e_mid["warp_shear"].T @ w_mid @ e_mid["warp_shear"])
+                            ).tocsr()
+    if set(K_parts) != set(STIFFNESS_PARTS):
+        raise RingsuiteError("finite differences out of step with STIFFNESS_PARTS")
     K = sum(K_parts.values())
-    M = sp.kron(sp.diags(st["w_node"]), sp.csr_matrix(coef.m))
+    # lumped translational and twist mass; rotary inertia of bending from node slopes
+    M = sp.kron(sp.diags(st["w_node"]), sp.csr_matrix(coef.m[:nf, :nf]))
+    kin = mass_kinematics(k, at_nodes, lam, coef.y_alpha, coef.z_alpha)
+    for a in range(5, 7):
+        for b in range(7):
+            mab = coef.m[a, b]
+            if mab != 0.0 and MASS_KINEMATICS[b] in kin:
+                pa, pb = kin[MASS_KINEMATICS[a]], kin[MASS_KINEMATICS[b]]
+                M = M + mab * (pa.T @ w_node @ pb + (pb.T @ w_node @ pa if b < 5 else 0))
     s_nodes = h * np.arange(n)
 
     def evaluate(s: np.ndarray, field: str, order: int) -> sp.csr_matrix:
@@ -145,11 +184,11 @@ def fd_discretisation(coef: BeamCoefficients, nodes: int, periodic: bool = False
             op = st[f"n{order}"][idx % n]
         return (op @ sel[field]).tocsr()
 
-    def interpolate(fields: dict) -> np.ndarray:
-        q = np.zeros(4 * n)
-        for f, name in enumerate(FIELDS):
-            if name in fields:
-                q[f::4] = fields[name](s_nodes, 0)
+    def interpolate(given: dict) -> np.ndarray:
+        q = np.zeros(nf * n)
+        for f, name in enumerate(fields):
+            if name in given:
+                q[f::nf] = given[name](s_nodes, 0)
         return q
 
     return Discretisation(K=K.tocsr(), M=M.tocsr(), K_parts=K_parts, name="fd", nodes=s_nodes,

@@ -12,8 +12,9 @@ is the same, so one element matrix is computed and scattered to all
 elements at once. For a 4th-order problem the eigenvalue error of degree-p
 elements is O(h^(2(p-1))): h⁴ for cubics and h⁸ for quintics.
 
-DOF layout: ``q[(4 n + f) (r+1) + j]`` is the j-th derivative of field f at
-node n. The closed ring wraps the last node onto the first.
+DOF layout: ``q[(n_f n + f) (r+1) + j]`` is the j-th derivative of field f at
+node n, with n_f = 4 fields (u, v, w, φ) or 5 when the model carries the
+warping amplitude ψ. The closed ring wraps the last node onto the first.
 """
 
 from __future__ import annotations
@@ -26,10 +27,11 @@ import scipy.sparse as sp
 
 from ringsuite.beam.discretisation import Discretisation
 from ringsuite.beam.strain_operators import (
-    FIELDS,
+    MASS_KINEMATICS,
     STIFFNESS_PARTS,
     STRAINS,
     BeamCoefficients,
+    mass_kinematics,
     strain_measures,
 )
 from ringsuite.errors import RingsuiteError
@@ -70,14 +72,14 @@ def _basis_derivatives(r: int, xi: np.ndarray, h: float, order: int) -> np.ndarr
     return ref * h ** (j - order)
 
 
-def _element_field_matrix(r: int, xi: np.ndarray, h: float, field: int, order: int
-                          ) -> np.ndarray:
+def _element_field_matrix(r: int, xi: np.ndarray, h: float, field: int, order: int,
+                          nf: int = 4) -> np.ndarray:
     """(len(xi), element ndof) operator of one field's derivative in one element."""
     nb = r + 1
-    out = np.zeros((xi.size, 2 * 4 * nb))
+    out = np.zeros((xi.size, 2 * nf * nb))
     B = _basis_derivatives(r, xi, h, order)
     for a in range(2):
-        start = (a * 4 + field) * nb
+        start = (a * nf + field) * nb
         out[:, start:start + nb] = B[:, a * nb:(a + 1) * nb]
     return out
 
@@ -107,18 +109,23 @@ def hermite_discretisation(coef: BeamCoefficients, elements: int, degree: int = 
     nb = r + 1
     h = coef.length / ne
     nn = ne if periodic else ne + 1
-    ndof = 4 * nb * nn
+    fields = coef.fields
+    nf = len(fields)
+    ndof = nf * nb * nn
     xg, wg = np.polynomial.legendre.leggauss(degree + 2)
     xi, wq = 0.5 * (xg + 1.0), 0.5 * wg * h
-    d = {(fld, o): _element_field_matrix(r, xi, h, f, o)
-         for f, fld in enumerate(FIELDS) for o in (0, 1, 2)}
-    eps = strain_measures(coef.curvature, d)
-    B = np.stack([eps[name] for name in STRAINS], axis=1)  # (nq, 4, nde)
-    N = np.stack([d[fld, 0] for fld in FIELDS], axis=1)  # (nq, 4, nde)
+    d = {(fld, o): _element_field_matrix(r, xi, h, f, o, nf)
+         for f, fld in enumerate(fields) for o in (0, 1, 2)}
+    zero = np.zeros((xi.size, 2 * nf * nb))
+    eps = strain_measures(coef.curvature, d, coef.lam)
+    B = np.stack([eps.get(name, zero) for name in STRAINS], axis=1)  # (nq, 6, nde)
+    kin = mass_kinematics(coef.curvature, d, coef.lam, coef.y_alpha, coef.z_alpha)
+    N = np.stack([kin.get(name, zero) for name in MASS_KINEMATICS], axis=1)  # (nq, 7, nde)
     Me = np.einsum("q,qai,ab,qbj->ij", wq, N, coef.m, N)
-    local = np.arange(2 * 4 * nb)
-    node_of_local = local // (4 * nb)
-    edofs = ((np.arange(ne)[:, None] + node_of_local[None, :]) % nn) * 4 * nb + local % (4 * nb)
+    local = np.arange(2 * nf * nb)
+    node_of_local = local // (nf * nb)
+    edofs = ((np.arange(ne)[:, None] + node_of_local[None, :]) % nn) * nf * nb \
+        + local % (nf * nb)
     rows = np.repeat(edofs, edofs.shape[1], axis=1).ravel()
     cols = np.tile(edofs, (1, edofs.shape[1])).ravel()
 
@@ -128,7 +135,7 @@ def hermite_discretisation(coef: BeamCoefficients, elements: int, degree: int = 
 
     K_parts = {}
     for name, ab in STIFFNESS_PARTS.items():
-        C_part = np.zeros((4, 4))
+        C_part = np.zeros_like(coef.C)
         for a, b in ab:
             C_part[a, b] = coef.C[a, b]
         K_parts[name] = scatter(np.einsum("q,qai,ab,qbj->ij", wq, B, C_part, B))
@@ -138,23 +145,23 @@ def hermite_discretisation(coef: BeamCoefficients, elements: int, degree: int = 
 
     def evaluate(s: np.ndarray, field: str, order: int) -> sp.csr_matrix:
         s = np.atleast_1d(np.asarray(s, dtype=float))
-        f = FIELDS.index(field)
+        f = fields.index(field)
         x = s / h
         e = np.clip(np.floor(x).astype(int), 0, ne - 1)
         t = x - e
         Bs = _basis_derivatives(r, t, h, order)  # (ns, 2 nb)
         a = np.repeat(np.arange(2), nb)
         j = np.tile(np.arange(nb), 2)
-        cols = (((e[:, None] + a[None, :]) % nn) * 4 + f) * nb + j[None, :]
+        cols = (((e[:, None] + a[None, :]) % nn) * nf + f) * nb + j[None, :]
         rows = np.repeat(np.arange(s.size), 2 * nb)
         return sp.csr_matrix((Bs.ravel(), (rows, cols.ravel())), shape=(s.size, ndof))
 
-    def interpolate(fields: dict) -> np.ndarray:
+    def interpolate(given: dict) -> np.ndarray:
         q = np.zeros(ndof)
-        for f, name in enumerate(FIELDS):
-            if name in fields:
+        for f, name in enumerate(fields):
+            if name in given:
                 for j in range(nb):
-                    q[(4 * np.arange(nn) + f) * nb + j] = fields[name](s_nodes, j)
+                    q[(nf * np.arange(nn) + f) * nb + j] = given[name](s_nodes, j)
         return q
 
     return Discretisation(K=K, M=M, K_parts=K_parts, name=f"hermite{degree}", nodes=s_nodes,

@@ -37,7 +37,7 @@ import scipy.sparse.linalg as spla
 from ringsuite.beam.discretisation import DISCRETISATIONS, Discretisation
 from ringsuite.beam.fd import fd_discretisation
 from ringsuite.beam.hermite import hermite_discretisation
-from ringsuite.beam.strain_operators import FIELDS, beam_coefficients
+from ringsuite.beam.strain_operators import FIELDS, WARP_FIELD, beam_coefficients
 from ringsuite.errors import RingsuiteError
 from ringsuite.ring import Ring
 
@@ -198,7 +198,8 @@ def _parse_springs(springs: Mapping[str, float] | None) -> dict[str, float]:
 
 def build_model(ring: Ring, bc: str = "free-free", formulation: str = "curved",
                 discretisation: str = DEFAULT_DISCRETISATION, n: int | None = None,
-                clamp_springs: Mapping[str, float] | None = None) -> BeamModel:
+                clamp_springs: Mapping[str, float] | None = None, warping: bool = True,
+                rotary_inertia: bool = True) -> BeamModel:
     """Discretise ``ring`` and apply boundary conditions.
 
     Parameters
@@ -218,6 +219,13 @@ def build_model(ring: Ring, bc: str = "free-free", formulation: str = "curved",
         Finite clamp stiffnesses for ``clamped-free`` by quantity
         (``u, v, w`` in N/m; ``rot_z, rot_r, phi`` in N·m/rad); missing or
         ``inf`` means rigid.
+    warping : bool
+        Warping stiffness (curved formulation, sections with ``Gamma > 0``):
+        the warping amplitude ψ becomes a fifth field with energy
+        E Γ ψ'² + G (I_s − J)(ψ − τ)² (Benscoter; Vlasov's ψ = τ is its stiff
+        limit); a clamp then also stops the section warping, ψ(0) = 0.
+    rotary_inertia : bool
+        Rotary inertia of bending (curved formulation).
     """
     if bc not in BOUNDARY_CONDITIONS:
         raise RingsuiteError(f"unknown boundary condition {bc!r}; choose one of "
@@ -233,7 +241,8 @@ def build_model(ring: Ring, bc: str = "free-free", formulation: str = "curved",
     if clamp_springs and bc != "clamped-free":
         raise RingsuiteError("clamp springs apply to the clamped-free boundary condition only")
     springs = _parse_springs(clamp_springs)
-    coef = beam_coefficients(ring, formulation)
+    coef = beam_coefficients(ring, formulation, warping=warping,
+                             rotary_inertia=rotary_inertia)
     size = DEFAULT_SIZE[discretisation] if n is None else int(n)
     if discretisation == "fd":
         slopes = {"rot_z", "rot_r"} & set(springs)
@@ -265,8 +274,11 @@ def build_model(ring: Ring, bc: str = "free-free", formulation: str = "curved",
             K = K + kq * (rows[q].T @ rows[q])
         builtin = {"rot_z", "rot_r"} if disc.clamp_slopes_builtin else set()
         rigid = [q for q in CLAMP_QUANTITIES if q not in springs and q not in builtin]
-        if rigid:
-            T, masters = _elimination(sp.vstack([rows[q] for q in rigid]).toarray(), ndof)
+        # warping restraint: the clamped face stays plane, ψ(0) = 0
+        extra = [disc.evaluate(z, WARP_FIELD, 0)] if coef.warping else []
+        if rigid or extra:
+            C = sp.vstack([rows[q] for q in rigid] + extra).toarray()
+            T, masters = _elimination(C, ndof)
     Kr = (T.T @ K @ T).tocsr()
     Mr = (T.T @ disc.M @ T).tocsr()
     return BeamModel(ring=ring, formulation=formulation, bc=bc, disc=disc, T=T,

@@ -2,36 +2,46 @@
 
 Kinematics (``docs/beam_models.md`` has the derivation)
 --------------------------------------------------------
-Arc length ``s = R θ`` along the ring; per point four fields: ``u`` radial,
-``v`` tangential, ``w`` axial displacement of the shear-centre line and
-``φ`` the twist of the section about the tangent (right-handed about the
-tangent e_θ). With curvature ``k = 1/R`` (``k = 0`` for the paper's straight
-beam) the linear strain measures are::
+The DOF line is the line of shear centres, at radius ``R_s = R + y_α``; it
+is parametrised by the arc length ``s = R θ`` of the centroid circle (so
+that every field is sampled at the same ``s`` as the solid's centroid
+stations), with ``λ = R / R_s`` converting derivatives to the shear-centre
+line's own arc length. Per point four fields: ``u`` radial, ``v``
+tangential, ``w`` axial displacement of the shear-centre line and ``φ`` the
+twist of the section about the tangent (right-handed about e_θ). With
+``k = 1/R`` (``k = 0`` and ``λ = 1`` for the paper's straight beam) the
+strain measures, scaled to fibre strains, are::
 
-    ε     = v' + k u          extension of the reference line
-    κ_ip  = u'' − k v'        in-plane curvature change   (E Izz)
-    κ_op  = w'' − k φ         out-of-plane curvature change (E Iyy)
-    τ     = φ' + k w'         twist rate                  (G J)
+    ε      = v' + k u                 extension
+    κ_ip   = λ (u'' − k v')           in-plane curvature change
+    κ_op   = λ w'' − k φ              out-of-plane curvature change
+    τ      = φ' + λ k w'              twist rate            (× λ: per s_s)
+    τ'     = φ'' + λ k w''            warping (rate of τ)   (× λ²: per s_s²)
 
 Every rigid-body motion of the ring gives zero strain (tested): v = c,
 w = c, (u, v) = (cos θ, −sin θ), (u, v) = (sin θ, cos θ),
-(w, φ) = (R sin θ, −sin θ) and (w, φ) = (R cos θ, −cos θ).
+(w, φ) = (R_s sin θ, −sin θ) and (w, φ) = (R_s cos θ, −cos θ).
 
-The axial strain of a fibre at (y, z) from the section's centroid is
-``ε_xx = ε − y κ_ip − z κ_op`` (a beam whose deflection grows as s² in +y
-has its +y fibres on the concave side), so the strain energy per unit length
-is ``½ e^T C e`` with ``e = (ε, κ_ip, κ_op, τ)`` and::
+The axial strain of a fibre at (η, ζ) = (y − y_α, z − z_α) from the shear
+centre is ``ε_xx = ε − η κ_ip − ζ κ_op − λ ω_S τ'`` (a beam whose deflection
+grows as s² in +y has its +y fibres on the concave side; ω_S the warping
+function about the shear centre, orthogonal to 1, y and z), so the strain
+energy per unit length is ``½ e^T C e`` with ``e = (ε, κ_ip, κ_op, τ, τ')``::
 
-    C = [[EA, 0,     0,     0 ],
-         [0,  E Izz, E Iyz, 0 ],
-         [0,  E Iyz, E Iyy, 0 ],
-         [0,  0,     0,     GJ]]
+    C = [[EA,      EA y_α,           EA z_α,           0,      0    ],
+         [EA y_α,  E(Izz + A y_α²),  E(Iyz + A y_α z_α), 0,     0    ],
+         [EA z_α,  E(Iyz + A y_α z_α), E(Iyy + A z_α²),  0,     0    ],
+         [0,       0,                0,                GJ,     0    ],
+         [0,       0,                0,                0,      EΓ λ²]]
 
-Inertia: the centroid sits at (−y_α, −z_α) from the shear centre; a twist φ
-moves a point at section offset (y, z) by ``φ (z e_r − y e_z)``, so the
-centroid velocity is ``(u̇ − z_α φ̇, v̇, ẇ + y_α φ̇)`` and the kinetic energy
-per unit length is ``½ q̇^T m q̇`` with ``m = ρ Tᵀ diag(A, A, A, I_C) T``.
-Its φφ entry is ρ I_s, the polar moment about the shear centre.
+(the centroid's extension is ε + y_α κ_ip + z_α κ_op).
+
+Inertia: a point at (η, ζ) moves by ``u + φ ζ`` radially, ``v + β_z η − β_r ζ``
+tangentially and ``w − φ η`` axially, with the bending rotations
+``β_z = λ (k v − u')`` (about e_z) and ``β_r = λ w'`` (about e_r) of a
+shear-free section. The kinetic energy per unit length is ``½ ṙ^T m ṙ`` over
+``r = (u, v, w, φ, β_z, β_r)`` with the section integrals about the shear
+centre (its φφ entry is ρ I_s, its β entries the rotary inertia of bending).
 """
 
 from __future__ import annotations
@@ -45,46 +55,78 @@ import numpy as np
 from ringsuite.errors import RingsuiteError
 from ringsuite.ring import Ring
 
-#: Field order of the DOFs at a grid point.
+#: Field order of the DOFs at a grid point (the public fields every model samples).
 FIELDS: tuple[str, ...] = ("u", "v", "w", "phi")
+#: The warping amplitude ψ, an internal fifth field of models with warping stiffness.
+WARP_FIELD = "psi"
 #: Order of the strain measures.
-STRAINS: tuple[str, ...] = ("extension", "kappa_ip", "kappa_op", "twist")
+STRAINS: tuple[str, ...] = ("extension", "kappa_ip", "kappa_op", "twist", "warping",
+                            "warp_shear")
+#: Order of the kinematic quantities the kinetic energy is written in.
+MASS_KINEMATICS: tuple[str, ...] = ("u", "v", "w", "phi", "psi", "beta_z", "beta_r")
 
 FORMULATIONS: tuple[str, ...] = ("curved", "paper")
 
-#: Strain-energy parts: which entries (a, b) of C each part collects.
+#: Strain-energy parts: which entries (a, b) of C each part collects. The
+#: centroid's extension (ε + y_α κ_ip + z_α κ_op) belongs to ``extension``,
+#: the warping energy EΓ τ'² to ``twist``.
 STIFFNESS_PARTS: dict[str, tuple[tuple[int, int], ...]] = {
-    "extension": ((0, 0),),
+    "extension": ((0, 0), (0, 1), (1, 0), (0, 2), (2, 0)),
     "bending_in_plane": ((1, 1),),
     "bending_out_of_plane": ((2, 2),),
     "bending_coupling": ((1, 2), (2, 1)),
-    "twist": ((3, 3),),
+    "twist": ((3, 3), (4, 4), (5, 5)),
 }
 
 
-def strain_measures(k: float, d: Mapping[tuple[str, int], Any]) -> dict[str, Any]:
-    """The four strain measures from field derivatives.
+def strain_measures(k: float, d: Mapping[tuple[str, int], Any], lam: float = 1.0
+                    ) -> dict[str, Any]:
+    """The five strain measures from field derivatives.
 
     Parameters
     ----------
     k : float
-        Curvature of the reference line, 1/R [1/m] (0 for a straight beam).
+        Curvature of the centroid circle, 1/R [1/m] (0 for a straight beam).
     d : mapping
-        ``d[(field, order)]`` is the ``order``-th arc-length derivative of
-        ``field`` -- arrays of values, or linear operators (matrices) acting
-        on the DOF vector: the measures are linear, so both work.
+        ``d[(field, order)]`` is the ``order``-th derivative of ``field`` with
+        respect to the centroid arc length -- arrays of values, or linear
+        operators (matrices) acting on the DOF vector: the measures are
+        linear, so both work.
+    lam : float
+        ``R / R_s``, centroid over shear-centre-line radius [-].
 
     Returns
     -------
     dict
-        ``extension``, ``kappa_ip``, ``kappa_op``, ``twist``.
+        ``extension``, ``kappa_ip``, ``kappa_op``, ``twist``; with the warping
+        amplitude ψ in ``d`` also ``warping`` (ψ') and ``warp_shear`` (ψ − τ).
     """
-    return {
+    out = {
         "extension": d["v", 1] + k * d["u", 0],
-        "kappa_ip": d["u", 2] - k * d["v", 1],
-        "kappa_op": d["w", 2] - k * d["phi", 0],
-        "twist": d["phi", 1] + k * d["w", 1],
+        "kappa_ip": lam * (d["u", 2] - k * d["v", 1]),
+        "kappa_op": lam * d["w", 2] - k * d["phi", 0],
+        "twist": d["phi", 1] + (lam * k) * d["w", 1],
     }
+    if (WARP_FIELD, 0) in d:
+        out["warping"] = d[WARP_FIELD, 1]
+        out["warp_shear"] = d[WARP_FIELD, 0] - out["twist"]
+    return out
+
+
+def mass_kinematics(k: float, d: Mapping[tuple[str, int], Any], lam: float = 1.0,
+                    ya: float = 0.0, za: float = 0.0) -> dict[str, Any]:
+    """The quantities of :data:`MASS_KINEMATICS` from field derivatives (as
+    :func:`strain_measures`): the four fields and the bending rotations of a
+    section without mean shear, ``β_z = λ (k v − u') + z_α (φ' + λ k w')``
+    and ``β_r = w' + y_α φ'`` (the slopes of the centroid line)."""
+    out = {
+        "u": d["u", 0], "v": d["v", 0], "w": d["w", 0], "phi": d["phi", 0],
+        "beta_z": lam * (k * d["v", 0] - d["u", 1]) + za * (d["phi", 1] + (lam * k) * d["w", 1]),
+        "beta_r": d["w", 1] + ya * d["phi", 1],
+    }
+    if (WARP_FIELD, 0) in d:
+        out[WARP_FIELD] = d[WARP_FIELD, 0]
+    return out
 
 
 @dataclass(frozen=True)
@@ -93,12 +135,12 @@ class BeamCoefficients:
 
     Attributes
     ----------
-    C : ndarray, shape (4, 4)
-        Constitutive matrix over (ε, κ_ip, κ_op, τ) [N, N·m², N·m², N·m²].
-    m : ndarray, shape (4, 4)
-        Mass density matrix over (u, v, w, φ) [kg/m, kg·m for φφ].
+    C : ndarray, shape (6, 6)
+        Constitutive matrix over (ε, κ_ip, κ_op, τ, ψ', ψ − τ) [N, N·m, N·m², ..., N·m⁴].
+    m : ndarray, shape (7, 7)
+        Mass density matrix over (u, v, w, φ, ψ, β_z, β_r) [kg/m, kg, kg·m].
     curvature : float
-        Reference-line curvature k [1/m]; 0 for the paper's straight beam.
+        Centroid-circle curvature k = 1/R [1/m]; 0 for the paper's straight beam.
     length : float
         Developed length L [m].
     formulation : str
@@ -110,17 +152,68 @@ class BeamCoefficients:
     curvature: float
     length: float
     formulation: str
+    lam: float = 1.0
+    warping: bool = False
+    y_alpha: float = 0.0
+    z_alpha: float = 0.0
+
+    @property
+    def fields(self) -> tuple[str, ...]:
+        """The fields a discretisation carries: FIELDS, plus ψ with warping stiffness."""
+        return FIELDS + ((WARP_FIELD,) if self.warping else ())
 
 
-def beam_coefficients(ring: Ring, formulation: str = "curved") -> BeamCoefficients:
+def _curvature_corrections(C: np.ndarray, m: np.ndarray, sec, E: float, rho: float, R: float,
+                           ya: float, za: float, rotary: bool) -> None:
+    """Add the first-order (y/R) terms of the curved beam, in place.
+
+    The fibre strain carries the factor R/r ≈ 1 − y/R and the mass the
+    factor r/R = 1 + y/R (r = R + y the fibre radius); with η = y − y_α,
+    ζ = z − z_α the section integrals ∫ y f(η, ζ) dA follow from the second
+    and third moments about the centroid.
+    """
+    Izz, Iyz = sec.Izz, sec.Iyz
+    y_eta, y_zeta = Izz, Iyz                      # ∫ y η, ∫ y ζ
+    y_eta2 = sec.Iyyy - 2 * ya * Izz              # ∫ y η²
+    y_zeta2 = sec.Iyzz - 2 * za * Iyz             # ∫ y ζ²
+    y_eta_zeta = sec.Iyyz - ya * Iyz - za * Izz   # ∫ y η ζ
+    # stiffness: −(E/R) ∫ y g gᵀ with g = (1, −η, −ζ)
+    C[0, 1] += E * y_eta / R
+    C[0, 2] += E * y_zeta / R
+    C[1, 0], C[2, 0] = C[0, 1], C[0, 2]
+    C[1, 1] -= E * y_eta2 / R
+    C[2, 2] -= E * y_zeta2 / R
+    C[1, 2] -= E * y_eta_zeta / R
+    C[2, 1] = C[1, 2]
+    # mass: +(ρ/R) ∫ y h hᵀ; radial u + φζ, axial w − φη
+    m[0, 3] += rho * y_zeta / R
+    m[2, 3] -= rho * y_eta / R
+    m[3, 0], m[3, 2] = m[0, 3], m[2, 3]
+    m[3, 3] += rho * (y_zeta2 + y_eta2) / R
+    if rotary:  # tangential v + β_z η − β_r ζ
+        m[1, 5] += rho * y_eta / R
+        m[1, 6] -= rho * y_zeta / R
+        m[5, 1], m[6, 1] = m[1, 5], m[1, 6]
+        m[5, 5] += rho * y_eta2 / R
+        m[6, 6] += rho * y_zeta2 / R
+        m[5, 6] -= rho * y_eta_zeta / R
+        m[6, 5] = m[5, 6]
+
+
+def beam_coefficients(ring: Ring, formulation: str = "curved", warping: bool = True,
+                      rotary_inertia: bool = True) -> BeamCoefficients:
     """Stiffness and inertia per unit length for ``formulation``.
 
-    ``curved``: the matrices of the module docstring, k = 1/R, rotary inertia
-    I_s (about the shear centre), Iyz coupling included.
+    ``curved``: the matrices of the module docstring: k = 1/R, the
+    shear-centre line at R_s = R + y_α (λ = R/R_s), the centroid's extension,
+    Iyz coupling, rotary inertia I_s (about the shear centre) and, unless
+    switched off, the rotary inertia of bending and the warping stiffness
+    EΓ (the section's ``Gamma``; 0 leaves it out).
 
     ``paper``: eqs. 1-4 of the paper: k = 0 (straight beam of the developed
-    length), no Iyz, and the paper's use of Jp both as torsion constant and
-    as polar inertia (rotary inertia ρ J). The paper's twist θx is −φ here
+    length), no Iyz, no offsets in stiffness, no warping, no rotary inertia
+    of bending, and the paper's use of Jp both as torsion constant and as
+    polar inertia (rotary inertia ρ J). The paper's twist θx is −φ here
     (its eqs. 1-3 carry the opposite sign on the y_α, z_α terms); the
     frequencies do not depend on that sign choice.
     """
@@ -131,15 +224,37 @@ def beam_coefficients(ring: Ring, formulation: str = "curved") -> BeamCoefficien
     sec, mat = ring.section, ring.material
     E, G, rho = mat.E, mat.G, mat.rho
     ya, za, A = sec.y_alpha, sec.z_alpha, sec.area
-    if formulation == "curved":
+    curved = formulation == "curved"
+    if curved:
         Iyz, k, rot = sec.Iyz, 1.0 / ring.radius, sec.Is
+        r_s = ring.radius + ya
+        if r_s <= 0.0:
+            raise RingsuiteError(f"shear-centre line radius R + y_alpha = {r_s:g} m is not "
+                                 "positive")
+        lam = ring.radius / r_s
+        gamma = sec.Gamma if warping else 0.0
     else:
-        Iyz, k, rot = 0.0, 0.0, sec.J
-    C = np.diag([E * A, E * sec.Izz, E * sec.Iyy, G * sec.J])
-    C[1, 2] = C[2, 1] = E * Iyz
+        Iyz, k, rot, lam, gamma = 0.0, 0.0, sec.J, 1.0, 0.0
+    C = np.zeros((6, 6))
+    C[0, 0] = E * A
+    # the twist rate of the centroid line, τ_C = (φ' + λ k w') / λ (zero mean shear); the
+    # warping amplitude ψ is measured in the same units, its shear stiffness G (I_s − J)
+    C[3, 3] = G * sec.J / lam**2
+    if gamma > 0.0:
+        C[4, 4] = E * gamma / lam**2
+        C[5, 5] = G * (sec.Is - sec.J) / lam**2
+    if curved:
+        # bending about the shear centre: second moments about (y_α, z_α)
+        C[1, 1] = E * (sec.Izz + A * ya**2)
+        C[2, 2] = E * (sec.Iyy + A * za**2)
+        C[1, 2] = C[2, 1] = E * (Iyz + A * ya * za)
+        C[0, 1] = C[1, 0] = E * A * ya
+        C[0, 2] = C[2, 0] = E * A * za
+    else:
+        C[1, 1], C[2, 2] = E * sec.Izz, E * sec.Iyy
     i_centroid = rot - A * (ya**2 + za**2)
     if i_centroid <= 0.0:
-        what = "I_s" if formulation == "curved" else "the paper's Jp used as polar inertia"
+        what = "I_s" if curved else "the paper's Jp used as polar inertia"
         raise RingsuiteError(
             f"rotary inertia {what} = {rot:g} m^4 is not larger than A*(y_alpha^2+z_alpha^2) "
             f"= {A * (ya**2 + za**2):g} m^4: the mass matrix would not be positive definite"
@@ -147,5 +262,20 @@ def beam_coefficients(ring: Ring, formulation: str = "curved") -> BeamCoefficien
     T = np.eye(4)
     T[0, 3] = -za
     T[2, 3] = ya
-    m = rho * T.T @ np.diag([A, A, A, i_centroid]) @ T
-    return BeamCoefficients(C=C, m=m, curvature=k, length=ring.length, formulation=formulation)
+    m = np.zeros((7, 7))
+    m[:4, :4] = rho * T.T @ np.diag([A, A, A, i_centroid]) @ T
+    m[4, 4] = rho * gamma  # axial warping velocity ω_S ψ̇
+    if curved:
+        _curvature_corrections(C, m, sec, E, rho, ring.radius, ya, za, rotary_inertia)
+    if curved and rotary_inertia:
+        # tangential velocity v̇ + β̇_z η − β̇_r ζ integrated over the section
+        rot_block = np.zeros((7, 7))
+        rot_block[1, 5] = rot_block[5, 1] = -rho * A * ya
+        rot_block[1, 6] = rot_block[6, 1] = rho * A * za
+        rot_block[5, 5] = rho * (sec.Izz + A * ya**2)
+        rot_block[6, 6] = rho * (sec.Iyy + A * za**2)
+        rot_block[5, 6] = rot_block[6, 5] = -rho * (Iyz + A * ya * za)
+        m += rot_block
+    return BeamCoefficients(C=C, m=m, curvature=k, length=ring.length, formulation=formulation,
+                            lam=lam, warping=curved and gamma > 0.0,
+                            y_alpha=ya if curved else 0.0, z_alpha=za if curved else 0.0)

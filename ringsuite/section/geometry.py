@@ -30,7 +30,7 @@ import numpy as np
 
 from ringsuite.section.shape import Section
 
-__all__ = ["GeometricProperties", "geometric_properties", "polygon_moments"]
+__all__ = ["GeometricProperties", "geometric_properties", "polygon_moments", "third_moments"]
 
 
 def polygon_moments(
@@ -108,6 +108,28 @@ def geometric_properties(section: Section) -> GeometricProperties:
     iyz -= a2 * dy * dz
     i11, i22, phi = principal_axes(iyy, izz, iyz)
     return GeometricProperties(a2, (yc, zc), iyy, izz, iyz, i11, i22, phi)
+
+
+def third_moments(section: Section) -> tuple[float, float, float, float]:
+    """Third moments (∫y³, ∫y²z, ∫yz², ∫z³ dA) about the centroid [m⁵].
+
+    Exact: each ring is fanned into signed triangles from the centroid and
+    integrated with a degree-4 rule (cubics are integrated exactly).
+    """
+    from ringsuite.section.warping import _QL, _QW
+
+    c = np.asarray(geometric_properties(section).centroid)
+    out = np.zeros(4)
+    for ring in section.rings:
+        p = ring - c
+        q = np.roll(p, -1, axis=0)
+        two_a = p[:, 0] * q[:, 1] - p[:, 1] * q[:, 0]  # signed, triangle (0, p, q)
+        # quadrature points of each triangle (0, p_i, p_i+1): λ1 p + λ2 q
+        pts = _QL[:, 1, None, None] * p[None] + _QL[:, 2, None, None] * q[None]
+        y, z = pts[..., 0], pts[..., 1]
+        w = 0.5 * _QW[:, None] * two_a[None, :]
+        out += [float(np.sum(w * f)) for f in (y**3, y * y * z, y * z * z, z**3)]
+    return tuple(float(x) for x in out)
 
 
 def outer_to_centroid(section: Section) -> float:

@@ -30,7 +30,7 @@ import numpy as np
 
 from ringsuite.errors import RingsuiteError
 from ringsuite.materials import PAPER_MATERIAL
-from ringsuite.section.geometry import geometric_properties
+from ringsuite.section.geometry import geometric_properties, third_moments
 from ringsuite.section.mesh import (
     graded_mesh,
     quadratic_mesh,
@@ -94,6 +94,9 @@ class SectionProperties:
     shear_coupling : float
         Correlation κ_yz/√(κ_yy κ_zz) of the two shear-stress fields [-]
         (0 for sections symmetric about y or z).
+    Iyyy, Iyyz, Iyzz : float
+        Third moments ∫y³, ∫y²z, ∫yz² dA about the centroid [m⁵] (the
+        curved beam's first-order curvature corrections use them).
     nu : float
         Poisson's ratio used for the elasticity shear centre [-].
     mesh_nodes, mesh_elements : int
@@ -121,6 +124,9 @@ class SectionProperties:
     shear_area_y: float = math.nan
     shear_area_z: float = math.nan
     shear_coupling: float = 0.0
+    Iyyy: float = math.nan
+    Iyyz: float = math.nan
+    Iyzz: float = math.nan
     nu: float = PAPER_MATERIAL.nu
     mesh_nodes: int = 0
     mesh_elements: int = 0
@@ -247,6 +253,7 @@ def section_properties(
 
     yc, zc = geo.centroid
     ya, za = fine.shear_centre
+    m3 = third_moments(section)
     is_ = geo.Iyy + geo.Izz + geo.area * (ya * ya + za * za)
     return SectionProperties(
         area=geo.area,
@@ -269,6 +276,9 @@ def section_properties(
         shear_area_y=fine.shear_area_y,
         shear_area_z=fine.shear_area_z,
         shear_coupling=fine.shear_coupling,
+        Iyyy=m3[0],
+        Iyyz=m3[1],
+        Iyzz=m3[2],
         nu=nu,
         mesh_nodes=fine.n_nodes,
         mesh_elements=fine.n_elements,

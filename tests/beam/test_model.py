@@ -55,7 +55,8 @@ def straight_ring(sec, L=0.3, R=5000.0):
 def test_straight_limit_euler_bernoulli(bc, disc, n, tol):
     sec = rect_section()
     ring = straight_ring(sec)
-    res = solve_modes(build_model(ring, bc, "curved", disc, n), 6)
+    # Euler-Bernoulli closed forms: no rotary inertia of bending
+    res = solve_modes(build_model(ring, bc, "curved", disc, n, rotary_inertia=False), 6)
     op = res.frequencies_hz[np.array(res.kinds) == "out-of-plane"]
     ip = res.frequencies_hz[np.array(res.kinds) == "in-plane"]
     np.testing.assert_allclose(op[:2], eb_frequencies(bc, sec.Iyy, ring.length, sec), rtol=tol)
@@ -68,23 +69,43 @@ def test_beta_roots_are_the_textbook_values():
 
 
 # ---------------------------------------------------------------- closed ring
-def closed_in_plane(sec, R, n):
-    """Extensible ring, u = U cos nθ, v = V sin nθ: exact 2x2 eigenproblem of the continuum."""
-    EA, EI, m = MAT.E * sec.area, MAT.E * sec.Izz, MAT.rho * sec.area
-    K = EA / R**2 * np.array([[1, n], [n, n**2]]) + EI / R**4 * np.array(
-        [[n**4, n**3], [n**3, n**2]])
-    return np.sqrt(np.linalg.eigvalsh(K / m)) / (2 * math.pi)
+def closed_in_plane(sec, R, n, rotary=True):
+    """Extensible ring, u = U cos nθ, v = V sin nθ: exact 2x2 eigenproblem of the continuum
+    energy of docs/beam_models.md for a doubly symmetric section (shear centre = centroid):
+    U' = ½[EA ε² + 2 (E Izz/R) ε κ + E Izz κ²] (the Winkler R/r ≈ 1 − y/R coupling),
+    T' = ½ρ[A(u̇² + v̇²) + 2 (Izz/R) v̇ β̇ + Izz β̇²] with β = v/R − u'."""
+    EA, EI, rho = MAT.E * sec.area, MAT.E * sec.Izz, MAT.rho
+    a = np.array([1.0, n]) / R          # ε = a·(U, V) cos nθ
+    b = -np.array([n**2, n]) / R**2     # κ_ip = b·(U, V) cos nθ
+    K = EA * np.outer(a, a) + EI * np.outer(b, b) + EI / R * (np.outer(a, b) + np.outer(b, a))
+    M = rho * sec.area * np.eye(2)
+    if rotary:
+        c = np.array([n, 1.0]) / R      # β = c·(U, V) sin nθ
+        ev = np.array([0.0, 1.0])
+        M = M + rho * sec.Izz * (np.outer(c, c) + (np.outer(ev, c) + np.outer(c, ev)) / R)
+    return np.sqrt(np.sort(la_eigh(K, M))) / (2 * math.pi)
 
 
-def closed_out_of_plane(sec, R, n, Is=None):
-    """w = W cos nθ, φ = Φ cos nθ: κ_op = -(n²W/R² + Φ/R), τ ∝ -(n/R)(W/R + Φ)."""
+def la_eigh(K, M):
+    import scipy.linalg
+
+    return scipy.linalg.eigh(K, M, eigvals_only=True)
+
+
+def closed_out_of_plane(sec, R, n, Is=None, rotary=True, winkler=True):
+    """w = W cos nθ, φ = Φ cos nθ: κ_op = -(n²W/R² + Φ/R), τ ∝ -(n/R)(W/R + Φ); with rotary
+    inertia ρ Iyy β_r², β_r = w', and the Winkler mass coupling −ρ (Izz/R) ẇ φ̇."""
     Is = sec.Is if Is is None else Is
     a = np.array([-(n**2) / R**2, -1 / R])
     b = np.array([-n / R**2, -n / R])
     K = MAT.E * sec.Iyy * np.outer(a, a) + MAT.G * sec.J * np.outer(b, b)
-    m1, m2 = MAT.rho * sec.area, MAT.rho * Is
-    # det(K - λ diag(m1, m2)) = 0, roots by the cancellation-free quadratic formula
-    qa, qb, qc = m1 * m2, K[0, 0] * m2 + K[1, 1] * m1, np.linalg.det(K)
+    m1 = MAT.rho * sec.area + (MAT.rho * sec.Iyy * n**2 / R**2 if rotary else 0.0)
+    m12 = -MAT.rho * sec.Izz / R if winkler else 0.0
+    M = np.array([[m1, m12], [m12, MAT.rho * Is]])
+    # det(K - λ M) = 0, roots by the cancellation-free quadratic formula
+    qa = np.linalg.det(M)
+    qb = K[0, 0] * M[1, 1] + K[1, 1] * M[0, 0] - 2 * K[0, 1] * M[0, 1]
+    qc = np.linalg.det(K)
     root = math.sqrt(qb**2 - 4 * qa * qc)
     lam = np.array([2 * qc / (qb + root), (qb + root) / (2 * qa)])
     return np.sqrt(lam) / (2 * math.pi)
@@ -106,10 +127,11 @@ def test_closed_form_oracles_agree():
     """The 2x2 continuum reduces to DESIGN.md's formula as rotary inertia vanishes."""
     sec = rect_section()
     for n in (2, 3, 4):
-        f = closed_out_of_plane(sec, 44.5e-3, n, Is=1e-9 * sec.Is)[0]
+        f = closed_out_of_plane(sec, 44.5e-3, n, Is=1e-9 * sec.Is, rotary=False,
+                                winkler=False)[0]
         assert f == pytest.approx(out_of_plane_no_rotary(sec, 44.5e-3, n), rel=1e-8)
         # rotary inertia lowers the frequency, by well under 1 % for this slender ring
-        ratio = closed_out_of_plane(sec, 44.5e-3, n)[0] / f
+        ratio = closed_out_of_plane(sec, 44.5e-3, n, rotary=False, winkler=False)[0] / f
         assert 0.99 < ratio < 1.0
 
 
@@ -262,7 +284,8 @@ def test_rotated_rectangle_bends_about_principal_axes():
     alpha = 0.35
     sec = rect_section(alpha=alpha)
     ring = straight_ring(sec)
-    res = solve_modes(build_model(ring, "free-free", "curved", "hermite5", 16), 4)
+    res = solve_modes(build_model(ring, "free-free", "curved", "hermite5", 16,
+                                  rotary_inertia=False), 4)
     I11 = B_RAD * H_AX**3 / 12  # smaller principal moment
     I22 = H_AX * B_RAD**3 / 12
     np.testing.assert_allclose(res.frequencies_hz[[0, 1]],
