@@ -121,7 +121,7 @@ def hermite_discretisation(coef: BeamCoefficients, elements: int, degree: int = 
     B = np.stack([eps.get(name, zero) for name in STRAINS], axis=1)  # (nq, 6, nde)
     kin = mass_kinematics(coef.curvature, d, coef.lam, coef.y_alpha, coef.z_alpha)
     N = np.stack([kin.get(name, zero) for name in MASS_KINEMATICS], axis=1)  # (nq, 7, nde)
-    Me = np.einsum("q,qai,ab,qbj->ij", wq, N, coef.m, N)
+    Me = np.einsum("q,qai,ab,qbj->ij", wq, N, coef.m, N, optimize=True)
     local = np.arange(2 * nf * nb)
     node_of_local = local // (nf * nb)
     edofs = ((np.arange(ne)[:, None] + node_of_local[None, :]) % nn) * nf * nb \
@@ -130,15 +130,15 @@ def hermite_discretisation(coef: BeamCoefficients, elements: int, degree: int = 
     cols = np.tile(edofs, (1, edofs.shape[1])).ravel()
 
     def scatter(Ae: np.ndarray) -> sp.csr_matrix:
-        A = sp.csr_matrix((np.tile(Ae.ravel(), ne), (rows, cols)), shape=(ndof, ndof))
-        return ((A + A.T) * 0.5).tocsr()
+        Ae = 0.5 * (Ae + Ae.T)  # exactly symmetric element matrix, hence global matrix
+        return sp.csr_matrix((np.tile(Ae.ravel(), ne), (rows, cols)), shape=(ndof, ndof))
 
+    # one Gram tensor of the strain operators, G[a, b] = Σ_q w_q B_aᵀ B_b, serves every part
+    gram = np.einsum("q,qai,qbj->abij", wq, B, B, optimize=True)
     K_parts = {}
     for name, ab in STIFFNESS_PARTS.items():
-        C_part = np.zeros_like(coef.C)
-        for a, b in ab:
-            C_part[a, b] = coef.C[a, b]
-        K_parts[name] = scatter(np.einsum("q,qai,ab,qbj->ij", wq, B, C_part, B))
+        Ke = sum(coef.C[a, b] * gram[a, b] for a, b in ab)
+        K_parts[name] = scatter(Ke)
     K = sum(K_parts.values()).tocsr()
     M = scatter(Me)
     s_nodes = h * np.arange(nn)

@@ -1,0 +1,166 @@
+"""The curved beam of a section with an offset shear centre, warping and curvature terms:
+invariants, rigid motions, closed forms and independent discretisations."""
+
+import math
+
+import numpy as np
+import pytest
+import scipy.linalg
+
+from ringsuite import Material, RingsuiteError
+from ringsuite.beam.model import build_model
+from ringsuite.beam.strain_operators import beam_coefficients, strain_measures
+from ringsuite.modal.eigen import solve_modes
+from ringsuite.ring import BeamSection, Ring
+
+MAT = Material()
+R0, GAP = 42.878e-3, 11.92e-3
+B, H = 3.244e-3, 1.067e-3
+
+
+def section(**kw):
+    base = dict(area=B * H, Izz=H * B**3 / 12, Iyy=B * H**3 / 12, J=1.0413e-12)
+    base.update(kw)
+    return BeamSection(**base)
+
+
+def rigid_fields(R, Rs):
+    """The six rigid motions of a ring whose DOF line has radius Rs, as functions of the
+    centroid arc s = R θ (w of a rotation about a diameter is Rs sin θ)."""
+    def trig(fun, scale=1.0):
+        def f(s, order):
+            x = s / R
+            vals = [np.sin(x), np.cos(x), -np.sin(x), -np.cos(x)]
+            start = 0 if fun == "sin" else 1
+            return scale * vals[(start + order) % 4] / R**order
+        return f
+
+    const = lambda c: (lambda s, order: np.full_like(s, c if order == 0 else 0.0))  # noqa: E731
+    return [{"v": const(1.0)}, {"w": const(1.0)},
+            {"u": trig("cos"), "v": trig("sin", -1.0)}, {"u": trig("sin"), "v": trig("cos")},
+            {"w": trig("sin", Rs), "phi": trig("sin", -1.0)},
+            {"w": trig("cos", Rs), "phi": trig("cos", -1.0)}]
+
+
+def test_continuous_measures_annihilate_rigid_motions_of_the_shear_centre_line():
+    ya = 0.4e-3
+    Rs = R0 + ya
+    s = np.linspace(0, 0.2, 40)
+    for motion in rigid_fields(R0, Rs):
+        d = {(f, o): motion[f](s, o) if f in motion else np.zeros_like(s)
+             for f in ("u", "v", "w", "phi", "psi") for o in (0, 1, 2)}
+        for name, e in strain_measures(1 / R0, d, R0 / Rs).items():
+            assert np.max(np.abs(e)) < 1e-12, name
+    # with R in place of Rs the rotations about a diameter do strain the line
+    d = {(f, o): rigid_fields(R0, R0)[4].get(f, lambda s, o: 0 * s)(s, o)
+         for f in ("u", "v", "w", "phi") for o in (0, 1, 2)}
+    assert np.max(np.abs(strain_measures(1 / R0, d, R0 / Rs)["twist"])) > 1e-3
+
+
+@pytest.mark.parametrize("disc,ns,order", [("hermite5", (4, 8), 8.0), ("fd", (80, 160), 4.0)])
+def test_discrete_operators_annihilate_rigid_motions_with_offsets_and_warping(disc, ns, order):
+    """Rayleigh quotients of the six rigid motions of the shear-centre line: v = c, w = c
+    exactly, the others → 0 at the discretisation's order (energy: twice the strain order)."""
+    sec = section(y_alpha=0.4e-3, z_alpha=0.15e-3, Iyz=-4e-14, Gamma=3e-19, Iyyy=-5e-16,
+                  Iyyz=-2e-16, Iyzz=3e-16)
+    ring = Ring(sec, MAT, R0, GAP)
+    first = (2 * math.pi * 80.0) ** 2
+    rq = []
+    for n in ns:
+        m = build_model(ring, "free-free", "curved", disc, n)
+        q = np.array([m.disc.interpolate(f) for f in rigid_fields(R0, R0 + sec.y_alpha)]).T
+        rq.append(np.einsum("ik,ik->k", q, m.disc.K @ q)
+                  / np.einsum("ik,ik->k", q, m.disc.M @ q) / first)
+    rq = np.abs(np.array(rq))
+    # exact up to round-off (FD: the one-sided w'' end stencil, times EA z_α, reaches 1e-9)
+    assert np.all(rq[:, :2] < (1e-9 if disc == "hermite5" else 1e-8))
+    assert np.all(rq[1, 2:] < 1e-3)
+    hs = [1 / (n - 1) if disc == "fd" else 1 / n for n in ns]
+    slope = np.log(rq[0, 2:] / rq[1, 2:]) / np.log(hs[0] / hs[1])
+    assert np.all(slope > order - 0.5), slope
+    assert solve_modes(build_model(ring, "free-free", "curved", disc, ns[1]), 3
+                       ).rigid_body_modes == 6
+
+
+def test_in_plane_modes_do_not_see_the_shear_centre():
+    """A section symmetric about y (z_α = 0, Iyz = 0): in-plane bending involves no twist,
+    so the in-plane frequencies cannot depend on where the shear centre is."""
+    ref = solve_modes(build_model(Ring(section(), MAT, R0, GAP), "free-free"), 8)
+    ip_ref = ref.frequencies_hz[np.array(ref.kinds) == "in-plane"][:3]
+    for ya in (-0.5e-3, 0.5e-3):
+        res = solve_modes(build_model(Ring(section(y_alpha=ya), MAT, R0, GAP), "free-free"), 8)
+        ip = res.frequencies_hz[np.array(res.kinds) == "in-plane"][:3]
+        np.testing.assert_allclose(ip, ip_ref, rtol=1e-6)  # discretisation level; 1 % before
+        # the out-of-plane modes do move (that is where the shear centre acts)
+        op = res.frequencies_hz[np.array(res.kinds) == "out-of-plane"][:2]
+        op_ref = ref.frequencies_hz[np.array(ref.kinds) == "out-of-plane"][:2]
+        assert np.max(np.abs(op / op_ref - 1)) > 1e-3
+
+
+def closed_out_of_plane_warping(sec, R, n):
+    """Closed ring, w = W cos nθ, φ = Φ cos nθ, ψ = Ψ sin nθ, doubly symmetric section:
+    U' = ½[E Iyy κ² + G J τ² + E Γ ψ'² + G (Is − J)(ψ − τ)²], κ = w'' − φ/R,
+    τ = φ' + w'/R, with the rotary inertia ρ Iyy w'², ρ Γ ψ̇² and the Winkler mass
+    coupling −ρ (Izz/R) ẇ φ̇ (docs/beam_models.md)."""
+    E, G, rho = MAT.E, MAT.G, MAT.rho
+    kap = np.array([-(n**2) / R**2, -1 / R, 0.0])     # cos
+    tau = np.array([-n / R**2, -n / R, 0.0])          # sin
+    dpsi = np.array([0.0, 0.0, n / R])                # cos
+    shear = np.array([0.0, 0.0, 1.0]) - tau           # sin
+    K = (E * sec.Iyy * np.outer(kap, kap) + G * sec.J * np.outer(tau, tau)
+         + E * sec.Gamma * np.outer(dpsi, dpsi) + G * (sec.Is - sec.J) * np.outer(shear, shear))
+    M = np.diag([rho * sec.area + rho * sec.Iyy * n**2 / R**2, rho * sec.Is, rho * sec.Gamma])
+    M[0, 1] = M[1, 0] = -rho * sec.Izz / R
+    return np.sqrt(scipy.linalg.eigh(K, M, eigvals_only=True)) / (2 * math.pi)
+
+
+@pytest.mark.parametrize("disc,n,tol", [("hermite5", 24, 1e-7), ("fd", 400, 2e-3)])
+def test_closed_ring_with_warping_matches_continuum(disc, n, tol):
+    sec = section(Gamma=2e-17)  # a large Γ, so that warping moves the frequencies visibly
+    res = solve_modes(build_model(Ring(sec, MAT, R0, 0.0), "closed", "curved", disc, n), 16)
+    op = res.frequencies_hz[np.array(res.kinds) == "out-of-plane"][:4]
+    expect = [closed_out_of_plane_warping(sec, R0, k)[0] for k in (2, 2, 3, 3)]
+    np.testing.assert_allclose(op, expect, rtol=tol)
+    plain = solve_modes(build_model(Ring(sec, MAT, R0, 0.0), "closed", "curved", disc, n,
+                                    warping=False), 16)
+    op_plain = plain.frequencies_hz[np.array(plain.kinds) == "out-of-plane"][:4]
+    assert np.all(op > op_plain * (1 + 1e-4))  # warping stiffens
+
+
+def test_warping_restraint_at_the_clamp_two_discretisations_agree():
+    """ψ(0) = 0 is a rigid constraint in both discretisations (a Hermite DOF; an FD node
+    value): they converge to the same clamped frequencies, above the unrestrained ones."""
+    sec = section(Gamma=2e-17)
+    ring = Ring(sec, MAT, R0, GAP)
+    h5 = solve_modes(build_model(ring, "clamped-free", "curved", "hermite5", 24), 6)
+    fds = [solve_modes(build_model(ring, "clamped-free", "curved", "fd", n), 6).frequencies_hz
+           for n in (201, 401)]
+    err = [np.abs(f / h5.frequencies_hz - 1).max() for f in fds]
+    assert err[1] < 2e-3 and 3.0 < err[0] / err[1] < 5.0  # FD converges to it at h²
+    free_warp = solve_modes(build_model(ring, "clamped-free", "curved", "hermite5", 24,
+                                        warping=False), 6)
+    assert h5.frequencies_hz[0] > free_warp.frequencies_hz[0] * (1 + 1e-4)
+
+
+def test_paper_formulation_ignores_the_new_terms():
+    sec = section(y_alpha=3e-4, Iyz=-4e-14, Gamma=3e-19, Iyyy=-5e-16)
+    plain = section(y_alpha=3e-4)
+    ring, ring0 = Ring(sec, MAT, R0, GAP), Ring(plain, MAT, R0, GAP)
+    for bc in ("free-free", "clamped-free"):
+        a = solve_modes(build_model(ring, bc, "paper"), 6).frequencies_hz
+        b = solve_modes(build_model(ring0, bc, "paper"), 6).frequencies_hz
+        np.testing.assert_allclose(a, b, rtol=1e-12)
+    c = beam_coefficients(ring, "paper")
+    assert c.lam == 1.0 and not c.warping and c.curvature == 0.0
+
+
+def test_beam_section_validates_the_new_fields():
+    with pytest.raises(RingsuiteError, match="Gamma"):
+        section(Gamma=-1.0)
+    with pytest.raises(RingsuiteError, match="shear_area_y"):
+        section(shear_area_y=0.0)
+    with pytest.raises(RingsuiteError, match="shear_coupling"):
+        section(shear_coupling=1.0)
+    s = BeamSection.from_mapping({"area": 1e-6, "Iyy": 1e-13, "Izz": 2e-13, "J": 1e-13,
+                                  "Gamma": 1e-19, "shear_area_y": float("nan")})
+    assert s.Gamma == 1e-19 and math.isinf(s.shear_area_y)
