@@ -152,6 +152,20 @@ def main() -> None:
                "corner with a 0.15 mm undercut (hook), slight taper above; the polygon "
                "counterpart of napier.svg.")
 
+    # L-shaped headland ring: a radial body along the upper flank and a leg at the running
+    # face reaching down to the lower flank (the re-entrant corner faces inward-down)
+    body_h, leg_w, total_h = 1.0, 0.5, 1.8
+    write_json("l_headland",
+               [(0.0, total_h - body_h), (a - leg_w, total_h - body_h), (a - leg_w, 0.0),
+                (a, 0.0), (a, total_h), (0.0, total_h)],
+               "L-shaped headland (Dykes-type) top ring, the L-section compression-ring "
+               "type of manufacturers' ring-type overviews: a 3.244 mm radial x 1.0 mm "
+               "axial body along the upper flank and a 0.5 mm radial leg at the running "
+               "face reaching down to the lower flank, 1.8 mm overall height, sharp corners "
+               "(one 270 degree re-entrant corner). Proportions chosen for the paper's ring "
+               "width, not checked against a standard's dimension table (ISO 6621/6622 were "
+               "not available); principal axes about 8 degrees from (y, z).")
+
     fit = TABLE3_FIT
     write_json("paper_table3",
                paper_table3_outline(fit["a"], fit["h"], fit["c"], fit["bulge"]),

@@ -200,10 +200,24 @@ def test_bad_arguments():
         section_properties([(0, 0), (1, 0), (0, 1)])
 
 
+def test_l_headland_is_the_asymmetric_section_it_describes():
+    """Principal axes about 8° off (y, z), shear centre off both axes, one 270° corner."""
+    from ringsuite.section.mesh import reentrant_corners
+
+    s = library_section("l_headland")
+    p = section_properties(s, rtol=1e-5)
+    off = 90 - abs(math.degrees(p.principal_angle))
+    assert 7.0 < min(off, abs(math.degrees(p.principal_angle))) < 9.0
+    assert abs(p.y_alpha) > 1e-4 and abs(p.z_alpha) > 1e-4
+    assert p.area == pytest.approx((3.244 * 1.0 + 0.5 * 0.8) * 1e-6, rel=1e-12)
+    corners, angles = reentrant_corners(s)
+    assert len(corners) == 1 and angles[0] == pytest.approx(1.5 * math.pi)
+
+
 def test_library_lists_and_loads_every_section():
     names = library_names()
     for required in ("paper_rectangle", "paper_table3", "taper_face", "internal_bevel",
-                     "internal_step", "keystone", "napier"):
+                     "internal_step", "keystone", "napier", "l_headland"):
         assert required in names
     for name in names:
         assert library_section(name).to_shapely().area > 1e-6
