@@ -37,7 +37,7 @@ import scipy.sparse.linalg as spla
 from ringsuite.beam.discretisation import DISCRETISATIONS, Discretisation
 from ringsuite.beam.fd import fd_discretisation
 from ringsuite.beam.hermite import hermite_discretisation
-from ringsuite.beam.strain_operators import FIELDS, WARP_FIELD, beam_coefficients
+from ringsuite.beam.strain_operators import FIELDS, SHEAR_FIELDS, WARP_FIELD, beam_coefficients
 from ringsuite.errors import RingsuiteError
 from ringsuite.ring import Ring
 
@@ -199,7 +199,7 @@ def _parse_springs(springs: Mapping[str, float] | None) -> dict[str, float]:
 def build_model(ring: Ring, bc: str = "free-free", formulation: str = "curved",
                 discretisation: str = DEFAULT_DISCRETISATION, n: int | None = None,
                 clamp_springs: Mapping[str, float] | None = None, warping: bool = True,
-                rotary_inertia: bool = True) -> BeamModel:
+                rotary_inertia: bool = True, shear: bool = False) -> BeamModel:
     """Discretise ``ring`` and apply boundary conditions.
 
     Parameters
@@ -226,6 +226,10 @@ def build_model(ring: Ring, bc: str = "free-free", formulation: str = "curved",
         limit); a clamp then also stops the section warping, ψ(0) = 0.
     rotary_inertia : bool
         Rotary inertia of bending (curved formulation).
+    shear : bool
+        Timoshenko shear deformation with the section's shear areas (curved
+        formulation, Hermite discretisations); a clamp then holds the section
+        rotations, not the slopes.
     """
     if bc not in BOUNDARY_CONDITIONS:
         raise RingsuiteError(f"unknown boundary condition {bc!r}; choose one of "
@@ -242,7 +246,9 @@ def build_model(ring: Ring, bc: str = "free-free", formulation: str = "curved",
         raise RingsuiteError("clamp springs apply to the clamped-free boundary condition only")
     springs = _parse_springs(clamp_springs)
     coef = beam_coefficients(ring, formulation, warping=warping,
-                             rotary_inertia=rotary_inertia)
+                             rotary_inertia=rotary_inertia, shear=shear)
+    if coef.shear and discretisation == "fd":
+        raise RingsuiteError("shear deformation needs a Hermite discretisation")
     size = DEFAULT_SIZE[discretisation] if n is None else int(n)
     if discretisation == "fd":
         slopes = {"rot_z", "rot_r"} & set(springs)
@@ -270,6 +276,10 @@ def build_model(ring: Ring, bc: str = "free-free", formulation: str = "curved",
             "rot_z": (disc.evaluate(z, "u", 1) - k * disc.evaluate(z, "v", 0)).tocsr(),
             "rot_r": disc.evaluate(z, "w", 1), "phi": disc.evaluate(z, "phi", 0),
         }
+        if coef.shear:  # the section rotations, slope minus shear strain
+            rows["rot_z"] = (rows["rot_z"] + disc.evaluate(z, SHEAR_FIELDS[0], 0) / coef.lam
+                             ).tocsr()
+            rows["rot_r"] = (rows["rot_r"] + disc.evaluate(z, SHEAR_FIELDS[1], 0)).tocsr()
         for q, kq in springs.items():
             K = K + kq * (rows[q].T @ rows[q])
         builtin = {"rot_z", "rot_r"} if disc.clamp_slopes_builtin else set()

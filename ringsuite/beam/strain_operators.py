@@ -46,6 +46,7 @@ centre (its φφ entry is ρ I_s, its β entries the rotary inertia of bending).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
@@ -59,9 +60,11 @@ from ringsuite.ring import Ring
 FIELDS: tuple[str, ...] = ("u", "v", "w", "phi")
 #: The warping amplitude ψ, an internal fifth field of models with warping stiffness.
 WARP_FIELD = "psi"
+#: The transverse shear strains (radial, axial), internal fields of shear-deformable models.
+SHEAR_FIELDS: tuple[str, str] = ("gamma_y", "gamma_z")
 #: Order of the strain measures.
 STRAINS: tuple[str, ...] = ("extension", "kappa_ip", "kappa_op", "twist", "warping",
-                            "warp_shear")
+                            "warp_shear", "shear_y", "shear_z")
 #: Order of the kinematic quantities the kinetic energy is written in.
 MASS_KINEMATICS: tuple[str, ...] = ("u", "v", "w", "phi", "psi", "beta_z", "beta_r")
 
@@ -72,9 +75,9 @@ FORMULATIONS: tuple[str, ...] = ("curved", "paper")
 #: the warping energy EΓ τ'² to ``twist``.
 STIFFNESS_PARTS: dict[str, tuple[tuple[int, int], ...]] = {
     "extension": ((0, 0), (0, 1), (1, 0), (0, 2), (2, 0)),
-    "bending_in_plane": ((1, 1),),
-    "bending_out_of_plane": ((2, 2),),
-    "bending_coupling": ((1, 2), (2, 1)),
+    "bending_in_plane": ((1, 1), (6, 6)),
+    "bending_out_of_plane": ((2, 2), (7, 7)),
+    "bending_coupling": ((1, 2), (2, 1), (6, 7), (7, 6)),
     "twist": ((3, 3), (4, 4), (5, 5)),
 }
 
@@ -107,6 +110,14 @@ def strain_measures(k: float, d: Mapping[tuple[str, int], Any], lam: float = 1.0
         "kappa_op": lam * d["w", 2] - k * d["phi", 0],
         "twist": d["phi", 1] + (lam * k) * d["w", 1],
     }
+    if (SHEAR_FIELDS[0], 0) in d:
+        # Timoshenko: the section rotations lag the slopes by the shear strains γ
+        gy, gz = SHEAR_FIELDS
+        out["kappa_ip"] = out["kappa_ip"] + d[gy, 1]
+        out["kappa_op"] = out["kappa_op"] + d[gz, 1]
+        out["twist"] = out["twist"] + (lam * k) * d[gz, 0]
+        out["shear_y"] = d[gy, 0]
+        out["shear_z"] = d[gz, 0]
     if (WARP_FIELD, 0) in d:
         out["warping"] = d[WARP_FIELD, 1]
         out["warp_shear"] = d[WARP_FIELD, 0] - out["twist"]
@@ -126,6 +137,9 @@ def mass_kinematics(k: float, d: Mapping[tuple[str, int], Any], lam: float = 1.0
     }
     if (WARP_FIELD, 0) in d:
         out[WARP_FIELD] = d[WARP_FIELD, 0]
+    if (SHEAR_FIELDS[0], 0) in d:
+        out["beta_z"] = out["beta_z"] - d[SHEAR_FIELDS[0], 0]
+        out["beta_r"] = out["beta_r"] + d[SHEAR_FIELDS[1], 0]
     return out
 
 
@@ -136,7 +150,8 @@ class BeamCoefficients:
     Attributes
     ----------
     C : ndarray, shape (6, 6)
-        Constitutive matrix over (ε, κ_ip, κ_op, τ, ψ', ψ − τ) [N, N·m, N·m², ..., N·m⁴].
+        Constitutive matrix over (ε, κ_ip, κ_op, τ, ψ', ψ − τ, γ_y, γ_z)
+        [N, N·m, N·m², ..., N·m⁴, N, N].
     m : ndarray, shape (7, 7)
         Mass density matrix over (u, v, w, φ, ψ, β_z, β_r) [kg/m, kg, kg·m].
     curvature : float
@@ -154,13 +169,15 @@ class BeamCoefficients:
     formulation: str
     lam: float = 1.0
     warping: bool = False
+    shear: bool = False
     y_alpha: float = 0.0
     z_alpha: float = 0.0
 
     @property
     def fields(self) -> tuple[str, ...]:
         """The fields a discretisation carries: FIELDS, plus ψ with warping stiffness."""
-        return FIELDS + ((WARP_FIELD,) if self.warping else ())
+        return (FIELDS + ((WARP_FIELD,) if self.warping else ())
+                + (SHEAR_FIELDS if self.shear else ()))
 
 
 def _curvature_corrections(C: np.ndarray, m: np.ndarray, sec, E: float, rho: float, R: float,
@@ -201,14 +218,17 @@ def _curvature_corrections(C: np.ndarray, m: np.ndarray, sec, E: float, rho: flo
 
 
 def beam_coefficients(ring: Ring, formulation: str = "curved", warping: bool = True,
-                      rotary_inertia: bool = True) -> BeamCoefficients:
+                      rotary_inertia: bool = True, shear: bool = False) -> BeamCoefficients:
     """Stiffness and inertia per unit length for ``formulation``.
 
     ``curved``: the matrices of the module docstring: k = 1/R, the
     shear-centre line at R_s = R + y_α (λ = R/R_s), the centroid's extension,
     Iyz coupling, rotary inertia I_s (about the shear centre) and, unless
     switched off, the rotary inertia of bending and the warping stiffness
-    EΓ (the section's ``Gamma``; 0 leaves it out).
+    EΓ (the section's ``Gamma``; 0 leaves it out). ``shear`` adds the
+    transverse shear strains γ_y, γ_z as fields with the energy
+    ½ G γᵀ F⁻¹ γ of the section's shear flexibility F (shear areas and their
+    coupling; a shear-rigid section cannot be made shear-deformable).
 
     ``paper``: eqs. 1-4 of the paper: k = 0 (straight beam of the developed
     length), no Iyz, no offsets in stiffness, no warping, no rotary inertia
@@ -235,7 +255,7 @@ def beam_coefficients(ring: Ring, formulation: str = "curved", warping: bool = T
         gamma = sec.Gamma if warping else 0.0
     else:
         Iyz, k, rot, lam, gamma = 0.0, 0.0, sec.J, 1.0, 0.0
-    C = np.zeros((6, 6))
+    C = np.zeros((8, 8))
     C[0, 0] = E * A
     # the twist rate of the centroid line, τ_C = (φ' + λ k w') / λ (zero mean shear); the
     # warping amplitude ψ is measured in the same units, its shear stiffness G (I_s − J)
@@ -252,6 +272,13 @@ def beam_coefficients(ring: Ring, formulation: str = "curved", warping: bool = T
         C[0, 2] = C[2, 0] = E * A * za
     else:
         C[1, 1], C[2, 2] = E * sec.Izz, E * sec.Iyy
+    if shear and curved:
+        if not (math.isfinite(sec.shear_area_y) and math.isfinite(sec.shear_area_z)):
+            raise RingsuiteError("shear deformation needs the section's shear areas "
+                                 "(shear_area_y, shear_area_z from ringsuite section)")
+        fy, fz = 1.0 / sec.shear_area_y, 1.0 / sec.shear_area_z
+        c = sec.shear_coupling * math.sqrt(fy * fz)
+        C[6:8, 6:8] = G * np.linalg.inv(np.array([[fy, c], [c, fz]]))
     i_centroid = rot - A * (ya**2 + za**2)
     if i_centroid <= 0.0:
         what = "I_s" if curved else "the paper's Jp used as polar inertia"
@@ -277,5 +304,5 @@ def beam_coefficients(ring: Ring, formulation: str = "curved", warping: bool = T
         rot_block[5, 6] = rot_block[6, 5] = -rho * (Iyz + A * ya * za)
         m += rot_block
     return BeamCoefficients(C=C, m=m, curvature=k, length=ring.length, formulation=formulation,
-                            lam=lam, warping=curved and gamma > 0.0,
+                            lam=lam, warping=curved and gamma > 0.0, shear=shear and curved,
                             y_alpha=ya if curved else 0.0, z_alpha=za if curved else 0.0)

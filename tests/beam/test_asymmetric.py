@@ -164,3 +164,78 @@ def test_beam_section_validates_the_new_fields():
     s = BeamSection.from_mapping({"area": 1e-6, "Iyy": 1e-13, "Izz": 2e-13, "J": 1e-13,
                                   "Gamma": 1e-19, "shear_area_y": float("nan")})
     assert s.Gamma == 1e-19 and math.isinf(s.shear_area_y)
+
+
+def closed_in_plane_shear(sec, R, n):
+    """Closed ring, u = U cos nθ, v = V sin nθ, γ_y = Γ sin nθ (doubly symmetric section):
+    ε = v' + u/R, κ = u'' − v'/R + γ', β = v/R − u' − γ; energies of docs/beam_models.md
+    with G A_sy γ² (Winkler ε-κ and v-β couplings included)."""
+    E, G, rho, A, I = MAT.E, MAT.G, MAT.rho, sec.area, sec.Izz
+    eps = np.array([1 / R, n / R, 0.0])                  # cos
+    kap = np.array([-(n**2) / R**2, -n / R**2, n / R])   # cos
+    gam = np.array([0.0, 0.0, 1.0])                      # sin
+    beta = np.array([n / R, 1 / R, -1.0])                # sin
+    K = (E * A * np.outer(eps, eps) + E * I * np.outer(kap, kap)
+         + E * I / R * (np.outer(eps, kap) + np.outer(kap, eps))
+         + G * sec.shear_area_y * np.outer(gam, gam))
+    ev = np.array([0.0, 1.0, 0.0])
+    M = (rho * A * np.diag([1.0, 1.0, 0.0]) + rho * I * np.outer(beta, beta)
+         + rho * I / R * (np.outer(ev, beta) + np.outer(beta, ev)))
+    return np.sqrt(scipy.linalg.eigh(K, M, eigvals_only=True)) / (2 * math.pi)
+
+
+def _spectrum(model, count):
+    """Lowest frequencies by a dense solve scaled with diag(K) + ω₀² diag(M) (the shear
+    strains carry little mass: scaling by the mass alone loses digits on their DOFs)."""
+    K, M = model.K.toarray(), model.M.toarray()
+    d = 1 / np.sqrt(np.diag(K) + (2 * math.pi * 1e3) ** 2 * np.diag(M))
+    lam = scipy.linalg.eigh(d[:, None] * K * d[None, :], d[:, None] * M * d[None, :],
+                            eigvals_only=True, subset_by_index=[0, count - 1])
+    return np.sqrt(np.abs(lam)) / (2 * math.pi)
+
+
+def test_timoshenko_closed_ring_matches_continuum_and_shear_rigid_limit():
+    R = 20e-3  # a thick ring: depth / R = 16 %
+    sec = section(shear_area_y=5 / 6 * B * H, shear_area_z=5 / 6 * B * H)
+    f = _spectrum(build_model(Ring(sec, MAT, R, 0.0), "closed", "curved", "hermite5", 24,
+                              shear=True), 22)
+    for n in (2, 3):
+        expect = closed_in_plane_shear(sec, R, n)[0]
+        near = np.sort(np.abs(f / expect - 1))[:2]  # the cos and the sin mode
+        assert np.all(near < 1e-7), (n, near)
+        eb = closed_in_plane(sec, R, n)
+        assert expect < eb  # shear deformation softens
+    # shear-rigid limit: the softening is proportional to the shear flexibility 1/A_s
+    eb = _spectrum(build_model(Ring(sec, MAT, R, 0.0), "closed", "curved", "hermite5", 24),
+                   22)[6:14]
+    soft = []
+    for fac in (100.0, 1000.0):
+        stiff = section(shear_area_y=fac * B * H, shear_area_z=fac * B * H)
+        soft.append(_spectrum(build_model(Ring(stiff, MAT, R, 0.0), "closed", "curved",
+                                          "hermite5", 24, shear=True), 22)[6:14] / eb - 1)
+    assert np.all(soft[0] < 0) and np.all(soft[1] < 0)
+    np.testing.assert_allclose(soft[0] / soft[1], 10.0, rtol=0.15)
+
+
+def closed_in_plane(sec, R, n):
+    """The same continuum without shear deformation (γ = 0)."""
+    E, rho, A, I = MAT.E, MAT.rho, sec.area, sec.Izz
+    eps, kap = np.array([1 / R, n / R]), np.array([-(n**2) / R**2, -n / R**2])
+    beta, ev = np.array([n / R, 1 / R]), np.array([0.0, 1.0])
+    K = (E * A * np.outer(eps, eps) + E * I * np.outer(kap, kap)
+         + E * I / R * (np.outer(eps, kap) + np.outer(kap, eps)))
+    M = rho * A * np.eye(2) + rho * I * (np.outer(beta, beta)
+                                         + (np.outer(ev, beta) + np.outer(beta, ev)) / R)
+    return np.sqrt(scipy.linalg.eigh(K, M, eigvals_only=True))[0] / (2 * math.pi)
+
+
+def test_timoshenko_needs_shear_areas_and_hermite():
+    ring = Ring(section(), MAT, R0, GAP)
+    with pytest.raises(RingsuiteError, match="shear areas"):
+        build_model(ring, "free-free", shear=True)
+    ring_s = Ring(section(shear_area_y=3e-6, shear_area_z=2e-6), MAT, R0, GAP)
+    with pytest.raises(RingsuiteError, match="Hermite"):
+        build_model(ring_s, "free-free", "curved", "fd", 101, shear=True)
+    # clamped, the shear model holds the section rotations: six rigid motions gone
+    res = solve_modes(build_model(ring_s, "clamped-free", shear=True), 4)
+    assert res.rigid_body_modes == 0
