@@ -45,6 +45,14 @@ def _find(store, kind: str, **inputs):
 
 
 # ------------------------------------------------------------------------------ identify
+def _g_note(beam_case) -> str:
+    """Which shear modulus each model of a table used (they differ: 69.8 vs 69.2 GPa)."""
+    g = beam_case.inputs.get("G") if beam_case is not None else None
+    beam = f"G = {g / 1e9:.1f} GPa" if g else "the study's G"
+    return (f"Shear modulus: beam columns {beam} (the paper's Table 3 value); the 3D solid "
+            "knows only E and ν, so G = E/2(1+ν) = 69.2 GPa there.")
+
+
 def render_identify(store) -> Rendered:
     parts = []
     for c in store.cases_of_kind("beam_identify"):
@@ -100,7 +108,7 @@ def render_table1(store) -> Rendered:
     parts = ["Free-free, lowest three elastic modes, at the geometry identified from the "
              "rectangle's column (studies/identify.toml). The rectangle column was fitted "
              "(one parameter, the gap, for three modes); the real-section column is a "
-             "prediction.", "", markdown_table(header, rows), ""]
+             "prediction.", _g_note(cols[0][2]), "", markdown_table(header, rows), ""]
     curved_rect, curved_real = cols[0][2], cols[1][2]
     if curved_rect is not None and curved_real is not None:
         fr, fa = _freqs(curved_rect)[:3], _freqs(curved_real)[:3]
@@ -165,6 +173,8 @@ def render_table4(store) -> Rendered:
         "",
         "The straight beam has no curvature: it misses the FEA by −11 % / +10 %, "
         "the curved model closes most of that gap with no parameter fitted to Table 4.",
+        "",
+        _g_note(curved),
     ]
     return Rendered("\n".join(parts))
 

@@ -1,0 +1,27 @@
+"""The default curved beam against ringsuite's 3D solid on the paper rectangle (slow).
+
+Both models see E, ν, ρ and G = E/2(1+ν); the solid mesh is finer than the ``fine``
+preset along the arc (200 quadratic elements, 2 across the thickness: within about
+0.06 % of the converged solid, docs/asymmetric_sections.md). Before issue 13 the beam
+missed the clamped-free out-of-plane mode 2 by 0.32 % (no warping restraint at the
+clamp); the bound below would fail it.
+"""
+
+import numpy as np
+import pytest
+
+from ringsuite.analysis.beam_vs_solid import compare_beam_solid
+from ringsuite.section import library_section
+
+pytestmark = pytest.mark.slow
+
+
+@pytest.mark.parametrize("bc", ["free-free", "clamped-free"])
+def test_paper_rectangle_first_six_modes_within_0p2_percent(bc):
+    pairs = compare_beam_solid(library_section("paper_rectangle"), 42.878e-3, 11.92e-3, bc,
+                               n_beam=6, size=1.067e-3 / 2, n_arc=200)
+    assert np.all(pairs.mac > 0.999)
+    assert len(set(pairs.solid_index)) == 6  # six distinct solid modes
+    assert np.max(np.abs(pairs.difference)) < 2e-3, pairs.to_markdown()
+    # the dominant plane is the same in both models
+    assert list(pairs.beam_kinds) == [pairs.solid.kinds[j] for j in pairs.solid_index]
