@@ -42,7 +42,8 @@ def _params(args: argparse.Namespace) -> dict:
     ring = ring_from_options(args)  # the same reading of section, radius and gap as `modes`
     sec, mat = ring.section, ring.material
     params = dict(area=sec.area, Iyy=sec.Iyy, Izz=sec.Izz, J=sec.J, Iyz=sec.Iyz,
-                  y_alpha=sec.y_alpha, z_alpha=sec.z_alpha, E=mat.E, G=mat.G, rho=mat.rho,
+                  y_alpha=sec.y_alpha, z_alpha=sec.z_alpha, Gamma=sec.Gamma, Iyyy=sec.Iyyy,
+                  Iyyz=sec.Iyyz, Iyzz=sec.Iyzz, E=mat.E, G=mat.G, rho=mat.rho,
                   R=ring.radius, gap=ring.gap, excite=args.excite, duration=args.duration,
                   rate=args.rate, cutoff_hz=args.cutoff)
     if args.check_truncation is not None:

@@ -3,8 +3,9 @@
 
 A ring's section is named from the section library (``section = "paper_table3"``)
 or given by its properties (``area``, ``Iyy``, ``Izz``, ``J`` and optionally
-``Iyz``, ``y_alpha``, ``z_alpha``; SI). ``radius_is = "outer"`` reads ``R`` as
-the outer radius (needs a library section for the radial extent).
+``Iyz``, ``y_alpha``, ``z_alpha``, ``Gamma``, ``Iyyy``, ``Iyyz``, ``Iyzz``; SI).
+``radius_is = "outer"`` reads ``R`` as the outer radius (needs a library section
+for the radial extent).
 """
 
 from __future__ import annotations
@@ -35,6 +36,10 @@ SECTION_PARAMS = {
     "Iyz": Param("float", "m^4", 0.0, "∫yz dA"),
     "y_alpha": Param("float", "m", 0.0, "shear centre − centroid, radial"),
     "z_alpha": Param("float", "m", 0.0, "shear centre − centroid, axial"),
+    "Gamma": Param("float", "m^6", 0.0, "warping constant about the shear centre", min=0.0),
+    "Iyyy": Param("float", "m^5", 0.0, "∫y³ dA about the centroid"),
+    "Iyyz": Param("float", "m^5", 0.0, "∫y²z dA about the centroid"),
+    "Iyzz": Param("float", "m^5", 0.0, "∫yz² dA about the centroid"),
     "E": Param("float", "Pa", PAPER_MATERIAL.E, "Young's modulus", positive=True),
     "G": Param("float", "Pa", PAPER_MATERIAL.G, "shear modulus", positive=True),
     "rho": Param("float", "kg/m^3", PAPER_MATERIAL.rho, "density", positive=True),
@@ -79,7 +84,8 @@ def section_and_radius(params: dict) -> tuple[BeamSection, float]:
             R = centroid_radius_from_outer(R, outer_to_centroid(sec))
         return beam, R
     beam = BeamSection(**{k: params[k] for k in ("area", "Iyy", "Izz", "J", "Iyz", "y_alpha",
-                                                 "z_alpha")})
+                                                 "z_alpha", "Gamma", "Iyyy", "Iyyz", "Iyzz")
+                          if k in params})
     R = params["R"]
     if params.get("radius_is") == "outer":
         R = centroid_radius_from_outer(R, params["outer_to_centroid"])
