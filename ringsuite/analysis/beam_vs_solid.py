@@ -7,7 +7,7 @@ elasticity implies), not the paper's quoted 69.8 GPa, unless told otherwise.
 Pairing. The beam's fields u, w are those of the shear-centre line; the solid
 reduces each section to its centroid (:func:`ringsuite.solid.modes.centroid_line`).
 The beam shapes are moved to the centroid, u_C = u − z_α φ, w_C = w + y_α φ
-(docs/beam_models.md, "Inertia"), sampled at the solid's node stations, and
+(docs/asymmetric_sections.md, "Kinematics"), sampled at the solid's node stations, and
 both are stacked as (u, v, w, r_g φ) with r_g = √(I_p/A) the section's polar
 radius of gyration (so that the twist enters the MAC with its kinetic-energy
 weight). Each beam mode is paired with the solid mode of largest MAC.

@@ -146,9 +146,6 @@ class WarpingSolution:
         Warping function at the nodes [m²], zero mean.
     Gamma : float
         Warping constant about the (Trefftz) shear centre, ∫ ω_S² dA [m⁶].
-    J_y : float
-        First radial moment of the torsion energy density,
-        ∫ y |∇ω − (z, −y)|² dA [m⁵] (J is its zeroth moment).
     shear_area_y, shear_area_z : float
         Shear areas for shear along y (radial) and z (axial) [m²].
     shear_coupling : float
@@ -163,7 +160,6 @@ class WarpingSolution:
     n_elements: int
     omega: np.ndarray
     Gamma: float = float("nan")
-    J_y: float = 0.0
     shear_area_y: float = float("nan")
     shear_area_z: float = float("nan")
     shear_coupling: float = 0.0
@@ -288,10 +284,6 @@ def solve_warping(
     def grad_at_q(u: np.ndarray) -> np.ndarray:  # (q, m, 2)
         return np.einsum("qeik,ei->qek", grad, u[elements], optimize=True)
 
-    # first moment of the torsion energy density, ∫ y |∇ω − g|² dA (curved-bar correction)
-    tors = grad_at_q(omega) - np.stack([qz, -qy], axis=-1)
-    jy_nd = float(np.sum(wa * qy * np.sum(tors * tors, axis=-1)))
-
     t_psi = grad_at_q(psi) - dvec
     t_phi = grad_at_q(phi) - hvec
     k_yy = float(np.sum(wa * np.sum(t_psi * t_psi, axis=-1)))
@@ -300,7 +292,6 @@ def solve_warping(
 
     return WarpingSolution(
         Gamma=gamma_nd * scale**6,
-        J_y=jy_nd * scale**5,
         shear_area_y=delta_s**2 / k_yy * scale**2,
         shear_area_z=delta_s**2 / k_zz * scale**2,
         shear_coupling=k_yz / np.sqrt(k_yy * k_zz),
