@@ -60,6 +60,10 @@ def outlines() -> dict:
         "L": [(0, 0.8), (a - 0.5, 0.8), (a - 0.5, 0), (a, 0), (a, 1.8), (0, 1.8)],
         "rot15": rotated_rectangle(15.0),
         "rot30": rotated_rectangle(30.0),
+        # shipped library shapes (ringsuite/section/library, tools/make_sections.py)
+        "taper_face": [(0, 0), (a, 0), (a - 0.05, h), (0, h)],
+        "internal_bevel": [(0, 0), (a, 0), (a, h), (0.6, h), (0, h - 0.35)],
+        "internal_step": [(0, 0), (a, 0), (a, h), (0.7, h), (0.7, h - 0.4), (0, h - 0.4)],
     }
 
 
@@ -123,6 +127,19 @@ def section_mesh(name: str, level: float, grade: float = 4.0) -> tuple[np.ndarra
         eta = graded(n)
         blocks = [block([(0.5, 0), (a, 0), (a, h), (0.5, h)], graded(nn(a - 0.5, h)), eta),
                   block([(0, 0), (0.5, 0), (0.5, h), (0, h - 0.5)], graded(nn(0.5, h)), eta)]
+    elif name == "taper_face":
+        blocks = [block([(0, 0), (a, 0), (a - 0.05, h), (0, h)], graded(nn(a, h)), graded(n))]
+    elif name == "internal_bevel":
+        eta = graded(n)
+        blocks = [block([(0.6, 0), (a, 0), (a, h), (0.6, h)], graded(nn(a - 0.6, h)), eta),
+                  block([(0, 0), (0.6, 0), (0.6, h), (0, h - 0.35)], graded(nn(0.6, h)), eta)]
+    elif name == "internal_step":
+        yc, zc, t = 0.7, h - 0.4, 0.4
+        y1, y2 = graded(nn(yc, t), grade, "hi"), graded(nn(a - yc, t), grade, "lo")
+        z1, z2 = graded(nn(zc, t), grade, "hi"), graded(n, grade, "lo")
+        blocks = [block([(0, 0), (yc, 0), (yc, zc), (0, zc)], y1, z1),
+                  block([(yc, 0), (a, 0), (a, zc), (yc, zc)], y2, z1),
+                  block([(yc, zc), (a, zc), (a, h), (yc, h)], y2, z2)]
     elif name == "L":
         yc, zc, t = a - 0.5, 0.8, 0.5
         y1, y2 = graded(nn(yc, t), grade, "hi"), graded(n, grade, "lo")
@@ -171,7 +188,7 @@ def solid(name: str, bc: str, level: float, n_arc: int, radius: float = R_C,
         d = np.load(f)
         return {k: d[k] for k in d.files}
     t0 = time.perf_counter()
-    grade = 4.0 if name == "L" else 1.0
+    grade = 4.0 if name in ("L", "internal_step") else 1.0
     m = sweep(*section_mesh(name, level, grade), radius, GAP, n_arc)
     K, M = assemble(m, MAT)
     fixed = np.zeros(m.n_nodes, bool)
@@ -210,6 +227,9 @@ PLAN = {
     "rot15": ((2, 3), 2, (50, 200), R_C),
     "rot30": ((2, 3), 2, (50, 200), R_C),
     "rect25": ((2, 3), 2, (50, 200), 25e-3),
+    "taper_face": ((2, 3), 2, (50, 100, 200), R_C),
+    "internal_bevel": ((2, 3), 2, (50, 100, 200), R_C),
+    "internal_step": ((1, 1.5), 1, (50, 100, 200), R_C),
 }
 
 
