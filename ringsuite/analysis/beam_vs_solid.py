@@ -7,7 +7,8 @@ elasticity implies), not the paper's quoted 69.8 GPa, unless told otherwise.
 Pairing. Both models reduce their modes to the section centroid line
 (:class:`ringsuite.modal.fractions.CentroidLine`): the solid by area means over each
 section (:func:`ringsuite.solid.modes.centroid_line`), the beam by moving its
-shear-centre fields to the centroid (:func:`ringsuite.beam.modes.beam_centroid_line`),
+shear-centre fields to the centroid (:func:`ringsuite.beam.modes.beam_centroid_line`;
+u_C = u − z_α φ, w_C = w + y_α φ, docs/asymmetric_sections.md, "Kinematics"),
 here sampled at the solid's node stations. Both are stacked as (u, v, w, r_g φ) with
 r_g = √(I_p/A) the section's polar radius of gyration (so that the twist enters the MAC
 with its kinetic-energy weight). Each beam mode is paired with the solid mode of largest

@@ -37,7 +37,7 @@ import scipy.sparse.linalg as spla
 from ringsuite.beam.discretisation import DISCRETISATIONS, Discretisation
 from ringsuite.beam.fd import fd_discretisation
 from ringsuite.beam.hermite import hermite_discretisation
-from ringsuite.beam.strain_operators import FIELDS, beam_coefficients
+from ringsuite.beam.strain_operators import FIELDS, SHEAR_FIELDS, WARP_FIELD, beam_coefficients
 from ringsuite.errors import RingsuiteError
 from ringsuite.ring import Ring
 
@@ -198,7 +198,8 @@ def _parse_springs(springs: Mapping[str, float] | None) -> dict[str, float]:
 
 def build_model(ring: Ring, bc: str = "free-free", formulation: str = "curved",
                 discretisation: str = DEFAULT_DISCRETISATION, n: int | None = None,
-                clamp_springs: Mapping[str, float] | None = None) -> BeamModel:
+                clamp_springs: Mapping[str, float] | None = None, warping: bool = True,
+                rotary_inertia: bool = True, shear: bool = False) -> BeamModel:
     """Discretise ``ring`` and apply boundary conditions.
 
     Parameters
@@ -218,6 +219,17 @@ def build_model(ring: Ring, bc: str = "free-free", formulation: str = "curved",
         Finite clamp stiffnesses for ``clamped-free`` by quantity
         (``u, v, w`` in N/m; ``rot_z, rot_r, phi`` in N·m/rad); missing or
         ``inf`` means rigid.
+    warping : bool
+        Warping stiffness (curved formulation, sections with ``Gamma > 0``):
+        the warping amplitude ψ becomes a fifth field with energy
+        E Γ ψ'² + G (I_s − J)(ψ − τ)² (Benscoter; Vlasov's ψ = τ is its stiff
+        limit); a clamp then also stops the section warping, ψ(0) = 0.
+    rotary_inertia : bool
+        Rotary inertia of bending (curved formulation).
+    shear : bool
+        Timoshenko shear deformation with the section's shear areas (curved
+        formulation, Hermite discretisations); a clamp then holds the section
+        rotations, not the slopes.
     """
     if bc not in BOUNDARY_CONDITIONS:
         raise RingsuiteError(f"unknown boundary condition {bc!r}; choose one of "
@@ -233,7 +245,10 @@ def build_model(ring: Ring, bc: str = "free-free", formulation: str = "curved",
     if clamp_springs and bc != "clamped-free":
         raise RingsuiteError("clamp springs apply to the clamped-free boundary condition only")
     springs = _parse_springs(clamp_springs)
-    coef = beam_coefficients(ring, formulation)
+    coef = beam_coefficients(ring, formulation, warping=warping,
+                             rotary_inertia=rotary_inertia, shear=shear)
+    if coef.shear and discretisation == "fd":
+        raise RingsuiteError("shear deformation needs a Hermite discretisation")
     size = DEFAULT_SIZE[discretisation] if n is None else int(n)
     if discretisation == "fd":
         slopes = {"rot_z", "rot_r"} & set(springs)
@@ -261,12 +276,19 @@ def build_model(ring: Ring, bc: str = "free-free", formulation: str = "curved",
             "rot_z": (disc.evaluate(z, "u", 1) - k * disc.evaluate(z, "v", 0)).tocsr(),
             "rot_r": disc.evaluate(z, "w", 1), "phi": disc.evaluate(z, "phi", 0),
         }
+        if coef.shear:  # the section rotations, slope minus shear strain
+            rows["rot_z"] = (rows["rot_z"] + disc.evaluate(z, SHEAR_FIELDS[0], 0) / coef.lam
+                             ).tocsr()
+            rows["rot_r"] = (rows["rot_r"] + disc.evaluate(z, SHEAR_FIELDS[1], 0)).tocsr()
         for q, kq in springs.items():
             K = K + kq * (rows[q].T @ rows[q])
         builtin = {"rot_z", "rot_r"} if disc.clamp_slopes_builtin else set()
         rigid = [q for q in CLAMP_QUANTITIES if q not in springs and q not in builtin]
-        if rigid:
-            T, masters = _elimination(sp.vstack([rows[q] for q in rigid]).toarray(), ndof)
+        # warping restraint: the clamped face stays plane, ψ(0) = 0
+        extra = [disc.evaluate(z, WARP_FIELD, 0)] if coef.warping else []
+        if rigid or extra:
+            C = sp.vstack([rows[q] for q in rigid] + extra).toarray()
+            T, masters = _elimination(C, ndof)
     Kr = (T.T @ K @ T).tocsr()
     Mr = (T.T @ disc.M @ T).tocsr()
     return BeamModel(ring=ring, formulation=formulation, bc=bc, disc=disc, T=T,

@@ -24,12 +24,22 @@ ASYM = BeamSection(area=3.3e-6, Iyy=3.1e-13, Izz=2.9e-12, J=9e-13, Iyz=1.5e-13,
 @pytest.mark.parametrize("formulation", ["curved", "paper"])
 @pytest.mark.parametrize("bc", ["free-free", "clamped-free"])
 def test_kinetic_parts_add_up_to_the_mass_normalisation(formulation, bc):
-    """ρ Σ (A∫u_C² + A∫v² + A∫w_C² + I_C∫φ²) = φᵀ M φ = 1: the centroid shift, the polar
-    moment and the Gauss quadrature reproduce the model's mass matrix exactly."""
+    """ρ Σ (A∫u_C² + A∫v² + A∫w_C² + I_C∫φ²) against φᵀ M φ = 1.
+
+    The paper formulation's inertia is exactly these four parts: the centroid shift, the
+    polar moment and the Gauss quadrature reproduce its mass matrix to round-off. The
+    curved formulation also carries the rotary inertia of bending, the warping inertia
+    and the first-order r/R (Winkler) weighting (docs/asymmetric_sections.md), which the
+    centroid line does not see: a small remainder of either sign (the Winkler weighting
+    can add or take), as the solid's
+    residual_fraction."""
     res = solve_modes(build_model(Ring(ASYM, MAT, R0, 10e-3), bc, formulation, "hermite5",
                                   12), 8)
     total = MAT.rho * res.centroid_line.kinetic_parts().sum(axis=1)
-    np.testing.assert_allclose(total, 1.0, rtol=1e-10)
+    if formulation == "paper":
+        np.testing.assert_allclose(total, 1.0, rtol=1e-10)
+    else:
+        assert np.all(np.abs(1.0 - total) < 1e-2), total
     np.testing.assert_allclose(res.fractions[:, :4].sum(axis=1), 1.0, rtol=0, atol=1e-14)
     if formulation == "curved":  # Iyz and the curvature couple the planes
         ip = res.fraction("in_plane")

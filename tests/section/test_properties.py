@@ -200,10 +200,24 @@ def test_bad_arguments():
         section_properties([(0, 0), (1, 0), (0, 1)])
 
 
+def test_l_headland_is_the_asymmetric_section_it_describes():
+    """Principal axes about 8° off (y, z), shear centre off both axes, one 270° corner."""
+    from ringsuite.section.mesh import reentrant_corners
+
+    s = library_section("l_headland")
+    p = section_properties(s, rtol=1e-5)
+    off = 90 - abs(math.degrees(p.principal_angle))
+    assert 7.0 < min(off, abs(math.degrees(p.principal_angle))) < 9.0
+    assert abs(p.y_alpha) > 1e-4 and abs(p.z_alpha) > 1e-4
+    assert p.area == pytest.approx((3.244 * 1.0 + 0.5 * 0.8) * 1e-6, rel=1e-12)
+    corners, angles = reentrant_corners(s)
+    assert len(corners) == 1 and angles[0] == pytest.approx(1.5 * math.pi)
+
+
 def test_library_lists_and_loads_every_section():
     names = library_names()
     for required in ("paper_rectangle", "paper_table3", "taper_face", "internal_bevel",
-                     "internal_step", "keystone", "napier"):
+                     "internal_step", "keystone", "napier", "l_headland"):
         assert required in names
     for name in names:
         assert library_section(name).to_shapely().area > 1e-6
@@ -246,7 +260,20 @@ def test_asymmetric_triangle_against_sectionproperties():
     assert p.shear_centre == pytest.approx(sp.get_sc(), rel=1e-5)
     assert p.shear_centre_trefftz == pytest.approx(sp.get_sc_t(), rel=1e-5)
     assert p.J == pytest.approx(sp.get_ej(), rel=1e-5)
+    assert (p.shear_area_y, p.shear_area_z) == pytest.approx(sp.get_eas(), rel=1e-4)
     assert abs(p.shear_centre[0] - p.shear_centre_trefftz[0]) > 0.01  # ν matters here
+    # Γ: sectionproperties evaluates I_ω − Q_ω²/A − y_s I_zω + z_s I_yω at the elasticity
+    # centre, which is ∫ω_S² only at Trefftz's; the two centres coincide for ν = 0
+    mat0 = Material(name="m", elastic_modulus=1.0, poissons_ratio=0.0, yield_strength=1.0,
+                    density=1.0, color="w")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        geom0 = Geometry(Polygon(pts), material=mat0)
+        geom0.create_mesh(mesh_sizes=[0.003])
+        sp0 = SPSection(geom0)
+        sp0.calculate_geometric_properties()
+        sp0.calculate_warping_properties()
+    assert p.Gamma == pytest.approx(sp0.get_egamma(), rel=1e-4)
 
 
 @pytest.mark.slow

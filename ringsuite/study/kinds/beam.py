@@ -3,10 +3,11 @@
 
 A ring's section is named from the section library (``section = "paper_table3"``)
 or given by its properties (``area``, ``Iyy``, ``Izz``, ``J`` and optionally
-``Iyz``, ``y_alpha``, ``z_alpha``; SI). ``radius_is = "outer"`` reads ``R`` as
-the outer radius (needs a library section for the radial extent).
-``radial_wall`` (m) or ``wall_ratio`` (outer diameter / radial wall, with
-``radius_is = "outer"``) scales a library section uniformly (:func:`scaled_section`).
+``Iyz``, ``y_alpha``, ``z_alpha``, ``Gamma``, ``Iyyy``, ``Iyyz``, ``Iyzz``; SI).
+``radius_is = "outer"`` reads ``R`` as the outer radius (needs a library section
+for the radial extent). ``radial_wall`` (m) or ``wall_ratio`` (outer diameter /
+radial wall, with ``radius_is = "outer"``) scales a library section uniformly
+(:func:`scaled_section`).
 """
 
 from __future__ import annotations
@@ -38,6 +39,10 @@ SECTION_PARAMS = {
     "Iyz": Param("float", "m^4", 0.0, "∫yz dA"),
     "y_alpha": Param("float", "m", 0.0, "shear centre − centroid, radial"),
     "z_alpha": Param("float", "m", 0.0, "shear centre − centroid, axial"),
+    "Gamma": Param("float", "m^6", 0.0, "warping constant about the shear centre", min=0.0),
+    "Iyyy": Param("float", "m^5", 0.0, "∫y³ dA about the centroid"),
+    "Iyyz": Param("float", "m^5", 0.0, "∫y²z dA about the centroid"),
+    "Iyzz": Param("float", "m^5", 0.0, "∫yz² dA about the centroid"),
     "E": Param("float", "Pa", PAPER_MATERIAL.E, "Young's modulus", positive=True),
     "G": Param("float", "Pa", PAPER_MATERIAL.G, "shear modulus", positive=True),
     "rho": Param("float", "kg/m^3", PAPER_MATERIAL.rho, "density", positive=True),
@@ -109,7 +114,8 @@ def ring_of(params: dict, gap: float | None = None) -> Ring:
         section = scaled_section(library_section(params["section"]), params)
     else:
         section = BeamSection(**{k: params[k] for k in ("area", "Iyy", "Izz", "J", "Iyz",
-                                                        "y_alpha", "z_alpha")})
+                                                        "y_alpha", "z_alpha", "Gamma", "Iyyy",
+                                                        "Iyyz", "Iyzz") if k in params})
     mat = Material(E=params["E"], G=params["G"], rho=params["rho"])
     return Ring.from_section(section, params["R"], params["gap"] if gap is None else gap,
                              radius_is=params.get("radius_is", "centroid"), material=mat,
