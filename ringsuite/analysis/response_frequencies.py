@@ -238,3 +238,31 @@ def format_table(freqs: list[ResponseFrequency], unit: str = "m") -> str:
         lines.append(f"{i:>3}  {r.frequency_hz:>9.2f}  {r.direction:<10}  {r.magnitude:>12.4e}  "
                      f"{r.time_s:>7.3f}  {r.frequency_resolution_hz:>9.2f}")
     return "\n".join(lines)
+
+
+#: What a response frequency of a sweep is.
+RESPONSE_KINDS = ("mode", "end_of_sweep", "edge", "other")
+
+
+def classify_response(frequency_hz: float, natural_frequencies_hz, swept: tuple[float, float],
+                      resolution_hz: float) -> str:
+    """What a sweep's response frequency is (one of :data:`RESPONSE_KINDS`).
+
+    ``mode``: a natural frequency of the model inside the swept band ``swept`` =
+    (f_start, f_end) [Hz] lies within 3 σ_f of it (``resolution_hz``, the wavelet's
+    frequency resolution there): the sweep passed a resonance. Otherwise it is not a
+    natural frequency the sweep crossed and is never to be matched with a measured peak:
+    ``end_of_sweep`` within max(3 σ_f, 5 %) of the sweep's final frequency (the forced
+    response when the sweep stops), ``edge`` within 3 σ_f of its start, else ``other``.
+    """
+    f0, f1 = float(swept[0]), float(swept[1])
+    tol = 3.0 * float(resolution_hz)
+    nat = np.asarray(natural_frequencies_hz, dtype=float)
+    inside = nat[(nat >= f0 - tol) & (nat <= f1 + tol)]
+    if inside.size and np.min(np.abs(inside - frequency_hz)) <= tol:
+        return "mode"
+    if abs(frequency_hz - f1) <= max(tol, 0.05 * f1):
+        return "end_of_sweep"
+    if frequency_hz <= f0 + tol:
+        return "edge"
+    return "other"

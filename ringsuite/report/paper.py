@@ -203,27 +203,44 @@ def render_table5(store) -> Rendered:
     nat_kinds = _kinds(modes) if modes else []
     for c in store.cases_of_kind("ring_sweep"):
         t = c.result.tables["response_frequencies"]
-        found = [(r["frequency"], r["direction"]) for r in t.rows()]
         own_nat = np.asarray(c.result.arrays["natural_frequencies"].value)
         f_end = float(paper_sweep().instantaneous_frequency(np.array([c.inputs["duration"]]))[0])
-        notes, artefacts = [], set()
-        for f, _ in found:
-            near = float(own_nat[np.argmin(np.abs(own_nat - f))]) if own_nat.size else math.nan
-            if near > f_end:
-                artefacts.add(f)
-                notes.append(f"{f:.1f} Hz is the forced response at the end of the sweep "
-                             f"({f_end:.1f} Hz): the nearest natural frequency, {near:.1f} Hz, "
-                             "lies above the swept band" + _h1_verdict(c, f))
-        rows = []
+        table_rows = list(t.rows())
+        found = [(r["frequency"], r["direction"]) for r in table_rows]
+        kinds = [r.get("kind") or ("end_of_sweep" if own_nat.size and float(
+            own_nat[np.argmin(np.abs(own_nat - r["frequency"]))]) > f_end else "mode")
+            for r in table_rows]
+        resonant = [fd for fd, k in zip(found, kinds, strict=True) if k == "mode"]
+        notes = []
+        for (f, _), k in zip(found, kinds, strict=True):
+            if k == "mode":
+                continue
+            above = own_nat[own_nat > f_end]
+            why = (f"the forced response at the end of the sweep ({f_end:.1f} Hz); the model's "
+                   f"next natural frequency, {above[0]:.1f} Hz, lies above the swept band"
+                   if k == "end_of_sweep" and above.size else
+                   {"edge": "at the start of the sweep, the scalogram's edge",
+                    "end_of_sweep": f"the forced response at the end of the sweep ({f_end:.1f} Hz)"
+                    }.get(k, "no natural frequency of the model lies within its resolution"))
+            notes.append(f"{f:.1f} Hz is not a natural frequency the sweep crossed: {why}"
+                         + _h1_verdict(c, f) + "; it is not matched with a measured peak")
+        rows, ours_err, paper_err = [], [], []
         for i, (fe, fp, d) in enumerate(zip(pv.TABLE5_EXPERIMENT_HZ, pv.TABLE5_PREDICTION_HZ,
                                             pv.TABLE5_DIRECTIONS, strict=True)):
-            ours = found[i] if i < len(found) else (None, "—")
-            tag = f"{ours[1]}, end of sweep" if ours[0] in artefacts else ours[1]
-            rows.append([_f(fe), _f(fp), f"{abs(percent_difference(fp, fe)):.1f}",
-                         _f(ours[0], 1), tag,
-                         "—" if ours[0] is None else f"{abs(percent_difference(ours[0], fe)):.1f}",
-                         d])
-        extra = [f"{f:.1f} Hz ({d})" for f, d in found[len(pv.TABLE5_EXPERIMENT_HZ):]]
+            paper_err.append(abs(percent_difference(fp, fe)))
+            if i < len(resonant):
+                fo, do = resonant[i]
+                ours_err.append(abs(percent_difference(fo, fe)))
+                rows.append([_f(fe), _f(fp), f"{paper_err[-1]:.1f}", _f(fo, 1), do,
+                             f"{ours_err[-1]:.1f}", d])
+            else:
+                rows.append([_f(fe), _f(fp), f"{paper_err[-1]:.1f}",
+                             "not reproduced", "—", "—", d])
+        summary = (f"Mean / max |%| against the experiment: ours {np.mean(ours_err):.1f} / "
+                   f"{np.max(ours_err):.1f} over the {len(ours_err)} peaks we reproduce; the "
+                   f"paper's {np.mean(paper_err):.1f} / {np.max(paper_err):.1f} over all four."
+                   if ours_err else "")
+        extra = [f"{f:.1f} Hz ({d})" for f, d in resonant[len(pv.TABLE5_EXPERIMENT_HZ):]]
         a = {k: v.value for k, v in c.result.attrs.items()}
         parts += [
             f"**Case `{c.case_id}`** (section `{c.inputs.get('section')}`, clamp moved "
@@ -234,8 +251,16 @@ def render_table5(store) -> Rendered:
                             "ours (Hz)", "ours: direction", "ours |%| vs experiment",
                             "paper: direction"], rows),
             "",
+            summary,
+            "",
             (f"Further response frequencies in the band: {', '.join(extra)}." if extra else ""),
             *(f"Note: {n}." for n in notes),
+            "The model is undamped, as the paper's: after each resonance passage the mode "
+            "keeps ringing at its natural frequency with the amplitude the passage left, so "
+            "the scalogram shows a band that never decays and the wavelet ridge sits at the "
+            "natural frequency; a damped ring's ridge sits below it (docs/ridge_bias.md) and "
+            "its response decays after the passage (`ringsuite sweep --damping`).",
+            "",
             f"Integrator: RKN12(10) propagator, {a['nfev']} forcing evaluations, "
             f"{a['nsteps']} steps over the modes, {a['wall_time']:.2f} s "
             f"(+{a['eigen_time']:.2f} s eigen), {a['modes_kept']} modes below the cut-off"

@@ -93,3 +93,17 @@ def test_bad_input(kwargs, match):
     args.update(kwargs)
     with pytest.raises(RingsuiteError, match=match):
         analyse_signals(**args)
+
+
+def test_classify_response_never_calls_a_sweep_artefact_a_mode():
+    from ringsuite.analysis.response_frequencies import classify_response
+
+    nat = [24.5, 42.1, 76.2, 131.0]  # the last one above the swept band
+    swept = (0.5, 99.5)
+    assert classify_response(24.8, nat, swept, 0.4) == "mode"
+    assert classify_response(76.0, nat, swept, 1.0) == "mode"
+    assert classify_response(99.0, nat, swept, 1.3) == "end_of_sweep"  # 131 Hz is not crossed
+    assert classify_response(0.9, nat, swept, 0.2) == "edge"
+    assert classify_response(60.0, nat, swept, 0.8) == "other"
+    # a natural frequency just inside the band makes the same response a mode
+    assert classify_response(99.0, [*nat, 98.5], swept, 1.3) == "mode"

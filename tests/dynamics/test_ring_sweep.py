@@ -99,6 +99,13 @@ def test_sweep_cli_json_and_store(tmp_path, capsys):
     data = json.loads(capsys.readouterr().out)
     assert data["integrator"]["nfev"] > 0 and data["integrator"]["steps"] > 0
     assert all(r["direction"] in ("axial", "radial") for r in data["response_frequencies"])
+    # a response tagged "mode" lies within 3 resolutions of a natural frequency; the rest
+    # are marked (never matched with a measured peak)
+    nat = np.asarray(data["natural_frequencies_hz"])
+    for r in data["response_frequencies"]:
+        assert r["kind"] in ("mode", "end_of_sweep", "edge", "other")
+        if r["kind"] == "mode":
+            assert np.min(np.abs(nat - r["frequency_hz"])) < 0.1 * r["frequency_hz"]
     store = open_study(out)
     case = store.case("sweep")
     assert case.result.arrays["axial"].value.shape == (16000,)

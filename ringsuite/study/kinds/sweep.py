@@ -14,10 +14,11 @@ import time
 
 import numpy as np
 
-from ringsuite.analysis.response_frequencies import analyse_signals
+from ringsuite.analysis.response_frequencies import analyse_signals, classify_response
 from ringsuite.beam.model import build_model
 from ringsuite.beam.modes import solve_modes
 from ringsuite.dynamics.damping import ModalDamping
+from ringsuite.dynamics.excitation import paper_sweep
 from ringsuite.dynamics.ring_sweep import EXCITE_CHOICES, run_ring_sweep
 from ringsuite.errors import RingsuiteError
 from ringsuite.section.library import library_version
@@ -79,13 +80,18 @@ def run_sweep_case(params: dict) -> CaseResult:
         arrays[f"h1_{name}"] = (np.abs(frf.h1), "1")
         arrays["h1_f"] = (frf.frequencies_hz, "Hz")
     found = analysis.response_frequencies
+    exc = paper_sweep()  # the swept band: instantaneous frequency at the record's ends
+    swept = tuple(float(v) for v in exc.instantaneous_frequency(
+        np.array([0.0, params["duration"]])))
     table = Table.from_columns([
         ("frequency", np.array([r.frequency_hz for r in found], dtype=float), "Hz"),
         ("direction", [r.direction for r in found], ""),
         ("magnitude", np.array([r.magnitude for r in found], dtype=float), "m"),
         ("time", np.array([r.time_s for r in found], dtype=float), "s"),
         ("resolution", np.array([r.frequency_resolution_hz for r in found], dtype=float),
-         "Hz")])
+         "Hz"),
+        ("kind", [classify_response(r.frequency_hz, sw.natural_frequencies_hz, swept,
+                                    r.frequency_resolution_hz) for r in found], "")])
     attrs = {"nfev": (int(res.nfev), "1"), "nsteps": (int(res.nsteps), "1"),
              "wall_time": (float(res.wall_time_s), "s"),
              "eigen_time": (float(eigen_time), "s"),
