@@ -1,19 +1,27 @@
-"""Reference elements of the 3D solid ring model: quadratic section cell x quadratic arc line.
+"""Reference elements of the 3D solid ring: a section cell x a Lagrange line along the arc.
 
-Every solid element is the tensor product of a quadratic *section* cell in
-the (y, z) plane and a quadratic 3-node Lagrange line along the arc:
+Every solid element is the tensor product of a *section* cell in the (y, z)
+plane and a Lagrange line of order p (``p + 1`` nodes) along the arc:
 
-* ``wedge18`` = 6-node P2 triangle x 3-node line (for any triangulated section),
-* ``hex27``   = 9-node Q2 quadrilateral x 3-node line (structured rectangles).
+* ``tri6``   6-node P2 triangle (any triangulated section),
+* ``quad9``  9-node Q2 quadrilateral, ``quad16`` Q3, ``quad25`` Q4 (tensor
+  Lagrange cells on structured grids of rectilinear sections),
+* the arc line has its nodes at the Gauss-Lobatto-Legendre points of [-1, 1]
+  (for p = 2 the points -1, 0, 1).
 
-Local node ``k * n_sec + a`` is section node ``a`` on arc layer ``k``
-(``k = 0, 1, 2`` at ζ = -1, 0, 1). Both elements are complete to second
-order, so their frequencies converge from above at rate O(h⁴) with
-consistent mass (energy error O(h²) squared).
+``wedge18`` (tri6 x 3-node line) and ``hex27`` (quad9 x 3-node line) are the
+p = 2 elements; other combinations are named by their node count (``hex45`` =
+quad9 x 5-node line). Local node ``k * n_sec + a`` is section node ``a`` on arc
+layer ``k`` (``k = 0 … p`` at the GLL points ζ_k). The elements are complete to
+the lower of the two orders, conforming and isoparametric.
 
-Quadrature (exact for the consistent mass matrix of straight-sided cells):
-triangle 6-point degree-4 rule (Dunavant), quadrilateral 3x3 Gauss, and
-3-point Gauss along the arc.
+The ring is smooth along the arc and its low modes vary slowly there, so a high
+arc order p on few long elements converges much faster per unknown than
+quadratic elements (docs/solid_fea.md measures it).
+
+Quadrature (exact for the consistent mass of straight-sided cells): triangle
+6-point degree-4 rule (Dunavant), (q+1) x (q+1) Gauss on a Q_q quadrilateral,
+and p + 1 Gauss points along the arc.
 """
 
 from __future__ import annotations
@@ -22,17 +30,38 @@ from dataclasses import dataclass
 
 import numpy as np
 
-#: 3-point Gauss-Legendre rule on [-1, 1].
-_GAUSS3_X = np.array([-np.sqrt(0.6), 0.0, np.sqrt(0.6)])
-_GAUSS3_W = np.array([5.0, 8.0, 5.0]) / 9.0
+
+def gll_points(p: int) -> np.ndarray:
+    """The p + 1 Gauss-Lobatto-Legendre points of [-1, 1], ascending (p ≥ 1)."""
+    if p < 1:
+        raise ValueError(f"order must be at least 1, got {p}")
+    if p == 1:
+        return np.array([-1.0, 1.0])
+    # interior points: roots of P_p'
+    inner = np.polynomial.legendre.Legendre.basis(p).deriv().roots()
+    return np.concatenate([[-1.0], np.sort(inner.real), [1.0]])
 
 
-def _line_p2(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Quadratic Lagrange basis on nodes -1, 0, 1 and its derivative; shapes (len(x), 3)."""
-    x = np.asarray(x, dtype=float)
-    n = np.stack([0.5 * x * (x - 1.0), 1.0 - x * x, 0.5 * x * (x + 1.0)], axis=-1)
-    d = np.stack([x - 0.5, -2.0 * x, x + 0.5], axis=-1)
-    return n, d
+def lagrange_line(x: np.ndarray, nodes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Lagrange basis on ``nodes`` and its derivative at ``x``; shapes (len(x), len(nodes)).
+
+    Formed from the barycentric products directly (no division by x - x_j), so it is
+    exact at the nodes.
+    """
+    x = np.atleast_1d(np.asarray(x, dtype=float))
+    nodes = np.asarray(nodes, dtype=float)
+    n = len(nodes)
+    diff = x[:, None] - nodes[None, :]  # (nx, n)
+    denom = np.array([np.prod(np.delete(nodes[i] - nodes, i)) for i in range(n)])
+    val = np.empty((len(x), n))
+    der = np.zeros((len(x), n))
+    for i in range(n):
+        others = np.delete(np.arange(n), i)
+        val[:, i] = np.prod(diff[:, others], axis=1) / denom[i]
+        for j in others:
+            rest = others[others != j]
+            der[:, i] += np.prod(diff[:, rest], axis=1) / denom[i]
+    return val, der
 
 
 def tri_p2(xi: np.ndarray, eta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -61,18 +90,29 @@ def tri_p2(xi: np.ndarray, eta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return n, np.stack([dxi, deta], axis=-1)
 
 
+def quad_lagrange(xi: np.ndarray, eta: np.ndarray, q: int = 2) -> tuple[np.ndarray, np.ndarray]:
+    """Q_q tensor Lagrange quadrilateral basis on [-1, 1]² (GLL nodes in each direction).
+
+    Node ``i + (q + 1) j`` sits at (ξ_i, η_j), the GLL points. Returns values
+    (nq, (q+1)²) and gradients (nq, (q+1)², 2).
+    """
+    nodes = gll_points(q)
+    lx, dx = lagrange_line(xi, nodes)
+    ly, dy = lagrange_line(eta, nodes)
+    nn = (q + 1) ** 2
+    n = np.einsum("qj,qi->qji", ly, lx).reshape(len(lx), nn)
+    gx = np.einsum("qj,qi->qji", ly, dx).reshape(len(lx), nn)
+    gy = np.einsum("qj,qi->qji", dy, lx).reshape(len(lx), nn)
+    return n, np.stack([gx, gy], axis=-1)
+
+
 def quad_q2(xi: np.ndarray, eta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Q2 (9-node Lagrange) quadrilateral basis on [-1, 1]².
 
     Node ``i + 3 j`` sits at (ξ, η) = (-1 + i, -1 + j). Returns values (nq, 9)
     and gradients (nq, 9, 2).
     """
-    lx, dx = _line_p2(xi)
-    ly, dy = _line_p2(eta)
-    n = np.einsum("qj,qi->qji", ly, lx).reshape(len(lx), 9)
-    gx = np.einsum("qj,qi->qji", ly, dx).reshape(len(lx), 9)
-    gy = np.einsum("qj,qi->qji", dy, lx).reshape(len(lx), 9)
-    return n, np.stack([gx, gy], axis=-1)
+    return quad_lagrange(xi, eta, 2)
 
 
 def _tri_rule() -> tuple[np.ndarray, np.ndarray]:
@@ -86,11 +126,16 @@ def _tri_rule() -> tuple[np.ndarray, np.ndarray]:
     return pts, w
 
 
-def _quad_rule() -> tuple[np.ndarray, np.ndarray]:
-    """3x3 Gauss rule on [-1, 1]² (weights sum to 4)."""
-    x, y = np.meshgrid(_GAUSS3_X, _GAUSS3_X, indexing="xy")
-    wx, wy = np.meshgrid(_GAUSS3_W, _GAUSS3_W, indexing="xy")
+def _quad_rule(q: int = 2) -> tuple[np.ndarray, np.ndarray]:
+    """(q+1) x (q+1) Gauss rule on [-1, 1]² (weights sum to 4)."""
+    g, gw = np.polynomial.legendre.leggauss(q + 1)
+    x, y = np.meshgrid(g, g, indexing="xy")
+    wx, wy = np.meshgrid(gw, gw, indexing="xy")
     return np.column_stack([x.ravel(), y.ravel()]), (wx * wy).ravel()
+
+
+#: Quadrilateral section cells by name: their order q.
+QUAD_ORDER = {"quad9": 2, "quad16": 3, "quad25": 4}
 
 
 @dataclass(frozen=True)
@@ -123,28 +168,41 @@ class SectionCell:
 
 
 def section_cell(name: str) -> SectionCell:
-    """Return the ``"tri6"`` or ``"quad9"`` section cell."""
+    """Return the ``"tri6"``, ``"quad9"``, ``"quad16"`` or ``"quad25"`` section cell."""
     if name == "tri6":
         pts, w = _tri_rule()
         n, d = tri_p2(pts[:, 0], pts[:, 1])
-    elif name == "quad9":
-        pts, w = _quad_rule()
-        n, d = quad_q2(pts[:, 0], pts[:, 1])
+    elif name in QUAD_ORDER:
+        q = QUAD_ORDER[name]
+        pts, w = _quad_rule(q)
+        n, d = quad_lagrange(pts[:, 0], pts[:, 1], q)
     else:  # pragma: no cover - internal
         raise ValueError(f"unknown section cell {name!r}")
     return SectionCell(name, pts, w, n, d)
 
 
+def section_cell_name(n_nodes: int) -> str:
+    """Section cell of ``n_nodes`` nodes: 6 -> tri6, 9 -> quad9, 16 -> quad16, 25 -> quad25."""
+    names = {6: "tri6", 9: "quad9", 16: "quad16", 25: "quad25"}
+    if n_nodes not in names:
+        raise ValueError(f"no section cell with {n_nodes} nodes")
+    return names[n_nodes]
+
+
 @dataclass(frozen=True)
 class SolidElement:
-    """A swept quadratic solid element with its quadrature rule.
+    """A swept solid element with its quadrature rule.
 
     Attributes
     ----------
     name : str
-        ``"wedge18"`` or ``"hex27"``.
+        ``"wedge18"``, ``"hex27"``, … (``hex``/``wedge`` and the node count).
     section : SectionCell
         The section cell it is swept from.
+    arc_order : int
+        Order p of the Lagrange line along the arc (p + 1 arc layers).
+    arc_nodes : ndarray (p + 1,)
+        Reference positions ζ_k of the arc layers (GLL points).
     weights : ndarray (nq,)
         Quadrature weights (reference measure).
     N : ndarray (nq, n_nodes)
@@ -155,6 +213,8 @@ class SolidElement:
 
     name: str
     section: SectionCell
+    arc_order: int
+    arc_nodes: np.ndarray
     weights: np.ndarray
     N: np.ndarray
     dN: np.ndarray
@@ -168,16 +228,32 @@ SOLID_OF_SECTION = {"tri6": "wedge18", "quad9": "hex27"}
 SECTION_OF_SOLID = {v: k for k, v in SOLID_OF_SECTION.items()}
 
 
-def solid_element(name: str) -> SolidElement:
-    """Return the ``"wedge18"`` or ``"hex27"`` reference element."""
-    sec = section_cell(SECTION_OF_SOLID[name])
-    lz, dz = _line_p2(_GAUSS3_X)
+def element_name(section: str, arc_order: int) -> str:
+    """Name of the solid element swept from ``section`` with an order-``arc_order`` line."""
+    n = section_cell(section).n_nodes * (arc_order + 1)
+    return ("wedge" if section == "tri6" else "hex") + str(n)
+
+
+def swept_element(section: str, arc_order: int = 2) -> SolidElement:
+    """The reference element ``section`` cell x Lagrange line of order ``arc_order``."""
+    if not (isinstance(arc_order, (int, np.integer)) and arc_order >= 1):
+        raise ValueError(f"arc order must be a positive integer, got {arc_order!r}")
+    sec = section_cell(section)
+    znodes = gll_points(int(arc_order))
+    gz, gzw = np.polynomial.legendre.leggauss(int(arc_order) + 1)
+    lz, dz = lagrange_line(gz, znodes)
     # quadrature point (qz, qs) -> index qz * nqs + qs; node (k, a) -> k * nsec + a
     n = np.einsum("zk,sa->zska", lz, sec.N)
     d_sec = np.einsum("zk,sad->zskad", lz, sec.dN)
     d_z = np.einsum("zk,sa->zska", dz, sec.N)[..., None]
-    nq = len(_GAUSS3_X) * len(sec.weights)
-    nen = 3 * sec.n_nodes
+    nq = len(gz) * len(sec.weights)
+    nen = len(znodes) * sec.n_nodes
     dN = np.concatenate([d_sec, d_z], axis=-1).reshape(nq, nen, 3)
-    w = np.einsum("z,s->zs", _GAUSS3_W, sec.weights).ravel()
-    return SolidElement(name, sec, w, n.reshape(nq, nen), dN)
+    w = np.einsum("z,s->zs", gzw, sec.weights).ravel()
+    return SolidElement(element_name(section, int(arc_order)), sec, int(arc_order), znodes,
+                        w, n.reshape(nq, nen), dN)
+
+
+def solid_element(name: str) -> SolidElement:
+    """Return the ``"wedge18"`` or ``"hex27"`` reference element (p = 2 along the arc)."""
+    return swept_element(SECTION_OF_SOLID[name], 2)

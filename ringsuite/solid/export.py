@@ -1,31 +1,44 @@
 """Export of the 3D solid ring: mode shapes to VTU (ParaView), the surface to STL.
 
-Each quadratic element is written as 8 linear sub-cells over its own nodes
-(P2 triangle -> 4 triangles, Q2 quad -> 4 quads, times 2 arc layers), so the
-file needs no quadratic-cell node-order conventions and shows every node's
-displacement. ParaView's "Warp By Vector" on ``mode_<k>`` animates a mode.
+Each element is written as linear sub-cells over its own nodes (P2 triangle ->
+4 triangles, Q_q quad -> q² quads, times the p arc layers), so the file needs no
+higher-order cell node-order conventions and shows every node's displacement.
+ParaView's "Warp By Vector" on ``mode_<k>`` animates a mode.
+
+The frequencies go into the VTU file's ``<FieldData>`` block (array ``frequency_hz``,
+one value per mode), which ParaView shows under "Field Data" and
+``meshio.read`` returns as ``field_data``. meshio's VTU writer drops field data, so
+:func:`write_vtu` adds the block to the file meshio writes.
 """
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
 
 from ringsuite.solid.mesh import SolidMesh
 
-#: Linear sub-cells of the section cells, in local section-node numbers.
+#: Linear sub-cells of the P2 triangle, in local section-node numbers.
 _SUB_TRI6 = np.array([[0, 3, 5], [3, 1, 4], [5, 4, 2], [3, 4, 5]])
-_SUB_QUAD9 = np.array([[0, 1, 4, 3], [1, 2, 5, 4], [3, 4, 7, 6], [4, 5, 8, 7]])
+
+
+def _sub_quad(q: int) -> np.ndarray:
+    """The q² linear sub-quads of a Q_q cell (node i + (q + 1) j), counter-clockwise."""
+    i, j = np.meshgrid(np.arange(q), np.arange(q), indexing="xy")
+    a = (i + (q + 1) * j).ravel()
+    return np.stack([a, a + 1, a + q + 2, a + q + 1], axis=1)
 
 
 def linear_cells(mesh: SolidMesh) -> tuple[str, np.ndarray]:
     """Linear sub-cells ("wedge" or "hexahedron", VTK order) covering the mesh."""
     nsec = mesh.section_cells.shape[1]
-    sub = _SUB_TRI6 if nsec == 6 else _SUB_QUAD9
-    el = mesh.elements.reshape(len(mesh.elements), 3, nsec)  # (e, layer, section node)
+    sub = _SUB_TRI6 if nsec == 6 else _sub_quad(round(math.sqrt(nsec)) - 1)
+    p = mesh.arc_order
+    el = mesh.elements.reshape(len(mesh.elements), p + 1, nsec)  # (e, layer, section node)
     cells = []
-    for k in range(2):
+    for k in range(p):
         # the (y, z, θ) map is left-handed: put the higher layer first for positive volume
         lo, hi = el[:, k + 1][:, sub], el[:, k][:, sub]
         cells.append(np.concatenate([lo, hi], axis=2).reshape(-1, 2 * sub.shape[1]))
@@ -50,7 +63,7 @@ def write_vtu(
         Mode shapes, written as point vectors ``mode_1`` … ``mode_k``
         (each scaled to a maximum displacement of ``scale`` × 1 % of the radius).
     frequencies_hz : ndarray (k,), optional
-        Stored as field data ``frequency_hz``.
+        Stored as field data ``frequency_hz`` [Hz] (a ``<FieldData>`` array).
     scale : float
         Display scale factor of the normalised shapes.
     """
@@ -62,13 +75,25 @@ def write_vtu(
         for i, s in enumerate(np.asarray(shapes)):
             peak = float(np.abs(s).max()) or 1.0
             point_data[f"mode_{i + 1}"] = s * (scale * 0.01 * mesh.radius / peak)
-    field_data = {}
-    if frequencies_hz is not None:
-        field_data["frequency_hz"] = np.asarray(frequencies_hz, dtype=float)
-    out = meshio.Mesh(mesh.nodes, [(kind, cells)], point_data=point_data, field_data=field_data)
+    out = meshio.Mesh(mesh.nodes, [(kind, cells)], point_data=point_data)
     path = Path(path)
     meshio.write(path, out, file_format="vtu")
+    if frequencies_hz is not None:
+        _add_field_data(path, "frequency_hz", np.asarray(frequencies_hz, dtype=float))
     return path
+
+
+def _add_field_data(path: Path, name: str, values: np.ndarray) -> None:
+    """Insert a ``<FieldData>`` array before the first ``<Piece>`` of a VTU file."""
+    text = path.read_text()
+    body = " ".join(repr(float(v)) for v in values.ravel())
+    block = (f'<FieldData>\n<DataArray type="Float64" Name="{name}" '
+             f'NumberOfTuples="{values.size}" format="ascii">\n{body}\n</DataArray>\n'
+             "</FieldData>\n")
+    at = text.find("<Piece")
+    if at < 0:  # pragma: no cover - meshio always writes a piece
+        raise ValueError(f"{path}: no <Piece> element")
+    path.write_text(text[:at] + block + text[at:])
 
 
 def _once(faces: np.ndarray) -> np.ndarray:

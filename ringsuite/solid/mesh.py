@@ -33,6 +33,7 @@ from ringsuite.ring import centroid_radius_from_outer as _centroid_from_outer
 from ringsuite.section.geometry import outer_to_centroid
 from ringsuite.section.mesh import quadratic_mesh, triangulate_section
 from ringsuite.section.shape import Section
+from ringsuite.solid.elements import element_name, gll_points, section_cell_name
 
 #: Mesh presets: (quadratic elements across the section's thinnest extent,
 #: quadratic elements along the arc).
@@ -89,7 +90,12 @@ class SolidMesh:
     arc_angle : float
         Θ = 2π − g/R [rad].
     n_arc : int
-        Number of quadratic elements along the arc.
+        Number of elements along the arc.
+    arc_order : int
+        Order p of the Lagrange line of the arc elements (p + 1 node layers each;
+        2 = quadratic).
+    arc_edges : ndarray (n_arc + 1,) or None
+        Angles of the arc element boundaries [rad] (None: uniform, j Θ / n_arc).
     """
 
     nodes: np.ndarray
@@ -105,6 +111,8 @@ class SolidMesh:
     gap: float
     arc_angle: float
     n_arc: int
+    arc_order: int = 2
+    arc_edges: np.ndarray | None = None
 
     @property
     def closed(self) -> bool:
@@ -122,7 +130,18 @@ class SolidMesh:
 
     @property
     def section_cell_type(self) -> str:
-        return "tri6" if self.section_cells.shape[1] == 6 else "quad9"
+        return section_cell_name(self.section_cells.shape[1])
+
+    def element_edges(self) -> np.ndarray:
+        """Angles of the arc element boundaries [rad], (n_arc + 1,)."""
+        if self.arc_edges is not None:
+            return self.arc_edges
+        return np.arange(self.n_arc + 1) * self.arc_angle / self.n_arc
+
+    def element_layers(self) -> np.ndarray:
+        """Station index of each arc layer of each arc element, (n_arc, p + 1)."""
+        p, n_st = self.arc_order, len(self.theta)
+        return (p * np.arange(self.n_arc)[:, None] + np.arange(p + 1)[None, :]) % n_st
 
 
 # --------------------------------------------------------------------------- section input
@@ -223,7 +242,7 @@ def _section_area_centroid(pts: np.ndarray, cells: np.ndarray) -> tuple[float, n
         a = 0.5 * ((p1 - p0)[:, 0] * (p2 - p0)[:, 1] - (p1 - p0)[:, 1] * (p2 - p0)[:, 0])
         c = (p0 + p1 + p2) / 3.0
     else:
-        lo, hi = pts[cells[:, 0]], pts[cells[:, 8]]
+        lo, hi = pts[cells[:, 0]], pts[cells[:, -1]]
         a = np.prod(hi - lo, axis=1)
         c = 0.5 * (lo + hi)
     area = float(a.sum())
@@ -307,6 +326,321 @@ def section_centroid_radius(outer_radius: float, section: Section) -> float:
     return _centroid_from_outer(outer_radius, outer_to_centroid(section))
 
 
+# --------------------------------------------------------------------------- graded section meshes
+
+
+def local_thickness(
+    outer: np.ndarray, holes: Sequence[np.ndarray], points: np.ndarray, n_samples: int = 4000
+) -> np.ndarray:
+    """Local wall thickness of the section at ``points`` [m].
+
+    The diameter of the largest inscribed disc that contains the point: 2 max d(c)
+    over sample centres c with |x − c| ≤ d(c), d the distance to the boundary
+    (shapely). In a flange of thickness t this is t, in a web of width w it is w,
+    at a junction the larger of the two; a point outside every sampled disc (a
+    sharp convex corner) takes the disc of its nearest centre.
+
+    Parameters
+    ----------
+    outer, holes
+        Section boundary [m] (validated by :func:`check_section`).
+    points : ndarray (n, 2)
+        Where the thickness is wanted [m].
+    n_samples : int
+        Approximate number of disc centres (a grid over the bounding box).
+
+    Returns
+    -------
+    ndarray (n,)
+    """
+    import shapely
+
+    poly = Section(np.asarray(outer, float), tuple(np.asarray(h, float) for h in holes))
+    shape = poly.to_shapely()
+    lo, hi = np.min(outer, axis=0), np.max(outer, axis=0)
+    ext = hi - lo
+    step = math.sqrt(ext[0] * ext[1] / n_samples)
+    gy = np.arange(lo[0] + step / 2, hi[0], step)
+    gz = np.arange(lo[1] + step / 2, hi[1], step)
+    c = np.array(np.meshgrid(gy, gz, indexing="xy")).reshape(2, -1).T
+    pts_c = shapely.points(c)
+    inside = shapely.contains(shape, pts_c)
+    c = c[inside]
+    d = shapely.distance(shape.boundary, pts_c[inside])
+    x = np.asarray(points, dtype=float)
+    dist = np.linalg.norm(x[:, None, :] - c[None, :, :], axis=2)  # (n, nc)
+    covered = dist <= d[None, :] + 0.5 * step
+    best = np.where(covered, d[None, :], 0.0).max(axis=1)
+    nearest = d[np.argmin(dist - d[None, :], axis=1)]
+    return 2.0 * np.where(best > 0, best, nearest)
+
+
+def _reentrant(outer: np.ndarray, holes: Sequence[np.ndarray]) -> np.ndarray:
+    """Vertices of interior angle > 182° (outer CCW, holes CW): re-entrant corners."""
+    pts = []
+    for ring in [outer, *holes]:
+        prev = ring - np.roll(ring, 1, axis=0)
+        nxt = np.roll(ring, -1, axis=0) - ring
+        cross = prev[:, 0] * nxt[:, 1] - prev[:, 1] * nxt[:, 0]
+        turn = np.arctan2(cross, np.sum(prev * nxt, axis=1))
+        pts.append(ring[turn < -math.radians(2.0)])  # a right (clockwise) turn
+    return np.vstack(pts) if pts else np.empty((0, 2))
+
+
+def _rectilinear(outer: np.ndarray, holes: Sequence[np.ndarray]) -> bool:
+    """True if every edge of the section is parallel to the y or the z axis."""
+    tol = 1e-9 * float(np.ptp(outer, axis=0).max())
+    for ring in [outer, *holes]:
+        d = np.abs(np.roll(ring, -1, axis=0) - ring)
+        if np.any((d[:, 0] > tol) & (d[:, 1] > tol)):
+            return False
+    return True
+
+
+def _graded_points(a: float, b: float, h: float, grade_a: bool, grade_b: bool,
+                   ratio: float, h_min: float) -> np.ndarray:
+    """Element boundaries on [a, b]: size ≤ h, shrinking geometrically (factor ``ratio``
+    per element) down to about ``h_min`` toward a graded end."""
+    sizes: list[float] = []
+    g = h_min
+    while g < h * ratio:
+        sizes.append(g)
+        g /= ratio
+    left = np.array(sizes if grade_a else [])
+    right = np.array(sizes[::-1] if grade_b else [])
+    budget = (b - a) - left.sum() - right.sum()
+    if budget < 0.5 * h:  # too short for the grading: uniform
+        left, right, budget = np.empty(0), np.empty(0), b - a
+    n = max(1, math.ceil(budget / h - 1e-9))
+    steps = np.concatenate([left, np.full(n, budget / n), right])
+    pts = a + np.concatenate([[0.0], np.cumsum(steps)])
+    pts[-1] = b
+    return pts
+
+
+def _lagrange_grid(ys: np.ndarray, zs: np.ndarray, inside: np.ndarray, q: int):
+    """Q_q cells (GLL nodes) on a tensor grid of element boundaries ys x zs, cells where
+    ``inside[j, i]``; shared nodes merged. Returns (points, cells)."""
+    x = 0.5 * (gll_points(q) + 1.0)
+    fy = np.concatenate([(ys[:-1, None] + x[None, :-1] * np.diff(ys)[:, None]).ravel(), ys[-1:]])
+    fz = np.concatenate([(zs[:-1, None] + x[None, :-1] * np.diff(zs)[:, None]).ravel(), zs[-1:]])
+    ny, nz = len(ys) - 1, len(zs) - 1
+    nrow = len(fy)
+    ci, cj = np.meshgrid(np.arange(ny), np.arange(nz), indexing="xy")
+    keep = inside.ravel()
+    base = (q * cj * nrow + q * ci).ravel()[keep]
+    local = np.array([j * nrow + i for j in range(q + 1) for i in range(q + 1)])
+    cells = base[:, None] + local[None, :]
+    used, inv = np.unique(cells, return_inverse=True)
+    yy, zz = np.meshgrid(fy, fz, indexing="xy")
+    pts = np.column_stack([yy.ravel(), zz.ravel()])[used]
+    return pts, inv.reshape(cells.shape).astype(np.int64)
+
+
+def graded_section_mesh(
+    outer: object,
+    holes: Sequence[object] = (),
+    n_thick: int = 2,
+    order: int = 2,
+    corner_ratio: float = 0.35,
+    corner_layers: int = 3,
+    max_aspect: float = 3.0,
+    cell: str = "auto",
+) -> tuple[np.ndarray, np.ndarray]:
+    """Section mesh sized by the local wall thickness and graded at re-entrant corners.
+
+    * Element size h(x) = t(x) / ``n_thick``, t the local wall thickness
+      (:func:`local_thickness`): every flange and web gets ``n_thick`` elements across,
+      however thin it is relative to the whole section.
+    * At a re-entrant corner the size shrinks geometrically, by ``corner_ratio`` per
+      element, over ``corner_layers`` elements (smallest ≈ h · ratio^layers): the
+      displacement there behaves like r^λ, λ < 1 (0.54 for the in-plane stress
+      singularity of a 270° corner), which uniform refinement resolves slowly.
+    * Rectilinear sections (every edge parallel to an axis: rectangles, L, T, steps)
+      get a tensor grid of Q_``order`` quadrilaterals (``quad9``, ``quad16``,
+      ``quad25``): each interval between two vertex coordinates is divided to the
+      smallest size its cells need, at most ``max_aspect`` times the local wall
+      size in the long direction. Other sections get P2 triangles (``tri6``) with
+      the same size field (``order`` must then be 2).
+
+    Parameters
+    ----------
+    outer, holes
+        Section boundary [m].
+    n_thick : int
+        Elements across the local wall thickness.
+    order : int
+        Section cell order q (2, 3 or 4; triangles: 2).
+    corner_ratio, corner_layers
+        Geometric grading toward re-entrant corners (``corner_layers = 0``: none).
+    max_aspect : float
+        Largest element aspect ratio along a wall (tensor grids).
+    cell : {"auto", "quad", "tri"}
+        ``"tri"`` forces triangles; ``"quad"`` requires a rectilinear section.
+
+    Returns
+    -------
+    points : ndarray (m, 2)
+    cells : ndarray (c, 6 | (q+1)²)
+    """
+    out, hs = check_section(outer, holes)
+    if not (isinstance(n_thick, (int, np.integer)) and n_thick >= 1):
+        raise RingsuiteError(f"n_thick must be a positive integer, got {n_thick!r}")
+    if order not in (2, 3, 4):
+        raise RingsuiteError(f"section order must be 2, 3 or 4, got {order!r}")
+    if not 0 < corner_ratio < 1:
+        raise RingsuiteError(f"corner_ratio must lie in (0, 1), got {corner_ratio!r}")
+    rect = _rectilinear(out, hs)
+    if cell == "quad" and not rect:
+        raise RingsuiteError("a quadrilateral section grid needs a rectilinear section")
+    corners = _reentrant(out, hs) if corner_layers > 0 else np.empty((0, 2))
+    if rect and cell != "tri":
+        return _tensor_section(out, hs, n_thick, order, corners, corner_ratio, corner_layers,
+                               max_aspect)
+    if order != 2:
+        raise RingsuiteError("triangulated sections are P2 (order 2) only")
+    return _triangle_section(out, hs, n_thick, corners, corner_ratio, corner_layers)
+
+
+def _tensor_section(out, hs, n_thick, order, corners, ratio, layers, max_aspect):
+    import shapely
+
+    shape = Section(out, tuple(hs)).to_shapely()
+    tol = 1e-9 * float(np.ptp(out, axis=0).max())
+    allp = np.vstack([out, *hs])
+    ys = np.unique(np.round(allp[:, 0] / tol)) * tol
+    zs = np.unique(np.round(allp[:, 1] / tol)) * tol
+    cy, cz = 0.5 * (ys[1:] + ys[:-1]), 0.5 * (zs[1:] + zs[:-1])
+    cc = np.array(np.meshgrid(cy, cz, indexing="xy"))  # (2, nz, ny)
+    inside = shapely.contains_xy(shape, cc[0], cc[1])
+    # runs of material through each coarse cell, in y (rows) and z (columns)
+    ny, nz = len(cy), len(cz)
+    dy, dz = np.diff(ys), np.diff(zs)
+    run_y = np.zeros((nz, ny))
+    run_z = np.zeros((nz, ny))
+    for j in range(nz):
+        run_y[j] = _runs(inside[j], dy)
+    for i in range(ny):
+        run_z[:, i] = _runs(inside[:, i], dz)
+    wall = np.minimum(run_y, run_z)
+    big = np.inf
+    hy = np.where(inside, np.minimum(run_y, max_aspect * wall) / n_thick, big).min(axis=0)
+    hz = np.where(inside, np.minimum(run_z, max_aspect * wall) / n_thick, big).min(axis=1)
+    # grading: an interval with a re-entrant corner coordinate at its end is graded there
+    hmin_y = np.where(inside, wall / n_thick, big).min(axis=0)
+    hmin_z = np.where(inside, wall / n_thick, big).min(axis=1)
+    cy_set = corners[:, 0] if len(corners) else np.empty(0)
+    cz_set = corners[:, 1] if len(corners) else np.empty(0)
+
+    def near(v, s):
+        return bool(len(s)) and bool(np.any(np.abs(s - v) <= tol))
+
+    def axis_points(edges, h, hmin, cset):
+        parts = [edges[:1]]
+        for k in range(len(edges) - 1):
+            a, b = edges[k], edges[k + 1]
+            g = min(h[k], hmin[k])
+            pts = _graded_points(a, b, h[k], near(a, cset) and layers > 0,
+                                 near(b, cset) and layers > 0, ratio, g * ratio**layers)
+            parts.append(pts[1:])
+        return np.concatenate(parts)
+
+    fy = axis_points(ys, hy, hmin_y, cy_set)
+    fz = axis_points(zs, hz, hmin_z, cz_set)
+    ccy, ccz = 0.5 * (fy[1:] + fy[:-1]), 0.5 * (fz[1:] + fz[:-1])
+    fine_cc = np.array(np.meshgrid(ccy, ccz, indexing="xy"))
+    fine_inside = shapely.contains_xy(shape, fine_cc[0], fine_cc[1])
+    return _lagrange_grid(fy, fz, fine_inside, order)
+
+
+def _runs(mask: np.ndarray, widths: np.ndarray) -> np.ndarray:
+    """Length of the contiguous True run each True entry belongs to (0 elsewhere)."""
+    out = np.zeros(len(mask))
+    k = 0
+    while k < len(mask):
+        if not mask[k]:
+            k += 1
+            continue
+        e = k
+        while e < len(mask) and mask[e]:
+            e += 1
+        out[k:e] = widths[k:e].sum()
+        k = e
+    return out
+
+
+def _triangle_section(out, hs, n_thick, corners, ratio, layers):
+    import triangle as tr
+
+    from ringsuite.section.mesh import _area_switch, _ccw, _pslg
+
+    sec = Section(out, tuple(hs))
+    scale = math.sqrt(abs(sec.to_shapely().area))
+    eq = math.sqrt(3.0) / 4.0
+    t_min = float(local_thickness(out, hs, out).min())
+    h_start = max(t_min, float(np.ptp(out, axis=0).min())) / n_thick
+    mesh = tr.triangulate(_pslg(sec, scale), f"pq30{_area_switch(eq * (h_start / scale) ** 2)}")
+
+    def target(cen: np.ndarray) -> np.ndarray:
+        h = local_thickness(out, hs, cen) / n_thick
+        if len(corners) and layers > 0:
+            r = np.linalg.norm(cen[:, None, :] - corners[None, :, :], axis=2).min(axis=1)
+            # geometric grading: size ratio^k at k elements from the corner, i.e. the
+            # size is proportional to the distance within the graded zone
+            h_c = np.maximum(r * (1 - ratio) / ratio, h * ratio**layers)
+            h = np.minimum(h, h_c)
+        return h
+
+    for _ in range(40):
+        v, t = mesh["vertices"], mesh["triangles"]
+        p = v[t] * scale
+        cen = p.mean(axis=1)
+        goal = eq * target(cen) ** 2
+        d1, d2 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
+        area = 0.5 * np.abs(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0])
+        if np.all(area <= 1.05 * goal):
+            break
+        limit = np.where(area > goal, goal / scale**2, -1.0)
+        mesh = tr.triangulate({"vertices": v, "triangles": t, "segments": mesh["segments"],
+                               "triangle_max_area": limit}, "rpq30a")
+    p1, t1 = _ccw(mesh["vertices"] * scale, mesh["triangles"])
+    return quadratic_mesh(p1, t1)
+
+
+def graded_arc_edges(
+    arc_angle: float, radius: float, n_arc: int, clamp_size: float | None = None,
+    growth: float = 2.0,
+) -> np.ndarray:
+    """Arc element boundaries [rad]: uniform, or refined toward the clamp at θ = 0.
+
+    With ``clamp_size`` the first element is ``clamp_size`` long (arc length at the
+    centroid radius [m]) and each next one ``growth`` times longer until the uniform
+    length of ``n_arc`` elements over the whole arc is reached; the rest of the arc is
+    divided uniformly at that length. The clamp's end effects (warping restraint,
+    section distortion) decay over a length of the order of the section depth, which
+    uniform arc elements many depths long cannot follow.
+
+    Returns
+    -------
+    ndarray (n + 1,)
+        From 0 to ``arc_angle``.
+    """
+    length = radius * arc_angle
+    h = length / n_arc
+    if clamp_size is None or clamp_size >= h:
+        return np.arange(n_arc + 1) * arc_angle / n_arc
+    sizes = []
+    g = clamp_size
+    while g < h:
+        sizes.append(g)
+        g *= growth
+    graded = np.cumsum(sizes)
+    rest = length - graded[-1]
+    n_rest = max(1, math.ceil(rest / h - 1e-9))
+    s = np.concatenate([[0.0], graded, graded[-1] + np.arange(1, n_rest + 1) * rest / n_rest])
+    return s / radius
+
+
 # --------------------------------------------------------------------------- the sweep
 
 
@@ -333,8 +667,12 @@ def sweep_mesh(
     max_area: float | None = None,
     size: float | None = None,
     cell: str = "auto",
+    *,
+    arc_order: int = 2,
+    arc_edges: np.ndarray | None = None,
+    section_mesh: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> SolidMesh:
-    """Sweep a quadratic section mesh around the ring axis.
+    """Sweep a section mesh around the ring axis.
 
     Parameters
     ----------
@@ -348,14 +686,23 @@ def sweep_mesh(
     gap : float
         Gap arc length g at R [m]; 0 gives a closed, periodic ring.
     n_arc : int, optional
-        Quadratic elements along the arc (default: arc element length
-        ``ARC_ASPECT * size``, at least 8).
+        Elements along the arc (default: arc element length
+        ``ARC_ASPECT * size``, at least 8; ignored with ``arc_edges``).
     max_area : float, optional
         Maximum section triangle area [m²] (triangle path).
     size : float, optional
         In-section element size [m]; default half the section's thinnest extent.
     cell : {"auto", "tri", "quad"}
         Section cell family, see :func:`mesh_section`.
+    arc_order : int, keyword-only
+        Order p of the Lagrange line along the arc (p + 1 node layers per element at
+        the GLL points; default 2, quadratic).
+    arc_edges : array (n + 1,), keyword-only, optional
+        Angles of the arc element boundaries [rad], increasing from 0 to Θ (see
+        :func:`graded_arc_edges`); default uniform.
+    section_mesh : (points (m, 2), cells (c, 6 | 9 | 16 | 25)), keyword-only, optional
+        A ready section mesh [m] in the frame of ``outer`` (e.g. :func:`graded_section_mesh`);
+        replaces ``size``, ``max_area`` and ``cell``.
 
     Returns
     -------
@@ -363,9 +710,15 @@ def sweep_mesh(
     """
     theta_max = check_ring(radius, gap)
     out, hs = check_section(outer, holes)
-    if size is None and max_area is None:
-        size = float(np.ptp(out, axis=0).min()) / MESH_PRESETS["medium"][0]
-    pts, cells = mesh_section(out, hs, size=size, max_area=max_area, cell=cell)
+    if section_mesh is not None:
+        pts, cells = (np.asarray(section_mesh[0], float), np.asarray(section_mesh[1], np.int64))
+        section_cell_name(cells.shape[1])  # validates the cell kind
+        if size is None and max_area is None:
+            size = float(np.ptp(pts[cells[:, :3]], axis=1).max())
+    else:
+        if size is None and max_area is None:
+            size = float(np.ptp(out, axis=0).min()) / MESH_PRESETS["medium"][0]
+        pts, cells = mesh_section(out, hs, size=size, max_area=max_area, cell=cell)
     _, cen = _section_area_centroid(pts, cells)
     loc = pts - cen
     r_in = radius + float(loc[:, 0].min())
@@ -374,18 +727,35 @@ def sweep_mesh(
             f"ring radius {radius!r} m is smaller than the section's inner extent: the ring "
             "would cross its axis"
         )
-    arc_len = radius * theta_max
-    if n_arc is None:
-        h = size if size is not None else math.sqrt(max_area)
-        n_arc = max(8, math.ceil(arc_len / (ARC_ASPECT * h)))
-    if not (isinstance(n_arc, (int, np.integer)) and n_arc >= 1):
-        raise RingsuiteError(f"n_arc must be a positive integer, got {n_arc!r}")
-    n_arc = int(n_arc)
+    if not (isinstance(arc_order, (int, np.integer)) and 1 <= arc_order <= 16):
+        raise RingsuiteError(f"arc_order must be an integer in [1, 16], got {arc_order!r}")
+    p = int(arc_order)
     closed = gap == 0.0
-    if closed and n_arc < 3:
-        raise RingsuiteError("a closed ring needs at least 3 elements along the arc")
-    n_st = 2 * n_arc + (0 if closed else 1)
-    theta = np.arange(n_st) * theta_max / (2 * n_arc)
+    arc_len = radius * theta_max
+    if arc_edges is not None:
+        edges = np.asarray(arc_edges, dtype=float)
+        if (edges.ndim != 1 or len(edges) < 2 or np.any(np.diff(edges) <= 0)
+                or not np.isclose(edges[0], 0.0) or not np.isclose(edges[-1], theta_max)):
+            raise RingsuiteError("arc_edges must increase from 0 to the arc angle Θ")
+        edges = edges.copy()
+        edges[0], edges[-1] = 0.0, theta_max
+        n_arc = len(edges) - 1
+    else:
+        if n_arc is None:
+            h = size if size is not None else math.sqrt(max_area)
+            n_arc = max(8, math.ceil(arc_len / (ARC_ASPECT * h)))
+        if not (isinstance(n_arc, (int, np.integer)) and n_arc >= 1):
+            raise RingsuiteError(f"n_arc must be a positive integer, got {n_arc!r}")
+        edges = None
+    n_arc = int(n_arc)
+    if closed and n_arc * p < 6:
+        raise RingsuiteError("a closed ring needs at least 3 quadratic elements along the arc")
+    e = edges if edges is not None else np.arange(n_arc + 1) * theta_max / n_arc
+    zeta = 0.5 * (gll_points(p) + 1.0)  # (p + 1,) in [0, 1]
+    layer_theta = e[:-1, None] + zeta[None, :] * np.diff(e)[:, None]  # (n_arc, p + 1)
+    theta = np.concatenate([layer_theta[:, :-1].ravel(), [theta_max]])
+    n_st = p * n_arc + (0 if closed else 1)
+    theta = theta[:n_st]
     m = len(loc)
     r = radius + loc[:, 0]
     nodes = np.empty((n_st, m, 3))
@@ -393,9 +763,9 @@ def sweep_mesh(
     nodes[:, :, 1] = np.sin(theta)[:, None] * r[None, :]
     nodes[:, :, 2] = loc[None, :, 1]
     station = np.repeat(np.arange(n_st), m)
-    layers = (2 * np.arange(n_arc)[:, None] + np.arange(3)[None, :]) % n_st  # (n_arc, 3)
-    conn = layers[:, None, :, None] * m + cells[None, :, None, :]  # (n_arc, nc, 3, nsec)
-    elements = conn.reshape(n_arc * len(cells), 3 * cells.shape[1])
+    layers = (p * np.arange(n_arc)[:, None] + np.arange(p + 1)[None, :]) % n_st
+    conn = layers[:, None, :, None] * m + cells[None, :, None, :]  # (n_arc, nc, p+1, nsec)
+    elements = conn.reshape(n_arc * len(cells), (p + 1) * cells.shape[1])
     if closed:
         faces = (np.empty(0, np.int64), np.empty(0, np.int64))
     else:
@@ -403,7 +773,7 @@ def sweep_mesh(
     return SolidMesh(
         nodes=nodes.reshape(-1, 3),
         elements=elements.astype(np.int64),
-        element_type="wedge18" if cells.shape[1] == 6 else "hex27",
+        element_type=element_name(section_cell_name(cells.shape[1]), p),
         arc=radius * theta[station],
         theta=theta,
         station=station,
@@ -414,4 +784,6 @@ def sweep_mesh(
         gap=float(gap),
         arc_angle=theta_max,
         n_arc=n_arc,
+        arc_order=p,
+        arc_edges=edges,
     )

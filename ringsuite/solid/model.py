@@ -28,7 +28,7 @@ import scipy.sparse as sp
 
 from ringsuite.errors import RingsuiteError
 from ringsuite.materials import Material
-from ringsuite.solid.elements import solid_element
+from ringsuite.solid.elements import swept_element
 from ringsuite.solid.mesh import SolidMesh
 
 #: Upper bound of element-matrix entries formed at once (memory control).
@@ -49,7 +49,7 @@ def element_geometry(mesh: SolidMesh, elements: np.ndarray):
     RingsuiteError
         If an element is inverted or degenerate (det J ≤ 0).
     """
-    ref = solid_element(mesh.element_type)
+    ref = swept_element(mesh.section_cell_type, mesh.arc_order)
     X = mesh.nodes[elements]  # (ne, nen, 3)
     J = np.einsum("eai,qad->eqid", X, ref.dN, optimize=True)
     # (y, z, θ) -> (r, Z, θ) is a left-handed map (e_r x e_Z = -e_θ): det J < 0 throughout.
@@ -70,20 +70,65 @@ def _block_pattern(elements: np.ndarray, n_nodes: int):
     return key // n_nodes, key % n_nodes, inv.reshape(ne, nen * nen)
 
 
+def _element_matrices(mesh: SolidMesh, elements: np.ndarray, lam: float, mu: float, rho: float):
+    """Stiffness (e, a, b, i, j) in global components and scalar mass (e, a, b) of elements."""
+    ne, nen = elements.shape
+    ke_all = np.empty((ne, nen, nen, 3, 3))
+    me_all = np.empty((ne, nen, nen))
+    chunk = max(1, _CHUNK_ENTRIES // (9 * nen * nen))
+    for start in range(0, ne, chunk):
+        el = elements[start : start + chunk]
+        grad, wdet, ref = element_geometry(mesh, el)
+        nc, nq = wdet.shape
+        g = grad.reshape(nc, nq, 3 * nen)  # column a*3 + i
+        gram = np.matmul((g * wdet[:, :, None]).transpose(0, 2, 1), g)  # ∫ g_ai g_bj
+        gram = gram.reshape(nc, nen, 3, nen, 3).transpose(0, 1, 3, 2, 4)  # (e, a, b, i, j)
+        lap = np.trace(gram, axis1=3, axis2=4)
+        ke = np.multiply(gram, lam)
+        ke += mu * gram.swapaxes(3, 4)
+        for i in range(3):
+            ke[..., i, i] += mu * lap
+        ke_all[start : start + nc] = ke
+        me_all[start : start + nc] = rho * np.einsum("eq,qa,qb->eab", wdet, ref.N, ref.N,
+                                                     optimize=True)
+    return ke_all, me_all
+
+
+def _rotations(theta: np.ndarray) -> np.ndarray:
+    """R(θ) (n, 3, 3) taking (radial, tangential, axial) components to global (X, Y, Z)."""
+    c, s = np.cos(theta), np.sin(theta)
+    r = np.zeros((len(theta), 3, 3))
+    r[:, 0, 0], r[:, 0, 1], r[:, 1, 0], r[:, 1, 1], r[:, 2, 2] = c, -s, s, c, 1.0
+    return r
+
+
+def _arc_groups(mesh: SolidMesh) -> np.ndarray:
+    """Group id of each arc element: arc elements of equal angular length share one."""
+    d = np.diff(mesh.element_edges())
+    key = np.round(d / d.max() * 1e9).astype(np.int64)
+    _, first, group = np.unique(key, return_index=True, return_inverse=True)
+    return first[group.ravel()]  # the representative arc element of each arc element
+
+
 def assemble(
     mesh: SolidMesh, material: Material | None = None
 ) -> tuple[sp.csr_matrix, sp.csr_matrix]:
     """Assemble the global stiffness K [N/m] and consistent mass M [kg].
 
-    Element matrices are formed for all elements at once (in chunks that
-    bound memory) and summed into 3x3 node blocks with ``np.bincount``
-    over a block pattern computed once; the result is built as a block
-    (BSR) matrix and converted to CSR.
+    The ring is invariant under rotation about its axis, so an element's matrices in
+    the cylindrical (radial, tangential, axial) components of its nodes depend only on
+    its section cell and its arc length, not on where it sits on the ring. They are
+    formed once per section cell and distinct arc-element length (one arc element of
+    the uniform part, one per graded element at a clamp), summed into 3x3 node blocks
+    with ``np.bincount`` over a block pattern computed once, and each block is turned
+    to global components, K_ab = R(θ_a) K^cyl_ab R(θ_b)ᵀ. The scalar mass is
+    rotation-free. :func:`assemble_elementwise` forms every element directly (the
+    reference the tests compare with).
 
     Parameters
     ----------
     mesh : SolidMesh
-        Swept quadratic mesh (:func:`ringsuite.solid.mesh.sweep_mesh`).
+        Swept mesh (:func:`ringsuite.solid.mesh.sweep_mesh`).
     material : Material, optional
         Isotropic material (E, ν, ρ used); default the paper's Table 3.
 
@@ -97,6 +142,58 @@ def assemble(
     lam, mu = lame(material)
     nn = mesh.n_nodes
     ne, nen = mesh.elements.shape
+    nc = len(mesh.section_cells)
+    rep_arc = _arc_groups(mesh)  # (n_arc,)
+    reps = np.unique(rep_arc)
+    rep_el = (reps[:, None] * nc + np.arange(nc)[None, :]).ravel()
+    ke, me = _element_matrices(mesh, mesh.elements[rep_el], lam, mu, material.rho)
+    rot = _rotations(mesh.theta[mesh.station[mesh.elements[rep_el]]].ravel()).reshape(
+        len(rep_el), nen, 3, 3)
+    ke = rot.transpose(0, 1, 3, 2)[:, :, None] @ ke @ rot[:, None]  # cylindrical components
+    # element e = (arc element j, cell c) takes the matrices of (rep_arc[j], c)
+    slot = np.full(mesh.n_arc, -1)
+    slot[reps] = np.arange(len(reps))
+    src = (slot[rep_arc][:, None] * nc + np.arange(nc)[None, :]).ravel()  # (ne,)
+    brow, bcol, block_of = _block_pattern(mesh.elements, nn)
+    nb = len(brow)
+    ke9 = np.ascontiguousarray(ke.reshape(len(rep_el), nen * nen, 9).transpose(0, 2, 1))
+    me = me.reshape(len(rep_el), nen * nen)
+    kb = np.zeros((9, nb))
+    mb = np.zeros(nb)
+    chunk = max(1, _CHUNK_ENTRIES // (nen * nen))
+    for start in range(0, ne, chunk):
+        sl = slice(start, min(ne, start + chunk))
+        ids = block_of[sl].ravel()
+        for c in range(9):
+            kb[c] += np.bincount(ids, weights=ke9[src[sl], c].ravel(), minlength=nb)
+        mb += np.bincount(ids, weights=me[src[sl]].ravel(), minlength=nb)
+    kb = kb.T
+    r_node = _rotations(mesh.theta[mesh.station])
+    blocks = r_node[brow] @ kb.reshape(nb, 3, 3) @ r_node[bcol].transpose(0, 2, 1)
+    return _to_csr(blocks, mb, brow, bcol, nn)
+
+
+def _to_csr(blocks, mb, brow, bcol, nn):
+    # blocks sorted by (row, col): BSR arrays directly
+    indptr = np.searchsorted(brow, np.arange(nn + 1))
+    K = sp.bsr_matrix((blocks, bcol, indptr), shape=(3 * nn, 3 * nn))
+    ms_node = sp.csr_matrix((mb, bcol, indptr), shape=(nn, nn))
+    M = sp.kron(ms_node, sp.identity(3, format="csr"), format="csr")
+    return K.tocsr(), M
+
+
+def assemble_elementwise(
+    mesh: SolidMesh, material: Material | None = None
+) -> tuple[sp.csr_matrix, sp.csr_matrix]:
+    """K and M with every element's matrices formed directly in global components.
+
+    Same result as :func:`assemble` (which forms one element per section cell and arc
+    length and rotates), at n_arc times the cost; kept as its reference.
+    """
+    material = material or Material()
+    lam, mu = lame(material)
+    nn = mesh.n_nodes
+    ne, nen = mesh.elements.shape
     brow, bcol, block_of = _block_pattern(mesh.elements, nn)
     nb = len(brow)
     kb = np.zeros(9 * nb)
@@ -104,24 +201,9 @@ def assemble(
     chunk = max(1, _CHUNK_ENTRIES // (9 * nen * nen))
     for start in range(0, ne, chunk):
         el = mesh.elements[start : start + chunk]
-        grad, wdet, ref = element_geometry(mesh, el)
-        nc, nq = wdet.shape
-        g = grad.reshape(nc, nq, 3 * nen)  # column a*3 + i
-        gram = np.matmul((g * wdet[:, :, None]).transpose(0, 2, 1), g)  # ∫ g_ai g_bj
-        gram = gram.reshape(nc, nen, 3, nen, 3).transpose(0, 1, 3, 2, 4)  # (e, a, b, i, j)
-        lap = np.trace(gram, axis1=3, axis2=4)
-        ke = np.multiply(gram, lam)
-        ke += mu * gram.swapaxes(3, 4)
-        for i in range(3):
-            ke[..., i, i] += mu * lap
-        ms = material.rho * np.einsum("eq,qa,qb->eab", wdet, ref.N, ref.N, optimize=True)
-        ids = block_of[start : start + nc].ravel()
+        ke, ms = _element_matrices(mesh, el, lam, mu, material.rho)
+        ids = block_of[start : start + len(el)].ravel()
         ids9 = (9 * ids[:, None] + np.arange(9)[None, :]).ravel()
         kb += np.bincount(ids9, weights=ke.ravel(), minlength=9 * nb)
         mb += np.bincount(ids, weights=ms.ravel(), minlength=nb)
-    # blocks sorted by (row, col): BSR arrays directly
-    indptr = np.searchsorted(brow, np.arange(nn + 1))
-    K = sp.bsr_matrix((kb.reshape(nb, 3, 3), bcol, indptr), shape=(3 * nn, 3 * nn))
-    ms_node = sp.csr_matrix((mb, bcol, indptr), shape=(nn, nn))
-    M = sp.kron(ms_node, sp.identity(3, format="csr"), format="csr")
-    return K.tocsr(), M
+    return _to_csr(kb.reshape(nb, 3, 3), mb, brow, bcol, nn)

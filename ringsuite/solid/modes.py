@@ -45,7 +45,7 @@ from ringsuite.errors import RingsuiteError
 from ringsuite.materials import Material
 from ringsuite.modal.eigen import mac  # noqa: F401  (re-exported: pairs solid and beam modes)
 from ringsuite.section.shape import Section
-from ringsuite.solid.elements import section_cell
+from ringsuite.solid.elements import gll_points, lagrange_line, section_cell
 from ringsuite.solid.mesh import (
     MESH_PRESETS,
     SolidMesh,
@@ -156,12 +156,19 @@ def count_rigid(freqs: np.ndarray, max_rigid: int = 6) -> int:
 
 
 def _station_weights(mesh: SolidMesh) -> np.ndarray:
-    """Simpson weights along the arc (quadratic elements) for the station samples [m]."""
-    h = mesh.radius * mesh.arc_angle / mesh.n_arc
-    n_st = len(mesh.theta)
-    wts = np.zeros(n_st)
-    idx = (2 * np.arange(mesh.n_arc)[:, None] + np.arange(3)[None, :]) % n_st
-    np.add.at(wts, idx.ravel(), np.tile(np.array([1.0, 4.0, 1.0]) * h / 6.0, mesh.n_arc))
+    """Quadrature weights along the arc for the station samples [m].
+
+    The stations of an arc element of order p sit at the GLL points, so the weights are
+    the GLL weights scaled to each element's length (Simpson's 1/6, 4/6, 1/6 for p = 2).
+    """
+    p = mesh.arc_order
+    x = gll_points(p)
+    g, gw = np.polynomial.legendre.leggauss(p + 1)
+    basis, _ = lagrange_line(g, x)
+    ref = gw @ basis  # ∫ l_k over [-1, 1]
+    lengths = mesh.radius * np.diff(mesh.element_edges())
+    wts = np.zeros(len(mesh.theta))
+    np.add.at(wts, mesh.element_layers().ravel(), (0.5 * lengths[:, None] * ref[None, :]).ravel())
     return wts
 
 

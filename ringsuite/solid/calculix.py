@@ -1,0 +1,271 @@
+"""CalculiX export of the swept ring: an input deck of quadratic serendipity solids and a runner.
+
+:func:`write_ccx_deck` writes the ring of a :class:`~ringsuite.solid.mesh.SolidMesh` with
+quadratic arc elements (``arc_order = 2``) as a CalculiX (``ccx``) input deck:
+
+* ``hex27`` (Q2 section cell x 3-node line) becomes the 20-node serendipity brick
+  ``C3D20R`` (reduced 2x2x2 integration, the default) or ``C3D20`` (3x3x3), on the
+  same corner and mid-edge nodes: the section cell's centre node, the face centres of
+  the mid layer and the body centre are dropped;
+* ``wedge18`` (P2 triangle x 3-node line) becomes the 15-node wedge ``C3D15``;
+* the material is the same isotropic E, ν and density;
+* clamped-free fixes the three displacements of every node of the face θ = 0 (and,
+  with ``clamp_arc``, of every node with arc coordinate s ≤ clamp_arc), as
+  :func:`ringsuite.solid.modes.solid_modes` does;
+* one ``*FREQUENCY`` step asks for the elastic modes plus the six rigid-body modes
+  free-free (CalculiX's Lanczos solve of a free structure returns them first).
+
+Node and element numbers start at 1. Lengths are written in metres, E in Pa,
+density in kg/m³ (a consistent SI set), so the frequencies come out in Hz.
+
+:func:`run_ccx` runs ``ccx`` on a deck in a scratch directory with one thread and
+returns the frequencies of its ``.dat`` file with the wall time and peak memory of
+the process.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ringsuite.errors import RingsuiteError
+from ringsuite.materials import Material
+from ringsuite.solid.mesh import SolidMesh
+
+#: Section-cell node positions (local section node numbers) of the serendipity solids:
+#: (corners, mid-edges) in CalculiX/Abaqus order (edge i joins corner i and i + 1).
+_QUAD9_CORNERS = np.array([0, 2, 8, 6])
+_QUAD9_MIDS = np.array([1, 5, 7, 3])
+_TRI6_CORNERS = np.array([0, 1, 2])
+_TRI6_MIDS = np.array([3, 4, 5])
+
+
+def ccx_connectivity(mesh: SolidMesh) -> tuple[str, np.ndarray]:
+    """CalculiX element type and node lists (0-based) of the mesh's serendipity solids.
+
+    The (y, z, θ) map is left-handed, so the face of the higher arc layer is written
+    first ("bottom" face 1–4 of a brick, 1–3 of a wedge) to give positive volumes.
+
+    Returns
+    -------
+    kind : str
+        ``"C3D20"`` (bricks) or ``"C3D15"`` (wedges).
+    nodes : ndarray (n_elements, 20 | 15)
+        Node indices into ``mesh.nodes`` in CalculiX order.
+    """
+    if getattr(mesh, "arc_order", 2) != 2:
+        raise RingsuiteError("the CalculiX deck needs quadratic arc elements (arc_order = 2)")
+    nsec = mesh.section_cells.shape[1]
+    if nsec == 9:
+        corners, mids, kind = _QUAD9_CORNERS, _QUAD9_MIDS, "C3D20"
+    elif nsec == 6:
+        corners, mids, kind = _TRI6_CORNERS, _TRI6_MIDS, "C3D15"
+    else:
+        raise RingsuiteError(f"no CalculiX element for {nsec}-node section cells")
+    el = mesh.elements.reshape(len(mesh.elements), 3, nsec)
+    bottom, mid, top = el[:, 2], el[:, 1], el[:, 0]
+    conn = np.concatenate(
+        [bottom[:, corners], top[:, corners], bottom[:, mids], top[:, mids], mid[:, corners]],
+        axis=1,
+    )
+    return kind, conn
+
+
+def _lines(values: np.ndarray, per_line: int) -> list[str]:
+    """Comma-separated integer lines (CalculiX continues a data line after a trailing comma)."""
+    out = []
+    for row in values:
+        parts = [str(int(v)) for v in row]
+        chunks = [parts[i : i + per_line] for i in range(0, len(parts), per_line)]
+        out.append(",\n".join(", ".join(c) for c in chunks))
+    return out
+
+
+def write_ccx_deck(
+    path: str | Path,
+    mesh: SolidMesh,
+    material: Material | None = None,
+    bc: str = "free-free",
+    n_modes: int = 6,
+    clamp_arc: float | None = None,
+    reduced: bool = True,
+) -> Path:
+    """Write the ring as a CalculiX input deck with a ``*FREQUENCY`` step.
+
+    Parameters
+    ----------
+    path : path
+        Output ``.inp`` file.
+    mesh : SolidMesh
+        Swept mesh with quadratic arc elements (hex27 or wedge18).
+    material : Material, optional
+        E [Pa], ν, ρ [kg/m³]; default the paper's Table 3.
+    bc : {"free-free", "clamped-free"}
+        Clamped-free fixes the face θ = 0 (and the arc s ≤ ``clamp_arc`` [m]).
+    n_modes : int
+        Elastic modes wanted (six rigid-body modes are added free-free).
+    clamp_arc : float, optional
+        Clamped arc length from θ = 0 [m].
+    reduced : bool
+        Bricks as ``C3D20R`` (reduced integration, default) or ``C3D20``.
+
+    Returns
+    -------
+    Path
+    """
+    if bc not in ("free-free", "clamped-free"):
+        raise RingsuiteError(f"bc must be 'free-free' or 'clamped-free', got {bc!r}")
+    if bc == "clamped-free" and mesh.closed:
+        raise RingsuiteError("a closed ring (gap = 0) has no end face to clamp")
+    if clamp_arc is not None and bc != "clamped-free":
+        raise RingsuiteError("clamp_arc only applies to bc='clamped-free'")
+    material = material or Material()
+    kind, conn = ccx_connectivity(mesh)
+    used = np.unique(conn)
+    number = np.zeros(mesh.n_nodes, dtype=np.int64)
+    number[used] = np.arange(1, len(used) + 1)
+    if kind == "C3D20" and reduced:
+        kind = "C3D20R"
+    out = ["** ringsuite: swept ring, " + f"{len(conn)} {kind}, {len(used)} nodes, {bc}",
+           "*HEADING", f"ringsuite ring R = {mesh.radius:.9g} m, gap = {mesh.gap:.9g} m, {bc}",
+           "*NODE, NSET=NALL"]
+    xyz = mesh.nodes[used]
+    out += [f"{i}, {x:.15g}, {y:.15g}, {z:.15g}"
+            for i, (x, y, z) in zip(number[used], xyz, strict=True)]
+    out.append(f"*ELEMENT, TYPE={kind}, ELSET=EALL")
+    rows = np.column_stack([np.arange(1, len(conn) + 1), number[conn]])
+    out += _lines(rows, 16)
+    n_rigid = 6
+    if bc == "clamped-free":
+        fixed = np.zeros(mesh.n_nodes, dtype=bool)
+        fixed[mesh.end_faces[0]] = True
+        if clamp_arc is not None:
+            fixed |= mesh.arc <= clamp_arc * (1 + 1e-12) + 1e-15
+        ids = number[np.flatnonzero(fixed & (number > 0))]
+        out.append("*NSET, NSET=NCLAMP")
+        out += [", ".join(str(int(v)) for v in ids[i : i + 16]) + ","
+                for i in range(0, len(ids), 16)]
+        n_rigid = 0
+    out += [
+        "*MATERIAL, NAME=RING",
+        "*ELASTIC",
+        f"{material.E:.15g}, {material.nu:.15g}",
+        "*DENSITY",
+        f"{material.rho:.15g}",
+        "*SOLID SECTION, ELSET=EALL, MATERIAL=RING",
+        "*STEP",
+        "*FREQUENCY, SOLVER=SPOOLES",
+        f"{n_modes + n_rigid}",
+    ]
+    if bc == "clamped-free":
+        out += ["*BOUNDARY", "NCLAMP, 1, 3"]
+    out += ["*END STEP", ""]
+    path = Path(path)
+    path.write_text("\n".join(out))
+    return path
+
+
+_EIG_HEADER = re.compile(r"E I G E N V A L U E\s+O U T P U T")
+
+
+def read_ccx_frequencies(dat: str | Path) -> np.ndarray:
+    """Frequencies [Hz] (cycles/time) of the first eigenvalue table of a CalculiX ``.dat``."""
+    text = Path(dat).read_text()
+    m = _EIG_HEADER.search(text)
+    if m is None:
+        raise RingsuiteError(f"{dat}: no eigenvalue output")
+    freqs = []
+    for line in text[m.end():].splitlines():
+        parts = line.split()
+        # MODE NO, EIGENVALUE, OMEGA real, FREQUENCY real [cycles/time], OMEGA imaginary
+        if len(parts) == 5 and parts[0].isdigit():
+            freqs.append(float(parts[3]))
+        elif freqs:
+            break
+    return np.array(freqs)
+
+
+@dataclass(frozen=True)
+class CcxRun:
+    """One CalculiX run.
+
+    Attributes
+    ----------
+    frequencies_hz : ndarray
+        All frequencies of the ``*FREQUENCY`` step [Hz] (rigid-body modes included).
+    seconds : float
+        Wall time of the ``ccx`` process [s].
+    peak_rss_mb : float
+        Peak resident memory of the ``ccx`` process [MB] (``ru_maxrss`` of the child).
+    n_dof : int
+        3 x the number of nodes of the deck, less the clamped ones.
+    """
+
+    frequencies_hz: np.ndarray
+    seconds: float
+    peak_rss_mb: float
+    n_dof: int
+
+
+def ccx_executable() -> str | None:
+    """Path of the ``ccx`` program, or None."""
+    return shutil.which("ccx")
+
+
+def _deck_dof(deck: Path) -> int:
+    text = deck.read_text()
+    nodes = len(re.findall(r"^\d+, [-\d.eE+]+, ", text, flags=re.M))
+    clamp = text.split("*NSET, NSET=NCLAMP", 1)
+    fixed = 0
+    if len(clamp) == 2:
+        block = clamp[1].split("*", 1)[0]
+        fixed = len(re.findall(r"\d+", block))
+    return 3 * (nodes - fixed)
+
+
+def run_ccx(deck: str | Path, threads: int = 1, keep: str | Path | None = None) -> CcxRun:
+    """Run ``ccx`` on ``deck`` (a ``.inp`` file) and read its frequencies.
+
+    Parameters
+    ----------
+    deck : path
+        Input deck (see :func:`write_ccx_deck`).
+    threads : int
+        ``OMP_NUM_THREADS`` and ``CCX_NPROC_EQUATION_SOLVER`` of the run.
+    keep : path, optional
+        Directory to run in (kept); default a temporary directory, removed.
+
+    Returns
+    -------
+    CcxRun
+    """
+    exe = ccx_executable()
+    if exe is None:
+        raise RingsuiteError("ccx (CalculiX) is not installed")
+    deck = Path(deck)
+    env = dict(os.environ, OMP_NUM_THREADS=str(threads), CCX_NPROC_EQUATION_SOLVER=str(threads),
+               CCX_NPROC_STIFFNESS=str(threads))
+    with tempfile.TemporaryDirectory() as tmp:
+        work = Path(keep) if keep is not None else Path(tmp)
+        work.mkdir(parents=True, exist_ok=True)
+        shutil.copy(deck, work / "ring.inp")
+        t0 = time.perf_counter()
+        with open(work / "ccx.log", "w") as log:
+            proc = subprocess.Popen([exe, "ring"], cwd=work, env=env, stdout=log,
+                                    stderr=subprocess.STDOUT)
+            _, status, usage = os.wait4(proc.pid, 0)
+        seconds = time.perf_counter() - t0
+        proc.returncode = os.waitstatus_to_exitcode(status)
+        if proc.returncode != 0 or not (work / "ring.dat").exists():
+            tail = (work / "ccx.log").read_text()[-2000:]
+            raise RingsuiteError(f"ccx failed on {deck} (exit {proc.returncode}):\n{tail}")
+        freqs = read_ccx_frequencies(work / "ring.dat")
+    return CcxRun(freqs, seconds, usage.ru_maxrss / 1024.0, _deck_dof(deck))
