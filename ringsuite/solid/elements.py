@@ -4,8 +4,8 @@ Every solid element is the tensor product of a *section* cell in the (y, z)
 plane and a Lagrange line of order p (``p + 1`` nodes) along the arc:
 
 * ``tri6``   6-node P2 triangle (any triangulated section),
-* ``quad9``  9-node Q2 quadrilateral, ``quad16`` Q3, ``quad25`` Q4 (tensor
-  Lagrange cells on structured grids of rectilinear sections),
+* ``quad9``  9-node Q2 quadrilateral, ``quad16`` Q3, … ``quad81`` Q8 (tensor
+  Lagrange cells with GLL nodes, on structured grids of rectilinear sections),
 * the arc line has its nodes at the Gauss-Lobatto-Legendre points of [-1, 1]
   (for p = 2 the points -1, 0, 1).
 
@@ -134,8 +134,8 @@ def _quad_rule(q: int = 2) -> tuple[np.ndarray, np.ndarray]:
     return np.column_stack([x.ravel(), y.ravel()]), (wx * wy).ravel()
 
 
-#: Quadrilateral section cells by name: their order q.
-QUAD_ORDER = {"quad9": 2, "quad16": 3, "quad25": 4}
+#: Quadrilateral section cells by name: their order q (quad9 … quad81, q = 2 … 8).
+QUAD_ORDER = {f"quad{(q + 1) ** 2}": q for q in range(2, 9)}
 
 
 @dataclass(frozen=True)
@@ -168,7 +168,7 @@ class SectionCell:
 
 
 def section_cell(name: str) -> SectionCell:
-    """Return the ``"tri6"``, ``"quad9"``, ``"quad16"`` or ``"quad25"`` section cell."""
+    """Return the ``"tri6"`` or a ``"quad<(q+1)²>"`` (q = 2 … 8) section cell."""
     if name == "tri6":
         pts, w = _tri_rule()
         n, d = tri_p2(pts[:, 0], pts[:, 1])
@@ -182,8 +182,8 @@ def section_cell(name: str) -> SectionCell:
 
 
 def section_cell_name(n_nodes: int) -> str:
-    """Section cell of ``n_nodes`` nodes: 6 -> tri6, 9 -> quad9, 16 -> quad16, 25 -> quad25."""
-    names = {6: "tri6", 9: "quad9", 16: "quad16", 25: "quad25"}
+    """Section cell of ``n_nodes`` nodes: 6 -> tri6, (q + 1)² -> Q_q quad (quad9 … quad81)."""
+    names = {6: "tri6", **{(q + 1) ** 2: name for name, q in QUAD_ORDER.items()}}
     if n_nodes not in names:
         raise ValueError(f"no section cell with {n_nodes} nodes")
     return names[n_nodes]

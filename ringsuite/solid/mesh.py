@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -35,13 +35,93 @@ from ringsuite.section.mesh import quadratic_mesh, triangulate_section
 from ringsuite.section.shape import Section
 from ringsuite.solid.elements import element_name, gll_points, section_cell_name
 
-#: Mesh presets: (quadratic elements across the section's thinnest extent,
-#: quadratic elements along the arc).
-MESH_PRESETS: dict[str, tuple[int, int]] = {
-    "coarse": (1, 36),
-    "medium": (2, 64),
-    "fine": (2, 100),
+
+@dataclass(frozen=True)
+class MeshSpec:
+    """A swept-mesh recipe that scales with the section (no absolute lengths).
+
+    Attributes
+    ----------
+    level : int
+        Rung of the refinement ladder the spec sits on (:func:`mesh_level`; 0 for a
+        hand-made spec).
+    n_thick : int
+        Elements across the local wall thickness (:func:`local_thickness`) [-].
+    section_order : int
+        Order q of the Lagrange quadrilaterals of rectilinear sections [-]; other
+        sections use P2 triangles with ``tri_n_thick`` elements across a wall.
+    tri_n_thick : int
+        Elements across the local wall thickness of triangulated sections [-].
+    arc_order : int
+        Order p of the arc elements [-].
+    n_arc : int
+        Arc elements over the whole arc, before the clamp grading [-].
+    clamp_size : float or None
+        Clamped-free only: first arc element at the clamp, as a fraction of the
+        section depth (largest extent) [-]; the next ones grow by ``clamp_growth``
+        up to the uniform length (:func:`graded_arc_edges`). None: uniform arc.
+    clamp_growth : float
+        Growth factor of the graded arc elements [-].
+    corner_layers : int
+        Geometric layers toward each re-entrant corner [-] (0: no grading).
+    corner_ratio : float
+        Size ratio between successive layers toward a corner [-].
+    max_aspect : float
+        Largest cell aspect ratio along a wall of a tensor grid [-].
+    """
+
+    level: int = 0
+    n_thick: int = 1
+    section_order: int = 3
+    tri_n_thick: int = 2
+    arc_order: int = 4
+    n_arc: int = 8
+    clamp_size: float | None = 0.5
+    clamp_growth: float = 2.0
+    corner_layers: int = 2
+    corner_ratio: float = 0.2
+    max_aspect: float = 3.0
+
+    def refined(self) -> MeshSpec:
+        """The next rung: section order + 1 (triangles: one more across a wall), arc order + 1."""
+        return replace(self, level=self.level + 1 if self.level else 0,
+                       section_order=min(8, self.section_order + 1),
+                       tri_n_thick=self.tri_n_thick + 1, arc_order=min(10, self.arc_order + 1))
+
+    def coarsened(self) -> MeshSpec:
+        """The rung below (orders and triangle count at least 2, 2 and 1)."""
+        return replace(self, level=max(0, self.level - 1) if self.level else 0,
+                       section_order=max(2, self.section_order - 1),
+                       tri_n_thick=max(1, self.tri_n_thick - 1),
+                       arc_order=max(2, self.arc_order - 1))
+
+
+def mesh_level(level: int) -> MeshSpec:
+    """Rung ``level`` ≥ 1 of the p-refinement ladder of the presets.
+
+    A fixed geometric mesh (one element across each wall, two geometric layers of
+    ratio 0.2 at re-entrant corners, 8 arc elements plus the clamp grading) whose
+    orders rise with the level: section order q = level + 1, arc order p = level + 2
+    (both capped), triangulated sections level + 1 P2 elements across a wall. Nested
+    in the orders, so the frequencies fall monotonically with the level.
+    """
+    if not (isinstance(level, (int, np.integer)) and level >= 1):
+        raise RingsuiteError(f"mesh level must be a positive integer, got {level!r}")
+    return MeshSpec(level=int(level), section_order=min(8, level + 1),
+                    tri_n_thick=level + 1, arc_order=min(10, level + 2))
+
+
+#: Mesh presets: rungs of :func:`mesh_level` (docs/solid_fea.md has their measured errors).
+MESH_PRESETS: dict[str, MeshSpec] = {
+    "coarse": mesh_level(1),
+    "medium": mesh_level(2),
+    "fine": mesh_level(3),
+    "finer": mesh_level(4),
 }
+
+#: Elements across the thinnest extent when only a size rule is needed (the default
+#: ``size`` of :func:`sweep_mesh` / :func:`mesh_section` without one).
+DEFAULT_N_THICK = 2
 
 #: Boundary simplification tolerance of triangulated sections, as a fraction of the
 #: in-section element size: drawn arcs come as many short chords (paper_table3's
@@ -279,7 +359,7 @@ def mesh_section(
     out, hs = check_section(outer, holes)
     ext = np.ptp(out, axis=0)
     if size is None and max_area is None:
-        size = float(ext.min()) / MESH_PRESETS["medium"][0]
+        size = float(ext.min()) / DEFAULT_N_THICK
     if size is not None and not (math.isfinite(size) and size > 0):
         raise RingsuiteError(f"mesh size must be positive, got {size!r}")
     rect = _axis_rectangle(out, hs)
@@ -398,24 +478,31 @@ def _rectilinear(outer: np.ndarray, holes: Sequence[np.ndarray]) -> bool:
 
 
 def _graded_points(a: float, b: float, h: float, grade_a: bool, grade_b: bool,
-                   ratio: float, h_min: float) -> np.ndarray:
-    """Element boundaries on [a, b]: size ≤ h, shrinking geometrically (factor ``ratio``
-    per element) down to about ``h_min`` toward a graded end."""
-    sizes: list[float] = []
-    g = h_min
-    while g < h * ratio:
-        sizes.append(g)
-        g /= ratio
-    left = np.array(sizes if grade_a else [])
-    right = np.array(sizes[::-1] if grade_b else [])
-    budget = (b - a) - left.sum() - right.sum()
-    if budget < 0.5 * h:  # too short for the grading: uniform
-        left, right, budget = np.empty(0), np.empty(0), b - a
-    n = max(1, math.ceil(budget / h - 1e-9))
-    steps = np.concatenate([left, np.full(n, budget / n), right])
-    pts = a + np.concatenate([[0.0], np.cumsum(steps)])
-    pts[-1] = b
-    return pts
+                   ratio: float, layers: int, zone: float) -> np.ndarray:
+    """Element boundaries on [a, b] of size ≤ h, geometric toward a graded end.
+
+    A graded end gets a zone of length ℓ = min(``zone``, share of the interval) divided
+    at ℓ·ratio^k, k = 1 … layers, from the end (the classical geometric mesh of hp
+    refinement toward a singular point); the rest of the interval is uniform.
+    """
+    n_g = int(grade_a) + int(grade_b)
+    zone = min(zone, h, (b - a) / max(n_g, 1)) if n_g else 0.0
+    geo = zone * ratio ** np.arange(layers, 0, -1)  # ascending distances from the end
+    inner = []
+    lo, hi = a, b
+    if grade_a:
+        inner.append(a + geo)
+        lo = a + zone
+    if grade_b:
+        hi = b - zone
+    rest = hi - lo
+    n = max(1, math.ceil(rest / h - 1e-9)) if rest > 1e-12 * (b - a) else 0
+    middle = np.linspace(lo, hi, n + 1) if n else np.array([lo])
+    inner.append(middle)
+    if grade_b:
+        inner.append((b - geo)[::-1])
+    pts = np.concatenate([[a], *inner, [b]])
+    return np.unique(np.clip(pts, a, b))
 
 
 def _lagrange_grid(ys: np.ndarray, zs: np.ndarray, inside: np.ndarray, q: int):
@@ -486,8 +573,8 @@ def graded_section_mesh(
     out, hs = check_section(outer, holes)
     if not (isinstance(n_thick, (int, np.integer)) and n_thick >= 1):
         raise RingsuiteError(f"n_thick must be a positive integer, got {n_thick!r}")
-    if order not in (2, 3, 4):
-        raise RingsuiteError(f"section order must be 2, 3 or 4, got {order!r}")
+    if order not in range(2, 9):
+        raise RingsuiteError(f"section order must be an integer in [2, 8], got {order!r}")
     if not 0 < corner_ratio < 1:
         raise RingsuiteError(f"corner_ratio must lie in (0, 1), got {corner_ratio!r}")
     rect = _rectilinear(out, hs)
@@ -539,9 +626,8 @@ def _tensor_section(out, hs, n_thick, order, corners, ratio, layers, max_aspect)
         parts = [edges[:1]]
         for k in range(len(edges) - 1):
             a, b = edges[k], edges[k + 1]
-            g = min(h[k], hmin[k])
             pts = _graded_points(a, b, h[k], near(a, cset) and layers > 0,
-                                 near(b, cset) and layers > 0, ratio, g * ratio**layers)
+                                 near(b, cset) and layers > 0, ratio, layers, hmin[k])
             parts.append(pts[1:])
         return np.concatenate(parts)
 
@@ -717,7 +803,7 @@ def sweep_mesh(
             size = float(np.ptp(pts[cells[:, :3]], axis=1).max())
     else:
         if size is None and max_area is None:
-            size = float(np.ptp(out, axis=0).min()) / MESH_PRESETS["medium"][0]
+            size = float(np.ptp(out, axis=0).min()) / DEFAULT_N_THICK
         pts, cells = mesh_section(out, hs, size=size, max_area=max_area, cell=cell)
     _, cen = _section_area_centroid(pts, cells)
     loc = pts - cen
@@ -787,3 +873,46 @@ def sweep_mesh(
         arc_order=p,
         arc_edges=edges,
     )
+
+
+def build_mesh(
+    spec: MeshSpec,
+    outer: object,
+    holes: Sequence[object] | None,
+    radius: float,
+    gap: float,
+    bc: str = "free-free",
+    n_arc: int | None = None,
+    cell: str = "auto",
+) -> SolidMesh:
+    """The swept mesh of ``spec`` for a ring (graded at the clamp when clamped-free).
+
+    Parameters
+    ----------
+    spec : MeshSpec
+    outer, holes, radius, gap
+        As :func:`sweep_mesh` [m].
+    bc : {"free-free", "clamped-free"}
+        The arc is graded toward θ = 0 for a clamp.
+    n_arc : int, optional
+        Override ``spec.n_arc``.
+    cell : {"auto", "quad", "tri"}
+        Section cell family (auto: quadrilaterals for rectilinear sections).
+    """
+    out, hs = check_section(outer, holes or ())
+    theta_max = check_ring(radius, gap)
+    tri = cell == "tri" or not _rectilinear(out, hs)
+    sec = graded_section_mesh(
+        out, hs, n_thick=spec.tri_n_thick if tri else spec.n_thick,
+        order=2 if tri else spec.section_order, corner_ratio=spec.corner_ratio,
+        corner_layers=spec.corner_layers, max_aspect=spec.max_aspect,
+        cell="tri" if tri else "quad",
+    )
+    n = int(n_arc or spec.n_arc)
+    edges = None
+    if bc == "clamped-free" and spec.clamp_size is not None and gap > 0:
+        depth = float(np.ptp(out, axis=0).max())
+        edges = graded_arc_edges(theta_max, radius, n, clamp_size=spec.clamp_size * depth,
+                                 growth=spec.clamp_growth)
+    return sweep_mesh(out, hs, radius, gap, n_arc=n, arc_order=spec.arc_order,
+                      arc_edges=edges, section_mesh=sec)

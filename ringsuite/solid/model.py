@@ -102,6 +102,19 @@ def _rotations(theta: np.ndarray) -> np.ndarray:
     return r
 
 
+def _rotate_blocks(b: np.ndarray, theta_a: np.ndarray, theta_b: np.ndarray) -> np.ndarray:
+    """R(θ_a) B R(θ_b)ᵀ for stacks of 3x3 blocks B (n, 3, 3), rotations about the axis.
+
+    Written out component by component: numpy's stacked 3x3 matmul is ~20x slower.
+    """
+    ca, sa = np.cos(theta_a)[:, None], np.sin(theta_a)[:, None]
+    cb, sb = np.cos(theta_b)[:, None], np.sin(theta_b)[:, None]
+    r0, r1 = b[:, 0, :], b[:, 1, :]
+    left = np.stack([ca * r0 - sa * r1, sa * r0 + ca * r1, b[:, 2, :]], axis=1)
+    c0, c1 = left[:, :, 0], left[:, :, 1]
+    return np.stack([cb * c0 - sb * c1, sb * c0 + cb * c1, left[:, :, 2]], axis=2)
+
+
 def _arc_groups(mesh: SolidMesh) -> np.ndarray:
     """Group id of each arc element: arc elements of equal angular length share one."""
     d = np.diff(mesh.element_edges())
@@ -168,8 +181,8 @@ def assemble(
             kb[c] += np.bincount(ids, weights=ke9[src[sl], c].ravel(), minlength=nb)
         mb += np.bincount(ids, weights=me[src[sl]].ravel(), minlength=nb)
     kb = kb.T
-    r_node = _rotations(mesh.theta[mesh.station])
-    blocks = r_node[brow] @ kb.reshape(nb, 3, 3) @ r_node[bcol].transpose(0, 2, 1)
+    th = mesh.theta[mesh.station]
+    blocks = _rotate_blocks(kb.reshape(nb, 3, 3), th[brow], th[bcol])
     return _to_csr(blocks, mb, brow, bcol, nn)
 
 

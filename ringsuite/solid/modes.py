@@ -48,7 +48,9 @@ from ringsuite.section.shape import Section
 from ringsuite.solid.elements import gll_points, lagrange_line, section_cell
 from ringsuite.solid.mesh import (
     MESH_PRESETS,
+    MeshSpec,
     SolidMesh,
+    build_mesh,
     check_section,
     section_centroid_radius,
     sweep_mesh,
@@ -225,16 +227,17 @@ def centroid_line(mesh: SolidMesh, shapes: np.ndarray) -> tuple[np.ndarray, ...]
     return mesh.theta * mesh.radius, u, v, w, phi, area, ip
 
 
-def _preset(mesh: str | None, size: float | None, outer: np.ndarray) -> tuple[float, int | None]:
-    thin = float(np.ptp(outer, axis=0).min())
+def _preset(mesh, size: float | None) -> tuple[float | None, MeshSpec | None]:
+    """(in-section size, None) for an explicit ``size``, else (None, the preset's MeshSpec)."""
     if size is not None:
         if not (isinstance(size, (int, float)) and math.isfinite(size) and size > 0):
             raise RingsuiteError(f"mesh size must be a positive length, got {size!r}")
         return float(size), None
+    if isinstance(mesh, MeshSpec):
+        return None, mesh
     if mesh not in MESH_PRESETS:
         raise RingsuiteError(f"mesh must be one of {', '.join(MESH_PRESETS)}, got {mesh!r}")
-    n_thick, n_arc = MESH_PRESETS[mesh]
-    return thin / n_thick, n_arc
+    return None, MESH_PRESETS[mesh]
 
 
 def _progress(cb, msg: str) -> None:
@@ -249,7 +252,7 @@ def solid_modes(
     gap: float,
     bc: str = "free-free",
     n_modes: int = 8,
-    mesh: str | None = "medium",
+    mesh: str | MeshSpec | None = "medium",
     size: float | None = None,
     material: Material | None = None,
     clamp_arc: float | None = None,
@@ -272,20 +275,22 @@ def solid_modes(
         ``clamp_arc``, every node with arc coordinate s ≤ clamp_arc).
     n_modes : int
         Elastic modes wanted.
-    mesh : {"coarse", "medium", "fine"}
-        Mesh preset (ignored when ``size`` is given): in-section size = the
-        section's thinnest extent / (1, 2, 2) and (36, 64, 100) arc elements
-        (see ``MESH_PRESETS``; "fine" meets 0.1 % on the first 8 modes of the
-        paper's ring, docs/solid_fea.md).
+    mesh : {"coarse", "medium", "fine", "finer"} or MeshSpec
+        Mesh preset or recipe (ignored when ``size`` is given): rungs of the
+        p-refinement ladder :func:`ringsuite.solid.mesh.mesh_level`, sized by the
+        local wall thickness, graded at re-entrant corners and, clamped-free, along
+        the arc toward the clamp (see ``MESH_PRESETS``; measured errors in
+        docs/solid_fea.md).
     size : float, optional
-        In-section element size [m]; arc elements are ``ARC_ASPECT`` times longer
-        unless ``n_arc`` is given.
+        In-section element size [m] of a uniform quadratic mesh (the former
+        presets); arc elements are ``ARC_ASPECT`` times longer unless ``n_arc`` is
+        given.
     material : Material, optional
         E, ν, ρ (G = E/2(1+ν) is implied; see :mod:`ringsuite.solid.model`).
     clamp_arc : float, optional
         Clamped arc length from θ = 0 [m] (the experiment's clamp block).
     n_arc : int, optional
-        Override the number of arc elements.
+        Override the number of arc elements (of the uniform part, with a preset).
     cell : {"auto", "tri", "quad"}
         Section cell family (auto: structured quad for a rectangle).
     progress : callable(str), optional
@@ -301,11 +306,14 @@ def solid_modes(
         raise RingsuiteError(f"n_modes must be a positive integer, got {n_modes!r}")
     material = material or Material()
     out, hs = check_section(outer, holes or ())
-    h, preset_arc = _preset(mesh, size, out)
+    h, spec = _preset(mesh, size)
     timings: dict[str, float] = {}
     t0 = time.perf_counter()
     _progress(progress, "meshing ...")
-    m = sweep_mesh(out, hs, radius, gap, n_arc=n_arc or preset_arc, size=h, cell=cell)
+    if spec is not None:
+        m = build_mesh(spec, out, hs, radius, gap, bc=bc, n_arc=n_arc, cell=cell)
+    else:
+        m = sweep_mesh(out, hs, radius, gap, n_arc=n_arc, size=h, cell=cell)
     if bc == "clamped-free" and m.closed:
         raise RingsuiteError("a closed ring (gap = 0) has no end face to clamp")
     timings["mesh"] = time.perf_counter() - t0
