@@ -1,0 +1,265 @@
+"""Error estimates of the solid's frequencies from a refinement ladder, and refinement to a tolerance.
+
+The presets are rungs of a p-refinement ladder (:func:`ringsuite.solid.mesh.mesh_level`):
+the same geometric mesh with the section and arc orders raised by one per rung. The
+discrete spaces are nested (up to the polynomial approximation of the arc geometry),
+so by the min-max principle every frequency falls monotonically toward the exact one
+as the rung rises, and the differences between rungs estimate the error:
+
+* two rungs, frequencies f₁ (coarser) and f₂: the error of f₂ is estimated as
+  e₂ = |f₁ − f₂| — an upper bound whenever the error at least halves per rung;
+* three or more rungs: the observed ratio ρ = |f₂ − f₃| / |f₁ − f₂| of the last two
+  differences (clipped to [``RATIO_MIN``, ``RATIO_MAX``]) extrapolates the geometric
+  tail, e₃ = |f₂ − f₃| ρ / (1 − ρ) (Aitken's Δ², Richardson with an observed rate).
+
+Rungs are matched by mode index (the ring's low modes are well separated; each rung
+is solved for two extra modes so that a swap at the last requested mode shows up as
+a jump in the estimate rather than passing unnoticed).
+
+:func:`converged_modes` solves the starting preset and the rung below it, then,
+with a tolerance, climbs the ladder until every relative estimate is below it (or a
+rung would exceed ``max_dof``). docs/solid_fea.md compares the estimates with the true
+errors against converged references.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from ringsuite.errors import RingsuiteError
+from ringsuite.materials import Material
+from ringsuite.solid.mesh import MESH_PRESETS, MeshSpec, build_mesh, check_section
+from ringsuite.solid.modes import SolidModalResult, solid_modes
+
+#: Bounds of the observed per-rung error ratio used to extrapolate (three rungs or more).
+RATIO_MIN = 0.1
+RATIO_MAX = 0.9
+
+#: Default largest problem :func:`converged_modes` will set up [free DOF].
+MAX_DOF = 400_000
+
+
+@dataclass(frozen=True)
+class Rung:
+    """One solved mesh of a refinement ladder.
+
+    Attributes
+    ----------
+    spec : MeshSpec
+        The recipe.
+    n_dof : int
+        Free DOFs [-].
+    seconds : float
+        Wall time of mesh, assembly and solve [s].
+    frequencies_hz : ndarray (k,)
+        Elastic frequencies [Hz] (two more than requested).
+    """
+
+    spec: MeshSpec
+    n_dof: int
+    seconds: float
+    frequencies_hz: np.ndarray
+
+
+@dataclass(frozen=True)
+class ConvergedModes:
+    """The finest solved rung with an error estimate per frequency.
+
+    Attributes
+    ----------
+    result : SolidModalResult
+        Modes of the finest rung (the requested number).
+    error_estimate_hz : ndarray (k,)
+        Estimated |f − f_exact| of each frequency of ``result`` [Hz].
+    rungs : list of Rung
+        Every solved rung, coarsest first.
+    tol : float or None
+        Requested relative tolerance [-].
+    converged : bool
+        True when every relative estimate is ≤ ``tol`` (always True without one).
+    stop_reason : str
+        Why the ladder stopped ("tolerance met", "no tolerance", "max_dof", "max_level").
+    """
+
+    result: SolidModalResult
+    error_estimate_hz: np.ndarray
+    rungs: list = field(default_factory=list)
+    tol: float | None = None
+    converged: bool = True
+    stop_reason: str = "no tolerance"
+
+    @property
+    def frequencies_hz(self) -> np.ndarray:
+        """Frequencies of the finest rung [Hz]."""
+        return self.result.frequencies_hz
+
+    @property
+    def relative_error_estimate(self) -> np.ndarray:
+        """Estimated relative error of each frequency [-]."""
+        return self.error_estimate_hz / self.result.frequencies_hz
+
+    def to_json(self) -> dict:
+        """The ``modes`` JSON of the result with ``error_estimate_hz`` per mode and the ladder."""
+        out = self.result.to_json()
+        for mode, e, r in zip(out["modes"], self.error_estimate_hz,
+                              self.relative_error_estimate, strict=True):
+            mode["error_estimate_hz"] = float(e)
+            mode["relative_error_estimate"] = float(r)
+        k = len(self.result.frequencies_hz)
+        out["error_estimate"] = {
+            "method": "rung differences" if len(self.rungs) < 3 else "geometric extrapolation",
+            "tol": self.tol,
+            "converged": bool(self.converged),
+            "stop_reason": self.stop_reason,
+            "rungs": [
+                {"level": r.spec.level, "section_order": r.spec.section_order,
+                 "arc_order": r.spec.arc_order, "tri_n_thick": r.spec.tri_n_thick,
+                 "n_dof": int(r.n_dof), "seconds": float(r.seconds),
+                 "frequencies_hz": [float(f) for f in r.frequencies_hz[:k]]}
+                for r in self.rungs
+            ],
+        }
+        return out
+
+
+def estimate_errors(frequencies: Sequence[np.ndarray]) -> np.ndarray:
+    """Error estimate [Hz] of the last of successive rungs' frequencies (coarsest first).
+
+    Parameters
+    ----------
+    frequencies : sequence of ndarray (k,)
+        At least two rungs, matched by index.
+
+    Returns
+    -------
+    ndarray (k,)
+        Two rungs: |f₁ − f₂|. More: |Δ| ρ / (1 − ρ) with the observed ratio ρ of the
+        last two differences, clipped to [RATIO_MIN, RATIO_MAX].
+    """
+    f = [np.asarray(x, dtype=float) for x in frequencies]
+    if len(f) < 2:
+        raise RingsuiteError("an error estimate needs at least two meshes")
+    k = min(len(x) for x in f)
+    f = [x[:k] for x in f]
+    d_last = np.abs(f[-2] - f[-1])
+    if len(f) == 2:
+        return d_last
+    d_prev = np.abs(f[-3] - f[-2])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rho = np.where(d_prev > 0, d_last / d_prev, RATIO_MAX)
+    rho = np.clip(rho, RATIO_MIN, RATIO_MAX)
+    return d_last * rho / (1.0 - rho)
+
+
+def _spec_of(mesh: str | MeshSpec) -> MeshSpec:
+    if isinstance(mesh, MeshSpec):
+        return mesh
+    if mesh not in MESH_PRESETS:
+        raise RingsuiteError(f"mesh must be one of {', '.join(MESH_PRESETS)}, got {mesh!r}")
+    return MESH_PRESETS[mesh]
+
+
+def converged_modes(
+    outer: object,
+    holes: Sequence[object] | None,
+    radius: float,
+    gap: float,
+    bc: str = "free-free",
+    n_modes: int = 8,
+    mesh: str | MeshSpec = "medium",
+    tol: float | None = None,
+    max_dof: int = MAX_DOF,
+    max_level: int = 8,
+    material: Material | None = None,
+    clamp_arc: float | None = None,
+    n_arc: int | None = None,
+    cell: str = "auto",
+    progress=None,
+) -> ConvergedModes:
+    """Solid modes on a preset with an error estimate, refined to ``tol`` if given.
+
+    Parameters
+    ----------
+    outer, holes, radius, gap, bc, n_modes, material, clamp_arc, n_arc, cell
+        As :func:`ringsuite.solid.modes.solid_modes` (SI units).
+    mesh : str or MeshSpec
+        Starting rung (a preset name or a recipe); the rung below it is solved too,
+        for the estimate.
+    tol : float, optional
+        Relative tolerance on every frequency's estimate [-]: climb the ladder until
+        every estimate is below it.
+    max_dof : int
+        Do not solve a rung with more free DOFs than this (the ladder stops there,
+        ``converged = False``).
+    max_level : int
+        Highest rung index to climb to.
+    progress : callable(str), optional
+        Progress messages.
+
+    Returns
+    -------
+    ConvergedModes
+    """
+    if tol is not None and not (isinstance(tol, (int, float)) and math.isfinite(tol)
+                                and tol > 0):
+        raise RingsuiteError(f"tol must be a positive number, got {tol!r}")
+    out, hs = check_section(outer, holes or ())
+    spec = _spec_of(mesh)
+    base = spec.coarsened()
+    if base == spec:  # already the lowest rung: estimate from the rung above instead
+        spec = spec.refined()
+    kw = dict(bc=bc, n_modes=n_modes + 2, material=material, clamp_arc=clamp_arc, n_arc=n_arc,
+              cell=cell)
+
+    def solve(s: MeshSpec) -> tuple[Rung, SolidModalResult]:
+        if progress is not None:
+            progress(f"rung {s.level or '-'}: section order {s.section_order}, "
+                     f"arc order {s.arc_order} ...")
+        t0 = time.perf_counter()
+        res = solid_modes(out, hs, radius, gap, mesh=s, progress=progress, **kw)
+        return Rung(s, res.n_dof, time.perf_counter() - t0, res.frequencies_hz), res
+
+    rungs, results = [], []
+    for s in (base, spec):
+        r, res = solve(s)
+        rungs.append(r)
+        results.append(res)
+    est = estimate_errors([r.frequencies_hz for r in rungs])
+    reason = "no tolerance"
+    converged = True
+    if tol is not None:
+        reason = "tolerance met"
+        while np.any(est[:n_modes] > tol * rungs[-1].frequencies_hz[:n_modes]):
+            nxt = spec.refined()
+            if nxt == spec or (nxt.level and nxt.level > max_level):
+                reason, converged = "max_level", False
+                break
+            n_dof = build_mesh(nxt, out, hs, radius, gap, bc=bc, n_arc=n_arc, cell=cell).n_dof
+            if n_dof > max_dof:
+                reason, converged = "max_dof", False
+                if progress is not None:
+                    progress(f"next rung needs {n_dof} DOF > max_dof {max_dof}: stopping")
+                break
+            spec = nxt
+            r, res = solve(spec)
+            rungs.append(r)
+            results.append(res)
+            est = estimate_errors([x.frequencies_hz for x in rungs])
+    final = results[-1]
+    final = _trim(final, n_modes)
+    return ConvergedModes(final, est[:n_modes], rungs, tol, converged, reason)
+
+
+def _trim(res: SolidModalResult, k: int) -> SolidModalResult:
+    """The result restricted to its first ``k`` modes."""
+    return replace(
+        res,
+        frequencies_hz=res.frequencies_hz[:k], mode_shapes=res.mode_shapes[:k],
+        fractions=res.fractions[:k], residual_fraction=res.residual_fraction[:k],
+        kinds=res.kinds[:k], u=res.u[:k], v=res.v[:k], w=res.w[:k], phi=res.phi[:k],
+    )
