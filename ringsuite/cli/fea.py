@@ -16,10 +16,13 @@ import json
 import sys
 from pathlib import Path
 
+import numpy as np
+
 from ringsuite.errors import RingsuiteError
 from ringsuite.section import Section, library_names, library_section, load_section
-from ringsuite.solid.mesh import MESH_PRESETS, rectangle
+from ringsuite.solid.mesh import MESH_PRESETS, rectangle, section_centroid_radius
 from ringsuite.solid.modes import solid_modes_for_section
+from ringsuite.solid.refine import MAX_DOF, converged_modes
 from ringsuite.units import length_scale
 
 
@@ -72,12 +75,24 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--clamp-arc", type=float, default=None, help="clamped arc length from θ=0")
     p.add_argument("--modes", type=int, default=8, help="number of elastic modes (default 8)")
     g = p.add_mutually_exclusive_group()
-    g.add_argument("--mesh", choices=tuple(MESH_PRESETS), default="medium")
-    g.add_argument("--size", type=float, help="in-section element size (in --units)")
+    g.add_argument("--mesh", choices=tuple(MESH_PRESETS), default="medium",
+                   help="mesh preset: a rung of the refinement ladder (default medium)")
+    g.add_argument("--size", type=float,
+                   help="in-section element size of a uniform quadratic mesh (in --units)")
     p.add_argument("--n-arc", type=int, default=None, help="elements along the arc (override)")
+    p.add_argument("--tol", type=float, default=None,
+                   help="refine (climb the preset ladder) until every frequency's relative "
+                        "error estimate is below TOL, e.g. 1e-4")
+    p.add_argument("--max-dof", type=int, default=MAX_DOF,
+                   help=f"largest mesh --tol may solve (free DOF, default {MAX_DOF})")
+    p.add_argument("--no-estimate", action="store_true",
+                   help="solve the one mesh only (no error estimate)")
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
-    p.add_argument("--vtu", metavar="OUT.vtu", help="write mode shapes for ParaView")
+    p.add_argument("--vtu", metavar="OUT.vtu",
+                   help="write mode shapes for ParaView (frequencies as field data)")
     p.add_argument("--stl", metavar="OUT.stl", help="write the ring surface")
+    p.add_argument("--ccx", metavar="OUT.inp",
+                   help="write the same ring as a CalculiX deck (C3D20R / C3D15, *FREQUENCY)")
     p.set_defaults(func=run)
 
 
@@ -91,13 +106,24 @@ def run(args: argparse.Namespace) -> int:
     def progress(msg: str) -> None:
         print(f"fea: {msg}", file=sys.stderr, flush=True)
 
-    res = solid_modes_for_section(
-        section, args.radius * k, args.gap * k,
-        radius_is="outer" if args.outer_radius else "centroid", bc=args.bc, n_modes=args.modes,
-        mesh=args.mesh, size=None if args.size is None else args.size * k,
-        clamp_arc=None if args.clamp_arc is None else args.clamp_arc * k,
-        n_arc=args.n_arc, progress=progress,
-    )
+    radius_c = args.radius * k
+    if args.outer_radius:
+        radius_c = section_centroid_radius(radius_c, section)
+    clamp = None if args.clamp_arc is None else args.clamp_arc * k
+    common = dict(bc=args.bc, n_arc=args.n_arc, clamp_arc=clamp, progress=progress)
+    conv = None
+    if args.size is not None or args.no_estimate:
+        if args.tol is not None:
+            raise RingsuiteError("--tol refines the presets: it cannot be used with --size or "
+                                 "--no-estimate")
+        res = solid_modes_for_section(
+            section, radius_c, args.gap * k, n_modes=args.modes, mesh=args.mesh,
+            size=None if args.size is None else args.size * k, **common)
+    else:
+        conv = converged_modes(section.outer, list(section.holes), radius_c, args.gap * k,
+                               n_modes=args.modes, mesh=args.mesh, tol=args.tol,
+                               max_dof=args.max_dof, **common)
+        res = conv.result
     radius = res.mesh.radius
     if args.vtu:
         from ringsuite.solid.export import write_vtu
@@ -109,8 +135,16 @@ def run(args: argparse.Namespace) -> int:
 
         write_stl(args.stl, res.mesh)
         progress(f"wrote {args.stl}")
+    if args.ccx:
+        from ringsuite.solid.calculix import write_ccx_deck
+
+        deck_mesh = res.mesh
+        if deck_mesh.arc_order != 2 or deck_mesh.section_cells.shape[1] not in (6, 9):
+            deck_mesh = ccx_mesh(section, res.mesh, args.bc)
+        write_ccx_deck(args.ccx, deck_mesh, bc=args.bc, n_modes=args.modes, clamp_arc=clamp)
+        progress(f"wrote {args.ccx} ({deck_mesh.n_dof} DOF before the clamp)")
     if args.json:
-        out = res.to_json()
+        out = conv.to_json() if conv is not None else res.to_json()
         out["radius_m"] = radius
         out["section"] = section.name
         out["gap_m"] = args.gap * k
@@ -121,10 +155,39 @@ def run(args: argparse.Namespace) -> int:
           f"gap = {args.gap * k * 1e3:.4g} mm, {args.bc}, "
           f"{res.n_elements} {res.element_type}, {res.n_dof} DOF, "
           f"{res.rigid_body_count} rigid-body modes")
-    print(f"{'mode':>4} {'f [Hz]':>12} {'kind':>13} {'radial':>7} {'tang.':>7} "
-          f"{'axial':>7} {'twist':>7}")
+    est = conv.error_estimate_hz if conv is not None else None
+    print(f"{'mode':>4} {'f [Hz]':>12} {'± est [Hz]':>11} {'rel.':>8} {'kind':>13} "
+          f"{'radial':>7} {'tang.':>7} {'axial':>7} {'twist':>7}")
     rows = zip(res.frequencies_hz, res.kinds, res.fractions, strict=True)
     for i, (f, kind, fr) in enumerate(rows):
-        print(f"{i + 1:>4} {f:>12.3f} {kind:>13} {fr['radial']:>7.3f} {fr['tangential']:>7.3f} "
-              f"{fr['axial']:>7.3f} {fr['twist']:>7.3f}")
+        e = f"{est[i]:>11.4f} {est[i] / f:>8.1e}" if est is not None else f"{'-':>11} {'-':>8}"
+        print(f"{i + 1:>4} {f:>12.4f} {e} {kind:>13} {fr['radial']:>7.3f} "
+              f"{fr['tangential']:>7.3f} {fr['axial']:>7.3f} {fr['twist']:>7.3f}")
+    if conv is not None:
+        ladder = ", ".join(f"{r.n_dof} DOF" for r in conv.rungs)
+        method = conv.to_json()["error_estimate"]["method"]
+        note = f"; tolerance {conv.tol:g}: {conv.stop_reason}" if conv.tol is not None else ""
+        print(f"error estimate ({method}) from the rungs solved: {ladder}{note}")
     return 0
+
+
+def ccx_mesh(section: Section, like, bc: str):
+    """A quadratic (C3D20R / C3D15) mesh of the same ring for the CalculiX deck.
+
+    The section mesh is the preset's geometric mesh with Q2 cells (P2 triangles), the arc
+    has the same nodal spacing as ``like`` (p · n_arc / 2 quadratic elements over the
+    same element boundaries where they coincide): CalculiX has no higher-order elements.
+    """
+    from ringsuite.solid.mesh import graded_arc_edges, graded_section_mesh, sweep_mesh
+
+    out, hs = section.outer, list(section.holes)
+    tri = like.section_cell_type == "tri6"
+    sec = graded_section_mesh(out, hs, n_thick=1 if not tri else 2, order=2,
+                              cell="tri" if tri else "auto")
+    n = max(4, (like.arc_order * like.n_arc) // 2)
+    edges = None
+    if bc == "clamped-free" and not like.closed:
+        depth = float(np.ptp(out, axis=0).max())
+        edges = graded_arc_edges(like.arc_angle, like.radius, n, clamp_size=0.5 * depth)
+    return sweep_mesh(out, hs, like.radius, like.gap, n_arc=n, arc_order=2, arc_edges=edges,
+                      section_mesh=sec)

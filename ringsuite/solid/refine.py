@@ -1,4 +1,4 @@
-"""Error estimates of the solid's frequencies from a refinement ladder, and refinement to a tolerance.
+"""Error estimates of the solid frequencies from a refinement ladder; refinement to a tolerance.
 
 The presets are rungs of a p-refinement ladder (:func:`ringsuite.solid.mesh.mesh_level`):
 the same geometric mesh with the section and arc orders raised by one per rung. The
@@ -16,8 +16,8 @@ Rungs are matched by mode index (the ring's low modes are well separated; each r
 is solved for two extra modes so that a swap at the last requested mode shows up as
 a jump in the estimate rather than passing unnoticed).
 
-:func:`converged_modes` solves the starting preset and the rung below it, then,
-with a tolerance, climbs the ladder until every relative estimate is below it (or a
+:func:`converged_modes` solves the starting preset and the two rungs below it (cheap:
+each rung costs a fraction of the next), then, with a tolerance, climbs the ladder until every relative estimate is below it (or a
 rung would exceed ``max_dof``). docs/solid_fea.md compares the estimates with the true
 errors against converged references.
 """
@@ -37,7 +37,7 @@ from ringsuite.solid.mesh import MESH_PRESETS, MeshSpec, build_mesh, check_secti
 from ringsuite.solid.modes import SolidModalResult, solid_modes
 
 #: Bounds of the observed per-rung error ratio used to extrapolate (three rungs or more).
-RATIO_MIN = 0.1
+RATIO_MIN = 0.2
 RATIO_MAX = 0.9
 
 #: Default largest problem :func:`converged_modes` will set up [free DOF].
@@ -188,8 +188,8 @@ def converged_modes(
     outer, holes, radius, gap, bc, n_modes, material, clamp_arc, n_arc, cell
         As :func:`ringsuite.solid.modes.solid_modes` (SI units).
     mesh : str or MeshSpec
-        Starting rung (a preset name or a recipe); the rung below it is solved too,
-        for the estimate.
+        Starting rung (a preset name or a recipe); the two rungs below it are solved
+        too, for the estimate.
     tol : float, optional
         Relative tolerance on every frequency's estimate [-]: climb the ladder until
         every estimate is below it.
@@ -210,9 +210,11 @@ def converged_modes(
         raise RingsuiteError(f"tol must be a positive number, got {tol!r}")
     out, hs = check_section(outer, holes or ())
     spec = _spec_of(mesh)
-    base = spec.coarsened()
-    if base == spec:  # already the lowest rung: estimate from the rung above instead
+    start = [spec.coarsened().coarsened(), spec.coarsened(), spec]
+    start = [s for i, s in enumerate(start) if s not in start[:i]]
+    if len(start) == 1:  # already the lowest rung: estimate from the rung above instead
         spec = spec.refined()
+        start.append(spec)
     kw = dict(bc=bc, n_modes=n_modes + 2, material=material, clamp_arc=clamp_arc, n_arc=n_arc,
               cell=cell)
 
@@ -225,7 +227,7 @@ def converged_modes(
         return Rung(s, res.n_dof, time.perf_counter() - t0, res.frequencies_hz), res
 
     rungs, results = [], []
-    for s in (base, spec):
+    for s in start:
         r, res = solve(s)
         rungs.append(r)
         results.append(res)
