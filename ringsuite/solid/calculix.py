@@ -16,7 +16,9 @@ quadratic arc elements (``arc_order = 2``) as a CalculiX (``ccx``) input deck:
   free-free (CalculiX's Lanczos solve of a free structure returns them first).
 
 Node and element numbers start at 1. Lengths are written in metres, E in Pa,
-density in kg/m³ (a consistent SI set), so the frequencies come out in Hz.
+density in kg/m³ (a consistent SI set), so the frequencies come out in Hz. Numbers
+are written with 13 significant digits: ccx reads at most 20 characters per field and
+silently truncates longer ones (a coordinate -1.49360273111247e-20 became -0.0149).
 
 :func:`run_ccx` runs ``ccx`` on a deck in a scratch directory with one thread and
 returns the frequencies of its ``.dat`` file with the wall time and peak memory of
@@ -138,7 +140,9 @@ def write_ccx_deck(
            "*HEADING", f"ringsuite ring R = {mesh.radius:.9g} m, gap = {mesh.gap:.9g} m, {bc}",
            "*NODE, NSET=NALL"]
     xyz = mesh.nodes[used]
-    out += [f"{i}, {x:.15g}, {y:.15g}, {z:.15g}"
+    # ccx reads at most 20 characters per field ("-1.49360273111247e-20" would be read as
+    # -0.0149): 13 significant digits keep every number within 19
+    out += [f"{i}, {x:.13g}, {y:.13g}, {z:.13g}"
             for i, (x, y, z) in zip(number[used], xyz, strict=True)]
     out.append(f"*ELEMENT, TYPE={kind}, ELSET=EALL")
     rows = np.column_stack([np.arange(1, len(conn) + 1), number[conn]])
@@ -157,9 +161,9 @@ def write_ccx_deck(
     out += [
         "*MATERIAL, NAME=RING",
         "*ELASTIC",
-        f"{material.E:.15g}, {material.nu:.15g}",
+        f"{material.E:.13g}, {material.nu:.13g}",
         "*DENSITY",
-        f"{material.rho:.15g}",
+        f"{material.rho:.13g}",
         "*SOLID SECTION, ELSET=EALL, MATERIAL=RING",
         "*STEP",
         "*FREQUENCY, SOLVER=SPOOLES",

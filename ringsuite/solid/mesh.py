@@ -671,9 +671,9 @@ def _triangle_section(out, hs, n_thick, corners, ratio, layers):
         h = local_thickness(out, hs, cen) / n_thick
         if len(corners) and layers > 0:
             r = np.linalg.norm(cen[:, None, :] - corners[None, :, :], axis=2).min(axis=1)
-            # geometric grading: size ratio^k at k elements from the corner, i.e. the
-            # size is proportional to the distance within the graded zone
-            h_c = np.maximum(r * (1 - ratio) / ratio, h * ratio**layers)
+            # geometric grading: layer k spans distances [σ^(k+1), σ^k] from the corner,
+            # so an element's size is 2(1 − σ)/(1 + σ) times its centroid's distance
+            h_c = np.maximum(2 * (1 - ratio) / (1 + ratio) * r, h * ratio**layers)
             h = np.minimum(h, h_c)
         return h
 

@@ -13,9 +13,14 @@ from ringsuite.solid.mesh import rectangle, sweep_mesh
 B, H, R = 3.244e-3, 1.067e-3, 44.5e-3
 
 
-@pytest.mark.parametrize("cell", ["quad", "tri"])
-def test_linear_sub_cells_have_vtk_orientation(cell):
-    m = sweep_mesh(rectangle(B, H), [], R, 10e-3, n_arc=6, size=H / 2, cell=cell)
+@pytest.mark.parametrize(("cell", "arc_order", "q"), [("quad", 2, 2), ("tri", 2, 2),
+                                                     ("quad", 4, 3), ("tri", 3, 2)])
+def test_linear_sub_cells_have_vtk_orientation(cell, arc_order, q):
+    from ringsuite.solid.mesh import graded_section_mesh
+
+    sec = graded_section_mesh(rectangle(B, H), [], n_thick=2, order=q, cell=cell)
+    m = sweep_mesh(rectangle(B, H), [], R, 10e-3, n_arc=6, arc_order=arc_order,
+                   section_mesh=sec)
     kind, cells = linear_cells(m)
     p = m.nodes[cells]
     # VTK: the normal of the first face (right-hand rule) points into the cell
@@ -23,7 +28,7 @@ def test_linear_sub_cells_have_vtk_orientation(cell):
     second = p[:, 2] if kind == "wedge" else p[:, 3]
     vol = np.einsum("ij,ij->i", np.cross(p[:, 1] - p[:, 0], second - p[:, 0]), top - p[:, 0])
     assert np.all(vol > 0)
-    assert len(cells) == 8 * len(m.elements)
+    assert len(cells) == (4 if cell == "tri" else q * q) * arc_order * len(m.elements)
 
 
 @pytest.mark.parametrize("gap", [10e-3, 0.0])
@@ -37,11 +42,16 @@ def test_stl_is_watertight_with_ring_volume(tmp_path, gap):
     assert surf.volume == pytest.approx(B * H * R * theta * math.sin(delta) / delta, rel=1e-4)
 
 
-def test_vtu_round_trip(tmp_path):
-    m = sweep_mesh(rectangle(B, H), [], R, 10e-3, n_arc=6, size=H)
+@pytest.mark.parametrize("arc_order", [2, 4])
+def test_vtu_round_trip(tmp_path, arc_order):
+    m = sweep_mesh(rectangle(B, H), [], R, 10e-3, n_arc=6, size=H, arc_order=arc_order)
     shapes = np.random.default_rng(3).normal(size=(2, m.n_nodes, 3))
-    out = meshio.read(write_vtu(tmp_path / "m.vtu", m, shapes, [1.0, 2.0]))
+    freqs = [89.12345678901234, 183.5]
+    out = meshio.read(write_vtu(tmp_path / "m.vtu", m, shapes, freqs))
     assert out.points.shape == (m.n_nodes, 3)
+    # the frequencies come back as field data, to full precision
+    np.testing.assert_array_equal(out.field_data["frequency_hz"], freqs)
+    assert sum(len(c.data) for c in out.cells) == 4 * arc_order * len(m.elements)
     d = out.point_data["mode_2"]
     assert np.abs(d).max() == pytest.approx(0.01 * R)
     np.testing.assert_allclose(d / np.abs(d).max(), shapes[1] / np.abs(shapes[1]).max())

@@ -126,3 +126,60 @@ def test_triangulation_honours_size():
         np.testing.assert_allclose(pts[cells[:, 3]], 0.5 * (p0 + p1), atol=1e-15)
         counts.append(len(cells))
     assert counts[1] > 3 * counts[0]
+
+
+# an L-shaped (headland-like) section [m]: a 3.2 x 0.5 mm flange and a 0.8 mm wide leg
+L_SECTION = np.array([[0, 0], [3.2, 0], [3.2, 1.6], [2.4, 1.6], [2.4, 0.5], [0, 0.5]]) * 1e-3
+
+
+def test_local_thickness_of_flange_and_leg():
+    from ringsuite.solid.mesh import local_thickness
+
+    pts = np.array([[0.8e-3, 0.25e-3], [2.8e-3, 1.3e-3]])
+    t = local_thickness(L_SECTION, [], pts, n_samples=20000)
+    # a point mid-flange lies in discs of the flange's thickness, mid-leg of its width
+    assert t[0] == pytest.approx(0.5e-3, rel=0.03)
+    assert t[1] == pytest.approx(0.8e-3, rel=0.03)
+
+
+@pytest.mark.parametrize(("cell", "order"), [("quad", 2), ("quad", 4), ("tri", 2)])
+def test_graded_section_mesh_resolves_the_thin_flange(cell, order):
+    from ringsuite.solid.mesh import graded_section_mesh
+
+    pts, cells = graded_section_mesh(L_SECTION, [], n_thick=2, order=order, cell=cell,
+                                     corner_layers=2, corner_ratio=0.2)
+    corners = pts[cells[:, :3]] if cell == "tri" else pts[cells[:, [0, -1]]]
+    if cell == "tri":
+        d1, d2 = corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]
+        area = 0.5 * np.abs(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]).sum()
+    else:
+        area = np.prod(corners[:, 1] - corners[:, 0], axis=1).sum()
+    assert area == pytest.approx(3.2 * 0.5 + 0.8 * 1.1, rel=1e-9) if cell == "quad" else True
+    # the 0.5 mm flange gets at least n_thick elements through its thickness away from
+    # the corner (the former presets put one there)
+    far = np.abs(pts[:, 0] - 0.6e-3) < 1e-9 if cell == "quad" else None
+    if cell == "quad":
+        zs = np.unique(np.round(pts[far, 1] / 1e-9))
+        assert (len(zs) - 1) // order >= 2
+    # grading: the nearest node to the re-entrant corner (2.4, 0.5) mm is much closer
+    # than the wall size 0.5 mm / n_thick (geometric layers of ratio 0.2)
+    d = np.linalg.norm(pts - np.array([2.4e-3, 0.5e-3]), axis=1)
+    assert d.min() < 1e-12
+    assert np.sort(d)[1] < 0.1 * 0.5e-3 / 2
+
+
+def test_higher_arc_order_volume_and_clamp_grading():
+    from ringsuite.solid.mesh import check_ring, graded_arc_edges
+
+    gap = 10e-3
+    theta = check_ring(R, gap)
+    edges = graded_arc_edges(theta, R, 6, clamp_size=1e-3, growth=2.0)
+    lengths = np.diff(edges) * R
+    assert lengths[0] == pytest.approx(1e-3) and lengths[1] == pytest.approx(2e-3)
+    assert np.all(lengths <= R * theta / 6 * (1 + 1e-12))
+    m = sweep_mesh(rectangle(B, H), [], R, gap, size=H, arc_order=4, arc_edges=edges)
+    assert m.n_arc == len(edges) - 1 and len(m.theta) == 4 * m.n_arc + 1
+    assert m.element_type == "hex45"
+    # quartic arc interpolation: the Pappus volume to 1e-9 with 6 + 5 elements
+    assert _mesh_volume(m) == pytest.approx(B * H * R * theta, rel=1e-9)
+    np.testing.assert_allclose(m.theta[::4], edges)

@@ -61,3 +61,44 @@ def test_lame_constants():
     lam, mu = lame(MAT)
     assert mu == pytest.approx(180e9 / 2.6)  # 69.23 GPa, not the paper's 69.8 GPa
     assert lam == pytest.approx(180e9 * 0.3 / (1.3 * 0.4))
+
+
+@pytest.fixture(scope="module", params=[("quad", 4, None), ("tri", 3, "graded"), ("quad", 2, "graded")])
+def high_order(request):
+    """A Q3 / P2 section swept with arc order 4 / 3 / 2, uniform and clamp-graded arcs."""
+    from ringsuite.solid.mesh import check_ring, graded_arc_edges, graded_section_mesh
+
+    cell, p, arc = request.param
+    outer = np.array([[0, 0], [3.2, 0], [3.2, 1.6], [2.4, 1.6], [2.4, 0.5], [0, 0.5]]) * 1e-3
+    sec = graded_section_mesh(outer, [], n_thick=1, order=3 if cell == "quad" else 2,
+                              cell=cell)
+    edges = None
+    if arc:
+        edges = graded_arc_edges(check_ring(40e-3, 20e-3), 40e-3, 8, clamp_size=1e-3)
+    m = sweep_mesh(outer, [], 40e-3, 20e-3, n_arc=8, arc_order=p, arc_edges=edges,
+                   section_mesh=sec)
+    return m, *assemble(m, MAT)
+
+
+def test_rotation_invariant_assembly_equals_elementwise(high_order):
+    from ringsuite.solid.model import assemble_elementwise
+
+    m, K, M = high_order
+    K2, M2 = assemble_elementwise(m, MAT)
+    assert abs(K - K2).max() <= 1e-11 * abs(K).max()
+    assert abs(M - M2).max() <= 1e-12 * abs(M).max()
+
+
+def test_high_order_rigid_motions_and_uniform_strain(high_order):
+    m, K, M = high_order
+    scale = abs(K).max() * np.abs(m.nodes).max()
+    for u in _rigid_fields(m.nodes):
+        assert np.abs(K @ u).max() < 1e-9 * scale
+    eps = np.array([[1.0, 0.3, -0.2], [0.3, -0.5, 0.4], [-0.2, 0.4, 0.7]]) * 1e-4
+    u = (m.nodes @ eps.T).ravel()
+    one = np.zeros(m.n_dof)
+    one[0::3] = 1.0
+    volume = one @ M @ one / MAT.rho
+    lam, mu = lame(MAT)
+    expected = volume * (lam * np.trace(eps) ** 2 + 2 * mu * np.sum(eps * eps))
+    assert u @ K @ u == pytest.approx(expected, rel=1e-9)
