@@ -17,9 +17,10 @@ is solved for two extra modes so that a swap at the last requested mode shows up
 a jump in the estimate rather than passing unnoticed).
 
 :func:`converged_modes` solves the starting preset and the two rungs below it (cheap:
-each rung costs a fraction of the next), then, with a tolerance, climbs the ladder until every relative estimate is below it (or a
-rung would exceed ``max_dof``). docs/solid_fea.md compares the estimates with the true
-errors against converged references.
+each rung costs a fraction of the next), then, with a tolerance, climbs the ladder
+until every relative estimate is below it (or a rung would exceed ``max_dof``).
+docs/solid_fea.md compares the estimates with the true errors against converged
+references.
 """
 
 from __future__ import annotations

@@ -148,19 +148,18 @@ def test_graded_section_mesh_resolves_the_thin_flange(cell, order):
 
     pts, cells = graded_section_mesh(L_SECTION, [], n_thick=2, order=order, cell=cell,
                                      corner_layers=2, corner_ratio=0.2)
-    corners = pts[cells[:, :3]] if cell == "tri" else pts[cells[:, [0, -1]]]
     if cell == "tri":
-        d1, d2 = corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]
+        v = pts[cells[:, :3]]
+        d1, d2 = v[:, 1] - v[:, 0], v[:, 2] - v[:, 0]
         area = 0.5 * np.abs(d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]).sum()
     else:
-        area = np.prod(corners[:, 1] - corners[:, 0], axis=1).sum()
-    assert area == pytest.approx(3.2 * 0.5 + 0.8 * 1.1, rel=1e-9) if cell == "quad" else True
-    # the 0.5 mm flange gets at least n_thick elements through its thickness away from
-    # the corner (the former presets put one there)
-    far = np.abs(pts[:, 0] - 0.6e-3) < 1e-9 if cell == "quad" else None
-    if cell == "quad":
-        zs = np.unique(np.round(pts[far, 1] / 1e-9))
-        assert (len(zs) - 1) // order >= 2
+        v = pts[cells[:, [0, -1]]]
+        area = np.prod(v[:, 1] - v[:, 0], axis=1).sum()
+        # the 0.5 mm flange gets n_thick = 2 elements through its thickness away from the
+        # corner (the former presets put one there)
+        far = np.abs(pts[:, 0] - v[:, 1, 0].min()) < 1e-12
+        assert (len(np.unique(np.round(pts[far, 1] / 1e-9))) - 1) // order >= 2
+    assert area == pytest.approx((3.2 * 0.5 + 0.8 * 1.1) * 1e-6, rel=1e-9)
     # grading: the nearest node to the re-entrant corner (2.4, 0.5) mm is much closer
     # than the wall size 0.5 mm / n_thick (geometric layers of ratio 0.2)
     d = np.linalg.norm(pts - np.array([2.4e-3, 0.5e-3]), axis=1)

@@ -63,7 +63,8 @@ def test_lame_constants():
     assert lam == pytest.approx(180e9 * 0.3 / (1.3 * 0.4))
 
 
-@pytest.fixture(scope="module", params=[("quad", 4, None), ("tri", 3, "graded"), ("quad", 2, "graded")])
+@pytest.fixture(scope="module",
+                params=[("quad", 4, None), ("tri", 3, "graded"), ("quad", 2, "graded")])
 def high_order(request):
     """A Q3 / P2 section swept with arc order 4 / 3 / 2, uniform and clamp-graded arcs."""
     from ringsuite.solid.mesh import check_ring, graded_arc_edges, graded_section_mesh

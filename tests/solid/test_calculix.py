@@ -1,0 +1,111 @@
+"""CalculiX deck export (default run) and the comparison with ccx (``pytest -m external``)."""
+
+import re
+
+import numpy as np
+import pytest
+
+from ringsuite.solid.calculix import (
+    ccx_connectivity,
+    ccx_executable,
+    read_ccx_frequencies,
+    run_ccx,
+    write_ccx_deck,
+)
+from ringsuite.solid.mesh import graded_section_mesh, rectangle, sweep_mesh
+
+B, H, R, GAP = 3.244e-3, 1.067e-3, 42.878e-3, 11.92e-3
+L_SECTION = np.array([[0, 0], [3.244, 0], [3.244, 1.6], [2.444, 1.6], [2.444, 0.5],
+                      [0, 0.5]]) * 1e-3
+
+
+def _brick_volumes(mesh):
+    """Signed volumes of the corner hexahedra of the C3D20 elements (must be > 0)."""
+    _, conn = ccx_connectivity(mesh)
+    p = mesh.nodes[conn]
+    return np.einsum("ij,ij->i", np.cross(p[:, 1] - p[:, 0], p[:, 3] - p[:, 0]),
+                     p[:, 4] - p[:, 0])
+
+
+@pytest.mark.parametrize("bc", ["free-free", "clamped-free"])
+def test_deck_nodes_elements_and_clamp(tmp_path, bc):
+    m = sweep_mesh(rectangle(B, H), [], R, GAP, n_arc=10, size=H / 2)
+    deck = write_ccx_deck(tmp_path / "r.inp", m, bc=bc, n_modes=6).read_text()
+    kind, conn = ccx_connectivity(m)
+    assert kind == "C3D20" and conn.shape == (len(m.elements), 20)
+    assert np.all(_brick_volumes(m) > 0)
+    assert "TYPE=C3D20R" in deck
+    n_nodes = len(re.findall(r"^\d+, [-\d.e+]+, [-\d.e+]+, [-\d.e+]+$", deck, flags=re.M))
+    # hex27 -> 20 nodes: the section cells' centre nodes and the mid layer's non-corner
+    # nodes are not written
+    assert n_nodes == len(np.unique(conn))
+    assert n_nodes < m.n_nodes
+    numbers = re.findall(r"[-\d.e+]+", deck)
+    assert max(len(x) for x in numbers) <= 20  # ccx's field width
+    assert ("NCLAMP, 1, 3" in deck) == (bc == "clamped-free")
+    want = 6 + (6 if bc == "free-free" else 0)
+    assert re.search(r"\*FREQUENCY, SOLVER=SPOOLES\n(\d+)", deck).group(1) == str(want)
+
+
+def test_wedge_deck_for_triangulated_sections(tmp_path):
+    sec = graded_section_mesh(L_SECTION, [], n_thick=1, cell="tri")
+    m = sweep_mesh(L_SECTION, [], R, GAP, n_arc=6, section_mesh=sec)
+    kind, conn = ccx_connectivity(m)
+    assert kind == "C3D15" and conn.shape[1] == 15
+    p = m.nodes[conn]
+    vol = np.einsum("ij,ij->i", np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]),
+                    p[:, 3] - p[:, 0])
+    assert np.all(vol > 0)
+    assert "TYPE=C3D15" in write_ccx_deck(tmp_path / "w.inp", m).read_text()
+
+
+def test_read_frequencies_of_a_dat_file(tmp_path):
+    dat = tmp_path / "ring.dat"
+    dat.write_text("""
+     E I G E N V A L U E   O U T P U T
+
+ MODE NO    EIGENVALUE                       FREQUENCY
+                                     REAL PART            IMAGINARY PART
+                           (RAD/TIME)      (CYCLES/TIME     (RAD/TIME)
+
+      1  -0.8486951E-02   0.0000000E+00   0.0000000E+00   0.9212465E-01
+      2   0.3160490E+06   0.5621824E+03   0.8947410E+02   0.0000000E+00
+      3   0.1333761E+07   0.1154886E+04   0.1838058E+03   0.0000000E+00
+
+     P A R T I C I P A T I O N   F A C T O R S
+""")
+    np.testing.assert_allclose(read_ccx_frequencies(dat), [0.0, 89.4741, 183.8058])
+
+
+needs_ccx = pytest.mark.skipif(ccx_executable() is None, reason="ccx (CalculiX) not installed")
+
+# ccx meshes that converge its first six modes to within ~0.02 % (docs/solid_fea.md):
+# C3D20R on the section grid of graded_section_mesh(order=2), quadratic arc elements
+CCX_MESH = {
+    ("rect", "free-free"): (3, 60),
+    ("rect", "clamped-free"): (3, 120),
+    ("L", "free-free"): (2, 60),
+    ("L", "clamped-free"): (2, 120),
+}
+
+
+@pytest.mark.external
+@needs_ccx
+@pytest.mark.parametrize(("name", "bc"), list(CCX_MESH))
+def test_frequencies_agree_with_calculix(tmp_path, name, bc):
+    """Both engines converged on their own meshes: the first six modes agree to 0.05 %."""
+    from ringsuite.solid.mesh import check_ring, graded_arc_edges
+    from ringsuite.solid.refine import converged_modes
+
+    outer = rectangle(B, H) if name == "rect" else L_SECTION
+    nt, n = CCX_MESH[(name, bc)]
+    sec = graded_section_mesh(outer, [], n_thick=nt, order=2)
+    edges = None
+    if bc == "clamped-free":
+        edges = graded_arc_edges(check_ring(R, GAP), R, n, clamp_size=0.5 * B / nt)
+    m = sweep_mesh(outer, [], R, GAP, n_arc=n, arc_edges=edges, section_mesh=sec)
+    run = run_ccx(write_ccx_deck(tmp_path / "ring.inp", m, bc=bc, n_modes=6))
+    f_ccx = run.frequencies_hz[6:12] if bc == "free-free" else run.frequencies_hz[:6]
+    ours = converged_modes(outer, [], R, GAP, bc=bc, n_modes=6, mesh="fine", tol=2e-4)
+    assert ours.converged
+    np.testing.assert_allclose(ours.frequencies_hz, f_ccx, rtol=5e-4)

@@ -1,0 +1,65 @@
+"""Error estimates of the refinement ladder: exact on geometric sequences, bounds on the ring."""
+
+import numpy as np
+import pytest
+
+from ringsuite.errors import RingsuiteError
+from ringsuite.solid.mesh import mesh_level, rectangle
+from ringsuite.solid.refine import RATIO_MAX, RATIO_MIN, converged_modes, estimate_errors
+
+B, H, R, GAP = 3.244e-3, 1.067e-3, 42.878e-3, 11.92e-3
+
+
+@pytest.mark.parametrize("rho", [0.25, 0.5, 0.8])
+def test_three_rung_estimate_is_exact_on_a_geometric_sequence(rho):
+    exact = np.array([80.0, 170.0])
+    c = np.array([3.0, -1.0])  # from above and from below
+    f = [exact + c * rho**n for n in range(4)]
+    est = estimate_errors(f)
+    np.testing.assert_allclose(est, np.abs(c) * rho**3, rtol=1e-9)
+    # two rungs: the last difference, an upper bound for rho <= 1/2
+    two = estimate_errors(f[-2:])
+    np.testing.assert_allclose(two, np.abs(c) * rho**2 * (1 - rho), rtol=1e-9)
+
+
+def test_ratio_is_clipped_and_input_checked():
+    f = [np.array([10.0]), np.array([9.0]), np.array([8.999])]  # ratio 1e-3 -> RATIO_MIN
+    assert estimate_errors(f)[0] == pytest.approx(1e-3 * RATIO_MIN / (1 - RATIO_MIN))
+    f = [np.array([10.0]), np.array([9.0]), np.array([8.0])]  # ratio 1 -> RATIO_MAX
+    assert estimate_errors(f)[0] == pytest.approx(RATIO_MAX / (1 - RATIO_MAX))
+    with pytest.raises(RingsuiteError, match="two meshes"):
+        estimate_errors([np.array([1.0])])
+
+
+@pytest.fixture(scope="module")
+def ladder():
+    """Rungs 0-2 with an estimate, and rung 4 as the reference (closer than 2e-5)."""
+    conv = converged_modes(rectangle(B, H), [], R, GAP, n_modes=4, mesh="medium")
+    ref = converged_modes(rectangle(B, H), [], R, GAP, n_modes=4, mesh=mesh_level(4))
+    return conv, ref
+
+
+def test_ladder_converges_from_above_and_estimate_bounds_the_error(ladder):
+    conv, ref = ladder
+    f = np.array([r.frequencies_hz[:4] for r in conv.rungs + ref.rungs[-1:]])
+    # nested spaces: every frequency falls rung by rung (min-max principle)
+    assert np.all(np.diff(f, axis=0) < 0)
+    true = conv.frequencies_hz - ref.frequencies_hz
+    assert np.all(true > 0)
+    # the estimate is not below the true error, nor more than 20 times above it
+    assert np.all(conv.error_estimate_hz >= true)
+    assert np.all(conv.error_estimate_hz <= 20 * true + 1e-6 * conv.frequencies_hz)
+    js = conv.to_json()
+    assert len(js["error_estimate"]["rungs"]) == 3
+    assert js["modes"][0]["error_estimate_hz"] == pytest.approx(conv.error_estimate_hz[0])
+
+
+def test_tolerance_climbs_the_ladder_until_met():
+    conv = converged_modes(rectangle(B, H), [], R, GAP, n_modes=3, mesh="coarse", tol=2e-3)
+    assert conv.converged and conv.stop_reason == "tolerance met"
+    assert np.all(conv.relative_error_estimate < 2e-3)
+    assert len(conv.rungs) >= 3
+    capped = converged_modes(rectangle(B, H), [], R, GAP, n_modes=3, mesh="coarse", tol=1e-9,
+                             max_dof=3000)
+    assert not capped.converged and capped.stop_reason == "max_dof"
+    assert max(r.n_dof for r in capped.rungs) <= 3000
