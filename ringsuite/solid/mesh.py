@@ -102,13 +102,14 @@ def mesh_level(level: int) -> MeshSpec:
     A fixed geometric mesh (one element across each wall, two geometric layers of
     ratio 0.2 at re-entrant corners, 8 arc elements plus the clamp grading) whose
     orders rise with the level: section order q = level + 1, arc order p = level + 2
-    (both capped), triangulated sections level + 1 P2 elements across a wall. Nested
-    in the orders, so the frequencies fall monotonically with the level.
+    (both capped), triangulated sections ``level`` P2 elements across a wall. Nested
+    in the orders on quadrilateral sections, so the frequencies fall monotonically with
+    the level there; triangulated sections are re-meshed per rung (not nested).
     """
     if not (isinstance(level, (int, np.integer)) and level >= 1):
         raise RingsuiteError(f"mesh level must be a positive integer, got {level!r}")
     return MeshSpec(level=int(level), section_order=min(8, level + 1),
-                    tri_n_thick=level + 1, arc_order=min(10, level + 2))
+                    tri_n_thick=level, arc_order=min(10, level + 2))
 
 
 #: Mesh presets: rungs of :func:`mesh_level` (docs/solid_fea.md has their measured errors).
@@ -455,15 +456,20 @@ def local_thickness(
     return 2.0 * np.where(best > 0, best, nearest)
 
 
+#: Smallest interior angle of a graded re-entrant corner [deg]: the vertices of a
+#: polygonised concave arc turn by a few degrees each and are not singular points.
+REENTRANT_MIN_DEG = 200.0
+
+
 def _reentrant(outer: np.ndarray, holes: Sequence[np.ndarray]) -> np.ndarray:
-    """Vertices of interior angle > 182° (outer CCW, holes CW): re-entrant corners."""
+    """Vertices of interior angle ≥ ``REENTRANT_MIN_DEG`` (outer CCW, holes CW)."""
     pts = []
     for ring in [outer, *holes]:
         prev = ring - np.roll(ring, 1, axis=0)
         nxt = np.roll(ring, -1, axis=0) - ring
         cross = prev[:, 0] * nxt[:, 1] - prev[:, 1] * nxt[:, 0]
         turn = np.arctan2(cross, np.sum(prev * nxt, axis=1))
-        pts.append(ring[turn < -math.radians(2.0)])  # a right (clockwise) turn
+        pts.append(ring[turn <= -math.radians(REENTRANT_MIN_DEG - 180.0)])  # clockwise turn
     return np.vstack(pts) if pts else np.empty((0, 2))
 
 
@@ -661,10 +667,18 @@ def _triangle_section(out, hs, n_thick, corners, ratio, layers):
     from ringsuite.section.mesh import _area_switch, _ccw, _pslg
 
     sec = Section(out, tuple(hs))
-    scale = math.sqrt(abs(sec.to_shapely().area))
     eq = math.sqrt(3.0) / 4.0
-    t_min = float(local_thickness(out, hs, out).min())
-    h_start = max(t_min, float(np.ptp(out, axis=0).min())) / n_thick
+    h_start = float(np.ptp(out, axis=0).min()) / n_thick
+    # drawn arcs arrive as many short chords, which the triangulation would keep as
+    # element edges: simplify to within BOUNDARY_TOL of the size, as mesh_section does
+    simple = sec.to_shapely().simplify(BOUNDARY_TOL * h_start, preserve_topology=True)
+    if simple.is_valid and abs(simple.area - sec.to_shapely().area) < 1e-3 * simple.area:
+        try:
+            sec = Section.from_shapely(simple)
+            out, hs = check_section(sec.outer, list(sec.holes))
+        except RingsuiteError:
+            pass
+    scale = math.sqrt(abs(sec.to_shapely().area))
     mesh = tr.triangulate(_pslg(sec, scale), f"pq30{_area_switch(eq * (h_start / scale) ** 2)}")
 
     def target(cen: np.ndarray) -> np.ndarray:

@@ -51,6 +51,10 @@ def test_section_file_with_hole_and_exports(tmp_path, capsys):
     assert "wedge18" in text and "clamped-free" in text
     mesh = meshio.read(vtu)
     assert "mode_1" in mesh.point_data and "mode_2" in mesh.point_data
+    # the frequencies promised as field data are in the file, as printed
+    printed = [float(line.split()[1]) for line in text.splitlines()
+               if line.split() and line.split()[0] in ("1", "2")]
+    assert mesh.field_data["frequency_hz"] == pytest.approx(printed, abs=1e-4)
     surf = trimesh.load(stl)
     assert surf.is_watertight
 
@@ -88,7 +92,8 @@ def test_bad_section_file(tmp_path, capsys):
 
 def _fea_json(capsys, *args):
     assert main(["fea", *args, "--radius", "44.5", "--units", "mm", "--outer-radius",
-                 "--gap", "12", "--mesh", "coarse", "--modes", "3", "--json"]) == 0
+                 "--gap", "12", "--mesh", "coarse", "--modes", "3", "--json",
+                 "--no-estimate"]) == 0
     return json.loads(capsys.readouterr().out)
 
 
@@ -103,8 +108,8 @@ def test_shipped_dxf_and_svg_drawings(name, capsys):
     ext = {"keystone": "dxf", "napier": "svg"}[name]
     path = LIBRARY / f"{name}.{ext}"
     with resources.as_file(path) as real:
-        by_file = _fea_json(capsys, "--section", str(real), "--n-arc", "20")
-    by_name = _fea_json(capsys, "--section", name, "--n-arc", "20")
+        by_file = _fea_json(capsys, "--section", str(real), "--n-arc", "8")
+    by_name = _fea_json(capsys, "--section", name, "--n-arc", "8")
     assert by_file["section"] == by_name["section"] == name
     f_file = [m["frequency_hz"] for m in by_file["modes"]]
     f_name = [m["frequency_hz"] for m in by_name["modes"]]
@@ -127,3 +132,29 @@ def test_section_units_override(tmp_path, capsys):
     b = _fea_json(capsys, "--rect", "3.244", "1.067")
     assert [m["frequency_hz"] for m in a["modes"]] == pytest.approx(
         [m["frequency_hz"] for m in b["modes"]], rel=1e-7)
+
+
+def test_tol_refines_and_json_carries_estimates(tmp_path, capsys):
+    deck = tmp_path / "ring.inp"
+    args = [*RECT, "--json", "--tol", "3e-3", "--ccx", str(deck)]
+    assert main(args) == 0
+    out = json.loads(capsys.readouterr().out)
+    est = out["error_estimate"]
+    assert est["converged"] and est["tol"] == 3e-3 and len(est["rungs"]) >= 3
+    for m in out["modes"]:
+        assert 0 <= m["relative_error_estimate"] <= 3e-3
+        assert m["error_estimate_hz"] == pytest.approx(
+            m["relative_error_estimate"] * m["frequency_hz"])
+    # rungs fall monotonically toward the converged value
+    f1 = [r["frequencies_hz"][0] for r in est["rungs"]]
+    assert all(a > b for a, b in zip(f1, f1[1:], strict=False))
+    text = deck.read_text()
+    assert "*FREQUENCY" in text and "C3D20R" in text
+
+
+def test_text_output_shows_estimates(capsys):
+    assert main(RECT) == 0
+    text = capsys.readouterr().out
+    assert "± est [Hz]" in text and "error estimate" in text
+    assert main([*RECT, "--no-estimate"]) == 0
+    assert "error estimate" not in capsys.readouterr().out

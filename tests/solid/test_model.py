@@ -75,8 +75,8 @@ def high_order(request):
                               cell=cell)
     edges = None
     if arc:
-        edges = graded_arc_edges(check_ring(40e-3, 20e-3), 40e-3, 8, clamp_size=1e-3)
-    m = sweep_mesh(outer, [], 40e-3, 20e-3, n_arc=8, arc_order=p, arc_edges=edges,
+        edges = graded_arc_edges(check_ring(40e-3, 20e-3), 40e-3, 4, clamp_size=2e-3)
+    m = sweep_mesh(outer, [], 40e-3, 20e-3, n_arc=4, arc_order=p, arc_edges=edges,
                    section_mesh=sec)
     return m, *assemble(m, MAT)
 
