@@ -115,6 +115,23 @@ def _rotate_blocks(b: np.ndarray, theta_a: np.ndarray, theta_b: np.ndarray) -> n
     return np.stack([cb * c0 - sb * c1, sb * c0 + cb * c1, left[:, :, 2]], axis=2)
 
 
+def _rotate_components(kb: np.ndarray, theta_a: np.ndarray, theta_b: np.ndarray) -> None:
+    """In place, the (9, n) components b_ij (row 3i + j) of 3x3 blocks -> R(θ_a) B R(θ_b)ᵀ.
+
+    The same rotation as :func:`_rotate_blocks`, one component row at a time (peak
+    memory a few n-vectors instead of several copies of the blocks).
+    """
+    ca, sa, cb, sb = np.cos(theta_a), np.sin(theta_a), np.cos(theta_b), np.sin(theta_b)
+    for j in range(3):  # rows 0 and 1 mix: B <- R(θ_a) B
+        b0, b1 = kb[j].copy(), kb[3 + j]
+        kb[j] = ca * b0 - sa * b1
+        kb[3 + j] = sa * b0 + ca * b1
+    for i in range(3):  # columns 0 and 1 mix: B <- B R(θ_b)ᵀ
+        c0, c1 = kb[3 * i].copy(), kb[3 * i + 1]
+        kb[3 * i] = cb * c0 - sb * c1
+        kb[3 * i + 1] = sb * c0 + cb * c1
+
+
 def _arc_groups(mesh: SolidMesh) -> np.ndarray:
     """Group id of each arc element: arc elements of equal angular length share one."""
     d = np.diff(mesh.element_edges())
@@ -171,18 +188,20 @@ def assemble(
     nb = len(brow)
     ke9 = np.ascontiguousarray(ke.reshape(len(rep_el), nen * nen, 9).transpose(0, 2, 1))
     me = me.reshape(len(rep_el), nen * nen)
-    kb = np.zeros((9, nb))
+    kb = np.zeros((nb, 9))  # block entries, component 3i + j last: reshapes to (nb, 3, 3)
     mb = np.zeros(nb)
     chunk = max(1, _CHUNK_ENTRIES // (nen * nen))
     for start in range(0, ne, chunk):
         sl = slice(start, min(ne, start + chunk))
         ids = block_of[sl].ravel()
         for c in range(9):
-            kb[c] += np.bincount(ids, weights=ke9[src[sl], c].ravel(), minlength=nb)
+            kb[:, c] += np.bincount(ids, weights=ke9[src[sl], c].ravel(), minlength=nb)
         mb += np.bincount(ids, weights=me[src[sl]].ravel(), minlength=nb)
-    kb = kb.T
+    del ke9, me, block_of
     th = mesh.theta[mesh.station]
-    blocks = _rotate_blocks(kb.reshape(nb, 3, 3), th[brow], th[bcol])
+    _rotate_components(kb.T, th[brow], th[bcol])
+    blocks = kb.reshape(nb, 3, 3)
+    del kb
     return _to_csr(blocks, mb, brow, bcol, nn)
 
 
@@ -190,9 +209,11 @@ def _to_csr(blocks, mb, brow, bcol, nn):
     # blocks sorted by (row, col): BSR arrays directly
     indptr = np.searchsorted(brow, np.arange(nn + 1))
     K = sp.bsr_matrix((blocks, bcol, indptr), shape=(3 * nn, 3 * nn))
+    del blocks
+    K = K.tocsr()
     ms_node = sp.csr_matrix((mb, bcol, indptr), shape=(nn, nn))
     M = sp.kron(ms_node, sp.identity(3, format="csr"), format="csr")
-    return K.tocsr(), M
+    return K, M
 
 
 def assemble_elementwise(

@@ -84,7 +84,8 @@ class ConvergedModes:
     converged : bool
         True when every relative estimate is ≤ ``tol`` (always True without one).
     stop_reason : str
-        Why the ladder stopped ("tolerance met", "no tolerance", "max_dof", "max_level").
+        Why the ladder stopped ("tolerance met", "no tolerance", "max_dof", "max_level",
+        "memory": the sparse LU of the next rung failed).
     """
 
     result: SolidModalResult
@@ -248,8 +249,14 @@ def converged_modes(
                 if progress is not None:
                     progress(f"next rung needs {n_dof} DOF > max_dof {max_dof}: stopping")
                 break
+            try:
+                r, res = solve(nxt)
+            except MemoryError:  # SuperLU's factor outgrew its (32-bit) storage
+                reason, converged = "memory", False
+                if progress is not None:
+                    progress(f"the factorisation of {n_dof} DOF ran out of memory: stopping")
+                break
             spec = nxt
-            r, res = solve(spec)
             rungs.append(r)
             results.append(res)
             est = estimate_errors([x.frequencies_hz for x in rungs])

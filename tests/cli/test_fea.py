@@ -1,5 +1,6 @@
 """``ringsuite fea`` command: JSON schema, section file, exports, errors."""
 
+import itertools
 import json
 
 import meshio
@@ -147,7 +148,7 @@ def test_tol_refines_and_json_carries_estimates(tmp_path, capsys):
             m["relative_error_estimate"] * m["frequency_hz"])
     # rungs fall monotonically toward the converged value
     f1 = [r["frequencies_hz"][0] for r in est["rungs"]]
-    assert all(a > b for a, b in zip(f1, f1[1:], strict=False))
+    assert all(a > b for a, b in itertools.pairwise(f1))
     text = deck.read_text()
     assert "*FREQUENCY" in text and "C3D20R" in text
 

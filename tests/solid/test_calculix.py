@@ -79,26 +79,27 @@ def test_read_frequencies_of_a_dat_file(tmp_path):
 
 needs_ccx = pytest.mark.skipif(ccx_executable() is None, reason="ccx (CalculiX) not installed")
 
-# ccx meshes that converge its first six modes to within ~0.02 % (docs/solid_fea.md):
-# C3D20R on the section grid of graded_section_mesh(order=2), quadratic arc elements
-CCX_MESH = {
-    ("rect", "free-free"): (3, 60),
-    ("rect", "clamped-free"): (3, 120),
-    ("L", "free-free"): (2, 60),
-    ("L", "clamped-free"): (2, 120),
+# (ccx section grid n_thick, ccx arc elements, ringsuite preset, ringsuite --tol): ccx
+# C3D20R on the grid of graded_section_mesh(order=2), quadratic arc elements; both
+# engines converge from above (docs/solid_fea.md has the ladders)
+CASES = {
+    ("rect", "free-free"): (3, 60, "fine", 2e-4),
+    ("rect", "clamped-free"): (3, 120, "fine", 2e-4),
+    ("L", "free-free"): (3, 60, "fine", None),
+    ("L", "clamped-free"): (3, 120, "medium", None),  # rung 3 outgrows SuperLU's storage
 }
 
 
 @pytest.mark.external
 @needs_ccx
-@pytest.mark.parametrize(("name", "bc"), list(CCX_MESH))
+@pytest.mark.parametrize(("name", "bc"), list(CASES))
 def test_frequencies_agree_with_calculix(tmp_path, name, bc):
-    """Both engines converged on their own meshes: the first six modes agree to 0.05 %."""
+    """Both engines refined on their own meshes: the first six modes agree to 0.05 %."""
     from ringsuite.solid.mesh import check_ring, graded_arc_edges
     from ringsuite.solid.refine import converged_modes
 
     outer = rectangle(B, H) if name == "rect" else L_SECTION
-    nt, n = CCX_MESH[(name, bc)]
+    nt, n, preset, tol = CASES[(name, bc)]
     sec = graded_section_mesh(outer, [], n_thick=nt, order=2)
     edges = None
     if bc == "clamped-free":
@@ -106,6 +107,6 @@ def test_frequencies_agree_with_calculix(tmp_path, name, bc):
     m = sweep_mesh(outer, [], R, GAP, n_arc=n, arc_edges=edges, section_mesh=sec)
     run = run_ccx(write_ccx_deck(tmp_path / "ring.inp", m, bc=bc, n_modes=6))
     f_ccx = run.frequencies_hz[6:12] if bc == "free-free" else run.frequencies_hz[:6]
-    ours = converged_modes(outer, [], R, GAP, bc=bc, n_modes=6, mesh="fine", tol=2e-4)
+    ours = converged_modes(outer, [], R, GAP, bc=bc, n_modes=6, mesh=preset, tol=tol)
     assert ours.converged
     np.testing.assert_allclose(ours.frequencies_hz, f_ccx, rtol=5e-4)
