@@ -75,7 +75,8 @@ def test_clamped_library_section_case(store):
     assert f.size == 2 and np.all(np.diff(f) > 0)
     # a cantilevered ring is far softer than the free one (paper: 27 Hz vs 89 Hz)
     assert 20.0 < f[0] < 40.0
-    assert res.attrs["element_type"].value == "wedge18"
+    # a triangulated section: P2 triangles swept with the preset's arc order
+    assert res.attrs["element_type"].value.startswith("wedge")
 
 
 def test_parameter_checks():
