@@ -226,7 +226,8 @@ def ccx_executable() -> str | None:
 
 def _deck_dof(deck: Path) -> int:
     text = deck.read_text()
-    nodes = len(re.findall(r"^\d+, [-\d.eE+]+, ", text, flags=re.M))
+    block = text.split("*NODE", 1)[1].split("*ELEMENT", 1)[0]
+    nodes = len(re.findall(r"^\d+, ", block, flags=re.M))
     clamp = text.split("*NSET, NSET=NCLAMP", 1)
     fixed = 0
     if len(clamp) == 2:

@@ -110,3 +110,16 @@ def test_frequencies_agree_with_calculix(tmp_path, name, bc):
     ours = converged_modes(outer, [], R, GAP, bc=bc, n_modes=6, mesh=preset, tol=tol)
     assert ours.converged
     np.testing.assert_allclose(ours.frequencies_hz, f_ccx, rtol=5e-4)
+
+
+def test_deck_dof_counts_nodes_only(tmp_path):
+    from ringsuite.solid.calculix import _deck_dof
+
+    m = sweep_mesh(rectangle(B, H), [], R, GAP, n_arc=4, size=H)
+    _, conn = ccx_connectivity(m)
+    n = len(np.unique(conn))
+    assert _deck_dof(write_ccx_deck(tmp_path / "a.inp", m)) == 3 * n
+    # clamped: the face θ = 0 nodes the deck writes (corner and mid-edge nodes) are fixed
+    face = np.intersect1d(m.end_faces[0], conn)
+    deck = write_ccx_deck(tmp_path / "b.inp", m, bc="clamped-free")
+    assert _deck_dof(deck) == 3 * (n - len(face))
