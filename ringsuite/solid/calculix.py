@@ -22,7 +22,7 @@ silently truncates longer ones (a coordinate -1.49360273111247e-20 became -0.014
 
 :func:`run_ccx` runs ``ccx`` on a deck in a scratch directory with one thread and
 returns the frequencies of its ``.dat`` file with the wall time and peak memory of
-the process.
+the process (Linux: VmHWM sampled while it runs).
 """
 
 from __future__ import annotations
@@ -208,7 +208,8 @@ class CcxRun:
     seconds : float
         Wall time of the ``ccx`` process [s].
     peak_rss_mb : float
-        Peak resident memory of the ``ccx`` process [MB] (``ru_maxrss`` of the child).
+        Peak resident memory of the ``ccx`` process [MB]: its VmHWM, sampled every 10 ms
+        while it runs (Linux).
     n_dof : int
         3 x the number of nodes of the deck, less the clamped ones.
     """
@@ -263,14 +264,30 @@ def run_ccx(deck: str | Path, threads: int = 1, keep: str | Path | None = None) 
         work.mkdir(parents=True, exist_ok=True)
         shutil.copy(deck, work / "ring.inp")
         t0 = time.perf_counter()
+        peak_kb = 0
         with open(work / "ccx.log", "w") as log:
             proc = subprocess.Popen([exe, "ring"], cwd=work, env=env, stdout=log,
                                     stderr=subprocess.STDOUT)
-            _, status, usage = os.wait4(proc.pid, 0)
+            # the child's own high-water mark: ru_maxrss would include the RSS of the
+            # forked copy of this (possibly large) process before the exec
+            while proc.poll() is None:
+                peak_kb = max(peak_kb, _vm_hwm_kb(proc.pid))
+                time.sleep(0.01)
         seconds = time.perf_counter() - t0
-        proc.returncode = os.waitstatus_to_exitcode(status)
         if proc.returncode != 0 or not (work / "ring.dat").exists():
             tail = (work / "ccx.log").read_text()[-2000:]
             raise RingsuiteError(f"ccx failed on {deck} (exit {proc.returncode}):\n{tail}")
         freqs = read_ccx_frequencies(work / "ring.dat")
-    return CcxRun(freqs, seconds, usage.ru_maxrss / 1024.0, _deck_dof(deck))
+    return CcxRun(freqs, seconds, peak_kb / 1024.0, _deck_dof(deck))
+
+
+def _vm_hwm_kb(pid: int) -> int:
+    """VmHWM [kB] of a running process (0 once it has exited)."""
+    try:
+        with open(f"/proc/{pid}/status") as f:
+            for line in f:
+                if line.startswith("VmHWM"):
+                    return int(line.split()[1])
+    except OSError:
+        pass
+    return 0
