@@ -43,10 +43,12 @@ from ringsuite.modal.fractions import CentroidLine
 from ringsuite.modal.result import ModalResult
 from ringsuite.modal.solve import first_bending_omega2, solve_eigenproblem
 from ringsuite.section.shape import Section
-from ringsuite.solid.elements import section_cell
+from ringsuite.solid.elements import gll_points, lagrange_line, section_cell
 from ringsuite.solid.mesh import (
     MESH_PRESETS,
+    MeshSpec,
     SolidMesh,
+    build_mesh,
     check_section,
     sweep_mesh,
 )
@@ -88,12 +90,19 @@ class SolidExtras:
 
 
 def _station_weights(mesh: SolidMesh) -> np.ndarray:
-    """Simpson weights along the arc (quadratic elements) for the station samples [m]."""
-    h = mesh.radius * mesh.arc_angle / mesh.n_arc
-    n_st = len(mesh.theta)
-    wts = np.zeros(n_st)
-    idx = (2 * np.arange(mesh.n_arc)[:, None] + np.arange(3)[None, :]) % n_st
-    np.add.at(wts, idx.ravel(), np.tile(np.array([1.0, 4.0, 1.0]) * h / 6.0, mesh.n_arc))
+    """Quadrature weights along the arc for the station samples [m].
+
+    The stations of an arc element of order p sit at the GLL points, so the weights are
+    the GLL weights scaled to each element's length (Simpson's 1/6, 4/6, 1/6 for p = 2).
+    """
+    p = mesh.arc_order
+    x = gll_points(p)
+    g, gw = np.polynomial.legendre.leggauss(p + 1)
+    basis, _ = lagrange_line(g, x)
+    ref = gw @ basis  # ∫ l_k over [-1, 1]
+    lengths = mesh.radius * np.diff(mesh.element_edges())
+    wts = np.zeros(len(mesh.theta))
+    np.add.at(wts, mesh.element_layers().ravel(), (0.5 * lengths[:, None] * ref[None, :]).ravel())
     return wts
 
 
@@ -167,16 +176,17 @@ def shift_scale(mesh: SolidMesh, material: Material, bc: str = "free-free") -> f
                                 mesh.radius * mesh.arc_angle, bc)
 
 
-def _preset(mesh: str | None, size: float | None, outer: np.ndarray) -> tuple[float, int | None]:
-    thin = float(np.ptp(outer, axis=0).min())
+def _preset(mesh, size: float | None) -> tuple[float | None, MeshSpec | None]:
+    """(in-section size, None) for an explicit ``size``, else (None, the preset's MeshSpec)."""
     if size is not None:
         if not (isinstance(size, (int, float)) and math.isfinite(size) and size > 0):
             raise RingsuiteError(f"mesh size must be a positive length, got {size!r}")
         return float(size), None
+    if isinstance(mesh, MeshSpec):
+        return None, mesh
     if mesh not in MESH_PRESETS:
         raise RingsuiteError(f"mesh must be one of {', '.join(MESH_PRESETS)}, got {mesh!r}")
-    n_thick, n_arc = MESH_PRESETS[mesh]
-    return thin / n_thick, n_arc
+    return None, MESH_PRESETS[mesh]
 
 
 def _progress(cb, msg: str) -> None:
@@ -191,7 +201,7 @@ def solid_modes(
     gap: float,
     bc: str = "free-free",
     n_modes: int = 8,
-    mesh: str | None = "medium",
+    mesh: str | MeshSpec | None = "medium",
     size: float | None = None,
     material: Material | None = None,
     clamp_arc: float | None = None,
@@ -214,20 +224,22 @@ def solid_modes(
         ``clamp_arc``, every node with arc coordinate s ≤ clamp_arc).
     n_modes : int
         Elastic modes wanted.
-    mesh : {"coarse", "medium", "fine"}
-        Mesh preset (ignored when ``size`` is given): in-section size = the
-        section's thinnest extent / (1, 2, 2) and (36, 64, 100) arc elements
-        (see ``MESH_PRESETS``; "fine" meets 0.1 % on the first 8 modes of the
-        paper's ring, docs/solid_fea.md).
+    mesh : {"coarse", "medium", "fine", "finer"} or MeshSpec
+        Mesh preset or recipe (ignored when ``size`` is given): rungs of the
+        p-refinement ladder :func:`ringsuite.solid.mesh.mesh_level`, sized by the
+        local wall thickness, graded at re-entrant corners and, clamped-free, along
+        the arc toward the clamp (see ``MESH_PRESETS``; measured errors in
+        docs/solid_fea.md).
     size : float, optional
-        In-section element size [m]; arc elements are ``ARC_ASPECT`` times longer
-        unless ``n_arc`` is given.
+        In-section element size [m] of a uniform quadratic mesh (the former
+        presets); arc elements are ``ARC_ASPECT`` times longer unless ``n_arc`` is
+        given.
     material : Material, optional
         E, ν, ρ (G = E/2(1+ν) is implied; see :mod:`ringsuite.solid.model`).
     clamp_arc : float, optional
         Clamped arc length from θ = 0 [m] (the experiment's clamp block).
     n_arc : int, optional
-        Override the number of arc elements.
+        Override the number of arc elements (of the uniform part, with a preset).
     cell : {"auto", "tri", "quad"}
         Section cell family (auto: structured quad for a rectangle).
     progress : callable(str), optional
@@ -244,11 +256,14 @@ def solid_modes(
         raise RingsuiteError(f"n_modes must be a positive integer, got {n_modes!r}")
     material = material or Material()
     out, hs = check_section(outer, holes or ())
-    h, preset_arc = _preset(mesh, size, out)
+    h, spec = _preset(mesh, size)
     timings: dict[str, float] = {}
     t0 = time.perf_counter()
     _progress(progress, "meshing ...")
-    m = sweep_mesh(out, hs, radius, gap, n_arc=n_arc or preset_arc, size=h, cell=cell)
+    if spec is not None:
+        m = build_mesh(spec, out, hs, radius, gap, bc=bc, n_arc=n_arc, cell=cell)
+    else:
+        m = sweep_mesh(out, hs, radius, gap, n_arc=n_arc, size=h, cell=cell)
     if bc == "clamped-free" and m.closed:
         raise RingsuiteError("a closed ring (gap = 0) has no end face to clamp")
     timings["mesh"] = time.perf_counter() - t0

@@ -1,5 +1,6 @@
 """``ringsuite fea`` command: JSON schema, section file, exports, errors."""
 
+import itertools
 import json
 
 import meshio
@@ -52,6 +53,10 @@ def test_section_file_with_hole_and_exports(tmp_path, capsys):
     assert "wedge18" in text and "clamped-free" in text
     mesh = meshio.read(vtu)
     assert "mode_1" in mesh.point_data and "mode_2" in mesh.point_data
+    # the frequencies promised as field data are in the file, as printed
+    printed = [float(line.split()[1]) for line in text.splitlines()
+               if line.split() and line.split()[0] in ("1", "2")]
+    assert mesh.field_data["frequency_hz"] == pytest.approx(printed, abs=1e-4)
     surf = trimesh.load(stl)
     assert surf.is_watertight
 
@@ -89,7 +94,8 @@ def test_bad_section_file(tmp_path, capsys):
 
 def _fea_json(capsys, *args):
     assert main(["fea", *args, "--radius", "44.5", "--units", "mm", "--outer-radius",
-                 "--gap", "12", "--mesh", "coarse", "--modes", "3", "--json"]) == 0
+                 "--gap", "12", "--mesh", "coarse", "--modes", "3", "--json",
+                 "--no-estimate"]) == 0
     return json.loads(capsys.readouterr().out)
 
 
@@ -104,8 +110,8 @@ def test_shipped_dxf_and_svg_drawings(name, capsys):
     ext = {"keystone": "dxf", "napier": "svg"}[name]
     path = LIBRARY / f"{name}.{ext}"
     with resources.as_file(path) as real:
-        by_file = _fea_json(capsys, "--section", str(real), "--n-arc", "20")
-    by_name = _fea_json(capsys, "--section", name, "--n-arc", "20")
+        by_file = _fea_json(capsys, "--section", str(real), "--n-arc", "8")
+    by_name = _fea_json(capsys, "--section", name, "--n-arc", "8")
     assert by_file["ring"]["section"] == by_name["ring"]["section"] == name
     f_file = [m["frequency_hz"] for m in by_file["modes"]]
     f_name = [m["frequency_hz"] for m in by_name["modes"]]
@@ -132,7 +138,8 @@ def test_section_units_override(tmp_path, capsys):
 
 def test_modes_and_fea_print_the_same_keys(capsys):
     """`ringsuite modes --json` (beam) and `ringsuite fea --json` (solid) share one schema:
-    the same top-level keys, mode keys and fraction keys; model extras under "extras"."""
+    the same top-level keys, mode keys and fraction keys; model extras under "extras",
+    fea-only data under one dedicated key ("error_estimate", absent with --no-estimate)."""
     ring = ["--radius", "44.5mm", "--gap", "10mm"]
     assert main(["modes", "--section", "paper_rectangle", *ring, "--modes", "3",
                  "--json"]) == 0
@@ -140,8 +147,14 @@ def test_modes_and_fea_print_the_same_keys(capsys):
     assert main(["fea", "--section", "paper_rectangle", "--units", "mm", "--radius", "44.5",
                  "--gap", "10", "--mesh", "coarse", "--modes", "3", "--json"]) == 0
     solid = json.loads(capsys.readouterr().out)
+    assert main(["fea", "--section", "paper_rectangle", "--units", "mm", "--radius", "44.5",
+                 "--gap", "10", "--mesh", "coarse", "--modes", "3", "--json",
+                 "--no-estimate"]) == 0
+    single = json.loads(capsys.readouterr().out)
     assert (beam["model"], solid["model"]) == ("beam", "solid")
-    assert set(beam) == set(solid)
+    assert set(beam) == set(single)
+    assert set(solid) - set(beam) == {"error_estimate"} and set(beam) <= set(solid)
+    assert set(single["modes"][0]) == set(solid["modes"][0])
     assert set(beam["ring"]) == set(solid["ring"])
     assert len(beam["modes"]) == len(solid["modes"]) == 3
     for mb, ms in zip(beam["modes"], solid["modes"], strict=True):
@@ -154,3 +167,31 @@ def test_modes_and_fea_print_the_same_keys(capsys):
     assert beam["modes"][0]["kind"] == solid["modes"][0]["kind"]
     assert beam["modes"][0]["frequency_hz"] == pytest.approx(
         solid["modes"][0]["frequency_hz"], rel=0.02)
+
+
+def test_tol_refines_and_json_carries_estimates(tmp_path, capsys):
+    deck = tmp_path / "ring.inp"
+    args = [*RECT, "--json", "--tol", "3e-3", "--ccx", str(deck)]
+    assert main(args) == 0
+    out = json.loads(capsys.readouterr().out)
+    est = out["error_estimate"]
+    assert est["converged"] and est["tol"] == 3e-3 and len(est["rungs"]) >= 3
+    assert len(est["error_estimate_hz"]) == len(est["relative_error_estimate"]) == len(
+        out["modes"])
+    for m, e, r in zip(out["modes"], est["error_estimate_hz"], est["relative_error_estimate"],
+                       strict=True):
+        assert 0 <= r <= 3e-3
+        assert e == pytest.approx(r * m["frequency_hz"])
+    # rungs fall monotonically toward the converged value
+    f1 = [r["frequencies_hz"][0] for r in est["rungs"]]
+    assert all(a > b for a, b in itertools.pairwise(f1))
+    text = deck.read_text()
+    assert "*FREQUENCY" in text and "C3D20R" in text
+
+
+def test_text_output_shows_estimates(capsys):
+    assert main(RECT) == 0
+    text = capsys.readouterr().out
+    assert "± est [Hz]" in text and "error estimate" in text
+    assert main([*RECT, "--no-estimate"]) == 0
+    assert "error estimate" not in capsys.readouterr().out
