@@ -248,17 +248,18 @@ def classify_response(frequency_hz: float, natural_frequencies_hz, swept: tuple[
                       resolution_hz: float) -> str:
     """What a sweep's response frequency is (one of :data:`RESPONSE_KINDS`).
 
-    ``mode``: a natural frequency of the model inside the swept band ``swept`` =
-    (f_start, f_end) [Hz] lies within 3 σ_f of it (``resolution_hz``, the wavelet's
-    frequency resolution there): the sweep passed a resonance. Otherwise it is not a
-    natural frequency the sweep crossed and is never to be matched with a measured peak:
-    ``end_of_sweep`` within max(3 σ_f, 5 %) of the sweep's final frequency (the forced
-    response when the sweep stops), ``edge`` within 3 σ_f of its start, else ``other``.
+    ``mode``: a natural frequency of the model that the sweep crossed (inside ``swept`` =
+    (f_start, f_end) [Hz]) lies within 2 σ_f of it (``resolution_hz``, the wavelet's
+    frequency resolution there). Otherwise it is not a resonance the sweep passed and is
+    never to be matched with a measured peak: ``end_of_sweep`` within max(2 σ_f, 5 %) of
+    the sweep's final frequency (the forced response when the sweep stops; a mode above
+    f_end was never crossed, however close), ``edge`` within 2 σ_f of its start, else
+    ``other``.
     """
     f0, f1 = float(swept[0]), float(swept[1])
-    tol = 3.0 * float(resolution_hz)
+    tol = 2.0 * float(resolution_hz)
     nat = np.asarray(natural_frequencies_hz, dtype=float)
-    inside = nat[(nat >= f0 - tol) & (nat <= f1 + tol)]
+    inside = nat[(nat >= f0) & (nat <= f1)]
     if inside.size and np.min(np.abs(inside - frequency_hz)) <= tol:
         return "mode"
     if abs(frequency_hz - f1) <= max(tol, 0.05 * f1):

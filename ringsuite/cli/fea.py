@@ -21,9 +21,10 @@ from ringsuite.cli.options import add_material_options, material_from_options
 from ringsuite.errors import RingsuiteError
 from ringsuite.ring import Ring
 from ringsuite.section import Section, load_section
-from ringsuite.solid.mesh import MESH_PRESETS, rectangle
+from ringsuite.solid.mesh import MESH_PRESETS
 from ringsuite.solid.modes import solid_modes_for_section
 from ringsuite.solid.refine import MAX_DOF, converged_modes
+from ringsuite.solid.section_mesh import rectangle
 from ringsuite.units import length_scale
 
 
@@ -167,7 +168,8 @@ def ccx_mesh(section: Section, like, bc: str):
     has the same nodal spacing as ``like`` (p · n_arc / 2 quadratic elements over the
     same element boundaries where they coincide): CalculiX has no higher-order elements.
     """
-    from ringsuite.solid.mesh import graded_arc_edges, graded_section_mesh, sweep_mesh
+    from ringsuite.solid.mesh import graded_arc_edges, sweep_mesh
+    from ringsuite.solid.section_mesh import graded_section_mesh
 
     out, hs = section.outer, list(section.holes)
     tri = like.section_cell_type == "tri6"

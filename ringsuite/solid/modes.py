@@ -44,15 +44,9 @@ from ringsuite.modal.result import ModalResult
 from ringsuite.modal.solve import first_bending_omega2, solve_eigenproblem
 from ringsuite.section.shape import Section
 from ringsuite.solid.elements import gll_points, lagrange_line, section_cell
-from ringsuite.solid.mesh import (
-    MESH_PRESETS,
-    MeshSpec,
-    SolidMesh,
-    build_mesh,
-    check_section,
-    sweep_mesh,
-)
+from ringsuite.solid.mesh import MESH_PRESETS, MeshSpec, SolidMesh, build_mesh, sweep_mesh
 from ringsuite.solid.model import assemble
+from ringsuite.solid.section_mesh import check_section
 
 
 @dataclass(frozen=True)

@@ -35,8 +35,9 @@ import numpy as np
 from ringsuite.errors import RingsuiteError
 from ringsuite.materials import Material
 from ringsuite.modal.result import ModalResult
-from ringsuite.solid.mesh import MESH_PRESETS, MeshSpec, build_mesh, check_section
+from ringsuite.solid.mesh import MESH_PRESETS, MeshSpec, build_mesh
 from ringsuite.solid.modes import solid_modes
+from ringsuite.solid.section_mesh import check_section
 
 #: Bounds of the observed per-rung error ratio used to extrapolate (three rungs or more).
 RATIO_MIN = 0.2

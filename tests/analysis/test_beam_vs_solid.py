@@ -96,7 +96,7 @@ def test_thinner_ring_agrees_better():
     """Halving the section (R/h ≈ 27 radially) shrinks the free-free differences, which
     grow like (h/λ)² (shear deformation and rotary inertia the beam neglects), to < 0.05 %."""
     from ringsuite.section import Section
-    from ringsuite.solid.mesh import rectangle
+    from ringsuite.solid.section_mesh import rectangle
 
     b, h = 3.244e-3 / 2, 1.067e-3 / 2
     pairs = compare_beam_solid(Section(rectangle(b, h)), R_OUTER - b / 2, GAP, "free-free",
@@ -118,9 +118,10 @@ def test_clamp_warping_restraint_explains_clamped_out_of_plane_gap():
     from ringsuite.beam.model import build_model
     from ringsuite.beam.modes import solve_modes
     from ringsuite.modal.solve import solve_eigenproblem
-    from ringsuite.solid.mesh import rectangle, sweep_mesh
+    from ringsuite.solid.mesh import sweep_mesh
     from ringsuite.solid.model import assemble
     from ringsuite.solid.modes import _section_quadrature, shift_scale
+    from ringsuite.solid.section_mesh import rectangle
 
     b, h = 3.244e-3, 1.067e-3
     R = R_OUTER - b / 2

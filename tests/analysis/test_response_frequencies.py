@@ -103,6 +103,7 @@ def test_classify_response_never_calls_a_sweep_artefact_a_mode():
     assert classify_response(24.8, nat, swept, 0.4) == "mode"
     assert classify_response(76.0, nat, swept, 1.0) == "mode"
     assert classify_response(99.0, nat, swept, 1.3) == "end_of_sweep"  # 131 Hz is not crossed
+    assert classify_response(99.0, [*nat, 101.0], swept, 8.0) == "end_of_sweep"  # nor 101 Hz
     assert classify_response(0.9, nat, swept, 0.2) == "edge"
     assert classify_response(60.0, nat, swept, 0.8) == "other"
     # a natural frequency just inside the band makes the same response a mode

@@ -18,8 +18,9 @@ import numpy as np
 import pytest
 
 from ringsuite.solid.calculix import ccx_executable, run_ccx, write_ccx_deck
-from ringsuite.solid.mesh import graded_section_mesh, mesh_level, rectangle, sweep_mesh
+from ringsuite.solid.mesh import mesh_level, sweep_mesh
 from ringsuite.solid.modes import solid_modes
+from ringsuite.solid.section_mesh import graded_section_mesh, rectangle
 
 B, H, R, GAP = 3.244e-3, 1.067e-3, 42.878e-3, 11.92e-3
 L_SECTION = [[0, 0], [3.244e-3, 0], [3.244e-3, 1.6e-3], [2.444e-3, 1.6e-3],

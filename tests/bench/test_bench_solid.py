@@ -9,8 +9,8 @@ import pytest
 
 from ringsuite.materials import Material
 from ringsuite.solid.convergence import convergence_study
-from ringsuite.solid.mesh import rectangle
 from ringsuite.solid.modes import solid_modes
+from ringsuite.solid.section_mesh import rectangle
 
 B, H, R, GAP = 3.244e-3, 1.067e-3, 44.5e-3, 10e-3
 

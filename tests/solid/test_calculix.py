@@ -12,7 +12,8 @@ from ringsuite.solid.calculix import (
     run_ccx,
     write_ccx_deck,
 )
-from ringsuite.solid.mesh import graded_section_mesh, rectangle, sweep_mesh
+from ringsuite.solid.mesh import sweep_mesh
+from ringsuite.solid.section_mesh import graded_section_mesh, rectangle
 
 B, H, R, GAP = 3.244e-3, 1.067e-3, 42.878e-3, 11.92e-3
 L_SECTION = np.array([[0, 0], [3.244, 0], [3.244, 1.6], [2.444, 1.6], [2.444, 0.5],

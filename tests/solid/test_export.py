@@ -8,7 +8,8 @@ import pytest
 import trimesh
 
 from ringsuite.solid.export import linear_cells, write_stl, write_vtu
-from ringsuite.solid.mesh import rectangle, sweep_mesh
+from ringsuite.solid.mesh import sweep_mesh
+from ringsuite.solid.section_mesh import rectangle
 
 B, H, R = 3.244e-3, 1.067e-3, 44.5e-3
 
@@ -16,7 +17,7 @@ B, H, R = 3.244e-3, 1.067e-3, 44.5e-3
 @pytest.mark.parametrize(("cell", "arc_order", "q"), [("quad", 2, 2), ("tri", 2, 2),
                                                      ("quad", 4, 3), ("tri", 3, 2)])
 def test_linear_sub_cells_have_vtk_orientation(cell, arc_order, q):
-    from ringsuite.solid.mesh import graded_section_mesh
+    from ringsuite.solid.section_mesh import graded_section_mesh
 
     sec = graded_section_mesh(rectangle(B, H), [], n_thick=2, order=q, cell=cell)
     m = sweep_mesh(rectangle(B, H), [], R, 10e-3, n_arc=6, arc_order=arc_order,

@@ -9,12 +9,9 @@ from ringsuite.errors import RingsuiteError
 from ringsuite.materials import Material
 from ringsuite.ring import Ring
 from ringsuite.section import Section
-from ringsuite.solid.mesh import (
-    mesh_section,
-    rectangle,
-    sweep_mesh,
-)
+from ringsuite.solid.mesh import sweep_mesh
 from ringsuite.solid.model import assemble
+from ringsuite.solid.section_mesh import mesh_section, rectangle
 
 B, H = 3.244e-3, 1.067e-3
 R = 44.5e-3
@@ -117,7 +114,7 @@ L_SECTION = np.array([[0, 0], [3.2, 0], [3.2, 1.6], [2.4, 1.6], [2.4, 0.5], [0, 
 
 
 def test_local_thickness_of_flange_and_leg():
-    from ringsuite.solid.mesh import local_thickness
+    from ringsuite.solid.section_mesh import local_thickness
 
     pts = np.array([[0.8e-3, 0.25e-3], [2.8e-3, 1.3e-3]])
     t = local_thickness(L_SECTION, [], pts, n_samples=20000)
@@ -128,7 +125,7 @@ def test_local_thickness_of_flange_and_leg():
 
 @pytest.mark.parametrize(("cell", "order"), [("quad", 2), ("quad", 4), ("tri", 2)])
 def test_graded_section_mesh_resolves_the_thin_flange(cell, order):
-    from ringsuite.solid.mesh import graded_section_mesh
+    from ringsuite.solid.section_mesh import graded_section_mesh
 
     pts, cells = graded_section_mesh(L_SECTION, [], n_thick=2, order=order, cell=cell,
                                      corner_layers=2, corner_ratio=0.2)

@@ -4,8 +4,9 @@ import numpy as np
 import pytest
 
 from ringsuite.materials import Material
-from ringsuite.solid.mesh import rectangle, sweep_mesh
+from ringsuite.solid.mesh import sweep_mesh
 from ringsuite.solid.model import assemble, lame
+from ringsuite.solid.section_mesh import rectangle
 
 MAT = Material()
 
@@ -67,7 +68,8 @@ def test_lame_constants():
                 params=[("quad", 4, None), ("tri", 3, "graded"), ("quad", 2, "graded")])
 def high_order(request):
     """A Q3 / P2 section swept with arc order 4 / 3 / 2, uniform and clamp-graded arcs."""
-    from ringsuite.solid.mesh import check_ring, graded_arc_edges, graded_section_mesh
+    from ringsuite.solid.mesh import check_ring, graded_arc_edges
+    from ringsuite.solid.section_mesh import graded_section_mesh
 
     cell, p, arc = request.param
     outer = np.array([[0, 0], [3.2, 0], [3.2, 1.6], [2.4, 1.6], [2.4, 0.5], [0, 0.5]]) * 1e-3

@@ -9,8 +9,9 @@ from ringsuite.errors import RingsuiteError
 from ringsuite.materials import Material
 from ringsuite.modal.fractions import FRACTION_KEYS
 from ringsuite.modal.mac import mac
-from ringsuite.solid.mesh import rectangle, sweep_mesh
+from ringsuite.solid.mesh import sweep_mesh
 from ringsuite.solid.modes import centroid_line, solid_modes, solid_modes_for_section
+from ringsuite.solid.section_mesh import rectangle
 
 MAT = Material()
 B, H, R_PAPER = 3.244e-3, 1.067e-3, 44.5e-3

@@ -4,8 +4,9 @@ import numpy as np
 import pytest
 
 from ringsuite.errors import RingsuiteError
-from ringsuite.solid.mesh import mesh_level, rectangle
+from ringsuite.solid.mesh import mesh_level
 from ringsuite.solid.refine import RATIO_MAX, RATIO_MIN, converged_modes, estimate_errors
+from ringsuite.solid.section_mesh import rectangle
 
 B, H, R, GAP = 3.244e-3, 1.067e-3, 42.878e-3, 11.92e-3
 

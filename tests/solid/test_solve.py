@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 import scipy.sparse.linalg as sla
 
-from ringsuite.solid.mesh import build_mesh, mesh_level, rectangle
+from ringsuite.solid.mesh import build_mesh, mesh_level
 from ringsuite.solid.model import assemble
+from ringsuite.solid.section_mesh import rectangle
 from ringsuite.solid.solve import node_ordering, shift_invert
 
 

@@ -34,8 +34,8 @@ import pytest
 from scipy.optimize import minimize_scalar
 
 from ringsuite.materials import Material
-from ringsuite.solid.mesh import rectangle
 from ringsuite.solid.modes import solid_modes
+from ringsuite.solid.section_mesh import rectangle
 
 MAT = Material()
 BR, HA, R, GAP = 1e-3, 1.5e-3, 40e-3, 5e-3

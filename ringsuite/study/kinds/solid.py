@@ -23,8 +23,9 @@ from ringsuite.materials import PAPER_MATERIAL, Material
 from ringsuite.modal.fractions import FRACTION_KEYS
 from ringsuite.section.library import library_version
 from ringsuite.section.shape import Section
-from ringsuite.solid.mesh import MESH_PRESETS, rectangle
+from ringsuite.solid.mesh import MESH_PRESETS
 from ringsuite.solid.modes import solid_modes_for_section
+from ringsuite.solid.section_mesh import rectangle
 from ringsuite.study.case_result import CaseResult, Table
 from ringsuite.study.kinds.beam import _GAP, SECTION_PARAMS, scaled_section
 from ringsuite.study.registry import Param, ParamError, register_case_kind

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from ringsuite.modal.mac import mac
-from ringsuite.solid.mesh import rectangle
 from ringsuite.solid.modes import solid_modes
+from ringsuite.solid.section_mesh import rectangle
 from ringsuite.study.registry import ParamError, load_builtin_kinds
 from ringsuite.study.runner import run_study
 from ringsuite.study.store import open_study
