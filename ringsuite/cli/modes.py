@@ -49,11 +49,12 @@ def run(args: argparse.Namespace) -> int:
           f"(E {ring.material.E / 1e9:.4g} GPa, G {ring.material.G / 1e9:.4g} GPa, "
           f"rho {ring.material.rho:.5g} kg/m3)")
     print(f"rigid-body modes: {result.rigid_body_modes}")
-    print(f"{'mode':>4}  {'f [Hz]':>10}  {'kind':<12}  {'in-plane':>8}  {'op-bend':>9}  "
-          f"{'twist':>6}")
+    print("kinetic-energy shares on the centroid line (as `ringsuite fea` prints them):")
+    print(f"{'mode':>4}  {'f [Hz]':>10}  {'kind':<12}  {'radial':>7}  {'tang.':>7}  "
+          f"{'axial':>7}  {'twist':>7}")
     for i, mode in enumerate(result.to_dict()["modes"], start=1):
-        fr = mode["extras"]["strain_energy"]
+        fr = mode["fractions"]
         print(f"{i:>4}  {mode['frequency_hz']:>10.3f}  {mode['kind']:<12}  "
-              f"{100 * fr['in_plane']:>7.1f}%  {100 * fr['bending_out_of_plane']:>8.1f}%  "
-              f"{100 * fr['twist']:>5.1f}%")
+              f"{fr['radial']:>7.3f}  {fr['tangential']:>7.3f}  {fr['axial']:>7.3f}  "
+              f"{fr['twist']:>7.3f}")
     return 0

@@ -128,3 +128,16 @@ def test_modes_from_a_section_drawing_and_a_library_name(capsys):
     for out in (by_file, by_name):
         got = [m["frequency_hz"] for m in out["modes"][:3]]
         np.testing.assert_allclose(got, ref, rtol=1e-6)
+
+
+def test_text_table_prints_kinetic_shares_that_add_up(capsys):
+    """The text table shows the kinetic shares (never negative, unlike strain-energy
+    splits of a coupled section), one row per mode, each summing to 1 (to print rounding)."""
+    assert main(["modes", "--section", "l_headland", "--radius", "44.5mm", "--radius-is",
+                 "outer", "--gap", "12mm", "--modes", "4"]) == 0
+    rows = [line.split() for line in capsys.readouterr().out.splitlines()
+            if line.strip()[:1].isdigit()]
+    assert len(rows) == 4
+    for r in rows:
+        shares = [float(x) for x in r[-4:]]
+        assert all(0.0 <= s <= 1.0 for s in shares) and abs(sum(shares) - 1.0) < 2e-3
