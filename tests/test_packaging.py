@@ -38,6 +38,7 @@ def test_wheel_holds_every_shipped_data_file(wheel):
                if p.suffix in (".json", ".csv", ".dxf", ".svg")}
     assert len(shipped) >= 9 and shipped <= names
     assert "ringsuite/dynamics/rkn12_tableau.json" in names
+    assert "ringsuite/materials.json" in names
     py = {p.relative_to(REPO).as_posix() for p in (REPO / "ringsuite").rglob("*.py")}
     assert py <= names
 
@@ -48,7 +49,9 @@ def test_wheel_finds_its_data_beside_a_checkout_named_ringsuite(wheel, tmp_path)
             f"assert ringsuite.__file__.startswith({str(wheel)!r}), ringsuite.__file__\n"
             "assert s.library_section('napier').name == 'napier'\n"
             "assert len(s.library_names()) >= 9\n"
-            "assert t.rkn12_tableau().c.size == 17\n")
+            "assert t.rkn12_tableau().c.size == 17\n"
+            "from ringsuite.materials import material_from\n"
+            "assert material_from('grey_cast_iron').E > 0\n")
     env = {"PYTHONPATH": str(wheel), "PATH": "/usr/bin:/bin"}
     proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, env=env,
                           capture_output=True, text=True, timeout=120)
