@@ -78,8 +78,10 @@ def open_executor(name: str = "process", *, jobs: int | None = None,
         where = f"dask scheduler {scheduler}"
     else:
         n = jobs or os.cpu_count() or 1
+        # workers log at CRITICAL only: their heartbeat errors while the cluster closes
+        # are noise, and a failing case reaches the runner through its future anyway
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                               dashboard_address=None, silence_logs=logging.ERROR)
+                               dashboard_address=None, silence_logs=logging.CRITICAL)
         client = Client(cluster)
         where = f"dask LocalCluster, {n} worker process(es) at {cluster.scheduler_address}"
     print(f"executor: {where}", file=log)
