@@ -200,3 +200,38 @@ def test_sigkill_halfway_then_rerun_computes_only_the_missing_cases(tmp_path):
     assert len(s.computed) + len(s.reused) == n
     assert not (out / LOCK_NAME).exists() and not checkpoint_parts(out, "design_chart")
     assert len(open_study(s.store).cases) == n
+
+
+def test_ctrl_c_of_a_process_pool_run_stops_keeps_and_resumes(tmp_path):
+    """SIGINT to the run's process group (what a terminal's Ctrl-C sends): exit 130 with
+    the note, the finished cases in the checkpoint, no lock and no worker left."""
+    study = small_chart(tmp_path, diameters=4, solids=False)
+    n = len(load_study(study).cases)
+    out = tmp_path / "r"
+    err = tmp_path / "err.txt"
+    with open(err, "w") as f:
+        proc = subprocess.Popen(
+            [sys.executable, "-m", "ringsuite.cli.main", "study", str(study), "--out",
+             str(out), "--jobs", "2", "--checkpoint-seconds", "0"], stderr=f,
+            stdout=subprocess.DEVNULL, start_new_session=True,
+            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    try:
+        deadline = time.monotonic() + 240
+        while err.read_text().count(" cases ") < n // 4 and proc.poll() is None:
+            assert time.monotonic() < deadline, "the run made no progress"
+            time.sleep(0.1)
+        workers = _children(proc.pid)
+        os.killpg(proc.pid, signal.SIGINT)
+        assert proc.wait(timeout=60) == 130
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert f"interrupted: the finished cases are kept in {out / 'design_chart.partial'}" in \
+        err.read_text()
+    kept = set(_checkpointed(out))
+    assert n // 4 <= len(kept) < n and not (out / LOCK_NAME).exists()
+    time.sleep(0.5)
+    assert not [w for w in workers if _alive(w)]
+    s = run_study(study, out, jobs=2, progress=False)
+    assert set(s.resumed) == kept and len(s.computed) == n - len(kept)
