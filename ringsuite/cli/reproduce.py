@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import concurrent.futures as cf
 import contextlib
 import json
 import os
@@ -14,7 +13,7 @@ from ringsuite.report.writer import write_report
 from ringsuite.study.executors import open_executor
 from ringsuite.study.file import tomllib
 from ringsuite.study.lock import FolderLock
-from ringsuite.study.runner import run_study
+from ringsuite.study.runner import process_pool, run_study
 
 #: Where the paper set is listed.
 PAPER_SET = Path("studies") / "paper.toml"
@@ -57,7 +56,7 @@ def run(args) -> int:
         executor = stack.enter_context(open_executor(args.executor, jobs=jobs,
                                                      scheduler=args.scheduler))
         if executor is None and jobs > 1:
-            executor = cf.ProcessPoolExecutor(max_workers=jobs)
+            executor = process_pool(jobs)
             stack.callback(executor.shutdown, wait=True, cancel_futures=True)
         for f in files:
             s = run_study(f, args.out, executor=executor, jobs=jobs, force=args.force,

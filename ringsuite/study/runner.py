@@ -72,7 +72,8 @@ from ringsuite.study.store import (
 )
 
 __all__ = ["CaseResult", "Param", "RunSummary", "Table", "case_hash", "checkpoint_dir",
-           "checkpoint_parts", "register_case_kind", "run_study", "store_path"]
+           "checkpoint_parts", "process_pool", "register_case_kind", "run_study",
+           "store_path"]
 
 
 @dataclass(frozen=True)
@@ -176,6 +177,12 @@ def _exit_with_parent(parent: int) -> None:
         os._exit(1)
 
     threading.Thread(target=watch, name="exit-with-parent", daemon=True).start()
+
+
+def process_pool(n_workers: int) -> cf.ProcessPoolExecutor:
+    """The runner's process pool: ``n_workers`` processes that exit if this one is killed."""
+    return cf.ProcessPoolExecutor(max_workers=n_workers, initializer=_exit_with_parent,
+                                  initargs=(os.getpid(),))
 
 
 def _find_reusable(paths: list[Path], wanted: set[str], log: Any
@@ -388,8 +395,7 @@ def _run(spec: StudySpec, out_dir: Path, executor: Any, jobs: int | None, force:
     if todo and executor is None:
         n_workers = min(jobs or os.cpu_count() or 1, len(todo))
         if n_workers > 1:
-            own_executor = executor = cf.ProcessPoolExecutor(
-                max_workers=n_workers, initializer=_exit_with_parent, initargs=(os.getpid(),))
+            own_executor = executor = process_pool(n_workers)
     try:
         if todo and executor is None:
             for c in todo:
