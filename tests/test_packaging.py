@@ -59,12 +59,12 @@ def test_wheel_finds_its_data_beside_a_checkout_named_ringsuite(wheel, tmp_path)
 
 
 def test_nothing_refers_outside_the_repository():
-    bad = ("../shared", "DESIGN.md", "/work/venv")
+    # spelled in pieces so that this file does not name them itself
+    bad = ("../" + "shared", "DESIGN" + ".md", "/work/" + "venv")
     hits = []
     for p in REPO.rglob("*"):
         if (p.suffix in (".py", ".md", ".toml", ".txt", ".cfg") and p.is_file()
-                and not {".venv", ".git", "results"} & set(p.relative_to(REPO).parts)
-                and p != REPO / "tests" / "test_packaging.py"):
+                and not {".venv", ".git", "results"} & set(p.relative_to(REPO).parts)):
             text = p.read_text(encoding="utf-8", errors="replace")
             hits += [f"{p.relative_to(REPO)}: {b}" for b in bad if b in text]
     assert not hits, hits

@@ -13,6 +13,7 @@ import math
 import numpy as np
 
 from ringsuite import paper as pv
+from ringsuite.analysis.response_frequencies import classify_response
 from ringsuite.dynamics.excitation import paper_sweep
 from ringsuite.report.writer import Rendered, markdown_table, percent_difference, register_renderer
 
@@ -207,9 +208,9 @@ def render_table5(store) -> Rendered:
         f_end = float(paper_sweep().instantaneous_frequency(np.array([c.inputs["duration"]]))[0])
         table_rows = list(t.rows())
         found = [(r["frequency"], r["direction"]) for r in table_rows]
-        kinds = [r.get("kind") or ("end_of_sweep" if own_nat.size and float(
-            own_nat[np.argmin(np.abs(own_nat - r["frequency"]))]) > f_end else "mode")
-            for r in table_rows]
+        f_start = float(paper_sweep().instantaneous_frequency(np.array([0.0]))[0])
+        kinds = [r.get("kind") or classify_response(r["frequency"], own_nat, (f_start, f_end),
+                                                    r["resolution"]) for r in table_rows]
         resonant = [fd for fd, k in zip(found, kinds, strict=True) if k == "mode"]
         notes = []
         for (f, _), k in zip(found, kinds, strict=True):
