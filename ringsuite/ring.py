@@ -95,9 +95,13 @@ class BeamSection:
     shear_coupling : float
         Correlation of the two shear-stress fields [-], in (−1, 1); 0 for
         sections symmetric about y or z.
-    Iyyy, Iyyz, Iyzz : float
-        Third moments ∫y³, ∫y²z, ∫yz² dA about the centroid [m⁵]; 0 by
+    Iyyy, Iyyz, Iyzz, Izzz : float
+        Third moments ∫y³, ∫y²z, ∫yz², ∫z³ dA about the centroid [m⁵]; 0 by
         default (a section symmetric about both axes).
+    dJ_dk : float
+        First-order change of J with the ring curvature [m⁵]: the curved beam's
+        torsion constant is J + dJ_dk / R; 0 by default (the straight bar's J;
+        the term vanishes for a section whose mirror image in y is itself).
     """
 
     area: float
@@ -115,11 +119,13 @@ class BeamSection:
     Iyyy: float = 0.0
     Iyyz: float = 0.0
     Iyzz: float = 0.0
+    Izzz: float = 0.0
+    dJ_dk: float = 0.0
 
     def __post_init__(self) -> None:
         for name in ("area", "Iyy", "Izz", "J"):
             object.__setattr__(self, name, _positive(f"section {name}", getattr(self, name)))
-        for name in ("Iyz", "y_alpha", "z_alpha", "Iyyy", "Iyyz", "Iyzz"):
+        for name in ("Iyz", "y_alpha", "z_alpha", "Iyyy", "Iyyz", "Iyzz", "Izzz", "dJ_dk"):
             object.__setattr__(self, name, _finite(f"section {name}", getattr(self, name)))
         if self.Iyz**2 >= self.Iyy * self.Izz:
             raise RingsuiteError(
@@ -161,8 +167,8 @@ class BeamSection:
 
         Required keys ``area``, ``Iyy``, ``Izz``, ``J``; optional ``Iyz``,
         ``y_alpha``, ``z_alpha``, ``Is``, ``Gamma``, ``shear_area_y``,
-        ``shear_area_z``, ``shear_coupling``, ``Iyyy``, ``Iyyz``, ``Iyzz``
-        (missing or non-finite ones keep their defaults). Other keys are
+        ``shear_area_z``, ``shear_coupling``, ``Iyyy``, ``Iyyz``, ``Iyzz``, ``Izzz``,
+        ``dJ_dk`` (missing or non-finite ones keep their defaults). Other keys are
         ignored.
         """
         missing = [k for k in ("area", "Iyy", "Izz", "J") if k not in data]
@@ -173,7 +179,7 @@ class BeamSection:
         if data.get("Is") is not None:
             kwargs["Is"] = data["Is"]
         for k in ("Gamma", "shear_area_y", "shear_area_z", "shear_coupling", "Iyyy", "Iyyz",
-                  "Iyzz"):
+                  "Iyzz", "Izzz", "dJ_dk"):
             v = data.get(k)
             if isinstance(v, (int, float)) and math.isfinite(v):
                 kwargs[k] = v

@@ -161,6 +161,7 @@ def compare_beam_solid(
     clamp_arc: float | None = None,
     estimate: bool = False,
     tol: float | None = None,
+    shear: bool = False,
     **solid_kwargs,
 ) -> ModePairs:
     """Solve the curved beam model and the 3D solid of one ring and pair their modes.
@@ -193,6 +194,9 @@ def compare_beam_solid(
     tol : float, optional
         Relative tolerance of the solid [-]: climb the preset ladder until every
         estimate is below it (implies ``estimate``).
+    shear : bool
+        The beam with transverse shear deformation (Timoshenko-type, the section's
+        shear areas; :func:`ringsuite.beam.model.build_model`).
     **solid_kwargs
         Passed to :func:`ringsuite.solid.modes.solid_modes` (``mesh``, ``size``, ``n_arc``, ...)
         or, with an estimate, to :func:`ringsuite.solid.refine.converged_modes` (``mesh``,
@@ -202,8 +206,6 @@ def compare_beam_solid(
         raise RingsuiteError(f"n_beam must be >= 1, got {n_beam}")
     mat = material or Material()
     ring = beam_ring(section, radius, gap, mat, props)
-    beam = solve_modes(build_model(ring, bc, "curved", "hermite5", beam_n,
-                                   clamp_arc=clamp_arc), n_beam)
     if clamp_arc is not None:
         solid_kwargs["clamp_arc"] = clamp_arc
     k_solid = n_solid or n_beam + 4
@@ -213,11 +215,29 @@ def compare_beam_solid(
         solid, err_all, est_dict = conv.result, conv.error_estimate_hz, conv.estimate_dict()
     else:
         solid = solid_modes(ring, bc, k_solid, **solid_kwargs)
+    return pair_with_solid(ring, bc, solid, n_beam, beam_n=beam_n, clamp_arc=clamp_arc,
+                           shear=shear, solid_error_hz=err_all, solid_estimate=est_dict)
+
+
+def pair_with_solid(ring: Ring, bc: str, solid: ModalResult, n_beam: int = 6, *,
+                    beam_n: int | None = None, clamp_arc: float | None = None,
+                    shear: bool = False, solid_error_hz: np.ndarray | None = None,
+                    solid_estimate: dict | None = None) -> ModePairs:
+    """Solve the curved beam of ``ring`` and pair its modes with a solved solid's.
+
+    ``ring`` is the beam's ring (:func:`beam_ring`); ``solid`` the solid of the same ring,
+    boundary condition and clamp; ``solid_error_hz`` its error estimate per solid mode
+    (all of them), ``solid_estimate`` its ladder. Other arguments as for
+    :func:`compare_beam_solid`; one solid serves several beam models this way.
+    """
+    beam = solve_modes(build_model(ring, bc, "curved", "hermite5", beam_n,
+                                   clamp_arc=clamp_arc, shear=shear), n_beam)
     sl = solid.centroid_line
     on_solid = beam_centroid_line(beam.extras.model, beam.shapes, sl.s, sl.weights)
     m, best, best_mac = pair_modes(on_solid, sl)
     return ModePairs(beam_hz=beam.frequencies_hz, beam_kinds=tuple(beam.kinds),
                      solid_index=best, solid_hz=solid.frequencies_hz[best], mac=best_mac,
-                     mac_matrix=m, radius=float(radius), beam=beam, solid=solid,
-                     solid_error_hz=None if err_all is None else np.asarray(err_all)[best],
-                     solid_estimate=est_dict)
+                     mac_matrix=m, radius=float(ring.radius), beam=beam, solid=solid,
+                     solid_error_hz=None if solid_error_hz is None
+                     else np.asarray(solid_error_hz)[best],
+                     solid_estimate=solid_estimate)

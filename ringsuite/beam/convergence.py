@@ -139,11 +139,9 @@ def converged_mode_count(ring: Ring, bc: str, formulation: str, discretisation: 
     int
         The converged count, at most ``n_modes``.
     """
-    from ringsuite.beam.model import DEFAULT_SIZE
-
-    size = DEFAULT_SIZE[discretisation] if n is None else int(n)
-    coarse = solve_modes(build_model(ring, bc, formulation, discretisation, size,
-                                     **model_options), n_modes)
+    model = build_model(ring, bc, formulation, discretisation, n, **model_options)
+    size = model.size
+    coarse = solve_modes(model, n_modes)
     fine_size = 2 * size - 1 if discretisation == "fd" else 2 * size
     fine = solve_modes(build_model(ring, bc, formulation, discretisation, fine_size,
                                    **model_options), n_modes)

@@ -64,6 +64,10 @@ BASE_DIRECTIONS: dict[str, dict[str, float]] = {"axial": {"w": 1.0}, "radial": {
 #: Default discretisation: quintic Hermite elements, converged to 0.1 % (see tests).
 DEFAULT_DISCRETISATION = "hermite5"
 DEFAULT_SIZE = {"fd": 201, "hermite3": 40, "hermite5": 12}
+#: Default sizes of a clamped-free ring with warping stiffness: the clamp stops warping, and
+#: the twist's boundary layer there, of length √(EΓ / G(I_s − J)) (a fraction of a mm on ring
+#: sections), needs finer elements for the same 0.1 % (docs/beam_models.md, tests/beam).
+DEFAULT_SIZE_WARPING_CLAMP = {"fd": 401, "hermite3": 120, "hermite5": 32}
 
 
 @dataclass(frozen=True)
@@ -101,6 +105,8 @@ class BeamModel:
         model is the free ring [c, L]), else 0.
     K_foundation : scipy.sparse.csr_matrix or None
         The foundation's stiffness over the full DOFs (already in ``K``).
+    size : int
+        Grid size the model was built with (grid points for fd, elements for Hermite).
     """
 
     ring: Ring
@@ -118,6 +124,7 @@ class BeamModel:
     foundation: dict = field(default_factory=dict)
     s_offset: float = 0.0
     K_foundation: sp.csr_matrix | None = None
+    size: int = 0
 
     @property
     def nodes(self) -> np.ndarray:
@@ -270,7 +277,8 @@ def build_model(ring: Ring, bc: str = "free-free", formulation: str = "curved",
         Finite differences (n = grid points) or Hermite elements
         (n = elements).
     n : int, optional
-        Grid size; default :data:`DEFAULT_SIZE`.
+        Grid size; default :data:`DEFAULT_SIZE` (:data:`DEFAULT_SIZE_WARPING_CLAMP` for a
+        clamped-free ring with warping stiffness and a rigid clamp).
     clamp_springs : mapping, optional
         Finite clamp stiffnesses for ``clamped-free`` by quantity
         (``u, v, w`` in N/m; ``rot_z, rot_r, phi`` in N·m/rad); missing or
@@ -330,7 +338,12 @@ def build_model(ring: Ring, bc: str = "free-free", formulation: str = "curved",
                              rotary_inertia=rotary_inertia, shear=shear)
     if coef.shear and discretisation == "fd":
         raise RingsuiteError("shear deformation needs a Hermite discretisation")
-    size = DEFAULT_SIZE[discretisation] if n is None else int(n)
+    if n is not None:
+        size = int(n)
+    elif bc == "clamped-free" and coef.warping and foundation is None:
+        size = DEFAULT_SIZE_WARPING_CLAMP[discretisation]
+    else:
+        size = DEFAULT_SIZE[discretisation]
     if discretisation == "fd":
         slopes = {"rot_z", "rot_r"} & set(springs)
         if slopes:
@@ -381,4 +394,4 @@ def build_model(ring: Ring, bc: str = "free-free", formulation: str = "curved",
                      K=((Kr + Kr.T) * 0.5).tocsr(), M=((Mr + Mr.T) * 0.5).tocsr(),
                      springs=springs, clamp_rows=rows, constrained=tuple(rigid),
                      masters=masters, clamp_arc=c, foundation=fnd,
-                     s_offset=c if rigid_arc else 0.0, K_foundation=Kf)
+                     s_offset=c if rigid_arc else 0.0, K_foundation=Kf, size=size)

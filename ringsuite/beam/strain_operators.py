@@ -180,28 +180,63 @@ class BeamCoefficients:
                 + (SHEAR_FIELDS if self.shear else ()))
 
 
-def _curvature_corrections(C: np.ndarray, m: np.ndarray, sec, E: float, rho: float, R: float,
-                           ya: float, za: float, rotary: bool) -> None:
+def _shear_centre_moments(sec, ya: float, za: float) -> dict[str, float]:
+    """∫ η^a ζ^b dA (a + b ≤ 3) about the shear centre, η = y − y_α, ζ = z − z_α [m^(2+a+b)].
+
+    From the centroidal moments (∫ y = ∫ z = 0) by the binomial shift.
+    """
+    A = sec.area
+    return {
+        "e": -A * ya, "z": -A * za,
+        "ee": sec.Izz + A * ya**2, "zz": sec.Iyy + A * za**2, "ez": sec.Iyz + A * ya * za,
+        "eee": sec.Iyyy - 3 * ya * sec.Izz - A * ya**3,
+        "eez": sec.Iyyz - za * sec.Izz - 2 * ya * sec.Iyz - A * ya**2 * za,
+        "ezz": sec.Iyzz - ya * sec.Iyy - 2 * za * sec.Iyz - A * ya * za**2,
+        "zzz": sec.Izzz - 3 * za * sec.Iyy - A * za**3,
+    }
+
+
+def _curvature_corrections(C: np.ndarray, m: np.ndarray, sec, E: float, rho: float, nu: float,
+                           R: float, ya: float, za: float, rotary: bool) -> None:
     """Add the first-order (y/R) terms of the curved beam, in place.
 
-    The fibre strain carries the factor R/r ≈ 1 − y/R and the mass the
-    factor r/R = 1 + y/R (r = R + y the fibre radius); with η = y − y_α,
-    ζ = z − z_α the section integrals ∫ y f(η, ζ) dA follow from the second
-    and third moments about the centroid.
+    Three sources (``docs/beam_models.md``, "First order in y/R"):
+
+    * the fibre strain carries the factor R/r ≈ 1 − y/R and the volume the
+      factor r/R = 1 + y/R (r = R + y the fibre radius), so the stiffness
+      gains −E ∫ y g gᵀ / R, g = (1, −η, −ζ) the fibre-strain pattern, and
+      the mass +ρ ∫ y h hᵀ / R;
+    * the hoop strain u_r / r of the section's own Poisson contraction: the
+      fibre strain e = gᵀ e_beam contracts the section in its plane by −ν e,
+      a radial displacement ρ_r(η, ζ) = (b − ⟨b⟩)ᵀ e_beam with
+      b = −ν (η, −(η² − ζ²)/2, −η ζ) and ⟨b⟩ its section mean (the beam's u is
+      the section's mean radial motion), which strains the fibres by ρ_r / R:
+      the stiffness gains (E/R) ∫ (g (b − ⟨b⟩)ᵀ + (b − ⟨b⟩) gᵀ) dA, the
+      first-order energy at the straight bar's uniaxial stress (another choice
+      of the point the contraction is measured from changes the frequencies
+      only at second order in the section over R);
+    * the curved bar's torsion constant J + dJ_dk / R (set by the caller).
+
+    With η = y − y_α, ζ = z − z_α the integrals are the section's second and
+    third moments shifted to the shear centre.
     """
-    Izz, Iyz = sec.Izz, sec.Iyz
-    y_eta, y_zeta = Izz, Iyz                      # ∫ y η, ∫ y ζ
-    y_eta2 = sec.Iyyy - 2 * ya * Izz              # ∫ y η²
-    y_zeta2 = sec.Iyzz - 2 * za * Iyz             # ∫ y ζ²
-    y_eta_zeta = sec.Iyyz - ya * Iyz - za * Izz   # ∫ y η ζ
-    # stiffness: −(E/R) ∫ y g gᵀ with g = (1, −η, −ζ)
-    C[0, 1] += E * y_eta / R
-    C[0, 2] += E * y_zeta / R
-    C[1, 0], C[2, 0] = C[0, 1], C[0, 2]
-    C[1, 1] -= E * y_eta2 / R
-    C[2, 2] -= E * y_zeta2 / R
-    C[1, 2] -= E * y_eta_zeta / R
-    C[2, 1] = C[1, 2]
+    M = _shear_centre_moments(sec, ya, za)
+    y_eta, y_zeta = sec.Izz, sec.Iyz                 # ∫ y η, ∫ y ζ
+    y_eta2 = sec.Iyyy - 2 * ya * sec.Izz             # ∫ y η²
+    y_zeta2 = sec.Iyzz - 2 * za * sec.Iyz            # ∫ y ζ²
+    y_eta_zeta = sec.Iyyz - ya * sec.Iyz - za * sec.Izz   # ∫ y η ζ
+    # metric: −(E/R) ∫ y g gᵀ with g = (1, −η, −ζ)
+    metric = np.array([[0.0, y_eta, y_zeta],
+                       [y_eta, -y_eta2, -y_eta_zeta],
+                       [y_zeta, -y_eta_zeta, -y_zeta2]])
+    # Poisson hoop strain: ∫ g (b − ⟨b⟩)ᵀ with b = −ν (η, −(η² − ζ²)/2, −ηζ), ⟨b⟩ its mean
+    gb = -nu * np.array([
+        [M["e"], -(M["ee"] - M["zz"]) / 2, -M["ez"]],
+        [-M["ee"], (M["eee"] - M["ezz"]) / 2, M["eez"]],
+        [-M["ez"], (M["eez"] - M["zzz"]) / 2, M["ezz"]],
+    ])
+    gb -= np.outer([sec.area, -M["e"], -M["z"]], gb[0] / sec.area)
+    C[:3, :3] += (E / R) * (metric + gb + gb.T)
     # mass: +(ρ/R) ∫ y h hᵀ; radial u + φζ, axial w − φη
     m[0, 3] += rho * y_zeta / R
     m[2, 3] -= rho * y_eta / R
@@ -259,10 +294,16 @@ def beam_coefficients(ring: Ring, formulation: str = "curved", warping: bool = T
     C[0, 0] = E * A
     # the twist rate of the centroid line, τ_C = (φ' + λ k w') / λ (zero mean shear); the
     # warping amplitude ψ is measured in the same units, its shear stiffness G (I_s − J)
-    C[3, 3] = G * sec.J / lam**2
+    J = sec.J
+    if curved:  # the curved bar's torsion constant, to first order in the section over R
+        J = sec.J + sec.dJ_dk / ring.radius
+        if J <= 0.0:
+            raise RingsuiteError(f"curved-bar torsion constant J + dJ_dk/R = {J:g} m^4 is not "
+                                 "positive: the section is too deep for the ring radius")
+    C[3, 3] = G * J / lam**2
     if gamma > 0.0:
         C[4, 4] = E * gamma / lam**2
-        C[5, 5] = G * (sec.Is - sec.J) / lam**2
+        C[5, 5] = G * (sec.Is - J) / lam**2
     if curved:
         # bending about the shear centre: second moments about (y_α, z_α)
         C[1, 1] = E * (sec.Izz + A * ya**2)
@@ -293,7 +334,7 @@ def beam_coefficients(ring: Ring, formulation: str = "curved", warping: bool = T
     m[:4, :4] = rho * T.T @ np.diag([A, A, A, i_centroid]) @ T
     m[4, 4] = rho * gamma  # axial warping velocity ω_S ψ̇
     if curved:
-        _curvature_corrections(C, m, sec, E, rho, ring.radius, ya, za, rotary_inertia)
+        _curvature_corrections(C, m, sec, E, rho, mat.nu, ring.radius, ya, za, rotary_inertia)
     if curved and rotary_inertia:
         # tangential velocity v̇ + β̇_z η − β̇_r ζ integrated over the section
         rot_block = np.zeros((7, 7))

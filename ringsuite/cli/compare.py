@@ -45,6 +45,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                         "relative error estimate is below TOL, e.g. 5e-4 (implies --estimate)")
     p.add_argument("--max-dof", type=int, default=MAX_DOF,
                    help=f"largest solid mesh --tol may solve (free DOF, default {MAX_DOF})")
+    p.add_argument("--shear", action="store_true",
+                   help="the beam with transverse shear deformation (Timoshenko-type, the "
+                        "section's shear areas); default Euler-Bernoulli bending")
     add_clamp_arc_options(p, foundation=False)  # the solid's clamp arc is rigid
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
     p.set_defaults(func=run)
@@ -70,13 +73,13 @@ def run(args: argparse.Namespace) -> int:
         extra = dict(estimate=True, tol=args.tol, max_dof=args.max_dof, progress=progress)
     pairs = compare_beam_solid(ring.shape, ring.radius, ring.gap, args.bc, n_beam=args.modes,
                                material=ring.material, mesh=args.mesh, clamp_arc=clamp_arc,
-                               **extra)
+                               shear=args.shear, **extra)
     est = pairs.solid_relative_error
     name = ring.shape.name or args.section
     if args.json:
         inputs = {**ring_inputs(args), "bc": args.bc, "clamp_arc_m": clamp_arc,
                   "modes": args.modes, "mesh": args.mesh, "estimate": bool(args.estimate),
-                  "tol": args.tol, "max_dof": args.max_dof}
+                  "tol": args.tol, "max_dof": args.max_dof, "shear": bool(args.shear)}
         results = {
             "bc": args.bc, "clamp_arc_m": clamp_arc, "solid_n_dof": int(pairs.solid.n_dof),
             "pairs": [{"mode": i, "kind": k, "beam_hz": fb, "solid_mode": j, "solid_hz": fs,

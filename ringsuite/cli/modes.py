@@ -37,7 +37,7 @@ def run(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     ring = ring_from_options(args)
     model = build_model(ring, args.bc, args.formulation, args.discretisation, args.nodes,
-                        clamp_springs=clamp_springs_from_options(args),
+                        clamp_springs=clamp_springs_from_options(args), shear=args.shear,
                         **clamp_from_options(args))
     result = solve_modes(model, args.modes)
     t_solve = time.perf_counter() - t0
@@ -47,7 +47,7 @@ def run(args: argparse.Namespace) -> int:
         from ringsuite.beam.convergence import converged_mode_count
 
         ok = converged_mode_count(ring, args.bc, args.formulation, args.discretisation,
-                                  args.nodes, args.modes,
+                                  args.nodes, args.modes, shear=args.shear,
                                   clamp_springs=clamp_springs_from_options(args))
         if ok < args.modes:
             raise RingsuiteError(
@@ -62,7 +62,7 @@ def run(args: argparse.Namespace) -> int:
         inputs = {**ring_inputs(args), "bc": args.bc, "formulation": args.formulation,
                   "discretisation": args.discretisation, "nodes": args.nodes,
                   "clamp_springs": clamp_springs_from_options(args),
-                  **clamp_inputs(args), "modes": args.modes}
+                  "shear": bool(args.shear), **clamp_inputs(args), "modes": args.modes}
         # results: the keys of `ringsuite fea --json` (ModalResult.to_dict); the clamp as
         # `ringsuite fea --json` gives it (clamp_arc_m None: no clamp arc)
         results = result.to_dict()

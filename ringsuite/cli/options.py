@@ -80,6 +80,9 @@ def add_ring_options(p: argparse.ArgumentParser) -> None:
                    help=f"default {DEFAULT_DISCRETISATION} (quintic Hermite elements)")
     p.add_argument("--nodes", type=int, default=None,
                    help="grid points (fd) or elements (hermite); default converged to 0.1 %%")
+    p.add_argument("--shear", action="store_true",
+                   help="transverse shear deformation (Timoshenko-type, the section's shear "
+                        "areas; curved formulation, Hermite elements); default Euler-Bernoulli")
     p.add_argument("--clamp-springs", default=None, metavar="Q=K,...",
                    help="finite clamp stiffnesses, e.g. u=1e6,rot_r=5 "
                         f"({', '.join(CLAMP_QUANTITIES)}; N/m for u v w, N*m/rad for rotations)")

@@ -53,6 +53,7 @@ def _table(props) -> str:
         ("principal angle", f"{math.degrees(props.principal_angle):.6g}", "deg"),
         ("torsion constant J", f"{props.J * mm4:.7g}", "mm⁴"),
         ("  J error estimate", f"{props.J_error_estimate / props.J:.1e}", "relative"),
+        ("  dJ_dk (ring: J + dJ_dk/R)", f"{props.dJ_dk * 1e15:.6g}", "mm⁵"),
         ("shear centre (y, z)", f"({ys * mm:.6g}, {zs * mm:.6g})", "mm"),
         ("  Trefftz (y, z)", f"({yt * mm:.6g}, {zt * mm:.6g})", "mm"),
         ("y_alpha, z_alpha", f"({props.y_alpha * mm:.6g}, {props.z_alpha * mm:.6g})", "mm"),

@@ -57,13 +57,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 def _params(args: argparse.Namespace) -> tuple[dict, object]:
     """The ``ring_sweep`` case the options describe, validated and with defaults filled,
     and the :class:`~ringsuite.ring.Ring` it was read from."""
+    from ringsuite.study.kinds.beam import SECTION_PROPERTY_KEYS
     from ringsuite.study.registry import get_case_kind, load_builtin_kinds
 
     ring = ring_from_options(args)  # the same reading of section, radius and gap as `modes`
     sec, mat = ring.section, ring.material
-    params = dict(area=sec.area, Iyy=sec.Iyy, Izz=sec.Izz, J=sec.J, Iyz=sec.Iyz,
-                  y_alpha=sec.y_alpha, z_alpha=sec.z_alpha, Gamma=sec.Gamma, Iyyy=sec.Iyyy,
-                  Iyyz=sec.Iyyz, Iyzz=sec.Iyzz,
+    params = dict({k: getattr(sec, k) for k in SECTION_PROPERTY_KEYS},
                   material=mat.name.removesuffix(" (modified)") or None,
                   E=mat.E, G=mat.G, rho=mat.rho, nu=mat.nu,
                   R=ring.radius, gap=ring.gap, excite=args.excite,

@@ -21,25 +21,32 @@ def render_beam_vs_solid(store) -> Rendered:
         d = np.asarray(col["difference"], float)
         rel = np.asarray(col["solid_relative_error"], float)
         sec, bc = c.inputs["section"], c.inputs["bc"]
+        ds = np.asarray(col.get("difference_shear", np.full(d.size, np.nan)), float)
         i = int(np.argmax(np.abs(d)))
+        j = int(np.nanargmax(np.abs(ds))) if np.isfinite(ds).any() else i
         summary.append([sec, bc, f"{100 * d[i]:+.2f} % ({i + 1}, {col['plane'][i]})",
+                        f"{100 * ds[j]:+.2f} % ({j + 1}, {col['plane'][j]})",
                         f"{100 * rel.max():.3f} %", str(c.result.attrs["n_dof"].value),
                         str(c.result.attrs["stop_reason"].value)])
         for k in range(d.size):
             rows.append([sec, bc, str(int(col["mode"][k])), str(col["plane"][k]),
                          f"{col['beam'][k]:.3f}", f"{col['solid'][k]:.3f}",
                          f"{100 * rel[k]:.3f} %", f"{100 * d[k]:+.3f} %",
-                         f"{col['mac'][k]:.4f}"])
-    intro = ("Curved beam (default model) against the 3D solid refined up the preset ladder "
+                         f"{100 * ds[k]:+.3f} %", f"{col['mac'][k]:.4f}"])
+    intro = ("Curved beam against the 3D solid refined up the preset ladder "
              "(`ringsuite compare --tol`), first modes paired by MAC; both with "
-             "G = E/2(1+ν), not the paper's G. Solid ± is the solid's own error estimate "
-             "(rung differences / geometric extrapolation, `ringsuite.solid.refine`).\n\n")
+             "G = E/2(1+ν), not the paper's G. Two beams: the default (Euler-Bernoulli "
+             "bending; `ringsuite modes`) and the shear-deformable one (`--shear`: "
+             "Timoshenko-type, the section's shear areas). Solid ± is the solid's own error "
+             "estimate (rung differences / geometric extrapolation, `ringsuite.solid.refine`)."
+             "\n\n")
     md = (intro
           + markdown_table(["Section", "Ends", "worst beam − solid (mode, plane)",
-                            "largest solid ±", "solid DOF", "solid ladder stop"], summary)
+                            "with shear (mode, plane)", "largest solid ±", "solid DOF",
+                            "solid ladder stop"], summary)
           + "\n\n"
           + markdown_table(["Section", "Ends", "Mode", "Plane", "beam (Hz)", "solid (Hz)",
-                            "solid ±", "beam − solid", "MAC"], rows))
+                            "solid ±", "beam − solid", "with shear", "MAC"], rows))
     return Rendered(md)
 
 

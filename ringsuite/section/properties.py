@@ -95,9 +95,13 @@ class SectionProperties:
     shear_coupling : float
         Correlation κ_yz/√(κ_yy κ_zz) of the two shear-stress fields [-]
         (0 for sections symmetric about y or z).
-    Iyyy, Iyyz, Iyzz : float
-        Third moments ∫y³, ∫y²z, ∫yz² dA about the centroid [m⁵] (the
+    Iyyy, Iyyz, Iyzz, Izzz : float
+        Third moments ∫y³, ∫y²z, ∫yz², ∫z³ dA about the centroid [m⁵] (the
         curved beam's first-order curvature corrections use them).
+    dJ_dk : float
+        First-order change of J with the ring curvature k = 1/R [m⁵]: a ring of
+        centroid radius R has the torsion constant J + dJ_dk / R (the curved
+        bar's Saint-Venant torsion, :mod:`ringsuite.section.warping`).
     nu : float
         Poisson's ratio used for the elasticity shear centre [-].
     mesh_nodes, mesh_elements : int
@@ -128,6 +132,8 @@ class SectionProperties:
     Iyyy: float = math.nan
     Iyyz: float = math.nan
     Iyzz: float = math.nan
+    Izzz: float = math.nan
+    dJ_dk: float = math.nan
     nu: float = PAPER_MATERIAL.nu
     mesh_nodes: int = 0
     mesh_elements: int = 0
@@ -302,6 +308,8 @@ def _compute(section: Section, rtol: float, mesh_size: float | None, nu: float, 
         Iyyy=m3[0],
         Iyyz=m3[1],
         Iyzz=m3[2],
+        Izzz=m3[3],
+        dJ_dk=fine.dJ_dk,
         nu=nu,
         mesh_nodes=fine.n_nodes,
         mesh_elements=fine.n_elements,

@@ -14,6 +14,23 @@ Because ωᵀKω is the discrete energy, which only grows under refinement,
 J_h ≥ J: the finite-element J is an upper bound converging from above.
 Checks: a circle has ω = 0 and J = Ip; a rectangle matches the series below.
 
+**Torsion of the curved bar (first order in y/R).** In a ring of centroid
+radius R a fibre at r = R + y (y radial, outward) under the twist rate τ of
+the centroid line and the warping u_θ = (r/R) τ ω̃ has the shear strains
+γ = τ [(r/R) ∇ω̃ + (R/r) p], p = (−z, y), and the energy per unit centroid
+arc ½ G τ² ∫ (r/R) |(r/R) ∇ω̃ + (R/r) p|² dA (volume element r/R): J(R) is
+the minimum over ω̃ (its Euler equation is the θ-equilibrium of a curved
+bar, ∇·(r² τ) = 0). The first-order term at the straight bar's minimiser
+ω (stationary, so its own change does not enter) is
+
+    J(R) = J + dJ_dk / R,   dJ_dk = ∫ y (3 |τ̂|² − 4 τ̂·p) dA,   τ̂ = ∇ω + p,
+
+which, with Prandtl's stress function Ψ (τ̂ = (∂Ψ/∂z, −∂Ψ/∂y), Ψ = 0 on the
+boundary of a solid section), is −6 ∫ y Ψ dA = −3 J ȳ_Ψ: the torsion
+stiffness falls where the section's shear flow lies outward. A thin strip of
+thickness t(y) gives −∫ y t³ dy, the first-order term of the twisted annular
+plate's ∫ t³/3 (R/r)³ dy. ``docs/beam_models.md`` has the whole derivation.
+
 **Shear functions** (Pilkey, *Analysis and Design of Elastic Beams*; the
 formulation sectionproperties documents, rewritten in the ring frame with
 Iyy = ∫z², Izz = ∫y², Iyz = ∫yz). Ψ (shear along y) and Φ (shear along z)
@@ -146,6 +163,9 @@ class WarpingSolution:
         Warping function at the nodes [m²], zero mean.
     Gamma : float
         Warping constant about the (Trefftz) shear centre, ∫ ω_S² dA [m⁶].
+    dJ_dk : float
+        First-order change of J with the ring curvature k = 1/R [m⁵]: a ring
+        of centroid radius R (y radial, outward) has J(R) = J + dJ_dk / R.
     shear_area_y, shear_area_z : float
         Shear areas for shear along y (radial) and z (axial) [m²].
     shear_coupling : float
@@ -160,6 +180,7 @@ class WarpingSolution:
     n_elements: int
     omega: np.ndarray
     Gamma: float = float("nan")
+    dJ_dk: float = float("nan")
     shear_area_y: float = float("nan")
     shear_area_z: float = float("nan")
     shear_coupling: float = 0.0
@@ -257,6 +278,12 @@ def solve_warping(
 
     j_nd = (iyy + izz) - float(omega @ loads[:, 0])
 
+    # curved-bar torsion to first order in y/R: ∫ y (3|τ̂|² − 4 τ̂·p) dA, τ̂ = ∇ω + p, p = (−z, y)
+    p_q = np.stack([-qz, qy], axis=-1)
+    tau = np.einsum("qeik,ei->qek", grad, omega[elements], optimize=True) + p_q
+    djdk_nd = float(np.sum(wa * qy * (3.0 * np.sum(tau * tau, axis=-1)
+                                      - 4.0 * np.sum(tau * p_q, axis=-1))))
+
     # nodal fields at quadrature points
     def at_q(u: np.ndarray) -> np.ndarray:
         return np.einsum("qi,ei->qe", _N, u[elements])
@@ -292,6 +319,7 @@ def solve_warping(
 
     return WarpingSolution(
         Gamma=gamma_nd * scale**6,
+        dJ_dk=djdk_nd * scale**5,
         shear_area_y=delta_s**2 / k_yy * scale**2,
         shear_area_z=delta_s**2 / k_zz * scale**2,
         shear_coupling=k_yz / np.sqrt(k_yy * k_zz),

@@ -169,14 +169,15 @@ def test_beam_section_validates_the_new_fields():
 def closed_in_plane_shear(sec, R, n):
     """Closed ring, u = U cos nθ, v = V sin nθ, γ_y = Γ sin nθ (doubly symmetric section):
     ε = v' + u/R, κ = u'' − v'/R + γ', β = v/R − u' − γ; energies of docs/beam_models.md
-    with G A_sy γ² (Winkler ε-κ and v-β couplings included)."""
+    with G A_sy γ² (Winkler ε-κ and v-β couplings included, the ε-κ one with the
+    Poisson hoop term: (1+ν) E Izz / R)."""
     E, G, rho, A, I = MAT.E, MAT.G, MAT.rho, sec.area, sec.Izz
     eps = np.array([1 / R, n / R, 0.0])                  # cos
     kap = np.array([-(n**2) / R**2, -n / R**2, n / R])   # cos
     gam = np.array([0.0, 0.0, 1.0])                      # sin
     beta = np.array([n / R, 1 / R, -1.0])                # sin
     K = (E * A * np.outer(eps, eps) + E * I * np.outer(kap, kap)
-         + E * I / R * (np.outer(eps, kap) + np.outer(kap, eps))
+         + (1 + MAT.nu) * E * I / R * (np.outer(eps, kap) + np.outer(kap, eps))
          + G * sec.shear_area_y * np.outer(gam, gam))
     ev = np.array([0.0, 1.0, 0.0])
     M = (rho * A * np.diag([1.0, 1.0, 0.0]) + rho * I * np.outer(beta, beta)
@@ -223,7 +224,7 @@ def closed_in_plane(sec, R, n):
     eps, kap = np.array([1 / R, n / R]), np.array([-(n**2) / R**2, -n / R**2])
     beta, ev = np.array([n / R, 1 / R]), np.array([0.0, 1.0])
     K = (E * A * np.outer(eps, eps) + E * I * np.outer(kap, kap)
-         + E * I / R * (np.outer(eps, kap) + np.outer(kap, eps)))
+         + (1 + MAT.nu) * E * I / R * (np.outer(eps, kap) + np.outer(kap, eps)))
     M = rho * A * np.eye(2) + rho * I * (np.outer(beta, beta)
                                          + (np.outer(ev, beta) + np.outer(beta, ev)) / R)
     return np.sqrt(scipy.linalg.eigh(K, M, eigvals_only=True))[0] / (2 * math.pi)

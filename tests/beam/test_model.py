@@ -78,12 +78,14 @@ def test_beta_roots_are_the_textbook_values():
 def closed_in_plane(sec, R, n, rotary=True):
     """Extensible ring, u = U cos nθ, v = V sin nθ: exact 2x2 eigenproblem of the continuum
     energy of docs/beam_models.md for a doubly symmetric section (shear centre = centroid):
-    U' = ½[EA ε² + 2 (E Izz/R) ε κ + E Izz κ²] (the Winkler R/r ≈ 1 − y/R coupling),
+    U' = ½[EA ε² + 2 ((1+ν) E Izz/R) ε κ + E Izz κ²] (the Winkler R/r ≈ 1 − y/R coupling, E Izz/R,
+    and the hoop strain −ν ε y/R of the section's Poisson contraction, ν E Izz/R),
     T' = ½ρ[A(u̇² + v̇²) + 2 (Izz/R) v̇ β̇ + Izz β̇²] with β = v/R − u'."""
     EA, EI, rho = MAT.E * sec.area, MAT.E * sec.Izz, MAT.rho
     a = np.array([1.0, n]) / R          # ε = a·(U, V) cos nθ
     b = -np.array([n**2, n]) / R**2     # κ_ip = b·(U, V) cos nθ
-    K = EA * np.outer(a, a) + EI * np.outer(b, b) + EI / R * (np.outer(a, b) + np.outer(b, a))
+    K = (EA * np.outer(a, a) + EI * np.outer(b, b)
+         + (1 + MAT.nu) * EI / R * (np.outer(a, b) + np.outer(b, a)))
     M = rho * sec.area * np.eye(2)
     if rotary:
         c = np.array([n, 1.0]) / R      # β = c·(U, V) sin nθ
@@ -434,3 +436,19 @@ def test_reduced_lift_reproduces_the_lift_away_from_the_clamp():
             for f in ("u", "v", "w", "phi"):
                 np.testing.assert_allclose(m.field_operator(s, f) @ m.reduced(p),
                                            m.disc.evaluate(s, f, 0) @ p, atol=1e-12)
+
+
+@pytest.mark.parametrize("bc", ["free-free", "clamped-free"])
+@pytest.mark.parametrize("name", ["paper_rectangle", "napier", "l_headland"])
+def test_default_grid_reaches_0p1_percent_with_warping(name, bc):
+    """The default grid resolves the first eight modes to 0.1 % against a grid four times
+    finer, clamped too: there the stopped warping has a boundary layer of a fraction of a
+    millimetre (12 quintic elements were 0.13 % off on the Napier ring's clamped modes)."""
+    from ringsuite.section import library_section
+
+    ring = Ring.from_section(library_section(name), 42.878e-3, 11.92e-3)
+    model = build_model(ring, bc)
+    assert ring.section.Gamma > 0
+    f = solve_modes(model, 8).frequencies_hz
+    ref = solve_modes(build_model(ring, bc, n=4 * model.size), 8).frequencies_hz
+    assert np.max(np.abs(f / ref - 1)) < 1e-3

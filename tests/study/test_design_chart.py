@@ -109,7 +109,8 @@ def test_pool_and_dask_give_identical_stores(tmp_path, capsys):
 
 def test_chart_obeys_dimensional_analysis_and_renders(tmp_path):
     """All lengths ∝ D at fixed D/a and gap/D, same material: f·D is the same at every D;
-    in-plane modes depend on E/ρ only: f_ip(iron)/f_ip(steel) = sqrt(E_i ρ_s / (E_s ρ_i))."""
+    in-plane modes depend on E/ρ and, through the curved beam's first-order Poisson hoop term
+    alone, on ν: f_ip(iron)/f_ip(steel) = sqrt(E_i ρ_s / (E_s ρ_i)) to 1e-4."""
     s = run_study(small_chart(tmp_path, diameters=3, solids=False), tmp_path / "r",
                   progress=False)
     store = open_study(s.store)
@@ -127,7 +128,7 @@ def test_chart_obeys_dimensional_analysis_and_renders(tmp_path):
         if E == 100e9:
             steel = groups[(sec, wr, 180e9, bc)]
             np.testing.assert_allclose([p.f_ip for p in g], [ratio * p.f_ip for p in steel],
-                                       rtol=1e-6)
+                                       rtol=1e-4)
     r = render_design_chart(store)
     assert sorted(r.figures) == ["chart-E100GPa", "chart-E180GPa"]
     assert r.markdown.startswith("48 beam cases: 2 sections × 3 outer diameters (60–300 mm)")

@@ -3,7 +3,8 @@
 
 A ring's section is named from the section library (``section = "paper_table3"``)
 or given by its properties (``area``, ``Iyy``, ``Izz``, ``J`` and optionally
-``Iyz``, ``y_alpha``, ``z_alpha``, ``Gamma``, ``Iyyy``, ``Iyyz``, ``Iyzz``; SI).
+``Iyz``, ``y_alpha``, ``z_alpha``, ``Gamma``, ``Iyyy``, ``Iyyz``, ``Iyzz``, ``Izzz``,
+``dJ_dk``; SI).
 ``radius_is = "outer"`` reads ``R`` as the outer radius (needs a library section
 for the radial extent). ``radial_wall`` (m) or ``wall_ratio`` (outer diameter /
 radial wall, with ``radius_is = "outer"``) scales a library section uniformly
@@ -40,6 +41,10 @@ from ringsuite.section.shape import Section
 from ringsuite.study.case_result import CaseResult, Table
 from ringsuite.study.registry import Param, ParamError, register_case_kind
 
+#: The beam-section properties a case may give instead of a library name (BeamSection fields).
+SECTION_PROPERTY_KEYS: tuple[str, ...] = ("area", "Iyy", "Izz", "J", "Iyz", "y_alpha", "z_alpha",
+                                          "Gamma", "Iyyy", "Iyyz", "Iyzz", "Izzz", "dJ_dk")
+
 SECTION_PARAMS = {
     "section": Param("str", "", None, "section library name (or give the properties)"),
     "area": Param("float", "m^2", None, "area", positive=True),
@@ -53,6 +58,8 @@ SECTION_PARAMS = {
     "Iyyy": Param("float", "m^5", 0.0, "∫y³ dA about the centroid"),
     "Iyyz": Param("float", "m^5", 0.0, "∫y²z dA about the centroid"),
     "Iyzz": Param("float", "m^5", 0.0, "∫yz² dA about the centroid"),
+    "Izzz": Param("float", "m^5", 0.0, "∫z³ dA about the centroid"),
+    "dJ_dk": Param("float", "m^5", 0.0, "first-order change of J with the curvature 1/R"),
     "material": Param("str", "", PAPER_MATERIAL.name, "material library name ('ringsuite "
                       "materials'); E, G, rho, nu override its values"),
     "E": Param("float", "Pa", None, "Young's modulus (default: the material's)", positive=True),
@@ -196,9 +203,7 @@ def ring_of(params: dict, gap: float | None = None) -> Ring:
 
         section = scaled_section(library_section(params["section"]), params)
     else:
-        section = BeamSection(**{k: params[k] for k in ("area", "Iyy", "Izz", "J", "Iyz",
-                                                        "y_alpha", "z_alpha", "Gamma", "Iyyy",
-                                                        "Iyyz", "Iyzz") if k in params})
+        section = BeamSection(**{k: params[k] for k in SECTION_PROPERTY_KEYS if k in params})
     mat = material_of(params)
     return Ring.from_section(section, params["R"], params["gap"] if gap is None else gap,
                              radius_is=params.get("radius_is", "centroid"), material=mat,

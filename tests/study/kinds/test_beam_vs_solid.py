@@ -59,6 +59,22 @@ def test_beam_column_is_the_isotropic_beam_and_differences_are_ratios(store):
     assert store.cases["rect-ff"].result.attrs["stop_reason"].value == "tolerance met"
 
 
+def test_shear_column_is_the_shear_deformable_beam_against_the_same_solid(store):
+    t = store.cases["rect-ff"].result.tables["pairs"]
+    mat = Material()
+    ring = Ring.from_section(library_section("paper_rectangle"), 42.878e-3, 11.92e-3,
+                             material=Material(E=mat.E, G=mat.G_isotropic, rho=mat.rho,
+                                               nu=mat.nu))
+    ref = solve_modes(build_model(ring, "free-free", shear=True), 3)
+    np.testing.assert_allclose(t["beam_shear"], ref.frequencies_hz, rtol=1e-9)
+    # the same solid modes: the pairing agrees and the ratio uses the paired solid
+    np.testing.assert_array_equal(t["solid_mode_shear"], t["solid_mode"])
+    np.testing.assert_allclose(t["difference_shear"], t["beam_shear"] / t["solid"] - 1,
+                               rtol=1e-12)
+    # shear deformation only softens
+    assert np.all(t["beam_shear"] < t["beam"])
+
+
 def test_renderer_shows_one_row_per_mode_and_a_summary(store):
     md = render_beam_vs_solid(store).markdown
     assert "G = E/2(1+ν)" in md

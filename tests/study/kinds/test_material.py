@@ -41,10 +41,11 @@ STUDY = textwrap.dedent(f"""\
     material = "grey_cast_iron"
 
     [[case]]
-    id = "beam-iron-same-G-ratio"       # G/E of the steel: every mode scales alike
+    id = "beam-iron-same-G-ratio"       # G/E and nu of the steel: every mode scales alike
     kind = "beam_modes"
     material = "grey_cast_iron"
     G = "{IRON.E * STEEL.G / STEEL.E / 1e9!r}GPa"
+    nu = {STEEL.nu!r}
 
     [[case]]
     id = "solid-steel"
@@ -80,12 +81,13 @@ def test_frequencies_scale_as_sqrt_E_over_rho(store):
     steel, iron = _f(store, "beam-steel"), _f(store, "beam-iron")
     same = _f(store, "beam-iron-same-G-ratio")
     np.testing.assert_allclose(same / steel, ratio, rtol=1e-7)
-    # with the library's own G (a different G/E) the in-plane modes, which G does not
-    # enter for this doubly symmetric section, still scale exactly; the others do not
+    # with the library's own G and nu the in-plane modes, which G does not enter for this
+    # doubly symmetric section, scale but for nu's first-order Poisson hoop term (its
+    # (1 + nu) E Izz / R extension-bending coupling); the others do not
     kinds = list(store.cases["beam-steel"].result.tables["modes"].data["kind"])
     ip = np.array([k == "in-plane" for k in kinds])
     assert ip.any() and (~ip).any()
-    np.testing.assert_allclose(iron[ip] / steel[ip], ratio, rtol=1e-7)
+    np.testing.assert_allclose(iron[ip] / steel[ip], ratio, rtol=1e-4)
     assert np.all(np.abs(iron[~ip] / steel[~ip] / ratio - 1) > 1e-3)
     np.testing.assert_allclose(_f(store, "solid-iron-nu03") / _f(store, "solid-steel"), ratio,
                                rtol=1e-7)
@@ -95,7 +97,8 @@ def test_store_records_and_gives_back_the_material(store):
     expect = {
         "beam-steel": STEEL,
         "beam-iron": IRON,
-        "beam-iron-same-G-ratio": IRON.with_overrides(G=IRON.E * STEEL.G / STEEL.E),
+        "beam-iron-same-G-ratio": IRON.with_overrides(G=IRON.E * STEEL.G / STEEL.E,
+                                                      nu=STEEL.nu),
         "solid-steel": STEEL.with_overrides(G=STEEL.G_isotropic),   # the solid's G
         "solid-iron-nu03": IRON.with_overrides(nu=0.3).with_overrides(
             G=STEEL.G_isotropic * IRON.E / STEEL.E),
