@@ -9,8 +9,10 @@ with a 45° inner chamfer, the keystone-like trapezoid) and the rotated rectangl
 Each case is :func:`ringsuite.analysis.beam_vs_solid.compare_beam_solid` with the solid
 refined up the preset ladder to ``TOL`` (``ringsuite compare --tol``): the shipped
 meshes, the one eigensolver, the error estimate of :mod:`ringsuite.solid.refine`. Both
-models use G = E/2(1+ν). Results are cached as JSON in ``$RINGSUITE_MEASURE_CACHE``
-(default /tmp/ringsuite_measure_compare).
+models use G = E/2(1+ν); the shear-deformable beam (``--shear``) is paired with the same
+solid too. Results are cached as JSON in ``$RINGSUITE_MEASURE_CACHE`` (default
+/tmp/ringsuite_measure_compare), keyed by the code version of the comparison (a changed
+beam or solid recomputes).
 """
 
 from __future__ import annotations
@@ -23,8 +25,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ringsuite.analysis.beam_vs_solid import compare_beam_solid
+from ringsuite.analysis.beam_vs_solid import compare_beam_solid, pair_with_solid
 from ringsuite.section import Section
+from ringsuite.study.code_version import code_version
 
 CACHE = Path(os.environ.get("RINGSUITE_MEASURE_CACHE", "/tmp/ringsuite_measure_compare"))
 R_C, GAP = 42.878e-3, 11.92e-3
@@ -54,13 +57,16 @@ OUTLINES = {
 def measure(name: str, bc: str) -> dict:
     """One case, cached: the pairs with the solid's error estimate."""
     CACHE.mkdir(parents=True, exist_ok=True)
-    f = CACHE / f"{name}_{bc}_{TOL:g}.json"
+    version = code_version("ringsuite.analysis.beam_vs_solid")[:12]
+    f = CACHE / f"{name}_{bc}_{TOL:g}_{version}.json"
     if f.exists():
         return json.loads(f.read_text())
     pts, radius = OUTLINES[name]
     p = compare_beam_solid(Section.from_points(pts, units="mm", name=name), radius, GAP, bc,
                            n_beam=6, mesh="medium", tol=TOL, max_dof=MAX_DOF)
-    out = {"rows": p.rows(), "solid_rel_err": p.solid_relative_error.tolist(),
+    shear = pair_with_solid(p.beam.extras.model.ring, bc, p.solid, 6, shear=True)
+    out = {"rows": p.rows(), "rows_shear": shear.rows(),
+           "solid_rel_err": p.solid_relative_error.tolist(),
            "stop": p.solid_estimate["stop_reason"], "n_dof": int(p.solid.n_dof)}
     f.write_text(json.dumps(out))
     return out
@@ -68,15 +74,17 @@ def measure(name: str, bc: str) -> dict:
 
 def main(argv: list[str]) -> int:
     names = argv or ["chamfer", "trapezoid"]
-    print("| section | bc | worst beam/solid − 1 (mode, plane) | min MAC | largest solid ± "
-          "| solid DOF | ladder stop |")
-    print("|---|---|---|---|---|---|---|")
+    print("| section | bc | worst beam/solid − 1 (mode, plane) | with shear | min MAC "
+          "| largest solid ± | solid DOF | ladder stop |")
+    print("|---|---|---|---|---|---|---|---|")
     for name in names:
         for bc in ("free-free", "clamped-free"):
             d = measure(name, bc)
             diff = np.array([r[5] for r in d["rows"]])
-            i = int(np.argmax(np.abs(diff)))
+            ds = np.array([r[5] for r in d["rows_shear"]])
+            i, j = int(np.argmax(np.abs(diff))), int(np.argmax(np.abs(ds)))
             print(f"| {name} | {bc} | {100 * diff[i]:+.3f} % ({i + 1}, {d['rows'][i][1]}) | "
+                  f"{100 * ds[j]:+.3f} % ({j + 1}) | "
                   f"{min(r[6] for r in d['rows']):.4f} | {100 * max(d['solid_rel_err']):.3f} % "
                   f"| {d['n_dof']} | {d['stop']} |", flush=True)
     return 0
