@@ -32,7 +32,7 @@ from ringsuite.study.code_version import code_version
 CACHE = Path(os.environ.get("RINGSUITE_MEASURE_CACHE", "/tmp/ringsuite_measure_compare"))
 R_C, GAP = 42.878e-3, 11.92e-3
 A_RAD, H_AX = 3.244, 1.067  # mm
-TOL, MAX_DOF = 5e-4, 120_000
+TOL, MAX_DOF = 5e-4, 200_000
 
 
 def rotated_rectangle(deg: float) -> list:

@@ -240,3 +240,25 @@ def test_timoshenko_needs_shear_areas_and_hermite():
     # clamped, the shear model holds the section rotations: six rigid motions gone
     res = solve_modes(build_model(ring_s, "clamped-free", shear=True), 4)
     assert res.rigid_body_modes == 0
+
+
+def test_curved_torsion_constant_is_J_plus_dJ_dk_over_R_in_the_curved_beam_only():
+    """dJ_dk enters the curved beam as the torsion constant J + dJ_dk/R (the same beam as
+    one given that J), the paper's straight beam not at all; a section too deep for its
+    radius (J + dJ_dk/R <= 0) is refused by name."""
+    base = section(y_alpha=0.3e-3, Gamma=3e-19)
+    dj = -0.4 * base.J * R0    # J(R) = 0.6 J
+    with_term = Ring(section(y_alpha=0.3e-3, Gamma=3e-19, dJ_dk=dj), MAT, R0, GAP)
+    same_j = Ring(section(y_alpha=0.3e-3, Gamma=3e-19, J=base.J + dj / R0), MAT, R0, GAP)
+    for bc in ("free-free", "clamped-free"):
+        a = solve_modes(build_model(with_term, bc), 8).frequencies_hz
+        b = solve_modes(build_model(same_j, bc), 8).frequencies_hz
+        np.testing.assert_allclose(a, b, rtol=1e-9)
+        plain = solve_modes(build_model(Ring(base, MAT, R0, GAP), bc), 8).frequencies_hz
+        assert np.max(np.abs(a / plain - 1)) > 1e-2  # a 40 % softer twist shows
+        pa = solve_modes(build_model(with_term, bc, "paper"), 8).frequencies_hz
+        pb = solve_modes(build_model(Ring(base, MAT, R0, GAP), bc, "paper"), 8).frequencies_hz
+        np.testing.assert_allclose(pa, pb, rtol=1e-12)
+    too_deep = Ring(section(dJ_dk=-1.01 * base.J * R0), MAT, R0, GAP)
+    with pytest.raises(RingsuiteError, match="curved-bar torsion constant"):
+        build_model(too_deep, "free-free")

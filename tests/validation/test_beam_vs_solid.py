@@ -1,4 +1,5 @@
-"""The default curved beam against ringsuite's 3D solid on the paper rectangle (slow).
+"""The curved beam against ringsuite's 3D solid on the paper rectangle and the 15° keystone
+(slow).
 
 Both models see E, ν, ρ and G = E/2(1+ν); the solid mesh is finer than the ``fine``
 preset along the arc (200 quadratic elements, 2 across the thickness: within about
@@ -10,7 +11,7 @@ clamp); the bound below would fail it.
 import numpy as np
 import pytest
 
-from ringsuite.analysis.beam_vs_solid import compare_beam_solid
+from ringsuite.analysis.beam_vs_solid import compare_beam_solid, pair_with_solid
 from ringsuite.section import library_section
 
 pytestmark = pytest.mark.slow
@@ -25,3 +26,21 @@ def test_paper_rectangle_first_six_modes_within_0p2_percent(bc):
     assert np.max(np.abs(pairs.difference)) < 2e-3, pairs.to_markdown()
     # the dominant plane is the same in both models
     assert list(pairs.beam_kinds) == [pairs.solid.kinds[j] for j in pairs.solid_index]
+
+
+def test_fifteen_degree_keystone_clamped_within_0p3_percent():
+    """The 15° double keystone, clamped: its shear flow lies outward, so the curved bar
+    twists more easily than the straight one (dJ_dk/R = −0.8 % of J). Without that term
+    and the clamp's resolved warping layer the beam was +0.42 % on out-of-plane mode 2;
+    the solid is refined to 5e-4 (72 000 DOF). Both beams, the default and the
+    shear-deformable one, against the one solid."""
+    pairs = compare_beam_solid(library_section("keystone_15"), 42.878e-3, 11.92e-3,
+                               "clamped-free", n_beam=6, mesh="medium", tol=5e-4,
+                               max_dof=80_000)
+    assert pairs.solid_estimate["converged"]
+    shear = pair_with_solid(pairs.beam.extras.model.ring, "clamped-free", pairs.solid, 6,
+                            shear=True)
+    for p in (pairs, shear):
+        assert np.all(p.mac > 0.999) and len(set(p.solid_index)) == 6
+        assert np.max(np.abs(p.difference)) < 3e-3, p.to_markdown()
+        assert list(p.beam_kinds) == [p.solid.kinds[j] for j in p.solid_index]
