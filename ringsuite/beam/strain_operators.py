@@ -208,13 +208,13 @@ def _curvature_corrections(C: np.ndarray, m: np.ndarray, sec, E: float, rho: flo
       the mass +ρ ∫ y h hᵀ / R;
     * the hoop strain u_r / r of the section's own Poisson contraction: the
       fibre strain e = gᵀ e_beam contracts the section in its plane by −ν e,
-      a radial displacement ρ_r(η, ζ) = (b − ⟨b⟩)ᵀ e_beam with
-      b = −ν (η, −(η² − ζ²)/2, −η ζ) and ⟨b⟩ its section mean (the beam's u is
-      the section's mean radial motion), which strains the fibres by ρ_r / R:
-      the stiffness gains (E/R) ∫ (g (b − ⟨b⟩)ᵀ + (b − ⟨b⟩) gᵀ) dA, the
-      first-order energy at the straight bar's uniaxial stress (another choice
-      of the point the contraction is measured from changes the frequencies
-      only at second order in the section over R);
+      the in-plane field (b_r, b_z)ᵀ e_beam with b_r = −ν (η, −(η² − ζ²)/2, −η ζ),
+      b_z = −ν (ζ, −η ζ, −(ζ² − η²)/2), taken without rigid content (zero mean
+      and zero mean rotation about the tangent: the beam's u, w, φ are the
+      section's mean motion, so the rigid-section kinetic energy stays exact
+      to first order); its radial part ρ_r strains the fibres by ρ_r / R, and
+      the stiffness gains (E/R) ∫ (g ρ_rᵀ + ρ_r gᵀ) dA, the first-order energy
+      at the straight bar's uniaxial stress;
     * the curved bar's torsion constant J + dJ_dk / R (set by the caller).
 
     With η = y − y_α, ζ = z − z_α the integrals are the section's second and
@@ -236,6 +236,17 @@ def _curvature_corrections(C: np.ndarray, m: np.ndarray, sec, E: float, rho: flo
         [-M["ez"], (M["eez"] - M["zzz"]) / 2, M["ezz"]],
     ])
     gb -= np.outer([sec.area, -M["e"], -M["z"]], gb[0] / sec.area)
+    # and its mean rotation about the tangent: the field's rotation content
+    # ∫ (z ρ_r − y ρ_z) dA per strain, ρ_z = (b_z − ⟨b_z⟩)·e the axial contraction with
+    # b_z = −ν (ζ, −η ζ, −(ζ² − η²)/2); ρ_r loses (content / (Iyy + Izz)) z
+    A = sec.area
+    br_mean = -nu * np.array([M["e"], -(M["ee"] - M["zz"]) / 2, -M["ez"]]) / A
+    bz_mean = -nu * np.array([M["z"], -M["ez"], -(M["zz"] - M["ee"]) / 2]) / A
+    zr = -nu * np.array([M["ez"], -(M["eez"] - M["zzz"]) / 2, -M["ezz"]])   # ∫ ζ b_r
+    yz = -nu * np.array([M["ez"], -M["eez"], -(M["ezz"] - M["eee"]) / 2])   # ∫ η b_z
+    rot = zr - yz - br_mean * M["z"] + bz_mean * M["e"]
+    alpha = rot / (sec.Iyy + sec.Izz)
+    gb -= np.outer([0.0, -sec.Iyz, -sec.Iyy], alpha)   # ∫ g z = (0, −Iyz, −Iyy)
     C[:3, :3] += (E / R) * (metric + gb + gb.T)
     # mass: +(ρ/R) ∫ y h hᵀ; radial u + φζ, axial w − φη
     m[0, 3] += rho * y_zeta / R
