@@ -160,22 +160,130 @@ def as_square_matrix(A, name: str):
     return A
 
 
+@dataclass(frozen=True)
+class KroneckerMass:
+    """A mass matrix M = M_s ⊗ I_b held by its scalar part (the 3D solid's node mass).
+
+    The solid's consistent mass couples equal components of two nodes only, with the
+    scalar ∫ ρ N_a N_b dV, so the full matrix repeats M_s on each of the b components;
+    holding M_s alone stores a third of the entries (b = 3). The eigensolver applies it
+    as ``M @ X`` without forming the full matrix.
+
+    Attributes
+    ----------
+    scalar : scipy.sparse.csr_matrix, shape (m, m)
+        Symmetric scalar (node) mass M_s [kg].
+    block : int
+        Components per node b [-]: DOF b·a + i is component i of node a.
+    """
+
+    scalar: sp.csr_matrix
+    block: int = 3
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """(n, n) of the full matrix, n = b·m."""
+        n = self.scalar.shape[0] * self.block
+        return (n, n)
+
+    @property
+    def dtype(self) -> np.dtype:
+        """The entries' type (float)."""
+        return np.dtype(float)
+
+    def __matmul__(self, X: np.ndarray) -> np.ndarray:
+        """M X for a vector (n,) or a stack of columns (n, k)."""
+        X = np.asarray(X, dtype=float)
+        m = self.scalar.shape[0]
+        return (self.scalar @ X.reshape(m, -1)).reshape(X.shape)
+
+    def diagonal(self) -> np.ndarray:
+        """diag(M) (n,) [kg]."""
+        return np.repeat(self.scalar.diagonal(), self.block)
+
+    def tocsr(self) -> sp.csr_matrix:
+        """The full matrix M_s ⊗ I_b (a copy of three times the entries)."""
+        return sp.kron(self.scalar, sp.identity(self.block), format="csr")
+
+    def toarray(self) -> np.ndarray:
+        """The full matrix, dense."""
+        return self.tocsr().toarray()
+
+    def lower_csc(self) -> sp.csc_matrix:
+        """The lower triangle (diagonal included) of the full matrix, CSC, sorted."""
+        A = sp.kron(sp.tril(self.scalar), sp.identity(self.block), format="csc")
+        A.sort_indices()
+        return A
+
+
+#: Forms of K :func:`solve_eigenproblem` takes: the whole symmetric matrix or one triangle.
+K_TRIANGLES = ("full", "lower", "upper")
+
+
+def _lower_csc(K, triangle: str) -> sp.csc_matrix:
+    """The lower triangle, as CSC, of the symmetric matrix a triangle ``K`` stands for.
+
+    An upper triangle in CSR has the arrays of the lower triangle in CSC (the transpose
+    of a symmetric matrix is itself): it is read as such without a copy, as is a lower
+    triangle in CSC; the two other layouts are converted (a copy).
+    """
+    if triangle == "upper":
+        if K.format == "csr":
+            return sp.csc_matrix((K.data, K.indices, K.indptr), shape=K.shape)
+        return K.T.tocsc()
+    return K if K.format == "csc" else K.tocsc()
+
+
+def _check_lower(A: sp.csc_matrix, name: str, chunk: int = 2**22) -> None:
+    """Every entry of the CSC matrix ``A`` on or below the diagonal (in column chunks)."""
+    n = A.shape[1]
+    c0 = 0
+    while c0 < n:
+        c1 = _chunk_end(A.indptr, c0, chunk)
+        cols = np.repeat(np.arange(c0, c1, dtype=A.indices.dtype),
+                         np.diff(A.indptr[c0:c1 + 1]))
+        if np.any(A.indices[A.indptr[c0]:A.indptr[c1]] < cols):
+            raise RingsuiteError(f"{name} was given as one triangle but has entries in the "
+                                 "other")
+        c0 = c1
+
+
+def _chunk_end(indptr: np.ndarray, c0: int, chunk: int) -> int:
+    """End column c1 > c0 of a chunk of at most ``chunk`` entries (or one column)."""
+    c1 = int(np.searchsorted(indptr, indptr[c0] + chunk, side="right")) - 1
+    return min(max(c1, c0 + 1), len(indptr) - 1)
+
+
+def _full_from_lower(A: sp.csc_matrix) -> sp.csc_matrix:
+    """The symmetric matrix A + tril(A, −1)ᵀ of a lower triangle A, CSC, sorted."""
+    F = (A + sp.tril(A, -1).T).tocsc()
+    F.sort_indices()
+    return F
+
+
 #: Largest relative asymmetry accepted (:func:`_check_pencil`).
 SYMMETRY_TOL = 1e-9
 
 
-def _check_pencil(K, M) -> None:
+def _check_pencil(K, M, k_lower: bool = False) -> None:
     """Same shapes; K and M symmetric to :data:`SYMMETRY_TOL`.
 
     Dense: the 1-norm of A − Aᵀ against that of A. Sparse: |(A − Aᵀ) X|₁ / Σ|a_ij| on
     two fixed probe vectors X with entries ±[1/2, 1] — a product with A and one with
     its transpose (a view), so a matrix of 10⁸ entries is checked without forming
     A − Aᵀ (two copies of it). An asymmetric pair of entries is seen unless the probes
-    cancel it exactly.
+    cancel it exactly. A :class:`KroneckerMass` is checked by its scalar part; with
+    ``k_lower`` K is a lower triangle in CSC (symmetric by construction), checked to
+    have no entry above the diagonal.
     """
     if M.shape != K.shape:
         raise RingsuiteError(f"M and K differ in shape: {M.shape} vs {K.shape}")
-    for name, A in (("M", M), ("K", K)):
+    if k_lower:
+        _check_lower(K, "K")
+    for name, A in (("M", M.scalar if isinstance(M, KroneckerMass) else M),
+                    ("K", None if k_lower else K)):
+        if A is None:
+            continue
         if sp.issparse(A):
             rng = np.random.default_rng(1)
             n = A.shape[0]
@@ -253,12 +361,53 @@ def _lower(A: sp.csc_matrix) -> sp.csc_matrix:
     return sp.csc_matrix((A.data[keep], A.indices[keep], indptr), shape=A.shape)
 
 
-def _shifted(K: sp.csc_matrix, M: sp.csc_matrix, sigma: float, lower: bool) -> sp.csc_matrix:
-    """K − σM in CSC with sorted indices, or only its lower triangle (half the memory)."""
-    if lower:
-        K, M = _lower(K), _lower(M)
-    A = (K - sigma * M).tocsc()
+def _add_into(A: sp.csc_matrix, B: sp.csc_matrix, alpha: float, chunk: int = 2**22) -> bool:
+    """A += α B in A's own arrays when B's pattern lies inside A's; else False, A untouched.
+
+    Both CSC with sorted indices and no duplicates. B's entries are located in A's
+    columns by a sorted search, column chunk by column chunk (index work of at most
+    ``chunk`` entries at a time), before anything is written.
+    """
+    n_rows, n = A.shape
+    pos = np.empty(B.nnz, dtype=np.int64)
+    c0 = 0
+    while c0 < n:
+        c1 = _chunk_end(A.indptr, c0, chunk)
+        a0, a1, b0, b1 = A.indptr[c0], A.indptr[c1], B.indptr[c0], B.indptr[c1]
+        local = np.arange(c1 - c0, dtype=np.int64) * n_rows
+        ka = np.repeat(local, np.diff(A.indptr[c0:c1 + 1])) + A.indices[a0:a1]
+        kb = np.repeat(local, np.diff(B.indptr[c0:c1 + 1])) + B.indices[b0:b1]
+        p = np.searchsorted(ka, kb)
+        if p.size and (p[-1] >= ka.size or np.any(ka[np.minimum(p, ka.size - 1)] != kb)):
+            return False
+        pos[b0:b1] = a0 + p
+        c0 = c1
+    A.data[pos] += alpha * B.data
+    return True
+
+
+def _shifted_lower(K: sp.csc_matrix, M, sigma: float, k_lower: bool,
+                   overwrite_k: bool) -> sp.csc_matrix:
+    """The lower triangle of K − σM in CSC with sorted indices.
+
+    ``K`` is the full matrix (its lower triangle is copied out) or, with ``k_lower``,
+    already the lower triangle, which is overwritten with the result when
+    ``overwrite_k`` (no second matrix of K's size). M's entries are added into K's
+    pattern when they lie in it (the solid's M has K's node-block pattern), else
+    SciPy's sum makes a new matrix.
+    """
+    if k_lower:
+        A = K if overwrite_k else K.copy()
+    else:
+        A = _lower(K)
     A.sort_indices()
+    ML = M.lower_csc() if isinstance(M, KroneckerMass) else _lower(M)
+    ML.sort_indices()
+    ML.sum_duplicates()
+    A.sum_duplicates()
+    if not _add_into(A, ML, -sigma):
+        A = (A - sigma * ML).tocsc()
+        A.sort_indices()
     return A
 
 
@@ -281,10 +430,10 @@ def _cholmod_fork_unsafe() -> bool:
     return _CHOLMOD_PID is not None and _CHOLMOD_PID != os.getpid()
 
 
-def _factorize(K: sp.csc_matrix, M: sp.csc_matrix, sigma: float, factorization: str):
-    """(solve, name, factor entries) of the symmetric matrix A = K − σM."""
+def _factorize(A: sp.csc_matrix, factorization: str):
+    """(solve, name, factor entries) of the symmetric A = K − σM given by its lower triangle."""
     global _CHOLMOD_PID
-    if factorization == "auto" and (K.shape[0] < CHOLMOD_MIN_DOF or _cholmod_fork_unsafe()):
+    if factorization == "auto" and (A.shape[0] < CHOLMOD_MIN_DOF or _cholmod_fork_unsafe()):
         factorization = "superlu"
     if factorization in ("auto", "cholmod"):
         try:
@@ -295,7 +444,6 @@ def _factorize(K: sp.csc_matrix, M: sp.csc_matrix, sigma: float, factorization: 
                                      "scikit-sparse, with SuiteSparse's CHOLMOD); use 'auto' "
                                      "or 'superlu'") from None
         else:
-            A = _shifted(K, M, sigma, lower=True)  # CHOLMOD reads the lower triangle only
             if _CHOLMOD_PID is None:
                 _CHOLMOD_PID = os.getpid()
             try:
@@ -307,19 +455,24 @@ def _factorize(K: sp.csc_matrix, M: sp.csc_matrix, sigma: float, factorization: 
                                          "(use factorization='superlu')") from None
             else:  # (F.L() would copy the factor to count it: its size is not reported)
                 return F.solve_A, "cholmod", None
-    lu = spla.splu(_shifted(K, M, sigma, lower=False))
+    lu = spla.splu(_full_from_lower(A))  # SuperLU's LU reads the whole matrix
     return lu.solve, "superlu", int(lu.L.nnz + lu.U.nnz)
 
 
 def _sparse(K, M, k: int | None, w2max: float | None, sigma: float,
-            k_min: int, factorization: str = "auto") -> tuple[np.ndarray, np.ndarray, dict]:
-    """Shift-invert Lanczos about σ: k lowest, or (growing k) all ω² ≤ w2max."""
+            k_min: int, factorization: str = "auto", k_lower: bool = False,
+            overwrite_k: bool = False) -> tuple[np.ndarray, np.ndarray, dict]:
+    """Shift-invert Lanczos about σ: k lowest, or (growing k) all ω² ≤ w2max.
+
+    K itself is not needed once K − σM is factorised (the shift-invert iteration
+    applies only (K − σM)⁻¹ and M): ARPACK gets an operator of K's shape.
+    """
     n = K.shape[0]
-    Kc, Mc = K.tocsc(), M.tocsc()
     t0 = time.perf_counter()
-    Kc.sort_indices()
-    Mc.sort_indices()
-    solve, name, entries = _factorize(Kc, Mc, sigma, factorization)
+    A = _shifted_lower(K, M, sigma, k_lower, overwrite_k)
+    del K
+    solve, name, entries = _factorize(A, factorization)
+    del A
     t1 = time.perf_counter()
     count = [0]
 
@@ -327,12 +480,16 @@ def _sparse(K, M, k: int | None, w2max: float | None, sigma: float,
         count[0] += 1
         return solve(x)
 
-    opinv = spla.LinearOperator(Kc.shape, matvec=apply, dtype=float)
+    opinv = spla.LinearOperator((n, n), matvec=apply, dtype=float)
+    shape_only = spla.LinearOperator((n, n), matvec=_not_used, dtype=float)
+    m_op = spla.LinearOperator((n, n), matvec=M.__matmul__, dtype=float) \
+        if isinstance(M, KroneckerMass) else M
     kk = min(k, n - 2) if k is not None else min(n - 2, k_min + CUTOFF_START)
     while True:
         v0 = np.random.default_rng(0).standard_normal(n)  # repeatable, unlike ARPACK's own
         try:
-            lam, X = spla.eigsh(Kc, k=kk, M=Mc, sigma=sigma, which="LM", OPinv=opinv, v0=v0)
+            lam, X = spla.eigsh(shape_only, k=kk, M=m_op, sigma=sigma, which="LM",
+                                OPinv=opinv, v0=v0)
         except spla.ArpackNoConvergence as exc:
             raise RingsuiteError(f"the sparse eigen solver did not converge for {kk} modes on "
                                  f"{n} DOF; ask for fewer modes") from exc
@@ -349,16 +506,25 @@ def _sparse(K, M, k: int | None, w2max: float | None, sigma: float,
     return lam, X, info
 
 
+def _not_used(x: np.ndarray) -> np.ndarray:
+    """K's product, which shift-invert Lanczos never asks for."""
+    raise AssertionError("shift-invert Lanczos applied K")
+
+
 def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | None = None,
                        rigid_modes: int = 0,
                        shift_scale: float | None = None,
-                       factorization: str = "auto") -> Eigenpairs:
+                       factorization: str = "auto", k_triangle: str = "full",
+                       overwrite_k: bool = False) -> Eigenpairs:
     """Lowest modes of K φ = ω² M φ (see the module docstring for the method).
 
     Parameters
     ----------
-    K, M : (n, n) array or sparse matrix
-        Symmetric stiffness [N/m per DOF] and positive-definite mass [kg per DOF].
+    K : (n, n) array or sparse matrix
+        Symmetric stiffness [N/m per DOF], whole or (sparse, ``k_triangle``) one triangle.
+    M : (n, n) array, sparse matrix or KroneckerMass
+        Symmetric positive-definite mass [kg per DOF]; a :class:`KroneckerMass` holds
+        M = M_s ⊗ I_b by its scalar part M_s.
     n_modes : int, optional
         Number of elastic modes wanted (beyond the rigid-body ones).
     cutoff_hz : float, optional
@@ -373,6 +539,14 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
     factorization : {"auto", "cholmod", "superlu"}
         Factorisation of K − σM on the sparse path (module docstring): CHOLMOD's
         Cholesky when installed else SuperLU's LU, CHOLMOD only, or SuperLU only.
+    k_triangle : {"full", "lower", "upper"}
+        K is the whole matrix, or (sparse only) its lower or upper triangle, diagonal
+        included, standing for the symmetric matrix. An upper triangle in CSR (or a
+        lower one in CSC) is read without a copy: its arrays are the lower triangle in
+        CSC that CHOLMOD reads; half the memory of the whole K.
+    overwrite_k : bool
+        With a triangle K: the sparse path may overwrite K's arrays with K − σM (no
+        second matrix of K's size); K is then garbage after the call.
 
     Returns
     -------
@@ -387,11 +561,26 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
     if factorization not in FACTORIZATIONS:
         raise RingsuiteError(f"factorization must be one of {', '.join(FACTORIZATIONS)}, "
                              f"got {factorization!r}")
+    if k_triangle not in K_TRIANGLES:
+        raise RingsuiteError(f"k_triangle must be one of {', '.join(K_TRIANGLES)}, "
+                             f"got {k_triangle!r}")
     K = as_square_matrix(K, "K")
-    M = as_square_matrix(M, "M")
-    _check_pencil(K, M)
-    if sp.issparse(K) and sp.issparse(M):
-        K, M = _symmetric_csc(K), _symmetric_csc(M)
+    if isinstance(M, KroneckerMass):
+        as_square_matrix(M.scalar, "M's scalar part")
+        if not sp.issparse(M.scalar):
+            M = KroneckerMass(sp.csr_matrix(M.scalar), M.block)
+    else:
+        M = as_square_matrix(M, "M")
+    k_lower = k_triangle != "full"
+    if k_lower:
+        if not sp.issparse(K):
+            raise RingsuiteError("k_triangle 'lower' or 'upper' needs a sparse K")
+        K = _lower_csc(K, k_triangle)
+    _check_pencil(K, M, k_lower)
+    if sp.issparse(K) and not k_lower:
+        K = _symmetric_csc(K)
+    if sp.issparse(M):
+        M = _symmetric_csc(M)
     n = K.shape[0]
     r = int(rigid_modes)
     if r < 0 or r >= n:
@@ -410,7 +599,8 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
         w2max = (2 * np.pi * cutoff_hz) ** 2
     every_mode = k >= n - 1 if k is not None else np.isinf(w2max)
     if not sp.issparse(K) or n <= DENSE_LIMIT or every_mode:
-        lam, X = _dense(K, M, k, w2max)
+        lam, X = _dense(_full_from_lower(K) if k_lower else K,
+                        M.tocsr() if isinstance(M, KroneckerMass) else M, k, w2max)
         method, info = "dense", {}
     else:
         scale = shift_scale if shift_scale is not None else w2max
@@ -420,7 +610,8 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
                                  "shift")
         if not (math.isfinite(scale) and scale > 0):
             raise RingsuiteError(f"shift_scale must be positive and finite, got {scale!r}")
-        lam, X, info = _sparse(K, M, k, w2max, -scale, r, factorization)
+        lam, X, info = _sparse(K, M, k, w2max, -scale, r, factorization, k_lower,
+                               overwrite_k)
         method = "sparse"
     freqs = np.sign(lam) * np.sqrt(np.abs(lam)) / (2.0 * np.pi)
     _check_rigid(freqs, r)

@@ -153,10 +153,8 @@ def _pairs(conn: np.ndarray, n: int):
     return rows, cols, np.searchsorted(rows, np.arange(n + 1)), inv.reshape(k, a * a)
 
 
-def assemble(
-    mesh: SolidMesh, material: Material | None = None
-) -> tuple[sp.csr_matrix, sp.csr_matrix]:
-    """Assemble the global stiffness K [N/m] and consistent mass M [kg].
+def assemble_upper(mesh: SolidMesh, material: Material | None = None):
+    """K's upper triangle [N/m] and the scalar node mass M_s [kg], what the eigensolver reads.
 
     The ring is invariant under rotation about its axis, so an element's matrices in
     the cylindrical (radial, tangential, axial) components of its nodes depend only on
@@ -170,11 +168,19 @@ def assemble(
     element matrices are first summed over the section cells into the section pattern,
     per pair of arc layers (k₁, k₂) of an arc element; each arc element then adds those
     sums, turned to global components K_ab = R(θ_a) K^cyl_ab R(θ_b)ᵀ (one rotation per
-    station pair), straight into K's CSR arrays at the positions the Kronecker pattern
-    gives. No array of the size (elements x element-matrix entries) is formed (the
-    former per-entry block index and its sort took ~1 GB on a 72k-DOF mesh). The scalar
-    mass is rotation-free and goes the same way. :func:`assemble_elementwise` forms
-    every element directly (the reference the tests compare with).
+    station pair), straight into the CSR arrays at the positions the Kronecker pattern
+    gives. No array of the size (elements x element-matrix entries) is formed.
+
+    Only K's upper triangle is written (node blocks (a, b ≥ a), and of a diagonal node
+    block the entries j ≥ i): half of K's memory, and its CSR arrays are the lower
+    triangle in CSC that CHOLMOD factorises, so the eigensolver reads them without a
+    copy (``solve_eigenproblem(..., k_triangle="upper")``). The consistent mass couples
+    equal components only (M = M_s ⊗ I₃), so M is returned as the scalar node mass,
+    both triangles (a third of M's entries; :class:`ringsuite.modal.solve.KroneckerMass`).
+    Node row (station s₁, section node i) of the upper triangle holds the section pairs
+    (i, i' ≥ i) of station pair (s₁, s₁), then all section pairs of i for each station
+    s₂ > s₁; its DOF row 3a + i holds the diagonal block's entries j ≥ i, then three
+    per further block.
 
     Parameters
     ----------
@@ -185,9 +191,12 @@ def assemble(
 
     Returns
     -------
-    K, M : scipy.sparse.csr_matrix (3 n_nodes, 3 n_nodes)
-        Symmetric; K is singular with the six rigid-body motions in its null space.
-        DOF 3·n + i is global displacement component i of node n.
+    K_upper : scipy.sparse.csr_matrix (3 n_nodes, 3 n_nodes)
+        Upper triangle (diagonal included) of the symmetric stiffness; K is singular
+        with the six rigid-body motions in its null space. DOF 3·n + i is global
+        displacement component i of node n.
+    M_node : scipy.sparse.csr_matrix (n_nodes, n_nodes)
+        Scalar consistent mass ∫ ρ N_a N_b dV [kg], symmetric.
     """
     material = material or Material()
     lam, mu = lame(material)
@@ -205,15 +214,28 @@ def assemble(
     s_len, a_len = np.diff(s_ptr), np.diff(a_ptr)
     s_off = np.arange(nnz_s) - s_ptr[s_rows]
     a_off = np.arange(len(a_rows)) - a_ptr[a_rows]
-    c_node = (a_len[:, None] * s_len[None, :]).ravel()  # blocks in each node row (nn,)
+    s_rlen = s_len[s_rows]  # section row length of each section pair
+    # the scalar mass, both triangles: node row (s1, i) has a_len[s1] s_len[i] blocks
+    c_node = (a_len[:, None] * s_len[None, :]).ravel()
     node_ptr = np.concatenate([[0], np.cumsum(c_node)])
     nb = int(node_ptr[-1])
-    idx = np.int32 if 9 * nb < 2**31 else np.int64
-    k_data = np.zeros(9 * nb)
-    k_ind = np.empty(9 * nb, dtype=idx)
-    m_data = np.zeros(3 * nb)
-    m_ind = np.empty(3 * nb, dtype=idx)
-    s_rlen = s_len[s_rows]  # section row length of each section pair
+    m_idx = np.int32 if nb < 2**31 else np.int64
+    m_data = np.zeros(nb)
+    m_ind = np.empty(nb, dtype=m_idx)
+    # K's upper triangle: offsets of the diagonal pairs, blocks per node row
+    s_dg = s_off[s_rows == s_cols][np.argsort(s_rows[s_rows == s_cols])]  # (m,)
+    a_dg = a_off[a_rows == a_cols][np.argsort(a_rows[a_rows == a_cols])]  # (n_st,)
+    s_up_len = s_len - s_dg  # section pairs (i, i' >= i) of row i
+    c_up = ((a_len - a_dg - 1)[:, None] * s_len[None, :] + s_up_len[None, :]).ravel()
+    dof_len = np.stack([3 * c_up, 3 * c_up - 1, 3 * c_up - 2], axis=1).ravel()
+    row_ptr = np.concatenate([[0], np.cumsum(dof_len)])
+    n_k = int(row_ptr[-1])
+    idx = np.int32 if n_k < 2**31 else np.int64
+    k_data = np.zeros(n_k)
+    k_ind = np.empty(n_k, dtype=idx)
+    up = s_cols >= s_rows  # section pairs of a diagonal station pair that are kept
+    e_same = s_off[up] - s_dg[s_rows[up]]  # their block in the node row (0: diagonal)
+    e_next = s_up_len[s_rows] + s_off  # block of a pair of the next station, + q s_rlen
     rep_arc = _arc_groups(mesh)  # (n_arc,) representative arc element of each
     th = mesh.theta
     for rep in np.unique(rep_arc):
@@ -241,25 +263,55 @@ def assemble(
                 for k2 in range(p1):
                     t = a_of[j, k1 * p1 + k2]
                     st1, st2 = a_rows[t], a_cols[t]
-                    r = st1 * m + s_rows  # node rows of the section pairs
-                    start, cnt = node_ptr[r], c_node[r]
-                    erel = a_off[t] * s_rlen + s_off
-                    col3 = 3 * (st2 * m + s_cols)
-                    blk = sec_k[k1, k2].copy()
+                    mpos = node_ptr[st1 * m + s_rows] + a_off[t] * s_rlen + s_off
+                    m_data[mpos] += sec_m[k1, k2]
+                    m_ind[mpos] = st2 * m + s_cols
+                    if st2 < st1:
+                        continue
+                    if st2 == st1:
+                        sel, e = up, e_same
+                    else:
+                        sel, e = slice(None), e_next + (a_off[t] - a_dg[st1] - 1) * s_rlen
+                    r = st1 * m + s_rows[sel]  # node rows of the section pairs
+                    start, c = row_ptr[3 * r], c_up[r]
+                    col3 = 3 * (st2 * m + s_cols[sel])
+                    blk = sec_k[k1, k2][:, sel].copy()  # (a view for sel = all)
                     _rotate_components(blk, th[st1], th[st2])
                     for i in range(3):
-                        mpos = 3 * start + i * cnt + erel
-                        m_data[mpos] += sec_m[k1, k2]
-                        m_ind[mpos] = col3 + i
                         for jj in range(3):
-                            pos = 9 * start + 3 * i * cnt + 3 * erel + jj
-                            k_data[pos] += blk[3 * i + jj]
-                            k_ind[pos] = col3 + jj
+                            pos = start + 3 * i * c - (i == 2) + 3 * e + jj - i
+                            if jj < i:  # the diagonal block keeps j >= i only
+                                keep = e > 0
+                                pos, val, col = pos[keep], blk[3 * i + jj][keep], col3[keep]
+                            else:
+                                val, col = blk[3 * i + jj], col3
+                            k_data[pos] += val
+                            k_ind[pos] = col + jj
         del sec_k, sec_m
-    row_ptr = np.concatenate([[0], np.cumsum(np.repeat(c_node, 3))])
-    K = sp.csr_matrix((k_data, k_ind, (3 * row_ptr).astype(idx)), shape=(3 * nn, 3 * nn))
-    M = sp.csr_matrix((m_data, m_ind, row_ptr.astype(idx)), shape=(3 * nn, 3 * nn))
+    K = sp.csr_matrix((k_data, k_ind, row_ptr.astype(idx)), shape=(3 * nn, 3 * nn))
+    M = sp.csr_matrix((m_data, m_ind, node_ptr.astype(m_idx)), shape=(nn, nn))
     return K, M
+
+
+def assemble(
+    mesh: SolidMesh, material: Material | None = None
+) -> tuple[sp.csr_matrix, sp.csr_matrix]:
+    """The whole stiffness K [N/m] and consistent mass M [kg] (tests, exports, small meshes).
+
+    :func:`assemble_upper`'s triangle mirrored (K = U + strict(U)ᵀ) and its node mass
+    expanded (M = M_s ⊗ I₃). The modal solve of :func:`ringsuite.solid.modes.solid_modes`
+    takes the upper triangle and node mass themselves (half K's memory, a third of M's).
+
+    Returns
+    -------
+    K, M : scipy.sparse.csr_matrix (3 n_nodes, 3 n_nodes)
+        Symmetric; K is singular with the six rigid-body motions in its null space.
+        DOF 3·n + i is global displacement component i of node n.
+    """
+    U, Ms = assemble_upper(mesh, material)
+    K = (U + sp.triu(U, 1).T).tocsr()
+    K.sort_indices()
+    return K, sp.kron(Ms, sp.identity(3), format="csr")
 
 
 def _to_csr(kb, mb, brow, bcol, nn):

@@ -40,11 +40,11 @@ from ringsuite.errors import RingsuiteError
 from ringsuite.materials import Material
 from ringsuite.modal.fractions import CentroidLine
 from ringsuite.modal.result import ModalResult
-from ringsuite.modal.solve import first_bending_omega2, solve_eigenproblem
+from ringsuite.modal.solve import KroneckerMass, first_bending_omega2, solve_eigenproblem
 from ringsuite.ring import Ring
 from ringsuite.solid.elements import gll_points, lagrange_line, section_cell
 from ringsuite.solid.mesh import MESH_PRESETS, MeshSpec, SolidMesh, build_mesh, sweep_mesh
-from ringsuite.solid.model import assemble
+from ringsuite.solid.model import assemble_upper
 
 
 @dataclass(frozen=True)
@@ -282,7 +282,7 @@ def solid_modes(
     )
     t0 = time.perf_counter()
     _progress(progress, f"assembling K and M ({m.n_dof} DOF) ...")
-    K, M = assemble(m, material)
+    K, M = assemble_upper(m, material)  # K's upper triangle, the scalar node mass
     timings["assemble"] = time.perf_counter() - t0
 
     fixed = np.zeros(m.n_nodes, dtype=bool)
@@ -299,7 +299,7 @@ def solid_modes(
         raise RingsuiteError("clamp_arc only applies to bc='clamped-free'")
     free_dof = ~np.repeat(fixed, 3)
     free = np.flatnonzero(free_dof)
-    Kf, Mf = free_block(K, free_dof), free_block(M, free_dof)
+    Kf, Mf = free_block(K, free_dof), KroneckerMass(free_block(M, ~fixed), 3)
     del K, M  # (the free blocks are K and M themselves when nothing is fixed)
     n_rigid = 6 if bc == "free-free" else 0
     k = n_modes + n_rigid
@@ -311,7 +311,9 @@ def solid_modes(
     t0 = time.perf_counter()
     _progress(progress, f"solving for {k} modes (shift-invert Lanczos, {len(free)} DOF) ...")
     eig = solve_eigenproblem(Kf, Mf, n_modes=n_modes, rigid_modes=n_rigid,
-                             shift_scale=shift_scale(m, material, bc))
+                             shift_scale=shift_scale(m, material, bc),
+                             k_triangle="upper", overwrite_k=True)
+    del Kf  # (overwritten with K − σM's triangle)
     timings["solve"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()

@@ -11,6 +11,7 @@ from ringsuite.errors import RingsuiteError
 from ringsuite.modal.solve import (
     DENSE_LIMIT,
     RIGID_RATIO,
+    KroneckerMass,
     cholmod_available,
     first_bending_omega2,
     solve_eigenproblem,
@@ -278,3 +279,93 @@ def test_auto_uses_superlu_in_a_fork_of_a_process_that_ran_cholmod(monkeypatch):
     res = solve_eigenproblem(K, M, n_modes=3, shift_scale=(2 * np.pi * ref[0]) ** 2)
     assert res.solver["factorization"] == "superlu"
     np.testing.assert_allclose(res.frequencies_hz, ref, rtol=1e-9)
+
+
+def _kron_chain(n):
+    """A chain's M ⊗ I₃ and K ⊗ diag(1, 2, 3): the chain's ω² times 1, 2 and 3 (closed form)."""
+    M, K = chain(n, clamped=True)
+    Ms = sp.csr_matrix(M)
+    Kk = sp.kron(sp.csr_matrix(K), sp.diags([1.0, 2.0, 3.0]), format="csr")
+    ref = np.sort((fixed_free_hz(n, 6)[:, None] * np.sqrt([1.0, 2.0, 3.0])).ravel())[:6]
+    return Kk, Ms, ref
+
+
+@pytest.mark.parametrize("factorization", ["superlu", "cholmod"])
+@pytest.mark.parametrize("triangle", ["upper", "lower"])
+@pytest.mark.parametrize("fmt", ["csr", "csc"])
+def test_one_triangle_and_kronecker_mass_give_the_closed_form(factorization, triangle, fmt):
+    """K given by one triangle (any layout) and M = M_s ⊗ I₃ by M_s: the same closed-form
+    frequencies as the whole matrices, sparse and dense path; overwrite_k reuses K's arrays."""
+    if factorization == "cholmod" and not cholmod_available():
+        pytest.skip("scikit-sparse not installed")
+    n = DENSE_LIMIT
+    Kk, Ms, ref = _kron_chain(n)
+    tri = (sp.triu if triangle == "upper" else sp.tril)(Kk, format=fmt)
+    scale = (2 * np.pi * ref[0]) ** 2
+    full = solve_eigenproblem(Kk, sp.kron(Ms, sp.identity(3), format="csr"), n_modes=6,
+                              shift_scale=scale, factorization=factorization)
+    res = solve_eigenproblem(tri, KroneckerMass(Ms, 3), n_modes=6, shift_scale=scale,
+                             factorization=factorization, k_triangle=triangle)
+    assert res.method == "sparse" and res.solver["factorization"] == factorization
+    np.testing.assert_allclose(res.frequencies_hz, ref, rtol=1e-9)
+    np.testing.assert_allclose(res.frequencies_hz, full.frequencies_hz, rtol=1e-12)
+    # mass-normalised with the full M
+    Mf = sp.kron(Ms, sp.identity(3)).toarray()
+    np.testing.assert_allclose(res.shapes @ Mf @ res.shapes.T, np.eye(6), atol=1e-10)
+    before = tri.data.copy()
+    solve_eigenproblem(tri, KroneckerMass(Ms, 3), n_modes=6, shift_scale=scale,
+                       factorization=factorization, k_triangle=triangle)
+    assert np.array_equal(tri.data, before)  # not overwritten unless asked
+    if (triangle, fmt) in (("upper", "csr"), ("lower", "csc")):  # the layouts read in place
+        solve_eigenproblem(tri, KroneckerMass(Ms, 3), n_modes=6, shift_scale=scale,
+                           factorization=factorization, k_triangle=triangle, overwrite_k=True)
+        assert not np.array_equal(tri.data, before)  # K − σM formed in K's own arrays
+    small = _kron_chain(40)
+    dense = solve_eigenproblem((sp.triu if triangle == "upper" else sp.tril)(small[0]),
+                               KroneckerMass(small[1], 3), n_modes=6, k_triangle=triangle)
+    assert dense.method == "dense"
+    np.testing.assert_allclose(dense.frequencies_hz, small[2], rtol=1e-9)
+
+
+def test_kronecker_mass_products_equal_the_full_matrix():
+    rng = np.random.default_rng(4)
+    Ms = sp.random(9, 9, density=0.4, random_state=4, format="csr")
+    Ms = Ms + Ms.T + sp.identity(9)
+    M = KroneckerMass(sp.csr_matrix(Ms), 3)
+    full = sp.kron(Ms, sp.identity(3)).toarray()
+    x, X = rng.normal(size=27), rng.normal(size=(27, 4))
+    np.testing.assert_allclose(M @ x, full @ x, rtol=1e-14)
+    np.testing.assert_allclose(M @ X, full @ X, rtol=1e-14)
+    np.testing.assert_allclose(M @ X[:, ::2], full @ X[:, ::2], rtol=1e-14)  # a strided view
+    assert M.shape == (27, 27) and np.array_equal(M.diagonal(), np.diag(full))
+    assert abs(M.lower_csc() - sp.tril(full)).max() == 0
+
+
+def test_a_triangle_with_entries_in_the_other_triangle_is_refused():
+    Kk, Ms, ref = _kron_chain(DENSE_LIMIT)
+    with pytest.raises(RingsuiteError, match="one triangle but has entries in the other"):
+        solve_eigenproblem(Kk, KroneckerMass(Ms, 3), n_modes=3, k_triangle="upper",
+                           shift_scale=(2 * np.pi * ref[0]) ** 2)
+    with pytest.raises(RingsuiteError, match="k_triangle must be one of"):
+        solve_eigenproblem(Kk, KroneckerMass(Ms, 3), n_modes=3, k_triangle="both")
+    with pytest.raises(RingsuiteError, match="needs a sparse K"):
+        solve_eigenproblem(Kk.toarray(), KroneckerMass(Ms, 3), n_modes=3, k_triangle="lower")
+    bad = Ms.tolil()
+    bad[1, 2] = 1e-3 * M_NODE  # (the chain's mass is diagonal)
+    with pytest.raises(RingsuiteError, match="M is not symmetric"):
+        solve_eigenproblem(sp.triu(Kk, format="csr"), KroneckerMass(bad.tocsr(), 3),
+                           n_modes=3, k_triangle="upper", shift_scale=(2 * np.pi * ref[0]) ** 2)
+
+
+def test_adding_into_a_pattern_that_lacks_an_entry_leaves_it_untouched():
+    from ringsuite.modal.solve import _add_into
+
+    A = sp.csc_matrix(np.array([[4.0, 0, 0], [1, 4, 0], [0, 1, 4]]))
+    B = sp.csc_matrix(np.array([[1.0, 0, 0], [0, 1, 0], [0, 0, 1]]))
+    assert _add_into(A, B, 2.0) and np.array_equal(A.toarray(), [[6, 0, 0], [1, 6, 0], [0, 1, 6]])
+    C = sp.csc_matrix(np.array([[0.0, 0, 0], [0, 0, 0], [1, 0, 0]]))  # (2, 0): not in A
+    before = A.toarray()
+    assert not _add_into(A, C, 1.0) and np.array_equal(A.toarray(), before)
+    # chunks of one column each: the same result
+    A2 = sp.csc_matrix(np.array([[4.0, 0, 0], [1, 4, 0], [0, 1, 4]]))
+    assert _add_into(A2, B, 2.0, chunk=1) and np.array_equal(A2.toarray(), A.toarray())

@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+import scipy.sparse as sp
 
 from ringsuite.materials import Material
 from ringsuite.ring import Ring
@@ -109,6 +110,22 @@ def test_rotation_invariant_assembly_equals_elementwise(high_order):
     K2, M2 = assemble_elementwise(m, MAT)
     assert abs(K - K2).max() <= 1e-11 * abs(K).max()
     assert abs(M - M2).max() <= 1e-12 * abs(M).max()
+
+
+def test_upper_triangle_and_node_mass_are_the_elementwise_matrices(high_order):
+    """assemble_upper's arrays themselves: the upper triangle of the elementwise K (no entry
+    below the diagonal, sorted CSR rows), and M_s with M = M_s ⊗ I₃."""
+    from ringsuite.solid.model import assemble_elementwise, assemble_upper
+
+    m, _, _ = high_order
+    U, Ms = assemble_upper(m, MAT)
+    K2, M2 = assemble_elementwise(m, MAT)
+    rows = np.repeat(np.arange(U.shape[0]), np.diff(U.indptr))
+    assert np.all(U.indices >= rows) and U.has_sorted_indices
+    assert U.nnz == sp.triu(K2).nnz
+    assert abs(U - sp.triu(K2)).max() <= 1e-11 * abs(K2).max()
+    assert Ms.shape == (m.n_nodes, m.n_nodes)
+    assert abs(sp.kron(Ms, sp.identity(3)) - M2).max() <= 1e-12 * abs(M2).max()
 
 
 def test_high_order_rigid_motions_and_uniform_strain(high_order):
