@@ -14,6 +14,14 @@ different kinds (Hermite derivative DOFs scale as powers of the element length) 
 otherwise cost LAPACK several digits on the low modes. The sparse path factorises
 K − σM unscaled: its pivoting LU does not need the scaling.
 
+**What the sparse path holds** (``k_triangle``, :class:`KroneckerMass`, ``overwrite_k``).
+Shift-invert Lanczos needs only (K − σM)⁻¹ and products with M, so K is read once, to
+form K − σM, and never kept; a caller may pass K as one triangle (half the memory: an
+upper triangle in CSR is the lower one in CSC that CHOLMOD reads, taken without a copy),
+M as its scalar part when M = M_s ⊗ I_b (the 3D solid's consistent mass, a third of the
+entries), and allow K − σM to be formed in K's own arrays. The 3D solid does all three
+(docs/solid_fea.md measures what it saves); the beam passes whole matrices.
+
 **Factorisation** (sparse path, ``factorization``). σ < 0 makes K − σM symmetric
 positive definite, so it has a Cholesky factor L Lᵀ: CHOLMOD's supernodal Cholesky
 (``scikit-sparse``, optional; fill-reducing ordering AMD or METIS, CHOLMOD's own
