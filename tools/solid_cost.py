@@ -7,6 +7,11 @@ Prints one JSON line per run (docs/solid_fea.md's speed and memory tables come f
     python tools/solid_cost.py ringsuite rect 4 --bc clamped-free --factorization superlu
 
 ``rect`` is the paper's 3.244 x 1.067 mm rectangle, any other name a shipped section.
+``--trace`` adds the eigensolver's steps (forming K − σM, the factorisation, Lanczos):
+RSS on entry and exit and VmHWM on exit of each, which finds a peak too short for the
+5 ms samples. ``--ordering`` sets CHOLMOD's fill-reducing ordering (``amd``, ``metis``,
+``nesdis``; default CHOLMOD's own choice, what ringsuite uses) and ``--factor-entries``
+counts the factor's entries (a copy of the factor: run it apart from the memory runs).
 ringsuite: rung ``LEVEL`` of the preset ladder, run in this process; wall and CPU time of
 the process (imports included) and of the solve, per-phase timings, the eigensolver's
 report, peak memory VmHWM and the peak RSS of each phase (sampled every 5 ms, so a
@@ -45,7 +50,38 @@ def _section(name: str) -> Section:
     return library_section(name)
 
 
-def run_ringsuite(name: str, level: int, bc: str, factorization: str) -> dict:
+def _instrument(steps: list, ordering: str | None, count: bool, extra: dict) -> None:
+    """Wrap the eigensolver's steps to record RSS in/out and VmHWM out (``--trace``)."""
+    import scipy.sparse.linalg as spla
+
+    import ringsuite.modal.solve as ms
+
+    def wrap(mod, attr, label, **force):
+        f = getattr(mod, attr)
+
+        def g(*a, **k):
+            rss_in = _status("VmRSS")
+            r = f(*a, **dict(k, **force))
+            steps.append({"step": label, "rss_in_mb": round(rss_in),
+                          "rss_out_mb": round(_status("VmRSS")),
+                          "hwm_out_mb": round(_status("VmHWM"))})
+            if count and label == "cholesky":
+                extra["factor_entries"] = int(r.L().nnz)
+            return r
+
+        setattr(mod, attr, g)
+
+    wrap(ms, "_shifted_lower", "K - sigma M")
+    wrap(spla, "eigsh", "lanczos")
+    try:
+        import sksparse.cholmod as chm
+    except ImportError:
+        return
+    wrap(chm, "cholesky", "cholesky", **({"ordering_method": ordering} if ordering else {}))
+
+
+def run_ringsuite(name: str, level: int, bc: str, factorization: str, trace: bool = False,
+                  ordering: str | None = None, count: bool = False) -> dict:
     import ringsuite.solid.modes as sm
     from ringsuite.modal.solve import solve_eigenproblem
     from ringsuite.solid.mesh import mesh_level
@@ -54,7 +90,15 @@ def run_ringsuite(name: str, level: int, bc: str, factorization: str) -> dict:
         return solve_eigenproblem(*args, factorization=factorization, **kwargs)
 
     sm.solve_eigenproblem = solve  # the one eigensolver, with the factorisation asked for
-    phase, peaks, stop = ["start"], {}, []
+    steps: list = []
+    extra: dict = {}
+    if trace or ordering or count:
+        _instrument(steps, ordering, count, extra)
+    phase, peaks, stop, hwm = ["start"], {}, [], {}
+
+    def enter(msg: str) -> None:  # VmHWM at the end of each phase, then the next phase
+        hwm[phase[0]] = round(_status("VmHWM"))
+        phase[0] = msg.split()[0]
 
     def sample():
         while not stop:
@@ -66,14 +110,15 @@ def run_ringsuite(name: str, level: int, bc: str, factorization: str) -> dict:
     t1 = time.perf_counter()
     ring = Ring.from_section(_section(name), R, GAP)
     r = sm.solid_modes(ring, bc=bc, n_modes=6, mesh=mesh_level(level),
-                       progress=lambda msg: phase.__setitem__(0, msg.split()[0]))
+                       progress=enter)
     t2 = time.perf_counter()
     stop.append(True)
     th.join()
+    out_extra = {"phase_hwm_mb": hwm, **({"steps": steps} if steps else {}), **extra}
     return {"engine": "ringsuite", "section": name, "bc": bc, "level": level,
             "n_dof": r.n_dof, "wall_s": t2 - T0, "solve_wall_s": t2 - t1,
             "cpu_s": time.process_time(), "peak_mb": _status("VmHWM"),
-            "phase_peak_mb": {k: round(v) for k, v in peaks.items()},
+            "phase_peak_mb": {k: round(v) for k, v in peaks.items()}, **out_extra,
             "timings_s": r.extras.timings, "solver": r.extras.solver,
             "f_hz": r.frequencies_hz.tolist()}
 
@@ -101,9 +146,15 @@ def main() -> None:
     ap.add_argument("mesh", help="ringsuite: the rung; ccx: N_THICK,N_ARC")
     ap.add_argument("--bc", default="free-free", choices=["free-free", "clamped-free"])
     ap.add_argument("--factorization", default="auto", choices=["auto", "cholmod", "superlu"])
+    ap.add_argument("--trace", action="store_true", help="RSS and VmHWM of the solve's steps")
+    ap.add_argument("--ordering", choices=["amd", "metis", "nesdis"],
+                    help="CHOLMOD's ordering (default: CHOLMOD's own choice)")
+    ap.add_argument("--factor-entries", action="store_true",
+                    help="count CHOLMOD's factor entries (copies the factor)")
     a = ap.parse_args()
     if a.engine == "ringsuite":
-        out = run_ringsuite(a.section, int(a.mesh), a.bc, a.factorization)
+        out = run_ringsuite(a.section, int(a.mesh), a.bc, a.factorization, a.trace,
+                            a.ordering, a.factor_entries)
     else:
         nt, n_arc = (int(x) for x in a.mesh.split(","))
         out = run_ccx_mesh(a.section, nt, n_arc, a.bc)
