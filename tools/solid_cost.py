@@ -7,7 +7,8 @@ Prints one JSON line per run (docs/solid_fea.md's speed and memory tables come f
     python tools/solid_cost.py ringsuite rect 4 --bc clamped-free --factorization superlu
 
 ``rect`` is the paper's 3.244 x 1.067 mm rectangle, any other name a shipped section.
-``--trace`` adds the eigensolver's steps (forming K − σM, the factorisation, Lanczos):
+``--trace`` adds the eigensolver's steps (forming K − σM, CHOLMOD's ordering, the
+permutation, the factorisation, Lanczos):
 RSS on entry and exit and VmHWM on exit of each, which finds a peak too short for the
 5 ms samples. ``--ordering`` sets CHOLMOD's fill-reducing ordering (``amd``, ``metis``,
 ``nesdis``; default CHOLMOD's own choice, what ringsuite uses) and ``--factor-entries``
@@ -57,12 +58,16 @@ def _instrument(steps: list, ordering: str | None, count: bool, extra: dict) -> 
     import ringsuite.modal.solve as ms
 
     def wrap(mod, attr, label, **force):
-        f = getattr(mod, attr)
+        f = getattr(mod, attr, None)
+        if f is None:  # (a step an older version does not have)
+            return
 
         def g(*a, **k):
-            rss_in = _status("VmRSS")
+            rss_in, t0, c0 = _status("VmRSS"), time.perf_counter(), time.process_time()
             r = f(*a, **dict(k, **force))
-            steps.append({"step": label, "rss_in_mb": round(rss_in),
+            steps.append({"step": label, "wall_s": round(time.perf_counter() - t0, 2),
+                          "cpu_s": round(time.process_time() - c0, 2),
+                          "rss_in_mb": round(rss_in),
                           "rss_out_mb": round(_status("VmRSS")),
                           "hwm_out_mb": round(_status("VmHWM"))})
             if count and label == "cholesky":
@@ -72,12 +77,14 @@ def _instrument(steps: list, ordering: str | None, count: bool, extra: dict) -> 
         setattr(mod, attr, g)
 
     wrap(ms, "_shifted_lower", "K - sigma M")
+    wrap(ms, "_permuted_lower", "permute")
     wrap(spla, "eigsh", "lanczos")
     try:
         import sksparse.cholmod as chm
     except ImportError:
         return
-    wrap(chm, "cholesky", "cholesky", **({"ordering_method": ordering} if ordering else {}))
+    wrap(chm, "analyze", "ordering", **({"ordering_method": ordering} if ordering else {}))
+    wrap(chm, "cholesky", "cholesky")
 
 
 def run_ringsuite(name: str, level: int, bc: str, factorization: str, trace: bool = False,

@@ -239,7 +239,9 @@ def _lower_csc(K, triangle: str) -> sp.csc_matrix:
         if K.format == "csr":
             return sp.csc_matrix((K.data, K.indices, K.indptr), shape=K.shape)
         return K.T.tocsc()
-    return K if K.format == "csc" else K.tocsc()
+    if K.format == "csc":  # a new object on the same arrays
+        return sp.csc_matrix((K.data, K.indices, K.indptr), shape=K.shape)
+    return K.tocsc()
 
 
 def _check_lower(A: sp.csc_matrix, name: str, chunk: int = 2**22) -> None:
@@ -438,14 +440,63 @@ def _cholmod_fork_unsafe() -> bool:
     return _CHOLMOD_PID is not None and _CHOLMOD_PID != os.getpid()
 
 
-def _factorize(A: sp.csc_matrix, factorization: str):
-    """(solve, name, factor entries) of the symmetric A = K − σM given by its lower triangle."""
+def _permuted_lower(A: sp.csc_matrix, perm: np.ndarray, chunk: int = 2**22) -> sp.csc_matrix:
+    """The lower triangle of A(p, p) (entry (i, j) is A's (p_i, p_j)) of a lower-stored A.
+
+    CSC with sorted indices and A's index types. Each entry's new (row, column) is
+    written into two index arrays of A's index type, A's columns a chunk at a time (no
+    index array wider than A's own), then SciPy's linear-time COO → CSC conversion
+    groups them by column and sorts each column.
+    """
+    n = A.shape[0]
+    it = A.indices.dtype
+    pinv = np.empty(n, dtype=it)
+    pinv[perm] = np.arange(n, dtype=it)
+    rows = np.empty(A.nnz, dtype=it)
+    cols = np.empty(A.nnz, dtype=it)
+    c0 = 0
+    while c0 < n:
+        c1 = _chunk_end(A.indptr, c0, chunk)
+        a0, a1 = A.indptr[c0], A.indptr[c1]
+        i = pinv[A.indices[a0:a1]]
+        j = np.repeat(pinv[c0:c1], np.diff(A.indptr[c0:c1 + 1]))
+        np.maximum(i, j, out=rows[a0:a1])
+        np.minimum(i, j, out=cols[a0:a1])
+        c0 = c1
+    B = sp.coo_matrix((A.data, (rows, cols)), shape=A.shape).tocsc()
+    del rows, cols
+    B.sort_indices()
+    return B
+
+
+def _permuted_solve(solve, perm: np.ndarray):
+    """x = A⁻¹ b from a solve with A(p, p): x[p] = A(p, p)⁻¹ b[p]."""
+    def apply(b: np.ndarray) -> np.ndarray:
+        x = np.empty_like(b)
+        x[perm] = solve(b[perm])
+        return x
+    return apply
+
+
+def _factorize(held: list, factorization: str):
+    """(solve, name, factor entries) of the symmetric A = K − σM given by its lower triangle.
+
+    ``held`` is a one-element list holding A, taken out here so that A's memory goes
+    as soon as it is no longer needed (see :func:`_sparse`). CHOLMOD: its fill-reducing
+    ordering p is found first (``analyze``, CHOLMOD's default choice), A is permuted to
+    A(p, p) here and A released, and A(p, p) is factorised with the natural ordering,
+    the one case in which CHOLMOD's supernodal factorisation reads the lower triangle in
+    place; with its own ordering it would copy A(p, p)ᵀ next to A (the factor is the
+    same, bit for bit). SuperLU: A mirrored to the whole matrix, COLAMD.
+    """
     global _CHOLMOD_PID
+    A = held.pop()
+    perm = None
     if factorization == "auto" and (A.shape[0] < CHOLMOD_MIN_DOF or _cholmod_fork_unsafe()):
         factorization = "superlu"
     if factorization in ("auto", "cholmod"):
         try:
-            from sksparse.cholmod import CholmodNotPositiveDefiniteError, cholesky
+            from sksparse.cholmod import CholmodNotPositiveDefiniteError, analyze, cholesky
         except ImportError:
             if factorization == "cholmod":
                 raise RingsuiteError("factorization 'cholmod' needs scikit-sparse (pip install "
@@ -454,33 +505,41 @@ def _factorize(A: sp.csc_matrix, factorization: str):
         else:
             if _CHOLMOD_PID is None:
                 _CHOLMOD_PID = os.getpid()
+            perm = analyze(A, mode="supernodal").P()
+            A = _permuted_lower(A, perm)  # (the former A is released here)
             try:
-                F = cholesky(A, mode="supernodal")
+                F = cholesky(A, mode="supernodal", ordering_method="natural")
             except CholmodNotPositiveDefiniteError:
                 if factorization == "cholmod":
                     raise RingsuiteError("K - sigma M is not positive definite: CHOLMOD's "
                                          "Cholesky needs a symmetric K >= 0 and M > 0 "
                                          "(use factorization='superlu')") from None
             else:  # (F.L() would copy the factor to count it: its size is not reported)
-                return F.solve_A, "cholmod", None
-    lu = spla.splu(_full_from_lower(A))  # SuperLU's LU reads the whole matrix
-    return lu.solve, "superlu", int(lu.L.nnz + lu.U.nnz)
+                return _permuted_solve(F.solve_A, perm), "cholmod", None
+    full = _full_from_lower(A)  # SuperLU's LU reads the whole matrix
+    del A
+    lu = spla.splu(full)
+    del full
+    solve = lu.solve if perm is None else _permuted_solve(lu.solve, perm)
+    return solve, "superlu", int(lu.L.nnz + lu.U.nnz)
 
 
-def _sparse(K, M, k: int | None, w2max: float | None, sigma: float,
+def _sparse(held: list, M, k: int | None, w2max: float | None, sigma: float,
             k_min: int, factorization: str = "auto", k_lower: bool = False,
             overwrite_k: bool = False) -> tuple[np.ndarray, np.ndarray, dict]:
     """Shift-invert Lanczos about σ: k lowest, or (growing k) all ω² ≤ w2max.
 
     K itself is not needed once K − σM is factorised (the shift-invert iteration
-    applies only (K − σM)⁻¹ and M): ARPACK gets an operator of K's shape.
+    applies only (K − σM)⁻¹ and M): ARPACK gets an operator of K's shape. K comes in
+    ``held``, a one-element list, so that no frame keeps it alive: K − σM (in K's own
+    arrays with ``overwrite_k``) is released as soon as it is factorised.
     """
+    K = held.pop()
     n = K.shape[0]
     t0 = time.perf_counter()
-    A = _shifted_lower(K, M, sigma, k_lower, overwrite_k)
-    del K
-    solve, name, entries = _factorize(A, factorization)
-    del A
+    held.append(_shifted_lower(K, M, sigma, k_lower, overwrite_k))
+    del K  # (with overwrite_k the only reference left to K's arrays is in held)
+    solve, name, entries = _factorize(held, factorization)
     t1 = time.perf_counter()
     count = [0]
 
@@ -512,6 +571,17 @@ def _sparse(K, M, k: int | None, w2max: float | None, sigma: float,
     info = {"factorization": name, "factor_entries": entries, "factor_s": t1 - t0,
             "lanczos_s": time.perf_counter() - t1, "solves": count[0]}
     return lam, X, info
+
+
+def _empty(A) -> None:
+    """Turn the CSR/CSC matrix ``A`` into an all-zero matrix of its shape, in place.
+
+    What ``overwrite_k`` leaves of the caller's K once its arrays are taken over: the
+    caller's object no longer keeps them alive, and is a valid (zero) matrix.
+    """
+    A.data = np.empty(0)
+    A.indices = np.empty(0, dtype=A.indices.dtype)
+    A.indptr = np.zeros(A.indptr.size, dtype=A.indptr.dtype)
 
 
 def _not_used(x: np.ndarray) -> np.ndarray:
@@ -553,8 +623,11 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
         lower one in CSC) is read without a copy: its arrays are the lower triangle in
         CSC that CHOLMOD reads; half the memory of the whole K.
     overwrite_k : bool
-        With a triangle K: the sparse path may overwrite K's arrays with K − σM (no
-        second matrix of K's size); K is then garbage after the call.
+        With a triangle K: the solve takes K's arrays over (no second matrix of K's
+        size): K − σM is formed in them and released once it is factorised. When K is
+        an upper triangle in CSR or a lower one in CSC (the layouts read in place), K
+        itself is left an all-zero matrix of its shape, so that it does not keep them
+        alive; otherwise K is left unchanged.
 
     Returns
     -------
@@ -583,7 +656,10 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
     if k_lower:
         if not sp.issparse(K):
             raise RingsuiteError("k_triangle 'lower' or 'upper' needs a sparse K")
-        K = _lower_csc(K, k_triangle)
+        given, K = K, _lower_csc(K, k_triangle)
+        if overwrite_k and np.shares_memory(K.data, given.data):  # read in place: consume K
+            _empty(given)
+        del given
     _check_pencil(K, M, k_lower)
     if sp.issparse(K) and not k_lower:
         K = _symmetric_csc(K)
@@ -618,7 +694,9 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
                                  "shift")
         if not (math.isfinite(scale) and scale > 0):
             raise RingsuiteError(f"shift_scale must be positive and finite, got {scale!r}")
-        lam, X, info = _sparse(K, M, k, w2max, -scale, r, factorization, k_lower,
+        held = [K]
+        del K  # the solve releases K − σM (K's arrays, with overwrite_k) once factorised
+        lam, X, info = _sparse(held, M, k, w2max, -scale, r, factorization, k_lower,
                                overwrite_k)
         method = "sparse"
     freqs = np.sign(lam) * np.sqrt(np.abs(lam)) / (2.0 * np.pi)

@@ -316,10 +316,14 @@ def test_one_triangle_and_kronecker_mass_give_the_closed_form(factorization, tri
     solve_eigenproblem(tri, KroneckerMass(Ms, 3), n_modes=6, shift_scale=scale,
                        factorization=factorization, k_triangle=triangle)
     assert np.array_equal(tri.data, before)  # not overwritten unless asked
+    again = solve_eigenproblem(tri, KroneckerMass(Ms, 3), n_modes=6, shift_scale=scale,
+                               factorization=factorization, k_triangle=triangle,
+                               overwrite_k=True)
+    np.testing.assert_allclose(again.frequencies_hz, res.frequencies_hz, rtol=1e-12)
     if (triangle, fmt) in (("upper", "csr"), ("lower", "csc")):  # the layouts read in place
-        solve_eigenproblem(tri, KroneckerMass(Ms, 3), n_modes=6, shift_scale=scale,
-                           factorization=factorization, k_triangle=triangle, overwrite_k=True)
-        assert not np.array_equal(tri.data, before)  # K − σM formed in K's own arrays
+        assert tri.shape == Kk.shape and tri.nnz == 0 and tri.toarray().any() == 0  # consumed
+    else:
+        assert np.array_equal(tri.data, before)
     small = _kron_chain(40)
     dense = solve_eigenproblem((sp.triu if triangle == "upper" else sp.tril)(small[0]),
                                KroneckerMass(small[1], 3), n_modes=6, k_triangle=triangle)
@@ -369,3 +373,17 @@ def test_adding_into_a_pattern_that_lacks_an_entry_leaves_it_untouched():
     # chunks of one column each: the same result
     A2 = sp.csc_matrix(np.array([[4.0, 0, 0], [1, 4, 0], [0, 1, 4]]))
     assert _add_into(A2, B, 2.0, chunk=1) and np.array_equal(A2.toarray(), A.toarray())
+
+
+def test_permuted_lower_triangle_equals_the_permuted_matrix():
+    """_permuted_lower: the lower triangle of A(p, p), in column chunks of any size."""
+    from ringsuite.modal.solve import _lower, _permuted_lower
+
+    A = sp.random(50, 50, density=0.2, random_state=7, format="csc")
+    A = (A + A.T + sp.identity(50)).tocsc()
+    p = np.random.default_rng(8).permutation(50)
+    ref = np.tril(A.toarray()[np.ix_(p, p)])
+    for chunk in (1, 7, 2**22):
+        B = _permuted_lower(_lower(A), p, chunk=chunk)
+        assert B.has_sorted_indices and B.nnz == sp.csc_matrix(ref).nnz
+        assert np.array_equal(B.toarray(), ref)
