@@ -33,8 +33,13 @@ otherwise, or when CHOLMOD finds the matrix not
 positive definite, or in a process forked from one that has run CHOLMOD (which is not
 fork-safe; see :data:`_CHOLMOD_PID`); ``"cholmod"`` insists (a :class:`RingsuiteError` without
 scikit-sparse), ``"superlu"`` never uses it. The factorisation is computed once and
-reused for every Lanczos step (and every restart of a solve by cut-off).
-:attr:`Eigenpairs.solver` records which one ran, its factor size and the time spent.
+reused for every Lanczos step (and every restart of a solve by cut-off). CHOLMOD
+gets the matrix already permuted: its ordering p is found first, K − σM is permuted to
+A(p, p) here and released, and A(p, p) is factorised with the natural ordering, the
+one case in which CHOLMOD's supernodal factorisation reads the lower triangle in place
+(with its own permutation it would copy A(p, p)ᵀ next to the caller's matrix); the
+factor is the same, bit for bit. :attr:`Eigenpairs.solver` records which one ran, its
+factor size and the time spent.
 
 **Shift policy** (sparse path). σ = −ω_s², with ω_s² (``shift_scale``) the caller's
 estimate of its first elastic ω². σ < 0 makes K − σM positive definite even for the
