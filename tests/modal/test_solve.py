@@ -387,3 +387,27 @@ def test_permuted_lower_triangle_equals_the_permuted_matrix():
         B = _permuted_lower(_lower(A), p, chunk=chunk)
         assert B.has_sorted_indices and B.nnz == sp.csc_matrix(ref).nnz
         assert np.array_equal(B.toarray(), ref)
+
+
+def test_auto_falls_back_to_superlu_when_the_shifted_matrix_is_indefinite(monkeypatch):
+    """K' = K − 2λ₁M puts its lowest eigenvalue −λ₁ below σ = −λ₁/2, so K' − σM is
+    indefinite: CHOLMOD refuses it and 'auto' solves with SuperLU on the permuted matrix
+    (the closed form λ_j − 2λ₁, signed); 'cholmod' insists and says why."""
+    if not cholmod_available():
+        pytest.skip("scikit-sparse not installed")
+    import ringsuite.modal.solve as solve_mod
+
+    n = 2 * DENSE_LIMIT
+    M, K = (sp.csr_matrix(a) for a in chain(n, clamped=True))
+    lam = (2 * np.pi * fixed_free_hz(n, 3)) ** 2
+    shifted = (K - 2 * lam[0] * M).tocsr()
+    ref = np.sign(lam - 2 * lam[0]) * np.sqrt(np.abs(lam - 2 * lam[0])) / (2 * np.pi)
+    monkeypatch.setattr(solve_mod, "CHOLMOD_MIN_DOF", 10)
+    monkeypatch.setattr(solve_mod, "_CHOLMOD_PID", None)
+    res = solve_eigenproblem(sp.triu(shifted, format="csr"), M, n_modes=3,
+                             shift_scale=lam[0] / 2, k_triangle="upper")
+    assert res.solver["factorization"] == "superlu"
+    np.testing.assert_allclose(res.frequencies_hz, ref, rtol=1e-8)
+    with pytest.raises(RingsuiteError, match="not positive definite"):
+        solve_eigenproblem(shifted, M, n_modes=3, shift_scale=lam[0] / 2,
+                           factorization="cholmod")
