@@ -445,19 +445,21 @@ def _cholmod_fork_unsafe() -> bool:
     return _CHOLMOD_PID is not None and _CHOLMOD_PID != os.getpid()
 
 
-def _permuted_lower(A: sp.csc_matrix, perm: np.ndarray, chunk: int = 2**22) -> sp.csc_matrix:
+def _permuted_lower(A: sp.csc_matrix, perm: np.ndarray, chunk: int = 2**22,
+                    overwrite: bool = False) -> sp.csc_matrix:
     """The lower triangle of A(p, p) (entry (i, j) is A's (p_i, p_j)) of a lower-stored A.
 
     CSC with sorted indices and A's index types. Each entry's new (row, column) is
     written into two index arrays of A's index type, A's columns a chunk at a time (no
     index array wider than A's own), then SciPy's linear-time COO → CSC conversion
-    groups them by column and sorts each column.
+    groups them by column and sorts each column. With ``overwrite`` the new rows go into
+    A's own index array (one array fewer; A is garbage afterwards).
     """
     n = A.shape[0]
     it = A.indices.dtype
     pinv = np.empty(n, dtype=it)
     pinv[perm] = np.arange(n, dtype=it)
-    rows = np.empty(A.nnz, dtype=it)
+    rows = A.indices if overwrite else np.empty(A.nnz, dtype=it)
     cols = np.empty(A.nnz, dtype=it)
     c0 = 0
     while c0 < n:
@@ -511,7 +513,7 @@ def _factorize(held: list, factorization: str):
             if _CHOLMOD_PID is None:
                 _CHOLMOD_PID = os.getpid()
             perm = analyze(A, mode="supernodal").P()
-            A = _permuted_lower(A, perm)  # (the former A is released here)
+            A = _permuted_lower(A, perm, overwrite=True)  # (the former A is released here)
             try:
                 F = cholesky(A, mode="supernodal", ordering_method="natural")
             except CholmodNotPositiveDefiniteError:

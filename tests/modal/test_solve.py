@@ -384,9 +384,11 @@ def test_permuted_lower_triangle_equals_the_permuted_matrix():
     p = np.random.default_rng(8).permutation(50)
     ref = np.tril(A.toarray()[np.ix_(p, p)])
     for chunk in (1, 7, 2**22):
-        B = _permuted_lower(_lower(A), p, chunk=chunk)
-        assert B.has_sorted_indices and B.nnz == sp.csc_matrix(ref).nnz
-        assert np.array_equal(B.toarray(), ref)
+        for overwrite in (False, True):
+            low = _lower(A)
+            B = _permuted_lower(low, p, chunk=chunk, overwrite=overwrite)
+            assert B.has_sorted_indices and B.nnz == sp.csc_matrix(ref).nnz
+            assert np.array_equal(B.toarray(), ref)
 
 
 def test_auto_falls_back_to_superlu_when_the_shifted_matrix_is_indefinite(monkeypatch):
