@@ -60,7 +60,7 @@ RINGSUITE_SPECS = ((3, 4, 6), (4, 4, 4), (4, 4, 6), (4, 5, 6), (5, 5, 6), (5, 6,
 CCX_LADDER = ((1, 30), (1, 60), (2, 30), (2, 60), (3, 60), (4, 60), (5, 80))
 
 #: Upper bound of ringsuite's peak memory over ccx's asserted here: a regression guard
-#: above the measured 1.1-3.9 (docs/solid_fea.md), not the goal of 1.
+#: above the measured 1.05-3.9 (docs/solid_fea.md), not the goal of 1.
 MEMORY_RATIO_BOUND = 5.0
 
 ONE_THREAD = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
