@@ -24,7 +24,7 @@ entries), and allow K − σM to be formed in K's own arrays. The 3D solid does 
 
 **Factorisation** (sparse path, ``factorization``). σ < 0 makes K − σM symmetric
 positive definite, so it has a Cholesky factor L Lᵀ: CHOLMOD's supernodal Cholesky
-(``scikit-sparse``, optional; fill-reducing ordering AMD or METIS, CHOLMOD's own
+(``scikit-sparse``, optional; fill-reducing ordering METIS when CHOLMOD has it, else CHOLMOD's own
 choice) stores one triangle of a factor that is 4–5× smaller than SuperLU's full LU of
 the 3D solid's matrices and factors it about 10× faster (docs/solid_fea.md). The
 default ``"auto"`` uses CHOLMOD when it is installed and the problem has at least
@@ -485,12 +485,25 @@ def _permuted_solve(solve, perm: np.ndarray):
     return apply
 
 
+def _ordering(analyze, A: sp.csc_matrix) -> np.ndarray:
+    """CHOLMOD's fill-reducing permutation of A: METIS's nested dissection when CHOLMOD
+    was built with it (on the solid's meshes its factor is the smaller one: the L
+    section's 72k-DOF rung peaks at 1.00 GB against 1.17 GB with CHOLMOD's default
+    choice, AMD; docs/solid_fea.md), else CHOLMOD's default."""
+    from sksparse.cholmod import CholmodError
+
+    try:
+        return analyze(A, mode="supernodal", ordering_method="metis").P()
+    except (CholmodError, ValueError):  # a CHOLMOD built without METIS refuses the method
+        return analyze(A, mode="supernodal").P()
+
+
 def _factorize(held: list, factorization: str):
     """(solve, name, factor entries) of the symmetric A = K − σM given by its lower triangle.
 
     ``held`` is a one-element list holding A, taken out here so that A's memory goes
     as soon as it is no longer needed (see :func:`_sparse`). CHOLMOD: its fill-reducing
-    ordering p is found first (``analyze``, CHOLMOD's default choice), A is permuted to
+    ordering p is found first (``analyze``, METIS, :func:`_ordering`), A is permuted to
     A(p, p) here and A released, and A(p, p) is factorised with the natural ordering,
     the one case in which CHOLMOD's supernodal factorisation reads the lower triangle in
     place; with its own ordering it would copy A(p, p)ᵀ next to A (the factor is the
@@ -512,7 +525,7 @@ def _factorize(held: list, factorization: str):
         else:
             if _CHOLMOD_PID is None:
                 _CHOLMOD_PID = os.getpid()
-            perm = analyze(A, mode="supernodal").P()
+            perm = _ordering(analyze, A)
             A = _permuted_lower(A, perm, overwrite=True)  # (the former A is released here)
             try:
                 F = cholesky(A, mode="supernodal", ordering_method="natural")

@@ -413,3 +413,28 @@ def test_auto_falls_back_to_superlu_when_the_shifted_matrix_is_indefinite(monkey
     with pytest.raises(RingsuiteError, match="not positive definite"):
         solve_eigenproblem(shifted, M, n_modes=3, shift_scale=lam[0] / 2,
                            factorization="cholmod")
+
+
+def test_cholmod_ordering_is_metis_and_falls_back_without_it():
+    """The fill-reducing permutation: METIS when CHOLMOD has it, else CHOLMOD's default;
+    either is a permutation of 0..n-1."""
+    chm = pytest.importorskip("sksparse.cholmod")
+    from ringsuite.modal.solve import _ordering
+
+    n = 400
+    A = sp.diags([np.full(n - 1, -1.0), np.full(n, 2.5), np.full(n - 1, -1.0)], [-1, 0, 1],
+                 format="csc")
+    A = sp.tril(A, format="csc")
+    calls = []
+
+    def analyze(B, **kw):
+        calls.append(kw.get("ordering_method"))
+        if kw.get("ordering_method") == "metis" and len(calls) == 1 and refuse:
+            raise chm.CholmodError("METIS not installed")
+        return chm.analyze(B, **kw)
+
+    for refuse in (False, True):
+        calls.clear()
+        p = _ordering(analyze, A)
+        assert np.array_equal(np.sort(p), np.arange(n))
+        assert calls == (["metis", None] if refuse else ["metis"])
