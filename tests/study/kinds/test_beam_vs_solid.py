@@ -32,6 +32,14 @@ section = "paper_rectangle"
 """
 
 
+def isotropic_ring() -> Ring:
+    """The case's ring as the kind builds its beam: the paper rectangle, G = E/2(1+ν)."""
+    mat = Material()
+    return Ring.from_section(library_section("paper_rectangle"), 42.878e-3, 11.92e-3,
+                             material=Material(E=mat.E, G=mat.G_isotropic, rho=mat.rho,
+                                               nu=mat.nu))
+
+
 @pytest.fixture(scope="module")
 def store(tmp_path_factory):
     d = tmp_path_factory.mktemp("bvs_study")
@@ -43,11 +51,7 @@ def store(tmp_path_factory):
 def test_beam_column_is_the_isotropic_beam_and_differences_are_ratios(store):
     t = store.cases["rect-ff"].result.tables["pairs"]
     # independent: the beam of the same ring with G = E/2(1+ν), solved directly
-    mat = Material()
-    ring = Ring.from_section(library_section("paper_rectangle"), 42.878e-3, 11.92e-3,
-                             material=Material(E=mat.E, G=mat.G_isotropic, rho=mat.rho,
-                                               nu=mat.nu))
-    ref = solve_modes(build_model(ring, "free-free"), 3)
+    ref = solve_modes(build_model(isotropic_ring(), "free-free"), 3)
     np.testing.assert_allclose(t["beam"], ref.frequencies_hz, rtol=1e-9)
     np.testing.assert_allclose(t["difference"], t["beam"] / t["solid"] - 1, rtol=1e-12)
     assert list(t["plane"]) == list(ref.kinds)
@@ -61,11 +65,7 @@ def test_beam_column_is_the_isotropic_beam_and_differences_are_ratios(store):
 
 def test_shear_column_is_the_shear_deformable_beam_against_the_same_solid(store):
     t = store.cases["rect-ff"].result.tables["pairs"]
-    mat = Material()
-    ring = Ring.from_section(library_section("paper_rectangle"), 42.878e-3, 11.92e-3,
-                             material=Material(E=mat.E, G=mat.G_isotropic, rho=mat.rho,
-                                               nu=mat.nu))
-    ref = solve_modes(build_model(ring, "free-free", shear=True), 3)
+    ref = solve_modes(build_model(isotropic_ring(), "free-free", shear=True), 3)
     np.testing.assert_allclose(t["beam_shear"], ref.frequencies_hz, rtol=1e-9)
     # the same solid modes: the pairing agrees and the ratio uses the paired solid
     np.testing.assert_array_equal(t["solid_mode_shear"], t["solid_mode"])
