@@ -34,7 +34,11 @@ energy per unit length is ``½ e^T C e`` with ``e = (ε, κ_ip, κ_op, τ, τ')`
          [0,       0,                0,                GJ,     0    ],
          [0,       0,                0,                0,      EΓ λ²]]
 
-(the centroid's extension is ε + y_α κ_ip + z_α κ_op).
+(the centroid's extension is ε + y_α κ_ip + z_α κ_op), to which
+:func:`_curvature_corrections` adds the first-order terms in the section over R (the
+R/r metric, the hoop strain of the section's Poisson contraction) and in which the
+curved formulation's torsion constant is the curved bar's, J + dJ_dk / R
+(``docs/beam_models.md``).
 
 Inertia: a point at (η, ζ) moves by ``u + φ ζ`` radially, ``v + β_z η − β_r ζ``
 tangentially and ``w − φ η`` axially, with the bending rotations
@@ -200,7 +204,7 @@ def _curvature_corrections(C: np.ndarray, m: np.ndarray, sec, E: float, rho: flo
                            R: float, ya: float, za: float, rotary: bool) -> None:
     """Add the first-order (y/R) terms of the curved beam, in place.
 
-    Three sources (``docs/beam_models.md``, "First order in y/R"):
+    Three sources (``docs/beam_models.md``, "First order in the section over R"):
 
     * the fibre strain carries the factor R/r ≈ 1 − y/R and the volume the
       factor r/R = 1 + y/R (r = R + y the fibre radius), so the stiffness
@@ -229,23 +233,21 @@ def _curvature_corrections(C: np.ndarray, m: np.ndarray, sec, E: float, rho: flo
     metric = np.array([[0.0, y_eta, y_zeta],
                        [y_eta, -y_eta2, -y_eta_zeta],
                        [y_zeta, -y_eta_zeta, -y_zeta2]])
-    # Poisson hoop strain: ∫ g (b − ⟨b⟩)ᵀ with b = −ν (η, −(η² − ζ²)/2, −ηζ), ⟨b⟩ its mean
-    gb = -nu * np.array([
+    # Poisson hoop strain: gb[i, j] = ∫ g_i ρ_r,j with ρ_r = b_r − ⟨b_r⟩ − α z (no rigid
+    # content), b_r = −ν (η, −(η² − ζ²)/2, −ηζ) and b_z = −ν (ζ, −ηζ, −(ζ² − η²)/2)
+    A = sec.area
+    gb = -nu * np.array([                              # ∫ g_i b_r,j
         [M["e"], -(M["ee"] - M["zz"]) / 2, -M["ez"]],
         [-M["ee"], (M["eee"] - M["ezz"]) / 2, M["eez"]],
         [-M["ez"], (M["eez"] - M["zzz"]) / 2, M["ezz"]],
     ])
-    gb -= np.outer([sec.area, -M["e"], -M["z"]], gb[0] / sec.area)
-    # and its mean rotation about the tangent: the field's rotation content
-    # ∫ (z ρ_r − y ρ_z) dA per strain, ρ_z = (b_z − ⟨b_z⟩)·e the axial contraction with
-    # b_z = −ν (ζ, −η ζ, −(ζ² − η²)/2); ρ_r loses (content / (Iyy + Izz)) z
-    A = sec.area
-    br_mean = -nu * np.array([M["e"], -(M["ee"] - M["zz"]) / 2, -M["ez"]]) / A
+    br_mean = gb[0] / A                                # ⟨b_r⟩ (g_0 = 1)
     bz_mean = -nu * np.array([M["z"], -M["ez"], -(M["zz"] - M["ee"]) / 2]) / A
+    gb -= np.outer([A, -M["e"], -M["z"]], br_mean)     # ∫ g = (A, −∫η, −∫ζ)
+    # rotation content ∫ (z ρ_r − y ρ_z) dA of the zero-mean field, per strain
     zr = -nu * np.array([M["ez"], -(M["eez"] - M["zzz"]) / 2, -M["ezz"]])   # ∫ ζ b_r
     yz = -nu * np.array([M["ez"], -M["eez"], -(M["ezz"] - M["eee"]) / 2])   # ∫ η b_z
-    rot = zr - yz - br_mean * M["z"] + bz_mean * M["e"]
-    alpha = rot / (sec.Iyy + sec.Izz)
+    alpha = (zr - yz - br_mean * M["z"] + bz_mean * M["e"]) / (sec.Iyy + sec.Izz)
     gb -= np.outer([0.0, -sec.Iyz, -sec.Iyy], alpha)   # ∫ g z = (0, −Iyz, −Iyy)
     C[:3, :3] += (E / R) * (metric + gb + gb.T)
     # mass: +(ρ/R) ∫ y h hᵀ; radial u + φζ, axial w − φη
