@@ -74,3 +74,15 @@ def test_bad_modes_is_one_error_line(capsys):
     assert main([*ARGS[:-2], "--modes", "0"]) == 2
     err = capsys.readouterr().err
     assert err.startswith("error:") and "--modes" in err
+
+
+def test_shear_beam_against_the_same_solid(capsys):
+    """--shear pairs the shear-deformable beam (echoed in inputs) with the same solid."""
+    assert main([*ARGS, "--json"]) == 0
+    eb = json.loads(capsys.readouterr().out)
+    assert main([*ARGS, "--shear", "--json"]) == 0
+    sh = json.loads(capsys.readouterr().out)
+    assert sh["inputs"]["shear"] is True and eb["inputs"]["shear"] is False
+    for a, b in zip(eb["results"]["pairs"], sh["results"]["pairs"], strict=True):
+        assert b["solid_hz"] == pytest.approx(a["solid_hz"], rel=1e-9)   # one solid
+        assert b["beam_hz"] < a["beam_hz"]                                # shear softens

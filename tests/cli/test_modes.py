@@ -142,3 +142,20 @@ def test_text_table_prints_kinetic_shares_that_add_up(capsys):
     for r in rows:
         shares = [float(x) for x in r[-4:]]
         assert all(0.0 <= s <= 1.0 for s in shares) and abs(sum(shares) - 1.0) < 2e-3
+
+
+def test_shear_option_softens_and_is_echoed(capsys, props):
+    """--shear: the shear-deformable beam (a drawn section has shear areas), every mode at
+    or below the Euler-Bernoulli one and echoed in inputs; a properties file without shear
+    areas is refused by name."""
+    geo = ["--section", "l_headland", "--radius", "42.878mm", "--gap", "11.92mm",
+           "--bc", "clamped-free", "--modes", "6"]
+    eb = run_json(capsys, *geo)
+    sh = run_json(capsys, *geo, "--shear")
+    assert sh["inputs"]["shear"] is True and eb["inputs"]["shear"] is False
+    f_eb = np.array([m["frequency_hz"] for m in eb["results"]["modes"]])
+    f_sh = np.array([m["frequency_hz"] for m in sh["results"]["modes"]])
+    assert np.all(f_sh < f_eb) and np.all(f_sh > 0.99 * f_eb)
+    assert main(["modes", "--props", str(props), "--radius", "44.5mm", "--gap", "10mm",
+                 "--shear"]) == 2
+    assert "shear areas" in capsys.readouterr().err
