@@ -15,6 +15,7 @@ import time
 from ringsuite.cli.options import (
     add_clamp_arc_options,
     add_geometry_options,
+    add_solid_refinement_options,
     clamp_params_from_options,
     json_document,
     ring_from_options,
@@ -22,7 +23,6 @@ from ringsuite.cli.options import (
 )
 from ringsuite.errors import RingsuiteError
 from ringsuite.solid.mesh import MESH_PRESETS
-from ringsuite.solid.refine import MAX_DOF
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -40,11 +40,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--estimate", action="store_true",
                    help="solve the solid on the preset and the two rungs below it and print "
                         "its error estimate next to each solid frequency")
-    p.add_argument("--tol", type=float, default=None,
-                   help="refine the solid (climb the preset ladder) until every frequency's "
-                        "relative error estimate is below TOL, e.g. 5e-4 (implies --estimate)")
-    p.add_argument("--max-dof", type=int, default=MAX_DOF,
-                   help=f"largest solid mesh --tol may solve (free DOF, default {MAX_DOF})")
+    add_solid_refinement_options(p, " (implies --estimate)")
     p.add_argument("--shear", action="store_true",
                    help="the beam with transverse shear deformation (Timoshenko-type, the "
                         "section's shear areas); default Euler-Bernoulli bending")

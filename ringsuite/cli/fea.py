@@ -18,6 +18,7 @@ import numpy as np
 
 from ringsuite.cli.options import (
     add_geometry_options,
+    add_solid_refinement_options,
     json_document,
     quantity_option,
     ring_from_options,
@@ -26,7 +27,7 @@ from ringsuite.cli.options import (
 from ringsuite.errors import RingsuiteError
 from ringsuite.solid.mesh import MESH_PRESETS
 from ringsuite.solid.modes import solid_modes
-from ringsuite.solid.refine import MAX_DOF, converged_modes
+from ringsuite.solid.refine import converged_modes
 
 #: Relative error estimate above which ``fea`` warns that a mode is not converged
 #: (docs/solid_fea.md, "How many modes a mesh gives").
@@ -52,11 +53,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     g.add_argument("--size",
                    help="in-section element size of a uniform quadratic mesh, e.g. 0.5mm")
     p.add_argument("--n-arc", type=int, default=None, help="elements along the arc (override)")
-    p.add_argument("--tol", type=float, default=None,
-                   help="refine (climb the preset ladder) until every frequency's relative "
-                        "error estimate is below TOL, e.g. 1e-4")
-    p.add_argument("--max-dof", type=int, default=MAX_DOF,
-                   help=f"largest mesh --tol may solve (free DOF, default {MAX_DOF})")
+    add_solid_refinement_options(p)
     p.add_argument("--no-estimate", action="store_true",
                    help="solve the one mesh only (no error estimate)")
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")

@@ -16,6 +16,7 @@ from ringsuite.beam.strain_operators import FORMULATIONS
 from ringsuite.errors import RingsuiteError
 from ringsuite.materials import Material, material_from
 from ringsuite.ring import Ring, load_ring_properties
+from ringsuite.solid.refine import MAX_DOF
 from ringsuite.units import parse_length, parse_quantity
 
 
@@ -87,6 +88,16 @@ def add_ring_options(p: argparse.ArgumentParser) -> None:
                    help="finite clamp stiffnesses, e.g. u=1e6,rot_r=5 "
                         f"({', '.join(CLAMP_QUANTITIES)}; N/m for u v w, N*m/rad for rotations)")
     add_clamp_arc_options(p)
+
+
+def add_solid_refinement_options(p: argparse.ArgumentParser, tol_note: str = "") -> None:
+    """``--tol`` and ``--max-dof``: climb the solid's preset ladder to a tolerance (``fea``,
+    ``compare``; :func:`ringsuite.solid.refine.converged_modes`)."""
+    p.add_argument("--tol", type=float, default=None,
+                   help="refine the solid (climb the preset ladder) until every frequency's "
+                        f"relative error estimate is below TOL, e.g. 5e-4{tol_note}")
+    p.add_argument("--max-dof", type=int, default=MAX_DOF,
+                   help=f"largest solid mesh --tol may solve (free DOF, default {MAX_DOF})")
 
 
 def add_clamp_arc_options(p: argparse.ArgumentParser, *, foundation: bool = True) -> None:

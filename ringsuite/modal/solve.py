@@ -20,7 +20,8 @@ form K − σM, and never kept; a caller may pass K as one triangle (half the me
 upper triangle in CSR is the lower one in CSC that CHOLMOD reads, taken without a copy),
 M as its scalar part when M = M_s ⊗ I_b (the 3D solid's consistent mass, a third of the
 entries), and allow K − σM to be formed in K's own arrays. The 3D solid does all three
-(docs/solid_fea.md measures what it saves); the beam passes whole matrices.
+(docs/solid_fea.md measures what it saves); the beam passes whole matrices. The forms
+and the index work on them are :mod:`ringsuite.modal.storage`.
 
 **Factorisation** (sparse path, ``factorization``). σ < 0 makes K − σM symmetric
 positive definite, so it has a Cholesky factor L Lᵀ: CHOLMOD's supernodal Cholesky
@@ -76,6 +77,15 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from ringsuite.errors import RingsuiteError
+from ringsuite.modal.storage import (
+    K_TRIANGLES,
+    KroneckerMass,
+    check_lower,
+    full_from_lower,
+    lower_csc,
+    permuted_lower,
+    shifted_lower,
+)
 
 #: Largest problem (DOFs) solved dense. Above it the sparse shift-invert solver is the
 #: faster one for the few lowest modes.
@@ -173,109 +183,6 @@ def as_square_matrix(A, name: str):
     return A
 
 
-@dataclass(frozen=True)
-class KroneckerMass:
-    """A mass matrix M = M_s ⊗ I_b held by its scalar part (the 3D solid's node mass).
-
-    The solid's consistent mass couples equal components of two nodes only, with the
-    scalar ∫ ρ N_a N_b dV, so the full matrix repeats M_s on each of the b components;
-    holding M_s alone stores a third of the entries (b = 3). The eigensolver applies it
-    as ``M @ X`` without forming the full matrix.
-
-    Attributes
-    ----------
-    scalar : scipy.sparse.csr_matrix, shape (m, m)
-        Symmetric scalar (node) mass M_s [kg].
-    block : int
-        Components per node b [-]: DOF b·a + i is component i of node a.
-    """
-
-    scalar: sp.csr_matrix
-    block: int = 3
-
-    @property
-    def shape(self) -> tuple[int, int]:
-        """(n, n) of the full matrix, n = b·m."""
-        n = self.scalar.shape[0] * self.block
-        return (n, n)
-
-    @property
-    def dtype(self) -> np.dtype:
-        """The entries' type (float)."""
-        return np.dtype(float)
-
-    def __matmul__(self, X: np.ndarray) -> np.ndarray:
-        """M X for a vector (n,) or a stack of columns (n, k)."""
-        X = np.asarray(X, dtype=float)
-        m = self.scalar.shape[0]
-        return (self.scalar @ X.reshape(m, -1)).reshape(X.shape)
-
-    def diagonal(self) -> np.ndarray:
-        """diag(M) (n,) [kg]."""
-        return np.repeat(self.scalar.diagonal(), self.block)
-
-    def tocsr(self) -> sp.csr_matrix:
-        """The full matrix M_s ⊗ I_b (a copy of three times the entries)."""
-        return sp.kron(self.scalar, sp.identity(self.block), format="csr")
-
-    def toarray(self) -> np.ndarray:
-        """The full matrix, dense."""
-        return self.tocsr().toarray()
-
-    def lower_csc(self) -> sp.csc_matrix:
-        """The lower triangle (diagonal included) of the full matrix, CSC, sorted."""
-        A = sp.kron(sp.tril(self.scalar), sp.identity(self.block), format="csc")
-        A.sort_indices()
-        return A
-
-
-#: Forms of K :func:`solve_eigenproblem` takes: the whole symmetric matrix or one triangle.
-K_TRIANGLES = ("full", "lower", "upper")
-
-
-def _lower_csc(K, triangle: str) -> sp.csc_matrix:
-    """The lower triangle, as CSC, of the symmetric matrix a triangle ``K`` stands for.
-
-    An upper triangle in CSR has the arrays of the lower triangle in CSC (the transpose
-    of a symmetric matrix is itself): it is read as such without a copy, as is a lower
-    triangle in CSC; the two other layouts are converted (a copy).
-    """
-    if triangle == "upper":
-        if K.format == "csr":
-            return sp.csc_matrix((K.data, K.indices, K.indptr), shape=K.shape)
-        return K.T.tocsc()
-    if K.format == "csc":  # a new object on the same arrays
-        return sp.csc_matrix((K.data, K.indices, K.indptr), shape=K.shape)
-    return K.tocsc()
-
-
-def _check_lower(A: sp.csc_matrix, name: str, chunk: int = 2**22) -> None:
-    """Every entry of the CSC matrix ``A`` on or below the diagonal (in column chunks)."""
-    n = A.shape[1]
-    c0 = 0
-    while c0 < n:
-        c1 = _chunk_end(A.indptr, c0, chunk)
-        cols = np.repeat(np.arange(c0, c1, dtype=A.indices.dtype),
-                         np.diff(A.indptr[c0:c1 + 1]))
-        if np.any(A.indices[A.indptr[c0]:A.indptr[c1]] < cols):
-            raise RingsuiteError(f"{name} was given as one triangle but has entries in the "
-                                 "other")
-        c0 = c1
-
-
-def _chunk_end(indptr: np.ndarray, c0: int, chunk: int) -> int:
-    """End column c1 > c0 of a chunk of at most ``chunk`` entries (or one column)."""
-    c1 = int(np.searchsorted(indptr, indptr[c0] + chunk, side="right")) - 1
-    return min(max(c1, c0 + 1), len(indptr) - 1)
-
-
-def _full_from_lower(A: sp.csc_matrix) -> sp.csc_matrix:
-    """The symmetric matrix A + tril(A, −1)ᵀ of a lower triangle A, CSC, sorted."""
-    F = (A + sp.tril(A, -1).T).tocsc()
-    F.sort_indices()
-    return F
-
-
 #: Largest relative asymmetry accepted (:func:`_check_pencil`).
 SYMMETRY_TOL = 1e-9
 
@@ -294,7 +201,7 @@ def _check_pencil(K, M, k_lower: bool = False) -> None:
     if M.shape != K.shape:
         raise RingsuiteError(f"M and K differ in shape: {M.shape} vs {K.shape}")
     if k_lower:
-        _check_lower(K, "K")
+        check_lower(K, "K")
     for name, A in (("M", M.scalar if isinstance(M, KroneckerMass) else M),
                     ("K", None if k_lower else K)):
         if A is None:
@@ -360,72 +267,6 @@ def cholmod_available() -> bool:
     return True
 
 
-def _lower(A: sp.csc_matrix) -> sp.csc_matrix:
-    """The lower triangle (diagonal included) of a CSC matrix.
-
-    Index work in the matrix's own (int32) index type: a matrix of 5·10⁷ entries needs
-    no int64 array of that length.
-    """
-    n = A.shape[1]
-    idx = A.indices.dtype
-    col = np.repeat(np.arange(n, dtype=idx), np.diff(A.indptr))
-    keep = A.indices >= col
-    upper = np.bincount(col[~keep], minlength=n).astype(A.indptr.dtype)  # dropped per column
-    del col
-    indptr = A.indptr - np.concatenate([[0], np.cumsum(upper)]).astype(A.indptr.dtype)
-    return sp.csc_matrix((A.data[keep], A.indices[keep], indptr), shape=A.shape)
-
-
-def _add_into(A: sp.csc_matrix, B: sp.csc_matrix, alpha: float, chunk: int = 2**22) -> bool:
-    """A += α B in A's own arrays when B's pattern lies inside A's; else False, A untouched.
-
-    Both CSC with sorted indices and no duplicates. B's entries are located in A's
-    columns by a sorted search, column chunk by column chunk (index work of at most
-    ``chunk`` entries at a time), before anything is written.
-    """
-    n_rows, n = A.shape
-    pos = np.empty(B.nnz, dtype=np.int64)
-    c0 = 0
-    while c0 < n:
-        c1 = _chunk_end(A.indptr, c0, chunk)
-        a0, a1, b0, b1 = A.indptr[c0], A.indptr[c1], B.indptr[c0], B.indptr[c1]
-        local = np.arange(c1 - c0, dtype=np.int64) * n_rows
-        ka = np.repeat(local, np.diff(A.indptr[c0:c1 + 1])) + A.indices[a0:a1]
-        kb = np.repeat(local, np.diff(B.indptr[c0:c1 + 1])) + B.indices[b0:b1]
-        p = np.searchsorted(ka, kb)
-        if p.size and (p[-1] >= ka.size or np.any(ka[np.minimum(p, ka.size - 1)] != kb)):
-            return False
-        pos[b0:b1] = a0 + p
-        c0 = c1
-    A.data[pos] += alpha * B.data
-    return True
-
-
-def _shifted_lower(K: sp.csc_matrix, M, sigma: float, k_lower: bool,
-                   overwrite_k: bool) -> sp.csc_matrix:
-    """The lower triangle of K − σM in CSC with sorted indices.
-
-    ``K`` is the full matrix (its lower triangle is copied out) or, with ``k_lower``,
-    already the lower triangle, which is overwritten with the result when
-    ``overwrite_k`` (no second matrix of K's size). M's entries are added into K's
-    pattern when they lie in it (the solid's M has K's node-block pattern), else
-    SciPy's sum makes a new matrix.
-    """
-    if k_lower:
-        A = K if overwrite_k else K.copy()
-    else:
-        A = _lower(K)
-    A.sort_indices()
-    ML = M.lower_csc() if isinstance(M, KroneckerMass) else _lower(M)
-    ML.sort_indices()
-    ML.sum_duplicates()
-    A.sum_duplicates()
-    if not _add_into(A, ML, -sigma):
-        A = (A - sigma * ML).tocsc()
-        A.sort_indices()
-    return A
-
-
 #: Smallest problem (DOFs) ``"auto"`` gives to CHOLMOD; below it SuperLU, whose LU is as
 #: fast there. A rule by size, not by process history, so that a model (the beam's, a few
 #: hundred to a few thousand DOFs) gets the same factorisation, and the same last digits,
@@ -443,37 +284,6 @@ _CHOLMOD_PID: int | None = None
 def _cholmod_fork_unsafe() -> bool:
     """True in a process forked from one that has already run CHOLMOD."""
     return _CHOLMOD_PID is not None and _CHOLMOD_PID != os.getpid()
-
-
-def _permuted_lower(A: sp.csc_matrix, perm: np.ndarray, chunk: int = 2**22,
-                    overwrite: bool = False) -> sp.csc_matrix:
-    """The lower triangle of A(p, p) (entry (i, j) is A's (p_i, p_j)) of a lower-stored A.
-
-    CSC with sorted indices and A's index types. Each entry's new (row, column) is
-    written into two index arrays of A's index type, A's columns a chunk at a time (no
-    index array wider than A's own), then SciPy's linear-time COO → CSC conversion
-    groups them by column and sorts each column. With ``overwrite`` the new rows go into
-    A's own index array (one array fewer; A is garbage afterwards).
-    """
-    n = A.shape[0]
-    it = A.indices.dtype
-    pinv = np.empty(n, dtype=it)
-    pinv[perm] = np.arange(n, dtype=it)
-    rows = A.indices if overwrite else np.empty(A.nnz, dtype=it)
-    cols = np.empty(A.nnz, dtype=it)
-    c0 = 0
-    while c0 < n:
-        c1 = _chunk_end(A.indptr, c0, chunk)
-        a0, a1 = A.indptr[c0], A.indptr[c1]
-        i = pinv[A.indices[a0:a1]]
-        j = np.repeat(pinv[c0:c1], np.diff(A.indptr[c0:c1 + 1]))
-        np.maximum(i, j, out=rows[a0:a1])
-        np.minimum(i, j, out=cols[a0:a1])
-        c0 = c1
-    B = sp.coo_matrix((A.data, (rows, cols)), shape=A.shape).tocsc()
-    del rows, cols
-    B.sort_indices()
-    return B
 
 
 def _permuted_solve(solve, perm: np.ndarray):
@@ -526,7 +336,7 @@ def _factorize(held: list, factorization: str):
             if _CHOLMOD_PID is None:
                 _CHOLMOD_PID = os.getpid()
             perm = _ordering(analyze, A)
-            A = _permuted_lower(A, perm, overwrite=True)  # (the former A is released here)
+            A = permuted_lower(A, perm, overwrite=True)  # (the former A is released here)
             try:
                 F = cholesky(A, mode="supernodal", ordering_method="natural")
             except CholmodNotPositiveDefiniteError:
@@ -536,7 +346,7 @@ def _factorize(held: list, factorization: str):
                                          "(use factorization='superlu')") from None
             else:  # (F.L() would copy the factor to count it: its size is not reported)
                 return _permuted_solve(F.solve_A, perm), "cholmod", None
-    full = _full_from_lower(A)  # SuperLU's LU reads the whole matrix
+    full = full_from_lower(A)  # SuperLU's LU reads the whole matrix
     del A
     lu = spla.splu(full)
     del full
@@ -557,7 +367,7 @@ def _sparse(held: list, M, k: int | None, w2max: float | None, sigma: float,
     K = held.pop()
     n = K.shape[0]
     t0 = time.perf_counter()
-    held.append(_shifted_lower(K, M, sigma, k_lower, overwrite_k))
+    held.append(shifted_lower(K, M, sigma, k_lower, overwrite_k))
     del K  # (with overwrite_k the only reference left to K's arrays is in held)
     solve, name, entries = _factorize(held, factorization)
     t1 = time.perf_counter()
@@ -676,7 +486,7 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
     if k_lower:
         if not sp.issparse(K):
             raise RingsuiteError("k_triangle 'lower' or 'upper' needs a sparse K")
-        given, K = K, _lower_csc(K, k_triangle)
+        given, K = K, lower_csc(K, k_triangle)
         if overwrite_k and np.shares_memory(K.data, given.data):  # read in place: consume K
             _empty(given)
         del given
@@ -703,7 +513,7 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
         w2max = (2 * np.pi * cutoff_hz) ** 2
     every_mode = k >= n - 1 if k is not None else np.isinf(w2max)
     if not sp.issparse(K) or n <= DENSE_LIMIT or every_mode:
-        lam, X = _dense(_full_from_lower(K) if k_lower else K,
+        lam, X = _dense(full_from_lower(K) if k_lower else K,
                         M.tocsr() if isinstance(M, KroneckerMass) else M, k, w2max)
         method, info = "dense", {}
     else:

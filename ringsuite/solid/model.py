@@ -176,7 +176,7 @@ def assemble_upper(mesh: SolidMesh, material: Material | None = None):
     triangle in CSC that CHOLMOD factorises, so the eigensolver reads them without a
     copy (``solve_eigenproblem(..., k_triangle="upper")``). The consistent mass couples
     equal components only (M = M_s ⊗ I₃), so M is returned as the scalar node mass,
-    both triangles (a third of M's entries; :class:`ringsuite.modal.solve.KroneckerMass`).
+    both triangles (a third of M's entries; :class:`ringsuite.modal.storage.KroneckerMass`).
     Node row (station s₁, section node i) of the upper triangle holds the section pairs
     (i, i' ≥ i) of station pair (s₁, s₁), then all section pairs of i for each station
     s₂ > s₁; its DOF row 3a + i holds the diagonal block's entries j ≥ i, then three

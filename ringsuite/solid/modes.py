@@ -40,7 +40,8 @@ from ringsuite.errors import RingsuiteError
 from ringsuite.materials import Material
 from ringsuite.modal.fractions import CentroidLine
 from ringsuite.modal.result import ModalResult
-from ringsuite.modal.solve import KroneckerMass, first_bending_omega2, solve_eigenproblem
+from ringsuite.modal.solve import first_bending_omega2, solve_eigenproblem
+from ringsuite.modal.storage import KroneckerMass
 from ringsuite.ring import Ring
 from ringsuite.solid.elements import gll_points, lagrange_line, section_cell
 from ringsuite.solid.mesh import MESH_PRESETS, MeshSpec, SolidMesh, build_mesh, sweep_mesh

@@ -11,11 +11,11 @@ from ringsuite.errors import RingsuiteError
 from ringsuite.modal.solve import (
     DENSE_LIMIT,
     RIGID_RATIO,
-    KroneckerMass,
     cholmod_available,
     first_bending_omega2,
     solve_eigenproblem,
 )
+from ringsuite.modal.storage import KroneckerMass
 from tests.synthetic_models import diagonal_modal_system, spring_chain
 
 M_NODE, K_SPRING = 0.01, 2.0e4  # kg, N/m
@@ -253,19 +253,6 @@ def test_sparse_symmetry_check_sees_one_asymmetric_pair():
         solve_eigenproblem(K.tocsr(), M.tocsr(), n_modes=2, shift_scale=scale)
 
 
-def test_lower_triangle_equals_tril():
-    from ringsuite.modal.solve import _lower
-
-    A = sp.random(60, 60, density=0.2, random_state=2, format="csc")
-    A = (A + A.T).tolil()
-    A[:, 7] = 0  # an empty column (and row)
-    A[7, :] = 0
-    A = A.tocsc()
-    A.eliminate_zeros()
-    low = _lower(A)
-    assert abs(low - sp.tril(A)).max() == 0 and low.nnz == sp.tril(A).nnz
-
-
 def test_auto_uses_superlu_in_a_fork_of_a_process_that_ran_cholmod(monkeypatch):
     """CHOLMOD is not fork-safe: 'auto' falls back to SuperLU when the process that ran it
     is not this one (as in a forked pool worker), with the same frequencies."""
@@ -331,20 +318,6 @@ def test_one_triangle_and_kronecker_mass_give_the_closed_form(factorization, tri
     np.testing.assert_allclose(dense.frequencies_hz, small[2], rtol=1e-9)
 
 
-def test_kronecker_mass_products_equal_the_full_matrix():
-    rng = np.random.default_rng(4)
-    Ms = sp.random(9, 9, density=0.4, random_state=4, format="csr")
-    Ms = Ms + Ms.T + sp.identity(9)
-    M = KroneckerMass(sp.csr_matrix(Ms), 3)
-    full = sp.kron(Ms, sp.identity(3)).toarray()
-    x, X = rng.normal(size=27), rng.normal(size=(27, 4))
-    np.testing.assert_allclose(M @ x, full @ x, rtol=1e-14)
-    np.testing.assert_allclose(M @ X, full @ X, rtol=1e-14)
-    np.testing.assert_allclose(M @ X[:, ::2], full @ X[:, ::2], rtol=1e-14)  # a strided view
-    assert M.shape == (27, 27) and np.array_equal(M.diagonal(), np.diag(full))
-    assert abs(M.lower_csc() - sp.tril(full)).max() == 0
-
-
 def test_a_triangle_with_entries_in_the_other_triangle_is_refused():
     Kk, Ms, ref = _kron_chain(DENSE_LIMIT)
     with pytest.raises(RingsuiteError, match="one triangle but has entries in the other"):
@@ -359,36 +332,6 @@ def test_a_triangle_with_entries_in_the_other_triangle_is_refused():
     with pytest.raises(RingsuiteError, match="M is not symmetric"):
         solve_eigenproblem(sp.triu(Kk, format="csr"), KroneckerMass(bad.tocsr(), 3),
                            n_modes=3, k_triangle="upper", shift_scale=(2 * np.pi * ref[0]) ** 2)
-
-
-def test_adding_into_a_pattern_that_lacks_an_entry_leaves_it_untouched():
-    from ringsuite.modal.solve import _add_into
-
-    A = sp.csc_matrix(np.array([[4.0, 0, 0], [1, 4, 0], [0, 1, 4]]))
-    B = sp.csc_matrix(np.array([[1.0, 0, 0], [0, 1, 0], [0, 0, 1]]))
-    assert _add_into(A, B, 2.0) and np.array_equal(A.toarray(), [[6, 0, 0], [1, 6, 0], [0, 1, 6]])
-    C = sp.csc_matrix(np.array([[0.0, 0, 0], [0, 0, 0], [1, 0, 0]]))  # (2, 0): not in A
-    before = A.toarray()
-    assert not _add_into(A, C, 1.0) and np.array_equal(A.toarray(), before)
-    # chunks of one column each: the same result
-    A2 = sp.csc_matrix(np.array([[4.0, 0, 0], [1, 4, 0], [0, 1, 4]]))
-    assert _add_into(A2, B, 2.0, chunk=1) and np.array_equal(A2.toarray(), A.toarray())
-
-
-def test_permuted_lower_triangle_equals_the_permuted_matrix():
-    """_permuted_lower: the lower triangle of A(p, p), in column chunks of any size."""
-    from ringsuite.modal.solve import _lower, _permuted_lower
-
-    A = sp.random(50, 50, density=0.2, random_state=7, format="csc")
-    A = (A + A.T + sp.identity(50)).tocsc()
-    p = np.random.default_rng(8).permutation(50)
-    ref = np.tril(A.toarray()[np.ix_(p, p)])
-    for chunk in (1, 7, 2**22):
-        for overwrite in (False, True):
-            low = _lower(A)
-            B = _permuted_lower(low, p, chunk=chunk, overwrite=overwrite)
-            assert B.has_sorted_indices and B.nnz == sp.csc_matrix(ref).nnz
-            assert np.array_equal(B.toarray(), ref)
 
 
 def test_auto_falls_back_to_superlu_when_the_shifted_matrix_is_indefinite(monkeypatch):

@@ -10,9 +10,8 @@ from ringsuite.report.beam_vs_solid import render_beam_vs_solid
 from ringsuite.ring import Ring
 from ringsuite.section import library_section
 from ringsuite.study.file import load_study
-from ringsuite.study.runner import run_study
-from ringsuite.study.store import open_study
 from tests.paths import STUDIES
+from tests.study.kinds._studies import run_study_text
 
 STUDY = """\
 [study]
@@ -42,10 +41,7 @@ def isotropic_ring() -> Ring:
 
 @pytest.fixture(scope="module")
 def store(tmp_path_factory):
-    d = tmp_path_factory.mktemp("bvs_study")
-    (d / "bvs_check.toml").write_text(STUDY)
-    s = run_study(d / "bvs_check.toml", d / "results", jobs=1, progress=False)
-    return open_study(s.store)
+    return run_study_text(tmp_path_factory, STUDY, "bvs_check")
 
 
 def test_beam_column_is_the_isotropic_beam_and_differences_are_ratios(store):

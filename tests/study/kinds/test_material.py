@@ -14,8 +14,7 @@ from ringsuite.errors import RingsuiteError
 from ringsuite.materials import material_from
 from ringsuite.study.file import parse_study
 from ringsuite.study.kinds.beam import material_of, stored_material
-from ringsuite.study.runner import run_study
-from ringsuite.study.store import open_study
+from tests.study.kinds._studies import run_study_text
 
 STEEL = material_from("paper_steel")
 IRON = material_from("grey_cast_iron")
@@ -65,10 +64,7 @@ STUDY = textwrap.dedent(f"""\
 
 @pytest.fixture(scope="module")
 def store(tmp_path_factory):
-    out = tmp_path_factory.mktemp("mat")
-    spec = parse_study(STUDY, str(out / "mat.toml"))
-    s = run_study(spec, out, jobs=1, progress=False)
-    return open_study(s.store)
+    return run_study_text(tmp_path_factory, STUDY, "mat")
 
 
 def _f(store, cid):

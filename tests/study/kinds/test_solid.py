@@ -8,8 +8,7 @@ from ringsuite.ring import Ring
 from ringsuite.section.shape import Section
 from ringsuite.solid.modes import solid_modes
 from ringsuite.study.registry import ParamError, load_builtin_kinds
-from ringsuite.study.runner import run_study
-from ringsuite.study.store import open_study
+from tests.study.kinds._studies import run_study_text
 
 STUDY = """\
 [study]
@@ -39,10 +38,7 @@ n_modes = 2
 
 @pytest.fixture(scope="module")
 def store(tmp_path_factory):
-    d = tmp_path_factory.mktemp("solid_study")
-    (d / "solid_check.toml").write_text(STUDY)
-    s = run_study(d / "solid_check.toml", d / "results", jobs=1, progress=False)
-    return open_study(s.store)
+    return run_study_text(tmp_path_factory, STUDY, "solid_check")
 
 
 def test_rectangle_case_matches_the_library_call(store):
