@@ -9,10 +9,10 @@ with a 45° inner chamfer, the keystone-like trapezoid) and the rotated rectangl
 Each case is :func:`ringsuite.analysis.beam_vs_solid.compare_beam_solid` with the solid
 refined up the preset ladder to ``TOL`` (``ringsuite compare --tol``): the shipped
 meshes, the one eigensolver, the error estimate of :mod:`ringsuite.solid.refine`. Both
-models use G = E/2(1+ν); the shear-deformable beam (``--shear``) is paired with the same
-solid too. Results are cached as JSON in ``$RINGSUITE_MEASURE_CACHE`` (default
-/tmp/ringsuite_measure_compare), keyed by the code version of the comparison (a changed
-beam or solid recomputes).
+models use G = E/2(1+ν); the default beam is shear-deformable, and the classical one
+(``--no-shear``) is paired with the same solid too. Results are cached as JSON in
+``$RINGSUITE_MEASURE_CACHE`` (default /tmp/ringsuite_measure_compare), keyed by the code
+version of the comparison (a changed beam or solid recomputes).
 """
 
 from __future__ import annotations
@@ -64,8 +64,8 @@ def measure(name: str, bc: str) -> dict:
     pts, radius = OUTLINES[name]
     p = compare_beam_solid(Section.from_points(pts, units="mm", name=name), radius, GAP, bc,
                            n_beam=6, mesh="medium", tol=TOL, max_dof=MAX_DOF)
-    shear = pair_with_solid(p.beam.extras.model.ring, bc, p.solid, 6, shear=True)
-    out = {"rows": p.rows(), "rows_shear": shear.rows(),
+    classical = pair_with_solid(p.beam.extras.model.ring, bc, p.solid, 6, shear=False)
+    out = {"rows": p.rows(), "rows_classical": classical.rows(),
            "solid_rel_err": p.solid_relative_error.tolist(),
            "stop": p.solid_estimate["stop_reason"], "n_dof": int(p.solid.n_dof)}
     f.write_text(json.dumps(out))
@@ -74,14 +74,14 @@ def measure(name: str, bc: str) -> dict:
 
 def main(argv: list[str]) -> int:
     names = argv or ["chamfer", "trapezoid"]
-    print("| section | bc | worst beam/solid − 1 (mode, plane) | with shear | min MAC "
+    print("| section | bc | worst beam/solid − 1 (mode, plane) | classical | min MAC "
           "| largest solid ± | solid DOF | ladder stop |")
     print("|---|---|---|---|---|---|---|---|")
     for name in names:
         for bc in ("free-free", "clamped-free"):
             d = measure(name, bc)
             diff = np.array([r[5] for r in d["rows"]])
-            ds = np.array([r[5] for r in d["rows_shear"]])
+            ds = np.array([r[5] for r in d["rows_classical"]])
             i, j = int(np.argmax(np.abs(diff))), int(np.argmax(np.abs(ds)))
             print(f"| {name} | {bc} | {100 * diff[i]:+.3f} % ({i + 1}, {d['rows'][i][1]}) | "
                   f"{100 * ds[j]:+.3f} % ({j + 1}) | "

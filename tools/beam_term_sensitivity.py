@@ -28,7 +28,7 @@ def main(argv: list[str]) -> int:
         return dataclasses.replace(ring, section=dataclasses.replace(
             sec, **{k: getattr(sec, k) * v for k, v in factors.items()}))
 
-    variants = [("shear option", ring, {"shear": True}),
+    variants = [("no shear", ring, {"shear": False}),
                 ("no warping", ring, {"warping": False}),
                 ("no rotary inertia", ring, {"rotary_inertia": False}),
                 ("J x 1.01", scaled(J=1.01), {}),

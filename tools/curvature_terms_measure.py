@@ -11,8 +11,9 @@ studies/beam_vs_solid.toml``) and re-solves the beam of the same ring with the t
 * ``+J(R)``: the curved bar's torsion constant J + dJ_dk/R;
 * ``+Poisson``: the hoop strain of the section's Poisson contraction;
 * ``both, 12 el.``: the two, on 12 elements (the clamped-free default before);
-* ``default``: the two, on the default grid (32 elements clamped-free);
-* ``default + shear``: and the shear-deformable beam (``--shear``).
+* ``classical``: the two, on the default grid (32 elements clamped-free), without shear
+  deformation (``--no-shear``);
+* ``shear (default)``: and the shear-deformable beam, the default since issue 23.
 
 Prints one Markdown row per (section, bc): the signed worst beam/solid − 1 over the
 stored pairs (mode in brackets), and the worst |·| of each column over all rows. Later
@@ -33,7 +34,7 @@ from ringsuite.materials import Material
 from ringsuite.section import library_section
 from ringsuite.study.store import open_study
 
-COLUMNS = ("before", "+J(R)", "+Poisson", "both, 12 el.", "default", "default + shear")
+COLUMNS = ("before", "+J(R)", "+Poisson", "both, 12 el.", "classical", "shear (default)")
 
 
 def _rings(case):
@@ -47,7 +48,7 @@ def _rings(case):
         r, material=Material(E=r.material.E, G=r.material.G, rho=r.material.rho, nu=0.0))
     return {"before": (no_nu(no_dj), 12, False), "+J(R)": (no_nu(ring), 12, False),
             "+Poisson": (no_dj, 12, False), "both, 12 el.": (ring, 12, False),
-            "default": (ring, None, False), "default + shear": (ring, None, True)}
+            "classical": (ring, None, False), "shear (default)": (ring, None, True)}
 
 
 def main(paths: list[str]) -> None:

@@ -161,7 +161,7 @@ def compare_beam_solid(
     clamp_arc: float | None = None,
     estimate: bool = False,
     tol: float | None = None,
-    shear: bool = False,
+    shear: bool | None = None,
     **solid_kwargs,
 ) -> ModePairs:
     """Solve the curved beam model and the 3D solid of one ring and pair their modes.
@@ -194,9 +194,10 @@ def compare_beam_solid(
     tol : float, optional
         Relative tolerance of the solid [-]: climb the preset ladder until every
         estimate is below it (implies ``estimate``).
-    shear : bool
+    shear : bool, optional
         The beam with transverse shear deformation (Timoshenko-type, the section's
-        shear areas; :func:`ringsuite.beam.model.build_model`).
+        shear areas; :func:`ringsuite.beam.model.build_model`; default: on wherever it can
+        be built, :func:`ringsuite.beam.model.resolve_shear`).
     **solid_kwargs
         Passed to :func:`ringsuite.solid.modes.solid_modes` (``mesh``, ``size``, ``n_arc``, ...)
         or, with an estimate, to :func:`ringsuite.solid.refine.converged_modes` (``mesh``,
@@ -221,7 +222,7 @@ def compare_beam_solid(
 
 def pair_with_solid(ring: Ring, bc: str, solid: ModalResult, n_beam: int = 6, *,
                     beam_n: int | None = None, clamp_arc: float | None = None,
-                    shear: bool = False, solid_error_hz: np.ndarray | None = None,
+                    shear: bool | None = None, solid_error_hz: np.ndarray | None = None,
                     solid_estimate: dict | None = None) -> ModePairs:
     """Solve the curved beam of ``ring`` and pair its modes with a solved solid's.
 

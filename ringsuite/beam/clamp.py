@@ -140,6 +140,33 @@ def foundation_stiffness(disc: Discretisation, clamp_arc: float,
     return ((Kf + Kf.T) * 0.5).tocsr()
 
 
+def foundation_rotation_stiffness(disc: Discretisation, clamp_arc: float, k_v: float,
+                                  coef, section) -> sp.csr_matrix:
+    """The tangential foundation's hold on the section rotations of a shear-deformable beam.
+
+    The clamp grips the section, not its centre: a tangential foundation ``k_v`` spread
+    uniformly over the section resists the tangential motion v + β_z y − β_r z of every
+    point, ½ (k_v/A) ∫ (β_z y − β_r z)² dA beyond its hold on v, i.e. the rotation
+    stiffnesses k_v Izz/A, k_v Iyy/A and their Iyz coupling (centroidal moments). A
+    shear-rigid beam's rotations are its slopes, which the translational foundation already
+    holds over the arc; a shear-deformable section rotates on its own and, without this
+    term, turns freely inside even a rigid grip (0.7 % soft on the paper ring at
+    k = 1e13 N/m², tests/beam/test_clamp.py).
+    """
+    from ringsuite.beam.strain_operators import SHEAR_FIELDS, mass_kinematics
+
+    s, w = arc_stations(disc, clamp_arc)
+    d = {(f, o): disc.evaluate(s, f, o) for f in ("u", "v", "w", "phi") for o in (0, 1)}
+    d.update({(f, 0): disc.evaluate(s, f, 0) for f in SHEAR_FIELDS})
+    kin = mass_kinematics(coef.curvature, d, coef.lam, coef.y_alpha, coef.z_alpha)
+    bz, br = kin["beta_z"], kin["beta_r"]
+    A = section.area
+    W = sp.diags(k_v * w / A)
+    Kr = (section.Izz * (bz.T @ W @ bz) + section.Iyy * (br.T @ W @ br)
+          - section.Iyz * (bz.T @ W @ br + br.T @ W @ bz))
+    return ((Kr + Kr.T) * 0.5).tocsr()
+
+
 def foundation_ground_load(disc: Discretisation, clamp_arc: float,
                            foundation: Mapping[str, float], radius: float,
                            direction: str) -> np.ndarray:

@@ -42,6 +42,7 @@ from ringsuite.beam.clamp import (
     arc_nodes,
     check_clamp_arc,
     foundation_ground_load,
+    foundation_rotation_stiffness,
     foundation_stiffness,
     ground_translation,
     parse_foundation,
@@ -107,6 +108,11 @@ class BeamModel:
         The foundation's stiffness over the full DOFs (already in ``K``).
     size : int
         Grid size the model was built with (grid points for fd, elements for Hermite).
+    shear : bool
+        Whether the model carries transverse shear deformation (resolved from the default).
+    warping : bool
+        Whether the model carries the warping field (dropped for sections without warping
+        stiffness, :data:`ringsuite.beam.strain_operators.WARPING_NEGLIGIBLE`).
     """
 
     ring: Ring
@@ -125,6 +131,8 @@ class BeamModel:
     s_offset: float = 0.0
     K_foundation: sp.csr_matrix | None = None
     size: int = 0
+    shear: bool = False
+    warping: bool = False
 
     @property
     def nodes(self) -> np.ndarray:
@@ -257,10 +265,31 @@ def _parse_springs(springs: Mapping[str, float] | None) -> dict[str, float]:
     return out
 
 
+def resolve_shear(shear: bool | None, ring: Ring, formulation: str, discretisation: str) -> bool:
+    """Whether a beam carries transverse shear deformation.
+
+    ``None`` (the default) is the better beam wherever it can be built: on for the curved
+    formulation on Hermite elements when the section has shear areas, off for the paper's
+    equations (its physics), finite differences (no shear fields) and a section declared
+    shear-rigid (infinite shear areas, nothing to add). ``True`` where shear cannot be
+    built is refused, never dropped.
+    """
+    sec = ring.section
+    has_areas = math.isfinite(sec.shear_area_y) and math.isfinite(sec.shear_area_z)
+    if shear is None:
+        return formulation == "curved" and discretisation != "fd" and has_areas
+    if shear and formulation != "curved":
+        raise RingsuiteError("shear deformation is a term of the curved formulation; the paper "
+                             "formulation keeps the paper's equations (drop the shear option)")
+    if shear and discretisation == "fd":
+        raise RingsuiteError("shear deformation needs a Hermite discretisation")
+    return bool(shear)
+
+
 def build_model(ring: Ring, bc: str = "free-free", formulation: str = "curved",
                 discretisation: str = DEFAULT_DISCRETISATION, n: int | None = None,
                 clamp_springs: Mapping[str, float] | None = None, warping: bool = True,
-                rotary_inertia: bool = True, shear: bool = False,
+                rotary_inertia: bool = True, shear: bool | None = None,
                 clamp_arc: float | None = None,
                 foundation: Mapping[str, float] | None = None) -> BeamModel:
     """Discretise ``ring`` and apply boundary conditions.
@@ -290,10 +319,11 @@ def build_model(ring: Ring, bc: str = "free-free", formulation: str = "curved",
         limit); a clamp then also stops the section warping, ψ(0) = 0.
     rotary_inertia : bool
         Rotary inertia of bending (curved formulation).
-    shear : bool
+    shear : bool, optional
         Timoshenko shear deformation with the section's shear areas (curved
         formulation, Hermite discretisations); a clamp then holds the section
-        rotations, not the slopes.
+        rotations, not the slopes. Default: on wherever it can be built
+        (:func:`resolve_shear`).
     clamp_arc : float, optional
         Clamped arc length c [m] from s = 0 (``clamped-free``): without a
         ``foundation`` every quantity is held rigidly over [0, c] (the model is then
@@ -335,9 +365,8 @@ def build_model(ring: Ring, bc: str = "free-free", formulation: str = "curved",
     free_ring = Ring(ring.section, ring.material, ring.radius, ring.gap + c,
                      ring.shape) if rigid_arc else ring
     coef = beam_coefficients(free_ring, formulation, warping=warping,
-                             rotary_inertia=rotary_inertia, shear=shear)
-    if coef.shear and discretisation == "fd":
-        raise RingsuiteError("shear deformation needs a Hermite discretisation")
+                             rotary_inertia=rotary_inertia,
+                             shear=resolve_shear(shear, ring, formulation, discretisation))
     if n is not None:
         size = int(n)
     elif bc == "clamped-free" and coef.warping and foundation is None:
@@ -365,6 +394,8 @@ def build_model(ring: Ring, bc: str = "free-free", formulation: str = "curved",
     Kf = None
     if foundation is not None:
         Kf = foundation_stiffness(disc, c, fnd)
+        if coef.shear and fnd.get("v", 0.0) > 0.0:
+            Kf = Kf + foundation_rotation_stiffness(disc, c, fnd["v"], coef, ring.section)
         K = K + Kf
     elif bc == "clamped-free":
         k = coef.curvature
@@ -394,4 +425,5 @@ def build_model(ring: Ring, bc: str = "free-free", formulation: str = "curved",
                      K=((Kr + Kr.T) * 0.5).tocsr(), M=((Mr + Mr.T) * 0.5).tocsr(),
                      springs=springs, clamp_rows=rows, constrained=tuple(rigid),
                      masters=masters, clamp_arc=c, foundation=fnd,
-                     s_offset=c if rigid_arc else 0.0, K_foundation=Kf, size=size)
+                     s_offset=c if rigid_arc else 0.0, K_foundation=Kf, size=size,
+                     shear=coef.shear, warping=coef.warping)

@@ -74,6 +74,12 @@ MASS_KINEMATICS: tuple[str, ...] = ("u", "v", "w", "phi", "psi", "beta_z", "beta
 
 FORMULATIONS: tuple[str, ...] = ("curved", "paper")
 
+#: Below this share of GJ, the warping field's torsional stiffness at the section's own
+#: wavelength (2π √A) is dropped: its effect on any frequency is below it (docs/beam_models.md,
+#: "Sections without warping"). Round, annular and cross sections fall below it by 25 orders
+#: and more; ring sections sit near 0.1.
+WARPING_NEGLIGIBLE = 1e-8
+
 #: Strain-energy parts: which entries (a, b) of C each part collects. The
 #: centroid's extension (ε + y_α κ_ip + z_α κ_op) belongs to ``extension``,
 #: the warping energy EΓ τ'² to ``twist``.
@@ -265,6 +271,21 @@ def _curvature_corrections(C: np.ndarray, m: np.ndarray, sec, E: float, rho: flo
         m[6, 5] = m[5, 6]
 
 
+def warping_share(sec, E: float, G: float, J: float) -> float:
+    """Torsional stiffness the warping field adds at the section's own wavelength, over GJ [-].
+
+    The Benscoter energy E Γ ψ'² + G (I_s − J)(ψ − τ)² stiffens a twist of wavenumber k by
+    the series combination of E Γ k² and G (I_s − J); at k = 2π / √A (a wavelength of the
+    section's size, the shortest a beam represents) its share of GJ bounds the warping
+    field's effect on every frequency of the beam. 0 when either part vanishes (a circle:
+    Γ = 0 and I_s = J).
+    """
+    k2 = (2.0 * math.pi) ** 2 / sec.area
+    a = E * max(sec.Gamma, 0.0) * k2
+    b = G * max(sec.Is - J, 0.0)
+    return 0.0 if a <= 0.0 or b <= 0.0 else a * b / ((a + b) * G * J)
+
+
 def beam_coefficients(ring: Ring, formulation: str = "curved", warping: bool = True,
                       rotary_inertia: bool = True, shear: bool = False) -> BeamCoefficients:
     """Stiffness and inertia per unit length for ``formulation``.
@@ -300,9 +321,8 @@ def beam_coefficients(ring: Ring, formulation: str = "curved", warping: bool = T
             raise RingsuiteError(f"shear-centre line radius R + y_alpha = {r_s:g} m is not "
                                  "positive")
         lam = ring.radius / r_s
-        gamma = sec.Gamma if warping else 0.0
     else:
-        Iyz, k, rot, lam, gamma = 0.0, 0.0, sec.J, 1.0, 0.0
+        Iyz, k, rot, lam = 0.0, 0.0, sec.J, 1.0
     C = np.zeros((8, 8))
     C[0, 0] = E * A
     # the twist rate of the centroid line, τ_C = (φ' + λ k w') / λ (zero mean shear); the
@@ -313,6 +333,10 @@ def beam_coefficients(ring: Ring, formulation: str = "curved", warping: bool = T
         if J <= 0.0:
             raise RingsuiteError(f"curved-bar torsion constant J + dJ_dk/R = {J:g} m^4 is not "
                                  "positive: the section is too deep for the ring radius")
+    # a section without warping stiffness (a circle, Γ ≈ 0) carries no warping field: its
+    # amplitude would have neither stiffness nor inertia and make the pencil singular
+    keep_warping = curved and warping and warping_share(sec, E, G, J) >= WARPING_NEGLIGIBLE
+    gamma = sec.Gamma if keep_warping else 0.0
     C[3, 3] = G * J / lam**2
     if gamma > 0.0:
         C[4, 4] = E * gamma / lam**2

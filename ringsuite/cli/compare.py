@@ -15,6 +15,7 @@ import time
 from ringsuite.cli.options import (
     add_clamp_arc_options,
     add_geometry_options,
+    add_shear_option,
     add_solid_refinement_options,
     clamp_params_from_options,
     json_document,
@@ -41,9 +42,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="solve the solid on the preset and the two rungs below it and print "
                         "its error estimate next to each solid frequency")
     add_solid_refinement_options(p, " (implies --estimate)")
-    p.add_argument("--shear", action="store_true",
-                   help="the beam with transverse shear deformation (Timoshenko-type, the "
-                        "section's shear areas); default Euler-Bernoulli bending")
+    add_shear_option(p)
     add_clamp_arc_options(p, foundation=False)  # the solid's clamp arc is rigid
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
     p.set_defaults(func=run)
@@ -75,7 +74,8 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         inputs = {**ring_inputs(args), "bc": args.bc, "clamp_arc_m": clamp_arc,
                   "modes": args.modes, "mesh": args.mesh, "estimate": bool(args.estimate),
-                  "tol": args.tol, "max_dof": args.max_dof, "shear": bool(args.shear)}
+                  "tol": args.tol, "max_dof": args.max_dof,
+                  "shear": pairs.beam.extras.model.shear}
         results = {
             "bc": args.bc, "clamp_arc_m": clamp_arc, "solid_n_dof": int(pairs.solid.n_dof),
             "pairs": [{"mode": i, "kind": k, "beam_hz": fb, "solid_mode": j, "solid_hz": fs,

@@ -62,7 +62,7 @@ def run(args: argparse.Namespace) -> int:
         inputs = {**ring_inputs(args), "bc": args.bc, "formulation": args.formulation,
                   "discretisation": args.discretisation, "nodes": args.nodes,
                   "clamp_springs": clamp_springs_from_options(args),
-                  "shear": bool(args.shear), **clamp_inputs(args), "modes": args.modes}
+                  "shear": model.shear, **clamp_inputs(args), "modes": args.modes}
         # results: the keys of `ringsuite fea --json` (ModalResult.to_dict); the clamp as
         # `ringsuite fea --json` gives it (clamp_arc_m None: no clamp arc)
         results = result.to_dict()

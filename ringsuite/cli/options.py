@@ -70,6 +70,16 @@ def material_from_options(args: argparse.Namespace, base: Material | None = None
     return base.with_overrides(**over)
 
 
+def add_shear_option(p: argparse.ArgumentParser) -> None:
+    """``--shear`` / ``--no-shear``: the beam's transverse shear deformation (default: on
+    wherever it can be built, :func:`ringsuite.beam.model.resolve_shear`)."""
+    p.add_argument("--shear", action=argparse.BooleanOptionalAction, default=None,
+                   help="transverse shear deformation (Timoshenko-type, the section's shear "
+                        "areas); default on for the curved beam on Hermite elements with "
+                        "shear areas, off for the paper formulation and fd; --no-shear: "
+                        "Euler-Bernoulli bending")
+
+
 def add_ring_options(p: argparse.ArgumentParser) -> None:
     """Geometry options plus boundary condition, formulation and grid options."""
     add_geometry_options(p)
@@ -81,9 +91,7 @@ def add_ring_options(p: argparse.ArgumentParser) -> None:
                    help=f"default {DEFAULT_DISCRETISATION} (quintic Hermite elements)")
     p.add_argument("--nodes", type=int, default=None,
                    help="grid points (fd) or elements (hermite); default converged to 0.1 %%")
-    p.add_argument("--shear", action="store_true",
-                   help="transverse shear deformation (Timoshenko-type, the section's shear "
-                        "areas; curved formulation, Hermite elements); default Euler-Bernoulli")
+    add_shear_option(p)
     p.add_argument("--clamp-springs", default=None, metavar="Q=K,...",
                    help="finite clamp stiffnesses, e.g. u=1e6,rot_r=5 "
                         f"({', '.join(CLAMP_QUANTITIES)}; N/m for u v w, N*m/rad for rotations)")

@@ -524,10 +524,15 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
                                  "shift")
         if not (math.isfinite(scale) and scale > 0):
             raise RingsuiteError(f"shift_scale must be positive and finite, got {scale!r}")
+        balance = _balancing(K, M, k_lower)
+        if balance is not None:
+            K, M = balance @ K @ balance, balance @ M @ balance
         held = [K]
         del K  # the solve releases K − σM (K's arrays, with overwrite_k) once factorised
         lam, X, info = _sparse(held, M, k, w2max, -scale, r, factorization, k_lower,
                                overwrite_k)
+        if balance is not None:
+            X = balance @ X
         method = "sparse"
     freqs = np.sign(lam) * np.sqrt(np.abs(lam)) / (2.0 * np.pi)
     _check_rigid(freqs, r)
@@ -539,6 +544,29 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
     return Eigenpairs(frequencies_hz=freqs[r:], shapes=shapes[r:],
                       rigid_frequencies_hz=freqs[:r], rigid_shapes=shapes[:r],
                       cutoff_hz=complete, method=method, solver=info)
+
+
+#: Mass diagonals spanning more than this ratio are balanced before a sparse solve.
+BALANCE_RATIO = 1e6
+
+
+def _balancing(K, M, k_lower: bool) -> sp.dia_matrix | None:
+    """The diagonal D = diag(M)^(-1/2) that balances a badly scaled pencil, or None.
+
+    A beam's mass diagonal spans many orders (the warping and shear fields' DOFs, a soft
+    clamp foundation: 1e-36 to 1e-4 kg on the L section); unbalanced, the shift-invert
+    Lanczos loses digits there (measured: 3 % on a foundation clamp), as the dense path's
+    same scaling does not. The solid's pencil (a KroneckerMass, K as one triangle) is
+    balanced by construction and passes through untouched, without a copy.
+    """
+    if k_lower or isinstance(M, KroneckerMass) or not sp.issparse(M):
+        return None
+    dg = M.diagonal()
+    if np.any(dg <= 0):
+        raise RingsuiteError("mass matrix is not positive definite (non-positive diagonal)")
+    if dg.max() <= BALANCE_RATIO * dg.min():
+        return None
+    return sp.diags(1.0 / np.sqrt(dg))
 
 
 def _check_rigid(freqs: np.ndarray, r: int) -> None:

@@ -21,7 +21,7 @@ def render_beam_vs_solid(store) -> Rendered:
         d = np.asarray(col["difference"], float)
         rel = np.asarray(col["solid_relative_error"], float)
         sec, bc = c.inputs["section"], c.inputs["bc"]
-        ds = np.asarray(col.get("difference_shear", np.full(d.size, np.nan)), float)
+        ds = np.asarray(col.get("difference_classical", np.full(d.size, np.nan)), float)
         i = int(np.argmax(np.abs(d)))
         j = int(np.nanargmax(np.abs(ds))) if np.isfinite(ds).any() else i
         summary.append([sec, bc, f"{100 * d[i]:+.2f} % ({i + 1}, {col['plane'][i]})",
@@ -35,18 +35,19 @@ def render_beam_vs_solid(store) -> Rendered:
                          f"{100 * ds[k]:+.3f} %", f"{col['mac'][k]:.4f}"])
     intro = ("Curved beam against the 3D solid refined up the preset ladder "
              "(`ringsuite compare --tol`), first modes paired by MAC; both with "
-             "G = E/2(1+ν), not the paper's G. Two beams: the default (Euler-Bernoulli "
-             "bending; `ringsuite modes`) and the shear-deformable one (`--shear`: "
-             "Timoshenko-type, the section's shear areas). Solid ± is the solid's own error "
-             "estimate (rung differences / geometric extrapolation, `ringsuite.solid.refine`)."
+             "G = E/2(1+ν), not the paper's G. Two beams: the default (shear-deformable, "
+             "Timoshenko-type with the section's shear areas; `ringsuite modes`) and the "
+             "classical one (`--no-shear`: Euler-Bernoulli bending). Solid ± is the solid's "
+             "own error estimate (rung differences / geometric extrapolation, "
+             "`ringsuite.solid.refine`)."
              "\n\n")
     md = (intro
           + markdown_table(["Section", "Ends", "worst beam − solid (mode, plane)",
-                            "with shear (mode, plane)", "largest solid ±", "solid DOF",
+                            "classical (mode, plane)", "largest solid ±", "solid DOF",
                             "solid ladder stop"], summary)
           + "\n\n"
           + markdown_table(["Section", "Ends", "Mode", "Plane", "beam (Hz)", "solid (Hz)",
-                            "solid ±", "beam − solid", "with shear", "MAC"], rows))
+                            "solid ±", "beam − solid", "classical", "MAC"], rows))
     return Rendered(md)
 
 

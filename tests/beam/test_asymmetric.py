@@ -207,8 +207,8 @@ def test_timoshenko_closed_ring_matches_continuum_and_shear_rigid_limit():
         eb = closed_in_plane(sec, R, n)
         assert expect < eb  # shear deformation softens
     # shear-rigid limit: the softening is proportional to the shear flexibility 1/A_s
-    eb = _spectrum(build_model(Ring(sec, MAT, R, 0.0), "closed", "curved", "hermite5", 24),
-                   22)[6:14]
+    eb = _spectrum(build_model(Ring(sec, MAT, R, 0.0), "closed", "curved", "hermite5", 24,
+                               shear=False), 22)[6:14]
     soft = []
     for fac in (100.0, 1000.0):
         stiff = section(shear_area_y=fac * B * H, shear_area_z=fac * B * H)

@@ -75,19 +75,37 @@ def test_soft_foundation_on_the_l_section_keeps_its_precision():
     assert np.all(stiff < rigid) and np.all(stiff > 0.99 * rigid)
 
 
-def test_stiff_foundation_tends_to_the_rigid_arc(ring):
-    """Without warping the rigid arc is the exact limit: the error falls monotonically with
-    k; the in-plane mode follows the beam-on-elastic-foundation law k^(-1/4) (boundary
-    layer (4EI/k)^(1/4)), and its Richardson extrapolation hits the rigid arc."""
+def _stiff_limit(ring, shear):
+    """Relative error of the foundation clamp against the rigid arc at k = 1e11, 1e12, 1e13."""
     # 24 elements: both models converged well below the differences looked at here
-    rigid = solve_modes(build_model(ring, "clamped-free", clamp_arc=C, warping=False, n=24),
-                        4).frequencies_hz
+    rigid = solve_modes(build_model(ring, "clamped-free", clamp_arc=C, warping=False, n=24,
+                                    shear=shear), 4).frequencies_hz
     errs = []
     for k in (1e11, 1e12, 1e13):
-        m = build_model(ring, "clamped-free", clamp_arc=C, warping=False, n=24,
+        m = build_model(ring, "clamped-free", clamp_arc=C, warping=False, n=24, shear=shear,
                         foundation=_foundation(k))
         errs.append(solve_modes(m, 4).frequencies_hz / rigid - 1.0)
-    errs = np.array(errs)
+    return np.array(errs)
+
+
+def test_stiff_foundation_tends_to_the_rigid_arc_of_the_shear_beam(ring):
+    """The shear-deformable section rotates on its own: the grip must hold its rotations
+    too (the tangential foundation spread over the section), else even k = 1e13 N/m²
+    leaves mode 4 0.66 % soft of the rigid arc, the exact limit."""
+    errs = _stiff_limit(ring, shear=True)
+    assert np.all(errs < 0), errs
+    assert np.all(np.diff(np.abs(errs), axis=0) < 0), errs
+    assert np.all(np.abs(errs[-1]) < 3e-3), errs
+    # the shear boundary layer √(G A_s / k) makes the error fall at least as k^(-1/4)
+    assert np.all(errs[2] / errs[1] < 10 ** -0.25), errs
+
+
+def test_stiff_foundation_tends_to_the_rigid_arc(ring):
+    """Without warping the rigid arc is the exact limit: the error falls monotonically with
+    k; the in-plane mode of the classical beam follows the beam-on-elastic-foundation law
+    k^(-1/4) (boundary layer (4EI/k)^(1/4)), and its Richardson extrapolation hits the
+    rigid arc."""
+    errs = _stiff_limit(ring, shear=False)
     assert np.all(errs < 0), errs  # a foundation relaxes the rigid constraint
     assert np.all(np.diff(np.abs(errs), axis=0) < 0), errs
     assert np.all(np.abs(errs[-1]) < 5e-3), errs

@@ -77,10 +77,11 @@ def test_bad_modes_is_one_error_line(capsys):
 
 
 def test_shear_beam_against_the_same_solid(capsys):
-    """--shear pairs the shear-deformable beam (echoed in inputs) with the same solid."""
-    assert main([*ARGS, "--json"]) == 0
+    """The default (shear-deformable) beam and --no-shear's classical one, echoed in
+    inputs, pair with the same solid."""
+    assert main([*ARGS, "--no-shear", "--json"]) == 0
     eb = json.loads(capsys.readouterr().out)
-    assert main([*ARGS, "--shear", "--json"]) == 0
+    assert main([*ARGS, "--json"]) == 0
     sh = json.loads(capsys.readouterr().out)
     assert sh["inputs"]["shear"] is True and eb["inputs"]["shear"] is False
     for a, b in zip(eb["results"]["pairs"], sh["results"]["pairs"], strict=True):

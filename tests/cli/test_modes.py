@@ -144,18 +144,26 @@ def test_text_table_prints_kinetic_shares_that_add_up(capsys):
         assert all(0.0 <= s <= 1.0 for s in shares) and abs(sum(shares) - 1.0) < 2e-3
 
 
-def test_shear_option_softens_and_is_echoed(capsys, props):
-    """--shear: the shear-deformable beam (a drawn section has shear areas), every mode at
-    or below the Euler-Bernoulli one and echoed in inputs; a properties file without shear
-    areas is refused by name."""
+def test_shear_is_the_default_softens_and_is_echoed(capsys, props):
+    """The default beam is shear-deformable (a drawn section has shear areas), every mode
+    at or below the Euler-Bernoulli one (--no-shear), the resolved choice echoed in inputs;
+    a properties file without shear areas gets the classical beam by default (echoed), and
+    an explicit --shear on it, or with the paper formulation, is refused by name."""
     geo = ["--section", "l_headland", "--radius", "42.878mm", "--gap", "11.92mm",
            "--bc", "clamped-free", "--modes", "6"]
-    eb = run_json(capsys, *geo)
-    sh = run_json(capsys, *geo, "--shear")
+    eb = run_json(capsys, *geo, "--no-shear")
+    sh = run_json(capsys, *geo)
+    assert run_json(capsys, *geo, "--shear")["results"]["modes"] == sh["results"]["modes"]
     assert sh["inputs"]["shear"] is True and eb["inputs"]["shear"] is False
     f_eb = np.array([m["frequency_hz"] for m in eb["results"]["modes"]])
     f_sh = np.array([m["frequency_hz"] for m in sh["results"]["modes"]])
     assert np.all(f_sh < f_eb) and np.all(f_sh > 0.99 * f_eb)
+    plain = run_json(capsys, "--props", str(props), "--radius", "44.5mm", "--gap", "10mm")
+    assert plain["inputs"]["shear"] is False
     assert main(["modes", "--props", str(props), "--radius", "44.5mm", "--gap", "10mm",
                  "--shear"]) == 2
     assert "shear areas" in capsys.readouterr().err
+    assert main(["modes", *geo, "--formulation", "paper", "--shear"]) == 2
+    assert "paper formulation" in capsys.readouterr().err
+    paper = run_json(capsys, *geo, "--formulation", "paper")
+    assert paper["inputs"]["shear"] is False

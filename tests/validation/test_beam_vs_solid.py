@@ -32,15 +32,15 @@ def test_fifteen_degree_keystone_clamped_within_0p3_percent():
     """The 15° double keystone, clamped: its shear flow lies outward, so the curved bar
     twists more easily than the straight one (dJ_dk/R = −0.8 % of J). Without that term
     and the clamp's resolved warping layer the beam was +0.42 % on out-of-plane mode 2;
-    the solid is refined to 5e-4 (72 000 DOF). Both beams, the default and the
-    shear-deformable one, against the one solid."""
+    the solid is refined to 5e-4 (72 000 DOF). Both beams, the default (shear-deformable)
+    and the classical one, against the one solid."""
     pairs = compare_beam_solid(library_section("keystone_15"), 42.878e-3, 11.92e-3,
                                "clamped-free", n_beam=6, mesh="medium", tol=5e-4,
                                max_dof=80_000)
     assert pairs.solid_estimate["converged"]
-    shear = pair_with_solid(pairs.beam.extras.model.ring, "clamped-free", pairs.solid, 6,
-                            shear=True)
-    for p in (pairs, shear):
+    classical = pair_with_solid(pairs.beam.extras.model.ring, "clamped-free", pairs.solid, 6,
+                                shear=False)
+    for p in (pairs, classical):
         assert np.all(p.mac > 0.999) and len(set(p.solid_index)) == 6
         assert np.max(np.abs(p.difference)) < 3e-3, p.to_markdown()
         assert list(p.beam_kinds) == [p.solid.kinds[j] for j in p.solid_index]

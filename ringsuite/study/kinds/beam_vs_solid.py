@@ -8,15 +8,15 @@ the preset ladder until every paired frequency's error estimate is below ``tol``
 use E, ν, ρ of the case and the solid's shear modulus G = E/2(1+ν) — not the paper's
 G — so the differences measure the beam model, not a material mismatch.
 
-Two beams meet the one solid: the default (Euler-Bernoulli bending) and the
-shear-deformable one (``build_model(..., shear=True)``, the section's shear areas).
+Two beams meet the one solid: the default (shear-deformable, the section's shear areas)
+and the classical one (``build_model(..., shear=False)``, Euler-Bernoulli bending).
 
 Outputs: a ``pairs`` table (beam mode, plane, beam Hz, paired solid mode, solid Hz,
-solid error estimate [Hz] and relative, beam/solid − 1, MAC; then the shear-deformable
+solid error estimate [Hz] and relative, beam/solid − 1, MAC; then the classical
 beam's Hz, paired solid mode, beam/solid − 1 and MAC), ``frequencies`` (beam)
 and ``solid_frequencies`` (paired) [Hz], the solid's ``n_dof``, ``stop_reason`` and
 ``converged``, ``worst_difference`` (largest |beam/solid − 1|, signed; and
-``worst_difference_shear``, with ``worst_mode`` / ``worst_mode_shear``) and the
+``worst_difference_classical``, with ``worst_mode`` / ``worst_mode_classical``) and the
 material (``material``, ``material_E``, ``material_G``, ``material_rho``, ``material_nu``).
 """
 
@@ -63,9 +63,9 @@ def run_beam_vs_solid(params: dict) -> CaseResult:
         library_section(params["section"]), params["R"], params["gap"], params["bc"],
         n_beam=params["n_modes"], material=mat, mesh=params["mesh"], tol=params["tol"],
         max_dof=params["max_dof"])
-    # the shear-deformable beam against the same solid
-    shear = pair_with_solid(pairs.beam.extras.model.ring, params["bc"], pairs.solid,
-                            params["n_modes"], shear=True)
+    # the classical beam (Euler-Bernoulli bending, --no-shear) against the same solid
+    classical = pair_with_solid(pairs.beam.extras.model.ring, params["bc"], pairs.solid,
+                                params["n_modes"], shear=False)
     d = pairs.difference
     err = pairs.solid_error_hz
     table = Table.from_columns([
@@ -78,22 +78,22 @@ def run_beam_vs_solid(params: dict) -> CaseResult:
         ("solid_relative_error", err / pairs.solid_hz, "1"),
         ("difference", d, "1"),
         ("mac", pairs.mac, "1"),
-        ("beam_shear", shear.beam_hz, "Hz"),
-        ("solid_mode_shear", shear.solid_index + 1, "1"),
-        ("difference_shear", shear.difference, "1"),
-        ("mac_shear", shear.mac, "1"),
+        ("beam_classical", classical.beam_hz, "Hz"),
+        ("solid_mode_classical", classical.solid_index + 1, "1"),
+        ("difference_classical", classical.difference, "1"),
+        ("mac_classical", classical.mac, "1"),
     ])
     est = pairs.solid_estimate
     i = int(np.argmax(np.abs(d)))
-    j = int(np.argmax(np.abs(shear.difference)))
+    j = int(np.argmax(np.abs(classical.difference)))
     attrs = {
         "n_dof": (int(pairs.solid.n_dof), "1"),
         "stop_reason": (est["stop_reason"], ""),
         "converged": (bool(est["converged"]), ""),
         "worst_difference": (float(d[i]), "1"),
         "worst_mode": (i + 1, "1"),
-        "worst_difference_shear": (float(shear.difference[j]), "1"),
-        "worst_mode_shear": (j + 1, "1"),
+        "worst_difference_classical": (float(classical.difference[j]), "1"),
+        "worst_mode_classical": (j + 1, "1"),
         **material_attrs(mat, G_used=mat.G_isotropic),
     }
     arrays = {"frequencies": (pairs.beam_hz, "Hz"), "solid_frequencies": (pairs.solid_hz, "Hz")}

@@ -59,16 +59,18 @@ def test_beam_column_is_the_isotropic_beam_and_differences_are_ratios(store):
     assert store.cases["rect-ff"].result.attrs["stop_reason"].value == "tolerance met"
 
 
-def test_shear_column_is_the_shear_deformable_beam_against_the_same_solid(store):
+def test_classical_column_is_the_euler_bernoulli_beam_against_the_same_solid(store):
     t = store.cases["rect-ff"].result.tables["pairs"]
-    ref = solve_modes(build_model(isotropic_ring(), "free-free", shear=True), 3)
-    np.testing.assert_allclose(t["beam_shear"], ref.frequencies_hz, rtol=1e-9)
+    ref = solve_modes(build_model(isotropic_ring(), "free-free", shear=False), 3)
+    np.testing.assert_allclose(t["beam_classical"], ref.frequencies_hz, rtol=1e-9)
+    default = solve_modes(build_model(isotropic_ring(), "free-free", shear=True), 3)
+    np.testing.assert_allclose(t["beam"], default.frequencies_hz, rtol=1e-9)
     # the same solid modes: the pairing agrees and the ratio uses the paired solid
-    np.testing.assert_array_equal(t["solid_mode_shear"], t["solid_mode"])
-    np.testing.assert_allclose(t["difference_shear"], t["beam_shear"] / t["solid"] - 1,
+    np.testing.assert_array_equal(t["solid_mode_classical"], t["solid_mode"])
+    np.testing.assert_allclose(t["difference_classical"], t["beam_classical"] / t["solid"] - 1,
                                rtol=1e-12)
-    # shear deformation only softens
-    assert np.all(t["beam_shear"] < t["beam"])
+    # shear deformation only softens: the default (shear) beam lies below the classical one
+    assert np.all(t["beam"] < t["beam_classical"])
 
 
 def test_renderer_shows_one_row_per_mode_and_a_summary(store):
