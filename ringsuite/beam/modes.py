@@ -14,7 +14,8 @@ Euler–Bernoulli bending mode of the developed ring, :func:`shift_scale`) and r
   the squared Hermite fields.
 * ``kinds``: by strain energy (see :attr:`ModalResult.kind_rule`).
 * ``extras`` (:class:`BeamExtras`): the strain-energy breakdown
-  (:data:`STRAIN_ENERGY_KEYS`) and the model.
+  (:data:`STRAIN_ENERGY_KEYS`), the model-error estimate per mode
+  (:mod:`ringsuite.beam.model_error`) and the model.
 """
 
 from __future__ import annotations
@@ -24,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ringsuite.beam.model import BeamModel
+from ringsuite.beam.model_error import model_error
 from ringsuite.beam.strain_operators import FIELDS, STIFFNESS_PARTS, beam_coefficients
 from ringsuite.errors import RingsuiteError
 from ringsuite.modal.fractions import CentroidLine
@@ -50,10 +52,14 @@ class BeamExtras:
     strain_energy : ndarray, shape (k, 5)
         Strain-energy fractions per mode, columns :data:`STRAIN_ENERGY_KEYS` [-]; rows
         sum to 1. The mode kinds are decided on these.
+    model_error : ndarray, shape (k,)
+        Relative model-error estimate per mode [-]: the size of the terms the beam
+        leaves out (:mod:`ringsuite.beam.model_error`); NaN for the paper formulation.
     """
 
     model: BeamModel
     strain_energy: np.ndarray
+    model_error: np.ndarray | None = None
 
     def strain_energy_fraction(self, key: str) -> np.ndarray:
         """One strain-energy column by name (see :data:`STRAIN_ENERGY_KEYS`)."""
@@ -73,7 +79,9 @@ class BeamExtras:
         se = {k: float(v) for k, v in zip(STRAIN_ENERGY_KEYS, self.strain_energy[i], strict=True)}
         se["in_plane"] = se["extension"] + se["bending_in_plane"]
         se["out_of_plane"] = se["bending_out_of_plane"] + se["twist"]
-        return {"strain_energy": se}
+        err = None if self.model_error is None else float(self.model_error[i])
+        return {"strain_energy": se,
+                "model_error": None if err is None or not np.isfinite(err) else err}
 
 
 def shift_scale(model: BeamModel) -> float:
@@ -118,7 +126,9 @@ def solve_modes(model: BeamModel, n_modes: int | None = None, *,
                        fractions=line.fractions(), centroid_line=line,
                        rigid_frequencies_hz=eig.rigid_frequencies_hz, n_dof=model.ndof,
                        cutoff_hz=eig.cutoff_hz,
-                       extras=BeamExtras(model=model, strain_energy=strain))
+                       extras=BeamExtras(model=model, strain_energy=strain,
+                                         model_error=model_error(model, eig.frequencies_hz,
+                                                                 kinds)))
 
 
 def strain_energy_fractions(model: BeamModel, shapes: np.ndarray) -> np.ndarray:

@@ -83,11 +83,14 @@ def run(args: argparse.Namespace) -> int:
           f"rho {ring.material.rho:.5g} kg/m3)")
     print(f"rigid-body modes: {result.rigid_body_modes}")
     print("kinetic-energy shares on the centroid line (as `ringsuite fea` prints them):")
-    print(f"{'mode':>4}  {'f [Hz]':>10}  {'kind':<12}  {'radial':>7}  {'tang.':>7}  "
-          f"{'axial':>7}  {'twist':>7}")
+    print("(model ±: the size of the terms the beam leaves out, relative; docs/beam_models.md)")
+    print(f"{'mode':>4}  {'f [Hz]':>10}  {'model ±':>8}  {'kind':<12}  {'radial':>7}  "
+          f"{'tang.':>7}  {'axial':>7}  {'twist':>7}")
     for i, mode in enumerate(result.to_dict()["modes"], start=1):
         fr = mode["fractions"]
-        print(f"{i:>4}  {mode['frequency_hz']:>10.3f}  {mode['kind']:<12}  "
+        err = mode["extras"]["model_error"]
+        err_txt = "n/a" if err is None else f"{100 * err:.2g} %"
+        print(f"{i:>4}  {mode['frequency_hz']:>10.3f}  {err_txt:>8}  {mode['kind']:<12}  "
               f"{fr['radial']:>7.3f}  {fr['tangential']:>7.3f}  {fr['axial']:>7.3f}  "
               f"{fr['twist']:>7.3f}")
     return plots.finish()
