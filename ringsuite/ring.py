@@ -10,7 +10,11 @@ A :class:`Ring` is everything a beam model needs, in SI units:
 * the centroid radius ``R`` and the free gap ``g`` (arc length removed,
   measured on the centroid circle);
 * the section polygon, when the ring was built from a drawing (the 3D solid
-  meshes it).
+  meshes it);
+* optionally its free shape (:class:`~ringsuite.free_shape.shape.FreeShape`, the real
+  ring's free centroid line, docs/free_shape.md); None, the default, is the circle with
+  a gap. With a free shape, ``radius`` and ``gap`` are its equivalent circle's (the same
+  developed length and total turning); no model reads the free shape yet.
 
 :meth:`Ring.from_section` is the one hand-off from the section room to the
 models: every command, study kind and the solid build their ring through it,
@@ -33,6 +37,7 @@ from ringsuite.errors import RingsuiteError, read_text
 from ringsuite.materials import Material, material_from
 
 if TYPE_CHECKING:
+    from ringsuite.free_shape.shape import FreeShape
     from ringsuite.section.properties import SectionProperties
     from ringsuite.section.shape import Section
 
@@ -252,6 +257,10 @@ class Ring:
     shape : Section or None
         The section polygon [m] the properties came from, if known (the 3D
         solid needs it; beam models do not). Not part of equality.
+    free_shape : FreeShape or None
+        The free centroid line when the ring is not a circle with a gap; ``radius``
+        and ``gap`` must then be its equivalent circle's (relative 1e-9). None (the
+        default): the circle of ``radius`` with ``gap``.
     """
 
     section: BeamSection
@@ -259,6 +268,7 @@ class Ring:
     radius: float = 44.5e-3
     gap: float = 0.0
     shape: Section | None = field(default=None, compare=False, repr=False)
+    free_shape: FreeShape | None = field(default=None, repr=False)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "radius", _positive("ring radius", self.radius))
@@ -272,6 +282,8 @@ class Ring:
                 f"2*pi*R = {circumference:g} m"
             )
         object.__setattr__(self, "gap", g)
+        if self.free_shape is not None:
+            self._check_free_shape()
         if self.shape is not None:
             inner = float(self.shape.outer[:, 0].min())
             from ringsuite.section.geometry import geometric_properties
@@ -283,6 +295,19 @@ class Ring:
                     f"radial extent inside the centroid: the ring would cross its axis "
                     f"(inner radius {r_in:g} m)")
         self._check_proportions()
+
+    def _check_free_shape(self) -> None:
+        from ringsuite.free_shape.shape import FreeShape
+
+        fs = self.free_shape
+        if not isinstance(fs, FreeShape):
+            raise RingsuiteError(f"a ring's free shape is a FreeShape, got {type(fs).__name__}")
+        R, g = fs.equivalent_radius, fs.equivalent_gap
+        if abs(self.radius - R) > 1e-9 * R or abs(self.gap - g) > 1e-9 * R:
+            raise RingsuiteError(
+                f"ring radius {self.radius:.9g} m and gap {self.gap:.9g} m are not the free "
+                f"shape's equivalent circle (R = {R:.9g} m, gap = {g:.9g} m): build the ring "
+                "with Ring.from_section(..., free_shape=...)")
 
     def section_depths(self) -> tuple[float, float]:
         """Radial and axial depth of the section [m]: the polygon's extents when known,
@@ -316,13 +341,14 @@ class Ring:
     def from_section(
         cls,
         section: Section | SectionProperties | BeamSection,
-        radius: float,
-        gap: float,
+        radius: float | None,
+        gap: float | None,
         *,
         radius_is: str = "centroid",
         material: Material | None = None,
         properties: SectionProperties | None = None,
         outer_to_centroid: float | None = None,
+        free_shape: FreeShape | None = None,
     ) -> Ring:
         """The ring of a section: the one hand-off from a section to the models.
 
@@ -348,6 +374,10 @@ class Ring:
         outer_to_centroid : float, optional
             Outer face to centroid distance [m] for ``radius_is = "outer"`` when only
             properties are given.
+        free_shape : FreeShape, optional
+            The ring's free centroid line (a design or a measured contour,
+            :mod:`ringsuite.free_shape`); ``radius`` and ``gap`` must then be None: the
+            ring's are the free shape's equivalent circle.
 
         Raises
         ------
@@ -377,6 +407,13 @@ class Ring:
         else:
             raise RingsuiteError("a ring is built from a Section, SectionProperties or "
                                  f"BeamSection, got {type(section).__name__}")
+        if free_shape is not None or radius is None or gap is None:
+            if free_shape is None or radius is not None or gap is not None:
+                raise RingsuiteError("give a ring either a radius and a gap or a free shape "
+                                     "(whose equivalent circle gives them), not both")
+            return cls(beam, material if material is not None else Material(),
+                       free_shape.equivalent_radius, free_shape.equivalent_gap, shape,
+                       free_shape)
         R = _positive("ring radius", radius)
         if radius_is == "outer":
             if outer_to_centroid is None:
@@ -388,7 +425,7 @@ class Ring:
 
     def with_material(self, material: Material) -> Ring:
         """The same ring in another material."""
-        return Ring(self.section, material, self.radius, self.gap, self.shape)
+        return Ring(self.section, material, self.radius, self.gap, self.shape, self.free_shape)
 
     @property
     def length(self) -> float:

@@ -67,6 +67,7 @@ QUANTITY_UNITS: dict[str, dict[str, float]] = {
     "density": {"kg/m3": 1.0, "kg/m^3": 1.0, "g/cm3": 1e3, "g/cm^3": 1e3},
     "frequency": {"hz": 1.0, "khz": 1e3, "mhz": 1e6},
     "time": {"s": 1.0, "ms": 1e-3, "us": 1e-6, "µs": 1e-6, "min": 60.0},
+    "force": {"n": 1.0, "kn": 1e3},
     "dimensionless": {"": 1.0},
 }
 
@@ -112,4 +113,4 @@ def parse_quantity(text: str | float, dimension: str) -> float:
 
 
 _EXAMPLE = {"length": "44.5mm", "pressure": "180GPa", "density": "7850kg/m3",
-            "frequency": "2kHz", "time": "10s", "dimensionless": "0.3"}
+            "frequency": "2kHz", "time": "10s", "dimensionless": "0.3", "force": "20N"}

@@ -26,9 +26,14 @@ for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 
 #: Sub-command modules, in the order ``ringsuite --help`` lists them.
 COMMAND_MODULES: list[str] = [
-    "section", "modes", "fea", "compare", "sweep", "analyse", "study", "reproduce", "report",
-    "kinds", "materials",
+    "section", "free_shape", "modes", "fea", "compare", "sweep", "analyse", "study",
+    "reproduce", "report", "kinds", "materials",
 ]
+
+
+def _command(module: str) -> str:
+    """The command's name of a command module (``free_shape`` → ``free-shape``)."""
+    return module.replace("_", "-")
 
 
 def _summary(name: str) -> str:
@@ -58,13 +63,15 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"ringsuite {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    wanted = set(COMMAND_MODULES) if argv is None else set(argv) & set(COMMAND_MODULES)
+    names = {_command(n) for n in COMMAND_MODULES}
+    wanted = names if argv is None else set(argv) & names
     chosen = next((a for a in (argv or []) if not a.startswith("-")), None)
     for name in COMMAND_MODULES:
-        if argv is None or name == chosen or (chosen is None and name in wanted):
+        cmd = _command(name)
+        if argv is None or cmd == chosen or (chosen is None and cmd in wanted):
             importlib.import_module(f"ringsuite.cli.{name}").add_parser(sub)
         else:
-            sub.add_parser(name, help=_summary(name), add_help=False)
+            sub.add_parser(cmd, help=_summary(name), add_help=False)
     return parser
 
 

@@ -24,6 +24,20 @@ def add_geometry_options(p: argparse.ArgumentParser, *, props: bool = True,
                          rect: bool = False) -> None:
     """Section (drawing, shipped name, with ``props`` a properties file, with ``rect`` a
     rectangle), radius, its reading and gap: every length with units, bare numbers metres."""
+    add_section_options(p, props=props, rect=rect)
+    p.add_argument("--radius", required=True,
+                   help="ring radius, e.g. 44.5mm (bare numbers are metres); the centroid "
+                        "radius unless --radius-is outer")
+    p.add_argument("--radius-is", choices=("centroid", "outer"), default="centroid",
+                   help="what --radius measures (outer needs --section)")
+    p.add_argument("--gap", required=True, help="free gap (arc length at the centroid), e.g. 10mm")
+    add_material_options(p)
+
+
+def add_section_options(p: argparse.ArgumentParser, *, props: bool = True,
+                        rect: bool = False) -> None:
+    """The section: ``--section`` (a drawing or a shipped name), with ``props`` a
+    properties file, with ``rect`` a rectangle; and ``--units`` of a drawing."""
     src = p.add_mutually_exclusive_group(required=True)
     src.add_argument("--section", metavar="FILE|NAME",
                      help="section drawing (.json, .csv, .dxf, .svg) or a shipped section name")
@@ -36,13 +50,6 @@ def add_geometry_options(p: argparse.ArgumentParser, *, props: bool = True,
                               "metres)")
     p.add_argument("--units", default=None,
                    help="length units of the section drawing (m, mm, ...; default: the file's)")
-    p.add_argument("--radius", required=True,
-                   help="ring radius, e.g. 44.5mm (bare numbers are metres); the centroid "
-                        "radius unless --radius-is outer")
-    p.add_argument("--radius-is", choices=("centroid", "outer"), default="centroid",
-                   help="what --radius measures (outer needs --section)")
-    p.add_argument("--gap", required=True, help="free gap (arc length at the centroid), e.g. 10mm")
-    add_material_options(p)
 
 
 def add_material_options(p: argparse.ArgumentParser) -> None:
@@ -178,8 +185,15 @@ def ring_inputs(args: argparse.Namespace) -> dict:
     if getattr(args, "rect", None):
         out["rect_m"] = [parse_length(x) for x in args.rect]
     out.update(units=getattr(args, "units", None), radius_m=parse_length(args.radius),
-               radius_is=args.radius_is, gap_m=parse_length(args.gap),
-               material=getattr(args, "material", None))
+               radius_is=args.radius_is, gap_m=parse_length(args.gap))
+    out.update(material_inputs(args))
+    return out
+
+
+def material_inputs(args: argparse.Namespace) -> dict:
+    """``material`` (a library name or None) and the overrides given (``E_Pa``, ``G_Pa``,
+    ``rho_kg_m3``, ``nu``), SI: the material part of the JSON ``inputs``."""
+    out: dict = {"material": getattr(args, "material", None)}
     for key, dim, unit in (("E", "pressure", "Pa"), ("G", "pressure", "Pa"),
                            ("rho", "density", "kg_m3"), ("nu", "dimensionless", None)):
         text = getattr(args, key, None)

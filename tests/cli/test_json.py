@@ -49,7 +49,8 @@ def test_every_command_has_json():
     parser = build_parser(None)
     sub = next(a for a in parser._actions if a.dest == "command")
     for name in COMMAND_MODULES:
-        options = {o for a in sub.choices[name]._actions for o in a.option_strings}
+        options = {o for a in sub.choices[name.replace("_", "-")]._actions
+                   for o in a.option_strings}
         assert "--json" in options, name
 
 

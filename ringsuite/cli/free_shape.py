@@ -1,0 +1,196 @@
+"""``ringsuite free-shape``: the real ring's free shape from a pressure pattern, or back.
+
+Design (``--pattern``): a ring closed into a round bore (``--bore``, ``--closed-gap``)
+pressing with a pattern at one load level (``--ft``, ``--p0`` or ``--free-gap``) → its
+free shape and the design quantities. Inverse (``--contour FILE``): a measured free
+running face → the pattern it presses on that bore with. docs/free_shape.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import time
+
+import numpy as np
+
+from ringsuite.cli.options import (
+    add_material_options,
+    add_section_options,
+    json_document,
+    material_from_options,
+    material_inputs,
+    quantity_option,
+)
+from ringsuite.cli.plots import Plots, add_plot_option
+from ringsuite.errors import RingsuiteError
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "free-shape", help="free shape of a ring from a pressure pattern, or back",
+        description="The free shape a ring needs to press on a round bore with a pressure "
+                    "pattern (the free gap m, Ft, p0, ovality, closing stress), or the "
+                    "pattern a measured free shape presses with (--contour). Thin-ring "
+                    "statics, docs/free_shape.md. Lengths accept units: 89mm.")
+    add_section_options(p, props=False)
+    p.add_argument("--bore", required=True, help="bore (nominal) diameter D, e.g. 89mm")
+    p.add_argument("--closed-gap", default=None,
+                   help="closed gap s1 in the bore (running face), e.g. 0.3mm (design only; "
+                        "a contour's follows from its length)")
+    p.add_argument("--pattern", default=None, metavar="uniform|fourier:c2=..|FILE",
+                   help="pressure pattern: uniform (default), fourier:c2=-0.336,c4=0.05 "
+                        "(q/q_mean = 1 + sum cn cos n theta, theta from the gap) or a table "
+                        "file of line load against angle ('# units: deg, N/m')")
+    level = p.add_mutually_exclusive_group()
+    level.add_argument("--ft", default=None, help="tangential force, e.g. 20N (newtons)")
+    level.add_argument("--p0", default=None, help="nominal contact pressure 2 Ft/(D h1), "
+                                                  "e.g. 0.2MPa")
+    level.add_argument("--free-gap", default=None, help="free gap m (running face), e.g. 12mm")
+    p.add_argument("--contour", default=None, metavar="FILE",
+                   help="the inverse: a measured free running face ('# format: polar' or "
+                        "'cartesian', '# units: mm') -> the pattern it presses with")
+    p.add_argument("--contour-units", default=None,
+                   help="length units of the contour file (default: its '# units:')")
+    add_material_options(p)
+    p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
+    add_plot_option(p, "PREFIX-free-shape.png (the free running face beside the bore, the "
+                       "radial difference magnified) and PREFIX-pattern.png (q, polar)")
+    p.set_defaults(func=run)
+
+
+def _level(args: argparse.Namespace) -> dict:
+    if args.ft is not None:
+        return {"ft": quantity_option(args, "--ft", "force")}
+    if args.p0 is not None:
+        return {"p0": quantity_option(args, "--p0", "pressure")}
+    if args.free_gap is not None:
+        return {"free_gap": quantity_option(args, "--free-gap", "length")}
+    return {}
+
+
+def _inputs(args: argparse.Namespace, level: dict) -> dict:
+    return {"section": args.section, "units": args.units,
+            "bore_m": quantity_option(args, "--bore", "length"),
+            "closed_gap_m": quantity_option(args, "--closed-gap", "length", positive=False),
+            "pattern": args.pattern, "contour": args.contour,
+            "ft_N": level.get("ft"), "p0_Pa": level.get("p0"),
+            "free_gap_m": level.get("free_gap"), **material_inputs(args)}
+
+
+def run(args: argparse.Namespace) -> int:
+    plots = Plots.from_args(args)   # checked before any computing
+    t0 = time.perf_counter()
+    from ringsuite.free_shape.design import DesignSection
+    from ringsuite.section import load_section
+
+    level = _level(args)
+    inputs = _inputs(args, level)
+    section = load_section(args.section, units=args.units)
+    ds = DesignSection.from_section(section)
+    material = material_from_options(args)
+    if args.contour is not None:
+        if args.pattern is not None or level or args.closed_gap is not None:
+            raise RingsuiteError("--contour gives the free shape: --pattern, --closed-gap and "
+                                 "the load level (--ft, --p0, --free-gap) are for a design")
+        return _inverse(args, plots, inputs, ds, material, t0)
+    return _design(args, plots, inputs, ds, material, level, t0)
+
+
+def _design(args, plots, inputs, ds, material, level, t0) -> int:
+    from ringsuite.free_shape.design import design_free_shape
+    from ringsuite.free_shape.pattern import UNIFORM, parse_pattern
+
+    if inputs["closed_gap_m"] is None:
+        raise RingsuiteError("--closed-gap is required for a design (the gap of the ring "
+                             "closed in the bore, e.g. 0.3mm)")
+    pattern = UNIFORM if args.pattern is None else parse_pattern(args.pattern)
+    design = design_free_shape(inputs["bore_m"], inputs["closed_gap_m"], pattern, ds,
+                               material.E, **level)
+    t_design = time.perf_counter() - t0
+    if plots.enabled:
+        _draw(plots, design.free_shape, design.bore, ds.outer, design.line_load,
+              design.theta_tip, f"{pattern.name} design")
+    if args.json:
+        print(json.dumps(json_document(
+            "free-shape", inputs, {"mode": "design", **design.to_dict()},
+            {"design": t_design, "total": time.perf_counter() - t0},
+            material=material.to_dict()), indent=2))
+        return plots.finish()
+    print(_design_table(design))
+    return plots.finish()
+
+
+def _design_table(d) -> str:
+    fs = d.free_shape
+    rows = [
+        ("pattern", d.pattern.name, ""),
+        ("bore D", f"{d.bore * 1e3:.5g}", "mm"),
+        ("closed gap s1", f"{d.closed_gap * 1e3:.5g}", "mm"),
+        ("centroid radius closed R", f"{d.radius * 1e3:.6g}", "mm"),
+        ("developed length L", f"{fs.length * 1e3:.6g}", "mm"),
+        ("free gap m (running face)", f"{d.free_gap * 1e3:.5g}", "mm"),
+        ("  on the centroid line", f"{fs.gap() * 1e3:.5g}", "mm"),
+        ("tangential force Ft", f"{d.tangential_force:.5g}", "N"),
+        ("nominal contact pressure p0", f"{d.p0 / 1e6:.5g}", "MPa"),
+        ("mean line load", f"{d.mean_line_load:.5g}", "N/m"),
+        ("ovality free", f"{d.ovality_free * 1e3:.5g}", "mm"),
+        ("ovality in a flexible band", f"{d.ovality_band * 1e6:.5g}", "um"),
+        ("largest bending stress closed", f"{d.max_stress / 1e6:.5g}", "MPa"),
+        ("  at", f"{math.degrees(d.max_stress_angle):.4g}", "deg from the gap"),
+        ("curvature, back vs tips", f"{-100 * d.curvature_variation:.4g}", "%"),
+        ("equivalent circle R_eq, gap", f"{fs.equivalent_radius * 1e3:.6g}, "
+                                        f"{fs.equivalent_gap * 1e3:.5g}", "mm"),
+        ("first harmonic removed", f"{100 * d.equilibrium_correction:.3g}", "% of the mean"),
+    ]
+    width = max(len(r[0]) for r in rows)
+    lines = [f"free shape of the ring in a {d.bore * 1e3:.5g} mm bore (E {d.E / 1e9:.4g} GPa, "
+             f"Izz {d.section.Izz * 1e12:.5g} mm^4, W {d.section.section_modulus * 1e9:.5g} "
+             "mm^3; SI with --json)"]
+    lines += [f"  {n:<{width}}  {v}  {u}".rstrip() for n, v, u in rows]
+    return "\n".join(lines)
+
+
+def _inverse(args, plots, inputs, ds, material, t0) -> int:
+    from pathlib import Path
+
+    from ringsuite.free_shape.contour import contour_free_shape, read_contour
+    from ringsuite.free_shape.design import installed_pattern
+
+    points = read_contour(args.contour, units=args.contour_units)
+    fit = contour_free_shape(points, ds.outer, name=Path(args.contour).name)
+    inst = installed_pattern(fit.free_shape, inputs["bore_m"], ds, material.E)
+    t_total = time.perf_counter() - t0
+    if plots.enabled:
+        _draw(plots, fit.free_shape, inst.bore, ds.outer, inst.line_load, inst.theta_tip,
+              Path(args.contour).name)
+    if args.json:
+        print(json.dumps(json_document(
+            "free-shape", inputs,
+            {"mode": "contour", "contour": fit.to_dict(), **inst.to_dict()},
+            {"total": t_total}, material=material.to_dict()), indent=2))
+        return plots.finish()
+    th = np.linspace(inst.theta_tip, 2 * math.pi - inst.theta_tip, 721)
+    q = inst.line_load(th)
+    fs = fit.free_shape
+    print(f"contour {args.contour}: {fit.points} points, fitted r(psi) of degree {fit.degree}, "
+          f"residual RMS {fit.residual_rms * 1e6:.3g} um")
+    print(f"  developed length L {fs.length * 1e3:.6g} mm, free gap m "
+          f"{fs.gap(ds.outer) * 1e3:.5g} mm (running face)")
+    print(f"  in a {inst.bore * 1e3:.5g} mm bore: closed gap {inst.closed_gap * 1e3:.5g} mm, "
+          f"Ft {inst.tangential_force:.5g} N, p0 {inst.p0 / 1e6:.5g} MPa")
+    print(f"  line load q: mean {inst.mean_line_load:.5g} N/m, {q.min():.5g} .. "
+          f"{q.max():.5g} N/m" + ("  (negative: the ring lifts off there)" if q.min() < 0
+                                  else ""))
+    print(f"  moments at the tips {inst.tip_moments[0]:.3g}, {inst.tip_moments[1]:.3g} N m "
+          "(0 for a shape a line load closes)")
+    return plots.finish()
+
+
+def _draw(plots, shape, bore, outer, line_load, theta_tip, title) -> None:
+    from ringsuite.free_shape.plot import free_shape_figure, pattern_figure
+
+    th = np.linspace(theta_tip, 2 * math.pi - theta_tip, 721)
+    plots.save({"free-shape": free_shape_figure(shape, bore, outer, title),
+                "pattern": pattern_figure(th, line_load(th), title)})
