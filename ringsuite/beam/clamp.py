@@ -112,18 +112,22 @@ def arc_stations(disc: Discretisation, clamp_arc: float) -> tuple[np.ndarray, np
 
 
 def ground_translation(s: np.ndarray, radius: float, clamp_arc: float,
-                       direction: str) -> dict[str, np.ndarray]:
+                       direction: str, free_shape=None) -> dict[str, np.ndarray]:
     """The fields of a unit rigid translation of the clamp block at arc length ``s`` [m].
 
     ``direction`` ``axial`` (w = 1) or ``radial`` (along e_r at the arc's middle
-    θ₀ = c / 2R: u = cos(θ − θ₀), v = −sin(θ − θ₀)); φ = 0 either way.
+    θ₀ = c / 2R: u = cos(θ − θ₀), v = −sin(θ − θ₀)); φ = 0 either way. Along a free shape
+    θ − θ₀ is the tangent's turn from the arc's middle, φ_t(s) − φ_t(c/2).
     """
     s = np.atleast_1d(np.asarray(s, dtype=float))
     zero = np.zeros_like(s)
     if direction == "axial":
         return {"u": zero, "v": zero, "w": np.ones_like(s), "phi": zero}
     if direction == "radial":
-        dt = (s - 0.5 * clamp_arc) / radius
+        if free_shape is None:
+            dt = (s - 0.5 * clamp_arc) / radius
+        else:
+            dt = free_shape.tangent_angle(s) - free_shape.tangent_angle(0.5 * clamp_arc)
         return {"u": np.cos(dt), "v": -np.sin(dt), "w": zero, "phi": zero}
     raise RingsuiteError(f"unknown excitation direction {direction!r}; choose axial, radial")
 
@@ -169,10 +173,10 @@ def foundation_rotation_stiffness(disc: Discretisation, clamp_arc: float, k_v: f
 
 def foundation_ground_load(disc: Discretisation, clamp_arc: float,
                            foundation: Mapping[str, float], radius: float,
-                           direction: str) -> np.ndarray:
+                           direction: str, free_shape=None) -> np.ndarray:
     """Σ_f k_f ∫₀ᶜ N_fᵀ f_g ds: the load of a unit ground translation through the foundation."""
     s, w = arc_stations(disc, clamp_arc)
-    g = ground_translation(s, radius, clamp_arc, direction)
+    g = ground_translation(s, radius, clamp_arc, direction, free_shape)
     out = np.zeros(disc.ndof)
     for name, k in foundation.items():
         if k > 0.0:

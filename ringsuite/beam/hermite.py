@@ -84,6 +84,42 @@ def _element_field_matrix(r: int, xi: np.ndarray, h: float, field: int, order: i
     return out
 
 
+def _varying_element_matrices(coef: BeamCoefficients, r: int, h_el: np.ndarray,
+                              left: np.ndarray, fields: tuple[str, ...], n_gauss: int
+                              ) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """Element mass and stiffness parts (ne, nde, nde) along a free shape: the curvature,
+    its derivative and the section matrices at every quadrature point of every element."""
+    nf, nb = len(fields), r + 1
+    xg, wg = np.polynomial.legendre.leggauss(n_gauss)
+    xi = 0.5 * (xg + 1.0)
+    ne, nde = h_el.size, 2 * nf * nb
+    Me = np.zeros((ne, nde, nde))
+    Ke = {name: np.zeros((ne, nde, nde)) for name in STIFFNESS_PARTS}
+    masks = {name: np.zeros((8, 8)) for name in STIFFNESS_PARTS}
+    for name, ab in STIFFNESS_PARTS.items():
+        for a, b in ab:
+            masks[name][a, b] = 1.0
+    h_unique, h_index = np.unique(np.round(h_el, 15), return_inverse=True)
+    for i, h in enumerate(h_unique):
+        els = np.flatnonzero(h_index == i)
+        pt = coef.profile.at(left[els][:, None] + h * xi[None, :])     # (ne_h, nq)
+        d = {(fld, o): _element_field_matrix(r, xi, h, f, o, nf)
+             for f, fld in enumerate(fields) for o in (0, 1, 2)}
+        col = {k: pt[k][..., None] for k in ("k", "dk", "lam", "dlam")}
+        eps = strain_measures(col["k"], d, col["lam"], dk=col["dk"], dlam=col["dlam"])
+        kin = mass_kinematics(col["k"], d, col["lam"], coef.y_alpha, coef.z_alpha)
+        shape = (els.size, xi.size, nde)
+        B = np.stack([np.broadcast_to(eps.get(n, 0.0), shape) for n in STRAINS], axis=2)
+        N = np.stack([np.broadcast_to(kin.get(n, 0.0), shape) for n in MASS_KINEMATICS],
+                     axis=2)
+        wq = 0.5 * wg * h
+        Me[els] = np.einsum("q,eqai,eqab,eqbj->eij", wq, N, pt["m"], N, optimize=True)
+        for name, mask in masks.items():
+            Ke[name][els] = np.einsum("q,eqai,eqab,eqbj->eij", wq, B, pt["C"] * mask, B,
+                                      optimize=True)
+    return Me, Ke
+
+
 def hermite_discretisation(coef: BeamCoefficients, elements: int, degree: int = 5,
                            periodic: bool = False,
                            nodes: np.ndarray | None = None) -> Discretisation:
@@ -148,7 +184,6 @@ def hermite_discretisation(coef: BeamCoefficients, elements: int, degree: int = 
         gram = np.einsum("q,qai,qbj->abij", wq, B, B, optimize=True)
         return Me, gram
 
-    mats = [element_matrices(float(h)) for h in h_unique]
     local = np.arange(2 * nf * nb)
     node_of_local = local // (nf * nb)
     edofs = ((np.arange(ne)[:, None] + node_of_local[None, :]) % nn) * nf * nb \
@@ -156,17 +191,23 @@ def hermite_discretisation(coef: BeamCoefficients, elements: int, degree: int = 
     rows = np.repeat(edofs, edofs.shape[1], axis=1).ravel()
     cols = np.tile(edofs, (1, edofs.shape[1])).ravel()
 
-    def scatter(Aes: list[np.ndarray]) -> sp.csr_matrix:
-        # exactly symmetric element matrices, hence global matrix; element e uses its length's
-        Ae = np.stack([0.5 * (A + A.T) for A in Aes])[h_index]
+    def scatter(Ae: np.ndarray) -> sp.csr_matrix:
+        # exactly symmetric element matrices (ne, nde, nde), hence global matrix
+        Ae = 0.5 * (Ae + np.swapaxes(Ae, 1, 2))
         return sp.csr_matrix((Ae.ravel(), (rows, cols)), shape=(ndof, ndof))
 
-    K_parts = {}
-    for name, ab in STIFFNESS_PARTS.items():
-        K_parts[name] = scatter([sum(coef.C[a, b] * gram[a, b] for a, b in ab)
-                                 for _, gram in mats])
+    if coef.profile is None:  # element e uses its length's matrices
+        mats = [element_matrices(float(h)) for h in h_unique]
+        Me_all = np.stack([Me for Me, _ in mats])[h_index]
+        Ke_all = {name: np.stack([sum(coef.C[a, b] * gram[a, b] for a, b in ab)
+                                  for _, gram in mats])[h_index]
+                  for name, ab in STIFFNESS_PARTS.items()}
+    else:
+        Me_all, Ke_all = _varying_element_matrices(coef, r, h_el, s_nodes[:ne], fields,
+                                                   degree + 2)
+    K_parts = {name: scatter(Ke) for name, Ke in Ke_all.items()}
     K = sum(K_parts.values()).tocsr()
-    M = scatter([Me for Me, _ in mats])
+    M = scatter(Me_all)
     edges = np.append(s_nodes, coef.length) if periodic else s_nodes
 
     def evaluate(s: np.ndarray, field: str, order: int) -> sp.csr_matrix:

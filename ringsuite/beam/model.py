@@ -172,7 +172,7 @@ class BeamModel:
             raise RingsuiteError(f"unknown excitation direction {direction!r}; "
                                  f"choose {', '.join(BASE_DIRECTIONS)}")
         g = ground_translation(np.array([self.s_offset]), self.ring.radius, self.clamp_arc,
-                               direction)
+                               direction, self.ring.free_shape)
         return {q: float(g[q][0]) for q in ("u", "v", "w", "phi")}
 
     def base_lift(self, direction: str) -> np.ndarray:
@@ -199,7 +199,8 @@ class BeamModel:
         if self.K_foundation is not None:
             Ks = Ks + self.K_foundation
             rhs = rhs + foundation_ground_load(self.disc, self.clamp_arc, self.foundation,
-                                               self.ring.radius, direction)
+                                               self.ring.radius, direction,
+                                               self.ring.free_shape)
         rhs = self.T.T @ (rhs - Ks @ p0)
         lu = spla.splu(self.K.tocsc())
         x = lu.solve(rhs)
@@ -286,6 +287,26 @@ def resolve_shear(shear: bool | None, ring: Ring, formulation: str, discretisati
     return bool(shear)
 
 
+def _coefficients(ring: Ring, cut: float, formulation: str, discretisation: str, *,
+                  warping: bool, rotary_inertia: bool, shear: bool | None):
+    """The beam coefficients of ``ring`` without its first ``cut`` [m] (a rigid clamp arc:
+    the model is then the free ring [c, L], clamped at its start), along its free shape
+    when it has one."""
+    on = resolve_shear(shear, ring, formulation, discretisation)
+    free_ring = Ring(ring.section, ring.material, ring.radius, ring.gap + cut,
+                     ring.shape) if cut else ring
+    coef = beam_coefficients(free_ring, formulation, warping=warping,
+                             rotary_inertia=rotary_inertia, shear=on)
+    if ring.free_shape is None or not np.any(ring.free_shape.coefficients[1:]):
+        return coef  # a circle (a constant curvature) is today's ring, bit for bit
+    if discretisation == "fd":
+        raise RingsuiteError("a free shape needs a Hermite discretisation")
+    from ringsuite.beam.curvature_profile import with_free_shape
+
+    return with_free_shape(coef, ring, cut, warping=warping, rotary_inertia=rotary_inertia,
+                           shear=on)
+
+
 def build_model(ring: Ring, bc: str = "free-free", formulation: str = "curved",
                 discretisation: str = DEFAULT_DISCRETISATION, n: int | None = None,
                 clamp_springs: Mapping[str, float] | None = None, warping: bool = True,
@@ -361,12 +382,8 @@ def build_model(ring: Ring, bc: str = "free-free", formulation: str = "curved",
     if foundation is not None and discretisation == "fd":
         raise RingsuiteError("a clamp foundation needs a Hermite discretisation")
     rigid_arc = c > 0.0 and foundation is None
-    # a rigid arc clamp: the free ring [c, L], clamped at its start
-    free_ring = Ring(ring.section, ring.material, ring.radius, ring.gap + c,
-                     ring.shape) if rigid_arc else ring
-    coef = beam_coefficients(free_ring, formulation, warping=warping,
-                             rotary_inertia=rotary_inertia,
-                             shear=resolve_shear(shear, ring, formulation, discretisation))
+    coef = _coefficients(ring, c if rigid_arc else 0.0, formulation, discretisation,
+                         warping=warping, rotary_inertia=rotary_inertia, shear=shear)
     if n is not None:
         size = int(n)
     elif bc == "clamped-free" and coef.warping and foundation is None:

@@ -92,8 +92,8 @@ STIFFNESS_PARTS: dict[str, tuple[tuple[int, int], ...]] = {
 }
 
 
-def strain_measures(k: float, d: Mapping[tuple[str, int], Any], lam: float = 1.0
-                    ) -> dict[str, Any]:
+def strain_measures(k: Any, d: Mapping[tuple[str, int], Any], lam: Any = 1.0,
+                    dk: Any = None, dlam: Any = None) -> dict[str, Any]:
     """The five strain measures from field derivatives.
 
     Parameters
@@ -107,6 +107,11 @@ def strain_measures(k: float, d: Mapping[tuple[str, int], Any], lam: float = 1.0
         linear, so both work.
     lam : float
         ``R / R_s``, centroid over shear-centre-line radius [-].
+    dk, dlam : optional
+        Arc-length derivatives of ``k`` [1/m²] and ``lam`` [1/m] along a free shape whose
+        curvature varies (``k`` and ``lam`` are then arrays over the points): the
+        curvature changes are the derivatives of the rotations, κ_ip = (λ (u' − k v))'
+        and κ_op = (λ w')' − k φ, so that every rigid motion still gives zero strain.
 
     Returns
     -------
@@ -120,6 +125,10 @@ def strain_measures(k: float, d: Mapping[tuple[str, int], Any], lam: float = 1.0
         "kappa_op": lam * d["w", 2] - k * d["phi", 0],
         "twist": d["phi", 1] + (lam * k) * d["w", 1],
     }
+    if dk is not None:  # a varying curvature: the derivatives of k and λ
+        out["kappa_ip"] = (out["kappa_ip"] - (lam * dk) * d["v", 0]
+                           + dlam * (d["u", 1] - k * d["v", 0]))
+        out["kappa_op"] = out["kappa_op"] + dlam * d["w", 1]
     if (SHEAR_FIELDS[0], 0) in d:
         # Timoshenko: the section rotations lag the slopes by the shear strains γ
         gy, gz = SHEAR_FIELDS
@@ -170,6 +179,10 @@ class BeamCoefficients:
         Developed length L [m].
     formulation : str
         ``curved`` or ``paper``.
+    profile : CurvatureProfile or None
+        A free shape's varying curvature and section matrices
+        (:mod:`ringsuite.beam.curvature_profile`); ``curvature``, ``lam``, ``C`` and ``m``
+        are then their values at the beam's s = 0 / the equivalent circle's.
     """
 
     C: np.ndarray
@@ -182,6 +195,7 @@ class BeamCoefficients:
     shear: bool = False
     y_alpha: float = 0.0
     z_alpha: float = 0.0
+    profile: Any = None
 
     @property
     def fields(self) -> tuple[str, ...]:
@@ -305,22 +319,35 @@ def beam_coefficients(ring: Ring, formulation: str = "curved", warping: bool = T
     polar inertia (rotary inertia ρ J). The paper's twist θx is −φ here
     (its eqs. 1-3 carry the opposite sign on the y_α, z_α terms); the
     frequencies do not depend on that sign choice.
+
+    A ring with a free shape (``ring.free_shape``) gets the coefficients of its
+    equivalent circle here; :func:`ringsuite.beam.curvature_profile.with_free_shape`
+    makes them vary with the local curvature.
     """
+    return section_coefficients(ring.section, ring.material, ring.radius, ring.length,
+                                formulation, warping=warping, rotary_inertia=rotary_inertia,
+                                shear=shear)
+
+
+def section_coefficients(sec, mat, radius: float, length: float,
+                         formulation: str = "curved", warping: bool = True,
+                         rotary_inertia: bool = True, shear: bool = False) -> BeamCoefficients:
+    """:func:`beam_coefficients` of a section and material bent to ``radius`` [m] (centroid),
+    over a developed ``length`` [m]."""
     if formulation not in FORMULATIONS:
         raise RingsuiteError(
             f"unknown formulation {formulation!r}; choose one of {', '.join(FORMULATIONS)}"
         )
-    sec, mat = ring.section, ring.material
     E, G, rho = mat.E, mat.G, mat.rho
     ya, za, A = sec.y_alpha, sec.z_alpha, sec.area
     curved = formulation == "curved"
     if curved:
-        Iyz, k, rot = sec.Iyz, 1.0 / ring.radius, sec.Is
-        r_s = ring.radius + ya
+        Iyz, k, rot = sec.Iyz, 1.0 / radius, sec.Is
+        r_s = radius + ya
         if r_s <= 0.0:
             raise RingsuiteError(f"shear-centre line radius R + y_alpha = {r_s:g} m is not "
                                  "positive")
-        lam = ring.radius / r_s
+        lam = radius / r_s
     else:
         Iyz, k, rot, lam = 0.0, 0.0, sec.J, 1.0
     C = np.zeros((8, 8))
@@ -329,7 +356,7 @@ def beam_coefficients(ring: Ring, formulation: str = "curved", warping: bool = T
     # warping amplitude ψ is measured in the same units, its shear stiffness G (I_s − J)
     J = sec.J
     if curved:  # the curved bar's torsion constant, to first order in the section over R
-        J = sec.J + sec.dJ_dk / ring.radius
+        J = sec.J + sec.dJ_dk / radius
         if J <= 0.0:
             raise RingsuiteError(f"curved-bar torsion constant J + dJ_dk/R = {J:g} m^4 is not "
                                  "positive: the section is too deep for the ring radius")
@@ -371,7 +398,7 @@ def beam_coefficients(ring: Ring, formulation: str = "curved", warping: bool = T
     m[:4, :4] = rho * T.T @ np.diag([A, A, A, i_centroid]) @ T
     m[4, 4] = rho * gamma  # axial warping velocity ω_S ψ̇
     if curved:
-        _curvature_corrections(C, m, sec, E, rho, mat.nu, ring.radius, ya, za, rotary_inertia)
+        _curvature_corrections(C, m, sec, E, rho, mat.nu, radius, ya, za, rotary_inertia)
     if curved and rotary_inertia:
         # tangential velocity v̇ + β̇_z η − β̇_r ζ integrated over the section
         rot_block = np.zeros((7, 7))
@@ -381,6 +408,6 @@ def beam_coefficients(ring: Ring, formulation: str = "curved", warping: bool = T
         rot_block[6, 6] = rho * (sec.Iyy + A * za**2)
         rot_block[5, 6] = rot_block[6, 5] = -rho * (Iyz + A * ya * za)
         m += rot_block
-    return BeamCoefficients(C=C, m=m, curvature=k, length=ring.length, formulation=formulation,
+    return BeamCoefficients(C=C, m=m, curvature=k, length=length, formulation=formulation,
                             lam=lam, warping=curved and gamma > 0.0, shear=shear and curved,
                             y_alpha=ya if curved else 0.0, z_alpha=za if curved else 0.0)
