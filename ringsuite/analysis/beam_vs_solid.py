@@ -12,7 +12,10 @@ u_C = u − z_α φ, w_C = w + y_α φ, docs/asymmetric_sections.md, "Kinematics
 here sampled at the solid's node stations. Both are stacked as (u, v, w, r_g φ) with
 r_g = √(I_p/A) the section's polar radius of gyration (so that the twist enters the MAC
 with its kinetic-energy weight). Each beam mode is paired with the solid mode of largest
-MAC. The kinetic shares of both are their results' ``fractions``.
+MAC. The kinetic shares of both are their results' ``fractions``. A closed ring's modes
+come in degenerate pairs (cos nθ / sin nθ) whose basis each eigensolver picks at will:
+there the beam mode meets the solid pair as a subspace (:func:`pair_modes`), and the MAC
+reported is its share in the pair's span.
 """
 
 from __future__ import annotations
@@ -27,7 +30,7 @@ from ringsuite.beam.modes import beam_centroid_line, solve_modes
 from ringsuite.errors import RingsuiteError
 from ringsuite.materials import Material
 from ringsuite.modal.fractions import CentroidLine
-from ringsuite.modal.mac import mac
+from ringsuite.modal.mac import degenerate_groups, mac, subspace_mac
 from ringsuite.modal.result import ModalResult
 from ringsuite.ring import Ring
 from ringsuite.section.shape import Section
@@ -131,11 +134,23 @@ def beam_ring(section: Section, radius: float, gap: float,
     return Ring.from_section(section, radius, gap, material=beam_mat, properties=props)
 
 
-def pair_modes(beam_line: CentroidLine, solid_line: CentroidLine) -> tuple[np.ndarray, ...]:
+def pair_modes(beam_line: CentroidLine, solid_line: CentroidLine,
+               solid_hz: np.ndarray | None = None) -> tuple[np.ndarray, ...]:
     """MAC matrix and best solid match of each beam mode.
 
     ``beam_line`` sampled at the stations of ``solid_line`` (the centroid line of both).
-    Returns (mac_matrix (k, n_solid), best index (k,), best MAC (k,)).
+    Without ``solid_hz`` each beam mode takes the solid mode of largest MAC. With the
+    solid's frequencies (ascending, [Hz]) its degenerate sets
+    (:func:`ringsuite.modal.mac.degenerate_groups`: the closed ring's cos nθ / sin nθ
+    pairs, whose basis is the eigensolver's arbitrary choice) are compared as subspaces:
+    each beam mode takes the set of largest :func:`~ringsuite.modal.mac.subspace_mac`, the
+    beam modes that take one set get its members in order (the first the lower one), and
+    the MAC reported for the pair is the subspace MAC. Simple modes pair as before.
+
+    Returns
+    -------
+    tuple
+        (mac_matrix (k, n_solid) mode by mode, best solid index (k,), MAC of each pair (k,)).
     """
     if beam_line.s.shape != solid_line.s.shape or not np.allclose(beam_line.s, solid_line.s):
         raise RingsuiteError("pair the modes on the same stations (sample the beam at the "
@@ -144,8 +159,18 @@ def pair_modes(beam_line: CentroidLine, solid_line: CentroidLine) -> tuple[np.nd
     a = np.stack([beam_line.u, beam_line.v, beam_line.w, rg * beam_line.phi], axis=1)
     b = np.stack([solid_line.u, solid_line.v, solid_line.w, rg * solid_line.phi], axis=1)
     m = mac(a, b)
-    best = np.argmax(m, axis=1)
-    return m, best, m[np.arange(len(best)), best]
+    if solid_hz is None:
+        best = np.argmax(m, axis=1)
+        return m, best, m[np.arange(len(best)), best]
+    groups = degenerate_groups(solid_hz)
+    sub = subspace_mac(a, b, groups)
+    choice = np.argmax(sub, axis=1)
+    best = np.empty(len(choice), dtype=int)
+    for j in np.unique(choice):
+        takers, members = np.flatnonzero(choice == j), groups[j]
+        for r, i in enumerate(takers):  # surplus takers: the member of largest MAC
+            best[i] = members[r] if r < len(members) else members[np.argmax(m[i, members])]
+    return m, best, sub[np.arange(len(choice)), choice]
 
 
 def compare_beam_solid(
@@ -174,7 +199,8 @@ def compare_beam_solid(
         CENTROID radius [m].
     gap : float
         Gap arc length at the centroid radius [m].
-    bc : {"free-free", "clamped-free"}
+    bc : {"free-free", "clamped-free", "closed"}
+        (closed: ``gap`` 0, the closed ring of both models)
     n_beam : int
         Beam modes to pair.
     n_solid : int, optional
@@ -234,7 +260,7 @@ def pair_with_solid(ring: Ring, bc: str, solid: ModalResult, n_beam: int = 6, *,
                                    clamp_arc=clamp_arc, shear=shear), n_beam)
     sl = solid.centroid_line
     on_solid = beam_centroid_line(beam.extras.model, beam.shapes, sl.s, sl.weights)
-    m, best, best_mac = pair_modes(on_solid, sl)
+    m, best, best_mac = pair_modes(on_solid, sl, solid.frequencies_hz)
     return ModePairs(beam_hz=beam.frequencies_hz, beam_kinds=tuple(beam.kinds),
                      solid_index=best, solid_hz=solid.frequencies_hz[best], mac=best_mac,
                      mac_matrix=m, radius=float(ring.radius), beam=beam, solid=solid,

@@ -16,6 +16,7 @@ from ringsuite.cli.options import (
     add_clamp_arc_options,
     add_geometry_options,
     add_solid_refinement_options,
+    check_gap_for_bc,
     clamp_params_from_options,
     json_document,
     ring_from_options,
@@ -23,6 +24,7 @@ from ringsuite.cli.options import (
 )
 from ringsuite.errors import RingsuiteError
 from ringsuite.solid.mesh import MESH_PRESETS
+from ringsuite.solid.modes import SOLID_BCS
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -31,8 +33,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         description="Solve the curved beam and the 3D solid of the same ring and print their "
         "modes side by side (beam G = E/2(1+ν), the solid's).")
     add_geometry_options(p, props=False)
-    p.add_argument("--bc", choices=("free-free", "clamped-free"), default="free-free",
-                   help="boundary condition (default free-free)")
+    p.add_argument("--bc", choices=SOLID_BCS, default="free-free",
+                   help="boundary condition (default free-free); closed: the closed ring, "
+                        "with --gap 0")
     p.add_argument("--modes", type=int, default=6, help="beam modes to pair (default 6)")
     p.add_argument("--mesh", default="fine", choices=tuple(MESH_PRESETS),
                    help="solid mesh preset (default fine); with --estimate or --tol the "
@@ -54,6 +57,7 @@ def run(args: argparse.Namespace) -> int:
 
     t0 = time.perf_counter()
     ring = ring_from_options(args)
+    check_gap_for_bc(args, ring)
     clamp_arc = clamp_params_from_options(args).get("clamp_arc")
     if clamp_arc is not None and args.bc != "clamped-free":
         raise RingsuiteError("--clamp-arc applies to --bc clamped-free only")

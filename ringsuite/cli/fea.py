@@ -19,6 +19,7 @@ import numpy as np
 from ringsuite.cli.options import (
     add_geometry_options,
     add_solid_refinement_options,
+    check_gap_for_bc,
     json_document,
     quantity_option,
     ring_from_options,
@@ -26,7 +27,7 @@ from ringsuite.cli.options import (
 )
 from ringsuite.errors import RingsuiteError
 from ringsuite.solid.mesh import MESH_PRESETS
-from ringsuite.solid.modes import solid_modes
+from ringsuite.solid.modes import SOLID_BCS, solid_modes
 from ringsuite.solid.refine import converged_modes
 
 #: Relative error estimate above which ``fea`` warns that a mode is not converged
@@ -43,7 +44,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         "Lengths accept units: 44.5mm (bare numbers are metres).",
     )
     add_geometry_options(p, props=False, rect=True)
-    p.add_argument("--bc", choices=("free-free", "clamped-free"), default="free-free")
+    p.add_argument("--bc", choices=SOLID_BCS, default="free-free",
+                   help="boundary condition (default free-free); closed: the closed ring, "
+                        "with --gap 0")
     p.add_argument("--clamp-arc", default=None,
                    help="clamped arc length from θ=0, e.g. 5mm (bare numbers are metres)")
     p.add_argument("--modes", type=int, default=8, help="number of elastic modes (default 8)")
@@ -70,6 +73,7 @@ def run(args: argparse.Namespace) -> int:
         raise RingsuiteError(f"--modes must be a positive integer, got {args.modes}")
     t0 = time.perf_counter()
     ring = ring_from_options(args)   # the one reading of section, radius and gap
+    check_gap_for_bc(args, ring)
     section, gap, material = ring.shape, ring.gap, ring.material
 
     def progress(msg: str) -> None:

@@ -168,6 +168,21 @@ def ring_from_options(args: argparse.Namespace) -> Ring:
                              radius_is=args.radius_is, material=material_from_options(args))
 
 
+def check_gap_for_bc(args: argparse.Namespace, ring: Ring) -> None:
+    """``--bc closed`` with ``--gap 0`` only, and a split ring's ``--bc`` with a gap > 0.
+
+    A closed ring has no gap: it is given as ``--gap 0`` (``--gap`` stays required, as for
+    every ring); a non-zero gap with ``--bc closed``, or ``--gap 0`` with a split ring's
+    boundary condition, is an error naming both options.
+    """
+    if args.bc == "closed" and ring.gap != 0.0:
+        raise RingsuiteError(f"--bc closed is the closed ring: it needs --gap 0, got --gap "
+                             f"{args.gap}")
+    if args.bc != "closed" and ring.gap == 0.0:
+        raise RingsuiteError(f"--gap {args.gap} is the closed ring: give --bc closed (--bc "
+                             f"{args.bc} needs a gap > 0)")
+
+
 def ring_inputs(args: argparse.Namespace) -> dict:
     """The ring options as given on the command line, lengths in metres (``"radius_m"``),
     moduli in Pa: the ``"inputs"`` of the JSON document (docs/cli_json.md)."""

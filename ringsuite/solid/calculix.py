@@ -136,10 +136,11 @@ def write_ccx_deck(
         Swept mesh with quadratic arc elements (hex27 or wedge18).
     material : Material, optional
         E [Pa], ν, ρ [kg/m³]; default the paper's Table 3.
-    bc : {"free-free", "clamped-free"}
-        Clamped-free fixes the face θ = 0 (and the arc s ≤ ``clamp_arc`` [m]).
+    bc : {"free-free", "clamped-free", "closed"}
+        Clamped-free fixes the face θ = 0 (and the arc s ≤ ``clamp_arc`` [m]); closed:
+        the closed ring's mesh (seam nodes shared), free.
     n_modes : int
-        Elastic modes wanted (six rigid-body modes are added free-free).
+        Elastic modes wanted (six rigid-body modes are added free-free and closed).
     clamp_arc : float, optional
         Clamped arc length from θ = 0 [m].
     reduced : bool
@@ -149,10 +150,11 @@ def write_ccx_deck(
     -------
     Path
     """
-    if bc not in ("free-free", "clamped-free"):
-        raise RingsuiteError(f"bc must be 'free-free' or 'clamped-free', got {bc!r}")
-    if bc == "clamped-free" and mesh.closed:
-        raise RingsuiteError("a closed ring (gap = 0) has no end face to clamp")
+    if bc not in ("free-free", "clamped-free", "closed"):
+        raise RingsuiteError(f"bc must be 'free-free', 'clamped-free' or 'closed', got {bc!r}")
+    if (bc == "closed") != mesh.closed:
+        raise RingsuiteError("bc 'closed' is the closed ring's (gap = 0) and only its: got "
+                             f"bc {bc!r} on a mesh of gap {mesh.gap:g} m")
     if clamp_arc is not None and bc != "clamped-free":
         raise RingsuiteError("clamp_arc only applies to bc='clamped-free'")
     material = material or Material()

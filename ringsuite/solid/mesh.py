@@ -386,6 +386,19 @@ def sweep_mesh(
     )
 
 
+def closed_n_arc(n_arc: int) -> int:
+    """Arc elements of a closed ring's preset mesh: ``n_arc``, made odd (one more if even).
+
+    A closed ring of N equal arc elements is invariant under the dihedral group D_N
+    (rotations by 2π/N, the reflection θ → −θ). Its real irreducible representations
+    are two-dimensional except at the wavenumbers n ≡ 0 and, N even, n ≡ N/2 (mod N):
+    every cos nθ / sin nθ pair is exactly double except those, which the mesh splits
+    by its discretisation error (measured: N = 8 splits n = 4 by 0.8 % on the medium
+    rung). An odd N leaves only n ≡ 0 (mod N): with N = 9 the orders 1 to 8 stay double.
+    """
+    return int(n_arc) + 1 - int(n_arc) % 2
+
+
 def build_mesh(
     ring: Ring,
     spec: MeshSpec,
@@ -400,10 +413,11 @@ def build_mesh(
     ring : Ring
         As :func:`sweep_mesh`.
     spec : MeshSpec
-    bc : {"free-free", "clamped-free"}
+    bc : {"free-free", "clamped-free", "closed"}
         The arc is graded toward θ = 0 for a clamp.
     n_arc : int, optional
-        Override ``spec.n_arc``.
+        Override ``spec.n_arc`` (a closed ring, gap 0, takes :func:`closed_n_arc` of
+        ``spec.n_arc`` unless given).
     cell : {"auto", "quad", "tri"}
         Section cell family (auto: quadrilaterals for rectilinear sections).
     """
@@ -417,7 +431,7 @@ def build_mesh(
         corner_layers=spec.corner_layers, max_aspect=spec.max_aspect,
         cell="tri" if tri else "quad",
     )
-    n = int(n_arc or spec.n_arc)
+    n = int(n_arc or (closed_n_arc(spec.n_arc) if gap == 0.0 else spec.n_arc))
     edges = None
     if bc == "clamped-free" and spec.clamp_size is not None and gap > 0:
         depth = float(np.ptp(out, axis=0).max())

@@ -3,8 +3,9 @@
 K φ = ω² M φ is solved on the free DOFs by :func:`ringsuite.modal.solve.solve_eigenproblem`
 (sparse shift-invert Lanczos; the shift scale is the first Euler–Bernoulli bending ω²
 of the developed ring, with A and I_min of the meshed section and L the centroid arc
-length, as for the beam). Free-free the structure has six rigid-body modes and
-clamped none; the solver checks that they come out so and splits them off.
+length, as for the beam; the closed ring takes the free-free value of L = 2πR).
+Free-free and closed the structure has six rigid-body modes and clamped none; the
+solver checks that they come out so and splits them off.
 
 **Centroid-line samples and energy shares.** At each node station (angle θ,
 arc s = Rθ) the section's displacement field is reduced to the beam DOFs of
@@ -170,8 +171,9 @@ def shift_scale(mesh: SolidMesh, material: Material, bc: str = "free-free") -> f
     area = float(wq.sum())
     off = eta_zeta - (wq @ eta_zeta) / area
     i_min = float(min(wq @ off[:, 0] ** 2, wq @ off[:, 1] ** 2))
+    supports = "clamped-free" if bc == "clamped-free" else "free-free"  # closed: as the beam
     return first_bending_omega2(material.E, material.rho, area, i_min,
-                                mesh.radius * mesh.arc_angle, bc)
+                                mesh.radius * mesh.arc_angle, supports)
 
 
 def free_block(A: sp.csr_matrix, keep: np.ndarray) -> sp.csr_matrix:
@@ -190,6 +192,36 @@ def free_block(A: sp.csr_matrix, keep: np.ndarray) -> sp.csr_matrix:
     n = int(keep.sum())
     return sp.csr_matrix((A.data[sel], new[A.indices[sel]].astype(A.indices.dtype), indptr),
                          shape=(n, n))
+
+
+#: The boundary conditions of the solid: the split ring free or clamped at θ = 0, and the
+#: closed ring (gap 0, the sweep over 2π with the seam's nodes shared).
+SOLID_BCS: tuple[str, ...] = ("free-free", "clamped-free", "closed")
+
+
+def rigid_body_count(bc: str) -> int:
+    """Rigid-body modes of the solid under ``bc``: six free (split or closed), none clamped."""
+    return 0 if bc == "clamped-free" else 6
+
+
+def check_bc(ring: Ring, bc: str) -> None:
+    """``bc`` is one of :data:`SOLID_BCS` and fits the ring's gap: ``closed`` ⇔ gap 0.
+
+    The same rule as the beam's :func:`ringsuite.beam.model.build_model`: a ring of gap 0
+    is the closed ring (``bc = "closed"``); a split ring (gap > 0) is free-free or
+    clamped-free.
+    """
+    if bc not in SOLID_BCS:
+        raise RingsuiteError(f"bc must be one of {', '.join(SOLID_BCS)}, got {bc!r}")
+    if not isinstance(ring, Ring):
+        raise RingsuiteError(f"the 3D solid takes a Ring (ringsuite.ring.Ring.from_section), "
+                             f"got {type(ring).__name__}")
+    if bc == "closed" and ring.gap != 0.0:
+        raise RingsuiteError(f"a closed ring has no gap: bc 'closed' needs gap 0, got gap = "
+                             f"{ring.gap:g} m")
+    if bc != "closed" and ring.gap == 0.0:
+        raise RingsuiteError(f"gap 0 is the closed ring: use bc 'closed' (bc {bc!r} needs a "
+                             "split ring, gap > 0)")
 
 
 def _preset(mesh, size: float | None) -> tuple[float | None, MeshSpec | None]:
@@ -222,18 +254,22 @@ def solid_modes(
     cell: str = "auto",
     progress=None,
 ) -> ModalResult:
-    """Lowest elastic modes of the 3D solid incomplete ring.
+    """Lowest elastic modes of the 3D solid ring, split (incomplete) or closed.
 
     Parameters
     ----------
     ring : Ring
         The ring (:meth:`ringsuite.ring.Ring.from_section` of a section polygon): its
         ``shape`` (y radial, z axial) [m], centroid ``radius`` R [m], ``gap`` at R [m]
-        (0: closed ring, free only) and ``material`` (E, ν, ρ; G = E/2(1+ν) is implied,
+        (0: the closed ring, ``bc = "closed"``) and ``material`` (E, ν, ρ; G = E/2(1+ν) is implied,
         see :mod:`ringsuite.solid.model`).
-    bc : {"free-free", "clamped-free"}
+    bc : {"free-free", "clamped-free", "closed"}
         Clamped-free fixes every node of the face θ = 0 (and, with
-        ``clamp_arc``, every node with arc coordinate s ≤ clamp_arc).
+        ``clamp_arc``, every node with arc coordinate s ≤ clamp_arc). ``closed``: the
+        closed ring (``ring.gap`` must be 0; the split ring's bcs need a gap > 0), swept
+        over 2π with the seam's nodes shared, six rigid-body modes split off; its
+        cos nθ / sin nθ modes come in exactly double pairs (docs/solid_fea.md, "Closed
+        rings"): ask for an even number of modes to get whole pairs.
     n_modes : int
         Elastic modes wanted.
     mesh : {"coarse", "medium", "fine", "finer"} or MeshSpec
@@ -260,8 +296,7 @@ def solid_modes(
     ModalResult
         ``model = "solid"``; ``extras`` is a :class:`SolidExtras`.
     """
-    if bc not in ("free-free", "clamped-free"):
-        raise RingsuiteError(f"bc must be 'free-free' or 'clamped-free', got {bc!r}")
+    check_bc(ring, bc)
     if not (isinstance(n_modes, (int, np.integer)) and n_modes >= 1):
         raise RingsuiteError(f"n_modes must be a positive integer, got {n_modes!r}")
     material = ring.material
@@ -273,8 +308,6 @@ def solid_modes(
         m = build_mesh(ring, spec, bc=bc, n_arc=n_arc, cell=cell)
     else:
         m = sweep_mesh(ring, n_arc=n_arc, size=h, cell=cell)
-    if bc == "clamped-free" and m.closed:
-        raise RingsuiteError("a closed ring (gap = 0) has no end face to clamp")
     timings["mesh"] = time.perf_counter() - t0
     _progress(
         progress,
@@ -302,7 +335,7 @@ def solid_modes(
     free = np.flatnonzero(free_dof)
     Kf, Mf = free_block(K, free_dof), KroneckerMass(free_block(M, ~fixed), 3)
     del K, M  # (the free blocks are K and M themselves when nothing is fixed)
-    n_rigid = 6 if bc == "free-free" else 0
+    n_rigid = rigid_body_count(bc)
     k = n_modes + n_rigid
     if k >= len(free) - 1:
         raise RingsuiteError(

@@ -14,7 +14,9 @@ as the rung rises, and the differences between rungs estimate the error:
 
 Rungs are matched by mode index (the ring's low modes are well separated; each rung
 is solved for two extra modes so that a swap at the last requested mode shows up as
-a jump in the estimate rather than passing unnoticed).
+a jump in the estimate rather than passing unnoticed); the closed ring's by kind and
+rank within the kind (:func:`matched_frequencies`), since its in-plane and
+out-of-plane pairs of one order can lie closer than a coarse rung's error.
 
 :func:`converged_modes` solves the starting preset and the two rungs below it (cheap:
 each rung costs a fraction of the next), then, with a tolerance, climbs the ladder
@@ -36,7 +38,7 @@ from ringsuite.errors import RingsuiteError
 from ringsuite.modal.result import ModalResult
 from ringsuite.ring import Ring
 from ringsuite.solid.mesh import MESH_PRESETS, MeshSpec, build_mesh
-from ringsuite.solid.modes import solid_modes
+from ringsuite.solid.modes import check_bc, rigid_body_count, solid_modes
 
 #: Bounds of the observed per-rung error ratio used to extrapolate (three rungs or more).
 RATIO_MIN = 0.2
@@ -60,12 +62,15 @@ class Rung:
         Wall time of mesh, assembly and solve [s].
     frequencies_hz : ndarray (k,)
         Elastic frequencies [Hz] (two more than requested).
+    kinds : tuple of str
+        ``in-plane`` / ``out-of-plane`` of each frequency (empty: unknown).
     """
 
     spec: MeshSpec
     n_dof: int
     seconds: float
     frequencies_hz: np.ndarray
+    kinds: tuple = ()
 
 
 @dataclass(frozen=True)
@@ -165,6 +170,34 @@ def estimate_errors(frequencies: Sequence[np.ndarray]) -> np.ndarray:
     return d_last * rho / (1.0 - rho)
 
 
+def matched_frequencies(rungs: Sequence[Rung], by_kind: bool = False) -> list[np.ndarray]:
+    """Every rung's frequencies in the order of the last rung's modes [Hz].
+
+    By index (``by_kind`` False), or, ``by_kind``, mode i of the last rung meets in every
+    rung the mode of the same kind and the same rank among that kind (the j-th in-plane
+    with the j-th in-plane), falling back to index i where a rung has too few of the
+    kind. The closed ring's in-plane and out-of-plane pairs of one order n lie close
+    (0.4 % apart at n = 6 on a round section) and a coarse rung can sort them the other
+    way round; a degenerate pair keeps its two members adjacent within its kind, so the
+    pair meets the pair.
+    """
+    last = rungs[-1]
+    if not by_kind or any(len(r.kinds) != len(r.frequencies_hz) for r in rungs):
+        return [r.frequencies_hz for r in rungs]
+    ref = np.asarray(last.kinds)
+    rank = np.array([np.count_nonzero(ref[:i] == k) for i, k in enumerate(ref)])
+    out = []
+    for r in rungs:
+        kinds = np.asarray(r.kinds)
+        idx = np.arange(min(len(r.frequencies_hz), len(ref)))
+        for i in idx:
+            same = np.flatnonzero(kinds == ref[i])
+            if rank[i] < same.size:
+                idx[i] = same[rank[i]]
+        out.append(np.asarray(r.frequencies_hz)[idx])
+    return out
+
+
 def _spec_of(mesh: str | MeshSpec) -> MeshSpec:
     if isinstance(mesh, MeshSpec):
         return mesh
@@ -229,7 +262,8 @@ def converged_modes(
     # every rung solves n_modes + 2 (the estimate matches modes by index): the coarsest
     # rung bounds what can be asked, checked before any solve (3 DOF per node, before the
     # clamp; solid_modes checks the free DOF exactly)
-    n_rigid = 6 if bc == "free-free" else 0
+    check_bc(ring, bc)
+    n_rigid = rigid_body_count(bc)
     dof = build_mesh(ring, start[0], bc=bc, **mesh_options).n_dof
     if n_modes + 2 + n_rigid >= dof - 1:
         raise RingsuiteError(
@@ -243,14 +277,16 @@ def converged_modes(
                      f"arc order {s.arc_order} ...")
         t0 = time.perf_counter()
         res = solid_modes(ring, bc, n_modes + 2, mesh=s, progress=progress, **options)
-        return Rung(s, res.n_dof, time.perf_counter() - t0, res.frequencies_hz), res
+        return Rung(s, res.n_dof, time.perf_counter() - t0, res.frequencies_hz,
+                    tuple(res.kinds)), res
 
+    by_kind = bc == "closed"  # its pairs of one order sit close: match them by kind
     rungs, results = [], []
     for s in start:
         r, res = solve(s)
         rungs.append(r)
         results.append(res)
-    est = estimate_errors([r.frequencies_hz for r in rungs])
+    est = estimate_errors(matched_frequencies(rungs, by_kind))
     reason = "no tolerance"
     converged = True
     if tol is not None:
@@ -276,7 +312,7 @@ def converged_modes(
             spec = nxt
             rungs.append(r)
             results.append(res)
-            est = estimate_errors([x.frequencies_hz for x in rungs])
+            est = estimate_errors(matched_frequencies(rungs, by_kind))
     final = results[-1]
     final = _trim(final, n_modes)
     return ConvergedModes(final, est[:n_modes], rungs, tol, converged, reason)

@@ -1,6 +1,8 @@
 """Study case kind ``solid_modes``: natural modes of the 3D solid ring.
 
-The section is a library name (``section = "paper_table3"``) or a rectangle
+``bc`` is ``free-free``, ``clamped-free`` or ``closed`` (the closed ring: ``gap = 0``,
+which is required with it and refused without it). The section is a library name
+(``section = "paper_table3"``) or a rectangle
 (``rect_width`` radial × ``rect_height`` axial, m). ``R`` is the centroid
 radius, or the outer radius with ``radius_is = "outer"`` (converted with the
 section's exact centroid through :meth:`ringsuite.ring.Ring.from_section`,
@@ -26,7 +28,7 @@ from ringsuite.ring import Ring
 from ringsuite.section.library import library_version
 from ringsuite.section.shape import Section
 from ringsuite.solid.mesh import MESH_PRESETS
-from ringsuite.solid.modes import solid_modes
+from ringsuite.solid.modes import SOLID_BCS, solid_modes
 from ringsuite.study.case_result import CaseResult, Table
 from ringsuite.study.kinds.beam import (
     _GAP,
@@ -47,8 +49,8 @@ SOLID_PARAMS = {
     **_GAP,
     "rect_width": Param("float", "m", None, "rectangle section: radial width", positive=True),
     "rect_height": Param("float", "m", None, "rectangle section: axial height", positive=True),
-    "bc": Param("str", "", "free-free", "boundary condition",
-                choices=("free-free", "clamped-free")),
+    "bc": Param("str", "", "free-free", "boundary condition (closed: the closed ring, "
+                "gap = 0)", choices=SOLID_BCS),
     "mesh": Param("str", "", "medium", "mesh preset", choices=tuple(MESH_PRESETS)),
     "clamp_arc": Param("float", "m", None, "clamped arc length from the end (clamped-free)",
                        min=0.0),
@@ -72,6 +74,12 @@ def _check(params: dict) -> None:
         raise ParamError("'wall_ratio' reads R as the outer radius: set radius_is = 'outer'")
     if "clamp_arc" in params and params.get("bc") != "clamped-free":
         raise ParamError("clamp_arc applies to bc = 'clamped-free' only")
+    closed, gap = params["bc"] == "closed", params["gap"]  # (defaults filled in)
+    if closed and gap != 0:
+        raise ParamError(f"bc = 'closed' is the closed ring: set gap = 0 (got gap = {gap!r})")
+    if not closed and gap == 0:
+        raise ParamError(f"gap = 0 is the closed ring: set bc = 'closed' (bc = "
+                         f"{params['bc']!r} needs a gap > 0)")
 
 
 def section_of(params: dict) -> Section:
