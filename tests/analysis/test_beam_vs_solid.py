@@ -167,3 +167,28 @@ def test_clamp_warping_restraint_explains_clamped_out_of_plane_gap():
     np.testing.assert_allclose(beam_effect, solid_effect, rtol=0.3)
     np.testing.assert_allclose(held.frequencies_hz, full, rtol=2e-3)
     np.testing.assert_allclose(free_w.frequencies_hz, warp_free, rtol=2e-3)
+
+
+def test_pair_modes_takes_a_degenerate_solid_pair_as_a_subspace():
+    """A closed ring's pair in two arbitrary bases (beam: cos/sin 2θ; solid: rotated by
+    π/4 − 0.05): mode by mode each beam member matches a solid member by MAC 0.55, a
+    pairing that reads as poor; with the solid's frequencies the pair is compared as a
+    subspace: the beam pair takes the two members, MAC 1."""
+    from ringsuite.analysis.beam_vs_solid import pair_modes
+    from ringsuite.modal.fractions import CentroidLine
+
+    s = np.linspace(0, 2 * np.pi, 60, endpoint=False)
+    beam = np.stack([np.cos(2 * s), np.sin(2 * s), np.cos(3 * s)])
+    a = np.pi / 4 - 0.05
+    solid = np.stack([np.cos(2 * s - a), np.sin(2 * s - a), np.cos(3 * s)])
+    zero = np.zeros_like(beam)
+
+    def line(u):
+        return CentroidLine(s=s, u=u, v=zero, w=zero, phi=zero, weights=np.full(s.size, 0.1),
+                            area=1.0, polar_moment=1.0)
+
+    _, best, best_mac = pair_modes(line(beam), line(solid))
+    np.testing.assert_allclose(best_mac[:2], np.cos(a) ** 2, rtol=1e-12)  # 0.55
+    _, best, best_mac = pair_modes(line(beam), line(solid), np.array([10.0, 10.0, 20.0]))
+    assert best.tolist() == [0, 1, 2]
+    np.testing.assert_allclose(best_mac, 1.0, rtol=1e-12)

@@ -74,6 +74,12 @@ CASES = [
                                            "100000", "--no-estimate"], 2,
      ["100000 elastic modes", "free DOF", "gives at most"]),
     ("fea-modes-0", ["fea", *RING, "--modes", "0"], 2, ["--modes", "positive"]),
+    ("fea-closed-with-gap", ["fea", *RING, "--bc", "closed"], 2,
+     ["--bc closed", "--gap 0", "got --gap 12mm"]),
+    ("fea-gap-0-split-bc", ["fea", *RING[:4], "--gap", "0"], 2,
+     ["--gap 0", "--bc closed", "--bc free-free"]),
+    ("compare-closed-with-gap", ["compare", *RING, "--bc", "closed"], 2,
+     ["--bc closed", "--gap 0"]),
     ("band-units", ["analyse", "rec.csv", "--response", "y", "--band", "1Hz", "2 lightyears",
                         "--no-modes"], 2, ["--band", "frequency"]),
 ]

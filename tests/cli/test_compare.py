@@ -86,3 +86,18 @@ def test_shear_beam_against_the_same_solid(capsys):
     for a, b in zip(eb["results"]["pairs"], sh["results"]["pairs"], strict=True):
         assert b["solid_hz"] == pytest.approx(a["solid_hz"], rel=1e-9)   # one solid
         assert b["beam_hz"] < a["beam_hz"]                                # shear softens
+
+
+def test_closed_ring_pairs_each_beam_pair_with_a_solid_pair(capsys):
+    """``--bc closed``: the beam's closed ring beside the closed solid. Each double beam mode
+    meets the solid's double mode as a subspace: the two members of a beam pair take the
+    two distinct members of one solid pair, with subspace MAC ≈ 1."""
+    assert main(["compare", "--section", "paper_rectangle", "--radius", "44.5mm", "--gap",
+                 "0", "--bc", "closed", "--mesh", "medium", "--modes", "4", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    pairs = out["results"]["pairs"]
+    assert out["results"]["bc"] == "closed"
+    assert [p["solid_mode"] for p in pairs] == [1, 2, 3, 4]
+    for p in pairs:
+        assert p["mac"] > 0.999 and abs(p["difference"]) < 0.01
+    assert pairs[0]["beam_hz"] == pytest.approx(pairs[1]["beam_hz"], rel=1e-8)

@@ -208,3 +208,23 @@ def test_unconverged_modes_are_flagged(capsys):
     cap = capsys.readouterr()
     assert "warning: 3 of 3 modes (from mode 1)" in cap.err and "above 1%" in cap.err
     assert cap.out.count("-plane") == 3
+
+
+def test_closed_ring_prints_its_error_estimate(capsys):
+    """``--bc closed --gap 0``: six rigid modes, double pairs, the estimate of every mode (a
+    pair's two members alike) in the text table and the JSON, bc echoed."""
+    closed = ["fea", "--rect", "2mm", "1.5mm", "--radius", "100mm", "--gap", "0", "--bc",
+              "closed", "--mesh", "medium", "--modes", "4"]
+    assert main(closed) == 0
+    text = capsys.readouterr().out
+    assert "closed" in text and "6 rigid-body modes" in text and "error estimate" in text
+    assert main([*closed, "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["inputs"]["bc"] == "closed" and out["results"]["bc"] == "closed"
+    assert out["ring"]["gap_m"] == 0.0 and out["results"]["rigid_body_modes"] == 6
+    f = [m["frequency_hz"] for m in out["results"]["modes"]]
+    est = out["results"]["error_estimate"]["relative_error_estimate"]
+    assert f[0] == pytest.approx(f[1], rel=1e-6) and f[2] == pytest.approx(f[3], rel=1e-6)
+    assert est[0] == pytest.approx(est[1], rel=1e-3) and 0 < est[0] < 0.05
+    kinds = [m["kind"] for m in out["results"]["modes"]]
+    assert kinds[0] == kinds[1] and kinds[2] == kinds[3]

@@ -135,7 +135,8 @@ def test_closed_thin_ring_against_hoppe():
     """gap = 0: the periodic closed ring, whose n = 2, 3 modes are double (sin/cos nθ)."""
     br, ha, radius = 1e-3, 1.5e-3, 40e-3
     res = solid_modes(
-        Ring.from_section(Section.rectangle(br, ha), radius, 0.0), n_modes=8, size=br / 2, n_arc=72
+        Ring.from_section(Section.rectangle(br, ha), radius, 0.0), "closed", n_modes=8,
+        size=br / 2, n_arc=72
     )
     assert res.rigid_body_modes == 6
     f = res.frequencies_hz
@@ -218,6 +219,8 @@ def test_centroid_line_sign_convention():
         ({"mesh": "huge"}, "mesh must be"),
         ({"size": 0.0}, "size"),
         ({"gap": 0.0, "bc": "clamped-free"}, "closed ring"),
+        ({"gap": 0.0, "bc": "free-free"}, "use bc 'closed'"),
+        ({"bc": "closed"}, "needs gap 0"),
         ({"bc": "clamped-free", "clamp_arc": 1.0}, "clamp_arc"),
         ({"clamp_arc": 1e-3}, "only applies"),
         ({"gap": 0.3}, "circumference"),

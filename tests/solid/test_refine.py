@@ -78,3 +78,23 @@ def test_tolerance_climbs_the_ladder_until_met():
     )
     assert not capped.converged and capped.stop_reason == "max_dof"
     assert max(r.n_dof for r in capped.rungs) <= 3000
+
+
+def test_closed_rungs_are_matched_by_kind_and_rank():
+    """A coarse rung that sorts an out-of-plane pair above the in-plane pair of the same
+    order meets the fine rung pair to pair (kind and rank), not index to index."""
+    from ringsuite.solid.refine import Rung, matched_frequencies
+
+    ip, op = "in-plane", "out-of-plane"
+    coarse = Rung(None, 1, 0.0, np.array([10.0, 10.0, 21.0, 21.0, 22.0, 22.0]),
+                  (op, op, ip, ip, op, op))
+    fine = Rung(None, 2, 0.0, np.array([9.9, 9.9, 20.5, 20.5, 20.8, 20.8]),
+                (op, op, op, op, ip, ip))
+    by_index, by_kind = (matched_frequencies([coarse, fine], k) for k in (False, True))
+    np.testing.assert_array_equal(by_index[0], coarse.frequencies_hz)
+    np.testing.assert_array_equal(by_kind[0], [10.0, 10.0, 22.0, 22.0, 21.0, 21.0])
+    np.testing.assert_array_equal(by_kind[1], fine.frequencies_hz)
+    # without kinds (or too few of one kind) the index stands
+    bare = Rung(None, 1, 0.0, coarse.frequencies_hz)
+    np.testing.assert_array_equal(matched_frequencies([bare, fine], True)[0],
+                                  coarse.frequencies_hz)

@@ -74,12 +74,13 @@ def _check(params: dict) -> None:
         raise ParamError("'wall_ratio' reads R as the outer radius: set radius_is = 'outer'")
     if "clamp_arc" in params and params.get("bc") != "clamped-free":
         raise ParamError("clamp_arc applies to bc = 'clamped-free' only")
-    closed, gap = params["bc"] == "closed", params["gap"]  # (defaults filled in)
+    closed = params.get("bc", "free-free") == "closed"
+    gap = params.get("gap", _GAP["gap"].default)
     if closed and gap != 0:
         raise ParamError(f"bc = 'closed' is the closed ring: set gap = 0 (got gap = {gap!r})")
     if not closed and gap == 0:
         raise ParamError(f"gap = 0 is the closed ring: set bc = 'closed' (bc = "
-                         f"{params['bc']!r} needs a gap > 0)")
+                         f"{params.get('bc', 'free-free')!r} needs a gap > 0)")
 
 
 def section_of(params: dict) -> Section:

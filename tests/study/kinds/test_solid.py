@@ -90,6 +90,25 @@ def test_parameter_checks():
         _check({"rect_width": 1e-3})
     with pytest.raises(ParamError, match="clamp_arc"):
         _check({"section": "paper_table3", "bc": "free-free", "clamp_arc": 1e-3})
+    with pytest.raises(ParamError, match="set gap = 0"):
+        _check({"section": "paper_table3", "bc": "closed", "gap": 0.01})
+    with pytest.raises(ParamError, match="set bc = 'closed'"):
+        _check({"section": "paper_table3", "bc": "free-free", "gap": 0.0})
+
+
+def test_closed_ring_case():
+    """bc = 'closed' with gap = 0: the closed solid, six rigid modes, the pair double."""
+    from ringsuite.study.kinds.solid import run_solid_modes
+    from ringsuite.study.registry import get_case_kind
+
+    load_builtin_kinds()
+    params = get_case_kind("solid_modes").normalise(
+        {"rect_width": 2e-3, "rect_height": 1.5e-3, "R": 0.05, "gap": 0.0, "bc": "closed",
+         "mesh": "coarse", "n_modes": 2})
+    res = run_solid_modes(params)
+    assert res.attrs["rigid_body_modes"].value == 6
+    f = res.arrays["frequencies"].value
+    assert f[0] == pytest.approx(f[1], rel=1e-6)
 
 
 def test_renderer_lists_every_case(store):
