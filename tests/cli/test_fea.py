@@ -164,7 +164,8 @@ def test_modes_and_fea_print_the_same_keys(capsys):
     for mb, ms in zip(beam["results"]["modes"], solid["results"]["modes"], strict=True):
         assert set(mb) == set(ms) == {"frequency_hz", "kind", "fractions", "extras"}
         assert list(mb["fractions"]) == list(ms["fractions"])
-    assert set(beam["results"]["modes"][0]["extras"]) == {"strain_energy"}
+    assert set(beam["results"]["modes"][0]["extras"]) == {"strain_energy", "model_error"}
+    assert 0.0 < beam["results"]["modes"][0]["extras"]["model_error"] < 0.01
     assert set(solid["results"]["modes"][0]["extras"]) == {"residual_fraction"}
     assert "element_type" in solid_r["extras"] and "discretisation" in beam_r["extras"]
     # the same ring, the same physics: the first mode agrees to the solid's coarse mesh
