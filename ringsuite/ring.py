@@ -337,6 +337,38 @@ class Ring:
                 f"widths of the circumference 2*pi*R = {2e3 * math.pi * self.radius:.4g} mm "
                 "(check the gap, the radius and their units)")
 
+    def with_free_shape(self, pattern: str, closed_gap: float,
+                        bore: float | None = None) -> Ring:
+        """This ring made with the free shape that presses on a round bore with ``pattern``.
+
+        ``pattern``: ``uniform``, ``fourier:c2=-0.336`` or a table file
+        (:func:`ringsuite.free_shape.pattern.parse_pattern`). The level is this ring's free
+        gap, measured as the free shape's is, tip to tip on the running face (the chord
+        2 (R + e) sin(g / 2R) of this circle, e the centroid-to-running-face distance);
+        ``closed_gap`` [m] is the gap closed in the bore. The bore [m] defaults to the one a
+        ring of this developed length closes into, so that the two rings differ only in
+        their shape (``docs/free_shape.md``). Needs the section polygon (``shape``).
+        """
+        from ringsuite.free_shape.design import (
+            DesignSection,
+            bore_for_length,
+            design_free_shape,
+        )
+        from ringsuite.free_shape.pattern import parse_pattern
+
+        if self.shape is None:
+            raise RingsuiteError("a free shape is designed from the section drawing; this "
+                                 "ring has only properties")
+        if self.free_shape is not None:
+            raise RingsuiteError("this ring has a free shape already")
+        ds = DesignSection.from_section(self.shape)
+        free_gap = 2.0 * (self.radius + ds.outer) * math.sin(0.5 * self.gap / self.radius)
+        D = bore_for_length(self.length, closed_gap, ds) if bore is None else float(bore)
+        design = design_free_shape(D, closed_gap, parse_pattern(pattern), ds, self.material.E,
+                                   free_gap=free_gap)
+        return Ring.from_section(self.shape, None, None, material=self.material,
+                                 free_shape=design.free_shape)
+
     @classmethod
     def from_section(
         cls,

@@ -305,6 +305,25 @@ def design_free_shape(bore: float, closed_gap: float, pattern: PressurePattern,
                    scale * band, corr)
 
 
+def bore_for_length(length: float, closed_gap: float, section: DesignSection) -> float:
+    """The bore diameter D [m] a ring of developed length ``length`` [m] closes into with the
+    closed gap ``closed_gap`` [m]: (D/2 − e)(2π − 2 asin(s₁/D)) = L (inextensible centroid
+    line, e the centroid-to-running-face distance)."""
+    from scipy.optimize import brentq
+
+    L, s1, e = float(length), float(closed_gap), section.outer
+    if not (math.isfinite(L) and L > 0 and math.isfinite(s1) and s1 >= 0):
+        raise RingsuiteError(f"length {L!r} m and closed gap {s1!r} m must be positive")
+
+    def f(D: float) -> float:
+        return (0.5 * D - e) * (2 * math.pi - 2 * math.asin(min(s1 / D, 1.0))) - L
+
+    lo, hi = 2 * (e + section.inner) + 2 * s1, 2 * (L / math.pi + e + s1)
+    if f(lo) >= 0:
+        raise RingsuiteError(f"a ring {L * 1e3:.4g} mm long is too short for its section")
+    return brentq(f, lo, hi, xtol=1e-15 * hi, rtol=1e-15)
+
+
 def _one_level(pattern: PressurePattern, **levels: float | None) -> tuple[str, float] | None:
     given = [(k, v) for k, v in levels.items() if v is not None]
     if len(given) > 1 or (not given and not pattern.has_level):

@@ -3,8 +3,8 @@
 :mod:`~ringsuite.report.writer` holds the renderer registry, the table helpers and
 :func:`~ringsuite.report.writer.write_report`; each other module renders one family of
 case kinds (``paper`` the paper's tables, ``euler``, ``section``, ``convergence``,
-``solid``, ``design_chart``, ``beam_vs_solid``) or draws figures (``plot_modes``, ``plot_sweep``,
-``plot_time``). Nothing
+``solid``, ``design_chart``, ``beam_vs_solid``, ``free_shape``) or draws figures
+(``plot_modes``, ``plot_sweep``, ``plot_time``). Nothing
 here computes a model: a renderer reads a :class:`~ringsuite.study.store.StudyStore`.
 """
 
@@ -17,4 +17,5 @@ RENDERER_MODULES: tuple[str, ...] = (
     "ringsuite.report.solid",
     "ringsuite.report.design_chart",
     "ringsuite.report.beam_vs_solid",
+    "ringsuite.report.free_shape",
 )

@@ -43,7 +43,8 @@ from ringsuite.study.registry import Param, ParamError, register_case_kind
 
 #: The beam-section properties a case may give instead of a library name (BeamSection fields).
 SECTION_PROPERTY_KEYS: tuple[str, ...] = ("area", "Iyy", "Izz", "J", "Iyz", "y_alpha", "z_alpha",
-                                          "Gamma", "Iyyy", "Iyyz", "Iyzz", "Izzz", "dJ_dk")
+                                          "Gamma", "Iyyy", "Iyyz", "Iyzz", "Izzz", "dJ_dk",
+                                          "shear_area_y", "shear_area_z", "shear_coupling")
 
 SECTION_PARAMS = {
     "section": Param("str", "", None, "section library name (or give the properties)"),
@@ -60,6 +61,12 @@ SECTION_PARAMS = {
     "Iyzz": Param("float", "m^5", 0.0, "∫yz² dA about the centroid"),
     "Izzz": Param("float", "m^5", 0.0, "∫z³ dA about the centroid"),
     "dJ_dk": Param("float", "m^5", 0.0, "first-order change of J with the curvature 1/R"),
+    "shear_area_y": Param("float", "m^2", math.inf, "shear area, radial shear (inf: "
+                          "shear-rigid, the classical beam)", positive=True),
+    "shear_area_z": Param("float", "m^2", math.inf, "shear area, axial shear (inf: "
+                          "shear-rigid)", positive=True),
+    "shear_coupling": Param("float", "1", 0.0, "correlation of the two shear fields",
+                            min=-0.99, max=0.99),
     "material": Param("str", "", PAPER_MATERIAL.name, "material library name ('ringsuite "
                       "materials'); E, G, rho, nu override its values"),
     "E": Param("float", "Pa", None, "Young's modulus (default: the material's)", positive=True),
@@ -78,6 +85,18 @@ SECTION_PARAMS = {
     "wall_ratio": Param("float", "1", None, "scale the library section uniformly to a radial "
                         "wall of outer diameter 2R / wall_ratio (radius_is = 'outer')",
                         positive=True),
+}
+#: The real ring's free shape instead of the circle with a gap (docs/free_shape.md): the
+#: same ring (developed length, running-face free gap) made to press on a round bore with a
+#: pattern, :meth:`ringsuite.ring.Ring.with_free_shape`.
+FREE_SHAPE_PARAMS = {
+    "free_shape": Param("str", "", "", "pressure pattern of the free shape: '' (the circle with "
+                        "a gap), 'uniform', 'fourier:c2=-0.336' or a table file"),
+    "closed_gap": Param("float", "m", 0.3e-3, "gap closed in the bore (free shape only; a "
+                        "typical 0.3 mm for a 90 mm bore, not the paper's: it gives none)",
+                        min=0.0),
+    "bore": Param("float", "m", None, "bore diameter the free shape is designed for (default: "
+                  "the bore a ring of this length closes into)", positive=True),
 }
 MODEL_PARAMS = {
     "formulation": Param("str", "", "curved", "beam formulation", choices=FORMULATIONS),
@@ -205,9 +224,26 @@ def ring_of(params: dict, gap: float | None = None) -> Ring:
     else:
         section = BeamSection(**{k: params[k] for k in SECTION_PROPERTY_KEYS if k in params})
     mat = material_of(params)
-    return Ring.from_section(section, params["R"], params["gap"] if gap is None else gap,
+    ring = Ring.from_section(section, params["R"], params["gap"] if gap is None else gap,
                              radius_is=params.get("radius_is", "centroid"), material=mat,
                              outer_to_centroid=params.get("outer_to_centroid"))
+    if params.get("free_shape"):
+        ring = ring.with_free_shape(params["free_shape"], params["closed_gap"],
+                                    params.get("bore"))
+    return ring
+
+
+def free_shape_attrs(ring: Ring) -> dict:
+    """The free shape a case used: its source, curvature range and running-face free gap."""
+    fs = ring.free_shape
+    if fs is None:
+        return {"free_shape": ("circle", "")}
+    k = fs.samples(721)[1]
+    from ringsuite.free_shape.design import DesignSection
+
+    outer = DesignSection.from_section(ring.shape).outer
+    return {"free_shape": (fs.source, ""), "kappa_min": (float(k.min()), "1/m"),
+            "kappa_max": (float(k.max()), "1/m"), "free_gap_running_face": (fs.gap(outer), "m")}
 
 
 def _modes_result(result, ring: Ring, extra: dict | None = None) -> CaseResult:
@@ -222,7 +258,8 @@ def _modes_result(result, ring: Ring, extra: dict | None = None) -> CaseResult:
     attrs = {"ndof": (int(result.n_dof), "1"),
              "rigid_body_modes": (int(result.rigid_body_modes), "1"),
              "R_centroid": (float(ring.radius), "m"), "length": (float(ring.length), "m"),
-             "gap_used": (float(ring.gap), "m"), **material_attrs(ring.material)}
+             "gap_used": (float(ring.gap), "m"), **material_attrs(ring.material),
+             **free_shape_attrs(ring)}
     attrs.update(extra or {})
     return CaseResult(attrs=attrs,
                       arrays={"frequencies": (f, "Hz"), "fractions": (fr, "1"),
@@ -311,18 +348,31 @@ def run_beam_convergence(params: dict) -> CaseResult:
 _BC = {"bc": Param("str", "", "free-free", "boundary condition", choices=BOUNDARY_CONDITIONS)}
 _GAP = {"gap": Param("float", "m", 10e-3, "free gap (arc length at the centroid)", min=0.0)}
 
+def check_free_shape(params: dict) -> None:
+    """A free shape is designed from a library section's drawing, for a split ring."""
+    if not params.get("free_shape"):
+        return
+    if "section" not in params:
+        raise ParamError("a free shape is designed from the section drawing: give a library "
+                         "'section', not its properties", "free_shape")
+    if params.get("bc") == "closed":
+        raise ParamError("a closed ring has no free shape (bc = 'closed')", "free_shape")
+
+
 def _check_beam_modes(params: dict) -> None:
     _check_section(params)
     check_clamp(params, params.get("bc", "free-free"))
+    check_free_shape(params)
 
 
 register_case_kind("beam_modes", run_beam_modes,
-                   {**SECTION_PARAMS, **_GAP, **_BC, **MODEL_PARAMS, **CLAMP_PARAMS},
+                   {**SECTION_PARAMS, **_GAP, **_BC, **MODEL_PARAMS, **CLAMP_PARAMS,
+                    **FREE_SHAPE_PARAMS},
                    validate=_check_beam_modes,
                    version=library_version(),
                    outputs=("frequencies", "fractions", "s", "shapes", "modes", "ndof",
                             "rigid_body_modes", "R_centroid", "length", "gap_used",
-                            *MATERIAL_OUTPUTS),
+                            "free_shape", *MATERIAL_OUTPUTS),
                    doc="natural modes of the ring, beam model")
 register_case_kind("beam_identify", run_beam_identify,
                    {**SECTION_PARAMS, **_BC, **MODEL_PARAMS,
