@@ -85,3 +85,46 @@ def test_outer_radius_needs_the_polygon_or_the_extent():
     assert ring.radius == pytest.approx(0.0445 - B / 2)
     with pytest.raises(RingsuiteError, match="built from a Section"):
         Ring.from_section("paper_rectangle", 0.0445, 0.012)
+
+
+# ---------------------------------------------------------------- the free shape
+
+
+def test_without_a_free_shape_the_ring_is_unchanged():
+    """free_shape defaults to None: the same fields, equality and hash as before."""
+    a = Ring.from_section(rectangle(), 44.5e-3, 12e-3, radius_is="outer")
+    assert a.free_shape is None
+    b = Ring(a.section, a.material, a.radius, a.gap)
+    assert a == b and hash(a) == hash(b)
+    assert a.with_material(Material()).free_shape is None
+
+
+def test_a_ring_carries_a_free_shape_as_its_equivalent_circle():
+    from ringsuite.free_shape import FreeShape
+    from ringsuite.free_shape.design import DesignSection, design_free_shape
+    from ringsuite.free_shape.pattern import UNIFORM
+
+    circle = FreeShape.circle(42.87e-3, 11.8e-3)
+    ring = Ring.from_section(rectangle(), None, None, free_shape=circle)
+    assert ring.radius == pytest.approx(42.87e-3, rel=1e-12)
+    assert ring.gap == pytest.approx(11.8e-3, rel=1e-10)
+    assert ring.free_shape == circle
+    design = design_free_shape(89e-3, 0.3e-3, UNIFORM, DesignSection.from_section(rectangle()),
+                               180e9, free_gap=11.92e-3)
+    real = Ring.from_section(rectangle(), None, None, free_shape=design.free_shape)
+    assert real.length == pytest.approx(design.free_shape.length, rel=1e-12)
+    assert real != Ring(real.section, real.material, real.radius, real.gap)
+    assert real.with_material(Material()).free_shape == design.free_shape
+
+
+def test_a_free_shape_with_a_radius_or_an_inconsistent_circle_is_refused():
+    from ringsuite.free_shape import FreeShape
+
+    circle = FreeShape.circle(42.87e-3, 11.8e-3)
+    with pytest.raises(RingsuiteError, match="not both"):
+        Ring.from_section(rectangle(), 42.87e-3, 11.8e-3, free_shape=circle)
+    with pytest.raises(RingsuiteError, match="not both"):
+        Ring.from_section(rectangle(), None, None)
+    with pytest.raises(RingsuiteError, match="equivalent circle"):
+        Ring(BeamSection.from_properties(section_properties(rectangle())), Material(),
+             43e-3, 11.8e-3, free_shape=circle)

@@ -289,7 +289,8 @@ def design_free_shape(bore: float, closed_gap: float, pattern: PressurePattern,
     level = _one_level(pattern, ft=ft, p0=p0, free_gap=free_gap)
     n = node_count(pattern) if n is None else n
     g, Mg, corr = pattern_moments(pattern, arc, n)
-    _, Mu, _ = pattern_moments(PressurePattern("uniform", name="uniform"), arc, n)
+    Mu = Mg if pattern.kind == "uniform" else pattern_moments(
+        PressurePattern("uniform", name="uniform"), arc, n)[1]
     band = _gap_functional(Mg, arc) / _gap_functional(Mu, arc)   # q_b per unit level
     EI = E * section.Izz
     if level is None:

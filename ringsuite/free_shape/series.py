@@ -51,9 +51,14 @@ def interpolate(values: np.ndarray) -> np.ndarray:
 
 
 def evaluate(coef: np.ndarray, a: float, b: float, t: np.ndarray | float) -> np.ndarray:
-    """The series ``coef`` on ``[a, b]`` at ``t``."""
+    """The series ``coef`` on ``[a, b]`` at ``t`` (T_k(x) = cos(k arccos x), one array
+    operation, for small problems; numpy's Clenshaw recurrence for large ones)."""
     x = (2.0 * np.asarray(t, dtype=float) - a - b) / (b - a)
-    return C.chebval(x, coef)
+    c = np.asarray(coef, dtype=float)
+    if x.size * c.size > 4000 or np.any(np.abs(x) > 1.0 + 1e-12):
+        return C.chebval(x, c)
+    ang = np.arccos(np.clip(x, -1.0, 1.0))
+    return np.cos(np.multiply.outer(ang, np.arange(c.size))) @ c
 
 
 def at_nodes(coef: np.ndarray, n: int) -> np.ndarray:

@@ -20,6 +20,7 @@ from ringsuite.cli.main import main
 from tests.paths import STUDIES
 
 RING = ["--section", "paper_table3", "--radius", "44.5mm", "--gap", "12mm"]
+FS = ["--section", "paper_table3", "--bore", "89mm"]
 BINARY = b"\xff\xfe\x00\x01PK\x03\x04 binary"
 
 #: (id, argv, exit status, words the one error line must contain)
@@ -76,6 +77,20 @@ CASES = [
     ("fea-modes-0", ["fea", *RING, "--modes", "0"], 2, ["--modes", "positive"]),
     ("band-units", ["analyse", "rec.csv", "--response", "y", "--band", "1Hz", "2 lightyears",
                         "--no-modes"], 2, ["--band", "frequency"]),
+    *[(f"free-shape-{i}", ["free-shape", *FS, *extra], 2, words) for i, (extra, words) in
+      enumerate([
+          (["--closed-gap", "0.3mm"], ["exactly one load level", "none"]),
+          (["--closed-gap", "0.3mm", "--ft=-2N"], ["--ft", "positive"]),
+          (["--closed-gap", "0.3mm", "--ft", "2 lb"], ["force units"]),
+          (["--closed-gap", "0.3mm", "--p0", "0.2MPa", "--pattern", "fourier:c2=-1.5"],
+           ["negative at", "cannot pull"]),
+          (["--closed-gap", "0.3mm", "--free-gap", "0.1mm"], ["larger than the closed gap"]),
+          (["--free-gap", "12mm"], ["--closed-gap is required"]),
+          (["--closed-gap", "0.3mm", "--ft", "5N", "--pattern", "bad.csv"], ["bad.csv",
+                                                                             "0..360"]),
+          (["--contour", "rec.csv", "--ft", "5N"], ["--contour gives the free shape"]),
+          (["--contour", "noformat.csv"], ["noformat.csv", "format"]),
+      ])],
 ]
 
 
@@ -88,6 +103,8 @@ def _inputs(d):
         (d / name).mkdir()
     (d / "trunc.dxf").write_text("0\nSECTION\n2\nENTITIES\n0\nLWPOLYLINE\n10\n0.0\n")
     (d / "text.dxf").write_text("a text file named .dxf\n")
+    (d / "bad.csv").write_text("# units: deg, N/m\n0,100\n180,100\n400,100\n")
+    (d / "noformat.csv").write_text("# units: mm\n" + "44.5,1\n" * 30)
     (d / "bad.h5").write_bytes(b"not an HDF5 file\n" * 8)
     t = np.arange(2000) / 1000.0
     y = np.sin(2 * np.pi * 30 * t)

@@ -16,7 +16,7 @@ from ringsuite.free_shape.design import (
     installed_pattern,
 )
 from ringsuite.free_shape.pattern import UNIFORM, parse_pattern, read_table
-from tests.free_shape.conftest import BORE, E, THIN
+from tests.free_shape.conftest import BORE, THIN, E
 
 
 def _K(q, sec=THIN):
@@ -98,16 +98,16 @@ def test_curvature_against_a_direct_quadrature(tmp_path):
     deg = np.arange(0, 181, 15.0)
     load = 150 + 60 * np.cos(np.radians(deg)) ** 2
     path = _table_file(tmp_path, "# units: deg, N/m\nangle,load\n"
-                       + "".join(f"{a:g},{q:.9g}\n" for a, q in zip(deg, load)))
+                       + "".join(f"{a:g},{q:.9g}\n" for a, q in zip(deg, load, strict=True)))
     sec, s1 = DesignSection(3.07e-12, 1.63e-3, 1.63e-3, 1.07e-3), 0.3e-3
     d = design_free_shape(BORE, s1, read_table(path), sec, E)
     full = np.concatenate([deg, 360 - deg[-2::-1]])
     f = PchipInterpolator(np.radians(full), np.concatenate([load, load[-2::-1]]))
     a = math.asin(s1 / BORE)
     b = 2 * math.pi - a
-    G = np.array([[quad(lambda t: u(t) * v(t), a, b, limit=200)[0] for v in (np.cos, np.sin)]
-                  for u in (np.cos, np.sin)])
-    rhs = [quad(lambda t: f(t) * u(t), a, b, limit=200)[0] for u in (np.cos, np.sin)]
+    G = np.array([[quad(lambda t, u=u, v=v: u(t) * v(t), a, b, limit=200)[0]
+                   for v in (np.cos, np.sin)] for u in (np.cos, np.sin)])
+    rhs = [quad(lambda t, u=u: f(t) * u(t), a, b, limit=200)[0] for u in (np.cos, np.sin)]
     A, B = np.linalg.solve(G, rhs)
     R = BORE / 2 - sec.outer
 

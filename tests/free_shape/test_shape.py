@@ -6,8 +6,7 @@ import numpy as np
 import pytest
 
 from ringsuite import RingsuiteError
-from ringsuite.free_shape import FreeShape
-from ringsuite.free_shape import series
+from ringsuite.free_shape import FreeShape, series
 
 R, GAP = 42.872e-3, 11.8e-3
 
@@ -31,7 +30,7 @@ def test_constant_curvature_is_the_circle_with_a_gap(shape):
 def test_series_integral_and_sine_convolution_closed_forms():
     a, b = 0.1, 2 * math.pi - 0.1
     th = series.nodes(a, b, 64)
-    F, Ic, Is = series.sine_convolution(np.cos(2 * th), a, b, np.array([1.0, 3.0, 5.5]))
+    F, Ic, _ = series.sine_convolution(np.cos(2 * th), a, b, np.array([1.0, 3.0, 5.5]))
     # F'' + F = cos 2θ, F(a) = F'(a) = 0
     t = np.array([1.0, 3.0, 5.5])
     part = -np.cos(2 * t) / 3

@@ -1,0 +1,79 @@
+"""``ringsuite free-shape``: the design quantities, the JSON layout, the inverse from a
+contour file, the figures."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from ringsuite.cli.main import main
+
+FS = ["free-shape", "--section", "paper_table3", "--bore", "89mm"]
+
+
+def _json(capsys, *argv):
+    assert main([*argv, "--json"]) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_the_three_load_levels_give_one_design(capsys):
+    """--free-gap, then --ft and --p0 of its answer, give the same ring back."""
+    a = _json(capsys, *FS, "--closed-gap", "0.3mm", "--free-gap", "11.92mm")
+    assert a["command"] == "free-shape" and a["ring"] is None
+    assert a["material"]["E"] == 180e9 and a["inputs"]["free_gap_m"] == pytest.approx(11.92e-3)
+    r = a["results"]
+    assert r["mode"] == "design" and r["free_gap_m"] == pytest.approx(11.92e-3, rel=1e-9)
+    b = _json(capsys, *FS, "--closed-gap", "0.3mm", "--ft", f"{r['tangential_force_N']!r}N")
+    c = _json(capsys, *FS, "--closed-gap", "0.3mm", "--p0", f"{r['p0_Pa']!r}Pa")
+    for doc in (b, c):
+        assert doc["results"]["free_gap_m"] == pytest.approx(11.92e-3, rel=1e-9)
+    # p0 = 2 Ft / (D h1), h1 the section's axial height
+    assert r["p0_Pa"] == pytest.approx(2 * r["tangential_force_N"] / (0.089 * r["axial_height_m"]))
+    inst = r["installed"]
+    assert len(inst["angle_deg"]) == len(inst["line_load_N_per_m"]) > 300
+    assert set(a["timings_s"]) == {"design", "total"}
+
+
+def test_the_table_names_every_design_quantity(capsys):
+    assert main([*FS, "--closed-gap", "0.3mm", "--free-gap", "11.92mm",
+                 "--pattern", "fourier:c2=-0.336"]) == 0
+    out = capsys.readouterr().out
+    for words in ("free gap m (running face)", "tangential force Ft", "p0", "ovality free",
+                  "flexible band", "largest bending stress", "curvature, back vs tips",
+                  "fourier:c2=-0.336"):
+        assert words in out, words
+
+
+def test_a_contour_file_gives_the_pattern_back(tmp_path, capsys):
+    """Write the design's running face at 1° (no noise), read it with --contour: the same
+    closed gap, Ft and a flat line load (the uniform design)."""
+    from ringsuite.free_shape.design import DesignSection, design_free_shape
+    from ringsuite.free_shape.pattern import UNIFORM
+    from ringsuite.section import library_section
+
+    sec = DesignSection.from_section(library_section("paper_table3"))
+    d = design_free_shape(0.089, 0.3e-3, UNIFORM, sec, 180e9, free_gap=11.92e-3)
+    s = np.linspace(0, d.free_shape.length, 20001)
+    face = d.free_shape.offset_points(s, sec.outer)
+    ang = np.unwrap(np.arctan2(face[:, 1], face[:, 0]))
+    psi = np.concatenate([[ang[0]], np.radians(np.arange(math.ceil(math.degrees(ang[0])),
+                                                         math.degrees(ang[-1]))), [ang[-1]]])
+    r = np.interp(psi, ang, np.hypot(face[:, 0], face[:, 1]))
+    f = tmp_path / "face.csv"
+    f.write_text("# format: polar\n# units: mm\n" + "".join(
+        f"{math.degrees(p):.8f},{x * 1e3:.9f}\n" for p, x in zip(psi, r, strict=True)))
+    doc = _json(capsys, *FS, "--contour", str(f))
+    res = doc["results"]
+    assert res["mode"] == "contour" and res["contour"]["points"] == psi.size
+    assert res["closed_gap_m"] == pytest.approx(0.3e-3, rel=1e-4)
+    assert res["tangential_force_N"] == pytest.approx(d.tangential_force, rel=1e-3)
+    q = np.array(res["installed"]["line_load_N_per_m"])
+    assert np.abs(q / d.mean_line_load - 1).max() < 0.02
+
+
+def test_plots_are_written(tmp_path, capsys):
+    prefix = tmp_path / "fs"
+    assert main([*FS, "--closed-gap", "0.3mm", "--ft", "8N", "--plot", str(prefix)]) == 0
+    assert (tmp_path / "fs-free-shape.png").stat().st_size > 0
+    assert (tmp_path / "fs-pattern.png").stat().st_size > 0
