@@ -34,8 +34,14 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                     "pattern (the free gap m, Ft, p0, ovality, closing stress), or the "
                     "pattern a measured free shape presses with (--contour). Thin-ring "
                     "statics, docs/free_shape.md. Lengths accept units: 89mm.")
-    add_section_options(p, props=False)
-    p.add_argument("--bore", required=True, help="bore (nominal) diameter D, e.g. 89mm")
+    add_section_options(p)
+    where = p.add_mutually_exclusive_group(required=True)
+    where.add_argument("--bore", help="bore (nominal) diameter D, e.g. 89mm")
+    where.add_argument("--radius", help="or the ring's radius closed in the bore, e.g. 44.5mm "
+                                        "with --radius-is outer (the bore's radius)")
+    p.add_argument("--radius-is", choices=("centroid", "outer"), default="centroid",
+                   help="what --radius measures (default centroid: D = 2 (R + e), e the "
+                        "centroid-to-running-face distance)")
     p.add_argument("--closed-gap", default=None,
                    help="closed gap s1 in the bore (running face), e.g. 0.3mm (design only; "
                         "a contour's follows from its length)")
@@ -70,9 +76,18 @@ def _level(args: argparse.Namespace) -> dict:
     return {}
 
 
-def _inputs(args: argparse.Namespace, level: dict) -> dict:
-    return {"section": args.section, "units": args.units,
-            "bore_m": quantity_option(args, "--bore", "length"),
+def _bore(args: argparse.Namespace, outer: float) -> float:
+    """D [m]: ``--bore``, or twice the running face's radius of ``--radius``."""
+    if args.bore is not None:
+        return quantity_option(args, "--bore", "length")
+    r = quantity_option(args, "--radius", "length")
+    return 2 * (r if args.radius_is == "outer" else r + outer)
+
+
+def _inputs(args: argparse.Namespace, level: dict, bore: float) -> dict:
+    given = ({"radius_m": quantity_option(args, "--radius", "length"),
+              "radius_is": args.radius_is} if args.radius is not None else {})
+    return {"section": args.section, "units": args.units, **given, "bore_m": bore,
             "closed_gap_m": quantity_option(args, "--closed-gap", "length", positive=False),
             "pattern": args.pattern, "contour": args.contour,
             "ft_N": level.get("ft"), "p0_Pa": level.get("p0"),
@@ -85,10 +100,13 @@ def run(args: argparse.Namespace) -> int:
     from ringsuite.free_shape.design import DesignSection
     from ringsuite.section import load_section
 
+    if args.props is not None:
+        raise RingsuiteError("--props has no section extents (the running face, the axial "
+                             "height): the free shape needs --section")
     level = _level(args)
-    inputs = _inputs(args, level)
     section = load_section(args.section, units=args.units)
     ds = DesignSection.from_section(section)
+    inputs = _inputs(args, level, _bore(args, ds.outer))
     material = material_from_options(args)
     if args.contour is not None:
         if args.pattern is not None or level or args.closed_gap is not None:

@@ -77,6 +77,8 @@ CASES = [
     ("fea-modes-0", ["fea", *RING, "--modes", "0"], 2, ["--modes", "positive"]),
     ("band-units", ["analyse", "rec.csv", "--response", "y", "--band", "1Hz", "2 lightyears",
                         "--no-modes"], 2, ["--band", "frequency"]),
+    ("free-shape-props", ["free-shape", "--props", "p.json", "--bore", "89mm", "--ft", "5N",
+                          "--closed-gap", "0.3mm"], 2, ["--props", "--section"]),
     *[(f"free-shape-{i}", ["free-shape", *FS, *extra], 2, words) for i, (extra, words) in
       enumerate([
           (["--closed-gap", "0.3mm"], ["exactly one load level", "none"]),
@@ -90,6 +92,7 @@ CASES = [
                                                                              "0..360"]),
           (["--contour", "rec.csv", "--ft", "5N"], ["--contour gives the free shape"]),
           (["--contour", "noformat.csv"], ["noformat.csv", "format"]),
+          (["--contour", "noformat.csv", "--bore=-89mm"], ["--bore", "positive"]),
       ])],
 ]
 

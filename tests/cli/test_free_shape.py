@@ -35,6 +35,18 @@ def test_the_three_load_levels_give_one_design(capsys):
     assert set(a["timings_s"]) == {"design", "total"}
 
 
+def test_the_bore_may_be_given_as_the_ring_radius(capsys):
+    """--radius 44.5mm --radius-is outer is the 89 mm bore; a centroid radius adds e."""
+    a = _json(capsys, *FS, "--closed-gap", "0.3mm", "--ft", "8N")["results"]
+    base = ["free-shape", "--section", "paper_table3", "--closed-gap", "0.3mm", "--ft", "8N"]
+    b = _json(capsys, *base, "--radius", "44.5mm", "--radius-is", "outer")
+    assert b["inputs"]["bore_m"] == pytest.approx(0.089, rel=1e-15)
+    assert b["inputs"]["radius_is"] == "outer"
+    c = _json(capsys, *base, "--radius", f"{a['radius_closed_m']!r}")
+    assert c["inputs"]["bore_m"] == pytest.approx(0.089, rel=1e-12)
+    assert b["results"]["free_gap_m"] == pytest.approx(a["free_gap_m"], rel=1e-12)
+
+
 def test_the_table_names_every_design_quantity(capsys):
     assert main([*FS, "--closed-gap", "0.3mm", "--free-gap", "11.92mm",
                  "--pattern", "fourier:c2=-0.336"]) == 0
