@@ -61,7 +61,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="length units of the contour file (default: its '# units:')")
     add_material_options(p)
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
-    add_plot_option(p, "PREFIX-free-shape.png (the free running face beside the bore, the "
+    add_plot_option(p, "PREFIX-free-shape.png (the free running face beside the circle with "
+                       "a gap of the same length and turning, the "
                        "radial difference magnified) and PREFIX-pattern.png (q, polar)")
     p.set_defaults(func=run)
 

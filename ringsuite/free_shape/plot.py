@@ -1,5 +1,6 @@
-"""Figures of a free shape: beside the closed circle (radial difference exaggerated, the
-scale in the title) and the installed pattern (polar). They return matplotlib Figures;
+"""Figures of a free shape: beside today's circle with a gap of the same length and
+turning (radial difference exaggerated, the scale in the title) and the installed pattern
+(polar). They return matplotlib Figures;
 the CLI saves them (``cli/plots.py``)."""
 
 from __future__ import annotations
@@ -21,8 +22,9 @@ def _scale(diff: float, radius: float) -> float:
 
 
 def free_shape_figure(shape: FreeShape, bore: float, outer: float, title: str = ""):
-    """The running face of the free ring beside the bore circle (radius D/2), the radial
-    difference about the origin (the shape's frame) magnified by a stated factor."""
+    """The free running face beside today's ring of the same length and turning (the
+    circle with a gap of :attr:`FreeShape.equivalent_radius`), the radial difference
+    about the origin (the shape's frame) magnified by a factor stated in the title."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -30,23 +32,25 @@ def free_shape_figure(shape: FreeShape, bore: float, outer: float, title: str = 
 
     s = np.linspace(0.0, shape.length, 1441)
     face = shape.offset_points(s, outer)
-    r, psi = np.hypot(face[:, 0], face[:, 1]), np.arctan2(face[:, 1], face[:, 0])
-    Rb = 0.5 * bore
-    k = _scale(float(np.abs(r - Rb).max()), Rb)
-    shown = Rb + k * (r - Rb)
-    t = np.linspace(0, 2 * math.pi, 721)
+    r, psi = np.hypot(face[:, 0], face[:, 1]), np.arctan2(face[:, 1], face[:, 0]) % (2 * math.pi)
+    Rc = shape.equivalent_radius + outer
+    k = _scale(float(np.abs(r - Rc).max()), Rc)
+    half = shape.equivalent_gap / (2 * shape.equivalent_radius)
+    t = np.linspace(half, 2 * math.pi - half, 721)
     mm = 1e3
     fig, ax = plt.subplots(figsize=(6, 6))
-    ax.plot(Rb * np.cos(t) * mm, Rb * np.sin(t) * mm, "--", color="0.5",
-            label=f"bore, D = {bore * mm:.4g} mm")
-    ax.plot(shown * np.cos(psi) * mm, shown * np.sin(psi) * mm, "-", color="tab:blue",
-            lw=1.5, label="free running face")
+    ax.plot(Rc * np.cos(t) * mm, Rc * np.sin(t) * mm, "--", color="0.5",
+            label=f"circle with a gap, R = {shape.equivalent_radius * mm:.4g} mm, "
+                  f"gap {shape.equivalent_gap * mm:.3g} mm")
+    shown = Rc + k * (r - Rc)
+    ax.plot(shown * np.cos(psi) * mm, shown * np.sin(psi) * mm, "-", color="tab:blue", lw=1.5,
+            label=f"free running face, free gap {shape.gap(outer) * mm:.4g} mm")
     ax.set_aspect("equal")
     ax.set_xlabel("x [mm] (gap on +x)")
     ax.set_ylabel("y [mm]")
-    ax.set_title((title + "\n" if title else "")
-                 + f"radial difference from the bore magnified {k:g}x")
-    ax.legend(loc="center", fontsize=8)
+    ax.set_title((title + ", " if title else "") + f"bore {bore * mm:.4g} mm\n"
+                 f"running faces; radial difference from the circle magnified {k:g}x")
+    ax.legend(loc="center", fontsize=7)
     fig.tight_layout()
     return fig
 
