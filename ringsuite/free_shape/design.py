@@ -278,6 +278,8 @@ def design_free_shape(bore: float, closed_gap: float, pattern: PressurePattern,
     ft, p0, free_gap : float, optional
         The level, exactly one (none for a table): tangential force [N], nominal contact
         pressure [Pa] or free gap m [m].
+    n : int, optional
+        Chebyshev nodes on the arc (default :func:`node_count` of the pattern).
 
     Raises
     ------

@@ -92,17 +92,22 @@ def _table_file(tmp_path, text):
 
 
 @pytest.mark.filterwarnings("ignore::scipy.integrate.IntegrationWarning")
-def test_curvature_against_a_direct_quadrature(tmp_path):
-    """A table pattern (its own level) with a closed gap: κ = 1/R − M/(E I) with M from
-    scipy's quad of the PCHIP table, less the first harmonic that balances it, to 1e-6."""
-    deg = np.arange(0, 181, 15.0)
-    load = 150 + 60 * np.cos(np.radians(deg)) ** 2
+@pytest.mark.parametrize("half", [True, False])
+def test_curvature_against_a_direct_quadrature(tmp_path, half):
+    """A table pattern (its own level) with a closed gap, symmetric (half a table, mirrored)
+    or not: κ = 1/R − M/(E I) with M from scipy's quad of the PCHIP table, less the first
+    harmonic that balances it, to 1e-6 of the curvature change."""
+    deg = np.arange(0, 181 if half else 361, 15.0)
+    load = 150 + 60 * np.cos(np.radians(deg)) ** 2 + (0 if half else
+                                                       40 * np.sin(np.radians(deg) / 2) ** 3)
     path = _table_file(tmp_path, "# units: deg, N/m\nangle,load\n"
                        + "".join(f"{a:g},{q:.9g}\n" for a, q in zip(deg, load, strict=True)))
     sec, s1 = DesignSection(3.07e-12, 1.63e-3, 1.63e-3, 1.07e-3), 0.3e-3
     d = design_free_shape(BORE, s1, read_table(path), sec, E)
-    full = np.concatenate([deg, 360 - deg[-2::-1]])
-    f = PchipInterpolator(np.radians(full), np.concatenate([load, load[-2::-1]]))
+    if half:
+        deg, load = np.concatenate([deg, 360 - deg[-2::-1]]), np.concatenate([load,
+                                                                              load[-2::-1]])
+    f = PchipInterpolator(np.radians(deg), load)
     a = math.asin(s1 / BORE)
     b = 2 * math.pi - a
     G = np.array([[quad(lambda t, u=u, v=v: u(t) * v(t), a, b, limit=200)[0]
@@ -132,6 +137,23 @@ def test_pattern_free_shape_pattern_round_trip(text, paper_section):
     assert back.tangential_force == pytest.approx(d.tangential_force, rel=1e-6)
     assert max(map(abs, back.tip_moments)) < 1e-9 * np.abs(d.moment(th)).max()
     assert d.free_gap == pytest.approx(11.92e-3, rel=1e-9)
+
+
+def test_a_circular_free_ring_needs_tip_moments(paper_section):
+    """The inverse of today's ring: a free circle of centroid radius R_f closed to R has
+    M = E I (1/R − 1/R_f) everywhere, so q = M/(R D/2) uniform and the same M at both tips
+    (concentrated moments no line load gives: the circular ring lifts off, issue 22)."""
+    from ringsuite.free_shape import FreeShape
+
+    R = BORE / 2 - paper_section.outer
+    Rf = R + 2e-3
+    shape = FreeShape.circle(Rf, 2 * math.pi * Rf - 2 * math.pi * R + 0.4e-3)
+    back = installed_pattern(shape, BORE, paper_section, E)
+    M = E * paper_section.Izz * (1 / R - 1 / Rf)
+    th = np.linspace(back.theta_tip, 2 * math.pi - back.theta_tip, 11)
+    assert back.line_load(th) == pytest.approx(np.full(11, M / (R * BORE / 2)), rel=1e-12)
+    assert back.tip_moments == pytest.approx((M, M), rel=1e-12)
+    assert back.closed_gap == pytest.approx(BORE * math.sin(0.2e-3 / R), rel=1e-9)
 
 
 def test_closing_stress_is_the_largest_moment_over_the_section_modulus(paper_section):
