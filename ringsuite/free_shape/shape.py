@@ -79,6 +79,11 @@ class FreeShape:
         """Curvature κ(s) [1/m] at arc length ``s`` [m] from the first tip."""
         return series.evaluate(self.coefficients, 0.0, self.length, s)
 
+    def kappa_derivative(self, s: np.ndarray | float, order: int = 1) -> np.ndarray:
+        """d^order κ / ds^order [1/m^(order+1)] at ``s`` (the series differentiated)."""
+        return series.evaluate(series.derivative(self.coefficients, 0.0, self.length, order),
+                               0.0, self.length, s)
+
     def tangent_angle(self, s: np.ndarray | float) -> np.ndarray:
         """Tangent angle φ(s) [rad] in the shape's frame (counter-clockwise from +x)."""
         phi, _, _, alpha, _ = self._frame
@@ -131,6 +136,18 @@ class FreeShape:
         return {"length_m": self.length, "kappa_chebyshev_per_m": self.coefficients.tolist(),
                 "source": self.source, "equivalent_radius_m": self.equivalent_radius,
                 "equivalent_gap_m": self.equivalent_gap, "centroid_gap_m": self.gap()}
+
+    @classmethod
+    def from_dict(cls, data: dict) -> FreeShape:
+        """The shape of :meth:`to_dict`'s ``length_m``, ``kappa_chebyshev_per_m`` and
+        ``source`` (a study store or ``--json`` read back; the other keys are derived)."""
+        try:
+            return cls(float(data["length_m"]), np.asarray(data["kappa_chebyshev_per_m"],
+                                                           dtype=float),
+                       str(data.get("source", "stored")))
+        except (KeyError, TypeError, ValueError) as exc:
+            raise RingsuiteError(f"free shape: expected length_m and kappa_chebyshev_per_m "
+                                 f"numbers ({exc})") from None
 
     # ---------------------------------------------------------------- identity
     def _key(self) -> tuple:

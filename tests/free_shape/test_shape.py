@@ -42,6 +42,23 @@ def test_series_integral_and_sine_convolution_closed_forms():
     assert Ic == pytest.approx(exact_c, abs=1e-14)
 
 
+def test_to_dict_round_trip_and_the_curvature_derivative():
+    """from_dict(to_dict()) is the same shape; κ' against a central difference of κ."""
+    from ringsuite.free_shape.design import DesignSection, design_free_shape
+    from ringsuite.free_shape.pattern import parse_pattern
+
+    d = design_free_shape(89e-3, 0.3e-3, parse_pattern("fourier:c2=-0.336"),
+                          DesignSection(3.07e-12, 1.63e-3, 1.63e-3, 1.07e-3), 180e9, ft=8.0)
+    fs = d.free_shape
+    assert FreeShape.from_dict(fs.to_dict()) == fs
+    s, h = np.linspace(0.01, fs.length - 0.01, 9), 1e-5   # truncation h² κ'''/6 ~ 2e-7
+    fd = (fs.kappa(s + h) - fs.kappa(s - h)) / (2 * h)
+    assert fs.kappa_derivative(s) == pytest.approx(fd, rel=1e-6, abs=1e-9)
+    assert np.abs(FreeShape.circle(R, GAP).kappa_derivative(s)).max() == 0.0
+    with pytest.raises(RingsuiteError, match="length_m"):
+        FreeShape.from_dict({"kappa_chebyshev_per_m": [1.0]})
+
+
 def test_a_free_shape_is_hashable_and_equal_by_value():
     a, b = FreeShape.circle(R, GAP), FreeShape.circle(R, GAP)
     assert a == b and hash(a) == hash(b) and a != FreeShape.circle(R, 2 * GAP)
