@@ -371,9 +371,9 @@ def _result(shape: FreeShape, pattern: PressurePattern, arc: _Arc, section: Desi
 
 
 def _largest(coef: np.ndarray, arc: _Arc) -> tuple[float, float]:
-    """(θ, |f|) of the largest |f| of a series on the arc: 721 samples, then 41 around the
-    best (a 40th of the spacing)."""
-    th = np.linspace(arc.a, arc.b, 721)
+    """(θ, |f|) of the largest |f| of a series on the arc: 241 samples, then 81 over the
+    two intervals around the best."""
+    th = np.linspace(arc.a, arc.b, 241)
     i = int(np.argmax(np.abs(series.evaluate(coef, arc.a, arc.b, th))))
     fine = np.linspace(th[max(i - 1, 0)], th[min(i + 1, th.size - 1)], 81)
     v = np.abs(series.evaluate(coef, arc.a, arc.b, fine))
@@ -386,7 +386,7 @@ def free_ovality(shape: FreeShape, offset: float) -> float:
     [m] outward of the centroid line (the running face), free [m]: across the gap from
     the back's crossing of the gap axis (y = 0) to the midpoint of the tips; at 90° the
     two crossings of x = 0 (the shape's frame: gap on +x, centre at the origin)."""
-    s = np.linspace(0.0, shape.length, 721)
+    s = np.linspace(0.0, shape.length, 241)
     p = shape.offset_points(s, offset)
     yc = _crossings(shape, offset, s, p, 0)
     xc = _crossings(shape, offset, s, p, 1)
@@ -397,14 +397,18 @@ def free_ovality(shape: FreeShape, offset: float) -> float:
 def _crossings(shape: FreeShape, offset: float, s: np.ndarray, p: np.ndarray,
                axis: int) -> np.ndarray:
     """The other coordinate where coordinate ``axis`` of the offset line is 0: brackets on
-    the samples ``p`` at ``s``, then 33 points in each (linear interpolation there)."""
+    the samples ``p`` at ``s``, narrowed three times by 16 (17 points each), then linear
+    interpolation (the bracket is then 1/4096 of the sample spacing)."""
     u = p[:, axis]
     i = np.nonzero(np.sign(u[:-1]) * np.sign(u[1:]) < 0)[0]
-    fine = np.linspace(s[i], s[i + 1], 33, axis=-1)            # (brackets, 33)
-    q = shape.offset_points(fine.ravel(), offset).reshape(*fine.shape, 2)
-    uf, vf = q[..., axis], q[..., 1 - axis]
-    k = np.argmax(np.sign(uf[:, :-1]) * np.sign(uf[:, 1:]) <= 0, axis=1)
-    r = np.arange(k.size)
+    lo, hi = s[i], s[i + 1]
+    r = np.arange(i.size)
+    for _ in range(3):
+        fine = np.linspace(lo, hi, 17, axis=-1)                # (brackets, 17)
+        q = shape.offset_points(fine.ravel(), offset).reshape(*fine.shape, 2)
+        uf, vf = q[..., axis], q[..., 1 - axis]
+        k = np.argmax(np.sign(uf[:, :-1]) * np.sign(uf[:, 1:]) <= 0, axis=1)
+        lo, hi = fine[r, k], fine[r, k + 1]
     t = uf[r, k] / (uf[r, k] - uf[r, k + 1])
     return vf[r, k] + t * (vf[r, k + 1] - vf[r, k])
 

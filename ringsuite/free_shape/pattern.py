@@ -88,7 +88,7 @@ class PressurePattern:
                 f"..{math.degrees(self.angles[-1]):.4g} deg, the ring's material "
                 f"{math.degrees(a):.4g}..{math.degrees(b):.4g} deg: extend it to within 10 "
                 "deg of both tips")
-        th = np.linspace(a, b, 3601)
+        th = np.linspace(a, b, 1441)
         v = self.values(th)
         if v.min() < 0.0:
             i = int(np.argmin(v))

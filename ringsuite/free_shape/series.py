@@ -61,6 +61,20 @@ def evaluate(coef: np.ndarray, a: float, b: float, t: np.ndarray | float) -> np.
     return np.cos(np.multiply.outer(ang, np.arange(c.size))) @ c
 
 
+def evaluate_many(coefs: tuple[np.ndarray, ...], a: float, b: float,
+                  t: np.ndarray) -> np.ndarray:
+    """Several series on ``[a, b]`` at ``t`` at once, shape ``(len(coefs),) + t.shape``."""
+    k = max(c.size for c in coefs)
+    stacked = np.zeros((k, len(coefs)))
+    for j, c in enumerate(coefs):
+        stacked[: c.size, j] = c
+    x = (2.0 * np.asarray(t, dtype=float) - a - b) / (b - a)
+    if x.size * k > 20000 or np.any(np.abs(x) > 1.0 + 1e-12):
+        return np.stack([C.chebval(x, c) for c in coefs])
+    ang = np.arccos(np.clip(x, -1.0, 1.0))
+    return np.moveaxis(np.cos(np.multiply.outer(ang, np.arange(k))) @ stacked, -1, 0)
+
+
 def at_nodes(coef: np.ndarray, n: int) -> np.ndarray:
     """The series at the ``n`` nodes of its interval (a cached matrix product)."""
     c = np.asarray(coef, dtype=float)
@@ -93,7 +107,7 @@ def integral(coef: np.ndarray, a: float, b: float) -> np.ndarray:
     k = np.arange(1, n + 1)
     out[1:] = (ext[k - 1] - ext[k + 1]) / (2.0 * k)
     out[1] += 0.5 * ext[0]            # ∫T_0 = T_1: the k = 1 formula counts c_0 / 2
-    out[0] = -np.sum(out[1:] * (-1.0) ** k)
+    out[0] = np.sum(out[2::2]) * -1.0 + np.sum(out[1::2])   # −Σ_k≥1 out_k (−1)^k
     return out * (0.5 * (b - a))
 
 

@@ -9,7 +9,7 @@ positions and the free gap.
 
 The frame is fixed by the shape alone: the tip chord (from the tip at s = L to the tip
 at s = 0) points along +y and the centre of the least-squares circle through the
-centroid line (Kåsa's fit, 256 points uniform in s) is the origin, so the gap faces +x.
+centroid line (Kåsa's fit, 128 points uniform in s) is the origin, so the gap faces +x.
 A circle of radius R with a gap g is then exactly today's ring: its centroid at
 R (cos θ, sin θ), θ = g/(2R) + s/R.
 """
@@ -100,8 +100,12 @@ class FreeShape:
     def offset_points(self, s: np.ndarray | float, offset: float) -> np.ndarray:
         """Points [m] at distance ``offset`` [m] outward (away from the centre of
         curvature of a convex ring): the running face for the section's outer distance."""
-        phi = self.tangent_angle(s)
-        return self.points(s) + offset * np.stack([np.sin(phi), -np.cos(phi)], axis=-1)
+        phi, cx, cy, alpha, centre = self._frame
+        p, x, y = series.evaluate_many((phi, cx, cy), 0.0, self.length, s)
+        p = p + alpha
+        ca, sa = math.cos(alpha), math.sin(alpha)
+        return np.stack([ca * x - sa * y + offset * np.sin(p),
+                         sa * x + ca * y - offset * np.cos(p)], axis=-1) - centre
 
     def samples(self, n: int = 721) -> tuple[np.ndarray, np.ndarray]:
         """``n`` points uniform in s from tip to tip: (s [m], κ [1/m])."""
@@ -180,7 +184,7 @@ def _frame(L: float, coef: np.ndarray) -> tuple:
         alpha = math.pi / 2 - math.atan2(-y1, -x1)
     else:                      # closed: the tangent at s = 0 along +y
         alpha = math.pi / 2
-    su = np.linspace(0.0, L, 256)
+    su = np.linspace(0.0, L, 128)
     x, y = series.evaluate(cx, 0.0, L, su), series.evaluate(cy, 0.0, L, su)
     ca, sa = math.cos(alpha), math.sin(alpha)
     xr, yr = ca * x - sa * y, sa * x + ca * y
