@@ -287,6 +287,7 @@ def design_free_shape(bore: float, closed_gap: float, pattern: PressurePattern,
         Bad geometry, a pattern negative somewhere, not exactly one level, a level that
         is not positive or a free gap not larger than the closed gap.
     """
+    _modulus(E)
     arc = _arc(bore, closed_gap, section)
     level = _one_level(pattern, ft=ft, p0=p0, free_gap=free_gap)
     n = node_count(pattern) if n is None else n
@@ -306,6 +307,11 @@ def design_free_shape(bore: float, closed_gap: float, pattern: PressurePattern,
     shape = _shape(scale * Mg, arc, EI, pattern.name)
     return _result(shape, pattern, arc, section, E, scale * g, scale * Mg, scale * band * Mu,
                    scale * band, corr)
+
+
+def _modulus(E: float) -> None:
+    if not (math.isfinite(E) and E > 0):
+        raise RingsuiteError(f"Young's modulus must be positive, got {E!r} Pa")
 
 
 def _one_level(pattern: PressurePattern, **levels: float | None) -> tuple[str, float] | None:
@@ -503,6 +509,7 @@ def installed_pattern(shape: FreeShape, bore: float, section: DesignSection,
         If the bore is too small for the section or the free shape is too long to close
         into it (its tips would overlap).
     """
+    _modulus(E)
     R = 0.5 * bore - section.outer
     if not (math.isfinite(bore) and R > section.inner):
         raise RingsuiteError(f"bore {bore * 1e3:.4g} mm is too small for the section")

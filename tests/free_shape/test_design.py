@@ -184,3 +184,7 @@ def test_bad_geometry(paper_section):
     d = design_free_shape(BORE, 0.3e-3, UNIFORM, paper_section, E, ft=5.0)
     with pytest.raises(RingsuiteError, match="overlap"):
         installed_pattern(d.free_shape, 0.8 * BORE, paper_section, E)
+    with pytest.raises(RingsuiteError, match="Young's modulus"):
+        design_free_shape(BORE, 0.3e-3, UNIFORM, paper_section, -E, ft=5.0)
+    with pytest.raises(RingsuiteError, match="Young's modulus"):
+        installed_pattern(d.free_shape, BORE, paper_section, 0.0)
