@@ -20,7 +20,6 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.polynomial import Chebyshev
 
 from ringsuite.beam.strain_operators import BeamCoefficients, section_coefficients
 from ringsuite.errors import RingsuiteError
@@ -89,10 +88,7 @@ def with_free_shape(coef: BeamCoefficients, ring, offset: float = 0.0, *,
     if coef.formulation != "curved":
         raise RingsuiteError("a free shape needs the curved formulation (the paper's straight "
                              "beam has no curvature to vary)")
-    series = Chebyshev(np.asarray(shape.coefficients), domain=[0.0, shape.length])
-    d_series = series.deriv()
-    s_probe = np.linspace(0.0, shape.length, 721)
-    k_probe = series(s_probe)
+    k_probe = shape.kappa(np.linspace(0.0, shape.length, 721))
     if np.any(k_probe <= 0.0):
         raise RingsuiteError("the free shape's curvature changes sign: the beam models convex "
                              "rings only")
@@ -105,11 +101,11 @@ def with_free_shape(coef: BeamCoefficients, ring, offset: float = 0.0, *,
             for kn in knots]
     phi0 = float(shape.tangent_angle(offset))
     profile = CurvatureProfile(
-        kappa=lambda s: series(np.asarray(s) + offset),
-        dkappa=lambda s: d_series(np.asarray(s) + offset),
+        kappa=lambda s: shape.kappa(np.asarray(s) + offset),
+        dkappa=lambda s: shape.kappa_derivative(np.asarray(s) + offset),
         turning=lambda s: shape.tangent_angle(np.asarray(s) + offset) - phi0,
         knots=knots, C=np.stack([c.C for c in mats]), m=np.stack([c.m for c in mats]),
         y_alpha=coef.y_alpha)
-    k0 = float(series(offset))
+    k0 = float(shape.kappa(offset))
     return dataclasses.replace(coef, curvature=k0, lam=1.0 / (1.0 + coef.y_alpha * k0),
                                profile=profile)

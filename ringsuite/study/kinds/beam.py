@@ -61,9 +61,9 @@ SECTION_PARAMS = {
     "Iyzz": Param("float", "m^5", 0.0, "∫yz² dA about the centroid"),
     "Izzz": Param("float", "m^5", 0.0, "∫z³ dA about the centroid"),
     "dJ_dk": Param("float", "m^5", 0.0, "first-order change of J with the curvature 1/R"),
-    "shear_area_y": Param("float", "m^2", math.inf, "shear area, radial shear (inf: "
+    "shear_area_y": Param("float", "m^2", None, "shear area, radial shear (default: "
                           "shear-rigid, the classical beam)", positive=True),
-    "shear_area_z": Param("float", "m^2", math.inf, "shear area, axial shear (inf: "
+    "shear_area_z": Param("float", "m^2", None, "shear area, axial shear (default: "
                           "shear-rigid)", positive=True),
     "shear_coupling": Param("float", "1", 0.0, "correlation of the two shear fields",
                             min=-0.99, max=0.99),
@@ -222,7 +222,8 @@ def ring_of(params: dict, gap: float | None = None) -> Ring:
 
         section = scaled_section(library_section(params["section"]), params)
     else:
-        section = BeamSection(**{k: params[k] for k in SECTION_PROPERTY_KEYS if k in params})
+        section = BeamSection(**{k: params[k] for k in SECTION_PROPERTY_KEYS
+                                 if params.get(k) is not None})
     mat = material_of(params)
     ring = Ring.from_section(section, params["R"], params["gap"] if gap is None else gap,
                              radius_is=params.get("radius_is", "centroid"), material=mat,
