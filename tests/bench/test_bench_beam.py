@@ -55,3 +55,33 @@ def test_bench_fd_at_same_accuracy(benchmark):
         return solve_modes(build_model(RING, "clamped-free", "curved", "fd", n), 6).frequencies_hz
 
     benchmark(solve)
+
+
+def _median_seconds(fn, repeat: int = 15) -> float:
+    import time
+
+    times = []
+    for _ in range(repeat):
+        t0 = time.process_time()
+        fn()
+        times.append(time.process_time() - t0)
+    return float(np.median(times))
+
+
+@pytest.mark.parametrize("bc", ["free-free", "clamped-free"])
+def test_non_circular_solve_within_1p5_of_the_circular(bc):
+    """Issue 21: the beam along a free shape (κ(s) at every quadrature point, per-element
+    assembly) against the circle of the same ring, build and solve, CPU medians in one run."""
+    from ringsuite.section import library_section
+
+    circle = Ring.from_section(library_section("l_headland"), 42.878e-3, 11.92e-3)
+    shaped = circle.with_free_shape("uniform", 0.3e-3)
+
+    def solve(ring):
+        return lambda: solve_modes(build_model(ring, bc), 6)
+
+    solve(shaped)()  # warm the caches alike
+    t_circle, t_shaped = _median_seconds(solve(circle)), _median_seconds(solve(shaped))
+    print(f"\n{bc}: circle {1e3 * t_circle:.1f} ms, free shape {1e3 * t_shaped:.1f} ms, "
+          f"ratio {t_shaped / t_circle:.2f}")
+    assert t_shaped < 1.5 * t_circle
