@@ -69,6 +69,22 @@ class CentroidLine:
         """Kinetic shares of each mode, shape (k, 6), columns :data:`FRACTION_KEYS`."""
         return kinetic_shares(self.kinetic_parts())
 
+    def circumferential_orders(self, n_max: int = 12) -> np.ndarray:
+        """Dominant circumferential order n of each mode of a closed ring, shape (k,).
+
+        θ = 2π s / Σ weights (the stations span the closed circle); the Fourier
+        coefficients c_n = Σ_j w_j f(θ_j) e^{−i n θ_j} of u, v, w and r_g φ (r_g² = I_C/A,
+        the twist with its kinetic weight) are summed in |c_n|², and the n in 0 … n_max
+        of largest sum is the mode's order (u ∝ cos nθ, v ∝ sin nθ for an in-plane
+        flexural pair; w, φ ∝ cos nθ out of plane).
+        """
+        theta = 2 * np.pi * self.s / self.weights.sum()
+        rg = np.sqrt(self.polar_moment / self.area)
+        fields = np.stack([self.u, self.v, self.w, rg * self.phi], axis=1)  # (k, 4, n_st)
+        basis = np.exp(-1j * np.outer(np.arange(n_max + 1), theta))  # (n, n_st)
+        coef = np.einsum("kfs,ns->kfn", fields * self.weights, basis)
+        return np.argmax(np.sum(np.abs(coef) ** 2, axis=1), axis=1)
+
 
 def kinetic_parts(u: np.ndarray, v: np.ndarray, w: np.ndarray, phi: np.ndarray,
                   weights: np.ndarray, area: float, polar_moment: float) -> np.ndarray:

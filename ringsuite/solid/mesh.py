@@ -393,8 +393,9 @@ def closed_n_arc(n_arc: int) -> int:
     (rotations by 2π/N, the reflection θ → −θ). Its real irreducible representations
     are two-dimensional except at the wavenumbers n ≡ 0 and, N even, n ≡ N/2 (mod N):
     every cos nθ / sin nθ pair is exactly double except those, which the mesh splits
-    by its discretisation error (measured: N = 8 splits n = 4 by 0.8 % on the medium
-    rung). An odd N leaves only n ≡ 0 (mod N): with N = 9 the orders 1 to 8 stay double.
+    by its discretisation error (measured: N = 8 splits the out-of-plane n = 4 pair by
+    0.8 % on the medium rung, docs/solid_fea.md). An odd N leaves only n ≡ 0 (mod N):
+    with N = 9 the orders 1 to 8 stay double.
     """
     return int(n_arc) + 1 - int(n_arc) % 2
 

@@ -54,3 +54,19 @@ def test_bad_input():
         kinetic_parts(f, f, f, f, wts, 0.0, POLAR)
     with pytest.raises(RingsuiteError, match="no kinetic energy"):
         kinetic_shares(np.zeros((1, 4)))
+
+
+def test_circumferential_orders_of_closed_ring_fields():
+    """cos nθ / sin nθ fields on non-uniform stations of a closed circle read their n."""
+    edges = np.sort(np.random.default_rng(1).uniform(0, 2 * np.pi, 40))
+    edges = np.concatenate([[0.0], edges, [2 * np.pi]])
+    x, gw = np.polynomial.legendre.leggauss(6)
+    th = (edges[:-1, None] + 0.5 * np.diff(edges)[:, None] * (x + 1)).ravel()
+    w = (0.5 * np.diff(edges)[:, None] * gw).ravel()
+    zero = np.zeros(th.size)
+    u = np.stack([np.cos(2 * th), zero, zero, 0.3 * np.sin(5 * th), zero + 1.0])
+    v = np.stack([0.5 * np.sin(2 * th), zero, zero, np.cos(5 * th), zero])
+    ww = np.stack([zero, np.cos(3 * th), zero, zero, zero])
+    phi = np.stack([zero, zero, np.sin(4 * th), zero, zero])
+    line = CentroidLine(s=th, u=u, v=v, w=ww, phi=phi, weights=w, area=1.0, polar_moment=2.0)
+    assert line.circumferential_orders().tolist() == [2, 3, 4, 5, 0]
