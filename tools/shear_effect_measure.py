@@ -11,8 +11,6 @@ beside it the model-error estimate's size of the shear term, ½ k² E I / (G A_s
 
 from __future__ import annotations
 
-import numpy as np
-
 from ringsuite.beam.model import build_model
 from ringsuite.beam.model_error import model_error
 from ringsuite.beam.modes import solve_modes
@@ -24,12 +22,8 @@ RATIOS = (0.01, 0.03, 0.05, 0.1, 0.15)
 
 
 def by_order(result, plane: str) -> dict[int, int]:
-    """Index of the lowest mode of ``plane`` whose dominant field (u in plane, w out of
-    plane) has circumferential order n, for n = 2..6 (a thick ring's extension and twist
-    modes of the same plane do not count as bending orders)."""
-    line = result.centroid_line
-    field = line.u if plane == "in-plane" else line.w
-    orders = np.argmax(np.abs(np.fft.rfft(field, axis=-1))[:, :12], axis=-1)
+    """Index of the lowest mode of ``plane`` of circumferential order n, for n = 2..6."""
+    orders = result.centroid_line.circumferential_orders()
     out: dict[int, int] = {}
     for i, (k, n) in enumerate(zip(result.kinds, orders, strict=True)):
         if k == plane and 2 <= n <= 6 and n not in out:
