@@ -44,6 +44,11 @@ class ResponseFrequency:
         Wavelet frequency resolution σ_f there (Hz).
     magnitudes : dict[str, float]
         Time-maximum |W| at the frequency in every output.
+    kind : str or None
+        What it is in a sweep (:data:`RESPONSE_KINDS`: ``mode``, ``end_of_sweep``, ``edge``,
+        ``other``; :func:`classify_response`), set by the sweep pipeline
+        (:mod:`ringsuite.analysis.sweep_pipeline`); None for a record analysed without
+        the model's natural frequencies.
     """
 
     frequency_hz: float
@@ -52,14 +57,23 @@ class ResponseFrequency:
     time_s: float
     frequency_resolution_hz: float
     magnitudes: dict = field(default_factory=dict)
+    kind: str | None = None
 
     def to_dict(self) -> dict:
-        """JSON-ready dict (SI units)."""
-        return {"frequency_hz": self.frequency_hz, "direction": self.direction,
-                "magnitude": self.magnitude, "time_s": self.time_s,
-                "frequency_resolution_hz": self.frequency_resolution_hz,
-                "time_resolution_s": self.time_resolution_s,
-                "magnitudes": dict(self.magnitudes)}
+        """JSON-ready dict (SI units); ``kind`` only when it was classified."""
+        out = {"frequency_hz": self.frequency_hz, "direction": self.direction,
+               "magnitude": self.magnitude, "time_s": self.time_s,
+               "frequency_resolution_hz": self.frequency_resolution_hz,
+               "time_resolution_s": self.time_resolution_s,
+               "magnitudes": dict(self.magnitudes)}
+        if self.kind is not None:
+            out["kind"] = self.kind
+        return out
+
+    def __repr__(self) -> str:
+        kind = f", kind={self.kind!r}" if self.kind is not None else ""
+        return (f"ResponseFrequency({self.frequency_hz:.3f} Hz, {self.direction!r}, "
+                f"|W| = {self.magnitude:.3e}, t = {self.time_s:.3f} s{kind})")
 
     @property
     def time_resolution_s(self) -> float:

@@ -78,7 +78,7 @@ def _params(args: argparse.Namespace) -> tuple[dict, object]:
 
 def run(args: argparse.Namespace) -> int:
     from ringsuite.study.kinds.beam import stored_material
-    from ringsuite.study.kinds.sweep import run_sweep_case
+    from ringsuite.study.kinds.sweep import sweep_ring_case
 
     plots = Plots.from_args(args)   # checked before any computing
     out = Path(args.out)
@@ -89,7 +89,7 @@ def run(args: argparse.Namespace) -> int:
     params, ring = _params(args)
     print(f"sweep: {params['duration']:g} s at {params['rate']:g} Hz, excite {args.excite} ...",
           file=sys.stderr)
-    result = run_sweep_case(params)
+    _, result = sweep_ring_case(ring, params)   # the one sweep pipeline, on this ring
     elapsed = time.perf_counter() - t0
     path = _write(args.out, params, result, elapsed)
     print(f"wrote {path} ({elapsed:.1f} s)", file=sys.stderr)

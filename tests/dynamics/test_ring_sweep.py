@@ -194,6 +194,27 @@ def test_given_modes_must_be_of_the_model(model):
 
     with pytest.raises(RingsuiteError, match="ModalResult of this very model"):
         run_ring_sweep(model, "axial", duration=0.01, modes=solve_modes(other, 4))
-    # modes by number that stop below the cut-off are incomplete
-    with pytest.raises(RingsuiteError, match="complete only up to"):
-        run_ring_sweep(model, "axial", duration=0.01, modes=solve_modes(model, 4))
+    four = solve_modes(model, 4)
+    # modes by number are complete only to their highest frequency: a higher cut-off is
+    # refused by name, and the modes' own cut-off is the default
+    with pytest.raises(RingsuiteError, match="cutoff_hz = 2000 Hz is above"):
+        run_ring_sweep(model, "axial", duration=0.01, modes=four, cutoff_hz=2000.0)
+    with pytest.raises(RingsuiteError, match="give the modes once"):
+        run_ring_sweep(four, "axial", duration=0.01, modes=solve_modes(model, 4))
+    with pytest.raises(RingsuiteError, match="needs a BeamModel or its ModalResult"):
+        run_ring_sweep("model", "axial", duration=0.01)
+
+
+def test_a_sweep_from_the_modes_alone(model):
+    """The modes carry their model and cut-off: run_ring_sweep(modes) equals the sweep of
+    the model given the same modes and cut-off, sample for sample."""
+    from ringsuite.beam.modes import solve_modes
+
+    exc = LinearSweep(f0_hz=20.0, f1_hz=40.0, duration=0.1, envelope=(5e-4,))
+    modes = solve_modes(model, cutoff_hz=500.0)
+    alone = run_ring_sweep(modes, "axial", excitation=exc, duration=0.1)
+    both = run_ring_sweep(model, "axial", excitation=exc, duration=0.1, modes=modes,
+                          cutoff_hz=500.0)
+    assert alone.result.truncation.cutoff_hz == 500.0
+    np.testing.assert_array_equal(alone.result.displacement_relative["axial"],
+                                  both.result.displacement_relative["axial"])

@@ -1,11 +1,13 @@
 """Case kind ``ring_sweep``: the paper's shaker sweep on the clamped-free ring.
 
-One case: build the clamped-free beam model, drive the clamp with the paper's
-eq. 5 sweep (axial, radial or both), sample the free end at 8 kHz, and analyse
-the relative response with the Morlet scalogram and H1 (see
-:mod:`ringsuite.analysis.response_frequencies`). The store keeps the time histories, the
-scalograms (decimated in time), H1, the tagged response frequencies and the
-integrator statistics, so figures and tables re-render without recomputation.
+One case: build the clamped-free beam model, solve its modes to the cut-off and hand
+them to the one sweep pipeline (:func:`~ringsuite.analysis.sweep_pipeline.run_sweep_pipeline`:
+the paper's eq. 5 sweep, axial, radial or both, the free end sampled at 8 kHz, the
+relative response analysed with the Morlet scalogram and H1, every response frequency
+classified). :func:`sweep_case_result` is the stored form the ``ringsuite sweep`` command
+writes too: the time histories, the scalograms (decimated in time), H1, the classified
+response frequencies, the swept band, the sample and sweep rates and the integrator
+statistics, so figures and tables re-render from the store alone.
 """
 
 from __future__ import annotations
@@ -14,13 +16,12 @@ import time
 
 import numpy as np
 
-from ringsuite.analysis.response_frequencies import analyse_signals, classify_response
+from ringsuite.analysis.sweep_pipeline import AnalysedSweep, run_sweep_pipeline
 from ringsuite.beam.clamp import clamp_model_kwargs
 from ringsuite.beam.model import build_model
 from ringsuite.beam.modes import solve_modes
 from ringsuite.dynamics.damping import ModalDamping
-from ringsuite.dynamics.excitation import paper_sweep
-from ringsuite.dynamics.ring_sweep import EXCITE_CHOICES, run_ring_sweep
+from ringsuite.dynamics.ring_sweep import EXCITE_CHOICES
 from ringsuite.errors import RingsuiteError
 from ringsuite.section.library import library_version
 from ringsuite.study.case_result import CaseResult, Table
@@ -35,9 +36,6 @@ from ringsuite.study.kinds.beam import (
     ring_of,
 )
 from ringsuite.study.registry import Param, ParamError, register_case_kind
-
-#: Scalogram columns kept in the store (time decimation of the stored map only).
-STORED_COLUMNS = 1000
 
 SWEEP_PARAMS = {
     **SECTION_PARAMS,
@@ -59,41 +57,57 @@ SWEEP_PARAMS = {
 
 def run_sweep_case(params: dict) -> CaseResult:
     """Run one ``ring_sweep`` case (SI inputs, see :data:`SWEEP_PARAMS`)."""
-    ring = ring_of(params)
+    return sweep_ring_case(ring_of(params), params)[1]
+
+
+def sweep_ring_case(ring, params: dict) -> tuple[AnalysedSweep, CaseResult]:
+    """Sweep ``ring`` as the ``ring_sweep`` case ``params`` says (model, cut-off, sweep):
+    the analysed sweep and its stored form. The ``ringsuite sweep`` command calls it with
+    the ring its options built."""
     model = build_model(ring, "clamped-free", params["formulation"], params["discretisation"],
                         params.get("n"), **clamp_model_kwargs(params))
     t0 = time.perf_counter()
     modes = solve_modes(model, cutoff_hz=params["cutoff_hz"])  # the one modal solve
     eigen_time = time.perf_counter() - t0
-    sw = run_ring_sweep(model, params["excite"], duration=params["duration"],
-                        rate=params["rate"], cutoff_hz=params["cutoff_hz"],
-                        truncation_window=params.get("truncation_window"), modes=modes,
-                        damping=params["damping"])
-    res = sw.result
-    z = np.sum([res.excitation[d] for d in res.excitation], axis=0) / len(res.excitation)
+    sw = run_sweep_pipeline(modes, params["excite"], duration=params["duration"],
+                            rate=params["rate"], band=(params["band_lo"], params["band_hi"]),
+                            truncation_window=params.get("truncation_window"),
+                            damping=params["damping"])
+    return sw, sweep_case_result(sw, ring, eigen_time)
+
+
+def sweep_case_result(sw: AnalysedSweep, ring, eigen_time: float) -> CaseResult:
+    """The stored form of an analysed sweep (the datasets of ``docs/hdf5_schema.md``).
+
+    Parameters
+    ----------
+    sw : AnalysedSweep
+        From :func:`~ringsuite.analysis.sweep_pipeline.run_sweep_pipeline`.
+    ring : Ring
+        The ring swept (its centroid radius, length and material are recorded).
+    eigen_time : float
+        Wall time of the modal solve [s].
+    """
+    res = sw.sweep.result
     rel = res.displacement_relative
-    analysis = analyse_signals({"axial": rel["axial"], "radial": rel["radial"]}, params["rate"],
-                               excitation=z, band=(params["band_lo"], params["band_hi"]))
     arrays = {
-        "t": (res.t, "s"), "excitation": (z, "m"),
+        "t": (res.t, "s"), "excitation": (sw.excitation, "m"),
         "axial": (rel["axial"], "m"), "radial": (rel["radial"], "m"),
         "axial_velocity": (res.velocity_relative["axial"], "m/s"),
         "radial_velocity": (res.velocity_relative["radial"], "m/s"),
         "natural_frequencies": (sw.natural_frequencies_hz, "Hz"),
         "damping_ratios": (np.asarray(res.damping_ratios, dtype=float), "1"),
+        "swept_band": (np.asarray(sw.swept_band_hz, dtype=float), "Hz"),
+        "band": (np.asarray(sw.band_hz, dtype=float), "Hz"),
     }
-    for name, sc in analysis.scalograms.items():
-        step = max(1, sc.t.size // STORED_COLUMNS)
-        arrays[f"scalogram_{name}"] = (sc.magnitude[:, ::step], "m")
-        arrays["scalogram_t"] = (sc.t[::step], "s")
+    for name, sc in sw.stored_scalograms().items():
+        arrays[f"scalogram_{name}"] = (sc.magnitude, "m")
+        arrays["scalogram_t"] = (sc.t, "s")
         arrays["scalogram_f"] = (sc.frequencies_hz, "Hz")
-    for name, frf in analysis.frf.items():
+    for name, frf in sw.analysis.frf.items():
         arrays[f"h1_{name}"] = (np.abs(frf.h1), "1")
         arrays["h1_f"] = (frf.frequencies_hz, "Hz")
-    found = analysis.response_frequencies
-    exc = paper_sweep()  # the swept band: instantaneous frequency at the record's ends
-    swept = tuple(float(v) for v in exc.instantaneous_frequency(
-        np.array([0.0, params["duration"]])))
+    found = sw.response_frequencies
     table = Table.from_columns([
         ("frequency", np.array([r.frequency_hz for r in found], dtype=float), "Hz"),
         ("direction", [r.direction for r in found], ""),
@@ -101,16 +115,18 @@ def run_sweep_case(params: dict) -> CaseResult:
         ("time", np.array([r.time_s for r in found], dtype=float), "s"),
         ("resolution", np.array([r.frequency_resolution_hz for r in found], dtype=float),
          "Hz"),
-        ("kind", [classify_response(r.frequency_hz, sw.natural_frequencies_hz, swept,
-                                    r.frequency_resolution_hz) for r in found], "")])
+        ("kind", [r.kind for r in found], "")])
     attrs = {"nfev": (int(res.nfev), "1"), "nsteps": (int(res.nsteps), "1"),
              "wall_time": (float(res.wall_time_s), "s"),
              "eigen_time": (float(eigen_time), "s"),
              "modes_kept": (int(res.truncation.n_modes_kept), "1"),
              "R_centroid": (float(ring.radius), "m"), "length": (float(ring.length), "m"),
-             "damping": (res.damping.describe(), ""), **material_attrs(ring.material)}
-    if analysis.scalograms:
-        sc0 = next(iter(analysis.scalograms.values()))
+             "damping": (res.damping.describe(), ""), "sample_rate": (sw.rate_hz, "Hz"),
+             **material_attrs(ring.material)}
+    if sw.sweep_rate_hz_per_s is not None:
+        attrs["sweep_rate"] = (sw.sweep_rate_hz_per_s, "Hz/s")
+    if sw.analysis.scalograms:
+        sc0 = next(iter(sw.analysis.scalograms.values()))
         attrs["scalogram_n_cycles"] = (float(sc0.n_cycles), "1")
         attrs["scalogram_duration"] = (float(sc0.duration), "s")
     trunc = res.truncation
@@ -139,5 +155,6 @@ register_case_kind("ring_sweep", run_sweep_case, SWEEP_PARAMS, validate=_check_s
                             "wall_time", "eigen_time", "modes_kept", "R_centroid", "length",
                             "truncation_error_axial", "truncation_error_radial",
                             "truncation_window", "damping", "damping_ratios", "scalogram_n_cycles",
-                            "scalogram_duration", *MATERIAL_OUTPUTS),
+                            "scalogram_duration", "swept_band", "band", "sample_rate",
+                            "sweep_rate", *MATERIAL_OUTPUTS),
                    doc="the paper's shaker sweep on the clamped-free ring (RKN12)")

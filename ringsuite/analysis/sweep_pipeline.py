@@ -1,0 +1,191 @@
+"""The one sweep pipeline: run the ring's sweep, analyse it, classify what it found.
+
+:func:`run_sweep_pipeline` is what the Python API (``ringsuite.sweep``), the
+``ringsuite sweep`` command and the ``ring_sweep`` study kind all call: from the
+clamped-free modes of a beam model (a :class:`~ringsuite.modal.result.ModalResult`, which
+carries its model and its cut-off) it
+
+1. runs the sweep (:func:`~ringsuite.dynamics.ring_sweep.run_ring_sweep`, RKN12);
+2. analyses the free-end response relative to the clamp (Morlet scalogram and H1 against
+   the mean clamp motion, :func:`~ringsuite.analysis.response_frequencies.analyse_signals`);
+3. classifies every response frequency (``mode``, ``end_of_sweep``, ``edge``, ``other``,
+   :func:`~ringsuite.analysis.response_frequencies.classify_response`) against the natural
+   frequencies the sweep crossed, its swept band being the excitation's instantaneous
+   frequency at the record's ends;
+4. decimates the scalograms in time for storage (:meth:`AnalysedSweep.stored_scalograms`).
+
+The result keeps the swept band and the sweep's rate with it, so a store written from it
+holds what a figure needs (the report reads stores only).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ringsuite.analysis.response_frequencies import (
+    ResponseFrequency,
+    SignalAnalysis,
+    analyse_signals,
+    classify_response,
+)
+from ringsuite.analysis.wavelet import Scalogram
+from ringsuite.dynamics.excitation import paper_sweep
+from ringsuite.dynamics.ring_sweep import RingSweep, run_ring_sweep
+from ringsuite.modal.result import ModalResult
+
+#: Scalogram columns kept in a store (time decimation of the stored map only).
+STORED_COLUMNS = 1000
+
+
+@dataclass(frozen=True)
+class AnalysedSweep:
+    """A sweep of the ring, its analysis and its classified response frequencies.
+
+    Attributes
+    ----------
+    sweep : RingSweep
+        The run: the sampled free-end response (``sweep.result``), the modes it ran on.
+    analysis : SignalAnalysis
+        Scalograms and H1 of the free-end ``axial`` and ``radial`` relative response.
+    response_frequencies : tuple of ResponseFrequency
+        Tagged wavelet peaks in the band, ascending, each with its ``kind``
+        (:data:`~ringsuite.analysis.response_frequencies.RESPONSE_KINDS`).
+    excitation : ndarray, shape (N,)
+        Mean clamp motion over the excited directions, the H1 input [m].
+    swept_band_hz : (float, float)
+        Instantaneous excitation frequency at the record's start and end [Hz].
+    sweep_rate_hz_per_s : float or None
+        Rate of a linear sweep [Hz/s] (None for another excitation).
+    band_hz : (float, float)
+        Analysis band [Hz].
+    rate_hz : float
+        Sample rate [Hz].
+    duration_s : float
+        Record length [s].
+    """
+
+    sweep: RingSweep
+    analysis: SignalAnalysis
+    response_frequencies: tuple
+    excitation: np.ndarray
+    swept_band_hz: tuple
+    sweep_rate_hz_per_s: float | None
+    band_hz: tuple
+    rate_hz: float
+    duration_s: float
+
+    @property
+    def natural_frequencies_hz(self) -> np.ndarray:
+        """Clamped-free natural frequencies of the modes the sweep ran on [Hz]."""
+        return self.sweep.natural_frequencies_hz
+
+    def frequencies(self, kind: str | None = "mode") -> list[float]:
+        """Response frequencies [Hz] of one ``kind`` (``None``: all of them)."""
+        return [r.frequency_hz for r in self.response_frequencies
+                if kind is None or r.kind == kind]
+
+    def stored_scalograms(self, columns: int = STORED_COLUMNS) -> dict[str, Scalogram]:
+        """The scalograms decimated in time to at most about ``columns`` columns."""
+        out = {}
+        for name, sc in self.analysis.scalograms.items():
+            step = max(1, sc.t.size // columns)
+            out[name] = replace(sc, t=sc.t[::step], magnitude=sc.magnitude[:, ::step])
+        return out
+
+    def table(self) -> str:
+        """The response frequencies as a text table (Table-5 style, with their kind)."""
+        lines = [f"{'#':>3}  {'f [Hz]':>8}  {'direction':<9}  {'|W| [m]':>10}  "
+                 f"{'t [s]':>6}  kind"]
+        for i, r in enumerate(self.response_frequencies, 1):
+            lines.append(f"{i:>3}  {r.frequency_hz:>8.2f}  {r.direction:<9}  "
+                         f"{r.magnitude:>10.3e}  {r.time_s:>6.2f}  {r.kind}")
+        return "\n".join(lines)
+
+    def summary(self) -> str:
+        """One screen: what was swept, the natural frequencies crossed, the table."""
+        lo, hi = self.swept_band_hz
+        res = self.sweep.result
+        nat = [f for f in self.natural_frequencies_hz if lo <= f <= hi]
+        return "\n".join([
+            f"sweep ({self.sweep.excite}): {lo:.2f} -> {hi:.2f} Hz in {self.duration_s:g} s, "
+            f"sampled at {self.rate_hz:g} Hz, damping {res.damping.describe()}",
+            "natural frequencies crossed: " + (", ".join(f"{f:.2f}" for f in nat) or "none")
+            + " Hz", self.table(),
+            f"integrator: RKN12 propagator, {res.nfev} forcing evaluations, {res.nsteps} "
+            f"steps, {res.truncation.n_modes_kept} modes kept"])
+
+    def __repr__(self) -> str:
+        found = ", ".join(f"{r.frequency_hz:.2f} ({r.kind})" for r in self.response_frequencies)
+        return (f"AnalysedSweep(excite={self.sweep.excite!r}, swept={self.swept_band_hz[0]:.2f}"
+                f"-{self.swept_band_hz[1]:.2f} Hz, response_frequencies=[{found}] Hz)")
+
+    def to_dict(self) -> dict:
+        """JSON-ready summary (SI units): inputs, response frequencies, integrator."""
+        res = self.sweep.result
+        return {"excite": self.sweep.excite, "duration_s": self.duration_s,
+                "rate_hz": self.rate_hz, "band_hz": list(self.band_hz),
+                "swept_band_hz": list(self.swept_band_hz),
+                "sweep_rate_hz_per_s": self.sweep_rate_hz_per_s,
+                "damping": res.damping.describe(),
+                "natural_frequencies_hz": [float(f) for f in self.natural_frequencies_hz],
+                "response_frequencies": [r.to_dict() for r in self.response_frequencies],
+                "integrator": res.summary()}
+
+
+def swept_band(excitation, duration: float) -> tuple[tuple[float, float], float | None]:
+    """((f_start, f_end) [Hz], linear rate [Hz/s] or None) of a clamp motion over a record."""
+    f = np.asarray(excitation.instantaneous_frequency(np.array([0.0, float(duration)])),
+                   dtype=float)
+    rate = getattr(excitation, "rate_hz_per_s", None)
+    return (float(f[0]), float(f[1])), (None if rate is None else float(rate))
+
+
+def run_sweep_pipeline(modes: ModalResult, excite: str = "both", *, duration: float = 10.0,
+                       rate: float = 8000.0, band=(1.0, 100.0), excitation=None,
+                       damping=None, truncation_window: float | None = None,
+                       static_correction: bool = True) -> AnalysedSweep:
+    """Sweep the clamp of the ring whose clamped-free ``modes`` are given, and analyse it.
+
+    Parameters
+    ----------
+    modes : ModalResult
+        Clamped-free modes of a beam model (``solve_modes(model, cutoff_hz=...)``): they
+        carry the model and the cut-off of the modal basis.
+    excite : {'axial', 'radial', 'both'}
+        Directions the clamp moves in.
+    duration, rate : float
+        Record length [s] and sample rate [Hz].
+    band : (float, float)
+        Analysis band [Hz] (default the paper's 1-100 Hz).
+    excitation : object, optional
+        Clamp motion with ``displacement/velocity/acceleration/instantaneous_frequency(t)``
+        (default the paper's eq. 5 sweep).
+    damping : ModalDamping or str, optional
+        Modal damping (default undamped, the paper's model).
+    truncation_window : float, optional
+        Measure the modal-truncation error over this window [s].
+    static_correction : bool
+        Add the dropped modes' quasi-static response (default).
+    """
+    exc = paper_sweep() if excitation is None else excitation
+    sw = run_ring_sweep(modes, excite, exc, duration=duration, rate=rate,
+                        truncation_window=truncation_window,
+                        static_correction=static_correction, damping=damping)
+    res = sw.result
+    z = np.sum([res.excitation[d] for d in res.excitation], axis=0) / len(res.excitation)
+    rel = res.displacement_relative
+    analysis = analyse_signals({"axial": rel["axial"], "radial": rel["radial"]}, rate,
+                               excitation=z, band=band)
+    swept, sweep_rate = swept_band(exc, duration)
+    found = tuple(replace(r, kind=classify_response(r.frequency_hz, sw.natural_frequencies_hz,
+                                                    swept, r.frequency_resolution_hz))
+                  for r in analysis.response_frequencies)
+    return AnalysedSweep(sweep=sw, analysis=analysis, response_frequencies=found,
+                         excitation=z, swept_band_hz=swept, sweep_rate_hz_per_s=sweep_rate,
+                         band_hz=analysis.band, rate_hz=float(rate), duration_s=float(duration))
+
+
+__all__ = ["STORED_COLUMNS", "AnalysedSweep", "ResponseFrequency", "run_sweep_pipeline",
+           "swept_band"]
