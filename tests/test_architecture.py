@@ -8,7 +8,7 @@ from tests.paths import REPO
 #: Rank of each room; the top-level vocabulary is rank 0 (errors, which all raise, below it).
 RANK = {"errors": -1, "units": 0, "materials": 0, "paper": 0,
         "section": 1, "ring": 2, "modal": 3, "beam": 4, "solid": 4, "dynamics": 5,
-        "analysis": 6, "study": 7, "report": 8, "cli": 9}
+        "analysis": 6, "study": 7, "report": 8, "api": 9, "cli": 10}
 
 
 def _room(parts: tuple[str, ...]) -> str:
@@ -47,3 +47,49 @@ def test_every_room_has_a_rank_and_a_docstring():
     assert rooms <= set(RANK), rooms - set(RANK)
     for r in rooms:
         assert ast.get_docstring(ast.parse((pkg / r / "__init__.py").read_text())), r
+
+
+#: What ``report/`` may import: the stores, the result types and the paper's numbers (it
+#: renders stores; it computes no model, sweep or analysis).
+REPORT_MAY_IMPORT = ("ringsuite.report", "ringsuite.study.store", "ringsuite.study.case_result",
+                     "ringsuite.modal.result", "ringsuite.modal.fractions", "ringsuite.paper",
+                     "ringsuite.errors", "ringsuite.units", "ringsuite.materials")
+
+#: Imports of ``report/`` that still reach past the stores (known, to be moved into the
+#: kinds' stored results): (file, module). A new one fails the test below; a fixed one
+#: must be struck from this list.
+REPORT_KNOWN_EXCEPTIONS = {
+    ("convergence.py", "ringsuite.modal.solve"),               # DENSE_LIMIT, a constant
+    ("paper.py", "ringsuite.analysis.wavelet"),                # decay_rate of a stored map
+    ("plot_time.py", "ringsuite.analysis.wavelet"),            # cone_of_influence (closed form)
+    ("plot_modal.py", "ringsuite.analysis.modal_identification"),  # ringsuite analyse's figures
+}
+
+
+def _imports_of(path):
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.ImportFrom) and node.module:
+            yield from ([node.module] if node.module != "ringsuite"
+                        else [f"ringsuite.{a.name}" for a in node.names])
+        elif isinstance(node, ast.Import):
+            yield from (a.name for a in node.names)
+
+
+def test_report_reads_stores_only():
+    """report/ imports no beam, solid or dynamics, and of the rest only the stores, the
+    result types and the paper's numbers (plus the listed known exceptions)."""
+    found, seen = [], set()
+    for path in sorted((REPO / "ringsuite" / "report").glob("*.py")):
+        for name in _imports_of(path):
+            if not name.startswith("ringsuite"):
+                continue
+            parts = name.split(".")
+            assert parts[1:2] not in (["beam"], ["solid"], ["dynamics"]), f"{path.name}: {name}"
+            if name == "ringsuite" or any(name == ok or name.startswith(ok + ".")
+                                          for ok in REPORT_MAY_IMPORT):
+                continue
+            seen.add((path.name, name))
+            if (path.name, name) not in REPORT_KNOWN_EXCEPTIONS:
+                found.append(f"{path.name} imports {name}")
+    assert not found, "\n".join(found)
+    assert REPORT_KNOWN_EXCEPTIONS <= seen, REPORT_KNOWN_EXCEPTIONS - seen

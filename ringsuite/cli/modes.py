@@ -57,7 +57,8 @@ def run(args: argparse.Namespace) -> int:
     if plots.enabled:
         from ringsuite.report.plot_modes import plot_mode_shapes
 
-        plots.draw("modes", lambda p: plot_mode_shapes(result, p, count=min(args.modes, 6)))
+        plots.draw("modes", lambda p: plot_mode_shapes(result, p, ring.radius, ring.gap,
+                                                           count=min(args.modes, 6)))
     if args.json:
         inputs = {**ring_inputs(args), "bc": args.bc, "formulation": args.formulation,
                   "discretisation": args.discretisation, "nodes": args.nodes,

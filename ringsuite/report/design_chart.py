@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ringsuite.report.writer import Rendered, markdown_table, register_renderer
-from ringsuite.study.kinds.beam import stored_material
+from ringsuite.study.case_result import stored_material
 
 _MATCH = ("section", "R", "wall_ratio", "gap", "bc")
 

@@ -13,10 +13,8 @@ import math
 import numpy as np
 
 from ringsuite import paper as pv
-from ringsuite.analysis.response_frequencies import classify_response
-from ringsuite.dynamics.excitation import paper_sweep
 from ringsuite.report.writer import Rendered, markdown_table, percent_difference, register_renderer
-from ringsuite.study.kinds.beam import stored_material
+from ringsuite.study.case_result import stored_material
 
 
 def _pct(ours: float | None, paper: float | None) -> str:
@@ -288,12 +286,10 @@ def render_table5(store) -> Rendered:
     for c in [c for c in store.cases_of_kind("ring_sweep") if not _is_damped(c)]:
         t = c.result.tables["response_frequencies"]
         own_nat = np.asarray(c.result.arrays["natural_frequencies"].value)
-        f_end = float(paper_sweep().instantaneous_frequency(np.array([c.inputs["duration"]]))[0])
+        f_end = float(c.result.arrays["swept_band"].value[1])
         table_rows = list(t.rows())
         found = [(r["frequency"], r["direction"]) for r in table_rows]
-        f_start = float(paper_sweep().instantaneous_frequency(np.array([0.0]))[0])
-        kinds = [r.get("kind") or classify_response(r["frequency"], own_nat, (f_start, f_end),
-                                                    r["resolution"]) for r in table_rows]
+        kinds = [r["kind"] for r in table_rows]   # classified by the sweep pipeline
         resonant = [fd for fd, k in zip(found, kinds, strict=True) if k == "mode"]
         notes = []
         for (f, _), k in zip(found, kinds, strict=True):
@@ -457,12 +453,11 @@ TYPICAL_DAMPING_NOTE = (
     "inside the 0.4–1.5 % range of docs/ridge_bias.md")
 
 
-def _mode_rows(case, nat, swept):
+def _mode_rows(case, nat):
     """{natural frequency: (read frequency, direction)} of a sweep's 'mode' responses."""
     out = {}
     for r in case.result.tables["response_frequencies"].rows():
-        kind = r.get("kind") or classify_response(r["frequency"], nat, swept, r["resolution"])
-        if kind != "mode":
+        if r["kind"] != "mode":
             continue
         fn = float(nat[np.argmin(np.abs(nat - r["frequency"]))])
         out[fn] = (float(r["frequency"]), r["direction"])
@@ -485,18 +480,18 @@ def _table5_damped(store) -> tuple[list[str], dict]:
     if not damped:
         return [], {}
     parts, figs = ["### Damped run", ""], {}
-    sw = paper_sweep()
     for d in damped:
         twin = next((c for c in sweeps if not _is_damped(c) and all(
             c.inputs.get(k) == v for k, v in d.inputs.items() if k != "damping")), None)
         if twin is None:
             continue
         T = float(d.inputs["duration"])
-        swept = tuple(float(v) for v in sw.instantaneous_frequency(np.array([0.0, T])))
+        swept = tuple(float(v) for v in d.result.arrays["swept_band"].value)
+        f0, rate = swept[0], float(d.result.attrs["sweep_rate"].value)  # the linear sweep
         nat = np.asarray(d.result.arrays["natural_frequencies"].value)
         zetas = np.asarray(d.result.arrays["damping_ratios"].value)
         n = _n_cycles(d) or 12.0
-        read_u, read_d = _mode_rows(twin, nat, swept), _mode_rows(d, nat, swept)
+        read_u, read_d = _mode_rows(twin, nat), _mode_rows(d, nat)
         rows, shifts = [], []
         for i, fn in enumerate(nat):
             if not swept[0] < fn < swept[1]:
@@ -505,8 +500,8 @@ def _table5_damped(store) -> tuple[list[str], dict]:
             sigma = zeta * 2 * math.pi * fn
             sf, st = fn / n, n / (2 * math.pi * fn)
             # free decay: from when the sweep is 4 σ_f past f_n to the cone of influence
-            t_pass = float((fn - sw.f0_hz) / sw.rate_hz_per_s)
-            t_from, t_to = float((fn + 4 * sf - sw.f0_hz) / sw.rate_hz_per_s), T - 3 * st
+            t_pass = float((fn - f0) / rate)
+            t_from, t_to = float((fn + 4 * sf - f0) / rate), T - 3 * st
             scs = {name: (stored_scalogram(d.result, name), stored_scalogram(twin.result, name))
                    for name in ("axial", "radial") if f"scalogram_{name}" in d.result.arrays}
             direction = (read_u.get(fn) or read_d.get(fn) or (None, None))[1] or max(

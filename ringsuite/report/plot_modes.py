@@ -11,22 +11,23 @@ from pathlib import Path
 
 import numpy as np
 
-from ringsuite.beam.modes import sample_shapes
 from ringsuite.modal.result import ModalResult
 from ringsuite.report.figures import save_figure
 
 
-def plot_mode_shapes(result: ModalResult, path: str | Path, count: int = 6,
-                     title: str | None = None) -> Path:
-    """Write a PNG with the first ``count`` elastic modes of a beam model's ``result``."""
-    model = result.extras.model
-    ring = model.ring
-    s = np.linspace(0.0, ring.length, 241)
-    fig = mode_shape_figure(s, sample_shapes(result, s), result.frequencies_hz, result.kinds,
-                            ring.radius, ring.gap, count=count,
-                            title=title or f"{model.bc}, {model.formulation} "
-                            f"model, R = {ring.radius * 1e3:.2f} mm, "
-                            f"gap = {ring.gap * 1e3:.2f} mm")
+def plot_mode_shapes(result: ModalResult, path: str | Path, radius: float, gap: float,
+                     count: int = 6, title: str | None = None) -> Path:
+    """Write a PNG with the first ``count`` elastic modes of ``result``, beam or solid alike.
+
+    The shapes are the result's centroid line (:attr:`ModalResult.centroid_line`: u, v, w,
+    φ at its stations); ``radius`` [m] and ``gap`` [m] place them on the ring.
+    """
+    line = result.centroid_line
+    shapes = np.stack([line.u, line.v, line.w, line.phi], axis=1)
+    fig = mode_shape_figure(line.s, shapes, result.frequencies_hz, result.kinds, radius, gap,
+                            count=count,
+                            title=title or f"{result.model}, {result.bc}, "
+                            f"R = {radius * 1e3:.2f} mm, gap = {gap * 1e3:.2f} mm")
     out = Path(path)
     out.parent.mkdir(parents=True, exist_ok=True)
     return save_figure(fig, out, dpi=110)

@@ -5,7 +5,8 @@ from __future__ import annotations
 
 from types import SimpleNamespace
 
-from ringsuite.dynamics.excitation import paper_sweep
+import numpy as np
+
 from ringsuite.report.plot_time import plot_scalogram, plot_time_history
 
 
@@ -15,7 +16,7 @@ def sweep_figures(result) -> dict:
     table = result.tables["response_frequencies"]
     peaks = [SimpleNamespace(frequency_hz=r["frequency"], direction=r["direction"])
              for r in table.rows()]
-    f_inst = paper_sweep().instantaneous_frequency
+    f_inst = stored_excitation_frequency(result)
     figs = {}
     for name, label in (("axial", "out-of-plane (axial)"), ("radial", "in-plane (radial)")):
         key = f"scalogram_{name}"
@@ -33,6 +34,19 @@ def sweep_figures(result) -> dict:
                  "free end u": a["radial"]}, title="excitation and response",
         secondary=f_inst)
     return figs
+
+
+def stored_excitation_frequency(result):
+    """The instantaneous excitation frequency f(t) [Hz] of a stored ``ring_sweep`` case:
+    the linear sweep through its stored swept band (``swept_band``, ``sweep_rate``)."""
+    f0 = float(result.arrays["swept_band"].value[0])
+    rate = float(result.attrs["sweep_rate"].value)
+    two_pi = 2 * np.pi
+
+    def f_inst(t):  # the arithmetic of LinearSweep.instantaneous_frequency, bit for bit
+        return two_pi * (f0 + rate * np.asarray(t, dtype=float)) / two_pi
+
+    return f_inst
 
 
 def stored_scalogram(result, name: str) -> SimpleNamespace:
@@ -80,7 +94,7 @@ def damped_comparison_figures(undamped, damped) -> dict:
 
     from ringsuite.report.plot_time import draw_scalogram
 
-    f_inst = paper_sweep().instantaneous_frequency
+    f_inst = stored_excitation_frequency(undamped)
     names = [n for n in ("axial", "radial") if f"scalogram_{n}" in undamped.arrays
              and f"scalogram_{n}" in damped.arrays]
     labels = {"axial": "out-of-plane (axial)", "radial": "in-plane (radial)"}
@@ -110,4 +124,5 @@ def damped_comparison_figures(undamped, damped) -> dict:
     return out
 
 
-__all__ = ["damped_comparison_figures", "stored_scalogram", "sweep_figures"]
+__all__ = ["damped_comparison_figures", "stored_excitation_frequency", "stored_scalogram",
+           "sweep_figures"]

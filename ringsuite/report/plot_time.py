@@ -196,38 +196,3 @@ def plot_time_history(t, signals: Mapping[str, np.ndarray], path=None, *, unit: 
     if title:
         axes[0].set_title(title)
     return _save(fig, path)
-
-
-def plot_sweep(result, prefix, *, band=(1.0, 100.0), n_cycles: float = 12.0,
-               quantity: str = "displacement", frame: str = "relative",
-               peaks=None) -> list[str]:
-    """Figures of a :class:`~ringsuite.dynamics.base_excitation.SweepResult` (paper Figs. 8–10).
-
-    Writes ``PREFIX-excitation.png`` (clamp displacement per direction, Fig. 8) and
-    ``PREFIX-scalogram-<output>.png`` per output (Figs. 9, 10), with the excitation's
-    instantaneous frequency on a secondary axis. Returns the paths written.
-    """
-    from ringsuite.analysis.response_frequencies import _grid, _signals_of
-    from ringsuite.analysis.wavelet import scalogram
-
-    t = np.asarray(result.t)
-    fs = 1.0 / float(t[1] - t[0])
-    exc = next(iter(result.excitations.values()), None)
-    inst = getattr(exc, "instantaneous_frequency", None)
-    paths = []
-    path = f"{prefix}-excitation.png"
-    plot_time_history(t, {f"z_f {d}": z for d, z in result.excitation.items()}, path,
-                      unit="m", title="applied excitation", secondary=inst)
-    paths.append(path)
-    sig = _signals_of(result, quantity, frame)
-    f = _grid(band, fs, 300)
-    unit = "m" if quantity == "displacement" else "m/s"
-    for name, x in sig.items():
-        sc = scalogram(x, fs, f, n_cycles=n_cycles)
-        base = name.split("[", 1)[0]
-        mine = [p for p in (peaks or []) if getattr(p, "direction", None) == base]
-        path = f"{prefix}-scalogram-{name}.png"
-        plot_scalogram(sc, path, title=f"{name} response ({frame} {quantity})",
-                       excitation_frequency=inst, peaks=mine, unit=unit)
-        paths.append(path)
-    return paths

@@ -23,6 +23,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from ringsuite.errors import RingsuiteError
+from ringsuite.materials import Material
 
 #: Names of stored quantities: letters, digits, ``_ . -``; not starting with ``_``
 #: (reserved for store bookkeeping) and not ending in ``__unit`` (unit siblings).
@@ -285,3 +286,14 @@ def _split(q: Any, what: str) -> tuple[Any, str]:
         raise RingsuiteError(f"{what} must be given as (value, unit), got {q!r}")
     value, unit = q
     return value, _check_unit(unit, what)
+
+
+def stored_material(result: CaseResult) -> Material | None:
+    """The material a stored case recorded (the attributes ``material``, ``material_E``,
+    ``_G``, ``_rho``, ``_nu`` of :func:`ringsuite.study.kinds.beam.material_attrs`), or None
+    without one."""
+    at = result.attrs
+    if "material_E" not in at:
+        return None
+    return Material.from_dict({"name": at["material"].value, **{
+        k: at[f"material_{k}"].value for k in ("E", "G", "rho", "nu")}})

@@ -54,12 +54,10 @@ def test_bad_input():
         plot_time_history(T, {})
 
 
-def test_plot_sweep_and_summary(tmp_path):
+def test_sweep_summary():
     import json
 
-    from ringsuite.analysis.response_frequencies import response_frequencies
     from ringsuite.dynamics.base_excitation import run_base_excitation
-    from ringsuite.report.plot_time import plot_sweep
 
     f = np.array([24.5, 42.1])
     res = run_base_excitation(np.eye(2), np.diag((2 * np.pi * f) ** 2), np.ones(2),
@@ -69,10 +67,6 @@ def test_plot_sweep_and_summary(tmp_path):
     json.dumps(summary)  # JSON-ready
     assert summary["nfev_model"] == 0 and summary["n_modes_kept"] == 2
     assert summary["sample_rate_hz"] == pytest.approx(500.0)
-    paths = plot_sweep(res, tmp_path / "sw", peaks=response_frequencies(res))
-    assert len(paths) == 2
-    for p in paths:
-        assert open(p, "rb").read(4) == b"\x89PNG"
 
 
 def test_scalogram_hatches_the_cone_and_labels_the_excitation_line():

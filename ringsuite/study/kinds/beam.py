@@ -38,7 +38,11 @@ from ringsuite.materials import PAPER_MATERIAL, Material, material_entry, materi
 from ringsuite.ring import BeamSection, Ring
 from ringsuite.section.library import library_names, library_version
 from ringsuite.section.shape import Section
-from ringsuite.study.case_result import CaseResult, Table
+from ringsuite.study.case_result import (  # stored_material: re-exported
+    CaseResult,
+    Table,
+    stored_material,  # noqa: F401
+)
 from ringsuite.study.registry import Param, ParamError, register_case_kind
 
 #: The beam-section properties a case may give instead of a library name (BeamSection fields).
@@ -139,15 +143,6 @@ def material_attrs(mat: Material, G_used: float | None = None) -> dict:
 
 #: Output names of :func:`material_attrs`.
 MATERIAL_OUTPUTS = ("material", "material_E", "material_G", "material_rho", "material_nu")
-
-
-def stored_material(result) -> Material | None:
-    """The material a stored case recorded (:func:`material_attrs`), or None without one."""
-    at = result.attrs
-    if "material_E" not in at:
-        return None
-    return Material.from_dict({"name": at["material"].value, **{
-        k: at[f"material_{k}"].value for k in ("E", "G", "rho", "nu")}})
 
 
 def _check_section(params: dict) -> None:
