@@ -256,11 +256,15 @@ class Ring:
 
     section: BeamSection
     material: Material = field(default_factory=Material)
-    radius: float = 44.5e-3
+    radius: float | None = None
     gap: float = 0.0
     shape: Section | None = field(default=None, compare=False, repr=False)
 
     def __post_init__(self) -> None:
+        if self.radius is None:  # no default: the paper's 44.5 mm is an outer radius
+            raise RingsuiteError("a ring needs its centroid radius [m]: Ring(section, material, "
+                                 "radius, gap), or Ring.from_section(section, radius, gap, "
+                                 "radius_is='outer') for the outer radius")
         object.__setattr__(self, "radius", _positive("ring radius", self.radius))
         g = _finite("ring gap", self.gap)
         if g < 0.0:
@@ -316,11 +320,11 @@ class Ring:
     def from_section(
         cls,
         section: Section | SectionProperties | BeamSection,
-        radius: float,
-        gap: float,
+        radius: float | str,
+        gap: float | str,
         *,
         radius_is: str = "centroid",
-        material: Material | None = None,
+        material: Material | str | None = None,
         properties: SectionProperties | None = None,
         outer_to_centroid: float | None = None,
     ) -> Ring:
@@ -332,16 +336,18 @@ class Ring:
             A section polygon (its properties are computed, unless ``properties``
             gives them, and it is kept as :attr:`shape` for the 3D solid), or the
             properties alone (beam models only).
-        radius : float
-            Ring radius [m]: the centroid radius, or the radius of the outer
-            (running) face when ``radius_is = "outer"``.
-        gap : float
-            Free gap, arc length at the centroid radius [m].
+        radius : float or str
+            Ring radius [m], or a length with units as on the command line (``"44.5mm"``):
+            the centroid radius, or the radius of the outer (running) face when
+            ``radius_is = "outer"``.
+        gap : float or str
+            Free gap, arc length at the centroid radius [m] (or ``"12mm"``).
         radius_is : {"centroid", "outer"}
             What ``radius`` measures. ``outer`` subtracts the radial distance from
             the section's outermost point to its centroid (exact polygon centroid),
             which needs the polygon or ``outer_to_centroid``.
-        material : Material, optional
+        material : Material or str, optional
+            A material or a library name (``"grey_cast_iron"``, ``ringsuite materials``).
             Default: the paper's Table 3 material.
         properties : SectionProperties, optional
             Precomputed properties of the polygon ``section`` (skips the analysis).
@@ -377,7 +383,10 @@ class Ring:
         else:
             raise RingsuiteError("a ring is built from a Section, SectionProperties or "
                                  f"BeamSection, got {type(section).__name__}")
-        R = _positive("ring radius", radius)
+        R = _positive("ring radius", _length(radius, "radius"))
+        gap = _length(gap, "gap")
+        if isinstance(material, str):
+            material = material_from(material)
         if radius_is == "outer":
             if outer_to_centroid is None:
                 raise RingsuiteError("an outer radius needs the section's radial extent: give "
@@ -399,6 +408,18 @@ class Ring:
     def opening_angle(self) -> float:
         """Angle subtended by the ring's material, L / R [rad]."""
         return self.length / self.radius
+
+
+def _length(value: float | str, what: str) -> float:
+    """A length in metres: a number as it is, a string with units (``"44.5mm"``) parsed."""
+    if isinstance(value, str):
+        from ringsuite.units import parse_length
+
+        try:
+            return parse_length(value)
+        except RingsuiteError as exc:
+            raise RingsuiteError(f"ring {what}: {exc}") from None
+    return value
 
 
 def _centroid_radius_from_outer(outer_radius: float, outer_to_centroid: float) -> float:

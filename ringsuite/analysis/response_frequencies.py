@@ -108,6 +108,17 @@ class SignalAnalysis:
     band: tuple
     sample_rate: float
 
+    def __repr__(self) -> str:
+        found = ", ".join(f"{r.frequency_hz:.2f} ({r.direction})"
+                          for r in self.response_frequencies)
+        return (f"SignalAnalysis(band={self.band[0]:g}-{self.band[1]:g} Hz, responses="
+                f"{sorted(self.scalograms)}, h1={sorted(self.frf)}, "
+                f"response_frequencies=[{found}] Hz)")
+
+    def table(self) -> str:
+        """The response frequencies as text (:func:`format_table`)."""
+        return format_table(self.response_frequencies)
+
 
 def tag_peaks(scalograms: Mapping[str, Scalogram], band=None) -> list[ResponseFrequency]:
     """Merge the scalogram peaks of several outputs and tag each with its strongest output."""

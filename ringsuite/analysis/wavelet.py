@@ -77,6 +77,11 @@ class Scalogram:
     sample_rate: float
     duration: float
 
+    def __repr__(self) -> str:
+        f = self.frequencies_hz
+        return (f"Scalogram({f.size} x {self.t.size}, f = {f[0]:.3g}-{f[-1]:.3g} Hz, "
+                f"t = 0-{self.duration:.3g} s, n_cycles={self.n_cycles:g})")
+
     @property
     def frequency_resolution_hz(self) -> np.ndarray:
         """σ_f = f / n_cycles per row (Hz)."""

@@ -14,3 +14,24 @@
 
 The modes of a model come from :mod:`ringsuite.modal`. Derivation: ``docs/beam_models.md``.
 """
+
+from ringsuite._exports import lazy_exports
+
+#: Public names, re-exported flat (``from ringsuite.beam import ...``), loaded on first use.
+EXPORTS = {
+    "BeamModel": "model",
+    "build_model": "model",
+    "DEFAULT_DISCRETISATION": "model",
+    "BeamExtras": "modes",
+    "solve_modes": "modes",
+    "sample_shapes": "modes",
+    "beam_centroid_line": "modes",
+    "bending_frequencies": "euler",
+    "length_for_frequency": "euler",
+    "convergence_table": "convergence",
+    "converged_mode_count": "convergence",
+    "clamp_model_kwargs": "clamp",
+    "beam_coefficients": "strain_operators",
+}
+
+__getattr__, __dir__, __all__ = lazy_exports(__name__, EXPORTS)

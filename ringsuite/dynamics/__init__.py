@@ -14,3 +14,21 @@
 
 Derivations: ``docs/base_excitation.md``, ``docs/damping.md``.
 """
+
+from ringsuite._exports import lazy_exports
+
+#: Public names, re-exported flat (``from ringsuite.dynamics import ...``), loaded on first use.
+EXPORTS = {
+    "LinearSweep": "excitation",
+    "LogSweep": "excitation",
+    "paper_sweep": "excitation",
+    "ModalDamping": "damping",
+    "influence_vector": "influence",
+    "SweepResult": "base_excitation",
+    "run_base_excitation": "base_excitation",
+    "RingSweep": "ring_sweep",
+    "run_ring_sweep": "ring_sweep",
+    "solve_rkn": "integrator",
+}
+
+__getattr__, __dir__, __all__ = lazy_exports(__name__, EXPORTS)

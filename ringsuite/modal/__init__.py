@@ -4,3 +4,18 @@
 ``result`` (:class:`~ringsuite.modal.result.ModalResult`), ``fractions`` (kinetic
 shares of the centroid line), ``mac`` (modal assurance criterion).
 """
+
+from ringsuite._exports import lazy_exports
+
+#: Public names, re-exported flat (``from ringsuite.modal import ...``), loaded on first use.
+EXPORTS = {
+    "Eigenpairs": "solve",
+    "solve_eigenproblem": "solve",
+    "ModalResult": "result",
+    "KINDS": "result",
+    "CentroidLine": "fractions",
+    "FRACTION_KEYS": "fractions",
+    "mac": "mac",
+}
+
+__getattr__, __dir__, __all__ = lazy_exports(__name__, EXPORTS)

@@ -118,6 +118,29 @@ class ModalResult:
                                  f"{', '.join(FRACTION_KEYS)}")
         return self.fractions[:, FRACTION_KEYS.index(key)]
 
+    def table(self) -> str:
+        """The modes as a text table: frequency, kind and the kinetic shares (%)."""
+        head = f"{'#':>3}  {'f [Hz]':>10}  {'kind':<12}" + "".join(
+            f"  {k:>12}" for k in FRACTION_KEYS)
+        rows = [head] + [
+            f"{i:>3}  {f:>10.3f}  {kind:<12}" + "".join(f"  {100 * x:>11.1f}%" for x in fr)
+            for i, (f, kind, fr) in enumerate(zip(self.frequencies_hz, self.kinds,
+                                                  self.fractions, strict=True), 1)]
+        return "\n".join(rows)
+
+    def summary(self) -> str:
+        """One screen: model, boundary condition, size, then :meth:`table`."""
+        cut = (f", complete to {self.cutoff_hz:.4g} Hz" if np.isfinite(self.cutoff_hz) else "")
+        return (f"{self.model} modes, {self.bc}: {self.n_modes} elastic "
+                f"({self.rigid_body_modes} rigid-body split off), {self.n_dof} DOF{cut}, "
+                f"kinds by {self.kind_rule}\n{self.table()}")
+
+    def __repr__(self) -> str:
+        shown = ", ".join(f"{f:.2f}" for f in self.frequencies_hz[:8])
+        more = ", ..." if self.n_modes > 8 else ""
+        return (f"ModalResult(model={self.model!r}, bc={self.bc!r}, n_modes={self.n_modes}, "
+                f"frequencies_hz=[{shown}{more}], n_dof={self.n_dof})")
+
     def to_dict(self) -> dict:
         """JSON-ready summary, the same keys for beam and solid (SI units).
 

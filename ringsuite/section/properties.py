@@ -139,6 +139,22 @@ class SectionProperties:
     mesh_elements: int = 0
     name: str = ""
 
+    def summary(self) -> str:
+        """One screen of the main properties (mm, mm², mm⁴; angles in degrees)."""
+        mm2, mm4 = 1e6, 1e12
+        rows = [("area A", self.area * mm2, "mm^2"),
+                ("centroid y, z", f"{self.centroid[0] * 1e3:.4f}, {self.centroid[1] * 1e3:.4f}",
+                 "mm"),
+                ("Iyy (axial bending)", self.Iyy * mm4, "mm^4"),
+                ("Izz (radial bending)", self.Izz * mm4, "mm^4"), ("Iyz", self.Iyz * mm4, "mm^4"),
+                ("principal angle", math.degrees(self.principal_angle), "deg"),
+                ("torsion constant J", self.J * mm4, "mm^4"),
+                ("shear centre - centroid", f"{self.y_alpha * 1e3:.4f}, {self.z_alpha * 1e3:.4f}",
+                 "mm")]
+        head = f"section {self.name!r}" if getattr(self, "name", "") else "section"
+        return "\n".join([head] + [f"  {k:<24} {v:>14.6g} {u}" if not isinstance(v, str)
+                                    else f"  {k:<24} {v:>14} {u}" for k, v, u in rows])
+
     def to_dict(self) -> dict:
         """JSON-ready dict: the :data:`PROPERTY_KEYS` plus the extra fields (SI)."""
         out = {}

@@ -16,3 +16,24 @@
 
 Measured accuracy and cost: ``docs/solid_fea.md``.
 """
+
+from ringsuite._exports import lazy_exports
+
+#: Public names, re-exported flat (``from ringsuite.solid import ...``), loaded on first use.
+EXPORTS = {
+    "SolidExtras": "modes",
+    "solid_modes": "modes",
+    "MeshSpec": "mesh",
+    "SolidMesh": "mesh",
+    "sweep_mesh": "mesh",
+    "build_mesh": "mesh",
+    "assemble": "model",
+    "converged_modes": "refine",
+    "write_ccx_deck": "calculix",
+    "run_ccx": "calculix",
+    "write_vtu": "export",
+    "write_stl": "export",
+    "convergence_study": "convergence",
+}
+
+__getattr__, __dir__, __all__ = lazy_exports(__name__, EXPORTS)
