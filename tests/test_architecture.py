@@ -55,14 +55,10 @@ REPORT_MAY_IMPORT = ("ringsuite.report", "ringsuite.study.store", "ringsuite.stu
                      "ringsuite.modal.result", "ringsuite.modal.fractions", "ringsuite.paper",
                      "ringsuite.errors", "ringsuite.units", "ringsuite.materials")
 
-#: Imports of ``report/`` that still reach past the stores (known, to be moved into the
-#: kinds' stored results): (file, module). A new one fails the test below; a fixed one
-#: must be struck from this list.
+#: Imports of ``report/`` beyond those (file, module). A new one fails the test below; a
+#: fixed one must be struck from this list.
 REPORT_KNOWN_EXCEPTIONS = {
-    ("convergence.py", "ringsuite.modal.solve"),               # DENSE_LIMIT, a constant
-    ("paper.py", "ringsuite.analysis.wavelet"),                # decay_rate of a stored map
-    ("plot_time.py", "ringsuite.analysis.wavelet"),            # cone_of_influence (closed form)
-    ("plot_modal.py", "ringsuite.analysis.modal_identification"),  # ringsuite analyse's figures
+    ("convergence.py", "ringsuite.modal.solve"),   # DENSE_LIMIT, the eigensolver's constant
 }
 
 
@@ -76,15 +72,16 @@ def _imports_of(path):
 
 
 def test_report_reads_stores_only():
-    """report/ imports no beam, solid or dynamics, and of the rest only the stores, the
-    result types and the paper's numbers (plus the listed known exceptions)."""
+    """report/ imports no beam, solid, dynamics or analysis, and of the rest only the
+    stores, the result types and the paper's numbers (plus the listed known exception)."""
     found, seen = [], set()
     for path in sorted((REPO / "ringsuite" / "report").glob("*.py")):
         for name in _imports_of(path):
             if not name.startswith("ringsuite"):
                 continue
             parts = name.split(".")
-            assert parts[1:2] not in (["beam"], ["solid"], ["dynamics"]), f"{path.name}: {name}"
+            assert parts[1:2] not in (["beam"], ["solid"], ["dynamics"], ["analysis"]), (
+                f"{path.name}: {name}")
             if name == "ringsuite" or any(name == ok or name.startswith(ok + ".")
                                           for ok in REPORT_MAY_IMPORT):
                 continue

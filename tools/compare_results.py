@@ -20,11 +20,13 @@ import numpy as np
 from ringsuite.study.store import open_study
 
 #: Attributes that measure the run, not the result.
-TIMING = ("wall_time", "eigen_time", "elapsed")
+TIMING = ("wall_time", "eigen_time", "elapsed", "seconds")
 
 
 def _timing(name: str) -> bool:
-    return name in TIMING or name.startswith("time_") or name.endswith("_time")
+    key = name.rsplit(".", 1)[-1]    # a table cell is "row.column"
+    return (key in TIMING or key.startswith("time_") or key.endswith("_time")
+            or "per_solve" in key)
 
 
 def _same(a, b, rtol: float) -> bool:

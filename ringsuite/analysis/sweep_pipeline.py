@@ -30,7 +30,7 @@ from ringsuite.analysis.response_frequencies import (
     analyse_signals,
     classify_response,
 )
-from ringsuite.analysis.wavelet import Scalogram
+from ringsuite.analysis.wavelet import Scalogram, decay_rate
 from ringsuite.dynamics.excitation import paper_sweep
 from ringsuite.dynamics.ring_sweep import RingSweep, run_ring_sweep
 from ringsuite.modal.result import ModalResult
@@ -92,6 +92,31 @@ class AnalysedSweep:
         for name, sc in self.analysis.scalograms.items():
             step = max(1, sc.t.size // columns)
             out[name] = replace(sc, t=sc.t[::step], magnitude=sc.magnitude[:, ::step])
+        return out
+
+    def decay_rates(self, columns: int = STORED_COLUMNS) -> dict[str, np.ndarray]:
+        """Decay rate of |W| after each passage [1/s], per response, per natural frequency.
+
+        For every natural frequency f_n inside the swept band of a linear sweep: the slope
+        of ln|W| on the row of f_n of the stored scalogram (:meth:`stored_scalograms`,
+        :func:`~ringsuite.analysis.wavelet.decay_rate`), fitted from when the sweep is
+        4 σ_f past f_n to 3 σ_t before the record ends; a free vibration decays there at
+        ζω_n. NaN where that window is shorter than 0.5 s or f_n was not crossed.
+        """
+        nat = np.asarray(self.natural_frequencies_hz, dtype=float)
+        out = {}
+        f0, rate, T = self.swept_band_hz[0], self.sweep_rate_hz_per_s, self.duration_s
+        for name, sc in self.stored_scalograms(columns).items():
+            rates = np.full(nat.size, np.nan)
+            for i, fn in enumerate(nat):
+                if rate is None or not self.swept_band_hz[0] < fn < self.swept_band_hz[1]:
+                    continue
+                n = sc.n_cycles
+                sf, st = fn / n, n / (2 * np.pi * fn)
+                t_from, t_to = float((fn + 4 * sf - f0) / rate), T - 3 * st
+                if t_to - t_from >= 0.5:
+                    rates[i] = decay_rate(sc, fn, t_from, t_to)[0]
+            out[name] = rates
         return out
 
     def table(self) -> str:

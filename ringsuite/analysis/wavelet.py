@@ -82,6 +82,10 @@ class Scalogram:
         return (f"Scalogram({f.size} x {self.t.size}, f = {f[0]:.3g}-{f[-1]:.3g} Hz, "
                 f"t = 0-{self.duration:.3g} s, n_cycles={self.n_cycles:g})")
 
+    def cone_of_influence(self, n_sigma: float = 3.0) -> tuple[np.ndarray, np.ndarray]:
+        """(t_start, t_end) per row [s]: :func:`cone_of_influence` of this scalogram."""
+        return cone_of_influence(self.frequencies_hz, self.n_cycles, self.duration, n_sigma)
+
     @property
     def frequency_resolution_hz(self) -> np.ndarray:
         """σ_f = f / n_cycles per row (Hz)."""

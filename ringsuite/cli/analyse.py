@@ -113,7 +113,7 @@ def run(args) -> int:
         if res.frf:
             plots.draw("h1", lambda p: plot_frf(res.frf, p, band=res.band, peaks=res.frf_peaks))
         if ident is not None:
-            from ringsuite.report.plot_modal import plot_fit, plot_stability
+            from ringsuite.cli.plot_modal import plot_fit, plot_stability
 
             plots.draw("stability", lambda p: plot_stability(ident, p))
             plots.draw(f"{'h1' if exc is not None else 'spectrum'}-fit",

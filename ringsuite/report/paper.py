@@ -472,7 +472,6 @@ def _other_kinds(case, kind: str) -> list[float]:
 def _table5_damped(store) -> tuple[list[str], dict]:
     """The damped run against the undamped one: decay after each passage, ridge shifts,
     the scalograms side by side."""
-    from ringsuite.analysis.wavelet import decay_rate
     from ringsuite.report.plot_sweep import damped_comparison_figures, stored_scalogram
 
     sweeps = store.cases_of_kind("ring_sweep")
@@ -487,7 +486,7 @@ def _table5_damped(store) -> tuple[list[str], dict]:
             continue
         T = float(d.inputs["duration"])
         swept = tuple(float(v) for v in d.result.arrays["swept_band"].value)
-        f0, rate = swept[0], float(d.result.attrs["sweep_rate"].value)  # the linear sweep
+        f0, sweep_rate = swept[0], float(d.result.attrs["sweep_rate"].value)  # linear sweep
         nat = np.asarray(d.result.arrays["natural_frequencies"].value)
         zetas = np.asarray(d.result.arrays["damping_ratios"].value)
         n = _n_cycles(d) or 12.0
@@ -500,8 +499,8 @@ def _table5_damped(store) -> tuple[list[str], dict]:
             sigma = zeta * 2 * math.pi * fn
             sf, st = fn / n, n / (2 * math.pi * fn)
             # free decay: from when the sweep is 4 σ_f past f_n to the cone of influence
-            t_pass = float((fn - f0) / rate)
-            t_from, t_to = float((fn + 4 * sf - f0) / rate), T - 3 * st
+            t_pass = float((fn - f0) / sweep_rate)
+            t_from, t_to = float((fn + 4 * sf - f0) / sweep_rate), T - 3 * st
             scs = {name: (stored_scalogram(d.result, name), stored_scalogram(twin.result, name))
                    for name in ("axial", "radial") if f"scalogram_{name}" in d.result.arrays}
             direction = (read_u.get(fn) or read_d.get(fn) or (None, None))[1] or max(
@@ -511,8 +510,8 @@ def _table5_damped(store) -> tuple[list[str], dict]:
             row_i = int(np.argmin(np.abs(np.log(sd.frequencies_hz / fn))))
             end_i = int(np.searchsorted(sd.t, t_to)) - 1
             end_ratio = float(sd.magnitude[row_i, end_i] / su.magnitude[row_i, end_i])
-            if t_to - t_from >= 0.5:
-                rate, _ = decay_rate(sd, fn, t_from, t_to)
+            if t_to - t_from >= 0.5:   # fitted by the sweep pipeline, on the stored map
+                rate = float(d.result.arrays[f"decay_rate_{direction}"].value[i])
                 rate_txt = f"{rate:.4f} ({100 * (rate / sigma - 1):+.3f} %)"
             else:
                 rate_txt = "— (sweep ends within 4 σ_f)"

@@ -51,15 +51,17 @@ def stored_excitation_frequency(result):
 
 def stored_scalogram(result, name: str) -> SimpleNamespace:
     """The stored scalogram of output ``name`` of a ``ring_sweep`` case: ``t``,
-    ``frequencies_hz``, ``magnitude`` and, when the store has them, ``n_cycles`` and
-    ``duration`` (for the cone of influence)."""
+    ``frequencies_hz``, ``magnitude`` and, when the store has them, ``n_cycles``,
+    ``duration`` and ``cone`` (the cone of influence's edges at 3 σ_t, stored by the kind)."""
     a = result.arrays
     at = result.attrs
     return SimpleNamespace(
         t=a["scalogram_t"].value, frequencies_hz=a["scalogram_f"].value,
         magnitude=a[f"scalogram_{name}"].value,
         n_cycles=at["scalogram_n_cycles"].value if "scalogram_n_cycles" in at else None,
-        duration=at["scalogram_duration"].value if "scalogram_duration" in at else None)
+        duration=at["scalogram_duration"].value if "scalogram_duration" in at else None,
+        cone=((a["scalogram_cone_start"].value, a["scalogram_cone_end"].value)
+              if "scalogram_cone_start" in a else None))
 
 
 def _h1_figure(a: dict):

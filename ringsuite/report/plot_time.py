@@ -50,7 +50,7 @@ def _save(fig: Figure, path) -> Figure:
 
 def plot_scalogram(sc, path=None, *, title: str = "", excitation_frequency=None,
                    peaks=None, unit: str = "m", color_scale: str = "log",
-                   dynamic_range: float = 1e3, n_cycles: float | None = None,
+                   dynamic_range: float = 1e3, cone=None,
                    duration: float | None = None) -> Figure:
     """Scalogram figure (one panel; :func:`draw_scalogram` on a new figure).
 
@@ -58,7 +58,8 @@ def plot_scalogram(sc, path=None, *, title: str = "", excitation_frequency=None,
     ----------
     sc : Scalogram
         Or any object with ``t``, ``frequencies_hz``, ``magnitude`` (a stored scalogram);
-        ``n_cycles`` and ``duration`` are read from it when it has them.
+        its ``cone_of_influence(n_sigma)`` (a live one) or ``cone`` and ``duration`` (a
+        stored one) give the cone of influence when it has them.
     path : str or Path, optional
         Write a PNG here.
     title : str
@@ -72,33 +73,33 @@ def plot_scalogram(sc, path=None, *, title: str = "", excitation_frequency=None,
         Unit of |W| for the colour bar label.
     color_scale : {"log", "linear"}
         Colour scale of |W|; ``log`` spans ``dynamic_range`` below the maximum.
-    n_cycles, duration : float, optional
-        Morlet parameter and record length (s), for the cone of influence when ``sc``
-        does not carry them; without either the cone is not drawn.
+    cone : (ndarray, ndarray), optional
+        The cone's edges (t_start, t_end) per row [s] (3 σ_t,
+        :func:`ringsuite.analysis.wavelet.cone_of_influence`) when ``sc`` does not carry
+        them; without a cone and ``duration`` [s] the cone is not drawn.
     """
     fig = _figure()
     ax = fig.add_subplot()
     mesh = draw_scalogram(ax, sc, title=title, excitation_frequency=excitation_frequency,
                           peaks=peaks, color_scale=color_scale, dynamic_range=dynamic_range,
-                          n_cycles=n_cycles, duration=duration)
+                          cone=cone, duration=duration)
     fig.colorbar(mesh, ax=ax, label=f"|W| [{unit}]")
     return _save(fig, path)
 
 
 def draw_scalogram(ax, sc, *, title: str = "", excitation_frequency=None, peaks=None,
                    color_scale: str = "log", dynamic_range: float = 1e3,
-                   n_cycles: float | None = None, duration: float | None = None,
+                   cone=None, duration: float | None = None,
                    vmax: float | None = None, secondary_axis: bool = True,
                    cone_sigmas: float = 3.0):
     """Draw a scalogram on ``ax``: |W| colour map (log frequency), the cone of influence
-    hatched (within ``cone_sigmas`` σ_t of the record ends, see
-    :func:`ringsuite.analysis.wavelet.cone_of_influence`), the instantaneous excitation
-    frequency as a labelled dashed line (and a top axis when ``secondary_axis``), peaks
-    marked. Arguments as :func:`plot_scalogram`; ``vmax`` fixes the colour scale's top
-    (to compare panels). Returns the colour mesh.
+    hatched (within ``cone_sigmas`` σ_t of the record ends: ``sc.cone_of_influence`` of a
+    live :class:`~ringsuite.analysis.wavelet.Scalogram`, or the ``cone`` a stored one
+    carries, computed at 3 σ_t by the kind), the instantaneous excitation frequency as a
+    labelled dashed line (and a top axis when ``secondary_axis``), peaks marked. Arguments
+    as :func:`plot_scalogram`; ``vmax`` fixes the colour scale's top (to compare panels).
+    Returns the colour mesh.
     """
-    from ringsuite.analysis.wavelet import cone_of_influence
-
     if color_scale not in ("log", "linear"):
         raise RingsuiteError(f"color_scale must be 'log' or 'linear', got {color_scale!r}")
     top = float(vmax if vmax is not None else np.max(sc.magnitude)) or 1.0
@@ -114,10 +115,13 @@ def draw_scalogram(ax, sc, *, title: str = "", excitation_frequency=None, peaks=
         ax.set_title(title)
     f = np.asarray(sc.frequencies_hz, dtype=float)
     ax.set_ylim(f[0], f[-1])
-    n_cycles = getattr(sc, "n_cycles", None) if n_cycles is None else n_cycles
     duration = getattr(sc, "duration", None) if duration is None else duration
-    if n_cycles is not None and duration is not None:
-        t_start, t_end = cone_of_influence(f, n_cycles, duration, cone_sigmas)
+    if cone is None and callable(getattr(sc, "cone_of_influence", None)):
+        cone = sc.cone_of_influence(cone_sigmas)
+    elif cone is None:
+        cone = getattr(sc, "cone", None)
+    if cone is not None and duration is not None:
+        t_start, t_end = cone
         kw = dict(facecolor="none", edgecolor="w", hatch="//", lw=0.0, alpha=0.6)
         ax.fill_betweenx(f, 0.0, t_start, gid="cone-start",
                          label=f"cone of influence ({cone_sigmas:g} σ_t)", **kw)

@@ -69,3 +69,21 @@ def test_summary_and_repr_fit_on_a_screen(swept):
     assert "natural frequencies crossed" in text and "end_of_sweep" in text
     assert len(text.splitlines()) < 25
     assert len(repr(sw)) < 400 and "array" not in repr(sw)
+
+
+def test_decay_rates_after_the_passage_are_zeta_omega(swept):
+    """A damped ring rings down after each passage at ζω_n (a free vibration's |W| on its
+    row decays as e^{-ζω_n t}); where the sweep ends too soon after f_n, NaN."""
+    modes, undamped = swept
+    exc = LinearSweep(f0_hz=10.0, f1_hz=60.0, duration=5.0, envelope=(5e-4,))
+    sw = run_sweep_pipeline(modes, "axial", duration=5.0, rate=1000.0, band=(5.0, 80.0),
+                            excitation=exc, damping="zeta=0.01")
+    f1, f2 = modes.frequencies_hz[:2]
+    rates = sw.decay_rates()["axial"]
+    assert rates[0] == pytest.approx(0.01 * 2 * np.pi * f1, rel=0.03)
+    # f2: from 4 σ_f past it to 3 σ_t before the end is under the 0.5 s a fit needs
+    window = (5.0 - 3 * 12 / (2 * np.pi * f2)) - (f2 + 4 * f2 / 12 - 10.0) / 10.0
+    assert 0 < window < 0.5 and np.isnan(rates[1])
+    assert np.all(np.isnan(rates[2:]))                  # never crossed
+    # the undamped run's first mode rings on: no decay to speak of
+    assert np.isnan(undamped.decay_rates()["axial"][0])  # 3 s: the window is too short

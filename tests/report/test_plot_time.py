@@ -95,11 +95,12 @@ def test_scalogram_hatches_the_cone_and_labels_the_excitation_line():
     assert any(lbl.startswith("cone of influence") for lbl in labels)
     line = next(ln for ln in ax.lines if ln.get_gid() == "excitation")
     np.testing.assert_allclose(line.get_ydata(), 9.9 * line.get_xdata() + 0.5, rtol=1e-9)
-    # a stored scalogram without n_cycles draws no cone unless told
+    # a stored scalogram without a cone draws none unless given one
     from types import SimpleNamespace
 
     bare = SimpleNamespace(t=sc.t, frequencies_hz=sc.frequencies_hz, magnitude=sc.magnitude)
     ax2 = plot_scalogram(bare).axes[0]
     assert not [c for c in ax2.collections if c.get_gid() == "cone-start"]
-    ax3 = plot_scalogram(bare, n_cycles=10, duration=sc.duration).axes[0]
+    ax3 = plot_scalogram(bare, cone=cone_of_influence(sc.frequencies_hz, 10, sc.duration),
+                         duration=sc.duration).axes[0]
     assert [c for c in ax3.collections if c.get_gid() == "cone-start"]

@@ -104,6 +104,12 @@ def sweep_case_result(sw: AnalysedSweep, ring, eigen_time: float) -> CaseResult:
         arrays[f"scalogram_{name}"] = (sc.magnitude, "m")
         arrays["scalogram_t"] = (sc.t, "s")
         arrays["scalogram_f"] = (sc.frequencies_hz, "Hz")
+        cone = sc.cone_of_influence(3.0)
+        arrays["scalogram_cone_start"], arrays["scalogram_cone_end"] = (cone[0], "s"), (cone[1],
+                                                                                      "s")
+    if sw.sweep.result.damping.describe() != "none":
+        for name, rates in sw.decay_rates().items():
+            arrays[f"decay_rate_{name}"] = (rates, "1/s")
     for name, frf in sw.analysis.frf.items():
         arrays[f"h1_{name}"] = (np.abs(frf.h1), "1")
         arrays["h1_f"] = (frf.frequencies_hz, "Hz")
@@ -156,5 +162,6 @@ register_case_kind("ring_sweep", run_sweep_case, SWEEP_PARAMS, validate=_check_s
                             "truncation_error_axial", "truncation_error_radial",
                             "truncation_window", "damping", "damping_ratios", "scalogram_n_cycles",
                             "scalogram_duration", "swept_band", "band", "sample_rate",
-                            "sweep_rate", *MATERIAL_OUTPUTS),
+                            "sweep_rate", "scalogram_cone_start", "scalogram_cone_end",
+                            "decay_rate_axial", "decay_rate_radial", *MATERIAL_OUTPUTS),
                    doc="the paper's shaker sweep on the clamped-free ring (RKN12)")

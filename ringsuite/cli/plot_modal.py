@@ -1,4 +1,5 @@
-"""Figures of the modal identification (matplotlib, Agg; no pyplot state).
+"""Figures of `ringsuite analyse`'s modal identification (matplotlib, Agg; no pyplot state),
+drawn from the live identification (the report draws stores only).
 
 * :func:`plot_stability` — the stability diagram: poles of every model order against
   frequency, marked new / stable in frequency / stable, over |data|, selected modes marked.
