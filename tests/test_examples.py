@@ -102,3 +102,19 @@ def test_design_study_runs_and_reuses(tmp_path, monkeypatch, capsys):
     # a larger gap is a shorter ring: every frequency rises with it
     assert np.all(np.diff(table[:, 1:], axis=0) > 0)
     assert (tmp_path / "gap_study.h5").exists()
+
+
+def test_the_readme_time_domain_block_runs(capsys):
+    """The README's library block (a 3-node spring chain driven at its clamp) defines every
+    name it uses; its response frequencies are the chain's, (3 ∓ √5)/2 · k/m, within σ_f."""
+    readme = (REPO / "README.md").read_text(encoding="utf-8")
+    block = next(b for b in re.findall(r"```python\n(.*?)```", readme, re.S)
+                 if "influence_vector(K_full" in b)
+    exec(compile(block, "README.md", "exec"), {})
+    rows = re.findall(r"^\s*\d+\s+([\d.]+)\s+axial\s+[\d.e+-]+\s+[\d.]+\s+([\d.]+)$",
+                      capsys.readouterr().out, re.M)
+    k, m = 64.6, 1e-3
+    exact = np.sqrt(np.array([3 - np.sqrt(5), 3 + np.sqrt(5)]) / 2 * k / m) / (2 * np.pi)
+    assert len(rows) == 2
+    for (f, sigma), fe in zip(rows, exact, strict=True):
+        assert abs(float(f) - fe) < float(sigma)

@@ -16,6 +16,12 @@ from scipy.signal import csd, find_peaks, welch
 from ringsuite.errors import RingsuiteError
 
 
+def check_band(band) -> tuple[float, float]:
+    """``(f_lo, f_hi)`` [Hz] as floats, or a RingsuiteError unless 0 < f_lo < f_hi."""
+    if len(band) != 2 or not (0 < band[0] < band[1]):
+        raise RingsuiteError(f"band must be (f_lo, f_hi) with 0 < f_lo < f_hi, got {band!r}")
+    return float(band[0]), float(band[1])
+
 @dataclass(frozen=True)
 class FRF:
     """An H1 frequency-response estimate.

@@ -52,7 +52,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.fft import irfft, next_fast_len, rfft, rfftfreq
 
-from ringsuite.analysis.frf import h1_estimate
+from ringsuite.analysis.frf import check_band, h1_estimate
 from ringsuite.errors import RingsuiteError
 
 #: Stability codes of a pole in the diagram.
@@ -356,12 +356,6 @@ def lsfd(freq_hz, outputs, poles, inputs=None, transient: bool = True):
 # --------------------------------------------------------------------------- driver
 
 
-def _check_band(band):
-    if len(band) != 2 or not (0 < band[0] < band[1]):
-        raise RingsuiteError(f"band must be (f_lo, f_hi) with 0 < f_lo < f_hi, got {band!r}")
-    return float(band[0]), float(band[1])
-
-
 def half_spectra(responses: np.ndarray, fs: float, max_lag_s: float | None = None,
                  window_end: float = 0.01) -> tuple[np.ndarray, np.ndarray, float]:
     """Positive half-spectra of all response pairs (output-only LSCF input).
@@ -435,7 +429,7 @@ def identify_modes(responses: Mapping[str, np.ndarray], fs: float, excitation=No
     nperseg : int, optional
         Welch segment length for the coherence reported per mode (default n/4).
     """
-    band = _check_band(band)
+    band = check_band(band)
     if not responses:
         raise RingsuiteError("no responses to identify")
     if not (np.isfinite(fs) and fs > 0):
@@ -447,7 +441,7 @@ def identify_modes(responses: Mapping[str, np.ndarray], fs: float, excitation=No
     if not np.all(np.isfinite(y)):
         raise RingsuiteError("responses contain NaN or inf")
     lo, hi = fit_band if fit_band is not None else (0.9 * band[0], min(1.2 * band[1], 0.45 * fs))
-    lo, hi = _check_band((lo, hi))
+    lo, hi = check_band((lo, hi))
     if hi >= fs / 2:
         raise RingsuiteError(f"fitted band must end below fs/2 = {fs / 2:g} Hz")
     beta = 0.0

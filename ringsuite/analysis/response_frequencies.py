@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.signal import welch
 
-from ringsuite.analysis.frf import FRF, FRFPeak, frf_peaks, h1_estimate
+from ringsuite.analysis.frf import FRF, FRFPeak, check_band, frf_peaks, h1_estimate
 from ringsuite.analysis.wavelet import Scalogram, find_spectral_peaks, scalogram, time_marginal
 from ringsuite.errors import RingsuiteError
 
@@ -152,12 +152,6 @@ def tag_peaks(scalograms: Mapping[str, Scalogram], band=None) -> list[ResponseFr
     return out
 
 
-def _check_band(band):
-    if len(band) != 2 or not (0 < band[0] < band[1]):
-        raise RingsuiteError(f"band must be (f_lo, f_hi) with 0 < f_lo < f_hi, got {band!r}")
-    return float(band[0]), float(band[1])
-
-
 def _grid(band, fs, n_freqs):
     lo, hi = band
     # analyse a little beyond the band so peaks at its edges are interior maxima
@@ -187,7 +181,7 @@ def analyse_signals(responses: Mapping[str, np.ndarray], fs: float, excitation=N
     nperseg : int, optional
         Welch segment length for H1 (default: record length / 4).
     """
-    band = _check_band(band)
+    band = check_band(band)
     if not responses:
         raise RingsuiteError("no responses to analyse")
     if not (np.isfinite(fs) and fs > 0):
@@ -271,7 +265,11 @@ def response_frequencies(sweep_result, band=(1.0, 100.0), *, quantity: str = "di
     Returns
     -------
     list of ResponseFrequency, ascending in frequency. Rows of a matrix output are named
-    ``"name[i]"``; their direction is reported as ``"name"``.
+    ``"name[i]"``; their direction is reported as ``"name"``. Each is classified
+    (``kind``, :func:`classify_response`) against the result's modal frequencies and the
+    band its excitations swept (``None`` when they do not give an instantaneous
+    frequency). The ring's sweep with its analysis in one call:
+    :func:`ringsuite.analysis.sweep_pipeline.run_sweep_pipeline`.
     """
     sig = _signals_of(sweep_result, quantity, frame)
     t = np.asarray(sweep_result.t)
@@ -279,12 +277,36 @@ def response_frequencies(sweep_result, band=(1.0, 100.0), *, quantity: str = "di
         raise RingsuiteError("sweep result too short to analyse")
     fs = 1.0 / float(t[1] - t[0])
     res = analyse_signals(sig, fs, band=band, n_cycles=n_cycles, n_freqs=n_freqs)
+    swept = _swept_band_of(sweep_result, t.size / fs)
+    nat = getattr(sweep_result, "modal_frequencies_hz", None)
     out = []
     for rf in res.response_frequencies:
         base = rf.direction.split("[", 1)[0]
+        kind = (classify_response(rf.frequency_hz, nat, swept, rf.frequency_resolution_hz)
+                if swept is not None and nat is not None else None)
         out.append(ResponseFrequency(rf.frequency_hz, base, rf.magnitude, rf.time_s,
-                                     rf.frequency_resolution_hz, rf.magnitudes))
+                                     rf.frequency_resolution_hz, rf.magnitudes, kind))
     return out
+
+
+def swept_band(excitation, duration: float) -> tuple[tuple[float, float], float | None]:
+    """((f_start, f_end) [Hz], linear rate [Hz/s] or None) of a clamp motion over a record
+    of ``duration`` [s]: its instantaneous frequency at the record's ends."""
+    f = np.asarray(excitation.instantaneous_frequency(np.array([0.0, float(duration)])),
+                   dtype=float)
+    rate = getattr(excitation, "rate_hz_per_s", None)
+    return (float(f[0]), float(f[1])), (None if rate is None else float(rate))
+
+
+def _swept_band_of(sweep_result, duration: float):
+    """The band a sweep result's excitations swept (the widest over its directions), or
+    None when they do not say (no ``instantaneous_frequency``)."""
+    bands = [swept_band(e, duration)[0] for e in getattr(sweep_result, "excitations",
+                                                         {}).values()
+             if callable(getattr(e, "instantaneous_frequency", None))]
+    if not bands:
+        return None
+    return min(b[0] for b in bands), max(b[1] for b in bands)
 
 
 def format_table(freqs: list[ResponseFrequency], unit: str = "m") -> str:

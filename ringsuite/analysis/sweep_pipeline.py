@@ -29,6 +29,7 @@ from ringsuite.analysis.response_frequencies import (
     SignalAnalysis,
     analyse_signals,
     classify_response,
+    swept_band,
 )
 from ringsuite.analysis.wavelet import Scalogram, decay_rate
 from ringsuite.dynamics.excitation import paper_sweep
@@ -157,14 +158,6 @@ class AnalysedSweep:
                 "natural_frequencies_hz": [float(f) for f in self.natural_frequencies_hz],
                 "response_frequencies": [r.to_dict() for r in self.response_frequencies],
                 "integrator": res.summary()}
-
-
-def swept_band(excitation, duration: float) -> tuple[tuple[float, float], float | None]:
-    """((f_start, f_end) [Hz], linear rate [Hz/s] or None) of a clamp motion over a record."""
-    f = np.asarray(excitation.instantaneous_frequency(np.array([0.0, float(duration)])),
-                   dtype=float)
-    rate = getattr(excitation, "rate_hz_per_s", None)
-    return (float(f[0]), float(f[1])), (None if rate is None else float(rate))
 
 
 def run_sweep_pipeline(modes: ModalResult, excite: str = "both", *, duration: float = 10.0,

@@ -9,8 +9,7 @@
 * :mod:`~ringsuite.dynamics.influence` -- the influence vector of a clamp motion;
 * :mod:`~ringsuite.dynamics.base_excitation` -- the driver: a clamped structure whose
   clamp moves (static correction, truncation check);
-* :mod:`~ringsuite.dynamics.ring_sweep` -- the clamped-free ring driven at its clamp;
-* :mod:`~ringsuite.dynamics.sweep_io` -- sweep records on disk.
+* :mod:`~ringsuite.dynamics.ring_sweep` -- the clamped-free ring driven at its clamp.
 
 Derivations: ``docs/base_excitation.md``, ``docs/damping.md``.
 """

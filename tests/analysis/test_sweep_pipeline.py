@@ -87,3 +87,15 @@ def test_decay_rates_after_the_passage_are_zeta_omega(swept):
     assert np.all(np.isnan(rates[2:]))                  # never crossed
     # the undamped run's first mode rings on: no decay to speak of
     assert np.isnan(undamped.decay_rates()["axial"][0])  # 3 s: the window is too short
+
+
+def test_the_plain_python_path_tags_too(swept):
+    """response_frequencies(sweep_result) classifies as the pipeline does: the band comes
+    from the result's own excitations, the natural frequencies from its modes."""
+    from ringsuite.analysis.response_frequencies import response_frequencies
+
+    _, sw = swept
+    plain = response_frequencies(sw.sweep.result, band=sw.band_hz)
+    assert [(r.frequency_hz, r.kind) for r in plain] == [
+        (r.frequency_hz, r.kind) for r in sw.response_frequencies]
+    assert "end_of_sweep" in {r.kind for r in plain}
