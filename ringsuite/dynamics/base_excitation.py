@@ -208,6 +208,8 @@ class ReducedProblem:
         Relative drift budget of the sub-step choice.
     damping : ModalDamping
         Modal damping (ζ per mode from the modal frequencies).
+    vector_outputs : tuple of str
+        Outputs given as one selection vector (sampled as (N,), not (1, N)).
     """
 
     directions: tuple[str, ...]
@@ -219,6 +221,7 @@ class ReducedProblem:
     initial: str
     drift_tol: float
     damping: ModalDamping = field(default_factory=ModalDamping)
+    vector_outputs: tuple[str, ...] = ()
 
     @property
     def output_rows(self) -> np.ndarray:
@@ -320,15 +323,10 @@ def run_base_excitation(M, K, r, outputs, excitation, duration: float = 10.0,
     Kc = as_square_matrix(K, "K")
     if Mc.shape != Kc.shape:
         raise RingsuiteError(f"M and K differ in shape: {Mc.shape} vs {Kc.shape}")
-    n = Mc.shape[0]
-    names, rvec, exc = _normalise_directions(r, excitation, n)
-    sel = _normalise_outputs(outputs, n)
+    problem = reduced_problem(Mc, r, outputs, excitation, rate, loads=loads, initial=initial,
+                              drift_tol=drift_tol, damping=damping)
     if not (duration > 0 and np.isfinite(duration)):
         raise RingsuiteError(f"duration must be positive, got {duration}")
-    if not (rate > 0 and np.isfinite(rate)):
-        raise RingsuiteError(f"rate must be positive, got {rate}")
-    if initial not in ("relative_rest", "absolute_rest"):
-        raise RingsuiteError(f"initial must be 'relative_rest' or 'absolute_rest', got {initial!r}")
     if not cutoff_hz > 0:
         raise RingsuiteError(f"cutoff_hz must be positive, got {cutoff_hz}")
     if truncation_window is not None and not truncation_window > 0:
@@ -336,6 +334,23 @@ def run_base_excitation(M, K, r, outputs, excitation, duration: float = 10.0,
     n_samples = round(duration * rate)
     if n_samples < 1:
         raise RingsuiteError("duration * rate gives no samples")
+    return solve_reduced(problem, Mc, Kc, n_samples, cutoff_hz, basis=basis,
+                         static_correction=static_correction,
+                         truncation_window=truncation_window)
+
+
+def reduced_problem(M, r, outputs, excitation, rate: float, *, loads=None,
+                    initial: str = "relative_rest", drift_tol: float = 1e-9,
+                    damping: ModalDamping | str | None = None) -> ReducedProblem:
+    """The :class:`ReducedProblem` of a clamped structure (arguments as
+    :func:`run_base_excitation`; ``M`` a square matrix), checked."""
+    n = M.shape[0]
+    names, rvec, exc = _normalise_directions(r, excitation, n)
+    sel = _normalise_outputs(outputs, n)
+    if not (rate > 0 and np.isfinite(rate)):
+        raise RingsuiteError(f"rate must be positive, got {rate}")
+    if initial not in ("relative_rest", "absolute_rest"):
+        raise RingsuiteError(f"initial must be 'relative_rest' or 'absolute_rest', got {initial!r}")
     load = {}
     for d in names:
         if loads is not None and d in loads:
@@ -343,19 +358,26 @@ def run_base_excitation(M, K, r, outputs, excitation, duration: float = 10.0,
             if load[d].shape != (n,):
                 raise RingsuiteError(f"load vector {d!r} must have {n} entries")
         else:
-            load[d] = np.asarray(Mc @ rvec[d]).ravel()
-    problem = ReducedProblem(directions=tuple(names), influence=rvec, loads=load,
-                             excitations=exc, rows={name: S.reshape(-1, n)
-                                                    for name, S in sel.items()},
-                             period=1.0 / rate, initial=initial, drift_tol=drift_tol,
-                             damping=ModalDamping.coerce(damping))
+            load[d] = np.asarray(M @ rvec[d]).ravel()
+    return ReducedProblem(directions=tuple(names), influence=rvec, loads=load,
+                          excitations=exc, rows={name: S.reshape(-1, n)
+                                                 for name, S in sel.items()},
+                          period=1.0 / rate, initial=initial, drift_tol=drift_tol,
+                          damping=ModalDamping.coerce(damping),
+                          vector_outputs=tuple(k for k, S in sel.items() if S.ndim == 1))
 
+
+def solve_reduced(problem: ReducedProblem, M, K, n_samples: int, cutoff_hz: float, *,
+                  basis=None, static_correction: bool = False,
+                  truncation_window: float | None = None) -> SweepResult:
+    """Solve ``problem`` on the modes of (K, M) below ``cutoff_hz`` (``basis`` when given),
+    ``n_samples`` samples; options as :func:`run_base_excitation`."""
     t_eig = time.perf_counter()
     if basis is None:
-        eig = solve_eigenproblem(Kc, Mc, cutoff_hz=cutoff_hz)
+        eig = solve_eigenproblem(K, M, cutoff_hz=cutoff_hz)
         freqs, Phi = eig.frequencies_hz, eig.shapes.T
     else:
-        freqs, Phi = _modal_basis(basis, n, cutoff_hz)
+        freqs, Phi = _modal_basis(basis, M.shape[0], cutoff_hz)
     _check_clamped(freqs)
     omega = 2 * np.pi * freqs
     eigen_time = time.perf_counter() - t_eig
@@ -364,29 +386,14 @@ def run_base_excitation(M, K, r, outputs, excitation, duration: float = 10.0,
     t = np.arange(n_samples) * problem.period
     disp, vel, stats = _modal_response(problem, omega, Phi, n_samples)
     if static_correction:
-        _add_static_correction(problem, Kc, omega, Phi, t, disp, vel)
-    zs = {d: np.asarray(exc[d].displacement(t), dtype=float) for d in names}
-    vs = {d: np.asarray(exc[d].velocity(t), dtype=float) for d in names}
-    out = {}
-    i0 = 0
-    for name, S in sel.items():
-        rows = problem.rows[name]
-        k = rows.shape[0]
-        rd, rv = disp[i0:i0 + k], vel[i0:i0 + k]
-        ad, av = rd.copy(), rv.copy()
-        for d in names:
-            rs = rows @ rvec[d]
-            ad += np.outer(rs, zs[d])
-            av += np.outer(rs, vs[d])
-        shape = (n_samples,) if S.ndim == 1 else (k, n_samples)
-        out[name] = tuple(x.reshape(shape) for x in (ad, av, rd, rv))
-        i0 += k
+        _add_static_correction(problem, K, omega, Phi, t, disp, vel)
+    out, zs = _outputs(problem, t, disp, vel)
     wall = time.perf_counter() - t_solve
 
-    trunc = TruncationInfo(float(cutoff_hz), int(freqs.size), n,
+    trunc = TruncationInfo(float(cutoff_hz), int(freqs.size), M.shape[0],
                            static_correction=bool(static_correction))
     if truncation_window is not None:
-        trunc = _measure_truncation(problem, Mc, Kc, truncation_window, disp, trunc)
+        trunc = _measure_truncation(problem, M, K, truncation_window, disp, trunc)
     zeta = problem.damping.ratios_for(freqs)
     return SweepResult(
         t=t,
@@ -395,7 +402,7 @@ def run_base_excitation(M, K, r, outputs, excitation, duration: float = 10.0,
         displacement_relative={k_: v[2] for k_, v in out.items()},
         velocity_relative={k_: v[3] for k_, v in out.items()},
         excitation=zs,
-        excitations=dict(exc),
+        excitations=dict(problem.excitations),
         modal_frequencies_hz=freqs.copy(),
         substeps=stats["substeps"],
         nfev=stats["nfev"],
@@ -407,6 +414,29 @@ def run_base_excitation(M, K, r, outputs, excitation, duration: float = 10.0,
         damping=problem.damping,
         damping_ratios=zeta,
     )
+
+
+def _outputs(problem: ReducedProblem, t: np.ndarray, disp: np.ndarray, vel: np.ndarray
+             ) -> tuple[dict, dict]:
+    """({output: (absolute disp, absolute vel, relative disp, relative vel)}, clamp z_d(t))
+    from the stacked relative response at the outputs."""
+    names, exc = problem.directions, problem.excitations
+    zs = {d: np.asarray(exc[d].displacement(t), dtype=float) for d in names}
+    vs = {d: np.asarray(exc[d].velocity(t), dtype=float) for d in names}
+    out = {}
+    i0 = 0
+    for name, rows in problem.rows.items():
+        k = rows.shape[0]
+        rd, rv = disp[i0:i0 + k], vel[i0:i0 + k]
+        ad, av = rd.copy(), rv.copy()
+        for d in names:
+            rs = rows @ problem.influence[d]
+            ad += np.outer(rs, zs[d])
+            av += np.outer(rs, vs[d])
+        shape = (t.size,) if name in problem.vector_outputs else (k, t.size)
+        out[name] = tuple(x.reshape(shape) for x in (ad, av, rd, rv))
+        i0 += k
+    return out, zs
 
 
 def _modal_response(problem: ReducedProblem, omega: np.ndarray, Phi: np.ndarray,
