@@ -34,6 +34,7 @@ from ringsuite.analysis.response_frequencies import (
 from ringsuite.analysis.wavelet import Scalogram, decay_rate
 from ringsuite.dynamics.excitation import paper_sweep
 from ringsuite.dynamics.ring_sweep import RingSweep, run_ring_sweep
+from ringsuite.errors import RingsuiteError
 from ringsuite.modal.result import ModalResult
 
 #: Scalogram columns kept in a store (time decimation of the stored map only).
@@ -188,6 +189,11 @@ def run_sweep_pipeline(modes: ModalResult, excite: str = "both", *, duration: fl
         Add the dropped modes' quasi-static response (default).
     """
     exc = paper_sweep() if excitation is None else excitation
+    if not callable(getattr(exc, "instantaneous_frequency", None)):
+        raise RingsuiteError("the sweep pipeline classifies against the swept band: the "
+                             "excitation needs instantaneous_frequency(t) (a LinearSweep or "
+                             "LogSweep has it); for another clamp motion use run_ring_sweep "
+                             "and response_frequencies")
     sw = run_ring_sweep(modes, excite, exc, duration=duration, rate=rate,
                         truncation_window=truncation_window,
                         static_correction=static_correction, damping=damping)

@@ -99,3 +99,18 @@ def test_the_plain_python_path_tags_too(swept):
     assert [(r.frequency_hz, r.kind) for r in plain] == [
         (r.frequency_hz, r.kind) for r in sw.response_frequencies]
     assert "end_of_sweep" in {r.kind for r in plain}
+
+
+def test_bad_inputs_are_named(swept):
+    from types import SimpleNamespace
+
+    from ringsuite.errors import RingsuiteError
+
+    modes, _ = swept
+    with pytest.raises(RingsuiteError, match="needs instantaneous_frequency"):
+        run_sweep_pipeline(modes, excitation=SimpleNamespace(displacement=np.sin))
+    free = solve_modes(build_model(RING, "free-free"), 4)
+    with pytest.raises(RingsuiteError, match="bc='clamped-free'"):
+        run_sweep_pipeline(free, duration=0.1)
+    with pytest.raises(RingsuiteError, match="unknown excitation direction 'up'"):
+        run_sweep_pipeline(modes, "up", duration=0.1)
