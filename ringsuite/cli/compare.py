@@ -15,7 +15,9 @@ import time
 from ringsuite.cli.options import (
     add_clamp_arc_options,
     add_geometry_options,
+    add_shear_option,
     add_solid_refinement_options,
+    check_gap_for_bc,
     clamp_params_from_options,
     json_document,
     ring_from_options,
@@ -23,6 +25,7 @@ from ringsuite.cli.options import (
 )
 from ringsuite.errors import RingsuiteError
 from ringsuite.solid.mesh import MESH_PRESETS
+from ringsuite.solid.modes import SOLID_BCS
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -31,8 +34,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         description="Solve the curved beam and the 3D solid of the same ring and print their "
         "modes side by side (beam G = E/2(1+ν), the solid's).")
     add_geometry_options(p, props=False)
-    p.add_argument("--bc", choices=("free-free", "clamped-free"), default="free-free",
-                   help="boundary condition (default free-free)")
+    p.add_argument("--bc", choices=SOLID_BCS, default="free-free",
+                   help="boundary condition (default free-free); closed: the closed ring, "
+                        "with --gap 0")
     p.add_argument("--modes", type=int, default=6, help="beam modes to pair (default 6)")
     p.add_argument("--mesh", default="fine", choices=tuple(MESH_PRESETS),
                    help="solid mesh preset (default fine); with --estimate or --tol the "
@@ -41,9 +45,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="solve the solid on the preset and the two rungs below it and print "
                         "its error estimate next to each solid frequency")
     add_solid_refinement_options(p, " (implies --estimate)")
-    p.add_argument("--shear", action="store_true",
-                   help="the beam with transverse shear deformation (Timoshenko-type, the "
-                        "section's shear areas); default Euler-Bernoulli bending")
+    add_shear_option(p)
     add_clamp_arc_options(p, foundation=False)  # the solid's clamp arc is rigid
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
     p.set_defaults(func=run)
@@ -54,6 +56,7 @@ def run(args: argparse.Namespace) -> int:
 
     t0 = time.perf_counter()
     ring = ring_from_options(args)
+    check_gap_for_bc(args, ring)
     clamp_arc = clamp_params_from_options(args).get("clamp_arc")
     if clamp_arc is not None and args.bc != "clamped-free":
         raise RingsuiteError("--clamp-arc applies to --bc clamped-free only")
@@ -75,7 +78,8 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         inputs = {**ring_inputs(args), "bc": args.bc, "clamp_arc_m": clamp_arc,
                   "modes": args.modes, "mesh": args.mesh, "estimate": bool(args.estimate),
-                  "tol": args.tol, "max_dof": args.max_dof, "shear": bool(args.shear)}
+                  "tol": args.tol, "max_dof": args.max_dof,
+                  "shear": pairs.beam.extras.model.shear}
         results = {
             "bc": args.bc, "clamp_arc_m": clamp_arc, "solid_n_dof": int(pairs.solid.n_dof),
             "pairs": [{"mode": i, "kind": k, "beam_hz": fb, "solid_mode": j, "solid_hz": fs,
