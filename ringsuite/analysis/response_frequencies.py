@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.signal import welch
 
-from ringsuite.analysis.frf import FRF, FRFPeak, frf_peaks, h1_estimate
+from ringsuite.analysis.frf import FRF, FRFPeak, check_band, frf_peaks, h1_estimate
 from ringsuite.analysis.wavelet import Scalogram, find_spectral_peaks, scalogram, time_marginal
 from ringsuite.errors import RingsuiteError
 
@@ -44,6 +44,11 @@ class ResponseFrequency:
         Wavelet frequency resolution σ_f there (Hz).
     magnitudes : dict[str, float]
         Time-maximum |W| at the frequency in every output.
+    kind : str or None
+        What it is in a sweep (:data:`RESPONSE_KINDS`: ``mode``, ``end_of_sweep``, ``edge``,
+        ``other``; :func:`classify_response`), set by the sweep pipeline
+        (:mod:`ringsuite.analysis.sweep_pipeline`); None for a record analysed without
+        the model's natural frequencies.
     """
 
     frequency_hz: float
@@ -52,14 +57,23 @@ class ResponseFrequency:
     time_s: float
     frequency_resolution_hz: float
     magnitudes: dict = field(default_factory=dict)
+    kind: str | None = None
 
     def to_dict(self) -> dict:
-        """JSON-ready dict (SI units)."""
-        return {"frequency_hz": self.frequency_hz, "direction": self.direction,
-                "magnitude": self.magnitude, "time_s": self.time_s,
-                "frequency_resolution_hz": self.frequency_resolution_hz,
-                "time_resolution_s": self.time_resolution_s,
-                "magnitudes": dict(self.magnitudes)}
+        """JSON-ready dict (SI units); ``kind`` only when it was classified."""
+        out = {"frequency_hz": self.frequency_hz, "direction": self.direction,
+               "magnitude": self.magnitude, "time_s": self.time_s,
+               "frequency_resolution_hz": self.frequency_resolution_hz,
+               "time_resolution_s": self.time_resolution_s,
+               "magnitudes": dict(self.magnitudes)}
+        if self.kind is not None:
+            out["kind"] = self.kind
+        return out
+
+    def __repr__(self) -> str:
+        kind = f", kind={self.kind!r}" if self.kind is not None else ""
+        return (f"ResponseFrequency({self.frequency_hz:.3f} Hz, {self.direction!r}, "
+                f"|W| = {self.magnitude:.3e}, t = {self.time_s:.3f} s{kind})")
 
     @property
     def time_resolution_s(self) -> float:
@@ -94,6 +108,17 @@ class SignalAnalysis:
     band: tuple
     sample_rate: float
 
+    def __repr__(self) -> str:
+        found = ", ".join(f"{r.frequency_hz:.2f} ({r.direction})"
+                          for r in self.response_frequencies)
+        return (f"SignalAnalysis(band={self.band[0]:g}-{self.band[1]:g} Hz, responses="
+                f"{sorted(self.scalograms)}, h1={sorted(self.frf)}, "
+                f"response_frequencies=[{found}] Hz)")
+
+    def table(self) -> str:
+        """The response frequencies as text (:func:`format_table`)."""
+        return format_table(self.response_frequencies)
+
 
 def tag_peaks(scalograms: Mapping[str, Scalogram], band=None) -> list[ResponseFrequency]:
     """Merge the scalogram peaks of several outputs and tag each with its strongest output."""
@@ -127,12 +152,6 @@ def tag_peaks(scalograms: Mapping[str, Scalogram], band=None) -> list[ResponseFr
     return out
 
 
-def _check_band(band):
-    if len(band) != 2 or not (0 < band[0] < band[1]):
-        raise RingsuiteError(f"band must be (f_lo, f_hi) with 0 < f_lo < f_hi, got {band!r}")
-    return float(band[0]), float(band[1])
-
-
 def _grid(band, fs, n_freqs):
     lo, hi = band
     # analyse a little beyond the band so peaks at its edges are interior maxima
@@ -162,7 +181,7 @@ def analyse_signals(responses: Mapping[str, np.ndarray], fs: float, excitation=N
     nperseg : int, optional
         Welch segment length for H1 (default: record length / 4).
     """
-    band = _check_band(band)
+    band = check_band(band)
     if not responses:
         raise RingsuiteError("no responses to analyse")
     if not (np.isfinite(fs) and fs > 0):
@@ -246,7 +265,11 @@ def response_frequencies(sweep_result, band=(1.0, 100.0), *, quantity: str = "di
     Returns
     -------
     list of ResponseFrequency, ascending in frequency. Rows of a matrix output are named
-    ``"name[i]"``; their direction is reported as ``"name"``.
+    ``"name[i]"``; their direction is reported as ``"name"``. Each is classified
+    (``kind``, :func:`classify_response`) against the result's modal frequencies and the
+    band its excitations swept (``None`` when they do not give an instantaneous
+    frequency). The ring's sweep with its analysis in one call:
+    :func:`ringsuite.analysis.sweep_pipeline.run_sweep_pipeline`.
     """
     sig = _signals_of(sweep_result, quantity, frame)
     t = np.asarray(sweep_result.t)
@@ -254,12 +277,36 @@ def response_frequencies(sweep_result, band=(1.0, 100.0), *, quantity: str = "di
         raise RingsuiteError("sweep result too short to analyse")
     fs = 1.0 / float(t[1] - t[0])
     res = analyse_signals(sig, fs, band=band, n_cycles=n_cycles, n_freqs=n_freqs)
+    swept = _swept_band_of(sweep_result, t.size / fs)
+    nat = getattr(sweep_result, "modal_frequencies_hz", None)
     out = []
     for rf in res.response_frequencies:
         base = rf.direction.split("[", 1)[0]
+        kind = (classify_response(rf.frequency_hz, nat, swept, rf.frequency_resolution_hz)
+                if swept is not None and nat is not None else None)
         out.append(ResponseFrequency(rf.frequency_hz, base, rf.magnitude, rf.time_s,
-                                     rf.frequency_resolution_hz, rf.magnitudes))
+                                     rf.frequency_resolution_hz, rf.magnitudes, kind))
     return out
+
+
+def swept_band(excitation, duration: float) -> tuple[tuple[float, float], float | None]:
+    """((f_start, f_end) [Hz], linear rate [Hz/s] or None) of a clamp motion over a record
+    of ``duration`` [s]: its instantaneous frequency at the record's ends."""
+    f = np.asarray(excitation.instantaneous_frequency(np.array([0.0, float(duration)])),
+                   dtype=float)
+    rate = getattr(excitation, "rate_hz_per_s", None)
+    return (float(f[0]), float(f[1])), (None if rate is None else float(rate))
+
+
+def _swept_band_of(sweep_result, duration: float):
+    """The band a sweep result's excitations swept (the widest over its directions), or
+    None when they do not say (no ``instantaneous_frequency``)."""
+    bands = [swept_band(e, duration)[0] for e in getattr(sweep_result, "excitations",
+                                                         {}).values()
+             if callable(getattr(e, "instantaneous_frequency", None))]
+    if not bands:
+        return None
+    return min(b[0] for b in bands), max(b[1] for b in bands)
 
 
 def format_table(freqs: list[ResponseFrequency], unit: str = "m") -> str:
