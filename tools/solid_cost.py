@@ -152,7 +152,8 @@ def main() -> None:
     ap.add_argument("section", help="'rect' or a shipped section name")
     ap.add_argument("mesh", help="ringsuite: the rung; ccx: N_THICK,N_ARC")
     ap.add_argument("--bc", default="free-free", choices=["free-free", "clamped-free"])
-    ap.add_argument("--factorization", default="auto", choices=["auto", "cholmod", "superlu"])
+    ap.add_argument("--factorization", default="auto",
+                    choices=["auto", "cholmod", "ldlt", "superlu"])
     ap.add_argument("--trace", action="store_true", help="RSS and VmHWM of the solve's steps")
     ap.add_argument("--ordering", choices=["amd", "metis", "nesdis"],
                     help="CHOLMOD's ordering (default: CHOLMOD's own choice)")

@@ -24,23 +24,29 @@ entries), and allow K − σM to be formed in K's own arrays. The 3D solid does 
 and the index work on them are :mod:`ringsuite.modal.storage`.
 
 **Factorisation** (sparse path, ``factorization``). σ < 0 makes K − σM symmetric
-positive definite, so it has a Cholesky factor L Lᵀ: CHOLMOD's supernodal Cholesky
-(``scikit-sparse``, optional; fill-reducing ordering METIS when CHOLMOD has it, else CHOLMOD's own
-choice) stores one triangle of a factor that is 4–5× smaller than SuperLU's full LU of
-the 3D solid's matrices and factors it about 10× faster (docs/solid_fea.md). The
-default ``"auto"`` uses CHOLMOD when it is installed and the problem has at least
-:data:`CHOLMOD_MIN_DOF` DOFs, and SuperLU (COLAMD column ordering, partial pivoting)
-otherwise, or when CHOLMOD finds the matrix not
-positive definite, or in a process forked from one that has run CHOLMOD (which is not
-fork-safe; see :data:`_CHOLMOD_PID`); ``"cholmod"`` insists (a :class:`RingsuiteError` without
-scikit-sparse), ``"superlu"`` never uses it. The factorisation is computed once and
-reused for every Lanczos step (and every restart of a solve by cut-off). CHOLMOD
-gets the matrix already permuted: its ordering p is found first, K − σM is permuted to
-A(p, p) here and released, and A(p, p) is factorised with the natural ordering, the
-one case in which CHOLMOD's supernodal factorisation reads the lower triangle in place
-(with its own permutation it would copy A(p, p)ᵀ next to the caller's matrix); the
-factor is the same, bit for bit. :attr:`Eigenpairs.solver` records which one ran, its
-factor size and the time spent.
+positive definite, so it has a Cholesky factor L Lᵀ. Three factorisations, chosen by
+measurement on the 3D solid's matrices (docs/solid_fea.md, "A sparse factorisation in
+the default install"): CHOLMOD's supernodal Cholesky (``scikit-sparse``, optional: it
+needs the system's SuiteSparse; METIS ordering when CHOLMOD has it, else CHOLMOD's own
+choice), the least memory; rslab's supernodal LDLᵀ (``"ldlt"``, Bunch–Kaufman pivoting,
+METIS ordering; a plain wheel and a dependency, so every install has it), 2–5× less CPU
+than SuperLU on the solid's rungs at 0.6–0.9 of its memory; and SuperLU's LU (COLAMD,
+partial pivoting), the last fallback. The default ``"auto"`` takes the first available
+of CHOLMOD, rslab and SuperLU for problems of at least :data:`CHOLMOD_MIN_DOF` DOFs and
+SuperLU below, and SuperLU in a process forked from one that has run CHOLMOD or rslab
+(neither is fork-safe; see :data:`ringsuite.modal.factor._CHOLMOD_PID`). Should CHOLMOD
+find the matrix not positive definite (a caller's σ above the lowest eigenvalue),
+``"auto"`` factors it with rslab's pivoting LDLᵀ (or SuperLU). ``"cholmod"`` and
+``"ldlt"`` insist (a :class:`RingsuiteError` when the package is missing), ``"superlu"``
+uses neither. The factorisation is computed once and reused for every Lanczos step (and
+every restart of a solve by cut-off). CHOLMOD gets the matrix already permuted: its
+ordering p is found first, K − σM is permuted to A(p, p) here and released, and A(p, p)
+is factorised with the natural ordering, the one case in which CHOLMOD's supernodal
+factorisation reads the lower triangle in place (with its own permutation it would copy
+A(p, p)ᵀ next to the caller's matrix); the factor is the same, bit for bit. rslab's
+analysis copies the pattern, K − σM's indices are released, and the values alone are
+factorised. :attr:`Eigenpairs.solver` records which one ran, its factor size and the
+time spent.
 
 **Shift policy** (sparse path). σ = −ω_s², with ω_s² (``shift_scale``) the caller's
 estimate of its first elastic ω². σ < 0 makes K − σM positive definite even for the
@@ -67,7 +73,6 @@ clamped structure, like base excitation, check that themselves).
 from __future__ import annotations
 
 import math
-import os
 import time
 from dataclasses import dataclass, field
 
@@ -77,13 +82,19 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from ringsuite.errors import RingsuiteError
+from ringsuite.modal.factor import (  # noqa: F401  (the factorisations' names, re-exported)
+    CHOLMOD_MIN_DOF,
+    FACTORIZATIONS,
+    cholmod_available,
+    factorize,
+    ldlt_available,
+)
 from ringsuite.modal.storage import (
     K_TRIANGLES,
     KroneckerMass,
     check_lower,
     full_from_lower,
     lower_csc,
-    permuted_lower,
     shifted_lower,
 )
 
@@ -121,8 +132,9 @@ class Eigenpairs:
         ``"dense"`` (LAPACK) or ``"sparse"`` (shift-invert Lanczos).
     solver : dict
         How the sparse path ran (empty for the dense one): ``factorization``
-        (``"cholmod"`` or ``"superlu"``), ``factor_entries`` (stored entries of
-        SuperLU's L and U [-]; None for CHOLMOD, whose count would need a copy),
+        (``"cholmod"``, ``"ldlt"`` or ``"superlu"``), ``factor_entries`` (stored entries
+        of rslab's L or of SuperLU's L and U [-]; None for CHOLMOD, whose count would
+        need a copy),
         ``factor_s`` and ``lanczos_s`` (wall time of the factorisation and of the
         Lanczos iteration [s]), ``solves`` (applications of (K − σM)⁻¹ [-]).
     """
@@ -254,106 +266,6 @@ def _dense(K, M, k: int | None, w2max: float | None) -> tuple[np.ndarray, np.nda
     return lam, d[:, None] * X
 
 
-#: Factorisations of K − σM the sparse path can use (see the module docstring).
-FACTORIZATIONS = ("auto", "cholmod", "superlu")
-
-
-def cholmod_available() -> bool:
-    """Whether CHOLMOD (``scikit-sparse``) can be imported."""
-    try:
-        import sksparse.cholmod  # noqa: F401
-    except ImportError:
-        return False
-    return True
-
-
-#: Smallest problem (DOFs) ``"auto"`` gives to CHOLMOD; below it SuperLU, whose LU is as
-#: fast there. A rule by size, not by process history, so that a model (the beam's, a few
-#: hundred to a few thousand DOFs) gets the same factorisation, and the same last digits,
-#: in every executor of a study.
-CHOLMOD_MIN_DOF = 2000
-
-#: Process that first ran CHOLMOD (None: none yet). CHOLMOD (its OpenMP runtime and the
-#: BLAS it loads) is not fork-safe: a process forked from one that has run it hangs in
-#: its first factorisation (measured: a process-pool study run after a CHOLMOD solve in
-#: the parent). ``"auto"`` therefore uses SuperLU in such a fork; spawned processes and
-#: forks of processes that never ran CHOLMOD are unaffected.
-_CHOLMOD_PID: int | None = None
-
-
-def _cholmod_fork_unsafe() -> bool:
-    """True in a process forked from one that has already run CHOLMOD."""
-    return _CHOLMOD_PID is not None and _CHOLMOD_PID != os.getpid()
-
-
-def _permuted_solve(solve, perm: np.ndarray):
-    """x = A⁻¹ b from a solve with A(p, p): x[p] = A(p, p)⁻¹ b[p]."""
-    def apply(b: np.ndarray) -> np.ndarray:
-        x = np.empty_like(b)
-        x[perm] = solve(b[perm])
-        return x
-    return apply
-
-
-def _ordering(analyze, A: sp.csc_matrix) -> np.ndarray:
-    """CHOLMOD's fill-reducing permutation of A: METIS's nested dissection when CHOLMOD
-    was built with it (on the solid's meshes its factor is the smaller one: the L
-    section's 72k-DOF rung peaks at 1.00 GB against 1.17 GB with CHOLMOD's default
-    choice, AMD; docs/solid_fea.md), else CHOLMOD's default."""
-    from sksparse.cholmod import CholmodError
-
-    try:
-        return analyze(A, mode="supernodal", ordering_method="metis").P()
-    except (CholmodError, ValueError):  # a CHOLMOD built without METIS refuses the method
-        return analyze(A, mode="supernodal").P()
-
-
-def _factorize(held: list, factorization: str):
-    """(solve, name, factor entries) of the symmetric A = K − σM given by its lower triangle.
-
-    ``held`` is a one-element list holding A, taken out here so that A's memory goes
-    as soon as it is no longer needed (see :func:`_sparse`). CHOLMOD: its fill-reducing
-    ordering p is found first (``analyze``, METIS, :func:`_ordering`), A is permuted to
-    A(p, p) here and A released, and A(p, p) is factorised with the natural ordering,
-    the one case in which CHOLMOD's supernodal factorisation reads the lower triangle in
-    place; with its own ordering it would copy A(p, p)ᵀ next to A (the factor is the
-    same, bit for bit). SuperLU: A mirrored to the whole matrix, COLAMD.
-    """
-    global _CHOLMOD_PID
-    A = held.pop()
-    perm = None
-    if factorization == "auto" and (A.shape[0] < CHOLMOD_MIN_DOF or _cholmod_fork_unsafe()):
-        factorization = "superlu"
-    if factorization in ("auto", "cholmod"):
-        try:
-            from sksparse.cholmod import CholmodNotPositiveDefiniteError, analyze, cholesky
-        except ImportError:
-            if factorization == "cholmod":
-                raise RingsuiteError("factorization 'cholmod' needs scikit-sparse (pip install "
-                                     "scikit-sparse, with SuiteSparse's CHOLMOD); use 'auto' "
-                                     "or 'superlu'") from None
-        else:
-            if _CHOLMOD_PID is None:
-                _CHOLMOD_PID = os.getpid()
-            perm = _ordering(analyze, A)
-            A = permuted_lower(A, perm, overwrite=True)  # (the former A is released here)
-            try:
-                F = cholesky(A, mode="supernodal", ordering_method="natural")
-            except CholmodNotPositiveDefiniteError:
-                if factorization == "cholmod":
-                    raise RingsuiteError("K - sigma M is not positive definite: CHOLMOD's "
-                                         "Cholesky needs a symmetric K >= 0 and M > 0 "
-                                         "(use factorization='superlu')") from None
-            else:  # (F.L() would copy the factor to count it: its size is not reported)
-                return _permuted_solve(F.solve_A, perm), "cholmod", None
-    full = full_from_lower(A)  # SuperLU's LU reads the whole matrix
-    del A
-    lu = spla.splu(full)
-    del full
-    solve = lu.solve if perm is None else _permuted_solve(lu.solve, perm)
-    return solve, "superlu", int(lu.L.nnz + lu.U.nnz)
-
-
 def _sparse(held: list, M, k: int | None, w2max: float | None, sigma: float,
             k_min: int, factorization: str = "auto", k_lower: bool = False,
             overwrite_k: bool = False) -> tuple[np.ndarray, np.ndarray, dict]:
@@ -369,7 +281,7 @@ def _sparse(held: list, M, k: int | None, w2max: float | None, sigma: float,
     t0 = time.perf_counter()
     held.append(shifted_lower(K, M, sigma, k_lower, overwrite_k))
     del K  # (with overwrite_k the only reference left to K's arrays is in held)
-    solve, name, entries = _factorize(held, factorization)
+    solve, name, entries = factorize(held, factorization)
     t1 = time.perf_counter()
     count = [0]
 
@@ -444,9 +356,9 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
         Estimate ω_s² of the first elastic ω² [rad²/s²], which places the shift of the
         sparse path, σ = −ω_s² (e.g. :func:`first_bending_omega2`). Needed for a sparse
         solve by number of modes; defaults to (2π ``cutoff_hz``)² for a solve by cut-off.
-    factorization : {"auto", "cholmod", "superlu"}
-        Factorisation of K − σM on the sparse path (module docstring): CHOLMOD's
-        Cholesky when installed else SuperLU's LU, CHOLMOD only, or SuperLU only.
+    factorization : {"auto", "cholmod", "ldlt", "superlu"}
+        Factorisation of K − σM on the sparse path (module docstring): the first
+        available of CHOLMOD's Cholesky, rslab's LDLᵀ and SuperLU's LU; or one of them.
     k_triangle : {"full", "lower", "upper"}
         K is the whole matrix, or (sparse only) its lower or upper triangle, diagonal
         included, standing for the symmetric matrix. An upper triangle in CSR (or a

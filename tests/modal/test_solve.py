@@ -13,6 +13,7 @@ from ringsuite.modal.solve import (
     RIGID_RATIO,
     cholmod_available,
     first_bending_omega2,
+    ldlt_available,
     solve_eigenproblem,
 )
 from ringsuite.modal.storage import KroneckerMass
@@ -201,11 +202,12 @@ def test_a_sparse_solve_by_number_needs_its_shift_scale():
         solve_eigenproblem(K, M, n_modes=3, shift_scale=-1.0)
 
 
-@pytest.mark.parametrize("factorization", ["superlu", "cholmod"])
+@pytest.mark.parametrize("factorization", ["superlu", "cholmod", "ldlt"])
 @pytest.mark.parametrize("clamped", [True, False])
 def test_each_factorization_gives_the_chain_modes(factorization, clamped):
-    """SuperLU's LU and CHOLMOD's Cholesky of K − σM: the closed-form frequencies, free-free
-    (singular K, one rigid mode) and fixed-free; the solver reports which ran."""
+    """SuperLU's LU, CHOLMOD's Cholesky and rslab's LDLᵀ of K − σM: the closed-form
+    frequencies, free-free (singular K, one rigid mode) and fixed-free; the solver reports
+    which ran."""
     if factorization == "cholmod" and not cholmod_available():
         pytest.skip("scikit-sparse (CHOLMOD) not installed")
     n = 2 * DENSE_LIMIT
@@ -219,8 +221,41 @@ def test_each_factorization_gives_the_chain_modes(factorization, clamped):
     np.testing.assert_allclose(res.frequencies_hz, ref, rtol=1e-9)
     assert res.solver["factorization"] == factorization
     assert res.solver["solves"] > 5
-    if factorization == "superlu":
+    if factorization != "cholmod":
         assert res.solver["factor_entries"] >= n
+
+
+def test_ldlt_is_a_dependency():
+    """rslab is a plain wheel in the package's dependencies: a fresh install has it."""
+    assert ldlt_available()
+
+
+def test_auto_prefers_cholmod_then_ldlt_then_superlu(monkeypatch):
+    """Above CHOLMOD_MIN_DOF, 'auto' takes CHOLMOD when installed, else rslab's LDLᵀ, else
+    SuperLU; each gives the closed form. 'ldlt' without rslab says what to install."""
+    import sys
+
+    import ringsuite.modal.factor as solve_mod
+
+    n = 2 * DENSE_LIMIT
+    M, K = (sp.csr_matrix(a) for a in chain(n, clamped=True))
+    ref = fixed_free_hz(n, 3)
+    scale = (2 * np.pi * ref[0]) ** 2
+    monkeypatch.setattr(solve_mod, "CHOLMOD_MIN_DOF", 10)
+    monkeypatch.setattr(solve_mod, "_CHOLMOD_PID", None)
+    first = "cholmod" if cholmod_available() else "ldlt"
+    assert solve_eigenproblem(K, M, n_modes=3, shift_scale=scale).solver["factorization"] \
+        == first
+    monkeypatch.setitem(sys.modules, "sksparse.cholmod", None)  # import fails
+    res = solve_eigenproblem(K, M, n_modes=3, shift_scale=scale)
+    assert res.solver["factorization"] == "ldlt"
+    np.testing.assert_allclose(res.frequencies_hz, ref, rtol=1e-9)
+    monkeypatch.setitem(sys.modules, "rslab", None)
+    res = solve_eigenproblem(K, M, n_modes=3, shift_scale=scale)
+    assert res.solver["factorization"] == "superlu"
+    np.testing.assert_allclose(res.frequencies_hz, ref, rtol=1e-9)
+    with pytest.raises(RingsuiteError, match="needs rslab"):
+        solve_eigenproblem(K, M, n_modes=3, shift_scale=scale, factorization="ldlt")
 
 
 def test_auto_factorization_falls_back_to_superlu_without_cholmod(monkeypatch):
@@ -256,7 +291,7 @@ def test_sparse_symmetry_check_sees_one_asymmetric_pair():
 def test_auto_uses_superlu_in_a_fork_of_a_process_that_ran_cholmod(monkeypatch):
     """CHOLMOD is not fork-safe: 'auto' falls back to SuperLU when the process that ran it
     is not this one (as in a forked pool worker), with the same frequencies."""
-    import ringsuite.modal.solve as solve_mod
+    import ringsuite.modal.factor as solve_mod
 
     n = 2 * DENSE_LIMIT
     M, K = (sp.csr_matrix(a) for a in chain(n, clamped=True))
@@ -277,7 +312,7 @@ def _kron_chain(n):
     return Kk, Ms, ref
 
 
-@pytest.mark.parametrize("factorization", ["superlu", "cholmod"])
+@pytest.mark.parametrize("factorization", ["superlu", "cholmod", "ldlt"])
 @pytest.mark.parametrize("triangle", ["upper", "lower"])
 @pytest.mark.parametrize("fmt", ["csr", "csc"])
 def test_one_triangle_and_kronecker_mass_give_the_closed_form(factorization, triangle, fmt):
@@ -334,13 +369,14 @@ def test_a_triangle_with_entries_in_the_other_triangle_is_refused():
                            n_modes=3, k_triangle="upper", shift_scale=(2 * np.pi * ref[0]) ** 2)
 
 
-def test_auto_falls_back_to_superlu_when_the_shifted_matrix_is_indefinite(monkeypatch):
+def test_auto_factors_an_indefinite_shifted_matrix_with_ldlt(monkeypatch):
     """K' = K − 2λ₁M puts its lowest eigenvalue −λ₁ below σ = −λ₁/2, so K' − σM is
-    indefinite: CHOLMOD refuses it and 'auto' solves with SuperLU on the permuted matrix
-    (the closed form λ_j − 2λ₁, signed); 'cholmod' insists and says why."""
-    if not cholmod_available():
-        pytest.skip("scikit-sparse not installed")
-    import ringsuite.modal.solve as solve_mod
+    indefinite: CHOLMOD refuses it, and 'auto' factors the (permuted) matrix with rslab's
+    pivoting LDLᵀ, or SuperLU without rslab (the closed form λ_j − 2λ₁, signed);
+    'cholmod' insists and says why."""
+    import sys
+
+    import ringsuite.modal.factor as solve_mod
 
     n = 2 * DENSE_LIMIT
     M, K = (sp.csr_matrix(a) for a in chain(n, clamped=True))
@@ -349,20 +385,24 @@ def test_auto_falls_back_to_superlu_when_the_shifted_matrix_is_indefinite(monkey
     ref = np.sign(lam - 2 * lam[0]) * np.sqrt(np.abs(lam - 2 * lam[0])) / (2 * np.pi)
     monkeypatch.setattr(solve_mod, "CHOLMOD_MIN_DOF", 10)
     monkeypatch.setattr(solve_mod, "_CHOLMOD_PID", None)
-    res = solve_eigenproblem(sp.triu(shifted, format="csr"), M, n_modes=3,
-                             shift_scale=lam[0] / 2, k_triangle="upper")
-    assert res.solver["factorization"] == "superlu"
-    np.testing.assert_allclose(res.frequencies_hz, ref, rtol=1e-8)
-    with pytest.raises(RingsuiteError, match="not positive definite"):
-        solve_eigenproblem(shifted, M, n_modes=3, shift_scale=lam[0] / 2,
-                           factorization="cholmod")
+    for rslab_there, name in ((True, "ldlt"), (False, "superlu")):
+        if not rslab_there:
+            monkeypatch.setitem(sys.modules, "rslab", None)
+        res = solve_eigenproblem(sp.triu(shifted, format="csr"), M, n_modes=3,
+                                 shift_scale=lam[0] / 2, k_triangle="upper")
+        assert res.solver["factorization"] == name
+        np.testing.assert_allclose(res.frequencies_hz, ref, rtol=1e-8)
+    if cholmod_available():
+        with pytest.raises(RingsuiteError, match="not positive definite"):
+            solve_eigenproblem(shifted, M, n_modes=3, shift_scale=lam[0] / 2,
+                               factorization="cholmod")
 
 
 def test_cholmod_ordering_is_metis_and_falls_back_without_it():
     """The fill-reducing permutation: METIS when CHOLMOD has it, else CHOLMOD's default;
     either is a permutation of 0..n-1."""
     chm = pytest.importorskip("sksparse.cholmod")
-    from ringsuite.modal.solve import _ordering
+    from ringsuite.modal.factor import _ordering
 
     n = 400
     A = sp.diags([np.full(n - 1, -1.0), np.full(n, 2.5), np.full(n - 1, -1.0)], [-1, 0, 1],
