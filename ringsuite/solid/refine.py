@@ -271,51 +271,77 @@ def converged_modes(
             f"DOF) gives at most {dof - 4 - n_rigid}; ask for fewer, a finer mesh, or no "
             "estimate")
 
-    def solve(s: MeshSpec) -> tuple[Rung, ModalResult]:
-        if progress is not None:
-            progress(f"rung {s.level or '-'}: section order {s.section_order}, "
-                     f"arc order {s.arc_order} ...")
-        t0 = time.perf_counter()
-        res = solid_modes(ring, bc, n_modes + 2, mesh=s, progress=progress, **options)
-        return Rung(s, res.n_dof, time.perf_counter() - t0, res.frequencies_hz,
-                    tuple(res.kinds)), res
-
     by_kind = bc == "closed"  # its pairs of one order sit close: match them by kind
-    rungs, results = [], []
+    ladder = _Ladder(ring, bc, n_modes, options, progress, by_kind)
     for s in start:
-        r, res = solve(s)
-        rungs.append(r)
-        results.append(res)
-    est = estimate_errors(matched_frequencies(rungs, by_kind))
-    reason = "no tolerance"
-    converged = True
+        ladder.solve(s, tol)
+    reason, converged = "no tolerance", True
     if tol is not None:
-        reason = "tolerance met"
-        while np.any(est[:n_modes] > tol * rungs[-1].frequencies_hz[:n_modes]):
+        reason, converged = ladder.climb(spec, tol, max_dof, max_level, mesh_options)
+    final = _trim(ladder.results[-1], n_modes)
+    return ConvergedModes(final, ladder.estimate()[:n_modes], ladder.rungs, tol, converged,
+                          reason)
+
+
+class _Ladder:
+    """The rungs solved so far, their estimate, and the cost printed as the ladder climbs."""
+
+    def __init__(self, ring: Ring, bc: str, n_modes: int, options: dict, progress,
+                 by_kind: bool) -> None:
+        self.ring, self.bc, self.n_modes, self.options = ring, bc, n_modes, options
+        self.progress, self.by_kind = progress, by_kind
+        self.rungs: list[Rung] = []
+        self.results: list[ModalResult] = []
+
+    def say(self, msg: str) -> None:
+        if self.progress is not None:
+            self.progress(msg)
+
+    def estimate(self) -> np.ndarray:
+        """Error estimate of the last rung's frequencies from it and the rungs below [Hz]."""
+        return estimate_errors(matched_frequencies(self.rungs, self.by_kind))
+
+    def worst(self) -> float:
+        """Largest relative estimate of the asked modes on the last rung [-]."""
+        f = self.rungs[-1].frequencies_hz[:self.n_modes]
+        return float(np.max(self.estimate()[:self.n_modes] / f))
+
+    def solve(self, s: MeshSpec, tol: float | None) -> None:
+        """Solve rung ``s`` (``n_modes`` + 2 modes) and print its cost and worst estimate."""
+        self.say(f"rung {s.level or '-'}: section order {s.section_order}, "
+                 f"arc order {s.arc_order} ...")
+        t0 = time.perf_counter()
+        res = solid_modes(self.ring, self.bc, self.n_modes + 2, mesh=s, progress=self.progress,
+                          **self.options)
+        self.rungs.append(Rung(s, res.n_dof, time.perf_counter() - t0, res.frequencies_hz,
+                               tuple(res.kinds)))
+        self.results.append(res)
+        total = sum(r.seconds for r in self.rungs)
+        est = (f"worst estimate {self.worst():.2g}" + (f" (tol {tol:g})" if tol else "")
+               if len(self.rungs) > 1 else "no estimate yet")
+        self.say(f"ladder: rung {s.level or '-'} {res.n_dof} DOF {self.rungs[-1].seconds:.1f} s "
+                 f"(ladder {total:.1f} s), {est}")
+
+    def climb(self, spec: MeshSpec, tol: float, max_dof: int, max_level: int,
+              mesh_options: dict) -> tuple[str, bool]:
+        """Refine from ``spec`` until the last rung's worst estimate is ≤ ``tol``: the
+        first rung that meets it is the answer (its estimate is from it and the rungs
+        below, none above). Returns (stop reason, converged)."""
+        while self.worst() > tol:
             nxt = spec.refined()
             if nxt == spec or (nxt.level and nxt.level > max_level):
-                reason, converged = "max_level", False
-                break
-            n_dof = build_mesh(ring, nxt, bc=bc, **mesh_options).n_dof
+                return "max_level", False
+            n_dof = build_mesh(self.ring, nxt, bc=self.bc, **mesh_options).n_dof
             if n_dof > max_dof:
-                reason, converged = "max_dof", False
-                if progress is not None:
-                    progress(f"next rung needs {n_dof} DOF > max_dof {max_dof}: stopping")
-                break
+                self.say(f"next rung needs {n_dof} DOF > max_dof {max_dof}: stopping")
+                return "max_dof", False
             try:
-                r, res = solve(nxt)
+                self.solve(nxt, tol)
             except MemoryError:  # SuperLU's factor outgrew its (32-bit) storage
-                reason, converged = "memory", False
-                if progress is not None:
-                    progress(f"the factorisation of {n_dof} DOF ran out of memory: stopping")
-                break
+                self.say(f"the factorisation of {n_dof} DOF ran out of memory: stopping")
+                return "memory", False
             spec = nxt
-            rungs.append(r)
-            results.append(res)
-            est = estimate_errors(matched_frequencies(rungs, by_kind))
-    final = results[-1]
-    final = _trim(final, n_modes)
-    return ConvergedModes(final, est[:n_modes], rungs, tol, converged, reason)
+        return "tolerance met", True
 
 
 def _trim(res: ModalResult, k: int) -> ModalResult:

@@ -63,12 +63,25 @@ def test_ladder_converges_from_above_and_estimate_bounds_the_error(ladder):
 
 
 def test_tolerance_climbs_the_ladder_until_met():
+    said = []
     conv = converged_modes(
-        Ring.from_section(Section.rectangle(B, H), R, GAP), n_modes=3, mesh="coarse", tol=2e-3
+        Ring.from_section(Section.rectangle(B, H), R, GAP), n_modes=3, mesh="coarse", tol=2e-3,
+        progress=said.append,
     )
     assert conv.converged and conv.stop_reason == "tolerance met"
     assert np.all(conv.relative_error_estimate < 2e-3)
     assert len(conv.rungs) >= 3
+    # it stops at the first rung whose estimate meets the tolerance: the one below did not
+    below = estimate_errors([r.frequencies_hz for r in conv.rungs[:-1]])[:3]
+    assert np.any(below > 2e-3 * conv.rungs[-2].frequencies_hz[:3])
+    # the ladder's cost as it goes: one line per rung, its DOF, time and worst estimate
+    cost = [m for m in said if m.startswith("ladder: ")]
+    assert len(cost) == len(conv.rungs)
+    for line, rung in zip(cost, conv.rungs, strict=True):
+        assert f" {rung.n_dof} DOF {rung.seconds:.1f} s" in line
+    assert "no estimate yet" in cost[0]
+    worst = float(conv.relative_error_estimate.max())
+    assert f"worst estimate {worst:.2g} (tol 0.002)" in cost[-1]
     capped = converged_modes(
         Ring.from_section(Section.rectangle(B, H), R, GAP),
         n_modes=3,
