@@ -160,3 +160,93 @@ def test_bench_against_calculix(benchmark, tmp_path, name, k, target, ref_level)
     assert ok(ours["f"]) and ok(theirs["f"])
     assert info["cpu_time_ratio_solve"] <= 1.0
     assert info["memory_ratio"] <= MEMORY_RATIO_BOUND
+
+
+# --- `fea --tol 1e-3` against CalculiX at the same accuracy (issue 24) -----------------
+
+#: The fresh install's ``fea --tol`` run: the CLI in a fresh process, one thread, CHOLMOD
+#: hidden (the README's two commands and CI install none); CPU time of the process
+#: (imports included) and of the command after the imports, peak memory.
+_FEA = """
+import json, sys, time
+sys.modules["sksparse"] = sys.modules["sksparse.cholmod"] = None  # a fresh install: no CHOLMOD
+from ringsuite.cli.main import main
+c1 = time.process_time()
+code = main({argv})
+hwm = next(int(l.split()[1]) for l in open('/proc/self/status') if l.startswith('VmHWM'))
+print(json.dumps({{"code": code, "cpu_s": time.process_time(), "solve_cpu_s":
+                  time.process_time() - c1, "peak_mb": hwm / 1024}}), file=sys.stderr)
+"""
+
+#: Largest fea CPU and memory over ccx's asserted here: regression bounds above the ratios
+#: measured (docs/solid_fea.md, "fea --tol against CalculiX"), not the goal of 1, which
+#: the fresh install meets in time on the rectangle only.
+TOL_CPU_RATIO_BOUND = {"rect": 8.0, "l_headland": 4.0}
+TOL_MEMORY_RATIO_BOUND = {"rect": 12.0, "l_headland": 8.0}
+
+#: The converged solid each is checked against: ringsuite's rung (rectangle 5: ≈ 1e-5
+#: above its limit; L 4: ≈ 1e-5, docs/solid_fea.md).
+TOL_REFERENCE_RUNG = {"rect": 5, "l_headland": 4}
+
+
+def _fea_tol(name, tol, k):
+    """``ringsuite fea ... --modes k --tol tol --json`` in a fresh one-thread process."""
+    ring = (["--rect", "3.244mm", "1.067mm"] if name == "rect"
+            else ["--section", name])
+    argv = ["fea", *ring, "--radius", f"{R * 1e3}mm", "--gap", f"{GAP * 1e3}mm",
+            "--modes", str(k), "--tol", str(tol), "--json"]
+    proc = subprocess.run([sys.executable, "-c", _FEA.format(argv=argv)], capture_output=True,
+                          text=True, check=True, env=dict(os.environ, **ONE_THREAD))
+    cost = json.loads(proc.stderr.strip().splitlines()[-1])
+    return json.loads(proc.stdout), cost
+
+
+@pytest.mark.bench
+@pytest.mark.skipif(ccx_executable() is None, reason="ccx (CalculiX) not installed")
+@pytest.mark.parametrize("name", ["rect", "l_headland"])
+def test_bench_fea_tol_against_calculix(benchmark, tmp_path, name):
+    """`fea --tol 1e-3`, four modes, free-free: it reaches 1e-3 against a converged solid,
+    its estimate is not below the true error, and (the L) it costs at most 1.5x the
+    cheapest rung that meets the tolerance; its CPU time and memory against CalculiX's
+    cheapest mesh at the same accuracy are recorded (and bounded, TOL_*_RATIO_BOUND)."""
+    tol, k = 1e-3, 4
+    outer = SECTIONS[name]
+    ring = Ring.from_section(Section(np.array(outer)), R, GAP)
+    ref = solid_modes(ring, n_modes=k + 2,
+                      mesh=mesh_level(TOL_REFERENCE_RUNG[name])).frequencies_hz[:k]
+    out, cost = _fea_tol(name, tol, k)
+    assert cost["code"] == 0
+    est = out["results"]["error_estimate"]
+    f = np.array([m["frequency_hz"] for m in out["results"]["modes"]])
+    true = f / ref - 1
+    assert est["converged"] and np.all(np.abs(true) <= tol), true
+    assert np.all(np.array(est["relative_error_estimate"]) >= true)
+    rungs, seconds = est["rungs"], out["timings_s"]["rungs"]
+    meets = [i for i, r in enumerate(rungs)
+             if np.all(np.abs(np.array(r["frequencies_hz"]) / ref - 1) <= tol)]
+    ladder_ratio = sum(seconds) / seconds[meets[0]]
+    theirs = None
+    for nt, n_arc in CCX_LADDER:
+        theirs = _ccx(tmp_path, outer, nt, n_arc)
+        if np.all(np.abs(theirs["f"][:k] / ref - 1) <= tol):
+            break
+    benchmark.pedantic(lambda: None, rounds=1, iterations=1)
+    info = {
+        "fea": {**cost, "rungs": [(r["level"], r["n_dof"], round(s, 2))
+                                  for r, s in zip(rungs, seconds, strict=True)],
+                "errors": true.tolist(), "estimates": est["relative_error_estimate"]},
+        "ccx": {key: v for key, v in theirs.items() if key != "f"},
+        "errors_ccx": (theirs["f"][:k] / ref - 1).tolist(),
+        "cheapest_meeting_rung": rungs[meets[0]]["level"],
+        "ladder_to_cheapest_rung_wall_ratio": ladder_ratio,
+        "cpu_time_ratio_process": cost["cpu_s"] / theirs["cpu_s"],
+        "cpu_time_ratio_solve": cost["solve_cpu_s"] / theirs["cpu_s"],
+        "memory_ratio": cost["peak_mb"] / theirs["peak_mb"],
+    }
+    benchmark.extra_info.update(info)
+    print(f"\n{name}, fea --tol {tol:g}, {k} modes: {json.dumps(info, default=str)}")
+    assert np.all(np.abs(info["errors_ccx"]) <= tol)
+    if name == "l_headland":
+        assert ladder_ratio <= 1.5
+    assert info["cpu_time_ratio_solve"] <= TOL_CPU_RATIO_BOUND[name]
+    assert info["memory_ratio"] <= TOL_MEMORY_RATIO_BOUND[name]
