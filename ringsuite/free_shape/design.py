@@ -278,6 +278,8 @@ def design_free_shape(bore: float, closed_gap: float, pattern: PressurePattern,
     ft, p0, free_gap : float, optional
         The level, exactly one (none for a table): tangential force [N], nominal contact
         pressure [Pa] or free gap m [m].
+    n : int, optional
+        Chebyshev nodes on the arc (default :func:`node_count` of the pattern).
 
     Raises
     ------
@@ -285,11 +287,13 @@ def design_free_shape(bore: float, closed_gap: float, pattern: PressurePattern,
         Bad geometry, a pattern negative somewhere, not exactly one level, a level that
         is not positive or a free gap not larger than the closed gap.
     """
+    _modulus(E)
     arc = _arc(bore, closed_gap, section)
     level = _one_level(pattern, ft=ft, p0=p0, free_gap=free_gap)
     n = node_count(pattern) if n is None else n
     g, Mg, corr = pattern_moments(pattern, arc, n)
-    _, Mu, _ = pattern_moments(PressurePattern("uniform", name="uniform"), arc, n)
+    Mu = Mg if pattern.kind == "uniform" else pattern_moments(
+        PressurePattern("uniform", name="uniform"), arc, n)[1]
     band = _gap_functional(Mg, arc) / _gap_functional(Mu, arc)   # q_b per unit level
     EI = E * section.Izz
     if level is None:
@@ -303,6 +307,30 @@ def design_free_shape(bore: float, closed_gap: float, pattern: PressurePattern,
     shape = _shape(scale * Mg, arc, EI, pattern.name)
     return _result(shape, pattern, arc, section, E, scale * g, scale * Mg, scale * band * Mu,
                    scale * band, corr)
+
+
+def bore_for_length(length: float, closed_gap: float, section: DesignSection) -> float:
+    """The bore diameter D [m] a ring of developed length ``length`` [m] closes into with the
+    closed gap ``closed_gap`` [m]: (D/2 − e)(2π − 2 asin(s₁/D)) = L (inextensible centroid
+    line, e the centroid-to-running-face distance)."""
+    from scipy.optimize import brentq
+
+    L, s1, e = float(length), float(closed_gap), section.outer
+    if not (math.isfinite(L) and L > 0 and math.isfinite(s1) and s1 >= 0):
+        raise RingsuiteError(f"length {L!r} m and closed gap {s1!r} m must be positive")
+
+    def f(D: float) -> float:
+        return (0.5 * D - e) * (2 * math.pi - 2 * math.asin(min(s1 / D, 1.0))) - L
+
+    lo, hi = 2 * (e + section.inner) + 2 * s1, 2 * (L / math.pi + e + s1)
+    if f(lo) >= 0:
+        raise RingsuiteError(f"a ring {L * 1e3:.4g} mm long is too short for its section")
+    return brentq(f, lo, hi, xtol=1e-15 * hi, rtol=1e-15)
+
+
+def _modulus(E: float) -> None:
+    if not (math.isfinite(E) and E > 0):
+        raise RingsuiteError(f"Young's modulus must be positive, got {E!r} Pa")
 
 
 def _one_level(pattern: PressurePattern, **levels: float | None) -> tuple[str, float] | None:
@@ -368,9 +396,9 @@ def _result(shape: FreeShape, pattern: PressurePattern, arc: _Arc, section: Desi
 
 
 def _largest(coef: np.ndarray, arc: _Arc) -> tuple[float, float]:
-    """(θ, |f|) of the largest |f| of a series on the arc: 721 samples, then 41 around the
-    best (a 40th of the spacing)."""
-    th = np.linspace(arc.a, arc.b, 721)
+    """(θ, |f|) of the largest |f| of a series on the arc: 241 samples, then 81 over the
+    two intervals around the best."""
+    th = np.linspace(arc.a, arc.b, 241)
     i = int(np.argmax(np.abs(series.evaluate(coef, arc.a, arc.b, th))))
     fine = np.linspace(th[max(i - 1, 0)], th[min(i + 1, th.size - 1)], 81)
     v = np.abs(series.evaluate(coef, arc.a, arc.b, fine))
@@ -383,7 +411,7 @@ def free_ovality(shape: FreeShape, offset: float) -> float:
     [m] outward of the centroid line (the running face), free [m]: across the gap from
     the back's crossing of the gap axis (y = 0) to the midpoint of the tips; at 90° the
     two crossings of x = 0 (the shape's frame: gap on +x, centre at the origin)."""
-    s = np.linspace(0.0, shape.length, 721)
+    s = np.linspace(0.0, shape.length, 241)
     p = shape.offset_points(s, offset)
     yc = _crossings(shape, offset, s, p, 0)
     xc = _crossings(shape, offset, s, p, 1)
@@ -394,14 +422,18 @@ def free_ovality(shape: FreeShape, offset: float) -> float:
 def _crossings(shape: FreeShape, offset: float, s: np.ndarray, p: np.ndarray,
                axis: int) -> np.ndarray:
     """The other coordinate where coordinate ``axis`` of the offset line is 0: brackets on
-    the samples ``p`` at ``s``, then 33 points in each (linear interpolation there)."""
+    the samples ``p`` at ``s``, narrowed three times by 16 (17 points each), then linear
+    interpolation (the bracket is then 1/4096 of the sample spacing)."""
     u = p[:, axis]
     i = np.nonzero(np.sign(u[:-1]) * np.sign(u[1:]) < 0)[0]
-    fine = np.linspace(s[i], s[i + 1], 33, axis=-1)            # (brackets, 33)
-    q = shape.offset_points(fine.ravel(), offset).reshape(*fine.shape, 2)
-    uf, vf = q[..., axis], q[..., 1 - axis]
-    k = np.argmax(np.sign(uf[:, :-1]) * np.sign(uf[:, 1:]) <= 0, axis=1)
-    r = np.arange(k.size)
+    lo, hi = s[i], s[i + 1]
+    r = np.arange(i.size)
+    for _ in range(3):
+        fine = np.linspace(lo, hi, 17, axis=-1)                # (brackets, 17)
+        q = shape.offset_points(fine.ravel(), offset).reshape(*fine.shape, 2)
+        uf, vf = q[..., axis], q[..., 1 - axis]
+        k = np.argmax(np.sign(uf[:, :-1]) * np.sign(uf[:, 1:]) <= 0, axis=1)
+        lo, hi = fine[r, k], fine[r, k + 1]
     t = uf[r, k] / (uf[r, k] - uf[r, k + 1])
     return vf[r, k] + t * (vf[r, k + 1] - vf[r, k])
 
@@ -496,6 +528,7 @@ def installed_pattern(shape: FreeShape, bore: float, section: DesignSection,
         If the bore is too small for the section or the free shape is too long to close
         into it (its tips would overlap).
     """
+    _modulus(E)
     R = 0.5 * bore - section.outer
     if not (math.isfinite(bore) and R > section.inner):
         raise RingsuiteError(f"bore {bore * 1e3:.4g} mm is too small for the section")

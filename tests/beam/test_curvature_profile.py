@@ -77,7 +77,7 @@ def test_section_matrices_are_cubic_in_the_curvature(uniform):
 
 def _rigid_fields(shape: FreeShape, motion: str, a=(0.6, 0.8)):
     """Fields (u, v, w, φ) and their derivatives of a rigid motion of the centroid line."""
-    dk = Chebyshev(np.asarray(shape.coefficients), domain=[0, shape.length]).deriv()
+    dk = Chebyshev(np.asarray(shape.coefficients), domain=[0, shape.length]).deriv()  # own
     ax, ay = a
 
     def geometry(s):
