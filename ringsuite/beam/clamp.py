@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.sparse as sp
@@ -32,6 +33,10 @@ import scipy.sparse as sp
 from ringsuite.beam.discretisation import Discretisation
 from ringsuite.errors import RingsuiteError
 
+#: Clamped quantities at s = 0, in the order springs are given.
+CLAMP_QUANTITIES: tuple[str, ...] = ("u", "v", "w", "rot_z", "rot_r", "phi")
+CLAMP_UNITS: dict[str, str] = {"u": "N/m", "v": "N/m", "w": "N/m", "rot_z": "N*m/rad",
+                               "rot_r": "N*m/rad", "phi": "N*m/rad"}
 #: Directions of the elastic foundation over the clamped arc (the beam's fields).
 FOUNDATION_QUANTITIES: tuple[str, ...] = ("u", "v", "w", "phi")
 #: Units of the foundation stiffness per unit length of arc.
@@ -39,6 +44,77 @@ FOUNDATION_UNITS: dict[str, str] = {"u": "N/m^2", "v": "N/m^2", "w": "N/m^2",
                                     "phi": "N*m/m/rad"}
 #: Quadrature points per element of the foundation integral (exact for quintic² + 3).
 FOUNDATION_GAUSS = 8
+
+
+@dataclass(frozen=True)
+class ClampSpec:
+    """The clamp of a beam model, validated on construction (:meth:`of`).
+
+    Attributes
+    ----------
+    springs : dict
+        Finite point-clamp stiffnesses by quantity (:data:`CLAMP_UNITS`); rigid ones absent.
+    arc : float
+        Clamped arc length c from s = 0 [m]; 0 for a clamp of the end face.
+    foundation : dict
+        Foundation stiffness over the arc by direction (:data:`FOUNDATION_UNITS`).
+    has_foundation : bool
+        An elastic foundation over the arc instead of a rigid clamp (no point clamp then).
+    """
+
+    springs: dict = field(default_factory=dict)
+    arc: float = 0.0
+    foundation: dict = field(default_factory=dict)
+    has_foundation: bool = False
+
+    @property
+    def rigid_arc(self) -> bool:
+        """A rigid clamp over an arc: the model is the free ring [c, L]."""
+        return self.arc > 0.0 and not self.has_foundation
+
+    @classmethod
+    def of(cls, bc: str, length: float, discretisation: str,
+           springs: Mapping[str, float] | None = None, arc: float | None = None,
+           foundation: Mapping[str, float] | None = None) -> ClampSpec:
+        """The clamp a ``build_model`` call asks for, every combination checked once."""
+        clamped = bc == "clamped-free"
+        if springs and not clamped:
+            raise RingsuiteError("clamp springs apply to the clamped-free boundary condition "
+                                 "only")
+        if (arc is not None or foundation) and not clamped:
+            raise RingsuiteError("a clamp arc (and its foundation) applies to the clamped-free "
+                                 "boundary condition only")
+        k = parse_springs(springs)
+        c = check_clamp_arc(arc, length)
+        if foundation is not None:
+            if c == 0.0:
+                raise RingsuiteError("a foundation needs a clamp arc > 0 to act over")
+            if k:
+                raise RingsuiteError("give either clamp springs (a point clamp) or a "
+                                     "foundation over the clamp arc, not both")
+            if discretisation == "fd":
+                raise RingsuiteError("a clamp foundation needs a Hermite discretisation")
+        slopes = {"rot_z", "rot_r"} & set(k)
+        if discretisation == "fd" and slopes:
+            raise RingsuiteError(
+                f"finite differences build the clamp's zero slopes into the stencil; rotation "
+                f"springs ({', '.join(sorted(slopes))}) need a Hermite discretisation")
+        return cls(k, c, parse_foundation(foundation), foundation is not None)
+
+
+def parse_springs(springs: Mapping[str, float] | None) -> dict[str, float]:
+    """Finite clamp stiffnesses by quantity, checked (``inf`` or missing: rigid)."""
+    out: dict[str, float] = {}
+    for name, k in (springs or {}).items():
+        if name not in CLAMP_QUANTITIES:
+            raise RingsuiteError(f"unknown clamp spring {name!r}; springs are "
+                                 f"{', '.join(CLAMP_QUANTITIES)}")
+        k = float(k)
+        if math.isnan(k) or k < 0.0:
+            raise RingsuiteError(f"clamp spring {name} must be >= 0 ({CLAMP_UNITS[name]}), got {k}")
+        if math.isfinite(k):
+            out[name] = k
+    return out
 
 
 def check_clamp_arc(clamp_arc: float | None, length: float) -> float:

@@ -39,13 +39,13 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from ringsuite.beam.clamp import (
+    CLAMP_QUANTITIES,
+    ClampSpec,
     arc_nodes,
-    check_clamp_arc,
     foundation_ground_load,
     foundation_rotation_stiffness,
     foundation_stiffness,
     ground_translation,
-    parse_foundation,
 )
 from ringsuite.beam.discretisation import DISCRETISATIONS, Discretisation
 from ringsuite.beam.fd import fd_discretisation
@@ -55,10 +55,6 @@ from ringsuite.errors import RingsuiteError
 from ringsuite.ring import Ring
 
 BOUNDARY_CONDITIONS: tuple[str, ...] = ("free-free", "clamped-free", "closed")
-#: Clamped quantities at s = 0, in the order springs are given.
-CLAMP_QUANTITIES: tuple[str, ...] = ("u", "v", "w", "rot_z", "rot_r", "phi")
-CLAMP_UNITS: dict[str, str] = {"u": "N/m", "v": "N/m", "w": "N/m", "rot_z": "N*m/rad",
-                               "rot_r": "N*m/rad", "phi": "N*m/rad"}
 #: Unit clamp displacement of each base-excitation direction (ground values g).
 BASE_DIRECTIONS: dict[str, dict[str, float]] = {"axial": {"w": 1.0}, "radial": {"u": 1.0}}
 
@@ -252,20 +248,6 @@ def _elimination(C: np.ndarray, ndof: int) -> tuple[sp.csr_matrix, np.ndarray]:
     return T, masters
 
 
-def _parse_springs(springs: Mapping[str, float] | None) -> dict[str, float]:
-    out: dict[str, float] = {}
-    for name, k in (springs or {}).items():
-        if name not in CLAMP_QUANTITIES:
-            raise RingsuiteError(f"unknown clamp spring {name!r}; springs are "
-                                 f"{', '.join(CLAMP_QUANTITIES)}")
-        k = float(k)
-        if math.isnan(k) or k < 0.0:
-            raise RingsuiteError(f"clamp spring {name} must be >= 0 ({CLAMP_UNITS[name]}), got {k}")
-        if math.isfinite(k):
-            out[name] = k
-    return out
-
-
 def resolve_shear(shear: bool | None, ring: Ring, formulation: str, discretisation: str) -> bool:
     """Whether a beam carries transverse shear deformation.
 
@@ -366,40 +348,21 @@ def build_model(ring: Ring, bc: str = "free-free", formulation: str = "curved",
         raise RingsuiteError(f"a closed ring has no gap, got gap = {ring.gap:g} m")
     if not periodic and ring.gap == 0.0 and formulation == "curved":
         raise RingsuiteError("an incomplete ring needs a gap > 0 (use bc='closed' for gap 0)")
-    if clamp_springs and bc != "clamped-free":
-        raise RingsuiteError("clamp springs apply to the clamped-free boundary condition only")
-    springs = _parse_springs(clamp_springs)
-    if (clamp_arc is not None or foundation) and bc != "clamped-free":
-        raise RingsuiteError("a clamp arc (and its foundation) applies to the clamped-free "
-                             "boundary condition only")
-    c = check_clamp_arc(clamp_arc, ring.length)
-    fnd = parse_foundation(foundation)
-    if foundation is not None and c == 0.0:
-        raise RingsuiteError("a foundation needs a clamp arc > 0 to act over")
-    if foundation is not None and springs:
-        raise RingsuiteError("give either clamp springs (a point clamp) or a foundation over "
-                             "the clamp arc, not both")
-    if foundation is not None and discretisation == "fd":
-        raise RingsuiteError("a clamp foundation needs a Hermite discretisation")
-    rigid_arc = c > 0.0 and foundation is None
-    coef = _coefficients(ring, c if rigid_arc else 0.0, formulation, discretisation,
+    clamp = ClampSpec.of(bc, ring.length, discretisation, clamp_springs, clamp_arc, foundation)
+    springs, c, fnd = clamp.springs, clamp.arc, clamp.foundation
+    coef = _coefficients(ring, c if clamp.rigid_arc else 0.0, formulation, discretisation,
                          warping=warping, rotary_inertia=rotary_inertia, shear=shear)
     if n is not None:
         size = int(n)
-    elif bc == "clamped-free" and coef.warping and foundation is None:
+    elif bc == "clamped-free" and coef.warping and not clamp.has_foundation:
         size = DEFAULT_SIZE_WARPING_CLAMP[discretisation]
     else:
         size = DEFAULT_SIZE[discretisation]
     if discretisation == "fd":
-        slopes = {"rot_z", "rot_r"} & set(springs)
-        if slopes:
-            raise RingsuiteError(
-                f"finite differences build the clamp's zero slopes into the stencil; rotation "
-                f"springs ({', '.join(sorted(slopes))}) need a Hermite discretisation")
         disc = fd_discretisation(coef, size, periodic=periodic,
                                  clamped_start=bc == "clamped-free")
     else:
-        nodes = arc_nodes(ring.length, c, size) if foundation is not None else None
+        nodes = arc_nodes(ring.length, c, size) if clamp.has_foundation else None
         disc = hermite_discretisation(coef, size, degree=int(discretisation[-1]),
                                       periodic=periodic, nodes=nodes)
     ndof = disc.ndof
@@ -409,7 +372,7 @@ def build_model(ring: Ring, bc: str = "free-free", formulation: str = "curved",
     rigid: list[str] = []
     K = disc.K
     Kf = None
-    if foundation is not None:
+    if clamp.has_foundation:
         Kf = foundation_stiffness(disc, c, fnd)
         if coef.shear and fnd.get("v", 0.0) > 0.0:
             Kf = Kf + foundation_rotation_stiffness(disc, c, fnd["v"], coef, ring.section)
@@ -442,5 +405,5 @@ def build_model(ring: Ring, bc: str = "free-free", formulation: str = "curved",
                      K=((Kr + Kr.T) * 0.5).tocsr(), M=((Mr + Mr.T) * 0.5).tocsr(),
                      springs=springs, clamp_rows=rows, constrained=tuple(rigid),
                      masters=masters, clamp_arc=c, foundation=fnd,
-                     s_offset=c if rigid_arc else 0.0, K_foundation=Kf, size=size,
+                     s_offset=c if clamp.rigid_arc else 0.0, K_foundation=Kf, size=size,
                      shear=coef.shear, warping=coef.warping)

@@ -69,10 +69,11 @@ class BeamExtras:
         return self.strain_energy[:, STRAIN_ENERGY_KEYS.index(key)]
 
     def to_dict(self) -> dict:
-        """Formulation, discretisation and grid size of the model."""
+        """Formulation, discretisation, grid size (elements or points, as built) and whether
+        the model carries shear deformation and the warping field."""
         m = self.model
-        return {"formulation": m.formulation, "discretisation": m.disc.name,
-                "n": len(m.disc.nodes)}
+        return {"formulation": m.formulation, "discretisation": m.disc.name, "n": m.size,
+                "shear": m.shear, "warping": m.warping}
 
     def mode_dict(self, i: int) -> dict:
         """The strain-energy fractions of mode ``i``, with their in-/out-of-plane sums."""
@@ -99,7 +100,8 @@ def shift_scale(model: BeamModel) -> float:
 
 def solve_modes(model: BeamModel, n_modes: int | None = None, *,
                 cutoff_hz: float | None = None) -> ModalResult:
-    """Lowest elastic modes of ``model``: ``n_modes`` of them (default 10), or all to ``cutoff_hz``.
+    """Lowest elastic modes of ``model``: ``n_modes`` of them (default 8, as the solid's), or all
+    to ``cutoff_hz``.
 
     Raises
     ------
@@ -110,7 +112,7 @@ def solve_modes(model: BeamModel, n_modes: int | None = None, *,
     if n_modes is not None and cutoff_hz is not None:
         raise RingsuiteError("give either n_modes or cutoff_hz, not both")
     if n_modes is None and cutoff_hz is None:
-        n_modes = 10
+        n_modes = 8
     if n_modes is not None and not (isinstance(n_modes, (int, np.integer)) and n_modes >= 1):
         raise RingsuiteError(f"number of modes must be >= 1, got {n_modes}")
     eig = solve_eigenproblem(model.K, model.M, n_modes=n_modes, cutoff_hz=cutoff_hz,

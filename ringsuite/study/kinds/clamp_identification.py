@@ -32,8 +32,8 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from ringsuite import paper as pv
-from ringsuite.beam.clamp import clamp_model_kwargs
-from ringsuite.beam.model import CLAMP_QUANTITIES, CLAMP_UNITS, build_model
+from ringsuite.beam.clamp import CLAMP_QUANTITIES, CLAMP_UNITS, clamp_model_kwargs
+from ringsuite.beam.model import build_model
 from ringsuite.beam.modes import solve_modes
 from ringsuite.section.library import library_version
 from ringsuite.study.case_result import CaseResult, Table
