@@ -63,7 +63,7 @@ def parse_length(text: str, default_units: str = "m") -> float:
 QUANTITY_UNITS: dict[str, dict[str, float]] = {
     "length": LENGTH_UNITS,
     "pressure": {"pa": 1.0, "kpa": 1e3, "mpa": 1e6, "gpa": 1e9, "n/m2": 1.0, "n/m^2": 1.0,
-                 "n/mm2": 1e6, "n/mm^2": 1e6},
+                 "n/mm2": 1e6, "n/mm^2": 1e6, "bar": 1e5, "mbar": 1e2},
     "density": {"kg/m3": 1.0, "kg/m^3": 1.0, "g/cm3": 1e3, "g/cm^3": 1e3},
     "frequency": {"hz": 1.0, "khz": 1e3, "mhz": 1e6},
     "time": {"s": 1.0, "ms": 1e-3, "us": 1e-6, "µs": 1e-6, "min": 60.0},

@@ -1,0 +1,14 @@
+"""Bore room: the ring closed into its bore, in contact with the liner (docs/bore.md).
+
+* :mod:`~ringsuite.bore.bore` -- :class:`Bore`: diameter, Fourier distortion, liner
+  contact stiffness, gas pressure behind the ring;
+* :mod:`~ringsuite.bore.reference` -- the installed reference circle, the free shape as an
+  eigen-curvature load, the rigid motions, the inertia-relief flexibility;
+* :mod:`~ringsuite.bore.mortar` -- the contact line load as a B-spline with non-negative
+  coefficients and its weighted gaps;
+* :mod:`~ringsuite.bore.contact` -- the complementarity problem (block principal pivoting);
+* :mod:`~ringsuite.bore.install` -- :func:`install` → :class:`InstalledRing`, and
+  :func:`conformability`.
+
+Rank: after ``beam`` and ``modal`` (it builds the beam's K), before ``dynamics``.
+"""

@@ -1,0 +1,125 @@
+"""The bore: round or distorted, its liner's contact stiffness, the gas pressure behind the ring.
+
+The bore's radius at the angle θ [rad] from the ring gap's centre (counter-clockwise, the
+ring's frame: a gap elsewhere in the bore is a shift of every phase) is
+
+    r_b(θ) = D/2 + Σₙ aₙ cos(n (θ − φₙ)),      n = 0 … 12,
+
+aₙ [m] the amplitude of order n (n = 0 a uniform change of the radius, n = 1 a shift of the
+bore's centre, which the ring follows by a rigid translation) and φₙ its phase [rad].
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ringsuite.errors import RingsuiteError
+
+#: Fourier orders a distortion may carry.
+DISTORTION_ORDERS = range(0, 13)
+
+
+@dataclass(frozen=True)
+class Bore:
+    """A cylinder bore as the ring sees it (SI).
+
+    Attributes
+    ----------
+    diameter : float
+        Nominal bore diameter D [m].
+    distortion : tuple of (int, float, float)
+        Fourier orders (n, aₙ [m], φₙ [rad]) of the radius deviation; empty: round.
+    contact_stiffness : float or None
+        Liner's radial contact stiffness per unit length of contact line [N/m²]
+        (line load per radial penetration); None: a rigid liner.
+    gas_pressure : float
+        Gauge gas pressure behind the ring, on its inner face [Pa]; 0: none.
+    """
+
+    diameter: float
+    distortion: tuple = ()
+    contact_stiffness: float | None = None
+    gas_pressure: float = 0.0
+
+    def __post_init__(self) -> None:
+        D = float(self.diameter)
+        if not (math.isfinite(D) and D > 0.0):
+            raise RingsuiteError(f"bore diameter must be positive and finite, got "
+                                 f"{self.diameter!r}")
+        object.__setattr__(self, "diameter", D)
+        orders = []
+        for item in self.distortion:
+            n, a, ph = item
+            if int(n) != n or int(n) not in DISTORTION_ORDERS:
+                raise RingsuiteError(f"distortion order {n!r} is not in 0..12")
+            a, ph = float(a), float(ph)
+            if not (math.isfinite(a) and math.isfinite(ph)):
+                raise RingsuiteError(f"distortion order {n}: amplitude and phase must be "
+                                     "finite")
+            if a < 0.0:
+                raise RingsuiteError(f"distortion order {n}: amplitude {a * 1e6:g} um must be "
+                                     ">= 0 (a phase of 180/n deg turns the sign)")
+            orders.append((int(n), a, ph))
+        ns = [n for n, _, _ in orders]
+        if len(set(ns)) != len(ns):
+            raise RingsuiteError(f"distortion orders repeat: {sorted(ns)}")
+        object.__setattr__(self, "distortion", tuple(sorted(orders)))
+        k = self.contact_stiffness
+        if k is not None:
+            k = float(k)
+            if not (math.isfinite(k) and k > 0.0):
+                raise RingsuiteError(f"contact stiffness must be positive and finite (N/m^2; "
+                                     f"leave it out for a rigid liner), got {k!r}")
+            object.__setattr__(self, "contact_stiffness", k)
+        p = float(self.gas_pressure)
+        if not (math.isfinite(p) and p >= 0.0):
+            raise RingsuiteError(f"gas pressure must be >= 0 and finite (gauge, Pa), got "
+                                 f"{self.gas_pressure!r}")
+        object.__setattr__(self, "gas_pressure", p)
+
+    def deviation(self, theta: np.ndarray | float) -> np.ndarray:
+        """r_b(θ) − D/2 [m] at ``theta`` [rad] from the gap's centre."""
+        th = np.asarray(theta, dtype=float)
+        out = np.zeros_like(th)
+        for n, a, ph in self.distortion:
+            out = out + a * np.cos(n * (th - ph))
+        return out
+
+    @property
+    def round(self) -> bool:
+        """True without distortion."""
+        return not any(a for _, a, _ in self.distortion)
+
+    def to_dict(self) -> dict:
+        """``diameter_m``, ``distortion`` ([{order, amplitude_m, phase_deg}]),
+        ``contact_stiffness_N_per_m2`` (None: rigid), ``gas_pressure_Pa``."""
+        return {"diameter_m": self.diameter,
+                "distortion": [{"order": n, "amplitude_m": a, "phase_deg": math.degrees(ph)}
+                               for n, a, ph in self.distortion],
+                "contact_stiffness_N_per_m2": self.contact_stiffness,
+                "gas_pressure_Pa": self.gas_pressure}
+
+
+def parse_distortion(text: str) -> tuple:
+    """``"2:10:0,4:3:45"`` (order : amplitude in µm : phase in degrees, comma-separated)
+    → ((n, aₙ [m], φₙ [rad]), ...). The phase may be left out (0)."""
+    out = []
+    for item in filter(None, (p.strip() for p in str(text).split(","))):
+        parts = item.split(":")
+        if len(parts) not in (2, 3):
+            raise RingsuiteError(f"distortion {item!r}: expected order:amplitude_um[:phase_deg], "
+                                 "e.g. 2:10:0")
+        try:
+            n = int(parts[0])
+            a = float(parts[1]) * 1e-6
+            ph = math.radians(float(parts[2])) if len(parts) == 3 else 0.0
+        except ValueError:
+            raise RingsuiteError(f"distortion {item!r}: order must be an integer and amplitude, "
+                                 "phase numbers (e.g. 2:10:0)") from None
+        out.append((n, a, ph))
+    if not out:
+        raise RingsuiteError(f"distortion {text!r}: no orders (e.g. 2:10:0,4:3:45)")
+    return tuple(out)

@@ -1,0 +1,186 @@
+"""The free ring closed into its bore: linear statics with unilateral contact.
+
+:func:`install` builds the installed reference (:mod:`ringsuite.bore.reference`), the
+contact multipliers (:mod:`ringsuite.bore.mortar`) and solves the complementarity problem
+(:mod:`ringsuite.bore.contact`) on the inertia-relief compliance
+H = B Π K_c⁻¹ Πᵀ Bᵀ (+ the liner's compliance), then recovers the displacement, the line
+load, the gaps, the bending moment and stress and the twist (:class:`InstalledRing`).
+:func:`conformability` gives the largest distortion amplitude of one order the ring follows
+without lifting off. Derivations and measurements: docs/bore.md.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from ringsuite.bore.bore import Bore
+from ringsuite.bore.contact import solve_contact
+from ringsuite.bore.mortar import DEFAULT_INTERVALS, Multipliers, contact_operator, multipliers
+from ringsuite.bore.reference import (
+    DEFAULT_ELEMENTS,
+    FREE_MODES,
+    Flexibility,
+    Reference,
+    reference,
+)
+from ringsuite.bore.result import InstalledRing, recover
+from ringsuite.errors import RingsuiteError
+from ringsuite.ring import Ring
+
+
+class Installation:
+    """Everything about one ring in one bore diameter that does not depend on the
+    distortion, the liner stiffness or the gas: the reference, the multipliers, the
+    compliance. :meth:`solve` then costs one complementarity solve."""
+
+    def __init__(self, ring: Ring, diameter: float, *, elements: int = DEFAULT_ELEMENTS,
+                 intervals: int = DEFAULT_INTERVALS, shear: bool | None = None,
+                 tips: bool = True) -> None:
+        t0 = time.perf_counter()
+        self.ring, self.diameter = ring, float(diameter)
+        self.ref: Reference = reference(ring, diameter, elements=elements, shear=shear)
+        self.mult: Multipliers = multipliers(self.ref, diameter, intervals, tips)
+        self.flex = Flexibility(self.ref)
+        X = self.flex.solve(np.column_stack([self.mult.B.T, self.ref.eigen_load]))
+        self.GB, self.Gf = X[:, :-1], X[:, -1]
+        W = self.mult.B @ self.GB
+        self.W = 0.5 * (W + W.T)
+        rig = self.ref.rigid
+        self.Rt = np.column_stack([rig[k] for k in FREE_MODES])
+        self.Q = self.mult.B @ self.Rt
+        # the held motions, made neutral to the contact line: a tilt moves the contact line
+        # radially by ζ_c φ, the translation along it by as much back
+        zeta = self.ref.geometry.z_contact - ring.section.z_alpha
+        R4 = np.column_stack([rig["rotation"], rig["axial"],
+                              rig["tilt_a"] + zeta * rig["translation_y"],
+                              rig["tilt_b"] + zeta * rig["translation_x"]])
+        self.R4, self.MR4 = R4, self.ref.model.M @ R4
+        K = self.ref.model.K.tocsr()
+        self.K_kk = K[self.flex.keep][:, self.flex.keep]
+        self.setup_s = time.perf_counter() - t0
+
+    # ------------------------------------------------------------------ loads and gaps
+    def gas_load(self, pressure: float) -> np.ndarray:
+        """The gas on the inner face: p h r_i per unit angle, outward, at z_gas [N per DOF]."""
+        if pressure == 0.0:
+            return np.zeros(self.ref.model.disc.ndof)
+        geo, R = self.ref.geometry, self.ref.radius
+        s, w = self.mult.quad_s, self.mult.quad_w / (0.5 * self.diameter / R)
+        d = self.ref.model.disc
+        op = d.evaluate(s, "u", 0)
+        zeta = geo.z_gas - self.ref.model.ring.section.z_alpha
+        if zeta:
+            op = op + zeta * d.evaluate(s, "phi", 0)
+        return op.T @ (w * pressure * geo.height * (R - geo.inner) / R)
+
+    def initial_gap(self, bore: Bore) -> np.ndarray:
+        """Radial clearance g₀ [m] of the undeformed reference's contact line from the bore
+        at the quadrature points (and the tips first and last): r_b(θ) − (R + e)."""
+        s = self.mult.quad_s
+        if self.mult.tips:
+            s = np.r_[0.0, s, self.ref.model.ring.length]
+        clearance = 0.5 * self.diameter - (self.ref.radius + self.ref.geometry.outer)
+        return clearance + bore.deviation(self.ref.angle(s))
+
+    # ------------------------------------------------------------------ the solve
+    def solve(self, bore: Bore) -> InstalledRing:
+        """The installed state in ``bore`` (its diameter must be this installation's)."""
+        if abs(bore.diameter - self.diameter) > 1e-12 * self.diameter:
+            raise RingsuiteError("the bore's diameter is not this installation's")
+        t0 = time.perf_counter()
+        fg = self.gas_load(bore.gas_pressure)
+        Gg = self.flex.solve(fg) if bore.gas_pressure else np.zeros_like(self.Gf)
+        f = self.ref.eigen_load + fg
+        H = self.W.copy()
+        if bore.contact_stiffness is not None:
+            n0 = 1 if self.mult.tips else 0
+            n1 = H.shape[0] - n0
+            H[n0:n1, n0:n1] += self.mult.gram / bore.contact_stiffness
+        b = self.mult.weighted(self.initial_gap(bore)) - self.mult.B @ (self.Gf + Gg)
+        e = self.Rt.T @ f
+        b0 = self.mult.weighted(self.initial_gap(bore))
+        C = H - self.W
+        primal = {}
+
+        def polish(act):
+            primal["x"], lam, t = self._primal(act, f, b0, C)
+            return lam, b0 - self.mult.B @ primal["x"] + C @ lam, t
+
+        sol = solve_contact(H, b, self.Q, e, polish=polish)
+        return recover(self, bore, primal["x"], sol, time.perf_counter() - t0)
+
+    def _held_out(self, x: np.ndarray) -> np.ndarray:
+        """``x`` mass-orthogonal to the held rigid motions (which leave the gaps alone)."""
+        return x - self.R4 @ np.linalg.solve(self.R4.T @ self.MR4, self.MR4.T @ x)
+
+    def _primal(self, act: np.ndarray, f: np.ndarray, b0: np.ndarray, C: np.ndarray):
+        """The active set's sparse symmetric system in (x on the unpinned DOFs, t, λ_A):
+        K x + B_Aᵀ λ = f, Q_Aᵀ λ = R_tᵀ f, B_A x + Q_A t − C_AA λ = b₀_A."""
+        keep, ia = self.flex.keep, np.flatnonzero(act)
+        BA = sp.csr_matrix(self.mult.B[ia][:, keep])
+        QA = sp.csr_matrix(self.Q[ia])
+        S = sp.bmat([[self.K_kk, None, BA.T], [None, sp.csr_matrix((2, 2)), QA.T],
+                     [BA, QA, sp.csr_matrix(-C[np.ix_(ia, ia)])]], format="csc")
+        z = spla.splu(S).solve(np.r_[f[keep], self.Rt.T @ f, b0[ia]])
+        n = keep.size
+        x = np.zeros(self.ref.model.disc.ndof)
+        x[keep] = z[:n]
+        t = z[n:n + 2]
+        lam = np.zeros(act.size)
+        lam[ia] = z[n + 2:]
+        return self._held_out(x + self.Rt @ t), lam, t
+
+    def full_contact(self, bore: Bore, extra: np.ndarray | None = None) -> np.ndarray:
+        """Multipliers with every one active (bonded contact), optionally for the initial
+        gap plus ``extra`` (weighted, per multiplier): the linear branch of the LCP."""
+        fg = self.gas_load(bore.gas_pressure)
+        Gg = self.flex.solve(fg) if bore.gas_pressure else np.zeros_like(self.Gf)
+        b = self.mult.weighted(self.initial_gap(bore)) - self.mult.B @ (self.Gf + Gg)
+        if extra is not None:
+            b = b + extra
+        H = self.W
+        k = self.Q.shape[1]
+        S = np.block([[H, -self.Q], [self.Q.T, np.zeros((k, k))]])
+        z = np.linalg.solve(S, np.r_[-b, self.Rt.T @ (self.ref.eigen_load + fg)])
+        return z[:-k]
+
+
+def install(ring: Ring, bore: Bore, **kwargs) -> InstalledRing:
+    """The free ``ring`` (circle with a gap, a free shape, or closed) in ``bore``.
+
+    Keywords go to :class:`Installation` (``elements``, ``intervals``, ``shear``, ``tips``).
+    """
+    return Installation(ring, bore.diameter, **kwargs).solve(bore)
+
+
+def conformability(inst: Installation, bore: Bore, order: int, phase: float = 0.0) -> float:
+    """Largest amplitude [m] of the distortion a cos(n (θ − φ)) added to ``bore`` that the
+    ring follows without lifting off anywhere (the contact stays whole).
+
+    While every multiplier is active the LCP is linear in the amplitude, λ = λ₀ + a λ₁; the
+    answer is min over λ₁ⱼ < 0 of λ₀ⱼ / (−λ₁ⱼ) (tested against the LCP just below and above
+    it). 0 when the ring already shows light in ``bore``; inf if no multiplier decreases.
+    """
+    if bore.contact_stiffness is not None:
+        raise RingsuiteError("conformability is defined on a rigid liner")
+    lam0 = inst.full_contact(bore)
+    if np.any(lam0 < 0.0):
+        return 0.0
+    s = inst.mult.quad_s
+    if inst.mult.tips:
+        s = np.r_[0.0, s, inst.ref.model.ring.length]
+    unit = Bore(bore.diameter, ((int(order), 1.0, float(phase)),))
+    extra = inst.mult.weighted(unit.deviation(inst.ref.angle(s)))
+    lam1 = inst.full_contact(Bore(bore.diameter), extra) - inst.full_contact(Bore(bore.diameter))
+    down = lam1 < -1e-12 * np.abs(lam1).max(initial=0.0)
+    if not np.any(down):
+        return math.inf
+    return float(np.min(lam0[down] / -lam1[down]))
+
+
+__all__ = ["Installation", "conformability", "contact_operator", "install"]

@@ -1,0 +1,140 @@
+"""The contact line load as a B-spline with non-negative coefficients, and its weighted gaps.
+
+Point constraints at as many stations as the beam has radial DOFs are not stable: the
+station forces alternate from one to the next (measured: ±40 % on the paper ring with three
+Gauss stations per quintic element, docs/bore.md). The line load q(s) [N/m of bore] is
+instead a quadratic B-spline on a uniform grid over the ring's arc,
+
+    q(s) = Σ_j λ_j ψ_j(s),      λ_j ≥ 0  ⇒  q ≥ 0,
+
+the gap is asked to be non-negative in the same weighted sense, g_j = ∫ ψ_j (g₀ − u_c) dℓ ≥ 0
+(dℓ = D/(2R) ds the bore's length), and λ_j g_j = 0: a mortar method with positive
+multipliers. A split ring adds a point force at each tip, where the ring's free end may
+press with a concentrated load (a circular free ring does). The grid must be coarser than
+the beam's radial DOFs (inf-sup): :data:`DEFAULT_INTERVALS` over :data:`DEFAULT_ELEMENTS`
+quintic elements is stable, twice as many intervals are not (docs/bore.md).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.interpolate import BSpline
+
+from ringsuite.bore.reference import Reference
+
+#: B-spline degree of the line load, and the default number of grid intervals.
+DEGREE = 2
+DEFAULT_INTERVALS = 180
+#: Gauss points per interval between breakpoints (beam nodes and knots).
+GAUSS = 8
+
+
+@dataclass(frozen=True, eq=False)
+class Multipliers:
+    """The contact multipliers of one reference ring.
+
+    Attributes
+    ----------
+    knots : numpy.ndarray
+        B-spline knots [m of the reference arc length].
+    periodic : bool
+        Closed ring: periodic splines.
+    tips : bool
+        Whether the first and last multipliers are point forces at the tips [N].
+    B : numpy.ndarray
+        Weighted-gap operator (multipliers, DOFs): the contact's load on the ring is −Bᵀ λ.
+    gram : numpy.ndarray
+        ∫ ψ_i ψ_j dℓ [m] over the spline multipliers (the elastic liner's compliance).
+    greville : numpy.ndarray
+        Arc length [m] each multiplier sits at (Greville abscissae; the tips for points).
+    quad_s, quad_w : numpy.ndarray
+        Quadrature points [m] and bore-length weights [m] the integrals used.
+    """
+
+    knots: np.ndarray
+    periodic: bool
+    tips: bool
+    B: np.ndarray
+    gram: np.ndarray
+    greville: np.ndarray
+    quad_s: np.ndarray
+    quad_w: np.ndarray
+
+    def spline_values(self, s: np.ndarray) -> sp.csr_matrix:
+        """ψ_j(s) (len(s), number of spline multipliers)."""
+        return _design(np.asarray(s, dtype=float), self.knots, self.periodic)
+
+    def line_load(self, lam: np.ndarray, s: np.ndarray) -> np.ndarray:
+        """q(s) [N/m of bore] of multipliers ``lam`` (tip point forces left out)."""
+        spl = lam[1:-1] if self.tips else lam
+        return self.spline_values(s) @ spl
+
+    def weighted(self, g: np.ndarray) -> np.ndarray:
+        """∫ ψ_j g dℓ of a function ``g`` given at the quadrature points (and g at the tips
+        for the point multipliers, ``g`` then having two more entries, first and last)."""
+        inner = g[1:-1] if self.tips else g
+        out = self.spline_values(self.quad_s).T @ (self.quad_w * inner)
+        return np.r_[g[0], out, g[-1]] if self.tips else out
+
+
+def _knots(length: float, intervals: int, periodic: bool) -> np.ndarray:
+    h = length / intervals
+    if periodic:
+        return h * np.arange(-DEGREE, intervals + DEGREE + 1)
+    inner = np.linspace(0.0, length, intervals + 1)
+    return np.r_[[0.0] * DEGREE, inner, [length] * DEGREE]
+
+
+def _design(s: np.ndarray, t: np.ndarray, periodic: bool) -> sp.csr_matrix:
+    if not periodic:
+        x = np.clip(s, t[0], t[-1] * (1.0 - 1e-15))
+        return BSpline.design_matrix(x, t, DEGREE).tocsr()
+    L = t[-DEGREE - 1]
+    n = t.size - 2 * DEGREE - 1
+    x = np.mod(s, L)
+    full = BSpline.design_matrix(x, t, DEGREE).tocoo()
+    return sp.csr_matrix((full.data, (full.row, full.col % n)), shape=(s.size, n))
+
+
+def multipliers(ref: Reference, bore_diameter: float, intervals: int = DEFAULT_INTERVALS,
+                tips: bool = True) -> Multipliers:
+    """The multipliers of ``ref`` and their weighted-gap operator on the contact point's
+    radial displacement u_c = u + (z_c − z_α) φ (the running face's line)."""
+    model = ref.model
+    L = model.ring.length
+    periodic = ref.closed
+    tips = tips and not periodic
+    t = _knots(L, intervals, periodic)
+    nodes = np.asarray(model.disc.nodes, dtype=float)
+    bps = np.unique(np.r_[nodes, L, np.linspace(0.0, L, intervals + 1)])
+    x, w = np.polynomial.legendre.leggauss(GAUSS)
+    h = np.diff(bps)[:, None]
+    qs = (bps[:-1, None] + 0.5 * h * (x + 1.0)).ravel()
+    qw = (0.5 * h * w).ravel() * (0.5 * bore_diameter / ref.radius)
+    Psi = _design(qs, t, periodic)
+    Nc = contact_operator(ref, qs)
+    B = (Psi.T @ sp.diags(qw) @ Nc).toarray()
+    gram = (Psi.T @ sp.diags(qw) @ Psi).toarray()
+    n = Psi.shape[1]
+    if periodic:
+        grev = np.mod(np.array([t[i + 1:i + DEGREE + 1].mean() for i in range(n)]), L)
+    else:
+        grev = np.array([t[i + 1:i + DEGREE + 1].mean() for i in range(n)])
+    if tips:
+        ends = contact_operator(ref, np.array([0.0, L])).toarray()
+        B = np.vstack([ends[:1], B, ends[1:]])
+        grev = np.r_[0.0, grev, L]
+    return Multipliers(t, periodic, tips, B, gram, grev, qs, qw)
+
+
+def contact_operator(ref: Reference, s: np.ndarray) -> sp.csr_matrix:
+    """Radial displacement of the contact line at ``s`` [m]: u + (z_c − z_α) φ."""
+    d = ref.model.disc
+    zeta = ref.geometry.z_contact - ref.model.ring.section.z_alpha
+    op = d.evaluate(s, "u", 0)
+    if zeta:
+        op = op + zeta * d.evaluate(s, "phi", 0)
+    return op.tocsr()

@@ -1,0 +1,238 @@
+"""What an installed ring is: :class:`InstalledRing`, recovered from the contact solution."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ringsuite.beam.strain_operators import STRAINS, beam_coefficients, strain_measures
+
+#: Angular step of the sampled results [deg].
+STEP_DEG = 0.25
+
+
+@dataclass(frozen=True, eq=False)
+class InstalledRing:
+    """The ring closed into its bore (SI; angles from the gap's centre).
+
+    Attributes
+    ----------
+    bore : Bore
+    angle : numpy.ndarray
+        Sample angles θ [rad] over the ring's material, every :data:`STEP_DEG`.
+    line_load : numpy.ndarray
+        Contact line load q(θ) ≥ 0 [N/m of bore].
+    gap : numpy.ndarray
+        Radial clearance between the running face and the bore [m] (< 0: pressed into an
+        elastic liner).
+    moment : numpy.ndarray
+        In-plane bending moment [N·m], positive closing the ring.
+    twist : numpy.ndarray
+        Section twist φ [rad] (right-handed about the tangent).
+    tip_forces : tuple of float
+        Concentrated contact forces at the two tips [N] (0, 0 for a closed ring).
+    light_gaps : tuple of (float, float, float)
+        Arcs out of contact: (from [rad], to [rad], largest gap [m]).
+    closed_gap : float
+        Tip-to-tip chord on the running face, installed [m] (0 for a closed ring).
+    tangential_force : float
+        Ft: equal and opposite tip forces along the gap chord that close the free ring to
+        the reference closed gap [N] (ISO 6621; nan for a closed ring).
+    p0 : float
+        Nominal contact pressure 2 Ft / (D h) [Pa].
+    max_stress : float
+        Largest bending stress |σ| over the section's fibres [Pa].
+    max_stress_angle : float
+        Where [rad].
+    translation : tuple of float
+        The ring's rigid translation (x along the gap's centre, y) [m].
+    swaps : int
+        Principal pivots of the contact solve.
+    timings_s : dict
+        ``setup`` (model, multipliers, compliance) and ``solve`` [s].
+    contact_geometry : str
+        ``polygon`` or ``equivalent rectangle`` (where the contact line and gas act).
+    """
+
+    bore: object
+    angle: np.ndarray
+    line_load: np.ndarray
+    gap: np.ndarray
+    moment: np.ndarray
+    twist: np.ndarray
+    tip_forces: tuple
+    light_gaps: tuple
+    closed_gap: float
+    tangential_force: float
+    p0: float
+    max_stress: float
+    max_stress_angle: float
+    translation: tuple
+    swaps: int
+    timings_s: dict = field(default_factory=dict)
+    contact_geometry: str = "polygon"
+
+    @property
+    def largest_gap(self) -> float:
+        """Largest light gap [m] (0 without light)."""
+        return max((g for _, _, g in self.light_gaps), default=0.0)
+
+    def to_dict(self) -> dict:
+        """Scalars (SI, units in the keys) and the sampled curves."""
+        return {"bore": self.bore.to_dict(), "closed_gap_m": self.closed_gap,
+                "tangential_force_N": self.tangential_force, "p0_Pa": self.p0,
+                "tip_forces_N": list(self.tip_forces),
+                "light_gaps": [{"from_deg": math.degrees(a), "to_deg": math.degrees(b),
+                                "largest_gap_m": g} for a, b, g in self.light_gaps],
+                "largest_gap_m": self.largest_gap,
+                "max_stress_Pa": self.max_stress,
+                "max_stress_angle_deg": math.degrees(self.max_stress_angle),
+                "twist_rad": {"min": float(self.twist.min()), "max": float(self.twist.max()),
+                              "mean": float(self.twist.mean())},
+                "translation_m": list(self.translation), "swaps": self.swaps,
+                "contact_geometry": self.contact_geometry,
+                "curves": {"angle_deg": np.degrees(self.angle).tolist(),
+                           "line_load_N_per_m": self.line_load.tolist(),
+                           "gap_m": self.gap.tolist(), "moment_Nm": self.moment.tolist(),
+                           "twist_rad": self.twist.tolist()},
+                "timings_s": dict(self.timings_s)}
+
+    def summary(self) -> str:
+        """A few lines for a terminal."""
+        q = self.line_load
+        lines = [f"bore {self.bore.diameter * 1e3:.5g} mm: line load {q.min():.4g}.."
+                 f"{q.max():.4g} N/m (mean {q.mean():.4g}), tip forces "
+                 f"{self.tip_forces[0]:.4g}, {self.tip_forces[1]:.4g} N",
+                 f"closed gap {self.closed_gap * 1e3:.4f} mm, Ft {self.tangential_force:.4g} N, "
+                 f"p0 {self.p0 / 1e6:.4g} MPa, max bending stress {self.max_stress / 1e6:.4g} MPa"
+                 f" at {math.degrees(self.max_stress_angle):.1f} deg",
+                 f"twist {math.degrees(self.twist.min()) * 60:.3g}.."
+                 f"{math.degrees(self.twist.max()) * 60:.3g} arcmin"]
+        if self.light_gaps:
+            lines += [f"light gap {math.degrees(a):.2f}..{math.degrees(b):.2f} deg, largest "
+                      f"{g * 1e6:.3f} um" for a, b, g in self.light_gaps]
+        else:
+            lines.append("no light gap")
+        return "\n".join(lines)
+
+
+def _samples(inst) -> np.ndarray:
+    L = inst.ref.model.ring.length
+    n = max(3, round(math.degrees(L / inst.ref.radius) / STEP_DEG) + 1)
+    if inst.ref.closed:
+        return np.linspace(0.0, L, n - 1, endpoint=False)
+    return np.linspace(0.0, L, n)
+
+
+def _strains(inst, s: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(e − e*) (8, len(s)) and C at the samples."""
+    ref = inst.ref
+    R, ya = ref.radius, ref.model.ring.section.y_alpha
+    d = {(f, o): ref.model.disc.evaluate(s, f, o) @ x for f in ref.fields for o in (0, 1, 2)}
+    eps = strain_measures(1.0 / R, d, R / (R + ya))
+    C = beam_coefficients(ref.model.ring, "curved", warping=ref.model.warping,
+                          shear=ref.model.shear).C
+    e = np.zeros((C.shape[0], s.size))
+    for a, name in enumerate(STRAINS):
+        if name in eps:
+            e[a] = eps[name]
+    if not ref.closed:
+        ring = inst.ring
+        kf = ring.free_shape.kappa(s) if ring.free_shape is not None else 1.0 / ring.radius
+        e[1] -= 1.0 / R - kf
+        e[0] += ya * (1.0 / R - kf)
+    return e, C
+
+
+def _stress(inst, e: np.ndarray) -> np.ndarray:
+    """Largest |σ| over the section's fibres at each sample [Pa]."""
+    ref = inst.ref
+    sec, geo = ref.model.ring.section, ref.geometry
+    if ref.model.ring.shape is not None:
+        from ringsuite.section.geometry import geometric_properties
+
+        yc, zc = geometric_properties(ref.model.ring.shape).centroid
+        pts = ref.model.ring.shape.outer - [yc, zc]
+    else:
+        pts = np.array([[geo.outer, geo.height / 2], [geo.outer, -geo.height / 2],
+                        [-geo.inner, geo.height / 2], [-geo.inner, -geo.height / 2]])
+    eta, zeta = pts[:, 0] - sec.y_alpha, pts[:, 1] - sec.z_alpha
+    fibre = e[0][None] - eta[:, None] * e[1][None] - zeta[:, None] * e[2][None]
+    return ref.model.ring.material.E * np.abs(fibre).max(axis=0)
+
+
+def _light(angle: np.ndarray, q: np.ndarray, gap: np.ndarray) -> tuple:
+    lit = (q <= 0.0) & (gap > 0.0)
+    arcs, i = [], 0
+    while i < lit.size:
+        if lit[i]:
+            j = i
+            while j + 1 < lit.size and lit[j + 1]:
+                j += 1
+            arcs.append((float(angle[i]), float(angle[j]), float(gap[i:j + 1].max())))
+            i = j + 1
+        else:
+            i += 1
+    return tuple(arcs)
+
+
+def _chord_change(inst, x: np.ndarray) -> float:
+    """Change of the tip-to-tip chord on the running face for displacement ``x`` [m]."""
+    ref = inst.ref
+    L, R = ref.model.ring.length, ref.radius
+    ends = np.array([0.0, L])
+    d = ref.model.disc
+    uc = contact_u(inst, ends) @ x
+    eta = ref.geometry.outer - ref.model.ring.section.y_alpha
+    lam = R / (R + ref.model.ring.section.y_alpha)
+    beta = lam * (d.evaluate(ends, "v", 0) / R - d.evaluate(ends, "u", 1)) @ x
+    if ref.model.shear:
+        beta = beta - d.evaluate(ends, "gamma_y", 0) @ x
+    t = d.evaluate(ends, "v", 0) @ x + eta * beta
+    th = ref.theta_tip
+    return float((uc[0] + uc[1]) * math.sin(th) + (t[0] - t[1]) * math.cos(th))
+
+
+def contact_u(inst, s: np.ndarray):
+    from ringsuite.bore.mortar import contact_operator
+
+    return contact_operator(inst.ref, s)
+
+
+def tangential_force(inst) -> float:
+    """Ft [N] closing the free ring to the reference closed gap (tip forces along the chord)."""
+    ref = inst.ref
+    if ref.closed:
+        return math.nan
+    d, L, th = ref.model.disc, ref.model.ring.length, ref.theta_tip
+    ends = np.array([0.0, L])
+    U, V = d.evaluate(ends, "u", 0).toarray(), d.evaluate(ends, "v", 0).toarray()
+    f_tip = -math.sin(th) * (U[0] + U[1]) + math.cos(th) * (V[1] - V[0])
+    x_tip = inst.flex.solve(f_tip)
+    return -_chord_change(inst, inst.Gf) / _chord_change(inst, x_tip)
+
+
+def recover(inst, bore, x: np.ndarray, sol, solve_s: float) -> InstalledRing:
+    """The :class:`InstalledRing` of displacement ``x`` and contact solution ``sol``."""
+    ref = inst.ref
+    s = _samples(inst)
+    theta = ref.angle(s)
+    q = np.maximum(inst.mult.line_load(sol.lam, s), 0.0)
+    clearance = 0.5 * inst.diameter - (ref.radius + ref.geometry.outer)
+    gap = clearance + bore.deviation(theta) - contact_u(inst, s) @ x
+    e, C = _strains(inst, s, x)
+    moment = -(C[1] @ e)
+    stress = _stress(inst, e)
+    tips = (float(sol.lam[0]), float(sol.lam[-1])) if inst.mult.tips else (0.0, 0.0)
+    ft = tangential_force(inst)
+    closed_gap = 0.0 if ref.closed else (
+        inst.diameter * math.sin(ref.theta_tip) + _chord_change(inst, x))
+    k = int(np.argmax(stress))
+    return InstalledRing(
+        bore, theta, q, gap, moment, ref.model.disc.evaluate(s, "phi", 0) @ x, tips,
+        _light(theta, q, gap), closed_gap, ft,
+        2 * ft / (inst.diameter * ref.geometry.height), float(stress[k]), float(theta[k]),
+        (float(sol.translation[0]), float(sol.translation[1])), sol.swaps,
+        {"setup": inst.setup_s, "solve": solve_s}, ref.geometry.source)

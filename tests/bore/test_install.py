@@ -1,0 +1,122 @@
+"""The ring in the bore against closed forms (docs/bore.md).
+
+Expected values come from thin-ring statics, never from the code under test: the design
+pattern (ringsuite.free_shape.design, its own closed form), the circular free ring's
+lift-off solution (derived in docs/bore.md: the free span ends β = 122.566° from the tip,
+sin β (2 − cos β) = β; tip force P_t = M₀ / (R sin β), M₀ = E I (1/R − 1/R_f)), and the
+rigid-liner identity that a gas pressure's load is carried by the contact where it touches.
+"""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+from ringsuite.bore.bore import Bore, parse_distortion
+from ringsuite.bore.install import Installation
+from ringsuite.bore.reference import FREE_MODES, HELD_MODES
+from ringsuite.errors import RingsuiteError
+from ringsuite.free_shape.design import DesignSection, design_free_shape
+from ringsuite.free_shape.pattern import fourier_pattern
+from ringsuite.materials import Material
+from ringsuite.ring import Ring
+from ringsuite.section import library_section
+
+D = 89e-3
+MAT = Material()
+SEC = library_section("paper_table3")
+BETA = brentq(lambda b: math.sin(b) * (2 - math.cos(b)) - b, 1.0, 3.0)
+
+
+@pytest.fixture(scope="module")
+def designed():
+    ds = DesignSection.from_section(SEC)
+    des = design_free_shape(D, 0.3e-3, fourier_pattern({2: -0.336}), ds, MAT.E, ft=12.0)
+    ring = Ring.from_section(SEC, None, None, free_shape=des.free_shape, material=MAT)
+    return des, Installation(ring, D, shear=False)
+
+
+@pytest.fixture(scope="module")
+def circular():
+    ds = DesignSection.from_section(SEC)
+    Rf = D / 2 - ds.outer + 0.6e-3
+    ring = Ring.from_section(SEC, Rf, 12e-3, material=MAT)
+    return Rf, Installation(ring, D, shear=False)
+
+
+def test_beta_is_the_root_quoted():
+    assert math.degrees(BETA) == pytest.approx(122.566, abs=1e-3)
+
+
+def test_rigid_motions_store_no_energy(designed):
+    _, inst = designed
+    K = inst.ref.model.K
+    for name in HELD_MODES + FREE_MODES:
+        r = inst.ref.rigid[name]
+        assert abs(r @ (K @ r)) < 1e-9 * abs(K.diagonal()).max() * (r @ r), name
+
+
+def test_designed_ring_gives_back_its_pattern(designed):
+    """Thick (paper ring, e/R = 0.037) against thin theory: within 2e-4 everywhere, no light
+    gap, no tip force; Ft and the closed gap within 3e-3 (docs/bore.md has the numbers)."""
+    des, inst = designed
+    r = inst.solve(Bore(D))
+    err = r.line_load / des.line_load(r.angle) - 1.0
+    assert np.abs(err).max() < 2e-4
+    assert not r.light_gaps
+    assert max(abs(f) for f in r.tip_forces) < 1e-4 * des.tangential_force
+    assert r.tangential_force == pytest.approx(des.tangential_force, rel=3e-3)
+    assert r.closed_gap == pytest.approx(des.closed_gap, rel=1e-2)
+
+
+def test_gas_pressure_adds_its_load_where_the_ring_touches(designed):
+    _, inst = designed
+    p = 1e5
+    r0, r1 = inst.solve(Bore(D)), inst.solve(Bore(D, gas_pressure=p))
+    geo = inst.ref.geometry
+    expected = p * geo.height * (inst.ref.radius - geo.inner) / (D / 2)   # → p h when thin
+    assert np.allclose(r1.line_load - r0.line_load, expected, rtol=1e-3)
+
+
+def test_circular_free_ring_lifts_off_between_tips_and_back(circular):
+    Rf, inst = circular
+    r = inst.solve(Bore(D))
+    R = inst.ref.radius
+    M0 = MAT.E * inst.ring.section.Izz * (1 / R - 1 / Rf)
+    tip = M0 / (R * math.sin(BETA))
+    assert r.tip_forces[0] == pytest.approx(tip, rel=1e-3)
+    assert r.tip_forces[1] == pytest.approx(tip, rel=1e-3)
+    # two light arcs, from the tips to about θ_t + β, mirror images
+    lit = [(a, b) for a, b, g in r.light_gaps if g > 1e-6]
+    assert len(lit) == 2
+    end = inst.ref.theta_tip + BETA
+    assert lit[0][1] == pytest.approx(end, abs=math.radians(8))
+    assert lit[1][0] == pytest.approx(2 * math.pi - end, abs=math.radians(8))
+    # the largest gap of the thin-ring solution
+    phi = np.linspace(0, BETA, 4001)
+    sb, cb = math.sin(BETA), math.cos(BETA)
+    c = R**2 * M0 / (MAT.E * inst.ring.section.Izz)
+    b = -(1 - cb + BETA * cb / (2 * sb)) / sb
+    u = c * (1 + phi * np.cos(phi) / (2 * sb) - np.cos(phi) + b * np.sin(phi))
+    assert r.largest_gap == pytest.approx(np.abs(u).max(), rel=5e-3)
+
+
+def test_bad_bores_are_refused():
+    with pytest.raises(RingsuiteError, match="contact stiffness"):
+        Bore(D, contact_stiffness=-1.0)
+    with pytest.raises(RingsuiteError, match="order"):
+        Bore(D, distortion=((13, 1e-6, 0.0),))
+    with pytest.raises(RingsuiteError, match="repeat"):
+        Bore(D, distortion=((2, 1e-6, 0.0), (2, 2e-6, 0.0)))
+    with pytest.raises(RingsuiteError, match="gas pressure"):
+        Bore(D, gas_pressure=-1.0)
+    with pytest.raises(RingsuiteError, match="order:amplitude"):
+        parse_distortion("2-10")
+    assert parse_distortion("2:10:90") == ((2, pytest.approx(1e-5), pytest.approx(math.pi / 2)),)
+
+
+def test_a_bore_too_small_for_the_ring_is_refused():
+    ring = Ring.from_section(SEC, 40e-3, 2e-3, material=MAT)   # L = 249.3 mm
+    with pytest.raises(RingsuiteError, match="tips would overlap"):
+        Installation(ring, 2 * (40e-3 + 1.6e-3) - 2e-3)
