@@ -162,9 +162,10 @@ def conformability(inst: Installation, bore: Bore, order: int, phase: float = 0.
     """Largest amplitude [m] of the distortion a cos(n (θ − φ)) added to ``bore`` that the
     ring follows without lifting off anywhere (the contact stays whole).
 
-    While every multiplier is active the LCP is linear in the amplitude, λ = λ₀ + a λ₁; the
-    answer is min over λ₁ⱼ < 0 of λ₀ⱼ / (−λ₁ⱼ) (tested against the LCP just below and above
-    it). 0 when the ring already shows light in ``bore``; inf if no multiplier decreases.
+    While the contact is whole the problem is linear in the amplitude, q = q₀ + a q₁; the
+    answer is the smallest q₀ / (−q₁) where q₁ < 0, over the line load sampled every
+    1/16 deg and the tip forces. 0 when the ring already shows light in ``bore``; inf if the
+    load falls nowhere.
     """
     if bore.contact_stiffness is not None:
         raise RingsuiteError("conformability is defined on a rigid liner")
@@ -177,10 +178,17 @@ def conformability(inst: Installation, bore: Bore, order: int, phase: float = 0.
     unit = Bore(bore.diameter, ((int(order), 1.0, float(phase)),))
     extra = inst.mult.weighted(unit.deviation(inst.ref.angle(s)))
     lam1 = inst.full_contact(Bore(bore.diameter), extra) - inst.full_contact(Bore(bore.diameter))
-    down = lam1 < -1e-12 * np.abs(lam1).max(initial=0.0)
+    # the line load itself, finely sampled (a B-spline's coefficients only bound it), and
+    # the tip forces
+    grid = np.linspace(0.0, inst.ref.model.ring.length, 4 * 1440 + 1)
+    m = inst.mult
+    v0, v1 = m.line_load(lam0, grid), m.line_load(lam1, grid)
+    if m.tips:
+        v0, v1 = np.r_[v0, lam0[0], lam0[-1]], np.r_[v1, lam1[0], lam1[-1]]
+    down = v1 < -1e-12 * np.abs(v1).max(initial=0.0)
     if not np.any(down):
         return math.inf
-    return float(np.min(lam0[down] / -lam1[down]))
+    return float(np.min(np.maximum(v0[down], 0.0) / -v1[down]))
 
 
 __all__ = ["Installation", "conformability", "contact_operator", "install"]

@@ -120,3 +120,25 @@ def test_a_bore_too_small_for_the_ring_is_refused():
     ring = Ring.from_section(SEC, 40e-3, 2e-3, material=MAT)   # L = 249.3 mm
     with pytest.raises(RingsuiteError, match="tips would overlap"):
         Installation(ring, 2 * (40e-3 + 1.6e-3) - 2e-3)
+
+
+def test_closed_ring_conformability_is_dunaevskys_in_the_thin_limit():
+    """A_n = q0 R⁴ / (E I (n² − 1)²), q0 the gas pressure's line load, a/R = 5.6e-4."""
+    from ringsuite.bore.install import conformability
+    from ringsuite.section.shape import Section
+
+    a, h = 0.025e-3, 1e-3
+    R = D / 2 - a / 2
+    ring = Ring.from_section(Section.rectangle(a, h), R, 0.0, material=MAT)
+    inst = Installation(ring, D, shear=False, elements=96, intervals=96)
+    bore = Bore(D, gas_pressure=1e5)
+    q0 = 1e5 * h * (R - a / 2) / (D / 2)
+    EI = MAT.E * a**3 * h / 12
+    for n in range(2, 9):
+        An = q0 * R**4 / (EI * (n * n - 1) ** 2)
+        assert conformability(inst, bore, n) == pytest.approx(An, rel=1e-3), n
+    # and the LCP agrees: just below A_2 no light, just above a light gap
+    A2 = conformability(inst, bore, 2)
+    below = inst.solve(Bore(D, ((2, 0.99 * A2, 0.0),), gas_pressure=1e5))
+    above = inst.solve(Bore(D, ((2, 1.05 * A2, 0.0),), gas_pressure=1e5))
+    assert not below.light_gaps and above.light_gaps
