@@ -93,6 +93,7 @@ class Installation:
         if abs(bore.diameter - self.diameter) > 1e-12 * self.diameter:
             raise RingsuiteError("the bore's diameter is not this installation's")
         t0 = time.perf_counter()
+        self._check_presses(bore)
         fg = self.gas_load(bore.gas_pressure)
         Gg = self.flex.solve(fg) if bore.gas_pressure else np.zeros_like(self.Gf)
         f = self.ref.eigen_load + fg
@@ -112,7 +113,36 @@ class Installation:
             return lam, b0 - self.mult.B @ primal["x"] + C @ lam, t
 
         sol = solve_contact(H, b, self.Q, e, polish=polish)
-        return recover(self, bore, primal["x"], sol, time.perf_counter() - t0)
+        out = recover(self, bore, primal["x"], sol, time.perf_counter() - t0)
+        if not self.ref.closed and out.closed_gap <= 0.0:
+            spelled = ",".join(f"{n}:{a * 1e6:g}:{math.degrees(ph):g}"
+                               for n, a, ph in bore.distortion) or "none"
+            raise RingsuiteError(
+                f"distortion {spelled} is larger than the closed gap allows: the tips would "
+                f"overlap (installed closed gap {out.closed_gap * 1e3:.4g} mm, "
+                f"{self.diameter * math.sin(self.ref.theta_tip) * 1e3:.4g} mm round)")
+        return out
+
+    def _check_presses(self, bore: Bore) -> None:
+        """Refuse a ring that nothing presses onto the liner (it would float in the bore)."""
+        if bore.gas_pressure > 0.0:
+            return
+        if self.ref.closed:
+            clearance = 0.5 * self.diameter - (self.ref.radius + self.ref.geometry.outer)
+            if clearance + min(0.0, -sum(a for _, a, _ in bore.distortion)) >= 0.0:
+                raise RingsuiteError(
+                    f"the closed ring (outer radius {(self.diameter / 2 - clearance) * 1e3:.5g}"
+                    f" mm) does not press on a {self.diameter * 1e3:.5g} mm bore: give a gas "
+                    "pressure or a larger ring")
+            return
+        from ringsuite.bore.result import tangential_force
+
+        ft = tangential_force(self)
+        if not ft > 0.0:
+            raise RingsuiteError(
+                f"the free ring is not larger than the {self.diameter * 1e3:.5g} mm bore: it "
+                f"does not press on the liner (Ft = {ft:.4g} N); give a smaller bore, a larger "
+                "ring or a gas pressure")
 
     def _held_out(self, x: np.ndarray) -> np.ndarray:
         """``x`` mass-orthogonal to the held rigid motions (which leave the gaps alone)."""

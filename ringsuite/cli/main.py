@@ -26,7 +26,7 @@ for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 
 #: Sub-command modules, in the order ``ringsuite --help`` lists them.
 COMMAND_MODULES: list[str] = [
-    "section", "free_shape", "modes", "fea", "compare", "sweep", "analyse", "study",
+    "section", "free_shape", "modes", "fea", "compare", "sweep", "bore", "analyse", "study",
     "reproduce", "report", "kinds", "materials",
 ]
 

@@ -20,6 +20,7 @@ from ringsuite.cli.main import main
 from tests.paths import STUDIES
 
 RING = ["--section", "paper_table3", "--radius", "44.5mm", "--gap", "12mm"]
+BORE_RING = ["--section", "paper_table3", "--radius-is", "outer", "--gap", "12mm"]
 BINARY = b"\xff\xfe\x00\x01PK\x03\x04 binary"
 
 #: (id, argv, exit status, words the one error line must contain)
@@ -82,6 +83,19 @@ CASES = [
      ["--bc closed", "--gap 0"]),
     ("band-units", ["analyse", "rec.csv", "--response", "y", "--band", "1Hz", "2 lightyears",
                         "--no-modes"], 2, ["--band", "frequency"]),
+    # ringsuite bore: the ring in its bore (docs/bore.md)
+    ("bore-too-small", ["bore", *BORE_RING, "--radius", "50mm", "--bore", "89mm"], 2,
+     ["bore 89 mm", "tips would overlap"]),
+    ("bore-negative-stiffness", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89mm",
+                                 "--contact-stiffness=-1e11"], 2,
+     ["--contact-stiffness", "positive"]),
+    ("bore-distortion-too-large", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89mm",
+                                   "--distortion", "2:20000:90"], 2,
+     ["distortion 2:20000:90", "closed gap"]),
+    ("bore-distortion-order", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89mm",
+                               "--distortion", "13:5:0"], 2, ["order 13", "0..12"]),
+    ("bore-not-pressing", ["bore", *BORE_RING, "--radius", "40mm", "--bore", "89mm"], 2,
+     ["does not press", "Ft"]),
 ]
 
 

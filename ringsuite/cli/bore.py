@@ -1,0 +1,108 @@
+"""``ringsuite bore``: the ring closed into its bore: contact line load, light gaps, Ft, stress."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import time
+
+from ringsuite.cli.options import (
+    add_geometry_options,
+    add_shear_option,
+    json_document,
+    quantity_option,
+    ring_from_options,
+    ring_inputs,
+)
+from ringsuite.cli.plots import Plots, add_plot_option
+from ringsuite.errors import RingsuiteError
+from ringsuite.units import parse_length
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("bore", help="the ring installed in its bore (contact, light gaps)",
+                       description="The free ring closed into a round or distorted bore: "
+                                   "linear statics of the curved beam with unilateral "
+                                   "contact (docs/bore.md). Lengths and pressures accept "
+                                   "units: 89mm, 5bar, 1e11Pa.")
+    add_geometry_options(p)
+    p.add_argument("--bore", required=True, metavar="D", help="bore diameter, e.g. 89mm")
+    p.add_argument("--distortion", default=None, metavar="N:AMP_UM:PHASE_DEG,...",
+                   help="bore distortion, Fourier orders 0..12: order:amplitude in um:phase "
+                        "in deg from the gap's centre, e.g. 2:10:0,4:3:45")
+    p.add_argument("--contact-stiffness", default=None, metavar="K",
+                   help="liner's radial contact stiffness per unit length [N/m^2 = Pa], e.g. "
+                        "1e11; default a rigid liner")
+    p.add_argument("--gas-pressure", default=None, metavar="P",
+                   help="gas pressure behind the ring (its inner face), e.g. 5bar")
+    p.add_argument("--conformability", default=None, metavar="N,...",
+                   help="also print the largest amplitude of each order the ring follows "
+                        "without light, e.g. 2,3,4")
+    add_shear_option(p)
+    p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
+    add_plot_option(p, "PREFIX-line_load.png and PREFIX-gap.png (polar)")
+    p.set_defaults(func=run)
+
+
+def _bore(args: argparse.Namespace):
+    from ringsuite.bore.bore import Bore, parse_distortion
+
+    D = parse_length(args.bore)
+    k = quantity_option(args, "--contact-stiffness", "pressure")
+    p = quantity_option(args, "--gas-pressure", "pressure", positive=False)
+    if p is not None and p < 0:
+        raise RingsuiteError(f"--gas-pressure must be >= 0 (gauge), got {args.gas_pressure!r}")
+    dist = parse_distortion(args.distortion) if args.distortion else ()
+    try:
+        return Bore(D, dist, k, p or 0.0)
+    except RingsuiteError as exc:
+        raise RingsuiteError(f"--bore/--distortion: {exc}") from None
+
+
+def _orders(text: str | None) -> list[int]:
+    if not text:
+        return []
+    try:
+        out = [int(t) for t in text.split(",") if t.strip()]
+    except ValueError:
+        raise RingsuiteError(f"--conformability: expected orders like 2,3,4, got {text!r}") \
+            from None
+    if not out or any(n < 0 or n > 12 for n in out):
+        raise RingsuiteError(f"--conformability: orders must lie in 0..12, got {text!r}")
+    return out
+
+
+def run(args: argparse.Namespace) -> int:
+    from ringsuite.bore.install import Installation, conformability
+
+    plots = Plots.from_args(args)
+    orders = _orders(args.conformability)
+    t0 = time.perf_counter()
+    ring = ring_from_options(args)
+    bore = _bore(args)
+    inst = Installation(ring, bore.diameter, shear=args.shear)
+    result = inst.solve(bore)
+    conf = {n: conformability(inst, bore, n) for n in orders} if orders else {}
+    total = time.perf_counter() - t0
+    if plots.enabled:
+        from ringsuite.bore.plot import gap_figure, line_load_figure
+
+        plots.save({"line_load": line_load_figure(result), "gap": gap_figure(result)})
+    if args.json:
+        inputs = {**ring_inputs(args), **{f"bore_{k}": v for k, v in bore.to_dict().items()},
+                  "shear": inst.ref.model.shear, "conformability_orders": orders}
+        results = result.to_dict()
+        results["conformability_m"] = {str(n): (None if math.isinf(a) else a)
+                                       for n, a in conf.items()}
+        print(json.dumps(json_document("bore", inputs, results, ring=ring,
+                                       timings_s={**result.timings_s, "total": total}),
+                         indent=2))
+        return plots.finish()
+    print(f"ring: L = {ring.length * 1e3:.3f} mm, closed onto R = "
+          f"{inst.ref.radius * 1e3:.4f} mm (centroid); contact line from the "
+          f"{inst.ref.geometry.source}")
+    print(result.summary())
+    for n, a in conf.items():
+        print(f"conformability order {n}: {'no limit' if math.isinf(a) else f'{a * 1e6:.4g} um'}")
+    return plots.finish()
