@@ -76,7 +76,7 @@ def test_gas_pressure_adds_its_load_where_the_ring_touches(designed):
     r0, r1 = inst.solve(Bore(D)), inst.solve(Bore(D, gas_pressure=p))
     geo = inst.ref.geometry
     expected = p * geo.height * (inst.ref.radius - geo.inner) / (D / 2)   # → p h when thin
-    assert np.allclose(r1.line_load - r0.line_load, expected, rtol=1e-3)
+    assert np.allclose(r1.line_load - r0.line_load, expected, rtol=1e-7)
 
 
 def test_circular_free_ring_lifts_off_between_tips_and_back(circular):
@@ -142,3 +142,21 @@ def test_closed_ring_conformability_is_dunaevskys_in_the_thin_limit():
     below = inst.solve(Bore(D, ((2, 0.99 * A2, 0.0),), gas_pressure=1e5))
     above = inst.solve(Bore(D, ((2, 1.05 * A2, 0.0),), gas_pressure=1e5))
     assert not below.light_gaps and above.light_gaps
+
+
+def test_elastic_liner_shares_the_gas_load_with_the_hoop():
+    """A closed ring, gas p, Winkler liner k: a uniform expansion δ with
+    p h r_i / R = EA δ / R² + k δ (D/2) / R per unit centroid length; q = k δ."""
+    from ringsuite.section.shape import Section
+
+    a, h = 3.244e-3, 1.067e-3
+    R = D / 2 - a / 2
+    ring = Ring.from_section(Section.rectangle(a, h), R, 0.0, material=MAT)
+    k, p = 2e9, 5e5
+    r = Installation(ring, D, shear=False, elements=48, intervals=72).solve(
+        Bore(D, contact_stiffness=k, gas_pressure=p))
+    EA = MAT.E * a * h
+    delta = (p * h * (R - a / 2) / R) / (EA / R**2 + k * (D / 2) / R)
+    assert np.allclose(r.line_load, k * delta, rtol=1e-6)
+    assert np.allclose(r.gap, -delta, rtol=1e-6)
+    assert not r.light_gaps
