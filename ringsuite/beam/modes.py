@@ -98,8 +98,11 @@ def shift_scale(model: BeamModel) -> float:
 
 
 def solve_modes(model: BeamModel, n_modes: int | None = None, *,
-                cutoff_hz: float | None = None) -> ModalResult:
+                cutoff_hz: float | None = None, rigid_modes: int | None = None) -> ModalResult:
     """Lowest elastic modes of ``model``: ``n_modes`` of them (default 10), or all to ``cutoff_hz``.
+
+    ``rigid_modes``: the rigid-body modes the model has, when not the boundary condition's
+    (:attr:`BeamModel.expected_rigid_modes`): a ring in its bore keeps four of six.
 
     Raises
     ------
@@ -114,7 +117,8 @@ def solve_modes(model: BeamModel, n_modes: int | None = None, *,
     if n_modes is not None and not (isinstance(n_modes, (int, np.integer)) and n_modes >= 1):
         raise RingsuiteError(f"number of modes must be >= 1, got {n_modes}")
     eig = solve_eigenproblem(model.K, model.M, n_modes=n_modes, cutoff_hz=cutoff_hz,
-                             rigid_modes=model.expected_rigid_modes,
+                             rigid_modes=(model.expected_rigid_modes if rigid_modes is None
+                                          else rigid_modes),
                              shift_scale=shift_scale(model))
     shapes = eig.shapes
     strain = strain_energy_fractions(model, shapes)

@@ -156,7 +156,7 @@ class Installation:
         QA = sp.csr_matrix(self.Q[ia])
         S = sp.bmat([[self.K_kk, None, BA.T], [None, sp.csr_matrix((2, 2)), QA.T],
                      [BA, QA, sp.csr_matrix(-C[np.ix_(ia, ia)])]], format="csc")
-        z = spla.splu(S).solve(np.r_[f[keep], self.Rt.T @ f, b0[ia]])
+        z = _scaled_solve(S, np.r_[f[keep], self.Rt.T @ f, b0[ia]])
         n = keep.size
         x = np.zeros(self.ref.model.disc.ndof)
         x[keep] = z[:n]
@@ -178,6 +178,17 @@ class Installation:
         S = np.block([[H, -self.Q], [self.Q.T, np.zeros((k, k))]])
         z = np.linalg.solve(S, np.r_[-b, self.Rt.T @ (self.ref.eigen_load + fg)])
         return z[:-k]
+
+
+def _scaled_solve(S: sp.csc_matrix, rhs: np.ndarray) -> np.ndarray:
+    """S z = rhs by sparse LU after a symmetric scaling of S's rows and columns by the
+    square roots of their largest entries (K's are ~1e5 N/m, B's ~1e-3: unscaled, the
+    multipliers lost five digits), with one step of iterative refinement."""
+    d = 1.0 / np.sqrt(np.maximum(abs(S).max(axis=1).toarray().ravel(), 1e-300))
+    Dm = sp.diags(d)
+    lu = spla.splu((Dm @ S @ Dm).tocsc())
+    z = d * lu.solve(d * rhs)
+    return z + d * lu.solve(d * (rhs - S @ z))
 
 
 def install(ring: Ring, bore: Bore, **kwargs) -> InstalledRing:

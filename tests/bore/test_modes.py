@@ -1,0 +1,51 @@
+"""In-bore modes: a closed ring on a uniform radial foundation against the Fourier closed
+form of the same beam (its C and m matrices, the ansatz u = U cos nθ, v = V sin nθ)."""
+
+import math
+
+import numpy as np
+import pytest
+import scipy.linalg as la
+
+from ringsuite.beam.strain_operators import beam_coefficients
+from ringsuite.bore.bore import Bore
+from ringsuite.bore.install import Installation
+from ringsuite.bore.modes import in_bore_modes
+from ringsuite.materials import Material
+from ringsuite.ring import Ring
+from ringsuite.section.shape import Section
+
+D, MAT = 89e-3, Material()
+
+
+def fourier_in_plane(ring, n: int, k: float) -> np.ndarray:
+    """ω [rad/s] of the in-plane pair of order n on a radial foundation k per bore length."""
+    c = beam_coefficients(ring, "curved", shear=False)
+    R = ring.radius
+    A = np.array([[1 / R, n / R], [-n * n / R**2, -n / R**2]])      # (ε, κ_ip) per (U, V)
+    K = math.pi * R * A.T @ c.C[:2, :2] @ A
+    K[0, 0] += k * math.pi * D / 2                                    # ½ k ∫ u² dℓ
+    b = np.array([n / R, 1 / R])                                      # β_z per (U, V)
+    m = c.m
+    eV = np.array([0.0, 1.0])
+    M = math.pi * R * (np.diag([m[0, 0], m[1, 1]]) + m[1, 5] * (np.outer(eV, b)
+                                                               + np.outer(b, eV))
+                       + m[5, 5] * np.outer(b, b))
+    return np.sqrt(la.eigh(K, M, eigvals_only=True))
+
+
+def test_closed_ring_on_a_uniform_foundation():
+    a, h = 3.244e-3, 1.067e-3
+    R = D / 2 - a / 2
+    ring = Ring.from_section(Section.rectangle(a, h), R, 0.0, material=MAT)
+    inst = Installation(ring, D, shear=False, elements=96, intervals=96)
+    k = 1e7     # N/m²: the in-plane pairs at 2.2-9.6 kHz, among the first 40 modes
+    installed = inst.solve(Bore(D, contact_stiffness=k, gas_pressure=1e5))
+    assert not installed.light_gaps
+    res = in_bore_modes(inst, installed, n_modes=40)
+    f = np.asarray(res.frequencies_hz)
+    assert res.rigid_body_modes == 4          # rotation, axial, two tilts
+    for n in range(1, 6):
+        expected = fourier_in_plane(ring, n, k)[0] / (2 * math.pi)
+        near = f[np.argmin(np.abs(f / expected - 1))]
+        assert near == pytest.approx(expected, rel=1e-6), n
