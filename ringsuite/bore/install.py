@@ -36,7 +36,8 @@ from ringsuite.ring import Ring
 class Installation:
     """Everything about one ring in one bore diameter that does not depend on the
     distortion, the liner stiffness or the gas: the reference, the multipliers, the
-    compliance. :meth:`solve` then costs one complementarity solve."""
+    compliance. :meth:`solve` then costs one complementarity solve, started from the last
+    solve's contact (a sweep over amplitudes pivots little)."""
 
     def __init__(self, ring: Ring, diameter: float, *, elements: int = DEFAULT_ELEMENTS,
                  intervals: int = DEFAULT_INTERVALS, shear: bool | None = None,
@@ -112,7 +113,9 @@ class Installation:
             primal["x"], lam, t = self._primal(act, f, b0, C)
             return lam, b0 - self.mult.B @ primal["x"] + C @ lam, t
 
-        sol = solve_contact(H, b, self.Q, e, polish=polish)
+        sol = solve_contact(H, b, self.Q, e, active=getattr(self, "_active", None),
+                            polish=polish)
+        self._active = sol.lam > 0.0      # the next solve starts from this contact
         out = recover(self, bore, primal["x"], sol, time.perf_counter() - t0)
         if not self.ref.closed and out.closed_gap <= 0.0:
             spelled = ",".join(f"{n}:{a * 1e6:g}:{math.degrees(ph):g}"

@@ -126,11 +126,21 @@ def _samples(inst) -> np.ndarray:
     return np.linspace(0.0, L, n)
 
 
+def _operators(inst, s: np.ndarray) -> dict:
+    """The field-derivative operators at the samples, built once per installation."""
+    ops = inst.__dict__.get("_sample_operators")
+    if ops is None:
+        ref = inst.ref
+        ops = {(f, o): ref.model.disc.evaluate(s, f, o) for f in ref.fields for o in (0, 1, 2)}
+        inst._sample_operators = ops
+    return ops
+
+
 def _strains(inst, s: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(e − e*) (8, len(s)) and C at the samples."""
     ref = inst.ref
     R, ya = ref.radius, ref.model.ring.section.y_alpha
-    d = {(f, o): ref.model.disc.evaluate(s, f, o) @ x for f in ref.fields for o in (0, 1, 2)}
+    d = {k: op @ x for k, op in _operators(inst, s).items()}
     eps = strain_measures(1.0 / R, d, R / (R + ya))
     C = beam_coefficients(ref.model.ring, "curved", warping=ref.model.warping,
                           shear=ref.model.shear).C
@@ -202,16 +212,20 @@ def contact_u(inst, s: np.ndarray):
 
 
 def tangential_force(inst) -> float:
-    """Ft [N] closing the free ring to the reference closed gap (tip forces along the chord)."""
+    """Ft [N] closing the free ring to the reference closed gap (tip forces along the chord);
+    computed once per installation."""
     ref = inst.ref
     if ref.closed:
         return math.nan
+    if "_ft" in inst.__dict__:
+        return inst._ft
     d, L, th = ref.model.disc, ref.model.ring.length, ref.theta_tip
     ends = np.array([0.0, L])
     U, V = d.evaluate(ends, "u", 0).toarray(), d.evaluate(ends, "v", 0).toarray()
     f_tip = -math.sin(th) * (U[0] + U[1]) + math.cos(th) * (V[1] - V[0])
     x_tip = inst.flex.solve(f_tip)
-    return -_chord_change(inst, inst.Gf) / _chord_change(inst, x_tip)
+    inst._ft = -_chord_change(inst, inst.Gf) / _chord_change(inst, x_tip)
+    return inst._ft
 
 
 def recover(inst, bore, x: np.ndarray, sol, solve_s: float) -> InstalledRing:
@@ -221,7 +235,9 @@ def recover(inst, bore, x: np.ndarray, sol, solve_s: float) -> InstalledRing:
     theta = ref.angle(s)
     q = np.maximum(inst.mult.line_load(sol.lam, s), 0.0)
     clearance = 0.5 * inst.diameter - (ref.radius + ref.geometry.outer)
-    gap = clearance + bore.deviation(theta) - contact_u(inst, s) @ x
+    ops = _operators(inst, s)
+    zeta = ref.geometry.z_contact - ref.model.ring.section.z_alpha
+    gap = clearance + bore.deviation(theta) - ops["u", 0] @ x - zeta * (ops["phi", 0] @ x)
     e, C = _strains(inst, s, x)
     moment = -(C[1] @ e)
     stress = _stress(inst, e)
@@ -231,7 +247,7 @@ def recover(inst, bore, x: np.ndarray, sol, solve_s: float) -> InstalledRing:
         inst.diameter * math.sin(ref.theta_tip) + _chord_change(inst, x))
     k = int(np.argmax(stress))
     return InstalledRing(
-        bore, theta, q, gap, moment, ref.model.disc.evaluate(s, "phi", 0) @ x, tips,
+        bore, theta, q, gap, moment, ops["phi", 0] @ x, tips,
         _light(theta, q, gap), closed_gap, ft,
         2 * ft / (inst.diameter * ref.geometry.height), float(stress[k]), float(theta[k]),
         (float(sol.translation[0]), float(sol.translation[1])), sol.swaps,
