@@ -17,7 +17,6 @@ from ringsuite.cli.options import (
 )
 from ringsuite.cli.plots import Plots, add_plot_option
 from ringsuite.errors import RingsuiteError
-from ringsuite.units import parse_length
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -48,7 +47,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 def _bore(args: argparse.Namespace):
     from ringsuite.bore.bore import Bore, parse_distortion
 
-    D = parse_length(args.bore)
+    D = quantity_option(args, "--bore", "length")
     k = quantity_option(args, "--contact-stiffness", "pressure")
     p = quantity_option(args, "--gas-pressure", "pressure", positive=False)
     if p is not None and p < 0:

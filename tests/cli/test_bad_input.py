@@ -96,6 +96,8 @@ CASES = [
                                "--distortion", "13:5:0"], 2, ["order 13", "0..12"]),
     ("bore-not-pressing", ["bore", *BORE_RING, "--radius", "40mm", "--bore", "89mm"], 2,
      ["does not press", "Ft"]),
+    ("bore-negative-diameter", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore=-89mm"], 2,
+     ["--bore", "positive"]),
 ]
 
 
