@@ -160,3 +160,23 @@ def test_elastic_liner_shares_the_gas_load_with_the_hoop():
     assert np.allclose(r.line_load, k * delta, rtol=1e-6)
     assert np.allclose(r.gap, -delta, rtol=1e-6)
     assert not r.light_gaps
+
+
+def test_static_twist_follows_the_section_asymmetry():
+    """The installed moment twists an asymmetric section through Iyz: the section mirrored
+    axially (Iyz → −Iyz) twists the other way by as much; a symmetric one not at all."""
+    from ringsuite.free_shape.pattern import UNIFORM
+    from ringsuite.section.shape import Section
+
+    bevel = library_section("internal_bevel")
+    mirror = Section.from_points(bevel.outer * [1.0, -1.0], name="mirrored")
+    twist = {}
+    for name, sec in (("bevel", bevel), ("mirror", mirror), ("symmetric", SEC)):
+        des = design_free_shape(D, 0.3e-3, UNIFORM, DesignSection.from_section(sec), MAT.E,
+                                ft=12.0)
+        ring = Ring.from_section(sec, None, None, free_shape=des.free_shape, material=MAT)
+        twist[name] = Installation(ring, D, shear=False).solve(Bore(D)).twist
+    assert np.abs(twist["bevel"]).min() > math.radians(10 / 60)      # > 10 arcmin everywhere
+    assert np.allclose(twist["mirror"], -twist["bevel"], rtol=1e-6,
+                       atol=1e-9 * np.abs(twist["bevel"]).max())
+    assert np.abs(twist["symmetric"]).max() < 1e-9 * np.abs(twist["bevel"]).max()
