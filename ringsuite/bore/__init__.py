@@ -7,8 +7,12 @@
 * :mod:`~ringsuite.bore.mortar` -- the contact line load as a B-spline with non-negative
   coefficients and its weighted gaps;
 * :mod:`~ringsuite.bore.contact` -- the complementarity problem (block principal pivoting);
-* :mod:`~ringsuite.bore.install` -- :func:`install` → :class:`InstalledRing`, and
-  :func:`conformability`.
+* :mod:`~ringsuite.bore.install` -- :class:`Installation`, :func:`install` and
+  :func:`conformability`;
+* :mod:`~ringsuite.bore.result` -- :class:`InstalledRing` (line load, gaps, light arcs,
+  closed gap, Ft, p0, moment, stress, twist), recovered from the contact solution;
+* :mod:`~ringsuite.bore.modes` -- the in-bore modes on the liner's radial stiffness;
+* :mod:`~ringsuite.bore.plot` -- polar figures of the line load and the gap.
 
 Rank: after ``beam`` and ``modal`` (it builds the beam's K), before ``dynamics``.
 """

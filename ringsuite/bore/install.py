@@ -20,7 +20,7 @@ import scipy.sparse.linalg as spla
 
 from ringsuite.bore.bore import Bore
 from ringsuite.bore.contact import solve_contact
-from ringsuite.bore.mortar import DEFAULT_INTERVALS, Multipliers, contact_operator, multipliers
+from ringsuite.bore.mortar import DEFAULT_INTERVALS, Multipliers, multipliers
 from ringsuite.bore.reference import (
     DEFAULT_ELEMENTS,
     FREE_MODES,
@@ -110,6 +110,7 @@ class Installation:
         primal = {}
 
         def polish(act):
+            """The active set re-solved in the sparse primal form; keeps x."""
             primal["x"], lam, t = self._primal(act, f, b0, C)
             return lam, b0 - self.mult.B @ primal["x"] + C @ lam, t
 
@@ -235,4 +236,4 @@ def conformability(inst: Installation, bore: Bore, order: int, phase: float = 0.
     return float(np.min(np.maximum(v0[down], 0.0) / -v1[down]))
 
 
-__all__ = ["Installation", "conformability", "contact_operator", "install"]
+__all__ = ["Installation", "conformability", "install"]

@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ringsuite.beam.strain_operators import STRAINS, beam_coefficients, strain_measures
+from ringsuite.bore.mortar import contact_operator
 
 #: Angular step of the sampled results [deg].
 STEP_DEG = 0.25
@@ -194,7 +195,7 @@ def _chord_change(inst, x: np.ndarray) -> float:
     L, R = ref.model.ring.length, ref.radius
     ends = np.array([0.0, L])
     d = ref.model.disc
-    uc = contact_u(inst, ends) @ x
+    uc = contact_operator(inst.ref, ends) @ x
     eta = ref.geometry.outer - ref.model.ring.section.y_alpha
     lam = R / (R + ref.model.ring.section.y_alpha)
     beta = lam * (d.evaluate(ends, "v", 0) / R - d.evaluate(ends, "u", 1)) @ x
@@ -203,12 +204,6 @@ def _chord_change(inst, x: np.ndarray) -> float:
     t = d.evaluate(ends, "v", 0) @ x + eta * beta
     th = ref.theta_tip
     return float((uc[0] + uc[1]) * math.sin(th) + (t[0] - t[1]) * math.cos(th))
-
-
-def contact_u(inst, s: np.ndarray):
-    from ringsuite.bore.mortar import contact_operator
-
-    return contact_operator(inst.ref, s)
 
 
 def tangential_force(inst) -> float:
