@@ -180,3 +180,20 @@ def test_static_twist_follows_the_section_asymmetry():
     assert np.allclose(twist["mirror"], -twist["bevel"], rtol=1e-6,
                        atol=1e-9 * np.abs(twist["bevel"]).max())
     assert np.abs(twist["symmetric"]).max() < 1e-9 * np.abs(twist["bevel"]).max()
+
+
+def test_shear_beam_tip_force_is_its_boundary_layer():
+    """With shear deformation the section turns freely on the rigid liner: the tip carries
+    V(0) = ℓ q(θ_t) D/(2R), ℓ = √(E Izz / (G A_s)) (docs/bore.md; 1.65 mm on the paper ring,
+    converged in the mesh to 0.2 % of the asymptotic form)."""
+    from ringsuite.free_shape.pattern import UNIFORM
+
+    des = design_free_shape(D, 0.3e-3, UNIFORM, DesignSection.from_section(SEC), MAT.E, ft=12.0)
+    ring = Ring.from_section(SEC, None, None, free_shape=des.free_shape, material=MAT)
+    inst = Installation(ring, D)                       # the beam's default: shear on
+    assert inst.ref.model.shear
+    r = inst.solve(Bore(D))
+    ell = math.sqrt(MAT.E * ring.section.Izz / (MAT.G * ring.section.shear_area_y))
+    expected = ell * des.line_load(inst.ref.theta_tip) * D / (2 * inst.ref.radius)
+    assert r.tip_forces[0] == pytest.approx(expected, rel=1e-2)
+    assert r.tip_forces[1] == pytest.approx(expected, rel=1e-2)
