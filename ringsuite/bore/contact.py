@@ -10,7 +10,10 @@ multiplier; the liner's own compliance added), the gaps are
 set A (g_A = 0, λ outside A = 0) that is one symmetric linear system. The set is found by
 the primal–dual active-set method (block principal pivoting, Júdice & Pires 1994: swap
 every infeasible index at once). No penalty, no tolerance to tune: the answer is exact for
-the discrete problem (up to round-off, :data:`ROUND_OFF`).
+the discrete problem (up to round-off, :data:`ROUND_OFF`). Murty's single-swap safeguard
+was tried and made things worse here (hundreds to thousands of swaps, or none found, where
+the block swaps converge in 34–42 on the default multipliers): the cycles seen came from
+too fine a multiplier grid (mortar.py), not from the pivoting rule.
 """
 
 from __future__ import annotations
@@ -23,8 +26,8 @@ import scipy.linalg as la
 
 from ringsuite.errors import RingsuiteError
 
-#: Swaps allowed in all (a safeguard; Murty's rule terminates long before on these sizes).
-MAX_SWAPS = 500
+#: Block swaps before the pivoting is taken to cycle (the cold circular ring needs 42).
+MAX_SWAPS = 200
 #: Relative size of a violation that is round-off (the compliance's condition is ~1e13).
 ROUND_OFF = 1e-9
 
@@ -43,12 +46,16 @@ class ContactSolution:
         Rigid in-plane translation amplitudes of the ring [m].
     swaps : int
         Principal pivots taken.
+    polished : bool
+        False when the answer is the interior point's (the pivoting cycled from both
+        starts): the caller recovers the displacement from λ and t.
     """
 
     lam: np.ndarray
     gap: np.ndarray
     translation: np.ndarray
     swaps: int
+    polished: bool = True
 
 
 def _solve_active(H, b, Q, e, act):
@@ -76,30 +83,73 @@ def _infeasible(act, lam, g, b, scale):
     return np.flatnonzero(np.where(act, lam * scale < -tol_l, g / scale < -tol_g))
 
 
+def _pivot(H, b, Q, e, act, scale, limit):
+    """Block pivoting from ``act``: (the feasible active set, swaps) or None if it cycles."""
+    act = act.copy()
+    for swaps in range(limit):
+        lam, g, _ = _solve_active(H, b, Q, e, act)
+        bad = _infeasible(act, lam, g, b, scale)
+        if bad.size == 0:
+            return act, swaps
+        act[bad] = ~act[bad]
+    return None
+
+
+def _interior_point(H, b, Q, e, scale):
+    """(λ, t) of the QP min ½ λᵀHλ + bᵀλ, Qᵀλ = e, λ ≥ 0 by Clarabel's interior point
+    method on the unit-diagonal scaling of H; λ below 1e-6 of the largest set to 0."""
+    try:
+        import clarabel
+    except ImportError:
+        raise RingsuiteError(f"the contact problem found no active set in {MAX_SWAPS} pivots "
+                             "(install clarabel for the interior-point fallback)") from None
+    import scipy.sparse as sp
+
+    d = 1.0 / scale
+    Hs = d[:, None] * H * d[None, :]
+    Qs = Q * d[:, None]
+    row = np.linalg.norm(Qs, axis=0)
+    A = sp.vstack([sp.csc_matrix((Qs / row).T), -sp.identity(b.size)]).tocsc()
+    rhs = np.r_[e / row, np.zeros(b.size)]
+    cones = [clarabel.ZeroConeT(Q.shape[1]), clarabel.NonnegativeConeT(b.size)]
+    settings = clarabel.DefaultSettings()
+    settings.verbose = False
+    sol = clarabel.DefaultSolver(sp.triu(sp.csc_matrix(Hs)).tocsc(), b * d, A, rhs, cones,
+                                 settings).solve()
+    mu = np.asarray(sol.x)
+    lam = np.where(mu > 1e-6 * np.abs(mu).max(initial=0.0), mu, 0.0) * d
+    # the equality's multipliers are the translations (Clarabel: z of the zero cone)
+    t = -np.asarray(sol.z)[:Q.shape[1]] / row
+    return lam, t
+
+
 def solve_contact(H: np.ndarray, b: np.ndarray, Q: np.ndarray, e: np.ndarray,
                   active: np.ndarray | None = None, polish=None) -> ContactSolution:
     """Solve the mixed LCP above; ``active`` is the starting set (default: all in contact).
 
     Primal–dual active-set (block principal pivoting): every infeasible index is swapped at
-    once until none is. ``polish(active) -> (lam, g, t)``, optional, re-solves the final
-    set more accurately (the installed ring's sparse primal system: the compliance H loses
+    once until none is. When that cycles (:data:`MAX_SWAPS` swaps), Clarabel's interior point
+    method (a convex QP solver from PyPI) gives an approximate active set and the pivoting
+    restarts from it. ``polish(active) -> (lam, g, t)``, optional, re-solves the final set
+    more accurately (the installed ring's sparse primal system: the compliance H loses
     digits to its condition, ~1e13 on the paper ring).
 
     Raises
     ------
     RingsuiteError
-        If no active set is found within :data:`MAX_SWAPS` pivots (reported, not seen in
-        the tests).
+        If neither start reaches a feasible active set (not seen in the tests).
     """
     act = np.ones(b.size, bool) if active is None else np.asarray(active, bool).copy()
     scale = np.sqrt(np.maximum(np.diag(H), 1e-300))
-    for swaps in range(MAX_SWAPS):
-        lam, g, t = _solve_active(H, b, Q, e, act)
-        bad = _infeasible(act, lam, g, b, scale)
-        if bad.size == 0:
-            if polish is not None:
-                lam, g, t = polish(act)
-            return ContactSolution(np.where(act, np.maximum(lam, 0.0), 0.0),
-                                   np.where(act, 0.0, g), t, swaps)
-        act[bad] = ~act[bad]
-    raise RingsuiteError(f"the contact problem found no active set in {MAX_SWAPS} pivots")
+    found, total = _pivot(H, b, Q, e, act, scale, MAX_SWAPS), 0
+    if found is None:               # cycled: an interior-point guess, then pivot again
+        total = MAX_SWAPS
+        lam, _ = _interior_point(H, b, Q, e, scale)
+        found = _pivot(H, b, Q, e, lam > 0.0, scale, MAX_SWAPS)
+    if found is None:               # still cycling: the interior point's own answer
+        lam, t = _interior_point(H, b, Q, e, scale)
+        return ContactSolution(lam, H @ lam + b - Q @ t, t, 2 * MAX_SWAPS, polished=False)
+    act, swaps = found
+    lam, g, t = polish(act) if polish is not None else _solve_active(H, b, Q, e, act)
+    return ContactSolution(np.where(act, np.maximum(lam, 0.0), 0.0), np.where(act, 0.0, g), t,
+                           total + swaps)

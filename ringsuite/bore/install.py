@@ -117,6 +117,9 @@ class Installation:
         sol = solve_contact(H, b, self.Q, e, active=getattr(self, "_active", None),
                             polish=polish)
         self._active = sol.lam > 0.0      # the next solve starts from this contact
+        if not sol.polished:              # the interior point's λ, t: the dual's x
+            primal["x"] = self._held_out(self.Gf + Gg - self.GB @ sol.lam
+                                         + self.Rt @ sol.translation)
         out = recover(self, bore, primal["x"], sol, time.perf_counter() - t0)
         if not self.ref.closed and out.closed_gap <= 0.0:
             spelled = ",".join(f"{n}:{a * 1e6:g}:{math.degrees(ph):g}"

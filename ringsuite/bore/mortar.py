@@ -11,8 +11,10 @@ the gap is asked to be non-negative in the same weighted sense, g_j = ∫ ψ_j (
 (dℓ = D/(2R) ds the bore's length), and λ_j g_j = 0: a mortar method with positive
 multipliers. A split ring adds a point force at each tip, where the ring's free end may
 press with a concentrated load (a circular free ring does). The grid must be coarser than
-the beam's radial DOFs (inf-sup): :data:`DEFAULT_INTERVALS` over :data:`DEFAULT_ELEMENTS`
-quintic elements is stable, twice as many intervals are not (docs/bore.md).
+the beam's radial DOFs (inf-sup): :data:`DEFAULT_INTERVALS` over 96 quintic elements is
+stable; at 180 intervals narrow contact patches make adjacent multipliers alternate in sign
+and the active-set pivoting cycles (a circular ring in a bore distorted by 20 µm of order 3,
+docs/bore.md).
 """
 
 from __future__ import annotations
@@ -27,7 +29,7 @@ from ringsuite.bore.reference import Reference
 
 #: B-spline degree of the line load, and the default number of grid intervals.
 DEGREE = 2
-DEFAULT_INTERVALS = 180
+DEFAULT_INTERVALS = 120
 #: Gauss points per interval between breakpoints (beam nodes and knots).
 GAUSS = 8
 

@@ -197,3 +197,20 @@ def test_shear_beam_tip_force_is_its_boundary_layer():
     expected = ell * des.line_load(inst.ref.theta_tip) * D / (2 * inst.ref.radius)
     assert r.tip_forces[0] == pytest.approx(expected, rel=1e-2)
     assert r.tip_forces[1] == pytest.approx(expected, rel=1e-2)
+
+
+@pytest.mark.parametrize("distortion", [((3, 20e-6, 0.3),), ((2, 40e-6, 1.0), (5, 5e-6, 0.2)),
+                                        ((6, 30e-6, 0.5),)])
+def test_distorted_bores_are_solved_complementarily(circular, distortion):
+    """Narrow contact patches (a circular ring in distorted bores): a solution is found (the
+    pivoting cycles on the second; the interior point answers), q ≥ 0, and the ring touches
+    where it presses, to the weighted gaps' pointwise slack (measured ≤ 0.4 % penetration,
+    ≤ 3 % of the largest gap under the load: docs/bore.md)."""
+    _, inst = circular
+    r = inst.solve(Bore(D, distortion))
+    assert r.line_load.min() >= 0.0
+    scale = np.abs(r.gap).max()
+    assert r.gap.min() > -1e-2 * scale
+    pressing = r.line_load > 1e-3 * r.line_load.max()
+    assert np.abs(r.gap[pressing]).max() < 5e-2 * scale
+    assert r.light_gaps
