@@ -147,3 +147,34 @@ def test_a_free_shape_needs_hermite_elements_and_the_curved_beam(uniform):
         build_model(ring, "free-free", discretisation="fd")
     with pytest.raises(RingsuiteError, match="curved formulation"):
         build_model(ring, "free-free", formulation="paper")
+
+
+@pytest.mark.parametrize("pattern", ["uniform", "fourier:c2=-0.336"])
+def test_a_measured_contour_has_the_modes_of_the_design_that_made_it(pattern):
+    """Issue 21: the design's running face sampled every 1° with 2 µm of radial noise, smoothed
+    back to a free shape (free_shape.contour): its beam's first six modes, both ends, equal
+    the design's within 2e-4, below the solid's error estimates at the study tolerance (5e-4)
+    (measured 0.4-1.5e-5 over four noise seeds)."""
+    from ringsuite.free_shape.contour import contour_free_shape
+    from ringsuite.free_shape.pattern import parse_pattern
+
+    sec = library_section("paper_table3")
+    ds = DesignSection.from_section(sec)
+    design = design_free_shape(89e-3, 0.3e-3, parse_pattern(pattern), ds, 180e9,
+                               free_gap=11.92e-3).free_shape
+    s = np.linspace(0.0, design.length, 40001)
+    face = design.offset_points(s, ds.outer)
+    ang = np.unwrap(np.arctan2(face[:, 1], face[:, 0]))
+    psi = np.concatenate([[ang[0]], np.radians(np.arange(np.ceil(np.degrees(ang[0])),
+                                                         np.degrees(ang[-1]), 1.0)), [ang[-1]]])
+    r = np.interp(psi, ang, np.hypot(face[:, 0], face[:, 1]))
+    r = r + 2e-6 * np.random.default_rng(7).standard_normal(r.size)
+    measured = contour_free_shape(np.column_stack([r * np.cos(psi), r * np.sin(psi)]),
+                                  ds.outer).free_shape
+    for bc in ("free-free", "clamped-free"):
+        f_design = solve_modes(build_model(Ring.from_section(sec, None, None,
+                                                             free_shape=design), bc), 6)
+        f_measured = solve_modes(build_model(Ring.from_section(sec, None, None,
+                                                               free_shape=measured), bc), 6)
+        diff = f_measured.frequencies_hz / f_design.frequencies_hz - 1
+        assert np.max(np.abs(diff)) < 2e-4, (bc, diff)
