@@ -293,6 +293,10 @@ def beam_coefficients(ring: Ring, formulation: str = "curved", warping: bool = T
     E, G, rho = mat.E, mat.G, mat.rho
     ya, za, A = sec.y_alpha, sec.z_alpha, sec.area
     curved = formulation == "curved"
+    if shear and not curved:
+        raise RingsuiteError("shear deformation belongs to the curved formulation: the paper's "
+                             "straight-beam eqs. 1-4 have none (drop --shear / shear, or use "
+                             "the curved formulation)")
     if curved:
         Iyz, k, rot = sec.Iyz, 1.0 / ring.radius, sec.Is
         r_s = ring.radius + ya

@@ -14,11 +14,19 @@ import sys
 from ringsuite.analysis.modal_identification import format_modes, identify_modes
 from ringsuite.analysis.records import read_record
 from ringsuite.analysis.response_frequencies import analyse_signals, format_table
+from ringsuite.cli.parser import int_at_least, positive_float, positive_int
 from ringsuite.cli.plots import Plots, add_plot_option
 from ringsuite.errors import RingsuiteError
 from ringsuite.units import parse_quantity
 
+#: Highest model order of the stability diagram unless --max-order says.
+DEFAULT_MAX_ORDER = 40
+
 UNIT_NAMES = {"displacement": "m", "velocity": "m/s", "acceleration": "m/s^2"}
+
+
+#: The response directions a record can carry (the ring frame: axial z, radial y).
+DIRECTIONS = ("axial", "radial")
 
 
 def _parse_response(spec: str) -> tuple[str, str]:
@@ -26,8 +34,23 @@ def _parse_response(spec: str) -> tuple[str, str]:
         name, col = spec.split("=", 1)
         if not name or not col:
             raise RingsuiteError(f"--response must be NAME=COLUMN or COLUMN, got {spec!r}")
+        if name not in DIRECTIONS:
+            raise RingsuiteError(f"--response {spec}: unknown direction {name!r}; a response "
+                                 f"is one of {', '.join(DIRECTIONS)} (NAME=COLUMN)")
         return name, col
     return "axial", spec
+
+
+def _check_unused(args) -> None:
+    """Options that would be ignored by this combination are refused, by name."""
+    if args.excitation is None and args.excitation_units is not None:
+        raise RingsuiteError("--excitation-units needs --excitation (the column it applies to)")
+    if args.no_modes and args.max_order is not None:
+        raise RingsuiteError("--max-order sets the modal identification, which --no-modes "
+                             "skips: drop one")
+    if args.no_modes and args.excitation is None and args.nperseg is not None:
+        raise RingsuiteError("--nperseg sets the Welch segments of H1 (needs --excitation) "
+                             "and of the modal identification (skipped by --no-modes)")
 
 
 def add_parser(subparsers) -> None:
@@ -41,8 +64,9 @@ def add_parser(subparsers) -> None:
     p.add_argument("--time", default="t", help="time column / dataset (default: t)")
     p.add_argument("--time-units", default="s", help="s or ms (default: s)")
     p.add_argument("--excitation", help="excitation column / dataset (for H1)")
-    p.add_argument("--excitation-units", default="m",
-                   help="units of the excitation, e.g. mm, m/s, mm/s^2, g (default: m)")
+    p.add_argument("--excitation-units", default=None,
+                   help="units of the excitation, e.g. mm, m/s, mm/s^2, g (default: m; "
+                        "needs --excitation)")
     p.add_argument("--response", action="append", required=True, metavar="[NAME=]COLUMN",
                    help="response column; NAME is its direction (axial|radial, default "
                         "axial); repeat for several")
@@ -50,12 +74,14 @@ def add_parser(subparsers) -> None:
                    help="units of the responses, e.g. mm, m/s, mm/s (default: m)")
     p.add_argument("--band", nargs=2, default=("1Hz", "100Hz"), metavar=("F_LO", "F_HI"),
                    help="band, e.g. 1Hz 0.1kHz (bare numbers are Hz; default: 1 100)")
-    p.add_argument("--n-cycles", type=float, default=12.0,
+    p.add_argument("--n-cycles", type=positive_float, default=12.0,
                    help="Morlet parameter; σ_f = f / n_cycles (default: 12)")
-    p.add_argument("--nperseg", type=int, help="Welch segment length for H1 (default: n/4)")
-    p.add_argument("--max-order", type=int, default=40,
+    p.add_argument("--nperseg", type=int_at_least(8),
+                   help="Welch segment length [samples] for H1 and the modal identification "
+                        "(default: n/4)")
+    p.add_argument("--max-order", type=positive_int, default=None,
                    help="highest model order of the modal identification's stability "
-                        "diagram (default: 40)")
+                        f"diagram (default: {DEFAULT_MAX_ORDER})")
     p.add_argument("--no-modes", action="store_true",
                    help="skip the modal identification")
     add_plot_option(p, "PREFIX-scalogram-<name>.png per response, PREFIX-h1.png (with "
@@ -69,23 +95,28 @@ def add_parser(subparsers) -> None:
 def run(args) -> int:
     """Handler of ``ringsuite analyse``."""
     plots = Plots.from_args(args)   # checked before any computing
-    if not args.n_cycles > 0:
-        raise RingsuiteError(f"--n-cycles must be a positive number (sigma_f = f / n_cycles), "
-                             f"got {args.n_cycles:g}")
+    _check_unused(args)
+    if args.max_order is None:
+        args.max_order = DEFAULT_MAX_ORDER
     try:
         args.band = tuple(parse_quantity(f, "frequency") for f in args.band)
     except RingsuiteError as exc:
         raise RingsuiteError(f"--band: {exc}") from None
     pairs = [_parse_response(s) for s in args.response]
     names = [n for n, _ in pairs]
+    cols = [c for _, c in pairs]
+    if len(set(cols)) != len(cols):
+        raise RingsuiteError(f"--response: each direction needs its own column, got {cols}")
     if len(set(names)) != len(names):
         raise RingsuiteError(f"response names must be distinct (use NAME=COLUMN), got {names}")
     responses = dict(pairs)
     columns = {name: (col, args.response_units) for name, col in responses.items()}
     if args.excitation:
-        if "excitation" in columns:
-            raise RingsuiteError("a response may not be named 'excitation'")
-        columns["excitation"] = (args.excitation, args.excitation_units)
+        same = [name for name, col in responses.items() if col == args.excitation]
+        if same:
+            raise RingsuiteError(f"--excitation {args.excitation} is also the {same[0]} "
+                                 "--response: H1 of a column against itself is 1")
+        columns["excitation"] = (args.excitation, args.excitation_units or "m")
     print(f"reading {args.file}", file=sys.stderr)
     rec = read_record(args.file, args.time, columns, time_units=args.time_units)
     exc = rec.columns.get("excitation")

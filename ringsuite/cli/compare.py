@@ -16,11 +16,15 @@ from ringsuite.cli.options import (
     add_clamp_arc_options,
     add_geometry_options,
     add_solid_refinement_options,
+    check_start_within_max_dof,
     clamp_params_from_options,
     json_document,
+    refinement_from_options,
     ring_from_options,
     ring_inputs,
+    tolerance_status,
 )
+from ringsuite.cli.parser import positive_int
 from ringsuite.errors import RingsuiteError
 from ringsuite.solid.mesh import MESH_PRESETS
 
@@ -30,10 +34,11 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "compare", help="beam model vs 3D solid of one ring, modes paired by MAC",
         description="Solve the curved beam and the 3D solid of the same ring and print their "
         "modes side by side (beam G = E/2(1+ν), the solid's).")
-    add_geometry_options(p, props=False)
+    add_geometry_options(p, props=False, isotropic=True)
     p.add_argument("--bc", choices=("free-free", "clamped-free"), default="free-free",
                    help="boundary condition (default free-free)")
-    p.add_argument("--modes", type=int, default=6, help="beam modes to pair (default 6)")
+    p.add_argument("--modes", type=positive_int, default=6,
+                   help="beam modes to pair (default 6)")
     p.add_argument("--mesh", default="fine", choices=tuple(MESH_PRESETS),
                    help="solid mesh preset (default fine); with --estimate or --tol the "
                         "starting rung of the refinement ladder")
@@ -54,19 +59,20 @@ def run(args: argparse.Namespace) -> int:
 
     t0 = time.perf_counter()
     ring = ring_from_options(args)
+    tol, max_dof = refinement_from_options(args)
     clamp_arc = clamp_params_from_options(args).get("clamp_arc")
     if clamp_arc is not None and args.bc != "clamped-free":
         raise RingsuiteError("--clamp-arc applies to --bc clamped-free only")
-    if args.modes < 1:
-        raise RingsuiteError(f"--modes must be >= 1, got {args.modes}")
     print(f"compare: solving the beam and the 3D solid ({args.mesh} mesh) ...", file=sys.stderr,
           flush=True)
     extra = {}
-    if args.estimate or args.tol is not None:
+    if args.estimate or tol is not None:
         def progress(msg: str) -> None:
             print(f"compare: {msg}", file=sys.stderr, flush=True)
 
-        extra = dict(estimate=True, tol=args.tol, max_dof=args.max_dof, progress=progress)
+        if tol is not None:
+            check_start_within_max_dof(ring, args.bc, args.mesh, max_dof)
+        extra = dict(estimate=True, tol=tol, max_dof=max_dof, progress=progress)
     pairs = compare_beam_solid(ring.shape, ring.radius, ring.gap, args.bc, n_beam=args.modes,
                                material=ring.material, mesh=args.mesh, clamp_arc=clamp_arc,
                                shear=args.shear, **extra)
@@ -95,7 +101,7 @@ def run(args: argparse.Namespace) -> int:
             results["solid_error_estimate"] = est_dict
         print(json.dumps(json_document("compare", inputs, results, timings, ring=ring,
                                        material=material)))
-        return 0
+        return tolerance_status(pairs.solid_estimate or {})
     print(f"{name}, {args.bc}, R_centroid = {1e3 * ring.radius:.4f} mm, "
           f"gap = {1e3 * ring.gap:.4g} mm, solid {pairs.solid.n_dof} DOF"
           + ("" if pairs.solid_estimate is None else
@@ -103,4 +109,4 @@ def run(args: argparse.Namespace) -> int:
              f"({pairs.solid_estimate['stop_reason']})")
           + "; beam G = E/2(1+nu)")
     print(pairs.to_markdown())
-    return 0
+    return tolerance_status(pairs.solid_estimate or {})

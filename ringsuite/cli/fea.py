@@ -19,11 +19,16 @@ import numpy as np
 from ringsuite.cli.options import (
     add_geometry_options,
     add_solid_refinement_options,
+    check_start_within_max_dof,
     json_document,
     quantity_option,
+    refinement_from_options,
     ring_from_options,
     ring_inputs,
+    tolerance_status,
 )
+from ringsuite.cli.outputs import Outputs, output_file
+from ringsuite.cli.parser import int_at_least, positive_int
 from ringsuite.errors import RingsuiteError
 from ringsuite.solid.mesh import MESH_PRESETS
 from ringsuite.solid.modes import solid_modes
@@ -32,6 +37,10 @@ from ringsuite.solid.refine import converged_modes
 #: Relative error estimate above which ``fea`` warns that a mode is not converged
 #: (docs/solid_fea.md, "How many modes a mesh gives").
 LOOSE_ESTIMATE = 0.01
+
+#: Fewest arc elements ``--n-arc`` takes: fewer put more than a quarter of the ring into one
+#: element, which cannot follow even the lowest modes' few waves along the arc.
+MIN_N_ARC = 4
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -42,17 +51,19 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         "G = E/2(1+ν)). The section centroid is placed at --radius unless --radius-is outer. "
         "Lengths accept units: 44.5mm (bare numbers are metres).",
     )
-    add_geometry_options(p, props=False, rect=True)
+    add_geometry_options(p, props=False, rect=True, isotropic=True)
     p.add_argument("--bc", choices=("free-free", "clamped-free"), default="free-free")
     p.add_argument("--clamp-arc", default=None,
                    help="clamped arc length from θ=0, e.g. 5mm (bare numbers are metres)")
-    p.add_argument("--modes", type=int, default=8, help="number of elastic modes (default 8)")
+    p.add_argument("--modes", type=positive_int, default=8,
+                   help="number of elastic modes (default 8)")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--mesh", choices=tuple(MESH_PRESETS), default="medium",
                    help="mesh preset: a rung of the refinement ladder (default medium)")
     g.add_argument("--size",
                    help="in-section element size of a uniform quadratic mesh, e.g. 0.5mm")
-    p.add_argument("--n-arc", type=int, default=None, help="elements along the arc (override)")
+    p.add_argument("--n-arc", type=int_at_least(MIN_N_ARC), default=None,
+                   help=f"elements along the arc (override; at least {MIN_N_ARC})")
     add_solid_refinement_options(p)
     p.add_argument("--no-estimate", action="store_true",
                    help="solve the one mesh only (no error estimate)")
@@ -65,12 +76,18 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
+def _outputs(args: argparse.Namespace) -> dict:
+    """The output files, checked before any computing (:mod:`ringsuite.cli.outputs`)."""
+    return {"--vtu": output_file(args.vtu, "--vtu", ("vtu",), "VTK unstructured grid"),
+            "--stl": output_file(args.stl, "--stl", ("stl",), "STL surface"),
+            "--ccx": output_file(args.ccx, "--ccx", ("inp",), "CalculiX input deck")}
+
+
 def run(args: argparse.Namespace) -> int:
-    if args.modes < 1:
-        raise RingsuiteError(f"--modes must be a positive integer, got {args.modes}")
+    outputs = _outputs(args)   # checked before any computing
     t0 = time.perf_counter()
     ring = ring_from_options(args)   # the one reading of section, radius and gap
-    section, gap, material = ring.shape, ring.gap, ring.material
+    tol, max_dof = refinement_from_options(args)
 
     def progress(msg: str) -> None:
         print(f"fea: {msg}", file=sys.stderr, flush=True)
@@ -80,18 +97,18 @@ def run(args: argparse.Namespace) -> int:
     common = dict(n_arc=args.n_arc, clamp_arc=clamp, progress=progress)
     conv = None
     if args.size is not None or args.no_estimate:
-        if args.tol is not None:
+        if tol is not None:
             raise RingsuiteError("--tol refines the presets: it cannot be used with --size or "
                                  "--no-estimate")
         res = solid_modes(ring, args.bc, args.modes, mesh=args.mesh,
                           size=quantity_option(args, "--size", "length"), **common)
     else:
-        conv = converged_modes(ring, args.bc, args.modes, mesh=args.mesh, tol=args.tol,
-                               max_dof=args.max_dof, **common)
+        if tol is not None:
+            check_start_within_max_dof(ring, args.bc, args.mesh, max_dof, n_arc=args.n_arc)
+        conv = converged_modes(ring, args.bc, args.modes, mesh=args.mesh, tol=tol,
+                               max_dof=max_dof, **common)
         res = conv.result
     t_solve = time.perf_counter() - t0
-    ex = res.extras
-    radius = ex.mesh.radius
     if conv is not None and conv.tol is None:
         rel = conv.relative_error_estimate
         loose = np.flatnonzero(rel > LOOSE_ESTIMATE)
@@ -99,42 +116,69 @@ def run(args: argparse.Namespace) -> int:
             progress(f"warning: {loose.size} of {rel.size} modes (from mode {loose[0] + 1}) "
                      f"have an estimated error above {LOOSE_ESTIMATE:.0%} (largest "
                      f"{rel.max():.1%}): a finer --mesh or --tol refines")
-    if args.vtu:
+    if args.json:
+        _print_json(args, ring, res, conv, clamp, t0, t_solve)
+    else:
+        _print_table(args, ring, res, conv)
+    status = _write_outputs(outputs, ring, res, args.bc, args.modes, clamp)
+    if conv is not None:
+        return tolerance_status(conv.estimate_dict(), status)
+    return status
+
+
+def _write_outputs(outputs: dict, ring, res, bc: str, n_modes: int, clamp) -> int:
+    """Write ``--vtu``, ``--stl``, ``--ccx`` (after the results were printed)."""
+    mesh = res.extras.mesh
+    out = Outputs()
+    if outputs["--vtu"] is not None:
         from ringsuite.solid.export import write_vtu
 
-        write_vtu(args.vtu, ex.mesh, res.shapes, res.frequencies_hz)
-        progress(f"wrote {args.vtu}")
-    if args.stl:
+        out.write("--vtu", outputs["--vtu"],
+                  lambda p: write_vtu(p, mesh, res.shapes, res.frequencies_hz))
+    if outputs["--stl"] is not None:
         from ringsuite.solid.export import write_stl
 
-        write_stl(args.stl, ex.mesh)
-        progress(f"wrote {args.stl}")
-    if args.ccx:
+        out.write("--stl", outputs["--stl"], lambda p: write_stl(p, mesh))
+    if outputs["--ccx"] is not None:
         from ringsuite.solid.calculix import ccx_mesh, write_ccx_deck
 
-        deck_mesh = ccx_mesh(ring, ex.mesh, args.bc)
-        write_ccx_deck(args.ccx, deck_mesh, bc=args.bc, n_modes=args.modes, clamp_arc=clamp,
-                       material=material)
-        progress(f"wrote {args.ccx} ({deck_mesh.n_dof} DOF before the clamp)")
-    if args.json:
-        # results: the keys of `ringsuite modes --json`; the fea-only error estimates under
-        # "error_estimate" alone
-        results = conv.to_dict() if conv is not None else res.to_dict()
-        results["clamp"] = {"clamp_arc_m": clamp, "foundation": {}}  # as `ringsuite modes`
-        inputs = {**ring_inputs(args), "bc": args.bc, "clamp_arc_m": clamp,
-                  "modes": args.modes, "mesh": None if args.size else args.mesh,
-                  "size_m": quantity_option(args, "--size", "length"), "n_arc": args.n_arc,
-                  "tol": args.tol, "max_dof": args.max_dof, "estimate": not args.no_estimate}
-        # wall times go under timings_s alone (results compare equal between runs)
-        timings = {"solve": t_solve, "total": time.perf_counter() - t0,
-                   "solid": results["extras"].pop("timings_s", {})}
-        if conv is not None:
-            timings["rungs"] = [rung.pop("seconds") for rung in results["error_estimate"]["rungs"]]
-        print(json.dumps(json_document("fea", inputs, results, timings, ring=ring)))
-        return 0
-    print(f"3D solid ring, section {section.name or args.section}: "
-          f"R = {radius * 1e3:.4g} mm (centroid), "
-          f"gap = {gap * 1e3:.4g} mm, {args.bc}, "
+        def deck(p):
+            deck_mesh = ccx_mesh(ring, mesh, bc)
+            write_ccx_deck(p, deck_mesh, bc=bc, n_modes=n_modes, clamp_arc=clamp,
+                           material=ring.material)
+            return f"({deck_mesh.n_dof} DOF before the clamp)"
+
+        out.write("--ccx", outputs["--ccx"], deck)
+    return out.finish()
+
+
+def _print_json(args, ring, res, conv, clamp, t0: float, t_solve: float) -> None:
+    """The one JSON document (docs/cli_json.md)."""
+    # results: the keys of `ringsuite modes --json`; the fea-only error estimates under
+    # "error_estimate" alone
+    results = conv.to_dict() if conv is not None else res.to_dict()
+    results["clamp"] = {"clamp_arc_m": clamp, "foundation": {}}  # as `ringsuite modes`
+    inputs = {**ring_inputs(args), "bc": args.bc, "clamp_arc_m": clamp,
+              "modes": args.modes, "mesh": None if args.size else args.mesh,
+              "size_m": quantity_option(args, "--size", "length"), "n_arc": args.n_arc,
+              "tol": args.tol, "max_dof": args.max_dof, "estimate": not args.no_estimate}
+    # wall times go under timings_s alone (results compare equal between runs)
+    timings = {"solve": t_solve, "total": time.perf_counter() - t0,
+               "solid": results["extras"].pop("timings_s", {})}
+    if conv is not None:
+        timings["rungs"] = [rung.pop("seconds") for rung in results["error_estimate"]["rungs"]]
+    # the material the solid used: isotropic, G = E/2(1+nu)
+    material = {**ring.material.to_dict(), "G": ring.material.G_isotropic}
+    print(json.dumps(json_document("fea", inputs, results, timings, ring=ring,
+                                   material=material)))
+
+
+def _print_table(args, ring, res, conv) -> None:
+    """The human table: one line per mode, the estimate, the ladder."""
+    ex = res.extras
+    print(f"3D solid ring, section {ring.shape.name or args.section}: "
+          f"R = {ex.mesh.radius * 1e3:.4g} mm (centroid), "
+          f"gap = {ring.gap * 1e3:.4g} mm, {args.bc}, "
           f"{ex.n_elements} {ex.element_type}, {res.n_dof} DOF, "
           f"{res.rigid_body_modes} rigid-body modes")
     est = conv.error_estimate_hz if conv is not None else None
@@ -150,4 +194,3 @@ def run(args: argparse.Namespace) -> int:
         method = conv.estimate_dict()["method"]
         note = f"; tolerance {conv.tol:g}: {conv.stop_reason}" if conv.tol is not None else ""
         print(f"error estimate ({method}) from the rungs solved: {ladder}{note}")
-    return 0

@@ -8,12 +8,12 @@ raised by a handler is printed as ``error: ...`` with exit status 2.
 
 from __future__ import annotations
 
-import argparse
 import importlib
 import os
 import sys
 
 from ringsuite import __version__
+from ringsuite.cli.parser import Parser
 from ringsuite.errors import RingsuiteError
 
 # One BLAS thread per process, unless the user says otherwise: studies run their cases
@@ -45,14 +45,14 @@ def _summary(name: str) -> str:
     return line.split(":", 1)[1].strip().rstrip(".") if line.startswith("``") else line
 
 
-def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
+def build_parser(argv: list[str] | None = None) -> Parser:
     """Return the top-level argument parser.
 
     Only the command named in ``argv`` (if any) is imported and registers its options;
     the others are listed by their summaries, so ``--help`` and ``--version`` start fast.
     ``argv`` None registers every command in full.
     """
-    parser = argparse.ArgumentParser(
+    parser = Parser(   # negative numbers are values; usage errors are one error line
         prog="ringsuite",
         description="Elastodynamics of piston compression rings (SI units throughout).",
     )

@@ -13,6 +13,7 @@ from ringsuite.beam.clamp import FOUNDATION_QUANTITIES, FOUNDATION_UNITS
 from ringsuite.beam.discretisation import DISCRETISATIONS
 from ringsuite.beam.model import BOUNDARY_CONDITIONS, CLAMP_QUANTITIES, DEFAULT_DISCRETISATION
 from ringsuite.beam.strain_operators import FORMULATIONS
+from ringsuite.cli.parser import fraction, positive_int
 from ringsuite.errors import RingsuiteError
 from ringsuite.materials import Material, material_from
 from ringsuite.ring import Ring, load_ring_properties
@@ -21,9 +22,11 @@ from ringsuite.units import parse_length, parse_quantity
 
 
 def add_geometry_options(p: argparse.ArgumentParser, *, props: bool = True,
-                         rect: bool = False) -> None:
+                         rect: bool = False, isotropic: bool = False) -> None:
     """Section (drawing, shipped name, with ``props`` a properties file, with ``rect`` a
-    rectangle), radius, its reading and gap: every length with units, bare numbers metres."""
+    rectangle), radius, its reading and gap: every length with units, bare numbers metres.
+    ``isotropic``: the command's models take G = E/2(1+ν) (the 3D solid), ``--G`` is
+    refused (:func:`add_material_options`)."""
     src = p.add_mutually_exclusive_group(required=True)
     src.add_argument("--section", metavar="FILE|NAME",
                      help="section drawing (.json, .csv, .dxf, .svg) or a shipped section name")
@@ -42,18 +45,29 @@ def add_geometry_options(p: argparse.ArgumentParser, *, props: bool = True,
     p.add_argument("--radius-is", choices=("centroid", "outer"), default="centroid",
                    help="what --radius measures (outer needs --section)")
     p.add_argument("--gap", required=True, help="free gap (arc length at the centroid), e.g. 10mm")
-    add_material_options(p)
+    add_material_options(p, isotropic=isotropic)
 
 
-def add_material_options(p: argparse.ArgumentParser) -> None:
-    """``--material NAME`` and the ``--E --G --rho --nu`` overrides (with units)."""
+#: Why ``--G`` is refused where the models are isotropic 3D elasticity.
+ISOTROPIC_G = ("the 3D solid is isotropic: its shear modulus is G = E/2(1+nu), set by --E "
+               "and --nu (an independent G would be silently ignored)")
+
+
+def add_material_options(p: argparse.ArgumentParser, *, isotropic: bool = False) -> None:
+    """``--material NAME`` and the ``--E --G --rho --nu`` overrides (with units).
+
+    ``isotropic``: the command's models use G = E/2(1+ν) (the 3D solid; ``compare`` gives
+    the beam the solid's G): ``--G`` is kept, so that it is refused by name
+    (:func:`material_from_options`) rather than ignored."""
     g = p.add_argument_group("material (default: the paper's steel; 'ringsuite materials' "
                              "lists the library)")
     g.add_argument("--material", metavar="NAME", default=None,
                    help="a shipped material, e.g. grey_cast_iron")
     g.add_argument("--E", default=None, metavar="E", help="Young's modulus, e.g. 180GPa")
     g.add_argument("--G", default=None, metavar="G",
-                   help="shear modulus, e.g. 69.8GPa (default: the material's, else E/2(1+nu))")
+                   help="refused here: " + ISOTROPIC_G if isotropic else
+                   "shear modulus, e.g. 69.8GPa (default: the material's, else E/2(1+nu))")
+    p.set_defaults(isotropic_material=isotropic)
     g.add_argument("--rho", default=None, metavar="RHO", help="density, e.g. 7850kg/m3")
     g.add_argument("--nu", default=None, metavar="NU", help="Poisson's ratio, e.g. 0.3")
 
@@ -61,6 +75,8 @@ def add_material_options(p: argparse.ArgumentParser) -> None:
 def material_from_options(args: argparse.Namespace, base: Material | None = None) -> Material:
     """The material the options describe: ``--material`` (else ``base``, else the paper's
     steel) with the ``--E --G --rho --nu`` overrides."""
+    if getattr(args, "isotropic_material", False) and getattr(args, "G", None) is not None:
+        raise RingsuiteError(f"--G {args.G}: {ISOTROPIC_G}")
     if getattr(args, "material", None):
         base = material_from(args.material)
     base = base if base is not None else material_from(None)
@@ -79,7 +95,7 @@ def add_ring_options(p: argparse.ArgumentParser) -> None:
                    help="curved beam (default) or the paper's straight-beam eqs. 1-4")
     p.add_argument("--discretisation", choices=DISCRETISATIONS, default=DEFAULT_DISCRETISATION,
                    help=f"default {DEFAULT_DISCRETISATION} (quintic Hermite elements)")
-    p.add_argument("--nodes", type=int, default=None,
+    p.add_argument("--nodes", type=positive_int, default=None,
                    help="grid points (fd) or elements (hermite); default converged to 0.1 %%")
     p.add_argument("--shear", action="store_true",
                    help="transverse shear deformation (Timoshenko-type, the section's shear "
@@ -93,11 +109,53 @@ def add_ring_options(p: argparse.ArgumentParser) -> None:
 def add_solid_refinement_options(p: argparse.ArgumentParser, tol_note: str = "") -> None:
     """``--tol`` and ``--max-dof``: climb the solid's preset ladder to a tolerance (``fea``,
     ``compare``; :func:`ringsuite.solid.refine.converged_modes`)."""
-    p.add_argument("--tol", type=float, default=None,
+    p.add_argument("--tol", type=fraction, default=None,
                    help="refine the solid (climb the preset ladder) until every frequency's "
-                        f"relative error estimate is below TOL, e.g. 5e-4{tol_note}")
-    p.add_argument("--max-dof", type=int, default=MAX_DOF,
-                   help=f"largest solid mesh --tol may solve (free DOF, default {MAX_DOF})")
+                        f"relative error estimate is below TOL, in (0, 1), e.g. 5e-4{tol_note}")
+    p.add_argument("--max-dof", type=positive_int, default=None,
+                   help=f"largest solid mesh --tol may solve (free DOF, default {MAX_DOF}; "
+                        "needs --tol)")
+
+
+def refinement_from_options(args: argparse.Namespace) -> tuple[float | None, int]:
+    """``(tol, max_dof)`` of :func:`add_solid_refinement_options`: ``--max-dof`` without
+    ``--tol`` is refused (it bounds the climb only)."""
+    if args.max_dof is not None and args.tol is None:
+        raise RingsuiteError(f"--max-dof {args.max_dof} bounds the refinement --tol climbs; "
+                             "give --tol too, or drop --max-dof")
+    return args.tol, MAX_DOF if args.max_dof is None else args.max_dof
+
+
+def check_start_within_max_dof(ring: Ring, bc: str, mesh: str, max_dof: int,
+                               n_arc: int | None = None) -> None:
+    """Refuse a ``--max-dof`` below the DOF of the ``--mesh`` preset: ``--tol`` solves that
+    rung (and the two below it) before it climbs, whatever the bound."""
+    from ringsuite.solid.mesh import MESH_PRESETS, build_mesh
+
+    spec = MESH_PRESETS[mesh]
+    if spec.coarsened() == spec:   # the lowest rung: the estimate solves the one above too
+        spec = spec.refined()
+    n_dof = build_mesh(ring, spec, bc=bc, n_arc=n_arc).n_dof
+    if n_dof > max_dof:
+        raise RingsuiteError(
+            f"--max-dof {max_dof} is below the {n_dof} DOF of the starting mesh (--mesh "
+            f"{mesh}), which --tol solves first: raise --max-dof or start from a coarser "
+            "--mesh")
+
+
+def tolerance_status(estimate: dict, status: int = 0) -> int:
+    """The exit status after the results were printed: ``status``, or 1 with one
+    ``error:`` line when ``--tol`` was given and not met (``estimate``: the
+    ``error_estimate`` dict of :meth:`ringsuite.solid.refine.ConvergedModes.estimate_dict`)."""
+    import sys
+
+    if estimate.get("tol") is None or estimate.get("converged", True):
+        return status
+    worst = max(estimate["relative_error_estimate"], default=float("nan"))
+    print(f"error: --tol {estimate['tol']:g} not met ({estimate['stop_reason']}): the largest "
+          f"relative error estimate is {worst:.1e}; the frequencies printed are those of the "
+          "finest mesh solved", file=sys.stderr)
+    return max(status, 1)
 
 
 def add_clamp_arc_options(p: argparse.ArgumentParser, *, foundation: bool = True) -> None:
@@ -150,6 +208,10 @@ def ring_from_options(args: argparse.Namespace) -> Ring:
     """Build the :class:`~ringsuite.ring.Ring` the options describe (:meth:`Ring.from_section`)."""
     radius = parse_length(args.radius)
     gap = parse_length(args.gap)
+    if getattr(args, "units", None) is not None and not getattr(args, "section", None):
+        given = "--rect" if getattr(args, "rect", None) else "--props"
+        raise RingsuiteError(f"--units gives the units of a --section drawing; {given} "
+                             "lengths carry their own (e.g. 3.2mm; a properties file is SI)")
     if getattr(args, "rect", None):
         from ringsuite.section import Section
 

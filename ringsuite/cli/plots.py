@@ -2,9 +2,10 @@
 
 Every command writes ``PREFIX-<what>.<ext>`` (``ext`` png unless PREFIX ends in another
 format matplotlib writes, e.g. ``out/ring.svg`` → ``out/ring-modes.svg``). The prefix is
-checked before any computing (:func:`plot_prefix`): its folder must exist and its
-extension, if any, must be one matplotlib can write. After computing, :meth:`Plots.draw`
-writes each figure; a figure that fails is reported (one ``error:`` line) by
+checked before any computing (:func:`plot_prefix`): its folder must exist and be
+writable (:func:`ringsuite.cli.outputs.check_folder_writable`) and its extension, if
+any, must be one matplotlib can write. After computing, :meth:`Plots.draw` writes each
+figure; a figure that fails is reported (one ``error:`` line) by
 :meth:`Plots.finish` after the command has printed its table or JSON, with exit status 1
 (the numbers were computed; an output could not be written). Figures are rendered
 deterministically (:func:`ringsuite.report.figures.save_figure`).
@@ -17,6 +18,7 @@ import sys
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
+from ringsuite.cli.outputs import check_folder_writable
 from ringsuite.errors import RingsuiteError
 from ringsuite.report.figures import save_figure
 
@@ -45,12 +47,7 @@ def plot_prefix(text: str | None, option: str = "--plot") -> tuple[str, str] | N
     if not text or text.endswith(("/", "\\")):
         raise RingsuiteError(f"{option} {text!r}: expected a file prefix, e.g. out/ring")
     path = Path(text)
-    folder = path.parent
-    if not folder.exists():
-        raise RingsuiteError(f"{option} {text}: folder {folder} does not exist (create it "
-                             "first)")
-    if not folder.is_dir():
-        raise RingsuiteError(f"{option} {text}: {folder} is not a folder")
+    check_folder_writable(path.parent, option, text)
     ext = path.suffix.lstrip(".").lower()
     if not ext:
         return text, "png"

@@ -8,6 +8,7 @@ import os
 import sys
 from pathlib import Path
 
+from ringsuite.cli.outputs import output_folder
 from ringsuite.cli.study import add_run_options, summary_dict, summary_line
 from ringsuite.errors import RingsuiteError, read_text
 from ringsuite.report.writer import provenance_lines, write_report
@@ -39,7 +40,7 @@ def add_parser(subparsers) -> None:
         "reproduce", help="run the paper's studies and write results/REPORT.md",
         description="Run every study listed in studies/paper.toml (reusing unchanged "
                     "cases), then render REPORT.md and figures.")
-    add_run_options(p)
+    add_run_options(p, "results")
     p.add_argument("--paper", default=str(PAPER_SET),
                    help="list of studies (default studies/paper.toml)")
     p.set_defaults(func=run)
@@ -48,8 +49,7 @@ def add_parser(subparsers) -> None:
 def run(args) -> int:
     """Handler of ``ringsuite reproduce``."""
     files = paper_studies(args.paper)
-    if args.jobs is not None and args.jobs < 1:
-        raise RingsuiteError(f"--jobs must be a positive integer, got {args.jobs}")
+    output_folder(args.out)   # checked before any computing
     jobs = args.jobs or os.cpu_count() or 1
     summaries = []
     with contextlib.ExitStack() as stack:

@@ -7,7 +7,9 @@ import json
 import math
 import sys
 
+from ringsuite.cli.parser import fraction, poisson_ratio, positive_float
 from ringsuite.cli.plots import Plots, add_plot_option
+from ringsuite.errors import RingsuiteError
 from ringsuite.section import load_section, section_properties
 from ringsuite.section.readers import DEFAULT_CHORD_TOL
 
@@ -24,12 +26,12 @@ def add_parser(subparsers) -> None:
     p.add_argument("--units", default=None,
                    help="length units of the file (m, mm, cm, um, in); default: the file's "
                    "declared units, else m (JSON/CSV) or mm (DXF/SVG)")
-    p.add_argument("--chord-tol", type=float, default=DEFAULT_CHORD_TOL, metavar="M",
+    p.add_argument("--chord-tol", type=positive_float, default=None, metavar="M",
                    help="chord tolerance for arcs and splines in DXF/SVG drawings [m] "
-                   "(default 1e-6)")
-    p.add_argument("--rtol", type=float, default=1e-6,
-                   help="target relative error of J (default 1e-6)")
-    p.add_argument("--nu", type=float, default=0.3,
+                   f"(default {DEFAULT_CHORD_TOL:g}; refused for JSON and CSV point lists)")
+    p.add_argument("--rtol", type=fraction, default=1e-6,
+                   help="target relative error of J, in (0, 1) (default 1e-6)")
+    p.add_argument("--nu", type=poisson_ratio, default=0.3,
                    help="Poisson's ratio for the elasticity shear centre (default 0.3)")
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
     add_plot_option(p, "PREFIX-section.png (the section, its mesh, centroid, shear centre "
@@ -72,7 +74,18 @@ def _table(props) -> str:
 
 def run(args: argparse.Namespace) -> int:
     plots = Plots.from_args(args)   # checked before any computing
-    section = load_section(args.file, units=args.units, chord_tol=args.chord_tol)
+    chord_tol = DEFAULT_CHORD_TOL
+    if args.chord_tol is not None:
+        from pathlib import Path
+
+        from ringsuite.section.library import library_suffix
+
+        kind = Path(args.file).suffix.lower() or library_suffix(args.file)
+        if kind not in (".dxf", ".svg"):
+            raise RingsuiteError(f"--chord-tol applies to the arcs of DXF and SVG drawings; "
+                                 f"{args.file} is a {kind or 'section'} point list")
+        chord_tol = args.chord_tol
+    section = load_section(args.file, units=args.units, chord_tol=chord_tol)
     print(f"computing properties of {section.name} ...", file=sys.stderr)
     props = section_properties(section, rtol=args.rtol, nu=args.nu)
     if args.json:

@@ -5,31 +5,38 @@ from __future__ import annotations
 import json
 import sys
 
+from ringsuite.cli.outputs import output_folder
+from ringsuite.cli.parser import non_negative_float, positive_int
 from ringsuite.study.executors import EXECUTORS, open_executor
 from ringsuite.study.file import load_study
 from ringsuite.study.runner import checkpoint_dir, run_study
+
+#: Where ``ringsuite study`` writes by default: a folder of its own in the current folder,
+#: not the tracked ``results/`` (only ``ringsuite reproduce`` writes there).
+DEFAULT_OUT = "study-results"
 
 
 def add_parser(subparsers) -> None:
     """Register ``study``."""
     p = subparsers.add_parser(
-        "study", help="run one study file into results/<name>.h5",
+        "study", help=f"run one study file into {DEFAULT_OUT}/<name>.h5",
         description="Run a declarative study (TOML); cases whose inputs and code are "
-                    "unchanged are reused from the store, the rest run in parallel.")
+                    "unchanged are reused from the store, the rest run in parallel. The "
+                    "tracked results/ holds only what `ringsuite reproduce` writes.")
     p.add_argument("file", help="study file, e.g. studies/euler_check.toml")
-    add_run_options(p)
+    add_run_options(p, DEFAULT_OUT)
     p.set_defaults(func=run)
 
 
-def add_run_options(p) -> None:
-    """Options shared by ``study`` and ``reproduce``."""
-    p.add_argument("--out", default="results", help="directory of the stores (default results/)")
-    p.add_argument("--jobs", type=int, default=None,
+def add_run_options(p, out: str) -> None:
+    """Options shared by ``study`` and ``reproduce`` (``out``: the default ``--out``)."""
+    p.add_argument("--out", default=out, help=f"directory of the stores (default {out}/)")
+    p.add_argument("--jobs", type=positive_int, default=None,
                    help="worker processes (default: all cores; 1 = serial)")
     p.add_argument("--force", action="store_true", help="recompute every case")
     p.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
     p.add_argument("--json", action="store_true", help="print a JSON summary on stdout")
-    p.add_argument("--checkpoint-seconds", type=float, default=5.0, metavar="S",
+    p.add_argument("--checkpoint-seconds", type=non_negative_float, default=5.0, metavar="S",
                    help="write finished cases to the checkpoint at most every S seconds "
                         "(default 5)")
     p.add_argument("--executor", choices=EXECUTORS, default="process",
@@ -68,6 +75,7 @@ def interrupted_note(out: str, study_file: str) -> str:
 
 def run(args) -> int:
     """Handler of ``ringsuite study``."""
+    output_folder(args.out)   # checked before any computing
     try:
         with open_executor(args.executor, jobs=args.jobs, scheduler=args.scheduler) as ex:
             s = run_study(args.file, args.out, executor=ex, jobs=args.jobs, force=args.force,

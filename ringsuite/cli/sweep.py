@@ -18,8 +18,12 @@ from ringsuite.cli.options import (
     ring_from_options,
     ring_inputs,
 )
+from ringsuite.cli.outputs import Outputs, output_file
 from ringsuite.cli.plots import Plots, add_plot_option
 from ringsuite.errors import RingsuiteError
+
+#: Extensions ``--out`` takes (the HDF5 store ``ringsuite analyse`` and ``report`` read).
+STORE_EXTENSIONS = ("h5", "hdf5")
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -71,7 +75,11 @@ def _params(args: argparse.Namespace) -> tuple[dict, object]:
                   cutoff_hz=quantity_option(args, "--cutoff", "frequency"), damping=args.damping,
                   **clamp_params_from_options(args))
     if args.check_truncation is not None:
-        params["truncation_window"] = quantity_option(args, "--check-truncation", "time")
+        window = quantity_option(args, "--check-truncation", "time")
+        if window > params["duration"]:
+            raise RingsuiteError(f"--check-truncation {args.check_truncation} is longer than "
+                                 f"the record (--duration {params['duration']:g} s)")
+        params["truncation_window"] = window
     load_builtin_kinds()
     return get_case_kind("ring_sweep").normalise(params), ring
 
@@ -81,18 +89,13 @@ def run(args: argparse.Namespace) -> int:
     from ringsuite.study.kinds.sweep import run_sweep_case
 
     plots = Plots.from_args(args)   # checked before any computing
-    out = Path(args.out)
-    if out.is_dir():
-        raise RingsuiteError(f"--out {out}: is an existing folder, expected the HDF5 file to "
-                             "write (e.g. sweep.h5)")
+    path = output_file(args.out, "--out", STORE_EXTENSIONS, "HDF5 store")
     t0 = time.perf_counter()
     params, ring = _params(args)
     print(f"sweep: {params['duration']:g} s at {params['rate']:g} Hz, excite {args.excite} ...",
           file=sys.stderr)
     result = run_sweep_case(params)
     elapsed = time.perf_counter() - t0
-    path = _write(args.out, params, result, elapsed)
-    print(f"wrote {path} ({elapsed:.1f} s)", file=sys.stderr)
     table = result.tables["response_frequencies"]
     rows = list(table.rows())
     if plots.enabled:
@@ -128,7 +131,7 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps(json_document("sweep", inputs, results, timings, ring=ring,
                                        material=stored_material(result).to_dict()),
                          indent=2))
-        return plots.finish()
+        return _finish(path, params, result, elapsed, plots)
     nat = [f for f in result.arrays["natural_frequencies"].value if f <= 100.0]
     print("clamped-free natural frequencies below 100 Hz: "
           + ", ".join(f"{f:.2f}" for f in nat) + " Hz")
@@ -142,10 +145,21 @@ def run(args: argparse.Namespace) -> int:
     if trunc:
         print("modal truncation error vs the full model: "
               + ", ".join(f"{k} {v:.2e}" for k, v in trunc.items()))
-    return plots.finish()
+    return _finish(path, params, result, elapsed, plots)
 
 
-def _write(out: str, params: dict, result, elapsed: float) -> Path:
+def _finish(path: Path, params: dict, result, elapsed: float, plots: Plots) -> int:
+    """Write the store (after the results were printed); the exit status."""
+    def write(p: Path) -> str:
+        _write(p, params, result, elapsed)
+        return f"({elapsed:.1f} s)"
+
+    outputs = Outputs()
+    outputs.write("--out", path, write)
+    return max(outputs.finish(), plots.finish())
+
+
+def _write(out: str | Path, params: dict, result, elapsed: float) -> Path:
     from ringsuite.study.registry import get_case_kind, load_builtin_kinds
     from ringsuite.study.runner import case_hash
     from ringsuite.study.store import StoredCase, StudyHeader, write_store

@@ -333,6 +333,9 @@ def run_base_excitation(M, K, r, outputs, excitation, duration: float = 10.0,
         raise RingsuiteError(f"cutoff_hz must be positive, got {cutoff_hz}")
     if truncation_window is not None and not truncation_window > 0:
         raise RingsuiteError(f"truncation_window must be positive, got {truncation_window}")
+    if truncation_window is not None and truncation_window > duration:
+        raise RingsuiteError(f"truncation_window {truncation_window:g} s is longer than the "
+                             f"record ({duration:g} s)")
     n_samples = round(duration * rate)
     if n_samples < 1:
         raise RingsuiteError("duration * rate gives no samples")

@@ -87,7 +87,10 @@ def load_section(
         from ringsuite.section.library import library_names, library_section
 
         if not path.suffix and str(path) in library_names():
-            return library_section(str(path))
+            if units is not None:
+                raise RingsuiteError(f"{path} is a shipped section, which declares its units: "
+                                     f"units ({units!r}) apply to a section file only")
+            return library_section(str(path), chord_tol=chord_tol)
         if path.suffix:
             raise FileNotFoundError(2, "file not found", str(path))
         raise FileNotFoundError(

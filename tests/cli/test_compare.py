@@ -44,8 +44,9 @@ def test_text_table_and_errors(capsys):
     assert main(["compare", "--section", "no_such_section", "--radius", "44.5mm",
                  "--gap", "12mm"]) == 2
     assert "not a shipped section" in capsys.readouterr().err
-    with pytest.raises(SystemExit):  # a properties file cannot make a solid
-        main(["compare", "--props", "x.json", "--radius", "44.5mm", "--gap", "12mm"])
+    # a properties file cannot make a solid: a usage error is one error line too
+    assert main(["compare", "--props", "x.json", "--radius", "44.5mm", "--gap", "12mm"]) == 2
+    assert "--section is required" in capsys.readouterr().err
 
 
 def test_estimate_prints_the_solid_error_of_each_paired_mode(capsys):

@@ -17,12 +17,14 @@ def test_module_entry_point():
 
 def test_help_and_version_do_not_import_the_models():
     """``ringsuite --help`` / ``--version`` start in about Python's own time: no numpy,
-    no command module beyond the listing (each command's summary is its docstring)."""
+    no command module beyond the listing (each command's summary is its docstring); the
+    parser class (cli/parser.py, argparse only) is not a command."""
     code = ("import sys\nfrom ringsuite.cli.main import main\n"
             "for a in (['--help'], ['--version']):\n"
             "    try:\n        main(a)\n    except SystemExit:\n        pass\n"
             "print(sorted(m for m in sys.modules if m.split('.')[0] in ('numpy', 'scipy')"
-            " or m.startswith('ringsuite.cli.') and m != 'ringsuite.cli.main'))")
+            " or m.startswith('ringsuite.cli.')"
+            " and m not in ('ringsuite.cli.main', 'ringsuite.cli.parser')))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)
     assert out.stdout.strip().splitlines()[-1] == "[]"

@@ -32,8 +32,18 @@ def library_names() -> list[str]:
     )
 
 
-def library_section(name: str) -> Section:
-    """Load a shipped section by name (file stem), e.g. ``"paper_rectangle"``.
+def library_suffix(name: str) -> str | None:
+    """The file type (``".json"``, ``".dxf"``, ...) of the shipped section ``name``, None when
+    no shipped section has that name."""
+    for p in _library_dir().iterdir():
+        if Path(str(p.name)).stem == name:
+            return Path(str(p.name)).suffix.lower()
+    return None
+
+
+def library_section(name: str, chord_tol: float | None = None) -> Section:
+    """Load a shipped section by name (file stem), e.g. ``"paper_rectangle"``; ``chord_tol``
+    [m] is that of the DXF and SVG drawings' arcs (default: the readers').
 
     Raises
     ------
@@ -43,7 +53,8 @@ def library_section(name: str) -> Section:
     for p in _library_dir().iterdir():
         if Path(str(p.name)).stem == name:
             with resources.as_file(p) as real:  # a temporary copy when zipped: keep the name
-                return dataclasses.replace(load_section(real), name=name)
+                kw = {} if chord_tol is None else {"chord_tol": chord_tol}
+                return dataclasses.replace(load_section(real, **kw), name=name)
     raise RingsuiteError(
         f"no shipped section named {name!r}; available: {', '.join(library_names())}"
     )

@@ -1,0 +1,105 @@
+"""The ``ringsuite`` argument parser and the checked number types of its options.
+
+Light on purpose (argparse and the error type only): ``ringsuite --help`` imports it
+before any model.
+
+:class:`Parser` makes two choices once, for every command:
+
+- A value that starts with a minus sign and a digit is a value, never an option:
+  ``--gap -1mm`` and ``--radius -44.5mm`` reach the real check (``gap must be
+  positive``) instead of argparse's "expected one argument" (no ringsuite option
+  starts with a digit, so nothing is lost).
+- A usage error (an unknown option, a missing one, a value of the wrong type) is one
+  :class:`~ringsuite.errors.RingsuiteError`, which the CLI prints as one ``error:`` line
+  with exit status 2, as every other bad input.
+
+The types (:func:`positive_int`, :func:`fraction`, ...) are passed as ``type=`` and
+refuse a value by naming the option (argparse adds ``argument --tol:``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import re
+from collections.abc import Callable
+
+from ringsuite.errors import RingsuiteError
+
+#: A command-line word that is a (negative) number, possibly with units: ``-1``, ``-1mm``,
+#: ``-.5``, ``-1e3Hz``.
+NEGATIVE_NUMBER = re.compile(r"^-\.?\d")
+
+
+class Parser(argparse.ArgumentParser):
+    """``argparse.ArgumentParser`` with negative numbers as values and usage errors as
+    :class:`RingsuiteError` (sub-parsers inherit the class)."""
+
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = NEGATIVE_NUMBER
+
+    def error(self, message: str):
+        """Raise the usage error as one :class:`RingsuiteError` naming the command."""
+        raise RingsuiteError(f"{message} ('{self.prog} --help' lists the options)")
+
+
+def _number(text: str, kind: type) -> float | int:
+    try:
+        value = kind(text)
+    except ValueError:
+        what = "an integer" if kind is int else "a number"
+        raise argparse.ArgumentTypeError(f"expected {what}, got {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"expected a finite number, got {text!r}")
+    return value
+
+
+def int_at_least(low: int) -> Callable[[str], int]:
+    """``type=`` of an integer option ≥ ``low``."""
+    def read(text: str) -> int:
+        value = _number(text, int)
+        if value < low:
+            want = "a positive integer" if low == 1 else f"an integer >= {low}"
+            raise argparse.ArgumentTypeError(f"must be {want}, got {text!r}")
+        return value
+    read.__name__ = f"integer >= {low}"
+    return read
+
+
+#: ``type=`` of a positive integer option (counts: modes, nodes, jobs, DOF).
+positive_int = int_at_least(1)
+
+
+def fraction(text: str) -> float:
+    """``type=`` of a relative tolerance: a number in (0, 1)."""
+    value = _number(text, float)
+    if not 0.0 < value < 1.0:
+        raise argparse.ArgumentTypeError(
+            f"a relative tolerance must lie in (0, 1), e.g. 1e-4, got {text!r}")
+    return value
+
+
+def positive_float(text: str) -> float:
+    """``type=`` of a positive finite number."""
+    value = _number(text, float)
+    if not value > 0.0:
+        raise argparse.ArgumentTypeError(f"must be positive, got {text!r}")
+    return value
+
+
+def non_negative_float(text: str) -> float:
+    """``type=`` of a finite number ≥ 0."""
+    value = _number(text, float)
+    if value < 0.0:
+        raise argparse.ArgumentTypeError(f"must be >= 0, got {text!r}")
+    return value
+
+
+def poisson_ratio(text: str) -> float:
+    """``type=`` of Poisson's ratio of an isotropic solid, in (-1, 0.5)."""
+    value = _number(text, float)
+    if not -1.0 < value < 0.5:
+        raise argparse.ArgumentTypeError(
+            f"Poisson's ratio of an isotropic solid lies in (-1, 0.5), got {text!r}")
+    return value
