@@ -76,6 +76,64 @@ CASES = [
     ("fea-modes-0", ["fea", *RING, "--modes", "0"], 2, ["--modes", "positive"]),
     ("band-units", ["analyse", "rec.csv", "--response", "y", "--band", "1Hz", "2 lightyears",
                         "--no-modes"], 2, ["--band", "frequency"]),
+    # issue 20: negative numbers after an option reach the real check
+    ("negative-gap", ["modes", *RING[:4], "--gap", "-1mm"], 2, ["gap", "-0.001"]),
+    ("negative-radius", ["fea", *RING[:2], "--radius", "-44.5mm", "--gap", "1mm"], 2,
+     ["radius", "positive"]),
+    ("negative-rect", ["fea", "--rect", "-3mm", "1mm", "--radius", "44.5mm", "--gap", "1mm"], 2,
+     ["rectangle", "positive"]),
+    ("usage-error", ["modes", *RING[:4]], 2, ["--gap", "required", "--help"]),
+    # issue 20: options silently ignored are refused
+    ("fea-G", ["fea", *RING, "--G", "20GPa"], 2, ["--G 20GPa", "isotropic", "E/2(1+nu)"]),
+    ("compare-G", ["compare", *RING, "--G", "20GPa"], 2, ["--G", "isotropic"]),
+    ("shear-paper", ["modes", *RING, "--shear", "--formulation", "paper"], 2,
+     ["shear", "curved formulation"]),
+    ("max-dof-without-tol", ["fea", *RING, "--max-dof", "1000"], 2, ["--max-dof", "--tol"]),
+    ("units-on-shipped", ["modes", *RING, "--units", "in"], 2, ["shipped section", "units"]),
+    ("units-on-rect", ["fea", "--rect", "3mm", "1mm", *RING[2:], "--units", "mm"], 2,
+     ["--units", "--rect"]),
+    ("chord-tol-on-points", ["section", "paper_rectangle", "--chord-tol", "1e-5"], 2,
+     ["--chord-tol", "DXF and SVG"]),
+    ("max-order-no-modes", ["analyse", "rec.csv", "--response", "y", "--no-modes",
+                            "--max-order", "10"], 2, ["--max-order", "--no-modes"]),
+    ("excitation-units-alone", ["analyse", "rec.csv", "--response", "y", "--no-modes",
+                                "--excitation-units", "mm"], 2, ["--excitation-units"]),
+    # issue 20: nonsense refused
+    ("fea-n-arc-0", ["fea", *RING, "--n-arc", "0"], 2, ["--n-arc", ">= 4", "'0'"]),
+    ("fea-n-arc-1", ["fea", *RING, "--n-arc", "1"], 2, ["--n-arc", ">= 4"]),
+    ("fea-tol-2", ["fea", *RING, "--tol", "2"], 2, ["--tol", "(0, 1)"]),
+    ("fea-tol-nan", ["fea", *RING, "--tol", "nan"], 2, ["--tol", "finite"]),
+    ("fea-max-dof-10", ["fea", *RING, "--tol", "1e-4", "--max-dof", "10"], 2,
+     ["--max-dof 10", "starting mesh", "DOF"]),
+    ("vtu-docx", ["fea", *RING, "--vtu", "m.docx"], 2, ["--vtu m.docx", ".vtu", "not .docx"]),
+    ("sweep-out-csv", ["sweep", *RING, "--out", "s.csv"], 2, ["--out s.csv", ".h5"]),
+    ("check-truncation-too-long", ["sweep", *RING, "--duration", "1s", "--check-truncation",
+                                   "5s", "--out", "s.h5"], 2,
+     ["--check-truncation 5s", "longer than the record"]),
+    ("analyse-same-column", ["analyse", "rec.csv", "--response", "y", "--excitation", "y",
+                             "--no-modes"], 2, ["--excitation y", "also the axial --response"]),
+    ("analyse-unknown-direction", ["analyse", "rec.csv", "--response", "tangential=y",
+                                   "--no-modes"], 2, ["unknown direction 'tangential'"]),
+    ("analyse-two-directions-one-column", ["analyse", "rec.csv", "--response", "axial=y",
+                                           "--response", "radial=y", "--no-modes"], 2,
+     ["own column"]),
+    ("checkpoint-negative", ["study", str(STUDIES / "euler_check.toml"), "--out", "res",
+                             "--checkpoint-seconds=-1"], 2, ["--checkpoint-seconds", ">= 0"]),
+    ("jobs-0", ["study", str(STUDIES / "euler_check.toml"), "--out", "res", "--jobs", "0"], 2,
+     ["--jobs", "positive"]),
+    ("section-rtol-2", ["section", "paper_rectangle", "--rtol", "2"], 2, ["--rtol", "(0, 1)"]),
+    ("section-nu", ["section", "paper_rectangle", "--nu", "0.7"], 2, ["--nu", "Poisson"]),
+    # issue 20: outputs checked before computing
+    ("vtu-missing-folder", ["fea", *RING, "--vtu", "nofolder/m.vtu"], 2,
+     ["--vtu nofolder/m.vtu", "does not exist"]),
+    ("ccx-missing-folder", ["fea", *RING, "--ccx", "nofolder/r.inp"], 2,
+     ["--ccx nofolder/r.inp", "does not exist"]),
+    ("stl-into-a-file", ["fea", *RING, "--stl", "bin.csv/r.stl"], 2,
+     ["--stl bin.csv/r.stl", "not a folder"]),
+    ("sweep-out-missing-folder", ["sweep", *RING, "--out", "nofolder/s.h5"], 2,
+     ["--out nofolder/s.h5", "does not exist"]),
+    ("study-out-under-a-file", ["study", str(STUDIES / "euler_check.toml"), "--out",
+                                "bin.csv/res"], 2, ["--out bin.csv/res", "is a file"]),
 ]
 
 
@@ -122,6 +180,38 @@ def test_bad_input_is_one_error_line(argv, status, words, tmp_path, monkeypatch,
 
 def _cli(*args):
     return [sys.executable, "-m", "ringsuite", *args]
+
+
+def test_a_write_that_fails_after_computing_prints_the_results_first(tmp_path, monkeypatch,
+                                                                     capsys):
+    """The folder vanished (or the disk filled) after the check: the table is printed, the
+    one error line names the user's path, exit status 1."""
+    import ringsuite.solid.export as export
+
+    def fail(path, *args, **kwargs):
+        raise OSError(28, "No space left on device", str(path) + ".tmp123")
+
+    monkeypatch.setattr(export, "write_vtu", fail)
+    monkeypatch.chdir(tmp_path)
+    argv = ["fea", "--rect", "3mm", "1mm", "--radius", "44.5mm", "--gap", "10mm", "--mesh",
+            "coarse", "--modes", "2", "--vtu", "m.vtu"]
+    assert main(argv) == 1
+    out, err = capsys.readouterr()
+    assert "mode" in out and "f [Hz]" in out            # the table came first
+    errors = [ln for ln in err.splitlines() if ln.startswith("error:")]
+    assert errors == ["error: could not write --vtu m.vtu: No space left on device"]
+
+
+def test_a_tolerance_not_met_is_not_a_success(capsys):
+    """``--tol`` that the ladder cannot reach under ``--max-dof``: the numbers are printed,
+    then one error line saying so, exit status 1 (never 0 and "tolerance met")."""
+    argv = ["fea", "--rect", "3mm", "1mm", "--radius", "44.5mm", "--gap", "10mm", "--mesh",
+            "coarse", "--modes", "2", "--tol", "1e-9", "--max-dof", "700"]
+    assert main(argv) == 1
+    out, err = capsys.readouterr()
+    assert "f [Hz]" in out and "max_dof" in out
+    errors = [ln for ln in err.splitlines() if ln.startswith("error:")]
+    assert len(errors) == 1 and "--tol 1e-09 not met (max_dof)" in errors[0]
 
 
 def test_closed_pipe_exits_quietly():
