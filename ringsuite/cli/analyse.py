@@ -14,6 +14,8 @@ import sys
 from ringsuite.analysis.modal_identification import format_modes, identify_modes
 from ringsuite.analysis.records import read_record
 from ringsuite.analysis.response_frequencies import analyse_signals, format_table
+from ringsuite.cli import budget
+from ringsuite.cli.budget import add_memory_option
 from ringsuite.cli.parser import int_at_least, positive_float, positive_int
 from ringsuite.cli.plots import Plots, add_plot_option
 from ringsuite.errors import RingsuiteError
@@ -89,6 +91,7 @@ def add_parser(subparsers) -> None:
                        "PREFIX-stability.png and PREFIX-h1-fit.png (PREFIX-spectrum-fit.png "
                        "for a response-only record)")
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
+    add_memory_option(p)
     p.set_defaults(func=run)
 
 
@@ -98,6 +101,9 @@ def run(args) -> int:
     _check_unused(args)
     if args.max_order is None:
         args.max_order = DEFAULT_MAX_ORDER
+    if not args.no_modes:
+        budget.check(args, f"the modal identification to order {args.max_order}",
+                     budget.lscf_bytes(args.max_order, len(args.response)), "a lower --max-order")
     try:
         args.band = tuple(parse_quantity(f, "frequency") for f in args.band)
     except RingsuiteError as exc:
@@ -120,6 +126,9 @@ def run(args) -> int:
     print(f"reading {args.file}", file=sys.stderr)
     rec = read_record(args.file, args.time, columns, time_units=args.time_units)
     exc = rec.columns.get("excitation")
+    budget.check(args, f"the wavelet analysis of {rec.t.size} samples",
+                 budget.scalogram_bytes(rec.t.size, len(rec.columns)),
+                 "a shorter record (or a part of it)")
     sig = {k: v for k, v in rec.columns.items() if k != "excitation"}
     print(f"analysing {len(sig)} response(s), {rec.t.size} samples at {rec.sample_rate:g} Hz",
           file=sys.stderr)

@@ -12,6 +12,8 @@ import json
 import sys
 import time
 
+from ringsuite.cli import budget
+from ringsuite.cli.budget import add_memory_option
 from ringsuite.cli.options import (
     add_clamp_arc_options,
     add_geometry_options,
@@ -51,6 +53,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                         "section's shear areas); default Euler-Bernoulli bending")
     add_clamp_arc_options(p, foundation=False)  # the solid's clamp arc is rigid
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
+    add_memory_option(p)
     p.set_defaults(func=run)
 
 
@@ -60,6 +63,10 @@ def run(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     ring = ring_from_options(args)
     tol, max_dof = refinement_from_options(args)
+    n_dof = budget.solid_dof_estimate(ring, args.bc, args.mesh)
+    budget.check(args, f"the 3D solid of about {n_dof:,} DOF", budget.solid_bytes(n_dof),
+                 "a coarser --mesh")
+    max_dof = min(max_dof, budget.affordable_solid_dof(args))  # --tol climbs within it
     clamp_arc = clamp_params_from_options(args).get("clamp_arc")
     if clamp_arc is not None and args.bc != "clamped-free":
         raise RingsuiteError("--clamp-arc applies to --bc clamped-free only")

@@ -16,6 +16,8 @@ import time
 
 import numpy as np
 
+from ringsuite.cli import budget
+from ringsuite.cli.budget import add_memory_option
 from ringsuite.cli.options import (
     add_geometry_options,
     add_solid_refinement_options,
@@ -73,6 +75,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--stl", metavar="OUT.stl", help="write the ring surface")
     p.add_argument("--ccx", metavar="OUT.inp",
                    help="write the same ring as a CalculiX deck (C3D20R / C3D15, *FREQUENCY)")
+    add_memory_option(p)
     p.set_defaults(func=run)
 
 
@@ -88,6 +91,12 @@ def run(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     ring = ring_from_options(args)   # the one reading of section, radius and gap
     tol, max_dof = refinement_from_options(args)
+    size = quantity_option(args, "--size", "length")
+    n_dof = budget.solid_dof_estimate(ring, args.bc, args.mesh, n_arc=args.n_arc, size=size,
+                                      estimate=size is None and not args.no_estimate)
+    budget.check(args, f"the 3D solid of about {n_dof:,} DOF", budget.solid_bytes(n_dof),
+                 "a coarser --mesh, fewer --n-arc or a larger --size")
+    max_dof = min(max_dof, budget.affordable_solid_dof(args))  # --tol climbs within it
 
     def progress(msg: str) -> None:
         print(f"fea: {msg}", file=sys.stderr, flush=True)
@@ -100,8 +109,7 @@ def run(args: argparse.Namespace) -> int:
         if tol is not None:
             raise RingsuiteError("--tol refines the presets: it cannot be used with --size or "
                                  "--no-estimate")
-        res = solid_modes(ring, args.bc, args.modes, mesh=args.mesh,
-                          size=quantity_option(args, "--size", "length"), **common)
+        res = solid_modes(ring, args.bc, args.modes, mesh=args.mesh, size=size, **common)
     else:
         if tol is not None:
             check_start_within_max_dof(ring, args.bc, args.mesh, max_dof, n_arc=args.n_arc)

@@ -6,8 +6,10 @@ import argparse
 import json
 import time
 
-from ringsuite.beam.model import build_model
+from ringsuite.beam.model import DEFAULT_SIZE_WARPING_CLAMP, build_model
 from ringsuite.beam.modes import solve_modes
+from ringsuite.cli import budget
+from ringsuite.cli.budget import add_memory_option
 from ringsuite.cli.options import (
     add_ring_options,
     clamp_from_options,
@@ -17,6 +19,7 @@ from ringsuite.cli.options import (
     ring_from_options,
     ring_inputs,
 )
+from ringsuite.cli.parser import positive_int
 from ringsuite.cli.plots import Plots, add_plot_option
 from ringsuite.errors import RingsuiteError
 
@@ -26,14 +29,20 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                        description="Natural frequencies [Hz] and mode shapes of the incomplete "
                                    "ring, beam model. Lengths accept units: 44.5mm.")
     add_ring_options(p)
-    p.add_argument("--modes", type=int, default=8, help="elastic modes to report (default 8)")
+    p.add_argument("--modes", type=positive_int, default=8,
+                   help="elastic modes to report (default 8)")
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
     add_plot_option(p, "PREFIX-modes.png (the mode shapes, up to 6)")
+    add_memory_option(p)
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     plots = Plots.from_args(args)   # checked before any computing
+    nodes = args.nodes or max(DEFAULT_SIZE_WARPING_CLAMP.values())
+    # --modes above 8 checks against a grid twice as fine
+    budget.check(args, f"the beam model of {nodes} nodes", budget.beam_bytes(
+        nodes * (2 if args.modes > 8 else 1)), "fewer --nodes")
     t0 = time.perf_counter()
     ring = ring_from_options(args)
     model = build_model(ring, args.bc, args.formulation, args.discretisation, args.nodes,

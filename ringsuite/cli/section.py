@@ -7,6 +7,8 @@ import json
 import math
 import sys
 
+from ringsuite.cli import budget
+from ringsuite.cli.budget import add_memory_option
 from ringsuite.cli.parser import fraction, poisson_ratio, positive_float
 from ringsuite.cli.plots import Plots, add_plot_option
 from ringsuite.errors import RingsuiteError
@@ -34,6 +36,7 @@ def add_parser(subparsers) -> None:
     p.add_argument("--nu", type=poisson_ratio, default=0.3,
                    help="Poisson's ratio for the elasticity shear centre (default 0.3)")
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
+    add_memory_option(p)
     add_plot_option(p, "PREFIX-section.png (the section, its mesh, centroid, shear centre "
                        "and principal axes)")
     p.set_defaults(func=run)
@@ -86,6 +89,12 @@ def run(args: argparse.Namespace) -> int:
                                  f"{args.file} is a {kind or 'section'} point list")
         chord_tol = args.chord_tol
     section = load_section(args.file, units=args.units, chord_tol=chord_tol)
+    from ringsuite.section.geometry import geometric_properties
+    from ringsuite.section.mesh import thickness_scale
+
+    budget.check(args, f"the torsion meshes at --rtol {args.rtol:g}", budget.section_bytes(
+        geometric_properties(section).area, thickness_scale(section), args.rtol),
+        "a larger --rtol")
     print(f"computing properties of {section.name} ...", file=sys.stderr)
     props = section_properties(section, rtol=args.rtol, nu=args.nu)
     if args.json:

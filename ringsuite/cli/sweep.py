@@ -8,6 +8,8 @@ import sys
 import time
 from pathlib import Path
 
+from ringsuite.cli import budget
+from ringsuite.cli.budget import add_memory_option
 from ringsuite.cli.options import (
     add_clamp_arc_options,
     add_geometry_options,
@@ -55,6 +57,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                        "scalograms), PREFIX-h1.png (|H1| and coherence) and "
                        "PREFIX-excitation.png (clamp motion and free-end response)")
     p.add_argument("--json", action="store_true", help="print one JSON object (SI)")
+    add_memory_option(p)
     p.set_defaults(func=run)
 
 
@@ -92,6 +95,9 @@ def run(args: argparse.Namespace) -> int:
     path = output_file(args.out, "--out", STORE_EXTENSIONS, "HDF5 store")
     t0 = time.perf_counter()
     params, ring = _params(args)
+    budget.check(args, f"a sweep of {params['duration'] * params['rate']:.3g} samples",
+                 budget.sweep_bytes(params["duration"], params["rate"], params["cutoff_hz"]),
+                 "a shorter --duration, a lower --rate or --cutoff")
     print(f"sweep: {params['duration']:g} s at {params['rate']:g} Hz, excite {args.excite} ...",
           file=sys.stderr)
     result = run_sweep_case(params)

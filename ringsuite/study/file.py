@@ -46,6 +46,7 @@ from __future__ import annotations
 
 import hashlib
 import itertools
+import math
 import re
 import sys
 from collections.abc import Mapping
@@ -63,6 +64,7 @@ from ringsuite.errors import RingsuiteError, read_text
 from ringsuite.study.case_result import NAME_RE
 from ringsuite.study.grid import (
     GRID_KEYS,
+    MAX_CASES,
     Axis,
     bundle_axis,
     convert,
@@ -558,6 +560,11 @@ def _expand_grid(grid: dict, j: int, prefix: Any, kinds: Mapping[str, CaseKind],
         axes.append(axis)
 
     groups = _zip_groups(grid.get("zip", []), axes, prefix, loc, (*header, "zip"))
+    count = math.prod(len(g[0].values) for g in groups)
+    if count > MAX_CASES:
+        raise loc.error(header, f"grid {prefix!r} expands to {count:,} cases, above the "
+                        f"{MAX_CASES:,} a study may hold (nothing was run): fewer steps or "
+                        "values, or split it into several grids or studies")
     cases = []
     for combo in itertools.product(*(range(len(g[0].values)) for g in groups)):
         values: dict[str, Any] = {}

@@ -203,6 +203,12 @@ def _number_or_quantity(value: Any, key: str, what: str) -> float | Quantity:
     return float(value)
 
 
+#: Most cases one study may expand to (a grid's product, a range's steps): the cases are
+#: held in memory and each becomes a row of the store. studies/design_chart.toml, the
+#: largest shipped study, has 1,100.
+MAX_CASES = 100_000
+
+
 def range_axis(key: str, spec: Mapping[str, Any], params: Sequence[Param]) -> Axis:
     """The axis of a range ``{from, to, steps[, spacing]}`` for parameter ``key``.
 
@@ -236,6 +242,9 @@ def range_axis(key: str, spec: Mapping[str, Any], params: Sequence[Param]) -> Ax
     if isinstance(steps, bool) or not isinstance(steps, int) or steps < 2:
         raise ParamError(f"the range of {key!r}: steps must be an integer >= 2 (the number "
                          f"of values, both ends included), got {steps!r}", key)
+    if steps > MAX_CASES:
+        raise ParamError(f"the range of {key!r}: {steps:,} steps is above the "
+                         f"{MAX_CASES:,} cases a study may hold", key)
     spacing = spec.get("spacing", "linear")
     if spacing not in ("linear", "log"):
         raise ParamError(f"the range of {key!r}: spacing must be 'linear' or 'log', got "

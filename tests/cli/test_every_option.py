@@ -270,6 +270,9 @@ def _variants() -> dict:
         "kinds": {"--json": [(drop(BASE["kinds"], "--json"), CHANGES)]},
         "materials": {"--json": [(drop(BASE["materials"], "--json"), CHANGES)]},
     }
+    for cmd in ("section", "modes", "fea", "compare", "sweep", "analyse"):
+        v[cmd]["--max-memory"] = [(sub(BASE[cmd], "--max-memory", "1MB"),
+                                   ("refused", ["memory budget of 1 MB", "--max-memory"]))]
     for cmd in ("study", "reproduce"):
         b = BASE[cmd]
         run = f"ringsuite.cli.{cmd}.run_study"

@@ -1,0 +1,132 @@
+"""Resources estimated before they are spent (issue 20): at a budget of 1 GB every
+command that allocates by its options refuses the oversized request within 2 s, with one
+error line naming the estimate and the option to change; the estimates follow the
+measured laws of ringsuite/cli/budget.py."""
+
+import importlib
+import time
+
+import numpy as np
+import pytest
+
+from ringsuite.cli import budget
+from ringsuite.cli.main import main
+from ringsuite.errors import RingsuiteError
+
+RING = ["--section", "paper_table3", "--radius", "44.5mm", "--gap", "12mm"]
+
+#: (id, argv, words of the error line); each at --max-memory 1GB
+CASES = [
+    ("sweep-rate", ["sweep", *RING, "--rate", "10MHz", "--out", "s.h5"], ["--rate"]),
+    ("sweep-duration", ["sweep", *RING, "--duration", "1e6s", "--out", "s.h5"],
+     ["--duration"]),
+    ("modes-nodes", ["modes", *RING, "--nodes", "200000"], ["200000 nodes", "--nodes"]),
+    ("fea-n-arc", ["fea", *RING, "--n-arc", "100000"], ["3D solid", "--n-arc"]),
+    ("fea-size", ["fea", *RING, "--size", "0.01mm"], ["3D solid", "--size"]),
+    ("compare-mesh", ["compare", *RING, "--mesh", "finer"], ["3D solid", "--mesh"]),
+    ("section-rtol", ["section", "paper_table3", "--rtol", "1e-12"], ["--rtol 1e-12"]),
+    ("analyse-order", ["analyse", "rec.csv", "--excitation", "x", "--response", "y",
+                       "--max-order", "100000"], ["order 100000", "--max-order"]),
+]
+
+
+@pytest.fixture(scope="module", autouse=True)
+def warm():
+    """Imports and the memoised section properties: the 2 s are the command's own."""
+    from ringsuite.section import library_section, section_properties
+
+    for name in ("sweep", "modes", "fea", "compare", "section", "analyse"):
+        importlib.import_module(f"ringsuite.cli.{name}")
+    importlib.import_module("ringsuite.study.kinds.sweep")
+    section_properties(library_section("paper_table3"))
+
+
+@pytest.mark.parametrize("argv, words", [c[1:] for c in CASES], ids=[c[0] for c in CASES])
+def test_refused_within_two_seconds_at_1_gb(argv, words, tmp_path, monkeypatch, capsys):
+    t = np.arange(2000) / 1000.0
+    np.savetxt(tmp_path / "rec.csv", np.column_stack([t, np.sin(40 * t), np.cos(40 * t)]),
+               delimiter=",", header="t,x,y", comments="")
+    monkeypatch.chdir(tmp_path)
+    t0 = time.perf_counter()
+    assert main([*argv, "--max-memory", "1GB"]) == 2
+    assert time.perf_counter() - t0 < 2.0
+    errors = [ln for ln in capsys.readouterr().err.splitlines() if ln.startswith("error:")]
+    assert len(errors) == 1
+    for w in ("would need about", "above the memory budget of 1 GB", "--max-memory", *words):
+        assert w in errors[0], (w, errors[0])
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["rec.csv"]
+
+
+def test_sizes_read_with_units():
+    assert budget.parse_bytes("1GB") == 1e9
+    assert budget.parse_bytes("512MiB") == 512 * 2**20
+    assert budget.parse_bytes("2e9") == 2e9
+    for bad in ("-1GB", "0", "1 parsec", ""):
+        with pytest.raises(RingsuiteError, match="--max-memory"):
+            budget.parse_bytes(bad)
+
+
+def test_the_default_budget_is_a_share_of_the_available_memory():
+    class Args:
+        max_memory = None
+
+    avail = budget.available_memory()
+    assert 0 < avail < 1e15
+    assert budget.budget(Args()) == pytest.approx(budget.DEFAULT_FRACTION * avail, rel=0.2)
+
+
+def test_estimates_follow_their_laws():
+    """Linear in samples and DOF; the section mesh grows as rtol^(-1/2) (h ∝ rtol^(1/4)),
+    the LSCF matrices as the order squared."""
+    base = budget.BASE_BYTES
+    s1, s2 = (budget.sweep_bytes(d, 8000.0, 2000.0) - base for d in (10.0, 40.0))
+    assert s2 == pytest.approx(4 * s1)
+    a1, a2 = (budget.section_bytes(3.5e-6, 1.07e-3, r) - base for r in (1e-6, 1e-8))
+    assert a2 == pytest.approx(10 * a1)
+    o1, o2 = (budget.lscf_bytes(p - 1, 1) - base for p in (100, 1000))
+    assert o2 == pytest.approx(100 * o1)
+    # the measured peaks the constants were fitted to (docs/resources.md), within 2x
+    assert 0.5 < budget.sweep_bytes(10.0, 8000.0, 2000.0) / 212e6 < 2
+    assert 0.5 < budget.solid_bytes(86100) / 1004e6 < 2
+    assert 0.5 < budget.beam_bytes(16000) / 1845e6 < 2
+    assert 0.5 < budget.section_bytes(3.486e-6, 1.067e-3, 1e-9) / 916e6 < 2
+
+
+def test_a_budget_large_enough_runs(capsys):
+    assert main(["modes", *RING, "--modes", "2", "--max-memory", "100GB"]) == 0
+    assert main(["modes", *RING, "--modes", "2", "--max-memory", "10MB"]) == 2
+    assert "above the memory budget of 10 MB" in capsys.readouterr().err
+
+
+GRID = """[study]
+name = "big"
+kind = "euler_beam"
+
+[defaults]
+E = 180e9
+I = 3.356e-13
+rho = 7850.0
+A = 3.461e-6
+bc = "free-free"
+
+[[grid]]
+id = "g"
+L = {{from = 0.1, to = 0.3, steps = {steps}}}
+rho = {{from = 7000, to = 8000, steps = 1000}}
+"""
+
+
+@pytest.mark.parametrize("steps, words", [(10_000, ["10,000,000 cases", "grid 'g'"]),
+                                          (10_000_000, ["10,000,000 steps", "'L'"])])
+def test_a_study_of_ten_million_cases_is_refused_before_it_runs(steps, words, tmp_path,
+                                                                 monkeypatch, capsys):
+    (tmp_path / "big.toml").write_text(GRID.format(steps=steps))
+    monkeypatch.chdir(tmp_path)
+    t0 = time.perf_counter()
+    assert main(["study", "big.toml", "--out", "out", "--quiet"]) == 2
+    assert time.perf_counter() - t0 < 2.0
+    errors = [ln for ln in capsys.readouterr().err.splitlines() if ln.startswith("error:")]
+    assert len(errors) == 1 and "100,000" in errors[0], errors
+    for w in words:
+        assert w in errors[0], (w, errors[0])
+    assert not (tmp_path / "out").exists()
