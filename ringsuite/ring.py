@@ -218,6 +218,11 @@ def load_ring_properties(path: str | Path) -> tuple[BeamSection, Material]:
         hints = [f"{k!r}" + (f" (did you mean {close[0]!r}?)"
                              if (close := difflib.get_close_matches(k, known, n=1)) else "")
                  for k in unknown]
+        drawing = {"outer", "holes", "points", "units"} & set(data)
+        if drawing:   # a section drawing (JSON outline), not its properties
+            raise RingsuiteError(f"{p}: a section drawing (keys {', '.join(sorted(drawing))}), "
+                                 "not a properties file: give it as --section (or run "
+                                 "'ringsuite section FILE --json' for its properties)")
         raise RingsuiteError(f"{p}: unknown key(s) {', '.join(hints)}")
     section = BeamSection.from_mapping(data, source=str(p))
     over = {}

@@ -86,12 +86,18 @@ def _read_csv(path: Path) -> dict[str, np.ndarray]:
     except ValueError:
         header = [c.strip() for c in first]
         body = rows[1:]
+    if not body:
+        raise RingsuiteError(f"{path}: a header row ({', '.join(header)}) and no data rows")
+    odd = next((i for i, r in enumerate(body) if len(r) != len(header)), None)
+    if odd is not None:
+        n = len(body[odd])
+        raise RingsuiteError(f"{path}: data row {odd + 1} has {n} value{'s' * (n != 1)}, "
+                             f"the {'header' if body is not rows else 'first row'} has "
+                             f"{len(header)}")
     try:
         data = np.array([[float(c) for c in r] for r in body], dtype=float)
     except ValueError as exc:
         raise RingsuiteError(f"{path}: non-numeric data ({exc})") from exc
-    if data.ndim != 2 or data.shape[1] != len(header):
-        raise RingsuiteError(f"{path}: rows have inconsistent numbers of columns")
     cols = {name: data[:, i] for i, name in enumerate(header)}
     for i in range(len(header)):
         cols.setdefault(str(i), data[:, i])
@@ -109,10 +115,17 @@ def _read_hdf5(path: Path, names) -> dict[str, np.ndarray]:
     except OSError as exc:
         raise RingsuiteError(f"{path}: not a readable HDF5 file ({exc})") from None
     with f:
+        # a ringsuite store (``ringsuite sweep --out``): one case's arrays by their names
+        cases = list(f["cases"]) if isinstance(f.get("cases"), h5py.Group) else []
+        prefix = f"cases/{cases[0]}/arrays/" if len(cases) == 1 else ""
         for name in names:
-            if name not in f:
-                raise RingsuiteError(f"{path}: no dataset {name!r}")
-            out[name] = np.asarray(f[name][...], dtype=float).ravel()
+            where = name if name in f else prefix + name
+            if where not in f or not isinstance(f[where], h5py.Dataset):
+                hint = (f"; a ringsuite store of {len(cases)} cases: name the dataset as "
+                        f"cases/<case>/arrays/{name} (cases: {', '.join(cases[:5])})"
+                        if len(cases) > 1 else "")
+                raise RingsuiteError(f"{path}: no dataset {name!r}{hint}")
+            out[name] = np.asarray(f[where][...], dtype=float).ravel()
     return out
 
 
@@ -151,6 +164,12 @@ def read_record(path, time: str, columns: dict[str, tuple[str, str]],
         raw = _read_hdf5(path, wanted)
     else:
         raise RingsuiteError(f"{path}: unknown record format {ext!r} (use .csv or .h5)")
+    for name in wanted:
+        bad = np.flatnonzero(~np.isfinite(raw[name]))
+        if bad.size:
+            raise RingsuiteError(f"{path}: column {name!r} has a non-finite value "
+                                 f"({raw[name][bad[0]]}) at data row {bad[0] + 1} "
+                                 f"({bad.size} in all)")
     t = raw[time] * _time_scale(time_units)
     if t.size < 16:
         raise RingsuiteError(f"{path}: need at least 16 samples, got {t.size}")

@@ -512,6 +512,7 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
         k = None
         w2max = (2 * np.pi * cutoff_hz) ** 2
     every_mode = k >= n - 1 if k is not None else np.isinf(w2max)
+    floor_hz = _roundoff_floor_hz(K, M)
     if not sp.issparse(K) or n <= DENSE_LIMIT or every_mode:
         lam, X = _dense(full_from_lower(K) if k_lower else K,
                         M.tocsr() if isinstance(M, KroneckerMass) else M, k, w2max)
@@ -530,7 +531,7 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
                                overwrite_k)
         method = "sparse"
     freqs = np.sign(lam) * np.sqrt(np.abs(lam)) / (2.0 * np.pi)
-    _check_rigid(freqs, r)
+    _check_rigid(freqs, r, floor_hz)
     shapes = X.T  # mode index first (a view: the arithmetic on it is that of X)
     if cutoff_hz is not None:
         complete = float(cutoff_hz)
@@ -541,8 +542,28 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
                       cutoff_hz=complete, method=method, solver=info)
 
 
-def _check_rigid(freqs: np.ndarray, r: int) -> None:
-    """The one rigid-body rule: the ``r`` lowest modes lie near 0, below the first elastic."""
+def _roundoff_floor_hz(K, M) -> float:
+    """The lowest frequency double precision resolves for this pencil [Hz]: √(ε λ) / 2π with
+    λ = max K_ii / M_ii, a lower bound of the largest eigenvalue (an eigensolver's error is
+    about ε times it; the rigid-body modes of a free structure come out at that level)."""
+    kd = np.asarray(K.diagonal() if sp.issparse(K) else np.diag(K), dtype=float)
+    if isinstance(M, KroneckerMass):
+        md = np.repeat(np.asarray(M.scalar.diagonal(), dtype=float), M.block)
+    else:
+        md = np.asarray(M.diagonal() if sp.issparse(M) else np.diag(M), dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = np.where(md > 0, kd / md, 0.0)
+    lam = float(np.max(ratio)) if ratio.size else 0.0
+    return math.sqrt(np.finfo(float).eps * max(lam, 0.0)) / (2.0 * np.pi)
+
+
+def _check_rigid(freqs: np.ndarray, r: int, floor_hz: float = 0.0) -> None:
+    """The one rigid-body rule: the ``r`` lowest modes lie near 0, below the first elastic.
+
+    A failure is explained by round-off when the rigid-body frequencies lie at the
+    precision floor ``floor_hz`` (:func:`_roundoff_floor_hz`) and the first elastic mode
+    is not far above it; by the model (a grid that cannot represent rigid motion)
+    otherwise."""
     if freqs.size < r:
         raise RingsuiteError(f"{r} rigid-body modes expected but only {freqs.size} modes lie "
                              "below the cut-off")
@@ -550,6 +571,15 @@ def _check_rigid(freqs: np.ndarray, r: int) -> None:
         return
     first = freqs[r]
     if r and np.max(np.abs(freqs[:r])) > RIGID_RATIO * first:
+        largest = np.max(np.abs(freqs[:r]))
+        if largest <= 10.0 * floor_hz:
+            raise RingsuiteError(
+                f"the {r} rigid-body modes (largest {largest:.3g} Hz) cannot be told from the "
+                f"first elastic mode at {first:.3g} Hz: for this stiffness double precision "
+                f"resolves frequencies only down to about {floor_hz:.2g} Hz, and the lowest "
+                "modes lie near that floor. The structure is too flexible for its stiffest "
+                "part (a very slender one, such as a ring of metres' radius with a millimetre "
+                "section) or the grid too fine; refining does not help")
         raise RingsuiteError(
             f"rigid-body modes not separated: {r} expected, but the largest is at "
             f"{np.max(np.abs(freqs[:r])):.3g} Hz against the first elastic mode at "

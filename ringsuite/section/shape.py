@@ -7,7 +7,8 @@ Construction checks the input once and raises
 
 * fewer than three distinct points, non-finite coordinates;
 * a self-intersecting (non-simple) outline or hole;
-* zero area (all points collinear);
+* zero area (all points collinear); coordinates beyond 1 km, outlines below 1 nm (wrong
+  units);
 * a hole that is not strictly inside the outer boundary, or holes that
   overlap or touch each other.
 
@@ -37,6 +38,13 @@ def signed_area(loop: np.ndarray) -> float:
     return 0.5 * float(np.sum(y * np.roll(z, -1) - np.roll(y, -1) * z))
 
 
+#: Largest coordinate magnitude of a section [m]: beyond it second and fourth moments lose
+#: every digit to the offset (and overflow long before 1e77 m).
+MAX_COORDINATE = 1e3
+#: Smallest extent of an outline [m] (a nanometre: below it the units are wrong).
+MIN_SPAN = 1e-9
+
+
 def _clean_loop(points: object, what: str, scale: float) -> np.ndarray:
     """Return an (n, 2) float array of a loop, closing point and duplicates removed."""
     try:
@@ -61,6 +69,14 @@ def _clean_loop(points: object, what: str, scale: float) -> np.ndarray:
         arr = arr[:-1]
     if len(arr) < 3:
         raise RingsuiteError(f"{what}: a polygon needs at least 3 distinct points, got {len(arr)}")
+    extent = float(np.max(np.abs(arr)))
+    if not (math.isfinite(extent) and extent <= MAX_COORDINATE):
+        raise RingsuiteError(f"{what}: coordinates up to {extent:.3g} m: a section lies within "
+                             f"{MAX_COORDINATE:g} m of its origin (are the units right?)")
+    span = float(np.ptp(arr, axis=0).max())
+    if span < MIN_SPAN:
+        raise RingsuiteError(f"{what}: the outline spans only {span:.3g} m, below {MIN_SPAN:g} m "
+                             "(are the units right?)")
     return arr
 
 

@@ -123,6 +123,19 @@ CASES = [
      ["--jobs", "positive"]),
     ("section-rtol-2", ["section", "paper_rectangle", "--rtol", "2"], 2, ["--rtol", "(0, 1)"]),
     ("section-nu", ["section", "paper_rectangle", "--nu", "0.7"], 2, ["--nu", "Poisson"]),
+    # issue 20: messages that help
+    ("radius-10m", ["modes", *RING[:2], "--radius", "10m", "--gap", "12mm"], 2,
+     ["double precision", "too flexible", "refining does not help"]),
+    ("huge-coordinates", ["section", "huge.csv"], 2, ["huge.csv", "coordinates up to 1e+200 m",
+                                                      "units"]),
+    ("nan-sample", ["analyse", "nan.csv", "--response", "y", "--no-modes"], 2,
+     ["nan.csv", "column 'y'", "non-finite", "data row 7"]),
+    ("header-only-record", ["analyse", "header.csv", "--response", "y", "--no-modes"], 2,
+     ["header.csv", "no data rows"]),
+    ("ragged-record", ["analyse", "ragged.csv", "--response", "y", "--no-modes"], 2,
+     ["ragged.csv", "data row 3 has 1 value,", "header has 2"]),
+    ("drawing-as-props", ["modes", "--props", "drawing.json", *RING[2:]], 2,
+     ["drawing.json", "section drawing", "--section"]),
     # issue 20: outputs checked before computing
     ("vtu-missing-folder", ["fea", *RING, "--vtu", "nofolder/m.vtu"], 2,
      ["--vtu nofolder/m.vtu", "does not exist"]),
@@ -153,6 +166,13 @@ def _inputs(d):
                     ("zero", np.zeros_like(t))):
         np.savetxt(d / f"{name}.csv", np.column_stack([t, x, y]), delimiter=",",
                    header="t,x,y", comments="")
+    (d / "huge.csv").write_text("# units: m\n0,0\n1e200,0\n1e200,1e200\n0,1e200\n")
+    rows = np.column_stack([t[:20], y[:20]])
+    rows[6, 1] = np.nan
+    np.savetxt(d / "nan.csv", rows, delimiter=",", header="t,y", comments="")
+    (d / "header.csv").write_text("t,y\n")
+    (d / "ragged.csv").write_text("t,y\n0,1\n0.001,2\n0.002\n")
+    (d / "drawing.json").write_text('{"units": "mm", "outer": [[0, 0], [3, 0], [3, 1], [0, 1]]}')
     (d / "typo.toml").write_text('[study]\nname = "typo"\nkind = "beam_modes"\n\n[[case]]\n'
                                  'id = "a"\nsection = "paper_tabel3"\nR = 44.5e-3\n'
                                  'gap = 12e-3\n')
@@ -212,6 +232,20 @@ def test_a_tolerance_not_met_is_not_a_success(capsys):
     assert "f [Hz]" in out and "max_dof" in out
     errors = [ln for ln in err.splitlines() if ln.startswith("error:")]
     assert len(errors) == 1 and "--tol 1e-09 not met (max_dof)" in errors[0]
+
+
+def test_analyse_reads_ringsuite_s_own_sweep_store(tmp_path, monkeypatch, capsys):
+    """``analyse`` on the store ``sweep --out`` wrote finds its datasets by their names."""
+    monkeypatch.chdir(tmp_path)
+    assert main(["sweep", *RING, "--duration", "0.5", "--rate", "1kHz", "--cutoff", "300",
+                 "--out", "s.h5"]) == 0
+    capsys.readouterr()
+    assert main(["analyse", "s.h5", "--excitation", "excitation", "--response", "axial=axial",
+                 "--response", "radial=radial", "--no-modes", "--json"]) == 0
+    import json
+
+    out = json.loads(capsys.readouterr().out)
+    assert out["n_samples"] == 500 and out["sample_rate_hz"] == pytest.approx(1000.0)
 
 
 def test_closed_pipe_exits_quietly():
