@@ -21,6 +21,11 @@ def add_parser(subparsers) -> None:
 
 def run(args) -> int:
     """Handler of ``ringsuite report``."""
+    from ringsuite.report.writer import find_stores
+
+    found = find_stores(args.dir)
+    print(f"report: {len(found)} store(s) in {args.dir}: "
+          + ", ".join(p.name for p in found), file=sys.stderr)
     path = write_report(args.dir)
     for line in provenance_lines(args.dir):
         print(line, file=sys.stderr)

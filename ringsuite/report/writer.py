@@ -277,11 +277,27 @@ def provenance_lines(results_dir: str | Path) -> list[str]:
     return lines
 
 
+def previous_sections(report: Path) -> list[str]:
+    """The study sections (``## name``) of an existing report, in order; [] without one."""
+    try:
+        text = report.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError):
+        return []
+    names = [ln[3:].strip() for ln in text.splitlines() if ln.startswith("## ")]
+    # a missing-stores note of the previous report names the sections it already lacked
+    for ln in text.splitlines():
+        if ln.startswith("Not in this folder (") and "): " in ln:
+            names += [n.strip() for n in ln.split("): ", 1)[1].rstrip(".").split(",")]
+    return list(dict.fromkeys(n for n in names if n))
+
+
 def write_report(results_dir: str | Path, *, dpi: int = 110) -> Path:
     """Render every store in ``results_dir`` into ``results_dir/REPORT.md`` + PNGs.
 
     Returns the report's path. Stores are ordered by ``[study] order``, then
-    name. Only the stores are read; nothing is recomputed.
+    name. Only the stores are read; nothing is recomputed. A section of the previous
+    report whose store is missing now is named on stderr and in the report (a report is
+    never shortened silently).
     """
     d = Path(results_dir)
     stores, skipped = [], []
@@ -315,6 +331,12 @@ def write_report(results_dir: str | Path, *, dpi: int = 110) -> Path:
     ]
     if skipped:
         lines += ["", f"Skipped (not valid ringsuite stores): {', '.join(skipped)}."]
+    missing = [n for n in previous_sections(d / REPORT_NAME) if n not in {s.name for s in stores}]
+    if missing:   # never drop a section silently: say which stores this folder lacks now
+        print(f"warning: {d / REPORT_NAME} had section(s) {', '.join(missing)} whose stores "
+              f"are not in {d}: the new report lacks them", file=sys.stderr)
+        lines += ["", "Not in this folder (sections of the previous report whose stores are "
+                  f"missing): {', '.join(missing)}."]
     for s in stores:
         lines += ["", f"## {s.name}", ""]
         if s.header.description:

@@ -1,0 +1,47 @@
+"""``report`` never shortens a report silently (issue 20): a section of the previous
+REPORT.md whose store is gone is named on stderr and in the new report, and stays named
+on the next run."""
+
+from ringsuite.report.writer import REPORT_NAME, write_report
+from ringsuite.study.runner import run_study
+
+STUDY = """[study]
+name = "{name}"
+kind = "euler_beam"
+outputs = ["modes"]
+
+[defaults]
+E = 180e9
+I = 3.356e-13
+rho = 7850.0
+A = 3.461e-6
+n_modes = 2
+bc = "free-free"
+
+[[case]]
+id = "a"
+L = 0.26
+"""
+
+
+def test_a_missing_store_is_named_not_dropped(tmp_path, capsys):
+    out = tmp_path / "res"
+    for name in ("alpha", "beta"):
+        (tmp_path / f"{name}.toml").write_text(STUDY.format(name=name))
+        run_study(tmp_path / f"{name}.toml", out, jobs=1, progress=False)
+    report = write_report(out)
+    text = report.read_text()
+    assert "## alpha" in text and "## beta" in text and "Not in this folder" not in text
+    capsys.readouterr()
+
+    (out / "beta.h5").unlink()
+    write_report(out)
+    err = capsys.readouterr().err
+    assert "beta" in err and "lacks them" in err
+    text = (out / REPORT_NAME).read_text()
+    assert "## beta" not in text
+    assert "missing): beta." in text
+
+    write_report(out)                 # the next run still says so
+    assert "missing): beta." in (out / REPORT_NAME).read_text()
+    assert "beta" in capsys.readouterr().err
