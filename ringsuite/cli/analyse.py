@@ -9,13 +9,13 @@ responses' half-spectra otherwise (no scaling, forcing spectrum assumed smooth).
 from __future__ import annotations
 
 import json
-import sys
 
 from ringsuite.analysis.modal_identification import format_modes, identify_modes
 from ringsuite.analysis.records import read_record
 from ringsuite.analysis.response_frequencies import analyse_signals, format_table
 from ringsuite.cli import budget
 from ringsuite.cli.budget import add_memory_option
+from ringsuite.cli.options import add_quiet_option, progress_printer
 from ringsuite.cli.parser import int_at_least, positive_float, positive_int
 from ringsuite.cli.plots import Plots, add_plot_option
 from ringsuite.errors import RingsuiteError
@@ -92,6 +92,7 @@ def add_parser(subparsers) -> None:
                        "for a response-only record)")
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
     add_memory_option(p)
+    add_quiet_option(p)
     p.set_defaults(func=run)
 
 
@@ -123,23 +124,22 @@ def run(args) -> int:
             raise RingsuiteError(f"--excitation {args.excitation} is also the {same[0]} "
                                  "--response: H1 of a column against itself is 1")
         columns["excitation"] = (args.excitation, args.excitation_units or "m")
-    print(f"reading {args.file}", file=sys.stderr)
+    progress = progress_printer(args, "analyse")
+    progress(f"reading {args.file}")
     rec = read_record(args.file, args.time, columns, time_units=args.time_units)
     exc = rec.columns.get("excitation")
     budget.check(args, f"the wavelet analysis of {rec.t.size} samples",
                  budget.scalogram_bytes(rec.t.size, len(rec.columns)),
                  "a shorter record (or a part of it)")
     sig = {k: v for k, v in rec.columns.items() if k != "excitation"}
-    print(f"analysing {len(sig)} response(s), {rec.t.size} samples at {rec.sample_rate:g} Hz",
-          file=sys.stderr)
+    progress(f"{len(sig)} response(s), {rec.t.size} samples at {rec.sample_rate:g} Hz")
     res = analyse_signals(sig, rec.sample_rate, excitation=exc, band=tuple(args.band),
                           n_cycles=args.n_cycles, nperseg=args.nperseg)
     kind = rec.kinds[next(iter(sig))]
     unit = UNIT_NAMES[kind]
     ident = None
     if not args.no_modes:
-        print("identifying modes (LSCF, stability diagram to order "
-              f"{args.max_order})", file=sys.stderr)
+        progress(f"identifying modes (LSCF, stability diagram to order {args.max_order})")
         ident = identify_modes(sig, rec.sample_rate, excitation=exc, band=tuple(args.band),
                                max_order=args.max_order, nperseg=args.nperseg)
     if plots.enabled:

@@ -91,7 +91,7 @@ def add_memory_option(p: argparse.ArgumentParser) -> None:
     """``--max-memory SIZE`` on a command that allocates by its options."""
     p.add_argument("--max-memory", default=None, metavar="SIZE",
                    help="refuse work estimated above SIZE, e.g. 4GB (default: "
-                        f"{DEFAULT_FRACTION:.0%} of the memory available now)")
+                        f"{100 * DEFAULT_FRACTION:.0f}%% of the memory available now)")
 
 
 def budget(args: argparse.Namespace) -> float:

@@ -9,18 +9,20 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 import time
 
 from ringsuite.cli import budget
 from ringsuite.cli.budget import add_memory_option
+from ringsuite.cli.interrupt import interruptible
 from ringsuite.cli.options import (
     add_clamp_arc_options,
     add_geometry_options,
+    add_quiet_option,
     add_solid_refinement_options,
     check_start_within_max_dof,
     clamp_params_from_options,
     json_document,
+    progress_printer,
     refinement_from_options,
     ring_from_options,
     ring_inputs,
@@ -54,6 +56,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     add_clamp_arc_options(p, foundation=False)  # the solid's clamp arc is rigid
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
     add_memory_option(p)
+    add_quiet_option(p)
     p.set_defaults(func=run)
 
 
@@ -70,19 +73,16 @@ def run(args: argparse.Namespace) -> int:
     clamp_arc = clamp_params_from_options(args).get("clamp_arc")
     if clamp_arc is not None and args.bc != "clamped-free":
         raise RingsuiteError("--clamp-arc applies to --bc clamped-free only")
-    print(f"compare: solving the beam and the 3D solid ({args.mesh} mesh) ...", file=sys.stderr,
-          flush=True)
+    progress = progress_printer(args, "compare")
+    progress(f"solving the beam and the 3D solid ({args.mesh} mesh) ...")
     extra = {}
     if args.estimate or tol is not None:
-        def progress(msg: str) -> None:
-            print(f"compare: {msg}", file=sys.stderr, flush=True)
-
         if tol is not None:
             check_start_within_max_dof(ring, args.bc, args.mesh, max_dof)
         extra = dict(estimate=True, tol=tol, max_dof=max_dof, progress=progress)
-    pairs = compare_beam_solid(ring.shape, ring.radius, ring.gap, args.bc, n_beam=args.modes,
-                               material=ring.material, mesh=args.mesh, clamp_arc=clamp_arc,
-                               shear=args.shear, **extra)
+    pairs = interruptible(compare_beam_solid, ring.shape, ring.radius, ring.gap, args.bc,
+                          n_beam=args.modes, material=ring.material, mesh=args.mesh,
+                          clamp_arc=clamp_arc, shear=args.shear, **extra)
     est = pairs.solid_relative_error
     name = ring.shape.name or args.section
     if args.json:

@@ -18,11 +18,14 @@ import numpy as np
 
 from ringsuite.cli import budget
 from ringsuite.cli.budget import add_memory_option
+from ringsuite.cli.interrupt import interruptible
 from ringsuite.cli.options import (
     add_geometry_options,
+    add_quiet_option,
     add_solid_refinement_options,
     check_start_within_max_dof,
     json_document,
+    progress_printer,
     quantity_option,
     refinement_from_options,
     ring_from_options,
@@ -76,6 +79,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--ccx", metavar="OUT.inp",
                    help="write the same ring as a CalculiX deck (C3D20R / C3D15, *FREQUENCY)")
     add_memory_option(p)
+    add_quiet_option(p)
     p.set_defaults(func=run)
 
 
@@ -98,8 +102,7 @@ def run(args: argparse.Namespace) -> int:
                  "a coarser --mesh, fewer --n-arc or a larger --size")
     max_dof = min(max_dof, budget.affordable_solid_dof(args))  # --tol climbs within it
 
-    def progress(msg: str) -> None:
-        print(f"fea: {msg}", file=sys.stderr, flush=True)
+    progress = progress_printer(args, "fea")
 
     # the solid uses E, nu, rho (G = E/2(1+nu)) of the ring's material
     clamp = quantity_option(args, "--clamp-arc", "length")
@@ -109,21 +112,23 @@ def run(args: argparse.Namespace) -> int:
         if tol is not None:
             raise RingsuiteError("--tol refines the presets: it cannot be used with --size or "
                                  "--no-estimate")
-        res = solid_modes(ring, args.bc, args.modes, mesh=args.mesh, size=size, **common)
+        res = interruptible(solid_modes, ring, args.bc, args.modes, mesh=args.mesh,
+                            size=size, **common)
     else:
         if tol is not None:
             check_start_within_max_dof(ring, args.bc, args.mesh, max_dof, n_arc=args.n_arc)
-        conv = converged_modes(ring, args.bc, args.modes, mesh=args.mesh, tol=tol,
-                               max_dof=max_dof, **common)
+        conv = interruptible(converged_modes, ring, args.bc, args.modes, mesh=args.mesh,
+                             tol=tol, max_dof=max_dof, **common)
         res = conv.result
     t_solve = time.perf_counter() - t0
     if conv is not None and conv.tol is None:
         rel = conv.relative_error_estimate
         loose = np.flatnonzero(rel > LOOSE_ESTIMATE)
         if loose.size:
-            progress(f"warning: {loose.size} of {rel.size} modes (from mode {loose[0] + 1}) "
-                     f"have an estimated error above {LOOSE_ESTIMATE:.0%} (largest "
-                     f"{rel.max():.1%}): a finer --mesh or --tol refines")
+            print(f"fea: warning: {loose.size} of {rel.size} modes (from mode "
+                  f"{loose[0] + 1}) have an estimated error above {LOOSE_ESTIMATE:.0%} "
+                  f"(largest {rel.max():.1%}): a finer --mesh or --tol refines",
+                  file=sys.stderr)
     if args.json:
         _print_json(args, ring, res, conv, clamp, t0, t_solve)
     else:

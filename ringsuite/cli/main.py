@@ -91,6 +91,12 @@ def main(argv: list[str] | None = None) -> int:
         return 128 + 13
     except KeyboardInterrupt:
         print("error: interrupted (Ctrl-C)", file=sys.stderr)
+        from ringsuite.cli.interrupt import ABANDONED
+
+        if any(t.is_alive() for t in ABANDONED):   # a solve still in its C call: do not
+            sys.stderr.flush()                     # wait for it at interpreter exit
+            sys.stdout.flush()
+            os._exit(130)
         return 130
     except FileNotFoundError as exc:
         print(f"error: {exc.filename}: {exc.strerror or 'file not found'}", file=sys.stderr)

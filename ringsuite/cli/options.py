@@ -106,6 +106,25 @@ def add_ring_options(p: argparse.ArgumentParser) -> None:
     add_clamp_arc_options(p)
 
 
+def add_quiet_option(p: argparse.ArgumentParser) -> None:
+    """``--quiet``: no progress messages on stderr (warnings and errors still print)."""
+    p.add_argument("--quiet", action="store_true",
+                   help="no progress messages on stderr (warnings and errors still print)")
+
+
+def progress_printer(args: argparse.Namespace, name: str):
+    """``progress(msg)`` printing ``name: msg`` on stderr, silent with ``--quiet``."""
+    import sys
+
+    quiet = bool(getattr(args, "quiet", False))
+
+    def progress(msg: str) -> None:
+        if not quiet:
+            print(f"{name}: {msg}", file=sys.stderr, flush=True)
+
+    return progress
+
+
 def add_solid_refinement_options(p: argparse.ArgumentParser, tol_note: str = "") -> None:
     """``--tol`` and ``--max-dof``: climb the solid's preset ladder to a tolerance (``fea``,
     ``compare``; :func:`ringsuite.solid.refine.converged_modes`)."""

@@ -5,10 +5,10 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import sys
 
 from ringsuite.cli import budget
 from ringsuite.cli.budget import add_memory_option
+from ringsuite.cli.options import add_quiet_option, progress_printer
 from ringsuite.cli.parser import fraction, poisson_ratio, positive_float
 from ringsuite.cli.plots import Plots, add_plot_option
 from ringsuite.errors import RingsuiteError
@@ -37,6 +37,7 @@ def add_parser(subparsers) -> None:
                    help="Poisson's ratio for the elasticity shear centre (default 0.3)")
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
     add_memory_option(p)
+    add_quiet_option(p)
     add_plot_option(p, "PREFIX-section.png (the section, its mesh, centroid, shear centre "
                        "and principal axes)")
     p.set_defaults(func=run)
@@ -95,7 +96,7 @@ def run(args: argparse.Namespace) -> int:
     budget.check(args, f"the torsion meshes at --rtol {args.rtol:g}", budget.section_bytes(
         geometric_properties(section).area, thickness_scale(section), args.rtol),
         "a larger --rtol")
-    print(f"computing properties of {section.name} ...", file=sys.stderr)
+    progress_printer(args, "section")(f"computing properties of {section.name} ...")
     props = section_properties(section, rtol=args.rtol, nu=args.nu)
     if args.json:
         print(json.dumps(props.to_dict()))

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 import time
 from pathlib import Path
 
@@ -13,9 +12,11 @@ from ringsuite.cli.budget import add_memory_option
 from ringsuite.cli.options import (
     add_clamp_arc_options,
     add_geometry_options,
+    add_quiet_option,
     clamp_inputs,
     clamp_params_from_options,
     json_document,
+    progress_printer,
     quantity_option,
     ring_from_options,
     ring_inputs,
@@ -58,6 +59,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                        "PREFIX-excitation.png (clamp motion and free-end response)")
     p.add_argument("--json", action="store_true", help="print one JSON object (SI)")
     add_memory_option(p)
+    add_quiet_option(p)
     p.set_defaults(func=run)
 
 
@@ -98,8 +100,8 @@ def run(args: argparse.Namespace) -> int:
     budget.check(args, f"a sweep of {params['duration'] * params['rate']:.3g} samples",
                  budget.sweep_bytes(params["duration"], params["rate"], params["cutoff_hz"]),
                  "a shorter --duration, a lower --rate or --cutoff")
-    print(f"sweep: {params['duration']:g} s at {params['rate']:g} Hz, excite {args.excite} ...",
-          file=sys.stderr)
+    progress_printer(args, "sweep")(
+        f"{params['duration']:g} s at {params['rate']:g} Hz, excite {args.excite} ...")
     result = run_sweep_case(params)
     elapsed = time.perf_counter() - t0
     table = result.tables["response_frequencies"]

@@ -274,3 +274,25 @@ def test_ctrl_c_prints_one_line_and_exits_130(tmp_path):
     assert [ln for ln in err.splitlines() if ln.startswith("error:")] == \
         ["error: interrupted (Ctrl-C)"]
     assert os.listdir(tmp_path) == []               # no partial store
+
+
+def test_ctrl_c_inside_a_long_solid_solve_acts_within_two_seconds():
+    """The factorisation of a 93,051-DOF solid sits in one C call for many seconds; Ctrl-C
+    must not wait for it (ringsuite/cli/interrupt.py)."""
+    p = subprocess.Popen(_cli("fea", *RING, "--mesh", "finer", "--no-estimate"),
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                         env={**os.environ, "PYTHONUNBUFFERED": "1"})
+    while "solving" not in (line := p.stderr.readline()):
+        assert line, "fea ended before its solve"
+    time.sleep(1.0)                                  # inside the factorisation
+    t0 = time.perf_counter()
+    p.send_signal(signal.SIGINT)
+    try:
+        _, err = p.communicate(timeout=2.0)
+    finally:
+        p.kill()
+    assert time.perf_counter() - t0 < 2.0
+    assert p.returncode == 130
+    assert "Traceback" not in err
+    assert [ln for ln in err.splitlines() if ln.startswith("error:")] == \
+        ["error: interrupted (Ctrl-C)"]

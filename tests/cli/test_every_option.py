@@ -10,6 +10,8 @@ must follow:
   echo keys removed, the exit status, the files written and the numbers in any HDF5 store.
 - ``SAME``: the outcome equals the reference run's (a unit option reading the same
   numbers in other units).
+- ``QUIET``: the reference run prints progress on stderr, this one none (and computes
+  the same).
 - ``("refused", words)``: exit status 2 and one ``error:`` line containing ``words``.
 - ``("calls", "module.function", key)``: the option reaches the library: the keyword
   ``key`` of the call differs from the base run's (for the options that steer how a run
@@ -43,6 +45,7 @@ from tests.synthetic_records import sweep_record
 
 CHANGES = "changes"
 SAME = "same"
+QUIET = "quiet"
 
 RING = ["--section", "paper_table3", "--radius", "44.5mm", "--gap", "12mm"]
 RECT = ["--rect", "3mm", "1mm", "--radius", "44.5mm", "--gap", "10mm"]
@@ -270,6 +273,8 @@ def _variants() -> dict:
         "kinds": {"--json": [(drop(BASE["kinds"], "--json"), CHANGES)]},
         "materials": {"--json": [(drop(BASE["materials"], "--json"), CHANGES)]},
     }
+    for cmd in ("section", "fea", "compare", "sweep", "analyse"):
+        v[cmd]["--quiet"] = [(sub(BASE[cmd], "--quiet"), QUIET)]
     for cmd in ("section", "modes", "fea", "compare", "sweep", "analyse"):
         v[cmd]["--max-memory"] = [(sub(BASE[cmd], "--max-memory", "1MB"),
                                    ("refused", ["memory budget of 1 MB", "--max-memory"]))]
@@ -317,6 +322,14 @@ def test_every_option_of_every_command_has_a_row():
     assert set(options) == set(VARIANTS) == set(BASE)
     for cmd, opts in options.items():
         assert opts == set(VARIANTS[cmd]), (cmd, opts ^ set(VARIANTS[cmd]))
+
+
+def test_every_help_renders():
+    """argparse formats every help text (a stray % in one breaks ``--help``)."""
+    parser = build_parser(None)
+    subs = next(a for a in parser._actions if a.__class__.__name__ == "_SubParsersAction")
+    for name, p in subs.choices.items():
+        assert "--json" in p.format_help() or name in ("report",), name
 
 
 # ---------------------------------------------------------------- the runs
@@ -372,14 +385,19 @@ def _write_inputs(d, stores) -> None:
 
 
 def _strip(doc):
-    """The JSON without what a command echoes or times."""
+    """The JSON without what a command echoes or times (the solid's ``extras.solver`` has
+    wall times ``factor_s``, ``lanczos_s`` of its own), and without the rigid-body
+    frequencies (round-off, different on every run: they are zero); numbers to 8 digits
+    (the sparse eigensolver's random start vector moves the last ones)."""
     echo = {"inputs", "timings_s", "elapsed_s", "wall_time", "seconds", "file", "n_cycles",
             "max_order", "band_hz", "tol", "formulation", "discretisation", "shear", "bc",
-            "store", "report"}
+            "store", "report", "rigid_frequencies_hz", "factor_s", "lanczos_s"}
     if isinstance(doc, dict):
         return {k: _strip(v) for k, v in doc.items() if k not in echo}
     if isinstance(doc, list):
         return [_strip(v) for v in doc]
+    if isinstance(doc, float):   # iterative solvers differ between runs at round-off
+        return 0.0 if abs(doc) < 1e-12 else float(f"{doc:.8g}")
     return doc
 
 
@@ -452,7 +470,9 @@ def _outcome(argv, d, capsys, monkeypatch, spy_target=None):
     if spy is not None:
         monkeypatch.setattr(mod, name, spy.real)
     errors = [ln for ln in err.splitlines() if ln.startswith("error:")]
-    return status, shown, errors, files, spy.calls if spy else None
+    chatter = [ln for ln in err.splitlines() if ln.strip() and not ln.startswith("error:")
+               and "warning" not in ln]
+    return status, shown, errors, files, spy.calls if spy else None, chatter
 
 
 @pytest.fixture(scope="module")
@@ -485,6 +505,15 @@ def _run(argv, tmp_path, name, stores, capsys, monkeypatch, spy_target=None):
     return _outcome(argv, d, capsys, monkeypatch, spy_target)
 
 
+@pytest.mark.parametrize("cmd", sorted(set(BASE) - set(SPIED)))
+def test_a_base_run_is_reproducible(cmd, tmp_path, stores, capsys, monkeypatch):
+    """Two runs of the same command line have the same outcome: a row's change is the
+    option's, not noise."""
+    a = _run(BASE[cmd], tmp_path, "a", stores, capsys, monkeypatch)
+    b = _run(BASE[cmd], tmp_path, "b", stores, capsys, monkeypatch)
+    assert a[0] == 0 and a[:4] == b[:4]
+
+
 @pytest.mark.parametrize("cmd, option, i, argv, expect, ref", ROWS,
                          ids=[f"{r[0]}{r[1] if r[1].startswith('-') else ' ' + r[1]}-{r[2]}"
                               for r in ROWS])
@@ -492,14 +521,15 @@ def test_option_is_used_or_refused(cmd, option, i, argv, expect, ref, tmp_path, 
                                    monkeypatch, base_outcomes):
     """The row's run against its reference run (the command's base unless the row says)."""
     if isinstance(expect, tuple) and expect[0] == "refused":
-        status, _, errors, files, _ = _run(argv, tmp_path, "v", stores, capsys, monkeypatch)
+        status, _, errors, files, *_ = _run(argv, tmp_path, "v", stores, capsys, monkeypatch)
         assert status == 2 and len(errors) == 1, (status, errors)
         for w in expect[1]:
             assert w in errors[0], (w, errors[0])
         assert not files, f"a refused run wrote {sorted(files)}"
         return
     spy_target = expect[1] if isinstance(expect, tuple) else None
-    if cmd in SPIED and expect == CHANGES and option not in OUTPUT_OPTIONS:
+    if cmd in SPIED and expect in (CHANGES, QUIET) and option not in OUTPUT_OPTIONS \
+            and option != "--quiet":
         expect, spy_target = ("calls", SPIED[cmd], 0), SPIED[cmd]
     if option == "--plot":
         from ringsuite.cli.plots import Plots
@@ -515,6 +545,10 @@ def test_option_is_used_or_refused(cmd, option, i, argv, expect, ref, tmp_path, 
     assert got[0] in (0, 1), got[:3]
     if expect == CHANGES:
         assert got[:4] != base[:4], f"{option}: the outcome did not change"
+    elif expect == QUIET:
+        assert base[5] and not [ln for ln in got[5] if not ln.startswith("wrote ")], \
+            (base[5], got[5])
+        assert got[:4] == base[:4], "--quiet changed what was computed"
     elif expect == SAME:
         assert got[:4] == base[:4], f"{option}: the same record in other units reads otherwise"
     else:
