@@ -341,6 +341,10 @@ def section_coefficients(sec, mat, radius: float, length: float,
     E, G, rho = mat.E, mat.G, mat.rho
     ya, za, A = sec.y_alpha, sec.z_alpha, sec.area
     curved = formulation == "curved"
+    if shear and not curved:
+        raise RingsuiteError("shear deformation belongs to the curved formulation: the paper's "
+                             "straight-beam eqs. 1-4 have none (drop --shear / shear, or use "
+                             "the curved formulation)")
     if curved:
         Iyz, k, rot = sec.Iyz, 1.0 / radius, sec.Is
         r_s = radius + ya

@@ -25,7 +25,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                                    "linear statics of the curved beam with unilateral "
                                    "contact (docs/bore.md). Lengths and pressures accept "
                                    "units: 89mm, 5bar, 1e11Pa.")
-    add_geometry_options(p)
+    add_geometry_options(p, unused_material={
+        "rho": "the installed ring is a static problem: density is not used"})
     p.add_argument("--bore", required=True, metavar="D", help="bore diameter, e.g. 89mm")
     p.add_argument("--distortion", default=None, metavar="N:AMP_UM:PHASE_DEG,...",
                    help="bore distortion, Fourier orders 0..12: order:amplitude in um:phase "

@@ -9,20 +9,28 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 import time
 
+from ringsuite.cli import budget
+from ringsuite.cli.budget import add_memory_option
+from ringsuite.cli.interrupt import interruptible
 from ringsuite.cli.options import (
     add_clamp_arc_options,
     add_geometry_options,
+    add_quiet_option,
     add_shear_option,
     add_solid_refinement_options,
     check_gap_for_bc,
+    check_start_within_max_dof,
     clamp_params_from_options,
     json_document,
+    progress_printer,
+    refinement_from_options,
     ring_from_options,
     ring_inputs,
+    tolerance_status,
 )
+from ringsuite.cli.parser import positive_int
 from ringsuite.errors import RingsuiteError
 from ringsuite.solid.mesh import MESH_PRESETS
 from ringsuite.solid.modes import SOLID_BCS
@@ -33,11 +41,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "compare", help="beam model vs 3D solid of one ring, modes paired by MAC",
         description="Solve the curved beam and the 3D solid of the same ring and print their "
         "modes side by side (beam G = E/2(1+ν), the solid's).")
-    add_geometry_options(p, props=False)
+    add_geometry_options(p, props=False, isotropic=True)
     p.add_argument("--bc", choices=SOLID_BCS, default="free-free",
                    help="boundary condition (default free-free); closed: the closed ring, "
                         "with --gap 0")
-    p.add_argument("--modes", type=int, default=6, help="beam modes to pair (default 6)")
+    p.add_argument("--modes", type=positive_int, default=6,
+                   help="beam modes to pair (default 6)")
     p.add_argument("--mesh", default="fine", choices=tuple(MESH_PRESETS),
                    help="solid mesh preset (default fine); with --estimate or --tol the "
                         "starting rung of the refinement ladder")
@@ -48,6 +57,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     add_shear_option(p)
     add_clamp_arc_options(p, foundation=False)  # the solid's clamp arc is rigid
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
+    add_memory_option(p)
+    add_quiet_option(p)
     p.set_defaults(func=run)
 
 
@@ -57,22 +68,24 @@ def run(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     ring = ring_from_options(args)
     check_gap_for_bc(args, ring)
+    tol, max_dof = refinement_from_options(args)
+    n_dof = budget.solid_dof_estimate(ring, args.bc, args.mesh)
+    budget.check(args, f"the 3D solid of about {n_dof:,} DOF", budget.solid_bytes(n_dof),
+                 "a coarser --mesh")
+    max_dof = min(max_dof, budget.affordable_solid_dof(args))  # --tol climbs within it
     clamp_arc = clamp_params_from_options(args).get("clamp_arc")
     if clamp_arc is not None and args.bc != "clamped-free":
         raise RingsuiteError("--clamp-arc applies to --bc clamped-free only")
-    if args.modes < 1:
-        raise RingsuiteError(f"--modes must be >= 1, got {args.modes}")
-    print(f"compare: solving the beam and the 3D solid ({args.mesh} mesh) ...", file=sys.stderr,
-          flush=True)
+    progress = progress_printer(args, "compare")
+    progress(f"solving the beam and the 3D solid ({args.mesh} mesh) ...")
     extra = {}
-    if args.estimate or args.tol is not None:
-        def progress(msg: str) -> None:
-            print(f"compare: {msg}", file=sys.stderr, flush=True)
-
-        extra = dict(estimate=True, tol=args.tol, max_dof=args.max_dof, progress=progress)
-    pairs = compare_beam_solid(ring.shape, ring.radius, ring.gap, args.bc, n_beam=args.modes,
-                               material=ring.material, mesh=args.mesh, clamp_arc=clamp_arc,
-                               shear=args.shear, **extra)
+    if args.estimate or tol is not None:
+        if tol is not None:
+            check_start_within_max_dof(ring, args.bc, args.mesh, max_dof)
+        extra = dict(estimate=True, tol=tol, max_dof=max_dof, progress=progress)
+    pairs = interruptible(compare_beam_solid, ring.shape, ring.radius, ring.gap, args.bc,
+                          n_beam=args.modes, material=ring.material, mesh=args.mesh,
+                          clamp_arc=clamp_arc, shear=args.shear, **extra)
     est = pairs.solid_relative_error
     name = ring.shape.name or args.section
     if args.json:
@@ -99,7 +112,7 @@ def run(args: argparse.Namespace) -> int:
             results["solid_error_estimate"] = est_dict
         print(json.dumps(json_document("compare", inputs, results, timings, ring=ring,
                                        material=material)))
-        return 0
+        return tolerance_status(pairs.solid_estimate or {})
     print(f"{name}, {args.bc}, R_centroid = {1e3 * ring.radius:.4f} mm, "
           f"gap = {1e3 * ring.gap:.4g} mm, solid {pairs.solid.n_dof} DOF"
           + ("" if pairs.solid_estimate is None else
@@ -107,4 +120,4 @@ def run(args: argparse.Namespace) -> int:
              f"({pairs.solid_estimate['stop_reason']})")
           + "; beam G = E/2(1+nu)")
     print(pairs.to_markdown())
-    return 0
+    return tolerance_status(pairs.solid_estimate or {})

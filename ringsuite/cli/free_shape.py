@@ -59,7 +59,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                         "'cartesian', '# units: mm') -> the pattern it presses with")
     p.add_argument("--contour-units", default=None,
                    help="length units of the contour file (default: its '# units:')")
-    add_material_options(p)
+    add_material_options(p, unused={
+        k: "the free shape's thin-ring statics read Young's modulus alone (docs/free_shape.md)"
+        for k in ("G", "rho", "nu")})
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
     add_plot_option(p, "PREFIX-free-shape.png (the free running face beside the circle with "
                        "a gap of the same length and turning, the "
@@ -104,6 +106,9 @@ def run(args: argparse.Namespace) -> int:
     if args.props is not None:
         raise RingsuiteError("--props has no section extents (the running face, the axial "
                              "height): the free shape needs --section")
+    if args.contour_units is not None and args.contour is None:
+        raise RingsuiteError("--contour-units gives the units of a --contour file; there is "
+                             "no --contour")
     level = _level(args)
     section = load_section(args.section, units=args.units)
     ds = DesignSection.from_section(section)

@@ -124,21 +124,12 @@ def _threads() -> int | None:
 
 
 def _ldlt_analysis(rslab, A: sp.csc_matrix):
-    """rslab's symbolic LDLᵀ of the sorted lower triangle A (METIS ordering).
-
-    Its binding's core takes 64-bit indices; handed them directly (A's 32-bit ones
-    released first), it skips the public ``rslab.analyze``'s copy of the lower triangle:
-    the analysis peak of the rectangle's rung 5 falls from 608 to 399 MB above A
-    (docs/solid_fea.md). The public call where the core's entry point is not there.
-    """
-    core = getattr(rslab, "_rslab", None)
-    if core is None or not hasattr(core, "analyze_ldlt"):
-        return rslab.analyze(A, path="ldlt", ordering="metis", threads=_threads())
-    indptr = A.indptr.astype(np.int64)
-    indices = A.indices.astype(np.int64)
-    A.indices = indices  # (A's 32-bit indices go)
-    return core.analyze_ldlt(A.shape[0], indptr, indices, A.data, ordering="metis",
-                             threads=_threads())
+    """rslab's symbolic LDLᵀ of the sorted lower triangle A (METIS ordering), through its
+    public ``rslab.analyze``. (Handing its binding's private core the 64-bit indices
+    directly saved a copy, 608 -> 399 MB above A on the rectangle's rung 5, but crashed the
+    process -- a segmentation fault in the analysis -- when the solve ran in the CLI's
+    interruptible worker thread: measured, so the public call is the one used.)"""
+    return rslab.analyze(A, path="ldlt", ordering="metis", threads=_threads())
 
 
 def _ldlt_factor(held: list, insist: bool):
@@ -164,8 +155,8 @@ def _ldlt_factor(held: list, insist: bool):
     data = A.data
     try:
         sym = _ldlt_analysis(rslab, A)
-        del A  # (its index arrays go; the values are factored next)
         F = sym.factor(data)
+        del A
     except RuntimeError as exc:  # a numerically zero pivot
         raise RingsuiteError(f"K - sigma M is singular (rslab's LDLt: {exc}); is M positive "
                              "definite?") from None
