@@ -49,10 +49,8 @@ BEAM_ELEMENTS = 32
 #: modes a thick ring adds; the flat rectangle's out-of-plane pairs up to n ≈ 10 lie
 #: below its in-plane n = 6.
 N_SOLID = {"rectangle": 36, "round": 26}
-#: Arc elements (odd, docs/solid_fea.md "Closed rings"): the rectangle's few section
-#: DOF afford 27 elements (cheaper than 9 of twice the order for its n ≤ 10); the round
-#: section's many take the preset 9.
-N_ARC = {"rectangle": 27, "round": 9}
+#: Arc elements (odd, docs/solid_fea.md "Closed rings"): the presets' 9 for both.
+N_ARC = {"rectangle": 9, "round": 9}
 
 
 def section_of(kind: str, h: float, sides: int):

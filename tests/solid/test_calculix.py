@@ -117,6 +117,24 @@ def test_frequencies_agree_with_calculix(tmp_path, name, bc):
     np.testing.assert_allclose(ours.frequencies_hz, f_ccx, rtol=5e-4)
 
 
+@pytest.mark.external
+@needs_ccx
+def test_closed_ring_agrees_with_calculix(tmp_path):
+    """The closed ring (gap 0, seam nodes shared in the deck too): the first six elastic
+    modes (three double pairs) of both engines agree to 0.05 %."""
+    from ringsuite.solid.refine import converged_modes
+
+    ring = Ring.from_section(Section.rectangle(B, H), R, 0.0)
+    sec = graded_section_mesh(ring.shape, n_thick=3, order=2)
+    m = sweep_mesh(ring, n_arc=61, section_mesh=sec)
+    deck = write_ccx_deck(tmp_path / "ring.inp", m, bc="closed", n_modes=6)
+    assert re.search(r"\*FREQUENCY, SOLVER=SPOOLES\n(\d+)", deck.read_text()).group(1) == "12"
+    f_ccx = run_ccx(deck).frequencies_hz[6:12]
+    ours = converged_modes(ring, "closed", 6, mesh="fine", tol=2e-4)
+    assert ours.converged
+    np.testing.assert_allclose(ours.frequencies_hz, f_ccx, rtol=5e-4)
+
+
 def test_deck_dof_counts_nodes_only(tmp_path):
     from ringsuite.solid.calculix import _deck_dof
 
