@@ -289,7 +289,8 @@ def sweep_mesh(
         ring).
     n_arc : int, optional
         Elements along the arc (default: arc element length
-        ``ARC_ASPECT * size``, at least 8; ignored with ``arc_edges``).
+        ``ARC_ASPECT * size``, at least 8, made odd for a closed ring by
+        :func:`closed_n_arc`; ignored with ``arc_edges``).
     max_area : float, optional
         Maximum section triangle area [m²] (triangle path).
     size : float, optional
@@ -341,6 +342,8 @@ def sweep_mesh(
         if n_arc is None:
             h = size if size is not None else math.sqrt(max_area)
             n_arc = max(8, math.ceil(arc_len / (ARC_ASPECT * h)))
+            if closed:  # odd: every cos nθ / sin nθ pair double (closed_n_arc)
+                n_arc = closed_n_arc(n_arc)
         if not (isinstance(n_arc, (int, np.integer)) and n_arc >= 1):
             raise RingsuiteError(f"n_arc must be a positive integer, got {n_arc!r}")
         edges = None

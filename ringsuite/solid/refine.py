@@ -190,7 +190,7 @@ def matched_frequencies(rungs: Sequence[Rung], by_kind: bool = False) -> list[np
     for r in rungs:
         kinds = np.asarray(r.kinds)
         idx = np.arange(min(len(r.frequencies_hz), len(ref)))
-        for i in idx:
+        for i in range(idx.size):
             same = np.flatnonzero(kinds == ref[i])
             if rank[i] < same.size:
                 idx[i] = same[rank[i]]
