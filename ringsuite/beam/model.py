@@ -177,6 +177,13 @@ class BeamModel:
         """
         if self.bc != "clamped-free":
             raise RingsuiteError("base excitation needs a clamped-free model")
+        field_of = {"axial": "w", "radial": "u"}   # the beam field a clamp motion drives
+        if self.K_foundation is not None and not self.foundation.get(field_of.get(direction)):
+            q = field_of.get(direction, direction)
+            raise RingsuiteError(
+                f"an {direction} clamp motion reaches the ring only through the foundation's "
+                f"{q} stiffness, which is not given (foundation_{q}, --foundation-{q}): the "
+                "clamp would not move the ring")
         g = self.ground_values(direction)
         rigid = list(self.constrained)
         p0 = np.zeros(self.disc.ndof)

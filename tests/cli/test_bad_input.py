@@ -134,6 +134,9 @@ CASES = [
      ["header.csv", "no data rows"]),
     ("ragged-record", ["analyse", "ragged.csv", "--response", "y", "--no-modes"], 2,
      ["ragged.csv", "data row 3 has 1 value,", "header has 2"]),
+    ("sweep-foundation-u-only", ["sweep", *RING, "--clamp-arc", "5mm", "--foundation-u", "1e11",
+                                 "--duration", "0.05", "--out", "s.h5"], 2,
+     ["axial clamp motion", "--foundation-w"]),
     ("drawing-as-props", ["modes", "--props", "drawing.json", *RING[2:]], 2,
      ["drawing.json", "section drawing", "--section"]),
     # issue 20: outputs checked before computing
