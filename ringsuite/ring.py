@@ -10,7 +10,11 @@ A :class:`Ring` is everything a beam model needs, in SI units:
 * the centroid radius ``R`` and the free gap ``g`` (arc length removed,
   measured on the centroid circle);
 * the section polygon, when the ring was built from a drawing (the 3D solid
-  meshes it).
+  meshes it);
+* optionally its free shape (:class:`~ringsuite.free_shape.shape.FreeShape`, the real
+  ring's free centroid line, docs/free_shape.md); None, the default, is the circle with
+  a gap. With a free shape, ``radius`` and ``gap`` are its equivalent circle's (the same
+  developed length and total turning); no model reads the free shape yet.
 
 :meth:`Ring.from_section` is the one hand-off from the section room to the
 models: every command, study kind and the solid build their ring through it,
@@ -33,6 +37,7 @@ from ringsuite.errors import RingsuiteError, read_text
 from ringsuite.materials import Material, material_from
 
 if TYPE_CHECKING:
+    from ringsuite.free_shape.shape import FreeShape
     from ringsuite.section.properties import SectionProperties
     from ringsuite.section.shape import Section
 
@@ -257,15 +262,24 @@ class Ring:
     shape : Section or None
         The section polygon [m] the properties came from, if known (the 3D
         solid needs it; beam models do not). Not part of equality.
+    free_shape : FreeShape or None
+        The free centroid line when the ring is not a circle with a gap; ``radius``
+        and ``gap`` must then be its equivalent circle's (relative 1e-9). None (the
+        default): the circle of ``radius`` with ``gap``.
     """
 
     section: BeamSection
     material: Material = field(default_factory=Material)
-    radius: float = 44.5e-3
+    radius: float | None = None
     gap: float = 0.0
     shape: Section | None = field(default=None, compare=False, repr=False)
+    free_shape: FreeShape | None = field(default=None, repr=False)
 
     def __post_init__(self) -> None:
+        if self.radius is None:  # no default: the paper's 44.5 mm is an outer radius
+            raise RingsuiteError("a ring needs its centroid radius [m]: Ring(section, material, "
+                                 "radius, gap), or Ring.from_section(section, radius, gap, "
+                                 "radius_is='outer') for the outer radius")
         object.__setattr__(self, "radius", _positive("ring radius", self.radius))
         g = _finite("ring gap", self.gap)
         if g < 0.0:
@@ -277,6 +291,8 @@ class Ring:
                 f"2*pi*R = {circumference:g} m"
             )
         object.__setattr__(self, "gap", g)
+        if self.free_shape is not None:
+            self._check_free_shape()
         if self.shape is not None:
             inner = float(self.shape.outer[:, 0].min())
             from ringsuite.section.geometry import geometric_properties
@@ -288,6 +304,19 @@ class Ring:
                     f"radial extent inside the centroid: the ring would cross its axis "
                     f"(inner radius {r_in:g} m)")
         self._check_proportions()
+
+    def _check_free_shape(self) -> None:
+        from ringsuite.free_shape.shape import FreeShape
+
+        fs = self.free_shape
+        if not isinstance(fs, FreeShape):
+            raise RingsuiteError(f"a ring's free shape is a FreeShape, got {type(fs).__name__}")
+        R, g = fs.equivalent_radius, fs.equivalent_gap
+        if abs(self.radius - R) > 1e-9 * R or abs(self.gap - g) > 1e-9 * R:
+            raise RingsuiteError(
+                f"ring radius {self.radius:.9g} m and gap {self.gap:.9g} m are not the free "
+                f"shape's equivalent circle (R = {R:.9g} m, gap = {g:.9g} m): build the ring "
+                "with Ring.from_section(..., free_shape=...)")
 
     def section_depths(self) -> tuple[float, float]:
         """Radial and axial depth of the section [m]: the polygon's extents when known,
@@ -317,17 +346,50 @@ class Ring:
                 f"widths of the circumference 2*pi*R = {2e3 * math.pi * self.radius:.4g} mm "
                 "(check the gap, the radius and their units)")
 
+    def with_free_shape(self, pattern: str, closed_gap: float,
+                        bore: float | None = None) -> Ring:
+        """This ring made with the free shape that presses on a round bore with ``pattern``.
+
+        ``pattern``: ``uniform``, ``fourier:c2=-0.336`` or a table file
+        (:func:`ringsuite.free_shape.pattern.parse_pattern`). The level is this ring's free
+        gap, measured as the free shape's is, tip to tip on the running face (the chord
+        2 (R + e) sin(g / 2R) of this circle, e the centroid-to-running-face distance);
+        ``closed_gap`` [m] is the gap closed in the bore. The bore [m] defaults to the one a
+        ring of this developed length closes into, so that the two rings differ only in
+        their shape (``docs/free_shape.md``). Needs the section polygon (``shape``).
+        """
+        from ringsuite.free_shape.design import (
+            DesignSection,
+            bore_for_length,
+            design_free_shape,
+        )
+        from ringsuite.free_shape.pattern import parse_pattern
+
+        if self.shape is None:
+            raise RingsuiteError("a free shape is designed from the section drawing; this "
+                                 "ring has only properties")
+        if self.free_shape is not None:
+            raise RingsuiteError("this ring has a free shape already")
+        ds = DesignSection.from_section(self.shape)
+        free_gap = 2.0 * (self.radius + ds.outer) * math.sin(0.5 * self.gap / self.radius)
+        D = bore_for_length(self.length, closed_gap, ds) if bore is None else float(bore)
+        design = design_free_shape(D, closed_gap, parse_pattern(pattern), ds, self.material.E,
+                                   free_gap=free_gap)
+        return Ring.from_section(self.shape, None, None, material=self.material,
+                                 free_shape=design.free_shape)
+
     @classmethod
     def from_section(
         cls,
         section: Section | SectionProperties | BeamSection,
-        radius: float,
-        gap: float,
+        radius: float | str | None,
+        gap: float | str | None,
         *,
         radius_is: str = "centroid",
-        material: Material | None = None,
+        material: Material | str | None = None,
         properties: SectionProperties | None = None,
         outer_to_centroid: float | None = None,
+        free_shape: FreeShape | None = None,
     ) -> Ring:
         """The ring of a section: the one hand-off from a section to the models.
 
@@ -337,22 +399,28 @@ class Ring:
             A section polygon (its properties are computed, unless ``properties``
             gives them, and it is kept as :attr:`shape` for the 3D solid), or the
             properties alone (beam models only).
-        radius : float
-            Ring radius [m]: the centroid radius, or the radius of the outer
-            (running) face when ``radius_is = "outer"``.
-        gap : float
-            Free gap, arc length at the centroid radius [m].
+        radius : float or str
+            Ring radius [m], or a length with units as on the command line (``"44.5mm"``):
+            the centroid radius, or the radius of the outer (running) face when
+            ``radius_is = "outer"``.
+        gap : float or str
+            Free gap, arc length at the centroid radius [m] (or ``"12mm"``).
         radius_is : {"centroid", "outer"}
             What ``radius`` measures. ``outer`` subtracts the radial distance from
             the section's outermost point to its centroid (exact polygon centroid),
             which needs the polygon or ``outer_to_centroid``.
-        material : Material, optional
+        material : Material or str, optional
+            A material or a library name (``"grey_cast_iron"``, ``ringsuite materials``).
             Default: the paper's Table 3 material.
         properties : SectionProperties, optional
             Precomputed properties of the polygon ``section`` (skips the analysis).
         outer_to_centroid : float, optional
             Outer face to centroid distance [m] for ``radius_is = "outer"`` when only
             properties are given.
+        free_shape : FreeShape, optional
+            The ring's free centroid line (a design or a measured contour,
+            :mod:`ringsuite.free_shape`); ``radius`` and ``gap`` must then be None: the
+            ring's are the free shape's equivalent circle.
 
         Raises
         ------
@@ -382,7 +450,17 @@ class Ring:
         else:
             raise RingsuiteError("a ring is built from a Section, SectionProperties or "
                                  f"BeamSection, got {type(section).__name__}")
-        R = _positive("ring radius", radius)
+        if isinstance(material, str):
+            material = material_from(material)
+        if free_shape is not None or radius is None or gap is None:
+            if free_shape is None or radius is not None or gap is not None:
+                raise RingsuiteError("give a ring either a radius and a gap or a free shape "
+                                     "(whose equivalent circle gives them), not both")
+            return cls(beam, material if material is not None else Material(),
+                       free_shape.equivalent_radius, free_shape.equivalent_gap, shape,
+                       free_shape)
+        R = _positive("ring radius", _length(radius, "radius"))
+        gap = _length(gap, "gap")
         if radius_is == "outer":
             if outer_to_centroid is None:
                 raise RingsuiteError("an outer radius needs the section's radial extent: give "
@@ -393,7 +471,7 @@ class Ring:
 
     def with_material(self, material: Material) -> Ring:
         """The same ring in another material."""
-        return Ring(self.section, material, self.radius, self.gap, self.shape)
+        return Ring(self.section, material, self.radius, self.gap, self.shape, self.free_shape)
 
     @property
     def length(self) -> float:
@@ -404,6 +482,18 @@ class Ring:
     def opening_angle(self) -> float:
         """Angle subtended by the ring's material, L / R [rad]."""
         return self.length / self.radius
+
+
+def _length(value: float | str, what: str) -> float:
+    """A length in metres: a number as it is, a string with units (``"44.5mm"``) parsed."""
+    if isinstance(value, str):
+        from ringsuite.units import parse_length
+
+        try:
+            return parse_length(value)
+        except RingsuiteError as exc:
+            raise RingsuiteError(f"ring {what}: {exc}") from None
+    return value
 
 
 def _centroid_radius_from_outer(outer_radius: float, outer_to_centroid: float) -> float:

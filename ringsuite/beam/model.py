@@ -39,12 +39,13 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from ringsuite.beam.clamp import (
+    CLAMP_QUANTITIES,
+    ClampSpec,
     arc_nodes,
-    check_clamp_arc,
     foundation_ground_load,
+    foundation_rotation_stiffness,
     foundation_stiffness,
     ground_translation,
-    parse_foundation,
 )
 from ringsuite.beam.discretisation import DISCRETISATIONS, Discretisation
 from ringsuite.beam.fd import fd_discretisation
@@ -54,10 +55,6 @@ from ringsuite.errors import RingsuiteError
 from ringsuite.ring import Ring
 
 BOUNDARY_CONDITIONS: tuple[str, ...] = ("free-free", "clamped-free", "closed")
-#: Clamped quantities at s = 0, in the order springs are given.
-CLAMP_QUANTITIES: tuple[str, ...] = ("u", "v", "w", "rot_z", "rot_r", "phi")
-CLAMP_UNITS: dict[str, str] = {"u": "N/m", "v": "N/m", "w": "N/m", "rot_z": "N*m/rad",
-                               "rot_r": "N*m/rad", "phi": "N*m/rad"}
 #: Unit clamp displacement of each base-excitation direction (ground values g).
 BASE_DIRECTIONS: dict[str, dict[str, float]] = {"axial": {"w": 1.0}, "radial": {"u": 1.0}}
 
@@ -107,6 +104,11 @@ class BeamModel:
         The foundation's stiffness over the full DOFs (already in ``K``).
     size : int
         Grid size the model was built with (grid points for fd, elements for Hermite).
+    shear : bool
+        Whether the model carries transverse shear deformation (resolved from the default).
+    warping : bool
+        Whether the model carries the warping field (dropped for sections without warping
+        stiffness, :data:`ringsuite.beam.strain_operators.WARPING_NEGLIGIBLE`).
     """
 
     ring: Ring
@@ -125,6 +127,8 @@ class BeamModel:
     s_offset: float = 0.0
     K_foundation: sp.csr_matrix | None = None
     size: int = 0
+    shear: bool = False
+    warping: bool = False
 
     @property
     def nodes(self) -> np.ndarray:
@@ -164,7 +168,7 @@ class BeamModel:
             raise RingsuiteError(f"unknown excitation direction {direction!r}; "
                                  f"choose {', '.join(BASE_DIRECTIONS)}")
         g = ground_translation(np.array([self.s_offset]), self.ring.radius, self.clamp_arc,
-                               direction)
+                               direction, self.ring.free_shape)
         return {q: float(g[q][0]) for q in ("u", "v", "w", "phi")}
 
     def base_lift(self, direction: str) -> np.ndarray:
@@ -198,7 +202,8 @@ class BeamModel:
         if self.K_foundation is not None:
             Ks = Ks + self.K_foundation
             rhs = rhs + foundation_ground_load(self.disc, self.clamp_arc, self.foundation,
-                                               self.ring.radius, direction)
+                                               self.ring.radius, direction,
+                                               self.ring.free_shape)
         rhs = self.T.T @ (rhs - Ks @ p0)
         lu = spla.splu(self.K.tocsc())
         x = lu.solve(rhs)
@@ -250,24 +255,51 @@ def _elimination(C: np.ndarray, ndof: int) -> tuple[sp.csr_matrix, np.ndarray]:
     return T, masters
 
 
-def _parse_springs(springs: Mapping[str, float] | None) -> dict[str, float]:
-    out: dict[str, float] = {}
-    for name, k in (springs or {}).items():
-        if name not in CLAMP_QUANTITIES:
-            raise RingsuiteError(f"unknown clamp spring {name!r}; springs are "
-                                 f"{', '.join(CLAMP_QUANTITIES)}")
-        k = float(k)
-        if math.isnan(k) or k < 0.0:
-            raise RingsuiteError(f"clamp spring {name} must be >= 0 ({CLAMP_UNITS[name]}), got {k}")
-        if math.isfinite(k):
-            out[name] = k
-    return out
+def resolve_shear(shear: bool | None, ring: Ring, formulation: str, discretisation: str) -> bool:
+    """Whether a beam carries transverse shear deformation.
+
+    ``None`` (the default) is the better beam wherever it can be built: on for the curved
+    formulation on Hermite elements when the section has shear areas, off for the paper's
+    equations (its physics), finite differences (no shear fields) and a section declared
+    shear-rigid (infinite shear areas, nothing to add). ``True`` where shear cannot be
+    built is refused, never dropped.
+    """
+    sec = ring.section
+    has_areas = math.isfinite(sec.shear_area_y) and math.isfinite(sec.shear_area_z)
+    if shear is None:
+        return formulation == "curved" and discretisation != "fd" and has_areas
+    if shear and formulation != "curved":
+        raise RingsuiteError("shear deformation is a term of the curved formulation; the paper "
+                             "formulation keeps the paper's equations (drop the shear option)")
+    if shear and discretisation == "fd":
+        raise RingsuiteError("shear deformation needs a Hermite discretisation")
+    return bool(shear)
+
+
+def _coefficients(ring: Ring, cut: float, formulation: str, discretisation: str, *,
+                  warping: bool, rotary_inertia: bool, shear: bool | None):
+    """The beam coefficients of ``ring`` without its first ``cut`` [m] (a rigid clamp arc:
+    the model is then the free ring [c, L], clamped at its start), along its free shape
+    when it has one."""
+    on = resolve_shear(shear, ring, formulation, discretisation)
+    free_ring = Ring(ring.section, ring.material, ring.radius, ring.gap + cut,
+                     ring.shape) if cut else ring
+    coef = beam_coefficients(free_ring, formulation, warping=warping,
+                             rotary_inertia=rotary_inertia, shear=on)
+    if ring.free_shape is None or not np.any(ring.free_shape.coefficients[1:]):
+        return coef  # a circle (a constant curvature) is today's ring, bit for bit
+    if discretisation == "fd":
+        raise RingsuiteError("a free shape needs a Hermite discretisation")
+    from ringsuite.beam.curvature_profile import with_free_shape
+
+    return with_free_shape(coef, ring, cut, warping=warping, rotary_inertia=rotary_inertia,
+                           shear=on)
 
 
 def build_model(ring: Ring, bc: str = "free-free", formulation: str = "curved",
                 discretisation: str = DEFAULT_DISCRETISATION, n: int | None = None,
                 clamp_springs: Mapping[str, float] | None = None, warping: bool = True,
-                rotary_inertia: bool = True, shear: bool = False,
+                rotary_inertia: bool = True, shear: bool | None = None,
                 clamp_arc: float | None = None,
                 foundation: Mapping[str, float] | None = None) -> BeamModel:
     """Discretise ``ring`` and apply boundary conditions.
@@ -297,10 +329,11 @@ def build_model(ring: Ring, bc: str = "free-free", formulation: str = "curved",
         limit); a clamp then also stops the section warping, ψ(0) = 0.
     rotary_inertia : bool
         Rotary inertia of bending (curved formulation).
-    shear : bool
+    shear : bool, optional
         Timoshenko shear deformation with the section's shear areas (curved
         formulation, Hermite discretisations); a clamp then holds the section
-        rotations, not the slopes.
+        rotations, not the slopes. Default: on wherever it can be built
+        (:func:`resolve_shear`).
     clamp_arc : float, optional
         Clamped arc length c [m] from s = 0 (``clamped-free``): without a
         ``foundation`` every quantity is held rigidly over [0, c] (the model is then
@@ -322,45 +355,21 @@ def build_model(ring: Ring, bc: str = "free-free", formulation: str = "curved",
         raise RingsuiteError(f"a closed ring has no gap, got gap = {ring.gap:g} m")
     if not periodic and ring.gap == 0.0 and formulation == "curved":
         raise RingsuiteError("an incomplete ring needs a gap > 0 (use bc='closed' for gap 0)")
-    if clamp_springs and bc != "clamped-free":
-        raise RingsuiteError("clamp springs apply to the clamped-free boundary condition only")
-    springs = _parse_springs(clamp_springs)
-    if (clamp_arc is not None or foundation) and bc != "clamped-free":
-        raise RingsuiteError("a clamp arc (and its foundation) applies to the clamped-free "
-                             "boundary condition only")
-    c = check_clamp_arc(clamp_arc, ring.length)
-    fnd = parse_foundation(foundation)
-    if foundation is not None and c == 0.0:
-        raise RingsuiteError("a foundation needs a clamp arc > 0 to act over")
-    if foundation is not None and springs:
-        raise RingsuiteError("give either clamp springs (a point clamp) or a foundation over "
-                             "the clamp arc, not both")
-    if foundation is not None and discretisation == "fd":
-        raise RingsuiteError("a clamp foundation needs a Hermite discretisation")
-    rigid_arc = c > 0.0 and foundation is None
-    # a rigid arc clamp: the free ring [c, L], clamped at its start
-    free_ring = Ring(ring.section, ring.material, ring.radius, ring.gap + c,
-                     ring.shape) if rigid_arc else ring
-    coef = beam_coefficients(free_ring, formulation, warping=warping,
-                             rotary_inertia=rotary_inertia, shear=shear)
-    if coef.shear and discretisation == "fd":
-        raise RingsuiteError("shear deformation needs a Hermite discretisation")
+    clamp = ClampSpec.of(bc, ring.length, discretisation, clamp_springs, clamp_arc, foundation)
+    springs, c, fnd = clamp.springs, clamp.arc, clamp.foundation
+    coef = _coefficients(ring, c if clamp.rigid_arc else 0.0, formulation, discretisation,
+                         warping=warping, rotary_inertia=rotary_inertia, shear=shear)
     if n is not None:
         size = int(n)
-    elif bc == "clamped-free" and coef.warping and foundation is None:
+    elif bc == "clamped-free" and coef.warping and not clamp.has_foundation:
         size = DEFAULT_SIZE_WARPING_CLAMP[discretisation]
     else:
         size = DEFAULT_SIZE[discretisation]
     if discretisation == "fd":
-        slopes = {"rot_z", "rot_r"} & set(springs)
-        if slopes:
-            raise RingsuiteError(
-                f"finite differences build the clamp's zero slopes into the stencil; rotation "
-                f"springs ({', '.join(sorted(slopes))}) need a Hermite discretisation")
         disc = fd_discretisation(coef, size, periodic=periodic,
                                  clamped_start=bc == "clamped-free")
     else:
-        nodes = arc_nodes(ring.length, c, size) if foundation is not None else None
+        nodes = arc_nodes(ring.length, c, size) if clamp.has_foundation else None
         disc = hermite_discretisation(coef, size, degree=int(discretisation[-1]),
                                       periodic=periodic, nodes=nodes)
     ndof = disc.ndof
@@ -370,8 +379,10 @@ def build_model(ring: Ring, bc: str = "free-free", formulation: str = "curved",
     rigid: list[str] = []
     K = disc.K
     Kf = None
-    if foundation is not None:
+    if clamp.has_foundation:
         Kf = foundation_stiffness(disc, c, fnd)
+        if coef.shear and fnd.get("v", 0.0) > 0.0:
+            Kf = Kf + foundation_rotation_stiffness(disc, c, fnd["v"], coef, ring.section)
         K = K + Kf
     elif bc == "clamped-free":
         k = coef.curvature
@@ -401,4 +412,5 @@ def build_model(ring: Ring, bc: str = "free-free", formulation: str = "curved",
                      K=((Kr + Kr.T) * 0.5).tocsr(), M=((Mr + Mr.T) * 0.5).tocsr(),
                      springs=springs, clamp_rows=rows, constrained=tuple(rigid),
                      masters=masters, clamp_arc=c, foundation=fnd,
-                     s_offset=c if rigid_arc else 0.0, K_foundation=Kf, size=size)
+                     s_offset=c if clamp.rigid_arc else 0.0, K_foundation=Kf, size=size,
+                     shear=coef.shear, warping=coef.warping)

@@ -14,7 +14,8 @@ Euler–Bernoulli bending mode of the developed ring, :func:`shift_scale`) and r
   the squared Hermite fields.
 * ``kinds``: by strain energy (see :attr:`ModalResult.kind_rule`).
 * ``extras`` (:class:`BeamExtras`): the strain-energy breakdown
-  (:data:`STRAIN_ENERGY_KEYS`) and the model.
+  (:data:`STRAIN_ENERGY_KEYS`), the model-error estimate per mode
+  (:mod:`ringsuite.beam.model_error`) and the model.
 """
 
 from __future__ import annotations
@@ -24,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ringsuite.beam.model import BeamModel
+from ringsuite.beam.model_error import model_error
 from ringsuite.beam.strain_operators import FIELDS, STIFFNESS_PARTS, beam_coefficients
 from ringsuite.errors import RingsuiteError
 from ringsuite.modal.fractions import CentroidLine
@@ -50,10 +52,14 @@ class BeamExtras:
     strain_energy : ndarray, shape (k, 5)
         Strain-energy fractions per mode, columns :data:`STRAIN_ENERGY_KEYS` [-]; rows
         sum to 1. The mode kinds are decided on these.
+    model_error : ndarray, shape (k,)
+        Relative model-error estimate per mode [-]: the size of the terms the beam
+        leaves out (:mod:`ringsuite.beam.model_error`); NaN for the paper formulation.
     """
 
     model: BeamModel
     strain_energy: np.ndarray
+    model_error: np.ndarray | None = None
 
     def strain_energy_fraction(self, key: str) -> np.ndarray:
         """One strain-energy column by name (see :data:`STRAIN_ENERGY_KEYS`)."""
@@ -63,17 +69,20 @@ class BeamExtras:
         return self.strain_energy[:, STRAIN_ENERGY_KEYS.index(key)]
 
     def to_dict(self) -> dict:
-        """Formulation, discretisation and grid size of the model."""
+        """Formulation, discretisation, grid size (elements or points, as built) and whether
+        the model carries shear deformation and the warping field."""
         m = self.model
-        return {"formulation": m.formulation, "discretisation": m.disc.name,
-                "n": len(m.disc.nodes)}
+        return {"formulation": m.formulation, "discretisation": m.disc.name, "n": m.size,
+                "shear": m.shear, "warping": m.warping}
 
     def mode_dict(self, i: int) -> dict:
         """The strain-energy fractions of mode ``i``, with their in-/out-of-plane sums."""
         se = {k: float(v) for k, v in zip(STRAIN_ENERGY_KEYS, self.strain_energy[i], strict=True)}
         se["in_plane"] = se["extension"] + se["bending_in_plane"]
         se["out_of_plane"] = se["bending_out_of_plane"] + se["twist"]
-        return {"strain_energy": se}
+        err = None if self.model_error is None else float(self.model_error[i])
+        return {"strain_energy": se,
+                "model_error": None if err is None or not np.isfinite(err) else err}
 
 
 def shift_scale(model: BeamModel) -> float:
@@ -90,8 +99,12 @@ def shift_scale(model: BeamModel) -> float:
 
 
 def solve_modes(model: BeamModel, n_modes: int | None = None, *,
-                cutoff_hz: float | None = None) -> ModalResult:
-    """Lowest elastic modes of ``model``: ``n_modes`` of them (default 10), or all to ``cutoff_hz``.
+                cutoff_hz: float | None = None, rigid_modes: int | None = None) -> ModalResult:
+    """Lowest elastic modes of ``model``: ``n_modes`` of them (default 8, as the solid's), or all
+    to ``cutoff_hz``.
+
+    ``rigid_modes``: the rigid-body modes the model has, when not the boundary condition's
+    (:attr:`BeamModel.expected_rigid_modes`): a ring in its bore keeps four of six.
 
     Raises
     ------
@@ -102,11 +115,12 @@ def solve_modes(model: BeamModel, n_modes: int | None = None, *,
     if n_modes is not None and cutoff_hz is not None:
         raise RingsuiteError("give either n_modes or cutoff_hz, not both")
     if n_modes is None and cutoff_hz is None:
-        n_modes = 10
+        n_modes = 8
     if n_modes is not None and not (isinstance(n_modes, (int, np.integer)) and n_modes >= 1):
         raise RingsuiteError(f"number of modes must be >= 1, got {n_modes}")
     eig = solve_eigenproblem(model.K, model.M, n_modes=n_modes, cutoff_hz=cutoff_hz,
-                             rigid_modes=model.expected_rigid_modes,
+                             rigid_modes=(model.expected_rigid_modes if rigid_modes is None
+                                          else rigid_modes),
                              shift_scale=shift_scale(model))
     shapes = eig.shapes
     strain = strain_energy_fractions(model, shapes)
@@ -118,7 +132,9 @@ def solve_modes(model: BeamModel, n_modes: int | None = None, *,
                        fractions=line.fractions(), centroid_line=line,
                        rigid_frequencies_hz=eig.rigid_frequencies_hz, n_dof=model.ndof,
                        cutoff_hz=eig.cutoff_hz,
-                       extras=BeamExtras(model=model, strain_energy=strain))
+                       extras=BeamExtras(model=model, strain_energy=strain,
+                                         model_error=model_error(model, eig.frequencies_hz,
+                                                                 kinds)))
 
 
 def strain_energy_fractions(model: BeamModel, shapes: np.ndarray) -> np.ndarray:

@@ -74,6 +74,12 @@ MASS_KINEMATICS: tuple[str, ...] = ("u", "v", "w", "phi", "psi", "beta_z", "beta
 
 FORMULATIONS: tuple[str, ...] = ("curved", "paper")
 
+#: Below this share of GJ, the warping field's torsional stiffness at the section's own
+#: wavelength (2π √A) is dropped: its effect on any frequency is below it (docs/beam_models.md,
+#: "Sections without warping"). Round, annular and cross sections fall below it by 25 orders
+#: and more; ring sections sit near 0.1.
+WARPING_NEGLIGIBLE = 1e-8
+
 #: Strain-energy parts: which entries (a, b) of C each part collects. The
 #: centroid's extension (ε + y_α κ_ip + z_α κ_op) belongs to ``extension``,
 #: the warping energy EΓ τ'² to ``twist``.
@@ -86,8 +92,8 @@ STIFFNESS_PARTS: dict[str, tuple[tuple[int, int], ...]] = {
 }
 
 
-def strain_measures(k: float, d: Mapping[tuple[str, int], Any], lam: float = 1.0
-                    ) -> dict[str, Any]:
+def strain_measures(k: Any, d: Mapping[tuple[str, int], Any], lam: Any = 1.0,
+                    dk: Any = None, dlam: Any = None) -> dict[str, Any]:
     """The five strain measures from field derivatives.
 
     Parameters
@@ -101,6 +107,11 @@ def strain_measures(k: float, d: Mapping[tuple[str, int], Any], lam: float = 1.0
         linear, so both work.
     lam : float
         ``R / R_s``, centroid over shear-centre-line radius [-].
+    dk, dlam : optional
+        Arc-length derivatives of ``k`` [1/m²] and ``lam`` [1/m] along a free shape whose
+        curvature varies (``k`` and ``lam`` are then arrays over the points): the
+        curvature changes are the derivatives of the rotations, κ_ip = (λ (u' − k v))'
+        and κ_op = (λ w')' − k φ, so that every rigid motion still gives zero strain.
 
     Returns
     -------
@@ -114,6 +125,10 @@ def strain_measures(k: float, d: Mapping[tuple[str, int], Any], lam: float = 1.0
         "kappa_op": lam * d["w", 2] - k * d["phi", 0],
         "twist": d["phi", 1] + (lam * k) * d["w", 1],
     }
+    if dk is not None:  # a varying curvature: the derivatives of k and λ
+        out["kappa_ip"] = (out["kappa_ip"] - (lam * dk) * d["v", 0]
+                           + dlam * (d["u", 1] - k * d["v", 0]))
+        out["kappa_op"] = out["kappa_op"] + dlam * d["w", 1]
     if (SHEAR_FIELDS[0], 0) in d:
         # Timoshenko: the section rotations lag the slopes by the shear strains γ
         gy, gz = SHEAR_FIELDS
@@ -164,6 +179,10 @@ class BeamCoefficients:
         Developed length L [m].
     formulation : str
         ``curved`` or ``paper``.
+    profile : CurvatureProfile or None
+        A free shape's varying curvature and section matrices
+        (:mod:`ringsuite.beam.curvature_profile`); ``curvature``, ``lam``, ``C`` and ``m``
+        are then their values at the beam's s = 0 / the equivalent circle's.
     """
 
     C: np.ndarray
@@ -176,6 +195,7 @@ class BeamCoefficients:
     shear: bool = False
     y_alpha: float = 0.0
     z_alpha: float = 0.0
+    profile: Any = None
 
     @property
     def fields(self) -> tuple[str, ...]:
@@ -265,6 +285,21 @@ def _curvature_corrections(C: np.ndarray, m: np.ndarray, sec, E: float, rho: flo
         m[6, 5] = m[5, 6]
 
 
+def warping_share(sec, E: float, G: float, J: float) -> float:
+    """Torsional stiffness the warping field adds at the section's own wavelength, over GJ [-].
+
+    The Benscoter energy E Γ ψ'² + G (I_s − J)(ψ − τ)² stiffens a twist of wavenumber k by
+    the series combination of E Γ k² and G (I_s − J); at k = 2π / √A (a wavelength of the
+    section's size, the shortest a beam represents) its share of GJ bounds the warping
+    field's effect on every frequency of the beam. 0 when either part vanishes (a circle:
+    Γ = 0 and I_s = J).
+    """
+    k2 = (2.0 * math.pi) ** 2 / sec.area
+    a = E * max(sec.Gamma, 0.0) * k2
+    b = G * max(sec.Is - J, 0.0)
+    return 0.0 if a <= 0.0 or b <= 0.0 else a * b / ((a + b) * G * J)
+
+
 def beam_coefficients(ring: Ring, formulation: str = "curved", warping: bool = True,
                       rotary_inertia: bool = True, shear: bool = False) -> BeamCoefficients:
     """Stiffness and inertia per unit length for ``formulation``.
@@ -284,12 +319,25 @@ def beam_coefficients(ring: Ring, formulation: str = "curved", warping: bool = T
     polar inertia (rotary inertia ρ J). The paper's twist θx is −φ here
     (its eqs. 1-3 carry the opposite sign on the y_α, z_α terms); the
     frequencies do not depend on that sign choice.
+
+    A ring with a free shape (``ring.free_shape``) gets the coefficients of its
+    equivalent circle here; :func:`ringsuite.beam.curvature_profile.with_free_shape`
+    makes them vary with the local curvature.
     """
+    return section_coefficients(ring.section, ring.material, ring.radius, ring.length,
+                                formulation, warping=warping, rotary_inertia=rotary_inertia,
+                                shear=shear)
+
+
+def section_coefficients(sec, mat, radius: float, length: float,
+                         formulation: str = "curved", warping: bool = True,
+                         rotary_inertia: bool = True, shear: bool = False) -> BeamCoefficients:
+    """:func:`beam_coefficients` of a section and material bent to ``radius`` [m] (centroid),
+    over a developed ``length`` [m]."""
     if formulation not in FORMULATIONS:
         raise RingsuiteError(
             f"unknown formulation {formulation!r}; choose one of {', '.join(FORMULATIONS)}"
         )
-    sec, mat = ring.section, ring.material
     E, G, rho = mat.E, mat.G, mat.rho
     ya, za, A = sec.y_alpha, sec.z_alpha, sec.area
     curved = formulation == "curved"
@@ -298,25 +346,28 @@ def beam_coefficients(ring: Ring, formulation: str = "curved", warping: bool = T
                              "straight-beam eqs. 1-4 have none (drop --shear / shear, or use "
                              "the curved formulation)")
     if curved:
-        Iyz, k, rot = sec.Iyz, 1.0 / ring.radius, sec.Is
-        r_s = ring.radius + ya
+        Iyz, k, rot = sec.Iyz, 1.0 / radius, sec.Is
+        r_s = radius + ya
         if r_s <= 0.0:
             raise RingsuiteError(f"shear-centre line radius R + y_alpha = {r_s:g} m is not "
                                  "positive")
-        lam = ring.radius / r_s
-        gamma = sec.Gamma if warping else 0.0
+        lam = radius / r_s
     else:
-        Iyz, k, rot, lam, gamma = 0.0, 0.0, sec.J, 1.0, 0.0
+        Iyz, k, rot, lam = 0.0, 0.0, sec.J, 1.0
     C = np.zeros((8, 8))
     C[0, 0] = E * A
     # the twist rate of the centroid line, τ_C = (φ' + λ k w') / λ (zero mean shear); the
     # warping amplitude ψ is measured in the same units, its shear stiffness G (I_s − J)
     J = sec.J
     if curved:  # the curved bar's torsion constant, to first order in the section over R
-        J = sec.J + sec.dJ_dk / ring.radius
+        J = sec.J + sec.dJ_dk / radius
         if J <= 0.0:
             raise RingsuiteError(f"curved-bar torsion constant J + dJ_dk/R = {J:g} m^4 is not "
                                  "positive: the section is too deep for the ring radius")
+    # a section without warping stiffness (a circle, Γ ≈ 0) carries no warping field: its
+    # amplitude would have neither stiffness nor inertia and make the pencil singular
+    keep_warping = curved and warping and warping_share(sec, E, G, J) >= WARPING_NEGLIGIBLE
+    gamma = sec.Gamma if keep_warping else 0.0
     C[3, 3] = G * J / lam**2
     if gamma > 0.0:
         C[4, 4] = E * gamma / lam**2
@@ -351,7 +402,7 @@ def beam_coefficients(ring: Ring, formulation: str = "curved", warping: bool = T
     m[:4, :4] = rho * T.T @ np.diag([A, A, A, i_centroid]) @ T
     m[4, 4] = rho * gamma  # axial warping velocity ω_S ψ̇
     if curved:
-        _curvature_corrections(C, m, sec, E, rho, mat.nu, ring.radius, ya, za, rotary_inertia)
+        _curvature_corrections(C, m, sec, E, rho, mat.nu, radius, ya, za, rotary_inertia)
     if curved and rotary_inertia:
         # tangential velocity v̇ + β̇_z η − β̇_r ζ integrated over the section
         rot_block = np.zeros((7, 7))
@@ -361,6 +412,6 @@ def beam_coefficients(ring: Ring, formulation: str = "curved", warping: bool = T
         rot_block[6, 6] = rho * (sec.Iyy + A * za**2)
         rot_block[5, 6] = rot_block[6, 5] = -rho * (Iyz + A * ya * za)
         m += rot_block
-    return BeamCoefficients(C=C, m=m, curvature=k, length=ring.length, formulation=formulation,
+    return BeamCoefficients(C=C, m=m, curvature=k, length=length, formulation=formulation,
                             lam=lam, warping=curved and gamma > 0.0, shear=shear and curved,
                             y_alpha=ya if curved else 0.0, z_alpha=za if curved else 0.0)

@@ -23,6 +23,7 @@ from ringsuite.cli.options import (
     add_geometry_options,
     add_quiet_option,
     add_solid_refinement_options,
+    check_gap_for_bc,
     check_start_within_max_dof,
     json_document,
     progress_printer,
@@ -36,7 +37,7 @@ from ringsuite.cli.outputs import Outputs, output_file
 from ringsuite.cli.parser import int_at_least, positive_int
 from ringsuite.errors import RingsuiteError
 from ringsuite.solid.mesh import MESH_PRESETS
-from ringsuite.solid.modes import solid_modes
+from ringsuite.solid.modes import SOLID_BCS, solid_modes
 from ringsuite.solid.refine import converged_modes
 
 #: Relative error estimate above which ``fea`` warns that a mode is not converged
@@ -57,7 +58,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         "Lengths accept units: 44.5mm (bare numbers are metres).",
     )
     add_geometry_options(p, props=False, rect=True, isotropic=True)
-    p.add_argument("--bc", choices=("free-free", "clamped-free"), default="free-free")
+    p.add_argument("--bc", choices=SOLID_BCS, default="free-free",
+                   help="boundary condition (default free-free); closed: the closed ring, "
+                        "with --gap 0")
     p.add_argument("--clamp-arc", default=None,
                    help="clamped arc length from θ=0, e.g. 5mm (bare numbers are metres)")
     p.add_argument("--modes", type=positive_int, default=8,
@@ -94,6 +97,7 @@ def run(args: argparse.Namespace) -> int:
     outputs = _outputs(args)   # checked before any computing
     t0 = time.perf_counter()
     ring = ring_from_options(args)   # the one reading of section, radius and gap
+    check_gap_for_bc(args, ring)
     tol, max_dof = refinement_from_options(args)
     size = quantity_option(args, "--size", "length")
     n_dof = budget.solid_dof_estimate(ring, args.bc, args.mesh, n_arc=args.n_arc, size=size,

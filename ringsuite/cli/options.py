@@ -27,6 +27,20 @@ def add_geometry_options(p: argparse.ArgumentParser, *, props: bool = True,
     rectangle), radius, its reading and gap: every length with units, bare numbers metres.
     ``isotropic``: the command's models take G = E/2(1+ν) (the 3D solid), ``--G`` is
     refused (:func:`add_material_options`)."""
+    add_section_options(p, props=props, rect=rect)
+    p.add_argument("--radius", required=True,
+                   help="ring radius, e.g. 44.5mm (bare numbers are metres); the centroid "
+                        "radius unless --radius-is outer")
+    p.add_argument("--radius-is", choices=("centroid", "outer"), default="centroid",
+                   help="what --radius measures (outer needs --section)")
+    p.add_argument("--gap", required=True, help="free gap (arc length at the centroid), e.g. 10mm")
+    add_material_options(p, isotropic=isotropic)
+
+
+def add_section_options(p: argparse.ArgumentParser, *, props: bool = True,
+                        rect: bool = False) -> None:
+    """The section: ``--section`` (a drawing or a shipped name), with ``props`` a
+    properties file, with ``rect`` a rectangle; and ``--units`` of a drawing."""
     src = p.add_mutually_exclusive_group(required=True)
     src.add_argument("--section", metavar="FILE|NAME",
                      help="section drawing (.json, .csv, .dxf, .svg) or a shipped section name")
@@ -39,13 +53,6 @@ def add_geometry_options(p: argparse.ArgumentParser, *, props: bool = True,
                               "metres)")
     p.add_argument("--units", default=None,
                    help="length units of the section drawing (m, mm, ...; default: the file's)")
-    p.add_argument("--radius", required=True,
-                   help="ring radius, e.g. 44.5mm (bare numbers are metres); the centroid "
-                        "radius unless --radius-is outer")
-    p.add_argument("--radius-is", choices=("centroid", "outer"), default="centroid",
-                   help="what --radius measures (outer needs --section)")
-    p.add_argument("--gap", required=True, help="free gap (arc length at the centroid), e.g. 10mm")
-    add_material_options(p, isotropic=isotropic)
 
 
 #: Why ``--G`` is refused where the models are isotropic 3D elasticity.
@@ -86,6 +93,16 @@ def material_from_options(args: argparse.Namespace, base: Material | None = None
     return base.with_overrides(**over)
 
 
+def add_shear_option(p: argparse.ArgumentParser) -> None:
+    """``--shear`` / ``--no-shear``: the beam's transverse shear deformation (default: on
+    wherever it can be built, :func:`ringsuite.beam.model.resolve_shear`)."""
+    p.add_argument("--shear", action=argparse.BooleanOptionalAction, default=None,
+                   help="transverse shear deformation (Timoshenko-type, the section's shear "
+                        "areas); default on for the curved beam on Hermite elements with "
+                        "shear areas, off for the paper formulation and fd; --no-shear: "
+                        "Euler-Bernoulli bending")
+
+
 def add_ring_options(p: argparse.ArgumentParser) -> None:
     """Geometry options plus boundary condition, formulation and grid options."""
     add_geometry_options(p)
@@ -97,9 +114,7 @@ def add_ring_options(p: argparse.ArgumentParser) -> None:
                    help=f"default {DEFAULT_DISCRETISATION} (quintic Hermite elements)")
     p.add_argument("--nodes", type=positive_int, default=None,
                    help="grid points (fd) or elements (hermite); default converged to 0.1 %%")
-    p.add_argument("--shear", action="store_true",
-                   help="transverse shear deformation (Timoshenko-type, the section's shear "
-                        "areas; curved formulation, Hermite elements); default Euler-Bernoulli")
+    add_shear_option(p)
     p.add_argument("--clamp-springs", default=None, metavar="Q=K,...",
                    help="finite clamp stiffnesses, e.g. u=1e6,rot_r=5 "
                         f"({', '.join(CLAMP_QUANTITIES)}; N/m for u v w, N*m/rad for rotations)")
@@ -249,6 +264,21 @@ def ring_from_options(args: argparse.Namespace) -> Ring:
                              radius_is=args.radius_is, material=material_from_options(args))
 
 
+def check_gap_for_bc(args: argparse.Namespace, ring: Ring) -> None:
+    """``--bc closed`` with ``--gap 0`` only, and a split ring's ``--bc`` with a gap > 0.
+
+    A closed ring has no gap: it is given as ``--gap 0`` (``--gap`` stays required, as for
+    every ring); a non-zero gap with ``--bc closed``, or ``--gap 0`` with a split ring's
+    boundary condition, is an error naming both options.
+    """
+    if args.bc == "closed" and ring.gap != 0.0:
+        raise RingsuiteError(f"--bc closed is the closed ring: it needs --gap 0, got --gap "
+                             f"{args.gap}")
+    if args.bc != "closed" and ring.gap == 0.0:
+        raise RingsuiteError(f"--gap {args.gap} is the closed ring: give --bc closed (--bc "
+                             f"{args.bc} needs a gap > 0)")
+
+
 def ring_inputs(args: argparse.Namespace) -> dict:
     """The ring options as given on the command line, lengths in metres (``"radius_m"``),
     moduli in Pa: the ``"inputs"`` of the JSON document (docs/cli_json.md)."""
@@ -259,8 +289,15 @@ def ring_inputs(args: argparse.Namespace) -> dict:
     if getattr(args, "rect", None):
         out["rect_m"] = [parse_length(x) for x in args.rect]
     out.update(units=getattr(args, "units", None), radius_m=parse_length(args.radius),
-               radius_is=args.radius_is, gap_m=parse_length(args.gap),
-               material=getattr(args, "material", None))
+               radius_is=args.radius_is, gap_m=parse_length(args.gap))
+    out.update(material_inputs(args))
+    return out
+
+
+def material_inputs(args: argparse.Namespace) -> dict:
+    """``material`` (a library name or None) and the overrides given (``E_Pa``, ``G_Pa``,
+    ``rho_kg_m3``, ``nu``), SI: the material part of the JSON ``inputs``."""
+    out: dict = {"material": getattr(args, "material", None)}
     for key, dim, unit in (("E", "pressure", "Pa"), ("G", "pressure", "Pa"),
                            ("rho", "density", "kg_m3"), ("nu", "dimensionless", None)):
         text = getattr(args, key, None)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import time
 from pathlib import Path
 
@@ -71,7 +72,8 @@ def _params(args: argparse.Namespace) -> tuple[dict, object]:
 
     ring = ring_from_options(args)  # the same reading of section, radius and gap as `modes`
     sec, mat = ring.section, ring.material
-    params = dict({k: getattr(sec, k) for k in SECTION_PROPERTY_KEYS},
+    params = dict({k: getattr(sec, k) for k in SECTION_PROPERTY_KEYS   # inf: shear-rigid
+                   if math.isfinite(getattr(sec, k))},
                   material=mat.name.removesuffix(" (modified)") or None,
                   E=mat.E, G=mat.G, rho=mat.rho, nu=mat.nu,
                   R=ring.radius, gap=ring.gap, excite=args.excite,
@@ -91,7 +93,7 @@ def _params(args: argparse.Namespace) -> tuple[dict, object]:
 
 def run(args: argparse.Namespace) -> int:
     from ringsuite.study.kinds.beam import stored_material
-    from ringsuite.study.kinds.sweep import run_sweep_case
+    from ringsuite.study.kinds.sweep import sweep_ring_case
 
     plots = Plots.from_args(args)   # checked before any computing
     path = output_file(args.out, "--out", STORE_EXTENSIONS, "HDF5 store")
@@ -102,7 +104,7 @@ def run(args: argparse.Namespace) -> int:
                  "a shorter --duration, a lower --rate or --cutoff")
     progress_printer(args, "sweep")(
         f"{params['duration']:g} s at {params['rate']:g} Hz, excite {args.excite} ...")
-    result = run_sweep_case(params)
+    _, result = sweep_ring_case(ring, params)   # the one sweep pipeline, on this ring
     elapsed = time.perf_counter() - t0
     table = result.tables["response_frequencies"]
     rows = list(table.rows())

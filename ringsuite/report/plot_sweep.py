@@ -5,7 +5,8 @@ from __future__ import annotations
 
 from types import SimpleNamespace
 
-from ringsuite.dynamics.excitation import paper_sweep
+import numpy as np
+
 from ringsuite.report.plot_time import plot_scalogram, plot_time_history
 
 
@@ -15,7 +16,7 @@ def sweep_figures(result) -> dict:
     table = result.tables["response_frequencies"]
     peaks = [SimpleNamespace(frequency_hz=r["frequency"], direction=r["direction"])
              for r in table.rows()]
-    f_inst = paper_sweep().instantaneous_frequency
+    f_inst = stored_excitation_frequency(result)
     figs = {}
     for name, label in (("axial", "out-of-plane (axial)"), ("radial", "in-plane (radial)")):
         key = f"scalogram_{name}"
@@ -35,17 +36,32 @@ def sweep_figures(result) -> dict:
     return figs
 
 
+def stored_excitation_frequency(result):
+    """The instantaneous excitation frequency f(t) [Hz] of a stored ``ring_sweep`` case:
+    the linear sweep through its stored swept band (``swept_band``, ``sweep_rate``)."""
+    f0 = float(result.arrays["swept_band"].value[0])
+    rate = float(result.attrs["sweep_rate"].value)
+    two_pi = 2 * np.pi
+
+    def f_inst(t):  # the arithmetic of LinearSweep.instantaneous_frequency, bit for bit
+        return two_pi * (f0 + rate * np.asarray(t, dtype=float)) / two_pi
+
+    return f_inst
+
+
 def stored_scalogram(result, name: str) -> SimpleNamespace:
     """The stored scalogram of output ``name`` of a ``ring_sweep`` case: ``t``,
-    ``frequencies_hz``, ``magnitude`` and, when the store has them, ``n_cycles`` and
-    ``duration`` (for the cone of influence)."""
+    ``frequencies_hz``, ``magnitude`` and, when the store has them, ``n_cycles``,
+    ``duration`` and ``cone`` (the cone of influence's edges at 3 σ_t, stored by the kind)."""
     a = result.arrays
     at = result.attrs
     return SimpleNamespace(
         t=a["scalogram_t"].value, frequencies_hz=a["scalogram_f"].value,
         magnitude=a[f"scalogram_{name}"].value,
         n_cycles=at["scalogram_n_cycles"].value if "scalogram_n_cycles" in at else None,
-        duration=at["scalogram_duration"].value if "scalogram_duration" in at else None)
+        duration=at["scalogram_duration"].value if "scalogram_duration" in at else None,
+        cone=((a["scalogram_cone_start"].value, a["scalogram_cone_end"].value)
+              if "scalogram_cone_start" in a else None))
 
 
 def _h1_figure(a: dict):
@@ -80,7 +96,7 @@ def damped_comparison_figures(undamped, damped) -> dict:
 
     from ringsuite.report.plot_time import draw_scalogram
 
-    f_inst = paper_sweep().instantaneous_frequency
+    f_inst = stored_excitation_frequency(undamped)
     names = [n for n in ("axial", "radial") if f"scalogram_{n}" in undamped.arrays
              and f"scalogram_{n}" in damped.arrays]
     labels = {"axial": "out-of-plane (axial)", "radial": "in-plane (radial)"}
@@ -110,4 +126,5 @@ def damped_comparison_figures(undamped, damped) -> dict:
     return out
 
 
-__all__ = ["damped_comparison_figures", "stored_scalogram", "sweep_figures"]
+__all__ = ["damped_comparison_figures", "stored_excitation_frequency", "stored_scalogram",
+           "sweep_figures"]

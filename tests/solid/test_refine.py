@@ -63,12 +63,25 @@ def test_ladder_converges_from_above_and_estimate_bounds_the_error(ladder):
 
 
 def test_tolerance_climbs_the_ladder_until_met():
+    said = []
     conv = converged_modes(
-        Ring.from_section(Section.rectangle(B, H), R, GAP), n_modes=3, mesh="coarse", tol=2e-3
+        Ring.from_section(Section.rectangle(B, H), R, GAP), n_modes=3, mesh="coarse", tol=2e-3,
+        progress=said.append,
     )
     assert conv.converged and conv.stop_reason == "tolerance met"
     assert np.all(conv.relative_error_estimate < 2e-3)
     assert len(conv.rungs) >= 3
+    # it stops at the first rung whose estimate meets the tolerance: the one below did not
+    below = estimate_errors([r.frequencies_hz for r in conv.rungs[:-1]])[:3]
+    assert np.any(below > 2e-3 * conv.rungs[-2].frequencies_hz[:3])
+    # the ladder's cost as it goes: one line per rung, its DOF, time and worst estimate
+    cost = [m for m in said if m.startswith("ladder: ")]
+    assert len(cost) == len(conv.rungs)
+    for line, rung in zip(cost, conv.rungs, strict=True):
+        assert f" {rung.n_dof} DOF {rung.seconds:.1f} s" in line
+    assert "no estimate yet" in cost[0]
+    worst = float(conv.relative_error_estimate.max())
+    assert f"worst estimate {worst:.2g} (tol 0.002)" in cost[-1]
     capped = converged_modes(
         Ring.from_section(Section.rectangle(B, H), R, GAP),
         n_modes=3,
@@ -78,3 +91,23 @@ def test_tolerance_climbs_the_ladder_until_met():
     )
     assert not capped.converged and capped.stop_reason == "max_dof"
     assert max(r.n_dof for r in capped.rungs) <= 3000
+
+
+def test_closed_rungs_are_matched_by_kind_and_rank():
+    """A coarse rung that sorts an out-of-plane pair above the in-plane pair of the same
+    order meets the fine rung pair to pair (kind and rank), not index to index."""
+    from ringsuite.solid.refine import Rung, matched_frequencies
+
+    ip, op = "in-plane", "out-of-plane"
+    coarse = Rung(None, 1, 0.0, np.array([10.0, 10.0, 21.0, 21.0, 22.0, 22.0]),
+                  (op, op, ip, ip, op, op))
+    fine = Rung(None, 2, 0.0, np.array([9.9, 9.9, 20.5, 20.5, 20.8, 20.8]),
+                (op, op, op, op, ip, ip))
+    by_index, by_kind = (matched_frequencies([coarse, fine], k) for k in (False, True))
+    np.testing.assert_array_equal(by_index[0], coarse.frequencies_hz)
+    np.testing.assert_array_equal(by_kind[0], [10.0, 10.0, 22.0, 22.0, 21.0, 21.0])
+    np.testing.assert_array_equal(by_kind[1], fine.frequencies_hz)
+    # without kinds (or too few of one kind) the index stands
+    bare = Rung(None, 1, 0.0, coarse.frequencies_hz)
+    np.testing.assert_array_equal(matched_frequencies([bare, fine], True)[0],
+                                  coarse.frequencies_hz)
