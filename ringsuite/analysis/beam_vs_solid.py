@@ -122,16 +122,19 @@ class ModePairs:
         return "\n".join(lines)
 
 
-def beam_ring(section: Section, radius: float, gap: float,
-              material: Material | None = None, props=None) -> Ring:
+def beam_ring(section: Section, radius: float | None, gap: float | None,
+              material: Material | None = None, props=None, free_shape=None) -> Ring:
     """The beam :class:`Ring` of a section, with G = E/2(1+ν) of ``material``.
 
     ``radius`` is the centroid radius; ``props`` (a
-    :class:`ringsuite.section.SectionProperties`) skips the section analysis.
+    :class:`ringsuite.section.SectionProperties`) skips the section analysis; with
+    ``free_shape`` (a :class:`~ringsuite.free_shape.FreeShape`; ``radius`` and ``gap``
+    None) the ring along that free centroid line.
     """
     mat = material or Material()
     beam_mat = Material(E=mat.E, G=mat.G_isotropic, rho=mat.rho, nu=mat.nu)
-    return Ring.from_section(section, radius, gap, material=beam_mat, properties=props)
+    return Ring.from_section(section, radius, gap, material=beam_mat, properties=props,
+                             free_shape=free_shape)
 
 
 def pair_modes(beam_line: CentroidLine, solid_line: CentroidLine,
@@ -175,8 +178,8 @@ def pair_modes(beam_line: CentroidLine, solid_line: CentroidLine,
 
 def compare_beam_solid(
     section: Section,
-    radius: float,
-    gap: float,
+    radius: float | None,
+    gap: float | None,
     bc: str = "free-free",
     n_beam: int = 6,
     n_solid: int | None = None,
@@ -187,6 +190,7 @@ def compare_beam_solid(
     estimate: bool = False,
     tol: float | None = None,
     shear: bool | None = None,
+    free_shape=None,
     **solid_kwargs,
 ) -> ModePairs:
     """Solve the curved beam model and the 3D solid of one ring and pair their modes.
@@ -195,10 +199,10 @@ def compare_beam_solid(
     ----------
     section : Section
         Section polygon [m].
-    radius : float
-        CENTROID radius [m].
-    gap : float
-        Gap arc length at the centroid radius [m].
+    radius : float or None
+        CENTROID radius [m] (None with ``free_shape``).
+    gap : float or None
+        Gap arc length at the centroid radius [m] (None with ``free_shape``).
     bc : {"free-free", "clamped-free", "closed"}
         (closed: ``gap`` 0, the closed ring of both models)
     n_beam : int
@@ -224,6 +228,10 @@ def compare_beam_solid(
         The beam with transverse shear deformation (Timoshenko-type, the section's
         shear areas; :func:`ringsuite.beam.model.build_model`; default: on wherever it can
         be built, :func:`ringsuite.beam.model.resolve_shear`).
+    free_shape : FreeShape, optional
+        The ring's free centroid line (:mod:`ringsuite.free_shape`): both models follow
+        it (the beam's κ(s), the solid swept along it, :func:`ringsuite.solid.mesh.
+        station_frames`) and are paired on its arc length and frame.
     **solid_kwargs
         Passed to :func:`ringsuite.solid.modes.solid_modes` (``mesh``, ``size``, ``n_arc``, ...)
         or, with an estimate, to :func:`ringsuite.solid.refine.converged_modes` (``mesh``,
@@ -232,7 +240,7 @@ def compare_beam_solid(
     if n_beam < 1:
         raise RingsuiteError(f"n_beam must be >= 1, got {n_beam}")
     mat = material or Material()
-    ring = beam_ring(section, radius, gap, mat, props)
+    ring = beam_ring(section, radius, gap, mat, props, free_shape)
     if clamp_arc is not None:
         solid_kwargs["clamp_arc"] = clamp_arc
     k_solid = n_solid or n_beam + 4

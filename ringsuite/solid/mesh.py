@@ -12,6 +12,19 @@ Arc stations θ_j = j Θ / (2 n_arc), j = 0 … 2 n_arc, carry the vertex and
 mid-edge node layers of the quadratic arc elements. ``gap = 0`` gives the
 closed (periodic) ring: the last station is the first one.
 
+A ring with a free shape (``ring.free_shape``, a :class:`~ringsuite.free_shape.FreeShape`,
+docs/free_shape.md) is swept along its free centroid line instead (:func:`station_frames`,
+the one mapping): a section point goes to
+
+    X(s) + (y − y_c) n(s) + (z − z_c) e_Z,
+
+X(s) the centroid line at arc length s from the first tip (the clamp end) and n(s) its
+outward normal, the shape turned about the axis so that n(0) = e_X. The stations stay
+uniform in θ = s/R (R the free shape's equivalent radius, so the arc coordinate is s and
+the element rules and clamp grading are those of the circle, in arc length); each station
+carries its frame angle ψ (n = (cos ψ, sin ψ), t = (−sin ψ, cos ψ)), which is θ on a circle.
+A circle free shape gives today's mesh to round-off.
+
 The input is the :class:`ringsuite.ring.Ring` (the one hand-off from a section to the
 models, :meth:`ringsuite.ring.Ring.from_section`): its ``shape`` is the validated section
 polygon, its ``radius`` the centroid radius and its ``gap`` the gap, all checked there.
@@ -172,6 +185,10 @@ class SolidMesh:
         2 = quadratic).
     arc_edges : ndarray (n_arc + 1,) or None
         Angles of the arc element boundaries [rad] (None: uniform, j Θ / n_arc).
+    frame_angle : ndarray (n_stations,) or None
+        Along a free shape: the angle ψ of each station's outward normal
+        n = (cos ψ, sin ψ) [rad] (its radial, tangential, axial frame; θ and ``arc``
+        then read s/R and s along the free centroid line). None: a circle, ψ = θ.
     """
 
     nodes: np.ndarray
@@ -189,6 +206,17 @@ class SolidMesh:
     n_arc: int
     arc_order: int = 2
     arc_edges: np.ndarray | None = None
+    frame_angle: np.ndarray | None = None
+
+    @property
+    def circular(self) -> bool:
+        """True for a sweep around the axis (every arc element of one length alike)."""
+        return self.frame_angle is None
+
+    def station_angle(self) -> np.ndarray:
+        """Angle ψ [rad] of each station's outward normal (radial direction): θ on a
+        circle, the free shape's frame along one."""
+        return self.theta if self.frame_angle is None else self.frame_angle
 
     @property
     def closed(self) -> bool:
@@ -354,10 +382,16 @@ def sweep_mesh(
     n_st = p * n_arc + (0 if closed else 1)
     theta = theta[:n_st]
     m = len(loc)
-    r = radius + loc[:, 0]
     nodes = np.empty((n_st, m, 3))
-    nodes[:, :, 0] = np.cos(theta)[:, None] * r[None, :]
-    nodes[:, :, 1] = np.sin(theta)[:, None] * r[None, :]
+    frame = None
+    if ring.free_shape is None:
+        r = radius + loc[:, 0]
+        nodes[:, :, 0] = np.cos(theta)[:, None] * r[None, :]
+        nodes[:, :, 1] = np.sin(theta)[:, None] * r[None, :]
+    else:
+        centre, frame = station_frames(ring.free_shape, radius * theta)
+        normal = np.stack([np.cos(frame), np.sin(frame)], axis=-1)
+        nodes[:, :, :2] = centre[:, None, :] + loc[None, :, 0, None] * normal[:, None, :]
     nodes[:, :, 2] = loc[None, :, 1]
     station = np.repeat(np.arange(n_st), m)
     layers = (p * np.arange(n_arc)[:, None] + np.arange(p + 1)[None, :]) % n_st
@@ -383,7 +417,25 @@ def sweep_mesh(
         n_arc=n_arc,
         arc_order=p,
         arc_edges=edges,
+        frame_angle=frame,
     )
+
+
+def station_frames(free_shape, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The free centroid line at arc lengths ``s`` [m] from the first tip, placed for the
+    sweep: points X(s) (n, 2) [m] and the angle ψ(s) (n,) [rad] of the outward normal
+    n = (cos ψ, sin ψ), the shape turned about its frame's origin (the centre of its
+    least-squares circle, :class:`~ringsuite.free_shape.FreeShape`) so that ψ(0) = 0.
+
+    The one mapping of the solid along a free shape; a circle of radius R with a gap
+    gives X = R (cos s/R, sin s/R), ψ = s/R to round-off (the circle sweep).
+    """
+    s = np.asarray(s, dtype=float)
+    psi = free_shape.tangent_angle(s) - 0.5 * math.pi      # n = (sin φ, −cos φ)
+    turn = float(free_shape.tangent_angle(0.0)) - 0.5 * math.pi
+    c, sn = math.cos(turn), math.sin(turn)
+    x = free_shape.points(s)
+    return np.stack([c * x[:, 0] + sn * x[:, 1], -sn * x[:, 0] + c * x[:, 1]], axis=-1), psi - turn
 
 
 def closed_n_arc(n_arc: int) -> int:

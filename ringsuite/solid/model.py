@@ -133,7 +133,10 @@ def _rotate_components(kb: np.ndarray, theta_a: np.ndarray, theta_b: np.ndarray)
 
 
 def _arc_groups(mesh: SolidMesh) -> np.ndarray:
-    """Group id of each arc element: arc elements of equal angular length share one."""
+    """Group id of each arc element: arc elements of equal angular length share one on a
+    circle; along a free shape (its curvature varies) each arc element is its own."""
+    if not mesh.circular:
+        return np.arange(mesh.n_arc)
     d = np.diff(mesh.element_edges())
     key = np.round(d / d.max() * 1e9).astype(np.int64)
     _, first, group = np.unique(key, return_index=True, return_inverse=True)
@@ -160,7 +163,9 @@ def assemble_upper(mesh: SolidMesh, material: Material | None = None):
     the cylindrical (radial, tangential, axial) components of its nodes depend only on
     its section cell and its arc length, not on where it sits on the ring. They are
     formed once per section cell and distinct arc-element length (one arc element of
-    the uniform part, one per graded element at a clamp).
+    the uniform part, one per graded element at a clamp). Along a free shape the
+    components are those of each station's frame (radial along its normal) and every
+    arc element is formed (its curvature is its own).
 
     The mesh is a sweep (node ``j m + i`` is section node i at station j), so its
     node-block pattern is the Kronecker product of the arc pattern (stations sharing
@@ -237,7 +242,7 @@ def assemble_upper(mesh: SolidMesh, material: Material | None = None):
     e_same = s_off[up] - s_dg[s_rows[up]]  # their block in the node row (0: diagonal)
     e_next = s_up_len[s_rows] + s_off  # block of a pair of the next station, + q s_rlen
     rep_arc = _arc_groups(mesh)  # (n_arc,) representative arc element of each
-    th = mesh.theta
+    th = mesh.station_angle()
     for rep in np.unique(rep_arc):
         el = mesh.elements[rep * nc + np.arange(nc)]
         ke, me = _element_matrices(mesh, el, lam, mu, material.rho)

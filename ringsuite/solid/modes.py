@@ -139,7 +139,8 @@ def centroid_line(mesh: SolidMesh, shapes: np.ndarray) -> CentroidLine:
     """
     P, wq, eta_zeta = _section_quadrature(mesh)
     n_st, m = len(mesh.theta), len(mesh.section_points)
-    c, s_ = np.cos(mesh.theta), np.sin(mesh.theta)
+    psi = mesh.station_angle()  # the radial direction of each station (θ on a circle)
+    c, s_ = np.cos(psi), np.sin(psi)
     d = shapes.reshape(len(shapes), n_st, m, 3)
     ur = d[..., 0] * c[None, :, None] + d[..., 1] * s_[None, :, None]
     ut = -d[..., 0] * s_[None, :, None] + d[..., 1] * c[None, :, None]
