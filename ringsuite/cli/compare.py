@@ -19,6 +19,7 @@ from ringsuite.cli.options import (
     add_solid_refinement_options,
     check_gap_for_bc,
     clamp_params_from_options,
+    free_shape_note,
     json_document,
     ring_from_options,
     ring_inputs,
@@ -33,7 +34,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "compare", help="beam model vs 3D solid of one ring, modes paired by MAC",
         description="Solve the curved beam and the 3D solid of the same ring and print their "
         "modes side by side (beam G = E/2(1+ν), the solid's).")
-    add_geometry_options(p, props=False)
+    add_geometry_options(p, props=False, free_shape=True)
     p.add_argument("--bc", choices=SOLID_BCS, default="free-free",
                    help="boundary condition (default free-free); closed: the closed ring, "
                         "with --gap 0")
@@ -70,9 +71,11 @@ def run(args: argparse.Namespace) -> int:
             print(f"compare: {msg}", file=sys.stderr, flush=True)
 
         extra = dict(estimate=True, tol=args.tol, max_dof=args.max_dof, progress=progress)
-    pairs = compare_beam_solid(ring.shape, ring.radius, ring.gap, args.bc, n_beam=args.modes,
+    # a free-shape ring is given by its free shape alone (its radius and gap follow)
+    circle = (None, None) if ring.free_shape is not None else (ring.radius, ring.gap)
+    pairs = compare_beam_solid(ring.shape, *circle, args.bc, n_beam=args.modes,
                                material=ring.material, mesh=args.mesh, clamp_arc=clamp_arc,
-                               shear=args.shear, **extra)
+                               shear=args.shear, free_shape=ring.free_shape, **extra)
     est = pairs.solid_relative_error
     name = ring.shape.name or args.section
     if args.json:
@@ -101,7 +104,7 @@ def run(args: argparse.Namespace) -> int:
                                        material=material)))
         return 0
     print(f"{name}, {args.bc}, R_centroid = {1e3 * ring.radius:.4f} mm, "
-          f"gap = {1e3 * ring.gap:.4g} mm, solid {pairs.solid.n_dof} DOF"
+          f"gap = {1e3 * ring.gap:.4g} mm{free_shape_note(ring)}, solid {pairs.solid.n_dof} DOF"
           + ("" if pairs.solid_estimate is None else
              f", solid error estimate by {pairs.solid_estimate['method']} "
              f"({pairs.solid_estimate['stop_reason']})")

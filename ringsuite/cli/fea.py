@@ -20,6 +20,7 @@ from ringsuite.cli.options import (
     add_geometry_options,
     add_solid_refinement_options,
     check_gap_for_bc,
+    free_shape_note,
     json_document,
     quantity_option,
     ring_from_options,
@@ -43,7 +44,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         "G = E/2(1+ν)). The section centroid is placed at --radius unless --radius-is outer. "
         "Lengths accept units: 44.5mm (bare numbers are metres).",
     )
-    add_geometry_options(p, props=False, rect=True)
+    add_geometry_options(p, props=False, rect=True, free_shape=True)
     p.add_argument("--bc", choices=SOLID_BCS, default="free-free",
                    help="boundary condition (default free-free); closed: the closed ring, "
                         "with --gap 0")
@@ -138,7 +139,7 @@ def run(args: argparse.Namespace) -> int:
         return 0
     print(f"3D solid ring, section {section.name or args.section}: "
           f"R = {radius * 1e3:.4g} mm (centroid), "
-          f"gap = {gap * 1e3:.4g} mm, {args.bc}, "
+          f"gap = {gap * 1e3:.4g} mm{free_shape_note(ring)}, {args.bc}, "
           f"{ex.n_elements} {ex.element_type}, {res.n_dof} DOF, "
           f"{res.rigid_body_modes} rigid-body modes")
     est = conv.error_estimate_hz if conv is not None else None

@@ -13,6 +13,7 @@ from ringsuite.cli.options import (
     clamp_from_options,
     clamp_inputs,
     clamp_springs_from_options,
+    free_shape_note,
     json_document,
     ring_from_options,
     ring_inputs,
@@ -73,7 +74,7 @@ def run(args: argparse.Namespace) -> int:
             timings_s={"solve": t_solve, "total": time.perf_counter() - t0}), indent=2))
         return plots.finish()
     print(f"ring: R = {ring.radius * 1e3:.3f} mm (centroid), gap = {ring.gap * 1e3:.3f} mm, "
-          f"L = {ring.length * 1e3:.2f} mm; {args.bc}"
+          f"L = {ring.length * 1e3:.2f} mm{free_shape_note(ring)}; {args.bc}"
           + (f" (clamped arc {model.clamp_arc * 1e3:.3g} mm, "
              + (f"foundation {model.foundation})" if model.foundation else "rigid)")
              if model.clamp_arc else "")

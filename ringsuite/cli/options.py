@@ -21,17 +21,46 @@ from ringsuite.units import parse_length, parse_quantity
 
 
 def add_geometry_options(p: argparse.ArgumentParser, *, props: bool = True,
-                         rect: bool = False) -> None:
+                         rect: bool = False, free_shape: bool = False) -> None:
     """Section (drawing, shipped name, with ``props`` a properties file, with ``rect`` a
-    rectangle), radius, its reading and gap: every length with units, bare numbers metres."""
+    rectangle), radius, its reading and gap: every length with units, bare numbers metres.
+    With ``free_shape`` also :func:`add_free_shape_options` (``--radius`` and ``--gap`` are
+    then checked by :func:`ring_from_options`: a contour file needs neither)."""
     add_section_options(p, props=props, rect=rect)
-    p.add_argument("--radius", required=True,
+    p.add_argument("--radius", required=not free_shape,
                    help="ring radius, e.g. 44.5mm (bare numbers are metres); the centroid "
-                        "radius unless --radius-is outer")
+                        "radius unless --radius-is outer"
+                        + ("; with a --free-shape design the ring's radius closed in the "
+                           "bore (--radius-is outer: the bore's radius)" if free_shape else ""))
     p.add_argument("--radius-is", choices=("centroid", "outer"), default="centroid",
                    help="what --radius measures (outer needs --section)")
-    p.add_argument("--gap", required=True, help="free gap (arc length at the centroid), e.g. 10mm")
+    p.add_argument("--gap", required=not free_shape,
+                   help="free gap (arc length at the centroid), e.g. 10mm"
+                        + ("; with a --free-shape design the free gap m on the running face "
+                           "(the design's load level)" if free_shape else ""))
+    if free_shape:
+        add_free_shape_options(p)
     add_material_options(p)
+
+
+def add_free_shape_options(p: argparse.ArgumentParser) -> None:
+    """``--free-shape``, ``--closed-gap``, ``--contour-units``: the ring's real free shape
+    (:func:`free_shape_from_options`; the ``free-shape`` command's pattern vocabulary)."""
+    g = p.add_argument_group("free shape (the real ring's free centroid line instead of a "
+                             "circle with a gap; docs/free_shape.md)")
+    g.add_argument("--free-shape", default=None, metavar="uniform|fourier:c2=..|FILE",
+                   help="the ring designed for a pressure pattern (uniform, "
+                        "fourier:c2=-0.336,c4=0.05 or a table file of line load, as "
+                        "'ringsuite free-shape --pattern' spells it) closed in the bore of "
+                        "--radius with --closed-gap, at the free gap --gap; or a measured "
+                        "contour file of the running face (it declares '# format: polar' or "
+                        "'cartesian'), which gives the ring alone")
+    g.add_argument("--closed-gap", default=None,
+                   help="closed gap s1 in the bore (running face) of a --free-shape design, "
+                        "e.g. 0.3mm")
+    g.add_argument("--contour-units", default=None,
+                   help="length units of a --free-shape contour file (default: its "
+                        "'# units:')")
 
 
 def add_section_options(p: argparse.ArgumentParser, *, props: bool = True,
@@ -88,8 +117,9 @@ def add_shear_option(p: argparse.ArgumentParser) -> None:
 
 
 def add_ring_options(p: argparse.ArgumentParser) -> None:
-    """Geometry options plus boundary condition, formulation and grid options."""
-    add_geometry_options(p)
+    """Geometry options (with the free shape) plus boundary condition, formulation and
+    grid options."""
+    add_geometry_options(p, free_shape=True)
     p.add_argument("--bc", choices=BOUNDARY_CONDITIONS, default="free-free",
                    help="boundary condition (default free-free)")
     p.add_argument("--formulation", choices=FORMULATIONS, default="curved",
@@ -163,8 +193,14 @@ def clamp_from_options(args: argparse.Namespace) -> dict:
 
 def ring_from_options(args: argparse.Namespace) -> Ring:
     """Build the :class:`~ringsuite.ring.Ring` the options describe (:meth:`Ring.from_section`)."""
-    radius = parse_length(args.radius)
-    gap = parse_length(args.gap)
+    if getattr(args, "free_shape", None) is not None:
+        return _free_shape_ring(args)
+    for option in ("--closed-gap", "--contour-units"):
+        if getattr(args, option[2:].replace("-", "_"), None) is not None:
+            raise RingsuiteError(f"{option} belongs to a --free-shape ring: give --free-shape "
+                                 "or leave it out")
+    radius = parse_length(_given(args, "--radius"))
+    gap = parse_length(_given(args, "--gap"))
     if getattr(args, "rect", None):
         from ringsuite.section import Section
 
@@ -181,6 +217,114 @@ def ring_from_options(args: argparse.Namespace) -> Ring:
 
     return Ring.from_section(load_section(args.section, units=args.units), radius, gap,
                              radius_is=args.radius_is, material=material_from_options(args))
+
+
+def _given(args: argparse.Namespace, option: str) -> str:
+    """The text of a required ``--option`` (required unless a free shape gives it)."""
+    text = getattr(args, option[2:].replace("-", "_"), None)
+    if text is None:
+        raise RingsuiteError(f"{option} is required" + (
+            " (or --free-shape FILE, a measured contour, which gives the ring alone)"
+            if hasattr(args, "free_shape") else ""))
+    return text
+
+
+#: What a free-shape ring cannot be built with: (option, value, why).
+_FREE_SHAPE_REFUSED = (
+    ("bc", "closed", "a free shape is a split ring (a closed ring has no gap to design)"),
+    ("formulation", "paper", "the paper's straight beam has no curvature to vary: use "
+                             "--formulation curved"),
+    ("discretisation", "fd", "the finite differences carry a constant curvature: use the "
+                             "Hermite elements (the default)"),
+)
+
+
+def _free_shape_ring(args: argparse.Namespace) -> Ring:
+    """The ring of ``--free-shape``: a design or a contour, on the section polygon."""
+    for key, value, why in _FREE_SHAPE_REFUSED:
+        if getattr(args, key, None) == value:
+            raise RingsuiteError(f"--free-shape with --{key} {value}: {why}")
+    if getattr(args, "props", None):
+        raise RingsuiteError("--free-shape needs the section's drawing (its running face and "
+                             "axial height): give --section, not --props")
+    if getattr(args, "rect", None):
+        from ringsuite.section import Section
+
+        section = Section.rectangle(*(parse_length(x) for x in args.rect))
+    else:
+        from ringsuite.section import load_section
+
+        section = load_section(args.section, units=args.units)
+    material = material_from_options(args)
+    return Ring.from_section(section, None, None, material=material,
+                             free_shape=free_shape_from_options(args, section, material.E))
+
+
+def is_contour_file(text: str) -> bool:
+    """True when ``text`` names a file that declares ``# format:`` (a measured contour,
+    :func:`ringsuite.free_shape.contour.read_contour`), not a pattern table."""
+    import re
+    from pathlib import Path
+
+    from ringsuite.errors import read_text
+
+    path = Path(text)
+    return path.is_file() and re.search(r"(?im)^\s*#\s*format\s*:",
+                                        read_text(path, "--free-shape file")) is not None
+
+
+def free_shape_from_options(args: argparse.Namespace, section, E: float):
+    """The :class:`~ringsuite.free_shape.FreeShape` of ``--free-shape``.
+
+    A contour file (:func:`is_contour_file`) is smoothed onto the section's centroid line
+    (``--contour-units``; ``--radius``, ``--gap`` and ``--closed-gap`` refused: the contour
+    gives them). Else a pattern (:func:`ringsuite.free_shape.pattern.parse_pattern`)
+    designed (:func:`ringsuite.free_shape.design.design_free_shape`) in the bore of
+    ``--radius`` (the ring closed in it: D = 2 R_outer, or 2 (R + e) for a centroid
+    radius, e the centroid-to-running-face distance) with ``--closed-gap``, the free gap
+    m on the running face ``--gap`` its load level.
+    """
+    from ringsuite.free_shape.design import DesignSection, design_free_shape
+
+    ds = DesignSection.from_section(section)
+    text = args.free_shape
+    if is_contour_file(text):
+        from pathlib import Path
+
+        from ringsuite.free_shape.contour import contour_free_shape, read_contour
+
+        given = [o for o in ("--radius", "--gap", "--closed-gap")
+                 if getattr(args, o[2:].replace("-", "_"), None) is not None]
+        if given:
+            raise RingsuiteError(f"--free-shape {text} is a measured contour: it gives the "
+                                 f"ring alone ({', '.join(given)} are for a design)")
+        points = read_contour(text, units=args.contour_units)
+        return contour_free_shape(points, ds.outer, name=Path(text).name).free_shape
+    from ringsuite.free_shape.pattern import parse_pattern
+
+    if args.contour_units is not None:
+        raise RingsuiteError(f"--contour-units is for a contour file; --free-shape {text} is "
+                             "a pressure pattern")
+    closed = quantity_option(args, "--closed-gap", "length", positive=False)
+    if closed is None:
+        raise RingsuiteError("--free-shape designs the ring for a pattern: it needs "
+                             "--closed-gap (the gap closed in the bore, e.g. 0.3mm)")
+    radius = parse_length(_given(args, "--radius"))
+    bore = 2.0 * (radius if args.radius_is == "outer" else radius + ds.outer)
+    free_gap = parse_length(_given(args, "--gap"))
+    return design_free_shape(bore, closed, parse_pattern(text), ds, E,
+                             free_gap=free_gap).free_shape
+
+
+def free_shape_note(ring: Ring) -> str:
+    """`` (equivalent circle of the free shape ..., κ a..b 1/m)`` for a free-shape ring
+    (its radius and gap are the circle of the same length and turning), else empty."""
+    fs = ring.free_shape
+    if fs is None:
+        return ""
+    k = fs.samples(361)[1]
+    return (f" (the equivalent circle of the free shape '{fs.source}': curvature "
+            f"{k.min():.5g}..{k.max():.5g} 1/m, centroid gap {fs.gap() * 1e3:.4g} mm)")
 
 
 def check_gap_for_bc(args: argparse.Namespace, ring: Ring) -> None:
@@ -207,8 +351,15 @@ def ring_inputs(args: argparse.Namespace) -> dict:
             out[key] = getattr(args, key)
     if getattr(args, "rect", None):
         out["rect_m"] = [parse_length(x) for x in args.rect]
-    out.update(units=getattr(args, "units", None), radius_m=parse_length(args.radius),
-               radius_is=args.radius_is, gap_m=parse_length(args.gap))
+    out.update(units=getattr(args, "units", None),
+               radius_m=None if args.radius is None else parse_length(args.radius),
+               radius_is=args.radius_is,
+               gap_m=None if args.gap is None else parse_length(args.gap))
+    if hasattr(args, "free_shape"):
+        out.update(free_shape=args.free_shape,
+                   closed_gap_m=quantity_option(args, "--closed-gap", "length",
+                                                positive=False),
+                   contour_units=args.contour_units)
     out.update(material_inputs(args))
     return out
 
@@ -235,7 +386,9 @@ def json_document(command: str, inputs: dict, results: dict, timings_s: dict,
     if ring is not None:
         name = ring.shape.name if ring.shape is not None else None
         ring_dict = {"radius_m": ring.radius, "radius_is": "centroid", "gap_m": ring.gap,
-                     "length_m": ring.length, "section": name}
+                     "length_m": ring.length, "section": name,
+                     "free_shape": None if ring.free_shape is None
+                     else ring.free_shape.to_dict()}
         material = ring.material.to_dict() if material is None else material
     return {"command": command, "inputs": inputs, "ring": ring_dict, "material": material,
             "results": results, "timings_s": timings_s}
