@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 import time
 from pathlib import Path
@@ -62,7 +63,8 @@ def _params(args: argparse.Namespace) -> tuple[dict, object]:
 
     ring = ring_from_options(args)  # the same reading of section, radius and gap as `modes`
     sec, mat = ring.section, ring.material
-    params = dict({k: getattr(sec, k) for k in SECTION_PROPERTY_KEYS},
+    params = dict({k: getattr(sec, k) for k in SECTION_PROPERTY_KEYS   # inf: shear-rigid
+                   if math.isfinite(getattr(sec, k))},
                   material=mat.name.removesuffix(" (modified)") or None,
                   E=mat.E, G=mat.G, rho=mat.rho, nu=mat.nu,
                   R=ring.radius, gap=ring.gap, excite=args.excite,
