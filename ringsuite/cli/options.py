@@ -29,35 +29,39 @@ def add_geometry_options(p: argparse.ArgumentParser, *, props: bool = True,
     add_section_options(p, props=props, rect=rect)
     p.add_argument("--radius", required=not free_shape,
                    help="ring radius, e.g. 44.5mm (bare numbers are metres); the centroid "
-                        "radius unless --radius-is outer"
-                        + ("; with a --free-shape design the ring's radius closed in the "
-                           "bore (--radius-is outer: the bore's radius)" if free_shape else ""))
+                        "radius unless --radius-is outer")
     p.add_argument("--radius-is", choices=("centroid", "outer"), default="centroid",
                    help="what --radius measures (outer needs --section)")
     p.add_argument("--gap", required=not free_shape,
-                   help="free gap (arc length at the centroid), e.g. 10mm"
-                        + ("; with a --free-shape design the free gap m on the running face "
-                           "(the design's load level)" if free_shape else ""))
+                   help="free gap (arc length at the centroid), e.g. 10mm")
     if free_shape:
         add_free_shape_options(p)
     add_material_options(p)
 
 
+#: The closed gap of a free-shape design when none is given [m] (the study key's default).
+DEFAULT_CLOSED_GAP = 0.3e-3
+
+
 def add_free_shape_options(p: argparse.ArgumentParser) -> None:
-    """``--free-shape``, ``--closed-gap``, ``--contour-units``: the ring's real free shape
-    (:func:`free_shape_from_options`; the ``free-shape`` command's pattern vocabulary)."""
-    g = p.add_argument_group("free shape (the real ring's free centroid line instead of a "
+    """``--free-shape``, ``--closed-gap``, ``--bore``, ``--contour-units``: the ring's real
+    free shape (:func:`free_shape_ring`; the study keys ``free_shape``, ``closed_gap``,
+    ``bore`` of docs/studies.md, and the ``free-shape`` command's pattern spelling)."""
+    g = p.add_argument_group("free shape (the real ring's free centroid line instead of the "
                              "circle with a gap; docs/free_shape.md)")
     g.add_argument("--free-shape", default=None, metavar="uniform|fourier:c2=..|FILE",
-                   help="the ring designed for a pressure pattern (uniform, "
-                        "fourier:c2=-0.336,c4=0.05 or a table file of line load, as "
-                        "'ringsuite free-shape --pattern' spells it) closed in the bore of "
-                        "--radius with --closed-gap, at the free gap --gap; or a measured "
-                        "contour file of the running face (it declares '# format: polar' or "
-                        "'cartesian'), which gives the ring alone")
+                   help="the ring of --radius and --gap (its developed length, its free "
+                        "gap on the running face) made to press on a round bore with a "
+                        "pattern: uniform, fourier:c2=-0.336,c4=0.05 or a table file of line "
+                        "load (as 'ringsuite free-shape --pattern' spells it); or a measured "
+                        "contour file of the running face ('# format: polar' or 'cartesian'), "
+                        "which gives the ring alone (no --radius, --gap)")
     g.add_argument("--closed-gap", default=None,
-                   help="closed gap s1 in the bore (running face) of a --free-shape design, "
-                        "e.g. 0.3mm")
+                   help="gap closed in the bore (running face) of a --free-shape pattern, "
+                        f"e.g. 0.3mm (default {DEFAULT_CLOSED_GAP * 1e3:g} mm)")
+    g.add_argument("--bore", default=None,
+                   help="bore diameter a --free-shape pattern is designed for, e.g. 89mm "
+                        "(default: the bore the ring's length closes into)")
     g.add_argument("--contour-units", default=None,
                    help="length units of a --free-shape contour file (default: its "
                         "'# units:')")
@@ -192,13 +196,19 @@ def clamp_from_options(args: argparse.Namespace) -> dict:
 
 
 def ring_from_options(args: argparse.Namespace) -> Ring:
-    """Build the :class:`~ringsuite.ring.Ring` the options describe (:meth:`Ring.from_section`)."""
+    """Build the :class:`~ringsuite.ring.Ring` the options describe (:meth:`Ring.from_section`;
+    with ``--free-shape``, :func:`free_shape_ring`)."""
     if getattr(args, "free_shape", None) is not None:
-        return _free_shape_ring(args)
-    for option in ("--closed-gap", "--contour-units"):
+        return free_shape_ring(args)
+    for option in ("--closed-gap", "--bore", "--contour-units"):
         if getattr(args, option[2:].replace("-", "_"), None) is not None:
             raise RingsuiteError(f"{option} belongs to a --free-shape ring: give --free-shape "
                                  "or leave it out")
+    return _circle_ring(args)
+
+
+def _circle_ring(args: argparse.Namespace) -> Ring:
+    """The circle with a gap of ``--radius`` and ``--gap`` (on the section options)."""
     radius = parse_length(_given(args, "--radius"))
     gap = parse_length(_given(args, "--gap"))
     if getattr(args, "rect", None):
@@ -239,25 +249,59 @@ _FREE_SHAPE_REFUSED = (
 )
 
 
-def _free_shape_ring(args: argparse.Namespace) -> Ring:
-    """The ring of ``--free-shape``: a design or a contour, on the section polygon."""
+def free_shape_ring(args: argparse.Namespace) -> Ring:
+    """The ring of ``--free-shape``.
+
+    A pattern: the circle of ``--radius`` and ``--gap`` made with the free shape that
+    presses on a round bore with it (:meth:`ringsuite.ring.Ring.with_free_shape`: the same
+    developed length and running-face free gap; ``--closed-gap``, ``--bore``), as a study's
+    ``free_shape``, ``closed_gap`` and ``bore`` keys make it. A contour file
+    (:func:`is_contour_file`) smoothed onto the section's centroid line
+    (:func:`ringsuite.free_shape.contour.contour_free_shape`, ``--contour-units``), which
+    gives the ring alone. Refused with a closed ring, the paper's formulation, the finite
+    differences and a properties file, by name.
+    """
     for key, value, why in _FREE_SHAPE_REFUSED:
         if getattr(args, key, None) == value:
             raise RingsuiteError(f"--free-shape with --{key} {value}: {why}")
     if getattr(args, "props", None):
         raise RingsuiteError("--free-shape needs the section's drawing (its running face and "
                              "axial height): give --section, not --props")
+    text = args.free_shape
+    if not is_contour_file(text):
+        if args.contour_units is not None:
+            raise RingsuiteError(f"--contour-units is for a contour file; --free-shape {text} "
+                                 "is a pressure pattern")
+        closed = quantity_option(args, "--closed-gap", "length", positive=False)
+        return _circle_ring(args).with_free_shape(
+            text, DEFAULT_CLOSED_GAP if closed is None else closed,
+            quantity_option(args, "--bore", "length"))
+    from pathlib import Path
+
+    from ringsuite.free_shape.contour import contour_free_shape, read_contour
+    from ringsuite.free_shape.design import DesignSection
+
+    given = [o for o in ("--radius", "--gap", "--closed-gap", "--bore")
+             if getattr(args, o[2:].replace("-", "_"), None) is not None]
+    if given:
+        raise RingsuiteError(f"--free-shape {text} is a measured contour: it gives the ring "
+                             f"alone ({', '.join(given)} are for a circle or a design)")
+    section = _section(args)
+    fit = contour_free_shape(read_contour(text, units=args.contour_units),
+                             DesignSection.from_section(section).outer, name=Path(text).name)
+    return Ring.from_section(section, None, None, material=material_from_options(args),
+                             free_shape=fit.free_shape)
+
+
+def _section(args: argparse.Namespace):
+    """The section polygon of ``--rect`` or ``--section``."""
     if getattr(args, "rect", None):
         from ringsuite.section import Section
 
-        section = Section.rectangle(*(parse_length(x) for x in args.rect))
-    else:
-        from ringsuite.section import load_section
+        return Section.rectangle(*(parse_length(x) for x in args.rect))
+    from ringsuite.section import load_section
 
-        section = load_section(args.section, units=args.units)
-    material = material_from_options(args)
-    return Ring.from_section(section, None, None, material=material,
-                             free_shape=free_shape_from_options(args, section, material.E))
+    return load_section(args.section, units=args.units)
 
 
 def is_contour_file(text: str) -> bool:
@@ -271,49 +315,6 @@ def is_contour_file(text: str) -> bool:
     path = Path(text)
     return path.is_file() and re.search(r"(?im)^\s*#\s*format\s*:",
                                         read_text(path, "--free-shape file")) is not None
-
-
-def free_shape_from_options(args: argparse.Namespace, section, E: float):
-    """The :class:`~ringsuite.free_shape.FreeShape` of ``--free-shape``.
-
-    A contour file (:func:`is_contour_file`) is smoothed onto the section's centroid line
-    (``--contour-units``; ``--radius``, ``--gap`` and ``--closed-gap`` refused: the contour
-    gives them). Else a pattern (:func:`ringsuite.free_shape.pattern.parse_pattern`)
-    designed (:func:`ringsuite.free_shape.design.design_free_shape`) in the bore of
-    ``--radius`` (the ring closed in it: D = 2 R_outer, or 2 (R + e) for a centroid
-    radius, e the centroid-to-running-face distance) with ``--closed-gap``, the free gap
-    m on the running face ``--gap`` its load level.
-    """
-    from ringsuite.free_shape.design import DesignSection, design_free_shape
-
-    ds = DesignSection.from_section(section)
-    text = args.free_shape
-    if is_contour_file(text):
-        from pathlib import Path
-
-        from ringsuite.free_shape.contour import contour_free_shape, read_contour
-
-        given = [o for o in ("--radius", "--gap", "--closed-gap")
-                 if getattr(args, o[2:].replace("-", "_"), None) is not None]
-        if given:
-            raise RingsuiteError(f"--free-shape {text} is a measured contour: it gives the "
-                                 f"ring alone ({', '.join(given)} are for a design)")
-        points = read_contour(text, units=args.contour_units)
-        return contour_free_shape(points, ds.outer, name=Path(text).name).free_shape
-    from ringsuite.free_shape.pattern import parse_pattern
-
-    if args.contour_units is not None:
-        raise RingsuiteError(f"--contour-units is for a contour file; --free-shape {text} is "
-                             "a pressure pattern")
-    closed = quantity_option(args, "--closed-gap", "length", positive=False)
-    if closed is None:
-        raise RingsuiteError("--free-shape designs the ring for a pattern: it needs "
-                             "--closed-gap (the gap closed in the bore, e.g. 0.3mm)")
-    radius = parse_length(_given(args, "--radius"))
-    bore = 2.0 * (radius if args.radius_is == "outer" else radius + ds.outer)
-    free_gap = parse_length(_given(args, "--gap"))
-    return design_free_shape(bore, closed, parse_pattern(text), ds, E,
-                             free_gap=free_gap).free_shape
 
 
 def free_shape_note(ring: Ring) -> str:
@@ -359,6 +360,7 @@ def ring_inputs(args: argparse.Namespace) -> dict:
         out.update(free_shape=args.free_shape,
                    closed_gap_m=quantity_option(args, "--closed-gap", "length",
                                                 positive=False),
+                   bore_m=quantity_option(args, "--bore", "length"),
                    contour_units=args.contour_units)
     out.update(material_inputs(args))
     return out

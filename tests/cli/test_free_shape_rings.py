@@ -16,7 +16,7 @@ from ringsuite.beam.model import build_model
 from ringsuite.beam.modes import solve_modes
 from ringsuite.cli.main import main
 from ringsuite.free_shape.design import DesignSection, design_free_shape
-from ringsuite.free_shape.pattern import UNIFORM, fourier_pattern
+from ringsuite.free_shape.pattern import UNIFORM
 from ringsuite.materials import Material
 from ringsuite.ring import Ring
 from ringsuite.section import Section, library_section
@@ -24,13 +24,12 @@ from ringsuite.solid.modes import solid_modes
 from ringsuite.units import parse_length
 
 PAPER = ["--section", "paper_table3", "--radius", "44.5mm", "--radius-is", "outer",
-         "--gap", "11.92mm", "--closed-gap", "0.3mm"]
+         "--gap", "12mm"]
 
 
-def _ring(section, pattern, bore=89e-3) -> Ring:
-    d = design_free_shape(bore, 0.3e-3, pattern, DesignSection.from_section(section),
-                          Material().E, free_gap=11.92e-3)
-    return Ring.from_section(section, None, None, free_shape=d.free_shape)
+def _circle(section=None) -> Ring:
+    return Ring.from_section(section or library_section("paper_table3"), 44.5e-3, 12e-3,
+                             radius_is="outer")
 
 
 def _json(capsys, argv) -> dict:
@@ -38,47 +37,49 @@ def _json(capsys, argv) -> dict:
     return json.loads(capsys.readouterr().out)
 
 
-def test_modes_of_the_designed_ring_and_the_record(capsys):
+def test_modes_of_the_ring_made_with_a_free_shape_and_the_record(capsys):
     doc = _json(capsys, ["modes", *PAPER, "--free-shape", "fourier:c2=-0.336",
                          "--bc", "clamped-free", "--modes", "4"])
-    ring = _ring(library_section("paper_table3"), fourier_pattern({2: -0.336}))
+    circle = _circle()
+    ring = circle.with_free_shape("fourier:c2=-0.336", 0.3e-3)   # the study keys' ring
     ref = solve_modes(build_model(ring, "clamped-free"), 4).frequencies_hz
     got = [m["frequency_hz"] for m in doc["results"]["modes"]]
     np.testing.assert_allclose(got, ref, rtol=1e-12)
     fs = doc["ring"]["free_shape"]
     assert fs == json.loads(json.dumps(ring.free_shape.to_dict()))
-    assert doc["ring"]["length_m"] == pytest.approx(fs["length_m"], rel=1e-12)
+    # the circle's developed length and its running-face free gap (the chord), kept
+    e = DesignSection.from_section(library_section("paper_table3")).outer
+    assert doc["ring"]["length_m"] == pytest.approx(circle.length, rel=1e-9)
+    assert ring.free_shape.gap(e) == pytest.approx(
+        2 * (circle.radius + e) * math.sin(6e-3 / circle.radius), rel=1e-6)
     assert doc["ring"]["radius_m"] == pytest.approx(fs["equivalent_radius_m"], rel=1e-12)
     assert doc["inputs"]["free_shape"] == "fourier:c2=-0.336"
-    assert doc["inputs"]["closed_gap_m"] == pytest.approx(0.3e-3)
-    assert doc["inputs"]["gap_m"] == pytest.approx(11.92e-3)
-    # the free gap is on the running face: the design's tips are 11.92 mm apart there
-    outer = DesignSection.from_section(library_section("paper_table3")).outer
-    assert ring.free_shape.gap(outer) == pytest.approx(11.92e-3, rel=1e-6)
-    # a circle's record says so
-    plain = _json(capsys, ["modes", "--section", "paper_table3", "--radius", "44.5mm",
-                           "--gap", "12mm", "--modes", "2"])
+    assert doc["inputs"]["closed_gap_m"] is None and doc["inputs"]["bore_m"] is None
+    # the shape changes the frequencies (against the circle's, same length)
+    plain = _json(capsys, ["modes", *PAPER, "--bc", "clamped-free", "--modes", "4"])
     assert plain["ring"]["free_shape"] is None and plain["inputs"]["free_shape"] is None
+    f0 = [m["frequency_hz"] for m in plain["results"]["modes"]]
+    assert np.abs(np.array(got) / f0 - 1).max() > 5e-3
 
 
-def test_a_centroid_radius_reads_the_same_bore(capsys):
-    """--radius R (centroid) is the bore 2 (R + e): the same ring as --radius-is outer."""
+def test_bore_and_closed_gap_make_the_design_of_that_bore(capsys):
+    """--bore D, --closed-gap s1: the ring closed in D, its centroid line inextensible, is
+    (D/2 − e)(2π − 2 asin(s1/D)) long (e the centroid-to-running-face distance)."""
+    doc = _json(capsys, ["modes", *PAPER, "--free-shape", "uniform", "--bore", "89mm",
+                         "--closed-gap", "0.5mm", "--modes", "2"])
     e = DesignSection.from_section(library_section("paper_table3")).outer
-    argv = ["modes", "--section", "paper_table3", "--radius", f"{44.5 - e * 1e3!r}mm",
-            "--gap", "11.92mm", "--closed-gap", "0.3mm", "--free-shape", "uniform",
-            "--modes", "2"]
-    a = _json(capsys, argv)
-    b = _json(capsys, ["modes", *PAPER, "--free-shape", "uniform", "--modes", "2"])
-    assert a["ring"]["length_m"] == pytest.approx(b["ring"]["length_m"], rel=1e-12)
-    assert a["results"]["modes"][1]["frequency_hz"] == pytest.approx(
-        b["results"]["modes"][1]["frequency_hz"], rel=1e-6)   # round-off of the chopped series
+    L = (44.5e-3 - e) * (2 * math.pi - 2 * math.asin(0.5 / 89))
+    assert doc["ring"]["length_m"] == pytest.approx(L, rel=1e-9)
+    assert doc["inputs"]["bore_m"] == pytest.approx(89e-3)
+    assert doc["inputs"]["closed_gap_m"] == pytest.approx(0.5e-3)
 
 
 def test_fea_solves_the_solid_along_the_free_shape(capsys):
     argv = ["fea", "--rect", "3.244mm", "1.067mm", *PAPER[2:], "--free-shape", "uniform",
             "--bc", "clamped-free", "--modes", "3", "--mesh", "coarse", "--no-estimate"]
     doc = _json(capsys, argv)
-    ring = _ring(Section.rectangle(parse_length("3.244mm"), parse_length("1.067mm")), UNIFORM)
+    rect = Section.rectangle(parse_length("3.244mm"), parse_length("1.067mm"))
+    ring = _circle(rect).with_free_shape("uniform", 0.3e-3)
     ref = solid_modes(ring, "clamped-free", 3, mesh="coarse").frequencies_hz
     np.testing.assert_allclose([m["frequency_hz"] for m in doc["results"]["modes"]], ref,
                                rtol=1e-9)
@@ -96,6 +97,13 @@ def test_compare_pairs_beam_and_solid_of_the_free_shape(capsys):
     for p in pairs:   # the coarse solid (1125 DOF) within 2 %, the frames alike
         assert p["mac"] > 0.99 and abs(p["difference"]) < 0.02
     assert doc["ring"]["free_shape"]["source"] == "design fourier:c2=0.336"
+
+
+def _ring(section, pattern, bore=89e-3) -> Ring:
+    """The paper's design: 89 mm bore, closed gap 0.3 mm, free gap 11.92 mm."""
+    d = design_free_shape(bore, 0.3e-3, pattern, DesignSection.from_section(section),
+                          Material().E, free_gap=11.92e-3)
+    return Ring.from_section(section, None, None, free_shape=d.free_shape)
 
 
 def _write_contour(path, ring, outer):
@@ -135,10 +143,9 @@ BAD = [
     (["compare", *PAPER, "--free-shape", "uniform", "--bc", "closed"], ["--bc closed"]),
     (["modes", "--props", "p.json", *PAPER[2:], "--free-shape", "uniform"],
      ["--free-shape", "--section", "--props"]),
-    (["modes", *PAPER[:6], "--closed-gap", "0.3mm", "--free-shape", "uniform"],
-     ["--gap", "required"]),
-    (["modes", *PAPER[:-2], "--free-shape", "uniform"], ["--closed-gap"]),
-    (["modes", *PAPER], ["--closed-gap", "--free-shape"]),
+    (["modes", *PAPER[:6], "--free-shape", "uniform"], ["--gap", "required"]),
+    (["modes", *PAPER, "--bore", "89mm"], ["--bore", "--free-shape"]),
+    (["modes", *PAPER, "--closed-gap", "0.3mm"], ["--closed-gap", "--free-shape"]),
     (["modes", "--section", "paper_table3", "--gap", "12mm"], ["--radius", "required"]),
     (["modes", *PAPER, "--free-shape", "fourier:c2=x"], ["c2", "'x'"]),
     (["modes", *PAPER, "--free-shape", "none.csv"], ["none.csv"]),
@@ -147,7 +154,7 @@ BAD = [
     (["modes", "--section", "paper_table3", "--free-shape", "face.csv", "--gap", "12mm"],
      ["contour", "--gap"]),
 ], ids=["closed", "paper", "fd", "fea-closed", "compare-closed", "props", "no-gap",
-        "no-closed-gap", "closed-gap-alone", "no-radius", "bad-pattern", "no-file",
+        "bore-alone", "closed-gap-alone", "no-radius", "bad-pattern", "no-file",
         "contour-units", "contour-and-gap"])
 def test_bad_combinations_are_one_error_line(argv, words, tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
@@ -167,6 +174,6 @@ def test_sweep_has_no_free_shape_yet(capsys):
     """The sweep builds its ring from study parameters without a free shape: the option is
     not offered (argparse's usage error, exit 2), never silently ignored."""
     with pytest.raises(SystemExit) as exc:
-        main(["sweep", *PAPER[:-2], "--free-shape", "uniform"])
+        main(["sweep", *PAPER, "--free-shape", "uniform"])
     assert exc.value.code == 2
     assert "unrecognized arguments: --free-shape" in capsys.readouterr().err
