@@ -1,6 +1,7 @@
 """``ringsuite compare``: the curved beam beside the 3D solid, modes paired by MAC.
 
-Both models see the same polygon, centroid radius, gap, E, ν and ρ; the beam uses
+Both models see the same polygon, centroid radius, gap (or free shape, ``--free-shape``:
+the beam's κ(s), the solid swept along the free centroid line), E, ν and ρ; the beam uses
 the solid's shear modulus G = E/2(1+ν) (see
 :func:`ringsuite.analysis.beam_vs_solid.compare_beam_solid`).
 """
