@@ -151,10 +151,13 @@ def test_beam_and_coarse_solid_along_a_free_shape(bc):
                                      fourier_pattern({2: 0.336})],
                          ids=["uniform", "minus", "plus"])
 def test_beam_within_0p3_percent_of_the_converged_solid(pattern, bc):
-    """Issue 21: the first six modes, beam within 0.3 % of the solid refined to 5e-4."""
+    """Issue 21: the first six modes, beam within 0.3 % of the solid refined to 5e-4
+    (free-free at 93k DOF, clamped-free at 137k; docs/free_shape.md has the table and
+    tools/free_shape_measure.py the same calls; ~10-20 min per case on a loaded 2-core
+    machine)."""
     sec, fs = _paper_design(pattern)
     p = compare_beam_solid(sec, None, None, bc, n_beam=6, free_shape=fs, tol=5e-4,
-                           max_dof=120_000, mesh="medium")
+                           max_dof=150_000, mesh="medium")
     assert np.all(np.abs(p.difference) < 3e-3)
     assert np.all(p.solid_relative_error < 1e-3)
     assert np.all(p.mac > 0.99)
