@@ -9,8 +9,25 @@
 * :mod:`~ringsuite.dynamics.influence` -- the influence vector of a clamp motion;
 * :mod:`~ringsuite.dynamics.base_excitation` -- the driver: a clamped structure whose
   clamp moves (static correction, truncation check);
-* :mod:`~ringsuite.dynamics.ring_sweep` -- the clamped-free ring driven at its clamp;
-* :mod:`~ringsuite.dynamics.sweep_io` -- sweep records on disk.
+* :mod:`~ringsuite.dynamics.ring_sweep` -- the clamped-free ring driven at its clamp.
 
 Derivations: ``docs/base_excitation.md``, ``docs/damping.md``.
 """
+
+from ringsuite._exports import lazy_exports
+
+#: Public names, re-exported flat (``from ringsuite.dynamics import ...``), loaded on first use.
+EXPORTS = {
+    "LinearSweep": "excitation",
+    "LogSweep": "excitation",
+    "paper_sweep": "excitation",
+    "ModalDamping": "damping",
+    "influence_vector": "influence",
+    "SweepResult": "base_excitation",
+    "run_base_excitation": "base_excitation",
+    "RingSweep": "ring_sweep",
+    "run_ring_sweep": "ring_sweep",
+    "solve_rkn": "integrator",
+}
+
+__getattr__, __dir__, __all__ = lazy_exports(__name__, EXPORTS)

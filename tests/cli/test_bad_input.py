@@ -21,6 +21,7 @@ from tests.paths import STUDIES
 
 RING = ["--section", "paper_table3", "--radius", "44.5mm", "--gap", "12mm"]
 FS = ["--section", "paper_table3", "--bore", "89mm"]
+BORE_RING = ["--section", "paper_table3", "--radius-is", "outer", "--gap", "12mm"]
 BINARY = b"\xff\xfe\x00\x01PK\x03\x04 binary"
 
 #: (id, argv, exit status, words the one error line must contain)
@@ -100,6 +101,21 @@ CASES = [
           (["--contour", "noformat.csv"], ["noformat.csv", "format"]),
           (["--contour", "noformat.csv", "--bore=-89mm"], ["--bore", "positive"]),
       ])],
+    # ringsuite bore: the ring in its bore (docs/bore.md)
+    ("bore-too-small", ["bore", *BORE_RING, "--radius", "50mm", "--bore", "89mm"], 2,
+     ["bore 89 mm", "tips would overlap"]),
+    ("bore-negative-stiffness", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89mm",
+                                 "--contact-stiffness=-1e11"], 2,
+     ["--contact-stiffness", "positive"]),
+    ("bore-distortion-too-large", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89mm",
+                                   "--distortion", "2:20000:90"], 2,
+     ["distortion 2:20000:90", "closed gap"]),
+    ("bore-distortion-order", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89mm",
+                               "--distortion", "13:5:0"], 2, ["order 13", "0..12"]),
+    ("bore-not-pressing", ["bore", *BORE_RING, "--radius", "40mm", "--bore", "89mm"], 2,
+     ["does not press", "Ft"]),
+    ("bore-negative-diameter", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore=-89mm"], 2,
+     ["--bore", "positive"]),
 ]
 
 

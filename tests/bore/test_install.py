@@ -1,0 +1,216 @@
+"""The ring in the bore against closed forms (docs/bore.md).
+
+Expected values come from thin-ring statics, never from the code under test: the design
+pattern (ringsuite.free_shape.design, its own closed form), the circular free ring's
+lift-off solution (derived in docs/bore.md: the free span ends β = 122.566° from the tip,
+sin β (2 − cos β) = β; tip force P_t = M₀ / (R sin β), M₀ = E I (1/R − 1/R_f)), and the
+rigid-liner identity that a gas pressure's load is carried by the contact where it touches.
+"""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+from ringsuite.bore.bore import Bore, parse_distortion
+from ringsuite.bore.install import Installation
+from ringsuite.bore.reference import FREE_MODES, HELD_MODES
+from ringsuite.errors import RingsuiteError
+from ringsuite.free_shape.design import DesignSection, design_free_shape
+from ringsuite.free_shape.pattern import fourier_pattern
+from ringsuite.materials import Material
+from ringsuite.ring import Ring
+from ringsuite.section import library_section
+
+D = 89e-3
+MAT = Material()
+SEC = library_section("paper_table3")
+BETA = brentq(lambda b: math.sin(b) * (2 - math.cos(b)) - b, 1.0, 3.0)
+
+
+@pytest.fixture(scope="module")
+def designed():
+    ds = DesignSection.from_section(SEC)
+    des = design_free_shape(D, 0.3e-3, fourier_pattern({2: -0.336}), ds, MAT.E, ft=12.0)
+    ring = Ring.from_section(SEC, None, None, free_shape=des.free_shape, material=MAT)
+    return des, Installation(ring, D, shear=False)
+
+
+@pytest.fixture(scope="module")
+def circular():
+    ds = DesignSection.from_section(SEC)
+    Rf = D / 2 - ds.outer + 0.6e-3
+    ring = Ring.from_section(SEC, Rf, 12e-3, material=MAT)
+    return Rf, Installation(ring, D, shear=False)
+
+
+def test_beta_is_the_root_quoted():
+    assert math.degrees(BETA) == pytest.approx(122.566, abs=1e-3)
+
+
+def test_rigid_motions_store_no_energy(designed):
+    _, inst = designed
+    K = inst.ref.model.K
+    for name in HELD_MODES + FREE_MODES:
+        r = inst.ref.rigid[name]
+        assert abs(r @ (K @ r)) < 1e-9 * abs(K.diagonal()).max() * (r @ r), name
+
+
+def test_designed_ring_gives_back_its_pattern(designed):
+    """Thick (paper ring, e/R = 0.037) against thin theory: within 2e-4 everywhere, no light
+    gap, no tip force; Ft and the closed gap within 3e-3 (docs/bore.md has the numbers)."""
+    des, inst = designed
+    r = inst.solve(Bore(D))
+    err = r.line_load / des.line_load(r.angle) - 1.0
+    assert np.abs(err).max() < 2e-4
+    assert not r.light_gaps
+    assert max(abs(f) for f in r.tip_forces) < 1e-4 * des.tangential_force
+    assert r.tangential_force == pytest.approx(des.tangential_force, rel=3e-3)
+    assert r.closed_gap == pytest.approx(des.closed_gap, rel=1e-2)
+
+
+def test_gas_pressure_adds_its_load_where_the_ring_touches(designed):
+    _, inst = designed
+    p = 1e5
+    r0, r1 = inst.solve(Bore(D)), inst.solve(Bore(D, gas_pressure=p))
+    geo = inst.ref.geometry
+    expected = p * geo.height * (inst.ref.radius - geo.inner) / (D / 2)   # → p h when thin
+    assert np.allclose(r1.line_load - r0.line_load, expected, rtol=1e-7)
+
+
+def test_circular_free_ring_lifts_off_between_tips_and_back(circular):
+    Rf, inst = circular
+    r = inst.solve(Bore(D))
+    R = inst.ref.radius
+    M0 = MAT.E * inst.ring.section.Izz * (1 / R - 1 / Rf)
+    tip = M0 / (R * math.sin(BETA))
+    assert r.tip_forces[0] == pytest.approx(tip, rel=1e-3)
+    assert r.tip_forces[1] == pytest.approx(tip, rel=1e-3)
+    # two light arcs, from the tips to about θ_t + β, mirror images
+    lit = [(a, b) for a, b, g in r.light_gaps if g > 1e-6]
+    assert len(lit) == 2
+    end = inst.ref.theta_tip + BETA
+    assert lit[0][1] == pytest.approx(end, abs=math.radians(8))
+    assert lit[1][0] == pytest.approx(2 * math.pi - end, abs=math.radians(8))
+    # the largest gap of the thin-ring solution
+    phi = np.linspace(0, BETA, 4001)
+    sb, cb = math.sin(BETA), math.cos(BETA)
+    c = R**2 * M0 / (MAT.E * inst.ring.section.Izz)
+    b = -(1 - cb + BETA * cb / (2 * sb)) / sb
+    u = c * (1 + phi * np.cos(phi) / (2 * sb) - np.cos(phi) + b * np.sin(phi))
+    assert r.largest_gap == pytest.approx(np.abs(u).max(), rel=5e-3)
+
+
+def test_bad_bores_are_refused():
+    with pytest.raises(RingsuiteError, match="contact stiffness"):
+        Bore(D, contact_stiffness=-1.0)
+    with pytest.raises(RingsuiteError, match="order"):
+        Bore(D, distortion=((13, 1e-6, 0.0),))
+    with pytest.raises(RingsuiteError, match="repeat"):
+        Bore(D, distortion=((2, 1e-6, 0.0), (2, 2e-6, 0.0)))
+    with pytest.raises(RingsuiteError, match="gas pressure"):
+        Bore(D, gas_pressure=-1.0)
+    with pytest.raises(RingsuiteError, match="order:amplitude"):
+        parse_distortion("2-10")
+    assert parse_distortion("2:10:90") == ((2, pytest.approx(1e-5), pytest.approx(math.pi / 2)),)
+
+
+def test_a_bore_too_small_for_the_ring_is_refused():
+    ring = Ring.from_section(SEC, 40e-3, 2e-3, material=MAT)   # L = 249.3 mm
+    with pytest.raises(RingsuiteError, match="tips would overlap"):
+        Installation(ring, 2 * (40e-3 + 1.6e-3) - 2e-3)
+
+
+def test_closed_ring_conformability_is_dunaevskys_in_the_thin_limit():
+    """A_n = q0 R⁴ / (E I (n² − 1)²), q0 the gas pressure's line load, a/R = 5.6e-4."""
+    from ringsuite.bore.install import conformability
+    from ringsuite.section.shape import Section
+
+    a, h = 0.025e-3, 1e-3
+    R = D / 2 - a / 2
+    ring = Ring.from_section(Section.rectangle(a, h), R, 0.0, material=MAT)
+    inst = Installation(ring, D, shear=False, elements=96, intervals=96)
+    bore = Bore(D, gas_pressure=1e5)
+    q0 = 1e5 * h * (R - a / 2) / (D / 2)
+    EI = MAT.E * a**3 * h / 12
+    for n in range(2, 9):
+        An = q0 * R**4 / (EI * (n * n - 1) ** 2)
+        assert conformability(inst, bore, n) == pytest.approx(An, rel=1e-3), n
+    # and the LCP agrees: just below A_2 no light, just above a light gap
+    A2 = conformability(inst, bore, 2)
+    below = inst.solve(Bore(D, ((2, 0.99 * A2, 0.0),), gas_pressure=1e5))
+    above = inst.solve(Bore(D, ((2, 1.05 * A2, 0.0),), gas_pressure=1e5))
+    assert not below.light_gaps and above.light_gaps
+
+
+def test_elastic_liner_shares_the_gas_load_with_the_hoop():
+    """A closed ring, gas p, Winkler liner k: a uniform expansion δ with
+    p h r_i / R = EA δ / R² + k δ (D/2) / R per unit centroid length; q = k δ."""
+    from ringsuite.section.shape import Section
+
+    a, h = 3.244e-3, 1.067e-3
+    R = D / 2 - a / 2
+    ring = Ring.from_section(Section.rectangle(a, h), R, 0.0, material=MAT)
+    k, p = 2e9, 5e5
+    r = Installation(ring, D, shear=False, elements=48, intervals=72).solve(
+        Bore(D, contact_stiffness=k, gas_pressure=p))
+    EA = MAT.E * a * h
+    delta = (p * h * (R - a / 2) / R) / (EA / R**2 + k * (D / 2) / R)
+    assert np.allclose(r.line_load, k * delta, rtol=1e-6)
+    assert np.allclose(r.gap, -delta, rtol=1e-6)
+    assert not r.light_gaps
+
+
+def test_static_twist_follows_the_section_asymmetry():
+    """The installed moment twists an asymmetric section through Iyz: the section mirrored
+    axially (Iyz → −Iyz) twists the other way by as much; a symmetric one not at all."""
+    from ringsuite.free_shape.pattern import UNIFORM
+    from ringsuite.section.shape import Section
+
+    bevel = library_section("internal_bevel")
+    mirror = Section.from_points(bevel.outer * [1.0, -1.0], name="mirrored")
+    twist = {}
+    for name, sec in (("bevel", bevel), ("mirror", mirror), ("symmetric", SEC)):
+        des = design_free_shape(D, 0.3e-3, UNIFORM, DesignSection.from_section(sec), MAT.E,
+                                ft=12.0)
+        ring = Ring.from_section(sec, None, None, free_shape=des.free_shape, material=MAT)
+        twist[name] = Installation(ring, D, shear=False).solve(Bore(D)).twist
+    assert np.abs(twist["bevel"]).min() > math.radians(10 / 60)      # > 10 arcmin everywhere
+    assert np.allclose(twist["mirror"], -twist["bevel"], rtol=1e-6,
+                       atol=1e-9 * np.abs(twist["bevel"]).max())
+    assert np.abs(twist["symmetric"]).max() < 1e-9 * np.abs(twist["bevel"]).max()
+
+
+def test_shear_beam_tip_force_is_its_boundary_layer():
+    """With shear deformation the section turns freely on the rigid liner: the tip carries
+    V(0) = ℓ q(θ_t) D/(2R), ℓ = √(E Izz / (G A_s)) (docs/bore.md; 1.65 mm on the paper ring,
+    converged in the mesh to 0.2 % of the asymptotic form)."""
+    from ringsuite.free_shape.pattern import UNIFORM
+
+    des = design_free_shape(D, 0.3e-3, UNIFORM, DesignSection.from_section(SEC), MAT.E, ft=12.0)
+    ring = Ring.from_section(SEC, None, None, free_shape=des.free_shape, material=MAT)
+    inst = Installation(ring, D)                       # the beam's default: shear on
+    assert inst.ref.model.shear
+    r = inst.solve(Bore(D))
+    ell = math.sqrt(MAT.E * ring.section.Izz / (MAT.G * ring.section.shear_area_y))
+    expected = ell * des.line_load(inst.ref.theta_tip) * D / (2 * inst.ref.radius)
+    assert r.tip_forces[0] == pytest.approx(expected, rel=1e-2)
+    assert r.tip_forces[1] == pytest.approx(expected, rel=1e-2)
+
+
+@pytest.mark.parametrize("distortion", [((3, 20e-6, 0.3),), ((2, 40e-6, 1.0), (5, 5e-6, 0.2)),
+                                        ((6, 30e-6, 0.5),)])
+def test_distorted_bores_are_solved_complementarily(circular, distortion):
+    """Narrow contact patches (a circular ring in distorted bores): a solution is found (the
+    pivoting cycles on the second; the interior point answers), q ≥ 0, and the ring touches
+    where it presses, to the weighted gaps' pointwise slack (measured ≤ 0.4 % penetration,
+    ≤ 3 % of the largest gap under the load: docs/bore.md)."""
+    _, inst = circular
+    r = inst.solve(Bore(D, distortion))
+    assert r.line_load.min() >= 0.0
+    scale = np.abs(r.gap).max()
+    assert r.gap.min() > -1e-2 * scale
+    pressing = r.line_load > 1e-3 * r.line_load.max()
+    assert np.abs(r.gap[pressing]).max() < 5e-2 * scale
+    assert r.light_gaps
