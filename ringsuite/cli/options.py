@@ -200,7 +200,8 @@ def ring_from_options(args: argparse.Namespace) -> Ring:
     with ``--free-shape``, :func:`free_shape_ring`)."""
     if getattr(args, "free_shape", None) is not None:
         return free_shape_ring(args)
-    for option in ("--closed-gap", "--bore", "--contour-units"):
+    # (only where the free-shape options are offered: `bore` has a --bore of its own)
+    for option in ("--closed-gap", "--bore", "--contour-units") * hasattr(args, "free_shape"):
         if getattr(args, option[2:].replace("-", "_"), None) is not None:
             raise RingsuiteError(f"{option} belongs to a --free-shape ring: give --free-shape "
                                  "or leave it out")
