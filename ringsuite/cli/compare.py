@@ -1,6 +1,7 @@
 """``ringsuite compare``: the curved beam beside the 3D solid, modes paired by MAC.
 
-Both models see the same polygon, centroid radius, gap, E, ν and ρ; the beam uses
+Both models see the same polygon, centroid radius, gap (or free shape, ``--free-shape``:
+the beam's κ(s), the solid swept along the free centroid line), E, ν and ρ; the beam uses
 the solid's shear modulus G = E/2(1+ν) (see
 :func:`ringsuite.analysis.beam_vs_solid.compare_beam_solid`).
 """
@@ -23,6 +24,7 @@ from ringsuite.cli.options import (
     check_gap_for_bc,
     check_start_within_max_dof,
     clamp_params_from_options,
+    free_shape_note,
     json_document,
     progress_printer,
     refinement_from_options,
@@ -41,7 +43,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "compare", help="beam model vs 3D solid of one ring, modes paired by MAC",
         description="Solve the curved beam and the 3D solid of the same ring and print their "
         "modes side by side (beam G = E/2(1+ν), the solid's).")
-    add_geometry_options(p, props=False, isotropic=True)
+    add_geometry_options(p, props=False, isotropic=True, free_shape=True)
     p.add_argument("--bc", choices=SOLID_BCS, default="free-free",
                    help="boundary condition (default free-free); closed: the closed ring, "
                         "with --gap 0")
@@ -83,9 +85,12 @@ def run(args: argparse.Namespace) -> int:
         if tol is not None:
             check_start_within_max_dof(ring, args.bc, args.mesh, max_dof)
         extra = dict(estimate=True, tol=tol, max_dof=max_dof, progress=progress)
-    pairs = interruptible(compare_beam_solid, ring.shape, ring.radius, ring.gap, args.bc,
+    # a free-shape ring is given by its free shape alone (its radius and gap follow)
+    circle = (None, None) if ring.free_shape is not None else (ring.radius, ring.gap)
+    pairs = interruptible(compare_beam_solid, ring.shape, *circle, args.bc,
                           n_beam=args.modes, material=ring.material, mesh=args.mesh,
-                          clamp_arc=clamp_arc, shear=args.shear, **extra)
+                          clamp_arc=clamp_arc, shear=args.shear, free_shape=ring.free_shape,
+                          **extra)
     est = pairs.solid_relative_error
     name = ring.shape.name or args.section
     if args.json:
@@ -114,7 +119,7 @@ def run(args: argparse.Namespace) -> int:
                                        material=material)))
         return tolerance_status(pairs.solid_estimate or {})
     print(f"{name}, {args.bc}, R_centroid = {1e3 * ring.radius:.4f} mm, "
-          f"gap = {1e3 * ring.gap:.4g} mm, solid {pairs.solid.n_dof} DOF"
+          f"gap = {1e3 * ring.gap:.4g} mm{free_shape_note(ring)}, solid {pairs.solid.n_dof} DOF"
           + ("" if pairs.solid_estimate is None else
              f", solid error estimate by {pairs.solid_estimate['method']} "
              f"({pairs.solid_estimate['stop_reason']})")

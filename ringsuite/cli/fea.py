@@ -25,6 +25,7 @@ from ringsuite.cli.options import (
     add_solid_refinement_options,
     check_gap_for_bc,
     check_start_within_max_dof,
+    free_shape_note,
     json_document,
     progress_printer,
     quantity_option,
@@ -57,7 +58,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         "G = E/2(1+ν)). The section centroid is placed at --radius unless --radius-is outer. "
         "Lengths accept units: 44.5mm (bare numbers are metres).",
     )
-    add_geometry_options(p, props=False, rect=True, isotropic=True)
+    add_geometry_options(p, props=False, rect=True, isotropic=True, free_shape=True)
     p.add_argument("--bc", choices=SOLID_BCS, default="free-free",
                    help="boundary condition (default free-free); closed: the closed ring, "
                         "with --gap 0")
@@ -195,7 +196,7 @@ def _print_table(args, ring, res, conv) -> None:
     ex = res.extras
     print(f"3D solid ring, section {ring.shape.name or args.section}: "
           f"R = {ex.mesh.radius * 1e3:.4g} mm (centroid), "
-          f"gap = {ring.gap * 1e3:.4g} mm, {args.bc}, "
+          f"gap = {ring.gap * 1e3:.4g} mm{free_shape_note(ring)}, {args.bc}, "
           f"{ex.n_elements} {ex.element_type}, {res.n_dof} DOF, "
           f"{res.rigid_body_modes} rigid-body modes")
     est = conv.error_estimate_hz if conv is not None else None

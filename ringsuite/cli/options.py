@@ -23,19 +23,53 @@ from ringsuite.units import parse_length, parse_quantity
 
 def add_geometry_options(p: argparse.ArgumentParser, *, props: bool = True,
                          rect: bool = False, isotropic: bool = False,
-                         unused_material: dict[str, str] | None = None) -> None:
+                         unused_material: dict[str, str] | None = None,
+                         free_shape: bool = False) -> None:
     """Section (drawing, shipped name, with ``props`` a properties file, with ``rect`` a
     rectangle), radius, its reading and gap: every length with units, bare numbers metres.
     ``isotropic``: the command's models take G = E/2(1+ν) (the 3D solid), ``--G`` is
-    refused (:func:`add_material_options`)."""
+    refused (:func:`add_material_options`). With ``free_shape`` also
+    :func:`add_free_shape_options` (``--radius`` and ``--gap`` are then checked by
+    :func:`ring_from_options`: a contour file needs neither)."""
     add_section_options(p, props=props, rect=rect)
-    p.add_argument("--radius", required=True,
+    p.add_argument("--radius", required=not free_shape,
                    help="ring radius, e.g. 44.5mm (bare numbers are metres); the centroid "
                         "radius unless --radius-is outer")
     p.add_argument("--radius-is", choices=("centroid", "outer"), default="centroid",
                    help="what --radius measures (outer needs --section)")
-    p.add_argument("--gap", required=True, help="free gap (arc length at the centroid), e.g. 10mm")
+    p.add_argument("--gap", required=not free_shape,
+                   help="free gap (arc length at the centroid), e.g. 10mm")
+    if free_shape:
+        add_free_shape_options(p)
     add_material_options(p, isotropic=isotropic, unused=unused_material)
+
+
+#: The closed gap of a free-shape design when none is given [m] (the study key's default).
+DEFAULT_CLOSED_GAP = 0.3e-3
+
+
+def add_free_shape_options(p: argparse.ArgumentParser) -> None:
+    """``--free-shape``, ``--closed-gap``, ``--bore``, ``--contour-units``: the ring's real
+    free shape (:func:`free_shape_ring`; the study keys ``free_shape``, ``closed_gap``,
+    ``bore`` of docs/studies.md, and the ``free-shape`` command's pattern spelling)."""
+    g = p.add_argument_group("free shape (the real ring's free centroid line instead of the "
+                             "circle with a gap; docs/free_shape.md)")
+    g.add_argument("--free-shape", default=None, metavar="uniform|fourier:c2=..|FILE",
+                   help="the ring of --radius and --gap (its developed length, its free "
+                        "gap on the running face) made to press on a round bore with a "
+                        "pattern: uniform, fourier:c2=-0.336,c4=0.05 or a table file of line "
+                        "load (as 'ringsuite free-shape --pattern' spells it); or a measured "
+                        "contour file of the running face ('# format: polar' or 'cartesian'), "
+                        "which gives the ring alone (no --radius, --gap)")
+    g.add_argument("--closed-gap", default=None,
+                   help="gap closed in the bore (running face) of a --free-shape pattern, "
+                        f"e.g. 0.3mm (default {DEFAULT_CLOSED_GAP * 1e3:g} mm)")
+    g.add_argument("--bore", default=None,
+                   help="bore diameter a --free-shape pattern is designed for, e.g. 89mm "
+                        "(default: the bore the ring's length closes into)")
+    g.add_argument("--contour-units", default=None,
+                   help="length units of a --free-shape contour file (default: its "
+                        "'# units:')")
 
 
 def add_section_options(p: argparse.ArgumentParser, *, props: bool = True,
@@ -110,8 +144,9 @@ def add_shear_option(p: argparse.ArgumentParser) -> None:
 
 
 def add_ring_options(p: argparse.ArgumentParser) -> None:
-    """Geometry options plus boundary condition, formulation and grid options."""
-    add_geometry_options(p)
+    """Geometry options (with the free shape) plus boundary condition, formulation and
+    grid options."""
+    add_geometry_options(p, free_shape=True)
     p.add_argument("--bc", choices=BOUNDARY_CONDITIONS, default="free-free",
                    help="boundary condition (default free-free)")
     p.add_argument("--formulation", choices=FORMULATIONS, default="curved",
@@ -245,9 +280,22 @@ def clamp_from_options(args: argparse.Namespace) -> dict:
 
 
 def ring_from_options(args: argparse.Namespace) -> Ring:
-    """Build the :class:`~ringsuite.ring.Ring` the options describe (:meth:`Ring.from_section`)."""
-    radius = parse_length(args.radius)
-    gap = parse_length(args.gap)
+    """Build the :class:`~ringsuite.ring.Ring` the options describe (:meth:`Ring.from_section`;
+    with ``--free-shape``, :func:`free_shape_ring`)."""
+    if getattr(args, "free_shape", None) is not None:
+        return free_shape_ring(args)
+    # (only where the free-shape options are offered: `bore` has a --bore of its own)
+    for option in ("--closed-gap", "--bore", "--contour-units") * hasattr(args, "free_shape"):
+        if getattr(args, option[2:].replace("-", "_"), None) is not None:
+            raise RingsuiteError(f"{option} belongs to a --free-shape ring: give --free-shape "
+                                 "or leave it out")
+    return _circle_ring(args)
+
+
+def _circle_ring(args: argparse.Namespace) -> Ring:
+    """The circle with a gap of ``--radius`` and ``--gap`` (on the section options)."""
+    radius = parse_length(_given(args, "--radius"))
+    gap = parse_length(_given(args, "--gap"))
     if getattr(args, "units", None) is not None and not getattr(args, "section", None):
         given = "--rect" if getattr(args, "rect", None) else "--props"
         raise RingsuiteError(f"--units gives the units of a --section drawing; {given} "
@@ -268,6 +316,105 @@ def ring_from_options(args: argparse.Namespace) -> Ring:
 
     return Ring.from_section(load_section(args.section, units=args.units), radius, gap,
                              radius_is=args.radius_is, material=material_from_options(args))
+
+
+def _given(args: argparse.Namespace, option: str) -> str:
+    """The text of a required ``--option`` (required unless a free shape gives it)."""
+    text = getattr(args, option[2:].replace("-", "_"), None)
+    if text is None:
+        raise RingsuiteError(f"{option} is required" + (
+            " (or --free-shape FILE, a measured contour, which gives the ring alone)"
+            if hasattr(args, "free_shape") else ""))
+    return text
+
+
+#: What a free-shape ring cannot be built with: (option, value, why).
+_FREE_SHAPE_REFUSED = (
+    ("bc", "closed", "a free shape is a split ring (a closed ring has no gap to design)"),
+    ("formulation", "paper", "the paper's straight beam has no curvature to vary: use "
+                             "--formulation curved"),
+    ("discretisation", "fd", "the finite differences carry a constant curvature: use the "
+                             "Hermite elements (the default)"),
+)
+
+
+def free_shape_ring(args: argparse.Namespace) -> Ring:
+    """The ring of ``--free-shape``.
+
+    A pattern: the circle of ``--radius`` and ``--gap`` made with the free shape that
+    presses on a round bore with it (:meth:`ringsuite.ring.Ring.with_free_shape`: the same
+    developed length and running-face free gap; ``--closed-gap``, ``--bore``), as a study's
+    ``free_shape``, ``closed_gap`` and ``bore`` keys make it. A contour file
+    (:func:`is_contour_file`) smoothed onto the section's centroid line
+    (:func:`ringsuite.free_shape.contour.contour_free_shape`, ``--contour-units``), which
+    gives the ring alone. Refused with a closed ring, the paper's formulation, the finite
+    differences and a properties file, by name.
+    """
+    for key, value, why in _FREE_SHAPE_REFUSED:
+        if getattr(args, key, None) == value:
+            raise RingsuiteError(f"--free-shape with --{key} {value}: {why}")
+    if getattr(args, "props", None):
+        raise RingsuiteError("--free-shape needs the section's drawing (its running face and "
+                             "axial height): give --section, not --props")
+    text = args.free_shape
+    if not is_contour_file(text):
+        if args.contour_units is not None:
+            raise RingsuiteError(f"--contour-units is for a contour file; --free-shape {text} "
+                                 "is a pressure pattern")
+        closed = quantity_option(args, "--closed-gap", "length", positive=False)
+        return _circle_ring(args).with_free_shape(
+            text, DEFAULT_CLOSED_GAP if closed is None else closed,
+            quantity_option(args, "--bore", "length"))
+    from pathlib import Path
+
+    from ringsuite.free_shape.contour import contour_free_shape, read_contour
+    from ringsuite.free_shape.design import DesignSection
+
+    given = [o for o in ("--radius", "--gap", "--closed-gap", "--bore")
+             if getattr(args, o[2:].replace("-", "_"), None) is not None]
+    if given:
+        raise RingsuiteError(f"--free-shape {text} is a measured contour: it gives the ring "
+                             f"alone ({', '.join(given)} are for a circle or a design)")
+    section = _section(args)
+    fit = contour_free_shape(read_contour(text, units=args.contour_units),
+                             DesignSection.from_section(section).outer, name=Path(text).name)
+    return Ring.from_section(section, None, None, material=material_from_options(args),
+                             free_shape=fit.free_shape)
+
+
+def _section(args: argparse.Namespace):
+    """The section polygon of ``--rect`` or ``--section``."""
+    if getattr(args, "rect", None):
+        from ringsuite.section import Section
+
+        return Section.rectangle(*(parse_length(x) for x in args.rect))
+    from ringsuite.section import load_section
+
+    return load_section(args.section, units=args.units)
+
+
+def is_contour_file(text: str) -> bool:
+    """True when ``text`` names a file that declares ``# format:`` (a measured contour,
+    :func:`ringsuite.free_shape.contour.read_contour`), not a pattern table."""
+    import re
+    from pathlib import Path
+
+    from ringsuite.errors import read_text
+
+    path = Path(text)
+    return path.is_file() and re.search(r"(?im)^\s*#\s*format\s*:",
+                                        read_text(path, "--free-shape file")) is not None
+
+
+def free_shape_note(ring: Ring) -> str:
+    """`` (equivalent circle of the free shape ..., κ a..b 1/m)`` for a free-shape ring
+    (its radius and gap are the circle of the same length and turning), else empty."""
+    fs = ring.free_shape
+    if fs is None:
+        return ""
+    k = fs.samples(361)[1]
+    return (f" (the equivalent circle of the free shape '{fs.source}': curvature "
+            f"{k.min():.5g}..{k.max():.5g} 1/m, centroid gap {fs.gap() * 1e3:.4g} mm)")
 
 
 def check_gap_for_bc(args: argparse.Namespace, ring: Ring) -> None:
@@ -294,8 +441,16 @@ def ring_inputs(args: argparse.Namespace) -> dict:
             out[key] = getattr(args, key)
     if getattr(args, "rect", None):
         out["rect_m"] = [parse_length(x) for x in args.rect]
-    out.update(units=getattr(args, "units", None), radius_m=parse_length(args.radius),
-               radius_is=args.radius_is, gap_m=parse_length(args.gap))
+    out.update(units=getattr(args, "units", None),
+               radius_m=None if args.radius is None else parse_length(args.radius),
+               radius_is=args.radius_is,
+               gap_m=None if args.gap is None else parse_length(args.gap))
+    if hasattr(args, "free_shape"):
+        out.update(free_shape=args.free_shape,
+                   closed_gap_m=quantity_option(args, "--closed-gap", "length",
+                                                positive=False),
+                   bore_m=quantity_option(args, "--bore", "length"),
+                   contour_units=args.contour_units)
     out.update(material_inputs(args))
     return out
 
@@ -322,7 +477,9 @@ def json_document(command: str, inputs: dict, results: dict, timings_s: dict,
     if ring is not None:
         name = ring.shape.name if ring.shape is not None else None
         ring_dict = {"radius_m": ring.radius, "radius_is": "centroid", "gap_m": ring.gap,
-                     "length_m": ring.length, "section": name}
+                     "length_m": ring.length, "section": name,
+                     "free_shape": None if ring.free_shape is None
+                     else ring.free_shape.to_dict()}
         material = ring.material.to_dict() if material is None else material
     return {"command": command, "inputs": inputs, "ring": ring_dict, "material": material,
             "results": results, "timings_s": timings_s}

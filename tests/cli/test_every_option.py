@@ -119,6 +119,22 @@ def _ring_rows(cmd: str, *, section_alt: str, isotropic: bool) -> dict:
     return rows
 
 
+def _free_shape_option_rows(b: list[str]) -> dict:
+    """``--free-shape`` and the options of a free-shape ring (modes, fea, compare)."""
+    fs = sub(b, "--free-shape", "uniform")
+    belongs = ["belongs to a --free-shape ring"]
+    return {
+        "--free-shape": [(fs, CHANGES)],
+        "--closed-gap": [(sub(fs, "--closed-gap", "0.5mm"), CHANGES, fs),
+                         (sub(b, "--closed-gap", "0.5mm"),
+                          ("refused", ["--closed-gap", *belongs]))],
+        "--bore": [(sub(fs, "--bore", "90mm"), CHANGES, fs),
+                   (sub(b, "--bore", "90mm"), ("refused", ["--bore", *belongs]))],
+        "--contour-units": [(sub(b, "--contour-units", "mm"),
+                             ("refused", ["--contour-units", *belongs]))],
+    }
+
+
 def _units_rows(b: list[str]) -> list:
     """``--units``: refused on a shipped section; on a drawing (0.32 x 0.11 cm), mm instead
     of its declared cm changes the outcome against the same drawing read as declared."""
@@ -161,6 +177,7 @@ def _variants() -> dict:
         },
         "modes": {
             **_ring_rows("modes", section_alt="paper_rectangle", isotropic=False),
+            **_free_shape_option_rows(m),
             "--props": [([*props[:1], "--props", _props_file(), *props[1:]], CHANGES)],
             "--bc": [(mc, CHANGES)],
             "--formulation": [(sub(m, "--formulation", "paper"), CHANGES)],
@@ -183,6 +200,7 @@ def _variants() -> dict:
         },
         "fea": {
             **_ring_rows("fea", section_alt="paper_rectangle", isotropic=True),
+            **_free_shape_option_rows(f),
             "--section": [([f[0], "--section", "paper_rectangle", *drop(f, "--rect")[1:]],
                            CHANGES)],
             "--rect": [(sub(f, "--rect", "3mm", "1.5mm"), CHANGES)],
@@ -214,6 +232,7 @@ def _variants() -> dict:
         },
         "compare": {
             **_ring_rows("compare", section_alt="paper_table3", isotropic=True),
+            **_free_shape_option_rows(c),
             "--bc": [(cc, CHANGES)],
             "--modes": [(sub(c, "--modes", "3"), CHANGES)],
             "--mesh": [(sub(c, "--mesh", "medium"), CHANGES)],
