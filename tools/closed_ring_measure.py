@@ -20,9 +20,8 @@ Sections: a ring-like rectangle, radial depth h × axial 1.1/3.2 h (the paper's
 regular polygon of ``--sides`` sides meshed with P2 triangles (its section mesh is set by
 the polygon's vertices and does not refine up the ladder: the tool re-solves the thickest
 round ring on a uniform P2 mesh of size h/8 and prints the change, the section's share of
-the error). The beam of the round section is built with ``warping=False``: its warping
-constant is ~1e-20 of its neighbours' and the beam's pencil is singular with it until the
-beam learns to drop a vanishing Γ (issue 23, the lead's half).
+the error). The round section's vanishing warping constant is dropped by the beam itself
+(``WARPING_NEGLIGIBLE``); each beam's model-error estimate per pair is returned beside it.
 
 Each case runs in a fresh process: its wall time and peak resident memory are the case's.
 Writes the Markdown table to ``--out`` (default: stdout only).
@@ -64,14 +63,16 @@ def section_of(kind: str, h: float, sides: int):
                                name=f"round{sides}")
 
 
-def pair_table(result, line) -> dict:
-    """{(plane, n): mean frequency of the pair [Hz]} for n in ORDERS, from a ModalResult."""
+def pair_table(result, line, values=None) -> dict:
+    """{(plane, n): mean of the pair's ``values`` (default: the frequencies [Hz])} for n in
+    ORDERS, from a ModalResult."""
     orders = line.circumferential_orders()
     kinds = np.asarray(result.kinds)
+    values = result.frequencies_hz if values is None else np.asarray(values)
     out = {}
     for plane in PLANES:
         for n in ORDERS:
-            f = result.frequencies_hz[(kinds == plane) & (orders == n)]
+            f = values[(kinds == plane) & (orders == n)]
             out[(plane, n)] = float(f[:2].mean()) if f.size >= 2 else math.nan
     return out
 
@@ -105,16 +106,16 @@ def solve_case(kind: str, h_over_r: float, tol: float, sides: int, max_dof: int,
         for n in ORDERS:
             sel = est_by_mode[(kinds == p) & (orders == n)]
             est[(p, n)] = float(sel.max()) if sel.size else math.nan
-    beams = {}
+    beams, errors = {}, {}
     for shear in (False, True):
-        # round: warping=False until the beam drops a vanishing Γ itself (module doc)
-        model = build_model(ring, "closed", n=BEAM_ELEMENTS, shear=shear,
-                            warping=kind != "round")
+        model = build_model(ring, "closed", n=BEAM_ELEMENTS, shear=shear)
         res = solve_modes(model, n_solid)
         line = beam_centroid_line(model, res.shapes)
         beams[shear] = pair_table(res, line)
+        errors[shear] = pair_table(res, line, res.extras.model_error)
     return {"kind": kind, "h_over_r": h_over_r, "solid": pair_table(solid, solid.centroid_line),
             "estimate": est, "beam": beams[False], "beam_shear": beams[True],
+            "model_error": errors[False], "model_error_shear": errors[True],
             "stop_reason": conv.stop_reason, "n_dof": int(solid.n_dof),
             "worst_estimate": float(np.max(est_by_mode)),
             "rungs": [(r.spec.level, int(r.n_dof), float(r.seconds)) for r in conv.rungs],

@@ -41,3 +41,7 @@ def test_shear_beam_within_0p3_percent_of_the_closed_solid(h_over_r):
             assert math.isfinite(solid) and math.isfinite(beam), (plane, n)
             assert case["estimate"][(plane, n)] < 2e-3, (plane, n)
             assert abs(beam / solid - 1) < 3e-3, (plane, n, beam / solid - 1)
+            # the beam's model-error estimate bounds what separates it from the solid
+            # (the solid's own estimate added: it is not converged to the last digit)
+            bound = case["model_error_shear"][(plane, n)] + case["estimate"][(plane, n)]
+            assert abs(beam / solid - 1) <= bound, (plane, n, beam / solid - 1, bound)
