@@ -36,7 +36,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         description="Drive the clamp of the ring with the paper's eq. 5 sweep, integrate "
                     "with the RKN12 propagator, sample the free end at --rate, write HDF5 "
                     "and list the response frequencies. Lengths accept units: 44.5mm.")
-    add_geometry_options(p)
+    add_geometry_options(p, free_shape=True)
     add_clamp_arc_options(p)
     p.add_argument("--excite", choices=("axial", "radial", "both"), default="both",
                    help="clamp motion directions (default both)")
@@ -72,6 +72,8 @@ def _params(args: argparse.Namespace) -> tuple[dict, object]:
 
     ring = ring_from_options(args)  # the same reading of section, radius and gap as `modes`
     sec, mat = ring.section, ring.material
+    # a free-shape ring is swept as built (the store records its free shape, the JSON its
+    # options and FreeShape.to_dict()); the case parameters describe its equivalent circle
     params = dict({k: getattr(sec, k) for k in SECTION_PROPERTY_KEYS   # inf: shear-rigid
                    if math.isfinite(getattr(sec, k))},
                   material=mat.name.removesuffix(" (modified)") or None,

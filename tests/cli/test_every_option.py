@@ -248,6 +248,7 @@ def _variants() -> dict:
         },
         "sweep": {
             **_ring_rows("sweep", section_alt="paper_rectangle", isotropic=False),
+            **_free_shape_option_rows(s),
             "--props": [([*drop(s, "--section")[:1], "--props", _props_file(),
                           *drop(s, "--section")[1:]], CHANGES)],
             "--clamp-arc": [(sub(s, "--clamp-arc", "5mm"), CHANGES)],

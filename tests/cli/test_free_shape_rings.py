@@ -170,10 +170,21 @@ def test_bad_combinations_are_one_error_line(argv, words, tmp_path, monkeypatch,
         assert w in errors[0], (w, errors[0])
 
 
-def test_sweep_has_no_free_shape_yet(capsys):
-    """The sweep builds its ring from study parameters without a free shape: the option is
-    not offered (argparse's usage error, exit 2), never silently ignored."""
-    with pytest.raises(SystemExit) as exc:
-        main(["sweep", *PAPER, "--free-shape", "uniform"])
-    assert exc.value.code == 2
-    assert "unrecognized arguments: --free-shape" in capsys.readouterr().err
+def test_sweep_drives_the_ring_made_with_a_free_shape(capsys, tmp_path):
+    """sweep --free-shape sweeps the free-shape ring: its natural frequencies below the band's
+    end are those of `modes --free-shape --bc clamped-free` (the same ring, one reading),
+    not the circle's; the store records the free shape."""
+    argv = [*PAPER, "--free-shape", "uniform"]
+    modes = _json(capsys, ["modes", *argv, "--bc", "clamped-free"])
+    f_modes = [m["frequency_hz"] for m in modes["results"]["modes"]]
+    out = tmp_path / "s.h5"
+    sweep = _json(capsys, ["sweep", *argv, "--duration", "1s", "--out", str(out)])
+    nat = sweep["results"]["natural_frequencies_hz"]
+    np.testing.assert_allclose(nat, [f for f in f_modes if f <= 100.0], rtol=1e-6)
+    circle = _json(capsys, ["modes", *PAPER, "--bc", "clamped-free"])
+    assert abs(circle["results"]["modes"][0]["frequency_hz"] / nat[0] - 1) > 1e-3
+    assert sweep["ring"]["free_shape"]["source"] == "design uniform"
+    from ringsuite.study.store import open_study
+
+    case = next(iter(open_study(out).cases.values()))
+    assert case.result.attrs["free_shape"].value == "design uniform"

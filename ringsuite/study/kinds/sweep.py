@@ -27,11 +27,14 @@ from ringsuite.section.library import library_version
 from ringsuite.study.case_result import CaseResult, Table
 from ringsuite.study.kinds.beam import (
     CLAMP_PARAMS,
+    FREE_SHAPE_PARAMS,
     MATERIAL_OUTPUTS,
     MODEL_PARAMS,
     SECTION_PARAMS,
     _check_section,
     check_clamp,
+    check_free_shape,
+    free_shape_attrs,
     material_attrs,
     ring_of,
 )
@@ -42,6 +45,7 @@ SWEEP_PARAMS = {
     "gap": Param("float", "m", 10e-3, "free gap", min=0.0),
     **{k: v for k, v in MODEL_PARAMS.items() if k != "n_modes"},
     **CLAMP_PARAMS,
+    **FREE_SHAPE_PARAMS,
     "excite": Param("str", "", "both", "clamp motion directions", choices=tuple(EXCITE_CHOICES)),
     "duration": Param("float", "s", 10.0, "record length", positive=True),
     "rate": Param("float", "Hz", 8000.0, "sample rate", positive=True),
@@ -128,7 +132,7 @@ def sweep_case_result(sw: AnalysedSweep, ring, eigen_time: float) -> CaseResult:
              "modes_kept": (int(res.truncation.n_modes_kept), "1"),
              "R_centroid": (float(ring.radius), "m"), "length": (float(ring.length), "m"),
              "damping": (res.damping.describe(), ""), "sample_rate": (sw.rate_hz, "Hz"),
-             **material_attrs(ring.material)}
+             **material_attrs(ring.material), **free_shape_attrs(ring)}
     if sw.sweep_rate_hz_per_s is not None:
         attrs["sweep_rate"] = (sw.sweep_rate_hz_per_s, "Hz/s")
     if sw.analysis.scalograms:
@@ -146,6 +150,7 @@ def sweep_case_result(sw: AnalysedSweep, ring, eigen_time: float) -> CaseResult:
 def _check_sweep(params: dict) -> None:
     _check_section(params)
     check_clamp(params)
+    check_free_shape(params)
     try:
         ModalDamping.parse(params.get("damping", "none"))
     except RingsuiteError as exc:
