@@ -32,9 +32,11 @@ from ringsuite.solid.modes import SOLID_BCS, solid_modes
 from ringsuite.study.case_result import CaseResult, Table
 from ringsuite.study.kinds.beam import (
     _GAP,
+    FREE_SHAPE_PARAMS,
     MATERIAL_OUTPUTS,
     SECTION_PARAMS,
     check_material,
+    free_shape_attrs,
     material_attrs,
     material_of,
     scaled_section,
@@ -55,11 +57,14 @@ SOLID_PARAMS = {
     "clamp_arc": Param("float", "m", None, "clamped arc length from the end (clamped-free)",
                        min=0.0),
     "n_modes": Param("int", "1", 8, "elastic modes", min=1, max=60),
+    **FREE_SHAPE_PARAMS,
 }
 
 
 def _check(params: dict) -> None:
     check_material(params)
+    if params.get("free_shape") and params.get("bc") == "closed":
+        raise ParamError("a closed ring has no free shape (bc = 'closed')", "free_shape")
     rect = [k for k in ("rect_width", "rect_height") if k in params]
     if "section" in params and rect:
         raise ParamError(f"give either 'section' or the rectangle, not both ({rect})")
@@ -97,6 +102,9 @@ def run_solid_modes(params: dict) -> CaseResult:
     mat = material_of(params)
     ring = Ring.from_section(section_of(params), params["R"], params["gap"],
                              radius_is=params["radius_is"], material=mat)
+    if params.get("free_shape"):  # the solid swept along it, as the beam kinds' rings
+        ring = ring.with_free_shape(params["free_shape"], params["closed_gap"],
+                                    params.get("bore"))
     res = solid_modes(ring, params["bc"], params["n_modes"], mesh=params["mesh"],
                       clamp_arc=params.get("clamp_arc"))
     fr = res.fractions[:, [FRACTION_KEYS.index(k) for k in FRACTION_NAMES]]
@@ -110,7 +118,7 @@ def run_solid_modes(params: dict) -> CaseResult:
     attrs = {"n_dof": (int(res.n_dof), "1"), "R_centroid": (float(ex.mesh.radius), "m"),
              "rigid_body_modes": (int(res.rigid_body_modes), "1"),
              "element_type": (ex.element_type, ""), "kinds": (list(res.kinds), ""),
-             **material_attrs(mat, G_used=mat.G_isotropic)}
+             **material_attrs(mat, G_used=mat.G_isotropic), **free_shape_attrs(ring)}
     attrs.update({f"time_{k}": (float(v), "s") for k, v in ex.timings.items()})
     arrays = {"frequencies": (f, "Hz"), "fractions": (fr, "1"), "s": (line.s, "m"),
               "u": (line.u, "kg^-1/2"), "v": (line.v, "kg^-1/2"), "w": (line.w, "kg^-1/2"),

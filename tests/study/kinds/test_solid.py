@@ -148,3 +148,38 @@ def test_solid_radial_wall_scaling_law_and_checks():
         _check({"rect_width": 1e-3, "rect_height": 1e-3, "radial_wall": 1e-3})
     with pytest.raises(ParamError, match="radius_is = 'outer'"):
         _check({"section": "keystone", "wall_ratio": 20.0, "radius_is": "centroid"})
+
+
+def test_solid_modes_kind_sweeps_the_free_shape(tmp_path_factory):
+    """The study keys free_shape / closed_gap of the beam kinds build the same free-shape
+    ring for the solid: a coarse solid along it against the beam along it (the tolerance
+    of tests/solid/test_free_shape_solid.py's coarse check), and the store says which."""
+    import numpy as np
+
+    from ringsuite.beam.model import build_model
+    from ringsuite.beam.modes import solve_modes
+    from ringsuite.ring import Ring
+    from ringsuite.section import library_section
+    from tests.study.kinds._studies import run_study_text
+
+    text = """
+[study]
+name = "sfs"
+kinds = ["solid_modes"]
+[[case]]
+id = "a"
+kind = "solid_modes"
+section = "paper_rectangle"
+R = 0.042878
+gap = 0.0119
+mesh = "coarse"
+n_modes = 4
+free_shape = "uniform"
+"""
+    store = run_study_text(tmp_path_factory, text, "sfs")
+    case = store.cases["a"]
+    assert case.result.attrs["free_shape"].value == "design uniform"
+    ring = Ring.from_section(library_section("paper_rectangle"), 0.042878, 0.0119)
+    beam = solve_modes(build_model(ring.with_free_shape("uniform", 0.3e-3), "free-free"), 4)
+    solid = np.asarray(case.result.arrays["frequencies"].value)
+    np.testing.assert_allclose(solid, beam.frequencies_hz, rtol=0.03)
