@@ -277,6 +277,24 @@ def _clamp_identification(store) -> tuple[dict, list[str], str, str | None]:
     return column, text, note, c.inputs.get("section")
 
 
+def _artefact_notes(case, found, kinds, own_nat: np.ndarray, f_end: float) -> list[str]:
+    """One note per response frequency that is not a mode the sweep crossed: why."""
+    notes = []
+    for (f, _), k in zip(found, kinds, strict=True):
+        if k == "mode":
+            continue
+        above = own_nat[own_nat > f_end]
+        why = (f"the forced response at the end of the sweep ({f_end:.1f} Hz); the model's "
+               f"next natural frequency, {above[0]:.1f} Hz, lies above the swept band"
+               if k == "end_of_sweep" and above.size else
+               {"edge": "at the start of the sweep, the scalogram's edge",
+                "end_of_sweep": f"the forced response at the end of the sweep ({f_end:.1f} Hz)"
+                }.get(k, "no natural frequency of the model lies within its resolution"))
+        notes.append(f"{f:.1f} Hz is not a natural frequency the sweep crossed: {why}"
+                     + _h1_verdict(case, f) + "; it is not matched with a measured peak")
+    return notes
+
+
 def render_table5(store) -> Rendered:
     parts, figs = [], {}
     ident_all, ident_text, ident_note, ident_section = _clamp_identification(store)
@@ -291,19 +309,7 @@ def render_table5(store) -> Rendered:
         found = [(r["frequency"], r["direction"]) for r in table_rows]
         kinds = [r["kind"] for r in table_rows]   # classified by the sweep pipeline
         resonant = [fd for fd, k in zip(found, kinds, strict=True) if k == "mode"]
-        notes = []
-        for (f, _), k in zip(found, kinds, strict=True):
-            if k == "mode":
-                continue
-            above = own_nat[own_nat > f_end]
-            why = (f"the forced response at the end of the sweep ({f_end:.1f} Hz); the model's "
-                   f"next natural frequency, {above[0]:.1f} Hz, lies above the swept band"
-                   if k == "end_of_sweep" and above.size else
-                   {"edge": "at the start of the sweep, the scalogram's edge",
-                    "end_of_sweep": f"the forced response at the end of the sweep ({f_end:.1f} Hz)"
-                    }.get(k, "no natural frequency of the model lies within its resolution"))
-            notes.append(f"{f:.1f} Hz is not a natural frequency the sweep crossed: {why}"
-                         + _h1_verdict(c, f) + "; it is not matched with a measured peak")
+        notes = _artefact_notes(c, found, kinds, own_nat, f_end)
         rows, ours_err, paper_err, ident_err, ident_worst = [], [], [], [], []
         # column (2) beside the sweep of the same section only
         ident = ident_all if c.inputs.get("section") == ident_section else {}
