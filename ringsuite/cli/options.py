@@ -324,7 +324,7 @@ def _given(args: argparse.Namespace, option: str) -> str:
     if text is None:
         raise RingsuiteError(f"{option} is required" + (
             " (or --free-shape FILE, a measured contour, which gives the ring alone)"
-            if hasattr(args, "free_shape") else ""))
+            if hasattr(args, "free_shape") else "") + "; --help lists the options")
     return text
 
 
