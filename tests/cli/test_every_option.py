@@ -42,6 +42,7 @@ import pytest
 
 from ringsuite.cli.main import build_parser, main
 from tests.synthetic_records import sweep_record
+from tests.synthetic_studies import EULER_STUDY
 
 CHANGES = "changes"
 SAME = "same"
@@ -415,23 +416,7 @@ def test_every_help_renders():
 
 # ---------------------------------------------------------------- the runs
 
-STUDY = """[study]
-name = "{name}"
-kind = "euler_beam"
-outputs = ["modes"]
-
-[defaults]
-E = 180e9
-I = 3.356e-13
-rho = 7850.0
-A = 3.461e-6
-n_modes = 2
-bc = "free-free"
-
-[[case]]
-id = "a"
-L = {length}
-"""
+STUDY = EULER_STUDY
 
 
 def _contour_text() -> str:

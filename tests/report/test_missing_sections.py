@@ -4,30 +4,15 @@ on the next run."""
 
 from ringsuite.report.writer import REPORT_NAME, write_report
 from ringsuite.study.runner import run_study
+from tests.synthetic_studies import EULER_STUDY
 
-STUDY = """[study]
-name = "{name}"
-kind = "euler_beam"
-outputs = ["modes"]
-
-[defaults]
-E = 180e9
-I = 3.356e-13
-rho = 7850.0
-A = 3.461e-6
-n_modes = 2
-bc = "free-free"
-
-[[case]]
-id = "a"
-L = 0.26
-"""
+STUDY = EULER_STUDY
 
 
 def test_a_missing_store_is_named_not_dropped(tmp_path, capsys):
     out = tmp_path / "res"
     for name in ("alpha", "beta"):
-        (tmp_path / f"{name}.toml").write_text(STUDY.format(name=name))
+        (tmp_path / f"{name}.toml").write_text(STUDY.format(name=name, length=0.26))
         run_study(tmp_path / f"{name}.toml", out, jobs=1, progress=False)
     report = write_report(out)
     text = report.read_text()
