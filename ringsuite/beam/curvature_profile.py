@@ -37,8 +37,6 @@ class CurvatureProfile:
     kappa, dkappa : callable
         Curvature κ(s) [1/m] and its arc-length derivative [1/m²] at the beam's arc length
         ``s`` [m] (from the beam's own s = 0, after a rigid clamp arc).
-    turning : callable
-        Tangent turning angle ∫₀ˢ κ [rad] from the beam's s = 0.
     knots : ndarray, shape (4,)
         Curvatures [1/m] the section matrices were evaluated at.
     C, m : ndarray, shapes (4, 8, 8), (4, 7, 7)
@@ -49,7 +47,6 @@ class CurvatureProfile:
 
     kappa: Callable[[np.ndarray], np.ndarray]
     dkappa: Callable[[np.ndarray], np.ndarray]
-    turning: Callable[[np.ndarray], np.ndarray]
     knots: np.ndarray
     C: np.ndarray
     m: np.ndarray
@@ -99,11 +96,9 @@ def with_free_shape(coef: BeamCoefficients, ring, offset: float = 0.0, *,
                                  coef.formulation, warping=coef.warping and warping,
                                  rotary_inertia=rotary_inertia, shear=shear)
             for kn in knots]
-    phi0 = float(shape.tangent_angle(offset))
     profile = CurvatureProfile(
         kappa=lambda s: shape.kappa(np.asarray(s) + offset),
         dkappa=lambda s: shape.kappa_derivative(np.asarray(s) + offset),
-        turning=lambda s: shape.tangent_angle(np.asarray(s) + offset) - phi0,
         knots=knots, C=np.stack([c.C for c in mats]), m=np.stack([c.m for c in mats]),
         y_alpha=coef.y_alpha)
     k0 = float(shape.kappa(offset))
