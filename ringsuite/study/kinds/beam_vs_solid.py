@@ -30,9 +30,11 @@ from ringsuite.solid.refine import MAX_DOF
 from ringsuite.study.case_result import CaseResult, Table
 from ringsuite.study.kinds.beam import (
     _GAP,
+    FREE_SHAPE_PARAMS,
     MATERIAL_OUTPUTS,
     SECTION_PARAMS,
     check_material,
+    free_shape_attrs,
     material_attrs,
     material_of,
 )
@@ -50,6 +52,7 @@ PARAMS = {
     "tol": Param("float", "1", 5e-4, "relative tolerance of the solid's error estimate",
                  positive=True),
     "max_dof": Param("int", "1", MAX_DOF, "largest solid mesh to solve [free DOF]", min=1000),
+    **FREE_SHAPE_PARAMS,
 }
 
 
@@ -59,10 +62,17 @@ def run_beam_vs_solid(params: dict) -> CaseResult:
     from ringsuite.section import library_section
 
     mat = material_of(params)
+    section = library_section(params["section"])
+    circle, shape = (params["R"], params["gap"]), None
+    if params.get("free_shape"):  # both models along the free shape of the same ring
+        from ringsuite.ring import Ring
+
+        shape = Ring.from_section(section, *circle, material=mat).with_free_shape(
+            params["free_shape"], params["closed_gap"], params.get("bore")).free_shape
+        circle = (None, None)
     pairs = compare_beam_solid(
-        library_section(params["section"]), params["R"], params["gap"], params["bc"],
-        n_beam=params["n_modes"], material=mat, mesh=params["mesh"], tol=params["tol"],
-        max_dof=params["max_dof"])
+        section, *circle, params["bc"], n_beam=params["n_modes"], material=mat,
+        mesh=params["mesh"], tol=params["tol"], max_dof=params["max_dof"], free_shape=shape)
     # the classical beam (Euler-Bernoulli bending, --no-shear) against the same solid
     classical = pair_with_solid(pairs.beam.extras.model.ring, params["bc"], pairs.solid,
                                 params["n_modes"], shear=False)
@@ -95,6 +105,7 @@ def run_beam_vs_solid(params: dict) -> CaseResult:
         "worst_difference_classical": (float(classical.difference[j]), "1"),
         "worst_mode_classical": (j + 1, "1"),
         **material_attrs(mat, G_used=mat.G_isotropic),
+        **free_shape_attrs(pairs.beam.extras.model.ring),
     }
     arrays = {"frequencies": (pairs.beam_hz, "Hz"), "solid_frequencies": (pairs.solid_hz, "Hz")}
     return CaseResult(attrs=attrs, arrays=arrays, tables={"pairs": table})
@@ -104,7 +115,7 @@ register_case_kind(
     "beam_vs_solid", run_beam_vs_solid, PARAMS, validate=check_material,
     version=library_version(),
     outputs=("pairs", "frequencies", "solid_frequencies", "n_dof", "stop_reason", "converged",
-             "worst_difference", "worst_mode", "worst_difference_shear", "worst_mode_shear",
-             *MATERIAL_OUTPUTS),
+             "worst_difference", "worst_mode", "worst_difference_classical",
+             "worst_mode_classical", "free_shape", *MATERIAL_OUTPUTS),
     doc="curved beam vs the 3D solid refined to a tolerance, modes paired by MAC "
         "(both with G = E/2(1+nu))")

@@ -90,3 +90,39 @@ def test_the_shipped_study_covers_every_library_section_and_both_ends():
     assert got == {(n, bc) for n in library_names() for bc in ("free-free", "clamped-free")}
     papers = (STUDIES / "paper.toml").read_text()
     assert "beam_vs_solid" not in papers  # opt-in: reproduce stays fast
+
+
+def test_the_free_shape_keys_pair_both_models_along_the_free_shape(tmp_path_factory):
+    """free_shape = "uniform": the beam and the solid of the kind are both the free-shape
+    ring (its frequencies differ from the circle's case by the free shape's effect, and
+    the two models agree to the coarse solid's accuracy); the store says which."""
+    from tests.study.kinds._studies import run_study_text
+
+    text = """
+[study]
+name = "bvsfs"
+kinds = ["beam_vs_solid"]
+[defaults]
+section = "paper_rectangle"
+R = 0.042878
+gap = 0.0119
+n_modes = 3
+mesh = "coarse"
+tol = 0.5
+max_dof = 1000
+[[case]]
+id = "circle"
+kind = "beam_vs_solid"
+[[case]]
+id = "shape"
+kind = "beam_vs_solid"
+free_shape = "uniform"
+"""
+    store = run_study_text(tmp_path_factory, text, "bvsfs")
+    circle, shape = store.cases["circle"].result, store.cases["shape"].result
+    assert circle.attrs["free_shape"].value == "circle"
+    assert shape.attrs["free_shape"].value == "design uniform"
+    fc = np.asarray(circle.tables["pairs"]["beam"], float)
+    fs = np.asarray(shape.tables["pairs"]["beam"], float)
+    assert np.max(np.abs(fs / fc - 1)) > 1e-3          # the free shape moves the modes
+    assert np.max(np.abs(np.asarray(shape.tables["pairs"]["difference"], float))) < 0.03
