@@ -126,3 +126,10 @@ free_shape = "uniform"
     fs = np.asarray(shape.tables["pairs"]["beam"], float)
     assert np.max(np.abs(fs / fc - 1)) > 1e-3          # the free shape moves the modes
     assert np.max(np.abs(np.asarray(shape.tables["pairs"]["difference"], float))) < 0.03
+    # every output the case writes is one the kind declares (its worst classical
+    # difference was once declared under an old name)
+    from ringsuite.study.registry import get_case_kind
+
+    declared = set(get_case_kind("beam_vs_solid").outputs)
+    written = {*circle.attrs, *circle.arrays, *circle.tables}
+    assert written <= declared, written - declared
