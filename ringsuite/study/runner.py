@@ -333,6 +333,30 @@ def run_study(study: StudySpec | str | Path, out_dir: str | Path = "results", *,
                     share, t_start)
 
 
+def _case_hashes(spec: StudySpec) -> tuple[dict[str, str], dict[str, str]]:
+    """Each case's cache key and the code version of its kind's module, by case id."""
+    hashes: dict[str, str] = {}
+    codes: dict[str, str] = {}
+    for c in spec.cases:
+        kind = get_case_kind(c.kind)
+        codes[c.case_id] = code_version(getattr(kind.func, "__module__", None) or "")
+        hashes[c.case_id] = case_hash(c.kind, c.params, codes[c.case_id], kind.version)
+    return hashes, codes
+
+
+def _raise_failures(name: str, failures: list[tuple[str, BaseException]],
+                    partial: Path) -> None:
+    """Re-raise a case's unexpected exception as it is; the project's errors as one line
+    naming every failed case (and where the finished ones are kept)."""
+    for _, exc in failures:
+        if not isinstance(exc, RingsuiteError):
+            raise exc
+    names = "; ".join(f"{cid}: {exc}" for cid, exc in failures)
+    kept = (f"; finished cases are checkpointed in {partial}" if Path(partial).exists()
+            else "")
+    raise RingsuiteError(f"study {name!r}: {len(failures)} case(s) failed ({names}){kept}")
+
+
 def _run(spec: StudySpec, out_dir: Path, executor: Any, jobs: int | None, force: bool,
          progress: bool, checkpoint_seconds: float, share: bool, t_start: float
          ) -> RunSummary:
@@ -345,12 +369,7 @@ def _run(spec: StudySpec, out_dir: Path, executor: Any, jobs: int | None, force:
     if any(c.refs for c in spec.cases):
         spec = replace(spec, cases=tuple(_resolve_refs(c, spec.path, out_dir)
                                          if c.refs else c for c in spec.cases))
-    hashes: dict[str, str] = {}
-    codes: dict[str, str] = {}
-    for c in spec.cases:
-        kind = get_case_kind(c.kind)
-        codes[c.case_id] = code_version(getattr(kind.func, "__module__", None) or "")
-        hashes[c.case_id] = case_hash(c.kind, c.params, codes[c.case_id], kind.version)
+    hashes, codes = _case_hashes(spec)
     old_index = None
     reusable: dict[str, StoredCase] = {}
     source: dict[str, Path] = {}
@@ -446,14 +465,7 @@ def _run(spec: StudySpec, out_dir: Path, executor: Any, jobs: int | None, force:
 
     if failures:
         checkpoint()
-        for _, exc in failures:
-            if not isinstance(exc, RingsuiteError):
-                raise exc
-        names = "; ".join(f"{cid}: {exc}" for cid, exc in failures)
-        kept = (f"; finished cases are checkpointed in {partial}" if Path(partial).exists()
-                else "")
-        raise RingsuiteError(f"study {spec.name!r}: {len(failures)} case(s) failed "
-                             f"({names}){kept}")
+        _raise_failures(spec.name, failures, partial)
 
     cases = ordered()
     written = True
