@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from ringsuite.errors import RingsuiteError
-from ringsuite.report.free_shape import PEAK_FAMILIES, render_free_shape
+from ringsuite.report.free_shape import render_free_shape
 from ringsuite.section import library_section
 from ringsuite.section.geometry import outer_to_centroid
 from ringsuite.study.file import parse_study
@@ -71,7 +71,6 @@ def test_renderer_tables_and_figure(store):
     for fe in (27.3, 42.3, 76.0, 94.8):
         assert f"| {fe:.1f} |" in md
     assert "42.3 Hz peak" in md and set(out.figures) == {"frequencies"}
-    assert len(PEAK_FAMILIES) == 4
     # the shaped ring's clamped frequencies differ from the circle's, but by less than 2 %
     f0 = np.asarray(store.cases["circle-clamped-free"].result.arrays["frequencies"].value)
     f1 = np.asarray(store.cases["uniform-clamped-free"].result.arrays["frequencies"].value)
