@@ -423,9 +423,14 @@ def _crossings(shape: FreeShape, offset: float, s: np.ndarray, p: np.ndarray,
                axis: int) -> np.ndarray:
     """The other coordinate where coordinate ``axis`` of the offset line is 0: brackets on
     the samples ``p`` at ``s``, narrowed three times by 16 (17 points each), then linear
-    interpolation (the bracket is then 1/4096 of the sample spacing)."""
+    interpolation (the bracket is then 1/4096 of the sample spacing). A sample exactly on
+    the axis counts as a crossing (a sign-product test missed it: no bracket at all)."""
     u = p[:, axis]
-    i = np.nonzero(np.sign(u[:-1]) * np.sign(u[1:]) < 0)[0]
+    side = u > 0.0                     # a sample exactly on the axis counts on the − side
+    i = np.nonzero(side[:-1] != side[1:])[0]
+    if i.size == 0:
+        raise RingsuiteError(f"the free shape's offset line does not cross "
+                             f"{'xy'[axis]} = 0: no ovality to measure")
     lo, hi = s[i], s[i + 1]
     r = np.arange(i.size)
     for _ in range(3):

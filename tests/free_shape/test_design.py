@@ -188,3 +188,31 @@ def test_bad_geometry(paper_section):
         design_free_shape(BORE, 0.3e-3, UNIFORM, paper_section, -E, ft=5.0)
     with pytest.raises(RingsuiteError, match="Young's modulus"):
         installed_pattern(d.free_shape, BORE, paper_section, 0.0)
+
+
+class _Ellipse:
+    """An offset line that is an ellipse x = a cos t, y = b sin t, t = 2π s / L (t = 0 at
+    the gap): its samples at s = L/4, L/2, 3L/4 lie exactly on an axis."""
+
+    length = 1.0
+
+    def __init__(self, a: float, b: float):
+        self.a, self.b = a, b
+
+    def offset_points(self, s, offset):
+        t = 2 * np.pi * np.asarray(s) / self.length
+        x, y = self.a * np.cos(t), self.b * np.sin(t)
+        for k in (1, 2, 3):              # exact zeros, as a symmetric shape's back gives
+            on = np.isclose(t, k * np.pi / 2, rtol=0, atol=1e-15)
+            x = np.where(on & (k != 2), 0.0, x)
+            y = np.where(on & (k == 2), 0.0, y)
+        return np.stack([x, y], axis=-1)
+
+
+def test_free_ovality_counts_a_sample_exactly_on_an_axis():
+    """The back's sample sits exactly on y = 0 and the 90° samples on x = 0 (241 samples:
+    s = L/4, L/2, 3L/4 are samples): the crossings are found there, not missed (the
+    sign-product test found none and min() of an empty array crashed)."""
+    a, b = 0.05, 0.045
+    # across the gap: tips (a) minus the back (−a) = 2a; at 90°: 2b
+    assert free_ovality(_Ellipse(a, b), 0.0) == pytest.approx(2 * a - 2 * b, rel=1e-12)
