@@ -39,7 +39,7 @@ parameter (``float[]``) a sweep value is a list of lists.
 Errors name the file and line: ``studies/x.toml:7: unknown parameter 'Lx' for
 case kind 'euler_beam'; did you mean 'L'?``. :mod:`tomllib` reports positions
 only for syntax errors, so semantic errors find the offending key's line with
-a small scan of the text (:func:`key_lines`).
+a small scan of the text (:mod:`ringsuite.study.key_lines`).
 """
 
 from __future__ import annotations
@@ -71,6 +71,7 @@ from ringsuite.study.grid import (
     list_axis,
     range_axis,
 )
+from ringsuite.study.key_lines import Locator
 from ringsuite.study.registry import CaseKind, ParamError, _suggest, get_case_kind
 
 STUDY_KEYS = ("name", "kind", "kinds", "description", "outputs", "renderer", "order")
@@ -165,89 +166,6 @@ class StudySpec:
     cases: tuple[CaseSpec, ...]
 
 
-# --------------------------------------------------------------------------- line scan
-
-_HEADER_RE = re.compile(r"^\s*(\[\[?)\s*([^\[\]]+?)\s*\]\]?\s*(#.*)?$")
-_KEY_RE = re.compile(r"""^\s*((?:[A-Za-z0-9_\-]+|"[^"]*"|'[^']*')"""
-                     r"""(?:\s*\.\s*(?:[A-Za-z0-9_\-]+|"[^"]*"|'[^']*'))*)\s*=""")
-_STRING_RE = re.compile(r'"(?:[^"\\]|\\.)*"|\'[^\']*\'')
-
-
-def _split_key(key: str) -> tuple[str, ...]:
-    parts = re.findall(r'"[^"]*"|\'[^\']*\'|[^.\s]+', key)
-    return tuple(p.strip("\"'") for p in parts)
-
-
-def key_lines(text: str) -> dict[tuple, int]:
-    """Map key paths of a TOML text to their 1-based line numbers.
-
-    Paths are tuples: a table header ``[study]`` is ``("study",)``, the n-th
-    ``[[case]]`` (0-based) is ``("case", n)``, a key ``L`` in it
-    ``("case", n, "L")``; dotted keys extend the path. A plain ``[sweep]`` (or
-    ``[grid]``) table is reported as ``("sweep", 0)`` too, so one lookup serves
-    both spellings.
-    Lines inside multi-line strings and multi-line arrays are skipped. This is
-    a position finder for error messages, not a TOML parser.
-    """
-    lines: dict[tuple, int] = {}
-    table: tuple = ()
-    counts: dict[tuple, int] = {}
-    in_string: str | None = None
-    depth = 0
-    for lineno, raw in enumerate(text.splitlines(), start=1):
-        if in_string:
-            if raw.count(in_string) % 2 == 1:
-                in_string = None
-            continue
-        if depth == 0:
-            m = _HEADER_RE.match(raw)
-            if m and not _KEY_RE.match(raw):
-                name = _split_key(m.group(2))
-                if m.group(1) == "[[":
-                    idx = counts.get(name, 0)
-                    counts[name] = idx + 1
-                    table = (*name, idx)
-                else:
-                    table = (*name, 0) if name in (("sweep",), ("grid",)) else name
-                lines.setdefault(table, lineno)
-                continue
-            m = _KEY_RE.match(raw)
-            if m:
-                lines.setdefault((*table, *_split_key(m.group(1))), lineno)
-                rest = raw[m.end():]
-            else:
-                rest = raw
-        else:
-            rest = raw
-        for quote in ('"""', "'''"):
-            if rest.count(quote) % 2 == 1:
-                in_string = quote
-                break
-        if in_string:
-            continue
-        bare = _STRING_RE.sub('""', rest).split("#", 1)[0]
-        depth = max(0, depth + bare.count("[") + bare.count("{") - bare.count("]")
-                    - bare.count("}"))
-    return lines
-
-
-class _Locator:
-    def __init__(self, path: str, text: str) -> None:
-        self.path = path
-        self.lines = key_lines(text)
-
-    def line(self, *keys: Any) -> int:
-        path = tuple(keys)
-        while path:
-            if path in self.lines:
-                return self.lines[path]
-            path = path[:-1]
-        return 1
-
-    def error(self, keys: tuple, message: str) -> RingsuiteError:
-        return RingsuiteError(f"{self.path}:{self.line(*keys)}: {message}")
-
-
 # --------------------------------------------------------------------------- parsing
 
 
@@ -277,7 +195,7 @@ def parse_study(text: str, path: str = "<study>") -> StudySpec:
         where = f"{m.group(1)}:{m.group(2)}" if m else str(text.count("\n") + 1)
         msg = re.sub(r"\s*\(at (line \d+, column \d+|end of document)\)", "", msg)
         raise RingsuiteError(f"{path}:{where}: TOML syntax error: {msg}") from None
-    loc = _Locator(path, text)
+    loc = Locator(path, text)
 
     for key in data:
         if key not in TOP_KEYS:
@@ -363,14 +281,14 @@ def parse_study(text: str, path: str = "<study>") -> StudySpec:
     )
 
 
-def _opt_str(study: dict, key: str, loc: _Locator) -> str:
+def _opt_str(study: dict, key: str, loc: Locator) -> str:
     value = study.get(key, "")
     if not isinstance(value, str):
         raise loc.error(("study", key), f"[study] {key} must be a string, got {value!r}")
     return value
 
 
-def _study_kinds(study: dict, loc: _Locator) -> dict[str, CaseKind]:
+def _study_kinds(study: dict, loc: Locator) -> dict[str, CaseKind]:
     if ("kind" in study) == ("kinds" in study):
         raise loc.error(("study",), "[study] needs exactly one of 'kind' or 'kinds'")
     key = "kind" if "kind" in study else "kinds"
@@ -389,7 +307,7 @@ def _study_kinds(study: dict, loc: _Locator) -> dict[str, CaseKind]:
     return out
 
 
-def _case_kind(value: Any, kinds: Mapping[str, CaseKind], loc: _Locator, keys: tuple) -> str:
+def _case_kind(value: Any, kinds: Mapping[str, CaseKind], loc: Locator, keys: tuple) -> str:
     if value is None:
         if len(kinds) > 1:
             raise loc.error(keys, f"this study has several kinds ({', '.join(kinds)}): "
@@ -402,7 +320,7 @@ def _case_kind(value: Any, kinds: Mapping[str, CaseKind], loc: _Locator, keys: t
 
 
 def _make_case(cid: Any, kind_name: str, params: dict, sources: dict, defaults: dict,
-               loc: _Locator, header: tuple, context: str) -> CaseSpec:
+               loc: Locator, header: tuple, context: str) -> CaseSpec:
     if not isinstance(cid, str) or not NAME_RE.match(cid):
         raise loc.error((*header, "id"), f"case id must be a name of letters, digits, '_', "
                         f"'.', '-' starting with a letter, got {cid!r}")
@@ -474,7 +392,7 @@ def resolve_case(case: CaseSpec, values: Mapping[str, Any], path: str) -> CaseSp
 
 
 def _expand_sweep(sweep: dict, j: int, prefix: Any, kinds: Mapping[str, CaseKind],
-                  defaults: dict, loc: _Locator) -> list[CaseSpec]:
+                  defaults: dict, loc: Locator) -> list[CaseSpec]:
     header = ("sweep", j)
     kind_value = sweep.get("kind")
     kind_names = kind_value if isinstance(kind_value, list) else [kind_value]
@@ -509,7 +427,7 @@ def _is_ref(value: Any) -> bool:
 
 
 def _expand_grid(grid: dict, j: int, prefix: Any, kinds: Mapping[str, CaseKind],
-                 defaults: dict, loc: _Locator) -> list[CaseSpec]:
+                 defaults: dict, loc: Locator) -> list[CaseSpec]:
     """The cases of one ``[[grid]]`` table (see :mod:`ringsuite.study.grid`)."""
     header = ("grid", j)
     if not isinstance(prefix, str) or not NAME_RE.match(prefix):
@@ -582,7 +500,7 @@ def _expand_grid(grid: dict, j: int, prefix: Any, kinds: Mapping[str, CaseKind],
     return cases
 
 
-def _zip_groups(spec: Any, axes: list[Axis], prefix: str, loc: _Locator,
+def _zip_groups(spec: Any, axes: list[Axis], prefix: str, loc: Locator,
                 where: tuple) -> list[list[Axis]]:
     """The axes grouped by ``zip = [["a", "b"], ...]``, each group at its first axis's place."""
     by_key = {a.key: a for a in axes}

@@ -4,7 +4,8 @@ import pytest
 
 from ringsuite.errors import RingsuiteError
 from ringsuite.study.case_result import CaseResult
-from ringsuite.study.file import key_lines, load_study, parse_study
+from ringsuite.study.file import load_study, parse_study
+from ringsuite.study.key_lines import key_lines
 from ringsuite.study.registry import Param, register_case_kind
 from tests.paths import STUDIES
 
