@@ -6,7 +6,7 @@ import ast
 from tests.paths import REPO
 
 #: Rank of each room; the top-level vocabulary is rank 0 (errors, which all raise, below it).
-RANK = {"errors": -1, "units": 0, "materials": 0, "paper": 0,
+RANK = {"errors": -1, "units": 0, "display": 0, "materials": 0, "paper": 0,
         "section": 1, "free_shape": 1.5,  # the free shape: read by ring, reads section
         "ring": 2, "modal": 3, "beam": 4, "solid": 4,
         "bore": 4.5,  # the ring in its bore: builds the beam's K, before dynamics
@@ -52,11 +52,12 @@ def test_every_room_has_a_rank_and_a_docstring():
         assert ast.get_docstring(ast.parse((pkg / r / "__init__.py").read_text())), r
 
 
-#: What ``report/`` may import: the stores, the result types and the paper's numbers (it
-#: renders stores; it computes no model, sweep or analysis).
+#: What ``report/`` may import: the stores, the result types, the paper's numbers and the
+#: display units and styles (it renders stores; it computes no model, sweep or analysis).
 REPORT_MAY_IMPORT = ("ringsuite.report", "ringsuite.study.store", "ringsuite.study.case_result",
                      "ringsuite.modal.result", "ringsuite.modal.fractions", "ringsuite.paper",
-                     "ringsuite.errors", "ringsuite.units", "ringsuite.materials")
+                     "ringsuite.errors", "ringsuite.units", "ringsuite.display",
+                     "ringsuite.materials")
 
 #: Imports of ``report/`` beyond those (file, module). A new one fails the test below; a
 #: fixed one must be struck from this list.
