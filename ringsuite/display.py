@@ -35,7 +35,7 @@ DISPLAY_UNITS: dict[str, tuple[str, float]] = {
 #: How a mode (a natural frequency, a response identified as one) is drawn.
 MODE_STYLE: dict[str, Any] = {"color": "tab:red", "ls": ":", "lw": 0.8}
 #: How a response that is not a mode (the end of the sweep, the record's edges) is drawn.
-ARTEFACT_STYLE: dict[str, Any] = {"color": "0.6", "ls": "--", "lw": 1.0}
+ARTEFACT_STYLE: dict[str, Any] = {"color": "0.6", "ls": "--", "lw": 1.3}
 
 #: The response-frequency kinds (``analysis.response_frequencies.RESPONSE_KINDS``) that are
 #: not modes, and what a legend calls them.

@@ -1,5 +1,7 @@
 """Figures of a stored ``ring_sweep`` case: scalograms (Figures 9/10), excitation
-(Figure 8), H1 — drawn from the stored arrays alone."""
+(Figure 8), H1 — drawn from the stored arrays alone. Displacements in mm, frequencies in
+Hz; a response frequency that is not a mode (the end of the sweep) is drawn as such
+(:mod:`ringsuite.display`)."""
 
 from __future__ import annotations
 
@@ -7,6 +9,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
+from ringsuite.display import MODE_STYLE, display_unit
 from ringsuite.report.plot_time import plot_scalogram, plot_time_history
 
 
@@ -14,8 +17,8 @@ def sweep_figures(result) -> dict:
     """``{stem: Figure}`` for a ``ring_sweep`` :class:`~ringsuite.study.case_result.CaseResult`."""
     a = {k: v.value for k, v in result.arrays.items()}
     table = result.tables["response_frequencies"]
-    peaks = [SimpleNamespace(frequency_hz=r["frequency"], direction=r["direction"])
-             for r in table.rows()]
+    peaks = [SimpleNamespace(frequency_hz=r["frequency"], direction=r["direction"],
+                             kind=r.get("kind")) for r in table.rows()]
     f_inst = stored_excitation_frequency(result)
     figs = {}
     for name, label in (("axial", "out-of-plane (axial)"), ("radial", "in-plane (radial)")):
@@ -31,8 +34,8 @@ def sweep_figures(result) -> dict:
         figs["h1"] = _h1_figure(a)
     figs["excitation"] = plot_time_history(
         a["t"], {"clamp z_f": a["excitation"], "free end w": a["axial"],
-                 "free end u": a["radial"]}, title="excitation and response",
-        secondary=f_inst)
+                 "free end u": a["radial"]}, unit="m",
+        title="clamp motion and free-end response relative to the clamp", secondary=f_inst)
     return figs
 
 
@@ -76,12 +79,14 @@ def _h1_figure(a: dict):
     for name in ("axial", "radial"):
         if f"h1_{name}" in a:
             ax.semilogy(f[band], a[f"h1_{name}"][band], lw=0.9, label=f"|H1| {name}")
+    label = "clamped-free natural frequency"
     for fn in a.get("natural_frequencies", []):
         if fn <= 100.0:
-            ax.axvline(fn, color="k", lw=0.6, ls=":")
+            ax.axvline(fn, label=label, **MODE_STYLE)
+            label = None
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("|H1| (free end / clamp)")
-    ax.set_title("H1 = S_xy / S_xx (Welch); dotted: clamped-free natural frequencies")
+    ax.set_title("H1 = S_xy / S_xx (Welch)")
     ax.legend()
     return fig
 
@@ -101,6 +106,7 @@ def damped_comparison_figures(undamped, damped) -> dict:
              and f"scalogram_{n}" in damped.arrays]
     labels = {"axial": "out-of-plane (axial)", "radial": "in-plane (radial)"}
     zeta = damped.attrs["damping"].value if "damping" in damped.attrs else "damped"
+    shown, factor = display_unit("m")
     fig = Figure(figsize=(13.0, 4.2 * len(names)), layout="constrained")
     axes = fig.subplots(len(names), 2, squeeze=False, sharex=True, sharey=True)
     for r, name in enumerate(names):
@@ -110,16 +116,16 @@ def damped_comparison_figures(undamped, damped) -> dict:
                                              strict=True)):
             mesh = draw_scalogram(axes[r, col], sc, title=f"{labels[name]}: {what}",
                                   excitation_frequency=f_inst, vmax=top,
-                                  secondary_axis=False)
-        fig.colorbar(mesh, ax=axes[r, :].tolist(), label="|W| [m]")
+                                  secondary_axis=False, scale=factor)
+        fig.colorbar(mesh, ax=axes[r, :].tolist(), label=f"|W| [{shown}]")
     out = {"scalogram-damped-vs-undamped": fig}
     fig2 = Figure(figsize=(10.0, 2.0 + 2.0 * len(names)), layout="constrained")
     axes2 = fig2.subplots(len(names), 1, squeeze=False, sharex=True)[:, 0]
     for ax, name in zip(axes2, names, strict=True):
         for res, what, lw in ((undamped, "undamped", 0.5), (damped, f"damped, {zeta}", 0.5)):
-            ax.plot(res.arrays["t"].value[::4], 1e3 * res.arrays[name].value[::4], lw=lw,
+            ax.plot(res.arrays["t"].value[::4], factor * res.arrays[name].value[::4], lw=lw,
                     label=what)   # 2 kHz: 20 points per cycle at 100 Hz
-        ax.set_ylabel(f"free end, {name} [mm]")
+        ax.set_ylabel(f"free end, {name} [{shown}]")
         ax.legend(loc="upper left", fontsize=8)
     axes2[-1].set_xlabel("time [s]")
     out["response-damped-vs-undamped"] = fig2

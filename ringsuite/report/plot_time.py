@@ -3,9 +3,10 @@
 * :func:`plot_scalogram` — a scalogram like the paper's Figures 7, 9 and 10: time on the
   bottom axis, the excitation's instantaneous frequency on a secondary top axis and as a
   labelled line, frequency (log) up, |W| colour-coded, the cone of influence hatched,
-  extracted response frequencies marked. :func:`draw_scalogram` draws one on a given axes
-  (the report's side-by-side panels); every scalogram figure (report, ``analyse --plot``)
-  goes through it.
+  extracted response frequencies marked (modes red dotted, a response that is not a mode,
+  such as the end of the sweep, grey dashed and labelled so). :func:`draw_scalogram` draws
+  one on a given axes (the report's side-by-side panels); every scalogram figure (report,
+  ``analyse --plot``) goes through it.
 * :func:`plot_frf` — |H1| and coherence of one or more responses.
 * :func:`plot_time_history` — records against time.
 """
@@ -20,6 +21,13 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.colors import LogNorm
 from matplotlib.figure import Figure
 
+from ringsuite.display import (
+    ARTEFACT_STYLE,
+    MODE_STYLE,
+    artefact_label,
+    display_unit,
+    is_mode,
+)
 from ringsuite.errors import RingsuiteError
 from ringsuite.report.figures import save_figure
 
@@ -68,9 +76,10 @@ def plot_scalogram(sc, path=None, *, title: str = "", excitation_frequency=None,
         line and on a secondary top axis (must increase with time), e.g.
         ``sweep.instantaneous_frequency``.
     peaks : sequence, optional
-        Objects with ``frequency_hz`` (and optionally ``direction``) to mark.
+        Objects with ``frequency_hz`` (and optionally ``direction`` and ``kind``, a
+        response-frequency kind: those not ``mode`` are drawn as artefacts) to mark.
     unit : str
-        Unit of |W| for the colour bar label.
+        SI unit of |W| (``m``: shown in mm, :func:`ringsuite.display.display_unit`).
     color_scale : {"log", "linear"}
         Colour scale of |W|; ``log`` spans ``dynamic_range`` below the maximum.
     cone : (ndarray, ndarray), optional
@@ -80,10 +89,11 @@ def plot_scalogram(sc, path=None, *, title: str = "", excitation_frequency=None,
     """
     fig = _figure()
     ax = fig.add_subplot()
+    shown, factor = display_unit(unit)
     mesh = draw_scalogram(ax, sc, title=title, excitation_frequency=excitation_frequency,
                           peaks=peaks, color_scale=color_scale, dynamic_range=dynamic_range,
-                          cone=cone, duration=duration)
-    fig.colorbar(mesh, ax=ax, label=f"|W| [{unit}]")
+                          cone=cone, duration=duration, scale=factor)
+    fig.colorbar(mesh, ax=ax, label=f"|W| [{shown}]")
     return _save(fig, path)
 
 
@@ -91,20 +101,22 @@ def draw_scalogram(ax, sc, *, title: str = "", excitation_frequency=None, peaks=
                    color_scale: str = "log", dynamic_range: float = 1e3,
                    cone=None, duration: float | None = None,
                    vmax: float | None = None, secondary_axis: bool = True,
-                   cone_sigmas: float = 3.0):
+                   cone_sigmas: float = 3.0, scale: float = 1.0):
     """Draw a scalogram on ``ax``: |W| colour map (log frequency), the cone of influence
     hatched (within ``cone_sigmas`` σ_t of the record ends: ``sc.cone_of_influence`` of a
     live :class:`~ringsuite.analysis.wavelet.Scalogram`, or the ``cone`` a stored one
     carries, computed at 3 σ_t by the kind), the instantaneous excitation frequency as a
     labelled dashed line (and a top axis when ``secondary_axis``), peaks marked. Arguments
-    as :func:`plot_scalogram`; ``vmax`` fixes the colour scale's top (to compare panels).
-    Returns the colour mesh.
+    as :func:`plot_scalogram`; ``vmax`` fixes the colour scale's top (to compare panels),
+    in the unit of ``sc.magnitude``; ``scale`` multiplies |W| (and ``vmax``) for display
+    (1e3: metres shown in mm). Returns the colour mesh.
     """
     if color_scale not in ("log", "linear"):
         raise RingsuiteError(f"color_scale must be 'log' or 'linear', got {color_scale!r}")
-    top = float(vmax if vmax is not None else np.max(sc.magnitude)) or 1.0
+    magnitude = scale * np.asarray(sc.magnitude)
+    top = scale * float(vmax if vmax is not None else np.max(sc.magnitude)) or 1.0
     norm = LogNorm(vmin=top / dynamic_range, vmax=top) if color_scale == "log" else None
-    mesh = ax.pcolormesh(sc.t, sc.frequencies_hz, np.maximum(sc.magnitude, top / dynamic_range
+    mesh = ax.pcolormesh(sc.t, sc.frequencies_hz, np.maximum(magnitude, top / dynamic_range
                                                              if norm else 0.0),
                          shading="auto", cmap="viridis", rasterized=True, norm=norm,
                          vmax=None if norm else top)
@@ -140,17 +152,34 @@ def draw_scalogram(ax, sc, *, title: str = "", excitation_frequency=None, peaks=
                 "top", functions=(lambda t: _interp(t, tt, ff), lambda f: _interp(f, ff, tt)))
             sec.set_xlabel("excitation frequency [Hz]")
         ax.set_ylim(f[0], f[-1])
-    for p in peaks or []:
-        ax.axhline(p.frequency_hz, color="r", lw=0.6, ls=":")
-        label = f"{p.frequency_hz:.1f} Hz"
-        if getattr(p, "direction", None):
-            label += f" ({p.direction})"
-        ax.annotate(label, (sc.t[-1], p.frequency_hz), xytext=(-4, 2),
-                    textcoords="offset points", ha="right", color="w", fontsize=7)
+    _mark_peaks(ax, sc, peaks or [])
     if ax.get_legend_handles_labels()[0]:
         leg = ax.legend(loc="upper left", fontsize=7, framealpha=0.3, labelcolor="w")
         leg.get_frame().set_facecolor("k")
     return mesh
+
+
+def _mark_peaks(ax, sc, peaks) -> None:
+    """Mark response frequencies on a scalogram: modes red dotted, a response that is not
+    a mode (its ``kind``: end of sweep, record edge, other) grey dashed, each legend
+    entry once."""
+    seen: set[str] = set()
+    for p in peaks:
+        kind = getattr(p, "kind", None)
+        mode = is_mode(kind)
+        entry = "response frequency (mode)" if mode else artefact_label(kind)
+        ax.axhline(p.frequency_hz, gid="mode" if mode else "artefact",
+                   label=None if entry in seen else entry,
+                   **(MODE_STYLE if mode else ARTEFACT_STYLE))
+        seen.add(entry)
+        label = f"{p.frequency_hz:.1f} Hz"
+        if getattr(p, "direction", None):
+            label += f" ({p.direction})"
+        if not mode:
+            label += ", not a mode"
+        ax.annotate(label, (sc.t[-1], p.frequency_hz), xytext=(-4, 2),
+                    textcoords="offset points", ha="right", color="w" if mode else "0.8",
+                    fontsize=7)
 
 
 def plot_frf(frfs: Mapping, path=None, *, band=None, peaks: Mapping | None = None,
@@ -181,14 +210,16 @@ def plot_frf(frfs: Mapping, path=None, *, band=None, peaks: Mapping | None = Non
 def plot_time_history(t, signals: Mapping[str, np.ndarray], path=None, *, unit: str = "m",
                       title: str = "",
                       secondary: Callable | None = None) -> Figure:
-    """Records against time (one panel per signal)."""
+    """Records against time (one panel per signal), all in one unit: ``unit`` is their SI
+    unit, shown in its display unit (metres in mm, :func:`ringsuite.display.display_unit`)."""
     if not signals:
         raise RingsuiteError("no signals to plot")
+    shown, factor = display_unit(unit)
     fig = _figure((8.0, 1.8 + 1.4 * len(signals)))
     axes = np.atleast_1d(fig.subplots(len(signals), 1, sharex=True))
     for ax, (name, x) in zip(axes, signals.items(), strict=True):
-        ax.plot(t, x, lw=0.4)
-        ax.set_ylabel(f"{name} [{unit}]")
+        ax.plot(t, factor * np.asarray(x), lw=0.4)
+        ax.set_ylabel(f"{name} [{shown}]")
     axes[-1].set_xlabel("time [s]")
     if secondary is not None:
         tt = np.linspace(t[0], t[-1], 512)
