@@ -1,11 +1,14 @@
-"""Figures of an installed ring: polar plots of the line load and of the gap. They return
-matplotlib Figures; the CLI saves them (``cli/plots.py``)."""
+"""Figures of an installed ring: polar plots of the line load (N/mm) and of the light gap
+(µm, the unit a light gap is measured in). They return matplotlib Figures; the CLI saves
+them (``cli/plots.py``)."""
 
 from __future__ import annotations
 
 import math
 
 import numpy as np
+
+from ringsuite.display import display_unit
 
 
 def _polar(theta: np.ndarray, values: np.ndarray, label: str, title: str):
@@ -24,16 +27,17 @@ def _polar(theta: np.ndarray, values: np.ndarray, label: str, title: str):
 
 
 def line_load_figure(result, title: str = ""):
-    """q(θ) [N/m] around the ring, the tip forces in the title."""
+    """q(θ) around the ring (N/mm), the tip forces in the title."""
     f = result.tip_forces
-    return _polar(result.angle, result.line_load, "line load q [N/m]",
+    unit, factor = display_unit("N/m")
+    return _polar(result.angle, factor * np.asarray(result.line_load), f"line load q [{unit}]",
                   f"{title} tip forces {f[0]:.3g}, {f[1]:.3g} N".strip())
 
 
 def gap_figure(result, title: str = ""):
     """The light gap [µm] (clearance where positive) around the ring."""
     g = np.maximum(result.gap, 0.0) * 1e6
-    lit = ", ".join(f"{math.degrees(a):.1f}..{math.degrees(b):.1f} deg"
+    lit = ", ".join(f"{math.degrees(a):.1f}..{math.degrees(b):.1f}°"
                     for a, b, _ in result.light_gaps) or "none"
-    return _polar(result.angle, g, "gap [um]",
-                  f"{title} light: {lit}, largest {result.largest_gap * 1e6:.3g} um".strip())
+    return _polar(result.angle, g, "light gap [µm]",
+                  f"{title} light: {lit}, largest {result.largest_gap * 1e6:.3g} µm".strip())

@@ -9,16 +9,14 @@ import math
 
 import numpy as np
 
+from ringsuite.display import display_unit, nice_scale
 from ringsuite.free_shape.shape import FreeShape
 
 
 def _scale(diff: float, radius: float) -> float:
-    """A 1-2-5 magnification that shows the largest radial difference as ~15 % of R."""
-    if diff <= 0:
-        return 1.0
-    raw = 0.15 * radius / diff
-    e = 10.0 ** math.floor(math.log10(raw))
-    return max(1.0, max(m * e for m in (1, 2, 5) if m * e <= raw))
+    """A 1-2-5 magnification (at least 1) that shows the largest radial difference as
+    ~15 % of R."""
+    return 1.0 if diff <= 0 else max(1.0, nice_scale(0.15 * radius / diff))
 
 
 def free_shape_figure(shape: FreeShape, bore: float, outer: float, title: str = ""):
@@ -56,18 +54,21 @@ def free_shape_figure(shape: FreeShape, bore: float, outer: float, title: str = 
 
 
 def pattern_figure(theta: np.ndarray, line_load: np.ndarray, title: str = ""):
-    """The installed line load q(θ) [N/m] in polar form, θ from the gap (on +x)."""
+    """The installed line load q(θ) (``line_load`` in N/m, drawn in N/mm) in polar form,
+    θ from the gap (on +x)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    unit, factor = display_unit("N/m")
+    q = factor * np.asarray(line_load)
     fig = plt.figure(figsize=(6, 6))
     ax = fig.add_subplot(projection="polar")
-    ax.plot(theta, line_load, "-", color="tab:red", lw=1.5)
-    ax.fill_between(theta, 0, line_load, color="tab:red", alpha=0.15)
-    ax.set_rlim(0, 1.1 * float(np.max(line_load)))
-    ax.set_title((title + "\n" if title else "") + "installed line load q(θ) [N/m], "
+    ax.plot(theta, q, "-", color="tab:red", lw=1.5)
+    ax.fill_between(theta, 0, q, color="tab:red", alpha=0.15)
+    ax.set_rlim(0, 1.1 * float(np.max(q)))
+    ax.set_title((title + "\n" if title else "") + f"installed line load q(θ) [{unit}], "
                  "θ from the gap")
     fig.tight_layout()
     return fig

@@ -72,20 +72,20 @@ def _length_figure(cases) -> dict:
     ax = fig.add_subplot()
     for bc, cs in sorted(by_bc.items()):
         cs = sorted(cs, key=lambda c: c.inputs["L"])
-        L = np.array([c.inputs["L"] for c in cs])
+        L = 1e3 * np.array([c.inputs["L"] for c in cs])    # mm
         F = np.array([c.result.arrays["frequencies"].value[:2] for c in cs])
         style = "-" if bc == "free-free" else "--"
         for m in range(F.shape[1]):
             ax.loglog(L, F[:, m], style, marker="o", ms=3, label=f"{bc}, mode {m + 1}")
     for c in cases:
         if c.result.attrs["fitted"].value and c.inputs["bc"] == "free-free":
-            Lf = c.result.attrs["L"].value
+            Lf = 1e3 * c.result.attrs["L"].value
             ax.plot([Lf, Lf], [PAPER_TABLE4[1][0], PAPER_TABLE4[2][0]], "k*", ms=9,
                     label="paper Table 4 Euler model at fitted L")
-    ticks = [0.2, 0.25, 0.3]
+    ticks = [200, 250, 300]
     ax.set_xticks(ticks, [f"{t:g}" for t in ticks])
     ax.set_xticks([], minor=True)
-    ax.set_xlabel("beam length L (m)")
+    ax.set_xlabel("beam length L (mm)")
     ax.set_ylabel("frequency (Hz)")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7)

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ringsuite.display import to_display
 from ringsuite.section.shape import Section
 
 
@@ -51,8 +52,9 @@ def plot_section(section: Section, props, out: str | Path, mesh_size: float | No
     ax.set_aspect("equal")
     ax.set_xlabel("y, radial [mm]")
     ax.set_ylabel("z, axial [mm]")
-    ax.set_title(f"{section.name or 'section'}: J = {props.J:.4e} m$^4$, "
-                 f"A = {props.area:.4e} m$^2$")
+    J, J_unit = to_display(props.J, "m^4")
+    A, A_unit = to_display(props.area, "m^2")
+    ax.set_title(f"{section.name or 'section'}: J = {J:.5g} {J_unit}, A = {A:.5g} {A_unit}")
     ax.legend(loc="best", fontsize=8)
     fig.tight_layout()
     out = Path(out)
