@@ -2,12 +2,13 @@
 
 Reads a store of ``beam_modes`` cases (a grid over section, outer radius ``R``
 with ``radius_is = "outer"``, ``wall_ratio``, material and ``bc``) and, optionally,
-``solid_modes`` cases at some of the same points. One figure per material: rows
-the end conditions, columns the first in-plane and the first out-of-plane
-frequency against D = 2R, one colour per section, one line style per wall ratio;
-the solid checks are markers. The Markdown gives the grid's size, the chart's
-values at the middle wall ratio and the beam-vs-solid error at every solid case
-(100·(beam − solid)/solid), matched on section, R, wall ratio, E, ρ, gap and bc.
+``solid_modes`` cases at some of the same points. One figure per material, small
+multiples: a row per section, columns the first in-plane and the first out-of-plane
+frequency against D = 2R (linear, mm), in each panel one colour per end condition and
+one line style per wall ratio, the solid checks as markers, a legend per panel. The
+Markdown gives the grid's size, the chart's values at the middle wall ratio and the
+beam-vs-solid error at every solid case (100·(beam − solid)/solid), matched on section,
+R, wall ratio, E, ρ, gap and bc.
 """
 
 from __future__ import annotations
@@ -91,50 +92,49 @@ def _material_label(E: float, rho: float) -> str:
     return f"E = {E / 1e9:g} GPa, ρ = {rho:g} kg/m³"
 
 
+#: The two columns of the chart: Point attribute and what it is.
+_PLANES = (("f_ip", "first in-plane"), ("f_op", "first out-of-plane"))
+
+
 def _figure(beams: list[Point], solids: list[Point], E: float, rho: float):
+    """Small multiples: one row per section, a column per plane; in each panel one line
+    per end condition (colour) and wall ratio (line style), the 3D solids as markers, a
+    legend of its own, D on a linear axis in mm, plain frequency ticks in Hz."""
     from matplotlib.figure import Figure
+
+    from ringsuite.display import plain_log_ticks
 
     bcs = sorted({p.bc for p in beams})
     sections = list(dict.fromkeys(p.section for p in beams))
     ratios = sorted({p.wall_ratio for p in beams})
     styles = ["-", "--", ":", "-."]
-    colours = [f"C{i % 10}" for i in range(len(sections))]
-    fig = Figure(figsize=(13, 4.2 * len(bcs)), layout="constrained")
-    fig.set_label(f"Design chart, {_material_label(E, rho)}: lines beam model (line style "
-                  "= D/a), markers 3D solid")
-    axes = fig.subplots(len(bcs), 2, squeeze=False)
-    seen: set[str] = set()
-
-    def once(label: str) -> str | None:      # each legend entry once
-        if label in seen:
-            return None
-        seen.add(label)
-        return label
-
-    for r, bc in enumerate(bcs):
-        for col, (attr, label) in enumerate((("f_ip", "first in-plane"),
-                                             ("f_op", "first out-of-plane"))):
+    colours = {bc: f"C{i % 10}" for i, bc in enumerate(bcs)}
+    fig = Figure(figsize=(10, 0.6 + 2.6 * len(sections)), layout="constrained")
+    fig.set_label(f"Design chart, {_material_label(E, rho)}: one row per section, lines the "
+                  "beam model (colour = end condition, line style = D/a), markers 3D solid")
+    axes = fig.subplots(len(sections), 2, squeeze=False)
+    for r, s in enumerate(sections):
+        for col, (attr, label) in enumerate(_PLANES):
             ax = axes[r][col]
-            for s, colour in zip(sections, colours, strict=True):
+            for bc in bcs:
                 for ratio, style in zip(ratios, styles * 4, strict=False):
                     pts = sorted((p for p in beams if p.bc == bc and p.section == s
                                   and p.wall_ratio == ratio), key=lambda p: p.D)
                     if pts:
                         ax.plot([1e3 * p.D for p in pts], [getattr(p, attr) for p in pts],
-                                style, color=colour, lw=1.2,
-                                label=once(f"{s}, D/a = {ratio:g}"))
+                                style, color=colours[bc], lw=1.2, label=f"{bc}, D/a = {ratio:g}")
                 marks = [p for p in solids if p.bc == bc and p.section == s]
                 if marks:
                     ax.plot([1e3 * p.D for p in marks], [getattr(p, attr) for p in marks],
-                            "o", color=colour, mfc="none", ms=8, mew=1.5,
-                            label=once(f"{s}, 3D solid"))
-            ax.set_xscale("log")
+                            "o", color=colours[bc], mfc="none", ms=7, mew=1.5,
+                            label=f"{bc}, 3D solid")
             ax.set_yscale("log")
+            plain_log_ticks(ax.yaxis)
             ax.set_xlabel("outer diameter D (mm)")
-            ax.set_ylabel(f"{label} frequency (Hz)")
-            ax.set_title(f"{label}, {bc}")
+            ax.set_ylabel("frequency (Hz)")
+            ax.set_title(f"{s}: {label}", fontsize=9)
             ax.grid(True, which="both", alpha=0.3)
-    fig.legend(loc="outside right upper", fontsize=7)
+            ax.legend(fontsize=6, loc="upper right")
     return fig
 
 
