@@ -4,7 +4,8 @@
 :func:`~ringsuite.report.writer.write_report`; each other module renders one family of
 case kinds (``paper`` the paper's tables, ``euler``, ``section``, ``convergence``,
 ``solid``, ``design_chart``, ``beam_vs_solid``, ``free_shape``) or draws figures
-(``plot_modes``, ``plot_sweep``, ``plot_time``). Nothing
+(``plot_modes``, ``plot_sweep``, ``plot_time``); ``store_table`` lays out a store of any
+kind in narrow tables (the fallback renderer's). Nothing
 here computes a model: a renderer reads a :class:`~ringsuite.study.store.StudyStore`.
 """
 

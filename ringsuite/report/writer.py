@@ -204,19 +204,17 @@ def markdown_table(header: Sequence[str], rows: Iterable[Sequence[Any]]) -> str:
     return "\n".join(lines)
 
 
-def table_markdown(table: Any) -> str:
-    """Render a :class:`ringsuite.study.case_result.Table` (units in the headings)."""
-    header = [f"{c} ({table.units[c]})" if table.units[c] not in ("", "1") else c
-              for c in table.columns]
-    return markdown_table(header, [[r[c] for c in table.columns] for r in table.rows()])
-
-
 # --------------------------------------------------------------------------- report
 
 
 def generic_renderer(store: StudyStore) -> Rendered:
-    """Fallback: the case summary and every case table, no paper comparison."""
-    parts = ["Cases (inputs and scalar outputs):", "", table_markdown(store.summary())]
+    """Fallback: the cases in the readable layout of
+    :func:`~ringsuite.report.store_table.store_layout` (a few narrow tables by theme, mm
+    and Hz) and every case table (:func:`~ringsuite.report.store_table.table_layout`), no
+    paper comparison."""
+    from ringsuite.report.store_table import store_layout, table_layout
+
+    parts = [store_layout(store)]
     names = []
     for c in store.cases.values():
         names += [t for t in c.result.tables if t not in names]
@@ -225,8 +223,10 @@ def generic_renderer(store: StudyStore) -> Rendered:
             t = store.table(n)
         except RingsuiteError:
             continue
-        parts += ["", f"Table `{n}`:", "", table_markdown(t)]
-    return Rendered("\n".join(parts))
+        parts += ["", f"Table `{n}`:", ""]
+        for md in table_layout(t):
+            parts += [md, ""]
+    return Rendered("\n".join(parts).rstrip())
 
 
 def render_study(store: StudyStore) -> list[Rendered]:

@@ -81,8 +81,10 @@ def test_generic_renderer_and_cli(tmp_path, capsys):
     assert main(["study", str(study), "--out", str(out), "--json", "--quiet"]) == 0
     assert '"computed": []' in capsys.readouterr().out
     md = generic_renderer(open_study(out / "plain.h5")).markdown
-    assert "| sweep-002 | test_plain | 2 | 4 |" in md      # x = 2, v = 4
-    assert "| case | k | w (m) |" in md
+    assert "| case | x (mm) | v (mm) |" in md          # display units in the headers
+    assert "| sweep-002 | 2000 | 4000 |" in md        # x = 2 m, v = 4 m
+    assert "kind test_plain" in md                      # the same in both cases: said once
+    assert "| case | k | w (mm) |" in md
     (out / "foreign.h5").write_bytes(b"not a store")
     assert main(["report", str(out)]) == 0
     report = (out / "REPORT.md").read_text()

@@ -1,0 +1,142 @@
+"""The readable layout of a store of any kind: what :func:`~ringsuite.report.writer.
+generic_renderer` shows for a kind without a renderer of its own (a ``ringsuite sweep
+--out`` store, a study of ``beam_modes`` cases, ...).
+
+Never one wide dump: the scalars a reader looks for first, in a few narrow tables by
+theme (:data:`GROUPS`: the ring, its section, the run, the results), each at most
+:data:`MAX_COLUMNS` wide (split when wider), units in the headers in the display units of
+:mod:`ringsuite.display` (mm, mm², mm⁴, mm⁶, Hz, GPa). A quantity that is the same in
+every case of a multi-case store is stated once above the tables; the frequencies of an
+array are summarised in one cell; the other stored scalars are one more narrow table when
+they are few (a kind the groups do not know), else named below the tables
+(``open_study(path).summary()`` holds them all). Case tables (e.g. the response
+frequencies) are shown with display units and split the same way.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from ringsuite.display import quantity_label, to_display
+from ringsuite.report.writer import markdown_table
+
+#: Widest table the layout writes (columns, the case column included).
+MAX_COLUMNS = 12
+
+#: The scalars shown, by theme: (table title, summary column names in order).
+GROUPS: tuple[tuple[str, tuple[str, ...]], ...] = (
+    ("Ring", ("kind", "section", "rect_width", "rect_height", "R", "radius_is", "R_centroid",
+              "gap", "gap_used", "closed_gap", "wall_ratio", "free_shape", "material", "bc")),
+    ("Section", ("area", "Iyy", "Izz", "Iyz", "J", "Gamma", "shear_area_y", "shear_area_z")),
+    ("Run", ("excite", "damping", "duration", "rate", "cutoff_hz", "band_lo", "band_hi",
+             "n_modes", "mesh", "discretisation", "formulation", "L")),
+    ("Results", ("modes_kept", "rigid_body_modes", "n_dof", "f1_target")),
+)
+
+#: Arrays summarised in the results table, in Hz (the first of them that a case has).
+FREQUENCY_ARRAYS = ("natural_frequencies", "frequencies")
+#: How many of an array's frequencies one cell shows.
+FREQUENCIES_SHOWN = 6
+
+
+def _cell(value: Any, unit: str) -> Any:
+    """One table cell in the display unit (no unit text: the header carries it; numbers
+    are formatted by :func:`~ringsuite.report.writer.markdown_table`)."""
+    if value is None or (isinstance(value, str) and not value):
+        return "—"
+    return to_display(value, unit)[0]
+
+
+def _frequencies(case) -> str:
+    """The case's first frequencies [Hz], e.g. ``24.5, 42.1, 76.2 (3)``; — without any."""
+    for name in FREQUENCY_ARRAYS:
+        if name in case.result.arrays:
+            f = np.asarray(case.result.arrays[name].value, dtype=float).ravel()
+            more = " …" if f.size > FREQUENCIES_SHOWN else ""
+            return (", ".join(f"{x:.4g}" for x in f[:FREQUENCIES_SHOWN]) + more
+                    + f" ({f.size})")
+    return "—"
+
+
+def narrow_tables(header: Sequence[str], rows: Sequence[Sequence[Any]], keep: int = 1,
+                  max_columns: int = MAX_COLUMNS) -> list[str]:
+    """Markdown tables of at most ``max_columns`` columns: the first ``keep`` columns (the
+    row labels) repeated in each, the others split in order."""
+    width = max(1, max_columns - keep)
+    rest = range(keep, len(header))
+    chunks = [list(rest[i:i + width]) for i in range(0, len(rest), width)] or [[]]
+    out = []
+    for chunk in chunks:
+        cols = list(range(keep)) + chunk
+        out.append(markdown_table([header[i] for i in cols],
+                                  [[r[i] for i in cols] for r in rows]))
+    return out
+
+
+def _columns(summary) -> dict[str, tuple[list, str]]:
+    """``{name: (values, SI unit)}`` of the store's summary, empty columns left out."""
+    out = {}
+    for name in summary.columns:
+        values = summary.data[name].tolist()
+        if any(v not in (None, "") for v in values):
+            out[name] = (values, summary.units[name])
+    return out
+
+
+def store_layout(store) -> str:
+    """The Markdown of ``store`` in the readable layout (see the module docstring)."""
+    summary = store.summary()
+    cols = _columns(summary)
+    cases = list(store.cases.values())
+    n = len(cases)
+    ids = [str(v) for v in cols.pop("case", ([c.case_id for c in cases], ""))[0]]
+    shown: set[str] = {"case"}
+    common = []
+    if n > 1:       # the same in every case: said once, not repeated in every row
+        for name in [nm for _, names in GROUPS for nm in names]:
+            if name in cols and len({repr(v) for v in cols[name][0]}) == 1:
+                value, unit = cols.pop(name)
+                shown.add(name)
+                common.append(f"{quantity_label(name, unit)} {_cell(value[0], unit)}")
+    kinds = ", ".join(dict.fromkeys(c.kind for c in cases))
+    parts = [f"{n} {'case' if n == 1 else 'cases'} ({kinds})"
+             + (f"; the same in all: {', '.join(common)}." if common else "."), ""]
+    for title, names in GROUPS:
+        present = [nm for nm in names if nm in cols]
+        header = ["case"] + [quantity_label(nm, cols[nm][1]) for nm in present]
+        rows = [[ids[i]] + [_cell(cols[nm][0][i], cols[nm][1]) for nm in present]
+                for i in range(n)]
+        if title == "Results" and any(nm in c.result.arrays for c in cases
+                                      for nm in FREQUENCY_ARRAYS):
+            header.append("first frequencies (Hz)")
+            for row, c in zip(rows, cases, strict=True):
+                row.append(_frequencies(c))
+        shown.update(present)
+        if len(header) > 1:
+            parts += [f"{title}:", ""]
+            for table in narrow_tables(header, rows):
+                parts += [table, ""]
+    rest = [nm for nm in cols if nm not in shown]
+    if 0 < len(rest) < MAX_COLUMNS:       # a kind this layout does not know: its scalars
+        header = ["case"] + [quantity_label(nm, cols[nm][1]) for nm in rest]
+        rows = [[ids[i]] + [_cell(cols[nm][0][i], cols[nm][1]) for nm in rest]
+                for i in range(n)]
+        parts += ["Other scalars:", "", markdown_table(header, rows), ""]
+    elif rest:                              # many more: named, not dumped
+        parts += ["Also in the store (`open_study(path).summary()`): "
+                  + ", ".join(quantity_label(nm, cols[nm][1]) for nm in rest) + ".", ""]
+    return "\n".join(parts).rstrip()
+
+
+def table_layout(table) -> list[str]:
+    """A stored :class:`~ringsuite.study.case_result.Table` in display units (a header's
+    unit in parentheses), split into tables of at most :data:`MAX_COLUMNS` columns."""
+    header = [quantity_label(c, table.units[c]) for c in table.columns]
+    rows = [[_cell(r[c], table.units[c]) for c in table.columns] for r in table.rows()]
+    return narrow_tables(header, rows)
+
+
+__all__ = ["GROUPS", "MAX_COLUMNS", "narrow_tables", "store_layout", "table_layout"]
