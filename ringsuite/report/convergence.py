@@ -14,6 +14,7 @@ import math
 
 import numpy as np
 
+from ringsuite.display import legend_if_several
 from ringsuite.modal.solve import DENSE_LIMIT
 from ringsuite.report.writer import Rendered, markdown_table, register_renderer
 
@@ -195,7 +196,7 @@ def solid_figure(store):
     for m in range(err.shape[1]):
         ax1.loglog(n_arc[arc], e_arc[:, m], marker="o", ms=3, label=f"mode {m + 1}")
         if ts:
-            ax2.semilogy(ts, e_sec[:, m], marker="o", ms=3)
+            ax2.semilogy(ts, e_sec[:, m], marker="o", ms=3, label=f"mode {m + 1}")
     n = np.array([n_arc[arc].min(), n_arc[arc].max()], float)
     for p in (3.0, 4.0):
         ax1.loglog(n, 0.5 * e_arc[0].min() * (n / n[0]) ** -p, color="0.5", lw=0.8, ls=":")
@@ -210,6 +211,7 @@ def solid_figure(store):
     for ax in (ax1, ax2):
         ax.grid(True, which="both", alpha=0.3)
     ax1.legend(fontsize=6, ncols=2)
+    legend_if_several(ax2, fontsize=6, ncols=2)
     return fig
 
 

@@ -27,6 +27,7 @@ from ringsuite.display import (
     artefact_label,
     display_unit,
     is_mode,
+    legend_if_several,
 )
 from ringsuite.errors import RingsuiteError
 from ringsuite.report.figures import save_figure
@@ -194,13 +195,14 @@ def plot_frf(frfs: Mapping, path=None, *, band=None, peaks: Mapping | None = Non
         if band is not None:
             sel = (frf.frequencies_hz >= band[0]) & (frf.frequencies_hz <= band[1])
         ax.semilogy(frf.frequencies_hz[sel], np.abs(frf.h1[sel]), label=name, lw=0.9)
-        axc.plot(frf.frequencies_hz[sel], frf.coherence[sel], lw=0.8)
+        axc.plot(frf.frequencies_hz[sel], frf.coherence[sel], lw=0.8, label=name)
         for p in (peaks or {}).get(name, []):
             ax.plot(p.frequency_hz, p.magnitude, "kv", ms=4)
     ax.set_ylabel("|H1|")
     ax.legend()
     axc.set_ylabel("γ²")
     axc.set_ylim(0, 1.05)
+    legend_if_several(axc, fontsize=7)
     axc.set_xlabel("frequency [Hz]")
     if title:
         ax.set_title(title)
