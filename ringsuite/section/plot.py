@@ -24,17 +24,25 @@ def plot_section(section: Section, props, out: str | Path, mesh_size: float | No
     mesh_size : float, optional
         Element size of the drawn mesh [m]; default about 1/12 of 2A/P.
     """
-    import matplotlib
+    out = Path(out)
+    section_figure(section, props, mesh_size).savefig(out, dpi=150)
+    return out
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+
+def section_figure(section: Section, props, mesh_size: float | None = None):
+    """The figure :func:`plot_section` writes (a matplotlib Figure, no pyplot state):
+    outline and mesh in mm, centroid, shear centre, principal axes, J and A in mm⁴, mm²."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
 
     from ringsuite.section.mesh import graded_mesh, thickness_scale
 
     t = thickness_scale(section)
     pts, tris = graded_mesh(section, mesh_size or t / 6.0)
     mm = 1e3
-    fig, ax = plt.subplots(figsize=(8, 4.5))
+    fig = Figure(figsize=(8, 4.5), layout="tight")
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot()
     ax.triplot(pts[:, 0] * mm, pts[:, 1] * mm, tris, lw=0.3, color="0.6")
     for loop in section.loops:
         closed = np.vstack([loop, loop[:1]]) * mm
@@ -56,8 +64,4 @@ def plot_section(section: Section, props, out: str | Path, mesh_size: float | No
     A, A_unit = to_display(props.area, "m^2")
     ax.set_title(f"{section.name or 'section'}: J = {J:.5g} {J_unit}, A = {A:.5g} {A_unit}")
     ax.legend(loc="best", fontsize=8)
-    fig.tight_layout()
-    out = Path(out)
-    fig.savefig(out, dpi=150)
-    plt.close(fig)
-    return out
+    return fig

@@ -1,0 +1,247 @@
+"""Figures for people (issue 20): one unit per figure family (mm, Hz), a legend on every
+panel with more than one line, the deformation scale stated on every mode figure,
+artefacts drawn unlike modes, a design chart of small multiples with plain ticks, and a
+store table of a CLI sweep folder that is a few narrow tables with units in the headers.
+
+Every check reads the matplotlib objects (labels, legends, lines, styles) or the
+Markdown a user reads; none compares with a value taken from the code under test."""
+
+from __future__ import annotations
+
+import re
+from itertools import pairwise
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+from ringsuite.bore.plot import gap_figure, line_load_figure
+from ringsuite.cli.main import main
+from ringsuite.report.design_chart import render_design_chart
+from ringsuite.report.plot_modes import mode_shape_figure
+from ringsuite.report.plot_sweep import sweep_figures
+from ringsuite.report.plot_time import plot_scalogram
+from ringsuite.section import library_section, section_properties
+from ringsuite.section.plot import section_figure
+from ringsuite.study.case_result import CaseResult, Table
+from ringsuite.study.store import open_study
+
+#: A unit in metres (or m², m⁴, m$^4$, m^4) in a label: "[m]", "(m)", "m⁴", "m$^4$", "m^2".
+METRES = re.compile(r"\[m\]|\(m\)|\bm[²³⁴⁵⁶]|\bm\$?\^")
+#: A tick label in scientific notation ("6×10¹", mathtext "6\times10^{1}", "1e+02").
+SCIENTIFIC = re.compile(r"×|\\times|\^|e[+-]\d")
+
+
+def labels(fig) -> list[str]:
+    """Every axis label and title of ``fig`` (colour bars included) and its suptitle."""
+    out = [fig._suptitle.get_text()] if fig._suptitle is not None else []
+    for ax in fig.axes:
+        out += [ax.get_xlabel(), ax.get_ylabel(), ax.get_title()]
+    return [t for t in out if t]
+
+
+def assert_no_metres(fig) -> None:
+    bad = [t for t in labels(fig) if METRES.search(t)]
+    assert not bad, f"labels in metres: {bad}"
+
+
+def assert_legend_where_several_lines(fig) -> None:
+    for ax in fig.axes:
+        if len(ax.get_lines()) > 1:
+            assert ax.get_legend() is not None or fig.legends, (
+                f"panel {ax.get_title()!r} has {len(ax.get_lines())} lines and no legend")
+
+
+def legend_texts(ax) -> list[str]:
+    leg = ax.get_legend()
+    return [t.get_text() for t in leg.get_texts()] if leg is not None else []
+
+
+# ------------------------------------------------------------------ mode shapes
+
+
+def _shapes():
+    R, gap = 0.0445, 0.01
+    s = np.linspace(0.0, 2 * np.pi * R - gap, 121)
+    k = 2 * np.pi * s / s[-1]
+    shapes = np.zeros((4, 4, s.size))
+    shapes[0, 0], shapes[0, 1] = 1e-3 * np.cos(2 * k), 2e-3 * np.sin(2 * k)   # in-plane
+    shapes[1, 2], shapes[1, 3] = 3e-3 * np.cos(k), 0.02 * np.sin(k)           # out-of-plane
+    shapes[2, 0], shapes[2, 1] = 5e-4 * np.cos(3 * k), 5e-4 * np.sin(3 * k)
+    shapes[3, 2], shapes[3, 3] = np.sin(2 * k), np.cos(2 * k)
+    kinds = ["in-plane", "out-of-plane", "in-plane", "out-of-plane"]
+    return s, shapes, [24.5, 42.1, 76.2, 94.8], kinds, R, gap
+
+
+def test_mode_figure_states_its_scale_in_mm_and_has_legends():
+    s, shapes, f, kinds, R, gap = _shapes()
+    fig = mode_shape_figure(s, shapes, f, kinds, R, gap, count=4, title="paper ring")
+    assert_no_metres(fig)
+    assert_legend_where_several_lines(fig)
+    panels = [ax for ax in fig.axes if ax.get_lines()]
+    assert len(panels) == 4
+    in_plane = [ax for ax in panels if "in-plane" in ax.get_title()
+                and "out-of-plane" not in ax.get_title()]
+    assert len(in_plane) == 2
+    for ax in in_plane:                       # plan view in mm, a stated scale in mm
+        assert "mm" in ax.get_xlabel() and "mm" in ax.get_ylabel()
+        assert any(re.search(r"max = [\d.]+ mm", t) for t in legend_texts(ax))
+    for ax in panels:
+        assert "Hz" in ax.get_title()
+    suptitle = fig._suptitle.get_text()
+    assert "paper ring" in suptitle and "normalised" in suptitle and "mm" in suptitle
+
+
+def test_mode_figure_takes_the_drawn_scale_as_an_option():
+    s, shapes, f, kinds, R, gap = _shapes()
+    fig = mode_shape_figure(s, shapes, f, kinds, R, gap, count=1, max_drawn_mm=2.0)
+    ax = fig.axes[0]
+    assert any("max = 2 mm" in t for t in legend_texts(ax))
+    base, moved = ax.get_lines()[0].get_xydata(), ax.get_lines()[1].get_xydata()
+    assert np.hypot(*(moved - base).T).max() == pytest.approx(2.0, rel=1e-9)
+
+
+# ------------------------------------------------------------------ artefacts
+
+
+def test_end_of_sweep_response_is_drawn_unlike_a_mode():
+    t, f = np.linspace(0.0, 10.0, 50), np.geomspace(1.0, 100.0, 40)
+    sc = SimpleNamespace(t=t, frequencies_hz=f, magnitude=1e-3 * np.ones((f.size, t.size)))
+    peaks = [SimpleNamespace(frequency_hz=24.5, direction="axial", kind="mode"),
+             SimpleNamespace(frequency_hz=42.1, direction="axial", kind="mode"),
+             SimpleNamespace(frequency_hz=98.8, direction="axial", kind="end_of_sweep")]
+    fig = plot_scalogram(sc, peaks=peaks, unit="m", title="axial")
+    ax = fig.axes[0]
+    modes = [ln for ln in ax.get_lines() if ln.get_gid() == "mode"]
+    artefacts = [ln for ln in ax.get_lines() if ln.get_gid() == "artefact"]
+    assert len(modes) == 2 and len(artefacts) == 1
+    a, m = artefacts[0], modes[0]
+    assert (a.get_linestyle(), a.get_color()) != (m.get_linestyle(), m.get_color())
+    assert a.get_linestyle() == "--"
+    entries = legend_texts(ax)
+    assert "end-of-sweep response (not a mode)" in entries
+    assert sum("mode" in e and "not a mode" not in e for e in entries) == 1   # once
+    assert fig.axes[-1].get_ylabel() == "|W| [mm]"       # the colour bar, in mm
+
+
+# ------------------------------------------------------------------ design chart
+
+
+def _chart_store():
+    """A fake store of beam cases: 2 sections × 4 diameters × 3 walls × 2 ends, f ∝ 1/D."""
+    mat = {"material": ("steel", ""), "material_E": (180e9, "Pa"),
+           "material_G": (69.8e9, "Pa"), "material_rho": (7850.0, "kg/m^3"),
+           "material_nu": (0.3, "1")}
+    beams = []
+    for si, sec in enumerate(("paper_rectangle", "keystone")):
+        for R in (0.03, 0.06, 0.09, 0.15):
+            for wr in (20, 25, 30):
+                for bc in ("clamped-free", "free-free"):
+                    f = (1 + si) * (1.0 + (bc == "free-free")) * np.array([3.0, 5.0]) / (
+                        R * wr)
+                    beams.append(SimpleNamespace(
+                        case_id=f"{sec}-{R}-{wr}-{bc}",
+                        inputs={"section": sec, "R": R, "radius_is": "outer",
+                                "wall_ratio": wr, "gap": 0.2 * R, "bc": bc},
+                        result=CaseResult(attrs=mat, arrays={"frequencies": (f, "Hz")},
+                                          tables={"modes": Table.from_columns(
+                                              [("kind", ["in-plane", "out-of-plane"], "")])})))
+    by_kind = {"beam_modes": beams, "solid_modes": []}
+    return SimpleNamespace(cases_of_kind=lambda kind: by_kind[kind])
+
+
+def test_design_chart_is_small_multiples_with_plain_ticks_in_mm():
+    figs = render_design_chart(_chart_store()).figures
+    assert len(figs) == 1
+    fig = next(iter(figs.values()))
+    FigureCanvasAgg(fig)
+    fig.canvas.draw()
+    panels = [ax for ax in fig.axes if ax.get_lines()]
+    assert len(panels) > 1
+    assert_no_metres(fig)
+    for ax in panels:
+        assert 1 < len(ax.get_lines()) <= 8
+        assert ax.get_legend() is not None and len(legend_texts(ax)) == len(ax.get_lines())
+        assert "mm" in ax.get_xlabel() and "Hz" in ax.get_ylabel()
+        assert ax.get_xscale() == "linear"
+        ticks = [t.get_text() for t in ax.get_xticklabels() + ax.get_yticklabels()
+                 + ax.get_yticklabels(minor=True) + ax.get_xticklabels(minor=True)]
+        assert not [t for t in ticks if SCIENTIFIC.search(t)], ticks
+        assert any(t.get_text().strip() for t in ax.get_yticklabels())   # plain labels
+
+
+# ------------------------------------------------------------------ other families
+
+
+def test_section_figure_title_and_axes_in_mm():
+    section = library_section("paper_table3")
+    fig = section_figure(section, section_properties(section))
+    assert_no_metres(fig)
+    assert_legend_where_several_lines(fig)
+    title = fig.axes[0].get_title()
+    assert "mm⁴" in title and "mm²" in title
+    assert "mm" in fig.axes[0].get_xlabel() and "mm" in fig.axes[0].get_ylabel()
+
+
+def test_bore_figures_name_their_units_and_none_is_metres():
+    theta = np.linspace(0.0, 2 * np.pi, 73)
+    result = SimpleNamespace(angle=theta, line_load=2000.0 + 0 * theta, tip_forces=(1.0, 2.0),
+                             gap=1e-6 * np.abs(np.sin(theta)), light_gaps=[(0.1, 0.2, 1e-6)],
+                             largest_gap=1e-6)
+    for fig, unit in ((line_load_figure(result), "N/mm"), (gap_figure(result), "µm")):
+        assert unit in fig.axes[0].get_title()
+        assert "um" not in fig.axes[0].get_title().replace("µm", "")
+        assert_no_metres(fig)
+    assert np.max(line_load_figure(result).axes[0].get_lines()[0].get_ydata()) == 2.0
+
+
+# ------------------------------------------------------------------ a CLI sweep folder
+
+
+@pytest.fixture(scope="module")
+def sweep_folder(tmp_path_factory):
+    out = tmp_path_factory.mktemp("sweeps")
+    for name, excite in (("both", "both"), ("axial", "axial")):
+        assert main(["sweep", "--section", "paper_table3", "--radius", "44.5mm", "--gap",
+                     "10mm", "--excite", excite, "--duration", "1s", "--rate", "2kHz",
+                     "--cutoff", "500Hz", "--out", str(out / f"{name}.h5"), "--quiet"]) == 0
+    return out
+
+
+def _tables(markdown: str) -> list[list[str]]:
+    """The header cells of every Markdown pipe table in ``markdown``."""
+    lines = markdown.splitlines()
+    return [[c.strip() for c in ln.strip("|").split("|")]
+            for ln, nxt in pairwise(lines)
+            if ln.startswith("|") and nxt.startswith("|---")]
+
+
+def test_report_of_a_cli_sweep_folder_is_narrow_tables_in_mm_and_hz(sweep_folder, capsys):
+    assert main(["report", str(sweep_folder)]) == 0
+    capsys.readouterr()
+    text = (sweep_folder / "REPORT.md").read_text()
+    body = text[text.index("## axial"):]
+    headers = _tables(body)
+    assert len(headers) >= 3
+    assert max(len(h) for h in headers) <= 12
+    cells = [c for h in headers for c in h]
+    assert "R (mm)" in cells and "gap (mm)" in cells and "frequency (Hz)" in cells
+    assert any("mm⁴" in c for c in cells)
+    bad = [c for c in cells if re.search(r"\((m|m\^\d|Pa)\)", c)]
+    assert not bad, bad
+
+
+def test_sweep_figures_of_a_cli_store_are_in_one_unit(sweep_folder):
+    case = next(iter(open_study(sweep_folder / "both.h5").cases.values()))
+    figs = sweep_figures(case.result)
+    for fig in figs.values():
+        assert_no_metres(fig)
+        assert_legend_where_several_lines(fig)
+    ylabels = [ax.get_ylabel() for ax in figs["excitation"].axes if ax.get_ylabel()]
+    assert len(ylabels) == 3 and all(y.endswith("[mm]") for y in ylabels)  # clamp and response
+    kinds = list(case.result.tables["response_frequencies"]["kind"])
+    ax = figs["scalogram-axial"].axes[0]
+    assert "end_of_sweep" in kinds          # a 1 s sweep ends in a forced response
+    assert "end-of-sweep response (not a mode)" in legend_texts(ax)
+    assert figs["h1"].axes[0].get_xlabel() == "frequency [Hz]"
