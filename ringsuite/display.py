@@ -26,6 +26,8 @@ DISPLAY_UNITS: dict[str, tuple[str, float]] = {
     "m^5": ("mm⁵", 1e15),
     "m^6": ("mm⁶", 1e18),
     "Pa": ("GPa", 1e-9),
+    "m/s": ("mm/s", 1e3),
+    "m/s^2": ("mm/s²", 1e3),
     "N/m": ("N/mm", 1e-3),
     "1/m": ("1/mm", 1e-3),
     "kg/m^3": ("kg/m³", 1.0),
