@@ -7,6 +7,7 @@ import math
 import numpy as np
 
 from ringsuite import paper
+from ringsuite.display import plain_log_ticks
 from ringsuite.report.writer import Rendered, comparison_table, markdown_table, register_renderer
 
 #: The paper's Table 4: mode -> (Euler ring model, FEA) [Hz].
@@ -87,6 +88,7 @@ def _length_figure(cases) -> dict:
     ax.set_xticks([], minor=True)
     ax.set_xlabel("beam length L (mm)")
     ax.set_ylabel("frequency (Hz)")
+    plain_log_ticks(ax.yaxis)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7)
     return {"frequency_vs_length": fig}

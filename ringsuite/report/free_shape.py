@@ -91,12 +91,10 @@ def _table5(rings: dict, shapes: list[str]) -> tuple[str, str]:
 
 
 def _figure(rings: dict, shapes: list[str]):
-    import matplotlib
+    from matplotlib.figure import Figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(1, 2, figsize=(9.0, 4.4), constrained_layout=True, sharey=True)
+    fig = Figure(figsize=(9.0, 4.4), layout="constrained")
+    axes = fig.subplots(1, 2, sharey=True)
     labels = [PATTERNS.get(fs, fs) for fs in shapes]
     for ax, bc in zip(axes, ("clamped-free", "free-free"), strict=True):
         ref = np.asarray(rings[("circle", bc)].result.arrays["frequencies"].value, float)

@@ -28,6 +28,7 @@ from ringsuite.display import (
     display_unit,
     is_mode,
     legend_if_several,
+    plain_log_ticks,
 )
 from ringsuite.errors import RingsuiteError
 from ringsuite.report.figures import save_figure
@@ -122,6 +123,7 @@ def draw_scalogram(ax, sc, *, title: str = "", excitation_frequency=None, peaks=
                          shading="auto", cmap="viridis", rasterized=True, norm=norm,
                          vmax=None if norm else top)
     ax.set_yscale("log")
+    plain_log_ticks(ax.yaxis)               # 1, 2, 5, 10, 20 Hz: not 10⁰, 10¹
     ax.set_xlabel("time [s]")
     ax.set_ylabel("frequency [Hz]")
     if title:

@@ -123,6 +123,9 @@ def test_end_of_sweep_response_is_drawn_unlike_a_mode():
     assert "end-of-sweep response (not a mode)" in entries
     assert sum("mode" in e and "not a mode" not in e for e in entries) == 1   # once
     assert fig.axes[-1].get_ylabel() == "|W| [mm]"       # the colour bar, in mm
+    fig.canvas.draw()
+    ticks = [t.get_text() for t in ax.get_yticklabels()]
+    assert "10" in ticks and not [t for t in ticks if SCIENTIFIC.search(t)], ticks
 
 
 # ------------------------------------------------------------------ design chart
