@@ -9,6 +9,7 @@ import math
 
 import numpy as np
 
+from ringsuite.display import display_unit
 from ringsuite.report.writer import Rendered, markdown_table, percent_difference, register_renderer
 
 #: The paper's Table 3 section properties [SI]: key -> (paper symbol, value).
@@ -29,7 +30,8 @@ FIT_NOTE = (
     "rectangle 3.244 × 1.067 mm for comparison."
 )
 
-_MM2, _MM4 = 1e6, 1e12
+#: SI to mm² and mm⁴, the display units of every figure and table (ringsuite.display).
+_MM2, _MM4 = display_unit("m^2")[1], display_unit("m^4")[1]
 
 
 def _v(case, key):
