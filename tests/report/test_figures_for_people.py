@@ -22,10 +22,13 @@ from ringsuite.report.design_chart import render_design_chart
 from ringsuite.report.plot_modes import mode_shape_figure
 from ringsuite.report.plot_sweep import sweep_figures
 from ringsuite.report.plot_time import plot_scalogram
+from ringsuite.report.writer import render_study
 from ringsuite.section import library_section, section_properties
 from ringsuite.section.plot import section_figure
 from ringsuite.study.case_result import CaseResult, Table
+from ringsuite.study.runner import run_study
 from ringsuite.study.store import open_study
+from tests.paths import STUDIES
 
 #: A unit in metres (or m², m⁴, m$^4$, m^4) in a label: "[m]", "(m)", "m⁴", "m$^4$", "m^2".
 METRES = re.compile(r"\[m\]|\(m\)|\bm[²³⁴⁵⁶]|\bm\$?\^")
@@ -197,6 +200,20 @@ def test_bore_figures_name_their_units_and_none_is_metres():
         assert "um" not in fig.axes[0].get_title().replace("µm", "")
         assert_no_metres(fig)
     assert np.max(line_load_figure(result).axes[0].get_lines()[0].get_ydata()) == 2.0
+
+
+def test_euler_chart_is_in_mm_and_hz_with_plain_ticks(tmp_path):
+    run_study(STUDIES / "euler_check.toml", tmp_path, jobs=1, progress=False)
+    (r,) = render_study(open_study(tmp_path / "euler_check.h5"))
+    fig = r.figures["frequency_vs_length"]
+    FigureCanvasAgg(fig)
+    fig.canvas.draw()
+    assert_no_metres(fig)
+    assert_legend_where_several_lines(fig)
+    ax = fig.axes[0]
+    assert "mm" in ax.get_xlabel() and "Hz" in ax.get_ylabel()
+    ticks = [t.get_text() for t in ax.get_xticklabels() + ax.get_yticklabels()]
+    assert "250" in ticks and not [t for t in ticks if SCIENTIFIC.search(t)], ticks
 
 
 # ------------------------------------------------------------------ a CLI sweep folder
