@@ -28,7 +28,7 @@ MAX_COLUMNS = 12
 
 #: The scalars shown, by theme: (table title, summary column names in order).
 GROUPS: tuple[tuple[str, tuple[str, ...]], ...] = (
-    ("Ring", ("kind", "section", "rect_width", "rect_height", "R", "radius_is", "R_centroid",
+    ("Ring", ("section", "rect_width", "rect_height", "R", "radius_is", "R_centroid",
               "gap", "gap_used", "closed_gap", "wall_ratio", "free_shape", "material", "bc")),
     ("Section", ("area", "Iyy", "Izz", "Iyz", "J", "Gamma", "shear_area_y", "shear_area_z")),
     ("Run", ("excite", "damping", "duration", "rate", "cutoff_hz", "band_lo", "band_hi",
@@ -87,28 +87,35 @@ def _columns(summary) -> dict[str, tuple[list, str]]:
 
 
 def store_layout(store) -> str:
-    """The Markdown of ``store`` in the readable layout (see the module docstring)."""
-    summary = store.summary()
-    cols = _columns(summary)
-    cases = list(store.cases.values())
+    """The Markdown of ``store`` in the readable layout (see the module docstring); a
+    store of several kinds is laid out kind by kind (each kind has its own quantities)."""
+    kinds = list(dict.fromkeys(c.kind for c in store.cases.values()))
+    if len(kinds) <= 1:
+        return _kind_layout(store, kinds[0] if kinds else None)
+    return "\n\n".join(f"**{kind}**\n\n{_kind_layout(store, kind)}" for kind in kinds)
+
+
+def _kind_layout(store, kind: str | None) -> str:
+    """The layout of the cases of ``kind`` (all cases when None)."""
+    cols = _columns(store.summary(kind))
+    cases = [c for c in store.cases.values() if kind is None or c.kind == kind]
     n = len(cases)
     ids = [str(v) for v in cols.pop("case", ([c.case_id for c in cases], ""))[0]]
-    shown: set[str] = {"case"}
-    common = []
-    if n > 1:       # the same in every case: said once, not repeated in every row
-        for name in [nm for _, names in GROUPS for nm in names]:
-            if name in cols and len({repr(v) for v in cols[name][0]}) == 1:
-                value, unit = cols.pop(name)
-                shown.add(name)
-                common.append(f"{quantity_label(name, unit)} {_cell(value[0], unit)}")
-    kinds = ", ".join(dict.fromkeys(c.kind for c in cases))
-    parts = [f"{n} {'case' if n == 1 else 'cases'} ({kinds})"
-             + (f"; the same in all: {', '.join(common)}." if common else "."), ""]
+    cols.pop("kind", None)                  # said in the first line
+    common = _pop_common(cols) if n > 1 else []
+    shown: set[str] = {"case", *(name for name, _ in common)}
+    said = ", ".join(text for _, text in common)
+    parts = [f"{n} {'case' if n == 1 else 'cases'} ({kind or 'none'})"
+             + (f"; the same in all: {said}." if said else "."), ""]
+
+    def rows_of(names):
+        return [[ids[i]] + [_cell(cols[nm][0][i], cols[nm][1]) for nm in names]
+                for i in range(n)]
+
     for title, names in GROUPS:
         present = [nm for nm in names if nm in cols]
         header = ["case"] + [quantity_label(nm, cols[nm][1]) for nm in present]
-        rows = [[ids[i]] + [_cell(cols[nm][0][i], cols[nm][1]) for nm in present]
-                for i in range(n)]
+        rows = rows_of(present)
         if title == "Results" and any(nm in c.result.arrays for c in cases
                                       for nm in FREQUENCY_ARRAYS):
             header.append("first frequencies (Hz)")
@@ -120,15 +127,24 @@ def store_layout(store) -> str:
             for table in narrow_tables(header, rows):
                 parts += [table, ""]
     rest = [nm for nm in cols if nm not in shown]
-    if 0 < len(rest) < MAX_COLUMNS:       # a kind this layout does not know: its scalars
+    if 0 < len(rest) < MAX_COLUMNS:       # a kind the groups do not know: its scalars
         header = ["case"] + [quantity_label(nm, cols[nm][1]) for nm in rest]
-        rows = [[ids[i]] + [_cell(cols[nm][0][i], cols[nm][1]) for nm in rest]
-                for i in range(n)]
-        parts += ["Other scalars:", "", markdown_table(header, rows), ""]
+        parts += ["Other scalars:", "", markdown_table(header, rows_of(rest)), ""]
     elif rest:                              # many more: named, not dumped
         parts += ["Also in the store (`open_study(path).summary()`): "
                   + ", ".join(quantity_label(nm, cols[nm][1]) for nm in rest) + ".", ""]
     return "\n".join(parts).rstrip()
+
+
+def _pop_common(cols: dict) -> list[tuple[str, str]]:
+    """Remove the grouped quantities that are the same in every case from ``cols``;
+    return ``(name, "label value")`` of each, to be said once."""
+    out = []
+    for name in [nm for _, names in GROUPS for nm in names]:
+        if name in cols and len({repr(v) for v in cols[name][0]}) == 1:
+            value, unit = cols.pop(name)
+            out.append((name, f"{quantity_label(name, unit)} {_cell(value[0], unit)}"))
+    return out
 
 
 def table_layout(table) -> list[str]:

@@ -22,12 +22,12 @@ from ringsuite.report.design_chart import render_design_chart
 from ringsuite.report.plot_modes import mode_shape_figure
 from ringsuite.report.plot_sweep import sweep_figures
 from ringsuite.report.plot_time import plot_scalogram
-from ringsuite.report.writer import render_study
+from ringsuite.report.writer import generic_renderer, render_study
 from ringsuite.section import library_section, section_properties
 from ringsuite.section.plot import section_figure
 from ringsuite.study.case_result import CaseResult, Table
 from ringsuite.study.runner import run_study
-from ringsuite.study.store import open_study
+from ringsuite.study.store import StoredCase, StudyHeader, open_study, write_store
 from tests.paths import STUDIES
 
 #: A unit in metres (or m², m⁴, m$^4$, m^4) in a label: "[m]", "(m)", "m⁴", "m$^4$", "m^2".
@@ -265,3 +265,25 @@ def test_sweep_figures_of_a_cli_store_are_in_one_unit(sweep_folder):
     assert "end_of_sweep" in kinds          # a 1 s sweep ends in a forced response
     assert "end-of-sweep response (not a mode)" in legend_texts(ax)
     assert figs["h1"].axes[0].get_xlabel() == "frequency [Hz]"
+
+
+def test_a_store_of_two_kinds_is_laid_out_kind_by_kind(tmp_path):
+    """Each kind keeps its own quantities (a summary over both would drop them)."""
+    beam = CaseResult(attrs={"R_centroid": (0.0429, "m"), "n_dof": (600, "1")},
+                      arrays={"frequencies": ([24.5, 42.1], "Hz")})
+    solid = CaseResult(attrs={"R_centroid": (0.0429, "m"), "n_dof": (90000, "1"),
+                              "mesh": ("medium", "")},
+                       arrays={"frequencies": ([24.6, 42.3], "Hz")})
+    cases = [StoredCase(case_id=f"{kind}-{i}", kind=kind, input_hash=f"{kind}{i}",
+                        code_version="test", inputs={"R": 0.0445 + 0.01 * i, "bc": "free-free"},
+                        input_units={"R": "m", "bc": ""}, result=res, elapsed_s=0.1)
+             for kind, res in (("beam_modes", beam), ("solid_modes", solid)) for i in (0, 1)]
+    write_store(tmp_path / "mixed.h5", StudyHeader(name="mixed",
+                                                   kinds=("beam_modes", "solid_modes")), cases)
+    md = generic_renderer(open_study(tmp_path / "mixed.h5")).markdown
+    assert md.index("**beam_modes**") < md.index("**solid_modes**")
+    assert "2 cases (solid_modes); the same in all: R_centroid (mm) 42.9, bc free-free, " \
+           "mesh medium, n_dof 90000." in md
+    assert "| case | R (mm) |" in md and "| beam_modes-1 | 54.5 |" in md
+    assert "| solid_modes-0 | 24.6, 42.3 (2) |" in md
+    assert max(len(h) for h in _tables(md)) <= 12

@@ -83,7 +83,7 @@ def test_generic_renderer_and_cli(tmp_path, capsys):
     md = generic_renderer(open_study(out / "plain.h5")).markdown
     assert "| case | x (mm) | v (mm) |" in md          # display units in the headers
     assert "| sweep-002 | 2000 | 4000 |" in md        # x = 2 m, v = 4 m
-    assert "kind test_plain" in md                      # the same in both cases: said once
+    assert md.startswith("2 cases (test_plain)")        # the kind said once, not per row
     assert "| case | k | w (mm) |" in md
     (out / "foreign.h5").write_bytes(b"not a store")
     assert main(["report", str(out)]) == 0
