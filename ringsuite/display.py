@@ -100,7 +100,7 @@ def deformation_note(drawn_mm: float) -> str:
     return f"normalised, max = {drawn_mm:g} mm"
 
 
-def legend_if_several(ax, **kwargs) -> None:
+def legend_if_several(ax: Any, **kwargs: Any) -> None:
     """A legend on ``ax`` (``kwargs`` to :meth:`~matplotlib.axes.Axes.legend`) when it has
     more than one labelled artist."""
     handles, labels = ax.get_legend_handles_labels()
@@ -108,7 +108,7 @@ def legend_if_several(ax, **kwargs) -> None:
         ax.legend(handles, labels, **kwargs)
 
 
-def plain_log_ticks(axis) -> None:
+def plain_log_ticks(axis: Any) -> None:
     """Log-axis ticks at 1, 2, 5 × 10ⁿ written as plain numbers (``60``, not ``6×10¹``)."""
     from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
 

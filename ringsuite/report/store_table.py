@@ -22,6 +22,8 @@ import numpy as np
 
 from ringsuite.display import quantity_label, to_display
 from ringsuite.report.writer import markdown_table
+from ringsuite.study.case_result import Table
+from ringsuite.study.store import StoredCase, StudyStore
 
 #: Widest table the layout writes (columns, the case column included).
 MAX_COLUMNS = 12
@@ -50,7 +52,7 @@ def _cell(value: Any, unit: str) -> Any:
     return to_display(value, unit)[0]
 
 
-def _frequencies(case) -> str:
+def _frequencies(case: StoredCase) -> str:
     """The case's first frequencies [Hz], e.g. ``24.5, 42.1, 76.2 (3)``; — without any."""
     for name in FREQUENCY_ARRAYS:
         if name in case.result.arrays:
@@ -76,7 +78,7 @@ def narrow_tables(header: Sequence[str], rows: Sequence[Sequence[Any]], keep: in
     return out
 
 
-def _columns(summary) -> dict[str, tuple[list, str]]:
+def _columns(summary: Table) -> dict[str, tuple[list, str]]:
     """``{name: (values, SI unit)}`` of the store's summary, empty columns left out."""
     out = {}
     for name in summary.columns:
@@ -86,7 +88,7 @@ def _columns(summary) -> dict[str, tuple[list, str]]:
     return out
 
 
-def store_layout(store) -> str:
+def store_layout(store: StudyStore) -> str:
     """The Markdown of ``store`` in the readable layout (see the module docstring); a
     store of several kinds is laid out kind by kind (each kind has its own quantities)."""
     kinds = list(dict.fromkeys(c.kind for c in store.cases.values()))
@@ -95,7 +97,7 @@ def store_layout(store) -> str:
     return "\n\n".join(f"**{kind}**\n\n{_kind_layout(store, kind)}" for kind in kinds)
 
 
-def _kind_layout(store, kind: str | None) -> str:
+def _kind_layout(store: StudyStore, kind: str | None) -> str:
     """The layout of the cases of ``kind`` (all cases when None)."""
     cols = _columns(store.summary(kind))
     cases = [c for c in store.cases.values() if kind is None or c.kind == kind]
@@ -147,7 +149,7 @@ def _pop_common(cols: dict) -> list[tuple[str, str]]:
     return out
 
 
-def table_layout(table) -> list[str]:
+def table_layout(table: Table) -> list[str]:
     """A stored :class:`~ringsuite.study.case_result.Table` in display units (a header's
     unit in parentheses), split into tables of at most :data:`MAX_COLUMNS` columns."""
     header = [quantity_label(c, table.units[c]) for c in table.columns]
