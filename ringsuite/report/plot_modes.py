@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from ringsuite.display import deformation_note, nice_scale
+from ringsuite.errors import RingsuiteError
 from ringsuite.modal.result import ModalResult
 from ringsuite.report.figures import save_figure
 
@@ -57,6 +58,8 @@ def mode_shape_figure(s: np.ndarray, shapes: np.ndarray, frequencies_hz, kinds, 
     fig = Figure(figsize=(4.2 * ncol, 3.8 * nrow), layout="constrained")
     axes = np.atleast_2d(fig.subplots(nrow, ncol, squeeze=False))
     theta = s / R + gap / (2 * R) - np.pi / 2  # gap centred at the bottom
+    if max_drawn_mm is not None and not (0 < max_drawn_mm < float("inf")):
+        raise RingsuiteError(f"max_drawn_mm must be a positive length in mm, got {max_drawn_mm!r}")
     drawn = max_drawn_mm if max_drawn_mm is not None else nice_scale(0.15 * R * 1e3)
     note = deformation_note(drawn)
     for i, ax in enumerate(axes.ravel()):

@@ -18,6 +18,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 
 from ringsuite.bore.plot import gap_figure, line_load_figure
 from ringsuite.cli.main import main
+from ringsuite.errors import RingsuiteError
 from ringsuite.report.design_chart import render_design_chart
 from ringsuite.report.plot_modes import mode_shape_figure
 from ringsuite.report.plot_sweep import sweep_figures
@@ -103,6 +104,8 @@ def test_mode_figure_takes_the_drawn_scale_as_an_option():
     assert any("max = 2 mm" in t for t in legend_texts(ax))
     base, moved = ax.get_lines()[0].get_xydata(), ax.get_lines()[1].get_xydata()
     assert np.hypot(*(moved - base).T).max() == pytest.approx(2.0, rel=1e-9)
+    with pytest.raises(RingsuiteError, match="max_drawn_mm"):
+        mode_shape_figure(s, shapes, f, kinds, R, gap, count=1, max_drawn_mm=0.0)
 
 
 # ------------------------------------------------------------------ artefacts
