@@ -123,12 +123,8 @@ class AnalysedSweep:
 
     def table(self) -> str:
         """The response frequencies as a text table (Table-5 style, with their kind)."""
-        lines = [f"{'#':>3}  {'f [Hz]':>8}  {'direction':<9}  {'|W| [m]':>10}  "
-                 f"{'t [s]':>6}  kind"]
-        for i, r in enumerate(self.response_frequencies, 1):
-            lines.append(f"{i:>3}  {r.frequency_hz:>8.2f}  {r.direction:<9}  "
-                         f"{r.magnitude:>10.3e}  {r.time_s:>6.2f}  {r.kind}")
-        return "\n".join(lines)
+        return response_table((r.frequency_hz, r.direction, r.magnitude, r.time_s, r.kind)
+                              for r in self.response_frequencies)
 
     def summary(self) -> str:
         """One screen: what was swept, the natural frequencies crossed, the table."""
@@ -213,3 +209,13 @@ def run_sweep_pipeline(modes: ModalResult, excite: str = "both", *, duration: fl
 
 __all__ = ["STORED_COLUMNS", "AnalysedSweep", "ResponseFrequency", "run_sweep_pipeline",
            "swept_band"]
+
+
+def response_table(rows) -> str:
+    """Response frequencies as a text table (Table-5 style): ``rows`` of (frequency [Hz],
+    direction, wavelet magnitude |W| [m], time [s], kind); |W| is printed in mm."""
+    lines = [f"{'#':>3}  {'f [Hz]':>8}  {'direction':<9}  {'|W| [mm]':>10}  "
+             f"{'t [s]':>6}  kind"]
+    for i, (f, direction, w, t, kind) in enumerate(rows, 1):
+        lines.append(f"{i:>3}  {f:>8.2f}  {direction:<9}  {w * 1e3:>10.3e}  {t:>6.2f}  {kind}")
+    return "\n".join(lines)

@@ -8,6 +8,7 @@ import math
 import time
 from pathlib import Path
 
+from ringsuite.analysis.sweep_pipeline import response_table
 from ringsuite.cli import budget
 from ringsuite.cli.budget import add_memory_option
 from ringsuite.cli.options import (
@@ -147,10 +148,8 @@ def run(args: argparse.Namespace) -> int:
     nat = [f for f in result.arrays["natural_frequencies"].value if f <= 100.0]
     print("clamped-free natural frequencies below 100 Hz: "
           + ", ".join(f"{f:.2f}" for f in nat) + " Hz")
-    print(f"{'#':>3}  {'f [Hz]':>8}  {'direction':<9}  {'|W| [m]':>10}  {'t [s]':>6}  kind")
-    for i, r in enumerate(rows, 1):
-        print(f"{i:>3}  {r['frequency']:>8.2f}  {r['direction']:<9}  {r['magnitude']:>10.3e}  "
-              f"{r['time']:>6.2f}  {r['kind']}")
+    print(response_table((r["frequency"], r["direction"], r["magnitude"], r["time"], r["kind"])
+                         for r in rows))
     print(f"integrator: RKN12 propagator, {stats['nfev']} forcing evaluations, "
           f"{stats['nsteps']} steps, {stats['wall_time']:.2f} s "
           f"(+{stats['eigen_time']:.2f} s eigen, {stats['modes_kept']} modes kept)")

@@ -51,10 +51,10 @@ def render_euler(store) -> Rendered:
     rows = []
     for c in cases:
         f = c.result.arrays["frequencies"].value
-        rows.append([c.case_id, c.inputs["bc"], f"{c.result.attrs['L'].value:.4f}"]
+        rows.append([c.case_id, c.inputs["bc"], f"{c.result.attrs['L'].value * 1e3:.1f}"]
                     + [f"{f[i]:.2f}" if i < len(f) else "—" for i in range(n_show)])
     parts += ["All cases:", "",
-              markdown_table(["Case", "Ends", "L (m)"] + [f"f{i + 1} (Hz)"
+              markdown_table(["Case", "Ends", "L (mm)"] + [f"f{i + 1} (Hz)"
                                                           for i in range(n_show)], rows)]
     return Rendered("\n".join(parts), _length_figure(cases))
 

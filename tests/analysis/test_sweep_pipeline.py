@@ -114,3 +114,14 @@ def test_bad_inputs_are_named(swept):
         run_sweep_pipeline(free, duration=0.1)
     with pytest.raises(RingsuiteError, match="unknown excitation direction 'up'"):
         run_sweep_pipeline(modes, "up", duration=0.1)
+
+
+def test_response_table_prints_the_magnitude_in_mm():
+    """The one Table-5 text table (the API's summary and `ringsuite sweep` print it): a
+    2 µm response reads 2.000e-03 mm, under a header in mm."""
+    from ringsuite.analysis.sweep_pipeline import response_table
+
+    text = response_table([(27.78, "axial", 2e-6, 1.5, "mode")])
+    header, row = text.splitlines()
+    assert "|W| [mm]" in header and "[m]" not in header.replace("[mm]", "")
+    assert row.split() == ["1", "27.78", "axial", "2.000e-03", "1.50", "mode"]
