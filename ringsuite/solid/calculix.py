@@ -83,6 +83,49 @@ def ccx_connectivity(mesh: SolidMesh) -> tuple[str, np.ndarray]:
     return kind, conn
 
 
+def deck_data(mesh: SolidMesh, bc: str, clamp_arc: float | None = None
+              ) -> tuple[str, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """What every engine deck of ``mesh`` writes (CalculiX and NASTRAN alike), checked.
+
+    Returns
+    -------
+    kind : str
+        ``"C3D20"`` or ``"C3D15"`` (:func:`ccx_connectivity`).
+    conn : ndarray (n_elements, 20 | 15)
+        0-based node indices, CalculiX order.
+    used : ndarray
+        The mesh nodes the elements use, ascending (the deck's nodes, in order).
+    number : ndarray (n_nodes,)
+        The deck's 1-based node number of each mesh node (0: not written).
+    fixed : ndarray
+        The used nodes whose three displacements clamped-free fixes (the face θ = 0 and,
+        with ``clamp_arc``, every node of arc s ≤ clamp_arc), ascending; empty otherwise.
+    """
+    if bc not in ("free-free", "clamped-free", "closed"):
+        raise RingsuiteError(f"bc must be 'free-free', 'clamped-free' or 'closed', got {bc!r}")
+    if (bc == "closed") != mesh.closed:
+        raise RingsuiteError("bc 'closed' is the closed ring's (gap = 0) and only its: got "
+                             f"bc {bc!r} on a mesh of gap {mesh.gap:g} m")
+    if clamp_arc is not None and bc != "clamped-free":
+        raise RingsuiteError("clamp_arc only applies to bc='clamped-free'")
+    kind, conn = ccx_connectivity(mesh)
+    used = np.unique(conn)
+    number = np.zeros(mesh.n_nodes, dtype=np.int64)
+    number[used] = np.arange(1, len(used) + 1)
+    mask = np.zeros(mesh.n_nodes, dtype=bool)
+    if bc == "clamped-free":
+        mask[mesh.end_faces[0]] = True
+        if clamp_arc is not None:
+            mask |= mesh.arc <= clamp_arc * (1 + 1e-12) + 1e-15
+    return kind, conn, used, number, np.flatnonzero(mask & (number > 0))
+
+
+def deck_mode_count(bc: str, n_modes: int) -> int:
+    """Modes a deck asks for: the elastic ones plus the six rigid-body modes of a free ring
+    (free-free, closed), which an engine's Lanczos solve returns first."""
+    return n_modes + (0 if bc == "clamped-free" else 6)
+
+
 def _lines(values: np.ndarray, per_line: int) -> list[str]:
     """Comma-separated integer lines (CalculiX continues a data line after a trailing comma)."""
     out = []
@@ -150,18 +193,8 @@ def write_ccx_deck(
     -------
     Path
     """
-    if bc not in ("free-free", "clamped-free", "closed"):
-        raise RingsuiteError(f"bc must be 'free-free', 'clamped-free' or 'closed', got {bc!r}")
-    if (bc == "closed") != mesh.closed:
-        raise RingsuiteError("bc 'closed' is the closed ring's (gap = 0) and only its: got "
-                             f"bc {bc!r} on a mesh of gap {mesh.gap:g} m")
-    if clamp_arc is not None and bc != "clamped-free":
-        raise RingsuiteError("clamp_arc only applies to bc='clamped-free'")
     material = material or Material()
-    kind, conn = ccx_connectivity(mesh)
-    used = np.unique(conn)
-    number = np.zeros(mesh.n_nodes, dtype=np.int64)
-    number[used] = np.arange(1, len(used) + 1)
+    kind, conn, used, number, fixed = deck_data(mesh, bc, clamp_arc)
     if kind == "C3D20" and reduced:
         kind = "C3D20R"
     out = ["** ringsuite: swept ring, " + f"{len(conn)} {kind}, {len(used)} nodes, {bc}",
@@ -175,17 +208,11 @@ def write_ccx_deck(
     out.append(f"*ELEMENT, TYPE={kind}, ELSET=EALL")
     rows = np.column_stack([np.arange(1, len(conn) + 1), number[conn]])
     out += _lines(rows, 16)
-    n_rigid = 6
     if bc == "clamped-free":
-        fixed = np.zeros(mesh.n_nodes, dtype=bool)
-        fixed[mesh.end_faces[0]] = True
-        if clamp_arc is not None:
-            fixed |= mesh.arc <= clamp_arc * (1 + 1e-12) + 1e-15
-        ids = number[np.flatnonzero(fixed & (number > 0))]
+        ids = number[fixed]
         out.append("*NSET, NSET=NCLAMP")
         out += [", ".join(str(int(v)) for v in ids[i : i + 16]) + ","
                 for i in range(0, len(ids), 16)]
-        n_rigid = 0
     out += [
         "*MATERIAL, NAME=RING",
         "*ELASTIC",
@@ -195,7 +222,7 @@ def write_ccx_deck(
         "*SOLID SECTION, ELSET=EALL, MATERIAL=RING",
         "*STEP",
         "*FREQUENCY, SOLVER=SPOOLES",
-        f"{n_modes + n_rigid}",
+        f"{deck_mode_count(bc, n_modes)}",
     ]
     if bc == "clamped-free":
         out += ["*BOUNDARY", "NCLAMP, 1, 3"]
