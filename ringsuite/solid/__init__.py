@@ -8,6 +8,7 @@
   the section mesh swept around the ring axis (:class:`~ringsuite.solid.mesh.SolidMesh`);
 * :mod:`~ringsuite.solid.refine` -- the preset ladder, error estimates, ``--tol``;
 * :mod:`~ringsuite.solid.calculix` -- the same ring as a CalculiX deck, and its runner;
+* :mod:`~ringsuite.solid.nastran` -- the same ring as a NASTRAN SOL 103 deck;
 * :mod:`~ringsuite.solid.model` -- vectorised assembly of K and M (isotropic elasticity);
 * :mod:`~ringsuite.solid.modes` -- free-free and clamped-free modes, reduced to the beam's
   centroid-line DOFs;
@@ -31,6 +32,7 @@ EXPORTS = {
     "converged_modes": "refine",
     "write_ccx_deck": "calculix",
     "run_ccx": "calculix",
+    "write_nastran_deck": "nastran",
     "write_vtu": "export",
     "write_stl": "export",
     "convergence_study": "convergence",
