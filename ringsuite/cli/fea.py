@@ -36,6 +36,7 @@ from ringsuite.cli.options import (
 )
 from ringsuite.cli.outputs import Outputs, output_file
 from ringsuite.cli.parser import int_at_least, positive_int
+from ringsuite.cli.plots import Plots, add_animate_option, animate_modes, animation_paths
 from ringsuite.errors import RingsuiteError
 from ringsuite.solid.mesh import MESH_PRESETS
 from ringsuite.solid.modes import SOLID_BCS, solid_modes
@@ -82,6 +83,10 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--stl", metavar="OUT.stl", help="write the ring surface")
     p.add_argument("--ccx", metavar="OUT.inp",
                    help="write the same ring as a CalculiX deck (C3D20R / C3D15, *FREQUENCY)")
+    p.add_argument("--nastran", metavar="OUT.bdf",
+                   help="write the same ring as a NASTRAN SOL 103 deck (CHEXA / CPENTA, "
+                        "EIGRL; .bdf, .dat or .nas)")
+    add_animate_option(p)
     add_memory_option(p)
     add_quiet_option(p)
     p.set_defaults(func=run)
@@ -91,11 +96,14 @@ def _outputs(args: argparse.Namespace) -> dict:
     """The output files, checked before any computing (:mod:`ringsuite.cli.outputs`)."""
     return {"--vtu": output_file(args.vtu, "--vtu", ("vtu",), "VTK unstructured grid"),
             "--stl": output_file(args.stl, "--stl", ("stl",), "STL surface"),
-            "--ccx": output_file(args.ccx, "--ccx", ("inp",), "CalculiX input deck")}
+            "--ccx": output_file(args.ccx, "--ccx", ("inp",), "CalculiX input deck"),
+            "--nastran": output_file(args.nastran, "--nastran", ("bdf", "dat", "nas"),
+                                     "NASTRAN input deck")}
 
 
 def run(args: argparse.Namespace) -> int:
     outputs = _outputs(args)   # checked before any computing
+    anim = Plots.animations(args)
     t0 = time.perf_counter()
     ring = ring_from_options(args)   # the one reading of section, radius and gap
     check_gap_for_bc(args, ring)
@@ -135,17 +143,23 @@ def run(args: argparse.Namespace) -> int:
                   f"(largest {rel.max():.1%}): a finer --mesh or --tol refines",
                   file=sys.stderr)
     if args.json:
-        _print_json(args, ring, res, conv, clamp, t0, t_solve)
+        _print_json(args, ring, res, conv, clamp, t0, t_solve,
+                    animation_paths(anim, len(res.frequencies_hz)))
     else:
         _print_table(args, ring, res, conv)
     status = _write_outputs(outputs, ring, res, args.bc, args.modes, clamp)
+    if anim.enabled:
+        progress(f"drawing {len(res.frequencies_hz)} mode animations ...")
+        animate_modes(anim, res, ring.radius, ring.gap)
+    status = max(status, anim.finish())
     if conv is not None:
         return tolerance_status(conv.estimate_dict(), status)
     return status
 
 
 def _write_outputs(outputs: dict, ring, res, bc: str, n_modes: int, clamp) -> int:
-    """Write ``--vtu``, ``--stl``, ``--ccx`` (after the results were printed)."""
+    """Write ``--vtu``, ``--stl``, ``--ccx``, ``--nastran`` (after the results were
+    printed)."""
     mesh = res.extras.mesh
     out = Outputs()
     if outputs["--vtu"] is not None:
@@ -157,25 +171,32 @@ def _write_outputs(outputs: dict, ring, res, bc: str, n_modes: int, clamp) -> in
         from ringsuite.solid.export import write_stl
 
         out.write("--stl", outputs["--stl"], lambda p: write_stl(p, mesh))
-    if outputs["--ccx"] is not None:
+    if outputs["--ccx"] is not None or outputs["--nastran"] is not None:
         from ringsuite.solid.calculix import ccx_mesh, write_ccx_deck
+        from ringsuite.solid.nastran import write_nastran_deck
 
-        def deck(p):
-            deck_mesh = ccx_mesh(ring, mesh, bc)
-            write_ccx_deck(p, deck_mesh, bc=bc, n_modes=n_modes, clamp_arc=clamp,
-                           material=ring.material)
-            return f"({deck_mesh.n_dof} DOF before the clamp)"
+        deck_mesh = []  # the quadratic mesh both decks take (the same ring), made once
 
-        out.write("--ccx", outputs["--ccx"], deck)
+        def deck(p, write):
+            if not deck_mesh:
+                deck_mesh.append(ccx_mesh(ring, mesh, bc))
+            write(p, deck_mesh[0], bc=bc, n_modes=n_modes, clamp_arc=clamp,
+                  material=ring.material)
+            return f"({deck_mesh[0].n_dof} DOF before the clamp)"
+
+        out.write("--ccx", outputs["--ccx"], lambda p: deck(p, write_ccx_deck))
+        out.write("--nastran", outputs["--nastran"], lambda p: deck(p, write_nastran_deck))
     return out.finish()
 
 
-def _print_json(args, ring, res, conv, clamp, t0: float, t_solve: float) -> None:
+def _print_json(args, ring, res, conv, clamp, t0: float, t_solve: float,
+                animations: list[str]) -> None:
     """The one JSON document (docs/cli_json.md)."""
     # results: the keys of `ringsuite modes --json`; the fea-only error estimates under
     # "error_estimate" alone
     results = conv.to_dict() if conv is not None else res.to_dict()
     results["clamp"] = {"clamp_arc_m": clamp, "foundation": {}}  # as `ringsuite modes`
+    results["animations"] = animations  # the --animate files (as `ringsuite modes`)
     inputs = {**ring_inputs(args), "bc": args.bc, "clamp_arc_m": clamp,
               "modes": args.modes, "mesh": None if args.size else args.mesh,
               "size_m": quantity_option(args, "--size", "length"), "n_arc": args.n_arc,

@@ -21,7 +21,13 @@ from ringsuite.cli.options import (
     ring_inputs,
 )
 from ringsuite.cli.parser import positive_int
-from ringsuite.cli.plots import Plots, add_plot_option
+from ringsuite.cli.plots import (
+    Plots,
+    add_animate_option,
+    add_plot_option,
+    animate_modes,
+    animation_paths,
+)
 from ringsuite.errors import RingsuiteError
 
 
@@ -34,12 +40,14 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="elastic modes to report (default 8)")
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
     add_plot_option(p, "PREFIX-modes.png (the mode shapes, up to 6)")
+    add_animate_option(p)
     add_memory_option(p)
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     plots = Plots.from_args(args)   # checked before any computing
+    anim = Plots.animations(args)
     nodes = args.nodes or max(DEFAULT_SIZE_WARPING_CLAMP.values())
     # --modes above 8 checks against a grid twice as fine
     budget.check(args, f"the beam model of {nodes} nodes", budget.beam_bytes(
@@ -79,10 +87,11 @@ def run(args: argparse.Namespace) -> int:
         results = result.to_dict()
         results["clamp"] = {"clamp_arc_m": model.clamp_arc if model.clamp_arc else None,
                             "foundation": model.foundation}
+        results["animations"] = animation_paths(anim, len(result.frequencies_hz))
         print(json.dumps(json_document(
             "modes", inputs, results, ring=ring,
             timings_s={"solve": t_solve, "total": time.perf_counter() - t0}), indent=2))
-        return plots.finish()
+        return _finish(plots, anim, result, ring)
     print(f"ring: R = {ring.radius * 1e3:.3f} mm (centroid), gap = {ring.gap * 1e3:.3f} mm, "
           f"L = {ring.length * 1e3:.2f} mm{free_shape_note(ring)}; {args.bc}"
           + (f" (clamped arc {model.clamp_arc * 1e3:.3g} mm, "
@@ -104,4 +113,10 @@ def run(args: argparse.Namespace) -> int:
         print(f"{i:>4}  {mode['frequency_hz']:>10.3f}  {err_txt:>8}  {mode['kind']:<12}  "
               f"{fr['radial']:>7.3f}  {fr['tangential']:>7.3f}  {fr['axial']:>7.3f}  "
               f"{fr['twist']:>7.3f}")
-    return plots.finish()
+    return _finish(plots, anim, result, ring)
+
+
+def _finish(plots: Plots, anim: Plots, result, ring) -> int:
+    """Write the ``--animate`` GIFs (after the numbers were printed); the exit status."""
+    animate_modes(anim, result, ring.radius, ring.gap)
+    return max(plots.finish(), anim.finish())

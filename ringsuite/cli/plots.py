@@ -1,4 +1,4 @@
-"""``--plot PREFIX``, once for every command that draws.
+"""``--plot PREFIX``, once for every command that draws; ``--animate PREFIX``, the modes as GIFs.
 
 Every command writes ``PREFIX-<what>.<ext>`` (``ext`` png unless PREFIX ends in another
 format matplotlib writes, e.g. ``out/ring.svg`` → ``out/ring-modes.svg``). The prefix is
@@ -9,6 +9,10 @@ figure; a figure that fails is reported (one ``error:`` line) by
 :meth:`Plots.finish` after the command has printed its table or JSON, with exit status 1
 (the numbers were computed; an output could not be written). Figures are rendered
 deterministically (:func:`ringsuite.report.figures.save_figure`).
+
+``--animate PREFIX`` (``modes``, ``fea``) is the same object for GIF files only
+(:meth:`Plots.animations`): ``PREFIX-mode01.gif`` … one per mode, checked the same way
+before computing, written after the results were printed.
 """
 
 from __future__ import annotations
@@ -39,9 +43,39 @@ def add_plot_option(p: argparse.ArgumentParser, writes: str) -> None:
                         "default png; its folder must exist)")
 
 
-def plot_prefix(text: str | None, option: str = "--plot") -> tuple[str, str] | None:
+def add_animate_option(p: argparse.ArgumentParser) -> None:
+    """``--animate PREFIX``: one GIF per mode (:func:`animate_modes`)."""
+    p.add_argument("--animate", metavar="PREFIX", default=None,
+                   help="write PREFIX-mode01.gif, PREFIX-mode02.gif, ...: each mode through "
+                        "one cycle along the centroid line, in mm (its folder must exist)")
+
+
+def animation_paths(anim: Plots, n_modes: int) -> list[str]:
+    """The files :func:`animate_modes` writes for ``n_modes`` modes (empty when off)."""
+    return [str(anim.path(f"mode{i:02d}")) for i in range(1, n_modes + 1)] if anim.enabled \
+        else []
+
+
+def animate_modes(anim: Plots, result, radius: float, gap: float) -> None:
+    """One GIF per elastic mode of ``result`` (a ``ModalResult``, beam or solid), drawn
+    from its centroid line as ``--plot`` draws the modes
+    (:func:`ringsuite.report.plot_modes.animate_mode`); ``radius`` and ``gap`` [m]."""
+    if not anim.enabled:
+        return
+    from ringsuite.report.plot_modes import animate_mode, centroid_shapes
+
+    s, shapes = centroid_shapes(result)
+    for i in range(shapes.shape[0]):
+        anim.draw(f"mode{i + 1:02d}", lambda p, i=i: animate_mode(
+            s, shapes[i], result.frequencies_hz[i], result.kinds[i], radius, gap, p,
+            index=i + 1))
+
+
+def plot_prefix(text: str | None, option: str = "--plot", formats: tuple[str, ...] = FORMATS,
+                default: str = "png") -> tuple[str, str] | None:
     """``(prefix, extension)`` of ``--plot PREFIX``, checked: the folder exists and the
-    extension (if any) is one matplotlib writes. None when ``text`` is None."""
+    extension (if any) is one of ``formats`` (``default`` without one). None when
+    ``text`` is None."""
     if text is None:
         return None
     if not text or text.endswith(("/", "\\")):
@@ -50,8 +84,11 @@ def plot_prefix(text: str | None, option: str = "--plot") -> tuple[str, str] | N
     check_folder_writable(path.parent, option, text)
     ext = path.suffix.lstrip(".").lower()
     if not ext:
-        return text, "png"
-    if ext not in FORMATS:
+        return text, default
+    if ext not in formats:
+        if formats != FORMATS:
+            raise RingsuiteError(f"{option} {text}: writes .{' or .'.join(formats)} files "
+                                 f"only, not '.{ext}' (or give no extension)")
         raise RingsuiteError(f"{option} {text}: matplotlib cannot write '.{ext}' figures "
                              f"(use one of {', '.join(FORMATS[:4])}, ... or no extension "
                              "for png)")
@@ -61,10 +98,11 @@ def plot_prefix(text: str | None, option: str = "--plot") -> tuple[str, str] | N
 class Plots:
     """The figures of one command run: checked prefix, paths written, failures."""
 
-    def __init__(self, text: str | None, option: str = "--plot") -> None:
-        checked = plot_prefix(text, option)
+    def __init__(self, text: str | None, option: str = "--plot",
+                 formats: tuple[str, ...] = FORMATS, default: str = "png") -> None:
+        checked = plot_prefix(text, option, formats, default)
         self.enabled = checked is not None
-        self.prefix, self.ext = checked if checked is not None else ("", "png")
+        self.prefix, self.ext = checked if checked is not None else ("", default)
         self.option = option
         self.written: list[str] = []
         self.failed: list[str] = []
@@ -73,6 +111,11 @@ class Plots:
     def from_args(cls, args: argparse.Namespace) -> Plots:
         """The ``--plot`` of a parsed command line, checked (call before computing)."""
         return cls(getattr(args, "plot", None))
+
+    @classmethod
+    def animations(cls, args: argparse.Namespace) -> Plots:
+        """The ``--animate PREFIX`` of a parsed command line (GIF files), checked."""
+        return cls(getattr(args, "animate", None), "--animate", ("gif",), "gif")
 
     def path(self, what: str) -> Path:
         """``PREFIX-<what>.<ext>``."""

@@ -19,7 +19,7 @@ must follow:
   case parameters, :data:`SPIED`). The function is wrapped by a spy that still calls it,
   except the executor, which is not started, and the sweep, whose base result is reused.
 
-``--plot`` rows write empty files instead of figures (the figures are
+``--plot`` and ``--animate`` rows write empty files instead of figures (the figures are
 tests/cli/test_plots.py's).
 
 Every command's base run is real (tiny models: a coarse solid, a 0.05 s sweep, a two-case
@@ -198,6 +198,8 @@ def _variants() -> dict:
             "--modes": [(sub(m, "--modes", "4"), CHANGES)],
             "--json": [(drop(m, "--json"), CHANGES)],
             "--plot": [(sub(m, "--plot", "p"), CHANGES)],
+            "--animate": [(sub(m, "--animate", "a"), CHANGES),
+                          (sub(m, "--animate", "a.mp4"), ("refused", ["--animate", ".gif"]))],
         },
         "fea": {
             **_ring_rows("fea", section_alt="paper_rectangle", isotropic=True),
@@ -230,6 +232,13 @@ def _variants() -> dict:
             "--stl": [(sub(f, "--stl", "r.stl"), CHANGES)],
             "--ccx": [(sub(f, "--ccx", "r.inp"), CHANGES),
                       (sub(f, "--ccx", "nofolder/r.inp"), ("refused", ["--ccx", "nofolder"]))],
+            "--nastran": [(sub(f, "--nastran", "r.bdf"), CHANGES),
+                          (sub(f, "--nastran", "r.inp"), ("refused", ["--nastran", ".bdf"])),
+                          (sub(f, "--nastran", "nofolder/r.nas"),
+                           ("refused", ["--nastran", "nofolder"]))],
+            "--animate": [(sub(f, "--animate", "a"), CHANGES),
+                          (sub(f, "--animate", "nofolder/a"), ("refused", ["--animate",
+                                                                           "nofolder"]))],
         },
         "compare": {
             **_ring_rows("compare", section_alt="paper_table3", isotropic=True),
@@ -502,7 +511,8 @@ def _h5_digest(path) -> str:
 #: base run is real and its result is handed to the variants), except for the options
 #: that name outputs.
 SPIED = {"sweep": "ringsuite.study.kinds.sweep.sweep_ring_case"}
-OUTPUT_OPTIONS = ("--out", "--plot", "--json", "--vtu", "--stl", "--ccx")
+OUTPUT_OPTIONS = ("--out", "--plot", "--json", "--vtu", "--stl", "--ccx", "--nastran",
+                  "--animate")
 _CACHED: dict = {}
 
 
@@ -615,7 +625,7 @@ def test_option_is_used_or_refused(cmd, option, i, argv, expect, ref, tmp_path, 
     if cmd in SPIED and expect in (CHANGES, QUIET) and option not in OUTPUT_OPTIONS \
             and option != "--quiet":
         expect, spy_target = ("calls", SPIED[cmd], 1), SPIED[cmd]   # its case parameters
-    if option == "--plot":
+    if option in ("--plot", "--animate"):
         from ringsuite.cli.plots import Plots
 
         monkeypatch.setattr(Plots, "draw", _fake_draw)

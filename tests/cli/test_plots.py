@@ -69,3 +69,38 @@ def test_a_failing_figure_still_prints_the_json(tmp_path, monkeypatch, capsys):
     errors = [ln for ln in cap.err.splitlines() if ln.startswith("error:")]
     assert len(errors) == 1 and "m-modes.png" in errors[0] and "renderer exploded" in errors[0]
     assert list(tmp_path.iterdir()) == []
+
+
+def _gif_frames(path):
+    """The frames of a GIF as arrays (PIL reads it back)."""
+    import numpy as np
+    from PIL import Image
+
+    with Image.open(path) as im:
+        assert im.format == "GIF"
+        frames = []
+        for k in range(im.n_frames):
+            im.seek(k)
+            frames.append(np.asarray(im.convert("L"), dtype=float))
+    return frames
+
+
+@pytest.mark.parametrize("argv, n_modes", [
+    (["modes", *RING, "--modes", "2"], 2),
+    (["fea", "--rect", "3mm", "1mm", "--radius", "44.5mm", "--gap", "10mm", "--mesh",
+      "coarse", "--no-estimate", "--quiet", "--modes", "1"], 1),
+])
+def test_animate_writes_one_gif_per_mode(argv, n_modes, tmp_path, capsys):
+    """``--animate PREFIX``: PREFIX-mode01.gif … one per mode asked for, each a cycle of
+    more than one frame that moves (frames differ), the files named in the JSON."""
+    assert main([*argv, "--json", "--animate", str(tmp_path / "a")]) == 0
+    cap = capsys.readouterr()
+    want = [str(tmp_path / f"a-mode{i:02d}.gif") for i in range(1, n_modes + 1)]
+    assert json.loads(cap.out)["results"]["animations"] == want
+    assert sorted(str(p) for p in tmp_path.iterdir()) == want
+    for path in want:
+        assert f"wrote {path}" in cap.err
+        frames = _gif_frames(path)
+        assert len(frames) > 1
+        assert max(abs(f - frames[0]).max() for f in frames[1:]) > 0
+    assert "PREFIX-mode01.gif" in _help(argv[0])
