@@ -229,3 +229,37 @@ def test_closed_ring_prints_its_error_estimate(capsys):
     assert est[0] == pytest.approx(est[1], rel=1e-3) and 0 < est[0] < 0.05
     kinds = [m["kind"] for m in out["results"]["modes"]]
     assert kinds[0] == kinds[1] and kinds[2] == kinds[3]
+
+
+def _nastran_spc1_nodes(text):
+    """The node ids of the deck's SPC1 card (small fields, ``+`` continuations)."""
+    lines = text.splitlines()
+    start = next(i for i, ln in enumerate(lines) if ln.startswith("SPC1"))
+    card = [lines[start], *itertools.takewhile(lambda ln: ln.startswith("+"),
+                                               lines[start + 1:])]
+    fields = [ln[k:k + 8].strip() for ln in card for k in range(8, len(ln), 8)]
+    assert fields[:2] == ["1", "123"]   # the SPC set, the three translations
+    return sorted(int(f) for f in fields[2:])
+
+
+def test_nastran_and_ccx_decks_write_the_same_ring(tmp_path, capsys):
+    """``--nastran`` and ``--ccx`` of one run: the same nodes (coordinates read back by
+    meshio from both), the same elements node for node, the same clamped nodes, on a
+    clamped-free ring with a clamp arc."""
+    import numpy as np
+
+    argv = [*RECT, "--bc", "clamped-free", "--clamp-arc", "5mm", "--no-estimate"]
+    assert main([*argv, "--nastran", str(tmp_path / "r.bdf"),
+                 "--ccx", str(tmp_path / "r.inp")]) == 0
+    err = capsys.readouterr().err
+    assert f"wrote {tmp_path / 'r.bdf'}" in err and f"wrote {tmp_path / 'r.inp'}" in err
+    nas = meshio.read(tmp_path / "r.bdf", file_format="nastran")
+    inp = meshio.read(tmp_path / "r.inp", file_format="abaqus")
+    np.testing.assert_allclose(nas.points, inp.points, rtol=0, atol=1e-13)
+    (a,), (b,) = nas.cells, inp.cells
+    assert a.type == b.type == "hexahedron20"
+    # both in VTK's order after meshio's readers (C3D20 is VTK's order; CHEXA20 is
+    # permuted by meshio's own table): the same nodes in the same places
+    np.testing.assert_array_equal(a.data, b.data)
+    ccx_clamped = sorted(int(i) for i in inp.point_sets["NCLAMP"] + 1)
+    assert _nastran_spc1_nodes((tmp_path / "r.bdf").read_text()) == ccx_clamped
