@@ -173,6 +173,25 @@ def test_volume_converges_at_fourth_order(tmp_path, name):
     assert 14 < e12 / e24 < 17
 
 
+def test_closed_ring_deck_shares_the_seam(tmp_path):
+    """bc closed: the closed mesh (seam nodes shared) as a free deck; its volume is the
+    torus's A 2πR to the same O(Δθ⁴) (13 elements of 0.483 rad: −1.13e-4, the
+    12-element −1.30e-4 × (0.483 / 0.500)⁴), no SPC, six rigid-body modes asked for."""
+    mesh = sweep_mesh(Ring.from_section(Section.rectangle(B, H), R, 0.0), n_arc=13,
+                      size=H / 2)
+    path = write_nastran_deck(tmp_path / "c.bdf", mesh, bc="closed", n_modes=4)
+    points, cells, kind = _cells(path)
+    assert len(points) == len(np.unique(ccx_connectivity(mesh)[1]))
+    vol, det_min = element_volumes(points, cells, kind)
+    assert det_min.min() > 0
+    split = (2 * math.pi - GAP / R) / 12
+    scaled = -1.2969e-4 * (2 * math.pi / 13 / split) ** 4   # -1.1285e-4; measured -1.1290e-4
+    assert vol.sum() / (B * H * 2 * math.pi * R) - 1 == pytest.approx(scaled, rel=0.01)
+    text = path.read_text()
+    assert "SPC" not in text
+    assert next(ln for ln in text.splitlines() if ln.startswith("EIGRL")).split()[-1] == "10"
+
+
 def test_a_permuted_deck_fails_the_geometry_check(tmp_path, monkeypatch):
     """The CalculiX order written as NASTRAN's (no mid-edge permutation): the read-back
     elements fold (negative Jacobians)."""
