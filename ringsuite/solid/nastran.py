@@ -135,11 +135,11 @@ def write_nastran_deck(
     material = material or Material()
     kind, conn, used, number, fixed = deck_data(mesh, bc, clamp_arc)
     name, order = NASTRAN_ORDER[kind]
-    out = [f"$ ringsuite: swept ring, {len(conn)} {name} ({conn.shape[1]} nodes), "
-           f"{len(used)} nodes, {bc}",
+    out = [f"$ ringsuite: swept ring, {len(conn)} {name}{conn.shape[1]}, {len(used)} GRID",
            "$ units: SI (m, kg, s, N, Pa): E in Pa, RHO in kg/m^3, frequencies in Hz",
            "SOL 103", "CEND",
-           f"TITLE = ringsuite ring R = {mesh.radius:.9g} m, gap = {mesh.gap:.9g} m, {bc}",
+           # case control lines end at column 72
+           f"TITLE = ringsuite R {mesh.radius:.6g} m gap {mesh.gap:.6g} m {bc}",
            "ECHO = NONE", f"METHOD = {EIGRL_ID}"]
     if bc == "clamped-free":
         out.append(f"SPC = {SPC_ID}")

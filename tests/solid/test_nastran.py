@@ -143,6 +143,9 @@ def _pappus_error(mesh, area, path):
 def test_deck_geometry_read_back_by_meshio(tmp_path, name, bc):
     mesh, area = MESHES[name]
     path = write_nastran_deck(tmp_path / "ring.bdf", mesh, STEEL, bc=bc, n_modes=5)
+    text = path.read_text()
+    head, bulk = text.split("BEGIN BULK")
+    assert max(map(len, head.splitlines())) <= 72 and max(map(len, bulk.splitlines())) <= 80
     back = _read(path)
     kind, conn = ccx_connectivity(mesh)
     used = np.unique(conn)
