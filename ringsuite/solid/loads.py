@@ -16,7 +16,11 @@ check") gives the fibre strain of a free shape on its installed circle.
 uniformly over the running face's axial height h_f, pressing inward along the face's
 normal: the traction −(q/h_f) n̂ on the face, integrated with the face's own isoparametric
 map (the section cell's edge basis × the arc element's Lagrange line), so its consistent
-nodal forces carry the resultant q per unit face length at the face's axial middle. A
+nodal forces carry the resultant q per unit face length at the face's axial middle. On a
+ring swept around the axis the face is a cylinder and n̂ is taken as the exact radial
+direction e_r of each quadrature point (the polynomial arc's own normal is ~1e-3 rad off
+at the ends of a cubic 45° arc element, measured on a tip force); along a free shape it is
+the mapped face's normal. A
 concentrated force P at a tip (the beam's tip contact force) is spread the same way along
 the tip's edge of the face, −(P/h_f) n̂ per unit axial length. The running face is the set
 of section cell edges at the section's outermost radius (a cylindrical face; a taper or a
@@ -138,6 +142,9 @@ def _face_geometry(mesh: SolidMesh, face: np.ndarray, lx, dlx, arc_el: int, chi)
     area = np.cross(X_xi, X_chi)
     radial = X.copy()
     radial[..., 2] = 0.0
+    if mesh.circular:     # the face is a cylinder about the axis: its normal is e_r
+        radial /= np.linalg.norm(radial, axis=-1, keepdims=True)
+        area = radial * np.linalg.norm(area, axis=-1, keepdims=True)
     sign = np.sign(np.einsum("cegd,cegd->ceg", area, radial))
     return X, area * sign[..., None], L, L @ _layer_angles(mesh)[arc_el], lay
 
