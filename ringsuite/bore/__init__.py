@@ -12,7 +12,11 @@
 * :mod:`~ringsuite.bore.result` -- :class:`InstalledRing` (line load, gaps, light arcs,
   closed gap, Ft, p0, moment, stress, twist), recovered from the contact solution;
 * :mod:`~ringsuite.bore.modes` -- the in-bore modes on the liner's radial stiffness;
+* :mod:`~ringsuite.bore.solid_check` -- the beam's installed load on the 3D solid of the
+  same free ring (linear about the installed circle with the free shape's eigenstrain):
+  its running face against the bore, its twist against the beam's;
 * :mod:`~ringsuite.bore.plot` -- polar figures of the line load and the gap.
 
-Rank: after ``beam`` and ``modal`` (it builds the beam's K), before ``dynamics``.
+Rank: after ``beam``, ``solid`` and ``modal`` (it builds the beam's K; its solid check
+meshes the solid), before ``dynamics``.
 """

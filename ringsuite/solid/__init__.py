@@ -11,6 +11,11 @@
 * :mod:`~ringsuite.solid.model` -- vectorised assembly of K and M (isotropic elasticity);
 * :mod:`~ringsuite.solid.modes` -- free-free and clamped-free modes, reduced to the beam's
   centroid-line DOFs;
+* :mod:`~ringsuite.solid.statics` -- linear statics of the free solid, K u = f with the six
+  rigid motions held by mass orthogonality (inertia relief), the eigensolver's
+  factorisation;
+* :mod:`~ringsuite.solid.loads` -- consistent nodal loads: a fibre eigenstrain, a line
+  load on the running face (and tip forces);
 * :mod:`~ringsuite.solid.convergence` -- arc and section refinement, Richardson reference;
 * :mod:`~ringsuite.solid.export` -- VTU (mode shapes) and STL (surface) files.
 

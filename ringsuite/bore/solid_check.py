@@ -1,0 +1,215 @@
+"""The 3D solid check of the installed ring (issue 22): the beam's contact load on the solid.
+
+The beam's installation (:class:`~ringsuite.bore.install.Installation`, round bore) gives
+the line load q(θ) on the liner and the tip forces. Here the same loads go onto the 3D
+solid of the same free ring, and two things are measured: how close the loaded solid's
+running face comes to the bore (it should touch it everywhere the beam says it does), and
+its static twist against the beam's.
+
+The solid is linear about the **installed circle** (centroid radius R = D/2 − e, the free
+ring's developed length L, the beam's reference; docs/bore.md "The 3D solid check"): its
+stress-free state is the free shape, held as the fibre eigenstrain of the free shape's
+metric on that circle,
+
+    ε* = e*(s, η) t ⊗ t,   e* = (1 + η κ_f(s)) / (1 + η/R) − 1 = −η (1/R − κ_f(s)) R / r,
+
+exact for any rotation between the free and the installed ring (the only linearisation is
+in the strain, ~1e-3, and in the micrometres of the installed state about the circle).
+The contact load is the beam's q (per unit bore length: on this circle the running face
+lies on the bore, so per unit face length too), spread over the running face's height,
+plus the tip forces (:func:`ringsuite.solid.loads.running_face_load`); the rigid motions
+are held by mass orthogonality (:func:`ringsuite.solid.statics.solve_static`).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.interpolate import CubicSpline
+
+from ringsuite.bore.bore import Bore
+from ringsuite.bore.install import Installation
+from ringsuite.bore.result import InstalledRing
+from ringsuite.free_shape.shape import FreeShape
+from ringsuite.ring import Ring
+from ringsuite.solid.elements import gll_points, lagrange_line
+from ringsuite.solid.loads import eigenstrain_load, running_face, running_face_load
+from ringsuite.solid.mesh import MeshSpec, SolidMesh, build_mesh, mesh_level
+from ringsuite.solid.model import assemble_upper
+from ringsuite.solid.modes import centroid_line
+from ringsuite.solid.statics import solve_static
+
+#: Samples of the running-face line per arc element.
+FACE_SAMPLES = 24
+
+
+@dataclass(frozen=True, eq=False)
+class SolidCheck:
+    """The beam's installed load on the 3D solid, one beam variant (SI).
+
+    Attributes
+    ----------
+    shear : bool
+        Whether the beam that gave the load (and the twist compared) had shear deformation.
+    face_angle : numpy.ndarray
+        Angles θ from the gap's centre [rad] of the running-face samples (axial middle).
+    face_deviation : numpy.ndarray
+        r − D/2 of the loaded solid's running face there [m], after the in-plane
+        translation that fits it best (the bore's centring; least squares over the samples).
+    face_deviation_raw : numpy.ndarray
+        The same without the fitted translation (the mass-orthogonal position) [m].
+    free_gap : float
+        m: the free ring's tip-to-tip distance on the running face [m].
+    closed_gap : float
+        s₁: the beam's installed closed gap [m].
+    station_angle : numpy.ndarray
+        θ [rad] of the solid's node stations.
+    twist_solid, twist_beam : numpy.ndarray
+        Static twist φ [rad] (right-handed about e_θ) at the stations: the solid's
+        least-squares section rotation, the beam's interpolated.
+    twist_difference : numpy.ndarray
+        φ_solid − φ_beam less its least-squares tilt a cos θ + b sin θ [rad] (a rigid tilt
+        twists the ring by a first harmonic; each model holds its tilts by its own mass
+        orthogonality).
+    n_dof : int
+        The solid's DOFs.
+    timings_s : dict
+        ``beam``, ``assemble``, ``loads``, ``solve`` wall times [s].
+    """
+
+    shear: bool
+    face_angle: np.ndarray
+    face_deviation: np.ndarray
+    face_deviation_raw: np.ndarray
+    free_gap: float
+    closed_gap: float
+    station_angle: np.ndarray
+    twist_solid: np.ndarray
+    twist_beam: np.ndarray
+    twist_difference: np.ndarray
+    n_dof: int
+    timings_s: dict = field(default_factory=dict)
+
+    @property
+    def face_error(self) -> float:
+        """max |r − D/2| over the running-face line / the free gap m [-]."""
+        return float(np.abs(self.face_deviation).max() / self.free_gap)
+
+    @property
+    def twist_error(self) -> float:
+        """max |φ_solid − φ_beam − tilt| / max |φ_beam| over the stations [-]."""
+        return float(np.abs(self.twist_difference).max() / np.abs(self.twist_beam).max())
+
+    @property
+    def twist_error_raw(self) -> float:
+        """max |φ_solid − φ_beam| / max |φ_beam|, each model's own tilts kept [-]."""
+        return float(np.abs(self.twist_solid - self.twist_beam).max()
+                     / np.abs(self.twist_beam).max())
+
+    def at_back(self) -> tuple[float, float]:
+        """(solid, beam) twist at the station nearest the back θ = π [rad]."""
+        j = int(np.argmin(np.abs(self.station_angle - math.pi)))
+        return float(self.twist_solid[j]), float(self.twist_beam[j])
+
+
+def installed_circle_ring(ring: Ring, radius: float) -> Ring:
+    """The ring as the circle of centroid radius ``radius`` [m] with its developed length
+    (the installed reference the solid is meshed on)."""
+    return Ring(ring.section, ring.material, radius, 2.0 * math.pi * radius - ring.length,
+                ring.shape)
+
+
+def free_curvature(ring: Ring):
+    """κ_f(s) [1/m] of the free ring (its free shape, or its circle)."""
+    fs = ring.free_shape or FreeShape.circle(ring.radius, ring.gap)
+    return fs.kappa
+
+
+def fibre_eigenstrain(kappa_f, radius: float):
+    """e*(s, η, ζ) = −η (1/R − κ_f(s)) / (1 + η/R): the free shape's fibre strain on the
+    circle R (docs/bore.md)."""
+    def strain(s: np.ndarray, eta: np.ndarray, zeta: np.ndarray) -> np.ndarray:
+        return -eta * (1.0 / radius - kappa_f(s)) / (1.0 + eta / radius)
+    return strain
+
+
+def _face_line(mesh: SolidMesh, z: float) -> tuple[np.ndarray, np.ndarray]:
+    """Interpolation of the running face's line at axial offset ``z`` [m] from the
+    centroid: per arc element the layers' weights (FACE_SAMPLES, p + 1) and, for the
+    section, the face edge's nodes and weights."""
+    face, ref, _ = running_face(mesh)
+    pts = mesh.section_points
+    z0, z1 = pts[face[:, 0], 1], pts[face[:, -1], 1]
+    lo, hi = np.minimum(z0, z1), np.maximum(z0, z1)
+    e = int(np.flatnonzero((lo <= z + 1e-12) & (z <= hi + 1e-12))[0])
+    xi = 2.0 * (z - z0[e]) / (z1[e] - z0[e]) - 1.0
+    lz, _ = lagrange_line(np.array([xi]), ref)
+    chi = np.linspace(-1.0, 1.0, FACE_SAMPLES)
+    la, _ = lagrange_line(chi, gll_points(mesh.arc_order))
+    return face[e], lz[0], la
+
+
+def face_positions(mesh: SolidMesh, u: np.ndarray, z: float) -> np.ndarray:
+    """Deformed positions X + u [m] (n, 3) of the running face's line at axial offset
+    ``z`` from the centroid, FACE_SAMPLES per arc element."""
+    nodes, wz, la = _face_line(mesh, z)
+    m = len(mesh.section_points)
+    x = (mesh.nodes + u.reshape(-1, 3))
+    line = np.einsum("k,skd->sd", wz, x.reshape(-1, m, 3)[:, nodes])  # per station
+    lay = mesh.element_layers()
+    return np.einsum("cl,eld->ecd", la, line[lay]).reshape(-1, 3)
+
+
+def _fit_translation(theta: np.ndarray, dev: np.ndarray) -> np.ndarray:
+    A = np.column_stack([np.cos(theta), np.sin(theta)])
+    return dev - A @ np.linalg.lstsq(A, dev, rcond=None)[0]
+
+
+def _beam_twist(res: InstalledRing, theta: np.ndarray) -> np.ndarray:
+    return CubicSpline(res.angle, res.twist)(theta)
+
+
+def solid_check(ring: Ring, diameter: float, spec: MeshSpec | None = None,
+                shears: tuple[bool, ...] = (False, True)) -> dict[bool, SolidCheck]:
+    """The beam's installed load (one per beam variant in ``shears``) on the 3D solid of
+    ``ring`` in a round bore of ``diameter`` [m], mesh ``spec`` (default rung 2)."""
+    spec = spec or mesh_level(2)
+    t0 = time.perf_counter()
+    beams = {sh: Installation(ring, diameter, shear=sh) for sh in shears}
+    results = {sh: inst.solve(Bore(diameter)) for sh, inst in beams.items()}
+    ref = next(iter(beams.values())).ref
+    R, theta_t, geo = ref.radius, ref.theta_tip, ref.geometry
+    mesh = build_mesh(installed_circle_ring(ring, R), spec, "free-free")
+    t1 = time.perf_counter()
+    K, Ms = assemble_upper(mesh, ring.material)
+    t2 = time.perf_counter()
+    f_star, _ = eigenstrain_load(mesh, ring.material, fibre_eigenstrain(free_curvature(ring), R))
+    loads = []
+    for sh in shears:
+        res = results[sh]
+        q = CubicSpline(R * (res.angle - theta_t), res.line_load)
+        loads.append(f_star + running_face_load(mesh, q, res.tip_forces))
+    t3 = time.perf_counter()
+    sol = solve_static(mesh, K, Ms, np.column_stack(loads))
+    t4 = time.perf_counter()
+    fs = ring.free_shape or FreeShape.circle(ring.radius, ring.gap)
+    m_free = fs.gap(geo.outer)
+    z_mid = geo.z_contact
+    out = {}
+    for i, sh in enumerate(shears):
+        u = sol.displacement[:, i]
+        p = face_positions(mesh, u, z_mid)
+        th = np.unwrap(np.arctan2(p[:, 1], p[:, 0]))
+        raw = np.hypot(p[:, 0], p[:, 1]) - 0.5 * diameter
+        phi = centroid_line(mesh, u[None].reshape(1, -1, 3)).phi[0]
+        st = theta_t + mesh.theta
+        beam = _beam_twist(results[sh], st)
+        out[sh] = SolidCheck(sh, theta_t + th, _fit_translation(th, raw), raw, m_free,
+                             results[sh].closed_gap, st, phi, beam,
+                             _fit_translation(mesh.theta, phi - beam), mesh.n_dof,
+                             {"beam": t1 - t0, "assemble": t2 - t1, "loads": t3 - t2,
+                              "solve": t4 - t3})
+    return out

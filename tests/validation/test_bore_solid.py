@@ -1,0 +1,62 @@
+"""Issue 22's 3D solid check of the installed ring (slow, opt-in: pytest -m slow).
+
+The beam's installed line load and tip forces (uniform pattern, Ft = 12 N, closed gap
+0.3 mm, 89 mm bore) on the 3D solid of the same free ring, linear about the installed
+circle with the free shape's eigenstrain (docs/bore.md, "The 3D solid check"): the running
+face comes onto the bore within 1 % of the free gap and the static twist is the beam's
+within 2 %, sign included, on the internal bevel and the internal step, for the beam with
+and without shear deformation. The meshes are the converged rungs of docs/bore.md's table
+(the face measure changes by < 1e-3 of itself from rung 2 to 3); the tighter bounds are
+the measured levels with a margin (4.8e-5 / 8.7e-5 of the free gap, 1.4e-4 of the twist).
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from ringsuite.bore.solid_check import solid_check
+from ringsuite.free_shape.design import DesignSection, design_free_shape
+from ringsuite.free_shape.pattern import UNIFORM
+from ringsuite.materials import Material
+from ringsuite.ring import Ring
+from ringsuite.section import library_section
+from ringsuite.solid.mesh import mesh_level
+
+pytestmark = pytest.mark.slow
+
+D = 89e-3
+MAT = Material()
+#: The converged rung of each section (rung 3 of the step peaks at 2.5 GB: rung 2 here).
+RUNGS = {"internal_bevel": 3, "internal_step": 2}
+#: The beam's back twist quoted in docs/bore.md [arcmin].
+BACK = {"internal_bevel": -40.7, "internal_step": -97.4}
+
+
+@pytest.fixture(scope="module", params=sorted(RUNGS))
+def check(request):
+    sec = library_section(request.param)
+    des = design_free_shape(D, 0.3e-3, UNIFORM, DesignSection.from_section(sec), MAT.E, ft=12.0)
+    ring = Ring.from_section(sec, None, None, free_shape=des.free_shape, material=MAT)
+    return request.param, solid_check(ring, D, mesh_level(RUNGS[request.param]))
+
+
+@pytest.mark.parametrize("shear", [False, True])
+def test_the_running_face_is_on_the_bore_within_1_percent_of_the_free_gap(check, shear):
+    _, out = check
+    c = out[shear]
+    assert c.face_error < 1e-2
+    assert c.face_error < 2e-4                       # measured 4.8e-5 (no shear), 8.7e-5
+
+
+@pytest.mark.parametrize("shear", [False, True])
+def test_the_static_twist_is_the_beams_within_2_percent(check, shear):
+    name, out = check
+    c = out[shear]
+    assert np.all(np.sign(c.twist_solid) == np.sign(c.twist_beam))
+    assert c.twist_error < 2e-2
+    assert c.twist_error < 1e-3                      # measured 0.8-1.4e-4
+    assert c.twist_error_raw < 1e-3
+    solid, beam = c.at_back()
+    assert math.degrees(solid) * 60 == pytest.approx(BACK[name], abs=0.1)
+    assert solid == pytest.approx(beam, rel=1e-3)
