@@ -6,7 +6,8 @@ For the internal bevel and the internal step (uniform pattern, Ft = 12 N, closed
 0.3 mm, 89 mm bore), the beam without and with shear deformation: the loaded solid's
 running face against the bore (max |r − D/2| at the face's axial middle after the fitted
 translation, over the free gap m; and without the fit), the twist at the back, the largest
-twist difference (less a rigid tilt) over the largest twist, per mesh rung. Then (--free)
+twist difference (less a rigid tilt) over the largest twist, per mesh rung; the sections
+scaled down (--thin: the differences against e/R). Then (--free)
 the same load on a solid linear about the *free* shape, whose running face misses the bore
 by the rotations' second order.
 """
@@ -27,7 +28,7 @@ from ringsuite.free_shape.design import DesignSection, design_free_shape
 from ringsuite.free_shape.pattern import UNIFORM
 from ringsuite.materials import Material
 from ringsuite.ring import Ring
-from ringsuite.section import library_section
+from ringsuite.section import Section, library_section
 from ringsuite.solid.loads import running_face_load
 from ringsuite.solid.mesh import build_mesh, mesh_level
 from ringsuite.solid.model import assemble_upper
@@ -69,6 +70,21 @@ def table(levels: list[int]) -> None:
               f"{c.closed_gap * 1e3:.4f} mm |")
 
 
+def thin_limit(name: str, level: int) -> None:
+    """The section scaled by 1, 1/2, 1/4 (Ft by the fourth power: the free shapes open
+    alike): how the face and twist differences fall with e/R."""
+    base = library_section(name)
+    for s in (1.0, 0.5, 0.25):
+        sec = Section.from_points(base.outer * s, name=f"{name} x{s:g}")
+        des = design_free_shape(D, 0.3e-3, UNIFORM, DesignSection.from_section(sec), MAT.E,
+                                ft=12.0 * s**4)
+        ring = Ring.from_section(sec, None, None, free_shape=des.free_shape, material=MAT)
+        for sh, c in solid_check(ring, D, mesh_level(level)).items():
+            print(f"{name} x{s:g} rung {level} {'shear' if sh else 'no shear'}: face "
+                  f"{c.face_error:.2e} of m ({np.abs(c.face_deviation).max() * 1e6:.3f} um, "
+                  f"m = {c.free_gap * 1e3:.3f} mm), twist {c.twist_error:.2e}")
+
+
 def linear_about_free(name: str, level: int) -> None:
     """The beam's (no shear) load on the solid meshed along the free shape, linear: the
     face's distance from the bore circle best fitted to it (centre free, radius D/2)."""
@@ -102,8 +118,12 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--levels", default="1,2,3")
     ap.add_argument("--free", default="1,2", help="rungs of the linear-about-free solid")
+    ap.add_argument("--thin", type=int, default=2, help="rung of the scaled sections (0: skip)")
     a = ap.parse_args()
     table([int(x) for x in a.levels.split(",")])
+    if a.thin:
+        for name in SECTIONS:
+            thin_limit(name, a.thin)
     for name in SECTIONS:
         for level in (int(x) for x in a.free.split(",") if x):
             linear_about_free(name, level)

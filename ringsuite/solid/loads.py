@@ -45,6 +45,37 @@ ARC_SUBDIVISIONS = 48
 ARC_GAUSS = 4
 
 
+def fibre_points(mesh: SolidMesh, strain: Callable | None = None):
+    """Per chunk of elements, the quadrature data a fibre eigenstrain needs: (elements
+    (e, nen), basis gradients (e, q, nen, 3) [1/m], weights × det J (e, q) [m³], unit arc
+    tangents t (e, q, 3), e* (e, q) [-] of ``strain(s, η, ζ)`` (None: zeros)).
+
+    s [m] is the arc coordinate (``mesh.arc``'s, from the first tip), η and ζ the radial and
+    axial section offsets from the centroid [m], all at the quadrature points.
+    """
+    ne, nen = mesh.elements.shape
+    m = len(mesh.section_points)
+    theta_layers = _layer_angles(mesh)
+    n_cells = len(mesh.section_cells)
+    chunk = max(1, _CHUNK_ENTRIES // (9 * nen * nen))
+    for start in range(0, ne, chunk):
+        el = mesh.elements[start:start + chunk]
+        grad, wdet, ref = element_geometry(mesh, el)
+        tang = np.einsum("qa,eai->eqi", ref.dN[:, :, 2], mesh.nodes[el])
+        tang /= np.linalg.norm(tang, axis=-1, keepdims=True)
+        if strain is None:
+            yield el, grad, wdet, tang, np.zeros_like(wdet)
+            continue
+        sec = mesh.section_points[el % m]                     # (e, nen, 2)
+        eta = np.einsum("qa,ea->eq", ref.N, sec[:, :, 0])
+        zeta = np.einsum("qa,ea->eq", ref.N, sec[:, :, 1])
+        arc_el = np.arange(start, start + len(el)) // n_cells
+        s_nodes = mesh.radius * theta_layers[arc_el]           # (e, p + 1) at the layers
+        s_el = np.repeat(s_nodes, nen // theta_layers.shape[1], axis=1)  # node k·n_sec + a
+        s = np.einsum("qa,ea->eq", ref.N, s_el)
+        yield el, grad, wdet, tang, np.asarray(strain(s, eta, zeta), dtype=float)
+
+
 def eigenstrain_load(mesh: SolidMesh, material: Material,
                      strain: Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]
                      ) -> tuple[np.ndarray, float]:
@@ -54,36 +85,19 @@ def eigenstrain_load(mesh: SolidMesh, material: Material,
 
     ``strain(s, eta, zeta)`` takes arrays of the arc coordinate s [m] (``mesh.arc``'s,
     from the first tip) and the section offsets η (radial), ζ (axial) from the centroid
-    [m] at the quadrature points and returns e* [-].
+    [m] at the quadrature points and returns e* [-] (:func:`fibre_points`).
     """
     lam, mu = lame(material)
-    ne, nen = mesh.elements.shape
     out = np.zeros(mesh.n_dof)
     energy = 0.0
-    m = len(mesh.section_points)
-    theta_layers = _layer_angles(mesh)
-    n_cells = len(mesh.section_cells)
-    chunk = max(1, _CHUNK_ENTRIES // (9 * nen * nen))
-    for start in range(0, ne, chunk):
-        el = mesh.elements[start:start + chunk]
-        grad, wdet, ref = element_geometry(mesh, el)
-        X = mesh.nodes[el]
-        tang = np.einsum("qa,eai->eqi", ref.dN[:, :, 2], X)
-        tang /= np.linalg.norm(tang, axis=-1, keepdims=True)
-        sec = mesh.section_points[el % m]                     # (e, nen, 2)
-        eta = np.einsum("qa,ea->eq", ref.N, sec[:, :, 0])
-        zeta = np.einsum("qa,ea->eq", ref.N, sec[:, :, 1])
-        arc_el = np.arange(start, start + len(el)) // n_cells
-        s_nodes = mesh.radius * theta_layers[arc_el]           # (e, p + 1) at the layers
-        s_el = np.repeat(s_nodes, nen // theta_layers.shape[1], axis=1)  # node k·n_sec + a
-        s = np.einsum("qa,ea->eq", ref.N, s_el)
-        e = np.asarray(strain(s, eta, zeta), dtype=float) * wdet
+    for el, grad, wdet, tang, es in fibre_points(mesh, strain):
+        e = es * wdet
         gt = np.einsum("eqai,eqi->eqa", grad, tang)
         fe = lam * np.einsum("eq,eqai->eai", e, grad)
         fe += 2 * mu * np.einsum("eq,eqa,eqi->eai", e, gt, tang)
         dofs = 3 * el[:, :, None] + np.arange(3)
         out += np.bincount(dofs.ravel(), weights=fe.ravel(), minlength=mesh.n_dof)
-        energy += 0.5 * (lam + 2 * mu) * float(np.sum(e * e / wdet))
+        energy += 0.5 * (lam + 2 * mu) * float(np.sum(es * e))
     return out, energy
 
 
