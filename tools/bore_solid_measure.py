@@ -9,7 +9,8 @@ translation, over the free gap m; and without the fit), the twist at the back, t
 twist difference (less a rigid tilt) over the largest twist, per mesh rung; the sections
 scaled down (--thin: the differences against e/R). Then (--free)
 the same load on a solid linear about the *free* shape, whose running face misses the bore
-by the rotations' second order.
+by the rotations' second order; then (--prestress) the twist with the installed
+prestress's initial-stress stiffness.
 """
 
 from __future__ import annotations
@@ -114,10 +115,48 @@ def linear_about_free(name: str, level: int) -> None:
               f"min {dev.min() * 1e6:.1f} um")
 
 
+def prestressed_twist(name: str, level: int) -> None:
+    """The linear twist against the twist with the installed prestress's initial-stress
+    stiffness, (K + K_σ) u = f (the Euler beam's load; pinned 3-2-1 as the linear solve),
+    and the closed ring's factor 1/(1 − M R/(E Iyy)) at the back's moment."""
+    import scipy.sparse as sp
+
+    from ringsuite.bore.solid_check import (
+        fibre_eigenstrain,
+        free_curvature,
+        installed_circle_ring,
+    )
+    from ringsuite.solid.loads import eigenstrain_load
+    from ringsuite.solid.modes import centroid_line
+    from ringsuite.solid.prestress import initial_stress_stiffness
+
+    ring = designed_ring(name)
+    inst = Installation(ring, D, shear=False)
+    res = inst.solve(Bore(D))
+    R, tip = inst.ref.radius, inst.ref.theta_tip
+    mesh = build_mesh(installed_circle_ring(ring, R), mesh_level(level), "free-free")
+    U, Ms = assemble_upper(mesh, MAT)
+    strain = fibre_eigenstrain(free_curvature(ring), R)
+    f = eigenstrain_load(mesh, MAT, strain)[0] + running_face_load(
+        mesh, CubicSpline(R * (res.angle - tip), res.line_load), res.tip_forces)
+    u0 = solve_static(mesh, U, Ms, f).displacement
+    Ks, peak = initial_stress_stiffness(mesh, MAT, u0, strain)
+    u1 = solve_static(mesh, sp.triu(U + sp.triu(U, 1).T + Ks).tocsr(), Ms, f).displacement
+    phi0, phi1 = (centroid_line(mesh, u.reshape(1, -1, 3)).phi[0] for u in (u0, u1))
+    j = int(np.argmin(np.abs(mesh.theta + tip - math.pi)))
+    back = float(np.interp(math.pi, res.angle, res.moment))
+    factor = 1.0 / (1.0 - back * R / (MAT.E * ring.section.Iyy))
+    print(f"{name} rung {level} ({mesh.n_dof} DOF): largest |sigma0| {peak / 1e6:.0f} MPa; "
+          f"back twist linear {arcmin(phi0[j]):.2f}, prestressed {arcmin(phi1[j]):.2f} arcmin "
+          f"(x{phi1[j] / phi0[j]:.3f}; closed ring at M_back = {back:.4f} N m: x{factor:.3f}); "
+          f"prestressed range {arcmin(phi1.min()):.1f} .. {arcmin(phi1.max()):.1f}")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--levels", default="1,2,3")
     ap.add_argument("--free", default="1,2", help="rungs of the linear-about-free solid")
+    ap.add_argument("--prestress", default="1,2", help="rungs of the prestressed twist")
     ap.add_argument("--thin", type=int, default=2, help="rung of the scaled sections (0: skip)")
     a = ap.parse_args()
     table([int(x) for x in a.levels.split(",")])
@@ -127,6 +166,9 @@ def main() -> None:
     for name in SECTIONS:
         for level in (int(x) for x in a.free.split(",") if x):
             linear_about_free(name, level)
+    for name in SECTIONS:
+        for level in (int(x) for x in a.prestress.split(",") if x):
+            prestressed_twist(name, level)
 
 
 if __name__ == "__main__":
