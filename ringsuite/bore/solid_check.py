@@ -33,6 +33,7 @@ from scipy.interpolate import CubicSpline
 from ringsuite.bore.bore import Bore
 from ringsuite.bore.install import Installation
 from ringsuite.bore.result import InstalledRing
+from ringsuite.errors import RingsuiteError
 from ringsuite.free_shape.shape import FreeShape
 from ringsuite.ring import Ring
 from ringsuite.solid.elements import gll_points, lagrange_line
@@ -176,6 +177,9 @@ def solid_check(ring: Ring, diameter: float, spec: MeshSpec | None = None,
                 shears: tuple[bool, ...] = (False, True)) -> dict[bool, SolidCheck]:
     """The beam's installed load (one per beam variant in ``shears``) on the 3D solid of
     ``ring`` in a round bore of ``diameter`` [m], mesh ``spec`` (default rung 2)."""
+    if ring.gap == 0.0 and ring.free_shape is None:
+        raise RingsuiteError("the solid check closes a split ring into its bore; this ring is "
+                             "closed (gap 0): it has no free shape to install")
     spec = spec or mesh_level(2)
     t0 = time.perf_counter()
     beams = {sh: Installation(ring, diameter, shear=sh) for sh in shears}

@@ -16,6 +16,8 @@
   factorisation;
 * :mod:`~ringsuite.solid.loads` -- consistent nodal loads: a fibre eigenstrain, a line
   load on the running face (and tip forces);
+* :mod:`~ringsuite.solid.prestress` -- the initial-stress stiffness K_σ of a pre-stressed
+  solid (the installed ring's bending prestress on its twist);
 * :mod:`~ringsuite.solid.convergence` -- arc and section refinement, Richardson reference;
 * :mod:`~ringsuite.solid.export` -- VTU (mode shapes) and STL (surface) files.
 

@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from ringsuite.bore.solid_check import solid_check
+from ringsuite.errors import RingsuiteError
 from ringsuite.free_shape.design import DesignSection, design_free_shape
 from ringsuite.free_shape.pattern import UNIFORM
 from ringsuite.materials import Material
@@ -49,3 +50,16 @@ def test_the_solids_twist_is_the_beams_sign_included(bevel, shear):
     assert c.twist_error_raw < 5e-3
     solid, beam = c.at_back()
     assert solid == pytest.approx(beam, rel=5e-3)                  # −40.7 arcmin
+
+
+def test_a_closed_ring_or_a_faceless_section_is_one_error():
+    from ringsuite.section import Section
+
+    closed = Ring.from_section(library_section("internal_bevel"), 42.9e-3, 0.0, material=MAT)
+    with pytest.raises(RingsuiteError, match="closed"):
+        solid_check(closed, D, mesh_level(1))
+    pointed = Section.from_points([[0, 0], [3e-3, 0], [3.2e-3, 0.5e-3], [3e-3, 1e-3], [0, 1e-3]],
+                                  name="pointed")
+    ring = Ring.from_section(pointed, 43.5e-3, 10e-3, material=MAT)
+    with pytest.raises(RingsuiteError, match="running face"):
+        solid_check(ring, D, mesh_level(1), shears=(False,))
