@@ -6,7 +6,8 @@ circle with the free shape's eigenstrain (docs/bore.md, "The 3D solid check"): t
 face comes onto the bore within 1 % of the free gap and the static twist is the beam's
 within 2 %, sign included, on the internal bevel and the internal step, for the beam with
 and without shear deformation. The meshes are the converged rungs of docs/bore.md's table
-(the face measure changes by < 1e-3 of itself from rung 2 to 3); the tighter bounds are
+(from rung 2 to 3 the face measure changes by ≤ 1e-3 of itself with the Euler beam's
+load, 1.1–1.6 % with the shear beam's); the tighter bounds are
 the measured levels with a margin (4.8e-5 / 8.7e-5 of the free gap, 1.4e-4 of the twist).
 """
 
