@@ -121,31 +121,21 @@ def prestressed_twist(name: str, level: int) -> None:
     and the closed ring's factor 1/(1 − M R/(E Iyy)) at the back's moment."""
     import scipy.sparse as sp
 
-    from ringsuite.bore.solid_check import (
-        fibre_eigenstrain,
-        free_curvature,
-        installed_circle_ring,
-    )
-    from ringsuite.solid.loads import eigenstrain_load
+    from ringsuite.bore.solid_check import installed_solid
     from ringsuite.solid.modes import centroid_line
     from ringsuite.solid.prestress import initial_stress_stiffness
 
     ring = designed_ring(name)
-    inst = Installation(ring, D, shear=False)
-    res = inst.solve(Bore(D))
-    R, tip = inst.ref.radius, inst.ref.theta_tip
-    mesh = build_mesh(installed_circle_ring(ring, R), mesh_level(level), "free-free")
-    U, Ms = assemble_upper(mesh, MAT)
-    strain = fibre_eigenstrain(free_curvature(ring), R)
-    f = eigenstrain_load(mesh, MAT, strain)[0] + running_face_load(
-        mesh, CubicSpline(R * (res.angle - tip), res.line_load), res.tip_forces)
+    ins = installed_solid(ring, D, mesh_level(level), shears=(False,))
+    mesh, U, Ms, f = ins.mesh, ins.K_upper, ins.M_node, ins.loads[False]
     u0 = solve_static(mesh, U, Ms, f).displacement
-    Ks, peak = initial_stress_stiffness(mesh, MAT, u0, strain)
+    Ks, peak = initial_stress_stiffness(mesh, MAT, u0, ins.strain)
     u1 = solve_static(mesh, sp.triu(U + sp.triu(U, 1).T + Ks).tocsr(), Ms, f).displacement
     phi0, phi1 = (centroid_line(mesh, u.reshape(1, -1, 3)).phi[0] for u in (u0, u1))
-    j = int(np.argmin(np.abs(mesh.theta + tip - math.pi)))
+    ref, res = ins.installation.ref, ins.beams[False]
+    j = int(np.argmin(np.abs(mesh.theta + ref.theta_tip - math.pi)))
     back = float(np.interp(math.pi, res.angle, res.moment))
-    factor = 1.0 / (1.0 - back * R / (MAT.E * ring.section.Iyy))
+    factor = 1.0 / (1.0 - back * ref.radius / (MAT.E * ring.section.Iyy))
     print(f"{name} rung {level} ({mesh.n_dof} DOF): largest |sigma0| {peak / 1e6:.0f} MPa; "
           f"back twist linear {arcmin(phi0[j]):.2f}, prestressed {arcmin(phi1[j]):.2f} arcmin "
           f"(x{phi1[j] / phi0[j]:.3f}; closed ring at M_back = {back:.4f} N m: x{factor:.3f}); "

@@ -173,47 +173,88 @@ def _beam_twist(res: InstalledRing, theta: np.ndarray) -> np.ndarray:
     return CubicSpline(res.angle, res.twist)(theta)
 
 
-def solid_check(ring: Ring, diameter: float, spec: MeshSpec | None = None,
-                shears: tuple[bool, ...] = (False, True)) -> dict[bool, SolidCheck]:
-    """The beam's installed load (one per beam variant in ``shears``) on the 3D solid of
-    ``ring`` in a round bore of ``diameter`` [m], mesh ``spec`` (default rung 2)."""
+@dataclass(frozen=True, eq=False)
+class InstalledSolid:
+    """The installed circle's solid with the beam's installed loads on it (SI).
+
+    Attributes
+    ----------
+    mesh : SolidMesh
+        The solid on the installed circle (centroid radius R, the free length L).
+    K_upper, M_node : scipy.sparse.csr_matrix
+        K's upper triangle [N/m] and the node mass [kg] (:func:`assemble_upper`).
+    strain : callable
+        The free shape's fibre eigenstrain e*(s, η, ζ) [-] (:func:`fibre_eigenstrain`).
+    loads : dict
+        Per beam variant (shear False/True): f* + the face load [N per DOF].
+    beams : dict
+        Per beam variant: the beam's :class:`~ringsuite.bore.result.InstalledRing`.
+    installation : Installation
+        The first variant's installation (its reference: R, θ_tip, the geometry).
+    timings_s : dict
+        ``beam``, ``assemble``, ``loads`` wall times [s].
+    """
+
+    mesh: SolidMesh
+    K_upper: object
+    M_node: object
+    strain: object
+    loads: dict
+    beams: dict
+    installation: Installation
+    timings_s: dict = field(default_factory=dict)
+
+
+def installed_solid(ring: Ring, diameter: float, spec: MeshSpec | None = None,
+                    shears: tuple[bool, ...] = (False, True)) -> InstalledSolid:
+    """The beam's installation of ``ring`` in a round bore of ``diameter`` [m] (one per beam
+    variant in ``shears``) and the solid of mesh ``spec`` (default rung 2) loaded by it."""
     if ring.gap == 0.0 and ring.free_shape is None:
         raise RingsuiteError("the solid check closes a split ring into its bore; this ring is "
                              "closed (gap 0): it has no free shape to install")
     spec = spec or mesh_level(2)
     t0 = time.perf_counter()
-    beams = {sh: Installation(ring, diameter, shear=sh) for sh in shears}
-    results = {sh: inst.solve(Bore(diameter)) for sh, inst in beams.items()}
-    ref = next(iter(beams.values())).ref
-    R, theta_t, geo = ref.radius, ref.theta_tip, ref.geometry
+    installs = {sh: Installation(ring, diameter, shear=sh) for sh in shears}
+    results = {sh: inst.solve(Bore(diameter)) for sh, inst in installs.items()}
+    inst = installs[shears[0]]
+    R, theta_t = inst.ref.radius, inst.ref.theta_tip
     mesh = build_mesh(installed_circle_ring(ring, R), spec, "free-free")
     t1 = time.perf_counter()
     K, Ms = assemble_upper(mesh, ring.material)
     t2 = time.perf_counter()
-    f_star, _ = eigenstrain_load(mesh, ring.material, fibre_eigenstrain(free_curvature(ring), R))
-    loads = []
-    for sh in shears:
-        res = results[sh]
+    strain = fibre_eigenstrain(free_curvature(ring), R)
+    f_star, _ = eigenstrain_load(mesh, ring.material, strain)
+    loads = {}
+    for sh, res in results.items():
         q = CubicSpline(R * (res.angle - theta_t), res.line_load)
-        loads.append(f_star + running_face_load(mesh, q, res.tip_forces))
-    t3 = time.perf_counter()
-    sol = solve_static(mesh, K, Ms, np.column_stack(loads))
-    t4 = time.perf_counter()
+        loads[sh] = f_star + running_face_load(mesh, q, res.tip_forces)
+    return InstalledSolid(mesh, K, Ms, strain, loads, results, inst,
+                          {"beam": t1 - t0, "assemble": t2 - t1,
+                           "loads": time.perf_counter() - t2})
+
+
+def solid_check(ring: Ring, diameter: float, spec: MeshSpec | None = None,
+                shears: tuple[bool, ...] = (False, True)) -> dict[bool, SolidCheck]:
+    """The beam's installed load (one per beam variant in ``shears``) on the 3D solid of
+    ``ring`` in a round bore of ``diameter`` [m], mesh ``spec`` (default rung 2)."""
+    sol_in = installed_solid(ring, diameter, spec, shears)
+    mesh, ref = sol_in.mesh, sol_in.installation.ref
+    t0 = time.perf_counter()
+    sol = solve_static(mesh, sol_in.K_upper, sol_in.M_node,
+                       np.column_stack([sol_in.loads[sh] for sh in shears]))
+    timings = dict(sol_in.timings_s, solve=time.perf_counter() - t0)
     fs = ring.free_shape or FreeShape.circle(ring.radius, ring.gap)
-    m_free = fs.gap(geo.outer)
-    z_mid = geo.z_contact
+    m_free = fs.gap(ref.geometry.outer)
     out = {}
     for i, sh in enumerate(shears):
         u = sol.displacement[:, i]
-        p = face_positions(mesh, u, z_mid)
+        p = face_positions(mesh, u, ref.geometry.z_contact)
         th = np.unwrap(np.arctan2(p[:, 1], p[:, 0]))
         raw = np.hypot(p[:, 0], p[:, 1]) - 0.5 * diameter
-        phi = centroid_line(mesh, u[None].reshape(1, -1, 3)).phi[0]
-        st = theta_t + mesh.theta
-        beam = _beam_twist(results[sh], st)
-        out[sh] = SolidCheck(sh, theta_t + th, _fit_translation(th, raw), raw, m_free,
-                             results[sh].closed_gap, st, phi, beam,
-                             _fit_translation(mesh.theta, phi - beam), mesh.n_dof,
-                             {"beam": t1 - t0, "assemble": t2 - t1, "loads": t3 - t2,
-                              "solve": t4 - t3})
+        phi = centroid_line(mesh, u.reshape(1, -1, 3)).phi[0]
+        st = ref.theta_tip + mesh.theta
+        beam = _beam_twist(sol_in.beams[sh], st)
+        out[sh] = SolidCheck(sh, ref.theta_tip + th, _fit_translation(th, raw), raw, m_free,
+                             sol_in.beams[sh].closed_gap, st, phi, beam,
+                             _fit_translation(mesh.theta, phi - beam), mesh.n_dof, timings)
     return out
