@@ -1,57 +1,189 @@
-"""The installed ring's modes: the liner's radial stiffness over the contact arcs.
+"""The installed ring's modes, linearised about its installed state (docs/bore.md).
 
-Linearised about an installed state, the ring vibrates on the liner where it touches: a
-Winkler foundation k [N/m²] on the contact line's radial motion u_c over the arcs where
-q > 0, K_f = k ∫_contact N_cᵀ N_c dℓ (the mortar quadrature; dℓ the bore's length). The
-rotation about the bore axis, the axial translation and the two tilts (each with the
-translation that keeps the contact line still) stay rigid: four rigid-body modes.
+Four stiffnesses join the reference beam's K:
 
-Not yet here: the hoop force's geometric stiffness (the installed ring is pre-stressed),
-an axial support in the groove, a rigid liner (a constraint, not a foundation).
+* the liner's radial stiffness over the contact arcs, a Winkler foundation
+  K_f = k ∫_contact N_cᵀ N_c dℓ on the contact line's radial motion u_c over the arcs where
+  q > 0 (the mortar quadrature; dℓ the bore's length);
+* the installed hoop force's geometric stiffness (:mod:`ringsuite.bore.prestress`);
+* the load stiffness of the contact line load (directed at the bore's axis) and of the gas
+  on the inner face (a follower pressure) (:mod:`ringsuite.bore.prestress`);
+* optionally the groove's axial support, a line on the lower flank at its radial middle.
+
+Without the groove the rotation about the bore axis, the axial translation and the two
+tilts (each with the translation that keeps the contact line still) are rigid: four
+rigid-body modes; with it, one (the rotation). The installed bending moment's own geometric
+term (the out-of-plane coupling M φ w'') is not included (docs/bore.md says why and how
+large).
 """
 
 from __future__ import annotations
 
 import dataclasses
+import math
+from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
 
+from ringsuite.beam.model import _elimination
 from ringsuite.beam.modes import solve_modes
 from ringsuite.bore.mortar import contact_operator
+from ringsuite.bore.prestress import (
+    axial_support_stiffness,
+    central_load_stiffness,
+    follower_load_stiffness,
+    geometric_stiffness,
+    load_height_stiffness,
+)
+from ringsuite.bore.result import hoop_force
 from ringsuite.errors import RingsuiteError
 from ringsuite.modal.result import ModalResult
 
 #: Rigid-body modes of a ring on a radial foundation (rotation, axial, two tilts).
 IN_BORE_RIGID_MODES = 4
+#: ... and held axially by the groove too (the rotation about the bore axis).
+GROOVE_RIGID_MODES = 1
+
+#: The liner estimate (docs/bore.md, "The liner's stiffness"): grey cast iron, a wall of
+#: LINER_WALL, the radial stiffness of a long cylindrical shell under a ring line load.
+LINER_E, LINER_NU, LINER_WALL = 110e9, 0.26, 6e-3
+
+
+def liner_stiffness(bore_diameter: float, E: float = LINER_E, nu: float = LINER_NU,
+                    wall: float = LINER_WALL) -> float:
+    """Radial stiffness [N/m²] of a long cylindrical liner (radius D/2, wall t) under a
+    narrow ring line load: k = 2 E t β / R²... written as 2 (E t / R²) / β, β⁴ = 3(1 − ν²) /
+    (R² t²) (the beam on an elastic foundation; a band of the ring's height h ≪ 1/β loads it
+    as a line)."""
+    R = 0.5 * float(bore_diameter)
+    beta = (3.0 * (1.0 - nu**2) / (R * wall) ** 2) ** 0.25
+    return 2.0 * E * wall / (R**2 * beta)
+
+
+@dataclass(frozen=True)
+class InBoreSettings:
+    """What the in-bore modes add to the beam (SI).
+
+    Attributes
+    ----------
+    liner_stiffness : float
+        Winkler stiffness of the liner over the contact arcs [N/m²].
+    groove_stiffness : float
+        Axial line support of the groove's flank [N/m²] (0: none).
+    prestress : bool
+        Whether the hoop force's geometric stiffness and the loads' stiffness are included.
+    """
+
+    liner_stiffness: float
+    groove_stiffness: float = 0.0
+    prestress: bool = True
+
+    def __post_init__(self) -> None:
+        k, g = self.liner_stiffness, self.groove_stiffness
+        if not (math.isfinite(k) and k > 0.0):
+            raise RingsuiteError(f"in-bore modes need a liner contact stiffness > 0 (N/m^2), "
+                                 f"got {k!r} (a rigid liner is a constraint, not modelled)")
+        if not (math.isfinite(g) and g >= 0.0):
+            raise RingsuiteError(f"groove stiffness must be >= 0 and finite (N/m^2), got {g!r}")
+
+    def to_dict(self) -> dict:
+        """``liner_stiffness_N_per_m2``, ``groove_stiffness_N_per_m2``, ``prestress``."""
+        return {"liner_stiffness_N_per_m2": self.liner_stiffness,
+                "groove_stiffness_N_per_m2": self.groove_stiffness,
+                "prestress": self.prestress}
+
+
+def _touching(inst, installed) -> np.ndarray:
+    q = np.interp(inst.ref.angle(inst.mult.quad_s), installed.angle, installed.line_load)
+    return q
 
 
 def contact_foundation(inst, installed, stiffness: float) -> sp.csr_matrix:
     """K_f over the reference beam's DOFs [N/m per DOF] (``installed``: an InstalledRing of
     ``inst``; the contact arcs are where its line load is positive)."""
     m = inst.mult
-    s = m.quad_s
-    q = np.interp(inst.ref.angle(s), installed.angle, installed.line_load)
-    touching = (q > 0.0).astype(float)
-    N = contact_operator(inst.ref, s)
+    touching = (_touching(inst, installed) > 0.0).astype(float)
+    N = contact_operator(inst.ref, m.quad_s)
     Kf = N.T @ sp.diags(stiffness * m.quad_w * touching) @ N
     return ((Kf + Kf.T) * 0.5).tocsr()
 
 
-def in_bore_modes(inst, installed, n_modes: int = 10,
-                  stiffness: float | None = None) -> ModalResult:
-    """The lowest ``n_modes`` elastic modes of the ring installed as ``installed``, on the
-    liner's radial stiffness (``stiffness`` [N/m²], default the bore's contact stiffness).
+def prestress_stiffness(inst, installed) -> sp.csr_matrix:
+    """K_G of the installed hoop force plus the load stiffness of the contact line load
+    (towards the bore's axis) and of the gas on the inner face (a follower pressure)."""
+    if installed.displacement is None:
+        raise RingsuiteError("the installed state carries no displacement (solve it with "
+                             "Installation.solve)")
+    ref, m = inst.ref, inst.mult
+    sec, geo, R = ref.model.ring.section, ref.geometry, ref.radius
+    s, w = m.quad_s, m.quad_w * R / (0.5 * inst.diameter)      # centroid-length weights
+    K = geometric_stiffness(ref, s, w, hoop_force(inst, s, installed.displacement))
+    F = np.maximum(_touching(inst, installed), 0.0) * 0.5 * inst.diameter / R
+    ends = np.array([0.0, ref.model.ring.length])
+    P = np.asarray(installed.tip_forces, dtype=float)
+    eta_c, zeta_c = geo.outer - sec.y_alpha, geo.z_contact - sec.z_alpha
+    for at, wt, load in ((s, w, F), (ends, np.ones(2), P)):   # the tips' point forces too
+        if np.any(load):
+            K = K + central_load_stiffness(ref, at, wt, load, eta_c, zeta_c, R + geo.outer)
+            K = K + load_height_stiffness(ref, at, wt, -load, eta_c, zeta_c)
+    p = installed.bore.gas_pressure
+    if p:
+        eta_g, zeta_g = -geo.inner - sec.y_alpha, geo.z_gas - sec.z_alpha
+        K = K + follower_load_stiffness(ref, s, w, p * geo.height, eta_g, zeta_g)
+        g = np.full(s.size, p * geo.height * (R - geo.inner) / R)
+        K = K + load_height_stiffness(ref, s, w, g, eta_g, zeta_g)
+    return K.tocsr()
+
+
+def groove_support(inst, stiffness: float) -> sp.csr_matrix:
+    """The groove's lower flank as an axial line support at the section's radial middle."""
+    ref, m = inst.ref, inst.mult
+    y_mid = 0.5 * (ref.geometry.outer - ref.geometry.inner)
+    return axial_support_stiffness(ref, m.quad_s, m.quad_w * ref.radius / (0.5 * inst.diameter),
+                                   stiffness, y_mid)
+
+
+def in_bore_modes(inst, installed, n_modes: int = 10, stiffness: float | None = None,
+                  groove_stiffness: float = 0.0, prestress: bool = True) -> ModalResult:
+    """The lowest ``n_modes`` elastic modes of the ring installed as ``installed``.
+
+    ``stiffness`` [N/m²]: the liner's, default the bore's contact stiffness;
+    ``groove_stiffness`` [N/m²]: the groove's axial support (0: none); ``prestress``: the
+    hoop force's geometric stiffness and the loads' stiffness.
 
     Raises
     ------
     RingsuiteError
-        Without a finite liner stiffness (a rigid liner is a constraint, not done yet).
+        Without a finite liner stiffness (a rigid liner is a constraint, not modelled).
     """
     k = stiffness if stiffness is not None else installed.bore.contact_stiffness
-    if k is None or not (np.isfinite(k) and k > 0.0):
-        raise RingsuiteError("in-bore modes need the liner's contact stiffness (N/m^2, > 0)")
+    settings = InBoreSettings(math.nan if k is None else float(k), float(groove_stiffness),
+                              bool(prestress))
     model = inst.ref.model
-    Kf = contact_foundation(inst, installed, float(k))
-    on_liner = dataclasses.replace(model, K=(model.K + Kf).tocsr(), K_foundation=Kf)
-    return solve_modes(on_liner, n_modes, rigid_modes=IN_BORE_RIGID_MODES)
+    Kf = contact_foundation(inst, installed, settings.liner_stiffness)
+    K = model.K + Kf
+    if settings.prestress:
+        K = K + prestress_stiffness(inst, installed)
+    rigid = IN_BORE_RIGID_MODES
+    held = []
+    if settings.groove_stiffness > 0.0:
+        K = K + groove_support(inst, settings.groove_stiffness)
+        rigid = GROOVE_RIGID_MODES
+    elif settings.prestress:
+        # the held motions (axial, the two tilts) carry the pre-stress's energy (the liner's
+        # load points at the axis, not into the ring's plane: a tilt is unstable); without
+        # the groove's stiffness the groove holds the ring's mean plane, R₃ᵀ M x = 0
+        held.append(inst.MR4[:, 1:].T)
+        rigid = GROOVE_RIGID_MODES
+    tips = np.flatnonzero(np.asarray(installed.tip_forces) > 0.0)
+    if tips.size:   # a tip pressing on the liner is a point contact, as in the statics
+        ends = np.array([0.0, model.ring.length])[tips]
+        held.append(contact_operator(inst.ref, ends).toarray())
+    M, T = model.M, model.T
+    if held:
+        Tp, _ = _elimination(np.vstack(held), model.disc.ndof)
+        K, M, T = Tp.T @ K @ Tp, Tp.T @ M @ Tp, T @ Tp
+    on_liner = dataclasses.replace(model, K=((K + K.T) * 0.5).tocsr(),
+                                   M=((M + M.T) * 0.5).tocsr(), T=T.tocsr(), K_foundation=Kf)
+    return solve_modes(on_liner, n_modes, rigid_modes=rigid)

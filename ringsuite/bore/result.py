@@ -55,6 +55,9 @@ class InstalledRing:
         ``setup`` (model, multipliers, compliance) and ``solve`` [s].
     contact_geometry : str
         ``polygon`` or ``equivalent rectangle`` (where the contact line and gas act).
+    displacement : numpy.ndarray or None
+        The installed displacement from the reference circle over its beam's DOFs [m, rad]
+        (the state the in-bore modes are linearised about).
     """
 
     bore: object
@@ -74,6 +77,7 @@ class InstalledRing:
     swaps: int
     timings_s: dict = field(default_factory=dict)
     contact_geometry: str = "polygon"
+    displacement: np.ndarray | None = None
 
     @property
     def largest_gap(self) -> float:
@@ -137,11 +141,13 @@ def _operators(inst, s: np.ndarray) -> dict:
     return ops
 
 
-def _strains(inst, s: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(e − e*) (8, len(s)) and C at the samples."""
+def _strains(inst, s: np.ndarray, x: np.ndarray, ops: dict | None = None
+             ) -> tuple[np.ndarray, np.ndarray]:
+    """(e − e*) (8, len(s)) and C at the samples (``ops``: the operators at ``s`` when ``s``
+    is not the samples)."""
     ref = inst.ref
     R, ya = ref.radius, ref.model.ring.section.y_alpha
-    d = {k: op @ x for k, op in _operators(inst, s).items()}
+    d = {k: op @ x for k, op in (ops or _operators(inst, s)).items()}
     eps = strain_measures(1.0 / R, d, R / (R + ya))
     C = beam_coefficients(ref.model.ring, "curved", warping=ref.model.warping,
                           shear=ref.model.shear).C
@@ -155,6 +161,14 @@ def _strains(inst, s: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray
         e[1] -= 1.0 / R - kf
         e[0] += ya * (1.0 / R - kf)
     return e, C
+
+
+def hoop_force(inst, s: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """The section's axial force N [N] (tension positive) at ``s`` [m] of displacement ``x``."""
+    d = inst.ref.model.disc
+    ops = {(f, o): d.evaluate(s, f, o) for f in inst.ref.fields for o in (0, 1, 2)}
+    e, C = _strains(inst, s, x, ops)
+    return C[0] @ e
 
 
 def _stress(inst, e: np.ndarray) -> np.ndarray:
@@ -246,4 +260,4 @@ def recover(inst, bore, x: np.ndarray, sol, solve_s: float) -> InstalledRing:
         _light(theta, q, gap), closed_gap, ft,
         2 * ft / (inst.diameter * ref.geometry.height), float(stress[k]), float(theta[k]),
         (float(sol.translation[0]), float(sol.translation[1])), sol.swaps,
-        {"setup": inst.setup_s, "solve": solve_s}, ref.geometry.source)
+        {"setup": inst.setup_s, "solve": solve_s}, ref.geometry.source, x)

@@ -42,7 +42,7 @@ def test_closed_ring_on_a_uniform_foundation():
     k = 1e7     # N/m²: the in-plane pairs at 2.2-9.6 kHz, among the first 40 modes
     installed = inst.solve(Bore(D, contact_stiffness=k, gas_pressure=1e5))
     assert not installed.light_gaps
-    res = in_bore_modes(inst, installed, n_modes=40)
+    res = in_bore_modes(inst, installed, n_modes=40, prestress=False)   # the liner alone
     f = np.asarray(res.frequencies_hz)
     assert res.rigid_body_modes == 4          # rotation, axial, two tilts
     for n in range(1, 6):

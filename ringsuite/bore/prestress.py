@@ -1,0 +1,113 @@
+"""The installed ring's pre-stress in its modes: geometric stiffness and load stiffness.
+
+Linearised about a stressed equilibrium, the second variation of the total potential is
+the elastic K plus two terms (docs/bore.md, "In-bore modes"):
+
+* the **geometric stiffness** of the hoop force N(s) [N] (tension positive): N times the
+  second-order part of the centroid line's Green strain,
+  ε₂ = ½ [(v_c' + k u_c)² + (u_c' − k v_c)² + w_c'²]  (the stretch squared, the in-plane
+  and the out-of-plane slope squared; (u_c, v_c, w_c) the centroid's motion), so
+  ½ xᵀ K_G x = ∫ N ε₂ ds;
+* the **load stiffness** of the loads that stay on the ring while it vibrates: the liner's
+  line load pushes towards the bore's axis wherever the contact point is now (a centrally
+  directed load, ½ ∫ F v_p² / r_p ds), the gas on the inner face is a follower pressure
+  (normal to the deformed face: −P ΔA₂, the second-order change of the enclosed area);
+  a dead load (fixed direction and point of action) has none.
+
+Every function returns a symmetric sparse matrix over the reference beam's DOFs; ``s`` and
+``w`` are quadrature points [m] and weights [m] of the reference circle's arc length.
+"""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import numpy as np
+import scipy.sparse as sp
+
+from ringsuite.beam.strain_operators import mass_kinematics
+
+
+def point_motion(ref, s: np.ndarray, eta: float, zeta: float, order: int = 0):
+    """Radial, tangential and axial motion of the section point (η, ζ) from the shear
+    centre [m] at ``s`` (sparse operators; ``order`` 1: their arc-length derivatives).
+
+    A rigid section moves a point by u + φ ζ radially, v + β_z η − β_r ζ tangentially and
+    w − φ η axially (the beam's kinetic-energy kinematics, shear strains included).
+    """
+    model = ref.model
+    R, ya, za = ref.radius, model.ring.section.y_alpha, model.ring.section.z_alpha
+    d = {(f, o): model.disc.evaluate(s, f, o + order) for f in ref.fields for o in (0, 1)}
+    kin = mass_kinematics(1.0 / R, d, R / (R + ya), ya, za)
+    return SimpleNamespace(u=(kin["u"] + zeta * kin["phi"]).tocsr(),
+                           v=(kin["v"] + eta * kin["beta_z"] - zeta * kin["beta_r"]).tocsr(),
+                           w=(kin["w"] - eta * kin["phi"]).tocsr(),
+                           phi=kin["phi"].tocsr(), beta_z=kin["beta_z"].tocsr(),
+                           beta_r=kin["beta_r"].tocsr())
+
+
+def load_height_stiffness(ref, s: np.ndarray, w: np.ndarray, f_out: np.ndarray, eta: float,
+                          zeta: float) -> sp.csr_matrix:
+    """A radial load ``f_out`` [N per m of s] (outward positive) at the section point (η, ζ)
+    from the shear centre, on the point's second-order radial motion under the section's
+    rotation ω = (φ, β_z, β_r): u₂ = −½ η (φ² + β_z²) + ½ ζ β_z β_r, V₂ = −f u₂."""
+    p = point_motion(ref, s, eta, zeta, 0)
+    wf = w * np.asarray(f_out, dtype=float)
+    return (_gram(p.phi, wf * eta) + _gram(p.beta_z, wf * eta)
+            - _gram(p.beta_z, wf * zeta, p.beta_r)).tocsr()
+
+
+def _gram(A: sp.spmatrix, weights: np.ndarray, B: sp.spmatrix | None = None) -> sp.csr_matrix:
+    """Aᵀ diag(weights) B, symmetrised (B = A by default)."""
+    B = A if B is None else B
+    G = A.T @ sp.diags(weights) @ B
+    return ((G + G.T) * 0.5).tocsr()
+
+
+def geometric_stiffness(ref, s: np.ndarray, w: np.ndarray, N: np.ndarray) -> sp.csr_matrix:
+    """K_G of the hoop force ``N`` [N] at ``s``: ∫ N ε₂ ds, ε₂ the second-order Green strain
+    of the centroid line (η = −y_α, ζ = −z_α from the shear centre)."""
+    sec = ref.model.ring.section
+    k = 1.0 / ref.radius
+    p0 = point_motion(ref, s, -sec.y_alpha, -sec.z_alpha, 0)
+    p1 = point_motion(ref, s, -sec.y_alpha, -sec.z_alpha, 1)
+    N = np.asarray(N, dtype=float)
+    wn = w * N
+    # and the stretch k u₂ of the centroid's second-order radial motion under the section's
+    # rotation about the shear centre (as a radial load −N/R at the centroid)
+    lever = load_height_stiffness(ref, s, w, -N * k, -sec.y_alpha, -sec.z_alpha)
+    return (_gram(p1.v + k * p0.u, wn) + _gram(p1.u - k * p0.v, wn) + _gram(p1.w, wn)
+            + lever).tocsr()
+
+
+def central_load_stiffness(ref, s: np.ndarray, w: np.ndarray, F: np.ndarray, eta: float,
+                           zeta: float, radius: float) -> sp.csr_matrix:
+    """A load of magnitude ``F`` [N per m of s] pointing at the bore's axis from the point
+    (η, ζ), at ``radius`` [m] from the axis: V = ∫ F |r_p| ds, whose second order is
+    ½ ∫ F v_p² / r_p ds (the axial motion keeps the distance to the axis)."""
+    p = point_motion(ref, s, eta, zeta, 0)
+    return _gram(p.v, w * np.asarray(F, dtype=float) / radius)
+
+
+def follower_load_stiffness(ref, s: np.ndarray, w: np.ndarray, P: float, eta: float,
+                            zeta: float) -> sp.csr_matrix:
+    """An outward pressure ``P`` [N per m of the loaded line] normal to the deformed line of
+    the point (η, ζ): V = −P ΔA, ΔA₂ = ½ ∫ [(u² + v²)/R + u v' − v u'] ds (R the reference
+    radius, s its arc length; for a split ring the antisymmetric end terms are dropped, the
+    symmetric part kept)."""
+    R = ref.radius
+    p0, p1 = point_motion(ref, s, eta, zeta, 0), point_motion(ref, s, eta, zeta, 1)
+    ww = w * float(P)
+    area = (_gram(p0.u, ww / R) + _gram(p0.v, ww / R) + _gram(p0.u, ww, p1.v)
+            - _gram(p0.v, ww, p1.u))
+    return (-area).tocsr()
+
+
+def axial_support_stiffness(ref, s: np.ndarray, w: np.ndarray, k_axial: float,
+                            y_support: float) -> sp.csr_matrix:
+    """The groove's flank as a line support of ``k_axial`` [N/m²] (axial force per length of
+    the support line per axial displacement) at ``y_support`` [m] radially from the
+    centroid: ∫ k (w − η_g φ)² (1 + y_g/R) ds, η_g = y_g − y_α."""
+    sec = ref.model.ring.section
+    p = point_motion(ref, s, y_support - sec.y_alpha, 0.0, 0)
+    return _gram(p.w, w * k_axial * (1.0 + y_support / ref.radius))
