@@ -1,0 +1,159 @@
+"""The pre-stressed ring: a closed ring under uniform radial pressure of three load types
+against the Fourier closed form of the same beam (tests/bore/fourier.py), the thin-ring
+buckling pressures, the groove's axial support out of plane, and the invariance of the
+installed state's pre-stress under the rigid rotation about the bore axis."""
+
+import math
+
+import numpy as np
+import pytest
+import scipy.linalg as la
+
+from ringsuite.beam.strain_operators import beam_coefficients
+from ringsuite.bore.bore import Bore
+from ringsuite.bore.install import Installation
+from ringsuite.bore.modes import in_bore_modes, liner_stiffness, prestress_stiffness
+from ringsuite.bore.prestress import (
+    axial_support_stiffness,
+    central_load_stiffness,
+    follower_load_stiffness,
+    geometric_stiffness,
+)
+from ringsuite.bore.reference import element_quadrature, reference
+from ringsuite.materials import Material
+from ringsuite.ring import Ring
+from ringsuite.section import library_section
+from ringsuite.section.shape import Section
+from tests.bore import fourier
+
+D, MAT = 89e-3, Material()
+A_RAD, H_AX = 3.244e-3, 1.067e-3
+
+
+def closed_ring(scale: float = 1.0) -> Ring:
+    a, h = A_RAD * scale, H_AX * scale
+    return Ring.from_section(Section.rectangle(a, h), D / 2 - a / 2, 0.0, material=MAT)
+
+
+def fe_pressure(ref, p: float, load: str):
+    """K + K_G + K_L, M of the finite elements for the inward pressure p at the centroid."""
+    s, w = element_quadrature(ref.model, 7)
+    R = ref.radius
+    K = ref.model.K + geometric_stiffness(ref, s, w, np.full(s.size, -p * R))
+    if load == "central":
+        K = K + central_load_stiffness(ref, s, w, np.full(s.size, p), 0.0, 0.0, R)
+    elif load == "follower":
+        K = K + follower_load_stiffness(ref, s, w, -p, 0.0, 0.0)
+    return K, ref.model.M, s, w
+
+
+def fe_frequencies(K, M) -> np.ndarray:
+    lam = la.eigh(K.toarray(), M.toarray(), eigvals_only=True, subset_by_index=[0, 39])
+    return np.sign(lam) * np.sqrt(np.abs(lam)) / (2 * math.pi)
+
+
+def nearest(f: np.ndarray, target: float) -> float:
+    return float(f[np.argmin(np.abs(f - target))])
+
+
+@pytest.fixture(scope="module")
+def ring_ref():
+    ring = closed_ring()
+    ref = reference(ring, D, elements=48, shear=False)
+    coef = beam_coefficients(ring, "curved", warping=ref.model.warping, shear=False)
+    assert max(abs(coef.y_alpha), abs(coef.z_alpha)) < 1e-9 * A_RAD   # centroid = shear centre
+    return ring, ref, coef
+
+
+@pytest.mark.parametrize("load", ["follower", "central", "dead"])
+def test_pressure_lowers_the_in_plane_modes_as_the_closed_form(ring_ref, load):
+    _ring, ref, coef = ring_ref
+    p = 0.5 * fourier.buckling_pressure(coef, 2, ref.fields, load)
+    K, M, _, _ = fe_pressure(ref, p, load)
+    f = fe_frequencies(K, M)
+    ip = np.ix_(fourier.IN_PLANE, fourier.IN_PLANE)
+    for n in (2, 3, 4):
+        K0, M0, d, w = fourier.ring_matrices(coef, n, ref.fields)
+        Kp = K0 + fourier.pressure_terms(coef, d, w, p, load)
+        free = fourier.frequencies(K0[ip], M0[ip])[0]      # the order's in-plane flexure
+        exact = fourier.frequencies(Kp[ip], M0[ip])[0]
+        assert 0.0 < exact < free
+        assert nearest(f, exact) == pytest.approx(exact, rel=1e-6), (load, n)
+
+
+def test_in_plane_frequency_vanishes_at_the_buckling_pressure(ring_ref):
+    _ring, ref, coef = ring_ref
+    pcr = fourier.buckling_pressure(coef, 2, ref.fields, "follower")
+    K0, M0, _d, _w = fourier.ring_matrices(coef, 2, ref.fields)
+    f0 = fourier.frequencies(K0[:2, :2], M0[:2, :2]).min()     # the in-plane flexural n = 2
+    K, M, _, _ = fe_pressure(ref, 0.999 * pcr, "follower")
+    f = fe_frequencies(K, M)
+    # ω² falls linearly: at 0.999 p_cr it is 0.001 of the free ring's
+    low = f[(f > 0.01 * f0) & (f < 0.1 * f0)]
+    assert low.size == 2 and low == pytest.approx(f0 * math.sqrt(1e-3), rel=2e-3)
+
+
+@pytest.mark.parametrize("load, thin", [
+    ("follower", lambda n: n * n - 1.0),
+    ("central", lambda n: (n * n - 1.0) ** 2 / (n * n - 2.0)),
+    ("dead", lambda n: n * n),
+])
+def test_buckling_pressures_reach_the_thin_ring_formulas(load, thin):
+    """p_cr R³/EI of the same beam against the inextensible thin ring's: the difference
+    falls as (a/R)² (extensibility and the section over R)."""
+    errs = []
+    for scale in (1.0, 0.25, 1 / 16):
+        ring = closed_ring(scale)
+        coef = beam_coefficients(ring, "curved", shear=False)
+        EI, R = MAT.E * A_RAD**3 * H_AX * scale**4 / 12, ring.radius
+        fields = ("u", "v", "w", "phi") + (("psi",) if coef.warping else ())
+        errs.append([fourier.buckling_pressure(coef, n, fields, load) * R**3 / EI / thin(n) - 1
+                     for n in (2, 3, 4)])
+    errs = np.abs(np.array(errs))
+    assert np.all(errs[2] < 1e-4), errs
+    assert np.all(errs[1] / errs[2] > 10.0), errs     # ~16 per halving of a/R twice over
+
+
+def test_out_of_plane_modes_on_the_groove_under_pressure(ring_ref):
+    _ring, ref, coef = ring_ref
+    p = 0.5 * fourier.buckling_pressure(coef, 2, ref.fields, "follower", fourier.OUT_OF_PLANE)
+    ka, yg = 1e8, 0.5e-3                     # N/m², the support line 0.5 mm outward
+    K, M, s, w = fe_pressure(ref, p, "follower")
+    K = K + axial_support_stiffness(ref, s, w, ka, yg)
+    f = fe_frequencies(K, M)
+    R = ref.radius
+    for n in (0, 1, 2, 3):
+        K0, M0, d, wq = fourier.ring_matrices(coef, n, ref.fields)
+        wg = d["w", 0] - yg * d["phi", 0]
+        Kp = K0 + fourier.pressure_terms(coef, d, wq, p, "follower") \
+            + ka * (1 + yg / R) * fourier.gram(wq, wg)
+        oop = np.zeros(5, bool)
+        oop[2:] = True
+        used = np.flatnonzero(oop & (np.diag(M0) > 0))
+        exact = fourier.frequencies(Kp[np.ix_(used, used)], M0[np.ix_(used, used)])
+        without = fourier.frequencies((K0 + fourier.pressure_terms(coef, d, wq, p, "follower")
+                                       )[np.ix_(used, used)], M0[np.ix_(used, used)])
+        lowest = exact[0]
+        assert lowest > max(without[0], 0.0)          # the groove stiffens
+        assert nearest(f, lowest) == pytest.approx(lowest, rel=1e-6), n
+
+
+def test_installed_prestress_leaves_the_rotation_about_the_bore_axis_free():
+    """The liner's load points at the axis and the gas follows the face: both turn with a
+    rigid rotation about the axis, so K_G + K_L must not resist it (an equilibrium check of
+    the hoop force, the load-height and the lever terms together)."""
+    ring = Ring.from_section(library_section("paper_table3"), 45.1e-3, 12e-3,
+                             radius_is="outer")
+    inst = Installation(ring, D)
+    st = inst.solve(Bore(D, contact_stiffness=liner_stiffness(D), gas_pressure=5e5))
+    K = prestress_stiffness(inst, st)
+    r = inst.ref.rigid["rotation"]
+    s, w = inst.mult.quad_s, inst.mult.quad_w
+    # the scale: the central part alone, ∫ F r_p ds, per the same rotation
+    sec, geo = ring.section, inst.ref.geometry
+    Kc = central_load_stiffness(inst.ref, s, w, np.interp(inst.ref.angle(s), st.angle,
+                                                           st.line_load),
+                                geo.outer - sec.y_alpha, 0.0, inst.ref.radius + geo.outer)
+    assert abs(r @ K @ r) < 1e-5 * (r @ Kc @ r)
+    res = in_bore_modes(inst, st, 4)
+    assert abs(res.rigid_frequencies_hz[0]) < 0.01 * res.frequencies_hz[0]
