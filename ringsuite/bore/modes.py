@@ -5,16 +5,20 @@ Four stiffnesses join the reference beam's K:
 * the liner's radial stiffness over the contact arcs, a Winkler foundation
   K_f = k ∫_contact N_cᵀ N_c dℓ on the contact line's radial motion u_c over the arcs where
   q > 0 (the mortar quadrature; dℓ the bore's length);
-* the installed hoop force's geometric stiffness (:mod:`ringsuite.bore.prestress`);
+* the geometric stiffness of the installed hoop force and moments
+  (:mod:`ringsuite.bore.prestress`);
 * the load stiffness of the contact line load (directed at the bore's axis) and of the gas
   on the inner face (a follower pressure) (:mod:`ringsuite.bore.prestress`);
 * optionally the groove's axial support, a line on the lower flank at its radial middle.
 
-Without the groove the rotation about the bore axis, the axial translation and the two
-tilts (each with the translation that keeps the contact line still) are rigid: four
-rigid-body modes; with it, one (the rotation). The installed bending moment's own geometric
-term (the out-of-plane coupling M φ w'') is not included (docs/bore.md says why and how
-large).
+Without the pre-stress and the groove, the rotation about the bore axis, the axial
+translation and the two tilts (each with the translation that keeps the contact line still)
+are rigid: four rigid-body modes. The pre-stress makes the tilts unstable (the liner's load
+points at the bore's axis, not into the tilted ring's plane), so without the groove's
+stiffness the groove holds the ring's mean plane (the axial translation and the tilts,
+mass-orthogonally); with the groove's stiffness it is a spring. Either way one rigid mode
+is left, the rotation. A tip that presses on the liner is a point contact, as in the
+statics (u_c = 0 there).
 """
 
 from __future__ import annotations
@@ -35,8 +39,9 @@ from ringsuite.bore.prestress import (
     follower_load_stiffness,
     geometric_stiffness,
     load_height_stiffness,
+    moment_stiffness,
 )
-from ringsuite.bore.result import hoop_force
+from ringsuite.bore.result import stress_resultants
 from ringsuite.errors import RingsuiteError
 from ringsuite.modal.result import ModalResult
 
@@ -109,16 +114,20 @@ def contact_foundation(inst, installed, stiffness: float) -> sp.csr_matrix:
     return ((Kf + Kf.T) * 0.5).tocsr()
 
 
-def prestress_stiffness(inst, installed) -> sp.csr_matrix:
-    """K_G of the installed hoop force plus the load stiffness of the contact line load
-    (towards the bore's axis) and of the gas on the inner face (a follower pressure)."""
+def prestress_stiffness(inst, installed, moments: bool = True) -> sp.csr_matrix:
+    """K_G of the installed hoop force (and, with ``moments``, of the installed moments)
+    plus the load stiffness of the contact line load (towards the bore's axis) and of the
+    gas on the inner face (a follower pressure)."""
     if installed.displacement is None:
         raise RingsuiteError("the installed state carries no displacement (solve it with "
                              "Installation.solve)")
     ref, m = inst.ref, inst.mult
     sec, geo, R = ref.model.ring.section, ref.geometry, ref.radius
     s, w = m.quad_s, m.quad_w * R / (0.5 * inst.diameter)      # centroid-length weights
-    K = geometric_stiffness(ref, s, w, hoop_force(inst, s, installed.displacement))
+    forces = stress_resultants(inst, s, installed.displacement)
+    K = geometric_stiffness(ref, s, w, forces[0])
+    if moments:
+        K = K + moment_stiffness(ref, s, w, forces[1], forces[2], forces[3])
     F = np.maximum(_touching(inst, installed), 0.0) * 0.5 * inst.diameter / R
     ends = np.array([0.0, ref.model.ring.length])
     P = np.asarray(installed.tip_forces, dtype=float)

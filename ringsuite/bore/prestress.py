@@ -25,7 +25,7 @@ from types import SimpleNamespace
 import numpy as np
 import scipy.sparse as sp
 
-from ringsuite.beam.strain_operators import mass_kinematics
+from ringsuite.beam.strain_operators import mass_kinematics, strain_measures
 
 
 def point_motion(ref, s: np.ndarray, eta: float, zeta: float, order: int = 0):
@@ -55,6 +55,30 @@ def load_height_stiffness(ref, s: np.ndarray, w: np.ndarray, f_out: np.ndarray, 
     wf = w * np.asarray(f_out, dtype=float)
     return (_gram(p.phi, wf * eta) + _gram(p.beta_z, wf * eta)
             - _gram(p.beta_z, wf * zeta, p.beta_r)).tocsr()
+
+
+def moment_stiffness(ref, s: np.ndarray, w: np.ndarray, m_ip: np.ndarray, m_op: np.ndarray,
+                     torque: np.ndarray) -> sp.csr_matrix:
+    """K_M of the pre-stress moments at ``s`` (the generalised forces conjugate to κ_ip,
+    κ_op and the twist [N·m]): ∫ m · Δκ₂ ds with the second-order curvature change of a
+    section turning by ω, Δκ₂ = −½ ω × κ₁ (κ₁ the linear curvature vector; docs/bore.md).
+
+    In (e_r, e_θ, e_z): ω = (β_r, φ, β_z), κ₁ = (κ_op, τ, −κ_ip), m = (M_op, T, −M_ip).
+    A rigid motion (κ₁ = 0) costs nothing; under a self-equilibrated moment it is a null
+    vector.
+    """
+    model = ref.model
+    R, ya, za = ref.radius, model.ring.section.y_alpha, model.ring.section.z_alpha
+    d = {(f, o): model.disc.evaluate(s, f, o) for f in ref.fields for o in (0, 1, 2)}
+    kin = mass_kinematics(1.0 / R, d, R / (R + ya), ya, za)
+    eps = strain_measures(1.0 / R, d, R / (R + ya))
+    br, ph, bz = kin["beta_r"].tocsr(), kin["phi"].tocsr(), kin["beta_z"].tocsr()
+    kop, tau, kip = (eps[n].tocsr() for n in ("kappa_op", "twist", "kappa_ip"))
+    wi, wo, wt = (w * np.asarray(a, dtype=float) for a in (m_ip, m_op, torque))
+    # xᵀ K x = −∫ m · (ω × κ₁)
+    K = (_gram(ph, wo, kip) + _gram(bz, wo, tau) - _gram(bz, wt, kop) - _gram(br, wt, kip)
+         + _gram(br, wi, tau) - _gram(ph, wi, kop))
+    return K.tocsr()
 
 
 def _gram(A: sp.spmatrix, weights: np.ndarray, B: sp.spmatrix | None = None) -> sp.csr_matrix:

@@ -163,12 +163,14 @@ def _strains(inst, s: np.ndarray, x: np.ndarray, ops: dict | None = None
     return e, C
 
 
-def hoop_force(inst, s: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """The section's axial force N [N] (tension positive) at ``s`` [m] of displacement ``x``."""
+def stress_resultants(inst, s: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """C (e − e*) (8, len(s)) at ``s`` [m] of displacement ``x``: the generalised forces
+    conjugate to the strain measures (row 0 the axial force N [N], tension positive; rows
+    1–3 the moments conjugate to κ_ip, κ_op and the twist [N·m])."""
     d = inst.ref.model.disc
     ops = {(f, o): d.evaluate(s, f, o) for f in inst.ref.fields for o in (0, 1, 2)}
     e, C = _strains(inst, s, x, ops)
-    return C[0] @ e
+    return C @ e
 
 
 def _stress(inst, e: np.ndarray) -> np.ndarray:

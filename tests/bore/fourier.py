@@ -95,3 +95,13 @@ def buckling_pressure(coef, n: int, fields, load: str, block=IN_PLANE) -> float:
     mu = la.eigvals(B, A)           # 1/p
     mu = mu.real[np.abs(mu.imag) < 1e-9 * np.abs(mu).max()]
     return float(1.0 / mu.max())
+
+
+def moment_terms(coef, d, w, M: float) -> np.ndarray:
+    """K_M of a uniform pre-stress moment M [N·m] conjugate to κ_ip (a doubly symmetric
+    section, λ = 1): ½ xᵀ K x = ∫ ½ M (β_r τ − φ κ_op) ds, β_r = w', τ = φ' + w'/R,
+    κ_op = w'' − φ/R (docs/bore.md)."""
+    R = 1.0 / coef.curvature
+    br, ph = d["w", 1], d["phi", 0]
+    tau, kop = d["phi", 1] + d["w", 1] / R, d["w", 2] - d["phi", 0] / R
+    return M * (gram(w, br, tau) - gram(w, ph, kop))

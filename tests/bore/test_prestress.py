@@ -18,6 +18,7 @@ from ringsuite.bore.prestress import (
     central_load_stiffness,
     follower_load_stiffness,
     geometric_stiffness,
+    moment_stiffness,
 )
 from ringsuite.bore.reference import element_quadrature, reference
 from ringsuite.materials import Material
@@ -157,3 +158,26 @@ def test_installed_prestress_leaves_the_rotation_about_the_bore_axis_free():
     assert abs(r @ K @ r) < 1e-5 * (r @ Kc @ r)
     res = in_bore_modes(inst, st, 4)
     assert abs(res.rigid_frequencies_hz[0]) < 0.01 * res.frequencies_hz[0]
+
+
+def test_a_uniform_moment_shifts_the_out_of_plane_modes_as_the_closed_form(ring_ref):
+    """A closed ring with a uniform eigen-curvature carries a uniform moment and no hoop
+    force (self-equilibrated): K_M against the Fourier form, and every rigid motion of the
+    ring a null vector of K_M (the naive straight-beam M φ w'' would couple the tilts)."""
+    _ring, ref, coef = ring_ref
+    s, w = element_quadrature(ref.model, 7)
+    M0 = 0.1 * coef.C[2, 2] / ref.radius      # a tenth of the out-of-plane EI/R
+    one = np.ones(s.size)
+    KM = moment_stiffness(ref, s, w, M0 * one, 0 * one, 0 * one)
+    for name, r in ref.rigid.items():
+        assert np.linalg.norm(KM @ r) <= 1e-8 * np.linalg.norm(abs(KM) @ abs(r)), name
+    f = fe_frequencies(ref.model.K + KM, ref.model.M)
+    op = np.ix_(fourier.OUT_OF_PLANE, fourier.OUT_OF_PLANE)
+    for n in (2, 3, 4):
+        K0, Mm, d, wq = fourier.ring_matrices(coef, n, ref.fields)
+        used = [i for i in fourier.OUT_OF_PLANE if Mm[i, i] > 0]
+        op = np.ix_(used, used)
+        free = fourier.frequencies(K0[op], Mm[op])[0]
+        exact = fourier.frequencies((K0 + fourier.moment_terms(coef, d, wq, M0))[op], Mm[op])[0]
+        assert abs(exact / free - 1) > 1e-3                   # the moment moves them
+        assert nearest(f, exact) == pytest.approx(exact, rel=1e-6), n
