@@ -28,14 +28,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     add_geometry_options(p, unused_material={
         "rho": "the installed ring is a static problem: density is not used"})
     p.add_argument("--bore", required=True, metavar="D", help="bore diameter, e.g. 89mm")
-    p.add_argument("--distortion", default=None, metavar="N:AMP_UM:PHASE_DEG,...",
-                   help="bore distortion, Fourier orders 0..12: order:amplitude in um:phase "
-                        "in deg from the gap's centre, e.g. 2:10:0,4:3:45")
-    p.add_argument("--contact-stiffness", default=None, metavar="K",
-                   help="liner's radial contact stiffness per unit length [N/m^2 = Pa], e.g. "
-                        "1e11; default a rigid liner")
-    p.add_argument("--gas-pressure", default=None, metavar="P",
-                   help="gas pressure behind the ring (its inner face), e.g. 5bar")
+    add_bore_condition_options(p, "default a rigid liner")
     p.add_argument("--conformability", default=None, metavar="N,...",
                    help="also print the largest amplitude of each order the ring follows "
                         "without light, e.g. 2,3,4")
@@ -45,19 +38,40 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def _bore(args: argparse.Namespace):
+def add_bore_condition_options(p: argparse.ArgumentParser, liner_default: str) -> None:
+    """``--distortion``, ``--contact-stiffness``, ``--gas-pressure``: the bore the ring sits in
+    beside its diameter (the one vocabulary of ``bore`` and ``modes --in-bore``; the study
+    keys ``distortion``, ``contact_stiffness``, ``gas_pressure``)."""
+    p.add_argument("--distortion", default=None, metavar="N:AMP_UM:PHASE_DEG,...",
+                   help="bore distortion, Fourier orders 0..12: order:amplitude in um:phase "
+                        "in deg from the gap's centre, e.g. 2:10:0,4:3:45")
+    p.add_argument("--contact-stiffness", default=None, metavar="K",
+                   help="liner's radial contact stiffness per unit length [N/m^2 = Pa], e.g. "
+                        f"1e11; {liner_default}")
+    p.add_argument("--gas-pressure", default=None, metavar="P",
+                   help="gas pressure behind the ring (its inner face), e.g. 5bar")
+
+
+#: The options of :func:`add_bore_condition_options`.
+BORE_CONDITION_OPTIONS = ("--distortion", "--contact-stiffness", "--gas-pressure")
+
+
+def bore_from_options(args: argparse.Namespace, diameter_option: str = "--bore",
+                      default_stiffness: float | None = None):
+    """The :class:`~ringsuite.bore.bore.Bore` of ``diameter_option`` and the bore-condition
+    options (``default_stiffness`` [N/m²] when ``--contact-stiffness`` is not given)."""
     from ringsuite.bore.bore import Bore, parse_distortion
 
-    D = quantity_option(args, "--bore", "length")
+    D = quantity_option(args, diameter_option, "length")
     k = quantity_option(args, "--contact-stiffness", "pressure")
     p = quantity_option(args, "--gas-pressure", "pressure", positive=False)
     if p is not None and p < 0:
         raise RingsuiteError(f"--gas-pressure must be >= 0 (gauge), got {args.gas_pressure!r}")
     dist = parse_distortion(args.distortion) if args.distortion else ()
     try:
-        return Bore(D, dist, k, p or 0.0)
+        return Bore(D, dist, default_stiffness if k is None else k, p or 0.0)
     except RingsuiteError as exc:
-        raise RingsuiteError(f"--bore/--distortion: {exc}") from None
+        raise RingsuiteError(f"{diameter_option}/--distortion: {exc}") from None
 
 
 def _orders(text: str | None) -> list[int]:
@@ -80,7 +94,7 @@ def run(args: argparse.Namespace) -> int:
     orders = _orders(args.conformability)
     t0 = time.perf_counter()
     ring = ring_from_options(args)
-    bore = _bore(args)
+    bore = bore_from_options(args)
     inst = Installation(ring, bore.diameter, shear=args.shear)
     result = inst.solve(bore)
     conf = {n: conformability(inst, bore, n) for n in orders} if orders else {}

@@ -61,12 +61,20 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
     add_memory_option(p)
     add_quiet_option(p)
+    p.add_argument("--in-bore", default=None, metavar="D",
+                   help="refused: the 3D solid has no in-bore model (use ringsuite modes "
+                        "--in-bore D for the installed beam beside the free one)")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     from ringsuite.analysis.beam_vs_solid import compare_beam_solid
 
+    if args.in_bore is not None:
+        raise RingsuiteError("--in-bore: compare pairs the beam with the 3D solid, and the "
+                             "solid has no in-bore model (no contact, no pre-stress); "
+                             "`ringsuite modes --in-bore D` gives the installed beam beside "
+                             "the free beam")
     t0 = time.perf_counter()
     ring = ring_from_options(args)
     check_gap_for_bc(args, ring)

@@ -10,6 +10,7 @@ from ringsuite.beam.model import DEFAULT_SIZE_WARPING_CLAMP, build_model
 from ringsuite.beam.modes import solve_modes
 from ringsuite.cli import budget
 from ringsuite.cli.budget import add_memory_option
+from ringsuite.cli.in_bore import add_in_bore_options, in_bore_requested, run_in_bore
 from ringsuite.cli.options import (
     add_ring_options,
     clamp_from_options,
@@ -35,11 +36,14 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
     add_plot_option(p, "PREFIX-modes.png (the mode shapes, up to 6)")
     add_memory_option(p)
+    add_in_bore_options(p)
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     plots = Plots.from_args(args)   # checked before any computing
+    if in_bore_requested(args):
+        return run_in_bore(args, plots)
     nodes = args.nodes or max(DEFAULT_SIZE_WARPING_CLAMP.values())
     # --modes above 8 checks against a grid twice as fine
     budget.check(args, f"the beam model of {nodes} nodes", budget.beam_bytes(

@@ -49,10 +49,14 @@ class Rendered:
     figures : Mapping[str, Any]
         ``{stem: matplotlib Figure}``; saved as ``<study>-<stem>.png``.
         A figure's caption is its ``get_label()`` if set, else the stem.
+    title : str
+        The section's heading instead of the study's name (a study name cannot hold
+        spaces); "" keeps the name.
     """
 
     markdown: str
     figures: Mapping[str, Any] = field(default_factory=dict)
+    title: str = ""
 
 
 Renderer = Callable[[StudyStore], "Rendered | tuple[str, Mapping[str, Any]]"]
@@ -331,17 +335,20 @@ def write_report(results_dir: str | Path, *, dpi: int = 110) -> Path:
     ]
     if skipped:
         lines += ["", f"Skipped (not valid ringsuite stores): {', '.join(skipped)}."]
-    missing = [n for n in previous_sections(d / REPORT_NAME) if n not in {s.name for s in stores}]
+    rendered = [(s, render_study(s)) for s in stores]
+    heading = {s.name: next((r.title for r in rs if r.title), s.name) for s, rs in rendered}
+    present = set(heading) | set(heading.values())
+    missing = [n for n in previous_sections(d / REPORT_NAME) if n not in present]
     if missing:   # never drop a section silently: say which stores this folder lacks now
         print(f"warning: {d / REPORT_NAME} had section(s) {', '.join(missing)} whose stores "
               f"are not in {d}: the new report lacks them", file=sys.stderr)
         lines += ["", "Not in this folder (sections of the previous report whose stores are "
                   f"missing): {', '.join(missing)}."]
-    for s in stores:
-        lines += ["", f"## {s.name}", ""]
+    for s, rs in rendered:
+        lines += ["", f"## {heading[s.name]}", ""]
         if s.header.description:
             lines += [s.header.description.strip(), ""]
-        for r in render_study(s):
+        for r in rs:
             lines += [r.markdown.rstrip(), ""]
             for stem, fig in r.figures.items():
                 fname = f"{s.name}-{stem}.png"

@@ -1,0 +1,113 @@
+"""Study case kind ``in_bore_modes``: the ring installed in its bore, its modes beside the
+free ring's (docs/bore.md, "In-bore modes").
+
+The keys of ``ringsuite bore`` / ``ringsuite modes --in-bore``: ``bore`` (the bore diameter
+the ring is installed in; a ``free_shape`` pattern is designed for it), ``distortion``
+(``"2:10:0,4:3:45"``, order:amplitude µm:phase deg), ``contact_stiffness`` (the liner's
+[N/m²]; default the cast-iron liner estimate), ``gas_pressure`` [Pa], ``groove_stiffness``
+[N/m²] (0: the groove holds the ring's mean plane only), ``prestress``.
+
+Outputs: ``frequencies`` (in the bore) and ``free_frequencies`` (the same ring free-free)
+[Hz], a ``modes`` table (mode, in-bore Hz and kind, free Hz and kind), and the installed
+state's ``tangential_force``, ``p0``, ``largest_gap``, ``contact_fraction`` with the
+resolved ``liner_stiffness``, ``groove_stiffness``, ``gas_pressure``, ``bore_diameter``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ringsuite.section.library import library_version
+from ringsuite.study.case_result import CaseResult, Table
+from ringsuite.study.kinds.beam import (
+    _GAP,
+    FREE_SHAPE_PARAMS,
+    MATERIAL_OUTPUTS,
+    SECTION_PARAMS,
+    _check_section,
+    check_free_shape,
+    free_shape_attrs,
+    material_attrs,
+    ring_of,
+)
+from ringsuite.study.registry import Param, ParamError, register_case_kind
+
+PARAMS = {
+    **SECTION_PARAMS, **_GAP,
+    "free_shape": FREE_SHAPE_PARAMS["free_shape"],
+    "closed_gap": FREE_SHAPE_PARAMS["closed_gap"],
+    "bore": Param("float", "m", doc="bore diameter the ring is installed in (and a free shape "
+                  "designed for)", positive=True),
+    "distortion": Param("str", "", "", "bore distortion order:amplitude_um:phase_deg,... "
+                        "('' round)"),
+    "contact_stiffness": Param("float", "N/m^2", None, "liner's radial stiffness per length "
+                               "(default: the grey cast-iron liner estimate)", positive=True),
+    "gas_pressure": Param("float", "Pa", 0.0, "gauge gas pressure behind the ring", min=0.0),
+    "groove_stiffness": Param("float", "N/m^2", 0.0, "groove's axial line support (0: the "
+                              "groove holds the mean plane only)", min=0.0),
+    "prestress": Param("bool", "", True, "the installed hoop force's and moments' geometric "
+                       "stiffness and the loads' stiffness"),
+    "n_modes": Param("int", "1", 8, "elastic modes", min=1, max=40),
+}
+
+
+def run_in_bore_modes(params: dict) -> CaseResult:
+    """Install the ring, solve its in-bore modes and the free ring's."""
+    from ringsuite.beam.model import build_model
+    from ringsuite.beam.modes import solve_modes
+    from ringsuite.bore.bore import Bore, parse_distortion
+    from ringsuite.bore.install import Installation
+    from ringsuite.bore.modes import in_bore_modes, liner_stiffness
+
+    ring = ring_of(params)
+    D = params["bore"]
+    k = params.get("contact_stiffness") or liner_stiffness(D)
+    dist = parse_distortion(params["distortion"]) if params.get("distortion") else ()
+    bore = Bore(D, dist, k, params["gas_pressure"])
+    inst = Installation(ring, D)
+    state = inst.solve(bore)
+    n = params["n_modes"]
+    res = in_bore_modes(inst, state, n, groove_stiffness=params["groove_stiffness"],
+                        prestress=params["prestress"])
+    free = solve_modes(build_model(ring, "free-free"), n)
+    f, ff = res.frequencies_hz, free.frequencies_hz
+    table = Table.from_columns([
+        ("mode", np.arange(1, f.size + 1), "1"), ("frequency", f, "Hz"),
+        ("kind", list(res.kinds), ""), ("free_frequency", ff[:f.size], "Hz"),
+        ("free_kind", list(free.kinds)[:f.size], "")])
+    touching = float(np.mean(state.line_load > 0.0))
+    attrs = {"bore_diameter": (D, "m"), "liner_stiffness": (float(k), "N/m^2"),
+             "groove_stiffness": (float(params["groove_stiffness"]), "N/m^2"),
+             "gas_pressure": (float(params["gas_pressure"]), "Pa"),
+             "prestress": (int(bool(params["prestress"])), "1"),
+             "tangential_force": (float(state.tangential_force), "N"),
+             "p0": (float(state.p0), "Pa"), "largest_gap": (float(state.largest_gap), "m"),
+             "contact_fraction": (touching, "1"),
+             "rigid_body_modes": (int(res.rigid_body_modes), "1"),
+             "R_centroid": (float(ring.radius), "m"), **material_attrs(ring.material),
+             **free_shape_attrs(ring)}
+    return CaseResult(attrs=attrs, arrays={"frequencies": (f, "Hz"),
+                                           "free_frequencies": (ff, "Hz")},
+                      tables={"modes": table})
+
+
+def _check(params: dict) -> None:
+    from ringsuite.bore.bore import parse_distortion
+    from ringsuite.errors import RingsuiteError
+
+    _check_section(params)
+    check_free_shape({**params, "bc": "free-free"})
+    if params.get("distortion"):
+        try:
+            parse_distortion(params["distortion"])
+        except RingsuiteError as exc:
+            raise ParamError(str(exc), "distortion") from None
+
+
+register_case_kind("in_bore_modes", run_in_bore_modes, PARAMS, validate=_check,
+                   version=library_version(),
+                   outputs=("frequencies", "free_frequencies", "modes", "bore_diameter",
+                            "liner_stiffness", "groove_stiffness", "gas_pressure", "prestress",
+                            "tangential_force", "p0", "largest_gap", "contact_fraction",
+                            "rigid_body_modes", "R_centroid", "free_shape", *MATERIAL_OUTPUTS),
+                   doc="the ring installed in its bore: its modes beside the free ring's")
