@@ -135,13 +135,13 @@ def prestress_stiffness(inst, installed, moments: bool = True) -> sp.csr_matrix:
     for at, wt, load in ((s, w, F), (ends, np.ones(2), P)):   # the tips' point forces too
         if np.any(load):
             K = K + central_load_stiffness(ref, at, wt, load, eta_c, zeta_c, R + geo.outer)
-            K = K + load_height_stiffness(ref, at, wt, -load, eta_c, zeta_c)
+            K = K + load_height_stiffness(ref, at, wt, -load, eta_c, zeta_c, twist=False)
     p = installed.bore.gas_pressure
     if p:
         eta_g, zeta_g = -geo.inner - sec.y_alpha, geo.z_gas - sec.z_alpha
         K = K + follower_load_stiffness(ref, s, w, p * geo.height, eta_g, zeta_g)
         g = np.full(s.size, p * geo.height * (R - geo.inner) / R)
-        K = K + load_height_stiffness(ref, s, w, g, eta_g, zeta_g)
+        K = K + load_height_stiffness(ref, s, w, g, eta_g, zeta_g, twist=False)
     return K.tocsr()
 
 
@@ -195,4 +195,27 @@ def in_bore_modes(inst, installed, n_modes: int = 10, stiffness: float | None = 
         K, M, T = Tp.T @ K @ Tp, Tp.T @ M @ Tp, T @ Tp
     on_liner = dataclasses.replace(model, K=((K + K.T) * 0.5).tocsr(),
                                    M=((M + M.T) * 0.5).tocsr(), T=T.tocsr(), K_foundation=Kf)
-    return solve_modes(on_liner, n_modes, rigid_modes=rigid)
+    try:
+        return solve_modes(on_liner, n_modes, rigid_modes=rigid)
+    except RingsuiteError:
+        _refuse_unstable(on_liner, rigid, settings)
+        raise
+
+
+def _refuse_unstable(model, rigid: int, settings: InBoreSettings) -> None:
+    """Raise a clear error when the pre-stressed ring has a negative ω² (it buckles)."""
+    import scipy.linalg as la
+
+    lam = la.eigh(model.K.toarray(), model.M.toarray(), eigvals_only=True,
+                  subset_by_index=[0, rigid + 1])
+    scale = abs(lam[-1])
+    negative = lam[lam < -1e-6 * scale]
+    if negative.size:
+        f = math.sqrt(-negative[0]) / (2.0 * math.pi)
+        hint = ("give the groove's axial support (--groove-stiffness / groove_stiffness)"
+                if settings.groove_stiffness == 0.0 else "the groove's support is too soft")
+        raise RingsuiteError(
+            f"the installed ring is unstable in the bore: {negative.size} mode(s) with "
+            f"ω² < 0 (the lowest at {f:.3g}i Hz; the installed hoop force and moments buckle "
+            f"it out of plane without axial support); {hint}, or leave out the pre-stress "
+            "(--no-prestress)")

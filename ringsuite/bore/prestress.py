@@ -47,14 +47,21 @@ def point_motion(ref, s: np.ndarray, eta: float, zeta: float, order: int = 0):
 
 
 def load_height_stiffness(ref, s: np.ndarray, w: np.ndarray, f_out: np.ndarray, eta: float,
-                          zeta: float) -> sp.csr_matrix:
+                          zeta: float, twist: bool = True) -> sp.csr_matrix:
     """A radial load ``f_out`` [N per m of s] (outward positive) at the section point (η, ζ)
     from the shear centre, on the point's second-order radial motion under the section's
-    rotation ω = (φ, β_z, β_r): u₂ = −½ η (φ² + β_z²) + ½ ζ β_z β_r, V₂ = −f u₂."""
+    rotation ω = (φ, β_z, β_r): u₂ = −½ η (φ² + β_z²) + ½ ζ β_z β_r, V₂ = −f u₂.
+
+    ``twist=False`` leaves out the φ² part: a load whose line of action stays through the
+    shear centre as the section twists (the gas on the inner face, normal to it; the liner
+    on a crowned running face, docs/bore.md).
+    """
     p = point_motion(ref, s, eta, zeta, 0)
     wf = w * np.asarray(f_out, dtype=float)
-    return (_gram(p.phi, wf * eta) + _gram(p.beta_z, wf * eta)
-            - _gram(p.beta_z, wf * zeta, p.beta_r)).tocsr()
+    K = _gram(p.beta_z, wf * eta) - _gram(p.beta_z, wf * zeta, p.beta_r)
+    if twist:
+        K = K + _gram(p.phi, wf * eta)
+    return K.tocsr()
 
 
 def moment_stiffness(ref, s: np.ndarray, w: np.ndarray, m_ip: np.ndarray, m_op: np.ndarray,

@@ -120,6 +120,24 @@ def _ring_rows(cmd: str, *, section_alt: str, isotropic: bool) -> dict:
     return rows
 
 
+def _in_bore_rows(m: list[str], mc: list[str]) -> dict:
+    """``modes --in-bore D`` and the installed ring's options (refused without it); the ring
+    with the free shape that presses uniformly (the circle of ``m`` buckles out of plane in
+    the bore without the groove: tests/cli/test_bad_input.py)."""
+    ib = sub(sub(m, "--free-shape", "uniform"), "--in-bore", "89mm")
+    without = ["belongs to the installed ring", "--in-bore"]
+    rows = {"--in-bore": [(ib, CHANGES),
+                          (sub(mc, "--in-bore", "89mm"), ("refused", ["--in-bore", "--bc"]))]}
+    for option, value in (("--distortion", "2:5:0"), ("--contact-stiffness", "1e10"),
+                          ("--gas-pressure", "2bar"), ("--groove-stiffness", "1e9")):
+        rows[option] = [(sub(ib, option, value), CHANGES, ib),
+                        (sub(m, option, value), ("refused", [option, *without]))]
+    rows["--no-prestress"] = [(sub(ib, "--no-prestress"), CHANGES, ib),
+                              (sub(m, "--no-prestress"), ("refused", ["--no-prestress",
+                                                                      *without]))]
+    return rows
+
+
 def _free_shape_option_rows(b: list[str]) -> dict:
     """``--free-shape`` and the options of a free-shape ring (modes, fea, compare)."""
     fs = sub(b, "--free-shape", "uniform")
@@ -198,6 +216,7 @@ def _variants() -> dict:
             "--modes": [(sub(m, "--modes", "4"), CHANGES)],
             "--json": [(drop(m, "--json"), CHANGES)],
             "--plot": [(sub(m, "--plot", "p"), CHANGES)],
+            **_in_bore_rows(m, mc),
         },
         "fea": {
             **_ring_rows("fea", section_alt="paper_rectangle", isotropic=True),
@@ -246,6 +265,8 @@ def _variants() -> dict:
             "--clamp-arc": [(sub(c, "--clamp-arc", "5mm"), ("refused", ["--clamp-arc"])),
                             (sub(cc, "--clamp-arc", "5mm"), CHANGES)],
             "--json": [(drop(c, "--json"), CHANGES)],
+            "--in-bore": [(sub(c, "--in-bore", "89mm"),
+                           ("refused", ["--in-bore", "solid has no in-bore model"]))],
         },
         "sweep": {
             **_ring_rows("sweep", section_alt="paper_rectangle", isotropic=False),
