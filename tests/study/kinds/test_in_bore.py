@@ -1,0 +1,60 @@
+"""The in_bore_modes kind and its report section: a one-case study run end to end, its
+store rendered as "## The ring in the bore" with the Campbell diagram's crossings."""
+
+import math
+
+import numpy as np
+
+from ringsuite.cli.main import main
+from ringsuite.report.in_bore import ORDERS, crossings
+from ringsuite.study.store import open_study
+
+STUDY = """
+[study]
+name = "in_bore"
+kinds = ["in_bore_modes"]
+renderer = "in_bore"
+
+[defaults]
+section = "paper_table3"
+R = 0.0445
+gap = 0.012
+free_shape = "uniform"
+bore = 0.089
+n_modes = 4
+
+[[case]]
+id = "cold"
+kind = "in_bore_modes"
+"""
+
+
+def test_crossings_are_where_the_orders_reach_the_frequencies():
+    cross = crossings([100.0, 2000.0])
+    # f = k rpm / 60: 100 Hz is met by every order k ≥ 0.75 below 8000 rpm, 2000 Hz by none
+    assert [c[2] for c in cross if c[0] == 1] == sorted(
+        [k for k in ORDERS if 6000.0 / k <= 8000.0], reverse=True)
+    assert all(c[0] == 1 for c in cross)
+    assert all(math.isclose(c[3], 60.0 * 100.0 / c[2]) for c in cross)
+
+
+def test_in_bore_study_renders_the_ring_in_the_bore(tmp_path, capsys):
+    (tmp_path / "s.toml").write_text(STUDY)
+    out = tmp_path / "o"
+    assert main(["study", str(tmp_path / "s.toml"), "--out", str(out), "--jobs", "1",
+                 "--quiet"]) == 0
+    case = open_study(out / "in_bore.h5").cases["cold"]
+    f = np.asarray(case.result.arrays["frequencies"].value)
+    ff = np.asarray(case.result.arrays["free_frequencies"].value)
+    assert f.size == 4 and ff.size == 4
+    assert case.result.attrs["liner_stiffness"].value > 0      # the liner estimate, resolved
+    assert case.result.attrs["rigid_body_modes"].value == 1
+    assert main(["report", str(out)]) == 0
+    text = (out / "REPORT.md").read_text()
+    assert "\n## The ring in the bore\n" in text and "\n## in_bore\n" not in text
+    assert (out / "in_bore-campbell.png").stat().st_size > 10_000
+    section = text.split("## The ring in the bore", 1)[1]
+    for mode, _fi, k, rpm in crossings(f):
+        assert f"{k:g} ({rpm:.0f})" in section, (mode, k)
+    for x in (*f, *ff):
+        assert f"{x:.1f}" in section
