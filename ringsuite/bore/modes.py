@@ -57,10 +57,10 @@ LINER_E, LINER_NU, LINER_WALL = 110e9, 0.26, 6e-3
 
 def liner_stiffness(bore_diameter: float, E: float = LINER_E, nu: float = LINER_NU,
                     wall: float = LINER_WALL) -> float:
-    """Radial stiffness [N/m²] of a long cylindrical liner (radius D/2, wall t) under a
-    narrow ring line load: k = 2 E t β / R²... written as 2 (E t / R²) / β, β⁴ = 3(1 − ν²) /
-    (R² t²) (the beam on an elastic foundation; a band of the ring's height h ≪ 1/β loads it
-    as a line)."""
+    """Radial stiffness [N/m²] of a long cylindrical liner (radius R = D/2, wall t) under a
+    narrow axisymmetric ring line load: k = P/w = 2 (E t / R²) / β, β⁴ = 3 (1 − ν²) / (R t)²
+    (the shell as a beam on an elastic foundation, docs/bore.md; a band of the ring's height
+    h ≪ 1/β loads it as a line). 8.4e9 N/m² for the default liner of an 89 mm bore."""
     R = 0.5 * float(bore_diameter)
     beta = (3.0 * (1.0 - nu**2) / (R * wall) ** 2) ** 0.25
     return 2.0 * E * wall / (R**2 * beta)
