@@ -11,7 +11,9 @@
   :func:`conformability`;
 * :mod:`~ringsuite.bore.result` -- :class:`InstalledRing` (line load, gaps, light arcs,
   closed gap, Ft, p0, moment, stress, twist), recovered from the contact solution;
-* :mod:`~ringsuite.bore.modes` -- the in-bore modes on the liner's radial stiffness;
+* :mod:`~ringsuite.bore.prestress` -- the installed pre-stress's geometric stiffness and the
+  loads' stiffness (liner, gas, groove);
+* :mod:`~ringsuite.bore.modes` -- the in-bore modes, linearised about the installed state;
 * :mod:`~ringsuite.bore.plot` -- polar figures of the line load and the gap.
 
 Rank: after ``beam`` and ``modal`` (it builds the beam's K), before ``dynamics``.
