@@ -26,6 +26,8 @@ _REFUSED = (
     ("discretisation", "hermite5", "the installed ring is on quintic Hermite elements"),
     ("clamp_springs", None, "a ring in its bore has no clamp"),
     ("clamp_arc", None, "a ring in its bore has no clamp"),
+    *((f"foundation_{q}", None, "a ring in its bore has no clamp") for q in "uvw"),
+    ("foundation_phi", None, "a ring in its bore has no clamp"),
 )
 
 

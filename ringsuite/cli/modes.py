@@ -42,12 +42,13 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     plots = Plots.from_args(args)   # checked before any computing
-    if in_bore_requested(args):
-        return run_in_bore(args, plots)
+    in_bore = in_bore_requested(args)
     nodes = args.nodes or max(DEFAULT_SIZE_WARPING_CLAMP.values())
     # --modes above 8 checks against a grid twice as fine
     budget.check(args, f"the beam model of {nodes} nodes", budget.beam_bytes(
         nodes * (2 if args.modes > 8 else 1)), "fewer --nodes")
+    if in_bore:
+        return run_in_bore(args, plots)
     t0 = time.perf_counter()
     ring = ring_from_options(args)
     model = build_model(ring, args.bc, args.formulation, args.discretisation, args.nodes,
