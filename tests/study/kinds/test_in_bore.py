@@ -58,3 +58,6 @@ def test_in_bore_study_renders_the_ring_in_the_bore(tmp_path, capsys):
         assert f"{k:g} ({rpm:.0f})" in section, (mode, k)
     for x in (*f, *ff):
         assert f"{x:.1f}" in section
+    # rendered again over its own report: the titled section is not taken for a missing one
+    assert main(["report", str(out)]) == 0
+    assert "Not in this folder" not in (out / "REPORT.md").read_text()
