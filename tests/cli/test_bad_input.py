@@ -128,6 +128,8 @@ CASES = [
                            "--in-bore", "89mm"], 2, ["bore 89 mm", "tips would overlap"]),
     ("in-bore-not-pressing", ["modes", *RING[:2], "--radius", "40mm", "--gap", "12mm",
                               "--in-bore", "89mm"], 2, ["does not press", "Ft"]),
+    ("in-bore-foundation", ["modes", *RING, "--in-bore", "89mm", "--foundation-u", "1e9"], 2,
+     ["--in-bore", "--foundation-u", "no clamp"]),
     ("in-bore-unstable", ["modes", *RING, "--in-bore", "89mm"], 2,
      ["unstable in the bore", "--groove-stiffness"]),
     ("compare-in-bore", ["compare", "--section", "paper_rectangle", "--radius", "44.5mm",
