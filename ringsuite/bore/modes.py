@@ -167,6 +167,10 @@ def in_bore_modes(inst, installed, n_modes: int = 10, stiffness: float | None = 
         Without a finite liner stiffness (a rigid liner is a constraint, not modelled).
     """
     k = stiffness if stiffness is not None else installed.bore.contact_stiffness
+    if k is None:
+        raise RingsuiteError("in-bore modes need the liner's contact stiffness (N/m^2): the "
+                             "bore's liner is rigid (a constraint, not modelled); give it, or "
+                             "liner_stiffness(D), the cast-iron estimate")
     settings = InBoreSettings(math.nan if k is None else float(k), float(groove_stiffness),
                               bool(prestress))
     model = inst.ref.model
