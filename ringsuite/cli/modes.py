@@ -10,6 +10,7 @@ from ringsuite.beam.model import DEFAULT_SIZE_WARPING_CLAMP, build_model
 from ringsuite.beam.modes import solve_modes
 from ringsuite.cli import budget
 from ringsuite.cli.budget import add_memory_option
+from ringsuite.cli.in_bore import add_in_bore_options, in_bore_requested, run_in_bore
 from ringsuite.cli.options import (
     add_ring_options,
     clamp_from_options,
@@ -42,16 +43,20 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     add_plot_option(p, "PREFIX-modes.png (the mode shapes, up to 6)")
     add_animate_option(p)
     add_memory_option(p)
+    add_in_bore_options(p)
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     plots = Plots.from_args(args)   # checked before any computing
     anim = Plots.animations(args)
+    in_bore = in_bore_requested(args)
     nodes = args.nodes or max(DEFAULT_SIZE_WARPING_CLAMP.values())
     # --modes above 8 checks against a grid twice as fine
     budget.check(args, f"the beam model of {nodes} nodes", budget.beam_bytes(
         nodes * (2 if args.modes > 8 else 1)), "fewer --nodes")
+    if in_bore:
+        return run_in_bore(args, plots, anim)
     t0 = time.perf_counter()
     ring = ring_from_options(args)
     model = build_model(ring, args.bc, args.formulation, args.discretisation, args.nodes,

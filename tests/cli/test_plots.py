@@ -87,6 +87,8 @@ def _gif_frames(path):
 
 @pytest.mark.parametrize("argv, n_modes", [
     (["modes", *RING, "--modes", "2"], 2),
+    (["modes", "--section", "paper_table3", "--radius", "44.5mm", "--gap", "12mm",
+      "--free-shape", "uniform", "--in-bore", "89mm", "--modes", "2"], 2),
     (["fea", "--rect", "3mm", "1mm", "--radius", "44.5mm", "--gap", "10mm", "--mesh",
       "coarse", "--no-estimate", "--quiet", "--modes", "1"], 1),
 ])
