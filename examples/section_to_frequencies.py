@@ -14,7 +14,7 @@ p.add_argument("--out", default=".", help="folder for the figures")
 args = p.parse_args()
 
 # a drawing in mm (CSV of y radial, z axial); a shipped one here, your own file works alike
-drawing = "ringsuite/section/library/internal_bevel.csv"
+drawing = "sections/internal_bevel.csv"
 section = rs.load_section(drawing if __import__("os").path.exists(drawing) else "internal_bevel",
                           units="mm")
 props = rs.section_properties(section)

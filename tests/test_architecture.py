@@ -93,3 +93,22 @@ def test_report_reads_stores_only():
                 found.append(f"{path.name} imports {name}")
     assert not found, "\n".join(found)
     assert REPORT_KNOWN_EXCEPTIONS <= seen, REPORT_KNOWN_EXCEPTIONS - seen
+
+
+def test_the_drawings_live_in_sections_only():
+    """The shipped drawings have one copy, the top-level ``sections/`` folder (the design
+    card's layout, beside ``ringsuite/``, ``studies/`` and ``results/``), which
+    ``pyproject.toml`` installs as ``ringsuite.section.drawings``; no drawing sits inside
+    the package folder, and ``sections/`` holds drawings, its README and its
+    ``__init__.py`` only."""
+    from ringsuite.study.file import tomllib  # tomli before Python 3.11
+
+    kinds = {".json", ".csv", ".dxf", ".svg"}
+    inside = [p for p in (REPO / "ringsuite").rglob("*") if p.suffix in {".csv", ".dxf", ".svg"}
+              or p.parent.name == "library"]
+    assert not inside, inside
+    files = {p.name for p in (REPO / "sections").iterdir() if p.name != "__pycache__"}
+    assert {"README.md", "__init__.py"} <= files
+    assert all(n in {"README.md", "__init__.py"} or n[n.rfind("."):] in kinds for n in files)
+    setup = tomllib.loads((REPO / "pyproject.toml").read_text(encoding="utf-8"))["tool"]
+    assert setup["setuptools"]["package-dir"] == {"ringsuite.section.drawings": "sections"}

@@ -2,7 +2,7 @@
 
     python tools/make_sections.py
 
-Writes every file into ``ringsuite/section/library/``, the one copy of the shipped
+Writes every file into ``sections/``, the one copy of the shipped
 sections (``library_section(name)`` loads them from there). Coordinates are
 in mm in the ring frame: y radial outward (0 at the inner face, the running
 face at y ≈ a), z axial (0 at the lower flank). DXF is written as plain R12
@@ -16,7 +16,7 @@ import json
 import math
 from pathlib import Path
 
-HERE = Path(__file__).resolve().parent.parent / "ringsuite" / "section" / "library"
+HERE = Path(__file__).resolve().parent.parent / "sections"
 
 A_RAD = 3.244  # paper's equivalent rectangle, radial width [mm]
 H_AX = 1.067  # axial height [mm]

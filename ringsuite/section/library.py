@@ -1,10 +1,13 @@
-"""The shipped section library: the drawings in this folder, loaded by name.
+"""The shipped section library: the drawings of the top-level ``sections/`` folder, by name.
 
-The files beside this module are the one copy of every shipped section
-(``tools/make_sections.py`` writes the generated ones). They are located through
-:func:`importlib.resources.files` of this package, so an installed wheel, an
-editable install and a source checkout all find the copy that ships with the
-code that runs.
+``sections/`` is the one copy of every shipped section (``tools/make_sections.py``
+writes the generated ones; ``sections/README.md`` describes the formats).
+``pyproject.toml`` installs that folder as the package ``ringsuite.section.drawings``,
+and the files are located through :func:`importlib.resources.files` of it, so an
+installed wheel and an editable install both find the copy that ships with the code
+that runs. In an editable install the package *is* the checkout's ``sections/``
+folder: a drawing a user drops there is listed by :func:`library_names` and loaded
+by name like the shipped ones.
 """
 
 from __future__ import annotations
@@ -20,12 +23,16 @@ from ringsuite.section.shape import Section
 
 __all__ = ["library_names", "library_section", "library_version"]
 
+#: The package that holds the drawings (the ``sections/`` folder, see ``pyproject.toml``).
+DRAWINGS = "ringsuite.section.drawings"
+
+
 def _library_dir():
-    return resources.files(__name__)
+    return resources.files(DRAWINGS)
 
 
 def library_names() -> list[str]:
-    """Names of the sections shipped inside the package."""
+    """Names of the shipped sections (the drawings in ``sections/``), sorted."""
     return sorted(
         Path(str(p.name)).stem for p in _library_dir().iterdir()
         if Path(str(p.name)).suffix.lower() in (".json", ".csv", ".dxf", ".svg")
@@ -63,7 +70,7 @@ def library_section(name: str, chord_tol: float | None = None) -> Section:
 def library_version() -> str:
     """SHA-256 (first 16 hex digits) of the shipped section files, names and bytes."""
     h = hashlib.sha256()
-    folder = resources.files(__name__)
+    folder = _library_dir()
     for p in sorted(folder.iterdir(), key=lambda p: p.name):
         if p.is_file():
             h.update(p.name.encode())
