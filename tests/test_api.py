@@ -1,7 +1,9 @@
 """The front door, ``import ringsuite as rs``: re-exports, one call shape, short summaries."""
 
+import importlib
 import subprocess
 import sys
+import types
 
 import numpy as np
 import pytest
@@ -34,15 +36,21 @@ def test_rooms_re_export_flat():
 
     assert build_model is owner and solid_modes is solid_owner
     import ringsuite.analysis
+    import ringsuite.analysis.response_frequencies  # the submodule first: it must not win
     import ringsuite.beam
     import ringsuite.dynamics
     import ringsuite.modal
     import ringsuite.solid
+    from ringsuite.modal import mac
 
+    assert callable(mac) and not isinstance(mac, types.ModuleType)
     for room in (ringsuite.beam, ringsuite.solid, ringsuite.modal, ringsuite.dynamics,
                  ringsuite.analysis):
         for name in room.__all__:
-            assert getattr(room, name) is not None, (room.__name__, name)
+            owner = importlib.import_module(f"{room.__name__}.{room.EXPORTS[name]}")
+            # twice: the second read is the package's attribute, not __getattr__
+            for _ in range(2):
+                assert getattr(room, name) is getattr(owner, name), (room.__name__, name)
 
 
 def test_ring_lengths_with_units_and_material_by_name():

@@ -34,8 +34,8 @@ class FreeShape:
     length : float
         Developed length L of the centroid line [m].
     coefficients : numpy.ndarray
-        Chebyshev coefficients of the curvature κ(s) on s ∈ [0, L] [1/m]
-        (numpy's convention, domain [0, L]); read-only.
+        Chebyshev coefficients of the curvature κ(s) [1/m], 0 ≤ s ≤ L (numpy's
+        convention, domain [0, L]); read-only.
     source : str
         What the shape came from: ``circle``, ``design`` or ``contour`` (and a detail).
     """
