@@ -35,6 +35,7 @@ plugins:
             docstring_style: numpy
             extensions:
               - docs/hooks/griffe_exports.py:LazyExports
+              - docs/hooks/griffe_roles.py:SphinxRoles
             show_root_heading: true
             show_root_full_path: true
             show_source: false
