@@ -231,6 +231,8 @@ class CaseResult:
     tables : Mapping[str, Table]
         Named tables.
 
+    Notes
+    -----
     After construction each mapping is read-only and every value is a
     :class:`Quantity` (``.value``, ``.unit``).
     """

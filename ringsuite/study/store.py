@@ -270,6 +270,8 @@ def write_store(path: str | Path, header: StudyHeader, cases: Iterable[StoredCas
     provenance_record : Mapping[str, str], optional
         Defaults to :func:`provenance`.
 
+    Notes
+    -----
     The previous file at ``path``, if any, stays intact until the new one is
     complete and synced; an exception leaves it intact and no temporary file.
     """
