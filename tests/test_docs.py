@@ -78,32 +78,53 @@ def test_readme_chapters_and_examples_are_pages(site):
         assert (site / "examples" / "figures" / f"{png}.png").read_bytes()[:4] == b"\x89PNG"
 
 
-def _small_site(tmp_path: Path, page: str) -> Path:
+def _small_site(tmp_path: Path, page: str, module: str = "") -> Path:
     """A copy of the configuration over one page (the chapters and API pages left out,
-    the examples not run; the home page and example pages are the hook's)."""
+    the examples not run; the home page and example pages are the hook's), and a module
+    ``scratch`` beside it for the page to render."""
     config = yaml.safe_load((REPO / "mkdocs.yml").read_text(encoding="utf-8"))
     docs = tmp_path / "docs"
     docs.mkdir(parents=True)
     (docs / "page.md").write_text(page, encoding="utf-8")
+    (tmp_path / "scratch.py").write_text(module, encoding="utf-8")
     config.pop("nav")
     config.pop("validation")  # pages left out of a nav: there is no nav here
     config["docs_dir"] = str(docs)
     config["hooks"] = [str(REPO / h) for h in config["hooks"]]
     python = config["plugins"][1]["mkdocstrings"]["handlers"]["python"]
-    python["paths"] = [str(REPO)]
+    python["paths"] = [str(REPO), str(tmp_path)]
     python["options"]["extensions"] = [str(REPO / e) for e in python["options"]["extensions"]]
     path = tmp_path / "mkdocs.yml"
     path.write_text(yaml.safe_dump(config), encoding="utf-8")
     return path
 
 
-def test_a_broken_link_or_reference_fails_the_strict_build(tmp_path):
+#: A module whose docstring documents a parameter the function does not have.
+MISDOCUMENTED = '''"""Scratch."""
+
+
+def scale(x: float) -> float:
+    """Twice ``x``.
+
+    Parameters
+    ----------
+    y : float
+        A parameter that is not in the signature.
+    """
+    return 2 * x
+'''
+
+
+def test_a_broken_link_reference_or_docstring_fails_the_strict_build(tmp_path):
     config = _small_site(tmp_path, "# Page\n\nSee [the home page](index.md), "
-                         "[a chapter](no_such_chapter.md) and [a name][ringsuite.no_such_name].\n")
+                         "[a chapter](no_such_chapter.md) and [a name][ringsuite.no_such_name]."
+                         "\n\n::: scratch\n", MISDOCUMENTED)
     proc = _build(config, tmp_path / "site", RINGSUITE_DOCS_EXAMPLES="0")
     assert proc.returncode != 0
     warnings = [ln for ln in proc.stderr.splitlines() if ln.startswith("WARNING")]
-    # the two broken targets, and nothing else (the good link and the rest of the site pass)
-    assert len(warnings) == 2 and all("page.md" in w for w in warnings), warnings
-    assert "no_such_chapter.md" in warnings[0] + warnings[1]
-    assert "ringsuite.no_such_name" in warnings[0] + warnings[1]
+    text = "\n".join(warnings)
+    # the broken targets and the docstring, and nothing else (the good link and the
+    # pages the hook makes pass)
+    assert "no_such_chapter.md" in text and "ringsuite.no_such_name" in text
+    assert "Parameter 'y' does not appear in the function signature" in text
+    assert all("page.md" in w or "scratch.py" in w for w in warnings), warnings
