@@ -8,9 +8,17 @@
   the section mesh swept around the ring axis (:class:`~ringsuite.solid.mesh.SolidMesh`);
 * :mod:`~ringsuite.solid.refine` -- the preset ladder, error estimates, ``--tol``;
 * :mod:`~ringsuite.solid.calculix` -- the same ring as a CalculiX deck, and its runner;
+* :mod:`~ringsuite.solid.nastran` -- the same ring as a NASTRAN SOL 103 deck;
 * :mod:`~ringsuite.solid.model` -- vectorised assembly of K and M (isotropic elasticity);
 * :mod:`~ringsuite.solid.modes` -- free-free and clamped-free modes, reduced to the beam's
   centroid-line DOFs;
+* :mod:`~ringsuite.solid.statics` -- linear statics of the free solid, K u = f with the six
+  rigid motions held by mass orthogonality (inertia relief), the eigensolver's
+  factorisation;
+* :mod:`~ringsuite.solid.loads` -- consistent nodal loads: a fibre eigenstrain, a line
+  load on the running face (and tip forces);
+* :mod:`~ringsuite.solid.prestress` -- the initial-stress stiffness K_σ of a pre-stressed
+  solid (the installed ring's bending prestress on its twist);
 * :mod:`~ringsuite.solid.convergence` -- arc and section refinement, Richardson reference;
 * :mod:`~ringsuite.solid.export` -- VTU (mode shapes) and STL (surface) files.
 
@@ -31,6 +39,7 @@ EXPORTS = {
     "converged_modes": "refine",
     "write_ccx_deck": "calculix",
     "run_ccx": "calculix",
+    "write_nastran_deck": "nastran",
     "write_vtu": "export",
     "write_stl": "export",
     "convergence_study": "convergence",
