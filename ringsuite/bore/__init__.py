@@ -9,6 +9,8 @@
 * :mod:`~ringsuite.bore.contact` -- the complementarity problem (block principal pivoting);
 * :mod:`~ringsuite.bore.install` -- :class:`Installation`, :func:`install` and
   :func:`conformability`;
+* :mod:`~ringsuite.bore.conformability` -- the largest distortion per order a split or
+  closed ring follows without light away from its tips, against Dunaevsky's closed ring;
 * :mod:`~ringsuite.bore.result` -- :class:`InstalledRing` (line load, gaps, light arcs,
   closed gap, Ft, p0, moment, stress, twist), recovered from the contact solution;
 * :mod:`~ringsuite.bore.modes` -- the in-bore modes on the liner's radial stiffness;

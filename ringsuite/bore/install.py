@@ -89,8 +89,9 @@ class Installation:
         return clearance + bore.deviation(self.ref.angle(s))
 
     # ------------------------------------------------------------------ the solve
-    def solve(self, bore: Bore) -> InstalledRing:
-        """The installed state in ``bore`` (its diameter must be this installation's)."""
+    def solve(self, bore: Bore, *, warm: bool = True) -> InstalledRing:
+        """The installed state in ``bore`` (its diameter must be this installation's),
+        the pivoting started from the last solve's contact (``warm``) or from full contact."""
         if abs(bore.diameter - self.diameter) > 1e-12 * self.diameter:
             raise RingsuiteError("the bore's diameter is not this installation's")
         t0 = time.perf_counter()
@@ -114,8 +115,8 @@ class Installation:
             primal["x"], lam, t = self._primal(act, f, b0, C)
             return lam, b0 - self.mult.B @ primal["x"] + C @ lam, t
 
-        sol = solve_contact(H, b, self.Q, e, active=getattr(self, "_active", None),
-                            polish=polish)
+        start = getattr(self, "_active", None) if warm else None
+        sol = solve_contact(H, b, self.Q, e, active=start, polish=polish)
         self._active = sol.lam > 0.0      # the next solve starts from this contact
         if not sol.polished:              # the interior point's λ, t: the dual's x
             primal["x"] = self._held_out(self.Gf + Gg - self.GB @ sol.lam
