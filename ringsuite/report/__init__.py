@@ -3,7 +3,7 @@
 :mod:`~ringsuite.report.writer` holds the renderer registry, the table helpers and
 :func:`~ringsuite.report.writer.write_report`; each other module renders one family of
 case kinds (``paper`` the paper's tables, ``euler``, ``section``, ``convergence``,
-``solid``, ``design_chart``, ``beam_vs_solid``, ``free_shape``) or draws figures
+``solid``, ``design_chart``, ``beam_vs_solid``, ``free_shape``, ``conformability``) or draws figures
 (``plot_modes``, ``plot_sweep``, ``plot_time``). Nothing
 here computes a model: a renderer reads a :class:`~ringsuite.study.store.StudyStore`.
 """
@@ -18,4 +18,5 @@ RENDERER_MODULES: tuple[str, ...] = (
     "ringsuite.report.design_chart",
     "ringsuite.report.beam_vs_solid",
     "ringsuite.report.free_shape",
+    "ringsuite.report.conformability",
 )

@@ -18,4 +18,5 @@ KIND_MODULES: tuple[str, ...] = (
     "ringsuite.study.kinds.solid",
     "ringsuite.study.kinds.clamp_identification",
     "ringsuite.study.kinds.beam_vs_solid",
+    "ringsuite.study.kinds.conformability",
 )
