@@ -31,7 +31,9 @@ class Bore:
     diameter : float
         Nominal bore diameter D [m].
     distortion : tuple of (int, float, float)
-        Fourier orders (n, aₙ [m], φₙ [rad]) of the radius deviation; empty: round.
+        Fourier orders (n, aₙ [m], φₙ [rad]) of the radius deviation; empty: round. aₙ ≥ 0
+        for n ≥ 1 (a phase of 180°/n turns the sign); a₀ of either sign (the radius's
+        uniform change).
     contact_stiffness : float or None
         Liner's radial contact stiffness per unit length of contact line [N/m²]
         (line load per radial penetration); None: a rigid liner.
@@ -59,7 +61,7 @@ class Bore:
             if not (math.isfinite(a) and math.isfinite(ph)):
                 raise RingsuiteError(f"distortion order {n}: amplitude and phase must be "
                                      "finite")
-            if a < 0.0:
+            if a < 0.0 and int(n) != 0:
                 raise RingsuiteError(f"distortion order {n}: amplitude {a * 1e6:g} um must be "
                                      ">= 0 (a phase of 180/n deg turns the sign)")
             orders.append((int(n), a, ph))

@@ -8,8 +8,10 @@ import math
 import time
 
 from ringsuite.cli.options import (
+    add_bore_option,
     add_geometry_options,
     add_shear_option,
+    bore_diameter,
     json_document,
     quantity_option,
     ring_from_options,
@@ -27,10 +29,16 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                                    "units: 89mm, 5bar, 1e11Pa.")
     add_geometry_options(p, unused_material={
         "rho": "the installed ring is a static problem: density is not used"})
-    p.add_argument("--bore", required=True, metavar="D", help="bore diameter, e.g. 89mm")
-    p.add_argument("--distortion", default=None, metavar="N:AMP_UM:PHASE_DEG,...",
-                   help="bore distortion, Fourier orders 0..12: order:amplitude in um:phase "
-                        "in deg from the gap's centre, e.g. 2:10:0,4:3:45")
+    add_bore_option(p, required=True)
+    shape = p.add_mutually_exclusive_group()
+    shape.add_argument("--distortion", default=None, metavar="N:AMP_UM:PHASE_DEG,...",
+                       help="bore distortion, Fourier orders 0..12: order:amplitude in "
+                            "um:phase in deg from the gap's centre, e.g. 2:10:0,4:3:45")
+    shape.add_argument("--bore-profile", default=None, metavar="FILE",
+                       help="a measured bore: CSV of angle [deg from the gap's centre] and "
+                            "radius, or its deviation from D/2 ('# values: deviation'), in "
+                            "the file's '# units: mm'; fitted to its orders 0..12 by least "
+                            "squares (docs/bore.md)")
     p.add_argument("--contact-stiffness", default=None, metavar="K",
                    help="liner's radial contact stiffness per unit length [N/m^2 = Pa], e.g. "
                         "1e11; default a rigid liner")
@@ -48,12 +56,19 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 def _bore(args: argparse.Namespace):
     from ringsuite.bore.bore import Bore, parse_distortion
 
-    D = quantity_option(args, "--bore", "length")
+    D = bore_diameter(args)
     k = quantity_option(args, "--contact-stiffness", "pressure")
     p = quantity_option(args, "--gas-pressure", "pressure", positive=False)
     if p is not None and p < 0:
         raise RingsuiteError(f"--gas-pressure must be >= 0 (gauge), got {args.gas_pressure!r}")
     dist = parse_distortion(args.distortion) if args.distortion else ()
+    if args.bore_profile is not None:
+        from ringsuite.bore.profile import read_bore_profile
+
+        try:
+            dist = read_bore_profile(args.bore_profile, D).distortion
+        except RingsuiteError as exc:
+            raise RingsuiteError(f"--bore-profile: {exc}") from None
     try:
         return Bore(D, dist, k, p or 0.0)
     except RingsuiteError as exc:

@@ -16,8 +16,10 @@ import time
 import numpy as np
 
 from ringsuite.cli.options import (
+    add_bore_option,
     add_material_options,
     add_section_options,
+    bore_diameter,
     json_document,
     material_from_options,
     material_inputs,
@@ -36,7 +38,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                     "statics, docs/free_shape.md. Lengths accept units: 89mm.")
     add_section_options(p)
     where = p.add_mutually_exclusive_group(required=True)
-    where.add_argument("--bore", help="bore (nominal) diameter D, e.g. 89mm")
+    add_bore_option(where)
     where.add_argument("--radius", help="or the ring's radius closed in the bore, e.g. 44.5mm "
                                         "with --radius-is outer (the bore's radius)")
     p.add_argument("--radius-is", choices=("centroid", "outer"), default="centroid",
@@ -82,7 +84,7 @@ def _level(args: argparse.Namespace) -> dict:
 def _bore(args: argparse.Namespace, outer: float) -> float:
     """D [m]: ``--bore``, or twice the running face's radius of ``--radius``."""
     if args.bore is not None:
-        return quantity_option(args, "--bore", "length")
+        return bore_diameter(args)
     r = quantity_option(args, "--radius", "length")
     return 2 * (r if args.radius_is == "outer" else r + outer)
 

@@ -64,12 +64,25 @@ def add_free_shape_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--closed-gap", default=None,
                    help="gap closed in the bore (running face) of a --free-shape pattern, "
                         f"e.g. 0.3mm (default {DEFAULT_CLOSED_GAP * 1e3:g} mm)")
-    g.add_argument("--bore", default=None,
-                   help="bore diameter a --free-shape pattern is designed for, e.g. 89mm "
-                        "(default: the bore the ring's length closes into)")
+    add_bore_option(g, purpose="the bore a --free-shape pattern is designed for (default: "
+                               "the bore the ring's length closes into)")
     g.add_argument("--contour-units", default=None,
                    help="length units of a --free-shape contour file (default: its "
                         "'# units:')")
+
+
+def add_bore_option(p, *, required: bool = False, purpose: str = "") -> None:
+    """``--bore D``, the bore's (nominal) diameter with units: the one definition of the
+    commands that put a ring in a bore (``bore``, ``free-shape``, a ``--free-shape`` ring);
+    read it with :func:`bore_diameter`. ``purpose`` ends the help."""
+    p.add_argument("--bore", required=required, default=None, metavar="D",
+                   help="bore (nominal) diameter, e.g. 89mm (bare numbers are metres)"
+                        + (f"; {purpose}" if purpose else ""))
+
+
+def bore_diameter(args: argparse.Namespace) -> float | None:
+    """``--bore`` [m], None when not given; the error names the option."""
+    return quantity_option(args, "--bore", "length")
 
 
 def add_section_options(p: argparse.ArgumentParser, *, props: bool = True,
@@ -364,7 +377,7 @@ def free_shape_ring(args: argparse.Namespace) -> Ring:
         closed = quantity_option(args, "--closed-gap", "length", positive=False)
         return _circle_ring(args).with_free_shape(
             text, DEFAULT_CLOSED_GAP if closed is None else closed,
-            quantity_option(args, "--bore", "length"))
+            bore_diameter(args))
     from pathlib import Path
 
     from ringsuite.free_shape.contour import contour_free_shape, read_contour
@@ -449,7 +462,7 @@ def ring_inputs(args: argparse.Namespace) -> dict:
         out.update(free_shape=args.free_shape,
                    closed_gap_m=quantity_option(args, "--closed-gap", "length",
                                                 positive=False),
-                   bore_m=quantity_option(args, "--bore", "length"),
+                   bore_m=bore_diameter(args),
                    contour_units=args.contour_units)
     out.update(material_inputs(args))
     return out

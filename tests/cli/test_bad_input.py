@@ -116,6 +116,22 @@ CASES = [
      ["does not press", "Ft"]),
     ("bore-negative-diameter", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore=-89mm"], 2,
      ["--bore", "positive"]),
+    ("bore-profile-missing", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89mm",
+                              "--bore-profile", "nosuch.csv"], 2,
+     ["--bore-profile", "nosuch.csv", "no such file"]),
+    ("bore-profile-not-increasing", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore",
+                                     "89mm", "--bore-profile", "prof_order.csv"], 2,
+     ["prof_order.csv", "line 8", "does not increase"]),
+    ("bore-profile-too-sparse", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89mm",
+                                 "--bore-profile", "prof_sparse.csv"], 2,
+     ["prof_sparse.csv", "lines", "15 deg"]),
+    ("bore-profile-radius", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89mm",
+                             "--bore-profile", "prof_radius.csv"], 2,
+     ["prof_radius.csv", "line 5", "not positive"]),
+    ("bore-profile-and-distortion", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore",
+                                     "89mm", "--bore-profile", "prof_radius.csv",
+                                     "--distortion", "2:5:0"], 2,
+     ["--bore-profile", "--distortion", "not allowed"]),
     # issue 20: negative numbers after an option reach the real check
     ("negative-gap", ["modes", *RING[:4], "--gap", "-1mm"], 2, ["gap", "-0.001"]),
     ("negative-radius", ["fea", *RING[:2], "--radius", "-44.5mm", "--gap", "1mm"], 2,
@@ -205,6 +221,12 @@ def _inputs(d):
     (d / "bad.csv").write_text("# units: deg, N/m\n0,100\n180,100\n400,100\n")
     (d / "noformat.csv").write_text("# units: mm\n" + "44.5,1\n" * 30)
     (d / "bad.h5").write_bytes(b"not an HDF5 file\n" * 8)
+    rows = [f"{a},44.5\n" for a in range(0, 360, 10)]          # 36 rows from line 3
+    (d / "prof_order.csv").write_text("# units: mm\nangle_deg, r_mm\n" + "".join(
+        rows[:5] + [rows[3]] + rows[5:]))
+    (d / "prof_sparse.csv").write_text("# units: mm\n" + "".join(rows[:20] + rows[22:]))
+    (d / "prof_radius.csv").write_text("# units: mm\n# values: radius\n" + "".join(
+        rows[:2] + ["20,-44.5\n"] + rows[3:]))
     t = np.arange(2000) / 1000.0
     y = np.sin(2 * np.pi * 30 * t)
     for name, x in (("rec", np.sin(2 * np.pi * (1 + 10 * t) * t)), ("const", np.ones_like(t)),

@@ -375,6 +375,9 @@ def _bore_rows() -> dict:
         "--props": [(props, CHANGES)],
         "--bore": [(sub(b, "--bore", "89.2mm"), CHANGES)],
         "--distortion": [(sub(b, "--distortion", "2:5:0"), CHANGES)],
+        "--bore-profile": [(sub(b, "--bore-profile", "bore_profile.csv"), CHANGES),
+                           (sub(sub(b, "--bore-profile", "bore_profile.csv"), "--distortion",
+                                "2:5:0"), ("refused", ["--distortion", "--bore-profile"]))],
         "--contact-stiffness": [(sub(b, "--contact-stiffness", "1e11"), CHANGES)],
         "--gas-pressure": [(sub(b, "--gas-pressure", "2bar"), CHANGES)],
         "--conformability": [(sub(b, "--conformability", "2,3"), CHANGES)],
@@ -446,7 +449,11 @@ def _input_texts() -> dict[str, str]:
              "s2.toml": STUDY.format(name="s", length=0.30),
              "paper.toml": '[reproduce]\nstudies = ["s.toml"]\n',
              "paper2.toml": '[reproduce]\nstudies = ["s2.toml"]\n',
-             "afile": "a file\n"}
+             "afile": "a file\n",
+             # 2 um of order 2 and 1 um of order 3 about the 89 mm bore, every 5 deg
+             "bore_profile.csv": "# units: um\n# values: deviation\nangle_deg, dev_um\n" + "".join(
+                 f"{d},{2 * np.cos(2 * np.radians(d)) + np.cos(3 * np.radians(d)):.9f}\n"
+                 for d in range(0, 360, 5))}
     face = _contour_text()
     texts["face.csv"] = "# format: polar\n# units: mm\n" + face
     texts["face_nounits.csv"] = "# format: polar\n" + face
