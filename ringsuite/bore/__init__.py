@@ -2,6 +2,8 @@
 
 * :mod:`~ringsuite.bore.bore` -- :class:`Bore`: diameter, Fourier distortion, liner
   contact stiffness, gas pressure behind the ring;
+* :mod:`~ringsuite.bore.profile` -- a measured bore profile file (radius or deviation
+  against angle) fitted to its Fourier orders 0..12;
 * :mod:`~ringsuite.bore.reference` -- the installed reference circle, the free shape as an
   eigen-curvature load, the rigid motions, the inertia-relief flexibility;
 * :mod:`~ringsuite.bore.mortar` -- the contact line load as a B-spline with non-negative

@@ -67,9 +67,9 @@ def test_deviation_profile_in_micrometres(tmp_path):
 
 @pytest.mark.parametrize("rows, header, words", [
     (lambda r: r[:20], "# units: mm\n", ["20 points", "at least 25"]),
-    (lambda r: r[:6] + ["400,44.5\n"] + r[6:], "# units: mm\n", ["line 8", "outside"]),
-    (lambda r: r[:6] + ["nan,44.5\n"] + r[6:], "# units: mm\n", ["line 8", "finite"]),
-    (lambda r: r[:6] + ["55,abc\n"] + r[6:], "# units: mm\n", ["line 8", "two numbers"]),
+    (lambda r: [*r[:6], "400,44.5\n", *r[6:]], "# units: mm\n", ["line 8", "outside"]),
+    (lambda r: [*r[:6], "nan,44.5\n", *r[6:]], "# units: mm\n", ["line 8", "finite"]),
+    (lambda r: [*r[:6], "55,abc\n", *r[6:]], "# units: mm\n", ["line 8", "two numbers"]),
     (lambda r: r, "# values: radius\n", ["no length units"]),
     (lambda r: r, "# units: mm\n# values: slope\n", ["slope", "neither"]),
     (lambda r: r[:1] + r[3:], "# units: mm\n", ["lines 2 and 3", "30 deg", "15 deg"]),

@@ -223,10 +223,10 @@ def _inputs(d):
     (d / "bad.h5").write_bytes(b"not an HDF5 file\n" * 8)
     rows = [f"{a},44.5\n" for a in range(0, 360, 10)]          # 36 rows from line 3
     (d / "prof_order.csv").write_text("# units: mm\nangle_deg, r_mm\n" + "".join(
-        rows[:5] + [rows[3]] + rows[5:]))
+        [*rows[:5], rows[3], *rows[5:]]))
     (d / "prof_sparse.csv").write_text("# units: mm\n" + "".join(rows[:20] + rows[22:]))
     (d / "prof_radius.csv").write_text("# units: mm\n# values: radius\n" + "".join(
-        rows[:2] + ["20,-44.5\n"] + rows[3:]))
+        [*rows[:2], "20,-44.5\n", *rows[3:]]))
     t = np.arange(2000) / 1000.0
     y = np.sin(2 * np.pi * 30 * t)
     for name, x in (("rec", np.sin(2 * np.pi * (1 + 10 * t) * t)), ("const", np.ones_like(t)),
