@@ -132,7 +132,8 @@ def conformability_limit(inst: Installation, bore: Bore, order: int, phase: floa
     it touches zero: secant steps on it from a = 0 and Dunaevsky's A_n (``q0`` the pre-load,
     default :func:`preload`), each nudged up by ``rtol``/2, inside a bracket of the largest
     amplitude without light and the least with; ends when the bracket is narrower than
-    ``rtol``. inf when no light is found up to 8 A_n.
+    ``rtol``. 0 when ``bore`` shows light away from the tips already; inf when no light is
+    found up to 8 A_n.
     """
     if not 2 <= order <= 12:
         raise RingsuiteError(f"conformability order {order} is not in 2..12 (0 and 1 are a "
@@ -150,7 +151,10 @@ def conformability_limit(inst: Installation, bore: Bore, order: int, phase: floa
         return _state(inst.solve(Bore(bore.diameter, dist, bore.contact_stiffness,
                                       bore.gas_pressure), warm=False), a, q0, reach, spacing)
 
-    below = [(0.0, *state(0.0)[1:])]          # (a, least load, tip arc, tip gap) without light
+    lifted, *rest = state(0.0)
+    if lifted:                                # light away from the tips already
+        return Conformability(order, phase, 0.0, A, *rest[1:], 1)
+    below = [(0.0, *rest)]                    # (a, least load, tip arc, tip gap) without light
     lo, hi, a, solves = 0.0, math.inf, A, 1
     while solves < MAX_SOLVES:
         solves += 1

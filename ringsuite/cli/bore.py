@@ -83,13 +83,33 @@ def _orders(text: str | None) -> list[int]:
     except ValueError:
         raise RingsuiteError(f"--conformability: expected orders like 2,3,4, got {text!r}") \
             from None
-    if not out or any(n < 0 or n > 12 for n in out):
-        raise RingsuiteError(f"--conformability: orders must lie in 0..12, got {text!r}")
+    if not out or any(n < 2 or n > 12 for n in out):
+        raise RingsuiteError(f"--conformability: orders must lie in 2..12 (0 and 1 widen and "
+                             f"shift the bore, which every ring follows), got {text!r}")
     return out
 
 
+def _conformability(inst, bore, orders: list[int]) -> dict:
+    """{order: (crest, trough)} :class:`~ringsuite.bore.conformability.Conformability`."""
+    from ringsuite.bore.conformability import conformability_limit, preload
+
+    if not orders:
+        return {}
+    q0 = preload(inst, bore)
+    return {n: tuple(conformability_limit(inst, bore, n, k * math.pi / n, q0=q0)
+                     for k in (0, 1)) for n in orders}
+
+
+def _finite(a: float) -> float | None:
+    return None if math.isinf(a) else a
+
+
+def _um(a: float) -> str:
+    return "no limit" if math.isinf(a) else f"{a * 1e6:.4g} um"
+
+
 def run(args: argparse.Namespace) -> int:
-    from ringsuite.bore.install import Installation, conformability
+    from ringsuite.bore.install import Installation
 
     plots = Plots.from_args(args)
     orders = _orders(args.conformability)
@@ -98,7 +118,7 @@ def run(args: argparse.Namespace) -> int:
     bore = _bore(args)
     inst = Installation(ring, bore.diameter, shear=args.shear)
     result = inst.solve(bore)
-    conf = {n: conformability(inst, bore, n) for n in orders} if orders else {}
+    conf = _conformability(inst, bore, orders)
     total = time.perf_counter() - t0
     if plots.enabled:
         from ringsuite.bore.plot import gap_figure, line_load_figure
@@ -108,8 +128,9 @@ def run(args: argparse.Namespace) -> int:
         inputs = {**ring_inputs(args), **{f"bore_{k}": v for k, v in bore.to_dict().items()},
                   "shear": inst.ref.model.shear, "conformability_orders": orders}
         results = result.to_dict()
-        results["conformability_m"] = {str(n): (None if math.isinf(a) else a)
-                                       for n, a in conf.items()}
+        results["conformability_m"] = {
+            str(n): {"crest": _finite(c.amplitude), "trough": _finite(t.amplitude),
+                     "dunaevsky": c.dunaevsky} for n, (c, t) in conf.items()}
         print(json.dumps(json_document("bore", inputs, results, ring=ring,
                                        timings_s={**result.timings_s, "total": total}),
                          indent=2))
@@ -118,6 +139,8 @@ def run(args: argparse.Namespace) -> int:
           f"{inst.ref.radius * 1e3:.4f} mm (centroid); contact line from the "
           f"{inst.ref.geometry.source}")
     print(result.summary())
-    for n, a in conf.items():
-        print(f"conformability order {n}: {'no limit' if math.isinf(a) else f'{a * 1e6:.4g} um'}")
+    for n, (c, t) in conf.items():
+        print(f"conformability order {n} (no light away from the tips): crest at the gap "
+              f"{_um(c.amplitude)}, trough {_um(t.amplitude)} (Dunaevsky's closed ring "
+              f"{_um(c.dunaevsky)})")
     return plots.finish()

@@ -19,7 +19,10 @@ def test_json_has_the_installed_state(capsys):
     assert len(res["light_gaps"]) == 2 and res["largest_gap_m"] > 0
     assert min(res["curves"]["line_load_N_per_m"]) >= 0.0
     assert res["tangential_force_N"] > 0 and res["closed_gap_m"] > 0
-    assert res["conformability_m"]["2"] == 0.0      # already light in the round bore
+    # its light arcs start at the tips (a pressing tip, the light behind it): they are the
+    # tips', so the ring still follows some distortion away from them
+    conf = res["conformability_m"]["2"]
+    assert conf["crest"] > 0 and conf["trough"] > 0 and conf["dunaevsky"] > 0
 
 
 def test_plots_are_written(tmp_path, capsys):
