@@ -70,6 +70,36 @@ def test_designed_ring_gives_back_its_pattern(designed):
     assert r.closed_gap == pytest.approx(des.closed_gap, rel=1e-2)
 
 
+def _thin_designed(scale: float, pattern: dict, intervals: int):
+    """max |q/q_design − 1|, light, tip forces / Ft of a rectangle × ``scale`` designed by
+    thin-ring statics and installed (classical beam)."""
+    from ringsuite.section.shape import Section
+
+    sec = Section.rectangle(3.244e-3 * scale, 1.067e-3 * scale)
+    des = design_free_shape(D, 0.3e-3, fourier_pattern(pattern), DesignSection.from_section(sec),
+                            MAT.E, ft=12.0 * scale**4)
+    ring = Ring.from_section(sec, None, None, free_shape=des.free_shape, material=MAT)
+    r = Installation(ring, D, shear=False, intervals=intervals).solve(Bore(D))
+    err = np.abs(r.line_load / des.line_load(r.angle) - 1.0).max()
+    return err, r.light_gaps, max(abs(f) for f in r.tip_forces) / des.tangential_force
+
+
+def test_designed_pattern_comes_back_to_1e6_in_the_thin_limit():
+    """The issue's 1e-6 against the thin-ring design, where it is exact (e/R → 0): the beam's
+    thick-ring difference falls like (e/R)² (the uniform pattern, which the quadratic
+    B-splines carry exactly: measured 1.6e-7 at e/R 2.3e-3, 1.2e-8 at 5.7e-4), the
+    multipliers' like h³ (1 − 0.336 cos 2θ at e/R 5.7e-4: 3.3e-6 with 120 intervals, 4.0e-7
+    with 240, 7.1e-8 with 480). docs/bore.md."""
+    u4, light, tip = _thin_designed(0.0625, {}, 120)
+    u16, light16, _ = _thin_designed(0.015625, {}, 120)
+    assert u16 < 1e-7 and not light and not light16 and tip < 1e-9
+    assert 10.0 < u4 / u16 < 22.0                     # (e/R)²: 16
+    coarse, _, _ = _thin_designed(0.015625, {2: -0.336}, 120)
+    fine, light, tip = _thin_designed(0.015625, {2: -0.336}, 240)
+    assert fine < 1e-6 and not light and tip < 1e-9
+    assert coarse / fine > 6.0                        # h³: 8
+
+
 def test_gas_pressure_adds_its_load_where_the_ring_touches(designed):
     _, inst = designed
     p = 1e5
