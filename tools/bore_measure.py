@@ -6,7 +6,9 @@ Prints (1) the designed ring's installed pattern against its thin-ring design, f
 section and rectangles scaled down (a/R → 0), with and without shear; (2) the circular free
 ring's tip force, back load and largest gap against the thin-ring lift-off solution;
 (3) closed-ring conformability against Dunaevsky's A_n at the paper's a/R and thin;
-(4) the cost of one installed state.
+(4) the cost of one installed state; (5) the split ring's conformability per order and
+phase against Dunaevsky (and its multiplier-grid convergence); (6) the designed pattern in
+the thin limit against the multiplier grid. Run one part: ``python tools/bore_measure.py 5``.
 """
 
 from __future__ import annotations
@@ -103,8 +105,49 @@ def cost():
           f"solve {1e3 * (t2 - t1):.0f} ms ({r.swaps} swaps)")
 
 
+def split_conformability():
+    from ringsuite.bore.conformability import conformability_limit, preload
+
+    print("(5) paper_table3, free shape uniform (R 44.5 mm, gap 11.9 mm), 89 mm bore, no shear:"
+          " A / Dunaevsky, tip light arc and gap at A; crest | trough at the gap")
+    ring = Ring.from_section(library_section("paper_table3"), 44.5e-3, 11.9e-3,
+                             material=MAT).with_free_shape("uniform", 0.3e-3, D)
+    for iv in (60, 120):
+        inst = Installation(ring, D, shear=False, intervals=iv)
+        q0 = preload(inst, Bore(D))
+        print(f"  {iv} intervals, q0 = {q0:.4g} N/m")
+        for n in range(2, 13):
+            cells = []
+            for ph in (0.0, math.pi / n):
+                c = conformability_limit(inst, Bore(D), n, ph, q0=q0)
+                cells.append(f"{c.amplitude / c.dunaevsky:.4f} ({math.degrees(c.tip_arc):.0f} "
+                             f"deg, {c.tip_gap * 1e6:.3g} um, {c.solves} solves)")
+            print(f"    n = {n:2d}: A_D {c.dunaevsky * 1e6:.4g} um  " + " | ".join(cells))
+
+
+def thin_designed():
+    print("(6) rectangle x scale designed for a pattern (thin statics), no shear: max |q/q_d - 1|")
+    for pat in ({}, {2: -0.336}):
+        for s in (0.0625, 0.015625):
+            sec = Section.rectangle(3.244e-3 * s, 1.067e-3 * s)
+            ds = DesignSection.from_section(sec)
+            des = design_free_shape(D, 0.3e-3, fourier_pattern(pat), ds, MAT.E, ft=12.0 * s**4)
+            ring = Ring.from_section(sec, None, None, free_shape=des.free_shape, material=MAT)
+            row = []
+            for iv in (120, 240, 480):
+                r = Installation(ring, D, shear=False, intervals=iv,
+                                 elements=96 if iv < 480 else 192).solve(Bore(D))
+                err = np.abs(r.line_load / des.line_load(r.angle) - 1).max()
+                row.append(f"{iv}: {err:.2e}{' light' if r.light_gaps else ''}")
+            print(f"  {pat or 'uniform'} e/R = {ds.outer / (D / 2 - ds.outer):.2e}: "
+                  + ", ".join(row))
+
+
+PARTS = (pattern_vs_design, circular_vs_thin, dunaevsky, cost, split_conformability,
+         thin_designed)
+
 if __name__ == "__main__":
-    pattern_vs_design()
-    circular_vs_thin()
-    dunaevsky()
-    cost()
+    import sys
+
+    for k in sys.argv[1:] or range(1, len(PARTS) + 1):
+        PARTS[int(k) - 1]()
