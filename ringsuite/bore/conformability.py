@@ -8,7 +8,8 @@ E I (n² − 1) a cos n(θ_t − φ) / R² there (a concentrated couple, which a
 contact cannot give). It lifts off at the tips at once, over an arc growing like √a with a
 gap like a² (docs/bore.md, "Conformability of the split ring"). Its conformability is
 therefore the largest amplitude without light *away from the tips*
-(:func:`conformability_limit`), found on the unilateral problem by bisection; the light
+(:func:`conformability_limit`), found on the unilateral problem by secant steps inside a
+bracket; the light
 at the tips at that amplitude is reported beside it.
 """
 
@@ -33,11 +34,12 @@ GAP_FLOOR = 1e-4
 #: touching zero at one B-spline knot inside the contact, measured 0.25 deg wide with gaps
 #: up to 3e-3 of the amplitude; a true lift-off was 3-12 deg wide at 1.1 A_n).
 MIN_ARC = math.radians(1.0)
+#: Light is where the line load is below this fraction of the pre-load (Clarabel's
+#: interior-point answer, taken when the pivoting cycles, leaves up to ~1e-3 q₀ where the
+#: ring lifts).
+LOAD_FLOOR = 2e-3
 #: Multiplier spacings from a tip within which a light arc is the tip's.
 TIP_REACH = 2.0
-#: ... and its line load below this fraction of the pre-load (Clarabel's interior-point
-#: answer, taken when the pivoting cycles, leaves up to ~1e-3 q₀ where the ring lifts).
-LOAD_FLOOR = 2e-3
 
 
 @dataclass(frozen=True)
