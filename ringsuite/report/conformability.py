@@ -99,6 +99,8 @@ def render_conformability(store) -> Rendered:
              "A_n = q₀ R⁴ / (E I (n² − 1)²) with the ring's mean line load q₀ as the pre-load. "
              "A split ring's free tips carry no moment, so they lift at any amplitude (the "
              "light gap there grows like a²). "
+             "The 120 multiplier intervals resolve the limit to about 1 % up to n ≈ 9; above, "
+             "it moves by a few % with the grid (docs/bore.md). "
              f"Pre-loads: {pre}. Derivation and measurements: docs/bore.md.\n\n")
     return Rendered(intro + _table(designs) + "\n\n" + _tips(designs) + "\n",
                     {"chart": _figure(designs)})
