@@ -39,6 +39,8 @@ from ringsuite.units import length_scale
 MAX_ORDER = max(DISTORTION_ORDERS)
 MIN_POINTS = 2 * MAX_ORDER + 1
 MAX_SPACING_DEG = 180.0 / MAX_ORDER
+#: Fitted orders below this fraction of the largest deviation are round-off, left out.
+ROUND_OFF = 1e-12
 
 
 @dataclass(frozen=True)
@@ -68,15 +70,17 @@ class BoreProfile:
 
 
 def fourier_fit(theta: np.ndarray, d: np.ndarray, max_order: int = MAX_ORDER):
-    """Least-squares orders 0 … ``max_order`` of ``d(θ)``: (distortion tuple, rms residual)."""
+    """Least-squares orders 0 … ``max_order`` of ``d(θ)``: (distortion tuple, rms residual);
+    orders below :data:`ROUND_OFF` × max |d| are left out."""
     n = np.arange(1, max_order + 1)
     X = np.column_stack([np.ones_like(theta), np.cos(np.outer(theta, n)),
                          np.sin(np.outer(theta, n))])
     coef, *_ = np.linalg.lstsq(X, d, rcond=None)
     a, b = coef[1:max_order + 1], coef[max_order + 1:]
-    out = [(0, float(coef[0]), 0.0)] if coef[0] else []
+    floor = ROUND_OFF * float(np.abs(d).max(initial=0.0))
+    out = [(0, float(coef[0]), 0.0)] if abs(coef[0]) > floor else []
     out += [(int(k), float(math.hypot(ak, bk)), float(math.atan2(bk, ak) / k))
-            for k, ak, bk in zip(n, a, b, strict=True) if ak or bk]
+            for k, ak, bk in zip(n, a, b, strict=True) if math.hypot(ak, bk) > floor]
     rms = float(np.sqrt(np.mean((X @ coef - d) ** 2)))
     return tuple(out), rms
 

@@ -14,6 +14,10 @@ Outputs: the ``orders`` table (order; Dunaevsky's A_n [m]; per phase the amplitu
 the tip light arc [deg] and gap [m] at it; the worse phase's amplitude ``worst`` [m] and its
 ratio to A_n), ``q0`` (the pre-load, mean line load [N/m]), ``tangential_force`` [N],
 ``R_centroid`` [m], ``EI`` [N m²], ``design`` (a label), the free shape and the material.
+With ``bore_profile`` (a measured bore file, :mod:`ringsuite.bore.profile`; its SHA-256
+enters the case hash) the ring is also installed in that bore: the ``profile`` table
+(order, fitted amplitude [m], phase [deg], amplitude / the worse phase's limit) and
+``profile_rms_residual``, ``profile_largest_gap`` [m], ``profile_light_arcs``.
 """
 
 from __future__ import annotations
@@ -50,8 +54,12 @@ PARAMS = {
     "orders": Param("int[]", "1", list(range(2, 13)), "distortion orders", min=2, max=12),
     "shear": Param("bool", "", False, "the shear beam (default the classical one, "
                    "Dunaevsky's)"),
-    "rtol": Param("float", "1", 1e-2, "relative width of the bisection's last bracket",
+    "rtol": Param("float", "1", 1e-2, "relative width of the search's last bracket",
                   positive=True, max=0.1),
+    "bore_profile": Param("str", "", None, "a measured bore profile file (angle deg, radius "
+                          "or deviation; docs/bore.md) the ring is also installed in"),
+    "bore_profile_sha256": Param("str", "", None, "the profile file's SHA-256, set from the "
+                                 "file so that its content enters the case hash"),
 }
 
 
@@ -59,6 +67,22 @@ def _check(params: dict) -> None:
     check_material(params)
     if params.get("free_shape") == "circle" and params.get("ft") is not None:
         raise ParamError("ft designs a free shape: not with free_shape = 'circle'", "ft")
+    if params.get("bore_profile") is None and params.get("bore_profile_sha256") is not None:
+        raise ParamError("bore_profile_sha256 is set from the bore_profile file: give the file",
+                         "bore_profile_sha256")
+    if params.get("bore_profile") is not None:
+        import hashlib
+        from pathlib import Path
+
+        from ringsuite.bore.profile import read_bore_profile
+        from ringsuite.errors import RingsuiteError
+
+        try:
+            read_bore_profile(params["bore_profile"], params["bore"])
+        except RingsuiteError as exc:
+            raise ParamError(f"bore_profile: {exc}", "bore_profile") from None
+        params["bore_profile_sha256"] = hashlib.sha256(
+            Path(params["bore_profile"]).read_bytes()).hexdigest()
 
 
 def ring_of_design(params: dict):
@@ -110,19 +134,43 @@ def run_conformability(params: dict) -> CaseResult:
              f"{params['free_shape']}, " + (f"Ft {params['ft']:g} N" if params.get("ft")
                                              else f"free gap of R {params['R'] * 1e3:g} mm, "
                                                   f"gap {params['gap'] * 1e3:g} mm"))
-    attrs = {"design": (f"{params['section']}: {label}", ""), "q0": (q0, "N/m"),
+    tables = {"orders": Table.from_columns(cols)}
+    attrs = {} if params.get("bore_profile") is None else _measured(
+        inst, params, dict(zip(orders, worst, strict=True)), tables)
+    attrs |= {"design": (f"{params['section']}: {label}", ""), "q0": (q0, "N/m"),
              "tangential_force": (float(installed.tangential_force), "N"),
              "light_in_round_bore": (bool(installed.light_gaps), ""),
              "R_centroid": (float(inst.ref.radius), "m"),
              "EI": (float(ring.material.E * ring.section.Izz), "N*m^2"),
              "shear_used": (bool(inst.ref.model.shear), ""),
              **material_attrs(ring.material), **free_shape_attrs(ring)}
-    return CaseResult(attrs=attrs, tables={"orders": Table.from_columns(cols)})
+    return CaseResult(attrs=attrs, tables=tables)
+
+
+def _measured(inst, params: dict, worst: dict, tables: dict) -> dict:
+    """The ring in the measured bore: the fitted orders with their share of the
+    conformability (``profile`` table) and the light there (attributes)."""
+    from ringsuite.bore.bore import Bore
+    from ringsuite.bore.profile import read_bore_profile
+
+    prof = read_bore_profile(params["bore_profile"], params["bore"])
+    r = inst.solve(Bore(params["bore"], prof.distortion), warm=False)
+    n = np.array([k for k, _, _ in prof.distortion])
+    a = np.array([x for _, x, _ in prof.distortion])
+    share = np.array([a[i] / worst[k] if k in worst else np.nan for i, k in enumerate(n)])
+    tables["profile"] = Table.from_columns([
+        ("order", n, "1"), ("amplitude", a, "m"),
+        ("phase", np.degrees([ph for _, _, ph in prof.distortion]), "deg"),
+        ("of_conformability", share, "1")])
+    return {"profile_rms_residual": (prof.rms_residual, "m"),
+            "profile_largest_gap": (float(r.largest_gap), "m"),
+            "profile_light_arcs": (len(r.light_gaps), "1")}
 
 
 register_case_kind(
     "conformability", run_conformability, PARAMS, validate=_check, version=library_version(),
-    outputs=("orders", "design", "q0", "tangential_force", "light_in_round_bore",
+    outputs=("orders", "profile", "profile_rms_residual", "profile_largest_gap",
+             "profile_light_arcs", "design", "q0", "tangential_force", "light_in_round_bore",
              "R_centroid", "EI", "shear_used", "free_shape", *MATERIAL_OUTPUTS),
     doc="largest bore distortion per order a ring design follows without light away from "
         "its tips, against Dunaevsky's closed ring")

@@ -58,3 +58,34 @@ def test_shipped_study_is_in_the_paper_set():
     assert '"conformability.toml"' in text
     study = load_study(STUDIES / "conformability.toml")
     assert len(study.cases) >= 3
+
+
+def test_a_measured_bore_is_fitted_and_compared_with_the_limit(tmp_path_factory, store):
+    """A profile of 0.5 × the stored order-6 limit (deviation in µm, every 5°) comes back
+    from the fit and as half the conformability; the tips lift (they do at any amplitude)."""
+    worst = store.cases["paper"].result.tables["orders"]
+    a6 = 0.5 * float(np.asarray(worst["worst"])[1])
+    d = tmp_path_factory.mktemp("profile")
+    prof = d / "bore.csv"
+    prof.write_text("# units: um\n# values: deviation\n" + "".join(
+        f"{x},{1e6 * a6 * np.cos(6 * np.radians(x)):.12g}\n" for x in range(0, 360, 5)))
+    text = STUDY.replace('ft = 12.0', f'ft = 12.0\nbore_profile = "{prof}"')
+    s2 = run_study_text(tmp_path_factory, text.replace("conf_check", "conf_profile"),
+                        "conf_profile")
+    c = s2.cases["paper"]
+    t = c.result.tables["profile"]
+    assert list(np.asarray(t["order"])) == [6]
+    assert float(np.asarray(t["amplitude"])[0]) == pytest.approx(a6, rel=1e-9)
+    assert float(np.asarray(t["of_conformability"])[0]) == pytest.approx(0.5, rel=1e-6)
+    assert c.result.attrs["profile_light_arcs"].value >= 1
+    assert len(c.inputs["bore_profile_sha256"]) == 64
+
+
+def test_a_bad_profile_is_refused_by_the_study_naming_the_key(tmp_path_factory):
+    from ringsuite.errors import RingsuiteError
+
+    d = tmp_path_factory.mktemp("badprofile")
+    (d / "p.csv").write_text("# units: mm\n0,44.5\n10,44.5\n")
+    text = STUDY.replace('ft = 12.0', f'ft = 12.0\nbore_profile = "{d / "p.csv"}"')
+    with pytest.raises(RingsuiteError, match=r"bore_profile.*p\.csv.*at least 25"):
+        run_study_text(tmp_path_factory, text, "conf_bad")
