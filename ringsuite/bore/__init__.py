@@ -2,6 +2,8 @@
 
 * :mod:`~ringsuite.bore.bore` -- :class:`Bore`: diameter, Fourier distortion, liner
   contact stiffness, gas pressure behind the ring;
+* :mod:`~ringsuite.bore.profile` -- a measured bore profile file (radius or deviation
+  against angle) fitted to its Fourier orders 0..12;
 * :mod:`~ringsuite.bore.reference` -- the installed reference circle, the free shape as an
   eigen-curvature load, the rigid motions, the inertia-relief flexibility;
 * :mod:`~ringsuite.bore.mortar` -- the contact line load as a B-spline with non-negative
@@ -9,6 +11,8 @@
 * :mod:`~ringsuite.bore.contact` -- the complementarity problem (block principal pivoting);
 * :mod:`~ringsuite.bore.install` -- :class:`Installation`, :func:`install` and
   :func:`conformability`;
+* :mod:`~ringsuite.bore.conformability` -- the largest distortion per order a split or
+  closed ring follows without light away from its tips, against Dunaevsky's closed ring;
 * :mod:`~ringsuite.bore.result` -- :class:`InstalledRing` (line load, gaps, light arcs,
   closed gap, Ft, p0, moment, stress, twist), recovered from the contact solution;
 * :mod:`~ringsuite.bore.prestress` -- the installed pre-stress's geometric stiffness and the

@@ -8,8 +8,10 @@ import math
 import time
 
 from ringsuite.cli.options import (
+    add_bore_option,
     add_geometry_options,
     add_shear_option,
+    bore_diameter,
     json_document,
     quantity_option,
     ring_from_options,
@@ -27,7 +29,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                                    "units: 89mm, 5bar, 1e11Pa.")
     add_geometry_options(p, unused_material={
         "rho": "the installed ring is a static problem: density is not used"})
-    p.add_argument("--bore", required=True, metavar="D", help="bore diameter, e.g. 89mm")
+    add_bore_option(p, required=True)
     add_bore_condition_options(p, "default a rigid liner")
     p.add_argument("--conformability", default=None, metavar="N,...",
                    help="also print the largest amplitude of each order the ring follows "
@@ -39,12 +41,19 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
 
 
 def add_bore_condition_options(p: argparse.ArgumentParser, liner_default: str) -> None:
-    """``--distortion``, ``--contact-stiffness``, ``--gas-pressure``: the bore the ring sits in
-    beside its diameter (the one vocabulary of ``bore`` and ``modes --in-bore``; the study
-    keys ``distortion``, ``contact_stiffness``, ``gas_pressure``)."""
-    p.add_argument("--distortion", default=None, metavar="N:AMP_UM:PHASE_DEG,...",
-                   help="bore distortion, Fourier orders 0..12: order:amplitude in um:phase "
-                        "in deg from the gap's centre, e.g. 2:10:0,4:3:45")
+    """``--distortion`` or ``--bore-profile``, ``--contact-stiffness``, ``--gas-pressure``: the
+    bore the ring sits in beside its diameter (the one vocabulary of ``bore`` and ``modes
+    --in-bore``; the study keys ``distortion``, ``bore_profile``, ``contact_stiffness``,
+    ``gas_pressure``)."""
+    shape = p.add_mutually_exclusive_group()
+    shape.add_argument("--distortion", default=None, metavar="N:AMP_UM:PHASE_DEG,...",
+                       help="bore distortion, Fourier orders 0..12: order:amplitude in "
+                            "um:phase in deg from the gap's centre, e.g. 2:10:0,4:3:45")
+    shape.add_argument("--bore-profile", default=None, metavar="FILE",
+                       help="a measured bore: CSV of angle [deg from the gap's centre] and "
+                            "radius, or its deviation from D/2 ('# values: deviation'), in "
+                            "the file's '# units: mm'; fitted to its orders 0..12 by least "
+                            "squares (docs/bore.md)")
     p.add_argument("--contact-stiffness", default=None, metavar="K",
                    help="liner's radial contact stiffness per unit length [N/m^2 = Pa], e.g. "
                         f"1e11; {liner_default}")
@@ -53,7 +62,8 @@ def add_bore_condition_options(p: argparse.ArgumentParser, liner_default: str) -
 
 
 #: The options of :func:`add_bore_condition_options`.
-BORE_CONDITION_OPTIONS = ("--distortion", "--contact-stiffness", "--gas-pressure")
+BORE_CONDITION_OPTIONS = ("--distortion", "--bore-profile", "--contact-stiffness",
+                          "--gas-pressure")
 
 
 def bore_from_options(args: argparse.Namespace, diameter_option: str = "--bore",
@@ -62,12 +72,20 @@ def bore_from_options(args: argparse.Namespace, diameter_option: str = "--bore",
     options (``default_stiffness`` [N/m²] when ``--contact-stiffness`` is not given)."""
     from ringsuite.bore.bore import Bore, parse_distortion
 
-    D = quantity_option(args, diameter_option, "length")
+    D = (bore_diameter(args) if diameter_option == "--bore"
+         else quantity_option(args, diameter_option, "length"))
     k = quantity_option(args, "--contact-stiffness", "pressure")
     p = quantity_option(args, "--gas-pressure", "pressure", positive=False)
     if p is not None and p < 0:
         raise RingsuiteError(f"--gas-pressure must be >= 0 (gauge), got {args.gas_pressure!r}")
     dist = parse_distortion(args.distortion) if args.distortion else ()
+    if args.bore_profile is not None:
+        from ringsuite.bore.profile import read_bore_profile
+
+        try:
+            dist = read_bore_profile(args.bore_profile, D).distortion
+        except RingsuiteError as exc:
+            raise RingsuiteError(f"--bore-profile: {exc}") from None
     try:
         return Bore(D, dist, default_stiffness if k is None else k, p or 0.0)
     except RingsuiteError as exc:
@@ -82,13 +100,33 @@ def _orders(text: str | None) -> list[int]:
     except ValueError:
         raise RingsuiteError(f"--conformability: expected orders like 2,3,4, got {text!r}") \
             from None
-    if not out or any(n < 0 or n > 12 for n in out):
-        raise RingsuiteError(f"--conformability: orders must lie in 0..12, got {text!r}")
+    if not out or any(n < 2 or n > 12 for n in out):
+        raise RingsuiteError(f"--conformability: orders must lie in 2..12 (0 and 1 widen and "
+                             f"shift the bore, which every ring follows), got {text!r}")
     return out
 
 
+def _conformability(inst, bore, orders: list[int]) -> dict:
+    """{order: (crest, trough)} :class:`~ringsuite.bore.conformability.Conformability`."""
+    from ringsuite.bore.conformability import conformability_limit, preload
+
+    if not orders:
+        return {}
+    q0 = preload(inst, bore)
+    return {n: tuple(conformability_limit(inst, bore, n, k * math.pi / n, q0=q0)
+                     for k in (0, 1)) for n in orders}
+
+
+def _finite(a: float) -> float | None:
+    return None if math.isinf(a) else a
+
+
+def _um(a: float) -> str:
+    return "no limit" if math.isinf(a) else f"{a * 1e6:.4g} um"
+
+
 def run(args: argparse.Namespace) -> int:
-    from ringsuite.bore.install import Installation, conformability
+    from ringsuite.bore.install import Installation
 
     plots = Plots.from_args(args)
     orders = _orders(args.conformability)
@@ -97,7 +135,7 @@ def run(args: argparse.Namespace) -> int:
     bore = bore_from_options(args)
     inst = Installation(ring, bore.diameter, shear=args.shear)
     result = inst.solve(bore)
-    conf = {n: conformability(inst, bore, n) for n in orders} if orders else {}
+    conf = _conformability(inst, bore, orders)
     total = time.perf_counter() - t0
     if plots.enabled:
         from ringsuite.bore.plot import gap_figure, line_load_figure
@@ -107,8 +145,9 @@ def run(args: argparse.Namespace) -> int:
         inputs = {**ring_inputs(args), **{f"bore_{k}": v for k, v in bore.to_dict().items()},
                   "shear": inst.ref.model.shear, "conformability_orders": orders}
         results = result.to_dict()
-        results["conformability_m"] = {str(n): (None if math.isinf(a) else a)
-                                       for n, a in conf.items()}
+        results["conformability_m"] = {
+            str(n): {"crest": _finite(c.amplitude), "trough": _finite(t.amplitude),
+                     "dunaevsky": c.dunaevsky} for n, (c, t) in conf.items()}
         print(json.dumps(json_document("bore", inputs, results, ring=ring,
                                        timings_s={**result.timings_s, "total": total}),
                          indent=2))
@@ -117,6 +156,8 @@ def run(args: argparse.Namespace) -> int:
           f"{inst.ref.radius * 1e3:.4f} mm (centroid); contact line from the "
           f"{inst.ref.geometry.source}")
     print(result.summary())
-    for n, a in conf.items():
-        print(f"conformability order {n}: {'no limit' if math.isinf(a) else f'{a * 1e6:.4g} um'}")
+    for n, (c, t) in conf.items():
+        print(f"conformability order {n} (no light away from the tips): crest at the gap "
+              f"{_um(c.amplitude)}, trough {_um(t.amplitude)} (Dunaevsky's closed ring "
+              f"{_um(c.dunaevsky)})")
     return plots.finish()

@@ -3,10 +3,10 @@
 :mod:`~ringsuite.report.writer` holds the renderer registry, the table helpers and
 :func:`~ringsuite.report.writer.write_report`; each other module renders one family of
 case kinds (``paper`` the paper's tables, ``euler``, ``section``, ``convergence``,
-``solid``, ``design_chart``, ``beam_vs_solid``, ``free_shape``, ``in_bore``) or draws figures
-(``plot_modes``, ``plot_sweep``, ``plot_time``); ``store_table`` lays out a store of any
-kind in narrow tables (the fallback renderer's). Nothing
-here computes a model: a renderer reads a :class:`~ringsuite.study.store.StudyStore`.
+``solid``, ``design_chart``, ``beam_vs_solid``, ``free_shape``, ``in_bore``,
+``conformability``) or draws figures (``plot_modes``, ``plot_sweep``, ``plot_time``);
+``store_table`` lays out a store of any kind in narrow tables (the fallback renderer's).
+Nothing here computes a model: a renderer reads a :class:`~ringsuite.study.store.StudyStore`.
 """
 
 #: Modules imported to register the built-in renderers.
@@ -20,4 +20,5 @@ RENDERER_MODULES: tuple[str, ...] = (
     "ringsuite.report.beam_vs_solid",
     "ringsuite.report.free_shape",
     "ringsuite.report.in_bore",
+    "ringsuite.report.conformability",
 )
