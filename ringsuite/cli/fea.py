@@ -185,6 +185,7 @@ def _print_json(args, ring, res, conv, clamp, t0: float, t_solve: float) -> None
                "solid": results["extras"].pop("timings_s", {})}
     if conv is not None:
         timings["rungs"] = [rung.pop("seconds") for rung in results["error_estimate"]["rungs"]]
+        timings["rungs_cpu"] = [rung.cpu_seconds for rung in conv.rungs]
     # the material the solid used: isotropic, G = E/2(1+nu)
     material = {**ring.material.to_dict(), "G": ring.material.G_isotropic}
     print(json.dumps(json_document("fea", inputs, results, timings, ring=ring,

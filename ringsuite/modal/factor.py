@@ -155,8 +155,9 @@ def _ldlt_factor(held: list, insist: bool):
     data = A.data
     try:
         sym = _ldlt_analysis(rslab, A)
+        del A  # its index arrays go before the numeric factorisation (-83 MB on the L's
+        # 72k-DOF rung: peak 1 783 -> 1 700 MB, docs/solid_fea.md)
         F = sym.factor(data)
-        del A
     except RuntimeError as exc:  # a numerically zero pivot
         raise RingsuiteError(f"K - sigma M is singular (rslab's LDLt: {exc}); is M positive "
                              "definite?") from None

@@ -64,6 +64,8 @@ class Rung:
         Elastic frequencies [Hz] (two more than requested).
     kinds : tuple of str
         ``in-plane`` / ``out-of-plane`` of each frequency (empty: unknown).
+    cpu_seconds : float
+        CPU time of this process for mesh, assembly and solve [s] (NaN: not measured).
     """
 
     spec: MeshSpec
@@ -71,6 +73,7 @@ class Rung:
     seconds: float
     frequencies_hz: np.ndarray
     kinds: tuple = ()
+    cpu_seconds: float = math.nan
 
 
 @dataclass(frozen=True)
@@ -278,20 +281,25 @@ def converged_modes(
     reason, converged = "no tolerance", True
     if tol is not None:
         reason, converged = ladder.climb(spec, tol, max_dof, max_level, mesh_options)
-    final = _trim(ladder.results[-1], n_modes)
+    final = _trim(ladder.last, n_modes)
     return ConvergedModes(final, ladder.estimate()[:n_modes], ladder.rungs, tol, converged,
                           reason)
 
 
 class _Ladder:
-    """The rungs solved so far, their estimate, and the cost printed as the ladder climbs."""
+    """The rungs solved so far, their estimate, and the cost printed as the ladder climbs.
+
+    Only the last rung's modes are kept (``last``): a rung below it is needed for its
+    frequencies alone, so its shapes and mesh go once the next rung is solved (kept until
+    then: the answer when the next rung fails for memory).
+    """
 
     def __init__(self, ring: Ring, bc: str, n_modes: int, options: dict, progress,
                  by_kind: bool) -> None:
         self.ring, self.bc, self.n_modes, self.options = ring, bc, n_modes, options
         self.progress, self.by_kind = progress, by_kind
         self.rungs: list[Rung] = []
-        self.results: list[ModalResult] = []
+        self.last: ModalResult | None = None
 
     def say(self, msg: str) -> None:
         if self.progress is not None:
@@ -310,17 +318,19 @@ class _Ladder:
         """Solve rung ``s`` (``n_modes`` + 2 modes) and print its cost and worst estimate."""
         self.say(f"rung {s.level or '-'}: section order {s.section_order}, "
                  f"arc order {s.arc_order} ...")
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         res = solid_modes(self.ring, self.bc, self.n_modes + 2, mesh=s, progress=self.progress,
                           **self.options)
-        self.rungs.append(Rung(s, res.n_dof, time.perf_counter() - t0, res.frequencies_hz,
-                               tuple(res.kinds)))
-        self.results.append(res)
+        rung = Rung(s, res.n_dof, time.perf_counter() - t0, res.frequencies_hz,
+                    tuple(res.kinds), time.process_time() - c0)
+        self.rungs.append(rung)
+        self.last = res
         total = sum(r.seconds for r in self.rungs)
+        cpu = sum(r.cpu_seconds for r in self.rungs)
         est = (f"worst estimate {self.worst():.2g}" + (f" (tol {tol:g})" if tol else "")
                if len(self.rungs) > 1 else "no estimate yet")
-        self.say(f"ladder: rung {s.level or '-'} {res.n_dof} DOF {self.rungs[-1].seconds:.1f} s "
-                 f"(ladder {total:.1f} s), {est}")
+        self.say(f"ladder: rung {s.level or '-'} {res.n_dof} DOF {rung.seconds:.1f} s, CPU "
+                 f"{rung.cpu_seconds:.1f} s (ladder {total:.1f} s, CPU {cpu:.1f} s), {est}")
 
     def climb(self, spec: MeshSpec, tol: float, max_dof: int, max_level: int,
               mesh_options: dict) -> tuple[str, bool]:

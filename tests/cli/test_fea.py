@@ -190,6 +190,10 @@ def test_tol_refines_and_json_carries_estimates(tmp_path, capsys):
     # rungs fall monotonically toward the converged value
     f1 = [r["frequencies_hz"][0] for r in est["rungs"]]
     assert all(a > b for a, b in itertools.pairwise(f1))
+    # each rung's wall and CPU time under timings_s, not in results
+    cpu = out["timings_s"]["rungs_cpu"]
+    assert len(cpu) == len(out["timings_s"]["rungs"]) == len(est["rungs"])
+    assert all(c > 0 for c in cpu) and "cpu_seconds" not in est["rungs"][0]
     text = deck.read_text()
     assert "*FREQUENCY" in text and "C3D20R" in text
 

@@ -78,7 +78,10 @@ def test_tolerance_climbs_the_ladder_until_met():
     cost = [m for m in said if m.startswith("ladder: ")]
     assert len(cost) == len(conv.rungs)
     for line, rung in zip(cost, conv.rungs, strict=True):
-        assert f" {rung.n_dof} DOF {rung.seconds:.1f} s" in line
+        assert f" {rung.n_dof} DOF {rung.seconds:.1f} s, CPU {rung.cpu_seconds:.1f} s" in line
+        assert 0 < rung.cpu_seconds
+    cpu = sum(r.cpu_seconds for r in conv.rungs)
+    assert f"CPU {cpu:.1f} s)" in cost[-1]
     assert "no estimate yet" in cost[0]
     worst = float(conv.relative_error_estimate.max())
     assert f"worst estimate {worst:.2g} (tol 0.002)" in cost[-1]
