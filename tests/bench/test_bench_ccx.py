@@ -179,14 +179,19 @@ print(json.dumps({{"code": code, "cpu_s": time.process_time(), "solve_cpu_s":
 """
 
 #: Largest fea CPU and memory over ccx's asserted here: regression bounds above the ratios
-#: measured (docs/solid_fea.md, "fea --tol against CalculiX"), not the goal of 1, which
-#: the fresh install meets in time on the rectangle only.
-TOL_CPU_RATIO_BOUND = {"rect": 8.0, "l_headland": 4.0}
-TOL_MEMORY_RATIO_BOUND = {"rect": 12.0, "l_headland": 8.0}
+#: measured (CPU 3.4-3.9 rectangle, 1.37-1.72 L; memory 8.9-10.9 and 5.3-5.4;
+#: docs/solid_fea.md, "fea --tol 1e-3 against CalculiX"), not the goal of 1, which the
+#: fresh install meets on neither ring.
+TOL_CPU_RATIO_BOUND = {"rect": 8.0, "l_headland": 3.0}
+TOL_MEMORY_RATIO_BOUND = {"rect": 12.0, "l_headland": 7.0}
 
-#: The converged solid each is checked against: ringsuite's rung (rectangle 5: ≈ 1e-5
-#: above its limit; L 4: ≈ 1e-5, docs/solid_fea.md).
-TOL_REFERENCE_RUNG = {"rect": 5, "l_headland": 4}
+#: The converged solid each is checked against: the rectangle's rung 5 (≈ 1e-5 above its
+#: limit); for the L not its rung 4 (131 712 DOF, 4.4 GB peak: above this machine's 3 GB
+#: per-run budget) but section order 5 (rung 4's) with arc order 5 on 7 elements, 96 768
+#: DOF, 2.97 GB: mode 1 within 6e-7 of rung 4, modes 2-4 within ≈ 1e-5 of the arc's limit
+#: (its 6- and 7-element solves; docs/solid_fea.md, "fea --tol 1e-3 against CalculiX").
+TOL_REFERENCE_MESH = {"rect": mesh_level(5),
+                      "l_headland": MeshSpec(section_order=5, arc_order=5, n_arc=7)}
 
 
 def _fea_tol(name, tol, k):
@@ -206,14 +211,15 @@ def _fea_tol(name, tol, k):
 @pytest.mark.parametrize("name", ["rect", "l_headland"])
 def test_bench_fea_tol_against_calculix(benchmark, tmp_path, name):
     """`fea --tol 1e-3`, four modes, free-free: it reaches 1e-3 against a converged solid,
-    its estimate is not below the true error, and (the L) it costs at most 1.5x the
-    cheapest rung that meets the tolerance; its CPU time and memory against CalculiX's
-    cheapest mesh at the same accuracy are recorded (and bounded, TOL_*_RATIO_BOUND)."""
+    its estimate is not below the true error, and (the L) its ladder's CPU time is at most
+    1.5x that of the cheapest rung that meets the tolerance; its CPU time and memory
+    against CalculiX's cheapest mesh at the same accuracy are recorded (and bounded,
+    TOL_*_RATIO_BOUND)."""
     tol, k = 1e-3, 4
     outer = SECTIONS[name]
     ring = Ring.from_section(Section(np.array(outer)), R, GAP)
     ref = solid_modes(ring, n_modes=k + 2,
-                      mesh=mesh_level(TOL_REFERENCE_RUNG[name])).frequencies_hz[:k]
+                      mesh=TOL_REFERENCE_MESH[name]).frequencies_hz[:k]
     out, cost = _fea_tol(name, tol, k)
     assert cost["code"] == 0
     est = out["results"]["error_estimate"]
@@ -221,10 +227,10 @@ def test_bench_fea_tol_against_calculix(benchmark, tmp_path, name):
     true = f / ref - 1
     assert est["converged"] and np.all(np.abs(true) <= tol), true
     assert np.all(np.array(est["relative_error_estimate"]) >= true)
-    rungs, seconds = est["rungs"], out["timings_s"]["rungs"]
+    rungs, seconds = est["rungs"], out["timings_s"]["rungs_cpu"]
     meets = [i for i, r in enumerate(rungs)
              if np.all(np.abs(np.array(r["frequencies_hz"]) / ref - 1) <= tol)]
-    ladder_ratio = sum(seconds) / seconds[meets[0]]
+    ladder_ratio = sum(seconds) / seconds[meets[0]]  # CPU of the ladder / of that rung
     theirs = None
     for nt, n_arc in CCX_LADDER:
         theirs = _ccx(tmp_path, outer, nt, n_arc)
@@ -238,7 +244,7 @@ def test_bench_fea_tol_against_calculix(benchmark, tmp_path, name):
         "ccx": {key: v for key, v in theirs.items() if key != "f"},
         "errors_ccx": (theirs["f"][:k] / ref - 1).tolist(),
         "cheapest_meeting_rung": rungs[meets[0]]["level"],
-        "ladder_to_cheapest_rung_wall_ratio": ladder_ratio,
+        "ladder_to_cheapest_rung_cpu_ratio": ladder_ratio,
         "cpu_time_ratio_process": cost["cpu_s"] / theirs["cpu_s"],
         "cpu_time_ratio_solve": cost["solve_cpu_s"] / theirs["cpu_s"],
         "memory_ratio": cost["peak_mb"] / theirs["peak_mb"],
