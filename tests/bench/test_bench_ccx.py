@@ -217,9 +217,8 @@ def test_bench_fea_tol_against_calculix(benchmark, tmp_path, name):
     TOL_*_RATIO_BOUND)."""
     tol, k = 1e-3, 4
     outer = SECTIONS[name]
-    ring = Ring.from_section(Section(np.array(outer)), R, GAP)
-    ref = solid_modes(ring, n_modes=k + 2,
-                      mesh=TOL_REFERENCE_MESH[name]).frequencies_hz[:k]
+    reference = _ringsuite(outer, TOL_REFERENCE_MESH[name])  # its own process: its memory
+    ref = reference["f"][:k]  # is returned before fea runs
     out, cost = _fea_tol(name, tol, k)
     assert cost["code"] == 0
     est = out["results"]["error_estimate"]
@@ -243,6 +242,7 @@ def test_bench_fea_tol_against_calculix(benchmark, tmp_path, name):
                 "errors": true.tolist(), "estimates": est["relative_error_estimate"]},
         "ccx": {key: v for key, v in theirs.items() if key != "f"},
         "errors_ccx": (theirs["f"][:k] / ref - 1).tolist(),
+        "reference": {key: reference[key] for key in ("mesh", "n_dof", "cpu_s", "peak_mb")},
         "cheapest_meeting_rung": rungs[meets[0]]["level"],
         "ladder_to_cheapest_rung_cpu_ratio": ladder_ratio,
         "cpu_time_ratio_process": cost["cpu_s"] / theirs["cpu_s"],
