@@ -179,7 +179,7 @@ print(json.dumps({{"code": code, "cpu_s": time.process_time(), "solve_cpu_s":
 """
 
 #: Largest fea CPU and memory over ccx's asserted here: regression bounds above the ratios
-#: measured (CPU 3.4-3.9 rectangle, 1.37-1.72 L; memory 8.9-10.9 and 5.3-5.4;
+#: measured (CPU 3.4-4.2 rectangle, 1.37-1.72 L; memory 8.9-10.9 and 5.3-5.4;
 #: docs/solid_fea.md, "fea --tol 1e-3 against CalculiX"), not the goal of 1, which the
 #: fresh install meets on neither ring.
 TOL_CPU_RATIO_BOUND = {"rect": 8.0, "l_headland": 3.0}
