@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ringsuite.report.in_bore import TITLE as PARENT
 from ringsuite.report.writer import Rendered, markdown_table, register_renderer
 
 #: Designs per panel of the chart.
@@ -88,7 +89,8 @@ def render_conformability(store) -> Rendered:
     """The chart and the table (see the module docstring)."""
     designs = _designs(store)
     if not designs:
-        return Rendered(f"{HEADING}\n\nNo conformability cases in this store.\n")
+        return Rendered(f"{HEADING}\n\nNo conformability cases in this store.\n",
+                        parent=PARENT)
     pre = "; ".join(f"{label}: q₀ {a['q0']:.4g} N/m, Ft {a['tangential_force']:.4g} N"
                     for label, a, _ in designs)
     intro = (f"{HEADING}\n\n"
@@ -103,7 +105,7 @@ def render_conformability(store) -> Rendered:
              "it moves by a few % with the grid (docs/bore.md). "
              f"Pre-loads: {pre}. Derivation and measurements: docs/bore.md.\n\n")
     return Rendered(intro + _table(designs) + "\n\n" + _tips(designs) + "\n",
-                    {"chart": _figure(designs)})
+                    {"chart": _figure(designs)}, parent=PARENT)
 
 
 register_renderer("conformability", render_conformability)

@@ -52,11 +52,17 @@ class Rendered:
     title : str
         The section's heading instead of the study's name (a study name cannot hold
         spaces); "" keeps the name.
+    parent : str
+        The heading of the section this study continues as a subsection (its markdown
+        opens with its own ``###`` heading): written right after that section when the
+        report has it (study ``order``), under a ``## parent`` heading of its own when not;
+        "" for a section of its own.
     """
 
     markdown: str
     figures: Mapping[str, Any] = field(default_factory=dict)
     title: str = ""
+    parent: str = ""
 
 
 Renderer = Callable[[StudyStore], "Rendered | tuple[str, Mapping[str, Any]]"]
@@ -336,17 +342,24 @@ def write_report(results_dir: str | Path, *, dpi: int = 110) -> Path:
     if skipped:
         lines += ["", f"Skipped (not valid ringsuite stores): {', '.join(skipped)}."]
     rendered = [(s, render_study(s)) for s in stores]
-    heading = {s.name: next((r.title for r in rs if r.title), s.name) for s, rs in rendered}
-    present = set(heading) | set(heading.values())
+    heading = {s.name: next((r.title or r.parent for r in rs if r.title or r.parent), s.name)
+               for s, rs in rendered}
+    # a subsection's parent is not present through it: a missing parent is still reported
+    present = set(heading) | {r.title or s.name for s, rs in rendered for r in rs
+                              if not r.parent}
     missing = [n for n in previous_sections(d / REPORT_NAME) if n not in present]
     if missing:   # never drop a section silently: say which stores this folder lacks now
         print(f"warning: {d / REPORT_NAME} had section(s) {', '.join(missing)} whose stores "
               f"are not in {d}: the new report lacks them", file=sys.stderr)
         lines += ["", "Not in this folder (sections of the previous report whose stores are "
                   f"missing): {', '.join(missing)}."]
+    last = None
     for s, rs in rendered:
-        lines += ["", f"## {heading[s.name]}", ""]
-        if s.header.description:
+        continues = any(r.parent for r in rs) and last == heading[s.name]
+        if not continues:
+            lines += ["", f"## {heading[s.name]}", ""]
+        last = heading[s.name]
+        if s.header.description and not continues:
             lines += [s.header.description.strip(), ""]
         for r in rs:
             lines += [r.markdown.rstrip(), ""]

@@ -147,3 +147,40 @@ def test_reproduce_command_end_to_end(tmp_path):
                             "--paper", str(root / "studies" / "paper.toml"), "--json"],
                            cwd=root, capture_output=True, text=True, timeout=300)
     assert '"computed": []' in again.stdout
+
+
+def _render_parent(store):
+    from ringsuite.report.writer import Rendered
+    return Rendered("parent body\n", title="The parent section")
+
+
+def _render_child(store):
+    from ringsuite.report.writer import Rendered
+    return Rendered("### Child\n\nchild body\n", parent="The parent section")
+
+
+register_case_kind("test_parent", _table_case, {"x": Param("float", "m")}, replace=True)
+register_case_kind("test_child", _table_case, {"x": Param("float", "m")}, replace=True)
+
+
+def test_a_subsection_study_continues_its_parent_section(tmp_path, capsys):
+    """``Rendered.parent``: the child's ``###`` follows the parent's ``##`` (one heading,
+    not two); alone, it gets the parent's heading; a parent whose store is gone is named."""
+    from ringsuite.report.writer import register_renderer
+
+    register_renderer("test_parent", _render_parent, replace=True)
+    register_renderer("test_child", _render_child, replace=True)
+    out = tmp_path / "res"
+    for name, kind, order in (("p", "test_parent", 1), ("c", "test_child", 2)):
+        study = tmp_path / f"{name}.toml"
+        study.write_text(f'[study]\nname = "{name}"\nkind = "{kind}"\norder = {order}\n'
+                         '[[case]]\nx = 1.0\n')
+        run_study(study, out, jobs=1, progress=False)
+    text = write_report(out).read_text()
+    assert text.count("## The parent section") == 1 and "## c" not in text
+    assert text.index("parent body") < text.index("### Child") < text.index("child body")
+    (out / "p.h5").unlink()                          # the parent's store is gone
+    text = write_report(out).read_text()
+    assert text.count("## The parent section") == 1 and "### Child" in text
+    assert "missing): p" in text or "missing): The parent section" in text
+    assert "the new report lacks them" in capsys.readouterr().err
