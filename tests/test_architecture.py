@@ -61,9 +61,7 @@ REPORT_MAY_IMPORT = ("ringsuite.report", "ringsuite.study.store", "ringsuite.stu
 
 #: Imports of ``report/`` beyond those (file, module). A new one fails the test below; a
 #: fixed one must be struck from this list.
-REPORT_KNOWN_EXCEPTIONS = {
-    ("convergence.py", "ringsuite.modal.solve"),   # DENSE_LIMIT, the eigensolver's constant
-}
+REPORT_KNOWN_EXCEPTIONS: set[tuple[str, str]] = set()
 
 
 def _imports_of(path):

@@ -15,7 +15,6 @@ import math
 import numpy as np
 
 from ringsuite.display import legend_if_several
-from ringsuite.modal.solve import DENSE_LIMIT
 from ringsuite.report.writer import Rendered, markdown_table, register_renderer
 
 
@@ -25,6 +24,14 @@ def _a(case, name):
 
 def _s(case, name):
     return case.result.attrs[name].value
+
+
+def _dense_note(case) -> str:
+    """The eigensolver's switch as the store records it ("" in stores from before)."""
+    if "dense_limit" not in case.result.attrs:
+        return ""
+    return (f" Above `ringsuite.modal.solve.DENSE_LIMIT` = {int(_s(case, 'dense_limit'))} DOF "
+            "the sparse shift-invert Lanczos solver replaces dense LAPACK.")
 
 
 def _fmt_err(e: float) -> str:
@@ -73,9 +80,7 @@ def beam_detail(store) -> str:
              "against quintic Hermite elements with 20 elements (converged to the eigen "
              "solver's ~1e-7 floor); observed order = log-log slope of that error versus "
              "the element length h over the errors in [1e-6, 1e-2]; n is grid points (fd) or "
-             "elements (hermite). Above "
-             f"`ringsuite.modal.solve.DENSE_LIMIT` = {DENSE_LIMIT} DOF the sparse shift-invert "
-             "Lanczos solver replaces dense LAPACK.", ""]
+             "elements (hermite)." + _dense_note(c0), ""]
     by_disc: dict[str, list] = {}
     for c in cases:
         by_disc.setdefault(c.inputs["discretisation"], []).append(c)

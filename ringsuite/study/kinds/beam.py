@@ -35,6 +35,7 @@ from ringsuite.beam.modes import STRAIN_ENERGY_KEYS, sample_shapes, solve_modes
 from ringsuite.beam.strain_operators import FORMULATIONS
 from ringsuite.errors import RingsuiteError
 from ringsuite.materials import PAPER_MATERIAL, Material, material_entry, material_from
+from ringsuite.modal.solve import DENSE_LIMIT
 from ringsuite.ring import BeamSection, Ring
 from ringsuite.section.library import library_names, library_version
 from ringsuite.section.shape import Section
@@ -331,7 +332,10 @@ def run_beam_convergence(params: dict) -> CaseResult:
                           params["sizes"], n_modes=params["n_modes"], repeat=3)
     return CaseResult(
         attrs={**material_attrs(ring.material), "order": (float(t.order), "1"),
-               "size_for_0.1pct": (int(t.size_for(1e-3) or -1), "1")},
+               "size_for_0.1pct": (int(t.size_for(1e-3) or -1), "1"),
+               # above this many DOF the sparse Lanczos replaced dense LAPACK (the report
+               # states it from the store)
+               "dense_limit": (int(DENSE_LIMIT), "1")},
         arrays={"sizes": (t.sizes, "1"), "ndof": (t.ndof, "1"), "h": (t.h, "m"),
                 "frequencies": (t.frequencies_hz, "Hz"), "errors": (t.errors, "1"),
                 "seconds": (t.seconds, "s"), "reference": (t.reference_hz, "Hz")},
@@ -389,5 +393,5 @@ register_case_kind("beam_convergence", run_beam_convergence,
                    validate=_check_section, version=library_version(),
                    outputs=("sizes", "ndof", "h", "frequencies", "errors", "seconds",
                             "reference", "convergence", "order", "size_for_0.1pct",
-                            *MATERIAL_OUTPUTS),
+                            "dense_limit", *MATERIAL_OUTPUTS),
                    doc="discretisation convergence of the beam model")

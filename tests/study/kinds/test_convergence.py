@@ -145,6 +145,10 @@ def test_renderer_tables_from_the_store_alone(store, monkeypatch):
     assert "| section J (P2) | internal_step, uniform, vs fine |" in md
     assert "reference f*" in md and "arc order p" in md
     assert set(r.figures) == {"beam", "solid", "section"}
+    # the eigensolver's switch is the store's record, not an import of the solver
+    from ringsuite.modal.solve import DENSE_LIMIT
+    assert s.case("fd").result.attrs["dense_limit"].value == DENSE_LIMIT
+    assert f"`ringsuite.modal.solve.DENSE_LIMIT` = {DENSE_LIMIT} DOF" in md
 
 
 def test_convergence_study_file_and_paper_set():
