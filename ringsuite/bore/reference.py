@@ -266,7 +266,10 @@ class Flexibility:
         """Π K_c⁻¹ Πᵀ Y for loads ``Y`` (ndof,) or (ndof, k)."""
         Y = self.relieve(np.asarray(Y, dtype=float))
         X = np.zeros_like(Y)
-        Xk = la.cho_solve_banded((self.factor, True), Y[self.keep][self.perm],
-                                 check_finite=False)
-        X[self.keep] = Xk[self.inv]
+        X[self.keep] = self.pinned(Y[self.keep])
         return self.project(X)
+
+    def pinned(self, Yk: np.ndarray) -> np.ndarray:
+        """K_c⁻¹ Yk: the pinned beam's response to loads on the kept DOFs (no relief)."""
+        return la.cho_solve_banded((self.factor, True), Yk[self.perm],
+                                   check_finite=False)[self.inv]
