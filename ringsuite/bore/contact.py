@@ -18,7 +18,6 @@ too fine a multiplier grid (mortar.py), not from the pivoting rule.
 
 from __future__ import annotations
 
-import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -58,21 +57,32 @@ class ContactSolution:
     polished: bool = True
 
 
-def _solve_active(H, b, Q, e, act):
+def _bordered(H, Q):
+    """[[H, −Q], [Qᵀ, 0]]: the active-set systems are its principal submatrices."""
+    k = Q.shape[1]
+    return np.block([[H, -Q], [Q.T, np.zeros((k, k))]])
+
+
+def _solve_active(H, b, Q, e, act, S=None):
+    """λ, g, t on the active set ``act`` (``S``: :func:`_bordered`, built once per solve)."""
     ia = np.flatnonzero(act)
     k = Q.shape[1]
-    S = np.block([[H[np.ix_(ia, ia)], -Q[ia]], [Q[ia].T, np.zeros((k, k))]])
+    S = _bordered(H, Q) if S is None else S
+    idx = np.r_[ia, b.size + np.arange(k)]
     rhs = np.r_[-b[ia], e]
-    try:
-        with warnings.catch_warnings():   # expected (the compliance's condition); polished
-            warnings.simplefilter("ignore", la.LinAlgWarning)
-            z = la.solve(S, rhs, check_finite=False)
-    except la.LinAlgError:
-        z = np.linalg.lstsq(S, rhs, rcond=None)[0]
+    z, info = _gesv(S[np.ix_(idx, idx)], rhs)
+    if info != 0:                     # singular (ill-conditioning is expected; polished)
+        z = np.linalg.lstsq(S[np.ix_(idx, idx)], rhs, rcond=None)[0]
     lam = np.zeros(b.size)
     lam[ia] = z[:-k]
     t = z[-k:]
     return lam, H @ lam + b - Q @ t, t
+
+
+def _gesv(A, rhs):
+    """LAPACK's dgesv (LU with partial pivoting) without scipy.linalg.solve's checks."""
+    _, _, z, info = la.lapack.dgesv(A, rhs, overwrite_a=True, overwrite_b=True)
+    return z, info
 
 
 def _infeasible(act, lam, g, b, scale):
@@ -86,8 +96,9 @@ def _infeasible(act, lam, g, b, scale):
 def _pivot(H, b, Q, e, act, scale, limit):
     """Block pivoting from ``act``: (the feasible active set, swaps) or None if it cycles."""
     act = act.copy()
+    S = _bordered(H, Q)
     for swaps in range(limit):
-        lam, g, _ = _solve_active(H, b, Q, e, act)
+        lam, g, _ = _solve_active(H, b, Q, e, act, S)
         bad = _infeasible(act, lam, g, b, scale)
         if bad.size == 0:
             return act, swaps
