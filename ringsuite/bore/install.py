@@ -27,7 +27,7 @@ from ringsuite.bore.reference import (
     Reference,
     reference,
 )
-from ringsuite.bore.result import InstalledRing, recover
+from ringsuite.bore.result import InstalledRing, prepare, recover
 from ringsuite.errors import RingsuiteError
 from ringsuite.ring import Ring
 
@@ -70,6 +70,7 @@ class Installation:
         self.Bk = self.mult.B[:, self.flex.keep]
         self.G0 = self.flex.pinned(self.Bk.T)
         self.W0 = self.Bk @ self.G0
+        prepare(self)
         self.setup_s = time.perf_counter() - t0
 
     # ------------------------------------------------------------------ loads and gaps
@@ -111,9 +112,9 @@ class Installation:
             n0 = 1 if self.mult.tips else 0
             n1 = H.shape[0] - n0
             H[n0:n1, n0:n1] += self.mult.gram / bore.contact_stiffness
-        b = self.mult.weighted(self.initial_gap(bore)) - self.mult.B @ (self.Gf + Gg)
-        e = self.Rt.T @ f
         b0 = self.mult.weighted(self.initial_gap(bore))
+        b = b0 - self.mult.B @ (self.Gf + Gg)
+        e = self.Rt.T @ f
         C = H - self.W
         primal = {}
 

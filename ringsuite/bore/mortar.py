@@ -20,6 +20,7 @@ docs/bore.md).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import scipy.sparse as sp
@@ -69,17 +70,24 @@ class Multipliers:
         """ψ_j(s) (len(s), number of spline multipliers)."""
         return _design(np.asarray(s, dtype=float), self.knots, self.periodic)
 
-    def line_load(self, lam: np.ndarray, s: np.ndarray) -> np.ndarray:
-        """q(s) [N/m of bore] of multipliers ``lam`` (tip point forces left out)."""
+    def line_load(self, lam: np.ndarray, s: np.ndarray,
+                  values: sp.csr_matrix | None = None) -> np.ndarray:
+        """q(s) [N/m of bore] of multipliers ``lam`` (tip point forces left out);
+        ``values``: :meth:`spline_values` at ``s`` when the caller keeps them."""
         spl = lam[1:-1] if self.tips else lam
-        return self.spline_values(s) @ spl
+        return (self.spline_values(s) if values is None else values) @ spl
 
     def weighted(self, g: np.ndarray) -> np.ndarray:
         """∫ ψ_j g dℓ of a function ``g`` given at the quadrature points (and g at the tips
         for the point multipliers, ``g`` then having two more entries, first and last)."""
         inner = g[1:-1] if self.tips else g
-        out = self.spline_values(self.quad_s).T @ (self.quad_w * inner)
+        out = self._quad_values_t @ (self.quad_w * inner)
         return np.r_[g[0], out, g[-1]] if self.tips else out
+
+    @cached_property
+    def _quad_values_t(self) -> sp.csr_matrix:
+        """ψ_j at the quadrature points, transposed (computed once)."""
+        return self.spline_values(self.quad_s).T.tocsr()
 
 
 def _knots(length: float, intervals: int, periodic: bool) -> np.ndarray:

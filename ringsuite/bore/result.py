@@ -6,6 +6,7 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+import scipy.sparse as sp
 
 from ringsuite.beam.strain_operators import STRAINS, beam_coefficients, strain_measures
 from ringsuite.bore.mortar import contact_operator
@@ -132,13 +133,42 @@ def _samples(inst) -> np.ndarray:
 
 
 def _operators(inst, s: np.ndarray) -> dict:
-    """The field-derivative operators at the samples, built once per installation."""
+    """The field-derivative operators at the samples, and the multipliers' splines there
+    (``"psi"``), built once per installation."""
     ops = inst.__dict__.get("_sample_operators")
     if ops is None:
         ref = inst.ref
         ops = {(f, o): ref.model.disc.evaluate(s, f, o) for f in ref.fields for o in (0, 1, 2)}
+        ops["psi"] = inst.mult.spline_values(s)      # the line load's splines
         inst._sample_operators = ops
     return ops
+
+
+def _coefficients(inst) -> np.ndarray:
+    """The beam's section stiffness C, once per installation."""
+    C = inst.__dict__.get("_section_stiffness")
+    if C is None:
+        m = inst.ref.model
+        C = beam_coefficients(m.ring, "curved", warping=m.warping, shear=m.shear).C
+        inst._section_stiffness = C
+    return C
+
+
+def _strain_operator(inst, s: np.ndarray, ops: dict | None = None) -> sp.csr_matrix:
+    """The strain measures e at ``s`` as one operator on the DOFs, (8 len(s), ndof) with
+    row a len(s) + i the measure :data:`STRAINS`[a] at s_i (the measures are linear in the
+    field derivatives); built once per installation for its samples (``ops`` None)."""
+    E = None if ops is not None else inst.__dict__.get("_strain_operator")
+    if E is None:
+        ref = inst.ref
+        R, ya = ref.radius, ref.model.ring.section.y_alpha
+        eps = strain_measures(1.0 / R, ops or _operators(inst, s), R / (R + ya))
+        zero = sp.csr_matrix((s.size, ref.model.disc.ndof))
+        E = sp.vstack([eps.get(name, zero) for name in STRAINS]
+                      + [zero] * (_coefficients(inst).shape[0] - len(STRAINS))).tocsr()
+        if ops is None:
+            inst._strain_operator = E
+    return E
 
 
 def _strains(inst, s: np.ndarray, x: np.ndarray, ops: dict | None = None
@@ -146,20 +176,14 @@ def _strains(inst, s: np.ndarray, x: np.ndarray, ops: dict | None = None
     """(e − e*) (8, len(s)) and C at the samples (``ops``: the operators at ``s`` when ``s``
     is not the samples)."""
     ref = inst.ref
-    R, ya = ref.radius, ref.model.ring.section.y_alpha
-    d = {k: op @ x for k, op in (ops or _operators(inst, s)).items()}
-    eps = strain_measures(1.0 / R, d, R / (R + ya))
-    C = beam_coefficients(ref.model.ring, "curved", warping=ref.model.warping,
-                          shear=ref.model.shear).C
-    e = np.zeros((C.shape[0], s.size))
-    for a, name in enumerate(STRAINS):
-        if name in eps:
-            e[a] = eps[name]
+    ya = ref.model.ring.section.y_alpha
+    C = _coefficients(inst)
+    e = (_strain_operator(inst, s, ops) @ x).reshape(C.shape[0], s.size)
     if not ref.closed:
         ring = inst.ring
         kf = ring.free_shape.kappa(s) if ring.free_shape is not None else 1.0 / ring.radius
-        e[1] -= 1.0 / R - kf
-        e[0] += ya * (1.0 / R - kf)
+        e[1] -= 1.0 / ref.radius - kf
+        e[0] += ya * (1.0 / ref.radius - kf)
     return e, C
 
 
@@ -175,51 +199,61 @@ def stress_resultants(inst, s: np.ndarray, x: np.ndarray) -> np.ndarray:
 
 def _stress(inst, e: np.ndarray) -> np.ndarray:
     """Largest |σ| over the section's fibres at each sample [Pa]."""
-    ref = inst.ref
-    sec, geo = ref.model.ring.section, ref.geometry
-    if ref.model.ring.shape is not None:
-        from ringsuite.section.geometry import geometric_properties
-
-        yc, zc = geometric_properties(ref.model.ring.shape).centroid
-        pts = ref.model.ring.shape.outer - [yc, zc]
-    else:
-        pts = np.array([[geo.outer, geo.height / 2], [geo.outer, -geo.height / 2],
-                        [-geo.inner, geo.height / 2], [-geo.inner, -geo.height / 2]])
-    eta, zeta = pts[:, 0] - sec.y_alpha, pts[:, 1] - sec.z_alpha
+    eta, zeta = _fibres(inst)
     fibre = e[0][None] - eta[:, None] * e[1][None] - zeta[:, None] * e[2][None]
-    return ref.model.ring.material.E * np.abs(fibre).max(axis=0)
+    return inst.ref.model.ring.material.E * np.abs(fibre).max(axis=0)
+
+
+def _fibres(inst) -> tuple[np.ndarray, np.ndarray]:
+    """The section's outline points from the shear centre (η, ζ) [m], once per installation."""
+    fib = inst.__dict__.get("_fibres")
+    if fib is None:
+        ref = inst.ref
+        sec, geo = ref.model.ring.section, ref.geometry
+        if ref.model.ring.shape is not None:
+            from ringsuite.section.geometry import geometric_properties
+
+            yc, zc = geometric_properties(ref.model.ring.shape).centroid
+            pts = ref.model.ring.shape.outer - [yc, zc]
+        else:
+            pts = np.array([[geo.outer, geo.height / 2], [geo.outer, -geo.height / 2],
+                            [-geo.inner, geo.height / 2], [-geo.inner, -geo.height / 2]])
+        fib = inst._fibres = (pts[:, 0] - sec.y_alpha, pts[:, 1] - sec.z_alpha)
+    return fib
 
 
 def _light(angle: np.ndarray, q: np.ndarray, gap: np.ndarray) -> tuple:
+    """The runs of samples without load and with clearance: (from, to, largest gap)."""
     lit = (q <= 0.0) & (gap > 0.0)
-    arcs, i = [], 0
-    while i < lit.size:
-        if lit[i]:
-            j = i
-            while j + 1 < lit.size and lit[j + 1]:
-                j += 1
-            arcs.append((float(angle[i]), float(angle[j]), float(gap[i:j + 1].max())))
-            i = j + 1
-        else:
-            i += 1
-    return tuple(arcs)
+    edges = np.flatnonzero(np.diff(np.r_[0, lit.astype(np.int8), 0]))
+    return tuple((float(angle[i]), float(angle[j - 1]), float(gap[i:j].max()))
+                 for i, j in zip(edges[::2], edges[1::2], strict=True))
 
 
 def _chord_change(inst, x: np.ndarray) -> float:
     """Change of the tip-to-tip chord on the running face for displacement ``x`` [m]."""
-    ref = inst.ref
-    L, R = ref.model.ring.length, ref.radius
-    ends = np.array([0.0, L])
-    d = ref.model.disc
-    uc = contact_operator(inst.ref, ends) @ x
-    eta = ref.geometry.outer - ref.model.ring.section.y_alpha
-    lam = R / (R + ref.model.ring.section.y_alpha)
-    beta = lam * (d.evaluate(ends, "v", 0) / R - d.evaluate(ends, "u", 1)) @ x
-    if ref.model.shear:
-        beta = beta - d.evaluate(ends, "gamma_y", 0) @ x
-    t = d.evaluate(ends, "v", 0) @ x + eta * beta
-    th = ref.theta_tip
-    return float((uc[0] + uc[1]) * math.sin(th) + (t[0] - t[1]) * math.cos(th))
+    return float(_chord_row(inst) @ x)
+
+
+def _chord_row(inst) -> np.ndarray:
+    """The chord change as a row on the DOFs (it is linear), once per installation."""
+    row = inst.__dict__.get("_chord")
+    if row is None:
+        ref = inst.ref
+        L, R = ref.model.ring.length, ref.radius
+        ends = np.array([0.0, L])
+        d = ref.model.disc
+        uc = contact_operator(inst.ref, ends)
+        eta = ref.geometry.outer - ref.model.ring.section.y_alpha
+        lam = R / (R + ref.model.ring.section.y_alpha)
+        beta = lam * (d.evaluate(ends, "v", 0) / R - d.evaluate(ends, "u", 1))
+        if ref.model.shear:
+            beta = beta - d.evaluate(ends, "gamma_y", 0)
+        t = (d.evaluate(ends, "v", 0) + eta * beta).toarray()
+        uc = uc.toarray()
+        th = ref.theta_tip
+        row = inst._chord = (uc[0] + uc[1]) * math.sin(th) + (t[0] - t[1]) * math.cos(th)
+    return row
 
 
 def tangential_force(inst) -> float:
@@ -239,14 +273,24 @@ def tangential_force(inst) -> float:
     return inst._ft
 
 
+def prepare(inst) -> None:
+    """Build the recovery's per-installation operators (samples' field derivatives and
+    splines, the strain operator, the chord row, the fibres, Ft) so that a solve does not."""
+    _strain_operator(inst, _samples(inst))
+    _fibres(inst)
+    if not inst.ref.closed:
+        _chord_row(inst)
+        tangential_force(inst)
+
+
 def recover(inst, bore, x: np.ndarray, sol, solve_s: float) -> InstalledRing:
     """The :class:`InstalledRing` of displacement ``x`` and contact solution ``sol``."""
     ref = inst.ref
     s = _samples(inst)
     theta = ref.angle(s)
-    q = np.maximum(inst.mult.line_load(sol.lam, s), 0.0)
-    clearance = 0.5 * inst.diameter - (ref.radius + ref.geometry.outer)
     ops = _operators(inst, s)
+    q = np.maximum(inst.mult.line_load(sol.lam, s, ops["psi"]), 0.0)
+    clearance = 0.5 * inst.diameter - (ref.radius + ref.geometry.outer)
     zeta = ref.geometry.z_contact - ref.model.ring.section.z_alpha
     gap = clearance + bore.deviation(theta) - ops["u", 0] @ x - zeta * (ops["phi", 0] @ x)
     e, C = _strains(inst, s, x)
