@@ -124,6 +124,32 @@ def _state(result, amplitude: float, q0: float, reach: float | None,
     return bulk or least <= LOAD_FLOOR, least, arc, gap
 
 
+def distorted_state(inst: Installation, bore: Bore, order: int, phase: float,
+                    amplitude: float, q0: float) -> tuple[bool, float, float, float]:
+    """One installed state with a cos(n (θ − φ)) added to ``bore``, solved from full
+    contact: (light away from the tips, the least line load there / q₀, tip arc [rad], tip
+    gap [m]) as :func:`_state` says, the tips' reach :data:`TIP_REACH` multiplier
+    spacings."""
+    spacing = (inst.mult.knots[-1] - inst.mult.knots[0]) / (
+        np.unique(inst.mult.knots).size - 1) / inst.ref.radius
+    reach = None if inst.ref.closed else TIP_REACH * spacing
+    dist = tuple(sorted((*bore.distortion, (order, amplitude, phase))))
+    result = inst.solve(Bore(bore.diameter, dist, bore.contact_stiffness, bore.gas_pressure),
+                        warm=False)
+    return _state(result, amplitude, q0, reach, spacing)
+
+
+def conformability_chart(inst: Installation, bore: Bore, order: int,
+                         amplitudes: np.ndarray, phase: float = 0.0, *,
+                         q0: float | None = None) -> np.ndarray:
+    """The states of a cos(n (θ − φ)) added to ``bore`` at each of ``amplitudes`` [m]
+    (:func:`distorted_state`, each from full contact): rows (light away from the tips as
+    0/1, the least line load there / q₀, tip arc [rad], tip gap [m])."""
+    q0 = preload(inst, bore) if q0 is None else q0
+    return np.array([distorted_state(inst, bore, order, phase, float(a), q0)
+                     for a in amplitudes], dtype=float).reshape(-1, 4)
+
+
 def conformability_limit(inst: Installation, bore: Bore, order: int, phase: float = 0.0, *,
                          q0: float | None = None, rtol: float = RTOL) -> Conformability:
     """The largest amplitude of a cos(n (θ − φ)) added to ``bore`` that the ring follows
@@ -144,14 +170,9 @@ def conformability_limit(inst: Installation, bore: Bore, order: int, phase: floa
         raise RingsuiteError(f"the bore already carries order {order}: conformability adds it")
     q0 = preload(inst, bore) if q0 is None else q0
     A = dunaevsky(inst, q0, order)
-    spacing = (inst.mult.knots[-1] - inst.mult.knots[0]) / (
-        np.unique(inst.mult.knots).size - 1) / inst.ref.radius
-    reach = None if inst.ref.closed else TIP_REACH * spacing
 
     def state(a: float):
-        dist = tuple(sorted((*bore.distortion, (order, a, phase))))
-        return _state(inst.solve(Bore(bore.diameter, dist, bore.contact_stiffness,
-                                      bore.gas_pressure), warm=False), a, q0, reach, spacing)
+        return distorted_state(inst, bore, order, phase, a, q0)
 
     lifted, *rest = state(0.0)
     if lifted:                                # light away from the tips already
@@ -180,4 +201,5 @@ def conformability_limit(inst: Installation, bore: Bore, order: int, phase: floa
     return Conformability(order, phase, best[0], A, best[2], best[3], solves)
 
 
-__all__ = ["Conformability", "conformability_limit", "dunaevsky", "preload"]
+__all__ = ["Conformability", "conformability_chart", "conformability_limit",
+           "distorted_state", "dunaevsky", "preload"]

@@ -9,10 +9,16 @@ its gap growing like a²).
 
 import math
 
+import numpy as np
 import pytest
 
 from ringsuite.bore.bore import Bore
-from ringsuite.bore.conformability import conformability_limit, dunaevsky, preload
+from ringsuite.bore.conformability import (
+    conformability_chart,
+    conformability_limit,
+    dunaevsky,
+    preload,
+)
 from ringsuite.bore.install import Installation, conformability
 from ringsuite.errors import RingsuiteError
 from ringsuite.materials import Material
@@ -75,3 +81,17 @@ def test_conformability_orders_outside_2_to_12_are_refused(split):
         conformability_limit(inst, Bore(D), 1, q0=q0)
     with pytest.raises(RingsuiteError, match="already carries order 3"):
         conformability_limit(inst, Bore(D, ((3, 1e-6, 0.0),)), 3, q0=q0)
+
+
+def test_chart_states_bracket_the_limit(split):
+    """The chart's states (each from full contact) agree with the search: no light away
+    from the tips just below its limit, light just above, the tips lit at both, and the
+    least load away from the tips falling with the amplitude."""
+    inst, q0 = split
+    c = conformability_limit(inst, Bore(D), 6, q0=q0)
+    rows = conformability_chart(inst, Bore(D), 6, c.amplitude * np.array([0.5, 0.99, 1.01]),
+                                q0=q0)
+    assert rows[:, 0].tolist() == [0.0, 0.0, 1.0]
+    assert rows[0, 1] > rows[1, 1] > 0.0
+    assert (rows[:, 2] > 0.0).all() and (rows[:, 3] > 0.0).all()
+    assert rows[1, 3] == pytest.approx(c.tip_gap, rel=0.05)
