@@ -16,6 +16,7 @@ import time
 
 import numpy as np
 import scipy.linalg as la
+import scipy.sparse as sp
 
 from ringsuite.bore.bore import Bore
 from ringsuite.bore.contact import solve_contact
@@ -67,8 +68,8 @@ class Installation:
         self.K_kk = K[self.flex.keep][:, self.flex.keep]
         # the pinned beam's compliance to the multipliers (the active-set solve's Schur
         # complement, _primal)
-        self.Bk = self.mult.B[:, self.flex.keep]
-        self.G0 = self.flex.pinned(self.Bk.T)
+        self.Bk = sp.csr_matrix(self.mult.B[:, self.flex.keep])
+        self.G0 = self.flex.pinned(self.Bk.T.toarray())
         self.W0 = self.Bk @ self.G0
         prepare(self)
         self.setup_s = time.perf_counter() - t0
@@ -115,13 +116,14 @@ class Installation:
         b0 = self.mult.weighted(self.initial_gap(bore))
         b = b0 - self.mult.B @ (self.Gf + Gg)
         e = self.Rt.T @ f
-        C = H - self.W
+        C = None if bore.contact_stiffness is None else H - self.W
         primal = {}
 
         def polish(act):
             """The active set re-solved in the sparse primal form; keeps x."""
             primal["x"], lam, t = self._primal(act, f, b0, C)
-            return lam, b0 - self.mult.B @ primal["x"] + C @ lam, t
+            g = b0 - self.mult.B @ primal["x"]
+            return lam, g if C is None else g + C @ lam, t
 
         start = getattr(self, "_active", None) if warm else None
         sol = solve_contact(H, b, self.Q, e, active=start, polish=polish)
@@ -164,40 +166,48 @@ class Installation:
         """``x`` mass-orthogonal to the held rigid motions (which leave the gaps alone)."""
         return x - self.R4 @ np.linalg.solve(self.R4.T @ self.MR4, self.MR4.T @ x)
 
-    def _primal(self, act: np.ndarray, f: np.ndarray, b0: np.ndarray, C: np.ndarray):
+    def _primal(self, act: np.ndarray, f: np.ndarray, b0: np.ndarray,
+                C: np.ndarray | None):
         """The active set's system in (x on the unpinned DOFs, t, λ_A):
         K x + B_Aᵀ λ = f, Q_Aᵀ λ = R_tᵀ f, B_A x + Q_A t − C_AA λ = b₀_A.
 
         Solved by eliminating x with the pinned beam's banded Cholesky (its Schur complement
         W₀_AA + C_AA, W₀ = B K_c⁻¹ Bᵀ cached per installation: one dense LU of the active
-        set), then :data:`REFINE` steps of iterative refinement on the residual of the
-        sparse system itself: the Schur complement's condition (~1e13) costs digits that
-        the refinement gives back (λ to ~1e-9, as the former sparse LU of the whole
-        system, at a tenth of its cost).
+        set; ``C`` the liner's compliance, None on a rigid liner), then :data:`REFINE`
+        steps of iterative refinement on the residual of the sparse system itself: the
+        Schur complement's condition (~1e13) costs digits that the refinement gives back
+        (λ to ~1e-8, as the former sparse LU of the whole system, at a tenth of its cost).
         """
         keep, ia = self.flex.keep, np.flatnonzero(act)
-        BA, QA, G0A = self.Bk[ia], self.Q[ia], self.G0[:, ia]
-        CA = C[np.ix_(ia, ia)]
+        BA, QA = self.Bk[ia], self.Q[ia]
+        CA = None if C is None else C[np.ix_(ia, ia)]
         k = QA.shape[1]
-        lu = la.lu_factor(np.block([[self.W0[np.ix_(ia, ia)] + CA, -QA],
-                                    [QA.T, np.zeros((k, k))]]), check_finite=False)
+        S = np.empty((ia.size + k, ia.size + k))
+        S[:ia.size, :ia.size] = self.W0[np.ix_(ia, ia)]
+        if CA is not None:
+            S[:ia.size, :ia.size] += CA
+        S[:ia.size, ia.size:], S[ia.size:, :ia.size], S[ia.size:, ia.size:] = -QA, QA.T, 0.0
+        lu = la.lu_factor(S, overwrite_a=True, check_finite=False)
+        spread = np.zeros(act.size)
 
         def step(r1, r2, r3):
             y = self.flex.pinned(r1)
             w = la.lu_solve(lu, np.r_[BA @ y - r3, r2], check_finite=False)
-            return y - G0A @ w[:ia.size], w[ia.size:], w[:ia.size]
+            spread[ia] = w[:ia.size]
+            return y - self.G0 @ spread, w[ia.size:], w[:ia.size]
 
         r1, r2, r3 = f[keep], self.Rt.T @ f, b0[ia]
         xk, t, lam_a = step(r1, r2, r3)
         for _ in range(REFINE):
+            r3_ = r3 - BA @ xk - QA @ t
             dx, dt, dl = step(r1 - self.K_kk @ xk - BA.T @ lam_a, r2 - QA.T @ lam_a,
-                              r3 - BA @ xk - QA @ t + CA @ lam_a)
+                              r3_ if CA is None else r3_ + CA @ lam_a)
             xk, t, lam_a = xk + dx, t + dt, lam_a + dl
         x = np.zeros(self.ref.model.disc.ndof)
         x[keep] = xk
-        lam = np.zeros(act.size)
-        lam[ia] = lam_a
-        return self._held_out(x + self.Rt @ t), lam, t
+        spread[:] = 0.0
+        spread[ia] = lam_a
+        return self._held_out(x + self.Rt @ t), spread, t
 
     def full_contact(self, bore: Bore, extra: np.ndarray | None = None) -> np.ndarray:
         """Multipliers with every one active (bonded contact), optionally for the initial
