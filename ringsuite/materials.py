@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 from importlib import resources
 
 from ringsuite.errors import RingsuiteError
+from ringsuite.perturb import perturb_value
 
 
 @dataclass(frozen=True)
@@ -149,6 +150,8 @@ def material_from(name: str | None = None, *, E: float | None = None, G: float |
     """
     key = canonical_material_name(name or "paper_steel")
     entry = material_entry(key)
+    entry = {**entry, **{q: perturb_value(float(entry[q]), f"material:{key}.{q}")
+                         for q in ("E", "rho", "nu", "G") if q in entry}}
     base = Material(E=float(entry["E"]), rho=float(entry["rho"]), nu=float(entry["nu"]),
                     G=float(entry.get("G", entry["E"] / (2.0 * (1.0 + entry["nu"])))), name=key)
     return base.with_overrides(E=E, G=G, rho=rho, nu=nu)

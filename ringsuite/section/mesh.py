@@ -27,6 +27,18 @@ graded, 8 000 uniform; on the chamfered paper_table3 section 3 000 versus
 30 000.
 The mesh is built by refining a uniform quality mesh with per-triangle area
 limits until every triangle satisfies area ≤ (√3/4) h(r_centroid)².
+
+Deterministic meshes
+--------------------
+Triangle's refinement is chaotic in its input: a relative change of 1e-12 in one vertex
+(another machine's last bit) changes the node count of every shipped section (measured:
+6879 → 6792 nodes on ``keystone``). So the mesh is made a function of its inputs rounded
+far below the drawing's precision (docs/reproducibility.md): the length scale √A and every
+size (h0, ρ, areas) and exponent to :data:`SNAP_DIGITS` significant digits, and the
+vertices, in units of the snapped scale, to a grid of 10^-SNAP_DIGITS (0.02 nm on a 3 mm
+ring section). The mesh, and what is computed on it, is then the same to the bit unless
+a value lies within its last-bit difference of a rounding boundary (probability ~1e-5
+per value for a 1e-12 difference).
 """
 
 from __future__ import annotations
@@ -51,6 +63,21 @@ _EQUILATERAL = math.sqrt(3.0) / 4.0
 
 #: Largest number of triangles a request may imply (section area / max_area).
 MAX_TRIANGLES = 1e7
+
+#: Significant digits of every mesh input (module doc, "Deterministic meshes").
+SNAP_DIGITS = 8
+
+
+def _snap(x: float) -> float:
+    """``x`` rounded to :data:`SNAP_DIGITS` significant digits (correctly rounded decimal,
+    the same on every platform)."""
+    return float(f"{float(x):.{SNAP_DIGITS - 1}e}")
+
+
+def _snap_array(a: np.ndarray) -> np.ndarray:
+    """Each element of ``a`` rounded to :data:`SNAP_DIGITS` significant digits."""
+    return np.array([_snap(v) for v in np.asarray(a, dtype=float).ravel()]).reshape(
+        np.shape(a))
 
 
 def _area_switch(rel_area: float) -> str:
@@ -82,12 +109,13 @@ def thickness_scale(section: Section) -> float:
 
 def _pslg(section: Section, scale: float) -> dict:
     """Triangle's input, coordinates divided by ``scale`` (Triangle's switches
-    cannot carry exponents, so areas must be written as plain decimals)."""
+    cannot carry exponents, so areas must be written as plain decimals) and rounded to a
+    grid of 10^-SNAP_DIGITS (module doc)."""
     verts, segs, holes = [], [], []
     offset = 0
     for loop in section.loops:
         n = len(loop)
-        verts.append(loop / scale)
+        verts.append(np.round(loop / scale, SNAP_DIGITS))
         idx = np.arange(n) + offset
         segs.append(np.column_stack([idx, np.roll(idx, -1)]))
         offset += n
@@ -96,7 +124,11 @@ def _pslg(section: Section, scale: float) -> dict:
 
         p = Polygon(h).representative_point()
         holes.append([p.x / scale, p.y / scale])
-    out = {"vertices": np.vstack(verts), "segments": np.vstack(segs)}
+    segments = np.vstack(segs)
+    # each segment's own marker (2, 3, ...; Triangle reserves 0 and 1), so that the nodes
+    # inserted on it can be moved onto the unsnapped segment (:func:`_unsnap`)
+    out = {"vertices": np.vstack(verts), "segments": segments,
+           "segment_markers": np.arange(2, len(segments) + 2)[:, None]}
     if holes:
         out["holes"] = np.asarray(holes)
     return out
@@ -185,9 +217,29 @@ def triangulate_section(
     if not (math.isfinite(max_area) and max_area > 0):
         raise RingsuiteError(f"max_area must be a positive number, got {max_area}")
     _check_count(area, max_area)
-    scale = math.sqrt(area)
-    out = tr.triangulate(_pslg(section, scale), f"pq{min_angle:g}{_area_switch(max_area / area)}")
-    return _ccw(out["vertices"] * scale, out["triangles"])
+    scale = _snap(math.sqrt(area))
+    out = tr.triangulate(_pslg(section, scale),
+                         f"pq{min_angle:g}{_area_switch(_snap(max_area / scale**2))}")
+    return _ccw(_unsnap(section, out, scale), out["triangles"])
+
+
+def _unsnap(section: Section, out: dict, scale: float) -> np.ndarray:
+    """The mesh nodes [m] on the exact polygon: a node Triangle put on segment A'B' of the
+    snapped polygon moves to the same fraction of the exact segment AB, and the polygon's
+    own vertices (Triangle keeps them first, in order) replace their snapped copies."""
+    exact = np.vstack(section.loops)
+    snapped = np.vstack([np.round(loop / scale, SNAP_DIGITS) for loop in section.loops])
+    points = np.array(out["vertices"], dtype=float)
+    marks = np.asarray(out.get("vertex_markers", np.zeros((len(points), 1)))).ravel() - 2
+    seg = np.asarray(_pslg(section, scale)["segments"])
+    on = np.flatnonzero((marks >= 0) & (marks < len(seg)))
+    a, b = seg[marks[on], 0], seg[marks[on], 1]
+    d = snapped[b] - snapped[a]
+    t = np.sum((points[on] - snapped[a]) * d, axis=1) / np.sum(d * d, axis=1)
+    points *= scale
+    points[on] = exact[a] + t[:, None] * (exact[b] - exact[a])
+    points[: len(exact)] = exact
+    return points
 
 
 def _ccw(points: np.ndarray, tris: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -231,17 +283,17 @@ def graded_mesh(
     """
     if not (math.isfinite(h0) and h0 > 0):
         raise RingsuiteError(f"mesh size must be a positive number, got {h0}")
-    scale = math.sqrt(abs(section.to_shapely().area))
+    scale = _snap(math.sqrt(abs(section.to_shapely().area)))
     _check_count(scale * scale, _EQUILATERAL * h0 * h0)
-    h0 = h0 / scale
-    a0 = _EQUILATERAL * h0 * h0
+    h0 = _snap(h0 / scale)
+    a0 = _snap(_EQUILATERAL * h0 * h0)
     out = tr.triangulate(_pslg(section, scale), f"pq{min_angle:g}{_area_switch(a0)}")
     corners, lam, strength = singular_corners(section, degree)
-    corners = corners / scale
+    corners = np.round(corners / scale, SNAP_DIGITS)
     if grade and len(corners):
         rho = grading_radius if grading_radius is not None else thickness_scale(section)
-        beta = 1.0 - lam / (degree + 1.0)
-        rho = rho / scale * strength ** (1.0 / (degree + 1.0 - lam))
+        beta = _snap_array(1.0 - lam / (degree + 1.0))
+        rho = _snap_array(_snap(rho / scale) * strength ** (1.0 / (degree + 1.0 - lam)))
         for _ in range(max_passes):
             v, t = out["vertices"], out["triangles"]
             p = v[t]
@@ -260,11 +312,13 @@ def graded_mesh(
                     "vertices": v,
                     "triangles": t,
                     "segments": out["segments"],
+                    "segment_markers": out["segment_markers"],
+                    "vertex_markers": out["vertex_markers"],
                     "triangle_max_area": limit,
                 },
                 f"rpq{min_angle:g}a",
             )
-    return _ccw(out["vertices"] * scale, out["triangles"])
+    return _ccw(_unsnap(section, out, scale), out["triangles"])
 
 
 def quadratic_mesh(points: np.ndarray, tris: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

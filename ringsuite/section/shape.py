@@ -27,6 +27,7 @@ import shapely
 from shapely.geometry import LinearRing, Polygon
 
 from ringsuite.errors import RingsuiteError
+from ringsuite.perturb import perturb_array
 from ringsuite.units import length_scale
 
 __all__ = ["Section", "signed_area"]
@@ -117,6 +118,11 @@ class Section:
     description: str = field(default="", compare=False)
 
     def __post_init__(self) -> None:
+        # the reproducibility hook (docs/reproducibility.md): the identity unless
+        # RINGSUITE_PERTURB is set
+        object.__setattr__(self, "outer", perturb_array(self.outer, "section.outer"))
+        object.__setattr__(self, "holes", tuple(perturb_array(h, f"section.hole{k}")
+                                                for k, h in enumerate(self.holes)))
         outer = _clean_loop(self.outer, "outer boundary", 1.0)
         _check_simple(outer, "outer boundary")
         if signed_area(outer) < 0:

@@ -55,6 +55,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
+from ringsuite import perturb
 from ringsuite.errors import RingsuiteError
 from ringsuite.study.case_result import CaseResult, Table
 from ringsuite.study.code_version import code_version
@@ -155,7 +156,7 @@ def checkpoint_parts(out_dir: str | Path, study_name: str) -> list[Path]:
 
 def _execute(func: Any, params: dict) -> tuple[CaseResult, float]:
     t0 = time.perf_counter()
-    result = func(params)
+    result = func(perturb.perturb_params(params))  # the identity unless RINGSUITE_PERTURB
     if not isinstance(result, CaseResult):
         raise RingsuiteError(f"case function {getattr(func, '__name__', func)!r} returned "
                              f"{type(result).__name__}, not a CaseResult")
@@ -337,10 +338,12 @@ def _case_hashes(spec: StudySpec) -> tuple[dict[str, str], dict[str, str]]:
     """Each case's cache key and the code version of its kind's module, by case id."""
     hashes: dict[str, str] = {}
     codes: dict[str, str] = {}
+    eps = perturb.amplitude()  # a perturbed run never reuses an unperturbed case, nor back
     for c in spec.cases:
         kind = get_case_kind(c.kind)
         codes[c.case_id] = code_version(getattr(kind.func, "__module__", None) or "")
-        hashes[c.case_id] = case_hash(c.kind, c.params, codes[c.case_id], kind.version)
+        hashes[c.case_id] = case_hash(c.kind, c.params, codes[c.case_id],
+                                      kind.version + (f"+perturbed {eps!r}" if eps else ""))
     return hashes, codes
 
 
