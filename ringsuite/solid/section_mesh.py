@@ -402,7 +402,7 @@ def _runs(mask: np.ndarray, widths: np.ndarray) -> np.ndarray:
 def _triangle_section(section, n_thick, corners, ratio, layers):
     import triangle as tr
 
-    from ringsuite.section.mesh import _area_switch, _ccw, _pslg
+    from ringsuite.section.mesh import _area_switch, _ccw, _pslg, _snap, _unsnap
 
     sec = section
     eq = math.sqrt(3.0) / 4.0
@@ -415,8 +415,10 @@ def _triangle_section(section, n_thick, corners, ratio, layers):
             sec = Section.from_shapely(simple)
         except RingsuiteError:
             pass
-    scale = math.sqrt(abs(sec.to_shapely().area))
-    mesh = tr.triangulate(_pslg(sec, scale), f"pq30{_area_switch(eq * (h_start / scale) ** 2)}")
+    # inputs rounded as section.mesh does (its "Deterministic meshes"): no last-bit effects
+    scale = _snap(math.sqrt(abs(sec.to_shapely().area)))
+    mesh = tr.triangulate(_pslg(sec, scale),
+                          f"pq30{_area_switch(_snap(eq * (h_start / scale) ** 2))}")
 
     def target(cen: np.ndarray) -> np.ndarray:
         h = local_thickness(sec, cen) / n_thick
@@ -439,8 +441,10 @@ def _triangle_section(section, n_thick, corners, ratio, layers):
             break
         limit = np.where(area > goal, goal / scale**2, -1.0)
         mesh = tr.triangulate({"vertices": v, "triangles": t, "segments": mesh["segments"],
+                               "segment_markers": mesh["segment_markers"],
+                               "vertex_markers": mesh["vertex_markers"],
                                "triangle_max_area": limit}, "rpq30a")
-    p1, t1 = _ccw(mesh["vertices"] * scale, mesh["triangles"])
+    p1, t1 = _ccw(_unsnap(sec, mesh, scale), mesh["triangles"])
     return quadratic_mesh(p1, t1)
 
 
