@@ -13,13 +13,15 @@ import math
 import numpy as np
 
 from ringsuite import paper as pv
+from ringsuite.report.clamp import clamp_identification
+from ringsuite.report.numbers import fixed
 from ringsuite.report.writer import Rendered, markdown_table, percent_difference, register_renderer
 from ringsuite.study.case_result import stored_material
 
 
 def _pct(ours: float | None, paper: float | None) -> str:
     d = percent_difference(ours, paper) if ours is not None and paper is not None else math.nan
-    return "—" if not math.isfinite(d) else f"{d:+.1f}"
+    return "—" if not math.isfinite(d) else fixed(d, 1, sign=True)   # no "-0.0"
 
 
 def _f(x: float | None, digits: int = 1) -> str:
@@ -197,86 +199,6 @@ def _h1_verdict(case, f: float) -> str:
 
 
 
-def _clamp_identification(store) -> tuple[dict, list[str], str, str | None]:
-    """Column (2) of Table 5 (peak index -> (model Hz, cell text, fitted / predicted)), the
-    table of every split, the column's heading note and the identification's section;
-    empty without a ``clamp_identification`` case."""
-    cases = store.cases_of_kind("clamp_identification")
-    if not cases:
-        return {}, [], "", None
-    c = cases[0]
-    rows = list(c.result.tables["splits"].rows())
-    peaks = np.asarray(c.result.arrays["peaks"].value)
-    names = str(c.result.attrs["compliances"].value).split()
-    head = next(r for r in rows if r["split"] == c.inputs["headline_split"])
-
-    def cell(r, i: int) -> str:
-        f, lo, hi = r[f"f_{i + 1}"], r[f"f_{i + 1}_lo"], r[f"f_{i + 1}_hi"]
-        return f"{f:.1f}" + (f" [{lo:.1f}–{hi:.1f}]" if hi - lo >= 0.05 else "")
-
-    def worst(r, i: int) -> float:
-        """Largest |%| against the experiment over the frequency's range."""
-        return max(abs(percent_difference(r[f"f_{i + 1}{e}"], float(peaks[i])))
-                   for e in ("", "_lo", "_hi"))
-
-    column = {i: (float(head[f"f_{i + 1}"]), cell(head, i),
-                  "fitted" if head[f"role_{i + 1}"] == "fit" else "predicted", worst(head, i))
-              for i in range(peaks.size)}
-    lo_b, hi_b = (10.0 ** b for b in c.inputs["log10_bounds"])
-    table_rows = []
-    for r in rows:
-        cells = [r["split"], r["fit_on"] + " Hz", (r["predict"] + " Hz") if r["predict"] else "—"]
-        cells += [f"{r[f'k_{q}']:.3g}" + (" (bound)" if np.isclose(r[f"k_{q}"], lo_b, rtol=1e-3)
-                                           or np.isclose(r[f"k_{q}"], hi_b, rtol=1e-3) else "")
-                  for q in names]
-        cells.append(f"{r['identifiable']} ({r['conditioning']:.1g}"
-                     + (f"; {r['profiled']} least determined)" if r["profiled"] else ")"))
-        for i, fe in enumerate(peaks):
-            mark = "" if r[f"role_{i + 1}"] == "fit" else " *"
-            cells.append(f"{cell(r, i)} ({_pct(r[f'f_{i + 1}'], fe)}){mark}")
-        pm = r["predict_mean_abs_error"]
-        pred = [i for i in range(peaks.size) if r[f"role_{i + 1}"] == "predict"]
-        over = max((worst(r, i) for i in pred), default=math.nan)
-        cells.append("—" if not math.isfinite(pm) else
-                     f"{100 * pm:.1f} / {100 * r['predict_max_abs_error']:.1f}"
-                     + (f" (range: up to {over:.1f})" if r["profiled"] else ""))
-        table_rows.append(cells)
-    rigid = np.asarray(c.result.arrays["rigid_frequencies"].value)
-    fams = str(c.result.attrs["families"].value).split()
-    text = [
-        "**Clamp identification** (case `clamp-identification`, every split): the clamp's "
-        + " and ".join(f"`{q}`" for q in names) + " springs (N·m/rad; every other clamp "
-        "quantity rigid) fitted by least squares on the relative errors of the fit peaks; "
-        "the quantity compared is the clamped beam model's **natural frequency** (no sweep "
-        "is run for this column). Peak i is matched with the model's mode of family "
-        + ", ".join(f"{fe:g} Hz → {fa}" for fe, fa in zip(peaks, fams, strict=True))
-        + " (the k-th peak of a family with the family's k-th mode), so 94.8 Hz, which "
-        "the paper calls radial, is read as the model's third out-of-plane mode "
-        f"({rigid[-1]:.1f} Hz with a rigid clamp): the model's second in-plane mode lies far "
-        "above. 'identifiable: no' marks a split whose fit peaks do not fix both "
-        "stiffnesses (the smallest singular value of the fit Jacobian in log k, "
-        "'conditioning', below 1 % of the largest: 76.0 Hz, in-plane, depends on neither, "
-        "and 27.3 and 42.3 Hz move nearly alike with both): its fitted values are one of "
-        "a family of equally good fits, and [lo–hi] is the range of each frequency over "
-        "the sampled members of that family (each stiffness in turn held at 9 values over "
-        "its bounds, the other refitted, fits within 0.05 percentage points RMS of the "
-        "best; a lower bound of the spread). Cells: model Hz "
-        "(% vs experiment, at the fitted point), * = predicted; the last column's errors "
-        "are at the fitted point, 'range' the worst over the range.",
-        "",
-        markdown_table(["split", "fitted on", "predicting", *[f"k_{q}" for q in names],
-                        "identifiable (conditioning)", *[f"{fe:g} Hz" for fe in peaks],
-                        "predicted mean / max |%|"], table_rows),
-        "",
-    ]
-    note = (f"clamp identified: fitted on {head['fit_on']} Hz, predicting "
-            f"{head['predict']} Hz (split '{head['split']}', chosen before fitting; "
-            "natural frequencies"
-            + ("; this split does not identify both springs, [lo–hi] is the range over its "
-               "equally good fits)" if head["identifiable"] == "no" else ")"))
-    return column, text, note, c.inputs.get("section")
-
-
 def _artefact_notes(case, found, kinds, own_nat: np.ndarray, f_end: float) -> list[str]:
     """One note per response frequency that is not a mode the sweep crossed: why."""
     notes = []
@@ -297,7 +219,7 @@ def _artefact_notes(case, found, kinds, own_nat: np.ndarray, f_end: float) -> li
 
 def render_table5(store) -> Rendered:
     parts, figs = [], {}
-    ident_all, ident_text, ident_note, ident_section = _clamp_identification(store)
+    ident_all, ident_text, ident_note, ident_section, ident_ok = clamp_identification(store)
     modes = store.cases.get("modes-clamped")
     nat = _freqs(modes) if modes else np.array([])
     nat_kinds = _kinds(modes) if modes else []
@@ -325,23 +247,26 @@ def render_table5(store) -> Rendered:
                 rows.append([_f(fe), _f(fp), f"{paper_err[-1]:.1f}",
                              "not reproduced", "—", "—", d])
             if ident:  # column (2): the clamp identification's model frequency
-                fi, text, role, worst_i = ident[i]
-                err = abs(percent_difference(fi, fe))
-                if role == "predicted":
-                    ident_err.append(err)
-                    ident_worst.append(worst_i)
-                rows[-1][-1:-1] = [f"{text} ({role})", f"{err:.1f}"]
+                cell = ident[i]
+                if cell["role"] == "predicted":
+                    ident_err.append(cell["best"])
+                    ident_worst.append(cell["worst"])
+                rows[-1][-1:-1] = [cell["text"], cell["err"]]
         summary = (f"Mean / max |%| against the experiment: ours {np.mean(ours_err):.1f} / "
                    f"{np.max(ours_err):.1f} over the {len(ours_err)} peaks we reproduce; the "
                    f"paper's {np.mean(paper_err):.1f} / {np.max(paper_err):.1f} over all four."
                    if ours_err else "")
-        if ident_err:
+        if ident_err and ident_ok:
             summary += (f" Clamp identified: {np.mean(ident_err):.1f} / {np.max(ident_err):.1f} "
                         f"over the {len(ident_err)} predicted peaks (the fitted ones are "
-                        "fitted)" + (f"; over the range of equally good fits up to "
-                                     f"{np.mean(ident_worst):.1f} / {np.max(ident_worst):.1f}"
-                                     if max(ident_worst) > max(ident_err) + 0.05 else "")
-                        + ".")
+                        "fitted).")
+        elif ident_err:
+            summary += (" Clamp identified (a split that does not identify both springs): "
+                        f"the {len(ident_err)} predicted peaks' |%| over its equally good "
+                        f"fits runs from {np.mean(ident_err):.1f} / {np.max(ident_err):.1f} "
+                        f"to {np.mean(ident_worst):.1f} / {np.max(ident_worst):.1f} (mean / "
+                        "max over the peaks of each peak's smallest, then largest |%| over "
+                        "the sampled fits; the fitted ones are fitted).")
         extra = [f"{f:.1f} Hz ({d})" for f, d in resonant[len(pv.TABLE5_EXPERIMENT_HZ):]]
         a = {k: v.value for k, v in c.result.attrs.items()}
         parts += [

@@ -9,6 +9,7 @@ import math
 
 import numpy as np
 
+from ringsuite.report.numbers import fixed
 from ringsuite.report.writer import Rendered, markdown_table, percent_difference, register_renderer
 
 #: The paper's Table 3 section properties [SI]: key -> (paper symbol, value).
@@ -43,16 +44,16 @@ def section_rows(store) -> list[list[str]]:
         yc, zc = _v(c, "centroid")
         ys, zs = _v(c, "shear_centre")
         rows.append([
-            f"`{c.inputs['section']}`", f"{_MM2 * _v(c, 'area'):.4f}",
-            f"{1e3 * yc:.4f}", f"{1e3 * zc:.4f}",
-            f"{_MM4 * _v(c, 'Iyy'):.5f}", f"{_MM4 * _v(c, 'Izz'):.5f}",
-            f"{round(_MM4 * _v(c, 'Iyz'), 5) + 0.0:+.5f}", f"{_MM4 * _v(c, 'I11'):.5f}",
-            f"{_MM4 * _v(c, 'I22'):.5f}", f"{math.degrees(_v(c, 'principal_angle')):.3f}",
-            f"{_MM4 * _v(c, 'J'):.6f}", f"{_v(c, 'J_relative_error_estimate'):.1e}",
-            f"{1e3 * ys:.4f}", f"{1e3 * zs:.4f}",
-            f"{round(1e3 * _v(c, 'y_alpha'), 4) + 0.0:+.4f}",
-            f"{round(1e3 * _v(c, 'z_alpha'), 4) + 0.0:+.4f}",
-            f"{_MM4 * _v(c, 'Is'):.5f}", str(_v(c, "mesh_nodes"))])
+            f"`{c.inputs['section']}`", fixed(_MM2 * _v(c, 'area'), 4),
+            fixed(1e3 * yc, 4), fixed(1e3 * zc, 4),
+            fixed(_MM4 * _v(c, 'Iyy'), 5), fixed(_MM4 * _v(c, 'Izz'), 5),
+            fixed(_MM4 * _v(c, 'Iyz'), 5, sign=True), fixed(_MM4 * _v(c, 'I11'), 5),
+            fixed(_MM4 * _v(c, 'I22'), 5), fixed(math.degrees(_v(c, 'principal_angle')), 3),
+            fixed(_MM4 * _v(c, 'J'), 6), f"{_v(c, 'J_relative_error_estimate'):.1e}",
+            fixed(1e3 * ys, 4), fixed(1e3 * zs, 4),
+            fixed(1e3 * _v(c, 'y_alpha'), 4, sign=True),
+            fixed(1e3 * _v(c, 'z_alpha'), 4, sign=True),
+            fixed(_MM4 * _v(c, 'Is'), 5), str(_v(c, "mesh_nodes"))])
     return rows
 
 
@@ -69,10 +70,10 @@ def table3_rows(store) -> tuple[list[list[str]], list[str]]:
     rows = []
     for key, (sym, paper) in PAPER_TABLE3.items():
         scale, unit = (_MM2, "mm²") if key == "area" else (_MM4, "mm⁴")
-        row = [f"{sym} = {key} ({unit})", f"{scale * paper:.4f}"]
+        row = [f"{sym} = {key} ({unit})", fixed(scale * paper, 4)]
         for n in shown:
             ours = float(_v(by_name[n], key))
-            row += [f"{scale * ours:.4f}", f"{percent_difference(ours, paper):+.2f}"]
+            row += [fixed(scale * ours, 4), fixed(percent_difference(ours, paper), 2, sign=True)]
         rows.append(row)
     return rows, shown
 

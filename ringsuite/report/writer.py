@@ -33,6 +33,7 @@ from typing import Any
 
 from ringsuite.errors import RingsuiteError
 from ringsuite.report.figures import save_figure
+from ringsuite.report.numbers import fixed
 from ringsuite.study.store import StudyStore, open_study
 
 REPORT_NAME = "REPORT.md"
@@ -143,7 +144,7 @@ class ComparisonTable:
             elif self.absolute:
                 cell = f"{d:.{diff_digits}f}"
             else:
-                cell = f"{d:+.{diff_digits}f}"
+                cell = fixed(d, diff_digits, sign=True)   # no "-0.000" for a fitted value
             body.append([r.label, _num(r.ours, digits), _num(r.paper, digits), cell])
         return markdown_table(header, body)
 

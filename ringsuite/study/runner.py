@@ -61,7 +61,7 @@ from ringsuite.study.case_result import CaseResult, Table
 from ringsuite.study.code_version import code_version
 from ringsuite.study.file import CaseSpec, StudySpec, load_study, resolve_case
 from ringsuite.study.lock import FolderLock
-from ringsuite.study.progress import Progress
+from ringsuite.study.progress import QUIET_ENV, Progress
 from ringsuite.study.registry import Param, get_case_kind, register_case_kind
 from ringsuite.study.store import (
     StoredCase,
@@ -329,9 +329,17 @@ def run_study(study: StudySpec | str | Path, out_dir: str | Path = "results", *,
     spec = study if isinstance(study, StudySpec) else load_study(study)
     if jobs is not None and (isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1):
         raise RingsuiteError(f"jobs must be a positive integer, got {jobs!r}")
-    with FolderLock(out_dir):
-        return _run(spec, Path(out_dir), executor, jobs, force, progress, checkpoint_seconds,
-                    share, t_start)
+    quiet_before = os.environ.get(QUIET_ENV)
+    os.environ[QUIET_ENV] = "0" if progress else "1"   # long cases' own bars (workers too)
+    try:
+        with FolderLock(out_dir):
+            return _run(spec, Path(out_dir), executor, jobs, force, progress,
+                        checkpoint_seconds, share, t_start)
+    finally:
+        if quiet_before is None:
+            os.environ.pop(QUIET_ENV, None)
+        else:
+            os.environ[QUIET_ENV] = quiet_before
 
 
 def _case_hashes(spec: StudySpec) -> tuple[dict[str, str], dict[str, str]]:

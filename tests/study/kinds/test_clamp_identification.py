@@ -3,7 +3,7 @@
 Synthetic measurement: the clamped beam with known clamp springs (rot_r, phi) gives
 four peaks; every split whose fit peaks determine both springs must find them again and
 predict the other peaks; a split that cannot (an in-plane peak depends on neither) must
-say so, and its reported range of equally good fits must contain the true peaks. A
+say so, and its reported set of equally good fits must contain the true springs and peaks. A
 coarse beam (6 elements) keeps it fast: the data come from the same model.
 """
 
@@ -56,17 +56,22 @@ def test_every_split_reported_and_identifiable_ones_recover_the_springs(result):
         if sorted(fit) in ([0, 2], [1, 2], [2, 3]):
             # the in-plane peak (3) fixes neither spring: with one other peak it cannot work
             assert r["identifiable"] == "no", r
+        # the true springs are in every split's set of equally good fits: each stiffness
+        # in its interval (to the bisection's 0.023 decade), each peak in its range
+        for q in TRUE:
+            lo_k, hi_k = np.log10(r[f"k_{q}_lo"]), np.log10(r[f"k_{q}_hi"])
+            assert lo_k - 0.025 <= np.log10(TRUE[q]) <= hi_k + 0.025, (q, r)
         if r["identifiable"] == "yes":
             np.testing.assert_allclose([r["k_rot_r"], r["k_phi"]],
                                        [TRUE["rot_r"], TRUE["phi"]], rtol=2e-3, err_msg=r)
             np.testing.assert_allclose(f, peaks, rtol=1e-4, err_msg=r["split"])
-            np.testing.assert_array_equal(lo, hi)
+            assert np.all((lo <= peaks) & (peaks <= hi)), r
+            assert r["k_rot_r_open"] == r["k_phi_open"] == "no"
         else:
-            # the true springs are one of the equally good fits: their peaks lie in the
-            # sampled range (to 0.3 %: the profiles sample 9 values over six decades each)
+            # their peaks lie in the sampled range (to 0.3 %: the profiles sample 9 values
+            # over six decades each, the ends bisected)
             assert np.all((lo <= peaks * 1.003) & (peaks * 0.997 <= hi)), r
             assert np.any(hi[r_pred(r)] - lo[r_pred(r)] > 0.0), r  # a spread is reported
-            assert r["profiled"] in ("rot_r", "phi")
 
 
 def r_pred(r):

@@ -1,0 +1,95 @@
+"""How the report prints a number whose uncertainty is known: only determined digits.
+
+Two rules (docs/reproducibility.md, "Every printed digit determined"):
+
+* a determined value is printed to the decimal place of its uncertainty's leading digit
+  (:func:`to_uncertainty`): the last printed digit is uncertain by at most a few units;
+* a set of equally good values is printed as its interval, each end rounded *outward* to
+  two significant figures (:func:`interval`), an end at a search bound as "≥ …" / "≤ …",
+  both as "not determined".
+"""
+
+from __future__ import annotations
+
+import math
+
+__all__ = ["fixed", "interval", "plain", "to_uncertainty"]
+
+#: Significant digits a value is snapped to before it is rounded for print (:func:`fixed`).
+SNAP_DIGITS = 10
+
+
+def fixed(x: float, decimals: int, sign: bool = False) -> str:
+    """``x`` to ``decimals`` decimals, after snapping it to :data:`SNAP_DIGITS` significant
+    digits.
+
+    A value computed from a drawing often sits exactly on a rounding tie of the printed
+    precision (a centroid at h/2 = 0.53585 mm printed to 4 decimals): the last bit then
+    decides between 0.5358 and 0.5359, and another machine's last bit prints the other.
+    Snapped first, both land on the same double (the one nearest 0.53585) and print
+    alike; the snap only moves a value that lies within 1e-10 of a 10-digit half-step.
+    ``sign`` prints + for positive values; -0 prints as 0.
+    """
+    if not math.isfinite(x):
+        return f"{x}"
+    v = float(f"{x:.{SNAP_DIGITS - 1}e}")
+    v = round(v, decimals) + 0.0   # no "-0.000"
+    return f"{v:+.{decimals}f}" if sign else f"{v:.{decimals}f}"
+
+
+def plain(x: float, sig: int = 2) -> str:
+    """``x`` to ``sig`` significant figures, positional between 1e-3 and 1e5 ("1600", not
+    "1.6e+03"), in exponent form outside."""
+    if x == 0 or not math.isfinite(x):
+        return f"{x:g}"
+    e = math.floor(math.log10(abs(x)))
+    if not -3 <= e < 5:
+        return f"{x:.{sig - 1}e}"
+    return f"{x:.{max(0, sig - 1 - e)}f}"
+
+
+def _outward(x: float, sig: int, up: bool) -> float:
+    """``x`` (> 0) rounded to ``sig`` significant figures, up or down."""
+    unit = 10.0 ** (math.floor(math.log10(x)) - sig + 1)
+    q = x / unit
+    # a quotient within 1e-9 of an integer is that integer (no spurious step outward)
+    n = round(q) if abs(q - round(q)) < 1e-9 * q else (math.ceil(q) if up else math.floor(q))
+    return n * unit
+
+
+def interval(lo: float, hi: float, open_below: bool = False, open_above: bool = False,
+             sig: int = 2) -> str:
+    """The interval [lo, hi] of positive values, ends rounded outward to ``sig``
+    significant figures; an open end (the set reaches the search bound) is left out.
+
+    >>> interval(17.3, 2.4e3)
+    '17–2400'
+    >>> interval(17.3, 1e5, open_above=True)
+    '≥ 17'
+    """
+    if open_below and open_above:
+        return "not determined"
+    a, b = _outward(lo, sig, up=False), _outward(hi, sig, up=True)
+    if open_above:
+        return f"≥ {plain(a, sig)}"
+    if open_below:
+        return f"≤ {plain(b, sig)}"
+    return f"{plain(a, sig)}–{plain(b, sig)}"
+
+
+def to_uncertainty(x: float, halfwidth: float, max_decimals: int = 6) -> str:
+    """``x`` to the decimal place of the leading digit of ``halfwidth`` (its uncertainty),
+    at most ``max_decimals`` decimals; at least the units digit.
+
+    >>> to_uncertainty(4.7213, 0.03)
+    '4.72'
+    >>> to_uncertainty(239.4, 30.0)
+    '240'
+    """
+    if not (halfwidth > 0 and math.isfinite(halfwidth)):
+        return f"{x:.{max_decimals}f}"
+    place = math.floor(math.log10(halfwidth))
+    if place >= 0:
+        step = 10.0 ** place
+        return f"{round(x / step) * step:.0f}"
+    return f"{x:.{min(max_decimals, -place)}f}"
