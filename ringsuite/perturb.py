@@ -22,9 +22,11 @@ import os
 from collections.abc import Mapping
 from typing import Any
 
-import numpy as np
-
 from ringsuite.errors import RingsuiteError
+
+# numpy is imported where a value is perturbed, not here: `ringsuite.cli.main` must
+# import without numpy (it sets the BLAS thread count first; tests/study/kinds/
+# test_convergence.py checks it), and materials imports this module.
 
 __all__ = ["ENV", "amplitude", "perturb_array", "perturb_params", "perturb_value"]
 
@@ -52,8 +54,10 @@ def amplitude() -> float:
     return eps
 
 
-def _signs(key: str, n: int) -> np.ndarray:
+def _signs(key: str, n: int):
     """n signs ±1, a fixed function of ``key`` (SHA-256 in counter mode)."""
+    import numpy as np
+
     out = bytearray()
     block = 0
     while len(out) * 8 < n:
@@ -63,19 +67,21 @@ def _signs(key: str, n: int) -> np.ndarray:
     return np.where(bits == 1, 1.0, -1.0)
 
 
-def perturb_array(values: Any, key: str) -> np.ndarray:
+def perturb_array(values: Any, key: str) -> Any:
     """``values`` (any shape, float) times (1 + ε·s), s a fixed sign per element of ``key``;
     the input itself when ε = 0."""
     eps = amplitude()
     if eps == 0.0:
         return values
+    import numpy as np
+
     a = np.asarray(values, dtype=float)
     return a * (1.0 + eps * _signs(key, a.size).reshape(a.shape))
 
 
 def perturb_value(x: float, key: str) -> float:
     """One float times (1 + ε·s) (the input itself when ε = 0)."""
-    return x if amplitude() == 0.0 else float(perturb_array(np.array([x]), key)[0])
+    return x if amplitude() == 0.0 else float(perturb_array([x], key)[0])
 
 
 def perturb_params(params: Mapping[str, Any], key: str = "") -> dict:
@@ -83,6 +89,7 @@ def perturb_params(params: Mapping[str, Any], key: str = "") -> dict:
     integers, booleans and strings as they are."""
     if amplitude() == 0.0:
         return dict(params)
+    import numpy as np
 
     def walk(v: Any, k: str) -> Any:
         if isinstance(v, bool) or isinstance(v, (int, str)) or v is None:
