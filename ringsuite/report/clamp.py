@@ -154,7 +154,8 @@ def _intro(c, peaks: np.ndarray, names: list[str]) -> str:
         f"stiffness's interval (rounded outward to two figures; '≥' / '≤' where it "
         f"reaches a search bound, 'not determined' where it spans both, {lo_b}–{hi_b}) "
         "and each frequency's range [lo–hi] over those cells. An identifiable split's "
-        "values are printed to the digits "
-        "its linearised interval guarantees (± its half-width where it reaches 0.05 Hz). "
+        "values are printed to the finest unit exceeding the half-width of "
+        "their linearised interval (frequencies to 0.1 Hz, ± the half-width where it reaches "
+        "0.05 Hz). "
         "Cells: model Hz (% vs experiment), * = predicted; the last column: mean / max |%| "
         "of the predicted peaks, or the worst over the range.")

@@ -2,8 +2,8 @@
 
 Two rules (docs/reproducibility.md, "Every printed digit determined"):
 
-* a determined value is printed to the decimal place of its uncertainty's leading digit
-  (:func:`to_uncertainty`): the last printed digit is uncertain by at most a few units;
+* a determined value is printed to the finest decimal unit that exceeds its uncertainty
+  (:func:`to_uncertainty`): it is off by less than one unit of its last digit;
 * a set of equally good values is printed as its interval, each end rounded *outward* to
   two significant figures (:func:`interval`), an end at a search bound as "≥ …" / "≤ …",
   both as "not determined".
@@ -78,17 +78,19 @@ def interval(lo: float, hi: float, open_below: bool = False, open_above: bool = 
 
 
 def to_uncertainty(x: float, halfwidth: float, max_decimals: int = 6) -> str:
-    """``x`` to the decimal place of the leading digit of ``halfwidth`` (its uncertainty),
-    at most ``max_decimals`` decimals; at least the units digit.
+    """``x`` rounded to the finest decimal unit that exceeds ``halfwidth`` (its
+    uncertainty), at most ``max_decimals`` decimals: the printed value is off by less than
+    one unit of its last digit, and a value within its convergence error (~1e-4 of the
+    half-width for a fitted stiffness) of a rounding boundary is that much less likely.
 
     >>> to_uncertainty(4.7213, 0.03)
-    '4.72'
-    >>> to_uncertainty(239.4, 30.0)
-    '240'
+    '4.7'
+    >>> to_uncertainty(13.05, 0.88)
+    '13'
     """
     if not (halfwidth > 0 and math.isfinite(halfwidth)):
         return f"{x:.{max_decimals}f}"
-    place = math.floor(math.log10(halfwidth))
+    place = math.floor(math.log10(halfwidth)) + 1
     if place >= 0:
         step = 10.0 ** place
         return f"{round(x / step) * step:.0f}"

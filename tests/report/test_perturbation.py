@@ -71,6 +71,11 @@ def _render(tmp_path, name: str, studies: list, monkeypatch, eps: str | None) ->
 
 
 def test_sections_and_clamp_fits_do_not_move_with_last_bits(tmp_path, monkeypatch, capsys):
+    from ringsuite.study.kinds import clamp_identification
+
+    # a 17 × 17 grid instead of 49 × 49 (0.375 decade apart): the same set logic, a ninth
+    # of the model evaluations (the cases run in this process: --jobs 1)
+    monkeypatch.setattr(clamp_identification, "GRID_POINTS", 17)
     clamp = tmp_path / "table5.toml"
     clamp.write_text(CLAMP_STUDY)
     studies = [STUDIES / "sections.toml", clamp]
