@@ -30,6 +30,17 @@ def _fmt_err(e: float) -> str:
     return f"{e:.1e}" if math.isfinite(e) else "—"
 
 
+#: The beam reference's own error (quintic Hermite, 20 elements: the eigensolver's ~1e-7
+#: floor): a smaller difference from it is round-off, not a determined error.
+BEAM_ERROR_FLOOR = 1e-6
+
+
+def _fmt_beam_err(e: float) -> str:
+    """A beam error against the reference; below :data:`BEAM_ERROR_FLOOR` "< 1e-6" (two
+    runs differing in the last bits print 3.3e-07 and 1.7e-07 there)."""
+    return f"< {BEAM_ERROR_FLOOR:.0e}" if math.isfinite(e) and e < BEAM_ERROR_FLOOR else _fmt_err(e)
+
+
 def _fmt_int(n) -> str:
     return "not reached" if n is None or n < 0 else str(int(n))
 
@@ -55,7 +66,7 @@ def beam_summary_rows(store) -> list[list[str]]:
         sizes, ndof = _a(c, "sizes"), _a(c, "ndof")
         n01 = _s(c, "size_for_0.1pct")
         order = _s(c, "order")
-        rows.append(["beam", _beam_label(c), f"{order:.2f} (h)" if math.isfinite(order) else "—",
+        rows.append(["beam", _beam_label(c), f"{order:.1f} (h)" if math.isfinite(order) else "—",
                      f"n = {_fmt_int(n01)}", _fmt_int(_at(ndof, sizes, n01)
                                                    if n01 >= 0 else -1)])
     return rows
@@ -71,7 +82,9 @@ def beam_detail(store) -> str:
     parts = [f"**Beam models** — worst relative error over the first {n_modes} elastic modes "
              "against quintic Hermite elements with 20 elements (converged to the eigen "
              "solver's ~1e-7 floor); observed order = log-log slope of that error versus "
-             "the element length h over the errors in [1e-6, 1e-2]; n is grid points (fd) or "
+             "the element length h over the errors in [1e-6, 1e-2] (orders to 0.1: a slope "
+             "over three meshes determines no more; errors below 1e-6 are round-off against "
+             "the reference, shown '< 1e-6'); n is grid points (fd) or "
              "elements (hermite). Above "
              f"`ringsuite.modal.solve.DENSE_LIMIT` = {DENSE_LIMIT} DOF the sparse shift-invert "
              "Lanczos solver replaces dense LAPACK.", ""]
@@ -88,7 +101,7 @@ def beam_detail(store) -> str:
             err = _a(c, "errors")
             worst = np.where(np.all(np.isfinite(err), axis=1), err.max(axis=1), np.nan)
             rows.append([f"{c.inputs['formulation']}, {c.inputs['bc']}",
-                         f"{_s(c, 'order'):.2f}"] + [_fmt_err(e) for e in worst])
+                         f"{_s(c, 'order'):.1f}"] + [_fmt_beam_err(e) for e in worst])
         ndof = _a(cs[0], "ndof")
         parts += [f"`{disc}` (DOF: {', '.join(str(int(d)) for d in ndof)}):", "",
                   markdown_table(header, rows), ""]
@@ -138,7 +151,7 @@ def solid_summary_rows(store) -> list[list[str]]:
         rows.append(["3D solid (hex27)",
                      f"{c.inputs['section']}, {c.inputs['bc']}, arc series at t = "
                      f"{c.inputs['base_thick']}",
-                     f"{_s(c, 'arc_order_min'):.2f}–{_s(c, 'arc_order_max'):.2f} (arc h)",
+                     f"{_s(c, 'arc_order_min'):.1f}–{_s(c, 'arc_order_max'):.1f} (arc h)",
                      f"n_arc = {_fmt_int(n01)}",
                      str(int(ndof[arc[0]])) if arc.size else "—"])
     return rows
@@ -166,7 +179,7 @@ def solid_detail(store) -> str:
                                 _a(c, "series"), _a(c, "n_thick"), _a(c, "n_arc"),
                                 _a(c, "n_dof"), err, F, strict=True)]
                            + [["reference f*", "", "∞", "", ""] + [f"{f:.3f}" for f in ref],
-                              ["arc order p", "", "", "", ""] + [f"{p:.2f}" for p in order]]),
+                              ["arc order p", "", "", "", ""] + [f"{p:.1f}" for p in order]]),
             ""]
     return "\n".join(parts)
 
@@ -227,7 +240,7 @@ def section_summary_rows(store) -> list[list[str]]:
         order = _s(c, "order_in_h")
         rows.append(["section J (P2)", f"{c.inputs['section']}, {_grading(c)}, vs "
                      f"{c.inputs['reference']}",
-                     f"{order:.2f} (h0)" if math.isfinite(order) else "—",
+                     f"{order:.1f} (h0)" if math.isfinite(order) else "—",
                      f"{_fmt_int(n01)} nodes", _fmt_int(n01)])
     return rows
 
@@ -246,8 +259,8 @@ def section_detail(store) -> str:
             ref = f"fine (rtol {c.inputs['reference_rtol']:.0e})"
         rows.append([f"`{c.inputs['section']}`", _grading(c), ref,
                      f"{1e12 * _s(c, 'J_reference'):.8f}",
-                     f"{q:.2f}" if math.isfinite(q) else "—",
-                     f"{2 * q:.2f}" if math.isfinite(q) else "—",
+                     f"{q:.1f}" if math.isfinite(q) else "—",
+                     f"{2 * q:.1f}" if math.isfinite(q) else "—",
                      _fmt_int(_s(c, "nodes_for_0.1pct")), _fmt_int(n6),
                      " / ".join(f"{int(n)}: {e:.1e}" for n, e in zip(nodes, err, strict=True))])
     return "\n".join([

@@ -139,7 +139,7 @@ def test_renderer_tables_from_the_store_alone(store, monkeypatch):
     md = r.markdown
     s = open_study(store)
     order = s.case("fd").result.attrs["order"].value
-    assert f"| beam | fd, curved, free-free | {order:.2f} (h) |" in md
+    assert f"| beam | fd, curved, free-free | {order:.1f} (h) |" in md   # orders to 0.1
     assert "| 3D solid (hex27) |" in md
     assert "| section J (P2) | paper_rectangle, graded, vs series |" in md
     assert "| section J (P2) | internal_step, uniform, vs fine |" in md
