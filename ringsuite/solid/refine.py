@@ -335,6 +335,10 @@ class _Ladder:
             if n_dof > max_dof:
                 self.say(f"next rung needs {n_dof} DOF > max_dof {max_dof}: stopping")
                 return "max_dof", False
+            eta = next_rung_seconds(self.rungs, n_dof)
+            if eta is not None:
+                self.say(f"next rung: {n_dof} DOF, ETA {eta:.0f} s (the rungs so far scaled "
+                         "as time ∝ DOF^p)")
             try:
                 self.solve(nxt, tol)
             except MemoryError:  # SuperLU's factor outgrew its (32-bit) storage
@@ -342,6 +346,21 @@ class _Ladder:
                 return "memory", False
             spec = nxt
         return "tolerance met", True
+
+
+def next_rung_seconds(rungs: list[Rung], n_dof: int) -> float | None:
+    """The estimated wall time [s] of a rung of ``n_dof`` DOF from the rungs solved: the
+    last one's time scaled by (n_dof / its DOF)^p, p the log-log slope of the last two
+    (clipped to [1, 3]; 1.5, sparse factorisation of a 3D mesh, with one rung); None with
+    none."""
+    if not rungs:
+        return None
+    last = rungs[-1]
+    p = 1.5
+    if len(rungs) > 1 and rungs[-2].n_dof != last.n_dof and rungs[-2].seconds > 0:
+        p = math.log(last.seconds / rungs[-2].seconds) / math.log(last.n_dof / rungs[-2].n_dof)
+        p = min(max(p, 1.0), 3.0)
+    return last.seconds * (n_dof / last.n_dof) ** p
 
 
 def _trim(res: ModalResult, k: int) -> ModalResult:

@@ -7,7 +7,14 @@ from ringsuite.errors import RingsuiteError
 from ringsuite.ring import Ring
 from ringsuite.section.shape import Section
 from ringsuite.solid.mesh import mesh_level
-from ringsuite.solid.refine import RATIO_MAX, RATIO_MIN, converged_modes, estimate_errors
+from ringsuite.solid.refine import (
+    RATIO_MAX,
+    RATIO_MIN,
+    Rung,
+    converged_modes,
+    estimate_errors,
+    next_rung_seconds,
+)
 
 B, H, R, GAP = 3.244e-3, 1.067e-3, 42.878e-3, 11.92e-3
 
@@ -80,6 +87,9 @@ def test_tolerance_climbs_the_ladder_until_met():
     for line, rung in zip(cost, conv.rungs, strict=True):
         assert f" {rung.n_dof} DOF {rung.seconds:.1f} s" in line
     assert "no estimate yet" in cost[0]
+    # before each rung the climb adds, its DOF and the estimated time (issue 20: an ETA)
+    eta = [m for m in said if m.startswith("next rung: ")]
+    assert eta and all(" DOF, ETA " in m and m.split()[2].isdigit() for m in eta)
     worst = float(conv.relative_error_estimate.max())
     assert f"worst estimate {worst:.2g} (tol 0.002)" in cost[-1]
     capped = converged_modes(
@@ -111,3 +121,15 @@ def test_closed_rungs_are_matched_by_kind_and_rank():
     bare = Rung(None, 1, 0.0, coarse.frequencies_hz)
     np.testing.assert_array_equal(matched_frequencies([bare, fine], True)[0],
                                   coarse.frequencies_hz)
+
+
+def test_next_rung_time_scales_with_the_measured_power_of_dof():
+    def rung(n_dof, seconds):
+        return Rung(spec=None, n_dof=n_dof, seconds=seconds, frequencies_hz=np.zeros(1))
+
+    assert next_rung_seconds([], 1000) is None
+    # one rung: DOF^1.5; two: the slope between them (1 s -> 8 s over 2x DOF: p = 3)
+    assert next_rung_seconds([rung(100, 2.0)], 400) == pytest.approx(2.0 * 4**1.5)
+    assert next_rung_seconds([rung(100, 1.0), rung(200, 8.0)], 400) == pytest.approx(64.0)
+    # p clipped to [1, 3]: a nearly flat time (start-up dominated) still grows linearly
+    assert next_rung_seconds([rung(100, 1.0), rung(200, 1.01)], 400) == pytest.approx(2.02)
