@@ -38,7 +38,7 @@ BEAM_ERROR_FLOOR = 1e-6
 def _fmt_beam_err(e: float) -> str:
     """A beam error against the reference; below :data:`BEAM_ERROR_FLOOR` "< 1e-6" (two
     runs differing in the last bits print 3.3e-07 and 1.7e-07 there)."""
-    return f"< {BEAM_ERROR_FLOOR:.0e}" if math.isfinite(e) and e < BEAM_ERROR_FLOOR else _fmt_err(e)
+    return "< 1e-6" if math.isfinite(e) and e < BEAM_ERROR_FLOOR else _fmt_err(e)
 
 
 def _fmt_int(n) -> str:
