@@ -55,12 +55,13 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
+from ringsuite import perturb
 from ringsuite.errors import RingsuiteError
 from ringsuite.study.case_result import CaseResult, Table
 from ringsuite.study.code_version import code_version
 from ringsuite.study.file import CaseSpec, StudySpec, load_study, resolve_case
 from ringsuite.study.lock import FolderLock
-from ringsuite.study.progress import Progress
+from ringsuite.study.progress import QUIET_ENV, Progress
 from ringsuite.study.registry import Param, get_case_kind, register_case_kind
 from ringsuite.study.store import (
     StoredCase,
@@ -155,7 +156,7 @@ def checkpoint_parts(out_dir: str | Path, study_name: str) -> list[Path]:
 
 def _execute(func: Any, params: dict) -> tuple[CaseResult, float]:
     t0 = time.perf_counter()
-    result = func(params)
+    result = func(perturb.perturb_params(params))  # the identity unless RINGSUITE_PERTURB
     if not isinstance(result, CaseResult):
         raise RingsuiteError(f"case function {getattr(func, '__name__', func)!r} returned "
                              f"{type(result).__name__}, not a CaseResult")
@@ -328,19 +329,29 @@ def run_study(study: StudySpec | str | Path, out_dir: str | Path = "results", *,
     spec = study if isinstance(study, StudySpec) else load_study(study)
     if jobs is not None and (isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1):
         raise RingsuiteError(f"jobs must be a positive integer, got {jobs!r}")
-    with FolderLock(out_dir):
-        return _run(spec, Path(out_dir), executor, jobs, force, progress, checkpoint_seconds,
-                    share, t_start)
+    quiet_before = os.environ.get(QUIET_ENV)
+    os.environ[QUIET_ENV] = "0" if progress else "1"   # long cases' own bars (workers too)
+    try:
+        with FolderLock(out_dir):
+            return _run(spec, Path(out_dir), executor, jobs, force, progress,
+                        checkpoint_seconds, share, t_start)
+    finally:
+        if quiet_before is None:
+            os.environ.pop(QUIET_ENV, None)
+        else:
+            os.environ[QUIET_ENV] = quiet_before
 
 
 def _case_hashes(spec: StudySpec) -> tuple[dict[str, str], dict[str, str]]:
     """Each case's cache key and the code version of its kind's module, by case id."""
     hashes: dict[str, str] = {}
     codes: dict[str, str] = {}
+    eps = perturb.amplitude()  # a perturbed run never reuses an unperturbed case, nor back
     for c in spec.cases:
         kind = get_case_kind(c.kind)
         codes[c.case_id] = code_version(getattr(kind.func, "__module__", None) or "")
-        hashes[c.case_id] = case_hash(c.kind, c.params, codes[c.case_id], kind.version)
+        hashes[c.case_id] = case_hash(c.kind, c.params, codes[c.case_id],
+                                      kind.version + (f"+perturbed {eps!r}" if eps else ""))
     return hashes, codes
 
 
