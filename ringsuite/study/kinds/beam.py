@@ -277,18 +277,47 @@ def _fit_gap(params: dict, targets: np.ndarray, modes: np.ndarray) -> tuple[floa
     n_modes = int(modes.max()) + 1
     ring = ring_of(params, gap=0.0)  # the section analysed once; only the gap varies
 
-    def cost(gap: float) -> float:
+    def residuals(gap: float) -> np.ndarray:
         model = build_model(replace(ring, gap=gap), params["bc"], params["formulation"],
                             params["discretisation"], params.get("n"))
-        return float(np.sum((solve_modes(model, n_modes).frequencies_hz[modes] / targets
-                             - 1.0) ** 2))
+        return solve_modes(model, n_modes).frequencies_hz[modes] / targets - 1.0
+
+    def cost(gap: float) -> float:
+        return float(np.sum(residuals(gap) ** 2))
 
     hi = 0.5 * 2 * math.pi * ring.radius
     grid = np.linspace(0.0, hi, 21)[1:]
     i = int(np.argmin([cost(g) for g in grid]))
     bounds = (grid[i - 1] if i > 0 else 1e-6, grid[min(i + 1, grid.size - 1)])
     opt = minimize_scalar(cost, bounds=bounds, method="bounded", options={"xatol": 1e-7})
-    return float(opt.x), float(np.sqrt(opt.fun / targets.size))
+    gap = _polish_gap(residuals, float(opt.x), bounds)
+    return gap, float(np.sqrt(cost(gap) / targets.size))
+
+
+def _polish_gap(residuals, gap: float, bounds: tuple[float, float]) -> float:
+    """Gauss-Newton steps from the bounded search's ``gap`` to the stationary point of
+    Σ r², steps below 1e-10 of the gap. The search stops anywhere within its 1e-7 m tolerance, on a
+    path a last-bit change of the inputs redirects (a 1e-12 perturbation moved printed
+    frequencies by 1e-6); the stationary point moves with the inputs only
+    (docs/reproducibility.md). The Jacobian is a fourth-order central difference with
+    h = 1e-2 of the gap: the frequencies carry ~1e-9 of eigensolver round-off, which a
+    small h would turn into Jacobian noise and, through Jᵀr's cancellation at the
+    optimum, into a wandering gap; the stencil's truncation (~1e-8) only biases it."""
+    lo, hi = bounds
+    for _ in range(12):
+        h = 1e-2 * gap
+        r = residuals(gap)
+        J = (8 * (residuals(gap + h) - residuals(gap - h))
+             - (residuals(gap + 2 * h) - residuals(gap - 2 * h))) / (12 * h)
+        if not (J @ J > 0):
+            break
+        step = -(J @ r) / (J @ J)
+        new = min(max(gap + step, lo), hi)
+        done = abs(new - gap) <= 1e-10 * gap
+        gap = new
+        if done:
+            break
+    return gap
 
 
 def run_beam_identify(params: dict) -> CaseResult:

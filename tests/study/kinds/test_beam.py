@@ -118,3 +118,26 @@ def test_scaling_parameter_checks():
     with pytest.raises(ParamError, match="readings"):
         _check_section({"section": "keystone", "wall_ratio": 20.0, "radius_is": "outer",
                         "readings": ["centroid", "outer"]})
+
+
+def test_identified_gap_is_a_function_of_the_inputs_not_of_the_search_path():
+    """Targets that no gap fits exactly (the paper's situation): the identified gap is the
+    stationary point of Σ r², so targets perturbed by 1e-12 move it by ~1e-8 of it (the
+    eigensolver's ~1e-9 round-off on the frequencies, amplified by Jᵀr's cancellation at
+    the optimum; measured 1.2e-8). The bounded search alone stops anywhere within its
+    1e-7 m: measured 1.4e-5 (a last-bit change of the inputs moved printed frequencies:
+    issue 20)."""
+    truth = full(gap=7.3e-3)
+    f = solve_modes(build_model(ring_of(truth), "free-free"), 3).frequencies_hz
+    targets = f * np.array([1.004, 0.997, 1.002])            # no gap fits these exactly
+    gaps = []
+    for eps in (0.0, 1e-12, -1e-12):
+        p = full(targets=list(targets * (1 + eps * np.array([1, -1, 1]))),
+                 readings=["centroid"])
+        gaps.append(run_beam_identify(p).attrs["gap"].value)
+    assert max(gaps) - min(gaps) < 1e-7 * gaps[0]
+    from ringsuite.study.kinds.beam import _fit_gap
+
+    g0 = gaps[0]
+    assert _fit_gap(full(readings=["centroid"]), targets, np.arange(3))[0] == \
+        pytest.approx(g0, rel=1e-7)
