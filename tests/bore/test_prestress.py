@@ -62,7 +62,9 @@ def ring_ref():
     ring = closed_ring()
     ref = reference(ring, D, elements=48, shear=False)
     coef = beam_coefficients(ring, "curved", warping=ref.model.warping, shear=False)
-    assert max(abs(coef.y_alpha), abs(coef.z_alpha)) < 1e-9 * A_RAD   # centroid = shear centre
+    # centroid = shear centre, to the section mesh's input grid (Triangle's inputs are
+    # snapped to 1e-8 of the section's size: docs/reproducibility.md)
+    assert max(abs(coef.y_alpha), abs(coef.z_alpha)) < 1e-8 * A_RAD
     return ring, ref, coef
 
 
