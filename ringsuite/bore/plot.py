@@ -41,3 +41,58 @@ def gap_figure(result, title: str = ""):
                     for a, b, _ in result.light_gaps) or "none"
     return _polar(result.angle, g, "light gap [µm]",
                   f"{title} light: {lit}, largest {result.largest_gap * 1e6:.3g} µm".strip())
+
+
+def twist_figure(result, outline=None, title: str = ""):
+    """The static twist φ(θ) [arcmin] around the ring and, with ``outline`` (the section's
+    polygon [m], radial y outward and axial z, any origin), the section where |φ| is
+    largest, drawn free (grey) and turned by φ times a stated factor (blue).
+
+    φ is right-handed about the tangent e_θ: (e_r, e_θ, e_z) is right-handed, so a
+    positive φ turns e_z toward e_r — the section's axial top moves outward.
+    """
+    from matplotlib.figure import Figure
+
+    from ringsuite.display import legend_if_several
+
+    deg = np.degrees(result.angle)
+    arcmin = np.degrees(np.asarray(result.twist)) * 60.0
+    fig = Figure(figsize=(9.5, 4.2) if outline is not None else (6.5, 4.2))
+    ax = fig.add_subplot(1, 2 if outline is not None else 1, 1)
+    ax.plot(deg, arcmin, lw=1.5, label="twist φ")
+    ax.axhline(0.0, color="0.6", lw=0.8)
+    ax.set_xlabel("angle from the gap's centre θ [deg]")
+    ax.set_ylabel("twist φ [arcmin] (right-handed about the tangent)")
+    ax.set_title(f"{title} static twist {arcmin.min():.3g} … {arcmin.max():.3g} arcmin".strip(),
+                 fontsize=10)
+    legend_if_several(ax)
+    if outline is not None:
+        _twisted_section(fig.add_subplot(1, 2, 2), np.asarray(outline, dtype=float),
+                         deg, np.asarray(result.twist))
+    fig.tight_layout()
+    return fig
+
+
+def _twisted_section(ax, outline: np.ndarray, deg: np.ndarray, twist: np.ndarray) -> None:
+    """The outline (mm, about its area centroid) free and turned by φ × k at the largest
+    |φ|, k chosen so the drawn turn is 10° (stated in the title)."""
+    from ringsuite.section.geometry import polygon_moments
+
+    i = int(np.argmax(np.abs(twist)))
+    phi = float(twist[i])
+    k = math.radians(10.0) / abs(phi) if phi != 0.0 else 1.0
+    area, sy, sz = polygon_moments((outline,))[:3]
+    p = (outline - [sy / area, sz / area]) * 1e3
+    a = phi * k
+    y = p[:, 0] * math.cos(a) + p[:, 1] * math.sin(a)     # e_z turns toward e_r for a > 0
+    z = -p[:, 0] * math.sin(a) + p[:, 1] * math.cos(a)
+    closed = np.vstack([p, p[:1]])
+    ax.plot(closed[:, 0], closed[:, 1], color="0.6", lw=1.0, label="free section")
+    ax.plot(np.append(y, y[0]), np.append(z, z[0]), color="C0", lw=1.5,
+            label=f"turned by φ × {k:.3g}")
+    ax.set_aspect("equal")
+    ax.set_xlabel("radial y [mm] (outward)")
+    ax.set_ylabel("axial z [mm]")
+    ax.set_title(f"θ = {deg[i]:.1f}°: φ = {math.degrees(phi) * 60:.3g} arcmin "
+                 f"(drawn × {k:.3g})", fontsize=10)
+    ax.legend(fontsize=8)

@@ -36,7 +36,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                         "without light, e.g. 2,3,4")
     add_shear_option(p)
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
-    add_plot_option(p, "PREFIX-line_load.png and PREFIX-gap.png (polar)")
+    add_plot_option(p, "PREFIX-line_load.png and PREFIX-gap.png (polar), PREFIX-twist.png "
+                       "(the twist and the section turned by it)")
     p.set_defaults(func=run)
 
 
@@ -138,9 +139,11 @@ def run(args: argparse.Namespace) -> int:
     conf = _conformability(inst, bore, orders)
     total = time.perf_counter() - t0
     if plots.enabled:
-        from ringsuite.bore.plot import gap_figure, line_load_figure
+        from ringsuite.bore.plot import gap_figure, line_load_figure, twist_figure
 
-        plots.save({"line_load": line_load_figure(result), "gap": gap_figure(result)})
+        outline = ring.shape.outer if ring.shape is not None else None
+        plots.save({"line_load": line_load_figure(result), "gap": gap_figure(result),
+                    "twist": twist_figure(result, outline)})
     if args.json:
         inputs = {**ring_inputs(args), **{f"bore_{k}": v for k, v in bore.to_dict().items()},
                   "shear": inst.ref.model.shear, "conformability_orders": orders}

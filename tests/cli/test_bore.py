@@ -30,4 +30,5 @@ def test_plots_are_written(tmp_path, capsys):
     assert main(["bore", *RING, "--distortion", "2:5:0", "--plot", str(prefix)]) == 0
     assert (tmp_path / "b-line_load.png").stat().st_size > 0
     assert (tmp_path / "b-gap.png").stat().st_size > 0
+    assert (tmp_path / "b-twist.png").stat().st_size > 0
     assert "light gap" in capsys.readouterr().out

@@ -1,0 +1,43 @@
+"""bore/plot: the twist picture turns the section the way the twist's sign says."""
+
+import math
+from types import SimpleNamespace
+
+import numpy as np
+
+from ringsuite.bore.plot import twist_figure
+
+
+def _result(phi: float):
+    angle = np.radians(np.linspace(10.0, 350.0, 69))
+    return SimpleNamespace(angle=angle, twist=np.full(angle.size, phi))
+
+
+def test_a_positive_twist_turns_the_axial_top_outward():
+    """φ right-handed about e_θ, (e_r, e_θ, e_z) right-handed: e_z turns toward e_r, so the
+    top centre (0, h/2) of a 3 × 1 mm section (centroid at the origin) drawn turned by 10°
+    lands at (h/2 sin 10°, h/2 cos 10°); the negative twist turns it inward."""
+    w, h = 3e-3, 1e-3
+    outline = np.array([[-w / 2, -h / 2], [w / 2, -h / 2], [w / 2, 0.0], [w / 2, h / 2],
+                        [0.0, h / 2], [-w / 2, h / 2]])
+    for sign in (1.0, -1.0):
+        fig = twist_figure(_result(sign * 2e-3), outline)
+        ax_twist, ax_sec = fig.axes
+        assert ax_twist.get_ylabel().startswith("twist φ [arcmin]")
+        np.testing.assert_allclose(ax_twist.lines[0].get_ydata(),
+                                   sign * math.degrees(2e-3) * 60, rtol=1e-12)
+        turned = ax_sec.lines[1]
+        y, z = turned.get_xdata()[4], turned.get_ydata()[4]     # the top centre
+        a = math.radians(10.0) * sign
+        assert (y, z) == (pytest_approx(0.5 * math.sin(a)), pytest_approx(0.5 * math.cos(a)))
+        assert "× " in turned.get_label() and "drawn ×" in ax_sec.get_title()
+        assert ax_sec.get_xlabel() == "radial y [mm] (outward)"
+
+
+def pytest_approx(x):
+    import pytest
+    return pytest.approx(x, abs=1e-12)
+
+
+def test_without_an_outline_one_panel():
+    assert len(twist_figure(_result(-1e-3)).axes) == 1
