@@ -38,6 +38,8 @@ def test_slow_clamp_motion_carries_the_ring_rigidly(model):
         assert np.abs(res.displacement_relative[d]).max() < 1e-3 * 1e-3
 
 
+@pytest.mark.slow   # ~70 s of DOP853 on every mode; the default run keeps the chain and
+# multimode DOP853 references (test_base_excitation, test_damped_propagator)
 def test_rkn12_matches_independent_modal_dop853(model):
     """Relative free-end response over 0.4 s against the same modes integrated one by one
     with DOP853 (rtol 1e-13). The modal basis is shared: differently computed eigen solves
