@@ -4,6 +4,7 @@ import math
 from types import SimpleNamespace
 
 import numpy as np
+import pytest
 
 from ringsuite.bore.plot import twist_figure
 
@@ -29,14 +30,10 @@ def test_a_positive_twist_turns_the_axial_top_outward():
         turned = ax_sec.lines[1]
         y, z = turned.get_xdata()[4], turned.get_ydata()[4]     # the top centre
         a = math.radians(10.0) * sign
-        assert (y, z) == (pytest_approx(0.5 * math.sin(a)), pytest_approx(0.5 * math.cos(a)))
+        assert (y, z) == (pytest.approx(0.5 * math.sin(a), abs=1e-12),
+                          pytest.approx(0.5 * math.cos(a), abs=1e-12))
         assert "× " in turned.get_label() and "drawn ×" in ax_sec.get_title()
         assert ax_sec.get_xlabel() == "radial y [mm] (outward)"
-
-
-def pytest_approx(x):
-    import pytest
-    return pytest.approx(x, abs=1e-12)
 
 
 def test_without_an_outline_one_panel():
