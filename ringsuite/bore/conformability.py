@@ -76,7 +76,7 @@ class Conformability:
 
 def preload(inst: Installation, bore: Bore) -> float:
     """q₀ [N/m of bore]: the mean contact line load of the ring installed in ``bore``."""
-    return float(np.mean(inst.solve(bore).line_load))
+    return float(np.mean(inst.solve(bore, second_order=False).line_load))
 
 
 def dunaevsky(inst: Installation, q0: float, order: int) -> float:
@@ -135,7 +135,7 @@ def distorted_state(inst: Installation, bore: Bore, order: int, phase: float,
     reach = None if inst.ref.closed else TIP_REACH * spacing
     dist = tuple(sorted((*bore.distortion, (order, amplitude, phase))))
     result = inst.solve(Bore(bore.diameter, dist, bore.contact_stiffness, bore.gas_pressure),
-                        warm=False)
+                        warm=False, second_order=False)
     return _state(result, amplitude, q0, reach, spacing)
 
 

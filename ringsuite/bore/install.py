@@ -28,7 +28,8 @@ from ringsuite.bore.reference import (
     Reference,
     reference,
 )
-from ringsuite.bore.result import InstalledRing, prepare, recover
+from ringsuite.bore.result import InstalledRing, prepare, recover, with_second_order
+from ringsuite.bore.second_order import second_order_displacement
 from ringsuite.errors import RingsuiteError
 from ringsuite.ring import Ring
 
@@ -98,9 +99,15 @@ class Installation:
         return clearance + bore.deviation(self.ref.angle(s))
 
     # ------------------------------------------------------------------ the solve
-    def solve(self, bore: Bore, *, warm: bool = True) -> InstalledRing:
+    def solve(self, bore: Bore, *, warm: bool = True, second_order: bool = True
+              ) -> InstalledRing:
         """The installed state in ``bore`` (its diameter must be this installation's),
-        the pivoting started from the last solve's contact (``warm``) or from full contact."""
+        the pivoting started from the last solve's contact (``warm``) or from full contact.
+
+        ``second_order``: the twist with the installed pre-stress
+        (:mod:`ringsuite.bore.second_order`; the linear twist is kept beside it); False
+        for the contact state alone (the conformability searches, which read the load).
+        """
         if abs(bore.diameter - self.diameter) > 1e-12 * self.diameter:
             raise RingsuiteError("the bore's diameter is not this installation's")
         t0 = time.perf_counter()
@@ -132,6 +139,10 @@ class Installation:
             primal["x"] = self._held_out(self.Gf + Gg - self.GB @ sol.lam
                                          + self.Rt @ sol.translation)
         out = recover(self, bore, primal["x"], sol, time.perf_counter() - t0)
+        if second_order:
+            t1 = time.perf_counter()
+            x2 = second_order_displacement(self, out, self._active, f, b0, C)
+            out = with_second_order(self, out, x2, time.perf_counter() - t1)
         if not self.ref.closed and out.closed_gap <= 0.0:
             spelled = ",".join(f"{n}:{a * 1e6:g}:{math.degrees(ph):g}"
                                for n, a, ph in bore.distortion) or "none"

@@ -37,11 +37,10 @@ from ringsuite.bore.prestress import (
     axial_support_stiffness,
     central_load_stiffness,
     follower_load_stiffness,
-    geometric_stiffness,
     load_height_stiffness,
-    moment_stiffness,
+    state_stiffness,
 )
-from ringsuite.bore.result import stress_resultants
+from ringsuite.bore.result import stress_resultant_rates, stress_resultants
 from ringsuite.errors import RingsuiteError
 from ringsuite.modal.result import ModalResult
 
@@ -114,28 +113,39 @@ def contact_foundation(inst, installed, stiffness: float) -> sp.csr_matrix:
     return ((Kf + Kf.T) * 0.5).tocsr()
 
 
-def prestress_stiffness(inst, installed, moments: bool = True) -> sp.csr_matrix:
-    """K_G of the installed hoop force (and, with ``moments``, of the installed moments)
-    plus the load stiffness of the contact line load (towards the bore's axis) and of the
-    gas on the inner face (a follower pressure)."""
+def prestress_stiffness(inst, installed, moments: bool = True,
+                        liner: str = "central") -> sp.csr_matrix:
+    """K_G of the installed hoop force (and, with ``moments``, of the installed moments and
+    shear forces) plus the load stiffness of the contact line load and of the gas on the
+    inner face (a follower pressure).
+
+    ``liner``: ``"central"`` (the liner's load points at the bore's axis from wherever the
+    contact point is, and passes through the crowned face's centre as the section twists:
+    the ring in its bore) or ``"dead"`` (fixed in direction at material points of the face:
+    the 3D solid check's prescribed load, whose point twists with the section).
+    """
     if installed.displacement is None:
         raise RingsuiteError("the installed state carries no displacement (solve it with "
                              "Installation.solve)")
+    if liner not in ("central", "dead"):
+        raise RingsuiteError(f"liner load must be 'central' or 'dead', got {liner!r}")
     ref, m = inst.ref, inst.mult
     sec, geo, R = ref.model.ring.section, ref.geometry, ref.radius
     s, w = m.quad_s, m.quad_w * R / (0.5 * inst.diameter)      # centroid-length weights
-    forces = stress_resultants(inst, s, installed.displacement)
-    K = geometric_stiffness(ref, s, w, forces[0])
-    if moments:
-        K = K + moment_stiffness(ref, s, w, forces[1], forces[2], forces[3])
+    x = installed.displacement
+    K = state_stiffness(ref, s, w, stress_resultants(inst, s, x),
+                        stress_resultant_rates(inst, s, x), moments)
     F = np.maximum(_touching(inst, installed), 0.0) * 0.5 * inst.diameter / R
     ends = np.array([0.0, ref.model.ring.length])
     P = np.asarray(installed.tip_forces, dtype=float)
     eta_c, zeta_c = geo.outer - sec.y_alpha, geo.z_contact - sec.z_alpha
     for at, wt, load in ((s, w, F), (ends, np.ones(2), P)):   # the tips' point forces too
         if np.any(load):
-            K = K + central_load_stiffness(ref, at, wt, load, eta_c, zeta_c, R + geo.outer)
-            K = K + load_height_stiffness(ref, at, wt, -load, eta_c, zeta_c, twist=False)
+            if liner == "central":
+                K = K + central_load_stiffness(ref, at, wt, load, eta_c, zeta_c,
+                                               R + geo.outer)
+            K = K + load_height_stiffness(ref, at, wt, -load, eta_c, zeta_c,
+                                          twist=liner == "dead")
     p = installed.bore.gas_pressure
     if p:
         eta_g, zeta_g = -geo.inner - sec.y_alpha, geo.z_gas - sec.z_alpha

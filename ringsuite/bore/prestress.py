@@ -14,6 +14,12 @@ the elastic K plus two terms (docs/bore.md, "In-bore modes"):
   (normal to the deformed face: −P ΔA₂, the second-order change of the enclosed area);
   a dead load (fixed direction and point of action) has none.
 
+* the **shear forces'** term: an Euler beam's section stays normal to its centroid line only
+  to first order; the second-order shear strain γ₂ = −½ φ (β_r, β_z) of a section that
+  twists by φ while it turns by β_r, β_z is worked by the shear forces (n_r, n_z):
+  ½ xᵀ K_V x = −½ ∫ φ (n_r β_r + n_z β_z) ds, with n_r = −M_ip', n_z = −M_op' + T/R from
+  the moment balance (docs/bore.md, "The second-order twist");
+
 Every function returns a symmetric sparse matrix over the reference beam's DOFs; ``s`` and
 ``w`` are quadrature points [m] and weights [m] of the reference circle's arc length.
 """
@@ -142,3 +148,29 @@ def axial_support_stiffness(ref, s: np.ndarray, w: np.ndarray, k_axial: float,
     sec = ref.model.ring.section
     p = point_motion(ref, s, y_support - sec.y_alpha, 0.0, 0)
     return _gram(p.w, w * k_axial * (1.0 + y_support / ref.radius))
+
+
+def shear_force_stiffness(ref, s: np.ndarray, w: np.ndarray, n_r: np.ndarray,
+                          n_z: np.ndarray) -> sp.csr_matrix:
+    """K_V of the shear forces ``n_r`` (radial) and ``n_z`` (axial) [N] at ``s``: their
+    work through the second-order shear strain γ₂ = −½ φ (β_r, β_z) of a section twisting
+    by φ while it turns by (β_r, β_z), xᵀ K_V x = −∫ φ (n_r β_r + n_z β_z) ds."""
+    p = point_motion(ref, s, 0.0, 0.0, 0)
+    K = _gram(p.phi, w * np.asarray(n_r, dtype=float), p.beta_r) + _gram(
+        p.phi, w * np.asarray(n_z, dtype=float), p.beta_z)
+    return (-K).tocsr()
+
+
+def state_stiffness(ref, s: np.ndarray, w: np.ndarray, forces: np.ndarray,
+                    rates: np.ndarray, moments: bool = True) -> sp.csr_matrix:
+    """The geometric stiffness of a pre-stressed state with generalised forces ``forces``
+    (C (e − e*), rows :data:`~ringsuite.beam.strain_operators.STRAINS`) and their arc-length
+    derivatives ``rates`` at ``s``: the hoop force's K_G, the moments' K_M (``moments``)
+    and the shear forces' K_V (n_r = −M_ip', n_z = −M_op' + T/R)."""
+    K = geometric_stiffness(ref, s, w, forces[0])
+    if moments:
+        K = K + moment_stiffness(ref, s, w, forces[1], forces[2], forces[3])
+        # the moment balance m' + K₀ × m + e_θ × n = 0, with m = (M_op, T, −M_ip)
+        n_r, n_z = -rates[1], -rates[2] + forces[3] / ref.radius
+        K = K + shear_force_stiffness(ref, s, w, n_r, n_z)
+    return K.tocsr()

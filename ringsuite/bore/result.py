@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import scipy.sparse as sp
@@ -32,7 +32,9 @@ class InstalledRing:
     moment : numpy.ndarray
         In-plane bending moment [N·m], positive closing the ring.
     twist : numpy.ndarray
-        Section twist φ [rad] (right-handed about the tangent).
+        Section twist φ [rad] (right-handed about the tangent): to second order, with the
+        installed pre-stress (``twist_order`` says which; docs/bore.md, "The second-order
+        twist").
     tip_forces : tuple of float
         Concentrated contact forces at the two tips [N] (0, 0 for a closed ring).
     light_gaps : tuple of (float, float, float)
@@ -58,7 +60,13 @@ class InstalledRing:
         ``polygon`` or ``equivalent rectangle`` (where the contact line and gas act).
     displacement : numpy.ndarray or None
         The installed displacement from the reference circle over its beam's DOFs [m, rad]
-        (the state the in-bore modes are linearised about).
+        (the linear state: the in-bore modes and the second-order twist are linearised
+        about it).
+    linear_twist : numpy.ndarray
+        The linear twist φ [rad] (without the pre-stress; what the 3D solid check compares).
+    twist_order : str
+        ``"second order"`` (``twist`` with the pre-stress) or ``"linear"`` (``twist`` is
+        the linear one: solved with ``second_order=False``).
     """
 
     bore: object
@@ -79,6 +87,8 @@ class InstalledRing:
     timings_s: dict = field(default_factory=dict)
     contact_geometry: str = "polygon"
     displacement: np.ndarray | None = None
+    linear_twist: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    twist_order: str = "linear"
 
     @property
     def largest_gap(self) -> float:
@@ -95,14 +105,15 @@ class InstalledRing:
                 "largest_gap_m": self.largest_gap,
                 "max_stress_Pa": self.max_stress,
                 "max_stress_angle_deg": math.degrees(self.max_stress_angle),
-                "twist_rad": {"min": float(self.twist.min()), "max": float(self.twist.max()),
-                              "mean": float(self.twist.mean())},
+                "twist_rad": _extremes(self.twist), "twist_order": self.twist_order,
+                "linear_twist_rad": _extremes(self.linear_twist),
                 "translation_m": list(self.translation), "swaps": self.swaps,
                 "contact_geometry": self.contact_geometry,
                 "curves": {"angle_deg": np.degrees(self.angle).tolist(),
                            "line_load_N_per_m": self.line_load.tolist(),
                            "gap_m": self.gap.tolist(), "moment_Nm": self.moment.tolist(),
-                           "twist_rad": self.twist.tolist()},
+                           "twist_rad": self.twist.tolist(),
+                           "linear_twist_rad": self.linear_twist.tolist()},
                 "timings_s": dict(self.timings_s)}
 
     def summary(self) -> str:
@@ -114,14 +125,30 @@ class InstalledRing:
                  f"closed gap {self.closed_gap * 1e3:.4f} mm, Ft {self.tangential_force:.4g} N, "
                  f"p0 {self.p0 / 1e6:.4g} MPa, max bending stress {self.max_stress / 1e6:.4g} MPa"
                  f" at {math.degrees(self.max_stress_angle):.1f} deg",
-                 f"twist {math.degrees(self.twist.min()) * 60:.3g}.."
-                 f"{math.degrees(self.twist.max()) * 60:.3g} arcmin"]
+                 f"twist {_arcmin(self.twist)} arcmin ({self.twist_order}; linear "
+                 f"{_arcmin(self.linear_twist)})"]
         if self.light_gaps:
             lines += [f"light gap {math.degrees(a):.2f}..{math.degrees(b):.2f} deg, largest "
                       f"{g * 1e6:.3f} um" for a, b, g in self.light_gaps]
         else:
             lines.append("no light gap")
         return "\n".join(lines)
+
+
+def _extremes(v: np.ndarray) -> dict:
+    return {"min": float(v.min()), "max": float(v.max()), "mean": float(v.mean())}
+
+
+def _arcmin(v: np.ndarray) -> str:
+    return f"{math.degrees(v.min()) * 60:.3g}..{math.degrees(v.max()) * 60:.3g}"
+
+
+def with_second_order(inst, result: InstalledRing, x2: np.ndarray, solve_s: float
+                      ) -> InstalledRing:
+    """``result`` with the twist of the second-order state ``x2`` (the linear kept)."""
+    twist = _operators(inst, _samples(inst))["phi", 0] @ x2
+    return replace(result, twist=twist, linear_twist=result.twist, twist_order="second order",
+                   timings_s={**result.timings_s, "second_order": solve_s})
 
 
 def _samples(inst) -> np.ndarray:
@@ -194,6 +221,23 @@ def stress_resultants(inst, s: np.ndarray, x: np.ndarray) -> np.ndarray:
     d = inst.ref.model.disc
     ops = {(f, o): d.evaluate(s, f, o) for f in inst.ref.fields for o in (0, 1, 2)}
     e, C = _strains(inst, s, x, ops)
+    return C @ e
+
+
+def stress_resultant_rates(inst, s: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """d/ds of :func:`stress_resultants` (8, len(s)) [N/m, N]: C (e' − e*') (the strain
+    measures have constant coefficients on the reference circle, so e' is the measures of
+    the fields' derivatives; e*' from the free shape's κ_f')."""
+    ref = inst.ref
+    d = ref.model.disc
+    ops = {(f, o): d.evaluate(s, f, o + 1) for f in ref.fields for o in (0, 1, 2)}
+    C = _coefficients(inst)
+    e = (_strain_operator(inst, s, ops) @ x).reshape(C.shape[0], s.size)
+    ring = inst.ring
+    if not ref.closed and ring.free_shape is not None:
+        dk = ring.free_shape.kappa_derivative(s)
+        e[1] += dk                       # e*' = (−κ_f', y_α κ_f') in rows 1, 0
+        e[0] -= ref.model.ring.section.y_alpha * dk
     return C @ e
 
 
@@ -301,9 +345,10 @@ def recover(inst, bore, x: np.ndarray, sol, solve_s: float) -> InstalledRing:
     closed_gap = 0.0 if ref.closed else (
         inst.diameter * math.sin(ref.theta_tip) + _chord_change(inst, x))
     k = int(np.argmax(stress))
+    twist = ops["phi", 0] @ x
     return InstalledRing(
-        bore, theta, q, gap, moment, ops["phi", 0] @ x, tips,
+        bore, theta, q, gap, moment, twist, tips,
         _light(theta, q, gap), closed_gap, ft,
         2 * ft / (inst.diameter * ref.geometry.height), float(stress[k]), float(theta[k]),
         (float(sol.translation[0]), float(sol.translation[1])), sol.swaps,
-        {"setup": inst.setup_s, "solve": solve_s}, ref.geometry.source, x)
+        {"setup": inst.setup_s, "solve": solve_s}, ref.geometry.source, x, twist)

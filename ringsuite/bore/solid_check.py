@@ -170,7 +170,8 @@ def _fit_translation(theta: np.ndarray, dev: np.ndarray) -> np.ndarray:
 
 
 def _beam_twist(res: InstalledRing, theta: np.ndarray) -> np.ndarray:
-    return CubicSpline(res.angle, res.twist)(theta)
+    """The beam's linear twist at ``theta`` (the solid here is linear too)."""
+    return CubicSpline(res.angle, res.linear_twist)(theta)
 
 
 @dataclass(frozen=True, eq=False)

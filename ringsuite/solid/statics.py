@@ -21,6 +21,14 @@ non-singular), which carry no reaction, and the result is projected by Π. The
 factorisation is the eigensolver's (:func:`ringsuite.modal.factor.factorize`: CHOLMOD,
 rslab's LDLᵀ or SuperLU on K's lower triangle). Tested against the saddle system solved
 directly (tests/solid/test_statics.py).
+
+A pre-stressed stiffness K + K_σ (:mod:`ringsuite.solid.prestress`) no longer annihilates
+the rigid motions (the prescribed loads do work in a rigid rotation: their load stiffness
+is not in it), so the relief above is no longer the saddle system's answer and depends on
+the pins. :func:`solve_held` solves the saddle system itself: u = y + R a with y zero on
+the pins, the free rows solved with the pinned factorisation (13 right-hand sides), the
+pins' rows and the six orthogonality conditions as one 12 × 12 system (docs/bore.md, "The
+second-order twist").
 """
 
 from __future__ import annotations
@@ -140,3 +148,33 @@ def solve_static(mesh: SolidMesh, K_upper: sp.csr_matrix, M_node: sp.csr_matrix,
     x -= R @ np.linalg.solve(gram, MR.T @ x)
     return StaticSolution(x, mu, unbalance, pins, name,
                           {"factor": t1 - t0, "solve": time.perf_counter() - t1})
+
+
+def solve_held(mesh: SolidMesh, K_upper: sp.csr_matrix, M_node: sp.csr_matrix,
+               load: np.ndarray, factorization: str = "auto") -> np.ndarray:
+    """u [m] of the saddle system [K, M R; (M R)ᵀ, 0] [u; μ] = [f; 0] for a ``K_upper``
+    (upper triangle [N/m]) that need not annihilate the rigid motions (K + K_σ): the six
+    rigid motions held by mass orthogonality with multipliers, exactly and independently
+    of the pins (module docstring). ``load``: (n_dof,) nodal forces [N]."""
+    f = np.asarray(load, dtype=float)
+    if f.shape != (mesh.n_dof,) or not np.all(np.isfinite(f)):
+        raise RingsuiteError(f"the load must be finite with {mesh.n_dof} entries, got shape "
+                             f"{f.shape}")
+    R = rigid_motions(mesh)
+    MR = KroneckerMass(M_node) @ R
+    K = (K_upper + sp.triu(K_upper, 1).T).tocsr()
+    pins = _pins(mesh, R)
+    keep = np.ones(mesh.n_dof, dtype=bool)
+    keep[pins] = False
+    solve, _, _ = factorize([lower_csc(free_block(K_upper, keep), "upper")], factorization)
+    G = np.column_stack([K @ R, MR])                       # the columns of a and μ
+    Y = np.column_stack([solve(np.ascontiguousarray(c))
+                         for c in np.column_stack([f[keep], G[keep]]).T])
+    y0, Y1 = Y[:, 0], Y[:, 1:]
+    K_pk = K[pins][:, keep]
+    A = np.vstack([G[pins] - K_pk @ Y1,
+                   np.column_stack([R.T @ MR, np.zeros((6, 6))]) - MR[keep].T @ Y1])
+    z = np.linalg.solve(A, np.r_[f[pins] - K_pk @ y0, -MR[keep].T @ y0])
+    u = R @ z[:6]
+    u[keep] += y0 - Y1 @ z
+    return u

@@ -167,10 +167,12 @@ def test_closed_ring_conformability_is_dunaevskys_in_the_thin_limit():
     for n in range(2, 9):
         An = q0 * R**4 / (EI * (n * n - 1) ** 2)
         assert conformability(inst, bore, n) == pytest.approx(An, rel=1e-3), n
-    # and the LCP agrees: just below A_2 no light, just above a light gap
+    # and the LCP agrees: just below A_2 no light, just above a light gap (the contact
+    # state alone: this ribbon, 0.025 mm thick, is unstable out of plane under the gas's
+    # hoop force without the groove's support, so it has no second-order twist)
     A2 = conformability(inst, bore, 2)
-    below = inst.solve(Bore(D, ((2, 0.99 * A2, 0.0),), gas_pressure=1e5))
-    above = inst.solve(Bore(D, ((2, 1.05 * A2, 0.0),), gas_pressure=1e5))
+    below = inst.solve(Bore(D, ((2, 0.99 * A2, 0.0),), gas_pressure=1e5), second_order=False)
+    above = inst.solve(Bore(D, ((2, 1.05 * A2, 0.0),), gas_pressure=1e5), second_order=False)
     assert not below.light_gaps and above.light_gaps
 
 
