@@ -141,8 +141,8 @@ class Installation:
         out = recover(self, bore, primal["x"], sol, time.perf_counter() - t0)
         if second_order:
             t1 = time.perf_counter()
-            x2 = second_order_displacement(self, out, self._active, f, b0, C)
-            out = with_second_order(self, out, x2, time.perf_counter() - t1)
+            x2, load_factor = second_order_displacement(self, out, self._active, f, b0, C)
+            out = with_second_order(self, out, x2, load_factor, time.perf_counter() - t1)
         if not self.ref.closed and out.closed_gap <= 0.0:
             spelled = ",".join(f"{n}:{a * 1e6:g}:{math.degrees(ph):g}"
                                for n, a, ph in bore.distortion) or "none"

@@ -67,6 +67,9 @@ class InstalledRing:
     twist_order : str
         ``"second order"`` (``twist`` with the pre-stress) or ``"linear"`` (``twist`` is
         the linear one: solved with ``second_order=False``).
+    eversion_load_factor : float
+        Λ [-]: the installed pre-stress times Λ is the ring's first eversion (or buckling)
+        load on its contact (> 1; inf if none; nan with ``second_order=False``).
     """
 
     bore: object
@@ -89,6 +92,7 @@ class InstalledRing:
     displacement: np.ndarray | None = None
     linear_twist: np.ndarray = field(default_factory=lambda: np.zeros(0))
     twist_order: str = "linear"
+    eversion_load_factor: float = math.nan
 
     @property
     def largest_gap(self) -> float:
@@ -107,6 +111,7 @@ class InstalledRing:
                 "max_stress_angle_deg": math.degrees(self.max_stress_angle),
                 "twist_rad": _extremes(self.twist), "twist_order": self.twist_order,
                 "linear_twist_rad": _extremes(self.linear_twist),
+                "eversion_load_factor": self.eversion_load_factor,
                 "translation_m": list(self.translation), "swaps": self.swaps,
                 "contact_geometry": self.contact_geometry,
                 "curves": {"angle_deg": np.degrees(self.angle).tolist(),
@@ -126,7 +131,8 @@ class InstalledRing:
                  f"p0 {self.p0 / 1e6:.4g} MPa, max bending stress {self.max_stress / 1e6:.4g} MPa"
                  f" at {math.degrees(self.max_stress_angle):.1f} deg",
                  f"twist {_arcmin(self.twist)} arcmin ({self.twist_order}; linear "
-                 f"{_arcmin(self.linear_twist)})"]
+                 f"{_arcmin(self.linear_twist)}; eversion at {self.eversion_load_factor:.3g}"
+                 " x the installed load)"]
         if self.light_gaps:
             lines += [f"light gap {math.degrees(a):.2f}..{math.degrees(b):.2f} deg, largest "
                       f"{g * 1e6:.3f} um" for a, b, g in self.light_gaps]
@@ -143,11 +149,13 @@ def _arcmin(v: np.ndarray) -> str:
     return f"{math.degrees(v.min()) * 60:.3g}..{math.degrees(v.max()) * 60:.3g}"
 
 
-def with_second_order(inst, result: InstalledRing, x2: np.ndarray, solve_s: float
-                      ) -> InstalledRing:
-    """``result`` with the twist of the second-order state ``x2`` (the linear kept)."""
+def with_second_order(inst, result: InstalledRing, x2: np.ndarray, load_factor: float,
+                      solve_s: float) -> InstalledRing:
+    """``result`` with the twist of the second-order state ``x2`` (the linear kept) and
+    the eversion load factor."""
     twist = _operators(inst, _samples(inst))["phi", 0] @ x2
     return replace(result, twist=twist, linear_twist=result.twist, twist_order="second order",
+                   eversion_load_factor=float(load_factor),
                    timings_s={**result.timings_s, "second_order": solve_s})
 
 

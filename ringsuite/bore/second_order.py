@@ -14,13 +14,17 @@ in-bore modes' pre-stress) and the rotation about the bore axis, the axial trans
 the two tilts held mass-orthogonally (the groove holds the mean plane; its reaction is μ).
 One linear step is exact to the order kept (docs/bore.md, "The second-order twist").
 
-Stability: K + K_σ on the contact's constraints is positive definite exactly when the KKT
-matrix has as many negative eigenvalues as constraint rows (Sylvester; the liner's
-−C block and the held rows each add theirs). The LU's determinant gives that count's
-parity: a pre-stress past the first eversion (or buckling) load flips it and is refused.
+Stability: the state exists while K + K_σ is positive definite on the contact's
+constraints, i.e. while the installed pre-stress is below the ring's first eversion (or
+buckling) load: the load factor Λ (K + Λ K_σ singular there) must exceed 1. Λ is found by
+ARPACK on the constrained pencil and reported; a ring with Λ ≤ 1 is refused. (The parity
+of the KKT matrix's negative eigenvalues, from its LU's determinant, was tried first: a
+designed bevel at Ft = 30 and 40 N has passed two such loads and kept the parity.)
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 import scipy.sparse as sp
@@ -29,48 +33,58 @@ import scipy.sparse.linalg as spla
 from ringsuite.errors import RingsuiteError
 
 
-def _permutation_sign(p: np.ndarray) -> int:
-    """+1 or −1: the parity of the permutation ``p`` (cycles of even length flip it)."""
-    p = np.asarray(p)
-    seen = np.zeros(p.size, dtype=bool)
-    sign = 1
-    for i in range(p.size):
-        if seen[i]:
-            continue
-        j, n = i, 0
-        while not seen[j]:
-            seen[j], j, n = True, p[j], n + 1
-        if n % 2 == 0:
-            sign = -sign
-    return sign
+def _kkt(K: sp.spmatrix, rows: sp.spmatrix, block: sp.spmatrix | None):
+    """[K, Cᵀ; C, −B] (CSC) and its SuperLU."""
+    A = sp.bmat([[K, rows.T], [rows, None if block is None else -block]], format="csc")
+    return A, spla.splu(A)
 
 
 def constrained_solve(K: sp.spmatrix, rows: sp.spmatrix, block: sp.spmatrix | None,
-                      f: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, np.ndarray, bool]:
-    """x, the multipliers and whether K is positive definite on the constraints, of
+                      f: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """x and the multipliers μ of
 
         [K  Cᵀ] [x]   [f]
         [C  −B] [μ] = [c]      (C = ``rows``, B = ``block``: positive semi-definite, or None)
 
-    by SuperLU. K is positive definite on C's null space (B = 0; with B > 0 on
-    K + Cᵀ B⁻¹ C's) exactly when the matrix has ``rows.shape[0]`` negative eigenvalues;
-    the determinant's sign gives that count's parity (the third value)."""
-    m = rows.shape[0]
-    lower = None if block is None else -block
-    A = sp.bmat([[K, rows.T], [rows, lower]], format="csc")
-    lu = spla.splu(A)
-    z = lu.solve(np.r_[f, c])
-    for _ in range(2):                     # iterative refinement on the system's residual
-        z += lu.solve(np.r_[f, c] - A @ z)
-    sign = np.prod(np.sign(lu.U.diagonal())) * _permutation_sign(lu.perm_r) * \
-        _permutation_sign(lu.perm_c)
+    by SuperLU and two steps of iterative refinement on the system's own residual."""
+    A, lu = _kkt(K, rows, block)
+    rhs = np.r_[f, c]
+    z = lu.solve(rhs)
+    for _ in range(2):
+        z += lu.solve(rhs - A @ z)
     n = K.shape[0]
-    return z[:n], z[n:], bool(sign == (-1) ** m)
+    return z[:n], z[n:]
+
+
+def eversion_load_factor(K: sp.spmatrix, Ks: sp.spmatrix, rows: sp.spmatrix,
+                         block: sp.spmatrix | None, start: np.ndarray) -> float:
+    """Λ: the least load factor at which K + Λ K_σ is singular on the constraints (``rows``,
+    ``block`` as :func:`constrained_solve`), the pre-stress's first eversion (or buckling)
+    load over the installed one; inf if the pre-stress stiffens everything.
+
+    The largest ν of −K_σ x = ν K x on the constraints (Λ = 1/ν), by ARPACK on
+    x ↦ K_c⁻¹ (−K_σ x) (K_c⁻¹ the constrained solve with K alone; self-adjoint in K's
+    inner product there), started from ``start`` (deterministic)."""
+    n = K.shape[0]
+    _, lu = _kkt(K, rows, block)
+    m = rows.shape[0]
+
+    def apply(v: np.ndarray) -> np.ndarray:
+        return lu.solve(np.r_[-(Ks @ v), np.zeros(m)])[:n]
+
+    op = spla.LinearOperator((n, n), matvec=apply, dtype=float)
+    v0 = apply(np.asarray(start, dtype=float)) + 1e-3 * np.linspace(-1.0, 1.0, n)
+    nu = spla.eigs(op, k=2, which="LR", v0=v0, ncv=24, tol=1e-8, maxiter=2000,
+                   return_eigenvectors=False)
+    top = float(np.max(nu.real))
+    return 1.0 / top if top > 0.0 else math.inf
 
 
 def second_order_displacement(inst, installed, active: np.ndarray, f: np.ndarray,
-                              b0: np.ndarray, compliance: np.ndarray | None) -> np.ndarray:
-    """x₂ [m, rad per DOF]: the installed state with K + K_σ(installed) on the contact
+                              b0: np.ndarray, compliance: np.ndarray | None
+                              ) -> tuple[np.ndarray, float]:
+    """x₂ [m, rad per DOF] and the eversion load factor Λ (:func:`eversion_load_factor`,
+    > 1): the installed state with K + K_σ(installed) on the contact
     ``active`` of the linear solve (``f`` the loads, ``b0`` the weighted initial gaps,
     ``compliance`` the elastic liner's, None on a rigid one; :meth:`Installation.solve`).
 
@@ -90,16 +104,39 @@ def second_order_displacement(inst, installed, active: np.ndarray, f: np.ndarray
     if compliance is not None:
         block = sp.block_diag([sp.csr_matrix(compliance[np.ix_(ia, ia)]),
                                sp.csr_matrix((h, h))]).tocsr()
-    K2 = (inst.ref.model.K + prestress_stiffness(inst, installed)).tocsr()
-    x, _, stable = constrained_solve(K2, rows, block, f, np.r_[b0[ia], np.zeros(h)])
-    if not stable:
+    K = inst.ref.model.K.tocsr()
+    Ks = prestress_stiffness(inst, installed)
+    load_factor = eversion_load_factor(K, Ks, rows, block, installed.displacement)
+    if not load_factor > 1.0:
         raise RingsuiteError(
-            "the installed ring is unstable in its bore: its installed pre-stress (the "
-            "closing moments, the hoop force) has passed its first eversion load (K + K_sigma "
-            "on its contact is not positive definite), so it has no second-order twist; give "
-            "a lower tangential force (a smaller free gap) or a section stiffer against "
-            "eversion (larger I_yy)")
+            f"the installed ring is unstable in its bore: its installed pre-stress (the "
+            f"closing moments, the hoop force) is {1.0 / load_factor:.3g} times its first "
+            f"eversion load (K + K_sigma on its contact is not positive definite), so it has "
+            f"no second-order twist; give a lower tangential force (a smaller free gap) or a "
+            f"section stiffer against eversion (larger I_yy)")
+    x, _ = constrained_solve((K + Ks).tocsr(), rows, block, f, np.r_[b0[ia], np.zeros(h)])
+    return x, load_factor
+
+
+def dead_load_displacement(inst, installed, prestress: bool = True) -> np.ndarray:
+    """x [m, rad per DOF] of the installed loads held fixed: the linear state's contact
+    forces as dead loads (fixed direction, at material points of the face: K x₀ of the
+    linear state x₀), with K + K_σ (``liner="dead"``: no central-direction term, the load
+    point twisting with the section) or K alone, the six rigid motions held
+    mass-orthogonally: the problem the 3D solid check solves
+    (:func:`ringsuite.bore.solid_check.prestressed_check`)."""
+    from ringsuite.bore.modes import prestress_stiffness
+
+    ref = inst.ref
+    K = ref.model.K.tocsr()
+    f = K @ installed.displacement
+    if prestress:
+        K = K + prestress_stiffness(inst, installed, liner="dead")
+    R6 = np.column_stack(list(ref.rigid.values()))
+    rows = sp.csr_matrix((ref.model.M @ R6).T)
+    x, _ = constrained_solve(K.tocsr(), rows, None, f, np.zeros(R6.shape[1]))
     return x
 
 
-__all__ = ["constrained_solve", "second_order_displacement"]
+__all__ = ["constrained_solve", "dead_load_displacement", "eversion_load_factor",
+           "second_order_displacement"]

@@ -259,3 +259,81 @@ def solid_check(ring: Ring, diameter: float, spec: MeshSpec | None = None,
                              sol_in.beams[sh].closed_gap, st, phi, beam,
                              _fit_translation(mesh.theta, phi - beam), mesh.n_dof, timings)
     return out
+
+
+@dataclass(frozen=True, eq=False)
+class PrestressedTwist:
+    """The twist with the installed pre-stress, beam against 3D solid, under the same
+    problem: the beam's linear installed loads held fixed (dead, at the face's material
+    points), K + K_σ of the linear state, the six rigid motions held mass-orthogonally
+    (SI; docs/bore.md, "The second-order twist").
+
+    Attributes
+    ----------
+    station_angle : numpy.ndarray
+        θ [rad] of the solid's node stations.
+    twist_solid, twist_beam : numpy.ndarray
+        The twist with the pre-stress [rad]: the solid's least-squares section rotation,
+        the beam's (:func:`~ringsuite.bore.second_order.dead_load_displacement`).
+    linear_solid, linear_beam : numpy.ndarray
+        The same without it [rad].
+    twist_difference : numpy.ndarray
+        φ_solid − φ_beam less its least-squares tilt a cos θ + b sin θ [rad].
+    installed : numpy.ndarray
+        The beam's installed second-order twist there (in contact, the liner's load
+        towards the bore's axis, the mean plane held) [rad].
+    peak_stress : float
+        Largest |σ₀| component at the solid's quadrature points [Pa].
+    n_dof : int
+        The solid's DOFs.
+    """
+
+    station_angle: np.ndarray
+    twist_solid: np.ndarray
+    twist_beam: np.ndarray
+    linear_solid: np.ndarray
+    linear_beam: np.ndarray
+    twist_difference: np.ndarray
+    installed: np.ndarray
+    peak_stress: float
+    n_dof: int
+
+    @property
+    def twist_error(self) -> float:
+        """max |φ_solid − φ_beam − tilt| / max |φ_beam| over the stations [-]."""
+        return float(np.abs(self.twist_difference).max() / np.abs(self.twist_beam).max())
+
+    def back_factors(self) -> tuple[float, float]:
+        """(solid, beam): the twist at the back over the linear one [-]."""
+        j = int(np.argmin(np.abs(self.station_angle - math.pi)))
+        return (float(self.twist_solid[j] / self.linear_solid[j]),
+                float(self.twist_beam[j] / self.linear_beam[j]))
+
+
+def prestressed_check(ring: Ring, diameter: float, spec: MeshSpec | None = None
+                      ) -> PrestressedTwist:
+    """The twist with the installed pre-stress of ``ring`` in a round bore of ``diameter``
+    [m]: the solid's initial-stress stiffness K_σ (:mod:`ringsuite.solid.prestress`) of
+    its linear installed state, (K + K_σ) u = f with the rigid motions held exactly
+    (:func:`ringsuite.solid.statics.solve_held`), against the beam's same problem; the
+    Euler beam's load (mesh ``spec``, default rung 2)."""
+    import scipy.sparse as sp
+
+    from ringsuite.bore.second_order import dead_load_displacement
+    from ringsuite.solid.prestress import initial_stress_stiffness
+    from ringsuite.solid.statics import solve_held
+
+    sol_in = installed_solid(ring, diameter, spec, shears=(False,))
+    mesh, U, Ms, f = sol_in.mesh, sol_in.K_upper, sol_in.M_node, sol_in.loads[False]
+    u0 = solve_static(mesh, U, Ms, f).displacement
+    Ks, peak = initial_stress_stiffness(mesh, ring.material, u0, sol_in.strain)
+    u1 = solve_held(mesh, sp.triu(U + sp.triu(U, 1).T + Ks).tocsr(), Ms, f)
+    phi0, phi1 = (centroid_line(mesh, u.reshape(1, -1, 3)).phi[0] for u in (u0, u1))
+    inst, res = sol_in.installation, sol_in.beams[False]
+    d = inst.ref.model.disc
+    st = inst.ref.theta_tip + mesh.theta
+    at = d.evaluate(inst.ref.radius * mesh.theta, "phi", 0)
+    beam0, beam1 = (at @ dead_load_displacement(inst, res, p) for p in (False, True))
+    return PrestressedTwist(st, phi1, beam1, phi0, beam0,
+                            _fit_translation(mesh.theta, phi1 - beam1),
+                            CubicSpline(res.angle, res.twist)(st), peak, mesh.n_dof)
