@@ -99,14 +99,16 @@ class Installation:
         return clearance + bore.deviation(self.ref.angle(s))
 
     # ------------------------------------------------------------------ the solve
-    def solve(self, bore: Bore, *, warm: bool = True, second_order: bool = True
-              ) -> InstalledRing:
+    def solve(self, bore: Bore, *, warm: bool = True, second_order: bool = True,
+              groove_stiffness: float = 0.0) -> InstalledRing:
         """The installed state in ``bore`` (its diameter must be this installation's),
         the pivoting started from the last solve's contact (``warm``) or from full contact.
 
         ``second_order``: the twist with the installed pre-stress
         (:mod:`ringsuite.bore.second_order`; the linear twist is kept beside it); False
         for the contact state alone (the conformability searches, which read the load).
+        ``groove_stiffness`` [N/m²]: the groove's axial support in it (0: the mean plane
+        held), as the in-bore modes take it.
         """
         if abs(bore.diameter - self.diameter) > 1e-12 * self.diameter:
             raise RingsuiteError("the bore's diameter is not this installation's")
@@ -141,7 +143,8 @@ class Installation:
         out = recover(self, bore, primal["x"], sol, time.perf_counter() - t0)
         if second_order:
             t1 = time.perf_counter()
-            x2, load_factor = second_order_displacement(self, out, self._active, f, b0, C)
+            x2, load_factor = second_order_displacement(self, out, self._active, f, b0, C,
+                                                        groove_stiffness)
             out = with_second_order(self, out, x2, load_factor, time.perf_counter() - t1)
         if not self.ref.closed and out.closed_gap <= 0.0:
             spelled = ",".join(f"{n}:{a * 1e6:g}:{math.degrees(ph):g}"

@@ -81,12 +81,15 @@ def eversion_load_factor(K: sp.spmatrix, Ks: sp.spmatrix, rows: sp.spmatrix,
 
 
 def second_order_displacement(inst, installed, active: np.ndarray, f: np.ndarray,
-                              b0: np.ndarray, compliance: np.ndarray | None
-                              ) -> tuple[np.ndarray, float]:
+                              b0: np.ndarray, compliance: np.ndarray | None,
+                              groove_stiffness: float = 0.0) -> tuple[np.ndarray, float]:
     """x₂ [m, rad per DOF] and the eversion load factor Λ (:func:`eversion_load_factor`,
     > 1): the installed state with K + K_σ(installed) on the contact
     ``active`` of the linear solve (``f`` the loads, ``b0`` the weighted initial gaps,
-    ``compliance`` the elastic liner's, None on a rigid one; :meth:`Installation.solve`).
+    ``compliance`` the elastic liner's, None on a rigid one; :meth:`Installation.solve`);
+    ``groove_stiffness`` [N/m²] the groove's axial support (0: the groove holds the mean
+    plane; else it is a spring on the flank and only the rotation about the axis is held,
+    as in the in-bore modes).
 
     Raises
     ------
@@ -94,26 +97,31 @@ def second_order_displacement(inst, installed, active: np.ndarray, f: np.ndarray
         When the installed pre-stress has passed the ring's first eversion (or buckling)
         load: K + K_σ is not positive definite on the contact.
     """
-    from ringsuite.bore.modes import prestress_stiffness
+    from ringsuite.bore.modes import groove_support, prestress_stiffness
 
     ia = np.flatnonzero(active)
     B = sp.csr_matrix(inst.mult.B)[ia]
-    rows = sp.vstack([B, sp.csr_matrix(inst.MR4.T)]).tocsr()
-    h = inst.MR4.shape[1]
+    held = inst.MR4 if groove_stiffness == 0.0 else inst.MR4[:, :1]
+    rows = sp.vstack([B, sp.csr_matrix(held.T)]).tocsr()
+    h = held.shape[1]
     block = None
     if compliance is not None:
         block = sp.block_diag([sp.csr_matrix(compliance[np.ix_(ia, ia)]),
                                sp.csr_matrix((h, h))]).tocsr()
     K = inst.ref.model.K.tocsr()
+    if groove_stiffness > 0.0:
+        K = (K + groove_support(inst, groove_stiffness)).tocsr()
     Ks = prestress_stiffness(inst, installed)
     load_factor = eversion_load_factor(K, Ks, rows, block, installed.displacement)
     if not load_factor > 1.0:
         raise RingsuiteError(
-            f"the installed ring is unstable in its bore: its installed pre-stress (the "
+            f"the installed ring is unstable in the bore: its installed pre-stress (the "
             f"closing moments, the hoop force) is {1.0 / load_factor:.3g} times its first "
-            f"eversion load (K + K_sigma on its contact is not positive definite), so it has "
-            f"no second-order twist; give a lower tangential force (a smaller free gap) or a "
-            f"section stiffer against eversion (larger I_yy)")
+            f"eversion (or out-of-plane buckling) load (K + K_sigma on its contact is not "
+            f"positive definite), so it has no second-order twist; give the groove's axial "
+            f"support (modes --in-bore --groove-stiffness, groove_stiffness), a lower "
+            f"tangential force (a smaller free gap) or a section stiffer against eversion "
+            f"(larger I_yy)")
     x, _ = constrained_solve((K + Ks).tocsr(), rows, block, f, np.r_[b0[ia], np.zeros(h)])
     return x, load_factor
 

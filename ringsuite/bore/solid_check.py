@@ -216,7 +216,8 @@ def installed_solid(ring: Ring, diameter: float, spec: MeshSpec | None = None,
     spec = spec or mesh_level(2)
     t0 = time.perf_counter()
     installs = {sh: Installation(ring, diameter, shear=sh) for sh in shears}
-    results = {sh: inst.solve(Bore(diameter)) for sh, inst in installs.items()}
+    results = {sh: inst.solve(Bore(diameter), second_order=False)   # linear, as the solid
+               for sh, inst in installs.items()}
     inst = installs[shears[0]]
     R, theta_t = inst.ref.radius, inst.ref.theta_tip
     mesh = build_mesh(installed_circle_ring(ring, R), spec, "free-free")
@@ -336,4 +337,5 @@ def prestressed_check(ring: Ring, diameter: float, spec: MeshSpec | None = None
     beam0, beam1 = (at @ dead_load_displacement(inst, res, p) for p in (False, True))
     return PrestressedTwist(st, phi1, beam1, phi0, beam0,
                             _fit_translation(mesh.theta, phi1 - beam1),
-                            CubicSpline(res.angle, res.twist)(st), peak, mesh.n_dof)
+                            CubicSpline(res.angle, inst.solve(Bore(diameter)).twist)(st),
+                            peak, mesh.n_dof)

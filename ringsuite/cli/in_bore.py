@@ -92,7 +92,7 @@ def run_in_bore(args: argparse.Namespace, plots, anim) -> int:
     groove = quantity_option(args, "--groove-stiffness", "pressure") or 0.0
     kwargs = {"elements": args.nodes} if args.nodes else {}
     inst = Installation(ring, bore.diameter, shear=args.shear, **kwargs)
-    state = inst.solve(bore)
+    state = inst.solve(bore, groove_stiffness=groove, second_order=args.prestress)
     result = in_bore_modes(inst, state, args.modes, groove_stiffness=groove,
                            prestress=args.prestress)
     bc = "closed" if ring.gap == 0.0 and ring.free_shape is None else "free-free"

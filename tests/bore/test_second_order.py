@@ -131,6 +131,6 @@ def test_a_split_ring_past_its_eversion_load_is_refused():
             assert 2.0 < r.twist[back] / r.linear_twist[back] < 4.0
             assert 1.2 < r.eversion_load_factor < 2.0
         else:
-            with pytest.raises(RingsuiteError, match="eversion load"):
+            with pytest.raises(RingsuiteError, match="unstable in the bore"):
                 inst.solve(Bore(D))
             assert inst.solve(Bore(D), second_order=False).twist_order == "linear"

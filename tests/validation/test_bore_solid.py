@@ -61,3 +61,25 @@ def test_the_static_twist_is_the_beams_within_2_percent(check, shear):
     solid, beam = c.at_back()
     assert math.degrees(solid) * 60 == pytest.approx(BACK[name], abs=0.1)
     assert solid == pytest.approx(beam, rel=1e-3)
+
+
+#: The rung of the prestressed comparison (bevel rung 2: 11 k DOF; step rung 2: 36 k DOF).
+PRESTRESS_RUNGS = {"internal_bevel": 2, "internal_step": 2}
+
+
+@pytest.mark.parametrize("name", sorted(PRESTRESS_RUNGS))
+def test_the_prestressed_twist_is_the_solids_within_2_percent(name):
+    """The beam's K_σ (hoop force, moments, shear forces, the dead loads' height) against
+    the solid's initial-stress stiffness, the same problem (docs/bore.md, "The second-order
+    twist"): the linear installed loads held fixed, the rigid motions mass-orthogonal."""
+    from ringsuite.bore.solid_check import prestressed_check
+
+    sec = library_section(name)
+    des = design_free_shape(D, 0.3e-3, UNIFORM, DesignSection.from_section(sec), MAT.E, ft=12.0)
+    ring = Ring.from_section(sec, None, None, free_shape=des.free_shape, material=MAT)
+    c = prestressed_check(ring, D, mesh_level(PRESTRESS_RUNGS[name]))
+    assert np.all(np.sign(c.twist_solid) == np.sign(c.twist_beam))
+    assert c.twist_error < 2e-2                     # measured 2.1e-3 (bevel), see docs
+    solid, beam = c.back_factors()
+    assert beam == pytest.approx(solid, rel=2e-2)   # 2.986 / 2.994; 3.491 / 3.519
+    assert 2.5 < solid < 4.0                        # the pre-stress matters

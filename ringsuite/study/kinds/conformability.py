@@ -116,7 +116,7 @@ def run_conformability(params: dict) -> CaseResult:
     D = params["bore"]
     inst = Installation(ring, D, shear=params["shear"])
     round_bore = Bore(D)
-    installed = inst.solve(round_bore)
+    installed = inst.solve(round_bore, second_order=False)      # the contact state
     q0 = preload(inst, round_bore)
     orders = [int(n) for n in params["orders"]]
     rows = {p: [conformability_limit(inst, round_bore, n, p * math.pi / n, q0=q0,
@@ -154,7 +154,7 @@ def _measured(inst, params: dict, worst: dict, tables: dict) -> dict:
     from ringsuite.bore.profile import read_bore_profile
 
     prof = read_bore_profile(params["bore_profile"], params["bore"])
-    r = inst.solve(Bore(params["bore"], prof.distortion), warm=False)
+    r = inst.solve(Bore(params["bore"], prof.distortion), warm=False, second_order=False)
     n = np.array([k for k, _, _ in prof.distortion])
     a = np.array([x for _, x, _ in prof.distortion])
     share = np.array([a[i] / worst[k] if k in worst else np.nan for i, k in enumerate(n)])

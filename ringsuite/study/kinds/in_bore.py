@@ -65,7 +65,8 @@ def run_in_bore_modes(params: dict) -> CaseResult:
     dist = parse_distortion(params["distortion"]) if params.get("distortion") else ()
     bore = Bore(D, dist, k, params["gas_pressure"])
     inst = Installation(ring, D)
-    state = inst.solve(bore)
+    state = inst.solve(bore, groove_stiffness=params["groove_stiffness"],
+                       second_order=params["prestress"])
     n = params["n_modes"]
     res = in_bore_modes(inst, state, n, groove_stiffness=params["groove_stiffness"],
                         prestress=params["prestress"])
