@@ -141,11 +141,6 @@ class Installation:
             primal["x"] = self._held_out(self.Gf + Gg - self.GB @ sol.lam
                                          + self.Rt @ sol.translation)
         out = recover(self, bore, primal["x"], sol, time.perf_counter() - t0)
-        if second_order:
-            t1 = time.perf_counter()
-            x2, load_factor = second_order_displacement(self, out, self._active, f, b0, C,
-                                                        groove_stiffness)
-            out = with_second_order(self, out, x2, load_factor, time.perf_counter() - t1)
         if not self.ref.closed and out.closed_gap <= 0.0:
             spelled = ",".join(f"{n}:{a * 1e6:g}:{math.degrees(ph):g}"
                                for n, a, ph in bore.distortion) or "none"
@@ -153,6 +148,11 @@ class Installation:
                 f"distortion {spelled} is larger than the closed gap allows: the tips would "
                 f"overlap (installed closed gap {out.closed_gap * 1e3:.4g} mm, "
                 f"{self.diameter * math.sin(self.ref.theta_tip) * 1e3:.4g} mm round)")
+        if second_order:
+            t1 = time.perf_counter()
+            x2, load_factor = second_order_displacement(self, out, self._active, f, b0, C,
+                                                        groove_stiffness)
+            out = with_second_order(self, out, x2, load_factor, time.perf_counter() - t1)
         return out
 
     def _check_presses(self, bore: Bore) -> None:

@@ -68,8 +68,9 @@ class InstalledRing:
         ``"second order"`` (``twist`` with the pre-stress) or ``"linear"`` (``twist`` is
         the linear one: solved with ``second_order=False``).
     eversion_load_factor : float
-        Λ [-]: the installed pre-stress times Λ is the ring's first eversion (or buckling)
-        load on its contact (> 1; inf if none; nan with ``second_order=False``).
+        Λ [-]: the installed pre-stress times Λ is the ring's first eversion (or
+        out-of-plane buckling) load, held on its contact (> 1; inf if none; nan with
+        ``second_order=False``).
     """
 
     bore: object
@@ -131,8 +132,8 @@ class InstalledRing:
                  f"p0 {self.p0 / 1e6:.4g} MPa, max bending stress {self.max_stress / 1e6:.4g} MPa"
                  f" at {math.degrees(self.max_stress_angle):.1f} deg",
                  f"twist {_arcmin(self.twist)} arcmin ({self.twist_order}; linear "
-                 f"{_arcmin(self.linear_twist)}; eversion at {self.eversion_load_factor:.3g}"
-                 " x the installed load)"]
+                 f"{_arcmin(self.linear_twist)}; eversion at "
+                 f"{self.eversion_load_factor:.3g} x the installed load)"]
         if self.light_gaps:
             lines += [f"light gap {math.degrees(a):.2f}..{math.degrees(b):.2f} deg, largest "
                       f"{g * 1e6:.3f} um" for a, b, g in self.light_gaps]

@@ -16,10 +16,14 @@ One linear step is exact to the order kept (docs/bore.md, "The second-order twis
 
 Stability: the state exists while K + K_σ is positive definite on the contact's
 constraints, i.e. while the installed pre-stress is below the ring's first eversion (or
-buckling) load: the load factor Λ (K + Λ K_σ singular there) must exceed 1. Λ is found by
-ARPACK on the constrained pencil and reported; a ring with Λ ≤ 1 is refused. (The parity
-of the KKT matrix's negative eigenvalues, from its LU's determinant, was tried first: a
-designed bevel at Ft = 30 and 40 N has passed two such loads and kept the parity.)
+buckling) load: the load factor Λ at which K + Λ K_σ becomes singular there must exceed 1
+(:func:`eversion_load_factor`); Λ is reported, a ring with Λ ≤ 1 refused.
+(Tried first: the parity of the KKT matrix's negative eigenvalues, from its LU's
+determinant, missed a designed bevel at Ft = 30 and 40 N, past two such loads; the pencil
+K_c⁻¹ K_σ was erratic, K being near-singular in the warping and shear fields'
+second-derivative DOFs; the in-bore modes' eigensolver on the constraints eliminated
+reported 64 Hz for a bevel at Ft = 20 N whose second-order twist had turned sign, past
+its first load: it seeks modes above a positive shift.)
 """
 
 from __future__ import annotations
@@ -56,28 +60,38 @@ def constrained_solve(K: sp.spmatrix, rows: sp.spmatrix, block: sp.spmatrix | No
     return z[:n], z[n:]
 
 
-def eversion_load_factor(K: sp.spmatrix, Ks: sp.spmatrix, rows: sp.spmatrix,
-                         block: sp.spmatrix | None, start: np.ndarray) -> float:
-    """Λ: the least load factor at which K + Λ K_σ is singular on the constraints (``rows``,
-    ``block`` as :func:`constrained_solve`), the pre-stress's first eversion (or buckling)
-    load over the installed one; inf if the pre-stress stiffens everything.
+def eversion_load_factor(K: sp.spmatrix, K2: sp.spmatrix, rows: sp.spmatrix,
+                         block: sp.spmatrix | None, start: np.ndarray, k: int = 4) -> float:
+    """Λ [-]: the least factor on the pre-stress at which K + Λ K_σ (K_σ = K2 − K) is
+    singular on the constraints (``rows``, ``block`` as :func:`constrained_solve`): the
+    first eversion (or out-of-plane buckling) load over the installed one; ≤ 1 when the
+    installed ring has passed it; inf when the pre-stress stiffens every mode.
 
-    The largest ν of −K_σ x = ν K x on the constraints (Λ = 1/ν), by ARPACK on
-    x ↦ K_c⁻¹ (−K_σ x) (K_c⁻¹ the constrained solve with K alone; self-adjoint in K's
-    inner product there), started from ``start`` (deterministic)."""
-    n = K.shape[0]
-    _, lu = _kkt(K, rows, block)
-    m = rows.shape[0]
+    From the ``k`` largest |1/κ| of K2 x = κ K x (ARPACK on x ↦ K2_c⁻¹ K x, K2_c⁻¹ the
+    constrained solve by the KKT matrix's LU, started from ``start``): a mode with κ → 0
+    is near its critical load, κ < 0 past it, and Λ = 1/(1 − κ_min). K is only applied,
+    never inverted: its near-null directions (the warping and shear fields'
+    second-derivative DOFs at the tips, 1e-16 of its scale after Jacobi scaling) map to
+    1/κ ≈ 0, out of the way; the pencil the other way round, K_c⁻¹ K_σ, was erratic on
+    them. On an elastic liner K2 carries the liner's springs and K does not."""
+    n, m = K.shape[0], rows.shape[0]
+    _, lu = _kkt(K2, rows, block)
 
     def apply(v: np.ndarray) -> np.ndarray:
-        return lu.solve(np.r_[-(Ks @ v), np.zeros(m)])[:n]
+        return lu.solve(np.r_[K @ v, np.zeros(m)])[:n]
 
     op = spla.LinearOperator((n, n), matvec=apply, dtype=float)
-    v0 = apply(np.asarray(start, dtype=float)) + 1e-3 * np.linspace(-1.0, 1.0, n)
-    nu = spla.eigs(op, k=2, which="LR", v0=v0, ncv=24, tol=1e-8, maxiter=2000,
-                   return_eigenvectors=False)
-    top = float(np.max(nu.real))
-    return 1.0 / top if top > 0.0 else math.inf
+    v0 = apply(np.asarray(start, dtype=float) + 1e-3 * np.linspace(-1.0, 1.0, n))
+    _, vec = spla.eigs(op, k=k, which="LM", v0=v0, ncv=max(2 * k + 1, 20), tol=1e-8,
+                       maxiter=5000)
+    # κ of each Ritz vector by its Rayleigh quotient xᵀ K2 x / xᵀ K x: the vectors lie on
+    # the constraints (the operator's range), so a negative quotient is a certificate of
+    # instability whatever ARPACK's own (slightly non-normal, round-off) eigenvalue says
+    # (one such value, −1.59, came with a quotient of +0.2)
+    X = np.column_stack([vec.real, vec.imag])
+    X = X[:, np.linalg.norm(X, axis=0) > 0.0]
+    kappa = float(np.min(np.einsum("ij,ij->j", X, K2 @ X) / np.einsum("ij,ij->j", X, K @ X)))
+    return 1.0 / (1.0 - kappa) if kappa < 1.0 else math.inf
 
 
 def second_order_displacement(inst, installed, active: np.ndarray, f: np.ndarray,
@@ -111,8 +125,8 @@ def second_order_displacement(inst, installed, active: np.ndarray, f: np.ndarray
     K = inst.ref.model.K.tocsr()
     if groove_stiffness > 0.0:
         K = (K + groove_support(inst, groove_stiffness)).tocsr()
-    Ks = prestress_stiffness(inst, installed)
-    load_factor = eversion_load_factor(K, Ks, rows, block, installed.displacement)
+    K2 = (K + prestress_stiffness(inst, installed)).tocsr()
+    load_factor = eversion_load_factor(K, K2, rows, block, installed.displacement)
     if not load_factor > 1.0:
         raise RingsuiteError(
             f"the installed ring is unstable in the bore: its installed pre-stress (the "
@@ -122,7 +136,7 @@ def second_order_displacement(inst, installed, active: np.ndarray, f: np.ndarray
             f"support (modes --in-bore --groove-stiffness, groove_stiffness), a lower "
             f"tangential force (a smaller free gap) or a section stiffer against eversion "
             f"(larger I_yy)")
-    x, _ = constrained_solve((K + Ks).tocsr(), rows, block, f, np.r_[b0[ia], np.zeros(h)])
+    x, _ = constrained_solve(K2, rows, block, f, np.r_[b0[ia], np.zeros(h)])
     return x, load_factor
 
 

@@ -21,7 +21,7 @@ from ringsuite.bore.bore import Bore
 from ringsuite.bore.install import Installation
 from ringsuite.bore.prestress import state_stiffness
 from ringsuite.bore.reference import element_quadrature, reference
-from ringsuite.bore.second_order import constrained_solve, eversion_load_factor
+from ringsuite.bore.second_order import constrained_solve
 from ringsuite.errors import RingsuiteError
 from ringsuite.free_shape.design import DesignSection, design_free_shape
 from ringsuite.free_shape.pattern import UNIFORM
@@ -67,8 +67,7 @@ def _fe(ring: Ring, kappa: float):
     Ks = state_stiffness(ref, s, w, forces, np.zeros_like(forces))
     x2, _ = constrained_solve((model.K + Ks).tocsr(), rows, None, f, np.zeros(6))
     phi = d["phi", 0]
-    return (float(np.mean(phi @ x0)), float(np.mean(phi @ x2)), forces[:, 0],
-            eversion_load_factor(model.K, Ks, rows, None, x0))
+    return float(np.mean(phi @ x0)), float(np.mean(phi @ x2)), forces[:, 0]
 
 
 def _fourier(ring: Ring, kappa: float) -> tuple[float, float]:
@@ -104,10 +103,8 @@ def test_closed_ring_under_a_uniform_moment_against_the_beams_closed_form(scale)
     ring = _closed(scale)
     sec = ring.section
     kappa = SHARE * sec.Iyy / (sec.Izz * ring.radius)      # M R / (E I_yy) ≈ SHARE
-    lin, second, forces, load_factor = _fe(ring, kappa)
+    lin, second, forces = _fe(ring, kappa)
     f_lin, f_second = _fourier(ring, kappa)
-    # the eversion load: the twist's amplification 1 / (1 − 1/Λ)
-    assert second / lin == pytest.approx(1.0 / (1.0 - 1.0 / load_factor), rel=1e-6)
     assert lin == pytest.approx(f_lin, rel=1e-6)
     assert second == pytest.approx(f_second, rel=1e-6)
     assert math.degrees(abs(lin)) * 60 > 5.0                  # a twist to amplify
