@@ -10,7 +10,8 @@ twist difference (less a rigid tilt) over the largest twist, per mesh rung; the 
 scaled down (--thin: the differences against e/R). Then (--free)
 the same load on a solid linear about the *free* shape, whose running face misses the bore
 by the rotations' second order; then (--prestress) the twist with the installed
-prestress's initial-stress stiffness.
+prestress's initial-stress stiffness against the beam's (docs/bore.md, "The second-order
+twist").
 """
 
 from __future__ import annotations
@@ -116,30 +117,21 @@ def linear_about_free(name: str, level: int) -> None:
 
 
 def prestressed_twist(name: str, level: int) -> None:
-    """The linear twist against the twist with the installed prestress's initial-stress
-    stiffness, (K + K_σ) u = f (the Euler beam's load; pinned 3-2-1 as the linear solve),
-    and the closed ring's factor 1/(1 − M R/(E Iyy)) at the back's moment."""
-    import scipy.sparse as sp
+    """The twist with the installed prestress, solid against beam under the same problem
+    (the linear installed loads held fixed, K + K_σ, the rigid motions held exactly:
+    :func:`ringsuite.bore.solid_check.prestressed_check`), and the beam's installed
+    second-order twist (in contact)."""
+    from ringsuite.bore.solid_check import prestressed_check
 
-    from ringsuite.bore.solid_check import installed_solid
-    from ringsuite.solid.modes import centroid_line
-    from ringsuite.solid.prestress import initial_stress_stiffness
-
-    ring = designed_ring(name)
-    ins = installed_solid(ring, D, mesh_level(level), shears=(False,))
-    mesh, U, Ms, f = ins.mesh, ins.K_upper, ins.M_node, ins.loads[False]
-    u0 = solve_static(mesh, U, Ms, f).displacement
-    Ks, peak = initial_stress_stiffness(mesh, MAT, u0, ins.strain)
-    u1 = solve_static(mesh, sp.triu(U + sp.triu(U, 1).T + Ks).tocsr(), Ms, f).displacement
-    phi0, phi1 = (centroid_line(mesh, u.reshape(1, -1, 3)).phi[0] for u in (u0, u1))
-    ref, res = ins.installation.ref, ins.beams[False]
-    j = int(np.argmin(np.abs(mesh.theta + ref.theta_tip - math.pi)))
-    back = float(np.interp(math.pi, res.angle, res.moment))
-    factor = 1.0 / (1.0 - back * ref.radius / (MAT.E * ring.section.Iyy))
-    print(f"{name} rung {level} ({mesh.n_dof} DOF): largest |sigma0| {peak / 1e6:.0f} MPa; "
-          f"back twist linear {arcmin(phi0[j]):.2f}, prestressed {arcmin(phi1[j]):.2f} arcmin "
-          f"(x{phi1[j] / phi0[j]:.3f}; closed ring at M_back = {back:.4f} N m: x{factor:.3f}); "
-          f"prestressed range {arcmin(phi1.min()):.1f} .. {arcmin(phi1.max()):.1f}")
+    c = prestressed_check(designed_ring(name), D, mesh_level(level))
+    j = int(np.argmin(np.abs(c.station_angle - math.pi)))
+    solid, beam = c.back_factors()
+    print(f"{name} rung {level} ({c.n_dof} DOF): largest |sigma0| {c.peak_stress / 1e6:.0f} "
+          f"MPa; back twist linear {arcmin(c.linear_solid[j]):.2f} (beam "
+          f"{arcmin(c.linear_beam[j]):.2f}), prestressed {arcmin(c.twist_solid[j]):.2f} (beam "
+          f"{arcmin(c.twist_beam[j]):.2f}) arcmin: x{solid:.3f} (beam x{beam:.3f}); max "
+          f"|dphi| / max |phi| {c.twist_error:.2e}; the beam installed "
+          f"{arcmin(c.installed[j]):.2f} arcmin")
 
 
 def main() -> None:

@@ -112,7 +112,8 @@ class InstalledRing:
                 "max_stress_angle_deg": math.degrees(self.max_stress_angle),
                 "twist_rad": _extremes(self.twist), "twist_order": self.twist_order,
                 "linear_twist_rad": _extremes(self.linear_twist),
-                "eversion_load_factor": self.eversion_load_factor,
+                "eversion_load_factor": (self.eversion_load_factor
+                                         if math.isfinite(self.eversion_load_factor) else None),
                 "translation_m": list(self.translation), "swaps": self.swaps,
                 "contact_geometry": self.contact_geometry,
                 "curves": {"angle_deg": np.degrees(self.angle).tolist(),
