@@ -5,7 +5,8 @@
 swaps) on an :class:`Installation` built before (its setup — beam, multipliers, compliance,
 the recovery's operators — is timed and printed, not asserted); the contact state, asserted;
 with the second-order twist (docs/bore.md, "The second-order twist") timed and printed.
-"A conformability chart of 11 orders × 40 amplitudes < 5 s on 2 cores": the paper ring designed for a uniform pattern
+"A conformability chart of 11 orders × 40 amplitudes < 5 s on 2 cores": the paper ring
+designed for a uniform pattern
 (as docs/bore.md's conformability table), orders 2..12, each at 40 amplitudes up to 1.5 ×
 its Dunaevsky A_n, every state from full contact, on a pool of 2 processes (as the study
 runner's ``process`` executor). CPU times with one BLAS thread (set before numpy loads:
