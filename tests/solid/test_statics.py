@@ -21,7 +21,7 @@ from ringsuite.solid.loads import eigenstrain_load, running_face, running_face_l
 from ringsuite.solid.mesh import build_mesh, mesh_level
 from ringsuite.solid.model import assemble, assemble_upper
 from ringsuite.solid.modes import centroid_line
-from ringsuite.solid.statics import rigid_motions, solve_static
+from ringsuite.solid.statics import rigid_motions, solve_held, solve_static
 
 MAT = Material()
 A, H, R, GAP = 3.244e-3, 1.067e-3, 42.878e-3, 11.92e-3
@@ -85,6 +85,27 @@ def test_static_solve_is_the_saddle_system_with_mass_orthogonal_rigid_motions():
         ref[mesh.n_dof:]).max()
     assert np.abs(MR.T @ sol.displacement).max() < 1e-12 * np.abs(MR).max() * np.abs(
         sol.displacement).max()
+
+
+def test_held_solve_is_the_saddle_system_for_a_stiffness_with_rigid_work():
+    """K + S, S not annihilating the rigid motions (as K + K_σ under prescribed loads): the
+    relief is no longer the saddle system's answer, :func:`solve_held` is (docs/bore.md,
+    "The second-order twist")."""
+    ring = Ring.from_section(Section.rectangle(A, H), R, GAP, material=MAT)
+    mesh = build_mesh(ring, mesh_level(1), "free-free")
+    K, M = assemble(mesh, MAT)
+    U, Ms = assemble_upper(mesh, MAT)
+    rng = np.random.default_rng(5)
+    d = 1e-3 * np.abs(K.diagonal()) * rng.uniform(-1.0, 1.0, mesh.n_dof)
+    S = sp.diags(d)                                  # does work in every rigid motion
+    f = rng.standard_normal(mesh.n_dof)
+    u = solve_held(mesh, sp.triu(U + S).tocsr(), Ms, f)
+    MR = M @ rigid_motions(mesh)
+    A_ = sp.bmat([[K + S, MR], [MR.T, None]]).toarray()
+    ref = np.linalg.solve(A_, np.r_[f, np.zeros(6)])[:mesh.n_dof]
+    assert np.abs(u - ref).max() < 1e-8 * np.abs(ref).max()
+    relieved = solve_static(mesh, sp.triu(U + S).tocsr(), Ms, f).displacement
+    assert np.abs(relieved - ref).max() > 1e-4 * np.abs(ref).max()   # the pins' answer is not
 
 
 def test_running_face_load_carries_its_resultant_at_the_face():
