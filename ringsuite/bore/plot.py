@@ -44,7 +44,8 @@ def gap_figure(result, title: str = ""):
 
 
 def twist_figure(result, outline=None, title: str = ""):
-    """The static twist φ(θ) [arcmin] around the ring and, with ``outline`` (the section's
+    """The static twist φ(θ) [arcmin] around the ring (to second order, with the linear one
+    dashed beside it; docs/bore.md, "The second-order twist") and, with ``outline`` (the section's
     polygon [m], radial y outward and axial z, any origin), the section where |φ| is
     largest, drawn free (grey) and turned by φ times a stated factor (blue).
 
@@ -59,7 +60,10 @@ def twist_figure(result, outline=None, title: str = ""):
     arcmin = np.degrees(np.asarray(result.twist)) * 60.0
     fig = Figure(figsize=(9.5, 4.2) if outline is not None else (6.5, 4.2))
     ax = fig.add_subplot(1, 2 if outline is not None else 1, 1)
-    ax.plot(deg, arcmin, lw=1.5, label="twist φ")
+    ax.plot(deg, arcmin, lw=1.5, label=f"twist φ ({result.twist_order})")
+    if result.twist_order != "linear":
+        ax.plot(deg, np.degrees(np.asarray(result.linear_twist)) * 60.0, lw=1.0, ls="--",
+                color="0.4", label="linear (without the pre-stress)")
     ax.axhline(0.0, color="0.6", lw=0.8)
     ax.set_xlabel("angle from the gap's centre θ [deg]")
     ax.set_ylabel("twist φ [arcmin] (right-handed about the tangent)")

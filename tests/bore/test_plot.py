@@ -11,7 +11,7 @@ from ringsuite.bore.plot import twist_figure
 
 def _result(phi: float):
     angle = np.radians(np.linspace(10.0, 350.0, 69))
-    return SimpleNamespace(angle=angle, twist=np.full(angle.size, phi))
+    return SimpleNamespace(angle=angle, twist=np.full(angle.size, phi), twist_order="linear")
 
 
 def test_a_positive_twist_turns_the_axial_top_outward():
