@@ -351,24 +351,35 @@ def solid_modes(
     del Kf  # (overwritten with K − σM's triangle)
     timings["solve"] = time.perf_counter() - t0
 
-    t0 = time.perf_counter()
     shapes = np.zeros((eig.frequencies_hz.size, m.n_dof))
     shapes[:, free] = eig.shapes
-    elastic = shapes.reshape(-1, m.n_nodes, 3)
-    line = centroid_line(m, elastic)
-    parts = line.kinetic_parts()
-    fractions = line.fractions()
     # mass-normalised shapes: full kinetic "energy" φᵀMφ = 1
     full = np.einsum("ki,ki->k", eig.shapes, (Mf @ eig.shapes.T).T)
+    result = modal_result(m, material, eig, shapes, full, bc, timings)
+    _progress(progress, "done")
+    return result
+
+
+def modal_result(mesh: SolidMesh, material: Material, eig, shapes: np.ndarray,
+                 kinetic: np.ndarray, bc: str, timings: dict) -> ModalResult:
+    """The solid's :class:`ModalResult` of eigenpairs ``eig`` (their elastic ``shapes``
+    (k, n_dof) on all of the mesh's DOFs, and each one's φᵀ M φ ``kinetic`` [-]): the
+    centroid-line reduction, kinetic shares, kinds and residual fractions (``timings``
+    gets ``post``)."""
+    t0 = time.perf_counter()
+    elastic = shapes.reshape(-1, mesh.n_nodes, 3)
+    line = centroid_line(mesh, elastic)
+    parts = line.kinetic_parts()
+    fractions = line.fractions()
     kinds = tuple("in-plane" if r[0] + r[1] > r[2] + r[3] else "out-of-plane"
                   for r in fractions)
     timings["post"] = time.perf_counter() - t0
-    _progress(progress, "done")
-    extras = SolidExtras(mesh=m, residual_fraction=1.0 - material.rho * parts.sum(axis=1) / full,
-                         element_type=m.element_type, n_elements=len(m.elements),
+    extras = SolidExtras(mesh=mesh,
+                         residual_fraction=1.0 - material.rho * parts.sum(axis=1) / kinetic,
+                         element_type=mesh.element_type, n_elements=len(mesh.elements),
                          timings=timings, solver=dict(eig.solver))
     return ModalResult(model="solid", bc=bc, frequencies_hz=eig.frequencies_hz.copy(),
                        shapes=elastic, kinds=kinds, kind_rule="kinetic energy",
                        fractions=fractions, centroid_line=line,
-                       rigid_frequencies_hz=eig.rigid_frequencies_hz.copy(), n_dof=len(free),
-                       cutoff_hz=eig.cutoff_hz, extras=extras)
+                       rigid_frequencies_hz=eig.rigid_frequencies_hz.copy(),
+                       n_dof=int(eig.shapes.shape[1]), cutoff_hz=eig.cutoff_hz, extras=extras)

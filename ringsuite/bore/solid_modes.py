@@ -1,0 +1,380 @@
+"""The 3D solid's in-bore modes: the installed solid linearised about its installed state.
+
+The beam's in-bore modes (:mod:`ringsuite.bore.modes`) on the 3D solid of the same ring
+(docs/bore.md, "The 3D solid in the bore"). The solid is meshed on the installed circle
+(:func:`ringsuite.bore.solid_check.installed_circle_ring`; its stress-free state the free
+shape's fibre eigenstrain) and vibrates about the static state of the beam's installed
+load on it (:func:`ringsuite.solid.statics.solve_static`). To the solid's K join:
+
+* the liner: the beam's k [N/m²] per unit bore length spread as a pressure stiffness
+  k / h_f over the running face's height h_f, radial (e_r, as the beam's liner term), on
+  the contact arcs (where the beam's q > 0);
+* with the pre-stress: K_σ of the installed stress (:mod:`ringsuite.solid.prestress`) and
+  the stiffness of the contact load, directed at the bore's axis from the face's points,
+  ½ ∫ (q / h_f) u_t² / r dA (u_t the face's tangential motion), the tips' forces alike;
+* a pressing tip: a point contact as in the beam, the tip edge's mean radial motion held
+  (one constraint per tip, eliminated);
+* optionally the groove's axial support, a line at the lower flank's radial middle.
+
+The mass is the free solid's. One eigensolver (:func:`ringsuite.modal.solve.solve_eigenproblem`).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.interpolate import CubicSpline
+
+from ringsuite.bore.modes import InBoreSettings
+from ringsuite.bore.solid_check import fibre_eigenstrain, free_curvature, installed_circle_ring
+from ringsuite.errors import RingsuiteError
+from ringsuite.modal.result import ModalResult
+from ringsuite.modal.solve import solve_eigenproblem
+from ringsuite.solid.elements import gll_points, lagrange_line
+from ringsuite.solid.loads import _cell_edges, eigenstrain_load, running_face
+from ringsuite.solid.mesh import MeshSpec, SolidMesh, build_mesh, mesh_level
+from ringsuite.solid.model import assemble_upper
+from ringsuite.solid.modes import modal_result, shift_scale
+from ringsuite.solid.prestress import initial_stress_stiffness
+from ringsuite.solid.statics import solve_static
+
+#: Sub-intervals per arc element and Gauss points in each for the face integrals (the
+#: contact indicator and q are not polynomial within an arc element).
+ARC_SUBDIVISIONS = 48
+ARC_GAUSS = 4
+
+
+@dataclass(frozen=True, eq=False)
+class SectionLine:
+    """Points of the section swept along the arc, with weights (a line or a face).
+
+    Attributes
+    ----------
+    interp : scipy.sparse.csr_matrix (n_points, m)
+        The section basis at the points (rows) over the section nodes.
+    weights : numpy.ndarray (n_points,)
+        Each point's share [-] (summing to 1 over a face of height h_f: dz / h_f).
+    eta : numpy.ndarray (n_points,)
+        Radial offsets of the points from the centroid [m].
+    """
+
+    interp: sp.csr_matrix
+    weights: np.ndarray
+    eta: np.ndarray
+
+
+def running_face_points(mesh: SolidMesh) -> SectionLine:
+    """The running face's height by Gauss points on its edges, weights dz / h_f."""
+    face, ref, h = running_face(mesh)
+    g, gw = np.polynomial.legendre.leggauss(ref.size + 1)
+    lx, _ = lagrange_line(g, ref)                       # (n_g, k)
+    z = mesh.section_points[face, 1]
+    dz = np.abs(z[:, -1] - z[:, 0])                     # straight edges
+    rows = np.repeat(np.arange(face.shape[0] * g.size), ref.size)
+    vals = np.tile(lx, (face.shape[0], 1)).ravel()
+    cols = np.repeat(face, g.size, axis=0).ravel()
+    m = len(mesh.section_points)
+    interp = sp.csr_matrix((vals, (rows, cols)), shape=(face.shape[0] * g.size, m))
+    w = (0.5 * dz[:, None] * gw[None, :] / h).ravel()
+    return SectionLine(interp, w, interp @ mesh.section_points[:, 0])
+
+
+def _edge_point(mesh: SolidMesh, axis: int, outermost: bool, at: float, what: str
+                ) -> SectionLine:
+    """The point at coordinate ``at`` (along the other section axis) on the straight section
+    edges where coordinate ``axis`` (0: η, 1: ζ) is extreme (largest or smallest)."""
+    pts = mesh.section_points
+    edges, ref = _cell_edges(mesh.section_cell_type)
+    c = pts[:, axis] if outermost else -pts[:, axis]
+    tol = 1e-9 * np.ptp(pts, axis=0).max()
+    cand = mesh.section_cells[:, edges].reshape(-1, edges.shape[1])
+    side = cand[np.all(c[cand] >= c.max() - tol, axis=1)]
+    other = 1 - axis
+    a0, a1 = pts[side[:, 0], other], pts[side[:, -1], other]
+    on = np.flatnonzero((np.minimum(a0, a1) <= at + tol) & (at <= np.maximum(a0, a1) + tol)
+                        & (np.abs(a1 - a0) > tol))
+    if not on.size:
+        raise RingsuiteError(f"{what} needs a straight section edge there; this section "
+                             "has none")
+    e = on[0]
+    xi = 2.0 * (at - a0[e]) / (a1[e] - a0[e]) - 1.0
+    lx, _ = lagrange_line(np.array([xi]), ref)
+    interp = sp.csr_matrix((lx[0], (np.zeros(ref.size, int), side[e])), shape=(1, len(pts)))
+    return SectionLine(interp, np.ones(1), np.array([pts[side[e], 0] @ lx[0]]))
+
+
+def flank_point(mesh: SolidMesh) -> SectionLine:
+    """The lower flank's point at the section's radial middle (the groove's line, as the
+    beam's :func:`ringsuite.bore.modes.groove_support`), weight 1."""
+    pts = mesh.section_points
+    return _edge_point(mesh, 1, False, 0.5 * (pts[:, 0].max() + pts[:, 0].min()),
+                       "the groove's support (a line on the lowest flank at its radial middle)")
+
+
+def contact_line_point(mesh: SolidMesh) -> SectionLine:
+    """The beam's contact line: the running face's point at the axial middle of the
+    section's outermost points (a crowned face's crown), weight 1."""
+    pts = mesh.section_points
+    y = pts[:, 0]
+    top = pts[y >= y.max() - 1e-9 * np.ptp(y)]
+    z = 0.5 * (top[:, 1].max() + top[:, 1].min())
+    if np.ptp(top[:, 1]) == 0.0:      # one outermost node: the crown itself
+        a = int(np.flatnonzero(y >= y.max() - 1e-9 * np.ptp(y))[0])
+        return SectionLine(sp.csr_matrix(([1.0], ([0], [a])), shape=(1, len(pts))),
+                           np.ones(1), np.array([y[a]]))
+    return _edge_point(mesh, 0, True, z, "the contact line (the running face's middle)")
+
+
+#: How the solid meets the liner: over the running face's height, or on the beam's line.
+SOLID_CONTACTS = ("face", "line")
+
+
+def contact_points(mesh: SolidMesh, contact: str) -> SectionLine:
+    """The liner's points on the section: ``face`` (the running face's height, weights
+    dz/h_f) or ``line`` (the beam's contact line, weight 1)."""
+    if contact not in SOLID_CONTACTS:
+        raise RingsuiteError(f"contact must be one of {', '.join(SOLID_CONTACTS)}, "
+                             f"got {contact!r}")
+    return running_face_points(mesh) if contact == "face" else contact_line_point(mesh)
+
+
+def _arc_points(mesh: SolidMesh):
+    """Arc quadrature per element: χ (n_χ,), its weights, the basis (n_χ, p + 1)."""
+    sub = np.linspace(-1.0, 1.0, ARC_SUBDIVISIONS + 1)
+    c, cw = np.polynomial.legendre.leggauss(ARC_GAUSS)
+    half = 0.5 * np.diff(sub)[:, None]
+    chi = (sub[:-1, None] + half * (c + 1.0)).ravel()
+    L, _ = lagrange_line(chi, gll_points(mesh.arc_order))
+    return chi, (half * cw).ravel(), L
+
+
+def line_operator(mesh: SolidMesh, line: SectionLine, direction: str,
+                  at: np.ndarray | None = None):
+    """The component ``direction`` (``radial``, ``tangential``, ``axial``) of the
+    displacement at the swept points of ``line``: the sparse operator B (rows, n_dof), the
+    mesh angle θ [rad] of each row, and each row's measure [m] (the point's weight × its
+    arc length r dθ; with ``at`` (θ values at element ends, the tips): the weight alone).
+    """
+    m, p1 = len(mesh.section_points), mesh.arc_order + 1
+    edges = mesh.element_edges()
+    if at is None:
+        chi, wchi, L = _arc_points(mesh)
+        arc_el = np.repeat(np.arange(mesh.n_arc), chi.size)
+        theta = (edges[:-1, None] + 0.5 * (chi + 1.0)[None, :] * np.diff(edges)[:, None]).ravel()
+        dth = (0.5 * np.diff(edges)[:, None] * wchi[None, :]).ravel()
+        basis = np.tile(L, (mesh.n_arc, 1))
+    else:
+        at = np.asarray(at, dtype=float)
+        arc_el = np.clip(np.searchsorted(edges, at, side="right") - 1, 0, mesh.n_arc - 1)
+        chi = 2.0 * (at - edges[arc_el]) / np.diff(edges)[arc_el] - 1.0
+        basis, _ = lagrange_line(chi, gll_points(mesh.arc_order))
+        theta, dth = at, None
+    S = line.interp.tocoo()
+    n_arc_pts, n_pts = theta.size, S.shape[0]
+    c, s_ = np.cos(theta), np.sin(theta)
+    comps = {"radial": [(0, c), (1, s_)], "tangential": [(0, -s_), (1, c)],
+             "axial": [(2, np.ones_like(c))]}[direction]
+    lay = mesh.element_layers()[arc_el]                    # (n_arc_pts, p + 1)
+    rows, cols, vals = [], [], []
+    for i, d in comps:
+        for k in range(p1):
+            r = np.arange(n_arc_pts)[:, None] * n_pts + S.row[None, :]
+            node = lay[:, k][:, None] * m + S.col[None, :]
+            rows.append(r.ravel())
+            cols.append((3 * node + i).ravel())
+            vals.append((basis[:, k, None] * d[:, None] * S.data[None, :]).ravel())
+    B = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
+                      shape=(n_arc_pts * n_pts, mesh.n_dof))
+    w = np.tile(line.weights, n_arc_pts)
+    if dth is not None:
+        w = w * np.outer(dth, mesh.radius + line.eta).ravel()
+    return B, np.repeat(theta, n_pts), w
+
+
+def weighted_gram(B: sp.csr_matrix, w: np.ndarray) -> sp.csr_matrix:
+    """Bᵀ diag(w) B, symmetric."""
+    G = (B.T @ sp.diags(w) @ B).tocsr()
+    return ((G + G.T) * 0.5).tocsr()
+
+
+def _elimination(rows: sp.csr_matrix, n: int) -> sp.csr_matrix:
+    """T (n, n − c) with C T = 0 for c constraint rows on disjoint DOFs: each row's
+    largest entry's DOF expressed by the others."""
+    C = rows.tocsr()
+    pivots = [C.indices[C.indptr[i] + np.argmax(np.abs(C.data[C.indptr[i]:C.indptr[i + 1]]))]
+              for i in range(C.shape[0])]
+    keep = np.setdiff1d(np.arange(n), pivots)
+    col_of = -np.ones(n, dtype=int)
+    col_of[keep] = np.arange(keep.size)
+    T = sp.lil_matrix((n, keep.size))
+    T[keep, np.arange(keep.size)] = 1.0
+    for i, d in enumerate(pivots):
+        row = C.getrow(i).tocoo()
+        piv = row.data[row.col == d][0]
+        others = row.col != d
+        T[d, col_of[row.col[others]]] = -row.data[others] / piv
+    return T.tocsr()
+
+
+@dataclass(frozen=True, eq=False)
+class InBoreSolid:
+    """The solid's in-bore model before its eigen-solve (SI).
+
+    Attributes
+    ----------
+    mesh : SolidMesh
+        The solid on the installed circle.
+    K, M : scipy.sparse.csr_matrix
+        The in-bore stiffness [N/m] and the mass [kg] over the kept DOFs.
+    T : scipy.sparse.csr_matrix
+        Kept DOFs → all DOFs (the tips' point contacts eliminated; identity without).
+    foundation : scipy.sparse.csr_matrix
+        The liner's K_f over all DOFs [N/m].
+    rigid_modes : int
+        Rigid-body modes left (the rotation about the bore axis; the axial translation
+        without the groove).
+    timings_s : dict
+        ``mesh``, ``assemble``, ``statics``, ``stiffness`` wall times [s].
+    """
+
+    mesh: SolidMesh
+    K: sp.csr_matrix
+    M: sp.csr_matrix
+    T: sp.csr_matrix
+    foundation: sp.csr_matrix
+    rigid_modes: int
+    timings_s: dict
+
+
+def _full(K_upper: sp.csr_matrix) -> sp.csr_matrix:
+    return (K_upper + sp.triu(K_upper, 1).T).tocsr()
+
+
+def in_bore_solid(inst, installed, spec: MeshSpec | None = None,
+                  settings: InBoreSettings | None = None, contact: str = "face"
+                  ) -> InBoreSolid:
+    """The in-bore solid of the beam installation ``inst`` in the state ``installed``
+    (:meth:`~ringsuite.bore.install.Installation.solve`), mesh ``spec`` (default rung 1),
+    the liner on ``contact`` (:func:`contact_points`)."""
+    settings = settings or InBoreSettings(installed.bore.contact_stiffness or math.nan)
+    if installed.bore.gas_pressure:
+        raise RingsuiteError("the 3D solid in the bore takes no gas pressure (its load on "
+                             "the inner face is not modelled on the solid): leave out "
+                             "--gas-pressure")
+    ring, ref = inst.ring, inst.ref
+    t0 = time.perf_counter()
+    mesh = build_mesh(installed_circle_ring(ring, ref.radius), spec or mesh_level(1),
+                      "closed" if ring.gap == 0.0 and ring.free_shape is None else "free-free")
+    t1 = time.perf_counter()
+    K_upper, M_node = assemble_upper(mesh, ring.material)
+    K = _full(K_upper)
+    del K_upper
+    t2 = time.perf_counter()
+    face = contact_points(mesh, contact)
+    Br, th, w = line_operator(mesh, face, "radial")
+    theta_bore = ref.theta_tip + th
+    q = np.interp(theta_bore, installed.angle, installed.line_load)
+    Kf = settings.liner_stiffness * weighted_gram(Br, w * (q > 0.0))
+    tips = np.array([0.0, mesh.arc_angle])
+    P = np.zeros(2) if mesh.closed else np.asarray(installed.tip_forces, dtype=float)
+    tip_r = None if mesh.closed else line_operator(mesh, face, "radial", at=tips)
+    statics = 0.0
+    if settings.prestress:
+        u0 = _installed_displacement(mesh, ring, ref, installed, M_node, K, (Br, th, w),
+                                     tip_r, P)
+        ts = time.perf_counter()
+        strain = (None if mesh.closed else
+                  fibre_eigenstrain(free_curvature(ring), ref.radius))
+        K_sigma, _ = initial_stress_stiffness(mesh, ring.material, u0, strain)
+        statics = time.perf_counter() - ts
+        Bt, _, _ = line_operator(mesh, face, "tangential")
+        r = ref.radius + face.eta
+        K = K + K_sigma + weighted_gram(Bt, w * np.maximum(q, 0.0) / np.tile(r, th.size
+                                                                             // r.size))
+        if np.any(P):
+            Btt, _, wt = line_operator(mesh, face, "tangential", at=tips)
+            pw = np.repeat(P, face.weights.size) * wt / np.tile(r, 2)
+            K = K + weighted_gram(Btt, pw)
+    K = K + Kf
+    rigid = 2
+    if settings.groove_stiffness > 0.0:
+        Bg, _, wg = line_operator(mesh, flank_point(mesh), "axial")
+        K = K + settings.groove_stiffness * weighted_gram(Bg, wg)
+        rigid = 1
+    M = sp.kron(M_node, sp.identity(3), format="csr")
+    T = sp.identity(mesh.n_dof, format="csr")
+    pressing = np.flatnonzero(P > 0.0)
+    if pressing.size:   # a pressing tip: its edge's mean radial motion held (point contact)
+        n_w, (Bt_r, _, wt) = face.weights.size, tip_r
+        C = sp.vstack([sp.csr_matrix(wt[j * n_w:(j + 1) * n_w]) @ Bt_r[j * n_w:(j + 1) * n_w]
+                       for j in pressing]).tocsr()
+        C.eliminate_zeros()
+        T = _elimination(C, mesh.n_dof)
+        K, M = (T.T @ K @ T).tocsr(), (T.T @ M @ T).tocsr()
+    K = ((K + K.T) * 0.5).tocsr()
+    return InBoreSolid(mesh, K, M, T, Kf, rigid,
+                       {"mesh": t1 - t0, "assemble": t2 - t1, "statics": statics,
+                        "stiffness": time.perf_counter() - t2 - statics})
+
+
+def _installed_displacement(mesh, ring, ref, installed, M_node, K, face_rows, tip_r, P):
+    """u₀: the solid's static answer to the beam's installed load (the free shape's
+    eigenstrain, the contact line load over the face's height, the tip forces)."""
+    Br, th, w = face_rows
+    s = ref.radius * (installed.angle - ref.theta_tip)
+    q = CubicSpline(s, installed.line_load)(mesh.radius * th)
+    f = -(Br.T @ (w * q))
+    if np.any(P):
+        Bt_r, _, wt = tip_r
+        f = f - Bt_r.T @ (wt * np.repeat(P, wt.size // 2))
+    if not mesh.closed:
+        strain = fibre_eigenstrain(free_curvature(ring), ref.radius)
+        f = f + eigenstrain_load(mesh, ring.material, strain)[0]
+    return solve_static(mesh, sp.triu(K).tocsr(), M_node, f).displacement
+
+
+def solid_in_bore_modes(inst, installed, n_modes: int = 8, *, spec: MeshSpec | None = None,
+                        stiffness: float | None = None, groove_stiffness: float = 0.0,
+                        prestress: bool = True, contact: str = "face") -> ModalResult:
+    """The lowest ``n_modes`` elastic modes of the 3D solid installed as ``installed``.
+
+    Arguments as :func:`ringsuite.bore.modes.in_bore_modes`; ``spec`` the solid's mesh
+    (default rung 1); ``contact``: the liner over the running face's height (``face``,
+    k / h_f) or on the beam's contact line (``line``). ``model = "solid"``; ``bc`` the
+    reference solid's.
+
+    Raises
+    ------
+    RingsuiteError
+        Without a liner stiffness, with a gas pressure, on a section without a cylindrical
+        running face, or when the pre-stressed solid is unstable (ω² < 0).
+    """
+    k = stiffness if stiffness is not None else installed.bore.contact_stiffness
+    if k is None:
+        raise RingsuiteError("in-bore modes need the liner's contact stiffness (N/m^2): the "
+                             "bore's liner is rigid (a constraint, not modelled)")
+    settings = InBoreSettings(float(k), float(groove_stiffness), bool(prestress))
+    model = in_bore_solid(inst, installed, spec, settings, contact)
+    t0 = time.perf_counter()
+    mesh, material = model.mesh, inst.ring.material
+    try:
+        eig = solve_eigenproblem(model.K, model.M, n_modes=n_modes,
+                                 rigid_modes=model.rigid_modes,
+                                 shift_scale=shift_scale(mesh, material))
+    except RingsuiteError as err:
+        raise RingsuiteError(f"the solid in the bore: {err} (ω² < 0 means the installed "
+                             "solid buckles: give the groove's axial support, or leave out "
+                             "the pre-stress)") from err
+    if eig.frequencies_hz.size and eig.frequencies_hz[0] < 0.0:
+        raise RingsuiteError(f"the installed solid is unstable in the bore (a mode at "
+                             f"{-eig.frequencies_hz[0]:.3g}i Hz): give the groove's axial "
+                             "support, or leave out the pre-stress")
+    timings = dict(model.timings_s, solve=time.perf_counter() - t0)
+    shapes = (model.T @ eig.shapes.T).T
+    kinetic = np.einsum("ki,ki->k", eig.shapes, (model.M @ eig.shapes.T).T)
+    return modal_result(mesh, material, eig, shapes, kinetic,
+                        "closed" if mesh.closed else "free-free", timings)
