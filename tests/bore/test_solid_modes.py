@@ -1,0 +1,133 @@
+"""The 3D solid's in-bore modes (bore/solid_modes.py): invariants of the foundation and the
+pre-stress, a closed ring on a uniform radial foundation against the beam's Fourier closed
+form, and the installed split ring against the beam's in-bore modes (docs/bore.md, "The 3D
+solid in the bore")."""
+
+import math
+
+import numpy as np
+import pytest
+
+from ringsuite.bore.bore import Bore
+from ringsuite.bore.install import Installation
+from ringsuite.bore.modes import InBoreSettings, in_bore_modes, liner_stiffness
+from ringsuite.bore.solid_modes import (
+    in_bore_solid,
+    running_face_points,
+    solid_in_bore_modes,
+)
+from ringsuite.errors import RingsuiteError
+from ringsuite.materials import Material
+from ringsuite.ring import Ring
+from ringsuite.section.library import library_section
+from ringsuite.section.shape import Section
+from ringsuite.solid.mesh import mesh_level
+from ringsuite.solid.modes import solid_modes
+from ringsuite.solid.statics import rigid_motions
+from tests.bore.test_modes import fourier_in_plane
+
+D, MAT = 89e-3, Material()
+A, H = 3.244e-3, 1.067e-3
+K_LINER = 1e7          # N/m²: the in-plane pairs at 2.2-7 kHz, the bending still a third
+
+
+@pytest.fixture(scope="module")
+def closed():
+    """A closed rectangle 1 µm larger than the bore: uniform contact, q ≈ 9.7 N/m."""
+    ring = Ring.from_section(Section.rectangle(A, H), D / 2 - A / 2 + 1e-6, 0.0, material=MAT)
+    inst = Installation(ring, D, shear=False, elements=96, intervals=96)
+    state = inst.solve(Bore(D, contact_stiffness=K_LINER))
+    assert not state.light_gaps
+    return ring, inst, state
+
+
+def _rayleigh(model, x):
+    return float(x @ (model.K @ x)), float(x @ (model.M @ x))
+
+
+def test_rigid_translation_costs_the_foundation_over_half_the_arc(closed):
+    """A rigid translation moves the face radially by cos θ: on a full-contact ring its
+    Rayleigh quotient is k·(arc length)/(2·mass) (∫ cos² = half the arc), and with the
+    pre-stress the contact load adds q π (½ ∫ q sin²θ / r dℓ, a load pointing at the axis);
+    measured to 2e-11 (the face and arc quadratures integrate cos² exactly)."""
+    _, inst, state = closed
+    off = in_bore_solid(inst, state, mesh_level(1), InBoreSettings(K_LINER, prestress=False))
+    on = in_bore_solid(inst, state, mesh_level(1), InBoreSettings(K_LINER))
+    x = rigid_motions(off.mesh)[:, 0]
+    r_face = off.mesh.radius + off.mesh.section_points[:, 0].max()
+    k_x, mass = _rayleigh(off, x)
+    assert k_x / mass == pytest.approx(K_LINER * 2 * math.pi * r_face / (2 * mass), rel=1e-9)
+    q = float(np.mean(state.line_load))
+    assert _rayleigh(on, x)[0] == pytest.approx(K_LINER * math.pi * r_face + q * math.pi,
+                                                rel=1e-9)
+
+
+def test_rotation_about_the_bore_axis_stays_free_under_the_prestress(closed):
+    """K_σ of the installed hoop compression and the contact load's stiffness cancel on the
+    rigid rotation about the axis (∫ (σ_xx + σ_yy) dV = −∫ q r dℓ by equilibrium): its energy
+    against the load term alone, q·2π r², is round-off and the arc's interpolation."""
+    _, inst, state = closed
+    model = in_bore_solid(inst, state, mesh_level(1), InBoreSettings(K_LINER))
+    x = rigid_motions(model.mesh)[:, 5]
+    r_face = model.mesh.radius + model.mesh.section_points[:, 0].max()
+    load_term = float(np.mean(state.line_load)) * 2 * math.pi * r_face**2
+    assert abs(_rayleigh(model, x)[0]) < 2e-5 * load_term     # measured 5.4e-6 (rung 2: 1.2e-6)
+    assert model.rigid_modes == 2          # the rotation and the axial translation
+
+
+def _in_plane(res):
+    f = res.frequencies_hz[np.array(res.kinds) == "in-plane"]
+    return np.unique(np.round(f, 2))
+
+
+def test_closed_ring_on_a_uniform_foundation_against_the_beam(closed):
+    """Solid (rung 1, no pre-stress) against the beam's Fourier form of the same ring on the
+    same foundation, order 2: the foundation's share of ω² agrees within 2e-3 (measured
+    −9e-4; −8e-4 converged, the beam's thick-ring difference), and the solid with the liner is
+    as close to the beam as the free solid is (3.4e-3 against 3.1e-2 at rung 1)."""
+    ring, inst, state = closed
+    res = solid_in_bore_modes(inst, state, 16, spec=mesh_level(1), prestress=False)
+    assert res.rigid_body_modes == 2
+    free = solid_modes(ring, "closed", 8, mesh=mesh_level(1))
+    fk, f0 = _in_plane(res)[1], _in_plane(free)[0]      # order 2 (order 1 the translation)
+    bk, b0 = (fourier_in_plane(ring, 2, k)[0] / (2 * math.pi) for k in (K_LINER, 0.0))
+    assert (fk**2 - f0**2) / (bk**2 - b0**2) == pytest.approx(1.0, abs=2e-3)
+    assert abs(fk / bk - 1) < 5e-3
+
+
+@pytest.fixture(scope="module")
+def paper_rectangle():
+    ring = Ring.from_section(library_section("paper_rectangle"), 45.1e-3, 12e-3,
+                             radius_is="outer").with_free_shape("uniform", 0.3e-3, D)
+    inst = Installation(ring, D)
+    return inst, inst.solve(Bore(D, contact_stiffness=liner_stiffness(D)))
+
+
+def test_installed_split_ring_on_the_contact_line_is_the_beams(paper_rectangle):
+    """The paper's rectangle, designed for a uniform pressure, pre-stressed, the liner on
+    the beam's contact line and the groove at 1e10 N/m²: the solid's first six modes pair
+    with the beam's in-bore modes by MAC > 0.99 within 3 % (rung 1; measured 0.2-2.5 %;
+    rung 2 within 1 % and 0.5 % out of plane, docs/bore.md)."""
+    inst, state = paper_rectangle
+    beam = in_bore_modes(inst, state, 6, groove_stiffness=1e10)
+    solid = solid_in_bore_modes(inst, state, 8, spec=mesh_level(1), groove_stiffness=1e10,
+                                contact="line")
+    assert solid.rigid_body_modes == 1
+    assert list(solid.kinds[:6]) == list(beam.kinds)
+    ratio = solid.frequencies_hz[:6] / beam.frequencies_hz
+    assert np.all(np.abs(ratio - 1) < 3e-2), ratio
+
+
+def test_refusals(paper_rectangle, closed):
+    inst, state = paper_rectangle
+    with pytest.raises(RingsuiteError, match="contact must be one of"):
+        solid_in_bore_modes(inst, state, 4, contact="band")
+    ring = Ring.from_section(library_section("paper_table3"), 45.1e-3, 12e-3,
+                             radius_is="outer")
+    from ringsuite.solid.mesh import build_mesh
+    with pytest.raises(RingsuiteError, match="no cylindrical running face"):
+        running_face_points(build_mesh(ring, mesh_level(1), "free-free"))
+    _, cinst, _ = closed
+    gas = cinst.solve(Bore(D, contact_stiffness=K_LINER, gas_pressure=1e5))
+    with pytest.raises(RingsuiteError, match="no gas pressure"):
+        solid_in_bore_modes(cinst, gas, 4)
