@@ -139,7 +139,13 @@ def contact_points(mesh: SolidMesh, contact: str) -> SectionLine:
     if contact not in SOLID_CONTACTS:
         raise RingsuiteError(f"contact must be one of {', '.join(SOLID_CONTACTS)}, "
                              f"got {contact!r}")
-    return running_face_points(mesh) if contact == "face" else contact_line_point(mesh)
+    if contact == "line":
+        return contact_line_point(mesh)
+    try:
+        return running_face_points(mesh)
+    except RingsuiteError as err:
+        raise RingsuiteError(f"{err}; a crowned or tapered face touches the liner on a line: "
+                             "contact 'line' (--solid-contact line)") from err
 
 
 def _arc_points(mesh: SolidMesh):
@@ -300,7 +306,9 @@ def in_bore_solid(inst, installed, spec: MeshSpec | None = None,
             pw = np.repeat(P, face.weights.size) * wt / np.tile(r, 2)
             K = K + weighted_gram(Btt, pw)
     K = K + Kf
-    rigid = 2
+    # the rotation about the axis and the axial translation; on the contact line also the
+    # two tilts (each with the translation that keeps the line still)
+    rigid = 4 if contact == "line" else 2
     if settings.groove_stiffness > 0.0:
         Bg, _, wg = line_operator(mesh, flank_point(mesh), "axial")
         K = K + settings.groove_stiffness * weighted_gram(Bg, wg)
@@ -358,6 +366,11 @@ def solid_in_bore_modes(inst, installed, n_modes: int = 8, *, spec: MeshSpec | N
         raise RingsuiteError("in-bore modes need the liner's contact stiffness (N/m^2): the "
                              "bore's liner is rigid (a constraint, not modelled)")
     settings = InBoreSettings(float(k), float(groove_stiffness), bool(prestress))
+    if contact == "line" and settings.prestress and settings.groove_stiffness == 0.0:
+        raise RingsuiteError("on the contact line the solid's tilts carry no liner stiffness "
+                             "and the pre-stress makes them unstable (the beam holds the "
+                             "ring's mean plane; the solid does not): give the groove's axial "
+                             "support (--groove-stiffness), or leave out the pre-stress")
     model = in_bore_solid(inst, installed, spec, settings, contact)
     t0 = time.perf_counter()
     mesh, material = model.mesh, inst.ring.material

@@ -14,6 +14,12 @@ import time
 
 from ringsuite.cli import budget
 from ringsuite.cli.budget import add_memory_option
+from ringsuite.cli.compare_in_bore import (
+    add_solid_contact_option,
+    check_in_bore_options,
+    run_compare_in_bore,
+)
+from ringsuite.cli.in_bore import add_in_bore_options, in_bore_requested
 from ringsuite.cli.interrupt import interruptible
 from ringsuite.cli.options import (
     add_clamp_arc_options,
@@ -61,20 +67,19 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
     add_memory_option(p)
     add_quiet_option(p)
-    p.add_argument("--in-bore", default=None, metavar="D",
-                   help="refused: the 3D solid has no in-bore model (use ringsuite modes "
-                        "--in-bore D for the installed beam beside the free one)")
+    add_in_bore_options(p, "the installed beam's and the installed 3D solid's modes in a "
+                           "bore of diameter D, e.g. 89mm, paired by MAC (a --free-shape is "
+                           "designed for it unless --bore says otherwise)")
+    add_solid_contact_option(p)
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     from ringsuite.analysis.beam_vs_solid import compare_beam_solid
 
-    if args.in_bore is not None:
-        raise RingsuiteError("--in-bore: compare pairs the beam with the 3D solid, and the "
-                             "solid has no in-bore model (no contact, no pre-stress); "
-                             "`ringsuite modes --in-bore D` gives the installed beam beside "
-                             "the free beam")
+    check_in_bore_options(args)
+    if in_bore_requested(args):
+        return interruptible(run_compare_in_bore, args)
     t0 = time.perf_counter()
     ring = ring_from_options(args)
     check_gap_for_bc(args, ring)

@@ -32,16 +32,16 @@ _REFUSED = (
 )
 
 
-def add_in_bore_options(p: argparse.ArgumentParser) -> None:
+def add_in_bore_options(p: argparse.ArgumentParser, in_bore_help: str | None = None) -> None:
     """``--in-bore D``, the bore options of ``ringsuite bore``, ``--groove-stiffness``,
-    ``--no-prestress``."""
+    ``--no-prestress`` (``in_bore_help``: the command's own help of ``--in-bore``)."""
     from ringsuite.bore.modes import LINER_E, LINER_WALL
 
     g = p.add_argument_group("the ring installed in its bore (docs/bore.md, 'In-bore modes')")
     g.add_argument("--in-bore", default=None, metavar="D",
-                   help="the installed ring's modes in a bore of diameter D, e.g. 89mm, "
-                        "beside the free ring's (a --free-shape is designed for it unless "
-                        "--bore says otherwise)")
+                   help=in_bore_help or "the installed ring's modes in a bore of diameter "
+                        "D, e.g. 89mm, beside the free ring's (a --free-shape is designed for "
+                        "it unless --bore says otherwise)")
     add_bore_condition_options(
         g, f"default a grey cast-iron liner, E {LINER_E / 1e9:g} GPa, wall "
            f"{LINER_WALL * 1e3:g} mm (about 8.4e9 for an 89 mm bore; docs/bore.md)")
@@ -72,27 +72,45 @@ def in_bore_requested(args: argparse.Namespace) -> bool:
     return False
 
 
-def run_in_bore(args: argparse.Namespace, plots, anim) -> int:
-    """Install, solve the in-bore modes and the free ring's, print or --json them; the
-    ``--plot`` figure and the ``--animate`` GIFs of the in-bore modes."""
-    from ringsuite.beam.model import build_model
-    from ringsuite.beam.modes import solve_modes
+def installed_from_options(args: argparse.Namespace, elements: int | None = None,
+                           isotropic: bool = False):
+    """The ring, its bore, the groove's stiffness [N/m²], the beam's installation and the
+    installed state of ``--in-bore`` and the bore options (``modes`` and ``compare``;
+    ``isotropic``: the beam takes G = E/2(1+ν), the 3D solid's, as ``compare`` does)."""
     from ringsuite.bore.install import Installation
-    from ringsuite.bore.modes import in_bore_modes, liner_stiffness
+    from ringsuite.bore.modes import liner_stiffness
     from ringsuite.cli.bore import bore_from_options
     from ringsuite.cli.options import is_contour_file, ring_from_options
 
-    t0 = time.perf_counter()
     D = quantity_option(args, "--in-bore", "length")
     if args.free_shape is not None and args.bore is None and not is_contour_file(
             args.free_shape):
         args.bore = args.in_bore          # a pattern is designed for the bore it goes in
     ring = ring_from_options(args)
+    if isotropic:
+        import dataclasses
+
+        from ringsuite.materials import Material
+
+        mat = ring.material
+        ring = dataclasses.replace(ring, material=Material(E=mat.E, G=mat.G_isotropic,
+                                                           rho=mat.rho, nu=mat.nu))
     bore = bore_from_options(args, "--in-bore", default_stiffness=liner_stiffness(D))
     groove = quantity_option(args, "--groove-stiffness", "pressure") or 0.0
-    kwargs = {"elements": args.nodes} if args.nodes else {}
+    kwargs = {"elements": elements} if elements else {}
     inst = Installation(ring, bore.diameter, shear=args.shear, **kwargs)
-    state = inst.solve(bore)
+    return ring, bore, groove, inst, inst.solve(bore)
+
+
+def run_in_bore(args: argparse.Namespace, plots, anim) -> int:
+    """Install, solve the in-bore modes and the free ring's, print or --json them; the
+    ``--plot`` figure and the ``--animate`` GIFs of the in-bore modes."""
+    from ringsuite.beam.model import build_model
+    from ringsuite.beam.modes import solve_modes
+    from ringsuite.bore.modes import in_bore_modes
+
+    t0 = time.perf_counter()
+    ring, bore, groove, inst, state = installed_from_options(args, args.nodes)
     result = in_bore_modes(inst, state, args.modes, groove_stiffness=groove,
                            prestress=args.prestress)
     bc = "closed" if ring.gap == 0.0 and ring.free_shape is None else "free-free"

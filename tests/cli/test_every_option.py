@@ -139,6 +139,30 @@ def _in_bore_rows(m: list[str], mc: list[str]) -> dict:
     return rows
 
 
+def _compare_in_bore_rows(c: list[str]) -> dict:
+    """``compare --in-bore D``: the installed beam and solid paired (the ring with the free
+    shape that presses uniformly; the options are ``modes --in-bore``'s)."""
+    ib = sub(sub(c, "--free-shape", "uniform"), "--in-bore", "89mm")
+    without = ["belong", "--in-bore"]
+    rows = {"--in-bore": [(ib, CHANGES),
+                          (sub(ib, "--estimate"), ("refused", ["--in-bore", "--estimate"]))]}
+    for option, value in (("--distortion", "2:5:0"), ("--contact-stiffness", "1e10"),
+                          ("--groove-stiffness", "1e9")):
+        rows[option] = [(sub(ib, option, value), CHANGES, ib),
+                        (sub(c, option, value), ("refused", [option, *without]))]
+    grooved = sub(ib, "--groove-stiffness", "1e9")    # on the line the tilts need the groove
+    rows["--solid-contact"] = [(sub(grooved, "--solid-contact", "line"), CHANGES, grooved),
+                               (sub(c, "--solid-contact", "line"),
+                                ("refused", ["--solid-contact", "--in-bore"]))]
+    rows["--bore-profile"] = [(sub(ib, "--bore-profile", "bore_profile.csv"), CHANGES, ib)]
+    rows["--gas-pressure"] = [(sub(ib, "--gas-pressure", "2bar"),
+                               ("refused", ["no gas pressure", "--gas-pressure"]))]
+    rows["--no-prestress"] = [(sub(ib, "--no-prestress"), CHANGES, ib),
+                              (sub(c, "--no-prestress"), ("refused", ["--no-prestress",
+                                                                      *without]))]
+    return rows
+
+
 def _free_shape_option_rows(b: list[str]) -> dict:
     """``--free-shape`` and the options of a free-shape ring (modes, fea, compare)."""
     fs = sub(b, "--free-shape", "uniform")
@@ -275,8 +299,7 @@ def _variants() -> dict:
             "--clamp-arc": [(sub(c, "--clamp-arc", "5mm"), ("refused", ["--clamp-arc"])),
                             (sub(cc, "--clamp-arc", "5mm"), CHANGES)],
             "--json": [(drop(c, "--json"), CHANGES)],
-            "--in-bore": [(sub(c, "--in-bore", "89mm"),
-                           ("refused", ["--in-bore", "solid has no in-bore model"]))],
+            **_compare_in_bore_rows(c),
         },
         "sweep": {
             **_ring_rows("sweep", section_alt="paper_rectangle", isotropic=False),

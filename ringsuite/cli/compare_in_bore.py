@@ -1,0 +1,111 @@
+"""``ringsuite compare --in-bore D``: the installed beam beside the installed 3D solid.
+
+The ring is closed into the bore by the beam's contact solve (the bore options of
+``modes --in-bore``, one definition: :func:`ringsuite.cli.in_bore.add_in_bore_options`);
+the beam's in-bore modes (:func:`ringsuite.bore.modes.in_bore_modes`) and the solid's
+(:func:`ringsuite.bore.solid_modes.solid_in_bore_modes`, the solid linearised about the
+beam's installed load on it) are paired by MAC as ``compare`` pairs the free modes. Not a
+command module: the in-bore branch of ``compare``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+
+from ringsuite.cli.options import json_document, ring_inputs
+from ringsuite.errors import RingsuiteError
+
+#: What the in-bore branch cannot take from ``compare``'s options: (dest, default, why).
+_REFUSED = (
+    ("estimate", False, "the in-bore solid has no error ladder"),
+    ("tol", None, "the in-bore solid has no error ladder"),
+    ("max_dof", None, "the in-bore solid has no error ladder"),
+    ("clamp_arc", None, "a ring in its bore has no clamp"),
+)
+
+
+def add_solid_contact_option(p: argparse.ArgumentParser) -> None:
+    """``--solid-contact face|line``: where the in-bore solid meets the liner."""
+    from ringsuite.bore.solid_modes import SOLID_CONTACTS
+
+    p.add_argument("--solid-contact", choices=SOLID_CONTACTS, default=None,
+                   help="with --in-bore: the liner's stiffness on the solid over the running "
+                        "face's height as k/h (face, the default; a cylindrical face) or on "
+                        "the beam's contact line (line: a crowned face, or the beam's model)")
+
+
+def check_in_bore_options(args: argparse.Namespace) -> None:
+    """The options ``compare --in-bore`` refuses, by name; ``--solid-contact`` without it."""
+    if args.in_bore is None:
+        if args.solid_contact is not None:
+            raise RingsuiteError("--solid-contact belongs to the installed ring: give "
+                                 "--in-bore D or leave it out")
+        return
+    for dest, default, why in _REFUSED:
+        if getattr(args, dest, default) != default:
+            raise RingsuiteError(f"--in-bore with --{dest.replace('_', '-')}: {why}")
+
+
+def run_compare_in_bore(args: argparse.Namespace) -> int:
+    """Install the ring, solve and pair the beam's and the solid's in-bore modes, print or
+    --json them."""
+    import numpy as np
+
+    from ringsuite.analysis.beam_vs_solid import ModePairs, pair_modes
+    from ringsuite.beam.modes import beam_centroid_line
+    from ringsuite.bore.modes import in_bore_modes
+    from ringsuite.bore.solid_modes import solid_in_bore_modes
+    from ringsuite.cli import budget
+    from ringsuite.cli.in_bore import installed_from_options
+    from ringsuite.solid.mesh import MESH_PRESETS
+
+    t0 = time.perf_counter()
+    check_in_bore_options(args)
+    contact = args.solid_contact or "face"
+    ring, bore, groove, inst, state = installed_from_options(args, isotropic=True)
+    n_dof = budget.solid_dof_estimate(ring, args.bc, args.mesh)
+    budget.check(args, f"the in-bore 3D solid of about {n_dof:,} DOF",
+                 IN_BORE_MEMORY_FACTOR * budget.solid_bytes(n_dof), "a coarser --mesh")
+    beam = in_bore_modes(inst, state, args.modes, groove_stiffness=groove,
+                         prestress=args.prestress)
+    solid = solid_in_bore_modes(inst, state, args.modes + 4, spec=MESH_PRESETS[args.mesh],
+                                groove_stiffness=groove, prestress=args.prestress,
+                                contact=contact)
+    sl = solid.centroid_line
+    on_solid = beam_centroid_line(beam.extras.model, beam.shapes, sl.s, sl.weights)
+    m, best, mac = pair_modes(on_solid, sl, solid.frequencies_hz)
+    pairs = ModePairs(beam_hz=beam.frequencies_hz, beam_kinds=tuple(beam.kinds),
+                      solid_index=best, solid_hz=solid.frequencies_hz[best], mac=mac,
+                      mac_matrix=m, radius=float(inst.ref.radius), beam=beam, solid=solid)
+    settings = {"liner_stiffness_N_per_m2": bore.contact_stiffness,
+                "groove_stiffness_N_per_m2": groove, "prestress": args.prestress,
+                "solid_contact": contact}
+    if args.json:
+        inputs = {**ring_inputs(args), **{f"bore_{k}": v for k, v in bore.to_dict().items()},
+                  **settings, "modes": args.modes, "mesh": args.mesh,
+                  "shear": inst.ref.model.shear}
+        results = {
+            "bc": solid.bc, "solid_n_dof": int(solid.n_dof),
+            "solid_rigid_frequencies_hz": np.asarray(solid.rigid_frequencies_hz).tolist(),
+            "pairs": [{"mode": i, "kind": k, "beam_hz": fb, "solid_mode": j, "solid_hz": fs,
+                       "difference": d, "mac": mm}
+                      for (i, k, fb, j, fs, d, mm) in pairs.rows()],
+            "installed": {k: v for k, v in state.to_dict().items() if k != "curves"}}
+        material = {**ring.material.to_dict(), "G": ring.material.G_isotropic}
+        print(json.dumps(json_document("compare", inputs, results,
+                                       {"total": time.perf_counter() - t0}, ring=ring,
+                                       material=material)))
+        return 0
+    print(f"{ring.shape.name or args.section} in a {bore.diameter * 1e3:.5g} mm bore "
+          f"(centroid R = {inst.ref.radius * 1e3:.4f} mm), liner {bore.contact_stiffness:.3g} "
+          f"N/m^2 on the solid's {contact}, groove {groove:.3g} N/m^2, pre-stress "
+          f"{'on' if args.prestress else 'off'}; solid {solid.n_dof} DOF; beam G = E/2(1+nu)")
+    print(pairs.to_markdown())
+    return 0
+
+
+#: The in-bore solid holds K whole (not one triangle), K_σ and M whole beside it: about
+#: three times the free solid's estimate (:func:`ringsuite.cli.budget.solid_bytes`).
+IN_BORE_MEMORY_FACTOR = 3

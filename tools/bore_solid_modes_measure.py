@@ -1,0 +1,60 @@
+"""Measure the 3D solid's in-bore modes against the beam's (docs/bore.md, "The 3D solid in
+the bore"): the paper's ring (45.1 mm outer, 12 mm gap, the free shape that presses
+uniformly on the 89 mm bore, closed gap 0.3 mm), the cast-iron liner estimate, pre-stress on.
+
+    OPENBLAS_NUM_THREADS=1 python tools/bore_solid_modes_measure.py [rungs, default 1,2,3]
+
+Prints, per case (section, contact, groove), the beam's in-bore frequencies and each solid
+rung's modes paired with them by MAC, and the CPU time of each solid.
+"""
+
+import sys
+import time
+
+import numpy as np
+
+from ringsuite.analysis.beam_vs_solid import pair_modes
+from ringsuite.beam.modes import beam_centroid_line
+from ringsuite.bore.bore import Bore
+from ringsuite.bore.install import Installation
+from ringsuite.bore.modes import in_bore_modes, liner_stiffness
+from ringsuite.bore.solid_modes import solid_in_bore_modes
+from ringsuite.ring import Ring
+from ringsuite.section.library import library_section
+from ringsuite.solid.mesh import mesh_level
+
+D = 0.089
+CASES = (("paper_rectangle", "line", 1e10), ("paper_rectangle", "face", 1e10),
+         ("paper_rectangle", "face", 0.0), ("paper_table3", "line", 1e10))
+
+
+def case(section, contact, groove, rungs, n=8):
+    ring = Ring.from_section(library_section(section), 45.1e-3, 12e-3,
+                             radius_is="outer").with_free_shape("uniform", 0.3e-3, D)
+    inst = Installation(ring, D)
+    state = inst.solve(Bore(D, contact_stiffness=liner_stiffness(D)))
+    beam = in_bore_modes(inst, state, n, groove_stiffness=groove)
+    print(f"\n## {section}, contact {contact}, groove {groove:g} N/m^2; tips "
+          f"{np.round(state.tip_forces, 3)} N")
+    print("beam:", " ".join(f"{f:.1f}{k[0]}" for f, k in zip(beam.frequencies_hz, beam.kinds)))
+    for lvl in rungs:
+        t = time.process_time()
+        sol = solid_in_bore_modes(inst, state, n + 4, spec=mesh_level(lvl),
+                                  groove_stiffness=groove, contact=contact)
+        cpu = time.process_time() - t
+        sl = sol.centroid_line
+        on = beam_centroid_line(beam.extras.model, beam.shapes, sl.s, sl.weights)
+        _, best, mac = pair_modes(on, sl, sol.frequencies_hz)
+        print(f"rung {lvl}: {sol.n_dof} DOF, {cpu:.1f} s CPU, rigid "
+              f"{np.round(sol.rigid_frequencies_hz, 2)} Hz")
+        print("  solid:", " ".join(f"{f:.1f}{k[0]}" for f, k in zip(sol.frequencies_hz,
+                                                                     sol.kinds)))
+        print("  paired:", " ".join(f"{sol.frequencies_hz[j]:.1f} ({sol.frequencies_hz[j] / fb - 1:+.2%}, "
+                                    f"MAC {m:.3f})" for fb, j, m in
+                                    zip(beam.frequencies_hz, best, mac)))
+
+
+if __name__ == "__main__":
+    rungs = [int(x) for x in (sys.argv[1] if len(sys.argv) > 1 else "1,2,3").split(",")]
+    for c in CASES:
+        case(*c, rungs)
