@@ -4,6 +4,8 @@ uniformly on the 89 mm bore, closed gap 0.3 mm), the cast-iron liner estimate, p
 
     OPENBLAS_NUM_THREADS=1 python tools/bore_solid_modes_measure.py [rungs, default 1,2,3]
 
+(the beam with the solid's G = E/2(1+ν), as compare takes it).
+
 Prints, per case (section, contact, groove), the beam's in-bore frequencies and each solid
 rung's modes paired with them by MAC, and the CPU time of each solid.
 """
@@ -19,6 +21,7 @@ from ringsuite.bore.bore import Bore
 from ringsuite.bore.install import Installation
 from ringsuite.bore.modes import in_bore_modes, liner_stiffness
 from ringsuite.bore.solid_modes import solid_in_bore_modes
+from ringsuite.materials import Material
 from ringsuite.ring import Ring
 from ringsuite.section.library import library_section
 from ringsuite.solid.mesh import mesh_level
@@ -28,15 +31,22 @@ CASES = (("paper_rectangle", "line", 1e10), ("paper_rectangle", "face", 1e10),
          ("paper_rectangle", "face", 0.0), ("paper_table3", "line", 1e10))
 
 
+def paper_ring(section: str) -> Ring:
+    """The paper's ring of ``section`` with G = E/2(1+ν) (the solid's, as compare takes)."""
+    m = Material()
+    mat = Material(E=m.E, G=m.G_isotropic, rho=m.rho, nu=m.nu)
+    return Ring.from_section(library_section(section), 45.1e-3, 12e-3, radius_is="outer",
+                             material=mat).with_free_shape("uniform", 0.3e-3, D)
+
+
 def case(section, contact, groove, rungs, n=8):
-    ring = Ring.from_section(library_section(section), 45.1e-3, 12e-3,
-                             radius_is="outer").with_free_shape("uniform", 0.3e-3, D)
+    ring = paper_ring(section)
     inst = Installation(ring, D)
     state = inst.solve(Bore(D, contact_stiffness=liner_stiffness(D)))
     beam = in_bore_modes(inst, state, n, groove_stiffness=groove)
     print(f"\n## {section}, contact {contact}, groove {groove:g} N/m^2; tips "
           f"{np.round(state.tip_forces, 3)} N")
-    print("beam:", " ".join(f"{f:.1f}{k[0]}" for f, k in zip(beam.frequencies_hz, beam.kinds)))
+    print("beam:", _listed(beam.frequencies_hz, beam.kinds))
     for lvl in rungs:
         t = time.process_time()
         sol = solid_in_bore_modes(inst, state, n + 4, spec=mesh_level(lvl),
@@ -47,12 +57,15 @@ def case(section, contact, groove, rungs, n=8):
         _, best, mac = pair_modes(on, sl, sol.frequencies_hz)
         print(f"rung {lvl}: {sol.n_dof} DOF, {cpu:.1f} s CPU, rigid "
               f"{np.round(sol.rigid_frequencies_hz, 2)} Hz")
-        print("  solid:", " ".join(f"{f:.1f}{k[0]}" for f, k in zip(sol.frequencies_hz,
-                                                                     sol.kinds)))
-        print("  paired:", " ".join(f"{sol.frequencies_hz[j]:.1f} ({sol.frequencies_hz[j] / fb - 1:+.2%}, "
-                                    f"MAC {m:.3f})" for fb, j, m in
-                                    zip(beam.frequencies_hz, best, mac)))
+        print("  solid:", _listed(sol.frequencies_hz, sol.kinds))
+        fs = sol.frequencies_hz[best]
+        print("  paired:", " ".join(f"{f:.1f} ({f / fb - 1:+.2%}, MAC {m:.3f})"
+                                    for f, fb, m in zip(fs, beam.frequencies_hz, mac,
+                                                        strict=True)))
 
+
+def _listed(freqs, kinds) -> str:
+    return " ".join(f"{f:.1f}{k[0]}" for f, k in zip(freqs, kinds, strict=True))
 
 if __name__ == "__main__":
     rungs = [int(x) for x in (sys.argv[1] if len(sys.argv) > 1 else "1,2,3").split(",")]

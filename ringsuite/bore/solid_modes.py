@@ -40,7 +40,7 @@ from ringsuite.solid.mesh import MeshSpec, SolidMesh, build_mesh, mesh_level
 from ringsuite.solid.model import assemble_upper
 from ringsuite.solid.modes import modal_result, shift_scale
 from ringsuite.solid.prestress import initial_stress_stiffness
-from ringsuite.solid.statics import solve_static
+from ringsuite.solid.statics import rigid_motions, solve_static
 
 #: Sub-intervals per arc element and Gauss points in each for the face integrals (the
 #: contact indicator and q are not polynomial within an arc element).
@@ -242,7 +242,11 @@ class InBoreSolid:
         The liner's K_f over all DOFs [N/m].
     rigid_modes : int
         Rigid-body modes left (the rotation about the bore axis; the axial translation
-        without the groove).
+        without the groove; on the contact line without the pre-stress the two tilts).
+    held : numpy.ndarray (n_kept, 3) or None
+        On the contact line, pre-stressed, without the groove: the groove holds the ring's
+        mean plane, the modes are mass-orthogonal to the axial translation and the two
+        tilts (each with the translation that keeps the contact line still), Cᵀ x = 0.
     timings_s : dict
         ``mesh``, ``assemble``, ``statics``, ``stiffness`` wall times [s].
     """
@@ -253,6 +257,7 @@ class InBoreSolid:
     T: sp.csr_matrix
     foundation: sp.csr_matrix
     rigid_modes: int
+    held: np.ndarray | None
     timings_s: dict
 
 
@@ -309,11 +314,16 @@ def in_bore_solid(inst, installed, spec: MeshSpec | None = None,
     # the rotation about the axis and the axial translation; on the contact line also the
     # two tilts (each with the translation that keeps the line still)
     rigid = 4 if contact == "line" else 2
+    M = sp.kron(M_node, sp.identity(3), format="csr")
+    held = None
     if settings.groove_stiffness > 0.0:
         Bg, _, wg = line_operator(mesh, flank_point(mesh), "axial")
         K = K + settings.groove_stiffness * weighted_gram(Bg, wg)
         rigid = 1
-    M = sp.kron(M_node, sp.identity(3), format="csr")
+    elif contact == "line" and settings.prestress:
+        # the tilts, unstable under the pre-stress on a line (the liner's load points at the
+        # axis): the groove holds the mean plane, as the beam's (bore/modes.py)
+        held, rigid = M @ _mean_plane(mesh, face), 1
     T = sp.identity(mesh.n_dof, format="csr")
     pressing = np.flatnonzero(P > 0.0)
     if pressing.size:   # a pressing tip: its edge's mean radial motion held (point contact)
@@ -323,10 +333,19 @@ def in_bore_solid(inst, installed, spec: MeshSpec | None = None,
         C.eliminate_zeros()
         T = _elimination(C, mesh.n_dof)
         K, M = (T.T @ K @ T).tocsr(), (T.T @ M @ T).tocsr()
+        held = None if held is None else T.T @ held
     K = ((K + K.T) * 0.5).tocsr()
-    return InBoreSolid(mesh, K, M, T, Kf, rigid,
+    return InBoreSolid(mesh, K, M, T, Kf, rigid, held,
                        {"mesh": t1 - t0, "assemble": t2 - t1, "statics": statics,
                         "stiffness": time.perf_counter() - t2 - statics})
+
+
+def _mean_plane(mesh: SolidMesh, line: SectionLine) -> np.ndarray:
+    """The axial translation and the tilts about X and Y, each tilt with the in-plane
+    translation that keeps the contact line (axial offset ζ_c) still (n_dof, 3)."""
+    R = rigid_motions(mesh)
+    z_c = float((line.interp @ mesh.section_points[:, 1])[0])
+    return np.column_stack([R[:, 2], R[:, 3] + z_c * R[:, 1], R[:, 4] - z_c * R[:, 0]])
 
 
 def _installed_displacement(mesh, ring, ref, installed, M_node, K, face_rows, tip_r, P):
@@ -366,18 +385,14 @@ def solid_in_bore_modes(inst, installed, n_modes: int = 8, *, spec: MeshSpec | N
         raise RingsuiteError("in-bore modes need the liner's contact stiffness (N/m^2): the "
                              "bore's liner is rigid (a constraint, not modelled)")
     settings = InBoreSettings(float(k), float(groove_stiffness), bool(prestress))
-    if contact == "line" and settings.prestress and settings.groove_stiffness == 0.0:
-        raise RingsuiteError("on the contact line the solid's tilts carry no liner stiffness "
-                             "and the pre-stress makes them unstable (the beam holds the "
-                             "ring's mean plane; the solid does not): give the groove's axial "
-                             "support (--groove-stiffness), or leave out the pre-stress")
     model = in_bore_solid(inst, installed, spec, settings, contact)
     t0 = time.perf_counter()
     mesh, material = model.mesh, inst.ring.material
     try:
         eig = solve_eigenproblem(model.K, model.M, n_modes=n_modes,
                                  rigid_modes=model.rigid_modes,
-                                 shift_scale=shift_scale(mesh, material))
+                                 shift_scale=shift_scale(mesh, material),
+                                 constraints=model.held)
     except RingsuiteError as err:
         raise RingsuiteError(f"the solid in the bore: {err} (ω² < 0 means the installed "
                              "solid buckles: give the groove's axial support, or leave out "

@@ -243,10 +243,30 @@ def _symmetric_csc(A) -> sp.csc_matrix:
     return A.tocsc()
 
 
-def _dense(K, M, k: int | None, w2max: float | None) -> tuple[np.ndarray, np.ndarray]:
-    """Dense LAPACK solve of the diagonally scaled pencil: k lowest, or all ω² ≤ w2max."""
+def _check_constraints(C, n: int) -> np.ndarray | None:
+    """The constraints as a finite (n, c) array of full column rank, or None."""
+    if C is None:
+        return None
+    C = np.asarray(C, dtype=float)
+    if C.ndim != 2 or C.shape[0] != n or not C.shape[1] or not np.all(np.isfinite(C)):
+        raise RingsuiteError(f"constraints must be a finite ({n}, c) array, c >= 1, got "
+                             f"shape {C.shape}")
+    s = np.linalg.svd(C, compute_uv=False)
+    if s[-1] <= 1e-12 * s[0]:
+        raise RingsuiteError("the constraints are linearly dependent")
+    return C
+
+
+def _dense(K, M, k: int | None, w2max: float | None,
+           C: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Dense LAPACK solve of the diagonally scaled pencil: k lowest, or all ω² ≤ w2max;
+    with constraints Cᵀ φ = 0, on an orthonormal basis Z of their null space."""
     Kd = K.toarray() if sp.issparse(K) else K
     Md = M.toarray() if sp.issparse(M) else M
+    if C is not None:
+        Z = la.null_space(C.T)
+        lam, Y = _dense(Z.T @ Kd @ Z, Z.T @ Md @ Z, k, w2max)
+        return lam, Z @ Y
     dg = np.diag(Md)
     if np.any(dg <= 0):
         raise RingsuiteError("mass matrix is not positive definite (non-positive diagonal)")
@@ -268,7 +288,8 @@ def _dense(K, M, k: int | None, w2max: float | None) -> tuple[np.ndarray, np.nda
 
 def _sparse(held: list, M, k: int | None, w2max: float | None, sigma: float,
             k_min: int, factorization: str = "auto", k_lower: bool = False,
-            overwrite_k: bool = False) -> tuple[np.ndarray, np.ndarray, dict]:
+            overwrite_k: bool = False, C: np.ndarray | None = None
+            ) -> tuple[np.ndarray, np.ndarray, dict]:
     """Shift-invert Lanczos about σ: k lowest, or (growing k) all ω² ≤ w2max.
 
     K itself is not needed once K − σM is factorised (the shift-invert iteration
@@ -284,10 +305,14 @@ def _sparse(held: list, M, k: int | None, w2max: float | None, sigma: float,
     solve, name, entries = factorize(held, factorization)
     t1 = time.perf_counter()
     count = [0]
+    if C is not None:        # the saddle system's solve: A⁻¹ − Y (Cᵀ Y)⁻¹ Yᵀ, Y = A⁻¹ C
+        Y = np.column_stack([solve(np.ascontiguousarray(c)) for c in C.T])
+        S = C.T @ Y
 
     def apply(x: np.ndarray) -> np.ndarray:
         count[0] += 1
-        return solve(x)
+        z = solve(x)
+        return z if C is None else z - Y @ np.linalg.solve(S, C.T @ z)
 
     opinv = spla.LinearOperator((n, n), matvec=apply, dtype=float)
     shape_only = spla.LinearOperator((n, n), matvec=_not_used, dtype=float)
@@ -296,6 +321,8 @@ def _sparse(held: list, M, k: int | None, w2max: float | None, sigma: float,
     kk = min(k, n - 2) if k is not None else min(n - 2, k_min + CUTOFF_START)
     while True:
         v0 = np.random.default_rng(0).standard_normal(n)  # repeatable, unlike ARPACK's own
+        if C is not None:    # in the constrained space
+            v0 = v0 - C @ np.linalg.lstsq(C, v0, rcond=None)[0]
         try:
             lam, X = spla.eigsh(shape_only, k=kk, M=m_op, sigma=sigma, which="LM",
                                 OPinv=opinv, v0=v0)
@@ -335,7 +362,8 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
                        rigid_modes: int = 0,
                        shift_scale: float | None = None,
                        factorization: str = "auto", k_triangle: str = "full",
-                       overwrite_k: bool = False) -> Eigenpairs:
+                       overwrite_k: bool = False,
+                       constraints: np.ndarray | None = None) -> Eigenpairs:
     """Lowest modes of K φ = ω² M φ (see the module docstring for the method).
 
     Parameters
@@ -370,6 +398,12 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
         an upper triangle in CSR or a lower one in CSC (the layouts read in place), K
         itself is left an all-zero matrix of its shape, so that it does not keep them
         alive; otherwise K is left unchanged.
+    constraints : (n, c) array, optional
+        Modes sought with Cᵀ φ = 0 (e.g. C = M R: mass-orthogonal to motions R the caller
+        holds). Dense path: on a basis of Cᵀ's null space; sparse path: each shift-invert
+        step solves the saddle system [K − σM, C; Cᵀ, 0], (K − σM)⁻¹ with the rank-c
+        correction −Y (Cᵀ Y)⁻¹ Cᵀ (K − σM)⁻¹, Y = (K − σM)⁻¹ C, which is symmetric, so
+        the Lanczos iteration in the M inner product stays exact.
 
     Returns
     -------
@@ -423,11 +457,14 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
             raise RingsuiteError(f"cutoff_hz must be positive, got {cutoff_hz!r}")
         k = None
         w2max = (2 * np.pi * cutoff_hz) ** 2
+    C = _check_constraints(constraints, n)
+    if C is not None and k is not None:
+        k = min(k, n - C.shape[1])
     every_mode = k >= n - 1 if k is not None else np.isinf(w2max)
     floor_hz = _roundoff_floor_hz(K, M)
     if not sp.issparse(K) or n <= DENSE_LIMIT or every_mode:
         lam, X = _dense(full_from_lower(K) if k_lower else K,
-                        M.tocsr() if isinstance(M, KroneckerMass) else M, k, w2max)
+                        M.tocsr() if isinstance(M, KroneckerMass) else M, k, w2max, C)
         method, info = "dense", {}
     else:
         scale = shift_scale if shift_scale is not None else w2max
@@ -440,10 +477,11 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
         balance = _balancing(K, M, k_lower)
         if balance is not None:
             K, M = balance @ K @ balance, balance @ M @ balance
+            C = None if C is None else balance @ C
         held = [K]
         del K  # the solve releases K − σM (K's arrays, with overwrite_k) once factorised
         lam, X, info = _sparse(held, M, k, w2max, -scale, r, factorization, k_lower,
-                               overwrite_k)
+                               overwrite_k, C)
         if balance is not None:
             X = balance @ X
         method = "sparse"

@@ -122,8 +122,6 @@ def test_refusals(paper_rectangle, closed):
     inst, state = paper_rectangle
     with pytest.raises(RingsuiteError, match="contact must be one of"):
         solid_in_bore_modes(inst, state, 4, contact="band")
-    with pytest.raises(RingsuiteError, match="tilts carry no liner stiffness"):
-        solid_in_bore_modes(inst, state, 4, contact="line")
     ring = Ring.from_section(library_section("paper_table3"), 45.1e-3, 12e-3,
                              radius_is="outer")
     from ringsuite.solid.mesh import build_mesh

@@ -421,3 +421,22 @@ def test_cholmod_ordering_is_metis_and_falls_back_without_it():
         p = _ordering(analyze, A)
         assert np.array_equal(np.sort(p), np.arange(n))
         assert calls == (["metis", None] if refuse else ["metis"])
+
+
+@pytest.mark.parametrize("sparse", [False, True])
+def test_constraints_hold_a_motion_mass_orthogonally(sparse):
+    """The free-free chain with its translation held, Cᵀφ = 0 for C = M 1: no rigid mode
+    left, the elastic modes the free chain's (they are M-orthogonal to the translation);
+    dense on the null space, sparse through the saddle system."""
+    n_masses = 2 * DENSE_LIMIT + 1 if sparse else 40
+    M, K = chain(n_masses - 1, clamped=False)
+    C = M @ np.ones((n_masses, 1))
+    if sparse:
+        M, K = sp.csr_matrix(M), sp.csr_matrix(K)
+    ref = free_free_hz(n_masses, 5)
+    res = solve_eigenproblem(K, M, n_modes=4, rigid_modes=0, constraints=C,
+                             shift_scale=(2 * np.pi * ref[1]) ** 2)
+    np.testing.assert_allclose(res.frequencies_hz, ref[1:], rtol=1e-9)
+    np.testing.assert_allclose(C.T @ res.shapes.T, 0.0, atol=1e-10)
+    with pytest.raises(RingsuiteError, match="constraints must be"):
+        solve_eigenproblem(K, M, n_modes=4, constraints=C[:-1])
