@@ -1,0 +1,99 @@
+"""The 3D solid in the bore against the beam in the bore, on finer meshes (slow): the closed
+ring on a uniform foundation converging toward the beam's Fourier form within the beam's
+model error, and the paper's ring in its 89 mm bore (docs/bore.md, "The 3D solid in the
+bore")."""
+
+import math
+
+import numpy as np
+import pytest
+
+from ringsuite.analysis.beam_vs_solid import pair_modes
+from ringsuite.beam.modes import beam_centroid_line
+from ringsuite.bore.bore import Bore
+from ringsuite.bore.install import Installation
+from ringsuite.bore.modes import in_bore_modes, liner_stiffness
+from ringsuite.bore.solid_modes import solid_in_bore_modes
+from ringsuite.materials import Material
+from ringsuite.ring import Ring
+from ringsuite.section.library import library_section
+from ringsuite.section.shape import Section
+from ringsuite.solid.mesh import mesh_level
+from ringsuite.solid.modes import solid_modes
+from tests.bore.test_modes import fourier_in_plane
+
+pytestmark = pytest.mark.slow
+
+D, MAT = 89e-3, Material()
+ISO = Material(E=MAT.E, G=MAT.G_isotropic, rho=MAT.rho, nu=MAT.nu)
+
+
+def _in_plane(res):
+    return np.unique(np.round(res.frequencies_hz[np.array(res.kinds) == "in-plane"], 2))
+
+
+def test_closed_ring_on_a_foundation_converges_toward_the_beam():
+    """Rungs 1-3, orders 2-3: the solid with the liner falls toward the beam's Fourier form
+    and ends within the free ring's own solid-beam difference (the beam's thick-ring and
+    shear error); the foundation's share of ω² within 1e-3 (n = 2) and 3e-3 (n = 3) at
+    rungs 2 and 3 (measured −8.0e-4, −2.3e-3)."""
+    a, h, k = 3.244e-3, 1.067e-3, 1e7
+    ring = Ring.from_section(Section.rectangle(a, h), D / 2 - a / 2 + 1e-6, 0.0, material=MAT)
+    inst = Installation(ring, D, shear=False, elements=96, intervals=96)
+    state = inst.solve(Bore(D, contact_stiffness=k))
+    last = {}
+    for lvl in (1, 2, 3):
+        fk = _in_plane(solid_in_bore_modes(inst, state, 16, spec=mesh_level(lvl),
+                                           prestress=False))
+        f0 = _in_plane(solid_modes(ring, "closed", 16, mesh=mesh_level(lvl)))
+        for n, share_tol in ((2, 1e-3), (3, 3e-3)):
+            bk, b0 = (fourier_in_plane(ring, n, kk)[0] / (2 * math.pi) for kk in (k, 0.0))
+            sk, s0 = fk[n - 1], f0[n - 2]
+            if n in last:
+                assert sk < last[n]                          # nested orders: falls
+            last[n] = sk
+            if lvl >= 2:
+                assert (sk**2 - s0**2) / (bk**2 - b0**2) == pytest.approx(1, abs=share_tol)
+            if lvl == 3:
+                assert abs(sk / bk - 1) <= abs(s0 / b0 - 1)
+
+
+@pytest.fixture(scope="module")
+def paper_ring():
+    ring = Ring.from_section(library_section("paper_table3"), 45.1e-3, 12e-3,
+                             radius_is="outer", material=ISO
+                             ).with_free_shape("uniform", 0.3e-3, D)
+    inst = Installation(ring, D)
+    return inst, inst.solve(Bore(D, contact_stiffness=liner_stiffness(D)))
+
+
+def _paired(inst, state, lvl, n=8, **kw):
+    beam = in_bore_modes(inst, state, n, **kw)
+    solid = solid_in_bore_modes(inst, state, n + 4, spec=mesh_level(lvl), contact="line",
+                                **kw)
+    sl = solid.centroid_line
+    on = beam_centroid_line(beam.extras.model, beam.shapes, sl.s, sl.weights)
+    _, best, mac = pair_modes(on, sl, solid.frequencies_hz)
+    return beam, solid.frequencies_hz[best] / beam.frequencies_hz - 1, mac
+
+
+def test_paper_ring_with_the_groove_on_its_crown_line_is_the_beams(paper_ring):
+    """paper_table3 on its crown line, groove 1e10 N/m², pre-stressed, rung 2: eight modes
+    MAC > 0.999, out of plane within 1 %, in plane (the extensional modes) within 1.5 %
+    (measured +0.1…+0.5 % and +0.9 %, docs/bore.md)."""
+    inst, state = paper_ring
+    beam, diff, mac = _paired(inst, state, 2, groove_stiffness=1e10)
+    assert np.all(mac > 0.999)
+    op = np.array(beam.kinds) == "out-of-plane"
+    assert np.all(np.abs(diff[op]) < 1e-2) and np.all(np.abs(diff[~op]) < 1.5e-2), diff
+
+
+def test_paper_ring_cold_with_its_mean_plane_held(paper_ring):
+    """The default in-bore case (no groove: the mean plane held), rung 2: without the
+    pre-stress six modes within 0.5 % (measured 0.1-0.4 %); with it modes 3-6 within 1 %
+    (measured −0.04…+0.35 %; the first mode's pre-stress shift differs, docs/bore.md)."""
+    inst, state = paper_ring
+    _, diff, mac = _paired(inst, state, 2, n=6, prestress=False)
+    assert np.all(mac > 0.99) and np.all(np.abs(diff) < 5e-3), diff
+    _, diff, mac = _paired(inst, state, 2, n=6)
+    assert np.all(mac[2:] > 0.99) and np.all(np.abs(diff[2:]) < 1e-2), diff
