@@ -2,7 +2,9 @@
 the bore"): the paper's ring (45.1 mm outer, 12 mm gap, the free shape that presses
 uniformly on the 89 mm bore, closed gap 0.3 mm), the cast-iron liner estimate, pre-stress on.
 
-    OPENBLAS_NUM_THREADS=1 python tools/bore_solid_modes_measure.py [rungs, default 1,2,3]
+    OPENBLAS_NUM_THREADS=1 python tools/bore_solid_modes_measure.py [rungs [cases]]
+
+(rungs default 1,2,3; cases: indices into CASES, default all)
 
 (the beam with the solid's G = E/2(1+ν), as compare takes it).
 
@@ -28,7 +30,8 @@ from ringsuite.solid.mesh import mesh_level
 
 D = 0.089
 CASES = (("paper_rectangle", "line", 1e10), ("paper_rectangle", "face", 1e10),
-         ("paper_rectangle", "face", 0.0), ("paper_table3", "line", 1e10))
+         ("paper_rectangle", "face", 0.0), ("paper_table3", "line", 1e10),
+         ("paper_table3", "line", 0.0))
 
 
 def paper_ring(section: str) -> Ring:
@@ -69,5 +72,6 @@ def _listed(freqs, kinds) -> str:
 
 if __name__ == "__main__":
     rungs = [int(x) for x in (sys.argv[1] if len(sys.argv) > 1 else "1,2,3").split(",")]
-    for c in CASES:
-        case(*c, rungs)
+    pick = [int(x) for x in sys.argv[2].split(",")] if len(sys.argv) > 2 else range(len(CASES))
+    for i in pick:
+        case(*CASES[i], rungs)
