@@ -59,6 +59,12 @@ that way). Ring models, beam and solid alike, pass :func:`first_bending_omega2`,
 first Euler–Bernoulli bending mode of their developed length with their supports; a
 solve by cut-off defaults to ω_s = 2π f_cut.
 
+**Constraints** (``constraints``, C of shape (n, c)): the modes sought with Cᵀ φ = 0, e.g.
+C = M R for motions R held mass-orthogonally (the in-bore solid's mean plane). Dense: on
+an orthonormal basis of Cᵀ's null space. Sparse: each shift-invert step solves the saddle
+system [K − σM, C; Cᵀ, 0], i.e. (K − σM)⁻¹ − Y (Cᵀ Y)⁻¹ Yᵀ with Y = (K − σM)⁻¹ C (c more
+solves, once), a symmetric operator, so Lanczos in the M inner product is unchanged.
+
 **Repeatability.** ARPACK starts from a fixed vector (``np.random.default_rng(0)``):
 its own random start makes repeated solves differ in the last digits.
 
