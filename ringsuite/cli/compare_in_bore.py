@@ -68,11 +68,11 @@ def run_compare_in_bore(args: argparse.Namespace) -> int:
     n_dof = budget.solid_dof_estimate(ring, args.bc, args.mesh)
     budget.check(args, f"the in-bore 3D solid of about {n_dof:,} DOF",
                  IN_BORE_MEMORY_FACTOR * budget.solid_bytes(n_dof), "a coarser --mesh")
-    beam = in_bore_modes(inst, state, args.modes, groove_stiffness=groove,
-                         prestress=args.prestress)
     solid = solid_in_bore_modes(inst, state, args.modes + 4, spec=MESH_PRESETS[args.mesh],
                                 groove_stiffness=groove, prestress=args.prestress,
                                 contact=contact)
+    beam = in_bore_modes(inst, state, args.modes, groove_stiffness=groove,
+                         prestress=args.prestress)
     sl = solid.centroid_line
     on_solid = beam_centroid_line(beam.extras.model, beam.shapes, sl.s, sl.weights)
     m, best, mac = pair_modes(on_solid, sl, solid.frequencies_hz)

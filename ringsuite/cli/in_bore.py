@@ -88,13 +88,11 @@ def installed_from_options(args: argparse.Namespace, elements: int | None = None
         args.bore = args.in_bore          # a pattern is designed for the bore it goes in
     ring = ring_from_options(args)
     if isotropic:
-        import dataclasses
-
         from ringsuite.materials import Material
 
         mat = ring.material
-        ring = dataclasses.replace(ring, material=Material(E=mat.E, G=mat.G_isotropic,
-                                                           rho=mat.rho, nu=mat.nu))
+        ring = ring.with_material(Material(E=mat.E, G=mat.G_isotropic, rho=mat.rho,
+                                           nu=mat.nu))
     bore = bore_from_options(args, "--in-bore", default_stiffness=liner_stiffness(D))
     groove = quantity_option(args, "--groove-stiffness", "pressure") or 0.0
     kwargs = {"elements": elements} if elements else {}

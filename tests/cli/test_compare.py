@@ -103,3 +103,34 @@ def test_closed_ring_pairs_each_beam_pair_with_a_solid_pair(capsys):
     for p in pairs:
         assert p["mac"] > 0.999 and abs(p["difference"]) < 0.01
     assert pairs[0]["beam_hz"] == pytest.approx(pairs[1]["beam_hz"], rel=1e-8)
+
+
+def test_in_bore_pairs_the_installed_beam_with_the_installed_solid(capsys):
+    """``--in-bore``: the beam's frequencies are the in-bore beam's of the same ring with
+    G = E/2(1+ν), solved directly; on the contact line with the groove the solid's pair
+    with them by MAC > 0.99 within 3 % (coarse rung; docs/bore.md)."""
+    from ringsuite.bore.bore import Bore
+    from ringsuite.bore.install import Installation
+    from ringsuite.bore.modes import in_bore_modes, liner_stiffness
+
+    args = [*ARGS, "--free-shape", "uniform", "--in-bore", "89mm", "--solid-contact", "line",
+            "--groove-stiffness", "1e10", "--json"]
+    assert main(args) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["inputs"]["solid_contact"] == "line"
+    assert out["inputs"]["groove_stiffness_N_per_m2"] == 1e10
+    res = out["results"]
+    assert res["installed"]["closed_gap_m"] > 0 and len(res["solid_rigid_frequencies_hz"]) == 1
+    mat = Material()
+    ring = Ring.from_section(library_section("paper_rectangle"), 44.5e-3, 12e-3,
+                             radius_is="outer",
+                             material=Material(E=mat.E, G=mat.G_isotropic, rho=mat.rho,
+                                               nu=mat.nu)).with_free_shape("uniform", 0.3e-3,
+                                                                           89e-3)
+    inst = Installation(ring, 89e-3)
+    state = inst.solve(Bore(89e-3, contact_stiffness=liner_stiffness(89e-3)))
+    ref = in_bore_modes(inst, state, 3, groove_stiffness=1e10)
+    np.testing.assert_allclose([p["beam_hz"] for p in res["pairs"]], ref.frequencies_hz,
+                               rtol=1e-9)
+    for p in res["pairs"]:
+        assert p["mac"] > 0.99 and abs(p["solid_hz"] / p["beam_hz"] - 1) < 0.03

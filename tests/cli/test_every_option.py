@@ -141,19 +141,17 @@ def _in_bore_rows(m: list[str], mc: list[str]) -> dict:
 
 def _compare_in_bore_rows(c: list[str]) -> dict:
     """``compare --in-bore D``: the installed beam and solid paired (the ring with the free
-    shape that presses uniformly; the options are ``modes --in-bore``'s)."""
-    ib = sub(sub(c, "--free-shape", "uniform"), "--in-bore", "89mm")
+    shape that presses uniformly; the options are ``modes --in-bore``'s). The runs carry the
+    groove's stiffness: without it the beam holds its mean plane, 5x the CPU time."""
+    ib = sub(sub(sub(c, "--free-shape", "uniform"), "--in-bore", "89mm"),
+             "--groove-stiffness", "1e10")
     without = ["belong", "--in-bore"]
     rows = {"--in-bore": [(ib, CHANGES),
                           (sub(ib, "--estimate"), ("refused", ["--in-bore", "--estimate"]))]}
     for option, value in (("--distortion", "2:5:0"), ("--contact-stiffness", "1e10"),
-                          ("--groove-stiffness", "1e9")):
+                          ("--groove-stiffness", "1e9"), ("--solid-contact", "line")):
         rows[option] = [(sub(ib, option, value), CHANGES, ib),
                         (sub(c, option, value), ("refused", [option, *without]))]
-    grooved = sub(ib, "--groove-stiffness", "1e9")    # on the line the tilts need the groove
-    rows["--solid-contact"] = [(sub(grooved, "--solid-contact", "line"), CHANGES, grooved),
-                               (sub(c, "--solid-contact", "line"),
-                                ("refused", ["--solid-contact", "--in-bore"]))]
     rows["--bore-profile"] = [(sub(ib, "--bore-profile", "bore_profile.csv"), CHANGES, ib)]
     rows["--gas-pressure"] = [(sub(ib, "--gas-pressure", "2bar"),
                                ("refused", ["no gas pressure", "--gas-pressure"]))]
