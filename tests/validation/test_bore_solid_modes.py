@@ -97,3 +97,50 @@ def test_paper_ring_cold_with_its_mean_plane_held(paper_ring):
     assert np.all(mac > 0.99) and np.all(np.abs(diff) < 5e-3), diff
     _, diff, mac = _paired(inst, state, 2, n=6)
     assert np.all(mac[2:] > 0.99) and np.all(np.abs(diff[2:]) < 1e-2), diff
+
+
+@pytest.mark.parametrize("frac", [0.3, -0.6])
+def test_uniform_moment_on_the_solid_is_the_beams_fourier_form(frac):
+    """A closed ring with a uniform eigen-curvature (a self-equilibrated uniform moment
+    M_ip = frac · EI_op/R, the beam's sign; −: the installed ring's): the solid's K_σ against
+    the beam's K_M in its Fourier closed form, out of plane n = 2, 3, within 3e-3 (measured
+    1.3e-3 and 8e-4 at +0.3, 2e-4 and 1e-4 at −0.6; rung 2)."""
+    import scipy.sparse as sp
+
+    from ringsuite.beam.strain_operators import beam_coefficients
+    from ringsuite.bore.reference import reference
+    from ringsuite.bore.solid_check import fibre_eigenstrain
+    from ringsuite.modal.solve import solve_eigenproblem
+    from ringsuite.solid.loads import eigenstrain_load
+    from ringsuite.solid.mesh import build_mesh
+    from ringsuite.solid.model import assemble_upper
+    from ringsuite.solid.modes import centroid_line, shift_scale
+    from ringsuite.solid.prestress import initial_stress_stiffness
+    from ringsuite.solid.statics import solve_static
+    from tests.bore import fourier
+    from tests.bore.test_prestress import closed_ring
+
+    ring = closed_ring()
+    ref = reference(ring, D, elements=48, shear=False)
+    coef = beam_coefficients(ring, "curved", warping=ref.model.warping, shear=False)
+    R, mat = ref.radius, ring.material
+    M0 = frac * coef.C[2, 2] / R
+    beam = []
+    for n in (2, 3):
+        K0, Mm, d, wq = fourier.ring_matrices(coef, n, ref.fields)
+        used = [i for i in fourier.OUT_OF_PLANE if Mm[i, i] > 0]
+        op = np.ix_(used, used)
+        beam.append(fourier.frequencies((K0 + fourier.moment_terms(coef, d, wq, M0))[op],
+                                        Mm[op])[0])
+    mesh = build_mesh(ring, mesh_level(2), "closed")
+    U, Mn = assemble_upper(mesh, mat)
+    strain = fibre_eigenstrain(lambda s: 1 / R + M0 / coef.C[1, 1] + 0 * s, R)  # κ* = −M/EI
+    u0 = solve_static(mesh, U, Mn, eigenstrain_load(mesh, mat, strain)[0]).displacement
+    Ks, _ = initial_stress_stiffness(mesh, mat, u0, strain)
+    eig = solve_eigenproblem((U + sp.triu(U, 1).T + Ks).tocsr(),
+                             sp.kron(Mn, sp.identity(3), format="csr"), n_modes=10,
+                             rigid_modes=6, shift_scale=shift_scale(mesh, mat))
+    fr = centroid_line(mesh, eig.shapes.reshape(-1, mesh.n_nodes, 3)).fractions()
+    op = np.unique(np.round([f for f, r in zip(eig.frequencies_hz, fr, strict=True)
+                             if r[2] + r[3] > r[0] + r[1]], 3))
+    np.testing.assert_allclose(op[:2], beam, rtol=3e-3)
