@@ -131,3 +131,33 @@ def test_refusals(paper_rectangle, closed):
     gas = cinst.solve(Bore(D, contact_stiffness=K_LINER, gas_pressure=1e5))
     with pytest.raises(RingsuiteError, match="no gas pressure"):
         solid_in_bore_modes(cinst, gas, 4)
+
+
+def test_the_face_over_its_height_is_a_twist_foundation():
+    """The liner spread over the running face (k/h_f) resists the section's twist by
+    ½ k h_f²/12 φ² per unit bore length, which the beam's contact line has not: the closed
+    ring's out-of-plane modes (no pre-stress, k = 1e8 N/m²) are the beam's Fourier form with
+    that twist foundation added, n = 1 (the tilt, rigid on a line) and 2 within 2.5e-3 at
+    rung 2 (measured 1.2e-3 and 1.5e-3; rung 3 1.2e-3, 1.3e-3), and n = 2 is 4.4 % above the
+    beam's without it."""
+    from ringsuite.beam.strain_operators import beam_coefficients
+    from ringsuite.bore.reference import reference
+    from tests.bore import fourier
+
+    k = 1e8
+    ring = Ring.from_section(Section.rectangle(A, H), D / 2 - A / 2 + 1e-6, 0.0, material=MAT)
+    inst = Installation(ring, D, shear=False, elements=48, intervals=48)
+    state = inst.solve(Bore(D, contact_stiffness=k))
+    ref = reference(ring, D, elements=48, shear=False)
+    coef = beam_coefficients(ring, "curved", warping=ref.model.warping, shear=False)
+    expected = []
+    for n in (1, 2):
+        K, Mm, _, _ = fourier.ring_matrices(coef, n, ref.fields)
+        K[3, 3] += k * H**2 / 12 * math.pi * D / 2                # ½ k h²/12 ∫ φ² dℓ
+        op = np.ix_(*[[i for i in fourier.OUT_OF_PLANE if Mm[i, i] > 0]] * 2)
+        expected.append(fourier.frequencies(K[op], Mm[op])[0])
+        plain = fourier.frequencies(fourier.ring_matrices(coef, n, ref.fields)[0][op], Mm[op])
+    res = solid_in_bore_modes(inst, state, 8, spec=mesh_level(2), prestress=False)
+    f = np.unique(np.round(res.frequencies_hz[np.array(res.kinds) == "out-of-plane"], 3))
+    np.testing.assert_allclose(f[:2], expected, rtol=2.5e-3)
+    assert f[1] > 1.04 * plain[0]
