@@ -55,6 +55,8 @@ def build_parser(argv: list[str] | None = None) -> Parser:
 
     Only the command named in ``argv`` (if any) is imported and registers its options;
     the others are listed by their summaries, so ``--help`` and ``--version`` start fast.
+    The summaries (each read by parsing its module's source) are read only when the
+    top-level help can be printed: no command named, or ``-h``/``--help`` before it.
     ``argv`` None registers every command in full.
     """
     parser = Parser(   # negative numbers are values; usage errors are one error line
@@ -66,12 +68,15 @@ def build_parser(argv: list[str] | None = None) -> Parser:
     names = {_command(n) for n in COMMAND_MODULES}
     wanted = names if argv is None else set(argv) & names
     chosen = next((a for a in (argv or []) if not a.startswith("-")), None)
+    listing = chosen is None or bool({"-h", "--help"} & set(argv[:argv.index(chosen)]))
     for name in COMMAND_MODULES:
         cmd = _command(name)
         if argv is None or cmd == chosen or (chosen is None and cmd in wanted):
             importlib.import_module(f"ringsuite.cli.{name}").add_parser(sub)
-        else:
+        elif listing:
             sub.add_parser(cmd, help=_summary(name), add_help=False)
+        else:
+            sub.add_parser(cmd, add_help=False)
     return parser
 
 

@@ -9,16 +9,15 @@ from __future__ import annotations
 
 import argparse
 
-from ringsuite.beam.clamp import FOUNDATION_QUANTITIES, FOUNDATION_UNITS
-from ringsuite.beam.discretisation import DISCRETISATIONS
-from ringsuite.beam.model import BOUNDARY_CONDITIONS, CLAMP_QUANTITIES, DEFAULT_DISCRETISATION
-from ringsuite.beam.strain_operators import FORMULATIONS
 from ringsuite.cli.parser import fraction, positive_int
 from ringsuite.errors import RingsuiteError
 from ringsuite.materials import Material, material_from
 from ringsuite.ring import Ring, load_ring_properties
-from ringsuite.solid.refine import MAX_DOF
 from ringsuite.units import parse_length, parse_quantity
+
+# The beam's and the solid's names (their option choices, MAX_DOF) are imported where an
+# option needs them: a command imports only the models it runs (`fea` no beam, `modes`
+# no solid; tests/cli/test_main.py checks `fea`'s imports).
 
 
 def add_geometry_options(p: argparse.ArgumentParser, *, props: bool = True,
@@ -159,6 +158,10 @@ def add_shear_option(p: argparse.ArgumentParser) -> None:
 def add_ring_options(p: argparse.ArgumentParser) -> None:
     """Geometry options (with the free shape) plus boundary condition, formulation and
     grid options."""
+    from ringsuite.beam.discretisation import DISCRETISATIONS
+    from ringsuite.beam.model import BOUNDARY_CONDITIONS, CLAMP_QUANTITIES, DEFAULT_DISCRETISATION
+    from ringsuite.beam.strain_operators import FORMULATIONS
+
     add_geometry_options(p, free_shape=True)
     p.add_argument("--bc", choices=BOUNDARY_CONDITIONS, default="free-free",
                    help="boundary condition (default free-free)")
@@ -197,6 +200,8 @@ def progress_printer(args: argparse.Namespace, name: str):
 def add_solid_refinement_options(p: argparse.ArgumentParser, tol_note: str = "") -> None:
     """``--tol`` and ``--max-dof``: climb the solid's preset ladder to a tolerance (``fea``,
     ``compare``; :func:`ringsuite.solid.refine.converged_modes`)."""
+    from ringsuite.solid.refine import MAX_DOF
+
     p.add_argument("--tol", type=fraction, default=None,
                    help="refine the solid (climb the preset ladder) until every frequency's "
                         f"relative error estimate is below TOL, in (0, 1), e.g. 5e-4{tol_note}")
@@ -208,6 +213,8 @@ def add_solid_refinement_options(p: argparse.ArgumentParser, tol_note: str = "")
 def refinement_from_options(args: argparse.Namespace) -> tuple[float | None, int]:
     """``(tol, max_dof)`` of :func:`add_solid_refinement_options`: ``--max-dof`` without
     ``--tol`` is refused (it bounds the climb only)."""
+    from ringsuite.solid.refine import MAX_DOF
+
     if args.max_dof is not None and args.tol is None:
         raise RingsuiteError(f"--max-dof {args.max_dof} bounds the refinement --tol climbs; "
                              "give --tol too, or drop --max-dof")
@@ -249,6 +256,8 @@ def tolerance_status(estimate: dict, status: int = 0) -> int:
 def add_clamp_arc_options(p: argparse.ArgumentParser, *, foundation: bool = True) -> None:
     """``--clamp-arc LENGTH`` and (``foundation``) the ``--foundation-Q K`` stiffnesses; the
     study parameters ``clamp_arc`` and ``foundation_Q`` have the same names."""
+    from ringsuite.beam.clamp import FOUNDATION_QUANTITIES, FOUNDATION_UNITS
+
     g = p.add_argument_group("clamp over an arc (clamped-free; docs/clamp.md)")
     g.add_argument("--clamp-arc", default=None, metavar="LENGTH",
                    help="clamped arc length from s = 0, e.g. 5mm (bare numbers are metres): "
@@ -265,6 +274,8 @@ def add_clamp_arc_options(p: argparse.ArgumentParser, *, foundation: bool = True
 def clamp_params_from_options(args: argparse.Namespace) -> dict[str, float]:
     """The ``clamp_arc`` [m] and ``foundation_Q`` (SI) the options give, as study parameters
     (only those given)."""
+    from ringsuite.beam.clamp import FOUNDATION_QUANTITIES, FOUNDATION_UNITS
+
     out: dict[str, float] = {}
     if getattr(args, "clamp_arc", None) is not None:
         out["clamp_arc"] = parse_length(args.clamp_arc)

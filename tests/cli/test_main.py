@@ -34,3 +34,23 @@ def test_help_and_version_do_not_import_the_models():
 def test_a_command_still_parses_its_own_options(capsys):
     assert main(["kinds", "--json"]) == 0
     assert "beam_modes" in capsys.readouterr().out
+
+
+def test_fea_imports_only_what_it_runs():
+    """A whole ``fea`` run (the coarse mesh, the cheapest solve) imports neither the
+    figures' and the stores' libraries nor the rooms and commands it does not run: its
+    process starts at the solid's own import cost (docs/solid_fea.md, "The process
+    around the solve")."""
+    code = ("import sys\nfrom ringsuite.cli.main import main\n"
+            "assert main(['fea', '--rect', '3.244mm', '1.067mm', '--radius', '42.878mm',"
+            " '--gap', '11.92mm', '--mesh', 'coarse', '--no-estimate', '--modes', '2',"
+            " '--json', '--quiet']) == 0\n"
+            "print(sorted(m for m in sys.modules if m.split('.')[0] in ('matplotlib', 'h5py',"
+            " 'dask', 'trimesh', 'PIL') or m.startswith(('ringsuite.beam', 'ringsuite.study',"
+            " 'ringsuite.analysis', 'ringsuite.dynamics', 'ringsuite.bore', 'ringsuite.api'))"
+            " or m.startswith('ringsuite.cli.') and m.split('.')[2] in"
+            " ('section', 'modes', 'compare', 'sweep', 'study', 'report', 'analyse')))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True)
+    assert '"frequency_hz"' in out.stdout  # the run printed its modes
+    assert out.stdout.strip().splitlines()[-1] == "[]"
