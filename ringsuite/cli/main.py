@@ -24,6 +24,32 @@ from ringsuite.errors import RingsuiteError
 for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
+
+def _one_malloc_arena() -> None:
+    """Every thread of the process allocates from the C library's main arena
+    (glibc's ``mallopt(M_ARENA_MAX, 1)``), unless ``MALLOC_ARENA_MAX`` is set.
+
+    The CLI computes in a worker thread (:mod:`ringsuite.cli.interrupt`), and rslab
+    factorises in threads of its own; glibc gives each such thread an arena of its own,
+    whose freed blocks stay mapped from one solve to the next, so a rung of ``fea
+    --tol`` peaked on top of the rungs below's leftovers (the rectangle's peak 264 ->
+    238 MB, the L's 1 755 -> 1 718 MB; docs/solid_fea.md, "The process around the
+    solve"). A no-op where the C library has no ``mallopt``.
+    """
+    if "MALLOC_ARENA_MAX" in os.environ:
+        return
+    import ctypes
+
+    try:
+        mallopt = ctypes.CDLL(None).mallopt
+    except (OSError, AttributeError):
+        return
+    mallopt(-8, 1)  # M_ARENA_MAX (glibc's malloc.h)
+
+
+_one_malloc_arena()  # before any thread is started (an arena is bound at a thread's first
+#                      allocation)
+
 #: Sub-command modules, in the order ``ringsuite --help`` lists them.
 COMMAND_MODULES: list[str] = [
     "section", "free_shape", "modes", "fea", "compare", "sweep", "bore", "analyse", "study",

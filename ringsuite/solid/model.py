@@ -156,6 +156,30 @@ def _pairs(conn: np.ndarray, n: int):
     return rows, cols, np.searchsorted(rows, np.arange(n + 1)), inv.reshape(k, a * a)
 
 
+def _scatter_upper(k_data: np.ndarray, k_ind: np.ndarray, base: np.ndarray, c: np.ndarray,
+                   blk: np.ndarray, col3: np.ndarray, off_diagonal: np.ndarray) -> None:
+    """Add the 3x3 blocks ``blk`` (9, n) (component 3i + j in row 3i + j) into K's upper
+    triangle in CSR (:func:`assemble_upper`) and write their columns.
+
+    ``base`` (n,) is each block's first entry in its node row's DOF row 3a (the row's
+    start plus 3 e, e the block's place in the row), ``c`` (n,) the row's block count,
+    ``col3`` (n,) the column 3b of the block's node, ``off_diagonal`` (n,) False for the
+    diagonal node block, of which only the entries j >= i are stored: DOF row 3a + i
+    holds 3c − i entries, so it starts 3ic − i(i − 1)/2 entries after row 3a, and entry
+    (i, j) of block e lies 3e + j − i after the row's start.
+    """
+    for i in range(3):
+        row = base + (3 * i * c - i * (i - 1) // 2 - i)  # entry (i, j) at row + j
+        for jj in range(3):
+            if jj < i:  # the diagonal block keeps j >= i only
+                pos, val, col = (row[off_diagonal] + jj, blk[3 * i + jj][off_diagonal],
+                                 col3[off_diagonal])
+            else:
+                pos, val, col = row + jj, blk[3 * i + jj], col3
+            k_data[pos] += val
+            k_ind[pos] = col + jj
+
+
 def assemble_upper(mesh: SolidMesh, material: Material | None = None):
     """K's upper triangle [N/m] and the scalar node mass M_s [kg], what the eigensolver reads.
 
@@ -278,20 +302,11 @@ def assemble_upper(mesh: SolidMesh, material: Material | None = None):
                     else:
                         sel, e = slice(None), e_next + (a_off[t] - a_dg[st1] - 1) * s_rlen
                     r = st1 * m + s_rows[sel]  # node rows of the section pairs
-                    start, c = row_ptr[3 * r], c_up[r]
                     col3 = 3 * (st2 * m + s_cols[sel])
                     blk = sec_k[k1, k2][:, sel].copy()  # (a view for sel = all)
                     _rotate_components(blk, th[st1], th[st2])
-                    for i in range(3):
-                        for jj in range(3):
-                            pos = start + 3 * i * c - (i == 2) + 3 * e + jj - i
-                            if jj < i:  # the diagonal block keeps j >= i only
-                                keep = e > 0
-                                pos, val, col = pos[keep], blk[3 * i + jj][keep], col3[keep]
-                            else:
-                                val, col = blk[3 * i + jj], col3
-                            k_data[pos] += val
-                            k_ind[pos] = col + jj
+                    _scatter_upper(k_data, k_ind, row_ptr[3 * r] + 3 * e, c_up[r], blk, col3,
+                                   e > 0)
         del sec_k, sec_m
     K = sp.csr_matrix((k_data, k_ind, row_ptr.astype(idx)), shape=(3 * nn, 3 * nn))
     M = sp.csr_matrix((m_data, m_ind, node_ptr.astype(m_idx)), shape=(nn, nn))
