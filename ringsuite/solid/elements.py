@@ -26,6 +26,7 @@ and p + 1 Gauss points along the arc.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -167,8 +168,19 @@ class SectionCell:
         return self.N.shape[1]
 
 
+def _frozen(*arrays: np.ndarray) -> None:
+    """Make the arrays of a cached reference element read-only (every caller shares them)."""
+    for a in arrays:
+        a.flags.writeable = False
+
+
+@functools.cache
 def section_cell(name: str) -> SectionCell:
-    """Return the ``"tri6"`` or a ``"quad<(q+1)²>"`` (q = 2 … 8) section cell."""
+    """Return the ``"tri6"`` or a ``"quad<(q+1)²>"`` (q = 2 … 8) section cell.
+
+    Made once per process (its arrays read-only): a ladder of the solid asks for it at
+    every mesh, assembly and post-processing step.
+    """
     if name == "tri6":
         pts, w = _tri_rule()
         n, d = tri_p2(pts[:, 0], pts[:, 1])
@@ -178,6 +190,7 @@ def section_cell(name: str) -> SectionCell:
         n, d = quad_lagrange(pts[:, 0], pts[:, 1], q)
     else:  # pragma: no cover - internal
         raise ValueError(f"unknown section cell {name!r}")
+    _frozen(pts, w, n, d)
     return SectionCell(name, pts, w, n, d)
 
 
@@ -235,9 +248,15 @@ def element_name(section: str, arc_order: int) -> str:
 
 
 def swept_element(section: str, arc_order: int = 2) -> SolidElement:
-    """The reference element ``section`` cell x Lagrange line of order ``arc_order``."""
+    """The reference element ``section`` cell x Lagrange line of order ``arc_order``
+    (made once per process, its arrays read-only)."""
     if not (isinstance(arc_order, (int, np.integer)) and arc_order >= 1):
         raise ValueError(f"arc order must be a positive integer, got {arc_order!r}")
+    return _swept_element(section, int(arc_order))
+
+
+@functools.cache
+def _swept_element(section: str, arc_order: int) -> SolidElement:
     sec = section_cell(section)
     znodes = gll_points(int(arc_order))
     gz, gzw = np.polynomial.legendre.leggauss(int(arc_order) + 1)
@@ -250,8 +269,9 @@ def swept_element(section: str, arc_order: int = 2) -> SolidElement:
     nen = len(znodes) * sec.n_nodes
     dN = np.concatenate([d_sec, d_z], axis=-1).reshape(nq, nen, 3)
     w = np.einsum("z,s->zs", gzw, sec.weights).ravel()
-    return SolidElement(element_name(section, int(arc_order)), sec, int(arc_order), znodes,
-                        w, n.reshape(nq, nen), dN)
+    n = n.reshape(nq, nen)
+    _frozen(znodes, w, n, dN)
+    return SolidElement(element_name(section, arc_order), sec, arc_order, znodes, w, n, dN)
 
 
 def solid_element(name: str) -> SolidElement:
