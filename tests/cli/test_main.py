@@ -1,5 +1,9 @@
+import os
+import platform
 import subprocess
 import sys
+
+import pytest
 
 from ringsuite.cli.main import main
 
@@ -54,3 +58,21 @@ def test_fea_imports_only_what_it_runs():
                          check=True)
     assert '"frequency_hz"' in out.stdout  # the run printed its modes
     assert out.stdout.strip().splitlines()[-1] == "[]"
+
+
+@pytest.mark.skipif(platform.libc_ver()[0] != "glibc", reason="glibc's malloc arenas")
+def test_the_cli_allocates_from_one_malloc_arena():
+    """Importing the CLI sets glibc's arena count to one, so its worker thread (and rslab's)
+    allocate from the main arena (docs/solid_fea.md, "The process around the solve"):
+    ``malloc_stats`` lists one arena after a thread has allocated; two when
+    ``MALLOC_ARENA_MAX`` overrides it (the user's setting wins)."""
+    code = ("import ctypes, sys, threading\nimport ringsuite.cli.main\nkeep = []\n"
+            "t = threading.Thread(target=lambda: keep.extend(bytearray(1000)"
+            " for _ in range(2000)))\nt.start(); t.join()\nsys.stderr.flush()\n"
+            "ctypes.CDLL(None).malloc_stats()\n")
+    counts = []
+    for env in ({}, {"MALLOC_ARENA_MAX": "8"}):
+        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                             check=True, env={**os.environ, **env})
+        counts.append(sum(line.startswith("Arena ") for line in out.stderr.splitlines()))
+    assert counts == [1, 2]
