@@ -26,12 +26,37 @@ Every function returns a symmetric sparse matrix over the reference beam's DOFs;
 
 from __future__ import annotations
 
+import hashlib
+import weakref
 from types import SimpleNamespace
 
 import numpy as np
 import scipy.sparse as sp
 
 from ringsuite.beam.strain_operators import mass_kinematics, strain_measures
+
+#: The field-derivative operators per discretisation, by the points' bytes and the highest
+#: order (a pre-stress assembled again on an installation's quadrature points, as every
+#: second-order solve does, evaluates them once).
+_OPERATORS: dict[int, dict] = {}
+
+
+def field_derivatives(ref, s: np.ndarray, top: int) -> dict:
+    """``{(field, order): disc.evaluate(s, field, order)}`` for every field of ``ref`` and
+    order 0 … ``top`` (sparse, (len(s), ndof)), memoised per discretisation and ``s``."""
+    s = np.ascontiguousarray(s, dtype=float)
+    disc = ref.model.disc
+    cache = _OPERATORS.get(id(disc))
+    if cache is None:          # (by id: the discretisation is unhashable; dropped with it)
+        cache = _OPERATORS[id(disc)] = {}
+        weakref.finalize(disc, _OPERATORS.pop, id(disc), None)
+    key = (hashlib.blake2b(s.tobytes(), digest_size=16).digest(), s.size, tuple(ref.fields),
+           top)
+    d = cache.get(key)
+    if d is None:
+        d = cache[key] = {(f, o): ref.model.disc.evaluate(s, f, o)
+                          for f in ref.fields for o in range(top + 1)}
+    return d
 
 
 def point_motion(ref, s: np.ndarray, eta: float, zeta: float, order: int = 0):
@@ -43,7 +68,8 @@ def point_motion(ref, s: np.ndarray, eta: float, zeta: float, order: int = 0):
     """
     model = ref.model
     R, ya, za = ref.radius, model.ring.section.y_alpha, model.ring.section.z_alpha
-    d = {(f, o): model.disc.evaluate(s, f, o + order) for f in ref.fields for o in (0, 1)}
+    D = field_derivatives(ref, s, order + 1)
+    d = {(f, o): D[f, o + order] for f in ref.fields for o in (0, 1)}
     kin = mass_kinematics(1.0 / R, d, R / (R + ya), ya, za)
     return SimpleNamespace(u=(kin["u"] + zeta * kin["phi"]).tocsr(),
                            v=(kin["v"] + eta * kin["beta_z"] - zeta * kin["beta_r"]).tocsr(),
@@ -82,7 +108,7 @@ def moment_stiffness(ref, s: np.ndarray, w: np.ndarray, m_ip: np.ndarray, m_op: 
     """
     model = ref.model
     R, ya, za = ref.radius, model.ring.section.y_alpha, model.ring.section.z_alpha
-    d = {(f, o): model.disc.evaluate(s, f, o) for f in ref.fields for o in (0, 1, 2)}
+    d = field_derivatives(ref, s, 2)
     kin = mass_kinematics(1.0 / R, d, R / (R + ya), ya, za)
     eps = strain_measures(1.0 / R, d, R / (R + ya))
     br, ph, bz = kin["beta_r"].tocsr(), kin["phi"].tocsr(), kin["beta_z"].tocsr()

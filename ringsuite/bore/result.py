@@ -228,8 +228,9 @@ def stress_resultants(inst, s: np.ndarray, x: np.ndarray) -> np.ndarray:
     """C (e − e*) (8, len(s)) at ``s`` [m] of displacement ``x``: the generalised forces
     conjugate to the strain measures (row 0 the axial force N [N], tension positive; rows
     1–3 the moments conjugate to κ_ip, κ_op and the twist [N·m])."""
-    d = inst.ref.model.disc
-    ops = {(f, o): d.evaluate(s, f, o) for f in inst.ref.fields for o in (0, 1, 2)}
+    from ringsuite.bore.prestress import field_derivatives
+
+    ops = field_derivatives(inst.ref, s, 2)
     e, C = _strains(inst, s, x, ops)
     return C @ e
 
@@ -238,9 +239,11 @@ def stress_resultant_rates(inst, s: np.ndarray, x: np.ndarray) -> np.ndarray:
     """d/ds of :func:`stress_resultants` (8, len(s)) [N/m, N]: C (e' − e*') (the strain
     measures have constant coefficients on the reference circle, so e' is the measures of
     the fields' derivatives; e*' from the free shape's κ_f')."""
+    from ringsuite.bore.prestress import field_derivatives
+
     ref = inst.ref
-    d = ref.model.disc
-    ops = {(f, o): d.evaluate(s, f, o + 1) for f in ref.fields for o in (0, 1, 2)}
+    D = field_derivatives(ref, s, 3)
+    ops = {(f, o): D[f, o + 1] for f in ref.fields for o in (0, 1, 2)}
     C = _coefficients(inst)
     e = (_strain_operator(inst, s, ops) @ x).reshape(C.shape[0], s.size)
     ring = inst.ring

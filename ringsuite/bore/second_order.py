@@ -44,14 +44,16 @@ def _kkt(K: sp.spmatrix, rows: sp.spmatrix, block: sp.spmatrix | None):
 
 
 def constrained_solve(K: sp.spmatrix, rows: sp.spmatrix, block: sp.spmatrix | None,
-                      f: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+                      f: np.ndarray, c: np.ndarray, factored=None
+                      ) -> tuple[np.ndarray, np.ndarray]:
     """x and the multipliers μ of
 
         [K  Cᵀ] [x]   [f]
         [C  −B] [μ] = [c]      (C = ``rows``, B = ``block``: positive semi-definite, or None)
 
-    by SuperLU and two steps of iterative refinement on the system's own residual."""
-    A, lu = _kkt(K, rows, block)
+    by SuperLU and two steps of iterative refinement on the system's own residual
+    (``factored``: the matrix and its LU from :func:`_kkt`, when made before)."""
+    A, lu = factored or _kkt(K, rows, block)
     rhs = np.r_[f, c]
     z = lu.solve(rhs)
     for _ in range(2):
@@ -61,7 +63,8 @@ def constrained_solve(K: sp.spmatrix, rows: sp.spmatrix, block: sp.spmatrix | No
 
 
 def eversion_load_factor(K: sp.spmatrix, K2: sp.spmatrix, rows: sp.spmatrix,
-                         block: sp.spmatrix | None, start: np.ndarray, k: int = 4) -> float:
+                         block: sp.spmatrix | None, start: np.ndarray, k: int = 4,
+                         factored=None) -> float:
     """Λ [-]: the least factor on the pre-stress at which K + Λ K_σ (K_σ = K2 − K) is
     singular on the constraints (``rows``, ``block`` as :func:`constrained_solve`): the
     first eversion (or out-of-plane buckling) load over the installed one; ≤ 1 when the
@@ -75,7 +78,7 @@ def eversion_load_factor(K: sp.spmatrix, K2: sp.spmatrix, rows: sp.spmatrix,
     1/κ ≈ 0, out of the way; the pencil the other way round, K_c⁻¹ K_σ, was erratic on
     them. On an elastic liner K2 carries the liner's springs and K does not."""
     n, m = K.shape[0], rows.shape[0]
-    _, lu = _kkt(K2, rows, block)
+    _, lu = factored or _kkt(K2, rows, block)
 
     def apply(v: np.ndarray) -> np.ndarray:
         return lu.solve(np.r_[K @ v, np.zeros(m)])[:n]
@@ -126,7 +129,9 @@ def second_order_displacement(inst, installed, active: np.ndarray, f: np.ndarray
     if groove_stiffness > 0.0:
         K = (K + groove_support(inst, groove_stiffness)).tocsr()
     K2 = (K + prestress_stiffness(inst, installed)).tocsr()
-    load_factor = eversion_load_factor(K, K2, rows, block, installed.displacement)
+    factored = _kkt(K2, rows, block)
+    load_factor = eversion_load_factor(K, K2, rows, block, installed.displacement,
+                                       factored=factored)
     if not load_factor > 1.0:
         raise RingsuiteError(
             f"the installed ring is unstable in the bore: its installed pre-stress (the "
@@ -136,7 +141,7 @@ def second_order_displacement(inst, installed, active: np.ndarray, f: np.ndarray
             f"support (modes --in-bore --groove-stiffness, groove_stiffness), a lower "
             f"tangential force (a smaller free gap) or a section stiffer against eversion "
             f"(larger I_yy)")
-    x, _ = constrained_solve(K2, rows, block, f, np.r_[b0[ia], np.zeros(h)])
+    x, _ = constrained_solve(K2, rows, block, f, np.r_[b0[ia], np.zeros(h)], factored)
     return x, load_factor
 
 
