@@ -138,9 +138,9 @@ def second_order_displacement(inst, installed, active: np.ndarray, f: np.ndarray
             f"closing moments, the hoop force) is {1.0 / load_factor:.3g} times its first "
             f"eversion (or out-of-plane buckling) load (K + K_sigma on its contact is not "
             f"positive definite), so it has no second-order twist; give the groove's axial "
-            f"support (modes --in-bore --groove-stiffness, groove_stiffness), a lower "
-            f"tangential force (a smaller free gap) or a section stiffer against eversion "
-            f"(larger I_yy)")
+            f"support (--groove-stiffness of bore and modes --in-bore, study key "
+            f"groove_stiffness), a lower tangential force (a smaller free gap) or a section "
+            f"stiffer against eversion (larger I_yy)")
     x, _ = constrained_solve(K2, rows, block, f, np.r_[b0[ia], np.zeros(h)], factored)
     return x, load_factor
 

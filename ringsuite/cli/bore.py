@@ -31,6 +31,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "rho": "the installed ring is a static problem: density is not used"})
     add_bore_option(p, required=True)
     add_bore_condition_options(p, "default a rigid liner")
+    add_groove_option(p)
     p.add_argument("--conformability", default=None, metavar="N,...",
                    help="also print the largest amplitude of each order the ring follows "
                         "without light, e.g. 2,3,4")
@@ -60,6 +61,16 @@ def add_bore_condition_options(p: argparse.ArgumentParser, liner_default: str) -
                         f"1e11; {liner_default}")
     p.add_argument("--gas-pressure", default=None, metavar="P",
                    help="gas pressure behind the ring (its inner face), e.g. 5bar")
+
+
+def add_groove_option(p: argparse.ArgumentParser | argparse._ArgumentGroup) -> None:
+    """``--groove-stiffness``: the groove's axial support of the installed ring (one
+    definition for ``bore``, ``modes --in-bore`` and ``compare --in-bore``; study key
+    ``groove_stiffness``)."""
+    p.add_argument("--groove-stiffness", default=None, metavar="K",
+                   help="the groove's axial support of the ring, a line on the flank at the "
+                        "section's radial middle [N/m^2], e.g. 1e9; default the groove holds "
+                        "the ring's mean plane only")
 
 
 #: The options of :func:`add_bore_condition_options`.
@@ -134,8 +145,9 @@ def run(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     ring = ring_from_options(args)
     bore = bore_from_options(args)
+    groove = quantity_option(args, "--groove-stiffness", "pressure") or 0.0
     inst = Installation(ring, bore.diameter, shear=args.shear)
-    result = inst.solve(bore)
+    result = inst.solve(bore, groove_stiffness=groove)
     conf = _conformability(inst, bore, orders)
     total = time.perf_counter() - t0
     if plots.enabled:
@@ -146,7 +158,8 @@ def run(args: argparse.Namespace) -> int:
                     "twist": twist_figure(result, outline)})
     if args.json:
         inputs = {**ring_inputs(args), **{f"bore_{k}": v for k, v in bore.to_dict().items()},
-                  "shear": inst.ref.model.shear, "conformability_orders": orders}
+                  "shear": inst.ref.model.shear, "conformability_orders": orders,
+                  "groove_stiffness_N_per_m2": groove}
         results = result.to_dict()
         results["conformability_m"] = {
             str(n): {"crest": _finite(c.amplitude), "trough": _finite(t.amplitude),

@@ -14,7 +14,11 @@ import argparse
 import json
 import time
 
-from ringsuite.cli.bore import BORE_CONDITION_OPTIONS, add_bore_condition_options
+from ringsuite.cli.bore import (
+    BORE_CONDITION_OPTIONS,
+    add_bore_condition_options,
+    add_groove_option,
+)
 from ringsuite.cli.options import json_document, quantity_option, ring_inputs
 from ringsuite.cli.plots import animate_modes, animation_paths
 from ringsuite.errors import RingsuiteError
@@ -45,10 +49,7 @@ def add_in_bore_options(p: argparse.ArgumentParser, in_bore_help: str | None = N
     add_bore_condition_options(
         g, f"default a grey cast-iron liner, E {LINER_E / 1e9:g} GPa, wall "
            f"{LINER_WALL * 1e3:g} mm (about 8.4e9 for an 89 mm bore; docs/bore.md)")
-    g.add_argument("--groove-stiffness", default=None, metavar="K",
-                   help="the groove's axial support of the ring, a line on the flank at the "
-                        "section's radial middle [N/m^2], e.g. 1e9; default the groove holds "
-                        "the ring's mean plane only")
+    add_groove_option(g)
     g.add_argument("--no-prestress", dest="prestress", action="store_false",
                    help="leave out the installed hoop force's and moments' geometric "
                         "stiffness and the loads' stiffness")

@@ -432,6 +432,7 @@ def _bore_rows() -> dict:
                                 "2:5:0"), ("refused", ["--distortion", "--bore-profile"]))],
         "--contact-stiffness": [(sub(b, "--contact-stiffness", "1e11"), CHANGES)],
         "--gas-pressure": [(sub(b, "--gas-pressure", "2bar"), CHANGES)],
+        "--groove-stiffness": [(sub(b, "--groove-stiffness", "1e9"), CHANGES)],
         "--conformability": [(sub(b, "--conformability", "2,3"), CHANGES)],
         "--no-shear": [(sub(b, "--no-shear"), CHANGES)],
         "--json": [(drop(b, "--json"), CHANGES)],
