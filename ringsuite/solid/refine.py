@@ -47,6 +47,9 @@ RATIO_MAX = 0.9
 #: Default largest problem :func:`converged_modes` will set up [free DOF].
 MAX_DOF = 400_000
 
+#: The refinement ladders of :func:`converged_modes`.
+LADDERS = ("rungs", "directions")
+
 
 @dataclass(frozen=True)
 class Rung:
@@ -95,6 +98,10 @@ class ConvergedModes:
     stop_reason : str
         Why the ladder stopped ("tolerance met", "no tolerance", "max_dof", "max_level",
         "memory": the sparse LU of the next rung failed).
+    method : str or None
+        How the estimate was made (None: from the rungs, "rung differences" with two and
+        "geometric extrapolation" with three or more; "section + arc steps":
+        :func:`direction_estimates`).
     """
 
     result: ModalResult
@@ -103,6 +110,7 @@ class ConvergedModes:
     tol: float | None = None
     converged: bool = True
     stop_reason: str = "no tolerance"
+    method: str | None = None
 
     @property
     def frequencies_hz(self) -> np.ndarray:
@@ -122,7 +130,8 @@ class ConvergedModes:
         """
         k = len(self.result.frequencies_hz)
         return {
-            "method": "rung differences" if len(self.rungs) < 3 else "geometric extrapolation",
+            "method": self.method or ("rung differences" if len(self.rungs) < 3
+                                      else "geometric extrapolation"),
             "tol": self.tol,
             "converged": bool(self.converged),
             "stop_reason": self.stop_reason,
@@ -201,6 +210,52 @@ def matched_frequencies(rungs: Sequence[Rung], by_kind: bool = False) -> list[np
     return out
 
 
+def direction_estimates(freqs: dict, q: int, p: int, q_arc: int
+                        ) -> tuple[np.ndarray, np.ndarray]:
+    """Section and arc error estimates [Hz] of the mesh of section order q, arc order p.
+
+    The error splits into a section part and an arc part, f(q, p) − f ≈ S(q) + A(p)
+    (docs/solid_fea.md derives it and measures it: an arc step changes the frequencies
+    by the same amount at every section order, a section step by the same at every
+    resolved arc order). Each part is estimated along its own line of meshes by
+    :func:`estimate_errors`, and the estimate of (q, p) is their sum.
+
+    Parameters
+    ----------
+    freqs : dict
+        (section order, arc order) → frequencies [Hz] of the solved meshes, matched to
+        the same modes.
+    q, p : int
+        The mesh estimated (it need not be solved).
+    q_arc : int
+        Section order of the arc line: (q_arc, p − 2), (q_arc, p − 1), (q_arc, p).
+
+    Returns
+    -------
+    (ndarray, ndarray)
+        The section estimate (from (q − 2, p′), (q − 1, p′), (q, p′) at the highest arc
+        order p′ where at least the last two are solved) and the arc estimate (at least
+        (q_arc, p − 1) and (q_arc, p) solved) [Hz]; inf where a line has fewer than two
+        meshes.
+    """
+    k = min(len(f) for f in freqs.values())
+    arc = _line(freqs, [(q_arc, p - 2), (q_arc, p - 1), (q_arc, p)], k)
+    levels = sorted({b for (a, b) in freqs if a == q and (q - 1, b) in freqs}, reverse=True)
+    section = (_line(freqs, [(q - 2, levels[0]), (q - 1, levels[0]), (q, levels[0])], k)
+               if levels else np.full(k, np.inf))
+    return section, arc
+
+
+def _line(freqs: dict, keys: list, k: int) -> np.ndarray:
+    """:func:`estimate_errors` of the solved tail of ``keys`` (inf: fewer than two)."""
+    line = []
+    for key in reversed(keys):
+        if key not in freqs:
+            break
+        line.insert(0, np.asarray(freqs[key])[:k])
+    return estimate_errors(line) if len(line) >= 2 else np.full(k, np.inf)
+
+
 def _spec_of(mesh: str | MeshSpec) -> MeshSpec:
     if isinstance(mesh, MeshSpec):
         return mesh
@@ -218,6 +273,7 @@ def converged_modes(
     tol: float | None = None,
     max_dof: int = MAX_DOF,
     max_level: int = 8,
+    ladder: str = "rungs",
     progress=None,
     **options,
 ) -> ConvergedModes:
@@ -238,6 +294,11 @@ def converged_modes(
         ``converged = False``).
     max_level : int
         Highest rung index to climb to.
+    ladder : {"rungs", "directions"}
+        ``rungs``: the preset ladder (section and arc orders raised together).
+        ``directions``: with ``tol``, a section estimate and an arc estimate, each from
+        its own steps, summed (:func:`direction_estimates`), refining the direction
+        whose estimate dominates (:class:`_DirectionLadder`, docs/solid_fea.md).
     progress : callable(str), optional
         Progress messages.
     **options
@@ -255,6 +316,10 @@ def converged_modes(
     if unknown:
         raise RingsuiteError(f"converged_modes got unknown option(s) {', '.join(sorted(unknown))}"
                              " (clamp_arc, n_arc, cell)")
+    if ladder not in LADDERS:
+        raise RingsuiteError(f"ladder must be one of {', '.join(LADDERS)}, got {ladder!r}")
+    if ladder == "directions" and tol is None:
+        raise RingsuiteError("ladder 'directions' refines to a tolerance: give tol")
     spec = _spec_of(mesh)
     start = [spec.coarsened().coarsened(), spec.coarsened(), spec]
     start = [s for i, s in enumerate(start) if s not in start[:i]]
@@ -275,14 +340,19 @@ def converged_modes(
             "estimate")
 
     by_kind = bc == "closed"  # its pairs of one order sit close: match them by kind
-    ladder = _Ladder(ring, bc, n_modes, options, progress, by_kind)
+    if ladder == "directions":
+        walk = _DirectionLadder(ring, bc, n_modes, options, progress, by_kind)
+        reason, converged = walk.climb(start[0], tol, max_dof, mesh_options)
+        return ConvergedModes(_trim(walk.answer, n_modes), walk.final_estimate()[:n_modes],
+                              walk.rungs, tol, converged, reason, "section + arc steps")
+    steps = _Ladder(ring, bc, n_modes, options, progress, by_kind)
     for s in start:
-        ladder.solve(s, tol)
+        steps.solve(s, tol)
     reason, converged = "no tolerance", True
     if tol is not None:
-        reason, converged = ladder.climb(spec, tol, max_dof, max_level, mesh_options)
-    final = _trim(ladder.last, n_modes)
-    return ConvergedModes(final, ladder.estimate()[:n_modes], ladder.rungs, tol, converged,
+        reason, converged = steps.climb(spec, tol, max_dof, max_level, mesh_options)
+    final = _trim(steps.last, n_modes)
+    return ConvergedModes(final, steps.estimate()[:n_modes], steps.rungs, tol, converged,
                           reason)
 
 
@@ -356,6 +426,92 @@ class _Ladder:
                 return "memory", False
             spec = nxt
         return "tolerance met", True
+
+
+class _DirectionLadder(_Ladder):
+    """The ``directions`` ladder: an arc line at the lowest section order (cheap), and
+    section steps at the arc order reached, each direction estimated from its own steps
+    (:func:`direction_estimates`); the direction whose estimate dominates on the worst
+    mode is refined, the arc first while its estimate alone exceeds the tolerance (a
+    section step measured on an arc that does not resolve the mode does not carry over:
+    docs/solid_fea.md). The answer is the first mesh whose summed estimate meets the
+    tolerance; the meshes of the highest section order solved keep their modes."""
+
+    def run(self, q: int, p: int, tol: float, max_dof: int, mesh_options: dict) -> bool:
+        """Solve (q, p) unless solved; False when it exceeds ``max_dof``."""
+        if (q, p) in self.kept or any(self._key(r) == (q, p) for r in self.rungs):
+            return True
+        spec = replace(self.spec0, level=0, section_order=q, arc_order=p,
+                       tri_n_thick=max(1, q - 1))
+        n_dof = build_mesh(self.ring, spec, bc=self.bc, **mesh_options).n_dof
+        if n_dof > max_dof:
+            self.say(f"next mesh needs {n_dof} DOF > max_dof {max_dof}: stopping")
+            return False
+        self.solve(spec, tol)
+        top = max(self._key(r)[0] for r in self.rungs)
+        self.kept = {key: res for key, res in self.kept.items() if key[0] == top}
+        if q == top:
+            self.kept[(q, p)] = self.last
+        return True
+
+    @staticmethod
+    def _key(r: Rung) -> tuple[int, int]:
+        return r.spec.section_order, r.spec.arc_order
+
+    def table(self) -> dict:
+        """(section order, arc order) → frequencies of every solved mesh, matched [Hz]."""
+        matched = matched_frequencies(self.rungs, self.by_kind)
+        return {self._key(r): f for r, f in zip(self.rungs, matched, strict=True)}
+
+    def relative(self, q: int, p: int) -> tuple[np.ndarray, np.ndarray]:
+        """Relative section and arc estimates of (q, p), the asked modes [-]."""
+        e_s, e_a = direction_estimates(self.table(), q, p, self.q_arc)
+        f = self.rungs[-1].frequencies_hz[:e_s.size]
+        return e_s[:self.n_modes] / f[:self.n_modes], e_a[:self.n_modes] / f[:self.n_modes]
+
+    def worst(self) -> float:
+        rel_s, rel_a = self.relative(*self.at)
+        return float(np.max(rel_s + rel_a))
+
+    @property
+    def answer(self) -> ModalResult:
+        """The modes of the answer mesh ``at``."""
+        return self.kept[self.at]
+
+    def final_estimate(self) -> np.ndarray:
+        """Summed estimate of the answer's frequencies [Hz] (inf: a direction unmeasured)."""
+        e_s, e_a = direction_estimates(self.table(), *self.at, self.q_arc)
+        return e_s + e_a
+
+    def climb(self, start: MeshSpec, tol: float, max_dof: int, mesh_options: dict
+              ) -> tuple[str, bool]:
+        """Refine from ``start`` until the summed estimate meets ``tol``; (reason, converged)."""
+        self.spec0, self.kept = start, {}
+        self.q_arc = q = start.section_order
+        p = start.arc_order
+        self.at = (q, p)
+        for key in ((q, p), (q, p + 1)):
+            if not self.run(*key, tol, max_dof, mesh_options):
+                return "max_dof", False
+        p += 1
+        while True:
+            self.at = max(self.kept, key=lambda kp: kp[1])
+            rel_s, rel_a = self.relative(q, p)
+            worst = int(np.argmax(rel_s + rel_a))
+            if rel_s[worst] + rel_a[worst] <= tol:
+                done = self.run(q, p, tol, max_dof, mesh_options)
+                self.at = (q, p) if done else self.at
+                return ("tolerance met", True) if done else ("max_dof", False)
+            arc = bool(np.max(rel_a) > tol or rel_a[worst] >= rel_s[worst])
+            self.say(f"mode {worst + 1}: section estimate {rel_s[worst]:.2g}, arc estimate "
+                     f"{rel_a[worst]:.2g}: refining the {'arc' if arc else 'section'}")
+            q, p = (q, p + 1) if arc else (q + 1, p)
+            if q > 8 or p > 10:
+                return "max_level", False
+            steps = [(self.q_arc, p)] if arc else [(q - 1, p), (q, p)]
+            for key in steps:
+                if not self.run(*key, tol, max_dof, mesh_options):
+                    return "max_dof", False
 
 
 def next_rung_seconds(rungs: list[Rung], n_dof: int) -> float | None:

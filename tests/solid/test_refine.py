@@ -136,3 +136,81 @@ def test_next_rung_time_scales_with_the_measured_power_of_dof():
     assert next_rung_seconds([rung(100, 1.0), rung(200, 8.0)], 400) == pytest.approx(64.0)
     # p clipped to [1, 3]: a nearly flat time (start-up dominated) still grows linearly
     assert next_rung_seconds([rung(100, 1.0), rung(200, 1.01)], 400) == pytest.approx(2.02)
+
+
+# --- per-direction estimates and the `directions` ladder (issue 24) -------------------
+
+F_EXACT = np.array([80.0, 170.0, 240.0])
+S_AMP, S_RHO = np.array([5.0, 0.5, 3.0]), 0.3  # section error S(q) = s rho_s^q
+A_AMP, A_RHO = np.array([2.0, 40.0, 9.0]), 0.4  # arc error A(p) = a rho_a^p
+
+
+def _additive(q, p):
+    """Frequencies whose error is exactly S(q) + A(p), both geometric (ratios in
+    [RATIO_MIN, RATIO_MAX], where the estimate is exact)."""
+    return F_EXACT + S_AMP * S_RHO**q + A_AMP * A_RHO**p
+
+
+def test_direction_estimates_are_exact_on_additive_geometric_errors():
+    from ringsuite.solid.refine import direction_estimates
+
+    # arc line at q = 2; section line at p = 5, not the p estimated: additivity carries it
+    table = {(2, p): _additive(2, p) for p in range(2, 8)}
+    table.update({(q, 5): _additive(q, 5) for q in (3, 4)})
+    e_s, e_a = direction_estimates(table, 4, 7, 2)
+    np.testing.assert_allclose(e_s, S_AMP * S_RHO**4, rtol=1e-9)
+    np.testing.assert_allclose(e_a, A_AMP * A_RHO**7, rtol=1e-9)
+    np.testing.assert_allclose(e_s + e_a, _additive(4, 7) - F_EXACT, rtol=1e-9)
+    # two meshes on a line: the last step (an upper bound for ratios <= 1/2)
+    e_s3, _ = direction_estimates(table, 3, 7, 2)
+    np.testing.assert_allclose(e_s3, S_AMP * (S_RHO**2 - S_RHO**3), rtol=1e-9)
+    assert np.all(e_s3 >= S_AMP * S_RHO**3)
+    # a line with one mesh measures nothing
+    e_s, e_a = direction_estimates({(2, 2): _additive(2, 2)}, 2, 2, 2)
+    assert np.all(np.isinf(e_s)) and np.all(np.isinf(e_a))
+
+
+def test_directions_ladder_stops_at_the_first_mesh_whose_summed_estimate_meets_tol(
+        monkeypatch):
+    """On additive geometric errors (a stand-in solver: the closed form above) the ladder
+    refines the arc at the lowest section order until its estimate meets the tolerance,
+    then the section at that arc order, and stops at the first (q, p) whose summed
+    estimate meets it: the answer and the meshes solved follow from the closed form of
+    the estimates (a line's last step with two meshes, its exact tail with three)."""
+    import types
+
+    import ringsuite.solid.refine as refine
+
+    def fake(ring, bc, n, *, mesh, progress=None, **kw):
+        f = _additive(mesh.section_order, mesh.arc_order)
+        return types.SimpleNamespace(n_dof=100 * mesh.section_order * mesh.arc_order,
+                                     frequencies_hz=f, kinds=(), n_modes=1)
+
+    monkeypatch.setattr(refine, "solid_modes", fake)
+    monkeypatch.setattr(refine, "build_mesh", lambda ring, spec, **kw: types.SimpleNamespace(
+        n_dof=100 * spec.section_order * spec.arc_order))
+    ring = Ring.from_section(Section.rectangle(B, H), R, GAP)
+    tol = 2e-3
+    conv = converged_modes(ring, n_modes=3, tol=tol, ladder="directions")
+    solved = [(r.spec.section_order, r.spec.arc_order) for r in conv.rungs]
+
+    def est(amp, rho, n):  # the estimate of the n-th mesh of a line starting at 2
+        return amp * (rho**(n - 1) - rho**n if n == 3 else rho**n)
+
+    p_end = next(p for p in range(3, 11) if np.max(est(A_AMP, A_RHO, p) / F_EXACT) <= tol)
+    assert solved[:p_end - 1] == [(2, p) for p in range(2, p_end + 1)]
+    q_end = next(q for q in range(3, 9)
+                 if np.max((est(S_AMP, S_RHO, q) + est(A_AMP, A_RHO, p_end)) / F_EXACT) <= tol)
+    assert q_end >= 4 and p_end >= 4  # (where the estimate is the exact error)
+    assert solved[p_end - 1:] == [(q, p_end) for q in range(3, q_end + 1)]
+    assert conv.converged and conv.stop_reason == "tolerance met"
+    true = _additive(q_end, p_end) - F_EXACT
+    np.testing.assert_allclose(conv.frequencies_hz, _additive(q_end, p_end))
+    np.testing.assert_allclose(conv.error_estimate_hz, true, rtol=1e-9)  # exact here
+    assert conv.estimate_dict()["method"] == "section + arc steps"
+    capped = converged_modes(ring, n_modes=3, tol=tol, ladder="directions", max_dof=1500)
+    assert capped.stop_reason == "max_dof" and not capped.converged
+    with pytest.raises(RingsuiteError, match="ladder must be one of"):
+        converged_modes(ring, tol=tol, ladder="diagonal")
+    with pytest.raises(RingsuiteError, match="give tol"):
+        converged_modes(ring, ladder="directions")
