@@ -40,7 +40,7 @@ from ringsuite.cli.plots import Plots, add_animate_option, animate_modes, animat
 from ringsuite.errors import RingsuiteError
 from ringsuite.solid.mesh import MESH_PRESETS
 from ringsuite.solid.modes import SOLID_BCS, solid_modes
-from ringsuite.solid.refine import converged_modes
+from ringsuite.solid.refine import LADDERS, converged_modes
 
 #: Relative error estimate above which ``fea`` warns that a mode is not converged
 #: (docs/solid_fea.md, "How many modes a mesh gives").
@@ -75,6 +75,11 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--n-arc", type=int_at_least(MIN_N_ARC), default=None,
                    help=f"elements along the arc (override; at least {MIN_N_ARC})")
     add_solid_refinement_options(p)
+    p.add_argument("--ladder", choices=LADDERS, default=None,
+                   help="how --tol refines: rungs (the presets' ladder, section and arc "
+                        "orders together; default) or directions (a section and an arc "
+                        "estimate, the dominant one refined; cheapest with --n-arc 4: "
+                        "docs/solid_fea.md)")
     p.add_argument("--no-estimate", action="store_true",
                    help="solve the one mesh only (no error estimate)")
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
@@ -108,6 +113,9 @@ def run(args: argparse.Namespace) -> int:
     ring = ring_from_options(args)   # the one reading of section, radius and gap
     check_gap_for_bc(args, ring)
     tol, max_dof = refinement_from_options(args)
+    if args.ladder is not None and tol is None:
+        raise RingsuiteError(f"--ladder {args.ladder} chooses how --tol refines: give --tol "
+                             "too, or drop --ladder")
     size = quantity_option(args, "--size", "length")
     n_dof = budget.solid_dof_estimate(ring, args.bc, args.mesh, n_arc=args.n_arc, size=size,
                                       estimate=size is None and not args.no_estimate)
@@ -131,7 +139,8 @@ def run(args: argparse.Namespace) -> int:
         if tol is not None:
             check_start_within_max_dof(ring, args.bc, args.mesh, max_dof, n_arc=args.n_arc)
         conv = interruptible(converged_modes, ring, args.bc, args.modes, mesh=args.mesh,
-                             tol=tol, max_dof=max_dof, **common)
+                             tol=tol, max_dof=max_dof, ladder=args.ladder or "rungs",
+                             **common)
         res = conv.result
     t_solve = time.perf_counter() - t0
     if conv is not None and conv.tol is None:

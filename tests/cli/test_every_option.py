@@ -244,6 +244,8 @@ def _variants() -> dict:
                           (sub(sub(f, "--tol", "1e-9"), "--max-dof", "10"),
                            ("refused", ["--max-dof 10", "starting mesh"])),
                           (sub(sub(f, "--tol", "1e-9"), "--max-dof", "700"), CHANGES)],
+            "--ladder": [(sub(sub(f, "--tol", "0.5"), "--ladder", "directions"), CHANGES),
+                         (sub(f, "--ladder", "directions"), ("refused", ["--ladder", "--tol"]))],
             "--no-estimate": [(sub(f, "--no-estimate"), CHANGES)],
             "--json": [(drop(f, "--json"), CHANGES)],
             "--vtu": [(sub(f, "--vtu", "m.vtu"), CHANGES),
