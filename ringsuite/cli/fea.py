@@ -78,8 +78,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--ladder", choices=LADDERS, default=None,
                    help="how --tol refines: rungs (the presets' ladder, section and arc "
                         "orders together; default) or directions (a section and an arc "
-                        "estimate, the dominant one refined; cheapest with --n-arc 4: "
-                        "docs/solid_fea.md)")
+                        "estimate, the dominant one refined, on 4 arc elements unless "
+                        "--n-arc; docs/solid_fea.md)")
     p.add_argument("--no-estimate", action="store_true",
                    help="solve the one mesh only (no error estimate)")
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")

@@ -50,6 +50,12 @@ MAX_DOF = 400_000
 #: The refinement ladders of :func:`converged_modes`.
 LADDERS = ("rungs", "directions")
 
+#: Arc elements of the ``directions`` ladder when ``n_arc`` is not given: the fewest
+#: ``fea --n-arc`` takes (a quarter of the ring each). The ladder refines the arc by its
+#: order p, whose error falls faster than geometrically on the smooth modes; on fewer,
+#: higher-order elements it meets a tolerance at fewer DOF (measured: docs/solid_fea.md).
+DIRECTIONS_N_ARC = 4
+
 
 @dataclass(frozen=True)
 class Rung:
@@ -298,7 +304,8 @@ def converged_modes(
         ``rungs``: the preset ladder (section and arc orders raised together).
         ``directions``: with ``tol``, a section estimate and an arc estimate, each from
         its own steps, summed (:func:`direction_estimates`), refining the direction
-        whose estimate dominates (:class:`_DirectionLadder`, docs/solid_fea.md).
+        whose estimate dominates (:class:`_DirectionLadder`, docs/solid_fea.md), on
+        ``n_arc`` arc elements (default :data:`DIRECTIONS_N_ARC`).
     progress : callable(str), optional
         Progress messages.
     **options
@@ -342,7 +349,8 @@ def converged_modes(
     by_kind = bc == "closed"  # its pairs of one order sit close: match them by kind
     if ladder == "directions":
         walk = _DirectionLadder(ring, bc, n_modes, options, progress, by_kind)
-        reason, converged = walk.climb(start[0], tol, max_dof, mesh_options)
+        first = replace(start[0], n_arc=DIRECTIONS_N_ARC)  # (an n_arc option overrides it)
+        reason, converged = walk.climb(first, tol, max_dof, mesh_options)
         return ConvergedModes(_trim(walk.answer, n_modes), walk.final_estimate()[:n_modes],
                               walk.rungs, tol, converged, reason, "section + arc steps")
     steps = _Ladder(ring, bc, n_modes, options, progress, by_kind)
@@ -447,6 +455,7 @@ class _DirectionLadder(_Ladder):
         if n_dof > max_dof:
             self.say(f"next mesh needs {n_dof} DOF > max_dof {max_dof}: stopping")
             return False
+        self.at = (q, p)  # (the estimate the solve's message prints)
         self.solve(spec, tol)
         top = max(self._key(r)[0] for r in self.rungs)
         self.kept = {key: res for key, res in self.kept.items() if key[0] == top}
@@ -485,33 +494,41 @@ class _DirectionLadder(_Ladder):
 
     def climb(self, start: MeshSpec, tol: float, max_dof: int, mesh_options: dict
               ) -> tuple[str, bool]:
-        """Refine from ``start`` until the summed estimate meets ``tol``; (reason, converged)."""
+        """Refine from ``start`` until the summed estimate meets ``tol``; (reason,
+        converged). Stopped short, the answer is the most refined mesh of the highest
+        section order solved."""
         self.spec0, self.kept = start, {}
+        reason = self._walk(start, tol, max_dof, mesh_options)
+        if not self.kept:
+            raise RingsuiteError(f"max_dof {max_dof} is below the first mesh of the "
+                                 "directions ladder")
+        if reason != "tolerance met":
+            self.at = max(self.kept, key=lambda kp: kp[1])
+        return reason, reason == "tolerance met"
+
+    def _walk(self, start: MeshSpec, tol: float, max_dof: int, mesh_options: dict) -> str:
+        """The refinement loop of :meth:`climb`; returns the stop reason."""
         self.q_arc = q = start.section_order
         p = start.arc_order
-        self.at = (q, p)
         for key in ((q, p), (q, p + 1)):
             if not self.run(*key, tol, max_dof, mesh_options):
-                return "max_dof", False
+                return "max_dof"
         p += 1
         while True:
-            self.at = max(self.kept, key=lambda kp: kp[1])
             rel_s, rel_a = self.relative(q, p)
             worst = int(np.argmax(rel_s + rel_a))
             if rel_s[worst] + rel_a[worst] <= tol:
-                done = self.run(q, p, tol, max_dof, mesh_options)
-                self.at = (q, p) if done else self.at
-                return ("tolerance met", True) if done else ("max_dof", False)
+                return "tolerance met" if self.run(q, p, tol, max_dof, mesh_options) \
+                    else "max_dof"
             arc = bool(np.max(rel_a) > tol or rel_a[worst] >= rel_s[worst])
             self.say(f"mode {worst + 1}: section estimate {rel_s[worst]:.2g}, arc estimate "
                      f"{rel_a[worst]:.2g}: refining the {'arc' if arc else 'section'}")
             q, p = (q, p + 1) if arc else (q + 1, p)
             if q > 8 or p > 10:
-                return "max_level", False
-            steps = [(self.q_arc, p)] if arc else [(q - 1, p), (q, p)]
-            for key in steps:
+                return "max_level"
+            for key in [(self.q_arc, p)] if arc else [(q - 1, p), (q, p)]:
                 if not self.run(*key, tol, max_dof, mesh_options):
-                    return "max_dof", False
+                    return "max_dof"
 
 
 def next_rung_seconds(rungs: list[Rung], n_dof: int) -> float | None:

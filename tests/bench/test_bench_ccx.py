@@ -25,6 +25,7 @@ the solve, not the process: Python's imports cost a fixed ~0.4 s, which the
 (the goal, within CalculiX's memory, is not met: docs/solid_fea.md says why).
 """
 
+import functools
 import json
 import os
 import subprocess
@@ -194,12 +195,23 @@ TOL_REFERENCE_MESH = {"rect": mesh_level(5),
                       "l_headland": MeshSpec(section_order=5, arc_order=5, n_arc=7)}
 
 
-def _fea_tol(name, tol, k):
+#: The ``fea --tol`` ladders benchmarked: the presets' rungs (the default) and the
+#: per-direction ladder (issue 24; docs/solid_fea.md).
+TOL_LADDERS = {"rungs": [], "directions": ["--ladder", "directions"]}
+
+
+@functools.cache
+def _tol_reference(name):
+    """The converged solid of TOL_REFERENCE_MESH, solved once per session (its own process)."""
+    return _ringsuite(SECTIONS[name], TOL_REFERENCE_MESH[name])
+
+
+def _fea_tol(name, tol, k, ladder="rungs"):
     """``ringsuite fea ... --modes k --tol tol --json`` in a fresh one-thread process."""
     ring = (["--rect", "3.244mm", "1.067mm"] if name == "rect"
             else ["--section", name])
     argv = ["fea", *ring, "--radius", f"{R * 1e3}mm", "--gap", f"{GAP * 1e3}mm",
-            "--modes", str(k), "--tol", str(tol), "--json"]
+            "--modes", str(k), "--tol", str(tol), "--json", *TOL_LADDERS[ladder]]
     proc = subprocess.run([sys.executable, "-c", _FEA.format(argv=argv)], capture_output=True,
                           text=True, check=True, env=dict(os.environ, **ONE_THREAD))
     cost = json.loads(proc.stderr.strip().splitlines()[-1])
@@ -208,18 +220,20 @@ def _fea_tol(name, tol, k):
 
 @pytest.mark.bench
 @pytest.mark.skipif(ccx_executable() is None, reason="ccx (CalculiX) not installed")
+@pytest.mark.parametrize("ladder", list(TOL_LADDERS))
 @pytest.mark.parametrize("name", ["rect", "l_headland"])
-def test_bench_fea_tol_against_calculix(benchmark, tmp_path, name):
+def test_bench_fea_tol_against_calculix(benchmark, tmp_path, name, ladder):
     """`fea --tol 1e-3`, four modes, free-free: it reaches 1e-3 against a converged solid,
-    its estimate is not below the true error, and (the L) its ladder's CPU time is at most
-    1.5x that of the cheapest rung that meets the tolerance; its CPU time and memory
-    against CalculiX's cheapest mesh at the same accuracy are recorded (and bounded,
-    TOL_*_RATIO_BOUND)."""
+    its estimate is not below the true error, and (the L, the rungs) its ladder's CPU time
+    is at most 1.5x that of the cheapest rung that meets the tolerance (the directions
+    ladder's ratio is recorded: its section step alone costs ≈ 0.4 of its answer,
+    docs/solid_fea.md); its CPU time and memory against CalculiX's cheapest mesh at the
+    same accuracy are recorded (and bounded, TOL_*_RATIO_BOUND)."""
     tol, k = 1e-3, 4
     outer = SECTIONS[name]
-    reference = _ringsuite(outer, TOL_REFERENCE_MESH[name])  # its own process: its memory
-    ref = reference["f"][:k]  # is returned before fea runs
-    out, cost = _fea_tol(name, tol, k)
+    reference = _tol_reference(name)  # its own process: its memory is returned before fea
+    ref = reference["f"][:k]
+    out, cost = _fea_tol(name, tol, k, ladder)
     assert cost["code"] == 0
     est = out["results"]["error_estimate"]
     f = np.array([m["frequency_hz"] for m in out["results"]["modes"]])
@@ -237,13 +251,16 @@ def test_bench_fea_tol_against_calculix(benchmark, tmp_path, name):
             break
     benchmark.pedantic(lambda: None, rounds=1, iterations=1)
     info = {
-        "fea": {**cost, "rungs": [(r["level"], r["n_dof"], round(s, 2))
-                                  for r, s in zip(rungs, seconds, strict=True)],
+        "fea": {**cost, "ladder": ladder,
+                "rungs": [(r["level"], r["section_order"], r["arc_order"], r["n_dof"],
+                           round(s, 2)) for r, s in zip(rungs, seconds, strict=True)],
                 "errors": true.tolist(), "estimates": est["relative_error_estimate"]},
         "ccx": {key: v for key, v in theirs.items() if key != "f"},
         "errors_ccx": (theirs["f"][:k] / ref - 1).tolist(),
         "reference": {key: reference[key] for key in ("mesh", "n_dof", "cpu_s", "peak_mb")},
-        "cheapest_meeting_rung": rungs[meets[0]]["level"],
+        "cheapest_meeting_rung": (rungs[meets[0]]["section_order"],
+                                  rungs[meets[0]]["arc_order"], rungs[meets[0]]["n_dof"]),
+        "ladder_to_answer_cpu_ratio": sum(seconds) / seconds[-1],  # (solved last, both)
         "ladder_to_cheapest_rung_cpu_ratio": ladder_ratio,
         "cpu_time_ratio_process": cost["cpu_s"] / theirs["cpu_s"],
         "cpu_time_ratio_solve": cost["solve_cpu_s"] / theirs["cpu_s"],
@@ -252,7 +269,7 @@ def test_bench_fea_tol_against_calculix(benchmark, tmp_path, name):
     benchmark.extra_info.update(info)
     print(f"\n{name}, fea --tol {tol:g}, {k} modes: {json.dumps(info, default=str)}")
     assert np.all(np.abs(info["errors_ccx"]) <= tol)
-    if name == "l_headland":
+    if name == "l_headland" and ladder == "rungs":
         assert ladder_ratio <= 1.5
     assert info["cpu_time_ratio_solve"] <= TOL_CPU_RATIO_BOUND[name]
     assert info["memory_ratio"] <= TOL_MEMORY_RATIO_BOUND[name]
