@@ -209,7 +209,8 @@ def _print_json(args, ring, res, conv, clamp, t0: float, t_solve: float,
     inputs = {**ring_inputs(args), "bc": args.bc, "clamp_arc_m": clamp,
               "modes": args.modes, "mesh": None if args.size else args.mesh,
               "size_m": quantity_option(args, "--size", "length"), "n_arc": args.n_arc,
-              "tol": args.tol, "max_dof": args.max_dof, "estimate": not args.no_estimate}
+              "tol": args.tol, "max_dof": args.max_dof, "ladder": args.ladder,
+              "estimate": not args.no_estimate}
     # wall times go under timings_s alone (results compare equal between runs)
     timings = {"solve": t_solve, "total": time.perf_counter() - t0,
                "solid": results["extras"].pop("timings_s", {})}

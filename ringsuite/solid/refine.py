@@ -23,6 +23,11 @@ each rung costs a fraction of the next), then, with a tolerance, climbs the ladd
 until every relative estimate is below it (or a rung would exceed ``max_dof``).
 docs/solid_fea.md compares the estimates with the true errors against converged
 references.
+
+``ladder="directions"`` estimates the section and the arc separately: the error is, to
+leading order, a section part plus an arc part (:func:`direction_estimates`), each
+measured along its own line of meshes, and the ladder refines the part that dominates
+(:class:`_DirectionLadder`); docs/solid_fea.md derives and measures it.
 """
 
 from __future__ import annotations
@@ -146,6 +151,7 @@ class ConvergedModes:
             "rungs": [
                 {"level": r.spec.level, "section_order": r.spec.section_order,
                  "arc_order": r.spec.arc_order, "tri_n_thick": r.spec.tri_n_thick,
+                 "n_arc": r.spec.n_arc,
                  "n_dof": int(r.n_dof), "seconds": float(r.seconds),
                  "frequencies_hz": [float(f) for f in r.frequencies_hz[:k]]}
                 for r in self.rungs
