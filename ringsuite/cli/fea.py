@@ -107,15 +107,15 @@ def _outputs(args: argparse.Namespace) -> dict:
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.ladder is not None and args.tol is None:
+        raise RingsuiteError(f"--ladder {args.ladder} chooses how --tol refines: give --tol "
+                             "too, or drop --ladder")
     outputs = _outputs(args)   # checked before any computing
     anim = Plots.animations(args)
     t0 = time.perf_counter()
     ring = ring_from_options(args)   # the one reading of section, radius and gap
     check_gap_for_bc(args, ring)
     tol, max_dof = refinement_from_options(args)
-    if args.ladder is not None and tol is None:
-        raise RingsuiteError(f"--ladder {args.ladder} chooses how --tol refines: give --tol "
-                             "too, or drop --ladder")
     size = quantity_option(args, "--size", "length")
     n_dof = budget.solid_dof_estimate(ring, args.bc, args.mesh, n_arc=args.n_arc, size=size,
                                       estimate=size is None and not args.no_estimate)
