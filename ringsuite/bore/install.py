@@ -28,7 +28,8 @@ from ringsuite.bore.reference import (
     Reference,
     reference,
 )
-from ringsuite.bore.result import InstalledRing, prepare, recover
+from ringsuite.bore.result import InstalledRing, prepare, recover, with_second_order
+from ringsuite.bore.second_order import second_order_displacement
 from ringsuite.errors import RingsuiteError
 from ringsuite.ring import Ring
 
@@ -98,9 +99,17 @@ class Installation:
         return clearance + bore.deviation(self.ref.angle(s))
 
     # ------------------------------------------------------------------ the solve
-    def solve(self, bore: Bore, *, warm: bool = True) -> InstalledRing:
+    def solve(self, bore: Bore, *, warm: bool = True, second_order: bool = True,
+              groove_stiffness: float = 0.0) -> InstalledRing:
         """The installed state in ``bore`` (its diameter must be this installation's),
-        the pivoting started from the last solve's contact (``warm``) or from full contact."""
+        the pivoting started from the last solve's contact (``warm``) or from full contact.
+
+        ``second_order``: the twist with the installed pre-stress
+        (:mod:`ringsuite.bore.second_order`; the linear twist is kept beside it); False
+        for the contact state alone (the conformability searches, which read the load).
+        ``groove_stiffness`` [N/m²]: the groove's axial support in it (0: the mean plane
+        held), as the in-bore modes take it.
+        """
         if abs(bore.diameter - self.diameter) > 1e-12 * self.diameter:
             raise RingsuiteError("the bore's diameter is not this installation's")
         t0 = time.perf_counter()
@@ -139,6 +148,11 @@ class Installation:
                 f"distortion {spelled} is larger than the closed gap allows: the tips would "
                 f"overlap (installed closed gap {out.closed_gap * 1e3:.4g} mm, "
                 f"{self.diameter * math.sin(self.ref.theta_tip) * 1e3:.4g} mm round)")
+        if second_order:
+            t1 = time.perf_counter()
+            x2, load_factor = second_order_displacement(self, out, self._active, f, b0, C,
+                                                        groove_stiffness)
+            out = with_second_order(self, out, x2, load_factor, time.perf_counter() - t1)
         return out
 
     def _check_presses(self, bore: Bore) -> None:

@@ -24,6 +24,32 @@ from ringsuite.errors import RingsuiteError
 for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
+
+def _one_malloc_arena() -> None:
+    """Every thread of the process allocates from the C library's main arena
+    (glibc's ``mallopt(M_ARENA_MAX, 1)``), unless ``MALLOC_ARENA_MAX`` is set.
+
+    The CLI computes in a worker thread (:mod:`ringsuite.cli.interrupt`), and rslab
+    factorises in threads of its own; glibc gives each such thread an arena of its own,
+    whose freed blocks stay mapped from one solve to the next, so a rung of ``fea
+    --tol`` peaked on top of the rungs below's leftovers (the rectangle's peak 264 ->
+    238 MB, the L's 1 755 -> 1 718 MB; docs/solid_fea.md, "The process around the
+    solve"). A no-op where the C library has no ``mallopt``.
+    """
+    if "MALLOC_ARENA_MAX" in os.environ:
+        return
+    import ctypes
+
+    try:
+        mallopt = ctypes.CDLL(None).mallopt
+    except (OSError, AttributeError):
+        return
+    mallopt(-8, 1)  # M_ARENA_MAX (glibc's malloc.h)
+
+
+_one_malloc_arena()  # before any thread is started (an arena is bound at a thread's first
+#                      allocation)
+
 #: Sub-command modules, in the order ``ringsuite --help`` lists them.
 COMMAND_MODULES: list[str] = [
     "section", "free_shape", "modes", "fea", "compare", "sweep", "bore", "analyse", "study",
@@ -55,6 +81,8 @@ def build_parser(argv: list[str] | None = None) -> Parser:
 
     Only the command named in ``argv`` (if any) is imported and registers its options;
     the others are listed by their summaries, so ``--help`` and ``--version`` start fast.
+    The summaries (each read by parsing its module's source) are read only when the
+    top-level help can be printed: no command named, or ``-h``/``--help`` before it.
     ``argv`` None registers every command in full.
     """
     parser = Parser(   # negative numbers are values; usage errors are one error line
@@ -66,12 +94,15 @@ def build_parser(argv: list[str] | None = None) -> Parser:
     names = {_command(n) for n in COMMAND_MODULES}
     wanted = names if argv is None else set(argv) & names
     chosen = next((a for a in (argv or []) if not a.startswith("-")), None)
+    listing = chosen is None or bool({"-h", "--help"} & set(argv[:argv.index(chosen)]))
     for name in COMMAND_MODULES:
         cmd = _command(name)
         if argv is None or cmd == chosen or (chosen is None and cmd in wanted):
             importlib.import_module(f"ringsuite.cli.{name}").add_parser(sub)
-        else:
+        elif listing:
             sub.add_parser(cmd, help=_summary(name), add_help=False)
+        else:
+            sub.add_parser(cmd, add_help=False)
     return parser
 
 
