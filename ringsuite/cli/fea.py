@@ -40,7 +40,7 @@ from ringsuite.cli.plots import Plots, add_animate_option, animate_modes, animat
 from ringsuite.errors import RingsuiteError
 from ringsuite.solid.mesh import MESH_PRESETS
 from ringsuite.solid.modes import SOLID_BCS, solid_modes
-from ringsuite.solid.refine import converged_modes
+from ringsuite.solid.refine import LADDERS, converged_modes
 
 #: Relative error estimate above which ``fea`` warns that a mode is not converged
 #: (docs/solid_fea.md, "How many modes a mesh gives").
@@ -75,6 +75,11 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--n-arc", type=int_at_least(MIN_N_ARC), default=None,
                    help=f"elements along the arc (override; at least {MIN_N_ARC})")
     add_solid_refinement_options(p)
+    p.add_argument("--ladder", choices=LADDERS, default=None,
+                   help="how --tol refines: rungs (the presets' ladder, section and arc "
+                        "orders together; default) or directions (a section and an arc "
+                        "estimate, the dominant one refined, on 4 arc elements unless "
+                        "--n-arc; docs/solid_fea.md)")
     p.add_argument("--no-estimate", action="store_true",
                    help="solve the one mesh only (no error estimate)")
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
@@ -102,6 +107,9 @@ def _outputs(args: argparse.Namespace) -> dict:
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.ladder is not None and args.tol is None:
+        raise RingsuiteError(f"--ladder {args.ladder} chooses how --tol refines: give --tol "
+                             "too, or drop --ladder")
     outputs = _outputs(args)   # checked before any computing
     anim = Plots.animations(args)
     t0 = time.perf_counter()
@@ -131,7 +139,8 @@ def run(args: argparse.Namespace) -> int:
         if tol is not None:
             check_start_within_max_dof(ring, args.bc, args.mesh, max_dof, n_arc=args.n_arc)
         conv = interruptible(converged_modes, ring, args.bc, args.modes, mesh=args.mesh,
-                             tol=tol, max_dof=max_dof, **common)
+                             tol=tol, max_dof=max_dof, ladder=args.ladder or "rungs",
+                             **common)
         res = conv.result
     t_solve = time.perf_counter() - t0
     if conv is not None and conv.tol is None:
@@ -200,7 +209,8 @@ def _print_json(args, ring, res, conv, clamp, t0: float, t_solve: float,
     inputs = {**ring_inputs(args), "bc": args.bc, "clamp_arc_m": clamp,
               "modes": args.modes, "mesh": None if args.size else args.mesh,
               "size_m": quantity_option(args, "--size", "length"), "n_arc": args.n_arc,
-              "tol": args.tol, "max_dof": args.max_dof, "estimate": not args.no_estimate}
+              "tol": args.tol, "max_dof": args.max_dof, "ladder": args.ladder,
+              "estimate": not args.no_estimate}
     # wall times go under timings_s alone (results compare equal between runs)
     timings = {"solve": t_solve, "total": time.perf_counter() - t0,
                "solid": results["extras"].pop("timings_s", {})}
