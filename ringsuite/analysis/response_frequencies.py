@@ -14,7 +14,7 @@ that output's peak.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -161,7 +161,8 @@ def _grid(band, fs, n_freqs):
 
 def analyse_signals(responses: Mapping[str, np.ndarray], fs: float, excitation=None,
                     band=(1.0, 100.0), n_cycles: float = 12.0, n_freqs: int = 300,
-                    nperseg: int | None = None) -> SignalAnalysis:
+                    nperseg: int | None = None,
+                    progress: Callable[[float], None] | None = None) -> SignalAnalysis:
     """Wavelet response frequencies (tagged by response) and H1 of each response.
 
     Parameters
@@ -180,6 +181,9 @@ def analyse_signals(responses: Mapping[str, np.ndarray], fs: float, excitation=N
         Log-spaced analysis frequencies.
     nperseg : int, optional
         Welch segment length for H1 (default: record length / 4).
+    progress : callable(float), optional
+        Told the share done: the scalograms (their frequency batches, the bulk of the
+        work), then 1 when H1 is done too.
     """
     band = check_band(band)
     if not responses:
@@ -189,8 +193,9 @@ def analyse_signals(responses: Mapping[str, np.ndarray], fs: float, excitation=N
     if band[1] >= fs / 2:
         raise RingsuiteError(f"band upper edge {band[1]} Hz must be below fs/2 = {fs / 2} Hz")
     f = _grid(band, fs, n_freqs)
-    scs = {name: scalogram(np.asarray(x, dtype=float), fs, f, n_cycles=n_cycles)
-           for name, x in responses.items()}
+    scs = {name: scalogram(np.asarray(x, dtype=float), fs, f, n_cycles=n_cycles,
+                           progress=_share(progress, i, len(responses)))
+           for i, (name, x) in enumerate(responses.items())}
     found = tag_peaks(scs, band=band)
     frfs: dict[str, FRF] = {}
     fpk: dict[str, list[FRFPeak]] = {}
@@ -199,7 +204,17 @@ def analyse_signals(responses: Mapping[str, np.ndarray], fs: float, excitation=N
         for name, x in responses.items():
             frfs[name] = h1_estimate(excitation, x, fs, nperseg=nperseg)
             fpk[name] = frf_peaks(frfs[name], band=band)
+    if progress is not None:
+        progress(1.0)
     return SignalAnalysis(found, scs, frfs, fpk, band, float(fs))
+
+
+def _share(progress: Callable[[float], None] | None, i: int, n: int
+           ) -> Callable[[float], None] | None:
+    """The ``i``-th of ``n`` equal parts of ``progress``: fraction f -> (i + f) / n."""
+    if progress is None:
+        return None
+    return lambda f: progress((i + f) / n)
 
 
 def check_excitation_content(excitation, fs: float, band) -> None:

@@ -32,6 +32,7 @@ from ringsuite.analysis.response_frequencies import (
     swept_band,
 )
 from ringsuite.analysis.wavelet import Scalogram, decay_rate
+from ringsuite.dynamics.base_excitation import ProgressHook, progress_phase
 from ringsuite.dynamics.excitation import paper_sweep
 from ringsuite.dynamics.ring_sweep import RingSweep, run_ring_sweep
 from ringsuite.errors import RingsuiteError
@@ -160,7 +161,8 @@ class AnalysedSweep:
 def run_sweep_pipeline(modes: ModalResult, excite: str = "both", *, duration: float = 10.0,
                        rate: float = 8000.0, band=(1.0, 100.0), excitation=None,
                        damping=None, truncation_window: float | None = None,
-                       static_correction: bool = True) -> AnalysedSweep:
+                       static_correction: bool = True,
+                       progress: ProgressHook | None = None) -> AnalysedSweep:
     """Sweep the clamp of the ring whose clamped-free ``modes`` are given, and analyse it.
 
     Parameters
@@ -183,6 +185,9 @@ def run_sweep_pipeline(modes: ModalResult, excite: str = "both", *, duration: fl
         Measure the modal-truncation error over this window [s].
     static_correction : bool
         Add the dropped modes' quasi-static response (default).
+    progress : callable(str, float), optional
+        Told each phase (the integration, the truncation check, the analysis) and the
+        share of it done (:data:`~ringsuite.dynamics.base_excitation.ProgressHook`).
     """
     exc = paper_sweep() if excitation is None else excitation
     if not callable(getattr(exc, "instantaneous_frequency", None)):
@@ -192,12 +197,15 @@ def run_sweep_pipeline(modes: ModalResult, excite: str = "both", *, duration: fl
                              "and response_frequencies")
     sw = run_ring_sweep(modes, excite, exc, duration=duration, rate=rate,
                         truncation_window=truncation_window,
-                        static_correction=static_correction, damping=damping)
+                        static_correction=static_correction, damping=damping,
+                        progress=progress)
     res = sw.result
     z = np.sum([res.excitation[d] for d in res.excitation], axis=0) / len(res.excitation)
     rel = res.displacement_relative
+    analyse = progress_phase(progress, "analysing the response (scalograms, H1)")
+    analyse(0.0)
     analysis = analyse_signals({"axial": rel["axial"], "radial": rel["radial"]}, rate,
-                               excitation=z, band=band)
+                               excitation=z, band=band, progress=analyse)
     swept, sweep_rate = swept_band(exc, duration)
     found = tuple(replace(r, kind=classify_response(r.frequency_hz, sw.natural_frequencies_hz,
                                                     swept, r.frequency_resolution_hz))

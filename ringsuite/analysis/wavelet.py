@@ -38,6 +38,7 @@ hatch them and :func:`time_marginal` leaves them out.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -179,7 +180,8 @@ def _check_n_cycles(n_cycles) -> float:
 
 
 def morlet_cwt(x, fs: float, frequencies_hz, n_cycles: float = 12.0, stride: int = 1,
-               block: int = 32) -> tuple[np.ndarray, np.ndarray]:
+               block: int = 32, progress: Callable[[float], None] | None = None
+               ) -> tuple[np.ndarray, np.ndarray]:
     """Complex Morlet CWT with amplitude normalisation (see module docstring).
 
     Parameters
@@ -198,6 +200,8 @@ def morlet_cwt(x, fs: float, frequencies_hz, n_cycles: float = 12.0, stride: int
         (inverse FFT at reduced length); needs ``fs / stride > f_max + 8 σ_f``.
     block : int
         Frequencies per batched inverse FFT (memory bound).
+    progress : callable(float), optional
+        Called with the share of the frequencies done after each batch (1 last).
 
     Returns
     -------
@@ -236,6 +240,8 @@ def morlet_cwt(x, fs: float, frequencies_hz, n_cycles: float = 12.0, stride: int
         fb, sb = f[i:i + block, None], sig_f[i:i + block, None]
         kern = np.where(nu[None, :] > 0, 2.0 * np.exp(-0.5 * ((nu[None, :] - fb) / sb) ** 2), 0.0)
         W[i:i + block] = scipy.fft.ifft(Xk[None, :] * kern, axis=1)[:, :nt] / stride
+        if progress is not None:
+            progress(min(i + block, f.size) / f.size)
     return W, np.arange(nt) * (stride / fs)
 
 
@@ -247,7 +253,8 @@ def default_frequencies(f_min: float, f_max: float, n: int = 300) -> np.ndarray:
 
 
 def scalogram(x, fs: float, frequencies_hz=None, *, band=(1.0, 100.0), n_freqs: int = 300,
-              n_cycles: float = 12.0, stride: int | None = None) -> Scalogram:
+              n_cycles: float = 12.0, stride: int | None = None,
+              progress: Callable[[float], None] | None = None) -> Scalogram:
     """|CWT| of a signal on a log frequency grid.
 
     Parameters
@@ -265,6 +272,8 @@ def scalogram(x, fs: float, frequencies_hz=None, *, band=(1.0, 100.0), n_freqs: 
     stride : int, optional
         Time decimation of the output; default the largest that keeps
         ``fs/stride ≥ 2.5 (f_max + 8σ_f)``.
+    progress : callable(float), optional
+        Told the share done (:func:`morlet_cwt`).
     """
     x = _check_signal(x, fs)
     n_cycles = _check_n_cycles(n_cycles)
@@ -273,7 +282,7 @@ def scalogram(x, fs: float, frequencies_hz=None, *, band=(1.0, 100.0), n_freqs: 
     if stride is None:
         fmax = float(np.max(f)) * (1 + KERNEL_SIGMAS / n_cycles)
         stride = max(1, int(fs // (2.5 * fmax)))
-    W, t = morlet_cwt(x, fs, f, n_cycles=n_cycles, stride=stride)
+    W, t = morlet_cwt(x, fs, f, n_cycles=n_cycles, stride=stride, progress=progress)
     return Scalogram(t=t, frequencies_hz=f, magnitude=np.abs(W), n_cycles=float(n_cycles),
                      sample_rate=float(fs), duration=x.size / fs)
 

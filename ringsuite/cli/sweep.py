@@ -97,6 +97,7 @@ def _params(args: argparse.Namespace) -> tuple[dict, object]:
 def run(args: argparse.Namespace) -> int:
     from ringsuite.study.kinds.beam import stored_material
     from ringsuite.study.kinds.sweep import sweep_ring_case
+    from ringsuite.study.progress import phase_bars
 
     plots = Plots.from_args(args)   # checked before any computing
     path = output_file(args.out, "--out", STORE_EXTENSIONS, "HDF5 store")
@@ -107,7 +108,8 @@ def run(args: argparse.Namespace) -> int:
                  "a shorter --duration, a lower --rate or --cutoff")
     progress_printer(args, "sweep")(
         f"{params['duration']:g} s at {params['rate']:g} Hz, excite {args.excite} ...")
-    _, result = sweep_ring_case(ring, params)   # the one sweep pipeline, on this ring
+    with phase_bars("sweep", quiet=args.quiet) as progress:   # one bar per phase, stderr
+        _, result = sweep_ring_case(ring, params, progress)   # the one sweep pipeline
     elapsed = time.perf_counter() - t0
     table = result.tables["response_frequencies"]
     rows = list(table.rows())

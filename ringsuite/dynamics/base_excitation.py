@@ -16,12 +16,19 @@ advances each modal equation ``η̈ + ω² η = −Σ_d (Φᵀ M r_d) a_d(t)`` w
 :func:`ringsuite.dynamics.modal_propagation.propagate_modes`. Optionally it adds the
 dropped modes' quasi-static response and measures the truncation error against the full
 model.
+
+Progress: a long solve says where it is through one hook, ``progress(phase, fraction)``
+(:data:`ProgressHook`): for each phase (an eigen solve, the propagation of the kept modes,
+the truncation check's full eigen solve and propagation) it is called with 0 when the phase
+starts, with the share done as it goes (monotone) and with 1 when it ends. The command
+line draws it as a bar with an estimate of the remaining time
+(:func:`ringsuite.study.progress.phase_bars`).
 """
 
 from __future__ import annotations
 
 import time
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -32,6 +39,18 @@ from ringsuite.dynamics.damping import ModalDamping
 from ringsuite.dynamics.modal_propagation import propagate_modes
 from ringsuite.errors import RingsuiteError
 from ringsuite.modal.solve import as_square_matrix, solve_eigenproblem
+
+#: ``progress(phase, fraction)``: a phase's name and the share of it done, in [0, 1].
+ProgressHook = Callable[[str, float], None]
+
+
+def progress_phase(progress: ProgressHook | None, phase: str) -> Callable[[float], None]:
+    """``fraction -> progress(phase, fraction)``; does nothing without a hook."""
+    def report(fraction: float) -> None:
+        if progress is not None:
+            progress(phase, fraction)
+
+    return report
 
 
 @dataclass(frozen=True)
@@ -267,7 +286,8 @@ def run_base_excitation(M, K, r, outputs, excitation, duration: float = 10.0,
                         initial: str = "relative_rest", drift_tol: float = 1e-9,
                         truncation_window: float | None = None,
                         static_correction: bool = False,
-                        basis=None, damping: ModalDamping | str | None = None) -> SweepResult:
+                        basis=None, damping: ModalDamping | str | None = None,
+                        progress: ProgressHook | None = None) -> SweepResult:
     """Response of a clamped structure to prescribed clamp motion, sampled at ``rate``.
 
     Parameters
@@ -314,6 +334,8 @@ def run_base_excitation(M, K, r, outputs, excitation, duration: float = 10.0,
         text forms as :meth:`~ringsuite.dynamics.damping.ModalDamping.parse`). Default:
         undamped, as the paper. The exact damped propagator keeps RKN12's order
         (``docs/damping.md``).
+    progress : callable(str, float), optional
+        Told each phase and the share of it done (:data:`ProgressHook`).
 
     Returns
     -------
@@ -339,7 +361,7 @@ def run_base_excitation(M, K, r, outputs, excitation, duration: float = 10.0,
         raise RingsuiteError("duration * rate gives no samples")
     return solve_reduced(problem, Mc, Kc, n_samples, cutoff_hz, basis=basis,
                          static_correction=static_correction,
-                         truncation_window=truncation_window)
+                         truncation_window=truncation_window, progress=progress)
 
 
 def reduced_problem(M, r, outputs, excitation, rate: float, *, loads=None,
@@ -372,12 +394,16 @@ def reduced_problem(M, r, outputs, excitation, rate: float, *, loads=None,
 
 def solve_reduced(problem: ReducedProblem, M, K, n_samples: int, cutoff_hz: float, *,
                   basis=None, static_correction: bool = False,
-                  truncation_window: float | None = None) -> SweepResult:
+                  truncation_window: float | None = None,
+                  progress: ProgressHook | None = None) -> SweepResult:
     """Solve ``problem`` on the modes of (K, M) below ``cutoff_hz`` (``basis`` when given),
     ``n_samples`` samples; options as :func:`run_base_excitation`."""
     t_eig = time.perf_counter()
     if basis is None:
+        eigen = progress_phase(progress, f"eigen solve ({M.shape[0]} DOF)")
+        eigen(0.0)
         eig = solve_eigenproblem(K, M, cutoff_hz=cutoff_hz)
+        eigen(1.0)
         freqs, Phi = eig.frequencies_hz, eig.shapes.T
     else:
         freqs, Phi = _modal_basis(basis, M.shape[0], cutoff_hz)
@@ -387,7 +413,9 @@ def solve_reduced(problem: ReducedProblem, M, K, n_samples: int, cutoff_hz: floa
     t_solve = time.perf_counter()
 
     t = np.arange(n_samples) * problem.period
-    disp, vel, stats = _modal_response(problem, omega, Phi, n_samples)
+    disp, vel, stats = _modal_response(
+        problem, omega, Phi, n_samples,
+        progress_phase(progress, f"integrating {freqs.size} modes, {n_samples} samples"))
     if static_correction:
         _add_static_correction(problem, K, omega, Phi, t, disp, vel)
     out, zs = _outputs(problem, t, disp, vel)
@@ -396,7 +424,7 @@ def solve_reduced(problem: ReducedProblem, M, K, n_samples: int, cutoff_hz: floa
     trunc = TruncationInfo(float(cutoff_hz), int(freqs.size), M.shape[0],
                            static_correction=bool(static_correction))
     if truncation_window is not None:
-        trunc = _measure_truncation(problem, M, K, truncation_window, disp, trunc)
+        trunc = _measure_truncation(problem, M, K, truncation_window, disp, trunc, progress)
     zeta = problem.damping.ratios_for(freqs)
     return SweepResult(
         t=t,
@@ -443,11 +471,13 @@ def _outputs(problem: ReducedProblem, t: np.ndarray, disp: np.ndarray, vel: np.n
 
 
 def _modal_response(problem: ReducedProblem, omega: np.ndarray, Phi: np.ndarray,
-                    n_samples: int) -> tuple[np.ndarray, np.ndarray, dict]:
+                    n_samples: int, progress: Callable[[float], None] | None = None
+                    ) -> tuple[np.ndarray, np.ndarray, dict]:
     """Relative response at the outputs through the modes (ω, Φ): (disp, vel, stats).
 
     Projects the loads on the modes (P = Φᵀ p_d), sets the initial modal velocity and
-    runs :func:`~ringsuite.dynamics.modal_propagation.propagate_modes`.
+    runs :func:`~ringsuite.dynamics.modal_propagation.propagate_modes` (which tells
+    ``progress`` the share done).
     """
     names, exc = problem.directions, problem.excitations
     P = np.stack([Phi.T @ problem.loads[d] for d in names], axis=1)
@@ -459,7 +489,7 @@ def _modal_response(problem: ReducedProblem, omega: np.ndarray, Phi: np.ndarray,
     zeta = problem.damping.ratios_for(omega / (2 * np.pi))
     return propagate_modes(omega, P, accs, problem.period, n_samples,
                            problem.output_rows @ Phi, qd0=qd0, drift_tol=problem.drift_tol,
-                           zeta=zeta)
+                           zeta=zeta, progress=progress)
 
 
 def _add_static_correction(problem: ReducedProblem, Kc, omega: np.ndarray, Phi: np.ndarray,
@@ -482,11 +512,19 @@ def _add_static_correction(problem: ReducedProblem, Kc, omega: np.ndarray, Phi: 
 
 
 def _measure_truncation(problem: ReducedProblem, Mc, Kc, window: float,
-                        disp_reduced: np.ndarray, info: TruncationInfo) -> TruncationInfo:
+                        disp_reduced: np.ndarray, info: TruncationInfo,
+                        progress: ProgressHook | None = None) -> TruncationInfo:
     """Truncation error of ``disp_reduced`` over ``window`` against every mode of (K, M)."""
     n_w = min(disp_reduced.shape[1], max(2, round(window / problem.period)))
+    eigen = progress_phase(progress, f"truncation check: eigen solve of the full model "
+                                     f"({Mc.shape[0]} DOF)")
+    eigen(0.0)
     full = solve_eigenproblem(Kc, Mc, cutoff_hz=np.inf)
-    d_full, _, _ = _modal_response(problem, full.omega, full.shapes.T, n_w)
+    eigen(1.0)
+    d_full, _, _ = _modal_response(
+        problem, full.omega, full.shapes.T, n_w,
+        progress_phase(progress, f"truncation check: integrating all {full.omega.size} "
+                                 f"modes, {n_w} samples"))
     errs = {}
     i0 = 0
     for name, rows in problem.rows.items():

@@ -6,9 +6,16 @@ diagonalised in its scaled state; the clamp accelerations are evaluated once, in
 vectorised call, at every distinct stage time of every step (:class:`_StageForcing`),
 folded onto the modes' forcing rows, and the recurrence runs as a blocked
 cumulative-sum scan (:func:`_scan`).
+
+A long propagation (the truncation check runs every mode of the full model) reports how
+far it is through ``progress(fraction)``: the share of its work done, counted in RKN12
+steps per sample (a block of b modes at k sub-steps costs b·k of them: its forcing
+product and its stage times both grow as k), monotone, ending at 1.
 """
 
 from __future__ import annotations
+
+from collections.abc import Callable
 
 import numpy as np
 
@@ -168,8 +175,29 @@ def _propagate_block(omega, k, forcing, P, C, q0, qd0, period, n_steps, zeta):
     return 2.0 * (Z @ cd.T).real.T, 2.0 * (Z @ cv.T).real.T, amp_d, amp_v
 
 
+class _Work:
+    """Share of a propagation done, reported to ``progress(fraction)``: RKN12 steps per
+    sample spent over those spent plus those still planned; monotone, 1 at the end."""
+
+    def __init__(self, progress: Callable[[float], None] | None, planned: float) -> None:
+        self.progress, self.spent, self.planned, self.last = progress, 0.0, planned, 0.0
+        self.report(0.0)
+
+    def report(self, fraction: float) -> None:
+        self.last = max(self.last, min(1.0, fraction))
+        if self.progress is not None:
+            self.progress(self.last)
+
+    def spend(self, steps: float, still_planned: float) -> None:
+        """``steps`` more done (b·k of a block); ``still_planned`` left (Σ k of the rest)."""
+        self.spent += steps
+        total = self.spent + still_planned
+        self.report(self.spent / total if total > 0 else 1.0)
+
+
 def propagate_modes(omega, modal_load, accelerations, period, n_samples, output_shapes,
-                    q0=None, qd0=None, substeps=None, drift_tol=1e-9, zeta=None):
+                    q0=None, qd0=None, substeps=None, drift_tol=1e-9, zeta=None,
+                    progress: Callable[[float], None] | None = None):
     """Sampled response of modal oscillators by the exact (damped) RKN12 propagator.
 
     Solves ``η̈_m + 2ζ_m ω_m η̇_m + ω_m² η_m = −Σ_d P[m, d] a_d(t)`` from
@@ -213,6 +241,9 @@ def propagate_modes(omega, modal_load, accelerations, period, n_samples, output_
         Relative error budget of the sub-step choice.
     zeta : float or ndarray, shape (m,), optional
         Modal damping ratios, 0 ≤ ζ < 1 (default 0: undamped).
+    progress : callable(float), optional
+        Called with the share of the work done (0 first, then after every block of
+        modes, 1 last; monotone; see the module docstring).
 
     Returns
     -------
@@ -243,58 +274,85 @@ def propagate_modes(omega, modal_load, accelerations, period, n_samples, output_
     forcing = _StageForcing(accelerations, period, n_steps)
     disp = np.zeros((C.shape[0], n_samples))
     vel = np.zeros((C.shape[0], n_samples))
-    ladder = np.array(SUBSTEP_LADDER)
+
+    def run(b: np.ndarray, k: int) -> tuple:
+        return _propagate_block(omega[b], k, forcing, P[b], C[:, b], q0[b], qd0[b], period,
+                                n_steps, zeta[b])
 
     if substeps is not None:
         ks = np.broadcast_to(np.asarray(substeps, dtype=int), (m,)).copy()
-        for k in np.unique(ks):
-            modes = np.flatnonzero(ks == k)
-            for start in range(0, modes.size, MODE_BLOCK):
-                b = modes[start:start + MODE_BLOCK]
-                d, v, _, _ = _propagate_block(omega[b], int(k), forcing, P[b], C[:, b], q0[b],
-                                              qd0[b], period, n_steps, zeta[b])
-                disp += d
-                vel += v
+        _run_fixed(run, ks, disp, vel, _Work(progress, float(np.sum(ks))))
     else:
-        ks = np.empty(m, dtype=int)
-        order = np.argsort(omega)
         # smallest k with ω_dΔ/k <= 2 (inside the periodicity interval, e(2) ~ 1e-10)
+        ladder = np.array(SUBSTEP_LADDER)
         wd = omega * np.sqrt(1.0 - zeta**2)
         k_stable = ladder[np.argmax(wd[:, None] * period / ladder[None, :] <= 2.0, axis=1)]
-        for start in range(0, m, MODE_BLOCK):
-            blk = order[start:start + MODE_BLOCK]
-            kb = k_stable[blk].copy()
-            todo = np.ones(blk.size, dtype=bool)
-            while np.any(todo):
-                for k in np.unique(kb[todo]):
-                    sel = np.flatnonzero(todo & (kb == k))
-                    b = blk[sel]
-                    d, v, ad, av = _propagate_block(omega[b], int(k), forcing, P[b], C[:, b],
-                                                    q0[b], qd0[b], period, n_steps, zeta[b])
-                    s_d = np.maximum(np.abs(disp).max(axis=1), np.abs(d).max(axis=1))
-                    s_v = np.maximum(np.abs(vel).max(axis=1), np.abs(v).max(axis=1))
-                    drift = accumulated_drift(omega[b], zeta[b], period / k,
-                                              max(n_steps, 1) * k)
-                    bad = (np.any(ad * drift > drift_tol * s_d[:, None] / np.sqrt(m), axis=0)
-                           | np.any(av * drift > drift_tol * s_v[:, None] / np.sqrt(m), axis=0))
-                    bad &= k < ladder[-1]
-                    good = ~bad
-                    if np.any(good):
-                        # contributions are linear per mode: recompute only the accepted ones
-                        if np.all(good):
-                            disp += d
-                            vel += v
-                        else:
-                            g = b[good]
-                            dg, vg, _, _ = _propagate_block(omega[g], int(k), forcing, P[g],
-                                                            C[:, g], q0[g], qd0[g], period,
-                                                            n_steps, zeta[g])
-                            disp += dg
-                            vel += vg
-                        ks[b[good]] = k
-                        todo[sel[good]] = False
-                    nxt = np.searchsorted(ladder, k, side="right")
-                    kb[sel[bad]] = ladder[min(nxt, ladder.size - 1)]
+
+        def drift_of(b: np.ndarray, k: int) -> np.ndarray:
+            return accumulated_drift(omega[b], zeta[b], period / k, max(n_steps, 1) * k)
+
+        ks = _run_adaptive(run, np.argsort(omega), k_stable, drift_of, drift_tol, disp, vel,
+                           _Work(progress, float(np.sum(k_stable))))
     stats = {"nfev": int(forcing.nfev), "nsteps": int(np.sum(ks) * max(n_steps, 0)),
              "substeps": ks}
     return disp, vel, stats
+
+
+def _run_fixed(run, ks: np.ndarray, disp: np.ndarray, vel: np.ndarray, work: _Work) -> None:
+    """Propagate every mode at its given sub-step count, adding into ``disp``, ``vel``."""
+    left = float(np.sum(ks))
+    for k in np.unique(ks):
+        modes = np.flatnonzero(ks == k)
+        for start in range(0, modes.size, MODE_BLOCK):
+            b = modes[start:start + MODE_BLOCK]
+            d, v, _, _ = run(b, int(k))
+            disp += d
+            vel += v
+            left -= b.size * k
+            work.spend(b.size * k, left)
+    work.report(1.0)
+
+
+def _run_adaptive(run, order: np.ndarray, k_stable: np.ndarray, drift_of, drift_tol: float,
+                  disp: np.ndarray, vel: np.ndarray, work: _Work) -> np.ndarray:
+    """Propagate the modes in ``order`` by blocks, each at the smallest sub-step count of
+    the ladder whose drift bound meets ``drift_tol`` (see :func:`propagate_modes`), adding
+    into ``disp``, ``vel``; the sub-step count of each mode."""
+    ladder = np.array(SUBSTEP_LADDER)
+    m = order.size
+    ks = np.empty(m, dtype=int)
+    for start in range(0, m, MODE_BLOCK):
+        blk = order[start:start + MODE_BLOCK]
+        later = float(np.sum(k_stable[order[start + MODE_BLOCK:]]))
+        kb = k_stable[blk].copy()
+        todo = np.ones(blk.size, dtype=bool)
+        while np.any(todo):
+            for k in np.unique(kb[todo]):
+                sel = np.flatnonzero(todo & (kb == k))
+                b = blk[sel]
+                d, v, ad, av = run(b, int(k))
+                spent = b.size * k
+                s_d = np.maximum(np.abs(disp).max(axis=1), np.abs(d).max(axis=1))
+                s_v = np.maximum(np.abs(vel).max(axis=1), np.abs(v).max(axis=1))
+                drift = drift_of(b, k)
+                bad = (np.any(ad * drift > drift_tol * s_d[:, None] / np.sqrt(m), axis=0)
+                       | np.any(av * drift > drift_tol * s_v[:, None] / np.sqrt(m), axis=0))
+                bad &= k < ladder[-1]
+                good = ~bad
+                if np.any(good):
+                    # contributions are linear per mode: recompute only the accepted ones
+                    if np.all(good):
+                        disp += d
+                        vel += v
+                    else:
+                        dg, vg, _, _ = run(b[good], int(k))
+                        disp += dg
+                        vel += vg
+                        spent += np.count_nonzero(good) * k
+                    ks[b[good]] = k
+                    todo[sel[good]] = False
+                nxt = np.searchsorted(ladder, k, side="right")
+                kb[sel[bad]] = ladder[min(nxt, ladder.size - 1)]
+                work.spend(spent, later + float(np.sum(kb[todo])))
+    work.report(1.0)
+    return ks

@@ -21,7 +21,7 @@ import numpy as np
 
 from ringsuite.beam.model import BeamModel
 from ringsuite.beam.modes import BeamExtras, solve_modes
-from ringsuite.dynamics.base_excitation import SweepResult, run_base_excitation
+from ringsuite.dynamics.base_excitation import ProgressHook, SweepResult, run_base_excitation
 from ringsuite.dynamics.damping import ModalDamping
 from ringsuite.dynamics.excitation import paper_sweep
 from ringsuite.errors import RingsuiteError
@@ -66,7 +66,8 @@ def run_ring_sweep(model: BeamModel | ModalResult, excite: str = "both", excitat
                    truncation_window: float | None = None,
                    static_correction: bool = True,
                    modes: ModalResult | None = None,
-                   damping: ModalDamping | str | None = None) -> RingSweep:
+                   damping: ModalDamping | str | None = None,
+                   progress: ProgressHook | None = None) -> RingSweep:
     """Drive the clamp of a clamped-free ring with ``excitation`` (default: the paper's eq. 5).
 
     Parameters
@@ -96,6 +97,9 @@ def run_ring_sweep(model: BeamModel | ModalResult, excite: str = "both", excitat
     damping : ModalDamping or str, optional
         Modal damping, e.g. ``"zeta=0.005"``, ``"modes=0.004,0.006,rest=0.01"`` or
         ``"rayleigh=0.84,2.97e-5"`` (α 1/s, β s); default undamped (the paper's model).
+    progress : callable(str, float), optional
+        Told each phase of the solve and the share of it done
+        (:data:`~ringsuite.dynamics.base_excitation.ProgressHook`).
     """
     model, modes, cutoff_hz = _model_and_basis(model, modes, cutoff_hz)
     if excite not in EXCITE_CHOICES:
@@ -114,7 +118,7 @@ def run_ring_sweep(model: BeamModel | ModalResult, excite: str = "both", excitat
                                  cutoff_hz=cutoff_hz, loads=loads,
                                  truncation_window=truncation_window,
                                  static_correction=static_correction, basis=modes,
-                                 damping=damping)
+                                 damping=damping, progress=progress)
     return RingSweep(result=result, excite=excite,
                      natural_frequencies_hz=np.asarray(result.modal_frequencies_hz),
                      modes=modes)

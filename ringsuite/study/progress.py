@@ -1,24 +1,33 @@
 """A dependency-free progress bar on stderr:
 ``label [####....] 3/8 cases 00:12 ETA 00:20``.
 
-The one progress mechanism: the study runner's bar over cases, and the bar of a long
-case over its own steps (:func:`case_progress`), both with an estimate of the remaining
-time (elapsed / done × remaining, once one item is done).
+The one progress mechanism: the study runner's bar over cases, the bar of a long
+case over its own steps (:func:`case_progress`), and one bar per phase of a run that
+reports ``progress(phase, fraction)`` (:func:`phase_bars`: the sweep's integration,
+truncation check and analysis), all with an estimate of the remaining time
+(elapsed / done × remaining, once one item is done).
 
 On a terminal the bar redraws in place; otherwise (logs, pipes) it prints one
-line per update, so CI logs stay readable.
+line per update (a phase's percent bar at most one every :data:`LINE_SECONDS`), so CI
+logs stay readable.
 """
 
 from __future__ import annotations
 
+import contextlib
 import os
 import sys
 import time
+from collections.abc import Callable, Iterator
 from typing import TextIO
 
 #: Set to ``1`` by the study runner while it runs without progress (``--quiet``): a long
 #: case's own bar (:func:`case_progress`, possibly in a worker process) stays silent too.
 QUIET_ENV = "RINGSUITE_QUIET"
+
+#: Off a terminal, a phase's percent bar prints at most one line per this many seconds
+#: (and its first and last line always).
+LINE_SECONDS = 1.0
 
 
 class Progress:
@@ -58,8 +67,9 @@ class Progress:
         filled = round(frac * self.width)
         elapsed = time.perf_counter() - self.start
         bar = "#" * filled + "." * (self.width - filled)
-        text = (f"{self.label} [{bar}] {self.done}/{self.total} {self.unit} "
-                f"{_clock(elapsed)}")
+        count = (f"{self.done} %" if self.unit == "%" else
+                 f"{self.done}/{self.total} {self.unit}")
+        text = f"{self.label} [{bar}] {count} {_clock(elapsed)}"
         if 0 < self.done < self.total:
             text += f" ETA {_clock(elapsed / self.done * (self.total - self.done))}"
         return f"{text} {note}".rstrip()
@@ -92,8 +102,65 @@ def _clock(seconds: float) -> str:
     return f"{hours}:{minutes:02d}:{secs:02d}" if hours else f"{minutes:02d}:{secs:02d}"
 
 
+def _runner_quiet() -> bool:
+    """True while the study runner runs without progress (:data:`QUIET_ENV`)."""
+    return os.environ.get(QUIET_ENV, "") == "1"
+
+
 def case_progress(total: int, label: str, unit: str) -> Progress:
     """The progress bar of a long case's own steps, on stderr; silent when the runner runs
     quietly (:data:`QUIET_ENV`)."""
-    return Progress(total, label=label, unit=unit,
-                    enabled=os.environ.get(QUIET_ENV, "") != "1")
+    return Progress(total, label=label, unit=unit, enabled=not _runner_quiet())
+
+
+class _PhaseBars:
+    """``hook(phase, fraction)`` drawn as one percent bar per phase (see :func:`phase_bars`)."""
+
+    def __init__(self, label: str, enabled: bool, stream: TextIO | None) -> None:
+        self.label, self.enabled, self.stream = label, enabled, stream
+        self.phase: str | None = None
+        self.bar: Progress | None = None
+        self.last_line = 0.0
+
+    def __call__(self, phase: str, fraction: float) -> None:
+        if phase != self.phase:
+            self.close()
+            self.phase = phase
+            self.bar = Progress(100, label=f"{self.label}: {phase}", stream=self.stream,
+                                enabled=self.enabled, unit="%")
+            self.last_line = -float("inf")
+        bar = self.bar
+        done = min(100, max(bar.done, int(100 * fraction)))
+        if done == bar.done and self.last_line > -float("inf"):
+            return
+        now = time.perf_counter()
+        if (not bar._tty and 0 < done < 100 and self.last_line > -float("inf")
+                and now - self.last_line < LINE_SECONDS):
+            bar.done = done    # counted, drawn with the next line
+            return
+        self.last_line = now
+        bar.update(done - bar.done)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+        self.bar, self.phase = None, None
+
+
+@contextlib.contextmanager
+def phase_bars(label: str, quiet: bool | None = None, stream: TextIO | None = None
+               ) -> Iterator[Callable[[str, float], None]]:
+    """A progress hook ``hook(phase, fraction)`` that draws each phase as a bar on stderr,
+    ``label: phase [#####...] 40 % 00:12 ETA 00:18``.
+
+    A phase's first call (its start) prints its line at once, so a long single call (an
+    eigen solve) is announced before it runs; the estimate of the remaining time is the
+    phase's own (elapsed / fraction × the rest), shown once a percent is done. ``quiet``:
+    draw nothing (None: quiet when the study runner runs quietly, :data:`QUIET_ENV`). The
+    last bar is finished when the block exits, also on Ctrl-C.
+    """
+    bars = _PhaseBars(label, not (_runner_quiet() if quiet is None else quiet), stream)
+    try:
+        yield bars
+    finally:
+        bars.close()

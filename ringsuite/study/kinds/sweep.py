@@ -20,6 +20,7 @@ from ringsuite.analysis.sweep_pipeline import AnalysedSweep, run_sweep_pipeline
 from ringsuite.beam.clamp import clamp_model_kwargs
 from ringsuite.beam.model import build_model
 from ringsuite.beam.modes import solve_modes
+from ringsuite.dynamics.base_excitation import ProgressHook
 from ringsuite.dynamics.damping import ModalDamping
 from ringsuite.dynamics.ring_sweep import EXCITE_CHOICES
 from ringsuite.errors import RingsuiteError
@@ -38,6 +39,7 @@ from ringsuite.study.kinds.beam import (
     material_attrs,
     ring_of,
 )
+from ringsuite.study.progress import phase_bars
 from ringsuite.study.registry import Param, ParamError, register_case_kind
 
 SWEEP_PARAMS = {
@@ -60,14 +62,18 @@ SWEEP_PARAMS = {
 
 
 def run_sweep_case(params: dict) -> CaseResult:
-    """Run one ``ring_sweep`` case (SI inputs, see :data:`SWEEP_PARAMS`)."""
-    return sweep_ring_case(ring_of(params), params)[1]
+    """Run one ``ring_sweep`` case (SI inputs, see :data:`SWEEP_PARAMS`); its phases as
+    progress bars on stderr, silent when the study runs quietly."""
+    with phase_bars("ring_sweep", quiet=None) as progress:
+        return sweep_ring_case(ring_of(params), params, progress)[1]
 
 
-def sweep_ring_case(ring, params: dict) -> tuple[AnalysedSweep, CaseResult]:
+def sweep_ring_case(ring, params: dict, progress: ProgressHook | None = None
+                    ) -> tuple[AnalysedSweep, CaseResult]:
     """Sweep ``ring`` as the ``ring_sweep`` case ``params`` says (model, cut-off, sweep):
     the analysed sweep and its stored form. The ``ringsuite sweep`` command calls it with
-    the ring its options built."""
+    the ring its options built. ``progress(phase, fraction)`` is told each phase and the
+    share of it done (:data:`~ringsuite.dynamics.base_excitation.ProgressHook`)."""
     model = build_model(ring, "clamped-free", params["formulation"], params["discretisation"],
                         params.get("n"), **clamp_model_kwargs(params))
     t0 = time.perf_counter()
@@ -76,7 +82,7 @@ def sweep_ring_case(ring, params: dict) -> tuple[AnalysedSweep, CaseResult]:
     sw = run_sweep_pipeline(modes, params["excite"], duration=params["duration"],
                             rate=params["rate"], band=(params["band_lo"], params["band_hi"]),
                             truncation_window=params.get("truncation_window"),
-                            damping=params["damping"])
+                            damping=params["damping"], progress=progress)
     return sw, sweep_case_result(sw, ring, eigen_time)
 
 
