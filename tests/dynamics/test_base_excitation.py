@@ -306,3 +306,28 @@ def test_reduced_problem_stacks_the_output_rows_in_order():
                        period=1e-3, initial="relative_rest", drift_tol=1e-9)
     np.testing.assert_array_equal(p.output_rows, np.eye(3))
 
+
+
+def test_progress_names_each_phase_from_zero_to_one():
+    """One hook for the whole solve: the eigen solve, the kept modes' propagation, the
+    truncation check's full eigen solve and propagation, each told 0 first and 1 last,
+    monotone in between; the result is the one computed without a hook."""
+    Mf, Kf = spring_chain(6)
+    M, K = Mf[1:, 1:], Kf[1:, 1:]
+    tip = np.zeros(6)
+    tip[-1] = 1.0
+    calls = []
+    kw = dict(duration=0.05, cutoff_hz=1000.0, truncation_window=0.01)
+    res = run_base_excitation(M, K, np.ones(6), {"tip": tip}, SWEEP,
+                              progress=lambda phase, f: calls.append((phase, f)), **kw)
+    phases = list(dict.fromkeys(p for p, _ in calls))
+    assert [p.split(" (")[0].split(",")[0] for p in phases] == [
+        "eigen solve", f"integrating {res.truncation.n_modes_kept} modes",
+        "truncation check: eigen solve of the full model",
+        "truncation check: integrating all 6 modes"]
+    for phase in phases:
+        f = [x for p, x in calls if p == phase]
+        assert f[0] == 0.0 and f[-1] == 1.0 and np.all(np.diff(f) >= 0)
+    quiet = run_base_excitation(M, K, np.ones(6), {"tip": tip}, SWEEP, **kw)
+    assert np.array_equal(res.displacement["tip"], quiet.displacement["tip"])
+    assert res.truncation.relative_error == quiet.truncation.relative_error

@@ -116,3 +116,31 @@ def test_propagator_equals_the_rkn12_stepper_run_end_to_end():
     np.testing.assert_allclose(d, sol.y, rtol=0, atol=1e-12 * np.abs(sol.y).max())
     np.testing.assert_allclose(v, sol.yp, rtol=0, atol=1e-12 * np.abs(sol.yp).max())
     assert stats["nfev"] == 15 * (n - 1) + 1 < sol.nfev
+
+
+def _progress_run(omega, n_samples=200, **kw):
+    """propagate_modes on the paper's sweep with one unit load per mode, and the fractions
+    its progress hook received."""
+    seen = []
+    out = propagate_modes(omega, np.ones(omega.size), [SWEEP.acceleration], 1.0 / RATE,
+                          n_samples, np.ones((1, omega.size)), progress=seen.append, **kw)
+    return out, seen
+
+
+def test_progress_is_monotone_from_zero_to_one_and_changes_nothing():
+    omega = 2 * np.pi * np.geomspace(10.0, 2.0e4, 40)    # 3 blocks, sub-steps 1 to 8+
+    (disp, vel, _), seen = _progress_run(omega)
+    assert seen[0] == 0.0 and seen[-1] == 1.0
+    assert np.all(np.diff(seen) >= 0)
+    assert len({f for f in seen if 0 < f < 1}) >= 2       # it reports as it goes
+    d0, v0, _ = propagate_modes(omega, np.ones(omega.size), [SWEEP.acceleration], 1.0 / RATE,
+                                200, np.ones((1, omega.size)))
+    assert np.array_equal(disp, d0) and np.array_equal(vel, v0)   # bit for bit
+
+
+def test_progress_counts_rkn12_steps_per_sample():
+    """Fixed sub-steps: 16 modes at k = 1, then 16 at k = 4: after the first block
+    16·1 of 16·1 + 16·4 steps per sample are done (0.2), then all."""
+    omega = 2 * np.pi * np.linspace(10.0, 50.0, 32)
+    _, seen = _progress_run(omega, substeps=np.repeat([1, 4], 16))
+    assert seen == [0.0, pytest.approx(0.2, rel=1e-15), 1.0, 1.0]

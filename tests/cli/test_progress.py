@@ -1,0 +1,43 @@
+"""Long commands say where they are: a bar per phase on stderr with an estimate of the
+remaining time, silenced by --quiet (issue 20, "long work without a word")."""
+
+import pytest
+
+from ringsuite.cli import sweep as sweep_cli
+from ringsuite.cli.main import main
+from ringsuite.study import progress as progress_mod
+
+RING = ["--section", "paper_table3", "--radius", "44.5mm", "--gap", "12mm"]
+
+
+@pytest.fixture
+def coarse_sweep(monkeypatch):
+    """Every line drawn (no 1 s throttle) and the beam cut to 4 elements (98 DOF), so the
+    truncation check's propagation of every mode of the full model takes well under 1 s."""
+    monkeypatch.setattr(progress_mod, "LINE_SECONDS", 0.0)
+    params_of = sweep_cli._params
+
+    def coarse(args):
+        params, ring = params_of(args)
+        return {**params, "n": 4}, ring
+
+    monkeypatch.setattr(sweep_cli, "_params", coarse)
+
+
+def test_sweep_check_truncation_shows_each_phase_with_an_eta(tmp_path, capsys, coarse_sweep):
+    args = ["sweep", *RING, "--duration", "0.05", "--rate", "1kHz", "--cutoff", "300",
+            "--check-truncation", "0.01", "--out", str(tmp_path / "s.h5")]
+    assert main(args) == 0
+    err = capsys.readouterr().err.splitlines()
+    check = [ln for ln in err if ln.startswith("sweep: truncation check: integrating all")]
+    assert check[0].endswith("] 0 % 00:00") and " 100 % " in check[-1]
+    assert any(" ETA " in ln for ln in check[1:-1])
+    percents = [int(ln.split("] ")[1].split(" %")[0]) for ln in check]
+    assert percents == sorted(percents)
+    for phase in ("sweep: integrating", "sweep: truncation check: eigen solve of the full "
+                  "model (98 DOF)", "sweep: analysing the response"):
+        assert any(ln.startswith(phase) and " 100 % " in ln for ln in err), phase
+    # the same bars, off: one switch (phase_bars(quiet=...)) serves every phase
+    assert main([*args[:-4], *args[-2:], "--quiet"]) == 0
+    err = capsys.readouterr().err
+    assert "%" not in err and "ETA" not in err and "sweep:" not in err
