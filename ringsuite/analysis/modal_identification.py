@@ -46,7 +46,7 @@ median frequency and damping ratio of its poles.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -184,7 +184,8 @@ def _basis(freq_hz: np.ndarray, ts: float, order: int) -> np.ndarray:
 
 
 def lscf_poles(freq_hz, outputs, inputs=None, *, max_order: int = 40,
-               transient: bool = True, ts: float | None = None) -> list[np.ndarray]:
+               transient: bool = True, ts: float | None = None,
+               progress: Callable[[float], None] | None = None) -> list[np.ndarray]:
     """Poles of the LSCF common-denominator model for orders 2, 4, …, ``max_order``.
 
     Parameters
@@ -202,6 +203,10 @@ def lscf_poles(freq_hz, outputs, inputs=None, *, max_order: int = 40,
         Model the record's transient/leakage term (needs ``inputs``).
     ts : float, optional
         z-domain sampling time (s); default ``1 / (2 max(freq_hz))``.
+    progress : callable(float), optional
+        Told the share done after each order: order n costs least squares on an
+        O(n)-square system, O(n³), so the share is Σ n³ over the orders done / over all
+        (monotone, 1 last).
 
     Returns
     -------
@@ -233,6 +238,7 @@ def lscf_poles(freq_hz, outputs, inputs=None, *, max_order: int = 40,
     S_full = [-(Gh @ (y[:, None] * Om)).real for y in Y]
     T_full = sum(((y[:, None] * Om).conj().T @ (y[:, None] * Om)).real for y in Y)
     out = []
+    cost = np.cumsum(np.arange(2, n_max + 1, 2, dtype=float) ** 3)
     for n in range(2, n_max + 1, 2):
         cols = num_cols[n]
         R = R_full[np.ix_(cols, cols)]
@@ -244,6 +250,8 @@ def lscf_poles(freq_hz, outputs, inputs=None, *, max_order: int = 40,
         roots = np.roots(np.append(a, 1.0)[::-1])
         with np.errstate(divide="ignore", invalid="ignore"):
             out.append(np.log(roots.astype(complex)) / ts)
+        if progress is not None:
+            progress(cost[n // 2 - 1] / cost[-1])
     return out
 
 
@@ -403,8 +411,8 @@ def identify_modes(responses: Mapping[str, np.ndarray], fs: float, excitation=No
                    band=(1.0, 100.0), *, fit_band=None, max_order: int = 40,
                    tol_frequency: float = 0.005, tol_damping: float = 0.05,
                    max_damping: float = 0.2, min_orders: int | None = None,
-                   transient: bool = True, nperseg: int | None = None
-                   ) -> ModalIdentification:
+                   transient: bool = True, nperseg: int | None = None,
+                   progress: Callable[[float], None] | None = None) -> ModalIdentification:
     """Natural frequencies and damping ratios of the modes in ``band``.
 
     Parameters
@@ -428,6 +436,8 @@ def identify_modes(responses: Mapping[str, np.ndarray], fs: float, excitation=No
         Model the transient (leakage) term of an input/output record.
     nperseg : int, optional
         Welch segment length for the coherence reported per mode (default n/4).
+    progress : callable(float), optional
+        Told the share of the LSCF fits done (:func:`lscf_poles`).
     """
     band = check_band(band)
     if not responses:
@@ -455,13 +465,15 @@ def identify_modes(responses: Mapping[str, np.ndarray], fs: float, excitation=No
         Y = rfft(y, axis=1)[:, sel]
         if np.any(np.abs(X) == 0):
             raise RingsuiteError("the excitation has no content at some fitted lines")
-        poles = lscf_poles(freq[sel], Y, X, max_order=max_order, transient=transient)
+        poles = lscf_poles(freq[sel], Y, X, max_order=max_order, transient=transient,
+                           progress=progress)
         data = Y / X[None, :]
         method = "lscf-h1"
     else:
         freq, S, beta = half_spectra(y, fs)
         sel = (freq >= lo) & (freq <= hi)
-        poles = [p + beta for p in lscf_poles(freq[sel], S[:, sel], max_order=max_order)]
+        poles = [p + beta for p in lscf_poles(freq[sel], S[:, sel], max_order=max_order,
+                                              progress=progress)]
         data = S[[i * len(names) + i for i in range(len(names))]][:, sel]
         method = "lscf-output-only"
     f_fit = freq[sel]

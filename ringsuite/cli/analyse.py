@@ -15,10 +15,12 @@ from ringsuite.analysis.records import read_record
 from ringsuite.analysis.response_frequencies import analyse_signals, format_table
 from ringsuite.cli import budget
 from ringsuite.cli.budget import add_memory_option
+from ringsuite.cli.interrupt import interruptible
 from ringsuite.cli.options import add_quiet_option, progress_printer
 from ringsuite.cli.parser import int_at_least, positive_float, positive_int
 from ringsuite.cli.plots import Plots, add_plot_option
 from ringsuite.errors import RingsuiteError
+from ringsuite.study.progress import phase_bars
 from ringsuite.units import parse_quantity
 
 #: Highest model order of the stability diagram unless --max-order says.
@@ -133,15 +135,19 @@ def run(args) -> int:
                  "a shorter record (or a part of it)")
     sig = {k: v for k, v in rec.columns.items() if k != "excitation"}
     progress(f"{len(sig)} response(s), {rec.t.size} samples at {rec.sample_rate:g} Hz")
-    res = analyse_signals(sig, rec.sample_rate, excitation=exc, band=tuple(args.band),
-                          n_cycles=args.n_cycles, nperseg=args.nperseg)
+    with phase_bars("analyse", quiet=args.quiet) as bars:   # a bar per phase; Ctrl-C at once
+        res = interruptible(analyse_signals, sig, rec.sample_rate, excitation=exc,
+                            band=tuple(args.band), n_cycles=args.n_cycles,
+                            nperseg=args.nperseg, progress=bars.part("wavelet analysis, H1"))
+        ident = None
+        if not args.no_modes:
+            ident = interruptible(
+                identify_modes, sig, rec.sample_rate, excitation=exc, band=tuple(args.band),
+                max_order=args.max_order, nperseg=args.nperseg,
+                progress=bars.part(f"identifying modes (LSCF, stability diagram to order "
+                                   f"{args.max_order})"))
     kind = rec.kinds[next(iter(sig))]
     unit = UNIT_NAMES[kind]
-    ident = None
-    if not args.no_modes:
-        progress(f"identifying modes (LSCF, stability diagram to order {args.max_order})")
-        ident = identify_modes(sig, rec.sample_rate, excitation=exc, band=tuple(args.band),
-                               max_order=args.max_order, nperseg=args.nperseg)
     if plots.enabled:
         from ringsuite.report.plot_time import plot_frf, plot_scalogram
 

@@ -11,6 +11,7 @@ from pathlib import Path
 from ringsuite.analysis.sweep_pipeline import response_table
 from ringsuite.cli import budget
 from ringsuite.cli.budget import add_memory_option
+from ringsuite.cli.interrupt import interruptible
 from ringsuite.cli.options import (
     add_clamp_arc_options,
     add_geometry_options,
@@ -108,8 +109,10 @@ def run(args: argparse.Namespace) -> int:
                  "a shorter --duration, a lower --rate or --cutoff")
     progress_printer(args, "sweep")(
         f"{params['duration']:g} s at {params['rate']:g} Hz, excite {args.excite} ...")
-    with phase_bars("sweep", quiet=args.quiet) as progress:   # one bar per phase, stderr
-        _, result = sweep_ring_case(ring, params, progress)   # the one sweep pipeline
+    # the one sweep pipeline, one bar per phase on stderr; Ctrl-C acts at once, also
+    # inside a long C call (the full model's eigen solve, a forcing product)
+    with phase_bars("sweep", quiet=args.quiet) as progress:
+        _, result = interruptible(sweep_ring_case, ring, params, progress)
     elapsed = time.perf_counter() - t0
     table = result.tables["response_frequencies"]
     rows = list(table.rows())

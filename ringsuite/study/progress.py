@@ -121,8 +121,11 @@ class _PhaseBars:
         self.phase: str | None = None
         self.bar: Progress | None = None
         self.last_line = 0.0
+        self.closed = False
 
     def __call__(self, phase: str, fraction: float) -> None:
+        if self.closed:    # a computation abandoned to Ctrl-C draws no more
+            return
         if phase != self.phase:
             self.close()
             self.phase = phase
@@ -146,6 +149,12 @@ class _PhaseBars:
             self.bar.close()
         self.bar, self.phase = None, None
 
+    def part(self, phase: str) -> Callable[[float], None]:
+        """``fraction -> self(phase, fraction)``: the hook of a computation that reports
+        a fraction only; the phase's line is drawn at once (its start)."""
+        self(phase, 0.0)
+        return lambda fraction: self(phase, fraction)
+
 
 @contextlib.contextmanager
 def phase_bars(label: str, quiet: bool | None = None, stream: TextIO | None = None
@@ -164,3 +173,4 @@ def phase_bars(label: str, quiet: bool | None = None, stream: TextIO | None = No
         yield bars
     finally:
         bars.close()
+        bars.closed = True

@@ -119,6 +119,18 @@ def test_lscf_is_exact_on_a_rational_frf_and_the_diagram_marks_it_stable():
                 assert sk[j] == STABLE
 
 
+def test_lscf_progress_is_the_share_of_cubed_orders_and_changes_nothing():
+    """Order n solves least squares on an O(n)-square system, O(n³): after orders 2, 4, 6
+    of 2..6 the shares are 8/288, 72/288 and 1; the poles are those found without a hook."""
+    f = np.linspace(5, 60, 200)
+    H = 1.0 / (1.0 - (f / 20.0) ** 2 + 0.02j * f / 20.0)
+    seen = []
+    by_order = lscf_poles(f, H[None], max_order=6, progress=seen.append)
+    assert seen == pytest.approx([8 / 288, 72 / 288, 1.0], rel=1e-15)
+    for a, b in zip(by_order, lscf_poles(f, H[None], max_order=6), strict=True):
+        assert np.array_equal(a, b, equal_nan=True)
+
+
 def test_cli_json_text_and_plots(record, tmp_path, capsys):
     t, x, y = record
     path = tmp_path / "rec.csv"

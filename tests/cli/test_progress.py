@@ -1,11 +1,13 @@
 """Long commands say where they are: a bar per phase on stderr with an estimate of the
 remaining time, silenced by --quiet (issue 20, "long work without a word")."""
 
+import numpy as np
 import pytest
 
 from ringsuite.cli import sweep as sweep_cli
 from ringsuite.cli.main import main
 from ringsuite.study import progress as progress_mod
+from tests.synthetic_records import sweep_record
 
 RING = ["--section", "paper_table3", "--radius", "44.5mm", "--gap", "12mm"]
 
@@ -41,3 +43,22 @@ def test_sweep_check_truncation_shows_each_phase_with_an_eta(tmp_path, capsys, c
     assert main([*args[:-4], *args[-2:], "--quiet"]) == 0
     err = capsys.readouterr().err
     assert "%" not in err and "ETA" not in err and "sweep:" not in err
+
+
+def test_analyse_shows_the_wavelet_and_lscf_phases_with_an_eta(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr(progress_mod, "LINE_SECONDS", 0.0)
+    t, x, resp = sweep_record([30.0, 70.0], [0.02, 0.02], [[1.0, 0.5]], duration=2.0)
+    rec = tmp_path / "rec.csv"
+    np.savetxt(rec, np.column_stack([t, x, resp[0]]), delimiter=",", header="t,x,y",
+               comments="")
+    args = ["analyse", str(rec), "--excitation", "x", "--response", "axial=y",
+            "--max-order", "20"]
+    assert main(args) == 0
+    err = capsys.readouterr().err.splitlines()
+    lscf = [ln for ln in err if ln.startswith("analyse: identifying modes (LSCF")]
+    assert lscf[0].endswith("] 0 % 00:00") and " 100 % " in lscf[-1]
+    assert any(" ETA " in ln for ln in lscf[1:-1])
+    assert any(ln.startswith("analyse: wavelet analysis, H1") and " 100 % " in ln for ln in err)
+    assert main([*args, "--quiet"]) == 0
+    err = capsys.readouterr().err
+    assert "%" not in err and "ETA" not in err and "analyse:" not in err
