@@ -10,6 +10,7 @@ import time
 from ringsuite.cli.options import (
     add_bore_option,
     add_geometry_options,
+    add_quiet_option,
     add_shear_option,
     bore_diameter,
     json_document,
@@ -38,6 +39,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
     add_plot_option(p, "PREFIX-line_load.png and PREFIX-gap.png (polar), PREFIX-twist.png "
                        "(the twist and the section turned by it)")
+    add_quiet_option(p)
     p.set_defaults(func=run)
 
 
@@ -107,15 +109,26 @@ def _orders(text: str | None) -> list[int]:
     return out
 
 
-def _conformability(inst, bore, orders: list[int]) -> dict:
-    """{order: (crest, trough)} :class:`~ringsuite.bore.conformability.Conformability`."""
+def _conformability(inst, bore, orders: list[int], quiet: bool) -> dict:
+    """{order: (crest, trough)} :class:`~ringsuite.bore.conformability.Conformability`;
+    a bar over the limits (each a unilateral contact solve) on stderr unless ``quiet``."""
     from ringsuite.bore.conformability import conformability_limit, preload
+    from ringsuite.study.progress import Progress
 
     if not orders:
         return {}
     q0 = preload(inst, bore)
-    return {n: tuple(conformability_limit(inst, bore, n, k * math.pi / n, q0=q0)
-                     for k in (0, 1)) for n in orders}
+    bar = Progress(2 * len(orders), label="bore: conformability", unit="limits",
+                   enabled=not quiet)
+    out = {}
+    for n in orders:
+        out[n] = []
+        for k, where in ((0, "crest"), (1, "trough")):
+            out[n].append(conformability_limit(inst, bore, n, k * math.pi / n, q0=q0))
+            bar.update(1, note=f"order {n} {where}")
+        out[n] = tuple(out[n])
+    bar.close()
+    return out
 
 
 def _finite(a: float) -> float | None:
@@ -136,7 +149,7 @@ def run(args: argparse.Namespace) -> int:
     bore = bore_from_options(args)
     inst = Installation(ring, bore.diameter, shear=args.shear)
     result = inst.solve(bore)
-    conf = _conformability(inst, bore, orders)
+    conf = _conformability(inst, bore, orders, args.quiet)
     total = time.perf_counter() - t0
     if plots.enabled:
         from ringsuite.bore.plot import gap_figure, line_load_figure, twist_figure

@@ -412,6 +412,8 @@ def _bore_rows() -> dict:
         "--contact-stiffness": [(sub(b, "--contact-stiffness", "1e11"), CHANGES)],
         "--gas-pressure": [(sub(b, "--gas-pressure", "2bar"), CHANGES)],
         "--conformability": [(sub(b, "--conformability", "2,3"), CHANGES)],
+        "--quiet": [(sub(sub(b, "--conformability", "2"), "--quiet"), QUIET,
+                     sub(b, "--conformability", "2"))],
         "--no-shear": [(sub(b, "--no-shear"), CHANGES)],
         "--json": [(drop(b, "--json"), CHANGES)],
         "--plot": [(sub(b, "--plot", "p"), CHANGES)],
