@@ -8,8 +8,8 @@ import sys
 from ringsuite.cli.outputs import output_folder
 from ringsuite.cli.parser import non_negative_float, positive_int
 from ringsuite.study.executors import EXECUTORS, open_executor
-from ringsuite.study.file import load_study
-from ringsuite.study.runner import checkpoint_dir, run_study
+from ringsuite.study.file import tomllib
+from ringsuite.study.runner import checkpoint_dir, checkpoint_parts, run_study
 
 #: Where ``ringsuite study`` writes by default: a folder of its own in the current folder,
 #: not the tracked ``results/`` (only ``ringsuite reproduce`` writes there).
@@ -64,13 +64,18 @@ def summary_line(s) -> str:
 
 
 def interrupted_note(out: str, study_file: str) -> str:
-    """What a Ctrl-C kept, and how to resume."""
+    """What a Ctrl-C kept, and how to resume (the study's name read from its ``[study]``
+    table alone: expanding a large grid again would delay the exit by seconds)."""
     try:
-        where = checkpoint_dir(out, load_study(study_file).name)
+        with open(study_file, "rb") as f:
+            name = str(tomllib.load(f)["study"]["name"])
     except Exception:   # the note must not fail
-        where = f"{out}/<study>.partial"
-    return (f"interrupted: the finished cases are kept in {where}; run the same command "
-            "again to compute only the rest")
+        return (f"interrupted: finished cases are kept in {out}/<study>.partial; run the "
+                "same command again to compute only the rest")
+    if not checkpoint_parts(out, name):
+        return "interrupted: no finished case was kept; run the same command again"
+    return (f"interrupted: the finished cases are kept in {checkpoint_dir(out, name)}; run "
+            "the same command again to compute only the rest")
 
 
 def run(args) -> int:

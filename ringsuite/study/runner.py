@@ -466,7 +466,13 @@ def _run(spec: StudySpec, out_dir: Path, executor: Any, jobs: int | None, force:
             except BaseException:
                 _cancel(futures, record)
                 raise
-    except BaseException:
+    except BaseException as exc:
+        if isinstance(exc, KeyboardInterrupt) and unsaved:
+            # writing thousands of small cases takes a while: say so (docs/resources.md)
+            bar.close()
+            print(f"{spec.name}: interrupted: keeping the {len(unsaved)} case(s) finished "
+                  f"since the last checkpoint in {partial} (Ctrl-C again drops them) ...",
+                  file=log, flush=True)
         checkpoint()
         raise
     finally:

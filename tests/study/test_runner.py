@@ -201,6 +201,27 @@ def test_interrupted_study_keeps_old_store_and_resumes(tmp_path):
     assert CALLS == [9.0, 8.0] and s.reused == ("sweep-001",)
 
 
+def test_ctrl_c_says_what_it_keeps_and_the_note_tells_the_truth(tmp_path, capsys):
+    """Ctrl-C with finished cases not yet checkpointed: one line says they are being kept
+    (writing thousands of cases takes seconds), the note names the checkpoint; with none
+    finished, the note says nothing was kept (the name read without expanding the grid)."""
+    from ringsuite.cli.main import main
+
+    study = _write(tmp_path, STUDY.replace("[1.0, 2.0, 3.0, 4.0]", "[7.0, 8.0, 99.0]"))
+    out = tmp_path / "r"
+    argv = ["study", str(study), "--out", str(out), "--jobs", "1", "--quiet"]
+    assert main([*argv, "--checkpoint-seconds", "3600"]) == 130
+    err = capsys.readouterr().err
+    assert f"count: interrupted: keeping the 2 case(s) finished since the last checkpoint " \
+           f"in {out / 'count.partial'}" in err
+    assert f"interrupted: the finished cases are kept in {out / 'count.partial'}" in err
+    assert sorted(checkpointed(out)) == ["sweep-001", "sweep-002"]
+    _write(tmp_path, STUDY.replace("[1.0, 2.0, 3.0, 4.0]", "[99.0]"))
+    assert main([*argv, "--out", str(tmp_path / "r2")]) == 130
+    err = capsys.readouterr().err
+    assert "keeping" not in err and "interrupted: no finished case was kept" in err
+
+
 def test_bad_jobs_and_bad_return(tmp_path):
     with pytest.raises(RingsuiteError, match="jobs"):
         run_study(_write(tmp_path), tmp_path / "r", jobs=0)
