@@ -8,6 +8,7 @@ import math
 
 from ringsuite.cli import budget
 from ringsuite.cli.budget import add_memory_option
+from ringsuite.cli.interrupt import interruptible
 from ringsuite.cli.options import add_quiet_option, progress_printer
 from ringsuite.cli.parser import fraction, poisson_ratio, positive_float
 from ringsuite.cli.plots import Plots, add_plot_option
@@ -97,7 +98,8 @@ def run(args: argparse.Namespace) -> int:
         geometric_properties(section).area, thickness_scale(section), args.rtol),
         "a larger --rtol")
     progress_printer(args, "section")(f"computing properties of {section.name} ...")
-    props = section_properties(section, rtol=args.rtol, nu=args.nu)
+    # Ctrl-C at once, also inside the sparse solve of a fine J mesh (cli/interrupt.py)
+    props = interruptible(section_properties, section, rtol=args.rtol, nu=args.nu)
     if args.json:
         print(json.dumps(props.to_dict()))
     else:

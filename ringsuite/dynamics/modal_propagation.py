@@ -123,6 +123,14 @@ class _StageForcing:
             self.cache[k] = out
         return self.cache[k]
 
+    def release_below(self, k: int) -> None:
+        """Drop the windows of sub-step counts below ``k`` (no later block asks for them:
+        blocks come in ascending frequency, and a mode only ever moves to a larger k). The
+        windows of one k hold 15k + 1 floats per sample: keeping them all made the
+        truncation check of a 1 s window pass 3.4 GB (docs/resources.md)."""
+        for old in [j for j in self.cache if j < k]:
+            del self.cache[old]
+
 
 def _same_function(f, g) -> bool:
     """True for bound methods of equal (frozen, comparable) excitation objects."""
@@ -281,7 +289,7 @@ def propagate_modes(omega, modal_load, accelerations, period, n_samples, output_
 
     if substeps is not None:
         ks = np.broadcast_to(np.asarray(substeps, dtype=int), (m,)).copy()
-        _run_fixed(run, ks, disp, vel, _Work(progress, float(np.sum(ks))))
+        _run_fixed(run, forcing, ks, disp, vel, _Work(progress, float(np.sum(ks))))
     else:
         # smallest k with ω_dΔ/k <= 2 (inside the periodicity interval, e(2) ~ 1e-10)
         ladder = np.array(SUBSTEP_LADDER)
@@ -291,17 +299,19 @@ def propagate_modes(omega, modal_load, accelerations, period, n_samples, output_
         def drift_of(b: np.ndarray, k: int) -> np.ndarray:
             return accumulated_drift(omega[b], zeta[b], period / k, max(n_steps, 1) * k)
 
-        ks = _run_adaptive(run, np.argsort(omega), k_stable, drift_of, drift_tol, disp, vel,
-                           _Work(progress, float(np.sum(k_stable))))
+        ks = _run_adaptive(run, forcing, np.argsort(omega), k_stable, drift_of, drift_tol,
+                           disp, vel, _Work(progress, float(np.sum(k_stable))))
     stats = {"nfev": int(forcing.nfev), "nsteps": int(np.sum(ks) * max(n_steps, 0)),
              "substeps": ks}
     return disp, vel, stats
 
 
-def _run_fixed(run, ks: np.ndarray, disp: np.ndarray, vel: np.ndarray, work: _Work) -> None:
+def _run_fixed(run, forcing: _StageForcing, ks: np.ndarray, disp: np.ndarray,
+               vel: np.ndarray, work: _Work) -> None:
     """Propagate every mode at its given sub-step count, adding into ``disp``, ``vel``."""
     left = float(np.sum(ks))
     for k in np.unique(ks):
+        forcing.release_below(int(k))
         modes = np.flatnonzero(ks == k)
         for start in range(0, modes.size, MODE_BLOCK):
             b = modes[start:start + MODE_BLOCK]
@@ -313,18 +323,22 @@ def _run_fixed(run, ks: np.ndarray, disp: np.ndarray, vel: np.ndarray, work: _Wo
     work.report(1.0)
 
 
-def _run_adaptive(run, order: np.ndarray, k_stable: np.ndarray, drift_of, drift_tol: float,
-                  disp: np.ndarray, vel: np.ndarray, work: _Work) -> np.ndarray:
+def _run_adaptive(run, forcing: _StageForcing, order: np.ndarray, k_stable: np.ndarray,
+                  drift_of, drift_tol: float, disp: np.ndarray, vel: np.ndarray,
+                  work: _Work) -> np.ndarray:
     """Propagate the modes in ``order`` by blocks, each at the smallest sub-step count of
     the ladder whose drift bound meets ``drift_tol`` (see :func:`propagate_modes`), adding
     into ``disp``, ``vel``; the sub-step count of each mode."""
     ladder = np.array(SUBSTEP_LADDER)
     m = order.size
     ks = np.empty(m, dtype=int)
+    # the smallest k any mode from here on starts at (damping can reorder ω_d against ω)
+    k_floor = np.minimum.accumulate(k_stable[order][::-1])[::-1]
     for start in range(0, m, MODE_BLOCK):
         blk = order[start:start + MODE_BLOCK]
         later = float(np.sum(k_stable[order[start + MODE_BLOCK:]]))
         kb = k_stable[blk].copy()
+        forcing.release_below(int(k_floor[start]))
         todo = np.ones(blk.size, dtype=bool)
         while np.any(todo):
             for k in np.unique(kb[todo]):

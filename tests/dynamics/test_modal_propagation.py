@@ -144,3 +144,32 @@ def test_progress_counts_rkn12_steps_per_sample():
     omega = 2 * np.pi * np.linspace(10.0, 50.0, 32)
     _, seen = _progress_run(omega, substeps=np.repeat([1, 4], 16))
     assert seen == [0.0, pytest.approx(0.2, rel=1e-15), 1.0, 1.0]
+
+
+def test_stage_forcing_drops_the_windows_no_later_block_needs(monkeypatch):
+    """Blocks come in ascending frequency and a mode only moves to a larger k: the windows
+    of smaller k are dropped as the blocks pass them (memory), none is evaluated twice
+    (the same nfev as keeping them all) and not a bit of the response changes."""
+    from ringsuite.dynamics import modal_propagation as mp
+
+    # three blocks of 16 modes: k = 1; k from 2; k from 6 (and what the drift asks)
+    omega = 2 * np.pi * np.concatenate([np.linspace(10.0, 50.0, 16),
+                                        np.linspace(3.0e3, 5.0e3, 16),
+                                        np.linspace(1.5e4, 2.0e4, 16)])
+    live = []
+    windows = mp._StageForcing.windows
+
+    def spy(self, k):
+        out = windows(self, k)
+        live.append(sorted(self.cache))
+        return out
+
+    monkeypatch.setattr(mp._StageForcing, "windows", spy)
+    (d, v, stats), _ = _progress_run(omega)
+    monkeypatch.setattr(mp._StageForcing, "release_below", lambda self, k: None)
+    live_kept = len(live)
+    (d0, v0, stats0), _ = _progress_run(omega)
+    assert stats["nfev"] == stats0["nfev"]
+    assert np.array_equal(d, d0) and np.array_equal(v, v0)
+    assert min(live[live_kept - 1]) > 1                       # k = 1 dropped by the end
+    assert max(len(c) for c in live[:live_kept]) < len(live[-1])   # all kept: more live
