@@ -436,6 +436,8 @@ def _bore_rows() -> dict:
         "--gas-pressure": [(sub(b, "--gas-pressure", "2bar"), CHANGES)],
         "--groove-stiffness": [(sub(b, "--groove-stiffness", "1e9"), CHANGES)],
         "--conformability": [(sub(b, "--conformability", "2,3"), CHANGES)],
+        "--quiet": [(sub(sub(b, "--conformability", "2"), "--quiet"), QUIET,
+                     sub(b, "--conformability", "2"))],
         "--no-shear": [(sub(b, "--no-shear"), CHANGES)],
         "--json": [(drop(b, "--json"), CHANGES)],
         "--plot": [(sub(b, "--plot", "p"), CHANGES)],
