@@ -139,13 +139,54 @@ def converged_mode_count(ring: Ring, bc: str, formulation: str, discretisation: 
     int
         The converged count, at most ``n_modes``.
     """
-    model = build_model(ring, bc, formulation, discretisation, n, **model_options)
-    size = model.size
-    coarse = solve_modes(model, n_modes)
-    fine_size = 2 * size - 1 if discretisation == "fd" else 2 * size
-    fine = solve_modes(build_model(ring, bc, formulation, discretisation, fine_size,
-                                   **model_options), n_modes)
+    coarse, fine = _grid_and_doubled(ring, bc, formulation, discretisation, n, n_modes,
+                                     model_options)
     fc, ff = coarse.frequencies_hz, fine.frequencies_hz
     k = min(fc.size, ff.size)
     bad = np.flatnonzero(np.abs(fc[:k] - ff[:k]) > rtol * np.abs(ff[:k]))
     return int(bad[0]) if bad.size else k
+
+
+#: The bound on the error of grid n from its difference to grid 2n: for an error C hᵖ of
+#: order p ≥ 1, f(n) − f(2n) = e(n) (1 − 2⁻ᵖ) ≥ e(n) / 2 (docs/report.md, "What the
+#: report's digits mean").
+DOUBLED_GRID_FACTOR = 2.0
+
+
+def _grid_and_doubled(ring: Ring, bc: str, formulation: str, discretisation: str,
+                      n: int | None, n_modes: int, model_options: dict):
+    """The modes on grid ``n`` (None: the default) and on the grid twice as fine."""
+    model = build_model(ring, bc, formulation, discretisation, n, **model_options)
+    coarse = solve_modes(model, n_modes)
+    fine_size = 2 * model.size - 1 if discretisation == "fd" else 2 * model.size
+    fine = solve_modes(build_model(ring, bc, formulation, discretisation, fine_size,
+                                   **model_options), n_modes)
+    return coarse, fine
+
+
+def modes_with_error(ring: Ring, bc: str, formulation: str, discretisation: str,
+                     n: int | None, n_modes: int, **model_options):
+    """The modes on grid ``n`` and the bound on each frequency's discretisation error.
+
+    Parameters
+    ----------
+    ring, bc, formulation, discretisation, n, model_options
+        As for :func:`ringsuite.beam.model.build_model` (``n`` None: its default).
+    n_modes : int
+        Elastic modes.
+
+    Returns
+    -------
+    result : ModalResult
+        The modes on grid ``n`` (what a case reports).
+    error_hz : ndarray
+        :data:`DOUBLED_GRID_FACTOR` × |f(n) − f(2n)| per mode [Hz]; NaN where the doubled
+        grid has fewer modes.
+    """
+    coarse, fine = _grid_and_doubled(ring, bc, formulation, discretisation, n, n_modes,
+                                     model_options)
+    fc, ff = coarse.frequencies_hz, fine.frequencies_hz
+    err = np.full(fc.size, np.nan)
+    k = min(fc.size, ff.size)
+    err[:k] = DOUBLED_GRID_FACTOR * np.abs(fc[:k] - ff[:k])
+    return coarse, err

@@ -13,21 +13,32 @@ from __future__ import annotations
 import numpy as np
 
 from ringsuite.report.in_bore import TITLE as PARENT
+from ringsuite.report.numbers import plus_minus
 from ringsuite.report.writer import Rendered, markdown_table, register_renderer
 
 #: Designs per panel of the chart.
 PER_PANEL = 3
 HEADING = "### Conformability"
+#: The search tolerance of a case that does not store one (the kind's default).
+DEFAULT_RTOL = 1e-2
 
 
 def _designs(store) -> list[tuple[str, dict, dict]]:
-    """(label, attrs, orders table columns) per case, in the store's order."""
+    """(label, attrs, orders table columns) per case, in the store's order; the attrs hold
+    the case's search tolerance ``rtol`` too."""
     out = []
     for c in store.cases_of_kind("conformability"):
         a = {k: v.value for k, v in c.result.attrs.items()}
+        a["rtol"] = float(c.inputs.get("rtol", DEFAULT_RTOL))
         t = c.result.tables["orders"]
         out.append((str(a["design"]), a, {k: np.asarray(t[k], float) for k in t.columns}))
     return out
+
+
+def bracket_error(rtol: float) -> float:
+    """The relative error bound of a limit found by a bracket [lo, hi] that stops when
+    hi − lo ≤ rtol·hi and returns lo: a − lo ≤ rtol·hi ≤ rtol/(1 − rtol)·lo."""
+    return rtol / (1.0 - rtol)
 
 
 def _figure(designs):
@@ -62,10 +73,14 @@ def _table(designs) -> str:
     rows = []
     for n in orders:
         cells = [str(n)]
-        for _, _, col in designs:
+        for _, a, col in designs:
             i = np.flatnonzero(col["order"] == n)
-            cells.append("" if not i.size else
-                         f"{col['worst'][i[0]] * 1e6:.4g} ({col['worst_to_dunaevsky'][i[0]]:.3f})")
+            if not i.size:
+                cells.append("")
+                continue
+            e = bracket_error(a["rtol"])
+            w, r = col["worst"][i[0]] * 1e6, col["worst_to_dunaevsky"][i[0]]
+            cells.append(f"{plus_minus(w, e * w, 5)} ({plus_minus(r, e * r, 3)})")
         rows.append(cells)
     return markdown_table(["n", *(f"{label} [µm] (/ Dunaevsky)" for label, _, _ in designs)],
                           rows)
@@ -101,8 +116,10 @@ def render_conformability(store) -> Rendered:
              "A_n = q₀ R⁴ / (E I (n² − 1)²) with the ring's mean line load q₀ as the pre-load. "
              "A split ring's free tips carry no moment, so they lift at any amplitude (the "
              "light gap there grows like a²). "
-             "The 120 multiplier intervals resolve the limit to about 1 % up to n ≈ 9; above, "
-             "it moves by a few % with the grid (docs/bore.md). "
+             "Each limit is printed ± its search bracket (rtol/(1 − rtol) of it, the case's "
+             "rtol). The 120 multiplier intervals resolve the limit to about 1 % up to "
+             "n ≈ 9; above, it moves by a few % with the grid (docs/bore.md), which the ± "
+             "does not hold. "
              f"Pre-loads: {pre}. Derivation and measurements: docs/bore.md.\n\n")
     return Rendered(intro + _table(designs) + "\n\n" + _tips(designs) + "\n",
                     {"chart": _figure(designs)}, parent=PARENT)

@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ringsuite import paper as pv
+from ringsuite.report.numbers import to_error
 from ringsuite.report.writer import Rendered, markdown_table, register_renderer
 
 #: The measured peaks' families (the clamp identification's: 94.8 Hz, which the paper
@@ -28,17 +29,39 @@ def _rings(store) -> dict[tuple[str, str], object]:
             for c in store.cases_of_kind("beam_modes")}
 
 
-def peak_frequencies(case) -> list[float]:
-    """The model frequency of each Table 5 peak: the k-th mode of the peak's family."""
+def frequency_error(case) -> np.ndarray:
+    """The bound on each stored frequency's discretisation error [Hz] (``frequency_error``;
+    NaN, the table's own digits, for a store written before it was kept)."""
+    f = case.result.arrays["frequencies"].value
+    e = case.result.arrays.get("frequency_error")
+    return np.full(len(f), np.nan) if e is None else np.asarray(e.value, float)
+
+
+def peak_frequencies(case) -> list[tuple[float, float]]:
+    """The model frequency of each Table 5 peak, the k-th mode of the peak's family, with
+    its error bound [Hz]."""
     t = case.result.tables["modes"]
     f, kinds = np.asarray(t["frequency"], float), list(t["kind"])
+    err = frequency_error(case)
     out, seen = [], {}
     for fam in PEAK_FAMILIES:
         idx = [j for j, k in enumerate(kinds) if k == fam]
         n = seen.get(fam, 0)
-        out.append(float(f[idx[n]]) if n < len(idx) else float("nan"))
+        out.append((float(f[idx[n]]), float(err[idx[n]])) if n < len(idx)
+                   else (float("nan"), float("nan")))
         seen[fam] = n + 1
     return out
+
+
+def _against(x: float, ex: float, y: float, ey: float) -> str:
+    """``x`` and its change against ``y`` [%], each to the digits their errors determine."""
+    pct, epct = 100 * (x / y - 1), 100 * (ex / y + abs(x) * ey / y ** 2)
+    return f"{to_error(x, ex, 2)} ({to_error(pct, epct, 2, sign=True)} %)"
+
+
+def _measured(f: float, err: float, fe: float) -> str:
+    """A model frequency and its difference from the measured ``fe`` [%], to their digits."""
+    return f"{to_error(f, err, 2)} ({to_error(100 * (f / fe - 1), 100 * err / fe, 1, sign=True)} %)"
 
 
 def _mode_table(rings: dict, shapes: list[str]) -> str:
@@ -49,15 +72,16 @@ def _mode_table(rings: dict, shapes: list[str]) -> str:
             c = rings.get((fs, bc))
             if c is None:
                 continue
-            f = np.asarray(c.result.arrays["frequencies"].value, float)
+            f = np.asarray(c.result.arrays["frequencies"].value, float)[:6]
+            ef = frequency_error(c)[:6]
             a = {k: v.value for k, v in c.result.attrs.items()}
             kappa = (f"{a['kappa_min']:.2f}–{a['kappa_max']:.2f}" if "kappa_min" in a
                      else f"{1 / a['R_centroid']:.2f}")
-            cells = [f"{x:.2f}" for x in f[:6]]
+            cells = [to_error(x, e, 2) for x, e in zip(f, ef, strict=True)]
             if ref is not None and fs != "circle":
-                r = np.asarray(ref.result.arrays["frequencies"].value, float)
-                cells = [f"{x:.2f} ({100 * (x / y - 1):+.2f} %)" for x, y in zip(f[:6], r[:6],
-                                                                              strict=True)]
+                r = np.asarray(ref.result.arrays["frequencies"].value, float)[:6]
+                er = frequency_error(ref)[:6]
+                cells = [_against(*v) for v in zip(f, ef, r, er, strict=True)]
             rows.append([PATTERNS.get(fs, fs), bc, kappa, *cells])
     return markdown_table(["ring", "ends", "κ [1/m]", *(f"mode {i}" for i in range(1, 7))],
                           rows)
@@ -69,19 +93,19 @@ def _table5(rings: dict, shapes: list[str]) -> tuple[str, str]:
             if (fs, "clamped-free") in rings}
     rows = []
     for i, fe in enumerate(pv.TABLE5_EXPERIMENT_HZ):
-        rows.append([f"{fe:.1f}", PEAK_FAMILIES[i],
-                     *(f"{cols[fs][i]:.2f} ({100 * (cols[fs][i] / fe - 1):+.1f} %)"
-                       for fs in cols)])
+        rows.append([f"{fe:.1f}", PEAK_FAMILIES[i], *(_measured(*cols[fs][i], fe) for fs in cols)])
     table = markdown_table(["Experiment (Hz)", "model mode family",
                             *(PATTERNS.get(fs, fs) for fs in cols)], rows)
     verdict = ""
     if "circle" in cols and "design uniform" in cols:
-        fe, fc, fu = pv.TABLE5_EXPERIMENT_HZ[1], cols["circle"][1], cols["design uniform"][1]
+        fe = pv.TABLE5_EXPERIMENT_HZ[1]
+        (fc, ec), (fu, eu) = cols["circle"][1], cols["design uniform"][1]
         moved = fu - fc
         share = -moved / (fc - fe) if fc != fe else float("nan")
-        verdict = (f"The 42.3 Hz peak: the circle predicts {fc:.2f} Hz ({fc - fe:+.2f} Hz), "
-                   f"the true free shape under a uniform pressure {fu:.2f} Hz: the free shape "
-                   f"moves it by {moved:+.2f} Hz, "
+        verdict = (f"The 42.3 Hz peak: the circle predicts {to_error(fc, ec, 2)} Hz "
+                   f"({to_error(fc - fe, ec, 2, sign=True)} Hz), "
+                   f"the true free shape under a uniform pressure {to_error(fu, eu, 2)} Hz: "
+                   f"the free shape moves it by {to_error(moved, ec + eu, 2, sign=True)} Hz, "
                    + (f"which explains {100 * share:.0f} % of the miss."
                       if share > 0 else
                       f"away from the measurement: it explains none of the miss and adds "

@@ -1,6 +1,12 @@
 """How the report prints a number whose uncertainty is known: only determined digits.
 
-Two rules (docs/reproducibility.md, "Every printed digit determined"):
+Three rules (docs/reproducibility.md, "Every printed digit determined"; docs/report.md,
+"What the report's digits mean"):
+
+* a value with an error estimate printed bare has its last digit where the estimate is
+  below half a unit of it (:func:`decimals_for`, :func:`to_error`): rounding adds at most
+  another half unit, so the printed value is within one unit of its last digit of the
+  converged one;
 
 * a determined value is printed to the finest decimal unit that exceeds its uncertainty
   (:func:`to_uncertainty`): it is off by less than one unit of its last digit;
@@ -13,7 +19,8 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["fixed", "interval", "plain", "to_uncertainty"]
+__all__ = ["decimals_for", "fixed", "interval", "plain", "plus_minus", "to_error",
+           "to_uncertainty"]
 
 #: Significant digits a value is snapped to before it is rounded for print (:func:`fixed`).
 SNAP_DIGITS = 10
@@ -95,3 +102,46 @@ def to_uncertainty(x: float, halfwidth: float, max_decimals: int = 6) -> str:
         step = 10.0 ** place
         return f"{round(x / step) * step:.0f}"
     return f"{x:.{min(max_decimals, -place)}f}"
+
+
+def decimals_for(error: float, most: int) -> int:
+    """The decimals a value with the error estimate ``error`` is printed to: the most, at
+    most ``most``, whose unit 10⁻ᵈ is at least twice ``error`` (negative: tens, hundreds).
+
+    An unknown (NaN) or zero error keeps ``most``: the table's own precision.
+
+    >>> decimals_for(0.004, 2), decimals_for(0.006, 2), decimals_for(3.0, 2)
+    (2, 1, -1)
+    """
+    if not (math.isfinite(error) and error > 0):
+        return most
+    return min(most, math.floor(-math.log10(2.0 * error)))
+
+
+def to_error(x: float, error: float, most: int, sign: bool = False) -> str:
+    """``x`` printed to :func:`decimals_for` (``error``, ``most``) decimals, snapped first
+    (:func:`fixed`); to tens or hundreds as "190" where the error asks for it."""
+    d = decimals_for(error, most)
+    if d >= 0:
+        return fixed(x, d, sign)
+    step = 10.0 ** -d
+    v = round(float(fixed(x, 0)) / step) * step + 0.0
+    return f"{v:+.0f}" if sign else f"{v:.0f}"
+
+
+def plus_minus(x: float, error: float, most: int) -> str:
+    """``x ± error``: the error rounded up to one significant figure (two when that figure
+    is 1), the value to the same decimal, at most ``most`` decimals; ``x`` alone to ``most``
+    decimals when the error is unknown or below half a unit there.
+
+    >>> plus_minus(188.63, 1.886, 3), plus_minus(1.0312, 0.0103, 3), plus_minus(2.5, 1e-9, 2)
+    ('188.6 ± 1.9', '1.031 ± 0.011', '2.50')
+    """
+    if not (math.isfinite(error) and error > 0) or 2.0 * error <= 10.0 ** -most:
+        return fixed(x, most)
+    e = math.floor(math.log10(error))
+    sig = 2 if f"{error:e}"[0] == "1" else 1
+    d = min(most, sig - 1 - e)
+    up = math.ceil(round(error * 10.0 ** d, 6)) / 10.0 ** d
+    return f"{fixed(x, max(d, 0))} ± {up:.{max(d, 0)}f}"
+

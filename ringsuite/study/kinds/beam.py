@@ -28,7 +28,7 @@ import numpy as np
 from scipy.optimize import minimize_scalar
 
 from ringsuite.beam.clamp import FOUNDATION_QUANTITIES, FOUNDATION_UNITS, clamp_model_kwargs
-from ringsuite.beam.convergence import convergence_table
+from ringsuite.beam.convergence import convergence_table, modes_with_error
 from ringsuite.beam.discretisation import DISCRETISATIONS
 from ringsuite.beam.model import BOUNDARY_CONDITIONS, build_model
 from ringsuite.beam.modes import STRAIN_ENERGY_KEYS, sample_shapes, solve_modes
@@ -243,7 +243,10 @@ def free_shape_attrs(ring: Ring) -> dict:
             "kappa_max": (float(k.max()), "1/m"), "free_gap_running_face": (fs.gap(outer), "m")}
 
 
-def _modes_result(result, ring: Ring, extra: dict | None = None) -> CaseResult:
+def _modes_result(result, ring: Ring, extra: dict | None = None,
+                  error_hz: np.ndarray | None = None) -> CaseResult:
+    """A case's modes; ``error_hz`` the bound on each frequency's discretisation error
+    (:func:`~ringsuite.beam.convergence.modes_with_error`), stored as ``frequency_error``."""
     f = result.frequencies_hz
     s = np.linspace(0.0, ring.length, N_SAMPLES)
     fr = result.extras.strain_energy
@@ -258,8 +261,9 @@ def _modes_result(result, ring: Ring, extra: dict | None = None) -> CaseResult:
              "gap_used": (float(ring.gap), "m"), **material_attrs(ring.material),
              **free_shape_attrs(ring)}
     attrs.update(extra or {})
+    arrays = {} if error_hz is None else {"frequency_error": (error_hz[:f.size], "Hz")}
     return CaseResult(attrs=attrs,
-                      arrays={"frequencies": (f, "Hz"), "fractions": (fr, "1"),
+                      arrays={"frequencies": (f, "Hz"), **arrays, "fractions": (fr, "1"),
                               "s": (s, "m"), "shapes": (sample_shapes(result, s), "m")},
                       tables={"modes": table})
 
@@ -267,9 +271,10 @@ def _modes_result(result, ring: Ring, extra: dict | None = None) -> CaseResult:
 def run_beam_modes(params: dict) -> CaseResult:
     """One beam-model modal solve."""
     ring = ring_of(params)
-    model = build_model(ring, params["bc"], params["formulation"], params["discretisation"],
-                        params.get("n"), **clamp_model_kwargs(params))
-    return _modes_result(solve_modes(model, params["n_modes"]), ring)
+    result, err = modes_with_error(ring, params["bc"], params["formulation"],
+                                   params["discretisation"], params.get("n"),
+                                   params["n_modes"], **clamp_model_kwargs(params))
+    return _modes_result(result, ring, error_hz=err)
 
 
 def _fit_gap(params: dict, targets: np.ndarray, modes: np.ndarray) -> tuple[float, float]:
@@ -338,19 +343,19 @@ def run_beam_identify(params: dict) -> CaseResult:
     gap = fits[best][0]
     chosen = {**params, "radius_is": best}
     ring = ring_of(chosen, gap=gap)
-    model = build_model(ring, params["bc"], params["formulation"], params["discretisation"],
-                        params.get("n"))
-    result = solve_modes(model, max(int(modes.max()) + 1, params["n_modes"]))
+    result, err = modes_with_error(ring, params["bc"], params["formulation"],
+                                   params["discretisation"], params.get("n"),
+                                   max(int(modes.max()) + 1, params["n_modes"]))
     f = result.frequencies_hz[modes]
     extra = {"gap": (gap, "m"), "reading": (best, ""), "rms_error": (fits[best][1], "1"),
              "R_centroid": (float(ring.radius), "m")}
     for reading, (g, rms) in fits.items():
         extra[f"gap_{reading}"] = (g, "m")
         extra[f"rms_{reading}"] = (rms, "1")
-    out = _modes_result(result, ring, extra)
+    out = _modes_result(result, ring, extra, error_hz=err)
     tables = dict(out.tables)
     tables["fit"] = Table.from_columns([("mode", modes + 1, "1"), ("target", targets, "Hz"),
-                                        ("fitted", f, "Hz")])
+                                        ("fitted", f, "Hz"), ("fitted_error", err[modes], "Hz")])
     return CaseResult(attrs=out.attrs, arrays=out.arrays, tables=tables)
 
 
@@ -399,7 +404,8 @@ register_case_kind("beam_modes", run_beam_modes,
                     **FREE_SHAPE_PARAMS},
                    validate=_check_beam_modes,
                    version=library_version(),
-                   outputs=("frequencies", "fractions", "s", "shapes", "modes", "ndof",
+                   outputs=("frequencies", "frequency_error", "fractions", "s", "shapes",
+                            "modes", "ndof",
                             "rigid_body_modes", "R_centroid", "length", "gap_used",
                             "free_shape", *MATERIAL_OUTPUTS),
                    doc="natural modes of the ring, beam model")
@@ -411,7 +417,8 @@ register_case_kind("beam_identify", run_beam_identify,
                     "target_modes": Param("int[]", "1", None, "1-based modes of the targets",
                                           min=1)},
                    validate=_check_section, version=library_version(),
-                   outputs=("frequencies", "fractions", "s", "shapes", "modes", "fit", "gap",
+                   outputs=("frequencies", "frequency_error", "fractions", "s", "shapes",
+                            "modes", "fit", "gap",
                             "reading", "rms_error", "R_centroid", "length", "ndof",
                             "rigid_body_modes", "gap_used", "gap_centroid", "gap_outer",
                             "rms_centroid", "rms_outer", *MATERIAL_OUTPUTS),
