@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ringsuite import paper as pv
+from ringsuite.report.estimates import stored_error
 from ringsuite.report.numbers import to_error
 from ringsuite.report.writer import Rendered, markdown_table, register_renderer
 
@@ -29,20 +30,12 @@ def _rings(store) -> dict[tuple[str, str], object]:
             for c in store.cases_of_kind("beam_modes")}
 
 
-def frequency_error(case) -> np.ndarray:
-    """The bound on each stored frequency's discretisation error [Hz] (``frequency_error``;
-    NaN, the table's own digits, for a store written before it was kept)."""
-    f = case.result.arrays["frequencies"].value
-    e = case.result.arrays.get("frequency_error")
-    return np.full(len(f), np.nan) if e is None else np.asarray(e.value, float)
-
-
 def peak_frequencies(case) -> list[tuple[float, float]]:
     """The model frequency of each Table 5 peak, the k-th mode of the peak's family, with
     its error bound [Hz]."""
     t = case.result.tables["modes"]
     f, kinds = np.asarray(t["frequency"], float), list(t["kind"])
-    err = frequency_error(case)
+    err = stored_error(case)
     out, seen = [], {}
     for fam in PEAK_FAMILIES:
         idx = [j for j, k in enumerate(kinds) if k == fam]
@@ -73,14 +66,14 @@ def _mode_table(rings: dict, shapes: list[str]) -> str:
             if c is None:
                 continue
             f = np.asarray(c.result.arrays["frequencies"].value, float)[:6]
-            ef = frequency_error(c)[:6]
+            ef = stored_error(c)[:6]
             a = {k: v.value for k, v in c.result.attrs.items()}
             kappa = (f"{a['kappa_min']:.2f}–{a['kappa_max']:.2f}" if "kappa_min" in a
                      else f"{1 / a['R_centroid']:.2f}")
             cells = [to_error(x, e, 2) for x, e in zip(f, ef, strict=True)]
             if ref is not None and fs != "circle":
                 r = np.asarray(ref.result.arrays["frequencies"].value, float)[:6]
-                er = frequency_error(ref)[:6]
+                er = stored_error(ref)[:6]
                 cells = [_against(*v) for v in zip(f, ef, r, er, strict=True)]
             rows.append([PATTERNS.get(fs, fs), bc, kappa, *cells])
     return markdown_table(["ring", "ends", "κ [1/m]", *(f"mode {i}" for i in range(1, 7))],

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ringsuite.report.estimates import stored_error
+from ringsuite.report.numbers import to_error
 from ringsuite.report.writer import Rendered, markdown_table, register_renderer
 
 TITLE = "The ring in the bore"
@@ -37,9 +39,10 @@ def _table(cases) -> str:
     for c in cases:
         t = c.result.tables["modes"]
         f, ff = np.asarray(t["frequency"], float), np.asarray(t["free_frequency"], float)
+        e, fe = stored_error(c, size=f.size), stored_error(c, "free_frequency_error", f.size)
         for i in range(f.size):
-            rows.append([c.case_id if i == 0 else "", str(i + 1), f"{ff[i]:.1f}",
-                         t["free_kind"][i], f"{f[i]:.1f}", t["kind"][i]])
+            rows.append([c.case_id if i == 0 else "", str(i + 1), to_error(ff[i], fe[i], 1),
+                         t["free_kind"][i], to_error(f[i], e[i], 1), t["kind"][i]])
     return markdown_table(["case", "mode", "free-free [Hz]", "kind", "in the bore [Hz]",
                            "kind"], rows)
 
@@ -107,12 +110,14 @@ def render_in_bore(store) -> Rendered:
         return Rendered("No in-bore case in this store.\n", title=TITLE)
     first = cases[0]
     f = np.asarray(first.result.arrays["frequencies"].value, float)
+    err = stored_error(first, size=f.size)
     cross = crossings(f)
     by_mode: dict[int, list] = {}
-    for m, fi, k, r in cross:
-        by_mode.setdefault(m, [fi]).append(f"{k:g} ({r:.0f})")
+    for m, fi, k, r in cross:   # the speed 60 f / k carries the error 60 e / k
+        by_mode.setdefault(m, [to_error(fi, err[m - 1], 1)]).append(
+            f"{k:g} ({to_error(r, 60 * err[m - 1] / k, 0)})")
     listed = (markdown_table(["mode", "f [Hz]", "engine orders crossing it (speed [rpm])"],
-                             [[str(m), f"{v[0]:.1f}", ", ".join(v[1:])]
+                             [[str(m), v[0], ", ".join(v[1:])]
                               for m, v in sorted(by_mode.items())])
               if cross else "No in-bore frequency meets an engine order below "
                             f"{RPM_MAX:.0f} rpm.")

@@ -14,7 +14,8 @@ import numpy as np
 
 from ringsuite import paper as pv
 from ringsuite.report.clamp import clamp_identification
-from ringsuite.report.numbers import fixed
+from ringsuite.report.estimates import stored_error
+from ringsuite.report.numbers import fixed, to_error
 from ringsuite.report.writer import Rendered, markdown_table, percent_difference, register_renderer
 from ringsuite.study.case_result import stored_material
 
@@ -24,8 +25,30 @@ def _pct(ours: float | None, paper: float | None) -> str:
     return "—" if not math.isfinite(d) else fixed(d, 1, sign=True)   # no "-0.0"
 
 
-def _f(x: float | None, digits: int = 1) -> str:
-    return "—" if x is None or not math.isfinite(x) else f"{x:.{digits}f}"
+def _f(x: float | None, digits: int = 1, error: float = math.nan) -> str:
+    """``x`` to ``digits`` decimals, fewer where its error bound asks (:func:`to_error`)."""
+    return "—" if x is None or not math.isfinite(x) else to_error(x, error, digits)
+
+
+def _pct_e(ours: float | None, paper: float | None, error: float) -> str:
+    """100·(ours − paper)/paper to 0.1, fewer where the error bound of ``ours`` asks."""
+    d = percent_difference(ours, paper) if ours is not None and paper is not None else math.nan
+    return "—" if not math.isfinite(d) else to_error(d, 100 * error / abs(paper), 1, sign=True)
+
+
+def _both(ours: float | None, e_ours: float, ref: float | None, e_ref: float) -> float:
+    """The error bound of ``ours`` that, divided by ``ref``, bounds 100·(ours/ref − 1) [%]
+    when both carry one: e_ours + |ours|·e_ref/|ref|."""
+    if ours is None or ref is None:
+        return math.nan
+    return e_ours + abs(ours) * e_ref / abs(ref)
+
+
+def _mode(case, m: int) -> tuple[float | None, float]:
+    """Mode ``m``'s frequency of ``case`` and its stored error bound [Hz] (None: no case)."""
+    if case is None:
+        return None, math.nan
+    return float(_freqs(case)[m]), float(stored_error(case)[m])
 
 
 def _freqs(case) -> np.ndarray:
@@ -65,8 +88,10 @@ def render_identify(store) -> Rendered:
             rows.append([reading, _f(1e3 * a[f"gap_{reading}"], 3),
                          f"{100 * a[f'rms_{reading}']:.2f}"])
         fit = c.result.tables["fit"]
-        frows = [[str(r["mode"]), _f(r["target"]), _f(r["fitted"], 2),
-                  _pct(r["fitted"], r["target"])] for r in fit.rows()]
+        frows = [[str(r["mode"]), _f(r["target"]), _f(r["fitted"], 2, r.get("fitted_error",
+                                                                                   math.nan)),
+                  _pct_e(r["fitted"], r["target"], r.get("fitted_error", 0.0))]
+                 for r in fit.rows()]
         parts += [
             f"Case `{c.case_id}` (section `{c.inputs.get('section', 'properties')}`, "
             f"R = {1e3 * c.inputs['R']:.2f} mm): for each reading of R the free gap is fitted "
@@ -105,8 +130,8 @@ def render_table1(store) -> Rendered:
         for _, paper, curved, straight, solid in cols:
             row.append(_f(paper[m]))
             for case in (curved, straight, solid):
-                f = float(_freqs(case)[m]) if case is not None else None
-                row += [_f(f, 1), _pct(f, paper[m])]
+                f, e = _mode(case, m)
+                row += [_f(f, 1, e), _pct_e(f, paper[m], e)]
         rows.append(row)
     parts = ["Free-free, lowest three elastic modes, at the geometry identified from the "
              "rectangle's column (studies/identify.toml). The rectangle column was fitted "
@@ -157,13 +182,12 @@ def render_table4(store) -> Rendered:
     solid = solid[0] if solid else None
     rows = []
     for m in range(2):
-        fe = float(_freqs(euler)[m]) if euler else None
-        fc = float(_freqs(curved)[m]) if curved else None
-        fs = float(_freqs(solid)[m]) if solid else None
-        rows.append([str(m + 1), _f(pv.TABLE4_EULER_HZ[m]), _f(fe, 2),
-                     _pct(fe, pv.TABLE4_EULER_HZ[m]), _f(pv.TABLE4_FEA_HZ[m]),
-                     _pct(pv.TABLE4_EULER_HZ[m], pv.TABLE4_FEA_HZ[m]), _f(fc, 1),
-                     _pct(fc, pv.TABLE4_FEA_HZ[m]), _f(fs, 1), _pct(fc, fs)])
+        (fe, ee), (fc, ec), (fs, es) = _mode(euler, m), _mode(curved, m), _mode(solid, m)
+        rows.append([str(m + 1), _f(pv.TABLE4_EULER_HZ[m]), _f(fe, 2, ee),
+                     _pct_e(fe, pv.TABLE4_EULER_HZ[m], ee), _f(pv.TABLE4_FEA_HZ[m]),
+                     _pct(pv.TABLE4_EULER_HZ[m], pv.TABLE4_FEA_HZ[m]), _f(fc, 1, ec),
+                     _pct_e(fc, pv.TABLE4_FEA_HZ[m], ec), _f(fs, 1, es),
+                     _pct_e(fc, fs, _both(fc, ec, fs, es))])
     L = euler.result.attrs["length"].value if euler else math.nan
     parts = [
         f"The paper's Euler ring model is its straight-beam formulation (eqs. 1–4, Table 3 "
@@ -318,18 +342,22 @@ def render_table5(store) -> Rendered:
                                }.get(stem, stem))
                 figs[stem] = fig
     if nat.size:
+        nat_err = stored_error(modes)
         parts += ["Clamped-free natural frequencies of the same model (beam, Hz): "
-                  + ", ".join(f"{f:.2f} ({k})" for f, k in zip(nat, nat_kinds, strict=False))
+                  + ", ".join(f"{to_error(f, e, 2)} ({k})"
+                              for f, e, k in zip(nat, nat_err, nat_kinds, strict=False))
                   + ". The response frequencies of the sweep coincide with these within the "
                   "wavelet's resolution.", ""]
     parts += ident_text
     solid = store.cases.get("solid-clamped")
     if solid is not None and nat.size:
-        fs = _freqs(solid)
+        fs, es = _freqs(solid), stored_error(solid)
         n = min(fs.size, nat.size)
         parts += ["The 3D solid reference, clamped end face (Hz): "
-                  + ", ".join(f"{f:.2f} ({_pct(float(b), float(f))} % beam vs solid)"
-                              for f, b in zip(fs[:n], nat[:n], strict=True))
+                  + ", ".join(f"{to_error(f, e, 2)} "
+                              f"({_pct_e(float(b), float(f), _both(b, eb, f, e))} % beam vs solid)"
+                              for f, e, b, eb in zip(fs[:n], es[:n], nat[:n], nat_err[:n],
+                                                     strict=True))
                   + ". The experiment clamped a block, not a face: a clamp over an arc "
                   "shortens the free ring and raises these (see docs/solid_fea.md).", ""]
     more = _table5_resolution(store)

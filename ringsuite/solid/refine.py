@@ -373,6 +373,56 @@ def next_rung_seconds(rungs: list[Rung], n_dof: int) -> float | None:
     return last.seconds * (n_dof / last.n_dof) ** p
 
 
+#: The bound on a rung's error from its difference to the rung above: when the error at
+#: least halves per rung, e₁ = |f₁ − f₂| + e₂ ≤ |f₁ − f₂| + e₁/2, so e₁ ≤ 2 |f₁ − f₂|
+#: (docs/reproducibility.md, "What the report's digits mean").
+RUNG_ABOVE_FACTOR = 2.0
+
+
+def modes_with_error(ring: Ring, bc: str = "free-free", n_modes: int = 8, *,
+                     mesh: str | MeshSpec = "medium", max_dof: int = MAX_DOF,
+                     **options) -> tuple[ModalResult, np.ndarray]:
+    """The modes on ``mesh`` and the bound on each frequency's discretisation error from
+    the rung above it.
+
+    The rung above is solved for its frequencies only; the bound is
+    :data:`RUNG_ABOVE_FACTOR` × |f(mesh) − f(rung above)|, matched as
+    :func:`matched_frequencies` matches rungs. The ladder's own estimate of a rung from the
+    rungs *below* it (:func:`converged_modes`) is not used: on the triangulated sections,
+    re-meshed per rung, it came out below the difference to the rung above (the paper's
+    section, medium, clamped-free, mode 1: 0.001 Hz against 0.0085 Hz; docs/reproducibility.md).
+
+    Parameters
+    ----------
+    ring, bc, n_modes, options
+        As :func:`ringsuite.solid.modes.solid_modes` (``clamp_arc``, ``n_arc``, ``cell``).
+    mesh : str or MeshSpec
+        The rung the modes are wanted on.
+    max_dof : int
+        The rung above is not solved beyond this many free DOF (the bound is then NaN).
+
+    Returns
+    -------
+    result : ModalResult
+        The ``n_modes`` modes on ``mesh``.
+    error_hz : ndarray (n_modes,)
+        The bound per frequency [Hz]; NaN where it is not known.
+    """
+    spec = _spec_of(mesh)
+    above = spec.refined()
+    res = solid_modes(ring, bc, n_modes + 2, mesh=spec, **options)
+    err = np.full(n_modes, np.nan)
+    mesh_options = {k: v for k, v in options.items() if k in ("n_arc", "cell")}
+    if above != spec and build_mesh(ring, above, bc=bc, **mesh_options).n_dof <= max_dof:
+        up = solid_modes(ring, bc, n_modes + 2, mesh=above, **options)
+        rungs = [Rung(spec, res.n_dof, 0.0, res.frequencies_hz, tuple(res.kinds)),
+                 Rung(above, up.n_dof, 0.0, up.frequencies_hz, tuple(up.kinds))]
+        f1, f2 = matched_frequencies(rungs[::-1], by_kind=bc == "closed")[::-1]
+        k = min(n_modes, f1.size, f2.size)
+        err[:k] = RUNG_ABOVE_FACTOR * np.abs(f1[:k] - f2[:k])
+    return _trim(res, n_modes), err
+
+
 def _trim(res: ModalResult, k: int) -> ModalResult:
     """The result restricted to its first ``k`` modes (shapes, kinds, fractions, centroid
     line and the solid extras' residual fractions); complete up to its last frequency."""

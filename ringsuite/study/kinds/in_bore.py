@@ -8,9 +8,12 @@ the ring is installed in; a ``free_shape`` pattern is designed for it), ``distor
 [N/m²] (0: the groove holds the ring's mean plane only), ``prestress``.
 
 Outputs: ``frequencies`` (in the bore) and ``free_frequencies`` (the same ring free-free)
-[Hz], a ``modes`` table (mode, in-bore Hz and kind, free Hz and kind), and the installed
-state's ``tangential_force``, ``p0``, ``largest_gap``, ``contact_fraction`` with the
-resolved ``liner_stiffness``, ``groove_stiffness``, ``gas_pressure``, ``bore_diameter``.
+[Hz] with the bounds on their discretisation errors ``frequency_error`` (their
+change from half the elements and multiplier intervals) and ``free_frequency_error`` (the
+beam's, :func:`ringsuite.beam.convergence.modes_with_error`) [Hz], a ``modes`` table
+(mode, in-bore Hz and kind, free Hz and kind), and the installed state's
+``tangential_force``, ``p0``, ``largest_gap``, ``contact_fraction`` with the resolved
+``liner_stiffness``, ``groove_stiffness``, ``gas_pressure``, ``bore_diameter``.
 """
 
 from __future__ import annotations
@@ -53,24 +56,37 @@ PARAMS = {
 
 def run_in_bore_modes(params: dict) -> CaseResult:
     """Install the ring, solve its in-bore modes and the free ring's."""
-    from ringsuite.beam.model import build_model
-    from ringsuite.beam.modes import solve_modes
+    from ringsuite.beam.convergence import modes_with_error
     from ringsuite.bore.bore import Bore, parse_distortion
     from ringsuite.bore.install import Installation
     from ringsuite.bore.modes import in_bore_modes, liner_stiffness
+    from ringsuite.bore.mortar import DEFAULT_INTERVALS
+    from ringsuite.bore.reference import DEFAULT_ELEMENTS
 
     ring = ring_of(params)
     D = params["bore"]
     k = params.get("contact_stiffness") or liner_stiffness(D)
     dist = parse_distortion(params["distortion"]) if params.get("distortion") else ()
     bore = Bore(D, dist, k, params["gas_pressure"])
-    inst = Installation(ring, D)
-    state = inst.solve(bore)
     n = params["n_modes"]
-    res = in_bore_modes(inst, state, n, groove_stiffness=params["groove_stiffness"],
-                        prestress=params["prestress"])
-    free = solve_modes(build_model(ring, "free-free"), n)
+
+    def solved(inst: Installation):
+        state = inst.solve(bore)
+        return state, in_bore_modes(inst, state, n, groove_stiffness=params["groove_stiffness"],
+                                    prestress=params["prestress"])
+
+    inst = Installation(ring, D)
+    state, res = solved(inst)
+    # the bound on the in-bore frequencies' discretisation error: their change from half
+    # the elements and multiplier intervals (an error that at least halves when they
+    # double is at most that change; docs/reproducibility.md)
+    _, coarse = solved(Installation(ring, D, elements=DEFAULT_ELEMENTS // 2,
+                                    intervals=DEFAULT_INTERVALS // 2))
+    free, free_err = modes_with_error(ring, "free-free", "curved", "hermite5", None, n)
     f, ff = res.frequencies_hz, free.frequencies_hz
+    m = min(f.size, coarse.frequencies_hz.size)
+    err = np.full(f.size, np.nan)
+    err[:m] = np.abs(f[:m] - coarse.frequencies_hz[:m])
     table = Table.from_columns([
         ("mode", np.arange(1, f.size + 1), "1"), ("frequency", f, "Hz"),
         ("kind", list(res.kinds), ""), ("free_frequency", ff[:f.size], "Hz"),
@@ -86,8 +102,9 @@ def run_in_bore_modes(params: dict) -> CaseResult:
              "rigid_body_modes": (int(res.rigid_body_modes), "1"),
              "R_centroid": (float(ring.radius), "m"), **material_attrs(ring.material),
              **free_shape_attrs(ring)}
-    return CaseResult(attrs=attrs, arrays={"frequencies": (f, "Hz"),
-                                           "free_frequencies": (ff, "Hz")},
+    arrays = {"frequencies": (f, "Hz"), "frequency_error": (err, "Hz"),
+              "free_frequencies": (ff, "Hz"), "free_frequency_error": (free_err, "Hz")}
+    return CaseResult(attrs=attrs, arrays=arrays,
                       tables={"modes": table})
 
 
@@ -106,7 +123,8 @@ def _check(params: dict) -> None:
 
 register_case_kind("in_bore_modes", run_in_bore_modes, PARAMS, validate=_check,
                    version=library_version(),
-                   outputs=("frequencies", "free_frequencies", "modes", "bore_diameter",
+                   outputs=("frequencies", "frequency_error", "free_frequencies",
+                            "free_frequency_error", "modes", "bore_diameter",
                             "liner_stiffness", "groove_stiffness", "gas_pressure", "prestress",
                             "tangential_force", "p0", "largest_gap", "contact_fraction",
                             "rigid_body_modes", "R_centroid", "free_shape", *MATERIAL_OUTPUTS),

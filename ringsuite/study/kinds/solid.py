@@ -12,8 +12,10 @@ in the beam kinds (:func:`ringsuite.study.kinds.beam.scaled_section`). The mater
 (:func:`ringsuite.study.kinds.beam.material_of`). The solid's shear modulus is E/2(1+ν):
 there is no ``G``, and the recorded ``material_G`` is that value.
 
-Outputs: ``frequencies`` [Hz], ``kinds``, ``fractions`` (k, 4: radial, tangential,
-axial, twist kinetic-energy shares), the centroid-line samples ``s`` [m] and
+Outputs: ``frequencies`` [Hz] and ``frequency_error``, the bound on their discretisation
+error from the rung above the case's mesh [Hz]
+(:func:`ringsuite.solid.refine.modes_with_error`), ``kinds``, ``fractions`` (k, 4: radial,
+tangential, axial, twist kinetic-energy shares), the centroid-line samples ``s`` [m] and
 ``u``, ``v``, ``w`` [kg^-1/2], ``phi`` [rad kg^-1/2] (mass-normalised, k × stations),
 ``n_dof``, ``R_centroid``, ``rigid_body_modes``, the wall times ``time_mesh``,
 ``time_assemble``, ``time_solve``, ``time_post`` and a ``modes`` table.
@@ -28,7 +30,8 @@ from ringsuite.ring import Ring
 from ringsuite.section.library import library_version
 from ringsuite.section.shape import Section
 from ringsuite.solid.mesh import MESH_PRESETS
-from ringsuite.solid.modes import SOLID_BCS, solid_modes
+from ringsuite.solid.modes import SOLID_BCS
+from ringsuite.solid.refine import modes_with_error
 from ringsuite.study.case_result import CaseResult, Table
 from ringsuite.study.kinds.beam import (
     _GAP,
@@ -105,8 +108,8 @@ def run_solid_modes(params: dict) -> CaseResult:
     if params.get("free_shape"):  # the solid swept along it, as the beam kinds' rings
         ring = ring.with_free_shape(params["free_shape"], params["closed_gap"],
                                     params.get("bore"))
-    res = solid_modes(ring, params["bc"], params["n_modes"], mesh=params["mesh"],
-                      clamp_arc=params.get("clamp_arc"))
+    res, err = modes_with_error(ring, params["bc"], params["n_modes"], mesh=params["mesh"],
+                                clamp_arc=params.get("clamp_arc"))
     fr = res.fractions[:, [FRACTION_KEYS.index(k) for k in FRACTION_NAMES]]
     f = res.frequencies_hz
     ex, line = res.extras, res.centroid_line
@@ -120,7 +123,8 @@ def run_solid_modes(params: dict) -> CaseResult:
              "element_type": (ex.element_type, ""), "kinds": (list(res.kinds), ""),
              **material_attrs(mat, G_used=mat.G_isotropic), **free_shape_attrs(ring)}
     attrs.update({f"time_{k}": (float(v), "s") for k, v in ex.timings.items()})
-    arrays = {"frequencies": (f, "Hz"), "fractions": (fr, "1"), "s": (line.s, "m"),
+    arrays = {"frequencies": (f, "Hz"), "frequency_error": (err, "Hz"),
+              "fractions": (fr, "1"), "s": (line.s, "m"),
               "u": (line.u, "kg^-1/2"), "v": (line.v, "kg^-1/2"), "w": (line.w, "kg^-1/2"),
               "phi": (line.phi, "rad kg^-1/2")}
     return CaseResult(attrs=attrs, arrays=arrays, tables={"modes": table})
@@ -128,7 +132,8 @@ def run_solid_modes(params: dict) -> CaseResult:
 
 register_case_kind(
     "solid_modes", run_solid_modes, SOLID_PARAMS, validate=_check, version=library_version(),
-    outputs=("frequencies", "kinds", "fractions", "s", "u", "v", "w", "phi", "n_dof",
+    outputs=("frequencies", "frequency_error", "kinds", "fractions", "s", "u", "v", "w", "phi",
+             "n_dof",
              "R_centroid", "rigid_body_modes", "element_type", "time_mesh", "time_assemble",
              "time_solve", "time_post", "modes", *MATERIAL_OUTPUTS),
     doc="natural modes of the ring, 3D solid finite elements (quadratic)")
