@@ -159,8 +159,12 @@ def _grid(band, fs, n_freqs):
     return f
 
 
+#: Log-spaced analysis frequencies of :func:`analyse_signals` by default.
+N_FREQS = 300
+
+
 def analyse_signals(responses: Mapping[str, np.ndarray], fs: float, excitation=None,
-                    band=(1.0, 100.0), n_cycles: float = 12.0, n_freqs: int = 300,
+                    band=(1.0, 100.0), n_cycles: float = 12.0, n_freqs: int = N_FREQS,
                     nperseg: int | None = None) -> SignalAnalysis:
     """Wavelet response frequencies (tagged by response) and H1 of each response.
 
@@ -200,6 +204,28 @@ def analyse_signals(responses: Mapping[str, np.ndarray], fs: float, excitation=N
             frfs[name] = h1_estimate(excitation, x, fs, nperseg=nperseg)
             fpk[name] = frf_peaks(frfs[name], band=band)
     return SignalAnalysis(found, scs, frfs, fpk, band, float(fs))
+
+
+def grid_errors(responses: Mapping[str, np.ndarray], fs: float, found, band=(1.0, 100.0),
+                n_cycles: float = 12.0, n_freqs: int = N_FREQS) -> np.ndarray:
+    """The bound on each response frequency's error from the analysis grid [Hz].
+
+    The responses are analysed again on twice the frequencies; each of ``found`` (the
+    :class:`ResponseFrequency` list of the ``n_freqs`` grid) meets the nearest peak there,
+    and its bound is 2 |f(n) − f(2n)| (an error that at least halves with the spacing,
+    docs/reproducibility.md); NaN where no peak of the finer grid lies within half the
+    frequency's resolution σ_f.
+    """
+    fine = analyse_signals(responses, fs, band=band, n_cycles=n_cycles,
+                           n_freqs=2 * n_freqs).response_frequencies
+    ff = np.array([r.frequency_hz for r in fine], dtype=float)
+    out = np.full(len(found), np.nan)
+    for i, r in enumerate(found):
+        if ff.size:
+            d = float(np.min(np.abs(ff - r.frequency_hz)))
+            if d <= 0.5 * r.frequency_resolution_hz:
+                out[i] = 2.0 * d
+    return out
 
 
 def check_excitation_content(excitation, fs: float, band) -> None:

@@ -164,6 +164,31 @@ def _grid_and_doubled(ring: Ring, bc: str, formulation: str, discretisation: str
     return coarse, fine
 
 
+def frequency_error(ring: Ring, bc: str, formulation: str, discretisation: str, size: int,
+                    frequencies_hz: np.ndarray, **model_options) -> np.ndarray:
+    """The bound on the discretisation error of ``frequencies_hz``, solved on grid ``size``:
+    :data:`DOUBLED_GRID_FACTOR` × |f(size) − f(2 size)| per mode [Hz] (NaN where the
+    doubled grid has fewer modes).
+
+    Parameters
+    ----------
+    ring, bc, formulation, discretisation, model_options
+        As for :func:`ringsuite.beam.model.build_model`.
+    size : int
+        The grid the frequencies were solved on (``BeamModel.size``).
+    frequencies_hz : ndarray
+        Its elastic frequencies [Hz].
+    """
+    f = np.asarray(frequencies_hz, dtype=float)
+    fine_size = 2 * size - 1 if discretisation == "fd" else 2 * size
+    ff = solve_modes(build_model(ring, bc, formulation, discretisation, fine_size,
+                                 **model_options), f.size).frequencies_hz
+    err = np.full(f.size, np.nan)
+    k = min(f.size, ff.size)
+    err[:k] = DOUBLED_GRID_FACTOR * np.abs(f[:k] - ff[:k])
+    return err
+
+
 def modes_with_error(ring: Ring, bc: str, formulation: str, discretisation: str,
                      n: int | None, n_modes: int, **model_options):
     """The modes on grid ``n`` and the bound on each frequency's discretisation error.
@@ -180,13 +205,9 @@ def modes_with_error(ring: Ring, bc: str, formulation: str, discretisation: str,
     result : ModalResult
         The modes on grid ``n`` (what a case reports).
     error_hz : ndarray
-        :data:`DOUBLED_GRID_FACTOR` × |f(n) − f(2n)| per mode [Hz]; NaN where the doubled
-        grid has fewer modes.
+        :func:`frequency_error` of its frequencies [Hz].
     """
-    coarse, fine = _grid_and_doubled(ring, bc, formulation, discretisation, n, n_modes,
-                                     model_options)
-    fc, ff = coarse.frequencies_hz, fine.frequencies_hz
-    err = np.full(fc.size, np.nan)
-    k = min(fc.size, ff.size)
-    err[:k] = DOUBLED_GRID_FACTOR * np.abs(fc[:k] - ff[:k])
-    return coarse, err
+    model = build_model(ring, bc, formulation, discretisation, n, **model_options)
+    coarse = solve_modes(model, n_modes)
+    return coarse, frequency_error(ring, bc, formulation, discretisation, model.size,
+                                   coarse.frequencies_hz, **model_options)

@@ -40,8 +40,10 @@ SOLID_BYTES_PER_DOF = 15e3
 
 #: Sweep: bytes per sample and kept mode (modal coordinates, velocities, stage forcing)
 #: and per sample for the rest (the responses, the scalograms of 300 frequencies stored
-#: decimated, H1), measured at 8 kHz over 10 s and 40 s, cut-offs 2 kHz and 8 kHz.
-SWEEP_BYTES_PER_SAMPLE = 200.0
+#: decimated, H1, and the second reading of the response frequencies on 600 frequencies
+#: that bounds their grid error), measured at 8 kHz over 10 s and 40 s, cut-offs 2 kHz
+#: and 8 kHz (docs/resources.md).
+SWEEP_BYTES_PER_SAMPLE = 800.0
 SWEEP_BYTES_PER_SAMPLE_MODE = 80.0
 
 #: Section: peak bytes per P2 node of the finest J mesh (measured 8,401 -> 246,475 nodes,

@@ -255,6 +255,9 @@ def render_table5(store) -> Rendered:
         found = [(r["frequency"], r["direction"]) for r in table_rows]
         kinds = [r["kind"] for r in table_rows]   # classified by the sweep pipeline
         resonant = [fd for fd, k in zip(found, kinds, strict=True) if k == "mode"]
+        # the bound on each reading's grid error (a store before it was kept: NaN)
+        res_err = [float(r.get("frequency_error", math.nan))
+                   for r, k in zip(table_rows, kinds, strict=True) if k == "mode"]
         notes = _artefact_notes(c, found, kinds, own_nat, f_end)
         rows, ours_err, paper_err, ident_err, ident_worst = [], [], [], [], []
         # column (2) beside the sweep of the same section only
@@ -265,8 +268,8 @@ def render_table5(store) -> Rendered:
             if i < len(resonant):
                 fo, do = resonant[i]
                 ours_err.append(abs(percent_difference(fo, fe)))
-                rows.append([_f(fe), _f(fp), f"{paper_err[-1]:.1f}", _f(fo, 1), do,
-                             f"{ours_err[-1]:.1f}", d])
+                rows.append([_f(fe), _f(fp), f"{paper_err[-1]:.1f}", _f(fo, 1, res_err[i]), do,
+                             to_error(ours_err[-1], 100 * res_err[i] / fe, 1), d])
             else:
                 rows.append([_f(fe), _f(fp), f"{paper_err[-1]:.1f}",
                              "not reproduced", "—", "—", d])
@@ -386,7 +389,8 @@ def _table5_resolution(store) -> list[str]:
         for r in c.result.tables["response_frequencies"].rows():
             sf = float(r["resolution"])
             st = 1.0 / (2 * math.pi * sf)
-            rows.append([f"`{c.case_id}`", _f(r["frequency"], 1), r["direction"],
+            rows.append([f"`{c.case_id}`", _f(r["frequency"], 1, r.get("frequency_error",
+                                                                     math.nan)), r["direction"],
                          r.get("kind", "—"), f"{sf:.2f}", f"{st:.3f}", f"{3 * st:.2f}"])
     if not rows:
         return []
@@ -413,13 +417,15 @@ TYPICAL_DAMPING_NOTE = (
 
 
 def _mode_rows(case, nat):
-    """{natural frequency: (read frequency, direction)} of a sweep's 'mode' responses."""
+    """{natural frequency: (read frequency, direction, its grid-error bound)} of a sweep's
+    'mode' responses (the bound NaN in a store without it)."""
     out = {}
     for r in case.result.tables["response_frequencies"].rows():
         if r["kind"] != "mode":
             continue
         fn = float(nat[np.argmin(np.abs(nat - r["frequency"]))])
-        out[fn] = (float(r["frequency"]), r["direction"])
+        out[fn] = (float(r["frequency"]), r["direction"], float(r.get("frequency_error",
+                                                                      math.nan)))
     return out
 
 
@@ -447,6 +453,7 @@ def _table5_damped(store) -> tuple[list[str], dict]:
         swept = tuple(float(v) for v in d.result.arrays["swept_band"].value)
         f0, sweep_rate = swept[0], float(d.result.attrs["sweep_rate"].value)  # linear sweep
         nat = np.asarray(d.result.arrays["natural_frequencies"].value)
+        en = stored_error(d, "natural_frequency_error", nat.size)
         zetas = np.asarray(d.result.arrays["damping_ratios"].value)
         n = _n_cycles(d) or 12.0
         read_u, read_d = _mode_rows(twin, nat), _mode_rows(d, nat)
@@ -474,12 +481,15 @@ def _table5_damped(store) -> tuple[list[str], dict]:
                 rate_txt = f"{rate:.4f} ({100 * (rate / sigma - 1):+.3f} %)"
             else:
                 rate_txt = "— (sweep ends within 4 σ_f)"
-            fu, fd = (read_u.get(fn) or (None,))[0], (read_d.get(fn) or (None,))[0]
-            if fu is not None and fd is not None:
-                shifts.append((fn, 100 * (fd / fu - 1), 100 * (fu / fn - 1),
-                               100 * (fd / fn - 1)))
-            rows.append([_f(fn, 2), direction, f"{100 * zeta:.2f}", _f(fu, 2), _f(fd, 2),
-                         _pct(fd, fu) if fu and fd else "—", _pct(fd, fn) if fd else "—",
+            (fu, _, eu), (fd, _, ed) = (read_u.get(fn) or (None,) * 3,
+                                        read_d.get(fn) or (None,) * 3)
+            if fu is not None and fd is not None:   # each shift [%] with its bound
+                shifts.append((fn, (100 * (fd / fu - 1), 100 * _both(fd, ed, fu, eu) / fu),
+                               (100 * (fu / fn - 1), 100 * _both(fu, eu, fn, en[i]) / fn),
+                               (100 * (fd / fn - 1), 100 * _both(fd, ed, fn, en[i]) / fn)))
+            rows.append([_f(fn, 2, en[i]), direction, f"{100 * zeta:.2f}", _f(fu, 2, eu),
+                         _f(fd, 2, ed), _pct_e(fd, fu, _both(fd, ed, fu, eu)) if fu and fd
+                         else "—", _pct_e(fd, fn, _both(fd, ed, fn, en[i])) if fd else "—",
                          rate_txt, f"{sigma:.4f}",
                          f"{end_ratio:.2e}", f"{math.exp(-sigma * (t_to - t_pass)):.2e}"])
         parts += [
@@ -505,10 +515,12 @@ def _table5_damped(store) -> tuple[list[str], dict]:
             ("What damping changes: after each passage the free-end response now decays at "
              "ζω_n instead of ringing to the end of the record (the bands of the undamped "
              "scalogram fade); the ridge frequencies move by "
-             + ", ".join(f"{s:+.2f} %" for _, s, _, _ in shifts)
+             + ", ".join(f"{to_error(*s, 2, sign=True)} %" for _, s, _, _ in shifts)
              + " against the undamped run's, so that the ridge, read against the natural "
-             "frequency, goes from " + ", ".join(f"{u:+.2f} %" for _, _, u, _ in shifts)
-             + " (undamped) to " + ", ".join(f"{d:+.2f} %" for _, _, _, d in shifts)
+             "frequency, goes from " + ", ".join(f"{to_error(*u, 2, sign=True)} %"
+                                                  for _, _, u, _ in shifts)
+             + " (undamped) to " + ", ".join(f"{to_error(*d, 2, sign=True)} %"
+                                            for _, _, _, d in shifts)
              + " (damped) at " + ", ".join(f"{fn:.1f}" for fn, _, _, _ in shifts)
              + " Hz. docs/ridge_bias.md measures the same reading on "
              "single-mode records at this sweep rate: −0.2 to −0.3 % at 24.5 Hz, −0.35 to "

@@ -10,7 +10,7 @@ import math
 import numpy as np
 
 from ringsuite.display import display_unit
-from ringsuite.report.numbers import fixed
+from ringsuite.report.numbers import fixed, to_error
 from ringsuite.report.writer import Rendered, markdown_table, percent_difference, register_renderer
 
 #: The paper's Table 3 section properties [SI]: key -> (paper symbol, value).
@@ -39,23 +39,35 @@ def _v(case, key):
     return case.result.attrs[key].value
 
 
+def _shear_centre_error(case) -> tuple[float, float]:
+    """The stored bound on the shear centre's (y, z) error [m]; NaN in an older store."""
+    a = case.result.attrs.get("shear_centre_error_estimate")
+    return (math.nan, math.nan) if a is None else tuple(float(x) for x in a.value)
+
+
 def section_rows(store) -> list[list[str]]:
-    """One row per section: mm², mm⁴, mm, degrees (the library table's cells)."""
+    """One row per section: mm², mm⁴, mm, degrees (the library table's cells). The exact
+    polygon integrals (A, centroid, I) to the table's digits; J, the shear centre and Is
+    to the digits their stored bounds determine (:func:`to_error`)."""
     rows = []
     for c in store.cases_of_kind("section_properties"):
         yc, zc = _v(c, "centroid")
         ys, zs = _v(c, "shear_centre")
+        ey, ez = (1e3 * e for e in _shear_centre_error(c))
+        ya, za = 1e3 * _v(c, "y_alpha"), 1e3 * _v(c, "z_alpha")
+        e_is = 2 * _MM2 * _v(c, "area") * (abs(ya) * ey + abs(za) * ez)   # mm⁴
+        e_j = _MM4 * _v(c, "J_error_estimate") if "J_error_estimate" in c.result.attrs else (
+            math.nan)
         rows.append([
             f"`{c.inputs['section']}`", fixed(_MM2 * _v(c, 'area'), 4),
             fixed(1e3 * yc, 4), fixed(1e3 * zc, 4),
             fixed(_MM4 * _v(c, 'Iyy'), 5), fixed(_MM4 * _v(c, 'Izz'), 5),
             fixed(_MM4 * _v(c, 'Iyz'), 5, sign=True), fixed(_MM4 * _v(c, 'I11'), 5),
             fixed(_MM4 * _v(c, 'I22'), 5), fixed(math.degrees(_v(c, 'principal_angle')), 3),
-            fixed(_MM4 * _v(c, 'J'), 6), f"{_v(c, 'J_relative_error_estimate'):.1e}",
-            fixed(1e3 * ys, 4), fixed(1e3 * zs, 4),
-            fixed(1e3 * _v(c, 'y_alpha'), 4, sign=True),
-            fixed(1e3 * _v(c, 'z_alpha'), 4, sign=True),
-            fixed(_MM4 * _v(c, 'Is'), 5), str(_v(c, "mesh_nodes"))])
+            to_error(_MM4 * _v(c, 'J'), e_j, 6), f"{_v(c, 'J_relative_error_estimate'):.1e}",
+            to_error(1e3 * ys, ey, 4), to_error(1e3 * zs, ez, 4),
+            to_error(ya, ey, 4, sign=True), to_error(za, ez, 4, sign=True),
+            to_error(_MM4 * _v(c, 'Is'), e_is, 5), str(_v(c, "mesh_nodes"))])
     return rows
 
 

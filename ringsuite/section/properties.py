@@ -85,6 +85,11 @@ class SectionProperties:
         Trefftz shear centre (y, z) [m].
     J_error_estimate : float
         Estimated absolute error of J [m⁴] (Richardson, two meshes).
+    shear_centre_error_estimate : tuple of float
+        Bound on the discretisation error of the shear centre (y, z) [m]: its change
+        between the two meshes of J's estimate (the coarser one √2 h), which bounds the
+        finer mesh's error when that error at least halves from the coarser to it (P2,
+        order ≥ 2 in h; docs/reproducibility.md).
     Gamma : float
         Warping constant about the shear centre, ∫ ω_S² dA [m⁶] (Vlasov's Γ,
         the E Γ φ'' term of non-uniform torsion).
@@ -125,6 +130,7 @@ class SectionProperties:
     Is: float
     shear_centre_trefftz: tuple[float, float] = (math.nan, math.nan)
     J_error_estimate: float = math.nan
+    shear_centre_error_estimate: tuple[float, float] = (math.nan, math.nan)
     Gamma: float = math.nan
     shear_area_y: float = math.nan
     shear_area_z: float = math.nan
@@ -180,9 +186,11 @@ class SectionProperties:
         for key, value in data.items():
             if key not in names:
                 continue
-            if key in ("centroid", "shear_centre", "shear_centre_trefftz"):
+            if key in ("centroid", "shear_centre", "shear_centre_trefftz",
+                       "shear_centre_error_estimate"):
                 arr = np.asarray(value, dtype=float)
-                finite = key == "shear_centre_trefftz" or np.all(np.isfinite(arr))
+                finite = key in ("shear_centre_trefftz", "shear_centre_error_estimate") or (
+                    np.all(np.isfinite(arr)))
                 if arr.shape != (2,) or not finite:
                     raise RingsuiteError(f"properties key {key!r} must be a pair of numbers")
                 kw[key] = (float(arr[0]), float(arr[1]))
@@ -317,6 +325,8 @@ def _compute(section: Section, rtol: float, mesh_size: float | None, nu: float, 
         shear_centre_trefftz=(yc + fine.shear_centre_trefftz[0],
                               zc + fine.shear_centre_trefftz[1]),
         J_error_estimate=est,
+        shear_centre_error_estimate=(abs(coarse.shear_centre[0] - ya),
+                                     abs(coarse.shear_centre[1] - za)),
         Gamma=fine.Gamma,
         shear_area_y=fine.shear_area_y,
         shear_area_z=fine.shear_area_z,

@@ -28,7 +28,8 @@ PROPERTY_UNITS = {
     "area": "m^2", "centroid": "m", "Iyy": "m^4", "Izz": "m^4", "Iyz": "m^4",
     "I11": "m^4", "I22": "m^4", "principal_angle": "rad", "J": "m^4",
     "shear_centre": "m", "y_alpha": "m", "z_alpha": "m", "Is": "m^4",
-    "shear_centre_trefftz": "m", "J_error_estimate": "m^4", "nu": "1",
+    "shear_centre_trefftz": "m", "J_error_estimate": "m^4",
+    "shear_centre_error_estimate": "m", "nu": "1",
     "mesh_nodes": "1", "mesh_elements": "1", "name": "",
 }
 

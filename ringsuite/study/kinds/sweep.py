@@ -16,8 +16,10 @@ import time
 
 import numpy as np
 
+from ringsuite.analysis.response_frequencies import grid_errors
 from ringsuite.analysis.sweep_pipeline import AnalysedSweep, run_sweep_pipeline
 from ringsuite.beam.clamp import clamp_model_kwargs
+from ringsuite.beam.convergence import frequency_error
 from ringsuite.beam.model import build_model
 from ringsuite.beam.modes import solve_modes
 from ringsuite.dynamics.damping import ModalDamping
@@ -73,14 +75,18 @@ def sweep_ring_case(ring, params: dict) -> tuple[AnalysedSweep, CaseResult]:
     t0 = time.perf_counter()
     modes = solve_modes(model, cutoff_hz=params["cutoff_hz"])  # the one modal solve
     eigen_time = time.perf_counter() - t0
+    natural_error = frequency_error(ring, "clamped-free", params["formulation"],
+                                    params["discretisation"], model.size, modes.frequencies_hz,
+                                    **clamp_model_kwargs(params))
     sw = run_sweep_pipeline(modes, params["excite"], duration=params["duration"],
                             rate=params["rate"], band=(params["band_lo"], params["band_hi"]),
                             truncation_window=params.get("truncation_window"),
                             damping=params["damping"])
-    return sw, sweep_case_result(sw, ring, eigen_time)
+    return sw, sweep_case_result(sw, ring, eigen_time, natural_error)
 
 
-def sweep_case_result(sw: AnalysedSweep, ring, eigen_time: float) -> CaseResult:
+def sweep_case_result(sw: AnalysedSweep, ring, eigen_time: float,
+                      natural_error: np.ndarray | None = None) -> CaseResult:
     """The stored form of an analysed sweep (the datasets of ``docs/hdf5_schema.md``).
 
     Parameters
@@ -91,6 +97,11 @@ def sweep_case_result(sw: AnalysedSweep, ring, eigen_time: float) -> CaseResult:
         The ring swept (its centroid radius, length and material are recorded).
     eigen_time : float
         Wall time of the modal solve [s].
+    natural_error : ndarray, optional
+        The bound on the natural frequencies' discretisation error [Hz]
+        (:func:`~ringsuite.beam.convergence.frequency_error`), stored as
+        ``natural_frequency_error``. The response frequencies' grid-error bound is
+        computed here (:func:`~ringsuite.analysis.response_frequencies.grid_errors`).
     """
     res = sw.sweep.result
     rel = res.displacement_relative
@@ -100,6 +111,8 @@ def sweep_case_result(sw: AnalysedSweep, ring, eigen_time: float) -> CaseResult:
         "axial_velocity": (res.velocity_relative["axial"], "m/s"),
         "radial_velocity": (res.velocity_relative["radial"], "m/s"),
         "natural_frequencies": (sw.natural_frequencies_hz, "Hz"),
+        **({} if natural_error is None else
+           {"natural_frequency_error": (natural_error[:len(sw.natural_frequencies_hz)], "Hz")}),
         "damping_ratios": (np.asarray(res.damping_ratios, dtype=float), "1"),
         "swept_band": (np.asarray(sw.swept_band_hz, dtype=float), "Hz"),
         "band": (np.asarray(sw.band_hz, dtype=float), "Hz"),
@@ -118,8 +131,12 @@ def sweep_case_result(sw: AnalysedSweep, ring, eigen_time: float) -> CaseResult:
         arrays[f"h1_{name}"] = (np.abs(frf.h1), "1")
         arrays["h1_f"] = (frf.frequencies_hz, "Hz")
     found = sw.response_frequencies
+    n_cycles = next(iter(sw.analysis.scalograms.values())).n_cycles
+    err = grid_errors({"axial": rel["axial"], "radial": rel["radial"]}, sw.rate_hz, found,
+                      band=sw.band_hz, n_cycles=n_cycles)
     table = Table.from_columns([
         ("frequency", np.array([r.frequency_hz for r in found], dtype=float), "Hz"),
+        ("frequency_error", err, "Hz"),
         ("direction", [r.direction for r in found], ""),
         ("magnitude", np.array([r.magnitude for r in found], dtype=float), "m"),
         ("time", np.array([r.time_s for r in found], dtype=float), "s"),
@@ -160,7 +177,8 @@ def _check_sweep(params: dict) -> None:
 register_case_kind("ring_sweep", run_sweep_case, SWEEP_PARAMS, validate=_check_sweep,
                    version=library_version(),
                    outputs=("t", "excitation", "axial", "radial", "axial_velocity",
-                            "radial_velocity", "natural_frequencies", "scalogram_axial",
+                            "radial_velocity", "natural_frequencies",
+                            "natural_frequency_error", "scalogram_axial",
                             "scalogram_radial", "scalogram_t", "scalogram_f", "h1_axial",
                             "h1_radial", "h1_f", "response_frequencies", "nfev", "nsteps",
                             "wall_time", "eigen_time", "modes_kept", "R_centroid", "length",
