@@ -118,15 +118,25 @@ def decimals_for(error: float, most: int) -> int:
     return min(most, math.floor(-math.log10(2.0 * error)))
 
 
-def to_error(x: float, error: float, most: int, sign: bool = False) -> str:
-    """``x`` printed to :func:`decimals_for` (``error``, ``most``) decimals, snapped first
-    (:func:`fixed`); to tens or hundreds as "190" where the error asks for it."""
-    d = decimals_for(error, most)
+def _rounded(x: float, d: int, sign: bool = False) -> str:
+    """``x`` to ``d`` decimals (snapped, :func:`fixed`); to tens, hundreds for d < 0."""
     if d >= 0:
         return fixed(x, d, sign)
     step = 10.0 ** -d
     v = round(float(fixed(x, 0)) / step) * step + 0.0
     return f"{v:+.0f}" if sign else f"{v:.0f}"
+
+
+def to_error(x: float, error: float, most: int, sign: bool = False) -> str:
+    """``x`` printed to :func:`decimals_for` (``error``, ``most``) decimals, snapped first
+    (:func:`fixed`); to tens or hundreds as "190" where the error asks for it."""
+    return _rounded(x, decimals_for(error, most), sign)
+
+
+def _error_decimals(error: float) -> int:
+    """Decimals of ``error`` to one significant figure, two when that figure is 1."""
+    e = math.floor(math.log10(error))
+    return (2 if f"{error:e}"[0] == "1" else 1) - 1 - e
 
 
 def plus_minus(x: float, error: float, most: int) -> str:
@@ -136,12 +146,13 @@ def plus_minus(x: float, error: float, most: int) -> str:
 
     >>> plus_minus(188.63, 1.886, 3), plus_minus(1.0312, 0.0103, 3), plus_minus(2.5, 1e-9, 2)
     ('188.6 ± 1.9', '1.031 ± 0.011', '2.50')
+    >>> plus_minus(188.3, 9.9, 3), plus_minus(1234.0, 27.0, 3)
+    ('188 ± 10', '1230 ± 30')
     """
     if not (math.isfinite(error) and error > 0) or 2.0 * error <= 10.0 ** -most:
         return fixed(x, most)
-    e = math.floor(math.log10(error))
-    sig = 2 if f"{error:e}"[0] == "1" else 1
-    d = min(most, sig - 1 - e)
+    d = min(most, _error_decimals(error))
     up = math.ceil(round(error * 10.0 ** d, 6)) / 10.0 ** d
-    return f"{fixed(x, max(d, 0))} ± {up:.{max(d, 0)}f}"
-
+    d = min(most, _error_decimals(up))      # 9.9 rounded up is 10: two figures now
+    up = math.ceil(round(error * 10.0 ** d, 6)) / 10.0 ** d
+    return f"{_rounded(x, d)} ± {_rounded(up, d)}"

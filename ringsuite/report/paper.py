@@ -84,8 +84,10 @@ def render_identify(store) -> Rendered:
     for c in store.cases_of_kind("beam_identify"):
         a = {k: v.value for k, v in c.result.attrs.items()}
         rows = []
+        e_gap = 1e3 * a.get("gap_error", math.nan)   # the chosen reading's bound [mm]
         for reading in c.inputs["readings"]:
-            rows.append([reading, _f(1e3 * a[f"gap_{reading}"], 3),
+            rows.append([reading, _f(1e3 * a[f"gap_{reading}"], 3,
+                                     e_gap if reading == a["reading"] else math.nan),
                          f"{100 * a[f'rms_{reading}']:.2f}"])
         fit = c.result.tables["fit"]
         frows = [[str(r["mode"]), _f(r["target"]), _f(r["fitted"], 2, r.get("fitted_error",
@@ -100,7 +102,8 @@ def render_identify(store) -> Rendered:
             markdown_table(["Reading of R", "Fitted gap (mm)", "RMS error (%)"], rows),
             "",
             f"**Identified: R is the {a['reading']} radius** (centroid radius "
-            f"{1e3 * a['R_centroid']:.3f} mm), **gap = {1e3 * a['gap']:.3f} mm**, RMS error "
+            f"{1e3 * a['R_centroid']:.3f} mm), **gap = {_f(1e3 * a['gap'], 3, e_gap)} mm**, "
+            "RMS error "
             f"{100 * a['rms_error']:.2f} %. One parameter (the gap) fits three frequencies, "
             "so the readings are told apart by how well the best gap fits all three: "
             "in-plane and out-of-plane modes scale differently with radius and length.",

@@ -86,8 +86,13 @@ def table3_rows(store) -> tuple[list[list[str]], list[str]]:
         scale, unit = (_MM2, "mm²") if key == "area" else (_MM4, "mm⁴")
         row = [f"{sym} = {key} ({unit})", fixed(scale * paper, 4)]
         for n in shown:
-            ours = float(_v(by_name[n], key))
-            row += [fixed(scale * ours, 4), fixed(percent_difference(ours, paper), 2, sign=True)]
+            c = by_name[n]
+            ours = float(_v(c, key))
+            # J carries its stored bound; A, Iyy, Izz are exact polygon integrals
+            e = (float(_v(c, "J_error_estimate")) if key == "J" and "J_error_estimate"
+                 in c.result.attrs else math.nan)
+            row += [to_error(scale * ours, scale * e, 4),
+                    to_error(percent_difference(ours, paper), 100 * e / paper, 2, sign=True)]
         rows.append(row)
     return rows, shown
 

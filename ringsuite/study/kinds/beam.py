@@ -325,6 +325,28 @@ def _polish_gap(residuals, gap: float, bounds: tuple[float, float]) -> float:
     return gap
 
 
+def _gap_error(params: dict, targets: np.ndarray, modes: np.ndarray, gap: float,
+               error_hz: np.ndarray) -> float:
+    """The bound on the fitted gap's error from the frequencies' discretisation bounds
+    ``error_hz`` [Hz] [m].
+
+    At the least-squares gap, Σ Jᵢ rᵢ = 0 with rᵢ = fᵢ/tᵢ − 1 and Jᵢ = ∂rᵢ/∂gap; a change
+    δrᵢ of the residuals moves the gap by −Σ Jᵢ δrᵢ / Σ Jᵢ² (to first order, the Gauss-Newton
+    step), so |δgap| ≤ Σ |Jᵢ| eᵢ/tᵢ / Σ Jᵢ² for |δfᵢ| ≤ eᵢ. J by a central difference of
+    1e-2 of the gap (its ~1e-4 truncation is immaterial to a bound).
+    """
+    ring = ring_of(params, gap=0.0)
+
+    def freqs(g: float) -> np.ndarray:
+        model = build_model(replace(ring, gap=g), params["bc"], params["formulation"],
+                            params["discretisation"], params.get("n"))
+        return solve_modes(model, int(modes.max()) + 1).frequencies_hz[modes]
+
+    h = 1e-2 * gap
+    J = (freqs(gap + h) - freqs(gap - h)) / (2 * h) / targets
+    return float(np.sum(np.abs(J) * error_hz / targets) / np.sum(J * J))
+
+
 def run_beam_identify(params: dict) -> CaseResult:
     """Identify the radius reading and the free gap from target frequencies.
 
@@ -348,6 +370,7 @@ def run_beam_identify(params: dict) -> CaseResult:
                                    max(int(modes.max()) + 1, params["n_modes"]))
     f = result.frequencies_hz[modes]
     extra = {"gap": (gap, "m"), "reading": (best, ""), "rms_error": (fits[best][1], "1"),
+             "gap_error": (_gap_error(chosen, targets, modes, gap, err[modes]), "m"),
              "R_centroid": (float(ring.radius), "m")}
     for reading, (g, rms) in fits.items():
         extra[f"gap_{reading}"] = (g, "m")
@@ -418,7 +441,7 @@ register_case_kind("beam_identify", run_beam_identify,
                                           min=1)},
                    validate=_check_section, version=library_version(),
                    outputs=("frequencies", "frequency_error", "fractions", "s", "shapes",
-                            "modes", "fit", "gap",
+                            "modes", "fit", "gap", "gap_error",
                             "reading", "rms_error", "R_centroid", "length", "ndof",
                             "rigid_body_modes", "gap_used", "gap_centroid", "gap_outer",
                             "rms_centroid", "rms_outer", *MATERIAL_OUTPUTS),
