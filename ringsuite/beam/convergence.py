@@ -148,7 +148,7 @@ def converged_mode_count(ring: Ring, bc: str, formulation: str, discretisation: 
 
 
 #: The bound on the error of grid n from its difference to grid 2n: for an error C hᵖ of
-#: order p ≥ 1, f(n) − f(2n) = e(n) (1 − 2⁻ᵖ) ≥ e(n) / 2 (docs/report.md, "What the
+#: order p ≥ 1, f(n) − f(2n) = e(n) (1 − 2⁻ᵖ) ≥ e(n) / 2 (docs/reproducibility.md, "What the
 #: report's digits mean").
 DOUBLED_GRID_FACTOR = 2.0
 

@@ -1,15 +1,15 @@
 """How the report prints a number whose uncertainty is known: only determined digits.
 
-Three rules (docs/reproducibility.md, "Every printed digit determined"; docs/report.md,
+Three rules (docs/reproducibility.md, "Every printed digit determined" and
 "What the report's digits mean"):
 
 * a value with an error estimate printed bare has its last digit where the estimate is
   below half a unit of it (:func:`decimals_for`, :func:`to_error`): rounding adds at most
   another half unit, so the printed value is within one unit of its last digit of the
-  converged one;
-
-* a determined value is printed to the finest decimal unit that exceeds its uncertainty
-  (:func:`to_uncertainty`): it is off by less than one unit of its last digit;
+  converged one; where that leaves too few digits to read, ``x ± e`` (:func:`plus_minus`);
+* a fitted value with the half-width of its linearised interval (the clamp
+  identification) is printed to the finest decimal unit that exceeds that half-width
+  (:func:`to_uncertainty`);
 * a set of equally good values is printed as its interval, each end rounded *outward* to
   two significant figures (:func:`interval`), an end at a search bound as "≥ …" / "≤ …",
   both as "not determined".

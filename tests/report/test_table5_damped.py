@@ -65,11 +65,15 @@ def test_damped_section_decay_and_ridge(rendered):
     assert "### Damped run" in md and "typical value, not a measurement" in md
     rows = _rows(md, "Natural freq.")
     assert len(rows) >= 1
-    for row in rows:
+    stored = {cid: [r["frequency"] for r in _store.cases[cid].result.tables[
+        "response_frequencies"].rows() if r["kind"] == "mode"] for cid in ("sweep-u", "sweep-d")}
+    for k, row in enumerate(rows):
         fn = float(row[0])
         assert float(row[2]) == pytest.approx(100 * ZETA)
-        rd, ru = float(row[4]), float(row[3])
-        assert rd < ru                                   # damping moves the ridge down
+        # damping moves the ridge down (the stored readings: the printed ones keep only the
+        # digits their grid bound determines, 45 and 45 at the second mode)
+        assert stored["sweep-d"][k] < stored["sweep-u"][k]
+        assert float(row[4]) <= float(row[3])
         if not row[7].startswith("—"):
             rate = float(row[7].split()[0])              # fitted on the stored scalogram
             assert rate == pytest.approx(ZETA * 2 * math.pi * fn, rel=5e-3)
@@ -89,7 +93,43 @@ def test_resolution_table_lists_sigma_f_at_each_peak(rendered):
     n = store.cases["sweep-u"].result.attrs["scalogram_n_cycles"].value
     assert n == 12.0
     assert {row[0] for row in rows} == {"`sweep-u`", "`sweep-d`"}
-    for row in rows:
-        f, sf, st = float(row[1]), float(row[4]), float(row[5])
+    # the stored readings, in the table's order (the printed ones: to their bounds)
+    stored = [r["frequency"] for c in store.cases_of_kind("ring_sweep")
+              for r in c.result.tables["response_frequencies"].rows()]
+    assert len(stored) == len(rows)
+    for row, f in zip(rows, stored, strict=True):
+        sf, st = float(row[4]), float(row[5])
         assert sf == pytest.approx(f / n, abs=0.006)
         assert st == pytest.approx(n / (2 * math.pi * f), abs=6e-4)
+
+
+def _unit(token: str) -> float:
+    return 10.0 ** -len(token.split(".")[1]) if "." in token else 1.0
+
+
+def test_printed_frequencies_respect_their_stored_bounds(rendered):
+    """Each response frequency's last printed digit is at least twice its stored
+    grid-error bound (re-read on twice the analysis frequencies), each natural frequency's
+    at least twice its beam bound (docs/reproducibility.md, "What the report's digits
+    mean"); the bounds are stored, finite and positive."""
+    store, r = rendered
+    for cid in ("sweep-u", "sweep-d"):
+        res = store.cases[cid].result
+        t = res.tables["response_frequencies"]
+        err = [float(e) for e in t["frequency_error"]]
+        assert all(math.isfinite(e) and e > 0 for e in err[:2])   # the two modes crossed
+        nat_err = res.arrays["natural_frequency_error"].value
+        assert all(e > 0 for e in nat_err)
+    stored = [r for c in store.cases_of_kind("ring_sweep")
+              for r in c.result.tables["response_frequencies"].rows()]
+    printed = _rows(r.markdown, "Case")            # the resolution table, in that order
+    assert len(printed) == len(stored)
+    for row, s in zip(printed, stored, strict=True):
+        if math.isfinite(s["frequency_error"]):
+            assert _unit(row[1]) >= 2 * s["frequency_error"], (row, s)
+    damped = store.cases["sweep-d"].result
+    nat = damped.arrays["natural_frequencies"].value
+    nat_err = damped.arrays["natural_frequency_error"].value
+    for row in _rows(r.markdown, "Natural freq."):
+        i = int(abs(nat - float(row[0])).argmin())
+        assert _unit(row[0]) >= 2 * nat_err[i]
