@@ -1,9 +1,15 @@
 """How the report prints a number whose uncertainty is known: only determined digits.
 
-Two rules (docs/reproducibility.md, "Every printed digit determined"):
+Three rules (docs/reproducibility.md, "Every printed digit determined" and
+"What the report's digits mean"):
 
-* a determined value is printed to the finest decimal unit that exceeds its uncertainty
-  (:func:`to_uncertainty`): it is off by less than one unit of its last digit;
+* a value with an error estimate printed bare has its last digit where the estimate is
+  below half a unit of it (:func:`decimals_for`, :func:`to_error`): rounding adds at most
+  another half unit, so the printed value is within one unit of its last digit of the
+  converged one; where that leaves too few digits to read, ``x ± e`` (:func:`plus_minus`);
+* a fitted value with the half-width of its linearised interval (the clamp
+  identification) is printed to the finest decimal unit that exceeds that half-width
+  (:func:`to_uncertainty`);
 * a set of equally good values is printed as its interval, each end rounded *outward* to
   two significant figures (:func:`interval`), an end at a search bound as "≥ …" / "≤ …",
   both as "not determined".
@@ -13,7 +19,8 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["fixed", "interval", "plain", "to_uncertainty"]
+__all__ = ["decimals_for", "fixed", "interval", "plain", "plus_minus", "to_error",
+           "to_uncertainty"]
 
 #: Significant digits a value is snapped to before it is rounded for print (:func:`fixed`).
 SNAP_DIGITS = 10
@@ -95,3 +102,57 @@ def to_uncertainty(x: float, halfwidth: float, max_decimals: int = 6) -> str:
         step = 10.0 ** place
         return f"{round(x / step) * step:.0f}"
     return f"{x:.{min(max_decimals, -place)}f}"
+
+
+def decimals_for(error: float, most: int) -> int:
+    """The decimals a value with the error estimate ``error`` is printed to: the most, at
+    most ``most``, whose unit 10⁻ᵈ is at least twice ``error`` (negative: tens, hundreds).
+
+    An unknown (NaN) or zero error keeps ``most``: the table's own precision.
+
+    >>> decimals_for(0.004, 2), decimals_for(0.006, 2), decimals_for(3.0, 2)
+    (2, 1, -1)
+    """
+    if not (math.isfinite(error) and error > 0):
+        return most
+    return min(most, math.floor(-math.log10(2.0 * error)))
+
+
+def _rounded(x: float, d: int, sign: bool = False) -> str:
+    """``x`` to ``d`` decimals (snapped, :func:`fixed`); to tens, hundreds for d < 0."""
+    if d >= 0:
+        return fixed(x, d, sign)
+    step = 10.0 ** -d
+    v = round(float(fixed(x, 0)) / step) * step + 0.0
+    return f"{v:+.0f}" if sign else f"{v:.0f}"
+
+
+def to_error(x: float, error: float, most: int, sign: bool = False) -> str:
+    """``x`` printed to :func:`decimals_for` (``error``, ``most``) decimals, snapped first
+    (:func:`fixed`); to tens or hundreds as "190" where the error asks for it."""
+    return _rounded(x, decimals_for(error, most), sign)
+
+
+def _error_decimals(error: float) -> int:
+    """Decimals of ``error`` to one significant figure, two when that figure is 1."""
+    e = math.floor(math.log10(error))
+    return (2 if f"{error:e}"[0] == "1" else 1) - 1 - e
+
+
+def plus_minus(x: float, error: float, most: int) -> str:
+    """``x ± error``: the error rounded up to one significant figure (two when that figure
+    is 1), the value to the same decimal, at most ``most`` decimals; ``x`` alone to ``most``
+    decimals when the error is unknown or below half a unit there.
+
+    >>> plus_minus(188.63, 1.886, 3), plus_minus(1.0312, 0.0103, 3), plus_minus(2.5, 1e-9, 2)
+    ('188.6 ± 1.9', '1.031 ± 0.011', '2.50')
+    >>> plus_minus(188.3, 9.9, 3), plus_minus(1234.0, 27.0, 3)
+    ('188 ± 10', '1230 ± 30')
+    """
+    if not (math.isfinite(error) and error > 0) or 2.0 * error <= 10.0 ** -most:
+        return fixed(x, most)
+    d = min(most, _error_decimals(error))
+    up = math.ceil(round(error * 10.0 ** d, 6)) / 10.0 ** d
+    d = min(most, _error_decimals(up))      # 9.9 rounded up is 10: two figures now
+    up = math.ceil(round(error * 10.0 ** d, 6)) / 10.0 ** d
+    return f"{_rounded(x, d)} ± {_rounded(up, d)}"

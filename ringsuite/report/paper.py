@@ -14,7 +14,8 @@ import numpy as np
 
 from ringsuite import paper as pv
 from ringsuite.report.clamp import clamp_identification
-from ringsuite.report.numbers import fixed
+from ringsuite.report.estimates import stored_error
+from ringsuite.report.numbers import fixed, to_error
 from ringsuite.report.writer import Rendered, markdown_table, percent_difference, register_renderer
 from ringsuite.study.case_result import stored_material
 
@@ -24,8 +25,30 @@ def _pct(ours: float | None, paper: float | None) -> str:
     return "—" if not math.isfinite(d) else fixed(d, 1, sign=True)   # no "-0.0"
 
 
-def _f(x: float | None, digits: int = 1) -> str:
-    return "—" if x is None or not math.isfinite(x) else f"{x:.{digits}f}"
+def _f(x: float | None, digits: int = 1, error: float = math.nan) -> str:
+    """``x`` to ``digits`` decimals, fewer where its error bound asks (:func:`to_error`)."""
+    return "—" if x is None or not math.isfinite(x) else to_error(x, error, digits)
+
+
+def _pct_e(ours: float | None, paper: float | None, error: float) -> str:
+    """100·(ours − paper)/paper to 0.1, fewer where the error bound of ``ours`` asks."""
+    d = percent_difference(ours, paper) if ours is not None and paper is not None else math.nan
+    return "—" if not math.isfinite(d) else to_error(d, 100 * error / abs(paper), 1, sign=True)
+
+
+def _both(ours: float | None, e_ours: float, ref: float | None, e_ref: float) -> float:
+    """The error bound of ``ours`` that, divided by ``ref``, bounds 100·(ours/ref − 1) [%]
+    when both carry one: e_ours + |ours|·e_ref/|ref|."""
+    if ours is None or ref is None:
+        return math.nan
+    return e_ours + abs(ours) * e_ref / abs(ref)
+
+
+def _mode(case, m: int) -> tuple[float | None, float]:
+    """Mode ``m``'s frequency of ``case`` and its stored error bound [Hz] (None: no case)."""
+    if case is None:
+        return None, math.nan
+    return float(_freqs(case)[m]), float(stored_error(case)[m])
 
 
 def _freqs(case) -> np.ndarray:
@@ -61,12 +84,16 @@ def render_identify(store) -> Rendered:
     for c in store.cases_of_kind("beam_identify"):
         a = {k: v.value for k, v in c.result.attrs.items()}
         rows = []
+        e_gap = 1e3 * a.get("gap_error", math.nan)   # the chosen reading's bound [mm]
         for reading in c.inputs["readings"]:
-            rows.append([reading, _f(1e3 * a[f"gap_{reading}"], 3),
+            rows.append([reading, _f(1e3 * a[f"gap_{reading}"], 3,
+                                     e_gap if reading == a["reading"] else math.nan),
                          f"{100 * a[f'rms_{reading}']:.2f}"])
         fit = c.result.tables["fit"]
-        frows = [[str(r["mode"]), _f(r["target"]), _f(r["fitted"], 2),
-                  _pct(r["fitted"], r["target"])] for r in fit.rows()]
+        frows = [[str(r["mode"]), _f(r["target"]), _f(r["fitted"], 2, r.get("fitted_error",
+                                                                                   math.nan)),
+                  _pct_e(r["fitted"], r["target"], r.get("fitted_error", 0.0))]
+                 for r in fit.rows()]
         parts += [
             f"Case `{c.case_id}` (section `{c.inputs.get('section', 'properties')}`, "
             f"R = {1e3 * c.inputs['R']:.2f} mm): for each reading of R the free gap is fitted "
@@ -75,7 +102,8 @@ def render_identify(store) -> Rendered:
             markdown_table(["Reading of R", "Fitted gap (mm)", "RMS error (%)"], rows),
             "",
             f"**Identified: R is the {a['reading']} radius** (centroid radius "
-            f"{1e3 * a['R_centroid']:.3f} mm), **gap = {1e3 * a['gap']:.3f} mm**, RMS error "
+            f"{1e3 * a['R_centroid']:.3f} mm), **gap = {_f(1e3 * a['gap'], 3, e_gap)} mm**, "
+            "RMS error "
             f"{100 * a['rms_error']:.2f} %. One parameter (the gap) fits three frequencies, "
             "so the readings are told apart by how well the best gap fits all three: "
             "in-plane and out-of-plane modes scale differently with radius and length.",
@@ -105,8 +133,8 @@ def render_table1(store) -> Rendered:
         for _, paper, curved, straight, solid in cols:
             row.append(_f(paper[m]))
             for case in (curved, straight, solid):
-                f = float(_freqs(case)[m]) if case is not None else None
-                row += [_f(f, 1), _pct(f, paper[m])]
+                f, e = _mode(case, m)
+                row += [_f(f, 1, e), _pct_e(f, paper[m], e)]
         rows.append(row)
     parts = ["Free-free, lowest three elastic modes, at the geometry identified from the "
              "rectangle's column (studies/identify.toml). The rectangle column was fitted "
@@ -157,13 +185,12 @@ def render_table4(store) -> Rendered:
     solid = solid[0] if solid else None
     rows = []
     for m in range(2):
-        fe = float(_freqs(euler)[m]) if euler else None
-        fc = float(_freqs(curved)[m]) if curved else None
-        fs = float(_freqs(solid)[m]) if solid else None
-        rows.append([str(m + 1), _f(pv.TABLE4_EULER_HZ[m]), _f(fe, 2),
-                     _pct(fe, pv.TABLE4_EULER_HZ[m]), _f(pv.TABLE4_FEA_HZ[m]),
-                     _pct(pv.TABLE4_EULER_HZ[m], pv.TABLE4_FEA_HZ[m]), _f(fc, 1),
-                     _pct(fc, pv.TABLE4_FEA_HZ[m]), _f(fs, 1), _pct(fc, fs)])
+        (fe, ee), (fc, ec), (fs, es) = _mode(euler, m), _mode(curved, m), _mode(solid, m)
+        rows.append([str(m + 1), _f(pv.TABLE4_EULER_HZ[m]), _f(fe, 2, ee),
+                     _pct_e(fe, pv.TABLE4_EULER_HZ[m], ee), _f(pv.TABLE4_FEA_HZ[m]),
+                     _pct(pv.TABLE4_EULER_HZ[m], pv.TABLE4_FEA_HZ[m]), _f(fc, 1, ec),
+                     _pct_e(fc, pv.TABLE4_FEA_HZ[m], ec), _f(fs, 1, es),
+                     _pct_e(fc, fs, _both(fc, ec, fs, es))])
     L = euler.result.attrs["length"].value if euler else math.nan
     parts = [
         f"The paper's Euler ring model is its straight-beam formulation (eqs. 1–4, Table 3 "
@@ -231,6 +258,9 @@ def render_table5(store) -> Rendered:
         found = [(r["frequency"], r["direction"]) for r in table_rows]
         kinds = [r["kind"] for r in table_rows]   # classified by the sweep pipeline
         resonant = [fd for fd, k in zip(found, kinds, strict=True) if k == "mode"]
+        # the bound on each reading's grid error (a store before it was kept: NaN)
+        res_err = [float(r.get("frequency_error", math.nan))
+                   for r, k in zip(table_rows, kinds, strict=True) if k == "mode"]
         notes = _artefact_notes(c, found, kinds, own_nat, f_end)
         rows, ours_err, paper_err, ident_err, ident_worst = [], [], [], [], []
         # column (2) beside the sweep of the same section only
@@ -241,8 +271,8 @@ def render_table5(store) -> Rendered:
             if i < len(resonant):
                 fo, do = resonant[i]
                 ours_err.append(abs(percent_difference(fo, fe)))
-                rows.append([_f(fe), _f(fp), f"{paper_err[-1]:.1f}", _f(fo, 1), do,
-                             f"{ours_err[-1]:.1f}", d])
+                rows.append([_f(fe), _f(fp), f"{paper_err[-1]:.1f}", _f(fo, 1, res_err[i]), do,
+                             to_error(ours_err[-1], 100 * res_err[i] / fe, 1), d])
             else:
                 rows.append([_f(fe), _f(fp), f"{paper_err[-1]:.1f}",
                              "not reproduced", "—", "—", d])
@@ -318,18 +348,22 @@ def render_table5(store) -> Rendered:
                                }.get(stem, stem))
                 figs[stem] = fig
     if nat.size:
+        nat_err = stored_error(modes)
         parts += ["Clamped-free natural frequencies of the same model (beam, Hz): "
-                  + ", ".join(f"{f:.2f} ({k})" for f, k in zip(nat, nat_kinds, strict=False))
+                  + ", ".join(f"{to_error(f, e, 2)} ({k})"
+                              for f, e, k in zip(nat, nat_err, nat_kinds, strict=False))
                   + ". The response frequencies of the sweep coincide with these within the "
                   "wavelet's resolution.", ""]
     parts += ident_text
     solid = store.cases.get("solid-clamped")
     if solid is not None and nat.size:
-        fs = _freqs(solid)
+        fs, es = _freqs(solid), stored_error(solid)
         n = min(fs.size, nat.size)
         parts += ["The 3D solid reference, clamped end face (Hz): "
-                  + ", ".join(f"{f:.2f} ({_pct(float(b), float(f))} % beam vs solid)"
-                              for f, b in zip(fs[:n], nat[:n], strict=True))
+                  + ", ".join(f"{to_error(f, e, 2)} "
+                              f"({_pct_e(float(b), float(f), _both(b, eb, f, e))} % beam vs solid)"
+                              for f, e, b, eb in zip(fs[:n], es[:n], nat[:n], nat_err[:n],
+                                                     strict=True))
                   + ". The experiment clamped a block, not a face: a clamp over an arc "
                   "shortens the free ring and raises these (see docs/solid_fea.md).", ""]
     more = _table5_resolution(store)
@@ -358,7 +392,8 @@ def _table5_resolution(store) -> list[str]:
         for r in c.result.tables["response_frequencies"].rows():
             sf = float(r["resolution"])
             st = 1.0 / (2 * math.pi * sf)
-            rows.append([f"`{c.case_id}`", _f(r["frequency"], 1), r["direction"],
+            rows.append([f"`{c.case_id}`", _f(r["frequency"], 1, r.get("frequency_error",
+                                                                     math.nan)), r["direction"],
                          r.get("kind", "—"), f"{sf:.2f}", f"{st:.3f}", f"{3 * st:.2f}"])
     if not rows:
         return []
@@ -385,13 +420,15 @@ TYPICAL_DAMPING_NOTE = (
 
 
 def _mode_rows(case, nat):
-    """{natural frequency: (read frequency, direction)} of a sweep's 'mode' responses."""
+    """{natural frequency: (read frequency, direction, its grid-error bound)} of a sweep's
+    'mode' responses (the bound NaN in a store without it)."""
     out = {}
     for r in case.result.tables["response_frequencies"].rows():
         if r["kind"] != "mode":
             continue
         fn = float(nat[np.argmin(np.abs(nat - r["frequency"]))])
-        out[fn] = (float(r["frequency"]), r["direction"])
+        out[fn] = (float(r["frequency"]), r["direction"], float(r.get("frequency_error",
+                                                                      math.nan)))
     return out
 
 
@@ -419,6 +456,7 @@ def _table5_damped(store) -> tuple[list[str], dict]:
         swept = tuple(float(v) for v in d.result.arrays["swept_band"].value)
         f0, sweep_rate = swept[0], float(d.result.attrs["sweep_rate"].value)  # linear sweep
         nat = np.asarray(d.result.arrays["natural_frequencies"].value)
+        en = stored_error(d, "natural_frequency_error", nat.size)
         zetas = np.asarray(d.result.arrays["damping_ratios"].value)
         n = _n_cycles(d) or 12.0
         read_u, read_d = _mode_rows(twin, nat), _mode_rows(d, nat)
@@ -446,12 +484,15 @@ def _table5_damped(store) -> tuple[list[str], dict]:
                 rate_txt = f"{rate:.4f} ({100 * (rate / sigma - 1):+.3f} %)"
             else:
                 rate_txt = "— (sweep ends within 4 σ_f)"
-            fu, fd = (read_u.get(fn) or (None,))[0], (read_d.get(fn) or (None,))[0]
-            if fu is not None and fd is not None:
-                shifts.append((fn, 100 * (fd / fu - 1), 100 * (fu / fn - 1),
-                               100 * (fd / fn - 1)))
-            rows.append([_f(fn, 2), direction, f"{100 * zeta:.2f}", _f(fu, 2), _f(fd, 2),
-                         _pct(fd, fu) if fu and fd else "—", _pct(fd, fn) if fd else "—",
+            (fu, _, eu), (fd, _, ed) = (read_u.get(fn) or (None,) * 3,
+                                        read_d.get(fn) or (None,) * 3)
+            if fu is not None and fd is not None:   # each shift [%] with its bound
+                shifts.append((fn, (100 * (fd / fu - 1), 100 * _both(fd, ed, fu, eu) / fu),
+                               (100 * (fu / fn - 1), 100 * _both(fu, eu, fn, en[i]) / fn),
+                               (100 * (fd / fn - 1), 100 * _both(fd, ed, fn, en[i]) / fn)))
+            rows.append([_f(fn, 2, en[i]), direction, f"{100 * zeta:.2f}", _f(fu, 2, eu),
+                         _f(fd, 2, ed), _pct_e(fd, fu, _both(fd, ed, fu, eu)) if fu and fd
+                         else "—", _pct_e(fd, fn, _both(fd, ed, fn, en[i])) if fd else "—",
                          rate_txt, f"{sigma:.4f}",
                          f"{end_ratio:.2e}", f"{math.exp(-sigma * (t_to - t_pass)):.2e}"])
         parts += [
@@ -477,10 +518,12 @@ def _table5_damped(store) -> tuple[list[str], dict]:
             ("What damping changes: after each passage the free-end response now decays at "
              "ζω_n instead of ringing to the end of the record (the bands of the undamped "
              "scalogram fade); the ridge frequencies move by "
-             + ", ".join(f"{s:+.2f} %" for _, s, _, _ in shifts)
+             + ", ".join(f"{to_error(*s, 2, sign=True)} %" for _, s, _, _ in shifts)
              + " against the undamped run's, so that the ridge, read against the natural "
-             "frequency, goes from " + ", ".join(f"{u:+.2f} %" for _, _, u, _ in shifts)
-             + " (undamped) to " + ", ".join(f"{d:+.2f} %" for _, _, _, d in shifts)
+             "frequency, goes from " + ", ".join(f"{to_error(*u, 2, sign=True)} %"
+                                                  for _, _, u, _ in shifts)
+             + " (undamped) to " + ", ".join(f"{to_error(*d, 2, sign=True)} %"
+                                            for _, _, _, d in shifts)
              + " (damped) at " + ", ".join(f"{fn:.1f}" for fn, _, _, _ in shifts)
              + " Hz. docs/ridge_bias.md measures the same reading on "
              "single-mode records at this sweep rate: −0.2 to −0.3 % at 24.5 Hz, −0.35 to "
