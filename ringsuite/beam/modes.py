@@ -112,6 +112,30 @@ def solve_modes(model: BeamModel, n_modes: int | None = None, *,
         If both or bad counts are given, or the rigid-body modes are not clearly separated
         from the elastic ones (a sign of a broken model or a grid too coarse).
     """
+    eig, strain, kinds = _solve_and_classify(model, n_modes, cutoff_hz, rigid_modes)
+    shapes = eig.shapes
+    line = beam_centroid_line(model, shapes)
+    return ModalResult(model="beam", bc=model.bc, frequencies_hz=eig.frequencies_hz,
+                       shapes=shapes, kinds=kinds, kind_rule="strain energy",
+                       fractions=line.fractions(), centroid_line=line,
+                       rigid_frequencies_hz=eig.rigid_frequencies_hz, n_dof=model.ndof,
+                       cutoff_hz=eig.cutoff_hz,
+                       extras=BeamExtras(model=model, strain_energy=strain,
+                                         model_error=model_error(model, eig.frequencies_hz,
+                                                                 kinds)))
+
+
+def frequencies_and_kinds(model: BeamModel, n_modes: int) -> tuple[np.ndarray, tuple[str, ...]]:
+    """The frequencies [Hz] and kinds of :func:`solve_modes` (the same solve, the same
+    numbers), without the centroid line and the model-error estimate: for a fit that solves
+    one model thousands of times and reads only these (the clamp identification)."""
+    eig, _, kinds = _solve_and_classify(model, n_modes, None, None)
+    return eig.frequencies_hz, kinds
+
+
+def _solve_and_classify(model: BeamModel, n_modes: int | None, cutoff_hz: float | None,
+                        rigid_modes: int | None):
+    """The eigen solve of :func:`solve_modes`, its strain-energy fractions and mode kinds."""
     if n_modes is not None and cutoff_hz is not None:
         raise RingsuiteError("give either n_modes or cutoff_hz, not both")
     if n_modes is None and cutoff_hz is None:
@@ -122,19 +146,10 @@ def solve_modes(model: BeamModel, n_modes: int | None = None, *,
                              rigid_modes=(model.expected_rigid_modes if rigid_modes is None
                                           else rigid_modes),
                              shift_scale=shift_scale(model))
-    shapes = eig.shapes
-    strain = strain_energy_fractions(model, shapes)
+    strain = strain_energy_fractions(model, eig.shapes)
     kinds = tuple("in-plane" if fr[0] + fr[1] >= fr[2] + fr[3] else "out-of-plane"
                   for fr in strain)
-    line = beam_centroid_line(model, shapes)
-    return ModalResult(model="beam", bc=model.bc, frequencies_hz=eig.frequencies_hz,
-                       shapes=shapes, kinds=kinds, kind_rule="strain energy",
-                       fractions=line.fractions(), centroid_line=line,
-                       rigid_frequencies_hz=eig.rigid_frequencies_hz, n_dof=model.ndof,
-                       cutoff_hz=eig.cutoff_hz,
-                       extras=BeamExtras(model=model, strain_energy=strain,
-                                         model_error=model_error(model, eig.frequencies_hz,
-                                                                 kinds)))
+    return eig, strain, kinds
 
 
 def strain_energy_fractions(model: BeamModel, shapes: np.ndarray) -> np.ndarray:

@@ -9,6 +9,7 @@ from ringsuite.beam.model import build_model
 from ringsuite.beam.modes import (
     STRAIN_ENERGY_KEYS,
     beam_centroid_line,
+    frequencies_and_kinds,
     sample_shapes,
     solve_modes,
 )
@@ -73,6 +74,18 @@ def test_centroid_line_at_given_stations_is_the_moved_sampled_field():
     np.testing.assert_array_equal(line.v, q[:, 1])
     with pytest.raises(RingsuiteError, match="quadrature weights"):
         beam_centroid_line(model, res.shapes, s)
+
+
+def test_frequencies_and_kinds_are_those_of_solve_modes():
+    """The fits' short cut (no centroid line, no model error) solves and classifies the
+    same: the same frequencies to the bit and the same kinds, both families present."""
+    model = build_model(Ring(ASYM, MAT, R0, 10e-3), "clamped-free", n=6)
+    res = solve_modes(model, 10)
+    f, kinds = frequencies_and_kinds(model, 10)
+    np.testing.assert_array_equal(f, res.frequencies_hz)
+    assert kinds == res.kinds and set(kinds) == {"in-plane", "out-of-plane"}
+    with pytest.raises(RingsuiteError, match="number of modes"):
+        frequencies_and_kinds(model, 0)
 
 
 def test_solving_by_cutoff_gives_every_mode_below_it():

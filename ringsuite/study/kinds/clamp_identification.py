@@ -42,7 +42,7 @@ from scipy.optimize import least_squares
 from ringsuite import paper as pv
 from ringsuite.beam.clamp import CLAMP_QUANTITIES, CLAMP_UNITS, clamp_model_kwargs
 from ringsuite.beam.model import build_model
-from ringsuite.beam.modes import solve_modes
+from ringsuite.beam.modes import frequencies_and_kinds
 from ringsuite.section.library import library_version
 from ringsuite.study.case_result import CaseResult, Table
 from ringsuite.study.kinds.beam import (
@@ -107,18 +107,23 @@ class _SpringModel:
         self.K0 = (m.K - sum(self.unit.values())).tocsr()
 
     def modes(self, stiffness: dict[str, float], n_modes: int):
+        """The frequencies [Hz] and kinds of the lowest ``n_modes`` (SI ``stiffness``)."""
         K = self.K0 + sum(float(stiffness[q]) * self.unit[q] for q in self.names)
-        return solve_modes(replace(self.model, K=K.tocsr(), springs=dict(stiffness)), n_modes)
+        return frequencies_and_kinds(replace(self.model, K=K.tocsr(), springs=dict(stiffness)),
+                                     n_modes)
 
 
-def _peak_frequencies(res, families: list[str]) -> np.ndarray:
-    """The model frequency [Hz] of each peak (by family and order), NaN if missing."""
+def _peak_frequencies(modes: tuple[np.ndarray, tuple[str, ...]],
+                      families: list[str]) -> np.ndarray:
+    """The model frequency [Hz] of each peak (by family and order), NaN if missing;
+    ``modes`` the frequencies [Hz] and kinds of :func:`frequencies_and_kinds`."""
+    frequencies_hz, kinds = modes
     out = np.full(len(families), np.nan)
     seen = {f: 0 for f in FAMILIES}
     for i, fam in enumerate(families):
-        idx = [j for j, k in enumerate(res.kinds) if k == fam]
+        idx = [j for j, k in enumerate(kinds) if k == fam]
         if seen[fam] < len(idx):
-            out[i] = res.frequencies_hz[idx[seen[fam]]]
+            out[i] = frequencies_hz[idx[seen[fam]]]
         seen[fam] += 1
     return out
 
@@ -130,7 +135,7 @@ def model_frequencies(ring, params: dict, stiffness: dict[str, float],
                         params.get("n"), clamp_springs=stiffness,
                         **{k: v for k, v in clamp_model_kwargs(params).items()
                            if k == "clamp_arc"})
-    return _peak_frequencies(solve_modes(model, n_modes), families)
+    return _peak_frequencies(frequencies_and_kinds(model, n_modes), families)
 
 
 def splits(n: int) -> list[tuple[str, tuple[int, ...]]]:
