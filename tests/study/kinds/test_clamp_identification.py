@@ -34,12 +34,18 @@ def _params(kind, **kw):
 
 @pytest.fixture(scope="module")
 def result(kind):
+    from ringsuite.study.kinds import clamp_identification
     from ringsuite.study.kinds.beam import ring_of
 
     base = _params(kind)
     peaks = model_frequencies(ring_of(base), base, TRUE, FAMILIES, 10)
     params = _params(kind, peaks=[float(f) for f in peaks])
-    return peaks, run_clamp_identification(params)
+    # a 17 × 17 grid instead of 49 × 49 (0.375 decade apart, as tests/report/
+    # test_perturbation.py): the same starts and set logic at a third of the model
+    # evaluations; the sets are hulls of grid cells, so each check below holds at any grid
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(clamp_identification, "GRID_POINTS", 17)
+        return peaks, run_clamp_identification(params)
 
 
 def test_every_split_reported_and_identifiable_ones_recover_the_springs(result):
