@@ -31,7 +31,12 @@ from ringsuite.beam.clamp import FOUNDATION_QUANTITIES, FOUNDATION_UNITS, clamp_
 from ringsuite.beam.convergence import convergence_table
 from ringsuite.beam.discretisation import DISCRETISATIONS
 from ringsuite.beam.model import BOUNDARY_CONDITIONS, build_model
-from ringsuite.beam.modes import STRAIN_ENERGY_KEYS, sample_shapes, solve_modes
+from ringsuite.beam.modes import (
+    STRAIN_ENERGY_KEYS,
+    frequencies_and_kinds,
+    sample_shapes,
+    solve_modes,
+)
 from ringsuite.beam.strain_operators import FORMULATIONS
 from ringsuite.errors import RingsuiteError
 from ringsuite.materials import PAPER_MATERIAL, Material, material_entry, material_from
@@ -280,7 +285,7 @@ def _fit_gap(params: dict, targets: np.ndarray, modes: np.ndarray) -> tuple[floa
     def residuals(gap: float) -> np.ndarray:
         model = build_model(replace(ring, gap=gap), params["bc"], params["formulation"],
                             params["discretisation"], params.get("n"))
-        return solve_modes(model, n_modes).frequencies_hz[modes] / targets - 1.0
+        return frequencies_and_kinds(model, n_modes)[0][modes] / targets - 1.0
 
     def cost(gap: float) -> float:
         return float(np.sum(residuals(gap) ** 2))
