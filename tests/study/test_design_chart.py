@@ -92,35 +92,44 @@ def _assert_identical(a, b):
                 np.testing.assert_array_equal(t.data[col], u.data[col], err_msg=f"{cid} {k}")
 
 
-def test_pool_and_dask_give_identical_stores(tmp_path, capsys):
-    study = small_chart(tmp_path)
+@pytest.fixture(scope="module")
+def pool_run(tmp_path_factory):
+    """The small chart with its solid corners, run by the process pool (2 workers): the
+    store both the executor comparison and the scaling laws read."""
+    tmp = tmp_path_factory.mktemp("chart")
+    study = small_chart(tmp)
+    assert main(["study", str(study), "--out", str(tmp / "pool"), "--jobs", "2",
+                 "--quiet"]) == 0
+    return study, tmp / "pool" / "design_chart.h5"
+
+
+def test_pool_and_dask_give_identical_stores(pool_run, tmp_path, capsys):
+    study, pool_store = pool_run
     n = len(load_study(study).cases)
-    assert main(["study", str(study), "--out", str(tmp_path / "pool"), "--jobs", "2"]) == 0
     assert main(["study", str(study), "--out", str(tmp_path / "dask"), "--jobs", "2",
                  "--executor", "dask"]) == 0
     err = capsys.readouterr().err
     assert "executor: dask LocalCluster, 2 worker process(es) at tcp://" in err
     assert f"design_chart [########################] {n}/{n} cases" in err   # progress
-    pool = open_study(tmp_path / "pool" / "design_chart.h5")
+    pool = open_study(pool_store)
     dask = open_study(tmp_path / "dask" / "design_chart.h5")
     assert len(pool.cases) == n == 2 * 2 * 2 * 2 * 2 + 4
     _assert_identical(pool, dask)
 
 
-def test_chart_obeys_dimensional_analysis_and_renders(tmp_path):
+def test_chart_obeys_dimensional_analysis_and_renders(pool_run):
     """All lengths ∝ D at fixed D/a and gap/D, same material: f·D is the same at every D;
     in-plane modes depend on E/ρ and, through the curved beam's first-order Poisson hoop term
-    alone, on ν: f_ip(iron)/f_ip(steel) = sqrt(E_i ρ_s / (E_s ρ_i)) to 1e-4."""
-    s = run_study(small_chart(tmp_path, diameters=3, solids=False), tmp_path / "r",
-                  progress=False)
-    store = open_study(s.store)
+    alone, on ν: f_ip(iron)/f_ip(steel) = sqrt(E_i ρ_s / (E_s ρ_i)) to 1e-4. On the pool's
+    store (two diameters, 60 and 300 mm: a factor 5 in every length)."""
+    store = open_study(pool_run[1])
     pts = chart_points(store, "beam_modes")
-    assert len(pts) == len(store.cases) == 2 * 3 * 2 * 2 * 2
+    assert len(pts) == 2 * 2 * 2 * 2 * 2
     groups = {}
     for p in pts:
         groups.setdefault((p.section, p.wall_ratio, p.E, p.bc), []).append(p)
     for g in groups.values():
-        assert len(g) == 3
+        assert len(g) == 2 and g[0].D != g[1].D
         np.testing.assert_allclose([p.f_ip * p.D for p in g], g[0].f_ip * g[0].D, rtol=1e-6)
         np.testing.assert_allclose([p.f_op * p.D for p in g], g[0].f_op * g[0].D, rtol=1e-6)
     ratio = np.sqrt(100e9 * 7850.0 / (180e9 * 7300.0))
@@ -131,7 +140,7 @@ def test_chart_obeys_dimensional_analysis_and_renders(tmp_path):
                                        rtol=1e-4)
     r = render_design_chart(store)
     assert sorted(r.figures) == ["chart-E100GPa", "chart-E180GPa"]
-    assert r.markdown.startswith("48 beam cases: 2 sections × 3 outer diameters (60–300 mm)")
+    assert r.markdown.startswith("32 beam cases: 2 sections × 2 outer diameters (60–300 mm)")
 
 
 def _children(pid):
@@ -173,7 +182,7 @@ def _checkpointed(out):
 
 
 def test_sigkill_halfway_then_rerun_computes_only_the_missing_cases(tmp_path):
-    study = small_chart(tmp_path, diameters=4, solids=False)
+    study = small_chart(tmp_path, solids=False)
     n = len(load_study(study).cases)
     out = tmp_path / "r"
     proc = subprocess.Popen([sys.executable, "-m", "ringsuite.cli.main", "study", str(study),
@@ -212,7 +221,7 @@ def test_sigkill_halfway_then_rerun_computes_only_the_missing_cases(tmp_path):
 def test_ctrl_c_of_a_process_pool_run_stops_keeps_and_resumes(tmp_path):
     """SIGINT to the run's process group (what a terminal's Ctrl-C sends): exit 130 with
     the note, the finished cases in the checkpoint, no lock and no worker left."""
-    study = small_chart(tmp_path, diameters=4, solids=False)
+    study = small_chart(tmp_path, solids=False)
     n = len(load_study(study).cases)
     out = tmp_path / "r"
     err = tmp_path / "err.txt"
