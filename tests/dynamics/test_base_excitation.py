@@ -11,6 +11,7 @@ from ringsuite.dynamics.excitation import LinearSweep, paper_sweep
 from ringsuite.dynamics.influence import influence_vector
 from ringsuite.errors import RingsuiteError
 from ringsuite.modal.solve import solve_eigenproblem
+from tests import scalar_sweep
 from tests.synthetic_models import diagonal_modal_system, hermite_beam, spring_chain
 
 SWEEP = paper_sweep()
@@ -24,7 +25,8 @@ def _chain_absolute_reference(Mf, Kf, n_free, excitation, t_eval, initial_veloci
 
     def rhs(t, s):
         x, xd = s[:n_free], s[n_free:]
-        return np.concatenate([xd, -(Kff @ x + kfc * excitation.displacement(t)) / m])
+        return np.concatenate([xd, -(Kff @ x + kfc * scalar_sweep.displacement(excitation, t))
+                               / m])
 
     s0 = np.concatenate([np.zeros(n_free), initial_velocity])
     sol = solve_ivp(rhs, (0, t_eval[-1]), s0, method="DOP853", t_eval=t_eval,
@@ -129,7 +131,7 @@ def test_beam_consistent_mass_load_and_two_directions():
 
     def rhs(t, s):
         q, qd = s[:w2.size], s[w2.size:]
-        return np.concatenate([qd, -w2 * q - p * SWEEP.acceleration(t)])
+        return np.concatenate([qd, -w2 * q - p * scalar_sweep.acceleration(SWEEP, t)])
 
     sol = solve_ivp(rhs, (0, one.t[-1]), np.zeros(2 * w2.size), method="DOP853",
                     t_eval=one.t, rtol=1e-12, atol=1e-18)
@@ -252,7 +254,7 @@ def test_two_directions_with_own_excitations_match_absolute_dop853():
 
     def rhs(t, s):
         x, xd = s[:free.size], s[free.size:]
-        uc = ex * sx.displacement(t) + ey * sy.displacement(t)
+        uc = ex * scalar_sweep.displacement(sx, t) + ey * scalar_sweep.displacement(sy, t)
         return np.concatenate([xd, -(K @ x + Kfc @ uc) / m])
 
     sol = solve_ivp(rhs, (0, res.t[-1]), np.zeros(2 * free.size), method="DOP853",

@@ -20,6 +20,7 @@ from ringsuite.dynamics.propagator import (
 )
 from ringsuite.dynamics.rkn12_tableau import rkn12_tableau
 from ringsuite.errors import RingsuiteError
+from tests import scalar_sweep
 from tests.synthetic_records import damped_duhamel
 
 SWEEP = paper_sweep()
@@ -270,7 +271,7 @@ def test_damped_run_base_excitation_matches_the_physical_system_by_dop853():
 
     def rhs(t, s):
         q, qd = s[:6], s[6:]
-        return np.concatenate([qd, np.linalg.solve(M, -mr * SWEEP.acceleration(t)
+        return np.concatenate([qd, np.linalg.solve(M, -mr * scalar_sweep.acceleration(SWEEP, t)
                                                    - Cd @ qd - K @ q)])
 
     sol = solve_ivp(rhs, (0, res.t[-1]), np.zeros(12), method="DOP853", t_eval=res.t,

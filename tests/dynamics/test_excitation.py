@@ -112,3 +112,15 @@ def test_bad_sweeps(make, match):
 def test_frozen():
     with pytest.raises(AttributeError):
         paper_sweep().f0_hz = 3.0
+
+
+@pytest.mark.parametrize("sweep", SWEEPS[:2])
+def test_the_references_scalar_sweep_is_the_sweep(sweep):
+    """tests/scalar_sweep.py, the DOP853 references' forcing, is the library's sweep at
+    every t to round-off (1e-12 of each quantity's largest value)."""
+    from tests import scalar_sweep
+
+    got = np.array([scalar_sweep.motion(sweep, float(t)) for t in T]).T
+    for g, want in zip(got, (sweep.displacement(T), sweep.velocity(T),
+                             sweep.acceleration(T)), strict=True):
+        np.testing.assert_allclose(g, want, rtol=0, atol=1e-12 * np.abs(want).max())
