@@ -92,9 +92,16 @@ def _gif_frames(path):
     (["fea", "--rect", "3mm", "1mm", "--radius", "44.5mm", "--gap", "10mm", "--mesh",
       "coarse", "--no-estimate", "--quiet", "--modes", "1"], 1),
 ])
-def test_animate_writes_one_gif_per_mode(argv, n_modes, tmp_path, capsys):
+def test_animate_writes_one_gif_per_mode(argv, n_modes, tmp_path, capsys, monkeypatch):
     """``--animate PREFIX``: PREFIX-mode01.gif … one per mode asked for, each a cycle of
-    more than one frame that moves (frames differ), the files named in the JSON."""
+    more than one frame that moves (frames differ), the files named in the JSON. Four
+    frames a cycle instead of 20 (phases 1, 0, −1, 0: consecutive frames differ, so the
+    GIF keeps all four): the same path, a fifth of the drawing."""
+    from functools import partial
+
+    from ringsuite.report import plot_modes
+
+    monkeypatch.setattr(plot_modes, "animate_mode", partial(plot_modes.animate_mode, frames=4))
     assert main([*argv, "--json", "--animate", str(tmp_path / "a")]) == 0
     cap = capsys.readouterr()
     want = [str(tmp_path / f"a-mode{i:02d}.gif") for i in range(1, n_modes + 1)]
@@ -103,6 +110,6 @@ def test_animate_writes_one_gif_per_mode(argv, n_modes, tmp_path, capsys):
     for path in want:
         assert f"wrote {path}" in cap.err
         frames = _gif_frames(path)
-        assert len(frames) > 1
+        assert len(frames) == 4
         assert max(abs(f - frames[0]).max() for f in frames[1:]) > 0
     assert "PREFIX-mode01.gif" in _help(argv[0])
