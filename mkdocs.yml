@@ -59,6 +59,7 @@ nav:
       - architecture.md
       - reproducibility.md
       - resources.md
+      - test_run.md
   - Sections:
       - section_properties.md
       - asymmetric_sections.md
