@@ -102,6 +102,9 @@ def parse_quantity(text: str | float, dimension: str) -> float:
             raise RingsuiteError(f"cannot read {text!r} as a {dimension}: expected a number with "
                                  f"optional units, e.g. {_EXAMPLE[dimension]}")
         units = (m.group(2) or "").strip()
+        if units[:1] == "," and units[1:2].isdigit():
+            raise RingsuiteError(f"cannot read {text!r} as a {dimension}: a decimal comma? "
+                                 f"write a decimal point, e.g. {_EXAMPLE[dimension]}")
         table = QUANTITY_UNITS[dimension]
         if units and units.lower() not in table:
             known = ", ".join(k for k in table if k) or "none (a bare number)"

@@ -23,6 +23,7 @@ from ringsuite.cli.options import (
     json_document,
     material_from_options,
     material_inputs,
+    naming,
     quantity_option,
 )
 from ringsuite.cli.plots import Plots, add_plot_option
@@ -41,9 +42,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     add_bore_option(where)
     where.add_argument("--radius", help="or the ring's radius closed in the bore, e.g. 44.5mm "
                                         "with --radius-is outer (the bore's radius)")
-    p.add_argument("--radius-is", choices=("centroid", "outer"), default="centroid",
+    p.add_argument("--radius-is", choices=("centroid", "outer"), default=None,
                    help="what --radius measures (default centroid: D = 2 (R + e), e the "
-                        "centroid-to-running-face distance)")
+                        "centroid-to-running-face distance; needs --radius)")
     p.add_argument("--closed-gap", default=None,
                    help="closed gap s1 in the bore (running face), e.g. 0.3mm (design only; "
                         "a contour's follows from its length)")
@@ -91,9 +92,10 @@ def _bore(args: argparse.Namespace, outer: float) -> float:
 
 def _inputs(args: argparse.Namespace, level: dict, bore: float) -> dict:
     given = ({"radius_m": quantity_option(args, "--radius", "length"),
-              "radius_is": args.radius_is} if args.radius is not None else {})
+              "radius_is": args.radius_is or "centroid"} if args.radius is not None else {})
     return {"section": args.section, "units": args.units, **given, "bore_m": bore,
-            "closed_gap_m": quantity_option(args, "--closed-gap", "length", positive=False),
+            "closed_gap_m": quantity_option(args, "--closed-gap", "length", positive=False,
+                                            minimum=0),
             "pattern": args.pattern, "contour": args.contour,
             "ft_N": level.get("ft"), "p0_Pa": level.get("p0"),
             "free_gap_m": level.get("free_gap"), **material_inputs(args)}
@@ -108,6 +110,9 @@ def run(args: argparse.Namespace) -> int:
     if args.props is not None:
         raise RingsuiteError("--props has no section extents (the running face, the axial "
                              "height): the free shape needs --section")
+    if args.radius_is is not None and args.radius is None:
+        raise RingsuiteError(f"--radius-is {args.radius_is} says what --radius measures; "
+                             "--bore gives the bore itself: drop --radius-is")
     if args.contour_units is not None and args.contour is None:
         raise RingsuiteError("--contour-units gives the units of a --contour file; there is "
                              "no --contour")
@@ -131,7 +136,8 @@ def _design(args, plots, inputs, ds, material, level, t0) -> int:
     if inputs["closed_gap_m"] is None:
         raise RingsuiteError("--closed-gap is required for a design (the gap of the ring "
                              "closed in the bore, e.g. 0.3mm)")
-    pattern = UNIFORM if args.pattern is None else parse_pattern(args.pattern)
+    with naming("--pattern", args.pattern):
+        pattern = UNIFORM if args.pattern is None else parse_pattern(args.pattern)
     design = design_free_shape(inputs["bore_m"], inputs["closed_gap_m"], pattern, ds,
                                material.E, **level)
     t_design = time.perf_counter() - t0

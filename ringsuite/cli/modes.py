@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import time
+from contextlib import nullcontext
 
 from ringsuite.beam.model import DEFAULT_SIZE_WARPING_CLAMP, build_model
 from ringsuite.beam.modes import solve_modes
@@ -18,6 +19,7 @@ from ringsuite.cli.options import (
     clamp_springs_from_options,
     free_shape_note,
     json_document,
+    naming,
     ring_from_options,
     ring_inputs,
 )
@@ -59,10 +61,11 @@ def run(args: argparse.Namespace) -> int:
         return run_in_bore(args, plots, anim)
     t0 = time.perf_counter()
     ring = ring_from_options(args)
-    model = build_model(ring, args.bc, args.formulation, args.discretisation, args.nodes,
-                        clamp_springs=clamp_springs_from_options(args), shear=args.shear,
-                        **clamp_from_options(args))
-    result = solve_modes(model, args.modes)
+    with naming("--nodes", str(args.nodes)) if args.nodes else nullcontext():
+        model = build_model(ring, args.bc, args.formulation, args.discretisation, args.nodes,
+                            clamp_springs=clamp_springs_from_options(args), shear=args.shear,
+                            **clamp_from_options(args))
+        result = solve_modes(model, args.modes)
     t_solve = time.perf_counter() - t0
     if args.modes > 8 or result.frequencies_hz.size < args.modes:
         # the default grid is converged to 0.1 % for the first 8 (tests/beam); above that,

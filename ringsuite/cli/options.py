@@ -2,12 +2,13 @@
 
 The ring options (section, radius, gap, boundary condition, model) of ``modes`` and
 ``sweep`` and the parsing of ``key=value`` lists live here, once; lengths with units
-are read by :func:`ringsuite.units.parse_length`.
+are read by :func:`option_quantity`, which names the option in its errors.
 """
 
 from __future__ import annotations
 
 import argparse
+from contextlib import contextmanager
 
 from ringsuite.beam.clamp import FOUNDATION_QUANTITIES, FOUNDATION_UNITS
 from ringsuite.beam.discretisation import DISCRETISATIONS
@@ -18,7 +19,7 @@ from ringsuite.errors import RingsuiteError
 from ringsuite.materials import Material, material_from
 from ringsuite.ring import Ring, load_ring_properties
 from ringsuite.solid.refine import MAX_DOF
-from ringsuite.units import parse_length, parse_quantity
+from ringsuite.units import parse_quantity
 
 
 def add_geometry_options(p: argparse.ArgumentParser, *, props: bool = True,
@@ -137,13 +138,19 @@ def material_from_options(args: argparse.Namespace, base: Material | None = None
     for name, why in getattr(args, "unused_material", {}).items():
         if getattr(args, name, None) is not None:
             raise RingsuiteError(f"--{name} {getattr(args, name)}: {why}")
-    if getattr(args, "material", None):
-        base = material_from(args.material)
+    if getattr(args, "material", None) is not None:
+        with naming("--material", args.material):
+            base = material_from(args.material)
     base = base if base is not None else material_from(None)
-    over = {k: None if getattr(args, k, None) is None else parse_quantity(getattr(args, k), dim)
+    over = {k: None if getattr(args, k, None) is None
+            else option_quantity(f"--{k}", getattr(args, k), dim)
             for k, dim in (("E", "pressure"), ("G", "pressure"), ("rho", "density"),
                            ("nu", "dimensionless"))}
-    return base.with_overrides(**over)
+    try:
+        return base.with_overrides(**over)
+    except RingsuiteError as exc:
+        given = ", ".join(f"--{k} {getattr(args, k)}" for k, v in over.items() if v is not None)
+        raise RingsuiteError(f"{exc}" + (f" (given {given})" if given else "")) from None
 
 
 def add_shear_option(p: argparse.ArgumentParser) -> None:
@@ -265,14 +272,20 @@ def add_clamp_arc_options(p: argparse.ArgumentParser, *, foundation: bool = True
 def clamp_params_from_options(args: argparse.Namespace) -> dict[str, float]:
     """The ``clamp_arc`` [m] and ``foundation_Q`` (SI) the options give, as study parameters
     (only those given)."""
+    from ringsuite.beam.clamp import parse_foundation
+
     out: dict[str, float] = {}
     if getattr(args, "clamp_arc", None) is not None:
-        out["clamp_arc"] = parse_length(args.clamp_arc)
+        out["clamp_arc"] = option_quantity("--clamp-arc", args.clamp_arc, "length")
+        if out["clamp_arc"] < 0:
+            raise RingsuiteError(f"--clamp-arc must be >= 0, got {args.clamp_arc!r}")
     for q in FOUNDATION_QUANTITIES:
         v = getattr(args, f"foundation_{q}", None)
         if v is not None:
             dim = "pressure" if FOUNDATION_UNITS[q] == "N/m^2" else "dimensionless"
-            out[f"foundation_{q}"] = parse_quantity(v, dim)
+            out[f"foundation_{q}"] = option_quantity(f"--foundation-{q}", v, dim)
+            with naming(f"--foundation-{q}", v):
+                parse_foundation({q: out[f"foundation_{q}"]})
     return out
 
 
@@ -307,8 +320,8 @@ def ring_from_options(args: argparse.Namespace) -> Ring:
 
 def _circle_ring(args: argparse.Namespace) -> Ring:
     """The circle with a gap of ``--radius`` and ``--gap`` (on the section options)."""
-    radius = parse_length(_given(args, "--radius"))
-    gap = parse_length(_given(args, "--gap"))
+    radius = option_quantity("--radius", _given(args, "--radius"), "length")
+    gap = option_quantity("--gap", _given(args, "--gap"), "length")
     if getattr(args, "units", None) is not None and not getattr(args, "section", None):
         given = "--rect" if getattr(args, "rect", None) else "--props"
         raise RingsuiteError(f"--units gives the units of a --section drawing; {given} "
@@ -316,7 +329,7 @@ def _circle_ring(args: argparse.Namespace) -> Ring:
     if getattr(args, "rect", None):
         from ringsuite.section import Section
 
-        w, h = (parse_length(x) for x in args.rect)
+        w, h = _rect(args)
         return Ring.from_section(Section.rectangle(w, h), radius, gap,
                                  radius_is=args.radius_is, material=material_from_options(args))
     if getattr(args, "props", None):
@@ -374,10 +387,11 @@ def free_shape_ring(args: argparse.Namespace) -> Ring:
         if args.contour_units is not None:
             raise RingsuiteError(f"--contour-units is for a contour file; --free-shape {text} "
                                  "is a pressure pattern")
-        closed = quantity_option(args, "--closed-gap", "length", positive=False)
-        return _circle_ring(args).with_free_shape(
-            text, DEFAULT_CLOSED_GAP if closed is None else closed,
-            bore_diameter(args))
+        closed = quantity_option(args, "--closed-gap", "length", positive=False, minimum=0)
+        ring = _circle_ring(args)
+        with naming("--free-shape", text):
+            return ring.with_free_shape(text, DEFAULT_CLOSED_GAP if closed is None else closed,
+                                        bore_diameter(args))
     from pathlib import Path
 
     from ringsuite.free_shape.contour import contour_free_shape, read_contour
@@ -395,12 +409,18 @@ def free_shape_ring(args: argparse.Namespace) -> Ring:
                              free_shape=fit.free_shape)
 
 
+def _rect(args: argparse.Namespace) -> tuple[float, float]:
+    """``--rect WIDTH HEIGHT`` [m]; the error names the option."""
+    w, h = (option_quantity("--rect", x, "length") for x in args.rect)
+    return w, h
+
+
 def _section(args: argparse.Namespace):
     """The section polygon of ``--rect`` or ``--section``."""
     if getattr(args, "rect", None):
         from ringsuite.section import Section
 
-        return Section.rectangle(*(parse_length(x) for x in args.rect))
+        return Section.rectangle(*_rect(args))
     from ringsuite.section import load_section
 
     return load_section(args.section, units=args.units)
@@ -453,15 +473,16 @@ def ring_inputs(args: argparse.Namespace) -> dict:
         if getattr(args, key, None) is not None:
             out[key] = getattr(args, key)
     if getattr(args, "rect", None):
-        out["rect_m"] = [parse_length(x) for x in args.rect]
+        out["rect_m"] = list(_rect(args))
     out.update(units=getattr(args, "units", None),
-               radius_m=None if args.radius is None else parse_length(args.radius),
+               radius_m=None if args.radius is None
+               else option_quantity("--radius", args.radius, "length"),
                radius_is=args.radius_is,
-               gap_m=None if args.gap is None else parse_length(args.gap))
+               gap_m=None if args.gap is None else option_quantity("--gap", args.gap, "length"))
     if hasattr(args, "free_shape"):
         out.update(free_shape=args.free_shape,
                    closed_gap_m=quantity_option(args, "--closed-gap", "length",
-                                                positive=False),
+                                                positive=False, minimum=0),
                    bore_m=bore_diameter(args),
                    contour_units=args.contour_units)
     out.update(material_inputs(args))
@@ -476,7 +497,7 @@ def material_inputs(args: argparse.Namespace) -> dict:
                            ("rho", "density", "kg_m3"), ("nu", "dimensionless", None)):
         text = getattr(args, key, None)
         if text is not None:
-            out[f"{key}_{unit}" if unit else key] = parse_quantity(text, dim)
+            out[f"{key}_{unit}" if unit else key] = option_quantity(f"--{key}", text, dim)
     return out
 
 
@@ -499,26 +520,53 @@ def json_document(command: str, inputs: dict, results: dict, timings_s: dict,
 
 
 def quantity_option(args: argparse.Namespace, option: str, dimension: str, *,
-                    positive: bool = True) -> float | None:
+                    positive: bool = True, minimum: float | None = None) -> float | None:
     """The value [SI] of ``--option`` read with units of ``dimension`` (``10s``, ``2kHz``,
-    ``44.5mm``; a bare number is SI), None when not given; the error names the option."""
+    ``44.5mm``; a bare number is SI), None when not given; the error names the option.
+    ``positive``: refuse values <= 0; ``minimum`` (with ``positive=False``): refuse values
+    below it."""
     text = getattr(args, option.lstrip("-").replace("-", "_"))
     if text is None:
         return None
-    try:
-        value = parse_quantity(text, dimension)
-    except RingsuiteError as exc:
-        raise RingsuiteError(f"{option}: {exc}") from None
+    value = option_quantity(option, text, dimension)
     if positive and not value > 0:
         raise RingsuiteError(f"{option} must be positive, got {text!r}")
+    if minimum is not None and value < minimum:
+        raise RingsuiteError(f"{option} must be >= {minimum:g}, got {text!r}")
     return value
+
+
+@contextmanager
+def naming(option: str, text: str):
+    """Re-raise a :class:`RingsuiteError` of reading ``option``'s value ``text`` with the
+    option in front (``--pattern fourier:c0=1: ...``), unless the message names it."""
+    try:
+        yield
+    except RingsuiteError as exc:
+        if option in str(exc):
+            raise
+        raise RingsuiteError(f"{option} {text}: {exc}") from None
+
+
+def option_quantity(option: str, text: str, dimension: str) -> float:
+    """``text`` of ``option`` read as a quantity of ``dimension`` [SI]; the error names the
+    option and its value (``--radius 44,5mm: cannot read ...``)."""
+    try:
+        return parse_quantity(text, dimension)
+    except RingsuiteError as exc:
+        raise RingsuiteError(f"{option} {text}: {exc}") from None
 
 
 def clamp_springs_from_options(args: argparse.Namespace) -> dict[str, float] | None:
     """The ``--clamp-springs`` mapping, or None."""
+    from ringsuite.beam.clamp import parse_springs
+
     if not getattr(args, "clamp_springs", None):
         return None
-    return parse_key_values(args.clamp_springs, "--clamp-springs")
+    springs = parse_key_values(args.clamp_springs, "--clamp-springs")
+    with naming("--clamp-springs", args.clamp_springs):
+        parse_springs(springs)
+    return springs
 
 
 def parse_key_values(text: str, what: str) -> dict[str, float]:

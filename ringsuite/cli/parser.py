@@ -9,6 +9,8 @@ before any model.
   ``--gap -1mm`` and ``--radius -44.5mm`` reach the real check (``gap must be
   positive``) instead of argparse's "expected one argument" (no ringsuite option
   starts with a digit, so nothing is lost).
+- An empty value (``--material=``, ``--out ""``) is refused: some options would
+  otherwise fall back to their default silently.
 - A usage error (an unknown option, a missing one, a value of the wrong type) is one
   :class:`~ringsuite.errors.RingsuiteError`, which the CLI prints as one ``error:`` line
   with exit status 2, as every other bad input.
@@ -38,6 +40,21 @@ class Parser(argparse.ArgumentParser):
     def __init__(self, *args, **kwargs) -> None:
         super().__init__(*args, **kwargs)
         self._negative_number_matcher = NEGATIVE_NUMBER
+
+    def parse_known_args(self, args=None, namespace=None):
+        """Parse, then refuse an empty value (``--material=``, ``--out ""``): no option
+        of ringsuite means anything by an empty word, and some would fall back to their
+        default silently."""
+        namespace, extras = super().parse_known_args(args, namespace)
+        for action in self._actions:
+            value = getattr(namespace, action.dest, None)
+            words = value if isinstance(value, (list, tuple)) else [value]
+            if action.default != "" and any(isinstance(w, str) and not w.strip()
+                                            for w in words):
+                name = "/".join(action.option_strings) or action.dest
+                self.error(f"argument {name}: an empty value" + (
+                    " (give one, or leave the option out)" if action.option_strings else ""))
+        return namespace, extras
 
     def error(self, message: str):
         """Raise the usage error as one :class:`RingsuiteError` naming the command."""

@@ -296,15 +296,24 @@ def design_free_shape(bore: float, closed_gap: float, pattern: PressurePattern,
         PressurePattern("uniform", name="uniform"), arc, n)[1]
     band = _gap_functional(Mg, arc) / _gap_functional(Mu, arc)   # q_b per unit level
     EI = E * section.Izz
-    if level is None:
-        scale = 1.0
-    elif level[0] == "ft":
-        scale = 2.0 * level[1] / bore / band
-    elif level[0] == "p0":
-        scale = level[1] * section.axial_height / band
-    else:
-        scale = _scale_for_free_gap(level[1], Mg, arc, section, EI)
-    shape = _shape(scale * Mg, arc, EI, pattern.name)
+    try:
+        if level is None:
+            scale = 1.0
+        elif level[0] == "ft":
+            scale = 2.0 * level[1] / bore / band
+        elif level[0] == "p0":
+            scale = level[1] * section.axial_height / band
+        else:
+            scale = _scale_for_free_gap(level[1], Mg, arc, section, EI)
+        shape = _shape(scale * Mg, arc, EI, pattern.name)
+    except RingsuiteError as exc:
+        if "turns by" not in str(exc):
+            raise
+        what = "the pattern table's load" if level is None else f"{level[0]} {level[1]:.4g} SI"
+        raise RingsuiteError(
+            f"{what} is too large for this ring in a {bore * 1e3:.4g} mm bore: the bending "
+            f"moment it needs opens the free shape past a straight line ({exc}); lower the "
+            "level, or check the bore and the units") from None
     return _result(shape, pattern, arc, section, E, scale * g, scale * Mg, scale * band * Mu,
                    scale * band, corr)
 

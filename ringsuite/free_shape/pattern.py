@@ -149,7 +149,10 @@ def parse_pattern(text: str) -> PressurePattern:
                                      f"got {val!r}") from None
         if not coef:
             raise RingsuiteError(f"pattern {t!r}: no coefficients (e.g. fourier:c2=-0.336)")
-        return fourier_pattern(coef)
+        try:
+            return fourier_pattern(coef)
+        except RingsuiteError as exc:
+            raise RingsuiteError(str(exc).replace("pattern:", f"pattern {t!r}:", 1)) from None
     path = Path(t)
     if path.exists():
         return read_table(path)
