@@ -50,6 +50,11 @@ SWEEP_BYTES_PER_SAMPLE_MODE = 80.0
 SECTION_BYTES_PER_NODE = 4.0e3
 SECTION_NODES_PER_AREA = 19.0
 
+#: Section: J-mesh nodes per polygon vertex, the grading down to short boundary edges
+#: (keystone.dxf at --chord-tol 1e-12 -> 1e-13 m: 4,470 -> 14,147 vertices, 77,639 ->
+#: 214,701 nodes, 14.2 per vertex; docs/resources.md).
+SECTION_NODES_PER_VERTEX = 15.0
+
 #: Wavelet analysis of a record: bytes per sample and response (a complex scalogram of
 #: 300 frequencies, its FFT workspace).
 SCALOGRAM_BYTES_PER_SAMPLE = 2 * 300 * 16.0
@@ -73,7 +78,12 @@ def parse_bytes(text: str) -> float:
 
 def available_memory() -> float:
     """Memory available to a new allocation now [B]: ``MemAvailable`` (Linux), else the
-    physical memory, else 4 GB."""
+    physical memory, else 4 GB; never more than the process's own address-space limit
+    (``ulimit -v``, ``prlimit --as``) leaves above what it has mapped already."""
+    return min(_machine_memory(), _address_space_left())
+
+
+def _machine_memory() -> float:
     try:
         with open("/proc/meminfo", encoding="ascii") as f:
             for line in f:
@@ -85,6 +95,27 @@ def available_memory() -> float:
         return float(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
     except (ValueError, OSError, AttributeError):
         return 4e9
+
+
+def _address_space_left() -> float:
+    """``RLIMIT_AS`` minus the mapped size (``VmSize``) [B]; infinite without a limit."""
+    try:
+        import resource
+
+        limit = resource.getrlimit(resource.RLIMIT_AS)[0]
+    except (ImportError, OSError, ValueError):
+        return math.inf
+    if limit == resource.RLIM_INFINITY:
+        return math.inf
+    mapped = 0.0
+    try:
+        with open("/proc/self/status", encoding="ascii") as f:
+            for line in f:
+                if line.startswith("VmSize:"):
+                    mapped = float(line.split()[1]) * 1024
+    except OSError:
+        pass
+    return max(float(limit) - mapped, 0.0)
 
 
 def add_memory_option(p: argparse.ArgumentParser) -> None:
@@ -145,12 +176,14 @@ def sweep_bytes(duration: float, rate: float, cutoff_hz: float) -> float:
     return BASE_BYTES + samples * (SWEEP_BYTES_PER_SAMPLE + SWEEP_BYTES_PER_SAMPLE_MODE * modes)
 
 
-def section_bytes(area: float, thickness: float, rtol: float) -> float:
+def section_bytes(area: float, thickness: float, rtol: float, vertices: int = 0) -> float:
     """Peak bytes of the J meshes of a section of ``area`` [m²] and wall ``thickness`` [m]
     (:func:`ringsuite.section.mesh.thickness_scale`) at relative tolerance ``rtol``: the
-    element size is t (rtol/50)^(1/4) (:mod:`ringsuite.section.properties`)."""
+    element size is t (rtol/50)^(1/4) (:mod:`ringsuite.section.properties`); a polygon of
+    many ``vertices`` (a drawing's arcs at a fine ``--chord-tol``) adds the elements graded
+    down to its short edges (:data:`SECTION_NODES_PER_VERTEX` each)."""
     h2 = thickness**2 * math.sqrt(0.5 * rtol / 0.01)
-    nodes = SECTION_NODES_PER_AREA * area / h2
+    nodes = SECTION_NODES_PER_AREA * area / h2 + SECTION_NODES_PER_VERTEX * vertices
     return BASE_BYTES + SECTION_BYTES_PER_NODE * nodes
 
 

@@ -93,9 +93,12 @@ def run(args: argparse.Namespace) -> int:
     from ringsuite.section.geometry import geometric_properties
     from ringsuite.section.mesh import thickness_scale
 
-    budget.check(args, f"the torsion meshes at --rtol {args.rtol:g}", budget.section_bytes(
-        geometric_properties(section).area, thickness_scale(section), args.rtol),
-        "a larger --rtol")
+    vertices = sum(len(loop) for loop in section.loops)
+    budget.check(args, f"the torsion meshes of {section.name} ({vertices} vertices, wall "
+                       f"{thickness_scale(section) * 1e3:.3g} mm) at --rtol {args.rtol:g}",
+                 budget.section_bytes(geometric_properties(section).area,
+                                      thickness_scale(section), args.rtol, vertices),
+                 "a larger --rtol" + (" or --chord-tol" if args.chord_tol is not None else ""))
     progress_printer(args, "section")(f"computing properties of {section.name} ...")
     props = section_properties(section, rtol=args.rtol, nu=args.nu)
     if args.json:

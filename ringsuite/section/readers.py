@@ -89,7 +89,8 @@ def load_section(
         if not path.suffix and str(path) in library_names():
             if units is not None:
                 raise RingsuiteError(f"{path} is a shipped section, which declares its units: "
-                                     f"units ({units!r}) apply to a section file only")
+                                     f"units ({units!r}, --units) apply to a section file "
+                                     "only")
             return library_section(str(path), chord_tol=chord_tol)
         if path.suffix:
             raise FileNotFoundError(2, "file not found", str(path))
@@ -117,9 +118,20 @@ def read_json(path: str | Path, units: str | None = None) -> Section:
         raise RingsuiteError(f"{path.name}: not valid JSON ({exc})") from exc
     if not isinstance(data, dict):
         raise RingsuiteError(f"{path.name}: expected a JSON object with 'outer' and 'units'")
+    if {"area", "J", "Iyy"} <= set(data) and "outer" not in data:
+        raise RingsuiteError(f"{path.name} is a section properties file (the output of "
+                             "'ringsuite section --json'), not a drawing: give it as --props "
+                             "to the commands that take one")
+    unknown = sorted(set(data) - JSON_KEYS)
+    if unknown:
+        raise RingsuiteError(f"{path.name}: unknown key(s) {', '.join(map(repr, unknown))}; a "
+                             f"drawing has {', '.join(sorted(JSON_KEYS))}")
     outer = data.get("outer", data.get("points"))
     if outer is None:
         raise RingsuiteError(f"{path.name}: no 'outer' (or 'points') list of (y, z) pairs")
+    _check_numbers(path, outer, "outer")
+    for i, hole in enumerate(data.get("holes", []) or []):
+        _check_numbers(path, hole, f"hole {i}")
     u = units if units is not None else data.get("units")
     if u is None:
         raise _no_units(path, "a \"units\" key")
@@ -131,6 +143,19 @@ def read_json(path: str | Path, units: str | None = None) -> Section:
         )
     except RingsuiteError as exc:
         raise RingsuiteError(f"{path.name}: {exc}") from exc
+
+
+#: The keys of a JSON drawing (``points`` is ``outer``'s other name).
+JSON_KEYS = frozenset({"units", "outer", "points", "holes", "name", "description"})
+
+
+def _check_numbers(path: Path, points, what: str) -> None:
+    """Refuse a JSON boolean where a coordinate belongs (Python reads true as 1)."""
+    if isinstance(points, list):
+        for i, p in enumerate(points):
+            if isinstance(p, list) and any(isinstance(v, bool) for v in p):
+                raise RingsuiteError(f"{path.name}: {what} point {i} is {p!r}: coordinates "
+                                     "are numbers, not true/false")
 
 
 def read_csv(path: str | Path, units: str | None = None) -> Section:
