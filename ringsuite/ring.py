@@ -229,7 +229,10 @@ def load_ring_properties(path: str | Path) -> tuple[BeamSection, Material]:
                                  "not a properties file: give it as --section (or run "
                                  "'ringsuite section FILE --json' for its properties)")
         raise RingsuiteError(f"{p}: unknown key(s) {', '.join(hints)}")
-    section = BeamSection.from_mapping(data, source=str(p))
+    try:
+        section = BeamSection.from_mapping(data, source=str(p))
+    except RingsuiteError as exc:
+        raise RingsuiteError(f"{p}: {exc}") from None
     over = {}
     for k in _MATERIAL_KEYS:
         if data.get(k) is not None:
@@ -238,7 +241,10 @@ def load_ring_properties(path: str | Path) -> tuple[BeamSection, Material]:
             except (TypeError, ValueError):
                 raise RingsuiteError(f"{p}: {k} must be a number in SI units, "
                                      f"got {data[k]!r}") from None
-    return section, material_from(data.get("material")).with_overrides(**over)
+    try:
+        return section, material_from(data.get("material")).with_overrides(**over)
+    except RingsuiteError as exc:
+        raise RingsuiteError(f"{p}: {exc}") from None
 
 
 _MATERIAL_KEYS = ("E", "G", "rho", "nu")
@@ -285,6 +291,9 @@ class Ring:
         if g < 0.0:
             raise RingsuiteError(f"ring gap must be >= 0, got {g:g} m")
         circumference = 2.0 * math.pi * self.radius
+        if not math.isfinite(circumference):
+            raise RingsuiteError(f"ring radius {self.radius:g} m: its circumference 2*pi*R "
+                                 "overflows double precision (are the units right?)")
         if g >= circumference:
             raise RingsuiteError(
                 f"gap {g:g} m is not smaller than the ring's circumference "

@@ -280,12 +280,14 @@ def _section_cases():
               "null_coord.json", "str_coord.json", "bool_coord.json", "nan_coord.json",
               "inf_coord.json", "trailing.json", "bowtie.json", "collinear.json",
               "two_points.json", "hole_outside.json", "hole_overlap.json", "huge_json.json",
-              "tiny.json", "needle.json", "props.json"):
-        case(f"section-{f}", c, ["section", f], words=[f.split("/")[-1]])
+              "needle.json", "props.json"):
+        case(f"section-{f}", c, ["section", f], words=[f.split(".")[0]])
+    case("section-tiny.json", "edge", ["section", "tiny.json"], "any")
     case("section-unreadable", c, ["section", "secret.json"], words=["secret.json"],
          nobody=True)
     case("section-extra-key", "ignored", ["section", "extra_key.json"], words=["colour"])
     case("section-dup-points", "edge", ["section", "dup_points.json"], "any")
+    # a 1 nm square: its J = 0.1406 a^4 and A = a^2 come out right (scaling), not nonsense
     case("section-shipped-typo", "messages", ["section", "paper_tabel3"],
          words=["paper_tabel3", "paper_table3"])
     c = "numbers"
@@ -339,8 +341,7 @@ def _free_shape_cases():
                 "uniformm", "missing.csv", "empty.csv", "adir", "bin.csv", "pattern_neg.csv",
                 "pattern_nan.csv", "pattern_nounits.csv", "fourier:c2=nan"):
         case(f"free-shape-pattern-{pat}", c, ["free-shape", *base, "--ft", "20N",
-                                              "--pattern", pat], words=["--pattern"]
-             if pat.startswith(("fourier", "uniform")) else [pat])
+                                              "--pattern", pat], words=[pat])
     for cf in ("empty.csv", "bin.csv", "contour_header.csv", "contour_nan.csv",
                "contour_fmt.csv", "missing.csv", "adir"):
         case(f"free-shape-contour-{cf}", "files", ["free-shape", *FS, "--contour", cf],
@@ -388,7 +389,7 @@ def _modes_cases():
                       ("--G", ["0", "-1GPa", "abc"]),
                       ("--material", ["steel", ""]),
                       ("--clamp-springs", ["u=abc", "foo=1", "u=-1", "u=nan", "u", "=1"]),
-                      ("--clamp-arc", ["0", "-5mm", "300mm", "nan"]),
+                      ("--clamp-arc", ["-5mm", "300mm", "nan"]),
                       ("--foundation-phi", ["-1", "nan"]),
                       ("--in-bore", ["0", "nan", "-89mm"]),
                       ("--max-memory", ["1MB"])):
@@ -401,6 +402,9 @@ def _modes_cases():
             case(f"modes{opt}={v}", c, ["modes", *R, *extra, f"{opt}={v}"],
                  words=[opt] if opt not in ("--nodes",) or v not in ("1000000000",)
                  else ["--nodes"])
+    # a clamp arc of length 0 is the point clamp, the same ring as no --clamp-arc
+    case("modes-clamp-arc=0", "edge", ["modes", *R, "--bc", "clamped-free", "--clamp-arc=0"],
+         "any")
     case("modes-nodes-fd-3", c, ["modes", *R, "--discretisation", "fd", "--nodes", "3"],
          "error", ["--nodes"])
     c = "ignored"
@@ -552,7 +556,9 @@ def _sweep_cases():
                       ("--check-truncation", ["0", "-1s", "nan"]),
                       ("--max-memory", ["1kB"])):
         for v in vals:
-            case(f"sweep{opt}={v}", c, ["sweep", *R, *[a for a in SW if a != opt],
+            quick = dict(zip(SW[::2], SW[1::2], strict=True))
+            quick.pop(opt, None)
+            case(f"sweep{opt}={v}", c, ["sweep", *R, *(w for kv in quick.items() for w in kv),
                                         f"{opt}={v}", "--out", "s_new.h5"],
                  words=[opt] if opt != "--damping" else ["--damping"])
     case("sweep-rate-below-nyquist", c, ["sweep", *R, "--duration", "1", "--rate", "150Hz",
@@ -836,12 +842,12 @@ def _summary(results: list[dict]) -> list[dict]:
     return bad
 
 
-def _rescore(path: str, cases: list[tuple]) -> int:
+def _rescore(path: str, cases: list[tuple], only: str | None = None) -> int:
     """Judge the answers stored in ``path`` against today's case table (the same rules
     for a baseline run and a run after the fixes)."""
     by_id = {c[0]: c for c in cases}
     results = [classify(raw, by_id[raw["id"]]) for raw in json.loads(Path(path).read_text())
-               if raw["id"] in by_id]
+               if raw["id"] in by_id and (only is None or raw["id"].startswith(only))]
     for r in results:
         print(_line(r))
     return 1 if _summary(results) else 0
@@ -862,7 +868,7 @@ def main() -> int:
     args = ap.parse_args()
     cases = [c for c in CASES if args.only is None or c[0].startswith(args.only)]
     if args.rescore:
-        return _rescore(args.rescore, cases)
+        return _rescore(args.rescore, CASES, args.only)
     if args.list:
         for c in cases:
             print(c[0], c[1], " ".join(c[2]))
@@ -878,6 +884,8 @@ def main() -> int:
         for r in pool.map(lambda c: run_case(c, template, python, args.timeout), cases):
             results.append(r)
             print(_line(r), flush=True)
+            if args.json:       # as it goes: a long replay stopped early keeps its answers
+                Path(args.json).write_text(json.dumps(results, indent=1))
     shutil.rmtree(template, ignore_errors=True)
     bad = _summary(results)
     if args.json:

@@ -58,7 +58,8 @@ def signal_scale(units: str) -> tuple[float, str]:
     return length_scale(u), "displacement"
 
 
-def _time_scale(units: str) -> float:
+def time_scale(units: str) -> float:
+    """The factor from ``units`` (s, ms, us) to seconds."""
     table = {"s": 1.0, "ms": 1e-3, "us": 1e-6}
     key = str(units).strip().lower()
     if key not in table:
@@ -98,6 +99,10 @@ def _read_csv(path: Path) -> dict[str, np.ndarray]:
         data = np.array([[float(c) for c in r] for r in body], dtype=float)
     except ValueError as exc:
         raise RingsuiteError(f"{path}: non-numeric data ({exc})") from exc
+    twice = sorted({h for h in header if h and header.count(h) > 1})
+    if twice:
+        raise RingsuiteError(f"{path}: the header names column(s) {', '.join(twice)} more than "
+                             "once: which one is meant? rename one")
     cols = {name: data[:, i] for i, name in enumerate(header)}
     for i in range(len(header)):
         cols.setdefault(str(i), data[:, i])
@@ -170,7 +175,7 @@ def read_record(path, time: str, columns: dict[str, tuple[str, str]],
             raise RingsuiteError(f"{path}: column {name!r} has a non-finite value "
                                  f"({raw[name][bad[0]]}) at data row {bad[0] + 1} "
                                  f"({bad.size} in all)")
-    t = raw[time] * _time_scale(time_units)
+    t = raw[time] * time_scale(time_units)
     if t.size < 16:
         raise RingsuiteError(f"{path}: need at least 16 samples, got {t.size}")
     dt = np.diff(t)

@@ -9,14 +9,16 @@ responses' half-spectra otherwise (no scaling, forcing spectrum assumed smooth).
 from __future__ import annotations
 
 import json
+import math
 
 from ringsuite.analysis.modal_identification import format_modes, identify_modes
-from ringsuite.analysis.records import read_record
+from ringsuite.analysis.records import read_record, signal_scale, time_scale
 from ringsuite.analysis.response_frequencies import analyse_signals, format_table
+from ringsuite.analysis.wavelet import KERNEL_SIGMAS
 from ringsuite.cli import budget
 from ringsuite.cli.budget import add_memory_option
-from ringsuite.cli.options import add_quiet_option, progress_printer
-from ringsuite.cli.parser import int_at_least, positive_float, positive_int
+from ringsuite.cli.options import add_quiet_option, naming, progress_printer
+from ringsuite.cli.parser import int_at_least, positive_float
 from ringsuite.cli.plots import Plots, add_plot_option
 from ringsuite.errors import RingsuiteError
 from ringsuite.units import parse_quantity
@@ -55,6 +57,33 @@ def _check_unused(args) -> None:
                              "and of the modal identification (skipped by --no-modes)")
 
 
+#: Fewest Morlet cycles the wavelet takes (:func:`ringsuite.analysis.wavelet.morlet_cwt`).
+MIN_CYCLES = 3.0
+
+
+def _check_units(args) -> None:
+    """``--time-units``, ``--response-units``, ``--excitation-units`` read before the
+    record, each error naming its option."""
+    with naming("--time-units", args.time_units):
+        time_scale(args.time_units)
+    with naming("--response-units", args.response_units):
+        signal_scale(args.response_units)
+    if args.excitation_units is not None:
+        with naming("--excitation-units", args.excitation_units):
+            signal_scale(args.excitation_units)
+
+
+def _check_band(args, rec) -> None:
+    """The band below half the record's sample rate (a time column in ms read as s
+    shows here)."""
+    if args.band[1] >= rec.sample_rate / 2:
+        in_ms = args.time_units == "s" and 1e3 * rec.sample_rate / 2 > args.band[1]
+        hint = "; is the time column in ms? give --time-units ms" if in_ms else ""
+        raise RingsuiteError(f"--band {args.band[0]:g} {args.band[1]:g} Hz: the upper edge must "
+                             f"lie below half the sample rate of {args.file} "
+                             f"({rec.sample_rate:g} Hz / 2){hint}")
+
+
 def add_parser(subparsers) -> None:
     """Register ``analyse``."""
     p = subparsers.add_parser(
@@ -81,7 +110,7 @@ def add_parser(subparsers) -> None:
     p.add_argument("--nperseg", type=int_at_least(8),
                    help="Welch segment length [samples] for H1 and the modal identification "
                         "(default: n/4)")
-    p.add_argument("--max-order", type=positive_int, default=None,
+    p.add_argument("--max-order", type=int_at_least(2), default=None,
                    help="highest model order of the modal identification's stability "
                         f"diagram (default: {DEFAULT_MAX_ORDER})")
     p.add_argument("--no-modes", action="store_true",
@@ -109,6 +138,14 @@ def run(args) -> int:
         args.band = tuple(parse_quantity(f, "frequency") for f in args.band)
     except RingsuiteError as exc:
         raise RingsuiteError(f"--band: {exc}") from None
+    if not 0 < args.band[0] < args.band[1]:
+        raise RingsuiteError(f"--band {args.band[0]:g} {args.band[1]:g} Hz: needs "
+                             "0 < F_LO < F_HI")
+    if args.n_cycles < MIN_CYCLES:
+        raise RingsuiteError(f"--n-cycles {args.n_cycles:g}: the Morlet wavelet needs at "
+                             f"least {MIN_CYCLES:g} (below, its negative-frequency leak "
+                             "spoils the amplitudes)")
+    _check_units(args)
     pairs = [_parse_response(s) for s in args.response]
     names = [n for n, _ in pairs]
     cols = [c for _, c in pairs]
@@ -117,6 +154,10 @@ def run(args) -> int:
     if len(set(names)) != len(names):
         raise RingsuiteError(f"response names must be distinct (use NAME=COLUMN), got {names}")
     responses = dict(pairs)
+    if args.time in cols or args.time == args.excitation:
+        which = "--excitation" if args.time == args.excitation else "--response"
+        raise RingsuiteError(f"{which} {args.time} is the time column (--time {args.time}): "
+                             "name a signal column")
     columns = {name: (col, args.response_units) for name, col in responses.items()}
     if args.excitation:
         same = [name for name, col in responses.items() if col == args.excitation]
@@ -128,9 +169,14 @@ def run(args) -> int:
     progress(f"reading {args.file}")
     rec = read_record(args.file, args.time, columns, time_units=args.time_units)
     exc = rec.columns.get("excitation")
-    budget.check(args, f"the wavelet analysis of {rec.t.size} samples",
-                 budget.scalogram_bytes(rec.t.size, len(rec.columns)),
-                 "a shorter record (or a part of it)")
+    _check_band(args, rec)
+    # the FFT is padded by 8 sigma_t of the lowest frequency (analysis/wavelet.py)
+    pad = KERNEL_SIGMAS * args.n_cycles / (2 * math.pi * args.band[0]) * rec.sample_rate
+    budget.check(args, f"the wavelet analysis of {rec.t.size} samples (padded by {pad:.3g} "
+                       f"for --n-cycles {args.n_cycles:g} at {args.band[0]:g} Hz)",
+                 budget.scalogram_bytes(rec.t.size + pad, len(rec.columns)),
+                 "a shorter record (or a part of it), a smaller --n-cycles or a higher "
+                 "--band F_LO")
     sig = {k: v for k, v in rec.columns.items() if k != "excitation"}
     progress(f"{len(sig)} response(s), {rec.t.size} samples at {rec.sample_rate:g} Hz")
     res = analyse_signals(sig, rec.sample_rate, excitation=exc, band=tuple(args.band),

@@ -305,9 +305,42 @@ def clamp_from_options(args: argparse.Namespace) -> dict:
     return clamp_model_kwargs(clamp_params_from_options(args))
 
 
+def check_clamp_options(args: argparse.Namespace) -> None:
+    """Refuse, naming the options, the clamp options a boundary condition cannot use: the
+    clamp springs, clamp arc and foundations belong to ``--bc clamped-free`` (``sweep`` is
+    clamped-free), a foundation needs a ``--clamp-arc``, ``--shear`` the Hermite elements."""
+    clamp_springs_from_options(args)      # each value read (and its error) first
+    clamp_params_from_options(args)
+    bc = getattr(args, "bc", "clamped-free")
+    given = [o for o in ("--clamp-springs", "--clamp-arc",
+                         *(f"--foundation-{q}" for q in FOUNDATION_QUANTITIES))
+             if getattr(args, o[2:].replace("-", "_"), None) is not None]
+    if given and bc != "clamped-free":
+        raise RingsuiteError(f"{', '.join(given)}: the clamp belongs to --bc clamped-free, "
+                             f"not --bc {bc}")
+    found = [o for o in given if o.startswith("--foundation")]
+    if found and getattr(args, "clamp_arc", None) is None:
+        raise RingsuiteError(f"{', '.join(found)}: a foundation acts over a clamped arc: give "
+                             "--clamp-arc too")
+    if getattr(args, "shear", None) and getattr(args, "discretisation", None) == "fd":
+        raise RingsuiteError("--shear needs the Hermite elements (--discretisation hermite3 "
+                             "or hermite5): the finite differences carry no shear")
+
+
 def ring_from_options(args: argparse.Namespace) -> Ring:
     """Build the :class:`~ringsuite.ring.Ring` the options describe (:meth:`Ring.from_section`;
-    with ``--free-shape``, :func:`free_shape_ring`)."""
+    with ``--free-shape``, :func:`free_shape_ring`); the clamp options are checked first
+    (:func:`check_clamp_options`)."""
+    check_clamp_options(args)
+    ring = _ring(args)
+    arc = clamp_params_from_options(args).get("clamp_arc")
+    if arc is not None and arc >= ring.length:
+        raise RingsuiteError(f"--clamp-arc {args.clamp_arc} is not shorter than the ring's "
+                             f"developed length {ring.length * 1e3:.5g} mm")
+    return ring
+
+
+def _ring(args: argparse.Namespace) -> Ring:
     if getattr(args, "free_shape", None) is not None:
         return free_shape_ring(args)
     # (only where the free-shape options are offered: `bore` has a --bore of its own)

@@ -18,6 +18,7 @@ from ringsuite.cli.options import (
     clamp_inputs,
     clamp_params_from_options,
     json_document,
+    naming,
     progress_printer,
     quantity_option,
     ring_from_options,
@@ -84,6 +85,10 @@ def _params(args: argparse.Namespace) -> tuple[dict, object]:
                   rate=quantity_option(args, "--rate", "frequency"),
                   cutoff_hz=quantity_option(args, "--cutoff", "frequency"), damping=args.damping,
                   **clamp_params_from_options(args))
+    from ringsuite.dynamics.damping import ModalDamping
+
+    with naming("--damping", args.damping):
+        ModalDamping.parse(args.damping)
     if args.check_truncation is not None:
         window = quantity_option(args, "--check-truncation", "time")
         if window > params["duration"]:
@@ -91,7 +96,21 @@ def _params(args: argparse.Namespace) -> tuple[dict, object]:
                                  f"the record (--duration {params['duration']:g} s)")
         params["truncation_window"] = window
     load_builtin_kinds()
-    return get_case_kind("ring_sweep").normalise(params), ring
+    params = get_case_kind("ring_sweep").normalise(params)
+    _check_sampling(params["duration"], params["rate"], params["band_hi"])
+    return params, ring
+
+
+def _check_sampling(duration: float, rate: float, top_hz: float) -> None:
+    """Refuse a record that cannot show the analysis band up to ``top_hz`` [Hz] (the
+    paper's 100 Hz): ``--rate`` at or below twice it (Nyquist), or fewer than two
+    samples."""
+    if rate <= 2 * top_hz:
+        raise RingsuiteError(f"--rate {rate:g} Hz cannot sample the band up to {top_hz:g} Hz: "
+                             f"it needs more than {2 * top_hz:g} Hz (Nyquist)")
+    if duration * rate < 2:
+        raise RingsuiteError(f"--duration {duration:g} s at --rate {rate:g} Hz gives "
+                             f"{duration * rate:.3g} samples: lengthen --duration")
 
 
 def run(args: argparse.Namespace) -> int:

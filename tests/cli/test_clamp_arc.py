@@ -43,8 +43,8 @@ def test_modes_foundation_units_and_softening(capsys):
 
 @pytest.mark.parametrize(("argv", "match"), [
     (["--clamp-arc", "5xx"], "unknown length units"),
-    (["--clamp-arc", "1m"], "clamp arc must lie"),
-    (["--foundation-u", "1e9"], "needs a clamp arc"),
+    (["--clamp-arc", "1m"], "--clamp-arc 1m is not shorter than the ring"),
+    (["--foundation-u", "1e9"], "--foundation-u: a foundation acts over a clamped arc"),
     (["--clamp-arc", "5mm", "--foundation-u", "-1"], ">= 0"),
 ])
 def test_modes_bad_clamp_options_exit_2_with_one_line(capsys, argv, match):
