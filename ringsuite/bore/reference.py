@@ -36,6 +36,7 @@ from ringsuite.beam.strain_operators import (
     strain_measures,
 )
 from ringsuite.errors import RingsuiteError
+from ringsuite.free_shape.design import MAX_CLOSED_GAP_FRACTION
 from ringsuite.ring import Ring
 
 #: Rigid motions fixed by mass orthogonality, then the two the contact fixes.
@@ -158,6 +159,14 @@ def reference(ring: Ring, bore_diameter: float, *, elements: int = DEFAULT_ELEME
                 f"bore {D * 1e3:.5g} mm is smaller than the ring can close into: its developed "
                 f"length {L * 1e3:.5g} mm exceeds the centroid circle there "
                 f"({2e3 * math.pi * R:.5g} mm), the tips would overlap by {-gap * 1e3:.4g} mm")
+        if gap >= MAX_CLOSED_GAP_FRACTION * D:
+            raise RingsuiteError(
+                f"bore {D * 1e3:.5g} mm is too large for the ring: its developed length "
+                f"{L * 1e3:.5g} mm closed there leaves a gap of {gap * 1e3:.5g} mm, more than "
+                f"{MAX_CLOSED_GAP_FRACTION:g} of the bore: a ring that much smaller does not "
+                "press on it (and the installation is linear about the bore's circle, for a "
+                "ring that nearly closes in it); check the bore and its units, or give a "
+                "larger ring")
         theta_t = math.pi - L / (2.0 * R)
         ref_ring = Ring(ring.section, ring.material, R, gap, ring.shape)
         bc = "free-free"

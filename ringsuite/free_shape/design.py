@@ -86,10 +86,15 @@ class _Arc:
         return self.radius * (self.b - self.a)
 
 
+#: Largest closed gap, as a fraction of the bore, of a ring the thin-ring statics and the
+#: installation about the bore's circle take (a ring that nearly closes in its bore).
+MAX_CLOSED_GAP_FRACTION = 0.2
+
+
 def _arc(bore: float, closed_gap: float, section: DesignSection) -> _Arc:
     if not (math.isfinite(bore) and bore > 0):
         raise RingsuiteError(f"bore diameter must be positive, got {bore!r}")
-    if not (math.isfinite(closed_gap) and 0 <= closed_gap < 0.2 * bore):
+    if not (math.isfinite(closed_gap) and 0 <= closed_gap < MAX_CLOSED_GAP_FRACTION * bore):
         raise RingsuiteError(f"closed gap {closed_gap * 1e3:.4g} mm must be >= 0 and less "
                              f"than a fifth of the bore ({bore * 1e3:.4g} mm)")
     R = 0.5 * bore - section.outer

@@ -112,8 +112,9 @@ CASES = [
      ["distortion 2:20000:90", "closed gap"]),
     ("bore-distortion-order", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89mm",
                                "--distortion", "13:5:0"], 2, ["order 13", "0..12"]),
+    # closed gap 2 pi (44.5 - e) - (2 pi (40 - e) - 12) = 2 pi 4.5 + 12 = 40.274 mm, any e
     ("bore-not-pressing", ["bore", *BORE_RING, "--radius", "40mm", "--bore", "89mm"], 2,
-     ["does not press", "Ft"]),
+     ["does not press", "gap of 40.274 mm", "more than 0.2 of the bore"]),
     ("bore-negative-diameter", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore=-89mm"], 2,
      ["--bore", "positive"]),
     # ringsuite modes --in-bore: the installed ring's modes (docs/bore.md, "In-bore modes")
@@ -127,7 +128,7 @@ CASES = [
     ("in-bore-too-small", ["modes", *RING[:2], "--radius", "50mm", "--gap", "12mm",
                            "--in-bore", "89mm"], 2, ["bore 89 mm", "tips would overlap"]),
     ("in-bore-not-pressing", ["modes", *RING[:2], "--radius", "40mm", "--gap", "12mm",
-                              "--in-bore", "89mm"], 2, ["does not press", "Ft"]),
+                              "--in-bore", "89mm"], 2, ["does not press"]),
     ("in-bore-foundation", ["modes", *RING, "--in-bore", "89mm", "--foundation-u", "1e9"], 2,
      ["--in-bore", "--foundation-u", "no clamp"]),
     ("in-bore-unstable", ["modes", *RING, "--in-bore", "89mm"], 2,
