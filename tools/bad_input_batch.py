@@ -334,8 +334,10 @@ def _free_shape_cases():
         elif opt == "--closed-gap":
             args = ["free-shape", *FS, "--ft", "20N"]
         expect = "any" if (opt, v) in (("--ft", "20"), ("--p0", "0.2")) else "error"
-        case(f"free-shape{opt}={v}", c, [*args, f"{opt}={v}"], expect, [opt] if
-             expect == "error" else [])
+        words = {"--bore=89": ["too large", "bore"], "--p0=1e30Pa": ["p0", "too large"],
+                 "--free-gap=10m": ["free gap", "too large"]}.get(f"{opt}={v}", [opt])
+        case(f"free-shape{opt}={v}", c, [*args, f"{opt}={v}"], expect,
+             words if expect == "error" else [])
     c = "messages"
     for pat in ("fourier:c2=abc", "fourier:c2", "fourier:", "fourier:c0=0.5", "fourier:c99=0.1",
                 "uniformm", "missing.csv", "empty.csv", "adir", "bin.csv", "pattern_neg.csv",
@@ -376,8 +378,9 @@ def _modes_cases():
     for v in ("44.5", "44.5mmm", "44,5mm", "0", "nan", "inf", "1e-300", "-0", "44.5 mm",
               "1e308m", "44.5MM"):
         expect = "any" if v in ("44.5 mm", "44.5MM") else "error"
+        words = {"44.5": ["too flexible"], "1e-300": ["circumference"]}.get(v, ["radius"])
         case(f"modes-radius={v}", c, [*sec, "--radius", v, "--gap", "12mm"], expect,
-             ["radius"] if expect == "error" and v not in ("44.5",) else [])
+             words if expect == "error" else [])
     for v in ("nan", "inf", "1e-12mm", "300mm", "-0mm", "12"):
         case(f"modes-gap={v}", c, [*sec, "--radius", "44.5mm", "--gap", v],
              "any" if v == "1e-12mm" else "error", ["gap"] if v != "1e-12mm" else [])

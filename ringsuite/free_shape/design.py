@@ -314,7 +314,9 @@ def design_free_shape(bore: float, closed_gap: float, pattern: PressurePattern,
     except RingsuiteError as exc:
         if "turns by" not in str(exc):
             raise
-        what = "the pattern table's load" if level is None else f"{level[0]} {level[1]:.4g} SI"
+        what = "the pattern table's load" if level is None else {
+            "ft": f"Ft {level[1]:.4g} N", "p0": f"p0 {level[1]:.4g} Pa",
+            "free_gap": f"the free gap {level[1] * 1e3:.4g} mm"}[level[0]]
         raise RingsuiteError(
             f"{what} is too large for this ring in a {bore * 1e3:.4g} mm bore: the bending "
             f"moment it needs opens the free shape past a straight line ({exc}); lower the "

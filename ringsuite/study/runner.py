@@ -355,10 +355,20 @@ def _case_hashes(spec: StudySpec) -> tuple[dict[str, str], dict[str, str]]:
     return hashes, codes
 
 
+def _memory_error(exc: BaseException) -> BaseException:
+    """A case that asked for more memory than there is: the project's error, naming the
+    allocation (a case's sizes are its own parameters, not estimated here)."""
+    if isinstance(exc, MemoryError):
+        return RingsuiteError(f"out of memory ({exc}): lower the case's size parameters "
+                              "(grid points n, modes, record length, mesh)")
+    return exc
+
+
 def _raise_failures(name: str, failures: list[tuple[str, BaseException]],
                     partial: Path) -> None:
     """Re-raise a case's unexpected exception as it is; the project's errors as one line
     naming every failed case (and where the finished ones are kept)."""
+    failures = [(cid, _memory_error(exc)) for cid, exc in failures]
     for _, exc in failures:
         if not isinstance(exc, RingsuiteError):
             raise exc
