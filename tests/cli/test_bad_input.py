@@ -7,6 +7,7 @@ command's bad inputs join ``CASES``. The closed pipe and Ctrl-C need a real proc
 are tested below the table.
 """
 
+import json
 import os
 import signal
 import subprocess
@@ -236,6 +237,67 @@ CASES = [
      ["--out nofolder/s.h5", "does not exist"]),
     ("study-out-under-a-file", ["study", str(STUDIES / "euler_check.toml"), "--out",
                                 "bin.csv/res"], 2, ["--out bin.csv/res", "is a file"]),
+    # issue 20, the second batch (tools/bad_input_batch.py): every value's error names its
+    # option, combinations are refused by name, nonsense is refused before the work
+    ("radius-decimal-comma", ["modes", *RING[:2], "--radius", "44,5mm", "--gap", "12mm"], 2,
+     ["--radius 44,5mm", "decimal comma"]),
+    ("gap-nan-names-option", ["fea", *RING[:4], "--gap", "nan"], 2, ["--gap nan"]),
+    ("rect-units-names-option", ["fea", "--rect", "3mm", "1mmm", *RING[2:]], 2,
+     ["--rect 1mmm", "unknown length units"]),
+    ("E-zero-names-option", ["modes", *RING, "--E", "0"], 2, ["material E", "(given --E 0)"]),
+    ("material-typo-names-option", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89mm",
+                                    "--material", "steel"], 2,
+     ["--material steel", "paper_steel"]),
+    ("empty-value", ["modes", *RING, "--material="], 2, ["--material", "an empty value"]),
+    ("empty-positional", ["section", ""], 2, ["argument file", "an empty value"]),
+    ("clamp-springs-value", ["modes", *RING, "--bc", "clamped-free", "--clamp-springs",
+                             "u=-1"], 2, ["--clamp-springs u=-1", ">= 0"]),
+    ("clamp-arc-on-free-free", ["modes", *RING, "--clamp-arc", "5mm"], 2,
+     ["--clamp-arc", "belongs to --bc clamped-free", "not --bc free-free"]),
+    ("clamp-arc-too-long", ["modes", *RING, "--bc", "clamped-free", "--clamp-arc", "300mm"], 2,
+     ["--clamp-arc 300mm", "developed length"]),
+    ("foundation-without-arc", ["sweep", *RING, "--foundation-w", "1e11", "--out", "s.h5"], 2,
+     ["--foundation-w", "give --clamp-arc"]),
+    ("fd-with-shear", ["modes", *RING, "--discretisation", "fd", "--shear"], 2,
+     ["--shear", "Hermite"]),
+    ("radius-overflow", ["modes", *RING[:2], "--radius", "1e308m", "--gap", "12mm"], 2,
+     ["circumference", "overflows"]),
+    ("free-shape-radius-is-with-bore", ["free-shape", *FS, "--closed-gap", "0.3mm", "--ft",
+                                        "20N", "--radius-is", "outer"], 2,
+     ["--radius-is outer", "drop --radius-is"]),
+    ("free-shape-closed-gap-negative", ["free-shape", *FS, "--ft", "20N",
+                                        "--closed-gap=-0.3mm"], 2, ["--closed-gap", ">= 0"]),
+    ("design-level-too-large", ["free-shape", "--section", "paper_table3", "--bore", "89",
+                                "--closed-gap", "0.3mm", "--ft", "20N"], 2,
+     ["Ft 20 N is too large", "past a straight line", "check the bore"]),
+    ("pattern-order", ["free-shape", *FS, "--closed-gap", "0.3mm", "--ft", "5N", "--pattern",
+                       "fourier:c0=0.5"], 2, ["--pattern fourier:c0=0.5", "c2..c24"]),
+    ("drawing-unknown-key", ["section", "colour.json"], 2, ["colour.json", "'colour'"]),
+    ("drawing-bool-coordinate", ["section", "boolean.json"], 2, ["boolean.json", "true/false"]),
+    ("props-as-drawing", ["modes", "--section", "props.json", *RING[2:]], 2,
+     ["props.json", "properties file", "--props"]),
+    ("props-bad-value-names-file", ["modes", "--props", "negprops.json", *RING[2:]], 2,
+     ["negprops.json", "area"]),
+    ("sweep-rate-below-nyquist", ["sweep", *RING, "--rate", "150Hz", "--out", "s.h5"], 2,
+     ["--rate 150 Hz", "more than 200 Hz"]),
+    ("sweep-damping-names-option", ["sweep", *RING, "--damping", "zeta=2", "--out", "s.h5"], 2,
+     ["--damping zeta=2", "[0, 1)"]),
+    ("analyse-n-cycles-low", ["analyse", "rec.csv", "--response", "y", "--n-cycles", "1",
+                              "--no-modes"], 2, ["--n-cycles 1", "at least 3"]),
+    ("analyse-time-as-excitation", ["analyse", "rec.csv", "--response", "y", "--excitation",
+                                    "t", "--no-modes"], 2, ["--excitation t", "time column"]),
+    ("analyse-ms-read-as-s", ["analyse", "rec_ms.csv", "--response", "y", "--no-modes"], 2,
+     ["--band 1 100 Hz", "rec_ms.csv", "--time-units ms"]),
+    ("analyse-duplicate-header", ["analyse", "dupcol.csv", "--response", "y", "--no-modes"], 2,
+     ["dupcol.csv", "more than once"]),
+    ("analyse-units-names-option", ["analyse", "rec.csv", "--response", "y",
+                                    "--response-units", "kg", "--no-modes"], 2,
+     ["--response-units kg"]),
+    ("analyse-band-reversed", ["analyse", "rec.csv", "--response", "y", "--band", "100", "1",
+                               "--no-modes"], 2, ["--band 100 1 Hz", "F_LO < F_HI"]),
+    # a ring of 261 mm in an 89 m bore: NaN line loads with exit 0 before
+    ("bore-far-too-large", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89"], 2,
+     ["bore 89000 mm is too large", "does not press"]),
 ]
 
 
@@ -270,6 +332,17 @@ def _inputs(d):
     (d / "header.csv").write_text("t,y\n")
     (d / "ragged.csv").write_text("t,y\n0,1\n0.001,2\n0.002\n")
     (d / "drawing.json").write_text('{"units": "mm", "outer": [[0, 0], [3, 0], [3, 1], [0, 1]]}')
+    (d / "colour.json").write_text('{"units": "mm", "outer": [[0, 0], [3, 0], [3, 1], [0, 1]], '
+                                   '"colour": "red"}')
+    (d / "boolean.json").write_text('{"units": "mm", "outer": [[0, 0], [3, 0], [3, true], '
+                                    '[0, 1]]}')
+    props = {"area": 3.2e-6, "Iyy": 3.0e-13, "Izz": 2.8e-12, "J": 1.0e-12}
+    (d / "props.json").write_text(json.dumps(props))
+    (d / "negprops.json").write_text(json.dumps({**props, "area": -3.2e-6}))
+    np.savetxt(d / "rec_ms.csv", np.column_stack([t * 1e3, y]), delimiter=",",
+               header="t,y", comments="")
+    (d / "dupcol.csv").write_text("t,y,y\n" + "".join(f"{a},{b},{b}\n" for a, b in
+                                                       zip(t[:40], y[:40], strict=True)))
     (d / "typo.toml").write_text('[study]\nname = "typo"\nkind = "beam_modes"\n\n[[case]]\n'
                                  'id = "a"\nsection = "paper_tabel3"\nR = 44.5e-3\n'
                                  'gap = 12e-3\n')

@@ -75,6 +75,32 @@ def test_the_default_budget_is_a_share_of_the_available_memory():
     assert budget.budget(Args()) == pytest.approx(budget.DEFAULT_FRACTION * avail, rel=0.2)
 
 
+def test_the_budget_stays_inside_the_process_address_space_limit(monkeypatch):
+    """Under ``prlimit --as`` (``ulimit -v``) the machine's free memory is not what the
+    process may map: the budget is the limit minus what is mapped already."""
+    import resource
+
+    limit = 3_000_000_000
+    monkeypatch.setattr(resource, "getrlimit", lambda what: (limit, limit))
+    with open("/proc/self/status", encoding="ascii") as f:
+        vm = next(float(ln.split()[1]) * 1024 for ln in f if ln.startswith("VmSize:"))
+    left = budget._address_space_left()
+    assert 0 <= left <= limit - 0.9 * vm
+    assert budget.available_memory() <= left
+    monkeypatch.setattr(resource, "getrlimit",
+                        lambda what: (resource.RLIM_INFINITY, resource.RLIM_INFINITY))
+    assert budget._address_space_left() == float("inf")
+
+
+def test_a_drawing_s_vertices_count_in_the_section_estimate():
+    """The J mesh is graded down to a polygon's short edges: SECTION_NODES_PER_VERTEX
+    nodes per vertex on top of the area term (docs/resources.md)."""
+    base = budget.section_bytes(4.3e-6, 0.95e-3, 1e-6)
+    more = budget.section_bytes(4.3e-6, 0.95e-3, 1e-6, vertices=10_000)
+    assert more - base == pytest.approx(
+        10_000 * budget.SECTION_NODES_PER_VERTEX * budget.SECTION_BYTES_PER_NODE)
+
+
 def test_estimates_follow_their_laws():
     """Linear in samples and DOF; the section mesh grows as rtol^(-1/2) (h ∝ rtol^(1/4)),
     the LSCF matrices as the order squared."""
