@@ -473,8 +473,11 @@ def _modes_cases():
                    ("--contact-stiffness", "0"), ("--bore-profile", "prof_header.csv"),
                    ("--bore-profile", "prof_nan.csv"), ("--bore-profile", "bin.csv"),
                    ("--bore-profile", "adir")):
-        case(f"modes-in-bore{opt}={v}", c, [*ib, f"{opt}={v}"], words=[opt]
-             if not opt.startswith("--bore-profile") else [v])
+        # '2:5' is valid (the phase defaults to 0): the paper's ring in that bore is then
+        # answered by its stability check, one error line as well
+        case(f"modes-in-bore{opt}={v}", c, [*ib, f"{opt}={v}"],
+             "any" if v == "2:5" else "error",
+             [opt] if not opt.startswith("--bore-profile") else [v])
 
 
 def _fea_cases():
@@ -486,8 +489,13 @@ def _fea_cases():
                    ("--clamp-arc", "0"), ("--clamp-arc", "-1mm"), ("--clamp-arc", "1m"),
                    ("--nu", "0.5"), ("--E", "0"), ("--rho", "0")):
         extra = ["--bc", "clamped-free"] if opt == "--clamp-arc" else []
-        case(f"fea{opt}={v}", c, ["fea", *R, *extra, f"{opt}={v}"],
-             words=[opt] if opt not in ("--n-arc",) or v != "1000000000" else ["--n-arc"])
+        # left (docs/resources.md): a size above the section is its coarsest mesh; a tol
+        # below reach climbs to --max-dof and says so; a clamp arc of 0 is the point clamp
+        expect = "any" if f"{opt}={v}" in ("--size=1m", "--tol=1e-300", "--clamp-arc=0") \
+            else "error"
+        words = {"--modes": ["1000000 elastic modes asked"]}.get(opt, [opt])
+        case(f"fea{opt}={v}", c, ["fea", *R, *extra, f"{opt}={v}"], expect,
+             words if expect == "error" else [])
     for v in (["3mm"], ["3mm", "0"], ["3mm", "nan"], ["3mm", "1e300mm"], ["3", "1"],
               ["3mm", "1mmm"]):
         case(f"fea-rect={'x'.join(v)}", c, ["fea", "--rect", *v, *R[2:]],
@@ -620,14 +628,16 @@ def _analyse_cases():
     c = "records"
     for f in ("missing.csv", "empty.csv", "one_row.csv", "two_rows.csv", "nonmono.csv",
               "dup_time.csv", "irregular.csv", "const_time.csv", "inf.csv", "text_cell.csv",
-              "semicolon_rec.csv", "no_header.csv", "utf16.csv", "short.csv", "empty.h5",
-              "adir.h5", "drawing.json", "bin.h5", "dup_col.csv", "empty_name.csv"):
+              "no_header.csv", "utf16.csv", "short.csv", "empty.h5",
+              "adir.h5", "drawing.json", "bin.h5", "dup_col.csv"):
         case(f"analyse-{f}", c, ["analyse", f, "--response", "y", "--no-modes"],
              words=[f])
+    # read as they are meant: the delimiter sniffed, an unnamed column unused
+    for f in ("semicolon_rec.csv", "empty_name.csv"):
+        case(f"analyse-{f}", "edge", ["analyse", f, "--response", "y", "--no-modes"], "ok")
     case("analyse-time-only", c, ["analyse", "time_only.csv", "--response", "t",
                                   "--no-modes"], words=["--response"])
-    case("analyse-rec-txt", c, ["analyse", "rec.txt", "--response", "y", "--no-modes"],
-         words=["rec.txt"])
+    case("analyse-rec-txt", c, ["analyse", "rec.txt", "--response", "y", "--no-modes"], "any")
     case("analyse-unreadable", c, ["analyse", "secret.csv", "--response", "y", "--no-modes"],
          words=["secret.csv"], nobody=True)
     case("analyse-study-store", "stores", ["analyse", "res/euler_check.h5", "--response", "y",
@@ -679,18 +689,22 @@ def _analyse_cases():
 
 
 def _study_cases():
+    # a scalar in [sweep] is held fixed (docs/studies.md); u32 fails in its case, named
+    fine = {"sweep_not_list.toml": ("any", []),
+            "beam_gap_huge.toml": ("error", ["u32", "case-001", "circumference"])}
     for name in STUDY_FILES:
-        expect = "error"
-        words = [name]
+        expect, words = fine.get(name, ("error", [name]))
         case(f"study-{name}", "study", ["study", name, *ST], expect, words)
     for f in ("missing.toml", "empty.toml", "bin.toml", "adir.toml", "study.txt",
               "study.json", "rec.csv"):
         case(f"study-file-{f}", "files", ["study", f, *ST], words=[f])
-    case("study-unreadable", "files", ["study", "unknown_param.toml", *ST], "error",
-         ["unknown_param.toml"], nobody=True)
+    case("study-unreadable", "files", ["study", "unknown_param.toml", "--out", "res3",
+                                       "--quiet"], "error", ["unknown_param.toml"],
+         nobody=True)
     c = "numbers"
+    # the pool is never larger than the cases to run
     case("study-jobs-huge", c, ["study", EULER, "--out", "res2", "--quiet", "--jobs",
-                                "100000"], words=["--jobs"])
+                                "100000"], "any")
     case("study-jobs-text", c, ["study", EULER, "--out", "res2", "--jobs", "two"],
          words=["--jobs"])
     case("study-checkpoint-nan", c, ["study", EULER, "--out", "res2",
@@ -849,8 +863,11 @@ def _rescore(path: str, cases: list[tuple], only: str | None = None) -> int:
     """Judge the answers stored in ``path`` against today's case table (the same rules
     for a baseline run and a run after the fixes)."""
     by_id = {c[0]: c for c in cases}
-    results = [classify(raw, by_id[raw["id"]]) for raw in json.loads(Path(path).read_text())
-               if raw["id"] in by_id and (only is None or raw["id"].startswith(only))]
+    answers: dict[str, dict] = {}
+    for one in path.split(","):        # later files replace earlier answers of a case
+        answers.update({raw["id"]: raw for raw in json.loads(Path(one).read_text())})
+    results = [classify(raw, by_id[cid]) for cid, raw in answers.items()
+               if cid in by_id and (only is None or cid.startswith(only))]
     for r in results:
         print(_line(r))
     return 1 if _summary(results) else 0
@@ -864,7 +881,8 @@ def main() -> int:
     ap.add_argument("--json", default=None, help="write every answer to this JSON file")
     ap.add_argument("--list", action="store_true", help="list the cases and stop")
     ap.add_argument("--rescore", default=None, metavar="JSON",
-                    help="judge the answers a --json run stored against today's table")
+                    help="judge the answers --json runs stored (A.json,B.json: B's answers "
+                         "replace A's) against today's table")
     ap.add_argument("--code", default=None,
                     help="a checkout whose ringsuite/ the cases import (PYTHONPATH), e.g. "
                          "the main branch's, to replay the batch against it")

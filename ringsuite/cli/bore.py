@@ -13,6 +13,7 @@ from ringsuite.cli.options import (
     add_shear_option,
     bore_diameter,
     json_document,
+    naming,
     quantity_option,
     ring_from_options,
     ring_inputs,
@@ -79,7 +80,8 @@ def bore_from_options(args: argparse.Namespace, diameter_option: str = "--bore",
     p = quantity_option(args, "--gas-pressure", "pressure", positive=False)
     if p is not None and p < 0:
         raise RingsuiteError(f"--gas-pressure must be >= 0 (gauge), got {args.gas_pressure!r}")
-    dist = parse_distortion(args.distortion) if args.distortion else ()
+    with naming("--distortion", args.distortion):
+        dist = parse_distortion(args.distortion) if args.distortion else ()
     if args.bore_profile is not None:
         from ringsuite.bore.profile import read_bore_profile
 
@@ -104,6 +106,8 @@ def _orders(text: str | None) -> list[int]:
     if not out or any(n < 2 or n > 12 for n in out):
         raise RingsuiteError(f"--conformability: orders must lie in 2..12 (0 and 1 widen and "
                              f"shift the bore, which every ring follows), got {text!r}")
+    if len(set(out)) != len(out):
+        raise RingsuiteError(f"--conformability {text}: an order given twice")
     return out
 
 

@@ -319,7 +319,9 @@ def write_report(results_dir: str | Path, *, dpi: int = 110) -> Path:
             print(f"warning: skipping {p}: {exc}", file=sys.stderr)
             skipped.append(p.name)
     if not stores:
-        raise RingsuiteError(f"no valid study stores (*.h5) in {d}; run `ringsuite study` first")
+        not_stores = f" ({', '.join(skipped)}: not study stores, see above)" if skipped else ""
+        raise RingsuiteError(f"no valid study stores (*.h5) in {d}{not_stores}; run "
+                             "`ringsuite study` first")
     stores.sort(key=lambda s: (s.header.order, s.name))
     prov = stores[0].provenance
     lines = [
