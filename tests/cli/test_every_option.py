@@ -286,7 +286,7 @@ def _variants() -> dict:
             "--clamp-arc": [(sub(s, "--clamp-arc", "5mm"), CHANGES)],
             **{f"--foundation-{q}": [(sub(held, f"--foundation-{q}", "1e12"), CHANGES, held),
                                      (sub(s, f"--foundation-{q}", "1e9"),
-                                      ("refused", [f"foundation_{q}", "clamp_arc"]))]
+                                      ("refused", [f"--foundation-{q}", "--clamp-arc"]))]
                for q in ("u", "v", "w", "phi")},
             "--excite": [(sub(s, "--excite", "axial"), CHANGES)],
             "--duration": [(sub(s, "--duration", "0.06"), CHANGES)],
