@@ -170,6 +170,9 @@ def run(args) -> int:
     rec = read_record(args.file, args.time, columns, time_units=args.time_units)
     exc = rec.columns.get("excitation")
     _check_band(args, rec)
+    if args.nperseg is not None and args.nperseg > rec.t.size:
+        raise RingsuiteError(f"--nperseg {args.nperseg} is longer than the record "
+                             f"({rec.t.size} samples in {args.file})")
     # the FFT is padded by 8 sigma_t of the lowest frequency (analysis/wavelet.py)
     pad = KERNEL_SIGMAS * args.n_cycles / (2 * math.pi * args.band[0]) * rec.sample_rate
     budget.check(args, f"the wavelet analysis of {rec.t.size} samples (padded by {pad:.3g} "

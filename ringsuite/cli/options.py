@@ -354,6 +354,8 @@ def _ring(args: argparse.Namespace) -> Ring:
 def _circle_ring(args: argparse.Namespace) -> Ring:
     """The circle with a gap of ``--radius`` and ``--gap`` (on the section options)."""
     radius = option_quantity("--radius", _given(args, "--radius"), "length")
+    if not radius > 0:
+        raise RingsuiteError(f"--radius must be positive, got {args.radius!r}")
     gap = option_quantity("--gap", _given(args, "--gap"), "length")
     if getattr(args, "units", None) is not None and not getattr(args, "section", None):
         given = "--rect" if getattr(args, "rect", None) else "--props"
@@ -443,8 +445,12 @@ def free_shape_ring(args: argparse.Namespace) -> Ring:
 
 
 def _rect(args: argparse.Namespace) -> tuple[float, float]:
-    """``--rect WIDTH HEIGHT`` [m]; the error names the option."""
+    """``--rect WIDTH HEIGHT`` [m], checked as a section; the error names the option."""
+    from ringsuite.section import Section
+
     w, h = (option_quantity("--rect", x, "length") for x in args.rect)
+    with naming("--rect", " ".join(args.rect)):
+        Section.rectangle(w, h)
     return w, h
 
 

@@ -82,7 +82,7 @@ def test_plot_is_written(props, tmp_path, capsys):
 
 @pytest.mark.parametrize("argv,message", [
     (["--radius", "44.5mm", "--gap", "300mm"], "circumference"),
-    (["--radius=-1mm", "--gap", "1mm"], "ring radius"),
+    (["--radius=-1mm", "--gap", "1mm"], "--radius must be positive"),
     (["--radius", "44.5 furlongs", "--gap", "1mm"], "unknown length units"),
     (["--radius", "44.5mm", "--gap", "10mm", "--nodes", "1"], "at least 2 elements"),
     (["--radius", "44.5mm", "--gap", "10mm", "--clamp-springs", "u"], "key=value"),
