@@ -10,7 +10,8 @@ well when:
   behind, answered within :data:`QUICK` seconds of CPU (a refusal must come before the
   work);
 - ``ok`` cases: exit status 0, no ``error:`` line, no traceback;
-- ``any`` cases: either of the above.
+- ``any`` cases: either of the above;
+- ``help``: the usage printed, exit status 1 (``ringsuite`` alone).
 
 Cases marked ``nobody`` run without the capabilities that let root read and write
 everything (``setpriv --bounding-set=-dac_override,-dac_read_search``), so that unreadable
@@ -499,7 +500,7 @@ def _fea_cases():
     for v in (["3mm"], ["3mm", "0"], ["3mm", "nan"], ["3mm", "1e300mm"], ["3", "1"],
               ["3mm", "1mmm"]):
         case(f"fea-rect={'x'.join(v)}", c, ["fea", "--rect", *v, *R[2:]],
-             words=["rect"] if v != ["3", "1"] else ["wide"])
+             words=["rect"] if v != ["3", "1"] else ["cross its axis"])
     c = "ignored"
     case("fea-size-with-tol", c, ["fea", *R, "--size", "0.5mm", "--tol", "1e-3"],
          words=["--size", "--tol"])
@@ -527,8 +528,9 @@ def _fea_cases():
          words=["--ccx"])
     case("fea-section-bowtie", "files", ["fea", "--section", "bowtie.json", *R[2:], *QF],
          words=["bowtie.json"])
+    # argparse: the required --section (or --rect) is named; fea has no --props
     case("fea-props", "conflicts", ["fea", "--props", "props.json", *R[2:]],
-         words=["--props"])
+         words=["--section"])
 
 
 def _compare_cases():
@@ -545,8 +547,8 @@ def _compare_cases():
     case("compare-clamp-arc-free-free", c, ["compare", *R, "--clamp-arc", "5mm"],
          words=["--clamp-arc", "--bc"])
     case("compare-props", "conflicts", ["compare", "--props", "props.json", *R[2:]],
-         words=["--props"])
-    case("compare-rect", "conflicts", ["compare", *RECT], words=["--rect"])
+         words=["--section"])
+    case("compare-rect", "conflicts", ["compare", *RECT], words=["--section"])
     case("compare-section-missing", "files", ["compare", "--section", "missing.json",
                                               *R[2:]], words=["missing.json"])
     case("compare-mesh-budget", "resources", ["compare", *R, "--mesh", "finer",
@@ -571,7 +573,7 @@ def _sweep_cases():
             quick.pop(opt, None)
             case(f"sweep{opt}={v}", c, ["sweep", *R, *(w for kv in quick.items() for w in kv),
                                         f"{opt}={v}", "--out", "s_new.h5"],
-                 words=[opt] if opt != "--damping" else ["--damping"])
+                 words={"--cutoff=1Hz": ["cut-off"]}.get(f"{opt}={v}", [opt]))
     case("sweep-rate-below-nyquist", c, ["sweep", *R, "--duration", "1", "--rate", "150Hz",
                                          "--cutoff", "300", "--out", "s_new.h5"],
          words=["--rate"])
@@ -611,8 +613,10 @@ def _bore_cases():
                    ("--distortion", "-2:5:0"), ("--distortion", "2:5:0:1"),
                    ("--bore", "89"), ("--bore", "89mm89")):
         args = [a for a in BR] if opt != "--bore" else BR[:-2]
+        # 1e12 bar is linear statics' answer, not an input error (docs/resources.md)
         case(f"bore{opt}={v}", c, ["bore", *args, f"{opt}={v}"],
-             words=[opt] if opt != "--bore" or v != "89" else ["bore"])
+             "any" if v == "1e12bar" else "error",
+             [opt] if opt != "--bore" or v != "89" else ["bore"])
     for f in ("prof_header.csv", "prof_nan.csv", "prof_nounits.csv", "empty.csv", "bin.csv",
               "adir", "missing.csv", "rec.csv"):
         case(f"bore-profile-{f}", "files", ["bore", *BR, "--bore-profile", f], words=[f])
@@ -691,7 +695,8 @@ def _analyse_cases():
 def _study_cases():
     # a scalar in [sweep] is held fixed (docs/studies.md); u32 fails in its case, named
     fine = {"sweep_not_list.toml": ("any", []),
-            "beam_gap_huge.toml": ("error", ["u32", "case-001", "circumference"])}
+            "beam_gap_huge.toml": ("error", ["u32", "case-001", "circumference"]),
+            "beam_nodes_huge.toml": ("error", ["u29", "case-001", "out of memory"])}
     for name in STUDY_FILES:
         expect, words = fine.get(name, ("error", [name]))
         case(f"study-{name}", "study", ["study", name, *ST], expect, words)
@@ -736,7 +741,7 @@ def _report_cases():
         case(f"reproduce-paper-{f}", "files", ["reproduce", "--paper", f, "--out", "rp",
                                                "--quiet"], words=[f])
     c = "cli"
-    case("no-command", c, [], "any")
+    case("no-command", c, [], "help")       # the command list, exit status 1
     case("unknown-command", c, ["modez"], words=["modez"])
     case("option-typo", c, ["modes", *R, "--mode", "3"], "any")
     case("option-typo-2", c, ["modes", *R, "--nodse", "30"], words=["--nodse"])
@@ -839,6 +844,8 @@ def classify(raw: dict, c: tuple) -> dict:
             why.append(f"refused after {cpu:.0f} s CPU")
     elif expect == "ok" and not why and not as_ok:
         why.append(f"status {rc}, {len(errors)} error lines")
+    elif expect == "help" and not why and not (rc == 1 and "usage:" in raw["stdout_head"]):
+        why.append(f"status {rc}, no usage printed")
     elif expect == "any" and not why and not (as_ok or (rc in (1, 2) and len(errors) == 1)):
         why.append(f"status {rc}, {len(errors)} error lines")
     if expect != "ok" and rc in (1, 2) and new:
@@ -859,7 +866,7 @@ def _summary(results: list[dict]) -> list[dict]:
     return bad
 
 
-def _rescore(path: str, cases: list[tuple], only: str | None = None) -> int:
+def _rescore(path: str, cases: list[tuple], only: tuple[str, ...] | None = None) -> int:
     """Judge the answers stored in ``path`` against today's case table (the same rules
     for a baseline run and a run after the fixes)."""
     by_id = {c[0]: c for c in cases}
@@ -875,7 +882,8 @@ def _rescore(path: str, cases: list[tuple], only: str | None = None) -> int:
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--only", default=None, help="run the cases whose id starts with this")
+    ap.add_argument("--only", default=None,
+                    help="run the cases whose id starts with one of these (comma-separated)")
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--timeout", type=float, default=120.0)
     ap.add_argument("--json", default=None, help="write every answer to this JSON file")
@@ -887,9 +895,10 @@ def main() -> int:
                     help="a checkout whose ringsuite/ the cases import (PYTHONPATH), e.g. "
                          "the main branch's, to replay the batch against it")
     args = ap.parse_args()
-    cases = [c for c in CASES if args.only is None or c[0].startswith(args.only)]
+    only = None if args.only is None else tuple(args.only.split(","))
+    cases = [c for c in CASES if only is None or c[0].startswith(only)]
     if args.rescore:
-        return _rescore(args.rescore, CASES, args.only)
+        return _rescore(args.rescore, CASES, only)
     if args.list:
         for c in cases:
             print(c[0], c[1], " ".join(c[2]))
