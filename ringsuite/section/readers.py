@@ -130,14 +130,18 @@ def read_json(path: str | Path, units: str | None = None) -> Section:
     if outer is None:
         raise RingsuiteError(f"{path.name}: no 'outer' (or 'points') list of (y, z) pairs")
     _check_numbers(path, outer, "outer")
-    for i, hole in enumerate(data.get("holes", []) or []):
+    holes = data.get("holes", []) or []
+    if not isinstance(holes, list):
+        raise RingsuiteError(f"{path.name}: 'holes' must be a list of loops of (y, z) pairs, "
+                             f"got {holes!r}")
+    for i, hole in enumerate(holes):
         _check_numbers(path, hole, f"hole {i}")
     u = units if units is not None else data.get("units")
     if u is None:
         raise _no_units(path, "a \"units\" key")
     try:
         return Section.from_points(
-            outer, data.get("holes", []) or [], units=u,
+            outer, holes, units=u,
             name=str(data.get("name", path.stem)),
             description=str(data.get("description", "")),
         )

@@ -274,6 +274,7 @@ CASES = [
                        "fourier:c0=0.5"], 2, ["--pattern fourier:c0=0.5", "c2..c24"]),
     ("drawing-unknown-key", ["section", "colour.json"], 2, ["colour.json", "'colour'"]),
     ("drawing-bool-coordinate", ["section", "boolean.json"], 2, ["boolean.json", "true/false"]),
+    ("drawing-holes-not-a-list", ["section", "holes5.json"], 2, ["holes5.json", "'holes'"]),
     ("props-as-drawing", ["modes", "--section", "props.json", *RING[2:]], 2,
      ["props.json", "properties file", "--props"]),
     ("props-bad-value-names-file", ["modes", "--props", "negprops.json", *RING[2:]], 2,
@@ -336,6 +337,8 @@ def _inputs(d):
                                    '"colour": "red"}')
     (d / "boolean.json").write_text('{"units": "mm", "outer": [[0, 0], [3, 0], [3, true], '
                                     '[0, 1]]}')
+    (d / "holes5.json").write_text('{"units": "mm", "outer": [[0, 0], [3, 0], [3, 1]], '
+                                   '"holes": 5}')
     props = {"area": 3.2e-6, "Iyy": 3.0e-13, "Izz": 2.8e-12, "J": 1.0e-12}
     (d / "props.json").write_text(json.dumps(props))
     (d / "negprops.json").write_text(json.dumps({**props, "area": -3.2e-6}))
