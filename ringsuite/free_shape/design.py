@@ -86,10 +86,15 @@ class _Arc:
         return self.radius * (self.b - self.a)
 
 
+#: Largest closed gap, as a fraction of the bore, of a ring the thin-ring statics and the
+#: installation about the bore's circle take (a ring that nearly closes in its bore).
+MAX_CLOSED_GAP_FRACTION = 0.2
+
+
 def _arc(bore: float, closed_gap: float, section: DesignSection) -> _Arc:
     if not (math.isfinite(bore) and bore > 0):
         raise RingsuiteError(f"bore diameter must be positive, got {bore!r}")
-    if not (math.isfinite(closed_gap) and 0 <= closed_gap < 0.2 * bore):
+    if not (math.isfinite(closed_gap) and 0 <= closed_gap < MAX_CLOSED_GAP_FRACTION * bore):
         raise RingsuiteError(f"closed gap {closed_gap * 1e3:.4g} mm must be >= 0 and less "
                              f"than a fifth of the bore ({bore * 1e3:.4g} mm)")
     R = 0.5 * bore - section.outer
@@ -296,15 +301,26 @@ def design_free_shape(bore: float, closed_gap: float, pattern: PressurePattern,
         PressurePattern("uniform", name="uniform"), arc, n)[1]
     band = _gap_functional(Mg, arc) / _gap_functional(Mu, arc)   # q_b per unit level
     EI = E * section.Izz
-    if level is None:
-        scale = 1.0
-    elif level[0] == "ft":
-        scale = 2.0 * level[1] / bore / band
-    elif level[0] == "p0":
-        scale = level[1] * section.axial_height / band
-    else:
-        scale = _scale_for_free_gap(level[1], Mg, arc, section, EI)
-    shape = _shape(scale * Mg, arc, EI, pattern.name)
+    try:
+        if level is None:
+            scale = 1.0
+        elif level[0] == "ft":
+            scale = 2.0 * level[1] / bore / band
+        elif level[0] == "p0":
+            scale = level[1] * section.axial_height / band
+        else:
+            scale = _scale_for_free_gap(level[1], Mg, arc, section, EI)
+        shape = _shape(scale * Mg, arc, EI, pattern.name)
+    except RingsuiteError as exc:
+        if "turns by" not in str(exc):
+            raise
+        what = "the pattern table's load" if level is None else {
+            "ft": f"Ft {level[1]:.4g} N", "p0": f"p0 {level[1]:.4g} Pa",
+            "free_gap": f"the free gap {level[1] * 1e3:.4g} mm"}[level[0]]
+        raise RingsuiteError(
+            f"{what} is too large for this ring in a {bore * 1e3:.4g} mm bore: the bending "
+            f"moment it needs opens the free shape past a straight line ({exc}); lower the "
+            "level, or check the bore and the units") from None
     return _result(shape, pattern, arc, section, E, scale * g, scale * Mg, scale * band * Mu,
                    scale * band, corr)
 
