@@ -34,11 +34,12 @@ from ringsuite.beam.model import _elimination
 from ringsuite.beam.modes import solve_modes
 from ringsuite.bore.mortar import contact_operator
 from ringsuite.bore.prestress import (
+    assemble,
     axial_support_stiffness,
-    central_load_stiffness,
-    follower_load_stiffness,
-    load_height_stiffness,
-    state_stiffness,
+    central_load_terms,
+    follower_load_terms,
+    load_height_terms,
+    state_terms,
 )
 from ringsuite.bore.result import stress_resultant_rates, stress_resultants
 from ringsuite.errors import RingsuiteError
@@ -133,7 +134,7 @@ def prestress_stiffness(inst, installed, moments: bool = True,
     sec, geo, R = ref.model.ring.section, ref.geometry, ref.radius
     s, w = m.quad_s, m.quad_w * R / (0.5 * inst.diameter)      # centroid-length weights
     x = installed.displacement
-    K = state_stiffness(ref, s, w, stress_resultants(inst, s, x),
+    terms = state_terms(ref, s, w, stress_resultants(inst, s, x),
                         stress_resultant_rates(inst, s, x), moments)
     F = np.maximum(_touching(inst, installed), 0.0) * 0.5 * inst.diameter / R
     ends = np.array([0.0, ref.model.ring.length])
@@ -142,16 +143,16 @@ def prestress_stiffness(inst, installed, moments: bool = True,
     for at, wt, load in ((s, w, F), (ends, np.ones(2), P)):   # the tips' point forces too
         if np.any(load):
             if liner == "central":
-                K = K + central_load_stiffness(ref, at, wt, load, eta_c, zeta_c,
-                                               R + geo.outer)
-            K = K + load_height_stiffness(ref, at, wt, -load, eta_c, zeta_c,
-                                          twist=liner == "dead")
+                terms += central_load_terms(ref, at, wt, load, eta_c, zeta_c, R + geo.outer)
+            terms += load_height_terms(ref, at, wt, -load, eta_c, zeta_c,
+                                       twist=liner == "dead")
     p = installed.bore.gas_pressure
     if p:
         eta_g, zeta_g = -geo.inner - sec.y_alpha, geo.z_gas - sec.z_alpha
-        K = K + follower_load_stiffness(ref, s, w, p * geo.height, eta_g, zeta_g)
+        terms += follower_load_terms(ref, s, w, p * geo.height, eta_g, zeta_g)
         g = np.full(s.size, p * geo.height * (R - geo.inner) / R)
-        K = K + load_height_stiffness(ref, s, w, g, eta_g, zeta_g, twist=False)
+        terms += load_height_terms(ref, s, w, g, eta_g, zeta_g, twist=False)
+    K = assemble(terms)
     return K.tocsr()
 
 

@@ -41,22 +41,37 @@ from ringsuite.beam.strain_operators import mass_kinematics, strain_measures
 _OPERATORS: dict[int, dict] = {}
 
 
+def _cache(ref) -> dict:
+    """The memo of ``ref``'s discretisation (by id: it is unhashable; dropped with it)."""
+    disc = ref.model.disc
+    cache = _OPERATORS.get(id(disc))
+    if cache is None:
+        cache = _OPERATORS[id(disc)] = {}
+        weakref.finalize(disc, _OPERATORS.pop, id(disc), None)
+    return cache
+
+
 def field_derivatives(ref, s: np.ndarray, top: int) -> dict:
     """``{(field, order): disc.evaluate(s, field, order)}`` for every field of ``ref`` and
     order 0 … ``top`` (sparse, (len(s), ndof)), memoised per discretisation and ``s``."""
     s = np.ascontiguousarray(s, dtype=float)
-    disc = ref.model.disc
-    cache = _OPERATORS.get(id(disc))
-    if cache is None:          # (by id: the discretisation is unhashable; dropped with it)
-        cache = _OPERATORS[id(disc)] = {}
-        weakref.finalize(disc, _OPERATORS.pop, id(disc), None)
-    key = (hashlib.blake2b(s.tobytes(), digest_size=16).digest(), s.size, tuple(ref.fields),
-           top)
-    d = cache.get(key)
-    if d is None:
-        d = cache[key] = {(f, o): ref.model.disc.evaluate(s, f, o)
-                          for f in ref.fields for o in range(top + 1)}
-    return d
+    return _memo(ref, s, ("derivatives", top),
+                 lambda: {(f, o): ref.model.disc.evaluate(s, f, o)
+                          for f in ref.fields for o in range(top + 1)})
+
+
+def _memo(ref, s: np.ndarray, key: tuple, make):
+    """``make()`` memoised per discretisation, ``s`` and ``key`` (operators that depend on
+    the geometry alone, not on the state: every second-order solve reuses them)."""
+    cache = _cache(ref)
+    sec = ref.model.ring.section
+    digest = hashlib.blake2b(np.ascontiguousarray(s, dtype=float).tobytes(),
+                             digest_size=16).digest()
+    full = (key, float(ref.radius), float(sec.y_alpha), float(sec.z_alpha), digest, s.size,
+            tuple(ref.fields))
+    if full not in cache:
+        cache[full] = make()
+    return cache[full]
 
 
 def point_motion(ref, s: np.ndarray, eta: float, zeta: float, order: int = 0):
@@ -65,7 +80,14 @@ def point_motion(ref, s: np.ndarray, eta: float, zeta: float, order: int = 0):
 
     A rigid section moves a point by u + φ ζ radially, v + β_z η − β_r ζ tangentially and
     w − φ η axially (the beam's kinetic-energy kinematics, shear strains included).
+    Memoised (:func:`_memo`): they depend on the geometry alone.
     """
+    return _memo(ref, s, ("motion", float(eta), float(zeta), int(order)),
+                 lambda: _point_motion(ref, s, eta, zeta, order))
+
+
+def _point_motion(ref, s: np.ndarray, eta: float, zeta: float, order: int):
+    """:func:`point_motion`, evaluated."""
     model = ref.model
     R, ya, za = ref.radius, model.ring.section.y_alpha, model.ring.section.z_alpha
     D = field_derivatives(ref, s, order + 1)
@@ -78,6 +100,17 @@ def point_motion(ref, s: np.ndarray, eta: float, zeta: float, order: int = 0):
                            beta_r=kin["beta_r"].tocsr())
 
 
+def load_height_terms(ref, s: np.ndarray, w: np.ndarray, f_out: np.ndarray, eta: float,
+                      zeta: float, twist: bool = True) -> list:
+    """The Gram terms (:func:`assemble`) of :func:`load_height_stiffness`."""
+    p = point_motion(ref, s, eta, zeta, 0)
+    wf = w * np.asarray(f_out, dtype=float)
+    terms = [(p.beta_z, wf * eta, p.beta_z), (p.beta_z, -wf * zeta, p.beta_r)]
+    if twist:
+        terms.append((p.phi, wf * eta, p.phi))
+    return terms
+
+
 def load_height_stiffness(ref, s: np.ndarray, w: np.ndarray, f_out: np.ndarray, eta: float,
                           zeta: float, twist: bool = True) -> sp.csr_matrix:
     """A radial load ``f_out`` [N per m of s] (outward positive) at the section point (η, ζ)
@@ -88,12 +121,30 @@ def load_height_stiffness(ref, s: np.ndarray, w: np.ndarray, f_out: np.ndarray, 
     shear centre as the section twists (the gas on the inner face, normal to it; the liner
     on a crowned running face, docs/bore.md).
     """
-    p = point_motion(ref, s, eta, zeta, 0)
-    wf = w * np.asarray(f_out, dtype=float)
-    K = _gram(p.beta_z, wf * eta) - _gram(p.beta_z, wf * zeta, p.beta_r)
-    if twist:
-        K = K + _gram(p.phi, wf * eta)
-    return K.tocsr()
+    return assemble(load_height_terms(ref, s, w, f_out, eta, zeta, twist))
+
+
+def _moment_operators(ref, s: np.ndarray) -> tuple:
+    """(β_r, φ, β_z, κ_op, τ, κ_ip) at ``s`` (CSR), memoised: the geometry's alone."""
+    def make():
+        model = ref.model
+        R, ya, za = ref.radius, model.ring.section.y_alpha, model.ring.section.z_alpha
+        d = field_derivatives(ref, s, 2)
+        kin = mass_kinematics(1.0 / R, d, R / (R + ya), ya, za)
+        eps = strain_measures(1.0 / R, d, R / (R + ya))
+        return tuple([kin[n].tocsr() for n in ("beta_r", "phi", "beta_z")]
+                     + [eps[n].tocsr() for n in ("kappa_op", "twist", "kappa_ip")])
+    return _memo(ref, s, ("moments",), make)
+
+
+def moment_terms(ref, s: np.ndarray, w: np.ndarray, m_ip: np.ndarray, m_op: np.ndarray,
+                 torque: np.ndarray) -> list:
+    """The Gram terms (:func:`assemble`) of :func:`moment_stiffness`."""
+    br, ph, bz, kop, tau, kip = _moment_operators(ref, s)
+    wi, wo, wt = (w * np.asarray(a, dtype=float) for a in (m_ip, m_op, torque))
+    # xᵀ K x = −∫ m · (ω × κ₁)
+    return [(ph, wo, kip), (bz, wo, tau), (bz, -wt, kop), (br, -wt, kip), (br, wi, tau),
+            (ph, -wi, kop)]
 
 
 def moment_stiffness(ref, s: np.ndarray, w: np.ndarray, m_ip: np.ndarray, m_op: np.ndarray,
@@ -106,41 +157,57 @@ def moment_stiffness(ref, s: np.ndarray, w: np.ndarray, m_ip: np.ndarray, m_op: 
     A rigid motion (κ₁ = 0) costs nothing; under a self-equilibrated moment it is a null
     vector.
     """
-    model = ref.model
-    R, ya, za = ref.radius, model.ring.section.y_alpha, model.ring.section.z_alpha
-    d = field_derivatives(ref, s, 2)
-    kin = mass_kinematics(1.0 / R, d, R / (R + ya), ya, za)
-    eps = strain_measures(1.0 / R, d, R / (R + ya))
-    br, ph, bz = kin["beta_r"].tocsr(), kin["phi"].tocsr(), kin["beta_z"].tocsr()
-    kop, tau, kip = (eps[n].tocsr() for n in ("kappa_op", "twist", "kappa_ip"))
-    wi, wo, wt = (w * np.asarray(a, dtype=float) for a in (m_ip, m_op, torque))
-    # xᵀ K x = −∫ m · (ω × κ₁)
-    K = (_gram(ph, wo, kip) + _gram(bz, wo, tau) - _gram(bz, wt, kop) - _gram(br, wt, kip)
-         + _gram(br, wi, tau) - _gram(ph, wi, kop))
-    return K.tocsr()
+    return assemble(moment_terms(ref, s, w, m_ip, m_op, torque))
+
+
+def assemble(terms: list) -> sp.csr_matrix:
+    """Σ Aᵀ diag(w) B over the terms (A, w, B), symmetrised, in one sparse product: the
+    left operators scaled by their weights stacked against the right ones stacked."""
+    left = sp.vstack([_rows_scaled(A, w) for A, w, _ in terms], format="csr")
+    right = sp.vstack([B for *_, B in terms], format="csr")
+    G = (left.T.tocsr() @ right).tocsr()
+    return ((G + G.T) * 0.5).tocsr()
+
+
+def _rows_scaled(A: sp.spmatrix, w: np.ndarray) -> sp.csr_matrix:
+    """diag(w) A (CSR), by scaling A's stored values row by row."""
+    A = sp.csr_matrix(A, copy=True)
+    A.data *= np.repeat(np.broadcast_to(np.asarray(w, dtype=float), A.shape[0]),
+                        np.diff(A.indptr))
+    return A
 
 
 def _gram(A: sp.spmatrix, weights: np.ndarray, B: sp.spmatrix | None = None) -> sp.csr_matrix:
     """Aᵀ diag(weights) B, symmetrised (B = A by default)."""
-    B = A if B is None else B
-    G = A.T @ sp.diags(weights) @ B
-    return ((G + G.T) * 0.5).tocsr()
+    return assemble([(A, weights, A if B is None else B)])
+
+
+def geometric_terms(ref, s: np.ndarray, w: np.ndarray, N: np.ndarray) -> list:
+    """The Gram terms (:func:`assemble`) of :func:`geometric_stiffness`."""
+    sec = ref.model.ring.section
+    k = 1.0 / ref.radius
+    p0 = point_motion(ref, s, -sec.y_alpha, -sec.z_alpha, 0)
+    p1 = point_motion(ref, s, -sec.y_alpha, -sec.z_alpha, 1)
+    wn = w * np.asarray(N, dtype=float)
+    stretch = _memo(ref, s, ("stretch",), lambda: (p1.v + k * p0.u, p1.u - k * p0.v))
+    # and the stretch k u₂ of the centroid's second-order radial motion under the section's
+    # rotation about the shear centre (as a radial load −N/R at the centroid)
+    return ([(a, wn, a) for a in (*stretch, p1.w)]
+            + load_height_terms(ref, s, w, -np.asarray(N, dtype=float) * k, -sec.y_alpha,
+                                -sec.z_alpha))
 
 
 def geometric_stiffness(ref, s: np.ndarray, w: np.ndarray, N: np.ndarray) -> sp.csr_matrix:
     """K_G of the hoop force ``N`` [N] at ``s``: ∫ N ε₂ ds, ε₂ the second-order Green strain
     of the centroid line (η = −y_α, ζ = −z_α from the shear centre)."""
-    sec = ref.model.ring.section
-    k = 1.0 / ref.radius
-    p0 = point_motion(ref, s, -sec.y_alpha, -sec.z_alpha, 0)
-    p1 = point_motion(ref, s, -sec.y_alpha, -sec.z_alpha, 1)
-    N = np.asarray(N, dtype=float)
-    wn = w * N
-    # and the stretch k u₂ of the centroid's second-order radial motion under the section's
-    # rotation about the shear centre (as a radial load −N/R at the centroid)
-    lever = load_height_stiffness(ref, s, w, -N * k, -sec.y_alpha, -sec.z_alpha)
-    return (_gram(p1.v + k * p0.u, wn) + _gram(p1.u - k * p0.v, wn) + _gram(p1.w, wn)
-            + lever).tocsr()
+    return assemble(geometric_terms(ref, s, w, N))
+
+
+def central_load_terms(ref, s: np.ndarray, w: np.ndarray, F: np.ndarray, eta: float,
+                       zeta: float, radius: float) -> list:
+    """The Gram terms (:func:`assemble`) of :func:`central_load_stiffness`."""
+    p = point_motion(ref, s, eta, zeta, 0)
+    return [(p.v, w * np.asarray(F, dtype=float) / radius, p.v)]
 
 
 def central_load_stiffness(ref, s: np.ndarray, w: np.ndarray, F: np.ndarray, eta: float,
@@ -148,8 +215,17 @@ def central_load_stiffness(ref, s: np.ndarray, w: np.ndarray, F: np.ndarray, eta
     """A load of magnitude ``F`` [N per m of s] pointing at the bore's axis from the point
     (η, ζ), at ``radius`` [m] from the axis: V = ∫ F |r_p| ds, whose second order is
     ½ ∫ F v_p² / r_p ds (the axial motion keeps the distance to the axis)."""
-    p = point_motion(ref, s, eta, zeta, 0)
-    return _gram(p.v, w * np.asarray(F, dtype=float) / radius)
+    return assemble(central_load_terms(ref, s, w, F, eta, zeta, radius))
+
+
+def follower_load_terms(ref, s: np.ndarray, w: np.ndarray, P: float, eta: float,
+                        zeta: float) -> list:
+    """The Gram terms (:func:`assemble`) of :func:`follower_load_stiffness`."""
+    R = ref.radius
+    p0, p1 = point_motion(ref, s, eta, zeta, 0), point_motion(ref, s, eta, zeta, 1)
+    ww = w * float(P)
+    return [(p0.u, -ww / R, p0.u), (p0.v, -ww / R, p0.v), (p0.u, -ww, p1.v),
+            (p0.v, ww, p1.u)]
 
 
 def follower_load_stiffness(ref, s: np.ndarray, w: np.ndarray, P: float, eta: float,
@@ -158,12 +234,7 @@ def follower_load_stiffness(ref, s: np.ndarray, w: np.ndarray, P: float, eta: fl
     the point (η, ζ): V = −P ΔA, ΔA₂ = ½ ∫ [(u² + v²)/R + u v' − v u'] ds (R the reference
     radius, s its arc length; for a split ring the antisymmetric end terms are dropped, the
     symmetric part kept)."""
-    R = ref.radius
-    p0, p1 = point_motion(ref, s, eta, zeta, 0), point_motion(ref, s, eta, zeta, 1)
-    ww = w * float(P)
-    area = (_gram(p0.u, ww / R) + _gram(p0.v, ww / R) + _gram(p0.u, ww, p1.v)
-            - _gram(p0.v, ww, p1.u))
-    return (-area).tocsr()
+    return assemble(follower_load_terms(ref, s, w, P, eta, zeta))
 
 
 def axial_support_stiffness(ref, s: np.ndarray, w: np.ndarray, k_axial: float,
@@ -176,15 +247,32 @@ def axial_support_stiffness(ref, s: np.ndarray, w: np.ndarray, k_axial: float,
     return _gram(p.w, w * k_axial * (1.0 + y_support / ref.radius))
 
 
+def shear_force_terms(ref, s: np.ndarray, w: np.ndarray, n_r: np.ndarray,
+                      n_z: np.ndarray) -> list:
+    """The Gram terms (:func:`assemble`) of :func:`shear_force_stiffness`."""
+    p = point_motion(ref, s, 0.0, 0.0, 0)
+    return [(p.phi, -w * np.asarray(n_r, dtype=float), p.beta_r),
+            (p.phi, -w * np.asarray(n_z, dtype=float), p.beta_z)]
+
+
 def shear_force_stiffness(ref, s: np.ndarray, w: np.ndarray, n_r: np.ndarray,
                           n_z: np.ndarray) -> sp.csr_matrix:
     """K_V of the shear forces ``n_r`` (radial) and ``n_z`` (axial) [N] at ``s``: their
     work through the second-order shear strain γ₂ = −½ φ (β_r, β_z) of a section twisting
     by φ while it turns by (β_r, β_z), xᵀ K_V x = −∫ φ (n_r β_r + n_z β_z) ds."""
-    p = point_motion(ref, s, 0.0, 0.0, 0)
-    K = _gram(p.phi, w * np.asarray(n_r, dtype=float), p.beta_r) + _gram(
-        p.phi, w * np.asarray(n_z, dtype=float), p.beta_z)
-    return (-K).tocsr()
+    return assemble(shear_force_terms(ref, s, w, n_r, n_z))
+
+
+def state_terms(ref, s: np.ndarray, w: np.ndarray, forces: np.ndarray, rates: np.ndarray,
+                moments: bool = True) -> list:
+    """The Gram terms (:func:`assemble`) of :func:`state_stiffness`."""
+    terms = geometric_terms(ref, s, w, forces[0])
+    if moments:
+        terms += moment_terms(ref, s, w, forces[1], forces[2], forces[3])
+        # the moment balance m' + K₀ × m + e_θ × n = 0, with m = (M_op, T, −M_ip)
+        n_r, n_z = -rates[1], -rates[2] + forces[3] / ref.radius
+        terms += shear_force_terms(ref, s, w, n_r, n_z)
+    return terms
 
 
 def state_stiffness(ref, s: np.ndarray, w: np.ndarray, forces: np.ndarray,
@@ -193,10 +281,4 @@ def state_stiffness(ref, s: np.ndarray, w: np.ndarray, forces: np.ndarray,
     (C (e − e*), rows :data:`~ringsuite.beam.strain_operators.STRAINS`) and their arc-length
     derivatives ``rates`` at ``s``: the hoop force's K_G, the moments' K_M (``moments``)
     and the shear forces' K_V (n_r = −M_ip', n_z = −M_op' + T/R)."""
-    K = geometric_stiffness(ref, s, w, forces[0])
-    if moments:
-        K = K + moment_stiffness(ref, s, w, forces[1], forces[2], forces[3])
-        # the moment balance m' + K₀ × m + e_θ × n = 0, with m = (M_op, T, −M_ip)
-        n_r, n_z = -rates[1], -rates[2] + forces[3] / ref.radius
-        K = K + shear_force_stiffness(ref, s, w, n_r, n_z)
-    return K.tocsr()
+    return assemble(state_terms(ref, s, w, forces, rates, moments))
