@@ -161,12 +161,92 @@ def moment_stiffness(ref, s: np.ndarray, w: np.ndarray, m_ip: np.ndarray, m_op: 
 
 
 def assemble(terms: list) -> sp.csr_matrix:
-    """Σ Aᵀ diag(w) B over the terms (A, w, B), symmetrised, in one sparse product: the
-    left operators scaled by their weights stacked against the right ones stacked."""
-    left = sp.vstack([_rows_scaled(A, w) for A, w, _ in terms], format="csr")
-    right = sp.vstack([B for *_, B in terms], format="csr")
-    G = (left.T.tocsr() @ right).tocsr()
+    """Σ Aᵀ diag(w) B over the terms (A, w, B) (sparse, one row per point), symmetrised:
+    :func:`_assemble_rows` on the terms of each row count (the quadrature points, the
+    tips)."""
+    sizes = sorted({A.shape[0] for A, _, _ in terms})
+    G = sum(_assemble_rows([t for t in terms if t[0].shape[0] == n]) for n in sizes)
     return ((G + G.T) * 0.5).tocsr()
+
+
+#: :func:`_row_layout` of the last operator sets, by their ids (the entry holds the
+#: operators, so the ids stay theirs); a few sets: an installation's K_σ uses two.
+_LAYOUTS: dict[tuple, SimpleNamespace] = {}
+
+
+def _row_layout(ops: list) -> SimpleNamespace:
+    """The row-local layout of sparse operators of one row count, memoised by the
+    operators' identity (they are themselves memoised, geometry-only): per row the columns
+    any of them touches (``cols``, (n_q, width), padded with the row's first), the rows'
+    groups of equal columns (an element's points: ``groups``, ``inverse``) and every
+    operator dense on its rows' columns, by group (``dense``, by id, (groups, rows of the
+    largest group, width); ``members`` the groups' rows, n_q for the padding)."""
+    key = tuple(id(op) for op in ops)
+    hit = _LAYOUTS.get(key)
+    if hit is not None:
+        return hit
+    csr = [sp.csr_matrix(op) for op in ops]
+    for op in csr:
+        op.sum_duplicates()                 # canonical: one stored entry per position
+    union = abs(sum(csr)).tocsr()
+    union.sort_indices()
+    n_q, n_dof = union.shape
+    width = int(np.diff(union.indptr).max())
+    row_of = np.repeat(np.arange(n_q), np.diff(union.indptr))
+    slot = np.arange(union.nnz) - union.indptr[row_of]
+    cols = np.repeat(union.indices[union.indptr[:-1], None], width, axis=1)  # padding
+    cols[row_of, slot] = union.indices
+    groups, inverse = np.unique(cols, axis=0, return_inverse=True)
+    inverse = inverse.ravel()
+    # each group's column -> its slot (n_groups × n_dof small integers: an element's DOFs)
+    slot_of = np.zeros((groups.shape[0], n_dof), dtype=np.int32)
+    slot_of[inverse[row_of], union.indices] = slot
+    # the groups' rows, padded to the largest group with a row of zeros (index n_q)
+    order = np.argsort(inverse, kind="stable")
+    counts = np.bincount(inverse)
+    starts = np.r_[0, np.cumsum(counts)[:-1]]
+    rank = np.arange(n_q) - np.repeat(starts, counts)
+    members = np.full((groups.shape[0], int(counts.max())), n_q)
+    members[inverse[order], rank] = order
+    dense = {}
+    for op, A in zip(ops, csr, strict=True):
+        r = np.repeat(np.arange(n_q), np.diff(A.indptr))
+        out = np.zeros((n_q + 1, width))
+        out[r, slot_of[inverse[r], A.indices]] = A.data
+        dense[id(op)] = out[members]        # (groups, their rows, width)
+    width_idx = np.arange(width)
+    layout = SimpleNamespace(
+        ops=ops, dense=dense, members=members, n_dof=n_dof,
+        rows=groups[:, width_idx, None].repeat(width, axis=2).ravel(),
+        cols=groups[:, None, width_idx].repeat(width, axis=1).ravel())
+    while len(_LAYOUTS) >= 8:
+        _LAYOUTS.pop(next(iter(_LAYOUTS)))
+    _LAYOUTS[key] = layout
+    return layout
+
+
+def _assemble_rows(terms: list) -> sp.csr_matrix:
+    """Σ Aᵀ diag(w) B over terms of one row count: row by row, the operators restricted to
+    the columns the row touches (its element's DOFs, the union over the terms) are dense
+    (:func:`_row_layout`), so the sum over the terms and the rows of a group (an
+    element's points) is one dense product per group, scattered once."""
+    ops = list({id(op): op for A, _, B in terms for op in (A, B)}.values())
+    lay = _row_layout(ops)
+    n_g, m, width = lay.dense[id(ops[0])].shape
+    n_q = ops[0].shape[0]
+    left = np.stack([lay.dense[id(A)] * _padded(w, n_q)[lay.members, None]
+                     for A, w, _ in terms], axis=3)                       # (g, m, i, k)
+    right = np.stack([lay.dense[id(B)] for *_, B in terms], axis=2)       # (g, m, k, j)
+    k = len(terms)
+    summed = (left.transpose(0, 2, 1, 3).reshape(n_g, width, m * k)
+              @ right.reshape(n_g, m * k, width))
+    return sp.csr_matrix((summed.ravel(), (lay.rows, lay.cols)),
+                         shape=(lay.n_dof, lay.n_dof))
+
+
+def _padded(w: np.ndarray, n: int) -> np.ndarray:
+    """The ``n`` weights (a scalar broadcast) and a zero for the padding row."""
+    return np.r_[np.broadcast_to(np.asarray(w, dtype=float), n), 0.0]
 
 
 def _rows_scaled(A: sp.spmatrix, w: np.ndarray) -> sp.csr_matrix:
