@@ -8,12 +8,14 @@ import math
 import numpy as np
 import pytest
 import scipy.linalg as la
+import scipy.sparse as sp
 
 from ringsuite.beam.strain_operators import beam_coefficients
 from ringsuite.bore.bore import Bore
 from ringsuite.bore.install import Installation
 from ringsuite.bore.modes import in_bore_modes, liner_stiffness, prestress_stiffness
 from ringsuite.bore.prestress import (
+    assemble,
     axial_support_stiffness,
     central_load_stiffness,
     follower_load_stiffness,
@@ -66,6 +68,35 @@ def ring_ref():
     # snapped to 1e-8 of the section's size: docs/reproducibility.md)
     assert max(abs(coef.y_alpha), abs(coef.z_alpha)) < 1e-8 * A_RAD
     return ring, ref, coef
+
+
+def test_assemble_is_the_sum_of_the_weighted_grams():
+    """The element-by-element sum (dense on each row's columns, rows of equal columns
+    grouped) equals Σ sym(Aᵀ diag(w) B) formed term by term, on operators with ragged
+    rows (different supports per operator, rows sharing columns in runs, a row count of
+    the tips' two points beside the quadrature's) and a scalar weight."""
+    rng = np.random.default_rng(7)
+    n_dof, n_q = 30, 25
+
+    def op(rows, runs):
+        A = np.zeros((rows, n_dof))
+        for q in range(rows):
+            base = 3 * (q // runs)                  # the rows of a run share an element
+            cols = base + rng.choice(8, size=rng.integers(2, 8), replace=False)
+            A[q, cols % n_dof] = rng.normal(size=cols.size)
+        return sp.csr_matrix(A)
+
+    ops = [op(n_q, 4) for _ in range(4)]
+    tips = [op(2, 1), op(2, 1)]
+    terms = [(ops[0], rng.normal(size=n_q), ops[1]), (ops[2], rng.normal(size=n_q), ops[2]),
+             (ops[3], 0.7, ops[0]), (tips[0], rng.normal(size=2), tips[1])]
+    expected = np.zeros((n_dof, n_dof))
+    for A, w, B in terms:
+        G = A.T.toarray() @ np.diag(np.broadcast_to(w, A.shape[0])) @ B.toarray()
+        expected += 0.5 * (G + G.T)
+    got = assemble(terms).toarray()
+    assert np.abs(got - expected).max() <= 1e-13 * np.abs(expected).max()
+    assert np.abs(assemble(terms).toarray() - got).max() == 0.0     # memoised layout
 
 
 @pytest.mark.parametrize("load", ["follower", "central", "dead"])
