@@ -14,7 +14,7 @@ from ringsuite.cli.parser import fraction, positive_int
 from ringsuite.errors import RingsuiteError
 from ringsuite.materials import Material, material_from
 from ringsuite.ring import Ring, load_ring_properties
-from ringsuite.units import parse_length, parse_quantity
+from ringsuite.units import parse_quantity
 
 # The beam's and the solid's names (their option choices, MAX_DOF) are imported where an
 # option needs them: a command imports only the models it runs (`fea` no beam, `modes`
