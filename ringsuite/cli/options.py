@@ -318,6 +318,8 @@ def check_clamp_options(args: argparse.Namespace) -> None:
     """Refuse, naming the options, the clamp options a boundary condition cannot use: the
     clamp springs, clamp arc and foundations belong to ``--bc clamped-free`` (``sweep`` is
     clamped-free), a foundation needs a ``--clamp-arc``, ``--shear`` the Hermite elements."""
+    from ringsuite.beam.clamp import FOUNDATION_QUANTITIES
+
     clamp_springs_from_options(args)      # each value read (and its error) first
     clamp_params_from_options(args)
     bc = getattr(args, "bc", "clamped-free")
