@@ -47,9 +47,9 @@ def test_refused_within_two_seconds_at_1_gb(argv, words, tmp_path, monkeypatch, 
     np.savetxt(tmp_path / "rec.csv", np.column_stack([t, np.sin(40 * t), np.cos(40 * t)]),
                delimiter=",", header="t,x,y", comments="")
     monkeypatch.chdir(tmp_path)
-    t0 = time.perf_counter()
+    t0 = time.process_time()   # CPU, not wall: the refusal comes before the work
     assert main([*argv, "--max-memory", "1GB"]) == 2
-    assert time.perf_counter() - t0 < 2.0
+    assert time.process_time() - t0 < 2.0
     errors = [ln for ln in capsys.readouterr().err.splitlines() if ln.startswith("error:")]
     assert len(errors) == 1
     for w in ("would need about", "above the memory budget of 1 GB", "--max-memory", *words):
@@ -148,9 +148,9 @@ def test_a_study_of_ten_million_cases_is_refused_before_it_runs(steps, words, tm
                                                                  monkeypatch, capsys):
     (tmp_path / "big.toml").write_text(GRID.format(steps=steps))
     monkeypatch.chdir(tmp_path)
-    t0 = time.perf_counter()
+    t0 = time.process_time()   # CPU, not wall: the refusal comes before the work
     assert main(["study", "big.toml", "--out", "out", "--quiet"]) == 2
-    assert time.perf_counter() - t0 < 2.0
+    assert time.process_time() - t0 < 2.0
     errors = [ln for ln in capsys.readouterr().err.splitlines() if ln.startswith("error:")]
     assert len(errors) == 1 and "100,000" in errors[0], errors
     for w in words:
