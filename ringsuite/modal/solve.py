@@ -567,5 +567,8 @@ def _check_rigid(freqs: np.ndarray, r: int, floor_hz: float = 0.0) -> None:
         raise RingsuiteError(
             f"rigid-body modes not separated: {r} expected, but the largest is at "
             f"{np.max(np.abs(freqs[:r])):.3g} Hz against the first elastic mode at "
-            f"{first:.3g} Hz (a grid too coarse to represent rigid motion, or a broken "
-            "model; refine the grid)")
+            f"{first:.3g} Hz"
+            + (f", far above the {floor_hz:.2g} Hz round-off floor of this pencil" if floor_hz
+               else "") + ": a grid too coarse to represent rigid motion "
+            "(refine it), a grid so fine that round-off in its highest modes lifts the "
+            "rigid ones (coarsen it: a finer grid makes this worse), or a broken model")

@@ -106,6 +106,20 @@ def test_free_free_chain_has_one_rigid_mode(sparse):
     np.testing.assert_allclose(res.frequencies_hz, ref[1:], rtol=1e-9)
 
 
+def test_rigid_rule_names_both_grid_faults_above_the_roundoff_floor():
+    """A ring beam at 8000 nodes lifted its rigid modes to 29 Hz (floor 2.5 Hz) and was told
+    to "refine the grid": the message must name the too-fine grid as well."""
+    from ringsuite.modal.solve import _check_rigid
+
+    freqs = np.array([0.1, 29.1, 82.6, 170.0])
+    with pytest.raises(RingsuiteError, match=r"2\.5 Hz round-off floor") as e:
+        _check_rigid(freqs, 2, floor_hz=2.5)
+    assert "coarsen it" in str(e.value) and "refine it" in str(e.value)
+    with pytest.raises(RingsuiteError) as e:
+        _check_rigid(freqs, 2)
+    assert "floor" not in str(e.value)
+
+
 def test_rigid_rule_names_the_problem():
     M, K = chain(30, clamped=False)  # one rigid mode
     with pytest.raises(RingsuiteError, match="rigid-body modes not separated: 2 expected"):
