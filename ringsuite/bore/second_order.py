@@ -64,7 +64,8 @@ def constrained_solve(K: sp.spmatrix, rows: sp.spmatrix, block: sp.spmatrix | No
 
 def eversion_load_factor(K: sp.spmatrix, K2: sp.spmatrix, rows: sp.spmatrix,
                          block: sp.spmatrix | None, start: np.ndarray, k: int = 4,
-                         factored=None) -> float:
+                         factored=None, liner: tuple[sp.spmatrix, np.ndarray] | None = None
+                         ) -> float:
     """Λ [-]: the least factor on the pre-stress at which K + Λ K_σ (K_σ = K2 − K) is
     singular on the constraints (``rows``, ``block`` as :func:`constrained_solve`): the
     first eversion (or out-of-plane buckling) load over the installed one; ≤ 1 when the
@@ -76,12 +77,27 @@ def eversion_load_factor(K: sp.spmatrix, K2: sp.spmatrix, rows: sp.spmatrix,
     never inverted: its near-null directions (the warping and shear fields'
     second-derivative DOFs at the tips, 1e-16 of its scale after Jacobi scaling) map to
     1/κ ≈ 0, out of the way; the pencil the other way round, K_c⁻¹ K_σ, was erratic on
-    them. On an elastic liner K2 carries the liner's springs and K does not."""
+    them. On an elastic liner (``liner``: the active contact rows B and their compliance C,
+    the first rows of ``rows`` and block of ``block``) the KKT solve carries the liner's
+    springs S = Bᵀ C⁻¹ B, and so must the other side: the pencil is (K2 + S, K + S), the
+    load factor that of K + S + Λ K_σ (without S on the right, as before, the quotient
+    of a mode that moves the liner came out low: a stable ring could be refused)."""
     n, m = K.shape[0], rows.shape[0]
     _, lu = factored or _kkt(K2, rows, block)
+    if liner is not None:
+        B, C = liner
+        # C⁺: where C is singular B x = C λ holds B x in C's range, and there the springs
+        # act (the rest of B x is held at zero by the KKT solve)
+        Cinv = np.linalg.pinv(np.asarray(C, dtype=float), hermitian=True)
+
+        def springs(X: np.ndarray) -> np.ndarray:
+            return B.T @ (Cinv @ (B @ X))
+    else:
+        def springs(X: np.ndarray) -> np.ndarray:
+            return np.zeros_like(X)
 
     def apply(v: np.ndarray) -> np.ndarray:
-        return lu.solve(np.r_[K @ v, np.zeros(m)])[:n]
+        return lu.solve(np.r_[K @ v + springs(v), np.zeros(m)])[:n]
 
     op = spla.LinearOperator((n, n), matvec=apply, dtype=float)
     v0 = apply(np.asarray(start, dtype=float) + 1e-3 * np.linspace(-1.0, 1.0, n))
@@ -93,7 +109,9 @@ def eversion_load_factor(K: sp.spmatrix, K2: sp.spmatrix, rows: sp.spmatrix,
     # (one such value, −1.59, came with a quotient of +0.2)
     X = np.column_stack([vec.real, vec.imag])
     X = X[:, np.linalg.norm(X, axis=0) > 0.0]
-    kappa = float(np.min(np.einsum("ij,ij->j", X, K2 @ X) / np.einsum("ij,ij->j", X, K @ X)))
+    SX = springs(X)
+    kappa = float(np.min(np.einsum("ij,ij->j", X, K2 @ X + SX)
+                         / np.einsum("ij,ij->j", X, K @ X + SX)))
     return 1.0 / (1.0 - kappa) if kappa < 1.0 else math.inf
 
 
@@ -130,8 +148,9 @@ def second_order_displacement(inst, installed, active: np.ndarray, f: np.ndarray
         K = (K + groove_support(inst, groove_stiffness)).tocsr()
     K2 = (K + prestress_stiffness(inst, installed)).tocsr()
     factored = _kkt(K2, rows, block)
+    liner = None if compliance is None else (B, compliance[np.ix_(ia, ia)])
     load_factor = eversion_load_factor(K, K2, rows, block, installed.displacement,
-                                       factored=factored)
+                                       factored=factored, liner=liner)
     if not load_factor > 1.0:
         raise RingsuiteError(
             f"the installed ring is unstable in the bore: its installed pre-stress (the "

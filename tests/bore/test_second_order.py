@@ -131,3 +131,39 @@ def test_a_split_ring_past_its_eversion_load_is_refused():
             with pytest.raises(RingsuiteError, match="unstable in the bore"):
                 inst.solve(Bore(D))
             assert inst.solve(Bore(D), second_order=False).twist_order == "linear"
+
+
+def test_the_eversion_load_factor_counts_the_elastic_liner_on_both_sides():
+    """K = I, K_σ = −diag(c), a liner spring s on DOF 0 (B = e₀ᵀ, compliance 1/s): K + S + Λ K_σ
+    is singular first at Λ = min((1 + s)/c₀, 1/cᵢ) = (1 + s)/c₀ = 20/9 here. The quotient
+    without the spring on both sides gave 1/(1 − (1 − c₀)) = 1.11: a stable ring's load
+    factor read as nearly critical."""
+    from ringsuite.bore.second_order import eversion_load_factor
+
+    n, s = 12, 1.0
+    c = np.full(n, 0.2)
+    c[0] = 0.9
+    K = sp.identity(n, format="csr")
+    K2 = (K - sp.diags(c)).tocsr()
+    B = sp.csr_matrix(([1.0], ([0], [0])), shape=(1, n))
+    C = np.array([[1.0 / s]])
+    lam = eversion_load_factor(K, K2, B, sp.csr_matrix(C), np.linspace(1.0, 2.0, n),
+                               liner=(B, C))
+    assert lam == pytest.approx((1.0 + s) / c[0], rel=1e-8)
+
+
+def test_a_softer_liner_lowers_the_eversion_load_factor(capsys):
+    """The liner's springs support the ring: Λ on an elastic liner lies below the rigid
+    liner's and above 1 for a ring the rigid liner holds (the quotient without the springs
+    on both sides read 1.9e5 on a 1e8 N/m² liner where the rigid one reads 3: the circular
+    bevel ring of the bore command's help, lifting off between its tips and back)."""
+    import json
+
+    from ringsuite.cli.main import main
+
+    lam = []
+    for k in ([], ["--contact-stiffness", "1e10"], ["--contact-stiffness", "1e8"]):
+        assert main(["bore", "--section", "internal_bevel", "--radius", "45.1mm", "--radius-is",
+                     "outer", "--gap", "12mm", "--bore", "89mm", "--json", *k]) == 0
+        lam.append(json.loads(capsys.readouterr().out)["results"]["eversion_load_factor"])
+    assert 1.0 < lam[2] < lam[1] <= lam[0] * (1 + 1e-6)
