@@ -281,21 +281,27 @@ def add_clamp_arc_options(p: argparse.ArgumentParser, *, foundation: bool = True
 def clamp_params_from_options(args: argparse.Namespace) -> dict[str, float]:
     """The ``clamp_arc`` [m] and ``foundation_Q`` (SI) the options give, as study parameters
     (only those given)."""
-    from ringsuite.beam.clamp import FOUNDATION_QUANTITIES, FOUNDATION_UNITS, parse_foundation
-
     out: dict[str, float] = {}
     if getattr(args, "clamp_arc", None) is not None:
         out["clamp_arc"] = option_quantity("--clamp-arc", args.clamp_arc, "length")
         if out["clamp_arc"] < 0:
             raise RingsuiteError(f"--clamp-arc must be >= 0, got {args.clamp_arc!r}")
-    for q in FOUNDATION_QUANTITIES:
-        v = getattr(args, f"foundation_{q}", None)
-        if v is not None:
+    given = _foundations_given(args)
+    if given:       # the beam's clamp only when a foundation is given (fea imports no beam)
+        from ringsuite.beam.clamp import FOUNDATION_UNITS, parse_foundation
+
+        for q, v in given.items():
             dim = "pressure" if FOUNDATION_UNITS[q] == "N/m^2" else "dimensionless"
             out[f"foundation_{q}"] = option_quantity(f"--foundation-{q}", v, dim)
             with naming(f"--foundation-{q}", v):
                 parse_foundation({q: out[f"foundation_{q}"]})
     return out
+
+
+def _foundations_given(args: argparse.Namespace) -> dict[str, str]:
+    """The ``--foundation-Q`` values given, by quantity Q, in the parser's order."""
+    return {k[len("foundation_"):]: v for k, v in vars(args).items()
+            if k.startswith("foundation_") and v is not None}
 
 
 def clamp_inputs(args: argparse.Namespace) -> dict:
@@ -318,14 +324,12 @@ def check_clamp_options(args: argparse.Namespace) -> None:
     """Refuse, naming the options, the clamp options a boundary condition cannot use: the
     clamp springs, clamp arc and foundations belong to ``--bc clamped-free`` (``sweep`` is
     clamped-free), a foundation needs a ``--clamp-arc``, ``--shear`` the Hermite elements."""
-    from ringsuite.beam.clamp import FOUNDATION_QUANTITIES
-
     clamp_springs_from_options(args)      # each value read (and its error) first
     clamp_params_from_options(args)
     bc = getattr(args, "bc", "clamped-free")
-    given = [o for o in ("--clamp-springs", "--clamp-arc",
-                         *(f"--foundation-{q}" for q in FOUNDATION_QUANTITIES))
+    given = [o for o in ("--clamp-springs", "--clamp-arc")
              if getattr(args, o[2:].replace("-", "_"), None) is not None]
+    given += [f"--foundation-{q}" for q in _foundations_given(args)]
     if given and bc != "clamped-free":
         raise RingsuiteError(f"{', '.join(given)}: the clamp belongs to --bc clamped-free, "
                              f"not --bc {bc}")
@@ -609,10 +613,10 @@ def option_quantity(option: str, text: str, dimension: str) -> float:
 
 def clamp_springs_from_options(args: argparse.Namespace) -> dict[str, float] | None:
     """The ``--clamp-springs`` mapping, or None."""
-    from ringsuite.beam.clamp import parse_springs
-
     if not getattr(args, "clamp_springs", None):
         return None
+    from ringsuite.beam.clamp import parse_springs
+
     springs = parse_key_values(args.clamp_springs, "--clamp-springs")
     with naming("--clamp-springs", args.clamp_springs):
         parse_springs(springs)

@@ -455,7 +455,11 @@ def test_closed_pipe_exits_quietly():
 
 def test_ctrl_c_prints_one_line_and_exits_130(tmp_path):
     out = tmp_path / "long.h5"
-    p = subprocess.Popen(_cli("sweep", *RING, "--duration", "600", "--out", str(out)),
+    # a budget of its own: the 600 s sweep's estimate (about 9 GB) must not meet the
+    # machine's free memory (a loaded CI machine refused it, exit 2); Ctrl-C comes long
+    # before the arrays grow
+    p = subprocess.Popen(_cli("sweep", *RING, "--duration", "600", "--out", str(out),
+                              "--max-memory", "64GB"),
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                          env={**os.environ, "PYTHONUNBUFFERED": "1"})
     assert "sweep:" in p.stderr.readline()          # computing has started

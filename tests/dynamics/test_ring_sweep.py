@@ -178,7 +178,8 @@ def test_the_sweep_reuses_the_modes_it_is_given(model, monkeypatch):
     # without modes: one solve, by cut-off
     run_ring_sweep(model, "axial", excitation=exc, duration=0.1)
     assert [c.get("cutoff_hz") for c in calls] == [2000.0]
-    # the study kind: one solve for the sweep
+    # the study kind: one solve for the sweep, and one of the model with twice the elements
+    # for the natural frequencies' error bound (docs/reproducibility.md), by mode count
     calls.clear()
     params = {"area": TABLE3.area, "Iyy": TABLE3.Iyy, "Izz": TABLE3.Izz, "J": TABLE3.J,
               "R": RING.radius, "gap": RING.gap, "duration": 0.2, "rate": 2000.0}
@@ -186,7 +187,8 @@ def test_the_sweep_reuses_the_modes_it_is_given(model, monkeypatch):
 
     load_builtin_kinds()
     res = run_sweep_case(get_case_kind("ring_sweep").normalise(params))
-    assert len(calls) == 1 and calls[0]["cutoff_hz"] == 2000.0
+    assert len(calls) == 2 and calls[0]["cutoff_hz"] == 2000.0
+    assert calls[1]["n_modes"] == modes.n_modes and calls[1]["cutoff_hz"] is None
     assert res.arrays["natural_frequencies"].value.size == modes.n_modes
 
 
