@@ -29,10 +29,17 @@ def test_help_and_version_do_not_import_the_models():
             "print(sorted(m for m in sys.modules if m.split('.')[0] in ('numpy', 'scipy')"
             " or m.startswith('ringsuite.cli.')"
             " and m not in ('ringsuite.cli.main', 'ringsuite.cli.parser')))")
+    out = _run_and_list(code)
+    assert "modes" in out and "natural frequencies" in out
+
+
+def _run_and_list(code: str) -> str:
+    """Run ``code`` in a fresh interpreter; its last line (the modules it lists) must be
+    ``[]``. Returns its whole output."""
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True)
     assert out.stdout.strip().splitlines()[-1] == "[]"
-    assert "modes" in out.stdout and "natural frequencies" in out.stdout
+    return out.stdout
 
 
 def test_a_command_still_parses_its_own_options(capsys):
@@ -54,10 +61,7 @@ def test_fea_imports_only_what_it_runs():
             " 'ringsuite.analysis', 'ringsuite.dynamics', 'ringsuite.bore', 'ringsuite.api'))"
             " or m.startswith('ringsuite.cli.') and m.split('.')[2] in"
             " ('section', 'modes', 'compare', 'sweep', 'study', 'report', 'analyse')))")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         check=True)
-    assert '"frequency_hz"' in out.stdout  # the run printed its modes
-    assert out.stdout.strip().splitlines()[-1] == "[]"
+    assert '"frequency_hz"' in _run_and_list(code)  # the run printed its modes
 
 
 @pytest.mark.skipif(platform.libc_ver()[0] != "glibc", reason="glibc's malloc arenas")
