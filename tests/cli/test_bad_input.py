@@ -455,18 +455,18 @@ def test_closed_pipe_exits_quietly():
 
 def test_ctrl_c_prints_one_line_and_exits_130(tmp_path):
     out = tmp_path / "long.h5"
-    # a budget of its own: the 600 s sweep's estimate (about 9 GB) must not meet the
-    # machine's free memory (a loaded CI machine refused it, exit 2); Ctrl-C comes long
-    # before the arrays grow
-    p = subprocess.Popen(_cli("sweep", *RING, "--duration", "600", "--out", str(out),
-                              "--max-memory", "64GB"),
+    # a sweep of about 40 s and 2 GB with a budget of its own (a 600 s sweep of 9 GB
+    # exited 2 on a fresh-clone CI whose other processes held the memory; its message was
+    # not shown: the asserts below print stderr now)
+    p = subprocess.Popen(_cli("sweep", *RING, "--duration", "120", "--out", str(out),
+                              "--max-memory", "8GB"),
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                          env={**os.environ, "PYTHONUNBUFFERED": "1"})
     assert "sweep:" in p.stderr.readline()          # computing has started
     time.sleep(0.5)
     p.send_signal(signal.SIGINT)
     _, err = p.communicate(timeout=120)
-    assert p.returncode == 130
+    assert p.returncode == 130, err
     assert "Traceback" not in err
     assert [ln for ln in err.splitlines() if ln.startswith("error:")] == \
         ["error: interrupted (Ctrl-C)"]
@@ -489,7 +489,7 @@ def test_ctrl_c_inside_a_long_solid_solve_acts_within_two_seconds():
     finally:
         p.kill()
     assert time.perf_counter() - t0 < 2.0
-    assert p.returncode == 130
+    assert p.returncode == 130, err
     assert "Traceback" not in err
     assert [ln for ln in err.splitlines() if ln.startswith("error:")] == \
         ["error: interrupted (Ctrl-C)"]
