@@ -220,6 +220,53 @@ def _shear_centre_moments(sec, ya: float, za: float) -> dict[str, float]:
     }
 
 
+def _poisson_gb(M: dict[str, float], nu: float) -> np.ndarray:
+    """∫ g_i b_r,j dA (3 × 3): the fibre-strain pattern g = (1, −η, −ζ) against the radial
+    Poisson field b_r = −ν (η, −(η² − ζ²)/2, −ηζ) per (ε, κ_ip, κ_op) (``M``: the section's
+    moments about the shear centre, :func:`_shear_centre_moments`)."""
+    return -nu * np.array([
+        [M["e"], -(M["ee"] - M["zz"]) / 2, -M["ez"]],
+        [-M["ee"], (M["eee"] - M["ezz"]) / 2, M["eez"]],
+        [-M["ez"], (M["eez"] - M["zzz"]) / 2, M["ezz"]],
+    ])
+
+
+def _poisson_rigid_content(sec, nu: float, ya: float, za: float
+                           ) -> tuple[np.ndarray, np.ndarray]:
+    """The rigid content of the section's own Poisson field (b_r, b_z) = −ν ((η, −(η² − ζ²)/2,
+    −ηζ), (ζ, −ηζ, −(ζ² − η²)/2)) per (ε, κ_ip, κ_op): its mean radial motion ⟨b_r⟩ and its
+    mean rotation α about the tangent (the axial mean needs no removal for the radial part),
+    so that ρ_r = b_r − ⟨b_r⟩ − α z (z = ζ + z_α) has neither: the beam's u, w, φ are the
+    section's mean motion."""
+    M = _shear_centre_moments(sec, ya, za)
+    A = sec.area
+    br_mean = _poisson_gb(M, nu)[0] / A                # ⟨b_r⟩ (g_0 = 1)
+    bz_mean = -nu * np.array([M["z"], -M["ez"], -(M["zz"] - M["ee"]) / 2]) / A
+    # rotation content ∫ (z ρ_r − y ρ_z) dA of the zero-mean field, per strain
+    zr = -nu * np.array([M["ez"], -(M["eez"] - M["zzz"]) / 2, -M["ezz"]])   # ∫ ζ b_r
+    yz = -nu * np.array([M["ez"], -M["eez"], -(M["ezz"] - M["eee"]) / 2])   # ∫ η b_z
+    alpha = (zr - yz - br_mean * M["z"] + bz_mean * M["e"]) / (sec.Iyy + sec.Izz)
+    return br_mean, alpha
+
+
+def poisson_radial_motion(sec, nu: float, eta: float, zeta: float) -> np.ndarray:
+    """The radial displacement of the section point (η, ζ) from the shear centre [m] by the
+    section's own Poisson contraction, per unit (ε, κ_ip, κ_op) [m, m², m²] (3,).
+
+    A fibre strain ε_xx = ε − η κ_ip − ζ κ_op under the uniaxial stress of a slender bar
+    contracts the section in its plane: the Saint-Venant field b_r = −ν (η ε − ½ (η² − ζ²)
+    κ_ip − η ζ κ_op) radially, without its rigid content (:func:`_poisson_rigid_content`:
+    the beam's u and φ are the section's mean motion). The curved beam's stiffness holds
+    the same field's hoop strain (:func:`_curvature_corrections`); a foundation on a face
+    point of the section meets it directly (the liner on the running face: docs/bore.md,
+    "The in-plane family: the section's Poisson contraction").
+    """
+    ya, za = sec.y_alpha, sec.z_alpha
+    br_mean, alpha = _poisson_rigid_content(sec, nu, ya, za)
+    b = -nu * np.array([eta, -(eta**2 - zeta**2) / 2, -eta * zeta])
+    return b - br_mean - alpha * (zeta + za)
+
+
 def _curvature_corrections(C: np.ndarray, m: np.ndarray, sec, E: float, rho: float, nu: float,
                            R: float, ya: float, za: float, rotary: bool) -> None:
     """Add the first-order (y/R) terms of the curved beam, in place.
@@ -254,20 +301,11 @@ def _curvature_corrections(C: np.ndarray, m: np.ndarray, sec, E: float, rho: flo
                        [y_eta, -y_eta2, -y_eta_zeta],
                        [y_zeta, -y_eta_zeta, -y_zeta2]])
     # Poisson hoop strain: gb[i, j] = ∫ g_i ρ_r,j with ρ_r = b_r − ⟨b_r⟩ − α z (no rigid
-    # content), b_r = −ν (η, −(η² − ζ²)/2, −ηζ) and b_z = −ν (ζ, −ηζ, −(ζ² − η²)/2)
+    # content, :func:`_poisson_rigid_content`)
     A = sec.area
-    gb = -nu * np.array([                              # ∫ g_i b_r,j
-        [M["e"], -(M["ee"] - M["zz"]) / 2, -M["ez"]],
-        [-M["ee"], (M["eee"] - M["ezz"]) / 2, M["eez"]],
-        [-M["ez"], (M["eez"] - M["zzz"]) / 2, M["ezz"]],
-    ])
-    br_mean = gb[0] / A                                # ⟨b_r⟩ (g_0 = 1)
-    bz_mean = -nu * np.array([M["z"], -M["ez"], -(M["zz"] - M["ee"]) / 2]) / A
+    gb = _poisson_gb(M, nu)
+    br_mean, alpha = _poisson_rigid_content(sec, nu, ya, za)
     gb -= np.outer([A, -M["e"], -M["z"]], br_mean)     # ∫ g = (A, −∫η, −∫ζ)
-    # rotation content ∫ (z ρ_r − y ρ_z) dA of the zero-mean field, per strain
-    zr = -nu * np.array([M["ez"], -(M["eez"] - M["zzz"]) / 2, -M["ezz"]])   # ∫ ζ b_r
-    yz = -nu * np.array([M["ez"], -M["eez"], -(M["ezz"] - M["eee"]) / 2])   # ∫ η b_z
-    alpha = (zr - yz - br_mean * M["z"] + bz_mean * M["e"]) / (sec.Iyy + sec.Izz)
     gb -= np.outer([0.0, -sec.Iyz, -sec.Iyy], alpha)   # ∫ g z = (0, −Iyz, −Iyy)
     C[:3, :3] += (E / R) * (metric + gb + gb.T)
     # mass: +(ρ/R) ∫ y h hᵀ; radial u + φζ, axial w − φη

@@ -4,7 +4,9 @@ Four stiffnesses join the reference beam's K:
 
 * the liner's radial stiffness over the contact arcs, a Winkler foundation
   K_f = k ∫_contact N_cᵀ N_c dℓ on the contact line's radial motion u_c over the arcs where
-  q > 0 (the mortar quadrature; dℓ the bore's length);
+  q > 0 (the mortar quadrature; dℓ the bore's length), the section's own Poisson
+  contraction at the contact point included (the liner holds the face: the extensional
+  family's hoop strain carries ν ε η_c / R more, docs/bore.md);
 * the geometric stiffness of the installed hoop force and moments
   (:mod:`ringsuite.bore.prestress`);
 * the load stiffness of the contact line load (directed at the bore's axis) and of the gas
@@ -106,10 +108,12 @@ def _touching(inst, installed) -> np.ndarray:
 
 def contact_foundation(inst, installed, stiffness: float) -> sp.csr_matrix:
     """K_f over the reference beam's DOFs [N/m per DOF] (``installed``: an InstalledRing of
-    ``inst``; the contact arcs are where its line load is positive)."""
+    ``inst``; the contact arcs are where its line load is positive), on the contact point's
+    radial motion with the section's Poisson contraction (``contact_operator(...,
+    poisson=True)``)."""
     m = inst.mult
     touching = (_touching(inst, installed) > 0.0).astype(float)
-    N = contact_operator(inst.ref, m.quad_s)
+    N = contact_operator(inst.ref, m.quad_s, poisson=True)
     Kf = N.T @ sp.diags(stiffness * m.quad_w * touching) @ N
     return ((Kf + Kf.T) * 0.5).tocsr()
 
@@ -203,7 +207,7 @@ def in_bore_modes(inst, installed, n_modes: int = 10, stiffness: float | None = 
     tips = np.flatnonzero(np.asarray(installed.tip_forces) > 0.0)
     if tips.size:   # a tip pressing on the liner is a point contact, as in the statics
         ends = np.array([0.0, model.ring.length])[tips]
-        held.append(contact_operator(inst.ref, ends).toarray())
+        held.append(contact_operator(inst.ref, ends, poisson=True).toarray())
     M, T = model.M, model.T
     if held:
         Tp, _ = _elimination(np.vstack(held), model.disc.ndof)

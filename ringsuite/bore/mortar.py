@@ -26,6 +26,8 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.interpolate import BSpline
 
+from ringsuite.beam.strain_operators import poisson_radial_motion, strain_measures
+from ringsuite.bore.prestress import field_derivatives
 from ringsuite.bore.reference import Reference
 
 #: B-spline degree of the line load, and the default number of grid intervals.
@@ -140,11 +142,27 @@ def multipliers(ref: Reference, bore_diameter: float, intervals: int = DEFAULT_I
     return Multipliers(t, periodic, tips, B, gram, grev, qs, qw)
 
 
-def contact_operator(ref: Reference, s: np.ndarray) -> sp.csr_matrix:
-    """Radial displacement of the contact line at ``s`` [m]: u + (z_c − z_α) φ."""
+def contact_operator(ref: Reference, s: np.ndarray, poisson: bool = False) -> sp.csr_matrix:
+    """Radial displacement of the contact line at ``s`` [m]: u + (z_c − z_α) φ, the rigid
+    section's.
+
+    ``poisson``: plus the section's own Poisson contraction at the contact point,
+    ρ_r · (ε, κ_ip, κ_op) (:func:`~ringsuite.beam.strain_operators.poisson_radial_motion`):
+    the in-bore modes' liner, which holds the face and so meets the extensional family's
+    −ν ε η_c (docs/bore.md, "The in-plane family: the section's Poisson contraction"). The
+    statics take the rigid section's line (there the term moves the face by ≤ 0.2 µm).
+    """
     d = ref.model.disc
-    zeta = ref.geometry.z_contact - ref.model.ring.section.z_alpha
+    sec = ref.model.ring.section
+    zeta = ref.geometry.z_contact - sec.z_alpha
     op = d.evaluate(s, "u", 0)
     if zeta:
         op = op + zeta * d.evaluate(s, "phi", 0)
+    if poisson:
+        R, ya = ref.radius, sec.y_alpha
+        eps = strain_measures(1.0 / R, field_derivatives(ref, s, 2), R / (R + ya))
+        rho = poisson_radial_motion(sec, ref.model.ring.material.nu,
+                                    ref.geometry.outer - ya, zeta)
+        for c, name in zip(rho, ("extension", "kappa_ip", "kappa_op"), strict=True):
+            op = op + c * eps[name]
     return op.tocsr()

@@ -18,13 +18,22 @@ from ringsuite.section.shape import Section
 D, MAT = 89e-3, Material()
 
 
-def fourier_in_plane(ring, n: int, k: float) -> np.ndarray:
-    """ω [rad/s] of the in-plane pair of order n on a radial foundation k per bore length."""
+def fourier_in_plane(ring, n: int, k: float, poisson: bool = True) -> np.ndarray:
+    """ω [rad/s] of the in-plane pair of order n on a radial foundation k per bore length,
+    the foundation on the running face's radial motion u + ρ_r: the rectangle's (a × h,
+    centred) own Poisson contraction at its face's middle (η, ζ) = (a/2, 0), the Saint-Venant
+    field −ν (η ε − ½ (η² − ζ²) κ_ip) less its section mean ½ ν (a² − h²)/12 κ_ip (no
+    rotation content by symmetry): ρ_r = −ν a/2 ε + ½ ν (a²/4 − (a² − h²)/12) κ_ip
+    (docs/bore.md, "The in-plane family"); ``poisson=False``: the rigid section's u."""
     c = beam_coefficients(ring, "curved", shear=False)
     R = ring.radius
     A = np.array([[1 / R, n / R], [-n * n / R**2, -n / R**2]])      # (ε, κ_ip) per (U, V)
     K = math.pi * R * A.T @ c.C[:2, :2] @ A
-    K[0, 0] += k * math.pi * D / 2                                    # ½ k ∫ u² dℓ
+    a, h = ring.section_depths()
+    nu = ring.material.nu if poisson else 0.0
+    face = np.array([1.0, 0.0]) + nu * (-a / 2 * A[0] + 0.5 * (a**2 / 4 - (a**2 - h**2) / 12)
+                                        * A[1])
+    K += k * math.pi * D / 2 * np.outer(face, face)                  # ½ k ∫ u_face² dℓ
     b = np.array([n / R, 1 / R])                                      # β_z per (U, V)
     m = c.m
     eV = np.array([0.0, 1.0])

@@ -82,17 +82,41 @@ def _in_plane(res):
 
 def test_closed_ring_on_a_uniform_foundation_against_the_beam(closed):
     """Solid (rung 1, no pre-stress) against the beam's Fourier form of the same ring on the
-    same foundation, order 2: the foundation's share of ω² agrees within 2e-3 (measured
-    −9e-4; −8e-4 converged, the beam's thick-ring difference), and the solid with the liner is
-    as close to the beam as the free solid is (3.4e-3 against 3.1e-2 at rung 1)."""
+    same foundation, order 2: the foundation's share of ω² agrees within 5e-4 (measured
+    −1.8e-4; −3.7e-5 converged; without the face's Poisson contraction in the beam's liner
+    −9.3e-4, converged −7.9e-4), and the solid with the liner is as close to the beam as the
+    free solid is (3.7e-3 against 3.1e-2 at rung 1)."""
     ring, inst, state = closed
     res = solid_in_bore_modes(inst, state, 16, spec=mesh_level(1), prestress=False)
     assert res.rigid_body_modes == 2
     free = solid_modes(ring, "closed", 8, mesh=mesh_level(1))
     fk, f0 = _in_plane(res)[1], _in_plane(free)[0]      # order 2 (order 1 the translation)
     bk, b0 = (fourier_in_plane(ring, 2, k)[0] / (2 * math.pi) for k in (K_LINER, 0.0))
-    assert (fk**2 - f0**2) / (bk**2 - b0**2) == pytest.approx(1.0, abs=2e-3)
+    assert (fk**2 - f0**2) / (bk**2 - b0**2) == pytest.approx(1.0, abs=5e-4)
     assert abs(fk / bk - 1) < 5e-3
+
+
+def test_extensional_family_on_a_stiff_liner_meets_the_faces_poisson_contraction(closed):
+    """The closed ring on the cast-iron liner (8.42e9 N/m²: the face held radially), no
+    pre-stress, the extensional pairs n = 1, 2 (v ≈ V sin nθ, ≈ n c/R): the liner holds the
+    face, whose radial motion carries the section's own Poisson contraction −ν ε a/2, so
+    the centroid moves out by ν ε a/2 and the hoop strain grows by ν a/(2R) (1.1 %). The
+    beam's in-bore modes within 1e-6 of their Fourier form, the solid (rung 1) within 1.5e-3
+    of the beam (measured −6.7e-4, −7.4e-4; the rigid section's beam, before, +1.09 %, +1.19 %)."""
+    ring, inst, state = closed
+    k = liner_stiffness(D)
+    beam = in_bore_modes(inst, state, 48, stiffness=k, prestress=False)
+    solid = solid_in_bore_modes(inst, state, 72, spec=mesh_level(1), stiffness=k,
+                                prestress=False)
+    fb, fs = _in_plane(beam), _in_plane(solid)
+    for n in (1, 2):
+        closed_form = fourier_in_plane(ring, n, k)[0] / (2 * math.pi)
+        rigid_section = fourier_in_plane(ring, n, k, poisson=False)[0] / (2 * math.pi)
+        b = fb[np.argmin(np.abs(fb / closed_form - 1))]
+        s = fs[np.argmin(np.abs(fs / closed_form - 1))]
+        assert b == pytest.approx(closed_form, rel=1e-6), n
+        assert abs(s / b - 1) < 1.5e-3, (n, s / b - 1)
+        assert s / rigid_section - 1 > 9e-3, n         # the effect is there: 1.1 %, 1.2 %
 
 
 @pytest.fixture(scope="module")
