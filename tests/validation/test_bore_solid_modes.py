@@ -35,8 +35,9 @@ def _in_plane(res):
 def test_closed_ring_on_a_foundation_converges_toward_the_beam():
     """Rungs 1-3, orders 2-3: the solid with the liner falls toward the beam's Fourier form
     and ends within the free ring's own solid-beam difference (the beam's thick-ring and
-    shear error); the foundation's share of ω² within 1e-3 (n = 2) and 3e-3 (n = 3) at
-    rungs 2 and 3 (measured −8.0e-4, −2.3e-3)."""
+    shear error); the foundation's share of ω² within 1e-4 at rungs 2 and 3 (measured
+    −3.8e-5, +7.4e-6 and −3.7e-5, +3.1e-5; the rigid section's liner, without the face's
+    Poisson contraction, −8.0e-4 and −2.3e-3)."""
     a, h, k = 3.244e-3, 1.067e-3, 1e7
     ring = Ring.from_section(Section.rectangle(a, h), D / 2 - a / 2 + 1e-6, 0.0, material=MAT)
     inst = Installation(ring, D, shear=False, elements=96, intervals=96)
@@ -46,7 +47,7 @@ def test_closed_ring_on_a_foundation_converges_toward_the_beam():
         fk = _in_plane(solid_in_bore_modes(inst, state, 16, spec=mesh_level(lvl),
                                            prestress=False))
         f0 = _in_plane(solid_modes(ring, "closed", 16, mesh=mesh_level(lvl)))
-        for n, share_tol in ((2, 1e-3), (3, 3e-3)):
+        for n, share_tol in ((2, 1e-4), (3, 1e-4)):
             bk, b0 = (fourier_in_plane(ring, n, kk)[0] / (2 * math.pi) for kk in (k, 0.0))
             sk, s0 = fk[n - 1], f0[n - 2]
             if n in last:
@@ -79,13 +80,14 @@ def _paired(inst, state, lvl, n=8, **kw):
 
 def test_paper_ring_with_the_groove_on_its_crown_line_is_the_beams(paper_ring):
     """paper_table3 on its crown line, groove 1e10 N/m², pre-stressed, rung 2: eight modes
-    MAC > 0.999, out of plane within 1 %, in plane (the extensional modes) within 1.5 %
-    (measured +0.1…+0.5 % and +0.9 %, docs/bore.md)."""
+    MAC > 0.999, out of plane within 1 %, in plane (the extensional modes) within 0.4 %
+    (measured +0.1…+0.6 % and −0.19, −0.20 %; +0.94, +0.96 % with the rigid section's liner,
+    docs/bore.md)."""
     inst, state = paper_ring
     beam, diff, mac = _paired(inst, state, 2, groove_stiffness=1e10)
     assert np.all(mac > 0.999)
     op = np.array(beam.kinds) == "out-of-plane"
-    assert np.all(np.abs(diff[op]) < 1e-2) and np.all(np.abs(diff[~op]) < 1.5e-2), diff
+    assert np.all(np.abs(diff[op]) < 1e-2) and np.all(np.abs(diff[~op]) < 4e-3), diff
 
 
 def test_paper_ring_cold_with_its_mean_plane_held(paper_ring):
