@@ -118,6 +118,10 @@ def contact_foundation(inst, installed, stiffness: float) -> sp.csr_matrix:
     return ((Kf + Kf.T) * 0.5).tocsr()
 
 
+#: How the liner's contact load follows the ring (:func:`prestress_stiffness`).
+LINER_LOADS = ("central", "point", "dead")
+
+
 def prestress_stiffness(inst, installed, moments: bool = True,
                         liner: str = "central") -> sp.csr_matrix:
     """K_G of the installed hoop force (and, with ``moments``, of the installed moments and
@@ -125,15 +129,18 @@ def prestress_stiffness(inst, installed, moments: bool = True,
     inner face (a follower pressure).
 
     ``liner``: ``"central"`` (the liner's load points at the bore's axis from wherever the
-    contact point is, and passes through the crowned face's centre as the section twists:
-    the ring in its bore) or ``"dead"`` (fixed in direction at material points of the face:
-    the 3D solid check's prescribed load, whose point twists with the section).
+    contact point is, its line of action through the shear centre as the section twists:
+    the ring in its bore), ``"point"`` (the same from a material point of the face, a knife
+    edge whose point twists with the section: the 3D solid's contact line on a section node,
+    docs/bore.md "The two lowest modes of the cold case") or ``"dead"`` (fixed in direction
+    at material points of the face: the 3D solid check's prescribed load).
     """
     if installed.displacement is None:
         raise RingsuiteError("the installed state carries no displacement (solve it with "
                              "Installation.solve)")
-    if liner not in ("central", "dead"):
-        raise RingsuiteError(f"liner load must be 'central' or 'dead', got {liner!r}")
+    if liner not in LINER_LOADS:
+        raise RingsuiteError(f"liner load must be one of {', '.join(LINER_LOADS)}, "
+                             f"got {liner!r}")
     ref, m = inst.ref, inst.mult
     sec, geo, R = ref.model.ring.section, ref.geometry, ref.radius
     s, w = m.quad_s, m.quad_w * R / (0.5 * inst.diameter)      # centroid-length weights
@@ -146,10 +153,10 @@ def prestress_stiffness(inst, installed, moments: bool = True,
     eta_c, zeta_c = geo.outer - sec.y_alpha, geo.z_contact - sec.z_alpha
     for at, wt, load in ((s, w, F), (ends, np.ones(2), P)):   # the tips' point forces too
         if np.any(load):
-            if liner == "central":
+            if liner != "dead":
                 terms += central_load_terms(ref, at, wt, load, eta_c, zeta_c, R + geo.outer)
             terms += load_height_terms(ref, at, wt, -load, eta_c, zeta_c,
-                                       twist=liner == "dead")
+                                       twist=liner != "central")
     p = installed.bore.gas_pressure
     if p:
         eta_g, zeta_g = -geo.inner - sec.y_alpha, geo.z_gas - sec.z_alpha
@@ -169,12 +176,15 @@ def groove_support(inst, stiffness: float) -> sp.csr_matrix:
 
 
 def in_bore_modes(inst, installed, n_modes: int = 10, stiffness: float | None = None,
-                  groove_stiffness: float = 0.0, prestress: bool = True) -> ModalResult:
+                  groove_stiffness: float = 0.0, prestress: bool = True,
+                  liner: str = "central") -> ModalResult:
     """The lowest ``n_modes`` elastic modes of the ring installed as ``installed``.
 
     ``stiffness`` [N/m²]: the liner's, default the bore's contact stiffness;
     ``groove_stiffness`` [N/m²]: the groove's axial support (0: none); ``prestress``: the
-    hoop force's geometric stiffness and the loads' stiffness.
+    hoop force's geometric stiffness and the loads' stiffness; ``liner``: how the contact
+    load follows the twisting section (:func:`prestress_stiffness`: ``"central"``, the
+    ring in its bore, or ``"point"``, the 3D solid's knife edge on its contact line).
 
     Raises
     ------
@@ -186,13 +196,16 @@ def in_bore_modes(inst, installed, n_modes: int = 10, stiffness: float | None = 
         raise RingsuiteError("in-bore modes need the liner's contact stiffness (N/m^2): the "
                              "bore's liner is rigid (a constraint, not modelled); give it, or "
                              "liner_stiffness(D), the cast-iron estimate")
+    if liner not in LINER_LOADS:
+        raise RingsuiteError(f"liner load must be one of {', '.join(LINER_LOADS)}, "
+                             f"got {liner!r}")
     settings = InBoreSettings(math.nan if k is None else float(k), float(groove_stiffness),
                               bool(prestress))
     model = inst.ref.model
     Kf = contact_foundation(inst, installed, settings.liner_stiffness)
     K = model.K + Kf
     if settings.prestress:
-        K = K + prestress_stiffness(inst, installed)
+        K = K + prestress_stiffness(inst, installed, liner=liner)
     rigid = IN_BORE_RIGID_MODES
     held = []
     if settings.groove_stiffness > 0.0:

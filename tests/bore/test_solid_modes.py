@@ -142,6 +142,29 @@ def test_installed_split_ring_on_the_contact_line_is_the_beams(paper_rectangle):
     assert np.all(np.abs(ratio - 1) < 3e-2), ratio
 
 
+def test_cold_case_on_the_contact_line_is_the_beam_with_a_knife_edge_load():
+    """The default in-bore case (no groove: the mean plane held, pre-stressed), the paper's
+    rectangle on its contact line, G = E/2(1+ν) in both, rung 2: the solid's contact load
+    acts at a material point of the face, which twists with the section (the load-height
+    term ½ q η_c φ² of a knife edge); the beam with that term (``liner="point"``) pairs with
+    the solid's first two modes within 0.3 % (measured +0.12, +0.04 %; rung 3 +0.03, 0.00 %),
+    the beam in its bore (its line of action through the shear centre) stands 1.2 % and
+    0.7 % above it (docs/bore.md, "The two lowest modes of the cold case")."""
+    mat = Material(E=MAT.E, G=MAT.G_isotropic, rho=MAT.rho, nu=MAT.nu)
+    ring = Ring.from_section(library_section("paper_rectangle"), 45.1e-3, 12e-3,
+                             radius_is="outer", material=mat).with_free_shape("uniform",
+                                                                               0.3e-3, D)
+    inst = Installation(ring, D, elements=48, intervals=60)    # the cold modes to 1e-6
+    state = inst.solve(Bore(D, contact_stiffness=liner_stiffness(D)))
+    solid = solid_in_bore_modes(inst, state, 4, spec=mesh_level(2), contact="line")
+    f = solid.frequencies_hz[:2]
+    assert list(solid.kinds[:2]) == ["out-of-plane"] * 2
+    knife = in_bore_modes(inst, state, 2, liner="point").frequencies_hz
+    bore = in_bore_modes(inst, state, 2).frequencies_hz
+    assert np.all(np.abs(f / knife - 1) < 3e-3), f / knife - 1
+    assert np.all(bore / f - 1 > 5e-3), bore / f - 1
+
+
 def test_refusals(paper_rectangle, closed):
     inst, state = paper_rectangle
     with pytest.raises(RingsuiteError, match="contact must be one of"):

@@ -68,8 +68,8 @@ def paper_ring():
     return inst, inst.solve(Bore(D, contact_stiffness=liner_stiffness(D)))
 
 
-def _paired(inst, state, lvl, n=8, **kw):
-    beam = in_bore_modes(inst, state, n, **kw)
+def _paired(inst, state, lvl, n=8, liner="central", **kw):
+    beam = in_bore_modes(inst, state, n, liner=liner, **kw)
     solid = solid_in_bore_modes(inst, state, n + 4, spec=mesh_level(lvl), contact="line",
                                 **kw)
     sl = solid.centroid_line
@@ -93,12 +93,17 @@ def test_paper_ring_with_the_groove_on_its_crown_line_is_the_beams(paper_ring):
 def test_paper_ring_cold_with_its_mean_plane_held(paper_ring):
     """The default in-bore case (no groove: the mean plane held), rung 2: without the
     pre-stress six modes within 0.5 % (measured 0.1-0.4 %); with it modes 3-6 within 1 %
-    (measured −0.04…+0.35 %; the first mode's pre-stress shift differs, docs/bore.md)."""
+    (measured −0.22…+0.35 %), the first two −1.27 %, −0.76 %: the solid's contact load at a
+    material point (a knife edge), whose twist term the beam with ``liner="point"`` has:
+    against it all six within 0.5 % (measured +0.05, +0.01 … +0.42 %, docs/bore.md)."""
     inst, state = paper_ring
     _, diff, mac = _paired(inst, state, 2, n=6, prestress=False)
     assert np.all(mac > 0.99) and np.all(np.abs(diff) < 5e-3), diff
     _, diff, mac = _paired(inst, state, 2, n=6)
     assert np.all(mac[2:] > 0.99) and np.all(np.abs(diff[2:]) < 1e-2), diff
+    assert np.all(diff[:2] < -5e-3), diff
+    _, diff, mac = _paired(inst, state, 2, n=6, liner="point")
+    assert np.all(mac > 0.99) and np.all(np.abs(diff) < 5e-3), diff
 
 
 @pytest.mark.parametrize("frac", [0.3, -0.6])
