@@ -11,9 +11,10 @@ with the contact load's line of action
 * through the shear centre (``liner="central"``, the default: no twist term),
 * at the contact point, a material point (``liner="point"``: a knife edge, the twist term
   ½ F η_c φ², what the 3D solid's contact line on a section node has),
-* through the crown's centre of curvature (a barrel of ``BARREL`` over the section's
-  height: ρ = (h/2)² / (2 δ), η_C = η_c − ρ; the rolling contact of a barrel face; not in
-  the package, added here to the load-height terms for the estimate),
+* through the crown's centre of curvature (a barrel of ``BARREL[section]`` over the
+  section's height: ρ = (h/2)² / (2 δ), η_C = η_c − ρ; the rolling contact of a barrel
+  face; not in the package, added here to the load-height terms for the estimate; only for
+  the sections with a barrel),
 
 and the solid of each rung paired with the first two by MAC (solid/beam − 1).
 """
@@ -37,15 +38,16 @@ from ringsuite.section.library import library_section
 from ringsuite.solid.mesh import mesh_level
 
 D = 0.089
-#: paper_table3's barrel: the running face bulges 5 µm (sections/paper_table3.json).
-BARREL = 5e-6
+#: The barrel of each section [m]: paper_table3's running face bulges 5 µm
+#: (sections/paper_table3.json).
+BARREL = {"paper_table3": 5e-6}
 
 
-def crown_centre_modes(inst, state, n: int):
+def crown_centre_modes(inst, state, n: int, barrel: float):
     """The beam's in-bore modes with the contact load's twist term at the crown's centre of
     curvature (η_c − ρ from the shear centre) instead of none."""
     geo, sec = inst.ref.geometry, inst.ref.model.ring.section
-    rho = (geo.height / 2) ** 2 / (2 * BARREL)
+    rho = (geo.height / 2) ** 2 / (2 * barrel)
     eta_c = geo.outer - sec.y_alpha
     original = bore_modes.load_height_terms
 
@@ -71,14 +73,15 @@ def main(section: str, rungs: list[int]) -> None:
     inst = Installation(ring, D)
     state = inst.solve(Bore(D, contact_stiffness=liner_stiffness(D)))
     beams = {name: in_bore_modes(inst, state, 8, liner=name) for name in ("central", "point")}
-    crown, rho, eta = crown_centre_modes(inst, state, 8)
     base = beams["central"].frequencies_hz
     print(f"## {section}: eta_c {1e3 * (inst.ref.geometry.outer - ring.section.y_alpha):.3f} mm")
     for name, b in beams.items():
         print(f"beam, liner {name}: {np.round(b.frequencies_hz, 2)} Hz")
-    print(f"beam, crown centre (rho {rho * 1e3:.2f} mm, eta_C {eta * 1e3:.2f} mm): "
-          f"{np.round(crown.frequencies_hz, 2)} Hz, "
-          f"{np.round(100 * (crown.frequencies_hz / base - 1), 2)} % of the default")
+    if section in BARREL:
+        crown, rho, eta = crown_centre_modes(inst, state, 8, BARREL[section])
+        print(f"beam, crown centre (rho {rho * 1e3:.2f} mm, eta_C {eta * 1e3:.2f} mm): "
+              f"{np.round(crown.frequencies_hz, 2)} Hz, "
+              f"{np.round(100 * (crown.frequencies_hz / base - 1), 2)} % of the default")
     for lvl in rungs:
         t = time.process_time()
         sol = solid_in_bore_modes(inst, state, 12, spec=mesh_level(lvl), contact="line")
