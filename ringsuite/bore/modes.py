@@ -4,7 +4,9 @@ Four stiffnesses join the reference beam's K:
 
 * the liner's radial stiffness over the contact arcs, a Winkler foundation
   K_f = k ∫_contact N_cᵀ N_c dℓ on the contact line's radial motion u_c over the arcs where
-  q > 0 (the mortar quadrature; dℓ the bore's length);
+  q > 0 (the mortar quadrature; dℓ the bore's length), the section's own Poisson
+  contraction at the contact point included (the liner holds the face: the extensional
+  family's hoop strain carries ν ε η_c / R more, docs/bore.md);
 * the geometric stiffness of the installed hoop force and moments
   (:mod:`ringsuite.bore.prestress`);
 * the load stiffness of the contact line load (directed at the bore's axis) and of the gas
@@ -106,12 +108,18 @@ def _touching(inst, installed) -> np.ndarray:
 
 def contact_foundation(inst, installed, stiffness: float) -> sp.csr_matrix:
     """K_f over the reference beam's DOFs [N/m per DOF] (``installed``: an InstalledRing of
-    ``inst``; the contact arcs are where its line load is positive)."""
+    ``inst``; the contact arcs are where its line load is positive), on the contact point's
+    radial motion with the section's Poisson contraction (``contact_operator(...,
+    poisson=True)``)."""
     m = inst.mult
     touching = (_touching(inst, installed) > 0.0).astype(float)
-    N = contact_operator(inst.ref, m.quad_s)
+    N = contact_operator(inst.ref, m.quad_s, poisson=True)
     Kf = N.T @ sp.diags(stiffness * m.quad_w * touching) @ N
     return ((Kf + Kf.T) * 0.5).tocsr()
+
+
+#: How the liner's contact load follows the ring (:func:`prestress_stiffness`).
+LINER_LOADS = ("central", "point", "dead")
 
 
 def prestress_stiffness(inst, installed, moments: bool = True,
@@ -121,15 +129,18 @@ def prestress_stiffness(inst, installed, moments: bool = True,
     inner face (a follower pressure).
 
     ``liner``: ``"central"`` (the liner's load points at the bore's axis from wherever the
-    contact point is, and passes through the crowned face's centre as the section twists:
-    the ring in its bore) or ``"dead"`` (fixed in direction at material points of the face:
-    the 3D solid check's prescribed load, whose point twists with the section).
+    contact point is, its line of action through the shear centre as the section twists:
+    the ring in its bore), ``"point"`` (the same from a material point of the face, a knife
+    edge whose point twists with the section: the 3D solid's contact line on a section node,
+    docs/bore.md "The two lowest modes of the cold case") or ``"dead"`` (fixed in direction
+    at material points of the face: the 3D solid check's prescribed load).
     """
     if installed.displacement is None:
         raise RingsuiteError("the installed state carries no displacement (solve it with "
                              "Installation.solve)")
-    if liner not in ("central", "dead"):
-        raise RingsuiteError(f"liner load must be 'central' or 'dead', got {liner!r}")
+    if liner not in LINER_LOADS:
+        raise RingsuiteError(f"liner load must be one of {', '.join(LINER_LOADS)}, "
+                             f"got {liner!r}")
     ref, m = inst.ref, inst.mult
     sec, geo, R = ref.model.ring.section, ref.geometry, ref.radius
     s, w = m.quad_s, m.quad_w * R / (0.5 * inst.diameter)      # centroid-length weights
@@ -142,10 +153,10 @@ def prestress_stiffness(inst, installed, moments: bool = True,
     eta_c, zeta_c = geo.outer - sec.y_alpha, geo.z_contact - sec.z_alpha
     for at, wt, load in ((s, w, F), (ends, np.ones(2), P)):   # the tips' point forces too
         if np.any(load):
-            if liner == "central":
+            if liner != "dead":
                 terms += central_load_terms(ref, at, wt, load, eta_c, zeta_c, R + geo.outer)
             terms += load_height_terms(ref, at, wt, -load, eta_c, zeta_c,
-                                       twist=liner == "dead")
+                                       twist=liner != "central")
     p = installed.bore.gas_pressure
     if p:
         eta_g, zeta_g = -geo.inner - sec.y_alpha, geo.z_gas - sec.z_alpha
@@ -165,12 +176,15 @@ def groove_support(inst, stiffness: float) -> sp.csr_matrix:
 
 
 def in_bore_modes(inst, installed, n_modes: int = 10, stiffness: float | None = None,
-                  groove_stiffness: float = 0.0, prestress: bool = True) -> ModalResult:
+                  groove_stiffness: float = 0.0, prestress: bool = True,
+                  liner: str = "central") -> ModalResult:
     """The lowest ``n_modes`` elastic modes of the ring installed as ``installed``.
 
     ``stiffness`` [N/m²]: the liner's, default the bore's contact stiffness;
     ``groove_stiffness`` [N/m²]: the groove's axial support (0: none); ``prestress``: the
-    hoop force's geometric stiffness and the loads' stiffness.
+    hoop force's geometric stiffness and the loads' stiffness; ``liner``: how the contact
+    load follows the twisting section (:func:`prestress_stiffness`: ``"central"``, the
+    ring in its bore, or ``"point"``, the 3D solid's knife edge on its contact line).
 
     Raises
     ------
@@ -182,13 +196,16 @@ def in_bore_modes(inst, installed, n_modes: int = 10, stiffness: float | None = 
         raise RingsuiteError("in-bore modes need the liner's contact stiffness (N/m^2): the "
                              "bore's liner is rigid (a constraint, not modelled); give it, or "
                              "liner_stiffness(D), the cast-iron estimate")
+    if liner not in LINER_LOADS:
+        raise RingsuiteError(f"liner load must be one of {', '.join(LINER_LOADS)}, "
+                             f"got {liner!r}")
     settings = InBoreSettings(math.nan if k is None else float(k), float(groove_stiffness),
                               bool(prestress))
     model = inst.ref.model
     Kf = contact_foundation(inst, installed, settings.liner_stiffness)
     K = model.K + Kf
     if settings.prestress:
-        K = K + prestress_stiffness(inst, installed)
+        K = K + prestress_stiffness(inst, installed, liner=liner)
     rigid = IN_BORE_RIGID_MODES
     held = []
     if settings.groove_stiffness > 0.0:
@@ -203,7 +220,7 @@ def in_bore_modes(inst, installed, n_modes: int = 10, stiffness: float | None = 
     tips = np.flatnonzero(np.asarray(installed.tip_forces) > 0.0)
     if tips.size:   # a tip pressing on the liner is a point contact, as in the statics
         ends = np.array([0.0, model.ring.length])[tips]
-        held.append(contact_operator(inst.ref, ends).toarray())
+        held.append(contact_operator(inst.ref, ends, poisson=True).toarray())
     M, T = model.M, model.T
     if held:
         Tp, _ = _elimination(np.vstack(held), model.disc.ndof)

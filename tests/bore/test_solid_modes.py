@@ -82,17 +82,41 @@ def _in_plane(res):
 
 def test_closed_ring_on_a_uniform_foundation_against_the_beam(closed):
     """Solid (rung 1, no pre-stress) against the beam's Fourier form of the same ring on the
-    same foundation, order 2: the foundation's share of ω² agrees within 2e-3 (measured
-    −9e-4; −8e-4 converged, the beam's thick-ring difference), and the solid with the liner is
-    as close to the beam as the free solid is (3.4e-3 against 3.1e-2 at rung 1)."""
+    same foundation, order 2: the foundation's share of ω² agrees within 5e-4 (measured
+    −1.8e-4; −3.7e-5 converged; without the face's Poisson contraction in the beam's liner
+    −9.3e-4, converged −7.9e-4), and the solid with the liner is as close to the beam as the
+    free solid is (3.7e-3 against 3.1e-2 at rung 1)."""
     ring, inst, state = closed
     res = solid_in_bore_modes(inst, state, 16, spec=mesh_level(1), prestress=False)
     assert res.rigid_body_modes == 2
     free = solid_modes(ring, "closed", 8, mesh=mesh_level(1))
     fk, f0 = _in_plane(res)[1], _in_plane(free)[0]      # order 2 (order 1 the translation)
     bk, b0 = (fourier_in_plane(ring, 2, k)[0] / (2 * math.pi) for k in (K_LINER, 0.0))
-    assert (fk**2 - f0**2) / (bk**2 - b0**2) == pytest.approx(1.0, abs=2e-3)
+    assert (fk**2 - f0**2) / (bk**2 - b0**2) == pytest.approx(1.0, abs=5e-4)
     assert abs(fk / bk - 1) < 5e-3
+
+
+def test_extensional_family_on_a_stiff_liner_meets_the_faces_poisson_contraction(closed):
+    """The closed ring on the cast-iron liner (8.42e9 N/m²: the face held radially), no
+    pre-stress, the extensional pairs n = 1, 2 (v ≈ V sin nθ, ≈ n c/R): the liner holds the
+    face, whose radial motion carries the section's own Poisson contraction −ν ε a/2, so
+    the centroid moves out by ν ε a/2 and the hoop strain grows by ν a/(2R) (1.1 %). The
+    beam's in-bore modes within 1e-6 of their Fourier form, the solid (rung 1) within 1.5e-3
+    of the beam (measured −6.7e-4, −7.4e-4; the rigid section's beam, before, +1.09 %, +1.19 %)."""
+    ring, inst, state = closed
+    k = liner_stiffness(D)
+    beam = in_bore_modes(inst, state, 48, stiffness=k, prestress=False)
+    solid = solid_in_bore_modes(inst, state, 72, spec=mesh_level(1), stiffness=k,
+                                prestress=False)
+    fb, fs = _in_plane(beam), _in_plane(solid)
+    for n in (1, 2):
+        closed_form = fourier_in_plane(ring, n, k)[0] / (2 * math.pi)
+        rigid_section = fourier_in_plane(ring, n, k, poisson=False)[0] / (2 * math.pi)
+        b = fb[np.argmin(np.abs(fb / closed_form - 1))]
+        s = fs[np.argmin(np.abs(fs / closed_form - 1))]
+        assert b == pytest.approx(closed_form, rel=1e-6), n
+        assert abs(s / b - 1) < 1.5e-3, (n, s / b - 1)
+        assert s / rigid_section - 1 > 9e-3, n         # the effect is there: 1.1 %, 1.2 %
 
 
 @pytest.fixture(scope="module")
@@ -116,6 +140,29 @@ def test_installed_split_ring_on_the_contact_line_is_the_beams(paper_rectangle):
     assert list(solid.kinds[:6]) == list(beam.kinds)
     ratio = solid.frequencies_hz[:6] / beam.frequencies_hz
     assert np.all(np.abs(ratio - 1) < 3e-2), ratio
+
+
+def test_cold_case_on_the_contact_line_is_the_beam_with_a_knife_edge_load():
+    """The default in-bore case (no groove: the mean plane held, pre-stressed), the paper's
+    rectangle on its contact line, G = E/2(1+ν) in both, rung 2: the solid's contact load
+    acts at a material point of the face, which twists with the section (the load-height
+    term ½ q η_c φ² of a knife edge); the beam with that term (``liner="point"``) pairs with
+    the solid's first two modes within 0.3 % (measured +0.12, +0.04 %; rung 3 +0.03, 0.00 %),
+    the beam in its bore (its line of action through the shear centre) stands 1.2 % and
+    0.7 % above it (docs/bore.md, "The two lowest modes of the cold case")."""
+    mat = Material(E=MAT.E, G=MAT.G_isotropic, rho=MAT.rho, nu=MAT.nu)
+    ring = Ring.from_section(library_section("paper_rectangle"), 45.1e-3, 12e-3,
+                             radius_is="outer", material=mat).with_free_shape("uniform",
+                                                                               0.3e-3, D)
+    inst = Installation(ring, D, elements=48, intervals=60)    # the cold modes to 1e-6
+    state = inst.solve(Bore(D, contact_stiffness=liner_stiffness(D)))
+    solid = solid_in_bore_modes(inst, state, 4, spec=mesh_level(2), contact="line")
+    f = solid.frequencies_hz[:2]
+    assert list(solid.kinds[:2]) == ["out-of-plane"] * 2
+    knife = in_bore_modes(inst, state, 2, liner="point").frequencies_hz
+    bore = in_bore_modes(inst, state, 2).frequencies_hz
+    assert np.all(np.abs(f / knife - 1) < 3e-3), f / knife - 1
+    assert np.all(bore / f - 1 > 5e-3), bore / f - 1
 
 
 def test_refusals(paper_rectangle, closed):
