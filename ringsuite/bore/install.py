@@ -77,17 +77,19 @@ class Installation:
 
     # ------------------------------------------------------------------ loads and gaps
     def gas_load(self, pressure: float) -> np.ndarray:
-        """The gas on the inner face: p h r_i per unit angle, outward, at z_gas [N per DOF]."""
+        """The gas on the inner face: p h_g (R + y_g) per unit angle, outward, on its axial
+        line ``Geometry.gas_axial(R)`` [N per DOF] (p h r_i at the section's axial middle on
+        a straight back; docs/bore.md, "Gas pressure")."""
         if pressure == 0.0:
             return np.zeros(self.ref.model.disc.ndof)
         geo, R = self.ref.geometry, self.ref.radius
         s, w = self.mult.quad_s, self.mult.quad_w / (0.5 * self.diameter / R)
         d = self.ref.model.disc
         op = d.evaluate(s, "u", 0)
-        zeta = geo.z_gas - self.ref.model.ring.section.z_alpha
+        zeta = geo.gas_axial(R) - self.ref.model.ring.section.z_alpha
         if zeta:
             op = op + zeta * d.evaluate(s, "phi", 0)
-        return op.T @ (w * pressure * geo.height * (R - geo.inner) / R)
+        return op.T @ (w * pressure * geo.gas_height * (R + geo.gas_offset) / R)
 
     def initial_gap(self, bore: Bore) -> np.ndarray:
         """Radial clearance g₀ [m] of the undeformed reference's contact line from the bore

@@ -148,9 +148,9 @@ def prestress_stiffness(inst, installed, moments: bool = True,
                                        twist=liner == "dead")
     p = installed.bore.gas_pressure
     if p:
-        eta_g, zeta_g = -geo.inner - sec.y_alpha, geo.z_gas - sec.z_alpha
-        terms += follower_load_terms(ref, s, w, p * geo.height, eta_g, zeta_g)
-        g = np.full(s.size, p * geo.height * (R - geo.inner) / R)
+        eta_g, zeta_g = geo.gas_offset - sec.y_alpha, geo.gas_axial(R) - sec.z_alpha
+        terms += follower_load_terms(ref, s, w, p * geo.gas_height, eta_g, zeta_g)
+        g = np.full(s.size, p * geo.gas_height * (R + geo.gas_offset) / R)
         terms += load_height_terms(ref, s, w, g, eta_g, zeta_g, twist=False)
     K = assemble(terms)
     return K.tocsr()

@@ -64,9 +64,22 @@ class Geometry:
     height : float
         Axial extent h of the section [m]: the inner face the gas presses on.
     z_gas : float
-        Axial middle of the section [m] (where the gas force on the inner face acts).
+        Axial middle of the inner face [m]: ∫ z |dz| / h_g over it (the section's axial
+        middle for a back without re-entrant steps).
     source : str
         ``polygon`` or ``equivalent rectangle`` (a ring given by its properties only).
+    gas_height : float
+        Axial projection h_g [m] of the inner face: Σ |Δz| over the outer loop's edges whose
+        outward normal points towards the bore's axis (the faces the gas pushes outward;
+        ``height`` for a back without re-entrant steps).
+    gas_offset : float
+        Radial offset y_g [m] from the centroid of the gas's radial resultant: Σ |Δz| y_mid /
+        h_g over those edges, so the gas pushes with p h_g (R + y_g) per unit angle
+        (−``inner`` for a straight back; a bevel or an inner step moves it outward).
+    gas_spread : float
+        ∫ (y − y_g)(z − z_gas) |dz| / h_g over those edges [m²] (0 for a straight back): the
+        resultant's axial line moves to z_gas + gas_spread / (R + y_g)
+        (:meth:`gas_axial`).
     """
 
     outer: float
@@ -75,20 +88,38 @@ class Geometry:
     height: float
     z_gas: float
     source: str
+    gas_height: float
+    gas_offset: float
+    gas_spread: float = 0.0
+
+    def gas_axial(self, radius: float) -> float:
+        """Axial position [m] (centroid-relative) of the gas's radial resultant on a ring of
+        centroid radius ``radius`` [m]: ∫ r z |dz| / ∫ r |dz| over the inner face."""
+        return self.z_gas + self.gas_spread / (radius + self.gas_offset)
 
     @classmethod
     def of(cls, ring: Ring) -> Geometry:
         """From the ring's polygon, or the rectangle of the same A, Izz, Iyy."""
         if ring.shape is None:
             a, h = ring.section_depths()
-            return cls(a / 2, a / 2, 0.0, h, 0.0, "equivalent rectangle")
+            return cls(a / 2, a / 2, 0.0, h, 0.0, "equivalent rectangle", h, -a / 2)
         from ringsuite.section.geometry import geometric_properties
 
         yc, zc = geometric_properties(ring.shape).centroid
         y, z = ring.shape.outer[:, 0] - yc, ring.shape.outer[:, 1] - zc
         top = y >= y.max() - 1e-6 * (y.max() - y.min())
+        # the outer loop is counter-clockwise in (y, z): an edge's outward normal is
+        # (Δz, −Δy)/|Δ|, towards the axis where Δz < 0
+        dy, dz = np.roll(y, -1) - y, np.roll(z, -1) - z
+        back = dz < -1e-9 * (z.max() - z.min())
+        y0, z0, dy, w = y[back], z[back], dy[back], -dz[back]        # w = |Δz|, Δz = −w
+        h_g = float(w.sum())
+        y_g = float((w * (y0 + 0.5 * dy)).sum() / h_g)
+        z_g = float((w * (z0 - 0.5 * w)).sum() / h_g)
+        # ∫ y z |dz| along each straight edge (y, z linear in t ∈ [0, 1])
+        yz = float((w * (y0 * z0 + 0.5 * (y0 * -w + z0 * dy) - dy * w / 3.0)).sum() / h_g)
         return cls(float(y.max()), float(-y.min()), float(0.5 * (z[top].min() + z[top].max())),
-                   float(z.max() - z.min()), float(0.5 * (z.max() + z.min())), "polygon")
+                   float(z.max() - z.min()), z_g, "polygon", h_g, y_g, yz - y_g * z_g)
 
 
 @dataclass(frozen=True, eq=False)

@@ -17,8 +17,10 @@ exact for any rotation between the free and the installed ring (the only lineari
 in the strain, ~1e-3, and in the micrometres of the installed state about the circle).
 The contact load is the beam's q (per unit bore length: on this circle the running face
 lies on the bore, so per unit face length too), spread over the running face's height,
-plus the tip forces (:func:`ringsuite.solid.loads.running_face_load`); the rigid motions
-are held by mass orthogonality (:func:`ringsuite.solid.statics.solve_static`).
+plus the tip forces (:func:`ringsuite.solid.loads.running_face_load`); a gas pressure
+behind the ring is on the beam (its installed state) and on the solid's inner face
+(:func:`ringsuite.solid.loads.inner_face_load`) alike; the rigid motions are held by mass
+orthogonality (:func:`ringsuite.solid.statics.solve_static`).
 """
 
 from __future__ import annotations
@@ -37,7 +39,12 @@ from ringsuite.errors import RingsuiteError
 from ringsuite.free_shape.shape import FreeShape
 from ringsuite.ring import Ring
 from ringsuite.solid.elements import gll_points, lagrange_line
-from ringsuite.solid.loads import eigenstrain_load, running_face, running_face_load
+from ringsuite.solid.loads import (
+    eigenstrain_load,
+    inner_face_load,
+    running_face,
+    running_face_load,
+)
 from ringsuite.solid.mesh import MeshSpec, SolidMesh, build_mesh, mesh_level
 from ringsuite.solid.model import assemble_upper
 from ringsuite.solid.modes import centroid_line
@@ -187,11 +194,14 @@ class InstalledSolid:
     strain : callable
         The free shape's fibre eigenstrain e*(s, η, ζ) [-] (:func:`fibre_eigenstrain`).
     loads : dict
-        Per beam variant (shear False/True): f* + the face load [N per DOF].
+        Per beam variant (shear False/True): f* + the face load (+ the gas on the inner
+        face) [N per DOF].
     beams : dict
         Per beam variant: the beam's :class:`~ringsuite.bore.result.InstalledRing`.
     installation : Installation
         The first variant's installation (its reference: R, θ_tip, the geometry).
+    gas_pressure : float
+        Gauge gas pressure behind the ring [Pa] (0: none), on the beam and the solid.
     timings_s : dict
         ``beam``, ``assemble``, ``loads`` wall times [s].
     """
@@ -203,20 +213,25 @@ class InstalledSolid:
     loads: dict
     beams: dict
     installation: Installation
+    gas_pressure: float = 0.0
     timings_s: dict = field(default_factory=dict)
 
 
 def installed_solid(ring: Ring, diameter: float, spec: MeshSpec | None = None,
-                    shears: tuple[bool, ...] = (False, True)) -> InstalledSolid:
+                    shears: tuple[bool, ...] = (False, True), gas_pressure: float = 0.0
+                    ) -> InstalledSolid:
     """The beam's installation of ``ring`` in a round bore of ``diameter`` [m] (one per beam
-    variant in ``shears``) and the solid of mesh ``spec`` (default rung 2) loaded by it."""
+    variant in ``shears``) and the solid of mesh ``spec`` (default rung 2) loaded by it;
+    ``gas_pressure`` [Pa] behind the ring on both (the beam's installed state with it, the
+    solid's inner face)."""
     if ring.gap == 0.0 and ring.free_shape is None:
         raise RingsuiteError("the solid check closes a split ring into its bore; this ring is "
                              "closed (gap 0): it has no free shape to install")
     spec = spec or mesh_level(2)
     t0 = time.perf_counter()
     installs = {sh: Installation(ring, diameter, shear=sh) for sh in shears}
-    results = {sh: inst.solve(Bore(diameter), second_order=False)   # linear, as the solid
+    bore = Bore(diameter, gas_pressure=gas_pressure)
+    results = {sh: inst.solve(bore, second_order=False)   # linear, as the solid
                for sh, inst in installs.items()}
     inst = installs[shears[0]]
     R, theta_t = inst.ref.radius, inst.ref.theta_tip
@@ -226,20 +241,23 @@ def installed_solid(ring: Ring, diameter: float, spec: MeshSpec | None = None,
     t2 = time.perf_counter()
     strain = fibre_eigenstrain(free_curvature(ring), R)
     f_star, _ = eigenstrain_load(mesh, ring.material, strain)
+    f_star = f_star + inner_face_load(mesh, bore.gas_pressure)
     loads = {}
     for sh, res in results.items():
         q = CubicSpline(R * (res.angle - theta_t), res.line_load)
         loads[sh] = f_star + running_face_load(mesh, q, res.tip_forces)
-    return InstalledSolid(mesh, K, Ms, strain, loads, results, inst,
+    return InstalledSolid(mesh, K, Ms, strain, loads, results, inst, bore.gas_pressure,
                           {"beam": t1 - t0, "assemble": t2 - t1,
                            "loads": time.perf_counter() - t2})
 
 
 def solid_check(ring: Ring, diameter: float, spec: MeshSpec | None = None,
-                shears: tuple[bool, ...] = (False, True)) -> dict[bool, SolidCheck]:
+                shears: tuple[bool, ...] = (False, True), gas_pressure: float = 0.0
+                ) -> dict[bool, SolidCheck]:
     """The beam's installed load (one per beam variant in ``shears``) on the 3D solid of
-    ``ring`` in a round bore of ``diameter`` [m], mesh ``spec`` (default rung 2)."""
-    sol_in = installed_solid(ring, diameter, spec, shears)
+    ``ring`` in a round bore of ``diameter`` [m], mesh ``spec`` (default rung 2), with a gas
+    pressure ``gas_pressure`` [Pa] behind the ring on both models."""
+    sol_in = installed_solid(ring, diameter, spec, shears, gas_pressure)
     mesh, ref = sol_in.mesh, sol_in.installation.ref
     t0 = time.perf_counter()
     sol = solve_static(mesh, sol_in.K_upper, sol_in.M_node,
@@ -339,3 +357,72 @@ def prestressed_check(ring: Ring, diameter: float, spec: MeshSpec | None = None
                             _fit_translation(mesh.theta, phi1 - beam1),
                             CubicSpline(res.angle, inst.solve(Bore(diameter)).twist)(st),
                             peak, mesh.n_dof)
+
+
+@dataclass(frozen=True)
+class GasContactLoad:
+    """What the gas behind the ring adds to the contact line load, solid against beam (SI).
+
+    Attributes
+    ----------
+    pressure : float
+        Gauge gas pressure [Pa].
+    solid : float
+        The solid's: the uniform line load [N per m of bore] on the running face that holds
+        the face where it is against the gas on the inner face (least squares over the
+        face's line, its in-plane translation fitted out).
+    solid_residual : float
+        max |face motion left| / max |face motion under the gas alone| with that load [-].
+    closed_form : float
+        The gas's radial resultant per unit bore length, p ∫ r |dz| / (D/2) over the
+        solid's inner face [N/m] (what carries it straight through the section).
+    beam : numpy.ndarray
+        The beam's q with the gas − q without, at its samples where it touches [N/m].
+    beam_closed_form : float
+        The beam's p h_g (R + y_g) / (D/2) [N/m] (docs/bore.md, "Gas pressure").
+    """
+
+    pressure: float
+    solid: float
+    solid_residual: float
+    closed_form: float
+    beam: np.ndarray
+    beam_closed_form: float
+
+
+def gas_contact_load(ring: Ring, diameter: float, pressure: float,
+                     spec: MeshSpec | None = None) -> GasContactLoad:
+    """The contact line load the gas ``pressure`` [Pa] adds, on the solid of mesh ``spec``
+    (default rung 2) and on the (Euler) beam, ``ring`` in a round bore of ``diameter`` [m]."""
+    from ringsuite.solid.loads import inner_faces
+
+    inst = Installation(ring, diameter, shear=False)
+    with_gas = inst.solve(Bore(diameter, gas_pressure=pressure), second_order=False)
+    without = inst.solve(Bore(diameter), second_order=False)
+    touching = (with_gas.line_load > 0.0) & (without.line_load > 0.0)
+    mesh = build_mesh(installed_circle_ring(ring, inst.ref.radius), spec or mesh_level(2),
+                      "free-free")
+    K, Ms = assemble_upper(mesh, ring.material)
+    loads = np.column_stack([inner_face_load(mesh, pressure),
+                             running_face_load(mesh, lambda s: np.ones_like(s))])
+    u = solve_static(mesh, K, Ms, loads).displacement
+    z = inst.ref.geometry.z_contact
+    x0 = face_positions(mesh, np.zeros(mesh.n_dof), z)
+    th = np.arctan2(x0[:, 1], x0[:, 0])
+    # the linear radial motion u·e_r of the face's line (|X + u| would add the mm-sized
+    # tangential motion's second order of the unbalanced loads alone)
+    dev = [_fit_translation(th, np.einsum("pd,pd->p", face_positions(mesh, u[:, i], z) - x0,
+                                          np.column_stack([np.cos(th), np.sin(th),
+                                                           np.zeros_like(th)])))
+           for i in range(2)]
+    c = -float(dev[0] @ dev[1] / (dev[1] @ dev[1]))
+    left = np.abs(dev[0] + c * dev[1]).max() / np.abs(dev[0]).max()
+    face, _, _ = inner_faces(mesh)
+    pts = mesh.section_points
+    r_dz = np.abs(pts[face[:, -1], 1] - pts[face[:, 0], 1]) * (
+        mesh.radius + 0.5 * (pts[face[:, 0], 0] + pts[face[:, -1], 0]))
+    geo, R = inst.ref.geometry, inst.ref.radius
+    half = 0.5 * diameter
+    return GasContactLoad(pressure, c, float(left), pressure * float(r_dz.sum()) / half,
+                          (with_gas.line_load - without.line_load)[touching],
+                          pressure * geo.gas_height * (R + geo.gas_offset) / half)

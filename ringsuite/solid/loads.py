@@ -25,6 +25,16 @@ concentrated force P at a tip (the beam's tip contact force) is spread the same 
 the tip's edge of the face, −(P/h_f) n̂ per unit axial length. The running face is the set
 of section cell edges at the section's outermost radius (a cylindrical face; a taper or a
 barrel face has none and is refused).
+
+**Gas on the inner face.** A gauge pressure p [Pa] behind the ring, in the groove: the
+*inner face* is the set of the section's boundary edges whose outward normal points
+towards the bore's axis (n_η < 0: the back of the ring, and a bevel's or a step's faces
+seen from the axis). Each pushes the ring radially outward with p per unit of its axial
+projection, the traction p (−n_r) e_r on the swept face, i.e. p |dz| r dθ e_r: the radial
+part of the pressure, whose resultant per unit angle p ∫ r |dz| is the beam's p h r_i
+(:meth:`ringsuite.bore.install.Installation.gas_load`) where the inner face is one
+cylinder of height h at r_i. The pressure's axial part on a bevel belongs with the gas on
+the flanks, which neither model carries (docs/bore.md, "Gas pressure").
 """
 
 from __future__ import annotations
@@ -142,6 +152,77 @@ def running_face(mesh: SolidMesh) -> tuple[np.ndarray, np.ndarray, float]:
     return face, ref, height
 
 
+def inner_faces(mesh: SolidMesh) -> tuple[np.ndarray, np.ndarray, float]:
+    """The inner face's section edges (boundary edges whose outward normal has a negative
+    radial component, facing the bore's axis): node indices (n_edges, k) ordered along each,
+    the reference positions of those nodes (k,), and the face's axial projection h_g [m]
+    (Σ |Δz| over the edges; the section's full height for a convex-backed section)."""
+    pts = mesh.section_points
+    edges, ref = _cell_edges(mesh.section_cell_type)
+    cells = mesh.section_cells
+    cand = cells[:, edges].reshape(-1, edges.shape[1])
+    key = np.sort(cand[:, [0, -1]], axis=1)
+    _, inv, count = np.unique(key, axis=0, return_inverse=True, return_counts=True)
+    boundary = count[inv.ravel()] == 1
+    owner = np.repeat(np.arange(len(cells)), edges.shape[0])[boundary]
+    cand = cand[boundary]
+    a, b = pts[cand[:, 0]], pts[cand[:, -1]]
+    d = b - a
+    normal = np.column_stack([d[:, 1], -d[:, 0]])          # ⟂ to the edge
+    centre = pts[cells[owner]].mean(axis=1)
+    out = np.sign(np.einsum("ei,ei->e", normal, 0.5 * (a + b) - centre))
+    n_eta = out * normal[:, 0] / np.linalg.norm(d, axis=1)
+    face = cand[n_eta < -1e-9]
+    return face, ref, float(np.abs(pts[face[:, -1], 1] - pts[face[:, 0], 1]).sum())
+
+
+def inner_face_load(mesh: SolidMesh, pressure: float) -> np.ndarray:
+    """Consistent nodal forces [N per DOF] of a gas pressure ``pressure`` [Pa] on the inner
+    face (:func:`inner_faces`): the traction p (−n_r) e_r, radially outward, on the swept
+    edges (the arc rule of :func:`running_face_load`); zeros for p = 0.
+
+    Raises
+    ------
+    RingsuiteError
+        On a mesh swept along a free shape (the inner face's radial direction is the
+        installed circle's; the gas is applied on the installed circle only).
+    """
+    out = np.zeros((mesh.n_nodes, 3))
+    if pressure == 0.0:
+        return out.ravel()
+    if not mesh.circular:
+        raise RingsuiteError("the gas on the inner face is applied on a solid swept around "
+                             "the axis (the installed circle), not along a free shape")
+    face, ref, _ = inner_faces(mesh)
+    g, gw = np.polynomial.legendre.leggauss(ref.size + 1)
+    lx, dlx = lagrange_line(g, ref)
+    chi, wchi = _arc_rule()
+    m = len(mesh.section_points)
+    for k in range(mesh.n_arc):
+        lay = mesh.element_layers()[k]
+        L, dL = lagrange_line(chi, gll_points(mesh.arc_order))
+        Xn = mesh.nodes[lay[:, None, None] * m + face[None]]       # (p+1, edges, k, 3)
+        X = np.einsum("cl,gk,lekd->cegd", L, lx, Xn)
+        area = np.cross(np.einsum("cl,gk,lekd->cegd", L, dlx, Xn),
+                        np.einsum("cl,gk,lekd->cegd", dL, lx, Xn))
+        e_r = X.copy()
+        e_r[..., 2] = 0.0
+        e_r /= np.linalg.norm(e_r, axis=-1, keepdims=True)
+        proj = np.abs(np.einsum("cegd,cegd->ceg", area, e_r))       # |dz| r dθ per dξ dχ
+        t = pressure * (wchi[:, None, None] * gw[None, None, :] * proj)[..., None] * e_r
+        np.add.at(out, (lay[:, None, None] * m + face[None]),
+                  np.einsum("cegd,cl,gk->lekd", t, L, lx))
+    return out.ravel()
+
+
+def _arc_rule() -> tuple[np.ndarray, np.ndarray]:
+    """χ on [−1, 1] and weights of the arc rule: ARC_SUBDIVISIONS × ARC_GAUSS Gauss points."""
+    sub = np.linspace(-1.0, 1.0, ARC_SUBDIVISIONS + 1)
+    c, cw = np.polynomial.legendre.leggauss(ARC_GAUSS)
+    half = 0.5 * np.diff(sub)[:, None]
+    return (sub[:-1, None] + half * (c + 1.0)).ravel(), (half * cw).ravel()
+
+
 def _face_geometry(mesh: SolidMesh, face: np.ndarray, lx, dlx, arc_el: int, chi):
     """On arc element ``arc_el`` at arc points ``chi``: for every face edge and edge
     quadrature point, the positions X, the oriented area vector X_ξ × X_χ (outward), the
@@ -174,11 +255,7 @@ def running_face_load(mesh: SolidMesh, line_load: Callable[[np.ndarray], np.ndar
     face, ref, h = running_face(mesh)
     g, gw = np.polynomial.legendre.leggauss(ref.size + 1)
     lx, dlx = lagrange_line(g, ref)
-    sub = np.linspace(-1.0, 1.0, ARC_SUBDIVISIONS + 1)
-    c, cw = np.polynomial.legendre.leggauss(ARC_GAUSS)
-    half = 0.5 * np.diff(sub)[:, None]
-    chi = (sub[:-1, None] + half * (c + 1.0)).ravel()
-    wchi = (half * cw).ravel()
+    chi, wchi = _arc_rule()
     m = len(mesh.section_points)
     out = np.zeros((mesh.n_nodes, 3))
     for k in range(mesh.n_arc):

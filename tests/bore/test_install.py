@@ -100,13 +100,55 @@ def test_designed_pattern_comes_back_to_1e6_in_the_thin_limit():
     assert coarse / fine > 6.0                        # h³: 8
 
 
+def _back_resultant(section, radius: float) -> float:
+    """∫ r dz over the back the axis sees, r = R + y_min(z) of the section at height z
+    (centroid-relative, midpoint rule on 20 000 heights): the gas's radial resultant per
+    unit angle per Pa [m²]."""
+    from ringsuite.section.geometry import geometric_properties
+
+    yc, zc = geometric_properties(section).centroid
+    y, z = section.outer[:, 0] - yc, section.outer[:, 1] - zc
+    y1, z1 = np.roll(y, -1), np.roll(z, -1)
+    zs = np.linspace(z.min(), z.max(), 20001)
+    zm = 0.5 * (zs[1:] + zs[:-1])
+    lo, hi = np.minimum(z, z1), np.maximum(z, z1)
+    span = (lo[None, :] <= zm[:, None]) & (zm[:, None] <= hi[None, :]) & (hi > lo)[None, :]
+    t = (zm[:, None] - z[None, :]) / np.where(z1 != z, z1 - z, 1.0)[None, :]
+    y_at = np.where(span, y[None, :] + t * (y1 - y)[None, :], np.inf)
+    return float(np.sum((radius + y_at.min(axis=1)) * np.diff(zs)))
+
+
 def test_gas_pressure_adds_its_load_where_the_ring_touches(designed):
     _, inst = designed
     p = 1e5
-    r0, r1 = inst.solve(Bore(D)), inst.solve(Bore(D, gas_pressure=p))
+    r0, r1 = (inst.solve(Bore(D, gas_pressure=g), warm=False, second_order=False)
+              for g in (0.0, p))
     geo = inst.ref.geometry
-    expected = p * geo.height * (inst.ref.radius - geo.inner) / (D / 2)   # → p h when thin
-    assert np.allclose(r1.line_load - r0.line_load, expected, rtol=1e-7)
+    # p h r_i / (D/2) on a straight back (→ p h when thin); the section's own back here
+    expected = p * _back_resultant(SEC, inst.ref.radius) / (D / 2)
+    # the designed ring's tips press with zero force: whether a tip's point multiplier is in
+    # the active set is round-off (one swap with the gas), moving q near it by 1.1e-6
+    assert np.allclose(r1.line_load - r0.line_load, expected, rtol=2e-6, atol=0.0)
+    straight = p * geo.height * (inst.ref.radius - geo.inner) / (D / 2)
+    assert expected / straight - 1 == pytest.approx(0.0, abs=1e-3)   # paper_table3's back
+
+
+@pytest.mark.parametrize("name, shift", [("paper_rectangle", 0.0),
+                                         ("internal_bevel", 2.4e-3),
+                                         ("internal_step", 6.4e-3)])
+def test_the_gas_pushes_on_the_back_the_axis_sees(name, shift):
+    """A bevel or an inner step puts part of the back at a larger radius: the gas's
+    resultant p ∫ r dz is that much above p h r_i (measured +2.4e-3, +6.4e-3)."""
+    from ringsuite.bore.reference import Geometry
+
+    sec = library_section(name)
+    ring = Ring.from_section(sec, 42.9e-3, 10e-3, material=MAT)
+    geo = Geometry.of(ring)
+    exact = _back_resultant(sec, ring.radius)
+    # (the midpoint rule's interval across a step's jump: ~1e-6)
+    assert geo.gas_height * (ring.radius + geo.gas_offset) == pytest.approx(exact, rel=1e-5)
+    straight = geo.height * (ring.radius - geo.inner)
+    assert exact / straight - 1 == pytest.approx(shift, abs=2e-4)
 
 
 def test_circular_free_ring_lifts_off_between_tips_and_back(circular):

@@ -13,7 +13,7 @@ import math
 import numpy as np
 import pytest
 
-from ringsuite.bore.solid_check import solid_check
+from ringsuite.bore.solid_check import gas_contact_load, solid_check
 from ringsuite.errors import RingsuiteError
 from ringsuite.free_shape.design import DesignSection, design_free_shape
 from ringsuite.free_shape.pattern import UNIFORM
@@ -26,12 +26,20 @@ D = 89e-3
 MAT = Material()
 
 
+#: Gauge gas pressure of the gas checks [Pa] (5 bar).
+GAS = 5e5
+
+
 @pytest.fixture(scope="module")
-def bevel():
+def bevel_ring():
     sec = library_section("internal_bevel")
     des = design_free_shape(D, 0.3e-3, UNIFORM, DesignSection.from_section(sec), MAT.E, ft=12.0)
-    ring = Ring.from_section(sec, None, None, free_shape=des.free_shape, material=MAT)
-    return solid_check(ring, D, mesh_level(1))
+    return Ring.from_section(sec, None, None, free_shape=des.free_shape, material=MAT)
+
+
+@pytest.fixture(scope="module")
+def bevel(bevel_ring):
+    return solid_check(bevel_ring, D, mesh_level(1))
 
 
 @pytest.mark.parametrize("shear", [False, True])
@@ -63,3 +71,34 @@ def test_a_closed_ring_or_a_faceless_section_is_one_error():
     ring = Ring.from_section(pointed, 43.5e-3, 10e-3, material=MAT)
     with pytest.raises(RingsuiteError, match="running face"):
         solid_check(ring, D, mesh_level(1), shears=(False,))
+
+
+def test_the_gas_adds_its_load_to_the_solids_contact_line_load(bevel_ring):
+    """The line load on the running face that holds the solid's face still against 5 bar on
+    its inner face is the gas's radial resultant p ∫ r |dz| / (D/2) (a closed form of the
+    section; p h r_i / (D/2) but for the bevel, +2.4e-3) and the beam's q(gas) − q(no gas)
+    over the whole contact (measured: 1.2e-5 apart, a uniform load leaves 6.8e-6 of the
+    face's motion; a wrong area, sign or radius is >= 2.4e-3 off)."""
+    g = gas_contact_load(bevel_ring, D, GAS, mesh_level(1))
+    assert g.closed_form == pytest.approx(GAS * 1.067e-3 * 0.95, rel=0.05)   # → p h, thin
+    assert g.solid == pytest.approx(g.closed_form, rel=1e-4)
+    assert g.solid_residual < 1e-4
+    assert g.beam.size > 1400                                   # touching all round
+    # the beam's gas line is 0.9 µm above its contact line (the bevel's r-weighting): the
+    # twist that leaves moves q near the tips by 3.6e-4
+    assert g.beam_closed_form == pytest.approx(g.closed_form, rel=1e-9)
+    assert np.abs(g.beam / g.beam_closed_form - 1.0).max() < 1e-3
+    assert g.solid == pytest.approx(float(np.mean(g.beam)), rel=1e-4)
+
+
+def test_the_gas_on_both_models_keeps_the_face_on_the_bore_and_the_twist(bevel_ring, bevel):
+    """5 bar on the beam's installed state and on the solid's inner face: the face stays on
+    the bore and the twist the beam's at the same bounds as without gas, and the gas's own
+    twist at the back (its resultant's axial line, r-weighted on the bevel: +0.038 arcmin)
+    is the beam's within 5 % (measured 1.6 %; 0.2 % at rung 2)."""
+    gas = solid_check(bevel_ring, D, mesh_level(1), shears=(False,), gas_pressure=GAS)[False]
+    assert gas.face_error < 1e-3                                   # measured 4.9e-4
+    assert gas.twist_error < 5e-3                                  # measured 1.9e-3
+    (s0, b0), (s1, b1) = bevel[False].at_back(), gas.at_back()
+    assert b1 - b0 == pytest.approx(math.radians(0.0383 / 60), rel=0.02)
+    assert s1 - s0 == pytest.approx(b1 - b0, rel=0.05)
