@@ -165,12 +165,16 @@ def groove_support(inst, stiffness: float) -> sp.csr_matrix:
 
 
 def in_bore_modes(inst, installed, n_modes: int = 10, stiffness: float | None = None,
-                  groove_stiffness: float = 0.0, prestress: bool = True) -> ModalResult:
+                  groove_stiffness: float = 0.0, prestress: bool = True,
+                  liner: str = "central") -> ModalResult:
     """The lowest ``n_modes`` elastic modes of the ring installed as ``installed``.
 
     ``stiffness`` [N/m²]: the liner's, default the bore's contact stiffness;
     ``groove_stiffness`` [N/m²]: the groove's axial support (0: none); ``prestress``: the
-    hoop force's geometric stiffness and the loads' stiffness.
+    hoop force's geometric stiffness and the loads' stiffness; ``liner``: the liner's load
+    in it, ``central`` (the ring in its bore) or ``dead`` (at the contact line's material
+    point, twisting with the section: the 3D solid on its contact line;
+    :func:`prestress_stiffness`).
 
     Raises
     ------
@@ -188,7 +192,7 @@ def in_bore_modes(inst, installed, n_modes: int = 10, stiffness: float | None = 
     Kf = contact_foundation(inst, installed, settings.liner_stiffness)
     K = model.K + Kf
     if settings.prestress:
-        K = K + prestress_stiffness(inst, installed)
+        K = K + prestress_stiffness(inst, installed, liner=liner)
     rigid = IN_BORE_RIGID_MODES
     held = []
     if settings.groove_stiffness > 0.0:

@@ -12,6 +12,10 @@ load on it (:func:`ringsuite.solid.statics.solve_static`). To the solid's K join
 * with the pre-stress: K_σ of the installed stress (:mod:`ringsuite.solid.prestress`) and
   the stiffness of the contact load, directed at the bore's axis from the face's points,
   ½ ∫ (q / h_f) u_t² / r dA (u_t the face's tangential motion), the tips' forces alike;
+* a gas pressure p behind the ring: its load on the inner face in the installed state
+  (:func:`ringsuite.solid.loads.inner_face_load`) and, with the pre-stress, its stiffness
+  as a follower pressure normal to the deformed face
+  (:func:`ringsuite.solid.loads.inner_face_stiffness`; in the ring's plane the beam's);
 * a pressing tip: a point contact as in the beam, the tip edge's mean radial motion held
   (one constraint per tip, eliminated);
 * optionally the groove's axial support, a line at the lower flank's radial middle.
@@ -35,7 +39,13 @@ from ringsuite.errors import RingsuiteError
 from ringsuite.modal.result import ModalResult
 from ringsuite.modal.solve import solve_eigenproblem
 from ringsuite.solid.elements import gll_points, lagrange_line
-from ringsuite.solid.loads import _cell_edges, eigenstrain_load, running_face
+from ringsuite.solid.loads import (
+    _cell_edges,
+    eigenstrain_load,
+    inner_face_load,
+    inner_face_stiffness,
+    running_face,
+)
 from ringsuite.solid.mesh import MeshSpec, SolidMesh, build_mesh, mesh_level
 from ringsuite.solid.model import assemble_upper
 from ringsuite.solid.modes import modal_result, shift_scale
@@ -272,10 +282,6 @@ def in_bore_solid(inst, installed, spec: MeshSpec | None = None,
     (:meth:`~ringsuite.bore.install.Installation.solve`), mesh ``spec`` (default rung 1),
     the liner on ``contact`` (:func:`contact_points`)."""
     settings = settings or InBoreSettings(installed.bore.contact_stiffness or math.nan)
-    if installed.bore.gas_pressure:
-        raise RingsuiteError("the 3D solid in the bore takes no gas pressure (its load on "
-                             "the inner face is not modelled on the solid): leave out "
-                             "--gas-pressure")
     ring, ref = inst.ring, inst.ref
     t0 = time.perf_counter()
     mesh = build_mesh(installed_circle_ring(ring, ref.radius), spec or mesh_level(1),
@@ -306,6 +312,8 @@ def in_bore_solid(inst, installed, spec: MeshSpec | None = None,
         r = ref.radius + face.eta
         K = K + K_sigma + weighted_gram(Bt, w * np.maximum(q, 0.0) / np.tile(r, th.size
                                                                              // r.size))
+        if installed.bore.gas_pressure:
+            K = K + inner_face_stiffness(mesh, installed.bore.gas_pressure)
         if np.any(P):
             Btt, _, wt = line_operator(mesh, face, "tangential", at=tips)
             pw = np.repeat(P, face.weights.size) * wt / np.tile(r, 2)
@@ -350,7 +358,8 @@ def _mean_plane(mesh: SolidMesh, line: SectionLine) -> np.ndarray:
 
 def _installed_displacement(mesh, ring, ref, installed, M_node, K, face_rows, tip_r, P):
     """u₀: the solid's static answer to the beam's installed load (the free shape's
-    eigenstrain, the contact line load over the face's height, the tip forces)."""
+    eigenstrain, the contact line load over the face's height, the tip forces, the gas on
+    the inner face)."""
     Br, th, w = face_rows
     s = ref.radius * (installed.angle - ref.theta_tip)
     q = CubicSpline(s, installed.line_load)(mesh.radius * th)
@@ -361,6 +370,7 @@ def _installed_displacement(mesh, ring, ref, installed, M_node, K, face_rows, ti
     if not mesh.closed:
         strain = fibre_eigenstrain(free_curvature(ring), ref.radius)
         f = f + eigenstrain_load(mesh, ring.material, strain)[0]
+    f = f + inner_face_load(mesh, installed.bore.gas_pressure)
     return solve_static(mesh, sp.triu(K).tocsr(), M_node, f).displacement
 
 
@@ -377,8 +387,8 @@ def solid_in_bore_modes(inst, installed, n_modes: int = 8, *, spec: MeshSpec | N
     Raises
     ------
     RingsuiteError
-        Without a liner stiffness, with a gas pressure, on a section without a cylindrical
-        running face, or when the pre-stressed solid is unstable (ω² < 0).
+        Without a liner stiffness, on a section without a cylindrical running face, or when
+        the pre-stressed solid is unstable (ω² < 0).
     """
     k = stiffness if stiffness is not None else installed.bore.contact_stiffness
     if k is None:

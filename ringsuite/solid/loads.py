@@ -215,6 +215,64 @@ def inner_face_load(mesh: SolidMesh, pressure: float) -> np.ndarray:
     return out.ravel()
 
 
+def inner_face_stiffness(mesh: SolidMesh, pressure: float):
+    """The load stiffness [N/m] (sparse, n_dof × n_dof) of a gas ``pressure`` [Pa] on the
+    inner face as a follower pressure, normal to the deformed face: Π = p ΔV₂, the second
+    order of the volume the face sweeps,
+
+        ΔV₂ = ½ ∫ u · (u_ξ × X_χ + X_ξ × u_χ) dξ dχ
+
+    (ξ along the section edge, χ along the arc, oriented so X_ξ × X_χ is the body's outward
+    normal), its symmetric part (the antisymmetric end terms of an open face dropped, as the
+    beam's). In the ring's plane it is the beam's V = −p ΔA
+    (:func:`ringsuite.bore.prestress.follower_load_stiffness`); the face's turning with
+    the section's twist is the beam's "its line of action stays through the shear centre".
+    """
+    import scipy.sparse as sp
+
+    n = mesh.n_dof
+    if pressure == 0.0:
+        return sp.csr_matrix((n, n))
+    face, ref, _ = inner_faces(mesh)
+    g, gw = np.polynomial.legendre.leggauss(ref.size + 1)
+    lx, dlx = lagrange_line(g, ref)
+    chi, wchi = np.polynomial.legendre.leggauss(2 * mesh.arc_order + 2)
+    L, dL = lagrange_line(chi, gll_points(mesh.arc_order))
+    m, p1, k = len(mesh.section_points), mesh.arc_order + 1, ref.size
+    eps = np.zeros((3, 3, 3))
+    eps[0, 1, 2] = eps[1, 2, 0] = eps[2, 0, 1] = 1.0
+    eps[0, 2, 1] = eps[2, 1, 0] = eps[1, 0, 2] = -1.0
+    N = np.einsum("cl,gk->cglk", L, lx).reshape(chi.size, g.size, -1)     # (c, g, nodes)
+    N_xi = np.einsum("cl,gk->cglk", L, dlx).reshape(chi.size, g.size, -1)
+    N_chi = np.einsum("cl,gk->cglk", dL, lx).reshape(chi.size, g.size, -1)
+    w = wchi[:, None] * gw[None, :]
+    rows, cols, vals = [], [], []
+    for e_arc in range(mesh.n_arc):
+        lay = mesh.element_layers()[e_arc]
+        nodes = (lay[None, :, None] * m + face[:, None, :]).reshape(face.shape[0], -1)
+        X = mesh.nodes[nodes]                                       # (edges, nodes, 3)
+        X_xi = np.einsum("cga,ead->ecgd", N_xi, X)
+        X_chi = np.einsum("cga,ead->ecgd", N_chi, X)
+        Xq = np.einsum("cga,ead->ecgd", N, X)
+        outward = -Xq.copy()
+        outward[..., 2] = 0.0                    # the inner face's normal faces the axis
+        s = np.sign(np.einsum("ecgd,ecgd->ecg", np.cross(X_xi, X_chi), outward))
+        # A_(ai)(bj) = ∫ s N_a (N_b,ξ ε_ijk X_χ,k − N_b,χ ε_ijk X_ξ,k)
+        t1 = np.einsum("ijk,ecgk->ecgij", eps, X_chi)
+        t2 = np.einsum("ijk,ecgk->ecgij", eps, X_xi)
+        ws = (s * w[None])
+        A = (np.einsum("ecg,cga,cgb,ecgij->eaibj", ws, N, N_xi, t1)
+             - np.einsum("ecg,cga,cgb,ecgij->eaibj", ws, N, N_chi, t2))
+        dof = 3 * nodes[:, :, None] + np.arange(3)                 # (edges, nodes, 3)
+        nd = p1 * k * 3
+        rows.append(np.repeat(dof.reshape(-1, nd), nd, axis=1).ravel())
+        cols.append(np.tile(dof.reshape(-1, nd), (1, nd)).ravel())
+        vals.append(A.reshape(-1, nd * nd).ravel())
+    A = sp.csr_matrix((pressure * np.concatenate(vals),
+                       (np.concatenate(rows), np.concatenate(cols))), shape=(n, n))
+    return ((A + A.T) * 0.5).tocsr()
+
+
 def _arc_rule() -> tuple[np.ndarray, np.ndarray]:
     """χ on [−1, 1] and weights of the arc rule: ARC_SUBDIVISIONS × ARC_GAUSS Gauss points."""
     sub = np.linspace(-1.0, 1.0, ARC_SUBDIVISIONS + 1)

@@ -62,6 +62,79 @@ def test_rigid_translation_costs_the_foundation_over_half_the_arc(closed):
                                                 rel=1e-9)
 
 
+def test_rotation_about_the_bore_axis_stays_free_under_the_gas(closed):
+    """With 1 bar behind the ring the gas's follower stiffness joins K_σ and the contact
+    load's: the rotation still costs round-off (measured 3.9e-6 of the load term, where the
+    gas's own term alone, −p h_g 2π r_i², is 7× the load term: a missing or wrong-signed
+    gas stiffness fails by that)."""
+    _, inst, _ = closed
+    state = inst.solve(Bore(D, contact_stiffness=K_LINER, gas_pressure=1e5))
+    model = in_bore_solid(inst, state, mesh_level(1), InBoreSettings(K_LINER))
+    x = rigid_motions(model.mesh)[:, 5]
+    r_face = model.mesh.radius + model.mesh.section_points[:, 0].max()
+    load_term = float(np.mean(state.line_load)) * 2 * math.pi * r_face**2
+    r_i = model.mesh.radius + model.mesh.section_points[:, 0].min()
+    assert 1e5 * H * 2 * math.pi * r_i**2 > 5 * load_term
+    assert abs(_rayleigh(model, x)[0]) < 2e-5 * load_term
+
+
+def test_the_gas_follower_against_its_closed_forms(closed):
+    """inner_face_stiffness on the closed rectangle's straight back (radius r_i, height h,
+    η_b from the centroid), 1 bar, xᵀKx = 2 p ΔV₂: an in-plane wave u_r = U cos 2θ,
+    u_θ = V sin 2θ gives −p h π (U² + V² + 4UV) (the beam's −p ΔA, r-independent), a twist
+    φ about the tangent through the centroid −2π p φ² (r_i h η_b + h³/12) (the face turning
+    with the section: the beam's line of action through the axis); rigid translations
+    nothing. Measured within 1.0e-3 and 3e-5 (rung 1's quadratic arc interpolating the
+    waves and the circle; the same K on the mesh's own fields is the in-plane −p ΔA to 1e-15)."""
+    from ringsuite.solid.loads import inner_face_stiffness
+
+    _, inst, _ = closed
+    mesh = in_bore_solid(inst, inst.solve(Bore(D, contact_stiffness=K_LINER)), mesh_level(1),
+                         InBoreSettings(K_LINER, prestress=False)).mesh
+    p = 1e5
+    K = inner_face_stiffness(mesh, p)
+    th = mesh.theta[:, None]
+    eta, zeta = mesh.section_points[:, 0], mesh.section_points[:, 1]
+    ones = np.ones((th.size, eta.size))
+
+    def field(u_r, u_t, u_z):
+        u = np.stack([u_r * np.cos(th) - u_t * np.sin(th), u_r * np.sin(th) + u_t * np.cos(th),
+                      u_z], axis=-1)
+        return u.ravel()
+
+    U, V = 1e-6, 0.5e-6
+    x = field(U * np.cos(2 * th) * ones, V * np.sin(2 * th) * ones, 0 * ones)
+    assert x @ K @ x == pytest.approx(-p * H * math.pi * (U**2 + V**2 + 4 * U * V), rel=3e-3)
+    phi = 1e-3
+    x = field(-zeta[None, :] * phi * ones, 0 * ones, eta[None, :] * phi * ones)
+    r_i, eta_b = mesh.radius + eta.min(), eta.min()
+    twist = -2 * math.pi * p * phi**2 * (r_i * H * eta_b + H**3 / 12)
+    assert x @ K @ x == pytest.approx(twist, rel=3e-3)
+    for j in range(3):
+        r = rigid_motions(mesh)[:, j]
+        assert abs(r @ K @ r) < 1e-12 * abs(twist) / phi**2
+
+
+def test_the_gas_moves_the_solids_modes_as_the_beams(paper_rectangle):
+    """5 bar behind the paper's rectangle in its bore (groove 1e10 N/m², rung 1): on the
+    beam's contact line the solid's liner load sits at the line's material point and Δq =
+    p h there twists with the section, so its first mode falls by the beam's with its
+    liner so (``liner='dead'``; measured −84.9 against −87.6 Hz, −1.8 %); the beam in its
+    bore (the liner's load through the crown's centre) moves by < 0.01 %, and the solid over
+    the face's height by < 0.2 % (its face's twist support dominates)."""
+    inst, state = paper_rectangle
+    gas = inst.solve(Bore(D, contact_stiffness=liner_stiffness(D), gas_pressure=5e5))
+    beam = [in_bore_modes(inst, s, 2, groove_stiffness=1e10, liner="dead").frequencies_hz[0]
+            for s in (state, gas)]
+    line = [solid_in_bore_modes(inst, s, 4, spec=mesh_level(1), groove_stiffness=1e10,
+                                contact="line").frequencies_hz[0] for s in (state, gas)]
+    assert line[1] - line[0] == pytest.approx(beam[1] - beam[0], rel=0.1)
+    assert line[1] - line[0] < -0.01 * line[0]
+    central = [in_bore_modes(inst, s, 2, groove_stiffness=1e10).frequencies_hz[0]
+               for s in (state, gas)]
+    assert abs(central[1] / central[0] - 1) < 1e-4
+
+
 def test_rotation_about_the_bore_axis_stays_free_under_the_prestress(closed):
     """K_σ of the installed hoop compression and the contact load's stiffness cancel on the
     rigid rotation about the axis (∫ (σ_xx + σ_yy) dV = −∫ q r dℓ by equilibrium): its energy
@@ -127,10 +200,6 @@ def test_refusals(paper_rectangle, closed):
     from ringsuite.solid.mesh import build_mesh
     with pytest.raises(RingsuiteError, match="no cylindrical running face"):
         running_face_points(build_mesh(ring, mesh_level(1), "free-free"))
-    _, cinst, _ = closed
-    gas = cinst.solve(Bore(D, contact_stiffness=K_LINER, gas_pressure=1e5))
-    with pytest.raises(RingsuiteError, match="no gas pressure"):
-        solid_in_bore_modes(cinst, gas, 4)
 
 
 def test_the_face_over_its_height_is_a_twist_foundation():
