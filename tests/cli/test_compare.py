@@ -134,3 +134,31 @@ def test_in_bore_pairs_the_installed_beam_with_the_installed_solid(capsys):
                                rtol=1e-9)
     for p in res["pairs"]:
         assert p["mac"] > 0.99 and abs(p["solid_hz"] / p["beam_hz"] - 1) < 0.03
+
+
+def test_in_bore_takes_the_gas_pressure_in_the_bores_vocabulary(capsys):
+    """``--gas-pressure 5bar`` with ``--in-bore``: echoed as the bore command's
+    ``bore_gas_pressure_Pa``; the installed state carries it (Ft is the ring's, p0 too) and
+    the beam's frequencies are its in-bore modes with that gas (solved directly)."""
+    from ringsuite.bore.bore import Bore
+    from ringsuite.bore.install import Installation
+    from ringsuite.bore.modes import in_bore_modes, liner_stiffness
+
+    args = [*ARGS, "--free-shape", "uniform", "--in-bore", "89mm", "--groove-stiffness",
+            "1e10", "--gas-pressure", "5bar", "--json"]
+    assert main(args) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["inputs"]["bore_gas_pressure_Pa"] == 5e5
+    assert out["results"]["installed"]["bore"]["gas_pressure_Pa"] == 5e5
+    mat = Material()
+    ring = Ring.from_section(library_section("paper_rectangle"), 44.5e-3, 12e-3,
+                             radius_is="outer",
+                             material=Material(E=mat.E, G=mat.G_isotropic, rho=mat.rho,
+                                               nu=mat.nu)).with_free_shape("uniform", 0.3e-3,
+                                                                           89e-3)
+    inst = Installation(ring, 89e-3)
+    bore = Bore(89e-3, contact_stiffness=liner_stiffness(89e-3), gas_pressure=5e5)
+    ref = in_bore_modes(inst, inst.solve(bore, groove_stiffness=1e10), 3,
+                        groove_stiffness=1e10)
+    np.testing.assert_allclose([p["beam_hz"] for p in out["results"]["pairs"]],
+                               ref.frequencies_hz, rtol=1e-9)

@@ -149,12 +149,11 @@ def _compare_in_bore_rows(c: list[str]) -> dict:
     rows = {"--in-bore": [(ib, CHANGES),
                           (sub(ib, "--estimate"), ("refused", ["--in-bore", "--estimate"]))]}
     for option, value in (("--distortion", "2:5:0"), ("--contact-stiffness", "1e10"),
-                          ("--groove-stiffness", "1e9"), ("--solid-contact", "line")):
+                          ("--groove-stiffness", "1e9"), ("--solid-contact", "line"),
+                          ("--gas-pressure", "2bar")):
         rows[option] = [(sub(ib, option, value), CHANGES, ib),
                         (sub(c, option, value), ("refused", [option, *without]))]
     rows["--bore-profile"] = [(sub(ib, "--bore-profile", "bore_profile.csv"), CHANGES, ib)]
-    rows["--gas-pressure"] = [(sub(ib, "--gas-pressure", "2bar"),
-                               ("refused", ["no gas pressure", "--gas-pressure"]))]
     rows["--no-prestress"] = [(sub(ib, "--no-prestress"), CHANGES, ib),
                               (sub(c, "--no-prestress"), ("refused", ["--no-prestress",
                                                                       *without]))]
