@@ -276,3 +276,66 @@ def pair_with_solid(ring: Ring, bc: str, solid: ModalResult, n_beam: int = 6, *,
                      solid_error_hz=None if solid_error_hz is None
                      else np.asarray(solid_error_hz)[best],
                      solid_estimate=solid_estimate)
+
+
+@dataclass(frozen=True, eq=False)
+class InBoreComparison:
+    """The installed beam beside the installed 3D solid (``compare --in-bore``, the
+    ``beam_vs_solid`` kind's ``in_bore`` cases; SI).
+
+    Attributes
+    ----------
+    pairs : ModePairs
+        The beam's in-bore modes paired by MAC with the solid's (no solid error estimate:
+        one mesh).
+    installation : Installation
+        The beam's installation (G = E/2(1+ν), the solid's).
+    installed : InstalledRing
+        The installed state both vibrate about.
+    contact : str
+        Where the solid meets the liner (``face`` or ``line``).
+    groove_stiffness : float
+        The groove's axial support [N/m²] (0: the mean plane held).
+    prestress : bool
+        Whether the pre-stress and the loads' stiffness are in both.
+    """
+
+    pairs: ModePairs
+    installation: object
+    installed: object
+    contact: str
+    groove_stiffness: float
+    prestress: bool
+
+
+def compare_in_bore(ring: Ring, bore, n_modes: int, *, spec, groove_stiffness: float = 0.0,
+                    prestress: bool = True, contact: str = "face",
+                    shear: bool | None = None) -> InBoreComparison:
+    """Install ``ring`` in ``bore`` (a :class:`~ringsuite.bore.bore.Bore` with its liner
+    stiffness) by the beam with G = E/2(1+ν), solve the beam's ``n_modes`` in-bore modes
+    (:func:`ringsuite.bore.modes.in_bore_modes`) and the solid's on mesh ``spec``
+    (:func:`ringsuite.bore.solid_modes.solid_in_bore_modes`, the liner on ``contact``), and
+    pair them by MAC as the free modes (:func:`pair_modes`)."""
+    from ringsuite.bore.install import Installation
+    from ringsuite.bore.modes import in_bore_modes
+    from ringsuite.bore.solid_modes import solid_in_bore_modes
+
+    mat = ring.material
+    ring = ring.with_material(Material(E=mat.E, G=mat.G_isotropic, rho=mat.rho, nu=mat.nu))
+    inst = Installation(ring, bore.diameter, shear=shear)
+    # the installed state to second order with the groove's support the modes have (the
+    # contact state alone without the pre-stress; docs/bore.md, "The second-order twist")
+    state = inst.solve(bore, groove_stiffness=groove_stiffness, second_order=prestress)
+    solid = solid_in_bore_modes(inst, state, n_modes + 4, spec=spec,
+                                groove_stiffness=groove_stiffness, prestress=prestress,
+                                contact=contact)
+    beam = in_bore_modes(inst, state, n_modes, groove_stiffness=groove_stiffness,
+                         prestress=prestress)
+    sl = solid.centroid_line
+    on_solid = beam_centroid_line(beam.extras.model, beam.shapes, sl.s, sl.weights)
+    m, best, best_mac = pair_modes(on_solid, sl, solid.frequencies_hz)
+    pairs = ModePairs(beam_hz=beam.frequencies_hz, beam_kinds=tuple(beam.kinds),
+                      solid_index=best, solid_hz=solid.frequencies_hz[best], mac=best_mac,
+                      mac_matrix=m, radius=float(inst.ref.radius), beam=beam, solid=solid)
+    return InBoreComparison(pairs, inst, state, contact, float(groove_stiffness),
+                            bool(prestress))

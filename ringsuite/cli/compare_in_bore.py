@@ -2,10 +2,11 @@
 
 The ring is closed into the bore by the beam's contact solve (the bore options of
 ``modes --in-bore``, one definition: :func:`ringsuite.cli.in_bore.add_in_bore_options`);
-the beam's in-bore modes (:func:`ringsuite.bore.modes.in_bore_modes`) and the solid's
-(:func:`ringsuite.bore.solid_modes.solid_in_bore_modes`, the solid linearised about the
-beam's installed load on it) are paired by MAC as ``compare`` pairs the free modes. Not a
-command module: the in-bore branch of ``compare``.
+the beam's in-bore modes and the solid's (the solid linearised about the beam's installed
+load on it) are paired by MAC as ``compare`` pairs the free modes:
+:func:`ringsuite.analysis.beam_vs_solid.compare_in_bore`, which the ``beam_vs_solid``
+study kind's ``in_bore`` cases call too. Not a command module: the in-bore branch of
+``compare``.
 """
 
 from __future__ import annotations
@@ -53,32 +54,23 @@ def run_compare_in_bore(args: argparse.Namespace) -> int:
     --json them."""
     import numpy as np
 
-    from ringsuite.analysis.beam_vs_solid import ModePairs, pair_modes
-    from ringsuite.beam.modes import beam_centroid_line
-    from ringsuite.bore.modes import in_bore_modes
-    from ringsuite.bore.solid_modes import solid_in_bore_modes
+    from ringsuite.analysis.beam_vs_solid import compare_in_bore
     from ringsuite.cli import budget
-    from ringsuite.cli.in_bore import installed_from_options
+    from ringsuite.cli.in_bore import bore_setup_from_options
     from ringsuite.solid.mesh import MESH_PRESETS
 
     t0 = time.perf_counter()
     check_in_bore_options(args)
     contact = args.solid_contact or "face"
-    ring, bore, groove, inst, state = installed_from_options(args, isotropic=True)
+    ring, bore, groove = bore_setup_from_options(args)
     n_dof = budget.solid_dof_estimate(ring, args.bc, args.mesh)
     budget.check(args, f"the in-bore 3D solid of about {n_dof:,} DOF",
                  IN_BORE_MEMORY_FACTOR * budget.solid_bytes(n_dof), "a coarser --mesh")
-    solid = solid_in_bore_modes(inst, state, args.modes + 4, spec=MESH_PRESETS[args.mesh],
-                                groove_stiffness=groove, prestress=args.prestress,
-                                contact=contact)
-    beam = in_bore_modes(inst, state, args.modes, groove_stiffness=groove,
-                         prestress=args.prestress)
-    sl = solid.centroid_line
-    on_solid = beam_centroid_line(beam.extras.model, beam.shapes, sl.s, sl.weights)
-    m, best, mac = pair_modes(on_solid, sl, solid.frequencies_hz)
-    pairs = ModePairs(beam_hz=beam.frequencies_hz, beam_kinds=tuple(beam.kinds),
-                      solid_index=best, solid_hz=solid.frequencies_hz[best], mac=mac,
-                      mac_matrix=m, radius=float(inst.ref.radius), beam=beam, solid=solid)
+    cmp = compare_in_bore(ring, bore, args.modes, spec=MESH_PRESETS[args.mesh],
+                          groove_stiffness=groove, prestress=args.prestress, contact=contact,
+                          shear=args.shear)
+    pairs, inst, state, solid = cmp.pairs, cmp.installation, cmp.installed, cmp.pairs.solid
+    ring = inst.ring
     settings = {"liner_stiffness_N_per_m2": bore.contact_stiffness,
                 "groove_stiffness_N_per_m2": groove, "prestress": args.prestress,
                 "solid_contact": contact}

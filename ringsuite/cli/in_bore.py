@@ -73,12 +73,9 @@ def in_bore_requested(args: argparse.Namespace) -> bool:
     return False
 
 
-def installed_from_options(args: argparse.Namespace, elements: int | None = None,
-                           isotropic: bool = False):
-    """The ring, its bore, the groove's stiffness [N/m²], the beam's installation and the
-    installed state of ``--in-bore`` and the bore options (``modes`` and ``compare``;
-    ``isotropic``: the beam takes G = E/2(1+ν), the 3D solid's, as ``compare`` does)."""
-    from ringsuite.bore.install import Installation
+def bore_setup_from_options(args: argparse.Namespace):
+    """The ring, its bore and the groove's stiffness [N/m²] of ``--in-bore`` and the bore
+    options (``modes`` and ``compare``)."""
     from ringsuite.bore.modes import liner_stiffness
     from ringsuite.cli.bore import bore_from_options
     from ringsuite.cli.options import is_contour_file, ring_from_options
@@ -88,14 +85,17 @@ def installed_from_options(args: argparse.Namespace, elements: int | None = None
             args.free_shape):
         args.bore = args.in_bore          # a pattern is designed for the bore it goes in
     ring = ring_from_options(args)
-    if isotropic:
-        from ringsuite.materials import Material
-
-        mat = ring.material
-        ring = ring.with_material(Material(E=mat.E, G=mat.G_isotropic, rho=mat.rho,
-                                           nu=mat.nu))
     bore = bore_from_options(args, "--in-bore", default_stiffness=liner_stiffness(D))
     groove = quantity_option(args, "--groove-stiffness", "pressure") or 0.0
+    return ring, bore, groove
+
+
+def installed_from_options(args: argparse.Namespace, elements: int | None = None):
+    """The ring, its bore, the groove's stiffness [N/m²], the beam's installation and the
+    installed state of ``--in-bore`` and the bore options (``modes``)."""
+    from ringsuite.bore.install import Installation
+
+    ring, bore, groove = bore_setup_from_options(args)
     kwargs = {"elements": elements} if elements else {}
     inst = Installation(ring, bore.diameter, shear=args.shear, **kwargs)
     # the installed state to second order with the groove's support the modes have (the
