@@ -19,8 +19,11 @@ def render_beam_vs_solid(store) -> Rendered:
         t = c.result.tables["pairs"]
         col = {name: t[name] for name in t.columns}
         d = np.asarray(col["difference"], float)
-        rel = np.asarray(col["solid_relative_error"], float)
+        # an in-bore case (``in_bore``): one mesh, no solid error estimate
+        rel = np.asarray(col.get("solid_relative_error", np.full(d.size, np.nan)), float)
         sec, bc = c.inputs["section"], c.inputs["bc"]
+        if c.inputs.get("in_bore") is not None:
+            bc = f"in a {1e3 * float(c.inputs['in_bore']):.4g} mm bore"
         ds = np.asarray(col.get("difference_classical", np.full(d.size, np.nan)), float)
         i = int(np.argmax(np.abs(d)))
         j = int(np.nanargmax(np.abs(ds))) if np.isfinite(ds).any() else i

@@ -11,6 +11,23 @@ G — so the differences measure the beam model, not a material mismatch.
 Two beams meet the one solid: the default (shear-deformable, the section's shear areas)
 and the classical one (``build_model(..., shear=False)``, Euler-Bernoulli bending).
 
+**In the bore** (``in_bore`` [m] given): the ring installed in a bore of that diameter, the
+beam's in-bore modes beside the 3D solid's on the rung ``mesh`` (no ladder), paired by MAC:
+``ringsuite compare --in-bore D``, by the same function
+(:func:`ringsuite.analysis.beam_vs_solid.compare_in_bore`), with its keys: ``distortion``
+(``"2:10:0,4:3:45"``, order:amplitude µm:phase deg), ``contact_stiffness`` [N/m²] (default
+the cast-iron liner estimate), ``gas_pressure`` [Pa], ``groove_stiffness`` [N/m²] (0: the
+groove holds the mean plane), ``prestress``, ``solid_contact`` (``face`` or ``line``) — the
+names of the ``in_bore_modes`` kind and ``ringsuite bore``; ``bore`` stays the bore a
+``free_shape`` is designed for (default ``in_bore``, as the command's ``--bore``). Without
+``in_bore`` those keys are refused by name, as ``bc = "clamped-free"``, a ``tol`` or a
+``max_dof`` with it. Outputs then: the ``pairs`` table (mode, plane, beam, solid_mode,
+solid, difference, mac; no solid error column), ``frequencies``, ``solid_frequencies``,
+``n_dof``, ``worst_difference``, ``worst_mode``, ``stop_reason`` ("one mesh in the bore"),
+the installed state's ``tangential_force``, ``p0``, ``largest_gap``, ``contact_fraction``
+and the resolved ``bore_diameter``, ``liner_stiffness``, ``groove_stiffness``,
+``gas_pressure``, ``prestress``, ``solid_contact``.
+
 Outputs: a ``pairs`` table (beam mode, plane, beam Hz, paired solid mode, solid Hz,
 solid error estimate [Hz] and relative, beam/solid − 1, MAC; then the classical
 beam's Hz, paired solid mode, beam/solid − 1 and MAC), ``frequencies`` (beam)
@@ -38,7 +55,7 @@ from ringsuite.study.kinds.beam import (
     material_attrs,
     material_of,
 )
-from ringsuite.study.registry import Param, register_case_kind
+from ringsuite.study.registry import Param, ParamError, register_case_kind
 
 PARAMS = {
     "section": Param("str", "", doc="section library name"),
@@ -53,14 +70,36 @@ PARAMS = {
                  positive=True),
     "max_dof": Param("int", "1", MAX_DOF, "largest solid mesh to solve [free DOF]", min=1000),
     **FREE_SHAPE_PARAMS,
+    # the ring in its bore (compare --in-bore): all optional, no value unless given
+    "in_bore": Param("float", "m", None, "bore diameter the ring is installed in: the in-bore "
+                     "beam beside the in-bore solid (compare --in-bore)", positive=True),
+    "distortion": Param("str", "", None, "bore distortion order:amplitude_um:phase_deg,... "
+                        "(in_bore)"),
+    "contact_stiffness": Param("float", "N/m^2", None, "liner's radial stiffness per length "
+                               "(in_bore; default the grey cast-iron liner estimate)",
+                               positive=True),
+    "gas_pressure": Param("float", "Pa", None, "gauge gas pressure behind the ring (in_bore)",
+                          min=0.0),
+    "groove_stiffness": Param("float", "N/m^2", None, "groove's axial line support (in_bore; "
+                              "0: the groove holds the mean plane only)", min=0.0),
+    "prestress": Param("bool", "", None, "the installed pre-stress and the loads' stiffness "
+                       "(in_bore; default true)"),
+    "solid_contact": Param("str", "", None, "where the in-bore solid meets the liner (in_bore; "
+                           "default face)", choices=("face", "line")),
 }
+#: The keys of the installed ring (refused without ``in_bore``).
+IN_BORE_KEYS = ("distortion", "contact_stiffness", "gas_pressure", "groove_stiffness",
+                "prestress", "solid_contact")
 
 
 def run_beam_vs_solid(params: dict) -> CaseResult:
-    """One ring, one boundary condition: beam and converged solid, modes paired by MAC."""
+    """One ring, one boundary condition: beam and converged solid, modes paired by MAC
+    (with ``in_bore``: installed, :func:`run_in_bore`)."""
     from ringsuite.analysis.beam_vs_solid import compare_beam_solid, pair_with_solid
     from ringsuite.section import library_section
 
+    if params.get("in_bore") is not None:
+        return run_in_bore(params)
     mat = material_of(params)
     section = library_section(params["section"])
     circle, shape = (params["R"], params["gap"]), None
@@ -111,11 +150,96 @@ def run_beam_vs_solid(params: dict) -> CaseResult:
     return CaseResult(attrs=attrs, arrays=arrays, tables={"pairs": table})
 
 
+def run_in_bore(params: dict) -> CaseResult:
+    """The ring installed in the bore ``in_bore``: the beam's in-bore modes beside the 3D
+    solid's on the rung ``mesh``, as ``compare --in-bore``."""
+    from ringsuite.analysis.beam_vs_solid import compare_in_bore
+    from ringsuite.bore.bore import Bore, parse_distortion
+    from ringsuite.bore.modes import liner_stiffness
+    from ringsuite.ring import Ring
+    from ringsuite.section import library_section
+
+    D = params["in_bore"]
+    ring = Ring.from_section(library_section(params["section"]), params["R"], params["gap"],
+                             material=material_of(params))
+    if params.get("free_shape"):     # designed for the bore it goes in unless ``bore`` says
+        ring = ring.with_free_shape(params["free_shape"], params["closed_gap"],
+                                    params.get("bore") or D)
+    k = params.get("contact_stiffness") or liner_stiffness(D)
+    dist = parse_distortion(params["distortion"]) if params.get("distortion") else ()
+    bore = Bore(D, dist, k, params.get("gas_pressure") or 0.0)
+    groove = params.get("groove_stiffness") or 0.0
+    prestress = params.get("prestress", True)
+    contact = params.get("solid_contact") or "face"
+    cmp = compare_in_bore(ring, bore, params["n_modes"], spec=MESH_PRESETS[params["mesh"]],
+                          groove_stiffness=groove, prestress=prestress, contact=contact)
+    pairs, state = cmp.pairs, cmp.installed
+    d = pairs.difference
+    table = Table.from_columns([
+        ("mode", np.arange(1, d.size + 1), "1"),
+        ("plane", list(pairs.beam_kinds), ""),
+        ("beam", pairs.beam_hz, "Hz"),
+        ("solid_mode", pairs.solid_index + 1, "1"),
+        ("solid", pairs.solid_hz, "Hz"),
+        ("difference", d, "1"),
+        ("mac", pairs.mac, "1"),
+    ])
+    i = int(np.argmax(np.abs(d)))
+    attrs = {
+        "n_dof": (int(pairs.solid.n_dof), "1"),
+        "stop_reason": (f"one mesh in the bore ({params['mesh']})", ""),
+        "worst_difference": (float(d[i]), "1"), "worst_mode": (i + 1, "1"),
+        "bore_diameter": (float(D), "m"), "liner_stiffness": (float(k), "N/m^2"),
+        "groove_stiffness": (float(groove), "N/m^2"),
+        "gas_pressure": (float(bore.gas_pressure), "Pa"),
+        "prestress": (int(bool(prestress)), "1"), "solid_contact": (contact, ""),
+        "tangential_force": (float(state.tangential_force), "N"),
+        "p0": (float(state.p0), "Pa"), "largest_gap": (float(state.largest_gap), "m"),
+        "contact_fraction": (float(np.mean(state.line_load > 0.0)), "1"),
+        **material_attrs(cmp.installation.ring.material),
+        **free_shape_attrs(cmp.installation.ring),
+    }
+    arrays = {"frequencies": (pairs.beam_hz, "Hz"), "solid_frequencies": (pairs.solid_hz, "Hz")}
+    return CaseResult(attrs=attrs, arrays=arrays, tables={"pairs": table})
+
+
+def _check(params: dict) -> None:
+    """The material; the bore keys only with ``in_bore``, and nothing of the free solid's
+    error ladder or clamp with it (one ``error:`` line naming the key)."""
+    from ringsuite.bore.bore import parse_distortion
+    from ringsuite.errors import RingsuiteError
+
+    check_material(params)
+    if params.get("in_bore") is None:
+        given = [k for k in IN_BORE_KEYS if params.get(k) is not None]
+        if given:
+            raise ParamError(f"{given[0]!r} belongs to the installed ring: give 'in_bore' (the "
+                             "bore diameter) or leave it out", given[0])
+        return
+    for key, default, why in (("bc", "free-free", "the installed ring's ends are the bore's"),
+                              ("tol", PARAMS["tol"].default, "the in-bore solid has no error "
+                               "ladder (one mesh: 'mesh')"),
+                              ("max_dof", PARAMS["max_dof"].default, "the in-bore solid has no "
+                               "error ladder (one mesh: 'mesh')")):
+        if params.get(key) != default:
+            raise ParamError(f"'in_bore' with {key!r} = {params[key]!r}: {why}", key)
+    if params.get("distortion"):
+        from ringsuite.bore.bore import Bore
+
+        try:
+            Bore(params["in_bore"], parse_distortion(params["distortion"]))
+        except RingsuiteError as exc:
+            raise ParamError(str(exc), "distortion") from None
+
+
 register_case_kind(
-    "beam_vs_solid", run_beam_vs_solid, PARAMS, validate=check_material,
+    "beam_vs_solid", run_beam_vs_solid, PARAMS, validate=_check,
     version=library_version(),
     outputs=("pairs", "frequencies", "solid_frequencies", "n_dof", "stop_reason", "converged",
              "worst_difference", "worst_mode", "worst_difference_classical",
-             "worst_mode_classical", "free_shape", *MATERIAL_OUTPUTS),
+             "worst_mode_classical", "free_shape", "kappa_min", "kappa_max",
+             "free_gap_running_face", "bore_diameter", "liner_stiffness",
+             "groove_stiffness", "gas_pressure", "prestress", "solid_contact",
+             "tangential_force", "p0", "largest_gap", "contact_fraction", *MATERIAL_OUTPUTS),
     doc="curved beam vs the 3D solid refined to a tolerance, modes paired by MAC "
         "(both with G = E/2(1+nu))")

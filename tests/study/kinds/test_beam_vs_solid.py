@@ -133,3 +133,101 @@ free_shape = "uniform"
     declared = set(get_case_kind("beam_vs_solid").outputs)
     written = {*circle.attrs, *circle.arrays, *circle.tables}
     assert written <= declared, written - declared
+
+
+IN_BORE_STUDY = """
+[study]
+name = "bvsbore"
+kind = "beam_vs_solid"
+[defaults]
+section = "paper_rectangle"
+R = "42.878mm"
+gap = "11.92mm"
+free_shape = "uniform"
+in_bore = "89mm"
+groove_stiffness = 1e10
+mesh = "coarse"
+n_modes = 3
+[[case]]
+id = "cold"
+[[case]]
+id = "gas-line"
+gas_pressure = 5e5
+solid_contact = "line"
+"""
+#: The same two rings on the command line (``compare --in-bore``).
+IN_BORE_CLI = ["compare", "--section", "paper_rectangle", "--radius", "42.878mm", "--gap",
+               "11.92mm", "--free-shape", "uniform", "--in-bore", "89mm", "--groove-stiffness",
+               "1e10", "--mesh", "coarse", "--modes", "3", "--json"]
+
+
+def test_the_bore_keys_run_what_compare_in_bore_runs(tmp_path_factory, capsys):
+    """Two in-bore cases (rung 1: cold on the face; 5 bar on the contact line) against
+    ``ringsuite compare --in-bore`` of the same inputs: the same pairs to 1e-9, the bore's
+    settings in the store with their units."""
+    import json
+
+    from ringsuite.cli.main import main
+    from ringsuite.study.registry import get_case_kind
+
+    store = run_study_text(tmp_path_factory, IN_BORE_STUDY, "bvsbore")
+    for cid, extra in (("cold", []), ("gas-line", ["--gas-pressure", "5bar",
+                                                  "--solid-contact", "line"])):
+        assert main([*IN_BORE_CLI, *extra]) == 0
+        cli = json.loads(capsys.readouterr().out)["results"]
+        res = store.cases[cid].result
+        t = res.tables["pairs"]
+        for col, key in (("beam", "beam_hz"), ("solid", "solid_hz"), ("mac", "mac"),
+                         ("difference", "difference")):
+            np.testing.assert_allclose(np.asarray(t[col], float),
+                                       [p[key] for p in cli["pairs"]], rtol=1e-9)
+        assert [int(m) for m in t["solid_mode"]] == [p["solid_mode"] for p in cli["pairs"]]
+        assert res.attrs["n_dof"].value == cli["solid_n_dof"]
+        assert res.attrs["tangential_force"].value == pytest.approx(
+            cli["installed"]["tangential_force_N"], rel=1e-12)
+        assert res.attrs["groove_stiffness"].unit == "N/m^2"
+    gas = store.cases["gas-line"].result.attrs
+    assert (gas["gas_pressure"].value, gas["gas_pressure"].unit) == (5e5, "Pa")
+    assert gas["solid_contact"].value == "line"
+    assert store.cases["cold"].result.attrs["gas_pressure"].value == 0.0
+    declared = set(get_case_kind("beam_vs_solid").outputs)
+    res = store.cases["cold"].result
+    assert {*res.attrs, *res.arrays, *res.tables} <= declared
+    rows = [ln for ln in render_beam_vs_solid(store).markdown.splitlines()
+            if ln.startswith("| paper_rectangle | in a 89 mm bore |")]
+    assert len(rows) == 2 * (1 + 3)                     # two summaries, three modes each
+
+
+@pytest.mark.parametrize("lines, key, words", [
+    ('gas_pressure = 1e5', "gas_pressure", ["'gas_pressure'", "in_bore"]),
+    ('solid_contact = "line"', "solid_contact", ["'solid_contact'", "in_bore"]),
+    ('in_bore = "89mm"\nbc = "clamped-free"', "bc", ["'bc'", "bore"]),
+    ('in_bore = "89mm"\ntol = 0.01', "tol", ["'tol'", "error ladder"]),
+    ('in_bore = "89mm"\ndistortion = "13:5:0"', "distortion", ["distortion", "13"]),
+    ('in_bore = "89mm"\nsolid_contact = "band"', "solid_contact", ["solid_contact", "band"]),
+    ('in_bore = "89mm"\ngroove = 1e9', "groove", ["groove", "groove_stiffness"]),
+])
+def test_inconsistent_bore_keys_are_one_error_naming_the_key(lines, key, words):
+    """Bore keys without ``in_bore``, the free solid's ladder or a clamp with it, a bad
+    distortion or contact, an unknown key: one error naming the key and its line in the
+    file (the command's one ``error:`` line)."""
+    from ringsuite.errors import RingsuiteError
+    from ringsuite.study.file import parse_study
+
+    text = f"""
+[study]
+name = "bad"
+kind = "beam_vs_solid"
+[[case]]
+id = "c"
+section = "paper_rectangle"
+R = 0.042878
+gap = 0.0119
+{lines}
+"""
+    with pytest.raises(RingsuiteError) as err:
+        parse_study(text, "bad.toml")
+    line = next(i for i, ln in enumerate(text.splitlines()) if ln.startswith(key)) + 1
+    assert str(err.value).startswith(f"bad.toml:{line}:"), str(err.value)
+    for w in words:
+        assert w in str(err.value), (w, str(err.value))
