@@ -83,3 +83,33 @@ def test_the_prestressed_twist_is_the_solids_within_2_percent(name):
     solid, beam = c.back_factors()
     assert beam == pytest.approx(solid, rel=2e-2)   # 2.986 / 2.994; 3.491 / 3.519
     assert 2.5 < solid < 4.0                        # the pre-stress matters
+
+
+@pytest.fixture(scope="module", params=sorted(RUNGS))
+def gas(request):
+    """5 bar behind the ring on both models, the same converged rungs."""
+    from ringsuite.bore.solid_check import gas_contact_load
+
+    sec = library_section(request.param)
+    des = design_free_shape(D, 0.3e-3, UNIFORM, DesignSection.from_section(sec), MAT.E, ft=12.0)
+    ring = Ring.from_section(sec, None, None, free_shape=des.free_shape, material=MAT)
+    spec = mesh_level(RUNGS[request.param])
+    return (gas_contact_load(ring, D, 5e5, spec),
+            solid_check(ring, D, spec, shears=(False,))[False],
+            solid_check(ring, D, spec, shears=(False,), gas_pressure=5e5)[False])
+
+
+def test_the_gas_adds_p_h_to_the_contact_and_keeps_the_face_and_twist(gas):
+    """docs/bore.md, "The gas on the solid": the solid's added contact line load is the
+    closed form p ∫ r |dz| / (D/2) and the beam's mean (measured within 1.4e-5); with
+    5 bar the face and twist bounds of the converged rungs hold (measured 4.4-4.5e-5 and
+    1.4-1.5e-4), and the gas's own back twist is the beam's within 1 % (0.1-0.3 %)."""
+    load, dry, wet = gas
+    assert load.solid == pytest.approx(load.closed_form, rel=5e-5)
+    assert load.solid == pytest.approx(float(np.mean(load.beam)), rel=5e-5)
+    assert load.solid_residual < 5e-5
+    assert wet.face_error < 2e-4
+    assert wet.twist_error < 1e-3
+    (s0, b0), (s1, b1) = dry.at_back(), wet.at_back()
+    assert abs(b1 - b0) > math.radians(0.03 / 60)
+    assert s1 - s0 == pytest.approx(b1 - b0, rel=1e-2)
