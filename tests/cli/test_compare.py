@@ -105,12 +105,25 @@ def test_closed_ring_pairs_each_beam_pair_with_a_solid_pair(capsys):
     assert pairs[0]["beam_hz"] == pytest.approx(pairs[1]["beam_hz"], rel=1e-8)
 
 
+def _installed_isotropic_rectangle():
+    """The beam installation of ARGS's ring with ``--free-shape uniform --in-bore 89mm``, as
+    compare builds it (G = E/2(1+ν)), built here directly."""
+    from ringsuite.bore.install import Installation
+
+    mat = Material()
+    ring = Ring.from_section(library_section("paper_rectangle"), 44.5e-3, 12e-3,
+                             radius_is="outer",
+                             material=Material(E=mat.E, G=mat.G_isotropic, rho=mat.rho,
+                                               nu=mat.nu)).with_free_shape("uniform", 0.3e-3,
+                                                                           89e-3)
+    return Installation(ring, 89e-3)
+
+
 def test_in_bore_pairs_the_installed_beam_with_the_installed_solid(capsys):
     """``--in-bore``: the beam's frequencies are the in-bore beam's of the same ring with
     G = E/2(1+ν), solved directly; on the contact line with the groove the solid's pair
     with them by MAC > 0.99 within 3 % (coarse rung; docs/bore.md)."""
     from ringsuite.bore.bore import Bore
-    from ringsuite.bore.install import Installation
     from ringsuite.bore.modes import in_bore_modes, liner_stiffness
 
     args = [*ARGS, "--free-shape", "uniform", "--in-bore", "89mm", "--solid-contact", "line",
@@ -121,13 +134,7 @@ def test_in_bore_pairs_the_installed_beam_with_the_installed_solid(capsys):
     assert out["inputs"]["groove_stiffness_N_per_m2"] == 1e10
     res = out["results"]
     assert res["installed"]["closed_gap_m"] > 0 and len(res["solid_rigid_frequencies_hz"]) == 1
-    mat = Material()
-    ring = Ring.from_section(library_section("paper_rectangle"), 44.5e-3, 12e-3,
-                             radius_is="outer",
-                             material=Material(E=mat.E, G=mat.G_isotropic, rho=mat.rho,
-                                               nu=mat.nu)).with_free_shape("uniform", 0.3e-3,
-                                                                           89e-3)
-    inst = Installation(ring, 89e-3)
+    inst = _installed_isotropic_rectangle()
     state = inst.solve(Bore(89e-3, contact_stiffness=liner_stiffness(89e-3)))
     ref = in_bore_modes(inst, state, 3, groove_stiffness=1e10)
     np.testing.assert_allclose([p["beam_hz"] for p in res["pairs"]], ref.frequencies_hz,
@@ -141,7 +148,6 @@ def test_in_bore_takes_the_gas_pressure_in_the_bores_vocabulary(capsys):
     ``bore_gas_pressure_Pa``; the installed state carries it (Ft is the ring's, p0 too) and
     the beam's frequencies are its in-bore modes with that gas (solved directly)."""
     from ringsuite.bore.bore import Bore
-    from ringsuite.bore.install import Installation
     from ringsuite.bore.modes import in_bore_modes, liner_stiffness
 
     args = [*ARGS, "--free-shape", "uniform", "--in-bore", "89mm", "--groove-stiffness",
@@ -150,13 +156,7 @@ def test_in_bore_takes_the_gas_pressure_in_the_bores_vocabulary(capsys):
     out = json.loads(capsys.readouterr().out)
     assert out["inputs"]["bore_gas_pressure_Pa"] == 5e5
     assert out["results"]["installed"]["bore"]["gas_pressure_Pa"] == 5e5
-    mat = Material()
-    ring = Ring.from_section(library_section("paper_rectangle"), 44.5e-3, 12e-3,
-                             radius_is="outer",
-                             material=Material(E=mat.E, G=mat.G_isotropic, rho=mat.rho,
-                                               nu=mat.nu)).with_free_shape("uniform", 0.3e-3,
-                                                                           89e-3)
-    inst = Installation(ring, 89e-3)
+    inst = _installed_isotropic_rectangle()
     bore = Bore(89e-3, contact_stiffness=liner_stiffness(89e-3), gas_pressure=5e5)
     ref = in_bore_modes(inst, inst.solve(bore, groove_stiffness=1e10), 3,
                         groove_stiffness=1e10)

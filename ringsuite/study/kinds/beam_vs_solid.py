@@ -118,11 +118,7 @@ def run_beam_vs_solid(params: dict) -> CaseResult:
     d = pairs.difference
     err = pairs.solid_error_hz
     table = Table.from_columns([
-        ("mode", np.arange(1, d.size + 1), "1"),
-        ("plane", list(pairs.beam_kinds), ""),
-        ("beam", pairs.beam_hz, "Hz"),
-        ("solid_mode", pairs.solid_index + 1, "1"),
-        ("solid", pairs.solid_hz, "Hz"),
+        *_pair_columns(pairs),
         ("solid_error", err, "Hz"),
         ("solid_relative_error", err / pairs.solid_hz, "1"),
         ("difference", d, "1"),
@@ -150,6 +146,13 @@ def run_beam_vs_solid(params: dict) -> CaseResult:
     return CaseResult(attrs=attrs, arrays=arrays, tables={"pairs": table})
 
 
+def _pair_columns(pairs) -> list:
+    """The ``pairs`` table's first columns: mode, plane, beam [Hz], solid_mode, solid [Hz]."""
+    return [("mode", np.arange(1, pairs.beam_hz.size + 1), "1"),
+            ("plane", list(pairs.beam_kinds), ""), ("beam", pairs.beam_hz, "Hz"),
+            ("solid_mode", pairs.solid_index + 1, "1"), ("solid", pairs.solid_hz, "Hz")]
+
+
 def run_in_bore(params: dict) -> CaseResult:
     """The ring installed in the bore ``in_bore``: the beam's in-bore modes beside the 3D
     solid's on the rung ``mesh``, as ``compare --in-bore``."""
@@ -175,15 +178,8 @@ def run_in_bore(params: dict) -> CaseResult:
                           groove_stiffness=groove, prestress=prestress, contact=contact)
     pairs, state = cmp.pairs, cmp.installed
     d = pairs.difference
-    table = Table.from_columns([
-        ("mode", np.arange(1, d.size + 1), "1"),
-        ("plane", list(pairs.beam_kinds), ""),
-        ("beam", pairs.beam_hz, "Hz"),
-        ("solid_mode", pairs.solid_index + 1, "1"),
-        ("solid", pairs.solid_hz, "Hz"),
-        ("difference", d, "1"),
-        ("mac", pairs.mac, "1"),
-    ])
+    table = Table.from_columns([*_pair_columns(pairs), ("difference", d, "1"),
+                                ("mac", pairs.mac, "1")])
     i = int(np.argmax(np.abs(d)))
     attrs = {
         "n_dof": (int(pairs.solid.n_dof), "1"),
