@@ -20,10 +20,12 @@
 * :mod:`~ringsuite.bore.modes` -- the in-bore modes, linearised about the installed state;
 * :mod:`~ringsuite.bore.solid_check` -- the beam's installed load on the 3D solid of the
   same free ring (linear about the installed circle with the free shape's eigenstrain):
-  its running face against the bore, its twist against the beam's;
+  its running face against the bore, its twist against the beam's, a gas pressure on both
+  (the solid's inner face) and the contact line load it adds;
 * :mod:`~ringsuite.bore.solid_modes` -- the 3D solid's in-bore modes: the solid linearised
   about the beam's installed load on it (K_σ, the liner over the running face or on the
-  contact line, the contact load's stiffness, the pressing tips, the groove);
+  contact line, the contact load's stiffness, the gas on the inner face as a follower
+  pressure, the pressing tips, the groove);
 * :mod:`~ringsuite.bore.plot` -- polar figures of the line load and the gap.
 
 Rank: after ``beam``, ``solid`` and ``modal`` (it builds the beam's K; its solid check
