@@ -12,7 +12,10 @@
 3. The solid check with and without 5 bar: face / m, twist error, back twist of both.
 4. The in-bore modes with and without 5 bar (paper rectangle, groove 1e10 N/m², per rung
    of ``--modes``): the beam in its bore, the beam with its liner load at the contact
-   line's material point (``liner='dead'``), the solid on the line and on the face.
+   line's material point (``liner='material'``), the solid on the line and on the face.
+5. The cold case (paper_table3, 12 mm gap, the mean plane held; G = E/2(1+ν)): the beam in
+   its bore and with ``liner='material'``, beside the solid's of
+   tools/bore_solid_modes_measure.py.
 """
 
 from __future__ import annotations
@@ -96,7 +99,8 @@ def modes(levels) -> None:
     inst = Installation(ring, D)
     k = liner_stiffness(D)
     states = [inst.solve(Bore(D, contact_stiffness=k, gas_pressure=p)) for p in (0.0, P)]
-    for label, liner in (("beam in its bore", "central"), ("beam, liner at the line", "dead")):
+    for label, liner in (("beam in its bore", "central"),
+                         ("beam, liner at the line", "material")):
         f = [in_bore_modes(inst, s, 6, groove_stiffness=1e10, liner=liner).frequencies_hz
              for s in states]
         print(f"  {label:26s} {np.round(f[0], 1)}\n  {'':26s} {np.round(f[1], 1)}")
@@ -109,6 +113,20 @@ def modes(levels) -> None:
                   f"  {'':26s} {np.round(f[1], 1)}  ({time.process_time() - t:.1f} s CPU)")
 
 
+def cold() -> None:
+    print("\n5. the cold case, paper_table3 (44.5 mm, 12 mm gap, uniform, 89 mm bore) [Hz]")
+    iso = Material(E=MAT.E, G=MAT.G_isotropic, rho=MAT.rho, nu=MAT.nu)
+    ring = Ring.from_section(library_section("paper_table3"), 44.5e-3, 12e-3, material=iso
+                             ).with_free_shape("uniform", 0.3e-3, D)
+    inst = Installation(ring, D)
+    state = inst.solve(Bore(D, contact_stiffness=liner_stiffness(D)))
+    f = {liner: in_bore_modes(inst, state, 8, liner=liner).frequencies_hz
+         for liner in ("central", "material")}
+    for liner, v in f.items():
+        print(f"  beam, liner {liner:9s} {np.round(v, 2)}")
+    print(f"  material / central - 1 [%] {np.round(100 * (f['material'] / f['central'] - 1), 2)}")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--levels", default="1,2")
@@ -119,6 +137,7 @@ def main() -> None:
     contact_loads(levels)
     checks(levels)
     modes([int(x) for x in a.modes.split(",")])
+    cold()
 
 
 if __name__ == "__main__":

@@ -114,6 +114,10 @@ def contact_foundation(inst, installed, stiffness: float) -> sp.csr_matrix:
     return ((Kf + Kf.T) * 0.5).tocsr()
 
 
+#: How the liner's load acts in the pre-stress (:func:`prestress_stiffness`).
+LINER_LOADS = ("central", "dead", "material")
+
+
 def prestress_stiffness(inst, installed, moments: bool = True,
                         liner: str = "central") -> sp.csr_matrix:
     """K_G of the installed hoop force (and, with ``moments``, of the installed moments and
@@ -122,14 +126,19 @@ def prestress_stiffness(inst, installed, moments: bool = True,
 
     ``liner``: ``"central"`` (the liner's load points at the bore's axis from wherever the
     contact point is, and passes through the crowned face's centre as the section twists:
-    the ring in its bore) or ``"dead"`` (fixed in direction at material points of the face:
-    the 3D solid check's prescribed load, whose point twists with the section).
+    the ring in its bore), ``"dead"`` (fixed in direction at material points of the face:
+    the 3D solid check's prescribed load, whose point twists with the section) or
+    ``"material"`` (pointing at the bore's axis from the contact line's material point,
+    which twists with the section: the 3D solid's liner on its contact line,
+    :mod:`ringsuite.bore.solid_modes`; docs/bore.md, "The paper's ring in its bore, solid
+    against beam").
     """
     if installed.displacement is None:
         raise RingsuiteError("the installed state carries no displacement (solve it with "
                              "Installation.solve)")
-    if liner not in ("central", "dead"):
-        raise RingsuiteError(f"liner load must be 'central' or 'dead', got {liner!r}")
+    if liner not in LINER_LOADS:
+        raise RingsuiteError(f"liner load must be one of {', '.join(LINER_LOADS)}, got "
+                             f"{liner!r}")
     ref, m = inst.ref, inst.mult
     sec, geo, R = ref.model.ring.section, ref.geometry, ref.radius
     s, w = m.quad_s, m.quad_w * R / (0.5 * inst.diameter)      # centroid-length weights
@@ -142,10 +151,10 @@ def prestress_stiffness(inst, installed, moments: bool = True,
     eta_c, zeta_c = geo.outer - sec.y_alpha, geo.z_contact - sec.z_alpha
     for at, wt, load in ((s, w, F), (ends, np.ones(2), P)):   # the tips' point forces too
         if np.any(load):
-            if liner == "central":
+            if liner in ("central", "material"):
                 terms += central_load_terms(ref, at, wt, load, eta_c, zeta_c, R + geo.outer)
             terms += load_height_terms(ref, at, wt, -load, eta_c, zeta_c,
-                                       twist=liner == "dead")
+                                       twist=liner in ("dead", "material"))
     p = installed.bore.gas_pressure
     if p:
         eta_g, zeta_g = geo.gas_offset - sec.y_alpha, geo.gas_axial(R) - sec.z_alpha
@@ -172,8 +181,8 @@ def in_bore_modes(inst, installed, n_modes: int = 10, stiffness: float | None = 
     ``stiffness`` [N/m²]: the liner's, default the bore's contact stiffness;
     ``groove_stiffness`` [N/m²]: the groove's axial support (0: none); ``prestress``: the
     hoop force's geometric stiffness and the loads' stiffness; ``liner``: the liner's load
-    in it, ``central`` (the ring in its bore) or ``dead`` (at the contact line's material
-    point, twisting with the section: the 3D solid on its contact line;
+    in it, :data:`LINER_LOADS` (``central``: the ring in its bore; ``material``: from the
+    contact line's material point, as the 3D solid on its contact line;
     :func:`prestress_stiffness`).
 
     Raises

@@ -119,13 +119,12 @@ def test_the_gas_moves_the_solids_modes_as_the_beams(paper_rectangle):
     """5 bar behind the paper's rectangle in its bore (groove 1e10 N/m², rung 1): on the
     beam's contact line the solid's liner load sits at the line's material point and Δq =
     p h there twists with the section, so its first mode falls by the beam's with its
-    liner so (``liner='dead'``; measured −84.9 against −87.6 Hz, −1.8 %); the beam in its
-    bore (the liner's load through the crown's centre) moves by < 0.01 %, and the solid over
-    the face's height by < 0.2 % (its face's twist support dominates)."""
+    liner so (``liner='material'``; measured −84.9 against −87.6 Hz, −1.8 %); the beam in
+    its bore (the liner's load through the crown's centre) moves by < 0.01 %."""
     inst, state = paper_rectangle
     gas = inst.solve(Bore(D, contact_stiffness=liner_stiffness(D), gas_pressure=5e5))
-    beam = [in_bore_modes(inst, s, 2, groove_stiffness=1e10, liner="dead").frequencies_hz[0]
-            for s in (state, gas)]
+    beam = [in_bore_modes(inst, s, 2, groove_stiffness=1e10,
+                          liner="material").frequencies_hz[0] for s in (state, gas)]
     line = [solid_in_bore_modes(inst, s, 4, spec=mesh_level(1), groove_stiffness=1e10,
                                 contact="line").frequencies_hz[0] for s in (state, gas)]
     assert line[1] - line[0] == pytest.approx(beam[1] - beam[0], rel=0.1)

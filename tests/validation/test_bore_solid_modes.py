@@ -67,8 +67,8 @@ def paper_ring():
     return inst, inst.solve(Bore(D, contact_stiffness=liner_stiffness(D)))
 
 
-def _paired(inst, state, lvl, n=8, **kw):
-    beam = in_bore_modes(inst, state, n, **kw)
+def _paired(inst, state, lvl, n=8, liner="central", **kw):
+    beam = in_bore_modes(inst, state, n, liner=liner, **kw)
     solid = solid_in_bore_modes(inst, state, n + 4, spec=mesh_level(lvl), contact="line",
                                 **kw)
     sl = solid.centroid_line
@@ -97,6 +97,21 @@ def test_paper_ring_cold_with_its_mean_plane_held(paper_ring):
     assert np.all(mac > 0.99) and np.all(np.abs(diff) < 5e-3), diff
     _, diff, mac = _paired(inst, state, 2, n=6)
     assert np.all(mac[2:] > 0.99) and np.all(np.abs(diff[2:]) < 1e-2), diff
+
+
+def test_paper_ring_cold_is_the_beam_with_its_liner_load_at_the_contact_point(paper_ring):
+    """The cold case's two lowest modes, 1.3 % and 0.8 % below the beam in its bore, are the
+    solid's liner load at its contact line's material point (the line's node twists with the
+    section: −½ q η_c φ²), which the beam in its bore leaves out (its load through the
+    crown's centre): the beam with it (``liner="material"``) pairs with the solid within
+    0.1 % on modes 1-4 (rung 2, measured +0.05, +0.01, +0.03, +0.07 %; +0.03, 0.00, 0.00,
+    0.00 % at rung 3, docs/bore.md)."""
+    inst, state = paper_ring
+    _, diff, mac = _paired(inst, state, 2, n=6, liner="material")
+    assert np.all(mac > 0.99)
+    assert np.all(np.abs(diff[:4]) < 1e-3) and np.all(np.abs(diff) < 5e-3), diff
+    _, central, _ = _paired(inst, state, 2, n=2)
+    assert central[0] < -1e-2                     # −1.27 % against the beam in its bore
 
 
 @pytest.mark.parametrize("frac", [0.3, -0.6])
