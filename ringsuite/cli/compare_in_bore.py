@@ -92,8 +92,9 @@ def run_compare_in_bore(args: argparse.Namespace) -> int:
         return 0
     print(f"{ring.shape.name or args.section} in a {bore.diameter * 1e3:.5g} mm bore "
           f"(centroid R = {inst.ref.radius * 1e3:.4f} mm), liner {bore.contact_stiffness:.3g} "
-          f"N/m^2 on the solid's {contact}, groove {groove:.3g} N/m^2, pre-stress "
-          f"{'on' if args.prestress else 'off'}; solid {solid.n_dof} DOF; beam G = E/2(1+nu)")
+          f"N/m^2 on the solid's {contact}, groove {groove:.3g} N/m^2, gas "
+          f"{bore.gas_pressure / 1e5:.4g} bar, pre-stress {'on' if args.prestress else 'off'}; "
+          f"solid {solid.n_dof} DOF; beam G = E/2(1+nu)")
     print(pairs.to_markdown())
     return 0
 
