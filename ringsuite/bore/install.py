@@ -117,15 +117,11 @@ class Installation:
         fg = self.gas_load(bore.gas_pressure)
         Gg = self.flex.solve(fg) if bore.gas_pressure else np.zeros_like(self.Gf)
         f = self.ref.eigen_load + fg
-        H = self.W.copy()
-        if bore.contact_stiffness is not None:
-            n0 = 1 if self.mult.tips else 0
-            n1 = H.shape[0] - n0
-            H[n0:n1, n0:n1] += self.mult.gram / bore.contact_stiffness
+        C = self.liner_compliance(bore.contact_stiffness)
+        H = self.W if C is None else self.W + C
         b0 = self.mult.weighted(self.initial_gap(bore))
         b = b0 - self.mult.B @ (self.Gf + Gg)
         e = self.Rt.T @ f
-        C = None if bore.contact_stiffness is None else H - self.W
         primal = {}
 
         def polish(act):
@@ -154,6 +150,18 @@ class Installation:
                                                         groove_stiffness)
             out = with_second_order(self, out, x2, load_factor, time.perf_counter() - t1)
         return out
+
+    def liner_compliance(self, stiffness: float | None) -> np.ndarray | None:
+        """The elastic liner's compliance C [m/N per multiplier pair] of the multipliers:
+        the line load's Gram over the liner's ``stiffness`` [N/m²], zero on the tips' point
+        contacts (rigid); None for a rigid liner (``stiffness`` None)."""
+        if stiffness is None:
+            return None
+        C = np.zeros_like(self.W)
+        n0 = 1 if self.mult.tips else 0
+        n1 = C.shape[0] - n0
+        C[n0:n1, n0:n1] = self.mult.gram / stiffness
+        return C
 
     def _check_presses(self, bore: Bore) -> None:
         """Refuse a ring that nothing presses onto the liner (it would float in the bore)."""

@@ -29,6 +29,7 @@ its first load: it seeks modes above a positive shift.)
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
@@ -37,82 +38,206 @@ import scipy.sparse.linalg as spla
 from ringsuite.errors import RingsuiteError
 
 
-def _kkt(K: sp.spmatrix, rows: sp.spmatrix, block: sp.spmatrix | None):
-    """[K, Cᵀ; C, −B] (CSC) and its SuperLU."""
+@dataclass(frozen=True)
+class KKT:
+    """The saddle matrix [K, Cᵀ; C, −B] (CSC) and the SuperLU of its Jacobi-scaled form.
+
+    Attributes
+    ----------
+    matrix : scipy.sparse.csc_matrix
+        The unscaled matrix (the refinement's residuals are taken on it).
+    lu : scipy.sparse.linalg.SuperLU
+        The LU of diag(d) · matrix · diag(d).
+    scale : numpy.ndarray
+        d: 1/√K_ii on the DOFs, 1/‖(C diag(d))_i‖ on the constraint rows.
+
+    The beam's K has diagonal entries from 3e-18 to 9e8 (SI: the quintic's second-derivative
+    DOFs of the warping and shear fields against the displacements): unscaled, one solve
+    was off by 2e-4…6e-4 in the energy norm (its residual 1e-15 relative) and by
+    its own size in the Euclidean norm, with bits that change with the BLAS's threads;
+    scaled, by 1e-10…2e-9 (docs/bore.md, "Stability").
+    """
+
+    matrix: sp.csc_matrix
+    lu: spla.SuperLU
+    scale: np.ndarray
+
+    def solve(self, rhs: np.ndarray) -> np.ndarray:
+        """matrix⁻¹ rhs (one or more columns), without refinement."""
+        d = self.scale if rhs.ndim == 1 else self.scale[:, None]
+        return d * self.lu.solve(d * rhs)
+
+
+def _kkt(K: sp.spmatrix, rows: sp.spmatrix, block: sp.spmatrix | None) -> KKT:
+    """:class:`KKT` of [K, Cᵀ; C, −B] (C = ``rows``, B = ``block``), scaled by K's diagonal."""
     A = sp.bmat([[K, rows.T], [rows, None if block is None else -block]], format="csc")
-    return A, spla.splu(A)
+    dk = 1.0 / np.sqrt(np.abs(K.diagonal()))
+    rs = sp.csr_matrix(rows) @ sp.diags(dk)
+    dr = 1.0 / np.sqrt(np.asarray(rs.multiply(rs).sum(axis=1)).ravel())
+    d = np.r_[dk, dr]
+    Ds = sp.diags(d)
+    return KKT(A, spla.splu((Ds @ A @ Ds).tocsc()), d)
 
 
 def constrained_solve(K: sp.spmatrix, rows: sp.spmatrix, block: sp.spmatrix | None,
-                      f: np.ndarray, c: np.ndarray, factored=None
+                      f: np.ndarray, c: np.ndarray, factored: KKT | None = None
                       ) -> tuple[np.ndarray, np.ndarray]:
     """x and the multipliers μ of
 
         [K  Cᵀ] [x]   [f]
         [C  −B] [μ] = [c]      (C = ``rows``, B = ``block``: positive semi-definite, or None)
 
-    by SuperLU and two steps of iterative refinement on the system's own residual
-    (``factored``: the matrix and its LU from :func:`_kkt`, when made before)."""
-    A, lu = factored or _kkt(K, rows, block)
+    by the scaled SuperLU of :func:`_kkt` and two steps of iterative refinement on the
+    system's own residual (``factored``: the :class:`KKT`, when made before)."""
+    kkt = factored or _kkt(K, rows, block)
     rhs = np.r_[f, c]
-    z = lu.solve(rhs)
+    z = kkt.solve(rhs)
     for _ in range(2):
-        z += lu.solve(rhs - A @ z)
+        z += kkt.solve(rhs - kkt.matrix @ z)
     n = K.shape[0]
     return z[:n], z[n:]
 
 
+def liner_springs(liner: tuple[sp.spmatrix, np.ndarray] | None):
+    """X ↦ S X, S = Bᵀ C⁺ B the elastic liner's springs (``liner``: its active rows B and
+    their compliance C; None: a rigid liner, S = 0). Where C is singular (the tips' rigid
+    contacts) B x = C λ holds B x in C's range, and there the springs act (the rest of B x
+    is held at zero by the saddle solve)."""
+    if liner is None:
+        return np.zeros_like
+    B, C = liner
+    Cinv = np.linalg.pinv(np.asarray(C, dtype=float), hermitian=True)
+    return lambda X: B.T @ (Cinv @ (B @ X))
+
+
+def _largest_ritz(op, mprod, v0: np.ndarray, steps: int, tol: float,
+                  check: int = 4) -> tuple[float, float, np.ndarray]:
+    """(θ, r, y): the largest Ritz value of the operator ``op``, self-adjoint in the inner
+    product of ``mprod`` (positive definite on the space ``op`` maps into, which holds
+    ``v0``), by Lanczos with full reorthogonalisation, the Rayleigh–Ritz of the pencil on
+    the basis; r = ‖op y − θ y‖_M its residual (an eigenvalue lies within r of θ), y its
+    vector. Stops when r ≤ ``tol`` × the Ritz values' spread, or after ``steps``."""
+    n = v0.size
+    V, AV, MV = (np.empty((n, steps)) for _ in range(3))
+    v, Mv = v0, mprod(v0)
+    for j in range(steps):
+        norm = math.sqrt(max(float(v @ Mv), 0.0))
+        if norm == 0.0:                                   # an invariant subspace
+            break
+        V[:, j], MV[:, j] = v / norm, Mv / norm
+        AV[:, j] = op(V[:, j])
+        w = AV[:, j].copy()
+        for _ in range(2):                                # full reorthogonalisation
+            w -= V[:, :j + 1] @ (MV[:, :j + 1].T @ w)
+        v, Mv = w, mprod(w)
+        if (j + 1) % check == 0 or j + 1 == steps:
+            theta, r, _ = _ritz(V[:, :j + 1], AV[:, :j + 1], MV[:, :j + 1], mprod)
+            if r <= tol * max(abs(theta), 1e-300):
+                break
+    return _ritz(V[:, :j + 1], AV[:, :j + 1], MV[:, :j + 1], mprod)
+
+
+def _ritz(V, AV, MV, mprod):
+    """The largest Ritz pair on the M-orthonormal basis V (AV = op V) and its residual."""
+    G = MV.T @ AV
+    t, s = np.linalg.eigh(0.5 * (G + G.T))
+    y, Ay = V @ s[:, -1], AV @ s[:, -1]
+    d = Ay - t[-1] * y
+    return float(t[-1]), math.sqrt(max(float(d @ mprod(d)), 0.0)), y
+
+
 def eversion_load_factor(K: sp.spmatrix, K2: sp.spmatrix, rows: sp.spmatrix,
-                         block: sp.spmatrix | None, start: np.ndarray, k: int = 4,
-                         factored=None, liner: tuple[sp.spmatrix, np.ndarray] | None = None
-                         ) -> float:
-    """Λ [-]: the least factor on the pre-stress at which K + Λ K_σ (K_σ = K2 − K) is
-    singular on the constraints (``rows``, ``block`` as :func:`constrained_solve`): the
-    first eversion (or out-of-plane buckling) load over the installed one; ≤ 1 when the
-    installed ring has passed it; inf when the pre-stress stiffens every mode.
+                         block: sp.spmatrix | None, start: np.ndarray | None = None,
+                         factored: KKT | None = None,
+                         liner: tuple[sp.spmatrix, np.ndarray] | None = None,
+                         steps: int = 80, tol: float = 1e-8) -> float:
+    """Λ [-]: the least factor on the pre-stress at which K + S + Λ K_σ (K_σ = K2 − K, S the
+    elastic liner's springs, :func:`liner_springs`) is singular on the constraints
+    (``rows``, ``block`` as :func:`constrained_solve`): the first eversion (or out-of-plane
+    buckling) load over the installed one; < 1 when the installed ring has passed it; inf
+    when the pre-stress stiffens every mode.
 
-    From the ``k`` largest |1/κ| of K2 x = κ K x (ARPACK on x ↦ K2_c⁻¹ K x, K2_c⁻¹ the
-    constrained solve by the KKT matrix's LU, started from ``start``): a mode with κ → 0
-    is near its critical load, κ < 0 past it, and Λ = 1/(1 − κ_min). K is only applied,
-    never inverted: its near-null directions (the warping and shear fields'
-    second-derivative DOFs at the tips, 1e-16 of its scale after Jacobi scaling) map to
-    1/κ ≈ 0, out of the way; the pencil the other way round, K_c⁻¹ K_σ, was erratic on
-    them. On an elastic liner (``liner``: the active contact rows B and their compliance C,
-    the first rows of ``rows`` and block of ``block``) the KKT solve carries the liner's
-    springs S = Bᵀ C⁻¹ B, and so must the other side: the pencil is (K2 + S, K + S), the
-    load factor that of K + S + Λ K_σ (without S on the right, as before, the quotient
-    of a mode that moves the liner came out low: a stable ring could be refused)."""
+    Λ = 1/μ_max of the symmetric-definite pencil −K_σ x = μ (K + S) x on the constraints:
+    K + S is positive definite there whatever the pre-stress (the elastic ring held
+    against its rigid motions), so this is Lanczos on x ↦ (K + S)_c⁻¹ (−K_σ) x in the
+    (K + S) inner product, for which it is self-adjoint (:func:`_largest_ritz`, at most
+    ``steps`` solves, to ``tol``). The largest μ is the least Λ even past the first
+    critical load (μ > 1 there, however far), so a ring with Λ ≤ 1 cannot hide behind a
+    stable mode. (K + S)_c⁻¹ is the saddle solve of K with the liner's compliance on its
+    rows (``factored``: the :class:`KKT` of K from :func:`_kkt`; S is what it carries),
+    Jacobi-scaled: unscaled, its round-off had made Λ depend on the BLAS's threads. The
+    start (``start``, or a fixed random vector) has a share of every mode: the installed
+    displacement alone is symmetric, a closed ring's axisymmetric, and its Krylov space
+    misses the eversion modes. Where a μ_max ≪ the spectrum's spread is not resolved in
+    ``steps`` (a closed ring under gas, Λ ≈ 2e6), Λ = 1/(θ + r), θ the Ritz value and r
+    its residual: docs/bore.md, "Stability".
+    """
     n, m = K.shape[0], rows.shape[0]
-    _, lu = factored or _kkt(K2, rows, block)
-    if liner is not None:
-        B, C = liner
-        # C⁺: where C is singular B x = C λ holds B x in C's range, and there the springs
-        # act (the rest of B x is held at zero by the KKT solve)
-        Cinv = np.linalg.pinv(np.asarray(C, dtype=float), hermitian=True)
+    kkt = factored or _kkt(K, rows, block)
+    springs = liner_springs(liner)
+    Ks = (K2 - K).tocsr()
 
-        def springs(X: np.ndarray) -> np.ndarray:
-            return B.T @ (Cinv @ (B @ X))
-    else:
-        def springs(X: np.ndarray) -> np.ndarray:
-            return np.zeros_like(X)
+    def solve(v: np.ndarray) -> np.ndarray:
+        return kkt.solve(np.r_[v, np.zeros(m)])[:n]
 
-    def apply(v: np.ndarray) -> np.ndarray:
-        return lu.solve(np.r_[K @ v + springs(v), np.zeros(m)])[:n]
+    def stiffness(v: np.ndarray) -> np.ndarray:
+        return K @ v + springs(v)
 
-    op = spla.LinearOperator((n, n), matvec=apply, dtype=float)
-    v0 = apply(np.asarray(start, dtype=float) + 1e-3 * np.linspace(-1.0, 1.0, n))
-    _, vec = spla.eigs(op, k=k, which="LM", v0=v0, ncv=max(2 * k + 1, 20), tol=1e-8,
-                       maxiter=5000)
-    # κ of each Ritz vector by its Rayleigh quotient xᵀ K2 x / xᵀ K x: the vectors lie on
-    # the constraints (the operator's range), so a negative quotient is a certificate of
-    # instability whatever ARPACK's own (slightly non-normal, round-off) eigenvalue says
-    # (one such value, −1.59, came with a quotient of +0.2)
-    X = np.column_stack([vec.real, vec.imag])
-    X = X[:, np.linalg.norm(X, axis=0) > 0.0]
-    SX = springs(X)
-    kappa = float(np.min(np.einsum("ij,ij->j", X, K2 @ X + SX)
-                         / np.einsum("ij,ij->j", X, K @ X + SX)))
-    return 1.0 / (1.0 - kappa) if kappa < 1.0 else math.inf
+    v0 = np.random.default_rng(0).standard_normal(n) if start is None else start
+    theta, r, _ = _largest_ritz(lambda v: solve(-(Ks @ v)), stiffness,
+                                solve(stiffness(np.asarray(v0, dtype=float))), steps, tol)
+    mu = theta if r <= tol * abs(theta) else theta + r
+    return 1.0 / mu if mu > 0.0 else math.inf
+
+
+@dataclass(frozen=True)
+class SecondOrderSystem:
+    """The second-order state's matrices on one contact (SI per DOF).
+
+    Attributes
+    ----------
+    K, K2 : scipy.sparse.csr_matrix
+        The beam's stiffness (with the groove's support when given) and K + K_σ.
+    rows : scipy.sparse.csr_matrix
+        The constraints: the active contact rows B_A, then the held rigid motions (M R)ᵀ.
+    block : scipy.sparse.csr_matrix or None
+        The constraints' compliance (the liner's C_AA, zero on the held rows); None on a
+        rigid liner.
+    liner : tuple or None
+        (B_A, C_AA) of an elastic liner (:func:`liner_springs`), None on a rigid one.
+    active : numpy.ndarray
+        Indices of the active multipliers.
+    """
+
+    K: sp.csr_matrix
+    K2: sp.csr_matrix
+    rows: sp.csr_matrix
+    block: sp.csr_matrix | None
+    liner: tuple | None
+    active: np.ndarray
+
+
+def second_order_system(inst, installed, active: np.ndarray, compliance: np.ndarray | None,
+                        groove_stiffness: float = 0.0) -> SecondOrderSystem:
+    """:class:`SecondOrderSystem` of ``installed`` on the contact ``active`` (arguments as
+    :func:`second_order_displacement`)."""
+    from ringsuite.bore.modes import groove_support, prestress_stiffness
+
+    ia = np.flatnonzero(active)
+    B = sp.csr_matrix(inst.mult.B)[ia]
+    held = inst.MR4 if groove_stiffness == 0.0 else inst.MR4[:, :1]
+    rows = sp.vstack([B, sp.csr_matrix(held.T)]).tocsr()
+    h = held.shape[1]
+    block = liner = None
+    if compliance is not None:
+        CA = compliance[np.ix_(ia, ia)]
+        block = sp.block_diag([sp.csr_matrix(CA), sp.csr_matrix((h, h))]).tocsr()
+        liner = (B, CA)
+    K = inst.ref.model.K.tocsr()
+    if groove_stiffness > 0.0:
+        K = (K + groove_support(inst, groove_stiffness)).tocsr()
+    K2 = (K + prestress_stiffness(inst, installed)).tocsr()
+    return SecondOrderSystem(K, K2, rows, block, liner, ia)
 
 
 def second_order_displacement(inst, installed, active: np.ndarray, f: np.ndarray,
@@ -132,25 +257,8 @@ def second_order_displacement(inst, installed, active: np.ndarray, f: np.ndarray
         When the installed pre-stress has passed the ring's first eversion (or buckling)
         load: K + K_σ is not positive definite on the contact.
     """
-    from ringsuite.bore.modes import groove_support, prestress_stiffness
-
-    ia = np.flatnonzero(active)
-    B = sp.csr_matrix(inst.mult.B)[ia]
-    held = inst.MR4 if groove_stiffness == 0.0 else inst.MR4[:, :1]
-    rows = sp.vstack([B, sp.csr_matrix(held.T)]).tocsr()
-    h = held.shape[1]
-    block = None
-    if compliance is not None:
-        block = sp.block_diag([sp.csr_matrix(compliance[np.ix_(ia, ia)]),
-                               sp.csr_matrix((h, h))]).tocsr()
-    K = inst.ref.model.K.tocsr()
-    if groove_stiffness > 0.0:
-        K = (K + groove_support(inst, groove_stiffness)).tocsr()
-    K2 = (K + prestress_stiffness(inst, installed)).tocsr()
-    factored = _kkt(K2, rows, block)
-    liner = None if compliance is None else (B, compliance[np.ix_(ia, ia)])
-    load_factor = eversion_load_factor(K, K2, rows, block, installed.displacement,
-                                       factored=factored, liner=liner)
+    sy = second_order_system(inst, installed, active, compliance, groove_stiffness)
+    load_factor = eversion_load_factor(sy.K, sy.K2, sy.rows, sy.block, liner=sy.liner)
     if not load_factor > 1.0:
         raise RingsuiteError(
             f"the installed ring is unstable in the bore: its installed pre-stress (the "
@@ -160,7 +268,8 @@ def second_order_displacement(inst, installed, active: np.ndarray, f: np.ndarray
             f"support (--groove-stiffness of bore and modes --in-bore, study key "
             f"groove_stiffness), a lower tangential force (a smaller free gap) or a section "
             f"stiffer against eversion (larger I_yy)")
-    x, _ = constrained_solve(K2, rows, block, f, np.r_[b0[ia], np.zeros(h)], factored)
+    c = np.r_[b0[sy.active], np.zeros(sy.rows.shape[0] - sy.active.size)]
+    x, _ = constrained_solve(sy.K2, sy.rows, sy.block, f, c)
     return x, load_factor
 
 
@@ -184,5 +293,6 @@ def dead_load_displacement(inst, installed, prestress: bool = True) -> np.ndarra
     return x
 
 
-__all__ = ["constrained_solve", "dead_load_displacement", "eversion_load_factor",
-           "second_order_displacement"]
+__all__ = ["KKT", "SecondOrderSystem", "constrained_solve", "dead_load_displacement",
+           "eversion_load_factor", "liner_springs", "second_order_displacement",
+           "second_order_system"]

@@ -152,18 +152,106 @@ def test_the_eversion_load_factor_counts_the_elastic_liner_on_both_sides():
     assert lam == pytest.approx((1.0 + s) / c[0], rel=1e-8)
 
 
-def test_a_softer_liner_lowers_the_eversion_load_factor(capsys):
-    """The liner's springs support the ring: Λ on an elastic liner lies below the rigid
-    liner's and above 1 for a ring the rigid liner holds (the quotient without the springs
-    on both sides read 1.9e5 on a 1e8 N/m² liner where the rigid one reads 3: the circular
-    bevel ring of the bore command's help, lifting off between its tips and back)."""
+def _dense_load_factor(sy) -> float:
+    """The independent reference: Λ of K + S + Λ K_σ on the constraints' null space Z
+    (dense, Jacobi-scaled), S = Bᵀ C⁺ B and the part of B x outside C's range held, from the
+    symmetric-definite (K + S) x = ν (K2 + S) x (its Cholesky fails when K2 + S is not
+    positive definite on Z: unstable), Λ = ν_max / (ν_max − 1)."""
+    import scipy.linalg as la
+
+    K, K2, rows = sy.K.toarray(), sy.K2.toarray(), sy.rows.toarray()
+    S, held = np.zeros_like(K), rows
+    if sy.liner is not None:
+        B, C = sy.liner[0].toarray(), np.asarray(sy.liner[1])
+        c, V = la.eigh(C)
+        rng = c > 1e-12 * np.abs(c).max()
+        S = B.T @ ((V[:, rng] / c[rng]) @ V[:, rng].T) @ B
+        held = np.vstack([V[:, ~rng].T @ B, rows[B.shape[0]:]])
+    d = np.sqrt(np.diag(K))
+    Z = la.null_space(held / d)
+    A, A2 = (Z.T @ ((X + S) / np.outer(d, d)) @ Z for X in (K, K2))
+    nu = la.eigh(0.5 * (A + A.T), 0.5 * (A2 + A2.T), eigvals_only=True)[-1]
+    return nu / (nu - 1.0) if nu > 1.0 else math.inf
+
+
+@pytest.fixture(scope="module")
+def bevel_circle() -> Installation:
+    """The circular bevel ring of the bore command's help (lifts off between its tips and
+    the back), on a coarser beam for the dense reference: 525 DOF (the former driver read
+    Λ = 6.2e4 and 2.3e5 here on a 1e10 and a 1e8 N/m² liner with the groove, for 8.43)."""
+    ring = Ring.from_section(library_section("internal_bevel"), 45.1e-3, 12e-3,
+                             radius_is="outer", material=MAT)
+    return Installation(ring, D, elements=24, intervals=48)
+
+
+def _system(inst: Installation, stiffness: float | None, groove: float):
+    """The second-order system of one installed state and its production Λ."""
+    import ringsuite.bore.second_order as so
+
+    r = inst.solve(Bore(D, contact_stiffness=stiffness), warm=False, second_order=False)
+    C = inst.liner_compliance(stiffness)
+    return so.second_order_system(inst, r, inst._active, C, groove), r
+
+
+@pytest.mark.parametrize("groove", [0.0, 1e9])
+@pytest.mark.parametrize("stiffness", [None, 1e10, 1e8])
+def test_the_eversion_load_factor_is_the_dense_references(bevel_circle, stiffness, groove):
+    """Against the dense reference (1e-6), and the same from another start: the former
+    non-symmetric driver on the unscaled saddle solve read 2.96 (one BLAS thread) and 2.77
+    (two) for the rigid liner of this ring where the reference reads 2.60 (at 96 elements;
+    docs/bore.md, "Stability")."""
+    from ringsuite.bore.second_order import eversion_load_factor
+
+    inst = bevel_circle
+    sy, _ = _system(inst, stiffness, groove)
+    lam = inst.solve(Bore(D, contact_stiffness=stiffness), warm=False,
+                     groove_stiffness=groove).eversion_load_factor
+    ref = _dense_load_factor(sy)
+    assert 1.5 < ref < 20.0                   # stable, finite: a load factor to compare
+    assert lam == pytest.approx(ref, rel=1e-6)
+    noise = np.random.default_rng(7).standard_normal(sy.K.shape[0])
+    other = eversion_load_factor(sy.K, sy.K2, sy.rows, sy.block, noise, liner=sy.liner)
+    assert other == pytest.approx(lam, rel=1e-9)
+
+
+def test_the_eversion_load_factor_rises_with_the_liners_springs(bevel_circle):
+    """At one installed state (one contact, one pre-stress): the springs α S add stiffness,
+    so Λ(α) = 1 / max μ of −K_σ x = μ (K + α S) x cannot fall as α grows, and the rigid
+    constraint (B_A x = 0, α → ∞) bounds it from above. (Across liners the installed state
+    changes too — 1e8 N/m² reads a higher Λ than 1e10 here — so no ordering holds there.)"""
+    from ringsuite.bore.second_order import eversion_load_factor
+
+    sy, r = _system(bevel_circle, 1e9, 0.0)
+    B, CA = sy.liner
+    na = sy.active.size
+    lams = []
+    for alpha in (0.1, 1.0, 10.0, 100.0):
+        block = sy.block.tolil()
+        block[:na, :na] = CA / alpha
+        lams.append(eversion_load_factor(sy.K, sy.K2, sy.rows, block.tocsr(),
+                                         r.displacement, liner=(B, CA / alpha)))
+    rigid = eversion_load_factor(sy.K, sy.K2, sy.rows, None, r.displacement)
+    assert np.all(np.diff(lams) >= -1e-9 * rigid)
+    assert lams[-1] <= rigid * (1 + 1e-9)
+    assert lams[-1] - lams[0] > 1e-6 * rigid                # the springs do matter here
+
+
+@pytest.mark.slow
+def test_the_eversion_load_factor_does_not_depend_on_the_blas_threads():
+    """The command of docs/bore.md's "Stability" with one and two BLAS threads: the same Λ
+    (it read 2.964 and 2.774 on a rigid liner before the saddle solve was scaled)."""
     import json
+    import os
+    import subprocess
+    import sys
 
-    from ringsuite.cli.main import main
-
-    lam = []
-    for k in ([], ["--contact-stiffness", "1e10"], ["--contact-stiffness", "1e8"]):
-        assert main(["bore", "--section", "internal_bevel", "--radius", "45.1mm", "--radius-is",
-                     "outer", "--gap", "12mm", "--bore", "89mm", "--json", *k]) == 0
-        lam.append(json.loads(capsys.readouterr().out)["results"]["eversion_load_factor"])
-    assert 1.0 < lam[2] < lam[1] <= lam[0] * (1 + 1e-6)
+    cmd = [sys.executable, "-m", "ringsuite", "bore", "--section", "internal_bevel",
+           "--radius", "45.1mm", "--radius-is", "outer", "--gap", "12mm", "--bore", "89mm",
+           "--json"]
+    for k in ([], ["--contact-stiffness", "1e10"]):
+        lam = []
+        for threads in ("1", "2"):
+            env = {**os.environ, "OPENBLAS_NUM_THREADS": threads, "OMP_NUM_THREADS": threads}
+            out = subprocess.run(cmd + k, env=env, capture_output=True, text=True, check=True)
+            lam.append(json.loads(out.stdout)["results"]["eversion_load_factor"])
+        assert lam[1] == pytest.approx(lam[0], rel=1e-8), k
