@@ -119,6 +119,9 @@ class Installation:
         f = self.ref.eigen_load + fg
         C = self.liner_compliance(bore.contact_stiffness)
         H = self.W if C is None else self.W + C
+        # C as H − W, as before liner_compliance: its last bits move the active-set
+        # solve's λ by ~3e-9 (its Schur complement's condition, ~1e13)
+        C = None if C is None else H - self.W
         b0 = self.mult.weighted(self.initial_gap(bore))
         b = b0 - self.mult.B @ (self.Gf + Gg)
         e = self.Rt.T @ f

@@ -76,7 +76,16 @@ def _kkt(K: sp.spmatrix, rows: sp.spmatrix, block: sp.spmatrix | None) -> KKT:
     dr = 1.0 / np.sqrt(np.asarray(rs.multiply(rs).sum(axis=1)).ravel())
     d = np.r_[dk, dr]
     Ds = sp.diags(d)
-    return KKT(A, spla.splu((Ds @ A @ Ds).tocsc()), d)
+    As = (Ds @ A @ Ds).tocsc()
+    # symmetric mode (an ordering of A + Aᵀ, diagonal pivots unless < 1e-6 of their
+    # column): 3.5 ms and 1.5e5 nonzeros on the bench ring against SuperLU's default
+    # 29 ms and 1.8e6; checked by one solve's residual, else the default's pivoting
+    lu = spla.splu(As, diag_pivot_thresh=1e-6, options={"SymmetricMode": True})
+    probe = np.cos(np.arange(As.shape[0], dtype=float))
+    x = lu.solve(probe)
+    if not np.linalg.norm(As @ x - probe) <= 1e-12 * np.linalg.norm(abs(As) @ abs(x)):
+        lu = spla.splu(As)
+    return KKT(A, lu, d)
 
 
 def constrained_solve(K: sp.spmatrix, rows: sp.spmatrix, block: sp.spmatrix | None,
