@@ -229,19 +229,33 @@ def _assemble_rows(terms: list) -> sp.csr_matrix:
     """Σ Aᵀ diag(w) B over terms of one row count: row by row, the operators restricted to
     the columns the row touches (its element's DOFs, the union over the terms) are dense
     (:func:`_row_layout`), so the sum over the terms and the rows of a group (an
-    element's points) is one dense product per group, scattered once."""
+    element's points) is one dense product per group, scattered once. The operators
+    stacked for that product depend on the terms' operators alone and are memoised with
+    the layout (:func:`_stacked`); only the weights are multiplied in per call."""
     ops = list({id(op): op for A, _, B in terms for op in (A, B)}.values())
     lay = _row_layout(ops)
-    n_g, m, width = lay.dense[id(ops[0])].shape
+    left, right = _stacked(lay, terms)                    # (g, i, m, k), (g, m k, j)
+    n_g, width, m, k = left.shape
     n_q = ops[0].shape[0]
-    left = np.stack([lay.dense[id(A)] * _padded(w, n_q)[lay.members, None]
-                     for A, w, _ in terms], axis=3)                       # (g, m, i, k)
-    right = np.stack([lay.dense[id(B)] for *_, B in terms], axis=2)       # (g, m, k, j)
-    k = len(terms)
-    summed = (left.transpose(0, 2, 1, 3).reshape(n_g, width, m * k)
-              @ right.reshape(n_g, m * k, width))
+    weights = np.stack([_padded(w, n_q) for _, w, _ in terms], axis=1)[lay.members]
+    summed = (left * weights[:, None]).reshape(n_g, width, m * k) @ right
     return sp.csr_matrix((summed.ravel(), (lay.rows, lay.cols)),
                          shape=(lay.n_dof, lay.n_dof))
+
+
+def _stacked(lay: SimpleNamespace, terms: list) -> tuple[np.ndarray, np.ndarray]:
+    """The terms' left operators dense by group, (groups, width, rows, terms), and their
+    right ones, (groups, rows × terms, width), for the operators in the terms' order;
+    the last order's kept on the layout (an installation's K_σ reuses one)."""
+    key = tuple((id(A), id(B)) for A, _, B in terms)
+    if getattr(lay, "stacked_key", None) != key:
+        left = np.stack([lay.dense[id(A)] for A, _, _ in terms], axis=3)    # (g, m, i, k)
+        right = np.stack([lay.dense[id(B)] for *_, B in terms], axis=2)     # (g, m, k, j)
+        n_g, m, width, k = left.shape
+        lay.stacked = (np.ascontiguousarray(left.transpose(0, 2, 1, 3)),
+                       right.reshape(n_g, m * k, width))
+        lay.stacked_key = key
+    return lay.stacked
 
 
 def _padded(w: np.ndarray, n: int) -> np.ndarray:

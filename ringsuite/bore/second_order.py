@@ -75,8 +75,8 @@ def _kkt(K: sp.spmatrix, rows: sp.spmatrix, block: sp.spmatrix | None) -> KKT:
     rs = sp.csr_matrix(rows) @ sp.diags(dk)
     dr = 1.0 / np.sqrt(np.asarray(rs.multiply(rs).sum(axis=1)).ravel())
     d = np.r_[dk, dr]
-    Ds = sp.diags(d)
-    As = (Ds @ A @ Ds).tocsc()
+    As = A.copy()
+    As.data *= d[As.indices] * np.repeat(d, np.diff(As.indptr))        # diag(d) A diag(d)
     # symmetric mode (an ordering of A + Aᵀ, diagonal pivots unless < 1e-6 of their
     # column): 3.5 ms and 1.5e5 nonzeros on the bench ring against SuperLU's default
     # 29 ms and 1.8e6; checked by one solve's residual, else the default's pivoting
@@ -155,12 +155,12 @@ def _ritz(V, AV, MV, mprod):
     return float(t[-1]), math.sqrt(max(float(d @ mprod(d)), 0.0)), y
 
 
-def eversion_load_factor(K: sp.spmatrix, K2: sp.spmatrix, rows: sp.spmatrix,
+def eversion_load_factor(K: sp.spmatrix, Ks: sp.spmatrix, rows: sp.spmatrix,
                          block: sp.spmatrix | None, start: np.ndarray | None = None,
                          factored: KKT | None = None,
                          liner: tuple[sp.spmatrix, np.ndarray] | None = None,
                          steps: int = 80, tol: float = 1e-8) -> float:
-    """Λ [-]: the least factor on the pre-stress at which K + S + Λ K_σ (K_σ = K2 − K, S the
+    """Λ [-]: the least factor on the pre-stress at which K + S + Λ K_σ (K_σ = ``Ks``, S the
     elastic liner's springs, :func:`liner_springs`) is singular on the constraints
     (``rows``, ``block`` as :func:`constrained_solve`): the first eversion (or out-of-plane
     buckling) load over the installed one; < 1 when the installed ring has passed it; inf
@@ -184,7 +184,6 @@ def eversion_load_factor(K: sp.spmatrix, K2: sp.spmatrix, rows: sp.spmatrix,
     n, m = K.shape[0], rows.shape[0]
     kkt = factored or _kkt(K, rows, block)
     springs = liner_springs(liner)
-    Ks = (K2 - K).tocsr()
 
     def solve(v: np.ndarray) -> np.ndarray:
         return kkt.solve(np.r_[v, np.zeros(m)])[:n]
@@ -205,8 +204,9 @@ class SecondOrderSystem:
 
     Attributes
     ----------
-    K, K2 : scipy.sparse.csr_matrix
-        The beam's stiffness (with the groove's support when given) and K + K_σ.
+    K, Ks, K2 : scipy.sparse.csr_matrix
+        The beam's stiffness (with the groove's support when given), the installed
+        pre-stress's K_σ and K + K_σ.
     rows : scipy.sparse.csr_matrix
         The constraints: the active contact rows B_A, then the held rigid motions (M R)ᵀ.
     block : scipy.sparse.csr_matrix or None
@@ -219,6 +219,7 @@ class SecondOrderSystem:
     """
 
     K: sp.csr_matrix
+    Ks: sp.csr_matrix
     K2: sp.csr_matrix
     rows: sp.csr_matrix
     block: sp.csr_matrix | None
@@ -245,8 +246,8 @@ def second_order_system(inst, installed, active: np.ndarray, compliance: np.ndar
     K = inst.ref.model.K.tocsr()
     if groove_stiffness > 0.0:
         K = (K + groove_support(inst, groove_stiffness)).tocsr()
-    K2 = (K + prestress_stiffness(inst, installed)).tocsr()
-    return SecondOrderSystem(K, K2, rows, block, liner, ia)
+    Ks = prestress_stiffness(inst, installed).tocsr()
+    return SecondOrderSystem(K, Ks, (K + Ks).tocsr(), rows, block, liner, ia)
 
 
 def second_order_displacement(inst, installed, active: np.ndarray, f: np.ndarray,
@@ -267,7 +268,7 @@ def second_order_displacement(inst, installed, active: np.ndarray, f: np.ndarray
         load: K + K_σ is not positive definite on the contact.
     """
     sy = second_order_system(inst, installed, active, compliance, groove_stiffness)
-    load_factor = eversion_load_factor(sy.K, sy.K2, sy.rows, sy.block, liner=sy.liner)
+    load_factor = eversion_load_factor(sy.K, sy.Ks, sy.rows, sy.block, liner=sy.liner)
     if not load_factor > 1.0:
         raise RingsuiteError(
             f"the installed ring is unstable in the bore: its installed pre-stress (the "

@@ -147,7 +147,7 @@ def test_the_eversion_load_factor_counts_the_elastic_liner_on_both_sides():
     K2 = (K - sp.diags(c)).tocsr()
     B = sp.csr_matrix(([1.0], ([0], [0])), shape=(1, n))
     C = np.array([[1.0 / s]])
-    lam = eversion_load_factor(K, K2, B, sp.csr_matrix(C), np.linspace(1.0, 2.0, n),
+    lam = eversion_load_factor(K, K2 - K, B, sp.csr_matrix(C), np.linspace(1.0, 2.0, n),
                                liner=(B, C))
     assert lam == pytest.approx((1.0 + s) / c[0], rel=1e-8)
 
@@ -210,7 +210,7 @@ def test_the_eversion_load_factor_is_the_dense_references(bevel_circle, stiffnes
     assert 1.5 < ref < 20.0                   # stable, finite: a load factor to compare
     assert lam == pytest.approx(ref, rel=1e-6)
     noise = np.random.default_rng(7).standard_normal(sy.K.shape[0])
-    other = eversion_load_factor(sy.K, sy.K2, sy.rows, sy.block, noise, liner=sy.liner)
+    other = eversion_load_factor(sy.K, sy.Ks, sy.rows, sy.block, noise, liner=sy.liner)
     assert other == pytest.approx(lam, rel=1e-9)
 
 
@@ -228,9 +228,9 @@ def test_the_eversion_load_factor_rises_with_the_liners_springs(bevel_circle):
     for alpha in (0.1, 1.0, 10.0, 100.0):
         block = sy.block.tolil()
         block[:na, :na] = CA / alpha
-        lams.append(eversion_load_factor(sy.K, sy.K2, sy.rows, block.tocsr(),
+        lams.append(eversion_load_factor(sy.K, sy.Ks, sy.rows, block.tocsr(),
                                          r.displacement, liner=(B, CA / alpha)))
-    rigid = eversion_load_factor(sy.K, sy.K2, sy.rows, None, r.displacement)
+    rigid = eversion_load_factor(sy.K, sy.Ks, sy.rows, None, r.displacement)
     assert np.all(np.diff(lams) >= -1e-9 * rigid)
     assert lams[-1] <= rigid * (1 + 1e-9)
     assert lams[-1] - lams[0] > 1e-6 * rigid                # the springs do matter here
