@@ -16,14 +16,12 @@ One linear step is exact to the order kept (docs/bore.md, "The second-order twis
 
 Stability: the state exists while K + K_σ is positive definite on the contact's
 constraints, i.e. while the installed pre-stress is below the ring's first eversion (or
-buckling) load: the load factor Λ at which K + Λ K_σ becomes singular there must exceed 1
-(:func:`eversion_load_factor`); Λ is reported, a ring with Λ ≤ 1 refused.
-(Tried first: the parity of the KKT matrix's negative eigenvalues, from its LU's
-determinant, missed a designed bevel at Ft = 30 and 40 N, past two such loads; the pencil
-K_c⁻¹ K_σ was erratic, K being near-singular in the warping and shear fields'
-second-derivative DOFs; the in-bore modes' eigensolver on the constraints eliminated
-reported 64 Hz for a bevel at Ft = 20 N whose second-order twist had turned sign, past
-its first load: it seeks modes above a positive shift.)
+buckling) load: the load factor Λ at which K + S + Λ K_σ (S the liner's springs) becomes
+singular there must exceed 1 (:func:`eversion_load_factor`, the symmetric-definite pencil
+−K_σ x = μ (K + S) x by Lanczos); Λ is reported, a ring with Λ ≤ 1 refused. Every saddle
+solve is Jacobi-scaled (:func:`_kkt`): K's diagonal spans 26 decades, and the unscaled LU's
+round-off had made Λ depend on the BLAS's threads (2.96 and 2.77 for one ring whose dense
+reference is 2.60). Measured numbers and what was tried: docs/bore.md, "Stability".
 """
 
 from __future__ import annotations
@@ -178,8 +176,8 @@ def eversion_load_factor(K: sp.spmatrix, Ks: sp.spmatrix, rows: sp.spmatrix,
     start (``start``, or a fixed random vector) has a share of every mode: the installed
     displacement alone is symmetric, a closed ring's axisymmetric, and its Krylov space
     misses the eversion modes. Where a μ_max ≪ the spectrum's spread is not resolved in
-    ``steps`` (a closed ring under gas, Λ ≈ 2e6), Λ = 1/(θ + r), θ the Ritz value and r
-    its residual: docs/bore.md, "Stability".
+    ``steps`` (a closed ring under gas, Λ ≈ 2e6), Λ = 1/(μ + r), μ the Ritz vector's
+    quotient and r its residual: docs/bore.md, "Stability".
     """
     n, m = K.shape[0], rows.shape[0]
     kkt = factored or _kkt(K, rows, block)
@@ -192,9 +190,15 @@ def eversion_load_factor(K: sp.spmatrix, Ks: sp.spmatrix, rows: sp.spmatrix,
         return K @ v + springs(v)
 
     v0 = np.random.default_rng(0).standard_normal(n) if start is None else start
-    theta, r, _ = _largest_ritz(lambda v: solve(-(Ks @ v)), stiffness,
+    theta, r, y = _largest_ritz(lambda v: solve(-(Ks @ v)), stiffness,
                                 solve(stiffness(np.asarray(v0, dtype=float))), steps, tol)
-    mu = theta if r <= tol * abs(theta) else theta + r
+    # μ as the Rayleigh quotient of the Ritz vector put back on the constraints by
+    # (K + S)_c⁻¹ (K + S): that drops any round-off along the held rigid motions, which
+    # K + S does not see and K_σ does (a quotient of a vector on them is ≤ μ_max)
+    y = solve(stiffness(y))
+    mu = -float(y @ (Ks @ y)) / float(y @ stiffness(y))
+    if r > tol * abs(theta):
+        mu += r
     return 1.0 / mu if mu > 0.0 else math.inf
 
 

@@ -3,8 +3,9 @@
 "One installed state (contact solve included) < 50 ms": the paper ring, a circle with a
 12 mm gap (outer radius 45.1 mm), in the 89 mm bore, solved cold (from full contact, 42
 swaps) on an :class:`Installation` built before (its setup — beam, multipliers, compliance,
-the recovery's operators — is timed and printed, not asserted); the contact state, asserted;
-with the second-order twist (docs/bore.md, "The second-order twist") timed and printed.
+the recovery's operators — is timed and printed, not asserted): the contact state alone and
+the default solve with the second-order twist (docs/bore.md, "The second-order twist": K_σ,
+the eversion load factor, the KKT solve), both asserted.
 "A conformability chart of 11 orders × 40 amplitudes < 5 s on 2 cores": the paper ring
 designed for a uniform pattern
 (as docs/bore.md's conformability table), orders 2..12, each at 40 amplitudes up to 1.5 ×
@@ -52,19 +53,22 @@ def test_one_installed_state():
     warm = inst.solve(Bore(D, ((2, 5e-6, 0.0),)), second_order=False)
     c3 = time.process_time()
     full = []
-    for _ in range(3):                              # with the second-order twist
+    for _ in range(7):                              # with the second-order twist
         c4 = time.process_time()
-        inst.solve(Bore(D), warm=False)
+        second = inst.solve(Bore(D), warm=False)
         full.append(time.process_time() - c4)
-    state = statistics.median(cold)
-    print(f"\ninstalled state, CPU: setup {1e3 * setup:.0f} ms; cold contact solve median "
-          f"{1e3 * state:.1f} ms (min {1e3 * min(cold):.1f}, {swaps} swaps); warm solve "
-          f"{1e3 * (c3 - c2):.1f} ms ({warm.swaps} swaps); issue: < {1e3 * STATE_S:.0f} ms; "
-          f"with the second-order twist (K_σ, its stability, its solve) median "
-          f"{1e3 * statistics.median(full):.0f} ms, {statistics.median(full) / state:.1f}x")
+    state, whole = statistics.median(cold), statistics.median(full)
+    print(f"\ninstalled state, CPU at load {os.getloadavg()[0]:.1f}: setup {1e3 * setup:.0f} ms; "
+          f"cold contact solve median {1e3 * state:.1f} ms (min {1e3 * min(cold):.1f}, "
+          f"{swaps} swaps); warm solve {1e3 * (c3 - c2):.1f} ms ({warm.swaps} swaps); with "
+          f"the second-order twist (K_σ, its stability, its solve) median {1e3 * whole:.1f} ms "
+          f"(min {1e3 * min(full):.1f}, {whole / state:.1f}x, Λ = "
+          f"{second.eversion_load_factor:.6g}); issue: < {1e3 * STATE_S:.0f} ms")
     assert swaps == {42}                            # the cold solve pivots as measured
     assert warm.swaps < 42
+    assert second.twist_order == "second order"
     assert state < STATE_S
+    assert whole < STATE_S
 
 
 def _chart_worker():
