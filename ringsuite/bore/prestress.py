@@ -166,7 +166,7 @@ def assemble(terms: list) -> sp.csr_matrix:
     tips)."""
     sizes = sorted({A.shape[0] for A, _, _ in terms})
     G = sum(_assemble_rows([t for t in terms if t[0].shape[0] == n]) for n in sizes)
-    return ((G + G.T) * 0.5).tocsr()
+    return G.tocsr()
 
 
 #: :func:`_row_layout` of the last operator sets, by their ids (the entry holds the
@@ -239,23 +239,45 @@ def _assemble_rows(terms: list) -> sp.csr_matrix:
     n_q = ops[0].shape[0]
     weights = np.stack([_padded(w, n_q) for _, w, _ in terms], axis=1)[lay.members]
     summed = (left * weights[:, None]).reshape(n_g, width, m * k) @ right
-    return sp.csr_matrix((summed.ravel(), (lay.rows, lay.cols)),
+    indptr, indices, slot, mirror = _pattern(lay)
+    data = np.bincount(slot, weights=summed.ravel(), minlength=indices.size)
+    return sp.csr_matrix((0.5 * (data + data[mirror]), indices, indptr),
                          shape=(lay.n_dof, lay.n_dof))
+
+
+def _pattern(lay: SimpleNamespace) -> tuple:
+    """The CSR pattern of the groups' blocks scattered (``indptr``, ``indices``), each
+    block entry's position in it (``slot``: the scatter is one bincount) and each
+    position's transpose (``mirror``: the symmetrisation ½ (G + Gᵀ) on the stored
+    values); memoised on the layout."""
+    if not hasattr(lay, "pattern"):
+        key = lay.rows.astype(np.int64) * lay.n_dof + lay.cols
+        uniq, slot = np.unique(key, return_inverse=True)
+        r, c = np.divmod(uniq, lay.n_dof)
+        indptr = np.r_[0, np.cumsum(np.bincount(r, minlength=lay.n_dof))]
+        mirror = np.searchsorted(uniq, c * lay.n_dof + r)
+        lay.pattern = (indptr, c.astype(np.int32), slot.ravel(), mirror)
+    return lay.pattern
 
 
 def _stacked(lay: SimpleNamespace, terms: list) -> tuple[np.ndarray, np.ndarray]:
     """The terms' left operators dense by group, (groups, width, rows, terms), and their
     right ones, (groups, rows × terms, width), for the operators in the terms' order;
-    the last order's kept on the layout (an installation's K_σ reuses one)."""
+    kept on the layout for the last two orders (an installation's K_σ reuses one;
+    22 MB on the bench ring)."""
     key = tuple((id(A), id(B)) for A, _, B in terms)
-    if getattr(lay, "stacked_key", None) != key:
+    stacks = lay.__dict__.setdefault("stacks", {})
+    hit = stacks.get(key)                   # one lookup: safe beside another thread's
+    if hit is None:
         left = np.stack([lay.dense[id(A)] for A, _, _ in terms], axis=3)    # (g, m, i, k)
         right = np.stack([lay.dense[id(B)] for *_, B in terms], axis=2)     # (g, m, k, j)
         n_g, m, width, k = left.shape
-        lay.stacked = (np.ascontiguousarray(left.transpose(0, 2, 1, 3)),
-                       right.reshape(n_g, m * k, width))
-        lay.stacked_key = key
-    return lay.stacked
+        hit = (np.ascontiguousarray(left.transpose(0, 2, 1, 3)),
+               right.reshape(n_g, m * k, width))
+        if len(stacks) >= 2:
+            stacks.clear()
+        stacks[key] = hit
+    return hit
 
 
 def _padded(w: np.ndarray, n: int) -> np.ndarray:
