@@ -127,9 +127,11 @@ def _largest_ritz(op, mprod, v0: np.ndarray, steps: int, tol: float,
     n = v0.size
     V, AV, MV = (np.empty((n, steps)) for _ in range(3))
     v, Mv = v0, mprod(v0)
-    for j in range(steps):
+    first = math.sqrt(max(float(v @ Mv), 0.0))
+    j = 0                                                 # the basis' size
+    while j < steps:
         norm = math.sqrt(max(float(v @ Mv), 0.0))
-        if norm == 0.0:                                   # an invariant subspace
+        if not norm > 1e-14 * first:                      # an invariant subspace
             break
         V[:, j], MV[:, j] = v / norm, Mv / norm
         AV[:, j] = op(V[:, j])
@@ -137,11 +139,12 @@ def _largest_ritz(op, mprod, v0: np.ndarray, steps: int, tol: float,
         for _ in range(2):                                # full reorthogonalisation
             w -= V[:, :j + 1] @ (MV[:, :j + 1].T @ w)
         v, Mv = w, mprod(w)
-        if (j + 1) % check == 0 or j + 1 == steps:
-            theta, r, _ = _ritz(V[:, :j + 1], AV[:, :j + 1], MV[:, :j + 1], mprod)
+        j += 1
+        if j % check == 0 and j < steps:
+            theta, r, _ = _ritz(V[:, :j], AV[:, :j], MV[:, :j], mprod)
             if r <= tol * max(abs(theta), 1e-300):
                 break
-    return _ritz(V[:, :j + 1], AV[:, :j + 1], MV[:, :j + 1], mprod)
+    return _ritz(V[:, :j], AV[:, :j], MV[:, :j], mprod)
 
 
 def _ritz(V, AV, MV, mprod):

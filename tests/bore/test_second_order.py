@@ -115,8 +115,15 @@ def test_closed_ring_under_a_uniform_moment_against_the_beams_closed_form(scale)
 
 
 def test_a_split_ring_past_its_eversion_load_is_refused():
+    """The designed bevel's pre-stress is proportional to its Ft (the same pattern, the same
+    contact), so its first eversion load Λ Ft is one number: the refusals past it, even at
+    twice it (40 N, where the KKT matrix's parity missed it: docs/bore.md), name the
+    ratio Ft / (Λ Ft) of the accepted 12 N."""
+    import re
+
     sec = library_section("internal_bevel")
-    for ft, ok in ((12.0, True), (20.0, False), (30.0, False)):
+    critical = None
+    for ft, ok in ((12.0, True), (20.0, False), (30.0, False), (40.0, False)):
         des = design_free_shape(D, 0.3e-3, UNIFORM, DesignSection.from_section(sec), MAT.E,
                                 ft=ft)
         ring = Ring.from_section(sec, None, None, free_shape=des.free_shape, material=MAT)
@@ -127,9 +134,12 @@ def test_a_split_ring_past_its_eversion_load_is_refused():
             back = np.argmin(np.abs(r.angle - math.pi))
             assert 2.0 < r.twist[back] / r.linear_twist[back] < 4.0
             assert 1.2 < r.eversion_load_factor < 2.0
+            critical = r.eversion_load_factor * ft
         else:
-            with pytest.raises(RingsuiteError, match="unstable in the bore"):
+            with pytest.raises(RingsuiteError, match="unstable in the bore") as err:
                 inst.solve(Bore(D))
+            said = float(re.search(r"is ([0-9.]+) times", str(err.value)).group(1))
+            assert said == pytest.approx(ft / critical, abs=6e-3)      # printed to 3 digits
             assert inst.solve(Bore(D), second_order=False).twist_order == "linear"
 
 
