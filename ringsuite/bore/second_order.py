@@ -69,9 +69,9 @@ class KKT:
 def _kkt(K: sp.spmatrix, rows: sp.spmatrix, block: sp.spmatrix | None) -> KKT:
     """:class:`KKT` of [K, Cᵀ; C, −B] (C = ``rows``, B = ``block``), scaled by K's diagonal."""
     A = sp.bmat([[K, rows.T], [rows, None if block is None else -block]], format="csc")
-    dk = 1.0 / np.sqrt(np.abs(K.diagonal()))
+    dk = _inverse_root(np.abs(K.diagonal()))
     rs = sp.csr_matrix(rows) @ sp.diags(dk)
-    dr = 1.0 / np.sqrt(np.asarray(rs.multiply(rs).sum(axis=1)).ravel())
+    dr = _inverse_root(np.asarray(rs.multiply(rs).sum(axis=1)).ravel())
     d = np.r_[dk, dr]
     As = A.copy()
     As.data *= d[As.indices] * np.repeat(d, np.diff(As.indptr))        # diag(d) A diag(d)
@@ -84,6 +84,11 @@ def _kkt(K: sp.spmatrix, rows: sp.spmatrix, block: sp.spmatrix | None) -> KKT:
     if not np.linalg.norm(As @ x - probe) <= 1e-12 * np.linalg.norm(abs(As) @ abs(x)):
         lu = spla.splu(As)
     return KKT(A, lu, d)
+
+
+def _inverse_root(a: np.ndarray) -> np.ndarray:
+    """1/√a, and 1 where a is 0 (a DOF or row the scaling cannot measure)."""
+    return 1.0 / np.sqrt(np.where(a > 0.0, a, 1.0))
 
 
 def constrained_solve(K: sp.spmatrix, rows: sp.spmatrix, block: sp.spmatrix | None,
