@@ -39,7 +39,7 @@ from ringsuite.cli.parser import int_at_least, positive_int
 from ringsuite.cli.plots import Plots, add_animate_option, animate_modes, animation_paths
 from ringsuite.errors import RingsuiteError
 from ringsuite.solid.mesh import MESH_PRESETS
-from ringsuite.solid.modes import SOLID_BCS, solid_modes
+from ringsuite.solid.modes import EIGENSOLVERS, SOLID_BCS, solid_modes
 from ringsuite.solid.refine import LADDERS, converged_modes
 
 #: Relative error estimate above which ``fea`` warns that a mode is not converged
@@ -80,6 +80,12 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                         "orders together; default) or directions (a section and an arc "
                         "estimate, the dominant one refined, on 4 arc elements unless "
                         "--n-arc; docs/solid_fea.md)")
+    p.add_argument("--eigensolver", choices=EIGENSOLVERS, default="direct",
+                   help="direct (shift-invert Lanczos on the factor of K - sigma M; default) "
+                        "or two-level (a block iteration preconditioned by the factor of the "
+                        "ring at section order 2: about half the memory on meshes of section "
+                        "order >= 3 on quadrilateral sections, which it applies to; "
+                        "docs/solid_fea.md)")
     p.add_argument("--no-estimate", action="store_true",
                    help="solve the one mesh only (no error estimate)")
     p.add_argument("--json", action="store_true", help="print one JSON object (SI units)")
@@ -110,6 +116,9 @@ def run(args: argparse.Namespace) -> int:
     if args.ladder is not None and args.tol is None:
         raise RingsuiteError(f"--ladder {args.ladder} chooses how --tol refines: give --tol "
                              "too, or drop --ladder")
+    if args.eigensolver == "two-level" and args.size is not None:
+        raise RingsuiteError("--eigensolver two-level needs a preset mesh (its coarse mesh "
+                             "is the preset at section order 2): drop --size")
     outputs = _outputs(args)   # checked before any computing
     anim = Plots.animations(args)
     t0 = time.perf_counter()
@@ -127,7 +136,8 @@ def run(args: argparse.Namespace) -> int:
 
     # the solid uses E, nu, rho (G = E/2(1+nu)) of the ring's material
     clamp = quantity_option(args, "--clamp-arc", "length")
-    common = dict(n_arc=args.n_arc, clamp_arc=clamp, progress=progress)
+    common = dict(n_arc=args.n_arc, clamp_arc=clamp, eigensolver=args.eigensolver,
+                  progress=progress)
     conv = None
     if args.size is not None or args.no_estimate:
         if tol is not None:
@@ -210,6 +220,7 @@ def _print_json(args, ring, res, conv, clamp, t0: float, t_solve: float,
               "modes": args.modes, "mesh": None if args.size else args.mesh,
               "size_m": quantity_option(args, "--size", "length"), "n_arc": args.n_arc,
               "tol": args.tol, "max_dof": args.max_dof, "ladder": args.ladder,
+              "eigensolver": args.eigensolver,
               "estimate": not args.no_estimate}
     # wall times go under timings_s alone (results compare equal between runs)
     timings = {"solve": t_solve, "total": time.perf_counter() - t0,

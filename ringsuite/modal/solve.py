@@ -88,6 +88,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from ringsuite.errors import RingsuiteError
+from ringsuite.modal.block import TwoLevel, two_level_modes
 from ringsuite.modal.factor import (  # noqa: F401  (the factorisations' names, re-exported)
     CHOLMOD_MIN_DOF,
     FACTORIZATIONS,
@@ -100,6 +101,7 @@ from ringsuite.modal.storage import (
     KroneckerMass,
     check_lower,
     full_from_lower,
+    lower,
     lower_csc,
     shifted_lower,
 )
@@ -320,23 +322,9 @@ def _sparse(held: list, M, k: int | None, w2max: float | None, sigma: float,
         z = solve(x)
         return z if C is None else z - Y @ np.linalg.solve(S, C.T @ z)
 
-    opinv = spla.LinearOperator((n, n), matvec=apply, dtype=float)
-    shape_only = spla.LinearOperator((n, n), matvec=_not_used, dtype=float)
-    m_op = spla.LinearOperator((n, n), matvec=M.__matmul__, dtype=float) \
-        if isinstance(M, KroneckerMass) else M
     kk = min(k, n - 2) if k is not None else min(n - 2, k_min + CUTOFF_START)
     while True:
-        v0 = np.random.default_rng(0).standard_normal(n)  # repeatable, unlike ARPACK's own
-        if C is not None:    # in the constrained space
-            v0 = v0 - C @ np.linalg.lstsq(C, v0, rcond=None)[0]
-        try:
-            lam, X = spla.eigsh(shape_only, k=kk, M=m_op, sigma=sigma, which="LM",
-                                OPinv=opinv, v0=v0)
-        except spla.ArpackNoConvergence as exc:
-            raise RingsuiteError(f"the sparse eigen solver did not converge for {kk} modes on "
-                                 f"{n} DOF; ask for fewer modes") from exc
-        order = np.argsort(lam)
-        lam, X = lam[order], X[:, order]
+        lam, X = _lanczos(apply, n, M, kk, sigma, C)
         if k is not None or lam[-1] > w2max or kk >= n - 2:
             break
         kk = min(n - 2, 2 * kk)
@@ -346,6 +334,42 @@ def _sparse(held: list, M, k: int | None, w2max: float | None, sigma: float,
     info = {"factorization": name, "factor_entries": entries, "factor_s": t1 - t0,
             "lanczos_s": time.perf_counter() - t1, "solves": count[0]}
     return lam, X, info
+
+
+def _lanczos(solve, n: int, M, kk: int, sigma: float, C: np.ndarray | None = None
+             ) -> tuple[np.ndarray, np.ndarray]:
+    """The ``kk`` eigenpairs of (K, M) nearest σ by ARPACK's shift-invert Lanczos, given
+    ``solve`` = (K − σM)⁻¹ (the constrained one with C), ascending."""
+    opinv = spla.LinearOperator((n, n), matvec=solve, dtype=float)
+    shape_only = spla.LinearOperator((n, n), matvec=_not_used, dtype=float)
+    m_op = spla.LinearOperator((n, n), matvec=M.__matmul__, dtype=float) \
+        if isinstance(M, KroneckerMass) else M
+    v0 = np.random.default_rng(0).standard_normal(n)  # repeatable, unlike ARPACK's own
+    if C is not None:    # in the constrained space
+        v0 = v0 - C @ np.linalg.lstsq(C, v0, rcond=None)[0]
+    try:
+        lam, X = spla.eigsh(shape_only, k=kk, M=m_op, sigma=sigma, which="LM",
+                            OPinv=opinv, v0=v0)
+    except spla.ArpackNoConvergence as exc:
+        raise RingsuiteError(f"the sparse eigen solver did not converge for {kk} modes on "
+                             f"{n} DOF; ask for fewer modes") from exc
+    order = np.argsort(lam)
+    return lam[order], X[:, order]
+
+
+def _check_two_level(tl, K, r: int, k: int | None, C, balance) -> None:
+    """The two-level solve's conditions: by number, unconstrained, unbalanced, and a
+    null space of ``r`` vectors and a prolongation of K's size."""
+    if not isinstance(tl, TwoLevel):
+        raise RingsuiteError(f"two_level must be a TwoLevel, got {type(tl).__name__}")
+    if k is None or C is not None or balance is not None:
+        raise RingsuiteError("the two-level eigensolver solves by number of modes, without "
+                             "constraints, on a balanced pencil (use the direct one)")
+    n = K.shape[0]
+    if tl.null_space.shape != (n, r) or tl.prolongation.shape[0] != n:
+        raise RingsuiteError(f"two_level: a null space of ({n}, {r}) and a prolongation of "
+                             f"{n} rows expected, got {tl.null_space.shape} and "
+                             f"{tl.prolongation.shape}")
 
 
 def _empty(A) -> None:
@@ -369,7 +393,8 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
                        shift_scale: float | None = None,
                        factorization: str = "auto", k_triangle: str = "full",
                        overwrite_k: bool = False,
-                       constraints: np.ndarray | None = None) -> Eigenpairs:
+                       constraints: np.ndarray | None = None,
+                       two_level: TwoLevel | None = None) -> Eigenpairs:
     """Lowest modes of K φ = ω² M φ (see the module docstring for the method).
 
     Parameters
@@ -410,6 +435,12 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
         step solves the saddle system [K − σM, C; Cᵀ, 0], (K − σM)⁻¹ with the rank-c
         correction −Y (Cᵀ Y)⁻¹ Cᵀ (K − σM)⁻¹, Y = (K − σM)⁻¹ C, which is symmetric, so
         the Lanczos iteration in the M inner product stays exact.
+    two_level : TwoLevel, optional
+        Sparse path, by number of modes, no constraints: the lowest modes by the
+        two-level block iteration of :mod:`ringsuite.modal.block` instead of shift-invert
+        Lanczos on K − σM's factor (only a coarse pencil and diagonal blocks are
+        factorised, with ``factorization``; K is kept, not overwritten). Its
+        ``null_space`` holds the ``rigid_modes`` motions, which it deflates exactly.
 
     Returns
     -------
@@ -484,10 +515,16 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
         if balance is not None:
             K, M = balance @ K @ balance, balance @ M @ balance
             C = None if C is None else balance @ C
-        held = [K]
-        del K  # the solve releases K − σM (K's arrays, with overwrite_k) once factorised
-        lam, X, info = _sparse(held, M, k, w2max, -scale, r, factorization, k_lower,
-                               overwrite_k, C)
+        if two_level is not None:
+            _check_two_level(two_level, K, r, k, C, balance)
+            lam, X, info = two_level_modes(K if k_lower else lower(K), M, k - r, -scale,
+                                           two_level, factorization, _lanczos)
+            del K
+        else:
+            held = [K]
+            del K  # the solve releases K − σM (K's arrays, with overwrite_k) once factorised
+            lam, X, info = _sparse(held, M, k, w2max, -scale, r, factorization, k_lower,
+                                   overwrite_k, C)
         if balance is not None:
             X = balance @ X
         method = "sparse"

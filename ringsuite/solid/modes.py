@@ -44,6 +44,7 @@ from ringsuite.modal.result import ModalResult
 from ringsuite.modal.solve import first_bending_omega2, solve_eigenproblem
 from ringsuite.modal.storage import KroneckerMass
 from ringsuite.ring import Ring
+from ringsuite.solid import two_level
 from ringsuite.solid.elements import gll_points, lagrange_line, section_cell
 from ringsuite.solid.mesh import MESH_PRESETS, MeshSpec, SolidMesh, build_mesh, sweep_mesh
 from ringsuite.solid.model import assemble_upper
@@ -238,6 +239,41 @@ def _preset(mesh, size: float | None) -> tuple[float | None, MeshSpec | None]:
     return None, MESH_PRESETS[mesh]
 
 
+def _fixed_nodes(m: SolidMesh, bc: str, clamp_arc: float | None) -> np.ndarray:
+    """The clamped nodes (n_nodes,) bool: the face θ = 0 and, with ``clamp_arc``, every
+    node with arc coordinate s ≤ clamp_arc (clamped-free); none otherwise."""
+    fixed = np.zeros(m.n_nodes, dtype=bool)
+    if bc == "clamped-free":
+        fixed[m.end_faces[0]] = True
+        if clamp_arc is not None:
+            if not (math.isfinite(clamp_arc) and 0 <= clamp_arc < m.radius * m.arc_angle):
+                raise RingsuiteError(
+                    f"clamp_arc must lie in [0, arc length {m.radius * m.arc_angle!r}) m, "
+                    f"got {clamp_arc!r}"
+                )
+            fixed |= m.arc <= clamp_arc * (1 + 1e-12) + 1e-15
+    elif clamp_arc is not None:
+        raise RingsuiteError("clamp_arc only applies to bc='clamped-free'")
+    return fixed
+
+
+#: The solid's eigensolvers: shift-invert Lanczos on K − σM's factor, or the two-level
+#: block iteration (:mod:`ringsuite.modal.block`, :mod:`ringsuite.solid.two_level`).
+EIGENSOLVERS: tuple[str, ...] = ("direct", "two-level")
+
+
+def _two_level(ring: Ring, m: SolidMesh, spec: MeshSpec | None, bc: str, n_arc, cell: str,
+               clamp_arc, fixed: np.ndarray, n_rigid: int):
+    """The two-level solve's coarse data for mesh ``m``, or None where it has no coarse
+    mesh (:func:`ringsuite.solid.two_level.applies`: the direct solve is used)."""
+    if not two_level.applies(m, spec):
+        return None
+    mc = build_mesh(ring, two_level.coarse_spec(spec), bc=bc, n_arc=n_arc, cell=cell)
+    Kc, Mc = assemble_upper(mc, ring.material)
+    return two_level.two_level_data(m, mc, Kc, Mc, fixed, _fixed_nodes(mc, bc, clamp_arc),
+                                    n_rigid)
+
+
 def _progress(cb, msg: str) -> None:
     if cb is not None:
         cb(msg)
@@ -253,6 +289,7 @@ def solid_modes(
     clamp_arc: float | None = None,
     n_arc: int | None = None,
     cell: str = "auto",
+    eigensolver: str = "direct",
     progress=None,
 ) -> ModalResult:
     """Lowest elastic modes of the 3D solid ring, split (incomplete) or closed.
@@ -289,6 +326,13 @@ def solid_modes(
         Override the number of arc elements (of the uniform part, with a preset).
     cell : {"auto", "tri", "quad"}
         Section cell family (auto: structured quad for a rectangle).
+    eigensolver : {"direct", "two-level"}
+        ``direct``: shift-invert Lanczos on the factor of K − σM. ``two-level``: the
+        block iteration preconditioned by the factor of the same ring at section order 2
+        (:mod:`ringsuite.solid.two_level`; half the memory on the L section's 44k-DOF
+        mesh, docs/solid_fea.md); meshes without that coarse mesh (section order 2,
+        triangulated sections, ``size``) are solved directly (``extras.solver`` says
+        which ran).
     progress : callable(str), optional
         Receives progress messages (the CLI prints them on stderr).
 
@@ -300,6 +344,9 @@ def solid_modes(
     check_bc(ring, bc)
     if not (isinstance(n_modes, (int, np.integer)) and n_modes >= 1):
         raise RingsuiteError(f"n_modes must be a positive integer, got {n_modes!r}")
+    if eigensolver not in EIGENSOLVERS:
+        raise RingsuiteError(f"eigensolver must be one of {', '.join(EIGENSOLVERS)}, got "
+                             f"{eigensolver!r}")
     material = ring.material
     h, spec = _preset(mesh, size)
     timings: dict[str, float] = {}
@@ -320,18 +367,7 @@ def solid_modes(
     K, M = assemble_upper(m, material)  # K's upper triangle, the scalar node mass
     timings["assemble"] = time.perf_counter() - t0
 
-    fixed = np.zeros(m.n_nodes, dtype=bool)
-    if bc == "clamped-free":
-        fixed[m.end_faces[0]] = True
-        if clamp_arc is not None:
-            if not (math.isfinite(clamp_arc) and 0 <= clamp_arc < m.radius * m.arc_angle):
-                raise RingsuiteError(
-                    f"clamp_arc must lie in [0, arc length {m.radius * m.arc_angle!r}) m, "
-                    f"got {clamp_arc!r}"
-                )
-            fixed |= m.arc <= clamp_arc * (1 + 1e-12) + 1e-15
-    elif clamp_arc is not None:
-        raise RingsuiteError("clamp_arc only applies to bc='clamped-free'")
+    fixed = _fixed_nodes(m, bc, clamp_arc)
     free_dof = ~np.repeat(fixed, 3)
     free = np.flatnonzero(free_dof)
     Kf, Mf = free_block(K, free_dof), KroneckerMass(free_block(M, ~fixed), 3)
@@ -344,10 +380,14 @@ def solid_modes(
             f"at most {len(free) - 2 - n_rigid}; ask for fewer or refine the mesh")
 
     t0 = time.perf_counter()
-    _progress(progress, f"solving for {k} modes (shift-invert Lanczos, {len(free)} DOF) ...")
+    tl = (_two_level(ring, m, spec, bc, n_arc, cell, clamp_arc, fixed, n_rigid)
+          if eigensolver == "two-level" else None)
+    how = "two-level block iteration" if tl is not None else "shift-invert Lanczos"
+    _progress(progress, f"solving for {k} modes ({how}, {len(free)} DOF) ...")
     eig = solve_eigenproblem(Kf, Mf, n_modes=n_modes, rigid_modes=n_rigid,
                              shift_scale=shift_scale(m, material, bc),
-                             k_triangle="upper", overwrite_k=True)
+                             k_triangle="upper", overwrite_k=True, two_level=tl)
+    del tl
     del Kf  # (overwritten with K − σM's triangle)
     timings["solve"] = time.perf_counter() - t0
 

@@ -316,7 +316,7 @@ def converged_modes(
         Progress messages.
     **options
         The other mesh and clamp options of :func:`ringsuite.solid.modes.solid_modes`
-        (``clamp_arc``, ``n_arc``, ``cell``), applied on every rung.
+        (``clamp_arc``, ``n_arc``, ``cell``, ``eigensolver``), applied on every rung.
 
     Returns
     -------
@@ -325,10 +325,10 @@ def converged_modes(
     if tol is not None and not (isinstance(tol, (int, float)) and math.isfinite(tol)
                                 and tol > 0):
         raise RingsuiteError(f"tol must be a positive number, got {tol!r}")
-    unknown = set(options) - {"clamp_arc", "n_arc", "cell"}
+    unknown = set(options) - {"clamp_arc", "n_arc", "cell", "eigensolver"}
     if unknown:
         raise RingsuiteError(f"converged_modes got unknown option(s) {', '.join(sorted(unknown))}"
-                             " (clamp_arc, n_arc, cell)")
+                             " (clamp_arc, n_arc, cell, eigensolver)")
     if ladder not in LADDERS:
         raise RingsuiteError(f"ladder must be one of {', '.join(LADDERS)}, got {ladder!r}")
     if ladder == "directions" and tol is None:

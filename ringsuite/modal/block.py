@@ -1,0 +1,269 @@
+"""The two-level block eigensolver: the lowest modes without a factor of K − σM.
+
+:func:`ringsuite.modal.solve.solve_eigenproblem` takes this path when the caller passes a
+:class:`TwoLevel` (the 3D solid's ``eigensolver="two-level"``): a block LOBPCG iteration
+(Knyazev's locally optimal block preconditioned CG) on K φ = λ M φ whose preconditioner
+needs the factor of a much smaller *coarse* pencil only, so the memory is K and M of the
+problem plus that factor (docs/solid_fea.md, "A solve without the answer's factor").
+
+* **Null space.** The caller's exact null space of K (the solid's six rigid motions, in
+  closed form) is M-orthonormalised and projected out of every direction: the iteration
+  works on the elastic modes alone.
+* **Start.** The coarse pencil's own lowest modes (shift-invert Lanczos on its factor),
+  interpolated by the prolongation P.
+* **Preconditioner** T ≈ (K − σM)⁻¹, a symmetric two-grid cycle: a block-Jacobi step
+  x = D⁻¹ r on contiguous diagonal blocks of K − σM (the solid's node stations: one
+  section's DOFs at one arc point), the coarse correction x += P A_c⁻¹ Pᵀ (r − A x) with
+  A_c = K_c − σ M_c factorised once, and the block-Jacobi step again.
+* **Rayleigh–Ritz.** Each step the basis [X, T R, P] is M-orthonormalised through the
+  eigen-decomposition of its (column-scaled) Gram matrix and K is applied to all of it,
+  so the Ritz values are those of the pencil on that basis: upper bounds, no loss of
+  M-orthogonality. It stops when the wanted Ritz values change by less than
+  :data:`CHANGE_TOL` (relative) in a step.
+* **The last step in extended precision.** A low mode of a slender structure is locally
+  near-rigid: K x cancels terms of size |K||x| to a result ε|K||x|/λ₁ ≈ 1e-6 of λ₁ on the
+  L section's meshes, so double-precision residuals and Rayleigh quotients wander by
+  ±2e-6 of the frequency. One last step computes K's products with the long double of
+  the platform (x87, 64-bit mantissa, on x86-64 Linux), K's rows a chunk at a time;
+  its Ritz values agree to 1e-8 with the long-double Rayleigh quotients of the direct
+  solve's own eigenvectors (measured; the direct solve's reported values are 1e-6 below
+  those on that mesh).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from ringsuite.errors import RingsuiteError
+from ringsuite.modal.factor import (
+    _cholmod_fork_unsafe,
+    cholmod_available,
+    factorize,
+    ldlt_available,
+)
+from ringsuite.modal.storage import KroneckerMass, shifted_lower
+
+#: Relative change of the wanted eigenvalues in one step below which the iteration stops
+#: (before its last, extended-precision step).
+CHANGE_TOL = 1e-5
+
+#: Most steps of the block iteration before it gives up.
+MAX_STEPS = 30
+
+#: Columns of the block beyond the modes wanted (they speed up the highest wanted one).
+GUARD = 2
+
+#: Entries of K converted to long double at a time in the last step.
+EXACT_CHUNK = 2**19
+
+
+@dataclass(frozen=True)
+class TwoLevel:
+    """What the two-level block solve needs besides K and M.
+
+    Attributes
+    ----------
+    prolongation : scipy.sparse matrix, shape (n, n_c)
+        Interpolation of a coarse field onto the problem's DOFs [-].
+    coarse_k : scipy.sparse matrix, shape (n_c, n_c)
+        The coarse stiffness's upper triangle in CSR (diagonal included) [N/m per DOF].
+    coarse_m : KroneckerMass or scipy.sparse matrix
+        The coarse mass [kg per DOF].
+    block : int
+        Size of the contiguous diagonal blocks of the smoother [DOF]; divides n.
+    null_space : ndarray, shape (n, r)
+        Exactly K's null space (r = ``rigid_modes`` of the solve) [-].
+    """
+
+    prolongation: sp.spmatrix
+    coarse_k: sp.spmatrix
+    coarse_m: object
+    block: int
+    null_space: np.ndarray
+
+
+def _m_orthonormal(V: np.ndarray, MV: np.ndarray, drop: float = 1e-12):
+    """(V S, M V S): M-orthonormal columns spanning V's, from the eigen-decomposition of
+    the Gram matrix of V's columns scaled to unit M-norm; directions whose Gram eigenvalue
+    lies below ``drop`` of the largest are dropped."""
+    if V.shape[1] == 0:
+        return V, MV
+    d = 1.0 / np.sqrt(np.einsum("ij,ij->j", V, MV))
+    G = d[:, None] * (V.T @ MV) * d[None, :]
+    s, U = np.linalg.eigh(0.5 * (G + G.T))
+    keep = s > drop * s[-1]
+    S = d[:, None] * U[:, keep] / np.sqrt(s[keep])
+    return V @ S, MV @ S
+
+
+def lower_product(L: sp.csc_matrix):
+    """X ↦ K X for the symmetric K held as its lower triangle L (CSC): L X + Lᵀ X − diag."""
+    d = L.diagonal()
+    U = L.T  # (a CSR view of the same arrays)
+
+    def apply(X: np.ndarray) -> np.ndarray:
+        return L @ X + U @ X - d[:, None] * X
+    return apply
+
+
+def exact_lower_product(L: sp.csc_matrix, chunk: int = EXACT_CHUNK):
+    """X ↦ K X accumulated in long double and rounded to double once (no long-double copy
+    of K: its columns are converted ``chunk`` entries at a time)."""
+    n = L.shape[0]
+    d = L.diagonal().astype(np.longdouble)
+
+    def apply(X: np.ndarray) -> np.ndarray:
+        Xl = X.astype(np.longdouble)
+        Y = -d[:, None] * Xl
+        c0 = 0
+        while c0 < n:
+            c1 = int(np.searchsorted(L.indptr, L.indptr[c0] + chunk, side="right")) - 1
+            c1 = min(max(c1, c0 + 1), n)
+            B = L[:, c0:c1].astype(np.longdouble)  # columns c0..c1 of L: K's rows there
+            Y[:, :] += B @ Xl[c0:c1]
+            Y[c0:c1] += B.T @ Xl
+            c0 = c1
+        return Y.astype(float)
+    return apply
+
+
+def _block_smoother(L: sp.csc_matrix, M, sigma: float, block: int, factorization: str):
+    """R ↦ D⁻¹ R, D the diagonal blocks (``block`` DOFs each) of K − σM, each factorised."""
+    n = L.shape[0]
+    if block <= 0 or n % block:
+        raise RingsuiteError(f"the two-level smoother's block ({block} DOF) must divide the "
+                             f"problem's {n} DOF")
+    solves = []
+    for a in range(0, n, block):
+        s = slice(a, a + block)
+        Mj = (KroneckerMass(M.scalar[a // M.block:(a + block) // M.block,
+                                     a // M.block:(a + block) // M.block], M.block)
+              if isinstance(M, KroneckerMass) else M[s, s])
+        Aj = shifted_lower(L[s, s].tocsc(), Mj, sigma, True, True)
+        solves.append(_columns(factorize([Aj], _block_factorization(factorization))[0]))
+
+    def apply(R: np.ndarray) -> np.ndarray:
+        out = np.empty_like(R)
+        for j, solve in enumerate(solves):
+            out[j * block:(j + 1) * block] = solve(R[j * block:(j + 1) * block])
+        return out
+    return apply
+
+
+def _block_factorization(factorization: str) -> str:
+    """The smoother blocks' factorisation: ``auto`` takes CHOLMOD or rslab's LDLᵀ however
+    small the block (``factorize``'s SuperLU below CHOLMOD_MIN_DOF keeps the beam's last
+    digits, which a smoother does not need; its LU held the L's 25 blocks of 1 755 DOF
+    in 171 MB), SuperLU in a fork of a process that ran either (neither is fork-safe)."""
+    if factorization != "auto" or _cholmod_fork_unsafe():
+        return factorization if factorization != "auto" else "superlu"
+    return "cholmod" if cholmod_available() else "ldlt" if ldlt_available() else "superlu"
+
+
+def _columns(solve):
+    """A factor's solve applied to each column of a block (rslab's takes one vector)."""
+    def apply(R: np.ndarray) -> np.ndarray:
+        return np.column_stack([solve(np.ascontiguousarray(r)) for r in R.T])
+    return apply
+
+
+def _deflation(Z: np.ndarray, M):
+    """V ↦ V − Z (Zᵀ M V) for M-orthonormal Z: V made M-orthogonal to K's null space."""
+    MZ = M @ Z
+
+    def apply(V: np.ndarray) -> np.ndarray:
+        return V - Z @ (MZ.T @ V)
+    return apply
+
+
+def _ritz(V: np.ndarray, KV: np.ndarray, b: int):
+    """The b lowest Ritz pairs of the pencil on the M-orthonormal basis V (KV = K V)."""
+    H = V.T @ KV
+    mu, Y = np.linalg.eigh(0.5 * (H + H.T))
+    return mu[:b], Y[:, :b]
+
+
+def two_level_modes(L: sp.csc_matrix, M, k: int, sigma: float, tl: TwoLevel,
+                    factorization: str, lanczos) -> tuple[np.ndarray, np.ndarray, dict]:
+    """The ``k`` lowest modes beyond ``tl.null_space`` of K (lower triangle ``L``) and M.
+
+    ``lanczos(solve, n, M, kk, sigma)`` is the solve's shift-invert Lanczos (the coarse
+    start). Returns (λ, X, report): the null space's Rayleigh quotients and vectors
+    first, then the k elastic pairs, M-orthonormal.
+    """
+    t0 = time.perf_counter()
+    n, r = L.shape[0], tl.null_space.shape[1]
+    b = min(k + GUARD, n - r)
+    Kc = tl.coarse_k
+    n_c = Kc.shape[0]
+    Ac = shifted_lower(sp.csr_matrix(Kc).T, tl.coarse_m, sigma, True, False)
+    solve_c, name, entries = factorize([Ac], factorization)
+    del Ac
+    _, Xc = lanczos(solve_c, n_c, tl.coarse_m, min(r + b, n_c - 2), sigma)
+    coarse = _columns(solve_c)
+    P, PT = tl.prolongation, tl.prolongation.T.tocsr()
+    Kx = lower_product(L)
+    smooth = _block_smoother(L, M, sigma, tl.block, factorization)
+    Z, _ = _m_orthonormal(np.asarray(tl.null_space, dtype=float), M @ tl.null_space)
+    deflate = _deflation(Z, M)
+    t1 = time.perf_counter()
+
+    def precondition(R: np.ndarray) -> np.ndarray:
+        X = smooth(R)
+        X += P @ coarse(PT @ (R - Kx(X) + sigma * (M @ X)))
+        X += smooth(R - Kx(X) + sigma * (M @ X))
+        return X
+
+    X0 = deflate(P @ Xc[:, r:r + b])
+    X, MX = _m_orthonormal(X0, M @ X0)
+    KX = Kx(X)
+    lam, Y = _ritz(X, KX, b)
+    X, MX, KX = X @ Y, MX @ Y, KX @ Y
+    D, steps, change = None, 0, np.inf
+    while change >= CHANGE_TOL:
+        steps += 1
+        if steps > MAX_STEPS:
+            raise RingsuiteError(f"the two-level eigensolver did not converge in {MAX_STEPS} "
+                                 f"steps on {n} DOF (change {change:.2g}); use the direct "
+                                 "eigensolver")
+        W = deflate(precondition(KX - MX * lam[None, :]))
+        V = np.column_stack([X, W] if D is None else [X, W, D])
+        V, MV = _m_orthonormal(V, M @ V)
+        V = deflate(V)
+        KV = Kx(V)
+        mu, Y = _ritz(V, KV, b)
+        Xn = V @ Y
+        D = Xn - X @ (MX.T @ Xn)  # the step's new directions (LOBPCG's P block)
+        X, MX, KX = Xn, MV @ Y, KV @ Y
+        change = float(np.max(np.abs(mu[:k] / lam[:k] - 1)))
+        lam = mu
+    t2 = time.perf_counter()
+    lam, X, last = _exact_step(L, M, X[:, :k], lam[:k], precondition, deflate, Kx)
+    KZ = Kx(Z)
+    rigid = np.einsum("ij,ij->j", Z, KZ)
+    info = {"eigensolver": "two-level", "factorization": name, "factor_entries": entries,
+            "coarse_dof": int(n_c), "factor_s": t1 - t0, "block_s": t2 - t1,
+            "exact_s": time.perf_counter() - t2,
+            "steps": steps, "last_step_change": last}
+    return np.concatenate([rigid, lam]), np.column_stack([Z, X]), info
+
+
+def _exact_step(L, M, X, lam, precondition, deflate, Kx):
+    """One Rayleigh–Ritz step on [X, W], W = T R, with K X in long double: (λ, X, the
+    largest relative change of λ in it). Only K X needs it: W's coefficient in the new
+    modes is of the size of their error (≈ 1e-3 after the double steps), so W's own
+    block Wᵀ K W, in double, moves λ by ≈ 1e-6 · (1e-3)² of it."""
+    KX = exact_lower_product(L)(X)
+    W = deflate(precondition(KX - (M @ X) * lam[None, :]))
+    W = W - X @ ((M @ X).T @ W)
+    W, _ = _m_orthonormal(W, M @ W)
+    W = deflate(W)
+    C = KX.T @ W  # Xᵀ K W by symmetry, from the exact K X
+    H = np.block([[X.T @ KX, C], [C.T, W.T @ Kx(W)]])
+    mu, Y = np.linalg.eigh(0.5 * (H + H.T))
+    b = X.shape[1]
+    return mu[:b], np.column_stack([X, W]) @ Y[:, :b], float(np.max(np.abs(mu[:b] / lam - 1)))

@@ -1,0 +1,90 @@
+"""The two-level block eigensolver (ringsuite.modal.block) against closed forms."""
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+
+from ringsuite.errors import RingsuiteError
+from ringsuite.modal.block import TwoLevel, exact_lower_product, lower_product
+from ringsuite.modal.solve import solve_eigenproblem
+
+
+def _free_chain(n: int, k: float = 3.0, m: float = 2.0):
+    """A free-free chain of n equal masses m and springs k: K the Neumann Laplacian."""
+    main = np.full(n, 2 * k)
+    main[[0, -1]] = k
+    K = sp.diags([main, -k * np.ones(n - 1), -k * np.ones(n - 1)], [0, 1, -1], format="csr")
+    return K, sp.identity(n, format="csr") * m
+
+
+def _linear_prolongation(n_c: int) -> sp.csr_matrix:
+    """Coarse node i at fine node 2i, the fine nodes between them averaged (n = 2 n_c − 1)."""
+    n = 2 * n_c - 1
+    rows, cols, vals = [], [], []
+    for i in range(n):
+        if i % 2 == 0:
+            rows.append(i), cols.append(i // 2), vals.append(1.0)
+        else:
+            rows += [i, i]
+            cols += [i // 2, i // 2 + 1]
+            vals += [0.5, 0.5]
+    return sp.csr_matrix((vals, (rows, cols)), shape=(n, n_c))
+
+
+def _chain_two_level(n_c: int, K, M, block: int) -> TwoLevel:
+    P = _linear_prolongation(n_c)
+    return TwoLevel(prolongation=P, coarse_k=sp.triu(P.T @ K @ P).tocsr(),
+                    coarse_m=(P.T @ M @ P).tocsr(), block=block,
+                    null_space=np.ones((K.shape[0], 1)))
+
+
+def test_free_chain_matches_its_closed_form():
+    """The lowest elastic ω² of the free chain, λ_j = (4k/m) sin²(jπ/2n), to 1e-9, with
+    the constant (rigid) mode deflated and reported at 0."""
+    n_c, k, m = 626, 3.0, 2.0  # n = 1 251 = 3 blocks of 417
+    K, M = _free_chain(2 * n_c - 1, k, m)
+    n = K.shape[0]
+    tl = _chain_two_level(n_c, K, M, block=n // 3)
+    eig = solve_eigenproblem(K, M, n_modes=5, rigid_modes=1, shift_scale=4 * k / m *
+                             np.sin(np.pi / (2 * n)) ** 2, two_level=tl)
+    lam = (2 * np.pi * eig.frequencies_hz) ** 2
+    exact = 4 * k / m * np.sin(np.arange(1, 6) * np.pi / (2 * n)) ** 2
+    np.testing.assert_allclose(lam, exact, rtol=1e-9)
+    assert abs(eig.rigid_frequencies_hz[0]) < 1e-6 * eig.frequencies_hz[0]
+    X = eig.shapes.T
+    np.testing.assert_allclose(X.T @ (M @ X), np.eye(5), atol=1e-10)
+    assert eig.solver["eigensolver"] == "two-level" and eig.solver["steps"] >= 1
+
+
+def test_exact_product_is_the_product():
+    """The long-double product equals K X (to round-off) and is closer to the exact one
+    where K X cancels: the near-null vector of a stiff chain."""
+    K, _ = _free_chain(3001, k=1e9)
+    L = sp.tril(K).tocsc()
+    rng = np.random.default_rng(0)
+    X = rng.standard_normal((3001, 3))
+    np.testing.assert_allclose(exact_lower_product(L, chunk=1000)(X), K @ X, rtol=1e-9,
+                               atol=1e-6 * np.abs(K @ X).max())
+    k = 1e9 / 3
+    K, _ = _free_chain(3001, k=k)
+    L = sp.tril(K).tocsc()
+    x = 2.0**30 + np.arange(3001.0)[:, None] ** 2  # exact; K x = −2k inside, exactly
+    inside = slice(1, -1)
+    err_ld = np.abs(exact_lower_product(L)(x)[inside] + 2 * k).max()
+    err_d = np.abs(lower_product(L)(x)[inside] + 2 * k).max()
+    assert err_d > 1e-9 * 2 * k  # (double precision loses digits here)
+    assert err_ld < 1e-2 * err_d
+
+
+def test_two_level_refuses_what_it_does_not_solve():
+    n_c = 301
+    K, M = _free_chain(2 * n_c - 1)
+    tl = _chain_two_level(n_c, K, M, block=n_c * 2 - 1)
+    with pytest.raises(RingsuiteError, match="by number of modes"):
+        solve_eigenproblem(K, M, cutoff_hz=1.0, rigid_modes=1, two_level=tl)
+    bad = TwoLevel(tl.prolongation, tl.coarse_k, tl.coarse_m, tl.block, np.ones((5, 1)))
+    with pytest.raises(RingsuiteError, match="null space"):
+        solve_eigenproblem(K, M, n_modes=3, rigid_modes=1, shift_scale=1e-3, two_level=bad)
+    odd = TwoLevel(tl.prolongation, tl.coarse_k, tl.coarse_m, 7, tl.null_space)
+    with pytest.raises(RingsuiteError, match="block"):
+        solve_eigenproblem(K, M, n_modes=3, rigid_modes=1, shift_scale=1e-3, two_level=odd)
