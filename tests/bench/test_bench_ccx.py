@@ -196,8 +196,11 @@ TOL_REFERENCE_MESH = {"rect": mesh_level(5),
 
 
 #: The ``fea --tol`` ladders benchmarked: the presets' rungs (the default) and the
-#: per-direction ladder (issue 24; docs/solid_fea.md).
-TOL_LADDERS = {"rungs": [], "directions": ["--ladder", "directions"]}
+#: per-direction ladder, each with the direct eigensolver (the default) and the two-level
+#: one (issue 24; docs/solid_fea.md).
+TOL_LADDERS = {"rungs": [], "directions": ["--ladder", "directions"],
+               "rungs-two-level": ["--eigensolver", "two-level"],
+               "directions-two-level": ["--ladder", "directions", "--eigensolver", "two-level"]}
 
 
 @functools.cache

@@ -269,7 +269,10 @@ def _variants() -> dict:
             "--ladder": [(sub(sub(f, "--tol", "0.5"), "--ladder", "directions"), CHANGES),
                          (sub(f, "--ladder", "directions"), ("refused", ["--ladder", "--tol"]))],
             "--no-estimate": [(sub(f, "--no-estimate"), CHANGES)],
-            "--eigensolver": [(sub(f, "--eigensolver", "two-level"), CHANGES),
+            # (medium: its rung 2 has section order 3, the coarse preset's rungs order 2,
+            # which the two-level solve leaves to the direct one)
+            "--eigensolver": [(sub(sub(f, "--mesh", "medium"), "--eigensolver", "two-level"),
+                               CHANGES, sub(f, "--mesh", "medium")),
                               (sub(sub(drop(f, "--mesh"), "--size", "1mm"), "--eigensolver",
                                    "two-level"), ("refused", ["--eigensolver", "--size"]))],
             "--json": [(drop(f, "--json"), CHANGES)],
@@ -537,12 +540,14 @@ def _write_inputs(d, stores) -> None:
 
 def _strip(doc):
     """The JSON without what a command echoes or times (the solid's ``extras.solver`` has
-    wall times ``factor_s``, ``lanczos_s`` of its own), and without the rigid-body
+    wall times ``factor_s``, ``lanczos_s``, the two-level solve's ``block_s``,
+    ``exact_s`` of its own), and without the rigid-body
     frequencies (round-off, different on every run: they are zero); numbers to 8 digits
     (the sparse eigensolver's random start vector moves the last ones)."""
     echo = {"inputs", "timings_s", "elapsed_s", "wall_time", "seconds", "file", "n_cycles",
             "max_order", "band_hz", "tol", "formulation", "discretisation", "shear", "bc",
-            "store", "report", "rigid_frequencies_hz", "factor_s", "lanczos_s"}
+            "store", "report", "rigid_frequencies_hz", "factor_s", "lanczos_s", "block_s",
+            "exact_s"}
     if isinstance(doc, dict):
         return {k: _strip(v) for k, v in doc.items() if k not in echo}
     if isinstance(doc, list):
