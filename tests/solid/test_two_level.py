@@ -2,14 +2,17 @@
 
 import numpy as np
 import pytest
+import scipy.sparse as sp
 
 from ringsuite.errors import RingsuiteError
+from ringsuite.modal.block import exact_lower_product
+from ringsuite.modal.storage import KroneckerMass
 from ringsuite.ring import Ring
 from ringsuite.section import library_section
 from ringsuite.section.shape import Section
 from ringsuite.solid.mesh import MeshSpec, build_mesh
 from ringsuite.solid.model import assemble_upper
-from ringsuite.solid.modes import solid_modes
+from ringsuite.solid.modes import _fixed_nodes, solid_modes
 from ringsuite.solid.two_level import coarse_spec, rigid_motions, section_prolongation
 
 R, GAP = 42.878e-3, 11.92e-3
@@ -45,18 +48,39 @@ def test_rigid_motions_are_k_s_null_space():
     assert np.all(np.abs(KR).max(axis=0) < 1e-10 * scale)
 
 
-@pytest.mark.parametrize("bc", ["free-free", "clamped-free"])
-def test_two_level_modes_equal_the_direct_ones(bc):
-    """The two-level solve's frequencies equal the direct solve's on the same mesh (the
-    eigenvalues of the same matrices; the two differ by the direct solve's round-off,
-    ≈ 1e-7 here), and its shapes span the same modes (MAC 1)."""
-    direct = solid_modes(RECT, bc, 6, mesh=SPEC)
-    block = solid_modes(RECT, bc, 6, mesh=SPEC, eigensolver="two-level")
+def _exact_rayleigh(ring, spec, bc, shapes):
+    """√(φᵀKφ / φᵀMφ)/2π of shapes on the free DOFs, φᵀKφ in long double [Hz]: the
+    pencil's eigenvalues to ≈ 1e-12 for shapes accurate to 1e-6 (quadratic error)."""
+    m = build_mesh(ring, spec, bc=bc)
+    K, Ms = assemble_upper(m, ring.material)
+    fixed = _fixed_nodes(m, bc, None)
+    free = ~np.repeat(fixed, 3)
+    X = shapes.reshape(len(shapes), -1).T[free]
+    KX = exact_lower_product(sp.csc_matrix(K[free][:, free].T))(X)
+    M = KroneckerMass(Ms[~fixed][:, ~fixed], 3)
+    return np.sqrt(np.einsum("ij,ij->j", X, KX) / np.einsum("ij,ij->j", X, M @ X)) / (2 * np.pi)
+
+
+@pytest.mark.parametrize("bc", ["free-free", "clamped-free", "closed"])
+def test_two_level_modes_are_the_pencil_s_eigenvalues(bc):
+    """The two-level frequencies equal the long-double Rayleigh quotients of the direct
+    solve's own eigenvectors to 1e-8 (measured ≤ 3e-10); the direct solve's reported
+    values are off by its round-off (6e-7 on the clamped mode 1 here), bounded at 2e-6.
+    The shapes are the same modes (MAC 1; the closed ring's double pairs: the pair's
+    subspace, the MAC against the direct pair summed)."""
+    ring = RECT if bc != "closed" else Ring.from_section(RECT.shape, R, 0.0)
+    spec = MeshSpec(section_order=3, arc_order=4, n_arc=4)  # 1 428 DOF split
+    direct = solid_modes(ring, bc, 6, mesh=spec)
+    block = solid_modes(ring, bc, 6, mesh=spec, eigensolver="two-level")
     assert block.extras.solver["eigensolver"] == "two-level"
-    np.testing.assert_allclose(block.frequencies_hz, direct.frequencies_hz, rtol=5e-7)
+    exact = _exact_rayleigh(ring, spec, bc, direct.shapes)
+    np.testing.assert_allclose(block.frequencies_hz, exact, rtol=1e-8)
+    np.testing.assert_allclose(direct.frequencies_hz, exact, rtol=2e-6)
     a, b = direct.shapes.reshape(6, -1), block.shapes.reshape(6, -1)
-    mac = (a * b).sum(1) ** 2 / ((a * a).sum(1) * (b * b).sum(1))
-    assert np.all(mac > 1 - 1e-8)
+    mac = (a @ b.T) ** 2 / np.outer((a * a).sum(1), (b * b).sum(1))
+    if bc == "closed":
+        mac = np.add.reduceat(np.add.reduceat(mac, [0, 2, 4], axis=0), [0, 2, 4], axis=1) / 2
+    assert np.all(np.diag(mac) > 1 - 1e-8)
 
 
 def test_two_level_without_a_coarse_mesh_solves_directly():
