@@ -220,6 +220,10 @@ def two_level_modes(L: sp.csc_matrix, M, k: int, sigma: float, tl: TwoLevel,
 
     X0 = deflate(P @ Xc[:, r:r + b])
     X, MX = _m_orthonormal(X0, M @ X0)
+    if X.shape[1] < b:
+        raise RingsuiteError(f"the two-level eigensolver's start: the coarse pencil ({n_c} "
+                             f"DOF) gives {X.shape[1]} independent modes beyond the null "
+                             f"space, {b} needed; use the direct eigensolver")
     KX = Kx(X)
     lam, Y = _ritz(X, KX, b)
     X, MX, KX = X @ Y, MX @ Y, KX @ Y

@@ -88,3 +88,25 @@ def test_two_level_refuses_what_it_does_not_solve():
     odd = TwoLevel(tl.prolongation, tl.coarse_k, tl.coarse_m, 7, tl.null_space)
     with pytest.raises(RingsuiteError, match="block"):
         solve_eigenproblem(K, M, n_modes=3, rigid_modes=1, shift_scale=1e-3, two_level=odd)
+
+
+def test_two_level_that_does_not_converge_says_so(monkeypatch):
+    """No convergence within MAX_STEPS (here: a change criterion no step can meet) is a
+    RingsuiteError naming the way out; so is a coarse pencil too small for the block."""
+    import ringsuite.modal.block as block
+
+    n_c = 626
+    K, M = _free_chain(2 * n_c - 1)
+    tl = _chain_two_level(n_c, K, M, block=417)
+    monkeypatch.setattr(block, "CHANGE_TOL", 0.0)
+    monkeypatch.setattr(block, "MAX_STEPS", 2)
+    with pytest.raises(RingsuiteError, match=r"did not converge in 2 steps.*direct"):
+        solve_eigenproblem(K, M, n_modes=3, rigid_modes=1, shift_scale=1e-5, two_level=tl)
+    monkeypatch.undo()
+    x = np.arange(K.shape[0], dtype=float)  # a coarse "mesh" of 3 nodes: 1 elastic mode
+    nodes = np.array([0.0, x[-1] / 2, x[-1]])
+    P = sp.csr_matrix(np.column_stack([np.interp(x, nodes, e) for e in np.eye(3)]))
+    tiny = TwoLevel(P, sp.triu(P.T @ K @ P).tocsr(), (P.T @ M @ P).tocsr(), 417,
+                    tl.null_space)
+    with pytest.raises(RingsuiteError, match=r"coarse pencil \(3 DOF\).*direct"):
+        solve_eigenproblem(K, M, n_modes=3, rigid_modes=1, shift_scale=1e-5, two_level=tiny)
