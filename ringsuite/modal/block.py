@@ -224,6 +224,21 @@ def two_level_modes(L: sp.csc_matrix, M, k: int, sigma: float, tl: TwoLevel,
         raise RingsuiteError(f"the two-level eigensolver's start: the coarse pencil ({n_c} "
                              f"DOF) gives {X.shape[1]} independent modes beyond the null "
                              f"space, {b} needed; use the direct eigensolver")
+    lam, X, steps = _iterate(X, MX, Kx, M, precondition, deflate, k, b)
+    t2 = time.perf_counter()
+    lam, X, last = _exact_step(L, M, X[:, :k], lam[:k], precondition, deflate, Kx)
+    KZ = Kx(Z)
+    rigid = np.einsum("ij,ij->j", Z, KZ)
+    info = {"eigensolver": "two-level", "factorization": name, "factor_entries": entries,
+            "coarse_dof": int(n_c), "factor_s": t1 - t0, "block_s": t2 - t1,
+            "exact_s": time.perf_counter() - t2,
+            "steps": steps, "last_step_change": last}
+    return np.concatenate([rigid, lam]), np.column_stack([Z, X]), info
+
+
+def _iterate(X, MX, Kx, M, precondition, deflate, k: int, b: int):
+    """LOBPCG steps from the M-orthonormal block X until the k wanted Ritz values change
+    by less than CHANGE_TOL in a step: (λ (b,), X, steps taken)."""
     KX = Kx(X)
     lam, Y = _ritz(X, KX, b)
     X, MX, KX = X @ Y, MX @ Y, KX @ Y
@@ -232,8 +247,8 @@ def two_level_modes(L: sp.csc_matrix, M, k: int, sigma: float, tl: TwoLevel,
         steps += 1
         if steps > MAX_STEPS:
             raise RingsuiteError(f"the two-level eigensolver did not converge in {MAX_STEPS} "
-                                 f"steps on {n} DOF (change {change:.2g}); use the direct "
-                                 "eigensolver")
+                                 f"steps on {X.shape[0]} DOF (change {change:.2g}); use the "
+                                 "direct eigensolver")
         W = deflate(precondition(KX - MX * lam[None, :]))
         V = np.column_stack([X, W] if D is None else [X, W, D])
         V, MV = _m_orthonormal(V, M @ V)
@@ -245,15 +260,7 @@ def two_level_modes(L: sp.csc_matrix, M, k: int, sigma: float, tl: TwoLevel,
         X, MX, KX = Xn, MV @ Y, KV @ Y
         change = float(np.max(np.abs(mu[:k] / lam[:k] - 1)))
         lam = mu
-    t2 = time.perf_counter()
-    lam, X, last = _exact_step(L, M, X[:, :k], lam[:k], precondition, deflate, Kx)
-    KZ = Kx(Z)
-    rigid = np.einsum("ij,ij->j", Z, KZ)
-    info = {"eigensolver": "two-level", "factorization": name, "factor_entries": entries,
-            "coarse_dof": int(n_c), "factor_s": t1 - t0, "block_s": t2 - t1,
-            "exact_s": time.perf_counter() - t2,
-            "steps": steps, "last_step_change": last}
-    return np.concatenate([rigid, lam]), np.column_stack([Z, X]), info
+    return lam, X, steps
 
 
 def _exact_step(L, M, X, lam, precondition, deflate, Kx):

@@ -65,6 +65,15 @@ an orthonormal basis of Cᵀ's null space. Sparse: each shift-invert step solves
 system [K − σM, C; Cᵀ, 0], i.e. (K − σM)⁻¹ − Y (Cᵀ Y)⁻¹ Yᵀ with Y = (K − σM)⁻¹ C (c more
 solves, once), a symmetric operator, so Lanczos in the M inner product is unchanged.
 
+**Two-level** (``two_level``, a :class:`~ringsuite.modal.block.TwoLevel`). Instead of
+shift-invert Lanczos on K − σM's factor, a block LOBPCG iteration on K and M themselves,
+preconditioned by the factor of a much smaller coarse pencil and by factors of K − σM's
+diagonal blocks, with the caller's null space of K deflated exactly
+(:mod:`ringsuite.modal.block`): the memory of K, M and a small factor, not of the factor
+of K − σM. The same σ, the same factorisation choice (for the coarse pencil; the blocks
+take CHOLMOD or rslab's LDLᵀ at any size), the same rigid-body rule on the null space's
+Rayleigh quotients.
+
 **Repeatability.** ARPACK starts from a fixed vector (``np.random.default_rng(0)``):
 its own random start makes repeated solves differ in the last digits.
 
