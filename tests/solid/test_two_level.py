@@ -1,0 +1,94 @@
+"""The solid's two-level eigensolver data (ringsuite.solid.two_level) and its modes."""
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+
+from ringsuite.errors import RingsuiteError
+from ringsuite.modal.block import exact_lower_product
+from ringsuite.modal.storage import KroneckerMass
+from ringsuite.ring import Ring
+from ringsuite.section import library_section
+from ringsuite.section.shape import Section
+from ringsuite.solid.mesh import MeshSpec, build_mesh
+from ringsuite.solid.model import assemble_upper
+from ringsuite.solid.modes import _fixed_nodes, solid_modes
+from ringsuite.solid.two_level import coarse_spec, rigid_motions, section_prolongation
+
+R, GAP = 42.878e-3, 11.92e-3
+RECT = Ring.from_section(Section.rectangle(3.244e-3, 1.067e-3), R, GAP)
+SPEC = MeshSpec(section_order=4, arc_order=6, n_arc=4)
+
+
+def test_section_prolongation_is_exact_on_the_coarse_space():
+    """A Q2 field (y², y z, z², ... per cell: a global quadratic) interpolated from the
+    section at order 2 onto order 4 equals the field at the order-4 nodes (Q2 ⊂ Q4 on
+    the same cells), on the L's graded grid; rows sum to 1."""
+    ring = Ring.from_section(library_section("l_headland"), R, GAP)
+    fine, coarse = build_mesh(ring, SPEC), build_mesh(ring, coarse_spec(SPEC))
+    P = section_prolongation(fine, coarse)
+
+    def field(p):
+        y, z = p[:, 0] * 1e3, p[:, 1] * 1e3
+        return 1 + y - 2 * z + 3 * y * y - y * z + 0.5 * z * z + y * y * z * z
+
+    np.testing.assert_allclose(P @ field(coarse.section_points), field(fine.section_points),
+                               rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(np.asarray(P.sum(axis=1)).ravel(), 1.0, rtol=1e-14)
+
+
+def test_rigid_motions_are_k_s_null_space():
+    """K R = 0 for the six closed-form rigid motions, to round-off of K's size."""
+    m = build_mesh(RECT, MeshSpec(section_order=3, arc_order=4, n_arc=4))
+    K, _ = assemble_upper(m, RECT.material)
+    d = K.diagonal()
+    R6 = rigid_motions(m)
+    KR = K @ R6 + K.T @ R6 - d[:, None] * R6
+    scale = np.abs(K).max() * np.abs(R6).max(axis=0)
+    assert np.all(np.abs(KR).max(axis=0) < 1e-10 * scale)
+
+
+def _exact_rayleigh(ring, spec, bc, shapes):
+    """√(φᵀKφ / φᵀMφ)/2π of shapes on the free DOFs, φᵀKφ in long double [Hz]: the
+    pencil's eigenvalues to ≈ 1e-12 for shapes accurate to 1e-6 (quadratic error)."""
+    m = build_mesh(ring, spec, bc=bc)
+    K, Ms = assemble_upper(m, ring.material)
+    fixed = _fixed_nodes(m, bc, None)
+    free = ~np.repeat(fixed, 3)
+    X = shapes.reshape(len(shapes), -1).T[free]
+    KX = exact_lower_product(sp.csc_matrix(K[free][:, free].T))(X)
+    M = KroneckerMass(Ms[~fixed][:, ~fixed], 3)
+    return np.sqrt(np.einsum("ij,ij->j", X, KX) / np.einsum("ij,ij->j", X, M @ X)) / (2 * np.pi)
+
+
+@pytest.mark.parametrize("bc", ["free-free", "clamped-free", "closed"])
+def test_two_level_modes_are_the_pencil_s_eigenvalues(bc):
+    """The two-level frequencies equal the long-double Rayleigh quotients of the direct
+    solve's own eigenvectors to 1e-8 (measured ≤ 3e-10); the direct solve's reported
+    values are off by its round-off (6e-7 on the clamped mode 1 here), bounded at 2e-6.
+    The shapes are the same modes (MAC 1; the closed ring's double pairs: the pair's
+    subspace, the MAC against the direct pair summed)."""
+    ring = RECT if bc != "closed" else Ring.from_section(RECT.shape, R, 0.0)
+    spec = MeshSpec(section_order=3, arc_order=4, n_arc=4)  # 1 428 DOF split
+    direct = solid_modes(ring, bc, 6, mesh=spec)
+    block = solid_modes(ring, bc, 6, mesh=spec, eigensolver="two-level")
+    assert block.extras.solver["eigensolver"] == "two-level"
+    exact = _exact_rayleigh(ring, spec, bc, direct.shapes)
+    np.testing.assert_allclose(block.frequencies_hz, exact, rtol=1e-8)
+    np.testing.assert_allclose(direct.frequencies_hz, exact, rtol=2e-6)
+    a, b = direct.shapes.reshape(6, -1), block.shapes.reshape(6, -1)
+    mac = (a @ b.T) ** 2 / np.outer((a * a).sum(1), (b * b).sum(1))
+    if bc == "closed":
+        mac = np.add.reduceat(np.add.reduceat(mac, [0, 2, 4], axis=0), [0, 2, 4], axis=1) / 2
+    assert np.all(np.diag(mac) > 1 - 1e-8)
+
+
+def test_two_level_without_a_coarse_mesh_solves_directly():
+    """Section order 2 (no coarser order) is solved directly, as ``extras.solver`` says."""
+    res = solid_modes(RECT, "free-free", 4, mesh=coarse_spec(SPEC), eigensolver="two-level")
+    assert "eigensolver" not in res.extras.solver and res.extras.solver["solves"] > 0
+
+
+def test_unknown_eigensolver_is_refused():
+    with pytest.raises(RingsuiteError, match="eigensolver must be one of direct, two-level"):
+        solid_modes(RECT, "free-free", 4, mesh=SPEC, eigensolver="lobpcg")
