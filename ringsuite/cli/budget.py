@@ -178,6 +178,16 @@ def sweep_bytes(duration: float, rate: float, cutoff_hz: float) -> float:
     return BASE_BYTES + samples * (SWEEP_BYTES_PER_SAMPLE + SWEEP_BYTES_PER_SAMPLE_MODE * modes)
 
 
+def truncation_bytes(forcing_floats: float, n_dof: int) -> float:
+    """Bytes the truncation check adds to a sweep: its stage forcing (``forcing_floats``,
+    :func:`ringsuite.study.kinds.sweep.truncation_check_size`, 8 B each) and the full
+    model's dense eigen solve (``n_dof``² for the shapes, twice that for K, M and the
+    LAPACK workspace). Measured at the paper's settings (8 kHz, 686 DOF, the top mode at
+    2.55 MHz: 1024 sub-steps): 330 kB per window sample, against 338 kB counted
+    (docs/resources.md)."""
+    return 8.0 * forcing_floats + 3 * 8.0 * n_dof**2
+
+
 def section_bytes(area: float, thickness: float, rtol: float, vertices: int = 0) -> float:
     """Peak bytes of the J meshes of a section of ``area`` [m²] and wall ``thickness`` [m]
     (:func:`ringsuite.section.mesh.thickness_scale`) at relative tolerance ``rtol``: the

@@ -102,6 +102,21 @@ def _params(args: argparse.Namespace) -> tuple[dict, object]:
     return params, ring
 
 
+def _check_truncation_budget(args: argparse.Namespace, ring, params: dict) -> None:
+    """Refuse a ``--check-truncation`` window whose full-model propagation (the stage
+    forcing of every mode, up to the model's highest frequency) would take the sweep
+    above the memory budget."""
+    from ringsuite.study.kinds.sweep import truncation_check_size
+
+    floats, n_dof = truncation_check_size(ring, params)
+    window = params["truncation_window"]
+    budget.check(args, f"a sweep of {params['duration'] * params['rate']:.3g} samples with a "
+                       f"truncation check of {window:g} s over all {n_dof} modes",
+                 budget.sweep_bytes(params["duration"], params["rate"], params["cutoff_hz"])
+                 + budget.truncation_bytes(floats, n_dof),
+                 "a shorter --check-truncation")
+
+
 def _check_sampling(duration: float, rate: float, top_hz: float) -> None:
     """Refuse a record that cannot show the analysis band up to ``top_hz`` [Hz] (the
     paper's 100 Hz): ``--rate`` at or below twice it (Nyquist), or fewer than two
@@ -126,6 +141,8 @@ def run(args: argparse.Namespace) -> int:
     budget.check(args, f"a sweep of {params['duration'] * params['rate']:.3g} samples",
                  budget.sweep_bytes(params["duration"], params["rate"], params["cutoff_hz"]),
                  "a shorter --duration, a lower --rate or --cutoff")
+    if "truncation_window" in params:
+        _check_truncation_budget(args, ring, params)
     progress_printer(args, "sweep")(
         f"{params['duration']:g} s at {params['rate']:g} Hz, excite {args.excite} ...")
     # the one sweep pipeline, one bar per phase on stderr; Ctrl-C acts at once, also

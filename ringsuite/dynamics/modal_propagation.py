@@ -19,7 +19,12 @@ from collections.abc import Callable
 
 import numpy as np
 
-from ringsuite.dynamics.propagator import SUBSTEP_LADDER, accumulated_drift, sample_matrices
+from ringsuite.dynamics.propagator import (
+    SUBSTEP_LADDER,
+    accumulated_drift,
+    sample_matrices,
+    stable_substeps,
+)
 from ringsuite.dynamics.rkn12_tableau import rkn12_tableau
 from ringsuite.errors import RingsuiteError
 
@@ -130,6 +135,22 @@ class _StageForcing:
         truncation check of a 1 s window pass 3.4 GB (docs/resources.md)."""
         for old in [j for j in self.cache if j < k]:
             del self.cache[old]
+
+
+def stage_forcing_floats(omega_max: float, period: float, n_samples: int,
+                         n_functions: int = 1) -> int:
+    """Most floats :func:`propagate_modes` holds in its stage forcing (:class:`_StageForcing`)
+    for modes up to ``omega_max`` [rad/s] over ``n_samples`` samples of ``period`` [s]:
+    while the windows of the top sub-step count k (:func:`stable_substeps`) are evaluated,
+    its stage times and values (15k + 1 per sample each) coexist with the windows of the
+    ladder's step below, not yet released; ``n_functions`` distinct accelerations each
+    have their own. Their sum dominates a propagation of a full model (the truncation
+    check: 2.83 GB at a 1 s window, docs/resources.md)."""
+    k = int(stable_substeps(omega_max, period)[0])
+    i = SUBSTEP_LADDER.index(k)
+    below = SUBSTEP_LADDER[i - 1] if i else 0
+    per_sample = _DISTINCT * (2 * k + below) + 3
+    return int(n_functions * max(n_samples - 1, 0) * per_sample)
 
 
 def _same_function(f, g) -> bool:
@@ -292,9 +313,7 @@ def propagate_modes(omega, modal_load, accelerations, period, n_samples, output_
         _run_fixed(run, forcing, ks, disp, vel, _Work(progress, float(np.sum(ks))))
     else:
         # smallest k with ω_dΔ/k <= 2 (inside the periodicity interval, e(2) ~ 1e-10)
-        ladder = np.array(SUBSTEP_LADDER)
-        wd = omega * np.sqrt(1.0 - zeta**2)
-        k_stable = ladder[np.argmax(wd[:, None] * period / ladder[None, :] <= 2.0, axis=1)]
+        k_stable = stable_substeps(omega * np.sqrt(1.0 - zeta**2), period)
 
         def drift_of(b: np.ndarray, k: int) -> np.ndarray:
             return accumulated_drift(omega[b], zeta[b], period / k, max(n_steps, 1) * k)

@@ -220,6 +220,26 @@ def accumulated_drift(omega, zeta, h, n_steps) -> np.ndarray:
     return damped_step_error(omega, zeta, h) * n_eff
 
 
+def stable_substeps(omega, period: float) -> np.ndarray:
+    """The smallest sub-step count of :data:`SUBSTEP_LADDER` per mode with ωΔ/k ≤ 2 (inside
+    RKN12's interval of periodicity, e(2) ≈ 1e-10 per step): where
+    :func:`~ringsuite.dynamics.modal_propagation.propagate_modes` starts each mode; the
+    ladder's top for a mode above its reach.
+
+    Parameters
+    ----------
+    omega : float or ndarray, shape (m,)
+        Circular frequencies (rad/s); damped ones (ω√(1 − ζ²)) for damped modes.
+    period : float
+        Output sample period Δ (s).
+    """
+    ladder = np.array(SUBSTEP_LADDER)
+    x = np.atleast_1d(np.asarray(omega, dtype=float))[:, None] * period / ladder[None, :]
+    ok = x <= 2.0
+    ok[:, -1] = True
+    return ladder[np.argmax(ok, axis=1)]
+
+
 def choose_substeps(omega: np.ndarray, period: float, n_samples: int,
                     tol: float = 1e-10, zeta=None) -> np.ndarray:
     """Smallest sub-step count per mode with accumulated drift ≤ ``tol`` over the run.

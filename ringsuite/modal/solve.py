@@ -192,6 +192,24 @@ def first_bending_omega2(E: float, rho: float, area: float, second_moment: float
     return BETA1_L[supports] ** 4 * E * second_moment / (rho * area * length**4)
 
 
+def highest_frequency_hz(K, M) -> float:
+    """The highest natural frequency of the pencil (K, M) [Hz], alone: LAPACK's top
+    eigenvalue for a small or dense pencil, one Lanczos eigenvalue from the top (no
+    shift, M factorised) for a sparse one; what sets a full model's sub-steps in a time
+    integration, and so its cost, before the integration is spent."""
+    K, M = as_square_matrix(K, "K"), as_square_matrix(M, "M")
+    n = K.shape[0]
+    if n == 0:
+        raise RingsuiteError("an empty pencil has no natural frequency")
+    if n < 64 or not (sp.issparse(K) and sp.issparse(M)):
+        dense = [A.toarray() if sp.issparse(A) else A for A in (K, M)]
+        lam = la.eigh(*dense, eigvals_only=True, subset_by_index=[n - 1, n - 1])[0]
+    else:
+        lam = spla.eigsh(K.tocsc(), k=1, M=M.tocsc(), which="LA",
+                         return_eigenvectors=False)[0]
+    return math.sqrt(max(float(lam), 0.0)) / (2.0 * math.pi)
+
+
 def as_square_matrix(A, name: str):
     """``A`` as a CSR/CSC sparse matrix or a float array, checked to be square."""
     A = (A if A.format in ("csr", "csc") else A.tocsc()) if sp.issparse(A) \

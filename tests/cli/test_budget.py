@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 
 from ringsuite.cli import budget
-from ringsuite.cli.main import main
+from ringsuite.cli.main import build_parser, main
+from ringsuite.cli.sweep import _params as sweep_params
 from ringsuite.errors import RingsuiteError
 
 RING = ["--section", "paper_table3", "--radius", "44.5mm", "--gap", "12mm"]
@@ -25,6 +26,10 @@ CASES = [
     ("fea-size", ["fea", *RING, "--size", "0.01mm"], ["3D solid", "--size"]),
     ("compare-mesh", ["compare", *RING, "--mesh", "finer"], ["3D solid", "--mesh"]),
     ("section-rtol", ["section", "paper_table3", "--rtol", "1e-12"], ["--rtol 1e-12"]),
+    # the plain sweep (347 MB estimated, 271 MB measured) passes at 1 GB; its truncation
+    # check of 1 s (2.83 GB measured) does not
+    ("sweep-truncation", ["sweep", *RING, "--check-truncation", "1s", "--out", "s.h5"],
+     ["truncation check of 1 s", "all 686 modes", "--check-truncation"]),
     ("analyse-order", ["analyse", "rec.csv", "--excitation", "x", "--response", "y",
                        "--max-order", "100000"], ["order 100000", "--max-order"]),
 ]
@@ -116,6 +121,29 @@ def test_estimates_follow_their_laws():
     assert 0.5 < budget.solid_bytes(86100) / 1004e6 < 2
     assert 0.5 < budget.beam_bytes(16000) / 1845e6 < 2
     assert 0.5 < budget.section_bytes(3.486e-6, 1.067e-3, 1e-9) / 916e6 < 2
+
+
+def test_the_plain_sweep_fits_the_budget_its_truncation_check_exceeds():
+    """The 1 GB refusal of ``--check-truncation 1s`` above is the check's own."""
+    assert budget.sweep_bytes(10.0, 8000.0, 2000.0) < 0.5e9
+
+
+@pytest.mark.parametrize("window, rate, measured", [(0.05, 8000.0, 302e6), (0.1, 8000.0, 434e6),
+                                                    (0.2, 8000.0, 698e6), (1.0, 8000.0, 2.83e9),
+                                                    (0.2, 4000.0, 712e6)])
+def test_the_truncation_check_estimate_follows_the_measured_peaks(window, rate, measured):
+    """Peak RSS of ``sweep`` (paper_table3, 44.5 mm, 12 mm gap) with ``--check-truncation``
+    (docs/resources.md): the sweep's estimate plus the check's, within 2x."""
+    from ringsuite.section import library_section, section_properties
+    from ringsuite.study.kinds.sweep import truncation_check_size
+
+    args = build_parser().parse_args(["sweep", *RING, "--rate", f"{rate}",
+                                      "--check-truncation", f"{window}"])
+    params, ring = sweep_params(args)
+    section_properties(library_section("paper_table3"))
+    floats, n_dof = truncation_check_size(ring, params)
+    estimate = budget.sweep_bytes(10.0, rate, 2000.0) + budget.truncation_bytes(floats, n_dof)
+    assert 1.0 < estimate / measured < 2.0
 
 
 def test_a_budget_large_enough_runs(capsys):

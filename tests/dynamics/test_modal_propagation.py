@@ -173,3 +173,34 @@ def test_stage_forcing_drops_the_windows_no_later_block_needs(monkeypatch):
     assert np.array_equal(d, d0) and np.array_equal(v, v0)
     assert min(live[live_kept - 1]) > 1                       # k = 1 dropped by the end
     assert max(len(c) for c in live[:live_kept]) < len(live[-1])   # all kept: more live
+
+
+def test_stable_substeps_is_the_smallest_ladder_step_inside_the_periodicity_interval():
+    from ringsuite.dynamics.propagator import SUBSTEP_LADDER, stable_substeps
+
+    period = 1 / 8000.0
+    # ωΔ/k ≤ 2: ωΔ = 2 exactly takes k = 1; just above, k = 2; 2.55 MHz (the paper's
+    # full beam model's top mode) takes 2π·2.55e6/8000/2 = 1001.5 -> 1024
+    omega = np.array([2.0 / period, 2.0001 / period, 2 * np.pi * 2.55e6, 1e12])
+    assert list(stable_substeps(omega, period)) == [1, 2, 1024, SUBSTEP_LADDER[-1]]
+
+
+def test_stage_forcing_floats_bound_the_propagation_s_peak_memory():
+    """The estimate the sweep's budget counts for a full-model propagation, against the
+    peak NumPy allocation that tracemalloc sees (modes whose shares fall as 1/ω², as a
+    beam's do, so that no top mode is promoted above its stable k: 1, 12, 96, 192)."""
+    import tracemalloc
+
+    from ringsuite.dynamics.modal_propagation import stage_forcing_floats
+
+    period, n = 1 / 8000.0, 2000
+    omega = 2 * np.pi * np.array([50.0, 3e4, 2e5, 4e5])
+    tracemalloc.start()
+    try:
+        _, _, stats = propagate_modes(omega, np.ones((4, 1)), [lambda t: np.sin(40 * t)],
+                                      period, n, (omega[0] / omega)[None, :] ** 2)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert list(stats["substeps"]) == [1, 12, 96, 192]
+    assert 0.8 < peak / (8 * stage_forcing_floats(omega.max(), period, n)) < 1.2

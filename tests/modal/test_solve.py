@@ -454,3 +454,20 @@ def test_constraints_hold_a_motion_mass_orthogonally(sparse):
     np.testing.assert_allclose(C.T @ res.shapes.T, 0.0, atol=1e-10)
     with pytest.raises(RingsuiteError, match="constraints must be"):
         solve_eigenproblem(K, M, n_modes=4, constraints=C[:-1])
+
+
+def test_highest_frequency_of_a_chain_is_its_closed_form():
+    """A fixed-fixed chain of n unit masses and springs k: ω_j = 2√k sin(jπ / 2(n+1));
+    the sparse (Lanczos from the top) and dense (LAPACK) paths give the top one."""
+    import scipy.sparse as sps
+
+    from ringsuite.modal.solve import highest_frequency_hz
+
+    for n in (10, 400):
+        k = 3.0e6
+        K = sps.diags([-k * np.ones(n - 1), 2 * k * np.ones(n), -k * np.ones(n - 1)],
+                      [-1, 0, 1], format="csc")
+        M = sps.identity(n, format="csc")
+        exact = 2 * np.sqrt(k) * np.sin(n * np.pi / (2 * (n + 1))) / (2 * np.pi)
+        assert highest_frequency_hz(K, M) == pytest.approx(exact, rel=1e-9)
+        assert highest_frequency_hz(K.toarray(), M.toarray()) == pytest.approx(exact, rel=1e-12)

@@ -20,12 +20,14 @@ from ringsuite.analysis.response_frequencies import grid_errors
 from ringsuite.analysis.sweep_pipeline import AnalysedSweep, run_sweep_pipeline
 from ringsuite.beam.clamp import clamp_model_kwargs
 from ringsuite.beam.convergence import frequency_error
-from ringsuite.beam.model import build_model
+from ringsuite.beam.model import BeamModel, build_model
 from ringsuite.beam.modes import solve_modes
 from ringsuite.dynamics.base_excitation import ProgressHook
 from ringsuite.dynamics.damping import ModalDamping
+from ringsuite.dynamics.modal_propagation import stage_forcing_floats
 from ringsuite.dynamics.ring_sweep import EXCITE_CHOICES
 from ringsuite.errors import RingsuiteError
+from ringsuite.modal.solve import highest_frequency_hz
 from ringsuite.section.library import library_version
 from ringsuite.study.case_result import CaseResult, Table
 from ringsuite.study.kinds.beam import (
@@ -76,8 +78,7 @@ def sweep_ring_case(ring, params: dict, progress: ProgressHook | None = None
     the analysed sweep and its stored form. The ``ringsuite sweep`` command calls it with
     the ring its options built. ``progress(phase, fraction)`` is told each phase and the
     share of it done (:data:`~ringsuite.dynamics.base_excitation.ProgressHook`)."""
-    model = build_model(ring, "clamped-free", params["formulation"], params["discretisation"],
-                        params.get("n"), **clamp_model_kwargs(params))
+    model = sweep_model(ring, params)
     t0 = time.perf_counter()
     modes = solve_modes(model, cutoff_hz=params["cutoff_hz"])  # the one modal solve
     eigen_time = time.perf_counter() - t0
@@ -89,6 +90,26 @@ def sweep_ring_case(ring, params: dict, progress: ProgressHook | None = None
                             truncation_window=params.get("truncation_window"),
                             damping=params["damping"], progress=progress)
     return sw, sweep_case_result(sw, ring, eigen_time, natural_error)
+
+
+def sweep_model(ring, params: dict) -> BeamModel:
+    """The clamped-free beam model the ``ring_sweep`` case ``params`` sweeps."""
+    return build_model(ring, "clamped-free", params["formulation"], params["discretisation"],
+                       params.get("n"), **clamp_model_kwargs(params))
+
+
+def truncation_check_size(ring, params: dict) -> tuple[int, int]:
+    """What the truncation check of the case ``params`` (``truncation_window`` [s]) holds,
+    known before it runs: (the most floats of its stage forcing, the full model's DOF).
+    Every mode of the full model is propagated over the window, so its highest frequency
+    sets the sub-steps (:func:`~ringsuite.dynamics.modal_propagation.stage_forcing_floats`;
+    the sweep's one clamp motion drives both directions, one evaluation)."""
+    model = sweep_model(ring, params)
+    period = 1.0 / params["rate"]
+    n_window = min(round(params["duration"] * params["rate"]),
+                   max(2, round(params["truncation_window"] / period)))
+    omega = 2.0 * np.pi * highest_frequency_hz(model.K, model.M)
+    return stage_forcing_floats(omega, period, n_window), int(model.K.shape[0])
 
 
 def sweep_case_result(sw: AnalysedSweep, ring, eigen_time: float,
