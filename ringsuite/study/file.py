@@ -53,7 +53,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -73,6 +73,9 @@ from ringsuite.study.grid import (
 )
 from ringsuite.study.key_lines import Locator
 from ringsuite.study.registry import CaseKind, ParamError, _suggest, get_case_kind
+
+if TYPE_CHECKING:
+    from ringsuite.dynamics.base_excitation import ProgressHook
 
 STUDY_KEYS = ("name", "kind", "kinds", "description", "outputs", "renderer", "order")
 TOP_KEYS = ("study", "defaults", "case", "sweep", "grid")
@@ -169,8 +172,9 @@ class StudySpec:
 # --------------------------------------------------------------------------- parsing
 
 
-def load_study(path: str | Path) -> StudySpec:
-    """Read, validate and expand the study file at ``path``.
+def load_study(path: str | Path, progress: ProgressHook | None = None) -> StudySpec:
+    """Read, validate and expand the study file at ``path``; ``progress(phase, fraction)``
+    (:func:`ringsuite.study.progress.phase_bars`) is told each grid's expansion.
 
     Raises
     ------
@@ -182,11 +186,14 @@ def load_study(path: str | Path) -> StudySpec:
     """
     path = Path(path)
     text = read_text(path, "study file")
-    return parse_study(text, str(path))
+    return parse_study(text, str(path), progress)
 
 
-def parse_study(text: str, path: str = "<study>") -> StudySpec:
-    """Validate and expand a study given as TOML ``text`` (``path`` names it in errors)."""
+def parse_study(text: str, path: str = "<study>", progress: ProgressHook | None = None
+                ) -> StudySpec:
+    """Validate and expand a study given as TOML ``text`` (``path`` names it in errors);
+    ``progress(phase, fraction)``, when given, is told each grid's expansion (a grid of
+    90,000 cases takes about 2 s CPU)."""
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -263,7 +270,7 @@ def parse_study(text: str, path: str = "<study>") -> StudySpec:
         raise loc.error(("grid",), "'grid' must be a [grid] table or [[grid]] tables")
     for j, grid in enumerate(raw_grids):
         prefix = grid.get("id", "grid" if len(raw_grids) == 1 else f"grid{j + 1}")
-        cases.extend(_expand_grid(grid, j, prefix, kinds, defaults, loc))
+        cases.extend(_expand_grid(grid, j, prefix, kinds, defaults, loc, progress))
 
     if not cases:
         raise loc.error(("study",), "the study has no cases: add [[case]] tables, a [sweep] "
@@ -426,8 +433,13 @@ def _is_ref(value: Any) -> bool:
     return isinstance(value, dict) and set(value) == {"from", "case", "output"}
 
 
+#: Cases expanded between two reports to a progress hook.
+REPORT_EVERY = 1000
+
+
 def _expand_grid(grid: dict, j: int, prefix: Any, kinds: Mapping[str, CaseKind],
-                 defaults: dict, loc: Locator) -> list[CaseSpec]:
+                 defaults: dict, loc: Locator, progress: ProgressHook | None = None
+                 ) -> list[CaseSpec]:
     """The cases of one ``[[grid]]`` table (see :mod:`ringsuite.study.grid`)."""
     header = ("grid", j)
     if not isinstance(prefix, str) or not NAME_RE.match(prefix):
@@ -484,7 +496,10 @@ def _expand_grid(grid: dict, j: int, prefix: Any, kinds: Mapping[str, CaseKind],
                         f"{MAX_CASES:,} a study may hold (nothing was run): fewer steps or "
                         "values, or split it into several grids or studies")
     cases = []
-    for combo in itertools.product(*(range(len(g[0].values)) for g in groups)):
+    phase = f"expanding grid {prefix!r} ({count:,} cases)"
+    for n, combo in enumerate(itertools.product(*(range(len(g[0].values)) for g in groups))):
+        if progress is not None and n % REPORT_EVERY == 0:
+            progress(phase, n / count)
         values: dict[str, Any] = {}
         tokens = [prefix]
         for group, i in zip(groups, combo, strict=True):
@@ -497,6 +512,8 @@ def _expand_grid(grid: dict, j: int, prefix: Any, kinds: Mapping[str, CaseKind],
         cid = "-".join(tokens)
         cases.append(_make_case(cid, kind_name, params, {k: sources[k] for k in params},
                                 defaults, loc, header, f"grid case {cid!r}: "))
+    if progress is not None:
+        progress(phase, 1.0)
     return cases
 
 

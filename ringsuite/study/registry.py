@@ -104,21 +104,22 @@ class Param:
         return self._scalar(name, value, self.type)
 
     def _scalar(self, name: str, value: Any, typ: str) -> Any:
-        bad = ParamError(f"parameter {name!r} must be {_article(typ)}, got {value!r}", name)
+        # (the error is made only when raised: made for every value, it was a third of
+        # the expansion of a 90,000-case grid)
         if typ == "float":
             if isinstance(value, bool) or not isinstance(value, (int, float)):
-                raise bad
+                raise _bad_type(name, value, typ)
             value = float(value)
             if not math.isfinite(value):
                 raise ParamError(f"parameter {name!r} must be finite, got {value!r}", name)
         elif typ == "int":
             if isinstance(value, bool) or not isinstance(value, int):
-                raise bad
+                raise _bad_type(name, value, typ)
         elif typ == "str":
             if not isinstance(value, str):
-                raise bad
+                raise _bad_type(name, value, typ)
         elif typ == "bool" and not isinstance(value, bool):
-            raise bad
+            raise _bad_type(name, value, typ)
         if self.choices and value not in self.choices:
             raise ParamError(f"parameter {name!r} must be one of "
                              f"{', '.join(map(repr, self.choices))}; got {value!r}", name)
@@ -130,6 +131,10 @@ class Param:
             if self.max is not None and value > self.max:
                 raise ParamError(f"parameter {name!r} must be <= {self.max}, got {value!r}", name)
         return value
+
+
+def _bad_type(name: str, value: Any, typ: str) -> ParamError:
+    return ParamError(f"parameter {name!r} must be {_article(typ)}, got {value!r}", name)
 
 
 def _article(typ: str) -> str:
@@ -278,9 +283,18 @@ def case_kinds() -> Mapping[str, CaseKind]:
     return MappingProxyType(_KINDS)
 
 
+#: Set once every built-in kind module is imported (:func:`load_builtin_kinds`).
+_BUILTINS_LOADED: list[bool] = []
+
+
 def load_builtin_kinds() -> None:
-    """Import every module listed in :data:`ringsuite.study.kinds.KIND_MODULES`."""
+    """Import every module listed in :data:`ringsuite.study.kinds.KIND_MODULES` (once: a
+    grid of 90,000 cases asks twice per case, and the eleven ``import_module`` look-ups
+    took 3.5 s CPU of its expansion, docs/resources.md)."""
+    if _BUILTINS_LOADED:
+        return
     from ringsuite.study.kinds import KIND_MODULES
 
     for mod in KIND_MODULES:
         importlib.import_module(mod)
+    _BUILTINS_LOADED.append(True)

@@ -59,9 +59,9 @@ from ringsuite import perturb
 from ringsuite.errors import RingsuiteError
 from ringsuite.study.case_result import CaseResult, Table
 from ringsuite.study.code_version import code_version
-from ringsuite.study.file import CaseSpec, StudySpec, load_study, resolve_case
+from ringsuite.study.file import REPORT_EVERY, CaseSpec, StudySpec, load_study, resolve_case
 from ringsuite.study.lock import FolderLock
-from ringsuite.study.progress import QUIET_ENV, Progress
+from ringsuite.study.progress import QUIET_ENV, Progress, phase_bars
 from ringsuite.study.registry import Param, get_case_kind, register_case_kind
 from ringsuite.study.store import (
     StoredCase,
@@ -108,7 +108,13 @@ class RunSummary:
     resumed: tuple[str, ...] = ()
 
 
+#: Values :func:`_canonical` returns as they are (checked first: the common case).
+_PLAIN = (float, int, str, bool, type(None))
+
+
 def _canonical(value: Any) -> Any:
+    if type(value) in _PLAIN:
+        return value
     if isinstance(value, Mapping):
         return {str(k): _canonical(value[k]) for k in sorted(value)}
     if isinstance(value, (list, tuple)):
@@ -326,15 +332,30 @@ def run_study(study: StudySpec | str | Path, out_dir: str | Path = "results", *,
         cases are cancelled and the finished ones checkpointed.
     """
     t_start = time.perf_counter()
-    spec = study if isinstance(study, StudySpec) else load_study(study)
     if jobs is not None and (isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1):
         raise RingsuiteError(f"jobs must be a positive integer, got {jobs!r}")
+    label = study.name if isinstance(study, StudySpec) else Path(study).stem
+    # the phases before the first case (a grid of 90,000 cases: 1.8 s CPU expanding, 0.8 s
+    # hashing, the kinds' imports) each get a line with an ETA on stderr
+    with phase_bars(label, quiet=not progress) as phases:
+        if not isinstance(study, StudySpec):
+            phases("reading the study file (importing the case kinds)", 0.0)
+        spec = study if isinstance(study, StudySpec) else load_study(study, phases)
+        return _locked_run(spec, out_dir, executor, jobs, force, progress,
+                           checkpoint_seconds, share, t_start, phases)
+
+
+def _locked_run(spec: StudySpec, out_dir: str | Path, executor: Any, jobs: int | None,
+                force: bool, progress: bool, checkpoint_seconds: float, share: bool,
+                t_start: float, phases: Any) -> RunSummary:
+    """:func:`run_study` after the study is read: the folder locked, quiet set for the
+    cases' own bars."""
     quiet_before = os.environ.get(QUIET_ENV)
     os.environ[QUIET_ENV] = "0" if progress else "1"   # long cases' own bars (workers too)
     try:
         with FolderLock(out_dir):
             return _run(spec, Path(out_dir), executor, jobs, force, progress,
-                        checkpoint_seconds, share, t_start)
+                        checkpoint_seconds, share, t_start, phases)
     finally:
         if quiet_before is None:
             os.environ.pop(QUIET_ENV, None)
@@ -342,12 +363,16 @@ def run_study(study: StudySpec | str | Path, out_dir: str | Path = "results", *,
             os.environ[QUIET_ENV] = quiet_before
 
 
-def _case_hashes(spec: StudySpec) -> tuple[dict[str, str], dict[str, str]]:
-    """Each case's cache key and the code version of its kind's module, by case id."""
+def _case_hashes(spec: StudySpec, progress: Any = None
+                 ) -> tuple[dict[str, str], dict[str, str]]:
+    """Each case's cache key and the code version of its kind's module, by case id;
+    ``progress(fraction)`` told the share hashed."""
     hashes: dict[str, str] = {}
     codes: dict[str, str] = {}
     eps = perturb.amplitude()  # a perturbed run never reuses an unperturbed case, nor back
-    for c in spec.cases:
+    for n, c in enumerate(spec.cases):
+        if progress is not None and n % REPORT_EVERY == 0:
+            progress(n / len(spec.cases))
         kind = get_case_kind(c.kind)
         codes[c.case_id] = code_version(getattr(kind.func, "__module__", None) or "")
         hashes[c.case_id] = case_hash(c.kind, c.params, codes[c.case_id],
@@ -379,8 +404,8 @@ def _raise_failures(name: str, failures: list[tuple[str, BaseException]],
 
 
 def _run(spec: StudySpec, out_dir: Path, executor: Any, jobs: int | None, force: bool,
-         progress: bool, checkpoint_seconds: float, share: bool, t_start: float
-         ) -> RunSummary:
+         progress: bool, checkpoint_seconds: float, share: bool, t_start: float,
+         phases: Any) -> RunSummary:
     path = store_path(out_dir, spec.name)
     partial = checkpoint_dir(out_dir, spec.name)
     parts = checkpoint_parts(out_dir, spec.name)
@@ -390,12 +415,13 @@ def _run(spec: StudySpec, out_dir: Path, executor: Any, jobs: int | None, force:
     if any(c.refs for c in spec.cases):
         spec = replace(spec, cases=tuple(_resolve_refs(c, spec.path, out_dir)
                                          if c.refs else c for c in spec.cases))
-    hashes, codes = _case_hashes(spec)
+    hashes, codes = _case_hashes(spec, phases.part(f"hashing {len(spec.cases):,} cases"))
     old_index = None
     reusable: dict[str, StoredCase] = {}
     source: dict[str, Path] = {}
     if not force:
         others = [p for p in sorted(out_dir.glob("*.h5")) if p != path] if share else []
+        phases(f"looking up stored cases in {len(parts) + len(others) + 1} store(s)", 0.0)
         reusable, indexes, source = _find_reusable([path, *parts, *others],
                                                    set(hashes.values()), log)
         old_index = indexes[0]
@@ -412,6 +438,7 @@ def _run(spec: StudySpec, out_dir: Path, executor: Any, jobs: int | None, force:
                                          old.elapsed_s)
     reused = tuple(done)
     resumed = tuple(cid for cid in reused if source[hashes[cid]] in parts)
+    phases.close()   # the case bar follows
     bar = Progress(len(spec.cases), label=spec.name, stream=log, enabled=progress)
     if reused:
         bar.update(len(reused), note=f"({len(reused)} reused)")

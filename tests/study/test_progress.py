@@ -45,3 +45,43 @@ def test_a_long_case_shows_eta_lines_and_quiet_silences_them(tmp_path, capsys, m
                  "--quiet"]) == 0
     err = capsys.readouterr().err
     assert "stepping [" not in err and "ETA" not in err
+
+
+GRID = """[study]
+name = "g"
+kind = "test_stepping"
+
+[[grid]]
+id = "g"
+steps = {{from = 1, to = {n}, steps = {n}}}
+"""
+
+
+def test_the_phases_before_the_first_case_each_print_a_line(tmp_path, capsys, monkeypatch):
+    """A large grid was silent for tens of seconds before its first case (the kinds'
+    imports, the expansion, the hashing, the store look-up): each phase now has a line,
+    the first before the study file is even parsed; --quiet silences them."""
+    from ringsuite.study import file as study_file
+
+    monkeypatch.delenv(QUIET_ENV, raising=False)
+    monkeypatch.setattr(study_file, "REPORT_EVERY", 2)   # a share line every two cases
+    monkeypatch.setattr("ringsuite.study.progress.LINE_SECONDS", 0.0)
+    study = tmp_path / "g.toml"
+    study.write_text(GRID.format(n=6))
+    assert main(["study", str(study), "--out", str(tmp_path / "loud"), "--jobs", "1"]) == 0
+    lines = capsys.readouterr().err.splitlines()
+    phases = [ln.split(" [")[0] for ln in lines]
+    first = ["g: reading the study file (importing the case kinds)",
+             "g: expanding grid 'g' (6 cases)"]
+    assert phases[:2] == first
+    expanding = [ln for ln in lines if ln.startswith(first[1])]
+    assert [ln.split("] ")[1].split(" ")[0] for ln in expanding] == ["0", "33", "66", "100"]
+    assert " ETA " in expanding[1]
+    order = [next(i for i, ln in enumerate(lines) if ln.startswith(w))
+             for w in ("g: reading", "g: expanding", "g: hashing 6 cases",
+                       "g: looking up stored cases in 1 store(s)", "g [")]
+    assert order == sorted(order)
+    assert main(["study", str(study), "--out", str(tmp_path / "quiet"), "--jobs", "1",
+                 "--quiet"]) == 0
+    err = capsys.readouterr().err
+    assert "reading the study" not in err and "expanding" not in err and "ETA" not in err
