@@ -100,9 +100,11 @@ def run(args: argparse.Namespace) -> int:
                  budget.section_bytes(geometric_properties(section).area,
                                       thickness_scale(section), args.rtol, vertices),
                  "a larger --rtol" + (" or --chord-tol" if args.chord_tol is not None else ""))
-    progress_printer(args, "section")(f"computing properties of {section.name} ...")
+    progress = progress_printer(args, "section")
+    progress(f"computing properties of {section.name} ...")
     # Ctrl-C at once, also inside the sparse solve of a fine J mesh (cli/interrupt.py)
-    props = interruptible(section_properties, section, rtol=args.rtol, nu=args.nu)
+    props = interruptible(section_properties, section, rtol=args.rtol, nu=args.nu,
+                          progress=progress)
     if args.json:
         print(json.dumps(props.to_dict()))
     else:

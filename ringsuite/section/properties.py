@@ -23,13 +23,16 @@ from __future__ import annotations
 
 import json
 import math
+import time
 from collections import OrderedDict
+from collections.abc import Callable
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
 
 import numpy as np
 
 from ringsuite.errors import RingsuiteError, read_text
+from ringsuite.eta import scaled_seconds
 from ringsuite.materials import PAPER_MATERIAL
 from ringsuite.section.geometry import geometric_properties, third_moments
 from ringsuite.section.mesh import (
@@ -217,10 +220,41 @@ def load_section_properties(path: str | Path) -> SectionProperties:
     return SectionProperties.from_dict(data)
 
 
-def _solve_at(section: Section, geo, h: float, nu: float, grade: bool) -> WarpingSolution:
-    pts, tris = graded_mesh(section, h, grade=grade)
-    nodes, elems = quadratic_mesh(pts, tris)
-    return solve_warping(nodes, elems, geo.centroid, geo.Iyy, geo.Izz, geo.Iyz, nu=nu)
+class _Meshes:
+    """The J meshes solved so far, told to ``progress(msg)``: a line before each mesh's
+    meshing and one before its solve, each with its estimated time from the meshes done
+    (:func:`ringsuite.eta.scaled_seconds`, time ∝ nodes^p; the mesh's nodes estimated
+    from the last mesh's as 1/h²)."""
+
+    def __init__(self, progress: Callable[[str], None] | None) -> None:
+        self.progress = progress
+        self.meshing: list[tuple[float, float]] = []   # (nodes, seconds)
+        self.solving: list[tuple[float, float]] = []
+        self.h: list[float] = []
+
+    def say(self, msg: str, eta: float | None) -> None:
+        if self.progress is not None:
+            self.progress(msg + (f", ETA {eta:.0f} s (the meshes so far scaled as time ∝ "
+                                 "nodes^p)" if eta is not None else "") + " ...")
+
+    def solve(self, section: Section, geo, h: float, nu: float, grade: bool,
+              why: str) -> WarpingSolution:
+        i = len(self.solving) + 1
+        guess = self.meshing[-1][0] * (self.h[-1] / h) ** 2 if self.h else None
+        self.say(f"J mesh {i} ({why}, h = {h * 1e3:.3g} mm): meshing"
+                 + (f" about {guess:,.0f} nodes" if guess else ""),
+                 scaled_seconds(self.meshing, guess or 0, p_default=1.0))
+        t0 = time.perf_counter()
+        pts, tris = graded_mesh(section, h, grade=grade)
+        nodes, elems = quadratic_mesh(pts, tris)
+        t1 = time.perf_counter()
+        self.meshing.append((len(nodes), t1 - t0))
+        self.h.append(h)
+        self.say(f"J mesh {i}: {len(nodes):,} nodes, solving",
+                 scaled_seconds(self.solving, len(nodes), p_default=1.25))
+        sol = solve_warping(nodes, elems, geo.centroid, geo.Iyy, geo.Izz, geo.Iyz, nu=nu)
+        self.solving.append((len(nodes), time.perf_counter() - t1))
+        return sol
 
 
 def section_properties(
@@ -230,6 +264,7 @@ def section_properties(
     nu: float = PAPER_MATERIAL.nu,
     grade: bool = True,
     max_refinements: int = 6,
+    progress: Callable[[str], None] | None = None,
 ) -> SectionProperties:
     """Compute all properties of ``section``.
 
@@ -248,6 +283,9 @@ def section_properties(
         Grade the mesh toward re-entrant corners (default True).
     max_refinements : int
         Cap on the refinement loop.
+    progress : callable(str), optional
+        Told each J mesh before it is meshed and before it is solved (its nodes, and from
+        the second on the estimated time of its solve); a memoised result says nothing.
 
     Returns
     -------
@@ -261,7 +299,7 @@ def section_properties(
     if hit is not None:
         _MEMO.move_to_end(key)
         return replace(hit, name=section.name)
-    props = _compute(section, rtol, mesh_size, nu, grade, max_refinements)
+    props = _compute(section, rtol, mesh_size, nu, grade, max_refinements, _Meshes(progress))
     _MEMO[key] = props
     if len(_MEMO) > _MEMO_SIZE:
         _MEMO.popitem(last=False)
@@ -276,7 +314,7 @@ _MEMO_SIZE = 64
 
 
 def _compute(section: Section, rtol: float, mesh_size: float | None, nu: float, grade: bool,
-             max_refinements: int) -> SectionProperties:
+             max_refinements: int, meshes: _Meshes) -> SectionProperties:
     if not (math.isfinite(rtol) and 1e-12 <= rtol < 1):
         raise RingsuiteError(f"rtol must lie in [1e-12, 1), got {rtol!r}")
     if not (math.isfinite(nu) and -1 < nu < 0.5):
@@ -290,8 +328,8 @@ def _compute(section: Section, rtol: float, mesh_size: float | None, nu: float, 
     else:
         h = t * (0.5 * rtol / _C_APRIORI) ** 0.25
     h = min(h, t)
-    coarse = _solve_at(section, geo, h * math.sqrt(2.0), nu, grade)
-    fine = _solve_at(section, geo, h, nu, grade)
+    coarse = meshes.solve(section, geo, h * math.sqrt(2.0), nu, grade, "coarse, for the estimate")
+    fine = meshes.solve(section, geo, h, nu, grade, "fine")
     for _ in range(max_refinements):
         ratio = (fine.n_nodes / coarse.n_nodes) ** 2
         est = abs(coarse.J - fine.J) / max(ratio - 1.0, 1e-3)
@@ -299,7 +337,9 @@ def _compute(section: Section, rtol: float, mesh_size: float | None, nu: float, 
             break
         shrink = min(max((0.7 * rtol * fine.J / est) ** 0.25, 0.3), 0.8)
         h *= shrink
-        coarse, fine = fine, _solve_at(section, geo, h, nu, grade)
+        coarse, fine = fine, meshes.solve(section, geo, h, nu, grade,
+                                          f"refined: J error estimate {est / fine.J:.1e} > "
+                                          f"rtol {rtol:g}")
     else:
         ratio = (fine.n_nodes / coarse.n_nodes) ** 2
         est = abs(coarse.J - fine.J) / max(ratio - 1.0, 1e-3)

@@ -40,6 +40,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ringsuite.errors import RingsuiteError
+from ringsuite.eta import scaled_seconds
 from ringsuite.modal.result import ModalResult
 from ringsuite.ring import Ring
 from ringsuite.solid.mesh import MESH_PRESETS, MeshSpec, build_mesh
@@ -538,18 +539,11 @@ class _DirectionLadder(_Ladder):
 
 
 def next_rung_seconds(rungs: list[Rung], n_dof: int) -> float | None:
-    """The estimated wall time [s] of a rung of ``n_dof`` DOF from the rungs solved: the
-    last one's time scaled by (n_dof / its DOF)^p, p the log-log slope of the last two
-    (clipped to [1, 3]; 1.5, sparse factorisation of a 3D mesh, with one rung); None with
-    none."""
-    if not rungs:
-        return None
-    last = rungs[-1]
-    p = 1.5
-    if len(rungs) > 1 and rungs[-2].n_dof != last.n_dof and rungs[-2].seconds > 0:
-        p = math.log(last.seconds / rungs[-2].seconds) / math.log(last.n_dof / rungs[-2].n_dof)
-        p = min(max(p, 1.0), 3.0)
-    return last.seconds * (n_dof / last.n_dof) ** p
+    """The estimated wall time [s] of a rung of ``n_dof`` DOF from the rungs solved
+    (:func:`ringsuite.eta.scaled_seconds`: the last one's time scaled by
+    (n_dof / its DOF)^p, p the log-log slope of the last two clipped to [1, 3]; 1.5,
+    sparse factorisation of a 3D mesh, with one rung); None with none."""
+    return scaled_seconds([(r.n_dof, r.seconds) for r in rungs], n_dof, p_default=1.5)
 
 
 #: The bound on a rung's error from its difference to the rung above: when the error at

@@ -62,3 +62,28 @@ def test_analyse_shows_the_wavelet_and_lscf_phases_with_an_eta(tmp_path, capsys,
     assert main([*args, "--quiet"]) == 0
     err = capsys.readouterr().err
     assert "%" not in err and "ETA" not in err and "analyse:" not in err
+
+
+def test_section_says_each_j_mesh_with_its_nodes_and_an_eta(capsys):
+    """``section --rtol`` was silent through its J meshes (8.5 s at 1e-9): each mesh has
+    a line before its meshing and one before its solve; from the second mesh on, each with
+    an ETA, and the mesh's nodes foretold from the last mesh's as 1/h² (within 5 %)."""
+    from ringsuite.section import properties
+
+    properties._MEMO.clear()
+    assert main(["section", "paper_table3", "--rtol", "2e-6"]) == 0
+    err = [ln for ln in capsys.readouterr().err.splitlines() if ln.startswith("section: J")]
+    heads = [ln.split(":")[1].strip() for ln in err]
+    assert heads[0].startswith("J mesh 1 (coarse, for the estimate, h = ")
+    assert heads[2].startswith("J mesh 2 (fine, h = ")
+    assert heads[1::2] == ["J mesh 1", "J mesh 2"]
+    h = [float(x.split("h = ")[1].split(" mm")[0]) for x in heads[0::2]]
+    assert h[0] / h[1] == pytest.approx(np.sqrt(2), rel=5e-3)   # the coarse mesh: √2 h
+    assert "ETA" not in err[0] and "ETA" not in err[1]
+    assert " ETA " in err[2] and " ETA " in err[3]
+    foretold = float(err[2].split("about ")[1].split(" nodes")[0].replace(",", ""))
+    actual = float(err[3].split(": ")[2].split(" nodes")[0].replace(",", ""))
+    assert foretold == pytest.approx(actual, rel=0.05)
+    properties._MEMO.clear()
+    assert main(["section", "paper_table3", "--rtol", "2e-6", "--quiet"]) == 0
+    assert "J mesh" not in capsys.readouterr().err
