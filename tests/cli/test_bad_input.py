@@ -395,6 +395,16 @@ def _cli(*args):
     return [sys.executable, "-m", "ringsuite", *args]
 
 
+def _interruptible(*args) -> subprocess.Popen:
+    """``ringsuite ARGS`` with SIGINT at its default: a test run started in the background
+    (``pytest ... &`` in a script, nohup) inherits SIGINT ignored, and the child never
+    sees the Ctrl-C the test sends (measured: no exit within 10 s, killed; exactly the
+    "timed out after 2.0 s" of a CI run)."""
+    return subprocess.Popen(_cli(*args), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True, env={**os.environ, "PYTHONUNBUFFERED": "1"},
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+
+
 def test_a_write_that_fails_after_computing_prints_the_results_first(tmp_path, monkeypatch,
                                                                      capsys):
     """The folder vanished (or the disk filled) after the check: the table is printed, the
@@ -458,10 +468,8 @@ def test_ctrl_c_prints_one_line_and_exits_130(tmp_path):
     # a sweep of about 40 s and 2 GB with a budget of its own (a 600 s sweep of 9 GB
     # exited 2 on a fresh-clone CI whose other processes held the memory; its message was
     # not shown: the asserts below print stderr now)
-    p = subprocess.Popen(_cli("sweep", *RING, "--duration", "120", "--out", str(out),
-                              "--max-memory", "8GB"),
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                         env={**os.environ, "PYTHONUNBUFFERED": "1"})
+    p = _interruptible("sweep", *RING, "--duration", "120", "--out", str(out),
+                       "--max-memory", "8GB")
     assert "sweep:" in p.stderr.readline()          # computing has started
     time.sleep(0.5)
     p.send_signal(signal.SIGINT)
@@ -476,9 +484,7 @@ def test_ctrl_c_prints_one_line_and_exits_130(tmp_path):
 def test_ctrl_c_inside_a_long_solid_solve_acts_within_two_seconds():
     """The factorisation of a 93,051-DOF solid sits in one C call for many seconds; Ctrl-C
     must not wait for it (ringsuite/cli/interrupt.py)."""
-    p = subprocess.Popen(_cli("fea", *RING, "--mesh", "finer", "--no-estimate"),
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                         env={**os.environ, "PYTHONUNBUFFERED": "1"})
+    p = _interruptible("fea", *RING, "--mesh", "finer", "--no-estimate")
     while "solving" not in (line := p.stderr.readline()):
         assert line, "fea ended before its solve"
     time.sleep(1.0)                                  # inside the factorisation
