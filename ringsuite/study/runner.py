@@ -415,13 +415,13 @@ def _run(spec: StudySpec, out_dir: Path, executor: Any, jobs: int | None, force:
     if any(c.refs for c in spec.cases):
         spec = replace(spec, cases=tuple(_resolve_refs(c, spec.path, out_dir)
                                          if c.refs else c for c in spec.cases))
-    hashes, codes = _case_hashes(spec, phases.part(f"hashing {len(spec.cases):,} cases"))
+    hashes, codes = _case_hashes(spec, phases.part(f"hashing {len(spec.cases):,} cache keys"))
     old_index = None
     reusable: dict[str, StoredCase] = {}
     source: dict[str, Path] = {}
     if not force:
         others = [p for p in sorted(out_dir.glob("*.h5")) if p != path] if share else []
-        phases(f"looking up stored cases in {len(parts) + len(others) + 1} store(s)", 0.0)
+        phases(f"looking up {len(parts) + len(others) + 1} store(s) for results to reuse", 0.0)
         reusable, indexes, source = _find_reusable([path, *parts, *others],
                                                    set(hashes.values()), log)
         old_index = indexes[0]
