@@ -15,6 +15,7 @@ from ringsuite.cli.options import (
     bore_diameter,
     json_document,
     naming,
+    progress_printer,
     quantity_option,
     ring_from_options,
     ring_inputs,
@@ -163,6 +164,8 @@ def run(args: argparse.Namespace) -> int:
     ring = ring_from_options(args)
     bore = bore_from_options(args)
     groove = quantity_option(args, "--groove-stiffness", "pressure") or 0.0
+    progress = progress_printer(args, "bore")
+    progress(f"the ring in its {bore.diameter * 1e3:g} mm bore: contact and twist ...")
     inst = Installation(ring, bore.diameter, shear=args.shear)
     result = inst.solve(bore, groove_stiffness=groove)
     conf = _conformability(inst, bore, orders, args.quiet)
@@ -171,6 +174,7 @@ def run(args: argparse.Namespace) -> int:
         from ringsuite.bore.plot import gap_figure, line_load_figure, twist_figure
 
         outline = ring.shape.outer if ring.shape is not None else None
+        progress("drawing the figures ...")
         plots.save({"line_load": line_load_figure(result), "gap": gap_figure(result),
                     "twist": twist_figure(result, outline)})
     if args.json:

@@ -155,6 +155,7 @@ def run(args: argparse.Namespace) -> int:
     if plots.enabled:
         from ringsuite.report.plot_sweep import sweep_figures
 
+        progress_printer(args, "sweep")("drawing the figures ...")
         plots.save(sweep_figures(result), dpi=110)
     stats = {k: result.attrs[k].value for k in ("nfev", "nsteps", "wall_time", "eigen_time",
                                                 "modes_kept")}

@@ -438,6 +438,9 @@ def _run(spec: StudySpec, out_dir: Path, executor: Any, jobs: int | None, force:
                                          old.elapsed_s)
     reused = tuple(done)
     resumed = tuple(cid for cid in reused if source[hashes[cid]] in parts)
+    if todo:   # the case bar draws its first line when a case ends: say that they run
+        phases(f"computing {len(todo)} of {len(spec.cases)} case(s) (a line as each ends)",
+               0.0)
     phases.close()   # the case bar follows
     bar = Progress(len(spec.cases), label=spec.name, stream=log, enabled=progress)
     if reused:

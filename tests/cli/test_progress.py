@@ -87,3 +87,14 @@ def test_section_says_each_j_mesh_with_its_nodes_and_an_eta(capsys):
     properties._MEMO.clear()
     assert main(["section", "paper_table3", "--rtol", "2e-6", "--quiet"]) == 0
     assert "J mesh" not in capsys.readouterr().err
+
+
+def test_bore_says_its_solve_and_quiet_silences_it(capsys):
+    """``bore`` printed nothing on stderr until its figures were written (4 s at load 6)."""
+    args = ["bore", "--section", "paper_table3", "--radius", "45.1mm", "--radius-is", "outer",
+            "--gap", "12mm", "--bore", "89mm"]
+    assert main(args) == 0
+    assert capsys.readouterr().err.splitlines()[0] == \
+        "bore: the ring in its 89 mm bore: contact and twist ..."
+    assert main([*args, "--quiet"]) == 0
+    assert "bore:" not in capsys.readouterr().err

@@ -79,7 +79,8 @@ def test_the_phases_before_the_first_case_each_print_a_line(tmp_path, capsys, mo
     assert " ETA " in expanding[1]
     order = [next(i for i, ln in enumerate(lines) if ln.startswith(w))
              for w in ("g: reading", "g: expanding", "g: hashing 6 cache keys",
-                       "g: looking up 1 store(s) for results to reuse", "g [")]
+                       "g: looking up 1 store(s) for results to reuse",
+                       "g: computing 6 of 6 case(s)", "g [")]
     assert order == sorted(order)
     assert main(["study", str(study), "--out", str(tmp_path / "quiet"), "--jobs", "1",
                  "--quiet"]) == 0
