@@ -28,7 +28,7 @@ from ringsuite.errors import RingsuiteError
 # import without numpy (it sets the BLAS thread count first; tests/study/kinds/
 # test_convergence.py checks it), and materials imports this module.
 
-__all__ = ["ENV", "amplitude", "perturb_array", "perturb_params", "perturb_value"]
+__all__ = ["ENV", "amplitude", "fixed_signs", "perturb_array", "perturb_params", "perturb_value"]
 
 #: The environment variable holding ε.
 ENV = "RINGSUITE_PERTURB"
@@ -54,8 +54,10 @@ def amplitude() -> float:
     return eps
 
 
-def _signs(key: str, n: int):
-    """n signs ±1, a fixed function of ``key`` (SHA-256 in counter mode)."""
+def fixed_signs(key: str, n: int):
+    """n signs ±1, a fixed function of ``key`` (SHA-256 in counter mode): the same bits in
+    every process and on every machine (also the modes' reference weights,
+    :mod:`ringsuite.modal.signs`)."""
     import numpy as np
 
     out = bytearray()
@@ -76,7 +78,7 @@ def perturb_array(values: Any, key: str) -> Any:
     import numpy as np
 
     a = np.asarray(values, dtype=float)
-    return a * (1.0 + eps * _signs(key, a.size).reshape(a.shape))
+    return a * (1.0 + eps * fixed_signs(key, a.size).reshape(a.shape))
 
 
 def perturb_value(x: float, key: str) -> float:

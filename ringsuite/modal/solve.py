@@ -23,6 +23,11 @@ entries), and allow K − σM to be formed in K's own arrays. The 3D solid does 
 (docs/solid_fea.md measures what it saves); the beam passes whole matrices. The forms
 and the index work on them are :mod:`ringsuite.modal.storage`.
 
+**Signs.** Every returned set of modes is oriented by :mod:`ringsuite.modal.signs`
+(wᵀφ > 0 against fixed pseudo-random weights; a degenerate set, and the rigid-body
+modes, rotated to one basis of their span), so the dense and the sparse path, and two
+machines, return the same shapes, not only the same frequencies.
+
 **Factorisation** (sparse path, ``factorization``). σ < 0 makes K − σM symmetric
 positive definite, so it has a Cholesky factor L Lᵀ. Three factorisations, chosen by
 measurement on the 3D solid's matrices (docs/solid_fea.md, "A sparse factorisation in
@@ -95,6 +100,7 @@ from ringsuite.modal.factor import (  # noqa: F401  (the factorisations' names, 
     factorize,
     ldlt_available,
 )
+from ringsuite.modal.signs import canonical_modes, mode_sets
 from ringsuite.modal.storage import (
     K_TRIANGLES,
     KroneckerMass,
@@ -493,6 +499,7 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
         method = "sparse"
     freqs = np.sign(lam) * np.sqrt(np.abs(lam)) / (2.0 * np.pi)
     _check_rigid(freqs, r, floor_hz)
+    X = canonical_modes(X, mode_sets(freqs, r))   # signs (and degenerate bases) fixed
     shapes = X.T  # mode index first (a view: the arithmetic on it is that of X)
     if cutoff_hz is not None:
         complete = float(cutoff_hz)
