@@ -52,10 +52,12 @@ def test_every_room_has_a_rank_and_a_docstring():
         assert ast.get_docstring(ast.parse((pkg / r / "__init__.py").read_text())), r
 
 
-#: What ``report/`` may import: the stores, the result types, the paper's numbers and the
-#: display units and styles (it renders stores; it computes no model, sweep or analysis).
+#: What ``report/`` may import: the stores, the result types, the modes' sign convention
+#: (a mode figure orients stored shapes by it), the paper's numbers and the display units
+#: and styles (it renders stores; it computes no model, sweep or analysis).
 REPORT_MAY_IMPORT = ("ringsuite.report", "ringsuite.study.store", "ringsuite.study.case_result",
-                     "ringsuite.modal.result", "ringsuite.modal.fractions", "ringsuite.paper",
+                     "ringsuite.modal.result", "ringsuite.modal.fractions",
+                     "ringsuite.modal.signs", "ringsuite.paper",
                      "ringsuite.errors", "ringsuite.units", "ringsuite.display",
                      "ringsuite.materials")
 

@@ -15,6 +15,7 @@ import math
 import numpy as np
 
 from ringsuite.display import legend_if_several
+from ringsuite.report.figures import floor_line, plot_floored
 from ringsuite.report.writer import Rendered, markdown_table, register_renderer
 
 
@@ -122,7 +123,7 @@ def beam_figure(store):
     from matplotlib.figure import Figure
 
     bcs = sorted({c.inputs["bc"] for c in cases})
-    fig = Figure(figsize=(4.0 * len(bcs), 3.8), layout="constrained")
+    fig = Figure(figsize=(4.6 * len(bcs), 4.8), layout="constrained")
     fig.set_label("Beam models: worst-mode frequency error versus DOF per boundary "
                   "condition")
     axes = fig.subplots(1, len(bcs), squeeze=False)[0]
@@ -134,14 +135,18 @@ def beam_figure(store):
         worst = np.where(np.all(np.isfinite(err), axis=1), err.max(axis=1), np.nan)
         kw = {"color": colours.get(disc, "k"), "ls": styles.get(form, ":"), "ms": 3}
         ax = axes[bcs.index(bc)]
-        ax.loglog(_a(c, "ndof"), worst, marker="o", label=f"{disc}, {form}", **kw)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        plot_floored(ax, _a(c, "ndof"), worst, BEAM_ERROR_FLOOR, marker="o",
+                     label=f"{disc}, {form}", **kw)
     for ax, bc in zip(axes, bcs, strict=True):
+        floor_line(ax, BEAM_ERROR_FLOOR, "round-off")
         ax.set_title(bc, fontsize=9)
         ax.set_xlabel("DOF")
         ax.set_ylabel("max |f/f_ref − 1|")
         ax.axhline(1e-3, color="0.5", lw=0.8, ls=":")
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=7)
+        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2)
     return fig
 
 
@@ -293,15 +298,24 @@ def section_figure(store):
     fig = Figure(figsize=(5.0, 3.8), layout="constrained")
     fig.set_label("Section J: relative error versus P2 nodes (uniform vs graded)")
     ax1 = fig.subplots(1, 1)
+    floors: set[float] = set()
     for i, c in enumerate(cases):
         nodes, err = _a(c, "nodes"), _a(c, "errors")
         ls = "-" if c.inputs["grade"] else "--"
         lab = f"{c.inputs['section']}, {_grading(c)}"
-        ax1.loglog(nodes, err, ls, marker="o", ms=3, color=f"C{i}", label=lab)
+        fine = c.inputs["reference"] == "fine"
+        floor = 3.0 * c.inputs.get("reference_rtol", 0.0) if fine else 0.0
+        ax1.set_xscale("log")
+        ax1.set_yscale("log")
+        plot_floored(ax1, nodes, err, floor, ls=ls, marker="o", ms=3, color=f"C{i}",
+                     label=lab)
+        floors.add(floor)
     n = np.array([3e2, 3e4])
     for q, txt, y0 in ((2.0, r"$N^{-2}$", 3e-5), (2.0 / 3.0, r"$N^{-2/3}$", 1e-2)):
         ax1.loglog(n, y0 * (n / n[0]) ** -q, color="0.4", lw=1.0, ls=":")
         ax1.text(n[1] * 1.1, y0 * (n[1] / n[0]) ** -q, txt, fontsize=8, color="0.3")
+    for floor in sorted(f for f in floors if f > 0):
+        floor_line(ax1, floor, "fine reference's (3 × rtol)")
     ax1.set_xlabel("P2 nodes N")
     ax1.set_ylabel("|J/J_ref − 1|")
     ax1.axhline(1e-3, color="0.5", lw=0.8, ls=":")

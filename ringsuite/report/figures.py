@@ -1,12 +1,29 @@
 """Writing a figure to a file, the one way: format from the extension, no metadata that
-changes between runs (matplotlib version, creation date), so the same figure gives the
-same bytes. The report (:func:`ringsuite.report.writer.write_report`), every
-``plot_*`` function and the command line's ``--plot`` save through :func:`save_figure`.
+changes between runs (matplotlib version, creation date), and every drawn coordinate on
+a fixed grid, so the same figure gives the same bytes — on this machine and on one whose
+last bits differ (docs/reproducibility.md, "Figures across machines"). The report
+(:func:`ringsuite.report.writer.write_report`), every ``plot_*`` function and the command
+line's ``--plot`` save through :func:`save_figure`. Values below a stated floor (errors
+at the reference's round-off) are drawn as such by :func:`plot_floored`.
 """
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
+
+import numpy as np
+
+#: Every data coordinate is rounded to a grid of at most this fraction of a pixel (a power
+#: of two in data units, or in decades on a log axis, so the grid itself does not move
+#: with the data's last bits). Agg places vertices to 1/256 px: a grid 32 times coarser
+#: cuts the chance that a last-bit difference moves a drawn point by that factor, and
+#: moves nothing by more than 1/16 px.
+GRID_PX = 1.0 / 8.0
+
+#: Colours are looked up from values rounded to this fraction of one of the colour map's
+#: levels (of the norm's range, linear or in decades), the norm's limits on the same grid.
+GRID_LEVEL = 1.0 / 8.0
 
 
 def figure_metadata(fmt: str) -> dict:
@@ -25,8 +42,169 @@ def figure_metadata(fmt: str) -> dict:
 
 def save_figure(fig, path: str | Path, *, dpi: int = 120) -> Path:
     """Write ``fig`` to ``path`` (format from its extension, png without one) with
-    :func:`figure_metadata`; return the path."""
+    :func:`figure_metadata`, its coordinates on the grid of :func:`snap_figure` and no
+    path simplification (which keeps or drops a vertex by a threshold: a last-bit
+    decision); return the path."""
+    import matplotlib as mpl
+
     path = Path(path)
     fmt = path.suffix.lstrip(".").lower() or "png"
-    fig.savefig(path, dpi=dpi, format=fmt, metadata=figure_metadata(fmt))
+    snap_figure(fig, dpi)
+    with mpl.rc_context({"path.simplify": False}):
+        fig.savefig(path, dpi=dpi, format=fmt, metadata=figure_metadata(fmt))
     return path
+
+
+# ---------------------------------------------------------------------------- the floor
+#: How a value below its floor is drawn: at the floor, an open triangle pointing down.
+BELOW_FLOOR_STYLE = {"marker": "v", "mfc": "none", "ms": 5, "ls": "none"}
+
+
+def plot_floored(ax, x, y, floor: float, **kw):
+    """Plot ``y`` against ``x`` (``ax.plot`` keywords), the values below ``floor`` (what
+    the computation does not determine, e.g. an error below the reference's round-off)
+    at the floor as open down-triangles (:data:`BELOW_FLOOR_STYLE`, the line's colour),
+    the line through max(y, floor). Returns the line."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    below = np.isfinite(y) & (y < floor)
+    (line,) = ax.plot(x, np.where(below, floor, y), markevery=np.flatnonzero(~below).tolist(),
+                      **kw)
+    if below.any():
+        ax.plot(x[below], np.full(below.sum(), floor), color=line.get_color(),
+                **BELOW_FLOOR_STYLE)
+    return line
+
+
+def floor_line(ax, floor: float, what: str) -> None:
+    """The floor drawn across ``ax`` and labelled "``what`` floor ``floor`` (▽: below it)"."""
+    ax.axhline(floor, color="0.35", lw=0.8, ls="-.", label=f"{what} floor {floor:g} (▽: below it)")
+
+
+# ----------------------------------------------------------------------------- the grid
+class _Grid:
+    """Rounding of one axis' data coordinates to :data:`GRID_PX` of its pixels."""
+
+    def __init__(self, scale: str, lo: float, hi: float, pixels: float) -> None:
+        self.log = scale == "log"
+        self.step = math.nan
+        if scale not in ("linear", "log") or pixels <= 0:
+            return
+        if self.log:
+            if not (lo > 0 and hi > 0):
+                return
+            lo, hi = math.log10(lo), math.log10(hi)
+        span = abs(hi - lo)
+        if math.isfinite(span) and span > 0:
+            self.step = 2.0 ** math.floor(math.log2(span / pixels * GRID_PX))
+
+    def __call__(self, x):
+        """``x`` on the grid (the input itself where the axis has none or x is not a
+        finite positive number on a log axis)."""
+        try:
+            a = np.array(x, dtype=float)
+        except (TypeError, ValueError):
+            return x
+        if not math.isfinite(self.step):
+            return a
+        with np.errstate(divide="ignore", invalid="ignore"):
+            if self.log:
+                ok = np.isfinite(a) & (a > 0)
+                out = np.where(ok, 10.0 ** (np.round(np.log10(np.where(ok, a, 1.0))
+                                                    / self.step) * self.step), a)
+            else:
+                out = np.round(a / self.step) * self.step
+        return np.where(np.isfinite(a), out, a)
+
+
+def _grids(ax, dpi: float) -> tuple[_Grid, _Grid]:
+    box = ax.get_position()
+    w, h = ax.figure.get_size_inches() * dpi
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    return (_Grid(ax.get_xscale(), x0, x1, box.width * w),
+            _Grid(ax.get_yscale(), y0, y1, box.height * h))
+
+
+def _snap_xy(xy, gx: _Grid, gy: _Grid):
+    a = np.array(xy, dtype=float).reshape(-1, 2)
+    return np.column_stack([gx(a[:, 0]), gy(a[:, 1])]) if a.size else a
+
+
+def _snap_lines(ax, gx: _Grid, gy: _Grid) -> None:
+    ident = _Grid("none", 0, 0, 0)
+    by_transform = {id(ax.transData): (gx, gy), id(ax.get_xaxis_transform()): (gx, ident),
+                    id(ax.get_yaxis_transform()): (ident, gy)}
+    for line in ax.lines:
+        fx, fy = by_transform.get(id(line.get_transform()), (None, None))
+        if fx is not None:
+            x, y = line.get_data(orig=True)
+            line.set_data(fx(x), fy(y))
+    for text in ax.texts:
+        if id(text.get_transform()) == id(ax.transData):
+            text.set_position(tuple(_snap_xy(text.get_position(), gx, gy)[0]))
+        xy = getattr(text, "xy", None)
+        if xy is not None and getattr(text, "xycoords", None) == "data":
+            text.xy = tuple(_snap_xy(xy, gx, gy)[0])
+
+
+def _snap_collections(ax, gx: _Grid, gy: _Grid) -> None:
+    from matplotlib.collections import LineCollection, PolyCollection, QuadMesh
+
+    for c in ax.collections:
+        if isinstance(c, QuadMesh):
+            if id(c.get_transform()) == id(ax.transData):
+                coords = c.get_coordinates()
+                c._coordinates = _snap_xy(coords, gx, gy).reshape(coords.shape)
+        elif isinstance(c, LineCollection):
+            if id(c.get_transform()) == id(ax.transData):
+                c.set_segments([_snap_xy(s, gx, gy) for s in c.get_segments()])
+        elif isinstance(c, PolyCollection) and id(c.get_transform()) == id(ax.transData):
+            for p in c.get_paths():
+                if not p.readonly:
+                    p.vertices = _snap_xy(p.vertices, gx, gy)
+        if (c.get_offsets() is not None and len(c.get_offsets())
+                and id(c.get_offset_transform()) == id(ax.transData)):
+            c.set_offsets(_snap_xy(c.get_offsets(), gx, gy))
+
+
+def _snap_colours(ax) -> None:
+    """Colour-mapped arrays and their norm's limits on :data:`GRID_LEVEL` of a level."""
+    from matplotlib.colors import LogNorm, Normalize
+
+    for m in list(ax.collections) + list(ax.images):
+        norm, arr = getattr(m, "norm", None), m.get_array()
+        if arr is None or type(norm) not in (Normalize, LogNorm) or norm.vmin is None:
+            continue
+        scale = "log" if isinstance(norm, LogNorm) else "linear"
+        levels = getattr(m.get_cmap(), "N", 256)
+        g = _Grid(scale, norm.vmin, norm.vmax, levels * GRID_PX / GRID_LEVEL)
+        lo, hi = g([norm.vmin, norm.vmax])
+        m.set_clim(float(lo), float(hi))
+        data = np.ma.masked_invalid(np.ma.getdata(arr), copy=False)
+        m.set_array(np.ma.array(g(data.filled(np.nan)), mask=np.ma.getmaskarray(arr)))
+
+
+def snap_figure(fig, dpi: float) -> None:
+    """Round every data coordinate of ``fig`` (lines, markers, texts and annotations at
+    data positions, filled areas, line and quad meshes, scatter offsets, the axes' view
+    limits) to the grid of :data:`GRID_PX` pixels at ``dpi``, and colour-mapped values to
+    :data:`GRID_LEVEL` of a colour level: a value that differs in its last bits then draws
+    the same pixels, unless it lies within that difference of a grid boundary.
+
+    The grid's step is a power of two, from the axes' size and view limits as they are
+    before the layout; a colour bar's own axes are left to its norm. In place; idempotent.
+    """
+    for ax in fig.axes:
+        if hasattr(ax, "_colorbar"):
+            continue
+        gx, gy = _grids(ax, dpi)
+        _snap_lines(ax, gx, gy)
+        _snap_collections(ax, gx, gy)
+        _snap_colours(ax)
+        for grid, get, set_ in ((gx, ax.get_xlim, ax.set_xlim), (gy, ax.get_ylim, ax.set_ylim)):
+            if math.isfinite(grid.step):
+                lo, hi = grid(list(get()))
+                set_(float(lo), float(hi), auto=False)
+
+
+__all__ = ["BELOW_FLOOR_STYLE", "GRID_LEVEL", "GRID_PX", "figure_metadata", "floor_line",
+           "plot_floored", "save_figure", "snap_figure"]

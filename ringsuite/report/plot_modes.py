@@ -19,6 +19,7 @@ import numpy as np
 from ringsuite.display import deformation_note, nice_scale
 from ringsuite.errors import RingsuiteError
 from ringsuite.modal.result import ModalResult
+from ringsuite.modal.signs import canonical_modes, mode_sets
 from ringsuite.report.figures import save_figure
 
 #: The animation's reference amplitude, as a fraction of the radius R: each shape is
@@ -68,6 +69,7 @@ def mode_shape_figure(s: np.ndarray, shapes: np.ndarray, frequencies_hz, kinds, 
     from matplotlib.figure import Figure
 
     count = min(count, shapes.shape[0])
+    shapes = oriented(shapes, frequencies_hz)
     ncol = min(3, count)
     nrow = int(np.ceil(count / ncol))
     fig = Figure(figsize=(4.2 * ncol, 3.8 * nrow), layout="constrained")
@@ -85,6 +87,17 @@ def mode_shape_figure(s: np.ndarray, shapes: np.ndarray, frequencies_hz, kinds, 
                  f"{deformation_note(drawn)} (largest displacement drawn), out-of-plane "
                  "normalised, max = 1", fontsize=10)
     return fig
+
+
+def oriented(shapes: np.ndarray, frequencies_hz) -> np.ndarray:
+    """Sampled shapes (k, ...) with each mode's sign, and each degenerate set's basis, fixed
+    by the modes' own convention (:mod:`ringsuite.modal.signs`) on the samples drawn: a
+    store whose shapes carry another sign (another solver path, an older store) draws the
+    same figure."""
+    k = shapes.shape[0]
+    X = np.array(shapes, dtype=float).reshape(k, -1).T
+    X = canonical_modes(X, mode_sets(np.asarray(frequencies_hz, dtype=float)[:k], 0))
+    return X.T.reshape(shapes.shape)
 
 
 def draw_mode(ax, s: np.ndarray, shape: np.ndarray, kind: str, radius: float, gap: float,
