@@ -14,6 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ringsuite.report.numbers import snapped
+
 #: Every data coordinate is rounded to a grid of at most this fraction of a pixel (a power
 #: of two in data units, or in decades on a log axis, so the grid itself does not move
 #: with the data's last bits). Agg places vertices to 1/256 px: a grid 32 times coarser
@@ -106,6 +108,7 @@ class _Grid:
             return x
         if not math.isfinite(self.step):
             return a
+        a = snapped(a)        # a decimal value's tie on the grid goes one way everywhere
         with np.errstate(divide="ignore", invalid="ignore"):
             if self.log:
                 ok = np.isfinite(a) & (a > 0)

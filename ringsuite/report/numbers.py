@@ -19,7 +19,9 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["decimals_for", "fixed", "interval", "plain", "plus_minus", "to_error",
+import numpy as np
+
+__all__ = ["decimals_for", "fixed", "interval", "plain", "plus_minus", "snapped", "to_error",
            "to_uncertainty"]
 
 #: Significant digits a value is snapped to before it is rounded for print (:func:`fixed`).
@@ -42,6 +44,28 @@ def fixed(x: float, decimals: int, sign: bool = False) -> str:
     v = float(f"{x:.{SNAP_DIGITS - 1}e}")
     v = round(v, decimals) + 0.0   # no "-0.000"
     return f"{v:+.{decimals}f}" if sign else f"{v:.{decimals}f}"
+
+
+#: Exact powers of ten 10⁰ … 10²² (parsed, not computed: a vector pow may be 1 ulp off).
+_POW10 = np.array([float(f"1e{i}") for i in range(23)])
+
+
+def snapped(a, digits: int = SNAP_DIGITS) -> np.ndarray:
+    """Every element of ``a`` rounded to ``digits`` significant digits, vectorised (the
+    figures' coordinates, :mod:`ringsuite.report.figures`): what :func:`fixed` does to one
+    value before it prints it. A value within its last bits of a decimal one (a
+    crossing at 60 · 455.7 / 12 = 2278.5 rpm) becomes the same double on every machine, so
+    a later rounding at that decimal's tie goes one way. Scaled by exact powers of ten;
+    non-finite values, zeros and magnitudes outside 1e-13 … 1e22 pass unchanged."""
+    a = np.array(a, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        e = np.floor(np.log10(np.abs(a)))
+    k = digits - 1 - e
+    ok = np.isfinite(a) & (a != 0) & (np.abs(k) <= 22)
+    kk = k[ok].astype(int)
+    p = _POW10[np.abs(kk)]
+    a[ok] = np.where(kk >= 0, np.round(a[ok] * p) / p, np.round(a[ok] / p) * p)
+    return a
 
 
 def plain(x: float, sig: int = 2) -> str:
