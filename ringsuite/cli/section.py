@@ -108,7 +108,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         print(_table(props))
     if plots.enabled:
-        from ringsuite.section.plot import plot_section
+        from ringsuite.section.plot import section_figure
 
-        plots.draw("section", lambda p: plot_section(section, props, p))
+        plots.save({"section": section_figure(section, props)}, dpi=150)
     return plots.finish()

@@ -194,10 +194,11 @@ def snap_figure(fig, dpi: float) -> None:
     the same pixels, unless it lies within that difference of a grid boundary.
 
     The grid's step is a power of two, from the axes' size and view limits as they are
-    before the layout; a colour bar's own axes are left to its norm. In place; idempotent.
+    before the layout; a colour bar's own axes are left to its norm, axes other than
+    rectilinear (polar, 3D) as they are. In place.
     """
     for ax in fig.axes:
-        if hasattr(ax, "_colorbar"):
+        if hasattr(ax, "_colorbar") or ax.name != "rectilinear":
             continue
         gx, gy = _grids(ax, dpi)
         _snap_lines(ax, gx, gy)

@@ -45,6 +45,7 @@ def test_plot_writes_png(tmp_path, capsys):
                  "--rtol", "1e-4"]) == 0
     assert out.stat().st_size > 10_000
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert b"matplotlib" not in out.read_bytes()     # saved the one way: no version chunk
 
 
 @pytest.mark.parametrize(
