@@ -44,6 +44,12 @@ def _fmt_err(e: float) -> str:
 BEAM_ERROR_FLOOR = 1e-6
 
 
+#: The 3D solid's frequencies are reproducible to ~3e-7 relative (sparse shift-invert on
+#: 18 k DOF, measured between two BLAS/SIMD paths: docs/reproducibility.md, "Figures
+#: across machines"): an error against its reference below this is not determined.
+SOLID_ERROR_FLOOR = 1e-6
+
+
 def _fmt_beam_err(e: float) -> str:
     """A beam error against the reference; below :data:`BEAM_ERROR_FLOOR` "< 1e-6" (two
     runs differing in the last bits print 3.3e-07 and 1.7e-07 there)."""
@@ -216,10 +222,15 @@ def solid_figure(store):
     e_arc = np.abs(_a(c, "frequencies")[arc] / a_inf - 1.0)
     ts = sorted(t for t in s_of if t != t_max)
     e_sec = np.array([np.abs(s_of[t] / s_of[t_max] - 1.0) for t in ts])
+    ax1.set_xscale("log")
+    for ax in (ax1, ax2):
+        ax.set_yscale("log")
     for m in range(err.shape[1]):
-        ax1.loglog(n_arc[arc], e_arc[:, m], marker="o", ms=3, label=f"mode {m + 1}")
+        plot_floored(ax1, n_arc[arc], e_arc[:, m], SOLID_ERROR_FLOOR, marker="o", ms=3,
+                     label=f"mode {m + 1}")
         if ts:
-            ax2.semilogy(ts, e_sec[:, m], marker="o", ms=3, label=f"mode {m + 1}")
+            plot_floored(ax2, ts, e_sec[:, m], SOLID_ERROR_FLOOR, marker="o", ms=3,
+                         label=f"mode {m + 1}")
     n = np.array([n_arc[arc].min(), n_arc[arc].max()], float)
     for p in (3.0, 4.0):
         ax1.loglog(n, 0.5 * e_arc[0].min() * (n / n[0]) ** -p, color="0.5", lw=0.8, ls=":")
@@ -232,6 +243,8 @@ def solid_figure(store):
     ax2.set_title(f"section series at n_arc = {int(n_arc[sec][0])}", fontsize=9)
     ax2.set_xticks(ts)
     for ax in (ax1, ax2):
+        if np.nanmin(e_arc if ax is ax1 else e_sec, initial=np.inf) < SOLID_ERROR_FLOOR:
+            floor_line(ax, SOLID_ERROR_FLOOR, "round-off")
         ax.grid(True, which="both", alpha=0.3)
     ax1.legend(fontsize=6, ncols=2)
     legend_if_several(ax2, fontsize=6, ncols=2)
