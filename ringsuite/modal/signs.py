@@ -34,8 +34,14 @@ WEIGHTS_KEY = "modal.signs"
 
 
 def reference_weights(n: int, m: int) -> np.ndarray:
-    """The fixed n × m matrix W of signs ±1 the modes are oriented against."""
-    return np.stack([fixed_signs(f"{WEIGHTS_KEY}.{j}", n) for j in range(m)], axis=1)
+    """The fixed n × m matrix W of signs ±1 the modes are oriented against (column j
+    depends on n and j only)."""
+    return np.stack([_weight(n, j) for j in range(m)], axis=1)
+
+
+def _weight(n: int, j: int) -> np.ndarray:
+    """Column j of :func:`reference_weights` (n signs ±1)."""
+    return fixed_signs(f"{WEIGHTS_KEY}.{j}", n)
 
 
 def mode_sets(frequencies_hz: np.ndarray, rigid_modes: int) -> list[np.ndarray]:
@@ -53,12 +59,15 @@ def canonical_modes(X: np.ndarray, sets: list[np.ndarray]) -> np.ndarray:
     copied; one set's columns are); returns ``X``."""
     if X.size == 0 or not sets:
         return X
-    m = max(len(s) for s in sets)
-    W = reference_weights(X.shape[0], m)
+    n = X.shape[0]
+    weights: list[np.ndarray] = []       # W's columns, as int8: n bytes each, made once
     for s in sets:
-        A = W[:, :len(s)].T @ X[:, s]            # (m, m)
+        while len(weights) < len(s):
+            weights.append(_weight(n, len(weights)).astype(np.int8))
+        Xs = X[:, s]
+        A = np.stack([w.astype(float) @ Xs for w in weights[:len(s)]])   # (m, m) = Wᵀ Xs
         Q, R = np.linalg.qr(A.T)                   # A Q = Rᵀ, lower triangular
         d = np.sign(np.diag(R))
         d[d == 0] = 1.0
-        X[:, s] = X[:, s] @ (Q * d)
+        X[:, s] = Xs @ (Q * d)
     return X
