@@ -15,6 +15,7 @@ import math
 import numpy as np
 
 from ringsuite.display import legend_if_several
+from ringsuite.report.figures import floor_line, plot_floored
 from ringsuite.report.writer import Rendered, markdown_table, register_renderer
 
 
@@ -41,6 +42,12 @@ def _fmt_err(e: float) -> str:
 #: The beam reference's own error (quintic Hermite, 20 elements: the eigensolver's ~1e-7
 #: floor): a smaller difference from it is round-off, not a determined error.
 BEAM_ERROR_FLOOR = 1e-6
+
+
+#: The 3D solid's frequencies are reproducible to ~3e-7 relative (sparse shift-invert on
+#: 18 k DOF, measured between two BLAS/SIMD paths: docs/reproducibility.md, "Figures
+#: across machines"): an error against its reference below this is not determined.
+SOLID_ERROR_FLOOR = 1e-6
 
 
 def _fmt_beam_err(e: float) -> str:
@@ -122,7 +129,7 @@ def beam_figure(store):
     from matplotlib.figure import Figure
 
     bcs = sorted({c.inputs["bc"] for c in cases})
-    fig = Figure(figsize=(4.0 * len(bcs), 3.8), layout="constrained")
+    fig = Figure(figsize=(4.6 * len(bcs), 4.8), layout="constrained")
     fig.set_label("Beam models: worst-mode frequency error versus DOF per boundary "
                   "condition")
     axes = fig.subplots(1, len(bcs), squeeze=False)[0]
@@ -134,14 +141,18 @@ def beam_figure(store):
         worst = np.where(np.all(np.isfinite(err), axis=1), err.max(axis=1), np.nan)
         kw = {"color": colours.get(disc, "k"), "ls": styles.get(form, ":"), "ms": 3}
         ax = axes[bcs.index(bc)]
-        ax.loglog(_a(c, "ndof"), worst, marker="o", label=f"{disc}, {form}", **kw)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        plot_floored(ax, _a(c, "ndof"), worst, BEAM_ERROR_FLOOR, marker="o",
+                     label=f"{disc}, {form}", **kw)
     for ax, bc in zip(axes, bcs, strict=True):
+        floor_line(ax, BEAM_ERROR_FLOOR, "round-off")
         ax.set_title(bc, fontsize=9)
         ax.set_xlabel("DOF")
         ax.set_ylabel("max |f/f_ref − 1|")
         ax.axhline(1e-3, color="0.5", lw=0.8, ls=":")
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=7)
+        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2)
     return fig
 
 
@@ -211,10 +222,15 @@ def solid_figure(store):
     e_arc = np.abs(_a(c, "frequencies")[arc] / a_inf - 1.0)
     ts = sorted(t for t in s_of if t != t_max)
     e_sec = np.array([np.abs(s_of[t] / s_of[t_max] - 1.0) for t in ts])
+    ax1.set_xscale("log")
+    for ax in (ax1, ax2):
+        ax.set_yscale("log")
     for m in range(err.shape[1]):
-        ax1.loglog(n_arc[arc], e_arc[:, m], marker="o", ms=3, label=f"mode {m + 1}")
+        plot_floored(ax1, n_arc[arc], e_arc[:, m], SOLID_ERROR_FLOOR, marker="o", ms=3,
+                     label=f"mode {m + 1}")
         if ts:
-            ax2.semilogy(ts, e_sec[:, m], marker="o", ms=3, label=f"mode {m + 1}")
+            plot_floored(ax2, ts, e_sec[:, m], SOLID_ERROR_FLOOR, marker="o", ms=3,
+                         label=f"mode {m + 1}")
     n = np.array([n_arc[arc].min(), n_arc[arc].max()], float)
     for p in (3.0, 4.0):
         ax1.loglog(n, 0.5 * e_arc[0].min() * (n / n[0]) ** -p, color="0.5", lw=0.8, ls=":")
@@ -227,6 +243,8 @@ def solid_figure(store):
     ax2.set_title(f"section series at n_arc = {int(n_arc[sec][0])}", fontsize=9)
     ax2.set_xticks(ts)
     for ax in (ax1, ax2):
+        if np.nanmin(e_arc if ax is ax1 else e_sec, initial=np.inf) < SOLID_ERROR_FLOOR:
+            floor_line(ax, SOLID_ERROR_FLOOR, "round-off")
         ax.grid(True, which="both", alpha=0.3)
     ax1.legend(fontsize=6, ncols=2)
     legend_if_several(ax2, fontsize=6, ncols=2)
@@ -293,15 +311,24 @@ def section_figure(store):
     fig = Figure(figsize=(5.0, 3.8), layout="constrained")
     fig.set_label("Section J: relative error versus P2 nodes (uniform vs graded)")
     ax1 = fig.subplots(1, 1)
+    floors: set[float] = set()
     for i, c in enumerate(cases):
         nodes, err = _a(c, "nodes"), _a(c, "errors")
         ls = "-" if c.inputs["grade"] else "--"
         lab = f"{c.inputs['section']}, {_grading(c)}"
-        ax1.loglog(nodes, err, ls, marker="o", ms=3, color=f"C{i}", label=lab)
+        fine = c.inputs["reference"] == "fine"
+        floor = 3.0 * c.inputs.get("reference_rtol", 0.0) if fine else 0.0
+        ax1.set_xscale("log")
+        ax1.set_yscale("log")
+        plot_floored(ax1, nodes, err, floor, ls=ls, marker="o", ms=3, color=f"C{i}",
+                     label=lab)
+        floors.add(floor)
     n = np.array([3e2, 3e4])
     for q, txt, y0 in ((2.0, r"$N^{-2}$", 3e-5), (2.0 / 3.0, r"$N^{-2/3}$", 1e-2)):
         ax1.loglog(n, y0 * (n / n[0]) ** -q, color="0.4", lw=1.0, ls=":")
         ax1.text(n[1] * 1.1, y0 * (n[1] / n[0]) ** -q, txt, fontsize=8, color="0.3")
+    for floor in sorted(f for f in floors if f > 0):
+        floor_line(ax1, floor, "fine reference's (3 × rtol)")
     ax1.set_xlabel("P2 nodes N")
     ax1.set_ylabel("|J/J_ref − 1|")
     ax1.axhline(1e-3, color="0.5", lw=0.8, ls=":")
