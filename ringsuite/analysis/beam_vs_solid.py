@@ -309,7 +309,7 @@ class InBoreComparison:
 
 
 def compare_in_bore(ring: Ring, bore, n_modes: int, *, spec, groove_stiffness: float = 0.0,
-                    prestress: bool = True, contact: str = "face",
+                    prestress: bool = True, contact: str = "face", liner: str = "central",
                     shear: bool | None = None) -> InBoreComparison:
     """Install ``ring`` in ``bore`` (a :class:`~ringsuite.bore.bore.Bore` with its liner
     stiffness) by the beam with G = E/2(1+ν), solve the beam's ``n_modes`` in-bore modes
@@ -330,7 +330,7 @@ def compare_in_bore(ring: Ring, bore, n_modes: int, *, spec, groove_stiffness: f
                                 groove_stiffness=groove_stiffness, prestress=prestress,
                                 contact=contact)
     beam = in_bore_modes(inst, state, n_modes, groove_stiffness=groove_stiffness,
-                         prestress=prestress)
+                         prestress=prestress, liner=liner)
     sl = solid.centroid_line
     on_solid = beam_centroid_line(beam.extras.model, beam.shapes, sl.s, sl.weights)
     m, best, best_mac = pair_modes(on_solid, sl, solid.frequencies_hz)

@@ -34,6 +34,7 @@ import scipy.sparse as sp
 
 from ringsuite.beam.model import _elimination
 from ringsuite.beam.modes import solve_modes
+from ringsuite.bore.face import face_profile, liner_twist_support
 from ringsuite.bore.mortar import contact_operator
 from ringsuite.bore.prestress import (
     assemble,
@@ -41,6 +42,7 @@ from ringsuite.bore.prestress import (
     central_load_terms,
     follower_load_terms,
     load_height_terms,
+    point_motion,
     state_terms,
 )
 from ringsuite.bore.result import stress_resultant_rates, stress_resultants
@@ -119,11 +121,12 @@ def contact_foundation(inst, installed, stiffness: float) -> sp.csr_matrix:
 
 
 #: How the liner's contact load follows the ring (:func:`prestress_stiffness`).
-LINER_LOADS = ("central", "point", "dead")
+LINER_LOADS = ("central", "point", "patch", "dead")
 
 
 def prestress_stiffness(inst, installed, moments: bool = True,
-                        liner: str = "central") -> sp.csr_matrix:
+                        liner: str = "central", stiffness: float | None = None
+                        ) -> sp.csr_matrix:
     """K_G of the installed hoop force (and, with ``moments``, of the installed moments and
     shear forces) plus the load stiffness of the contact line load and of the gas on the
     inner face (a follower pressure).
@@ -132,8 +135,12 @@ def prestress_stiffness(inst, installed, moments: bool = True,
     contact point is, its line of action through the shear centre as the section twists:
     the ring in its bore), ``"point"`` (the same from a material point of the face, a knife
     edge whose point twists with the section: the 3D solid's contact line on a section node,
-    docs/bore.md "The two lowest modes of the cold case") or ``"dead"`` (fixed in direction
-    at material points of the face: the 3D solid check's prescribed load).
+    docs/bore.md "The two lowest modes of the cold case"), ``"patch"`` (the knife edge
+    plus the twist stiffness of the liner's patch on the face's profile, :mod:`ringsuite.
+    bore.face`: q ρ on a crown of radius ρ, the load rolling through the crown's centre;
+    k h_f²/12 on a flat face; ``stiffness`` [N/m²] the liner's, default the bore's) or
+    ``"dead"`` (fixed in direction at material points of the face: the 3D solid check's
+    prescribed load).
     """
     if installed.displacement is None:
         raise RingsuiteError("the installed state carries no displacement (solve it with "
@@ -157,6 +164,8 @@ def prestress_stiffness(inst, installed, moments: bool = True,
                 terms += central_load_terms(ref, at, wt, load, eta_c, zeta_c, R + geo.outer)
             terms += load_height_terms(ref, at, wt, -load, eta_c, zeta_c,
                                        twist=liner != "central")
+    if liner == "patch":
+        terms += _patch_terms(inst, installed, s, w, F, P, stiffness)
     p = installed.bore.gas_pressure
     if p:
         eta_g, zeta_g = geo.gas_offset - sec.y_alpha, geo.gas_axial(R) - sec.z_alpha
@@ -165,6 +174,28 @@ def prestress_stiffness(inst, installed, moments: bool = True,
         terms += load_height_terms(ref, s, w, g, eta_g, zeta_g, twist=False)
     K = assemble(terms)
     return K.tocsr()
+
+
+def _patch_terms(inst, installed, s, w, F, P, stiffness: float | None) -> list:
+    """The liner patch's twist support (``liner="patch"``): ½ ∫ K_t φ² dℓ over the contact
+    arcs (K_t per bore length from :func:`~ringsuite.bore.face.liner_twist_support`; F ρ
+    per centroid length on a crown), and P ρ at a pressing tip of a crowned face (the point
+    force rolls on the crown; a flat face's tip keeps the knife edge)."""
+    k = stiffness if stiffness is not None else installed.bore.contact_stiffness
+    if k is None:
+        raise RingsuiteError("liner load 'patch' needs the liner's contact stiffness (N/m^2) "
+                             "(the patch on a flat face is k h_f^2/12)")
+    ref = inst.ref
+    profile = face_profile(ref.model.ring)
+    scale = 0.5 * inst.diameter / ref.radius                    # bore length per s
+    Kt = liner_twist_support(profile, F / scale, float(k)) * scale
+    phi = point_motion(ref, s, 0.0, 0.0, 0).phi
+    terms = [(phi, w * Kt, phi)]
+    if np.isfinite(profile.crown_radius) and np.any(P):
+        ends = np.array([0.0, ref.model.ring.length])
+        tip = point_motion(ref, ends, 0.0, 0.0, 0).phi
+        terms.append((tip, P * profile.crown_radius, tip))
+    return terms
 
 
 def groove_support(inst, stiffness: float) -> sp.csr_matrix:
@@ -184,7 +215,8 @@ def in_bore_modes(inst, installed, n_modes: int = 10, stiffness: float | None = 
     ``groove_stiffness`` [N/m²]: the groove's axial support (0: none); ``prestress``: the
     hoop force's geometric stiffness and the loads' stiffness; ``liner``: how the contact
     load follows the twisting section (:func:`prestress_stiffness`: ``"central"``, the
-    ring in its bore, or ``"point"``, the 3D solid's knife edge on its contact line).
+    line of action through the shear centre, ``"point"``, the 3D solid's knife edge on its
+    contact line, or ``"patch"``, the liner's patch on the face's profile: a crown rolls).
 
     Raises
     ------
@@ -205,7 +237,8 @@ def in_bore_modes(inst, installed, n_modes: int = 10, stiffness: float | None = 
     Kf = contact_foundation(inst, installed, settings.liner_stiffness)
     K = model.K + Kf
     if settings.prestress:
-        K = K + prestress_stiffness(inst, installed, liner=liner)
+        K = K + prestress_stiffness(inst, installed, liner=liner,
+                                    stiffness=settings.liner_stiffness)
     rigid = IN_BORE_RIGID_MODES
     held = []
     if settings.groove_stiffness > 0.0:

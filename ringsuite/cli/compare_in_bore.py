@@ -15,6 +15,7 @@ import argparse
 import json
 import time
 
+from ringsuite.cli.in_bore import liner_load
 from ringsuite.cli.options import json_document, ring_inputs
 from ringsuite.errors import RingsuiteError
 
@@ -68,12 +69,12 @@ def run_compare_in_bore(args: argparse.Namespace) -> int:
                  IN_BORE_MEMORY_FACTOR * budget.solid_bytes(n_dof), "a coarser --mesh")
     cmp = compare_in_bore(ring, bore, args.modes, spec=MESH_PRESETS[args.mesh],
                           groove_stiffness=groove, prestress=args.prestress, contact=contact,
-                          shear=args.shear)
+                          shear=args.shear, liner=liner_load(args))
     pairs, inst, state, solid = cmp.pairs, cmp.installation, cmp.installed, cmp.pairs.solid
     ring = inst.ring
     settings = {"liner_stiffness_N_per_m2": bore.contact_stiffness,
                 "groove_stiffness_N_per_m2": groove, "prestress": args.prestress,
-                "solid_contact": contact}
+                "solid_contact": contact, "liner_load": liner_load(args)}
     if args.json:
         inputs = {**ring_inputs(args), **{f"bore_{k}": v for k, v in bore.to_dict().items()},
                   **settings, "modes": args.modes, "mesh": args.mesh,
@@ -93,7 +94,8 @@ def run_compare_in_bore(args: argparse.Namespace) -> int:
     print(f"{ring.shape.name or args.section} in a {bore.diameter * 1e3:.5g} mm bore "
           f"(centroid R = {inst.ref.radius * 1e3:.4f} mm), liner {bore.contact_stiffness:.3g} "
           f"N/m^2 on the solid's {contact}, groove {groove:.3g} N/m^2, gas "
-          f"{bore.gas_pressure / 1e5:.4g} bar, pre-stress {'on' if args.prestress else 'off'}; "
+          f"{bore.gas_pressure / 1e5:.4g} bar, pre-stress {'on' if args.prestress else 'off'}, "
+          f"beam's liner load {liner_load(args)}; "
           f"solid {solid.n_dof} DOF; beam G = E/2(1+nu)")
     print(pairs.to_markdown())
     return 0

@@ -53,6 +53,13 @@ def add_in_bore_options(p: argparse.ArgumentParser, in_bore_help: str | None = N
     g.add_argument("--no-prestress", dest="prestress", action="store_false",
                    help="leave out the installed hoop force's and moments' geometric "
                         "stiffness and the loads' stiffness")
+    g.add_argument("--liner-load", default=None, choices=("central", "point", "patch"),
+                   help="where the beam's liner load acts as the section twists: central "
+                        "(default: its line of action through the shear centre), point (at "
+                        "the contact line's material point, a knife edge) or patch (the "
+                        "knife edge plus the liner patch's twist stiffness on the face's "
+                        "profile: a crown of radius rho rolls, q rho; a flat face k h_f^2/12)"
+                        "; docs/bore.md")
 
 
 def in_bore_requested(args: argparse.Namespace) -> bool:
@@ -61,16 +68,25 @@ def in_bore_requested(args: argparse.Namespace) -> bool:
         for dest, default, why in _REFUSED:
             if getattr(args, dest, default) != default:
                 raise RingsuiteError(f"--in-bore with --{dest.replace('_', '-')}: {why}")
+        if getattr(args, "liner_load", None) is not None and not args.prestress:
+            raise RingsuiteError("--liner-load with --no-prestress: the liner load's "
+                                 "stiffness is part of the pre-stress")
         return True
-    given = [o for o in (*BORE_CONDITION_OPTIONS, "--groove-stiffness")
+    given = [o for o in (*BORE_CONDITION_OPTIONS, "--groove-stiffness", "--liner-load")
              if getattr(args, o[2:].replace("-", "_")) is not None]
     if not args.prestress:
         given.append("--no-prestress")
+
     if given:
         verb = "belongs" if len(given) == 1 else "belong"
         raise RingsuiteError(f"{', '.join(given)} {verb} to the installed ring: give "
                              "--in-bore D or leave them out")
     return False
+
+
+def liner_load(args: argparse.Namespace) -> str:
+    """``--liner-load``, default ``central`` (:data:`ringsuite.bore.modes.LINER_LOADS`)."""
+    return getattr(args, "liner_load", None) or "central"
 
 
 def bore_setup_from_options(args: argparse.Namespace):
@@ -114,7 +130,7 @@ def run_in_bore(args: argparse.Namespace, plots, anim) -> int:
     t0 = time.perf_counter()
     ring, bore, groove, inst, state = installed_from_options(args, args.nodes)
     result = in_bore_modes(inst, state, args.modes, groove_stiffness=groove,
-                           prestress=args.prestress)
+                           prestress=args.prestress, liner=liner_load(args))
     bc = "closed" if ring.gap == 0.0 and ring.free_shape is None else "free-free"
     free = solve_modes(build_model(ring, bc, shear=args.shear), args.modes)
     total = time.perf_counter() - t0
@@ -125,7 +141,8 @@ def run_in_bore(args: argparse.Namespace, plots, anim) -> int:
                                                            inst.ref.model.ring.gap,
                                                            count=min(args.modes, 6)))
     settings = {"liner_stiffness_N_per_m2": bore.contact_stiffness,
-                "groove_stiffness_N_per_m2": groove, "prestress": args.prestress}
+                "groove_stiffness_N_per_m2": groove, "prestress": args.prestress,
+                "liner_load": liner_load(args)}
     if args.json:
         inputs = {**ring_inputs(args), **{f"bore_{k}": v for k, v in bore.to_dict().items()},
                   **settings, "shear": inst.ref.model.shear, "modes": args.modes}
@@ -138,7 +155,8 @@ def run_in_bore(args: argparse.Namespace, plots, anim) -> int:
         return _finish(plots, anim, result, inst)
     print(f"ring: L = {ring.length * 1e3:.3f} mm in a {bore.diameter * 1e3:.5g} mm bore "
           f"(centroid R = {inst.ref.radius * 1e3:.4f} mm), liner {bore.contact_stiffness:.3g} "
-          f"N/m^2, groove {groove:.3g} N/m^2, pre-stress {'on' if args.prestress else 'off'}")
+          f"N/m^2, groove {groove:.3g} N/m^2, pre-stress {'on' if args.prestress else 'off'}"
+          f", liner load {liner_load(args)}")
     print(state.summary())
     print(f"rigid-body modes: {result.rigid_body_modes}")
     print(f"{'mode':>4}  {'in bore [Hz]':>12}  {'kind':<12}  {'free [Hz]':>10}  {'kind':<12}")

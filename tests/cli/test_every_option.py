@@ -136,6 +136,11 @@ def _in_bore_rows(m: list[str], mc: list[str]) -> dict:
     rows["--no-prestress"] = [(sub(ib, "--no-prestress"), CHANGES, ib),
                               (sub(m, "--no-prestress"), ("refused", ["--no-prestress",
                                                                       *without]))]
+    rows["--liner-load"] = [(sub(ib, "--liner-load", "patch"), CHANGES, ib),
+                            (sub(m, "--liner-load", "patch"), ("refused", ["--liner-load",
+                                                                           *without])),
+                            (sub(sub(ib, "--no-prestress"), "--liner-load", "point"),
+                             ("refused", ["--liner-load", "--no-prestress"]))]
     return rows
 
 
@@ -157,6 +162,9 @@ def _compare_in_bore_rows(c: list[str]) -> dict:
     rows["--no-prestress"] = [(sub(ib, "--no-prestress"), CHANGES, ib),
                               (sub(c, "--no-prestress"), ("refused", ["--no-prestress",
                                                                       *without]))]
+    rows["--liner-load"] = [(sub(ib, "--liner-load", "point"), CHANGES, ib),
+                            (sub(c, "--liner-load", "point"), ("refused", ["--liner-load",
+                                                                           *without]))]
     return rows
 
 

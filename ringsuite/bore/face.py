@@ -1,0 +1,173 @@
+"""The running face's profile at the contact line and the liner's patch on it (docs/bore.md,
+"The crowned face rolls: the liner's patch").
+
+A Winkler liner of modulus k_a [N/m³] (pressure per penetration) over a face whose gap to
+the liner is g(z) ≥ 0 (z axial), pressed by δ, carries p(z) = k_a (δ − g(z))₊. Its tangent
+stiffness to the section's twist φ about the patch's centre z̄ is
+
+    K_t = ∫ k_a (z − z̄)² dz   over the penetrated part (g < δ)    [N·m per m of bore]
+
+(the penetrated springs' arm squared). On a crown g = (z − z_c)²/(2ρ) with the patch inside
+the face, the patch is |z − z_c| < b = √(2ρδ), the load q = (4/3) k_a δ b and K_t = (2/3)
+k_a b³ = q ρ whatever k_a: the load rolls with the crown, its line of action through the
+crown's centre of curvature. A flat face (g = 0 over its height h_f) gives K_t = k_a h_f³/12
+= k h_f²/12 with k = k_a h_f, the 3D solid's ``face`` contact; a crown pressed past the
+face's edges the truncated integral.
+
+k_a = k / h_f: the liner's stiffness k [N/m²] per unit bore length spread over the face's
+height h_f, as the 3D solid's face contact.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ringsuite.errors import RingsuiteError
+
+#: Points of the dense 1-D integral over the face's height (the patch resolved to ~1e-4 h_f).
+FACE_SAMPLES = 20001
+#: A face whose points lie on a circle within this fraction of its drop is a circle arc.
+ARC_TOLERANCE = 1e-4
+
+
+@dataclass(frozen=True)
+class FaceProfile:
+    """The running face's gap to the liner at the installed contact (SI).
+
+    Attributes
+    ----------
+    z : numpy.ndarray
+        Axial positions [m] on the face (centroid-relative, increasing).
+    gap : numpy.ndarray
+        Radial distance [m] of the face inside its outermost point (0 there), at ``z``.
+    crown_radius : float
+        Radius ρ [m] of the circle arc the face's points lie on (``inf``: a flat face,
+        ``nan``: neither, a polygon's own profile).
+    """
+
+    z: np.ndarray
+    gap: np.ndarray
+    crown_radius: float
+
+    @property
+    def height(self) -> float:
+        """Axial extent h_f [m] of the running face."""
+        return float(self.z[-1] - self.z[0])
+
+
+def running_face(outer: np.ndarray) -> np.ndarray:
+    """The outer loop's vertices (n, 2) in (y radial, z axial), counter-clockwise, that form
+    the running face: the chain through the outermost points whose edges face outward
+    (Δz > 0 on a counter-clockwise loop), ordered by z."""
+    y, z = outer[:, 0], outer[:, 1]
+    n = len(y)
+    span = y.max() - y.min()
+    start = int(np.argmax(y))
+    out = lambda i: z[(i + 1) % n] - z[i] > 1e-12 * span          # noqa: E731
+    lo = start
+    while out((lo - 1) % n) and (lo - 1) % n != start:
+        lo = (lo - 1) % n
+    hi = start
+    while out(hi) and (hi + 1) % n != lo:
+        hi = (hi + 1) % n
+    idx = [(lo + k) % n for k in range(((hi - lo) % n) + 1)]
+    pts = outer[idx]
+    if pts.shape[0] < 2:
+        raise RingsuiteError("the section has no running face facing the liner (no outward "
+                             "edge at its outermost point)")
+    return pts
+
+
+def face_profile(ring) -> FaceProfile:
+    """The running face of ``ring``'s section polygon (centroid-relative), its gap to the
+    outermost point and, when its points lie on a circle within :data:`ARC_TOLERANCE` of the
+    drop, the crown radius; a flat face ``inf``. Sampled on :data:`FACE_SAMPLES` points: the
+    arc exactly, otherwise the polygon's straight edges."""
+    if ring.shape is None:
+        h = ring.section_depths()[1]
+        z = np.linspace(-h / 2, h / 2, FACE_SAMPLES)
+        return FaceProfile(z, np.zeros_like(z), float("inf"))
+    from ringsuite.section.geometry import geometric_properties
+
+    yc, zc = geometric_properties(ring.shape).centroid
+    pts = running_face(np.asarray(ring.shape.outer, dtype=float)) - [yc, zc]
+    y, z = pts[:, 0], pts[:, 1]
+    drop = float(y.max() - y.min())
+    zs = np.linspace(z.min(), z.max(), FACE_SAMPLES)
+    if drop <= 1e-9 * (z.max() - z.min()):
+        return FaceProfile(zs, np.zeros_like(zs), float("inf"))
+    rho, z0, y0 = _circle(z, y)
+    if np.isfinite(rho) and np.abs(np.hypot(z - z0, y - y0) - rho).max() < ARC_TOLERANCE * drop:
+        top = y0 + rho
+        return FaceProfile(zs, top - (y0 + np.sqrt(np.maximum(rho**2 - (zs - z0) ** 2, 0.0))),
+                           float(rho))
+    return FaceProfile(zs, y.max() - np.interp(zs, z, y), float("nan"))
+
+
+def _circle(z: np.ndarray, y: np.ndarray) -> tuple[float, float, float]:
+    """Least-squares circle (ρ, z₀, y₀) through the points (the algebraic fit)."""
+    if z.size < 3:
+        return float("nan"), 0.0, 0.0
+    A = np.c_[2 * z, 2 * y, np.ones_like(z)]
+    c = np.linalg.lstsq(A, z**2 + y**2, rcond=None)[0]
+    return float(np.sqrt(c[2] + c[0] ** 2 + c[1] ** 2)), float(c[0]), float(c[1])
+
+
+def patch_twist_stiffness(q: np.ndarray, k_a: float, z: np.ndarray,
+                          gap: np.ndarray) -> np.ndarray:
+    """K_t [N·m per m of bore] of the Winkler patch carrying the line load ``q`` [N/m] (an
+    array) on the profile ``gap(z)`` [m] at the modulus ``k_a`` [N/m³]: δ from
+    ∫ k_a (δ − g)₊ dz = q (bisection), then ∫ k_a (z − z̄)² dz over g < δ, z̄ the patch's
+    centre (trapezoid rule on ``z``). 0 where q ≤ 0."""
+    q = np.atleast_1d(np.asarray(q, dtype=float))
+    wz = np.r_[0.5 * (z[1] - z[0]), 0.5 * (z[2:] - z[:-2]), 0.5 * (z[-1] - z[-2])]
+    order = np.argsort(gap)
+    g, zz, ww = gap[order], z[order], wz[order]
+    W, Wg = np.cumsum(ww), np.cumsum(ww * g)
+    # the load when δ is at the j-th smallest gap: k_a (δ W_j − Wg_j); monotone in δ
+    load = k_a * (g * W - Wg)
+    out = np.zeros(q.size)
+    for i, qi in enumerate(q):
+        if qi <= 0.0:
+            continue
+        j = int(np.searchsorted(load, qi))
+        if j >= g.size:                    # pressed past the whole face
+            j = g.size
+        sel = slice(0, max(j, 1))
+        w1 = ww[sel]
+        zbar = float(np.sum(w1 * zz[sel]) / np.sum(w1))
+        out[i] = k_a * float(np.sum(w1 * (zz[sel] - zbar) ** 2))
+    return out
+
+
+def crown_patch(q: float, k_a: float, rho: float) -> tuple[float, float]:
+    """(δ, b) [m] of a crown of radius ``rho`` pressed by the line load ``q`` [N/m] on the
+    Winkler modulus ``k_a`` [N/m³], the patch inside the face: q = (4/3) k_a δ b, b = √(2ρδ)."""
+    delta = (3.0 * q / (4.0 * k_a * np.sqrt(2.0 * rho))) ** (2.0 / 3.0)
+    return float(delta), float(np.sqrt(2.0 * rho * delta))
+
+
+def liner_twist_support(profile: FaceProfile, q: np.ndarray, k: float) -> np.ndarray:
+    """The liner patch's twist stiffness K_t [N·m per m of bore] under the line load ``q``
+    [N/m] on the liner ``k`` [N/m²] (k_a = k / h_f): q ρ on a crown whose patch stays inside
+    the face (any k_a), k h_f²/12 on a flat face, otherwise :func:`patch_twist_stiffness` on
+    the face's profile (a symmetric crown pressed past its edges: k h_f²/12 again)."""
+    q = np.atleast_1d(np.asarray(q, dtype=float))
+    k_a = float(k) / profile.height
+    rho = profile.crown_radius
+    out = np.zeros(q.size)
+    inside = np.zeros(q.size, dtype=bool)
+    if np.isinf(rho):                                           # a flat face, exactly
+        return np.where(q > 0, float(k) * profile.height**2 / 12.0, 0.0)
+    if np.isfinite(rho):
+        z0 = float(profile.z[np.argmin(profile.gap)])
+        room = min(z0 - profile.z[0], profile.z[-1] - z0)
+        b = np.array([crown_patch(qi, k_a, rho)[1] if qi > 0 else 0.0 for qi in q])
+        inside = (q > 0) & (b < room)
+        out[inside] = q[inside] * rho
+    rest = (q > 0) & ~inside
+    if np.any(rest):
+        out[rest] = patch_twist_stiffness(q[rest], k_a, profile.z, profile.gap)
+    return out

@@ -1,0 +1,132 @@
+"""The running face's profile and the liner's patch on it (ringsuite/bore/face.py): the
+Winkler patch's twist stiffness against its closed forms on a dense 1-D integral, the crown
+radius read from the section polygon, and the patch term of ``liner="patch"`` on a closed
+ring against the beam's Fourier form with that twist foundation (docs/bore.md, "The crowned
+face rolls: the liner's patch")."""
+
+import math
+
+import numpy as np
+import pytest
+
+from ringsuite.beam.strain_operators import beam_coefficients
+from ringsuite.bore.bore import Bore
+from ringsuite.bore.face import (
+    crown_patch,
+    face_profile,
+    liner_twist_support,
+    patch_twist_stiffness,
+)
+from ringsuite.bore.install import Installation
+from ringsuite.bore.modes import prestress_stiffness
+from ringsuite.bore.reference import Geometry
+from ringsuite.errors import RingsuiteError
+from ringsuite.materials import Material
+from ringsuite.ring import Ring
+from ringsuite.section import library_section
+from tests.bore import fourier
+
+D, MAT = 89e-3, Material()
+H = 1.0717e-3
+
+
+@pytest.mark.parametrize("k_a", [1e12, 7.86e12, 1e14])
+def test_a_crowns_patch_twist_stiffness_is_q_rho_whatever_the_liner(k_a):
+    """g = z²/(2ρ), p = k_a (δ − g)₊: q = (4/3) k_a δ b and ∫ k_a z² dz = (2/3) k_a b³ = q ρ,
+    on the dense integral (2e-3: the patch's edge on the sampling), for q of 20-2000 N/m."""
+    rho = 28.7e-3
+    z = np.linspace(-H / 2, H / 2, 20001)
+    q = np.array([20.0, 190.0, 2000.0])
+    got = patch_twist_stiffness(q, k_a, z, z**2 / (2 * rho))
+    np.testing.assert_allclose(got, q * rho, rtol=2e-3)
+    delta, b = crown_patch(190.0, k_a, rho)
+    assert 4 / 3 * k_a * delta * b == pytest.approx(190.0, rel=1e-12)
+    assert b == pytest.approx(math.sqrt(2 * rho * delta), rel=1e-12)
+
+
+def test_a_flat_face_and_a_crown_pressed_past_its_edges():
+    """A flat face: ∫ k_a z² over the whole height, k h²/12 (k = k_a h) for any load. A
+    symmetric crown's patch reaches both edges (b = h/2) when δ = g(h/2) = h²/(8ρ), at
+    q_f = (2/3) k_a h g(h/2), where q_f ρ = k_a h³/12: so K_t = min(q ρ, k h²/12), both
+    regimes on the dense integral."""
+    k = 8.42e9
+    z = np.linspace(-H / 2, H / 2, 20001)
+    flat = patch_twist_stiffness(np.array([1.0, 190.0, 1e5]), k / H, z, np.zeros_like(z))
+    np.testing.assert_allclose(flat, k * H**2 / 12, rtol=1e-7)
+    rho = 28.7e-3
+    q_f = 2 / 3 * k * H**2 / (8 * rho)
+    assert q_f * rho == pytest.approx(k * H**2 / 12, rel=1e-12)
+    q = q_f * np.array([0.5, 0.99, 1.01, 3.0])
+    got = patch_twist_stiffness(q, k / H, z, z**2 / (2 * rho))
+    np.testing.assert_allclose(got, np.minimum(q * rho, k * H**2 / 12), rtol=2e-3)
+    assert got[-1] == pytest.approx(k * H**2 / 12, rel=1e-7)
+
+
+def test_the_crown_radius_from_the_section_polygon():
+    """paper_table3's barrel: 5 µm over the 1.0717 mm face, a circle arc through its ends and
+    crown, ρ = ((h/2)² + s²)/(2s) = 28.716 mm; the patch q ρ there; paper_rectangle flat:
+    k h²/12; a taper's face is no arc (its patch is the polygon's profile)."""
+    ring = Ring.from_section(library_section("paper_table3"), 44.5e-3, 12e-3)
+    prof = face_profile(ring)
+    s = 5e-6
+    assert prof.crown_radius == pytest.approx(((H / 2) ** 2 + s**2) / (2 * s), rel=1e-6)
+    assert prof.height == pytest.approx(H, rel=1e-9)
+    assert prof.gap.max() == pytest.approx(s, rel=1e-6)
+    assert prof.z[np.argmin(prof.gap)] == pytest.approx(Geometry.of(ring).z_contact, abs=1e-9)
+    q = np.array([190.0])
+    assert liner_twist_support(prof, q, 8.42e9)[0] == pytest.approx(190.0 * prof.crown_radius)
+    rect = Ring.from_section(library_section("paper_rectangle"), 44.5e-3, 12e-3)
+    prof_r = face_profile(rect)
+    assert math.isinf(prof_r.crown_radius)
+    assert liner_twist_support(prof_r, q, 8.42e9)[0] == pytest.approx(
+        8.42e9 * prof_r.height**2 / 12, rel=1e-9)
+    taper = face_profile(Ring.from_section(library_section("taper_face"), 44.5e-3, 12e-3))
+    assert math.isnan(taper.crown_radius) and taper.gap.max() > 0
+
+
+@pytest.fixture(scope="module")
+def closed_crowned():
+    """paper_table3 closed, its crown 1 µm over the 89 mm bore, on the cast-iron liner."""
+    sec = library_section("paper_table3")
+    probe = Ring.from_section(sec, 40e-3, 0.0, material=MAT)
+    R = D / 2 - Geometry.of(probe).outer + 1e-6
+    ring = Ring.from_section(sec, R, 0.0, material=MAT)
+    inst = Installation(ring, D, shear=False, elements=48, intervals=48)
+    return ring, inst, inst.solve(Bore(D, contact_stiffness=8.42e9))
+
+
+def test_patch_term_on_a_closed_ring_is_the_fourier_twist_foundation(closed_crowned):
+    """The closed crowned ring (paper_table3, 1 µm over the bore, uniform q): ``patch`` −
+    ``point`` of :func:`prestress_stiffness` is the twist foundation q ρ per bore length;
+    the beam's K plus it against the Fourier form with K_ΦΦ += q ρ π D, out of plane n = 2, 3
+    within 1e-6 (measured 1e-9; q = 316.5 N/m), and n = 2 moves by > 1 % (350.1 → 364.5 Hz)."""
+    ring, inst, state = closed_crowned
+    q = float(np.mean(state.line_load))
+    assert np.ptp(state.line_load) < 1e-6 * q and q > 100
+    dK = (prestress_stiffness(inst, state, liner="patch")
+          - prestress_stiffness(inst, state, liner="point")).toarray()
+    rho = face_profile(ring).crown_radius
+    model = inst.ref.model
+    K = model.K.toarray() + dK
+    Kp = model.T.T @ K @ model.T if model.T is not None else K
+    coef = beam_coefficients(ring, "curved", warping=model.warping, shear=False)
+    expected, plain = [], []
+    for n in (2, 3):
+        Kf, Mf, _, _ = fourier.ring_matrices(coef, n, inst.ref.fields)
+        op = np.ix_(*[[i for i in fourier.OUT_OF_PLANE if Mf[i, i] > 0]] * 2)
+        plain.append(fourier.frequencies(Kf[op], Mf[op])[0])
+        Kf[3, 3] += q * rho * math.pi * D / 2                  # ½ q ρ ∫ φ² dℓ
+        expected.append(fourier.frequencies(Kf[op], Mf[op])[0])
+    import scipy.linalg as la
+    M = model.M.toarray()
+    lam = la.eigh(Kp, M, eigvals_only=True, subset_by_index=[0, 29])
+    f = np.sqrt(np.abs(lam)) / (2 * math.pi)
+    for e in expected:
+        assert f[np.argmin(np.abs(f - e))] == pytest.approx(e, rel=1e-6)
+    assert expected[0] > 1.01 * plain[0]
+
+
+def test_an_unknown_liner_load_is_refused(closed_crowned):
+    _, inst, state = closed_crowned
+    with pytest.raises(RingsuiteError, match=r"liner load must be one of.*patch"):
+        prestress_stiffness(inst, state, liner="roll")
