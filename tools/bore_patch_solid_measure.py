@@ -12,7 +12,10 @@ liner's points replaced here) carries springs k_a dz on the exact patch (Gauss p
 the sub-intervals of the face's mesh edges inside it, whatever the mesh) and the load
 spread over it (weights dz / 2b); the springs' line stiffness is then 2 k_a b, which the
 beam's installation and liner take too (both models on the same radial liner). The beam:
-``liner`` central, point and patch, each solid mode paired by MAC.
+``liner`` central, point and patch, each solid mode paired by MAC (with the patch's).
+Without the groove the solid holds its mean plane as the beam (its path of the contact
+line, ``contact="line"``: the patch's springs hold the tilts too weakly to be elastic modes
+the eigensolver separates from the rigid ones).
 """
 
 import sys
@@ -101,7 +104,8 @@ def main(rungs: list[int], groove: float) -> None:
         for lvl in rungs:
             t = time.process_time()
             cmp = compare_in_bore(ring, bore, 8, spec=mesh_level(lvl),
-                                  groove_stiffness=groove, contact="face", liner="patch")
+                                  groove_stiffness=groove, liner="patch",
+                                  contact="face" if groove > 0 else "line")
             cpu = time.process_time() - t
             inst, state, pairs = cmp.installation, cmp.installed, cmp.pairs
             print(f"rung {lvl}: {pairs.solid.n_dof} DOF, {cpu:.1f} s CPU; solid "
