@@ -63,14 +63,13 @@ def running_face(outer: np.ndarray) -> np.ndarray:
     (Δz > 0 on a counter-clockwise loop), ordered by z."""
     y, z = outer[:, 0], outer[:, 1]
     n = len(y)
-    span = y.max() - y.min()
     start = int(np.argmax(y))
-    out = lambda i: z[(i + 1) % n] - z[i] > 1e-12 * span          # noqa: E731
+    faces_out = np.roll(z, -1) - z > 1e-12 * (y.max() - y.min())   # edge i → i + 1
     lo = start
-    while out((lo - 1) % n) and (lo - 1) % n != start:
+    while faces_out[(lo - 1) % n] and (lo - 1) % n != start:
         lo = (lo - 1) % n
     hi = start
-    while out(hi) and (hi + 1) % n != lo:
+    while faces_out[hi] and (hi + 1) % n != lo:
         hi = (hi + 1) % n
     idx = [(lo + k) % n for k in range(((hi - lo) % n) + 1)]
     pts = outer[idx]
@@ -119,27 +118,20 @@ def patch_twist_stiffness(q: np.ndarray, k_a: float, z: np.ndarray,
                           gap: np.ndarray) -> np.ndarray:
     """K_t [N·m per m of bore] of the Winkler patch carrying the line load ``q`` [N/m] (an
     array) on the profile ``gap(z)`` [m] at the modulus ``k_a`` [N/m³]: δ from
-    ∫ k_a (δ − g)₊ dz = q (bisection), then ∫ k_a (z − z̄)² dz over g < δ, z̄ the patch's
-    centre (trapezoid rule on ``z``). 0 where q ≤ 0."""
+    ∫ k_a (δ − g)₊ dz = q, then ∫ k_a (z − z̄)² dz over g < δ, z̄ the patch's centre (the
+    trapezoid rule on ``z``; the samples sorted by gap, so the patch of every load is a
+    prefix and its moments cumulative sums). 0 where q ≤ 0."""
     q = np.atleast_1d(np.asarray(q, dtype=float))
     wz = np.r_[0.5 * (z[1] - z[0]), 0.5 * (z[2:] - z[:-2]), 0.5 * (z[-1] - z[-2])]
-    order = np.argsort(gap)
-    g, zz, ww = gap[order], z[order], wz[order]
-    W, Wg = np.cumsum(ww), np.cumsum(ww * g)
-    # the load when δ is at the j-th smallest gap: k_a (δ W_j − Wg_j); monotone in δ
-    load = k_a * (g * W - Wg)
-    out = np.zeros(q.size)
-    for i, qi in enumerate(q):
-        if qi <= 0.0:
-            continue
-        j = int(np.searchsorted(load, qi))
-        if j >= g.size:                    # pressed past the whole face
-            j = g.size
-        sel = slice(0, max(j, 1))
-        w1 = ww[sel]
-        zbar = float(np.sum(w1 * zz[sel]) / np.sum(w1))
-        out[i] = k_a * float(np.sum(w1 * (zz[sel] - zbar) ** 2))
-    return out
+    order = np.argsort(gap, kind="stable")
+    g, ww = gap[order], wz[order]
+    zz = z[order] - z[order[0]]                 # about the face's outermost point
+    S0, S1, S2 = np.cumsum(ww), np.cumsum(ww * zz), np.cumsum(ww * zz**2)
+    # the load with δ at the j-th smallest gap, k_a (δ S0_j − Σ w g), rises with j
+    load = k_a * (g * S0 - np.cumsum(ww * g))
+    j = np.clip(np.searchsorted(load, q), 1, g.size) - 1     # the last penetrated sample
+    out = k_a * (S2[j] - S1[j] ** 2 / S0[j])
+    return np.where(q > 0.0, out, 0.0)
 
 
 def crown_patch(q: float, k_a: float, rho: float) -> tuple[float, float]:
