@@ -32,10 +32,12 @@ from scipy.interpolate import CubicSpline
 from ringsuite.bore.modes import InBoreSettings
 from ringsuite.bore.solid_check import fibre_eigenstrain, free_curvature, installed_circle_ring
 from ringsuite.errors import RingsuiteError
+from ringsuite.memory import MemoryBudget, budget_or_default, resident_bytes
 from ringsuite.modal.result import ModalResult
 from ringsuite.modal.solve import solve_eigenproblem
 from ringsuite.solid.elements import gll_points, lagrange_line
 from ringsuite.solid.loads import _cell_edges, eigenstrain_load, running_face
+from ringsuite.solid.memory import plan_solid
 from ringsuite.solid.mesh import MeshSpec, SolidMesh, build_mesh, mesh_level
 from ringsuite.solid.model import assemble_upper
 from ringsuite.solid.modes import modal_result, shift_scale
@@ -364,27 +366,55 @@ def _installed_displacement(mesh, ring, ref, installed, M_node, K, face_rows, ti
     return solve_static(mesh, sp.triu(K).tocsr(), M_node, f).displacement
 
 
+#: The in-bore solid holds K whole (not one triangle), K_σ and M whole beside it, and
+#: factorises K for its installed state first: its peak is taken as this many times the
+#: free solid's planned heap (measured within it: docs/bore.md, docs/resources.md).
+IN_BORE_MEMORY_FACTOR = 3
+
+
+def _check_in_bore_memory(budget: MemoryBudget, inst, spec: MeshSpec | None,
+                          n_modes: int) -> None:
+    """Refuse the in-bore solid before its mesh when :data:`IN_BORE_MEMORY_FACTOR` times
+    the free solid's planned heap is above ``budget``."""
+    ring = inst.ring
+    bc = "closed" if ring.gap == 0.0 and ring.free_shape is None else "free-free"
+    now = resident_bytes()
+    plan = plan_solid(installed_circle_ring(ring, inst.ref.radius), spec or mesh_level(1),
+                      bc, n_modes)
+    need = now + IN_BORE_MEMORY_FACTOR * max(plan["estimate_bytes"] - now, 0.0)
+    budget.check(f"the in-bore 3D solid of {plan['n_dof']:,} DOF "
+                 f"({IN_BORE_MEMORY_FACTOR}x the free solid's planned heap)", need,
+                 "a coarser mesh")
+
+
 def solid_in_bore_modes(inst, installed, n_modes: int = 8, *, spec: MeshSpec | None = None,
                         stiffness: float | None = None, groove_stiffness: float = 0.0,
-                        prestress: bool = True, contact: str = "face") -> ModalResult:
+                        prestress: bool = True, contact: str = "face",
+                        memory: MemoryBudget | None = None) -> ModalResult:
     """The lowest ``n_modes`` elastic modes of the 3D solid installed as ``installed``.
 
     Arguments as :func:`ringsuite.bore.modes.in_bore_modes`; ``spec`` the solid's mesh
     (default rung 1); ``contact``: the liner over the running face's height (``face``,
     k / h_f) or on the beam's contact line (``line``). ``model = "solid"``; ``bc`` the
-    reference solid's.
+    reference solid's. ``memory`` (None: :func:`ringsuite.memory.default_budget`): before
+    the mesh is swept, :data:`IN_BORE_MEMORY_FACTOR` times the free solid's planned heap
+    (:func:`ringsuite.solid.memory.plan_solid`) is checked against it, and the eigen
+    solve's factorisation before its numeric phase.
 
     Raises
     ------
     RingsuiteError
         Without a liner stiffness, with a gas pressure, on a section without a cylindrical
-        running face, or when the pre-stressed solid is unstable (ω² < 0).
+        running face, or when the pre-stressed solid is unstable (ω² < 0);
+        :class:`ringsuite.memory.MemoryBudgetError` above ``memory``.
     """
     k = stiffness if stiffness is not None else installed.bore.contact_stiffness
     if k is None:
         raise RingsuiteError("in-bore modes need the liner's contact stiffness (N/m^2): the "
                              "bore's liner is rigid (a constraint, not modelled)")
     settings = InBoreSettings(float(k), float(groove_stiffness), bool(prestress))
+    budget = budget_or_default(memory)
+    _check_in_bore_memory(budget, inst, spec, n_modes)
     model = in_bore_solid(inst, installed, spec, settings, contact)
     t0 = time.perf_counter()
     mesh, material = model.mesh, inst.ring.material
@@ -392,7 +422,7 @@ def solid_in_bore_modes(inst, installed, n_modes: int = 8, *, spec: MeshSpec | N
         eig = solve_eigenproblem(model.K, model.M, n_modes=n_modes,
                                  rigid_modes=model.rigid_modes,
                                  shift_scale=shift_scale(mesh, material),
-                                 constraints=model.held)
+                                 constraints=model.held, memory=budget)
     except RingsuiteError as err:
         raise RingsuiteError(f"the solid in the bore: {err} (ω² < 0 means the installed "
                              "solid buckles: give the groove's axial support, or leave out "

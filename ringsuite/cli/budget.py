@@ -18,13 +18,16 @@ from __future__ import annotations
 
 import argparse
 import math
-import os
 import re
 
 from ringsuite.errors import RingsuiteError
-
-#: Share of the available memory a command may plan to use unless --max-memory says.
-DEFAULT_FRACTION = 0.5
+from ringsuite.memory import (  # noqa: F401 (the budget's parts, read here by the tests)
+    DEFAULT_FRACTION,
+    MemoryBudget,
+    _address_space_left,
+    available_memory,
+    format_bytes,
+)
 
 #: Python, NumPy, SciPy and the models' code: resident before any user-sized array [B].
 BASE_BYTES = 200e6
@@ -34,9 +37,8 @@ BASE_BYTES = 200e6
 #: less).
 BEAM_BYTES_PER_NODE = 120e3
 
-#: 3D solid: peak bytes per DOF (assembly, factorisation, Lanczos), measured on 21,588 ->
-#: 86,100 DOF (10.1 kB/DOF), with a margin for sections whose factors fill more.
-SOLID_BYTES_PER_DOF = 15e3
+#: The 3D solid's estimates are the library's own, from its mesh and its factor's symbolic
+#: analysis (:mod:`ringsuite.solid.memory`), checked against :func:`memory_budget`.
 
 #: Sweep: bytes per sample and kept mode (modal coordinates, velocities, stage forcing)
 #: and per sample for the rest (the responses, the scalograms of 300 frequencies stored
@@ -78,48 +80,6 @@ def parse_bytes(text: str) -> float:
     return value
 
 
-def available_memory() -> float:
-    """Memory available to a new allocation now [B]: ``MemAvailable`` (Linux), else the
-    physical memory, else 4 GB; never more than the process's own address-space limit
-    (``ulimit -v``, ``prlimit --as``) leaves above what it has mapped already."""
-    return min(_machine_memory(), _address_space_left())
-
-
-def _machine_memory() -> float:
-    try:
-        with open("/proc/meminfo", encoding="ascii") as f:
-            for line in f:
-                if line.startswith("MemAvailable:"):
-                    return float(line.split()[1]) * 1024
-    except OSError:
-        pass
-    try:
-        return float(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
-    except (ValueError, OSError, AttributeError):
-        return 4e9
-
-
-def _address_space_left() -> float:
-    """``RLIMIT_AS`` minus the mapped size (``VmSize``) [B]; infinite without a limit."""
-    try:
-        import resource
-
-        limit = resource.getrlimit(resource.RLIMIT_AS)[0]
-    except (ImportError, OSError, ValueError):
-        return math.inf
-    if limit == resource.RLIM_INFINITY:
-        return math.inf
-    mapped = 0.0
-    try:
-        with open("/proc/self/status", encoding="ascii") as f:
-            for line in f:
-                if line.startswith("VmSize:"):
-                    mapped = float(line.split()[1]) * 1024
-    except OSError:
-        pass
-    return max(float(limit) - mapped, 0.0)
-
-
 def add_memory_option(p: argparse.ArgumentParser) -> None:
     """``--max-memory SIZE`` on a command that allocates by its options."""
     p.add_argument("--max-memory", default=None, metavar="SIZE",
@@ -129,44 +89,39 @@ def add_memory_option(p: argparse.ArgumentParser) -> None:
 
 def budget(args: argparse.Namespace) -> float:
     """The memory budget of a run [B]."""
+    return memory_budget(args).limit_bytes
+
+
+def memory_budget(args: argparse.Namespace, advice: str | None = None) -> MemoryBudget:
+    """The run's :class:`~ringsuite.memory.MemoryBudget`: ``--max-memory``, else
+    :data:`DEFAULT_FRACTION` of the available memory; ``advice`` names the options that
+    make a refused step fit (the library's words otherwise). The library checks its own
+    large steps against it (the 3D solid's matrices and factor)."""
     text = getattr(args, "max_memory", None)
     if text is not None:
-        return parse_bytes(text)
-    return DEFAULT_FRACTION * available_memory()
+        return MemoryBudget(parse_bytes(text), "--max-memory", advice)
+    return MemoryBudget(DEFAULT_FRACTION * available_memory(),
+                        f"{DEFAULT_FRACTION:.0%} of the available memory; --max-memory "
+                        "changes it", advice)
 
 
-def format_bytes(n: float) -> str:
-    """``1.5 GB`` (decimal units)."""
-    for unit, size in (("TB", 1e12), ("GB", 1e9), ("MB", 1e6), ("kB", 1e3)):
-        if n >= size:
-            return f"{n / size:.3g} {unit}"
-    return f"{n:.0f} B"
+def solid_advice(args: argparse.Namespace) -> str:
+    """The options that make a refused solid fit (the memory budget's advice)."""
+    if getattr(args, "tol", None) is not None:
+        return "a coarser --mesh, a looser --tol, a lower --max-dof or a larger --max-memory"
+    return ("a coarser --mesh, fewer --n-arc or a larger --size, or a larger --max-memory"
+            if hasattr(args, "n_arc") else "a coarser --mesh or a larger --max-memory")
 
 
 def check(args: argparse.Namespace, what: str, nbytes: float, change: str) -> None:
     """Refuse ``what`` when its estimate ``nbytes`` exceeds the budget; ``change`` says
     which option sets its size."""
-    limit = budget(args)
-    if nbytes > limit:
-        source = "--max-memory" if getattr(args, "max_memory", None) is not None else \
-            f"{DEFAULT_FRACTION:.0%} of the available memory; --max-memory changes it"
-        raise RingsuiteError(f"{what} would need about {format_bytes(nbytes)}, above the memory "
-                             f"budget of {format_bytes(limit)} ({source}): {change}")
+    memory_budget(args, change).check(what, nbytes)
 
 
 def beam_bytes(nodes: int) -> float:
     """Peak bytes of a beam model of ``nodes`` elements or grid points."""
     return BASE_BYTES + BEAM_BYTES_PER_NODE * nodes
-
-
-def solid_bytes(n_dof: float) -> float:
-    """Peak bytes of a 3D solid eigen solve of ``n_dof`` DOF."""
-    return BASE_BYTES + SOLID_BYTES_PER_DOF * n_dof
-
-
-def affordable_solid_dof(args: argparse.Namespace) -> int:
-    """The largest solid (DOF) the budget affords."""
-    return max(0, int((budget(args) - BASE_BYTES) / SOLID_BYTES_PER_DOF))
 
 
 def sweep_bytes(duration: float, rate: float, cutoff_hz: float) -> float:
@@ -199,26 +154,3 @@ def lscf_bytes(max_order: int, n_outputs: int) -> float:
 def scalogram_bytes(n_samples: int, n_signals: int) -> float:
     """Bytes of the wavelet analysis of ``n_signals`` records of ``n_samples``."""
     return BASE_BYTES + SCALOGRAM_BYTES_PER_SAMPLE * n_samples * n_signals
-
-
-def solid_dof_estimate(ring, bc: str, mesh: str, *, n_arc: int | None = None,
-                       size: float | None = None, estimate: bool = True) -> int:
-    """DOF of the finest solid mesh a ``fea``/``compare`` run solves first, estimated
-    without building it: the preset's mesh at its own arc count scaled by ``n_arc``
-    (the arc layers are proportional to it), or, with ``size``, a uniform P2 sweep
-    (≈ 4 A/h² section nodes, 2 n_arc + 1 arc layers, 3 DOF per node); ``estimate``:
-    the lowest preset also solves the rung above it."""
-    import math
-
-    from ringsuite.section.geometry import geometric_properties
-    from ringsuite.solid.mesh import ARC_ASPECT, MESH_PRESETS, build_mesh
-
-    if size is not None:
-        area = geometric_properties(ring.shape).area
-        arc = n_arc or max(8, math.ceil(ring.radius * ring.opening_angle / (ARC_ASPECT * size)))
-        return int(3 * 4 * area / size**2 * (2 * arc + 1))
-    spec = MESH_PRESETS[mesh]
-    if estimate and spec.coarsened() == spec:
-        spec = spec.refined()
-    m = build_mesh(ring, spec, bc=bc)
-    return int(m.n_dof * (n_arc / m.n_arc if n_arc else 1.0))

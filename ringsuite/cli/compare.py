@@ -84,20 +84,18 @@ def run(args: argparse.Namespace) -> int:
     ring = ring_from_options(args)
     check_gap_for_bc(args, ring)
     tol, max_dof = refinement_from_options(args)
-    n_dof = budget.solid_dof_estimate(ring, args.bc, args.mesh)
-    budget.check(args, f"the 3D solid of about {n_dof:,} DOF", budget.solid_bytes(n_dof),
-                 "a coarser --mesh")
-    max_dof = min(max_dof, budget.affordable_solid_dof(args))  # --tol climbs within it
+    # checked by the library before each solid's mesh, assembly and factorisation
+    memory = budget.memory_budget(args, budget.solid_advice(args))
     clamp_arc = clamp_params_from_options(args).get("clamp_arc")
     if clamp_arc is not None and args.bc != "clamped-free":
         raise RingsuiteError("--clamp-arc applies to --bc clamped-free only")
     progress = progress_printer(args, "compare")
     progress(f"solving the beam and the 3D solid ({args.mesh} mesh) ...")
-    extra = {}
+    extra = {"memory": memory}
     if args.estimate or tol is not None:
         if tol is not None:
             check_start_within_max_dof(ring, args.bc, args.mesh, max_dof)
-        extra = dict(estimate=True, tol=tol, max_dof=max_dof, progress=progress)
+        extra.update(estimate=True, tol=tol, max_dof=max_dof, progress=progress)
     # a free-shape ring is given by its free shape alone (its radius and gap follow)
     circle = (None, None) if ring.free_shape is not None else (ring.radius, ring.gap)
     pairs = interruptible(compare_beam_solid, ring.shape, *circle, args.bc,

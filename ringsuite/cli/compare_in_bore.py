@@ -65,12 +65,11 @@ def run_compare_in_bore(args: argparse.Namespace) -> int:
     check_in_bore_options(args)
     contact = args.solid_contact or "face"
     ring, bore, groove, inst, state = installed_from_options(args, isotropic=True)
-    n_dof = budget.solid_dof_estimate(ring, args.bc, args.mesh)
-    budget.check(args, f"the in-bore 3D solid of about {n_dof:,} DOF",
-                 IN_BORE_MEMORY_FACTOR * budget.solid_bytes(n_dof), "a coarser --mesh")
     solid = solid_in_bore_modes(inst, state, args.modes + 4, spec=MESH_PRESETS[args.mesh],
                                 groove_stiffness=groove, prestress=args.prestress,
-                                contact=contact)
+                                contact=contact,
+                                memory=budget.memory_budget(args, "a coarser --mesh or a "
+                                                            "larger --max-memory"))
     beam = in_bore_modes(inst, state, args.modes, groove_stiffness=groove,
                          prestress=args.prestress)
     sl = solid.centroid_line
@@ -104,8 +103,3 @@ def run_compare_in_bore(args: argparse.Namespace) -> int:
           f"{'on' if args.prestress else 'off'}; solid {solid.n_dof} DOF; beam G = E/2(1+nu)")
     print(pairs.to_markdown())
     return 0
-
-
-#: The in-bore solid holds K whole (not one triangle), K_σ and M whole beside it: about
-#: three times the free solid's estimate (:func:`ringsuite.cli.budget.solid_bytes`).
-IN_BORE_MEMORY_FACTOR = 3

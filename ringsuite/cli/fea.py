@@ -117,17 +117,16 @@ def run(args: argparse.Namespace) -> int:
     check_gap_for_bc(args, ring)
     tol, max_dof = refinement_from_options(args)
     size = quantity_option(args, "--size", "length")
-    n_dof = budget.solid_dof_estimate(ring, args.bc, args.mesh, n_arc=args.n_arc, size=size,
-                                      estimate=size is None and not args.no_estimate)
-    budget.check(args, f"the 3D solid of about {n_dof:,} DOF", budget.solid_bytes(n_dof),
-                 "a coarser --mesh, fewer --n-arc or a larger --size")
-    max_dof = min(max_dof, budget.affordable_solid_dof(args))  # --tol climbs within it
+    # the library checks each solve's estimated peak against it, before the mesh, the
+    # assembly and the numeric factorisation; a --tol ladder stops at the last rung
+    # that fits (ringsuite.solid.memory)
+    memory = budget.memory_budget(args, budget.solid_advice(args))
 
     progress = progress_printer(args, "fea")
 
     # the solid uses E, nu, rho (G = E/2(1+nu)) of the ring's material
     clamp = quantity_option(args, "--clamp-arc", "length")
-    common = dict(n_arc=args.n_arc, clamp_arc=clamp, progress=progress)
+    common = dict(n_arc=args.n_arc, clamp_arc=clamp, progress=progress, memory=memory)
     conv = None
     if args.size is not None or args.no_estimate:
         if tol is not None:

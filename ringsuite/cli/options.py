@@ -232,12 +232,13 @@ def check_start_within_max_dof(ring: Ring, bc: str, mesh: str, max_dof: int,
                                n_arc: int | None = None) -> None:
     """Refuse a ``--max-dof`` below the DOF of the ``--mesh`` preset: ``--tol`` solves that
     rung (and the two below it) before it climbs, whatever the bound."""
-    from ringsuite.solid.mesh import MESH_PRESETS, build_mesh
+    from ringsuite.solid.memory import mesh_dof
+    from ringsuite.solid.mesh import MESH_PRESETS
 
     spec = MESH_PRESETS[mesh]
     if spec.coarsened() == spec:   # the lowest rung: the estimate solves the one above too
         spec = spec.refined()
-    n_dof = build_mesh(ring, spec, bc=bc, n_arc=n_arc).n_dof
+    n_dof = mesh_dof(ring, spec, bc, n_arc=n_arc)  # (counted, not swept)
     if n_dof > max_dof:
         raise RingsuiteError(
             f"--max-dof {max_dof} is below the {n_dof} DOF of the starting mesh (--mesh "
@@ -254,7 +255,9 @@ def tolerance_status(estimate: dict, status: int = 0) -> int:
     if estimate.get("tol") is None or estimate.get("converged", True):
         return status
     worst = max(estimate["relative_error_estimate"], default=float("nan"))
-    print(f"error: --tol {estimate['tol']:g} not met ({estimate['stop_reason']}): the largest "
+    reason = estimate["stop_reason"] + (f": {estimate['stop_detail']}"
+                                        if estimate.get("stop_detail") else "")
+    print(f"error: --tol {estimate['tol']:g} not met ({reason}): the largest "
           f"relative error estimate is {worst:.1e}; the frequencies printed are those of the "
           "finest mesh solved", file=sys.stderr)
     return max(status, 1)

@@ -5,6 +5,17 @@ CHOLMOD's supernodal Cholesky (``scikit-sparse``, optional), rslab's supernodal 
 (the choice and its measurements: :mod:`ringsuite.modal.solve` and docs/solid_fea.md).
 :func:`factorize` takes the lower triangle of A = K − σM in CSC and returns a solve
 x = A⁻¹ b, the name of the factorisation that ran and its factor's size.
+
+**Memory before the numeric factorisation.** With a ``memory`` budget
+(:class:`ringsuite.memory.MemoryBudget`; None: the default share of the available memory)
+the factorisation's peak is estimated before its numeric phase and refused above the
+budget: the process's resident size now (which holds A, M and whatever the caller keeps)
+plus the factorisation's own heap, plus the caller's ``workspace_bytes`` (the Lanczos
+vectors). rslab's LDLᵀ: its symbolic analysis's ``memory_plan`` (the factor, its update
+fronts, the copies of the pattern and matrix it keeps), exact before any numeric work.
+CHOLMOD and SuperLU have no such plan: their estimate is the same analysis's factor
+entries times a measured bound (:data:`SUPERLU_BYTES_PER_ENTRY`, :data:`CHOLMOD_PLAN_SHARE`;
+docs/resources.md), and below :data:`CHOLMOD_MIN_DOF` the dense bound of an LU, 16 n² B.
 """
 
 from __future__ import annotations
@@ -16,7 +27,13 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from ringsuite.errors import RingsuiteError
+from ringsuite.memory import MemoryBudget, budget_or_default, format_bytes, resident_bytes
 from ringsuite.modal.storage import full_from_lower, permuted_lower
+
+#: Bytes added to every estimate of a factorisation's peak: the allocator's and NumPy's
+#: small temporaries no plan counts (the rectangle's 2 772-DOF rung peaked 2 MB above
+#: rslab's plan; docs/resources.md).
+ESTIMATE_SLACK = 16e6
 
 #: Factorisations of K − σM the sparse path can use (see the module docstring).
 FACTORIZATIONS = ("auto", "cholmod", "ldlt", "superlu")
@@ -89,10 +106,13 @@ def _ordering(analyze, A: sp.csc_matrix) -> np.ndarray:
         return analyze(A, mode="supernodal").P()
 
 
-def _cholmod_factor(held: list, insist: bool):
+def _cholmod_factor(held: list, insist: bool, check):
     """CHOLMOD's Cholesky of the lower triangle ``held[0]``: (solve, None), or (None, the
     permuted matrix) when CHOLMOD is missing or finds it not positive definite (``insist``:
-    a :class:`RingsuiteError` instead). See :func:`_factorize`."""
+    a :class:`RingsuiteError` instead). See :func:`factorize`; ``check(what, heap)`` gets
+    rslab's plan for the same matrix as the bound on CHOLMOD's heap (CHOLMOD measured
+    below it: 1.00 against 1.70 GB on the L's 72k-DOF rung, docs/solid_fea.md), when
+    rslab can run."""
     A = held.pop()
     try:
         from sksparse.cholmod import CholmodNotPositiveDefiniteError, analyze, cholesky
@@ -103,6 +123,7 @@ def _cholmod_factor(held: list, insist: bool):
                                  "'ldlt' or 'superlu'") from None
         return None, A, None
     _mark_native_run()
+    _cholmod_check(A, check)
     perm = _ordering(analyze, A)
     A = permuted_lower(A, perm, overwrite=True)  # (the former A is released here)
     try:
@@ -115,6 +136,19 @@ def _cholmod_factor(held: list, insist: bool):
         return None, A, perm
     # (F.L() would copy the factor to count it: its size is not reported)
     return _permuted_solve(F.solve_A, perm), None, None
+
+
+def _cholmod_check(A: sp.csc_matrix, check) -> None:
+    """``check`` CHOLMOD's factorisation of ``A`` against rslab's plan (if rslab runs)."""
+    try:
+        import rslab
+    except ImportError:
+        return
+    sym = _ldlt_analysis(rslab, A)
+    check(f"CHOLMOD's Cholesky of {A.shape[0]:,} DOF ({sym.factor_nnz / 1e6:.3g}M factor "
+          f"entries, {format_bytes(_plan_peak(sym))} planned by rslab's analysis)",
+          _plan_peak(sym))
+    del sym
 
 
 def _threads() -> int | None:
@@ -132,15 +166,16 @@ def _ldlt_analysis(rslab, A: sp.csc_matrix):
     return rslab.analyze(A, path="ldlt", ordering="metis", threads=_threads())
 
 
-def _ldlt_factor(held: list, insist: bool):
+def _ldlt_factor(held: list, insist: bool, check):
     """rslab's supernodal LDLᵀ (Bunch–Kaufman pivoting: indefinite A too, METIS ordering)
     of the lower triangle ``held[0]``: (solve, factor entries), or None (A left in
     ``held``) when rslab is missing and not ``insist``-ed on.
 
     The analysis copies A's pattern, so A's index arrays are released before the
     numeric factorisation, which reads the values alone (A is a sorted lower triangle in
-    CSC: the order rslab's analysis keeps). A singular A (a zero pivot) is an error:
-    SuperLU would find it singular too.
+    CSC: the order rslab's analysis keeps). Between the two, ``check(what, heap)`` gets
+    the analysis's ``memory_plan`` peak [B] (the module docstring). A singular A (a zero
+    pivot) is an error: SuperLU would find it singular too.
     """
     try:
         import rslab
@@ -155,6 +190,8 @@ def _ldlt_factor(held: list, insist: bool):
     data = A.data
     try:
         sym = _ldlt_analysis(rslab, A)
+        check(f"rslab's LDLt factorisation of {A.shape[0]:,} DOF "
+              f"({sym.factor_nnz / 1e6:.3g}M factor entries)", _plan_peak(sym))
         del A  # its index arrays go before the numeric factorisation (-83 MB on the L's
         # 72k-DOF rung: peak 1 783 -> 1 700 MB, docs/solid_fea.md)
         F = sym.factor(data)
@@ -164,7 +201,102 @@ def _ldlt_factor(held: list, insist: bool):
     return F.solve, int(F.factor_nnz)
 
 
-def factorize(held: list, factorization: str):
+def _plan_peak(sym) -> float:
+    """rslab's predicted heap peak [B] through a factorisation and a solve of the analysed
+    pattern ``sym`` (its ``memory_plan``, at the worker count the factorisation uses)."""
+    threads = _threads()
+    plan = sym.memory_plan(**({} if threads is None else {"threads": threads}))
+    return float(plan["peak_bytes"])
+
+
+#: SuperLU's heap beyond the whole matrix it is given, per entry of the METIS-ordered
+#: Cholesky factor of the same matrix [B] (rslab's symbolic analysis counts those
+#: entries; SuperLU's COLAMD LU, two triangles with partial pivoting, fills more):
+#: the largest ratio measured on the solid's rungs, rounded up (docs/resources.md).
+SUPERLU_BYTES_PER_ENTRY = 50.0
+
+
+#: rslab's (and CHOLMOD's) planned peak heap from counts [B]: a·(factor entries) +
+#: b·(entries of A's lower triangle) + c·n, least squares on rslab's ``memory_plan`` of 14
+#: rungs of the rectangle, the L, the keystone and the paper's section (within 0.93–1.23
+#: of it), times :data:`PLAN_MARGIN` plus :data:`PLAN_FLOOR` (then above every one of them;
+#: docs/resources.md).
+PLAN_PER_ENTRY = (4.15, 42.1, 2381.0)
+PLAN_MARGIN = 1.15
+PLAN_FLOOR = 4e6 + ESTIMATE_SLACK
+
+
+def planned_factorization(n: int) -> str:
+    """The factorisation ``"auto"`` takes for a matrix of ``n`` DOF in this process."""
+    if n < CHOLMOD_MIN_DOF or _cholmod_fork_unsafe():
+        return "superlu"
+    if cholmod_available():
+        return "cholmod"
+    return "ldlt" if ldlt_available() else "superlu"
+
+
+def block_factor_entries(graph: sp.csc_matrix, block: int) -> int | None:
+    """Entries of the Cholesky/LDLᵀ factor (lower, diagonal included) of a matrix of
+    ``block`` × ``block`` blocks on the pattern ``graph`` (its lower triangle, the
+    diagonal included), from rslab's symbolic analysis of ``graph`` (METIS): a node
+    factor of f entries over n nodes has b²(f − n) + b(b + 1) n / 2 entries at block size
+    b. None where rslab cannot run (missing, or a fork of a process that ran it)."""
+    try:
+        import rslab
+    except ImportError:
+        return None
+    if _cholmod_fork_unsafe():
+        return None
+    _mark_native_run()
+    A = graph.astype(float)
+    A.data[:] = 1.0
+    A.setdiag(float(A.shape[0]))  # (any symmetric values: the analysis reads the pattern)
+    A.sort_indices()
+    f, n = int(_ldlt_analysis(rslab, A).factor_nnz), A.shape[0]
+    return block * block * (f - n) + block * (block + 1) * n // 2
+
+
+def planned_heap(factorization: str, n: int, lower_entries: int,
+                 factor_entries: int | None) -> float:
+    """The factorisation's heap [B] beyond the matrix it is given, planned from counts
+    alone: ``n`` DOF, ``lower_entries`` entries of its lower triangle, the factor's
+    ``factor_entries`` (:func:`block_factor_entries`; None: not known). rslab's LDLᵀ and
+    CHOLMOD: :data:`PLAN_PER_ENTRY`; SuperLU: :func:`_lu_bound`'s."""
+    if factorization == "superlu" or factor_entries is None:
+        whole = 12.0 * (2 * lower_entries - n) + 8.0 * n
+        if n < CHOLMOD_MIN_DOF:
+            return whole + 16.0 * n * n
+        return whole + SUPERLU_BYTES_PER_ENTRY * (factor_entries or 0)
+    a, b, c = PLAN_PER_ENTRY
+    return PLAN_MARGIN * (a * factor_entries + b * lower_entries + c * n) + PLAN_FLOOR
+
+
+def _lu_bound(A: sp.csc_matrix) -> tuple[float, str]:
+    """An upper estimate of SuperLU's heap [B] for the lower triangle ``A``, beyond A: the
+    whole matrix it reads (12 B per entry) and its factors. Below :data:`CHOLMOD_MIN_DOF`
+    the factors' dense bound (L and U full, 16 n² B); else
+    :data:`SUPERLU_BYTES_PER_ENTRY` per entry of rslab's symbolic Cholesky factor of A;
+    where rslab cannot run (missing, or a fork of a process that ran it) the whole
+    matrix alone, a lower bound (said in the words returned)."""
+    n = A.shape[0]
+    if n < CHOLMOD_MIN_DOF:
+        return planned_heap("superlu", n, A.nnz, None), "the dense bound"
+    try:
+        import rslab
+    except ImportError:
+        return planned_heap("superlu", n, A.nnz, None), \
+            "its matrix alone: no symbolic analysis without rslab"
+    if _cholmod_fork_unsafe():
+        return planned_heap("superlu", n, A.nnz, None), \
+            "its matrix alone: no symbolic analysis in this fork"
+    _mark_native_run()
+    entries = int(_ldlt_analysis(rslab, A).factor_nnz)
+    return planned_heap("superlu", n, A.nnz, entries), \
+        f"{entries / 1e6:.3g}M Cholesky entries"
+
+
+def factorize(held: list, factorization: str, memory: MemoryBudget | None = None,
+              workspace_bytes: float = 0.0, report: dict | None = None):
     """(solve, name, factor entries) of the symmetric A = K − σM given by its lower triangle.
 
     ``held`` is a one-element list holding A, taken out here so that A's memory goes
@@ -177,24 +309,42 @@ def factorize(held: list, factorization: str):
     place; with its own ordering it would copy A(p, p)ᵀ next to A (the factor is the
     same, bit for bit). rslab: the lower triangle's pattern to its analysis, then the
     values alone (:func:`_ldlt_factor`). SuperLU: A mirrored to the whole matrix, COLAMD.
+
+    Before each numeric factorisation the process's peak is estimated and checked against
+    ``memory`` (None: :func:`ringsuite.memory.default_budget`): the resident size now, the
+    factorisation's heap (the module docstring) and the caller's ``workspace_bytes`` [B];
+    above it a :class:`ringsuite.memory.MemoryBudgetError`. ``report`` (a dict) gets
+    that estimate, ``memory_estimate_bytes`` [B].
     """
+    budget = budget_or_default(memory)
+
+    def check(what: str, heap: float) -> None:
+        estimate = resident_bytes() + heap + workspace_bytes + ESTIMATE_SLACK
+        if report is not None:
+            report["memory_estimate_bytes"] = estimate
+        budget.check(what, estimate, "a coarser mesh (fewer DOF)")
+
     perm = None
     if factorization == "auto" and (held[0].shape[0] < CHOLMOD_MIN_DOF
                                     or _cholmod_fork_unsafe()):
         factorization = "superlu"
     if factorization in ("auto", "cholmod"):
-        solve, A, perm = _cholmod_factor(held, factorization == "cholmod")
+        solve, A, perm = _cholmod_factor(held, factorization == "cholmod", check)
         if solve is not None:
             return solve, "cholmod", None
         held.append(A)  # (CHOLMOD missing, or A(p, p) not positive definite)
         del A
     if factorization in ("auto", "ldlt"):
-        done = _ldlt_factor(held, factorization == "ldlt")
+        done = _ldlt_factor(held, factorization == "ldlt", check)
         if done is not None:
             solve, entries = done
             return (solve if perm is None else _permuted_solve(solve, perm)), "ldlt", entries
+    heap, how = _lu_bound(held[0])
+    check(f"SuperLU's LU of {held[0].shape[0]:,} DOF (bound from {how})", heap)
     full = full_from_lower(held.pop())  # SuperLU's LU reads the whole matrix
     lu = spla.splu(full)
     del full
     solve = lu.solve if perm is None else _permuted_solve(lu.solve, perm)
-    return solve, "superlu", int(lu.L.nnz + lu.U.nnz)
+    # (its stored entries, not lu.L.nnz + lu.U.nnz: those build copies of both factors,
+    # which raised the L's 33 660-DOF rung's peak from 1.3 to 2.2 GB; docs/resources.md)
+    return solve, "superlu", int(lu.nnz)

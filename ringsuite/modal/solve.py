@@ -292,10 +292,18 @@ def _dense(K, M, k: int | None, w2max: float | None,
     return lam, d[:, None] * X
 
 
+def lanczos_bytes(n: int, k: int, constraints: int = 0) -> float:
+    """Shift-invert Lanczos's arrays for ``k`` modes of ``n`` DOF [B]: ARPACK's basis of
+    ncv = max(2k + 1, 20) vectors and its work vectors, the k eigenvectors twice (sorted
+    into a copy) and, with ``constraints`` c, Y = (K − σM)⁻¹ C."""
+    ncv = min(n, max(2 * k + 1, 20))
+    return 8.0 * n * (ncv + 2 * k + 8 + constraints)
+
+
 def _sparse(held: list, M, k: int | None, w2max: float | None, sigma: float,
             k_min: int, factorization: str = "auto", k_lower: bool = False,
-            overwrite_k: bool = False, C: np.ndarray | None = None
-            ) -> tuple[np.ndarray, np.ndarray, dict]:
+            overwrite_k: bool = False, C: np.ndarray | None = None,
+            memory=None) -> tuple[np.ndarray, np.ndarray, dict]:
     """Shift-invert Lanczos about σ: k lowest, or (growing k) all ω² ≤ w2max.
 
     K itself is not needed once K − σM is factorised (the shift-invert iteration
@@ -308,7 +316,10 @@ def _sparse(held: list, M, k: int | None, w2max: float | None, sigma: float,
     t0 = time.perf_counter()
     held.append(shifted_lower(K, M, sigma, k_lower, overwrite_k))
     del K  # (with overwrite_k the only reference left to K's arrays is in held)
-    solve, name, entries = factorize(held, factorization)
+    kk = min(k, n - 2) if k is not None else min(n - 2, k_min + CUTOFF_START)
+    work = lanczos_bytes(n, kk, 0 if C is None else C.shape[1])
+    plan: dict = {}
+    solve, name, entries = factorize(held, factorization, memory, work, plan)
     t1 = time.perf_counter()
     count = [0]
     if C is not None:        # the saddle system's solve: A⁻¹ − Y (Cᵀ Y)⁻¹ Yᵀ, Y = A⁻¹ C
@@ -324,7 +335,6 @@ def _sparse(held: list, M, k: int | None, w2max: float | None, sigma: float,
     shape_only = spla.LinearOperator((n, n), matvec=_not_used, dtype=float)
     m_op = spla.LinearOperator((n, n), matvec=M.__matmul__, dtype=float) \
         if isinstance(M, KroneckerMass) else M
-    kk = min(k, n - 2) if k is not None else min(n - 2, k_min + CUTOFF_START)
     while True:
         v0 = np.random.default_rng(0).standard_normal(n)  # repeatable, unlike ARPACK's own
         if C is not None:    # in the constrained space
@@ -344,7 +354,7 @@ def _sparse(held: list, M, k: int | None, w2max: float | None, sigma: float,
         keep = lam <= w2max
         lam, X = lam[keep], X[:, keep]
     info = {"factorization": name, "factor_entries": entries, "factor_s": t1 - t0,
-            "lanczos_s": time.perf_counter() - t1, "solves": count[0]}
+            "lanczos_s": time.perf_counter() - t1, "solves": count[0], **plan}
     return lam, X, info
 
 
@@ -369,7 +379,8 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
                        shift_scale: float | None = None,
                        factorization: str = "auto", k_triangle: str = "full",
                        overwrite_k: bool = False,
-                       constraints: np.ndarray | None = None) -> Eigenpairs:
+                       constraints: np.ndarray | None = None,
+                       memory=None) -> Eigenpairs:
     """Lowest modes of K φ = ω² M φ (see the module docstring for the method).
 
     Parameters
@@ -410,6 +421,10 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
         step solves the saddle system [K − σM, C; Cᵀ, 0], (K − σM)⁻¹ with the rank-c
         correction −Y (Cᵀ Y)⁻¹ Cᵀ (K − σM)⁻¹, Y = (K − σM)⁻¹ C, which is symmetric, so
         the Lanczos iteration in the M inner product stays exact.
+    memory : ringsuite.memory.MemoryBudget, optional
+        Sparse path: the budget the factorisation's estimated peak is checked against
+        before its numeric phase (:func:`ringsuite.modal.factor.factorize`; None: the
+        default share of the available memory).
 
     Returns
     -------
@@ -419,7 +434,9 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
     ------
     RingsuiteError
         For bad matrices (not square, not symmetric, M not positive definite), bad
-        requests, or rigid-body modes that do not come out as the caller expects.
+        requests, or rigid-body modes that do not come out as the caller expects;
+        :class:`ringsuite.memory.MemoryBudgetError` when the factorisation's estimated
+        peak exceeds ``memory``.
     """
     if factorization not in FACTORIZATIONS:
         raise RingsuiteError(f"factorization must be one of {', '.join(FACTORIZATIONS)}, "
@@ -487,7 +504,7 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
         held = [K]
         del K  # the solve releases K − σM (K's arrays, with overwrite_k) once factorised
         lam, X, info = _sparse(held, M, k, w2max, -scale, r, factorization, k_lower,
-                               overwrite_k, C)
+                               overwrite_k, C, memory)
         if balance is not None:
             X = balance @ X
         method = "sparse"

@@ -306,6 +306,7 @@ def sweep_mesh(
     arc_order: int = 2,
     arc_edges: np.ndarray | None = None,
     section_mesh: tuple[np.ndarray, np.ndarray] | None = None,
+    before_sweep=None,
 ) -> SolidMesh:
     """Sweep a section mesh around the ring axis.
 
@@ -334,6 +335,11 @@ def sweep_mesh(
     section_mesh : (points (m, 2), cells (c, 6 | 9 | 16 | 25)), keyword-only, optional
         A ready section mesh [m] in the frame of the section polygon (e.g.
         :func:`graded_section_mesh`); replaces ``size``, ``max_area`` and ``cell``.
+    before_sweep : callable, keyword-only, optional
+        Called as ``before_sweep(cells, m, layers, n_stations)`` (the section cells over
+        m section nodes, the arc elements' station layers (n_arc, p + 1)) before any
+        array of the mesh's size is made: a memory check
+        (:func:`ringsuite.solid.memory.check_solid`) may refuse there.
 
     Returns
     -------
@@ -385,6 +391,9 @@ def sweep_mesh(
     n_st = p * n_arc + (0 if closed else 1)
     theta = theta[:n_st]
     m = len(loc)
+    layers = (p * np.arange(n_arc)[:, None] + np.arange(p + 1)[None, :]) % n_st
+    if before_sweep is not None:
+        before_sweep(cells, m, layers, n_st)
     nodes = np.empty((n_st, m, 3))
     frame = None
     if ring.free_shape is None:
@@ -397,7 +406,6 @@ def sweep_mesh(
         nodes[:, :, :2] = centre[:, None, :] + loc[None, :, 0, None] * normal[:, None, :]
     nodes[:, :, 2] = loc[None, :, 1]
     station = np.repeat(np.arange(n_st), m)
-    layers = (p * np.arange(n_arc)[:, None] + np.arange(p + 1)[None, :]) % n_st
     conn = layers[:, None, :, None] * m + cells[None, :, None, :]  # (n_arc, nc, p+1, nsec)
     elements = conn.reshape(n_arc * len(cells), (p + 1) * cells.shape[1])
     if closed:
@@ -461,6 +469,7 @@ def build_mesh(
     bc: str = "free-free",
     n_arc: int | None = None,
     cell: str = "auto",
+    before_sweep=None,
 ) -> SolidMesh:
     """The swept mesh of ``spec`` for a ring (graded at the clamp when clamped-free).
 
@@ -476,6 +485,8 @@ def build_mesh(
         ``spec.n_arc`` unless given).
     cell : {"auto", "quad", "tri"}
         Section cell family (auto: quadrilaterals for rectilinear sections).
+    before_sweep : callable, optional
+        As :func:`sweep_mesh`'s (a memory check before the sweep).
     """
     section = _shape(ring)
     radius, gap, theta_max = ring.radius, ring.gap, ring.opening_angle
@@ -494,4 +505,4 @@ def build_mesh(
         edges = graded_arc_edges(theta_max, radius, n, clamp_size=spec.clamp_size * depth,
                                  growth=spec.clamp_growth)
     return sweep_mesh(ring, n_arc=n, arc_order=spec.arc_order,
-                      arc_edges=edges, section_mesh=sec)
+                      arc_edges=edges, section_mesh=sec, before_sweep=before_sweep)

@@ -32,19 +32,21 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import scipy.sparse as sp
 
 from ringsuite.errors import RingsuiteError
 from ringsuite.materials import Material
+from ringsuite.memory import MemoryBudget, budget_or_default
 from ringsuite.modal.fractions import CentroidLine
 from ringsuite.modal.result import ModalResult
 from ringsuite.modal.solve import first_bending_omega2, solve_eigenproblem
 from ringsuite.modal.storage import KroneckerMass
 from ringsuite.ring import Ring
 from ringsuite.solid.elements import gll_points, lagrange_line, section_cell
+from ringsuite.solid.memory import check_solid
 from ringsuite.solid.mesh import MESH_PRESETS, MeshSpec, SolidMesh, build_mesh, sweep_mesh
 from ringsuite.solid.model import assemble_upper
 
@@ -254,6 +256,7 @@ def solid_modes(
     n_arc: int | None = None,
     cell: str = "auto",
     progress=None,
+    memory: MemoryBudget | None = None,
 ) -> ModalResult:
     """Lowest elastic modes of the 3D solid ring, split (incomplete) or closed.
 
@@ -291,24 +294,42 @@ def solid_modes(
         Section cell family (auto: structured quad for a rectangle).
     progress : callable(str), optional
         Receives progress messages (the CLI prints them on stderr).
+    memory : ringsuite.memory.MemoryBudget, optional
+        The budget the solve's estimated peak is checked against before the sweep, the
+        assembly and the numeric factorisation (:mod:`ringsuite.solid.memory`); None:
+        :func:`ringsuite.memory.default_budget`.
 
     Returns
     -------
     ModalResult
-        ``model = "solid"``; ``extras`` is a :class:`SolidExtras`.
+        ``model = "solid"``; ``extras`` is a :class:`SolidExtras` (its ``solver`` has the
+        estimates: ``memory_plan_bytes`` from the mesh, ``memory_estimate_bytes``
+        before the numeric factorisation [B]).
+
+    Raises
+    ------
+    ringsuite.memory.MemoryBudgetError
+        When an estimate exceeds ``memory`` (before the allocation it estimates).
     """
     check_bc(ring, bc)
     if not (isinstance(n_modes, (int, np.integer)) and n_modes >= 1):
         raise RingsuiteError(f"n_modes must be a positive integer, got {n_modes!r}")
     material = ring.material
     h, spec = _preset(mesh, size)
+    budget = budget_or_default(memory)  # (one limit for the whole solve)
+    plan: dict = {}
+
+    def before_sweep(cells, n_section, layers, n_stations):
+        plan.update(check_solid(budget, cells, n_section, layers, n_stations,
+                                n_modes + rigid_body_count(bc)))
+
     timings: dict[str, float] = {}
     t0 = time.perf_counter()
     _progress(progress, "meshing ...")
     if spec is not None:
-        m = build_mesh(ring, spec, bc=bc, n_arc=n_arc, cell=cell)
+        m = build_mesh(ring, spec, bc=bc, n_arc=n_arc, cell=cell, before_sweep=before_sweep)
     else:
-        m = sweep_mesh(ring, n_arc=n_arc, size=h, cell=cell)
+        m = sweep_mesh(ring, n_arc=n_arc, size=h, cell=cell, before_sweep=before_sweep)
     timings["mesh"] = time.perf_counter() - t0
     _progress(
         progress,
@@ -347,9 +368,10 @@ def solid_modes(
     _progress(progress, f"solving for {k} modes (shift-invert Lanczos, {len(free)} DOF) ...")
     eig = solve_eigenproblem(Kf, Mf, n_modes=n_modes, rigid_modes=n_rigid,
                              shift_scale=shift_scale(m, material, bc),
-                             k_triangle="upper", overwrite_k=True)
+                             k_triangle="upper", overwrite_k=True, memory=budget)
     del Kf  # (overwritten with K − σM's triangle)
     timings["solve"] = time.perf_counter() - t0
+    eig = replace(eig, solver={**eig.solver, "memory_plan_bytes": plan.get("estimate_bytes")})
 
     shapes = np.zeros((eig.frequencies_hz.size, m.n_dof))
     shapes[:, free] = eig.shapes

@@ -40,9 +40,11 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ringsuite.errors import RingsuiteError
+from ringsuite.memory import MemoryBudgetError, budget_or_default
 from ringsuite.modal.result import ModalResult
 from ringsuite.ring import Ring
-from ringsuite.solid.mesh import MESH_PRESETS, MeshSpec, build_mesh
+from ringsuite.solid.memory import check_rungs, mesh_dof
+from ringsuite.solid.mesh import MESH_PRESETS, MeshSpec
 from ringsuite.solid.modes import check_bc, rigid_body_count, solid_modes
 
 #: Bounds of the observed per-rung error ratio used to extrapolate (three rungs or more).
@@ -108,11 +110,14 @@ class ConvergedModes:
         True when every relative estimate is ≤ ``tol`` (always True without one).
     stop_reason : str
         Why the ladder stopped ("tolerance met", "no tolerance", "max_dof", "max_level",
-        "memory": the sparse LU of the next rung failed).
+        "memory": the next rung's estimated peak was above the memory budget, or its
+        factorisation ran out of memory).
     method : str or None
         How the estimate was made (None: from the rungs, "rung differences" with two and
         "geometric extrapolation" with three or more; "section + arc steps":
         :func:`direction_estimates`).
+    stop_detail : str
+        What stopped it, in words (the memory refusal's estimate and budget; "" else).
     """
 
     result: ModalResult
@@ -122,6 +127,7 @@ class ConvergedModes:
     converged: bool = True
     stop_reason: str = "no tolerance"
     method: str | None = None
+    stop_detail: str = ""
 
     @property
     def frequencies_hz(self) -> np.ndarray:
@@ -146,6 +152,7 @@ class ConvergedModes:
             "tol": self.tol,
             "converged": bool(self.converged),
             "stop_reason": self.stop_reason,
+            "stop_detail": self.stop_detail,
             "error_estimate_hz": [float(e) for e in self.error_estimate_hz],
             "relative_error_estimate": [float(r) for r in self.relative_error_estimate],
             "rungs": [
@@ -316,7 +323,10 @@ def converged_modes(
         Progress messages.
     **options
         The other mesh and clamp options of :func:`ringsuite.solid.modes.solid_modes`
-        (``clamp_arc``, ``n_arc``, ``cell``), applied on every rung.
+        (``clamp_arc``, ``n_arc``, ``cell``), applied on every rung, and its ``memory``
+        budget: a rung whose estimated peak exceeds it is not solved and the ladder stops
+        at the last rung that fit (``stop_reason`` "memory"); the starting rungs must
+        fit (else :class:`ringsuite.memory.MemoryBudgetError`).
 
     Returns
     -------
@@ -325,10 +335,11 @@ def converged_modes(
     if tol is not None and not (isinstance(tol, (int, float)) and math.isfinite(tol)
                                 and tol > 0):
         raise RingsuiteError(f"tol must be a positive number, got {tol!r}")
-    unknown = set(options) - {"clamp_arc", "n_arc", "cell"}
+    unknown = set(options) - {"clamp_arc", "n_arc", "cell", "memory"}
     if unknown:
         raise RingsuiteError(f"converged_modes got unknown option(s) {', '.join(sorted(unknown))}"
-                             " (clamp_arc, n_arc, cell)")
+                             " (clamp_arc, n_arc, cell, memory)")
+    options["memory"] = budget_or_default(options.get("memory"))  # one limit per ladder
     if ladder not in LADDERS:
         raise RingsuiteError(f"ladder must be one of {', '.join(LADDERS)}, got {ladder!r}")
     if ladder == "directions" and tol is None:
@@ -345,7 +356,7 @@ def converged_modes(
     # clamp; solid_modes checks the free DOF exactly)
     check_bc(ring, bc)
     n_rigid = rigid_body_count(bc)
-    dof = build_mesh(ring, start[0], bc=bc, **mesh_options).n_dof
+    dof = mesh_dof(ring, start[0], bc, **mesh_options)
     if n_modes + 2 + n_rigid >= dof - 1:
         raise RingsuiteError(
             f"{n_modes} elastic modes asked, but the error estimate's coarsest mesh ({dof} "
@@ -358,7 +369,11 @@ def converged_modes(
         first = replace(start[0], n_arc=DIRECTIONS_N_ARC)  # (an n_arc option overrides it)
         reason, converged = walk.climb(first, tol, max_dof, mesh_options)
         return ConvergedModes(_trim(walk.answer, n_modes), walk.final_estimate()[:n_modes],
-                              walk.rungs, tol, converged, reason, "section + arc steps")
+                              walk.rungs, tol, converged, reason, "section + arc steps",
+                              walk.stop_detail)
+    # every starting rung is solved: refuse at once if one does not fit (its mesh counted
+    # and its factor's symbolic analysis run, nothing assembled), not after the others
+    check_rungs(options["memory"], ring, start, bc, n_modes + 2, **mesh_options)
     steps = _Ladder(ring, bc, n_modes, options, progress, by_kind)
     for s in start:
         steps.solve(s, tol)
@@ -367,7 +382,7 @@ def converged_modes(
         reason, converged = steps.climb(spec, tol, max_dof, max_level, mesh_options)
     final = _trim(steps.last, n_modes)
     return ConvergedModes(final, steps.estimate()[:n_modes], steps.rungs, tol, converged,
-                          reason)
+                          reason, stop_detail=steps.stop_detail)
 
 
 class _Ladder:
@@ -384,6 +399,7 @@ class _Ladder:
         self.progress, self.by_kind = progress, by_kind
         self.rungs: list[Rung] = []
         self.last: ModalResult | None = None
+        self.stop_detail = ""
 
     def say(self, msg: str) -> None:
         if self.progress is not None:
@@ -416,6 +432,21 @@ class _Ladder:
         self.say(f"ladder: rung {s.level or '-'} {res.n_dof} DOF {rung.seconds:.1f} s, CPU "
                  f"{rung.cpu_seconds:.1f} s (ladder {total:.1f} s, CPU {cpu:.1f} s), {est}")
 
+    def solve_within_memory(self, s: MeshSpec, tol: float | None, n_dof: int) -> bool:
+        """:meth:`solve` rung ``s``; False (the reason in ``stop_detail``, said) when its
+        estimated peak is above the memory budget (refused before its assembly or its
+        numeric factorisation) or its factorisation runs out of memory."""
+        try:
+            self.solve(s, tol)
+        except MemoryBudgetError as exc:
+            self.stop_detail = f"rung {s.level or '-'}: {exc}"
+        except MemoryError:  # SuperLU's factor outgrew its (32-bit) storage
+            self.stop_detail = f"the factorisation of {n_dof} DOF ran out of memory"
+        else:
+            return True
+        self.say(f"{self.stop_detail}: stopping at the last rung that fit")
+        return False
+
     def climb(self, spec: MeshSpec, tol: float, max_dof: int, max_level: int,
               mesh_options: dict) -> tuple[str, bool]:
         """Refine from ``spec`` until the last rung's worst estimate is ≤ ``tol``: the
@@ -425,7 +456,7 @@ class _Ladder:
             nxt = spec.refined()
             if nxt == spec or (nxt.level and nxt.level > max_level):
                 return "max_level", False
-            n_dof = build_mesh(self.ring, nxt, bc=self.bc, **mesh_options).n_dof
+            n_dof = mesh_dof(self.ring, nxt, self.bc, **mesh_options)
             if n_dof > max_dof:
                 self.say(f"next rung needs {n_dof} DOF > max_dof {max_dof}: stopping")
                 return "max_dof", False
@@ -433,10 +464,7 @@ class _Ladder:
             if eta is not None:
                 self.say(f"next rung: {n_dof} DOF, ETA {eta:.0f} s (the rungs so far scaled "
                          "as time ∝ DOF^p)")
-            try:
-                self.solve(nxt, tol)
-            except MemoryError:  # SuperLU's factor outgrew its (32-bit) storage
-                self.say(f"the factorisation of {n_dof} DOF ran out of memory: stopping")
+            if not self.solve_within_memory(nxt, tol, n_dof):
                 return "memory", False
             spec = nxt
         return "tolerance met", True
@@ -457,12 +485,14 @@ class _DirectionLadder(_Ladder):
             return True
         spec = replace(self.spec0, level=0, section_order=q, arc_order=p,
                        tri_n_thick=max(1, q - 1))
-        n_dof = build_mesh(self.ring, spec, bc=self.bc, **mesh_options).n_dof
+        n_dof = mesh_dof(self.ring, spec, self.bc, **mesh_options)
         if n_dof > max_dof:
             self.say(f"next mesh needs {n_dof} DOF > max_dof {max_dof}: stopping")
             return False
-        self.at = (q, p)  # (the estimate the solve's message prints)
-        self.solve(spec, tol)
+        at, self.at = getattr(self, "at", None), (q, p)  # (the estimate the solve prints)
+        if not self.solve_within_memory(spec, tol, n_dof):
+            self.at = at
+            return False
         top = max(self._key(r)[0] for r in self.rungs)
         self.kept = {key: res for key, res in self.kept.items() if key[0] == top}
         if q == top:
@@ -505,9 +535,11 @@ class _DirectionLadder(_Ladder):
         section order solved."""
         self.spec0, self.kept = start, {}
         reason = self._walk(start, tol, max_dof, mesh_options)
+        if reason == "max_dof" and self.stop_detail:
+            reason = "memory"
         if not self.kept:
-            raise RingsuiteError(f"max_dof {max_dof} is below the first mesh of the "
-                                 "directions ladder")
+            raise RingsuiteError(self.stop_detail or f"max_dof {max_dof} is below the first "
+                                 "mesh of the directions ladder")
         if reason != "tolerance met":
             self.at = max(self.kept, key=lambda kp: kp[1])
         return reason, reason == "tolerance met"
@@ -578,7 +610,8 @@ def modes_with_error(ring: Ring, bc: str = "free-free", n_modes: int = 8, *,
     mesh : str or MeshSpec
         The rung the modes are wanted on.
     max_dof : int
-        The rung above is not solved beyond this many free DOF (the bound is then NaN).
+        The rung above is not solved beyond this many free DOF, nor above the ``memory``
+        budget of ``options`` (the bound is then NaN).
 
     Returns
     -------
@@ -592,8 +625,11 @@ def modes_with_error(ring: Ring, bc: str = "free-free", n_modes: int = 8, *,
     res = solid_modes(ring, bc, n_modes + 2, mesh=spec, **options)
     err = np.full(n_modes, np.nan)
     mesh_options = {k: v for k, v in options.items() if k in ("n_arc", "cell")}
-    if above != spec and build_mesh(ring, above, bc=bc, **mesh_options).n_dof <= max_dof:
-        up = solid_modes(ring, bc, n_modes + 2, mesh=above, **options)
+    if above != spec and mesh_dof(ring, above, bc, **mesh_options) <= max_dof:
+        try:
+            up = solid_modes(ring, bc, n_modes + 2, mesh=above, **options)
+        except MemoryBudgetError:  # the rung above does not fit: the bound is not known
+            return _trim(res, n_modes), err
         rungs = [Rung(spec, res.n_dof, 0.0, res.frequencies_hz, tuple(res.kinds)),
                  Rung(above, up.n_dof, 0.0, up.frequencies_hz, tuple(up.kinds))]
         f1, f2 = matched_frequencies(rungs[::-1], by_kind=bc == "closed")[::-1]

@@ -113,7 +113,6 @@ def test_estimates_follow_their_laws():
     assert o2 == pytest.approx(100 * o1)
     # the measured peaks the constants were fitted to (docs/resources.md), within 2x
     assert 0.5 < budget.sweep_bytes(10.0, 8000.0, 2000.0) / 274e6 < 2
-    assert 0.5 < budget.solid_bytes(86100) / 1004e6 < 2
     assert 0.5 < budget.beam_bytes(16000) / 1845e6 < 2
     assert 0.5 < budget.section_bytes(3.486e-6, 1.067e-3, 1e-9) / 916e6 < 2
 

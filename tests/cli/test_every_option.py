@@ -534,12 +534,15 @@ def _write_inputs(d, stores) -> None:
 
 def _strip(doc):
     """The JSON without what a command echoes or times (the solid's ``extras.solver`` has
-    wall times ``factor_s``, ``lanczos_s`` of its own), and without the rigid-body
+    wall times ``factor_s``, ``lanczos_s`` of its own, and memory estimates from the
+    process's resident size, ``memory_plan_bytes``, ``memory_estimate_bytes``), and
+    without the rigid-body
     frequencies (round-off, different on every run: they are zero); numbers to 8 digits
     (the sparse eigensolver's random start vector moves the last ones)."""
     echo = {"inputs", "timings_s", "elapsed_s", "wall_time", "seconds", "file", "n_cycles",
             "max_order", "band_hz", "tol", "formulation", "discretisation", "shear", "bc",
-            "store", "report", "rigid_frequencies_hz", "factor_s", "lanczos_s"}
+            "store", "report", "rigid_frequencies_hz", "factor_s", "lanczos_s",
+            "memory_plan_bytes", "memory_estimate_bytes"}
     if isinstance(doc, dict):
         return {k: _strip(v) for k, v in doc.items() if k not in echo}
     if isinstance(doc, list):

@@ -187,8 +187,8 @@ def test_directions_ladder_stops_at_the_first_mesh_whose_summed_estimate_meets_t
                                      frequencies_hz=f, kinds=(), n_modes=1)
 
     monkeypatch.setattr(refine, "solid_modes", fake)
-    monkeypatch.setattr(refine, "build_mesh", lambda ring, spec, **kw: types.SimpleNamespace(
-        n_dof=100 * spec.section_order * spec.arc_order))
+    monkeypatch.setattr(refine, "mesh_dof",
+                        lambda ring, spec, bc, **kw: 100 * spec.section_order * spec.arc_order)
     ring = Ring.from_section(Section.rectangle(B, H), R, GAP)
     tol = 2e-3
     conv = converged_modes(ring, n_modes=3, tol=tol, ladder="directions")

@@ -1,0 +1,166 @@
+"""Memory budgets: what a computation may plan to hold, checked before it allocates.
+
+A :class:`MemoryBudget` is a limit on the peak resident size of this process [B], with
+the words that say where the limit came from and what the user changes to fit under it.
+The library's large allocations (the 3D solid's matrices and sparse factor:
+:mod:`ringsuite.solid.memory`, :mod:`ringsuite.modal.factor`) estimate their peak first
+and call :meth:`MemoryBudget.check`, which raises :class:`MemoryBudgetError` (a
+:class:`~ringsuite.errors.RingsuiteError`: one ``error:`` line on the command line) above
+the limit. Without a budget the library takes :func:`default_budget`,
+:data:`DEFAULT_FRACTION` of :func:`available_memory`; the command line builds its own
+from ``--max-memory`` (:mod:`ringsuite.cli.budget`) with its options' names as advice.
+
+An estimate is of the whole process's peak: its resident size now
+(:func:`resident_bytes`) plus what the step will add, so that what is already held (the
+interpreter, earlier results, the matrices alive) counts once and only once.
+docs/resources.md measures the estimates against the peaks.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass
+
+from ringsuite.errors import RingsuiteError
+
+#: Share of the available memory a computation may plan to use unless told otherwise.
+DEFAULT_FRACTION = 0.5
+
+
+def available_memory() -> float:
+    """Memory available to a new allocation now [B]: ``MemAvailable`` (Linux), else the
+    physical memory, else 4 GB; never more than the process's own address-space limit
+    (``ulimit -v``, ``prlimit --as``) leaves above what it has mapped already."""
+    return min(_machine_memory(), _address_space_left())
+
+
+def _machine_memory() -> float:
+    try:
+        with open("/proc/meminfo", encoding="ascii") as f:
+            for line in f:
+                if line.startswith("MemAvailable:"):
+                    return float(line.split()[1]) * 1024
+    except OSError:
+        pass
+    try:
+        return float(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
+    except (ValueError, OSError, AttributeError):
+        return 4e9
+
+
+def _status_bytes(key: str) -> float | None:
+    """A size field of ``/proc/self/status`` (``VmRSS``, ``VmHWM``, ``VmSize``) [B]."""
+    try:
+        with open("/proc/self/status", encoding="ascii") as f:
+            for line in f:
+                if line.startswith(key + ":"):
+                    return float(line.split()[1]) * 1024
+    except OSError:
+        pass
+    return None
+
+
+def _address_space_left() -> float:
+    """``RLIMIT_AS`` minus the mapped size (``VmSize``) [B]; infinite without a limit."""
+    try:
+        import resource
+
+        limit = resource.getrlimit(resource.RLIMIT_AS)[0]
+    except (ImportError, OSError, ValueError):
+        return math.inf
+    if limit == resource.RLIM_INFINITY:
+        return math.inf
+    return max(float(limit) - (_status_bytes("VmSize") or 0.0), 0.0)
+
+
+def resident_bytes() -> float:
+    """This process's resident size now (``VmRSS``) [B]; the peak so far where the
+    system does not say (``ru_maxrss``), 0 where neither is known."""
+    rss = _status_bytes("VmRSS")
+    if rss is not None:
+        return rss
+    try:
+        import resource
+
+        return float(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss) * 1024
+    except (ImportError, OSError, ValueError):
+        return 0.0
+
+
+def peak_resident_bytes() -> float:
+    """This process's peak resident size so far (``VmHWM``) [B] (0 where not known)."""
+    return _status_bytes("VmHWM") or 0.0
+
+
+def format_bytes(n: float) -> str:
+    """``1.5 GB`` (decimal units)."""
+    for unit, size in (("TB", 1e12), ("GB", 1e9), ("MB", 1e6), ("kB", 1e3)):
+        if n >= size:
+            return f"{n / size:.3g} {unit}"
+    return f"{n:.0f} B"
+
+
+class MemoryBudgetError(RingsuiteError):
+    """An estimate above the memory budget: refused before the allocation.
+
+    Attributes
+    ----------
+    estimate_bytes : float
+        The estimated peak [B].
+    limit_bytes : float
+        The budget [B].
+    """
+
+    def __init__(self, message: str, estimate_bytes: float, limit_bytes: float) -> None:
+        super().__init__(message)
+        self.estimate_bytes = float(estimate_bytes)
+        self.limit_bytes = float(limit_bytes)
+
+
+@dataclass(frozen=True)
+class MemoryBudget:
+    """A limit on the estimated peak resident size of this process.
+
+    Attributes
+    ----------
+    limit_bytes : float
+        The largest estimated peak a step may start with [B].
+    source : str
+        Where the limit came from, for the message (e.g. ``"--max-memory"``).
+    advice : str or None
+        What the user changes to make a refused step fit (the command line's options);
+        None: the library's own words for the step.
+    """
+
+    limit_bytes: float
+    source: str = "the memory argument"
+    advice: str | None = None
+
+    def check(self, what: str, nbytes: float, change: str = "") -> None:
+        """Raise :class:`MemoryBudgetError` when ``what``'s estimated peak ``nbytes`` [B]
+        exceeds the limit; ``change`` is the library's advice (``advice`` replaces it)."""
+        if nbytes > self.limit_bytes:
+            advice = self.advice if self.advice is not None else change
+            raise MemoryBudgetError(
+                f"{what} would need about {format_bytes(nbytes)}, above the memory budget of "
+                f"{format_bytes(self.limit_bytes)} ({self.source})" + (f": {advice}" if advice
+                                                                       else ""),
+                nbytes, self.limit_bytes)
+
+
+def default_budget() -> MemoryBudget:
+    """:data:`DEFAULT_FRACTION` of the memory available now."""
+    return MemoryBudget(DEFAULT_FRACTION * available_memory(),
+                        f"{DEFAULT_FRACTION:.0%} of the available memory; pass "
+                        "memory=MemoryBudget(limit_bytes) to change it")
+
+
+def budget_or_default(memory: MemoryBudget | None) -> MemoryBudget:
+    """``memory``, or :func:`default_budget` when None."""
+    if memory is None:
+        return default_budget()
+    if not isinstance(memory, MemoryBudget):
+        raise RingsuiteError(f"memory must be a ringsuite.memory.MemoryBudget, got "
+                             f"{type(memory).__name__}")
+    return memory

@@ -1,0 +1,199 @@
+"""The 3D solid's memory, planned from its mesh before anything large is allocated.
+
+A solve holds the mesh, K's upper triangle, the scalar node mass M_s and then the sparse
+factor of K − σM, whose fill depends on the mesh (the L section's rungs need 21–23 MB per
+1 000 DOF, the rectangle's about half: docs/resources.md), not on the DOF count alone.
+:func:`ringsuite.solid.modes.solid_modes` checks its budget (a
+:class:`ringsuite.memory.MemoryBudget`) three times, each estimate the process's resident
+size at that point plus what the next steps add:
+
+1. **Counts, before the sweep** (:func:`check_solid`): the mesh is a section mesh swept
+   along the arc, so its node graph is the Kronecker product of the section's and the
+   arc's patterns and its size is known from those two small patterns: the nodes, the
+   elements, K's upper triangle (9 entries per node pair off the diagonal, 6 on it) and
+   M_s (one per node pair). Nothing is allocated at the mesh's size before it.
+2. **The node graph's symbolic factorisation, before the assembly**
+   (:func:`check_solid` too): the factor of K − σM has 3 × 3 blocks on the node
+   graph's factor, so its entries are 9 f − 3 n for a node factor of f entries over n
+   nodes (equal to the DOF-level analysis's count on the rectangle's rungs and the L's
+   rungs 2–3, within 5 % elsewhere, measured: docs/resources.md), for a ninth of the
+   analysis's work (20–40 ms against 0.5–1.6 s on the L). The factorisation's peak heap is
+   then :func:`ringsuite.modal.factor.planned_heap` of those entries.
+3. **Before the numeric factorisation**, in :func:`ringsuite.modal.factor.factorize`, on
+   the assembled K − σM: rslab's own ``memory_plan`` (exact), or SuperLU's bound.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+from ringsuite.memory import MemoryBudget, budget_or_default, resident_bytes
+from ringsuite.modal.factor import (
+    CHOLMOD_MIN_DOF,
+    block_factor_entries,
+    planned_factorization,
+    planned_heap,
+)
+from ringsuite.modal.solve import lanczos_bytes
+from ringsuite.solid.model import _pairs
+
+#: Bytes per node held by the mesh (3 coordinates, the arc coordinate, the station) and
+#: per element-node index [B].
+MESH_BYTES_PER_NODE = 40.0
+MESH_BYTES_PER_ELEMENT_NODE = 8.0
+
+#: Bytes of a sparse entry (a float64 value and a 32-bit index) [B].
+ENTRY_BYTES = 12.0
+
+
+def _pattern(rows: np.ndarray, cols: np.ndarray, n: int) -> sp.csr_matrix:
+    return sp.csr_matrix((np.ones(rows.size), (rows, cols)), shape=(n, n))
+
+
+def sweep_patterns(section_cells: np.ndarray, n_section: int, layers: np.ndarray,
+                   n_stations: int) -> tuple[sp.csr_matrix, sp.csr_matrix]:
+    """The section's and the arc's node patterns (both triangles): node ``j m + i`` (arc
+    station j, section node i) is coupled to the nodes of the Kronecker product."""
+    s_rows, s_cols, _, _ = _pairs(section_cells, n_section)
+    a_rows, a_cols, _, _ = _pairs(layers, n_stations)
+    return _pattern(s_rows, s_cols, n_section), _pattern(a_rows, a_cols, n_stations)
+
+
+def matrix_entries(n_nodes: int, node_pairs: int) -> tuple[int, int]:
+    """(entries of K's upper triangle, entries of M_s) for a node graph of ``node_pairs``
+    entries (both triangles, the diagonal included) over ``n_nodes`` nodes."""
+    return 9 * (node_pairs - n_nodes) // 2 + 6 * n_nodes, node_pairs
+
+
+def held_bytes(n_nodes: int, n_elements: int, element_nodes: int, node_pairs: int) -> float:
+    """What a solve holds before its factorisation [B]: the mesh, K's upper triangle (CSR,
+    3 n row pointers) and M_s."""
+    k_entries, m_entries = matrix_entries(n_nodes, node_pairs)
+    return (MESH_BYTES_PER_NODE * n_nodes
+            + MESH_BYTES_PER_ELEMENT_NODE * n_elements * element_nodes
+            + ENTRY_BYTES * (k_entries + m_entries) + 4.0 * 4 * n_nodes)
+
+
+def _what(n_dof: int) -> str:
+    return f"the 3D solid of {n_dof:,} DOF"
+
+
+#: The library's words for what makes a refused solid fit (a budget's advice replaces them).
+ADVICE = "a coarser mesh, fewer arc elements or a larger memory budget"
+
+
+def check_counts(memory: MemoryBudget | None, section_cells: np.ndarray, n_section: int,
+                 layers: np.ndarray, n_stations: int) -> tuple[sp.csr_matrix, sp.csr_matrix]:
+    """Step 1 (module docstring): refuse a sweep whose mesh and matrices alone exceed the
+    budget; returns the section and arc patterns (for step 2)."""
+    sec, arc = sweep_patterns(section_cells, n_section, layers, n_stations)
+    n_nodes = n_section * n_stations
+    n_el = len(section_cells) * len(layers)
+    nen = section_cells.shape[1] * layers.shape[1]
+    pairs = sec.nnz * arc.nnz
+    need = resident_bytes() + held_bytes(n_nodes, n_el, nen, pairs)
+    budget_or_default(memory).check(f"{_what(3 * n_nodes)} (its mesh, K and M alone)", need,
+                                    ADVICE)
+    return sec, arc
+
+
+def check_solid(memory: MemoryBudget | None, section_cells: np.ndarray, n_section: int,
+                layers: np.ndarray, n_stations: int, n_modes: int) -> dict:
+    """Steps 1 and 2 (module docstring) for the sweep of ``section_cells`` (over
+    ``n_section`` section nodes) along the arc elements' station ``layers`` (over
+    ``n_stations`` stations), solved for ``n_modes`` modes (rigid ones included), before
+    the sweep allocates anything: refuse above the budget, else return the plan
+    (:func:`factor_plan`) with ``estimate_bytes``, the process's estimated peak [B]."""
+    resident = resident_bytes()
+    sec, arc = sweep_patterns(section_cells, n_section, layers, n_stations)
+    n_nodes = n_section * n_stations
+    n_el = len(section_cells) * len(layers)
+    held = held_bytes(n_nodes, n_el, section_cells.shape[1] * layers.shape[1],
+                      sec.nnz * arc.nnz)
+    budget = budget_or_default(memory)
+    budget.check(f"{_what(3 * n_nodes)} (its mesh, K and M alone)", resident + held, ADVICE)
+    plan = factor_plan(sec, arc, n_modes)
+    need = resident + held + plan["heap_bytes"]
+    entries = plan["factor_entries"]
+    note = f", {entries / 1e6:.3g}M factor entries" if entries else ""
+    budget.check(f"{_what(3 * n_nodes)} ({plan['factorization']}{note})", need, ADVICE)
+    return {**plan, "estimate_bytes": need}
+
+
+def factor_plan(sec: sp.csr_matrix, arc: sp.csr_matrix, n_modes: int) -> dict:
+    """The factorisation planned for the solid of node patterns ``sec`` and ``arc``
+    solved for ``n_modes`` modes: ``factorization`` (what ``"auto"`` takes),
+    ``factor_entries`` (None: no symbolic analysis could run), ``heap_bytes`` (the
+    factorisation's and Lanczos's, beyond K − σM and M_s) [B]."""
+    n_nodes = sec.shape[0] * arc.shape[0]
+    n = 3 * n_nodes
+    k_entries, _ = matrix_entries(n_nodes, sec.nnz * arc.nnz)
+    name = planned_factorization(n)
+    entries = None
+    if n >= CHOLMOD_MIN_DOF:  # (below it SuperLU's dense bound needs no analysis)
+        graph = sp.tril(sp.kron(arc, sec, format="csr")).tocsc()
+        entries = block_factor_entries(graph, 3)
+        del graph
+    heap = planned_heap(name, n, k_entries, entries) + lanczos_bytes(n, n_modes)
+    return {"factorization": name, "factor_entries": entries, "heap_bytes": heap}
+
+
+class _Counted(Exception):
+    """Raised by :func:`mesh_size`'s hook to stop a sweep once it is counted."""
+
+    def __init__(self, cells: np.ndarray, n_section: int, layers: np.ndarray,
+                 n_stations: int) -> None:
+        super().__init__()
+        self.args_ = (cells, n_section, layers, n_stations)
+
+
+def _stop(cells, n_section, layers, n_stations):
+    raise _Counted(cells, n_section, layers, n_stations)
+
+
+def mesh_size(ring, spec, bc: str = "free-free", **mesh_options) -> tuple:
+    """``(cells, n_section, layers, n_stations)`` of the mesh
+    :func:`ringsuite.solid.mesh.build_mesh` makes of ``spec`` (``mesh_options``: ``n_arc``,
+    ``cell``), without sweeping it: the section mesh and the arc layout alone, so a mesh
+    of any size is counted in the time of its section."""
+    from ringsuite.solid.mesh import build_mesh
+
+    try:
+        build_mesh(ring, spec, bc=bc, before_sweep=_stop, **mesh_options)
+    except _Counted as counted:
+        return counted.args_
+    raise AssertionError("build_mesh did not call before_sweep")  # pragma: no cover
+
+
+def mesh_dof(ring, spec, bc: str = "free-free", **mesh_options) -> int:
+    """DOF of the mesh of ``spec`` before boundary conditions (3 per node), counted
+    without sweeping it (:func:`mesh_size`)."""
+    _, m, _, n_st = mesh_size(ring, spec, bc, **mesh_options)
+    return 3 * m * n_st
+
+
+def plan_solid(ring, spec, bc: str = "free-free", n_modes: int = 8, **mesh_options) -> dict:
+    """:func:`check_solid`'s plan of the solid of ``spec`` without a budget (nothing
+    refused, nothing swept): ``estimate_bytes`` the process's peak [B] from here, and
+    ``n_dof`` (before boundary conditions)."""
+    from ringsuite.solid.modes import rigid_body_count
+
+    cells, m, layers, n_st = mesh_size(ring, spec, bc, **mesh_options)
+    plan = check_solid(MemoryBudget(float("inf")), cells, m, layers, n_st,
+                       n_modes + rigid_body_count(bc))
+    return {**plan, "n_dof": 3 * m * n_st}
+
+
+def check_rungs(memory: MemoryBudget | None, ring, specs, bc: str, n_modes: int,
+                **mesh_options) -> None:
+    """Refuse, before any of them is solved, rungs ``specs`` (meshes solved one after the
+    other, each released before the next) of which one's planned peak exceeds the budget:
+    the largest plan is checked, so that a ladder's starting rungs are refused at once
+    rather than after the ones that fit."""
+    from ringsuite.solid.modes import rigid_body_count
+
+    budget = budget_or_default(memory)
+    for spec in specs:
+        cells, m, layers, n_st = mesh_size(ring, spec, bc, **mesh_options)
+        check_solid(budget, cells, m, layers, n_st, n_modes + rigid_body_count(bc))
