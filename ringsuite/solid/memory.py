@@ -75,6 +75,36 @@ def held_bytes(n_nodes: int, n_elements: int, element_nodes: int, node_pairs: in
             + ENTRY_BYTES * (k_entries + m_entries) + 4.0 * 4 * n_nodes)
 
 
+#: A lower bound of what a solve holds per DOF before its section is meshed (the mesh,
+#: K's upper triangle and M_s of a uniform P2 sweep: ≥ 75 entries of K per DOF) [B].
+SWEEP_BYTES_PER_DOF = 1e3
+
+
+def uniform_sweep_dof(ring, size: float, n_arc: int | None) -> int:
+    """DOF of :func:`ringsuite.solid.mesh.sweep_mesh`'s uniform P2 sweep of in-section
+    element ``size`` [m], estimated before its section is meshed: ≈ 4 A / h² section
+    nodes, 2 n_arc + 1 stations (n_arc from ``ARC_ASPECT`` unless given), 3 DOF each."""
+    import math
+
+    from ringsuite.section.geometry import geometric_properties
+    from ringsuite.solid.mesh import ARC_ASPECT
+
+    area = geometric_properties(ring.shape).area
+    arc = n_arc or max(8, math.ceil(ring.radius * ring.opening_angle / (ARC_ASPECT * size)))
+    return int(3 * 4 * area / size**2 * (2 * arc + 1))
+
+
+def check_uniform_sweep(memory: MemoryBudget | None, ring, size: float,
+                        n_arc: int | None) -> None:
+    """Refuse a uniform sweep of element ``size`` whose estimated DOF
+    (:func:`uniform_sweep_dof`) cannot fit at :data:`SWEEP_BYTES_PER_DOF`, before its
+    section is meshed (a tiny ``size`` makes the section mesh itself large)."""
+    n_dof = uniform_sweep_dof(ring, size, n_arc)
+    budget_or_default(memory).check(
+        f"the 3D solid of about {n_dof:,} DOF (element size {size:.3g} m; its mesh, K and M "
+        "alone)", resident_bytes() + SWEEP_BYTES_PER_DOF * n_dof, ADVICE)
+
+
 def _what(n_dof: int) -> str:
     return f"the 3D solid of {n_dof:,} DOF"
 

@@ -46,7 +46,7 @@ from ringsuite.modal.solve import first_bending_omega2, solve_eigenproblem
 from ringsuite.modal.storage import KroneckerMass
 from ringsuite.ring import Ring
 from ringsuite.solid.elements import gll_points, lagrange_line, section_cell
-from ringsuite.solid.memory import check_solid
+from ringsuite.solid.memory import check_solid, check_uniform_sweep
 from ringsuite.solid.mesh import MESH_PRESETS, MeshSpec, SolidMesh, build_mesh, sweep_mesh
 from ringsuite.solid.model import assemble_upper
 
@@ -240,6 +240,15 @@ def _preset(mesh, size: float | None) -> tuple[float | None, MeshSpec | None]:
     return None, MESH_PRESETS[mesh]
 
 
+def _check_mode_count(n_modes: int, n_rigid: int, n_free: int) -> None:
+    """Refuse ``n_modes`` elastic modes (beyond ``n_rigid``) of a mesh of ``n_free`` DOF:
+    the sparse solver finds at most n − 2."""
+    if n_modes + n_rigid >= n_free - 1:
+        raise RingsuiteError(
+            f"{n_modes} elastic modes asked of a mesh with {n_free} free DOF, which gives "
+            f"at most {n_free - 2 - n_rigid}; ask for fewer or refine the mesh")
+
+
 def _progress(cb, msg: str) -> None:
     if cb is not None:
         cb(msg)
@@ -320,6 +329,9 @@ def solid_modes(
     plan: dict = {}
 
     def before_sweep(cells, n_section, layers, n_stations):
+        # (a mesh of too few DOF for the modes is refused as such, not for its memory:
+        # the free DOF are at most 3 per node)
+        _check_mode_count(n_modes, rigid_body_count(bc), 3 * n_section * n_stations)
         plan.update(check_solid(budget, cells, n_section, layers, n_stations,
                                 n_modes + rigid_body_count(bc)))
 
@@ -329,6 +341,7 @@ def solid_modes(
     if spec is not None:
         m = build_mesh(ring, spec, bc=bc, n_arc=n_arc, cell=cell, before_sweep=before_sweep)
     else:
+        check_uniform_sweep(budget, ring, h, n_arc)  # (before its section is meshed)
         m = sweep_mesh(ring, n_arc=n_arc, size=h, cell=cell, before_sweep=before_sweep)
     timings["mesh"] = time.perf_counter() - t0
     _progress(
@@ -359,10 +372,7 @@ def solid_modes(
     del K, M  # (the free blocks are K and M themselves when nothing is fixed)
     n_rigid = rigid_body_count(bc)
     k = n_modes + n_rigid
-    if k >= len(free) - 1:
-        raise RingsuiteError(
-            f"{n_modes} elastic modes asked of a mesh with {len(free)} free DOF, which gives "
-            f"at most {len(free) - 2 - n_rigid}; ask for fewer or refine the mesh")
+    _check_mode_count(n_modes, n_rigid, len(free))
 
     t0 = time.perf_counter()
     _progress(progress, f"solving for {k} modes (shift-invert Lanczos, {len(free)} DOF) ...")

@@ -155,3 +155,37 @@ def test_a_study_of_ten_million_cases_is_refused_before_it_runs(steps, words, tm
     for w in words:
         assert w in errors[0], (w, errors[0])
     assert not (tmp_path / "out").exists()
+
+
+def test_the_l_section_s_fine_mesh_is_refused_at_1_gb_before_its_assembly(tmp_path,
+                                                                            monkeypatch,
+                                                                            capsys):
+    """``fea`` on the L (rung 3, 71 955 DOF: a 1.7 GB peak when solved) at 1 GB: refused
+    from its mesh's counts and its factor's symbolic analysis, within 2 s of CPU and
+    before any rung is assembled, with the estimate, the budget and the options; a fresh
+    process doing it peaks far below the 1 GB (docs/resources.md: 0.34-0.40 GB)."""
+    import os
+    import subprocess
+    import sys
+
+    import ringsuite.solid.modes as modes_module
+
+    argv = ["fea", "--section", "l_headland", "--radius", "44.5mm", "--gap", "12mm",
+            "--mesh", "fine", "--max-memory", "1GB"]
+    monkeypatch.setattr(modes_module, "assemble_upper",
+                        lambda *a, **k: (_ for _ in ()).throw(AssertionError("assembled")))
+    t0 = time.process_time()
+    assert main(argv) == 2
+    assert time.process_time() - t0 < 2.0
+    errors = [ln for ln in capsys.readouterr().err.splitlines() if ln.startswith("error:")]
+    assert len(errors) == 1, errors
+    for w in ("3D solid of 71,955 DOF", "would need about", "above the memory budget of 1 GB",
+              "(--max-memory)", "--mesh", "--n-arc"):
+        assert w in errors[0], (w, errors[0])
+    env = {**os.environ, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
+    proc = subprocess.Popen([sys.executable, "-m", "ringsuite", *argv], env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    _, status, usage = os.wait4(proc.pid, 0)
+    proc.returncode = os.waitstatus_to_exitcode(status)
+    assert proc.returncode == 2
+    assert usage.ru_maxrss * 1024 < 0.6e9   # (ru_maxrss in kB on Linux)

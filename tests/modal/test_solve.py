@@ -454,3 +454,43 @@ def test_constraints_hold_a_motion_mass_orthogonally(sparse):
     np.testing.assert_allclose(C.T @ res.shapes.T, 0.0, atol=1e-10)
     with pytest.raises(RingsuiteError, match="constraints must be"):
         solve_eigenproblem(K, M, n_modes=4, constraints=C[:-1])
+
+
+@pytest.mark.parametrize("factorization", ["ldlt", "superlu"])
+def test_a_factorisation_above_the_budget_is_refused_before_its_numeric_phase(
+        factorization, monkeypatch):
+    """The peak estimated before the numeric factorisation (the resident size, rslab's
+    memory plan or SuperLU's bound, the Lanczos vectors) above the budget: one
+    MemoryBudgetError naming the factorisation, the estimate and the budget, and the
+    numeric factorisation never starts; a budget above it solves."""
+    import scipy.sparse.linalg as spla
+
+    import ringsuite.modal.factor as factor
+    from ringsuite.memory import MemoryBudget, MemoryBudgetError
+
+    n = 3000  # above CHOLMOD_MIN_DOF: rslab's analysis gives both estimates
+    M, K = (sp.csr_matrix(a) for a in chain(n, clamped=True))
+    kw = dict(n_modes=3, shift_scale=(2 * np.pi * fixed_free_hz(n, 1)[0]) ** 2,
+              factorization=factorization)
+    analysis = factor._ldlt_analysis
+
+    class NoNumeric:  # rslab's analysis, whose numeric factorisation must not run
+        def __init__(self, sym):
+            self.sym, self.factor_nnz = sym, sym.factor_nnz
+
+        def memory_plan(self, **k):
+            return self.sym.memory_plan(**k)
+
+        def factor(self, data):
+            raise AssertionError("numeric factorisation started")
+
+    monkeypatch.setattr(factor, "_ldlt_analysis", lambda r, A: NoNumeric(analysis(r, A)))
+    monkeypatch.setattr(spla, "splu", lambda A: (_ for _ in ()).throw(AssertionError("splu")))
+    name = "rslab's LDLt" if factorization == "ldlt" else "SuperLU's LU"
+    with pytest.raises(MemoryBudgetError, match=rf"{name} .*3,000 DOF.* would need about .*"
+                                                r"above the memory budget of 1 MB"):
+        solve_eigenproblem(K, M, memory=MemoryBudget(1e6), **kw)
+    monkeypatch.undo()
+    res = solve_eigenproblem(K, M, memory=MemoryBudget(1e12), **kw)
+    np.testing.assert_allclose(res.frequencies_hz, fixed_free_hz(n, 3), rtol=1e-9)
+    assert res.solver["memory_estimate_bytes"] > res.solver["factor_entries"] * 8

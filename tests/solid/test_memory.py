@@ -1,0 +1,141 @@
+"""The 3D solid's memory plan (ringsuite/solid/memory.py): counts from the mesh that equal
+the assembled matrices, the node graph's symbolic factor that equals the DOF-level
+analysis's, estimates at or above the measured peak, and the --tol ladder stopping at the
+last rung that fits."""
+
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+import scipy.sparse as sp
+
+from ringsuite.memory import MemoryBudget, MemoryBudgetError
+from ringsuite.modal.factor import block_factor_entries
+from ringsuite.modal.storage import lower_csc
+from ringsuite.ring import Ring
+from ringsuite.section import library_section
+from ringsuite.section.shape import Section
+from ringsuite.solid.memory import matrix_entries, mesh_dof, mesh_size, sweep_patterns
+from ringsuite.solid.mesh import build_mesh, mesh_level
+from ringsuite.solid.model import assemble_upper
+from ringsuite.solid.modes import solid_modes
+from ringsuite.solid.refine import converged_modes
+
+R, GAP = 42.878e-3, 11.92e-3
+
+
+def _rect(gap=GAP):
+    return Ring.from_section(Section.rectangle(3.244e-3, 1.067e-3), R, gap)
+
+
+@pytest.mark.parametrize("name, bc, level, opts", [
+    ("rect", "free-free", 2, {}), ("rect", "clamped-free", 1, {"n_arc": 5}),
+    ("rect", "closed", 1, {}), ("l_headland", "free-free", 1, {}),
+])
+def test_counts_from_the_patterns_are_the_assembled_matrices(name, bc, level, opts):
+    """DOF, K's upper-triangle entries and M_s's entries counted from the section and arc
+    patterns (nothing swept) equal those of the assembled mesh."""
+    ring = _rect(0.0 if bc == "closed" else GAP) if name == "rect" else \
+        Ring.from_section(library_section(name), R, GAP)
+    spec = mesh_level(level)
+    mesh = build_mesh(ring, spec, bc=bc, **opts)
+    assert mesh_dof(ring, spec, bc, **opts) == mesh.n_dof
+    cells, m, layers, n_st = mesh_size(ring, spec, bc, **opts)
+    sec, arc = sweep_patterns(cells, m, layers, n_st)
+    K, M = assemble_upper(mesh, ring.material)
+    assert matrix_entries(m * n_st, sec.nnz * arc.nnz) == (K.nnz, M.nnz)
+
+
+def test_the_node_graph_factor_is_the_dof_factor():
+    """The factor of K's 3 x 3 blocks on the node graph has 9 f - 3 n entries for a node
+    factor of f over n nodes: equal to rslab's analysis of the assembled K (rectangle)."""
+    import rslab
+
+    ring = _rect()
+    spec = mesh_level(2)
+    cells, m, layers, n_st = mesh_size(ring, spec)
+    sec, arc = sweep_patterns(cells, m, layers, n_st)
+    graph = sp.tril(sp.kron(arc, sec, format="csr")).tocsc()
+    K, _ = assemble_upper(build_mesh(ring, spec), ring.material)
+    A = lower_csc(K, "upper")
+    A.sort_indices()
+    exact = rslab.analyze(A, path="ldlt", ordering="metis", threads=1).factor_nnz
+    assert block_factor_entries(graph, 3) == exact
+
+
+_PEAK = """
+import json, sys
+import ringsuite.modal.solve as ms
+import ringsuite.solid.modes as sm
+from ringsuite.memory import peak_resident_bytes, resident_bytes
+from ringsuite.ring import Ring
+from ringsuite.section.shape import Section
+from ringsuite.solid.mesh import mesh_level
+solve = ms.solve_eigenproblem
+sm.solve_eigenproblem = lambda *a, **k: solve(*a, factorization=sys.argv[1], **k)
+ring = Ring.from_section(Section.rectangle(3.244e-3, 1.067e-3), 42.878e-3, 11.92e-3)
+start = resident_bytes()
+res = sm.solid_modes(ring, "free-free", 6, mesh=mesh_level(2))
+print(json.dumps({**res.extras.solver, "start": start, "peak": peak_resident_bytes()}))
+"""
+
+
+@pytest.mark.parametrize("factorization", ["ldlt", "superlu"])
+def test_the_estimates_are_at_least_the_measured_peak(factorization):
+    """A fresh process solves the rectangle's rung 2 (2 772 DOF): the plan from the mesh
+    and the estimate before the numeric factorisation are at or above its peak resident
+    size (VmHWM), and what they add to the resident size at the start is within 2x of
+    what the solve added (docs/resources.md has the table up to 72k DOF)."""
+    env = {**os.environ, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
+    out = subprocess.run([sys.executable, "-c", _PEAK, factorization], env=env,
+                         capture_output=True, text=True, check=True).stdout
+    r = json.loads(out)
+    assert r["factorization"] == factorization
+    for key in ("memory_plan_bytes", "memory_estimate_bytes"):
+        if factorization == "superlu" and key == "memory_plan_bytes":
+            continue  # (the plan is the factorisation "auto" takes: rslab's)
+        assert r[key] >= r["peak"], (key, r)
+        assert r[key] - r["start"] <= 2 * (r["peak"] - r["start"]), (key, r)
+
+
+def test_a_budget_below_the_plan_refuses_before_the_sweep(monkeypatch):
+    """Refused with the estimate and the budget before the sweep makes its mesh (and so
+    before the assembly)."""
+    import ringsuite.solid.mesh as mesh_module
+    import ringsuite.solid.modes as modes_module
+
+    def never(*a, **k):
+        raise AssertionError("reached")
+
+    monkeypatch.setattr(mesh_module, "SolidMesh", never)
+    monkeypatch.setattr(modes_module, "assemble_upper", never)
+    with pytest.raises(MemoryBudgetError, match=r"3D solid of 9,702 DOF .* above the memory "
+                                                r"budget of 1 MB \(the memory argument\)"):
+        solid_modes(_rect(), "free-free", 4, mesh="finer", memory=MemoryBudget(1e6))
+
+
+def test_the_tol_ladder_stops_at_the_last_rung_that_fits(monkeypatch):
+    """With the resident size held at 0 (so the plans do not depend on this process), a
+    budget between rung 2's plan and rung 3's: the ladder solves up to rung 2, refuses
+    rung 3 before its assembly and stops there (stop_reason "memory", the refusal's words
+    in stop_detail), with rung 2's modes."""
+    import ringsuite.modal.factor as factor
+    import ringsuite.solid.memory as memory
+    from ringsuite.solid.memory import plan_solid
+
+    monkeypatch.setattr(memory, "resident_bytes", lambda: 0.0)
+    monkeypatch.setattr(factor, "resident_bytes", lambda: 0.0)
+    ring = _rect()
+    p2, p3 = (plan_solid(ring, mesh_level(k), n_modes=4 + 2)["estimate_bytes"] for k in (2, 3))
+    assert p3 > 1.5 * p2
+    limit = 0.5 * (p2 + p3)
+    conv = converged_modes(ring, n_modes=4, mesh="coarse", tol=1e-9,
+                           memory=MemoryBudget(limit, "a test", "a larger test budget"))
+    assert [r.spec.level for r in conv.rungs][-2:] == [1, 2]
+    assert conv.stop_reason == "memory" and not conv.converged
+    assert "rung 3: the 3D solid of 5,535 DOF" in conv.stop_detail
+    assert "above the memory budget" in conv.stop_detail
+    assert conv.stop_detail.endswith("(a test): a larger test budget")
+    assert conv.result.n_dof == conv.rungs[-1].n_dof
