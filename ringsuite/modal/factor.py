@@ -219,10 +219,11 @@ SUPERLU_BYTES_PER_ENTRY = 50.0
 #: rslab's (and CHOLMOD's) planned peak heap from counts [B]: a·(factor entries) +
 #: b·(entries of A's lower triangle) + c·n, least squares on rslab's ``memory_plan`` of 14
 #: rungs of the rectangle, the L, the keystone and the paper's section (within 0.93–1.23
-#: of it), times :data:`PLAN_MARGIN` plus :data:`PLAN_FLOOR` (then above every one of them;
-#: docs/resources.md).
+#: of it), times :data:`PLAN_MARGIN` plus :data:`PLAN_FLOOR`: 1.15 left the whole solve's
+#: estimate at 0.99 of the peak on the paper section's rung 2, whose node-graph factor
+#: count is 4 % low on its triangles (docs/resources.md).
 PLAN_PER_ENTRY = (4.15, 42.1, 2381.0)
-PLAN_MARGIN = 1.15
+PLAN_MARGIN = 1.3
 PLAN_FLOOR = 4e6 + ESTIMATE_SLACK
 
 

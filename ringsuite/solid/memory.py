@@ -144,7 +144,9 @@ def check_solid(memory: MemoryBudget | None, section_cells: np.ndarray, n_sectio
     budget = budget_or_default(memory)
     budget.check(f"{_what(3 * n_nodes)} (its mesh, K and M alone)", resident + held, ADVICE)
     plan = factor_plan(sec, arc, n_modes)
-    need = resident + held + plan["heap_bytes"]
+    # (read again: what the analysis itself left resident counts too, e.g. 1.78 -> 1.84
+    # GB on the rectangle's rung 6 against a 1.78 GB peak; docs/resources.md)
+    need = max(resident, resident_bytes()) + held + plan["heap_bytes"]
     entries = plan["factor_entries"]
     note = f", {entries / 1e6:.3g}M factor entries" if entries else ""
     budget.check(f"{_what(3 * n_nodes)} ({plan['factorization']}{note})", need, ADVICE)
