@@ -1,7 +1,7 @@
 """Memory estimated before it is spent: every allocation a command-line user controls.
 
-Each command that allocates in proportion to an option (sweep samples, beam nodes, solid
-DOF, section mesh, model order, record length) estimates the bytes first and refuses
+Each command that allocates in proportion to an option (sweep samples, beam nodes, section
+mesh, model order, record length) estimates the bytes first and refuses
 above a budget, naming the estimate and the option that sets it. The budget is
 ``--max-memory`` (e.g. ``4GB``; default :data:`DEFAULT_FRACTION` of the memory the
 machine has available now, ``MemAvailable`` of ``/proc/meminfo``).
@@ -10,8 +10,12 @@ The estimates are peak resident sizes measured on this machine (Linux, NumPy/Sci
 SuperLU, docs/resources.md gives the commands) and fitted as ``base + slope x size``,
 rounded up: they are meant to be right within a factor of about 2, which is what a
 refusal needs (an allocation 30x the memory is refused at once; one near the budget is
-the user's call with ``--max-memory``). Only the CLI calls them; the library takes what
-it is given.
+the user's call with ``--max-memory``). Only the CLI calls them. The 3D solid is the
+exception: its peak depends on its factor's fill, which the library plans from the mesh
+and checks itself before each allocation (:mod:`ringsuite.solid.memory`,
+:func:`ringsuite.modal.factor.factorize`), against the budget :func:`memory_budget` builds
+here (one :class:`ringsuite.memory.MemoryBudget`, ``--max-memory`` and the options to
+change as its advice).
 """
 
 from __future__ import annotations

@@ -80,10 +80,12 @@ def test_the_budget_stays_inside_the_process_address_space_limit(monkeypatch):
     process may map: the budget is the limit minus what is mapped already."""
     import resource
 
-    limit = 3_000_000_000
-    monkeypatch.setattr(resource, "getrlimit", lambda what: (limit, limit))
     with open("/proc/self/status", encoding="ascii") as f:
         vm = next(float(ln.split()[1]) * 1024 for ln in f if ln.startswith("VmSize:"))
+    # (1 GB above what this process maps now: a test process that ran solid solves maps
+    # 2-4 GB of address space, thread arenas mostly, so a fixed 3 GB limit was below it)
+    limit = int(vm) + 1_000_000_000
+    monkeypatch.setattr(resource, "getrlimit", lambda what: (limit, limit))
     left = budget._address_space_left()
     assert 0 <= left <= limit - 0.9 * vm
     assert budget.available_memory() <= left
@@ -160,10 +162,12 @@ def test_a_study_of_ten_million_cases_is_refused_before_it_runs(steps, words, tm
 def test_the_l_section_s_fine_mesh_is_refused_at_1_gb_before_its_assembly(tmp_path,
                                                                             monkeypatch,
                                                                             capsys):
-    """``fea`` on the L (rung 3, 71 955 DOF: a 1.7 GB peak when solved) at 1 GB: refused
-    from its mesh's counts and its factor's symbolic analysis, within 2 s of CPU and
-    before any rung is assembled, with the estimate, the budget and the options; a fresh
-    process doing it peaks far below the 1 GB (docs/resources.md: 0.34-0.40 GB)."""
+    """``fea`` on the L (rung 3, 71 955 DOF: a 1.7-2.0 GB peak when solved) at 1 GB:
+    refused from its mesh's counts and its factor's symbolic analysis, within 2 s of CPU
+    and before it is assembled, with the estimate, the budget and the options; a fresh
+    process doing it peaks far below the 1 GB (docs/resources.md: 0.35 GB). (One rung,
+    --no-estimate: with the estimate's rungs, a test process already large may see a
+    smaller rung refused first, its resident size being part of every estimate.)"""
     import os
     import subprocess
     import sys
@@ -171,7 +175,7 @@ def test_the_l_section_s_fine_mesh_is_refused_at_1_gb_before_its_assembly(tmp_pa
     import ringsuite.solid.modes as modes_module
 
     argv = ["fea", "--section", "l_headland", "--radius", "44.5mm", "--gap", "12mm",
-            "--mesh", "fine", "--max-memory", "1GB"]
+            "--mesh", "fine", "--no-estimate", "--max-memory", "1GB"]
     monkeypatch.setattr(modes_module, "assemble_upper",
                         lambda *a, **k: (_ for _ in ()).throw(AssertionError("assembled")))
     t0 = time.process_time()
