@@ -186,10 +186,13 @@ def test_the_l_section_s_fine_mesh_is_refused_at_1_gb_before_its_assembly(tmp_pa
     for w in ("3D solid of 71,955 DOF", "would need about", "above the memory budget of 1 GB",
               "(--max-memory)", "--mesh", "--n-arc"):
         assert w in errors[0], (w, errors[0])
+    # a fresh process's own VmHWM (not the child's ru_maxrss: after a fork it counts the
+    # parent's resident pages, this test process's)
     env = {**os.environ, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
-    proc = subprocess.Popen([sys.executable, "-m", "ringsuite", *argv], env=env,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    _, status, usage = os.wait4(proc.pid, 0)
-    proc.returncode = os.waitstatus_to_exitcode(status)
-    assert proc.returncode == 2
-    assert usage.ru_maxrss * 1024 < 0.6e9   # (ru_maxrss in kB on Linux)
+    child = ("import sys; from ringsuite.cli.main import main; from ringsuite.memory import "
+             "peak_resident_bytes; rc = main(sys.argv[1:]); print(peak_resident_bytes()); "
+             "sys.exit(rc)")
+    proc = subprocess.run([sys.executable, "-c", child, *argv], env=env, capture_output=True,
+                          text=True)
+    assert proc.returncode == 2, proc.stderr
+    assert float(proc.stdout.split()[-1]) < 0.6e9
