@@ -129,12 +129,16 @@ def check_counts(memory: MemoryBudget | None, section_cells: np.ndarray, n_secti
 
 
 def check_solid(memory: MemoryBudget | None, section_cells: np.ndarray, n_section: int,
-                layers: np.ndarray, n_stations: int, n_modes: int) -> dict:
+                layers: np.ndarray, n_stations: int, n_modes: int,
+                factor: bool = True) -> dict:
     """Steps 1 and 2 (module docstring) for the sweep of ``section_cells`` (over
     ``n_section`` section nodes) along the arc elements' station ``layers`` (over
     ``n_stations`` stations), solved for ``n_modes`` modes (rigid ones included), before
     the sweep allocates anything: refuse above the budget, else return the plan
-    (:func:`factor_plan`) with ``estimate_bytes``, the process's estimated peak [B]."""
+    (:func:`factor_plan`) with ``estimate_bytes``, the process's estimated peak [B].
+    ``factor`` False (a solve that does not factorise this mesh, the two-level one): step
+    1 alone, the estimate the mesh and matrices (its own factorisations are checked before
+    their numeric phase)."""
     resident = resident_bytes()
     sec, arc = sweep_patterns(section_cells, n_section, layers, n_stations)
     n_nodes = n_section * n_stations
@@ -143,6 +147,9 @@ def check_solid(memory: MemoryBudget | None, section_cells: np.ndarray, n_sectio
                       sec.nnz * arc.nnz)
     budget = budget_or_default(memory)
     budget.check(f"{_what(3 * n_nodes)} (its mesh, K and M alone)", resident + held, ADVICE)
+    if not factor:
+        return {"factorization": None, "factor_entries": None, "heap_bytes": 0.0,
+                "estimate_bytes": resident + held}
     plan = factor_plan(sec, arc, n_modes)
     # (read again: what the analysis itself left resident counts too, e.g. 1.78 -> 1.84
     # GB on the rectangle's rung 6 against a 1.78 GB peak; docs/resources.md)
@@ -218,14 +225,14 @@ def plan_solid(ring, spec, bc: str = "free-free", n_modes: int = 8, **mesh_optio
 
 
 def check_rungs(memory: MemoryBudget | None, ring, specs, bc: str, n_modes: int,
-                **mesh_options) -> None:
+                factor: bool = True, **mesh_options) -> None:
     """Refuse, before any of them is solved, rungs ``specs`` (meshes solved one after the
     other, each released before the next) of which one's planned peak exceeds the budget:
-    the largest plan is checked, so that a ladder's starting rungs are refused at once
-    rather than after the ones that fit."""
+    each is checked, so that a ladder's starting rungs are refused at once rather than
+    after the ones that fit; ``factor`` as :func:`check_solid`'s."""
     from ringsuite.solid.modes import rigid_body_count
 
     budget = budget_or_default(memory)
     for spec in specs:
         cells, m, layers, n_st = mesh_size(ring, spec, bc, **mesh_options)
-        check_solid(budget, cells, m, layers, n_st, n_modes + rigid_body_count(bc))
+        check_solid(budget, cells, m, layers, n_st, n_modes + rigid_body_count(bc), factor)

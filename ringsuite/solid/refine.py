@@ -323,10 +323,10 @@ def converged_modes(
         Progress messages.
     **options
         The other mesh and clamp options of :func:`ringsuite.solid.modes.solid_modes`
-        (``clamp_arc``, ``n_arc``, ``cell``), applied on every rung, and its ``memory``
-        budget: a rung whose estimated peak exceeds it is not solved and the ladder stops
-        at the last rung that fit (``stop_reason`` "memory"); the starting rungs must
-        fit (else :class:`ringsuite.memory.MemoryBudgetError`).
+        (``clamp_arc``, ``n_arc``, ``cell``, ``eigensolver``), applied on every rung, and
+        its ``memory`` budget: a rung whose estimated peak exceeds it is not solved and the
+        ladder stops at the last rung that fit (``stop_reason`` "memory"); the starting
+        rungs must fit (else :class:`ringsuite.memory.MemoryBudgetError`).
 
     Returns
     -------
@@ -335,10 +335,10 @@ def converged_modes(
     if tol is not None and not (isinstance(tol, (int, float)) and math.isfinite(tol)
                                 and tol > 0):
         raise RingsuiteError(f"tol must be a positive number, got {tol!r}")
-    unknown = set(options) - {"clamp_arc", "n_arc", "cell", "memory"}
+    unknown = set(options) - {"clamp_arc", "n_arc", "cell", "eigensolver", "memory"}
     if unknown:
         raise RingsuiteError(f"converged_modes got unknown option(s) {', '.join(sorted(unknown))}"
-                             " (clamp_arc, n_arc, cell, memory)")
+                             " (clamp_arc, n_arc, cell, eigensolver, memory)")
     options["memory"] = budget_or_default(options.get("memory"))  # one limit per ladder
     if ladder not in LADDERS:
         raise RingsuiteError(f"ladder must be one of {', '.join(LADDERS)}, got {ladder!r}")
@@ -373,7 +373,8 @@ def converged_modes(
                               walk.stop_detail)
     # every starting rung is solved: refuse at once if one does not fit (its mesh counted
     # and its factor's symbolic analysis run, nothing assembled), not after the others
-    check_rungs(options["memory"], ring, start, bc, n_modes + 2, **mesh_options)
+    check_rungs(options["memory"], ring, start, bc, n_modes + 2,
+                options.get("eigensolver", "direct") != "two-level", **mesh_options)
     steps = _Ladder(ring, bc, n_modes, options, progress, by_kind)
     for s in start:
         steps.solve(s, tol)
