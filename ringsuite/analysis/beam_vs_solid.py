@@ -310,12 +310,12 @@ class InBoreComparison:
 
 def compare_in_bore(ring: Ring, bore, n_modes: int, *, spec, groove_stiffness: float = 0.0,
                     prestress: bool = True, contact: str = "face", liner: str = "central",
-                    shear: bool | None = None) -> InBoreComparison:
+                    shear: bool | None = None, memory=None) -> InBoreComparison:
     """Install ``ring`` in ``bore`` (a :class:`~ringsuite.bore.bore.Bore` with its liner
     stiffness) by the beam with G = E/2(1+ν), solve the beam's ``n_modes`` in-bore modes
     (:func:`ringsuite.bore.modes.in_bore_modes`) and the solid's on mesh ``spec``
-    (:func:`ringsuite.bore.solid_modes.solid_in_bore_modes`, the liner on ``contact``), and
-    pair them by MAC as the free modes (:func:`pair_modes`)."""
+    (:func:`ringsuite.bore.solid_modes.solid_in_bore_modes`, the liner on ``contact``, its
+    ``memory`` budget), and pair them by MAC as the free modes (:func:`pair_modes`)."""
     from ringsuite.bore.install import Installation
     from ringsuite.bore.modes import in_bore_modes
     from ringsuite.bore.solid_modes import solid_in_bore_modes
@@ -328,7 +328,7 @@ def compare_in_bore(ring: Ring, bore, n_modes: int, *, spec, groove_stiffness: f
     state = inst.solve(bore, groove_stiffness=groove_stiffness, second_order=prestress)
     solid = solid_in_bore_modes(inst, state, n_modes + 4, spec=spec,
                                 groove_stiffness=groove_stiffness, prestress=prestress,
-                                contact=contact)
+                                contact=contact, memory=memory)
     beam = in_bore_modes(inst, state, n_modes, groove_stiffness=groove_stiffness,
                          prestress=prestress, liner=liner)
     sl = solid.centroid_line

@@ -64,12 +64,11 @@ def run_compare_in_bore(args: argparse.Namespace) -> int:
     check_in_bore_options(args)
     contact = args.solid_contact or "face"
     ring, bore, groove = bore_setup_from_options(args)
-    n_dof = budget.solid_dof_estimate(ring, args.bc, args.mesh)
-    budget.check(args, f"the in-bore 3D solid of about {n_dof:,} DOF",
-                 IN_BORE_MEMORY_FACTOR * budget.solid_bytes(n_dof), "a coarser --mesh")
     cmp = compare_in_bore(ring, bore, args.modes, spec=MESH_PRESETS[args.mesh],
                           groove_stiffness=groove, prestress=args.prestress, contact=contact,
-                          shear=args.shear, liner=liner_load(args))
+                          shear=args.shear, liner=liner_load(args),
+                          memory=budget.memory_budget(args, "a coarser --mesh or a larger "
+                                                      "--max-memory"))
     pairs, inst, state, solid = cmp.pairs, cmp.installation, cmp.installed, cmp.pairs.solid
     ring = inst.ring
     settings = {"liner_stiffness_N_per_m2": bore.contact_stiffness,
@@ -99,8 +98,3 @@ def run_compare_in_bore(args: argparse.Namespace) -> int:
           f"solid {solid.n_dof} DOF; beam G = E/2(1+nu)")
     print(pairs.to_markdown())
     return 0
-
-
-#: The in-bore solid holds K whole (not one triangle), K_σ and M whole beside it: about
-#: three times the free solid's estimate (:func:`ringsuite.cli.budget.solid_bytes`).
-IN_BORE_MEMORY_FACTOR = 3

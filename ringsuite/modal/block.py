@@ -131,7 +131,8 @@ def exact_lower_product(L: sp.csc_matrix, chunk: int = EXACT_CHUNK):
     return apply
 
 
-def _block_smoother(L: sp.csc_matrix, M, sigma: float, block: int, factorization: str):
+def _block_smoother(L: sp.csc_matrix, M, sigma: float, block: int, factorization: str,
+                    memory=None):
     """R ↦ D⁻¹ R, D the diagonal blocks (``block`` DOFs each) of K − σM, each factorised."""
     n = L.shape[0]
     if block <= 0 or n % block:
@@ -144,7 +145,8 @@ def _block_smoother(L: sp.csc_matrix, M, sigma: float, block: int, factorization
                                      a // M.block:(a + block) // M.block], M.block)
               if isinstance(M, KroneckerMass) else M[s, s])
         Aj = shifted_lower(L[s, s].tocsc(), Mj, sigma, True, True)
-        solves.append(_columns(factorize([Aj], _block_factorization(factorization))[0]))
+        solves.append(_columns(factorize([Aj], _block_factorization(factorization),
+                                         memory)[0]))
 
     def apply(R: np.ndarray) -> np.ndarray:
         out = np.empty_like(R)
@@ -188,12 +190,15 @@ def _ritz(V: np.ndarray, KV: np.ndarray, b: int):
 
 
 def two_level_modes(L: sp.csc_matrix, M, k: int, sigma: float, tl: TwoLevel,
-                    factorization: str, lanczos) -> tuple[np.ndarray, np.ndarray, dict]:
+                    factorization: str, lanczos, memory=None
+                    ) -> tuple[np.ndarray, np.ndarray, dict]:
     """The ``k`` lowest modes beyond ``tl.null_space`` of K (lower triangle ``L``) and M.
 
     ``lanczos(solve, n, M, kk, sigma)`` is the solve's shift-invert Lanczos (the coarse
     start). Returns (λ, X, report): the null space's Rayleigh quotients and vectors
-    first, then the k elastic pairs, M-orthonormal.
+    first, then the k elastic pairs, M-orthonormal. Each factorisation (the coarse pencil,
+    the smoother's blocks) is checked against the ``memory`` budget before its numeric
+    phase (:func:`ringsuite.modal.factor.factorize`).
     """
     t0 = time.perf_counter()
     n, r = L.shape[0], tl.null_space.shape[1]
@@ -201,13 +206,13 @@ def two_level_modes(L: sp.csc_matrix, M, k: int, sigma: float, tl: TwoLevel,
     Kc = tl.coarse_k
     n_c = Kc.shape[0]
     Ac = shifted_lower(sp.csr_matrix(Kc).T, tl.coarse_m, sigma, True, False)
-    solve_c, name, entries = factorize([Ac], factorization)
+    solve_c, name, entries = factorize([Ac], factorization, memory)
     del Ac
     _, Xc = lanczos(solve_c, n_c, tl.coarse_m, min(r + b, n_c - 2), sigma)
     coarse = _columns(solve_c)
     P, PT = tl.prolongation, tl.prolongation.T.tocsr()
     Kx = lower_product(L)
-    smooth = _block_smoother(L, M, sigma, tl.block, factorization)
+    smooth = _block_smoother(L, M, sigma, tl.block, factorization, memory)
     Z, _ = _m_orthonormal(np.asarray(tl.null_space, dtype=float), M @ tl.null_space)
     deflate = _deflation(Z, M)
     t1 = time.perf_counter()

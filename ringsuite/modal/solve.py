@@ -327,10 +327,18 @@ def _dense(K, M, k: int | None, w2max: float | None,
     return lam, d[:, None] * X
 
 
+def lanczos_bytes(n: int, k: int, constraints: int = 0) -> float:
+    """Shift-invert Lanczos's arrays for ``k`` modes of ``n`` DOF [B]: ARPACK's basis of
+    ncv = max(2k + 1, 20) vectors and its work vectors, the k eigenvectors twice (sorted
+    into a copy) and, with ``constraints`` c, Y = (K − σM)⁻¹ C."""
+    ncv = min(n, max(2 * k + 1, 20))
+    return 8.0 * n * (ncv + 2 * k + 8 + constraints)
+
+
 def _sparse(held: list, M, k: int | None, w2max: float | None, sigma: float,
             k_min: int, factorization: str = "auto", k_lower: bool = False,
-            overwrite_k: bool = False, C: np.ndarray | None = None
-            ) -> tuple[np.ndarray, np.ndarray, dict]:
+            overwrite_k: bool = False, C: np.ndarray | None = None,
+            memory=None) -> tuple[np.ndarray, np.ndarray, dict]:
     """Shift-invert Lanczos about σ: k lowest, or (growing k) all ω² ≤ w2max.
 
     K itself is not needed once K − σM is factorised (the shift-invert iteration
@@ -343,7 +351,10 @@ def _sparse(held: list, M, k: int | None, w2max: float | None, sigma: float,
     t0 = time.perf_counter()
     held.append(shifted_lower(K, M, sigma, k_lower, overwrite_k))
     del K  # (with overwrite_k the only reference left to K's arrays is in held)
-    solve, name, entries = factorize(held, factorization)
+    kk = min(k, n - 2) if k is not None else min(n - 2, k_min + CUTOFF_START)
+    work = lanczos_bytes(n, kk, 0 if C is None else C.shape[1])
+    plan: dict = {}
+    solve, name, entries = factorize(held, factorization, memory, work, plan)
     t1 = time.perf_counter()
     count = [0]
     if C is not None:        # the saddle system's solve: A⁻¹ − Y (Cᵀ Y)⁻¹ Yᵀ, Y = A⁻¹ C
@@ -355,7 +366,6 @@ def _sparse(held: list, M, k: int | None, w2max: float | None, sigma: float,
         z = solve(x)
         return z if C is None else z - Y @ np.linalg.solve(S, C.T @ z)
 
-    kk = min(k, n - 2) if k is not None else min(n - 2, k_min + CUTOFF_START)
     while True:
         lam, X = _lanczos(apply, n, M, kk, sigma, C)
         if k is not None or lam[-1] > w2max or kk >= n - 2:
@@ -365,7 +375,7 @@ def _sparse(held: list, M, k: int | None, w2max: float | None, sigma: float,
         keep = lam <= w2max
         lam, X = lam[keep], X[:, keep]
     info = {"factorization": name, "factor_entries": entries, "factor_s": t1 - t0,
-            "lanczos_s": time.perf_counter() - t1, "solves": count[0]}
+            "lanczos_s": time.perf_counter() - t1, "solves": count[0], **plan}
     return lam, X, info
 
 
@@ -427,7 +437,8 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
                        factorization: str = "auto", k_triangle: str = "full",
                        overwrite_k: bool = False,
                        constraints: np.ndarray | None = None,
-                       two_level: TwoLevel | None = None) -> Eigenpairs:
+                       two_level: TwoLevel | None = None,
+                       memory=None) -> Eigenpairs:
     """Lowest modes of K φ = ω² M φ (see the module docstring for the method).
 
     Parameters
@@ -474,6 +485,10 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
         Lanczos on K − σM's factor (only a coarse pencil and diagonal blocks are
         factorised, with ``factorization``; K is kept, not overwritten). Its
         ``null_space`` holds the ``rigid_modes`` motions, which it deflates exactly.
+    memory : ringsuite.memory.MemoryBudget, optional
+        Sparse path: the budget each factorisation's estimated peak is checked against
+        before its numeric phase (:func:`ringsuite.modal.factor.factorize`; None: the
+        default share of the available memory).
 
     Returns
     -------
@@ -483,7 +498,9 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
     ------
     RingsuiteError
         For bad matrices (not square, not symmetric, M not positive definite), bad
-        requests, or rigid-body modes that do not come out as the caller expects.
+        requests, or rigid-body modes that do not come out as the caller expects;
+        :class:`ringsuite.memory.MemoryBudgetError` when the factorisation's estimated
+        peak exceeds ``memory``.
     """
     if factorization not in FACTORIZATIONS:
         raise RingsuiteError(f"factorization must be one of {', '.join(FACTORIZATIONS)}, "
@@ -551,13 +568,13 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
         if two_level is not None:
             _check_two_level(two_level, K, r, k, C, balance)
             lam, X, info = two_level_modes(K if k_lower else lower(K), M, k - r, -scale,
-                                           two_level, factorization, _lanczos)
+                                           two_level, factorization, _lanczos, memory)
             del K
         else:
             held = [K]
             del K  # the solve releases K − σM (K's arrays, with overwrite_k) once factorised
             lam, X, info = _sparse(held, M, k, w2max, -scale, r, factorization, k_lower,
-                                   overwrite_k, C)
+                                   overwrite_k, C, memory)
         if balance is not None:
             X = balance @ X
         method = "sparse"

@@ -32,13 +32,14 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 import scipy.sparse as sp
 
 from ringsuite.errors import RingsuiteError
 from ringsuite.materials import Material
+from ringsuite.memory import MemoryBudget, budget_or_default
 from ringsuite.modal.fractions import CentroidLine
 from ringsuite.modal.result import ModalResult
 from ringsuite.modal.solve import first_bending_omega2, solve_eigenproblem
@@ -46,6 +47,7 @@ from ringsuite.modal.storage import KroneckerMass
 from ringsuite.ring import Ring
 from ringsuite.solid import two_level
 from ringsuite.solid.elements import gll_points, lagrange_line, section_cell
+from ringsuite.solid.memory import check_solid, check_uniform_sweep
 from ringsuite.solid.mesh import MESH_PRESETS, MeshSpec, SolidMesh, build_mesh, sweep_mesh
 from ringsuite.solid.model import assemble_upper
 
@@ -239,6 +241,15 @@ def _preset(mesh, size: float | None) -> tuple[float | None, MeshSpec | None]:
     return None, MESH_PRESETS[mesh]
 
 
+def _check_mode_count(n_modes: int, n_rigid: int, n_free: int) -> None:
+    """Refuse ``n_modes`` elastic modes (beyond ``n_rigid``) of a mesh of ``n_free`` DOF:
+    the sparse solver finds at most n − 2."""
+    if n_modes + n_rigid >= n_free - 1:
+        raise RingsuiteError(
+            f"{n_modes} elastic modes asked of a mesh with {n_free} free DOF, which gives "
+            f"at most {n_free - 2 - n_rigid}; ask for fewer or refine the mesh")
+
+
 def _fixed_nodes(m: SolidMesh, bc: str, clamp_arc: float | None) -> np.ndarray:
     """The clamped nodes (n_nodes,) bool: the face θ = 0 and, with ``clamp_arc``, every
     node with arc coordinate s ≤ clamp_arc (clamped-free); none otherwise."""
@@ -291,6 +302,7 @@ def solid_modes(
     cell: str = "auto",
     eigensolver: str = "direct",
     progress=None,
+    memory: MemoryBudget | None = None,
 ) -> ModalResult:
     """Lowest elastic modes of the 3D solid ring, split (incomplete) or closed.
 
@@ -335,11 +347,22 @@ def solid_modes(
         which ran).
     progress : callable(str), optional
         Receives progress messages (the CLI prints them on stderr).
+    memory : ringsuite.memory.MemoryBudget, optional
+        The budget the solve's estimated peak is checked against before the sweep, the
+        assembly and the numeric factorisation (:mod:`ringsuite.solid.memory`); None:
+        :func:`ringsuite.memory.default_budget`.
 
     Returns
     -------
     ModalResult
-        ``model = "solid"``; ``extras`` is a :class:`SolidExtras`.
+        ``model = "solid"``; ``extras`` is a :class:`SolidExtras` (its ``solver`` has the
+        estimates: ``memory_plan_bytes`` from the mesh, ``memory_estimate_bytes``
+        before the numeric factorisation [B]).
+
+    Raises
+    ------
+    ringsuite.memory.MemoryBudgetError
+        When an estimate exceeds ``memory`` (before the allocation it estimates).
     """
     check_bc(ring, bc)
     if not (isinstance(n_modes, (int, np.integer)) and n_modes >= 1):
@@ -349,13 +372,25 @@ def solid_modes(
                              f"{eigensolver!r}")
     material = ring.material
     h, spec = _preset(mesh, size)
+    budget = budget_or_default(memory)  # (one limit for the whole solve)
+    plan: dict = {}
+
+    def before_sweep(cells, n_section, layers, n_stations):
+        # (a mesh of too few DOF for the modes is refused as such, not for its memory:
+        # the free DOF are at most 3 per node)
+        _check_mode_count(n_modes, rigid_body_count(bc), 3 * n_section * n_stations)
+        plan.update(check_solid(budget, cells, n_section, layers, n_stations,
+                                n_modes + rigid_body_count(bc),
+                                factor=eigensolver != "two-level"))
+
     timings: dict[str, float] = {}
     t0 = time.perf_counter()
     _progress(progress, "meshing ...")
     if spec is not None:
-        m = build_mesh(ring, spec, bc=bc, n_arc=n_arc, cell=cell)
+        m = build_mesh(ring, spec, bc=bc, n_arc=n_arc, cell=cell, before_sweep=before_sweep)
     else:
-        m = sweep_mesh(ring, n_arc=n_arc, size=h, cell=cell)
+        check_uniform_sweep(budget, ring, h, n_arc)  # (before its section is meshed)
+        m = sweep_mesh(ring, n_arc=n_arc, size=h, cell=cell, before_sweep=before_sweep)
     timings["mesh"] = time.perf_counter() - t0
     _progress(
         progress,
@@ -374,10 +409,7 @@ def solid_modes(
     del K, M  # (the free blocks are K and M themselves when nothing is fixed)
     n_rigid = rigid_body_count(bc)
     k = n_modes + n_rigid
-    if k >= len(free) - 1:
-        raise RingsuiteError(
-            f"{n_modes} elastic modes asked of a mesh with {len(free)} free DOF, which gives "
-            f"at most {len(free) - 2 - n_rigid}; ask for fewer or refine the mesh")
+    _check_mode_count(n_modes, n_rigid, len(free))
 
     t0 = time.perf_counter()
     tl = (_two_level(ring, m, spec, bc, n_arc, cell, clamp_arc, fixed, n_rigid)
@@ -386,10 +418,12 @@ def solid_modes(
     _progress(progress, f"solving for {k} modes ({how}, {len(free)} DOF) ...")
     eig = solve_eigenproblem(Kf, Mf, n_modes=n_modes, rigid_modes=n_rigid,
                              shift_scale=shift_scale(m, material, bc),
-                             k_triangle="upper", overwrite_k=True, two_level=tl)
+                             k_triangle="upper", overwrite_k=True, two_level=tl,
+                             memory=budget)
     del tl
     del Kf  # (overwritten with K − σM's triangle)
     timings["solve"] = time.perf_counter() - t0
+    eig = replace(eig, solver={**eig.solver, "memory_plan_bytes": plan.get("estimate_bytes")})
 
     shapes = np.zeros((eig.frequencies_hz.size, m.n_dof))
     shapes[:, free] = eig.shapes

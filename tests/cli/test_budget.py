@@ -85,10 +85,12 @@ def test_the_budget_stays_inside_the_process_address_space_limit(monkeypatch):
     process may map: the budget is the limit minus what is mapped already."""
     import resource
 
-    limit = 3_000_000_000
-    monkeypatch.setattr(resource, "getrlimit", lambda what: (limit, limit))
     with open("/proc/self/status", encoding="ascii") as f:
         vm = next(float(ln.split()[1]) * 1024 for ln in f if ln.startswith("VmSize:"))
+    # (1 GB above what this process maps now: a test process that ran solid solves maps
+    # 2-4 GB of address space, thread arenas mostly, so a fixed 3 GB limit was below it)
+    limit = int(vm) + 1_000_000_000
+    monkeypatch.setattr(resource, "getrlimit", lambda what: (limit, limit))
     left = budget._address_space_left()
     assert 0 <= left <= limit - 0.9 * vm
     assert budget.available_memory() <= left
@@ -118,7 +120,6 @@ def test_estimates_follow_their_laws():
     assert o2 == pytest.approx(100 * o1)
     # the measured peaks the constants were fitted to (docs/resources.md), within 2x
     assert 0.5 < budget.sweep_bytes(10.0, 8000.0, 2000.0) / 274e6 < 2
-    assert 0.5 < budget.solid_bytes(86100) / 1004e6 < 2
     assert 0.5 < budget.beam_bytes(16000) / 1845e6 < 2
     assert 0.5 < budget.section_bytes(3.486e-6, 1.067e-3, 1e-9) / 916e6 < 2
 
@@ -184,3 +185,42 @@ def test_a_study_of_ten_million_cases_is_refused_before_it_runs(steps, words, tm
     for w in words:
         assert w in errors[0], (w, errors[0])
     assert not (tmp_path / "out").exists()
+
+
+def test_the_l_section_s_fine_mesh_is_refused_at_1_gb_before_its_assembly(tmp_path,
+                                                                            monkeypatch,
+                                                                            capsys):
+    """``fea`` on the L (rung 3, 71 955 DOF: a 1.7-2.0 GB peak when solved) at 1 GB:
+    refused from its mesh's counts and its factor's symbolic analysis, within 2 s of CPU
+    and before it is assembled, with the estimate, the budget and the options; a fresh
+    process doing it peaks far below the 1 GB (docs/resources.md: 0.35 GB). (One rung,
+    --no-estimate: with the estimate's rungs, a test process already large may see a
+    smaller rung refused first, its resident size being part of every estimate.)"""
+    import os
+    import subprocess
+    import sys
+
+    import ringsuite.solid.modes as modes_module
+
+    argv = ["fea", "--section", "l_headland", "--radius", "44.5mm", "--gap", "12mm",
+            "--mesh", "fine", "--no-estimate", "--max-memory", "1GB"]
+    monkeypatch.setattr(modes_module, "assemble_upper",
+                        lambda *a, **k: (_ for _ in ()).throw(AssertionError("assembled")))
+    t0 = time.process_time()
+    assert main(argv) == 2
+    assert time.process_time() - t0 < 2.0
+    errors = [ln for ln in capsys.readouterr().err.splitlines() if ln.startswith("error:")]
+    assert len(errors) == 1, errors
+    for w in ("3D solid of 71,955 DOF", "would need about", "above the memory budget of 1 GB",
+              "(--max-memory)", "--mesh", "--n-arc"):
+        assert w in errors[0], (w, errors[0])
+    # a fresh process's own VmHWM (not the child's ru_maxrss: after a fork it counts the
+    # parent's resident pages, this test process's)
+    env = {**os.environ, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
+    child = ("import sys; from ringsuite.cli.main import main; from ringsuite.memory import "
+             "peak_resident_bytes; rc = main(sys.argv[1:]); print(peak_resident_bytes()); "
+             "sys.exit(rc)")
+    proc = subprocess.run([sys.executable, "-c", child, *argv], env=env, capture_output=True,
+                          text=True)
+    assert proc.returncode == 2, proc.stderr
+    assert float(proc.stdout.split()[-1]) < 0.6e9
