@@ -308,8 +308,19 @@ class InBoreComparison:
     prestress: bool
 
 
+def beam_liner_load(contact: str, liner: str | None = None) -> str:
+    """The beam's liner load beside the solid on ``contact``: ``liner`` when given, else
+    the like-for-like model: ``point`` (a knife edge, as the solid's contact line on a
+    section node) for ``line``, the beam's default (the face's patch) for ``face``."""
+    from ringsuite.bore.modes import DEFAULT_LINER_LOAD
+
+    if liner:
+        return liner
+    return "point" if contact == "line" else DEFAULT_LINER_LOAD
+
+
 def compare_in_bore(ring: Ring, bore, n_modes: int, *, spec, groove_stiffness: float = 0.0,
-                    prestress: bool = True, contact: str = "face", liner: str = "central",
+                    prestress: bool = True, contact: str = "face", liner: str | None = None,
                     shear: bool | None = None, memory=None) -> InBoreComparison:
     """Install ``ring`` in ``bore`` (a :class:`~ringsuite.bore.bore.Bore` with its liner
     stiffness) by the beam with G = E/2(1+ν), solve the beam's ``n_modes`` in-bore modes
@@ -330,7 +341,7 @@ def compare_in_bore(ring: Ring, bore, n_modes: int, *, spec, groove_stiffness: f
                                 groove_stiffness=groove_stiffness, prestress=prestress,
                                 contact=contact, memory=memory)
     beam = in_bore_modes(inst, state, n_modes, groove_stiffness=groove_stiffness,
-                         prestress=prestress, liner=liner)
+                         prestress=prestress, liner=beam_liner_load(contact, liner))
     sl = solid.centroid_line
     on_solid = beam_centroid_line(beam.extras.model, beam.shapes, sl.s, sl.weights)
     m, best, best_mac = pair_modes(on_solid, sl, solid.frequencies_hz)

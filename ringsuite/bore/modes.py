@@ -123,6 +123,12 @@ def contact_foundation(inst, installed, stiffness: float) -> sp.csr_matrix:
 #: How the liner's contact load follows the ring (:func:`prestress_stiffness`).
 LINER_LOADS = ("central", "point", "patch", "dead")
 
+#: The in-bore modes' default: the liner's patch on the face's own profile (a crowned face
+#: rolls, its load through the crown's centre: q ρ; a flat face k h_f²/12). Against a 3D
+#: solid with its liner on the crown's penetrated patch, paper_table3's cold case: within
+#: −0.17…+0.27 % where "central" is 18.7 % low (docs/bore.md, "The crowned face rolls").
+DEFAULT_LINER_LOAD = "patch"
+
 
 def prestress_stiffness(inst, installed, moments: bool = True,
                         liner: str = "central", stiffness: float | None = None
@@ -208,15 +214,16 @@ def groove_support(inst, stiffness: float) -> sp.csr_matrix:
 
 def in_bore_modes(inst, installed, n_modes: int = 10, stiffness: float | None = None,
                   groove_stiffness: float = 0.0, prestress: bool = True,
-                  liner: str = "central") -> ModalResult:
+                  liner: str = DEFAULT_LINER_LOAD) -> ModalResult:
     """The lowest ``n_modes`` elastic modes of the ring installed as ``installed``.
 
     ``stiffness`` [N/m²]: the liner's, default the bore's contact stiffness;
     ``groove_stiffness`` [N/m²]: the groove's axial support (0: none); ``prestress``: the
     hoop force's geometric stiffness and the loads' stiffness; ``liner``: how the contact
-    load follows the twisting section (:func:`prestress_stiffness`: ``"central"``, the
-    line of action through the shear centre, ``"point"``, the 3D solid's knife edge on its
-    contact line, or ``"patch"``, the liner's patch on the face's profile: a crown rolls).
+    load follows the twisting section (:func:`prestress_stiffness`: ``"patch"``, the
+    default, the liner's patch on the face's profile: a crown rolls; ``"central"``, the
+    line of action through the shear centre; ``"point"``, the 3D solid's knife edge on its
+    contact line).
 
     Raises
     ------

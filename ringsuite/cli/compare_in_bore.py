@@ -15,7 +15,6 @@ import argparse
 import json
 import time
 
-from ringsuite.cli.in_bore import liner_load
 from ringsuite.cli.options import json_document, ring_inputs
 from ringsuite.errors import RingsuiteError
 
@@ -55,7 +54,7 @@ def run_compare_in_bore(args: argparse.Namespace) -> int:
     --json them."""
     import numpy as np
 
-    from ringsuite.analysis.beam_vs_solid import compare_in_bore
+    from ringsuite.analysis.beam_vs_solid import beam_liner_load, compare_in_bore
     from ringsuite.cli import budget
     from ringsuite.cli.in_bore import bore_setup_from_options
     from ringsuite.solid.mesh import MESH_PRESETS
@@ -63,17 +62,18 @@ def run_compare_in_bore(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     check_in_bore_options(args)
     contact = args.solid_contact or "face"
+    liner = beam_liner_load(contact, getattr(args, "liner_load", None))
     ring, bore, groove = bore_setup_from_options(args)
     cmp = compare_in_bore(ring, bore, args.modes, spec=MESH_PRESETS[args.mesh],
                           groove_stiffness=groove, prestress=args.prestress, contact=contact,
-                          shear=args.shear, liner=liner_load(args),
+                          shear=args.shear, liner=liner,
                           memory=budget.memory_budget(args, "a coarser --mesh or a larger "
                                                       "--max-memory"))
     pairs, inst, state, solid = cmp.pairs, cmp.installation, cmp.installed, cmp.pairs.solid
     ring = inst.ring
     settings = {"liner_stiffness_N_per_m2": bore.contact_stiffness,
                 "groove_stiffness_N_per_m2": groove, "prestress": args.prestress,
-                "solid_contact": contact, "liner_load": liner_load(args)}
+                "solid_contact": contact, "liner_load": liner}
     if args.json:
         inputs = {**ring_inputs(args), **{f"bore_{k}": v for k, v in bore.to_dict().items()},
                   **settings, "modes": args.modes, "mesh": args.mesh,
@@ -94,7 +94,7 @@ def run_compare_in_bore(args: argparse.Namespace) -> int:
           f"(centroid R = {inst.ref.radius * 1e3:.4f} mm), liner {bore.contact_stiffness:.3g} "
           f"N/m^2 on the solid's {contact}, groove {groove:.3g} N/m^2, gas "
           f"{bore.gas_pressure / 1e5:.4g} bar, pre-stress {'on' if args.prestress else 'off'}, "
-          f"beam's liner load {liner_load(args)}; "
+          f"beam's liner load {liner}; "
           f"solid {solid.n_dof} DOF; beam G = E/2(1+nu)")
     print(pairs.to_markdown())
     return 0

@@ -54,12 +54,12 @@ def add_in_bore_options(p: argparse.ArgumentParser, in_bore_help: str | None = N
                    help="leave out the installed hoop force's and moments' geometric "
                         "stiffness and the loads' stiffness")
     g.add_argument("--liner-load", default=None, choices=("central", "point", "patch"),
-                   help="where the beam's liner load acts as the section twists: central "
-                        "(default: its line of action through the shear centre), point (at "
-                        "the contact line's material point, a knife edge) or patch (the "
-                        "knife edge plus the liner patch's twist stiffness on the face's "
-                        "profile: a crown of radius rho rolls, q rho; a flat face k h_f^2/12)"
-                        "; docs/bore.md")
+                   help="where the beam's liner load acts as the section twists: patch "
+                        "(default: the knife edge plus the liner patch's twist stiffness on "
+                        "the face's profile: a crown of radius rho rolls, q rho; a flat face "
+                        "k h_f^2/12), central (its line of action through the shear centre) "
+                        "or point (at the contact line's material point, a knife edge); "
+                        "docs/bore.md")
 
 
 def in_bore_requested(args: argparse.Namespace) -> bool:
@@ -85,8 +85,11 @@ def in_bore_requested(args: argparse.Namespace) -> bool:
 
 
 def liner_load(args: argparse.Namespace) -> str:
-    """``--liner-load``, default ``central`` (:data:`ringsuite.bore.modes.LINER_LOADS`)."""
-    return getattr(args, "liner_load", None) or "central"
+    """``--liner-load``, default :data:`ringsuite.bore.modes.DEFAULT_LINER_LOAD` (``patch``;
+    :data:`ringsuite.bore.modes.LINER_LOADS`)."""
+    from ringsuite.bore.modes import DEFAULT_LINER_LOAD
+
+    return getattr(args, "liner_load", None) or DEFAULT_LINER_LOAD
 
 
 def bore_setup_from_options(args: argparse.Namespace):

@@ -205,7 +205,7 @@ def test_installed_split_ring_on_the_contact_line_is_the_beams(paper_rectangle):
     with the beam's in-bore modes by MAC > 0.99 within 3 % (rung 1; measured 0.2-2.5 %;
     rung 2 within 1 % and 0.5 % out of plane, docs/bore.md)."""
     inst, state = paper_rectangle
-    beam = in_bore_modes(inst, state, 6, groove_stiffness=1e10)
+    beam = in_bore_modes(inst, state, 6, groove_stiffness=1e10, liner="point")
     solid = solid_in_bore_modes(inst, state, 8, spec=mesh_level(1), groove_stiffness=1e10,
                                 contact="line")
     assert solid.rigid_body_modes == 1

@@ -136,7 +136,7 @@ def test_in_bore_pairs_the_installed_beam_with_the_installed_solid(capsys):
     assert res["installed"]["closed_gap_m"] > 0 and len(res["solid_rigid_frequencies_hz"]) == 1
     inst = _installed_isotropic_rectangle()
     state = inst.solve(Bore(89e-3, contact_stiffness=liner_stiffness(89e-3)))
-    ref = in_bore_modes(inst, state, 3, groove_stiffness=1e10)
+    ref = in_bore_modes(inst, state, 3, groove_stiffness=1e10, liner="point")  # like for like
     np.testing.assert_allclose([p["beam_hz"] for p in res["pairs"]], ref.frequencies_hz,
                                rtol=1e-9)
     for p in res["pairs"]:

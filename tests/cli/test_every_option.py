@@ -136,7 +136,7 @@ def _in_bore_rows(m: list[str], mc: list[str]) -> dict:
     rows["--no-prestress"] = [(sub(ib, "--no-prestress"), CHANGES, ib),
                               (sub(m, "--no-prestress"), ("refused", ["--no-prestress",
                                                                       *without]))]
-    rows["--liner-load"] = [(sub(ib, "--liner-load", "patch"), CHANGES, ib),
+    rows["--liner-load"] = [(sub(ib, "--liner-load", "central"), CHANGES, ib),
                             (sub(m, "--liner-load", "patch"), ("refused", ["--liner-load",
                                                                            *without])),
                             (sub(sub(ib, "--no-prestress"), "--liner-load", "point"),

@@ -5,7 +5,8 @@ The keys of ``ringsuite bore`` / ``ringsuite modes --in-bore``: ``bore`` (the bo
 the ring is installed in; a ``free_shape`` pattern is designed for it), ``distortion``
 (``"2:10:0,4:3:45"``, order:amplitude µm:phase deg), ``contact_stiffness`` (the liner's
 [N/m²]; default the cast-iron liner estimate), ``gas_pressure`` [Pa], ``groove_stiffness``
-[N/m²] (0: the groove holds the ring's mean plane only), ``prestress``.
+[N/m²] (0: the groove holds the ring's mean plane only), ``prestress``, ``liner_load``
+(``patch``, the default, ``central`` or ``point``: ``modes --in-bore --liner-load``).
 
 Outputs: ``frequencies`` (in the bore) and ``free_frequencies`` (the same ring free-free)
 [Hz] with the bounds on their discretisation errors ``frequency_error`` (their
@@ -50,6 +51,9 @@ PARAMS = {
                               "groove holds the mean plane only)", min=0.0),
     "prestress": Param("bool", "", True, "the installed hoop force's and moments' geometric "
                        "stiffness and the loads' stiffness"),
+    "liner_load": Param("str", "", "patch", "where the liner's load acts as the section "
+                        "twists: patch (the face's contact patch: a crown rolls), central or "
+                        "point (modes --in-bore --liner-load)"),
     "n_modes": Param("int", "1", 8, "elastic modes", min=1, max=40),
 }
 
@@ -74,7 +78,7 @@ def run_in_bore_modes(params: dict) -> CaseResult:
         state = inst.solve(bore, groove_stiffness=params["groove_stiffness"],
                            second_order=params["prestress"])
         return state, in_bore_modes(inst, state, n, groove_stiffness=params["groove_stiffness"],
-                                    prestress=params["prestress"])
+                                    prestress=params["prestress"], liner=params["liner_load"])
 
     inst = Installation(ring, D)
     state, res = solved(inst)
@@ -97,6 +101,7 @@ def run_in_bore_modes(params: dict) -> CaseResult:
              "groove_stiffness": (float(params["groove_stiffness"]), "N/m^2"),
              "gas_pressure": (float(params["gas_pressure"]), "Pa"),
              "prestress": (int(bool(params["prestress"])), "1"),
+             "liner_load": (params["liner_load"], ""),
              "tangential_force": (float(state.tangential_force), "N"),
              "p0": (float(state.p0), "Pa"), "largest_gap": (float(state.largest_gap), "m"),
              "contact_fraction": (touching, "1"),
@@ -120,6 +125,9 @@ def _check(params: dict) -> None:
             parse_distortion(params["distortion"])
         except RingsuiteError as exc:
             raise ParamError(str(exc), "distortion") from None
+    if params.get("liner_load", "patch") not in ("central", "point", "patch"):
+        raise ParamError(f"liner_load must be patch, central or point, got "
+                         f"{params['liner_load']!r}", "liner_load")
 
 
 register_case_kind("in_bore_modes", run_in_bore_modes, PARAMS, validate=_check,
@@ -127,6 +135,7 @@ register_case_kind("in_bore_modes", run_in_bore_modes, PARAMS, validate=_check,
                    outputs=("frequencies", "frequency_error", "free_frequencies",
                             "free_frequency_error", "modes", "bore_diameter",
                             "liner_stiffness", "groove_stiffness", "gas_pressure", "prestress",
-                            "tangential_force", "p0", "largest_gap", "contact_fraction",
+                            "liner_load", "tangential_force", "p0", "largest_gap",
+                            "contact_fraction",
                             "rigid_body_modes", "R_centroid", "free_shape", *MATERIAL_OUTPUTS),
                    doc="the ring installed in its bore: its modes beside the free ring's")
