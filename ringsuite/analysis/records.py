@@ -130,8 +130,21 @@ def _read_hdf5(path: Path, names) -> dict[str, np.ndarray]:
                         f"cases/<case>/arrays/{name} (cases: {', '.join(cases[:5])})"
                         if len(cases) > 1 else "")
                 raise RingsuiteError(f"{path}: no dataset {name!r}{hint}")
-            out[name] = np.asarray(f[where][...], dtype=float).ravel()
+            out[name] = _column(path, where, f[where])
     return out
+
+
+def _column(path: Path, where: str, dataset) -> np.ndarray:
+    """The values of one HDF5 dataset as a record column: numbers along one axis (a
+    shape such as (n, 1) is that axis); anything else is refused naming the dataset."""
+    if dataset.dtype.kind not in "biuf":
+        raise RingsuiteError(f"{path}: dataset {where!r} holds {dataset.dtype} values, not "
+                             "numbers: a record column is a numeric dataset")
+    long_axes = [n for n in dataset.shape if n != 1]
+    if len(long_axes) > 1:
+        raise RingsuiteError(f"{path}: dataset {where!r} has shape {dataset.shape}: a record "
+                             "column is one 1-D dataset (store each column as its own)")
+    return np.asarray(dataset[...], dtype=float).ravel()
 
 
 def read_record(path, time: str, columns: dict[str, tuple[str, str]],
@@ -159,7 +172,7 @@ def read_record(path, time: str, columns: dict[str, tuple[str, str]],
         raise FileNotFoundError(2, "file not found", str(path))
     ext = path.suffix.lower()
     wanted = [time] + [c for c, _ in columns.values()]
-    if ext in (".csv", ".txt", ".dat"):
+    if ext in (".csv", ".tsv", ".txt", ".dat"):
         raw = _read_csv(path)
         missing = [w for w in wanted if w not in raw]
         if missing:
@@ -180,16 +193,23 @@ def read_record(path, time: str, columns: dict[str, tuple[str, str]],
         raise RingsuiteError(f"{path}: need at least 16 samples, got {t.size}")
     dt = np.diff(t)
     if np.any(dt <= 0):
-        raise RingsuiteError(f"{path}: time column must increase strictly")
+        i = int(np.flatnonzero(dt <= 0)[0])
+        raise RingsuiteError(f"{path}: time column {time!r} must increase strictly: data row "
+                             f"{i + 2} has {raw[time][i + 1]:.9g} after {raw[time][i]:.9g}")
     step = float(np.median(dt))
-    if np.max(np.abs(dt - step)) > 1e-3 * step:
-        raise RingsuiteError(f"{path}: time column is not uniformly sampled")
+    uneven = np.flatnonzero(np.abs(dt - step) > 1e-3 * step)
+    if uneven.size:
+        i = int(uneven[0])
+        raise RingsuiteError(f"{path}: time column {time!r} is not uniformly sampled: the step "
+                             f"to data row {i + 2} is {dt[i]:.6g} s, the median step "
+                             f"{step:.6g} s ({uneven.size} uneven step(s); resample the record)")
     cols, kinds = {}, {}
     for name, (col, unit) in columns.items():
         scale, kind = signal_scale(unit)
         x = raw[col]
         if x.shape != t.shape:
-            raise RingsuiteError(f"{path}: column {col!r} length differs from time")
+            raise RingsuiteError(f"{path}: column {col!r} has {x.size} samples, the time "
+                                 f"column {time!r} {t.size}")
         cols[name] = x * scale
         kinds[name] = kind
     return Record(t=t - t[0], columns=cols, kinds=kinds, sample_rate=1.0 / step)

@@ -196,6 +196,8 @@ def analyse_signals(responses: Mapping[str, np.ndarray], fs: float, excitation=N
         raise RingsuiteError(f"sample rate must be positive, got {fs}")
     if band[1] >= fs / 2:
         raise RingsuiteError(f"band upper edge {band[1]} Hz must be below fs/2 = {fs / 2} Hz")
+    if excitation is not None:     # before the scalograms: a refusal costs nothing
+        check_band_content(excitation, fs, band)
     f = _grid(band, fs, n_freqs)
     scs = {name: scalogram(np.asarray(x, dtype=float), fs, f, n_cycles=n_cycles,
                            progress=_share(progress, i, len(responses)))
@@ -204,7 +206,6 @@ def analyse_signals(responses: Mapping[str, np.ndarray], fs: float, excitation=N
     frfs: dict[str, FRF] = {}
     fpk: dict[str, list[FRFPeak]] = {}
     if excitation is not None:
-        check_excitation_content(excitation, fs, band)
         for name, x in responses.items():
             frfs[name] = h1_estimate(excitation, x, fs, nperseg=nperseg)
             fpk[name] = frf_peaks(frfs[name], band=band)
@@ -243,28 +244,59 @@ def grid_errors(responses: Mapping[str, np.ndarray], fs: float, found, band=(1.0
     return out
 
 
-def check_excitation_content(excitation, fs: float, band) -> None:
-    """Refuse an excitation with no content in ``band`` (zero, constant): its H1 is noise.
+def _welch_segment(n_samples: int) -> int:
+    """The Welch segment of the content check: a quarter of the record, >= 8 samples."""
+    return min(n_samples, max(8, n_samples // 4))
 
-    The excitation's Welch power inside the band (mean removed) must carry an RMS above
+
+def welch_band_bins(n_samples: int, fs: float, band) -> tuple[int, float]:
+    """``(bins, spacing)``: how many frequencies of the Welch grid H1 and the content check
+    use (segments of a quarter of the record, at least 8 samples) lie inside ``band``
+    [Hz], and that grid's spacing [Hz]. No bin: the record is too short for the band (a
+    quarter of it must span a period of the band's top, about 4/F_HI seconds)."""
+    nper = _welch_segment(n_samples)
+    f = np.fft.rfftfreq(nper, 1.0 / fs)
+    return int(np.count_nonzero((f >= band[0]) & (f <= band[1]))), fs / nper
+
+
+def check_band_content(signal, fs: float, band, what: str = "the excitation",
+                       need: str = "H1 = S_xy/S_xx needs an excitation that moves in the "
+                                   "band") -> None:
+    """Refuse a signal with no content in ``band`` (zero, constant), or a record too short
+    for the band: its H1 is noise, its response frequencies the record's edges.
+
+    The signal's Welch power inside the band (mean removed) must carry an RMS above
     1e-9 of the signal's peak magnitude (round-off of a constant sits near 1e-16).
+
+    Parameters
+    ----------
+    what : str
+        The signal, for the message (``"the excitation"``, ``"--response y"``).
+    need : str
+        Why it must move, for the message.
 
     Raises
     ------
     RingsuiteError
-        For an excitation whose band-limited RMS is below that floor.
+        For a signal whose band-limited RMS is below that floor, or a record whose Welch
+        grid has no frequency inside the band.
     """
-    x = np.asarray(excitation, dtype=float)
+    x = np.asarray(signal, dtype=float)
+    bins, spacing = welch_band_bins(x.size, fs, band)
+    if bins == 0:
+        raise RingsuiteError(
+            f"the record of {x.size} samples ({x.size / fs:.3g} s) is too short for the band "
+            f"{band[0]:g}-{band[1]:g} Hz: its Welch segments resolve only every {spacing:.3g} "
+            f"Hz, no frequency inside the band; a record of about {4 / band[1]:.3g} s or "
+            "more is needed")
     scale = float(np.max(np.abs(x))) if x.size else 0.0
-    nper = min(x.size, max(8, x.size // 4))
-    f, sxx = welch(x, fs, nperseg=nper)
+    f, sxx = welch(x, fs, nperseg=_welch_segment(x.size))
     sel = (f >= band[0]) & (f <= band[1])
     rms = float(np.sqrt(np.sum(sxx[sel]) * (f[1] - f[0]))) if np.any(sel) and f.size > 1 else 0.0
     if not rms > 1e-9 * scale or scale == 0.0:
-        what = "zero" if scale == 0.0 else "constant or outside the band"
-        raise RingsuiteError(f"the excitation has no content in the band {band[0]:g}-{band[1]:g} "
-                             f"Hz (it is {what}): H1 = S_xy/S_xx needs an excitation that "
-                             "moves in the band")
+        kind = "zero" if scale == 0.0 else "constant or outside the band"
+        raise RingsuiteError(f"{what} has no content in the band {band[0]:g}-{band[1]:g} "
+                             f"Hz (it is {kind}): {need}")
 
 
 def _signals_of(sweep_result, quantity: str, frame: str) -> dict:

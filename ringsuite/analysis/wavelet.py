@@ -160,10 +160,15 @@ class SpectralPeak:
     time_resolution_s: float
 
 
+#: The fewest samples a signal may have.
+MIN_SAMPLES = 8
+
+
 def _check_signal(x, fs):
     x = np.asarray(x, dtype=float)
-    if x.ndim != 1 or x.size < 8:
-        raise RingsuiteError(f"signal must be 1-D with at least 8 samples, got shape {x.shape}")
+    if x.ndim != 1 or x.size < MIN_SAMPLES:
+        raise RingsuiteError(f"signal must be 1-D with at least {MIN_SAMPLES} samples, got "
+                             f"shape {x.shape}")
     if not np.all(np.isfinite(x)):
         raise RingsuiteError("signal contains NaN or inf")
     if not (np.isfinite(fs) and fs > 0):

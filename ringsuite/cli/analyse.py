@@ -13,7 +13,11 @@ import math
 
 from ringsuite.analysis.modal_identification import format_modes, identify_modes
 from ringsuite.analysis.records import read_record, signal_scale, time_scale
-from ringsuite.analysis.response_frequencies import analyse_signals, format_table
+from ringsuite.analysis.response_frequencies import (
+    analyse_signals,
+    check_band_content,
+    format_table,
+)
 from ringsuite.analysis.wavelet import KERNEL_SIGMAS
 from ringsuite.cli import budget
 from ringsuite.cli.budget import add_memory_option
@@ -84,6 +88,21 @@ def _check_band(args, rec) -> None:
         raise RingsuiteError(f"--band {args.band[0]:g} {args.band[1]:g} Hz: the upper edge must "
                              f"lie below half the sample rate of {args.file} "
                              f"({rec.sample_rate:g} Hz / 2){hint}")
+
+
+def _check_content(args, rec, responses: dict[str, str]) -> None:
+    """Every signal moves in the band: a constant response would list the record's edges
+    as response frequencies, a constant excitation give H1 of noise; a record too short
+    for the band is refused here too (before the analysis)."""
+    signals = [(f"--response {col}", rec.columns[name], "nothing to analyse (a constant "
+                "lists the record's edges as frequencies): is it the right column?")
+               for name, col in responses.items()]
+    if args.excitation:
+        signals.append((f"--excitation {args.excitation}", rec.columns["excitation"],
+                        "H1 = S_xy/S_xx needs an excitation that moves in the band"))
+    for what, x, need in signals:
+        check_band_content(x, rec.sample_rate, args.band, what=f"{what} of {args.file}",
+                           need=need)
 
 
 def add_parser(subparsers) -> None:
@@ -172,6 +191,7 @@ def run(args) -> int:
     rec = read_record(args.file, args.time, columns, time_units=args.time_units)
     exc = rec.columns.get("excitation")
     _check_band(args, rec)
+    _check_content(args, rec, responses)
     if args.nperseg is not None and args.nperseg > rec.t.size:
         raise RingsuiteError(f"--nperseg {args.nperseg} is longer than the record "
                              f"({rec.t.size} samples in {args.file})")

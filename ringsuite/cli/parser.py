@@ -56,6 +56,41 @@ class Parser(argparse.ArgumentParser):
                     " (give one, or leave the option out)" if action.option_strings else ""))
         return namespace, extras
 
+    def parse_args(self, args=None, namespace=None):
+        """Parse; words no option takes are refused by the command they were given to
+        (``'ringsuite compare --help' lists the options``), with the nearest option's name
+        when one is close (``--radius-ise``: did you mean --radius-is?)."""
+        namespace, extras = self.parse_known_args(args, namespace)
+        if extras:
+            parser = self._command_parser(namespace)
+            parser.error(f"unrecognized arguments: {' '.join(extras)}"
+                         + parser._nearest_options(extras))
+        return namespace
+
+    def _command_parser(self, namespace) -> Parser:
+        """The (sub-)parser of the command ``namespace`` was parsed for (self at the
+        top)."""
+        for action in self._actions:
+            if isinstance(action, argparse._SubParsersAction):
+                chosen = action.choices.get(getattr(namespace, action.dest, None) or "")
+                if isinstance(chosen, Parser):
+                    return chosen._command_parser(namespace)
+        return self
+
+    def _nearest_options(self, extras: list[str]) -> str:
+        """`` (did you mean --x?)`` for the first unknown ``--word`` close to an option of
+        this parser (difflib ratio >= 0.88: ``--jsn`` -> ``--json``, not ``--nodes`` ->
+        ``--modes``, a different option), else empty."""
+        import difflib
+
+        known = [o for a in self._actions for o in a.option_strings if o.startswith("--")]
+        for word in extras:
+            if word.startswith("--"):
+                near = difflib.get_close_matches(word.split("=", 1)[0], known, n=1, cutoff=0.88)
+                if near:
+                    return f" (did you mean {near[0]}?)"
+        return ""
+
     def error(self, message: str):
         """Raise the usage error as one :class:`RingsuiteError` naming the command."""
         raise RingsuiteError(f"{message} ('{self.prog} --help' lists the options)")

@@ -98,20 +98,31 @@ def _params(args: argparse.Namespace) -> tuple[dict, object]:
         params["truncation_window"] = window
     load_builtin_kinds()
     params = get_case_kind("ring_sweep").normalise(params)
-    _check_sampling(params["duration"], params["rate"], params["band_hi"])
+    _check_sampling(params["duration"], params["rate"], (params["band_lo"], params["band_hi"]))
     return params, ring
 
 
-def _check_sampling(duration: float, rate: float, top_hz: float) -> None:
-    """Refuse a record that cannot show the analysis band up to ``top_hz`` [Hz] (the
-    paper's 100 Hz): ``--rate`` at or below twice it (Nyquist), or fewer than two
-    samples."""
-    if rate <= 2 * top_hz:
-        raise RingsuiteError(f"--rate {rate:g} Hz cannot sample the band up to {top_hz:g} Hz: "
-                             f"it needs more than {2 * top_hz:g} Hz (Nyquist)")
-    if duration * rate < 2:
-        raise RingsuiteError(f"--duration {duration:g} s at --rate {rate:g} Hz gives "
-                             f"{duration * rate:.3g} samples: lengthen --duration")
+def _check_sampling(duration: float, rate: float, band: tuple[float, float]) -> None:
+    """Refuse, before the model, a record that cannot show the analysis ``band`` [Hz] (the
+    paper's 1-100 Hz): ``--rate`` at or below twice its top (Nyquist), fewer samples than
+    the wavelet analysis takes, or a record so short that H1's Welch grid has no frequency
+    inside the band (:func:`~ringsuite.analysis.response_frequencies.welch_band_bins`)."""
+    from ringsuite.analysis.response_frequencies import welch_band_bins
+    from ringsuite.analysis.wavelet import MIN_SAMPLES
+
+    lo, hi = band
+    if rate <= 2 * hi:
+        raise RingsuiteError(f"--rate {rate:g} Hz cannot sample the band up to {hi:g} Hz: "
+                             f"it needs more than {2 * hi:g} Hz (Nyquist)")
+    n = int(duration * rate)
+    bins, spacing = welch_band_bins(n, rate, band) if n >= 2 else (0, math.inf)
+    if n < MIN_SAMPLES or bins == 0:
+        why = (f"the analysis takes at least {MIN_SAMPLES}" if n < MIN_SAMPLES else
+               f"its H1 resolves only every {spacing:.3g} Hz, no frequency of the band "
+               f"{lo:g}-{hi:g} Hz")
+        raise RingsuiteError(f"--duration {duration:g} s at --rate {rate:g} Hz gives {n} "
+                             f"samples, too short: {why}; lengthen --duration (about "
+                             f"{max(4 / hi, MIN_SAMPLES / rate):.3g} s or more)")
 
 
 def run(args: argparse.Namespace) -> int:

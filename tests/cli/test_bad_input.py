@@ -316,6 +316,27 @@ CASES = [
      ["--response-units kg"]),
     ("analyse-band-reversed", ["analyse", "rec.csv", "--response", "y", "--band", "100", "1",
                                "--no-modes"], 2, ["--band 100 1 Hz", "F_LO < F_HI"]),
+    # issue 20, the third batch (a new user again): readers name the dataset, the row and
+    # the column; a record too short or a signal without content is refused before the work
+    ("record-text-dataset", ["analyse", "text.h5", "--response", "y"], 2,
+     ["text.h5", "dataset 'y'", "not numbers"]),
+    ("record-2d-dataset", ["analyse", "twod.h5", "--response", "y"], 2,
+     ["twod.h5", "dataset 'y'", "shape (2000, 2)"]),
+    ("record-time-backwards-names-row", ["analyse", "back.csv", "--response", "y",
+                                         "--no-modes"], 2,
+     ["back.csv", "time column 't'", "data row 6"]),
+    ("analyse-constant-response", ["analyse", "const.csv", "--response", "x", "--no-modes"], 2,
+     ["--response x of const.csv", "no content", "constant"]),
+    ("sweep-duration-too-short", ["sweep", *RING, "--duration", "10ms", "--rate", "1kHz",
+                                  "--out", "s.h5"], 2,
+     ["--duration 0.01 s", "10 samples", "125 Hz", "lengthen --duration"]),
+    ("sweep-duration-few-samples", ["sweep", *RING, "--duration", "5ms", "--rate", "1kHz",
+                                    "--out", "s.h5"], 2,
+     ["--duration 0.005 s", "at least 8", "lengthen --duration"]),
+    ("unknown-option-names-command", ["compare", *RING, "--nodes", "3"], 2,
+     ["--nodes 3", "'ringsuite compare --help'"]),
+    ("unknown-option-nearest", ["modes", *RING, "--jsn"], 2,
+     ["--jsn", "did you mean --json?", "'ringsuite modes --help'"]),
     # a ring of 261 mm in an 89 m bore: NaN line loads with exit 0 before
     ("bore-far-too-large", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89"], 2,
      ["bore 89000 mm is too large", "does not press"]),
@@ -346,6 +367,15 @@ def _inputs(d):
                     ("zero", np.zeros_like(t))):
         np.savetxt(d / f"{name}.csv", np.column_stack([t, x, y]), delimiter=",",
                    header="t,x,y", comments="")
+    import h5py
+
+    with h5py.File(d / "text.h5", "w") as f:
+        f["t"], f["y"] = t, np.array([b"a"] * t.size)
+    with h5py.File(d / "twod.h5", "w") as f:
+        f["t"], f["y"] = t, np.column_stack([y, y])
+    back = np.column_stack([t, y])
+    back[5, 0] = back[3, 0]
+    np.savetxt(d / "back.csv", back, delimiter=",", header="t,y", comments="")
     (d / "huge.csv").write_text("# units: m\n0,0\n1e200,0\n1e200,1e200\n0,1e200\n")
     rows = np.column_stack([t[:20], y[:20]])
     rows[6, 1] = np.nan
