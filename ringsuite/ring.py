@@ -231,8 +231,8 @@ def load_ring_properties(path: str | Path) -> tuple[BeamSection, Material]:
         raise RingsuiteError(f"{p}: unknown key(s) {', '.join(hints)}")
     try:
         section = BeamSection.from_mapping(data, source=str(p))
-    except RingsuiteError as exc:
-        raise RingsuiteError(f"{p}: {exc}") from None
+    except RingsuiteError as exc:     # named once: from_mapping names its source
+        raise RingsuiteError(exc if str(exc).startswith(f"{p}:") else f"{p}: {exc}") from None
     over = {}
     for k in _MATERIAL_KEYS:
         if data.get(k) is not None:

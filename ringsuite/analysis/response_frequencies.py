@@ -14,6 +14,7 @@ that output's peak.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
@@ -255,8 +256,9 @@ def welch_band_bins(n_samples: int, fs: float, band) -> tuple[int, float]:
     [Hz], and that grid's spacing [Hz]. No bin: the record is too short for the band (a
     quarter of it must span a period of the band's top, about 4/F_HI seconds)."""
     nper = _welch_segment(n_samples)
-    f = np.fft.rfftfreq(nper, 1.0 / fs)
-    return int(np.count_nonzero((f >= band[0]) & (f <= band[1]))), fs / nper
+    df = fs / nper        # the grid k df, k = 0 .. nper // 2, counted without building it
+    k_lo, k_hi = math.ceil(band[0] / df), min(math.floor(band[1] / df), nper // 2)
+    return max(0, k_hi - k_lo + 1), df
 
 
 def check_band_content(signal, fs: float, band, what: str = "the excitation",

@@ -630,6 +630,9 @@ def parse_key_values(text: str, what: str) -> dict[str, float]:
         key, sep, val = item.partition("=")
         if not sep:
             raise RingsuiteError(f"{what}: expected key=value, got {item!r}")
+        if key.strip() in out:
+            raise RingsuiteError(f"{what} {text}: {key.strip()} is given twice: which value "
+                                 "is meant? give it once")
         try:
             out[key.strip()] = float(val)
         except ValueError:

@@ -33,18 +33,54 @@ from ringsuite.errors import RingsuiteError
 NEGATIVE_NUMBER = re.compile(r"^-\.?\d")
 
 
+#: Actions that may be given more than once (each occurrence adds, or ends the parse).
+_REPEATABLE = (argparse._AppendAction, argparse._AppendConstAction, argparse._CountAction,
+               argparse._ExtendAction, argparse._HelpAction, argparse._VersionAction,
+               argparse._SubParsersAction)
+
+_ONCE_CLASSES: dict[type, type] = {}
+
+
+def _once(cls: type) -> type:
+    """The subclass of action class ``cls`` that refuses a second, different occurrence
+    (``--units mm --units cm``, ``--shear --no-shear``): argparse keeps the last one and
+    drops the first silently. The same words twice are harmless and accepted."""
+    if cls not in _ONCE_CLASSES:
+        def __call__(self, parser, namespace, values, option_string=None):
+            given = (option_string, values)
+            first = parser._given.setdefault(self.dest, given)
+            if first != given:
+                def words(g):
+                    vals = g[1] if isinstance(g[1], list) else [] if g[1] is None else [g[1]]
+                    return " ".join([g[0] or self.dest, *map(str, vals)])
+                parser.error(f"argument {'/'.join(self.option_strings) or self.dest}: given "
+                             f"twice ({words(first)}, then {words(given)}): give it once")
+            cls.__call__(self, parser, namespace, values, option_string)
+
+        _ONCE_CLASSES[cls] = type(f"Once{cls.__name__}", (cls,), {"__call__": __call__})
+    return _ONCE_CLASSES[cls]
+
+
 class Parser(argparse.ArgumentParser):
-    """``argparse.ArgumentParser`` with negative numbers as values and usage errors as
-    :class:`RingsuiteError` (sub-parsers inherit the class)."""
+    """``argparse.ArgumentParser`` with negative numbers as values, an option given twice
+    with different values refused, and usage errors as :class:`RingsuiteError`
+    (sub-parsers inherit the class)."""
 
     def __init__(self, *args, **kwargs) -> None:
         super().__init__(*args, **kwargs)
         self._negative_number_matcher = NEGATIVE_NUMBER
+        self._given: dict[str, tuple] = {}
 
     def parse_known_args(self, args=None, namespace=None):
-        """Parse, then refuse an empty value (``--material=``, ``--out ""``): no option
-        of ringsuite means anything by an empty word, and some would fall back to their
+        """Parse, refusing an option given twice with different values (:func:`_once`),
+        then refuse an empty value (``--material=``, ``--out ""``): no option of
+        ringsuite means anything by an empty word, and some would fall back to their
         default silently."""
+        for action in self._actions:
+            if action.option_strings and not isinstance(action, _REPEATABLE) \
+                    and type(action) not in _ONCE_CLASSES.values():
+                action.__class__ = _once(type(action))
+        self._given = {}
         namespace, extras = super().parse_known_args(args, namespace)
         for action in self._actions:
             value = getattr(namespace, action.dest, None)

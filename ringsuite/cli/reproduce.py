@@ -24,6 +24,10 @@ PAPER_SET = Path("studies") / "paper.toml"
 def paper_studies(path: str | Path = PAPER_SET) -> list[Path]:
     """The study files listed in ``[reproduce] studies`` of ``path`` (relative to it)."""
     path = Path(path)
+    if not path.exists() and path == PAPER_SET:
+        raise RingsuiteError(f"{path}: no such file here ({Path.cwd()}): 'ringsuite "
+                             "reproduce' runs the paper set of a ringsuite checkout; run it in "
+                             "the checkout's root folder, or give --paper FILE")
     try:
         data = tomllib.loads(read_text(path, "study list"))
     except tomllib.TOMLDecodeError as exc:
@@ -31,7 +35,12 @@ def paper_studies(path: str | Path = PAPER_SET) -> list[Path]:
     studies = data.get("reproduce", {}).get("studies")
     if not (isinstance(studies, list) and studies and all(isinstance(s, str) for s in studies)):
         raise RingsuiteError(f"{path}: needs [reproduce] studies = [\"file.toml\", ...]")
-    return [path.parent / s for s in studies]
+    files = [path.parent / s for s in studies]
+    missing = [str(f) for f in files if not f.is_file()]
+    if missing:         # before the first study runs, not after the others
+        raise RingsuiteError(f"{path}: [reproduce] studies names {', '.join(missing)}: no "
+                             "such file (the names are relative to the list's folder)")
+    return files
 
 
 def add_parser(subparsers) -> None:

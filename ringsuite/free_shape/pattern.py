@@ -142,6 +142,9 @@ def parse_pattern(text: str) -> PressurePattern:
             if not sep or not key.startswith("c") or not key[1:].isdigit():
                 raise RingsuiteError(f"pattern {t!r}: expected cN=value items, e.g. "
                                      f"fourier:c2=-0.336,c4=0.05, got {item!r}")
+            if int(key[1:]) in coef:
+                raise RingsuiteError(f"pattern {t!r}: c{int(key[1:])} is given twice: which "
+                                     "value is meant? give it once")
             try:
                 coef[int(key[1:])] = float(val)
             except ValueError:

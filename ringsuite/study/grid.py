@@ -255,6 +255,10 @@ def range_axis(key: str, spec: Mapping[str, Any], params: Sequence[Param]) -> Ax
     a, b = si[0], si[-1]
     if spacing == "log" and not (a > 0 and b > 0):
         raise ParamError(f"the range of {key!r}: spacing = 'log' needs from and to > 0", key)
+    if a == b:      # else: the same case `steps` times, refused as duplicate case ids
+        raise ParamError(f"the range of {key!r}: from and to are the same value ({a:g} SI): "
+                         f"a range needs two ends; for one value write {key} = "
+                         f"[{spec['from']!r}]", key)
     same_unit = isinstance(lo, Quantity) and isinstance(hi, Quantity) and lo.unit == hi.unit
     if same_unit:   # step in the written unit: a grid point hashes like the same value written
         values = [parse_quantity(f"{n!r}{lo.unit}").value

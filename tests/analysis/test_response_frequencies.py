@@ -5,9 +5,11 @@ import pytest
 
 from ringsuite.analysis.response_frequencies import (
     analyse_signals,
+    check_band_content,
     format_table,
     response_frequencies,
     tag_peaks,
+    welch_band_bins,
 )
 from ringsuite.analysis.wavelet import scalogram
 from ringsuite.dynamics.base_excitation import run_base_excitation
@@ -108,3 +110,19 @@ def test_classify_response_never_calls_a_sweep_artefact_a_mode():
     assert classify_response(60.0, nat, swept, 0.8) == "other"
     # a natural frequency just inside the band makes the same response a mode
     assert classify_response(99.0, [*nat, 98.5], swept, 1.3) == "mode"
+
+
+def test_welch_band_bins_counts_the_grid_it_does_not_build():
+    """The band's bins of the Welch grid (a quarter of the record, >= 8 samples), counted
+    in closed form, equal those of the grid itself (``np.fft.rfftfreq``), edges included;
+    a 10 ms record at 1 kHz has none in 1-100 Hz (bins every 125 Hz)."""
+    rng = np.random.default_rng(7)
+    for n, fs in [(10, 1e3), (39, 1e3), (40, 1e3), (7, 210.0), (2000, 1e3),
+                  *zip(rng.integers(8, 5000, 40), rng.uniform(201.0, 2e4, 40), strict=True)]:
+        nper = min(int(n), max(8, int(n) // 4))
+        f = np.fft.rfftfreq(nper, 1.0 / fs)
+        assert welch_band_bins(int(n), fs, (1.0, 100.0))[0] == \
+            np.count_nonzero((f >= 1.0) & (f <= 100.0)), (n, fs)
+    assert welch_band_bins(10, 1e3, (1.0, 100.0)) == (0, 125.0)
+    with pytest.raises(RingsuiteError, match="too short for the band"):
+        check_band_content(np.sin(np.arange(30.0)), 1e3, (1.0, 100.0))

@@ -100,8 +100,20 @@ CASES = [
                                                                              "0..360"]),
           (["--contour", "rec.csv", "--ft", "5N"], ["--contour gives the free shape"]),
           (["--contour", "noformat.csv"], ["noformat.csv", "format"]),
-          (["--contour", "noformat.csv", "--bore=-89mm"], ["--bore", "positive"]),
       ])],
+    ("free-shape-negative-bore", ["free-shape", *FS[:2], "--contour", "noformat.csv",
+                                  "--bore=-89mm"], 2, ["--bore", "positive"]),
+    # issue 20, third batch: an option given twice with different values (argparse kept the
+    # last one silently)
+    ("option-given-twice", ["free-shape", *FS, "--bore", "90mm", "--closed-gap", "0.3mm",
+                            "--ft", "5N"], 2,
+     ["--bore", "given twice", "--bore 89mm, then --bore 90mm"]),
+    ("shear-and-no-shear", ["modes", *RING, "--shear", "--no-shear"], 2,
+     ["--shear/--no-shear", "given twice"]),
+    ("key-given-twice", ["free-shape", *FS, "--closed-gap", "0.3mm", "--ft", "5N", "--pattern",
+                         "fourier:c2=0.1,c2=0.2"], 2, ["--pattern", "c2 is given twice"]),
+    ("spring-given-twice", ["modes", *RING, "--bc", "clamped-free", "--clamp-springs",
+                            "u=1,u=2"], 2, ["--clamp-springs u=1,u=2", "u is given twice"]),
     # ringsuite bore: the ring in its bore (docs/bore.md)
     ("bore-too-small", ["bore", *BORE_RING, "--radius", "50mm", "--bore", "89mm"], 2,
      ["bore 89 mm", "tips would overlap"]),
@@ -337,6 +349,13 @@ CASES = [
      ["--nodes 3", "'ringsuite compare --help'"]),
     ("unknown-option-nearest", ["modes", *RING, "--jsn"], 2,
      ["--jsn", "did you mean --json?", "'ringsuite modes --help'"]),
+    ("reproduce-outside-a-checkout", ["reproduce", "--out", "rp"], 2,
+     ["studies/paper.toml", "checkout", "--paper FILE"]),
+    ("reproduce-list-names-a-missing-study", ["reproduce", "--paper", "set.toml", "--out",
+                                              "rp"], 2,
+     ["set.toml", "nosuch.toml: no such file"]),
+    ("grid-range-equal-ends", ["study", "equal.toml", "--out", "res", "--quiet"], 2,
+     ["equal.toml:5", "from and to are the same value"]),
     # a ring of 261 mm in an 89 m bore: NaN line loads with exit 0 before
     ("bore-far-too-large", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89"], 2,
      ["bore 89000 mm is too large", "does not press"]),
@@ -396,6 +415,10 @@ def _inputs(d):
                header="t,y", comments="")
     (d / "dupcol.csv").write_text("t,y,y\n" + "".join(f"{a},{b},{b}\n" for a, b in
                                                        zip(t[:40], y[:40], strict=True)))
+    (d / "set.toml").write_text(f'[reproduce]\nstudies = ["{STUDIES / "euler_check.toml"}", '
+                                '"nosuch.toml"]\n')
+    (d / "equal.toml").write_text('[study]\nname = "eq"\nkind = "euler_beam"\n[[grid]]\n'
+                                  'L = {from = 0.2, to = 0.2, steps = 3}\n')
     (d / "typo.toml").write_text('[study]\nname = "typo"\nkind = "beam_modes"\n\n[[case]]\n'
                                  'id = "a"\nsection = "paper_tabel3"\nR = 44.5e-3\n'
                                  'gap = 12e-3\n')

@@ -72,7 +72,13 @@ def test_section_file_with_hole_and_exports(tmp_path, capsys):
     ],
 )
 def test_errors_exit_2(extra, msg, capsys):
-    assert main([*RECT, *extra]) == 2
+    argv = list(RECT)
+    if extra[0] in argv:            # the bad value in place of the good one (an option
+        i = argv.index(extra[0])    # given twice is refused as such)
+        argv[i:i + 2] = extra
+    else:
+        argv += extra
+    assert main(argv) == 2
     assert msg in capsys.readouterr().err
 
 

@@ -148,6 +148,9 @@ MAT_LINE = 'material = [{name = "steel", E = "180GPa"'
     (R_LINE, 'R = {from = 0, to = "150mm", steps = 5, spacing = "log"}', 10,
      "spacing = 'log' needs from and to > 0"),
     (R_LINE, R_LINE.replace("150mm", "150mmm"), 10, "unknown unit 'mmm'"),
+    # equal ends: the same case 5 times, which said "duplicate case id" before
+    (R_LINE, R_LINE.replace("150mm", "0.03m"), 10,
+     "the range of 'R': from and to are the same value (0.03 SI)"),
     ('section = ["paper_rectangle", "keystone"]', "section = []", 9,
      "grid axis 'section' has no values"),
     ('"free-free"]', '"nope"]', 15, "must be one of"),

@@ -209,8 +209,8 @@ def test_ctrl_c_says_what_it_keeps_and_the_note_tells_the_truth(tmp_path, capsys
 
     study = _write(tmp_path, STUDY.replace("[1.0, 2.0, 3.0, 4.0]", "[7.0, 8.0, 99.0]"))
     out = tmp_path / "r"
-    argv = ["study", str(study), "--out", str(out), "--jobs", "1", "--quiet"]
-    assert main([*argv, "--checkpoint-seconds", "3600"]) == 130
+    argv = ["study", str(study), "--jobs", "1", "--quiet"]
+    assert main([*argv, "--out", str(out), "--checkpoint-seconds", "3600"]) == 130
     err = capsys.readouterr().err
     assert f"count: interrupted: keeping the 2 case(s) finished since the last checkpoint " \
            f"in {out / 'count.partial'}" in err
