@@ -602,13 +602,45 @@ def naming(option: str, text: str):
         raise RingsuiteError(f"{option} {text}: {exc}") from None
 
 
+#: Bare numbers (read as SI) that no piston ring has, so that other units were likely
+#: meant: dimension -> (is it implausible, the SI unit, how to write the units).
+_BARE_IMPLAUSIBLE = {
+    "length": (lambda v: v > 2.0, "m", "e.g. 44.5mm"),          # the largest rings: ~1 m
+    "pressure": (lambda v: 0 < v < 1e3, "Pa", "e.g. 180GPa, 5bar"),  # (a negative value is
+    "density": (lambda v: 0 < v < 100.0, "kg/m3", "e.g. 7.85g/cm3"),  # refused anyway)
+}
+
+#: The (option, text) pairs warned about in this run (``cli.main`` clears it).
+WARNED: set[tuple[str, str]] = set()
+
+
 def option_quantity(option: str, text: str, dimension: str) -> float:
     """``text`` of ``option`` read as a quantity of ``dimension`` [SI]; the error names the
-    option and its value (``--radius 44,5mm: cannot read ...``)."""
+    option and its value (``--radius 44,5mm: cannot read ...``). A bare number that no
+    piston ring has in SI (``--radius 44.5``: 44.5 m; ``--E 180``: 180 Pa; ``--rho 7.85``)
+    is used as given, with one ``warning:`` line on stderr saying how it was read."""
     try:
-        return parse_quantity(text, dimension)
+        value = parse_quantity(text, dimension)
     except RingsuiteError as exc:
         raise RingsuiteError(f"{option} {text}: {exc}") from None
+    rule = _BARE_IMPLAUSIBLE.get(dimension)
+    if rule and rule[0](value) and _is_bare(text) and (option, str(text)) not in WARNED:
+        import sys
+
+        WARNED.add((option, str(text)))
+        print(f"warning: {option} {text} has no units: read as {value:g} {rule[1]} (bare "
+              f"numbers are SI); if other units were meant, write them ({rule[2]})",
+              file=sys.stderr)
+    return value
+
+
+def _is_bare(text) -> bool:
+    """True for a number written without units (``44.5``, ``1e3``)."""
+    try:
+        float(str(text))
+    except ValueError:
+        return False
+    return True
 
 
 def clamp_springs_from_options(args: argparse.Namespace) -> dict[str, float] | None:

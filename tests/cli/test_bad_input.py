@@ -546,3 +546,23 @@ def test_ctrl_c_inside_a_long_solid_solve_acts_within_two_seconds():
     assert "Traceback" not in err
     assert [ln for ln in err.splitlines() if ln.startswith("error:")] == \
         ["error: interrupted (Ctrl-C)"]
+
+
+def test_a_bare_number_no_ring_has_is_used_as_si_and_said(capsys):
+    """``--rho 7.85`` (g/cm³ meant?) is read as 7.85 kg/m³, as documented, with one
+    ``warning:`` line saying so; the value used is the one said: f ∝ ρ^-1/2, so the
+    frequencies are √1000 times those of 7850 kg/m³. A plausible bare number says nothing."""
+    base = ["modes", *RING, "--modes", "3", "--json"]
+
+    def run(*extra):
+        assert main([*base, *extra]) == 0
+        out, err = capsys.readouterr()
+        return np.array([m["frequency_hz"] for m in json.loads(out)["results"]["modes"]]), err
+
+    f_steel, err = run("--rho", "7850")
+    assert "warning" not in err
+    f_light, err = run("--rho", "7.85")
+    assert [ln for ln in err.splitlines() if ln.startswith("warning:")] == [
+        "warning: --rho 7.85 has no units: read as 7.85 kg/m3 (bare numbers are SI); if other "
+        "units were meant, write them (e.g. 7.85g/cm3)"]
+    np.testing.assert_allclose(f_light / f_steel, np.sqrt(1000.0), rtol=1e-7)  # the solver
