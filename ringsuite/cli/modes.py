@@ -102,9 +102,7 @@ def run(args: argparse.Namespace) -> int:
         return _finish(plots, anim, result, ring)
     print(f"ring: R = {ring.radius * 1e3:.3f} mm (centroid), gap = {ring.gap * 1e3:.3f} mm, "
           f"L = {ring.length * 1e3:.2f} mm{free_shape_note(ring)}; {args.bc}"
-          + (f" (clamped arc {model.clamp_arc * 1e3:.3g} mm, "
-             + (f"foundation {model.foundation})" if model.foundation else "rigid)")
-             if model.clamp_arc else "")
+          + _clamp_note(model, args.clamp_springs)
           + f", {args.formulation} formulation, "
           f"{model.disc.name} ({model.ndof} DOF); material {ring.material.name or 'as given'} "
           f"(E {ring.material.E / 1e9:.4g} GPa, G {ring.material.G / 1e9:.4g} GPa, "
@@ -122,6 +120,17 @@ def run(args: argparse.Namespace) -> int:
               f"{fr['radial']:>7.3f}  {fr['tangential']:>7.3f}  {fr['axial']:>7.3f}  "
               f"{fr['twist']:>7.3f}")
     return _finish(plots, anim, result, ring)
+
+
+def _clamp_note(model, springs: str | None) -> str:
+    """`` (clamped arc 5 mm, rigid)``, `` (clamp springs u=1e6)``: the clamp the model
+    has, as the table's header says it (springs act at the clamp's end, s = arc)."""
+    at = f"clamp springs {springs}" if model.springs else ""
+    if not model.clamp_arc:
+        return f" ({at})" if at else ""
+    how = (f"foundation {model.foundation}" if model.foundation else   # (not both: the
+           f"{at} at its end" if at else "rigid")                          # model refuses)
+    return f" (clamped arc {model.clamp_arc * 1e3:.3g} mm, {how})"
 
 
 def _finish(plots: Plots, anim: Plots, result, ring) -> int:

@@ -167,3 +167,20 @@ def test_shear_is_the_default_softens_and_is_echoed(capsys, props):
     assert "paper formulation" in capsys.readouterr().err
     paper = run_json(capsys, *geo, "--formulation", "paper")
     assert paper["inputs"]["shear"] is False
+
+
+def test_the_header_names_the_clamp_the_model_has(capsys):
+    """Clamp springs change the frequencies, so the header says so (it said '(clamped arc
+    5 mm, rigid)' over a clamp on springs, and nothing for springs alone)."""
+    base = ["modes", "--section", "paper_table3", "--radius", "44.5mm", "--gap", "12mm",
+            "--bc", "clamped-free", "--modes", "1"]
+    heads = {}
+    for name, extra in (("none", []), ("springs", ["--clamp-springs", "w=1e3"]),
+                        ("arc", ["--clamp-arc", "5mm", "--clamp-springs", "u=1e3"])):
+        assert main([*base, *extra]) == 0
+        out = capsys.readouterr().out.splitlines()
+        heads[name] = (out[0], float(out[-1].split()[1]))
+    assert "springs" not in heads["none"][0]
+    assert "(clamp springs w=1e3)" in heads["springs"][0]
+    assert "(clamped arc 5 mm, clamp springs u=1e3 at its end)" in heads["arc"][0]
+    assert heads["springs"][1] < heads["none"][1]  # an axially soft clamp: a lower first mode
