@@ -21,9 +21,13 @@ def sweep_figures(result) -> dict:
                              kind=r.get("kind")) for r in table.rows()]
     f_inst = stored_excitation_frequency(result)
     figs = {}
+    quiet = round_off_directions(a)
     for name, label in (("axial", "out-of-plane (axial)"), ("radial", "in-plane (radial)")):
         key = f"scalogram_{name}"
         if key not in a:
+            continue
+        if name in quiet:       # a colour scale stretched over round-off looks like content
+            figs[f"scalogram-{name}"] = _round_off_figure(a, name, label)
             continue
         mine = [p for p in peaks if p.direction == name]
         figs[f"scalogram-{name}"] = plot_scalogram(
@@ -31,7 +35,7 @@ def sweep_figures(result) -> dict:
             title=f"free-end {label} response, relative to the clamp",
             excitation_frequency=f_inst, peaks=mine)
     if "h1_f" in a:
-        figs["h1"] = _h1_figure(a)
+        figs["h1"] = _h1_figure(a, quiet)
     figs["excitation"] = plot_time_history(
         a["t"], {"clamp z_f": a["excitation"], "free end w": a["axial"],
                  "free end u": a["radial"]}, unit="m",
@@ -67,9 +71,42 @@ def stored_scalogram(result, name: str) -> SimpleNamespace:
               if "scalogram_cone_start" in a else None))
 
 
-def _h1_figure(a: dict):
+#: A free-end direction whose largest response is at most this share of the other's is
+#: round-off: the direction the sweep did not drive (``--excite axial``: a flat ring's
+#: in-plane and out-of-plane motions do not couple; measured 2.7e-18 m against 5.7e-5 m).
+ROUND_OFF_SHARE = 1e-9
+
+
+def round_off_directions(a: dict) -> set[str]:
+    """The free-end directions (``axial``, ``radial``) of stored arrays ``a`` whose
+    response is round-off beside the other's (:data:`ROUND_OFF_SHARE`)."""
+    peak = {n: float(np.max(np.abs(a[n]))) for n in ("axial", "radial") if n in a}
+    top = max(peak.values(), default=0.0)
+    return {n for n, v in peak.items() if top > 0 and v <= ROUND_OFF_SHARE * top}
+
+
+def _round_off_figure(a: dict, name: str, label: str):
+    """The figure in place of a round-off direction's scalogram: what it is, in words."""
+    from matplotlib.figure import Figure
+
+    shown, factor = display_unit("m")
+    other = "radial" if name == "axial" else "axial"
+    peak, top = (float(np.max(np.abs(a[n]))) for n in (name, other))
+    fig = Figure(figsize=(8.0, 2.4), layout="constrained")
+    ax = fig.add_subplot()
+    ax.set_axis_off()
+    ax.set_title(f"free-end {label} response, relative to the clamp")
+    ax.text(0.5, 0.5, f"round-off only: largest |{name}| {factor * peak:.2g} {shown}, "
+                      f"{peak / top:.1e} of the {other} response\n(this sweep does not drive "
+                      "it; no scalogram drawn)", ha="center", va="center",
+            transform=ax.transAxes)
+    return fig
+
+
+def _h1_figure(a: dict, quiet: set[str] = frozenset()):
     """|H1| of the free-end responses against the clamp motion, natural frequencies marked:
-    a finite chirp's own spectral ripple shows in a plain response spectrum, not in H1."""
+    a finite chirp's own spectral ripple shows in a plain response spectrum, not in H1.
+    The ``quiet`` directions (round-off) are left out, and the title says so."""
     from matplotlib.figure import Figure
 
     fig = Figure(figsize=(8.0, 4.0), layout="constrained")
@@ -77,7 +114,7 @@ def _h1_figure(a: dict):
     f = a["h1_f"]
     band = (f >= 1.0) & (f <= 100.0)
     for name in ("axial", "radial"):
-        if f"h1_{name}" in a:
+        if f"h1_{name}" in a and name not in quiet:
             ax.semilogy(f[band], a[f"h1_{name}"][band], lw=0.9, label=f"|H1| {name}")
     label = "clamped-free natural frequency"
     for fn in a.get("natural_frequencies", []):
@@ -86,7 +123,8 @@ def _h1_figure(a: dict):
             label = None
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("|H1| (free end / clamp)")
-    ax.set_title("H1 = S_xy / S_xx (Welch)")
+    ax.set_title("H1 = S_xy / S_xx (Welch)" + "".join(
+        f"; {n}: round-off, not drawn" for n in sorted(quiet)))
     ax.legend()
     return fig
 
@@ -132,5 +170,5 @@ def damped_comparison_figures(undamped, damped) -> dict:
     return out
 
 
-__all__ = ["damped_comparison_figures", "stored_excitation_frequency", "stored_scalogram",
-           "sweep_figures"]
+__all__ = ["damped_comparison_figures", "round_off_directions", "stored_excitation_frequency",
+           "stored_scalogram", "sweep_figures"]

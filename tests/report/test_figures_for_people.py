@@ -270,6 +270,25 @@ def test_sweep_figures_of_a_cli_store_are_in_one_unit(sweep_folder):
     assert figs["h1"].axes[0].get_xlabel() == "frequency [Hz]"
 
 
+def test_an_undriven_direction_is_not_drawn_as_content(sweep_folder):
+    """``--excite axial``: the radial response is round-off (the flat ring's planes do not
+    couple, ~1e-13 of the axial); its scalogram was a full colour scale of noise, its H1 a
+    curve. Now the scalogram's place says so in words and H1 leaves it out."""
+    case = next(iter(open_study(sweep_folder / "axial.h5").cases.values()))
+    a = {k: v.value for k, v in case.result.arrays.items()}
+    assert np.max(np.abs(a["radial"])) < 1e-12 * np.max(np.abs(a["axial"]))
+    figs = sweep_figures(case.result)
+    radial = figs["scalogram-radial"]
+    assert not any(ax.collections or ax.images for ax in radial.axes)   # no colour mesh
+    assert "round-off only" in " ".join(t.get_text() for ax in radial.axes for t in ax.texts)
+    assert figs["scalogram-axial"].axes[0].collections                  # the driven one is
+    h1 = figs["h1"].axes[0]
+    assert legend_texts(h1)[0] == "|H1| axial" and "|H1| radial" not in legend_texts(h1)
+    assert "radial: round-off, not drawn" in h1.get_title()
+    both = next(iter(open_study(sweep_folder / "both.h5").cases.values()))
+    assert "|H1| radial" in legend_texts(sweep_figures(both.result)["h1"].axes[0])
+
+
 def test_a_store_of_two_kinds_is_laid_out_kind_by_kind(tmp_path):
     """Each kind keeps its own quantities (a summary over both would drop them)."""
     beam = CaseResult(attrs={"R_centroid": (0.0429, "m"), "n_dof": (600, "1")},
