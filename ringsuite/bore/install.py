@@ -142,8 +142,7 @@ class Installation:
                                          + self.Rt @ sol.translation)
         out = recover(self, bore, primal["x"], sol, time.perf_counter() - t0)
         if not self.ref.closed and out.closed_gap <= 0.0:
-            spelled = ",".join(f"{n}:{a * 1e6:g}:{math.degrees(ph):g}"
-                               for n, a, ph in bore.distortion) or "none"
+            spelled = _spelled(bore.distortion)
             raise RingsuiteError(
                 f"distortion {spelled} is larger than the closed gap allows: the tips would "
                 f"overlap (installed closed gap {out.closed_gap * 1e3:.4g} mm, "
@@ -280,3 +279,14 @@ def conformability(inst: Installation, bore: Bore, order: int, phase: float = 0.
 
 
 __all__ = ["Installation", "conformability", "install"]
+
+
+def _spelled(distortion) -> str:
+    """A bore distortion as its option spells it (``2:10:0,4:3:45``; ``none``), or, for a
+    measured profile's many orders, their count and the largest (a line, not a dump)."""
+    if len(distortion) > 4:
+        n, a, _ = max(distortion, key=lambda d: abs(d[1]))
+        return (f"of {len(distortion)} orders (the largest order {n}, {a * 1e6:.4g} um; "
+                "a measured profile?)")
+    return ",".join(f"{n}:{a * 1e6:g}:{math.degrees(ph):g}" for n, a, ph in distortion) \
+        or "none"

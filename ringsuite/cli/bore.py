@@ -108,6 +108,16 @@ def bore_from_options(args: argparse.Namespace, diameter_option: str = "--bore",
         raise RingsuiteError(f"{diameter_option}/--distortion: {exc}") from None
 
 
+def profile_named(args: argparse.Namespace):
+    """A context that puts ``--bore-profile FILE`` in front of an error of the installed
+    state (the distortion the file was fitted to), a no-op without the option."""
+    from contextlib import nullcontext
+
+    if getattr(args, "bore_profile", None) is None:
+        return nullcontext()
+    return naming("--bore-profile", args.bore_profile)
+
+
 def _orders(text: str | None) -> list[int]:
     if not text:
         return []
@@ -164,7 +174,8 @@ def run(args: argparse.Namespace) -> int:
     bore = bore_from_options(args)
     groove = quantity_option(args, "--groove-stiffness", "pressure") or 0.0
     inst = Installation(ring, bore.diameter, shear=args.shear)
-    result = inst.solve(bore, groove_stiffness=groove)
+    with profile_named(args):
+        result = inst.solve(bore, groove_stiffness=groove)
     conf = _conformability(inst, bore, orders, args.quiet)
     total = time.perf_counter() - t0
     if plots.enabled:

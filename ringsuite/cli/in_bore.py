@@ -18,6 +18,7 @@ from ringsuite.cli.bore import (
     BORE_CONDITION_OPTIONS,
     add_bore_condition_options,
     add_groove_option,
+    profile_named,
 )
 from ringsuite.cli.options import json_document, quantity_option, ring_inputs
 from ringsuite.cli.plots import animate_modes, animation_paths
@@ -100,8 +101,10 @@ def installed_from_options(args: argparse.Namespace, elements: int | None = None
     inst = Installation(ring, bore.diameter, shear=args.shear, **kwargs)
     # the installed state to second order with the groove's support the modes have (the
     # contact state alone without the pre-stress; docs/bore.md, "The second-order twist")
-    return ring, bore, groove, inst, inst.solve(
-        bore, groove_stiffness=groove, second_order=getattr(args, "prestress", True))
+    with profile_named(args):
+        state = inst.solve(bore, groove_stiffness=groove,
+                           second_order=getattr(args, "prestress", True))
+    return ring, bore, groove, inst, state
 
 
 def run_in_bore(args: argparse.Namespace, plots, anim) -> int:

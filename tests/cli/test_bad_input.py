@@ -349,6 +349,9 @@ CASES = [
      ["--nodes 3", "'ringsuite compare --help'"]),
     ("unknown-option-nearest", ["modes", *RING, "--jsn"], 2,
      ["--jsn", "did you mean --json?", "'ringsuite modes --help'"]),
+    ("bore-profile-too-large-named", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore",
+                                      "89mm", "--bore-profile", "prof_huge.csv"], 2,
+     ["--bore-profile prof_huge.csv", "of 13 orders", "closed gap allows"]),
     ("reproduce-outside-a-checkout", ["reproduce", "--out", "rp"], 2,
      ["studies/paper.toml", "checkout", "--paper FILE"]),
     ("reproduce-list-names-a-missing-study", ["reproduce", "--paper", "set.toml", "--out",
@@ -377,6 +380,8 @@ def _inputs(d):
     rows = [f"{a},44.5\n" for a in range(0, 360, 10)]          # 36 rows from line 3
     (d / "prof_order.csv").write_text("# units: mm\nangle_deg, r_mm\n" + "".join(
         [*rows[:5], rows[3], *rows[5:]]))
+    (d / "prof_huge.csv").write_text("# units: mm\n# values: deviation\n" + "".join(
+        f"{a},{50 if a == 90 else 0.001}\n" for a in range(0, 360, 10)))
     (d / "prof_sparse.csv").write_text("# units: mm\n" + "".join(rows[:20] + rows[22:]))
     (d / "prof_radius.csv").write_text("# units: mm\n# values: radius\n" + "".join(
         [*rows[:2], "20,-44.5\n", *rows[3:]]))
