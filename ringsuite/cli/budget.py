@@ -34,6 +34,10 @@ BASE_BYTES = 200e6
 #: less).
 BEAM_BYTES_PER_NODE = 120e3
 
+#: Beam DOF per element, at most (quintic Hermite with warping: 3,000 elements give 63,021
+#: DOF); the eigen solve's vectors are this long.
+BEAM_DOF_PER_NODE = 21
+
 #: 3D solid: peak bytes per DOF (assembly, factorisation, Lanczos), measured on 21,588 ->
 #: 86,100 DOF (10.1 kB/DOF), with a margin for sections whose factors fill more.
 SOLID_BYTES_PER_DOF = 15e3
@@ -154,9 +158,20 @@ def check(args: argparse.Namespace, what: str, nbytes: float, change: str) -> No
                              f"budget of {format_bytes(limit)} ({source}): {change}")
 
 
-def beam_bytes(nodes: int) -> float:
-    """Peak bytes of a beam model of ``nodes`` elements or grid points."""
-    return BASE_BYTES + BEAM_BYTES_PER_NODE * nodes
+def beam_bytes(nodes: int, modes: int = 0) -> float:
+    """Peak bytes of a beam model of ``nodes`` elements or grid points and the eigen solve
+    of its lowest ``modes`` elastic modes (with the 6 rigid ones): ARPACK's Lanczos basis
+    of ncv = max(2k + 1, 20) vectors of the model's DOF (``modes --nodes 3000 --modes
+    5000`` asked NumPy for 63,021 x 10,013 doubles, 4.70 GiB) plus its ncv² work arrays
+    and the k eigenvectors; every mode is the dense solve (n² for K, M and the vectors)."""
+    n = BEAM_DOF_PER_NODE * nodes
+    k = min(modes + 6, n) if modes else 0
+    if k and k >= n - 1:
+        eig = 3 * 8.0 * n * n
+    else:
+        ncv = min(max(2 * k + 1, 20), n) if k else 0
+        eig = 8.0 * (n * ncv + 3 * ncv * ncv + n * k)
+    return BASE_BYTES + BEAM_BYTES_PER_NODE * nodes + eig
 
 
 def solid_bytes(n_dof: float) -> float:

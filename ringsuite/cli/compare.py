@@ -27,6 +27,7 @@ from ringsuite.cli.options import (
     add_quiet_option,
     add_shear_option,
     add_solid_refinement_options,
+    check_beam_resolves,
     check_gap_for_bc,
     check_start_within_max_dof,
     clamp_params_from_options,
@@ -91,6 +92,10 @@ def run(args: argparse.Namespace) -> int:
     clamp_arc = clamp_params_from_options(args).get("clamp_arc")
     if clamp_arc is not None and args.bc != "clamped-free":
         raise RingsuiteError("--clamp-arc applies to --bc clamped-free only")
+    # the beam's grid (pair_with_solid's) resolves the --modes asked, before the solid
+    # solves --modes + 4 (500 modes on the fine mesh ran minutes, then the beam's 22)
+    check_beam_resolves(args.modes, ring, args.bc, "curved", "hermite5", None, refine="",
+                        clamp_arc=clamp_arc, shear=args.shear)
     progress = progress_printer(args, "compare")
     progress(f"solving the beam and the 3D solid ({args.mesh} mesh) ...")
     extra = {}

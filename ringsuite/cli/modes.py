@@ -14,6 +14,7 @@ from ringsuite.cli.budget import add_memory_option
 from ringsuite.cli.in_bore import add_in_bore_options, in_bore_requested, run_in_bore
 from ringsuite.cli.options import (
     add_ring_options,
+    check_beam_resolves,
     clamp_from_options,
     clamp_inputs,
     clamp_springs_from_options,
@@ -31,7 +32,6 @@ from ringsuite.cli.plots import (
     animate_modes,
     animation_paths,
 )
-from ringsuite.errors import RingsuiteError
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -55,31 +55,27 @@ def run(args: argparse.Namespace) -> int:
     in_bore = in_bore_requested(args)
     nodes = args.nodes or max(DEFAULT_SIZE_WARPING_CLAMP.values())
     # --modes above 8 checks against a grid twice as fine
-    budget.check(args, f"the beam model of {nodes} nodes", budget.beam_bytes(
-        nodes * (2 if args.modes > 8 else 1)), "fewer --nodes")
+    budget.check(args, f"the beam model of {nodes} nodes and its {args.modes} modes",
+                 budget.beam_bytes(nodes * (2 if args.modes > 8 else 1), args.modes),
+                 "fewer --nodes or --modes")
     if in_bore:
         return run_in_bore(args, plots, anim)
     t0 = time.perf_counter()
     ring = ring_from_options(args)
-    with naming("--nodes", str(args.nodes)) if args.nodes else nullcontext():
+    grid = dict(shear=args.shear, clamp_springs=clamp_springs_from_options(args),
+                **clamp_from_options(args))
+    with _nodes_named(args):   # --modes the grid cannot resolve: refused before the solve
+        check_beam_resolves(args.modes, ring, args.bc, args.formulation, args.discretisation,
+                            args.nodes, **grid)
+    t1 = time.perf_counter()
+    with _nodes_named(args):
         model = build_model(ring, args.bc, args.formulation, args.discretisation, args.nodes,
-                            clamp_springs=clamp_springs_from_options(args), shear=args.shear,
-                            **clamp_from_options(args))
+                            **grid)
         result = solve_modes(model, args.modes)
-    t_solve = time.perf_counter() - t0
-    if args.modes > 8 or result.frequencies_hz.size < args.modes:
-        # the default grid is converged to 0.1 % for the first 8 (tests/beam); above that,
-        # the grid must show it resolves what is asked for
-        from ringsuite.beam.convergence import converged_mode_count
-
-        ok = converged_mode_count(ring, args.bc, args.formulation, args.discretisation,
-                                  args.nodes, args.modes, shear=args.shear,
-                                  clamp_springs=clamp_springs_from_options(args))
-        if ok < args.modes:
-            raise RingsuiteError(
-                f"--modes {args.modes}: the {model.disc.name} grid ({model.ndof} DOF) resolves "
-                f"only the lowest {ok} elastic modes to 0.1 % (against a grid twice as fine); "
-                f"ask for --modes {ok} or less, or refine with --nodes")
+    t_solve = time.perf_counter() - t1
+    if result.frequencies_hz.size < args.modes:     # fewer modes than asked (a coarse grid)
+        check_beam_resolves(args.modes, ring, args.bc, args.formulation, args.discretisation,
+                            args.nodes, always=True, **grid)
     if plots.enabled:
         from ringsuite.report.plot_modes import plot_mode_shapes
 
@@ -120,6 +116,11 @@ def run(args: argparse.Namespace) -> int:
               f"{fr['radial']:>7.3f}  {fr['tangential']:>7.3f}  {fr['axial']:>7.3f}  "
               f"{fr['twist']:>7.3f}")
     return _finish(plots, anim, result, ring)
+
+
+def _nodes_named(args):
+    """A context that names ``--nodes N`` in the grid's errors (a no-op without it)."""
+    return naming("--nodes", str(args.nodes)) if args.nodes else nullcontext()
 
 
 def _clamp_note(model, springs: str | None) -> str:

@@ -228,6 +228,28 @@ def refinement_from_options(args: argparse.Namespace) -> tuple[float | None, int
     return args.tol, MAX_DOF if args.max_dof is None else args.max_dof
 
 
+def check_beam_resolves(n_modes: int, ring: Ring, bc: str, formulation: str,
+                        discretisation: str, nodes: int | None, *, always: bool = False,
+                        refine: str = ", or refine with --nodes", **model_options) -> None:
+    """Refuse ``--modes`` above what the beam grid resolves to 0.1 % (against a grid twice
+    as fine, :func:`ringsuite.beam.convergence.converged_mode_count`), before the solve
+    the modes were asked of. The default grid is converged for the lowest 8 (tests/beam):
+    the check runs above 8, or ``always``. ``refine`` ends the message (the option that
+    refines the grid, where the command has one)."""
+    if n_modes <= 8 and not always:
+        return
+    from ringsuite.beam.convergence import converged_mode_count
+
+    ok = converged_mode_count(ring, bc, formulation, discretisation, nodes, n_modes,
+                              **model_options)
+    if ok < n_modes:
+        grid = f"--nodes {nodes}" if nodes else "default"
+        raise RingsuiteError(
+            f"--modes {n_modes}: the {discretisation} beam grid ({grid}) resolves only the "
+            f"lowest {ok} elastic modes to 0.1 % (against a grid twice as fine); ask for "
+            f"--modes {ok} or less{refine}")
+
+
 def check_start_within_max_dof(ring: Ring, bc: str, mesh: str, max_dof: int,
                                n_arc: int | None = None) -> None:
     """Refuse a ``--max-dof`` below the DOF of the ``--mesh`` preset: ``--tol`` solves that

@@ -352,6 +352,8 @@ CASES = [
     ("bore-profile-too-large-named", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore",
                                       "89mm", "--bore-profile", "prof_huge.csv"], 2,
      ["--bore-profile prof_huge.csv", "of 13 orders", "closed gap allows"]),
+    ("compare-modes-beyond-beam-grid", ["compare", *RING, "--modes", "500"], 2,
+     ["--modes 500", "resolves only the lowest", "ask for --modes"]),
     ("reproduce-outside-a-checkout", ["reproduce", "--out", "rp"], 2,
      ["studies/paper.toml", "checkout", "--paper FILE"]),
     ("reproduce-list-names-a-missing-study", ["reproduce", "--paper", "set.toml", "--out",

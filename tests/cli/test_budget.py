@@ -21,6 +21,9 @@ CASES = [
     ("sweep-duration", ["sweep", *RING, "--duration", "1e6s", "--out", "s.h5"],
      ["--duration"]),
     ("modes-nodes", ["modes", *RING, "--nodes", "200000"], ["200000 nodes", "--nodes"]),
+    # the Lanczos basis of 2k + 1 vectors (a 4.70 GiB NumPy traceback before)
+    ("modes-modes", ["modes", *RING, "--nodes", "3000", "--modes", "5000"],
+     ["5000 modes", "--modes"]),
     ("fea-n-arc", ["fea", *RING, "--n-arc", "100000"], ["3D solid", "--n-arc"]),
     ("fea-size", ["fea", *RING, "--size", "0.01mm"], ["3D solid", "--size"]),
     ("compare-mesh", ["compare", *RING, "--mesh", "finer"], ["3D solid", "--mesh"]),
@@ -115,6 +118,8 @@ def test_estimates_follow_their_laws():
     assert 0.5 < budget.sweep_bytes(10.0, 8000.0, 2000.0) / 274e6 < 2
     assert 0.5 < budget.solid_bytes(86100) / 1004e6 < 2
     assert 0.5 < budget.beam_bytes(16000) / 1845e6 < 2
+    # 3000 elements, 5000 modes: ARPACK asked NumPy for a (63021, 10013) float64 basis
+    assert budget.beam_bytes(3000, 5000) - budget.beam_bytes(3000) > 63021 * 10013 * 8
     assert 0.5 < budget.section_bytes(3.486e-6, 1.067e-3, 1e-9) / 916e6 < 2
 
 
