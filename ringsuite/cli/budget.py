@@ -162,15 +162,16 @@ def beam_bytes(nodes: int, modes: int = 0) -> float:
     """Peak bytes of a beam model of ``nodes`` elements or grid points and the eigen solve
     of its lowest ``modes`` elastic modes (with the 6 rigid ones): ARPACK's Lanczos basis
     of ncv = max(2k + 1, 20) vectors of the model's DOF (``modes --nodes 3000 --modes
-    5000`` asked NumPy for 63,021 x 10,013 doubles, 4.70 GiB) plus its ncv² work arrays
-    and the k eigenvectors; every mode is the dense solve (n² for K, M and the vectors)."""
+    5000`` asked NumPy for 63,021 x 10,013 doubles, 4.70 GiB) plus its ncv (ncv + 8) work
+    array and the k eigenvectors; every mode is the dense solve (n² for K, M and the
+    vectors)."""
     n = BEAM_DOF_PER_NODE * nodes
     k = min(modes + 6, n) if modes else 0
     if k and k >= n - 1:
         eig = 3 * 8.0 * n * n
     else:
         ncv = min(max(2 * k + 1, 20), n) if k else 0
-        eig = 8.0 * (n * ncv + 3 * ncv * ncv + n * k)
+        eig = 8.0 * (n * ncv + ncv * (ncv + 8) + n * k)
     return BASE_BYTES + BEAM_BYTES_PER_NODE * nodes + eig
 
 

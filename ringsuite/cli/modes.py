@@ -54,9 +54,12 @@ def run(args: argparse.Namespace) -> int:
     anim = Plots.animations(args)
     in_bore = in_bore_requested(args)
     nodes = args.nodes or max(DEFAULT_SIZE_WARPING_CLAMP.values())
-    # --modes above 8 checks against a grid twice as fine
+    # --modes above 8 checks against a grid twice as fine; the modes' Lanczos basis is
+    # counted on a --nodes grid (the default grid's few DOF bound it, and --modes beyond
+    # what that grid resolves is refused before its solve: check_beam_resolves)
     budget.check(args, f"the beam model of {nodes} nodes and its {args.modes} modes",
-                 budget.beam_bytes(nodes * (2 if args.modes > 8 else 1), args.modes),
+                 budget.beam_bytes(nodes * (2 if args.modes > 8 else 1),
+                                   args.modes if args.nodes else 0),
                  "fewer --nodes or --modes")
     if in_bore:
         return run_in_bore(args, plots, anim)
