@@ -100,9 +100,15 @@ def _check_content(args, rec, responses: dict[str, str]) -> None:
     if args.excitation:
         signals.append((f"--excitation {args.excitation}", rec.columns["excitation"],
                         "H1 = S_xy/S_xx needs an excitation that moves in the band"))
-    for what, x, need in signals:
-        check_band_content(x, rec.sample_rate, args.band, what=f"{what} of {args.file}",
-                           need=need)
+    try:
+        for what, x, need in signals:
+            check_band_content(x, rec.sample_rate, args.band, what=f"{what} of {args.file}",
+                               need=need)
+    except RingsuiteError as exc:     # a record in s read with --time-units ms shows here
+        if "too short" not in str(exc) or args.time_units == "s":
+            raise
+        raise RingsuiteError(f"{args.file}: {exc} (--time-units {args.time_units} read its "
+                             f"time column as {args.time_units}: is it in s?)") from None
 
 
 def add_parser(subparsers) -> None:
@@ -197,11 +203,16 @@ def run(args) -> int:
                              f"({rec.t.size} samples in {args.file})")
     # the FFT is padded by 8 sigma_t of the lowest frequency (analysis/wavelet.py)
     pad = KERNEL_SIGMAS * args.n_cycles / (2 * math.pi * args.band[0]) * rec.sample_rate
+    span = rec.t.size / rec.sample_rate
+    short = "" if span * args.band[0] >= 1 else (
+        f"; the record ({span:.3g} s) is shorter than one period of F_LO {args.band[0]:g} Hz: "
+        + (f"are --time-units {args.time_units} right?" if args.time_units != "s" else
+           f"it shows frequencies above about {1 / span:.3g} Hz"))
     budget.check(args, f"the wavelet analysis of {rec.t.size} samples (padded by {pad:.3g} "
                        f"for --n-cycles {args.n_cycles:g} at {args.band[0]:g} Hz)",
                  budget.scalogram_bytes(rec.t.size + pad, len(rec.columns)),
                  "a shorter record (or a part of it), a smaller --n-cycles or a higher "
-                 "--band F_LO")
+                 "--band F_LO" + short)
     sig = {k: v for k, v in rec.columns.items() if k != "excitation"}
     progress(f"{len(sig)} response(s), {rec.t.size} samples at {rec.sample_rate:g} Hz")
     with phase_bars("analyse", quiet=args.quiet) as bars:   # a bar per phase; Ctrl-C at once
