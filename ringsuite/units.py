@@ -117,3 +117,22 @@ def parse_quantity(text: str | float, dimension: str) -> float:
 
 _EXAMPLE = {"length": "44.5mm", "pressure": "180GPa", "density": "7850kg/m3",
             "frequency": "2kHz", "time": "10s", "dimensionless": "0.3", "force": "20N"}
+
+
+#: Numbers written without units (SI) that no piston ring has, so that other units were
+#: likely meant: SI unit -> (is the value implausible, how to write other units). The
+#: largest rings are about 1 m across; no ring material or gas load is below 1 kPa, no
+#: ring material lighter than 100 kg/m^3.
+IMPLAUSIBLE_BARE = {
+    "m": (lambda v: v > 2.0, "e.g. 44.5mm"),
+    "Pa": (lambda v: 0 < v < 1e3, "e.g. 180GPa, 5bar"),
+    "kg/m^3": (lambda v: 0 < v < 100.0, "e.g. 7.85g/cm3"),
+}
+
+
+def implausible_bare(value: float, si_unit: str) -> str | None:
+    """How to write other units (``"e.g. 44.5mm"``) when ``value`` [``si_unit``], given
+    without units, is one no piston ring has (``44.5`` m, ``180`` Pa, ``7.85`` kg/m^3);
+    None when it is plausible (or negative: its own check refuses it)."""
+    rule = IMPLAUSIBLE_BARE.get(si_unit)
+    return rule[1] if rule and rule[0](value) else None

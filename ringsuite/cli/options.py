@@ -14,7 +14,7 @@ from ringsuite.cli.parser import fraction, positive_int
 from ringsuite.errors import RingsuiteError
 from ringsuite.materials import Material, material_from
 from ringsuite.ring import Ring, load_ring_properties
-from ringsuite.units import parse_quantity
+from ringsuite.units import implausible_bare, parse_quantity
 
 # The beam's and the solid's names (their option choices, MAX_DOF) are imported where an
 # option needs them: a command imports only the models it runs (`fea` no beam, `modes`
@@ -624,13 +624,9 @@ def naming(option: str, text: str):
         raise RingsuiteError(f"{option} {text}: {exc}") from None
 
 
-#: Bare numbers (read as SI) that no piston ring has, so that other units were likely
-#: meant: dimension -> (is it implausible, the SI unit, how to write the units).
-_BARE_IMPLAUSIBLE = {
-    "length": (lambda v: v > 2.0, "m", "e.g. 44.5mm"),          # the largest rings: ~1 m
-    "pressure": (lambda v: 0 < v < 1e3, "Pa", "e.g. 180GPa, 5bar"),  # (a negative value is
-    "density": (lambda v: 0 < v < 100.0, "kg/m3", "e.g. 7.85g/cm3"),  # refused anyway)
-}
+#: The SI unit of each dimension a bare number may be implausible in
+#: (:func:`ringsuite.units.implausible_bare`).
+_SI_UNIT = {"length": "m", "pressure": "Pa", "density": "kg/m^3"}
 
 #: The (option, text) pairs warned about in this run (``cli.main`` clears it).
 WARNED: set[tuple[str, str]] = set()
@@ -645,13 +641,14 @@ def option_quantity(option: str, text: str, dimension: str) -> float:
         value = parse_quantity(text, dimension)
     except RingsuiteError as exc:
         raise RingsuiteError(f"{option} {text}: {exc}") from None
-    rule = _BARE_IMPLAUSIBLE.get(dimension)
-    if rule and rule[0](value) and _is_bare(text) and (option, str(text)) not in WARNED:
+    unit = _SI_UNIT.get(dimension)
+    hint = implausible_bare(value, unit) if unit else None
+    if hint and _is_bare(text) and (option, str(text)) not in WARNED:
         import sys
 
         WARNED.add((option, str(text)))
-        print(f"warning: {option} {text} has no units: read as {value:g} {rule[1]} (bare "
-              f"numbers are SI); if other units were meant, write them ({rule[2]})",
+        print(f"warning: {option} {text} has no units: read as {value:g} {unit} (bare "
+              f"numbers are SI); if other units were meant, write them ({hint})",
               file=sys.stderr)
     return value
 

@@ -73,6 +73,7 @@ from ringsuite.study.grid import (
 )
 from ringsuite.study.key_lines import Locator
 from ringsuite.study.registry import CaseKind, ParamError, _suggest, get_case_kind
+from ringsuite.units import implausible_bare
 
 STUDY_KEYS = ("name", "kind", "kinds", "description", "outputs", "renderer", "order")
 TOP_KEYS = ("study", "defaults", "case", "sweep", "grid")
@@ -343,6 +344,7 @@ def _make_case(cid: Any, kind_name: str, params: dict, sources: dict, defaults: 
                 merged[k] = convert(v, kind.params[k], k)
             except ParamError as exc:
                 raise loc.error(src[k], f"{context}{exc}") from None
+            _warn_implausible(v, kind.params[k].unit, k, loc, src[k])
     try:
         if refs:   # check what can be checked now; the runner resolves the rest
             norm = {}
@@ -359,6 +361,18 @@ def _make_case(cid: Any, kind_name: str, params: dict, sources: dict, defaults: 
     units = kind.units({**norm, **refs})
     return CaseSpec(cid, kind_name, MappingProxyType(norm), MappingProxyType(units),
                     loc.line(*header), MappingProxyType(refs))
+
+
+def _warn_implausible(value: Any, unit: str, key: str, loc: Locator, keys: tuple) -> None:
+    """One warning for a plain number no piston ring has in SI (``R = 44.5``: 44.5 m; as
+    the command line's bare numbers, :func:`ringsuite.units.implausible_bare`)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return
+    hint = implausible_bare(float(value), unit)
+    if hint:
+        loc.warn(keys, f"{key} = {value!r} has no unit: read as {value:g} {unit} (plain "
+                       f"numbers are SI); if other units were meant, write them as a "
+                       f"string ({hint})")
 
 
 def resolve_case(case: CaseSpec, values: Mapping[str, Any], path: str) -> CaseSpec:

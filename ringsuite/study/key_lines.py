@@ -82,6 +82,16 @@ class Locator:
     def __init__(self, path: str, text: str) -> None:
         self.path = path
         self.lines = key_lines(text)
+        self.warned: set[tuple] = set()    # the warnings given (once per line and value)
+
+    def warn(self, keys: tuple, message: str) -> None:
+        """Print ``warning: path:line: message`` on stderr, once per line and message."""
+        import sys
+
+        where = (self.line(*keys), message)
+        if where not in self.warned:
+            self.warned.add(where)
+            print(f"warning: {self.path}:{where[0]}: {message}", file=sys.stderr)
 
     def line(self, *keys: Any) -> int:
         path = tuple(keys)

@@ -573,6 +573,6 @@ def test_a_bare_number_no_ring_has_is_used_as_si_and_said(capsys):
     assert "warning" not in err
     f_light, err = run("--rho", "7.85")
     assert [ln for ln in err.splitlines() if ln.startswith("warning:")] == [
-        "warning: --rho 7.85 has no units: read as 7.85 kg/m3 (bare numbers are SI); if other "
+        "warning: --rho 7.85 has no units: read as 7.85 kg/m^3 (bare numbers are SI); if other "
         "units were meant, write them (e.g. 7.85g/cm3)"]
     np.testing.assert_allclose(f_light / f_steel, np.sqrt(1000.0), rtol=1e-7)  # the solver

@@ -194,3 +194,28 @@ def test_toml_syntax_error_at_end_of_document_and_second_sweep_lines():
     """)
     with pytest.raises(RingsuiteError, match=r"<study>:8: sweep case n_modes=2, L=0.0: "):
         parse_study(text)
+
+
+def test_a_plain_number_no_ring_has_is_read_as_si_with_one_warning(capsys):
+    """``R = 44.5`` (millimetres meant?) is 44.5 m, as documented, with one warning naming
+    the file and line (a grid line once, not once per case); plausible values say nothing."""
+    text = textwrap.dedent("""\
+        [study]
+        name = "w"
+        kind = "beam_modes"
+        [[grid]]
+        section = "paper_table3"
+        R = [44.5, 0.0445]
+        gap = [12, 12]
+        zip = [["R", "gap"]]
+        """)
+    s = parse_study(text, "studies/w.toml")
+    assert [c.params["R"] for c in s.cases] == [44.5, 0.0445]     # the value is unchanged
+    warnings = [ln for ln in capsys.readouterr().err.splitlines() if ln.startswith("warning:")]
+    assert warnings == [
+        "warning: studies/w.toml:6: R = 44.5 has no unit: read as 44.5 m (plain numbers are "
+        "SI); if other units were meant, write them as a string (e.g. 44.5mm)",
+        "warning: studies/w.toml:7: gap = 12 has no unit: read as 12 m (plain numbers are "
+        "SI); if other units were meant, write them as a string (e.g. 44.5mm)"]
+    parse_study(text.replace("44.5, ", "").replace("[12, 12]", "[0.012]"), "studies/w.toml")
+    assert "warning" not in capsys.readouterr().err
