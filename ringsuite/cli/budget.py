@@ -44,6 +44,10 @@ BEAM_BYTES_PER_NODE = 120e3
 #: The 3D solid's estimates are the library's own, from its mesh and its factor's symbolic
 #: analysis (:mod:`ringsuite.solid.memory`), checked against :func:`memory_budget`.
 
+#: Beam DOF per element, at most (quintic Hermite with warping: 3,000 elements give 63,021
+#: DOF); the eigen solve's vectors are this long.
+BEAM_DOF_PER_NODE = 21
+
 #: Sweep: bytes per sample and kept mode (modal coordinates, velocities, stage forcing)
 #: and per sample for the rest (the responses, the scalograms of 300 frequencies stored
 #: decimated, H1, and the second reading of the response frequencies on 600 frequencies
@@ -123,9 +127,21 @@ def check(args: argparse.Namespace, what: str, nbytes: float, change: str) -> No
     memory_budget(args, change).check(what, nbytes)
 
 
-def beam_bytes(nodes: int) -> float:
-    """Peak bytes of a beam model of ``nodes`` elements or grid points."""
-    return BASE_BYTES + BEAM_BYTES_PER_NODE * nodes
+def beam_bytes(nodes: int, modes: int = 0) -> float:
+    """Peak bytes of a beam model of ``nodes`` elements or grid points and the eigen solve
+    of its lowest ``modes`` elastic modes (with the 6 rigid ones): ARPACK's Lanczos basis
+    of ncv = max(2k + 1, 20) vectors of the model's DOF (``modes --nodes 3000 --modes
+    5000`` asked NumPy for 63,021 x 10,013 doubles, 4.70 GiB) plus its ncv (ncv + 8) work
+    array and the k eigenvectors; every mode is the dense solve (n² for K, M and the
+    vectors)."""
+    n = BEAM_DOF_PER_NODE * nodes
+    k = min(modes + 6, n) if modes else 0
+    if k and k >= n - 1:
+        eig = 3 * 8.0 * n * n
+    else:
+        ncv = min(max(2 * k + 1, 20), n) if k else 0
+        eig = 8.0 * (n * ncv + ncv * (ncv + 8) + n * k)
+    return BASE_BYTES + BEAM_BYTES_PER_NODE * nodes + eig
 
 
 def sweep_bytes(duration: float, rate: float, cutoff_hz: float) -> float:

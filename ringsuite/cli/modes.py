@@ -14,6 +14,7 @@ from ringsuite.cli.budget import add_memory_option
 from ringsuite.cli.in_bore import add_in_bore_options, in_bore_requested, run_in_bore
 from ringsuite.cli.options import (
     add_ring_options,
+    check_beam_resolves,
     clamp_from_options,
     clamp_inputs,
     clamp_springs_from_options,
@@ -31,7 +32,6 @@ from ringsuite.cli.plots import (
     animate_modes,
     animation_paths,
 )
-from ringsuite.errors import RingsuiteError
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -54,32 +54,31 @@ def run(args: argparse.Namespace) -> int:
     anim = Plots.animations(args)
     in_bore = in_bore_requested(args)
     nodes = args.nodes or max(DEFAULT_SIZE_WARPING_CLAMP.values())
-    # --modes above 8 checks against a grid twice as fine
-    budget.check(args, f"the beam model of {nodes} nodes", budget.beam_bytes(
-        nodes * (2 if args.modes > 8 else 1)), "fewer --nodes")
+    # --modes above 8 checks against a grid twice as fine; the modes' Lanczos basis is
+    # counted on a --nodes grid (the default grid's few DOF bound it, and --modes beyond
+    # what that grid resolves is refused before its solve: check_beam_resolves)
+    budget.check(args, f"the beam model of {nodes} nodes and its {args.modes} modes",
+                 budget.beam_bytes(nodes * (2 if args.modes > 8 else 1),
+                                   args.modes if args.nodes else 0),
+                 "fewer --nodes or --modes")
     if in_bore:
         return run_in_bore(args, plots, anim)
     t0 = time.perf_counter()
     ring = ring_from_options(args)
-    with naming("--nodes", str(args.nodes)) if args.nodes else nullcontext():
+    grid = dict(shear=args.shear, clamp_springs=clamp_springs_from_options(args),
+                **clamp_from_options(args))
+    with _nodes_named(args):   # --modes the grid cannot resolve: refused before the solve
+        check_beam_resolves(args.modes, ring, args.bc, args.formulation, args.discretisation,
+                            args.nodes, **grid)
+    t1 = time.perf_counter()
+    with _nodes_named(args):
         model = build_model(ring, args.bc, args.formulation, args.discretisation, args.nodes,
-                            clamp_springs=clamp_springs_from_options(args), shear=args.shear,
-                            **clamp_from_options(args))
+                            **grid)
         result = solve_modes(model, args.modes)
-    t_solve = time.perf_counter() - t0
-    if args.modes > 8 or result.frequencies_hz.size < args.modes:
-        # the default grid is converged to 0.1 % for the first 8 (tests/beam); above that,
-        # the grid must show it resolves what is asked for
-        from ringsuite.beam.convergence import converged_mode_count
-
-        ok = converged_mode_count(ring, args.bc, args.formulation, args.discretisation,
-                                  args.nodes, args.modes, shear=args.shear,
-                                  clamp_springs=clamp_springs_from_options(args))
-        if ok < args.modes:
-            raise RingsuiteError(
-                f"--modes {args.modes}: the {model.disc.name} grid ({model.ndof} DOF) resolves "
-                f"only the lowest {ok} elastic modes to 0.1 % (against a grid twice as fine); "
-                f"ask for --modes {ok} or less, or refine with --nodes")
+    t_solve = time.perf_counter() - t1
+    if result.frequencies_hz.size < args.modes:     # fewer modes than asked (a coarse grid)
+        check_beam_resolves(args.modes, ring, args.bc, args.formulation, args.discretisation,
+                            args.nodes, always=True, **grid)
     if plots.enabled:
         from ringsuite.report.plot_modes import plot_mode_shapes
 
@@ -102,9 +101,7 @@ def run(args: argparse.Namespace) -> int:
         return _finish(plots, anim, result, ring)
     print(f"ring: R = {ring.radius * 1e3:.3f} mm (centroid), gap = {ring.gap * 1e3:.3f} mm, "
           f"L = {ring.length * 1e3:.2f} mm{free_shape_note(ring)}; {args.bc}"
-          + (f" (clamped arc {model.clamp_arc * 1e3:.3g} mm, "
-             + (f"foundation {model.foundation})" if model.foundation else "rigid)")
-             if model.clamp_arc else "")
+          + _clamp_note(model, args.clamp_springs)
           + f", {args.formulation} formulation, "
           f"{model.disc.name} ({model.ndof} DOF); material {ring.material.name or 'as given'} "
           f"(E {ring.material.E / 1e9:.4g} GPa, G {ring.material.G / 1e9:.4g} GPa, "
@@ -122,6 +119,22 @@ def run(args: argparse.Namespace) -> int:
               f"{fr['radial']:>7.3f}  {fr['tangential']:>7.3f}  {fr['axial']:>7.3f}  "
               f"{fr['twist']:>7.3f}")
     return _finish(plots, anim, result, ring)
+
+
+def _nodes_named(args):
+    """A context that names ``--nodes N`` in the grid's errors (a no-op without it)."""
+    return naming("--nodes", str(args.nodes)) if args.nodes else nullcontext()
+
+
+def _clamp_note(model, springs: str | None) -> str:
+    """`` (clamped arc 5 mm, rigid)``, `` (clamp springs u=1e6)``: the clamp the model
+    has, as the table's header says it (springs act at the clamp's end, s = arc)."""
+    at = f"clamp springs {springs}" if model.springs else ""
+    if not model.clamp_arc:
+        return f" ({at})" if at else ""
+    how = (f"foundation {model.foundation}" if model.foundation else   # (not both: the
+           f"{at} at its end" if at else "rigid")                          # model refuses)
+    return f" (clamped arc {model.clamp_arc * 1e3:.3g} mm, {how})"
 
 
 def _finish(plots: Plots, anim: Plots, result, ring) -> int:

@@ -14,7 +14,7 @@ from ringsuite.cli.parser import fraction, positive_int
 from ringsuite.errors import RingsuiteError
 from ringsuite.materials import Material, material_from
 from ringsuite.ring import Ring, load_ring_properties
-from ringsuite.units import parse_quantity
+from ringsuite.units import implausible_bare, parse_quantity
 
 # The beam's and the solid's names (their option choices, MAX_DOF) are imported where an
 # option needs them: a command imports only the models it runs (`fea` no beam, `modes`
@@ -226,6 +226,28 @@ def refinement_from_options(args: argparse.Namespace) -> tuple[float | None, int
         raise RingsuiteError(f"--max-dof {args.max_dof} bounds the refinement --tol climbs; "
                              "give --tol too, or drop --max-dof")
     return args.tol, MAX_DOF if args.max_dof is None else args.max_dof
+
+
+def check_beam_resolves(n_modes: int, ring: Ring, bc: str, formulation: str,
+                        discretisation: str, nodes: int | None, *, always: bool = False,
+                        refine: str = ", or refine with --nodes", **model_options) -> None:
+    """Refuse ``--modes`` above what the beam grid resolves to 0.1 % (against a grid twice
+    as fine, :func:`ringsuite.beam.convergence.converged_mode_count`), before the solve
+    the modes were asked of. The default grid is converged for the lowest 8 (tests/beam):
+    the check runs above 8, or ``always``. ``refine`` ends the message (the option that
+    refines the grid, where the command has one)."""
+    if n_modes <= 8 and not always:
+        return
+    from ringsuite.beam.convergence import converged_mode_count
+
+    ok = converged_mode_count(ring, bc, formulation, discretisation, nodes, n_modes,
+                              **model_options)
+    if ok < n_modes:
+        grid = f"--nodes {nodes}" if nodes else "default"
+        raise RingsuiteError(
+            f"--modes {n_modes}: the {discretisation} beam grid ({grid}) resolves only the "
+            f"lowest {ok} elastic modes to 0.1 % (against a grid twice as fine); ask for "
+            f"--modes {ok} or less{refine}")
 
 
 def check_start_within_max_dof(ring: Ring, bc: str, mesh: str, max_dof: int,
@@ -605,13 +627,42 @@ def naming(option: str, text: str):
         raise RingsuiteError(f"{option} {text}: {exc}") from None
 
 
+#: The SI unit of each dimension a bare number may be implausible in
+#: (:func:`ringsuite.units.implausible_bare`).
+_SI_UNIT = {"length": "m", "pressure": "Pa", "density": "kg/m^3"}
+
+#: The (option, text) pairs warned about in this run (``cli.main`` clears it).
+WARNED: set[tuple[str, str]] = set()
+
+
 def option_quantity(option: str, text: str, dimension: str) -> float:
     """``text`` of ``option`` read as a quantity of ``dimension`` [SI]; the error names the
-    option and its value (``--radius 44,5mm: cannot read ...``)."""
+    option and its value (``--radius 44,5mm: cannot read ...``). A bare number that no
+    piston ring has in SI (``--radius 44.5``: 44.5 m; ``--E 180``: 180 Pa; ``--rho 7.85``)
+    is used as given, with one ``warning:`` line on stderr saying how it was read."""
     try:
-        return parse_quantity(text, dimension)
+        value = parse_quantity(text, dimension)
     except RingsuiteError as exc:
         raise RingsuiteError(f"{option} {text}: {exc}") from None
+    unit = _SI_UNIT.get(dimension)
+    hint = implausible_bare(value, unit) if unit else None
+    if hint and _is_bare(text) and (option, str(text)) not in WARNED:
+        import sys
+
+        WARNED.add((option, str(text)))
+        print(f"warning: {option} {text} has no units: read as {value:g} {unit} (bare "
+              f"numbers are SI); if other units were meant, write them ({hint})",
+              file=sys.stderr)
+    return value
+
+
+def _is_bare(text) -> bool:
+    """True for a number written without units (``44.5``, ``1e3``)."""
+    try:
+        float(str(text))
+    except ValueError:
+        return False
+    return True
 
 
 def clamp_springs_from_options(args: argparse.Namespace) -> dict[str, float] | None:
@@ -633,6 +684,9 @@ def parse_key_values(text: str, what: str) -> dict[str, float]:
         key, sep, val = item.partition("=")
         if not sep:
             raise RingsuiteError(f"{what}: expected key=value, got {item!r}")
+        if key.strip() in out:
+            raise RingsuiteError(f"{what} {text}: {key.strip()} is given twice: which value "
+                                 "is meant? give it once")
         try:
             out[key.strip()] = float(val)
         except ValueError:

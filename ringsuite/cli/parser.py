@@ -33,18 +33,54 @@ from ringsuite.errors import RingsuiteError
 NEGATIVE_NUMBER = re.compile(r"^-\.?\d")
 
 
+#: Actions that may be given more than once (each occurrence adds, or ends the parse).
+_REPEATABLE = (argparse._AppendAction, argparse._AppendConstAction, argparse._CountAction,
+               argparse._ExtendAction, argparse._HelpAction, argparse._VersionAction,
+               argparse._SubParsersAction)
+
+_ONCE_CLASSES: dict[type, type] = {}
+
+
+def _once(cls: type) -> type:
+    """The subclass of action class ``cls`` that refuses a second, different occurrence
+    (``--units mm --units cm``, ``--shear --no-shear``): argparse keeps the last one and
+    drops the first silently. The same words twice are harmless and accepted."""
+    if cls not in _ONCE_CLASSES:
+        def __call__(self, parser, namespace, values, option_string=None):
+            given = (option_string, values)
+            first = parser._given.setdefault(self.dest, given)
+            if first != given:
+                def words(g):
+                    vals = g[1] if isinstance(g[1], list) else [] if g[1] is None else [g[1]]
+                    return " ".join([g[0] or self.dest, *map(str, vals)])
+                parser.error(f"argument {'/'.join(self.option_strings) or self.dest}: given "
+                             f"twice ({words(first)}, then {words(given)}): give it once")
+            cls.__call__(self, parser, namespace, values, option_string)
+
+        _ONCE_CLASSES[cls] = type(f"Once{cls.__name__}", (cls,), {"__call__": __call__})
+    return _ONCE_CLASSES[cls]
+
+
 class Parser(argparse.ArgumentParser):
-    """``argparse.ArgumentParser`` with negative numbers as values and usage errors as
-    :class:`RingsuiteError` (sub-parsers inherit the class)."""
+    """``argparse.ArgumentParser`` with negative numbers as values, an option given twice
+    with different values refused, and usage errors as :class:`RingsuiteError`
+    (sub-parsers inherit the class)."""
 
     def __init__(self, *args, **kwargs) -> None:
         super().__init__(*args, **kwargs)
         self._negative_number_matcher = NEGATIVE_NUMBER
+        self._given: dict[str, tuple] = {}
 
     def parse_known_args(self, args=None, namespace=None):
-        """Parse, then refuse an empty value (``--material=``, ``--out ""``): no option
-        of ringsuite means anything by an empty word, and some would fall back to their
+        """Parse, refusing an option given twice with different values (:func:`_once`),
+        then refuse an empty value (``--material=``, ``--out ""``): no option of
+        ringsuite means anything by an empty word, and some would fall back to their
         default silently."""
+        for action in self._actions:
+            if action.option_strings and not isinstance(action, _REPEATABLE) \
+                    and type(action) not in _ONCE_CLASSES.values():
+                action.__class__ = _once(type(action))
+        self._given = {}
         namespace, extras = super().parse_known_args(args, namespace)
         for action in self._actions:
             value = getattr(namespace, action.dest, None)
@@ -55,6 +91,41 @@ class Parser(argparse.ArgumentParser):
                 self.error(f"argument {name}: an empty value" + (
                     " (give one, or leave the option out)" if action.option_strings else ""))
         return namespace, extras
+
+    def parse_args(self, args=None, namespace=None):
+        """Parse; words no option takes are refused by the command they were given to
+        (``'ringsuite compare --help' lists the options``), with the nearest option's name
+        when one is close (``--radius-ise``: did you mean --radius-is?)."""
+        namespace, extras = self.parse_known_args(args, namespace)
+        if extras:
+            parser = self._command_parser(namespace)
+            parser.error(f"unrecognized arguments: {' '.join(extras)}"
+                         + parser._nearest_options(extras))
+        return namespace
+
+    def _command_parser(self, namespace) -> Parser:
+        """The (sub-)parser of the command ``namespace`` was parsed for (self at the
+        top)."""
+        for action in self._actions:
+            if isinstance(action, argparse._SubParsersAction):
+                chosen = action.choices.get(getattr(namespace, action.dest, None) or "")
+                if isinstance(chosen, Parser):
+                    return chosen._command_parser(namespace)
+        return self
+
+    def _nearest_options(self, extras: list[str]) -> str:
+        """`` (did you mean --x?)`` for the first unknown ``--word`` close to an option of
+        this parser (difflib ratio >= 0.88: ``--jsn`` -> ``--json``, not ``--nodes`` ->
+        ``--modes``, a different option), else empty."""
+        import difflib
+
+        known = [o for a in self._actions for o in a.option_strings if o.startswith("--")]
+        for word in extras:
+            if word.startswith("--"):
+                near = difflib.get_close_matches(word.split("=", 1)[0], known, n=1, cutoff=0.88)
+                if near:
+                    return f" (did you mean {near[0]}?)"
+        return ""
 
     def error(self, message: str):
         """Raise the usage error as one :class:`RingsuiteError` naming the command."""

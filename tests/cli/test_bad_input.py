@@ -100,8 +100,20 @@ CASES = [
                                                                              "0..360"]),
           (["--contour", "rec.csv", "--ft", "5N"], ["--contour gives the free shape"]),
           (["--contour", "noformat.csv"], ["noformat.csv", "format"]),
-          (["--contour", "noformat.csv", "--bore=-89mm"], ["--bore", "positive"]),
       ])],
+    ("free-shape-negative-bore", ["free-shape", *FS[:2], "--contour", "noformat.csv",
+                                  "--bore=-89mm"], 2, ["--bore", "positive"]),
+    # issue 20, third batch: an option given twice with different values (argparse kept the
+    # last one silently)
+    ("option-given-twice", ["free-shape", *FS, "--bore", "90mm", "--closed-gap", "0.3mm",
+                            "--ft", "5N"], 2,
+     ["--bore", "given twice", "--bore 89mm, then --bore 90mm"]),
+    ("shear-and-no-shear", ["modes", *RING, "--shear", "--no-shear"], 2,
+     ["--shear/--no-shear", "given twice"]),
+    ("key-given-twice", ["free-shape", *FS, "--closed-gap", "0.3mm", "--ft", "5N", "--pattern",
+                         "fourier:c2=0.1,c2=0.2"], 2, ["--pattern", "c2 is given twice"]),
+    ("spring-given-twice", ["modes", *RING, "--bc", "clamped-free", "--clamp-springs",
+                            "u=1,u=2"], 2, ["--clamp-springs u=1,u=2", "u is given twice"]),
     # ringsuite bore: the ring in its bore (docs/bore.md)
     ("bore-too-small", ["bore", *BORE_RING, "--radius", "50mm", "--bore", "89mm"], 2,
      ["bore 89 mm", "tips would overlap"]),
@@ -321,6 +333,42 @@ CASES = [
      ["--response-units kg"]),
     ("analyse-band-reversed", ["analyse", "rec.csv", "--response", "y", "--band", "100", "1",
                                "--no-modes"], 2, ["--band 100 1 Hz", "F_LO < F_HI"]),
+    # issue 20, the third batch (a new user again): readers name the dataset, the row and
+    # the column; a record too short or a signal without content is refused before the work
+    ("record-text-dataset", ["analyse", "text.h5", "--response", "y"], 2,
+     ["text.h5", "dataset 'y'", "not numbers"]),
+    ("record-2d-dataset", ["analyse", "twod.h5", "--response", "y"], 2,
+     ["twod.h5", "dataset 'y'", "shape (2000, 2)"]),
+    ("record-time-backwards-names-row", ["analyse", "back.csv", "--response", "y",
+                                         "--no-modes"], 2,
+     ["back.csv", "time column 't'", "data row 6"]),
+    ("analyse-constant-response", ["analyse", "const.csv", "--response", "x", "--no-modes"], 2,
+     ["--response x of const.csv", "no content", "constant"]),
+    ("analyse-s-read-as-ms", ["analyse", "rec.csv", "--response", "y", "--time-units", "ms",
+                              "--no-modes"], 2,
+     ["rec.csv", "(0.002 s) is too short for the band", "--time-units ms", "is it in s?"]),
+    ("sweep-duration-too-short", ["sweep", *RING, "--duration", "10ms", "--rate", "1kHz",
+                                  "--out", "s.h5"], 2,
+     ["--duration 0.01 s", "10 samples", "125 Hz", "lengthen --duration"]),
+    ("sweep-duration-few-samples", ["sweep", *RING, "--duration", "5ms", "--rate", "1kHz",
+                                    "--out", "s.h5"], 2,
+     ["--duration 0.005 s", "at least 8", "lengthen --duration"]),
+    ("unknown-option-names-command", ["compare", *RING, "--nodes", "3"], 2,
+     ["--nodes 3", "'ringsuite compare --help'"]),
+    ("unknown-option-nearest", ["modes", *RING, "--jsn"], 2,
+     ["--jsn", "did you mean --json?", "'ringsuite modes --help'"]),
+    ("bore-profile-too-large-named", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore",
+                                      "89mm", "--bore-profile", "prof_huge.csv"], 2,
+     ["--bore-profile prof_huge.csv", "of 13 orders", "closed gap allows"]),
+    ("compare-modes-beyond-beam-grid", ["compare", *RING, "--modes", "500"], 2,
+     ["--modes 500", "resolves only the lowest", "ask for --modes"]),
+    ("reproduce-outside-a-checkout", ["reproduce", "--out", "rp"], 2,
+     ["studies/paper.toml", "checkout", "--paper FILE"]),
+    ("reproduce-list-names-a-missing-study", ["reproduce", "--paper", "set.toml", "--out",
+                                              "rp"], 2,
+     ["set.toml", "nosuch.toml: no such file"]),
+    ("grid-range-equal-ends", ["study", "equal.toml", "--out", "res", "--quiet"], 2,
+     ["equal.toml:5", "from and to are the same value"]),
     # a ring of 261 mm in an 89 m bore: NaN line loads with exit 0 before
     ("bore-far-too-large", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89"], 2,
      ["bore 89000 mm is too large", "does not press"]),
@@ -342,6 +390,8 @@ def _inputs(d):
     rows = [f"{a},44.5\n" for a in range(0, 360, 10)]          # 36 rows from line 3
     (d / "prof_order.csv").write_text("# units: mm\nangle_deg, r_mm\n" + "".join(
         [*rows[:5], rows[3], *rows[5:]]))
+    (d / "prof_huge.csv").write_text("# units: mm\n# values: deviation\n" + "".join(
+        f"{a},{50 if a == 90 else 0.001}\n" for a in range(0, 360, 10)))
     (d / "prof_sparse.csv").write_text("# units: mm\n" + "".join(rows[:20] + rows[22:]))
     (d / "prof_radius.csv").write_text("# units: mm\n# values: radius\n" + "".join(
         [*rows[:2], "20,-44.5\n", *rows[3:]]))
@@ -351,6 +401,15 @@ def _inputs(d):
                     ("zero", np.zeros_like(t))):
         np.savetxt(d / f"{name}.csv", np.column_stack([t, x, y]), delimiter=",",
                    header="t,x,y", comments="")
+    import h5py
+
+    with h5py.File(d / "text.h5", "w") as f:
+        f["t"], f["y"] = t, np.array([b"a"] * t.size)
+    with h5py.File(d / "twod.h5", "w") as f:
+        f["t"], f["y"] = t, np.column_stack([y, y])
+    back = np.column_stack([t, y])
+    back[5, 0] = back[3, 0]
+    np.savetxt(d / "back.csv", back, delimiter=",", header="t,y", comments="")
     (d / "huge.csv").write_text("# units: m\n0,0\n1e200,0\n1e200,1e200\n0,1e200\n")
     rows = np.column_stack([t[:20], y[:20]])
     rows[6, 1] = np.nan
@@ -371,6 +430,10 @@ def _inputs(d):
                header="t,y", comments="")
     (d / "dupcol.csv").write_text("t,y,y\n" + "".join(f"{a},{b},{b}\n" for a, b in
                                                        zip(t[:40], y[:40], strict=True)))
+    (d / "set.toml").write_text(f'[reproduce]\nstudies = ["{STUDIES / "euler_check.toml"}", '
+                                '"nosuch.toml"]\n')
+    (d / "equal.toml").write_text('[study]\nname = "eq"\nkind = "euler_beam"\n[[grid]]\n'
+                                  'L = {from = 0.2, to = 0.2, steps = 3}\n')
     (d / "typo.toml").write_text('[study]\nname = "typo"\nkind = "beam_modes"\n\n[[case]]\n'
                                  'id = "a"\nsection = "paper_tabel3"\nR = 44.5e-3\n'
                                  'gap = 12e-3\n')
@@ -504,3 +567,23 @@ def test_ctrl_c_inside_a_long_solid_solve_acts_within_two_seconds():
     assert "Traceback" not in err
     assert [ln for ln in err.splitlines() if ln.startswith("error:")] == \
         ["error: interrupted (Ctrl-C)"]
+
+
+def test_a_bare_number_no_ring_has_is_used_as_si_and_said(capsys):
+    """``--rho 7.85`` (g/cm³ meant?) is read as 7.85 kg/m³, as documented, with one
+    ``warning:`` line saying so; the value used is the one said: f ∝ ρ^-1/2, so the
+    frequencies are √1000 times those of 7850 kg/m³. A plausible bare number says nothing."""
+    base = ["modes", *RING, "--modes", "3", "--json"]
+
+    def run(*extra):
+        assert main([*base, *extra]) == 0
+        out, err = capsys.readouterr()
+        return np.array([m["frequency_hz"] for m in json.loads(out)["results"]["modes"]]), err
+
+    f_steel, err = run("--rho", "7850")
+    assert "warning" not in err
+    f_light, err = run("--rho", "7.85")
+    assert [ln for ln in err.splitlines() if ln.startswith("warning:")] == [
+        "warning: --rho 7.85 has no units: read as 7.85 kg/m^3 (bare numbers are SI); if other "
+        "units were meant, write them (e.g. 7.85g/cm3)"]
+    np.testing.assert_allclose(f_light / f_steel, np.sqrt(1000.0), rtol=1e-7)  # the solver
