@@ -10,6 +10,7 @@ at the reference's round-off) are drawn as such by :func:`plot_floored`.
 from __future__ import annotations
 
 import math
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -207,7 +208,13 @@ def snap_figure(fig, dpi: float) -> None:
         for grid, get, set_ in ((gx, ax.get_xlim, ax.set_xlim), (gy, ax.get_ylim, ax.set_ylim)):
             if math.isfinite(grid.step):
                 lo, hi = grid(list(get()))
-                set_(float(lo), float(hi), auto=False)
+                with warnings.catch_warnings():
+                    # a constant curve (to its round-off) collapses onto one grid value:
+                    # matplotlib then widens the axis around it, as it does for any
+                    # constant; that value is on the grid, so is the widening
+                    warnings.filterwarnings("ignore", "Attempting to set identical",
+                                            UserWarning)
+                    set_(float(lo), float(hi), auto=False)
 
 
 __all__ = ["BELOW_FLOOR_STYLE", "GRID_LEVEL", "GRID_PX", "figure_metadata", "floor_line",

@@ -137,3 +137,27 @@ def test_a_value_on_a_grid_tie_goes_one_way():
     assert len(set(grid(x))) == 1
     log = _Grid("log", 1e-7, 1e-1, 600.0)
     assert len(set(log(1e-6 * (1.0 + np.array([-3e-12, 3e-12]))))) == 1
+
+
+def test_a_constant_curve_gets_the_same_axis_from_any_round_off(tmp_path):
+    """|H1| of a response 3x its excitation is 3 to round-off: its y-limits span 1e-15, the
+    grid snaps both ends onto one value (matplotlib warned of a singular axis and widened
+    it). The widening is matplotlib's around the snapped value, without the warning, and the
+    same bytes whatever the round-off."""
+    import warnings
+
+    from matplotlib.figure import Figure
+
+    f = np.linspace(1.0, 100.0, 200)
+    out = []
+    for noise in (1e-15, -2e-15):
+        fig = Figure(figsize=(6, 4))
+        ax = fig.subplots()
+        ax.semilogy(f, 3.0 * (1.0 + noise * np.sin(f)))
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            save_figure(fig, tmp_path / f"flat{noise}.png")
+        lo, hi = ax.get_ylim()
+        assert lo < 3.0 < hi
+        out.append((tmp_path / f"flat{noise}.png").read_bytes())
+    assert out[0] == out[1]
