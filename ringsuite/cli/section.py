@@ -45,34 +45,49 @@ def add_parser(subparsers) -> None:
 
 
 def _table(props) -> str:
+    """The properties for people, to the digits the method determines (the report's section
+    table's rules, :func:`ringsuite.report.section.section_rows`): the exact polygon
+    integrals to fixed decimals in mm (a round-off Iyz of 3e-17 mm⁴ prints 0.00000), J, the
+    shear centre and Is to the digits their error bounds give; --json keeps the SI values."""
+    from ringsuite.report.numbers import fixed, to_error
+
     mm, mm2, mm4 = 1e3, 1e6, 1e12
     yc, zc = props.centroid
     ys, zs = props.shear_centre
     yt, zt = props.shear_centre_trefftz
+    ey, ez = (mm * e for e in props.shear_centre_error_estimate)
+    ya, za = mm * props.y_alpha, mm * props.z_alpha
+    e_is = 2 * mm2 * props.area * (abs(ya) * ey + abs(za) * ez)
+    e_j = mm4 * props.J_error_estimate
+    rel = props.J_error_estimate / props.J
     rows = [
-        ("area A", f"{props.area * mm2:.6g}", "mm²"),
-        ("centroid (y, z)", f"({yc * mm:.6g}, {zc * mm:.6g})", "mm"),
-        ("Iyy = ∫z² dA", f"{props.Iyy * mm4:.6g}", "mm⁴"),
-        ("Izz = ∫y² dA", f"{props.Izz * mm4:.6g}", "mm⁴"),
-        ("Iyz = ∫yz dA", f"{props.Iyz * mm4:.6g}", "mm⁴"),
-        ("I11 (major)", f"{props.I11 * mm4:.6g}", "mm⁴"),
-        ("I22 (minor)", f"{props.I22 * mm4:.6g}", "mm⁴"),
-        ("principal angle", f"{math.degrees(props.principal_angle):.6g}", "deg"),
-        ("torsion constant J", f"{props.J * mm4:.7g}", "mm⁴"),
-        ("  J error estimate", f"{props.J_error_estimate / props.J:.1e}", "relative"),
-        ("  dJ_dk (ring: J + dJ_dk/R)", f"{props.dJ_dk * 1e15:.6g}", "mm⁵"),
-        ("shear centre (y, z)", f"({ys * mm:.6g}, {zs * mm:.6g})", "mm"),
-        ("  Trefftz (y, z)", f"({yt * mm:.6g}, {zt * mm:.6g})", "mm"),
-        ("y_alpha, z_alpha", f"({props.y_alpha * mm:.6g}, {props.z_alpha * mm:.6g})", "mm"),
-        ("Is (about shear centre)", f"{props.Is * mm4:.6g}", "mm⁴"),
+        ("area A", fixed(props.area * mm2, 6), "mm²"),
+        ("centroid (y, z)", f"({fixed(yc * mm, 6)}, {fixed(zc * mm, 6)})", "mm"),
+        ("Iyy = ∫z² dA", fixed(props.Iyy * mm4, 6), "mm⁴"),
+        ("Izz = ∫y² dA", fixed(props.Izz * mm4, 6), "mm⁴"),
+        ("Iyz = ∫yz dA", fixed(props.Iyz * mm4, 6, sign=True), "mm⁴"),
+        ("I11 (major)", fixed(props.I11 * mm4, 6), "mm⁴"),
+        ("I22 (minor)", fixed(props.I22 * mm4, 6), "mm⁴"),
+        ("principal angle", fixed(math.degrees(props.principal_angle), 4), "deg"),
+        ("torsion constant J", to_error(props.J * mm4, e_j, 7), "mm⁴"),
+        ("  J error estimate", f"{rel:.1e}", "relative"),
+        ("  dJ_dk (ring: J + dJ_dk/R)", to_error(props.dJ_dk * 1e15, rel * props.J * mm4, 7,
+                                                 sign=True), "mm⁵"),
+        ("shear centre (y, z)", f"({to_error(ys * mm, ey, 6)}, {to_error(zs * mm, ez, 6)})",
+         "mm"),
+        ("  Trefftz (y, z)", f"({to_error(yt * mm, ey, 6)}, {to_error(zt * mm, ez, 6)})", "mm"),
+        ("y_alpha, z_alpha", f"({to_error(ya, ey, 6, sign=True)}, "
+                             f"{to_error(za, ez, 6, sign=True)})", "mm"),
+        ("Is (about shear centre)", to_error(props.Is * mm4, e_is, 6), "mm⁴"),
         ("warping constant Gamma", f"{props.Gamma * 1e18:.6g}", "mm⁶"),
         ("shear area y (radial)", f"{props.shear_area_y * mm2:.6g}", "mm²"),
         ("shear area z (axial)", f"{props.shear_area_z * mm2:.6g}", "mm²"),
-        ("  shear coupling", f"{props.shear_coupling:.3g}", ""),
+        ("  shear coupling", to_error(props.shear_coupling, rel, 6, sign=True), ""),
         ("mesh", f"{props.mesh_elements} P2 triangles, {props.mesh_nodes} nodes", ""),
     ]
     width = max(len(r[0]) for r in rows)
-    lines = [f"section {props.name}  (nu = {props.nu:g}; SI values with --json)"]
+    lines = [f"section {props.name}  (nu = {props.nu:g}; to the digits the method determines; "
+             f"SI values with --json)"]
     lines += [f"  {name:<{width}}  {value}  {unit}".rstrip() for name, value, unit in rows]
     return "\n".join(lines)
 

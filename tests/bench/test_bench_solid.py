@@ -67,6 +67,7 @@ def test_closed_ring_hoppe_fine():
     br, ha, radius, mat = 1e-3, 1.5e-3, 40e-3, Material()
     res = solid_modes(
         Ring.from_section(Section.rectangle(br, ha), radius, 0.0),
+        "closed",
         n_modes=12,
         size=br / 2,
         n_arc=144,

@@ -27,6 +27,24 @@ def test_table_shows_gamma_and_shear_areas(capsys):
     assert "shear area y (radial)" in out and "shear area z (axial)" in out
 
 
+def test_table_prints_what_the_method_determines(capsys):
+    """The rectangle, symmetric about both axes through its centroid: Iyz = 0 and the shear
+    centre at the centroid (closed forms). Their computed values are round-off (Iyz 3e-17
+    mm⁴, y_alpha 2e-9 mm: the table printed them so) and the table shows zeros; J to the
+    digits its error estimate determines (the JSON keeps the SI values)."""
+    assert main(["section", str(LIBRARY / "paper_rectangle.json"), "--rtol", "1e-4"]) == 0
+    rows = {line[:31].strip(): line[31:].strip() for line in
+            capsys.readouterr().out.splitlines()[1:]}
+    assert rows["Iyz = ∫yz dA"] == "+0.000000  mm⁴"
+    alpha, unit = rows["y_alpha, z_alpha"].rsplit(maxsplit=1)
+    assert unit == "mm" and [float(v) for v in alpha.strip("()").split(",")] == [0.0, 0.0]
+    assert "e-" not in alpha
+    assert rows["centroid (y, z)"] == "(1.622000, 0.533500)  mm"
+    assert "e-" not in rows["shear coupling"]
+    j, unit = rows["torsion constant J"].split()
+    assert unit == "mm⁴" and len(j.split(".")[1]) < 7      # rtol 1e-4: fewer decimals
+
+
 def test_table_output_and_units_flag(capsys):
     bevel = str(LIBRARY / "internal_bevel.csv")
     assert main(["section", bevel, "--units", "mm", "--rtol", "1e-4"]) == 0
