@@ -13,6 +13,7 @@ from ringsuite.cli import budget
 from ringsuite.cli.budget import add_memory_option
 from ringsuite.cli.in_bore import add_in_bore_options, in_bore_requested, run_in_bore
 from ringsuite.cli.options import (
+    add_quiet_option,
     add_ring_options,
     check_beam_resolves,
     clamp_from_options,
@@ -21,6 +22,7 @@ from ringsuite.cli.options import (
     free_shape_note,
     json_document,
     naming,
+    progress_printer,
     ring_from_options,
     ring_inputs,
 )
@@ -45,6 +47,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     add_plot_option(p, "PREFIX-modes.png (the mode shapes, up to 6)")
     add_animate_option(p)
     add_memory_option(p)
+    add_quiet_option(p)
     add_in_bore_options(p)
     p.set_defaults(func=run)
 
@@ -74,6 +77,9 @@ def run(args: argparse.Namespace) -> int:
     with _nodes_named(args):
         model = build_model(ring, args.bc, args.formulation, args.discretisation, args.nodes,
                             **grid)
+        progress_printer(args, "modes")(
+            f"solving the beam model ({model.disc.ndof:,} DOF) for its {args.modes} lowest "
+            f"modes ...")
         result = solve_modes(model, args.modes)
     t_solve = time.perf_counter() - t1
     if result.frequencies_hz.size < args.modes:     # fewer modes than asked (a coarse grid)

@@ -524,7 +524,8 @@ def test_closed_pipe_exits_quietly():
 
     The reader goes away before the command writes (``head`` after its line, here at
     once, so that the write surely meets the closed pipe)."""
-    p = subprocess.Popen(_cli("modes", *RING), stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    p = subprocess.Popen(_cli("modes", *RING, "--quiet"), stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE)
     p.stdout.close()
     err = p.stderr.read().decode()
     assert p.wait(timeout=120) == 141

@@ -367,7 +367,7 @@ def _variants() -> dict:
         "free-shape": _free_shape_rows(),
         "bore": _bore_rows(),
     }
-    for cmd in ("section", "fea", "compare", "sweep", "analyse"):
+    for cmd in ("section", "modes", "fea", "compare", "sweep", "analyse"):
         v[cmd]["--quiet"] = [(sub(BASE[cmd], "--quiet"), QUIET)]
     for cmd in ("section", "modes", "fea", "compare", "sweep", "analyse"):
         v[cmd]["--max-memory"] = [(sub(BASE[cmd], "--max-memory", "1MB"),
