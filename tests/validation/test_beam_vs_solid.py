@@ -32,10 +32,12 @@ def test_fifteen_degree_keystone_clamped_within_0p3_percent():
     """The 15° double keystone, clamped: its shear flow lies outward, so the curved bar
     twists more easily than the straight one (dJ_dk/R = −0.8 % of J). Without that term
     and the clamp's resolved warping layer the beam was +0.42 % on out-of-plane mode 2;
-    the solid is refined to 5e-4 (72 000 DOF). Both beams, the default (shear-deformable)
-    and the classical one, against the one solid."""
+    the solid is refined to 1e-3 (71 280 DOF, its worst estimate 5.4e-4, a fifth of
+    the 3e-3 asserted; at tol 5e-4 that estimate stopped the ladder at max_dof, unconverged,
+    since session 7's estimates). Both beams, the default (shear-deformable) and the
+    classical one, against the one solid (measured −0.15…0.00 %)."""
     pairs = compare_beam_solid(library_section("keystone_15"), 42.878e-3, 11.92e-3,
-                               "clamped-free", n_beam=6, mesh="medium", tol=5e-4,
+                               "clamped-free", n_beam=6, mesh="medium", tol=1e-3,
                                max_dof=80_000)
     assert pairs.solid_estimate["converged"]
     classical = pair_with_solid(pairs.beam.extras.model.ring, "clamped-free", pairs.solid, 6,
