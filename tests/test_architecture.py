@@ -7,7 +7,7 @@ from tests.paths import REPO
 
 #: Rank of each room; the top-level vocabulary is rank 0 (errors, which all raise, below it).
 RANK = {"errors": -1, "perturb": -0.5, "units": 0, "display": 0, "materials": 0, "paper": 0,
-        "eta": 0, "memory": 0,
+        "resources": 0,
         "section": 1, "free_shape": 1.5,  # the free shape: read by ring, reads section
         "ring": 2, "modal": 3, "beam": 4, "solid": 4,
         "bore": 4.5,  # the ring in its bore: builds the beam's K, before dynamics

@@ -36,9 +36,9 @@ from scipy.interpolate import CubicSpline
 from ringsuite.bore.modes import InBoreSettings
 from ringsuite.bore.solid_check import fibre_eigenstrain, free_curvature, installed_circle_ring
 from ringsuite.errors import RingsuiteError
-from ringsuite.memory import MemoryBudget, budget_or_default, resident_bytes
 from ringsuite.modal.result import ModalResult
 from ringsuite.modal.solve import solve_eigenproblem
+from ringsuite.resources.memory import MemoryBudget, budget_or_default, resident_bytes
 from ringsuite.solid.elements import gll_points, lagrange_line
 from ringsuite.solid.loads import (
     _cell_edges,
@@ -406,7 +406,7 @@ def solid_in_bore_modes(inst, installed, n_modes: int = 8, *, spec: MeshSpec | N
     Arguments as :func:`ringsuite.bore.modes.in_bore_modes`; ``spec`` the solid's mesh
     (default rung 1); ``contact``: the liner over the running face's height (``face``,
     k / h_f) or on the beam's contact line (``line``). ``model = "solid"``; ``bc`` the
-    reference solid's. ``memory`` (None: :func:`ringsuite.memory.default_budget`): before
+    reference solid's. ``memory`` (None: :func:`ringsuite.resources.memory.default_budget`): before
     the mesh is swept, :data:`IN_BORE_MEMORY_FACTOR` times the free solid's planned heap
     (:func:`ringsuite.solid.memory.plan_solid`) is checked against it, and the eigen
     solve's factorisation before its numeric phase.
@@ -415,8 +415,8 @@ def solid_in_bore_modes(inst, installed, n_modes: int = 8, *, spec: MeshSpec | N
     ------
     RingsuiteError
         Without a liner stiffness, on a section without a cylindrical running face, or when
-        the pre-stressed solid is unstable (ω² < 0); :class:`ringsuite.memory.MemoryBudgetError`
-        above ``memory``.
+        the pre-stressed solid is unstable (ω² < 0);
+        :class:`ringsuite.resources.memory.MemoryBudgetError` above ``memory``.
     """
     k = stiffness if stiffness is not None else installed.bore.contact_stiffness
     if k is None:

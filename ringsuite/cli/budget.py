@@ -14,7 +14,7 @@ the user's call with ``--max-memory``). Only the CLI calls them. The 3D solid is
 exception: its peak depends on its factor's fill, which the library plans from the mesh
 and checks itself before each allocation (:mod:`ringsuite.solid.memory`,
 :func:`ringsuite.modal.factor.factorize`), against the budget :func:`memory_budget` builds
-here (one :class:`ringsuite.memory.MemoryBudget`, ``--max-memory`` and the options to
+here (one :class:`ringsuite.resources.memory.MemoryBudget`, ``--max-memory`` and the options to
 change as its advice).
 """
 
@@ -25,7 +25,7 @@ import math
 import re
 
 from ringsuite.errors import RingsuiteError
-from ringsuite.memory import (  # noqa: F401 (the budget's parts, read here by the tests)
+from ringsuite.resources.memory import (  # noqa: F401 (the budget's parts, read here by the tests)
     DEFAULT_FRACTION,
     MemoryBudget,
     _address_space_left,
@@ -101,7 +101,7 @@ def budget(args: argparse.Namespace) -> float:
 
 
 def memory_budget(args: argparse.Namespace, advice: str | None = None) -> MemoryBudget:
-    """The run's :class:`~ringsuite.memory.MemoryBudget`: ``--max-memory``, else
+    """The run's :class:`~ringsuite.resources.memory.MemoryBudget`: ``--max-memory``, else
     :data:`DEFAULT_FRACTION` of the available memory; ``advice`` names the options that
     make a refused step fit (the library's words otherwise). The library checks its own
     large steps against it (the 3D solid's matrices and factor)."""

@@ -7,7 +7,7 @@ CHOLMOD's supernodal Cholesky (``scikit-sparse``, optional), rslab's supernodal 
 x = A⁻¹ b, the name of the factorisation that ran and its factor's size.
 
 **Memory before the numeric factorisation.** With a ``memory`` budget
-(:class:`ringsuite.memory.MemoryBudget`; None: the default share of the available memory)
+(:class:`ringsuite.resources.memory.MemoryBudget`; None: the default share of the available memory)
 the factorisation's peak is estimated before its numeric phase and refused above the
 budget: the process's resident size now (which holds A, M and whatever the caller keeps)
 plus the factorisation's own heap, plus the caller's ``workspace_bytes`` (the Lanczos
@@ -27,8 +27,8 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from ringsuite.errors import RingsuiteError
-from ringsuite.memory import MemoryBudget, budget_or_default, format_bytes, resident_bytes
 from ringsuite.modal.storage import full_from_lower, permuted_lower
+from ringsuite.resources.memory import MemoryBudget, budget_or_default, format_bytes, resident_bytes
 
 #: Bytes added to every estimate of a factorisation's peak: the allocator's and NumPy's
 #: small temporaries no plan counts (the rectangle's 2 772-DOF rung peaked 2 MB above
@@ -312,9 +312,9 @@ def factorize(held: list, factorization: str, memory: MemoryBudget | None = None
     values alone (:func:`_ldlt_factor`). SuperLU: A mirrored to the whole matrix, COLAMD.
 
     Before each numeric factorisation the process's peak is estimated and checked against
-    ``memory`` (None: :func:`ringsuite.memory.default_budget`): the resident size now, the
+    ``memory`` (None: :func:`ringsuite.resources.memory.default_budget`): the resident size now, the
     factorisation's heap (the module docstring) and the caller's ``workspace_bytes`` [B];
-    above it a :class:`ringsuite.memory.MemoryBudgetError`. ``report`` (a dict) gets
+    above it a :class:`ringsuite.resources.memory.MemoryBudgetError`. ``report`` (a dict) gets
     that estimate, ``memory_estimate_bytes`` [B].
     """
     budget = budget_or_default(memory)

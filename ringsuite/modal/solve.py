@@ -485,7 +485,7 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
         Lanczos on K − σM's factor (only a coarse pencil and diagonal blocks are
         factorised, with ``factorization``; K is kept, not overwritten). Its
         ``null_space`` holds the ``rigid_modes`` motions, which it deflates exactly.
-    memory : ringsuite.memory.MemoryBudget, optional
+    memory : ringsuite.resources.memory.MemoryBudget, optional
         Sparse path: the budget each factorisation's estimated peak is checked against
         before its numeric phase (:func:`ringsuite.modal.factor.factorize`; None: the
         default share of the available memory).
@@ -499,7 +499,7 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
     RingsuiteError
         For bad matrices (not square, not symmetric, M not positive definite), bad
         requests, or rigid-body modes that do not come out as the caller expects;
-        :class:`ringsuite.memory.MemoryBudgetError` when the factorisation's estimated
+        :class:`ringsuite.resources.memory.MemoryBudgetError` when the factorisation's estimated
         peak exceeds ``memory``.
     """
     if factorization not in FACTORIZATIONS:

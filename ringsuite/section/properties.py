@@ -32,8 +32,8 @@ from pathlib import Path
 import numpy as np
 
 from ringsuite.errors import RingsuiteError, read_text
-from ringsuite.eta import scaled_seconds
 from ringsuite.materials import PAPER_MATERIAL
+from ringsuite.resources.eta import scaled_seconds
 from ringsuite.section.geometry import geometric_properties, third_moments
 from ringsuite.section.mesh import (
     graded_mesh,
@@ -223,7 +223,7 @@ def load_section_properties(path: str | Path) -> SectionProperties:
 class _Meshes:
     """The J meshes solved so far, told to ``progress(msg)``: a line before each mesh's
     meshing and one before its solve, each with its estimated time from the meshes done
-    (:func:`ringsuite.eta.scaled_seconds`, time ∝ nodes^p; the mesh's nodes estimated
+    (:func:`ringsuite.resources.eta.scaled_seconds`, time ∝ nodes^p; the mesh's nodes estimated
     from the last mesh's as 1/h²)."""
 
     def __init__(self, progress: Callable[[str], None] | None) -> None:

@@ -4,7 +4,7 @@ A solve holds the mesh, K's upper triangle, the scalar node mass M_s and then th
 factor of K − σM, whose fill depends on the mesh (the L section's rungs need 21–23 MB per
 1 000 DOF, the rectangle's about half: docs/resources.md), not on the DOF count alone.
 :func:`ringsuite.solid.modes.solid_modes` checks its budget (a
-:class:`ringsuite.memory.MemoryBudget`) three times, each estimate the process's resident
+:class:`ringsuite.resources.memory.MemoryBudget`) three times, each estimate the process's resident
 size at that point plus what the next steps add:
 
 1. **Counts, before the sweep** (:func:`check_solid`): the mesh is a section mesh swept
@@ -28,7 +28,6 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from ringsuite.memory import MemoryBudget, budget_or_default, resident_bytes
 from ringsuite.modal.factor import (
     CHOLMOD_MIN_DOF,
     block_factor_entries,
@@ -36,6 +35,7 @@ from ringsuite.modal.factor import (
     planned_heap,
 )
 from ringsuite.modal.solve import lanczos_bytes
+from ringsuite.resources.memory import MemoryBudget, budget_or_default, resident_bytes
 from ringsuite.solid.model import _pairs
 
 #: Bytes per node held by the mesh (3 coordinates, the arc coordinate, the station) and

@@ -39,11 +39,11 @@ import scipy.sparse as sp
 
 from ringsuite.errors import RingsuiteError
 from ringsuite.materials import Material
-from ringsuite.memory import MemoryBudget, budget_or_default
 from ringsuite.modal.fractions import CentroidLine
 from ringsuite.modal.result import ModalResult
 from ringsuite.modal.solve import first_bending_omega2, solve_eigenproblem
 from ringsuite.modal.storage import KroneckerMass
+from ringsuite.resources.memory import MemoryBudget, budget_or_default
 from ringsuite.ring import Ring
 from ringsuite.solid import two_level
 from ringsuite.solid.elements import gll_points, lagrange_line, section_cell
@@ -347,10 +347,10 @@ def solid_modes(
         which ran).
     progress : callable(str), optional
         Receives progress messages (the CLI prints them on stderr).
-    memory : ringsuite.memory.MemoryBudget, optional
+    memory : ringsuite.resources.memory.MemoryBudget, optional
         The budget the solve's estimated peak is checked against before the sweep, the
         assembly and the numeric factorisation (:mod:`ringsuite.solid.memory`); None:
-        :func:`ringsuite.memory.default_budget`.
+        :func:`ringsuite.resources.memory.default_budget`.
 
     Returns
     -------
@@ -361,7 +361,7 @@ def solid_modes(
 
     Raises
     ------
-    ringsuite.memory.MemoryBudgetError
+    ringsuite.resources.memory.MemoryBudgetError
         When an estimate exceeds ``memory`` (before the allocation it estimates).
     """
     check_bc(ring, bc)

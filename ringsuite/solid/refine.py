@@ -40,9 +40,9 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ringsuite.errors import RingsuiteError
-from ringsuite.eta import scaled_seconds
-from ringsuite.memory import MemoryBudgetError, budget_or_default
 from ringsuite.modal.result import ModalResult
+from ringsuite.resources.eta import scaled_seconds
+from ringsuite.resources.memory import MemoryBudgetError, budget_or_default
 from ringsuite.ring import Ring
 from ringsuite.solid.memory import check_rungs, mesh_dof
 from ringsuite.solid.mesh import MESH_PRESETS, MeshSpec
@@ -327,7 +327,7 @@ def converged_modes(
         (``clamp_arc``, ``n_arc``, ``cell``, ``eigensolver``), applied on every rung, and
         its ``memory`` budget: a rung whose estimated peak exceeds it is not solved and the
         ladder stops at the last rung that fit (``stop_reason`` "memory"); the starting
-        rungs must fit (else :class:`ringsuite.memory.MemoryBudgetError`).
+        rungs must fit (else :class:`ringsuite.resources.memory.MemoryBudgetError`).
 
     Returns
     -------
@@ -573,7 +573,7 @@ class _DirectionLadder(_Ladder):
 
 def next_rung_seconds(rungs: list[Rung], n_dof: int) -> float | None:
     """The estimated wall time [s] of a rung of ``n_dof`` DOF from the rungs solved
-    (:func:`ringsuite.eta.scaled_seconds`: the last one's time scaled by
+    (:func:`ringsuite.resources.eta.scaled_seconds`: the last one's time scaled by
     (n_dof / its DOF)^p, p the log-log slope of the last two clipped to [1, 3]; 1.5,
     sparse factorisation of a 3D mesh, with one rung); None with none."""
     return scaled_seconds([(r.n_dof, r.seconds) for r in rungs], n_dof, p_default=1.5)

@@ -222,9 +222,9 @@ def test_the_l_section_s_fine_mesh_is_refused_at_1_gb_before_its_assembly(tmp_pa
     # a fresh process's own VmHWM (not the child's ru_maxrss: after a fork it counts the
     # parent's resident pages, this test process's)
     env = {**os.environ, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
-    child = ("import sys; from ringsuite.cli.main import main; from ringsuite.memory import "
-             "peak_resident_bytes; rc = main(sys.argv[1:]); print(peak_resident_bytes()); "
-             "sys.exit(rc)")
+    child = ("import sys; from ringsuite.cli.main import main; "
+             "from ringsuite.resources.memory import peak_resident_bytes; "
+             "rc = main(sys.argv[1:]); print(peak_resident_bytes()); sys.exit(rc)")
     proc = subprocess.run([sys.executable, "-c", child, *argv], env=env, capture_output=True,
                           text=True)
     assert proc.returncode == 2, proc.stderr

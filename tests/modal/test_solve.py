@@ -483,7 +483,7 @@ def test_a_factorisation_above_the_budget_is_refused_before_its_numeric_phase(
     import scipy.sparse.linalg as spla
 
     import ringsuite.modal.factor as factor
-    from ringsuite.memory import MemoryBudget, MemoryBudgetError
+    from ringsuite.resources.memory import MemoryBudget, MemoryBudgetError
 
     n = 3000  # above CHOLMOD_MIN_DOF: rslab's analysis gives both estimates
     M, K = (sp.csr_matrix(a) for a in chain(n, clamped=True))

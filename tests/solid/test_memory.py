@@ -11,9 +11,9 @@ import sys
 import pytest
 import scipy.sparse as sp
 
-from ringsuite.memory import MemoryBudget, MemoryBudgetError
 from ringsuite.modal.factor import block_factor_entries
 from ringsuite.modal.storage import lower_csc
+from ringsuite.resources.memory import MemoryBudget, MemoryBudgetError
 from ringsuite.ring import Ring
 from ringsuite.section import library_section
 from ringsuite.section.shape import Section
@@ -69,7 +69,7 @@ _PEAK = """
 import json, sys
 import ringsuite.modal.solve as ms
 import ringsuite.solid.modes as sm
-from ringsuite.memory import peak_resident_bytes, resident_bytes
+from ringsuite.resources.memory import peak_resident_bytes, resident_bytes
 from ringsuite.ring import Ring
 from ringsuite.section.shape import Section
 from ringsuite.solid.mesh import mesh_level

@@ -161,6 +161,6 @@ def budget_or_default(memory: MemoryBudget | None) -> MemoryBudget:
     if memory is None:
         return default_budget()
     if not isinstance(memory, MemoryBudget):
-        raise RingsuiteError(f"memory must be a ringsuite.memory.MemoryBudget, got "
+        raise RingsuiteError(f"memory must be a ringsuite.resources.memory.MemoryBudget, got "
                              f"{type(memory).__name__}")
     return memory
