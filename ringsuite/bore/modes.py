@@ -129,6 +129,9 @@ LINER_LOADS = ("central", "point", "patch", "dead")
 #: −0.17…+0.27 % where "central" is 18.7 % low (docs/bore.md, "The crowned face rolls").
 DEFAULT_LINER_LOAD = "patch"
 
+#: The liner loads a user chooses for the in-bore modes (``"dead"`` is the solid check's).
+IN_BORE_LINER_LOADS = ("patch", "central", "point")
+
 
 def prestress_stiffness(inst, installed, moments: bool = True,
                         liner: str = "central", stiffness: float | None = None

@@ -40,7 +40,7 @@ _REFUSED = (
 def add_in_bore_options(p: argparse.ArgumentParser, in_bore_help: str | None = None) -> None:
     """``--in-bore D``, the bore options of ``ringsuite bore``, ``--groove-stiffness``,
     ``--no-prestress`` (``in_bore_help``: the command's own help of ``--in-bore``)."""
-    from ringsuite.bore.modes import LINER_E, LINER_WALL
+    from ringsuite.bore.modes import IN_BORE_LINER_LOADS, LINER_E, LINER_WALL
 
     g = p.add_argument_group("the ring installed in its bore (docs/bore.md, 'In-bore modes')")
     g.add_argument("--in-bore", default=None, metavar="D",
@@ -54,7 +54,7 @@ def add_in_bore_options(p: argparse.ArgumentParser, in_bore_help: str | None = N
     g.add_argument("--no-prestress", dest="prestress", action="store_false",
                    help="leave out the installed hoop force's and moments' geometric "
                         "stiffness and the loads' stiffness")
-    g.add_argument("--liner-load", default=None, choices=("central", "point", "patch"),
+    g.add_argument("--liner-load", default=None, choices=IN_BORE_LINER_LOADS,
                    help="where the beam's liner load acts as the section twists: patch "
                         "(default: the knife edge plus the liner patch's twist stiffness on "
                         "the face's profile: a crown of radius rho rolls, q rho; a flat face "

@@ -125,8 +125,10 @@ def _check(params: dict) -> None:
             parse_distortion(params["distortion"])
         except RingsuiteError as exc:
             raise ParamError(str(exc), "distortion") from None
-    if params.get("liner_load", "patch") not in ("central", "point", "patch"):
-        raise ParamError(f"liner_load must be patch, central or point, got "
+    from ringsuite.bore.modes import DEFAULT_LINER_LOAD, IN_BORE_LINER_LOADS
+
+    if params.get("liner_load", DEFAULT_LINER_LOAD) not in IN_BORE_LINER_LOADS:
+        raise ParamError(f"liner_load must be one of {', '.join(IN_BORE_LINER_LOADS)}, got "
                          f"{params['liner_load']!r}", "liner_load")
 
 

@@ -61,3 +61,31 @@ def test_in_bore_study_renders_the_ring_in_the_bore(tmp_path, capsys):
     # rendered again over its own report: the titled section is not taken for a missing one
     assert main(["report", str(out)]) == 0
     assert "Not in this folder" not in (out / "REPORT.md").read_text()
+
+
+def test_the_liner_load_key_is_the_modes_option_and_an_unknown_one_is_refused(tmp_path, capsys):
+    """``liner_load`` (default ``patch``, stored) runs what ``modes --in-bore --liner-load``
+    runs (the same frequencies to 1e-9); a value that is no liner load is one error line
+    naming the key."""
+    import json
+
+    study = STUDY.replace("n_modes = 4", "n_modes = 2\nliner_load = \"central\"")
+    (tmp_path / "s.toml").write_text(study)
+    out = tmp_path / "o"
+    assert main(["study", str(tmp_path / "s.toml"), "--out", str(out), "--jobs", "1",
+                 "--quiet"]) == 0
+    case = open_study(out / "in_bore.h5").cases["cold"]
+    assert case.result.attrs["liner_load"].value in ("central", b"central")
+    f = np.asarray(case.result.arrays["frequencies"].value)
+    capsys.readouterr()
+    assert main(["modes", "--section", "paper_table3", "--radius", "44.5mm", "--gap", "12mm",
+                 "--free-shape", "uniform", "--in-bore", "89mm", "--modes", "2",
+                 "--liner-load", "central", "--json", "--quiet"]) == 0
+    cli = json.loads(capsys.readouterr().out)
+    np.testing.assert_allclose(f, [m["frequency_hz"] for m in cli["results"]["modes"]],
+                               rtol=1e-9)
+    (tmp_path / "bad.toml").write_text(study.replace('"central"', '"rolling"'))
+    assert main(["study", str(tmp_path / "bad.toml"), "--out", str(tmp_path / "b"), "--jobs",
+                 "1", "--quiet"]) == 2
+    err = [ln for ln in capsys.readouterr().err.splitlines() if ln.startswith("error:")]
+    assert len(err) == 1 and "liner_load" in err[0] and "rolling" in err[0]
