@@ -38,7 +38,9 @@ class ConvergenceTable:
         Observed order: log-log slope of the worst mode's error vs h over the
         sizes whose errors lie in the asymptotic, resolved window
         [1e-6, 1e-2] (below 1e-6 the eigen solver's round-off floor, ~1e-7,
-        pollutes the error).
+        pollutes the error), up to the first size that reaches the floor: past it the
+        error is round-off, which grows with n (a 24-element quintic model read 1.4e-6
+        and pulled the fit from 8 to 2.7).
     """
 
     discretisation: str
@@ -92,7 +94,9 @@ def convergence_table(ring: Ring, bc: str, formulation: str, discretisation: str
     F = np.array(freqs)
     err = np.abs(F / ref[None, :] - 1.0)
     worst = err.max(axis=1)
-    use = np.isfinite(worst) & (worst > 1e-6) & (worst < 1e-2)
+    at_floor = np.flatnonzero(np.isfinite(worst) & (worst <= 1e-6))
+    resolved = np.arange(worst.size) < (at_floor[0] if at_floor.size else worst.size)
+    use = np.isfinite(worst) & (worst > 1e-6) & (worst < 1e-2) & resolved
     order = (float(-np.polyfit(np.log(1 / np.array(hs)[use]), np.log(worst[use]), 1)[0])
              if use.sum() >= 2 else float("nan"))
     return ConvergenceTable(discretisation=discretisation, formulation=formulation, bc=bc,
