@@ -152,6 +152,53 @@ def add_parser(subparsers) -> None:
     p.set_defaults(func=run)
 
 
+def _columns(args) -> tuple[dict[str, str], dict[str, tuple[str, str]]]:
+    """``--response`` NAME=COLUMN pairs and the record's columns to read (the excitation's
+    too), each column used once and none the time column."""
+    pairs = [_parse_response(s) for s in args.response]
+    names = [n for n, _ in pairs]
+    cols = [c for _, c in pairs]
+    if len(set(cols)) != len(cols):
+        raise RingsuiteError(f"--response: each direction needs its own column, got {cols}")
+    if len(set(names)) != len(names):
+        raise RingsuiteError(f"response names must be distinct (use NAME=COLUMN), got {names}")
+    responses = dict(pairs)
+    if args.time in cols or args.time == args.excitation:
+        which = "--excitation" if args.time == args.excitation else "--response"
+        raise RingsuiteError(f"{which} {args.time} is the time column (--time {args.time}): "
+                             "name a signal column")
+    columns = {name: (col, args.response_units) for name, col in responses.items()}
+    if args.excitation:
+        same = [name for name, col in responses.items() if col == args.excitation]
+        if same:
+            raise RingsuiteError(f"--excitation {args.excitation} is also the {same[0]} "
+                                 "--response: H1 of a column against itself is 1")
+        columns["excitation"] = (args.excitation, args.excitation_units or "m")
+    return responses, columns
+
+
+def _draw(plots: Plots, res, ident, exc, unit: str) -> None:
+    """The figures ``--plot`` asks for: a scalogram per response, H1, the stability diagram
+    and the fit."""
+    if not plots.enabled:
+        return
+    from ringsuite.report.plot_time import plot_frf, plot_scalogram
+
+    for name, sc in res.scalograms.items():
+        mine = [r for r in res.response_frequencies if r.direction == name]
+        plots.draw(f"scalogram-{name}",
+                   lambda p, sc=sc, name=name, mine=mine: plot_scalogram(
+                       sc, p, title=f"{name} response", unit=unit, peaks=mine))
+    if res.frf:
+        plots.draw("h1", lambda p: plot_frf(res.frf, p, band=res.band, peaks=res.frf_peaks))
+    if ident is not None:
+        from ringsuite.cli.plot_modal import plot_fit, plot_stability
+
+        plots.draw("stability", lambda p: plot_stability(ident, p))
+        plots.draw(f"{'h1' if exc is not None else 'spectrum'}-fit",
+                   lambda p: plot_fit(ident, p))
+
+
 def run(args) -> int:
     """Handler of ``ringsuite analyse``."""
     plots = Plots.from_args(args)   # checked before any computing
@@ -173,25 +220,7 @@ def run(args) -> int:
                              f"least {MIN_CYCLES:g} (below, its negative-frequency leak "
                              "spoils the amplitudes)")
     _check_units(args)
-    pairs = [_parse_response(s) for s in args.response]
-    names = [n for n, _ in pairs]
-    cols = [c for _, c in pairs]
-    if len(set(cols)) != len(cols):
-        raise RingsuiteError(f"--response: each direction needs its own column, got {cols}")
-    if len(set(names)) != len(names):
-        raise RingsuiteError(f"response names must be distinct (use NAME=COLUMN), got {names}")
-    responses = dict(pairs)
-    if args.time in cols or args.time == args.excitation:
-        which = "--excitation" if args.time == args.excitation else "--response"
-        raise RingsuiteError(f"{which} {args.time} is the time column (--time {args.time}): "
-                             "name a signal column")
-    columns = {name: (col, args.response_units) for name, col in responses.items()}
-    if args.excitation:
-        same = [name for name, col in responses.items() if col == args.excitation]
-        if same:
-            raise RingsuiteError(f"--excitation {args.excitation} is also the {same[0]} "
-                                 "--response: H1 of a column against itself is 1")
-        columns["excitation"] = (args.excitation, args.excitation_units or "m")
+    responses, columns = _columns(args)
     progress = progress_printer(args, "analyse")
     progress(f"reading {args.file}")
     rec = read_record(args.file, args.time, columns, time_units=args.time_units)
@@ -228,22 +257,7 @@ def run(args) -> int:
                                    f"{args.max_order})"))
     kind = rec.kinds[next(iter(sig))]
     unit = UNIT_NAMES[kind]
-    if plots.enabled:
-        from ringsuite.report.plot_time import plot_frf, plot_scalogram
-
-        for name, sc in res.scalograms.items():
-            mine = [r for r in res.response_frequencies if r.direction == name]
-            plots.draw(f"scalogram-{name}",
-                       lambda p, sc=sc, name=name, mine=mine: plot_scalogram(
-                           sc, p, title=f"{name} response", unit=unit, peaks=mine))
-        if res.frf:
-            plots.draw("h1", lambda p: plot_frf(res.frf, p, band=res.band, peaks=res.frf_peaks))
-        if ident is not None:
-            from ringsuite.cli.plot_modal import plot_fit, plot_stability
-
-            plots.draw("stability", lambda p: plot_stability(ident, p))
-            plots.draw(f"{'h1' if exc is not None else 'spectrum'}-fit",
-                       lambda p: plot_fit(ident, p))
+    _draw(plots, res, ident, exc, unit)
     if args.json:
         out = {
             "file": str(args.file),

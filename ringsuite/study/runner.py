@@ -403,6 +403,32 @@ def _raise_failures(name: str, failures: list[tuple[str, BaseException]],
     raise RingsuiteError(f"study {name!r}: {len(failures)} case(s) failed ({names}){kept}")
 
 
+def _reuse(spec: StudySpec, hashes: dict[str, str], stores: list[Path], force: bool,
+           phases: Any, log) -> tuple[dict[str, StoredCase], list[CaseSpec], Any, dict]:
+    """The cases whose results ``stores`` (the study's own store first, then its checkpoint
+    parts and, shared, the folder's other stores) already hold by cache key, as this
+    study's cases, and the cases left to compute; the own store's index (None with
+    ``force``: nothing is reused) and where each reused key was found."""
+    old_index = None
+    reusable: dict[str, StoredCase] = {}
+    source: dict[str, Path] = {}
+    if not force:
+        phases(f"looking up {len(stores)} store(s) for results to reuse", 0.0)
+        reusable, indexes, source = _find_reusable(stores, set(hashes.values()), log)
+        old_index = indexes[0]
+    done: dict[str, StoredCase] = {}
+    todo: list[CaseSpec] = []
+    for c in spec.cases:
+        old = reusable.get(hashes[c.case_id])
+        if old is None:
+            todo.append(c)
+        else:
+            done[c.case_id] = StoredCase(c.case_id, c.kind, old.input_hash, old.code_version,
+                                         dict(c.params), dict(c.units), old.result,
+                                         old.elapsed_s)
+    return done, todo, old_index, source
+
+
 def _run(spec: StudySpec, out_dir: Path, executor: Any, jobs: int | None, force: bool,
          progress: bool, checkpoint_seconds: float, share: bool, t_start: float,
          phases: Any) -> RunSummary:
@@ -416,26 +442,10 @@ def _run(spec: StudySpec, out_dir: Path, executor: Any, jobs: int | None, force:
         spec = replace(spec, cases=tuple(_resolve_refs(c, spec.path, out_dir)
                                          if c.refs else c for c in spec.cases))
     hashes, codes = _case_hashes(spec, phases.part(f"hashing {len(spec.cases):,} cache keys"))
-    old_index = None
-    reusable: dict[str, StoredCase] = {}
-    source: dict[str, Path] = {}
-    if not force:
-        others = [p for p in sorted(out_dir.glob("*.h5")) if p != path] if share else []
-        phases(f"looking up {len(parts) + len(others) + 1} store(s) for results to reuse", 0.0)
-        reusable, indexes, source = _find_reusable([path, *parts, *others],
-                                                   set(hashes.values()), log)
-        old_index = indexes[0]
-
-    done: dict[str, StoredCase] = {}
-    todo: list[CaseSpec] = []
-    for c in spec.cases:
-        old = reusable.get(hashes[c.case_id])
-        if old is None:
-            todo.append(c)
-        else:
-            done[c.case_id] = StoredCase(c.case_id, c.kind, old.input_hash, old.code_version,
-                                         dict(c.params), dict(c.units), old.result,
-                                         old.elapsed_s)
+    stores = [path, *parts]
+    if share:
+        stores += [p for p in sorted(out_dir.glob("*.h5")) if p != path]
+    done, todo, old_index, source = _reuse(spec, hashes, stores, force, phases, log)
     reused = tuple(done)
     resumed = tuple(cid for cid in reused if source[hashes[cid]] in parts)
     if todo:   # the case bar draws its first line when a case ends: say that they run
