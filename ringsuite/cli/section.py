@@ -60,6 +60,7 @@ def _table(props) -> str:
     e_is = 2 * mm2 * props.area * (abs(ya) * ey + abs(za) * ez)
     e_j = mm4 * props.J_error_estimate
     rel = props.J_error_estimate / props.J
+    e_dj = rel * props.J * mm4 * math.sqrt(props.area * mm2)   # J's error times the size [mm⁵]
     rows = [
         ("area A", fixed(props.area * mm2, 6), "mm²"),
         ("centroid (y, z)", f"({fixed(yc * mm, 6)}, {fixed(zc * mm, 6)})", "mm"),
@@ -71,8 +72,8 @@ def _table(props) -> str:
         ("principal angle", fixed(math.degrees(props.principal_angle), 4), "deg"),
         ("torsion constant J", to_error(props.J * mm4, e_j, 7), "mm⁴"),
         ("  J error estimate", f"{rel:.1e}", "relative"),
-        ("  dJ_dk (ring: J + dJ_dk/R)", to_error(props.dJ_dk * 1e15, rel * props.J * mm4, 7,
-                                                 sign=True), "mm⁵"),
+        ("  dJ_dk (ring: J + dJ_dk/R)", to_error(props.dJ_dk * 1e15, e_dj, 7, sign=True),
+         "mm⁵"),
         ("shear centre (y, z)", f"({to_error(ys * mm, ey, 6)}, {to_error(zs * mm, ez, 6)})",
          "mm"),
         ("  Trefftz (y, z)", f"({to_error(yt * mm, ey, 6)}, {to_error(zt * mm, ez, 6)})", "mm"),
