@@ -2,6 +2,6 @@
 
 :mod:`~ringsuite.cli.main` builds the parser from one module per sub-command (each with
 ``add_parser(subparsers)``); :mod:`~ringsuite.cli.options` holds the options several
-commands share. A new command is a new module here plus its name in
-:data:`ringsuite.cli.main.COMMAND_MODULES`.
+commands share (each defined in the module of its idea, re-exported there). A new
+command is a new module here plus its name in :data:`ringsuite.cli.main.COMMAND_MODULES`.
 """

@@ -108,9 +108,9 @@ def build_parser(argv: list[str] | None = None) -> Parser:
 
 def main(argv: list[str] | None = None) -> int:
     """Run the CLI; return the process exit status."""
-    options = sys.modules.get("ringsuite.cli.options")
-    if options is not None:       # a new run warns anew (tests call main in one process)
-        options.WARNED.clear()
+    values = sys.modules.get("ringsuite.cli.values")
+    if values is not None:        # a new run warns anew (tests call main in one process)
+        values.WARNED.clear()
     try:
         argv = sys.argv[1:] if argv is None else list(argv)
         parser = build_parser(argv)
