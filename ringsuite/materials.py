@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 from importlib import resources
 
 from ringsuite.errors import RingsuiteError
-from ringsuite.perturb import perturb_value
+from ringsuite.reproducibility.perturb import perturb_value
 
 
 @dataclass(frozen=True)

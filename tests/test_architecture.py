@@ -5,8 +5,9 @@ import ast
 
 from tests.paths import REPO
 
-#: Rank of each room; the top-level vocabulary is rank 0 (errors, which all raise, below it).
-RANK = {"errors": -1, "perturb": -0.5, "units": 0, "display": 0, "materials": 0, "paper": 0,
+#: Rank of each room; the top-level vocabulary is rank 0 (errors, which all raise, below it;
+#: the reproducibility hook, which the materials call, between them).
+RANK = {"errors": -1, "reproducibility": -0.5, "units": 0, "display": 0, "materials": 0, "paper": 0,
         "resources": 0,
         "section": 1, "free_shape": 1.5,  # the free shape: read by ring, reads section
         "ring": 2, "modal": 3, "beam": 4, "solid": 4,

@@ -8,7 +8,7 @@ the next (docs/reproducibility.md, "Figures across machines").
 
 The convention, applied once where modes are made (:func:`ringsuite.modal.solve.
 solve_eigenproblem`): with W a fixed n × m matrix of pseudo-random signs ±1
-(:func:`ringsuite.perturb.fixed_signs`, the same bits on every machine), the modes Φ
+(:func:`ringsuite.reproducibility.signs.fixed_signs`, the same bits on every machine), the modes Φ
 (n × m) of one set are replaced by Φ Q, Q orthogonal, such that Wᵀ Φ Q is lower
 triangular with a positive diagonal. For a simple mode that is "wᵀφ > 0". The result
 depends only on the span of the set, not on the basis the solver returned, and Q is
@@ -25,11 +25,11 @@ from __future__ import annotations
 import numpy as np
 
 from ringsuite.modal.mac import degenerate_groups
-from ringsuite.perturb import fixed_signs
+from ringsuite.reproducibility.signs import fixed_signs
 
 __all__ = ["canonical_modes", "mode_sets", "reference_weights"]
 
-#: Key of the reference weights' signs (:func:`ringsuite.perturb.fixed_signs`).
+#: Key of the reference weights' signs (:func:`ringsuite.reproducibility.signs.fixed_signs`).
 WEIGHTS_KEY = "modal.signs"
 
 

@@ -27,7 +27,7 @@ import shapely
 from shapely.geometry import LinearRing, Polygon
 
 from ringsuite.errors import RingsuiteError
-from ringsuite.perturb import perturb_array
+from ringsuite.reproducibility.perturb import perturb_array
 from ringsuite.units import length_scale
 
 __all__ = ["Section", "signed_area"]

@@ -55,8 +55,8 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from ringsuite import perturb
 from ringsuite.errors import RingsuiteError
+from ringsuite.reproducibility import perturb
 from ringsuite.study.case_result import CaseResult, Table
 from ringsuite.study.code_version import code_version
 from ringsuite.study.file import REPORT_EVERY, CaseSpec, StudySpec, load_study, resolve_case

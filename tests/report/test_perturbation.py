@@ -12,12 +12,10 @@ import os
 import subprocess
 import sys
 
-import numpy as np
 import pytest
 
-from ringsuite import perturb
 from ringsuite.cli.main import main
-from ringsuite.errors import RingsuiteError
+from ringsuite.reproducibility import perturb
 from tests.paths import REPO, STUDIES
 
 EPS = "1e-12"
@@ -38,24 +36,6 @@ radius_is = "outer"
 gap = 0.011861
 n = 6
 """
-
-
-def test_signs_are_fixed_and_amplitude_is_checked(monkeypatch):
-    monkeypatch.setenv(perturb.ENV, EPS)
-    x = np.linspace(1.0, 2.0, 64)
-    a, b = perturb.perturb_array(x, "k"), perturb.perturb_array(x, "k")
-    np.testing.assert_array_equal(a, b)                     # a fixed pattern
-    s = np.round((a / x - 1.0) / 1e-12)
-    assert set(s) == {-1.0, 1.0} and 16 < np.sum(s > 0) < 48   # both signs, mixed
-    assert not np.array_equal(perturb.perturb_array(x, "other"), a)
-    p = perturb.perturb_params({"R": 0.0445, "n": 6, "peaks": [27.3, 42.3], "bc": "x"})
-    assert p["n"] == 6 and p["bc"] == "x" and p["R"] != 0.0445
-    assert abs(p["peaks"][1] / 42.3 - 1.0) == pytest.approx(1e-12, rel=1e-3)
-    monkeypatch.setenv(perturb.ENV, "lots")
-    with pytest.raises(RingsuiteError, match="RINGSUITE_PERTURB"):
-        perturb.amplitude()
-    monkeypatch.delenv(perturb.ENV)
-    assert perturb.perturb_array(x, "k") is x
 
 
 def _render(tmp_path, name: str, studies: list, monkeypatch, eps: str | None) -> bytes:

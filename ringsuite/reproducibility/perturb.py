@@ -8,27 +8,28 @@ the tests stand a relative perturbation of every floating input in for "another 
 parameters (radii, gaps, clamp parameters, measured peaks, bounds; at the study runner),
 the section drawings' coordinates (:class:`ringsuite.section.Section`) and the material
 constants (:func:`ringsuite.materials.material_from`) — is multiplied by (1 + ε·s) with a
-fixed pseudo-random sign s = ±1 per value (from a SHA-256 of the value's key and index, the
-same in every process and on every machine). Unset or ``0``: nothing changes.
+fixed pseudo-random sign s = ±1 per value (:func:`ringsuite.reproducibility.signs.fixed_signs`
+of the value's key: the same in every process and on every machine). Unset or ``0``:
+nothing changes.
 
 It is a test hook, not an option: no command line flag sets it.
 """
 
 from __future__ import annotations
 
-import hashlib
 import math
 import os
 from collections.abc import Mapping
 from typing import Any
 
 from ringsuite.errors import RingsuiteError
+from ringsuite.reproducibility.signs import fixed_signs
 
 # numpy is imported where a value is perturbed, not here: `ringsuite.cli.main` must
 # import without numpy (it sets the BLAS thread count first; tests/study/kinds/
 # test_convergence.py checks it), and materials imports this module.
 
-__all__ = ["ENV", "amplitude", "fixed_signs", "perturb_array", "perturb_params", "perturb_value"]
+__all__ = ["ENV", "amplitude", "perturb_array", "perturb_params", "perturb_value"]
 
 #: The environment variable holding ε.
 ENV = "RINGSUITE_PERTURB"
@@ -52,21 +53,6 @@ def amplitude() -> float:
     if not (math.isfinite(eps) and 0.0 <= eps <= 1e-3):
         raise RingsuiteError(f"{ENV}={text!r} must lie in [0, 1e-3]")
     return eps
-
-
-def fixed_signs(key: str, n: int):
-    """n signs ±1, a fixed function of ``key`` (SHA-256 in counter mode): the same bits in
-    every process and on every machine (also the modes' reference weights,
-    :mod:`ringsuite.modal.signs`)."""
-    import numpy as np
-
-    out = bytearray()
-    block = 0
-    while len(out) * 8 < n:
-        out += hashlib.sha256(f"{key}#{block}".encode()).digest()
-        block += 1
-    bits = np.unpackbits(np.frombuffer(bytes(out), dtype=np.uint8))[:n]
-    return np.where(bits == 1, 1.0, -1.0)
 
 
 def perturb_array(values: Any, key: str) -> Any:
