@@ -1,4 +1,5 @@
-"""Report renderers of the paper's tables: identify, Table 1, Table 4, Table 5.
+"""Report renderers of the paper's tables: identify, Table 1, Table 4 (Table 5:
+:mod:`ringsuite.report.table5`, re-exported here).
 
 Each renderer reads one study store (nothing is recomputed) and writes the
 paper's table with our values beside it and the percentage differences
@@ -10,12 +11,11 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from ringsuite import paper as pv
-from ringsuite.report.clamp import clamp_identification
 from ringsuite.report.estimates import stored_error
-from ringsuite.report.numbers import fixed, to_error
+from ringsuite.report.numbers import fixed
+from ringsuite.report.paper_cells import bound, freqs, mode_kinds, num, pct_cell
+from ringsuite.report.table5 import render_table5 as render_table5  # its home since the split
 from ringsuite.report.writer import Rendered, markdown_table, percent_difference, register_renderer
 from ringsuite.study.case_result import stored_material
 
@@ -25,41 +25,11 @@ def _pct(ours: float | None, paper: float | None) -> str:
     return "—" if not math.isfinite(d) else fixed(d, 1, sign=True)   # no "-0.0"
 
 
-def _f(x: float | None, digits: int = 1, error: float = math.nan) -> str:
-    """``x`` to ``digits`` decimals, fewer where its error bound asks (:func:`to_error`)."""
-    return "—" if x is None or not math.isfinite(x) else to_error(x, error, digits)
-
-
-def _pct_e(ours: float | None, paper: float | None, error: float) -> str:
-    """100·(ours − paper)/paper to 0.1, fewer where the error bound of ``ours`` asks."""
-    d = percent_difference(ours, paper) if ours is not None and paper is not None else math.nan
-    return "—" if not math.isfinite(d) else to_error(d, 100 * error / abs(paper), 1, sign=True)
-
-
-def _both(ours: float | None, e_ours: float, ref: float | None, e_ref: float) -> float:
-    """The error bound of ``ours`` that, divided by ``ref``, bounds 100·(ours/ref − 1) [%]
-    when both carry one: e_ours + |ours|·e_ref/|ref|."""
-    if ours is None or ref is None:
-        return math.nan
-    return e_ours + abs(ours) * e_ref / abs(ref)
-
-
 def _mode(case, m: int) -> tuple[float | None, float]:
     """Mode ``m``'s frequency of ``case`` and its stored error bound [Hz] (None: no case)."""
     if case is None:
         return None, math.nan
-    return float(_freqs(case)[m]), float(stored_error(case)[m])
-
-
-def _freqs(case) -> np.ndarray:
-    return np.asarray(case.result.arrays["frequencies"].value)
-
-
-def _kinds(case) -> list[str]:
-    t = case.result.tables.get("modes")
-    if t is None:
-        return []
-    return [r["kind"] for r in t.rows()]
+    return float(freqs(case)[m]), float(stored_error(case)[m])
 
 
 def _find(store, kind: str, **inputs):
@@ -86,13 +56,13 @@ def render_identify(store) -> Rendered:
         rows = []
         e_gap = 1e3 * a.get("gap_error", math.nan)   # the chosen reading's bound [mm]
         for reading in c.inputs["readings"]:
-            rows.append([reading, _f(1e3 * a[f"gap_{reading}"], 3,
-                                     e_gap if reading == a["reading"] else math.nan),
+            rows.append([reading, num(1e3 * a[f"gap_{reading}"], 3,
+                                      e_gap if reading == a["reading"] else math.nan),
                          f"{100 * a[f'rms_{reading}']:.2f}"])
         fit = c.result.tables["fit"]
-        frows = [[str(r["mode"]), _f(r["target"]), _f(r["fitted"], 2, r.get("fitted_error",
-                                                                                   math.nan)),
-                  _pct_e(r["fitted"], r["target"], r.get("fitted_error", 0.0))]
+        frows = [[str(r["mode"]), num(r["target"]), num(r["fitted"], 2, r.get("fitted_error",
+                                                                                    math.nan)),
+                  pct_cell(r["fitted"], r["target"], r.get("fitted_error", 0.0))]
                  for r in fit.rows()]
         parts += [
             f"Case `{c.case_id}` (section `{c.inputs.get('section', 'properties')}`, "
@@ -102,7 +72,7 @@ def render_identify(store) -> Rendered:
             markdown_table(["Reading of R", "Fitted gap (mm)", "RMS error (%)"], rows),
             "",
             f"**Identified: R is the {a['reading']} radius** (centroid radius "
-            f"{1e3 * a['R_centroid']:.3f} mm), **gap = {_f(1e3 * a['gap'], 3, e_gap)} mm**, "
+            f"{1e3 * a['R_centroid']:.3f} mm), **gap = {num(1e3 * a['gap'], 3, e_gap)} mm**, "
             "RMS error "
             f"{100 * a['rms_error']:.2f} %. One parameter (the gap) fits three frequencies, "
             "so the readings are told apart by how well the best gap fits all three: "
@@ -131,10 +101,10 @@ def render_table1(store) -> Rendered:
     for m in range(3):
         row = [str(m + 1)]
         for _, paper, curved, straight, solid in cols:
-            row.append(_f(paper[m]))
+            row.append(num(paper[m]))
             for case in (curved, straight, solid):
                 f, e = _mode(case, m)
-                row += [_f(f, 1, e), _pct_e(f, paper[m], e)]
+                row += [num(f, 1, e), pct_cell(f, paper[m], e)]
         rows.append(row)
     parts = ["Free-free, lowest three elastic modes, at the geometry identified from the "
              "rectangle's column (studies/identify.toml). The rectangle column was fitted "
@@ -142,7 +112,7 @@ def render_table1(store) -> Rendered:
              "prediction.", _g_note(cols[0][2]), "", markdown_table(header, rows), ""]
     curved_rect, curved_real = cols[0][2], cols[1][2]
     if curved_rect is not None and curved_real is not None:
-        fr, fa = _freqs(curved_rect)[:3], _freqs(curved_real)[:3]
+        fr, fa = freqs(curved_rect)[:3], freqs(curved_real)[:3]
         paper_shift = [100 * (a / r - 1) for a, r in zip(pv.TABLE1_ACTUAL_HZ,
                                                           pv.TABLE1_RECTANGLE_HZ, strict=True)]
         ours_shift = 100 * (fa / fr - 1)
@@ -171,7 +141,7 @@ def _mode_figure(case, title: str):
 
     a = {k: v.value for k, v in case.result.arrays.items()}
     at = {k: v.value for k, v in case.result.attrs.items()}
-    fig = mode_shape_figure(a["s"], a["shapes"], a["frequencies"], _kinds(case),
+    fig = mode_shape_figure(a["s"], a["shapes"], a["frequencies"], mode_kinds(case),
                             at["R_centroid"], at["gap_used"], count=6, title=title)
     fig.set_label(title)
     return fig
@@ -186,11 +156,11 @@ def render_table4(store) -> Rendered:
     rows = []
     for m in range(2):
         (fe, ee), (fc, ec), (fs, es) = _mode(euler, m), _mode(curved, m), _mode(solid, m)
-        rows.append([str(m + 1), _f(pv.TABLE4_EULER_HZ[m]), _f(fe, 2, ee),
-                     _pct_e(fe, pv.TABLE4_EULER_HZ[m], ee), _f(pv.TABLE4_FEA_HZ[m]),
-                     _pct(pv.TABLE4_EULER_HZ[m], pv.TABLE4_FEA_HZ[m]), _f(fc, 1, ec),
-                     _pct_e(fc, pv.TABLE4_FEA_HZ[m], ec), _f(fs, 1, es),
-                     _pct_e(fc, fs, _both(fc, ec, fs, es))])
+        rows.append([str(m + 1), num(pv.TABLE4_EULER_HZ[m]), num(fe, 2, ee),
+                     pct_cell(fe, pv.TABLE4_EULER_HZ[m], ee), num(pv.TABLE4_FEA_HZ[m]),
+                     _pct(pv.TABLE4_EULER_HZ[m], pv.TABLE4_FEA_HZ[m]), num(fc, 1, ec),
+                     pct_cell(fc, pv.TABLE4_FEA_HZ[m], ec), num(fs, 1, es),
+                     pct_cell(fc, fs, bound(fc, ec, fs, es))])
     L = euler.result.attrs["length"].value if euler else math.nan
     parts = [
         f"The paper's Euler ring model is its straight-beam formulation (eqs. 1–4, Table 3 "
@@ -209,347 +179,6 @@ def render_table4(store) -> Rendered:
     return Rendered("\n".join(parts))
 
 
-# ------------------------------------------------------------------------------ table 5
-def _h1_verdict(case, f: float) -> str:
-    """Whether |H1| of any output has a local maximum within ±5 % of ``f``."""
-    a = {k: v.value for k, v in case.result.arrays.items()}
-    if "h1_f" not in a:
-        return ""
-    fr = a["h1_f"]
-    near = np.flatnonzero(np.abs(fr - f) <= 0.05 * f)
-    near = near[(near > 0) & (near < fr.size - 1)]
-    for name in ("axial", "radial"):
-        h = a.get(f"h1_{name}")
-        if h is not None and any(h[i] > h[i - 1] and h[i] > h[i + 1] for i in near):
-            return f"; |H1| of the {name} response peaks there too"
-    return "; |H1| has no peak there, as expected of a sweep artefact"
-
-
-
-def _artefact_notes(case, found, kinds, own_nat: np.ndarray, f_end: float) -> list[str]:
-    """One note per response frequency that is not a mode the sweep crossed: why."""
-    notes = []
-    for (f, _), k in zip(found, kinds, strict=True):
-        if k == "mode":
-            continue
-        above = own_nat[own_nat > f_end]
-        why = (f"the forced response at the end of the sweep ({f_end:.1f} Hz); the model's "
-               f"next natural frequency, {above[0]:.1f} Hz, lies above the swept band"
-               if k == "end_of_sweep" and above.size else
-               {"edge": "at the start of the sweep, the scalogram's edge",
-                "end_of_sweep": f"the forced response at the end of the sweep ({f_end:.1f} Hz)"
-                }.get(k, "no natural frequency of the model lies within its resolution"))
-        notes.append(f"{f:.1f} Hz is not a natural frequency the sweep crossed: {why}"
-                     + _h1_verdict(case, f) + "; it is not matched with a measured peak")
-    return notes
-
-
-def render_table5(store) -> Rendered:
-    parts, figs = [], {}
-    ident_all, ident_text, ident_note, ident_section, ident_ok = clamp_identification(store)
-    modes = store.cases.get("modes-clamped")
-    nat = _freqs(modes) if modes else np.array([])
-    nat_kinds = _kinds(modes) if modes else []
-    for c in [c for c in store.cases_of_kind("ring_sweep") if not _is_damped(c)]:
-        t = c.result.tables["response_frequencies"]
-        own_nat = np.asarray(c.result.arrays["natural_frequencies"].value)
-        f_end = float(c.result.arrays["swept_band"].value[1])
-        table_rows = list(t.rows())
-        found = [(r["frequency"], r["direction"]) for r in table_rows]
-        kinds = [r["kind"] for r in table_rows]   # classified by the sweep pipeline
-        resonant = [fd for fd, k in zip(found, kinds, strict=True) if k == "mode"]
-        # the bound on each reading's grid error (a store before it was kept: NaN)
-        res_err = [float(r.get("frequency_error", math.nan))
-                   for r, k in zip(table_rows, kinds, strict=True) if k == "mode"]
-        notes = _artefact_notes(c, found, kinds, own_nat, f_end)
-        rows, ours_err, paper_err, ident_err, ident_worst = [], [], [], [], []
-        # column (2) beside the sweep of the same section only
-        ident = ident_all if c.inputs.get("section") == ident_section else {}
-        for i, (fe, fp, d) in enumerate(zip(pv.TABLE5_EXPERIMENT_HZ, pv.TABLE5_PREDICTION_HZ,
-                                            pv.TABLE5_DIRECTIONS, strict=True)):
-            paper_err.append(abs(percent_difference(fp, fe)))
-            if i < len(resonant):
-                fo, do = resonant[i]
-                ours_err.append(abs(percent_difference(fo, fe)))
-                rows.append([_f(fe), _f(fp), f"{paper_err[-1]:.1f}", _f(fo, 1, res_err[i]), do,
-                             to_error(ours_err[-1], 100 * res_err[i] / fe, 1), d])
-            else:
-                rows.append([_f(fe), _f(fp), f"{paper_err[-1]:.1f}",
-                             "not reproduced", "—", "—", d])
-            if ident:  # column (2): the clamp identification's model frequency
-                cell = ident[i]
-                if cell["role"] == "predicted":
-                    ident_err.append(cell["best"])
-                    ident_worst.append(cell["worst"])
-                rows[-1][-1:-1] = [cell["text"], cell["err"]]
-        summary = (f"Mean / max |%| against the experiment: ours {np.mean(ours_err):.1f} / "
-                   f"{np.max(ours_err):.1f} over the {len(ours_err)} peaks we reproduce; the "
-                   f"paper's {np.mean(paper_err):.1f} / {np.max(paper_err):.1f} over all four."
-                   if ours_err else "")
-        if ident_err and ident_ok:
-            summary += (f" Clamp identified: {np.mean(ident_err):.1f} / {np.max(ident_err):.1f} "
-                        f"over the {len(ident_err)} predicted peaks (the fitted ones are "
-                        "fitted).")
-        elif ident_err:
-            summary += (" Clamp identified (a split that does not identify both springs): "
-                        f"the {len(ident_err)} predicted peaks' |%| over its equally good "
-                        f"fits runs from {np.mean(ident_err):.1f} / {np.max(ident_err):.1f} "
-                        f"to {np.mean(ident_worst):.1f} / {np.max(ident_worst):.1f} (mean / "
-                        "max over the peaks of each peak's smallest, then largest |%| over "
-                        "the sampled fits; the fitted ones are fitted).")
-        extra = [f"{f:.1f} Hz ({d})" for f, d in resonant[len(pv.TABLE5_EXPERIMENT_HZ):]]
-        a = {k: v.value for k, v in c.result.attrs.items()}
-        parts += [
-            f"**Case `{c.case_id}`** (section `{c.inputs.get('section')}`, clamp moved "
-            f"{c.inputs['excite']}, R centroid {1e3 * a['R_centroid']:.3f} mm, gap "
-            f"{1e3 * c.inputs['gap']:.3f} mm, identified from Table 1 — nothing tuned here):",
-            "",
-            ("Columns: (1) 'ours' — predicted with nothing tuned (geometry from Table 1 "
-             "only, rigid clamp at the end face; the sweep's response frequencies); (2) "
-             f"{ident_note}; (3) the paper's own prediction." if ident else ""),
-            "",
-            markdown_table(["Experiment (Hz)", "paper prediction (Hz)", "paper |%|",
-                            "ours (Hz)", "ours: direction", "ours |%| vs experiment",
-                            *(["clamp identified (Hz)", "clamp identified |%|"] if ident
-                              else []),
-                            "paper: direction"], rows),
-            "",
-            summary,
-            "",
-            (f"Further response frequencies in the band: {', '.join(extra)}." if extra else ""),
-            *(f"Note: {n}." for n in notes),
-            "The model is undamped, as the paper's: after each resonance passage the mode "
-            "keeps ringing at its natural frequency with the amplitude the passage left, so "
-            "the scalogram shows a band that never decays and the wavelet ridge sits at the "
-            "natural frequency; a damped ring's ridge sits below it (docs/ridge_bias.md) and "
-            "its response decays after the passage (`ringsuite sweep --damping`).",
-            "",
-            f"Integrator: RKN12(10) propagator, {a['nfev']} forcing evaluations, "
-            f"{a['nsteps']} steps over the modes, {a['modes_kept']} modes below the cut-off "
-            "(its wall time is in the store, `wall_time`)"
-            + (f"; modal truncation error against the full model over the first "
-               f"{a['truncation_window']:g} s: axial {a['truncation_error_axial']:.1e}, "
-               f"radial {a['truncation_error_radial']:.1e} (relative to the largest response "
-               "there, static correction of the dropped modes on)."
-               if "truncation_error_axial" in a else "."),
-            "",
-        ]
-        if c.case_id == "sweep-both":
-            from ringsuite.report.plot_sweep import sweep_figures
-
-            for stem, fig in sweep_figures(c.result).items():
-                fig.set_label({"scalogram-axial": "Out-of-plane (axial) free-end response "
-                               "scalogram — cf. the paper's Figure 9",
-                               "scalogram-radial": "In-plane (radial) free-end response "
-                               "scalogram — cf. the paper's Figure 10",
-                               "excitation": "Clamp excitation (eq. 5) and free-end response "
-                               "— cf. the paper's Figures 6 and 8",
-                               "h1": "H1 of the free-end response against the clamp motion"
-                               }.get(stem, stem))
-                figs[stem] = fig
-    if nat.size:
-        nat_err = stored_error(modes)
-        parts += ["Clamped-free natural frequencies of the same model (beam, Hz): "
-                  + ", ".join(f"{to_error(f, e, 2)} ({k})"
-                              for f, e, k in zip(nat, nat_err, nat_kinds, strict=False))
-                  + ". The response frequencies of the sweep coincide with these within the "
-                  "wavelet's resolution.", ""]
-    parts += ident_text
-    solid = store.cases.get("solid-clamped")
-    if solid is not None and nat.size:
-        fs, es = _freqs(solid), stored_error(solid)
-        n = min(fs.size, nat.size)
-        parts += ["The 3D solid reference, clamped end face (Hz): "
-                  + ", ".join(f"{to_error(f, e, 2)} "
-                              f"({_pct_e(float(b), float(f), _both(b, eb, f, e))} % beam vs solid)"
-                              for f, e, b, eb in zip(fs[:n], es[:n], nat[:n], nat_err[:n],
-                                                     strict=True))
-                  + ". The experiment clamped a block, not a face: a clamp over an arc "
-                  "shortens the free ring and raises these (see docs/solid_fea.md).", ""]
-    more = _table5_resolution(store)
-    damped_parts, more_figs = _table5_damped(store)
-    parts += more + damped_parts
-    figs.update(more_figs)
-    return Rendered("\n".join(parts), figs)
-
-
-# ------------------------------------------------------------------------------ table 5:
-# the wavelet's resolution and the damped run (issues 11 and 14), sub-sections of their own
-def _is_damped(case) -> bool:
-    return str(case.inputs.get("damping", "none")) != "none"
-
-
-def _n_cycles(case) -> float | None:
-    at = case.result.attrs
-    return float(at["scalogram_n_cycles"].value) if "scalogram_n_cycles" in at else None
-
-
-def _table5_resolution(store) -> list[str]:
-    """σ_f and σ_t of the wavelet at every reported peak of every sweep case."""
-    rows = []
-    for c in store.cases_of_kind("ring_sweep"):
-        n = _n_cycles(c)
-        for r in c.result.tables["response_frequencies"].rows():
-            sf = float(r["resolution"])
-            st = 1.0 / (2 * math.pi * sf)
-            rows.append([f"`{c.case_id}`", _f(r["frequency"], 1, r.get("frequency_error",
-                                                                     math.nan)), r["direction"],
-                         r.get("kind", "—"), f"{sf:.2f}", f"{st:.3f}", f"{3 * st:.2f}"])
-    if not rows:
-        return []
-    n_text = f"n_cycles = {n:g}" if n else "the stored n_cycles"
-    return [
-        "### Wavelet resolution at each reported peak", "",
-        f"Complex Morlet, {n_text}: σ_f = f / n_cycles (two lines closer than about 2σ_f "
-        "merge; a measured peak and a model's frequency closer than σ_f cannot be told apart "
-        "by the scalogram), σ_t = n_cycles / (2π f) = 1 / (2π σ_f) (derived in "
-        "`ringsuite/analysis/wavelet.py`). The scalograms hatch the cone of influence, the "
-        "3σ_t at each end of the record where the zero padding lowers |W|.", "",
-        markdown_table(["Case", "Peak (Hz)", "Direction", "Kind", "σ_f (Hz)", "σ_t (s)",
-                        "cone 3σ_t (s)"], rows), ""]
-
-
-#: The damping ratio of the damped Table 5 run and where the value comes from.
-TYPICAL_DAMPING_NOTE = (
-    "a typical value, not a measurement: the paper gives no damping, and no record of "
-    "this ring is available to identify one. Material loss factors are of order 1e-2 for "
-    "grey cast iron and 1e-3 for steel (ζ = η/2: 0.5 % and 0.05 %; e.g. the tables "
-    "of Cremer & Heckl, Structure-Borne Sound), and a clamp adds joint damping, so a "
-    "clamped steel or cast-iron ring sits at a few tenths of a percent or more; 0.5 % lies "
-    "inside the 0.4–1.5 % range of docs/ridge_bias.md")
-
-
-def _mode_rows(case, nat):
-    """{natural frequency: (read frequency, direction, its grid-error bound)} of a sweep's
-    'mode' responses (the bound NaN in a store without it)."""
-    out = {}
-    for r in case.result.tables["response_frequencies"].rows():
-        if r["kind"] != "mode":
-            continue
-        fn = float(nat[np.argmin(np.abs(nat - r["frequency"]))])
-        out[fn] = (float(r["frequency"]), r["direction"], float(r.get("frequency_error",
-                                                                      math.nan)))
-    return out
-
-
-def _other_kinds(case, kind: str) -> list[float]:
-    return [float(r["frequency"]) for r in case.result.tables["response_frequencies"].rows()
-            if r.get("kind") == kind]
-
-
-def _table5_damped(store) -> tuple[list[str], dict]:
-    """The damped run against the undamped one: decay after each passage, ridge shifts,
-    the scalograms side by side."""
-    from ringsuite.report.plot_sweep import damped_comparison_figures, stored_scalogram
-
-    sweeps = store.cases_of_kind("ring_sweep")
-    damped = [c for c in sweeps if _is_damped(c)]
-    if not damped:
-        return [], {}
-    parts, figs = ["### Damped run", ""], {}
-    for d in damped:
-        twin = next((c for c in sweeps if not _is_damped(c) and all(
-            c.inputs.get(k) == v for k, v in d.inputs.items() if k != "damping")), None)
-        if twin is None:
-            continue
-        T = float(d.inputs["duration"])
-        swept = tuple(float(v) for v in d.result.arrays["swept_band"].value)
-        f0, sweep_rate = swept[0], float(d.result.attrs["sweep_rate"].value)  # linear sweep
-        nat = np.asarray(d.result.arrays["natural_frequencies"].value)
-        en = stored_error(d, "natural_frequency_error", nat.size)
-        zetas = np.asarray(d.result.arrays["damping_ratios"].value)
-        n = _n_cycles(d) or 12.0
-        read_u, read_d = _mode_rows(twin, nat), _mode_rows(d, nat)
-        rows, shifts = [], []
-        for i, fn in enumerate(nat):
-            if not swept[0] < fn < swept[1]:
-                continue
-            zeta = float(zetas[i])
-            sigma = zeta * 2 * math.pi * fn
-            sf, st = fn / n, n / (2 * math.pi * fn)
-            # free decay: from when the sweep is 4 σ_f past f_n to the cone of influence
-            t_pass = float((fn - f0) / sweep_rate)
-            t_from, t_to = float((fn + 4 * sf - f0) / sweep_rate), T - 3 * st
-            scs = {name: (stored_scalogram(d.result, name), stored_scalogram(twin.result, name))
-                   for name in ("axial", "radial") if f"scalogram_{name}" in d.result.arrays}
-            direction = (read_u.get(fn) or read_d.get(fn) or (None, None))[1] or max(
-                scs, key=lambda k: float(np.max(scs[k][1].magnitude[np.argmin(np.abs(
-                    scs[k][1].frequencies_hz - fn))])))
-            sd, su = scs[direction]
-            row_i = int(np.argmin(np.abs(np.log(sd.frequencies_hz / fn))))
-            end_i = int(np.searchsorted(sd.t, t_to)) - 1
-            end_ratio = float(sd.magnitude[row_i, end_i] / su.magnitude[row_i, end_i])
-            if t_to - t_from >= 0.5:   # fitted by the sweep pipeline, on the stored map
-                rate = float(d.result.arrays[f"decay_rate_{direction}"].value[i])
-                rate_txt = f"{rate:.4f} ({100 * (rate / sigma - 1):+.3f} %)"
-            else:
-                rate_txt = "— (sweep ends within 4 σ_f)"
-            (fu, _, eu), (fd, _, ed) = (read_u.get(fn) or (None,) * 3,
-                                        read_d.get(fn) or (None,) * 3)
-            if fu is not None and fd is not None:   # each shift [%] with its bound
-                shifts.append((fn, (100 * (fd / fu - 1), 100 * _both(fd, ed, fu, eu) / fu),
-                               (100 * (fu / fn - 1), 100 * _both(fu, eu, fn, en[i]) / fn),
-                               (100 * (fd / fn - 1), 100 * _both(fd, ed, fn, en[i]) / fn)))
-            rows.append([_f(fn, 2, en[i]), direction, f"{100 * zeta:.2f}", _f(fu, 2, eu),
-                         _f(fd, 2, ed), _pct_e(fd, fu, _both(fd, ed, fu, eu)) if fu and fd
-                         else "—", _pct_e(fd, fn, _both(fd, ed, fn, en[i])) if fd else "—",
-                         rate_txt, f"{sigma:.4f}",
-                         f"{end_ratio:.2e}", f"{math.exp(-sigma * (t_to - t_pass)):.2e}"])
-        parts += [
-            f"Case `{d.case_id}`: the `{twin.case_id}` sweep (same ring, clamp motion and "
-            f"record) with modal damping {d.result.attrs['damping'].value} — ζ = "
-            f"{100 * float(np.median(zetas)):.1f} % is " + TYPICAL_DAMPING_NOTE + ". The "
-            "response is integrated by the exact damped propagator (docs/damping.md; its "
-            "cost against the undamped sweep is measured there and by the benchmark "
-            "`tests/bench/test_bench_sweep.py`; each run's integrator wall time is in the "
-            "store, `wall_time`).", "",
-            markdown_table(
-                ["Natural freq. (Hz)", "Direction", "ζ (%)", "Ridge, undamped (Hz)",
-                 "Ridge, damped (Hz)", "Damped vs undamped (%)", "Damped vs f_n (%)",
-                 "Decay rate after passage, fitted (1/s) (vs ζω_n)", "ζω_n (1/s)",
-                 "\\|W\\| at the end, damped / undamped", "e^(−ζω_n (t_end − t_n))"], rows),
-            "",
-            "Ridge: the response frequency read off the scalogram (as the paper read its "
-            "measurement). Decay rate: slope of ln|W| on the mode's scalogram row, fitted "
-            "from when the sweep is 4σ_f past the mode to 3σ_t before the record ends; a "
-            "free vibration decays there at ζω_n. |W| at the end: the damped over the "
-            "undamped scalogram at the mode's row, 3σ_t before the end; the last column is "
-            "the pure free decay from the time t_n the sweep passes f_n, for comparison.", "",
-            ("What damping changes: after each passage the free-end response now decays at "
-             "ζω_n instead of ringing to the end of the record (the bands of the undamped "
-             "scalogram fade); the ridge frequencies move by "
-             + ", ".join(f"{to_error(*s, 2, sign=True)} %" for _, s, _, _ in shifts)
-             + " against the undamped run's, so that the ridge, read against the natural "
-             "frequency, goes from " + ", ".join(f"{to_error(*u, 2, sign=True)} %"
-                                                  for _, _, u, _ in shifts)
-             + " (undamped) to " + ", ".join(f"{to_error(*d, 2, sign=True)} %"
-                                            for _, _, _, d in shifts)
-             + " (damped) at " + ", ".join(f"{fn:.1f}" for fn, _, _, _ in shifts)
-             + " Hz. docs/ridge_bias.md measures the same reading on "
-             "single-mode records at this sweep rate: −0.2 to −0.3 % at 24.5 Hz, −0.35 to "
-             "−0.55 % at 42.1 Hz and −0.6 to −0.8 % at 76.2 Hz for ζ = 0.4–0.7 %, with "
-             "neighbouring modes adding to it. Either way the shift is a small fraction of "
-             "σ_f and small against the differences between our frequencies and the "
-             "measured ones above: a damping of this size does not explain them."
-             if shifts else "No mode was read in both runs."), "",
-            *[f"The damped run's {r['frequency']:.1f} Hz ({r['direction']}) response is "
-              f"classified `{r['kind']}`, as the undamped run's"
-              f" {', '.join(f'{x:.1f}' for x in _other_kinds(twin, r['kind']))} Hz: not "
-              "matched with a measured peak (the damped run reads it at a different "
-              "frequency; why it moves was not analysed)."
-              for r in d.result.tables["response_frequencies"].rows()
-              if r.get("kind") not in (None, "mode")], ""]
-        for stem, fig in damped_comparison_figures(twin.result, d.result).items():
-            fig.set_label({"scalogram-damped-vs-undamped": "Free-end scalograms, undamped "
-                           f"(left) and damped (right, `{d.case_id}`); one colour scale per "
-                           "row, cone of influence hatched",
-                           "response-damped-vs-undamped": "Free-end response, undamped and "
-                           f"damped (`{d.case_id}`)"}[stem])
-            figs[stem] = fig
-    return parts, figs
-
-
 register_renderer("paper_identify", render_identify)
 register_renderer("paper_table1", render_table1)
 register_renderer("paper_table4", render_table4)
-register_renderer("paper_table5", render_table5)

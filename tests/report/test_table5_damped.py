@@ -9,7 +9,7 @@ import textwrap
 
 import pytest
 
-from ringsuite.report.paper import render_table5
+from ringsuite.report.table5 import render_table5
 from ringsuite.study.file import parse_study
 from ringsuite.study.runner import run_study
 from ringsuite.study.store import open_study
