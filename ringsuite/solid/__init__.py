@@ -6,7 +6,10 @@
   triangulated meshes, graded and thickness-sized meshes of the presets;
 * :mod:`~ringsuite.solid.mesh` -- the presets (:class:`~ringsuite.solid.mesh.MeshSpec`) and
   the section mesh swept around the ring axis (:class:`~ringsuite.solid.mesh.SolidMesh`);
-* :mod:`~ringsuite.solid.refine` -- the preset ladder, error estimates, ``--tol``;
+* :mod:`~ringsuite.solid.refine` -- modes with an error estimate, refined to ``--tol``:
+  :mod:`~ringsuite.solid.estimates` (the estimates from solved rungs, by rung and by
+  direction) and :mod:`~ringsuite.solid.ladder` (the preset ladder and the directions
+  ladder that climb);
 * :mod:`~ringsuite.solid.calculix` -- the same ring as a CalculiX deck, and its runner;
 * :mod:`~ringsuite.solid.nastran` -- the same ring as a NASTRAN SOL 103 deck;
 * :mod:`~ringsuite.solid.model` -- vectorised assembly of K and M (isotropic elasticity);

@@ -179,6 +179,7 @@ def test_directions_ladder_stops_at_the_first_mesh_whose_summed_estimate_meets_t
     the estimates (a line's last step with two meshes, its exact tail with three)."""
     import types
 
+    import ringsuite.solid.ladder as ladder
     import ringsuite.solid.refine as refine
 
     def fake(ring, bc, n, *, mesh, progress=None, **kw):
@@ -186,9 +187,12 @@ def test_directions_ladder_stops_at_the_first_mesh_whose_summed_estimate_meets_t
         return types.SimpleNamespace(n_dof=100 * mesh.section_order * mesh.arc_order,
                                      frequencies_hz=f, kinds=(), n_modes=1)
 
-    monkeypatch.setattr(refine, "solid_modes", fake)
-    monkeypatch.setattr(refine, "mesh_dof",
-                        lambda ring, spec, bc, **kw: 100 * spec.section_order * spec.arc_order)
+    def dof(ring, spec, bc, **kw):
+        return 100 * spec.section_order * spec.arc_order
+
+    monkeypatch.setattr(ladder, "solid_modes", fake)   # the ladder solves and counts,
+    monkeypatch.setattr(ladder, "mesh_dof", dof)
+    monkeypatch.setattr(refine, "mesh_dof", dof)       # converged_modes checks the first
     ring = Ring.from_section(Section.rectangle(B, H), R, GAP)
     tol = 2e-3
     conv = converged_modes(ring, n_modes=3, tol=tol, ladder="directions")
