@@ -115,3 +115,26 @@ def test_the_drawings_live_in_sections_only():
     assert all(n in {"README.md", "__init__.py"} or n[n.rfind("."):] in kinds for n in files)
     setup = tomllib.loads((REPO / "pyproject.toml").read_text(encoding="utf-8"))["tool"]
     assert setup["setuptools"]["package-dir"] == {"ringsuite.section.drawings": "sections"}
+
+
+def test_the_map_names_every_module_once():
+    """docs/architecture.md holds one row per room, naming every module of the room, and
+    one row per top-level module: a module added without its line on the map, or a row
+    left twice by a merge (the solid, modal and bore rows once were, each copy missing a
+    module the other named), fails here."""
+    import re
+
+    doc = (REPO / "docs" / "architecture.md").read_text(encoding="utf-8")
+    pkg = REPO / "ringsuite"
+    rows = {}
+    for line in doc.splitlines():
+        m = re.match(r"^\| `([a-z_]+)(?:/|\.py)`", line)
+        if m:
+            assert m[1] not in rows, f"{m[1]}: two rows"
+            rows[m[1]] = line
+    rooms = {p.name for p in pkg.iterdir() if (p / "__init__.py").exists()}
+    tops = {p.stem for p in pkg.glob("*.py")} - {"__init__", "__main__", "_exports", "api"}
+    assert rooms | tops <= set(rows), (rooms | tops) - set(rows)
+    missing = [f"{room}/{p.stem}" for room in rooms for p in (pkg / room).glob("*.py")
+               if p.stem != "__init__" and f"`{p.stem}`" not in rows[room]]
+    assert not missing, missing
