@@ -152,12 +152,10 @@ def running_face(mesh: SolidMesh) -> tuple[np.ndarray, np.ndarray, float]:
     return face, ref, height
 
 
-def inner_faces(mesh: SolidMesh) -> tuple[np.ndarray, np.ndarray, float]:
-    """The inner face's section edges (boundary edges whose outward normal has a negative
-    radial component, facing the bore's axis): node indices (n_edges, k) ordered along each,
-    the reference positions of those nodes (k,), and the face's axial projection h_g [m]
-    (Σ |Δz| over the edges; the section's full height for a convex-backed section)."""
-    pts = mesh.section_points
+def boundary_edges(mesh: SolidMesh) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The section's boundary edges (those of one cell only): node indices (n_edges, k)
+    ordered along each, the cell each belongs to (n_edges,), and the reference positions of
+    the edge's nodes (k,)."""
     edges, ref = _cell_edges(mesh.section_cell_type)
     cells = mesh.section_cells
     cand = cells[:, edges].reshape(-1, edges.shape[1])
@@ -165,7 +163,17 @@ def inner_faces(mesh: SolidMesh) -> tuple[np.ndarray, np.ndarray, float]:
     _, inv, count = np.unique(key, axis=0, return_inverse=True, return_counts=True)
     boundary = count[inv.ravel()] == 1
     owner = np.repeat(np.arange(len(cells)), edges.shape[0])[boundary]
-    cand = cand[boundary]
+    return cand[boundary], owner, ref
+
+
+def inner_faces(mesh: SolidMesh) -> tuple[np.ndarray, np.ndarray, float]:
+    """The inner face's section edges (boundary edges whose outward normal has a negative
+    radial component, facing the bore's axis): node indices (n_edges, k) ordered along each,
+    the reference positions of those nodes (k,), and the face's axial projection h_g [m]
+    (Σ |Δz| over the edges; the section's full height for a convex-backed section)."""
+    pts = mesh.section_points
+    cells = mesh.section_cells
+    cand, owner, ref = boundary_edges(mesh)
     a, b = pts[cand[:, 0]], pts[cand[:, -1]]
     d = b - a
     normal = np.column_stack([d[:, 1], -d[:, 0]])          # ⟂ to the edge

@@ -276,3 +276,110 @@ def test_the_face_over_its_height_is_a_twist_foundation():
     f = np.unique(np.round(res.frequencies_hz[np.array(res.kinds) == "out-of-plane"], 3))
     np.testing.assert_allclose(f[:2], expected, rtol=2.5e-3)
     assert f[1] > 1.04 * plain[0]
+
+
+@pytest.fixture(scope="module")
+def closed_crowned():
+    """paper_table3 closed, its crown 1 µm over the 89 mm bore, on the cast-iron liner:
+    uniform contact, q ≈ 316 N/m."""
+    sec = library_section("paper_table3")
+    probe = Ring.from_section(sec, 40e-3, 0.0, material=MAT)
+    from ringsuite.bore.reference import Geometry
+
+    ring = Ring.from_section(sec, D / 2 - Geometry.of(probe).outer + 1e-6, 0.0, material=MAT)
+    inst = Installation(ring, D, shear=False, elements=48, intervals=48)
+    return ring, inst, inst.solve(Bore(D, contact_stiffness=liner_stiffness(D)))
+
+
+def _section_twist(mesh, z_c: float) -> np.ndarray:
+    """Every section turned by 1 rad about its tangent through (η = 0, ζ = z_c): u_r =
+    −(ζ − z_c), u_z = η (linear in the section: exact on the mesh)."""
+    th = mesh.theta[:, None]
+    eta, zeta = mesh.section_points[:, 0][None, :], mesh.section_points[:, 1][None, :]
+    u_r = -(zeta - z_c) * np.ones_like(th)
+    return np.stack([u_r * np.cos(th), u_r * np.sin(th), eta * np.ones_like(th)],
+                    axis=-1).ravel()
+
+
+def test_the_patch_contact_has_the_beams_radial_and_twist_stiffness(closed_crowned):
+    """``contact="patch"`` on the closed crowned ring: springs k/(2b) over |z − z_c| < b =
+    √(3 q ρ / k). A rigid translation costs the radial line stiffness k over half the arc,
+    k π r_face (as the face's liner); every section turned about its tangent through the
+    crown costs the patch's twist stiffness k b²/3 = q ρ (the closed form of the Winkler
+    crown, whatever its modulus) over the arc, q ρ 2π r_face: both within 1e-5 (measured
+    3e-6: the mesh's face is straight chords of 268 µm under the crown, so the patch's
+    points lie up to 0.25 µm inside r_face, and the twist's e_r is interpolated along the
+    arc; the Gauss points on the patch's part of each face edge integrate the springs
+    exactly)."""
+    from ringsuite.bore.face import face_profile
+
+    ring, inst, state = closed_crowned
+    q = float(np.mean(state.line_load))
+    assert np.ptp(state.line_load) < 1e-6 * q and q > 100
+    k, rho = liner_stiffness(D), face_profile(ring).crown_radius
+    model = in_bore_solid(inst, state, mesh_level(1), InBoreSettings(k, prestress=False),
+                          contact="patch")
+    Kf, mesh = model.foundation, model.mesh
+    r_face = mesh.radius + mesh.section_points[:, 0].max()
+    x = rigid_motions(mesh)[:, 0]
+    assert x @ Kf @ x == pytest.approx(k * math.pi * r_face, rel=1e-5)
+    t = _section_twist(mesh, 0.0)
+    assert t @ Kf @ t == pytest.approx(q * rho * 2 * math.pi * r_face, rel=1e-5)
+    # the patch, b ≈ 46 µm, is far inside the face (h_f/2 = 536 µm): ≪ the face's k h²/12
+    assert q * rho < 0.02 * k * H**2 / 12
+    assert model.rigid_modes == 2         # the patch holds the tilts (q ρ against the twist)
+
+
+def test_the_patch_on_a_flat_face_is_the_face_contact(closed):
+    """A flat face (ρ = ∞): the patch is the whole face, its springs k/h_f: the ``face``
+    contact's K_f to 1e-9 (the face's ends read from the polygon), whose twist stiffness
+    is k h_f²/12."""
+    _, inst, state = closed
+    settings = InBoreSettings(K_LINER, prestress=False)
+    face = in_bore_solid(inst, state, mesh_level(1), settings, contact="face").foundation
+    patch = in_bore_solid(inst, state, mesh_level(1), settings, contact="patch")
+    assert abs(patch.foundation - face).max() < 1e-9 * abs(face).max()     # measured 4.5e-10
+    t = _section_twist(patch.mesh, 0.0)
+    r_face = patch.mesh.radius + A / 2
+    # measured 1.5e-6: the arc's polynomial interpolation of the field's e_r at the nodes
+    assert t @ face @ t == pytest.approx(K_LINER * H**2 / 12 * 2 * math.pi * r_face, rel=1e-5)
+
+
+def test_the_patch_follows_the_line_load_along_the_arc(paper_table3_cold):
+    """The split crowned ring (paper_table3, the free shape pressing uniformly: q 0…201 N/m
+    along the arc, lowest near the tips): the sections turned by φ(θ) = (1 − θ/α)⁴ (weighted
+    toward the first tip) cost ∫ q(θ) ρ φ² dℓ over the contact, the beam's patch term with b
+    from q at each point: the integral on 20 001 points of the installed q against the
+    solid's 48 × 4 Gauss points per arc element within 1e-4 (measured 8e-6; a patch of the
+    mean load's b, as the first 3D check outside the package, is 6.5 % off); a pressing
+    tip's rolling costs P ρ (the face's rotation of a rigid twist is 1, to 1e-12)."""
+    from ringsuite.bore.face import face_profile
+    from ringsuite.bore.solid_modes import liner_rows, tip_rolling
+
+    inst, state = paper_table3_cold
+    rho, k = face_profile(inst.ring).crown_radius, liner_stiffness(D)
+    model = in_bore_solid(inst, state, mesh_level(1), InBoreSettings(k, prestress=False),
+                          contact="patch")
+    mesh, arc = model.mesh, model.mesh.arc_angle
+    t = _section_twist(mesh, 0.0)
+    weighted = (t.reshape(mesh.theta.size, -1, 3)
+                * ((1 - mesh.theta / arc) ** 4)[:, None, None]).ravel()
+    th = np.linspace(0.0, arc, 20001)
+    q = np.interp(inst.ref.theta_tip + th, state.angle, state.line_load)
+    r_face = mesh.radius + mesh.section_points[:, 0].max()
+    expected = rho * np.trapezoid(np.maximum(q, 0.0) * (1 - th / arc) ** 8, th) * r_face
+    assert weighted @ model.foundation @ weighted == pytest.approx(expected, rel=1e-4)
+    P = np.asarray(state.tip_forces)
+    assert np.all(P > 0)
+    roll = tip_rolling(mesh, liner_rows(mesh, "patch", inst, state, k).rolling, P)
+    assert t @ roll @ t == pytest.approx(P.sum() * rho, rel=1e-12)
+
+
+@pytest.fixture(scope="module")
+def paper_table3_cold():
+    mat = Material(E=MAT.E, G=MAT.G_isotropic, rho=MAT.rho, nu=MAT.nu)
+    ring = Ring.from_section(library_section("paper_table3"), 45.1e-3, 12e-3,
+                             radius_is="outer", material=mat).with_free_shape("uniform",
+                                                                               0.3e-3, D)
+    inst = Installation(ring, D)
+    return inst, inst.solve(Bore(D, contact_stiffness=liner_stiffness(D)))
