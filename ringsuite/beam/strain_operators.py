@@ -267,6 +267,18 @@ def poisson_radial_motion(sec, nu: float, eta: float, zeta: float) -> np.ndarray
     return b - br_mean - alpha * (zeta + za)
 
 
+def poisson_face_rotation(sec, nu: float, eta: float, zeta: float) -> np.ndarray:
+    """The rotation about the tangent [rad] that a radial face through the section point
+    (η, ζ) from the shear centre takes from the section's own Poisson contraction, per unit
+    (ε, κ_ip, κ_op) [-, m, m] (3,): ∂ρ_r/∂ζ of :func:`poisson_radial_motion`, ν (0, −ζ, η)
+    − α (α its rigid rotation content). A face at η = a/2 of a bar bent out of plane turns
+    by ν (a/2) κ_op against the section (the anticlastic field): what a liner spread over
+    the face, resisting the face's rotation, meets beside the section's twist φ (docs/
+    bore.md, "The flat face's residual: the face's anticlastic rotation")."""
+    _, alpha = _poisson_rigid_content(sec, nu, sec.y_alpha, sec.z_alpha)
+    return nu * np.array([0.0, -zeta, eta]) - alpha
+
+
 def _curvature_corrections(C: np.ndarray, m: np.ndarray, sec, E: float, rho: float, nu: float,
                            R: float, ya: float, za: float, rotary: bool) -> None:
     """Add the first-order (y/R) terms of the curved beam, in place.

@@ -35,14 +35,13 @@ import scipy.sparse as sp
 from ringsuite.beam.model import _elimination
 from ringsuite.beam.modes import solve_modes
 from ringsuite.bore.face import face_profile, liner_twist_support
-from ringsuite.bore.mortar import contact_operator
+from ringsuite.bore.mortar import contact_operator, contact_rotation_operator
 from ringsuite.bore.prestress import (
     assemble,
     axial_support_stiffness,
     central_load_terms,
     follower_load_terms,
     load_height_terms,
-    point_motion,
     state_terms,
 )
 from ringsuite.bore.result import stress_resultant_rates, stress_resultants
@@ -186,10 +185,13 @@ def prestress_stiffness(inst, installed, moments: bool = True,
 
 
 def _patch_terms(inst, installed, s, w, F, P, stiffness: float | None) -> list:
-    """The liner patch's twist support (``liner="patch"``): ½ ∫ K_t φ² dℓ over the contact
+    """The liner patch's twist support (``liner="patch"``): ½ ∫ K_t φ_f² dℓ over the contact
     arcs (K_t per bore length from :func:`~ringsuite.bore.face.liner_twist_support`; F ρ
     per centroid length on a crown), and P ρ at a pressing tip of a crowned face (the point
-    force rolls on the crown; a flat face's tip keeps the knife edge)."""
+    force rolls on the crown; a flat face's tip keeps the knife edge). φ_f is the face's
+    rotation, the section's twist plus the face's anticlastic turn ν η_c κ_op
+    (:func:`~ringsuite.bore.mortar.contact_rotation_operator`; docs/bore.md, "The flat
+    face's residual")."""
     k = stiffness if stiffness is not None else installed.bore.contact_stiffness
     if k is None:
         raise RingsuiteError("liner load 'patch' needs the liner's contact stiffness (N/m^2) "
@@ -198,11 +200,11 @@ def _patch_terms(inst, installed, s, w, F, P, stiffness: float | None) -> list:
     profile = face_profile(ref.model.ring)
     scale = 0.5 * inst.diameter / ref.radius                    # bore length per s
     Kt = liner_twist_support(profile, F / scale, float(k)) * scale
-    phi = point_motion(ref, s, 0.0, 0.0, 0).phi
+    phi = contact_rotation_operator(ref, s)          # the face's: φ + ν η_c κ_op
     terms = [(phi, w * Kt, phi)]
     if np.isfinite(profile.crown_radius) and np.any(P):
         ends = np.array([0.0, ref.model.ring.length])
-        tip = point_motion(ref, ends, 0.0, 0.0, 0).phi
+        tip = contact_rotation_operator(ref, ends)
         terms.append((tip, P * profile.crown_radius, tip))
     return terms
 

@@ -26,7 +26,11 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.interpolate import BSpline
 
-from ringsuite.beam.strain_operators import poisson_radial_motion, strain_measures
+from ringsuite.beam.strain_operators import (
+    poisson_face_rotation,
+    poisson_radial_motion,
+    strain_measures,
+)
 from ringsuite.bore.prestress import field_derivatives
 from ringsuite.bore.reference import Reference
 
@@ -166,4 +170,24 @@ def contact_operator(ref: Reference, s: np.ndarray, poisson: bool = False) -> sp
                                     ref.geometry.outer - ya, zeta)
         for c, name in zip(rho, ("extension", "kappa_ip", "kappa_op"), strict=True):
             op = op + c * eps[name]
+    return op.tocsr()
+
+
+def contact_rotation_operator(ref: Reference, s: np.ndarray) -> sp.csr_matrix:
+    """The running face's rotation about the tangent at the contact line at ``s`` [m]: the
+    section's twist φ plus the face's own turn by the section's Poisson field,
+    ∂ρ_r/∂ζ · (ε, κ_ip, κ_op) (:func:`~ringsuite.beam.strain_operators.
+    poisson_face_rotation`; ν η_c κ_op on a symmetric section): the rotation a liner patch
+    resists (the radial motion u + ζ φ + ρ_r of :func:`contact_operator`, its slope along
+    the face)."""
+    d = ref.model.disc
+    sec = ref.model.ring.section
+    R, ya = ref.radius, sec.y_alpha
+    eps = strain_measures(1.0 / R, field_derivatives(ref, s, 2), R / (R + ya))
+    c = poisson_face_rotation(sec, ref.model.ring.material.nu, ref.geometry.outer - ya,
+                              ref.geometry.z_contact - sec.z_alpha)
+    op = d.evaluate(s, "phi", 0)
+    for ci, name in zip(c, ("extension", "kappa_ip", "kappa_op"), strict=True):
+        if ci:
+            op = op + ci * eps[name]
     return op.tocsr()

@@ -105,3 +105,15 @@ def moment_terms(coef, d, w, M: float) -> np.ndarray:
     br, ph = d["w", 1], d["phi", 0]
     tau, kop = d["phi", 1] + d["w", 1] / R, d["w", 2] - d["phi", 0] / R
     return M * (gram(w, br, tau) - gram(w, ph, kop))
+
+
+def face_twist_foundation(coef, d, w, Kt: float, c=None) -> np.ndarray:
+    """½ K_t ∫ φ_f² dℓ's K (5×5): a twist foundation K_t [N·m per m of ``w``'s length] on the
+    face's rotation φ_f = φ + c · (ε, κ_ip, κ_op) (``c``: the face's Poisson turn per
+    strain, :func:`ringsuite.beam.strain_operators.poisson_face_rotation`; None: φ alone)."""
+    rot = d["phi", 0]
+    if c is not None:
+        eps = strain_measures(coef.curvature, d, coef.lam)
+        for ci, name in zip(c, ("extension", "kappa_ip", "kappa_op"), strict=True):
+            rot = rot + ci * eps.get(name, np.zeros_like(rot))
+    return Kt * gram(w, rot)

@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from ringsuite.beam.strain_operators import beam_coefficients
+from ringsuite.beam.strain_operators import beam_coefficients, poisson_face_rotation
 from ringsuite.bore.bore import Bore
 from ringsuite.bore.face import (
     crown_patch,
@@ -95,35 +95,76 @@ def closed_crowned():
     return ring, inst, inst.solve(Bore(D, contact_stiffness=8.42e9))
 
 
-def test_patch_term_on_a_closed_ring_is_the_fourier_twist_foundation(closed_crowned):
-    """The closed crowned ring (paper_table3, 1 µm over the bore, uniform q): ``patch`` −
-    ``point`` of :func:`prestress_stiffness` is the twist foundation q ρ per bore length;
-    the beam's K plus it against the Fourier form with K_ΦΦ += q ρ π D, out of plane n = 2, 3
-    within 1e-6 (measured 1e-9; q = 316.5 N/m), and n = 2 moves by > 1 % (350.1 → 364.5 Hz)."""
-    ring, inst, state = closed_crowned
-    q = float(np.mean(state.line_load))
-    assert np.ptp(state.line_load) < 1e-6 * q and q > 100
+@pytest.fixture(scope="module")
+def closed_flat():
+    """paper_rectangle closed (a flat face), 1 µm over the 89 mm bore, on the cast-iron liner."""
+    sec = library_section("paper_rectangle")
+    probe = Ring.from_section(sec, 40e-3, 0.0, material=MAT)
+    R = D / 2 - Geometry.of(probe).outer + 1e-6
+    ring = Ring.from_section(sec, R, 0.0, material=MAT)
+    inst = Installation(ring, D, shear=False, elements=48, intervals=48)
+    return ring, inst, inst.solve(Bore(D, contact_stiffness=8.42e9))
+
+
+def _patch_against_fourier(ring, inst, state, Kt: float):
+    """The beam's K plus ``patch`` − ``point`` of :func:`prestress_stiffness`, its
+    out-of-plane frequencies nearest the Fourier form's of n = 2, 3 with the twist
+    foundation K_t [N·m/m of bore] on the face's rotation φ + c·(ε, κ_ip, κ_op)
+    (:func:`poisson_face_rotation`), that form's, and the form's with it on φ alone."""
+    import scipy.linalg as la
+
     dK = (prestress_stiffness(inst, state, liner="patch")
           - prestress_stiffness(inst, state, liner="point")).toarray()
-    rho = face_profile(ring).crown_radius
-    model = inst.ref.model
+    model, ref = inst.ref.model, inst.ref
     K = model.K.toarray() + dK
     Kp = model.T.T @ K @ model.T if model.T is not None else K
     coef = beam_coefficients(ring, "curved", warping=model.warping, shear=False)
-    expected, plain = [], []
+    sec = ring.section
+    c = poisson_face_rotation(sec, ring.material.nu, ref.geometry.outer - sec.y_alpha,
+                              ref.geometry.z_contact - sec.z_alpha)
+    face, twist = [], []
     for n in (2, 3):
-        Kf, Mf, _, _ = fourier.ring_matrices(coef, n, inst.ref.fields)
+        Kf, Mf, d, w = fourier.ring_matrices(coef, n, ref.fields)
+        wb = w * (D / 2) / ref.radius                            # bore length
         op = np.ix_(*[[i for i in fourier.OUT_OF_PLANE if Mf[i, i] > 0]] * 2)
-        plain.append(fourier.frequencies(Kf[op], Mf[op])[0])
-        Kf[3, 3] += q * rho * math.pi * D / 2                  # ½ q ρ ∫ φ² dℓ
-        expected.append(fourier.frequencies(Kf[op], Mf[op])[0])
-    import scipy.linalg as la
-    M = model.M.toarray()
-    lam = la.eigh(Kp, M, eigvals_only=True, subset_by_index=[0, 29])
+        for out, ci in ((face, c), (twist, None)):
+            Kt_f = Kf + fourier.face_twist_foundation(coef, d, wb, Kt, ci)
+            out.append(fourier.frequencies(Kt_f[op], Mf[op])[0])
+    lam = la.eigh(Kp, model.M.toarray(), eigvals_only=True, subset_by_index=[0, 29])
     f = np.sqrt(np.abs(lam)) / (2 * math.pi)
-    for e in expected:
-        assert f[np.argmin(np.abs(f - e))] == pytest.approx(e, rel=1e-6)
-    assert expected[0] > 1.01 * plain[0]
+    return np.array([f[np.argmin(np.abs(f - e))] for e in face]), np.array(face), np.array(twist)
+
+
+def test_patch_term_on_a_closed_ring_is_the_fourier_twist_foundation(closed_crowned):
+    """The closed crowned ring (paper_table3, 1 µm over the bore, uniform q): ``patch`` −
+    ``point`` of :func:`prestress_stiffness` is the twist foundation q ρ per bore length on
+    the face's rotation; the beam's K plus it against the Fourier form with that foundation,
+    out of plane n = 2, 3 within 1e-6 (measured 1e-9; q = 316.5 N/m), and n = 2 moves by
+    > 1 % (350.1 → 365.0 Hz; 364.5 Hz on φ alone)."""
+    ring, inst, state = closed_crowned
+    q = float(np.mean(state.line_load))
+    assert np.ptp(state.line_load) < 1e-6 * q and q > 100
+    rho = face_profile(ring).crown_radius
+    got, expected, _ = _patch_against_fourier(ring, inst, state, q * rho)
+    np.testing.assert_allclose(got, expected, rtol=1e-6)
+    coef = beam_coefficients(ring, "curved", warping=inst.ref.model.warping, shear=False)
+    Kf, Mf, _, _ = fourier.ring_matrices(coef, 2, inst.ref.fields)
+    op = np.ix_(*[[i for i in fourier.OUT_OF_PLANE if Mf[i, i] > 0]] * 2)
+    assert expected[0] > 1.01 * fourier.frequencies(Kf[op], Mf[op])[0]
+
+
+def test_a_flat_faces_patch_resists_the_faces_rotation_not_the_sections_twist(closed_flat):
+    """The closed flat-faced ring (paper_rectangle) on the cast-iron liner: the patch is the
+    whole face, K_t = k h_f²/12 (800 N), and it resists the face's rotation, the section's
+    twist φ plus the face's anticlastic turn ν η_c κ_op (the section's Poisson field, 0.48 mm
+    × κ_op here): the beam within 1e-6 of that Fourier form (measured 1e-9) where the form
+    on φ alone, the beam before, is 1.7 % lower (n = 2, 3) — the 3D solid's face
+    contact agrees with the face's rotation (tests/bore/test_solid_modes.py)."""
+    ring, inst, state = closed_flat
+    h = face_profile(ring).height
+    got, face, twist = _patch_against_fourier(ring, inst, state, 8.42e9 * h**2 / 12)
+    np.testing.assert_allclose(got, face, rtol=1e-6)
+    assert np.all(face / twist - 1 > 5e-3), face / twist - 1
 
 
 def test_an_unknown_liner_load_is_refused(closed_crowned):

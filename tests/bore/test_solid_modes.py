@@ -248,34 +248,44 @@ def test_refusals(paper_rectangle, closed):
         running_face_points(build_mesh(ring, mesh_level(1), "free-free"))
 
 
-def test_the_face_over_its_height_is_a_twist_foundation():
-    """The liner spread over the running face (k/h_f) resists the section's twist by
-    ½ k h_f²/12 φ² per unit bore length, which the beam's contact line has not: the closed
-    ring's out-of-plane modes (no pre-stress, k = 1e8 N/m²) are the beam's Fourier form with
-    that twist foundation added, n = 1 (the tilt, rigid on a line) and 2 within 2.5e-3 at
-    rung 2 (measured 1.2e-3 and 1.5e-3; rung 3 1.2e-3, 1.3e-3), and n = 2 is 4.4 % above the
-    beam's without it."""
-    from ringsuite.beam.strain_operators import beam_coefficients
+def test_the_face_over_its_height_is_a_twist_foundation_on_the_faces_rotation():
+    """The liner spread over the running face (k/h_f) resists the face's rotation by
+    ½ k h_f²/12 φ_f² per unit bore length, φ_f = φ + ν (a/2) κ_op the section's twist plus
+    the face's anticlastic turn (the section's Poisson field; the beam's contact line has
+    neither): the closed ring's out-of-plane modes (no pre-stress) are the beam's Fourier
+    form with that twist foundation, n = 1 (the tilt, rigid on a line) and 2 at rung 2
+    within 3e-3 on the cast-iron liner, 8.42e9 N/m² (measured 3.3e-4, 2.0e-3; rung 3
+    1.1e-3, 2.3e-3, converged; on 1e8 N/m² 4e-5, 9e-5). On φ alone (the beam before)
+    the cast iron's solid is 1.0 % and 1.5 % above, the flat face's residual of the paper's
+    ring (docs/bore.md, "The flat face's residual"); without the foundation n = 2 is 4 %
+    lower."""
+    from ringsuite.beam.strain_operators import beam_coefficients, poisson_face_rotation
     from ringsuite.bore.reference import reference
     from tests.bore import fourier
 
-    k = 1e8
+    k = liner_stiffness(D)
     ring = Ring.from_section(Section.rectangle(A, H), D / 2 - A / 2 + 1e-6, 0.0, material=MAT)
     inst = Installation(ring, D, shear=False, elements=48, intervals=48)
     state = inst.solve(Bore(D, contact_stiffness=k))
     ref = reference(ring, D, elements=48, shear=False)
     coef = beam_coefficients(ring, "curved", warping=ref.model.warping, shear=False)
-    expected = []
+    sec = ring.section
+    c = poisson_face_rotation(sec, MAT.nu, A / 2 - sec.y_alpha, -sec.z_alpha)
+    assert c[2] == pytest.approx(MAT.nu * A / 2, rel=1e-9)
+    face, twist, plain = [], [], []
     for n in (1, 2):
-        K, Mm, _, _ = fourier.ring_matrices(coef, n, ref.fields)
-        K[3, 3] += k * H**2 / 12 * math.pi * D / 2                # ½ k h²/12 ∫ φ² dℓ
+        K, Mm, d, w = fourier.ring_matrices(coef, n, ref.fields)
+        wb = w * (D / 2) / ref.radius
         op = np.ix_(*[[i for i in fourier.OUT_OF_PLANE if Mm[i, i] > 0]] * 2)
-        expected.append(fourier.frequencies(K[op], Mm[op])[0])
-        plain = fourier.frequencies(fourier.ring_matrices(coef, n, ref.fields)[0][op], Mm[op])
+        for out, ci in ((face, c), (twist, None)):
+            Kt = K + fourier.face_twist_foundation(coef, d, wb, k * H**2 / 12, ci)
+            out.append(fourier.frequencies(Kt[op], Mm[op])[0])
+        plain.append(fourier.frequencies(K[op], Mm[op])[0])
     res = solid_in_bore_modes(inst, state, 8, spec=mesh_level(2), prestress=False)
     f = np.unique(np.round(res.frequencies_hz[np.array(res.kinds) == "out-of-plane"], 3))
-    np.testing.assert_allclose(f[:2], expected, rtol=2.5e-3)
-    assert f[1] > 1.04 * plain[0]
+    np.testing.assert_allclose(f[:2], face, rtol=3e-3)
+    assert f[1] > 1.04 * plain[1]
+    assert np.all(f[:2] / np.array(twist) - 1 > 8e-3), f[:2] / np.array(twist) - 1
 
 
 @pytest.fixture(scope="module")
