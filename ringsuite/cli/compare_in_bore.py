@@ -28,13 +28,15 @@ _REFUSED = (
 
 
 def add_solid_contact_option(p: argparse.ArgumentParser) -> None:
-    """``--solid-contact face|line``: where the in-bore solid meets the liner."""
+    """``--solid-contact face|line|patch``: where the in-bore solid meets the liner."""
     from ringsuite.bore.solid_modes import SOLID_CONTACTS
 
     p.add_argument("--solid-contact", choices=SOLID_CONTACTS, default=None,
                    help="with --in-bore: the liner's stiffness on the solid over the running "
-                        "face's height as k/h (face, the default; a cylindrical face) or on "
-                        "the beam's contact line (line: a crowned face, or the beam's model)")
+                        "face's height as k/h (face, the default; a cylindrical face), on "
+                        "the beam's contact line (line: the beam's knife edge), or on a "
+                        "crowned face's pressed patch under the installed load (patch: the "
+                        "beam's default liner load)")
 
 
 def check_in_bore_options(args: argparse.Namespace) -> None:

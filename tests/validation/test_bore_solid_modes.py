@@ -68,9 +68,9 @@ def paper_ring():
     return inst, inst.solve(Bore(D, contact_stiffness=liner_stiffness(D)))
 
 
-def _paired(inst, state, lvl, n=8, liner="central", **kw):
+def _paired(inst, state, lvl, n=8, liner="central", contact="line", **kw):
     beam = in_bore_modes(inst, state, n, liner=liner, **kw)
-    solid = solid_in_bore_modes(inst, state, n + 4, spec=mesh_level(lvl), contact="line",
+    solid = solid_in_bore_modes(inst, state, n + 4, spec=mesh_level(lvl), contact=contact,
                                 **kw)
     sl = solid.centroid_line
     on = beam_centroid_line(beam.extras.model, beam.shapes, sl.s, sl.weights)
@@ -104,6 +104,28 @@ def test_paper_ring_cold_with_its_mean_plane_held(paper_ring):
     assert np.all(diff[:2] < -5e-3), diff
     _, diff, mac = _paired(inst, state, 2, n=6, liner="point")
     assert np.all(mac > 0.99) and np.all(np.abs(diff) < 5e-3), diff
+
+
+def test_crowned_solid_on_its_pressed_patch_is_the_beams_patch(paper_ring):
+    """The default in-bore case (no groove: the mean plane held, pre-stressed) of the crowned
+    paper_table3, the solid's liner on the crown's pressed patch (``contact="patch"``: the
+    springs over |z − z_c| < b(θ) = √(3 q ρ / k), the pressing tips' force rolling) against
+    the beam's default ``liner="patch"`` (K_t = q ρ on the face's rotation, P ρ at the tips),
+    rung 2 (14 551 DOF): MAC > 0.999, modes 1-3 within 0.1 % and 4-6 within 0.6 %. Measured
+    +0.01, 0.00, +0.03, +0.07, +0.19, +0.44 %; rung 3 (36 037 DOF) −0.01, −0.02, 0.00, 0.00,
+    +0.01, +0.02 %, so rung 2's own error is ≤ 0.04 % on modes 1-3 and 0.07, 0.18, 0.42 % on
+    4-6, what the tolerances leave room for. What fails it: the beam without the patch
+    (``central``: the first mode 19 % low, asserted), the solid without the tips' rolling
+    (mode 1 −0.55 %), the beam's patch on the section's twist instead of the face's rotation
+    (+0.16 %, +0.10 %, +0.11 %), the springs over the whole face (its k h_f²/12, 150× q ρ).
+    docs/bore.md, "The crowned face rolls"; 3.9 s CPU, 0.72 GB peak resident."""
+    inst, state = paper_ring
+    beam, diff, mac = _paired(inst, state, 2, n=6, liner="patch", contact="patch")
+    assert list(beam.kinds) == ["out-of-plane"] * 6
+    assert np.all(mac > 0.999), mac
+    assert np.all(np.abs(diff[:3]) < 1e-3) and np.all(np.abs(diff[3:]) < 6e-3), diff
+    central = in_bore_modes(inst, state, 2, liner="central").frequencies_hz
+    assert np.all((1 + diff[:2]) * beam.frequencies_hz[:2] / central - 1 > 0.08)
 
 
 @pytest.mark.parametrize("frac", [0.3, -0.6])

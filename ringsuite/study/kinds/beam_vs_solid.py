@@ -85,7 +85,8 @@ PARAMS = {
     "prestress": Param("bool", "", None, "the installed pre-stress and the loads' stiffness "
                        "(in_bore; default true)"),
     "solid_contact": Param("str", "", None, "where the in-bore solid meets the liner (in_bore; "
-                           "default face)", choices=("face", "line")),
+                           "default face; patch: a crown's pressed patch)",
+                           choices=("face", "line", "patch")),
 }
 #: The keys of the installed ring (refused without ``in_bore``).
 IN_BORE_KEYS = ("distortion", "contact_stiffness", "gas_pressure", "groove_stiffness",
