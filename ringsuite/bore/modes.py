@@ -123,9 +123,10 @@ def contact_foundation(inst, installed, stiffness: float) -> sp.csr_matrix:
 LINER_LOADS = ("central", "point", "patch", "dead")
 
 #: The in-bore modes' default: the liner's patch on the face's own profile (a crowned face
-#: rolls, its load through the crown's centre: q ρ; a flat face k h_f²/12). Against a 3D
-#: solid with its liner on the crown's penetrated patch, paper_table3's cold case: within
-#: −0.17…+0.27 % where "central" is 18.7 % low (docs/bore.md, "The crowned face rolls").
+#: rolls, its load through the crown's centre: q ρ; a flat face k h_f²/12). Against the 3D
+#: solid with its liner on the crown's pressed patch (``contact="patch"``), paper_table3's
+#: cold case, rung 3: within −0.02…+0.12 % where "central" is 19 % low (docs/bore.md, "The
+#: crowned face rolls").
 DEFAULT_LINER_LOAD = "patch"
 
 #: The liner loads a user chooses for the in-bore modes (``"dead"`` is the solid check's).
