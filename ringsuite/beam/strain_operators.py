@@ -273,8 +273,8 @@ def poisson_face_rotation(sec, nu: float, eta: float, zeta: float) -> np.ndarray
     (ε, κ_ip, κ_op) [-, m, m] (3,): ∂ρ_r/∂ζ of :func:`poisson_radial_motion`, ν (0, −ζ, η)
     − α (α its rigid rotation content). A face at η = a/2 of a bar bent out of plane turns
     by ν (a/2) κ_op against the section (the anticlastic field): what a liner spread over
-    the face, resisting the face's rotation, meets beside the section's twist φ (docs/
-    bore.md, "The flat face's residual: the face's anticlastic rotation")."""
+    the face, resisting the face's rotation, meets beside the section's twist φ
+    (docs/bore.md, "The flat face's residual: the face's anticlastic rotation")."""
     _, alpha = _poisson_rigid_content(sec, nu, sec.y_alpha, sec.z_alpha)
     return nu * np.array([0.0, -zeta, eta]) - alpha
 

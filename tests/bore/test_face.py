@@ -84,26 +84,26 @@ def test_the_crown_radius_from_the_section_polygon():
     assert math.isnan(taper.crown_radius) and taper.gap.max() > 0
 
 
+def closed_ring_in_bore(section: str):
+    """``section`` closed, its outermost point 1 µm over the 89 mm bore, on the cast-iron
+    liner (no shear, 48 elements): the ring, its installation and the installed state."""
+    sec = library_section(section)
+    probe = Ring.from_section(sec, 40e-3, 0.0, material=MAT)
+    ring = Ring.from_section(sec, D / 2 - Geometry.of(probe).outer + 1e-6, 0.0, material=MAT)
+    inst = Installation(ring, D, shear=False, elements=48, intervals=48)
+    return ring, inst, inst.solve(Bore(D, contact_stiffness=8.42e9))
+
+
 @pytest.fixture(scope="module")
 def closed_crowned():
     """paper_table3 closed, its crown 1 µm over the 89 mm bore, on the cast-iron liner."""
-    sec = library_section("paper_table3")
-    probe = Ring.from_section(sec, 40e-3, 0.0, material=MAT)
-    R = D / 2 - Geometry.of(probe).outer + 1e-6
-    ring = Ring.from_section(sec, R, 0.0, material=MAT)
-    inst = Installation(ring, D, shear=False, elements=48, intervals=48)
-    return ring, inst, inst.solve(Bore(D, contact_stiffness=8.42e9))
+    return closed_ring_in_bore("paper_table3")
 
 
 @pytest.fixture(scope="module")
 def closed_flat():
     """paper_rectangle closed (a flat face), 1 µm over the 89 mm bore, on the cast-iron liner."""
-    sec = library_section("paper_rectangle")
-    probe = Ring.from_section(sec, 40e-3, 0.0, material=MAT)
-    R = D / 2 - Geometry.of(probe).outer + 1e-6
-    ring = Ring.from_section(sec, R, 0.0, material=MAT)
-    inst = Installation(ring, D, shear=False, elements=48, intervals=48)
-    return ring, inst, inst.solve(Bore(D, contact_stiffness=8.42e9))
+    return closed_ring_in_bore("paper_rectangle")
 
 
 def _patch_against_fourier(ring, inst, state, Kt: float):

@@ -292,13 +292,9 @@ def test_the_face_over_its_height_is_a_twist_foundation_on_the_faces_rotation():
 def closed_crowned():
     """paper_table3 closed, its crown 1 µm over the 89 mm bore, on the cast-iron liner:
     uniform contact, q ≈ 316 N/m."""
-    sec = library_section("paper_table3")
-    probe = Ring.from_section(sec, 40e-3, 0.0, material=MAT)
-    from ringsuite.bore.reference import Geometry
+    from tests.bore.test_face import closed_ring_in_bore
 
-    ring = Ring.from_section(sec, D / 2 - Geometry.of(probe).outer + 1e-6, 0.0, material=MAT)
-    inst = Installation(ring, D, shear=False, elements=48, intervals=48)
-    return ring, inst, inst.solve(Bore(D, contact_stiffness=liner_stiffness(D)))
+    return closed_ring_in_bore("paper_table3")
 
 
 def _section_twist(mesh, z_c: float) -> np.ndarray:
