@@ -8,7 +8,9 @@ load on it (:func:`ringsuite.solid.statics.solve_static`). To the solid's K join
 
 * the liner: the beam's k [N/m²] per unit bore length spread as a pressure stiffness
   k / h_f over the running face's height h_f, radial (e_r, as the beam's liner term), on
-  the contact arcs (where the beam's q > 0);
+  the contact arcs (where the beam's q > 0); or on a crowned face's pressed patch only,
+  k/(2b) over |z − z_c| < b(θ) = √(3 q ρ / k) (:func:`patch_rows`: the beam's radial k and
+  twist stiffness q ρ), or on the beam's contact line;
 * with the pre-stress: K_σ of the installed stress (:mod:`ringsuite.solid.prestress`) and
   the stiffness of the contact load, directed at the bore's axis from the face's points,
   ½ ∫ (q / h_f) u_t² / r dA (u_t the face's tangential motion), the tips' forces alike;
@@ -439,7 +441,8 @@ class InBoreSolid:
         The liner's K_f over all DOFs [N/m].
     rigid_modes : int
         Rigid-body modes left (the rotation about the bore axis; the axial translation
-        without the groove; on the contact line without the pre-stress the two tilts).
+        without the groove; on the contact line without the pre-stress the two tilts; the
+        patch holds them).
     held : numpy.ndarray (n_kept, 3) or None
         On the contact line, pre-stressed, without the groove: the groove holds the ring's
         mean plane, the modes are mass-orthogonal to the axial translation and the two
@@ -474,11 +477,15 @@ def in_bore_solid(inst, installed, spec: MeshSpec | None = None,
     mesh = build_mesh(installed_circle_ring(ring, ref.radius), spec or mesh_level(1),
                       "closed" if ring.gap == 0.0 and ring.free_shape is None else "free-free")
     t1 = time.perf_counter()
+    t_mesh = t1 - t0
+    # the liner's rows first: a section the contact refuses costs no assembly
+    rows = liner_rows(mesh, contact, inst, installed, settings.liner_stiffness)
+    t_rows = time.perf_counter() - t1
+    t1 = time.perf_counter()
     K_upper, M_node = assemble_upper(mesh, ring.material)
     K = _full(K_upper)
     del K_upper
     t2 = time.perf_counter()
-    rows = liner_rows(mesh, contact, inst, installed, settings.liner_stiffness)
     face = rows.tip
     q = _line_load_at(inst, installed, rows.theta)
     Kf = settings.liner_stiffness * weighted_gram(rows.radial, rows.measure * (q > 0.0))
@@ -531,8 +538,8 @@ def in_bore_solid(inst, installed, spec: MeshSpec | None = None,
         held = None if held is None else T.T @ held
     K = ((K + K.T) * 0.5).tocsr()
     return InBoreSolid(mesh, K, M, T, Kf, rigid, held,
-                       {"mesh": t1 - t0, "assemble": t2 - t1, "statics": statics,
-                        "stiffness": time.perf_counter() - t2 - statics})
+                       {"mesh": t_mesh, "assemble": t2 - t1, "statics": statics,
+                        "stiffness": time.perf_counter() - t2 - statics + t_rows})
 
 
 def liner_rows(mesh: SolidMesh, contact: str, inst, installed, k: float) -> LinerRows:
@@ -605,7 +612,8 @@ def solid_in_bore_modes(inst, installed, n_modes: int = 8, *, spec: MeshSpec | N
 
     Arguments as :func:`ringsuite.bore.modes.in_bore_modes`; ``spec`` the solid's mesh
     (default rung 1); ``contact``: the liner over the running face's height (``face``,
-    k / h_f) or on the beam's contact line (``line``). ``model = "solid"``; ``bc`` the
+    k / h_f), on the beam's contact line (``line``) or on a crown's pressed patch under the
+    installed load (``patch``, :func:`patch_rows`). ``model = "solid"``; ``bc`` the
     reference solid's. ``memory`` (None: :func:`ringsuite.resources.memory.default_budget`): before
     the mesh is swept, :data:`IN_BORE_MEMORY_FACTOR` times the free solid's planned heap
     (:func:`ringsuite.solid.memory.plan_solid`) is checked against it, and the eigen
@@ -614,7 +622,8 @@ def solid_in_bore_modes(inst, installed, n_modes: int = 8, *, spec: MeshSpec | N
     Raises
     ------
     RingsuiteError
-        Without a liner stiffness, on a section without a cylindrical running face, or when
+        Without a liner stiffness, on a section without a cylindrical running face (``face``)
+        or a face neither crowned nor flat (``patch``), or when
         the pre-stressed solid is unstable (ω² < 0);
         :class:`ringsuite.resources.memory.MemoryBudgetError` above ``memory``.
     """

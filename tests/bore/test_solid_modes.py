@@ -246,6 +246,12 @@ def test_refusals(paper_rectangle, closed):
     from ringsuite.solid.mesh import build_mesh
     with pytest.raises(RingsuiteError, match="no cylindrical running face"):
         running_face_points(build_mesh(ring, mesh_level(1), "free-free"))
+    from ringsuite.bore.solid_modes import patch_rows
+
+    taper = Ring.from_section(library_section("taper_face"), 45.1e-3, 12e-3,
+                              radius_is="outer")
+    with pytest.raises(RingsuiteError, match="contact 'patch' needs a crowned"):
+        patch_rows(build_mesh(taper, mesh_level(1), "free-free"), taper, np.ones_like, 1e9)
 
 
 def test_the_face_over_its_height_is_a_twist_foundation_on_the_faces_rotation():
