@@ -352,6 +352,9 @@ def patch_rows(mesh: SolidMesh, ring, q_at, k: float) -> LinerRows:
     pts = mesh.section_points
     z0, z1 = pts[edges[:, 0], 1], pts[edges[:, -1], 1]
     near = (np.maximum(z0, z1) > z_c - b.max()) & (np.minimum(z0, z1) < z_c + b.max())
+    if not near.any():
+        raise RingsuiteError("contact 'patch': the installed ring carries no line load on "
+                             "its running face (nothing presses a patch)")
     lx, dz, _, eta = _edge_points(pts, edges[near], ref, z_c - b, z_c + b)
     n_pts = lx.shape[1]
     share = np.divide(dz, 2.0 * b[:, None], out=np.zeros(dz.shape), where=b[:, None] > 0.0)
