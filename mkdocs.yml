@@ -70,6 +70,7 @@ nav:
       - clamp.md
       - bore.md
       - solid_fea.md
+      - eigensolver.md
   - Dynamics and analysis:
       - base_excitation.md
       - damping.md

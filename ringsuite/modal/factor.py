@@ -2,7 +2,7 @@
 
 CHOLMOD's supernodal Cholesky (``scikit-sparse``, optional), rslab's supernodal LDLᵀ
 (``rslab``, a dependency) and SuperLU's LU (SciPy), tried in that order by ``"auto"``
-(the choice and its measurements: :mod:`ringsuite.modal.solve` and docs/solid_fea.md).
+(the choice and its measurements: docs/eigensolver.md and docs/solid_fea.md).
 :func:`factorize` takes the lower triangle of A = K − σM in CSC and returns a solve
 x = A⁻¹ b, the name of the factorisation that ran and its factor's size.
 

@@ -1,93 +1,16 @@
 """The one eigensolver: K φ = ω² M φ for the beam, the solid and the sweep.
 
-:func:`solve_eigenproblem` takes dense or sparse symmetric matrices and returns the
-lowest modes, either a number of them or every mode up to a cut-off frequency,
-mass-normalised (φᵀ M φ = 1), with the rigid-body modes the caller expects split off.
+:func:`solve_eigenproblem` takes dense or sparse symmetric matrices (or, with the
+two-level solver, K as products) and returns the lowest modes, a number of them or every
+mode up to a cut-off frequency, mass-normalised (φᵀ M φ = 1), oriented by
+:mod:`ringsuite.modal.signs`, with the rigid-body modes the caller expects split off and
+checked (:data:`RIGID_RATIO`). Dense LAPACK up to :data:`DENSE_LIMIT` DOFs; above it
+shift-invert Lanczos on one factorisation of K − σM (σ = −ω_s² < 0, the factorisations of
+:mod:`ringsuite.modal.factor`), with mass-orthogonal constraints Cᵀφ = 0 by a saddle
+system, or the block two-level iteration of :mod:`ringsuite.modal.block`.
 
-**Dense or sparse** (:data:`DENSE_LIMIT`). Dense LAPACK (``scipy.linalg.eigh``) when
-the input is a dense array, when the problem has at most ``DENSE_LIMIT`` DOFs, or when
-every mode is wanted; otherwise sparse shift-invert Lanczos (ARPACK ``eigsh``).
-
-**Scaling.** The dense path solves the symmetrically scaled pencil
-(D K D, D M D) with D = diag(M)^-1/2 and maps the shapes back (φ = D φ̃). DOFs of
-different kinds (Hermite derivative DOFs scale as powers of the element length) would
-otherwise cost LAPACK several digits on the low modes. The sparse path factorises
-K − σM unscaled: its pivoting LU does not need the scaling.
-
-**What the sparse path holds** (``k_triangle``, :class:`KroneckerMass`, ``overwrite_k``).
-Shift-invert Lanczos needs only (K − σM)⁻¹ and products with M, so K is read once, to
-form K − σM, and never kept; a caller may pass K as one triangle (half the memory: an
-upper triangle in CSR is the lower one in CSC that CHOLMOD reads, taken without a copy),
-M as its scalar part when M = M_s ⊗ I_b (the 3D solid's consistent mass, a third of the
-entries), and allow K − σM to be formed in K's own arrays. The 3D solid does all three
-(docs/solid_fea.md measures what it saves); the beam passes whole matrices. The forms
-and the index work on them are :mod:`ringsuite.modal.storage`.
-
-**Signs.** Every returned set of modes is oriented by :mod:`ringsuite.modal.signs`
-(wᵀφ > 0 against fixed pseudo-random weights; a degenerate set, and the rigid-body
-modes, rotated to one basis of their span), so the dense and the sparse path, and two
-machines, return the same shapes, not only the same frequencies.
-
-**Factorisation** (sparse path, ``factorization``). σ < 0 makes K − σM symmetric
-positive definite, so it has a Cholesky factor L Lᵀ. Three factorisations, chosen by
-measurement on the 3D solid's matrices (docs/solid_fea.md, "A sparse factorisation in
-the default install"): CHOLMOD's supernodal Cholesky (``scikit-sparse``, optional: it
-needs the system's SuiteSparse; METIS ordering when CHOLMOD has it, else CHOLMOD's own
-choice), the least memory; rslab's supernodal LDLᵀ (``"ldlt"``, Bunch–Kaufman pivoting,
-METIS ordering; a plain wheel and a dependency, so every install has it), 2–5× less CPU
-than SuperLU on the solid's rungs at 0.6–0.9 of its memory; and SuperLU's LU (COLAMD,
-partial pivoting), the last fallback. The default ``"auto"`` takes the first available
-of CHOLMOD, rslab and SuperLU for problems of at least :data:`CHOLMOD_MIN_DOF` DOFs and
-SuperLU below, and SuperLU in a process forked from one that has run CHOLMOD or rslab
-(neither is fork-safe; see :data:`ringsuite.modal.factor._CHOLMOD_PID`). Should CHOLMOD
-find the matrix not positive definite (a caller's σ above the lowest eigenvalue),
-``"auto"`` factors it with rslab's pivoting LDLᵀ (or SuperLU). ``"cholmod"`` and
-``"ldlt"`` insist (a :class:`RingsuiteError` when the package is missing), ``"superlu"``
-uses neither. The factorisation is computed once and reused for every Lanczos step (and
-every restart of a solve by cut-off). CHOLMOD gets the matrix already permuted: its
-ordering p is found first, K − σM is permuted to A(p, p) here and released, and A(p, p)
-is factorised with the natural ordering, the one case in which CHOLMOD's supernodal
-factorisation reads the lower triangle in place (with its own permutation it would copy
-A(p, p)ᵀ next to the caller's matrix); the factor is the same, bit for bit. rslab's
-analysis copies the pattern, K − σM's indices are released, and the values alone are
-factorised. :attr:`Eigenpairs.solver` records which one ran, its factor size and the
-time spent.
-
-**Shift policy** (sparse path). σ = −ω_s², with ω_s² (``shift_scale``) the caller's
-estimate of its first elastic ω². σ < 0 makes K − σM positive definite even for the
-singular K of a free-free structure (ω² ≥ 0 > σ), so one sparse factorisation
-serves and the eigenvalues nearest σ are the lowest ones, rigid-body modes first.
-|σ| at the scale of the first elastic mode keeps the factorisation well conditioned:
-the rigid-body modes make K − σM nearly singular as σ → 0, and a shift far below the
-first mode costs the low frequencies digits (free-free rings of many DOFs lose ~1e-6
-that way). Ring models, beam and solid alike, pass :func:`first_bending_omega2`, the
-first Euler–Bernoulli bending mode of their developed length with their supports; a
-solve by cut-off defaults to ω_s = 2π f_cut.
-
-**Constraints** (``constraints``, C of shape (n, c)): the modes sought with Cᵀ φ = 0, e.g.
-C = M R for motions R held mass-orthogonally (the in-bore solid's mean plane). Dense: on
-an orthonormal basis of Cᵀ's null space. Sparse: each shift-invert step solves the saddle
-system [K − σM, C; Cᵀ, 0], i.e. (K − σM)⁻¹ − Y (Cᵀ Y)⁻¹ Yᵀ with Y = (K − σM)⁻¹ C (c more
-solves, once), a symmetric operator, so Lanczos in the M inner product is unchanged.
-
-**Two-level** (``two_level``, a :class:`~ringsuite.modal.block.TwoLevel`). Instead of
-shift-invert Lanczos on K − σM's factor, a block LOBPCG iteration on K and M themselves,
-preconditioned by the factor of a much smaller coarse pencil and by factors of K − σM's
-diagonal blocks, with the caller's null space of K deflated exactly
-(:mod:`ringsuite.modal.block`): the memory of K, M and a small factor, not of the factor
-of K − σM. The same σ, the same factorisation choice (for the coarse pencil; the blocks
-take CHOLMOD or rslab's LDLᵀ at any size), the same rigid-body rule on the null space's
-Rayleigh quotients.
-
-**Repeatability.** ARPACK starts from a fixed vector (``np.random.default_rng(0)``):
-its own random start makes repeated solves differ in the last digits.
-
-**Rigid-body modes.** How many a model has is the caller's knowledge (six free-free,
-none clamped). The ``rigid_modes`` lowest modes are the rigid ones; the solve checks
-that they are separated from the first elastic mode (:data:`RIGID_RATIO`) and raises a
-:class:`RingsuiteError` naming the problem otherwise. It does not second-guess the
-elastic modes: a very soft support gives genuine modes near 0 Hz (callers that need a
-clamped structure, like base excitation, check that themselves).
+Why each choice (the scaling, the storage forms, the factorisations, the shift policy,
+the constraints, the repeatability, the rigid-body rule): docs/eigensolver.md.
 """
 
 from __future__ import annotations
