@@ -29,7 +29,7 @@ _REFUSED = (
 
 def add_solid_contact_option(p: argparse.ArgumentParser) -> None:
     """``--solid-contact face|line|patch``: where the in-bore solid meets the liner."""
-    from ringsuite.bore.solid_modes import SOLID_CONTACTS
+    from ringsuite.bore.solid_liner import SOLID_CONTACTS
 
     p.add_argument("--solid-contact", choices=SOLID_CONTACTS, default=None,
                    help="with --in-bore: the liner's stiffness on the solid over the running "

@@ -11,11 +11,8 @@ import pytest
 from ringsuite.bore.bore import Bore
 from ringsuite.bore.install import Installation
 from ringsuite.bore.modes import InBoreSettings, in_bore_modes, liner_stiffness
-from ringsuite.bore.solid_modes import (
-    in_bore_solid,
-    running_face_points,
-    solid_in_bore_modes,
-)
+from ringsuite.bore.solid_liner import running_face_points
+from ringsuite.bore.solid_modes import in_bore_solid, solid_in_bore_modes
 from ringsuite.errors import RingsuiteError
 from ringsuite.materials import Material
 from ringsuite.ring import Ring
@@ -246,7 +243,7 @@ def test_refusals(paper_rectangle, closed):
     from ringsuite.solid.mesh import build_mesh
     with pytest.raises(RingsuiteError, match="no cylindrical running face"):
         running_face_points(build_mesh(ring, mesh_level(1), "free-free"))
-    from ringsuite.bore.solid_modes import patch_rows
+    from ringsuite.bore.solid_liner import patch_rows
 
     taper = Ring.from_section(library_section("taper_face"), 45.1e-3, 12e-3,
                               radius_is="outer")
@@ -366,7 +363,7 @@ def test_the_patch_follows_the_line_load_along_the_arc(paper_table3_cold):
     mean load's b, as the first 3D check outside the package, is 6.5 % off); a pressing
     tip's rolling costs P ρ (the face's rotation of a rigid twist is 1, to 1e-12)."""
     from ringsuite.bore.face import face_profile
-    from ringsuite.bore.solid_modes import liner_rows, tip_rolling
+    from ringsuite.bore.solid_liner import liner_rows, tip_rolling
 
     inst, state = paper_table3_cold
     rho, k = face_profile(inst.ring).crown_radius, liner_stiffness(D)
