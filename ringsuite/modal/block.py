@@ -110,9 +110,10 @@ def lower_product(L: sp.csc_matrix):
     return apply
 
 
-def exact_lower_product(L: sp.csc_matrix, chunk: int = EXACT_CHUNK):
-    """X ↦ K X accumulated in long double and rounded to double once (no long-double copy
-    of K: its columns are converted ``chunk`` entries at a time)."""
+def exact_lower_product(L: sp.csc_matrix, chunk: int = EXACT_CHUNK, rounded: bool = True):
+    """X ↦ K X accumulated in long double (no long-double copy of K: its columns are
+    converted ``chunk`` entries at a time); rounded to double once, or (``rounded``
+    False) returned in long double for a caller that sums such products further."""
     n = L.shape[0]
     d = L.diagonal().astype(np.longdouble)
 
@@ -127,14 +128,67 @@ def exact_lower_product(L: sp.csc_matrix, chunk: int = EXACT_CHUNK):
             Y[:, :] += B @ Xl[c0:c1]
             Y[c0:c1] += B.T @ Xl
             c0 = c1
-        return Y.astype(float)
+        return Y.astype(float) if rounded else Y
     return apply
 
 
-def _block_smoother(L: sp.csc_matrix, M, sigma: float, block: int, factorization: str,
+class StiffnessOperator:
+    """What the two-level solve reads of the symmetric K: its products and diagonal blocks.
+
+    :class:`LowerTriangle` is the assembled K (its lower triangle in CSC); a caller that
+    can apply K without assembling it (the 3D solid's sweep,
+    :class:`ringsuite.solid.swept_stiffness.SweptStiffness`) subclasses this and passes it
+    to :func:`ringsuite.modal.solve.solve_eigenproblem` as K with a :class:`TwoLevel`.
+
+    Attributes
+    ----------
+    shape : tuple of int
+        (n, n) [DOF].
+    """
+
+    shape: tuple[int, int]
+
+    def __matmul__(self, X: np.ndarray) -> np.ndarray:
+        """K X in double, X of shape (n, k) [N/m per DOF times X's unit]."""
+        raise NotImplementedError
+
+    def exact_product(self, X: np.ndarray) -> np.ndarray:
+        """K X accumulated in long double and rounded to double once."""
+        raise NotImplementedError
+
+    def diagonal(self) -> np.ndarray:
+        """diag(K) (n,)."""
+        raise NotImplementedError
+
+    def diagonal_block(self, start: int, stop: int) -> sp.csc_matrix:
+        """The lower triangle (diagonal included, CSC) of K[start:stop, start:stop]."""
+        raise NotImplementedError
+
+
+class LowerTriangle(StiffnessOperator):
+    """The assembled symmetric K held as its lower triangle ``L`` (CSC)."""
+
+    def __init__(self, L: sp.csc_matrix):
+        self.L, self.shape = L, L.shape
+        self._product = lower_product(L)
+
+    def __matmul__(self, X: np.ndarray) -> np.ndarray:
+        return self._product(X)
+
+    def exact_product(self, X: np.ndarray) -> np.ndarray:
+        return exact_lower_product(self.L)(X)
+
+    def diagonal(self) -> np.ndarray:
+        return self.L.diagonal()
+
+    def diagonal_block(self, start: int, stop: int) -> sp.csc_matrix:
+        return self.L[start:stop, start:stop].tocsc()
+
+
+def _block_smoother(K: StiffnessOperator, M, sigma: float, block: int, factorization: str,
                     memory=None):
     """R ↦ D⁻¹ R, D the diagonal blocks (``block`` DOFs each) of K − σM, each factorised."""
-    n = L.shape[0]
+    n = K.shape[0]
     if block <= 0 or n % block:
         raise RingsuiteError(f"the two-level smoother's block ({block} DOF) must divide the "
                              f"problem's {n} DOF")
@@ -144,7 +198,7 @@ def _block_smoother(L: sp.csc_matrix, M, sigma: float, block: int, factorization
         Mj = (KroneckerMass(M.scalar[a // M.block:(a + block) // M.block,
                                      a // M.block:(a + block) // M.block], M.block)
               if isinstance(M, KroneckerMass) else M[s, s])
-        Aj = shifted_lower(L[s, s].tocsc(), Mj, sigma, True, True)
+        Aj = shifted_lower(K.diagonal_block(a, a + block), Mj, sigma, True, True)
         solves.append(_columns(factorize([Aj], _block_factorization(factorization),
                                          memory)[0]))
 
@@ -189,10 +243,12 @@ def _ritz(V: np.ndarray, KV: np.ndarray, b: int):
     return mu[:b], Y[:, :b]
 
 
-def two_level_modes(L: sp.csc_matrix, M, k: int, sigma: float, tl: TwoLevel,
+def two_level_modes(K, M, k: int, sigma: float, tl: TwoLevel,
                     factorization: str, lanczos, memory=None
                     ) -> tuple[np.ndarray, np.ndarray, dict]:
-    """The ``k`` lowest modes beyond ``tl.null_space`` of K (lower triangle ``L``) and M.
+    """The ``k`` lowest modes beyond ``tl.null_space`` of K and M.
+
+    K is a :class:`StiffnessOperator` or the lower triangle of K in CSC.
 
     ``lanczos(solve, n, M, kk, sigma)`` is the solve's shift-invert Lanczos (the coarse
     start). Returns (λ, X, report): the null space's Rayleigh quotients and vectors
@@ -201,7 +257,8 @@ def two_level_modes(L: sp.csc_matrix, M, k: int, sigma: float, tl: TwoLevel,
     phase (:func:`ringsuite.modal.factor.factorize`).
     """
     t0 = time.perf_counter()
-    n, r = L.shape[0], tl.null_space.shape[1]
+    K = K if isinstance(K, StiffnessOperator) else LowerTriangle(K)
+    n, r = K.shape[0], tl.null_space.shape[1]
     b = min(k + GUARD, n - r)
     Kc = tl.coarse_k
     n_c = Kc.shape[0]
@@ -211,8 +268,8 @@ def two_level_modes(L: sp.csc_matrix, M, k: int, sigma: float, tl: TwoLevel,
     _, Xc = lanczos(solve_c, n_c, tl.coarse_m, min(r + b, n_c - 2), sigma)
     coarse = _columns(solve_c)
     P, PT = tl.prolongation, tl.prolongation.T.tocsr()
-    Kx = lower_product(L)
-    smooth = _block_smoother(L, M, sigma, tl.block, factorization, memory)
+    Kx = K.__matmul__
+    smooth = _block_smoother(K, M, sigma, tl.block, factorization, memory)
     Z, _ = _m_orthonormal(np.asarray(tl.null_space, dtype=float), M @ tl.null_space)
     deflate = _deflation(Z, M)
     t1 = time.perf_counter()
@@ -231,7 +288,7 @@ def two_level_modes(L: sp.csc_matrix, M, k: int, sigma: float, tl: TwoLevel,
                              f"space, {b} needed; use the direct eigensolver")
     lam, X, steps = _iterate(X, MX, Kx, M, precondition, deflate, k, b)
     t2 = time.perf_counter()
-    lam, X, last = _exact_step(L, M, X[:, :k], lam[:k], precondition, deflate, Kx)
+    lam, X, last = _exact_step(K, M, X[:, :k], lam[:k], precondition, deflate)
     KZ = Kx(Z)
     rigid = np.einsum("ij,ij->j", Z, KZ)
     info = {"eigensolver": "two-level", "factorization": name, "factor_entries": entries,
@@ -268,18 +325,18 @@ def _iterate(X, MX, Kx, M, precondition, deflate, k: int, b: int):
     return lam, X, steps
 
 
-def _exact_step(L, M, X, lam, precondition, deflate, Kx):
+def _exact_step(K: StiffnessOperator, M, X, lam, precondition, deflate):
     """One Rayleigh–Ritz step on [X, W], W = T R, with K X in long double: (λ, X, the
     largest relative change of λ in it). Only K X needs it: W's coefficient in the new
     modes is of the size of their error (≈ 1e-3 after the double steps), so W's own
     block Wᵀ K W, in double, moves λ by ≈ 1e-6 · (1e-3)² of it."""
-    KX = exact_lower_product(L)(X)
+    KX = K.exact_product(X)
     W = deflate(precondition(KX - (M @ X) * lam[None, :]))
     W = W - X @ ((M @ X).T @ W)
     W, _ = _m_orthonormal(W, M @ W)
     W = deflate(W)
     C = KX.T @ W  # Xᵀ K W by symmetry, from the exact K X
-    H = np.block([[X.T @ KX, C], [C.T, W.T @ Kx(W)]])
+    H = np.block([[X.T @ KX, C], [C.T, W.T @ (K @ W)]])
     mu, Y = np.linalg.eigh(0.5 * (H + H.T))
     b = X.shape[1]
     return mu[:b], np.column_stack([X, W]) @ Y[:, :b], float(np.max(np.abs(mu[:b] / lam - 1)))

@@ -25,7 +25,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from ringsuite.errors import RingsuiteError
-from ringsuite.modal.block import TwoLevel, two_level_modes
+from ringsuite.modal.block import StiffnessOperator, TwoLevel, two_level_modes
 from ringsuite.modal.factor import (  # noqa: F401  (the factorisations' names, re-exported)
     CHOLMOD_MIN_DOF,
     FACTORIZATIONS,
@@ -176,7 +176,7 @@ def _check_pencil(K, M, k_lower: bool = False) -> None:
     """
     if M.shape != K.shape:
         raise RingsuiteError(f"M and K differ in shape: {M.shape} vs {K.shape}")
-    if k_lower:
+    if k_lower and sp.issparse(K):
         check_lower(K, "K")
     for name, A in (("M", M.scalar if isinstance(M, KroneckerMass) else M),
                     ("K", None if k_lower else K)):
@@ -366,8 +366,11 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
 
     Parameters
     ----------
-    K : (n, n) array or sparse matrix
-        Symmetric stiffness [N/m per DOF], whole or (sparse, ``k_triangle``) one triangle.
+    K : (n, n) array, sparse matrix or StiffnessOperator
+        Symmetric stiffness [N/m per DOF], whole or (sparse, ``k_triangle``) one triangle;
+        with ``two_level``, also a :class:`~ringsuite.modal.block.StiffnessOperator` (K's
+        products and diagonal blocks without the assembled matrix; ``k_triangle`` and
+        ``overwrite_k`` do not apply to it).
     M : (n, n) array, sparse matrix or KroneckerMass
         Symmetric positive-definite mass [kg per DOF]; a :class:`KroneckerMass` holds
         M = M_s ⊗ I_b by its scalar part M_s.
@@ -431,15 +434,18 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
     if k_triangle not in K_TRIANGLES:
         raise RingsuiteError(f"k_triangle must be one of {', '.join(K_TRIANGLES)}, "
                              f"got {k_triangle!r}")
-    K = as_square_matrix(K, "K")
+    operator = isinstance(K, StiffnessOperator)  # K applied, not held (two-level only)
+    if operator and two_level is None:
+        raise RingsuiteError("K as an operator needs the two-level eigensolver (two_level)")
+    K = K if operator else as_square_matrix(K, "K")
     if isinstance(M, KroneckerMass):
         as_square_matrix(M.scalar, "M's scalar part")
         if not sp.issparse(M.scalar):
             M = KroneckerMass(sp.csr_matrix(M.scalar), M.block)
     else:
         M = as_square_matrix(M, "M")
-    k_lower = k_triangle != "full"
-    if k_lower:
+    k_lower = k_triangle != "full" or operator
+    if k_lower and not operator:
         if not sp.issparse(K):
             raise RingsuiteError("k_triangle 'lower' or 'upper' needs a sparse K")
         given, K = K, lower_csc(K, k_triangle)
@@ -472,7 +478,7 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
         k = min(k, n - C.shape[1])
     every_mode = k >= n - 1 if k is not None else np.isinf(w2max)
     floor_hz = _roundoff_floor_hz(K, M)
-    if not sp.issparse(K) or n <= DENSE_LIMIT or every_mode:
+    if not operator and (not sp.issparse(K) or n <= DENSE_LIMIT or every_mode):
         lam, X = _dense(full_from_lower(K) if k_lower else K,
                         M.tocsr() if isinstance(M, KroneckerMass) else M, k, w2max, C)
         method, info = "dense", {}
@@ -541,7 +547,7 @@ def _roundoff_floor_hz(K, M) -> float:
     """The lowest frequency double precision resolves for this pencil [Hz]: √(ε λ) / 2π with
     λ = max K_ii / M_ii, a lower bound of the largest eigenvalue (an eigensolver's error is
     about ε times it; the rigid-body modes of a free structure come out at that level)."""
-    kd = np.asarray(K.diagonal() if sp.issparse(K) else np.diag(K), dtype=float)
+    kd = np.asarray(K.diagonal(), dtype=float)
     if isinstance(M, KroneckerMass):
         md = np.repeat(np.asarray(M.scalar.diagonal(), dtype=float), M.block)
     else:

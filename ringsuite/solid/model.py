@@ -30,6 +30,7 @@ from ringsuite.errors import RingsuiteError
 from ringsuite.materials import Material
 from ringsuite.solid.elements import swept_element
 from ringsuite.solid.mesh import SolidMesh
+from ringsuite.solid.swept_stiffness import SweptStiffness, element_matrix
 
 #: Upper bound of element-matrix entries formed at once (memory control).
 _CHUNK_ENTRIES = 6_000_000
@@ -180,6 +181,47 @@ def _scatter_upper(k_data: np.ndarray, k_ind: np.ndarray, base: np.ndarray, c: n
             k_ind[pos] = col + jj
 
 
+def _group_sums(mesh: SolidMesh, rep: int, lam: float, mu: float, rho: float,
+                s_of: np.ndarray, nnz_s: int, cell_chunk: int | None = None):
+    """Arc element ``rep``'s stiffness in cylindrical components (p + 1, p + 1, 9, nnz_s)
+    and scalar mass (p + 1, p + 1, nnz_s), summed over the section cells into the section
+    pattern: entry [k₁, k₂, 3i + j, t] couples component i of section pair t's first
+    node at arc layer k₁ with component j of its second node at layer k₂.
+
+    ``cell_chunk`` section cells are formed at a time (None: all at once, the assembly's
+    summation order); fewer bound the transient element matrices.
+    """
+    nc, nsec = mesh.section_cells.shape
+    nen = mesh.elements.shape[1]
+    p1 = mesh.arc_order + 1
+    th = mesh.station_angle()
+    sec_k = np.zeros((p1, p1, 9, nnz_s))
+    sec_m = np.zeros((p1, p1, nnz_s))
+    step = nc if cell_chunk is None else max(1, int(cell_chunk))
+    for c0 in range(0, nc, step):
+        cells = np.arange(c0, min(c0 + step, nc))
+        el = mesh.elements[rep * nc + cells]
+        ke, me = _element_matrices(mesh, el, lam, mu, rho)
+        rot = _rotations(th[mesh.station[el]].ravel()).reshape(len(cells), nen, 3, 3)
+        ke = rot.transpose(0, 1, 3, 2)[:, :, None] @ ke @ rot[:, None]  # cylindrical
+        del rot
+        # sum over the cells into the section pattern, per arc-layer pair and component
+        ke = ke.reshape(len(cells), p1, nsec, p1, nsec, 9).transpose(1, 3, 5, 0, 2, 4)
+        ids = s_of[cells].ravel()
+        for k1 in range(p1):
+            for k2 in range(p1):
+                for c in range(9):
+                    sec_k[k1, k2, c] += np.bincount(ids, weights=ke[k1, k2, c].ravel(),
+                                                    minlength=nnz_s)
+        del ke
+        me = me.reshape(len(cells), p1, nsec, p1, nsec).transpose(1, 3, 0, 2, 4)
+        for k1 in range(p1):
+            for k2 in range(p1):
+                sec_m[k1, k2] += np.bincount(ids, weights=me[k1, k2].ravel(), minlength=nnz_s)
+        del me
+    return sec_k, sec_m
+
+
 def assemble_upper(mesh: SolidMesh, material: Material | None = None):
     """K's upper triangle [N/m] and the scalar node mass M_s [kg], what the eigensolver reads.
 
@@ -227,12 +269,36 @@ def assemble_upper(mesh: SolidMesh, material: Material | None = None):
     M_node : scipy.sparse.csr_matrix (n_nodes, n_nodes)
         Scalar consistent mass ∫ ρ N_a N_b dV [kg], symmetric.
     """
-    material = material or Material()
+    return _assemble(mesh, material or Material(), swept=False)
+
+
+#: Section cells whose element matrices the swept stiffness forms at a time (bounds the
+#: transient: 33 cells of the L's (4, 6, 4) mesh are 73 MB at once).
+SWEPT_CELL_CHUNK = 8
+
+
+def swept_stiffness_and_mass(mesh: SolidMesh, material: Material | None = None,
+                             fixed: np.ndarray | None = None):
+    """K as a :class:`~ringsuite.solid.swept_stiffness.SweptStiffness` (one matrix per
+    distinct arc element, no assembled K) and the scalar node mass M_s [kg], of a sweep
+    around the axis (``mesh.circular``).
+
+    ``fixed`` (n_nodes,) bool marks clamped nodes, whole stations; the operator acts on
+    the remaining DOFs. M_s is :func:`assemble_upper`'s, on every node.
+    """
+    if not mesh.circular:
+        raise RingsuiteError("the swept stiffness needs a sweep around the axis (a free "
+                             "shape's arc elements are all different)")
+    groups, M = _assemble(mesh, material or Material(), swept=True)
+    return SweptStiffness.of_mesh(mesh, groups, fixed), M
+
+
+def _assemble(mesh: SolidMesh, material: Material, swept: bool):
+    """:func:`assemble_upper` (``swept`` False: (K's upper triangle, M_s)) or, ``swept``,
+    (the arc groups' cylindrical matrices with their arc elements, M_s)."""
     lam, mu = lame(material)
     nn = mesh.n_nodes
-    nen = mesh.elements.shape[1]
     cells = mesh.section_cells
-    nc, nsec = cells.shape
     m = len(mesh.section_points)
     n_st = len(mesh.theta)
     p1 = mesh.arc_order + 1
@@ -258,35 +324,22 @@ def assemble_upper(mesh: SolidMesh, material: Material | None = None):
     c_up = ((a_len - a_dg - 1)[:, None] * s_len[None, :] + s_up_len[None, :]).ravel()
     dof_len = np.stack([3 * c_up, 3 * c_up - 1, 3 * c_up - 2], axis=1).ravel()
     row_ptr = np.concatenate([[0], np.cumsum(dof_len)])
-    n_k = int(row_ptr[-1])
+    n_k = 0 if swept else int(row_ptr[-1])
     idx = np.int32 if n_k < 2**31 else np.int64
     k_data = np.zeros(n_k)
     k_ind = np.empty(n_k, dtype=idx)
+    groups = []
     up = s_cols >= s_rows  # section pairs of a diagonal station pair that are kept
     e_same = s_off[up] - s_dg[s_rows[up]]  # their block in the node row (0: diagonal)
     e_next = s_up_len[s_rows] + s_off  # block of a pair of the next station, + q s_rlen
     rep_arc = _arc_groups(mesh)  # (n_arc,) representative arc element of each
     th = mesh.station_angle()
     for rep in np.unique(rep_arc):
-        el = mesh.elements[rep * nc + np.arange(nc)]
-        ke, me = _element_matrices(mesh, el, lam, mu, material.rho)
-        rot = _rotations(th[mesh.station[el]].ravel()).reshape(nc, nen, 3, 3)
-        ke = rot.transpose(0, 1, 3, 2)[:, :, None] @ ke @ rot[:, None]  # cylindrical
-        del rot
-        # sum over the cells into the section pattern, per arc-layer pair and component
-        ke = ke.reshape(nc, p1, nsec, p1, nsec, 9).transpose(1, 3, 5, 0, 2, 4)
-        ids = s_of.ravel()
-        sec_k = np.empty((p1, p1, 9, nnz_s))
-        for k1 in range(p1):
-            for k2 in range(p1):
-                for c in range(9):
-                    sec_k[k1, k2, c] = np.bincount(ids, weights=ke[k1, k2, c].ravel(),
-                                                   minlength=nnz_s)
-        del ke
-        me = me.reshape(nc, p1, nsec, p1, nsec).transpose(1, 3, 0, 2, 4)
-        sec_m = np.array([[np.bincount(ids, weights=me[k1, k2].ravel(), minlength=nnz_s)
-                           for k2 in range(p1)] for k1 in range(p1)])
-        del me
+        sec_k, sec_m = _group_sums(mesh, rep, lam, mu, material.rho, s_of, nnz_s,
+                                   SWEPT_CELL_CHUNK if swept else None)
+        if swept:
+            groups.append((element_matrix(sec_k, s_rows, s_cols, m),
+                           np.flatnonzero(rep_arc == rep)))
         for j in np.flatnonzero(rep_arc == rep):
             for k1 in range(p1):
                 for k2 in range(p1):
@@ -295,7 +348,7 @@ def assemble_upper(mesh: SolidMesh, material: Material | None = None):
                     mpos = node_ptr[st1 * m + s_rows] + a_off[t] * s_rlen + s_off
                     m_data[mpos] += sec_m[k1, k2]
                     m_ind[mpos] = st2 * m + s_cols
-                    if st2 < st1:
+                    if st2 < st1 or swept:
                         continue
                     if st2 == st1:
                         sel, e = up, e_same
@@ -308,8 +361,10 @@ def assemble_upper(mesh: SolidMesh, material: Material | None = None):
                     _scatter_upper(k_data, k_ind, row_ptr[3 * r] + 3 * e, c_up[r], blk, col3,
                                    e > 0)
         del sec_k, sec_m
-    K = sp.csr_matrix((k_data, k_ind, row_ptr.astype(idx)), shape=(3 * nn, 3 * nn))
     M = sp.csr_matrix((m_data, m_ind, node_ptr.astype(m_idx)), shape=(nn, nn))
+    if swept:
+        return groups, M
+    K = sp.csr_matrix((k_data, k_ind, row_ptr.astype(idx)), shape=(3 * nn, 3 * nn))
     return K, M
 
 

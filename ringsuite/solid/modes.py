@@ -49,7 +49,7 @@ from ringsuite.solid import two_level
 from ringsuite.solid.elements import gll_points, lagrange_line, section_cell
 from ringsuite.solid.memory import check_solid, check_uniform_sweep
 from ringsuite.solid.mesh import MESH_PRESETS, MeshSpec, SolidMesh, build_mesh, sweep_mesh
-from ringsuite.solid.model import assemble_upper
+from ringsuite.solid.model import assemble_upper, swept_stiffness_and_mass
 
 
 @dataclass(frozen=True)
@@ -272,6 +272,11 @@ def _fixed_nodes(m: SolidMesh, bc: str, clamp_arc: float | None) -> np.ndarray:
 #: block iteration (:mod:`ringsuite.modal.block`, :mod:`ringsuite.solid.two_level`).
 EIGENSOLVERS: tuple[str, ...] = ("direct", "two-level")
 
+#: The two-level solve of a sweep around the axis applies K from one matrix per arc
+#: element length (:mod:`ringsuite.solid.swept_stiffness`) instead of the assembled K;
+#: False assembles K (the reference the tests compare it with).
+SWEPT_STIFFNESS = True
+
 
 def _two_level(ring: Ring, m: SolidMesh, spec: MeshSpec | None, bc: str, n_arc, cell: str,
                clamp_arc, fixed: np.ndarray, n_rigid: int):
@@ -397,16 +402,24 @@ def solid_modes(
         f"mesh: {len(m.elements)} {m.element_type} elements, {m.n_nodes} nodes, "
         f"{len(m.section_cells)} section cells x {m.n_arc} arc elements",
     )
-    t0 = time.perf_counter()
-    _progress(progress, f"assembling K and M ({m.n_dof} DOF) ...")
-    K, M = assemble_upper(m, material)  # K's upper triangle, the scalar node mass
-    timings["assemble"] = time.perf_counter() - t0
-
     fixed = _fixed_nodes(m, bc, clamp_arc)
     free_dof = ~np.repeat(fixed, 3)
     free = np.flatnonzero(free_dof)
-    Kf, Mf = free_block(K, free_dof), KroneckerMass(free_block(M, ~fixed), 3)
-    del K, M  # (the free blocks are K and M themselves when nothing is fixed)
+    t0 = time.perf_counter()
+    swept = (SWEPT_STIFFNESS and eigensolver == "two-level" and m.circular
+             and two_level.applies(m, spec))
+    _progress(progress, f"assembling {'M and K per arc element' if swept else 'K and M'} "
+                        f"({m.n_dof} DOF) ...")
+    if swept:  # K applied from one matrix per arc-element length, never assembled
+        Kf, M = swept_stiffness_and_mass(m, material, fixed)
+        held = {"stiffness": "swept", "stiffness_bytes": Kf.nbytes}
+    else:
+        K, M = assemble_upper(m, material)  # K's upper triangle, the scalar node mass
+        Kf, held = free_block(K, free_dof), {}
+        del K  # (the free block is K itself when nothing is fixed)
+    Mf = KroneckerMass(free_block(M, ~fixed), 3)
+    del M
+    timings["assemble"] = time.perf_counter() - t0
     n_rigid = rigid_body_count(bc)
     k = n_modes + n_rigid
     _check_mode_count(n_modes, n_rigid, len(free))
@@ -421,9 +434,10 @@ def solid_modes(
                              k_triangle="upper", overwrite_k=True, two_level=tl,
                              memory=budget)
     del tl
-    del Kf  # (overwritten with K − σM's triangle)
+    del Kf  # (an assembled K: overwritten with K − σM's triangle)
     timings["solve"] = time.perf_counter() - t0
-    eig = replace(eig, solver={**eig.solver, "memory_plan_bytes": plan.get("estimate_bytes")})
+    eig = replace(eig, solver={**eig.solver, "memory_plan_bytes": plan.get("estimate_bytes"),
+                               **held})
 
     shapes = np.zeros((eig.frequencies_hz.size, m.n_dof))
     shapes[:, free] = eig.shapes

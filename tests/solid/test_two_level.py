@@ -5,13 +5,14 @@ import pytest
 import scipy.sparse as sp
 
 from ringsuite.errors import RingsuiteError
-from ringsuite.modal.block import exact_lower_product
+from ringsuite.modal.block import LowerTriangle, exact_lower_product
 from ringsuite.modal.storage import KroneckerMass
 from ringsuite.ring import Ring
 from ringsuite.section import library_section
 from ringsuite.section.shape import Section
+from ringsuite.solid import modes
 from ringsuite.solid.mesh import MeshSpec, build_mesh
-from ringsuite.solid.model import assemble_upper
+from ringsuite.solid.model import assemble_upper, swept_stiffness_and_mass
 from ringsuite.solid.modes import _fixed_nodes, solid_modes
 from ringsuite.solid.two_level import coarse_spec, rigid_motions, section_prolongation
 
@@ -48,34 +49,88 @@ def test_rigid_motions_are_k_s_null_space():
     assert np.all(np.abs(KR).max(axis=0) < 1e-10 * scale)
 
 
-def _exact_rayleigh(ring, spec, bc, shapes):
+def _exact_rayleigh(ring, spec, bc, shapes, swept=False):
     """√(φᵀKφ / φᵀMφ)/2π of shapes on the free DOFs, φᵀKφ in long double [Hz]: the
-    pencil's eigenvalues to ≈ 1e-12 for shapes accurate to 1e-6 (quadratic error)."""
+    pencil's eigenvalues to ≈ 1e-12 for shapes accurate to 1e-6 (quadratic error). K is
+    the assembled one or (``swept``) the swept operator's, which the two-level solve uses
+    (the same K to round-off: ``test_swept_stiffness_is_the_assembled_k``)."""
     m = build_mesh(ring, spec, bc=bc)
     K, Ms = assemble_upper(m, ring.material)
     fixed = _fixed_nodes(m, bc, None)
     free = ~np.repeat(fixed, 3)
     X = shapes.reshape(len(shapes), -1).T[free]
-    KX = exact_lower_product(sp.csc_matrix(K[free][:, free].T))(X)
+    if swept:
+        KX = swept_stiffness_and_mass(m, ring.material, fixed)[0].exact_product(X)
+    else:
+        KX = exact_lower_product(sp.csc_matrix(K[free][:, free].T))(X)
     M = KroneckerMass(Ms[~fixed][:, ~fixed], 3)
     return np.sqrt(np.einsum("ij,ij->j", X, KX) / np.einsum("ij,ij->j", X, M @ X)) / (2 * np.pi)
+
+
+def _ring(bc):
+    return RECT if bc != "closed" else Ring.from_section(RECT.shape, R, 0.0)
+
+
+@pytest.mark.parametrize("bc", ["free-free", "clamped-free", "closed"])
+def test_swept_stiffness_is_the_assembled_k(bc):
+    """The swept operator (one cylindrical matrix per arc-element length, rotated per
+    station) applies the assembled K's free block: products in double and in long double,
+    the diagonal and the station blocks agree to round-off of |K||X| (measured ≤ 9e-16),
+    on a uniform arc, the clamp's graded one (six lengths) and the closed ring; the mass
+    is assemble_upper's exactly."""
+    ring = _ring(bc)
+    m = build_mesh(ring, MeshSpec(section_order=3, arc_order=4, n_arc=4), bc=bc)
+    K, Ms = assemble_upper(m, ring.material)
+    fixed = _fixed_nodes(m, bc, None)
+    free = ~np.repeat(fixed, 3)
+    ref = LowerTriangle(sp.csc_matrix(K[free][:, free].T))
+    op, Ms2 = swept_stiffness_and_mass(m, ring.material, fixed)
+    assert op.shape == ref.shape and (Ms2 != Ms).nnz == 0
+    X = np.random.default_rng(0).standard_normal((op.shape[0], 3))
+    size = abs(ref.L).max() * np.abs(X).max()
+    assert np.abs(op @ X - ref @ X).max() < 4e-15 * size
+    assert np.abs(op.exact_product(X) - ref.exact_product(X)).max() < 1e-15 * size
+    assert np.abs(op.diagonal() - ref.diagonal()).max() < 1e-15 * abs(ref.L).max()
+    b = 3 * len(m.section_points)
+    for a in (0, op.shape[0] - b):
+        assert abs(op.diagonal_block(a, a + b) - ref.diagonal_block(a, a + b)).max() \
+            < 1e-15 * abs(ref.L).max()
+    if bc == "free-free":  # one matrix for the uniform arc's four elements
+        assert len(op.groups) == 1 and op.nbytes < 0.3 * (K.data.nbytes + K.indices.nbytes)
+
+
+def test_swept_two_level_solve_matches_the_assembled_one(monkeypatch):
+    """The two-level solve on the swept K against the same solve on the assembled K: the
+    two are roundings of one K (entries within 1 ulp, above) and a 1-ulp random change of
+    the assembled entries alone moves mode 1 of this pencil by 1.2e-8 (measured; the
+    swept K rounded once to double moves it by 2.3e-10), so they agree to 5e-8 (measured
+    2.7e-8 on mode 1, ≤ 3.6e-9 on modes 2-6), each within 1e-9 of its own pencil's
+    eigenvalues (the test below)."""
+    spec = MeshSpec(section_order=3, arc_order=4, n_arc=4)
+    swept = solid_modes(RECT, "free-free", 6, mesh=spec, eigensolver="two-level")
+    monkeypatch.setattr(modes, "SWEPT_STIFFNESS", False)
+    assembled = solid_modes(RECT, "free-free", 6, mesh=spec, eigensolver="two-level")
+    assert swept.extras.solver["stiffness"] == "swept"
+    assert "stiffness" not in assembled.extras.solver
+    np.testing.assert_allclose(swept.frequencies_hz, assembled.frequencies_hz, rtol=5e-8)
 
 
 @pytest.mark.parametrize("bc", ["free-free", "clamped-free", "closed"])
 def test_two_level_modes_are_the_pencil_s_eigenvalues(bc):
     """The two-level frequencies equal the long-double Rayleigh quotients of the direct
-    solve's own eigenvectors to 1e-8 (measured ≤ 3e-10); the direct solve's reported
+    solve's own eigenvectors on the K it solves (the swept one) to 1e-9; the direct solve's reported
     values are off by its round-off (6e-7 on the clamped mode 1 here), bounded at 2e-6.
     The shapes are the same modes (MAC 1; the closed ring's double pairs: the pair's
     subspace, the MAC against the direct pair summed)."""
-    ring = RECT if bc != "closed" else Ring.from_section(RECT.shape, R, 0.0)
+    ring = _ring(bc)
     spec = MeshSpec(section_order=3, arc_order=4, n_arc=4)  # 1 428 DOF split
     direct = solid_modes(ring, bc, 6, mesh=spec)
     block = solid_modes(ring, bc, 6, mesh=spec, eigensolver="two-level")
     assert block.extras.solver["eigensolver"] == "two-level"
-    exact = _exact_rayleigh(ring, spec, bc, direct.shapes)
-    np.testing.assert_allclose(block.frequencies_hz, exact, rtol=1e-8)
-    np.testing.assert_allclose(direct.frequencies_hz, exact, rtol=2e-6)
+    exact = _exact_rayleigh(ring, spec, bc, direct.shapes, swept=True)
+    np.testing.assert_allclose(block.frequencies_hz, exact, rtol=1e-9)
+    np.testing.assert_allclose(direct.frequencies_hz, _exact_rayleigh(ring, spec, bc,
+                                                                      direct.shapes), rtol=2e-6)
     a, b = direct.shapes.reshape(6, -1), block.shapes.reshape(6, -1)
     mac = (a @ b.T) ** 2 / np.outer((a * a).sum(1), (b * b).sum(1))
     if bc == "closed":
