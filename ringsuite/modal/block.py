@@ -164,6 +164,17 @@ class StiffnessOperator:
         """The lower triangle (diagonal included, CSC) of K[start:stop, start:stop]."""
         raise NotImplementedError
 
+    def block_frames(self, block: int):
+        """Diagonal blocks of ``block`` DOFs equal up to a change of frame, or None.
+
+        None (the default): every block is its own. Otherwise (classes, frame_block,
+        to_frame, from_frame): block j of K is T_j B_c T_jᵀ, c = ``classes[j]``, B_c =
+        ``frame_block(c)`` (its lower triangle, CSC), T_j orthogonal and commuting with
+        M's block j, so that (K − σM)_jj⁻¹ r = T_j (B_c − σ M_jj)⁻¹ T_jᵀ r: one factor
+        per class. ``to_frame(X, j)`` is T_jᵀ X and ``from_frame(Y, j)`` is T_j Y.
+        """
+        return None
+
 
 class LowerTriangle(StiffnessOperator):
     """The assembled symmetric K held as its lower triangle ``L`` (CSC)."""
@@ -187,25 +198,34 @@ class LowerTriangle(StiffnessOperator):
 
 def _block_smoother(K: StiffnessOperator, M, sigma: float, block: int, factorization: str,
                     memory=None):
-    """R ↦ D⁻¹ R, D the diagonal blocks (``block`` DOFs each) of K − σM, each factorised."""
+    """R ↦ D⁻¹ R, D the diagonal blocks (``block`` DOFs each) of K − σM, each factorised
+    (one factor per class of :meth:`StiffnessOperator.block_frames`)."""
     n = K.shape[0]
     if block <= 0 or n % block:
         raise RingsuiteError(f"the two-level smoother's block ({block} DOF) must divide the "
                              f"problem's {n} DOF")
-    solves = []
-    for a in range(0, n, block):
-        s = slice(a, a + block)
+    frames = K.block_frames(block)
+    if frames is None:
+        classes = np.arange(n // block)
+        frames = (classes, lambda c: K.diagonal_block(c * block, (c + 1) * block),
+                  lambda X, j: X, lambda Y, j: Y)
+    classes, frame_block, to_frame, from_frame = frames
+    solves = {}
+    for j, c in enumerate(classes):
+        if c in solves:
+            continue
+        a = j * block
         Mj = (KroneckerMass(M.scalar[a // M.block:(a + block) // M.block,
                                      a // M.block:(a + block) // M.block], M.block)
-              if isinstance(M, KroneckerMass) else M[s, s])
-        Aj = shifted_lower(K.diagonal_block(a, a + block), Mj, sigma, True, True)
-        solves.append(_columns(factorize([Aj], _block_factorization(factorization),
-                                         memory)[0]))
+              if isinstance(M, KroneckerMass) else M[a:a + block, a:a + block])
+        Aj = shifted_lower(frame_block(c), Mj, sigma, True, True)
+        solves[c] = _columns(factorize([Aj], _block_factorization(factorization), memory)[0])
 
     def apply(R: np.ndarray) -> np.ndarray:
         out = np.empty_like(R)
-        for j, solve in enumerate(solves):
-            out[j * block:(j + 1) * block] = solve(R[j * block:(j + 1) * block])
+        for j, c in enumerate(classes):
+            s = slice(j * block, (j + 1) * block)
+            out[s] = from_frame(solves[c](to_frame(R[s], j)), j)
         return out
     return apply
 

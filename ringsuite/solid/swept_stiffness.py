@@ -107,10 +107,12 @@ class SweptStiffness(StiffnessOperator):
         """Memory of the held matrices [B]."""
         return sum(S.data.nbytes + S.indices.nbytes + S.indptr.nbytes for S in self.groups)
 
-    def _rotate(self, X: np.ndarray, sign: float) -> None:
-        """In place, X (n_st, m, 3, k): global → cylindrical (sign +1) or back (−1)."""
-        c = np.cos(self.angle).astype(X.dtype)[:, None, None]
-        s = sign * np.sin(self.angle).astype(X.dtype)[:, None, None]
+    @staticmethod
+    def _rotate(X: np.ndarray, angle: np.ndarray, sign: float) -> None:
+        """In place, X (n, m, 3, k) at stations of angles ``angle`` (n,): global →
+        cylindrical components (sign +1) or back (−1)."""
+        c = np.cos(angle).astype(X.dtype)[:, None, None]
+        s = sign * np.sin(angle).astype(X.dtype)[:, None, None]
         x0 = X[:, :, 0].copy()
         X[:, :, 0] = c * x0 + s * X[:, :, 1]
         X[:, :, 1] = c * X[:, :, 1] - s * x0
@@ -127,7 +129,7 @@ class SweptStiffness(StiffnessOperator):
         p1 = self.layers.shape[1]
         Xc = np.zeros((len(self.angle), m, 3, k), dtype=dt)
         Xc[self.free_stations] = X.reshape(len(self.free_stations), m, 3, k)
-        self._rotate(Xc, 1.0)
+        self._rotate(Xc, self.angle, 1.0)
         Y = np.zeros_like(Xc)
         for j, product in zip(self.members, self._exact if exact else self._products, strict=True):
             G = Xc[self.layers[j]].transpose(1, 2, 3, 0, 4).reshape(3 * m * p1, len(j) * k)
@@ -135,7 +137,7 @@ class SweptStiffness(StiffnessOperator):
             del G
             for a in range(p1):  # (an arc layer's stations differ from element to element)
                 Y[self.layers[j, a]] += H[a].transpose(2, 0, 1, 3)
-        self._rotate(Y, -1.0)
+        self._rotate(Y, self.angle, -1.0)
         out = Y[self.free_stations].reshape(-1, k).astype(float)
         return out[:, 0] if vec else out
 
@@ -169,6 +171,33 @@ class SweptStiffness(StiffnessOperator):
         A = sp.tril(R @ self._station_cylindrical(station) @ R.T).tocsc()
         A.sort_indices()
         return A
+
+    def block_frames(self, block: int):
+        """The stations' blocks in cylindrical components: stations met by the same arc
+        layers of the same length groups have one block there (the free ring's (4, 6, 4):
+        8 classes of 25 stations), T_j = I_m ⊗ R(θ_j), which commutes with the mass's
+        station block M_s ⊗ I₃. See :meth:`StiffnessOperator.block_frames`."""
+        if block != 3 * self.section_nodes:
+            return None
+        keys = [tuple(sorted((g, int(a)) for g, j in enumerate(self.members)
+                             for a in np.nonzero(self.layers[j] == st)[1]))
+                for st in self.free_stations]
+        index = {key: c for c, key in enumerate(dict.fromkeys(keys))}
+        classes = np.array([index[key] for key in keys])
+        first = {c: int(self.free_stations[j]) for j, c in reversed(list(enumerate(classes)))}
+
+        def frame_block(c: int) -> sp.csc_matrix:
+            A = sp.tril(self._station_cylindrical(first[c])).tocsc()
+            A.sort_indices()
+            return A
+
+        def turn(X: np.ndarray, j: int, sign: float) -> np.ndarray:
+            Y = X.reshape(1, self.section_nodes, 3, -1).copy()
+            self._rotate(Y, self.angle[self.free_stations[j:j + 1]], sign)
+            return Y.reshape(X.shape)
+
+        return (classes, frame_block, lambda X, j: turn(X, j, 1.0),
+                lambda Y, j: turn(Y, j, -1.0))
 
     def diagonal(self) -> np.ndarray:
         """diag(K) (n,): each node's 3 x 3 block B in cylindrical components turned to

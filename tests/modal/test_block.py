@@ -5,7 +5,7 @@ import pytest
 import scipy.sparse as sp
 
 from ringsuite.errors import RingsuiteError
-from ringsuite.modal.block import TwoLevel, exact_lower_product, lower_product
+from ringsuite.modal.block import LowerTriangle, TwoLevel, exact_lower_product, lower_product
 from ringsuite.modal.solve import solve_eigenproblem
 
 
@@ -110,3 +110,12 @@ def test_two_level_that_does_not_converge_says_so(monkeypatch):
                     tl.null_space)
     with pytest.raises(RingsuiteError, match=r"coarse pencil \(3 DOF\).*direct"):
         solve_eigenproblem(K, M, n_modes=3, rigid_modes=1, shift_scale=1e-5, two_level=tiny)
+
+
+def test_k_as_an_operator_needs_the_two_level_solve():
+    """A StiffnessOperator K (products only) is refused by the shift-invert path, which
+    factorises K − σM, with one error naming the option."""
+    K = sp.csc_matrix(sp.diags([2.0] * 50) - sp.diags([1.0] * 49, -1))
+    with pytest.raises(RingsuiteError, match="needs the two-level eigensolver"):
+        solve_eigenproblem(LowerTriangle(K), sp.identity(50, format="csr"), n_modes=2,
+                           shift_scale=1.0)

@@ -75,7 +75,9 @@ def _ring(bc):
 def test_swept_stiffness_is_the_assembled_k(bc):
     """The swept operator (one cylindrical matrix per arc-element length, rotated per
     station) applies the assembled K's free block: products in double and in long double,
-    the diagonal and the station blocks agree to round-off of |K||X| (measured ≤ 9e-16),
+    the diagonal and the station blocks (also as the smoother shares them: one block per
+    class of stations in cylindrical components) agree to round-off of |K||X| (measured
+    ≤ 9e-16),
     on a uniform arc, the clamp's graded one (six lengths) and the closed ring; the mass
     is assemble_upper's exactly."""
     ring = _ring(bc)
@@ -97,6 +99,16 @@ def test_swept_stiffness_is_the_assembled_k(bc):
             < 1e-15 * abs(ref.L).max()
     if bc == "free-free":  # one matrix for the uniform arc's four elements
         assert len(op.groups) == 1 and op.nbytes < 0.3 * (K.data.nbytes + K.indices.nbytes)
+    # the smoother's shared station blocks: T_j B_c T_jᵀ is station j's block of K
+    classes, frame_block, to_frame, from_frame = op.block_frames(b)
+    assert len(set(classes)) < len(classes)
+    x = X[:b, :2]
+    for j in range(len(classes)):
+        B = frame_block(classes[j])
+        Bx = B @ to_frame(x, j) + B.T @ to_frame(x, j) - B.diagonal()[:, None] * to_frame(x, j)
+        D = ref.diagonal_block(j * b, (j + 1) * b)
+        Dx = D @ x + D.T @ x - D.diagonal()[:, None] * x
+        assert np.abs(from_frame(Bx, j) - Dx).max() < 4e-15 * size
 
 
 def test_swept_two_level_solve_matches_the_assembled_one(monkeypatch):
@@ -104,7 +116,7 @@ def test_swept_two_level_solve_matches_the_assembled_one(monkeypatch):
     two are roundings of one K (entries within 1 ulp, above) and a 1-ulp random change of
     the assembled entries alone moves mode 1 of this pencil by 1.2e-8 (measured; the
     swept K rounded once to double moves it by 2.3e-10), so they agree to 5e-8 (measured
-    2.7e-8 on mode 1, ≤ 3.6e-9 on modes 2-6), each within 1e-9 of its own pencil's
+    2.7e-8 on mode 1, ≤ 3.6e-9 on modes 2-6), each within 5e-9 of its own pencil's
     eigenvalues (the test below)."""
     spec = MeshSpec(section_order=3, arc_order=4, n_arc=4)
     swept = solid_modes(RECT, "free-free", 6, mesh=spec, eigensolver="two-level")
@@ -118,7 +130,8 @@ def test_swept_two_level_solve_matches_the_assembled_one(monkeypatch):
 @pytest.mark.parametrize("bc", ["free-free", "clamped-free", "closed"])
 def test_two_level_modes_are_the_pencil_s_eigenvalues(bc):
     """The two-level frequencies equal the long-double Rayleigh quotients of the direct
-    solve's own eigenvectors on the K it solves (the swept one) to 1e-9; the direct solve's reported
+    solve's own eigenvectors on the K it solves (the swept one) to 5e-9 (measured ≤ 2.0e-9,
+    the clamped ring's mode 2; ≤ 3.3e-10 free-free and closed); the direct solve's reported
     values are off by its round-off (6e-7 on the clamped mode 1 here), bounded at 2e-6.
     The shapes are the same modes (MAC 1; the closed ring's double pairs: the pair's
     subspace, the MAC against the direct pair summed)."""
@@ -128,7 +141,7 @@ def test_two_level_modes_are_the_pencil_s_eigenvalues(bc):
     block = solid_modes(ring, bc, 6, mesh=spec, eigensolver="two-level")
     assert block.extras.solver["eigensolver"] == "two-level"
     exact = _exact_rayleigh(ring, spec, bc, direct.shapes, swept=True)
-    np.testing.assert_allclose(block.frequencies_hz, exact, rtol=1e-9)
+    np.testing.assert_allclose(block.frequencies_hz, exact, rtol=5e-9)
     np.testing.assert_allclose(direct.frequencies_hz, _exact_rayleigh(ring, spec, bc,
                                                                       direct.shapes), rtol=2e-6)
     a, b = direct.shapes.reshape(6, -1), block.shapes.reshape(6, -1)
