@@ -4,6 +4,12 @@ H1 is the least-squares FRF estimate for noise on the output: the input's own sp
 (including the ripple of a finite chirp a few Hz below its end) divides out, so a peak
 that is an artefact of the excitation shows in a plain response spectrum but not in H1.
 The coherence γ² = |S_xy|² / (S_xx S_yy) tells where the estimate is meaningful.
+
+Scale invariance: the spectra are formed of the records divided by a power of two near
+their peaks (:func:`binary_scale`, exact in floating point), so records of any finite
+magnitude give the same H1 to the last bit, rescaled (a record near 1e300 overflowed the
+squares of the Welch averages, one near 1e-300 underflowed them to zero); an H1 beyond the
+float range is :class:`FRFRangeError`.
 """
 
 from __future__ import annotations
@@ -14,6 +20,47 @@ import numpy as np
 from scipy.signal import csd, find_peaks, welch
 
 from ringsuite.errors import RingsuiteError
+
+
+def binary_scale(x: np.ndarray) -> int:
+    """The exponent e with ``max |x| · 2^-e`` in [0.5, 1) (0 for an all-zero or empty
+    ``x``): dividing by ``2^e`` (``np.ldexp(x, -e)``) is exact and brings any finite
+    record to unit size, so that its squares neither overflow nor underflow."""
+    top = float(np.max(np.abs(x))) if np.size(x) else 0.0
+    return int(np.frexp(top)[1]) if top > 0 and np.isfinite(top) else 0
+
+
+class FRFRangeError(RingsuiteError):
+    """An H1 (or a fit of it) beyond the float range: the response is more than ~1e308
+    times the excitation. ``response`` names the response when the caller knows it."""
+
+    def __init__(self, message: str, response: str | None = None) -> None:
+        super().__init__(message)
+        self.response = response
+
+
+def times_power_of_two(values, exponent) -> np.ndarray:
+    """``values · 2^exponent``, real or complex (``exponent`` an int or an array that
+    broadcasts against ``values``): exact unless the result leaves the normal range."""
+    values = np.asarray(values)
+    if not np.iscomplexobj(values):
+        return np.ldexp(values, exponent)
+    out = np.empty(np.broadcast_shapes(values.shape, np.shape(exponent)), dtype=complex)
+    out.real = np.ldexp(values.real, exponent)
+    out.imag = np.ldexp(values.imag, exponent)
+    return out
+
+
+def rescale_to_range(values: np.ndarray, exponent: int, what: str) -> np.ndarray:
+    """``values · 2^exponent``, or :class:`FRFRangeError` when that leaves the float range
+    (``what`` names the quantity in the message)."""
+    with np.errstate(over="ignore"):
+        out = times_power_of_two(values, exponent)
+    if not np.all(np.isfinite(out)):
+        raise FRFRangeError(f"{what} exceeds the float range (about 1e308): the response "
+                            f"is about 2^{exponent} = 1e{exponent * np.log10(2):.0f} times "
+                            "the excitation; check the record's units")
+    return out
 
 
 def check_band(band) -> tuple[float, float]:
@@ -82,12 +129,15 @@ def h1_estimate(x, y, fs: float, nperseg: int | None = None, window: str = "hann
     if not 8 <= nper <= x.size:
         raise RingsuiteError(f"nperseg must be in [8, {x.size}], got {nper}")
     nov = int(overlap * nper)
+    ex, ey = binary_scale(x), binary_scale(y)
+    x, y = np.ldexp(x, -ex), np.ldexp(y, -ey)    # (exact: see the module docstring)
     f, sxx = welch(x, fs, window=window, nperseg=nper, noverlap=nov)
     _, syy = welch(y, fs, window=window, nperseg=nper, noverlap=nov)
     _, sxy = csd(x, y, fs, window=window, nperseg=nper, noverlap=nov)
     with np.errstate(divide="ignore", invalid="ignore"):
         h1 = np.where(sxx > 0, sxy / sxx, 0.0)
         coh = np.where((sxx > 0) & (syy > 0), np.abs(sxy) ** 2 / (sxx * syy), 0.0)
+    h1 = rescale_to_range(h1, ey - ex, "H1 = S_xy/S_xx")
     return FRF(frequencies_hz=f, h1=h1, coherence=np.clip(coh.real, 0, 1),
                resolution_hz=float(fs / nper))
 

@@ -52,7 +52,14 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.fft import irfft, next_fast_len, rfft, rfftfreq
 
-from ringsuite.analysis.frf import check_band, h1_estimate
+from ringsuite.analysis.frf import (
+    FRFRangeError,
+    binary_scale,
+    check_band,
+    h1_estimate,
+    rescale_to_range,
+    times_power_of_two,
+)
 from ringsuite.errors import RingsuiteError
 
 #: Stability codes of a pole in the diagram.
@@ -220,14 +227,14 @@ def lscf_poles(freq_hz, outputs, inputs=None, *, max_order: int = 40,
     if n_max < 2:
         raise RingsuiteError(f"max_order must be at least 2, got {max_order}")
     ts = 1.0 / (2.0 * f.max()) if ts is None else float(ts)
-    Y = Y / np.sqrt(np.mean(np.abs(Y) ** 2, axis=1, keepdims=True))
+    Y = _unit_rms(Y, axis=1)
     Om = _basis(f, ts, n_max)
     if inputs is None:
         G = Om
         num_cols = [np.arange(n + 1) for n in range(n_max + 1)]
     else:
         X = np.asarray(inputs, dtype=complex)
-        X = X / np.sqrt(np.mean(np.abs(X) ** 2))
+        X = _unit_rms(X, axis=None)
         blocks = [X[:, None] * Om] + ([Om[:, :n_max]] if transient else [])
         G = np.hstack(blocks)
         num_cols = [np.concatenate([np.arange(n + 1)]
@@ -327,6 +334,18 @@ def _pole_columns(omega: np.ndarray, poles: np.ndarray) -> np.ndarray:
     re = 1 / (iw - p) + 1 / (iw - p.conj())
     im = 1j / (iw - p) - 1j / (iw - p.conj())
     return np.hstack([re, im])
+
+
+def _unit_rms(Z: np.ndarray, axis: int | None) -> np.ndarray:
+    """``Z`` divided by its RMS (over all of it, or along ``axis`` 1 row by row), the
+    squares taken in units of a power of two near the peak
+    (:func:`ringsuite.analysis.frf.binary_scale`; exact, the same bits as without it
+    where neither over- nor underflows: lines near 1e300 overflowed)."""
+    if axis is None:
+        Z = times_power_of_two(Z, -binary_scale(Z))
+        return Z / np.sqrt(np.mean(np.abs(Z) ** 2))
+    Z = times_power_of_two(Z, -np.array([binary_scale(z) for z in Z])[:, None])
+    return Z / np.sqrt(np.mean(np.abs(Z) ** 2, axis=1, keepdims=True))
 
 
 def lsfd(freq_hz, outputs, poles, inputs=None, transient: bool = True):
@@ -450,6 +469,10 @@ def identify_modes(responses: Mapping[str, np.ndarray], fs: float, excitation=No
         raise RingsuiteError("responses must be 1-D records of equal length >= 64")
     if not np.all(np.isfinite(y)):
         raise RingsuiteError("responses contain NaN or inf")
+    # (in units of powers of two near each record's peak, exact: any finite record fits
+    # the spectra's squares; the fit's values are scaled back at the end)
+    ey = np.array([binary_scale(r) for r in y])
+    y = times_power_of_two(y, -ey[:, None])
     lo, hi = fit_band if fit_band is not None else (0.9 * band[0], min(1.2 * band[1], 0.45 * fs))
     lo, hi = check_band((lo, hi))
     if hi >= fs / 2:
@@ -459,6 +482,8 @@ def identify_modes(responses: Mapping[str, np.ndarray], fs: float, excitation=No
         x = np.asarray(excitation, dtype=float)
         if x.shape != y.shape[1:]:
             raise RingsuiteError("excitation and responses must have the same length")
+        gain = ey - binary_scale(x)       # (the fit's values: response over excitation)
+        x = times_power_of_two(x, -binary_scale(x))
         freq = rfftfreq(x.size, 1 / fs)
         sel = (freq >= lo) & (freq <= hi)
         X = rfft(x)[sel]
@@ -470,6 +495,7 @@ def identify_modes(responses: Mapping[str, np.ndarray], fs: float, excitation=No
         data = Y / X[None, :]
         method = "lscf-h1"
     else:
+        gain = 2 * ey                     # (the fit's values: auto-spectra)
         freq, S, beta = half_spectra(y, fs)
         sel = (freq >= lo) & (freq <= hi)
         poles = [p + beta for p in lscf_poles(freq[sel], S[:, sel], max_order=max_order,
@@ -491,10 +517,12 @@ def identify_modes(responses: Mapping[str, np.ndarray], fs: float, excitation=No
         residues, model, whole = lsfd(f_fit, Y, lam, X, transient)
     else:
         residues, model, whole = lsfd(f_fit, data, lam)
+    residues, data, model, whole = (_rescaled(v, gain, names)
+                                    for v in (residues, data, model, whole))
     coh = {}
     if excitation is not None:
         for i, name in enumerate(names):
-            h = h1_estimate(excitation, y[i], fs, nperseg=nperseg)
+            h = h1_estimate(x, y[i], fs, nperseg=nperseg)
             coh[name] = (h.frequencies_hz, h.coherence)
     modes = []
     for j, p in enumerate(picked):
@@ -508,6 +536,19 @@ def identify_modes(responses: Mapping[str, np.ndarray], fs: float, excitation=No
                                {n: model[i] for i, n in enumerate(names)},
                                {n: whole[i] for i, n in enumerate(names)}, diag, band,
                                float(beta))
+
+
+def _rescaled(rows: np.ndarray, gain: np.ndarray, names: list) -> np.ndarray:
+    """Each response's row times 2^gain, back from the scaled records' units
+    (:class:`~ringsuite.analysis.frf.FRFRangeError` naming the response past the float
+    range)."""
+    out = np.empty_like(rows)
+    for i, name in enumerate(names):
+        try:
+            out[i] = rescale_to_range(rows[i], int(gain[i]), "the modal fit")
+        except FRFRangeError as exc:
+            raise FRFRangeError(f"the response {name!r}: {exc}", name) from None
+    return out
 
 
 def format_modes(modes: list, unit_note: str = "") -> str:

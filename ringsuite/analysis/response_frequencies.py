@@ -21,7 +21,15 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.signal import welch
 
-from ringsuite.analysis.frf import FRF, FRFPeak, check_band, frf_peaks, h1_estimate
+from ringsuite.analysis.frf import (
+    FRF,
+    FRFPeak,
+    FRFRangeError,
+    binary_scale,
+    check_band,
+    frf_peaks,
+    h1_estimate,
+)
 from ringsuite.analysis.wavelet import Scalogram, find_spectral_peaks, scalogram, time_marginal
 from ringsuite.errors import RingsuiteError
 
@@ -208,7 +216,10 @@ def analyse_signals(responses: Mapping[str, np.ndarray], fs: float, excitation=N
     fpk: dict[str, list[FRFPeak]] = {}
     if excitation is not None:
         for name, x in responses.items():
-            frfs[name] = h1_estimate(excitation, x, fs, nperseg=nperseg)
+            try:
+                frfs[name] = h1_estimate(excitation, x, fs, nperseg=nperseg)
+            except FRFRangeError as exc:
+                raise FRFRangeError(f"the response {name!r}: {exc}", name) from None
             fpk[name] = frf_peaks(frfs[name], band=band)
     if progress is not None:
         progress(1.0)
@@ -292,10 +303,11 @@ def check_band_content(signal, fs: float, band, what: str = "the excitation",
             f"Hz, no frequency inside the band; a record of about {4 / band[1]:.3g} s or "
             "more is needed")
     scale = float(np.max(np.abs(x))) if x.size else 0.0
-    f, sxx = welch(x, fs, nperseg=_welch_segment(x.size))
+    e = binary_scale(x)      # (the power in units of the peak: no under- or overflow)
+    f, sxx = welch(np.ldexp(x, -e), fs, nperseg=_welch_segment(x.size))
     sel = (f >= band[0]) & (f <= band[1])
     rms = float(np.sqrt(np.sum(sxx[sel]) * (f[1] - f[0]))) if np.any(sel) and f.size > 1 else 0.0
-    if not rms > 1e-9 * scale or scale == 0.0:
+    if not rms > 1e-9 * np.ldexp(scale, -e) or scale == 0.0:
         kind = "zero" if scale == 0.0 else "constant or outside the band"
         raise RingsuiteError(f"{what} has no content in the band {band[0]:g}-{band[1]:g} "
                              f"Hz (it is {kind}): {need}")

@@ -10,7 +10,9 @@ from __future__ import annotations
 
 import json
 import math
+from contextlib import contextmanager
 
+from ringsuite.analysis.frf import FRFRangeError
 from ringsuite.analysis.modal_identification import format_modes, identify_modes
 from ringsuite.analysis.records import read_record, signal_scale, time_scale
 from ringsuite.analysis.response_frequencies import (
@@ -199,6 +201,18 @@ def _draw(plots: Plots, res, ident, exc, unit: str) -> None:
                    lambda p: plot_fit(ident, p))
 
 
+@contextmanager
+def _naming_range(args, responses: dict[str, str]):
+    """An H1 or modal fit beyond the float range, said with the columns at fault."""
+    try:
+        yield
+    except FRFRangeError as exc:
+        name = exc.response
+        col = f"--response {name}={responses[name]}" if name in responses else "a response"
+        raise RingsuiteError(f"{col} against --excitation {args.excitation} of {args.file}: "
+                             f"{str(exc).split(': ', 1)[-1]}") from None
+
+
 def run(args) -> int:
     """Handler of ``ringsuite analyse``."""
     plots = Plots.from_args(args)   # checked before any computing
@@ -244,7 +258,7 @@ def run(args) -> int:
                  "--band F_LO" + short)
     sig = {k: v for k, v in rec.columns.items() if k != "excitation"}
     progress(f"{len(sig)} response(s), {rec.t.size} samples at {rec.sample_rate:g} Hz")
-    with phase_bars("analyse", quiet=args.quiet) as bars:   # a bar per phase; Ctrl-C at once
+    with phase_bars("analyse", quiet=args.quiet) as bars, _naming_range(args, responses):
         res = interruptible(analyse_signals, sig, rec.sample_rate, excitation=exc,
                             band=tuple(args.band), n_cycles=args.n_cycles,
                             nperseg=args.nperseg, progress=bars.part("wavelet analysis, H1"))

@@ -79,3 +79,26 @@ def test_chirp_artefacts_show_in_the_plain_spectrum_but_not_in_h1():
     assert len(plain) > 1  # the response spectrum carries the chirp's own structure
     peaks = frf_peaks(h1_estimate(x, y, fs, nperseg=2500), band=(1, 99))
     assert len(peaks) == 1 and peaks[0].frequency_hz == pytest.approx(F0, abs=0.5)
+
+
+@pytest.mark.parametrize("ex, ey", [(1000, 0), (0, 1000), (1000, 1000), (-1000, 0),
+                                    (0, -1000), (-1000, -1000)])
+def test_h1_is_scale_invariant_to_the_last_bit(sdof_record, ex, ey):
+    """H1 is linear in the response and inverse in the excitation, the coherence neither:
+    records scaled by 2^±1000 (about 1e±301, finite) give the unscaled H1 times
+    2^(ey - ex) and the same coherence, bit for bit (the Welch squares overflowed near
+    1e300: |H1| nan, γ² nan; underflowed near 1e-300: H1 = 0)."""
+    u, y = (v[:8192] for v in sdof_record)
+    ref = h1_estimate(u, y, FS, nperseg=1024)
+    got = h1_estimate(np.ldexp(u, ex), np.ldexp(y, ey), FS, nperseg=1024)
+    assert np.array_equal(got.h1.real, np.ldexp(ref.h1.real, ey - ex))
+    assert np.array_equal(got.h1.imag, np.ldexp(ref.h1.imag, ey - ex))
+    assert np.array_equal(got.coherence, ref.coherence)
+
+
+def test_h1_beyond_the_float_range_is_a_clear_error(sdof_record):
+    from ringsuite.analysis.frf import FRFRangeError
+
+    u, y = (v[:4096] for v in sdof_record)
+    with pytest.raises(FRFRangeError, match=r"exceeds the float range.*units"):
+        h1_estimate(1e-300 * u, 1e300 * y, FS)

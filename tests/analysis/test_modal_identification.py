@@ -215,3 +215,22 @@ def test_agrees_with_sdypy_ema_on_the_same_h1(sdypy_ema):
         assert m.frequency_hz == pytest.approx(fe, rel=5e-4)
         assert m.damping_ratio == pytest.approx(ze, rel=0.05)
         assert fe == pytest.approx(ft, rel=1e-3) and ze == pytest.approx(zt, rel=0.10)
+
+
+@pytest.mark.parametrize("ex, ey", [(1000, 1000), (-1000, 0), (0, 1000)])
+def test_identification_is_scale_invariant(record, ex, ey):
+    """Poles do not depend on the records' units, residues scale as response over
+    excitation: records at 2^±1000 (about 1e±301) identify the same modes with residues
+    2^(ey - ex) times (the LSCF's RMS normalisation overflowed near 1e300)."""
+    _, x, y = record
+    kw = {"band": (15.0, 50.0), "max_order": 16}
+    ref = identify_modes({"axial": y[0]}, RATE, excitation=x, **kw)
+    got = identify_modes({"axial": np.ldexp(y[0], ey)}, RATE, excitation=np.ldexp(x, ex),
+                         **kw)
+    assert ref.modes and len(got.modes) == len(ref.modes)
+    for a, b in zip(got.modes, ref.modes, strict=True):
+        assert a.frequency_hz == pytest.approx(b.frequency_hz, rel=1e-12)
+        assert a.damping_ratio == pytest.approx(b.damping_ratio, rel=1e-9)
+        assert a.residues["axial"] == pytest.approx(b.residues["axial"] * 2.0 ** (ey - ex),
+                                                    rel=1e-9)
+        assert a.coherence == pytest.approx(b.coherence, rel=1e-12)

@@ -111,3 +111,47 @@ def test_record_errors(tmp_path):
     rec = read_record(s, "0", {"axial": ("1", "mm")})
     assert rec.sample_rate == pytest.approx(100.0)
     np.testing.assert_allclose(rec.columns["axial"], np.arange(20) * 1e-3)
+
+
+def test_records_near_the_float_limits_give_the_same_answer(record, capsys, tmp_path):
+    """A record in any finite unit is analysed the same: every column times 1e300 (the
+    Welch squares overflowed: H1 peaks lost, γ² nan) or 1e-300 (its power underflowed:
+    'no content in the band') gives the same response frequencies, and H1 peaks at the
+    same frequencies (issue 20, records with huge values)."""
+    csv_path, _ = record
+    data = np.loadtxt(csv_path, delimiter=",", skiprows=1)
+
+    def run(scale, name):
+        path = tmp_path / name
+        np.savetxt(path, np.column_stack([data[:, 0], scale * data[:, 1:]]), delimiter=",",
+                   header="time,exc,ldv_ax,ldv_rad", comments="")
+        assert main(["analyse", str(path), "--time", "time", "--excitation", "exc",
+                     "--response", "axial=ldv_ax", "--no-modes", "--json", "--quiet"]) == 0
+        return json.loads(capsys.readouterr().out)
+
+    ref = run(1.0, "one.csv")
+    for scale in (1e300, 1e-300):
+        got = run(scale, f"s{scale:g}.csv")
+        assert ([r["frequency_hz"] for r in got["response_frequencies"]]
+                == pytest.approx([r["frequency_hz"] for r in ref["response_frequencies"]],
+                                 rel=1e-9))
+        peaks, ref_peaks = got["h1_peaks"]["axial"], ref["h1_peaks"]["axial"]
+        assert ref_peaks and len(peaks) == len(ref_peaks)
+        for p, q in zip(peaks, ref_peaks, strict=True):
+            assert p["frequency_hz"] == pytest.approx(q["frequency_hz"], rel=1e-9)
+            assert p["magnitude"] == pytest.approx(q["magnitude"], rel=1e-9)
+            assert p["coherence"] == pytest.approx(q["coherence"], rel=1e-6, abs=1e-12)
+
+
+def test_an_h1_beyond_the_float_range_names_the_columns(record, capsys, tmp_path):
+    csv_path, _ = record
+    data = np.loadtxt(csv_path, delimiter=",", skiprows=1)
+    path = tmp_path / "far.csv"
+    np.savetxt(path, np.column_stack([data[:, 0], 1e-300 * data[:, 1], 1e300 * data[:, 2]]),
+               delimiter=",", header="time,exc,ldv_ax", comments="")
+    assert main(["analyse", str(path), "--time", "time", "--excitation", "exc",
+                 "--response", "axial=ldv_ax", "--no-modes", "--quiet"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("error: --response axial=ldv_ax against "
+                                               "--excitation exc of ")
+    assert "float range" in err[0] and "units" in err[0]
