@@ -158,14 +158,15 @@ def frf_peaks(frf: FRF, band=None, prominence: float = 0.05,
     top = float(mag[sel].max())
     if not top > 0:
         return []
-    idx, _ = find_peaks(np.where(sel, mag, 0.0), prominence=prominence * top)
+    unit = np.ldexp(mag, -binary_scale(mag[sel]))   # (exact: 2 y1 cannot overflow below)
+    idx, _ = find_peaks(np.where(sel, unit, 0.0), prominence=prominence * float(unit[sel].max()))
     out = []
     for i in idx:
         if frf.coherence[i] < min_coherence:
             continue
         fi = f[i]
         if 0 < i < f.size - 1:
-            y0, y1, y2 = mag[i - 1:i + 2]
+            y0, y1, y2 = unit[i - 1:i + 2]
             d = y0 - 2 * y1 + y2
             if d < 0:
                 fi = f[i] + 0.5 * (y0 - y2) / d * (f[1] - f[0])

@@ -102,3 +102,19 @@ def test_h1_beyond_the_float_range_is_a_clear_error(sdof_record):
     u, y = (v[:4096] for v in sdof_record)
     with pytest.raises(FRFRangeError, match=r"exceeds the float range.*units"):
         h1_estimate(1e-300 * u, 1e300 * y, FS)
+
+
+def test_peaks_of_an_h1_near_the_float_limit(sdof_record):
+    """|H1| in [2^1023, 2^1024) (9e307-1.8e308): the parabolic refinement's y0 - 2 y1 + y2
+    overflowed (inf - inf, the peak's frequency NaN); the peaks are those of the
+    unit-scaled H1 (2^k scaling exact)."""
+    import dataclasses
+
+    from ringsuite.analysis.frf import binary_scale, times_power_of_two
+
+    u, y = sdof_record
+    ref = h1_estimate(u, y, FS, nperseg=4096)
+    big = dataclasses.replace(ref, h1=times_power_of_two(ref.h1, 1024 - binary_scale(ref.h1)))
+    got, want = frf_peaks(big, band=(5, 100)), frf_peaks(ref, band=(5, 100))
+    assert want and [p.frequency_hz for p in got] == pytest.approx(
+        [p.frequency_hz for p in want], rel=1e-12)
