@@ -41,6 +41,14 @@ BASE_BYTES = 200e6
 #: less).
 BEAM_BYTES_PER_NODE = 120e3
 
+#: The installed beam (``modes --in-bore``): peak bytes per element (``--nodes``) of the
+#: installation, its second-order statics and the in-bore modes, which keep dense
+#: DOF x multiplier arrays (21 DOF per element, 124 B-spline multipliers: the compliances
+#: G = K_c⁻¹ Bᵀ of the free and the pinned beam, the second-order solve's right-hand
+#: sides, ~48 such arrays in all); measured 250 -> 2000 elements on paper_table3 in its
+#: 89 mm bore: 0.98-1.0 MB per element above ~150 MB (docs/resources.md).
+IN_BORE_BYTES_PER_ELEMENT = 1.1e6
+
 #: The 3D solid's estimates are the library's own, from its mesh and its factor's symbolic
 #: analysis (:mod:`ringsuite.solid.memory`), checked against :func:`memory_budget`.
 
@@ -142,6 +150,14 @@ def beam_bytes(nodes: int, modes: int = 0) -> float:
         ncv = min(max(2 * k + 1, 20), n) if k else 0
         eig = 8.0 * (n * ncv + ncv * (ncv + 8) + n * k)
     return BASE_BYTES + BEAM_BYTES_PER_NODE * nodes + eig
+
+
+def in_bore_bytes(elements: int, modes: int = 0) -> float:
+    """Peak bytes of ``modes --in-bore`` on ``elements`` beam elements: the installed
+    state (:data:`IN_BORE_BYTES_PER_ELEMENT`) and the eigen solve of ``modes`` modes as in
+    :func:`beam_bytes` (the free ring's solve beside it is smaller)."""
+    return (beam_bytes(elements, modes) - BEAM_BYTES_PER_NODE * elements
+            + IN_BORE_BYTES_PER_ELEMENT * elements)
 
 
 def sweep_bytes(duration: float, rate: float, cutoff_hz: float) -> float:

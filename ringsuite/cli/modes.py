@@ -60,12 +60,18 @@ def run(args: argparse.Namespace) -> int:
     # --modes above 8 checks against a grid twice as fine; the modes' Lanczos basis is
     # counted on a --nodes grid (the default grid's few DOF bound it, and --modes beyond
     # what that grid resolves is refused before its solve: check_beam_resolves)
+    if in_bore:    # (the installed state's dense compliances: its own law)
+        from ringsuite.bore.reference import DEFAULT_ELEMENTS
+
+        elements = args.nodes or DEFAULT_ELEMENTS
+        budget.check(args, f"the installed beam of {elements} elements and its {args.modes} "
+                           "in-bore modes", budget.in_bore_bytes(elements, args.modes),
+                     "fewer --nodes or --modes")
+        return run_in_bore(args, plots, anim)
     budget.check(args, f"the beam model of {nodes} nodes and its {args.modes} modes",
                  budget.beam_bytes(nodes * (2 if args.modes > 8 else 1),
                                    args.modes if args.nodes else 0),
                  "fewer --nodes or --modes")
-    if in_bore:
-        return run_in_bore(args, plots, anim)
     t0 = time.perf_counter()
     ring = ring_from_options(args)
     grid = dict(shear=args.shear, clamp_springs=clamp_springs_from_options(args),

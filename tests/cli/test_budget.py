@@ -25,6 +25,10 @@ CASES = [
     # the Lanczos basis of 2k + 1 vectors (a 4.70 GiB NumPy traceback before)
     ("modes-modes", ["modes", *RING, "--nodes", "3000", "--modes", "5000"],
      ["5000 modes", "--modes"]),
+    # the installed beam's dense compliances: 1.5 GB at 1500 elements (the free beam's
+    # law said 0.4 GB and let it run)
+    ("modes-in-bore", ["modes", *RING, "--in-bore", "89mm", "--groove-stiffness", "1e9",
+                       "--nodes", "1500"], ["installed beam of 1500 elements", "--nodes"]),
     ("fea-n-arc", ["fea", *RING, "--n-arc", "100000"], ["3D solid", "--n-arc"]),
     ("fea-size", ["fea", *RING, "--size", "0.01mm"], ["3D solid", "--size"]),
     ("compare-mesh", ["compare", *RING, "--mesh", "finer"], ["3D solid", "--mesh"]),
@@ -127,6 +131,14 @@ def test_estimates_follow_their_laws():
     # 3000 elements, 5000 modes: ARPACK asked NumPy for a (63021, 10013) float64 basis
     assert budget.beam_bytes(3000, 5000) - budget.beam_bytes(3000) > 63021 * 10013 * 8
     assert 0.5 < budget.section_bytes(3.486e-6, 1.067e-3, 1e-9) / 916e6 < 2
+
+
+@pytest.mark.parametrize("elements, measured", [(250, 410e6), (500, 663e6), (1000, 1185e6),
+                                               (2000, 2189e6)])
+def test_the_in_bore_estimate_is_above_its_measured_peak(elements, measured):
+    """``modes --in-bore 89mm --groove-stiffness 1e9 --nodes N --modes 4`` on paper_table3,
+    peak RSS (docs/resources.md): the estimate at or above it, within 1.2x."""
+    assert 1.0 <= budget.in_bore_bytes(elements, 4) / measured < 1.2
 
 
 def test_the_plain_sweep_fits_the_budget_its_truncation_check_exceeds():
