@@ -21,6 +21,14 @@ size at that point plus what the next steps add:
    then :func:`ringsuite.modal.factor.planned_heap` of those entries.
 3. **Before the numeric factorisation**, in :func:`ringsuite.modal.factor.factorize`, on
    the assembled K − σM: rslab's own ``memory_plan`` (exact), or SuperLU's bound.
+
+The two-level eigensolver (``eigensolver="two-level"``, :mod:`ringsuite.modal.block`)
+factorises no K − σM of this mesh; step 2 then plans what it holds instead
+(:func:`two_level_plan`): the coarse mesh's K and M and its pencil's factor (planned as
+step 2 plans a factor, on the coarse mesh's own node patterns), the prolongation, the
+smoother's factors of every station's diagonal block, and the block vectors of the
+iteration and of its last, long-double step. Where the mesh has no coarse mesh (section
+order 2, triangles) the direct solve runs and is planned as such.
 """
 
 from __future__ import annotations
@@ -28,6 +36,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
+from ringsuite.modal.block import EXACT_CHUNK, GUARD
 from ringsuite.modal.factor import (
     CHOLMOD_MIN_DOF,
     block_factor_entries,
@@ -130,15 +139,14 @@ def check_counts(memory: MemoryBudget | None, section_cells: np.ndarray, n_secti
 
 def check_solid(memory: MemoryBudget | None, section_cells: np.ndarray, n_section: int,
                 layers: np.ndarray, n_stations: int, n_modes: int,
-                factor: bool = True) -> dict:
+                coarse: tuple | None = None) -> dict:
     """Steps 1 and 2 (module docstring) for the sweep of ``section_cells`` (over
     ``n_section`` section nodes) along the arc elements' station ``layers`` (over
     ``n_stations`` stations), solved for ``n_modes`` modes (rigid ones included), before
     the sweep allocates anything: refuse above the budget, else return the plan
-    (:func:`factor_plan`) with ``estimate_bytes``, the process's estimated peak [B].
-    ``factor`` False (a solve that does not factorise this mesh, the two-level one): step
-    1 alone, the estimate the mesh and matrices (its own factorisations are checked before
-    their numeric phase)."""
+    (:func:`factor_plan`, or :func:`two_level_plan` for ``coarse``) with
+    ``estimate_bytes``, the process's estimated peak [B]. ``coarse``: the two-level
+    solve's coarse mesh as :func:`mesh_size` counts it (None: the direct solve)."""
     resident = resident_bytes()
     sec, arc = sweep_patterns(section_cells, n_section, layers, n_stations)
     n_nodes = n_section * n_stations
@@ -147,10 +155,8 @@ def check_solid(memory: MemoryBudget | None, section_cells: np.ndarray, n_sectio
                       sec.nnz * arc.nnz)
     budget = budget_or_default(memory)
     budget.check(f"{_what(3 * n_nodes)} (its mesh, K and M alone)", resident + held, ADVICE)
-    if not factor:
-        return {"factorization": None, "factor_entries": None, "heap_bytes": 0.0,
-                "estimate_bytes": resident + held}
-    plan = factor_plan(sec, arc, n_modes)
+    plan = (factor_plan(sec, arc, n_modes) if coarse is None
+            else two_level_plan(sec, arc, coarse, n_modes, held))
     # (read again: what the analysis itself left resident counts too, e.g. 1.78 -> 1.84
     # GB on the rectangle's rung 6 against a 1.78 GB peak; docs/resources.md)
     need = max(resident, resident_bytes()) + held + plan["heap_bytes"]
@@ -176,6 +182,71 @@ def factor_plan(sec: sp.csr_matrix, arc: sp.csr_matrix, n_modes: int) -> dict:
         del graph
     heap = planned_heap(name, n, k_entries, entries) + lanczos_bytes(n, n_modes)
     return {"factorization": name, "factor_entries": entries, "heap_bytes": heap}
+
+
+#: The two-level solve's smoother: bytes per entry of a station block's factor and per
+#: block (rslab's LDLᵀ held for each of the n_stations blocks; fitted on the rectangle's
+#: rung 5 and the L's rung 3, 13 B per entry and 0.29 MB per block, rounded up).
+SMOOTHER_BYTES_PER_ENTRY = 16.0
+SMOOTHER_BYTES_PER_BLOCK = 0.4e6
+
+#: The two-level iteration's block vectors: DOF-long arrays per column of the block
+#: (n_modes + GUARD columns, the null space's among them): X, M X, K X, the
+#: preconditioned residuals W, the step D, the basis [X, W, D] three times over (V, M V,
+#: K V) and the temporaries of the products (18 measured on the L's rung 3, rounded up).
+BLOCK_VECTOR_ARRAYS = 24
+
+#: What the assembly leaves resident beyond K, M and the mesh, as a share of them: its
+#: freed temporaries the allocator keeps (resident after the assembly over the arrays:
+#: 1.12 on the L's rung 3, 1.05 on the rectangle's rung 6, rounded up). A direct solve's
+#: factorisation reuses them; the two-level solve's smaller steps do not cover them.
+ASSEMBLY_SLACK = 0.15
+
+#: Bytes per DOF of the prolongation P and its transpose (CSR, 12 B per entry, at most
+#: 2 × 9 entries per row: a fine node interpolated from the Q₂ cells around it).
+PROLONGATION_BYTES_PER_DOF = 2 * 12.0 * 18
+
+
+def coarse_counts(ring, spec, section_cells: np.ndarray, bc: str, **mesh_options):
+    """The two-level solve's coarse mesh as :func:`mesh_size` counts it, or None where the
+    fine mesh (of ``section_cells``, recipe ``spec``) has none and the direct solve runs
+    (:func:`ringsuite.solid.two_level.applies`)."""
+    from ringsuite.solid import two_level
+    from ringsuite.solid.elements import section_cell_name
+
+    if not two_level.applies_to(section_cell_name(section_cells.shape[1]), spec):
+        return None
+    return mesh_size(ring, two_level.coarse_spec(spec), bc, **mesh_options)
+
+
+def two_level_plan(sec: sp.csr_matrix, arc: sp.csr_matrix, coarse: tuple,
+                   n_modes: int, held: float = 0.0) -> dict:
+    """What the two-level solve of the fine node patterns ``sec`` and ``arc`` holds beyond
+    the fine mesh and its K and M, for ``n_modes`` modes (rigid ones included), with its
+    coarse mesh ``coarse`` (:func:`mesh_size`'s counts) [B]: the coarse mesh, K and M
+    (:func:`held_bytes`), its pencil's factor and Lanczos start (:func:`factor_plan` on
+    its own patterns), the prolongation, the smoother's station-block factors (each
+    block's factor counted by the symbolic analysis of the section's node graph) and the
+    block vectors (:data:`BLOCK_VECTOR_ARRAYS`; the last step's long-double K columns,
+    ``EXACT_CHUNK`` entries of 16 B and their indices), and :data:`ASSEMBLY_SLACK` of
+    ``held`` (the fine mesh, K and M, :func:`held_bytes`). Same keys as
+    :func:`factor_plan` (``factorization`` names the coarse pencil's)."""
+    cells_c, m_c, layers_c, n_st_c = coarse
+    sec_c, arc_c = sweep_patterns(cells_c, m_c, layers_c, n_st_c)
+    n_c = 3 * m_c * n_st_c
+    held_c = held_bytes(m_c * n_st_c, len(cells_c) * len(layers_c),
+                        cells_c.shape[1] * layers_c.shape[1], sec_c.nnz * arc_c.nnz)
+    start = factor_plan(sec_c, arc_c, min(n_modes + GUARD, n_c - 2))
+    m, blocks = sec.shape[0], arc.shape[0]
+    n = 3 * m * blocks
+    entries = block_factor_entries(sp.tril(sec).tocsc(), 3)
+    per_block = SMOOTHER_BYTES_PER_BLOCK + (SMOOTHER_BYTES_PER_ENTRY * entries if entries
+                                            else 8.0 * (3 * m) ** 2)
+    vectors = 8.0 * BLOCK_VECTOR_ARRAYS * n * (n_modes + GUARD) + 20.0 * EXACT_CHUNK
+    heap = (ASSEMBLY_SLACK * held + held_c + start["heap_bytes"] + PROLONGATION_BYTES_PER_DOF * n
+            + blocks * per_block + vectors)
+    return {"factorization": f"two-level, coarse {start['factorization']}",
+            "factor_entries": start["factor_entries"], "heap_bytes": heap}
 
 
 class _Counted(Exception):
@@ -212,27 +283,32 @@ def mesh_dof(ring, spec, bc: str = "free-free", **mesh_options) -> int:
     return 3 * m * n_st
 
 
-def plan_solid(ring, spec, bc: str = "free-free", n_modes: int = 8, **mesh_options) -> dict:
+def plan_solid(ring, spec, bc: str = "free-free", n_modes: int = 8,
+               eigensolver: str = "direct", **mesh_options) -> dict:
     """:func:`check_solid`'s plan of the solid of ``spec`` without a budget (nothing
     refused, nothing swept): ``estimate_bytes`` the process's peak [B] from here, and
     ``n_dof`` (before boundary conditions)."""
     from ringsuite.solid.modes import rigid_body_count
 
     cells, m, layers, n_st = mesh_size(ring, spec, bc, **mesh_options)
+    coarse = (coarse_counts(ring, spec, cells, bc, **mesh_options)
+              if eigensolver == "two-level" else None)
     plan = check_solid(MemoryBudget(float("inf")), cells, m, layers, n_st,
-                       n_modes + rigid_body_count(bc))
+                       n_modes + rigid_body_count(bc), coarse)
     return {**plan, "n_dof": 3 * m * n_st}
 
 
 def check_rungs(memory: MemoryBudget | None, ring, specs, bc: str, n_modes: int,
-                factor: bool = True, **mesh_options) -> None:
+                eigensolver: str = "direct", **mesh_options) -> None:
     """Refuse, before any of them is solved, rungs ``specs`` (meshes solved one after the
     other, each released before the next) of which one's planned peak exceeds the budget:
     each is checked, so that a ladder's starting rungs are refused at once rather than
-    after the ones that fit; ``factor`` as :func:`check_solid`'s."""
+    after the ones that fit; ``eigensolver`` as :func:`ringsuite.solid.modes.solid_modes`'s."""
     from ringsuite.solid.modes import rigid_body_count
 
     budget = budget_or_default(memory)
     for spec in specs:
         cells, m, layers, n_st = mesh_size(ring, spec, bc, **mesh_options)
-        check_solid(budget, cells, m, layers, n_st, n_modes + rigid_body_count(bc), factor)
+        coarse = (coarse_counts(ring, spec, cells, bc, **mesh_options)
+                  if eigensolver == "two-level" else None)
+        check_solid(budget, cells, m, layers, n_st, n_modes + rigid_body_count(bc), coarse)

@@ -47,7 +47,7 @@ from ringsuite.resources.memory import MemoryBudget, budget_or_default
 from ringsuite.ring import Ring
 from ringsuite.solid import two_level
 from ringsuite.solid.elements import gll_points, lagrange_line, section_cell
-from ringsuite.solid.memory import check_solid, check_uniform_sweep
+from ringsuite.solid.memory import check_solid, check_uniform_sweep, coarse_counts
 from ringsuite.solid.mesh import MESH_PRESETS, MeshSpec, SolidMesh, build_mesh, sweep_mesh
 from ringsuite.solid.model import assemble_upper
 
@@ -379,9 +379,10 @@ def solid_modes(
         # (a mesh of too few DOF for the modes is refused as such, not for its memory:
         # the free DOF are at most 3 per node)
         _check_mode_count(n_modes, rigid_body_count(bc), 3 * n_section * n_stations)
+        coarse = (coarse_counts(ring, spec, cells, bc, n_arc=n_arc, cell=cell)
+                  if eigensolver == "two-level" else None)   # (None: the direct solve)
         plan.update(check_solid(budget, cells, n_section, layers, n_stations,
-                                n_modes + rigid_body_count(bc),
-                                factor=eigensolver != "two-level"))
+                                n_modes + rigid_body_count(bc), coarse))
 
     timings: dict[str, float] = {}
     t0 = time.perf_counter()

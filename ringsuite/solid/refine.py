@@ -375,7 +375,7 @@ def converged_modes(
     # every starting rung is solved: refuse at once if one does not fit (its mesh counted
     # and its factor's symbolic analysis run, nothing assembled), not after the others
     check_rungs(options["memory"], ring, start, bc, n_modes + 2,
-                options.get("eigensolver", "direct") != "two-level", **mesh_options)
+                options.get("eigensolver", "direct"), **mesh_options)
     steps = _Ladder(ring, bc, n_modes, options, progress, by_kind)
     for s in start:
         steps.solve(s, tol)

@@ -31,7 +31,12 @@ COARSE_ORDER = 2
 def applies(mesh: SolidMesh, spec: MeshSpec | None) -> bool:
     """True when the two-level solve has a coarse mesh: a preset or recipe mesh of
     quadrilateral section cells of order above :data:`COARSE_ORDER`."""
-    q = QUAD_ORDER.get(mesh.section_cell_type)
+    return applies_to(mesh.section_cell_type, spec)
+
+
+def applies_to(section_cell_type: str, spec: MeshSpec | None) -> bool:
+    """:func:`applies` from the section cell's name alone (a mesh counted, not swept)."""
+    q = QUAD_ORDER.get(section_cell_type)
     return spec is not None and q is not None and q > COARSE_ORDER
 
 

@@ -77,27 +77,38 @@ solve = ms.solve_eigenproblem
 sm.solve_eigenproblem = lambda *a, **k: solve(*a, factorization=sys.argv[1], **k)
 ring = Ring.from_section(Section.rectangle(3.244e-3, 1.067e-3), 42.878e-3, 11.92e-3)
 start = resident_bytes()
-res = sm.solid_modes(ring, "free-free", 6, mesh=mesh_level(2))
+res = sm.solid_modes(ring, "free-free", 6, mesh=mesh_level(int(sys.argv[3])),
+                     eigensolver=sys.argv[2])
 print(json.dumps({**res.extras.solver, "start": start, "peak": peak_resident_bytes()}))
 """
 
 
-@pytest.mark.parametrize("factorization", ["ldlt", "superlu"])
-def test_the_estimates_are_at_least_the_measured_peak(factorization):
-    """A fresh process solves the rectangle's rung 2 (2 772 DOF): the plan from the mesh
-    and the estimate before the numeric factorisation are at or above its peak resident
-    size (VmHWM), and what they add to the resident size at the start is within 2x of
-    what the solve added (docs/resources.md has the table up to 72k DOF)."""
+@pytest.mark.parametrize("factorization, eigensolver, level", [
+    ("ldlt", "direct", 2), ("superlu", "direct", 2),
+    # the block vectors, the coarse factor and the smoother's (planned at 0.69 of the
+    # peak on this rung when the plan counted the mesh and matrices alone)
+    ("auto", "two-level", 4),
+    # no coarse mesh at section order 2: the direct solve runs (was planned without it)
+    ("auto", "two-level", 1)])
+def test_the_estimates_are_at_least_the_measured_peak(factorization, eigensolver, level):
+    """A fresh process solves a rung of the rectangle (rung 2: 2 772 DOF, rung 4: 9 702):
+    the plan from the mesh and the estimate before the numeric factorisation are at or
+    above its peak resident size (VmHWM), and what they add to the resident size at the
+    start is within 2x of what the solve added (docs/resources.md has the tables up to
+    72k DOF, both eigensolvers)."""
     env = {**os.environ, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
-    out = subprocess.run([sys.executable, "-c", _PEAK, factorization], env=env,
-                         capture_output=True, text=True, check=True).stdout
+    out = subprocess.run([sys.executable, "-c", _PEAK, factorization, eigensolver,
+                          str(level)], env=env, capture_output=True, text=True,
+                         check=True).stdout
     r = json.loads(out)
-    assert r["factorization"] == factorization
+    if factorization != "auto":
+        assert r["factorization"] == factorization
     for key in ("memory_plan_bytes", "memory_estimate_bytes"):
-        if factorization == "superlu" and key == "memory_plan_bytes":
+        if (factorization == "superlu" and key == "memory_plan_bytes") or key not in r:
             continue  # (the plan is the factorisation "auto" takes: rslab's)
         assert r[key] >= r["peak"], (key, r)
-        assert r[key] - r["start"] <= 2 * (r["peak"] - r["start"]), (key, r)
+        if level > 1:  # (below 2 000 DOF SuperLU's bound is the dense 16 n^2)
+            assert r[key] - r["start"] <= 2 * (r["peak"] - r["start"]), (key, r)
 
 
 def test_a_budget_below_the_plan_refuses_before_the_sweep(monkeypatch):
