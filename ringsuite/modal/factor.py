@@ -216,15 +216,27 @@ def _plan_peak(sym) -> float:
 SUPERLU_BYTES_PER_ENTRY = 50.0
 
 
-#: rslab's (and CHOLMOD's) planned peak heap from counts [B]: a·(factor entries) +
-#: b·(entries of A's lower triangle) + c·n, least squares on rslab's ``memory_plan`` of 14
-#: rungs of the rectangle, the L, the keystone and the paper's section (within 0.93–1.23
-#: of it), times :data:`PLAN_MARGIN` plus :data:`PLAN_FLOOR`: 1.15 left the whole solve's
-#: estimate at 0.99 of the peak on the paper section's rung 2, whose node-graph factor
-#: count is 4 % low on its triangles (docs/resources.md).
-PLAN_PER_ENTRY = (4.15, 42.1, 2381.0)
+#: rslab's (and CHOLMOD's) planned peak heap from counts [B], the larger of two phases,
+#: each fitted (least squares, relative) to the measured peak resident size (VmHWM) of 14
+#: solid solves (the rectangle's rungs 2-6, the L's 1-3, the keystone's and the paper
+#: section's 1-3; docs/resources.md), above what the process held before the assembly:
+#:
+#: * the symbolic analysis of A (``rslab.analyze`` copies A's pattern with 64-bit indices
+#:   and METIS works on it): ``PLAN_ANALYSIS`` = (a, c): a·(entries of A's lower
+#:   triangle) + c; the peak of the rectangle's rungs 3-6, where K is dense for its fill
+#:   (45-59 B per entry measured);
+#: * the numeric factorisation and its Lanczos solves: ``PLAN_FACTOR`` = (f, b, d, c):
+#:   f·(factor entries) + b·(entries of A's lower triangle) + d·n + c, f held at 8 B (the
+#:   factor's values, a floor a fit on these rungs may not go below), the peak of the
+#:   sections with more fill;
+#:
+#: times :data:`PLAN_MARGIN`. The fits are within 0.78-1.14 of each phase; the whole
+#: solve's plan from the mesh 1.03-1.31 of its peak on those rungs (was 1.04-1.41 with one
+#: law fitted to rslab's ``memory_plan``, which counts the analysis it runs after as
+#: allocated again and leaves out its transient).
+PLAN_ANALYSIS = (48.0, 16e6)
+PLAN_FACTOR = (8.0, 25.5, 3000.0, 20e6)
 PLAN_MARGIN = 1.3
-PLAN_FLOOR = 4e6 + ESTIMATE_SLACK
 
 
 def planned_factorization(n: int) -> str:
@@ -262,14 +274,16 @@ def planned_heap(factorization: str, n: int, lower_entries: int,
     """The factorisation's heap [B] beyond the matrix it is given, planned from counts
     alone: ``n`` DOF, ``lower_entries`` entries of its lower triangle, the factor's
     ``factor_entries`` (:func:`block_factor_entries`; None: not known). rslab's LDLᵀ and
-    CHOLMOD: :data:`PLAN_PER_ENTRY`; SuperLU: :func:`_lu_bound`'s."""
+    CHOLMOD: :data:`PLAN_ANALYSIS` and :data:`PLAN_FACTOR`; SuperLU: :func:`_lu_bound`'s."""
     if factorization == "superlu" or factor_entries is None:
         whole = 12.0 * (2 * lower_entries - n) + 8.0 * n
         if n < CHOLMOD_MIN_DOF:
             return whole + 16.0 * n * n
         return whole + SUPERLU_BYTES_PER_ENTRY * (factor_entries or 0)
-    a, b, c = PLAN_PER_ENTRY
-    return PLAN_MARGIN * (a * factor_entries + b * lower_entries + c * n) + PLAN_FLOOR
+    a, c = PLAN_ANALYSIS
+    f, b, d, e = PLAN_FACTOR
+    return PLAN_MARGIN * max(a * lower_entries + c,
+                             f * factor_entries + b * lower_entries + d * n + e)
 
 
 def _lu_bound(A: sp.csc_matrix) -> tuple[float, str]:

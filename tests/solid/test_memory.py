@@ -150,3 +150,23 @@ def test_the_tol_ladder_stops_at_the_last_rung_that_fits(monkeypatch):
     assert "above the memory budget" in conv.stop_detail
     assert conv.stop_detail.endswith("(a test): a larger test budget")
     assert conv.result.n_dof == conv.rungs[-1].n_dof
+
+
+@pytest.mark.parametrize("name, level, resident_mb, peak_mb", [
+    ("rect", 5, 141.4, 807.5), ("l_headland", 3, 219.4, 1797.1),
+    ("keystone", 2, 160.5, 283.0)])
+def test_the_plan_from_the_mesh_against_measured_peaks(monkeypatch, name, level,
+                                                        resident_mb, peak_mb):
+    """The plan from the mesh, with the resident size each measured run had when it
+    planned (before the assembly, after the node graph's analysis), against that run's
+    peak (VmHWM of its phases; docs/resources.md, "Where the plan's over-estimate came
+    from"): at or above it, and at most 1.35 of it (the law fitted to rslab's memory_plan
+    planned the L's rung 3 at 1.41 of its peak, the rectangle's rung 5 at 1.27)."""
+    import ringsuite.solid.memory as memory
+    from ringsuite.solid.memory import plan_solid
+
+    monkeypatch.setattr(memory, "resident_bytes", lambda: resident_mb * 1e6)
+    section = Section.rectangle(3.244e-3, 1.067e-3) if name == "rect" else \
+        library_section(name)
+    plan = plan_solid(Ring.from_section(section, R, GAP), mesh_level(level), n_modes=6)
+    assert 1.0 <= plan["estimate_bytes"] / (peak_mb * 1e6) <= 1.35
