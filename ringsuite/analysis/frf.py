@@ -21,6 +21,10 @@ from scipy.signal import csd, find_peaks, welch
 
 from ringsuite.errors import RingsuiteError
 
+#: Sample rates [Hz] whose Welch densities (∝ 1/fs) of unit-scaled records stay far from
+#: the float range; outside, the spectra are formed at 1 Hz (H1 and γ² do not depend on it).
+SAFE_RATE = (1e-100, 1e100)
+
 
 def binary_scale(x: np.ndarray) -> int:
     """The exponent e with ``max |x| · 2^-e`` in [0.5, 1) (0 for an all-zero or empty
@@ -131,9 +135,13 @@ def h1_estimate(x, y, fs: float, nperseg: int | None = None, window: str = "hann
     nov = int(overlap * nper)
     ex, ey = binary_scale(x), binary_scale(y)
     x, y = np.ldexp(x, -ex), np.ldexp(y, -ey)    # (exact: see the module docstring)
-    f, sxx = welch(x, fs, window=window, nperseg=nper, noverlap=nov)
-    _, syy = welch(y, fs, window=window, nperseg=nper, noverlap=nov)
-    _, sxy = csd(x, y, fs, window=window, nperseg=nper, noverlap=nov)
+    # the densities scale as 1/fs, H1 and γ² not: an extreme rate (1e300 Hz: γ² NaN,
+    # 1e-300 Hz: overflow) is taken as 1 Hz and the frequencies scaled back
+    rate = fs if SAFE_RATE[0] < fs < SAFE_RATE[1] else 1.0
+    f, sxx = welch(x, rate, window=window, nperseg=nper, noverlap=nov)
+    _, syy = welch(y, rate, window=window, nperseg=nper, noverlap=nov)
+    _, sxy = csd(x, y, rate, window=window, nperseg=nper, noverlap=nov)
+    f = f * (fs / rate)
     with np.errstate(divide="ignore", invalid="ignore"):
         h1 = np.where(sxx > 0, sxy / sxx, 0.0)
         coh = np.where((sxx > 0) & (syy > 0), np.abs(sxy) ** 2 / (sxx * syy), 0.0)

@@ -118,3 +118,18 @@ def test_peaks_of_an_h1_near_the_float_limit(sdof_record):
     got, want = frf_peaks(big, band=(5, 100)), frf_peaks(ref, band=(5, 100))
     assert want and [p.frequency_hz for p in got] == pytest.approx(
         [p.frequency_hz for p in want], rel=1e-12)
+
+
+@pytest.mark.parametrize("fs", [1e300, 1e-300, 1e-310, 1.7e308])
+def test_h1_at_extreme_sample_rates(sdof_record, fs):
+    """H1 and γ² do not depend on the sample rate, the frequencies scale with it: at
+    1e300 Hz γ² was NaN (the densities, ∝ 1/fs, underflowed), at 1e-300 Hz and below the
+    squares overflowed."""
+    u, y = (v[:8192] for v in sdof_record)
+    ref = h1_estimate(u, y, FS, nperseg=1024)
+    got = h1_estimate(u, y, fs, nperseg=1024)
+    # (the densities' factor 1/(fs Σw²) rounds differently at 1 Hz: last bits)
+    assert np.abs(got.h1 - ref.h1).max() <= 1e-13 * np.abs(ref.h1).max()
+    assert got.coherence == pytest.approx(ref.coherence, rel=1e-12, abs=1e-14)
+    assert got.frequencies_hz == pytest.approx(ref.frequencies_hz * (fs / FS), rel=1e-12)
+    assert got.resolution_hz == pytest.approx(fs / 1024, rel=1e-15)
