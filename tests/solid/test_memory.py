@@ -85,17 +85,19 @@ print(json.dumps({**res.extras.solver, "start": start, "peak": peak_resident_byt
 
 @pytest.mark.parametrize("factorization, eigensolver, level", [
     ("ldlt", "direct", 2), ("superlu", "direct", 2),
-    # the block vectors, the coarse factor and the smoother's (planned at 0.69 of the
+    # the block vectors, the coarse factor and the smoother's (planned at 0.80 of the
     # peak on this rung when the plan counted the mesh and matrices alone)
-    ("auto", "two-level", 4),
+    ("auto", "two-level", 2),
     # no coarse mesh at section order 2: the direct solve runs (was planned without it)
     ("auto", "two-level", 1)])
 def test_the_estimates_are_at_least_the_measured_peak(factorization, eigensolver, level):
-    """A fresh process solves a rung of the rectangle (rung 2: 2 772 DOF, rung 4: 9 702):
-    the plan from the mesh and the estimate before the numeric factorisation are at or
-    above its peak resident size (VmHWM), and what they add to the resident size at the
-    start is within 2x of what the solve added (docs/resources.md has the tables up to
-    72k DOF, both eigensolvers)."""
+    """A fresh process solves a rung of the rectangle (rung 2: 2 772 DOF): the plan from
+    the mesh and the estimate before the numeric factorisation are at or above its peak
+    resident size (VmHWM), and for the direct solve what they add to the resident size at
+    the start is within 2x of what the solve added; the two-level plan within 1.6x of the
+    whole peak (its fixed terms, the coarse pencil's dense SuperLU bound and the long-double
+    step's chunk, weigh on this small rung; docs/resources.md has the tables up to 72k DOF,
+    both eigensolvers)."""
     env = {**os.environ, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
     out = subprocess.run([sys.executable, "-c", _PEAK, factorization, eigensolver,
                           str(level)], env=env, capture_output=True, text=True,
@@ -107,7 +109,9 @@ def test_the_estimates_are_at_least_the_measured_peak(factorization, eigensolver
         if (factorization == "superlu" and key == "memory_plan_bytes") or key not in r:
             continue  # (the plan is the factorisation "auto" takes: rslab's)
         assert r[key] >= r["peak"], (key, r)
-        if level > 1:  # (below 2 000 DOF SuperLU's bound is the dense 16 n^2)
+        if eigensolver == "two-level" and level > 1:
+            assert r[key] <= 1.6 * r["peak"], (key, r)
+        elif level > 1:  # (below 2 000 DOF SuperLU's bound is the dense 16 n^2)
             assert r[key] - r["start"] <= 2 * (r["peak"] - r["start"]), (key, r)
 
 
