@@ -189,6 +189,10 @@ def _ldlt_factor(held: list, insist: bool, check):
     A.sum_duplicates()  # sorted, canonical (a no-op on the solid's triangles)
     data = A.data
     try:
+        # (the analysis's transient is the whole solve's peak where K is dense for its
+        # fill: the rectangle's rungs 3-6, docs/resources.md)
+        check(f"rslab's symbolic analysis of {A.shape[0]:,} DOF ({A.nnz / 1e6:.3g}M "
+              "entries)", analysis_heap(A.nnz))
         sym = _ldlt_analysis(rslab, A)
         check(f"rslab's LDLt factorisation of {A.shape[0]:,} DOF "
               f"({sym.factor_nnz / 1e6:.3g}M factor entries)", _plan_peak(sym))
@@ -280,10 +284,17 @@ def planned_heap(factorization: str, n: int, lower_entries: int,
         if n < CHOLMOD_MIN_DOF:
             return whole + 16.0 * n * n
         return whole + SUPERLU_BYTES_PER_ENTRY * (factor_entries or 0)
-    a, c = PLAN_ANALYSIS
     f, b, d, e = PLAN_FACTOR
-    return PLAN_MARGIN * max(a * lower_entries + c,
-                             f * factor_entries + b * lower_entries + d * n + e)
+    return max(analysis_heap(lower_entries),
+               PLAN_MARGIN * (f * factor_entries + b * lower_entries + d * n + e))
+
+
+def analysis_heap(lower_entries: int) -> float:
+    """The heap [B] of rslab's symbolic analysis of a lower triangle of ``lower_entries``
+    entries (:data:`PLAN_ANALYSIS`, times :data:`PLAN_MARGIN`): the pattern copied with
+    64-bit indices and METIS's work on it."""
+    a, c = PLAN_ANALYSIS
+    return PLAN_MARGIN * (a * lower_entries + c)
 
 
 def _lu_bound(A: sp.csc_matrix) -> tuple[float, str]:
@@ -335,8 +346,9 @@ def factorize(held: list, factorization: str, memory: MemoryBudget | None = None
 
     def check(what: str, heap: float) -> None:
         estimate = resident_bytes() + heap + workspace_bytes + ESTIMATE_SLACK
-        if report is not None:
-            report["memory_estimate_bytes"] = estimate
+        if report is not None:   # (the largest of the checks: the analysis's, the factor's)
+            report["memory_estimate_bytes"] = max(estimate,
+                                                  report.get("memory_estimate_bytes", 0.0))
         budget.check(what, estimate, "a coarser mesh (fewer DOF)")
 
     perm = None

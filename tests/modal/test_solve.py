@@ -503,7 +503,8 @@ def test_a_factorisation_above_the_budget_is_refused_before_its_numeric_phase(
 
     monkeypatch.setattr(factor, "_ldlt_analysis", lambda r, A: NoNumeric(analysis(r, A)))
     monkeypatch.setattr(spla, "splu", lambda A: (_ for _ in ()).throw(AssertionError("splu")))
-    name = "rslab's LDLt" if factorization == "ldlt" else "SuperLU's LU"
+    # (at 1 MB rslab's path is refused before its analysis already: the next test)
+    name = "rslab's symbolic analysis" if factorization == "ldlt" else "SuperLU's LU"
     with pytest.raises(MemoryBudgetError, match=rf"{name} .*3,000 DOF.* would need about .*"
                                                 r"above the memory budget of 1 MB"):
         solve_eigenproblem(K, M, memory=MemoryBudget(1e6), **kw)
@@ -511,3 +512,23 @@ def test_a_factorisation_above_the_budget_is_refused_before_its_numeric_phase(
     res = solve_eigenproblem(K, M, memory=MemoryBudget(1e12), **kw)
     np.testing.assert_allclose(res.frequencies_hz, fixed_free_hz(n, 3), rtol=1e-9)
     assert res.solver["memory_estimate_bytes"] > res.solver["factor_entries"] * 8
+
+
+def test_rslab_s_analysis_above_the_budget_is_refused_before_it_runs(monkeypatch):
+    """The symbolic analysis (rslab's public call copies the pattern with 64-bit indices:
+    the whole solve's peak on the rectangle's rungs 3-6, docs/resources.md) is checked
+    before it runs, at :func:`ringsuite.modal.factor.analysis_heap` above the resident
+    size: a budget that leaves half of that is refused naming the analysis, which never
+    starts (it ran first, and the check came after it)."""
+    import ringsuite.modal.factor as factor
+    from ringsuite.resources.memory import MemoryBudget, MemoryBudgetError, resident_bytes
+
+    n = 3000
+    M, K = (sp.csr_matrix(a) for a in chain(n, clamped=True))
+    monkeypatch.setattr(factor, "_ldlt_analysis",
+                        lambda r, A: (_ for _ in ()).throw(AssertionError("analysed")))
+    lower = sp.tril(K).nnz
+    budget = MemoryBudget(resident_bytes() + 0.5 * factor.analysis_heap(lower))
+    with pytest.raises(MemoryBudgetError, match=r"rslab's symbolic analysis of 3,000 DOF"):
+        solve_eigenproblem(K, M, n_modes=3, factorization="ldlt", memory=budget,
+                           shift_scale=(2 * np.pi * fixed_free_hz(n, 1)[0]) ** 2)
