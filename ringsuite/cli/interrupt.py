@@ -1,29 +1,56 @@
 """Ctrl-C that acts within a fraction of a second, even inside a long C call.
 
 A factorisation or an eigen solve of the 3D solid can sit minutes in one call into
-SuperLU, CHOLMOD or ARPACK; Python delivers a ``KeyboardInterrupt`` only when that call
-returns. :func:`interruptible` runs the work in a daemon worker thread and has the main thread
-wait in short polls, so Ctrl-C raises in the main thread at once (the libraries release
-the GIL while they compute); the CLI then prints its one line and leaves with status 130
-without waiting for the abandoned thread (:data:`ABANDONED`, read by
-:func:`ringsuite.cli.main.main`). The work writes no files, so nothing is left
-half-written.
+SuperLU, CHOLMOD, rslab or ARPACK; Python delivers a ``KeyboardInterrupt`` only when that
+call returns, and only to the main thread, which needs the GIL to run its handler.
+:func:`interruptible` computes elsewhere and has the main thread wait, so Ctrl-C raises
+in the main thread at once; the CLI then prints its one line and leaves with status 130.
+Two ways, chosen per call:
+
+- **A child process** (:func:`_in_child`), where the command line owns the process
+  (:func:`run_in_child_processes`, set by :func:`ringsuite.cli.main.main` when run as a
+  program) on Linux, and no CHOLMOD or rslab factorisation has run in this process yet
+  (a fork of a process that ran one hangs in its next: :mod:`ringsuite.modal.factor`).
+  The process forks; the child computes with the parent's memory (copy on write: nothing
+  is copied in) and sends the result back pickled through a pipe; the parent waits in a
+  blocking read, which a SIGINT interrupts whatever the child does, kills the child
+  (SIGKILL) and re-raises. A call that holds the GIL in the child (rslab's symbolic
+  analysis: 2.4 s at 245,310 DOF, the largest rung the default budget admitted on the
+  2-core machine; docs/resources.md, "Ctrl-C under load") holds the child's GIL, not
+  the parent's. The child dies with the parent (``PR_SET_PDEATHSIG``).
+- **A worker thread** (:func:`_in_worker`) elsewhere (the library's tests call
+  :func:`ringsuite.cli.main.main` in their own process; other systems): the libraries
+  release the GIL while they compute, so the main thread's 0.1 s polls see the Ctrl-C;
+  a call that holds the GIL delays it by its length. The abandoned thread is left
+  computing (:data:`ABANDONED`, read by :func:`ringsuite.cli.main.main`).
+
+The work writes no files, so nothing is left half-written.
 """
 
 from __future__ import annotations
 
+import os
+import pickle
 import queue
+import signal
+import sys
 import threading
+import traceback
 from collections.abc import Callable
 from typing import TypeVar
+
+from ringsuite.errors import RingsuiteError
 
 T = TypeVar("T")
 
 #: Threads left computing after a Ctrl-C (the process must not wait for them at exit).
 ABANDONED: list[threading.Thread] = []
 
-#: How often the main thread wakes to see a Ctrl-C [s].
+#: How often the main thread wakes to see a Ctrl-C [s] (the worker-thread way).
 POLL_SECONDS = 0.1
+
+#: Whether :func:`interruptible` may compute in a child process (:func:`run_in_child_processes`).
+_CHILD_PROCESSES = [False]
 
 
 class _Worker:
@@ -61,8 +88,8 @@ def _worker() -> _Worker:
     return _WORKER[0]
 
 
-def interruptible(fn: Callable[..., T], *args, **kwargs) -> T:
-    """``fn(*args, **kwargs)``, computed in the worker thread; Ctrl-C acts at once."""
+def _in_worker(fn: Callable[..., T], args: tuple, kwargs: dict) -> T:
+    """``fn(*args, **kwargs)`` computed in the worker thread, the main thread polling."""
     box: dict = {}
     done = threading.Event()
     worker = _worker()
@@ -76,3 +103,132 @@ def interruptible(fn: Callable[..., T], *args, **kwargs) -> T:
     if "error" in box:
         raise box["error"]
     return box["value"]
+
+
+def run_in_child_processes(enabled: bool = True) -> None:
+    """Let :func:`interruptible` compute in child processes: for a process the command
+    line owns (it exits when the command ends), not for one that calls the CLI as a
+    library (a test's process: its monkeypatches and captured streams stay there)."""
+    _CHILD_PROCESSES[0] = bool(enabled)
+
+
+def _child_process_wanted() -> bool:
+    """A child process for the next call (the module docstring's conditions)."""
+    if not (_CHILD_PROCESSES[0] and sys.platform.startswith("linux") and hasattr(os, "fork")):
+        return False
+    from ringsuite.modal.factor import native_factorization_ran
+
+    return not native_factorization_ran()
+
+
+class ChildTraceback(Exception):
+    """The traceback of an unexpected error in the child process (the cause of the error
+    re-raised in the parent)."""
+
+
+def _die_with_parent(parent: int) -> None:
+    """SIGKILL this (child) process when its parent ends (Linux ``prctl``)."""
+    import ctypes
+
+    try:
+        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
+    if os.getppid() != parent:   # the parent ended before the prctl
+        os._exit(1)
+
+
+def _outcome(fn: Callable, args: tuple, kwargs: dict) -> bytes:
+    """The child's pickled ``("value", result)`` or ``("error", exception, traceback)``."""
+    try:
+        sent: tuple = ("value", fn(*args, **kwargs))
+    except BaseException as exc:   # re-raised in the parent
+        text = "".join(traceback.format_exception(type(exc), exc, exc.__traceback__))
+        sent = ("error", exc, text)
+    try:
+        payload = pickle.dumps(sent, protocol=pickle.HIGHEST_PROTOCOL)
+        if sent[0] == "error":
+            pickle.loads(payload)   # (not every exception class unpickles)
+        return payload
+    except Exception as exc:
+        kind = RingsuiteError if isinstance(sent[1], RingsuiteError) else RuntimeError
+        what = sent[1] if sent[0] == "error" else f"its result could not be sent back ({exc})"
+        return pickle.dumps(("error", kind(str(what)), sent[2] if sent[0] == "error" else ""))
+
+
+def _child(fn: Callable, args: tuple, kwargs: dict, parent: int, write_fd: int) -> None:
+    """The child's whole life: compute, send, flush, ``_exit`` (never returns)."""
+    status = 1
+    try:
+        _die_with_parent(parent)
+        signal.signal(signal.SIGINT, signal.SIG_DFL)   # a terminal's Ctrl-C ends it too
+        payload = _outcome(fn, args, kwargs)
+        with os.fdopen(write_fd, "wb") as pipe:
+            pipe.write(payload)
+        sys.stdout.flush()
+        sys.stderr.flush()
+        status = 0
+    finally:
+        os._exit(status)
+
+
+def _died(status: int) -> BaseException:
+    """The error of a child that ended without a result (its ``waitpid`` status)."""
+    if os.WIFSIGNALED(status):
+        sig = os.WTERMSIG(status)
+        if sig == signal.SIGINT:
+            return KeyboardInterrupt()
+        why = " (out of memory? a lower --max-memory refuses a solve before it)" \
+            if sig == signal.SIGKILL else ""
+        return RingsuiteError(f"the computation's process was ended by signal "
+                              f"{signal.Signals(sig).name}{why}")
+    return RingsuiteError(f"the computation's process exited with status "
+                          f"{os.waitstatus_to_exitcode(status)} without a result")
+
+
+def _in_child(fn: Callable[..., T], args: tuple, kwargs: dict) -> T:
+    """``fn(*args, **kwargs)`` computed in a forked child, the main thread in a blocking
+    read of its result (a Ctrl-C there kills the child and is re-raised)."""
+    sys.stdout.flush()   # (else both processes would write what is buffered)
+    sys.stderr.flush()
+    parent = os.getpid()
+    read_fd, write_fd = os.pipe()
+    pid = os.fork()
+    if pid == 0:
+        os.close(read_fd)
+        _child(fn, args, kwargs, parent, write_fd)
+    os.close(write_fd)
+    try:
+        with os.fdopen(read_fd, "rb") as pipe:
+            payload = pipe.read()
+        status = os.waitpid(pid, 0)[1]
+    except BaseException:   # Ctrl-C (or any error here): the child goes too
+        _kill(pid)
+        raise
+    if not payload:
+        raise _died(status)
+    sent = pickle.loads(payload)
+    del payload
+    if sent[0] == "value":
+        return sent[1]
+    exc = sent[1]
+    if not isinstance(exc, RingsuiteError) and sent[2]:
+        raise exc from ChildTraceback("in the computation's process:\n" + sent[2])
+    raise exc
+
+
+def _kill(pid: int) -> None:
+    """SIGKILL the child ``pid`` and reap it."""
+    try:
+        os.kill(pid, signal.SIGKILL)
+        os.waitpid(pid, 0)
+    except (ProcessLookupError, ChildProcessError):
+        pass
+
+
+def interruptible(fn: Callable[..., T], *args, **kwargs) -> T:
+    """``fn(*args, **kwargs)``, computed in a child process or the worker thread (the
+    module docstring); Ctrl-C acts at once."""
+    if _child_process_wanted():
+        return _in_child(fn, args, kwargs)
+    return _in_worker(fn, args, kwargs)

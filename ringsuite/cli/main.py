@@ -112,6 +112,10 @@ def main(argv: list[str] | None = None) -> int:
     if values is not None:        # a new run warns anew (tests call main in one process)
         values.WARNED.clear()
     try:
+        if argv is None:   # run as a program: it owns the process, and computes in children
+            from ringsuite.cli.interrupt import run_in_child_processes
+
+            run_in_child_processes()   # (Ctrl-C within 2 s, whatever holds the GIL there)
         argv = sys.argv[1:] if argv is None else list(argv)
         parser = build_parser(argv)
         args = parser.parse_args(argv)

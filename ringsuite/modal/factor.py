@@ -77,6 +77,12 @@ def _cholmod_fork_unsafe() -> bool:
     return _CHOLMOD_PID is not None and _CHOLMOD_PID != os.getpid()
 
 
+def native_factorization_ran() -> bool:
+    """Whether this process (or one it was forked from) has run CHOLMOD or rslab: a
+    process forked from it would hang in its next such factorisation (:data:`_CHOLMOD_PID`)."""
+    return _CHOLMOD_PID is not None
+
+
 def _mark_native_run() -> None:
     """Record this process as one that has run a native (not fork-safe) factorisation."""
     global _CHOLMOD_PID
