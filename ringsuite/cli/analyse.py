@@ -199,6 +199,21 @@ def _draw(plots: Plots, res, ident, exc, unit: str) -> None:
                    lambda p: plot_fit(ident, p))
 
 
+def _analyse(args, sig: dict, rate: float, exc):
+    """The wavelet analysis and H1, then the LSCF identification (None with
+    ``--no-modes``), one bar per phase on stderr."""
+    with phase_bars("analyse", quiet=args.quiet) as bars:
+        res = analyse_signals(sig, rate, excitation=exc, band=tuple(args.band),
+                              n_cycles=args.n_cycles, nperseg=args.nperseg,
+                              progress=bars.part("wavelet analysis, H1"))
+        if args.no_modes:
+            return res, None
+        return res, identify_modes(
+            sig, rate, excitation=exc, band=tuple(args.band), max_order=args.max_order,
+            nperseg=args.nperseg, progress=bars.part(
+                f"identifying modes (LSCF, stability diagram to order {args.max_order})"))
+
+
 def run(args) -> int:
     """Handler of ``ringsuite analyse``."""
     plots = Plots.from_args(args)   # checked before any computing
@@ -244,17 +259,8 @@ def run(args) -> int:
                  "--band F_LO" + short)
     sig = {k: v for k, v in rec.columns.items() if k != "excitation"}
     progress(f"{len(sig)} response(s), {rec.t.size} samples at {rec.sample_rate:g} Hz")
-    with phase_bars("analyse", quiet=args.quiet) as bars:   # a bar per phase; Ctrl-C at once
-        res = interruptible(analyse_signals, sig, rec.sample_rate, excitation=exc,
-                            band=tuple(args.band), n_cycles=args.n_cycles,
-                            nperseg=args.nperseg, progress=bars.part("wavelet analysis, H1"))
-        ident = None
-        if not args.no_modes:
-            ident = interruptible(
-                identify_modes, sig, rec.sample_rate, excitation=exc, band=tuple(args.band),
-                max_order=args.max_order, nperseg=args.nperseg,
-                progress=bars.part(f"identifying modes (LSCF, stability diagram to order "
-                                   f"{args.max_order})"))
+    # a bar per phase; Ctrl-C at once (the bars drawn where the work runs: cli/interrupt.py)
+    res, ident = interruptible(_analyse, args, sig, rec.sample_rate, exc)
     kind = rec.kinds[next(iter(sig))]
     unit = UNIT_NAMES[kind]
     _draw(plots, res, ident, exc, unit)

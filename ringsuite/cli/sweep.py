@@ -140,10 +140,17 @@ def _check_sampling(duration: float, rate: float, band: tuple[float, float]) -> 
                              f"{max(4 / hi, MIN_SAMPLES / rate):.3g} s or more)")
 
 
-def run(args: argparse.Namespace) -> int:
-    from ringsuite.study.kinds.beam import stored_material
+def _sweep(ring, params: dict, quiet: bool):
+    """:func:`sweep_ring_case` with one bar per phase on stderr."""
     from ringsuite.study.kinds.sweep import sweep_ring_case
     from ringsuite.study.progress import phase_bars
+
+    with phase_bars("sweep", quiet=quiet) as progress:
+        return sweep_ring_case(ring, params, progress)
+
+
+def run(args: argparse.Namespace) -> int:
+    from ringsuite.study.kinds.beam import stored_material
 
     plots = Plots.from_args(args)   # checked before any computing
     path = output_file(args.out, "--out", STORE_EXTENSIONS, "HDF5 store")
@@ -158,8 +165,8 @@ def run(args: argparse.Namespace) -> int:
         f"{params['duration']:g} s at {params['rate']:g} Hz, excite {args.excite} ...")
     # the one sweep pipeline, one bar per phase on stderr; Ctrl-C acts at once, also
     # inside a long C call (the full model's eigen solve, a forcing product)
-    with phase_bars("sweep", quiet=args.quiet) as progress:
-        _, result = interruptible(sweep_ring_case, ring, params, progress)
+    # (the bars drawn where the work runs: cli/interrupt.py)
+    _, result = interruptible(_sweep, ring, params, args.quiet)
     elapsed = time.perf_counter() - t0
     table = result.tables["response_frequencies"]
     rows = list(table.rows())
