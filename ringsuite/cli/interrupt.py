@@ -29,6 +29,7 @@ The work writes no files, so nothing is left half-written.
 
 from __future__ import annotations
 
+import gc
 import os
 import pickle
 import queue
@@ -193,10 +194,12 @@ def _in_child(fn: Callable[..., T], args: tuple, kwargs: dict) -> T:
     sys.stderr.flush()
     parent = os.getpid()
     read_fd, write_fd = os.pipe()
+    gc.freeze()   # the child's collector leaves the parent's objects (and pages) alone
     pid = os.fork()
     if pid == 0:
         os.close(read_fd)
         _child(fn, args, kwargs, parent, write_fd)
+    gc.unfreeze()
     os.close(write_fd)
     try:
         with os.fdopen(read_fd, "rb") as pipe:
