@@ -12,6 +12,13 @@ the analysis's wall and CPU time are printed. ``ctrl-c LEVEL DELAY``: the same s
 through :func:`ringsuite.cli.interrupt.interruptible`, the worker thread and the child
 process in turn, a SIGINT sent DELAY s after the analysis starts; prints the seconds to
 the exit. Each run is a fresh process (a fork after rslab has run hangs).
+``command ARGS...``: the same monitor over ``ringsuite ARGS`` in this process.
+``pairs N ARGS...``: ``ringsuite ARGS`` N times each way, alternating, the CPU and the peak
+resident size of each run (the cost of the child process).
+
+    python tools/ctrl_c_measure.py command section paper_table3 --rtol 1e-9 --quiet
+    python tools/ctrl_c_measure.py pairs 5 fea --section paper_table3 --radius 44.5mm \
+        --gap 12mm --mesh fine --no-estimate --quiet
 """
 
 from __future__ import annotations
@@ -63,9 +70,10 @@ def _solve(level: int) -> None:
             raise
 
 
-def holds(level: int) -> None:
-    _stop_after_the_analysis(print)
-    worker = threading.Thread(target=_solve, args=(level,), daemon=True)
+def _watch(target) -> None:
+    """Run ``target`` in a thread; print the 8 longest GIL holds the main thread saw
+    (each wake more than 50 ms late) with the other threads' stacks."""
+    worker = threading.Thread(target=target, daemon=True)
     t0 = time.perf_counter()
     worker.start()
     late = []
@@ -73,13 +81,45 @@ def holds(level: int) -> None:
         t = time.perf_counter()
         time.sleep(0.01)
         d = time.perf_counter() - t - 0.01
-        frame = sys._current_frames().get(worker.ident)
-        if d > 0.05 and frame is not None:
-            where = " < ".join(f"{f.name}:{f.lineno}"
-                               for f in reversed(traceback.extract_stack(frame)[-4:]))
-            late.append((d, time.perf_counter() - t0, where))
+        if d > 0.05:
+            stacks = [" < ".join(f"{f.name}:{f.lineno}"
+                                 for f in reversed(traceback.extract_stack(frame)[-4:]))
+                      for ident, frame in sys._current_frames().items()
+                      if ident != threading.main_thread().ident]
+            late.append((d, time.perf_counter() - t0, " | ".join(stacks)))
+    print(f"{time.perf_counter() - t0:.1f} s; longest GIL holds:")
     for d, at, where in sorted(late, reverse=True)[:8]:
-        print(f"GIL held {d:.3f} s (woken at {at:.2f} s): {where}")
+        print(f"  {d:.3f} s (woken at {at:.2f} s): {where}")
+
+
+def holds(level: int) -> None:
+    _stop_after_the_analysis(print)
+    _watch(lambda: _solve(level))
+
+
+def command(argv: list[str]) -> None:
+    """The GIL holds of ``ringsuite ARGV`` (in-process, the worker-thread way)."""
+    from ringsuite.cli.main import main
+
+    _watch(lambda: main(argv))
+
+
+def pairs(n: int, argv: list[str]) -> None:
+    """``ringsuite ARGV`` run ``n`` times each way, alternating: the program (the child
+    way) and ``main(ARGV)`` in a process of its own (the worker thread); per run the
+    user and system CPU [s] of the process and its children, and the largest peak
+    resident size among them [MB] (``wait4``)."""
+    ways = {"child": [sys.executable, "-m", "ringsuite", *argv],
+            "thread": [sys.executable, "-c", "import sys; from ringsuite.cli.main import "
+                       f"main; sys.exit(main({argv!r}))"]}
+    for _ in range(n):
+        for way, cmd in ways.items():
+            p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL)
+            _, status, use = os.wait4(p.pid, 0)
+            p.returncode = os.waitstatus_to_exitcode(status)
+            print(f"{way:6s} status {p.returncode} user {use.ru_utime:.2f} sys "
+                  f"{use.ru_stime:.2f} user+sys {use.ru_utime + use.ru_stime:.2f} "
+                  f"peak {use.ru_maxrss / 1024:.0f} MB", flush=True)
 
 
 def _interrupted(way: str, level: int) -> None:
@@ -115,5 +155,9 @@ if __name__ == "__main__":
         holds(int(rest[0]))
     elif what == "ctrl-c":
         ctrl_c(int(rest[0]), float(rest[1]))
+    elif what == "command":
+        command(rest)
+    elif what == "pairs":
+        pairs(int(rest[0]), rest[1:])
     else:
         _interrupted(rest[0], int(rest[1]))
