@@ -30,6 +30,7 @@ The work writes no files, so nothing is left half-written.
 from __future__ import annotations
 
 import gc
+import io
 import os
 import pickle
 import queue
@@ -37,6 +38,7 @@ import signal
 import sys
 import threading
 import traceback
+import types
 from collections.abc import Callable
 from typing import TypeVar
 
@@ -139,6 +141,33 @@ def _die_with_parent(parent: int) -> None:
         os._exit(1)
 
 
+class Unavailable:
+    """Stands, in the parent, for a function local to the computation (a closure: a beam
+    discretisation's ``evaluate``), which pickle cannot send; calling it is an error."""
+
+    def __init__(self, name: str) -> None:
+        self.name = name
+
+    def __call__(self, *args, **kwargs):
+        raise RingsuiteError(f"{self.name} stayed in the computation's process (a local "
+                             "function cannot be sent back)")
+
+
+class _Pickler(pickle.Pickler):
+    """Pickles a result, a function local to the computation as :class:`Unavailable`."""
+
+    def reducer_override(self, obj):
+        if isinstance(obj, types.FunctionType) and "<" in obj.__qualname__:
+            return Unavailable, (obj.__qualname__,)
+        return NotImplemented
+
+
+def _dumps(sent: tuple) -> bytes:
+    buffer = io.BytesIO()
+    _Pickler(buffer, protocol=pickle.HIGHEST_PROTOCOL).dump(sent)
+    return buffer.getvalue()
+
+
 def _outcome(fn: Callable, args: tuple, kwargs: dict) -> bytes:
     """The child's pickled ``("value", result)`` or ``("error", exception, traceback)``."""
     try:
@@ -147,7 +176,7 @@ def _outcome(fn: Callable, args: tuple, kwargs: dict) -> bytes:
         text = "".join(traceback.format_exception(type(exc), exc, exc.__traceback__))
         sent = ("error", exc, text)
     try:
-        payload = pickle.dumps(sent, protocol=pickle.HIGHEST_PROTOCOL)
+        payload = _dumps(sent)
         if sent[0] == "error":
             pickle.loads(payload)   # (not every exception class unpickles)
         return payload

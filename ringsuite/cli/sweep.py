@@ -141,12 +141,14 @@ def _check_sampling(duration: float, rate: float, band: tuple[float, float]) -> 
 
 
 def _sweep(ring, params: dict, quiet: bool):
-    """:func:`sweep_ring_case` with one bar per phase on stderr."""
+    """:func:`sweep_ring_case`'s case result (the store's content; the analysed sweep, which
+    holds the beam model's closures, stays where it was computed), one bar per phase on
+    stderr."""
     from ringsuite.study.kinds.sweep import sweep_ring_case
     from ringsuite.study.progress import phase_bars
 
     with phase_bars("sweep", quiet=quiet) as progress:
-        return sweep_ring_case(ring, params, progress)
+        return sweep_ring_case(ring, params, progress)[1]
 
 
 def run(args: argparse.Namespace) -> int:
@@ -166,7 +168,7 @@ def run(args: argparse.Namespace) -> int:
     # the one sweep pipeline, one bar per phase on stderr; Ctrl-C acts at once, also
     # inside a long C call (the full model's eigen solve, a forcing product)
     # (the bars drawn where the work runs: cli/interrupt.py)
-    _, result = interruptible(_sweep, ring, params, args.quiet)
+    result = interruptible(_sweep, ring, params, args.quiet)
     elapsed = time.perf_counter() - t0
     table = result.tables["response_frequencies"]
     rows = list(table.rows())

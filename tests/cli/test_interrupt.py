@@ -90,6 +90,23 @@ def test_the_child_computes_and_sends_back_the_result_and_its_output(in_child, c
     assert out == "to stdout\n" and err == "to stderr\n"
 
 
+def _with_a_closure():
+    scale = 3.0
+
+    def evaluate(x):
+        return scale * x
+    return {"values": np.ones(3), "evaluate": evaluate}
+
+
+def test_a_local_function_in_the_result_comes_back_as_an_error_to_call(in_child):
+    """A beam model's ``evaluate`` is a closure (compare's pairs hold one), which pickle
+    cannot send: the rest of the result comes back, the closure as a stand-in that says so."""
+    back = interrupt.interruptible(_with_a_closure)
+    np.testing.assert_array_equal(back["values"], np.ones(3))
+    with pytest.raises(RingsuiteError, match="evaluate stayed in the computation's process"):
+        back["evaluate"](1.0)
+
+
 def _refuse():
     raise RingsuiteError("--max-memory 1GB is below the plan")
 
