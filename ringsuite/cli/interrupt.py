@@ -17,7 +17,8 @@ Two ways, chosen per call:
   (SIGKILL) and re-raises. A call that holds the GIL in the child (rslab's symbolic
   analysis: 2.4 s at 245,310 DOF, the largest rung the default budget admitted on the
   2-core machine; docs/resources.md, "Ctrl-C under load") holds the child's GIL, not
-  the parent's. The child dies with the parent (``PR_SET_PDEATHSIG``).
+  the parent's. The child dies with the parent (``PR_SET_PDEATHSIG``); a function local
+  to the computation in the result comes back as :class:`Unavailable`.
 - **A worker thread** (:func:`_in_worker`) elsewhere (the library's tests call
   :func:`ringsuite.cli.main.main` in their own process; other systems): the libraries
   release the GIL while they compute, so the main thread's 0.1 s polls see the Ctrl-C;
