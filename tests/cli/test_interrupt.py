@@ -15,6 +15,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -23,6 +24,8 @@ import ringsuite.cli.interrupt as interrupt
 import ringsuite.modal.factor as factor
 from ringsuite.cli.main import main
 from ringsuite.errors import RingsuiteError
+
+TOOL = Path(__file__).resolve().parents[2] / "tools" / "ctrl_c_measure.py"
 
 pytestmark = pytest.mark.skipif(not sys.platform.startswith("linux"),
                                 reason="the child-process way is Linux's")
@@ -67,6 +70,35 @@ def test_ctrl_c_acts_within_two_seconds_while_the_computation_holds_the_gil():
     assert seconds < 2.0
     assert status == 130
     assert err == "error: interrupted (Ctrl-C)\n"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("delay", [2.5, 3.0])
+def test_ctrl_c_inside_rslab_s_analysis_of_the_largest_rung_the_budget_admits(delay):
+    """The paper section's rung 6 (245,310 DOF; 6.07 GB planned, admitted by the default
+    budget on a machine with 20 GB available): rslab's analysis held the GIL 2.4-2.7 s, and
+    a SIGINT 2.5 or 3 s into it waited 1.05-4.94 s in the worker thread (four of eight
+    runs past 2 s; docs/resources.md). The solve (``tools/ctrl_c_measure.py``, through
+    :func:`~ringsuite.cli.interrupt.interruptible` the child way) stops after the analysis,
+    so that it peaks at 2.6 GB, not 6 GB. About 30 s."""
+    p = subprocess.Popen([sys.executable, str(TOOL), "_interrupted", "child", "6"],
+                         stderr=subprocess.PIPE, text=True,
+                         env={**os.environ, "OPENBLAS_NUM_THREADS": "1",
+                              "OMP_NUM_THREADS": "1"},
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    try:
+        while "starts" not in (line := p.stderr.readline()):
+            assert line, "the solve ended before its analysis"
+        time.sleep(delay)
+        t0 = time.perf_counter()
+        p.send_signal(signal.SIGINT)
+        _, err = p.communicate(timeout=2.0)
+        assert time.perf_counter() - t0 < 2.0
+    finally:
+        p.kill()
+        p.wait()
+    assert p.returncode == 130, err
+    assert "error: interrupted (Ctrl-C)" in err and "analysis:" not in err  # (inside it)
 
 
 @pytest.fixture
