@@ -31,11 +31,11 @@ pytestmark = pytest.mark.skipif(not sys.platform.startswith("linux"),
                                 reason="the child-process way is Linux's")
 
 HOLD = """
-import ctypes, sys
+import ctypes, os, sys
 from ringsuite.cli.interrupt import interruptible, run_in_child_processes
 run_in_child_processes({child})
 def hold(seconds):
-    print("holding", flush=True)
+    print("holding", os.getpid(), flush=True)
     ctypes.PyDLL(None).sleep(seconds)   # the C library's sleep, the GIL held
 try:
     interruptible(hold, 30)
@@ -45,13 +45,20 @@ except KeyboardInterrupt:
 """
 
 
-def _hold_and_interrupt(child: bool) -> tuple[float, int, str]:
-    """SIGINT 0.2 s into a 30 s call that holds the GIL: (seconds to exit, status, stderr)."""
+def _holding(child: bool) -> tuple[subprocess.Popen, int]:
+    """The HOLD script started, once its call holds the GIL: (process, the holder's pid)."""
     p = subprocess.Popen([sys.executable, "-c", HOLD.format(child=child)],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                          preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    word, pid = p.stdout.readline().split()
+    assert word == "holding"
+    return p, int(pid)
+
+
+def _hold_and_interrupt(child: bool) -> tuple[float, int, str]:
+    """SIGINT 0.2 s into a 30 s call that holds the GIL: (seconds to exit, status, stderr)."""
+    p, _ = _holding(child)
     try:
-        assert p.stdout.readline() == "holding\n"
         time.sleep(0.2)
         t0 = time.perf_counter()
         p.send_signal(signal.SIGINT)
@@ -70,6 +77,27 @@ def test_ctrl_c_acts_within_two_seconds_while_the_computation_holds_the_gil():
     assert seconds < 2.0
     assert status == 130
     assert err == "error: interrupted (Ctrl-C)\n"
+
+
+def _running(pid: int) -> bool:
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            return f.read().rsplit(")", 1)[1].split()[0] != "Z"   # (a zombie has ended)
+    except FileNotFoundError:
+        return False
+
+
+def test_the_child_dies_with_the_program():
+    """The program killed (SIGKILL: no handler runs) takes its computation with it
+    (``PR_SET_PDEATHSIG``), rather than leave it computing for minutes."""
+    p, pid = _holding(child=True)
+    assert pid != p.pid and _running(pid)
+    p.kill()
+    p.wait()
+    deadline = time.perf_counter() + 2.0
+    while _running(pid) and time.perf_counter() < deadline:
+        time.sleep(0.02)
+    assert not _running(pid)
 
 
 @pytest.mark.slow
