@@ -312,7 +312,7 @@ def beam_liner_load(contact: str, liner: str | None = None) -> str:
     """The beam's liner load beside the solid on ``contact``: ``liner`` when given, else
     the like-for-like model: ``point`` (a knife edge, as the solid's contact line on a
     section node) for ``line``, the beam's default (the face's patch) for ``face``."""
-    from ringsuite.bore.modes import DEFAULT_LINER_LOAD
+    from ringsuite.bore.face import DEFAULT_LINER_LOAD
 
     if liner:
         return liner
@@ -336,12 +336,14 @@ def compare_in_bore(ring: Ring, bore, n_modes: int, *, spec, groove_stiffness: f
     inst = Installation(ring, bore.diameter, shear=shear)
     # the installed state to second order with the groove's support the modes have (the
     # contact state alone without the pre-stress; docs/bore.md, "The second-order twist")
-    state = inst.solve(bore, groove_stiffness=groove_stiffness, second_order=prestress)
+    beam_liner = beam_liner_load(contact, liner)
+    state = inst.solve(bore, groove_stiffness=groove_stiffness, second_order=prestress,
+                       liner=beam_liner)
     solid = solid_in_bore_modes(inst, state, n_modes + 4, spec=spec,
                                 groove_stiffness=groove_stiffness, prestress=prestress,
                                 contact=contact, memory=memory)
     beam = in_bore_modes(inst, state, n_modes, groove_stiffness=groove_stiffness,
-                         prestress=prestress, liner=beam_liner_load(contact, liner))
+                         prestress=prestress, liner=beam_liner)
     sl = solid.centroid_line
     on_solid = beam_centroid_line(beam.extras.model, beam.shapes, sl.s, sl.weights)
     m, best, best_mac = pair_modes(on_solid, sl, solid.frequencies_hz)

@@ -20,11 +20,28 @@ height h_f, as the 3D solid's face contact.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from ringsuite.errors import RingsuiteError
+
+#: How the liner's contact load follows the twisting section, in the installed statics'
+#: second-order twist and the in-bore modes alike
+#: (:func:`ringsuite.bore.modes.prestress_stiffness`).
+LINER_LOADS = ("central", "point", "patch", "dead")
+
+#: The default of both: the liner's patch on the face's own profile (a crowned face rolls,
+#: its load through the crown's centre: q ρ; a flat face k h_f²/12). Against a 3D solid
+#: with its liner on the crown's penetrated patch, paper_table3's cold case: within
+#: −0.17…+0.27 % where "central" is 18.7 % low (docs/bore.md, "The crowned face rolls").
+DEFAULT_LINER_LOAD = "patch"
+
+#: The liner loads a user chooses (``"dead"`` is the solid check's prescribed load):
+#: ``--liner-load`` of ``bore``, ``modes --in-bore`` and ``compare --in-bore``, the study
+#: key ``liner_load``.
+IN_BORE_LINER_LOADS = ("patch", "central", "point")
 
 #: Points of the dense 1-D integral over the face's height (the patch resolved to ~1e-4 h_f).
 FACE_SAMPLES = 20001
@@ -141,25 +158,48 @@ def crown_patch(q: float, k_a: float, rho: float) -> tuple[float, float]:
     return float(delta), float(np.sqrt(2.0 * rho * delta))
 
 
-def liner_twist_support(profile: FaceProfile, q: np.ndarray, k: float) -> np.ndarray:
+def liner_twist_support(profile: FaceProfile, q: np.ndarray, k: float | None,
+                        twist: np.ndarray | None = None) -> np.ndarray:
     """The liner patch's twist stiffness K_t [N·m per m of bore] under the line load ``q``
-    [N/m] on the liner ``k`` [N/m²] (k_a = k / h_f): q ρ on a crown whose patch stays inside
-    the face (any k_a), k h_f²/12 on a flat face, otherwise :func:`patch_twist_stiffness` on
-    the face's profile (a symmetric crown pressed past its edges: k h_f²/12 again)."""
+    [N/m] on the liner ``k`` [N/m²] (k_a = k / h_f; None: a rigid liner), the face turned by
+    ``twist`` [rad] (the installed twist at the same points; None: flush with the bore).
+
+    q ρ on a crown whose patch stays inside the face (any k_a; b = 0 on a rigid liner),
+    k h_f²/12 on a flat face, otherwise :func:`patch_twist_stiffness` on the face's profile
+    (a symmetric crown pressed past its edges: k h_f²/12 again). The patch is only there
+    while the turned face keeps it (docs/bore.md, "The liner's patch in the statics"):
+    a crown rolls its contact by ρ φ and keeps the patch while ρ |φ| + b stays inside the
+    face; a flat face stays pressed all over while |φ| h_f/2 ≤ δ = q/k, and on a rigid
+    liner never (any twist puts it on an edge). Where the turned face has lost its patch it
+    rests on an edge, a knife edge: K_t = 0 there (the knife edge's −q η_c is the caller's).
+    A polygon's own profile (neither arc nor flat) is taken flush (not lift-checked) on an
+    elastic liner, on an edge on a rigid one.
+    """
     q = np.atleast_1d(np.asarray(q, dtype=float))
-    k_a = float(k) / profile.height
+    phi = np.zeros(q.size) if twist is None else np.abs(np.broadcast_to(twist, q.shape))
+    rigid = k is None or math.isinf(float(k))
     rho = profile.crown_radius
     out = np.zeros(q.size)
-    inside = np.zeros(q.size, dtype=bool)
+    pressed = q > 0.0
     if np.isinf(rho):                                           # a flat face, exactly
-        return np.where(q > 0, float(k) * profile.height**2 / 12.0, 0.0)
-    if np.isfinite(rho):
-        z0 = float(profile.z[np.argmin(profile.gap)])
-        room = min(z0 - profile.z[0], profile.z[-1] - z0)
-        b = np.array([crown_patch(qi, k_a, rho)[1] if qi > 0 else 0.0 for qi in q])
-        inside = (q > 0) & (b < room)
-        out[inside] = q[inside] * rho
-    rest = (q > 0) & ~inside
-    if np.any(rest):
-        out[rest] = patch_twist_stiffness(q[rest], k_a, profile.z, profile.gap)
+        if rigid:
+            return out
+        holds = pressed & (phi * profile.height / 2.0 <= q / float(k))
+        return np.where(holds, float(k) * profile.height**2 / 12.0, 0.0)
+    if not np.isfinite(rho):                                    # the polygon's own profile
+        if not rigid and np.any(pressed):
+            out[pressed] = patch_twist_stiffness(q[pressed], float(k) / profile.height,
+                                                 profile.z, profile.gap)
+        return out
+    k_a = math.inf if rigid else float(k) / profile.height
+    z0 = float(profile.z[np.argmin(profile.gap)])
+    room = min(z0 - profile.z[0], profile.z[-1] - z0)
+    delta = (3.0 * np.maximum(q, 0.0) / (4.0 * k_a * math.sqrt(2.0 * rho))) ** (2.0 / 3.0)
+    b = np.sqrt(2.0 * rho * delta)                              # crown_patch, per load
+    inside = pressed & (b < room)
+    rolls = inside & (rho * phi + b <= room)
+    out[rolls] = q[rolls] * rho
+    past = pressed & ~inside                                    # pressed past the edges
+    if np.any(past) and not rigid:
+        out[past] = patch_twist_stiffness(q[past], k_a, profile.z, profile.gap)
     return out

@@ -20,6 +20,7 @@ import scipy.sparse as sp
 
 from ringsuite.bore.bore import Bore
 from ringsuite.bore.contact import solve_contact
+from ringsuite.bore.face import DEFAULT_LINER_LOAD
 from ringsuite.bore.mortar import DEFAULT_INTERVALS, Multipliers, multipliers
 from ringsuite.bore.reference import (
     DEFAULT_ELEMENTS,
@@ -102,7 +103,8 @@ class Installation:
 
     # ------------------------------------------------------------------ the solve
     def solve(self, bore: Bore, *, warm: bool = True, second_order: bool = True,
-              groove_stiffness: float = 0.0) -> InstalledRing:
+              groove_stiffness: float = 0.0, liner: str = DEFAULT_LINER_LOAD
+              ) -> InstalledRing:
         """The installed state in ``bore`` (its diameter must be this installation's),
         the pivoting started from the last solve's contact (``warm``) or from full contact.
 
@@ -151,7 +153,7 @@ class Installation:
         if second_order:
             t1 = time.perf_counter()
             x2, load_factor = second_order_displacement(self, out, self._active, f, b0, C,
-                                                        groove_stiffness)
+                                                        groove_stiffness, liner)
             out = with_second_order(self, out, x2, load_factor, time.perf_counter() - t1)
         return out
 

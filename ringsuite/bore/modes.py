@@ -34,7 +34,12 @@ import scipy.sparse as sp
 
 from ringsuite.beam.model import _elimination
 from ringsuite.beam.modes import solve_modes
-from ringsuite.bore.face import face_profile, liner_twist_support
+from ringsuite.bore.face import (
+    DEFAULT_LINER_LOAD,
+    LINER_LOADS,
+    face_profile,
+    liner_twist_support,
+)
 from ringsuite.bore.mortar import contact_operator
 from ringsuite.bore.prestress import (
     assemble,
@@ -120,21 +125,9 @@ def contact_foundation(inst, installed, stiffness: float) -> sp.csr_matrix:
     return ((Kf + Kf.T) * 0.5).tocsr()
 
 
-#: How the liner's contact load follows the ring (:func:`prestress_stiffness`).
-LINER_LOADS = ("central", "point", "patch", "dead")
-
-#: The in-bore modes' default: the liner's patch on the face's own profile (a crowned face
-#: rolls, its load through the crown's centre: q ρ; a flat face k h_f²/12). Against a 3D
-#: solid with its liner on the crown's penetrated patch, paper_table3's cold case: within
-#: −0.17…+0.27 % where "central" is 18.7 % low (docs/bore.md, "The crowned face rolls").
-DEFAULT_LINER_LOAD = "patch"
-
-#: The liner loads a user chooses for the in-bore modes (``"dead"`` is the solid check's).
-IN_BORE_LINER_LOADS = ("patch", "central", "point")
-
-
 def prestress_stiffness(inst, installed, moments: bool = True,
-                        liner: str = "central", stiffness: float | None = None
+                        liner: str = "central", stiffness: float | None = None,
+                        twist: tuple[np.ndarray, np.ndarray] | None = None
                         ) -> sp.csr_matrix:
     """K_G of the installed hoop force (and, with ``moments``, of the installed moments and
     shear forces) plus the load stiffness of the contact line load and of the gas on the
@@ -147,7 +140,10 @@ def prestress_stiffness(inst, installed, moments: bool = True,
     docs/bore.md "The two lowest modes of the cold case"), ``"patch"`` (the knife edge
     plus the twist stiffness of the liner's patch on the face's profile, :mod:`ringsuite.
     bore.face`: q ρ on a crown of radius ρ, the load rolling through the crown's centre;
-    k h_f²/12 on a flat face; ``stiffness`` [N/m²] the liner's, default the bore's) or
+    k h_f²/12 on a flat face; ``stiffness`` [N/m²] the liner's, default the bore's, None
+    on a rigid liner; ``twist`` [rad], the face's turn at the quadrature points and the two
+    tips, default the installed state's twist: where the turned face has lost its patch,
+    the knife edge alone, :func:`~ringsuite.bore.face.liner_twist_support`) or
     ``"dead"`` (fixed in direction at material points of the face: the 3D solid check's
     prescribed load).
     """
@@ -174,7 +170,7 @@ def prestress_stiffness(inst, installed, moments: bool = True,
             terms += load_height_terms(ref, at, wt, -load, eta_c, zeta_c,
                                        twist=liner != "central")
     if liner == "patch":
-        terms += _patch_terms(inst, installed, s, w, F, P, stiffness)
+        terms += _patch_terms(inst, installed, s, w, F, P, stiffness, twist)
     p = installed.bore.gas_pressure
     if p:
         eta_g, zeta_g = geo.gas_offset - sec.y_alpha, geo.gas_axial(R) - sec.z_alpha
@@ -185,26 +181,57 @@ def prestress_stiffness(inst, installed, moments: bool = True,
     return K.tocsr()
 
 
-def _patch_terms(inst, installed, s, w, F, P, stiffness: float | None) -> list:
+def _patch_terms(inst, installed, s, w, F, P, stiffness: float | None,
+                 twist: tuple[np.ndarray, np.ndarray] | None) -> list:
     """The liner patch's twist support (``liner="patch"``): ½ ∫ K_t φ² dℓ over the contact
-    arcs (K_t per bore length from :func:`~ringsuite.bore.face.liner_twist_support`; F ρ
-    per centroid length on a crown), and P ρ at a pressing tip of a crowned face (the point
-    force rolls on the crown; a flat face's tip keeps the knife edge)."""
-    k = stiffness if stiffness is not None else installed.bore.contact_stiffness
-    if k is None:
-        raise RingsuiteError("liner load 'patch' needs the liner's contact stiffness (N/m^2) "
-                             "(the patch on a flat face is k h_f^2/12)")
+    arcs and P ρ at the pressing tips that roll (:func:`liner_patch`)."""
+    Kt, tips = liner_patch(inst, installed, stiffness, twist, F, P)
     ref = inst.ref
-    profile = face_profile(ref.model.ring)
-    scale = 0.5 * inst.diameter / ref.radius                    # bore length per s
-    Kt = liner_twist_support(profile, F / scale, float(k)) * scale
     phi = point_motion(ref, s, 0.0, 0.0, 0).phi
     terms = [(phi, w * Kt, phi)]
-    if np.isfinite(profile.crown_radius) and np.any(P):
+    if np.any(tips):
         ends = np.array([0.0, ref.model.ring.length])
         tip = point_motion(ref, ends, 0.0, 0.0, 0).phi
-        terms.append((tip, P * profile.crown_radius, tip))
+        terms.append((tip, tips, tip))
     return terms
+
+
+def liner_patch(inst, installed, stiffness: float | None = None,
+                twist: tuple[np.ndarray, np.ndarray] | None = None,
+                F: np.ndarray | None = None, P: np.ndarray | None = None
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """(K_t per centroid length [N·m/m] at the contact quadrature points, the tips' P ρ
+    [N·m]): the liner patch's twist support (:func:`~ringsuite.bore.face.
+    liner_twist_support`; F ρ per centroid length on a crown), and P ρ at a pressing tip of
+    a crowned face while its contact stays on the crown, ρ |φ| inside the face (the point
+    force rolls on the crown; a flat face's tip keeps the knife edge). ``stiffness`` None:
+    the bore's (None on a rigid liner); ``twist``: (φ at the quadrature points, φ at the
+    tips) [rad], default :func:`installed_twist`; ``F``, ``P`` the contact loads (default
+    the installed state's)."""
+    k = stiffness if stiffness is not None else installed.bore.contact_stiffness
+    ref, m = inst.ref, inst.mult
+    scale = 0.5 * inst.diameter / ref.radius                    # bore length per s
+    if F is None:
+        F = np.maximum(_touching(inst, installed), 0.0) * scale
+    if P is None:
+        P = np.asarray(installed.tip_forces, dtype=float)
+    profile = face_profile(ref.model.ring)
+    phi_s, phi_t = installed_twist(inst, installed, m.quad_s) if twist is None else twist
+    Kt = liner_twist_support(profile, F / scale, k, phi_s) * scale
+    rho = profile.crown_radius
+    tips = np.zeros(2)
+    if np.isfinite(rho) and np.any(P):
+        z0 = float(profile.z[np.argmin(profile.gap)])
+        room = min(z0 - profile.z[0], profile.z[-1] - z0)
+        tips = P * rho * (rho * np.abs(phi_t) <= room)
+    return Kt, tips
+
+
+def installed_twist(inst, installed, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The installed state's twist [rad] at the arc lengths ``s`` and at the two tips (from
+    its 0.25° samples; the tips are the first and last sample of a split ring)."""
+    tw = np.asarray(installed.twist, dtype=float)
+    return np.interp(inst.ref.angle(s), installed.angle, tw), tw[[0, -1]]
 
 
 def groove_support(inst, stiffness: float) -> sp.csr_matrix:

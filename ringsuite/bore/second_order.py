@@ -33,6 +33,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from ringsuite.bore.face import DEFAULT_LINER_LOAD
 from ringsuite.errors import RingsuiteError
 
 
@@ -240,9 +241,13 @@ class SecondOrderSystem:
 
 
 def second_order_system(inst, installed, active: np.ndarray, compliance: np.ndarray | None,
-                        groove_stiffness: float = 0.0) -> SecondOrderSystem:
+                        groove_stiffness: float = 0.0,
+                        liner_load: str = DEFAULT_LINER_LOAD,
+                        twist: tuple[np.ndarray, np.ndarray] | None = None
+                        ) -> SecondOrderSystem:
     """:class:`SecondOrderSystem` of ``installed`` on the contact ``active`` (arguments as
-    :func:`second_order_displacement`)."""
+    :func:`second_order_displacement`; ``twist``: the face's turn where the liner's patch is
+    judged, :func:`ringsuite.bore.modes.prestress_stiffness`)."""
     from ringsuite.bore.modes import groove_support, prestress_stiffness
 
     ia = np.flatnonzero(active)
@@ -258,13 +263,15 @@ def second_order_system(inst, installed, active: np.ndarray, compliance: np.ndar
     K = inst.ref.model.K.tocsr()
     if groove_stiffness > 0.0:
         K = (K + groove_support(inst, groove_stiffness)).tocsr()
-    Ks = prestress_stiffness(inst, installed).tocsr()
+    Ks = prestress_stiffness(inst, installed, liner=liner_load, twist=twist).tocsr()
     return SecondOrderSystem(K, Ks, (K + Ks).tocsr(), rows, block, liner, ia)
 
 
 def second_order_displacement(inst, installed, active: np.ndarray, f: np.ndarray,
                               b0: np.ndarray, compliance: np.ndarray | None,
-                              groove_stiffness: float = 0.0) -> tuple[np.ndarray, float]:
+                              groove_stiffness: float = 0.0,
+                              liner_load: str = DEFAULT_LINER_LOAD
+                              ) -> tuple[np.ndarray, float]:
     """x₂ [m, rad per DOF] and the eversion load factor Λ (:func:`eversion_load_factor`,
     > 1): the installed state with K + K_σ(installed) on the contact
     ``active`` of the linear solve (``f`` the loads, ``b0`` the weighted initial gaps,
@@ -279,20 +286,56 @@ def second_order_displacement(inst, installed, active: np.ndarray, f: np.ndarray
         When the installed pre-stress has passed the ring's first eversion (or buckling)
         load: K + K_σ is not positive definite on the contact.
     """
-    sy = second_order_system(inst, installed, active, compliance, groove_stiffness)
-    load_factor = eversion_load_factor(sy.K, sy.Ks, sy.rows, sy.block, liner=sy.liner)
-    if not load_factor > 1.0:
-        raise RingsuiteError(
-            f"the installed ring is unstable in the bore: its installed pre-stress (the "
-            f"closing moments, the hoop force) is {1.0 / load_factor:.3g} times its first "
-            f"eversion (or out-of-plane buckling) load (K + K_sigma on its contact is not "
-            f"positive definite), so it has no second-order twist; give the groove's axial "
-            f"support (--groove-stiffness of bore and modes --in-bore, study key "
-            f"groove_stiffness), a lower tangential force (a smaller free gap) or a section "
-            f"stiffer against eversion (larger I_yy)")
-    c = np.r_[b0[sy.active], np.zeros(sy.rows.shape[0] - sy.active.size)]
-    x, _ = constrained_solve(sy.K2, sy.rows, sy.block, f, c)
+    twist = None
+    if liner_load == "patch":               # the patch judged on the face as it turns
+        flush = (np.zeros(inst.mult.quad_s.size), np.zeros(2))
+        twist, held = flush, _patch_held(inst, installed, flush)
+    for _ in range(PATCH_PASSES):
+        sy = second_order_system(inst, installed, active, compliance, groove_stiffness,
+                                 liner_load, twist)
+        load_factor = eversion_load_factor(sy.K, sy.Ks, sy.rows, sy.block, liner=sy.liner)
+        if not load_factor > 1.0:
+            raise RingsuiteError(
+                f"the installed ring is unstable in the bore: its installed pre-stress (the "
+                f"closing moments, the hoop force) is {1.0 / load_factor:.3g} times its first "
+                f"eversion (or out-of-plane buckling) load (K + K_sigma on its contact is not "
+                f"positive definite), so it has no second-order twist; give the groove's "
+                f"axial support (--groove-stiffness of bore and modes --in-bore, study key "
+                f"groove_stiffness), a lower tangential force (a smaller free gap) or a "
+                f"section stiffer against eversion (larger I_yy)")
+        c = np.r_[b0[sy.active], np.zeros(sy.rows.shape[0] - sy.active.size)]
+        x, _ = constrained_solve(sy.K2, sy.rows, sy.block, f, c)
+        if twist is None:
+            break
+        twist = _face_twist(inst, x)
+        now = _patch_held(inst, installed, twist)
+        if all(np.array_equal(a, b) for a, b in zip(now, held, strict=True)):
+            break
+        held = now
     return x, load_factor
+
+
+#: Passes of the second-order solve that judge the liner's patch on the face's turn
+#: (docs/bore.md, "The liner's patch in the statics"): 2 where nothing lifts.
+PATCH_PASSES = 8
+
+
+def _face_twist(inst, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """φ [rad] of ``x`` at the contact quadrature points and at the two tips."""
+    from ringsuite.bore.prestress import point_motion
+
+    ref = inst.ref
+    ends = np.array([0.0, ref.model.ring.length])
+    return (point_motion(ref, inst.mult.quad_s, 0.0, 0.0, 0).phi @ x,
+            point_motion(ref, ends, 0.0, 0.0, 0).phi @ x)
+
+
+def _patch_held(inst, installed, twist) -> tuple[np.ndarray, np.ndarray]:
+    """Where the liner's patch holds the turned face (its K_t and the tips' P ρ > 0)."""
+    from ringsuite.bore.modes import liner_patch
+
+    Kt, tips = liner_patch(inst, installed, twist=twist)
+    return Kt > 0.0, tips > 0.0
 
 
 def dead_load_displacement(inst, installed, prestress: bool = True) -> np.ndarray:

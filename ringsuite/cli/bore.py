@@ -35,6 +35,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     add_bore_option(p, required=True)
     add_bore_condition_options(p, "default a rigid liner")
     add_groove_option(p)
+    add_liner_load_option(p)
     p.add_argument("--conformability", default=None, metavar="N,...",
                    help="also print the largest amplitude of each order the ring follows "
                         "without light, e.g. 2,3,4")
@@ -75,6 +76,30 @@ def add_groove_option(p: argparse.ArgumentParser | argparse._ArgumentGroup) -> N
                    help="the groove's axial support of the ring, a line on the flank at the "
                         "section's radial middle [N/m^2], e.g. 1e9; default the groove holds "
                         "the ring's mean plane only")
+
+
+def add_liner_load_option(p: argparse.ArgumentParser | argparse._ArgumentGroup) -> None:
+    """``--liner-load``: where the liner's load acts as the section twists, in the installed
+    statics' second-order twist and the in-bore modes alike (one definition for ``bore``,
+    ``modes --in-bore`` and ``compare --in-bore``; study key ``liner_load``;
+    :data:`ringsuite.bore.face.IN_BORE_LINER_LOADS`)."""
+    from ringsuite.bore.face import IN_BORE_LINER_LOADS
+
+    p.add_argument("--liner-load", default=None, choices=IN_BORE_LINER_LOADS,
+                   help="where the beam's liner load acts as the section twists (the "
+                        "second-order twist and the in-bore modes): patch (default: the "
+                        "knife edge plus the liner patch's twist stiffness on the face's "
+                        "profile while the turned face keeps it: a crown of radius rho "
+                        "rolls, q rho; a flat face k h_f^2/12), central (its line of action "
+                        "through the shear centre) or point (at the contact line's material "
+                        "point, a knife edge); docs/bore.md")
+
+
+def liner_load(args: argparse.Namespace) -> str:
+    """``--liner-load``, default :data:`ringsuite.bore.face.DEFAULT_LINER_LOAD` (``patch``)."""
+    from ringsuite.bore.face import DEFAULT_LINER_LOAD
+
+    return getattr(args, "liner_load", None) or DEFAULT_LINER_LOAD
 
 
 #: The options of :func:`add_bore_condition_options`.
@@ -178,7 +203,7 @@ def run(args: argparse.Namespace) -> int:
     progress(f"the ring in its {bore.diameter * 1e3:g} mm bore: contact and twist ...")
     inst = Installation(ring, bore.diameter, shear=args.shear)
     with profile_named(args):
-        result = inst.solve(bore, groove_stiffness=groove)
+        result = inst.solve(bore, groove_stiffness=groove, liner=liner_load(args))
     conf = _conformability(inst, bore, orders, args.quiet)
     total = time.perf_counter() - t0
     if plots.enabled:
@@ -191,7 +216,7 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         inputs = {**ring_inputs(args), **{f"bore_{k}": v for k, v in bore.to_dict().items()},
                   "shear": inst.ref.model.shear, "conformability_orders": orders,
-                  "groove_stiffness_N_per_m2": groove}
+                  "groove_stiffness_N_per_m2": groove, "liner_load": liner_load(args)}
         results = result.to_dict()
         results["conformability_m"] = {
             str(n): {"crest": _finite(c.amplitude), "trough": _finite(t.amplitude),

@@ -18,6 +18,8 @@ from ringsuite.cli.bore import (
     BORE_CONDITION_OPTIONS,
     add_bore_condition_options,
     add_groove_option,
+    add_liner_load_option,
+    liner_load,
     profile_named,
 )
 from ringsuite.cli.options import json_document, quantity_option, ring_inputs
@@ -40,7 +42,7 @@ _REFUSED = (
 def add_in_bore_options(p: argparse.ArgumentParser, in_bore_help: str | None = None) -> None:
     """``--in-bore D``, the bore options of ``ringsuite bore``, ``--groove-stiffness``,
     ``--no-prestress`` (``in_bore_help``: the command's own help of ``--in-bore``)."""
-    from ringsuite.bore.modes import IN_BORE_LINER_LOADS, LINER_E, LINER_WALL
+    from ringsuite.bore.modes import LINER_E, LINER_WALL
 
     g = p.add_argument_group("the ring installed in its bore (docs/bore.md, 'In-bore modes')")
     g.add_argument("--in-bore", default=None, metavar="D",
@@ -54,13 +56,7 @@ def add_in_bore_options(p: argparse.ArgumentParser, in_bore_help: str | None = N
     g.add_argument("--no-prestress", dest="prestress", action="store_false",
                    help="leave out the installed hoop force's and moments' geometric "
                         "stiffness and the loads' stiffness")
-    g.add_argument("--liner-load", default=None, choices=IN_BORE_LINER_LOADS,
-                   help="where the beam's liner load acts as the section twists: patch "
-                        "(default: the knife edge plus the liner patch's twist stiffness on "
-                        "the face's profile: a crown of radius rho rolls, q rho; a flat face "
-                        "k h_f^2/12), central (its line of action through the shear centre) "
-                        "or point (at the contact line's material point, a knife edge); "
-                        "docs/bore.md")
+    add_liner_load_option(g)
 
 
 def in_bore_requested(args: argparse.Namespace) -> bool:
@@ -83,14 +79,6 @@ def in_bore_requested(args: argparse.Namespace) -> bool:
         raise RingsuiteError(f"{', '.join(given)} {verb} to the installed ring: give "
                              "--in-bore D or leave them out")
     return False
-
-
-def liner_load(args: argparse.Namespace) -> str:
-    """``--liner-load``, default :data:`ringsuite.bore.modes.DEFAULT_LINER_LOAD` (``patch``;
-    :data:`ringsuite.bore.modes.LINER_LOADS`)."""
-    from ringsuite.bore.modes import DEFAULT_LINER_LOAD
-
-    return getattr(args, "liner_load", None) or DEFAULT_LINER_LOAD
 
 
 def bore_setup_from_options(args: argparse.Namespace):
@@ -122,7 +110,8 @@ def installed_from_options(args: argparse.Namespace, elements: int | None = None
     # contact state alone without the pre-stress; docs/bore.md, "The second-order twist")
     with profile_named(args):
         state = inst.solve(bore, groove_stiffness=groove,
-                           second_order=getattr(args, "prestress", True))
+                           second_order=getattr(args, "prestress", True),
+                           liner=liner_load(args))
     return ring, bore, groove, inst, state
 
 

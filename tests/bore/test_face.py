@@ -130,3 +130,25 @@ def test_an_unknown_liner_load_is_refused(closed_crowned):
     _, inst, state = closed_crowned
     with pytest.raises(RingsuiteError, match=r"liner load must be one of.*patch"):
         prestress_stiffness(inst, state, liner="roll")
+
+
+def test_the_patch_holds_only_while_the_turned_face_keeps_it():
+    """The face turned by φ (docs/bore.md, "The liner's patch in the statics"): a flat face
+    stays pressed all over while φ h_f/2 ≤ δ = q/k (k h_f²/12), past it it rests on an edge
+    (0: the knife edge), and on a rigid liner always on an edge; a crown keeps q ρ while its
+    contact, rolled by ρ φ, stays on the face (ρ |φ| + b ≤ h_f/2), any liner, a rigid one
+    too (b = 0)."""
+    rect = face_profile(Ring.from_section(library_section("paper_rectangle"), 44.5e-3, 12e-3))
+    q, k, h = 190.0, 8.42e9, rect.height
+    edge = 2 * q / (k * h)                                  # the twist that lifts an edge
+    got = liner_twist_support(rect, np.full(3, q), k, np.array([0.0, 0.99, 1.01]) * edge)
+    np.testing.assert_allclose(got, [k * h**2 / 12] * 2 + [0.0], rtol=1e-12)
+    assert np.all(liner_twist_support(rect, np.full(2, q), None, np.array([0.0, 1e-3])) == 0)
+    crown = face_profile(Ring.from_section(library_section("paper_table3"), 44.5e-3, 12e-3))
+    rho = crown.crown_radius
+    b = crown_patch(q, k / H, rho)[1]
+    off = (H / 2 - b) / rho                                 # the roll that reaches an edge
+    got = liner_twist_support(crown, np.full(3, q), k, np.array([0.0, -0.99, 1.01]) * off)
+    np.testing.assert_allclose(got, [q * rho, q * rho, 0.0], rtol=1e-12)
+    rigid = liner_twist_support(crown, np.full(2, q), None, np.array([0.0, 0.99 * H / 2 / rho]))
+    np.testing.assert_allclose(rigid, [q * rho] * 2, rtol=1e-12)

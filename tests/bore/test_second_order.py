@@ -194,28 +194,39 @@ def bevel_circle() -> Installation:
     return Installation(ring, D, elements=24, intervals=48)
 
 
-def _system(inst: Installation, stiffness: float | None, groove: float):
-    """The second-order system of one installed state and its production Λ."""
+def _system(inst: Installation, stiffness: float | None, groove: float,
+            liner: str = "patch"):
+    """The second-order system of one installed state as the production solve ends on it
+    (the patch judged on its own second-order twist) and its production Λ."""
     import ringsuite.bore.second_order as so
 
     r = inst.solve(Bore(D, contact_stiffness=stiffness), warm=False, second_order=False)
     C = inst.liner_compliance(stiffness)
-    return so.second_order_system(inst, r, inst._active, C, groove), r
+    twist = None
+    if liner == "patch":
+        fg = inst.gas_load(0.0)
+        x2, _ = so.second_order_displacement(
+            inst, r, inst._active, inst.ref.eigen_load + fg,
+            inst.mult.weighted(inst.initial_gap(Bore(D))), C, groove, liner)
+        twist = so._face_twist(inst, x2)
+    return so.second_order_system(inst, r, inst._active, C, groove, liner, twist), r
 
 
-@pytest.mark.parametrize("groove", [0.0, 1e9])
-@pytest.mark.parametrize("stiffness", [None, 1e10, 1e8])
-def test_the_eversion_load_factor_is_the_dense_references(bevel_circle, stiffness, groove):
-    """Against the dense reference (1e-6), and the same from another start: the former
-    non-symmetric driver on the unscaled saddle solve read 2.96 (one BLAS thread) and 2.77
-    (two) for the rigid liner of this ring where the reference reads 2.60 (at 96 elements;
-    docs/bore.md, "Stability")."""
+@pytest.mark.parametrize(("stiffness", "groove", "liner"), [
+    *((k, g, "patch") for k in (None, 1e10, 1e8) for g in (0.0, 1e9)),
+    (None, 0.0, "central"), (1e8, 1e9, "central"), (None, 0.0, "point"), (1e8, 1e9, "point")])
+def test_the_eversion_load_factor_is_the_dense_references(bevel_circle, stiffness, groove,
+                                                          liner):
+    """Against the dense reference (1e-6), for each liner load, and the same from another
+    start: the former non-symmetric driver on the unscaled saddle solve read 2.96 (one BLAS
+    thread) and 2.77 (two) for the rigid liner of this ring where the reference reads 2.60
+    (at 96 elements, ``central``; docs/bore.md, "Stability")."""
     from ringsuite.bore.second_order import eversion_load_factor
 
     inst = bevel_circle
-    sy, _ = _system(inst, stiffness, groove)
+    sy, _ = _system(inst, stiffness, groove, liner)
     lam = inst.solve(Bore(D, contact_stiffness=stiffness), warm=False,
-                     groove_stiffness=groove).eversion_load_factor
+                     groove_stiffness=groove, liner=liner).eversion_load_factor
     ref = _dense_load_factor(sy)
     assert 1.5 < ref < 20.0                   # stable, finite: a load factor to compare
     assert lam == pytest.approx(ref, rel=1e-6)
@@ -231,7 +242,7 @@ def test_the_eversion_load_factor_rises_with_the_liners_springs(bevel_circle):
     changes too — 1e8 N/m² reads a higher Λ than 1e10 here — so no ordering holds there.)"""
     from ringsuite.bore.second_order import eversion_load_factor
 
-    sy, r = _system(bevel_circle, 1e9, 0.0)
+    sy, r = _system(bevel_circle, 1e9, 0.0, "central")
     B, CA = sy.liner
     na = sy.active.size
     lams = []
@@ -265,3 +276,60 @@ def test_the_eversion_load_factor_does_not_depend_on_the_blas_threads():
             out = subprocess.run(cmd + k, env=env, capture_output=True, text=True, check=True)
             lam.append(json.loads(out.stdout)["results"]["eversion_load_factor"])
         assert lam[1] == pytest.approx(lam[0], rel=1e-8), k
+
+
+def _crowned_bevel() -> Section:
+    """paper_table3 (its barrel face, ρ = 28.716 mm) with a 0.6 × 0.4 mm bevel cut at the
+    inner top corner: a crowned section with I_yz ≠ 0, so the installed ring twists."""
+    o = np.asarray(library_section("paper_table3").outer, dtype=float)
+    top = o[:, 1].max()
+    pts = np.array([p for p in o if not (p[0] < 0.6e-3 and p[1] > top - 0.4e-3)])
+    at = int(np.argmin(np.hypot(pts[:, 0] - 0.6e-3, pts[:, 1] - top)))   # the top's end
+    cut = np.array([[0.6e-3, top], [0.0, top - 0.4e-3]])
+    return Section.from_points(np.insert(pts, at + 1 if pts[at, 0] > 0.6e-3 else at, cut,
+                                         axis=0), name="crowned bevel")
+
+
+@pytest.mark.parametrize(("section", "stiffness"), [
+    ("crowned", None), ("crowned", 1e10), ("internal_bevel", 3e8), ("internal_bevel", None)])
+def test_the_liners_patch_in_the_closed_rings_second_order_twist(section, stiffness):
+    """A closed ring pressed 1 µm into the bore: uniform q, a uniform twist Φ (n = 0), whose
+    second-order equation is one row once the rest is eliminated: 1/Φ = (S + ΔK)/r, ΔK the
+    liner load's own twist stiffness per ring, the only term that differs between the liner
+    loads (the contact and the other pre-stress terms are the same state's). So
+    (1/Φ_patch − 1/Φ_central) / (1/Φ_point − 1/Φ_central) = ΔK_patch/ΔK_point =
+    (K_t − q η_c)/(−q η_c): on a crown 1 − ρ/η_c (K_t = q ρ, any liner, a rigid one too),
+    on a flat face pressed all over 1 − k h_f²/(12 q η_c) (the face keeps its patch while
+    |Φ| h_f/2 ≤ q/k, checked), and on a rigid liner a flat face's twist puts it on an edge:
+    the knife edge, ``patch`` = ``point``. ρ from the polygon's barrel (its ends and
+    crown), η_c the face's outermost point from the shear centre."""
+    from ringsuite.section.geometry import geometric_properties
+
+    sec = _crowned_bevel() if section == "crowned" else library_section(section)
+    yc = geometric_properties(sec).centroid[0]
+    outer = float(np.max(sec.outer[:, 0])) - yc                    # centroid to the face
+    ring = Ring.from_section(sec, D / 2 - outer + 1e-6, 0.0, material=MAT)
+    inst = Installation(ring, D, shear=False, elements=16, intervals=32)
+    bore = Bore(D, contact_stiffness=stiffness)
+    phi = {}
+    for liner in ("central", "point", "patch"):
+        r = inst.solve(bore, liner=liner)
+        assert np.ptp(r.twist) < 1e-6 * np.abs(r.twist).max()     # uniform
+        phi[liner] = float(np.mean(r.twist))
+    q = float(np.mean(r.line_load))
+    assert np.ptp(r.line_load) < 1e-6 * q
+    eta_c = outer - ring.section.y_alpha
+    ratio = ((1 / phi["patch"] - 1 / phi["central"])
+             / (1 / phi["point"] - 1 / phi["central"]))
+    h = 1.0717e-3 if section == "crowned" else 1.067e-3
+    if section == "crowned":
+        s = float(np.max(sec.outer[:, 0]) - sec.outer[np.argmax(sec.outer[:, 1]), 0])
+        rho = ((h / 2) ** 2 + s**2) / (2 * s)                          # the barrel's circle
+        assert ratio == pytest.approx(1 - rho / eta_c, rel=1e-6)
+        assert abs(phi["patch"]) * rho < h / 2                       # still on the crown
+    elif stiffness is not None:
+        assert abs(phi["patch"]) * h / 2 <= q / stiffness            # pressed all over
+        assert ratio == pytest.approx(1 - stiffness * h**2 / (12 * q * eta_c), rel=1e-6)
+    else:
+        assert phi["patch"] == pytest.approx(phi["point"], rel=1e-12)
+    assert abs(phi["point"] / phi["central"] - 1) > 1e-4             # a term to measure

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ringsuite.bore.face import DEFAULT_LINER_LOAD, IN_BORE_LINER_LOADS
 from ringsuite.section.library import library_version
 from ringsuite.study.case_result import CaseResult, Table
 from ringsuite.study.kinds.beam import (
@@ -51,7 +52,7 @@ PARAMS = {
                               "groove holds the mean plane only)", min=0.0),
     "prestress": Param("bool", "", True, "the installed hoop force's and moments' geometric "
                        "stiffness and the loads' stiffness"),
-    "liner_load": Param("str", "", "patch", "where the liner's load acts as the section "
+    "liner_load": Param("str", "", DEFAULT_LINER_LOAD, "where the liner's load acts as the section "
                         "twists: patch (the face's contact patch: a crown rolls), central or "
                         "point (modes --in-bore --liner-load)"),
     "n_modes": Param("int", "1", 8, "elastic modes", min=1, max=40),
@@ -76,7 +77,7 @@ def run_in_bore_modes(params: dict) -> CaseResult:
 
     def solved(inst: Installation):
         state = inst.solve(bore, groove_stiffness=params["groove_stiffness"],
-                           second_order=params["prestress"])
+                           second_order=params["prestress"], liner=params["liner_load"])
         return state, in_bore_modes(inst, state, n, groove_stiffness=params["groove_stiffness"],
                                     prestress=params["prestress"], liner=params["liner_load"])
 
@@ -125,8 +126,6 @@ def _check(params: dict) -> None:
             parse_distortion(params["distortion"])
         except RingsuiteError as exc:
             raise ParamError(str(exc), "distortion") from None
-    from ringsuite.bore.modes import DEFAULT_LINER_LOAD, IN_BORE_LINER_LOADS
-
     if params.get("liner_load", DEFAULT_LINER_LOAD) not in IN_BORE_LINER_LOADS:
         raise ParamError(f"liner_load must be one of {', '.join(IN_BORE_LINER_LOADS)}, got "
                          f"{params['liner_load']!r}", "liner_load")
