@@ -215,7 +215,9 @@ def liner_patch(inst, installed, stiffness: float | None = None,
         F = np.maximum(_touching(inst, installed), 0.0) * scale
     if P is None:
         P = np.asarray(installed.tip_forces, dtype=float)
-    profile = face_profile(ref.model.ring)
+    profile = inst.__dict__.get("_face_profile")
+    if profile is None:                          # memoised: the polygon's, once
+        profile = inst._face_profile = face_profile(ref.model.ring)
     phi_s, phi_t = installed_twist(inst, installed, m.quad_s) if twist is None else twist
     Kt = liner_twist_support(profile, F / scale, k, phi_s) * scale
     rho = profile.crown_radius

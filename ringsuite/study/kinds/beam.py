@@ -108,6 +108,38 @@ FREE_SHAPE_PARAMS = {
     "bore": Param("float", "m", None, "bore diameter the free shape is designed for (default: "
                   "the bore a ring of this length closes into)", positive=True),
 }
+#: A measured bore (the bore kinds; ``--bore-profile`` of ``bore``, ``modes --in-bore``):
+#: the file's path as written, read from the working directory (as the free shape's table
+#: files), and its SHA-256 set from it so that its content enters the case hash.
+BORE_PROFILE_PARAMS = {
+    "bore_profile": Param("str", "", None, "a measured bore profile file (angle deg, radius "
+                          "or deviation; docs/bore.md) the ring is also installed in"),
+    "bore_profile_sha256": Param("str", "", None, "the profile file's SHA-256, set from the "
+                                 "file so that its content enters the case hash"),
+}
+
+
+def check_bore_profile(params: dict, diameter_key: str = "bore") -> None:
+    """Check ``bore_profile`` (read and fitted against the bore diameter
+    ``params[diameter_key]``: one error naming the key and the file) and set its
+    ``bore_profile_sha256``; that key alone is refused."""
+    if params.get("bore_profile") is None and params.get("bore_profile_sha256") is not None:
+        raise ParamError("bore_profile_sha256 is set from the bore_profile file: give the file",
+                         "bore_profile_sha256")
+    if params.get("bore_profile") is not None:
+        import hashlib
+        from pathlib import Path
+
+        from ringsuite.bore.profile import read_bore_profile
+
+        try:
+            read_bore_profile(params["bore_profile"], params[diameter_key])
+        except RingsuiteError as exc:
+            raise ParamError(f"bore_profile: {exc}", "bore_profile") from None
+        params["bore_profile_sha256"] = hashlib.sha256(
+            Path(params["bore_profile"]).read_bytes()).hexdigest()
+
+
 MODEL_PARAMS = {
     "formulation": Param("str", "", "curved", "beam formulation", choices=FORMULATIONS),
     "discretisation": Param("str", "", "hermite5", "discretisation", choices=DISCRETISATIONS),

@@ -29,8 +29,10 @@ import numpy as np
 from ringsuite.section.library import library_version
 from ringsuite.study.case_result import CaseResult, Table
 from ringsuite.study.kinds.beam import (
+    BORE_PROFILE_PARAMS,
     MATERIAL_OUTPUTS,
     SECTION_PARAMS,
+    check_bore_profile,
     check_material,
     free_shape_attrs,
     material_attrs,
@@ -56,10 +58,7 @@ PARAMS = {
                    "Dunaevsky's)"),
     "rtol": Param("float", "1", 1e-2, "relative width of the search's last bracket",
                   positive=True, max=0.1),
-    "bore_profile": Param("str", "", None, "a measured bore profile file (angle deg, radius "
-                          "or deviation; docs/bore.md) the ring is also installed in"),
-    "bore_profile_sha256": Param("str", "", None, "the profile file's SHA-256, set from the "
-                                 "file so that its content enters the case hash"),
+    **BORE_PROFILE_PARAMS,
 }
 
 
@@ -67,22 +66,7 @@ def _check(params: dict) -> None:
     check_material(params)
     if params.get("free_shape") == "circle" and params.get("ft") is not None:
         raise ParamError("ft designs a free shape: not with free_shape = 'circle'", "ft")
-    if params.get("bore_profile") is None and params.get("bore_profile_sha256") is not None:
-        raise ParamError("bore_profile_sha256 is set from the bore_profile file: give the file",
-                         "bore_profile_sha256")
-    if params.get("bore_profile") is not None:
-        import hashlib
-        from pathlib import Path
-
-        from ringsuite.bore.profile import read_bore_profile
-        from ringsuite.errors import RingsuiteError
-
-        try:
-            read_bore_profile(params["bore_profile"], params["bore"])
-        except RingsuiteError as exc:
-            raise ParamError(f"bore_profile: {exc}", "bore_profile") from None
-        params["bore_profile_sha256"] = hashlib.sha256(
-            Path(params["bore_profile"]).read_bytes()).hexdigest()
+    check_bore_profile(params)
 
 
 def ring_of_design(params: dict):

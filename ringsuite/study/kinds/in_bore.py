@@ -6,7 +6,10 @@ the ring is installed in; a ``free_shape`` pattern is designed for it), ``distor
 (``"2:10:0,4:3:45"``, order:amplitude µm:phase deg), ``contact_stiffness`` (the liner's
 [N/m²]; default the cast-iron liner estimate), ``gas_pressure`` [Pa], ``groove_stiffness``
 [N/m²] (0: the groove holds the ring's mean plane only), ``prestress``, ``liner_load``
-(``patch``, the default, ``central`` or ``point``: ``modes --in-bore --liner-load``).
+(``patch``, the default, ``central`` or ``point``: ``modes --in-bore --liner-load``; the
+installed state's second-order twist takes it too), ``bore_profile`` (a measured bore file,
+``--bore-profile``: its orders 0..12 instead of ``distortion``; the path read from the
+working directory, its SHA-256 set into ``bore_profile_sha256``).
 
 Outputs: ``frequencies`` (in the bore) and ``free_frequencies`` (the same ring free-free)
 [Hz] with the bounds on their discretisation errors ``frequency_error`` (their
@@ -26,10 +29,12 @@ from ringsuite.section.library import library_version
 from ringsuite.study.case_result import CaseResult, Table
 from ringsuite.study.kinds.beam import (
     _GAP,
+    BORE_PROFILE_PARAMS,
     FREE_SHAPE_PARAMS,
     MATERIAL_OUTPUTS,
     SECTION_PARAMS,
     _check_section,
+    check_bore_profile,
     check_free_shape,
     free_shape_attrs,
     material_attrs,
@@ -56,6 +61,7 @@ PARAMS = {
                         "twists: patch (the face's contact patch: a crown rolls), central or "
                         "point (modes --in-bore --liner-load)"),
     "n_modes": Param("int", "1", 8, "elastic modes", min=1, max=40),
+    **BORE_PROFILE_PARAMS,
 }
 
 
@@ -72,6 +78,10 @@ def run_in_bore_modes(params: dict) -> CaseResult:
     D = params["bore"]
     k = params.get("contact_stiffness") or liner_stiffness(D)
     dist = parse_distortion(params["distortion"]) if params.get("distortion") else ()
+    if params.get("bore_profile") is not None:
+        from ringsuite.bore.profile import read_bore_profile
+
+        dist = read_bore_profile(params["bore_profile"], D).distortion
     bore = Bore(D, dist, k, params["gas_pressure"])
     n = params["n_modes"]
 
@@ -126,6 +136,10 @@ def _check(params: dict) -> None:
             parse_distortion(params["distortion"])
         except RingsuiteError as exc:
             raise ParamError(str(exc), "distortion") from None
+    if params.get("distortion") and params.get("bore_profile") is not None:
+        raise ParamError("bore_profile is a measured bore: not with distortion (give one)",
+                         "bore_profile")
+    check_bore_profile(params)
     if params.get("liner_load", DEFAULT_LINER_LOAD) not in IN_BORE_LINER_LOADS:
         raise ParamError(f"liner_load must be one of {', '.join(IN_BORE_LINER_LOADS)}, got "
                          f"{params['liner_load']!r}", "liner_load")

@@ -4,6 +4,7 @@ store rendered as "## The ring in the bore" with the Campbell diagram's crossing
 import math
 
 import numpy as np
+import pytest
 
 from ringsuite.cli.main import main
 from ringsuite.report.in_bore import ORDERS, crossings
@@ -89,3 +90,48 @@ def test_the_liner_load_key_is_the_modes_option_and_an_unknown_one_is_refused(tm
                  "1", "--quiet"]) == 2
     err = [ln for ln in capsys.readouterr().err.splitlines() if ln.startswith("error:")]
     assert len(err) == 1 and "liner_load" in err[0] and "rolling" in err[0]
+
+
+def _profile(tmp_path):
+    prof = tmp_path / "bore.csv"
+    prof.write_text("# units: um\n# values: deviation\n" + "".join(
+        f"{x},{5.0 * np.cos(2 * np.radians(x)):.12g}\n" for x in range(0, 360, 5)))
+    return prof, STUDY.replace("n_modes = 4", f'n_modes = 2\nbore_profile = "{prof}"')
+
+
+@pytest.mark.slow
+def test_the_bore_profile_key_is_the_modes_option(tmp_path, capsys):
+    """``bore_profile`` (a measured bore: a 5 µm order-2 deviation) runs what ``modes
+    --in-bore --bore-profile`` runs (1e-9), its SHA-256 in the inputs (5 s at load 8)."""
+    import json
+
+    prof, study = _profile(tmp_path)
+    (tmp_path / "s.toml").write_text(study)
+    out = tmp_path / "o"
+    assert main(["study", str(tmp_path / "s.toml"), "--out", str(out), "--jobs", "1",
+                 "--quiet"]) == 0
+    case = open_study(out / "in_bore.h5").cases["cold"]
+    assert len(case.inputs["bore_profile_sha256"]) == 64
+    f = np.asarray(case.result.arrays["frequencies"].value)
+    capsys.readouterr()
+    assert main(["modes", "--section", "paper_table3", "--radius", "44.5mm", "--gap", "12mm",
+                 "--free-shape", "uniform", "--in-bore", "89mm", "--modes", "2",
+                 "--bore-profile", str(prof), "--json", "--quiet"]) == 0
+    cli = json.loads(capsys.readouterr().out)
+    np.testing.assert_allclose(f, [m["frequency_hz"] for m in cli["results"]["modes"]],
+                               rtol=1e-9)
+
+
+def test_a_bad_bore_profile_key_is_refused_naming_it(tmp_path, capsys):
+    """A profile file with too few points, and a profile beside ``distortion``: one error
+    line each, naming the key (and the file), before any case runs."""
+    prof, study = _profile(tmp_path)
+    (tmp_path / "p.csv").write_text("# units: mm\n0,44.5\n10,44.5\n")
+    for bad, said in ((study.replace(str(prof), str(tmp_path / "p.csv")), "p.csv"),
+                      (study.replace("n_modes = 2", 'n_modes = 2\ndistortion = "2:5:0"'),
+                       "distortion")):
+        (tmp_path / "bad.toml").write_text(bad)
+        assert main(["study", str(tmp_path / "bad.toml"), "--out", str(tmp_path / "b"),
+                     "--jobs", "1", "--quiet"]) == 2
+        err = [ln for ln in capsys.readouterr().err.splitlines() if ln.startswith("error:")]
+        assert len(err) == 1 and "bore_profile" in err[0] and said in err[0], err
