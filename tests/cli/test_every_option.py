@@ -448,6 +448,8 @@ def _bore_rows() -> dict:
         "--contact-stiffness": [(sub(b, "--contact-stiffness", "1e11"), CHANGES)],
         "--gas-pressure": [(sub(b, "--gas-pressure", "2bar"), CHANGES)],
         "--groove-stiffness": [(sub(b, "--groove-stiffness", "1e9"), CHANGES)],
+        "--liner-load": [(sub(b, "--liner-load", "central"), CHANGES),
+                         (sub(b, "--liner-load", "rolling"), ("refused", ["--liner-load"]))],
         "--conformability": [(sub(b, "--conformability", "2,3"), CHANGES)],
         "--quiet": [(sub(sub(b, "--conformability", "2"), "--quiet"), QUIET,
                      sub(b, "--conformability", "2"))],
