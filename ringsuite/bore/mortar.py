@@ -150,8 +150,10 @@ def contact_operator(ref: Reference, s: np.ndarray, poisson: bool = False) -> sp
     ρ_r · (ε, κ_ip, κ_op) (:func:`~ringsuite.beam.strain_operators.poisson_radial_motion`):
     the in-bore modes' liner, which holds the face and so meets the extensional family's
     −ν ε η_c (docs/bore.md, "The in-plane family: the section's Poisson contraction"). The
-    statics take the rigid section's line (there the term would move the face by ≤ 0.4 µm
-    and the designed ring's line load by up to 6 %, docs/bore.md: not done).
+    statics take the rigid section's line: with the face's motion (and its free-state part
+    −ρ_r · e* in the initial gap) the designed ring's load redistributes within 1–2° of its
+    free tips, twelve closed-form tests fail and the 3D solid check gets worse
+    (docs/bore.md, "The running face's Poisson contraction in the statics").
     """
     d = ref.model.disc
     sec = ref.model.ring.section
