@@ -15,14 +15,16 @@ the closing stress −C e* has already contracted the face by −ρ_r · e*).
 * ``statics``: paper_table3 (45.1 mm outer, 12 mm gap; designed to press uniformly, and the
   circle), 89 mm bore, rigid and cast-iron liner, Euler and shear beam: the line load with the
   rigid section's line and with the face's motion, on the default and a doubled grid.
-* ``design``: a design corrected for the contraction in thin-ring statics, κ_f = 1/R −
-  M/(E I) − c_p D q/(2 E I R) (c_p the face's radial motion per unit elastic κ_ip: the
-  centroid must move out by c_p M/(E I) for the face to stay on the bore, and
-  (u'' + u)/R² of it is c_p (M'' + M)/(E I R²) = c_p D q/(2 E I R)), against the plain
+* ``design``: a design corrected for the contraction in thin-ring statics (docs/bore.md),
+  κ_f = 1/R − M/(E I) − c_p q (1 + D/(2R))/(E I): c_p the face's radial motion per unit
+  elastic κ_ip; the liner's force works through it, so E I κ_el + c_p q is the moment the
+  pattern's statics give (−M, its free tips at zero), and the face on the bore moves the
+  centroid out by c_p M/(E I), whose (u'' + u)/R² is c_p D q/(2 E I R); against the plain
   design, both in the statics with the face's motion: max |q/q_design − 1|, Euler beam.
 * ``check``: the 3D solid check (bevel and step designed for a uniform pattern, Ft 12 N,
-  rung 2) with the beam's load from either statics: the face's largest and mean distance
-  from the bore.
+  rung 2) with the beam's load from either statics, and from the face's statics on the
+  corrected design (its solid meshed on that free shape): the face's largest and mean
+  distance from the bore.
 """
 
 import math
@@ -140,7 +142,7 @@ def corrected_design(sec, des) -> tuple[Ring, float]:
     M = series.evaluate(des.moment_coefficients, a, b, th)
     q = series.evaluate(des.q_coefficients, a, b, th)
     EI = MAT.E * DesignSection.from_section(sec).Izz
-    kf = 1 / des.radius - M / EI - cp * D * q / (2 * EI * des.radius)
+    kf = 1 / des.radius - M / EI - cp * q * (1.0 + D / (2 * des.radius)) / EI
     shape = FreeShape.from_curvature(kf, des.free_shape.length, "design, Poisson-corrected")
     return Ring.from_section(sec, None, None, free_shape=shape, material=MAT), cp
 
@@ -179,14 +181,16 @@ def check() -> None:
         sec = library_section(name)
         des = design_free_shape(D, 0.3e-3, UNIFORM, DesignSection.from_section(sec), MAT.E,
                                 ft=12.0)
-        ring = Ring.from_section(sec, None, None, free_shape=des.free_shape, material=MAT)
-        for on in (False, True):
+        plain = Ring.from_section(sec, None, None, free_shape=des.free_shape, material=MAT)
+        fixed = corrected_design(sec, des)[0]
+        for on, ring, label in ((False, plain, "line statics"), (True, plain, "face statics"),
+                                (True, fixed, "face statics, corrected design")):
             face_statics(on)
             for sh, c in solid_check(ring, D, mesh_level(2)).items():
                 dev = c.face_deviation
-                print(f"{name} rung 2, shear {sh}, {'face' if on else 'line'} statics: face "
-                      f"max {np.abs(dev).max() * 1e6:.3f} um ({c.face_error:.3e} m), mean "
-                      f"{dev.mean() * 1e6:+.3f} um")
+                print(f"{name} rung 2, shear {sh}, {label}: face max "
+                      f"{np.abs(dev).max() * 1e6:.3f} um ({c.face_error:.3e} m), mean "
+                      f"{dev.mean() * 1e6:+.3f} um, twist error {c.twist_error:.2e}")
         face_statics(False)
 
 
