@@ -112,7 +112,10 @@ class Installation:
         (:mod:`ringsuite.bore.second_order`; the linear twist is kept beside it); False
         for the contact state alone (the conformability searches, which read the load).
         ``groove_stiffness`` [N/m²]: the groove's axial support in it (0: the mean plane
-        held), as the in-bore modes take it.
+        held), as the in-bore modes take it; ``liner``: where the liner's load acts as the
+        section twists in it, the in-bore modes' liner load (``"patch"``, the default,
+        ``"central"``, ``"point"``; :func:`ringsuite.bore.modes.prestress_stiffness`,
+        docs/bore.md "The liner's patch in the statics").
         """
         if abs(bore.diameter - self.diameter) > 1e-12 * self.diameter:
             raise RingsuiteError("the bore's diameter is not this installation's")

@@ -10,7 +10,8 @@ hoop force and the loads' own stiffness. The second-order state solves
 
 on the linear solve's contact (its active multipliers A; C the elastic liner's compliance),
 with K_σ = :func:`ringsuite.bore.modes.prestress_stiffness` of the linear state (the
-in-bore modes' pre-stress) and the rotation about the bore axis, the axial translation and
+in-bore modes' pre-stress, with their liner load: by default the liner's patch on the face,
+judged on the face as it turns) and the rotation about the bore axis, the axial translation and
 the two tilts held mass-orthogonally (the groove holds the mean plane; its reaction is μ).
 One linear step is exact to the order kept (docs/bore.md, "The second-order twist").
 
@@ -278,7 +279,10 @@ def second_order_displacement(inst, installed, active: np.ndarray, f: np.ndarray
     ``compliance`` the elastic liner's, None on a rigid one; :meth:`Installation.solve`);
     ``groove_stiffness`` [N/m²] the groove's axial support (0: the groove holds the mean
     plane; else it is a spring on the flank and only the rotation about the axis is held,
-    as in the in-bore modes).
+    as in the in-bore modes); ``liner_load`` the in-bore modes' liner load
+    (:func:`ringsuite.bore.modes.prestress_stiffness`). With ``"patch"`` the patch is judged
+    on the face as it turns: from the flush face, each pass's twist says where the face keeps
+    its patch, until that no longer changes (:data:`PATCH_PASSES`).
 
     Raises
     ------
@@ -315,8 +319,9 @@ def second_order_displacement(inst, installed, active: np.ndarray, f: np.ndarray
     return x, load_factor
 
 
-#: Passes of the second-order solve that judge the liner's patch on the face's turn
-#: (docs/bore.md, "The liner's patch in the statics"): 2 where nothing lifts.
+#: Passes of the second-order solve at most that judge the liner's patch on the face's turn
+#: (docs/bore.md, "The liner's patch in the statics"): one and a check where nothing lifts;
+#: past them the last pass's state is taken.
 PATCH_PASSES = 8
 
 
