@@ -17,8 +17,10 @@ beam's in-bore modes beside the 3D solid's on the rung ``mesh`` (no ladder), pai
 (:func:`ringsuite.analysis.beam_vs_solid.compare_in_bore`), with its keys: ``distortion``
 (``"2:10:0,4:3:45"``, order:amplitude µm:phase deg), ``contact_stiffness`` [N/m²] (default
 the cast-iron liner estimate), ``gas_pressure`` [Pa], ``groove_stiffness`` [N/m²] (0: the
-groove holds the mean plane), ``prestress``, ``solid_contact`` (``face`` or ``line``) — the
-names of the ``in_bore_modes`` kind and ``ringsuite bore``; ``bore`` stays the bore a
+groove holds the mean plane), ``prestress``, ``solid_contact`` (``face`` or ``line``),
+``liner_load`` (the beam's, ``--liner-load``; default the like-for-like one), ``bore_profile``
+(a measured bore file instead of ``distortion``, ``--bore-profile``) — the names of the
+``in_bore_modes`` kind and ``ringsuite bore``; ``bore`` stays the bore a
 ``free_shape`` is designed for (default ``in_bore``, as the command's ``--bore``). Without
 ``in_bore`` those keys are refused by name, as ``bc = "clamped-free"``, a ``tol`` or a
 ``max_dof`` with it. Outputs then: the ``pairs`` table (mode, plane, beam, solid_mode,
@@ -41,15 +43,18 @@ from __future__ import annotations
 
 import numpy as np
 
+from ringsuite.bore.face import IN_BORE_LINER_LOADS
 from ringsuite.section.library import library_version
 from ringsuite.solid.mesh import MESH_PRESETS
 from ringsuite.solid.refine import MAX_DOF
 from ringsuite.study.case_result import CaseResult, Table
 from ringsuite.study.kinds.beam import (
     _GAP,
+    BORE_PROFILE_PARAMS,
     FREE_SHAPE_PARAMS,
     MATERIAL_OUTPUTS,
     SECTION_PARAMS,
+    check_bore_profile,
     check_material,
     free_shape_attrs,
     material_attrs,
@@ -86,10 +91,16 @@ PARAMS = {
                        "(in_bore; default true)"),
     "solid_contact": Param("str", "", None, "where the in-bore solid meets the liner (in_bore; "
                            "default face)", choices=("face", "line")),
+    "liner_load": Param("str", "", None, "the beam's liner load as the section twists (in_bore; "
+                        "default the like-for-like one: patch beside the face, point beside "
+                        "the line; compare --in-bore --liner-load)", choices=IN_BORE_LINER_LOADS),
+    **{k: Param(p.type, p.unit, p.default, p.doc + " (in_bore)")
+       for k, p in BORE_PROFILE_PARAMS.items()},
 }
 #: The keys of the installed ring (refused without ``in_bore``).
 IN_BORE_KEYS = ("distortion", "contact_stiffness", "gas_pressure", "groove_stiffness",
-                "prestress", "solid_contact")
+                "prestress", "solid_contact", "liner_load", "bore_profile",
+                "bore_profile_sha256")
 
 
 def run_beam_vs_solid(params: dict) -> CaseResult:
@@ -170,12 +181,18 @@ def run_in_bore(params: dict) -> CaseResult:
                                     params.get("bore") or D)
     k = params.get("contact_stiffness") or liner_stiffness(D)
     dist = parse_distortion(params["distortion"]) if params.get("distortion") else ()
+    if params.get("bore_profile") is not None:
+        from ringsuite.bore.profile import read_bore_profile
+
+        dist = read_bore_profile(params["bore_profile"], D).distortion
     bore = Bore(D, dist, k, params.get("gas_pressure") or 0.0)
     groove = params.get("groove_stiffness") or 0.0
     prestress = params.get("prestress", True)
     contact = params.get("solid_contact") or "face"
+    liner = params.get("liner_load")
     cmp = compare_in_bore(ring, bore, params["n_modes"], spec=MESH_PRESETS[params["mesh"]],
-                          groove_stiffness=groove, prestress=prestress, contact=contact)
+                          groove_stiffness=groove, prestress=prestress, contact=contact,
+                          liner=liner)
     pairs, state = cmp.pairs, cmp.installed
     d = pairs.difference
     table = Table.from_columns([*_pair_columns(pairs), ("difference", d, "1"),
@@ -189,7 +206,7 @@ def run_in_bore(params: dict) -> CaseResult:
         "groove_stiffness": (float(groove), "N/m^2"),
         "gas_pressure": (float(bore.gas_pressure), "Pa"),
         "prestress": (int(bool(prestress)), "1"), "solid_contact": (contact, ""),
-        "liner_load": (beam_liner_load(contact), ""),
+        "liner_load": (beam_liner_load(contact, liner), ""),
         "tangential_force": (float(state.tangential_force), "N"),
         "p0": (float(state.p0), "Pa"), "largest_gap": (float(state.largest_gap), "m"),
         "contact_fraction": (float(np.mean(state.line_load > 0.0)), "1"),
@@ -227,6 +244,10 @@ def _check(params: dict) -> None:
             Bore(params["in_bore"], parse_distortion(params["distortion"]))
         except RingsuiteError as exc:
             raise ParamError(str(exc), "distortion") from None
+        if params.get("bore_profile") is not None:
+            raise ParamError("bore_profile is a measured bore: not with distortion (give one)",
+                             "bore_profile")
+    check_bore_profile(params, "in_bore")
 
 
 register_case_kind(

@@ -150,6 +150,7 @@ mesh = "coarse"
 n_modes = 3
 [[case]]
 id = "cold"
+liner_load = "central"
 [[case]]
 id = "gas-line"
 gas_pressure = 5e5
@@ -171,8 +172,8 @@ def test_the_bore_keys_run_what_compare_in_bore_runs(tmp_path_factory, capsys):
     from ringsuite.study.registry import get_case_kind
 
     store = run_study_text(tmp_path_factory, IN_BORE_STUDY, "bvsbore")
-    for cid, extra in (("cold", []), ("gas-line", ["--gas-pressure", "5bar",
-                                                  "--solid-contact", "line"])):
+    for cid, extra in (("cold", ["--liner-load", "central"]),
+                       ("gas-line", ["--gas-pressure", "5bar", "--solid-contact", "line"])):
         assert main([*IN_BORE_CLI, *extra]) == 0
         cli = json.loads(capsys.readouterr().out)["results"]
         res = store.cases[cid].result
@@ -190,6 +191,7 @@ def test_the_bore_keys_run_what_compare_in_bore_runs(tmp_path_factory, capsys):
     assert (gas["gas_pressure"].value, gas["gas_pressure"].unit) == (5e5, "Pa")
     assert gas["solid_contact"].value == "line"
     assert store.cases["cold"].result.attrs["gas_pressure"].value == 0.0
+    assert store.cases["cold"].result.attrs["liner_load"].value in ("central", b"central")
     declared = set(get_case_kind("beam_vs_solid").outputs)
     res = store.cases["cold"].result
     assert {*res.attrs, *res.arrays, *res.tables} <= declared
@@ -206,6 +208,11 @@ def test_the_bore_keys_run_what_compare_in_bore_runs(tmp_path_factory, capsys):
     ('in_bore = "89mm"\ndistortion = "13:5:0"', "distortion", ["distortion", "13"]),
     ('in_bore = "89mm"\nsolid_contact = "band"', "solid_contact", ["solid_contact", "band"]),
     ('in_bore = "89mm"\ngroove = 1e9', "groove", ["groove", "groove_stiffness"]),
+    ('liner_load = "point"', "liner_load", ["'liner_load'", "in_bore"]),
+    ('in_bore = "89mm"\nliner_load = "rolling"', "liner_load", ["liner_load", "rolling"]),
+    ('bore_profile = "b.csv"', "bore_profile", ["'bore_profile'", "in_bore"]),
+    ('in_bore = "89mm"\nbore_profile = "no_such_bore.csv"', "bore_profile",
+     ["bore_profile", "no_such_bore.csv"]),
 ])
 def test_inconsistent_bore_keys_are_one_error_naming_the_key(lines, key, words):
     """Bore keys without ``in_bore``, the free solid's ladder or a clamp with it, a bad
