@@ -40,14 +40,13 @@ from ringsuite.bore.face import (
     face_profile,
     liner_twist_support,
 )
-from ringsuite.bore.mortar import contact_operator
+from ringsuite.bore.mortar import contact_operator, contact_rotation_operator
 from ringsuite.bore.prestress import (
     assemble,
     axial_support_stiffness,
     central_load_terms,
     follower_load_terms,
     load_height_terms,
-    point_motion,
     state_terms,
 )
 from ringsuite.bore.result import stress_resultant_rates, stress_resultants
@@ -183,15 +182,18 @@ def prestress_stiffness(inst, installed, moments: bool = True,
 
 def _patch_terms(inst, installed, s, w, F, P, stiffness: float | None,
                  twist: tuple[np.ndarray, np.ndarray] | None) -> list:
-    """The liner patch's twist support (``liner="patch"``): ½ ∫ K_t φ² dℓ over the contact
-    arcs and P ρ at the pressing tips that roll (:func:`liner_patch`)."""
+    """The liner patch's twist support (``liner="patch"``): ½ ∫ K_t φ_f² dℓ over the contact
+    arcs and P ρ at the pressing tips that roll (:func:`liner_patch`). φ_f is the face's
+    rotation, the section's twist plus the face's anticlastic turn ν η_c κ_op
+    (:func:`~ringsuite.bore.mortar.contact_rotation_operator`; docs/bore.md, "The flat
+    face's residual")."""
     Kt, tips = liner_patch(inst, installed, stiffness, twist, F, P)
     ref = inst.ref
-    phi = point_motion(ref, s, 0.0, 0.0, 0).phi
+    phi = contact_rotation_operator(ref, s)          # the face's: φ + ν η_c κ_op
     terms = [(phi, w * Kt, phi)]
     if np.any(tips):
         ends = np.array([0.0, ref.model.ring.length])
-        tip = point_motion(ref, ends, 0.0, 0.0, 0).phi
+        tip = contact_rotation_operator(ref, ends)
         terms.append((tip, tips, tip))
     return terms
 

@@ -298,11 +298,14 @@ def test_the_liners_patch_in_the_closed_rings_second_order_twist(section, stiffn
     liner load's own twist stiffness per ring, the only term that differs between the liner
     loads (the contact and the other pre-stress terms are the same state's). So
     (1/Φ_patch − 1/Φ_central) / (1/Φ_point − 1/Φ_central) = ΔK_patch/ΔK_point =
-    (K_t − q η_c)/(−q η_c): on a crown 1 − ρ/η_c (K_t = q ρ, any liner, a rigid one too),
-    on a flat face pressed all over 1 − k h_f²/(12 q η_c) (the face keeps its patch while
-    |Φ| h_f/2 ≤ q/k, checked), and on a rigid liner a flat face's twist puts it on an edge:
-    the knife edge, ``patch`` = ``point``. ρ from the polygon's barrel (its ends and
-    crown), η_c the face's outermost point from the shear centre."""
+    (K_t f² − q η_c)/(−q η_c), f the face's rotation per unit Φ (the patch resists the face's
+    rotation φ + c κ_op, the section's anticlastic turn, and a uniform twist of a ring has
+    κ_op = −Φ/R: f = 1 − c/R, c = ``poisson_face_rotation``'s κ_op coefficient): on a crown
+    1 − f² ρ/η_c (K_t = q ρ, any liner, a rigid one too), on a flat face pressed all over
+    1 − f² k h_f²/(12 q η_c) (the face keeps its patch while |Φ| h_f/2 ≤ q/k, checked), and
+    on a rigid liner a flat face's twist puts it on an edge: the knife edge, ``patch`` =
+    ``point``. ρ from the polygon's barrel (its ends and crown), η_c the face's outermost
+    point from the shear centre."""
     from ringsuite.section.geometry import geometric_properties
 
     sec = _crowned_bevel() if section == "crowned" else library_section(section)
@@ -318,18 +321,24 @@ def test_the_liners_patch_in_the_closed_rings_second_order_twist(section, stiffn
         phi[liner] = float(np.mean(r.twist))
     q = float(np.mean(r.line_load))
     assert np.ptp(r.line_load) < 1e-6 * q
+    from ringsuite.beam.strain_operators import poisson_face_rotation
+    from ringsuite.bore.reference import Geometry
+
     eta_c = outer - ring.section.y_alpha
+    c = poisson_face_rotation(ring.section, MAT.nu, eta_c,
+                              Geometry.of(ring).z_contact - ring.section.z_alpha)[2]
+    f2 = (1 - c / ring.radius) ** 2
     ratio = ((1 / phi["patch"] - 1 / phi["central"])
              / (1 / phi["point"] - 1 / phi["central"]))
     h = 1.0717e-3 if section == "crowned" else 1.067e-3
     if section == "crowned":
         s = float(np.max(sec.outer[:, 0]) - sec.outer[np.argmax(sec.outer[:, 1]), 0])
         rho = ((h / 2) ** 2 + s**2) / (2 * s)                          # the barrel's circle
-        assert ratio == pytest.approx(1 - rho / eta_c, rel=1e-6)
+        assert ratio == pytest.approx(1 - f2 * rho / eta_c, rel=1e-6)
         assert abs(phi["patch"]) * rho < h / 2                       # still on the crown
     elif stiffness is not None:
         assert abs(phi["patch"]) * h / 2 <= q / stiffness            # pressed all over
-        assert ratio == pytest.approx(1 - stiffness * h**2 / (12 * q * eta_c), rel=1e-6)
+        assert ratio == pytest.approx(1 - f2 * stiffness * h**2 / (12 * q * eta_c), rel=1e-6)
     else:
         assert phi["patch"] == pytest.approx(phi["point"], rel=1e-12)
     assert abs(phi["point"] / phi["central"] - 1) > 1e-4             # a term to measure

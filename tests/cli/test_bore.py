@@ -40,7 +40,7 @@ def test_the_liner_load_is_the_second_order_twists_and_recorded(capsys):
     """``--liner-load`` (default ``patch``, the in-bore modes' default) reaches the
     second-order twist: the library's eversion load factor for that liner load, recorded as
     ``inputs.liner_load``; on the crowned paper ring the rolling crown's q ρ stiffens the
-    eversion (4.78 against 2.53 for ``central``)."""
+    eversion (4.77 against 2.53 for ``central``)."""
     from ringsuite.bore.bore import Bore
     from ringsuite.bore.install import Installation
     from ringsuite.ring import Ring

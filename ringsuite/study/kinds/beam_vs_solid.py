@@ -90,10 +90,12 @@ PARAMS = {
     "prestress": Param("bool", "", None, "the installed pre-stress and the loads' stiffness "
                        "(in_bore; default true)"),
     "solid_contact": Param("str", "", None, "where the in-bore solid meets the liner (in_bore; "
-                           "default face)", choices=("face", "line")),
+                           "default face; patch: a crown's pressed patch)",
+                           choices=("face", "line", "patch")),
     "liner_load": Param("str", "", None, "the beam's liner load as the section twists (in_bore; "
-                        "default the like-for-like one: patch beside the face, point beside "
-                        "the line; compare --in-bore --liner-load)", choices=IN_BORE_LINER_LOADS),
+                        "default the like-for-like one: patch beside the face and the patch, "
+                        "point beside the line; compare --in-bore --liner-load)",
+                        choices=IN_BORE_LINER_LOADS),
     **{k: Param(p.type, p.unit, p.default, p.doc + " (in_bore)")
        for k, p in BORE_PROFILE_PARAMS.items()},
 }
