@@ -42,6 +42,7 @@ from ringsuite.bore.face import (
 )
 from ringsuite.bore.mortar import contact_operator, contact_rotation_operator
 from ringsuite.bore.prestress import (
+    _memo,
     assemble,
     axial_support_stiffness,
     central_load_terms,
@@ -189,13 +190,26 @@ def _patch_terms(inst, installed, s, w, F, P, stiffness: float | None,
     face's residual")."""
     Kt, tips = liner_patch(inst, installed, stiffness, twist, F, P)
     ref = inst.ref
-    phi = contact_rotation_operator(ref, s)          # the face's: φ + ν η_c κ_op
+    phi = _face_rotation(ref, s)                     # the face's: φ + ν η_c κ_op
     terms = [(phi, w * Kt, phi)]
     if np.any(tips):
         ends = np.array([0.0, ref.model.ring.length])
-        tip = contact_rotation_operator(ref, ends)
+        tip = _face_rotation(ref, ends)
         terms.append((tip, tips, tip))
     return terms
+
+
+def _face_rotation(ref, s: np.ndarray):
+    """:func:`~ringsuite.bore.mortar.contact_rotation_operator`, memoised per discretisation
+    and ``s`` as the other operators of K_σ (:func:`ringsuite.bore.prestress.point_motion`):
+    a new operator each solve made :func:`~ringsuite.bore.prestress.assemble` rebuild its
+    layout (the installed state with the patch 56 ms against 38 ms, bench ring)."""
+    geo, ring = ref.geometry, ref.model.ring
+    sec = ring.section
+    key = ("face rotation", float(ring.material.nu), float(geo.outer), float(geo.z_contact),
+           *(float(getattr(sec, a)) for a in ("area", "Iyy", "Izz", "Iyz", "Iyyy", "Iyyz",
+                                              "Iyzz", "Izzz")))
+    return _memo(ref, s, key, lambda: contact_rotation_operator(ref, s))
 
 
 def liner_patch(inst, installed, stiffness: float | None = None,
