@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 from ringsuite.display import legend_if_several
-from ringsuite.report.figures import floor_line, plot_floored
+from ringsuite.report.figures import floor_line, on_log_grid, plot_floored
 from ringsuite.report.writer import Rendered, markdown_table, register_renderer
 
 
@@ -232,9 +232,10 @@ def solid_figure(store):
             plot_floored(ax2, ts, e_sec[:, m], SOLID_ERROR_FLOOR, marker="o", ms=3,
                          label=f"mode {m + 1}")
     n = np.array([n_arc[arc].min(), n_arc[arc].max()], float)
+    start = on_log_grid(0.5 * e_arc[0].min())    # not on the data's last bits
     for p in (3.0, 4.0):
-        ax1.loglog(n, 0.5 * e_arc[0].min() * (n / n[0]) ** -p, color="0.5", lw=0.8, ls=":")
-        ax1.text(n[1], 0.5 * e_arc[0].min() * (n[1] / n[0]) ** -p, f"p={p:g}", fontsize=7)
+        ax1.loglog(n, start * (n / n[0]) ** -p, color="0.5", lw=0.8, ls=":")
+        ax1.text(n[1], start * (n[1] / n[0]) ** -p, f"p={p:g}", fontsize=7)
     ax1.set_xlabel("arc elements n_arc")
     ax1.set_ylabel("|f/A∞ − 1|")
     ax1.set_title(f"arc series at t = {t_base}", fontsize=9)

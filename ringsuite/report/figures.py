@@ -28,6 +28,16 @@ GRID_PX = 1.0 / 8.0
 #: levels (of the norm's range, linear or in decades), the norm's limits on the same grid.
 GRID_LEVEL = 1.0 / 8.0
 
+#: The attribute of an artist that asks for a coarser grid than :data:`GRID_PX` (in
+#: pixels, :func:`set_resolution`): data whose own machine-to-machine spread is a sizeable
+#: fraction of 1/8 px are drawn on a grid of a pixel, not of 1/8 of one.
+RESOLUTION_ATTR = "_ringsuite_resolution_px"
+
+#: A record of many samples per pixel column is drawn as its smallest and largest value in
+#: each of this many equal bins of its abscissa (:func:`plot_envelope`): the ink of the
+#: dense line (a band), from 2 values a bin instead of ~100 samples.
+ENVELOPE_BINS = 1000
+
 
 def figure_metadata(fmt: str) -> dict:
     """``savefig`` metadata for format ``fmt`` with no version and no date in the file."""
@@ -83,6 +93,58 @@ def floor_line(ax, floor: float, what: str) -> None:
     ax.axhline(floor, color="0.35", lw=0.8, ls="-.", label=f"{what} floor {floor:g} (▽: below it)")
 
 
+# ------------------------------------------------------------ data with a platform spread
+def set_resolution(artist, px: float):
+    """Draw ``artist`` (a line) on a grid of a power of two in data units between ``px``/2
+    and ``px`` pixels instead of :data:`GRID_PX`; returns the artist."""
+    setattr(artist, RESOLUTION_ATTR, float(px))
+    return artist
+
+
+def envelope(x, y, bins: int = ENVELOPE_BINS) -> tuple[np.ndarray, np.ndarray]:
+    """The path through the extremes of ``y`` in ``bins`` equal bins of ``x`` (ascending):
+    per non-empty bin, its centre twice, with the extreme reached first, then the other
+    (min/max decimation: the ink of the dense line, vertices at bin centres, which do not
+    move with the data)."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    edges = np.linspace(x[0], x[-1], bins + 1)
+    idx = np.clip(np.searchsorted(edges, x, side="right") - 1, 0, bins - 1)
+    starts = np.flatnonzero(np.r_[True, idx[1:] != idx[:-1]])
+    lo = np.minimum.reduceat(y, starts)
+    hi = np.maximum.reduceat(y, starts)
+    counts = np.diff(np.r_[starts, y.size])
+    pos = np.arange(y.size)
+    big = np.full(y.size, y.size)
+    first_lo = (np.minimum.reduceat(np.where(y == np.repeat(lo, counts), pos, big), starts)
+                <= np.minimum.reduceat(np.where(y == np.repeat(hi, counts), pos, big), starts))
+    centre = 0.5 * (edges[idx[starts]] + edges[idx[starts] + 1])
+    ys = np.column_stack([np.where(first_lo, lo, hi), np.where(first_lo, hi, lo)]).ravel()
+    return np.repeat(centre, 2), ys
+
+
+def plot_envelope(ax, x, y, *, bins: int = ENVELOPE_BINS, resolution_px: float = 1.0, **kw):
+    """Plot the record ``y`` against ``x`` (``ax.plot`` keywords); with more than 4 samples a
+    bin of ``bins``, as its :func:`envelope` on a grid of ``resolution_px`` pixels
+    (:func:`set_resolution`). For records whose last samples carry a machine-to-machine
+    spread (a long integration's phase): 2 values a bin at 1 px flip a pixel ~800 times
+    less often than ~100 samples a bin at 1/8 px (docs/reproducibility.md). Returns the
+    line."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    if x.size <= 4 * bins:
+        (line,) = ax.plot(x, y, **kw)
+        return line
+    (line,) = ax.plot(*envelope(x, y, bins), **kw)
+    return set_resolution(line, resolution_px)
+
+
+def on_log_grid(value: float, per_decade: int = 4) -> float:
+    """``value`` > 0 rounded down to a grid of ``per_decade`` steps a decade: where a guide
+    (a slope line, a label) is anchored on data, so that it does not move with their last
+    bits (a value within its spread of a step boundary still does)."""
+    k = math.floor(snapped(math.log10(value)) * per_decade)
+    return 10.0 ** (k / per_decade)
+
+
 # ----------------------------------------------------------------------------- the grid
 class _Grid:
     """Rounding of one axis' data coordinates to :data:`GRID_PX` of its pixels."""
@@ -99,6 +161,14 @@ class _Grid:
         span = abs(hi - lo)
         if math.isfinite(span) and span > 0:
             self.step = 2.0 ** math.floor(math.log2(span / pixels * GRID_PX))
+
+    def coarser(self, px: float) -> _Grid:
+        """This grid with its step doubled until it is at least ``px``/2 pixels."""
+        out = _Grid("none", 0, 0, 0)
+        out.log, out.step = self.log, self.step
+        if math.isfinite(self.step) and px > GRID_PX:
+            out.step = self.step * 2.0 ** math.floor(math.log2(px / GRID_PX))
+        return out
 
     def __call__(self, x):
         """``x`` on the grid (the input itself where the axis has none or x is not a
@@ -139,6 +209,9 @@ def _snap_lines(ax, gx: _Grid, gy: _Grid) -> None:
                     id(ax.get_yaxis_transform()): (ident, gy)}
     for line in ax.lines:
         fx, fy = by_transform.get(id(line.get_transform()), (None, None))
+        px = getattr(line, RESOLUTION_ATTR, None)
+        if fx is not None and px is not None:
+            fx, fy = fx.coarser(px), fy.coarser(px)
         if fx is not None:
             x, y = line.get_data(orig=True)
             line.set_data(fx(x), fy(y))
@@ -217,5 +290,6 @@ def snap_figure(fig, dpi: float) -> None:
                     set_(float(lo), float(hi), auto=False)
 
 
-__all__ = ["BELOW_FLOOR_STYLE", "GRID_LEVEL", "GRID_PX", "figure_metadata", "floor_line",
-           "plot_floored", "save_figure", "snap_figure"]
+__all__ = ["BELOW_FLOOR_STYLE", "ENVELOPE_BINS", "GRID_LEVEL", "GRID_PX", "RESOLUTION_ATTR",
+           "envelope", "figure_metadata", "floor_line", "on_log_grid", "plot_envelope",
+           "plot_floored", "save_figure", "set_resolution", "snap_figure"]

@@ -10,6 +10,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from ringsuite.display import MODE_STYLE, display_unit
+from ringsuite.report.figures import plot_envelope
 from ringsuite.report.plot_time import plot_scalogram, plot_time_history
 
 
@@ -160,9 +161,9 @@ def damped_comparison_figures(undamped, damped) -> dict:
     fig2 = Figure(figsize=(10.0, 2.0 + 2.0 * len(names)), layout="constrained")
     axes2 = fig2.subplots(len(names), 1, squeeze=False, sharex=True)[:, 0]
     for ax, name in zip(axes2, names, strict=True):
-        for res, what, lw in ((undamped, "undamped", 0.5), (damped, f"damped, {zeta}", 0.5)):
-            ax.plot(res.arrays["t"].value[::4], factor * res.arrays[name].value[::4], lw=lw,
-                    label=what)   # 2 kHz: 20 points per cycle at 100 Hz
+        for res, what in ((undamped, "undamped"), (damped, f"damped, {zeta}")):
+            plot_envelope(ax, res.arrays["t"].value, factor * res.arrays[name].value, lw=0.5,
+                          label=what)   # its extremes per 1/1000 of the record
         ax.set_ylabel(f"free end, {name} [{shown}]")
         ax.legend(loc="upper left", fontsize=8)
     axes2[-1].set_xlabel("time [s]")

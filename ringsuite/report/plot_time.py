@@ -31,7 +31,7 @@ from ringsuite.display import (
     plain_log_ticks,
 )
 from ringsuite.errors import RingsuiteError
-from ringsuite.report.figures import save_figure
+from ringsuite.report.figures import plot_envelope, save_figure
 
 
 def _interp(x, xp, fp):
@@ -115,11 +115,20 @@ def draw_scalogram(ax, sc, *, title: str = "", excitation_frequency=None, peaks=
     """
     if color_scale not in ("log", "linear"):
         raise RingsuiteError(f"color_scale must be 'log' or 'linear', got {color_scale!r}")
-    magnitude = scale * np.asarray(sc.magnitude)
+    duration = getattr(sc, "duration", None) if duration is None else duration
+    if cone is None and callable(getattr(sc, "cone_of_influence", None)):
+        cone = sc.cone_of_influence(cone_sigmas)
+    elif cone is None:
+        cone = getattr(sc, "cone", None)
+    if duration is None:
+        cone = None
+    magnitude = scale * np.asarray(sc.magnitude, dtype=float)
     top = scale * float(vmax if vmax is not None else np.max(sc.magnitude)) or 1.0
+    if cone is not None:    # not determined there (edge effects, a long run's last bits)
+        magnitude = np.ma.masked_array(magnitude, _in_cone(sc.t, cone))
     norm = LogNorm(vmin=top / dynamic_range, vmax=top) if color_scale == "log" else None
-    mesh = ax.pcolormesh(sc.t, sc.frequencies_hz, np.maximum(magnitude, top / dynamic_range
-                                                             if norm else 0.0),
+    mesh = ax.pcolormesh(sc.t, sc.frequencies_hz, np.ma.maximum(magnitude, top / dynamic_range
+                                                                if norm else 0.0),
                          shading="auto", cmap="viridis", rasterized=True, norm=norm,
                          vmax=None if norm else top)
     ax.set_yscale("log")
@@ -130,16 +139,11 @@ def draw_scalogram(ax, sc, *, title: str = "", excitation_frequency=None, peaks=
         ax.set_title(title)
     f = np.asarray(sc.frequencies_hz, dtype=float)
     ax.set_ylim(f[0], f[-1])
-    duration = getattr(sc, "duration", None) if duration is None else duration
-    if cone is None and callable(getattr(sc, "cone_of_influence", None)):
-        cone = sc.cone_of_influence(cone_sigmas)
-    elif cone is None:
-        cone = getattr(sc, "cone", None)
-    if cone is not None and duration is not None:
+    if cone is not None:
         t_start, t_end = cone
-        kw = dict(facecolor="none", edgecolor="w", hatch="//", lw=0.0, alpha=0.6)
+        kw = dict(facecolor="0.85", edgecolor="0.55", hatch="//", lw=0.0)
         ax.fill_betweenx(f, 0.0, t_start, gid="cone-start",
-                         label=f"cone of influence ({cone_sigmas:g} σ_t)", **kw)
+                         label=f"cone of influence ({cone_sigmas:g} σ_t), not drawn", **kw)
         ax.fill_betweenx(f, t_end, duration, gid="cone-end", **kw)
         ax.set_xlim(0.0, duration)
     if excitation_frequency is not None:
@@ -160,6 +164,14 @@ def draw_scalogram(ax, sc, *, title: str = "", excitation_frequency=None, peaks=
         leg = ax.legend(loc="upper left", fontsize=7, framealpha=0.3, labelcolor="w")
         leg.get_frame().set_facecolor("k")
     return mesh
+
+
+def _in_cone(t, cone) -> np.ndarray:
+    """(frequencies, times) boolean: the scalogram's cells within the cone of influence
+    ``cone`` = (t_start, t_end) per frequency row [s] of times ``t`` [s]."""
+    t = np.asarray(t, dtype=float)[None, :]
+    t_start, t_end = (np.asarray(c, dtype=float)[:, None] for c in cone)
+    return (t < t_start) | (t > t_end)
 
 
 def _mark_peaks(ax, sc, peaks) -> None:
@@ -222,7 +234,7 @@ def plot_time_history(t, signals: Mapping[str, np.ndarray], path=None, *, unit: 
     fig = _figure((8.0, 1.8 + 1.4 * len(signals)))
     axes = np.atleast_1d(fig.subplots(len(signals), 1, sharex=True))
     for ax, (name, x) in zip(axes, signals.items(), strict=True):
-        ax.plot(t, factor * np.asarray(x), lw=0.4)
+        plot_envelope(ax, t, factor * np.asarray(x, dtype=float), lw=0.4)
         ax.set_ylabel(f"{name} [{shown}]")
     axes[-1].set_xlabel("time [s]")
     if secondary is not None:
