@@ -46,8 +46,10 @@ BEAM_ERROR_FLOOR = 1e-6
 
 #: The 3D solid's frequencies are reproducible to ~3e-7 relative (sparse shift-invert on
 #: 18 k DOF, measured between two BLAS/SIMD paths: docs/reproducibility.md, "Figures
-#: across machines"): an error against its reference below this is not determined.
-SOLID_ERROR_FLOOR = 1e-6
+#: across machines"), so an error of one frequency against another (or a Richardson
+#: limit of them) to ~6e-7: above this floor it is determined to better than 6 %; at
+#: 1.2e-6 (the section series' modes 2, 4, 7 at t = 1) it was not.
+SOLID_ERROR_FLOOR = 1e-5
 
 
 def _fmt_beam_err(e: float) -> str:

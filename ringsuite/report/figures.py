@@ -33,10 +33,12 @@ GRID_LEVEL = 1.0 / 8.0
 #: fraction of 1/8 px are drawn on a grid of a pixel, not of 1/8 of one.
 RESOLUTION_ATTR = "_ringsuite_resolution_px"
 
-#: A record of many samples per pixel column is drawn as its smallest and largest value in
-#: each of this many equal bins of its abscissa (:func:`plot_envelope`): the ink of the
-#: dense line (a band), from 2 values a bin instead of ~100 samples.
-ENVELOPE_BINS = 1000
+#: A record of many samples per pixel column is drawn as the band between its smallest and
+#: largest value in each of this many equal bins of its abscissa (:func:`plot_envelope`):
+#: the ink of the dense line. A bin longer than the periods in it has extremes that do not
+#: depend on the phase (to second order): the late response of the 10 s sweep, whose
+#: phase differs between machines, moves them 11 times less at 250 bins than at 1000.
+ENVELOPE_BINS = 250
 
 
 def figure_metadata(fmt: str) -> dict:
@@ -95,46 +97,64 @@ def floor_line(ax, floor: float, what: str) -> None:
 
 # ------------------------------------------------------------ data with a platform spread
 def set_resolution(artist, px: float):
-    """Draw ``artist`` (a line) on a grid of a power of two in data units between ``px``/2
-    and ``px`` pixels instead of :data:`GRID_PX`; returns the artist."""
+    """Draw ``artist`` (a line or a filled area) on a grid of a power of two in data units
+    between ``px``/2 and ``px`` pixels instead of :data:`GRID_PX`; returns the artist."""
     setattr(artist, RESOLUTION_ATTR, float(px))
     return artist
 
 
-def envelope(x, y, bins: int = ENVELOPE_BINS) -> tuple[np.ndarray, np.ndarray]:
-    """The path through the extremes of ``y`` in ``bins`` equal bins of ``x`` (ascending):
-    per non-empty bin, its centre twice, with the extreme reached first, then the other
-    (min/max decimation: the ink of the dense line, vertices at bin centres, which do not
-    move with the data)."""
+def envelope(x, y, bins: int = ENVELOPE_BINS
+             ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(edges, lo, hi, dense, idx) of the record ``y`` against ``x`` (ascending, more samples
+    than ``bins``) cut into ``bins`` bins of equal sample counts (by index: a sample does
+    not change bin with the last bits of ``x``): the bins' edges in ``x`` (``bins`` + 1),
+    the smallest and largest ``y`` in each bin, whether the bin holds an oscillation (``y``
+    crosses the bin's mid-range at least twice: its extremes are the oscillation's, not
+    the bin's ends) and each sample's bin. The extremes move by at most the data's own
+    change; a crossing is counted where ``y`` is steepest, so that another machine's bits
+    (or phase) change the count only if a sample lies within their change of the
+    mid-range (the count of local extrema changed at 1e-12 where two samples were equal)."""
     x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
-    edges = np.linspace(x[0], x[-1], bins + 1)
-    idx = np.clip(np.searchsorted(edges, x, side="right") - 1, 0, bins - 1)
-    starts = np.flatnonzero(np.r_[True, idx[1:] != idx[:-1]])
-    lo = np.minimum.reduceat(y, starts)
-    hi = np.maximum.reduceat(y, starts)
-    counts = np.diff(np.r_[starts, y.size])
-    pos = np.arange(y.size)
-    big = np.full(y.size, y.size)
-    first_lo = (np.minimum.reduceat(np.where(y == np.repeat(lo, counts), pos, big), starts)
-                <= np.minimum.reduceat(np.where(y == np.repeat(hi, counts), pos, big), starts))
-    centre = 0.5 * (edges[idx[starts]] + edges[idx[starts] + 1])
-    ys = np.column_stack([np.where(first_lo, lo, hi), np.where(first_lo, hi, lo)]).ravel()
-    return np.repeat(centre, 2), ys
+    idx = np.arange(y.size) * bins // y.size
+    starts = np.searchsorted(idx, np.arange(bins))
+    edges = np.r_[x[starts], x[-1]]
+    lo, hi = np.minimum.reduceat(y, starts), np.maximum.reduceat(y, starts)
+    above = y >= 0.5 * (lo + hi)[idx]
+    cross = (above[1:] != above[:-1]) & (idx[1:] == idx[:-1])
+    dense = np.bincount(idx[1:], weights=cross, minlength=bins) >= 2
+    return edges, lo, hi, dense, idx
 
 
-def plot_envelope(ax, x, y, *, bins: int = ENVELOPE_BINS, resolution_px: float = 1.0, **kw):
-    """Plot the record ``y`` against ``x`` (``ax.plot`` keywords); with more than 4 samples a
-    bin of ``bins``, as its :func:`envelope` on a grid of ``resolution_px`` pixels
-    (:func:`set_resolution`). For records whose last samples carry a machine-to-machine
-    spread (a long integration's phase): 2 values a bin at 1 px flip a pixel ~800 times
-    less often than ~100 samples a bin at 1/8 px (docs/reproducibility.md). Returns the
-    line."""
+def plot_envelope(ax, x, y, *, bins: int = ENVELOPE_BINS, resolution_px: float = 1.0,
+                  lw: float = 0.4, **kw):
+    """Plot the record ``y`` against ``x`` (``color``, ``label`` and other keywords of
+    ``ax.plot`` / ``fill_between``). With more than 4 samples a bin of ``bins``, the bins
+    of its :func:`envelope` that hold a full oscillation as the band [min, max] (outlined
+    with ``lw``) on a grid of ``resolution_px`` pixels, the others as the line through
+    every k-th sample (32 a bin) on a grid of half that (:func:`set_resolution`). For
+    records whose last samples carry a machine-to-machine spread (a long integration's
+    phase); measured on the 10 s sweep in docs/reproducibility.md. Returns the first
+    artist."""
     x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
     if x.size <= 4 * bins:
-        (line,) = ax.plot(x, y, **kw)
+        (line,) = ax.plot(x, y, lw=lw, **kw)
         return line
-    (line,) = ax.plot(*envelope(x, y, bins), **kw)
-    return set_resolution(line, resolution_px)
+    edges, lo, hi, dense, idx = envelope(x, y, bins)
+    kw.setdefault("color", f"C{len(ax.lines) + len(ax.collections)}")   # as ax.plot would
+    keep = np.arange(0, x.size, max(1, x.size // (32 * bins)))
+    sparse = ~dense[idx[keep]]
+    line = None
+    if sparse.any():
+        (line,) = ax.plot(x[keep], np.where(sparse, y[keep], np.nan), lw=lw, **kw)
+        set_resolution(line, 0.5 * resolution_px)
+        kw.pop("label", None)
+    if dense.any():
+        on = np.r_[dense, dense[-1]]
+        band = ax.fill_between(edges, np.r_[lo, lo[-1]], np.r_[hi, hi[-1]], where=on,
+                               step="post", lw=lw, edgecolor=kw["color"], **kw)
+        set_resolution(band, resolution_px)
+        line = line or band
+    return line
 
 
 def on_log_grid(value: float, per_decade: int = 4) -> float:
@@ -223,10 +243,12 @@ def _snap_lines(ax, gx: _Grid, gy: _Grid) -> None:
             text.xy = tuple(_snap_xy(xy, gx, gy)[0])
 
 
-def _snap_collections(ax, gx: _Grid, gy: _Grid) -> None:
+def _snap_collections(ax, gx0: _Grid, gy0: _Grid) -> None:
     from matplotlib.collections import LineCollection, PolyCollection, QuadMesh
 
     for c in ax.collections:
+        px = getattr(c, RESOLUTION_ATTR, None)
+        gx, gy = (gx0, gy0) if px is None else (gx0.coarser(px), gy0.coarser(px))
         if isinstance(c, QuadMesh):
             if id(c.get_transform()) == id(ax.transData):
                 coords = c.get_coordinates()

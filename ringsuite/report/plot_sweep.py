@@ -11,6 +11,7 @@ import numpy as np
 
 from ringsuite.display import MODE_STYLE, display_unit
 from ringsuite.report.figures import plot_envelope
+from ringsuite.report.numbers import snapped
 from ringsuite.report.plot_time import plot_scalogram, plot_time_history
 
 
@@ -113,7 +114,7 @@ def _h1_figure(a: dict, quiet: set[str] = frozenset()):
     fig = Figure(figsize=(8.0, 4.0), layout="constrained")
     ax = fig.add_subplot()
     f = a["h1_f"]
-    band = (f >= 1.0) & (f <= 100.0)
+    band = (snapped(f) >= 1.0) & (snapped(f) <= 100.0)   # 100 Hz on the grid is in it
     for name in ("axial", "radial"):
         if f"h1_{name}" in a and name not in quiet:
             ax.semilogy(f[band], a[f"h1_{name}"][band], lw=0.9, label=f"|H1| {name}")

@@ -32,6 +32,7 @@ from ringsuite.display import (
 )
 from ringsuite.errors import RingsuiteError
 from ringsuite.report.figures import plot_envelope, save_figure
+from ringsuite.report.numbers import snapped
 
 
 def _interp(x, xp, fp):
@@ -168,9 +169,10 @@ def draw_scalogram(ax, sc, *, title: str = "", excitation_frequency=None, peaks=
 
 def _in_cone(t, cone) -> np.ndarray:
     """(frequencies, times) boolean: the scalogram's cells within the cone of influence
-    ``cone`` = (t_start, t_end) per frequency row [s] of times ``t`` [s]."""
-    t = np.asarray(t, dtype=float)[None, :]
-    t_start, t_end = (np.asarray(c, dtype=float)[:, None] for c in cone)
+    ``cone`` = (t_start, t_end) per frequency row [s] of times ``t`` [s], compared at 10
+    significant digits (an edge on a cell's time goes one way everywhere)."""
+    t = snapped(np.asarray(t, dtype=float))[None, :]
+    t_start, t_end = (snapped(np.asarray(c, dtype=float))[:, None] for c in cone)
     return (t < t_start) | (t > t_end)
 
 

@@ -9,6 +9,17 @@ and every value below a figure's stated floor moved within it; the PNG files mus
 same bytes. Before the fixed grid, the floors and the oriented shapes, the mode figure
 (flipped signs) and the convergence figure (round-off errors drawn as values, the axis
 rescaled) differed.
+
+Where a family's data carry a larger spread than 1e-12, measured between this machine and
+an emulated other CPU (docs/reproducibility.md, "Figures across machines"), its store is
+moved by that spread too (:data:`SPREADS`): a sweep's scalograms by 1.3e-6 of their top in
+the record's last tenth (measured on the 10 s sweep; 8e-8 before it, not covered), its
+free-end responses by up to 6.4e-6 of their largest value, growing with time (the phase
+of the frequencies' 1e-8 spread, measured), the 3D solid's section-series frequencies
+whose error is below 1e-5 by the measured 6e-7 of a ratio. Not covered
+(docs/reproducibility.md): the solid's arc errors, whose measured spread (5e-7 of the
+Richardson limit of mode 1) is up to 0.27 px on the figure, and the scalograms' 8e-8
+outside the cone of influence.
 """
 
 from __future__ import annotations
@@ -22,8 +33,9 @@ import pytest
 from ringsuite import perturb
 from ringsuite.report.convergence import BEAM_ERROR_FLOOR
 from ringsuite.report.figures import save_figure
+from ringsuite.report.plot_sweep import damped_comparison_figures, sweep_figures
 from ringsuite.report.writer import render_study
-from ringsuite.study.case_result import CaseResult
+from ringsuite.study.case_result import CaseResult, Table
 from ringsuite.study.store import open_study
 from tests.report.test_digits import (
     _case,
@@ -56,13 +68,129 @@ def convergence_store(path):
     return _write(path, "convergence", ("beam_convergence",), cases, "convergence")
 
 
+def solid_convergence_store(path):
+    """A 3D solid convergence study like the report's: arc errors 1e-2 .. 1e-4, section
+    series errors of three modes at 1.2e-6 .. 3.8e-6 (not determined: the measured spread
+    of a frequency ratio is 6e-7)."""
+    f_inf = np.array([80.34, 168.0, 218.4, 377.0])
+    n_arc = np.array([40, 60, 80, 100, 20, 20, 20])
+    e = np.array([[1.3e-3, 3.5e-3, 2.6e-3, 3.7e-3], [4.3e-4, 7.1e-4, 8.3e-4, 7.6e-4],
+                  [1.8e-4, 2.3e-4, 3.5e-4, 2.5e-4], [9.3e-5, 9.5e-5, 1.8e-4, 1.0e-4]])
+    sec = np.array([[8.2e-3, 1.19e-6, 4.5e-3, 3.8e-6], [5.6e-4, 1.2e-7, 3.0e-4, 2.3e-6],
+                    [0.0, 0.0, 0.0, 0.0]])
+    s3 = f_inf * 1.0003
+    freqs = np.vstack([f_inf * (1 + e), s3 * (1 + sec)])
+    ref = f_inf + (s3 - freqs[5])
+    res = CaseResult(
+        attrs={"n_arc_for_0.1pct": (60, "1"), "arc_order_min": (3.1, "1"),
+               "arc_order_max": (3.4, "1")},
+        arrays={"series": (np.array(["arc"] * 4 + ["section"] * 3), ""),
+                "n_arc": (n_arc, "1"), "n_thick": (np.array([2, 2, 2, 2, 1, 2, 3]), "1"),
+                "n_dof": (np.array([18225, 27225, 36225, 45225, 3321, 9225, 18081]), "1"),
+                "frequencies": (freqs, "Hz"), "errors": (np.abs(freqs / ref - 1), "1"),
+                "reference": (ref, "Hz"), "arc_order": (np.array([3.2, 3.3, 3.1, 3.4]), "1")})
+    case = _case("solid-rectangle", "solid_convergence",
+                 {"section": "paper_rectangle", "R": 0.0445, "gap": 0.01, "bc": "free-free",
+                  "base_thick": 2, "base_arc": 20}, res)
+    return _write(path, "convergence", ("solid_convergence",), [case], "convergence")
+
+
+def _sweep(zeta: float) -> CaseResult:
+    """A 10 s sweep 1 -> 41 Hz at 2 kHz past modes at 28 and 36 Hz (free-end records,
+    stored scalograms with their cone of influence, H1), undamped or with modal damping
+    ``zeta``."""
+    t = np.arange(20000) / 2000.0
+    phase = 2 * np.pi * (t + 2.0 * t**2)
+    after = {t0: np.clip(t - t0, 0, None) for t0 in (6.75, 8.75)}
+    ring = sum(a * np.sin(2 * np.pi * f * t) * after[t0] ** 0.5
+               * np.exp(-zeta * 2 * np.pi * f * after[t0])
+               for a, f, t0 in ((1e-4, 28.0, 6.75), (4e-5, 36.0, 8.75)))
+    st = np.linspace(0.0, 10.0, 400, endpoint=False)
+    sf = np.geomspace(1.0, 60.0, 60)
+    mag = 1e-4 * np.exp(-0.5 * (np.log(sf[:, None] / (1 + 4 * st[None, :])) / 0.1) ** 2) \
+        + sum(a * np.exp(-0.5 * (np.log(sf / f)[:, None] / 0.05) ** 2) * (st[None, :] > t0)
+              for a, f, t0 in ((8e-5, 28.0, 6.75), (3e-5, 36.0, 8.75)))
+    width = np.clip(12.0 / sf, 1.01, 3.0)      # the last tenth is inside the cone
+    rows = Table.from_columns([("frequency", np.array([28.0, 36.0]), "Hz"),
+                               ("direction", ["axial", "axial"], ""),
+                               ("kind", ["mode", "mode"], "")])
+    h1_f = np.linspace(0.0, 100.0, 201)
+    return CaseResult(
+        attrs={"sweep_rate": (4.0, "Hz/s"), "scalogram_n_cycles": (12.0, "1"),
+               "scalogram_duration": (10.0, "s"), "damping": (f"zeta={zeta}", "")},
+        arrays={"t": (t, "s"), "excitation": (1e-4 * np.sin(phase), "m"),
+                "axial": (1e-5 * np.sin(phase) + ring, "m"),
+                "radial": (0.3 * ring + 2e-6 * np.cos(phase), "m"),
+                "swept_band": (np.array([1.0, 41.0]), "Hz"),
+                "natural_frequencies": (np.array([28.0, 36.0]), "Hz"),
+                "scalogram_t": (st, "s"), "scalogram_f": (sf, "Hz"),
+                "scalogram_axial": (mag, "m"), "scalogram_radial": (0.3 * mag, "m"),
+                "scalogram_cone_start": (width, "s"), "scalogram_cone_end": (10.0 - width, "s"),
+                "h1_f": (h1_f, "Hz"), "h1_axial": (1.0 + h1_f ** 0.5, "1"),
+                "h1_radial": (0.5 + h1_f ** 0.5, "1")},
+        tables={"response_frequencies": rows})
+
+
+def sweep_store(path):
+    """An undamped sweep and its damped twin (Table 5's figures, drawn by
+    :func:`sweep_figures` and :func:`damped_comparison_figures`)."""
+    cases = [_case(cid, "ring_sweep", {"damping": d}, _sweep(z))
+             for cid, d, z in (("sweep-u", "none", 0.0), ("sweep-d", "zeta=0.01", 0.01))]
+    return _write(path, "table5", ("ring_sweep",), cases)
+
+
 BUILDERS = (free_shape_store, table1_store, in_bore_store, conformability_store,
-            sections_store, convergence_store)
+            sections_store, convergence_store, solid_convergence_store, sweep_store)
+
+
+#: A sweep's free-end responses' spread at the record's end, relative to their largest value.
+RESPONSE_SPREAD = 6.4e-6
+
+
+def _late(a, top: float, share: float) -> np.ndarray:
+    """The change of a record ``a`` (uniformly sampled) whose frequencies are all another
+    machine's, 1 + κ times these: a(t (1 + κ)) − a(t) ≈ κ t ȧ(t), a phase drift growing
+    with time; κ such that its largest value is ``share`` · ``top``."""
+    drift = np.arange(a.size) * np.gradient(a)
+    return share * top * drift / np.max(np.abs(drift))
+
+
+def _scalogram_spread(a) -> np.ndarray:
+    """1.3e-6 of the top in the record's last tenth (measured: 95 % of the expected colour
+    flips of the 10 s sweep's axial scalogram are there, inside the cone of influence)."""
+    top = float(np.max(np.abs(a)))
+    late = np.arange(a.shape[-1]) >= 0.9 * a.shape[-1]
+    s = perturb.fixed_signs("scalogram", a.size).reshape(a.shape)
+    return a + top * np.where(late, 1.3e-6, 0.0) * s
+
+
+def _below_floor_moved(f) -> np.ndarray:
+    """A solid convergence store's frequencies (7 x m: 4 arc, then t = 1, 2, 3) with each
+    t = 1 frequency whose error against t = 3 is below 1e-5 moved by the measured 6e-7 of
+    a ratio of two solid frequencies (1.19e-6 becomes 1.79e-6: drawn as values at a floor
+    of 1e-6, the figure differed)."""
+    if f.shape[0] != 7:
+        return f
+    out = f.copy()
+    low = np.abs(f[4] / f[6] - 1.0) < 1e-5
+    out[4] = np.where(low, f[4] * (1.0 + 6e-7), f[4])
+    return out
+
+
+#: Per store (its name), dataset leaf -> the measured spread of another machine beyond
+#: 1e-12 (module docstring).
+SPREADS = {
+    "convergence": {"frequencies": lambda a: _below_floor_moved(a)},
+    "table5": {"axial": lambda a: a + _late(a, float(np.max(np.abs(a))), RESPONSE_SPREAD),
+               "radial": lambda a: a + _late(a, float(np.max(np.abs(a))), RESPONSE_SPREAD),
+               "scalogram_axial": _scalogram_spread, "scalogram_radial": _scalogram_spread},
+}
 
 
 def _another_machine(path, monkeypatch) -> None:
     """Rewrite the store at ``path`` as another machine might have written it."""
     monkeypatch.setenv(perturb.ENV, EPS)
+    spreads = SPREADS.get(path.stem, {})
 
     def visit(name, obj):
         for key, val in obj.attrs.items():
@@ -77,6 +205,8 @@ def _another_machine(path, monkeypatch) -> None:
             a[1::2] *= -1.0                           # another sign from the eigensolver
         if leaf == "errors":
             a = np.where(a < BEAM_ERROR_FLOOR, 0.37 * a, a)   # round-off moves anywhere
+        if leaf in spreads and obj.ndim >= 1 and obj.shape[0] > 1:
+            a = spreads[leaf](a)
         obj[...] = a
 
     with h5py.File(path, "r+") as f:
@@ -84,9 +214,17 @@ def _another_machine(path, monkeypatch) -> None:
     monkeypatch.delenv(perturb.ENV)
 
 
+def _figures(store) -> dict:
+    """The figures of ``store``: its renderers', or a sweep store's from its two cases."""
+    if store.name == "table5":
+        u, d = (store.cases[c].result for c in ("sweep-u", "sweep-d"))
+        return {**sweep_figures(u), **damped_comparison_figures(u, d)}
+    return {stem: fig for r in render_study(store) for stem, fig in r.figures.items()}
+
+
 def _pngs(store, out) -> dict[str, bytes]:
     out.mkdir()
-    figs = {stem: fig for r in render_study(store) for stem, fig in r.figures.items()}
+    figs = _figures(store)
     return {stem: save_figure(fig, out / f"{stem}.png", dpi=110).read_bytes()
             for stem, fig in figs.items()}
 
