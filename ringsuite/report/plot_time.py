@@ -17,6 +17,7 @@ from collections.abc import Callable, Mapping
 from pathlib import Path
 
 import numpy as np
+from matplotlib import colormaps
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.colors import LogNorm
 from matplotlib.figure import Figure
@@ -33,6 +34,13 @@ from ringsuite.display import (
 from ringsuite.errors import RingsuiteError
 from ringsuite.report.figures import plot_envelope, save_figure
 from ringsuite.report.numbers import snapped
+
+#: Colour levels of a scalogram's |W| (viridis in this many steps over its range, 3 decades
+#: by default: a level is 1/10.7 decade, 24 % in |W|). A cell's colour flips between machines
+#: with a probability of its spread over a level's width: measured on the 10 s sweep, the
+#: expected flips outside the cone of influence were 0.34 + 0.10 (axial, radial) at 256
+#: levels, 0.04 + 0.01 at 32 (docs/reproducibility.md).
+SCALOGRAM_LEVELS = 32
 
 
 def _interp(x, xp, fp):
@@ -130,7 +138,8 @@ def draw_scalogram(ax, sc, *, title: str = "", excitation_frequency=None, peaks=
     norm = LogNorm(vmin=top / dynamic_range, vmax=top) if color_scale == "log" else None
     mesh = ax.pcolormesh(sc.t, sc.frequencies_hz, np.ma.maximum(magnitude, top / dynamic_range
                                                                 if norm else 0.0),
-                         shading="auto", cmap="viridis", rasterized=True, norm=norm,
+                         shading="auto", cmap=colormaps["viridis"].resampled(SCALOGRAM_LEVELS),
+                         rasterized=True, norm=norm,
                          vmax=None if norm else top)
     ax.set_yscale("log")
     plain_log_ticks(ax.yaxis)               # 1, 2, 5, 10, 20 Hz: not 10⁰, 10¹
