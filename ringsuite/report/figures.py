@@ -133,27 +133,23 @@ def plot_envelope(ax, x, y, *, bins: int = ENVELOPE_BINS, resolution_px: float =
     with ``lw``) on a grid of ``resolution_px`` pixels, the others as the line through
     every k-th sample (32 a bin) on a grid of half that (:func:`set_resolution`). For
     records whose last samples carry a machine-to-machine spread (a long integration's
-    phase); measured on the 10 s sweep in docs/reproducibility.md. Returns the first
-    artist."""
+    phase); measured on the 10 s sweep in docs/reproducibility.md. Returns the line (its
+    colour and label are the record's)."""
     x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
     if x.size <= 4 * bins:
         (line,) = ax.plot(x, y, lw=lw, **kw)
         return line
     edges, lo, hi, dense, idx = envelope(x, y, bins)
-    kw.setdefault("color", f"C{len(ax.lines) + len(ax.collections)}")   # as ax.plot would
     keep = np.arange(0, x.size, max(1, x.size // (32 * bins)))
-    sparse = ~dense[idx[keep]]
-    line = None
-    if sparse.any():
-        (line,) = ax.plot(x[keep], np.where(sparse, y[keep], np.nan), lw=lw, **kw)
-        set_resolution(line, 0.5 * resolution_px)
-        kw.pop("label", None)
+    sparse = ~dense[idx[keep]]     # the line (all NaN without sparse bins) takes the colour
+    (line,) = ax.plot(x[keep], np.where(sparse, y[keep], np.nan), lw=lw, **kw)
+    set_resolution(line, 0.5 * resolution_px)
     if dense.any():
         on = np.r_[dense, dense[-1]]
+        kw = {k: v for k, v in kw.items() if k not in ("label", "color", "c")}
         band = ax.fill_between(edges, np.r_[lo, lo[-1]], np.r_[hi, hi[-1]], where=on,
-                               step="post", lw=lw, edgecolor=kw["color"], **kw)
+                               step="post", lw=lw, color=line.get_color(), **kw)
         set_resolution(band, resolution_px)
-        line = line or band
     return line
 
 

@@ -299,3 +299,23 @@ def test_a_constant_curve_gets_the_same_axis_from_any_round_off(tmp_path):
         assert lo < 3.0 < hi
         out.append((tmp_path / f"flat{noise}.png").read_bytes())
     assert out[0] == out[1]
+
+
+def test_the_envelope_is_the_records_extremes_and_a_slow_record_stays_a_line():
+    """A 50 Hz sine of amplitude 2 sampled at 8 kHz over 10 s, 250 bins of 40 ms: each bin
+    holds two cycles, so its band is [-2, 2] to the sampling's (1 − cos(π/160)) and every
+    bin is dense; a 0.05 Hz sine (half a cycle in the record) has no dense bin, and the
+    extremes of a bin are its samples' (an independent min/max)."""
+    from ringsuite.report.figures import envelope
+
+    t = np.arange(80000) / 8000.0
+    edges, lo, hi, dense, idx = envelope(t, 2.0 * np.sin(2 * np.pi * 50.0 * t), 250)
+    assert edges.size == 251 and edges[0] == 0.0 and edges[-1] == t[-1]
+    assert dense.all()
+    np.testing.assert_allclose(hi, 2.0, rtol=2e-4)
+    np.testing.assert_allclose(lo, -2.0, rtol=2e-4)
+    slow = np.sin(2 * np.pi * 0.05 * t)
+    _, lo, hi, dense, idx = envelope(t, slow, 250)
+    assert not dense.any()
+    k = 77
+    assert lo[k] == slow[idx == k].min() and hi[k] == slow[idx == k].max()
