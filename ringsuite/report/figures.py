@@ -28,6 +28,18 @@ GRID_PX = 1.0 / 8.0
 #: levels (of the norm's range, linear or in decades), the norm's limits on the same grid.
 GRID_LEVEL = 1.0 / 8.0
 
+#: The attribute of an artist that asks for a coarser grid than :data:`GRID_PX` (in
+#: pixels, :func:`set_resolution`): data whose own machine-to-machine spread is a sizeable
+#: fraction of 1/8 px are drawn on a grid of a pixel, not of 1/8 of one.
+RESOLUTION_ATTR = "_ringsuite_resolution_px"
+
+#: A record of many samples per pixel column is drawn as the band between its smallest and
+#: largest value in each of this many equal bins of its abscissa (:func:`plot_envelope`):
+#: the ink of the dense line. A bin longer than the periods in it has extremes that do not
+#: depend on the phase (to second order): the late response of the 10 s sweep, whose
+#: phase differs between machines, moves them 11 times less at 250 bins than at 1000.
+ENVELOPE_BINS = 250
+
 
 def figure_metadata(fmt: str) -> dict:
     """``savefig`` metadata for format ``fmt`` with no version and no date in the file."""
@@ -83,6 +95,72 @@ def floor_line(ax, floor: float, what: str) -> None:
     ax.axhline(floor, color="0.35", lw=0.8, ls="-.", label=f"{what} floor {floor:g} (▽: below it)")
 
 
+# ------------------------------------------------------------ data with a platform spread
+def set_resolution(artist, px: float):
+    """Draw ``artist`` (a line or a filled area) on a grid of a power of two in data units
+    between ``px``/2 and ``px`` pixels instead of :data:`GRID_PX`; returns the artist."""
+    setattr(artist, RESOLUTION_ATTR, float(px))
+    return artist
+
+
+def envelope(x, y, bins: int = ENVELOPE_BINS
+             ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(edges, lo, hi, dense, idx) of the record ``y`` against ``x`` (ascending, more samples
+    than ``bins``) cut into ``bins`` bins of equal sample counts (by index: a sample does
+    not change bin with the last bits of ``x``): the bins' edges in ``x`` (``bins`` + 1),
+    the smallest and largest ``y`` in each bin, whether the bin holds an oscillation (``y``
+    crosses the bin's mid-range at least twice: its extremes are the oscillation's, not
+    the bin's ends) and each sample's bin. The extremes move by at most the data's own
+    change; a crossing is counted where ``y`` is steepest, so that another machine's bits
+    (or phase) change the count only if a sample lies within their change of the
+    mid-range (the count of local extrema changed at 1e-12 where two samples were equal)."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    idx = np.arange(y.size) * bins // y.size
+    starts = np.searchsorted(idx, np.arange(bins))
+    edges = np.r_[x[starts], x[-1]]
+    lo, hi = np.minimum.reduceat(y, starts), np.maximum.reduceat(y, starts)
+    above = y >= 0.5 * (lo + hi)[idx]
+    cross = (above[1:] != above[:-1]) & (idx[1:] == idx[:-1])
+    dense = np.bincount(idx[1:], weights=cross, minlength=bins) >= 2
+    return edges, lo, hi, dense, idx
+
+
+def plot_envelope(ax, x, y, *, bins: int = ENVELOPE_BINS, resolution_px: float = 1.0,
+                  lw: float = 0.4, **kw):
+    """Plot the record ``y`` against ``x`` (``color``, ``label`` and other keywords of
+    ``ax.plot`` / ``fill_between``). With more than 4 samples a bin of ``bins``, the bins
+    of its :func:`envelope` that hold a full oscillation as the band [min, max] (outlined
+    with ``lw``) on a grid of ``resolution_px`` pixels, the others as the line through
+    every k-th sample (32 a bin) on a grid of half that (:func:`set_resolution`). For
+    records whose last samples carry a machine-to-machine spread (a long integration's
+    phase); measured on the 10 s sweep in docs/reproducibility.md. Returns the line (its
+    colour and label are the record's)."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    if x.size <= 4 * bins:
+        (line,) = ax.plot(x, y, lw=lw, **kw)
+        return line
+    edges, lo, hi, dense, idx = envelope(x, y, bins)
+    keep = np.arange(0, x.size, max(1, x.size // (32 * bins)))
+    sparse = ~dense[idx[keep]]     # the line (all NaN without sparse bins) takes the colour
+    (line,) = ax.plot(x[keep], np.where(sparse, y[keep], np.nan), lw=lw, **kw)
+    set_resolution(line, 0.5 * resolution_px)
+    if dense.any():
+        on = np.r_[dense, dense[-1]]
+        kw = {k: v for k, v in kw.items() if k not in ("label", "color", "c")}
+        band = ax.fill_between(edges, np.r_[lo, lo[-1]], np.r_[hi, hi[-1]], where=on,
+                               step="post", lw=lw, color=line.get_color(), **kw)
+        set_resolution(band, resolution_px)
+    return line
+
+
+def on_log_grid(value: float, per_decade: int = 4) -> float:
+    """``value`` > 0 rounded down to a grid of ``per_decade`` steps a decade: where a guide
+    (a slope line, a label) is anchored on data, so that it does not move with their last
+    bits (a value within its spread of a step boundary still does)."""
+    k = math.floor(snapped(math.log10(value)) * per_decade)
+    return 10.0 ** (k / per_decade)
+
+
 # ----------------------------------------------------------------------------- the grid
 class _Grid:
     """Rounding of one axis' data coordinates to :data:`GRID_PX` of its pixels."""
@@ -99,6 +177,14 @@ class _Grid:
         span = abs(hi - lo)
         if math.isfinite(span) and span > 0:
             self.step = 2.0 ** math.floor(math.log2(span / pixels * GRID_PX))
+
+    def coarser(self, px: float) -> _Grid:
+        """This grid with its step doubled until it is at least ``px``/2 pixels."""
+        out = _Grid("none", 0, 0, 0)
+        out.log, out.step = self.log, self.step
+        if math.isfinite(self.step) and px > GRID_PX:
+            out.step = self.step * 2.0 ** math.floor(math.log2(px / GRID_PX))
+        return out
 
     def __call__(self, x):
         """``x`` on the grid (the input itself where the axis has none or x is not a
@@ -139,6 +225,9 @@ def _snap_lines(ax, gx: _Grid, gy: _Grid) -> None:
                     id(ax.get_yaxis_transform()): (ident, gy)}
     for line in ax.lines:
         fx, fy = by_transform.get(id(line.get_transform()), (None, None))
+        px = getattr(line, RESOLUTION_ATTR, None)
+        if fx is not None and px is not None:
+            fx, fy = fx.coarser(px), fy.coarser(px)
         if fx is not None:
             x, y = line.get_data(orig=True)
             line.set_data(fx(x), fy(y))
@@ -150,10 +239,12 @@ def _snap_lines(ax, gx: _Grid, gy: _Grid) -> None:
             text.xy = tuple(_snap_xy(xy, gx, gy)[0])
 
 
-def _snap_collections(ax, gx: _Grid, gy: _Grid) -> None:
+def _snap_collections(ax, gx0: _Grid, gy0: _Grid) -> None:
     from matplotlib.collections import LineCollection, PolyCollection, QuadMesh
 
     for c in ax.collections:
+        px = getattr(c, RESOLUTION_ATTR, None)
+        gx, gy = (gx0, gy0) if px is None else (gx0.coarser(px), gy0.coarser(px))
         if isinstance(c, QuadMesh):
             if id(c.get_transform()) == id(ax.transData):
                 coords = c.get_coordinates()
@@ -217,5 +308,6 @@ def snap_figure(fig, dpi: float) -> None:
                     set_(float(lo), float(hi), auto=False)
 
 
-__all__ = ["BELOW_FLOOR_STYLE", "GRID_LEVEL", "GRID_PX", "figure_metadata", "floor_line",
-           "plot_floored", "save_figure", "snap_figure"]
+__all__ = ["BELOW_FLOOR_STYLE", "ENVELOPE_BINS", "GRID_LEVEL", "GRID_PX", "RESOLUTION_ATTR",
+           "envelope", "figure_metadata", "floor_line", "on_log_grid", "plot_envelope",
+           "plot_floored", "save_figure", "set_resolution", "snap_figure"]

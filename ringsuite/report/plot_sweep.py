@@ -10,6 +10,8 @@ from types import SimpleNamespace
 import numpy as np
 
 from ringsuite.display import MODE_STYLE, display_unit
+from ringsuite.report.figures import plot_envelope
+from ringsuite.report.numbers import snapped
 from ringsuite.report.plot_time import plot_scalogram, plot_time_history
 
 
@@ -112,7 +114,7 @@ def _h1_figure(a: dict, quiet: set[str] = frozenset()):
     fig = Figure(figsize=(8.0, 4.0), layout="constrained")
     ax = fig.add_subplot()
     f = a["h1_f"]
-    band = (f >= 1.0) & (f <= 100.0)
+    band = (snapped(f) >= 1.0) & (snapped(f) <= 100.0)   # 100 Hz on the grid is in it
     for name in ("axial", "radial"):
         if f"h1_{name}" in a and name not in quiet:
             ax.semilogy(f[band], a[f"h1_{name}"][band], lw=0.9, label=f"|H1| {name}")
@@ -160,9 +162,9 @@ def damped_comparison_figures(undamped, damped) -> dict:
     fig2 = Figure(figsize=(10.0, 2.0 + 2.0 * len(names)), layout="constrained")
     axes2 = fig2.subplots(len(names), 1, squeeze=False, sharex=True)[:, 0]
     for ax, name in zip(axes2, names, strict=True):
-        for res, what, lw in ((undamped, "undamped", 0.5), (damped, f"damped, {zeta}", 0.5)):
-            ax.plot(res.arrays["t"].value[::4], factor * res.arrays[name].value[::4], lw=lw,
-                    label=what)   # 2 kHz: 20 points per cycle at 100 Hz
+        for res, what in ((undamped, "undamped"), (damped, f"damped, {zeta}")):
+            plot_envelope(ax, res.arrays["t"].value, factor * res.arrays[name].value, lw=0.5,
+                          label=what)   # its extremes per 1/1000 of the record
         ax.set_ylabel(f"free end, {name} [{shown}]")
         ax.legend(loc="upper left", fontsize=8)
     axes2[-1].set_xlabel("time [s]")

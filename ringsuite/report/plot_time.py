@@ -17,6 +17,7 @@ from collections.abc import Callable, Mapping
 from pathlib import Path
 
 import numpy as np
+from matplotlib import colormaps
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.colors import LogNorm
 from matplotlib.figure import Figure
@@ -31,7 +32,15 @@ from ringsuite.display import (
     plain_log_ticks,
 )
 from ringsuite.errors import RingsuiteError
-from ringsuite.report.figures import save_figure
+from ringsuite.report.figures import plot_envelope, save_figure
+from ringsuite.report.numbers import snapped
+
+#: Colour levels of a scalogram's |W| (viridis in this many steps over its range, 3 decades
+#: by default: a level is 1/10.7 decade, 24 % in |W|). A cell's colour flips between machines
+#: with a probability of its spread over a level's width: measured on the 10 s sweep, the
+#: expected flips outside the cone of influence were 0.34 + 0.10 (axial, radial) at 256
+#: levels, 0.04 + 0.01 at 32 (docs/reproducibility.md).
+SCALOGRAM_LEVELS = 32
 
 
 def _interp(x, xp, fp):
@@ -115,12 +124,22 @@ def draw_scalogram(ax, sc, *, title: str = "", excitation_frequency=None, peaks=
     """
     if color_scale not in ("log", "linear"):
         raise RingsuiteError(f"color_scale must be 'log' or 'linear', got {color_scale!r}")
-    magnitude = scale * np.asarray(sc.magnitude)
+    duration = getattr(sc, "duration", None) if duration is None else duration
+    if cone is None and callable(getattr(sc, "cone_of_influence", None)):
+        cone = sc.cone_of_influence(cone_sigmas)
+    elif cone is None:
+        cone = getattr(sc, "cone", None)
+    if duration is None:
+        cone = None
+    magnitude = scale * np.asarray(sc.magnitude, dtype=float)
     top = scale * float(vmax if vmax is not None else np.max(sc.magnitude)) or 1.0
+    if cone is not None:    # not determined there (edge effects, a long run's last bits)
+        magnitude = np.ma.masked_array(magnitude, _in_cone(sc.t, cone))
     norm = LogNorm(vmin=top / dynamic_range, vmax=top) if color_scale == "log" else None
-    mesh = ax.pcolormesh(sc.t, sc.frequencies_hz, np.maximum(magnitude, top / dynamic_range
-                                                             if norm else 0.0),
-                         shading="auto", cmap="viridis", rasterized=True, norm=norm,
+    mesh = ax.pcolormesh(sc.t, sc.frequencies_hz, np.ma.maximum(magnitude, top / dynamic_range
+                                                                if norm else 0.0),
+                         shading="auto", cmap=colormaps["viridis"].resampled(SCALOGRAM_LEVELS),
+                         rasterized=True, norm=norm,
                          vmax=None if norm else top)
     ax.set_yscale("log")
     plain_log_ticks(ax.yaxis)               # 1, 2, 5, 10, 20 Hz: not 10⁰, 10¹
@@ -130,16 +149,11 @@ def draw_scalogram(ax, sc, *, title: str = "", excitation_frequency=None, peaks=
         ax.set_title(title)
     f = np.asarray(sc.frequencies_hz, dtype=float)
     ax.set_ylim(f[0], f[-1])
-    duration = getattr(sc, "duration", None) if duration is None else duration
-    if cone is None and callable(getattr(sc, "cone_of_influence", None)):
-        cone = sc.cone_of_influence(cone_sigmas)
-    elif cone is None:
-        cone = getattr(sc, "cone", None)
-    if cone is not None and duration is not None:
+    if cone is not None:
         t_start, t_end = cone
-        kw = dict(facecolor="none", edgecolor="w", hatch="//", lw=0.0, alpha=0.6)
+        kw = dict(facecolor="0.85", edgecolor="0.55", hatch="//", lw=0.0)
         ax.fill_betweenx(f, 0.0, t_start, gid="cone-start",
-                         label=f"cone of influence ({cone_sigmas:g} σ_t)", **kw)
+                         label=f"cone of influence ({cone_sigmas:g} σ_t), not drawn", **kw)
         ax.fill_betweenx(f, t_end, duration, gid="cone-end", **kw)
         ax.set_xlim(0.0, duration)
     if excitation_frequency is not None:
@@ -160,6 +174,15 @@ def draw_scalogram(ax, sc, *, title: str = "", excitation_frequency=None, peaks=
         leg = ax.legend(loc="upper left", fontsize=7, framealpha=0.3, labelcolor="w")
         leg.get_frame().set_facecolor("k")
     return mesh
+
+
+def _in_cone(t, cone) -> np.ndarray:
+    """(frequencies, times) boolean: the scalogram's cells within the cone of influence
+    ``cone`` = (t_start, t_end) per frequency row [s] of times ``t`` [s], compared at 10
+    significant digits (an edge on a cell's time goes one way everywhere)."""
+    t = snapped(np.asarray(t, dtype=float))[None, :]
+    t_start, t_end = (snapped(np.asarray(c, dtype=float))[:, None] for c in cone)
+    return (t < t_start) | (t > t_end)
 
 
 def _mark_peaks(ax, sc, peaks) -> None:
@@ -222,7 +245,7 @@ def plot_time_history(t, signals: Mapping[str, np.ndarray], path=None, *, unit: 
     fig = _figure((8.0, 1.8 + 1.4 * len(signals)))
     axes = np.atleast_1d(fig.subplots(len(signals), 1, sharex=True))
     for ax, (name, x) in zip(axes, signals.items(), strict=True):
-        ax.plot(t, factor * np.asarray(x), lw=0.4)
+        plot_envelope(ax, t, factor * np.asarray(x, dtype=float), lw=0.4)
         ax.set_ylabel(f"{name} [{shown}]")
     axes[-1].set_xlabel("time [s]")
     if secondary is not None:
