@@ -322,12 +322,33 @@ def in_bore_modes(inst, installed, n_modes: int = 10, stiffness: float | None = 
         raise
 
 
+#: Above this many DOF the instability check's lowest eigenvalues come from a sparse
+#: shift-invert solve, not a dense one (16 n² bytes: 64 MB at 2 000 DOF).
+UNSTABLE_DENSE_LIMIT = 2000
+
+
+def lowest_eigenvalues(K, M, k: int, shift: float) -> np.ndarray:
+    """The ``k`` lowest ω² [rad²/s²] of an indefinite sparse pencil (K, M): dense up to
+    :data:`UNSTABLE_DENSE_LIMIT` DOF, else shift-invert Lanczos about σ = −``shift``
+    (ω_s² > 0, the model's shift scale), which finds first every negative ω² within
+    (−2 ω_s², 0): they lie nearer σ than the rigid modes' 0."""
+    n = K.shape[0]
+    if n <= UNSTABLE_DENSE_LIMIT:
+        import scipy.linalg as la
+
+        return la.eigh(K.toarray(), M.toarray(), eigvals_only=True, subset_by_index=[0, k - 1])
+    import scipy.sparse.linalg as spla
+
+    lam = spla.eigsh(K.tocsc(), k=k, M=M.tocsc(), sigma=-shift, which="LM",
+                     return_eigenvectors=False, v0=np.ones(n))
+    return np.sort(lam)
+
+
 def _refuse_unstable(model, rigid: int, settings: InBoreSettings) -> None:
     """Raise a clear error when the pre-stressed ring has a negative ω² (it buckles)."""
-    import scipy.linalg as la
+    from ringsuite.beam.modes import shift_scale
 
-    lam = la.eigh(model.K.toarray(), model.M.toarray(), eigvals_only=True,
-                  subset_by_index=[0, rigid + 1])
+    lam = lowest_eigenvalues(model.K, model.M, rigid + 2, shift_scale(model))
     scale = abs(lam[-1])
     negative = lam[lam < -1e-6 * scale]
     if negative.size:

@@ -58,3 +58,23 @@ def test_closed_ring_on_a_uniform_foundation():
         expected = fourier_in_plane(ring, n, k)[0] / (2 * math.pi)
         near = f[np.argmin(np.abs(f / expected - 1))]
         assert near == pytest.approx(expected, rel=1e-6), n
+
+
+def test_the_instability_checks_lowest_eigenvalues_need_no_dense_matrix_above_its_limit():
+    """An indefinite pencil above UNSTABLE_DENSE_LIMIT DOF (the check ran a dense eigh of
+    any size: 16 n² B, ~7 GB at 1000 in-bore elements): the sparse shift-invert about
+    −ω_s² finds the negative ω² and the rigid zeros, as the dense solve of the same pencil
+    does (closed form: a diagonal K with M = 2 I; distinct values: one Krylov start vector
+    spans one vector of a repeated eigenvalue's space)."""
+    import scipy.sparse as sp
+
+    from ringsuite.bore.modes import UNSTABLE_DENSE_LIMIT, lowest_eigenvalues
+
+    n = UNSTABLE_DENSE_LIMIT + 500
+    d = np.r_[-3.0, -0.5, 0.0, np.linspace(1.0, 50.0, n - 3)]
+    K, M = sp.diags(d).tocsr(), sp.diags(np.full(n, 2.0)).tocsr()
+    lam = lowest_eigenvalues(K, M, 5, shift=2.0)
+    np.testing.assert_allclose(lam, np.sort(d)[:5] / 2.0, atol=1e-10)
+    small = slice(0, UNSTABLE_DENSE_LIMIT)
+    np.testing.assert_allclose(lowest_eigenvalues(K[small, small], M[small, small], 5, 2.0),
+                               np.sort(d[small])[:5] / 2.0, atol=1e-10)

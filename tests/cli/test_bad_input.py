@@ -144,9 +144,11 @@ CASES = [
                               "--in-bore", "89mm"], 2, ["does not press"]),
     ("in-bore-foundation", ["modes", *RING, "--in-bore", "89mm", "--foundation-u", "1e9"], 2,
      ["--in-bore", "--foundation-u", "no clamp"]),
-    ("in-bore-unstable", ["modes", *RING, "--in-bore", "89mm"], 2,
+    # (the paper's circle everts on the central liner load; the default patch, its crown
+    # rolling, holds it: Λ 1.56, docs/bore.md "The liner's patch in the statics")
+    ("in-bore-unstable", ["modes", *RING, "--in-bore", "89mm", "--liner-load", "central"], 2,
      ["unstable in the bore", "--groove-stiffness"]),
-    ("bore-unstable", ["bore", *RING, "--bore", "89mm"], 2,
+    ("bore-unstable", ["bore", *RING, "--bore", "89mm", "--liner-load", "central"], 2,
      ["unstable in the bore", "--groove-stiffness of bore"]),
     ("bore-negative-groove", ["bore", *RING, "--bore", "89mm", "--groove-stiffness=-1e9"], 2,
      ["--groove-stiffness", "positive"]),
