@@ -4,14 +4,7 @@ A machine with other CPU features returns the same computation with other last b
 shapes with another sign, and errors at the reference's round-off anywhere below it. The
 figures must not notice: every store below is rendered as written and again after its
 every float (datasets and attributes) was multiplied by 1 + 1e-12·s (s a fixed sign
-<<<<<<< HEAD
-pattern, :func:`ringsuite.reproducibility.perturb.perturb_array`), every other mode
-shape's sign flipped and every value below a figure's stated floor moved within it; the
-PNG files must be the same bytes. Before the fixed grid, the floors and the oriented
-shapes, the mode figure (flipped signs) and the convergence figure (round-off errors
-drawn as values, the axis rescaled) differed.
-=======
-pattern, :func:`ringsuite.reproducibility.perturb_array`), every other mode shape's sign flipped
+pattern, :func:`ringsuite.reproducibility.perturb.perturb_array`), every other mode shape's sign flipped
 and every value below a figure's stated floor moved within it; the PNG files must be the
 same bytes. Before the fixed grid, the floors and the oriented shapes, the mode figure
 (flipped signs) and the convergence figure (round-off errors drawn as values, the axis
@@ -27,7 +20,6 @@ whose error is below 1e-5 by the measured 6e-7 of a ratio. Not covered
 (docs/reproducibility.md): the solid's arc errors, whose measured spread (5e-7 of the
 Richardson limit of mode 1) is up to 0.27 px on the figure, and the scalograms' 8e-8
 outside the cone of influence.
->>>>>>> figcpu20
 """
 
 from __future__ import annotations
