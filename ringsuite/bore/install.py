@@ -48,6 +48,8 @@ class Installation:
                  tips: bool = True) -> None:
         t0 = time.perf_counter()
         self.ring, self.diameter = ring, float(diameter)
+        self._options = {"elements": elements, "intervals": intervals, "shear": shear,
+                         "tips": tips}
         self.ref: Reference = reference(ring, diameter, elements=elements, shear=shear)
         self.mult: Multipliers = multipliers(self.ref, diameter, intervals, tips)
         self.flex = Flexibility(self.ref)
@@ -187,6 +189,30 @@ class Installation:
                 f"the free ring is not larger than the {self.diameter * 1e3:.5g} mm bore: it "
                 f"does not press on the liner (Ft = {ft:.4g} N); give a smaller bore, a larger "
                 "ring or a gas pressure")
+        widened = sum(a for n, a, _ in bore.distortion if n == 0)
+        if widened > 0.0 and not self._widened_force(widened) > 0.0:
+            raise RingsuiteError(
+                f"the bore's order 0 widens it by {widened * 1e6:.4g} um to "
+                f"{(self.diameter + 2 * widened) * 1e3:.5g} mm, not smaller than the free "
+                f"ring (Ft {ft:.4g} N at {self.diameter * 1e3:.5g} mm): it does not press on "
+                "the liner; give a smaller order 0 (or bore profile radius), a larger ring or "
+                "a gas pressure")
+
+    def _widened_force(self, widened: float) -> float:
+        """Ft [N] of the free ring closed into the round bore ``widened`` [m] larger in
+        radius (a bore's order 0): the uniform widening is that bore's (the distortion's
+        other orders average out of the closing); ≤ 0 when the ring does not reach it.
+        Cached per amplitude: the searches solve one bore many times."""
+        cache = self.__dict__.setdefault("_widened", {})
+        if widened not in cache:
+            from ringsuite.bore.result import tangential_force
+
+            try:
+                wide = Installation(self.ring, self.diameter + 2.0 * widened, **self._options)
+                cache[widened] = tangential_force(wide)
+            except RingsuiteError:        # too large a bore for the ring: nothing presses
+                cache[widened] = 0.0
+        return cache[widened]
 
     def _held_out(self, x: np.ndarray) -> np.ndarray:
         """``x`` mass-orthogonal to the held rigid motions (which leave the gaps alone)."""

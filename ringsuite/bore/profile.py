@@ -87,7 +87,7 @@ def fourier_fit(theta: np.ndarray, d: np.ndarray, max_order: int = MAX_ORDER):
 
 def _rows(path: Path, text: str):
     """(line numbers, angle [deg], value) and the declared units and values."""
-    lines, rows, meta = [], [], {}
+    lines, rows, meta, header = [], [], {}, None
     for lineno, row in enumerate(csv.reader(io.StringIO(text)), 1):
         cells = [c.strip() for c in row if c.strip() != ""]
         if not cells:
@@ -100,7 +100,8 @@ def _rows(path: Path, text: str):
         try:
             vals = [float(c) for c in cells]
         except ValueError:
-            if not rows:          # a header row
+            if not rows and header is None:       # one header row
+                header = lineno
                 continue
             raise RingsuiteError(f"{path.name}, line {lineno}: expected two numbers 'angle_deg, "
                                  f"value', got {row!r}") from None

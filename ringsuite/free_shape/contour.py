@@ -71,7 +71,7 @@ class ContourFit:
 def read_contour(path: str | Path, units: str | None = None) -> np.ndarray:
     """The running-face points (x, y) [m] of a contour file (see the module docstring)."""
     path = Path(path)
-    rows, declared, fmt = [], None, None
+    rows, declared, fmt, header = [], None, None, None
     for lineno, row in enumerate(csv.reader(io.StringIO(read_text(path, "contour file"))), 1):
         cells = [c.strip() for c in row if c.strip() != ""]
         if not cells:
@@ -86,7 +86,8 @@ def read_contour(path: str | Path, units: str | None = None) -> np.ndarray:
         try:
             vals = [float(c) for c in cells]
         except ValueError:
-            if not rows:
+            if not rows and header is None:       # one header line
+                header = lineno
                 continue
             raise RingsuiteError(f"{path.name}, line {lineno}: expected two numbers, "
                                  f"got {row!r}") from None

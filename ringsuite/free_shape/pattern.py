@@ -186,6 +186,9 @@ def read_table(path: str | Path) -> PressurePattern:
         i = int(np.argmin(np.where(np.isfinite(q), q, -np.inf)))
         raise RingsuiteError(f"{path.name}: line load {q[i]:.6g} N/m at "
                              f"{math.degrees(a[i]):.6g} deg: loads must be finite and >= 0")
+    if not q.max() > 0:       # the pattern is the loads' shape: relative to their mean
+        raise RingsuiteError(f"{path.name}: every line load is 0: a pattern needs a "
+                             "positive load somewhere (its level is --ft, --p0 or --free-gap)")
     if a[-1] <= math.pi + 1e-12:                       # half table: mirror about 180°
         keep = a < math.pi - 1e-12
         a = np.concatenate([a, 2 * math.pi - a[keep][::-1]])
@@ -195,7 +198,7 @@ def read_table(path: str | Path) -> PressurePattern:
 
 def _table_rows(path: Path) -> tuple[list[tuple[float, float]], tuple[float, float] | None]:
     rows: list[tuple[float, float]] = []
-    units = None
+    units, header = None, None
     for lineno, row in enumerate(csv.reader(io.StringIO(read_text(path, "pattern table"))), 1):
         cells = [c.strip() for c in row if c.strip() != ""]
         if not cells:
@@ -208,8 +211,9 @@ def _table_rows(path: Path) -> tuple[list[tuple[float, float]], tuple[float, flo
         try:
             vals = [float(c) for c in cells]
         except ValueError:
-            if not rows:
-                continue                                # a header line
+            if not rows and header is None:             # one header line
+                header = lineno
+                continue
             raise RingsuiteError(f"{path.name}, line {lineno}: expected 'angle, load', "
                                  f"got {row!r}") from None
         if len(vals) != 2:

@@ -167,7 +167,7 @@ def read_csv(path: str | Path, units: str | None = None) -> Section:
     path = Path(path)
     loops: list[list[list[float]]] = [[]]
     text = read_text(path, "section file")
-    declared = None
+    declared, header = None, None
     for lineno, row in enumerate(csv.reader(io.StringIO(text)), start=1):
         cells = [c.strip() for c in row]
         if not cells or all(c == "" for c in cells):
@@ -183,8 +183,9 @@ def read_csv(path: str | Path, units: str | None = None) -> Section:
         try:
             vals = [float(c) for c in cells]
         except ValueError:
-            if lineno == 1 or (len(loops) == 1 and not loops[0]):
-                continue  # header line
+            if header is None and len(loops) == 1 and not loops[0]:
+                header = lineno
+                continue  # one header line
             raise RingsuiteError(
                 f"{path.name}, line {lineno}: expected two numbers 'y,z', got {row!r}"
             ) from None
