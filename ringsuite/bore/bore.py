@@ -52,23 +52,7 @@ class Bore:
             raise RingsuiteError(f"bore diameter must be positive and finite, got "
                                  f"{self.diameter!r}")
         object.__setattr__(self, "diameter", D)
-        orders = []
-        for item in self.distortion:
-            n, a, ph = item
-            if int(n) != n or int(n) not in DISTORTION_ORDERS:
-                raise RingsuiteError(f"distortion order {n!r} is not in 0..12")
-            a, ph = float(a), float(ph)
-            if not (math.isfinite(a) and math.isfinite(ph)):
-                raise RingsuiteError(f"distortion order {n}: amplitude and phase must be "
-                                     "finite")
-            if a < 0.0 and int(n) != 0:
-                raise RingsuiteError(f"distortion order {n}: amplitude {a * 1e6:g} um must be "
-                                     ">= 0 (a phase of 180/n deg turns the sign)")
-            orders.append((int(n), a, ph))
-        ns = [n for n, _, _ in orders]
-        if len(set(ns)) != len(ns):
-            raise RingsuiteError(f"distortion orders repeat: {sorted(ns)}")
-        object.__setattr__(self, "distortion", tuple(sorted(orders)))
+        object.__setattr__(self, "distortion", checked_distortion(self.distortion))
         k = self.contact_stiffness
         if k is not None:
             k = float(k)
@@ -105,6 +89,31 @@ class Bore:
                 "gas_pressure_Pa": self.gas_pressure}
 
 
+
+def checked_distortion(items) -> tuple:
+    """The distortion ``items`` ((n, aₙ [m], φₙ [rad]), ...) checked (orders 0..12, each
+    once; amplitudes finite and ≥ 0 but order 0's; phases finite) and sorted by order; the
+    one check of :class:`Bore` and :func:`parse_distortion` (a study file's string is
+    refused when it is read, not when its case runs)."""
+    orders = []
+    for item in items:
+        n, a, ph = item
+        if int(n) != n or int(n) not in DISTORTION_ORDERS:
+            raise RingsuiteError(f"distortion order {n!r} is not in 0..12")
+        a, ph = float(a), float(ph)
+        if not (math.isfinite(a) and math.isfinite(ph)):
+            raise RingsuiteError(f"distortion order {n}: amplitude and phase must be "
+                                 "finite")
+        if a < 0.0 and int(n) != 0:
+            raise RingsuiteError(f"distortion order {n}: amplitude {a * 1e6:g} um must be "
+                                 ">= 0 (a phase of 180/n deg turns the sign)")
+        orders.append((int(n), a, ph))
+    ns = [n for n, _, _ in orders]
+    if len(set(ns)) != len(ns):
+        raise RingsuiteError(f"distortion orders repeat: {sorted(ns)}")
+    return tuple(sorted(orders))
+
+
 def parse_distortion(text: str) -> tuple:
     """``"2:10:0,4:3:45"`` (order : amplitude in µm : phase in degrees, comma-separated)
     → ((n, aₙ [m], φₙ [rad]), ...). The phase may be left out (0)."""
@@ -124,4 +133,4 @@ def parse_distortion(text: str) -> tuple:
         out.append((n, a, ph))
     if not out:
         raise RingsuiteError(f"distortion {text!r}: no orders (e.g. 2:10:0,4:3:45)")
-    return tuple(out)
+    return checked_distortion(out)

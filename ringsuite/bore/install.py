@@ -28,13 +28,24 @@ from ringsuite.bore.reference import (
     Reference,
     reference,
 )
-from ringsuite.bore.result import InstalledRing, prepare, recover, with_second_order
+from ringsuite.bore.result import (
+    InstalledRing,
+    prepare,
+    recover,
+    tangential_force,
+    with_second_order,
+)
 from ringsuite.bore.second_order import second_order_displacement
 from ringsuite.errors import RingsuiteError
 from ringsuite.ring import Ring
 
 #: Iterative-refinement steps of the active-set solve on the sparse system's residual.
 REFINE = 2
+
+
+#: Largest multiplier [N/m] of a ring that presses on nothing, relative to the line load
+#: 2 Ft / D of the same ring in the nominal bore (a widened bore's refusal, :meth:`solve`).
+NO_LOAD = 1e-4
 
 
 class Installation:
@@ -140,6 +151,14 @@ class Installation:
         start = getattr(self, "_active", None) if warm else None
         sol = solve_contact(H, b, self.Q, e, active=start, polish=polish)
         self._active = sol.lam > 0.0      # the next solve starts from this contact
+        if not (self.ref.closed or bore.gas_pressure) and _order0(bore) > 0.0:
+            # just short of the widened bore's Ft = 0 (the linearisation about D lets the
+            # contact go at 0.5916 against 0.6 mm on a free circle 0.6 mm over the bore)
+            # nothing presses either: no load (4e-10 of 5693 N/m), or the interior point's
+            # (the pivoting cycled) 1.6e-3 N/m, 2.4e-5 of the pressing ring's 2 Ft / D
+            ft = tangential_force(self)
+            if not sol.lam.max() > NO_LOAD * 2.0 * ft / self.diameter:
+                self._refuse_widened(bore, ft)
         if not sol.polished:              # the interior point's λ, t: the dual's x
             primal["x"] = self._held_out(self.Gf + Gg - self.GB @ sol.lam
                                          + self.Rt @ sol.translation)
@@ -181,32 +200,34 @@ class Installation:
                     f" mm) does not press on a {self.diameter * 1e3:.5g} mm bore: give a gas "
                     "pressure or a larger ring")
             return
-        from ringsuite.bore.result import tangential_force
-
         ft = tangential_force(self)
         if not ft > 0.0:
             raise RingsuiteError(
                 f"the free ring is not larger than the {self.diameter * 1e3:.5g} mm bore: it "
                 f"does not press on the liner (Ft = {ft:.4g} N); give a smaller bore, a larger "
                 "ring or a gas pressure")
-        widened = sum(a for n, a, _ in bore.distortion if n == 0)
+        widened = _widened(bore)
         if widened > 0.0 and not self._widened_force(widened) > 0.0:
-            raise RingsuiteError(
-                f"the bore's order 0 widens it by {widened * 1e6:.4g} um to "
-                f"{(self.diameter + 2 * widened) * 1e3:.5g} mm, not smaller than the free "
-                f"ring (Ft {ft:.4g} N at {self.diameter * 1e3:.5g} mm): it does not press on "
-                "the liner; give a smaller order 0 (or bore profile radius), a larger ring or "
-                "a gas pressure")
+            self._refuse_widened(bore, ft)
+
+    def _refuse_widened(self, bore: Bore, ft: float) -> None:
+        widened = _order0(bore)       # the bore's own widening, as the user gave it
+        raise RingsuiteError(
+            f"the bore's order 0 widens it by {widened * 1e6:.4g} um to "
+            f"{(self.diameter + 2 * widened) * 1e3:.5g} mm, not smaller than the free "
+            f"ring (Ft {ft:.4g} N at {self.diameter * 1e3:.5g} mm): it does not press on "
+            "the liner; give a smaller order 0 (or bore profile radius), a larger ring or "
+            "a gas pressure")
 
     def _widened_force(self, widened: float) -> float:
         """Ft [N] of the free ring closed into the round bore ``widened`` [m] larger in
-        radius (a bore's order 0): the uniform widening is that bore's (the distortion's
-        other orders average out of the closing); ≤ 0 when the ring does not reach it.
-        Cached per amplitude: the searches solve one bore many times."""
+        radius (:func:`_widened`: the circle the distorted bore holds everywhere); ≤ 0:
+        the free ring fits inside it and touches nothing. Cached per amplitude: the
+        searches solve one bore many times."""
         cache = self.__dict__.setdefault("_widened", {})
+        if widened <= 0.0:
+            return math.inf
         if widened not in cache:
-            from ringsuite.bore.result import tangential_force
-
             try:
                 wide = Installation(self.ring, self.diameter + 2.0 * widened, **self._options)
                 cache[widened] = tangential_force(wide)
@@ -318,6 +339,17 @@ def conformability(inst: Installation, bore: Bore, order: int, phase: float = 0.
 
 
 __all__ = ["Installation", "conformability", "install"]
+
+
+def _order0(bore: Bore) -> float:
+    """The bore's order-0 amplitude [m]: its uniform widening (negative: narrower)."""
+    return sum(a for n, a, _ in bore.distortion if n == 0)
+
+
+def _widened(bore: Bore) -> float:
+    """The radius [m] by which the bore's narrowest circle about its (order-1 shifted)
+    centre exceeds D/2 at least: order 0 less the amplitudes of orders 2..12."""
+    return _order0(bore) - sum(a for n, a, _ in bore.distortion if n >= 2)
 
 
 def _spelled(distortion) -> str:

@@ -69,6 +69,10 @@ class Param:
         Inclusive bounds for numbers (element-wise for lists).
     positive : bool
         Require value > 0 (element-wise for lists).
+    unused_with, unused_without : str
+        The key of another parameter with which this one is not used (set, not None or
+        ''), or without which it is not used: given with a value other than its default
+        there, it is refused (a value the case would silently ignore).
     """
 
     type: str
@@ -79,6 +83,8 @@ class Param:
     min: float | None = None
     max: float | None = None
     positive: bool = False
+    unused_with: str = ""
+    unused_without: str = ""
 
     def __post_init__(self) -> None:
         if self.type not in PARAM_TYPES:
@@ -197,6 +203,8 @@ class CaseKind:
                                  f"{' (' + p.doc + ')' if p.doc else ''}", None)
             if p.default is not None:
                 out[key] = p.normalise(key, p.default)
+        for key in params:
+            _refuse_unused(key, self.params[key], out)
         if self.validate is not None:
             self.validate(out)
         return {k: out[k] for k in sorted(out)}
@@ -204,6 +212,21 @@ class CaseKind:
     def units(self, params: Mapping[str, Any]) -> dict[str, str]:
         """Units of the given (normalised) parameters."""
         return {k: self.params[k].unit for k in params}
+
+
+def _refuse_unused(key: str, p: Param, out: Mapping[str, Any]) -> None:
+    """Refuse ``key``, given, when ``p``'s relation says the case would not use it."""
+    if not (p.unused_with or p.unused_without):
+        return
+    default = None if p.required or p.default is None else p.normalise(key, p.default)
+    if out[key] == default:       # the default: as if not given (shipped [defaults])
+        return
+    if p.unused_with and out.get(p.unused_with) not in (None, ""):
+        raise ParamError(f"parameter {key!r} is not used with {p.unused_with!r} (given "
+                         f"{out[p.unused_with]!r}): leave {key!r} out", key)
+    if p.unused_without and out.get(p.unused_without) in (None, ""):
+        raise ParamError(f"parameter {key!r} is used only with {p.unused_without!r}: give "
+                         f"{p.unused_without!r} or leave {key!r} out", key)
 
 
 def _suggest(key: str, known: Mapping[str, Any] | list[str]) -> str:

@@ -288,3 +288,25 @@ def test_distorted_bores_are_solved_complementarily(circular, distortion):
     pressing = r.line_load > 1e-3 * r.line_load.max()
     assert np.abs(r.gap[pressing]).max() < 5e-2 * scale
     assert r.light_gaps
+
+
+@pytest.mark.parametrize("distortion, presses", [
+    (((0, 0.55e-3, 0.0),), True), (((0, 0.5e-3, 0.0), (2, 50e-6, 0.0)), True),
+    (((0, 0.595e-3, 0.0),), False), (((0, 0.62e-3, 0.0),), False),
+    (((0, 0.7e-3, 0.0), (2, 50e-6, 0.0)), False), (((0, 1e-3, 0.0),), False)])
+def test_a_bore_widened_past_the_free_ring_is_refused(circular, distortion, presses):
+    """The circular free ring's outer radius is 0.6 mm over the bore's: a bore whose
+    narrowest circle (order 0 less orders 2..12) is 0.6 mm wider holds it without contact
+    (the linearisation about D lets the contact go at 0.5916 mm: refused there too); an
+    order 2 of 50 um on a 0.5 mm widening still touches it (the pivoting cycles there: the
+    interior point's answer). Before: exit 0 with round-off line loads (1e-5 N/m) and 'no
+    light gap'."""
+    _, inst = circular
+    bore = Bore(D, distortion=distortion)
+    if presses:
+        out = inst.solve(bore, warm=False, second_order=False)
+        assert out.line_load.max() > 0.05 * inst.solve(Bore(D), warm=False,
+                                                       second_order=False).line_load.max()
+        return
+    with pytest.raises(RingsuiteError, match=r"order 0 widens it .* does not press"):
+        inst.solve(bore, warm=False, second_order=False)

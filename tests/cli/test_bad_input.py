@@ -369,6 +369,36 @@ CASES = [
      ["set.toml", "nosuch.toml: no such file"]),
     ("grid-range-equal-ends", ["study", "equal.toml", "--out", "res", "--quiet"], 2,
      ["equal.toml:5", "from and to are the same value"]),
+    # issue 20, the fourth batch (the bore, the in-bore modes, the free shape, studies of
+    # their kinds): a bore widened past the free ring by its order 0 or a measured profile's
+    # mean radius (exit 0 before: round-off line loads and 'no light gap'); readers take one
+    # header line, not every line that is not numbers ('0 points' for a ';'-separated file)
+    ("bore-order0-past-the-ring", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89mm",
+                                   "--distortion", "0:1000:0"], 2,
+     ["order 0 widens it by 1000 um to 91 mm", "does not press"]),
+    ("bore-profile-wider-than-the-ring", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore",
+                                          "89mm", "--bore-profile", "prof_wide.csv"], 2,
+     ["--bore-profile prof_wide.csv", "widens it by 1000 um", "does not press"]),
+    ("bore-profile-semicolons", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89mm",
+                                 "--bore-profile", "prof_semi.csv"], 2,
+     ["prof_semi.csv, line 3", "'10;44.5'"]),
+    ("section-tab-separated", ["section", "tabs.csv"], 2, ["tabs.csv, line 3", "'3\\t0'"]),
+    ("pattern-semicolons", ["free-shape", *FS, "--closed-gap", "0.3mm", "--ft", "5N",
+                            "--pattern", "pat_semi.csv"], 2, ["pat_semi.csv, line 3"]),
+    ("pattern-all-zero", ["free-shape", *FS, "--closed-gap", "0.3mm", "--ft", "5N", "--pattern",
+                          "pat_zero.csv"], 2, ["pat_zero.csv", "every line load is 0"]),
+    # study files: a distortion read with the file (it failed at run time, leaving a
+    # folder), a conformability order list empty (the report's traceback) or repeated, a
+    # key the case would silently ignore
+    ("study-distortion-order", ["study", "dist13.toml", "--out", "res", "--quiet"], 2,
+     ["dist13.toml:8", "distortion order 13 is not in 0..12"]),
+    *[(f"study-orders-{name}", ["study", f"orders_{name}.toml", "--out", "res", "--quiet"], 2,
+       [f"orders_{name}.toml:", "'orders' must list each order once"])
+      for name in ("empty", "twice")],
+    ("study-unused-with-ft", ["study", "cf_gap.toml", "--out", "res", "--quiet"], 2,
+     ["cf_gap.toml:9", "'gap' is not used with 'ft'"]),
+    ("study-closed-gap-without-free-shape", ["study", "cgap.toml", "--out", "res", "--quiet"],
+     2, ["cgap.toml:", "'closed_gap' is used only with 'free_shape'"]),
     # a ring of 261 mm in an 89 m bore: NaN line loads with exit 0 before
     ("bore-far-too-large", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89"], 2,
      ["bore 89000 mm is too large", "does not press"]),
@@ -392,6 +422,13 @@ def _inputs(d):
         [*rows[:5], rows[3], *rows[5:]]))
     (d / "prof_huge.csv").write_text("# units: mm\n# values: deviation\n" + "".join(
         f"{a},{50 if a == 90 else 0.001}\n" for a in range(0, 360, 10)))
+    (d / "prof_wide.csv").write_text("# units: mm\n" + "".join(
+        f"{a},45.5\n" for a in range(0, 360, 10)))
+    (d / "prof_semi.csv").write_text("# units: mm\n" + "".join(
+        f"{a};44.5\n" for a in range(0, 360, 10)))
+    (d / "tabs.csv").write_text("# units: mm\n0\t0\n3\t0\n3\t1\n0\t1\n")
+    (d / "pat_semi.csv").write_text("# units: deg, N/m\n0;100\n180;100\n360;100\n")
+    (d / "pat_zero.csv").write_text("# units: deg, N/m\n0,0\n180,0\n360,0\n")
     (d / "prof_sparse.csv").write_text("# units: mm\n" + "".join(rows[:20] + rows[22:]))
     (d / "prof_radius.csv").write_text("# units: mm\n# values: radius\n" + "".join(
         [*rows[:2], "20,-44.5\n", *rows[3:]]))
@@ -434,6 +471,16 @@ def _inputs(d):
                                 '"nosuch.toml"]\n')
     (d / "equal.toml").write_text('[study]\nname = "eq"\nkind = "euler_beam"\n[[grid]]\n'
                                   'L = {from = 0.2, to = 0.2, steps = 3}\n')
+    ib = ('[study]\nname = "ib"\nkind = "in_bore_modes"\n[[case]]\nid = "a"\n'
+          'section = "paper_table3"\nbore = 0.089\ndistortion = "13:1:0"\n')
+    (d / "dist13.toml").write_text(ib)
+    cf = ('[study]\nname = "cf"\nkind = "conformability"\n[[case]]\nid = "a"\n'
+          'section = "paper_table3"\nbore = 0.089\nft = 12.0\n')
+    (d / "orders_empty.toml").write_text(cf + "orders = []\n")
+    (d / "orders_twice.toml").write_text(cf + "orders = [2, 2]\n")
+    (d / "cf_gap.toml").write_text(cf + "gap = 0.02\n")
+    (d / "cgap.toml").write_text('[study]\nname = "b"\nkind = "beam_modes"\n[[case]]\nid = "a"\n'
+                                 'section = "paper_table3"\nclosed_gap = 1e-3\n')
     (d / "typo.toml").write_text('[study]\nname = "typo"\nkind = "beam_modes"\n\n[[case]]\n'
                                  'id = "a"\nsection = "paper_tabel3"\nR = 44.5e-3\n'
                                  'gap = 12e-3\n')

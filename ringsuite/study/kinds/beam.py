@@ -104,9 +104,10 @@ FREE_SHAPE_PARAMS = {
                         "a gap), 'uniform', 'fourier:c2=-0.336' or a table file"),
     "closed_gap": Param("float", "m", 0.3e-3, "gap closed in the bore (free shape only; a "
                         "typical 0.3 mm for a 90 mm bore, not the paper's: it gives none)",
-                        min=0.0),
+                        min=0.0, unused_without="free_shape"),
     "bore": Param("float", "m", None, "bore diameter the free shape is designed for (default: "
-                  "the bore a ring of this length closes into)", positive=True),
+                  "the bore a ring of this length closes into)", positive=True,
+                  unused_without="free_shape"),
 }
 MODEL_PARAMS = {
     "formulation": Param("str", "", "curved", "beam formulation", choices=FORMULATIONS),

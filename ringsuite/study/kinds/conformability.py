@@ -22,6 +22,7 @@ enters the case hash) the ring is also installed in that bore: the ``profile`` t
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -40,9 +41,11 @@ from ringsuite.study.registry import Param, ParamError, register_case_kind
 
 PARAMS = {
     "section": Param("str", "", doc="section library name"),
-    **{k: SECTION_PARAMS[k] for k in ("R", "radius_is", "material", "E", "nu")},
+    **{k: SECTION_PARAMS[k] for k in ("material", "E", "nu")},
+    # ft designs the ring whole (its length and free gap): R, radius_is and gap unused
+    **{k: dataclasses.replace(SECTION_PARAMS[k], unused_with="ft") for k in ("R", "radius_is")},
     "gap": Param("float", "m", 10e-3, "free gap of the circle the free shape keeps (without "
-                 "ft)", min=0.0),
+                 "ft)", min=0.0, unused_with="ft"),
     "bore": Param("float", "m", doc="round bore diameter", positive=True),
     "free_shape": Param("str", "", "uniform", "pressure pattern of the free shape ('uniform', "
                         "'fourier:c2=-0.336', a table file) or 'circle' (the circle with a "
@@ -67,6 +70,10 @@ def _check(params: dict) -> None:
     check_material(params)
     if params.get("free_shape") == "circle" and params.get("ft") is not None:
         raise ParamError("ft designs a free shape: not with free_shape = 'circle'", "ft")
+    orders = params.get("orders", [])
+    if not orders or len(set(orders)) < len(orders):
+        raise ParamError(f"parameter 'orders' must list each order once, at least one, got "
+                         f"{orders!r}", "orders")
     if params.get("bore_profile") is None and params.get("bore_profile_sha256") is not None:
         raise ParamError("bore_profile_sha256 is set from the bore_profile file: give the file",
                          "bore_profile_sha256")
