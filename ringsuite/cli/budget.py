@@ -41,6 +41,14 @@ BASE_BYTES = 200e6
 #: less).
 BEAM_BYTES_PER_NODE = 120e3
 
+#: The installed ring's modes (``modes --in-bore``): its stiffness with the liner's and the
+#: pre-stress's terms is dense in the beam's DOF (the contact line couples every element),
+#: held in sparse form and copied a dozen times: peak bytes per element² and the rest,
+#: fitted to the peak resident size at --nodes 100, 200, 300 (0.62, 1.63, 3.27 GB; 33 kB
+#: per element², 0.32 GB; docs/resources.md).
+IN_BORE_BYTES_PER_ELEMENT2 = 33e3
+IN_BORE_BYTES = 0.32e9
+
 #: The 3D solid's estimates are the library's own, from its mesh and its factor's symbolic
 #: analysis (:mod:`ringsuite.solid.memory`), checked against :func:`memory_budget`.
 
@@ -142,6 +150,13 @@ def beam_bytes(nodes: int, modes: int = 0) -> float:
         ncv = min(max(2 * k + 1, 20), n) if k else 0
         eig = 8.0 * (n * ncv + ncv * (ncv + 8) + n * k)
     return BASE_BYTES + BEAM_BYTES_PER_NODE * nodes + eig
+
+
+def in_bore_bytes(elements: int) -> float:
+    """Peak bytes of the installed ring's modes on ``elements`` beam elements (the free
+    ring's beside them included): its dense in-bore matrices, ``elements``² (an
+    ``ArrayMemoryError`` traceback at --nodes 500 before, 8 GB)."""
+    return IN_BORE_BYTES + IN_BORE_BYTES_PER_ELEMENT2 * float(elements) ** 2
 
 
 def sweep_bytes(duration: float, rate: float, cutoff_hz: float) -> float:

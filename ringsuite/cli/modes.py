@@ -56,6 +56,13 @@ def run(args: argparse.Namespace) -> int:
     plots = Plots.from_args(args)   # checked before any computing
     anim = Plots.animations(args)
     in_bore = in_bore_requested(args)
+    if in_bore:
+        from ringsuite.bore.reference import DEFAULT_ELEMENTS
+
+        elements = args.nodes or DEFAULT_ELEMENTS
+        budget.check(args, f"the installed ring's modes on {elements} elements (its in-bore "
+                     "matrices are dense)", budget.in_bore_bytes(elements), "fewer --nodes")
+        return run_in_bore(args, plots, anim)
     nodes = args.nodes or max(DEFAULT_SIZE_WARPING_CLAMP.values())
     # --modes above 8 checks against a grid twice as fine; the modes' Lanczos basis is
     # counted on a --nodes grid (the default grid's few DOF bound it, and --modes beyond
@@ -64,8 +71,6 @@ def run(args: argparse.Namespace) -> int:
                  budget.beam_bytes(nodes * (2 if args.modes > 8 else 1),
                                    args.modes if args.nodes else 0),
                  "fewer --nodes or --modes")
-    if in_bore:
-        return run_in_bore(args, plots, anim)
     t0 = time.perf_counter()
     ring = ring_from_options(args)
     grid = dict(shear=args.shear, clamp_springs=clamp_springs_from_options(args),

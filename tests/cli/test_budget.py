@@ -22,6 +22,9 @@ CASES = [
     ("sweep-duration", ["sweep", *RING, "--duration", "1e6s", "--out", "s.h5"],
      ["--duration"]),
     ("modes-nodes", ["modes", *RING, "--nodes", "200000"], ["200000 nodes", "--nodes"]),
+    # the installed ring's dense in-bore matrices (an 8 GB NumPy traceback at 500 before)
+    ("modes-in-bore-nodes", ["modes", *RING, "--in-bore", "89mm", "--nodes", "500"],
+     ["installed ring's modes on 500 elements", "--nodes"]),
     # the Lanczos basis of 2k + 1 vectors (a 4.70 GiB NumPy traceback before)
     ("modes-modes", ["modes", *RING, "--nodes", "3000", "--modes", "5000"],
      ["5000 modes", "--modes"]),
@@ -126,6 +129,9 @@ def test_estimates_follow_their_laws():
     assert 0.5 < budget.beam_bytes(16000) / 1845e6 < 2
     # 3000 elements, 5000 modes: ARPACK asked NumPy for a (63021, 10013) float64 basis
     assert budget.beam_bytes(3000, 5000) - budget.beam_bytes(3000) > 63021 * 10013 * 8
+    # modes --in-bore: peak resident 0.62, 1.63, 3.27 GB measured at --nodes 100, 200, 300
+    for elements, measured in ((100, 0.62e9), (200, 1.63e9), (300, 3.27e9)):
+        assert 0.9 < budget.in_bore_bytes(elements) / measured < 1.15
     assert 0.5 < budget.section_bytes(3.486e-6, 1.067e-3, 1e-9) / 916e6 < 2
 
 
