@@ -296,10 +296,28 @@ def previous_sections(report: Path) -> list[str]:
         return []
     names = [ln[3:].strip() for ln in text.splitlines() if ln.startswith("## ")]
     # a missing-stores note of the previous report names the sections it already lacked
+    return list(dict.fromkeys(n for n in names + _noted(text) if n))
+
+
+def _noted(text: str) -> list[str]:
+    """The sections a report's missing-stores note names."""
+    names = []
     for ln in text.splitlines():
         if ln.startswith("Not in this folder (") and "): " in ln:
             names += [n.strip() for n in ln.split("): ", 1)[1].rstrip(".").split(",")]
-    return list(dict.fromkeys(n for n in names if n))
+    return names
+
+
+def previous_stores(report: Path) -> set[str]:
+    """The store files (``x.h5``) an existing report's first table names; a set no
+    folder holds without one (an old report without the table, or none)."""
+    try:
+        text = report.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError):
+        return {"/"}
+    cells = [ln.split("|") for ln in text.splitlines() if ln.startswith("| ")]
+    names = {c[2].strip() for c in cells if len(c) > 3 and c[2].strip().endswith(".h5")}
+    return names or {"/"}
 
 
 def write_report(results_dir: str | Path, *, dpi: int = 110) -> Path:
@@ -350,7 +368,12 @@ def write_report(results_dir: str | Path, *, dpi: int = 110) -> Path:
     # a subsection's parent is not present through it: a missing parent is still reported
     present = set(heading) | {r.title or s.name for s, rs in rendered for r in rs
                               if not r.parent}
-    missing = [n for n in previous_sections(d / REPORT_NAME) if n not in present]
+    previous = previous_sections(d / REPORT_NAME)
+    if previous_stores(d / REPORT_NAME) <= {s.path.name for s in stores}:
+        # every store of the previous report is here: only what it already lacked (a
+        # subsection's store alone writes its parent's heading, not the parent's store)
+        previous = _noted((d / REPORT_NAME).read_text(encoding="utf-8"))
+    missing = [n for n in previous if n not in present]
     if missing:   # never drop a section silently: say which stores this folder lacks now
         print(f"warning: {d / REPORT_NAME} had section(s) {', '.join(missing)} whose stores "
               f"are not in {d}: the new report lacks them", file=sys.stderr)

@@ -30,3 +30,20 @@ def test_a_missing_store_is_named_not_dropped(tmp_path, capsys):
     write_report(out)                 # the next run still says so
     assert "missing): beta." in (out / REPORT_NAME).read_text()
     assert "beta" in capsys.readouterr().err
+
+
+def test_a_subsection_alone_is_not_taken_for_its_missing_parent(tmp_path, capsys):
+    """A conformability store alone writes its parent's heading ('The ring in the bore')
+    itself; rendered again over its own report, that heading is not a section whose store
+    went missing (a warning on every run before)."""
+    (tmp_path / "cf.toml").write_text(
+        '[study]\nname = "cf"\nkind = "conformability"\n[[case]]\nid = "a"\n'
+        'section = "paper_table3"\nbore = 0.089\nft = 12.0\norders = [2]\nrtol = 0.1\n')
+    out = tmp_path / "res"
+    run_study(tmp_path / "cf.toml", out, jobs=1, progress=False)
+    write_report(out)
+    assert "## The ring in the bore" in (out / REPORT_NAME).read_text()
+    capsys.readouterr()
+    write_report(out)
+    assert "lacks them" not in capsys.readouterr().err
+    assert "Not in this folder" not in (out / REPORT_NAME).read_text()
