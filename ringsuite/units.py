@@ -51,8 +51,7 @@ def parse_length(text: str, default_units: str = "m") -> float:
     """
     m = _LENGTH.match(str(text))
     if not m:
-        raise RingsuiteError(f"cannot read the length {text!r}: expected a number with optional "
-                             "units, e.g. 44.5mm")
+        raise RingsuiteError(f"cannot read the length {text!r}: {_unread(text, 'length')}")
     value = float(m.group(1)) * length_scale(m.group(2) or default_units)
     if not math.isfinite(value):
         raise RingsuiteError(f"length {text!r} is not finite")
@@ -99,8 +98,8 @@ def parse_quantity(text: str | float, dimension: str) -> float:
     else:
         m = _QUANTITY.match(str(text))
         if not m:
-            raise RingsuiteError(f"cannot read {text!r} as a {dimension}: expected a number with "
-                                 f"optional units, e.g. {_EXAMPLE[dimension]}")
+            raise RingsuiteError(f"cannot read {text!r} as a {dimension}: "
+                                 f"{_unread(text, dimension)}")
         units = (m.group(2) or "").strip()
         if units[:1] == "," and units[1:2].isdigit():
             raise RingsuiteError(f"cannot read {text!r} as a {dimension}: a decimal comma? "
@@ -113,6 +112,23 @@ def parse_quantity(text: str | float, dimension: str) -> float:
     if not math.isfinite(value):
         raise RingsuiteError(f"{dimension} {text!r} is not finite")
     return value
+
+
+#: Dashes that look like a minus sign (copied from a document or typed by a keyboard map).
+_DASHES = {"\u2212": "U+2212 MINUS SIGN", "\u2013": "U+2013 EN DASH", "\u2014": "U+2014 EM DASH",
+           "\u2010": "U+2010 HYPHEN", "\u2011": "U+2011 NON-BREAKING HYPHEN"}
+
+
+def _unread(text: object, dimension: str) -> str:
+    """Why ``text`` is not a number with units, said in the reader's words."""
+    s = str(text)
+    dash = next((c for c in s if c in _DASHES), None)
+    if dash:
+        return (f"{dash!r} ({_DASHES[dash]}) is not the minus sign: type '-' (e.g. "
+                f"{s.replace(dash, '-')})")
+    if s.strip().lower().lstrip("+-") in ("nan", "inf", "infinity"):
+        return f"not a finite number (e.g. {_EXAMPLE[dimension]})"
+    return f"expected a number with optional units, e.g. {_EXAMPLE[dimension]}"
 
 
 _EXAMPLE = {"length": "44.5mm", "pressure": "180GPa", "density": "7850kg/m3",

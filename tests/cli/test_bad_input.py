@@ -387,6 +387,14 @@ CASES = [
                             "--pattern", "pat_semi.csv"], 2, ["pat_semi.csv, line 3"]),
     ("pattern-all-zero", ["free-shape", *FS, "--closed-gap", "0.3mm", "--ft", "5N", "--pattern",
                           "pat_zero.csv"], 2, ["pat_zero.csv", "every line load is 0"]),
+    # a minus sign copied from a document, and nan, named for what they are
+    ("unicode-minus", ["modes", *RING[:4], "--gap", "\u22121mm"], 2,
+     ["--gap \u22121mm", "(U+2212 MINUS SIGN) is not the minus sign", "type '-'"]),
+    ("en-dash-pressure", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89mm",
+                          "--gas-pressure", "\u20135bar"], 2, ["--gas-pressure", "U+2013 EN DASH"]),
+    ("nan-pressure", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89mm",
+                      "--contact-stiffness", "nan"], 2,
+     ["--contact-stiffness nan", "not a finite number"]),
     # study files: a distortion read with the file (it failed at run time, leaving a
     # folder), a conformability order list empty (the report's traceback) or repeated, a
     # key the case would silently ignore
