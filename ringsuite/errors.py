@@ -24,7 +24,8 @@ def read_text(path, what: str = "file") -> str:
     FileNotFoundError
         If ``path`` does not exist (the callers' documented contract).
     RingsuiteError
-        If ``path`` is a directory, cannot be read, or is not UTF-8 text (a binary file).
+        If ``path`` is a directory, cannot be read, is not UTF-8 text (a binary file) or
+        is empty (blank).
     """
     import os
 
@@ -33,7 +34,7 @@ def read_text(path, what: str = "file") -> str:
         raise RingsuiteError(f"{name}: is a directory, expected a {what}")
     try:
         with open(name, encoding="utf-8-sig") as f:
-            return f.read()
+            text = f.read()
     except FileNotFoundError:
         raise
     except UnicodeDecodeError as exc:
@@ -41,3 +42,6 @@ def read_text(path, what: str = "file") -> str:
                              f"offset {exc.start} is not UTF-8; binary file?)") from None
     except OSError as exc:
         raise RingsuiteError(f"{name}: cannot read the {what} ({exc.strerror or exc})") from None
+    if not text.strip():      # every reader would say something stranger ("no units")
+        raise RingsuiteError(f"{name}: is empty, expected a {what}")
+    return text

@@ -139,7 +139,7 @@ def read_bore_profile(path: str | Path, diameter: float,
                       units: str | None = None) -> BoreProfile:
     """The measured bore of ``path`` about the nominal ``diameter`` [m] (module docstring)."""
     path = Path(path)
-    if not path.is_file():
+    if not path.exists():          # a directory: read_text names it
         raise RingsuiteError(f"bore profile {path}: no such file")
     lines, rows, meta = _rows(path, read_text(path, "bore profile"))
     values = meta.get("values", "radius")

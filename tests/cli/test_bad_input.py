@@ -387,6 +387,17 @@ CASES = [
                             "--pattern", "pat_semi.csv"], 2, ["pat_semi.csv, line 3"]),
     ("pattern-all-zero", ["free-shape", *FS, "--closed-gap", "0.3mm", "--ft", "5N", "--pattern",
                           "pat_zero.csv"], 2, ["pat_zero.csv", "every line load is 0"]),
+    # an empty file said to be empty ('no length units', 'got None', 'no points found'
+    # before), a folder given as a bore profile said to be one ('no such file' before)
+    *[(f"empty-{name}", argv, 2, ["empty.csv: is empty, expected a"]) for name, argv in (
+        ("bore-profile", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89mm",
+                          "--bore-profile", "empty.csv"]),
+        ("contour", ["free-shape", *FS[:2], "--bore", "89mm", "--contour", "empty.csv"]),
+        ("section", ["section", "empty.csv"]), ("record", ["analyse", "empty.csv",
+                                                           "--response", "y"]))],
+    ("bore-profile-folder", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89mm",
+                             "--bore-profile", "adir.csv"], 2,
+     ["adir.csv: is a directory", "bore profile"]),
     # a minus sign copied from a document, and nan, named for what they are
     ("unicode-minus", ["modes", *RING[:4], "--gap", "\u22121mm"], 2,
      ["--gap \u22121mm", "(U+2212 MINUS SIGN) is not the minus sign", "type '-'"]),
@@ -430,6 +441,7 @@ def _inputs(d):
         [*rows[:5], rows[3], *rows[5:]]))
     (d / "prof_huge.csv").write_text("# units: mm\n# values: deviation\n" + "".join(
         f"{a},{50 if a == 90 else 0.001}\n" for a in range(0, 360, 10)))
+    (d / "empty.csv").write_text("\n")
     (d / "prof_wide.csv").write_text("# units: mm\n" + "".join(
         f"{a},45.5\n" for a in range(0, 360, 10)))
     (d / "prof_semi.csv").write_text("# units: mm\n" + "".join(
