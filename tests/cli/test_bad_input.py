@@ -398,6 +398,9 @@ CASES = [
     ("bore-profile-folder", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89mm",
                              "--bore-profile", "adir.csv"], 2,
      ["adir.csv: is a directory", "bore profile"]),
+    ("sweep-cutoff-below-every-mode", ["sweep", *RING, "--duration", "1s", "--cutoff", "1",
+                                       "--out", "s.h5"], 2,
+     ["modal cut-off 1 Hz (--cutoff", "below the first elastic mode at"]),
     # a minus sign copied from a document, and nan, named for what they are
     ("unicode-minus", ["modes", *RING[:4], "--gap", "\u22121mm"], 2,
      ["--gap \u22121mm", "(U+2212 MINUS SIGN) is not the minus sign", "type '-'"]),

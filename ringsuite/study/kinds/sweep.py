@@ -82,6 +82,12 @@ def sweep_ring_case(ring, params: dict, progress: ProgressHook | None = None
     t0 = time.perf_counter()
     modes = solve_modes(model, cutoff_hz=params["cutoff_hz"])  # the one modal solve
     eigen_time = time.perf_counter() - t0
+    if not modes.frequencies_hz.size:   # frequency_error's "number of modes >= 1, got 0"
+        first = float(solve_modes(model, n_modes=1).frequencies_hz[0])
+        raise RingsuiteError(f"the modal cut-off {params['cutoff_hz']:g} Hz (--cutoff, study "
+                             f"key cutoff_hz) is below the first elastic mode at {first:.4g} "
+                             "Hz: no mode to sweep; raise it above the band's top "
+                             f"({params['band_hi']:g} Hz)")
     natural_error = frequency_error(ring, "clamped-free", params["formulation"],
                                     params["discretisation"], model.size, modes.frequencies_hz,
                                     **clamp_model_kwargs(params))
