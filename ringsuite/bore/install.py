@@ -43,6 +43,11 @@ from ringsuite.ring import Ring
 REFINE = 2
 
 
+#: Largest foundation stiffness [N/m²] (liner, groove) as a multiple of the ring's E.
+MAX_STIFFNESS = 1e5
+#: Largest sink of the ring into an elastic liner, q_max / k, as a share of its radial wall.
+MAX_SINK = 0.05
+
 #: Largest multiplier [N/m] of a ring that presses on nothing, relative to the line load
 #: 2 Ft / D of the same ring in the nominal bore (a widened bore's refusal, :meth:`solve`).
 NO_LOAD = 1e-4
@@ -128,6 +133,10 @@ class Installation:
         if abs(bore.diameter - self.diameter) > 1e-12 * self.diameter:
             raise RingsuiteError("the bore's diameter is not this installation's")
         t0 = time.perf_counter()
+        self._check_stiffness(bore.contact_stiffness, "liner's contact stiffness "
+                              "(--contact-stiffness, study key contact_stiffness)")
+        self._check_stiffness(groove_stiffness or None, "groove's stiffness "
+                              "(--groove-stiffness, study key groove_stiffness)")
         self._check_presses(bore)
         fg = self.gas_load(bore.gas_pressure)
         Gg = self.flex.solve(fg) if bore.gas_pressure else np.zeros_like(self.Gf)
@@ -163,6 +172,7 @@ class Installation:
             primal["x"] = self._held_out(self.Gf + Gg - self.GB @ sol.lam
                                          + self.Rt @ sol.translation)
         out = recover(self, bore, primal["x"], sol, time.perf_counter() - t0)
+        self._check_sink(bore, out)
         if not self.ref.closed and out.closed_gap <= 0.0:
             spelled = _spelled(bore.distortion)
             raise RingsuiteError(
@@ -187,6 +197,35 @@ class Installation:
         n1 = C.shape[0] - n0
         C[n0:n1, n0:n1] = self.mult.gram / stiffness
         return C
+
+    def _check_stiffness(self, k: float | None, what: str) -> None:
+        """Refuse a foundation stiffness [N/m²] above :data:`MAX_STIFFNESS` E: rigid to
+        double precision (the in-bore modes' pencil loses the ring's own stiffness to
+        round-off: 1e20 N/m² on the paper's ring read as 'rigid-body modes not separated',
+        1e30 as 'unstable'), where a real liner or groove is 1e9..1e11."""
+        E = self.ring.material.E
+        if k is not None and k > MAX_STIFFNESS * E:
+            raise RingsuiteError(
+                f"the {what} {k:.3g} N/m^2 is more than {MAX_STIFFNESS:.0e} times the ring's E "
+                f"({E:.3g} Pa): rigid to double precision, and the solve would lose the "
+                "ring's own stiffness to round-off; a liner or groove is about 1e9..1e11 N/m^2")
+
+    def _check_sink(self, bore: Bore, out: InstalledRing) -> None:
+        """Refuse a liner so soft that the ring sinks into it by more than
+        :data:`MAX_SINK` of its radial wall: the installation is linear about the bore's
+        circle (1 kPa let the paper's ring sink 2.4 mm, and its closed gap stay open)."""
+        k = bore.contact_stiffness
+        if k is None or not out.line_load.size:
+            return
+        sink = float(np.max(out.line_load)) / k
+        wall = self.ref.geometry.outer + self.ref.geometry.inner
+        if sink > MAX_SINK * wall:
+            raise RingsuiteError(
+                f"the liner's contact stiffness {k:.3g} N/m^2 (--contact-stiffness, study key "
+                f"contact_stiffness) lets the ring sink {sink * 1e3:.3g} mm into it, "
+                f"{sink / wall:.2g} of its radial wall {wall * 1e3:.3g} mm: the installation is "
+                "linear about the bore's circle (small deflections); a liner is about "
+                "1e9..1e11 N/m^2 (docs/bore.md)")
 
     def _check_presses(self, bore: Bore) -> None:
         """Refuse a ring that nothing presses onto the liner (it would float in the bore)."""

@@ -398,6 +398,17 @@ CASES = [
     ("bore-profile-folder", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89mm",
                              "--bore-profile", "adir.csv"], 2,
      ["adir.csv: is a directory", "bore profile"]),
+    # a liner the ring sinks into (its closed gap stayed open, exit 0), a liner or groove
+    # rigid to double precision ('rigid-body modes not separated', 'unstable' before)
+    ("liner-too-soft", ["modes", *RING, "--free-shape", "uniform", "--in-bore", "89mm",
+                        "--contact-stiffness", "1kPa"], 2,
+     ["contact stiffness 1e+03 N/m^2 (--contact-stiffness", "sink 2.43 mm", "radial wall"]),
+    ("liner-too-stiff", ["modes", *RING, "--free-shape", "uniform", "--in-bore", "89mm",
+                         "--contact-stiffness", "1e20"], 2,
+     ["(--contact-stiffness", "1e+20 N/m^2", "rigid to double precision"]),
+    ("groove-too-stiff", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89mm",
+                          "--groove-stiffness", "1e30"], 2,
+     ["(--groove-stiffness", "1e+30 N/m^2", "rigid to double precision"]),
     ("sweep-cutoff-below-every-mode", ["sweep", *RING, "--duration", "1s", "--cutoff", "1",
                                        "--out", "s.h5"], 2,
      ["modal cut-off 1 Hz (--cutoff", "below the first elastic mode at"]),
