@@ -8,7 +8,9 @@ load on it (:func:`ringsuite.solid.statics.solve_static`). To the solid's K join
 
 * the liner: the beam's k [N/m²] per unit bore length spread as a pressure stiffness
   k / h_f over the running face's height h_f, radial (e_r, as the beam's liner term), on
-  the contact arcs (where the beam's q > 0);
+  the contact arcs (where the beam's q > 0); or on a crowned face's pressed patch only,
+  k/(2b) over |z − z_c| < b(θ) = √(3 q ρ / k) (:func:`patch_rows`: the beam's radial k and
+  twist stiffness q ρ), or on the beam's contact line;
 * with the pre-stress: K_σ of the installed stress (:mod:`ringsuite.solid.prestress`) and
   the stiffness of the contact load, directed at the bore's axis from the face's points,
   ½ ∫ (q / h_f) u_t² / r dA (u_t the face's tangential motion), the tips' forces alike;
@@ -35,17 +37,23 @@ from scipy.interpolate import CubicSpline
 
 from ringsuite.bore.modes import InBoreSettings
 from ringsuite.bore.solid_check import fibre_eigenstrain, free_curvature, installed_circle_ring
+from ringsuite.bore.solid_liner import (
+    SectionLine,
+    flank_point,
+    installed_line_load_at,
+    line_operator,
+    liner_rows,
+    tip_rolling,
+    weighted_gram,
+)
 from ringsuite.errors import RingsuiteError
 from ringsuite.modal.result import ModalResult
 from ringsuite.modal.solve import solve_eigenproblem
 from ringsuite.resources.memory import MemoryBudget, budget_or_default, resident_bytes
-from ringsuite.solid.elements import gll_points, lagrange_line
 from ringsuite.solid.loads import (
-    _cell_edges,
     eigenstrain_load,
     inner_face_load,
     inner_face_stiffness,
-    running_face,
 )
 from ringsuite.solid.memory import plan_solid
 from ringsuite.solid.mesh import MeshSpec, SolidMesh, build_mesh, mesh_level
@@ -53,170 +61,6 @@ from ringsuite.solid.model import assemble_upper
 from ringsuite.solid.modes import modal_result, shift_scale
 from ringsuite.solid.prestress import initial_stress_stiffness
 from ringsuite.solid.statics import rigid_motions, solve_static
-
-#: Sub-intervals per arc element and Gauss points in each for the face integrals (the
-#: contact indicator and q are not polynomial within an arc element).
-ARC_SUBDIVISIONS = 48
-ARC_GAUSS = 4
-
-
-@dataclass(frozen=True, eq=False)
-class SectionLine:
-    """Points of the section swept along the arc, with weights (a line or a face).
-
-    Attributes
-    ----------
-    interp : scipy.sparse.csr_matrix (n_points, m)
-        The section basis at the points (rows) over the section nodes.
-    weights : numpy.ndarray (n_points,)
-        Each point's share [-] (summing to 1 over a face of height h_f: dz / h_f).
-    eta : numpy.ndarray (n_points,)
-        Radial offsets of the points from the centroid [m].
-    """
-
-    interp: sp.csr_matrix
-    weights: np.ndarray
-    eta: np.ndarray
-
-
-def running_face_points(mesh: SolidMesh) -> SectionLine:
-    """The running face's height by Gauss points on its edges, weights dz / h_f."""
-    face, ref, h = running_face(mesh)
-    g, gw = np.polynomial.legendre.leggauss(ref.size + 1)
-    lx, _ = lagrange_line(g, ref)                       # (n_g, k)
-    z = mesh.section_points[face, 1]
-    dz = np.abs(z[:, -1] - z[:, 0])                     # straight edges
-    rows = np.repeat(np.arange(face.shape[0] * g.size), ref.size)
-    vals = np.tile(lx, (face.shape[0], 1)).ravel()
-    cols = np.repeat(face, g.size, axis=0).ravel()
-    m = len(mesh.section_points)
-    interp = sp.csr_matrix((vals, (rows, cols)), shape=(face.shape[0] * g.size, m))
-    w = (0.5 * dz[:, None] * gw[None, :] / h).ravel()
-    return SectionLine(interp, w, interp @ mesh.section_points[:, 0])
-
-
-def _edge_point(mesh: SolidMesh, axis: int, outermost: bool, at: float, what: str
-                ) -> SectionLine:
-    """The point at coordinate ``at`` (along the other section axis) on the straight section
-    edges where coordinate ``axis`` (0: η, 1: ζ) is extreme (largest or smallest)."""
-    pts = mesh.section_points
-    edges, ref = _cell_edges(mesh.section_cell_type)
-    c = pts[:, axis] if outermost else -pts[:, axis]
-    tol = 1e-9 * np.ptp(pts, axis=0).max()
-    cand = mesh.section_cells[:, edges].reshape(-1, edges.shape[1])
-    side = cand[np.all(c[cand] >= c.max() - tol, axis=1)]
-    other = 1 - axis
-    a0, a1 = pts[side[:, 0], other], pts[side[:, -1], other]
-    on = np.flatnonzero((np.minimum(a0, a1) <= at + tol) & (at <= np.maximum(a0, a1) + tol)
-                        & (np.abs(a1 - a0) > tol))
-    if not on.size:
-        raise RingsuiteError(f"{what} needs a straight section edge there; this section "
-                             "has none")
-    e = on[0]
-    xi = 2.0 * (at - a0[e]) / (a1[e] - a0[e]) - 1.0
-    lx, _ = lagrange_line(np.array([xi]), ref)
-    interp = sp.csr_matrix((lx[0], (np.zeros(ref.size, int), side[e])), shape=(1, len(pts)))
-    return SectionLine(interp, np.ones(1), np.array([pts[side[e], 0] @ lx[0]]))
-
-
-def flank_point(mesh: SolidMesh) -> SectionLine:
-    """The lower flank's point at the section's radial middle (the groove's line, as the
-    beam's :func:`ringsuite.bore.modes.groove_support`), weight 1."""
-    pts = mesh.section_points
-    return _edge_point(mesh, 1, False, 0.5 * (pts[:, 0].max() + pts[:, 0].min()),
-                       "the groove's support (a line on the lowest flank at its radial middle)")
-
-
-def contact_line_point(mesh: SolidMesh) -> SectionLine:
-    """The beam's contact line: the running face's point at the axial middle of the
-    section's outermost points (a crowned face's crown), weight 1."""
-    pts = mesh.section_points
-    y = pts[:, 0]
-    top = pts[y >= y.max() - 1e-9 * np.ptp(y)]
-    z = 0.5 * (top[:, 1].max() + top[:, 1].min())
-    if np.ptp(top[:, 1]) == 0.0:      # one outermost node: the crown itself
-        a = int(np.flatnonzero(y >= y.max() - 1e-9 * np.ptp(y))[0])
-        return SectionLine(sp.csr_matrix(([1.0], ([0], [a])), shape=(1, len(pts))),
-                           np.ones(1), np.array([y[a]]))
-    return _edge_point(mesh, 0, True, z, "the contact line (the running face's middle)")
-
-
-#: How the solid meets the liner: over the running face's height, or on the beam's line.
-SOLID_CONTACTS = ("face", "line")
-
-
-def contact_points(mesh: SolidMesh, contact: str) -> SectionLine:
-    """The liner's points on the section: ``face`` (the running face's height, weights
-    dz/h_f) or ``line`` (the beam's contact line, weight 1)."""
-    if contact not in SOLID_CONTACTS:
-        raise RingsuiteError(f"contact must be one of {', '.join(SOLID_CONTACTS)}, "
-                             f"got {contact!r}")
-    if contact == "line":
-        return contact_line_point(mesh)
-    try:
-        return running_face_points(mesh)
-    except RingsuiteError as err:
-        raise RingsuiteError(f"{err}; a crowned or tapered face touches the liner on a line: "
-                             "contact 'line' (--solid-contact line)") from err
-
-
-def _arc_points(mesh: SolidMesh):
-    """Arc quadrature per element: χ (n_χ,), its weights, the basis (n_χ, p + 1)."""
-    sub = np.linspace(-1.0, 1.0, ARC_SUBDIVISIONS + 1)
-    c, cw = np.polynomial.legendre.leggauss(ARC_GAUSS)
-    half = 0.5 * np.diff(sub)[:, None]
-    chi = (sub[:-1, None] + half * (c + 1.0)).ravel()
-    L, _ = lagrange_line(chi, gll_points(mesh.arc_order))
-    return chi, (half * cw).ravel(), L
-
-
-def line_operator(mesh: SolidMesh, line: SectionLine, direction: str,
-                  at: np.ndarray | None = None):
-    """The component ``direction`` (``radial``, ``tangential``, ``axial``) of the
-    displacement at the swept points of ``line``: the sparse operator B (rows, n_dof), the
-    mesh angle θ [rad] of each row, and each row's measure [m] (the point's weight × its
-    arc length r dθ; with ``at`` (θ values at element ends, the tips): the weight alone).
-    """
-    m, p1 = len(mesh.section_points), mesh.arc_order + 1
-    edges = mesh.element_edges()
-    if at is None:
-        chi, wchi, L = _arc_points(mesh)
-        arc_el = np.repeat(np.arange(mesh.n_arc), chi.size)
-        theta = (edges[:-1, None] + 0.5 * (chi + 1.0)[None, :] * np.diff(edges)[:, None]).ravel()
-        dth = (0.5 * np.diff(edges)[:, None] * wchi[None, :]).ravel()
-        basis = np.tile(L, (mesh.n_arc, 1))
-    else:
-        at = np.asarray(at, dtype=float)
-        arc_el = np.clip(np.searchsorted(edges, at, side="right") - 1, 0, mesh.n_arc - 1)
-        chi = 2.0 * (at - edges[arc_el]) / np.diff(edges)[arc_el] - 1.0
-        basis, _ = lagrange_line(chi, gll_points(mesh.arc_order))
-        theta, dth = at, None
-    S = line.interp.tocoo()
-    n_arc_pts, n_pts = theta.size, S.shape[0]
-    c, s_ = np.cos(theta), np.sin(theta)
-    comps = {"radial": [(0, c), (1, s_)], "tangential": [(0, -s_), (1, c)],
-             "axial": [(2, np.ones_like(c))]}[direction]
-    lay = mesh.element_layers()[arc_el]                    # (n_arc_pts, p + 1)
-    rows, cols, vals = [], [], []
-    for i, d in comps:
-        for k in range(p1):
-            r = np.arange(n_arc_pts)[:, None] * n_pts + S.row[None, :]
-            node = lay[:, k][:, None] * m + S.col[None, :]
-            rows.append(r.ravel())
-            cols.append((3 * node + i).ravel())
-            vals.append((basis[:, k, None] * d[:, None] * S.data[None, :]).ravel())
-    B = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-                      shape=(n_arc_pts * n_pts, mesh.n_dof))
-    w = np.tile(line.weights, n_arc_pts)
-    if dth is not None:
-        w = w * np.outer(dth, mesh.radius + line.eta).ravel()
-    return B, np.repeat(theta, n_pts), w
-
-
-def weighted_gram(B: sp.csr_matrix, w: np.ndarray) -> sp.csr_matrix:
-    """Bᵀ diag(w) B, symmetric."""
-    G = (B.T @ sp.diags(w) @ B).tocsr()
-    return ((G + G.T) * 0.5).tocsr()
 
 
 def _elimination(rows: sp.csr_matrix, n: int) -> sp.csr_matrix:
@@ -254,7 +98,8 @@ class InBoreSolid:
         The liner's K_f over all DOFs [N/m].
     rigid_modes : int
         Rigid-body modes left (the rotation about the bore axis; the axial translation
-        without the groove; on the contact line without the pre-stress the two tilts).
+        without the groove; on the contact line without the pre-stress the two tilts; the
+        patch holds them).
     held : numpy.ndarray (n_kept, 3) or None
         On the contact line, pre-stressed, without the groove: the groove holds the ring's
         mean plane, the modes are mass-orthogonal to the axial translation and the two
@@ -289,40 +134,44 @@ def in_bore_solid(inst, installed, spec: MeshSpec | None = None,
     mesh = build_mesh(installed_circle_ring(ring, ref.radius), spec or mesh_level(1),
                       "closed" if ring.gap == 0.0 and ring.free_shape is None else "free-free")
     t1 = time.perf_counter()
+    t_mesh = t1 - t0
+    # the liner's rows first: a section the contact refuses costs no assembly
+    rows = liner_rows(mesh, contact, inst, installed, settings.liner_stiffness)
+    t_rows = time.perf_counter() - t1
+    t1 = time.perf_counter()
     K_upper, M_node = assemble_upper(mesh, ring.material)
     K = _full(K_upper)
     del K_upper
     t2 = time.perf_counter()
-    face = contact_points(mesh, contact)
-    Br, th, w = line_operator(mesh, face, "radial")
-    theta_bore = ref.theta_tip + th
-    q = np.interp(theta_bore, installed.angle, installed.line_load)
-    Kf = settings.liner_stiffness * weighted_gram(Br, w * (q > 0.0))
+    face = rows.tip
+    q = installed_line_load_at(inst, installed, rows.theta)
+    Kf = settings.liner_stiffness * weighted_gram(rows.radial, rows.measure * (q > 0.0))
     tips = np.array([0.0, mesh.arc_angle])
     P = np.zeros(2) if mesh.closed else np.asarray(installed.tip_forces, dtype=float)
     tip_r = None if mesh.closed else line_operator(mesh, face, "radial", at=tips)
     statics = 0.0
     if settings.prestress:
-        u0 = _installed_displacement(mesh, ring, ref, installed, M_node, K, (Br, th, w),
-                                     tip_r, P)
+        u0 = _installed_displacement(mesh, ring, ref, installed, M_node, K,
+                                     (rows.radial, rows.theta, rows.measure), tip_r, P)
         ts = time.perf_counter()
         strain = (None if mesh.closed else
                   fibre_eigenstrain(free_curvature(ring), ref.radius))
         K_sigma, _ = initial_stress_stiffness(mesh, ring.material, u0, strain)
         statics = time.perf_counter() - ts
-        Bt, _, _ = line_operator(mesh, face, "tangential")
-        r = ref.radius + face.eta
-        K = K + K_sigma + weighted_gram(Bt, w * np.maximum(q, 0.0) / np.tile(r, th.size
-                                                                             // r.size))
+        K = K + K_sigma + weighted_gram(rows.tangential,
+                                        rows.measure * np.maximum(q, 0.0) / rows.radius)
         if installed.bore.gas_pressure:
             K = K + inner_face_stiffness(mesh, installed.bore.gas_pressure)
         if np.any(P):
             Btt, _, wt = line_operator(mesh, face, "tangential", at=tips)
-            pw = np.repeat(P, face.weights.size) * wt / np.tile(r, 2)
+            pw = np.repeat(P, face.weights.size) * wt / np.tile(mesh.radius + face.eta, 2)
             K = K + weighted_gram(Btt, pw)
+            if rows.rolling is not None:
+                K = K + tip_rolling(mesh, rows.rolling, P)
     K = K + Kf
     # the rotation about the axis and the axial translation; on the contact line also the
-    # two tilts (each with the translation that keeps the line still)
+    # two tilts (each with the translation that keeps the line still; the patch's springs
+    # hold them, q ρ against the section's twist)
     rigid = 4 if contact == "line" else 2
     M = sp.kron(M_node, sp.identity(3), format="csr")
     held = None
@@ -330,7 +179,7 @@ def in_bore_solid(inst, installed, spec: MeshSpec | None = None,
         Bg, _, wg = line_operator(mesh, flank_point(mesh), "axial")
         K = K + settings.groove_stiffness * weighted_gram(Bg, wg)
         rigid = 1
-    elif contact == "line" and settings.prestress:
+    elif contact in ("line", "patch") and settings.prestress:
         # the tilts, unstable under the pre-stress on a line (the liner's load points at the
         # axis): the groove holds the mean plane, as the beam's (bore/modes.py)
         held, rigid = M @ _mean_plane(mesh, face), 1
@@ -346,8 +195,8 @@ def in_bore_solid(inst, installed, spec: MeshSpec | None = None,
         held = None if held is None else T.T @ held
     K = ((K + K.T) * 0.5).tocsr()
     return InBoreSolid(mesh, K, M, T, Kf, rigid, held,
-                       {"mesh": t1 - t0, "assemble": t2 - t1, "statics": statics,
-                        "stiffness": time.perf_counter() - t2 - statics})
+                       {"mesh": t_mesh, "assemble": t2 - t1, "statics": statics,
+                        "stiffness": time.perf_counter() - t2 - statics + t_rows})
 
 
 def _mean_plane(mesh: SolidMesh, line: SectionLine) -> np.ndarray:
@@ -405,7 +254,8 @@ def solid_in_bore_modes(inst, installed, n_modes: int = 8, *, spec: MeshSpec | N
 
     Arguments as :func:`ringsuite.bore.modes.in_bore_modes`; ``spec`` the solid's mesh
     (default rung 1); ``contact``: the liner over the running face's height (``face``,
-    k / h_f) or on the beam's contact line (``line``). ``model = "solid"``; ``bc`` the
+    k / h_f), on the beam's contact line (``line``) or on a crown's pressed patch under the
+    installed load (``patch``, :func:`patch_rows`). ``model = "solid"``; ``bc`` the
     reference solid's. ``memory`` (None: :func:`ringsuite.resources.memory.default_budget`): before
     the mesh is swept, :data:`IN_BORE_MEMORY_FACTOR` times the free solid's planned heap
     (:func:`ringsuite.solid.memory.plan_solid`) is checked against it, and the eigen
@@ -414,7 +264,8 @@ def solid_in_bore_modes(inst, installed, n_modes: int = 8, *, spec: MeshSpec | N
     Raises
     ------
     RingsuiteError
-        Without a liner stiffness, on a section without a cylindrical running face, or when
+        Without a liner stiffness, on a section without a cylindrical running face (``face``)
+        or a face neither crowned nor flat (``patch``), or when
         the pre-stressed solid is unstable (ω² < 0);
         :class:`ringsuite.resources.memory.MemoryBudgetError` above ``memory``.
     """
