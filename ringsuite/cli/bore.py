@@ -173,6 +173,12 @@ def run(args: argparse.Namespace) -> int:
     t0 = time.perf_counter()
     ring = ring_from_options(args)
     bore = bore_from_options(args)
+    both = sorted(set(orders) & {n for n, a, _ in bore.distortion if a})
+    if both:      # refused before the work, not by the first search after the install
+        given = "--bore-profile " + args.bore_profile if args.bore_profile else "--distortion"
+        raise RingsuiteError(f"--conformability {args.conformability}: the bore of {given} "
+                             f"already carries order(s) {', '.join(map(str, both))}, which "
+                             "the conformability search adds: leave them out of one")
     groove = quantity_option(args, "--groove-stiffness", "pressure") or 0.0
     progress = progress_printer(args, "bore")
     progress(f"the ring in its {bore.diameter * 1e3:g} mm bore: contact and twist ...")

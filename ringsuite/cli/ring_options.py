@@ -134,6 +134,8 @@ def _circle_ring(args: argparse.Namespace) -> Ring:
     if not radius > 0:
         raise RingsuiteError(f"--radius must be positive, got {args.radius!r}")
     gap = option_quantity("--gap", _given(args, "--gap"), "length")
+    if not gap >= 0:                  # Ring's own 'ring gap must be >= 0' names no option
+        raise RingsuiteError(f"--gap must be >= 0 (0: a closed ring), got {args.gap!r}")
     if getattr(args, "units", None) is not None and not getattr(args, "section", None):
         given = "--rect" if getattr(args, "rect", None) else "--props"
         raise RingsuiteError(f"--units gives the units of a --section drawing; {given} "
