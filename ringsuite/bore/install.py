@@ -43,6 +43,9 @@ from ringsuite.ring import Ring
 REFINE = 2
 
 
+#: Tangential force below which a ring presses on nothing, relative to E Izz / R².
+FT_ROUND_OFF = 1e-8
+
 #: Largest foundation stiffness [N/m²] (liner, groove) as a multiple of the ring's E.
 MAX_STIFFNESS = 1e5
 #: Largest sink of the ring into an elastic liner, q_max / k, as a share of its radial wall.
@@ -240,14 +243,21 @@ class Installation:
                     "pressure or a larger ring")
             return
         ft = tangential_force(self)
-        if not ft > 0.0:
+        if not ft > self._ft_floor():
             raise RingsuiteError(
                 f"the free ring is not larger than the {self.diameter * 1e3:.5g} mm bore: it "
                 f"does not press on the liner (Ft = {ft:.4g} N); give a smaller bore, a larger "
                 "ring or a gas pressure")
         widened = _widened(bore)
-        if widened > 0.0 and not self._widened_force(widened) > 0.0:
+        if widened > 0.0 and not self._widened_force(widened) > self._ft_floor():
             self._refuse_widened(bore, ft)
+
+    def _ft_floor(self) -> float:
+        """Ft [N] that is round-off: :data:`FT_ROUND_OFF` of the ring's force scale
+        E Izz / R² (a measured contour of the bore's own radius gave Ft 8.1e-9 N, 2.7e-11 of
+        its 300 N, and line loads of 3e-4 N/m with exit 0)."""
+        sec = self.ring.section
+        return FT_ROUND_OFF * self.ring.material.E * sec.Izz / self.ref.radius**2
 
     def _refuse_widened(self, bore: Bore, ft: float) -> None:
         widened = _order0(bore)       # the bore's own widening, as the user gave it

@@ -415,6 +415,10 @@ CASES = [
     ("groove-too-stiff", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89mm",
                           "--groove-stiffness", "1e30"], 2,
      ["(--groove-stiffness", "1e+30 N/m^2", "rigid to double precision"]),
+    # a measured running face of the bore's own radius: Ft 8e-9 N (round-off) passed Ft > 0
+    ("in-bore-contour-of-the-bore", ["modes", "--section", "paper_table3", "--free-shape",
+                                     "circle.csv", "--in-bore", "89mm"], 2,
+     ["not larger than the 89 mm bore", "does not press"]),
     ("conformability-order-in-the-bore", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore",
                                           "89mm", "--distortion", "2:5:0,4:1:0",
                                           "--conformability", "3,4"], 2,
@@ -466,6 +470,9 @@ def _inputs(d):
     (d / "prof_huge.csv").write_text("# units: mm\n# values: deviation\n" + "".join(
         f"{a},{50 if a == 90 else 0.001}\n" for a in range(0, 360, 10)))
     (d / "empty.csv").write_text("\n")
+    psi = np.linspace(0.15, 2 * np.pi - 0.15, 201)       # the 89 mm bore's circle, a gap
+    np.savetxt(d / "circle.csv", np.column_stack([44.5 * np.cos(psi), 44.5 * np.sin(psi)]),
+               delimiter=",", header="format: cartesian\nunits: mm")
     (d / "prof_wide.csv").write_text("# units: mm\n" + "".join(
         f"{a},45.5\n" for a in range(0, 360, 10)))
     (d / "prof_semi.csv").write_text("# units: mm\n" + "".join(
