@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import json
+import os
 import sys
 
 from ringsuite.cli.outputs import output_folder
 from ringsuite.cli.parser import non_negative_float, positive_int
+from ringsuite.errors import RingsuiteError
 from ringsuite.study.executors import EXECUTORS, open_executor
 from ringsuite.study.file import tomllib
 from ringsuite.study.runner import checkpoint_dir, checkpoint_parts, run_study
@@ -81,6 +83,7 @@ def interrupted_note(out: str, study_file: str) -> str:
 def run(args) -> int:
     """Handler of ``ringsuite study``."""
     output_folder(args.out)   # checked before any computing
+    fresh = not os.path.exists(args.out)
     try:
         with open_executor(args.executor, jobs=args.jobs, scheduler=args.scheduler) as ex:
             s = run_study(args.file, args.out, executor=ex, jobs=args.jobs, force=args.force,
@@ -88,5 +91,10 @@ def run(args) -> int:
     except KeyboardInterrupt:
         print(interrupted_note(args.out, args.file), file=sys.stderr)
         return 130
+    except RingsuiteError:
+        # every case failed: the folder this run made holds nothing (it was left empty)
+        if fresh and os.path.isdir(args.out) and not os.listdir(args.out):
+            os.rmdir(args.out)
+        raise
     print(json.dumps(summary_dict(s)) if args.json else summary_line(s))
     return 0

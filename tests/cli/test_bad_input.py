@@ -442,6 +442,11 @@ CASES = [
     *[(f"study-orders-{name}", ["study", f"orders_{name}.toml", "--out", "res", "--quiet"], 2,
        [f"orders_{name}.toml:", "'orders' must list each order once"])
       for name in ("empty", "twice")],
+    # every case failed (the ring unstable in its bore): the folder the run made is not
+    # left behind empty
+    ("study-every-case-failed", ["study", "unstable.toml", "--out", "res", "--quiet",
+                                 "--jobs", "1"], 2,
+     ["1 case(s) failed", "unstable in the bore"]),
     ("study-unused-with-ft", ["study", "cf_gap.toml", "--out", "res", "--quiet"], 2,
      ["cf_gap.toml:9", "'gap' is not used with 'ft'"]),
     ("study-closed-gap-without-free-shape", ["study", "cgap.toml", "--out", "res", "--quiet"],
@@ -525,6 +530,8 @@ def _inputs(d):
     ib = ('[study]\nname = "ib"\nkind = "in_bore_modes"\n[[case]]\nid = "a"\n'
           'section = "paper_table3"\nbore = 0.089\ndistortion = "13:1:0"\n')
     (d / "dist13.toml").write_text(ib)
+    (d / "unstable.toml").write_text(ib.replace('distortion = "13:1:0"', 'R = 0.0445\n'
+                                                'gap = 0.012'))
     cf = ('[study]\nname = "cf"\nkind = "conformability"\n[[case]]\nid = "a"\n'
           'section = "paper_table3"\nbore = 0.089\nft = 12.0\n')
     (d / "orders_empty.toml").write_text(cf + "orders = []\n")
