@@ -23,6 +23,7 @@ from tests.paths import STUDIES
 RING = ["--section", "paper_table3", "--radius", "44.5mm", "--gap", "12mm"]
 FS = ["--section", "paper_table3", "--bore", "89mm"]
 BORE_RING = ["--section", "paper_table3", "--radius-is", "outer", "--gap", "12mm"]
+BORE89 = ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89mm"]
 BINARY = b"\xff\xfe\x00\x01PK\x03\x04 binary"
 
 #: (id, argv, exit status, words the one error line must contain)
@@ -379,14 +380,11 @@ CASES = [
     # their kinds): a bore widened past the free ring by its order 0 or a measured profile's
     # mean radius (exit 0 before: round-off line loads and 'no light gap'); readers take one
     # header line, not every line that is not numbers ('0 points' for a ';'-separated file)
-    ("bore-order0-past-the-ring", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89mm",
-                                   "--distortion", "0:1000:0"], 2,
+    ("bore-order0-past-the-ring", [*BORE89, "--distortion", "0:1000:0"], 2,
      ["order 0 widens it by 1000 um to 91 mm", "does not press"]),
-    ("bore-profile-wider-than-the-ring", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore",
-                                          "89mm", "--bore-profile", "prof_wide.csv"], 2,
+    ("bore-profile-wider-than-the-ring", [*BORE89, "--bore-profile", "prof_wide.csv"], 2,
      ["--bore-profile prof_wide.csv", "widens it by 1000 um", "does not press"]),
-    ("bore-profile-semicolons", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89mm",
-                                 "--bore-profile", "prof_semi.csv"], 2,
+    ("bore-profile-semicolons", [*BORE89, "--bore-profile", "prof_semi.csv"], 2,
      ["prof_semi.csv, line 3", "'10;44.5'"]),
     ("section-tab-separated", ["section", "tabs.csv"], 2, ["tabs.csv, line 3", "'3\\t0'"]),
     ("pattern-semicolons", ["free-shape", *FS, "--closed-gap", "0.3mm", "--ft", "5N",
@@ -396,13 +394,11 @@ CASES = [
     # an empty file said to be empty ('no length units', 'got None', 'no points found'
     # before), a folder given as a bore profile said to be one ('no such file' before)
     *[(f"empty-{name}", argv, 2, ["empty.csv: is empty, expected a"]) for name, argv in (
-        ("bore-profile", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89mm",
-                          "--bore-profile", "empty.csv"]),
+        ("bore-profile", [*BORE89, "--bore-profile", "empty.csv"]),
         ("contour", ["free-shape", *FS[:2], "--bore", "89mm", "--contour", "empty.csv"]),
         ("section", ["section", "empty.csv"]), ("record", ["analyse", "empty.csv",
                                                            "--response", "y"]))],
-    ("bore-profile-folder", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89mm",
-                             "--bore-profile", "adir.csv"], 2,
+    ("bore-profile-folder", [*BORE89, "--bore-profile", "adir.csv"], 2,
      ["adir.csv: is a directory", "bore profile"]),
     # a liner the ring sinks into (its closed gap stayed open, exit 0), a liner or groove
     # rigid to double precision ('rigid-body modes not separated', 'unstable' before)
@@ -412,15 +408,13 @@ CASES = [
     ("liner-too-stiff", ["modes", *RING, "--free-shape", "uniform", "--in-bore", "89mm",
                          "--contact-stiffness", "1e20"], 2,
      ["(--contact-stiffness", "1e+20 N/m^2", "rigid to double precision"]),
-    ("groove-too-stiff", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89mm",
-                          "--groove-stiffness", "1e30"], 2,
+    ("groove-too-stiff", [*BORE89, "--groove-stiffness", "1e30"], 2,
      ["(--groove-stiffness", "1e+30 N/m^2", "rigid to double precision"]),
     # a measured running face of the bore's own radius: Ft 8e-9 N (round-off) passed Ft > 0
     ("in-bore-contour-of-the-bore", ["modes", "--section", "paper_table3", "--free-shape",
                                      "circle.csv", "--in-bore", "89mm"], 2,
      ["not larger than the 89 mm bore", "does not press"]),
-    ("conformability-order-in-the-bore", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore",
-                                          "89mm", "--distortion", "2:5:0,4:1:0",
+    ("conformability-order-in-the-bore", [*BORE89, "--distortion", "2:5:0,4:1:0",
                                           "--conformability", "3,4"], 2,
      ["--conformability 3,4", "--distortion already carries order(s) 4", "leave them out"]),
     ("sweep-cutoff-below-every-mode", ["sweep", *RING, "--duration", "1s", "--cutoff", "1",
@@ -429,10 +423,9 @@ CASES = [
     # a minus sign copied from a document, and nan, named for what they are
     ("unicode-minus", ["modes", *RING[:4], "--gap", "\u22121mm"], 2,
      ["--gap \u22121mm", "(U+2212 MINUS SIGN) is not the minus sign", "type '-'"]),
-    ("en-dash-pressure", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89mm",
-                          "--gas-pressure", "\u20135bar"], 2, ["--gas-pressure", "U+2013 EN DASH"]),
-    ("nan-pressure", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89mm",
-                      "--contact-stiffness", "nan"], 2,
+    ("en-dash-pressure", [*BORE89, "--gas-pressure", "\u20135bar"], 2,
+     ["--gas-pressure", "U+2013 EN DASH"]),
+    ("nan-pressure", [*BORE89, "--contact-stiffness", "nan"], 2,
      ["--contact-stiffness nan", "not a finite number"]),
     # study files: a distortion read with the file (it failed at run time, leaving a
     # folder), a conformability order list empty (the report's traceback) or repeated, a
