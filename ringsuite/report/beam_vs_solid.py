@@ -23,19 +23,19 @@ def render_beam_vs_solid(store) -> Rendered:
         rel = np.asarray(col.get("solid_relative_error", np.full(d.size, np.nan)), float)
         sec, bc = c.inputs["section"], c.inputs["bc"]
         if c.inputs.get("in_bore") is not None:
-            bc = f"in a {1e3 * float(c.inputs['in_bore']):.4g} mm bore"
+            bc = _in_bore_label(c.inputs)
         ds = np.asarray(col.get("difference_classical", np.full(d.size, np.nan)), float)
         i = int(np.argmax(np.abs(d)))
         j = int(np.nanargmax(np.abs(ds))) if np.isfinite(ds).any() else i
         summary.append([sec, bc, f"{100 * d[i]:+.2f} % ({i + 1}, {col['plane'][i]})",
-                        f"{100 * ds[j]:+.2f} % ({j + 1}, {col['plane'][j]})",
-                        f"{100 * rel.max():.3f} %", str(c.result.attrs["n_dof"].value),
+                        _pct(ds[j], "+.2f", f" ({j + 1}, {col['plane'][j]})"),
+                        _pct(np.max(rel), ".3f"), str(c.result.attrs["n_dof"].value),
                         str(c.result.attrs["stop_reason"].value)])
         for k in range(d.size):
             rows.append([sec, bc, str(int(col["mode"][k])), str(col["plane"][k]),
                          f"{col['beam'][k]:.3f}", f"{col['solid'][k]:.3f}",
-                         f"{100 * rel[k]:.3f} %", f"{100 * d[k]:+.3f} %",
-                         f"{100 * ds[k]:+.3f} %", f"{col['mac'][k]:.4f}"])
+                         _pct(rel[k], ".3f"), f"{100 * d[k]:+.3f} %",
+                         _pct(ds[k], "+.3f"), f"{col['mac'][k]:.4f}"])
     intro = ("Curved beam against the 3D solid refined up the preset ladder "
              "(`ringsuite compare --tol`), first modes paired by MAC; both with "
              "G = E/2(1+ν), not the paper's G. Two beams: the default (shear-deformable, "
@@ -52,6 +52,30 @@ def render_beam_vs_solid(store) -> Rendered:
           + markdown_table(["Section", "Ends", "Mode", "Plane", "beam (Hz)", "solid (Hz)",
                             "solid ±", "beam − solid", "classical", "MAC"], rows))
     return Rendered(md)
+
+
+def _pct(x: float, fmt: str, tail: str = "") -> str:
+    """``x`` [1] as a percentage, or – where the case has none (an in-bore case: one
+    mesh, no classical beam; '+nan %' before)."""
+    return f"{100 * x:{fmt}} %{tail}" if np.isfinite(x) else "–"
+
+
+def _in_bore_label(inputs) -> str:
+    """'in a 89 mm bore' and the bore settings the case gives, so that two in-bore cases
+    of one section are told apart (the same label for a cold and a 5 bar case before)."""
+    parts = [f"in a {1e3 * float(inputs['in_bore']):.4g} mm bore"]
+    if inputs.get("gas_pressure"):
+        parts.append(f"gas {float(inputs['gas_pressure']) / 1e5:g} bar")
+    if inputs.get("distortion"):
+        parts.append(f"distortion {inputs['distortion']}")
+    for key, name in (("contact_stiffness", "liner"), ("groove_stiffness", "groove")):
+        if inputs.get(key):
+            parts.append(f"{name} {float(inputs[key]):.3g} N/m^2")
+    if inputs.get("solid_contact") == "line":
+        parts.append("solid on the contact line")
+    if inputs.get("prestress") is False:
+        parts.append("no pre-stress")
+    return ", ".join(parts)
 
 
 register_renderer("beam_vs_solid", render_beam_vs_solid)

@@ -194,8 +194,12 @@ def test_the_bore_keys_run_what_compare_in_bore_runs(tmp_path_factory, capsys):
     res = store.cases["cold"].result
     assert {*res.attrs, *res.arrays, *res.tables} <= declared
     rows = [ln for ln in render_beam_vs_solid(store).markdown.splitlines()
-            if ln.startswith("| paper_rectangle | in a 89 mm bore |")]
+            if ln.startswith("| paper_rectangle | in a 89 mm bore")]
     assert len(rows) == 2 * (1 + 3)                     # two summaries, three modes each
+    # the two cases told apart; no 'nan %' where an in-bore case has no estimate
+    assert sum("in a 89 mm bore, gas 5 bar, groove 1e+10 N/m^2, solid on the contact "
+               "line |" in r for r in rows) == 4
+    assert not any("nan" in r for r in rows)
 
 
 @pytest.mark.parametrize("lines, key, words", [
