@@ -77,27 +77,43 @@ solve = ms.solve_eigenproblem
 sm.solve_eigenproblem = lambda *a, **k: solve(*a, factorization=sys.argv[1], **k)
 ring = Ring.from_section(Section.rectangle(3.244e-3, 1.067e-3), 42.878e-3, 11.92e-3)
 start = resident_bytes()
-res = sm.solid_modes(ring, "free-free", 6, mesh=mesh_level(2))
+res = sm.solid_modes(ring, "free-free", 6, mesh=mesh_level(int(sys.argv[3])),
+                     eigensolver=sys.argv[2])
 print(json.dumps({**res.extras.solver, "start": start, "peak": peak_resident_bytes()}))
 """
 
 
-@pytest.mark.parametrize("factorization", ["ldlt", "superlu"])
-def test_the_estimates_are_at_least_the_measured_peak(factorization):
-    """A fresh process solves the rectangle's rung 2 (2 772 DOF): the plan from the mesh
-    and the estimate before the numeric factorisation are at or above its peak resident
-    size (VmHWM), and what they add to the resident size at the start is within 2x of
-    what the solve added (docs/resources.md has the table up to 72k DOF)."""
+@pytest.mark.parametrize("factorization, eigensolver, level", [
+    ("ldlt", "direct", 2), ("superlu", "direct", 2),
+    # the block vectors, the coarse factor and the smoother's (planned at 0.80 of the
+    # peak on this rung when the plan counted the mesh and matrices alone)
+    ("auto", "two-level", 2),
+    # no coarse mesh at section order 2: the direct solve runs (was planned without it)
+    ("auto", "two-level", 1)])
+def test_the_estimates_are_at_least_the_measured_peak(factorization, eigensolver, level):
+    """A fresh process solves a rung of the rectangle (rung 2: 2 772 DOF): the plan from
+    the mesh and the estimate before the numeric factorisation are at or above its peak
+    resident size (VmHWM), and for the direct solve what they add to the resident size at
+    the start is within 2x of what the solve added; the two-level plan within 1.75x of the
+    whole peak (its fixed terms, the coarse pencil's dense SuperLU bound and the long-double
+    step's chunk, weigh on this small rung, more since the fine K is swept, not held:
+    rectangle rungs 2-5 planned at 1.60, 1.70, 1.31, 1.35 of their peaks; docs/resources.md
+    has the tables up to 72k DOF, both eigensolvers)."""
     env = {**os.environ, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
-    out = subprocess.run([sys.executable, "-c", _PEAK, factorization], env=env,
-                         capture_output=True, text=True, check=True).stdout
+    out = subprocess.run([sys.executable, "-c", _PEAK, factorization, eigensolver,
+                          str(level)], env=env, capture_output=True, text=True,
+                         check=True).stdout
     r = json.loads(out)
-    assert r["factorization"] == factorization
+    if factorization != "auto":
+        assert r["factorization"] == factorization
     for key in ("memory_plan_bytes", "memory_estimate_bytes"):
-        if factorization == "superlu" and key == "memory_plan_bytes":
+        if (factorization == "superlu" and key == "memory_plan_bytes") or key not in r:
             continue  # (the plan is the factorisation "auto" takes: rslab's)
         assert r[key] >= r["peak"], (key, r)
-        assert r[key] - r["start"] <= 2 * (r["peak"] - r["start"]), (key, r)
+        if eigensolver == "two-level" and level > 1:
+            assert r[key] <= 1.75 * r["peak"], (key, r)
+        elif level > 1:  # (below 2 000 DOF SuperLU's bound is the dense 16 n^2)
+            assert r[key] - r["start"] <= 2 * (r["peak"] - r["start"]), (key, r)
 
 
 def test_a_budget_below_the_plan_refuses_before_the_sweep(monkeypatch):
@@ -139,3 +155,23 @@ def test_the_tol_ladder_stops_at_the_last_rung_that_fits(monkeypatch):
     assert "above the memory budget" in conv.stop_detail
     assert conv.stop_detail.endswith("(a test): a larger test budget")
     assert conv.result.n_dof == conv.rungs[-1].n_dof
+
+
+@pytest.mark.parametrize("name, level, resident_mb, peak_mb", [
+    ("rect", 5, 141.4, 807.5), ("l_headland", 3, 219.4, 1797.1),
+    ("keystone", 2, 160.5, 283.0)])
+def test_the_plan_from_the_mesh_against_measured_peaks(monkeypatch, name, level,
+                                                        resident_mb, peak_mb):
+    """The plan from the mesh, with the resident size each measured run had when it
+    planned (before the assembly, after the node graph's analysis), against that run's
+    peak (VmHWM of its phases; docs/resources.md, "Where the plan's over-estimate came
+    from"): at or above it, and at most 1.35 of it (the law fitted to rslab's memory_plan
+    planned the L's rung 3 at 1.41 of its peak, the rectangle's rung 5 at 1.27)."""
+    import ringsuite.solid.memory as memory
+    from ringsuite.solid.memory import plan_solid
+
+    monkeypatch.setattr(memory, "resident_bytes", lambda: resident_mb * 1e6)
+    section = Section.rectangle(3.244e-3, 1.067e-3) if name == "rect" else \
+        library_section(name)
+    plan = plan_solid(Ring.from_section(section, R, GAP), mesh_level(level), n_modes=6)
+    assert 1.0 <= plan["estimate_bytes"] / (peak_mb * 1e6) <= 1.35

@@ -6,7 +6,10 @@ the ring is installed in; a ``free_shape`` pattern is designed for it), ``distor
 (``"2:10:0,4:3:45"``, order:amplitude µm:phase deg), ``contact_stiffness`` (the liner's
 [N/m²]; default the cast-iron liner estimate), ``gas_pressure`` [Pa], ``groove_stiffness``
 [N/m²] (0: the groove holds the ring's mean plane only), ``prestress``, ``liner_load``
-(``patch``, the default, ``central`` or ``point``: ``modes --in-bore --liner-load``).
+(``patch``, the default, ``central`` or ``point``: ``modes --in-bore --liner-load``; the
+installed state's second-order twist takes it too), ``bore_profile`` (a measured bore file,
+``--bore-profile``: its orders 0..12 instead of ``distortion``; the path read from the
+working directory, its SHA-256 set into ``bore_profile_sha256``).
 
 Outputs: ``frequencies`` (in the bore) and ``free_frequencies`` (the same ring free-free)
 [Hz] with the bounds on their discretisation errors ``frequency_error`` (their
@@ -21,14 +24,17 @@ from __future__ import annotations
 
 import numpy as np
 
+from ringsuite.bore.face import DEFAULT_LINER_LOAD, IN_BORE_LINER_LOADS
 from ringsuite.section.library import library_version
 from ringsuite.study.case_result import CaseResult, Table
 from ringsuite.study.kinds.beam import (
     _GAP,
+    BORE_PROFILE_PARAMS,
     FREE_SHAPE_PARAMS,
     MATERIAL_OUTPUTS,
     SECTION_PARAMS,
     _check_section,
+    check_bore_profile,
     check_free_shape,
     free_shape_attrs,
     material_attrs,
@@ -51,10 +57,11 @@ PARAMS = {
                               "groove holds the mean plane only)", min=0.0),
     "prestress": Param("bool", "", True, "the installed hoop force's and moments' geometric "
                        "stiffness and the loads' stiffness"),
-    "liner_load": Param("str", "", "patch", "where the liner's load acts as the section "
+    "liner_load": Param("str", "", DEFAULT_LINER_LOAD, "where the liner's load acts as the section "
                         "twists: patch (the face's contact patch: a crown rolls), central or "
                         "point (modes --in-bore --liner-load)"),
     "n_modes": Param("int", "1", 8, "elastic modes", min=1, max=40),
+    **BORE_PROFILE_PARAMS,
 }
 
 
@@ -71,12 +78,16 @@ def run_in_bore_modes(params: dict) -> CaseResult:
     D = params["bore"]
     k = params.get("contact_stiffness") or liner_stiffness(D)
     dist = parse_distortion(params["distortion"]) if params.get("distortion") else ()
+    if params.get("bore_profile") is not None:
+        from ringsuite.bore.profile import read_bore_profile
+
+        dist = read_bore_profile(params["bore_profile"], D).distortion
     bore = Bore(D, dist, k, params["gas_pressure"])
     n = params["n_modes"]
 
     def solved(inst: Installation):
         state = inst.solve(bore, groove_stiffness=params["groove_stiffness"],
-                           second_order=params["prestress"])
+                           second_order=params["prestress"], liner=params["liner_load"])
         return state, in_bore_modes(inst, state, n, groove_stiffness=params["groove_stiffness"],
                                     prestress=params["prestress"], liner=params["liner_load"])
 
@@ -125,8 +136,10 @@ def _check(params: dict) -> None:
             parse_distortion(params["distortion"])
         except RingsuiteError as exc:
             raise ParamError(str(exc), "distortion") from None
-    from ringsuite.bore.modes import DEFAULT_LINER_LOAD, IN_BORE_LINER_LOADS
-
+    if params.get("distortion") and params.get("bore_profile") is not None:
+        raise ParamError("bore_profile is a measured bore: not with distortion (give one)",
+                         "bore_profile")
+    check_bore_profile(params)
     if params.get("liner_load", DEFAULT_LINER_LOAD) not in IN_BORE_LINER_LOADS:
         raise ParamError(f"liner_load must be one of {', '.join(IN_BORE_LINER_LOADS)}, got "
                          f"{params['liner_load']!r}", "liner_load")
