@@ -526,7 +526,7 @@ def _inputs(d):
           'section = "paper_table3"\nbore = 0.089\ndistortion = "13:1:0"\n')
     (d / "dist13.toml").write_text(ib)
     (d / "unstable.toml").write_text(ib.replace('distortion = "13:1:0"', 'R = 0.0445\n'
-                                                'gap = 0.012'))
+                                                'gap = 0.012\nliner_load = "central"'))
     cf = ('[study]\nname = "cf"\nkind = "conformability"\n[[case]]\nid = "a"\n'
           'section = "paper_table3"\nbore = 0.089\nft = 12.0\n')
     (d / "orders_empty.toml").write_text(cf + "orders = []\n")
