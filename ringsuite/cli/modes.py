@@ -64,8 +64,9 @@ def run(args: argparse.Namespace) -> int:
         from ringsuite.bore.reference import DEFAULT_ELEMENTS
 
         elements = args.nodes or DEFAULT_ELEMENTS
+        dense = bool(getattr(args, "free_shape", None)) and getattr(args, "prestress", True)
         budget.check(args, f"the installed beam of {elements} elements and its {args.modes} "
-                           "in-bore modes", budget.in_bore_bytes(elements, args.modes),
+                           "in-bore modes", budget.in_bore_bytes(elements, args.modes, dense),
                      "fewer --nodes or --modes")
         return run_in_bore(args, plots, anim)
     budget.check(args, f"the beam model of {nodes} nodes and its {args.modes} modes",

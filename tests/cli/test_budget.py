@@ -27,6 +27,10 @@ CASES = [
      ["5000 modes", "--modes"]),
     # the installed beam's dense compliances: 1.5 GB at 1500 elements (the free beam's
     # law said 0.4 GB and let it run)
+    # a free shape's pre-stressed in-bore stiffness is dense: elements² (an 8 GB
+    # ArrayMemoryError traceback at 500 before)
+    ("modes-in-bore-free-shape", ["modes", *RING, "--free-shape", "uniform", "--in-bore",
+                                  "89mm", "--nodes", "500"], ["500 elements", "--nodes"]),
     ("modes-in-bore", ["modes", *RING, "--in-bore", "89mm", "--groove-stiffness", "1e9",
                        "--nodes", "1500"], ["installed beam of 1500 elements", "--nodes"]),
     ("fea-n-arc", ["fea", *RING, "--n-arc", "100000"], ["3D solid", "--n-arc"]),
@@ -139,6 +143,14 @@ def test_the_in_bore_estimate_is_above_its_measured_peak(elements, measured):
     """``modes --in-bore 89mm --groove-stiffness 1e9 --nodes N --modes 4`` on paper_table3,
     peak RSS (docs/resources.md): the estimate at or above it, within 1.2x."""
     assert 1.0 <= budget.in_bore_bytes(elements, 4) / measured < 1.2
+
+
+@pytest.mark.parametrize("elements, measured", [(100, 617e6), (200, 1632e6), (300, 3226e6)])
+def test_a_free_shape_s_in_bore_estimate_is_above_its_measured_peak(elements, measured):
+    """``modes --free-shape uniform --in-bore 89mm --nodes N`` (8 modes, pre-stress on) on
+    paper_table3, peak RSS: its stiffness is dense, the peak grows as N²; the estimate at
+    or above it, within 1.2x (the circle's law alone said 0.31-0.53 GB)."""
+    assert 1.0 <= budget.in_bore_bytes(elements, 8, dense=True) / measured < 1.2
 
 
 def test_the_plain_sweep_fits_the_budget_its_truncation_check_exceeds():
