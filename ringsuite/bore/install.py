@@ -29,13 +29,32 @@ from ringsuite.bore.reference import (
     Reference,
     reference,
 )
-from ringsuite.bore.result import InstalledRing, prepare, recover, with_second_order
+from ringsuite.bore.result import (
+    InstalledRing,
+    prepare,
+    recover,
+    tangential_force,
+    with_second_order,
+)
 from ringsuite.bore.second_order import second_order_displacement
 from ringsuite.errors import RingsuiteError
 from ringsuite.ring import Ring
 
 #: Iterative-refinement steps of the active-set solve on the sparse system's residual.
 REFINE = 2
+
+
+#: Tangential force below which a ring presses on nothing, relative to E Izz / R².
+FT_ROUND_OFF = 1e-8
+
+#: Largest foundation stiffness [N/m²] (liner, groove) as a multiple of the ring's E.
+MAX_STIFFNESS = 1e5
+#: Largest sink of the ring into an elastic liner, q_max / k, as a share of its radial wall.
+MAX_SINK = 0.05
+
+#: Largest multiplier [N/m] of a ring that presses on nothing, relative to the line load
+#: 2 Ft / D of the same ring in the nominal bore (a widened bore's refusal, :meth:`solve`).
+NO_LOAD = 1e-4
 
 
 class Installation:
@@ -49,6 +68,8 @@ class Installation:
                  tips: bool = True) -> None:
         t0 = time.perf_counter()
         self.ring, self.diameter = ring, float(diameter)
+        self._options = {"elements": elements, "intervals": intervals, "shear": shear,
+                         "tips": tips}
         self.ref: Reference = reference(ring, diameter, elements=elements, shear=shear)
         self.mult: Multipliers = multipliers(self.ref, diameter, intervals, tips)
         self.flex = Flexibility(self.ref)
@@ -120,6 +141,10 @@ class Installation:
         if abs(bore.diameter - self.diameter) > 1e-12 * self.diameter:
             raise RingsuiteError("the bore's diameter is not this installation's")
         t0 = time.perf_counter()
+        self._check_stiffness(bore.contact_stiffness, "liner's contact stiffness "
+                              "(--contact-stiffness, study key contact_stiffness)")
+        self._check_stiffness(groove_stiffness or None, "groove's stiffness "
+                              "(--groove-stiffness, study key groove_stiffness)")
         self._check_presses(bore)
         fg = self.gas_load(bore.gas_pressure)
         Gg = self.flex.solve(fg) if bore.gas_pressure else np.zeros_like(self.Gf)
@@ -143,10 +168,19 @@ class Installation:
         start = getattr(self, "_active", None) if warm else None
         sol = solve_contact(H, b, self.Q, e, active=start, polish=polish)
         self._active = sol.lam > 0.0      # the next solve starts from this contact
+        if not (self.ref.closed or bore.gas_pressure) and _order0(bore) > 0.0:
+            # just short of the widened bore's Ft = 0 (the linearisation about D lets the
+            # contact go at 0.5916 against 0.6 mm on a free circle 0.6 mm over the bore)
+            # nothing presses either: no load (4e-10 of 5693 N/m), or the interior point's
+            # (the pivoting cycled) 1.6e-3 N/m, 2.4e-5 of the pressing ring's 2 Ft / D
+            ft = tangential_force(self)
+            if not sol.lam.max() > NO_LOAD * 2.0 * ft / self.diameter:
+                self._refuse_widened(bore, ft)
         if not sol.polished:              # the interior point's λ, t: the dual's x
             primal["x"] = self._held_out(self.Gf + Gg - self.GB @ sol.lam
                                          + self.Rt @ sol.translation)
         out = recover(self, bore, primal["x"], sol, time.perf_counter() - t0)
+        self._check_sink(bore, out)
         if not self.ref.closed and out.closed_gap <= 0.0:
             spelled = _spelled(bore.distortion)
             raise RingsuiteError(
@@ -172,6 +206,35 @@ class Installation:
         C[n0:n1, n0:n1] = self.mult.gram / stiffness
         return C
 
+    def _check_stiffness(self, k: float | None, what: str) -> None:
+        """Refuse a foundation stiffness [N/m²] above :data:`MAX_STIFFNESS` E: rigid to
+        double precision (the in-bore modes' pencil loses the ring's own stiffness to
+        round-off: 1e20 N/m² on the paper's ring read as 'rigid-body modes not separated',
+        1e30 as 'unstable'), where a real liner or groove is 1e9..1e11."""
+        E = self.ring.material.E
+        if k is not None and k > MAX_STIFFNESS * E:
+            raise RingsuiteError(
+                f"the {what} {k:.3g} N/m^2 is more than {MAX_STIFFNESS:.0e} times the ring's E "
+                f"({E:.3g} Pa): rigid to double precision, and the solve would lose the "
+                "ring's own stiffness to round-off; a liner or groove is about 1e9..1e11 N/m^2")
+
+    def _check_sink(self, bore: Bore, out: InstalledRing) -> None:
+        """Refuse a liner so soft that the ring sinks into it by more than
+        :data:`MAX_SINK` of its radial wall: the installation is linear about the bore's
+        circle (1 kPa let the paper's ring sink 2.4 mm, and its closed gap stay open)."""
+        k = bore.contact_stiffness
+        if k is None or not out.line_load.size:
+            return
+        sink = float(np.max(out.line_load)) / k
+        wall = self.ref.geometry.outer + self.ref.geometry.inner
+        if sink > MAX_SINK * wall:
+            raise RingsuiteError(
+                f"the liner's contact stiffness {k:.3g} N/m^2 (--contact-stiffness, study key "
+                f"contact_stiffness) lets the ring sink {sink * 1e3:.3g} mm into it, "
+                f"{sink / wall:.2g} of its radial wall {wall * 1e3:.3g} mm: the installation is "
+                "linear about the bore's circle (small deflections); a liner is about "
+                "1e9..1e11 N/m^2 (docs/bore.md)")
+
     def _check_presses(self, bore: Bore) -> None:
         """Refuse a ring that nothing presses onto the liner (it would float in the bore)."""
         if bore.gas_pressure > 0.0:
@@ -184,14 +247,47 @@ class Installation:
                     f" mm) does not press on a {self.diameter * 1e3:.5g} mm bore: give a gas "
                     "pressure or a larger ring")
             return
-        from ringsuite.bore.result import tangential_force
-
         ft = tangential_force(self)
-        if not ft > 0.0:
+        if not ft > self._ft_floor():
             raise RingsuiteError(
                 f"the free ring is not larger than the {self.diameter * 1e3:.5g} mm bore: it "
                 f"does not press on the liner (Ft = {ft:.4g} N); give a smaller bore, a larger "
                 "ring or a gas pressure")
+        widened = _widened(bore)
+        if widened > 0.0 and not self._widened_force(widened) > self._ft_floor():
+            self._refuse_widened(bore, ft)
+
+    def _ft_floor(self) -> float:
+        """Ft [N] that is round-off: :data:`FT_ROUND_OFF` of the ring's force scale
+        E Izz / R² (a measured contour of the bore's own radius gave Ft 8.1e-9 N, 2.7e-11 of
+        its 300 N, and line loads of 3e-4 N/m with exit 0)."""
+        sec = self.ring.section
+        return FT_ROUND_OFF * self.ring.material.E * sec.Izz / self.ref.radius**2
+
+    def _refuse_widened(self, bore: Bore, ft: float) -> None:
+        widened = _order0(bore)       # the bore's own widening, as the user gave it
+        raise RingsuiteError(
+            f"the bore's order 0 widens it by {widened * 1e6:.4g} um to "
+            f"{(self.diameter + 2 * widened) * 1e3:.5g} mm, not smaller than the free "
+            f"ring (Ft {ft:.4g} N at {self.diameter * 1e3:.5g} mm): it does not press on "
+            "the liner; give a smaller order 0 (or bore profile radius), a larger ring or "
+            "a gas pressure")
+
+    def _widened_force(self, widened: float) -> float:
+        """Ft [N] of the free ring closed into the round bore ``widened`` [m] larger in
+        radius (:func:`_widened`: the circle the distorted bore holds everywhere); ≤ 0:
+        the free ring fits inside it and touches nothing. Cached per amplitude: the
+        searches solve one bore many times."""
+        cache = self.__dict__.setdefault("_widened", {})
+        if widened <= 0.0:
+            return math.inf
+        if widened not in cache:
+            try:
+                wide = Installation(self.ring, self.diameter + 2.0 * widened, **self._options)
+                cache[widened] = tangential_force(wide)
+            except RingsuiteError:        # too large a bore for the ring: nothing presses
+                cache[widened] = 0.0
+        return cache[widened]
 
     def _held_out(self, x: np.ndarray) -> np.ndarray:
         """``x`` mass-orthogonal to the held rigid motions (which leave the gaps alone)."""
@@ -297,6 +393,17 @@ def conformability(inst: Installation, bore: Bore, order: int, phase: float = 0.
 
 
 __all__ = ["Installation", "conformability", "install"]
+
+
+def _order0(bore: Bore) -> float:
+    """The bore's order-0 amplitude [m]: its uniform widening (negative: narrower)."""
+    return sum(a for n, a, _ in bore.distortion if n == 0)
+
+
+def _widened(bore: Bore) -> float:
+    """The radius [m] by which the bore's narrowest circle about its (order-1 shifted)
+    centre exceeds D/2 at least: order 0 less the amplitudes of orders 2..12."""
+    return _order0(bore) - sum(a for n, a, _ in bore.distortion if n >= 2)
 
 
 def _spelled(distortion) -> str:

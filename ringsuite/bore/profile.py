@@ -87,7 +87,7 @@ def fourier_fit(theta: np.ndarray, d: np.ndarray, max_order: int = MAX_ORDER):
 
 def _rows(path: Path, text: str):
     """(line numbers, angle [deg], value) and the declared units and values."""
-    lines, rows, meta = [], [], {}
+    lines, rows, meta, header = [], [], {}, None
     for lineno, row in enumerate(csv.reader(io.StringIO(text)), 1):
         cells = [c.strip() for c in row if c.strip() != ""]
         if not cells:
@@ -100,7 +100,8 @@ def _rows(path: Path, text: str):
         try:
             vals = [float(c) for c in cells]
         except ValueError:
-            if not rows:          # a header row
+            if not rows and header is None:       # one header row
+                header = lineno
                 continue
             raise RingsuiteError(f"{path.name}, line {lineno}: expected two numbers 'angle_deg, "
                                  f"value', got {row!r}") from None
@@ -138,7 +139,7 @@ def read_bore_profile(path: str | Path, diameter: float,
                       units: str | None = None) -> BoreProfile:
     """The measured bore of ``path`` about the nominal ``diameter`` [m] (module docstring)."""
     path = Path(path)
-    if not path.is_file():
+    if not path.exists():          # a directory: read_text names it
         raise RingsuiteError(f"bore profile {path}: no such file")
     lines, rows, meta = _rows(path, read_text(path, "bore profile"))
     values = meta.get("values", "radius")

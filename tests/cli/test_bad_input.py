@@ -23,6 +23,7 @@ from tests.paths import STUDIES
 RING = ["--section", "paper_table3", "--radius", "44.5mm", "--gap", "12mm"]
 FS = ["--section", "paper_table3", "--bore", "89mm"]
 BORE_RING = ["--section", "paper_table3", "--radius-is", "outer", "--gap", "12mm"]
+BORE89 = ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89mm"]
 BINARY = b"\xff\xfe\x00\x01PK\x03\x04 binary"
 
 #: (id, argv, exit status, words the one error line must contain)
@@ -191,7 +192,7 @@ CASES = [
                                      "--distortion", "2:5:0"], 2,
      ["--bore-profile", "--distortion", "not allowed"]),
     # issue 20: negative numbers after an option reach the real check
-    ("negative-gap", ["modes", *RING[:4], "--gap", "-1mm"], 2, ["gap", "-0.001"]),
+    ("negative-gap", ["modes", *RING[:4], "--gap", "-1mm"], 2, ["--gap must be >= 0", "-1mm"]),
     ("negative-radius", ["fea", *RING[:2], "--radius", "-44.5mm", "--gap", "1mm"], 2,
      ["radius", "positive"]),
     ("negative-rect", ["fea", "--rect", "-3mm", "1mm", "--radius", "44.5mm", "--gap", "1mm"], 2,
@@ -377,6 +378,74 @@ CASES = [
      ["set.toml", "nosuch.toml: no such file"]),
     ("grid-range-equal-ends", ["study", "equal.toml", "--out", "res", "--quiet"], 2,
      ["equal.toml:5", "from and to are the same value"]),
+    # issue 20, the fourth batch (the bore, the in-bore modes, the free shape, studies of
+    # their kinds): a bore widened past the free ring by its order 0 or a measured profile's
+    # mean radius (exit 0 before: round-off line loads and 'no light gap'); readers take one
+    # header line, not every line that is not numbers ('0 points' for a ';'-separated file)
+    ("bore-order0-past-the-ring", [*BORE89, "--distortion", "0:1000:0"], 2,
+     ["order 0 widens it by 1000 um to 91 mm", "does not press"]),
+    ("bore-profile-wider-than-the-ring", [*BORE89, "--bore-profile", "prof_wide.csv"], 2,
+     ["--bore-profile prof_wide.csv", "widens it by 1000 um", "does not press"]),
+    ("bore-profile-semicolons", [*BORE89, "--bore-profile", "prof_semi.csv"], 2,
+     ["prof_semi.csv, line 3", "'10;44.5'"]),
+    ("section-tab-separated", ["section", "tabs.csv"], 2, ["tabs.csv, line 3", "'3\\t0'"]),
+    ("pattern-semicolons", ["free-shape", *FS, "--closed-gap", "0.3mm", "--ft", "5N",
+                            "--pattern", "pat_semi.csv"], 2, ["pat_semi.csv, line 3"]),
+    ("pattern-all-zero", ["free-shape", *FS, "--closed-gap", "0.3mm", "--ft", "5N", "--pattern",
+                          "pat_zero.csv"], 2, ["pat_zero.csv", "every line load is 0"]),
+    # an empty file said to be empty ('no length units', 'got None', 'no points found'
+    # before), a folder given as a bore profile said to be one ('no such file' before)
+    *[(f"empty-{name}", argv, 2, ["empty.csv: is empty, expected a"]) for name, argv in (
+        ("bore-profile", [*BORE89, "--bore-profile", "empty.csv"]),
+        ("contour", ["free-shape", *FS[:2], "--bore", "89mm", "--contour", "empty.csv"]),
+        ("section", ["section", "empty.csv"]), ("record", ["analyse", "empty.csv",
+                                                           "--response", "y"]))],
+    ("bore-profile-folder", [*BORE89, "--bore-profile", "adir.csv"], 2,
+     ["adir.csv: is a directory", "bore profile"]),
+    # a liner the ring sinks into (its closed gap stayed open, exit 0), a liner or groove
+    # rigid to double precision ('rigid-body modes not separated', 'unstable' before)
+    ("liner-too-soft", ["modes", *RING, "--free-shape", "uniform", "--in-bore", "89mm",
+                        "--contact-stiffness", "1kPa"], 2,
+     ["contact stiffness 1e+03 N/m^2 (--contact-stiffness", "sink 2.43 mm", "radial wall"]),
+    ("liner-too-stiff", ["modes", *RING, "--free-shape", "uniform", "--in-bore", "89mm",
+                         "--contact-stiffness", "1e20"], 2,
+     ["(--contact-stiffness", "1e+20 N/m^2", "rigid to double precision"]),
+    ("groove-too-stiff", [*BORE89, "--groove-stiffness", "1e30"], 2,
+     ["(--groove-stiffness", "1e+30 N/m^2", "rigid to double precision"]),
+    # a measured running face of the bore's own radius: Ft 8e-9 N (round-off) passed Ft > 0
+    ("in-bore-contour-of-the-bore", ["modes", "--section", "paper_table3", "--free-shape",
+                                     "circle.csv", "--in-bore", "89mm"], 2,
+     ["not larger than the 89 mm bore", "does not press"]),
+    ("conformability-order-in-the-bore", [*BORE89, "--distortion", "2:5:0,4:1:0",
+                                          "--conformability", "3,4"], 2,
+     ["--conformability 3,4", "--distortion already carries order(s) 4", "leave them out"]),
+    ("sweep-cutoff-below-every-mode", ["sweep", *RING, "--duration", "1s", "--cutoff", "1",
+                                       "--out", "s.h5"], 2,
+     ["modal cut-off 1 Hz (--cutoff", "below the first elastic mode at"]),
+    # a minus sign copied from a document, and nan, named for what they are
+    ("unicode-minus", ["modes", *RING[:4], "--gap", "\u22121mm"], 2,
+     ["--gap \u22121mm", "(U+2212 MINUS SIGN) is not the minus sign", "type '-'"]),
+    ("en-dash-pressure", [*BORE89, "--gas-pressure", "\u20135bar"], 2,
+     ["--gas-pressure", "U+2013 EN DASH"]),
+    ("nan-pressure", [*BORE89, "--contact-stiffness", "nan"], 2,
+     ["--contact-stiffness nan", "not a finite number"]),
+    # study files: a distortion read with the file (it failed at run time, leaving a
+    # folder), a conformability order list empty (the report's traceback) or repeated, a
+    # key the case would silently ignore
+    ("study-distortion-order", ["study", "dist13.toml", "--out", "res", "--quiet"], 2,
+     ["dist13.toml:8", "distortion order 13 is not in 0..12"]),
+    *[(f"study-orders-{name}", ["study", f"orders_{name}.toml", "--out", "res", "--quiet"], 2,
+       [f"orders_{name}.toml:", "'orders' must list each order once"])
+      for name in ("empty", "twice")],
+    # every case failed (the ring unstable in its bore): the folder the run made is not
+    # left behind empty
+    ("study-every-case-failed", ["study", "unstable.toml", "--out", "res", "--quiet",
+                                 "--jobs", "1"], 2,
+     ["1 case(s) failed", "unstable in the bore"]),
+    ("study-unused-with-ft", ["study", "cf_gap.toml", "--out", "res", "--quiet"], 2,
+     ["cf_gap.toml:9", "'gap' is not used with 'ft'"]),
+    ("study-closed-gap-without-free-shape", ["study", "cgap.toml", "--out", "res", "--quiet"],
+     2, ["cgap.toml:", "'closed_gap' is used only with 'free_shape'"]),
     # a ring of 261 mm in an 89 m bore: NaN line loads with exit 0 before
     ("bore-far-too-large", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89"], 2,
      ["bore 89000 mm is too large", "does not press"]),
@@ -400,6 +469,17 @@ def _inputs(d):
         [*rows[:5], rows[3], *rows[5:]]))
     (d / "prof_huge.csv").write_text("# units: mm\n# values: deviation\n" + "".join(
         f"{a},{50 if a == 90 else 0.001}\n" for a in range(0, 360, 10)))
+    (d / "empty.csv").write_text("\n")
+    psi = np.linspace(0.15, 2 * np.pi - 0.15, 201)       # the 89 mm bore's circle, a gap
+    np.savetxt(d / "circle.csv", np.column_stack([44.5 * np.cos(psi), 44.5 * np.sin(psi)]),
+               delimiter=",", header="format: cartesian\nunits: mm")
+    (d / "prof_wide.csv").write_text("# units: mm\n" + "".join(
+        f"{a},45.5\n" for a in range(0, 360, 10)))
+    (d / "prof_semi.csv").write_text("# units: mm\n" + "".join(
+        f"{a};44.5\n" for a in range(0, 360, 10)))
+    (d / "tabs.csv").write_text("# units: mm\n0\t0\n3\t0\n3\t1\n0\t1\n")
+    (d / "pat_semi.csv").write_text("# units: deg, N/m\n0;100\n180;100\n360;100\n")
+    (d / "pat_zero.csv").write_text("# units: deg, N/m\n0,0\n180,0\n360,0\n")
     (d / "prof_sparse.csv").write_text("# units: mm\n" + "".join(rows[:20] + rows[22:]))
     (d / "prof_radius.csv").write_text("# units: mm\n# values: radius\n" + "".join(
         [*rows[:2], "20,-44.5\n", *rows[3:]]))
@@ -442,6 +522,18 @@ def _inputs(d):
                                 '"nosuch.toml"]\n')
     (d / "equal.toml").write_text('[study]\nname = "eq"\nkind = "euler_beam"\n[[grid]]\n'
                                   'L = {from = 0.2, to = 0.2, steps = 3}\n')
+    ib = ('[study]\nname = "ib"\nkind = "in_bore_modes"\n[[case]]\nid = "a"\n'
+          'section = "paper_table3"\nbore = 0.089\ndistortion = "13:1:0"\n')
+    (d / "dist13.toml").write_text(ib)
+    (d / "unstable.toml").write_text(ib.replace('distortion = "13:1:0"', 'R = 0.0445\n'
+                                                'gap = 0.012\nliner_load = "central"'))
+    cf = ('[study]\nname = "cf"\nkind = "conformability"\n[[case]]\nid = "a"\n'
+          'section = "paper_table3"\nbore = 0.089\nft = 12.0\n')
+    (d / "orders_empty.toml").write_text(cf + "orders = []\n")
+    (d / "orders_twice.toml").write_text(cf + "orders = [2, 2]\n")
+    (d / "cf_gap.toml").write_text(cf + "gap = 0.02\n")
+    (d / "cgap.toml").write_text('[study]\nname = "b"\nkind = "beam_modes"\n[[case]]\nid = "a"\n'
+                                 'section = "paper_table3"\nclosed_gap = 1e-3\n')
     (d / "typo.toml").write_text('[study]\nname = "typo"\nkind = "beam_modes"\n\n[[case]]\n'
                                  'id = "a"\nsection = "paper_tabel3"\nR = 44.5e-3\n'
                                  'gap = 12e-3\n')
