@@ -4,11 +4,11 @@ A machine with other CPU features returns the same computation with other last b
 shapes with another sign, and errors at the reference's round-off anywhere below it. The
 figures must not notice: every store below is rendered as written and again after its
 every float (datasets and attributes) was multiplied by 1 + 1e-12·s (s a fixed sign
-pattern, :func:`ringsuite.reproducibility.perturb.perturb_array`), every other mode shape's sign flipped
-and every value below a figure's stated floor moved within it; the PNG files must be the
-same bytes. Before the fixed grid, the floors and the oriented shapes, the mode figure
-(flipped signs) and the convergence figure (round-off errors drawn as values, the axis
-rescaled) differed.
+pattern, :func:`ringsuite.reproducibility.perturb.perturb_array`), every other mode
+shape's sign flipped and every value below a figure's stated floor moved within it; the
+PNG files must be the same bytes. Before the fixed grid, the floors and the oriented
+shapes, the mode figure (flipped signs) and the convergence figure (round-off errors drawn
+as values, the axis rescaled) differed.
 
 Where a family's data carry a larger spread than 1e-12, measured between this machine and
 an emulated other CPU (docs/reproducibility.md, "Figures across machines"), its store is
