@@ -45,7 +45,7 @@ from ringsuite.modal.factor import (
     factorize,
     ldlt_available,
 )
-from ringsuite.modal.storage import KroneckerMass, shifted_lower
+from ringsuite.modal.storage import KroneckerMass, release_arrays, shifted_lower
 
 #: Relative change of the wanted eigenvalues in one step below which the iteration stops
 #: (before its last, extended-precision step).
@@ -263,12 +263,26 @@ def _ritz(V: np.ndarray, KV: np.ndarray, b: int):
     return mu[:b], Y[:, :b]
 
 
+def _coarse_pencil(tl: TwoLevel, sigma: float, overwrite: bool) -> sp.csc_matrix:
+    """The lower triangle (CSC) of the coarse K_c − σ M_c; ``overwrite``: formed in the
+    arrays of ``tl.coarse_k`` (an upper triangle in CSR is read in place), which is left
+    an all-zero matrix, so that nothing but the factorisation holds them."""
+    Kc = tl.coarse_k
+    A = shifted_lower(sp.csr_matrix(Kc).T, tl.coarse_m, sigma, True, overwrite)
+    if overwrite and np.shares_memory(A.data, Kc.data):
+        release_arrays(Kc)
+    return A
+
+
 def two_level_modes(K, M, k: int, sigma: float, tl: TwoLevel,
-                    factorization: str, lanczos, memory=None
+                    factorization: str, lanczos, memory=None, overwrite_coarse: bool = False
                     ) -> tuple[np.ndarray, np.ndarray, dict]:
     """The ``k`` lowest modes beyond ``tl.null_space`` of K and M.
 
-    K is a :class:`StiffnessOperator` or the lower triangle of K in CSC.
+    K is a :class:`StiffnessOperator` or the lower triangle of K in CSC. With
+    ``overwrite_coarse`` the coarse pencil is formed in ``tl.coarse_k``'s arrays and
+    released once factorised (``tl.coarse_k`` is left an all-zero matrix): the L
+    section's (4, 6, 4) solve no longer holds the coarse K's 23 MB beside its factor.
 
     ``lanczos(solve, n, M, kk, sigma)`` is the solve's shift-invert Lanczos (the coarse
     start). Returns (λ, X, report): the null space's Rayleigh quotients and vectors
@@ -280,11 +294,9 @@ def two_level_modes(K, M, k: int, sigma: float, tl: TwoLevel,
     K = K if isinstance(K, StiffnessOperator) else LowerTriangle(K)
     n, r = K.shape[0], tl.null_space.shape[1]
     b = min(k + GUARD, n - r)
-    Kc = tl.coarse_k
-    n_c = Kc.shape[0]
-    Ac = shifted_lower(sp.csr_matrix(Kc).T, tl.coarse_m, sigma, True, False)
-    solve_c, name, entries = factorize([Ac], factorization, memory)
-    del Ac
+    n_c = tl.coarse_k.shape[0]
+    held = [_coarse_pencil(tl, sigma, overwrite_coarse)]  # (factorize releases it)
+    solve_c, name, entries = factorize(held, factorization, memory)
     _, Xc = lanczos(solve_c, n_c, tl.coarse_m, min(r + b, n_c - 2), sigma)
     coarse = _columns(solve_c)
     P, PT = tl.prolongation, tl.prolongation.T.tocsr()

@@ -166,6 +166,26 @@ def _ldlt_analysis(rslab, A: sp.csc_matrix):
     return rslab.analyze(A, path="ldlt", ordering="metis", threads=_threads())
 
 
+def return_free_heap() -> None:
+    """Give the C heap's free pages back to the system (glibc's ``malloc_trim(0)``; a
+    no-op where the C library has none).
+
+    rslab allocates its analysis and factor outside glibc's heap (measured: the heap's
+    size unchanged through the L section's coarse factorisation while the resident size
+    grew by 156 MB), so it cannot reuse the free heap an assembly leaves behind: the
+    swept build of the L's (4, 6, 4) left 117 MB of it resident, which stayed in every
+    later peak. Returned before an rslab analysis and factorisation (a few ms; the
+    two-level solve's peak 452 -> 434 MB, docs/solid_fea.md).
+    """
+    import ctypes
+
+    try:
+        trim = ctypes.CDLL(None).malloc_trim
+    except (OSError, AttributeError):  # not glibc
+        return
+    trim(0)
+
+
 def _ldlt_factor(held: list, insist: bool, check):
     """rslab's supernodal LDLᵀ (Bunch–Kaufman pivoting: indefinite A too, METIS ordering)
     of the lower triangle ``held[0]``: (solve, factor entries), or None (A left in
@@ -188,12 +208,14 @@ def _ldlt_factor(held: list, insist: bool, check):
     A = held.pop()
     A.sum_duplicates()  # sorted, canonical (a no-op on the solid's triangles)
     data = A.data
+    return_free_heap()
     try:
         sym = _ldlt_analysis(rslab, A)
         check(f"rslab's LDLt factorisation of {A.shape[0]:,} DOF "
               f"({sym.factor_nnz / 1e6:.3g}M factor entries)", _plan_peak(sym))
         del A  # its index arrays go before the numeric factorisation (-83 MB on the L's
         # 72k-DOF rung: peak 1 783 -> 1 700 MB, docs/solid_fea.md)
+        return_free_heap()
         F = sym.factor(data)
     except RuntimeError as exc:  # a numerically zero pivot
         raise RingsuiteError(f"K - sigma M is singular (rslab's LDLt: {exc}); is M positive "

@@ -41,6 +41,7 @@ from ringsuite.modal.storage import (
     full_from_lower,
     lower,
     lower_csc,
+    release_arrays,
     shifted_lower,
 )
 
@@ -338,17 +339,6 @@ def _check_two_level(tl, K, r: int, k: int | None, C, balance) -> None:
                              f"{tl.prolongation.shape}")
 
 
-def _empty(A) -> None:
-    """Turn the CSR/CSC matrix ``A`` into an all-zero matrix of its shape, in place.
-
-    What ``overwrite_k`` leaves of the caller's K once its arrays are taken over: the
-    caller's object no longer keeps them alive, and is a valid (zero) matrix.
-    """
-    A.data = np.empty(0)
-    A.indices = np.empty(0, dtype=A.indices.dtype)
-    A.indptr = np.zeros(A.indptr.size, dtype=A.indptr.dtype)
-
-
 def _not_used(x: np.ndarray) -> np.ndarray:
     """K's product, which shift-invert Lanczos never asks for."""
     raise AssertionError("shift-invert Lanczos applied K")
@@ -409,8 +399,10 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
         Sparse path, by number of modes, no constraints: the lowest modes by the
         two-level block iteration of :mod:`ringsuite.modal.block` instead of shift-invert
         Lanczos on K − σM's factor (only a coarse pencil and diagonal blocks are
-        factorised, with ``factorization``; K is kept, not overwritten). Its
-        ``null_space`` holds the ``rigid_modes`` motions, which it deflates exactly.
+        factorised, with ``factorization``; K is kept, not overwritten; with
+        ``overwrite_k`` the coarse pencil is formed in the arrays of its ``coarse_k``,
+        which is left an all-zero matrix). Its ``null_space`` holds the ``rigid_modes``
+        motions, which it deflates exactly.
     memory : ringsuite.resources.memory.MemoryBudget, optional
         Sparse path: the budget each factorisation's estimated peak is checked against
         before its numeric phase (:func:`ringsuite.modal.factor.factorize`; None: the
@@ -450,7 +442,7 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
             raise RingsuiteError("k_triangle 'lower' or 'upper' needs a sparse K")
         given, K = K, lower_csc(K, k_triangle)
         if overwrite_k and np.shares_memory(K.data, given.data):  # read in place: consume K
-            _empty(given)
+            release_arrays(given)
         del given
     _check_pencil(K, M, k_lower)
     if sp.issparse(K) and not k_lower:
@@ -497,7 +489,8 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
         if two_level is not None:
             _check_two_level(two_level, K, r, k, C, balance)
             lam, X, info = two_level_modes(K if k_lower else lower(K), M, k - r, -scale,
-                                           two_level, factorization, _lanczos, memory)
+                                           two_level, factorization, _lanczos, memory,
+                                           overwrite_coarse=overwrite_k)
             del K
         else:
             held = [K]

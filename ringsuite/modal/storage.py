@@ -167,6 +167,18 @@ def add_into(A: sp.csc_matrix, B: sp.csc_matrix, alpha: float, chunk: int = 2**2
     return True
 
 
+def release_arrays(A) -> None:
+    """Turn the CSR/CSC matrix ``A`` into an all-zero matrix of its shape, in place.
+
+    What ``overwrite_k`` leaves of a caller's K (and of a two-level coarse K) once its
+    arrays are taken over: the caller's object no longer keeps them alive, and is a valid
+    (zero) matrix.
+    """
+    A.data = np.empty(0)
+    A.indices = np.empty(0, dtype=A.indices.dtype)
+    A.indptr = np.zeros(A.indptr.size, dtype=A.indptr.dtype)
+
+
 def shifted_lower(K: sp.csc_matrix, M, sigma: float, k_lower: bool,
                    overwrite_k: bool) -> sp.csc_matrix:
     """The lower triangle of K − σM in CSC with sorted indices.

@@ -335,11 +335,10 @@ def _assemble(mesh: SolidMesh, material: Material, swept: bool):
     rep_arc = _arc_groups(mesh)  # (n_arc,) representative arc element of each
     th = mesh.station_angle()
     for rep in np.unique(rep_arc):
-        sec_k, sec_m = _group_sums(mesh, rep, lam, mu, material.rho, s_of, nnz_s,
-                                   SWEPT_CELL_CHUNK if swept else None)
-        if swept:
-            groups.append((element_matrix(sec_k, s_rows, s_cols, m),
-                           np.flatnonzero(rep_arc == rep)))
+        held = list(_group_sums(mesh, rep, lam, mu, material.rho, s_of, nnz_s,
+                                SWEPT_CELL_CHUNK if swept else None))
+        sec_m = held.pop()
+        sec_k = None if swept else held[0]  # (swept: held has sec_k's one reference)
         for j in np.flatnonzero(rep_arc == rep):
             for k1 in range(p1):
                 for k2 in range(p1):
@@ -360,7 +359,10 @@ def _assemble(mesh: SolidMesh, material: Material, swept: bool):
                     _rotate_components(blk, th[st1], th[st2])
                     _scatter_upper(k_data, k_ind, row_ptr[3 * r] + 3 * e, c_up[r], blk, col3,
                                    e > 0)
-        del sec_k, sec_m
+        if swept:  # (the mass is scattered first: element_matrix releases sec_k)
+            groups.append((element_matrix(held, s_rows, s_cols, m),
+                           np.flatnonzero(rep_arc == rep)))
+        del sec_k, sec_m, held
     M = sp.csr_matrix((m_data, m_ind, node_ptr.astype(m_idx)), shape=(nn, nn))
     if swept:
         return groups, M

@@ -30,33 +30,51 @@ from ringsuite.errors import RingsuiteError
 from ringsuite.modal.block import StiffnessOperator, exact_lower_product, lower_product
 
 
-def element_matrix(sec_k: np.ndarray, s_rows: np.ndarray, s_cols: np.ndarray,
+def element_matrix(held: list, s_rows: np.ndarray, s_cols: np.ndarray,
                    m: int) -> sp.csc_matrix:
     """The lower triangle (CSC) of one arc element's stiffness in cylindrical components.
 
-    ``sec_k`` (p + 1, p + 1, 9, nnz_s) is the element summed over the section cells into
-    the section pattern (``model._group_sums``); section pair t joins node ``s_rows[t]``
-    and node ``s_cols[t]`` of the m section nodes. Local DOF k·3m + 3i + a is component
-    a of section node i at the element's arc layer k.
+    ``held`` is a one-element list holding ``sec_k`` (p + 1, p + 1, 9, nnz_s), the
+    element summed over the section cells into the section pattern
+    (``model._group_sums``); it is taken out and released once its entries are copied
+    into the triangle's (row, column, value) arrays, before they are sorted into CSC, so
+    the build holds at most two of the three (the L's (4, 6, 4): 69 MB each; the swept
+    assembly's peak 353 -> 281 MB, docs/solid_fea.md). Section pair t joins node
+    ``s_rows[t]`` and node ``s_cols[t]`` of the m section nodes. Local DOF k·3m + 3i + a
+    is component a of section node i at the element's arc layer k.
     """
-    p1 = sec_k.shape[0]
+    sec_k = held.pop()
+    p1, nnz_s = sec_k.shape[0], sec_k.shape[-1]
     n = 3 * m * p1
     it = np.int32 if n < 2**31 else np.int64
-    rows, cols, vals = [], [], []
+    # on a diagonal layer block (k₁ = k₂) only rows 3i + a >= 3j + b are kept
+    keep = [(s_rows > s_cols) | ((s_rows == s_cols) & (c // 3 >= c % 3)) for c in range(9)]
+    total = p1 * (p1 - 1) // 2 * 9 * nnz_s + p1 * sum(int(k.sum()) for k in keep)
+    rows, cols, vals = np.empty(total, it), np.empty(total, it), np.empty(total)
+    pos = 0
     for k1 in range(p1):
         for k2 in range(k1 + 1):
             for c in range(9):
                 a, b = divmod(c, 3)
-                r = (k1 * 3 * m + 3 * s_rows + a).astype(it)
-                q = (k2 * 3 * m + 3 * s_cols + b).astype(it)
-                keep = r >= q
-                rows.append(r[keep])
-                cols.append(q[keep])
-                vals.append(sec_k[k1, k2, c][keep])
-    S = sp.coo_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))),
-                      shape=(n, n)).tocsc()
+                sel = keep[c] if k1 == k2 else slice(None)
+                r = k1 * 3 * m + 3 * s_rows[sel] + a
+                end = pos + len(r)
+                rows[pos:end] = r
+                cols[pos:end] = k2 * 3 * m + 3 * s_cols[sel] + b
+                vals[pos:end] = sec_k[k1, k2, c][sel]
+                pos = end
+    del sec_k
+    S = sp.coo_matrix((vals, (rows, cols)), shape=(n, n))
+    del rows, cols, vals
+    S = S.tocsc()  # (the COO arrays go with the old S)
     S.sum_duplicates()
     return S
+
+
+#: Columns of a block of vectors K is applied to at a time: the product's gathered and
+#: scattered copies are a few times the columns' size, so the two-level solve's
+#: products of its 3 (b + 2)-column bases do not set its peak (docs/solid_fea.md).
+PRODUCT_COLUMNS = 8
 
 
 class SweptStiffness(StiffnessOperator):
@@ -118,13 +136,21 @@ class SweptStiffness(StiffnessOperator):
         X[:, :, 1] = c * X[:, :, 1] - s * x0
 
     def _apply(self, X: np.ndarray, exact: bool) -> np.ndarray:
-        """K X; ``exact``: in long double throughout, rounded once."""
+        """K X, :data:`PRODUCT_COLUMNS` columns at a time; ``exact``: in long double
+        throughout, rounded once."""
         X = np.asarray(X, dtype=float)
         vec = X.ndim == 1
         X = X.reshape(X.shape[0], -1)
+        out = np.empty(X.shape)
+        for c0 in range(0, X.shape[1], PRODUCT_COLUMNS):
+            cols = slice(c0, c0 + PRODUCT_COLUMNS)
+            out[:, cols] = self._apply_columns(X[:, cols], exact)
+        return out[:, 0] if vec else out
+
+    def _apply_columns(self, X: np.ndarray, exact: bool) -> np.ndarray:
+        """K X for a few columns X (n, k): rotate, gather, one product per group,
+        scatter, rotate back (its transients are a few times X's size)."""
         k, m = X.shape[1], self.section_nodes
-        if k == 0:
-            return np.zeros(X.shape)
         dt = np.longdouble if exact else float
         p1 = self.layers.shape[1]
         Xc = np.zeros((len(self.angle), m, 3, k), dtype=dt)
@@ -137,9 +163,10 @@ class SweptStiffness(StiffnessOperator):
             del G
             for a in range(p1):  # (an arc layer's stations differ from element to element)
                 Y[self.layers[j, a]] += H[a].transpose(2, 0, 1, 3)
+            del H
+        del Xc
         self._rotate(Y, self.angle, -1.0)
-        out = Y[self.free_stations].reshape(-1, k).astype(float)
-        return out[:, 0] if vec else out
+        return Y[self.free_stations].reshape(-1, k)
 
     def __matmul__(self, X: np.ndarray) -> np.ndarray:
         return self._apply(X, exact=False)
