@@ -56,6 +56,24 @@ def test_free_chain_matches_its_closed_form():
     assert eig.solver["eigensolver"] == "two-level" and eig.solver["steps"] >= 1
 
 
+def test_overwrite_k_releases_the_coarse_k():
+    """With overwrite_k the coarse pencil is formed in the TwoLevel's coarse K (left an
+    all-zero matrix, so nothing but the factor holds its arrays); without it the coarse K
+    is untouched. The frequencies are the same (the same pencil, factorised alike)."""
+    n_c, k, m = 626, 3.0, 2.0
+    K, M = _free_chain(2 * n_c - 1, k, m)
+    n = K.shape[0]
+    scale = 4 * k / m * np.sin(np.pi / (2 * n)) ** 2
+    kept, taken = (_chain_two_level(n_c, K, M, block=n // 3) for _ in range(2))
+    nnz = kept.coarse_k.nnz
+    a = solve_eigenproblem(K, M, n_modes=4, rigid_modes=1, shift_scale=scale, two_level=kept)
+    b = solve_eigenproblem(K, M, n_modes=4, rigid_modes=1, shift_scale=scale,
+                           two_level=taken, overwrite_k=True)
+    assert kept.coarse_k.nnz == nnz > 0 and taken.coarse_k.nnz == 0
+    assert taken.coarse_k.shape == kept.coarse_k.shape
+    np.testing.assert_allclose(b.frequencies_hz, a.frequencies_hz, rtol=1e-13)
+
+
 def test_exact_product_is_the_product():
     """The long-double product equals K X (to round-off) and is closer to the exact one
     where K X cancels: the near-null vector of a stiff chain."""

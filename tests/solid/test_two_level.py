@@ -14,6 +14,7 @@ from ringsuite.solid import modes
 from ringsuite.solid.mesh import MeshSpec, build_mesh
 from ringsuite.solid.model import assemble_upper, swept_stiffness_and_mass
 from ringsuite.solid.modes import _fixed_nodes, solid_modes
+from ringsuite.solid.swept_stiffness import PRODUCT_COLUMNS
 from ringsuite.solid.two_level import coarse_spec, rigid_motions, section_prolongation
 
 R, GAP = 42.878e-3, 11.92e-3
@@ -88,7 +89,8 @@ def test_swept_stiffness_is_the_assembled_k(bc):
     ref = LowerTriangle(sp.csc_matrix(K[free][:, free].T))
     op, Ms2 = swept_stiffness_and_mass(m, ring.material, fixed)
     assert op.shape == ref.shape and (Ms2 != Ms).nnz == 0
-    X = np.random.default_rng(0).standard_normal((op.shape[0], 3))
+    # (more columns than one chunk of the product: PRODUCT_COLUMNS at a time)
+    X = np.random.default_rng(0).standard_normal((op.shape[0], PRODUCT_COLUMNS + 3))
     size = abs(ref.L).max() * np.abs(X).max()
     assert np.abs(op @ X - ref @ X).max() < 4e-15 * size
     assert np.abs(op.exact_product(X) - ref.exact_product(X)).max() < 1e-15 * size
