@@ -281,8 +281,8 @@ def two_level_modes(K, M, k: int, sigma: float, tl: TwoLevel,
 
     K is a :class:`StiffnessOperator` or the lower triangle of K in CSC. With
     ``overwrite_coarse`` the coarse pencil is formed in ``tl.coarse_k``'s arrays and
-    released once factorised (``tl.coarse_k`` is left an all-zero matrix): the L
-    section's (4, 6, 4) solve no longer holds the coarse K's 23 MB beside its factor.
+    released once factorised (``tl.coarse_k`` is left an all-zero matrix), so the coarse
+    K is not held beside its factor.
 
     ``lanczos(solve, n, M, kk, sigma)`` is the solve's shift-invert Lanczos (the coarse
     start). Returns (λ, X, report): the null space's Rayleigh quotients and vectors

@@ -170,12 +170,10 @@ def return_free_heap() -> None:
     """Give the C heap's free pages back to the system (glibc's ``malloc_trim(0)``; a
     no-op where the C library has none).
 
-    rslab allocates its analysis and factor outside glibc's heap (measured: the heap's
-    size unchanged through the L section's coarse factorisation while the resident size
-    grew by 156 MB), so it cannot reuse the free heap an assembly leaves behind: the
-    swept build of the L's (4, 6, 4) left 117 MB of it resident, which stayed in every
-    later peak. Returned before an rslab analysis and factorisation (a few ms; the
-    two-level solve's peak 452 -> 434 MB, docs/solid_fea.md).
+    rslab allocates its analysis and factor outside glibc's heap, so it cannot reuse the
+    free heap an assembly leaves behind, which would otherwise stay resident beside it
+    in every later peak (measured: docs/solid_fea.md, "The two-level solve's peak").
+    Called before an rslab analysis and its numeric factorisation.
     """
     import ctypes
 

@@ -38,8 +38,8 @@ def element_matrix(held: list, s_rows: np.ndarray, s_cols: np.ndarray,
     element summed over the section cells into the section pattern
     (``model._group_sums``); it is taken out and released once its entries are copied
     into the triangle's (row, column, value) arrays, before they are sorted into CSC, so
-    the build holds at most two of the three (the L's (4, 6, 4): 69 MB each; the swept
-    assembly's peak 353 -> 281 MB, docs/solid_fea.md). Section pair t joins node
+    the build holds at most two of the three at a time (docs/solid_fea.md, "The
+    two-level solve's peak"). Section pair t joins node
     ``s_rows[t]`` and node ``s_cols[t]`` of the m section nodes. Local DOF k·3m + 3i + a
     is component a of section node i at the element's arc layer k.
     """
