@@ -215,8 +215,7 @@ def _block_smoother(K: StiffnessOperator, M, sigma: float, block: int, factoriza
         if c in solves:
             continue
         a = j * block
-        Mj = (KroneckerMass(M.scalar[a // M.block:(a + block) // M.block,
-                                     a // M.block:(a + block) // M.block], M.block)
+        Mj = (M.station_block(a // M.block, (a + block) // M.block)
               if isinstance(M, KroneckerMass) else M[a:a + block, a:a + block])
         Aj = shifted_lower(frame_block(c), Mj, sigma, True, True)
         solves[c] = _columns(factorize([Aj], _block_factorization(factorization), memory)[0])

@@ -171,7 +171,8 @@ def _check_pencil(K, M, k_lower: bool = False) -> None:
     two fixed probe vectors X with entries ±[1/2, 1] — a product with A and one with
     its transpose (a view), so a matrix of 10⁸ entries is checked without forming
     A − Aᵀ (two copies of it). An asymmetric pair of entries is seen unless the probes
-    cancel it exactly. A :class:`KroneckerMass` is checked by its scalar part; with
+    cancel it exactly. A :class:`KroneckerMass` is checked by its scalar part (an
+    upper one is symmetric by its form); with
     ``k_lower`` K is a lower triangle in CSC (symmetric by construction), checked to
     have no entry above the diagonal.
     """
@@ -179,7 +180,8 @@ def _check_pencil(K, M, k_lower: bool = False) -> None:
         raise RingsuiteError(f"M and K differ in shape: {M.shape} vs {K.shape}")
     if k_lower and sp.issparse(K):
         check_lower(K, "K")
-    for name, A in (("M", M.scalar if isinstance(M, KroneckerMass) else M),
+    for name, A in (("M", None if isinstance(M, KroneckerMass) and M.upper  # (by form)
+                     else M.scalar if isinstance(M, KroneckerMass) else M),
                     ("K", None if k_lower else K)):
         if A is None:
             continue
@@ -433,7 +435,7 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
     if isinstance(M, KroneckerMass):
         as_square_matrix(M.scalar, "M's scalar part")
         if not sp.issparse(M.scalar):
-            M = KroneckerMass(sp.csr_matrix(M.scalar), M.block)
+            M = KroneckerMass(sp.csr_matrix(M.scalar), M.block, M.upper)
     else:
         M = as_square_matrix(M, "M")
     k_lower = k_triangle != "full" or operator

@@ -35,13 +35,30 @@ class KroneckerMass:
     Attributes
     ----------
     scalar : scipy.sparse.csr_matrix, shape (m, m)
-        Symmetric scalar (node) mass M_s [kg].
+        Symmetric scalar (node) mass M_s [kg], or (``upper``) its upper triangle,
+        diagonal included.
     block : int
         Components per node b [-]: DOF b·a + i is component i of node a.
+    upper : bool
+        ``scalar`` holds M_s's upper triangle only, standing for the symmetric M_s (half
+        its entries: the two-level solve's; docs/solid_fea.md); products apply
+        U + Uᵀ − diag.
     """
 
     scalar: sp.csr_matrix
     block: int = 3
+    upper: bool = False
+
+    def symmetric_scalar(self) -> sp.csr_matrix:
+        """M_s itself, both triangles (a copy when ``upper``)."""
+        if not self.upper:
+            return self.scalar
+        U = sp.csr_matrix(self.scalar)
+        return (U + sp.triu(U, 1).T).tocsr()
+
+    def station_block(self, start: int, stop: int) -> KroneckerMass:
+        """The diagonal block of nodes ``start``..``stop`` − 1, of the same form."""
+        return KroneckerMass(self.scalar[start:stop, start:stop], self.block, self.upper)
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -58,7 +75,12 @@ class KroneckerMass:
         """M X for a vector (n,) or a stack of columns (n, k)."""
         X = np.asarray(X, dtype=float)
         m = self.scalar.shape[0]
-        return (self.scalar @ X.reshape(m, -1)).reshape(X.shape)
+        Xs = X.reshape(m, -1)
+        Y = self.scalar @ Xs
+        if self.upper:
+            Y += self.scalar.T @ Xs
+            Y -= self.scalar.diagonal()[:, None] * Xs
+        return Y.reshape(X.shape)
 
     def diagonal(self) -> np.ndarray:
         """diag(M) (n,) [kg]."""
@@ -66,7 +88,7 @@ class KroneckerMass:
 
     def tocsr(self) -> sp.csr_matrix:
         """The full matrix M_s ⊗ I_b (a copy of three times the entries)."""
-        return sp.kron(self.scalar, sp.identity(self.block), format="csr")
+        return sp.kron(self.symmetric_scalar(), sp.identity(self.block), format="csr")
 
     def toarray(self) -> np.ndarray:
         """The full matrix, dense."""
@@ -74,7 +96,8 @@ class KroneckerMass:
 
     def lower_csc(self) -> sp.csc_matrix:
         """The lower triangle (diagonal included) of the full matrix, CSC, sorted."""
-        A = sp.kron(sp.tril(self.scalar), sp.identity(self.block), format="csc")
+        L = self.scalar.T if self.upper else sp.tril(self.scalar)
+        A = sp.kron(L, sp.identity(self.block), format="csc")
         A.sort_indices()
         return A
 

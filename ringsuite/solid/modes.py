@@ -42,7 +42,7 @@ from ringsuite.materials import Material
 from ringsuite.modal.fractions import CentroidLine
 from ringsuite.modal.result import ModalResult
 from ringsuite.modal.solve import first_bending_omega2, solve_eigenproblem
-from ringsuite.modal.storage import KroneckerMass
+from ringsuite.modal.storage import KroneckerMass, lower
 from ringsuite.resources.memory import MemoryBudget, budget_or_default
 from ringsuite.ring import Ring
 from ringsuite.solid import two_level
@@ -412,12 +412,13 @@ def solid_modes(
                         f"({m.n_dof} DOF) ...")
     if swept:  # K applied from one matrix per arc-element length, never assembled
         Kf, M = swept_stiffness_and_mass(m, material, fixed)
+        M = lower(M.T).T  # M_s's upper triangle (CSR): half its memory (KroneckerMass.upper)
         held = {"stiffness": "swept", "stiffness_bytes": Kf.nbytes}
     else:
         K, M = assemble_upper(m, material)  # K's upper triangle, the scalar node mass
         Kf, held = free_block(K, free_dof), {}
         del K  # (the free block is K itself when nothing is fixed)
-    Mf = KroneckerMass(free_block(M, ~fixed), 3)
+    Mf = KroneckerMass(free_block(M, ~fixed), 3, upper=swept)
     del M
     timings["assemble"] = time.perf_counter() - t0
     n_rigid = rigid_body_count(bc)

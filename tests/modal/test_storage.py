@@ -62,3 +62,23 @@ def test_permuted_lower_triangle_equals_the_permuted_matrix():
             B = permuted_lower(low, p, chunk=chunk, overwrite=overwrite)
             assert B.has_sorted_indices and B.nnz == sp.csc_matrix(ref).nnz
             assert np.array_equal(B.toarray(), ref)
+
+
+def test_upper_kronecker_mass_is_the_symmetric_one():
+    """A KroneckerMass held by M_s's upper triangle (``upper``) is the one held by M_s:
+    products (blocks and vectors), the whole matrix, its lower triangle, the diagonal and
+    a station's block, to round-off of |M_s||X| (the sums are ordered differently)."""
+    rng = np.random.default_rng(3)
+    A = sp.random(40, 40, density=0.2, random_state=4, format="csr")
+    Ms = (A + A.T + sp.identity(40) * 5.0).tocsr()
+    full, upper = KroneckerMass(Ms, 3), KroneckerMass(sp.triu(Ms, format="csr"), 3, True)
+    X = rng.standard_normal((120, 5))
+    size = abs(Ms).max() * np.abs(X).max() * 40
+    assert np.abs(upper @ X - full @ X).max() < 1e-14 * size
+    assert np.abs(upper @ X[:, 0] - full @ X[:, 0]).max() < 1e-14 * size
+    assert abs(upper.tocsr() - full.tocsr()).max() < 1e-15 * abs(Ms).max()
+    assert abs(upper.lower_csc() - full.lower_csc()).max() == 0.0
+    np.testing.assert_array_equal(upper.diagonal(), full.diagonal())
+    block = upper.station_block(10, 20)
+    assert block.upper and abs(block.tocsr() - full.station_block(10, 20).tocsr()).max() \
+        < 1e-15 * abs(Ms).max()
