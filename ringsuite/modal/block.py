@@ -87,17 +87,22 @@ class TwoLevel:
 
 
 def _m_orthonormal(V: np.ndarray, MV: np.ndarray, drop: float = 1e-12):
-    """(V S, M V S): M-orthonormal columns spanning V's, from the eigen-decomposition of
-    the Gram matrix of V's columns scaled to unit M-norm; directions whose Gram eigenvalue
-    lies below ``drop`` of the largest are dropped."""
+    """(V S, M V S): M-orthonormal columns spanning V's (S: :func:`_orthonormalizer`)."""
     if V.shape[1] == 0:
         return V, MV
+    S = _orthonormalizer(V, MV, drop)
+    return V @ S, MV @ S
+
+
+def _orthonormalizer(V: np.ndarray, MV: np.ndarray, drop: float = 1e-12) -> np.ndarray:
+    """S such that V S has M-orthonormal columns spanning V's, from the eigen-decomposition
+    of the Gram matrix of V's columns scaled to unit M-norm; directions whose Gram
+    eigenvalue lies below ``drop`` of the largest are dropped."""
     d = 1.0 / np.sqrt(np.einsum("ij,ij->j", V, MV))
     G = d[:, None] * (V.T @ MV) * d[None, :]
     s, U = np.linalg.eigh(0.5 * (G + G.T))
     keep = s > drop * s[-1]
-    S = d[:, None] * U[:, keep] / np.sqrt(s[keep])
-    return V @ S, MV @ S
+    return d[:, None] * U[:, keep] / np.sqrt(s[keep])
 
 
 def lower_product(L: sp.csc_matrix):
@@ -343,14 +348,20 @@ def _iterate(X, MX, Kx, M, precondition, deflate, k: int, b: int):
                                  f"steps on {X.shape[0]} DOF (change {change:.2g}); use the "
                                  "direct eigensolver")
         W = deflate(precondition(KX - MX * lam[None, :]))
+        del KX  # (the step's blocks go as soon as they are used: they set its peak)
         V = np.column_stack([X, W] if D is None else [X, W, D])
-        V, MV = _m_orthonormal(V, M @ V)
+        del W, D
+        MV = M @ V
+        S = _orthonormalizer(V, MV)
+        V = V @ S
+        MV = MV @ S
         V = deflate(V)
         KV = Kx(V)
         mu, Y = _ritz(V, KV, b)
         Xn = V @ Y
         D = Xn - X @ (MX.T @ Xn)  # the step's new directions (LOBPCG's P block)
         X, MX, KX = Xn, MV @ Y, KV @ Y
+        del V, MV, KV, Xn
         change = float(np.max(np.abs(mu[:k] / lam[:k] - 1)))
         lam = mu
     return lam, X, steps
