@@ -45,7 +45,7 @@ from ringsuite.modal.factor import (
     factorize,
     ldlt_available,
 )
-from ringsuite.modal.storage import KroneckerMass, shifted_lower
+from ringsuite.modal.storage import KroneckerMass, release_arrays, shifted_lower
 
 #: Relative change of the wanted eigenvalues in one step below which the iteration stops
 #: (before its last, extended-precision step).
@@ -87,17 +87,22 @@ class TwoLevel:
 
 
 def _m_orthonormal(V: np.ndarray, MV: np.ndarray, drop: float = 1e-12):
-    """(V S, M V S): M-orthonormal columns spanning V's, from the eigen-decomposition of
-    the Gram matrix of V's columns scaled to unit M-norm; directions whose Gram eigenvalue
-    lies below ``drop`` of the largest are dropped."""
+    """(V S, M V S): M-orthonormal columns spanning V's (S: :func:`_orthonormalizer`)."""
     if V.shape[1] == 0:
         return V, MV
+    S = _orthonormalizer(V, MV, drop)
+    return V @ S, MV @ S
+
+
+def _orthonormalizer(V: np.ndarray, MV: np.ndarray, drop: float = 1e-12) -> np.ndarray:
+    """S such that V S has M-orthonormal columns spanning V's, from the eigen-decomposition
+    of the Gram matrix of V's columns scaled to unit M-norm; directions whose Gram
+    eigenvalue lies below ``drop`` of the largest are dropped."""
     d = 1.0 / np.sqrt(np.einsum("ij,ij->j", V, MV))
     G = d[:, None] * (V.T @ MV) * d[None, :]
     s, U = np.linalg.eigh(0.5 * (G + G.T))
     keep = s > drop * s[-1]
-    S = d[:, None] * U[:, keep] / np.sqrt(s[keep])
-    return V @ S, MV @ S
+    return d[:, None] * U[:, keep] / np.sqrt(s[keep])
 
 
 def lower_product(L: sp.csc_matrix):
@@ -215,8 +220,7 @@ def _block_smoother(K: StiffnessOperator, M, sigma: float, block: int, factoriza
         if c in solves:
             continue
         a = j * block
-        Mj = (KroneckerMass(M.scalar[a // M.block:(a + block) // M.block,
-                                     a // M.block:(a + block) // M.block], M.block)
+        Mj = (M.station_block(a // M.block, (a + block) // M.block)
               if isinstance(M, KroneckerMass) else M[a:a + block, a:a + block])
         Aj = shifted_lower(frame_block(c), Mj, sigma, True, True)
         solves[c] = _columns(factorize([Aj], _block_factorization(factorization), memory)[0])
@@ -263,12 +267,26 @@ def _ritz(V: np.ndarray, KV: np.ndarray, b: int):
     return mu[:b], Y[:, :b]
 
 
+def _coarse_pencil(tl: TwoLevel, sigma: float, overwrite: bool) -> sp.csc_matrix:
+    """The lower triangle (CSC) of the coarse K_c − σ M_c; ``overwrite``: formed in the
+    arrays of ``tl.coarse_k`` (an upper triangle in CSR is read in place), which is left
+    an all-zero matrix, so that nothing but the factorisation holds them."""
+    Kc = tl.coarse_k
+    A = shifted_lower(sp.csr_matrix(Kc).T, tl.coarse_m, sigma, True, overwrite)
+    if overwrite and np.shares_memory(A.data, Kc.data):
+        release_arrays(Kc)
+    return A
+
+
 def two_level_modes(K, M, k: int, sigma: float, tl: TwoLevel,
-                    factorization: str, lanczos, memory=None
+                    factorization: str, lanczos, memory=None, overwrite_coarse: bool = False
                     ) -> tuple[np.ndarray, np.ndarray, dict]:
     """The ``k`` lowest modes beyond ``tl.null_space`` of K and M.
 
-    K is a :class:`StiffnessOperator` or the lower triangle of K in CSC.
+    K is a :class:`StiffnessOperator` or the lower triangle of K in CSC. With
+    ``overwrite_coarse`` the coarse pencil is formed in ``tl.coarse_k``'s arrays and
+    released once factorised (``tl.coarse_k`` is left an all-zero matrix), so the coarse
+    K is not held beside its factor.
 
     ``lanczos(solve, n, M, kk, sigma)`` is the solve's shift-invert Lanczos (the coarse
     start). Returns (λ, X, report): the null space's Rayleigh quotients and vectors
@@ -280,11 +298,9 @@ def two_level_modes(K, M, k: int, sigma: float, tl: TwoLevel,
     K = K if isinstance(K, StiffnessOperator) else LowerTriangle(K)
     n, r = K.shape[0], tl.null_space.shape[1]
     b = min(k + GUARD, n - r)
-    Kc = tl.coarse_k
-    n_c = Kc.shape[0]
-    Ac = shifted_lower(sp.csr_matrix(Kc).T, tl.coarse_m, sigma, True, False)
-    solve_c, name, entries = factorize([Ac], factorization, memory)
-    del Ac
+    n_c = tl.coarse_k.shape[0]
+    held = [_coarse_pencil(tl, sigma, overwrite_coarse)]  # (factorize releases it)
+    solve_c, name, entries = factorize(held, factorization, memory)
     _, Xc = lanczos(solve_c, n_c, tl.coarse_m, min(r + b, n_c - 2), sigma)
     coarse = _columns(solve_c)
     P, PT = tl.prolongation, tl.prolongation.T.tocsr()
@@ -332,14 +348,20 @@ def _iterate(X, MX, Kx, M, precondition, deflate, k: int, b: int):
                                  f"steps on {X.shape[0]} DOF (change {change:.2g}); use the "
                                  "direct eigensolver")
         W = deflate(precondition(KX - MX * lam[None, :]))
+        del KX  # (the step's blocks go as soon as they are used: they set its peak)
         V = np.column_stack([X, W] if D is None else [X, W, D])
-        V, MV = _m_orthonormal(V, M @ V)
+        del W, D
+        MV = M @ V
+        S = _orthonormalizer(V, MV)
+        V = V @ S
+        MV = MV @ S
         V = deflate(V)
         KV = Kx(V)
         mu, Y = _ritz(V, KV, b)
         Xn = V @ Y
         D = Xn - X @ (MX.T @ Xn)  # the step's new directions (LOBPCG's P block)
         X, MX, KX = Xn, MV @ Y, KV @ Y
+        del V, MV, KV, Xn
         change = float(np.max(np.abs(mu[:k] / lam[:k] - 1)))
         lam = mu
     return lam, X, steps

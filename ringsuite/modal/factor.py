@@ -172,6 +172,24 @@ def _ldlt_analysis(rslab, A: sp.csc_matrix):
     return rslab.analyze(A, path="ldlt", ordering="metis", threads=_threads())
 
 
+def return_free_heap() -> None:
+    """Give the C heap's free pages back to the system (glibc's ``malloc_trim(0)``; a
+    no-op where the C library has none).
+
+    rslab allocates its analysis and factor outside glibc's heap, so it cannot reuse the
+    free heap an assembly leaves behind, which would otherwise stay resident beside it
+    in every later peak (measured: docs/solid_fea.md, "The two-level solve's peak").
+    Called before an rslab analysis and its numeric factorisation.
+    """
+    import ctypes
+
+    try:
+        trim = ctypes.CDLL(None).malloc_trim
+    except (OSError, AttributeError, TypeError):  # not glibc (TypeError: Windows)
+        return
+    trim(0)
+
+
 def _ldlt_factor(held: list, insist: bool, check):
     """rslab's supernodal LDLᵀ (Bunch–Kaufman pivoting: indefinite A too, METIS ordering)
     of the lower triangle ``held[0]``: (solve, factor entries), or None (A left in
@@ -194,6 +212,7 @@ def _ldlt_factor(held: list, insist: bool, check):
     A = held.pop()
     A.sum_duplicates()  # sorted, canonical (a no-op on the solid's triangles)
     data = A.data
+    return_free_heap()
     try:
         # (the analysis's transient is the whole solve's peak where K is dense for its
         # fill: the rectangle's rungs 3-6, docs/resources.md)
@@ -204,6 +223,7 @@ def _ldlt_factor(held: list, insist: bool, check):
               f"({sym.factor_nnz / 1e6:.3g}M factor entries)", _plan_peak(sym))
         del A  # its index arrays go before the numeric factorisation (-83 MB on the L's
         # 72k-DOF rung: peak 1 783 -> 1 700 MB, docs/solid_fea.md)
+        return_free_heap()
         F = sym.factor(data)
     except RuntimeError as exc:  # a numerically zero pivot
         raise RingsuiteError(f"K - sigma M is singular (rslab's LDLt: {exc}); is M positive "

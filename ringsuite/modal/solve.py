@@ -41,6 +41,7 @@ from ringsuite.modal.storage import (
     full_from_lower,
     lower,
     lower_csc,
+    release_arrays,
     shifted_lower,
 )
 
@@ -170,7 +171,8 @@ def _check_pencil(K, M, k_lower: bool = False) -> None:
     two fixed probe vectors X with entries ±[1/2, 1] — a product with A and one with
     its transpose (a view), so a matrix of 10⁸ entries is checked without forming
     A − Aᵀ (two copies of it). An asymmetric pair of entries is seen unless the probes
-    cancel it exactly. A :class:`KroneckerMass` is checked by its scalar part; with
+    cancel it exactly. A :class:`KroneckerMass` is checked by its scalar part (an
+    upper one is symmetric by its form); with
     ``k_lower`` K is a lower triangle in CSC (symmetric by construction), checked to
     have no entry above the diagonal.
     """
@@ -178,7 +180,8 @@ def _check_pencil(K, M, k_lower: bool = False) -> None:
         raise RingsuiteError(f"M and K differ in shape: {M.shape} vs {K.shape}")
     if k_lower and sp.issparse(K):
         check_lower(K, "K")
-    for name, A in (("M", M.scalar if isinstance(M, KroneckerMass) else M),
+    for name, A in (("M", None if isinstance(M, KroneckerMass) and M.upper  # (by form)
+                     else M.scalar if isinstance(M, KroneckerMass) else M),
                     ("K", None if k_lower else K)):
         if A is None:
             continue
@@ -338,17 +341,6 @@ def _check_two_level(tl, K, r: int, k: int | None, C, balance) -> None:
                              f"{tl.prolongation.shape}")
 
 
-def _empty(A) -> None:
-    """Turn the CSR/CSC matrix ``A`` into an all-zero matrix of its shape, in place.
-
-    What ``overwrite_k`` leaves of the caller's K once its arrays are taken over: the
-    caller's object no longer keeps them alive, and is a valid (zero) matrix.
-    """
-    A.data = np.empty(0)
-    A.indices = np.empty(0, dtype=A.indices.dtype)
-    A.indptr = np.zeros(A.indptr.size, dtype=A.indptr.dtype)
-
-
 def _not_used(x: np.ndarray) -> np.ndarray:
     """K's product, which shift-invert Lanczos never asks for."""
     raise AssertionError("shift-invert Lanczos applied K")
@@ -409,8 +401,10 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
         Sparse path, by number of modes, no constraints: the lowest modes by the
         two-level block iteration of :mod:`ringsuite.modal.block` instead of shift-invert
         Lanczos on K − σM's factor (only a coarse pencil and diagonal blocks are
-        factorised, with ``factorization``; K is kept, not overwritten). Its
-        ``null_space`` holds the ``rigid_modes`` motions, which it deflates exactly.
+        factorised, with ``factorization``; K is kept, not overwritten; with
+        ``overwrite_k`` the coarse pencil is formed in the arrays of its ``coarse_k``,
+        which is left an all-zero matrix). Its ``null_space`` holds the ``rigid_modes``
+        motions, which it deflates exactly.
     memory : ringsuite.resources.memory.MemoryBudget, optional
         Sparse path: the budget each factorisation's estimated peak is checked against
         before its numeric phase (:func:`ringsuite.modal.factor.factorize`; None: the
@@ -441,7 +435,7 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
     if isinstance(M, KroneckerMass):
         as_square_matrix(M.scalar, "M's scalar part")
         if not sp.issparse(M.scalar):
-            M = KroneckerMass(sp.csr_matrix(M.scalar), M.block)
+            M = KroneckerMass(sp.csr_matrix(M.scalar), M.block, M.upper)
     else:
         M = as_square_matrix(M, "M")
     k_lower = k_triangle != "full" or operator
@@ -450,7 +444,7 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
             raise RingsuiteError("k_triangle 'lower' or 'upper' needs a sparse K")
         given, K = K, lower_csc(K, k_triangle)
         if overwrite_k and np.shares_memory(K.data, given.data):  # read in place: consume K
-            _empty(given)
+            release_arrays(given)
         del given
     _check_pencil(K, M, k_lower)
     if sp.issparse(K) and not k_lower:
@@ -497,7 +491,8 @@ def solve_eigenproblem(K, M, *, n_modes: int | None = None, cutoff_hz: float | N
         if two_level is not None:
             _check_two_level(two_level, K, r, k, C, balance)
             lam, X, info = two_level_modes(K if k_lower else lower(K), M, k - r, -scale,
-                                           two_level, factorization, _lanczos, memory)
+                                           two_level, factorization, _lanczos, memory,
+                                           overwrite_coarse=overwrite_k)
             del K
         else:
             held = [K]
