@@ -296,6 +296,23 @@ def _shape(ring: Ring) -> Section:
     return ring.shape
 
 
+def _check_sweep_size(n_section: int, n_stations: int, n_arc: int) -> None:
+    """Refuse, before the arc's layout is made (its arrays grow with ``n_arc``), a sweep
+    whose mesh, K and M alone (:data:`ringsuite.solid.memory.SWEEP_BYTES_PER_DOF`, a lower
+    bound) exceed the memory available on the machine: no budget lets it run (the memory
+    budget proper is checked at ``before_sweep``, from the counts)."""
+    from ringsuite.resources.memory import available_memory, format_bytes
+    from ringsuite.solid.memory import SWEEP_BYTES_PER_DOF
+
+    n_dof = 3.0 * n_section * n_stations
+    need, have = SWEEP_BYTES_PER_DOF * n_dof, available_memory()
+    if need > have:
+        raise RingsuiteError(
+            f"{n_arc:,} arc elements (n_arc, --n-arc) make a 3D solid of {n_dof:,.0f} DOF, "
+            f"whose mesh, K and M alone need more than {format_bytes(need)}, above the "
+            f"{format_bytes(have)} this machine has available: fewer arc elements")
+
+
 def sweep_mesh(
     ring: Ring,
     n_arc: int | None = None,
@@ -384,6 +401,7 @@ def sweep_mesh(
     n_arc = int(n_arc)
     if closed and n_arc * p < 6:
         raise RingsuiteError("a closed ring needs at least 3 quadratic elements along the arc")
+    _check_sweep_size(len(loc), p * n_arc + (0 if closed else 1), n_arc)
     e = edges if edges is not None else np.arange(n_arc + 1) * theta_max / n_arc
     zeta = 0.5 * (gll_points(p) + 1.0)  # (p + 1,) in [0, 1]
     layer_theta = e[:-1, None] + zeta[None, :] * np.diff(e)[:, None]  # (n_arc, p + 1)

@@ -78,6 +78,11 @@ CASES = [
                                            "100000", "--no-estimate"], 2,
      ["100000 elastic modes", "free DOF", "gives at most"]),
     ("fea-modes-0", ["fea", *RING, "--modes", "0"], 2, ["--modes", "positive"]),
+    # (the arc's layout itself, 16 B a station, was allocated before any check: 1e9 arc
+    # elements were killed by the kernel)
+    ("fea-n-arc-beyond-the-machine", ["fea", "--rect", "3.244mm", "1.067mm", "--radius",
+                                      "44.5mm", "--gap", "10mm", "--n-arc", "1000000000"], 2,
+     ["1,000,000,000 arc elements", "--n-arc", "available"]),
     ("fea-closed-with-gap", ["fea", *RING, "--bc", "closed"], 2,
      ["--bc closed", "--gap 0", "got --gap 12mm"]),
     ("fea-gap-0-split-bc", ["fea", *RING[:4], "--gap", "0"], 2,
