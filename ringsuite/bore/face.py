@@ -185,7 +185,7 @@ def liner_twist_support(profile: FaceProfile, q: np.ndarray, k: float | None,
     if np.isinf(rho):                                           # a flat face, exactly
         if rigid:
             return out
-        holds = pressed & (phi * profile.height / 2.0 <= q / float(k))
+        holds = pressed & (pressed_edge(profile, q, k, phi) == 0)
         return np.where(holds, float(k) * profile.height**2 / 12.0, 0.0)
     if not np.isfinite(rho):                                    # the polygon's own profile
         if not rigid and np.any(pressed):
@@ -204,3 +204,31 @@ def liner_twist_support(profile: FaceProfile, q: np.ndarray, k: float | None,
     if np.any(past) and not rigid:
         out[past] = patch_twist_stiffness(q[past], k_a, profile.z, profile.gap)
     return out
+
+
+#: The edges' turn |φ| h_f/2 [m] below which a flat face on a rigid liner counts as flush:
+#: the round-off of a symmetric section's twist (~1e-18 m), far below any face's roughness.
+FLUSH_TURN = 1e-12
+
+
+def pressed_edge(profile: FaceProfile, q: np.ndarray, k: float | None,
+                 twist: np.ndarray) -> np.ndarray:
+    """Where a flat face pressed by the line load ``q`` [N/m] on the liner ``k`` [N/m²]
+    (None: rigid) and turned by ``twist`` [rad] rests: +1 on its upper edge (z = +h_f/2
+    from the face's middle), −1 on its lower one, 0 pressed all over (flush).
+
+    The section's rigid turn moves a face point at ζ outward by ζ φ: the edge ζ = sign(φ)
+    h_f/2 moves out most. The face stays pressed over its height while that turn,
+    |φ| h_f/2, is below the liner's penetration δ = q/k (on a rigid liner below
+    :data:`FLUSH_TURN`); past it the face rests on that edge, and off contact (q = 0) that
+    edge is the one that touches first (docs/bore.md, "The flat face rests on an edge").
+    A crowned face (finite ρ) is never on an edge here: its contact is the crown's tip,
+    which rolls (0 everywhere)."""
+    q = np.atleast_1d(np.asarray(q, dtype=float))
+    phi = np.broadcast_to(np.asarray(twist, dtype=float), q.shape)
+    if not np.isinf(profile.crown_radius):
+        return np.zeros(q.size, dtype=int)
+    rigid = k is None or math.isinf(float(k))
+    sink = np.full(q.size, FLUSH_TURN) if rigid else np.maximum(q, 0.0) / float(k)
+    lifted = np.abs(phi) * profile.height / 2.0 > sink
+    return np.where(lifted, np.sign(phi), 0.0).astype(int)

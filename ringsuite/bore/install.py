@@ -20,8 +20,8 @@ import scipy.sparse as sp
 
 from ringsuite.bore.bore import Bore
 from ringsuite.bore.contact import solve_contact
-from ringsuite.bore.face import DEFAULT_LINER_LOAD
-from ringsuite.bore.mortar import DEFAULT_INTERVALS, Multipliers, multipliers
+from ringsuite.bore.face import DEFAULT_LINER_LOAD, face_profile, pressed_edge
+from ringsuite.bore.mortar import DEFAULT_INTERVALS, edge_multipliers, multipliers
 from ringsuite.bore.reference import (
     DEFAULT_ELEMENTS,
     FREE_MODES,
@@ -36,6 +36,9 @@ from ringsuite.ring import Ring
 
 #: Iterative-refinement steps of the active-set solve on the sparse system's residual.
 REFINE = 2
+#: Re-solves at most that move a flat face's contact line to the edge it rests on
+#: (:meth:`Installation.solve`; one move and a check on the sections measured).
+EDGE_PASSES = 8
 
 
 class Installation:
@@ -50,31 +53,74 @@ class Installation:
         t0 = time.perf_counter()
         self.ring, self.diameter = ring, float(diameter)
         self.ref: Reference = reference(ring, diameter, elements=elements, shear=shear)
-        self.mult: Multipliers = multipliers(self.ref, diameter, intervals, tips)
         self.flex = Flexibility(self.ref)
-        X = self.flex.solve(np.column_stack([self.mult.B.T, self.ref.eigen_load]))
-        self.GB, self.Gf = X[:, :-1], X[:, -1]
-        W = self.mult.B @ self.GB
-        self.W = 0.5 * (W + W.T)
+        self.Gf = self.flex.solve(self.ref.eigen_load)
         rig = self.ref.rigid
         self.Rt = np.column_stack([rig[k] for k in FREE_MODES])
-        self.Q = self.mult.B @ self.Rt
+        K = self.ref.model.K.tocsr()
+        self.K_kk = K[self.flex.keep][:, self.flex.keep]
+        self._face_profile = face_profile(ring)
+        self._base = multipliers(self.ref, diameter, intervals, tips)
+        n = self._base.quad_s.size + (2 if self._base.tips else 0)
+        #: the contact line's edge per quadrature point, then per tip (−1 the running
+        #: face's lower edge, 0 its middle, +1 its upper edge) -> its operators
+        self._lines: dict[bytes, dict] = {}
+        self.contact_edge = np.zeros(n, dtype=np.int8)
+        self._use_line(self.contact_edge)
+        prepare(self)
+        self.setup_s = time.perf_counter() - t0
+
+    @property
+    def contact_offset(self) -> np.ndarray:
+        """The contact line's axial offset [m] from the running face's middle at the
+        contact quadrature points, then at the tips: ±h_f/2 where a flat face rests on
+        an edge, else 0."""
+        return self.contact_edge * (0.5 * self._face_profile.height)
+
+    def use_line_of(self, installed: InstalledRing) -> None:
+        """Put this installation on the contact line ``installed`` (one of its solves)
+        rests on, for what is linearised about it (the in-bore modes, K_σ)."""
+        edge = np.asarray(installed.contact_edge, dtype=np.int8)
+        self._use_line(edge if edge.size == self.contact_edge.size
+                       else np.zeros_like(self.contact_edge))
+
+    def _use_line(self, edge: np.ndarray) -> None:
+        """Put the statics' contact line on ``edge`` (:attr:`contact_edge`): the
+        multipliers and their compliances, built once per pattern."""
+        edge = np.asarray(edge, dtype=np.int8)
+        key = edge.tobytes()
+        line = self._lines.get(key)
+        if line is None:
+            if len(self._lines) > 16:                  # a sweep's patterns: keep a few
+                self._lines.pop(next(iter(self._lines)))
+            line = self._lines[key] = self._contact_line(edge)
+        self.__dict__.update(line)
+        self.contact_edge = edge
+
+    def _contact_line(self, edge: np.ndarray) -> dict:
+        """The multipliers and compliances of the contact line on ``edge``."""
+        mult = self._base
+        if np.any(edge):
+            mult = edge_multipliers(mult, self.ref, edge * (0.5 * self._face_profile.height))
+        GB = self.flex.solve(np.ascontiguousarray(mult.B.T))
+        W = mult.B @ GB
+        rig = self.ref.rigid
         # the held motions, made neutral to the contact line: a tilt moves the contact line
-        # radially by ζ_c φ, the translation along it by as much back
-        zeta = self.ref.geometry.z_contact - ring.section.z_alpha
+        # radially by ζ_c φ, the translation along it by as much back (ζ_c the line's mean
+        # over the arc where a flat face rests on its edges)
+        off = edge * (0.5 * self._face_profile.height)
+        n = mult.quad_s.size
+        zeta = (self.ref.geometry.z_contact - self.ring.section.z_alpha
+                + float(mult.quad_w @ off[:n]) / float(mult.quad_w.sum()))
         R4 = np.column_stack([rig["rotation"], rig["axial"],
                               rig["tilt_a"] + zeta * rig["translation_y"],
                               rig["tilt_b"] + zeta * rig["translation_x"]])
-        self.R4, self.MR4 = R4, self.ref.model.M @ R4
-        K = self.ref.model.K.tocsr()
-        self.K_kk = K[self.flex.keep][:, self.flex.keep]
         # the pinned beam's compliance to the multipliers (the active-set solve's Schur
         # complement, _primal)
-        self.Bk = sp.csr_matrix(self.mult.B[:, self.flex.keep])
-        self.G0 = self.flex.pinned(self.Bk.T.toarray())
-        self.W0 = self.Bk @ self.G0
-        prepare(self)
-        self.setup_s = time.perf_counter() - t0
+        Bk = sp.csr_matrix(mult.B[:, self.flex.keep])
+        G0 = self.flex.pinned(Bk.T.toarray())
+        return {"mult": mult, "GB": GB, "W": 0.5 * (W + W.T), "Q": mult.B @ self.Rt,
+                "R4": R4, "MR4": self.ref.model.M @ R4, "Bk": Bk, "G0": G0, "W0": Bk @ G0}
 
     # ------------------------------------------------------------------ loads and gaps
     def gas_load(self, pressure: float) -> np.ndarray:
@@ -103,8 +149,8 @@ class Installation:
 
     # ------------------------------------------------------------------ the solve
     def solve(self, bore: Bore, *, warm: bool = True, second_order: bool = True,
-              groove_stiffness: float = 0.0, liner: str = DEFAULT_LINER_LOAD
-              ) -> InstalledRing:
+              groove_stiffness: float = 0.0, liner: str = DEFAULT_LINER_LOAD,
+              edges: bool = True) -> InstalledRing:
         """The installed state in ``bore`` (its diameter must be this installation's),
         the pivoting started from the last solve's contact (``warm``) or from full contact.
 
@@ -116,9 +162,77 @@ class Installation:
         section twists in it, the in-bore modes' liner load (``"patch"``, the default,
         ``"central"``, ``"point"``; :func:`ringsuite.bore.modes.prestress_stiffness`,
         docs/bore.md "The liner's patch in the statics").
+
+        A flat running face whose twist turns its edges by more than the liner's
+        penetration rests on the edge the twist turns outward
+        (:func:`~ringsuite.bore.face.pressed_edge`): solved with the contact line at the
+        face's middle, the line is moved, point by point along the arc, to the edge each
+        point rests on, and re-solved until no point moves (:data:`EDGE_PASSES`), the
+        linear state first, then the second-order one from there. ``contact_edge`` and
+        ``contact_line_m`` of the result say where it is; the in-bore modes linearise
+        about that line too (docs/bore.md, "The flat face rests on an edge"). ``edges``
+        False keeps the line at the face's middle (the model before; the solid checks
+        that compare two states on one line).
         """
         if abs(bore.diameter - self.diameter) > 1e-12 * self.diameter:
             raise RingsuiteError("the bore's diameter is not this installation's")
+        if abs(bore.diameter - self.diameter) > 1e-12 * self.diameter:
+            raise RingsuiteError("the bore's diameter is not this installation's")
+        self._use_line(np.zeros_like(self.contact_edge))
+        if not edges:
+            return self._solve_line(bore, warm, second_order, groove_stiffness, liner)
+        out = self._settle(bore, warm, False, groove_stiffness, liner)
+        if second_order:                # from the line the linear state rests on
+            out = self._settle(bore, warm, True, groove_stiffness, liner)
+        return out
+
+    def _settle(self, *args) -> InstalledRing:
+        """:meth:`_solve_line` (``args``) from the current contact line, the line moved to
+        where the solved state rests (:meth:`_pressed_line`) and re-solved until no point
+        moves (at most :data:`EDGE_PASSES` moves). Where that does not settle — a point
+        sent to both edges in turn, as where a gas's moment about the pressed edge turns
+        the face back (5 bar behind the internal bevel on a rigid liner) — the face is held
+        flush there, which these single contact lines cannot express: the state at the
+        face's middle everywhere is taken (docs/bore.md, "The flat face rests on an
+        edge")."""
+        out = self._solve_line(*args)
+        seen = {-1: self.contact_edge == -1, 1: self.contact_edge == 1}
+        for _ in range(EDGE_PASSES):
+            edge = self._pressed_line(out, args[0])
+            if np.array_equal(edge, self.contact_edge):
+                return out
+            for side in seen:
+                seen[side] |= edge == side
+            if np.any(seen[-1] & seen[1]):
+                break
+            self._use_line(edge)
+            out = self._solve_line(*args)
+        if not np.any(self.contact_edge):
+            return out
+        self._use_line(np.zeros_like(self.contact_edge))
+        return self._solve_line(*args)
+
+    def _pressed_line(self, out: InstalledRing, bore: Bore) -> np.ndarray:
+        """The edge (:attr:`contact_edge`) the state ``out`` rests on at each contact
+        quadrature point and tip: the edge its twist turns outward where that turn is
+        more than the liner's penetration (:func:`~ringsuite.bore.face.pressed_edge`; the
+        tips rigid point contacts), else the middle; all middle on a crowned face."""
+        prof = self._face_profile
+        if not np.isinf(prof.crown_radius):
+            return np.zeros_like(self.contact_edge)
+        m = self.mult
+        theta = self.ref.angle(m.quad_s)
+        q = np.interp(theta, out.angle, out.line_load)
+        edge = pressed_edge(prof, q, bore.contact_stiffness,
+                            np.interp(theta, out.angle, out.twist))
+        if m.tips:
+            tips = np.asarray(out.tip_forces, dtype=float)
+            edge = np.r_[edge, pressed_edge(prof, tips, None, out.twist[[0, -1]])]
+        return edge.astype(np.int8)
+
+    def _solve_line(self, bore: Bore, warm: bool, second_order: bool,
+                    groove_stiffness: float, liner: str) -> InstalledRing:
+        """:meth:`solve` on the current contact line."""
         t0 = time.perf_counter()
         self._check_presses(bore)
         fg = self.gas_load(bore.gas_pressure)

@@ -40,7 +40,7 @@ from ringsuite.bore.face import (
     face_profile,
     liner_twist_support,
 )
-from ringsuite.bore.mortar import contact_operator, contact_rotation_operator
+from ringsuite.bore.mortar import contact_rotation_operator, contact_rows
 from ringsuite.bore.prestress import (
     _memo,
     assemble,
@@ -120,9 +120,22 @@ def contact_foundation(inst, installed, stiffness: float) -> sp.csr_matrix:
     poisson=True)``)."""
     m = inst.mult
     touching = (_touching(inst, installed) > 0.0).astype(float)
-    N = contact_operator(inst.ref, m.quad_s, poisson=True)
+    N = contact_rows(inst.ref, m.quad_s, _quad_offset(inst), poisson=True)
     Kf = N.T @ sp.diags(stiffness * m.quad_w * touching) @ N
     return ((Kf + Kf.T) * 0.5).tocsr()
+
+
+def _quad_offset(inst) -> np.ndarray | None:
+    """The contact line's offset [m] from the face's middle at the quadrature points
+    (``Installation.contact_offset``; None for an installation without one)."""
+    off = getattr(inst, "contact_offset", None)
+    return None if off is None else off[:inst.mult.quad_s.size]
+
+
+def _tip_offset(inst) -> np.ndarray:
+    """... and at the two tips (0 on a closed ring)."""
+    off = getattr(inst, "contact_offset", None)
+    return np.zeros(2) if off is None or not inst.mult.tips else off[-2:]
 
 
 def prestress_stiffness(inst, installed, moments: bool = True,
@@ -163,12 +176,17 @@ def prestress_stiffness(inst, installed, moments: bool = True,
     ends = np.array([0.0, ref.model.ring.length])
     P = np.asarray(installed.tip_forces, dtype=float)
     eta_c, zeta_c = geo.outer - sec.y_alpha, geo.z_contact - sec.z_alpha
-    for at, wt, load in ((s, w, F), (ends, np.ones(2), P)):   # the tips' point forces too
-        if np.any(load):
-            if liner != "dead":
-                terms += central_load_terms(ref, at, wt, load, eta_c, zeta_c, R + geo.outer)
-            terms += load_height_terms(ref, at, wt, -load, eta_c, zeta_c,
-                                       twist=liner != "central")
+    q_off = _quad_offset(inst)
+    for at, wt, load, off in ((s, w, F, np.zeros(s.size) if q_off is None else q_off),
+                              (ends, np.ones(2), P, _tip_offset(inst))):   # and the tips
+        for dz in np.unique(off):                # at the contact line: a flat face's edge
+            part = np.where(off == dz, load, 0.0)
+            if np.any(part):
+                if liner != "dead":
+                    terms += central_load_terms(ref, at, wt, part, eta_c, zeta_c + dz,
+                                                R + geo.outer)
+                terms += load_height_terms(ref, at, wt, -part, eta_c, zeta_c + dz,
+                                           twist=liner != "central")
     if liner == "patch":
         terms += _patch_terms(inst, installed, s, w, F, P, stiffness, twist)
     p = installed.bore.gas_pressure
@@ -288,6 +306,7 @@ def in_bore_modes(inst, installed, n_modes: int = 10, stiffness: float | None = 
                              f"got {liner!r}")
     settings = InBoreSettings(math.nan if k is None else float(k), float(groove_stiffness),
                               bool(prestress))
+    inst.use_line_of(installed)      # the contact line it rests on (a flat face's edge)
     model = inst.ref.model
     Kf = contact_foundation(inst, installed, settings.liner_stiffness)
     K = model.K + Kf
@@ -308,7 +327,8 @@ def in_bore_modes(inst, installed, n_modes: int = 10, stiffness: float | None = 
     tips = np.flatnonzero(np.asarray(installed.tip_forces) > 0.0)
     if tips.size:   # a tip pressing on the liner is a point contact, as in the statics
         ends = np.array([0.0, model.ring.length])[tips]
-        held.append(contact_operator(inst.ref, ends, poisson=True).toarray())
+        held.append(contact_rows(inst.ref, ends, _tip_offset(inst)[tips],
+                                 poisson=True).toarray())
     M, T = model.M, model.T
     if held:
         Tp, _ = _elimination(np.vstack(held), model.disc.ndof)

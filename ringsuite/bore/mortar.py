@@ -19,7 +19,7 @@ docs/bore.md).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 
 import numpy as np
@@ -146,9 +146,38 @@ def multipliers(ref: Reference, bore_diameter: float, intervals: int = DEFAULT_I
     return Multipliers(t, periodic, tips, B, gram, grev, qs, qw)
 
 
-def contact_operator(ref: Reference, s: np.ndarray, poisson: bool = False) -> sp.csr_matrix:
+def contact_rows(ref: Reference, s: np.ndarray, offset: np.ndarray | None,
+                 poisson: bool = False) -> sp.csr_matrix:
+    """:func:`contact_operator` at ``s`` [m] with the contact line ``offset`` [m] (one per
+    point; None: all 0) axially from the running face's middle: a flat face resting on an
+    edge (±h_f/2) there (docs/bore.md, "The flat face rests on an edge")."""
+    if offset is None or not np.any(offset):
+        return contact_operator(ref, s, poisson)
+    op = None
+    for dz in np.unique(offset):
+        part = sp.diags((offset == dz).astype(float)) @ contact_operator(ref, s, poisson, dz)
+        op = part if op is None else op + part
+    return op.tocsr()
+
+
+def edge_multipliers(mult: Multipliers, ref: Reference, offset: np.ndarray) -> Multipliers:
+    """``mult`` (of ``ref``) with its weighted-gap operator on the contact line ``offset``
+    [m] from the running face's middle: one per quadrature point, then one per tip (a split
+    ring's; :func:`contact_rows`)."""
+    n = mult.quad_s.size
+    Nc = contact_rows(ref, mult.quad_s, offset[:n])
+    B = (mult.spline_values(mult.quad_s).T @ sp.diags(mult.quad_w) @ Nc).toarray()
+    if mult.tips:
+        ends = contact_rows(ref, np.array([0.0, ref.model.ring.length]), offset[n:]).toarray()
+        B = np.vstack([ends[:1], B, ends[1:]])
+    return replace(mult, B=B)
+
+
+def contact_operator(ref: Reference, s: np.ndarray, poisson: bool = False,
+                     offset: float = 0.0) -> sp.csr_matrix:
     """Radial displacement of the contact line at ``s`` [m]: u + (z_c − z_α) φ, the rigid
-    section's.
+    section's (``offset`` [m]: the line that far axially from the running face's middle
+    z_c, a flat face's edge).
 
     ``poisson``: plus the section's own Poisson contraction at the contact point,
     ρ_r · (ε, κ_ip, κ_op) (:func:`~ringsuite.beam.strain_operators.poisson_radial_motion`):
@@ -161,7 +190,7 @@ def contact_operator(ref: Reference, s: np.ndarray, poisson: bool = False) -> sp
     """
     d = ref.model.disc
     sec = ref.model.ring.section
-    zeta = ref.geometry.z_contact - sec.z_alpha
+    zeta = ref.geometry.z_contact + offset - sec.z_alpha
     op = d.evaluate(s, "u", 0)
     if zeta:
         op = op + zeta * d.evaluate(s, "phi", 0)

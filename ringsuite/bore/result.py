@@ -71,6 +71,13 @@ class InstalledRing:
         Λ [-]: the installed pre-stress times Λ is the ring's first eversion (or
         out-of-plane buckling) load, held on its contact (> 1; inf if none; nan with
         ``second_order=False``).
+    contact_line_m : numpy.ndarray
+        Axial offset [m] of the statics' contact line from the running face's middle at
+        the sample angles: 0, or ±h_f/2 where a flat face rests on its upper (+) or lower
+        (−) edge (docs/bore.md, "The flat face rests on an edge").
+    contact_edge : numpy.ndarray
+        The same as −1, 0, +1 at the contact quadrature points, then the tips
+        (``Installation.contact_edge``; what ``Installation.use_line_of`` restores).
     """
 
     bore: object
@@ -94,11 +101,26 @@ class InstalledRing:
     linear_twist: np.ndarray = field(default_factory=lambda: np.zeros(0))
     twist_order: str = "linear"
     eversion_load_factor: float = math.nan
+    contact_line_m: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    contact_edge: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int8))
 
     @property
     def largest_gap(self) -> float:
         """Largest light gap [m] (0 without light)."""
         return max((g for _, _, g in self.light_gaps), default=0.0)
+
+    def contact_edges(self) -> dict:
+        """The share of the contact force [-] on the running face's lower edge, its middle
+        (a crowned face's tip; a flat face pressed all over) and its upper edge, the line
+        load's over the sample angles and the tip forces."""
+        w = np.asarray(self.line_load, dtype=float)
+        at = np.sign(self.contact_line_m) if self.contact_line_m.size else np.zeros(w.size)
+        if self.contact_edge.size and any(self.tip_forces):
+            w = np.r_[w, self.tip_forces]
+            at = np.r_[at, self.contact_edge[-2:]]
+        total = float(w.sum()) or 1.0
+        return {name: float(w[at == side].sum()) / total
+                for name, side in (("lower", -1), ("middle", 0), ("upper", 1))}
 
     def to_dict(self) -> dict:
         """Scalars (SI, units in the keys) and the sampled curves."""
@@ -116,11 +138,13 @@ class InstalledRing:
                                          if math.isfinite(self.eversion_load_factor) else None),
                 "translation_m": list(self.translation), "swaps": self.swaps,
                 "contact_geometry": self.contact_geometry,
+                "contact_edges": self.contact_edges(),
                 "curves": {"angle_deg": np.degrees(self.angle).tolist(),
                            "line_load_N_per_m": self.line_load.tolist(),
                            "gap_m": self.gap.tolist(), "moment_Nm": self.moment.tolist(),
                            "twist_rad": self.twist.tolist(),
-                           "linear_twist_rad": self.linear_twist.tolist()},
+                           "linear_twist_rad": self.linear_twist.tolist(),
+                           "contact_line_m": self.contact_line_m.tolist()},
                 "timings_s": dict(self.timings_s)}
 
     def summary(self) -> str:
@@ -135,6 +159,11 @@ class InstalledRing:
                  f"twist {_arcmin(self.twist)} arcmin ({self.twist_order}; linear "
                  f"{_arcmin(self.linear_twist)}; eversion at "
                  f"{self.eversion_load_factor:.3g} x the installed load)"]
+        edges = self.contact_edges()
+        if edges["middle"] < 1.0:
+            lines.append(f"the flat face rests on its edges: {100 * edges['lower']:.3g} % of "
+                         f"the contact force on the lower, {100 * edges['upper']:.3g} % on the "
+                         f"upper, {100 * edges['middle']:.3g} % pressed all over")
         if self.light_gaps:
             lines += [f"light gap {math.degrees(a):.2f}..{math.degrees(b):.2f} deg, largest "
                       f"{g * 1e6:.3f} um" for a, b, g in self.light_gaps]
@@ -348,7 +377,12 @@ def recover(inst, bore, x: np.ndarray, sol, solve_s: float) -> InstalledRing:
     ops = _operators(inst, s)
     q = np.maximum(inst.mult.line_load(sol.lam, s, ops["psi"]), 0.0)
     clearance = 0.5 * inst.diameter - (ref.radius + ref.geometry.outer)
-    zeta = ref.geometry.z_contact - ref.model.ring.section.z_alpha
+    m = inst.mult
+    offset = inst.contact_offset
+    line = np.interp(theta, ref.angle(m.quad_s), offset[:m.quad_s.size])
+    if m.tips:                          # the samples' first and last are the tips
+        line[0], line[-1] = offset[-2], offset[-1]
+    zeta = ref.geometry.z_contact - ref.model.ring.section.z_alpha + line
     gap = clearance + bore.deviation(theta) - ops["u", 0] @ x - zeta * (ops["phi", 0] @ x)
     e, C = _strains(inst, s, x)
     moment = -(C[1] @ e)
@@ -364,4 +398,5 @@ def recover(inst, bore, x: np.ndarray, sol, solve_s: float) -> InstalledRing:
         _light(theta, q, gap), closed_gap, ft,
         2 * ft / (inst.diameter * ref.geometry.height), float(stress[k]), float(theta[k]),
         (float(sol.translation[0]), float(sol.translation[1])), sol.swaps,
-        {"setup": inst.setup_s, "solve": solve_s}, ref.geometry.source, x, twist)
+        {"setup": inst.setup_s, "solve": solve_s}, ref.geometry.source, x, twist,
+        contact_line_m=line, contact_edge=inst.contact_edge.copy())

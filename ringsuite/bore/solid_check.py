@@ -35,6 +35,7 @@ from scipy.interpolate import CubicSpline
 from ringsuite.bore.bore import Bore
 from ringsuite.bore.install import Installation
 from ringsuite.bore.result import InstalledRing
+from ringsuite.bore.solid_liner import _arc_points
 from ringsuite.errors import RingsuiteError
 from ringsuite.free_shape.shape import FreeShape
 from ringsuite.ring import Ring
@@ -160,6 +161,65 @@ def _face_line(mesh: SolidMesh, z: float) -> tuple[np.ndarray, np.ndarray]:
     return face[e], lz[0], la
 
 
+def face_line_load(mesh: SolidMesh, line_load, z: float,
+                   tip_forces: tuple[float, float] = (0.0, 0.0)) -> np.ndarray:
+    """Consistent nodal forces [N per DOF] of a radial line load q(s) on the running face's
+    line at axial offset ``z`` [m] from the centroid: the beam's contact line where a flat
+    face rests on an edge (a section node line), where :func:`~ringsuite.solid.loads.
+    running_face_load` spreads it over the face's height (the same resultant).
+    ``line_load(s)`` [N per m of the line's length] at the arc coordinate s [m]
+    (``mesh.arc``'s), pressing inward; ``tip_forces`` [N] at the line's two ends."""
+    nodes, wz, _ = _face_line(mesh, z)
+    m = len(mesh.section_points)
+    chi, wchi, L = _arc_points(mesh)
+    _, dL = lagrange_line(chi, gll_points(mesh.arc_order))
+    edges, layers = mesh.element_edges(), mesh.element_layers()
+    out = np.zeros((mesh.n_nodes, 3))
+    for k in range(mesh.n_arc):
+        idx = layers[k][:, None] * m + nodes[None, :]                 # (p + 1, k)
+        X = np.einsum("cl,k,lkd->cd", L, wz, mesh.nodes[idx])
+        ds = np.linalg.norm(np.einsum("cl,k,lkd->cd", dL, wz, mesh.nodes[idx]), axis=1)
+        theta = edges[k] + 0.5 * (chi + 1.0) * (edges[k + 1] - edges[k])
+        q = np.asarray(line_load(mesh.radius * theta), dtype=float)
+        t = -(q * wchi * ds)[:, None] * _radial(X)                     # (nχ, 3)
+        np.add.at(out, idx, np.einsum("cd,cl,k->lkd", t, L, wz))
+    for k, at, P in ((0, -1.0, tip_forces[0]), (mesh.n_arc - 1, 1.0, tip_forces[1])):
+        if P and not mesh.closed:
+            La = lagrange_line(np.array([at]), gll_points(mesh.arc_order))[0][0]
+            idx = layers[k][:, None] * m + nodes[None, :]
+            X = np.einsum("l,k,lkd->d", La, wz, mesh.nodes[idx])
+            np.add.at(out, idx, -P * np.einsum("d,l,k->lkd", _radial(X[None])[0], La, wz))
+    return out.ravel()
+
+
+def _radial(X: np.ndarray) -> np.ndarray:
+    """The unit radial directions (n, 3) at the points ``X`` (n, 3)."""
+    return X * [1.0, 1.0, 0.0] / np.hypot(X[:, 0], X[:, 1])[:, None]
+
+
+def contact_load(mesh: SolidMesh, inst: Installation, res: InstalledRing) -> np.ndarray:
+    """The beam's installed contact load [N per DOF] on the solid where the beam has it:
+    over the running face's height where the contact line is at the face's middle (a
+    flat face pressed all over, a crown's tip), on the face's edge line where a flat face
+    rests on it (:func:`face_line_load`; ``res.contact_line_m``)."""
+    R, theta_t = inst.ref.radius, inst.ref.theta_tip
+    s = R * (res.angle - theta_t)
+    line = np.asarray(res.contact_line_m, dtype=float)
+    if not line.size or not np.any(line):
+        return running_face_load(mesh, CubicSpline(s, res.line_load), res.tip_forces)
+    z0 = inst.ref.geometry.z_contact
+    tips = np.asarray(res.tip_forces, dtype=float)
+    tip_line = np.asarray(inst.contact_offset[-2:] if inst.mult.tips else [0.0, 0.0])
+    out = np.zeros(mesh.n_dof)
+    for dz in np.unique(np.r_[line, tip_line]):
+        at = (line == dz).astype(float)
+        q = CubicSpline(s, res.line_load * at)
+        P = tuple(np.where(tip_line == dz, tips, 0.0))
+        out += (running_face_load(mesh, q, P) if dz == 0.0
+                else face_line_load(mesh, q, z0 + dz, P))
+    return out
+
+
 def face_positions(mesh: SolidMesh, u: np.ndarray, z: float) -> np.ndarray:
     """Deformed positions X + u [m] (n, 3) of the running face's line at axial offset
     ``z`` from the centroid, FACE_SAMPLES per arc element."""
@@ -169,6 +229,22 @@ def face_positions(mesh: SolidMesh, u: np.ndarray, z: float) -> np.ndarray:
     line = np.einsum("k,skd->sd", wz, x.reshape(-1, m, 3)[:, nodes])  # per station
     lay = mesh.element_layers()
     return np.einsum("cl,eld->ecd", la, line[lay]).reshape(-1, 3)
+
+
+def _contact_line_positions(mesh: SolidMesh, u: np.ndarray, z: float,
+                            res: InstalledRing, theta_tip: float) -> np.ndarray:
+    """:func:`face_positions` on the beam's contact line of ``res``: the face's middle
+    ``z`` [m], or the edge a flat face rests on (``res.contact_line_m``), sample by
+    sample (the nearest of the beam's)."""
+    p = face_positions(mesh, u, z)
+    line = np.asarray(res.contact_line_m, dtype=float)
+    if not line.size or not np.any(line):
+        return p
+    theta = theta_tip + np.unwrap(np.arctan2(p[:, 1], p[:, 0]))      # the beam's angle
+    at = line[np.clip(np.searchsorted(res.angle, theta), 0, line.size - 1)]
+    for dz in np.unique(at[at != 0.0]):
+        p[at == dz] = face_positions(mesh, u, z + dz)[at == dz]
+    return p
 
 
 def _fit_translation(theta: np.ndarray, dev: np.ndarray) -> np.ndarray:
@@ -218,12 +294,14 @@ class InstalledSolid:
 
 
 def installed_solid(ring: Ring, diameter: float, spec: MeshSpec | None = None,
-                    shears: tuple[bool, ...] = (False, True), gas_pressure: float = 0.0
-                    ) -> InstalledSolid:
+                    shears: tuple[bool, ...] = (False, True), gas_pressure: float = 0.0,
+                    edges: bool = True) -> InstalledSolid:
     """The beam's installation of ``ring`` in a round bore of ``diameter`` [m] (one per beam
     variant in ``shears``) and the solid of mesh ``spec`` (default rung 2) loaded by it;
     ``gas_pressure`` [Pa] behind the ring on both (the beam's installed state with it, the
-    solid's inner face)."""
+    solid's inner face); ``edges``: the beam's contact line on the edge a flat face rests
+    on (False: at the face's middle; ``Installation.solve``), the solid's load there
+    (:func:`contact_load`)."""
     if ring.gap == 0.0 and ring.free_shape is None:
         raise RingsuiteError("the solid check closes a split ring into its bore; this ring is "
                              "closed (gap 0): it has no free shape to install")
@@ -231,10 +309,10 @@ def installed_solid(ring: Ring, diameter: float, spec: MeshSpec | None = None,
     t0 = time.perf_counter()
     installs = {sh: Installation(ring, diameter, shear=sh) for sh in shears}
     bore = Bore(diameter, gas_pressure=gas_pressure)
-    results = {sh: inst.solve(bore, second_order=False)   # linear, as the solid
+    results = {sh: inst.solve(bore, second_order=False, edges=edges)   # linear, as the solid
                for sh, inst in installs.items()}
     inst = installs[shears[0]]
-    R, theta_t = inst.ref.radius, inst.ref.theta_tip
+    R = inst.ref.radius
     mesh = build_mesh(installed_circle_ring(ring, R), spec, "free-free")
     t1 = time.perf_counter()
     K, Ms = assemble_upper(mesh, ring.material)
@@ -244,20 +322,20 @@ def installed_solid(ring: Ring, diameter: float, spec: MeshSpec | None = None,
     f_star = f_star + inner_face_load(mesh, bore.gas_pressure)
     loads = {}
     for sh, res in results.items():
-        q = CubicSpline(R * (res.angle - theta_t), res.line_load)
-        loads[sh] = f_star + running_face_load(mesh, q, res.tip_forces)
+        installs[sh].use_line_of(res)
+        loads[sh] = f_star + contact_load(mesh, installs[sh], res)
     return InstalledSolid(mesh, K, Ms, strain, loads, results, inst, bore.gas_pressure,
                           {"beam": t1 - t0, "assemble": t2 - t1,
                            "loads": time.perf_counter() - t2})
 
 
 def solid_check(ring: Ring, diameter: float, spec: MeshSpec | None = None,
-                shears: tuple[bool, ...] = (False, True), gas_pressure: float = 0.0
-                ) -> dict[bool, SolidCheck]:
+                shears: tuple[bool, ...] = (False, True), gas_pressure: float = 0.0,
+                edges: bool = True) -> dict[bool, SolidCheck]:
     """The beam's installed load (one per beam variant in ``shears``) on the 3D solid of
     ``ring`` in a round bore of ``diameter`` [m], mesh ``spec`` (default rung 2), with a gas
     pressure ``gas_pressure`` [Pa] behind the ring on both models."""
-    sol_in = installed_solid(ring, diameter, spec, shears, gas_pressure)
+    sol_in = installed_solid(ring, diameter, spec, shears, gas_pressure, edges)
     mesh, ref = sol_in.mesh, sol_in.installation.ref
     t0 = time.perf_counter()
     sol = solve_static(mesh, sol_in.K_upper, sol_in.M_node,
@@ -268,7 +346,8 @@ def solid_check(ring: Ring, diameter: float, spec: MeshSpec | None = None,
     out = {}
     for i, sh in enumerate(shears):
         u = sol.displacement[:, i]
-        p = face_positions(mesh, u, ref.geometry.z_contact)
+        p = _contact_line_positions(mesh, u, ref.geometry.z_contact, sol_in.beams[sh],
+                                    ref.theta_tip)
         th = np.unwrap(np.arctan2(p[:, 1], p[:, 0]))
         raw = np.hypot(p[:, 0], p[:, 1]) - 0.5 * diameter
         phi = centroid_line(mesh, u.reshape(1, -1, 3)).phi[0]
@@ -396,9 +475,10 @@ def gas_contact_load(ring: Ring, diameter: float, pressure: float,
     (default rung 2) and on the (Euler) beam, ``ring`` in a round bore of ``diameter`` [m]."""
     from ringsuite.solid.loads import inner_faces
 
-    inst = Installation(ring, diameter, shear=False)
-    with_gas = inst.solve(Bore(diameter, gas_pressure=pressure), second_order=False)
-    without = inst.solve(Bore(diameter), second_order=False)
+    inst = Installation(ring, diameter, shear=False)   # one contact line: the face's middle
+    with_gas = inst.solve(Bore(diameter, gas_pressure=pressure), second_order=False,
+                          edges=False)
+    without = inst.solve(Bore(diameter), second_order=False, edges=False)
     touching = (with_gas.line_load > 0.0) & (without.line_load > 0.0)
     mesh = build_mesh(installed_circle_ring(ring, inst.ref.radius), spec or mesh_level(2),
                       "free-free")

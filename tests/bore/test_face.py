@@ -12,10 +12,12 @@ import pytest
 from ringsuite.beam.strain_operators import beam_coefficients, poisson_face_rotation
 from ringsuite.bore.bore import Bore
 from ringsuite.bore.face import (
+    FaceProfile,
     crown_patch,
     face_profile,
     liner_twist_support,
     patch_twist_stiffness,
+    pressed_edge,
 )
 from ringsuite.bore.install import Installation
 from ringsuite.bore.modes import prestress_stiffness
@@ -42,6 +44,25 @@ def test_a_crowns_patch_twist_stiffness_is_q_rho_whatever_the_liner(k_a):
     delta, b = crown_patch(190.0, k_a, rho)
     assert 4 / 3 * k_a * delta * b == pytest.approx(190.0, rel=1e-12)
     assert b == pytest.approx(math.sqrt(2 * rho * delta), rel=1e-12)
+
+
+def test_a_flat_face_rests_on_the_edge_its_twist_turns_out():
+    """A point at ζ on the face moves out by ζ φ: the edge sign(φ) h/2 presses, once that
+    turn |φ| h/2 passes the liner's penetration q/k (rigid: any turn above round-off);
+    below it the face is flush, and a crown never rests on an edge."""
+    z = np.linspace(-H / 2, H / 2, 11)
+    flat, crown = FaceProfile(z, np.zeros_like(z), math.inf), FaceProfile(z, z**2, 0.03)
+    k, q = 8.4e9, np.full(6, 200.0)
+    turn = q / k / (H / 2)                              # the twist whose edges sink q/k
+    phi = turn * np.array([-1.01, -0.99, 0.0, 0.99, 1.01, 5.0])
+    assert pressed_edge(flat, q, k, phi).tolist() == [-1, 0, 0, 0, 1, 1]
+    assert pressed_edge(flat, q, None, phi).tolist() == [-1, -1, 0, 1, 1, 1]
+    assert pressed_edge(flat, q, None, np.full(6, 1e-16)).tolist() == [0] * 6
+    assert pressed_edge(flat, np.zeros(6), k, phi).tolist() == [-1, -1, 0, 1, 1, 1]
+    assert pressed_edge(crown, q, None, phi).tolist() == [0] * 6
+    # the patch's hold rule is the same judgement: k h²/12 where flush, else the edge's 0
+    held = liner_twist_support(flat, q, k, phi) > 0.0
+    assert held.tolist() == (pressed_edge(flat, q, k, phi) == 0).tolist()
 
 
 def test_a_flat_face_and_a_crown_pressed_past_its_edges():

@@ -288,3 +288,62 @@ def test_distorted_bores_are_solved_complementarily(circular, distortion):
     pressing = r.line_load > 1e-3 * r.line_load.max()
     assert np.abs(r.gap[pressing]).max() < 5e-2 * scale
     assert r.light_gaps
+
+
+def _by_hand(ring, shift: float, monkeypatch):
+    """The installed state with the contact line moved by hand ``shift`` [m] from the
+    face's middle (the reference's own geometry moved, the edge judgement off: the method
+    of tools/bore_lifted_face_measure.py's ``edge``)."""
+    import dataclasses
+
+    from ringsuite.bore import install
+
+    plain = install.reference
+
+    def moved(*a, **kw):
+        r = plain(*a, **kw)
+        return dataclasses.replace(r, geometry=dataclasses.replace(
+            r.geometry, z_contact=r.geometry.z_contact + shift))
+
+    with monkeypatch.context() as m:
+        m.setattr(install, "reference", moved)
+        m.setattr(Installation, "_pressed_line", lambda self, out, bore: self.contact_edge)
+        return Installation(ring, D, shear=False).solve(Bore(D), liner="point")
+
+
+@pytest.mark.parametrize(("name", "middle", "edge"), [
+    ("internal_bevel", -40.73, -29.60),
+    pytest.param("internal_step", -97.43, -87.13, marks=pytest.mark.slow)])
+def test_a_twisted_flat_face_rests_on_its_edge(name, middle, edge, monkeypatch):
+    """The designed flat asymmetric sections twist so that their faces' edges turn by far
+    more than any penetration: on a rigid liner each rests on the edge its twist turns
+    outward, the lower one (φ < 0; docs/bore.md, "The flat face rests on an edge"). The
+    solve finds that edge all along the arc (line load and tips) and its state is the one
+    with the reference's contact line moved there by hand, to 1e-9; the face's middle (the
+    former contact line) twists 27 % (bevel) and 11 % (step) more at the back."""
+    from ringsuite.bore.face import face_profile
+    from ringsuite.free_shape.pattern import UNIFORM
+
+    sec = library_section(name)
+    des = design_free_shape(D, 0.3e-3, UNIFORM, DesignSection.from_section(sec), MAT.E,
+                            ft=12.0)
+    ring = Ring.from_section(sec, None, None, free_shape=des.free_shape, material=MAT)
+    h = face_profile(ring).height
+    r = Installation(ring, D, shear=False).solve(Bore(D), liner="point")
+    assert r.contact_edges() == {"lower": 1.0, "middle": 0.0, "upper": 0.0}
+    np.testing.assert_array_equal(r.contact_line_m, -h / 2)
+    hand, mid = _by_hand(ring, -h / 2, monkeypatch), _by_hand(ring, 0.0, monkeypatch)
+    for a, b in ((r.linear_twist, hand.linear_twist), (r.twist, hand.twist),
+                 (r.line_load, hand.line_load)):
+        np.testing.assert_allclose(a, b, rtol=0, atol=1e-9 * np.abs(b).max())
+    back = int(np.argmin(np.abs(r.angle - math.pi)))
+    arcmin = 60 * np.degrees([r.linear_twist[back], mid.linear_twist[back]])
+    np.testing.assert_allclose(arcmin, [edge, middle], atol=0.01)
+    assert np.all(r.twist < 0.0)                        # the lower edge is the pressed one
+
+
+def test_a_crowned_face_keeps_its_contact_at_the_crown(designed):
+    """The paper ring's crowned face: its contact is the crown's tip whatever it twists."""
+    r = designed[1].solve(Bore(D))
+    assert r.contact_edges()["middle"] == 1.0
+    assert not np.any(r.contact_line_m) and not np.any(designed[1].contact_edge)

@@ -197,10 +197,12 @@ def bevel_circle() -> Installation:
 def _system(inst: Installation, stiffness: float | None, groove: float,
             liner: str = "patch"):
     """The second-order system of one installed state as the production solve ends on it
-    (the patch judged on its own second-order twist) and its production Λ."""
+    (on the contact line it rests on, the patch judged on its own second-order twist) and
+    its installed state (the linear one kept in it)."""
     import ringsuite.bore.second_order as so
 
-    r = inst.solve(Bore(D, contact_stiffness=stiffness), warm=False, second_order=False)
+    r = inst.solve(Bore(D, contact_stiffness=stiffness), warm=False, groove_stiffness=groove,
+                   liner=liner)
     C = inst.liner_compliance(stiffness)
     twist = None
     if liner == "patch":
@@ -239,10 +241,13 @@ def test_the_eversion_load_factor_rises_with_the_liners_springs(bevel_circle):
     """At one installed state (one contact, one pre-stress): the springs α S add stiffness,
     so Λ(α) = 1 / max μ of −K_σ x = μ (K + α S) x cannot fall as α grows, and the rigid
     constraint (B_A x = 0, α → ∞) bounds it from above. (Across liners the installed state
-    changes too — 1e8 N/m² reads a higher Λ than 1e10 here — so no ordering holds there.)"""
+    changes too — 1e8 N/m² reads a higher Λ than 1e10 here — so no ordering holds there.)
+    The soft liner's flush face (contact line at its middle): on the pressed edge, where
+    the stiffer liners put this ring, the springs move Λ by 2e-8 only."""
     from ringsuite.bore.second_order import eversion_load_factor
 
-    sy, r = _system(bevel_circle, 1e9, 0.0, "central")
+    sy, r = _system(bevel_circle, 1e8, 0.0, "patch")
+    assert not np.any(bevel_circle.contact_edge)
     B, CA = sy.liner
     na = sy.active.size
     lams = []

@@ -52,12 +52,45 @@ def test_the_installed_load_brings_the_solid_onto_the_bore(bevel, shear):
 
 @pytest.mark.parametrize("shear", [False, True])
 def test_the_solids_twist_is_the_beams_sign_included(bevel, shear):
+    """The flat face rests on its lower edge (the beam's contact line there, the solid's
+    load on that edge's node line): the twist runs from −1.4 arcmin at the tips (their
+    forces on the edge) to −29.6 at the back; at the face's middle it was −24 … −58."""
     c = bevel[shear]
-    assert np.all(c.twist_solid < -math.radians(20 / 60))          # −24 … −58 arcmin
-    assert c.twist_error < 5e-3                                    # measured 1.9e-3
-    assert c.twist_error_raw < 5e-3
+    assert np.all(c.twist_solid < 0.0)
     solid, beam = c.at_back()
-    assert solid == pytest.approx(beam, rel=5e-3)                  # −40.7 arcmin
+    assert math.degrees(beam) * 60 == pytest.approx(-29.6, abs=0.05)
+    assert c.twist_error < 2e-2                                    # measured 1.25e-2
+    assert c.twist_error_raw < 2.5e-2                              # measured 1.7e-2
+    assert solid == pytest.approx(beam, rel=5e-3)                  # measured 1e-4
+
+
+def test_the_edge_line_load_is_the_face_loads_resultant_on_that_edge(bevel_ring):
+    """The solid's line load on a face line at z carries the running-face traction's
+    radial resultant (the same q, tips included) with its axial centre at z: at the face's
+    middle the traction's own centre, at the edges ±h_f/2 from it."""
+    from ringsuite.bore.face import face_profile
+    from ringsuite.bore.reference import Geometry
+    from ringsuite.bore.solid_check import face_line_load, installed_circle_ring
+    from ringsuite.solid.loads import running_face_load
+    from ringsuite.solid.mesh import build_mesh
+
+    mesh = build_mesh(installed_circle_ring(bevel_ring, 43.5e-3), mesh_level(1), "free-free")
+    X = mesh.nodes
+
+    def radial(f):
+        f = f.reshape(-1, 3)
+        return (f[:, 0] * X[:, 0] + f[:, 1] * X[:, 1]) / np.hypot(X[:, 0], X[:, 1])
+
+    def q(s):
+        return 100.0 + 30.0 * np.cos(s / 43.5e-3)
+
+    face = radial(running_face_load(mesh, q, (0.4, 0.7)))
+    z0, h = Geometry.of(bevel_ring).z_contact, face_profile(bevel_ring).height
+    assert float(face @ X[:, 2]) / face.sum() == pytest.approx(z0, abs=1e-9)
+    for z in (z0, z0 - h / 2, z0 + h / 2):
+        line = radial(face_line_load(mesh, q, z, (0.4, 0.7)))
+        assert line.sum() == pytest.approx(face.sum(), rel=1e-9)
+        assert float(line @ X[:, 2]) / line.sum() == pytest.approx(z, abs=1e-9)
 
 
 def test_a_closed_ring_or_a_faceless_section_is_one_error():
@@ -99,6 +132,10 @@ def test_the_gas_on_both_models_keeps_the_face_on_the_bore_and_the_twist(bevel_r
     gas = solid_check(bevel_ring, D, mesh_level(1), shears=(False,), gas_pressure=GAS)[False]
     assert gas.face_error < 1e-3                                   # measured 4.9e-4
     assert gas.twist_error < 5e-3                                  # measured 1.9e-3
-    (s0, b0), (s1, b1) = bevel[False].at_back(), gas.at_back()
+    # 5 bar turn the face back about its lower edge: no edge holds, the face's middle is
+    # kept (docs/bore.md, "The flat face rests on an edge"); the gas's own twist on that
+    # one line
+    dry = solid_check(bevel_ring, D, mesh_level(1), shears=(False,), edges=False)[False]
+    (s0, b0), (s1, b1) = dry.at_back(), gas.at_back()
     assert b1 - b0 == pytest.approx(math.radians(0.0383 / 60), rel=0.02)
     assert s1 - s0 == pytest.approx(b1 - b0, rel=0.05)
