@@ -7,14 +7,16 @@ it (the face on its pressed edge over a width c = √(2 q h_f/(k |φ|)), radial 
 at the strip's centre, twist support k c³/(12 h_f) about it), each with the knife edge's
 load height.
 
-    OPENBLAS_NUM_THREADS=1 python tools/bore_lifted_face_measure.py [modes,edge]
+    OPENBLAS_NUM_THREADS=1 python tools/bore_lifted_face_measure.py [modes,edge,solid]
 
 ``modes``: the internal bevel designed for a uniform pattern (45.1 mm outer, 12 mm gap,
 89 mm bore, the cast-iron liner), with and without the groove's 1e9 N/m². ``edge``: the
 statics with the contact line at the face's middle (the package) and moved to either edge
 of the flat face (the first-order contact of a face resting on an edge), the bevel and the
 step designed for a uniform pattern at Ft 12 N, Euler beam, rigid liner, ``point``: the
-back's linear and second-order twist.
+back's linear and second-order twist; then the package's own (the edge judged point by
+point), dry and with 5 bar, rigid and cast-iron liner. ``solid``: the 3D solid check at the
+validation rungs with the beam's contact line on the pressed edge and at the middle.
 """
 
 import dataclasses
@@ -118,15 +120,53 @@ def edge():
                 return dataclasses.replace(r, geometry=g)
 
             install.reference = at
-            st = install.Installation(ring, D, shear=False).solve(Bore(D), liner="point")
+            st = install.Installation(ring, D, shear=False).solve(Bore(D), liner="point",
+                                                                  edges=False)
             back = int(np.argmin(np.abs(st.angle - math.pi)))
             print(f"{name}, contact at the face's {label}: back twist linear "
                   f"{math.degrees(st.linear_twist[back]) * 60:.2f}, second order "
                   f"{math.degrees(st.twist[back]) * 60:.2f} arcmin, Lambda "
                   f"{st.eversion_load_factor:.3f}")
         install.reference = plain
+        for gas in (0.0, 5e5):
+            for k in (None, liner_stiffness(D)):
+                st = install.Installation(ring, D, shear=False).solve(
+                    Bore(D, contact_stiffness=k, gas_pressure=gas), liner="point")
+                back = int(np.argmin(np.abs(st.angle - math.pi)))
+                shares = ", ".join(f"{a} {v:.3f}" for a, v in st.contact_edges().items())
+                print(f"{name}, the package (edge judged), gas {gas / 1e5:g} bar, liner "
+                      f"{k or 'rigid'}: back twist linear "
+                      f"{math.degrees(st.linear_twist[back]) * 60:.2f}, second order "
+                      f"{math.degrees(st.twist[back]) * 60:.2f} arcmin, Lambda "
+                      f"{st.eversion_load_factor:.3f}; contact force on the {shares}")
+
+
+def solid():
+    """The 3D solid check at the validation rungs (tests/validation/test_bore_solid.py),
+    the beam's contact line on the pressed edge (the package) and at the face's middle."""
+    from ringsuite.bore.solid_check import prestressed_check, solid_check
+    from ringsuite.free_shape.design import DesignSection, design_free_shape
+    from ringsuite.free_shape.pattern import UNIFORM
+    from ringsuite.materials import Material
+    from ringsuite.solid.mesh import mesh_level
+
+    mat = Material()
+    for name, rung in (("internal_bevel", 3), ("internal_step", 2)):
+        sec = library_section(name)
+        des = design_free_shape(D, 0.3e-3, UNIFORM, DesignSection.from_section(sec), mat.E,
+                                ft=12.0)
+        ring = Ring.from_section(sec, None, None, free_shape=des.free_shape, material=mat)
+        for edges in (True, False):
+            for sh, r in solid_check(ring, D, mesh_level(rung), edges=edges).items():
+                s, b = (math.degrees(v) * 60 for v in r.at_back())
+                print(f"{name} rung {rung}, {'edge' if edges else 'middle'}, shear {sh}: "
+                      f"face {r.face_error:.2e}, twist {r.twist_error:.2e} "
+                      f"({r.twist_error_raw:.2e}), back {s:.3f} ({b:.3f}) arcmin")
+        p = prestressed_check(ring, D, mesh_level(2))
+        print(f"{name} prestressed rung 2: twist {p.twist_error:.2e}, back factors "
+              f"{p.back_factors()[0]:.3f} ({p.back_factors()[1]:.3f})")
 
 
 if __name__ == "__main__":
     for part in (sys.argv[1].split(",") if len(sys.argv) > 1 else ["modes", "edge"]):
-        {"modes": run, "edge": edge}[part]()
+        {"modes": run, "edge": edge, "solid": solid}[part]()

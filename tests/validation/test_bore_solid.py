@@ -30,8 +30,9 @@ D = 89e-3
 MAT = Material()
 #: The converged rung of each section (rung 3 of the step peaks at 2.5 GB: rung 2 here).
 RUNGS = {"internal_bevel": 3, "internal_step": 2}
-#: The beam's back twist quoted in docs/bore.md [arcmin].
-BACK = {"internal_bevel": -40.7, "internal_step": -97.4}
+#: The beam's back twist quoted in docs/bore.md [arcmin]: the flat faces on their lower
+#: edges (at the face's middle, the former contact line: −40.7 and −97.4).
+BACK = {"internal_bevel": -29.60, "internal_step": -87.13}
 
 
 @pytest.fixture(scope="module", params=sorted(RUNGS))
@@ -56,11 +57,14 @@ def test_the_static_twist_is_the_beams_within_2_percent(check, shear):
     c = out[shear]
     assert np.all(np.sign(c.twist_solid) == np.sign(c.twist_beam))
     assert c.twist_error < 2e-2
-    assert c.twist_error < 1e-3                      # measured 0.8-1.4e-4
-    assert c.twist_error_raw < 1e-3
+    # measured 7.4e-3 (bevel, rung 3), 2.3e-3 (step, rung 2): the beam's load on the
+    # pressed edge's node line, whose local indentation the solid's section rotation
+    # sees (1.4e-4 with the load spread over the face at its middle, edges=False)
+    assert c.twist_error < 1e-2
+    assert c.twist_error_raw < 1.5e-2                # measured 9.9e-3, 3.2e-3
     solid, beam = c.at_back()
-    assert math.degrees(solid) * 60 == pytest.approx(BACK[name], abs=0.1)
-    assert solid == pytest.approx(beam, rel=1e-3)
+    assert math.degrees(beam) * 60 == pytest.approx(BACK[name], abs=0.05)  # shear: -87.10
+    assert solid == pytest.approx(beam, rel=1.5e-2)  # measured 9.9e-3, 3.5e-3
 
 
 #: The rung of the prestressed comparison (bevel rung 2: 11 k DOF; step rung 2: 36 k DOF).
@@ -79,10 +83,10 @@ def test_the_prestressed_twist_is_the_solids_within_2_percent(name):
     ring = Ring.from_section(sec, None, None, free_shape=des.free_shape, material=MAT)
     c = prestressed_check(ring, D, mesh_level(PRESTRESS_RUNGS[name]))
     assert np.all(np.sign(c.twist_solid) == np.sign(c.twist_beam))
-    assert c.twist_error < 2e-2                     # measured 2.1e-3 (bevel), see docs
+    assert c.twist_error < 2e-2                     # measured 6.6e-3 (bevel), 5.9e-3
     solid, beam = c.back_factors()
-    assert beam == pytest.approx(solid, rel=2e-2)   # 2.986 / 2.994; 3.491 / 3.519
-    assert 2.5 < solid < 4.0                        # the pre-stress matters
+    assert beam == pytest.approx(solid, rel=2e-2)   # 2.327 / 2.323; 3.272 / 3.244
+    assert 2.0 < solid < 4.0                        # the pre-stress matters
 
 
 @pytest.fixture(scope="module", params=sorted(RUNGS))
@@ -94,9 +98,12 @@ def gas(request):
     des = design_free_shape(D, 0.3e-3, UNIFORM, DesignSection.from_section(sec), MAT.E, ft=12.0)
     ring = Ring.from_section(sec, None, None, free_shape=des.free_shape, material=MAT)
     spec = mesh_level(RUNGS[request.param])
+    # both on the face's middle: 5 bar turn the face back about its lower edge, no edge
+    # holds and the statics keep the middle (docs/bore.md, "The flat face rests on an
+    # edge"); the gas's own twist on one contact line
     return (gas_contact_load(ring, D, 5e5, spec),
-            solid_check(ring, D, spec, shears=(False,))[False],
-            solid_check(ring, D, spec, shears=(False,), gas_pressure=5e5)[False])
+            solid_check(ring, D, spec, shears=(False,), edges=False)[False],
+            solid_check(ring, D, spec, shears=(False,), gas_pressure=5e5, edges=False)[False])
 
 
 def test_the_gas_adds_p_h_to_the_contact_and_keeps_the_face_and_twist(gas):
