@@ -46,7 +46,7 @@ def strip(inst, installed, k):
     phi, _ = modes.installed_twist(inst, installed, m.quad_s)
     c = np.minimum(np.sqrt(2.0 * q * h / (k * np.maximum(np.abs(phi), 1e-300))), h)
     zc = ref.geometry.z_contact - ref.model.ring.section.z_alpha
-    return c, zc - np.sign(phi) * (h - c) / 2, q, h
+    return c, zc + np.sign(phi) * (h - c) / 2, q, h     # the pressed edge: sign(φ) h/2
 
 
 def strip_foundation(inst, installed, stiffness):

@@ -60,7 +60,7 @@ def test_the_solids_twist_is_the_beams_sign_included(bevel, shear):
     solid, beam = c.at_back()
     assert math.degrees(beam) * 60 == pytest.approx(-29.6, abs=0.05)
     assert c.twist_error < 2e-2                                    # measured 1.25e-2
-    assert c.twist_error_raw < 2.5e-2                              # measured 1.7e-2
+    assert c.twist_error_raw < 2.5e-2                              # measured 1.67e-2
     assert solid == pytest.approx(beam, rel=5e-3)                  # measured 1e-4
 
 
