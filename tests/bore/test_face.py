@@ -214,3 +214,41 @@ def test_the_patch_holds_only_while_the_turned_face_keeps_it():
     np.testing.assert_allclose(got, [q * rho, q * rho, 0.0], rtol=1e-12)
     rigid = liner_twist_support(crown, np.full(2, q), None, np.array([0.0, 0.99 * H / 2 / rho]))
     np.testing.assert_allclose(rigid, [q * rho] * 2, rtol=1e-12)
+
+
+def test_a_closed_rings_uniform_twist_on_either_edge_is_the_fourier_forms():
+    """The closed bevel 1 µm over a rigid bore: a uniform state (n = 0), U + ζ Φ = −δ at the
+    contact line ζ and ½ xᵀ K x least, K the Fourier form's (U, Φ) block of the same beam
+    (no finite elements): Φ(ζ) = −δ (K⁻¹g)_Φ / (gᵀK⁻¹g), g = (1, ζ). On the lower and the
+    upper edge (the load's moment ∓q h_f/2 about the face's middle) and at the middle the
+    package's twist is that to 1e-9. And the form says why this ring rests on no edge: a
+    radial load twists it not at all at ζ* = K_UΦ/K_UU, 14 µm below the face's middle,
+    inside the face, so on either edge Φ turns that edge in and the other out (+4.9 and
+    −4.8 arcmin against −0.51 at the middle): the edge judgement does not settle and keeps
+    the middle (docs/bore.md, "The flat face rests on an edge"; the flush face would hold
+    Φ = 0 there, a state of two contact lines not built)."""
+    ring, inst, _ = closed_ring_in_bore("internal_bevel")
+    coef = beam_coefficients(ring, "curved", warping=inst.ref.model.warping, shear=False)
+    Kf = fourier.ring_matrices(coef, 0, inst.ref.fields)[0]
+    K = Kf[np.ix_([0, 3], [0, 3])]                                   # (U, Φ) at n = 0
+    delta = inst.ref.radius + inst.ref.geometry.outer - D / 2         # 1 µm
+
+    def closed_form(zeta):
+        g = np.array([1.0, zeta])
+        y = np.linalg.solve(K, g)
+        return -delta * y[1] / (g @ y)
+
+    z0 = inst.ref.geometry.z_contact - ring.section.z_alpha
+    h = face_profile(ring).height
+    for side in (-1, 0, 1):
+        inst._use_line(np.full(inst.contact_edge.size, side, dtype=np.int8))
+        r = inst._solve_line(Bore(D), False, False, 0.0, "patch")
+        assert np.ptp(r.twist) < 1e-9 * np.abs(r.twist).max()          # uniform
+        assert float(np.mean(r.twist)) == pytest.approx(closed_form(z0 + side * h / 2),
+                                                        rel=1e-9)
+    star = K[0, 1] / K[0, 0]
+    assert z0 - h / 2 < star < z0 + h / 2
+    assert closed_form(z0 - h / 2) > 0.0 > closed_form(z0 + h / 2)
+    r = inst.solve(Bore(D), second_order=False)
+    assert r.contact_edges()["middle"] == 1.0
+    assert float(np.mean(r.twist)) == pytest.approx(closed_form(z0), rel=1e-9)
