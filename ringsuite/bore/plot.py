@@ -72,14 +72,18 @@ def twist_figure(result, outline=None, title: str = ""):
     legend_if_several(ax)
     if outline is not None:
         _twisted_section(fig.add_subplot(1, 2, 2), np.asarray(outline, dtype=float),
-                         deg, np.asarray(result.twist))
+                         deg, np.asarray(result.twist),
+                         np.asarray(getattr(result, "contact_line_m", ()), dtype=float))
     fig.tight_layout()
     return fig
 
 
-def _twisted_section(ax, outline: np.ndarray, deg: np.ndarray, twist: np.ndarray) -> None:
+def _twisted_section(ax, outline: np.ndarray, deg: np.ndarray, twist: np.ndarray,
+                     line: np.ndarray) -> None:
     """The outline (mm, about its area centroid) free and turned by φ × k at the largest
-    |φ|, k chosen so the drawn turn is 10° (stated in the title)."""
+    |φ|, k chosen so the drawn turn is 10° (stated in the title), and on it the statics'
+    contact line there (``line``: its offset [m] from the running face's middle per angle,
+    ``InstalledRing.contact_line_m``; the middle when empty)."""
     from ringsuite.section.geometry import polygon_moments
 
     i = int(np.argmax(np.abs(twist)))
@@ -94,6 +98,13 @@ def _twisted_section(ax, outline: np.ndarray, deg: np.ndarray, twist: np.ndarray
     ax.plot(closed[:, 0], closed[:, 1], color="0.6", lw=1.0, label="free section")
     ax.plot(np.append(y, y[0]), np.append(z, z[0]), color="C0", lw=1.5,
             label=f"turned by φ × {k:.3g}")
+    top = p[p[:, 0] >= p[:, 0].max() - 1e-6 * np.ptp(p[:, 0])]
+    cy = float(top[:, 0].max())
+    cz = 0.5 * (top[:, 1].min() + top[:, 1].max()) + (1e3 * line[i] if line.size else 0.0)
+    where = ("middle" if not line.size or line[i] == 0.0
+             else "upper edge" if line[i] > 0.0 else "lower edge")
+    ax.plot([cy * math.cos(a) + cz * math.sin(a)], [-cy * math.sin(a) + cz * math.cos(a)],
+            "o", color="C3", ms=5, label=f"contact line (face's {where})")
     ax.set_aspect("equal")
     ax.set_xlabel("radial y [mm] (outward)")
     ax.set_ylabel("axial z [mm]")

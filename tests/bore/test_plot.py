@@ -38,3 +38,22 @@ def test_a_positive_twist_turns_the_axial_top_outward():
 
 def test_without_an_outline_one_panel():
     assert len(twist_figure(_result(-1e-3)).axes) == 1
+
+
+def test_the_contact_line_is_drawn_on_the_turned_face():
+    """The statics' contact line on the turned section: the running face's lower corner
+    (w/2, −h/2) turned by the drawn 10° where the line is on the lower edge (φ < 0 turns
+    it outward), the face's middle (w/2, 0) without a line."""
+    w, h = 3e-3, 1e-3
+    outline = np.array([[-w / 2, -h / 2], [w / 2, -h / 2], [w / 2, h / 2], [-w / 2, h / 2]])
+    a = -math.radians(10.0)
+    for line, (cy, cz), where in ((-h / 2, (1.5, -0.5), "lower edge"), (None, (1.5, 0.0),
+                                                                         "middle")):
+        res = _result(-2e-3)
+        if line is not None:
+            res.contact_line_m = np.full(res.angle.size, line)
+        mark = twist_figure(res, outline).axes[1].lines[2]
+        assert mark.get_label() == f"contact line (face's {where})"
+        assert (mark.get_xdata()[0], mark.get_ydata()[0]) == (
+            pytest.approx(cy * math.cos(a) + cz * math.sin(a), abs=1e-12),
+            pytest.approx(-cy * math.sin(a) + cz * math.cos(a), abs=1e-12))
