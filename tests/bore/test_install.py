@@ -308,12 +308,16 @@ def _by_hand(ring, shift: float, monkeypatch):
     with monkeypatch.context() as m:
         m.setattr(install, "reference", moved)
         m.setattr(Installation, "_pressed_line", lambda self, out, bore: self.contact_edge)
-        return Installation(ring, D, shear=False).solve(Bore(D), liner="point")
+        return Installation(ring, D, shear=False, **COARSE).solve(Bore(D), liner="point")
+
+
+#: A coarser beam for the edge tests (48 elements, 60 intervals: the back twist within
+#: 0.01 arcmin of the default's; half the cost).
+COARSE = {"elements": 48, "intervals": 60}
 
 
 @pytest.mark.parametrize(("name", "middle", "edge"), [
-    ("internal_bevel", -40.73, -29.60),
-    pytest.param("internal_step", -97.43, -87.13, marks=pytest.mark.slow)])
+    ("internal_bevel", -40.73, -29.60), ("internal_step", -97.43, -87.13)])
 def test_a_twisted_flat_face_rests_on_its_edge(name, middle, edge, monkeypatch):
     """The designed flat asymmetric sections twist so that their faces' edges turn by far
     more than any penetration: on a rigid liner each rests on the edge its twist turns
@@ -329,7 +333,7 @@ def test_a_twisted_flat_face_rests_on_its_edge(name, middle, edge, monkeypatch):
                             ft=12.0)
     ring = Ring.from_section(sec, None, None, free_shape=des.free_shape, material=MAT)
     h = face_profile(ring).height
-    r = Installation(ring, D, shear=False).solve(Bore(D), liner="point")
+    r = Installation(ring, D, shear=False, **COARSE).solve(Bore(D), liner="point")
     assert r.contact_edges() == {"lower": 1.0, "middle": 0.0, "upper": 0.0}
     np.testing.assert_array_equal(r.contact_line_m, -h / 2)
     hand, mid = _by_hand(ring, -h / 2, monkeypatch), _by_hand(ring, 0.0, monkeypatch)
