@@ -356,7 +356,8 @@ class Installation:
 
     def full_contact(self, bore: Bore, extra: np.ndarray | None = None) -> np.ndarray:
         """Multipliers with every one active (bonded contact), optionally for the initial
-        gap plus ``extra`` (weighted, per multiplier): the linear branch of the LCP."""
+        gap plus ``extra`` (weighted, per multiplier): the linear branch of the LCP, on the
+        installation's current contact line (:attr:`contact_edge`)."""
         fg = self.gas_load(bore.gas_pressure)
         Gg = self.flex.solve(fg) if bore.gas_pressure else np.zeros_like(self.Gf)
         b = self.mult.weighted(self.initial_gap(bore)) - self.mult.B @ (self.Gf + Gg)
@@ -379,7 +380,8 @@ def install(ring: Ring, bore: Bore, **kwargs) -> InstalledRing:
 
 def conformability(inst: Installation, bore: Bore, order: int, phase: float = 0.0) -> float:
     """Largest amplitude [m] of the distortion a cos(n (θ − φ)) added to ``bore`` that the
-    ring follows without lifting off anywhere (the contact stays whole).
+    ring follows without lifting off anywhere (the contact stays whole), on the contact
+    line the ring rests on in ``bore`` (:meth:`Installation.solve`).
 
     While the contact is whole the problem is linear in the amplitude, q = q₀ + a q₁; the
     answer is the smallest q₀ / (−q₁) where q₁ < 0, over the line load sampled every
@@ -388,6 +390,14 @@ def conformability(inst: Installation, bore: Bore, order: int, phase: float = 0.
     """
     if bore.contact_stiffness is not None:
         raise RingsuiteError("conformability is defined on a rigid liner")
+    # on the contact line the ring rests on in ``bore`` (a flat face's edge; not the last
+    # solve's, whatever it was); the face's middle where nothing presses it
+    inst._use_line(np.zeros_like(inst.contact_edge))
+    if np.isinf(inst._face_profile.crown_radius):
+        try:
+            inst.use_line_of(inst.solve(bore, second_order=False))
+        except RingsuiteError:
+            inst._use_line(np.zeros_like(inst.contact_edge))
     lam0 = inst.full_contact(bore)
     if np.any(lam0 < 0.0):
         return 0.0

@@ -351,3 +351,21 @@ def test_a_crowned_face_keeps_its_contact_at_the_crown(designed):
     r = designed[1].solve(Bore(D))
     assert r.contact_edges()["middle"] == 1.0
     assert not np.any(r.contact_line_m) and not np.any(designed[1].contact_edge)
+
+
+def test_conformability_is_on_the_line_the_ring_rests_on():
+    """The designed bevel rests on its lower edge in the round bore: its conformability is
+    taken there, whatever the installation's last solve was (5 bar: the face's middle)."""
+    from ringsuite.bore.install import conformability
+    from ringsuite.free_shape.pattern import UNIFORM
+
+    sec = library_section("internal_bevel")
+    des = design_free_shape(D, 0.3e-3, UNIFORM, DesignSection.from_section(sec), MAT.E,
+                            ft=12.0)
+    ring = Ring.from_section(sec, None, None, free_shape=des.free_shape, material=MAT)
+    inst = Installation(ring, D, shear=False, **COARSE)
+    fresh = conformability(inst, Bore(D), 3)
+    assert np.all(inst.contact_edge == -1)
+    assert not np.any(inst.solve(Bore(D, gas_pressure=5e5), second_order=False).contact_edge)
+    assert conformability(inst, Bore(D), 3) == fresh
+    assert np.all(inst.contact_edge == -1) and 0.0 < fresh < math.inf
