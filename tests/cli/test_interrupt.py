@@ -101,12 +101,15 @@ def test_the_child_dies_with_the_program():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("delay", [2.5, 3.0])
+@pytest.mark.parametrize("delay", [0.3, 1.0])
 def test_ctrl_c_inside_rslab_s_analysis_of_the_largest_rung_the_budget_admits(delay):
     """The paper section's rung 6 (245,310 DOF; 6.07 GB planned, admitted by the default
-    budget on a machine with 20 GB available): rslab's analysis held the GIL 2.4-2.7 s, and
-    a SIGINT 2.5 or 3 s into it waited 1.05-4.94 s in the worker thread (four of eight
-    runs past 2 s; docs/resources.md). The solve (``tools/ctrl_c_measure.py``, through
+    budget on a machine with 20 GB available): rslab's analysis held the GIL 2.4-2.7 s
+    (2.3 s wall on an idle machine), and a SIGINT into it waited in the worker thread for
+    the rest of it, 1.05-4.94 s (docs/resources.md). Sent 0.3 or 1 s into the analysis, the
+    child way ends within 1 s (measured 0.03-0.08 s), where the thread would wait the
+    analysis' remaining 1.3-2 s. (At 2.5 and 3 s, as this test first had it, an idle
+    machine's analysis had ended.) The solve (``tools/ctrl_c_measure.py``, through
     :func:`~ringsuite.cli.interrupt.interruptible` the child way) stops after the analysis,
     so that it peaks at 2.6 GB, not 6 GB. About 30 s."""
     p = subprocess.Popen([sys.executable, str(TOOL), "_interrupted", "child", "6"],
@@ -121,7 +124,7 @@ def test_ctrl_c_inside_rslab_s_analysis_of_the_largest_rung_the_budget_admits(de
         t0 = time.perf_counter()
         p.send_signal(signal.SIGINT)
         _, err = p.communicate(timeout=2.0)
-        assert time.perf_counter() - t0 < 2.0
+        assert time.perf_counter() - t0 < 1.0
     finally:
         p.kill()
         p.wait()
