@@ -296,21 +296,29 @@ def _shape(ring: Ring) -> Section:
     return ring.shape
 
 
-def _check_sweep_size(n_section: int, n_stations: int, n_arc: int) -> None:
-    """Refuse, before the arc's layout is made (its arrays grow with ``n_arc``), a sweep
-    whose mesh, K and M alone (:data:`ringsuite.solid.memory.SWEEP_BYTES_PER_DOF`, a lower
-    bound) exceed the memory available on the machine: no budget lets it run (the memory
-    budget proper is checked at ``before_sweep``, from the counts)."""
-    from ringsuite.resources.memory import available_memory, format_bytes
-    from ringsuite.solid.memory import SWEEP_BYTES_PER_DOF
+#: Bytes per arc element of the arc's layout and its node pattern in the memory plan, per
+#: node layer of an element (the stations' angles, the layers, the arc graph), an upper
+#: bound: what exists before the memory budget can be checked from the counts.
+ARC_LAYOUT_BYTES = 200.0
 
-    n_dof = 3.0 * n_section * n_stations
-    need, have = SWEEP_BYTES_PER_DOF * n_dof, available_memory()
-    if need > have:
+#: Share of the available memory the arc's layout may take before the budget's check.
+ARC_LAYOUT_SHARE = 0.1
+
+
+def _check_sweep_size(n_section: int, p: int, n_stations: int, n_arc: int) -> None:
+    """Refuse, before the arc's layout is made, an arc whose layout alone (the arrays that
+    exist before ``before_sweep``'s memory check, :data:`ARC_LAYOUT_BYTES` per node layer
+    of an element) would take more than :data:`ARC_LAYOUT_SHARE` of the available memory;
+    below that the memory budget proper is checked from the counts."""
+    from ringsuite.resources.memory import available_memory, format_bytes
+
+    need, have = ARC_LAYOUT_BYTES * (p + 1) * n_arc, available_memory()
+    if need > ARC_LAYOUT_SHARE * have:
         raise RingsuiteError(
-            f"{n_arc:,} arc elements (n_arc, --n-arc) make a 3D solid of {n_dof:,.0f} DOF, "
-            f"whose mesh, K and M alone need more than {format_bytes(need)}, above the "
-            f"{format_bytes(have)} this machine has available: fewer arc elements")
+            f"{n_arc:,} arc elements (n_arc, --n-arc) make a 3D solid of "
+            f"{3.0 * n_section * n_stations:,.0f} DOF; the arc's layout alone would need "
+            f"{format_bytes(need)}, more than a tenth of the {format_bytes(have)} this "
+            f"machine has available: fewer arc elements")
 
 
 def sweep_mesh(
@@ -401,7 +409,7 @@ def sweep_mesh(
     n_arc = int(n_arc)
     if closed and n_arc * p < 6:
         raise RingsuiteError("a closed ring needs at least 3 quadratic elements along the arc")
-    _check_sweep_size(len(loc), p * n_arc + (0 if closed else 1), n_arc)
+    _check_sweep_size(len(loc), p, p * n_arc + (0 if closed else 1), n_arc)
     e = edges if edges is not None else np.arange(n_arc + 1) * theta_max / n_arc
     zeta = 0.5 * (gll_points(p) + 1.0)  # (p + 1,) in [0, 1]
     layer_theta = e[:-1, None] + zeta[None, :] * np.diff(e)[:, None]  # (n_arc, p + 1)
