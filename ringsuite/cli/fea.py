@@ -18,6 +18,7 @@ import numpy as np
 
 from ringsuite.cli import budget
 from ringsuite.cli.budget import add_memory_option
+from ringsuite.cli.clamp_options import clamp_params_from_options
 from ringsuite.cli.interrupt import interruptible
 from ringsuite.cli.options import (
     add_geometry_options,
@@ -134,7 +135,7 @@ def run(args: argparse.Namespace) -> int:
     progress = progress_printer(args, "fea")
 
     # the solid uses E, nu, rho (G = E/2(1+nu)) of the ring's material
-    clamp = quantity_option(args, "--clamp-arc", "length")
+    clamp = clamp_params_from_options(args).get("clamp_arc")   # the one check: >= 0
     common = dict(n_arc=args.n_arc, clamp_arc=clamp, eigensolver=args.eigensolver,
                   progress=progress, memory=memory)
     conv = None

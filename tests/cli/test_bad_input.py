@@ -78,6 +78,12 @@ CASES = [
                                            "100000", "--no-estimate"], 2,
      ["100000 elastic modes", "free DOF", "gives at most"]),
     ("fea-modes-0", ["fea", *RING, "--modes", "0"], 2, ["--modes", "positive"]),
+    # the one check of --clamp-arc is >= 0 (clamp_options): 0, the end face alone, reaches
+    # the next check instead of "must be positive" (fea read it with its own, stricter one)
+    ("fea-clamp-arc-0", ["fea", *RING, "--bc", "clamped-free", "--clamp-arc=0", "--mesh",
+                         "coarse", "--modes", "100000"], 2, ["100000 elastic modes"]),
+    ("fea-clamp-arc-negative", ["fea", *RING, "--bc", "clamped-free", "--clamp-arc=-5mm"], 2,
+     ["--clamp-arc must be >= 0", "-5mm"]),
     # (the arc's layout itself, 16 B a station, was allocated before any check: 1e9 arc
     # elements were killed by the kernel)
     ("fea-n-arc-beyond-the-machine", ["fea", "--rect", "3.244mm", "1.067mm", "--radius",
