@@ -130,11 +130,13 @@ def fourier_pattern(coefficients: dict[int, float]) -> PressurePattern:
 
 
 def parse_pattern(text: str) -> PressurePattern:
-    """``uniform``, ``fourier:c2=-0.336,c4=0.05`` or a table file (:func:`read_table`)."""
+    """``uniform``, ``fourier:c2=-0.336,c4=0.05`` or a table file (:func:`read_table`); the
+    names in any case (``FOURIER:C2=...``, ``Uniform``), read before a file of that name."""
     t = str(text).strip()
-    if t == "uniform":
+    kind = t.lower()
+    if kind == "uniform":
         return UNIFORM
-    if t.startswith("fourier:"):
+    if kind == "fourier" or kind.startswith("fourier:"):
         coef: dict[int, float] = {}
         for item in filter(None, (p.strip() for p in t[len("fourier:"):].split(","))):
             key, sep, val = item.partition("=")
@@ -159,8 +161,8 @@ def parse_pattern(text: str) -> PressurePattern:
     path = Path(t)
     if path.exists():
         return read_table(path)
-    raise RingsuiteError(f"pattern {t!r}: expected uniform, fourier:c2=...,c4=... or a "
-                         "table file (no such file)")
+    raise RingsuiteError(f"pattern {t!r}: not a pattern name (uniform, fourier:c2=...,c4=...) "
+                         f"and no such table file (looked for {path.resolve()})")
 
 
 def read_table(path: str | Path) -> PressurePattern:

@@ -329,6 +329,12 @@ CASES = [
      ["Ft 20 N is too large", "past a straight line", "check the bore"]),
     ("pattern-order", ["free-shape", *FS, "--closed-gap", "0.3mm", "--ft", "5N", "--pattern",
                        "fourier:c0=0.5"], 2, ["--pattern fourier:c0=0.5", "c2..c24"]),
+    # pattern names read in any case: upper case reaches the coefficients' check, not the files
+    ("pattern-upper-case", ["free-shape", *FS, "--closed-gap", "0.3mm", "--ft", "5N",
+                            "--pattern", "FOURIER:C0=0.5"], 2, ["FOURIER:C0=0.5", "c2..c24"]),
+    ("pattern-unknown-name", ["free-shape", *FS, "--closed-gap", "0.3mm", "--ft", "5N",
+                              "--pattern", "fourir:c2=1"], 2,
+     ["fourir:c2=1", "not a pattern name (uniform, fourier:", "no such table file"]),
     ("drawing-unknown-key", ["section", "colour.json"], 2, ["colour.json", "'colour'"]),
     ("drawing-bool-coordinate", ["section", "boolean.json"], 2, ["boolean.json", "true/false"]),
     ("drawing-holes-not-a-list", ["section", "holes5.json"], 2, ["holes5.json", "'holes'"]),

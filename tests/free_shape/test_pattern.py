@@ -29,7 +29,7 @@ def test_a_half_table_is_mirrored_and_read_in_its_units(tmp_path):
 @pytest.mark.parametrize("text, what", [
     ("fourier:c1=0.1", "net force"), ("fourier:c30=0.1", "c2..c24"),
     ("fourier:c2=abc", "must be a number"), ("fourier:", "no coefficients"),
-    ("fourier:x2=1", "cN=value"), ("elliptic", "no such file"),
+    ("fourier:x2=1", "cN=value"), ("elliptic", "no such table file"),
 ])
 def test_bad_pattern_spellings(text, what):
     with pytest.raises(RingsuiteError, match=what):
