@@ -135,6 +135,16 @@ def _check_angles(path: Path, lines: list[int], deg: np.ndarray) -> None:
                              f"points at most {MAX_SPACING_DEG:g} deg apart all round")
 
 
+def _radians_hint(deg: np.ndarray) -> str:
+    """A hint for angles that look like radians: all within ±2π, where degrees spaced at
+    most :data:`MAX_SPACING_DEG` all round must span at least 345° (so a file the hint is
+    given on is refused in any case)."""
+    if deg.size and np.abs(deg).max() <= 2.0 * math.pi:
+        return (f" (its angles all lie within ±2π, {deg.min():g}..{deg.max():g}: are the "
+                "angles in radians? the file's angles are degrees from the gap's centre)")
+    return ""
+
+
 def read_bore_profile(path: str | Path, diameter: float,
                       units: str | None = None) -> BoreProfile:
     """The measured bore of ``path`` about the nominal ``diameter`` [m] (module docstring)."""
@@ -153,7 +163,10 @@ def read_bore_profile(path: str | Path, diameter: float,
         k = length_scale(unit)
     except RingsuiteError as exc:
         raise RingsuiteError(f"{path.name}: {exc}") from None
-    _check_angles(path, lines, rows[:, 0])
+    try:
+        _check_angles(path, lines, rows[:, 0])
+    except RingsuiteError as exc:
+        raise RingsuiteError(f"{exc}{_radians_hint(rows[:, 0])}") from None
     v = k * rows[:, 1]
     if values == "radius":
         bad = np.flatnonzero(v <= 0.0)

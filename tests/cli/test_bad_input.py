@@ -403,6 +403,9 @@ CASES = [
      ["order 0 widens it by 1000 um to 91 mm", "does not press"]),
     ("bore-profile-wider-than-the-ring", [*BORE89, "--bore-profile", "prof_wide.csv"], 2,
      ["--bore-profile prof_wide.csv", "widens it by 1000 um", "does not press"]),
+    # angles in radians read as degrees: the spacing refused, with the hint
+    ("bore-profile-radians", [*BORE89, "--bore-profile", "prof_rad.csv"], 2,
+     ["prof_rad.csv", "15 deg", "are the angles in radians?", "degrees from the gap's centre"]),
     ("bore-profile-semicolons", [*BORE89, "--bore-profile", "prof_semi.csv"], 2,
      ["prof_semi.csv, line 3", "'10;44.5'"]),
     ("section-tab-separated", ["section", "tabs.csv"], 2, ["tabs.csv, line 3", "'3\\t0'"]),
@@ -498,6 +501,8 @@ def _inputs(d):
     (d / "pat_semi.csv").write_text("# units: deg, N/m\n0;100\n180;100\n360;100\n")
     (d / "pat_zero.csv").write_text("# units: deg, N/m\n0,0\n180,0\n360,0\n")
     (d / "prof_sparse.csv").write_text("# units: mm\n" + "".join(rows[:20] + rows[22:]))
+    (d / "prof_rad.csv").write_text("# units: mm\n" + "".join(   # 36 angles in radians
+        f"{a:.6f},44.5\n" for a in np.radians(range(0, 360, 10))))
     (d / "prof_radius.csv").write_text("# units: mm\n# values: radius\n" + "".join(
         [*rows[:2], "20,-44.5\n", *rows[3:]]))
     t = np.arange(2000) / 1000.0
