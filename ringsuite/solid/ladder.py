@@ -28,7 +28,7 @@ from ringsuite.solid.estimates import (
     matched_frequencies,
 )
 from ringsuite.solid.memory import mesh_dof
-from ringsuite.solid.mesh import MeshSpec
+from ringsuite.solid.mesh import MeshSpec, rung_name
 from ringsuite.solid.modes import solid_modes
 
 #: Arc elements of the ``directions`` ladder when ``n_arc`` is not given: the fewest
@@ -85,6 +85,14 @@ class Ladder:
         self.say(f"ladder: rung {s.level or '-'} {res.n_dof} DOF {rung.seconds:.1f} s, CPU "
                  f"{rung.cpu_seconds:.1f} s (ladder {total:.1f} s, CPU {cpu:.1f} s), {est}")
 
+    def tried(self, s: MeshSpec) -> str:
+        """The rungs solved so far and ``s``, the one refused, by name (a message's start)."""
+        name = rung_name(s)
+        if not self.rungs:
+            return f"the ladder's first rung, {name}"
+        done = "; ".join(rung_name(r.spec) for r in self.rungs)
+        return f"the ladder's next rung, {name} (after {done})"
+
     def solve_within_memory(self, s: MeshSpec, tol: float | None, n_dof: int) -> bool:
         """:meth:`solve` rung ``s``; False (the reason in ``stop_detail``, said) when its
         estimated peak is above the memory budget (refused before its assembly or its
@@ -92,7 +100,7 @@ class Ladder:
         try:
             self.solve(s, tol)
         except MemoryBudgetError as exc:
-            self.stop_detail = f"rung {s.level or '-'}: {exc}"
+            self.stop_detail = f"{self.tried(s)}: {exc}"
         except MemoryError:  # SuperLU's factor outgrew its (32-bit) storage
             self.stop_detail = f"the factorisation of {n_dof} DOF ran out of memory"
         else:

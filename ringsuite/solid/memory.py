@@ -44,7 +44,12 @@ from ringsuite.modal.factor import (
     planned_heap,
 )
 from ringsuite.modal.solve import lanczos_bytes
-from ringsuite.resources.memory import MemoryBudget, budget_or_default, resident_bytes
+from ringsuite.resources.memory import (
+    MemoryBudget,
+    MemoryBudgetError,
+    budget_or_default,
+    resident_bytes,
+)
 from ringsuite.solid.model import _pairs
 
 #: Bytes per node held by the mesh (3 coordinates, the arc coordinate, the station) and
@@ -328,5 +333,22 @@ def check_rungs(memory: MemoryBudget | None, ring, specs, bc: str, n_modes: int,
         cells, m, layers, n_st = mesh_size(ring, spec, bc, **mesh_options)
         coarse = (coarse_counts(ring, spec, cells, bc, **mesh_options)
                   if eigensolver == "two-level" else None)
-        check_solid(budget, cells, m, layers, n_st, n_modes + rigid_body_count(bc), coarse,
-                    swept_share(ring, bc, layers, eigensolver) if coarse else 1.0)
+        try:
+            check_solid(budget, cells, m, layers, n_st, n_modes + rigid_body_count(bc), coarse,
+                        swept_share(ring, bc, layers, eigensolver) if coarse else 1.0)
+        except MemoryBudgetError as exc:
+            raise MemoryBudgetError(f"{_rungs_named(specs, spec)}: {exc}", exc.estimate_bytes,
+                                    exc.limit_bytes) from None
+
+
+def _rungs_named(specs, refused) -> str:
+    """``the error estimate solves the rungs coarse, medium, fine in turn; coarse``:
+    which of ``specs`` the refusal is about (the first that does not fit, not the mesh
+    asked for when that is the last)."""
+    from ringsuite.solid.mesh import rung_name
+
+    names = [f"({rung_name(s)})" if "," in rung_name(s) else rung_name(s) for s in specs]
+    if len(specs) == 1:
+        return f"the mesh {names[0]}"
+    return (f"the error estimate solves the rungs {', '.join(names)} in turn; "
+            f"{names[specs.index(refused)]}")

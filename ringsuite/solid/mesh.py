@@ -139,6 +139,18 @@ MESH_PRESETS: dict[str, MeshSpec] = {
 }
 
 
+def rung_name(spec: MeshSpec) -> str:
+    """What a message calls ``spec``: its preset's name (``fine``), else ``rung N`` of
+    :func:`mesh_level`, else its orders (``section order 2, arc order 2``: a rung below
+    ``coarse``, or a recipe off the ladder)."""
+    name = next((k for k, v in MESH_PRESETS.items() if v == spec), None)
+    if name is not None:
+        return name
+    if spec.level:
+        return f"rung {spec.level}"
+    return f"section order {spec.section_order}, arc order {spec.arc_order}"
+
+
 #: Default ratio of arc element length to in-section element size when only
 #: ``size`` is given (quadratic elements tolerate long arc elements well for
 #: bending along the ring).

@@ -78,6 +78,14 @@ CASES = [
                                            "100000", "--no-estimate"], 2,
      ["100000 elastic modes", "free DOF", "gives at most"]),
     ("fea-modes-0", ["fea", *RING, "--modes", "0"], 2, ["--modes", "positive"]),
+    # a refusal names the mesh refused and the rungs tried (the estimate's coarsest rung,
+    # 10,500 DOF, was named as if it were the fine mesh asked for)
+    ("fea-memory-names-the-rung", ["fea", *RING, "--mesh", "fine", "--max-memory", "100MB"],
+     2, ["error estimate solves the rungs coarse, medium, fine in turn; coarse: the 3D solid"
+         " of 10,500 DOF", "above the memory budget of 100 MB (--max-memory)"]),
+    ("fea-memory-names-the-ladder-rung", ["fea", *RING, "--mesh", "fine", "--tol", "0.01",
+                                          "--ladder", "directions", "--max-memory", "100MB"],
+     2, ["the ladder's first rung, section order 2, arc order 3: the 3D solid"]),
     # the one check of --clamp-arc is >= 0 (clamp_options): 0, the end face alone, reaches
     # the next check instead of "must be positive" (fea read it with its own, stricter one)
     ("fea-clamp-arc-0", ["fea", *RING, "--bc", "clamped-free", "--clamp-arc=0", "--mesh",

@@ -153,7 +153,9 @@ def test_the_tol_ladder_stops_at_the_last_rung_that_fits(monkeypatch):
                            memory=MemoryBudget(limit, "a test", "a larger test budget"))
     assert [r.spec.level for r in conv.rungs][-2:] == [1, 2]
     assert conv.stop_reason == "memory" and not conv.converged
-    assert "rung 3: the 3D solid of 5,535 DOF" in conv.stop_detail
+    # the refused rung named, and those solved before it
+    assert ("the ladder's next rung, fine (after section order 2, arc order 2; coarse; "
+            "medium): the 3D solid of 5,535 DOF") in conv.stop_detail
     assert "above the memory budget" in conv.stop_detail
     assert conv.stop_detail.endswith("(a test): a larger test budget")
     assert conv.result.n_dof == conv.rungs[-1].n_dof
