@@ -100,10 +100,13 @@ class InBoreSolid:
         Rigid-body modes left (the rotation about the bore axis; the axial translation
         without the groove; on the contact line without the pre-stress the two tilts; the
         patch holds them).
-    held : numpy.ndarray (n_kept, 3) or None
+    held : numpy.ndarray (n_kept, 3), (n_kept, 1) or None
         On the contact line, pre-stressed, without the groove: the groove holds the ring's
         mean plane, the modes are mass-orthogonal to the axial translation and the two
-        tilts (each with the translation that keeps the contact line still), Cᵀ x = 0.
+        tilts (each with the translation that keeps the contact line still), Cᵀ x = 0. On
+        the face, pre-stressed, with the gas behind a split ring and without the groove:
+        mass-orthogonal to the axial translation (the gas's symmetrised follower couples it
+        to the tilts by half the gas's net force, which the exact follower does not).
     timings_s : dict
         ``mesh``, ``assemble``, ``statics``, ``stiffness`` wall times [s].
     """
@@ -183,6 +186,14 @@ def in_bore_solid(inst, installed, spec: MeshSpec | None = None,
         # the tilts, unstable under the pre-stress on a line (the liner's load points at the
         # axis): the groove holds the mean plane, as the beam's (bore/modes.py)
         held, rigid = M @ _mean_plane(mesh, face), 1
+    elif settings.prestress and installed.bore.gas_pressure and not mesh.closed:
+        # the gas on a split ring's open inner face: its exact follower stiffness moves no
+        # force under a translation (K t = 0) but tilts the net gas force F (an axial force
+        # F β); the symmetric part puts F/2 into both, coupling the axial translation nothing
+        # holds to the tilts (measured: exactly F/2, 2 bar on the paper's rectangle: the
+        # translation at 11.2i Hz). The modes are taken mass-orthogonal to it, where the
+        # exact stiffness's translation column vanishes (docs/bore.md)
+        held, rigid = M @ rigid_motions(mesh)[:, [2]], 1
     T = sp.identity(mesh.n_dof, format="csr")
     pressing = np.flatnonzero(P > 0.0)
     if pressing.size:   # a pressing tip: its edge's mean radial motion held (point contact)

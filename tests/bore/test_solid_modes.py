@@ -196,6 +196,36 @@ def paper_rectangle():
     return inst, inst.solve(Bore(D, contact_stiffness=liner_stiffness(D)))
 
 
+def test_the_gas_behind_a_split_ring_leaves_the_axial_translation_free(paper_rectangle):
+    """2 bar behind the designed rectangle, the face contact, no groove: the symmetrised
+    follower on the open inner face couples the axial translation to the tilts by half the
+    gas's net force F (the exact follower: 0 one way, F the other; here uz·K·tilt_Y =
+    F_x/2 to 3.8e-6, F_x = 0.059 N its closed form), which made the translation a mode
+    ("rigid-body modes not separated ... refine the grid", 3.7 Hz; 11.2i Hz on the
+    circular ring). Held
+    mass-orthogonal to it, one rigid mode is left, the rotation, well below the first
+    elastic mode."""
+    from ringsuite.solid.loads import inner_face_load, inner_face_stiffness
+
+    inst, _ = paper_rectangle
+    gas = inst.solve(Bore(D, contact_stiffness=liner_stiffness(D), gas_pressure=2e5))
+    model = in_bore_solid(inst, gas, mesh_level(1), InBoreSettings(liner_stiffness(D)))
+    R = rigid_motions(model.mesh)
+    F = R[:, :3].T @ inner_face_load(model.mesh, 2e5)
+    # the open face's net force, 2 p h r_i sin θ_t (the arc ends at ±θ_t from the gap)
+    m = model.mesh
+    r_i = m.radius + m.section_points[:, 0].min()
+    h = np.ptp(m.section_points[:, 1])
+    theta_t = math.pi - m.arc_angle / 2
+    assert abs(F[0]) == pytest.approx(2 * 2e5 * h * r_i * math.sin(theta_t), rel=1e-3)
+    Kg = inner_face_stiffness(model.mesh, 2e5)
+    assert R[:, 2] @ Kg @ R[:, 4] == pytest.approx(F[0] / 2, rel=1e-5)    # 3.8e-6
+    assert model.rigid_modes == 1 and model.held.shape[1] == 1
+    res = solid_in_bore_modes(inst, gas, 2, spec=mesh_level(1))
+    assert res.rigid_frequencies_hz.size == 1
+    assert abs(res.rigid_frequencies_hz[0]) < 0.1 * res.frequencies_hz[0]
+
+
 def test_installed_split_ring_on_the_contact_line_is_the_beams(paper_rectangle):
     """The paper's rectangle, designed for a uniform pressure, pre-stressed, the liner on
     the beam's contact line and the groove at 1e10 N/m²: the solid's first six modes pair
