@@ -9,6 +9,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from ringsuite.beam.strain_operators import STRAINS, beam_coefficients, strain_measures
+from ringsuite.bore.contact import ROUND_OFF
 from ringsuite.bore.mortar import contact_operator
 
 #: Angular step of the sampled results [deg].
@@ -308,12 +309,28 @@ def _fibres(inst) -> tuple[np.ndarray, np.ndarray]:
     return fib
 
 
-def _light(angle: np.ndarray, q: np.ndarray, gap: np.ndarray) -> tuple:
-    """The runs of samples without load and with clearance: (from, to, largest gap)."""
-    lit = (q <= 0.0) & (gap > 0.0)
+def _light(angle: np.ndarray, q: np.ndarray, gap: np.ndarray, floor: float,
+           tips: tuple = (0.0, 0.0)) -> tuple:
+    """The runs of samples without load and with a clearance above ``floor`` [m] (what the
+    solve resolves, :func:`_gap_floor`): (from, to, largest gap). A tip that carries a tip
+    force (the first and last samples of a split ring) is in contact, whatever its line
+    load."""
+    lit = (q <= 0.0) & (gap > floor)
+    lit[[0, -1]] &= np.asarray(tips, dtype=float) <= 0.0
     edges = np.flatnonzero(np.diff(np.r_[0, lit.astype(np.int8), 0]))
     return tuple((float(angle[i]), float(angle[j - 1]), float(gap[i:j].max()))
                  for i, j in zip(edges[::2], edges[1::2], strict=True))
+
+
+def _gap_floor(clearance: np.ndarray, motion: np.ndarray) -> float:
+    """The smallest gap [m] the contact solve resolves: its complementarity holds to
+    :data:`ringsuite.bore.contact.ROUND_OFF` of the problem's gaps, and a sampled gap is the
+    difference of the bore's clearance and the face's motion, so a gap below that share of
+    the larger of them is round-off (a contact point's gap came out 9e-27 m, printed as a
+    light gap of zero width and size)."""
+    scale = max(float(np.abs(clearance).max(initial=0.0)),
+                float(np.abs(motion).max(initial=0.0)))
+    return ROUND_OFF * scale
 
 
 def _chord_change(inst, x: np.ndarray) -> float:
@@ -383,7 +400,9 @@ def recover(inst, bore, x: np.ndarray, sol, solve_s: float) -> InstalledRing:
     if m.tips:                          # the samples' first and last are the tips
         line[0], line[-1] = offset[-2], offset[-1]
     zeta = ref.geometry.z_contact - ref.model.ring.section.z_alpha + line
-    gap = clearance + bore.deviation(theta) - ops["u", 0] @ x - zeta * (ops["phi", 0] @ x)
+    opening = clearance + bore.deviation(theta)
+    motion = ops["u", 0] @ x + zeta * (ops["phi", 0] @ x)
+    gap = opening - motion
     e, C = _strains(inst, s, x)
     moment = -(C[1] @ e)
     stress = _stress(inst, e)
@@ -395,7 +414,8 @@ def recover(inst, bore, x: np.ndarray, sol, solve_s: float) -> InstalledRing:
     twist = ops["phi", 0] @ x
     return InstalledRing(
         bore, theta, q, gap, moment, twist, tips,
-        _light(theta, q, gap), closed_gap, ft,
+        _light(theta, q, gap, _gap_floor(opening, motion), tips if m.tips else (0.0, 0.0)),
+        closed_gap, ft,
         2 * ft / (inst.diameter * ref.geometry.height), float(stress[k]), float(theta[k]),
         (float(sol.translation[0]), float(sol.translation[1])), sol.swaps,
         {"setup": inst.setup_s, "solve": solve_s}, ref.geometry.source, x, twist,

@@ -70,6 +70,27 @@ def test_designed_ring_gives_back_its_pattern(designed):
     assert r.closed_gap == pytest.approx(des.closed_gap, rel=1e-2)
 
 
+def test_a_light_gap_is_only_what_the_solve_resolves():
+    """The paper ring designed for a uniform pressure, with the shear beam (tip forces
+    0.50 N): no light gap. Before, its tip sample — carrying the tip force, its line load
+    0 — was a light gap of 0.19..0.19 deg, largest 9e-27 m ("largest 0.000 um"); and on the
+    circular ring the arc started at a contact point (5.50 deg, gap 1.3e-21 m) where the
+    clearance is 1.1 µm at the next sample. A gap counts above contact.ROUND_OFF of the
+    clearance and the face's motion (result._gap_floor), as the solve's complementarity."""
+    ring = Ring.from_section(SEC, 45.1e-3, 12e-3, radius_is="outer").with_free_shape(
+        "uniform", 0.3e-3, D)
+    from ringsuite.bore.modes import liner_stiffness
+
+    r = Installation(ring, D).solve(Bore(D, contact_stiffness=liner_stiffness(D)),
+                                    second_order=False)          # as modes --in-bore
+    assert min(r.tip_forces) > 0.1 and r.line_load[0] == 0.0
+    assert not r.light_gaps and r.largest_gap == 0.0
+    circle = Installation(Ring.from_section(SEC, 45.1e-3, 12e-3, radius_is="outer"), D)
+    lit = circle.solve(Bore(D), second_order=False).light_gaps
+    assert len(lit) == 2
+    assert math.degrees(lit[0][0]) == pytest.approx(5.75, abs=0.01)     # 5.50 before
+
+
 def _thin_designed(scale: float, pattern: dict, intervals: int):
     """max |q/q_design − 1|, light, tip forces / Ft of a rectangle × ``scale`` designed by
     thin-ring statics and installed (classical beam)."""
