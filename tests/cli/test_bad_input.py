@@ -78,6 +78,20 @@ CASES = [
                                            "100000", "--no-estimate"], 2,
      ["100000 elastic modes", "free DOF", "gives at most"]),
     ("fea-modes-0", ["fea", *RING, "--modes", "0"], 2, ["--modes", "positive"]),
+    # a refusal names the mesh refused and the rungs tried (the estimate's coarsest rung,
+    # 10,500 DOF, was named as if it were the fine mesh asked for)
+    ("fea-memory-names-the-rung", ["fea", *RING, "--mesh", "fine", "--max-memory", "100MB"],
+     2, ["error estimate solves the rungs coarse, medium, fine in turn; coarse: the 3D solid"
+         " of 10,500 DOF", "above the memory budget of 100 MB (--max-memory)"]),
+    ("fea-memory-names-the-ladder-rung", ["fea", *RING, "--mesh", "fine", "--tol", "0.01",
+                                          "--ladder", "directions", "--max-memory", "100MB"],
+     2, ["the ladder's first rung, section order 2, arc order 3: the 3D solid"]),
+    # the one check of --clamp-arc is >= 0 (clamp_options): 0, the end face alone, reaches
+    # the next check instead of "must be positive" (fea read it with its own, stricter one)
+    ("fea-clamp-arc-0", ["fea", *RING, "--bc", "clamped-free", "--clamp-arc=0", "--mesh",
+                         "coarse", "--modes", "100000"], 2, ["100000 elastic modes"]),
+    ("fea-clamp-arc-negative", ["fea", *RING, "--bc", "clamped-free", "--clamp-arc=-5mm"], 2,
+     ["--clamp-arc must be >= 0", "-5mm"]),
     # (the arc's layout itself, 16 B a station, was allocated before any check: 1e9 arc
     # elements were killed by the kernel)
     ("fea-n-arc-beyond-the-machine", ["fea", "--rect", "3.244mm", "1.067mm", "--radius",
@@ -323,6 +337,12 @@ CASES = [
      ["Ft 20 N is too large", "past a straight line", "check the bore"]),
     ("pattern-order", ["free-shape", *FS, "--closed-gap", "0.3mm", "--ft", "5N", "--pattern",
                        "fourier:c0=0.5"], 2, ["--pattern fourier:c0=0.5", "c2..c24"]),
+    # pattern names read in any case: upper case reaches the coefficients' check, not the files
+    ("pattern-upper-case", ["free-shape", *FS, "--closed-gap", "0.3mm", "--ft", "5N",
+                            "--pattern", "FOURIER:C0=0.5"], 2, ["FOURIER:C0=0.5", "c2..c24"]),
+    ("pattern-unknown-name", ["free-shape", *FS, "--closed-gap", "0.3mm", "--ft", "5N",
+                              "--pattern", "fourir:c2=1"], 2,
+     ["fourir:c2=1", "not a pattern name (uniform, fourier:", "no such table file"]),
     ("drawing-unknown-key", ["section", "colour.json"], 2, ["colour.json", "'colour'"]),
     ("drawing-bool-coordinate", ["section", "boolean.json"], 2, ["boolean.json", "true/false"]),
     ("drawing-holes-not-a-list", ["section", "holes5.json"], 2, ["holes5.json", "'holes'"]),
@@ -391,6 +411,9 @@ CASES = [
      ["order 0 widens it by 1000 um to 91 mm", "does not press"]),
     ("bore-profile-wider-than-the-ring", [*BORE89, "--bore-profile", "prof_wide.csv"], 2,
      ["--bore-profile prof_wide.csv", "widens it by 1000 um", "does not press"]),
+    # angles in radians read as degrees: the spacing refused, with the hint
+    ("bore-profile-radians", [*BORE89, "--bore-profile", "prof_rad.csv"], 2,
+     ["prof_rad.csv", "15 deg", "are the angles in radians?", "degrees from the gap's centre"]),
     ("bore-profile-semicolons", [*BORE89, "--bore-profile", "prof_semi.csv"], 2,
      ["prof_semi.csv, line 3", "'10;44.5'"]),
     ("section-tab-separated", ["section", "tabs.csv"], 2, ["tabs.csv, line 3", "'3\\t0'"]),
@@ -486,6 +509,8 @@ def _inputs(d):
     (d / "pat_semi.csv").write_text("# units: deg, N/m\n0;100\n180;100\n360;100\n")
     (d / "pat_zero.csv").write_text("# units: deg, N/m\n0,0\n180,0\n360,0\n")
     (d / "prof_sparse.csv").write_text("# units: mm\n" + "".join(rows[:20] + rows[22:]))
+    (d / "prof_rad.csv").write_text("# units: mm\n" + "".join(   # 36 angles in radians
+        f"{a:.6f},44.5\n" for a in np.radians(range(0, 360, 10))))
     (d / "prof_radius.csv").write_text("# units: mm\n# values: radius\n" + "".join(
         [*rows[:2], "20,-44.5\n", *rows[3:]]))
     t = np.arange(2000) / 1000.0
