@@ -31,8 +31,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                                    "contact (docs/bore.md). Lengths and pressures accept "
                                    "units: 89mm, 5bar, 1e11Pa.")
     add_geometry_options(p, unused_material={
-        "rho": "the installed ring is a static problem: density is not used"})
-    add_bore_option(p, required=True)
+        "rho": "the installed ring is a static problem: density is not used"},
+        free_shape=True, design_bore=False)
+    add_bore_option(p, required=True, purpose="the bore the ring is installed in, and the "
+                                              "one a --free-shape pattern is designed for")
     add_bore_condition_options(p, "default a rigid liner")
     add_groove_option(p)
     add_liner_load_option(p)

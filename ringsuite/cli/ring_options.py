@@ -25,13 +25,14 @@ from ringsuite.ring import Ring, load_ring_properties
 def add_geometry_options(p: argparse.ArgumentParser, *, props: bool = True,
                          rect: bool = False, isotropic: bool = False,
                          unused_material: dict[str, str] | None = None,
-                         free_shape: bool = False) -> None:
+                         free_shape: bool = False, design_bore: bool = True) -> None:
     """Section (drawing, shipped name, with ``props`` a properties file, with ``rect`` a
     rectangle), radius, its reading and gap: every length with units, bare numbers metres.
     ``isotropic``: the command's models take G = E/2(1+ν) (the 3D solid), ``--G`` is
     refused (:func:`add_material_options`). With ``free_shape`` also
     :func:`add_free_shape_options` (``--radius`` and ``--gap`` are then checked by
-    :func:`ring_from_options`: a contour file needs neither)."""
+    :func:`ring_from_options`: a contour file needs neither; ``design_bore`` False: the
+    command's own ``--bore`` is the bore a pattern is designed for)."""
     add_section_options(p, props=props, rect=rect)
     p.add_argument("--radius", required=not free_shape,
                    help="ring radius, e.g. 44.5mm (bare numbers are metres); the centroid "
@@ -41,7 +42,7 @@ def add_geometry_options(p: argparse.ArgumentParser, *, props: bool = True,
     p.add_argument("--gap", required=not free_shape,
                    help="free gap (arc length at the centroid), e.g. 10mm")
     if free_shape:
-        add_free_shape_options(p)
+        add_free_shape_options(p, design_bore=design_bore)
     add_material_options(p, isotropic=isotropic, unused=unused_material)
 
 
@@ -49,10 +50,12 @@ def add_geometry_options(p: argparse.ArgumentParser, *, props: bool = True,
 DEFAULT_CLOSED_GAP = 0.3e-3
 
 
-def add_free_shape_options(p: argparse.ArgumentParser) -> None:
+def add_free_shape_options(p: argparse.ArgumentParser, design_bore: bool = True) -> None:
     """``--free-shape``, ``--closed-gap``, ``--bore``, ``--contour-units``: the ring's real
     free shape (:func:`free_shape_ring`; the study keys ``free_shape``, ``closed_gap``,
-    ``bore`` of docs/studies.md, and the ``free-shape`` command's pattern spelling)."""
+    ``bore`` of docs/studies.md, and the ``free-shape`` command's pattern spelling).
+    ``design_bore`` False: no ``--bore`` here, the command's own (``ringsuite bore``: the
+    bore the ring is installed in) is the one a pattern is designed for."""
     g = p.add_argument_group("free shape (the real ring's free centroid line instead of the "
                              "circle with a gap; docs/free_shape.md)")
     g.add_argument("--free-shape", default=None, metavar="uniform|fourier:c2=..|FILE",
@@ -65,8 +68,10 @@ def add_free_shape_options(p: argparse.ArgumentParser) -> None:
     g.add_argument("--closed-gap", default=None,
                    help="gap closed in the bore (running face) of a --free-shape pattern, "
                         f"e.g. 0.3mm (default {DEFAULT_CLOSED_GAP * 1e3:g} mm)")
-    add_bore_option(g, purpose="the bore a --free-shape pattern is designed for (default: "
-                               "the bore the ring's length closes into)")
+    if design_bore:
+        add_bore_option(g, purpose="the bore a --free-shape pattern is designed for (default: "
+                                   "the bore the ring's length closes into)")
+    p.set_defaults(bore_is_design=design_bore)
     g.add_argument("--contour-units", default=None,
                    help="length units of a --free-shape contour file (default: its "
                         "'# units:')")
@@ -120,8 +125,10 @@ def ring_from_options(args: argparse.Namespace) -> Ring:
 def _ring(args: argparse.Namespace) -> Ring:
     if getattr(args, "free_shape", None) is not None:
         return free_shape_ring(args)
-    # (only where the free-shape options are offered: `bore` has a --bore of its own)
-    for option in ("--closed-gap", "--bore", "--contour-units") * hasattr(args, "free_shape"):
+    # (only where the free-shape options are offered; `bore`'s --bore is its own)
+    design = ("--closed-gap", "--contour-units") + (
+        ("--bore",) if getattr(args, "bore_is_design", True) else ())
+    for option in design * hasattr(args, "free_shape"):
         if getattr(args, option[2:].replace("-", "_"), None) is not None:
             raise RingsuiteError(f"{option} belongs to a --free-shape ring: give --free-shape "
                                  "or leave it out")
@@ -211,8 +218,9 @@ def free_shape_ring(args: argparse.Namespace) -> Ring:
     from ringsuite.free_shape.contour import contour_free_shape, read_contour
     from ringsuite.free_shape.design import DesignSection
 
-    given = [o for o in ("--radius", "--gap", "--closed-gap", "--bore")
-             if getattr(args, o[2:].replace("-", "_"), None) is not None]
+    design = ("--radius", "--gap", "--closed-gap") + (
+        ("--bore",) if getattr(args, "bore_is_design", True) else ())
+    given = [o for o in design if getattr(args, o[2:].replace("-", "_"), None) is not None]
     if given:
         raise RingsuiteError(f"--free-shape {text} is a measured contour: it gives the ring "
                              f"alone ({', '.join(given)} are for a circle or a design)")

@@ -59,3 +59,30 @@ def test_the_liner_load_is_the_second_order_twists_and_recorded(capsys):
         assert lam[said] == pytest.approx(inst.solve(Bore(89e-3), liner=said).eversion_load_factor,
                                           rel=1e-9)
     assert lam["patch"] > 1.5 * lam["central"]
+
+
+def test_a_free_shape_pattern_is_designed_for_the_bore_it_is_installed_in(tmp_path, capsys):
+    """``bore --free-shape uniform`` (the issue's installed ring from its free shape; the
+    command had only the circle): the pattern is designed for ``--bore``, and installed there
+    the Euler beam gives back the uniform pattern, q = 2 Ft / D, with no light gap (docs/bore.md
+    "A ring designed for a pattern gives it back": the paper section's thick-ring terms leave
+    0.5 % here). A measured contour with ``--bore`` is installed (it was refused: "--bore is
+    for a circle or a design")."""
+    import numpy as np
+
+    assert main(["bore", *RING, "--free-shape", "uniform", "--no-shear", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["inputs"]["free_shape"] == "uniform"
+    res = doc["results"]
+    q = np.asarray(res["curves"]["line_load_N_per_m"])
+    q0 = 2.0 * res["tangential_force_N"] / 89e-3
+    assert res["light_gaps"] == [] and np.all(np.abs(q / q0 - 1.0) < 1e-2)
+    theta = np.linspace(0.2, 2 * np.pi - 0.2, 181)   # a measured circle with a gap
+    contour = tmp_path / "c.csv"
+    np.savetxt(contour, np.column_stack([np.degrees(theta), np.full(theta.size, 45.2)]),
+               delimiter=",", header="# format: polar\n# units: mm\nangle_deg,r",
+               comments="")
+    assert main(["bore", "--section", "paper_table3", "--free-shape", str(contour),
+                 "--bore", "89mm", "--json"]) == 0
+    res = json.loads(capsys.readouterr().out)["results"]
+    assert len(res["light_gaps"]) == 2     # a circular free ring lifts off between tips and back

@@ -440,6 +440,14 @@ def _bore_rows() -> dict:
     return {
         **rows,
         "--props": [(props, CHANGES)],
+        # (a pattern is designed for the command's own --bore: no --bore of its own)
+        "--free-shape": [(sub(b, "--free-shape", "uniform"), CHANGES)],
+        "--closed-gap": [(sub(sub(b, "--free-shape", "uniform"), "--closed-gap", "0.5mm"),
+                          CHANGES, sub(b, "--free-shape", "uniform")),
+                         (sub(b, "--closed-gap", "0.5mm"),
+                          ("refused", ["--closed-gap", "belongs to a --free-shape ring"]))],
+        "--contour-units": [(sub(b, "--contour-units", "mm"),
+                             ("refused", ["--contour-units", "belongs to a --free-shape ring"]))],
         "--bore": [(sub(b, "--bore", "89.2mm"), CHANGES)],
         "--distortion": [(sub(b, "--distortion", "2:5:0"), CHANGES)],
         "--bore-profile": [(sub(b, "--bore-profile", "bore_profile.csv"), CHANGES),
