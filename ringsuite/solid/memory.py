@@ -96,12 +96,10 @@ def swept_share(ring, bc: str, layers: np.ndarray, eigensolver: str) -> float:
     two-level solve on a sweep around the axis (:mod:`ringsuite.solid.swept_stiffness`: one
     matrix per arc-element length) 1/n_arc when the arc is uniform (free-free, closed),
     else 1 (a graded clamped arc: bounded by the assembled K)."""
-    from ringsuite.solid.modes import SWEPT_STIFFNESS
+    from ringsuite.solid.modes import stiffness_swept
 
     uniform = bc in ("free-free", "closed")
-    if eigensolver != "two-level" or not SWEPT_STIFFNESS or ring.free_shape is not None:
-        return 1.0
-    return 1.0 / len(layers) if uniform else 1.0
+    return 1.0 / len(layers) if uniform and stiffness_swept(ring, eigensolver) else 1.0
 
 
 #: A lower bound of what a solve holds per DOF before its section is meshed (the mesh,

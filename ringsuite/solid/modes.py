@@ -278,6 +278,13 @@ EIGENSOLVERS: tuple[str, ...] = ("direct", "two-level")
 SWEPT_STIFFNESS = True
 
 
+def stiffness_swept(ring: Ring, eigensolver: str) -> bool:
+    """Whether the solve of ``ring`` applies K swept (:data:`SWEPT_STIFFNESS`): the
+    two-level solve of a sweep around the axis (no free shape). The one rule of the solve
+    and of its memory plan (:func:`ringsuite.solid.memory.swept_share`)."""
+    return SWEPT_STIFFNESS and eigensolver == "two-level" and ring.free_shape is None
+
+
 def _two_level(ring: Ring, m: SolidMesh, spec: MeshSpec | None, bc: str, n_arc, cell: str,
                clamp_arc, fixed: np.ndarray, n_rigid: int):
     """The two-level solve's coarse data for mesh ``m``, or None where it has no coarse
@@ -408,8 +415,7 @@ def solid_modes(
     free_dof = ~np.repeat(fixed, 3)
     free = np.flatnonzero(free_dof)
     t0 = time.perf_counter()
-    swept = (SWEPT_STIFFNESS and eigensolver == "two-level" and m.circular
-             and two_level.applies(m, spec))
+    swept = stiffness_swept(ring, eigensolver) and two_level.applies(m, spec)
     _progress(progress, f"assembling {'M and K per arc element' if swept else 'K and M'} "
                         f"({m.n_dof} DOF) ...")
     if swept:  # K applied from one matrix per arc-element length, never assembled
