@@ -27,11 +27,14 @@ __version__ = "0.1.0"
 #: Names of the front door, :mod:`ringsuite.api`, imported on first use (the command
 #: line and the study kinds do not pay for them, nor do their cache keys depend on them).
 API_NAMES = (
-    "DEFAULT_MODES", "AnalysedSweep", "BeamSection", "LinearSweep", "ModalResult",
+    "DEFAULT_MODES", "AnalysedSweep", "BeamSection", "Bore", "BoreProfile",
+    "ConformabilityLimits", "ContourFit", "FreeShape", "FreeShapeDesign", "InstalledRing",
+    "Installation", "LinearSweep", "MemoryBudget", "ModalResult", "PressurePattern",
     "RecordAnalysis", "Ring", "Section", "SectionProperties", "analyse_record", "beam_modes",
-    "build_model", "compare_beam_solid", "library_names", "library_section", "material",
-    "open_study", "paper_sweep", "read_record", "run_study", "load_section", "section_properties",
-    "solid_modes", "solve_modes", "sweep",
+    "build_model", "compare_beam_solid", "conformability", "design_free_shape", "in_bore_modes",
+    "install", "library_names", "library_section", "load_section", "material", "open_study",
+    "paper_sweep", "pressure_pattern", "read_bore_profile", "read_free_shape", "read_record",
+    "run_study", "section_properties", "solid_modes", "solve_modes", "sweep",
 )
 
 __all__ = ["PAPER_MATERIAL", "Material", "RingsuiteError", "__version__", *API_NAMES]

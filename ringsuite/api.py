@@ -21,23 +21,54 @@ below load on first use (``ringsuite.__getattr__``).
 * the sweep: :func:`sweep` (from a clamped-free beam ``ModalResult`` alone: the one
   pipeline, its response frequencies classified), :func:`paper_sweep`;
 * records: :func:`read_record`, :func:`analyse_record` (wavelet, H1, f and ζ);
-* studies: :func:`run_study`, :func:`open_study`.
+* studies: :func:`run_study`, :func:`open_study`;
+* the real ring's free shape: :func:`design_free_shape` (a section, a bore, a closed gap
+  and a :func:`pressure_pattern` to a :class:`FreeShapeDesign`), :func:`read_free_shape`
+  (a measured contour file to a :class:`ContourFit`), :class:`FreeShape`,
+  :class:`PressurePattern`; a ring on it is ``Ring.from_section(section, None, None,
+  free_shape=design.free_shape)``;
+* the ring in its bore: :class:`Bore` (diameter, distortion, liner, gas; lengths and
+  pressures as numbers in SI or ``"89mm"``, ``"5bar"``), :func:`read_bore_profile` (a
+  measured bore), :func:`install` (an :class:`InstalledRing`: line load, light gaps, Ft,
+  stress, twist), :func:`in_bore_modes` (a ``ModalResult``), :func:`conformability` (a
+  :class:`ConformabilityLimits`), :class:`Installation` (the reusable setup of one ring in
+  one bore).
+
+Every wrapper checks its arguments as the command line checks its options: a wrong type,
+a unit of another dimension, NaN, a count of 0 or one no grid resolves, an unknown keyword
+is a :class:`RingsuiteError` naming the argument and the value; the steps a user sizes
+(beam nodes and modes, sweep samples) are estimated and checked against a memory budget
+(``memory=``, default a share of the available memory: :mod:`ringsuite.resources`) before
+they are spent.
 """
 
 from __future__ import annotations
+
+import numpy as np
 
 from ringsuite.analysis.beam_vs_solid import compare_beam_solid
 from ringsuite.analysis.record_analysis import RecordAnalysis, analyse_record
 from ringsuite.analysis.records import read_record
 from ringsuite.analysis.sweep_pipeline import AnalysedSweep
-from ringsuite.analysis.sweep_pipeline import run_sweep_pipeline as sweep
-from ringsuite.beam.model import build_model
+from ringsuite.beam.model import DEFAULT_SIZE_WARPING_CLAMP, build_model
 from ringsuite.beam.modes import solve_modes
+from ringsuite.bore.bore import Bore
+from ringsuite.bore.conformability import ConformabilityLimits, conformability_limits
+from ringsuite.bore.face import DEFAULT_LINER_LOAD
+from ringsuite.bore.install import Installation
+from ringsuite.bore.profile import BoreProfile
+from ringsuite.bore.result import InstalledRing
 from ringsuite.dynamics.excitation import LinearSweep, paper_sweep
 from ringsuite.errors import RingsuiteError
-from ringsuite.materials import Material
+from ringsuite.free_shape.contour import ContourFit
+from ringsuite.free_shape.design import FreeShapeDesign
+from ringsuite.free_shape.pattern import PressurePattern
+from ringsuite.free_shape.shape import FreeShape
+from ringsuite.materials import Material, material_from
 from ringsuite.materials import material_from as material
 from ringsuite.modal.result import ModalResult
+from ringsuite.resources import estimates
+from ringsuite.resources.memory import MemoryBudget, budget_or_default
 from ringsuite.ring import BeamSection, Ring
 from ringsuite.section import (
     Section,
@@ -50,13 +81,15 @@ from ringsuite.section import (
 from ringsuite.solid.modes import solid_modes
 from ringsuite.study.runner import run_study
 from ringsuite.study.store import open_study
+from ringsuite.units import as_si
 
 #: Elastic modes asked for when no number and no cut-off is given, beam and solid alike.
 DEFAULT_MODES = 8
 
 
 def beam_modes(ring: Ring, bc: str = "free-free", n_modes: int | None = None, *,
-               cutoff_hz: float | None = None, **model_options) -> ModalResult:
+               cutoff_hz: float | str | None = None, memory: MemoryBudget | None = None,
+               **model_options) -> ModalResult:
     """Lowest elastic modes of the beam model of ``ring`` (the call shape of :func:`solid_modes`).
 
     Parameters
@@ -67,28 +100,349 @@ def beam_modes(ring: Ring, bc: str = "free-free", n_modes: int | None = None, *,
         Boundary condition.
     n_modes : int, optional
         Elastic modes wanted (default :data:`DEFAULT_MODES`, as the solid); or give
-        ``cutoff_hz`` [Hz] for every mode below it (what a sweep needs).
+        ``cutoff_hz`` [Hz] (or ``"2kHz"``) for every mode below it (what a sweep needs).
+        Above 8, refused when the grid does not resolve that many to 0.1 % (as
+        ``ringsuite modes --modes``).
+    memory : MemoryBudget, optional
+        The budget the model and its solve are estimated against before they are built
+        (default a share of the available memory, :mod:`ringsuite.resources.memory`).
     **model_options
         Keywords of :func:`~ringsuite.beam.model.build_model` (``formulation``,
-        ``discretisation``, ``n``, ``shear``, ``clamp_springs``, ``clamp_arc``, ...).
+        ``discretisation``, ``n``, ``shear``, ``clamp_springs``, ``clamp_arc``, ...); any
+        other is refused by name.
 
     Returns
     -------
     ModalResult
         ``model = "beam"``; ``extras.model`` is the :class:`~ringsuite.beam.model.BeamModel`.
     """
+    from ringsuite.beam.convergence import converged_mode_count
+
+    _checked_ring(ring)
+    _keywords("beam_modes", model_options, build_model, skip=("ring", "bc"))
     if n_modes is None and cutoff_hz is None:
         n_modes = DEFAULT_MODES
-    return solve_modes(build_model(ring, bc, **model_options), n_modes, cutoff_hz=cutoff_hz)
+    if n_modes is not None:
+        n_modes = _count("n_modes", n_modes)
+    if cutoff_hz is not None:
+        cutoff_hz = _positive("cutoff_hz", cutoff_hz, "frequency")
+    grid = model_options.get("n")
+    nodes = _count("n", grid) if grid is not None else max(DEFAULT_SIZE_WARPING_CLAMP.values())
+    budget_or_default(memory).check(
+        f"the beam model of {nodes} nodes and its {n_modes or 'cut-off'} modes",
+        estimates.beam_bytes(nodes, n_modes or 0), "a smaller n or fewer n_modes")
+    model = build_model(ring, bc, **model_options)
+    if n_modes is not None and n_modes > 8:
+        ok = converged_mode_count(ring, bc, n=grid, n_modes=n_modes,
+                                  **{k: v for k, v in model_options.items() if k != "n"})
+        if ok < n_modes:
+            raise RingsuiteError(f"n_modes={n_modes}: the beam grid (n={grid or 'default'}) "
+                                 f"resolves only the lowest {ok} elastic modes to 0.1 % "
+                                 f"(against a grid twice as fine); ask for {ok} or fewer, or "
+                                 "a finer n")
+    return solve_modes(model, n_modes, cutoff_hz=cutoff_hz)
+
+
+def sweep(modes: ModalResult, excite: str = "both", *, duration: float | str = 10.0,
+          rate: float | str = 8000.0, memory: MemoryBudget | None = None,
+          **options) -> AnalysedSweep:
+    """The clamp of a clamped-free ring swept and analysed: the one sweep pipeline,
+    :func:`~ringsuite.analysis.sweep_pipeline.run_sweep_pipeline` (its keywords:
+    ``band``, ``excitation``, ``damping``, ``truncation_window``, ``static_correction``,
+    ``progress``), after its samples are estimated against ``memory`` (as ``ringsuite
+    sweep`` does).
+
+    Parameters
+    ----------
+    modes : ModalResult
+        Clamped-free beam modes with a cut-off (``beam_modes(ring, "clamped-free",
+        cutoff_hz=2000)``).
+    excite : {'axial', 'radial', 'both'}
+        Directions the clamp moves in.
+    duration, rate : float or str
+        Record length [s] (``"10s"``) and sample rate [Hz] (``"8kHz"``).
+    memory : MemoryBudget, optional
+        The budget (default a share of the available memory).
+    """
+    from ringsuite.analysis.sweep_pipeline import run_sweep_pipeline
+
+    if not isinstance(modes, ModalResult):
+        raise RingsuiteError(f"sweep: modes must be a ModalResult (rs.beam_modes(ring, "
+                             f"'clamped-free', cutoff_hz=...)), got {type(modes).__name__}")
+    _keywords("sweep", options, run_sweep_pipeline, skip=("modes", "excite", "duration",
+                                                         "rate"))
+    duration = _positive("duration", duration, "time")
+    rate = _positive("rate", rate, "frequency")
+    cutoff = modes.cutoff_hz or float(np.max(modes.frequencies_hz, initial=0.0))
+    budget_or_default(memory).check(
+        f"a sweep of {duration:g} s at {rate:g} Hz ({duration * rate:.3g} samples)",
+        estimates.sweep_bytes(duration, rate, cutoff), "a shorter duration or a lower rate")
+    return run_sweep_pipeline(modes, excite, duration=duration, rate=rate, **options)
+
+
+def pressure_pattern(pattern: PressurePattern | str | dict) -> PressurePattern:
+    """A :class:`PressurePattern` from how a user writes one: itself, ``"uniform"``,
+    ``"fourier:c2=-0.336,c4=0.05"`` or a table file's path (as ``ringsuite free-shape
+    --pattern``), or ``{2: -0.336, 4: 0.05}`` (q/q̄ = 1 + Σ cₙ cos nθ, θ from the gap)."""
+    from ringsuite.free_shape.pattern import fourier_pattern, parse_pattern
+
+    if isinstance(pattern, PressurePattern):
+        return pattern
+    if isinstance(pattern, dict):
+        return fourier_pattern(pattern)
+    if isinstance(pattern, str):
+        return parse_pattern(pattern)
+    raise RingsuiteError(f"pattern must be 'uniform', 'fourier:c2=...', a table file, a dict "
+                         f"{{n: c_n}} or a PressurePattern, got {type(pattern).__name__}")
+
+
+def design_free_shape(section: Section | str, bore: float | str, closed_gap: float | str,
+                      pattern: PressurePattern | str | dict = "uniform", *,
+                      material: Material | str | None = None, ft: float | str | None = None,
+                      p0: float | str | None = None,
+                      free_gap: float | str | None = None) -> FreeShapeDesign:
+    """The free shape a ring of ``section`` needs to press on a round bore with ``pattern``
+    (``ringsuite free-shape``; docs/free_shape.md).
+
+    Parameters
+    ----------
+    section : Section or str
+        The section polygon, or a drawing / shipped name (:func:`load_section`).
+    bore, closed_gap : float or str
+        Bore diameter D and the gap closed in it (running face) [m] (``"89mm"``).
+    pattern : PressurePattern, str or dict
+        :func:`pressure_pattern`'s spellings (default uniform).
+    material : Material or str, optional
+        Its E is read (default the paper's material).
+    ft, p0, free_gap : float or str, optional
+        The load level, exactly one (none for a table, which carries its own): the
+        tangential force [N] (``"20N"``), the nominal contact pressure [Pa] or the free
+        gap on the running face [m].
+    """
+    from ringsuite.free_shape.design import DesignSection
+    from ringsuite.free_shape.design import design_free_shape as design
+
+    section = _section(section)
+    E = _material(material).E
+    levels = {k: None if v is None else _positive(k, v, dim) for k, v, dim in (
+        ("ft", ft, "force"), ("p0", p0, "pressure"), ("free_gap", free_gap, "length"))}
+    return design(_positive("bore", bore, "length"),
+                  _nonnegative("closed_gap", closed_gap, "length"),
+                  pressure_pattern(pattern), DesignSection.from_section(section), E, **levels)
+
+
+def read_free_shape(path, section: Section | str, *, units: str | None = None) -> ContourFit:
+    """A measured free running face (a contour file, ``# format: polar`` or
+    ``cartesian``; ``units`` overrides its ``# units:``) smoothed onto the centroid line of
+    ``section``: ``fit.free_shape`` is the ring's (``ringsuite free-shape --contour``)."""
+    from pathlib import Path
+
+    from ringsuite.free_shape.contour import contour_free_shape, read_contour
+    from ringsuite.free_shape.design import DesignSection
+
+    section = _section(section)
+    points = read_contour(_path("path", path), units=units)
+    return contour_free_shape(points, DesignSection.from_section(section).outer,
+                              name=Path(path).name)
+
+
+def read_bore_profile(path, diameter: float | str, *, units: str | None = None) -> BoreProfile:
+    """A measured bore file (radius or deviation against angle, docs/bore.md) about the
+    nominal ``diameter`` [m] (``"89mm"``), fitted to its orders 0..12: give its
+    ``distortion`` to :class:`Bore` (``ringsuite bore --bore-profile``)."""
+    from ringsuite.bore.profile import read_bore_profile as read
+
+    return read(_path("path", path), _positive("diameter", diameter, "length"), units=units)
+
+
+def install(ring: Ring, bore: Bore | float | str, *, groove_stiffness: float | str = 0.0,
+            liner: str = DEFAULT_LINER_LOAD, second_order: bool = True,
+            shear: bool | None = None) -> InstalledRing:
+    """The free ``ring`` (circle with a gap, a free shape, or closed) closed into ``bore``
+    (a :class:`Bore`, or its diameter for a round rigid one): ``ringsuite bore``.
+
+    ``groove_stiffness`` [N/m²]: the groove's axial support (0: the mean plane held);
+    ``liner``: where the liner's load acts as the section twists (``"patch"``,
+    ``"central"``, ``"point"``); ``second_order``: the twist with the installed
+    pre-stress. For many bores of one diameter, :class:`Installation` keeps the setup.
+    """
+    bore = _bore(bore)
+    inst = Installation(_checked_ring(ring), bore.diameter, shear=shear)
+    return inst.solve(bore, groove_stiffness=_nonnegative("groove_stiffness",
+                                                          groove_stiffness, "pressure"),
+                      second_order=_flag("second_order", second_order),
+                      liner=_choice("liner", liner))
+
+
+def in_bore_modes(ring: Ring, bore: Bore | float | str, n_modes: int = DEFAULT_MODES, *,
+                  groove_stiffness: float | str = 0.0, prestress: bool = True,
+                  liner: str = DEFAULT_LINER_LOAD, shear: bool | None = None,
+                  memory: MemoryBudget | None = None) -> ModalResult:
+    """The lowest ``n_modes`` elastic modes of ``ring`` installed in ``bore``
+    (``ringsuite modes --in-bore``): linearised about the installed state, the liner's
+    stiffness over the contact arcs (the bore's ``contact_stiffness``, default the
+    cast-iron liner estimate :func:`~ringsuite.bore.modes.liner_stiffness`), the pre-stress
+    (``prestress``), the groove's axial support (``groove_stiffness`` [N/m²]).
+
+    Returns
+    -------
+    ModalResult
+        Its ``bc`` is the reference beam's (``free-free``: the bore holds the ring, not a
+        clamp); the rigid-body mode split off is the rotation about the bore's axis.
+    """
+    from ringsuite.bore.modes import in_bore_modes as modes_in_bore
+    from ringsuite.bore.modes import liner_stiffness
+    from ringsuite.bore.reference import DEFAULT_ELEMENTS
+
+    bore = _bore(bore)
+    ring = _checked_ring(ring)
+    n_modes = _count("n_modes", n_modes)
+    groove = _nonnegative("groove_stiffness", groove_stiffness, "pressure")
+    prestress, liner = _flag("prestress", prestress), _choice("liner", liner)
+    dense = ring.free_shape is not None and prestress
+    budget_or_default(memory).check(
+        f"the installed beam of {DEFAULT_ELEMENTS} elements and its {n_modes} in-bore modes",
+        estimates.in_bore_bytes(DEFAULT_ELEMENTS, n_modes, dense), "fewer n_modes")
+    if bore.contact_stiffness is None:
+        bore = Bore(bore.diameter, bore.distortion, liner_stiffness(bore.diameter),
+                    bore.gas_pressure)
+    inst = Installation(ring, bore.diameter, shear=shear)
+    state = inst.solve(bore, groove_stiffness=groove, second_order=prestress, liner=liner)
+    out = modes_in_bore(inst, state, n_modes, groove_stiffness=groove, prestress=prestress,
+                        liner=liner)
+    if out.n_modes < n_modes:        # never fewer than asked, silently
+        raise RingsuiteError(f"n_modes={n_modes}: the installed beam of {DEFAULT_ELEMENTS} "
+                             f"elements gives {out.n_modes} elastic modes; ask for fewer")
+    return out
+
+
+def conformability(ring: Ring, bore: Bore | float | str, orders=range(2, 13), *,
+                   shear: bool | None = None) -> ConformabilityLimits:
+    """The largest distortion amplitude of each of ``orders`` (2..12) the ring follows in
+    ``bore`` (rigid liner) without light away from its tips, with the order's crest at the
+    gap and its trough there, beside Dunaevsky's closed ring (``ringsuite bore
+    --conformability``; docs/bore.md)."""
+    bore = _bore(bore)
+    inst = Installation(_checked_ring(ring), bore.diameter, shear=shear)
+    return conformability_limits(inst, bore, orders)
+
+
+# ---------------------------------------------------------------- the arguments' checks
+def _checked_ring(ring: object) -> Ring:
+    if not isinstance(ring, Ring):
+        raise RingsuiteError(f"ring must be a Ring (rs.Ring.from_section(section, radius, gap)"
+                             f"), got {type(ring).__name__}")
+    return ring
+
+
+def _bore(bore: object) -> Bore:
+    """A :class:`Bore`, or a round rigid one of a diameter (``"89mm"``)."""
+    if isinstance(bore, Bore):
+        return bore
+    if isinstance(bore, (str, int, float, np.number)) and not isinstance(bore, bool):
+        return Bore(bore)
+    raise RingsuiteError(f"bore must be a Bore (rs.Bore('89mm', distortion='2:10:0')) or a "
+                         f"diameter, got {type(bore).__name__}")
+
+
+def _section(section: object) -> Section:
+    if isinstance(section, str):
+        return load_section(section)
+    if not isinstance(section, Section):
+        raise RingsuiteError(f"section must be a Section (rs.load_section(...)) or a drawing "
+                             f"or shipped name, got {type(section).__name__}")
+    return section
+
+
+def _material(material: object) -> Material:
+    if material is None:
+        return Material()
+    if isinstance(material, str):
+        return material_from(material)
+    if not isinstance(material, Material):
+        raise RingsuiteError(f"material must be a Material or a library name (rs.material"
+                             f"('grey_cast_iron')), got {type(material).__name__}")
+    return material
+
+
+def _path(what: str, path: object) -> str:
+    import os
+
+    if not isinstance(path, (str, os.PathLike)):
+        raise RingsuiteError(f"{what} must be a file path, got {type(path).__name__}")
+    return os.fspath(path)
+
+
+def _count(what: str, value: object) -> int:
+    """A positive integer (not a bool, a float or a string)."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise RingsuiteError(f"{what} must be a positive integer, got {value!r}")
+    if value < 1:
+        raise RingsuiteError(f"{what} must be >= 1, got {value}")
+    return int(value)
+
+
+def _positive(what: str, value: object, dimension: str) -> float:
+    x = as_si(value, dimension, what)
+    if not (np.isfinite(x) and x > 0.0):
+        raise RingsuiteError(f"{what} must be positive and finite, got {value!r}")
+    return x
+
+
+def _nonnegative(what: str, value: object, dimension: str) -> float:
+    x = as_si(value, dimension, what)
+    if not (np.isfinite(x) and x >= 0.0):
+        raise RingsuiteError(f"{what} must be >= 0 and finite, got {value!r}")
+    return x
+
+
+def _flag(what: str, value: object) -> bool:
+    if not isinstance(value, (bool, np.bool_)):
+        raise RingsuiteError(f"{what} must be True or False, got {value!r}")
+    return bool(value)
+
+
+def _choice(what: str, value: object) -> str:
+    from ringsuite.bore.face import IN_BORE_LINER_LOADS
+
+    if value not in IN_BORE_LINER_LOADS:
+        raise RingsuiteError(f"{what} must be one of {', '.join(IN_BORE_LINER_LOADS)}, got "
+                             f"{value!r}")
+    return value
+
+
+def _keywords(name: str, given: dict, target, skip: tuple = ()) -> None:
+    """Refuse keywords ``target`` does not take (a typo is never swallowed), naming the
+    closest one."""
+    import difflib
+    import inspect
+
+    known = [p for p in inspect.signature(target).parameters if p not in skip]
+    for key in given:
+        if key not in known:
+            near = difflib.get_close_matches(key, known, n=1)
+            raise RingsuiteError(f"{name}: unknown keyword {key!r}"
+                                 + (f"; did you mean {near[0]!r}?" if near else "")
+                                 + f" (known: {', '.join(known)})")
 
 
 __all__ = [
     "DEFAULT_MODES",
     "AnalysedSweep",
     "BeamSection",
+    "Bore",
+    "BoreProfile",
+    "ConformabilityLimits",
+    "ContourFit",
+    "FreeShape",
+    "FreeShapeDesign",
+    "Installation",
+    "InstalledRing",
     "LinearSweep",
     "Material",
+    "MemoryBudget",
     "ModalResult",
+    "PressurePattern",
     "RecordAnalysis",
     "Ring",
     "RingsuiteError",
@@ -98,12 +452,19 @@ __all__ = [
     "beam_modes",
     "build_model",
     "compare_beam_solid",
+    "conformability",
+    "design_free_shape",
+    "in_bore_modes",
+    "install",
     "library_names",
     "library_section",
     "load_section",
     "material",
     "open_study",
     "paper_sweep",
+    "pressure_pattern",
+    "read_bore_profile",
+    "read_free_shape",
     "read_record",
     "run_study",
     "section_properties",

@@ -6,6 +6,7 @@ being in the dimension's SI unit.
 """
 
 import math
+import numbers
 import re
 
 from ringsuite.errors import RingsuiteError
@@ -112,6 +113,22 @@ def parse_quantity(text: str | float, dimension: str) -> float:
     if not math.isfinite(value):
         raise RingsuiteError(f"{dimension} {text!r} is not finite")
     return value
+
+
+def as_si(value: object, dimension: str, what: str) -> float:
+    """``value`` in SI: a number as it is, a string with units of ``dimension`` parsed
+    (:func:`parse_quantity`: ``"89mm"``, ``"5bar"``); anything else (None, a list, a
+    bool) refused. The error names ``what`` (the argument). The front door's and the
+    library's inputs that take units."""
+    if isinstance(value, str):
+        try:
+            return parse_quantity(value, dimension)
+        except RingsuiteError as exc:
+            raise RingsuiteError(f"{what}: {exc}") from None
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise RingsuiteError(f"{what} must be a number (SI) or a {dimension} with units "
+                             f"(e.g. {_EXAMPLE.get(dimension, '1')!r}), got {value!r}")
+    return float(value)
 
 
 #: Dashes that look like a minus sign (copied from a document or typed by a keyboard map).

@@ -31,3 +31,26 @@
 Rank: after ``beam``, ``solid`` and ``modal`` (it builds the beam's K; its solid check
 meshes the solid), before ``dynamics``.
 """
+
+from ringsuite._exports import lazy_exports
+
+#: Public names, re-exported flat (``from ringsuite.bore import install``), loaded on first
+#: use.
+EXPORTS = {
+    "Bore": "bore",
+    "parse_distortion": "bore",
+    "BoreProfile": "profile",
+    "read_bore_profile": "profile",
+    "Installation": "install",
+    "install": "install",
+    "InstalledRing": "result",
+    "in_bore_modes": "modes",
+    "liner_stiffness": "modes",
+    "Conformability": "conformability",
+    "ConformabilityLimits": "conformability",
+    "conformability_limit": "conformability",
+    "conformability_limits": "conformability",
+    "dunaevsky": "conformability",
+}
+
+__getattr__, __dir__, __all__ = lazy_exports(__name__, EXPORTS)

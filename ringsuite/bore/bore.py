@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ringsuite.errors import RingsuiteError
+from ringsuite.units import as_si
 
 #: Fourier orders a distortion may carry.
 DISTORTION_ORDERS = range(0, 13)
@@ -47,20 +48,23 @@ class Bore:
     gas_pressure: float = 0.0
 
     def __post_init__(self) -> None:
-        D = float(self.diameter)
+        D = as_si(self.diameter, "length", "bore diameter")
         if not (math.isfinite(D) and D > 0.0):
             raise RingsuiteError(f"bore diameter must be positive and finite, got "
                                  f"{self.diameter!r}")
         object.__setattr__(self, "diameter", D)
-        object.__setattr__(self, "distortion", checked_distortion(self.distortion))
+        dist = self.distortion
+        if isinstance(dist, str):         # the option's spelling, "2:10:0,4:3:45"
+            dist = parse_distortion(dist) if dist.strip() else ()
+        object.__setattr__(self, "distortion", checked_distortion(dist))
         k = self.contact_stiffness
         if k is not None:
-            k = float(k)
+            k = as_si(k, "pressure", "contact stiffness")
             if not (math.isfinite(k) and k > 0.0):
                 raise RingsuiteError(f"contact stiffness must be positive and finite (N/m^2; "
                                      f"leave it out for a rigid liner), got {k!r}")
             object.__setattr__(self, "contact_stiffness", k)
-        p = float(self.gas_pressure)
+        p = as_si(self.gas_pressure, "pressure", "gas pressure")
         if not (math.isfinite(p) and p >= 0.0):
             raise RingsuiteError(f"gas pressure must be >= 0 and finite (gauge, Pa), got "
                                  f"{self.gas_pressure!r}")
@@ -97,7 +101,12 @@ def checked_distortion(items) -> tuple:
     refused when it is read, not when its case runs)."""
     orders = []
     for item in items:
-        n, a, ph = item
+        try:
+            n, a, ph = item
+        except (TypeError, ValueError):
+            raise RingsuiteError(f"distortion item {item!r}: expected (order, amplitude [m], "
+                                 "phase [rad]), or the string '2:10:0,4:3:45' (um, deg)") \
+                from None
         if int(n) != n or int(n) not in DISTORTION_ORDERS:
             raise RingsuiteError(f"distortion order {n!r} is not in 0..12")
         a, ph = float(a), float(ph)

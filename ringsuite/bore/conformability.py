@@ -201,5 +201,86 @@ def conformability_limit(inst: Installation, bore: Bore, order: int, phase: floa
     return Conformability(order, phase, best[0], A, best[2], best[3], solves)
 
 
-__all__ = ["Conformability", "conformability_chart", "conformability_limit",
-           "distorted_state", "dunaevsky", "preload"]
+#: Where a distortion's crest sits, as a phase of order n: at the gap's centre (crest) and
+#: half a wave on (trough at the gap), the two phases ``ringsuite bore --conformability``
+#: searches.
+PLACES = (("crest", 0.0), ("trough", 1.0))
+
+
+@dataclass(frozen=True)
+class ConformabilityLimits:
+    """The largest distortion of each order a ring follows, its crest at the gap and its
+    trough there (:func:`conformability_limits`).
+
+    Attributes
+    ----------
+    bore : Bore
+        The bore the orders are added to.
+    limits : tuple of (Conformability, Conformability)
+        Per order (ascending as given), the crest's limit and the trough's.
+    """
+
+    bore: Bore
+    limits: tuple
+
+    @property
+    def orders(self) -> tuple:
+        """The orders n [-]."""
+        return tuple(c.order for c, _ in self.limits)
+
+    def to_dict(self) -> dict:
+        """``{"n": {"crest", "trough", "dunaevsky"}}`` [m] (None: no limit found), the
+        ``conformability_m`` of ``ringsuite bore --json``."""
+        return {str(c.order): {"crest": _finite(c.amplitude), "trough": _finite(t.amplitude),
+                               "dunaevsky": c.dunaevsky} for c, t in self.limits}
+
+    def summary(self) -> str:
+        """One line per order, in µm."""
+        return "\n".join(
+            f"conformability order {c.order} (no light away from the tips): crest at the gap "
+            f"{_um(c.amplitude)}, trough {_um(t.amplitude)} (Dunaevsky's closed ring "
+            f"{_um(c.dunaevsky)})" for c, t in self.limits)
+
+    def __repr__(self) -> str:
+        rows = ", ".join(f"{c.order}: {_um(min(c.amplitude, t.amplitude))}"
+                         for c, t in self.limits)
+        return f"ConformabilityLimits(bore {self.bore.diameter * 1e3:.5g} mm; {rows})"
+
+
+def conformability_limits(inst: Installation, bore: Bore, orders, *,
+                          on_limit=None) -> ConformabilityLimits:
+    """:func:`conformability_limit` of each of ``orders`` (2..12, each once) at the two
+    :data:`PLACES`, from one pre-load; ``on_limit(order, place)`` is called after each
+    (a progress bar's step)."""
+    orders = [orders] if isinstance(orders, (int, np.integer)) else list(orders)
+    if not all(isinstance(n, (int, np.integer)) and not isinstance(n, bool) for n in orders):
+        raise RingsuiteError(f"conformability orders must be integers in 2..12, got "
+                             f"{list(orders)!r}")
+    orders = [int(n) for n in orders]
+    if not orders:
+        raise RingsuiteError("conformability: no orders given (e.g. 2, 3, 4)")
+    if len(set(orders)) != len(orders):
+        raise RingsuiteError(f"conformability: an order given twice in {orders}")
+    q0 = preload(inst, bore)
+    out = []
+    for n in orders:
+        pair = []
+        for place, k in PLACES:
+            pair.append(conformability_limit(inst, bore, n, k * math.pi / n, q0=q0))
+            if on_limit is not None:
+                on_limit(n, place)
+        out.append(tuple(pair))
+    return ConformabilityLimits(bore, tuple(out))
+
+
+def _finite(a: float) -> float | None:
+    return None if math.isinf(a) else a
+
+
+def _um(a: float) -> str:
+    return "no limit" if math.isinf(a) else f"{a * 1e6:.4g} um"
+
+
+__all__ = ["PLACES", "Conformability", "ConformabilityLimits", "conformability_chart",
+           "conformability_limit", "conformability_limits", "distorted_state", "dunaevsky",
+           "preload"]

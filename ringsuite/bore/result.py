@@ -148,6 +148,14 @@ class InstalledRing:
                            "contact_line_m": self.contact_line_m.tolist()},
                 "timings_s": dict(self.timings_s)}
 
+    def __repr__(self) -> str:
+        light = (f"{len(self.light_gaps)} light arc(s), largest {self.largest_gap * 1e6:.3f} um"
+                 if self.light_gaps else "no light gap")
+        return (f"InstalledRing(bore {self.bore.diameter * 1e3:.5g} mm, Ft "
+                f"{self.tangential_force:.4g} N, p0 {self.p0 / 1e6:.4g} MPa, closed gap "
+                f"{self.closed_gap * 1e3:.4f} mm, {light}, max stress "
+                f"{self.max_stress / 1e6:.4g} MPa)")
+
     def summary(self) -> str:
         """A few lines for a terminal."""
         q = self.line_load
@@ -177,8 +185,18 @@ def _extremes(v: np.ndarray) -> dict:
     return {"min": float(v.min()), "max": float(v.max()), "mean": float(v.mean())}
 
 
+#: The printed twist's resolution [arcmin] (2.9e-7 rad): far above the solve's round-off
+#: (a symmetric section's twist, 0 in theory, comes out ~1e-9 arcmin and printed as that
+#: with ``.3g``), far below a twisted ring's (~1..60 arcmin, docs/bore.md).
+TWIST_RESOLUTION_ARCMIN = 1e-3
+
+
 def _arcmin(v: np.ndarray) -> str:
-    return f"{math.degrees(v.min()) * 60:.3g}..{math.degrees(v.max()) * 60:.3g}"
+    """The extremes of ``v`` [rad] in arcmin to :data:`TWIST_RESOLUTION_ARCMIN` (no
+    round-off digits, no ``-0.000``)."""
+    digits = round(-math.log10(TWIST_RESOLUTION_ARCMIN))
+    lo, hi = (round(math.degrees(x) * 60, digits) + 0.0 for x in (v.min(), v.max()))
+    return f"{lo:.{digits}f}..{hi:.{digits}f}"
 
 
 def with_second_order(inst, result: InstalledRing, x2: np.ndarray, load_factor: float,

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import time
 
 from ringsuite.cli.options import (
@@ -162,34 +161,21 @@ def _orders(text: str | None) -> list[int]:
     return out
 
 
-def _conformability(inst, bore, orders: list[int], quiet: bool) -> dict:
-    """{order: (crest, trough)} :class:`~ringsuite.bore.conformability.Conformability`;
-    a bar over the limits (each a unilateral contact solve) on stderr unless ``quiet``."""
-    from ringsuite.bore.conformability import conformability_limit, preload
+def _conformability(inst, bore, orders: list[int], quiet: bool):
+    """The :class:`~ringsuite.bore.conformability.ConformabilityLimits` of ``orders`` (None
+    without); a bar over the limits (each a unilateral contact solve) on stderr unless
+    ``quiet``."""
+    from ringsuite.bore.conformability import conformability_limits
     from ringsuite.study.progress import Progress
 
     if not orders:
-        return {}
-    q0 = preload(inst, bore)
+        return None
     bar = Progress(2 * len(orders), label="bore: conformability", unit="limits",
                    enabled=not quiet)
-    out = {}
-    for n in orders:
-        out[n] = []
-        for k, where in ((0, "crest"), (1, "trough")):
-            out[n].append(conformability_limit(inst, bore, n, k * math.pi / n, q0=q0))
-            bar.update(1, note=f"order {n} {where}")
-        out[n] = tuple(out[n])
+    out = conformability_limits(inst, bore, orders, on_limit=lambda n, where: bar.update(
+        1, note=f"order {n} {where}"))
     bar.close()
     return out
-
-
-def _finite(a: float) -> float | None:
-    return None if math.isinf(a) else a
-
-
-def _um(a: float) -> str:
-    return "no limit" if math.isinf(a) else f"{a * 1e6:.4g} um"
 
 
 def run(args: argparse.Namespace) -> int:
@@ -226,9 +212,7 @@ def run(args: argparse.Namespace) -> int:
                   "shear": inst.ref.model.shear, "conformability_orders": orders,
                   "groove_stiffness_N_per_m2": groove, "liner_load": liner_load(args)}
         results = result.to_dict()
-        results["conformability_m"] = {
-            str(n): {"crest": _finite(c.amplitude), "trough": _finite(t.amplitude),
-                     "dunaevsky": c.dunaevsky} for n, (c, t) in conf.items()}
+        results["conformability_m"] = conf.to_dict() if conf is not None else {}
         print(json.dumps(json_document("bore", inputs, results, ring=ring,
                                        timings_s={**result.timings_s, "total": total}),
                          indent=2))
@@ -237,8 +221,6 @@ def run(args: argparse.Namespace) -> int:
           f"{inst.ref.radius * 1e3:.4f} mm (centroid); contact line from the "
           f"{inst.ref.geometry.source}")
     print(result.summary())
-    for n, (c, t) in conf.items():
-        print(f"conformability order {n} (no light away from the tips): crest at the gap "
-              f"{_um(c.amplitude)}, trough {_um(t.amplitude)} (Dunaevsky's closed ring "
-              f"{_um(c.dunaevsky)})")
+    if conf is not None:
+        print(conf.summary())
     return plots.finish()

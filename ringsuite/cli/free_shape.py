@@ -150,38 +150,8 @@ def _design(args, plots, inputs, ds, material, level, t0) -> int:
             {"design": t_design, "total": time.perf_counter() - t0},
             material=material.to_dict()), indent=2))
         return plots.finish()
-    print(_design_table(design))
+    print(design.summary())
     return plots.finish()
-
-
-def _design_table(d) -> str:
-    fs = d.free_shape
-    rows = [
-        ("pattern", d.pattern.name, ""),
-        ("bore D", f"{d.bore * 1e3:.5g}", "mm"),
-        ("closed gap s1", f"{d.closed_gap * 1e3:.5g}", "mm"),
-        ("centroid radius closed R", f"{d.radius * 1e3:.6g}", "mm"),
-        ("developed length L", f"{fs.length * 1e3:.6g}", "mm"),
-        ("free gap m (running face)", f"{d.free_gap * 1e3:.5g}", "mm"),
-        ("  on the centroid line", f"{fs.gap() * 1e3:.5g}", "mm"),
-        ("tangential force Ft", f"{d.tangential_force:.5g}", "N"),
-        ("nominal contact pressure p0", f"{d.p0 / 1e6:.5g}", "MPa"),
-        ("mean line load", f"{d.mean_line_load:.5g}", "N/m"),
-        ("ovality free", f"{d.ovality_free * 1e3:.5g}", "mm"),
-        ("ovality in a flexible band", f"{d.ovality_band * 1e6:.5g}", "um"),
-        ("largest bending stress closed", f"{d.max_stress / 1e6:.5g}", "MPa"),
-        ("  at", f"{math.degrees(d.max_stress_angle):.4g}", "deg from the gap"),
-        ("curvature, back vs tips", f"{-100 * d.curvature_variation:.4g}", "%"),
-        ("equivalent circle R_eq, gap", f"{fs.equivalent_radius * 1e3:.6g}, "
-                                        f"{fs.equivalent_gap * 1e3:.5g}", "mm"),
-        ("first harmonic removed", f"{100 * d.equilibrium_correction:.3g}", "% of the mean"),
-    ]
-    width = max(len(r[0]) for r in rows)
-    lines = [f"free shape of the ring in a {d.bore * 1e3:.5g} mm bore (E {d.E / 1e9:.4g} GPa, "
-             f"Izz {d.section.Izz * 1e12:.5g} mm^4, W {d.section.section_modulus * 1e9:.5g} "
-             "mm^3; SI with --json)"]
-    lines += [f"  {n:<{width}}  {v}  {u}".rstrip() for n, v, u in rows]
-    return "\n".join(lines)
 
 
 def _inverse(args, plots, inputs, ds, material, t0) -> int:

@@ -20,6 +20,25 @@ Rank: after ``section`` (it reads a section's extents), before ``ring`` (a
 :class:`~ringsuite.ring.Ring` may carry a FreeShape).
 """
 
-from ringsuite.free_shape.shape import FreeShape
+from ringsuite._exports import lazy_exports
+from ringsuite.free_shape.shape import FreeShape  # noqa: F401 (eager: a ring may carry one)
 
-__all__ = ["FreeShape"]
+#: Public names, re-exported flat (``from ringsuite.free_shape import design_free_shape``),
+#: loaded on first use (:class:`FreeShape` at once: a ring may carry one).
+EXPORTS = {
+    "FreeShape": "shape",
+    "PressurePattern": "pattern",
+    "UNIFORM": "pattern",
+    "fourier_pattern": "pattern",
+    "parse_pattern": "pattern",
+    "DesignSection": "design",
+    "FreeShapeDesign": "design",
+    "design_free_shape": "design",
+    "InstalledPattern": "design",
+    "installed_pattern": "design",
+    "ContourFit": "contour",
+    "read_contour": "contour",
+    "contour_free_shape": "contour",
+}
+
+__getattr__, __dir__, __all__ = lazy_exports(__name__, EXPORTS)

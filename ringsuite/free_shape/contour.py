@@ -62,6 +62,19 @@ class ContourFit:
     centre: tuple
     angles: tuple
 
+    def summary(self) -> str:
+        """Two lines: the fit, and the free shape it gives (mm)."""
+        fs = self.free_shape
+        return (f"contour {fs.source}: {self.points} points, fitted r(psi) of degree "
+                f"{self.degree}, residual RMS {self.residual_rms * 1e6:.3g} um\n"
+                f"  developed length L {fs.length * 1e3:.6g} mm, centroid gap "
+                f"{fs.gap() * 1e3:.5g} mm, equivalent circle R {fs.equivalent_radius * 1e3:.6g}"
+                " mm")
+
+    def __repr__(self) -> str:
+        return (f"ContourFit({self.free_shape.source}: {self.points} points, degree "
+                f"{self.degree}, residual RMS {self.residual_rms * 1e6:.3g} um)")
+
     def to_dict(self) -> dict:
         """``degree``, ``points``, ``residual_rms_m``, ``free_shape``."""
         return {"degree": self.degree, "points": self.points,

@@ -97,6 +97,9 @@ class PressurePattern:
                 f"({v[i]:.4g}{' N/m' if self.has_level else ' of the mean'}): a ring presses "
                 "on the liner, it cannot pull")
 
+    def __repr__(self) -> str:
+        return f"PressurePattern({self.kind}: {self.name})"
+
     def to_dict(self) -> dict:
         """``kind``, ``name`` and ``coefficients`` ({"c2": ...}) or the table
         (``angle_deg``, ``line_load_N_per_m``)."""

@@ -163,6 +163,15 @@ class FreeShape:
     def __hash__(self) -> int:
         return hash(self._key())
 
+    def summary(self) -> str:
+        """A few lines: length, curvature range, gap, equivalent circle (mm, 1/m)."""
+        k = self.samples(361)[1]
+        return (f"free shape {self.source}: developed length L {self.length * 1e3:.6g} mm, "
+                f"centroid gap {self.gap() * 1e3:.5g} mm\n"
+                f"  curvature {k.min():.5g}..{k.max():.5g} 1/m ({self.coefficients.size} "
+                f"Chebyshev terms), equivalent circle R {self.equivalent_radius * 1e3:.6g} mm, "
+                f"gap {self.equivalent_gap * 1e3:.5g} mm")
+
     def __repr__(self) -> str:
         k = self.samples(181)[1]
         return (f"FreeShape({self.source}: L = {self.length * 1e3:.4f} mm, κ "
