@@ -88,6 +88,7 @@ nav:
       - examples/paper_sweep.md
       - examples/record_to_f_zeta.md
       - examples/design_study.md
+      - examples/ring_in_bore.md
   - API reference:
       - api/index.md
       - api/ringsuite.md

@@ -50,7 +50,11 @@ from ringsuite.analysis.beam_vs_solid import compare_beam_solid
 from ringsuite.analysis.record_analysis import RecordAnalysis, analyse_record
 from ringsuite.analysis.records import read_record
 from ringsuite.analysis.sweep_pipeline import AnalysedSweep
-from ringsuite.beam.model import DEFAULT_SIZE_WARPING_CLAMP, build_model
+from ringsuite.beam.model import (
+    DEFAULT_DISCRETISATION,
+    DEFAULT_SIZE_WARPING_CLAMP,
+    build_model,
+)
 from ringsuite.beam.modes import solve_modes
 from ringsuite.bore.bore import Bore
 from ringsuite.bore.conformability import ConformabilityLimits, conformability_limits
@@ -65,7 +69,6 @@ from ringsuite.free_shape.design import FreeShapeDesign
 from ringsuite.free_shape.pattern import PressurePattern
 from ringsuite.free_shape.shape import FreeShape
 from ringsuite.materials import Material, material_from
-from ringsuite.materials import material_from as material
 from ringsuite.modal.result import ModalResult
 from ringsuite.resources import estimates
 from ringsuite.resources.memory import MemoryBudget, budget_or_default
@@ -87,6 +90,32 @@ from ringsuite.units import as_si
 DEFAULT_MODES = 8
 
 
+def _checked_call(fn):
+    """``fn`` with its call checked against its signature first: a missing, extra or
+    misspelt argument is a :class:`RingsuiteError` naming it (and the nearest name), as
+    every other bad argument of the front door, not Python's ``TypeError``."""
+    import difflib
+    import functools
+    import inspect
+
+    sig = inspect.signature(fn)
+
+    @functools.wraps(fn)
+    def call(*args, **kwargs):
+        try:
+            sig.bind(*args, **kwargs)
+        except TypeError as exc:
+            known = list(sig.parameters)
+            near = [difflib.get_close_matches(k.lower(), known, n=1) for k in kwargs
+                    if k not in known]
+            hint = next((f"; did you mean {m[0]!r}?" for m in near if m), "")
+            raise RingsuiteError(f"{fn.__name__}: {exc}{hint}") from None
+        return fn(*args, **kwargs)
+
+    return call
+
+
+@_checked_call
 def beam_modes(ring: Ring, bc: str = "free-free", n_modes: int | None = None, *,
                cutoff_hz: float | str | None = None, memory: MemoryBudget | None = None,
                **model_options) -> ModalResult:
@@ -133,8 +162,11 @@ def beam_modes(ring: Ring, bc: str = "free-free", n_modes: int | None = None, *,
         estimates.beam_bytes(nodes, n_modes or 0), "a smaller n or fewer n_modes")
     model = build_model(ring, bc, **model_options)
     if n_modes is not None and n_modes > 8:
-        ok = converged_mode_count(ring, bc, n=grid, n_modes=n_modes,
-                                  **{k: v for k, v in model_options.items() if k != "n"})
+        grid_options = {k: v for k, v in model_options.items()
+                        if k not in ("n", "formulation", "discretisation")}
+        ok = converged_mode_count(ring, bc, model.formulation,
+                                  model_options.get("discretisation", DEFAULT_DISCRETISATION),
+                                  grid, n_modes, **grid_options)
         if ok < n_modes:
             raise RingsuiteError(f"n_modes={n_modes}: the beam grid (n={grid or 'default'}) "
                                  f"resolves only the lowest {ok} elastic modes to 0.1 % "
@@ -143,6 +175,19 @@ def beam_modes(ring: Ring, bc: str = "free-free", n_modes: int | None = None, *,
     return solve_modes(model, n_modes, cutoff_hz=cutoff_hz)
 
 
+@_checked_call
+def material(name: str | None = None, *, E: float | str | None = None,
+             G: float | str | None = None, rho: float | str | None = None,
+             nu: float | str | None = None) -> Material:
+    """A material from the library (default the paper's steel, ``ringsuite materials``)
+    with overrides, numbers in SI or strings with units (``E="180GPa"``,
+    ``rho="7.2g/cm3"``): :func:`~ringsuite.materials.material_from`."""
+    given = {k: v for k, v in (("E", E), ("G", G), ("rho", rho), ("nu", nu)) if v is not None}
+    dims = {"E": "pressure", "G": "pressure", "rho": "density", "nu": "dimensionless"}
+    return material_from(name, **{k: as_si(v, dims[k], k) for k, v in given.items()})
+
+
+@_checked_call
 def sweep(modes: ModalResult, excite: str = "both", *, duration: float | str = 10.0,
           rate: float | str = 8000.0, memory: MemoryBudget | None = None,
           **options) -> AnalysedSweep:
@@ -180,6 +225,7 @@ def sweep(modes: ModalResult, excite: str = "both", *, duration: float | str = 1
     return run_sweep_pipeline(modes, excite, duration=duration, rate=rate, **options)
 
 
+@_checked_call
 def pressure_pattern(pattern: PressurePattern | str | dict) -> PressurePattern:
     """A :class:`PressurePattern` from how a user writes one: itself, ``"uniform"``,
     ``"fourier:c2=-0.336,c4=0.05"`` or a table file's path (as ``ringsuite free-shape
@@ -196,6 +242,7 @@ def pressure_pattern(pattern: PressurePattern | str | dict) -> PressurePattern:
                          f"{{n: c_n}} or a PressurePattern, got {type(pattern).__name__}")
 
 
+@_checked_call
 def design_free_shape(section: Section | str, bore: float | str, closed_gap: float | str,
                       pattern: PressurePattern | str | dict = "uniform", *,
                       material: Material | str | None = None, ft: float | str | None = None,
@@ -231,6 +278,7 @@ def design_free_shape(section: Section | str, bore: float | str, closed_gap: flo
                   pressure_pattern(pattern), DesignSection.from_section(section), E, **levels)
 
 
+@_checked_call
 def read_free_shape(path, section: Section | str, *, units: str | None = None) -> ContourFit:
     """A measured free running face (a contour file, ``# format: polar`` or
     ``cartesian``; ``units`` overrides its ``# units:``) smoothed onto the centroid line of
@@ -241,11 +289,14 @@ def read_free_shape(path, section: Section | str, *, units: str | None = None) -
     from ringsuite.free_shape.design import DesignSection
 
     section = _section(section)
-    points = read_contour(_path("path", path), units=units)
+    if not Path(_path("path", path)).is_file():
+        raise RingsuiteError(f"contour {path}: no such file")
+    points = read_contour(path, units=units)
     return contour_free_shape(points, DesignSection.from_section(section).outer,
                               name=Path(path).name)
 
 
+@_checked_call
 def read_bore_profile(path, diameter: float | str, *, units: str | None = None) -> BoreProfile:
     """A measured bore file (radius or deviation against angle, docs/bore.md) about the
     nominal ``diameter`` [m] (``"89mm"``), fitted to its orders 0..12: give its
@@ -255,6 +306,7 @@ def read_bore_profile(path, diameter: float | str, *, units: str | None = None) 
     return read(_path("path", path), _positive("diameter", diameter, "length"), units=units)
 
 
+@_checked_call
 def install(ring: Ring, bore: Bore | float | str, *, groove_stiffness: float | str = 0.0,
             liner: str = DEFAULT_LINER_LOAD, second_order: bool = True,
             shear: bool | None = None) -> InstalledRing:
@@ -274,6 +326,7 @@ def install(ring: Ring, bore: Bore | float | str, *, groove_stiffness: float | s
                       liner=_choice("liner", liner))
 
 
+@_checked_call
 def in_bore_modes(ring: Ring, bore: Bore | float | str, n_modes: int = DEFAULT_MODES, *,
                   groove_stiffness: float | str = 0.0, prestress: bool = True,
                   liner: str = DEFAULT_LINER_LOAD, shear: bool | None = None,
@@ -316,6 +369,7 @@ def in_bore_modes(ring: Ring, bore: Bore | float | str, n_modes: int = DEFAULT_M
     return out
 
 
+@_checked_call
 def conformability(ring: Ring, bore: Bore | float | str, orders=range(2, 13), *,
                    shear: bool | None = None) -> ConformabilityLimits:
     """The largest distortion amplitude of each of ``orders`` (2..12) the ring follows in

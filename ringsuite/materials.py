@@ -23,6 +23,14 @@ from ringsuite.errors import RingsuiteError
 from ringsuite.reproducibility.perturb import perturb_value
 
 
+def _number(name: str, value: object) -> float:
+    """An override [SI] as a float; a string with units is the border's to read
+    (:func:`ringsuite.units.parse_quantity`, the CLI's ``--E 180GPa``, ``rs.material``)."""
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise RingsuiteError(f"material {name} must be a number in SI, got {value!r}") from None
+
 @dataclass(frozen=True)
 class Material:
     """Isotropic linear-elastic material.
@@ -74,19 +82,21 @@ class Material:
         """
         if all(v is None for v in (E, G, rho, nu)):
             return self
-        e = self.E if E is None else float(E)
-        n = self.nu if nu is None else float(nu)
+        E, G, rho, nu = (None if v is None else _number(k, v)
+                         for k, v in (("E", E), ("G", G), ("rho", rho), ("nu", nu)))
+        e = self.E if E is None else E
+        n = self.nu if nu is None else nu
         if G is not None:
-            g = float(G)
+            g = G
         elif e == self.E and n == self.nu:
             g = self.G
         else:
             g = e / (2.0 * (1.0 + n))
-        changed = (e, g, self.rho if rho is None else float(rho), n) != (self.E, self.G, self.rho,
-                                                                         self.nu)
+        changed = (e, g, self.rho if rho is None else rho, n) != (self.E, self.G, self.rho,
+                                                                  self.nu)
         name = (f"{self.name} (modified)" if changed and self.name and "(modified)" not in self.name
                 else self.name)
-        return Material(E=e, G=g, rho=self.rho if rho is None else float(rho), nu=n, name=name)
+        return Material(E=e, G=g, rho=self.rho if rho is None else rho, nu=n, name=name)
 
     def to_dict(self) -> dict:
         """JSON-ready record (SI): name, E, G, rho, nu."""

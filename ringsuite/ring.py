@@ -286,6 +286,9 @@ class Ring:
             raise RingsuiteError("a ring needs its centroid radius [m]: Ring(section, material, "
                                  "radius, gap), or Ring.from_section(section, radius, gap, "
                                  "radius_is='outer') for the outer radius")
+        if not isinstance(self.material, Material):
+            raise RingsuiteError(f"a ring's material is a Material or a library name "
+                                 f"(ringsuite materials), got {self.material!r}")
         object.__setattr__(self, "radius", _positive("ring radius", self.radius))
         g = _finite("ring gap", self.gap)
         if g < 0.0:

@@ -28,7 +28,7 @@ def _rows(out: str) -> list[tuple[float, str, str]]:
 
 def test_every_example_is_tested():
     tested = {"quickstart.py", "section_to_frequencies.py", "beam_beside_solid.py",
-              "paper_sweep.py", "record_to_f_zeta.py", "design_study.py"}
+              "paper_sweep.py", "record_to_f_zeta.py", "design_study.py", "ring_in_bore.py"}
     assert {p.name for p in EXAMPLES.glob("*.py")} == tested
 
 
@@ -118,3 +118,28 @@ def test_the_readme_time_domain_block_runs(capsys):
     assert len(rows) == 2
     for (f, sigma), fe in zip(rows, exact, strict=True):
         assert abs(float(f) - fe) < float(sigma)
+
+
+def test_ring_in_bore_gives_back_its_pattern_and_lifts_off_past_the_limit(monkeypatch, capsys):
+    out = run_example("ring_in_bore.py", monkeypatch=monkeypatch, capsys=capsys)
+    num = r"([-\d.]+)"
+    ft = float(re.search(rf"tangential force Ft\s+{num}\s+N", out)[1])
+    R = float(re.search(rf"centroid radius closed R\s+{num}\s+mm", out)[1]) * 1e-3
+    izz = float(re.search(rf"Izz {num} mm\^4", out)[1]) * 1e-12
+    # the uniform design in the round bore: no light, Ft given back to 1 % (docs/bore.md)
+    round_line = next(ln for ln in out.splitlines() if ln.startswith("round bore:"))
+    assert "no light gap" in round_line
+    assert float(re.search(rf"Ft {num} N", round_line)[1]) == pytest.approx(ft, rel=0.01)
+    # Dunaevsky's closed thin ring, A_n = q0 R^4 / (E I (n^2 - 1)^2), q0 = 2 Ft / D
+    q0, EI = 2 * ft / 89e-3, 180e9 * izz
+    limits = {int(m[1]): (float(m[2]), float(m[3])) for m in re.finditer(
+        rf"order (\d+) .*?crest at the gap {num} um.*?closed ring {num} um", out)}
+    assert sorted(limits) == [2, 3, 4]
+    for n, (split, closed) in limits.items():
+        assert closed * 1e-6 == pytest.approx(q0 * R**4 / (EI * (n * n - 1) ** 2), rel=0.02)
+        assert split == pytest.approx(closed, rel=0.1)     # the split ring follows ~as much
+    # 40 um of order 2 is below its limit, 8 um of order 4 above: light, four arcs of order 4
+    assert 40 < limits[2][0] and limits[4][0] < 8
+    assert len(re.findall(r"^light gap ", out, re.M)) == 4
+    rows = re.findall(rf"^\s+\d+\s+{num}\s+\S+\s+{num}\s+(in-plane|out-of-plane)$", out, re.M)
+    assert len(rows) == 6 and all(float(f) > 0 for row in rows for f in row[:2])

@@ -16,6 +16,7 @@ import numpy as np
 
 from ringsuite.analysis.modal_identification import ModalIdentification, identify_modes
 from ringsuite.analysis.response_frequencies import SignalAnalysis, analyse_signals
+from ringsuite.errors import RingsuiteError
 
 
 @dataclass(frozen=True)
@@ -88,6 +89,10 @@ def analyse_record(responses: Mapping[str, np.ndarray], sample_rate: float, exci
         Keywords of :func:`~ringsuite.analysis.modal_identification.identify_modes`
         (``max_order``, ``nperseg``, ...).
     """
+    unused = sorted(set(identify_options) - {"nperseg"}) if not identify else []
+    if unused:      # never read without the identification: refused, not ignored
+        raise RingsuiteError(f"analyse_record: {', '.join(unused)} belong(s) to the modal "
+                             "identification; with identify=False leave them out")
     signals = analyse_signals(responses, sample_rate, excitation=excitation, band=band,
                               nperseg=identify_options.get("nperseg"))
     ident = (identify_modes(responses, sample_rate, excitation=excitation, band=band,

@@ -199,8 +199,7 @@ def analyse_signals(responses: Mapping[str, np.ndarray], fs: float, excitation=N
         work), then 1 when H1 is done too.
     """
     band = check_band(band)
-    if not responses:
-        raise RingsuiteError("no responses to analyse")
+    responses = checked_responses(responses)
     if not (np.isfinite(fs) and fs > 0):
         raise RingsuiteError(f"sample rate must be positive, got {fs}")
     if band[1] >= fs / 2:
@@ -224,6 +223,34 @@ def analyse_signals(responses: Mapping[str, np.ndarray], fs: float, excitation=N
     if progress is not None:
         progress(1.0)
     return SignalAnalysis(found, scs, frfs, fpk, band, float(fs))
+
+
+def checked_responses(responses: object) -> dict[str, np.ndarray]:
+    """``responses`` as ``{name: 1-D float array}``: a mapping of records of one length,
+    each of a few samples at least and finite; else the error names the record."""
+    if not isinstance(responses, Mapping):
+        raise RingsuiteError(f"responses must be a dict of records, e.g. {{'axial': x}}, got "
+                             f"{type(responses).__name__}")
+    if not responses:
+        raise RingsuiteError("no responses to analyse")
+    out = {}
+    for name, x in responses.items():
+        try:
+            a = np.asarray(x, dtype=float)
+        except (TypeError, ValueError):
+            raise RingsuiteError(f"the response {name!r} is not an array of numbers") from None
+        if a.ndim != 1 or a.size < 8:
+            raise RingsuiteError(f"the response {name!r} must be a 1-D record of 8 samples or "
+                                 f"more, got shape {a.shape}")
+        if not np.all(np.isfinite(a)):
+            raise RingsuiteError(f"the response {name!r} has a non-finite value at sample "
+                                 f"{int(np.flatnonzero(~np.isfinite(a))[0])}")
+        out[name] = a
+    sizes = {a.size for a in out.values()}
+    if len(sizes) > 1:
+        raise RingsuiteError(f"the responses differ in length ({sorted(sizes)} samples): one "
+                             "record, one sampling")
+    return out
 
 
 def _share(progress: Callable[[float], None] | None, i: int, n: int

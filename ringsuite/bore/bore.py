@@ -70,6 +70,13 @@ class Bore:
                                  f"{self.gas_pressure!r}")
         object.__setattr__(self, "gas_pressure", p)
 
+    def __repr__(self) -> str:
+        liner = ("rigid liner" if self.contact_stiffness is None
+                 else f"liner {self.contact_stiffness:.4g} N/m^2")
+        return (f"Bore({self.diameter * 1e3:.6g} mm, distortion "
+                f"{spelled_distortion(self.distortion)} (order:um:deg), {liner}, gas "
+                f"{self.gas_pressure / 1e5:.4g} bar)")
+
     def deviation(self, theta: np.ndarray | float) -> np.ndarray:
         """r_b(θ) − D/2 [m] at ``theta`` [rad] from the gap's centre."""
         th = np.asarray(theta, dtype=float)
@@ -143,3 +150,14 @@ def parse_distortion(text: str) -> tuple:
     if not out:
         raise RingsuiteError(f"distortion {text!r}: no orders (e.g. 2:10:0,4:3:45)")
     return checked_distortion(out)
+
+
+def spelled_distortion(distortion) -> str:
+    """A bore distortion as its option spells it (``2:10:0,4:3:45``; ``none``), or, for a
+    measured profile's many orders, their count and the largest (a line, not a dump)."""
+    if len(distortion) > 4:
+        n, a, _ = max(distortion, key=lambda d: abs(d[1]))
+        return (f"of {len(distortion)} orders (the largest order {n}, {a * 1e6:.4g} um; "
+                "a measured profile?)")
+    return ",".join(f"{n}:{a * 1e6:g}:{math.degrees(ph):g}" for n, a, ph in distortion) \
+        or "none"

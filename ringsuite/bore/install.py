@@ -18,7 +18,7 @@ import numpy as np
 import scipy.linalg as la
 import scipy.sparse as sp
 
-from ringsuite.bore.bore import Bore
+from ringsuite.bore.bore import Bore, spelled_distortion
 from ringsuite.bore.contact import solve_contact
 from ringsuite.bore.face import DEFAULT_LINER_LOAD, face_profile, pressed_edge
 from ringsuite.bore.mortar import DEFAULT_INTERVALS, edge_multipliers, multipliers
@@ -296,7 +296,7 @@ class Installation:
         out = recover(self, bore, primal["x"], sol, time.perf_counter() - t0)
         self._check_sink(bore, out)
         if not self.ref.closed and out.closed_gap <= 0.0:
-            spelled = _spelled(bore.distortion)
+            spelled = spelled_distortion(bore.distortion)
             raise RingsuiteError(
                 f"distortion {spelled} is larger than the closed gap allows: the tips would "
                 f"overlap (installed closed gap {out.closed_gap * 1e3:.4g} mm, "
@@ -528,14 +528,3 @@ def _widened(bore: Bore) -> float:
     """The radius [m] by which the bore's narrowest circle about its (order-1 shifted)
     centre exceeds D/2 at least: order 0 less the amplitudes of orders 2..12."""
     return _order0(bore) - sum(a for n, a, _ in bore.distortion if n >= 2)
-
-
-def _spelled(distortion) -> str:
-    """A bore distortion as its option spells it (``2:10:0,4:3:45``; ``none``), or, for a
-    measured profile's many orders, their count and the largest (a line, not a dump)."""
-    if len(distortion) > 4:
-        n, a, _ = max(distortion, key=lambda d: abs(d[1]))
-        return (f"of {len(distortion)} orders (the largest order {n}, {a * 1e6:.4g} um; "
-                "a measured profile?)")
-    return ",".join(f"{n}:{a * 1e6:g}:{math.degrees(ph):g}" for n, a, ph in distortion) \
-        or "none"

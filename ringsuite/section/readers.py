@@ -32,6 +32,7 @@ import csv
 import io
 import json
 import math
+import os
 from pathlib import Path
 
 import numpy as np
@@ -82,6 +83,9 @@ def load_section(
     FileNotFoundError
         If the file does not exist.
     """
+    if not isinstance(path, (str, os.PathLike)):
+        raise RingsuiteError(f"a section is a drawing file or a shipped name (str or Path), "
+                             f"got {type(path).__name__}")
     path = Path(path)
     if not path.exists():
         from ringsuite.section.library import library_names, library_section
