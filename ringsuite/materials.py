@@ -67,6 +67,10 @@ class Material:
         if not (math.isfinite(self.nu) and -1.0 < self.nu < 0.5):
             raise RingsuiteError(f"Poisson's ratio must lie in (-1, 0.5), got {self.nu!r}")
 
+    def __repr__(self) -> str:
+        return (f"Material({self.name or 'unnamed'}: E {self.E / 1e9:.6g} GPa, G "
+                f"{self.G / 1e9:.6g} GPa, rho {self.rho:.6g} kg/m^3, nu {self.nu:.6g})")
+
     @property
     def G_isotropic(self) -> float:
         """E / 2(1 + ν) [Pa], the shear modulus 3D elasticity implies."""

@@ -485,6 +485,14 @@ class Ring:
         """The same ring in another material."""
         return Ring(self.section, material, self.radius, self.gap, self.shape, self.free_shape)
 
+    def __repr__(self) -> str:
+        shape = "" if self.shape is None else f", polygon {self.shape.name or 'unnamed'}"
+        free = "" if self.free_shape is None else f", free shape {self.free_shape.source}"
+        return (f"Ring(R {self.radius * 1e3:.6g} mm (centroid), gap {self.gap * 1e3:.6g} mm, "
+                f"L {self.length * 1e3:.6g} mm, A {self.section.area * 1e6:.5g} mm^2, Izz "
+                f"{self.section.Izz * 1e12:.5g} mm^4, {self.material.name or 'material'} E "
+                f"{self.material.E / 1e9:.4g} GPa{shape}{free})")
+
     @property
     def length(self) -> float:
         """Developed length L = 2 pi R - g [m]."""

@@ -38,14 +38,18 @@ def test_rooms_re_export_flat():
     import ringsuite.analysis
     import ringsuite.analysis.response_frequencies  # the submodule first: it must not win
     import ringsuite.beam
+    import ringsuite.bore
     import ringsuite.dynamics
+    import ringsuite.free_shape
     import ringsuite.modal
     import ringsuite.solid
+    from ringsuite.bore import install
     from ringsuite.modal import mac
 
     assert callable(mac) and not isinstance(mac, types.ModuleType)
+    assert isinstance(install, types.ModuleType)     # the module: its name is not exported
     for room in (ringsuite.beam, ringsuite.solid, ringsuite.modal, ringsuite.dynamics,
-                 ringsuite.analysis):
+                 ringsuite.analysis, ringsuite.bore, ringsuite.free_shape):
         for name in room.__all__:
             owner = importlib.import_module(f"{room.__name__}.{room.EXPORTS[name]}")
             # twice: the second read is the package's attribute, not __getattr__

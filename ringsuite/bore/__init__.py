@@ -34,15 +34,15 @@ meshes the solid), before ``dynamics``.
 
 from ringsuite._exports import lazy_exports
 
-#: Public names, re-exported flat (``from ringsuite.bore import install``), loaded on first
-#: use.
+#: Public names, re-exported flat (``from ringsuite.bore import Installation``), loaded on
+#: first use. Not the function ``install``: ``from ringsuite.bore import install`` stays the
+#: module (``rs.install`` is the front door's call).
 EXPORTS = {
     "Bore": "bore",
     "parse_distortion": "bore",
     "BoreProfile": "profile",
     "read_bore_profile": "profile",
     "Installation": "install",
-    "install": "install",
     "InstalledRing": "result",
     "in_bore_modes": "modes",
     "liner_stiffness": "modes",

@@ -79,7 +79,7 @@ class PressurePattern:
         return f(np.clip(th, self.angles[0], self.angles[-1]))
 
     def check(self, a: float, b: float) -> None:
-        """Refuse a pattern negative somewhere on the material arc [a, b] [rad], or a
+        """Refuse a pattern negative somewhere on the material arc from a to b [rad], or a
         table that does not reach within 10° of both tips."""
         if self.kind == "table" and (self.angles[0] > a + math.radians(10)
                                      or self.angles[-1] < b - math.radians(10)):
