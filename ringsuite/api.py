@@ -157,9 +157,11 @@ def beam_modes(ring: Ring, bc: str = "free-free", n_modes: int | None = None, *,
         cutoff_hz = _positive("cutoff_hz", cutoff_hz, "frequency")
     grid = model_options.get("n")
     nodes = _count("n", grid) if grid is not None else max(DEFAULT_SIZE_WARPING_CLAMP.values())
+    # above 8 modes the grid twice as fine checks them (as ringsuite modes --modes counts)
     budget_or_default(memory).check(
         f"the beam model of {nodes} nodes and its {n_modes or 'cut-off'} modes",
-        estimates.beam_bytes(nodes, n_modes or 0), "a smaller n or fewer n_modes")
+        estimates.beam_bytes(nodes * (2 if (n_modes or 0) > 8 else 1), n_modes or 0),
+        "a smaller n or fewer n_modes")
     model = build_model(ring, bc, **model_options)
     if n_modes is not None and n_modes > 8:
         grid_options = {k: v for k, v in model_options.items()
@@ -219,9 +221,20 @@ def sweep(modes: ModalResult, excite: str = "both", *, duration: float | str = 1
     duration = _positive("duration", duration, "time")
     rate = _positive("rate", rate, "frequency")
     cutoff = modes.cutoff_hz or float(np.max(modes.frequencies_hz, initial=0.0))
+    need, what = estimates.sweep_bytes(duration, rate, cutoff), ""
+    window = options.get("truncation_window")
+    if window is not None:
+        window = options["truncation_window"] = _positive("truncation_window", window, "time")
+    model = getattr(modes.extras, "model", None)
+    if window is not None and model is not None:       # the full model over the window
+        from ringsuite.study.kinds.sweep import truncation_size
+
+        floats, n_dof = truncation_size(model, duration, rate, window)
+        need += estimates.truncation_bytes(floats, n_dof)
+        what = f" with a truncation check of {window:g} s over all {n_dof} modes"
     budget_or_default(memory).check(
-        f"a sweep of {duration:g} s at {rate:g} Hz ({duration * rate:.3g} samples)",
-        estimates.sweep_bytes(duration, rate, cutoff), "a shorter duration or a lower rate")
+        f"a sweep of {duration:g} s at {rate:g} Hz ({duration * rate:.3g} samples){what}",
+        need, "a shorter duration, a lower rate or a shorter truncation_window")
     return run_sweep_pipeline(modes, excite, duration=duration, rate=rate, **options)
 
 
@@ -340,8 +353,8 @@ def in_bore_modes(ring: Ring, bore: Bore | float | str, n_modes: int = DEFAULT_M
     Returns
     -------
     ModalResult
-        Its ``bc`` is the reference beam's (``free-free``: the bore holds the ring, not a
-        clamp); the rigid-body mode split off is the rotation about the bore's axis.
+        ``bc = "in-bore"``; the rigid-body mode split off is the rotation about the bore's
+        axis.
     """
     from ringsuite.bore.modes import in_bore_modes as modes_in_bore
     from ringsuite.bore.modes import liner_stiffness
@@ -399,24 +412,25 @@ def _bore(bore: object) -> Bore:
                          f"diameter, got {type(bore).__name__}")
 
 
+def _named(value: object, kind: type, load, what: str, example: str):
+    """``value`` when a ``kind``, ``load(value)`` when a name (a string), else the error."""
+    if isinstance(value, str):
+        return load(value)
+    if not isinstance(value, kind):
+        raise RingsuiteError(f"{what} must be a {kind.__name__} ({example}) or a name, got "
+                             f"{type(value).__name__}")
+    return value
+
+
 def _section(section: object) -> Section:
-    if isinstance(section, str):
-        return load_section(section)
-    if not isinstance(section, Section):
-        raise RingsuiteError(f"section must be a Section (rs.load_section(...)) or a drawing "
-                             f"or shipped name, got {type(section).__name__}")
-    return section
+    """A section polygon, or a drawing or shipped name loaded."""
+    return _named(section, Section, load_section, "section", "rs.load_section(...)")
 
 
 def _material(material: object) -> Material:
-    if material is None:
-        return Material()
-    if isinstance(material, str):
-        return material_from(material)
-    if not isinstance(material, Material):
-        raise RingsuiteError(f"material must be a Material or a library name (rs.material"
-                             f"('grey_cast_iron')), got {type(material).__name__}")
-    return material
+    """A material, a library name, or None for the paper's."""
+    return Material() if material is None else _named(
+        material, Material, material_from, "material", "rs.material('grey_cast_iron')")
 
 
 def _path(what: str, path: object) -> str:

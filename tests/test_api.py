@@ -204,6 +204,11 @@ def test_the_front_door_checks_the_memory_budget_as_the_cli():
     with pytest.raises(MemoryBudgetError) as err:
         rs.sweep(modes, duration="100s", rate="1MHz", memory=tight)
     assert err.value.estimate_bytes == budget.sweep_bytes(100.0, 1e6, 300.0)
+    # a truncation check propagates every mode of the full model over its window
+    with pytest.raises(MemoryBudgetError, match="truncation check of 100 s") as err:
+        rs.sweep(modes, duration="100s", rate="8kHz", truncation_window="100s", memory=tight)
+    # measured: 330 kB per window sample at 8 kHz on this beam (docs/resources.md)
+    assert 0.5 < err.value.estimate_bytes / (330e3 * 8e5) < 2
 
 
 #: Bad arguments as a new notebook user gives them: (call, what the one error line says).
@@ -238,7 +243,7 @@ BAD = [
     (lambda ring, fs: rs.design_free_shape(PAPER, "89mm", "0.3mm", {2: float("nan")},
                                            ft="8N"), r"c2 must be finite"),
     (lambda ring, fs: rs.design_free_shape(3, "89mm", "0.3mm", ft="8N"),
-     r"section must be a Section .* got int"),
+     r"section must be a Section .* or a name, got int"),
     (lambda ring, fs: rs.pressure_pattern(3), r"pattern must be .* got int"),
     # counts: 0, a float, a string, more than the grid resolves
     (lambda ring, fs: rs.beam_modes(ring, "free-free", 0), r"n_modes must be >= 1, got 0"),
@@ -268,6 +273,11 @@ BAD = [
     (lambda ring, fs: rs.in_bore_modes(fs, "89mm", n_mode=3), r"did you mean 'n_modes'"),
     (lambda ring, fs: rs.install(fs), r"install: missing a required argument: 'bore'"),
     (lambda ring, fs: rs.sweep("modes"), r"modes must be a ModalResult .* got str"),
+    (lambda ring, fs: rs.sweep(rs.beam_modes(ring, "clamped-free", cutoff_hz=200.0),
+                               truncation_window="-1s"),
+     r"truncation_window must be positive and finite, got '-1s'"),
+    (lambda ring, fs: rs.sweep(rs.beam_modes(ring, "clamped-free", cutoff_hz=200.0),
+                               rate="8kHz", duration="3Hz"), r"duration: unknown time units"),
     (lambda ring, fs: rs.material("grey_cast_iron", E="100mm"), r"E: unknown pressure units"),
     (lambda ring, fs: rs.Ring.from_section(RECT, "44.5mm", "10mm", material=3),
      r"a ring's material is a Material or a library name .* got 3"),

@@ -54,6 +54,8 @@ from ringsuite.bore.result import stress_resultant_rates, stress_resultants
 from ringsuite.errors import RingsuiteError
 from ringsuite.modal.result import ModalResult
 
+#: The ``bc`` of the in-bore modes' :class:`~ringsuite.modal.result.ModalResult`.
+IN_BORE_BC = "in-bore"
 #: Rigid-body modes of a ring on a radial foundation (rotation, axial, two tilts).
 IN_BORE_RIGID_MODES = 4
 #: ... and held axially by the groove too (the rotation about the bore axis).
@@ -336,10 +338,13 @@ def in_bore_modes(inst, installed, n_modes: int = 10, stiffness: float | None = 
     on_liner = dataclasses.replace(model, K=((K + K.T) * 0.5).tocsr(),
                                    M=((M + M.T) * 0.5).tocsr(), T=T.tocsr(), K_foundation=Kf)
     try:
-        return solve_modes(on_liner, n_modes, rigid_modes=rigid)
+        result = solve_modes(on_liner, n_modes, rigid_modes=rigid)
     except RingsuiteError:
         _refuse_unstable(on_liner, rigid, settings)
         raise
+    # the bore holds the ring, not the reference beam's free-free ends: said so in the
+    # summary, the figures' titles and the JSON (they read "free-free" before)
+    return dataclasses.replace(result, bc=IN_BORE_BC)
 
 
 #: Above this many DOF the instability check's lowest eigenvalues come from a sparse

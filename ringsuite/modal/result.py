@@ -42,7 +42,7 @@ class ModalResult:
         ``"beam"`` or ``"solid"``.
     bc : str
         Boundary condition the modes were solved for (``free-free``, ``clamped-free``,
-        ``closed``).
+        ``closed``; ``in-bore`` for the installed ring's, :mod:`ringsuite.bore.modes`).
     frequencies_hz : ndarray, shape (k,)
         Elastic natural frequencies, ascending [Hz].
     shapes : ndarray, shape (k, ...)

@@ -110,10 +110,15 @@ def truncation_check_size(ring, params: dict) -> tuple[int, int]:
     Every mode of the full model is propagated over the window, so its highest frequency
     sets the sub-steps (:func:`~ringsuite.dynamics.modal_propagation.stage_forcing_floats`;
     the sweep's one clamp motion drives both directions, one evaluation)."""
-    model = sweep_model(ring, params)
-    period = 1.0 / params["rate"]
-    n_window = min(round(params["duration"] * params["rate"]),
-                   max(2, round(params["truncation_window"] / period)))
+    return truncation_size(sweep_model(ring, params), params["duration"], params["rate"],
+                           params["truncation_window"])
+
+
+def truncation_size(model, duration: float, rate: float, window: float) -> tuple[int, int]:
+    """:func:`truncation_check_size` of a built beam ``model`` (the front door's sweep,
+    which has its model): a ``window`` [s] of a ``duration`` [s] record at ``rate`` [Hz]."""
+    period = 1.0 / rate
+    n_window = min(round(duration * rate), max(2, round(window / period)))
     omega = 2.0 * np.pi * highest_frequency_hz(model.K, model.M)
     return stage_forcing_floats(omega, period, n_window), int(model.K.shape[0])
 
