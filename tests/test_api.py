@@ -186,9 +186,11 @@ def test_a_contour_file_and_a_bore_profile_are_read(tmp_path, designed):
     prof = tmp_path / "bore.csv"
     prof.write_text("# units: mm\n# values: deviation\n" + "".join(
         f"{t:g}, {0.01 * np.cos(np.radians(2 * t)):.9f}\n" for t in theta), encoding="utf-8")
-    fitted = rs.read_bore_profile(prof, "89mm").distortion
-    order2 = [a for n, a, _ in fitted if n == 2]
+    profile = rs.read_bore_profile(prof, "89mm")
+    order2 = [a for n, a, _ in profile.distortion if n == 2]
     assert order2 == [pytest.approx(10e-6, rel=1e-6)]
+    assert "largest order 2 10 um" in repr(profile) and "array" not in repr(profile)
+    assert len(profile.to_dict()["angle_deg"]) == 72 and "2: 10 um" in profile.summary()
 
 
 def test_the_front_door_checks_the_memory_budget_as_the_cli():

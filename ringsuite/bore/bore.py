@@ -94,8 +94,7 @@ class Bore:
         """``diameter_m``, ``distortion`` ([{order, amplitude_m, phase_deg}]),
         ``contact_stiffness_N_per_m2`` (None: rigid), ``gas_pressure_Pa``."""
         return {"diameter_m": self.diameter,
-                "distortion": [{"order": n, "amplitude_m": a, "phase_deg": math.degrees(ph)}
-                               for n, a, ph in self.distortion],
+                "distortion": distortion_records(self.distortion),
                 "contact_stiffness_N_per_m2": self.contact_stiffness,
                 "gas_pressure_Pa": self.gas_pressure}
 
@@ -150,6 +149,12 @@ def parse_distortion(text: str) -> tuple:
     if not out:
         raise RingsuiteError(f"distortion {text!r}: no orders (e.g. 2:10:0,4:3:45)")
     return checked_distortion(out)
+
+
+def distortion_records(distortion) -> list[dict]:
+    """The orders as JSON records: ``[{order, amplitude_m, phase_deg}]``."""
+    return [{"order": n, "amplitude_m": a, "phase_deg": math.degrees(ph)}
+            for n, a, ph in distortion]
 
 
 def spelled_distortion(distortion) -> str:

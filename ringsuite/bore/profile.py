@@ -31,7 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ringsuite.bore.bore import DISTORTION_ORDERS
+from ringsuite.bore.bore import DISTORTION_ORDERS, distortion_records
 from ringsuite.errors import RingsuiteError, read_text
 from ringsuite.units import length_scale
 
@@ -67,6 +67,27 @@ class BoreProfile:
     deviation: np.ndarray
     distortion: tuple
     rms_residual: float
+
+    def summary(self) -> str:
+        """The fit: points, residual, and the orders (µm, degrees from the gap's centre)."""
+        orders = ", ".join(f"{n}: {a * 1e6:.4g} um at {math.degrees(ph):.4g} deg"
+                           for n, a, ph in self.distortion)
+        return (f"bore profile {self.source}: {self.angle.size} points, orders 0..12 fitted "
+                f"(residual RMS {self.rms_residual * 1e6:.3g} um)\n  {orders}")
+
+    def __repr__(self) -> str:
+        n, a, _ = max(self.distortion, key=lambda d: abs(d[1]), default=(0, 0.0, 0.0))
+        return (f"BoreProfile({self.source}: {self.angle.size} points, largest order {n} "
+                f"{a * 1e6:.4g} um, residual RMS {self.rms_residual * 1e6:.3g} um)")
+
+    def to_dict(self) -> dict:
+        """``source``, ``distortion`` ([{order, amplitude_m, phase_deg}]), ``rms_residual_m``
+        and the measured ``angle_deg``, ``deviation_m``."""
+        return {"source": self.source,
+                "distortion": distortion_records(self.distortion),
+                "rms_residual_m": self.rms_residual,
+                "angle_deg": np.degrees(self.angle).tolist(),
+                "deviation_m": self.deviation.tolist()}
 
 
 def fourier_fit(theta: np.ndarray, d: np.ndarray, max_order: int = MAX_ORDER):
