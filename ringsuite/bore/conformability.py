@@ -235,14 +235,15 @@ class ConformabilityLimits:
                                "dunaevsky": c.dunaevsky} for c, t in self.limits}
 
     def summary(self) -> str:
-        """One line per order, in µm."""
+        """One line per order, in µm: the limits to the digits the search's bracket
+        (:data:`RTOL`) determines, Dunaevsky's closed form to four."""
         return "\n".join(
             f"conformability order {c.order} (no light away from the tips): crest at the gap "
-            f"{_um(c.amplitude)}, trough {_um(t.amplitude)} (Dunaevsky's closed ring "
-            f"{_um(c.dunaevsky)})" for c, t in self.limits)
+            f"{_um(c.amplitude, _SEARCH_DIGITS)}, trough {_um(t.amplitude, _SEARCH_DIGITS)} "
+            f"(Dunaevsky's closed ring {_um(c.dunaevsky)})" for c, t in self.limits)
 
     def __repr__(self) -> str:
-        rows = ", ".join(f"{c.order}: {_um(min(c.amplitude, t.amplitude))}"
+        rows = ", ".join(f"{c.order}: {_um(min(c.amplitude, t.amplitude), _SEARCH_DIGITS)}"
                          for c, t in self.limits)
         return f"ConformabilityLimits(bore {self.bore.diameter * 1e3:.5g} mm; {rows})"
 
@@ -277,8 +278,12 @@ def _finite(a: float) -> float | None:
     return None if math.isinf(a) else a
 
 
-def _um(a: float) -> str:
-    return "no limit" if math.isinf(a) else f"{a * 1e6:.4g} um"
+#: Significant digits a limit searched to :data:`RTOL` determines.
+_SEARCH_DIGITS = math.ceil(-math.log10(RTOL))
+
+
+def _um(a: float, digits: int = 4) -> str:
+    return "no limit" if math.isinf(a) else f"{a * 1e6:.{digits}g} um"
 
 
 __all__ = ["PLACES", "Conformability", "ConformabilityLimits", "conformability_chart",
