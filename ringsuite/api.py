@@ -34,7 +34,9 @@ below load on first use (``ringsuite.__getattr__``).
   :class:`ConformabilityLimits`), :class:`Installation` (the reusable setup of one ring in
   one bore).
 
-Every wrapper checks its arguments as the command line checks its options: a wrong type,
+Every wrapper checks its arguments as the command line checks its options (and each call
+of a front-door function against its signature, :func:`~ringsuite.errors.checked_call`,
+the rooms' re-exported ones too): a wrong type,
 a unit of another dimension, NaN, a count of 0 or one no grid resolves, an unknown keyword
 is a :class:`RingsuiteError` naming the argument and the value; the steps a user sizes
 (beam nodes and modes, sweep samples) are estimated and checked against a memory budget
@@ -63,7 +65,7 @@ from ringsuite.bore.install import Installation
 from ringsuite.bore.profile import BoreProfile
 from ringsuite.bore.result import InstalledRing
 from ringsuite.dynamics.excitation import LinearSweep, paper_sweep
-from ringsuite.errors import RingsuiteError
+from ringsuite.errors import RingsuiteError, checked_call
 from ringsuite.free_shape.contour import ContourFit
 from ringsuite.free_shape.design import FreeShapeDesign
 from ringsuite.free_shape.pattern import PressurePattern
@@ -90,32 +92,7 @@ from ringsuite.units import as_si
 DEFAULT_MODES = 8
 
 
-def _checked_call(fn):
-    """``fn`` with its call checked against its signature first: a missing, extra or
-    misspelt argument is a :class:`RingsuiteError` naming it (and the nearest name), as
-    every other bad argument of the front door, not Python's ``TypeError``."""
-    import difflib
-    import functools
-    import inspect
-
-    sig = inspect.signature(fn)
-
-    @functools.wraps(fn)
-    def call(*args, **kwargs):
-        try:
-            sig.bind(*args, **kwargs)
-        except TypeError as exc:
-            known = list(sig.parameters)
-            near = [difflib.get_close_matches(k.lower(), known, n=1) for k in kwargs
-                    if k not in known]
-            hint = next((f"; did you mean {m[0]!r}?" for m in near if m), "")
-            raise RingsuiteError(f"{fn.__name__}: {exc}{hint}") from None
-        return fn(*args, **kwargs)
-
-    return call
-
-
-@_checked_call
+@checked_call
 def beam_modes(ring: Ring, bc: str = "free-free", n_modes: int | None = None, *,
                cutoff_hz: float | str | None = None, memory: MemoryBudget | None = None,
                **model_options) -> ModalResult:
@@ -177,7 +154,7 @@ def beam_modes(ring: Ring, bc: str = "free-free", n_modes: int | None = None, *,
     return solve_modes(model, n_modes, cutoff_hz=cutoff_hz)
 
 
-@_checked_call
+@checked_call
 def material(name: str | None = None, *, E: float | str | None = None,
              G: float | str | None = None, rho: float | str | None = None,
              nu: float | str | None = None) -> Material:
@@ -189,7 +166,7 @@ def material(name: str | None = None, *, E: float | str | None = None,
     return material_from(name, **{k: as_si(v, dims[k], k) for k, v in given.items()})
 
 
-@_checked_call
+@checked_call
 def sweep(modes: ModalResult, excite: str = "both", *, duration: float | str = 10.0,
           rate: float | str = 8000.0, memory: MemoryBudget | None = None,
           **options) -> AnalysedSweep:
@@ -238,7 +215,7 @@ def sweep(modes: ModalResult, excite: str = "both", *, duration: float | str = 1
     return run_sweep_pipeline(modes, excite, duration=duration, rate=rate, **options)
 
 
-@_checked_call
+@checked_call
 def pressure_pattern(pattern: PressurePattern | str | dict) -> PressurePattern:
     """A :class:`PressurePattern` from how a user writes one: itself, ``"uniform"``,
     ``"fourier:c2=-0.336,c4=0.05"`` or a table file's path (as ``ringsuite free-shape
@@ -255,7 +232,7 @@ def pressure_pattern(pattern: PressurePattern | str | dict) -> PressurePattern:
                          f"{{n: c_n}} or a PressurePattern, got {type(pattern).__name__}")
 
 
-@_checked_call
+@checked_call
 def design_free_shape(section: Section | str, bore: float | str, closed_gap: float | str,
                       pattern: PressurePattern | str | dict = "uniform", *,
                       material: Material | str | None = None, ft: float | str | None = None,
@@ -291,7 +268,7 @@ def design_free_shape(section: Section | str, bore: float | str, closed_gap: flo
                   pressure_pattern(pattern), DesignSection.from_section(section), E, **levels)
 
 
-@_checked_call
+@checked_call
 def read_free_shape(path, section: Section | str, *, units: str | None = None) -> ContourFit:
     """A measured free running face (a contour file, ``# format: polar`` or
     ``cartesian``; ``units`` overrides its ``# units:``) smoothed onto the centroid line of
@@ -309,7 +286,7 @@ def read_free_shape(path, section: Section | str, *, units: str | None = None) -
                               name=Path(path).name)
 
 
-@_checked_call
+@checked_call
 def read_bore_profile(path, diameter: float | str, *, units: str | None = None) -> BoreProfile:
     """A measured bore file (radius or deviation against angle, docs/bore.md) about the
     nominal ``diameter`` [m] (``"89mm"``), fitted to its orders 0..12: give its
@@ -319,7 +296,7 @@ def read_bore_profile(path, diameter: float | str, *, units: str | None = None) 
     return read(_path("path", path), _positive("diameter", diameter, "length"), units=units)
 
 
-@_checked_call
+@checked_call
 def install(ring: Ring, bore: Bore | float | str, *, groove_stiffness: float | str = 0.0,
             liner: str = DEFAULT_LINER_LOAD, second_order: bool = True,
             shear: bool | None = None) -> InstalledRing:
@@ -339,7 +316,7 @@ def install(ring: Ring, bore: Bore | float | str, *, groove_stiffness: float | s
                       liner=_choice("liner", liner))
 
 
-@_checked_call
+@checked_call
 def in_bore_modes(ring: Ring, bore: Bore | float | str, n_modes: int = DEFAULT_MODES, *,
                   groove_stiffness: float | str = 0.0, prestress: bool = True,
                   liner: str = DEFAULT_LINER_LOAD, shear: bool | None = None,
@@ -382,7 +359,7 @@ def in_bore_modes(ring: Ring, bore: Bore | float | str, n_modes: int = DEFAULT_M
     return out
 
 
-@_checked_call
+@checked_call
 def conformability(ring: Ring, bore: Bore | float | str, orders=range(2, 13), *,
                    shear: bool | None = None) -> ConformabilityLimits:
     """The largest distortion amplitude of each of ``orders`` (2..12) the ring follows in

@@ -9,6 +9,34 @@ class RingsuiteError(ValueError):
     """Bad input or an impossible request, with a message naming the problem."""
 
 
+def checked_call(fn):
+    """``fn`` with each call checked against its signature first: a missing, extra or
+    misspelt argument is a :class:`RingsuiteError` naming the function, the argument and
+    the nearest known name (``did you mean 'radius_is'?``), as every other bad argument a
+    user gives, not Python's ``TypeError``. For the functions a user calls from Python
+    (the front door's, and the rooms' it re-exports)."""
+    import difflib
+    import functools
+    import inspect
+
+    sig = inspect.signature(fn)
+    name = fn.__qualname__
+
+    @functools.wraps(fn)
+    def call(*args, **kwargs):
+        try:
+            sig.bind(*args, **kwargs)
+        except TypeError as exc:
+            lower = {p.lower(): p for p in sig.parameters}
+            near = [difflib.get_close_matches(k.lower(), list(lower), n=1) for k in kwargs
+                    if k not in sig.parameters]
+            hint = next((f"; did you mean {lower[m[0]]!r}?" for m in near if m), "")
+            raise RingsuiteError(f"{name}: {exc}{hint}") from None
+        return fn(*args, **kwargs)
+
+    return call
+
+
 def read_text(path, what: str = "file") -> str:
     """The text of a user's file, or a :class:`RingsuiteError` naming it.
 

@@ -19,7 +19,7 @@ import math
 from dataclasses import dataclass, field
 from importlib import resources
 
-from ringsuite.errors import RingsuiteError
+from ringsuite.errors import RingsuiteError, checked_call
 from ringsuite.reproducibility.perturb import perturb_value
 
 
@@ -155,6 +155,7 @@ def material_entry(name: str) -> dict:
     return dict(lib[name])
 
 
+@checked_call
 def material_from(name: str | None = None, *, E: float | None = None, G: float | None = None,
                   rho: float | None = None, nu: float | None = None) -> Material:
     """A material from the library (default the paper's steel) with overrides [SI].

@@ -33,7 +33,7 @@ from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from ringsuite.errors import RingsuiteError, read_text
+from ringsuite.errors import RingsuiteError, checked_call, read_text
 from ringsuite.materials import Material, material_from
 
 if TYPE_CHECKING:
@@ -391,6 +391,7 @@ class Ring:
                                  free_shape=design.free_shape)
 
     @classmethod
+    @checked_call
     def from_section(
         cls,
         section: Section | SectionProperties | BeamSection,

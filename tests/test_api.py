@@ -274,6 +274,14 @@ BAD = [
      r"design_free_shape: .*'Ft'; did you mean 'ft'"),
     (lambda ring, fs: rs.in_bore_modes(fs, "89mm", n_mode=3), r"did you mean 'n_modes'"),
     (lambda ring, fs: rs.install(fs), r"install: missing a required argument: 'bore'"),
+    # ... and the rooms' functions the front door re-exports
+    (lambda ring, fs: rs.Ring.from_section(RECT, "44.5mm", "10mm", radus_is="outer"),
+     r"Ring\.from_section: .*'radus_is'; did you mean 'radius_is'"),
+    (lambda ring, fs: rs.solid_modes(ring, meshh="coarse"), r"solid_modes: .*'meshh'; did "
+                                                            r"you mean 'mesh'"),
+    (lambda ring, fs: rs.run_study("s.toml", outdir="x"), r"run_study: .*did you mean "
+                                                          r"'out_dir'"),
+    (lambda ring, fs: rs.material("grey_cast_iron", EE=1.0), r"did you mean 'E'"),
     (lambda ring, fs: rs.sweep("modes"), r"modes must be a ModalResult .* got str"),
     (lambda ring, fs: rs.sweep(rs.beam_modes(ring, "clamped-free", cutoff_hz=200.0),
                                truncation_window="-1s"),

@@ -27,7 +27,7 @@ import numpy as np
 
 from ringsuite.beam.model import build_model
 from ringsuite.beam.modes import beam_centroid_line, solve_modes
-from ringsuite.errors import RingsuiteError
+from ringsuite.errors import RingsuiteError, checked_call
 from ringsuite.materials import Material
 from ringsuite.modal.fractions import CentroidLine
 from ringsuite.modal.mac import degenerate_groups, mac, subspace_mac
@@ -176,6 +176,7 @@ def pair_modes(beam_line: CentroidLine, solid_line: CentroidLine,
     return m, best, sub[np.arange(len(choice)), choice]
 
 
+@checked_call
 def compare_beam_solid(
     section: Section,
     radius: float | None,

@@ -60,7 +60,7 @@ from ringsuite.analysis.frf import (
     rescale_to_range,
     times_power_of_two,
 )
-from ringsuite.errors import RingsuiteError
+from ringsuite.errors import RingsuiteError, checked_call
 
 #: Stability codes of a pole in the diagram.
 NEW, STABLE_FREQUENCY, STABLE = 0, 1, 2
@@ -426,6 +426,7 @@ def half_spectra(responses: np.ndarray, fs: float, max_lag_s: float | None = Non
     return rfftfreq(nhalf, 1 / fs), np.array(rows), float(beta)
 
 
+@checked_call
 def identify_modes(responses: Mapping[str, np.ndarray], fs: float, excitation=None,
                    band=(1.0, 100.0), *, fit_band=None, max_order: int = 40,
                    tol_frequency: float = 0.005, tol_damping: float = 0.05,

@@ -16,7 +16,7 @@ import numpy as np
 
 from ringsuite.analysis.modal_identification import ModalIdentification, identify_modes
 from ringsuite.analysis.response_frequencies import SignalAnalysis, analyse_signals
-from ringsuite.errors import RingsuiteError
+from ringsuite.errors import RingsuiteError, checked_call
 
 
 @dataclass(frozen=True)
@@ -67,6 +67,7 @@ class RecordAnalysis:
                 "modes": [m.to_dict() for m in self.modes]}
 
 
+@checked_call
 def analyse_record(responses: Mapping[str, np.ndarray], sample_rate: float, excitation=None,
                    band=(1.0, 100.0), *, identify: bool = True, **identify_options
                    ) -> RecordAnalysis:

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ringsuite.errors import RingsuiteError, read_text
+from ringsuite.errors import RingsuiteError, checked_call, read_text
 from ringsuite.units import length_scale
 
 G0 = 9.80665
@@ -147,6 +147,7 @@ def _column(path: Path, where: str, dataset) -> np.ndarray:
     return np.asarray(dataset[...], dtype=float).ravel()
 
 
+@checked_call
 def read_record(path, time: str, columns: dict[str, tuple[str, str]],
                 time_units: str = "s") -> Record:
     """Read a record.

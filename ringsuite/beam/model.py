@@ -51,7 +51,7 @@ from ringsuite.beam.discretisation import DISCRETISATIONS, Discretisation
 from ringsuite.beam.fd import fd_discretisation
 from ringsuite.beam.hermite import hermite_discretisation
 from ringsuite.beam.strain_operators import FIELDS, SHEAR_FIELDS, WARP_FIELD, beam_coefficients
-from ringsuite.errors import RingsuiteError
+from ringsuite.errors import RingsuiteError, checked_call
 from ringsuite.ring import Ring
 
 BOUNDARY_CONDITIONS: tuple[str, ...] = ("free-free", "clamped-free", "closed")
@@ -296,6 +296,7 @@ def _coefficients(ring: Ring, cut: float, formulation: str, discretisation: str,
                            shear=on)
 
 
+@checked_call
 def build_model(ring: Ring, bc: str = "free-free", formulation: str = "curved",
                 discretisation: str = DEFAULT_DISCRETISATION, n: int | None = None,
                 clamp_springs: Mapping[str, float] | None = None, warping: bool = True,

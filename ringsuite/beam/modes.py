@@ -27,7 +27,7 @@ import numpy as np
 from ringsuite.beam.model import BeamModel
 from ringsuite.beam.model_error import model_error
 from ringsuite.beam.strain_operators import FIELDS, STIFFNESS_PARTS, beam_coefficients
-from ringsuite.errors import RingsuiteError
+from ringsuite.errors import RingsuiteError, checked_call
 from ringsuite.modal.fractions import CentroidLine
 from ringsuite.modal.result import ModalResult
 from ringsuite.modal.solve import first_bending_omega2, solve_eigenproblem
@@ -98,6 +98,7 @@ def shift_scale(model: BeamModel) -> float:
                                 min(sec.Iyy, sec.Izz), ring.length, supports)
 
 
+@checked_call
 def solve_modes(model: BeamModel, n_modes: int | None = None, *,
                 cutoff_hz: float | None = None, rigid_modes: int | None = None) -> ModalResult:
     """Lowest elastic modes of ``model``: ``n_modes`` of them (default 8, as the solid's), or all

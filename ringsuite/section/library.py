@@ -17,7 +17,7 @@ import hashlib
 from importlib import resources
 from pathlib import Path
 
-from ringsuite.errors import RingsuiteError
+from ringsuite.errors import RingsuiteError, checked_call
 from ringsuite.section.readers import load_section
 from ringsuite.section.shape import Section
 
@@ -48,6 +48,7 @@ def library_suffix(name: str) -> str | None:
     return None
 
 
+@checked_call
 def library_section(name: str, chord_tol: float | None = None) -> Section:
     """Load a shipped section by name (file stem), e.g. ``"paper_rectangle"``; ``chord_tol``
     [m] is that of the DXF and SVG drawings' arcs (default: the readers').

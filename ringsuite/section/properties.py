@@ -31,7 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ringsuite.errors import RingsuiteError, read_text
+from ringsuite.errors import RingsuiteError, checked_call, read_text
 from ringsuite.materials import PAPER_MATERIAL
 from ringsuite.resources.eta import scaled_seconds
 from ringsuite.section.geometry import geometric_properties, third_moments
@@ -257,6 +257,7 @@ class _Meshes:
         return sol
 
 
+@checked_call
 def section_properties(
     section: Section,
     rtol: float = 1e-6,

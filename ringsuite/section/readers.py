@@ -38,7 +38,7 @@ from pathlib import Path
 import numpy as np
 from shapely.geometry import Polygon
 
-from ringsuite.errors import RingsuiteError, read_text
+from ringsuite.errors import RingsuiteError, checked_call, read_text
 from ringsuite.section.shape import Section, signed_area
 from ringsuite.units import length_scale
 
@@ -59,6 +59,7 @@ _TRIMESH_UNITS = {
 }
 
 
+@checked_call
 def load_section(
     path: str | Path, units: str | None = None, chord_tol: float = DEFAULT_CHORD_TOL
 ) -> Section:

@@ -37,7 +37,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 import scipy.sparse as sp
 
-from ringsuite.errors import RingsuiteError
+from ringsuite.errors import RingsuiteError, checked_call
 from ringsuite.materials import Material
 from ringsuite.modal.fractions import CentroidLine
 from ringsuite.modal.result import ModalResult
@@ -302,6 +302,7 @@ def _progress(cb, msg: str) -> None:
         cb(msg)
 
 
+@checked_call
 def solid_modes(
     ring: Ring,
     bc: str = "free-free",

@@ -55,7 +55,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from ringsuite.errors import RingsuiteError
+from ringsuite.errors import RingsuiteError, checked_call
 from ringsuite.reproducibility import perturb
 from ringsuite.study.case_result import CaseResult, Table
 from ringsuite.study.code_version import code_version
@@ -290,6 +290,7 @@ def _unchanged(old: StoreIndex | None, header: StudyHeader, cases: list[StoredCa
                                                         for c in cases]
 
 
+@checked_call
 def run_study(study: StudySpec | str | Path, out_dir: str | Path = "results", *,
               executor: Any = None, jobs: int | None = None, force: bool = False,
               progress: bool = True, checkpoint_seconds: float = 5.0,

@@ -29,7 +29,7 @@ from typing import Any
 import h5py
 import numpy as np
 
-from ringsuite.errors import RingsuiteError
+from ringsuite.errors import RingsuiteError, checked_call
 from ringsuite.study.case_result import CaseResult, Quantity, Table, check_name, normalise_scalar
 from ringsuite.study.schema import (
     SCHEMA_VERSION,
@@ -488,6 +488,7 @@ class StudyStore:
         return Table.from_columns(cols)
 
 
+@checked_call
 def open_study(path: str | Path) -> StudyStore:
     """Read and validate the store at ``path``.
 
