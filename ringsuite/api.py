@@ -134,10 +134,13 @@ def beam_modes(ring: Ring, bc: str = "free-free", n_modes: int | None = None, *,
         cutoff_hz = _positive("cutoff_hz", cutoff_hz, "frequency")
     grid = model_options.get("n")
     nodes = _count("n", grid) if grid is not None else max(DEFAULT_SIZE_WARPING_CLAMP.values())
-    # above 8 modes the grid twice as fine checks them (as ringsuite modes --modes counts)
+    # as ringsuite modes counts: above 8 modes the grid twice as fine that checks them; the
+    # modes' Lanczos basis on a given n (the default grids' few DOF bound it, and more modes
+    # than they resolve are refused below, before the solve)
     budget_or_default(memory).check(
         f"the beam model of {nodes} nodes and its {n_modes or 'cut-off'} modes",
-        estimates.beam_bytes(nodes * (2 if (n_modes or 0) > 8 else 1), n_modes or 0),
+        estimates.beam_bytes(nodes * (2 if (n_modes or 0) > 8 else 1),
+                             (n_modes or 0) if grid is not None else 0),
         "a smaller n or fewer n_modes")
     model = build_model(ring, bc, **model_options)
     if n_modes is not None and n_modes > 8:
@@ -308,12 +311,11 @@ def install(ring: Ring, bore: Bore | float | str, *, groove_stiffness: float | s
     ``"central"``, ``"point"``); ``second_order``: the twist with the installed
     pre-stress. For many bores of one diameter, :class:`Installation` keeps the setup.
     """
-    bore = _bore(bore)
-    inst = Installation(_checked_ring(ring), bore.diameter, shear=shear)
-    return inst.solve(bore, groove_stiffness=_nonnegative("groove_stiffness",
-                                                          groove_stiffness, "pressure"),
-                      second_order=_flag("second_order", second_order),
-                      liner=_choice("liner", liner))
+    bore, ring = _bore(bore), _checked_ring(ring)
+    groove = _nonnegative("groove_stiffness", groove_stiffness, "pressure")
+    second_order, liner = _flag("second_order", second_order), _choice("liner", liner)
+    inst = Installation(ring, bore.diameter, shear=shear)
+    return inst.solve(bore, groove_stiffness=groove, second_order=second_order, liner=liner)
 
 
 @checked_call

@@ -162,7 +162,7 @@ def test_in_bore_modes_are_the_rooms_with_the_cli_s_default_liner(designed):
     from ringsuite.bore.modes import in_bore_modes, liner_stiffness
 
     _, ring = designed
-    modes = rs.in_bore_modes(ring, "89mm", 3)
+    modes = rs.in_bore_modes(ring, "89mm", 3, memory=rs.MemoryBudget(4e9))  # not the machine's
     bore = rs.Bore(0.089, contact_stiffness=liner_stiffness(0.089))
     inst = Installation(ring, 0.089)
     same = in_bore_modes(inst, inst.solve(bore), 3)
@@ -202,6 +202,10 @@ def test_the_front_door_checks_the_memory_budget_as_the_cli():
     with pytest.raises(MemoryBudgetError) as err:
         rs.beam_modes(ring, n=3000, memory=tight)
     assert err.value.estimate_bytes == budget.beam_bytes(3000, rs.DEFAULT_MODES)
+    # the default grid: its few DOF bound the modes' basis (modes --modes counts it so)
+    with pytest.raises(MemoryBudgetError) as err:
+        rs.beam_modes(ring, n_modes=20, memory=rs.MemoryBudget(1e8))
+    assert err.value.estimate_bytes == budget.beam_bytes(2 * 401, 0)
     modes = rs.beam_modes(ring, "clamped-free", cutoff_hz=300.0)
     with pytest.raises(MemoryBudgetError) as err:
         rs.sweep(modes, duration="100s", rate="1MHz", memory=tight)
