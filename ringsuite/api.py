@@ -122,8 +122,6 @@ def beam_modes(ring: Ring, bc: str = "free-free", n_modes: int | None = None, *,
     ModalResult
         ``model = "beam"``; ``extras.model`` is the :class:`~ringsuite.beam.model.BeamModel`.
     """
-    from ringsuite.beam.convergence import converged_mode_count
-
     _checked_ring(ring)
     _keywords("beam_modes", model_options, build_model, skip=("ring", "bc"))
     if n_modes is None and cutoff_hz is None:
@@ -144,17 +142,24 @@ def beam_modes(ring: Ring, bc: str = "free-free", n_modes: int | None = None, *,
         "a smaller n or fewer n_modes")
     model = build_model(ring, bc, **model_options)
     if n_modes is not None and n_modes > 8:
-        grid_options = {k: v for k, v in model_options.items()
-                        if k not in ("n", "formulation", "discretisation")}
-        ok = converged_mode_count(ring, bc, model.formulation,
-                                  model_options.get("discretisation", DEFAULT_DISCRETISATION),
-                                  grid, n_modes, **grid_options)
-        if ok < n_modes:
-            raise RingsuiteError(f"n_modes={n_modes}: the beam grid (n={grid or 'default'}) "
-                                 f"resolves only the lowest {ok} elastic modes to 0.1 % "
-                                 f"(against a grid twice as fine); ask for {ok} or fewer, or "
-                                 "a finer n")
+        _refuse_unresolved(ring, bc, n_modes, model_options)
     return solve_modes(model, n_modes, cutoff_hz=cutoff_hz)
+
+
+def _refuse_unresolved(ring: Ring, bc: str, n_modes: int, model_options: dict) -> None:
+    """Refuse more modes than the grid resolves to 0.1 % against a grid twice as fine
+    (:func:`~ringsuite.beam.convergence.converged_mode_count`, as ``modes --modes``)."""
+    from ringsuite.beam.convergence import converged_mode_count
+
+    options = dict(model_options)
+    grid = options.pop("n", None)
+    ok = converged_mode_count(ring, bc, options.pop("formulation", "curved"),
+                              options.pop("discretisation", DEFAULT_DISCRETISATION), grid,
+                              n_modes, **options)
+    if ok < n_modes:
+        raise RingsuiteError(f"n_modes={n_modes}: the beam grid (n={grid or 'default'}) "
+                             f"resolves only the lowest {ok} elastic modes to 0.1 % (against "
+                             f"a grid twice as fine); ask for {ok} or fewer, or a finer n")
 
 
 @checked_call
@@ -314,7 +319,7 @@ def install(ring: Ring, bore: Bore | float | str, *, groove_stiffness: float | s
     bore, ring = _bore(bore), _checked_ring(ring)
     groove = _nonnegative("groove_stiffness", groove_stiffness, "pressure")
     second_order, liner = _flag("second_order", second_order), _choice("liner", liner)
-    inst = Installation(ring, bore.diameter, shear=shear)
+    inst = Installation(ring, bore.diameter, shear=_shear(shear))
     return inst.solve(bore, groove_stiffness=groove, second_order=second_order, liner=liner)
 
 
@@ -351,7 +356,7 @@ def in_bore_modes(ring: Ring, bore: Bore | float | str, n_modes: int = DEFAULT_M
     if bore.contact_stiffness is None:
         bore = Bore(bore.diameter, bore.distortion, liner_stiffness(bore.diameter),
                     bore.gas_pressure)
-    inst = Installation(ring, bore.diameter, shear=shear)
+    inst = Installation(ring, bore.diameter, shear=_shear(shear))
     state = inst.solve(bore, groove_stiffness=groove, second_order=prestress, liner=liner)
     out = modes_in_bore(inst, state, n_modes, groove_stiffness=groove, prestress=prestress,
                         liner=liner)
@@ -369,7 +374,7 @@ def conformability(ring: Ring, bore: Bore | float | str, orders=range(2, 13), *,
     gap and its trough there, beside Dunaevsky's closed ring (``ringsuite bore
     --conformability``; docs/bore.md)."""
     bore = _bore(bore)
-    inst = Installation(_checked_ring(ring), bore.diameter, shear=shear)
+    inst = Installation(_checked_ring(ring), bore.diameter, shear=_shear(shear))
     return conformability_limits(inst, bore, orders)
 
 
@@ -447,6 +452,11 @@ def _flag(what: str, value: object) -> bool:
     if not isinstance(value, (bool, np.bool_)):
         raise RingsuiteError(f"{what} must be True or False, got {value!r}")
     return bool(value)
+
+
+def _shear(value: object) -> bool | None:
+    """The shear beam's switch: None (the model's default), True or False."""
+    return None if value is None else _flag("shear", value)
 
 
 def _choice(what: str, value: object) -> str:

@@ -236,6 +236,7 @@ BAD = [
      r"groove_stiffness must be >= 0 .* -1"),
     (lambda ring, fs: rs.install(fs, "89mm", second_order="yes"),
      r"second_order must be True or False"),
+    (lambda ring, fs: rs.in_bore_modes(fs, "89mm", shear="no"), r"shear must be True or False"),
     (lambda ring, fs: rs.install(fs, rs.Bore("89mm", "2:2000:0")),
      r"distortion 2:2000:0 is larger than the closed gap allows"),
     (lambda ring, fs: rs.design_free_shape(PAPER, "89mm", "0.3mm", ft="3Hz"),
