@@ -30,7 +30,8 @@ below load on first use (``ringsuite.__getattr__``).
 * the ring in its bore: :class:`Bore` (diameter, distortion, liner, gas; lengths and
   pressures as numbers in SI or ``"89mm"``, ``"5bar"``), :func:`read_bore_profile` (a
   measured bore), :func:`install` (an :class:`InstalledRing`: line load, light gaps, Ft,
-  stress, twist), :func:`in_bore_modes` (a ``ModalResult``), :func:`conformability` (a
+  stress, twist), :func:`in_bore_modes` (a ``ModalResult``), :func:`compare_in_bore` (the
+  installed beam beside the installed 3D solid), :func:`conformability` (a
   :class:`ConformabilityLimits`), :class:`Installation` (the reusable setup of one ring in
   one bore).
 
@@ -341,7 +342,6 @@ def in_bore_modes(ring: Ring, bore: Bore | float | str, n_modes: int = DEFAULT_M
         axis.
     """
     from ringsuite.bore.modes import in_bore_modes as modes_in_bore
-    from ringsuite.bore.modes import liner_stiffness
     from ringsuite.bore.reference import DEFAULT_ELEMENTS
 
     bore = _bore(bore)
@@ -353,9 +353,7 @@ def in_bore_modes(ring: Ring, bore: Bore | float | str, n_modes: int = DEFAULT_M
     budget_or_default(memory).check(
         f"the installed beam of {DEFAULT_ELEMENTS} elements and its {n_modes} in-bore modes",
         estimates.in_bore_bytes(DEFAULT_ELEMENTS, n_modes, dense), "fewer n_modes")
-    if bore.contact_stiffness is None:
-        bore = Bore(bore.diameter, bore.distortion, liner_stiffness(bore.diameter),
-                    bore.gas_pressure)
+    bore = _liner_bore(bore)
     inst = Installation(ring, bore.diameter, shear=_shear(shear))
     state = inst.solve(bore, groove_stiffness=groove, second_order=prestress, liner=liner)
     out = modes_in_bore(inst, state, n_modes, groove_stiffness=groove, prestress=prestress,
@@ -364,6 +362,39 @@ def in_bore_modes(ring: Ring, bore: Bore | float | str, n_modes: int = DEFAULT_M
         raise RingsuiteError(f"n_modes={n_modes}: the installed beam of {DEFAULT_ELEMENTS} "
                              f"elements gives {out.n_modes} elastic modes; ask for fewer")
     return out
+
+
+@checked_call
+def compare_in_bore(ring: Ring, bore: Bore | float | str, n_modes: int = 6, *,
+                    mesh: str = "fine", contact: str = "face", liner: str | None = None,
+                    groove_stiffness: float | str = 0.0, prestress: bool = True,
+                    shear: bool | None = None, memory: MemoryBudget | None = None):
+    """The installed beam's modes beside the installed 3D solid's, paired by MAC
+    (``ringsuite compare --in-bore``): :func:`~ringsuite.analysis.beam_vs_solid.compare_in_bore`
+    on the mesh preset ``mesh``, the liner on the solid's ``contact`` (``face``, ``line``,
+    ``patch``), the beam's ``liner`` load (default the like-for-like one); the bore's
+    ``contact_stiffness``, default the cast-iron liner estimate. Returns an
+    :class:`~ringsuite.analysis.beam_vs_solid.InBoreComparison` (``.summary()``,
+    ``.to_dict()``, ``.pairs``)."""
+    from ringsuite.analysis.beam_vs_solid import beam_liner_load
+    from ringsuite.analysis.beam_vs_solid import compare_in_bore as compare
+    from ringsuite.bore.solid_liner import SOLID_CONTACTS
+    from ringsuite.solid.mesh import MESH_PRESETS
+
+    bore, ring, n_modes = _liner_bore(_bore(bore)), _checked_ring(ring), _count("n_modes",
+                                                                                  n_modes)
+    if mesh not in MESH_PRESETS:
+        raise RingsuiteError(f"mesh must be one of {', '.join(MESH_PRESETS)}, got {mesh!r}")
+    if contact not in SOLID_CONTACTS:
+        raise RingsuiteError(f"contact must be one of {', '.join(SOLID_CONTACTS)}, got "
+                             f"{contact!r}")
+    return compare(ring, bore, n_modes, spec=MESH_PRESETS[mesh],
+                   groove_stiffness=_nonnegative("groove_stiffness", groove_stiffness,
+                                                 "pressure"),
+                   prestress=_flag("prestress", prestress), contact=contact,
+                   liner=beam_liner_load(contact, None if liner is None
+                                         else _choice("liner", liner)),
+                   shear=_shear(shear), memory=budget_or_default(memory))
 
 
 @checked_call
@@ -404,6 +435,17 @@ def _named(value: object, kind: type, load, what: str, example: str):
         raise RingsuiteError(f"{what} must be a {kind.__name__} ({example}) or a name, got "
                              f"{type(value).__name__}")
     return value
+
+
+def _liner_bore(bore: Bore) -> Bore:
+    """``bore`` with the cast-iron liner estimate where it has no contact stiffness (the
+    in-bore modes' default, ``modes --in-bore``)."""
+    from ringsuite.bore.modes import liner_stiffness
+
+    if bore.contact_stiffness is not None:
+        return bore
+    return Bore(bore.diameter, bore.distortion, liner_stiffness(bore.diameter),
+                bore.gas_pressure)
 
 
 def _section(section: object) -> Section:
@@ -509,6 +551,7 @@ __all__ = [
     "beam_modes",
     "build_model",
     "compare_beam_solid",
+    "compare_in_bore",
     "conformability",
     "design_free_shape",
     "in_bore_modes",

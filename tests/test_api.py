@@ -170,6 +170,20 @@ def test_in_bore_modes_are_the_rooms_with_the_cli_s_default_liner(designed):
     assert isinstance(modes, rs.ModalResult) and len(repr(modes)) < 250
 
 
+@pytest.mark.slow
+def test_compare_in_bore_pairs_the_installed_beam_with_the_solid():
+    # 1.2 s CPU: the solid's in-bore modes on the coarse mesh (compare --in-bore's own tests
+    # check the numbers; here the front door's shape of call and result)
+    ring = rs.Ring.from_section(RECT, "45.1mm", "12mm", radius_is="outer")
+    cmp = rs.compare_in_bore(ring, "89mm", 4, mesh="coarse")
+    assert cmp.pairs.beam.bc == "in-bore" and len(cmp.pairs.beam_hz) == 4
+    assert len(repr(cmp)) < 400 and "array" not in repr(cmp)
+    assert "| beam mode | kind |" in cmp.summary()
+    record = cmp.to_dict()
+    assert [p["beam_hz"] for p in record["pairs"]] == cmp.pairs.beam_hz.tolist()
+    assert "curves" not in record["installed"]
+
+
 def test_a_contour_file_and_a_bore_profile_are_read(tmp_path, designed):
     design, _ = designed
     # the designed ring's own running face written as a measured contour, read back
@@ -261,6 +275,10 @@ BAD = [
     (lambda ring, fs: rs.beam_modes(ring, "free-free", 10**7),
      r"n_modes=10000000: the beam grid .* resolves only the lowest \d+ elastic modes"),
     (lambda ring, fs: rs.in_bore_modes(fs, "89mm", 0), r"n_modes must be >= 1, got 0"),
+    (lambda ring, fs: rs.compare_in_bore(fs, "89mm", mesh="corse"),
+     r"mesh must be one of coarse, .* got 'corse'"),
+    (lambda ring, fs: rs.compare_in_bore(fs, "89mm", contact="edge"),
+     r"contact must be one of face, line, patch, got 'edge'"),
     (lambda ring, fs: rs.conformability(fs, "89mm", orders=(2.5,)),
      r"orders must be integers in 2\.\.12, got \[2\.5\]"),
     (lambda ring, fs: rs.conformability(fs, "89mm", orders=(1,)), r"order 1 is not in 2\.\.12"),

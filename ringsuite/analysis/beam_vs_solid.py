@@ -107,6 +107,36 @@ class ModePairs:
                     self.beam_kinds, self.beam_hz, self.solid_index, self.solid_hz,
                     self.difference, self.mac, strict=True))]
 
+    def pair_records(self) -> list[dict]:
+        """One JSON record per pair: ``mode``, ``kind``, ``beam_hz``, ``solid_mode``,
+        ``solid_hz``, ``difference``, ``mac`` (and ``solid_error_hz``,
+        ``solid_relative_error`` when the solid was refined): the ``pairs`` of ``ringsuite
+        compare --json``."""
+        est = self.solid_relative_error
+        return [{"mode": i, "kind": k, "beam_hz": fb, "solid_mode": j, "solid_hz": fs,
+                 "difference": d, "mac": m,
+                 **({} if est is None else {"solid_error_hz": float(self.solid_error_hz[n]),
+                                            "solid_relative_error": float(est[n])})}
+                for n, (i, k, fb, j, fs, d, m) in enumerate(self.rows())]
+
+    def to_dict(self) -> dict:
+        """``radius_m``, ``solid_n_dof``, ``pairs`` (:meth:`pair_records`) and the solid's
+        ``solid_error_estimate`` when it was refined."""
+        return {"radius_m": self.radius, "solid_n_dof": int(self.solid.n_dof),
+                "pairs": self.pair_records(),
+                **({} if self.solid_estimate is None
+                   else {"solid_error_estimate": self.solid_estimate})}
+
+    def summary(self) -> str:
+        """The pairs as the table :meth:`to_markdown` prints."""
+        return self.to_markdown()
+
+    def __repr__(self) -> str:
+        worst = float(np.max(np.abs(self.difference), initial=0.0))
+        return (f"ModePairs({self.beam_hz.size} beam modes paired with the solid's "
+                f"({self.solid.n_dof} DOF): largest |beam - solid| {100 * worst:.3g} %, "
+                f"least MAC {float(np.min(self.mac, initial=1.0)):.3f})")
+
     def to_markdown(self) -> str:
         """The pairs as a Markdown table (with the solid's error estimate when known)."""
         est = self.solid_relative_error
@@ -307,6 +337,22 @@ class InBoreComparison:
     contact: str
     groove_stiffness: float
     prestress: bool
+
+    def to_dict(self) -> dict:
+        """The pairs (:meth:`ModePairs.to_dict`), the settings and the installed state
+        (without its sampled curves)."""
+        return {**self.pairs.to_dict(), "contact": self.contact,
+                "groove_stiffness_N_per_m2": self.groove_stiffness, "prestress": self.prestress,
+                "installed": {k: v for k, v in self.installed.to_dict().items()
+                              if k != "curves"}}
+
+    def summary(self) -> str:
+        """The installed state's summary and the pairs' table."""
+        return f"{self.installed.summary()}\n{self.pairs.to_markdown()}"
+
+    def __repr__(self) -> str:
+        return (f"InBoreComparison({self.installed!r}, liner on the solid's {self.contact}; "
+                f"{self.pairs!r})")
 
 
 def beam_liner_load(contact: str, liner: str | None = None) -> str:

@@ -107,7 +107,6 @@ def run(args: argparse.Namespace) -> int:
                           n_beam=args.modes, material=ring.material, mesh=args.mesh,
                           clamp_arc=clamp_arc, shear=args.shear, free_shape=ring.free_shape,
                           **extra)
-    est = pairs.solid_relative_error
     name = ring.shape.name or args.section
     if args.json:
         inputs = {**ring_inputs(args), "bc": args.bc, "clamp_arc_m": clamp_arc,
@@ -116,11 +115,7 @@ def run(args: argparse.Namespace) -> int:
                   "shear": pairs.beam.extras.model.shear}
         results = {
             "bc": args.bc, "clamp_arc_m": clamp_arc, "solid_n_dof": int(pairs.solid.n_dof),
-            "pairs": [{"mode": i, "kind": k, "beam_hz": fb, "solid_mode": j, "solid_hz": fs,
-                       "difference": d, "mac": m,
-                       **({} if est is None else {"solid_error_hz": float(
-                           pairs.solid_error_hz[n]), "solid_relative_error": float(est[n])})}
-                      for n, (i, k, fb, j, fs, d, m) in enumerate(pairs.rows())],
+            "pairs": pairs.pair_records(),
             **({} if pairs.solid_estimate is None
                else {"solid_error_estimate": pairs.solid_estimate})}
         # both models take G = E/2(1+nu), the solid's (isotropic elasticity)

@@ -83,9 +83,7 @@ def run_compare_in_bore(args: argparse.Namespace) -> int:
         results = {
             "bc": solid.bc, "solid_n_dof": int(solid.n_dof),
             "solid_rigid_frequencies_hz": np.asarray(solid.rigid_frequencies_hz).tolist(),
-            "pairs": [{"mode": i, "kind": k, "beam_hz": fb, "solid_mode": j, "solid_hz": fs,
-                       "difference": d, "mac": mm}
-                      for (i, k, fb, j, fs, d, mm) in pairs.rows()],
+            "pairs": pairs.pair_records(),
             "installed": {k: v for k, v in state.to_dict().items() if k != "curves"}}
         material = {**ring.material.to_dict(), "G": ring.material.G_isotropic}
         print(json.dumps(json_document("compare", inputs, results,
