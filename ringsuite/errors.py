@@ -14,13 +14,14 @@ def checked_call(fn):
     misspelt argument is a :class:`RingsuiteError` naming the function, the argument and
     the nearest known name (``did you mean 'radius_is'?``), as every other bad argument a
     user gives, not Python's ``TypeError``. For the functions a user calls from Python
-    (the front door's, and the rooms' it re-exports)."""
+    (the front door's, and the rooms' it re-exports; a class's ``__init__`` after the class,
+    ``Bore.__init__ = checked_call(Bore.__init__)``)."""
     import difflib
     import functools
     import inspect
 
     sig = inspect.signature(fn)
-    name = fn.__qualname__
+    name = fn.__qualname__.removesuffix(".__init__")     # a class: its name
 
     @functools.wraps(fn)
     def call(*args, **kwargs):

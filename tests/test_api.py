@@ -305,6 +305,8 @@ BAD = [
     (lambda ring, fs: rs.run_study("s.toml", outdir="x"), r"run_study: .*did you mean "
                                                           r"'out_dir'"),
     (lambda ring, fs: rs.material("grey_cast_iron", EE=1.0), r"did you mean 'E'"),
+    (lambda ring, fs: rs.Bore("89mm", gass_pressure="5bar"),
+     r"Bore: .*'gass_pressure'; did you mean 'gas_pressure'"),
     (lambda ring, fs: rs.sweep("modes"), r"modes must be a ModalResult .* got str"),
     (lambda ring, fs: rs.sweep(rs.beam_modes(ring, "clamped-free", cutoff_hz=200.0),
                                truncation_window="-1s"),

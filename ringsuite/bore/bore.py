@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ringsuite.errors import RingsuiteError
+from ringsuite.errors import RingsuiteError, checked_call
 from ringsuite.units import as_si
 
 #: Fourier orders a distortion may carry.
@@ -98,6 +98,10 @@ class Bore:
                 "contact_stiffness_N_per_m2": self.contact_stiffness,
                 "gas_pressure_Pa": self.gas_pressure}
 
+
+
+# a misspelt keyword of Bore(...) named with the nearest field (a notebook's call)
+Bore.__init__ = checked_call(Bore.__init__)
 
 
 def checked_distortion(items) -> tuple:
