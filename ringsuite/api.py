@@ -328,12 +328,14 @@ def install(ring: Ring, bore: Bore | float | str, *, groove_stiffness: float | s
 def in_bore_modes(ring: Ring, bore: Bore | float | str, n_modes: int = DEFAULT_MODES, *,
                   groove_stiffness: float | str = 0.0, prestress: bool = True,
                   liner: str = DEFAULT_LINER_LOAD, shear: bool | None = None,
-                  memory: MemoryBudget | None = None) -> ModalResult:
+                  n: int | None = None, memory: MemoryBudget | None = None) -> ModalResult:
     """The lowest ``n_modes`` elastic modes of ``ring`` installed in ``bore``
     (``ringsuite modes --in-bore``): linearised about the installed state, the liner's
     stiffness over the contact arcs (the bore's ``contact_stiffness``, default the
     cast-iron liner estimate :func:`~ringsuite.bore.modes.liner_stiffness`), the pre-stress
-    (``prestress``), the groove's axial support (``groove_stiffness`` [N/m²]).
+    (``prestress``), the groove's axial support (``groove_stiffness`` [N/m²]); ``n`` the
+    installed beam's elements (``--nodes``; default
+    :data:`~ringsuite.bore.reference.DEFAULT_ELEMENTS`), estimated against ``memory`` first.
 
     Returns
     -------
@@ -349,18 +351,20 @@ def in_bore_modes(ring: Ring, bore: Bore | float | str, n_modes: int = DEFAULT_M
     n_modes = _count("n_modes", n_modes)
     groove = _nonnegative("groove_stiffness", groove_stiffness, "pressure")
     prestress, liner = _flag("prestress", prestress), _choice("liner", liner)
+    elements = DEFAULT_ELEMENTS if n is None else _count("n", n)
     dense = ring.free_shape is not None and prestress
     budget_or_default(memory).check(
-        f"the installed beam of {DEFAULT_ELEMENTS} elements and its {n_modes} in-bore modes",
-        estimates.in_bore_bytes(DEFAULT_ELEMENTS, n_modes, dense), "fewer n_modes")
+        f"the installed beam of {elements} elements and its {n_modes} in-bore modes",
+        estimates.in_bore_bytes(elements, n_modes, dense), "a smaller n or fewer n_modes")
     bore = _liner_bore(bore)
-    inst = Installation(ring, bore.diameter, shear=_shear(shear))
+    inst = Installation(ring, bore.diameter, shear=_shear(shear), elements=elements)
     state = inst.solve(bore, groove_stiffness=groove, second_order=prestress, liner=liner)
     out = modes_in_bore(inst, state, n_modes, groove_stiffness=groove, prestress=prestress,
                         liner=liner)
     if out.n_modes < n_modes:        # never fewer than asked, silently
-        raise RingsuiteError(f"n_modes={n_modes}: the installed beam of {DEFAULT_ELEMENTS} "
-                             f"elements gives {out.n_modes} elastic modes; ask for fewer")
+        raise RingsuiteError(f"n_modes={n_modes}: the installed beam of {elements} "
+                             f"elements gives {out.n_modes} elastic modes; ask for fewer or a "
+                             "larger n")
     return out
 
 

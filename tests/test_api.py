@@ -207,7 +207,7 @@ def test_a_contour_file_and_a_bore_profile_are_read(tmp_path, designed):
     assert len(profile.to_dict()["angle_deg"]) == 72 and "2: 10 um" in profile.summary()
 
 
-def test_the_front_door_checks_the_memory_budget_as_the_cli():
+def test_the_front_door_checks_the_memory_budget_as_the_cli(designed):
     from ringsuite.cli import budget
     from ringsuite.resources.memory import MemoryBudgetError
 
@@ -224,6 +224,10 @@ def test_the_front_door_checks_the_memory_budget_as_the_cli():
     with pytest.raises(MemoryBudgetError) as err:
         rs.sweep(modes, duration="100s", rate="1MHz", memory=tight)
     assert err.value.estimate_bytes == budget.sweep_bytes(100.0, 1e6, 300.0)
+    # the installed beam: its dense compliances, and a free shape's dense pre-stress
+    with pytest.raises(MemoryBudgetError) as err:
+        rs.in_bore_modes(designed[1], "89mm", 4, n=500, memory=tight)
+    assert err.value.estimate_bytes == budget.in_bore_bytes(500, 4, dense=True)
     # a truncation check propagates every mode of the full model over its window
     with pytest.raises(MemoryBudgetError, match="truncation check of 100 s") as err:
         rs.sweep(modes, duration="100s", rate="8kHz", truncation_window="100s", memory=tight)
@@ -275,6 +279,8 @@ BAD = [
     (lambda ring, fs: rs.beam_modes(ring, "free-free", 10**7),
      r"n_modes=10000000: the beam grid .* resolves only the lowest \d+ elastic modes"),
     (lambda ring, fs: rs.in_bore_modes(fs, "89mm", 0), r"n_modes must be >= 1, got 0"),
+    (lambda ring, fs: rs.in_bore_modes(fs, "89mm", n=10**6), r"installed beam of 1000000 "
+                                                              r"elements .* memory budget"),
     (lambda ring, fs: rs.compare_in_bore(fs, "89mm", mesh="corse"),
      r"mesh must be one of coarse, .* got 'corse'"),
     (lambda ring, fs: rs.compare_in_bore(fs, "89mm", contact="edge"),

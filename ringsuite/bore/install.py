@@ -91,6 +91,11 @@ class Installation:
         prepare(self)
         self.setup_s = time.perf_counter() - t0
 
+    def __repr__(self) -> str:
+        return (f"Installation({self.ring!r} in a {self.diameter * 1e3:.6g} mm bore, "
+                f"{self._options['elements']} elements, {self._base.quad_s.size} contact "
+                "quadrature points)")
+
     @property
     def contact_offset(self) -> np.ndarray:
         """The contact line's axial offset [m] from the running face's middle at the
