@@ -215,12 +215,22 @@ class LinerRows:
         Each point's share of the section [-] times its arc length r dθ [m].
     radius : numpy.ndarray (rows,)
         Each point's distance from the bore's axis [m].
-    tip : SectionLine
-        The points of a tip's point contact (the same section points; the crown's line on
-        ``patch``), and the ring's contact line for the held mean plane.
+    tips : (SectionLine, SectionLine)
+        The points of each tip's point contact (θ = 0, then the arc's end): the same
+        section points, the crown's line on ``patch``, the pressed edge's node where the
+        beam's statics put that tip on an edge.
+    line_z : float
+        The contact line's mean axial position [m] from the centroid over the arc (the
+        face's middle, or the pressed edges' share of the arc): the held mean plane's tilts
+        keep it still.
     rolling : (SectionLine, float) or None
         On a crowned ``patch``: the face's rotation at a tip and the crown radius ρ [m]
         (:func:`tip_rolling`); otherwise None (a knife edge at the tips).
+    holds_tilts : bool
+        Whether the liner holds the ring's tilts elastically: it presses the face over its
+        height (or its patch) somewhere, or acts on more than one axial line. False on one
+        line all round (the beam's contact line, or one edge everywhere): each tilt with
+        the in-plane translation that keeps that line still is rigid, as the beam's.
     """
 
     radial: sp.csr_matrix
@@ -228,15 +238,22 @@ class LinerRows:
     theta: np.ndarray
     measure: np.ndarray
     radius: np.ndarray
-    tip: SectionLine
+    tips: tuple[SectionLine, SectionLine]
+    line_z: float
     rolling: tuple[SectionLine, float] | None = None
+    holds_tilts: bool = True
 
 
-def _line_rows(mesh: SolidMesh, line: SectionLine) -> LinerRows:
+def _line_rows(mesh: SolidMesh, line: SectionLine, holds_tilts: bool = True) -> LinerRows:
     Br, th, w = line_operator(mesh, line, "radial")
     Bt, _, _ = line_operator(mesh, line, "tangential")
     r = np.tile(mesh.radius + line.eta, th.size // line.eta.size)
-    return LinerRows(Br, Bt, th, w, r, line)
+    return LinerRows(Br, Bt, th, w, r, (line, line), _line_z(mesh), holds_tilts=holds_tilts)
+
+
+def _line_z(mesh: SolidMesh) -> float:
+    """The axial position [m] of the beam's contact line at the face's middle (the crown)."""
+    return float((contact_line_point(mesh).interp @ mesh.section_points[:, 1])[0])
 
 
 def crown_face_edges(mesh: SolidMesh, drop: float) -> tuple[np.ndarray, np.ndarray]:
@@ -333,8 +350,10 @@ def patch_rows(mesh: SolidMesh, ring, q_at, k: float) -> LinerRows:
     rolling = None
     if np.isfinite(rho):
         rolling = (_face_rotation_line(mesh, edges, ref, z_c, room), float(rho))
+    tip = contact_line_point(mesh)
     return LinerRows(B["radial"], B["tangential"], np.repeat(theta, n_pts),
-                     (share * dth[:, None]).ravel() * r, r, contact_line_point(mesh), rolling)
+                     (share * dth[:, None]).ravel() * r, r, (tip, tip), _line_z(mesh),
+                     rolling)
 
 
 def _face_rotation_line(mesh: SolidMesh, edges: np.ndarray, ref: np.ndarray, z_c: float,
@@ -376,13 +395,116 @@ def weighted_gram(B: sp.csr_matrix, w: np.ndarray) -> sp.csr_matrix:
 
 
 def liner_rows(mesh: SolidMesh, contact: str, inst, installed, k: float) -> LinerRows:
-    """The liner's rows on ``contact`` (:data:`SOLID_CONTACTS`): the section points of
-    :func:`contact_points` swept along the arc, or on ``patch`` the crown's pressed patch
-    under the installed line load (:func:`patch_rows`, the liner ``k`` [N/m²])."""
+    """The liner's rows on ``contact`` (:data:`SOLID_CONTACTS`) in the beam's contact state
+    (:func:`contact_state_at`): the section points of :func:`contact_points` swept along
+    the arc, or on ``patch`` the crown's pressed patch under the installed line load
+    (:func:`patch_rows`, the liner ``k`` [N/m²]), where the face is flush (a crown: always);
+    the node line of the edge a flat face rests on where the beam's statics put its
+    contact line there, and the face's middle where its twist lifted the face but the
+    statics kept the middle (the beam's knife edge there), weight 1 per unit length:
+    the springs' total there is the beam's k per length (docs/bore.md, "The 3D solid in
+    the bore", "The liner follows the statics' contact state")."""
     line = contact_points(mesh, contact)
     if contact != "patch":
-        return _line_rows(mesh, line)
-    return patch_rows(mesh, inst.ring, lambda th: installed_line_load_at(inst, installed, th), k)
+        rows = _line_rows(mesh, line, holds_tilts=contact != "line")
+    else:
+        rows = patch_rows(mesh, inst.ring,
+                          lambda th: installed_line_load_at(inst, installed, th), k)
+    return on_contact_state(mesh, rows, contact, inst, installed, k)
+
+
+#: :func:`contact_state_at`'s code of a face pressed over its height (or a crown's patch).
+FLUSH = 2
+
+
+def contact_state_at(inst, installed, k: float | None, theta: np.ndarray
+                     ) -> tuple[np.ndarray, np.ndarray]:
+    """Where the beam's installed state ``installed`` (of ``inst``) has its liner contact at
+    the solid mesh's angles ``theta`` [rad] and at its two tips: −1 / +1 on the running
+    face's lower / upper edge (the statics' contact line there,
+    ``InstalledRing.contact_edge``), :data:`FLUSH` where the face is pressed over its height
+    (the beam's patch holds, :func:`ringsuite.bore.face.pressed_edge` on the installed
+    twist, the rule the beam's in-bore modes take; a crowned face always), 0 where the
+    twist lifts the face but the statics kept the line at its middle (a knife edge there).
+    The nearest of the beam's contact quadrature points; the tips their own (FLUSH: a
+    point contact on the face's mean, or on the crown's line)."""
+    from ringsuite.bore.face import face_profile, pressed_edge
+
+    m, ref = inst.mult, inst.ref
+    n = m.quad_s.size
+    edge = np.asarray(installed.contact_edge, dtype=int)
+    if edge.size != n + (2 if m.tips else 0):
+        edge = np.zeros(n + (2 if m.tips else 0), dtype=int)
+    ang = ref.angle(m.quad_s)
+    profile = inst.__dict__.get("_face_profile") or face_profile(inst.ring)
+    code = edge[:n].copy()
+    if np.isinf(profile.crown_radius):
+        q = np.interp(ang, installed.angle, installed.line_load)
+        phi = np.interp(ang, installed.angle, installed.twist)
+        held = (code == 0) & (pressed_edge(profile, q, k, phi) == 0)
+    else:
+        held = code == 0
+    code[held] = FLUSH
+    at = ref.theta_tip + np.asarray(theta, dtype=float)
+    j = np.clip(np.searchsorted(ang, at), 1, n - 1)
+    j = np.where(np.abs(at - ang[j - 1]) <= np.abs(ang[j] - at), j - 1, j)
+    tips = edge[n:] if m.tips else np.zeros(2, dtype=int)
+    return code[j], np.where(tips == 0, FLUSH, tips)
+
+
+def face_edge_point(mesh: SolidMesh, side: int) -> SectionLine:
+    """The running face's lower (``side`` −1) or upper (+1) edge: the section node a flat
+    face rests on where its twist lifts it, weight 1."""
+    face, _, _ = running_face(mesh)
+    z = mesh.section_points[face, 1]
+    return _edge_point(mesh, 0, True, float(z.max() if side > 0 else z.min()),
+                       "the running face's edge")
+
+
+def on_contact_state(mesh: SolidMesh, rows: LinerRows, contact: str, inst, installed,
+                     k: float) -> LinerRows:
+    """``rows`` (the liner on ``contact`` over the whole arc) in the beam's contact state
+    (:func:`contact_state_at`): kept where the face is flush (on ``line``: where the line is
+    at the face's middle), the node line of the pressed edge (or the face's middle) with
+    weight 1 elsewhere; ``rows`` itself where the state is flush all round (a crowned
+    face, a face pressed all over: unchanged)."""
+    chi = _arc_rows(mesh, None)[2]
+    code, tip_code = contact_state_at(inst, installed, k, chi)
+    base = 0 if contact == "line" else FLUSH
+    if contact == "line":
+        code, tip_code = np.where(code == FLUSH, 0, code), np.where(tip_code == FLUSH, 0, tip_code)
+    if np.all(code == base) and np.all(tip_code == base):
+        return rows
+    lines = {c: (contact_line_point(mesh) if c == 0 else face_edge_point(mesh, c))
+             for c in np.unique(np.r_[code, tip_code]) if c != base}
+    parts = [(rows, np.repeat(code == base, rows.theta.size // code.size))]
+    for c, line in lines.items():
+        parts.append((_line_rows(mesh, line), code == c))
+    z_of = {c: float((line.interp @ mesh.section_points[:, 1])[0]) for c, line in lines.items()}
+    z_of[base] = rows.line_z
+    dth = _arc_rows(mesh, None)[3]
+    line_z = float(sum(z_of[c] * dth[code == c].sum() for c in z_of) / dth.sum())
+    tips = tuple(rows.tips[i] if tip_code[i] == base else lines[tip_code[i]]
+                 for i in range(2))
+    used = set(np.unique(code).tolist()) - ({base} if rows.holds_tilts else set())
+    holds = bool((rows.holds_tilts and np.any(code == base)) or len(used) > 1)
+    return LinerRows(sp.vstack([p.radial for p, _ in parts]).tocsr(),
+                     sp.vstack([p.tangential for p, _ in parts]).tocsr(),
+                     np.concatenate([p.theta for p, _ in parts]),
+                     np.concatenate([p.measure * on for p, on in parts]),
+                     np.concatenate([p.radius for p, _ in parts]), tips, line_z,
+                     rows.rolling, holds)
+
+
+def tip_operator(mesh: SolidMesh, rows: LinerRows, direction: str):
+    """The component ``direction`` of the displacement at the two tips' contact points
+    (``rows.tips`` at θ = 0 and the arc's end): B (rows, n_dof), each row's weight, its
+    tip (0, 1) and its distance from the bore's axis [m]."""
+    parts = [line_operator(mesh, line, direction, at=np.array([at]))
+             for line, at in zip(rows.tips, (0.0, mesh.arc_angle), strict=True)]
+    return (sp.vstack([p[0] for p in parts]).tocsr(), np.concatenate([p[2] for p in parts]),
+            np.concatenate([np.full(p[2].size, i) for i, p in enumerate(parts)]),
+            np.concatenate([mesh.radius + line.eta for line in rows.tips]))
 
 
 def installed_line_load_at(inst, installed, theta: np.ndarray) -> np.ndarray:

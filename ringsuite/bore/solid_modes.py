@@ -38,11 +38,11 @@ from scipy.interpolate import CubicSpline
 from ringsuite.bore.modes import InBoreSettings
 from ringsuite.bore.solid_check import fibre_eigenstrain, free_curvature, installed_circle_ring
 from ringsuite.bore.solid_liner import (
-    SectionLine,
     flank_point,
     installed_line_load_at,
     line_operator,
     liner_rows,
+    tip_operator,
     tip_rolling,
     weighted_gram,
 )
@@ -146,12 +146,10 @@ def in_bore_solid(inst, installed, spec: MeshSpec | None = None,
     K = _full(K_upper)
     del K_upper
     t2 = time.perf_counter()
-    face = rows.tip
     q = installed_line_load_at(inst, installed, rows.theta)
     Kf = settings.liner_stiffness * weighted_gram(rows.radial, rows.measure * (q > 0.0))
-    tips = np.array([0.0, mesh.arc_angle])
     P = np.zeros(2) if mesh.closed else np.asarray(installed.tip_forces, dtype=float)
-    tip_r = None if mesh.closed else line_operator(mesh, face, "radial", at=tips)
+    tip_r = None if mesh.closed else tip_operator(mesh, rows, "radial")
     statics = 0.0
     if settings.prestress:
         u0 = _installed_displacement(mesh, ring, ref, installed, M_node, K,
@@ -166,26 +164,25 @@ def in_bore_solid(inst, installed, spec: MeshSpec | None = None,
         if installed.bore.gas_pressure:
             K = K + inner_face_stiffness(mesh, installed.bore.gas_pressure)
         if np.any(P):
-            Btt, _, wt = line_operator(mesh, face, "tangential", at=tips)
-            pw = np.repeat(P, face.weights.size) * wt / np.tile(mesh.radius + face.eta, 2)
-            K = K + weighted_gram(Btt, pw)
+            Btt, wt, tip, r_t = tip_operator(mesh, rows, "tangential")
+            K = K + weighted_gram(Btt, P[tip] * wt / r_t)
             if rows.rolling is not None:
                 K = K + tip_rolling(mesh, rows.rolling, P)
     K = K + Kf
     # the rotation about the axis and the axial translation; on the contact line also the
     # two tilts (each with the translation that keeps the line still; the patch's springs
     # hold them, q ρ against the section's twist)
-    rigid = 4 if contact == "line" else 2
+    rigid = 2 if rows.holds_tilts else 4
     M = sp.kron(M_node, sp.identity(3), format="csr")
     held = None
     if settings.groove_stiffness > 0.0:
         Bg, _, wg = line_operator(mesh, flank_point(mesh), "axial")
         K = K + settings.groove_stiffness * weighted_gram(Bg, wg)
         rigid = 1
-    elif contact in ("line", "patch") and settings.prestress:
+    elif settings.prestress and (contact in ("line", "patch") or not rows.holds_tilts):
         # the tilts, unstable under the pre-stress on a line (the liner's load points at the
         # axis): the groove holds the mean plane, as the beam's (bore/modes.py)
-        held, rigid = M @ _mean_plane(mesh, face), 1
+        held, rigid = M @ _mean_plane(mesh, rows.line_z), 1
     elif settings.prestress and installed.bore.gas_pressure and not mesh.closed:
         # the gas on a split ring's open inner face: its exact follower stiffness moves no
         # force under a translation (K t = 0) but tilts the net gas force F (an axial force
@@ -197,8 +194,8 @@ def in_bore_solid(inst, installed, spec: MeshSpec | None = None,
     T = sp.identity(mesh.n_dof, format="csr")
     pressing = np.flatnonzero(P > 0.0)
     if pressing.size:   # a pressing tip: its edge's mean radial motion held (point contact)
-        n_w, (Bt_r, _, wt) = face.weights.size, tip_r
-        C = sp.vstack([sp.csr_matrix(wt[j * n_w:(j + 1) * n_w]) @ Bt_r[j * n_w:(j + 1) * n_w]
+        Bt_r, wt, tip, _ = tip_r
+        C = sp.vstack([sp.csr_matrix(wt[tip == j]) @ Bt_r[tip == j]
                        for j in pressing]).tocsr()
         C.eliminate_zeros()
         T = _elimination(C, mesh.n_dof)
@@ -210,11 +207,11 @@ def in_bore_solid(inst, installed, spec: MeshSpec | None = None,
                         "stiffness": time.perf_counter() - t2 - statics + t_rows})
 
 
-def _mean_plane(mesh: SolidMesh, line: SectionLine) -> np.ndarray:
+def _mean_plane(mesh: SolidMesh, z_c: float) -> np.ndarray:
     """The axial translation and the tilts about X and Y, each tilt with the in-plane
-    translation that keeps the contact line (axial offset ζ_c) still (n_dof, 3)."""
+    translation that keeps the contact line (its mean axial position ``z_c`` [m]) still
+    (n_dof, 3)."""
     R = rigid_motions(mesh)
-    z_c = float((line.interp @ mesh.section_points[:, 1])[0])
     return np.column_stack([R[:, 2], R[:, 3] + z_c * R[:, 1], R[:, 4] - z_c * R[:, 0]])
 
 
@@ -227,8 +224,8 @@ def _installed_displacement(mesh, ring, ref, installed, M_node, K, face_rows, ti
     q = CubicSpline(s, installed.line_load)(mesh.radius * th)
     f = -(Br.T @ (w * q))
     if np.any(P):
-        Bt_r, _, wt = tip_r
-        f = f - Bt_r.T @ (wt * np.repeat(P, wt.size // 2))
+        Bt_r, wt, tip, _ = tip_r
+        f = f - Bt_r.T @ (wt * P[tip])
     if not mesh.closed:
         strain = fibre_eigenstrain(free_curvature(ring), ref.radius)
         f = f + eigenstrain_load(mesh, ring.material, strain)[0]

@@ -422,3 +422,90 @@ def paper_table3_cold():
                                                                                0.3e-3, D)
     inst = Installation(ring, D)
     return inst, inst.solve(Bore(D, contact_stiffness=liner_stiffness(D)))
+
+
+@pytest.fixture(scope="module")
+def designed_bevel():
+    """The internal bevel designed for a uniform pattern (45.1 mm outer, 12 mm gap), a coarse
+    beam (48 elements) and the solid's rung 1 on its installed circle."""
+    from ringsuite.bore.solid_check import installed_circle_ring
+    from ringsuite.solid.mesh import build_mesh
+
+    ring = Ring.from_section(library_section("internal_bevel"), 45.1e-3, 12e-3,
+                             radius_is="outer").with_free_shape("uniform", 0.3e-3, D)
+    inst = Installation(ring, D, elements=48, intervals=60)
+    mesh = build_mesh(installed_circle_ring(ring, inst.ref.radius), mesh_level(1), "free-free")
+    return inst, mesh
+
+
+def _spring_moments(mesh, rows):
+    """Per arc point of the liner's rows: θ, Σ measure [m] (r dθ times the springs' share of
+    k per length), their mean axial position z̄ and Σ measure (z − z̄)² / Σ measure [m²], z
+    the points' axial position read through the rows (a field u_r = z over u_r = 1)."""
+    m = len(mesh.section_points)
+    z_node = mesh.section_points[np.arange(mesh.n_nodes) % m, 1]
+    x = mesh.nodes
+    e_r = x * [1.0, 1.0, 0.0] / np.hypot(x[:, 0], x[:, 1])[:, None]
+    one = rows.radial @ e_r.ravel()                  # the arc's interpolation: 1 ± 2e-4
+    z = (rows.radial @ (e_r * z_node[:, None]).ravel()) / np.where(one == 0.0, 1.0, one)
+    th, inv = np.unique(rows.theta, return_inverse=True)
+    w = np.bincount(inv, rows.measure)
+    mean = np.bincount(inv, rows.measure * z) / w
+    var = np.bincount(inv, rows.measure * (z - mean[inv]) ** 2) / w
+    return th, w, mean, var
+
+
+@pytest.mark.parametrize("k, gas, state_kind", [
+    (liner_stiffness(D), 0.0, "lower edge"),       # the designed bevel: lifted all round
+    (1e7, 0.0, "mixed"),                           # a soft liner: flush but near the tips
+    (liner_stiffness(D), 5e5, "middle")])          # 5 bar: the statics keep the middle
+def test_the_solids_liner_follows_the_statics_contact_state(designed_bevel, k, gas,
+                                                            state_kind):
+    """The solid's face contact puts the liner where the beam's statics have it (the one
+    rule, ``face.pressed_edge`` in ``Installation.solve``): on the lower edge's node line
+    where the twisted face rests on it, over the face's height where it stays flush (spread
+    z̄ at the face's middle, variance h_f²/12), at the face's middle on a knife edge where
+    the statics kept the middle but the twist lifts the face; the tips on the beam's tip
+    line. At every arc point the springs sum to the beam's k per length, so the total is k
+    times the contact length D/2 × the arc (full contact), the beam's k Σ w over its
+    contact quadrature to 1e-9. Before, the face contact was the flush face everywhere."""
+    from ringsuite.bore.face import face_profile
+    from ringsuite.bore.solid_liner import liner_rows, running_face_points
+
+    inst, mesh = designed_bevel
+    state = inst.solve(Bore(D, contact_stiffness=k, gas_pressure=gas),
+                       second_order=state_kind == "mixed")   # its tips: the pre-stressed twist
+    assert not state.light_gaps
+    rows = liner_rows(mesh, "face", inst, state, k)
+    th, w, mean, var = _spring_moments(mesh, rows)
+    from ringsuite.bore.solid_liner import _arc_rows
+
+    assert np.allclose(w / (0.5 * D * _arc_rows(mesh, None)[3]), 1.0, rtol=1e-12)
+    face = running_face_points(mesh)
+    middle = float(face.weights @ (face.interp @ mesh.section_points[:, 1]))
+    h = face_profile(inst.ring).height
+    lower = middle - h / 2
+    if state_kind == "lower edge":
+        assert np.allclose(mean, lower, atol=1e-7 * h) and np.all(var < 1e-9 * h**2)
+    elif state_kind == "middle":
+        assert np.allclose(mean, middle, atol=1e-7 * h) and np.all(var < 1e-9 * h**2)
+    else:                # where the statics' contact line is on the lower edge: that edge
+        beam = np.interp(inst.ref.theta_tip + th, state.angle, state.contact_line_m)
+        on_edge = beam < -0.49 * h
+        assert 0 < on_edge.sum() < 0.2 * th.size
+        assert np.allclose(mean[on_edge], lower, atol=1e-7 * h)
+        flush = np.abs(beam) < 1e-12 * h
+        assert flush.sum() > 0.8 * th.size
+        assert np.allclose(mean[flush], middle, atol=1e-7 * h)
+        assert np.allclose(var[flush], h**2 / 12, rtol=1e-6)
+    # the springs' total: k per length at every arc point, the beam's k Σ w in all
+    q = np.interp(inst.ref.theta_tip + rows.theta, state.angle, state.line_load)
+    total = float(rows.measure @ (q > 0.0))
+    assert total == pytest.approx(0.5 * D * mesh.arc_angle, rel=1e-9)
+    m = inst.mult
+    touching = np.interp(inst.ref.angle(m.quad_s), state.angle, state.line_load) > 0.0
+    assert total == pytest.approx(float(m.quad_w @ touching), rel=1e-9)
+    # the tips where the beam's are: its rigid point contacts rest on the lower edge
+    tip_z = [float(t.weights @ (t.interp @ mesh.section_points[:, 1])) for t in rows.tips]
+    expected = middle if state_kind == "middle" else lower
+    assert np.allclose(tip_z, expected, atol=1e-7 * h), (tip_z, expected)
