@@ -38,6 +38,8 @@ from scipy.interpolate import CubicSpline
 from ringsuite.bore.modes import InBoreSettings
 from ringsuite.bore.solid_check import fibre_eigenstrain, free_curvature, installed_circle_ring
 from ringsuite.bore.solid_liner import (
+    FLUSH,
+    contact_state_at,
     flank_point,
     installed_line_load_at,
     line_operator,
@@ -305,3 +307,25 @@ def solid_in_bore_modes(inst, installed, n_modes: int = 8, *, spec: MeshSpec | N
     kinetic = np.einsum("ki,ki->k", eig.shapes, (model.M @ eig.shapes.T).T)
     return modal_result(mesh, material, eig, shapes, kinetic,
                         "closed" if mesh.closed else "free-free", timings)
+
+
+def unlike_beam(inst, installed, contact: str, groove_stiffness: float,
+                stiffness: float | None = None) -> tuple[str, ...]:
+    """What the solid's in-bore model on ``contact`` (``installed`` of ``inst``) has that
+    the beam's like-for-like one has not, one sentence each (empty: like for like). The
+    liner follows the beam's contact state on every contact (:func:`contact_state_at`);
+    what is left is the ring's tilts: without the groove the beam holds its mean plane
+    (pre-stressed; rigid tilts without the pre-stress), where the solid's face, pressed over
+    its height, holds them elastically (docs/bore.md, "`ringsuite compare --in-bore D`")."""
+    if contact == "line" or groove_stiffness > 0.0:
+        return ()
+    k = stiffness if stiffness is not None else installed.bore.contact_stiffness
+    m, ref = inst.mult, inst.ref
+    code, _ = contact_state_at(inst, installed, k, ref.angle(m.quad_s) - ref.theta_tip)
+    touching = np.interp(ref.angle(m.quad_s), installed.angle, installed.line_load) > 0.0
+    if contact != "face" or not np.any((code == FLUSH) & touching):
+        return ()
+    return ("the solid's liner over the face's height (where the face is flush) holds the "
+            "ring's tilts elastically, the beam (no groove) holds its mean plane: the modes "
+            "with a tilt's share pair poorly (MAC < 0.9) and differ by the tilts' support; "
+            "--solid-contact patch holds the mean plane as the beam",)

@@ -73,6 +73,7 @@ def run_compare_in_bore(args: argparse.Namespace) -> int:
                                                       "--max-memory"))
     pairs, inst, state, solid = cmp.pairs, cmp.installation, cmp.installed, cmp.pairs.solid
     ring = inst.ring
+    differs = _not_like_for_like(cmp, contact, liner, groove, bore.contact_stiffness)
     settings = {"liner_stiffness_N_per_m2": bore.contact_stiffness,
                 "groove_stiffness_N_per_m2": groove, "prestress": args.prestress,
                 "solid_contact": contact, "liner_load": liner}
@@ -86,7 +87,8 @@ def run_compare_in_bore(args: argparse.Namespace) -> int:
             "pairs": [{"mode": i, "kind": k, "beam_hz": fb, "solid_mode": j, "solid_hz": fs,
                        "difference": d, "mac": mm}
                       for (i, k, fb, j, fs, d, mm) in pairs.rows()],
-            "installed": {k: v for k, v in state.to_dict().items() if k != "curves"}}
+            "installed": {k: v for k, v in state.to_dict().items() if k != "curves"},
+            "not_like_for_like": list(differs)}
         material = {**ring.material.to_dict(), "G": ring.material.G_isotropic}
         print(json.dumps(json_document("compare", inputs, results,
                                        {"total": time.perf_counter() - t0}, ring=ring,
@@ -98,5 +100,23 @@ def run_compare_in_bore(args: argparse.Namespace) -> int:
           f"{bore.gas_pressure / 1e5:.4g} bar, pre-stress {'on' if args.prestress else 'off'}, "
           f"beam's liner load {liner}; "
           f"solid {solid.n_dof} DOF; beam G = E/2(1+nu)")
+    for line in differs:
+        print(f"not like for like: {line}")
     print(pairs.to_markdown())
     return 0
+
+
+def _not_like_for_like(cmp, contact: str, liner: str, groove: float,
+                       stiffness: float | None) -> tuple[str, ...]:
+    """What differs between the two models beyond the beam's own error: a ``--liner-load``
+    that is not the solid contact's like-for-like one, and what the solid's model has that
+    the beam's has not (:func:`ringsuite.bore.solid_modes.unlike_beam`)."""
+    from ringsuite.analysis.beam_vs_solid import beam_liner_load
+    from ringsuite.bore.solid_modes import unlike_beam
+
+    out = []
+    if liner != beam_liner_load(contact):
+        out.append(f"the beam's liner load {liner} beside the solid's {contact} contact (like "
+                   f"for like: {beam_liner_load(contact)}; the differences include the two "
+                   "liner models)")
+    return (*out, *unlike_beam(cmp.installation, cmp.installed, contact, groove, stiffness))

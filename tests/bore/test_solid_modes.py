@@ -509,3 +509,21 @@ def test_the_solids_liner_follows_the_statics_contact_state(designed_bevel, k, g
     tip_z = [float(t.weights @ (t.interp @ mesh.section_points[:, 1])) for t in rows.tips]
     expected = middle if state_kind == "middle" else lower
     assert np.allclose(tip_z, expected, atol=1e-7 * h), (tip_z, expected)
+
+
+def test_what_the_solid_has_that_the_beam_has_not_is_said(paper_rectangle, designed_bevel):
+    """``compare --in-bore`` names what differs between its two models: the flush rectangle's
+    face holds the tilts elastically where the beam (no groove) holds its mean plane; the
+    designed bevel rests on its edge line all round (the tilts held as the beam's), and the
+    groove holds the tilts of both: like for like."""
+    from ringsuite.bore.solid_modes import unlike_beam
+
+    inst, state = paper_rectangle
+    assert len(unlike_beam(inst, state, "face", 0.0)) == 1
+    assert unlike_beam(inst, state, "face", 1e9) == ()
+    assert unlike_beam(inst, state, "patch", 0.0) == ()
+    assert unlike_beam(inst, state, "line", 0.0) == ()
+    bevel, _ = designed_bevel
+    on_edge = bevel.solve(Bore(D, contact_stiffness=liner_stiffness(D)), second_order=False)
+    assert on_edge.contact_edges()["lower"] == 1.0
+    assert unlike_beam(bevel, on_edge, "face", 0.0) == ()
