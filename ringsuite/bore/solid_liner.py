@@ -48,10 +48,11 @@ class SectionLine:
     eta: np.ndarray
 
 
-def running_face_points(mesh: SolidMesh) -> SectionLine:
-    """The running face's height by Gauss points on its edges, weights dz / h_f."""
+def running_face_points(mesh: SolidMesh, gauss: int | None = None) -> SectionLine:
+    """The running face's height by Gauss points on its edges (``gauss`` per edge, default
+    one more than the edge's nodes: exact for the squared edge fields), weights dz / h_f."""
     face, ref, h = running_face(mesh)
-    g, gw = np.polynomial.legendre.leggauss(ref.size + 1)
+    g, gw = np.polynomial.legendre.leggauss(gauss or ref.size + 1)
     lx, _ = lagrange_line(g, ref)                       # (n_g, k)
     z = mesh.section_points[face, 1]
     dz = np.abs(z[:, -1] - z[:, 0])                     # straight edges
@@ -111,8 +112,14 @@ def contact_line_point(mesh: SolidMesh) -> SectionLine:
 
 
 #: How the solid meets the liner: over the running face's height, on the beam's line, or
-#: on the crown's pressed patch (:func:`patch_rows`).
-SOLID_CONTACTS = ("face", "line", "patch")
+#: on the crown's pressed patch (:func:`patch_rows`), each in the beam's contact state;
+#: ``unilateral``: the solid's own contact, springs over the face's height where it presses
+#: (:func:`ringsuite.bore.solid_modes.unilateral_state`, the reference).
+SOLID_CONTACTS = ("face", "line", "patch", "unilateral")
+
+#: Gauss points per running-face edge of the unilateral contact: its pressed strip (2-13 %
+#: of a twisted flat face's height) resolved to ~1/UNILATERAL_GAUSS of an edge.
+UNILATERAL_GAUSS = 24
 
 
 def contact_points(mesh: SolidMesh, contact: str) -> SectionLine:
@@ -125,7 +132,7 @@ def contact_points(mesh: SolidMesh, contact: str) -> SectionLine:
     if contact in ("line", "patch"):
         return contact_line_point(mesh)
     try:
-        return running_face_points(mesh)
+        return running_face_points(mesh, UNILATERAL_GAUSS if contact == "unilateral" else None)
     except RingsuiteError as err:
         raise RingsuiteError(f"{err}; a crowned or tapered face touches the liner on a line: "
                              "contact 'line' (--solid-contact line)") from err
@@ -405,6 +412,8 @@ def liner_rows(mesh: SolidMesh, contact: str, inst, installed, k: float) -> Line
     the springs' total there is the beam's k per length (docs/bore.md, "The 3D solid in
     the bore", "The liner follows the statics' contact state")."""
     line = contact_points(mesh, contact)
+    if contact == "unilateral":                  # its own contact state, not the beam's
+        return _line_rows(mesh, line)
     if contact != "patch":
         rows = _line_rows(mesh, line, holds_tilts=contact != "line")
     else:

@@ -27,6 +27,7 @@ The mass is the free solid's. One eigensolver (:func:`ringsuite.modal.solve.solv
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from dataclasses import dataclass
@@ -141,6 +142,9 @@ def in_bore_solid(inst, installed, spec: MeshSpec | None = None,
     t1 = time.perf_counter()
     t_mesh = t1 - t0
     # the liner's rows first: a section the contact refuses costs no assembly
+    if contact == "unilateral" and mesh.closed:
+        raise RingsuiteError("contact 'unilateral' closes a split ring's free shape onto the "
+                             "liner; this ring is closed (gap 0)")
     rows = liner_rows(mesh, contact, inst, installed, settings.liner_stiffness)
     t_rows = time.perf_counter() - t1
     t1 = time.perf_counter()
@@ -148,19 +152,31 @@ def in_bore_solid(inst, installed, spec: MeshSpec | None = None,
     K = _full(K_upper)
     del K_upper
     t2 = time.perf_counter()
-    q = installed_line_load_at(inst, installed, rows.theta)
+    statics, u0 = 0.0, None
+    if contact == "unilateral":       # the solid's own contact state: no beam load, no tips
+        ts = time.perf_counter()
+        load = (eigenstrain_load(mesh, ring.material, fibre_eigenstrain(
+            free_curvature(ring), ref.radius))[0]
+            + inner_face_load(mesh, installed.bore.gas_pressure))
+        own = unilateral_state(mesh, K, M_node, rows, settings.liner_stiffness, load)
+        u0, q = own.displacement, own.line_load
+        rows = dataclasses.replace(rows, line_z=own.line_z)
+        P, tip_r = np.zeros(2), None
+        statics = time.perf_counter() - ts
+    else:
+        q = installed_line_load_at(inst, installed, rows.theta)
+        P = np.zeros(2) if mesh.closed else np.asarray(installed.tip_forces, dtype=float)
+        tip_r = None if mesh.closed else tip_operator(mesh, rows, "radial")
     Kf = settings.liner_stiffness * weighted_gram(rows.radial, rows.measure * (q > 0.0))
-    P = np.zeros(2) if mesh.closed else np.asarray(installed.tip_forces, dtype=float)
-    tip_r = None if mesh.closed else tip_operator(mesh, rows, "radial")
-    statics = 0.0
     if settings.prestress:
-        u0 = _installed_displacement(mesh, ring, ref, installed, M_node, K,
-                                     (rows.radial, rows.theta, rows.measure), tip_r, P)
+        if u0 is None:
+            u0 = _installed_displacement(mesh, ring, ref, installed, M_node, K,
+                                         (rows.radial, rows.theta, rows.measure), tip_r, P)
         ts = time.perf_counter()
         strain = (None if mesh.closed else
                   fibre_eigenstrain(free_curvature(ring), ref.radius))
         K_sigma, _ = initial_stress_stiffness(mesh, ring.material, u0, strain)
-        statics = time.perf_counter() - ts
+        statics += time.perf_counter() - ts
         K = K + K_sigma + weighted_gram(rows.tangential,
                                         rows.measure * np.maximum(q, 0.0) / rows.radius)
         if installed.bore.gas_pressure:
@@ -181,7 +197,8 @@ def in_bore_solid(inst, installed, spec: MeshSpec | None = None,
         Bg, _, wg = line_operator(mesh, flank_point(mesh), "axial")
         K = K + settings.groove_stiffness * weighted_gram(Bg, wg)
         rigid = 1
-    elif settings.prestress and (contact in ("line", "patch") or not rows.holds_tilts):
+    elif settings.prestress and (contact in ("line", "patch", "unilateral")
+                                 or not rows.holds_tilts):
         # the tilts, unstable under the pre-stress on a line (the liner's load points at the
         # axis): the groove holds the mean plane, as the beam's (bore/modes.py)
         held, rigid = M @ _mean_plane(mesh, rows.line_z), 1
@@ -207,6 +224,106 @@ def in_bore_solid(inst, installed, spec: MeshSpec | None = None,
     return InBoreSolid(mesh, K, M, T, Kf, rigid, held,
                        {"mesh": t_mesh, "assemble": t2 - t1, "statics": statics,
                         "stiffness": time.perf_counter() - t2 - statics + t_rows})
+
+
+#: Active-set passes of the unilateral contact at most (:func:`unilateral_state`).
+UNILATERAL_PASSES = 30
+
+
+@dataclass(frozen=True, eq=False)
+class UnilateralState:
+    """The solid's own installed state on a unilateral Winkler liner over its running face
+    (SI; ``contact="unilateral"``, the reference of docs/bore.md, "The liner follows the
+    statics' contact state").
+
+    Attributes
+    ----------
+    displacement : numpy.ndarray (n_dof,)
+        u [m] from the installed circle, mass-orthogonal to the rotation about the bore's
+        axis, the axial translation and the two tilts (the held mean plane).
+    penetration : numpy.ndarray (rows,)
+        e_r · u at each liner row [m] (positive: into the liner).
+    line_load : numpy.ndarray (rows,)
+        k × the penetration where it presses, 0 elsewhere [N/m of bore]: a row's pressure
+        k/h_f × penetration times h_f (the rows' measure carries dz/h_f).
+    line_z : float
+        The contact load's mean axial position [m] from the centroid.
+    passes : int
+        Active-set solves; ``settled``: whether the last one's pressed set was its start.
+    """
+
+    displacement: np.ndarray
+    penetration: np.ndarray
+    line_load: np.ndarray
+    line_z: float
+    passes: int
+    settled: bool
+
+
+def _null_pins(mesh: SolidMesh) -> np.ndarray:
+    """Two DOFs that hold the rotation about the bore's axis and the axial translation (the
+    radial liner's null motions): the tangential and axial components of the section node
+    nearest the centroid at the arc's middle station."""
+    m = len(mesh.section_points)
+    station = int(np.argmin(np.abs(mesh.theta - 0.5 * mesh.arc_angle)))
+    node = station * m + int(np.argmin(np.hypot(*mesh.section_points.T)))
+    x, y = mesh.nodes[node, :2]
+    return np.array([3 * node + (0 if abs(y) > abs(x) else 1), 3 * node + 2])
+
+
+def unilateral_state(mesh: SolidMesh, K: sp.csr_matrix, M_node: sp.csr_matrix, rows,
+                     k: float, load: np.ndarray) -> UnilateralState:
+    """u of K u + k Σ_pressed measure (e_r·u) B_rᵀ = ``load`` [N per DOF] (``K`` whole [N/m],
+    ``rows`` the running face's liner rows, ``k`` [N/m²] the liner's per unit length over
+    the face's height): springs only where the face presses into the liner, e_r·u > 0 (the
+    face lies on the bore in the installed circle). The ring's mean plane held as the
+    beam's statics hold it (mass-orthogonal to the rotation about the axis, the axial
+    translation and the two tilts, each with the in-plane translation that keeps the
+    contact load's mean line still): the groove's, where the liner holds the tilts only by
+    its pressed strip. Active sets from the whole face pressed (a semi-smooth Newton on the
+    convex energy: each pass one factorisation), until the pressed set repeats
+    (:data:`UNILATERAL_PASSES` at most); the radial liner's two null motions pinned
+    (:func:`_null_pins`) and the mean plane's four held by multipliers."""
+    from ringsuite.modal.factor import factorize
+    from ringsuite.modal.storage import lower_csc
+    from ringsuite.solid.modes import free_block
+
+    B, meas = rows.radial, rows.measure
+    pins = _null_pins(mesh)
+    keep = np.ones(mesh.n_dof, dtype=bool)
+    keep[pins] = False
+    face = rows.tips[0]
+    z = np.tile(face.interp @ mesh.section_points[:, 1], meas.size // face.weights.size)
+    R = rigid_motions(mesh)
+    null = R[:, [2, 5]]
+    M = sp.kron(M_node, sp.identity(3), format="csr")
+    pressed, seen, settled, passes, z_c = meas > 0.0, set(), False, 0, float(meas @ z / meas.sum())
+    while passes < UNILATERAL_PASSES:
+        passes += 1
+        Kt = (K + k * weighted_gram(B, meas * pressed)).tocsr()
+        solve, _, _ = factorize([lower_csc(free_block(sp.triu(Kt).tocsr(), keep), "upper")],
+                                "auto")
+        MN = M @ np.column_stack([R[:, 5], _mean_plane(mesh, z_c)])
+        Y = np.column_stack([solve(np.ascontiguousarray(c))
+                             for c in np.column_stack([load[keep], MN[keep]]).T])
+        y0, Y1 = Y[:, 0], Y[:, 1:]
+        K_pf = Kt[pins][:, keep]
+        A = np.block([[np.zeros((2, 2)), MN[pins] - K_pf @ Y1],
+                      [MN.T @ null, -MN[keep].T @ Y1]])
+        x = np.linalg.solve(A, np.r_[load[pins] - K_pf @ y0, -MN[keep].T @ y0])
+        u = null @ x[:2]
+        u[keep] += y0 - Y1 @ x[2:]
+        pen = B @ u
+        now = (pen > 0.0) & (meas > 0.0)
+        q = np.where(now, k * pen, 0.0)
+        z_c = float((meas * q) @ z / (meas @ q))
+        if np.array_equal(now, pressed) or now.tobytes() in seen:
+            settled = bool(np.array_equal(now, pressed))
+            break
+        seen.add(pressed.tobytes())
+        pressed = now
+    q = np.where(pressed, k * pen, 0.0)
+    return UnilateralState(u, pen, q, float((meas * q) @ z / (meas @ q)), passes, settled)
 
 
 def _mean_plane(mesh: SolidMesh, z_c: float) -> np.ndarray:
@@ -317,6 +434,10 @@ def unlike_beam(inst, installed, contact: str, groove_stiffness: float,
     what is left is the ring's tilts: without the groove the beam holds its mean plane
     (pre-stressed; rigid tilts without the pre-stress), where the solid's face, pressed over
     its height, holds them elastically (docs/bore.md, "`ringsuite compare --in-bore D`")."""
+    if contact == "unilateral":
+        return ("the solid rests on the liner in its own contact state (springs over the "
+                "face's height where it presses: the reference both models approximate), "
+                "not the beam's",)
     if contact == "line" or groove_stiffness > 0.0:
         return ()
     k = stiffness if stiffness is not None else installed.bore.contact_stiffness

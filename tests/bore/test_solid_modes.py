@@ -527,3 +527,27 @@ def test_what_the_solid_has_that_the_beam_has_not_is_said(paper_rectangle, desig
     on_edge = bevel.solve(Bore(D, contact_stiffness=liner_stiffness(D)), second_order=False)
     assert on_edge.contact_edges()["lower"] == 1.0
     assert unlike_beam(bevel, on_edge, "face", 0.0) == ()
+
+
+@pytest.mark.slow
+def test_compare_in_bore_on_the_bevel_is_like_for_like():
+    """``compare --in-bore`` on the internal bevel designed for a uniform pattern (45.1 mm
+    outer, 12 mm gap, 89 mm bore, cast-iron liner, no groove, rung 2): the solid's liner on
+    the pressed edge the beam's statics rest on, the beam's patch there a knife edge. The
+    six lowest pairs within 0.6 % and MAC > 0.99 (measured −0.09, −0.03, −0.06, −0.09,
+    −0.20, −0.42 %, MAC ≥ 0.999; rung 3 within 0.03 %); with the liner over the flush face
+    (before) they were −72 … −13 % apart, the first at MAC 0.75 (docs/bore.md, "The
+    liner follows the statics' contact state"). 8 s CPU, 0.7 GB."""
+    from ringsuite.analysis.beam_vs_solid import compare_in_bore
+
+    ring = Ring.from_section(library_section("internal_bevel"), 45.1e-3, 12e-3,
+                             radius_is="outer").with_free_shape("uniform", 0.3e-3, D)
+    cmp = compare_in_bore(ring, Bore(D, contact_stiffness=liner_stiffness(D)), 6,
+                          spec=mesh_level(2))
+    rows = list(cmp.pairs.rows())
+    diff = np.array([r[5] for r in rows])
+    mac = np.array([r[6] for r in rows])
+    assert [r[1] for r in rows] == ["out-of-plane"] * 6
+    assert np.all(np.abs(diff) < 6e-3), diff
+    assert np.all(np.abs(diff[:4]) < 1.5e-3), diff
+    assert np.all(mac > 0.99), mac
