@@ -551,3 +551,64 @@ def test_compare_in_bore_on_the_bevel_is_like_for_like():
     assert np.all(np.abs(diff) < 6e-3), diff
     assert np.all(np.abs(diff[:4]) < 1.5e-3), diff
     assert np.all(mac > 0.99), mac
+
+
+@pytest.mark.slow
+def test_the_solids_own_unilateral_contact_rests_on_the_pressed_edges_strip(designed_bevel):
+    """The reference (``contact="unilateral"``): the designed bevel's solid closed onto a
+    Winkler liner k/h_f over its face, springs only where it presses, its mean plane held as
+    the beam's statics hold it. Against independent models: its line load is the beam's
+    statics' q within 1.5 % over the middle half of the arc, 3 % but for the tips' tenths
+    (measured 0.23 % at the back, 1.1 % and 2.2 %); its back twist the beam's linear twist
+    on the pressed edge within 4 % (measured −19.82 against −19.42 arcmin, rung 2 −19.98);
+    it presses a strip at the lower edge whose width at the back is the Winkler form
+    c = √(2 q h_f / (k |φ|)) of a rigidly turned face within 15 % (measured 7.2 % of h_f
+    against 8.3 %; rung 2 8.6 %), the rest of the face lifted. Rung 1, 2-4 s CPU (nine
+    factorisations): slow."""
+    from ringsuite.bore import solid_modes
+    from ringsuite.bore.face import face_profile
+    from ringsuite.bore.solid_liner import contact_points
+    from ringsuite.solid.modes import centroid_line
+
+    inst, _ = designed_bevel
+    k = liner_stiffness(D)
+    state = inst.solve(Bore(D, contact_stiffness=k), second_order=False)
+    seen = {}
+
+    def keep(*args):
+        seen["own"] = own = unilateral(*args)
+        return own
+
+    unilateral = solid_modes.unilateral_state
+    try:
+        solid_modes.unilateral_state = keep
+        model = in_bore_solid(inst, state, mesh_level(1), InBoreSettings(k, 0.0, False),
+                              "unilateral")
+    finally:
+        solid_modes.unilateral_state = unilateral
+    own, mesh = seen["own"], model.mesh
+    assert own.settled and model.rigid_modes == 2
+    face = contact_points(mesh, "unilateral")
+    n = face.weights.size
+    z = face.interp @ mesh.section_points[:, 1]
+    rows = solid_modes.liner_rows(mesh, "unilateral", inst, state, k)
+    theta = inst.ref.theta_tip + rows.theta.reshape(-1, n)[:, 0]
+    w = rows.measure.reshape(-1, n)
+    q_solid = (own.line_load.reshape(-1, n) * w).sum(1) / w.sum(1)
+    q_beam = np.interp(theta, state.angle, state.line_load)
+    half = math.pi - inst.ref.theta_tip
+    err = np.abs(q_solid / q_beam - 1)
+    assert np.all(err[np.abs(theta - math.pi) < 0.5 * half] < 1.5e-2)  # measured 1.1 %
+    assert np.all(err[np.abs(theta - math.pi) < 0.8 * half] < 3e-2)    # 2.2 %
+    back = int(np.argmin(np.abs(theta - math.pi)))
+    pressed = own.penetration.reshape(-1, n)[back] > 0.0
+    h = face_profile(inst.ring).height
+    assert np.all(z[pressed] < z.min() + 0.2 * h)                 # the lower edge's strip
+    phi = centroid_line(mesh, own.displacement.reshape(1, -1, 3)).phi[0]
+    st = inst.ref.theta_tip + mesh.theta
+    j = int(np.argmin(np.abs(st - math.pi)))
+    beam = float(np.interp(math.pi, state.angle, state.linear_twist))
+    assert phi[j] / beam - 1 == pytest.approx(0.0, abs=4e-2)
+    c = float(w[back] @ pressed / w[back].sum()) * h
+    form = math.sqrt(2 * q_solid[back] * h / (k * abs(phi[j])))
+    assert c / form - 1 == pytest.approx(0.0, abs=0.15)
