@@ -2,9 +2,11 @@
 
 The section points the liner holds (the running face, its contact line, a crowned face's
 pressed patch whose half-width follows the installed load q(θ)), swept along the arc as
-sparse rows of the solid's DOFs, with the rolling of a pressing tip (docs/bore.md, "The 3D
-solid in the bore", "The crowned face rolls: the liner's patch"). :mod:`ringsuite.bore.solid_modes`
-joins them to the solid's K.
+sparse rows of the solid's DOFs, with the rolling of a pressing tip, in the beam's contact
+state: the node line of the edge a lifted flat face rests on where the statics put it there
+(docs/bore.md, "The 3D solid in the bore", "The crowned face rolls: the liner's patch",
+"The liner follows the statics' contact state"). :mod:`ringsuite.bore.solid_modes` joins
+them to the solid's K.
 """
 
 from __future__ import annotations

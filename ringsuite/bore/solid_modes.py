@@ -10,7 +10,11 @@ load on it (:func:`ringsuite.solid.statics.solve_static`). To the solid's K join
   k / h_f over the running face's height h_f, radial (e_r, as the beam's liner term), on
   the contact arcs (where the beam's q > 0); or on a crowned face's pressed patch only,
   k/(2b) over |z − z_c| < b(θ) = √(3 q ρ / k) (:func:`patch_rows`: the beam's radial k and
-  twist stiffness q ρ), or on the beam's contact line;
+  twist stiffness q ρ), or on the beam's contact line; each in the beam's contact state
+  (where the statics rest a flat face on an edge, k on that edge's node line:
+  :func:`~ringsuite.bore.solid_liner.on_contact_state`); or (``unilateral``, the
+  reference) the solid's own contact, k / h_f where its face presses into the liner
+  (:func:`unilateral_state`), about which it is then linearised instead of the beam's load;
 * with the pre-stress: K_σ of the installed stress (:mod:`ringsuite.solid.prestress`) and
   the stiffness of the contact load, directed at the bore's axis from the face's points,
   ½ ∫ (q / h_f) u_t² / r dA (u_t the face's tangential motion), the tips' forces alike;

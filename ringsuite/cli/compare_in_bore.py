@@ -36,7 +36,9 @@ def add_solid_contact_option(p: argparse.ArgumentParser) -> None:
                         "face's height as k/h (face, the default; a cylindrical face), on "
                         "the beam's contact line (line: the beam's knife edge), or on a "
                         "crowned face's pressed patch under the installed load (patch: the "
-                        "beam's default liner load)")
+                        "beam's default liner load), each in the beam's contact state (a "
+                        "lifted flat face on its pressed edge's line); or the solid's own "
+                        "unilateral contact over the face (unilateral: the reference)")
 
 
 def check_in_bore_options(args: argparse.Namespace) -> None:
