@@ -431,26 +431,29 @@ def solid_in_bore_modes(inst, installed, n_modes: int = 8, *, spec: MeshSpec | N
 
 
 def unlike_beam(inst, installed, contact: str, groove_stiffness: float,
-                stiffness: float | None = None) -> tuple[str, ...]:
+                stiffness: float | None = None, prestress: bool = True) -> tuple[str, ...]:
     """What the solid's in-bore model on ``contact`` (``installed`` of ``inst``) has that
     the beam's like-for-like one has not, one sentence each (empty: like for like). The
     liner follows the beam's contact state on every contact (:func:`contact_state_at`);
     what is left is the ring's tilts: without the groove the beam holds its mean plane
-    (pre-stressed; rigid tilts without the pre-stress), where the solid's face, pressed over
-    its height, holds them elastically (docs/bore.md, "`ringsuite compare --in-bore D`")."""
+    (``prestress``) or counts the tilts rigid (without it), where the solid's face pressed
+    over its height (or a crown's patch, without the pre-stress) holds them elastically
+    (docs/bore.md, "The liner follows the statics' contact state")."""
     if contact == "unilateral":
         return ("the solid rests on the liner in its own contact state (springs over the "
                 "face's height where it presses: the reference both models approximate), "
                 "not the beam's",)
-    if contact == "line" or groove_stiffness > 0.0:
+    if contact == "line" or groove_stiffness > 0.0 or (prestress and contact != "face"):
         return ()
     k = stiffness if stiffness is not None else installed.bore.contact_stiffness
     m, ref = inst.mult, inst.ref
     code, _ = contact_state_at(inst, installed, k, ref.angle(m.quad_s) - ref.theta_tip)
     touching = np.interp(ref.angle(m.quad_s), installed.angle, installed.line_load) > 0.0
-    if contact != "face" or not np.any((code == FLUSH) & touching):
+    if not np.any((code == FLUSH) & touching):
         return ()
-    return ("the solid's liner over the face's height (where the face is flush) holds the "
-            "ring's tilts elastically, the beam (no groove) holds its mean plane: the modes "
-            "with a tilt's share pair poorly (MAC < 0.9) and differ by the tilts' support; "
-            "--solid-contact patch holds the mean plane as the beam",)
+    held = "holds its mean plane" if prestress else "counts them rigid (no pre-stress)"
+    return (f"the solid's liner over the face's height (where it is flush) or the crown's "
+            f"patch holds the ring's tilts elastically, the beam (no groove) {held}: the "
+            "modes with a tilt's share pair poorly (MAC < 0.9) and differ by the tilts' "
+            "support" + ("; --solid-contact patch holds the mean plane as the beam"
+                         if prestress else ""),)

@@ -513,9 +513,10 @@ def test_the_solids_liner_follows_the_statics_contact_state(designed_bevel, k, g
 
 def test_what_the_solid_has_that_the_beam_has_not_is_said(paper_rectangle, designed_bevel):
     """``compare --in-bore`` names what differs between its two models: the flush rectangle's
-    face holds the tilts elastically where the beam (no groove) holds its mean plane; the
-    designed bevel rests on its edge line all round (the tilts held as the beam's), and the
-    groove holds the tilts of both: like for like."""
+    face holds the tilts elastically where the beam (no groove) holds its mean plane (or,
+    without the pre-stress, counts them rigid: the patch too); the designed bevel rests on
+    its edge line all round (the tilts held as the beam's), and the groove holds the tilts
+    of both: like for like. The unilateral reference says that it is one."""
     from ringsuite.bore.solid_modes import unlike_beam
 
     inst, state = paper_rectangle
@@ -523,6 +524,10 @@ def test_what_the_solid_has_that_the_beam_has_not_is_said(paper_rectangle, desig
     assert unlike_beam(inst, state, "face", 1e9) == ()
     assert unlike_beam(inst, state, "patch", 0.0) == ()
     assert unlike_beam(inst, state, "line", 0.0) == ()
+    # without the pre-stress the beam counts its tilts rigid, the patch holds them
+    assert len(unlike_beam(inst, state, "patch", 0.0, prestress=False)) == 1
+    assert unlike_beam(inst, state, "line", 0.0, prestress=False) == ()
+    assert len(unlike_beam(inst, state, "unilateral", 1e9)) == 1      # the reference
     bevel, _ = designed_bevel
     on_edge = bevel.solve(Bore(D, contact_stiffness=liner_stiffness(D)), second_order=False)
     assert on_edge.contact_edges()["lower"] == 1.0
