@@ -162,7 +162,8 @@ def in_bore_solid(inst, installed, spec: MeshSpec | None = None,
         load = (eigenstrain_load(mesh, ring.material, fibre_eigenstrain(
             free_curvature(ring), ref.radius))[0]
             + inner_face_load(mesh, installed.bore.gas_pressure))
-        own = unilateral_state(mesh, K, M_node, rows, settings.liner_stiffness, load)
+        own = unilateral_state(mesh, K, M_node, rows, settings.liner_stiffness, load,
+                               installed.bore.deviation(ref.theta_tip + rows.theta))
         u0, q = own.displacement, own.line_load
         rows = dataclasses.replace(rows, line_z=own.line_z)
         P, tip_r = np.zeros(2), None
@@ -246,7 +247,7 @@ class UnilateralState:
         u [m] from the installed circle, mass-orthogonal to the rotation about the bore's
         axis, the axial translation and the two tilts (the held mean plane).
     penetration : numpy.ndarray (rows,)
-        e_r · u at each liner row [m] (positive: into the liner).
+        e_r · u less the bore's distortion at each liner row [m] (positive: into the liner).
     line_load : numpy.ndarray (rows,)
         k × the penetration where it presses, 0 elsewhere [N/m of bore]: a row's pressure
         k/h_f × penetration times h_f (the rows' measure carries dz/h_f).
@@ -276,11 +277,13 @@ def _null_pins(mesh: SolidMesh) -> np.ndarray:
 
 
 def unilateral_state(mesh: SolidMesh, K: sp.csr_matrix, M_node: sp.csr_matrix, rows,
-                     k: float, load: np.ndarray) -> UnilateralState:
-    """u of K u + k Σ_pressed measure (e_r·u) B_rᵀ = ``load`` [N per DOF] (``K`` whole [N/m],
-    ``rows`` the running face's liner rows, ``k`` [N/m²] the liner's per unit length over
-    the face's height): springs only where the face presses into the liner, e_r·u > 0 (the
-    face lies on the bore in the installed circle). The ring's mean plane held as the
+                     k: float, load: np.ndarray, gap: np.ndarray | None = None
+                     ) -> UnilateralState:
+    """u of K u + k Σ_pressed measure (e_r·u − g) B_rᵀ = ``load`` [N per DOF] (``K`` whole
+    [N/m], ``rows`` the running face's liner rows, ``k`` [N/m²] the liner's per unit length
+    over the face's height, ``gap`` g [m] the bore's radius over D/2 at each row, the
+    distortion; None: round): springs only where the face presses into the liner,
+    e_r·u > g (the face lies on D/2 in the installed circle). The ring's mean plane held as the
     beam's statics hold it (mass-orthogonal to the rotation about the axis, the axial
     translation and the two tilts, each with the in-plane translation that keeps the
     contact load's mean line still): the groove's, where the liner holds the tilts only by
@@ -293,6 +296,7 @@ def unilateral_state(mesh: SolidMesh, K: sp.csr_matrix, M_node: sp.csr_matrix, r
     from ringsuite.solid.modes import free_block
 
     B, meas = rows.radial, rows.measure
+    gap = np.zeros(meas.size) if gap is None else np.asarray(gap, dtype=float)
     pins = _null_pins(mesh)
     keep = np.ones(mesh.n_dof, dtype=bool)
     keep[pins] = False
@@ -305,19 +309,20 @@ def unilateral_state(mesh: SolidMesh, K: sp.csr_matrix, M_node: sp.csr_matrix, r
     while passes < UNILATERAL_PASSES:
         passes += 1
         Kt = (K + k * weighted_gram(B, meas * pressed)).tocsr()
+        f = load + k * (B.T @ (meas * pressed * gap))
         solve, _, _ = factorize([lower_csc(free_block(sp.triu(Kt).tocsr(), keep), "upper")],
                                 "auto")
         MN = M @ np.column_stack([R[:, 5], _mean_plane(mesh, z_c)])
         Y = np.column_stack([solve(np.ascontiguousarray(c))
-                             for c in np.column_stack([load[keep], MN[keep]]).T])
+                             for c in np.column_stack([f[keep], MN[keep]]).T])
         y0, Y1 = Y[:, 0], Y[:, 1:]
         K_pf = Kt[pins][:, keep]
         A = np.block([[np.zeros((2, 2)), MN[pins] - K_pf @ Y1],
                       [MN.T @ null, -MN[keep].T @ Y1]])
-        x = np.linalg.solve(A, np.r_[load[pins] - K_pf @ y0, -MN[keep].T @ y0])
+        x = np.linalg.solve(A, np.r_[f[pins] - K_pf @ y0, -MN[keep].T @ y0])
         u = null @ x[:2]
         u[keep] += y0 - Y1 @ x[2:]
-        pen = B @ u
+        pen = B @ u - gap
         now = (pen > 0.0) & (meas > 0.0)
         q = np.where(now, k * pen, 0.0)
         z_c = float((meas * q) @ z / (meas @ q))

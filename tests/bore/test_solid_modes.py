@@ -568,8 +568,8 @@ def test_the_solids_own_unilateral_contact_rests_on_the_pressed_edges_strip(desi
     on the pressed edge within 4 % (measured −19.82 against −19.42 arcmin, rung 2 −19.98);
     it presses a strip at the lower edge whose width at the back is the Winkler form
     c = √(2 q h_f / (k |φ|)) of a rigidly turned face within 15 % (measured 7.2 % of h_f
-    against 8.3 %; rung 2 8.6 %), the rest of the face lifted. Rung 1, 2-4 s CPU (nine
-    factorisations): slow."""
+    against 8.3 %; rung 2 8.6 %), the rest of the face lifted; a distorted bore is its gap.
+    Rung 1, three states of nine factorisations each, 1.3-2.1 s at load 3: slow."""
     from ringsuite.bore import solid_modes
     from ringsuite.bore.face import face_profile
     from ringsuite.bore.solid_liner import contact_points
@@ -577,30 +577,14 @@ def test_the_solids_own_unilateral_contact_rests_on_the_pressed_edges_strip(desi
 
     inst, _ = designed_bevel
     k = liner_stiffness(D)
-    state = inst.solve(Bore(D, contact_stiffness=k), second_order=False)
-    seen = {}
-
-    def keep(*args):
-        seen["own"] = own = unilateral(*args)
-        return own
-
-    unilateral = solid_modes.unilateral_state
-    try:
-        solid_modes.unilateral_state = keep
-        model = in_bore_solid(inst, state, mesh_level(1), InBoreSettings(k, 0.0, False),
-                              "unilateral")
-    finally:
-        solid_modes.unilateral_state = unilateral
-    own, mesh = seen["own"], model.mesh
+    state, own, model, q_solid, q_beam, theta = _own_contact(inst, Bore(D, contact_stiffness=k))
+    mesh = model.mesh
     assert own.settled and model.rigid_modes == 2
     face = contact_points(mesh, "unilateral")
     n = face.weights.size
     z = face.interp @ mesh.section_points[:, 1]
     rows = solid_modes.liner_rows(mesh, "unilateral", inst, state, k)
-    theta = inst.ref.theta_tip + rows.theta.reshape(-1, n)[:, 0]
     w = rows.measure.reshape(-1, n)
-    q_solid = (own.line_load.reshape(-1, n) * w).sum(1) / w.sum(1)
-    q_beam = np.interp(theta, state.angle, state.line_load)
     half = math.pi - inst.ref.theta_tip
     err = np.abs(q_solid / q_beam - 1)
     assert np.all(err[np.abs(theta - math.pi) < 0.5 * half] < 1.5e-2)  # measured 1.1 %
@@ -617,3 +601,43 @@ def test_the_solids_own_unilateral_contact_rests_on_the_pressed_edges_strip(desi
     c = float(w[back] @ pressed / w[back].sum()) * h
     form = math.sqrt(2 * q_solid[back] * h / (k * abs(phi[j])))
     assert c / form - 1 == pytest.approx(0.0, abs=0.15)
+    # the bore's distortion is the liner's gap: 20 µm narrower / wider (order 0) move the
+    # mean load over the middle half as the beam's (measured +3.01 / −3.02 N/m against
+    # +2.88 / −2.88, 4.5 %)
+    mid = np.abs(theta - math.pi) < 0.5 * half
+    for a in (-20e-6, 20e-6):
+        _, _, _, qs, qb, _ = _own_contact(inst, Bore(D, distortion=((0, a, 0.0),),
+                                                     contact_stiffness=k))
+        d_solid, d_beam = (qs - q_solid)[mid].mean(), (qb - q_beam)[mid].mean()
+        assert np.sign(d_beam) == -np.sign(a)
+        assert d_solid / d_beam - 1 == pytest.approx(0.0, abs=0.1), (d_solid, d_beam)
+
+
+def _own_contact(inst, bore):
+    """The beam's linear state in ``bore`` and the solid's own unilateral contact (rung 1,
+    no pre-stress): (state, UnilateralState, model, the solid's q and the beam's q at the
+    solid's arc points, their angles θ [rad])."""
+    from ringsuite.bore import solid_modes
+    from ringsuite.bore.solid_liner import contact_points
+
+    state = inst.solve(bore, second_order=False)
+    seen = {}
+    unilateral = solid_modes.unilateral_state
+
+    def keep(*args):
+        seen["own"] = own = unilateral(*args)
+        seen["rows"] = args[3]
+        return own
+
+    try:
+        solid_modes.unilateral_state = keep
+        model = in_bore_solid(inst, state, mesh_level(1),
+                              InBoreSettings(bore.contact_stiffness, 0.0, False), "unilateral")
+    finally:
+        solid_modes.unilateral_state = unilateral
+    own, rows = seen["own"], seen["rows"]
+    n = contact_points(model.mesh, "unilateral").weights.size
+    theta = inst.ref.theta_tip + rows.theta.reshape(-1, n)[:, 0]
+    w = rows.measure.reshape(-1, n)
+    q_solid = (own.line_load.reshape(-1, n) * w).sum(1) / w.sum(1)
+    return state, own, model, q_solid, np.interp(theta, state.angle, state.line_load), theta
