@@ -542,7 +542,7 @@ def test_compare_in_bore_on_the_bevel_is_like_for_like():
     six lowest pairs within 0.6 % and MAC > 0.99 (measured −0.09, −0.03, −0.06, −0.09,
     −0.20, −0.42 %, MAC ≥ 0.999; rung 3 within 0.03 %); with the liner over the flush face
     (before) they were −72 … −13 % apart, the first at MAC 0.75 (docs/bore.md, "The
-    liner follows the statics' contact state"). 8 s CPU, 0.7 GB."""
+    liner follows the statics' contact state"). 3.6-8.6 s wall at load 3-9, 0.54 GB."""
     from ringsuite.analysis.beam_vs_solid import compare_in_bore
 
     ring = Ring.from_section(library_section("internal_bevel"), 45.1e-3, 12e-3,
