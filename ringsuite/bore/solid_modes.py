@@ -10,7 +10,11 @@ load on it (:func:`ringsuite.solid.statics.solve_static`). To the solid's K join
   k / h_f over the running face's height h_f, radial (e_r, as the beam's liner term), on
   the contact arcs (where the beam's q > 0); or on a crowned face's pressed patch only,
   k/(2b) over |z − z_c| < b(θ) = √(3 q ρ / k) (:func:`patch_rows`: the beam's radial k and
-  twist stiffness q ρ), or on the beam's contact line;
+  twist stiffness q ρ), or on the beam's contact line; each in the beam's contact state
+  (where the statics rest a flat face on an edge, k on that edge's node line:
+  :func:`~ringsuite.bore.solid_liner.on_contact_state`); or (``unilateral``, the
+  reference) the solid's own contact, k / h_f where its face presses into the liner
+  (:func:`unilateral_state`), about which it is then linearised instead of the beam's load;
 * with the pre-stress: K_σ of the installed stress (:mod:`ringsuite.solid.prestress`) and
   the stiffness of the contact load, directed at the bore's axis from the face's points,
   ½ ∫ (q / h_f) u_t² / r dA (u_t the face's tangential motion), the tips' forces alike;
@@ -27,6 +31,7 @@ The mass is the free solid's. One eigensolver (:func:`ringsuite.modal.solve.solv
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from dataclasses import dataclass
@@ -38,11 +43,13 @@ from scipy.interpolate import CubicSpline
 from ringsuite.bore.modes import InBoreSettings
 from ringsuite.bore.solid_check import fibre_eigenstrain, free_curvature, installed_circle_ring
 from ringsuite.bore.solid_liner import (
-    SectionLine,
+    FLUSH,
+    contact_state_at,
     flank_point,
     installed_line_load_at,
     line_operator,
     liner_rows,
+    tip_operator,
     tip_rolling,
     weighted_gram,
 )
@@ -139,6 +146,9 @@ def in_bore_solid(inst, installed, spec: MeshSpec | None = None,
     t1 = time.perf_counter()
     t_mesh = t1 - t0
     # the liner's rows first: a section the contact refuses costs no assembly
+    if contact == "unilateral" and mesh.closed:
+        raise RingsuiteError("contact 'unilateral' closes a split ring's free shape onto the "
+                             "liner; this ring is closed (gap 0)")
     rows = liner_rows(mesh, contact, inst, installed, settings.liner_stiffness)
     t_rows = time.perf_counter() - t1
     t1 = time.perf_counter()
@@ -146,46 +156,57 @@ def in_bore_solid(inst, installed, spec: MeshSpec | None = None,
     K = _full(K_upper)
     del K_upper
     t2 = time.perf_counter()
-    face = rows.tip
-    q = installed_line_load_at(inst, installed, rows.theta)
+    statics, u0 = 0.0, None
+    if contact == "unilateral":       # the solid's own contact state: no beam load, no tips
+        ts = time.perf_counter()
+        load = (eigenstrain_load(mesh, ring.material, fibre_eigenstrain(
+            free_curvature(ring), ref.radius))[0]
+            + inner_face_load(mesh, installed.bore.gas_pressure))
+        own = unilateral_state(mesh, K, M_node, rows, settings.liner_stiffness, load,
+                               installed.bore.deviation(ref.theta_tip + rows.theta))
+        u0, q = own.displacement, own.line_load
+        rows = dataclasses.replace(rows, line_z=own.line_z)
+        P, tip_r = np.zeros(2), None
+        statics = time.perf_counter() - ts
+    else:
+        q = installed_line_load_at(inst, installed, rows.theta)
+        P = np.zeros(2) if mesh.closed else np.asarray(installed.tip_forces, dtype=float)
+        tip_r = None if mesh.closed else tip_operator(mesh, rows, "radial")
     Kf = settings.liner_stiffness * weighted_gram(rows.radial, rows.measure * (q > 0.0))
-    tips = np.array([0.0, mesh.arc_angle])
-    P = np.zeros(2) if mesh.closed else np.asarray(installed.tip_forces, dtype=float)
-    tip_r = None if mesh.closed else line_operator(mesh, face, "radial", at=tips)
-    statics = 0.0
     if settings.prestress:
-        u0 = _installed_displacement(mesh, ring, ref, installed, M_node, K,
-                                     (rows.radial, rows.theta, rows.measure), tip_r, P)
+        if u0 is None:
+            u0 = _installed_displacement(mesh, ring, ref, installed, M_node, K,
+                                         (rows.radial, rows.theta, rows.measure), tip_r, P)
         ts = time.perf_counter()
         strain = (None if mesh.closed else
                   fibre_eigenstrain(free_curvature(ring), ref.radius))
         K_sigma, _ = initial_stress_stiffness(mesh, ring.material, u0, strain)
-        statics = time.perf_counter() - ts
+        statics += time.perf_counter() - ts
         K = K + K_sigma + weighted_gram(rows.tangential,
                                         rows.measure * np.maximum(q, 0.0) / rows.radius)
         if installed.bore.gas_pressure:
             K = K + inner_face_stiffness(mesh, installed.bore.gas_pressure)
         if np.any(P):
-            Btt, _, wt = line_operator(mesh, face, "tangential", at=tips)
-            pw = np.repeat(P, face.weights.size) * wt / np.tile(mesh.radius + face.eta, 2)
-            K = K + weighted_gram(Btt, pw)
+            Btt, wt, tip, r_t = tip_operator(mesh, rows, "tangential")
+            K = K + weighted_gram(Btt, P[tip] * wt / r_t)
             if rows.rolling is not None:
                 K = K + tip_rolling(mesh, rows.rolling, P)
     K = K + Kf
     # the rotation about the axis and the axial translation; on the contact line also the
     # two tilts (each with the translation that keeps the line still; the patch's springs
     # hold them, q ρ against the section's twist)
-    rigid = 4 if contact == "line" else 2
+    rigid = 2 if rows.holds_tilts else 4
     M = sp.kron(M_node, sp.identity(3), format="csr")
     held = None
     if settings.groove_stiffness > 0.0:
         Bg, _, wg = line_operator(mesh, flank_point(mesh), "axial")
         K = K + settings.groove_stiffness * weighted_gram(Bg, wg)
         rigid = 1
-    elif contact in ("line", "patch") and settings.prestress:
+    elif settings.prestress and (contact in ("line", "patch", "unilateral")
+                                 or not rows.holds_tilts):
         # the tilts, unstable under the pre-stress on a line (the liner's load points at the
         # axis): the groove holds the mean plane, as the beam's (bore/modes.py)
-        held, rigid = M @ _mean_plane(mesh, face), 1
+        held, rigid = M @ _mean_plane(mesh, rows.line_z), 1
     elif settings.prestress and installed.bore.gas_pressure and not mesh.closed:
         # the gas on a split ring's open inner face: its exact follower stiffness moves no
         # force under a translation (K t = 0) but tilts the net gas force F (an axial force
@@ -197,8 +218,8 @@ def in_bore_solid(inst, installed, spec: MeshSpec | None = None,
     T = sp.identity(mesh.n_dof, format="csr")
     pressing = np.flatnonzero(P > 0.0)
     if pressing.size:   # a pressing tip: its edge's mean radial motion held (point contact)
-        n_w, (Bt_r, _, wt) = face.weights.size, tip_r
-        C = sp.vstack([sp.csr_matrix(wt[j * n_w:(j + 1) * n_w]) @ Bt_r[j * n_w:(j + 1) * n_w]
+        Bt_r, wt, tip, _ = tip_r
+        C = sp.vstack([sp.csr_matrix(wt[tip == j]) @ Bt_r[tip == j]
                        for j in pressing]).tocsr()
         C.eliminate_zeros()
         T = _elimination(C, mesh.n_dof)
@@ -210,11 +231,115 @@ def in_bore_solid(inst, installed, spec: MeshSpec | None = None,
                         "stiffness": time.perf_counter() - t2 - statics + t_rows})
 
 
-def _mean_plane(mesh: SolidMesh, line: SectionLine) -> np.ndarray:
-    """The axial translation and the tilts about X and Y, each tilt with the in-plane
-    translation that keeps the contact line (axial offset ζ_c) still (n_dof, 3)."""
+#: Active-set passes of the unilateral contact at most (:func:`unilateral_state`).
+UNILATERAL_PASSES = 30
+
+
+@dataclass(frozen=True, eq=False)
+class UnilateralState:
+    """The solid's own installed state on a unilateral Winkler liner over its running face
+    (SI; ``contact="unilateral"``, the reference of docs/bore.md, "The liner follows the
+    statics' contact state").
+
+    Attributes
+    ----------
+    displacement : numpy.ndarray (n_dof,)
+        u [m] from the installed circle, mass-orthogonal to the rotation about the bore's
+        axis, the axial translation and the two tilts (the held mean plane).
+    penetration : numpy.ndarray (rows,)
+        e_r · u less the bore's distortion at each liner row [m] (positive: into the liner).
+    line_load : numpy.ndarray (rows,)
+        k × the penetration where it presses, 0 elsewhere [N/m of bore]: a row's pressure
+        k/h_f × penetration times h_f (the rows' measure carries dz/h_f).
+    line_z : float
+        The contact load's mean axial position [m] from the centroid.
+    passes : int
+        Active-set solves; ``settled``: whether the last one's pressed set was its start.
+    """
+
+    displacement: np.ndarray
+    penetration: np.ndarray
+    line_load: np.ndarray
+    line_z: float
+    passes: int
+    settled: bool
+
+
+def _null_pins(mesh: SolidMesh) -> np.ndarray:
+    """Two DOFs that hold the rotation about the bore's axis and the axial translation (the
+    radial liner's null motions): the tangential and axial components of the section node
+    nearest the centroid at the arc's middle station."""
+    m = len(mesh.section_points)
+    station = int(np.argmin(np.abs(mesh.theta - 0.5 * mesh.arc_angle)))
+    node = station * m + int(np.argmin(np.hypot(*mesh.section_points.T)))
+    x, y = mesh.nodes[node, :2]
+    return np.array([3 * node + (0 if abs(y) > abs(x) else 1), 3 * node + 2])
+
+
+def unilateral_state(mesh: SolidMesh, K: sp.csr_matrix, M_node: sp.csr_matrix, rows,
+                     k: float, load: np.ndarray, gap: np.ndarray | None = None
+                     ) -> UnilateralState:
+    """u of K u + k Σ_pressed measure (e_r·u − g) B_rᵀ = ``load`` [N per DOF] (``K`` whole
+    [N/m], ``rows`` the running face's liner rows, ``k`` [N/m²] the liner's per unit length
+    over the face's height, ``gap`` g [m] the bore's radius over D/2 at each row, the
+    distortion; None: round): springs only where the face presses into the liner,
+    e_r·u > g (the face lies on D/2 in the installed circle). The ring's mean plane held as the
+    beam's statics hold it (mass-orthogonal to the rotation about the axis, the axial
+    translation and the two tilts, each with the in-plane translation that keeps the
+    contact load's mean line still): the groove's, where the liner holds the tilts only by
+    its pressed strip. Active sets from the whole face pressed (a semi-smooth Newton on the
+    convex energy: each pass one factorisation), until the pressed set repeats
+    (:data:`UNILATERAL_PASSES` at most); the radial liner's two null motions pinned
+    (:func:`_null_pins`) and the mean plane's four held by multipliers."""
+    from ringsuite.modal.factor import factorize
+    from ringsuite.modal.storage import lower_csc
+    from ringsuite.solid.modes import free_block
+
+    B, meas = rows.radial, rows.measure
+    gap = np.zeros(meas.size) if gap is None else np.asarray(gap, dtype=float)
+    pins = _null_pins(mesh)
+    keep = np.ones(mesh.n_dof, dtype=bool)
+    keep[pins] = False
+    face = rows.tips[0]
+    z = np.tile(face.interp @ mesh.section_points[:, 1], meas.size // face.weights.size)
     R = rigid_motions(mesh)
-    z_c = float((line.interp @ mesh.section_points[:, 1])[0])
+    null = R[:, [2, 5]]
+    M = sp.kron(M_node, sp.identity(3), format="csr")
+    pressed, seen, settled, passes, z_c = meas > 0.0, set(), False, 0, float(meas @ z / meas.sum())
+    while passes < UNILATERAL_PASSES:
+        passes += 1
+        Kt = (K + k * weighted_gram(B, meas * pressed)).tocsr()
+        f = load + k * (B.T @ (meas * pressed * gap))
+        solve, _, _ = factorize([lower_csc(free_block(sp.triu(Kt).tocsr(), keep), "upper")],
+                                "auto")
+        MN = M @ np.column_stack([R[:, 5], _mean_plane(mesh, z_c)])
+        Y = np.column_stack([solve(np.ascontiguousarray(c))
+                             for c in np.column_stack([f[keep], MN[keep]]).T])
+        y0, Y1 = Y[:, 0], Y[:, 1:]
+        K_pf = Kt[pins][:, keep]
+        A = np.block([[np.zeros((2, 2)), MN[pins] - K_pf @ Y1],
+                      [MN.T @ null, -MN[keep].T @ Y1]])
+        x = np.linalg.solve(A, np.r_[f[pins] - K_pf @ y0, -MN[keep].T @ y0])
+        u = null @ x[:2]
+        u[keep] += y0 - Y1 @ x[2:]
+        pen = B @ u - gap
+        now = (pen > 0.0) & (meas > 0.0)
+        q = np.where(now, k * pen, 0.0)
+        z_c = float((meas * q) @ z / (meas @ q))
+        if np.array_equal(now, pressed) or now.tobytes() in seen:
+            settled = bool(np.array_equal(now, pressed))
+            break
+        seen.add(pressed.tobytes())
+        pressed = now
+    q = np.where(pressed, k * pen, 0.0)
+    return UnilateralState(u, pen, q, float((meas * q) @ z / (meas @ q)), passes, settled)
+
+
+def _mean_plane(mesh: SolidMesh, z_c: float) -> np.ndarray:
+    """The axial translation and the tilts about X and Y, each tilt with the in-plane
+    translation that keeps the contact line (its mean axial position ``z_c`` [m]) still
+    (n_dof, 3)."""
+    R = rigid_motions(mesh)
     return np.column_stack([R[:, 2], R[:, 3] + z_c * R[:, 1], R[:, 4] - z_c * R[:, 0]])
 
 
@@ -227,8 +352,8 @@ def _installed_displacement(mesh, ring, ref, installed, M_node, K, face_rows, ti
     q = CubicSpline(s, installed.line_load)(mesh.radius * th)
     f = -(Br.T @ (w * q))
     if np.any(P):
-        Bt_r, _, wt = tip_r
-        f = f - Bt_r.T @ (wt * np.repeat(P, wt.size // 2))
+        Bt_r, wt, tip, _ = tip_r
+        f = f - Bt_r.T @ (wt * P[tip])
     if not mesh.closed:
         strain = fibre_eigenstrain(free_curvature(ring), ref.radius)
         f = f + eigenstrain_load(mesh, ring.material, strain)[0]
@@ -308,3 +433,32 @@ def solid_in_bore_modes(inst, installed, n_modes: int = 8, *, spec: MeshSpec | N
     kinetic = np.einsum("ki,ki->k", eig.shapes, (model.M @ eig.shapes.T).T)
     return modal_result(mesh, material, eig, shapes, kinetic,
                         "closed" if mesh.closed else "free-free", timings)
+
+
+def unlike_beam(inst, installed, contact: str, groove_stiffness: float,
+                stiffness: float | None = None, prestress: bool = True) -> tuple[str, ...]:
+    """What the solid's in-bore model on ``contact`` (``installed`` of ``inst``) has that
+    the beam's like-for-like one has not, one sentence each (empty: like for like). The
+    liner follows the beam's contact state on every contact (:func:`contact_state_at`);
+    what is left is the ring's tilts: without the groove the beam holds its mean plane
+    (``prestress``) or counts the tilts rigid (without it), where the solid's face pressed
+    over its height (or a crown's patch, without the pre-stress) holds them elastically
+    (docs/bore.md, "The liner follows the statics' contact state")."""
+    if contact == "unilateral":
+        return ("the solid rests on the liner in its own contact state (springs over the "
+                "face's height where it presses: the reference both models approximate), "
+                "not the beam's",)
+    if contact == "line" or groove_stiffness > 0.0 or (prestress and contact != "face"):
+        return ()
+    k = stiffness if stiffness is not None else installed.bore.contact_stiffness
+    m, ref = inst.mult, inst.ref
+    code, _ = contact_state_at(inst, installed, k, ref.angle(m.quad_s) - ref.theta_tip)
+    touching = np.interp(ref.angle(m.quad_s), installed.angle, installed.line_load) > 0.0
+    if not np.any((code == FLUSH) & touching):
+        return ()
+    held = "holds its mean plane" if prestress else "counts them rigid (no pre-stress)"
+    return (f"the solid's liner over the face's height (where it is flush) or the crown's "
+            f"patch holds the ring's tilts elastically, the beam (no groove) {held}: the "
+            "modes with a tilt's share pair poorly (MAC < 0.9) and differ by the tilts' "
+            "support" + ("; --solid-contact patch holds the mean plane as the beam"
+                         if prestress else ""),)
