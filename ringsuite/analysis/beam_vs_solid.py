@@ -298,6 +298,11 @@ class InBoreComparison:
         The groove's axial support [N/m²] (0: the mean plane held).
     prestress : bool
         Whether the pre-stress and the loads' stiffness are in both.
+    liner_load : str
+        The beam's liner load as the section twists (:func:`beam_liner_load`).
+    not_like_for_like : tuple of str
+        What differs between the two models beyond the beam's own error, one sentence
+        each (:func:`not_like_for_like`); empty where they are like for like.
     """
 
     pairs: ModePairs
@@ -306,6 +311,8 @@ class InBoreComparison:
     contact: str
     groove_stiffness: float
     prestress: bool
+    liner_load: str = ""
+    not_like_for_like: tuple[str, ...] = ()
 
 
 def beam_liner_load(contact: str, liner: str | None = None) -> str:
@@ -350,5 +357,25 @@ def compare_in_bore(ring: Ring, bore, n_modes: int, *, spec, groove_stiffness: f
     pairs = ModePairs(beam_hz=beam.frequencies_hz, beam_kinds=tuple(beam.kinds),
                       solid_index=best, solid_hz=solid.frequencies_hz[best], mac=best_mac,
                       mac_matrix=m, radius=float(inst.ref.radius), beam=beam, solid=solid)
+    differs = not_like_for_like(inst, state, contact, beam_liner, groove_stiffness,
+                                bore.contact_stiffness, prestress)
     return InBoreComparison(pairs, inst, state, contact, float(groove_stiffness),
-                            bool(prestress))
+                            bool(prestress), beam_liner, differs)
+
+
+def not_like_for_like(inst, installed, contact: str, liner: str, groove_stiffness: float,
+                      stiffness: float | None, prestress: bool) -> tuple[str, ...]:
+    """What differs between the beam's and the solid's in-bore models beyond the beam's
+    own error, one sentence each: a beam liner load ``liner`` that is not the solid
+    ``contact``'s like-for-like one, and what the solid's model has that the beam's has
+    not (:func:`ringsuite.bore.solid_modes.unlike_beam`). Printed by ``compare --in-bore``,
+    stored by the ``beam_vs_solid`` kind, shown by its report."""
+    from ringsuite.bore.solid_modes import unlike_beam
+
+    out = []
+    if liner != beam_liner_load(contact):
+        out.append(f"the beam's liner load {liner} beside the solid's {contact} contact (like "
+                   f"for like: {beam_liner_load(contact)}; the differences include the two "
+                   "liner models)")
+    return (*out, *unlike_beam(inst, installed, contact, groove_stiffness, stiffness,
+                               prestress))

@@ -75,8 +75,7 @@ def run_compare_in_bore(args: argparse.Namespace) -> int:
                                                       "--max-memory"))
     pairs, inst, state, solid = cmp.pairs, cmp.installation, cmp.installed, cmp.pairs.solid
     ring = inst.ring
-    differs = _not_like_for_like(cmp, contact, liner, groove, bore.contact_stiffness,
-                                 args.prestress)
+    differs = cmp.not_like_for_like
     settings = {"liner_stiffness_N_per_m2": bore.contact_stiffness,
                 "groove_stiffness_N_per_m2": groove, "prestress": args.prestress,
                 "solid_contact": contact, "liner_load": liner}
@@ -108,19 +107,3 @@ def run_compare_in_bore(args: argparse.Namespace) -> int:
     print(pairs.to_markdown())
     return 0
 
-
-def _not_like_for_like(cmp, contact: str, liner: str, groove: float,
-                       stiffness: float | None, prestress: bool) -> tuple[str, ...]:
-    """What differs between the two models beyond the beam's own error: a ``--liner-load``
-    that is not the solid contact's like-for-like one, and what the solid's model has that
-    the beam's has not (:func:`ringsuite.bore.solid_modes.unlike_beam`)."""
-    from ringsuite.analysis.beam_vs_solid import beam_liner_load
-    from ringsuite.bore.solid_modes import unlike_beam
-
-    out = []
-    if liner != beam_liner_load(contact):
-        out.append(f"the beam's liner load {liner} beside the solid's {contact} contact (like "
-                   f"for like: {beam_liner_load(contact)}; the differences include the two "
-                   "liner models)")
-    return (*out, *unlike_beam(cmp.installation, cmp.installed, contact, groove, stiffness,
-                               prestress))

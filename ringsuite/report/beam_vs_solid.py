@@ -14,7 +14,7 @@ def render_beam_vs_solid(store) -> Rendered:
     estimate of each (section, bc).
     """
     cases = store.cases_of_kind("beam_vs_solid")
-    summary, rows = [], []
+    summary, rows, notes = [], [], []
     for c in cases:
         t = c.result.tables["pairs"]
         col = {name: t[name] for name in t.columns}
@@ -24,6 +24,8 @@ def render_beam_vs_solid(store) -> Rendered:
         sec, bc = c.inputs["section"], c.inputs["bc"]
         if c.inputs.get("in_bore") is not None:
             bc = _in_bore_label(c.inputs)
+            notes += [f"* {sec}, {bc}: not like for like: {line}"
+                      for line in _not_like_for_like(c.result.attrs)]
         ds = np.asarray(col.get("difference_classical", np.full(d.size, np.nan)), float)
         i = int(np.argmax(np.abs(d)))
         j = int(np.nanargmax(np.abs(ds))) if np.isfinite(ds).any() else i
@@ -51,7 +53,17 @@ def render_beam_vs_solid(store) -> Rendered:
           + "\n\n"
           + markdown_table(["Section", "Ends", "Mode", "Plane", "beam (Hz)", "solid (Hz)",
                             "solid ±", "beam − solid", "classical", "MAC"], rows))
+    if notes:
+        md += ("\n\nWhere the two in-bore models differ beyond the beam's own error "
+               "(`compare --in-bore` prints the same lines):\n\n" + "\n".join(notes))
     return Rendered(md)
+
+
+def _not_like_for_like(attrs) -> list[str]:
+    """The case's stored sentences of what is not like for like (none in a store written
+    before the kind stored them: then nothing is claimed either way)."""
+    a = attrs.get("not_like_for_like")
+    return [line for line in str(a.value).split("\n") if line] if a is not None else []
 
 
 def _pct(x: float, fmt: str, tail: str = "") -> str:
@@ -71,8 +83,12 @@ def _in_bore_label(inputs) -> str:
     for key, name in (("contact_stiffness", "liner"), ("groove_stiffness", "groove")):
         if inputs.get(key):
             parts.append(f"{name} {float(inputs[key]):.3g} N/m^2")
-    if inputs.get("solid_contact") == "line":
-        parts.append("solid on the contact line")
+    contact = inputs.get("solid_contact")
+    if contact and contact != "face":
+        parts.append("solid on the contact line" if contact == "line"
+                     else f"solid contact {contact}")
+    if inputs.get("liner_load"):
+        parts.append(f"beam's liner load {inputs['liner_load']}")
     if inputs.get("prestress") is False:
         parts.append("no pre-stress")
     return ", ".join(parts)

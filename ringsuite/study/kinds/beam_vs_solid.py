@@ -169,7 +169,7 @@ def _pair_columns(pairs) -> list:
 def run_in_bore(params: dict) -> CaseResult:
     """The ring installed in the bore ``in_bore``: the beam's in-bore modes beside the 3D
     solid's on the rung ``mesh``, as ``compare --in-bore``."""
-    from ringsuite.analysis.beam_vs_solid import beam_liner_load, compare_in_bore
+    from ringsuite.analysis.beam_vs_solid import compare_in_bore
     from ringsuite.bore.bore import Bore, parse_distortion
     from ringsuite.bore.modes import liner_stiffness
     from ringsuite.ring import Ring
@@ -208,7 +208,8 @@ def run_in_bore(params: dict) -> CaseResult:
         "groove_stiffness": (float(groove), "N/m^2"),
         "gas_pressure": (float(bore.gas_pressure), "Pa"),
         "prestress": (int(bool(prestress)), "1"), "solid_contact": (contact, ""),
-        "liner_load": (beam_liner_load(contact, liner), ""),
+        "liner_load": (cmp.liner_load, ""),
+        "not_like_for_like": ("\n".join(cmp.not_like_for_like), ""),
         "tangential_force": (float(state.tangential_force), "N"),
         "p0": (float(state.p0), "Pa"), "largest_gap": (float(state.largest_gap), "m"),
         "contact_fraction": (float(np.mean(state.line_load > 0.0)), "1"),
@@ -260,6 +261,6 @@ register_case_kind(
              "worst_mode_classical", "free_shape", "kappa_min", "kappa_max",
              "free_gap_running_face", "bore_diameter", "liner_stiffness",
              "groove_stiffness", "gas_pressure", "prestress", "solid_contact", "liner_load",
-             "tangential_force", "p0", "largest_gap", "contact_fraction", *MATERIAL_OUTPUTS),
+             "not_like_for_like", "tangential_force", "p0", "largest_gap", "contact_fraction", *MATERIAL_OUTPUTS),
     doc="curved beam vs the 3D solid refined to a tolerance, modes paired by MAC "
         "(both with G = E/2(1+nu))")

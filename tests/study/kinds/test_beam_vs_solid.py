@@ -187,6 +187,9 @@ def test_the_bore_keys_run_what_compare_in_bore_runs(tmp_path_factory, capsys):
         assert res.attrs["tangential_force"].value == pytest.approx(
             cli["installed"]["tangential_force_N"], rel=1e-12)
         assert res.attrs["groove_stiffness"].unit == "N/m^2"
+        # what is not like for like, stored as the command prints it
+        stored = [ln for ln in str(res.attrs["not_like_for_like"].value).split("\n") if ln]
+        assert stored == cli["not_like_for_like"]
     gas = store.cases["gas-line"].result.attrs
     assert (gas["gas_pressure"].value, gas["gas_pressure"].unit) == (5e5, "Pa")
     assert gas["solid_contact"].value == "line"
@@ -202,6 +205,11 @@ def test_the_bore_keys_run_what_compare_in_bore_runs(tmp_path_factory, capsys):
     assert sum("in a 89 mm bore, gas 5 bar, groove 1e+10 N/m^2, solid on the contact "
                "line |" in r for r in rows) == 4
     assert not any("nan" in r for r in rows)
+    # the cold case's beam (central) is not the face contact's like-for-like liner load
+    # (patch): said under the tables, once, naming the case; the gas case is like for like
+    md = render_beam_vs_solid(store).markdown
+    notes = [ln for ln in md.splitlines() if "not like for like" in ln]
+    assert len(notes) == 1 and "central" in notes[0] and "liner load central" in notes[0]
 
 
 @pytest.mark.parametrize("lines, key, words", [
