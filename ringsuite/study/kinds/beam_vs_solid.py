@@ -261,6 +261,7 @@ register_case_kind(
              "worst_mode_classical", "free_shape", "kappa_min", "kappa_max",
              "free_gap_running_face", "bore_diameter", "liner_stiffness",
              "groove_stiffness", "gas_pressure", "prestress", "solid_contact", "liner_load",
-             "not_like_for_like", "tangential_force", "p0", "largest_gap", "contact_fraction", *MATERIAL_OUTPUTS),
+             "not_like_for_like", "tangential_force", "p0", "largest_gap", "contact_fraction",
+             *MATERIAL_OUTPUTS),
     doc="curved beam vs the 3D solid refined to a tolerance, modes paired by MAC "
         "(both with G = E/2(1+nu))")
