@@ -34,11 +34,13 @@ def add_solid_refinement_options(p: argparse.ArgumentParser, tol_note: str = "")
 def refinement_from_options(args: argparse.Namespace) -> tuple[float | None, int]:
     """``(tol, max_dof)`` of :func:`add_solid_refinement_options`: ``--max-dof`` without
     ``--tol`` is refused (it bounds the climb only)."""
-    from ringsuite.solid.refine import MAX_DOF
+    from ringsuite.solid.refine import MAX_DOF, check_tolerance
 
     if args.max_dof is not None and args.tol is None:
         raise RingsuiteError(f"--max-dof {args.max_dof} bounds the refinement --tol climbs; "
                              "give --tol too, or drop --max-dof")
+    if args.tol is not None:
+        check_tolerance(args.tol, "--tol")  # (below the floor: before any mesh or solve)
     return args.tol, MAX_DOF if args.max_dof is None else args.max_dof
 
 

@@ -63,15 +63,42 @@ def _status_bytes(key: str) -> float | None:
 
 def _address_space_left() -> float:
     """``RLIMIT_AS`` minus the mapped size (``VmSize``) [B]; infinite without a limit."""
+    limit = address_space_limit()
+    if not math.isfinite(limit):
+        return math.inf
+    return max(limit - (_status_bytes("VmSize") or 0.0), 0.0)
+
+
+def address_space_limit() -> float:
+    """The process's address-space limit (``RLIMIT_AS``: ``ulimit -v``) [B]; infinite
+    without one."""
     try:
         import resource
 
         limit = resource.getrlimit(resource.RLIMIT_AS)[0]
     except (ImportError, OSError, ValueError):
         return math.inf
-    if limit == resource.RLIM_INFINITY:
-        return math.inf
-    return max(float(limit) - (_status_bytes("VmSize") or 0.0), 0.0)
+    return math.inf if limit == resource.RLIM_INFINITY else float(limit)
+
+
+def check_address_space(what: str, nbytes: float, mapped: float = 0.0,
+                        advice: str = "") -> None:
+    """Refuse ``what`` (estimated peak ``nbytes`` resident [B]) when what it adds to the
+    resident size, plus ``mapped`` [B] of address space it maps without making it
+    resident, would pass the process's address-space limit: there an allocation fails
+    whatever the memory budget says, in NumPy as a traceback and in a native library
+    as an abort of the process (docs/resources.md, "Under an address-space limit")."""
+    limit = address_space_limit()
+    if not math.isfinite(limit):
+        return
+    now = _status_bytes("VmSize") or 0.0
+    need = now + max(nbytes - resident_bytes(), 0.0) + mapped
+    if need > limit:
+        raise MemoryBudgetError(
+            f"{what} would map about {format_bytes(need)} of address space, above this "
+            f"process's limit of {format_bytes(limit)} (ulimit -v; {format_bytes(now)} "
+            "mapped already; no memory budget lifts it): raise ulimit -v"
+            + (f", or {advice}" if advice else ""), need, limit)
 
 
 def resident_bytes() -> float:
@@ -131,22 +158,31 @@ class MemoryBudget:
     advice : str or None
         What the user changes to make a refused step fit (the command line's options);
         None: the library's own words for the step.
+    address_space : bool
+        Refuse too what would pass the process's address-space limit (``ulimit -v``),
+        whatever ``limit_bytes``; False for a plan that refuses nothing.
     """
 
     limit_bytes: float
     source: str = "the memory argument"
     advice: str | None = None
+    address_space: bool = True
 
-    def check(self, what: str, nbytes: float, change: str = "") -> None:
+    def check(self, what: str, nbytes: float, change: str = "", mapped: float = 0.0) -> None:
         """Raise :class:`MemoryBudgetError` when ``what``'s estimated peak ``nbytes`` [B]
-        exceeds the limit; ``change`` is the library's advice (``advice`` replaces it)."""
+        exceeds the limit, or when what it adds and ``mapped`` [B] (address space mapped
+        beyond the resident bytes, :func:`check_address_space`) pass the process's
+        address-space limit, whatever the budget; ``change`` is the library's advice
+        (``advice`` replaces it)."""
+        advice = self.advice if self.advice is not None else change
         if nbytes > self.limit_bytes:
-            advice = self.advice if self.advice is not None else change
             raise MemoryBudgetError(
                 f"{what} would need about {format_bytes(nbytes)}, above the memory budget of "
                 f"{format_bytes(self.limit_bytes)} ({self.source})" + (f": {advice}" if advice
                                                                        else ""),
                 nbytes, self.limit_bytes)
+        if self.address_space:
+            check_address_space(what, nbytes, mapped, advice)
 
 
 def default_budget() -> MemoryBudget:

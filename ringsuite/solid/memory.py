@@ -11,7 +11,11 @@ size at that point plus what the next steps add:
    along the arc, so its node graph is the Kronecker product of the section's and the
    arc's patterns and its size is known from those two small patterns: the nodes, the
    elements, K's upper triangle (9 entries per node pair off the diagonal, 6 on it) and
-   M_s (one per node pair). Nothing is allocated at the mesh's size before it.
+   M_s (one per node pair); for the direct solve also the factorisation's plan without
+   the factor's fill (the plan's terms in K's entries and the DOF: a lower bound of
+   step 2's), so that a mesh far above the budget is refused before the analysis of
+   step 2 runs (0.4-1.4 s on the presets ``finer``). Nothing is allocated at the mesh's
+   size before it.
 2. **The node graph's symbolic factorisation, before the assembly**
    (:func:`check_solid` too): the factor of K − σM has 3 × 3 blocks on the node
    graph's factor, so its entries are 9 f − 3 n for a node factor of f entries over n
@@ -132,27 +136,33 @@ def check_uniform_sweep(memory: MemoryBudget | None, ring, size: float,
         "alone)", resident_bytes() + SWEEP_BYTES_PER_DOF * n_dof, ADVICE)
 
 
+#: Address space a solve maps beyond the resident bytes it adds [B]: a fixed part and a
+#: share of its resident growth. rslab's import maps 1.09 GB and keeps 20 MB resident;
+#: from the plan's check on (rslab imported, the node graph analysed), VmPeak rose
+#: 0.1-1.8 GB in solves that added 4-1 565 MB resident (thread arenas, buffers reserved
+#: and partly touched), at most 0.60 GB above 1.2 x what they added (rectangle and L,
+#: direct and two-level, rungs 1-6 and the directions ladder's meshes; docs/resources.md,
+#: "Under an address-space limit"), rounded up.
+NATIVE_MAPPED_BYTES = 0.7e9
+NATIVE_MAPPED_PER_RESIDENT = 0.2
+RSLAB_IMPORT_MAPPED_BYTES = 1.1e9
+
+
+def native_mapped(added: float) -> float:
+    """The address space [B] a solve that adds ``added`` [B] resident maps beyond it
+    (:data:`NATIVE_MAPPED_BYTES`; rslab's import's too while it is not imported)."""
+    import sys
+
+    return (NATIVE_MAPPED_BYTES + NATIVE_MAPPED_PER_RESIDENT * max(added, 0.0)
+            + (RSLAB_IMPORT_MAPPED_BYTES if "rslab" not in sys.modules else 0.0))
+
+
 def _what(n_dof: int) -> str:
     return f"the 3D solid of {n_dof:,} DOF"
 
 
 #: The library's words for what makes a refused solid fit (a budget's advice replaces them).
 ADVICE = "a coarser mesh, fewer arc elements or a larger memory budget"
-
-
-def check_counts(memory: MemoryBudget | None, section_cells: np.ndarray, n_section: int,
-                 layers: np.ndarray, n_stations: int) -> tuple[sp.csr_matrix, sp.csr_matrix]:
-    """Step 1 (module docstring): refuse a sweep whose mesh and matrices alone exceed the
-    budget; returns the section and arc patterns (for step 2)."""
-    sec, arc = sweep_patterns(section_cells, n_section, layers, n_stations)
-    n_nodes = n_section * n_stations
-    n_el = len(section_cells) * len(layers)
-    nen = section_cells.shape[1] * layers.shape[1]
-    pairs = sec.nnz * arc.nnz
-    need = resident_bytes() + held_bytes(n_nodes, n_el, nen, pairs)
-    budget_or_default(memory).check(f"{_what(3 * n_nodes)} (its mesh, K and M alone)", need,
-                                    ADVICE)
-    return sec, arc
 
 
 def check_solid(memory: MemoryBudget | None, section_cells: np.ndarray, n_section: int,
@@ -173,7 +183,13 @@ def check_solid(memory: MemoryBudget | None, section_cells: np.ndarray, n_sectio
     held = held_bytes(n_nodes, n_el, section_cells.shape[1] * layers.shape[1],
                       sec.nnz * arc.nnz, k_share)
     budget = budget_or_default(memory)
-    budget.check(f"{_what(3 * n_nodes)} (its mesh, K and M alone)", resident + held, ADVICE)
+    if coarse is None:  # (the plan without its factor's entries: a lower bound of step 2's)
+        budget.check(f"{_what(3 * n_nodes)} (its mesh, K and M, and its factorisation "
+                     "before the factor's fill)",
+                     resident + held + factor_plan(sec, arc, n_modes, analyse=False)["heap_bytes"],
+                     ADVICE)
+    else:
+        budget.check(f"{_what(3 * n_nodes)} (its mesh, K and M alone)", resident + held, ADVICE)
     plan = (factor_plan(sec, arc, n_modes) if coarse is None
             else two_level_plan(sec, arc, coarse, n_modes, held))
     # (read again: what the analysis itself left resident counts too, e.g. 1.78 -> 1.84
@@ -181,26 +197,35 @@ def check_solid(memory: MemoryBudget | None, section_cells: np.ndarray, n_sectio
     need = max(resident, resident_bytes()) + held + plan["heap_bytes"]
     entries = plan["factor_entries"]
     note = f", {entries / 1e6:.3g}M factor entries" if entries else ""
-    budget.check(f"{_what(3 * n_nodes)} ({plan['factorization']}{note})", need, ADVICE)
-    return {**plan, "estimate_bytes": need}
+    budget.check(f"{_what(3 * n_nodes)} ({plan['factorization']}{note})", need, ADVICE,
+                 mapped=native_mapped(need - resident_bytes()))
+    return {**plan, "estimate_bytes": need, "held_bytes": held}
 
 
-def factor_plan(sec: sp.csr_matrix, arc: sp.csr_matrix, n_modes: int) -> dict:
+def factor_plan(sec: sp.csr_matrix, arc: sp.csr_matrix, n_modes: int,
+                analyse: bool = True) -> dict:
     """The factorisation planned for the solid of node patterns ``sec`` and ``arc``
     solved for ``n_modes`` modes: ``factorization`` (what ``"auto"`` takes),
     ``factor_entries`` (None: no symbolic analysis could run), ``heap_bytes`` (the
-    factorisation's and Lanczos's, beyond K − σM and M_s) [B]."""
+    factorisation's and Lanczos's, beyond K − σM and M_s) [B], ``heap_terms`` (its
+    parts), ``counts``. ``analyse=False``: the node graph's symbolic factorisation not
+    run, the factor counted empty (a lower bound of the plan, from the counts alone)."""
     n_nodes = sec.shape[0] * arc.shape[0]
     n = 3 * n_nodes
     k_entries, _ = matrix_entries(n_nodes, sec.nnz * arc.nnz)
     name = planned_factorization(n)
     entries = None
-    if n >= CHOLMOD_MIN_DOF:  # (below it SuperLU's dense bound needs no analysis)
+    if n >= CHOLMOD_MIN_DOF and not analyse:
+        entries = 0
+    elif n >= CHOLMOD_MIN_DOF:  # (below it SuperLU's dense bound needs no analysis)
         graph = sp.tril(sp.kron(arc, sec, format="csr")).tocsc()
         entries = block_factor_entries(graph, 3)
         del graph
-    heap = planned_heap(name, n, k_entries, entries) + lanczos_bytes(n, n_modes)
-    return {"factorization": name, "factor_entries": entries, "heap_bytes": heap}
+    terms = {"factorization": planned_heap(name, n, k_entries, entries),
+             "lanczos": lanczos_bytes(n, n_modes)}
+    return {"factorization": name, "factor_entries": entries,
+            "heap_bytes": sum(terms.values()), "heap_terms": terms,
+            "counts": {"dof": n, "lower_entries": k_entries}}
 
 
 #: The two-level solve's smoother: bytes per entry of a station block's factor and per
@@ -261,11 +286,14 @@ def two_level_plan(sec: sp.csr_matrix, arc: sp.csr_matrix, coarse: tuple,
     entries = block_factor_entries(sp.tril(sec).tocsc(), 3)
     per_block = SMOOTHER_BYTES_PER_BLOCK + (SMOOTHER_BYTES_PER_ENTRY * entries if entries
                                             else 8.0 * (3 * m) ** 2)
-    vectors = 8.0 * BLOCK_VECTOR_ARRAYS * n * (n_modes + GUARD) + 20.0 * EXACT_CHUNK
-    heap = (ASSEMBLY_SLACK * held + held_c + start["heap_bytes"] + PROLONGATION_BYTES_PER_DOF * n
-            + blocks * per_block + vectors)
+    terms = {"assembly_slack": ASSEMBLY_SLACK * held, "coarse_held": held_c,
+             "coarse_factor": start["heap_bytes"],
+             "prolongation": PROLONGATION_BYTES_PER_DOF * n, "smoother": blocks * per_block,
+             "block_vectors": 8.0 * BLOCK_VECTOR_ARRAYS * n * (n_modes + GUARD),
+             "exact_chunk": 20.0 * EXACT_CHUNK}
     return {"factorization": f"two-level, coarse {start['factorization']}",
-            "factor_entries": start["factor_entries"], "heap_bytes": heap}
+            "factor_entries": start["factor_entries"], "heap_bytes": sum(terms.values()),
+            "heap_terms": terms}
 
 
 class _Counted(Exception):
@@ -312,7 +340,7 @@ def plan_solid(ring, spec, bc: str = "free-free", n_modes: int = 8,
     cells, m, layers, n_st = mesh_size(ring, spec, bc, **mesh_options)
     coarse = (coarse_counts(ring, spec, cells, bc, **mesh_options)
               if eigensolver == "two-level" else None)
-    plan = check_solid(MemoryBudget(float("inf")), cells, m, layers, n_st,
+    plan = check_solid(MemoryBudget(float("inf"), address_space=False), cells, m, layers, n_st,
                        n_modes + rigid_body_count(bc), coarse,
                        swept_share(ring, bc, layers, eigensolver) if coarse else 1.0)
     return {**plan, "n_dof": 3 * m * n_st}
@@ -337,6 +365,30 @@ def check_rungs(memory: MemoryBudget | None, ring, specs, bc: str, n_modes: int,
         except MemoryBudgetError as exc:
             raise MemoryBudgetError(f"{_rungs_named(specs, spec)}: {exc}", exc.estimate_bytes,
                                     exc.limit_bytes) from None
+
+
+def last_rung_that_fits(memory: MemoryBudget | None, ring, spec, bc: str, n_modes: int,
+                        max_dof: int, max_level: int, eigensolver: str = "direct",
+                        **mesh_options) -> tuple:
+    """``(rung, why)``: the highest rung above ``spec`` (climbing as
+    :meth:`ringsuite.solid.ladder.Ladder.climb` does) that is planned within the budget
+    and ``max_dof`` (3 DOF a node, before a clamp), with this process's resident size
+    now, and why the one above it is not (words; "" at the top of the ladder). Nothing
+    is swept: each rung's plan is :func:`check_rungs`'s."""
+    from ringsuite.solid.mesh import rung_name
+
+    while True:
+        nxt = spec.refined()
+        if nxt == spec or (nxt.level and nxt.level > max_level):
+            return spec, ""
+        n_dof = mesh_dof(ring, nxt, bc, **mesh_options)
+        if n_dof > max_dof:
+            return spec, f"{rung_name(nxt)} has {n_dof:,} DOF, above max_dof {max_dof:,}"
+        try:
+            check_rungs(memory, ring, [nxt], bc, n_modes, eigensolver, **mesh_options)
+        except MemoryBudgetError as exc:
+            return spec, str(exc)
+        spec = nxt
 
 
 def _rungs_named(specs, refused) -> str:

@@ -35,19 +35,38 @@ from ringsuite.solid.estimates import (
     matched_frequencies,
 )
 from ringsuite.solid.ladder import DIRECTIONS_N_ARC, DirectionLadder, Ladder, next_rung_seconds
-from ringsuite.solid.memory import check_rungs, mesh_dof
-from ringsuite.solid.mesh import MESH_PRESETS, MeshSpec
+from ringsuite.solid.memory import check_rungs, last_rung_that_fits, mesh_dof
+from ringsuite.solid.mesh import MESH_PRESETS, MeshSpec, rung_name
 from ringsuite.solid.modes import check_bc, rigid_body_count, solid_modes
 
 __all__ = [
     "DIRECTIONS_N_ARC", "LADDERS", "MAX_DOF", "RATIO_MAX", "RATIO_MIN", "RUNG_ABOVE_FACTOR",
-    "ConvergedModes", "Rung", "converged_modes", "direction_estimates", "estimate_errors",
-    "matched_frequencies", "modes_with_error", "next_rung_seconds",
+    "TOL_FLOOR", "ConvergedModes", "Rung", "check_tolerance", "converged_modes",
+    "direction_estimates", "estimate_errors", "matched_frequencies", "modes_with_error",
+    "next_rung_seconds",
 ]
 
 
 #: Default largest problem :func:`converged_modes` will set up [free DOF].
 MAX_DOF = 400_000
+
+
+#: Smallest relative tolerance :func:`converged_modes` takes [-]: the frequencies of one
+#: rung are resolved no better than the eigen solve's round-off (the same rung factorised
+#: by rslab's LDLᵀ and by SuperLU: up to 2.5e-9 apart, the rectangle's rung 3, ten modes;
+#: docs/resources.md), so an estimate below it is no measure of the mesh's error and no
+#: mesh, in any budget, can be shown to meet a tolerance below it.
+TOL_FLOOR = 1e-9
+
+
+def check_tolerance(tol: float, name: str = "tol") -> None:
+    """Refuse a ``tol`` no mesh can meet (below :data:`TOL_FLOOR`), before any solve;
+    ``name`` is what the message calls it (the command line's ``--tol``)."""
+    if tol < TOL_FLOOR:
+        raise RingsuiteError(
+            f"{name} {tol:g} is below what any mesh can meet: the solid's frequencies are "
+            f"resolved to about 2.5e-9 (the eigen solve's round-off), so the smallest "
+            f"tolerance is {TOL_FLOOR:g}")
 
 
 #: The refinement ladders of :func:`converged_modes`.
@@ -194,6 +213,8 @@ def converged_modes(
     if tol is not None and not (isinstance(tol, (int, float)) and math.isfinite(tol)
                                 and tol > 0):
         raise RingsuiteError(f"tol must be a positive number, got {tol!r}")
+    if tol is not None:
+        check_tolerance(tol)
     unknown = set(options) - {"clamp_arc", "n_arc", "cell", "eigensolver", "memory"}
     if unknown:
         raise RingsuiteError(f"converged_modes got unknown option(s) {', '.join(sorted(unknown))}"
@@ -235,6 +256,13 @@ def converged_modes(
     check_rungs(options["memory"], ring, start, bc, n_modes + 2,
                 options.get("eigensolver", "direct"), **mesh_options)
     steps = Ladder(ring, bc, n_modes, options, progress, by_kind)
+    if tol is not None:  # where the budget and max_dof stop the climb, said before it
+        top, why = last_rung_that_fits(options["memory"], ring, spec, bc, n_modes + 2,
+                                       max_dof, max_level, options.get("eigensolver", "direct"),
+                                       **mesh_options)
+        steps.say(f"the ladder can climb to {rung_name(top)} "
+                  f"({mesh_dof(ring, top, bc, **mesh_options):,} DOF)"
+                  + (f"; above it {why}" if why else ", the top of the ladder"))
     for s in start:
         steps.solve(s, tol)
     reason, converged = "no tolerance", True

@@ -253,3 +253,70 @@ def test_the_l_section_s_fine_mesh_is_refused_at_1_gb_before_its_assembly(tmp_pa
                           text=True)
     assert proc.returncode == 2, proc.stderr
     assert float(proc.stdout.split()[-1]) < 0.6e9
+
+
+def test_a_tolerance_no_mesh_can_meet_is_refused_before_any_solve(capsys, monkeypatch):
+    """``--tol`` below the frequencies' round-off (solid.refine.TOL_FLOOR: two
+    factorisations of one rung differ by up to 2.5e-9) is refused at once, naming the
+    smallest tolerance, for fea and compare (fea climbed the ladder to the memory budget
+    before, minutes, and could end in a native abort under ``ulimit -v``)."""
+    import ringsuite.solid.refine as refine
+
+    with pytest.raises(RingsuiteError, match="tol 1e-10 is below"):
+        refine.converged_modes(None, tol=1e-10)  # (the library's, before the ring is read)
+    monkeypatch.setattr(refine, "converged_modes",
+                        lambda *a, **k: (_ for _ in ()).throw(AssertionError("climbed")))
+    for command, tol in (("fea", "1e-300"), ("compare", "1e-12")):
+        t0 = time.process_time()
+        assert main([command, *RING, "--tol", tol]) == 2
+        assert time.process_time() - t0 < 2.0
+        errors = [ln for ln in capsys.readouterr().err.splitlines() if ln.startswith("error:")]
+        assert len(errors) == 1, errors
+        for w in (f"--tol {float(tol):g}", "below what any mesh can meet", "1e-09"):
+            assert w in errors[0], (w, errors[0])
+
+
+def test_a_solve_past_the_address_space_limit_is_refused_not_aborted():
+    """Under ``ulimit -v`` (RLIMIT_AS 2.2 GB) with a memory budget far above it
+    (``--max-memory 20GB``), the L's rung 3 (1.8 GB resident, 4.0 GB mapped when solved,
+    docs/resources.md "Under an address-space limit") is refused at its plan, before the
+    assembly, with one error line naming the limit: before, NumPy's allocation traceback
+    (or an abort inside rslab, a native allocation failure)."""
+    import os
+    import resource
+    import subprocess
+    import sys
+
+    def limit():
+        resource.setrlimit(resource.RLIMIT_AS, (2_200_000_000, 2_200_000_000))
+
+    env = {**os.environ, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
+    argv = ["fea", "--section", "l_headland", "--radius", "44.5mm", "--gap", "12mm",
+            "--mesh", "fine", "--no-estimate", "--max-memory", "20GB", "--quiet"]
+    proc = subprocess.run([sys.executable, "-m", "ringsuite", *argv], env=env, text=True,
+                          capture_output=True, preexec_fn=limit, timeout=120)
+    assert proc.returncode == 2, proc.stderr[-2000:]
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error:"), proc.stderr[-2000:]
+    for w in ("3D solid of 71,955 DOF", "of address space", "ulimit -v", "--mesh"):
+        assert w in lines[0], (w, lines[0])
+
+
+def test_a_preset_far_above_the_budget_is_refused_before_its_factor_is_analysed(
+        monkeypatch, capsys):
+    """``fea --mesh finer --no-estimate --max-memory 300MB`` (half_keystone: 94,962 DOF,
+    a 2 GB plan) is refused from the mesh's counts alone (K's entries and the DOF in the
+    factorisation's plan, its fill left out), before the node graph's symbolic analysis
+    (1.4 s of a loaded machine's 3 s before)."""
+    import ringsuite.solid.memory as memory
+
+    monkeypatch.setattr(memory, "block_factor_entries",
+                        lambda *a, **k: (_ for _ in ()).throw(AssertionError("analysed")))
+    t0 = time.process_time()
+    assert main(["fea", "--section", "half_keystone", "--radius", "44.5mm", "--gap", "12mm",
+                 "--mesh", "finer", "--no-estimate", "--max-memory", "300MB"]) == 2
+    assert time.process_time() - t0 < 1.0
+    errors = [ln for ln in capsys.readouterr().err.splitlines() if ln.startswith("error:")]
+    assert len(errors) == 1, errors
+    for w in ("3D solid of 94,962 DOF", "above the memory budget of 300 MB", "--mesh"):
+        assert w in errors[0], (w, errors[0])
