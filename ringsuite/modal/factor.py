@@ -247,26 +247,27 @@ SUPERLU_BYTES_PER_ENTRY = 50.0
 
 
 #: rslab's (and CHOLMOD's) planned peak heap from counts [B], the larger of two phases,
-#: each fitted (least squares, relative) to the measured peak resident size (VmHWM) of 14
-#: solid solves (the rectangle's rungs 2-6, the L's 1-3, the keystone's and the paper
-#: section's 1-3; docs/resources.md), above what the process held before the assembly:
+#: above what the process holds when the plan is made (after the node graph's analysis):
 #:
 #: * the symbolic analysis of A (``rslab.analyze`` copies A's pattern with 64-bit indices
 #:   and METIS works on it): ``PLAN_ANALYSIS`` = (a, c): a·(entries of A's lower
-#:   triangle) + c; the peak of the rectangle's rungs 3-6, where K is dense for its fill
-#:   (45-59 B per entry measured);
+#:   triangle) + c; the peak of the rectangle's rungs 3-6, where K is dense for its fill;
 #: * the numeric factorisation and its Lanczos solves: ``PLAN_FACTOR`` = (f, b, d, c):
 #:   f·(factor entries) + b·(entries of A's lower triangle) + d·n + c, f held at 8 B (the
-#:   factor's values, a floor a fit on these rungs may not go below), the peak of the
-#:   sections with more fill;
+#:   factor's values, a floor no fit may go below), the peak of the sections with more
+#:   fill (the L, the triangulated sections).
 #:
-#: times :data:`PLAN_MARGIN`. The fits are within 0.78-1.14 of each phase; the whole
-#: solve's plan from the mesh 1.03-1.31 of its peak on those rungs (was 1.04-1.41 with one
-#: law fitted to rslab's ``memory_plan``, which counts the analysis it runs after as
-#: allocated again and leaves out its transient).
-PLAN_ANALYSIS = (48.0, 16e6)
-PLAN_FACTOR = (8.0, 25.5, 3000.0, 20e6)
-PLAN_MARGIN = 1.3
+#: Fitted together (a linear programme: the worst plan/peak as small as it can be with
+#: every plan at least 1.10 of its peak, the run-to-run spread of one solve's peak, 3-10 %)
+#: to the peaks (VmHWM) of 24 direct solves: the rectangle's rungs 2-6, the L's 1-3, the
+#: keystone's and the paper section's 1-3, the directions ladder's meshes (section order
+#: 2-5 on 4 arc elements), clamped-free rungs; the plan from the mesh 1.10-1.26 of each
+#: (was 1.12-1.47 with the law before, 1.3 x two phases fitted by least squares;
+#: docs/resources.md, "The plan's laws refitted"). :data:`PLAN_MARGIN` is 1: the margin is
+#: the fit's.
+PLAN_ANALYSIS = (57.6, 22.4e6)
+PLAN_FACTOR = (8.0, 32.7, 2480.0, 24.8e6)
+PLAN_MARGIN = 1.0
 
 
 def planned_factorization(n: int) -> str:

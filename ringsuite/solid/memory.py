@@ -137,13 +137,13 @@ def check_uniform_sweep(memory: MemoryBudget | None, ring, size: float,
 
 
 #: Address space a solve maps beyond the resident bytes it adds [B]: a fixed part and a
-#: share of its resident growth. rslab's import maps 1.09 GB and keeps 20 MB resident;
-#: from the plan's check on (rslab imported, the node graph analysed), VmPeak rose
-#: 0.1-1.8 GB in solves that added 4-1 565 MB resident (thread arenas, buffers reserved
-#: and partly touched), at most 0.60 GB above 1.2 x what they added (rectangle and L,
-#: direct and two-level, rungs 1-6 and the directions ladder's meshes; docs/resources.md,
-#: "Under an address-space limit"), rounded up.
-NATIVE_MAPPED_BYTES = 0.7e9
+#: share of its planned resident growth. rslab's import maps 1.09 GB and keeps 20 MB
+#: resident; from the plan's check on (rslab imported, the node graph analysed), VmPeak
+#: rose 0.03-1.8 GB in 40 solves planned to add 7-1 897 MB (thread arenas, buffers
+#: reserved and partly touched), at most 0.83 GB above 1.2 x their plan (rectangle, L,
+#: keystone, paper section; direct and two-level; rungs 1-6, the directions ladder's
+#: meshes, clamped-free; docs/resources.md, "Under an address-space limit"), rounded up.
+NATIVE_MAPPED_BYTES = 0.9e9
 NATIVE_MAPPED_PER_RESIDENT = 0.2
 RSLAB_IMPORT_MAPPED_BYTES = 1.1e9
 
@@ -236,9 +236,19 @@ SMOOTHER_BYTES_PER_BLOCK = 0.4e6
 
 #: The two-level iteration's block vectors: DOF-long arrays per column of the block
 #: (n_modes + GUARD columns, the null space's among them): X, M X, K X, the
-#: preconditioned residuals W, the step D, the basis [X, W, D] three times over (V, M V,
-#: K V) and the temporaries of the products (18 measured on the L's rung 3, rounded up).
-BLOCK_VECTOR_ARRAYS = 24
+#: preconditioned residuals W, the step D, the basis [X, W, D] and the temporaries of
+#: the products; with :data:`COARSE_KEPT_BYTES_PER_ENTRY` and :data:`TWO_LEVEL_FIXED_BYTES`
+#: fitted to the iteration's peak (:func:`two_level_plan`, docs/resources.md "The plan's
+#: laws refitted": 10.5, rounded up; 24 counted before, 18 measured on the L's rung 3 by a
+#: trace when the fine K was still assembled).
+BLOCK_VECTOR_ARRAYS = 11
+
+#: The coarse pencil's factor held through the iteration [B per factor entry] (its values
+#: and indices and rslab's supernodal layout: 17.5 fitted, >= the 8 B of the values).
+COARSE_KEPT_BYTES_PER_ENTRY = 17.5
+
+#: The iteration's fixed share [B] (the fit's constant, 6.3 MB, rounded up).
+TWO_LEVEL_FIXED_BYTES = 6.5e6
 
 #: What the assembly leaves resident beyond K, M and the mesh, as a share of them: its
 #: freed temporaries the allocator keeps (resident after the assembly over the arrays:
@@ -268,12 +278,14 @@ def two_level_plan(sec: sp.csr_matrix, arc: sp.csr_matrix, coarse: tuple,
     """What the two-level solve of the fine node patterns ``sec`` and ``arc`` holds beyond
     the fine mesh and its K and M, for ``n_modes`` modes (rigid ones included), with its
     coarse mesh ``coarse`` (:func:`mesh_size`'s counts) [B]: the coarse mesh, K and M
-    (:func:`held_bytes`), its pencil's factor and Lanczos start (:func:`factor_plan` on
-    its own patterns), the prolongation, the smoother's station-block factors (each
-    block's factor counted by the symbolic analysis of the section's node graph) and the
-    block vectors (:data:`BLOCK_VECTOR_ARRAYS`; the last step's long-double K columns,
-    ``EXACT_CHUNK`` entries of 16 B and their indices), and :data:`ASSEMBLY_SLACK` of
-    ``held`` (the fine mesh, K and M, :func:`held_bytes`). Same keys as
+    (:func:`held_bytes`) and the larger of its two phases, (1) the coarse pencil's
+    factorisation and Lanczos start (:func:`factor_plan` on its own patterns) and (2) the
+    iteration: the coarse factor kept (:data:`COARSE_KEPT_BYTES_PER_ENTRY`), the
+    prolongation, the smoother's station-block factors (each block's factor counted by
+    the symbolic analysis of the section's node graph), the block vectors
+    (:data:`BLOCK_VECTOR_ARRAYS`; the last step's long-double K columns, ``EXACT_CHUNK``
+    entries of 16 B and their indices), :data:`ASSEMBLY_SLACK` of ``held`` (the fine mesh,
+    K and M, :func:`held_bytes`) and :data:`TWO_LEVEL_FIXED_BYTES`. Same keys as
     :func:`factor_plan` (``factorization`` names the coarse pencil's)."""
     cells_c, m_c, layers_c, n_st_c = coarse
     sec_c, arc_c = sweep_patterns(cells_c, m_c, layers_c, n_st_c)
@@ -286,13 +298,16 @@ def two_level_plan(sec: sp.csr_matrix, arc: sp.csr_matrix, coarse: tuple,
     entries = block_factor_entries(sp.tril(sec).tocsc(), 3)
     per_block = SMOOTHER_BYTES_PER_BLOCK + (SMOOTHER_BYTES_PER_ENTRY * entries if entries
                                             else 8.0 * (3 * m) ** 2)
-    terms = {"assembly_slack": ASSEMBLY_SLACK * held, "coarse_held": held_c,
-             "coarse_factor": start["heap_bytes"],
-             "prolongation": PROLONGATION_BYTES_PER_DOF * n, "smoother": blocks * per_block,
-             "block_vectors": 8.0 * BLOCK_VECTOR_ARRAYS * n * (n_modes + GUARD),
-             "exact_chunk": 20.0 * EXACT_CHUNK}
+    iteration = {"assembly_slack": ASSEMBLY_SLACK * held,
+                 "coarse_kept": COARSE_KEPT_BYTES_PER_ENTRY * (start["factor_entries"] or 0),
+                 "prolongation": PROLONGATION_BYTES_PER_DOF * n, "smoother": blocks * per_block,
+                 "block_vectors": 8.0 * BLOCK_VECTOR_ARRAYS * n * (n_modes + GUARD),
+                 "exact_chunk": 20.0 * EXACT_CHUNK, "fixed": TWO_LEVEL_FIXED_BYTES}
+    terms = {"coarse_held": held_c, "coarse_factor": start["heap_bytes"],
+             "iteration": sum(iteration.values()), **iteration}
     return {"factorization": f"two-level, coarse {start['factorization']}",
-            "factor_entries": start["factor_entries"], "heap_bytes": sum(terms.values()),
+            "factor_entries": start["factor_entries"],
+            "heap_bytes": held_c + max(start["heap_bytes"], terms["iteration"]),
             "heap_terms": terms}
 
 

@@ -260,7 +260,7 @@ def converged_modes(
         top, why = last_rung_that_fits(options["memory"], ring, spec, bc, n_modes + 2,
                                        max_dof, max_level, options.get("eigensolver", "direct"),
                                        **mesh_options)
-        steps.say(f"the ladder can climb to {rung_name(top)} "
+        steps.say(f"the ladder can climb to about {rung_name(top)} "
                   f"({mesh_dof(ring, top, bc, **mesh_options):,} DOF)"
                   + (f"; above it {why}" if why else ", the top of the ladder"))
     for s in start:

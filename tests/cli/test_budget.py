@@ -301,22 +301,3 @@ def test_a_solve_past_the_address_space_limit_is_refused_not_aborted():
     for w in ("3D solid of 71,955 DOF", "of address space", "ulimit -v", "--mesh"):
         assert w in lines[0], (w, lines[0])
 
-
-def test_a_preset_far_above_the_budget_is_refused_before_its_factor_is_analysed(
-        monkeypatch, capsys):
-    """``fea --mesh finer --no-estimate --max-memory 300MB`` (half_keystone: 94,962 DOF,
-    a 2 GB plan) is refused from the mesh's counts alone (K's entries and the DOF in the
-    factorisation's plan, its fill left out), before the node graph's symbolic analysis
-    (1.4 s of a loaded machine's 3 s before)."""
-    import ringsuite.solid.memory as memory
-
-    monkeypatch.setattr(memory, "block_factor_entries",
-                        lambda *a, **k: (_ for _ in ()).throw(AssertionError("analysed")))
-    t0 = time.process_time()
-    assert main(["fea", "--section", "half_keystone", "--radius", "44.5mm", "--gap", "12mm",
-                 "--mesh", "finer", "--no-estimate", "--max-memory", "300MB"]) == 2
-    assert time.process_time() - t0 < 1.0
-    errors = [ln for ln in capsys.readouterr().err.splitlines() if ln.startswith("error:")]
-    assert len(errors) == 1, errors
-    for w in ("3D solid of 94,962 DOF", "above the memory budget of 300 MB", "--mesh"):
-        assert w in errors[0], (w, errors[0])

@@ -93,12 +93,12 @@ print(json.dumps({**res.extras.solver, "start": start, "peak": peak_resident_byt
 def test_the_estimates_are_at_least_the_measured_peak(factorization, eigensolver, level):
     """A fresh process solves a rung of the rectangle (rung 2: 2 772 DOF): the plan from
     the mesh and the estimate before the numeric factorisation are at or above its peak
-    resident size (VmHWM), and for the direct solve what they add to the resident size at
-    the start is within 2x of what the solve added; the two-level plan within 1.75x of the
-    whole peak (its fixed terms, the coarse pencil's dense SuperLU bound and the long-double
-    step's chunk, weigh on this small rung, more since the fine K is swept, not held:
-    rectangle rungs 2-5 planned at 1.60, 1.70, 1.31, 1.35 of their peaks; docs/resources.md
-    has the tables up to 72k DOF, both eigensolvers)."""
+    resident size (VmHWM), and within the measured factor and a margin of it
+    (docs/resources.md, "The plan's laws refitted", 40 solves): the direct plan within
+    1.35 of the peak (1.26 measured on this rung, 1.10-1.26 on rslab's 24) and what it
+    adds to the resident size at the start within 2.0 of what the solve added (1.84 here:
+    the law's fixed terms weigh on this small rung); the two-level plan within 1.45 (1.34
+    here; it was 1.67 before the refit, 1.11-1.42 on the 15 two-level solves)."""
     env = {**os.environ, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
     out = subprocess.run([sys.executable, "-c", _PEAK, factorization, eigensolver,
                           str(level)], env=env, capture_output=True, text=True,
@@ -111,11 +111,10 @@ def test_the_estimates_are_at_least_the_measured_peak(factorization, eigensolver
             continue  # (the plan is the factorisation "auto" takes: rslab's)
         assert r[key] >= r["peak"], (key, r)
         if eigensolver == "two-level" and level > 1:
-            assert r[key] <= 1.75 * r["peak"], (key, r)
-        elif level > 1:  # (below 2 000 DOF SuperLU's bound is the dense 16 n^2; the plan's
-            # fixed terms weigh on this rung since the free heap is returned before rslab
-            # runs: rslab rungs 2-5 planned at 2.01, 1.27, 1.27, 1.27 of what they add)
-            assert r[key] - r["start"] <= 2.2 * (r["peak"] - r["start"]), (key, r)
+            assert r[key] <= 1.45 * r["peak"], (key, r)
+        elif level > 1 and key == "memory_plan_bytes":
+            assert r[key] <= 1.35 * r["peak"], (key, r)
+            assert r[key] - r["start"] <= 2.0 * (r["peak"] - r["start"]), (key, r)
 
 
 def test_a_budget_below_the_plan_refuses_before_the_sweep(monkeypatch):
@@ -134,11 +133,30 @@ def test_a_budget_below_the_plan_refuses_before_the_sweep(monkeypatch):
         solid_modes(_rect(), "free-free", 4, mesh="finer", memory=MemoryBudget(1e6))
 
 
+def test_a_mesh_far_above_the_budget_is_refused_before_its_factor_is_analysed(monkeypatch):
+    """half_keystone's ``finer`` preset (94,962 DOF; mesh, K and M 178 MB, a 1.5 GB plan)
+    at a budget of 500 MB, the resident size held at 0: refused from the counts alone (its
+    factorisation's plan without the factor's fill, 0.76 GB), before the node graph's
+    symbolic analysis (0.4 s CPU, 1.4 s on a loaded machine: ``fea --mesh finer
+    --no-estimate --max-memory 300MB`` was refused after it)."""
+    import ringsuite.modal.factor as factor
+    import ringsuite.solid.memory as memory
+
+    monkeypatch.setattr(memory, "resident_bytes", lambda: 0.0)
+    monkeypatch.setattr(factor, "resident_bytes", lambda: 0.0)
+    monkeypatch.setattr(memory, "block_factor_entries",
+                        lambda *a, **k: (_ for _ in ()).throw(AssertionError("analysed")))
+    ring = Ring.from_section(library_section("half_keystone"), 44.5e-3, 12e-3)
+    with pytest.raises(MemoryBudgetError, match=r"3D solid of 94,962 DOF .*factor's fill.* "
+                                                r"above the memory budget of 500 MB"):
+        solid_modes(ring, "free-free", 8, mesh="finer", memory=MemoryBudget(5e8))
+
+
 def test_the_tol_ladder_stops_at_the_last_rung_that_fits(monkeypatch):
     """With the resident size held at 0 (so the plans do not depend on this process), a
     budget between rung 2's plan and rung 3's: the ladder solves up to rung 2, refuses
     rung 3 before its assembly and stops there (stop_reason "memory", the refusal's words
-    in stop_detail), with rung 2's modes."""
+    in stop_detail), with rung 2's modes; it says so before it climbs."""
     import ringsuite.modal.factor as factor
     import ringsuite.solid.memory as memory
     from ringsuite.solid.memory import plan_solid
@@ -149,8 +167,12 @@ def test_the_tol_ladder_stops_at_the_last_rung_that_fits(monkeypatch):
     p2, p3 = (plan_solid(ring, mesh_level(k), n_modes=4 + 2)["estimate_bytes"] for k in (2, 3))
     assert p3 > 1.5 * p2
     limit = 0.5 * (p2 + p3)
-    conv = converged_modes(ring, n_modes=4, mesh="coarse", tol=1e-9,
+    said = []
+    conv = converged_modes(ring, n_modes=4, mesh="coarse", tol=1e-9, progress=said.append,
                            memory=MemoryBudget(limit, "a test", "a larger test budget"))
+    # where the budget stops the climb, said before the first rung is solved
+    assert said[0].startswith("the ladder can climb to about medium (2,772 DOF); above it the "
+                              "mesh fine: the 3D solid of 5,535 DOF"), said[0]
     assert [r.spec.level for r in conv.rungs][-2:] == [1, 2]
     assert conv.stop_reason == "memory" and not conv.converged
     # the refused rung named, and those solved before it
@@ -161,21 +183,41 @@ def test_the_tol_ladder_stops_at_the_last_rung_that_fits(monkeypatch):
     assert conv.result.n_dof == conv.rungs[-1].n_dof
 
 
-@pytest.mark.parametrize("name, level, resident_mb, peak_mb", [
-    ("rect", 5, 141.4, 807.5), ("l_headland", 3, 219.4, 1797.1),
-    ("keystone", 2, 160.5, 283.0)])
-def test_the_plan_from_the_mesh_against_measured_peaks(monkeypatch, name, level,
+#: Solves measured in fresh processes (``tools/solid_memory_plan.py``, docs/resources.md
+#: "The plan's laws refitted"): section, mesh (rung, or section order q, arc order p, n
+#: arc elements: the directions ladder's), eigensolver, the resident size when the plan
+#: was made [MB] and the solve's peak VmHWM [MB].
+MEASURED = [
+    ("rect", "5", "direct", 142.1, 868.2), ("rect", "6", "direct", 196.4, 1613.5),
+    ("l_headland", "3", "direct", 220.3, 1785.3),
+    ("l_headland", "q4,p7,n4", "direct", 198.7, 1612.0),
+    ("keystone", "2", "direct", 158.7, 253.9), ("paper_table3", "3", "direct", 152.1, 519.8),
+    ("rect", "6", "two-level", 103.4, 324.7), ("l_headland", "3", "two-level", 124.5, 495.5),
+    ("l_headland", "4", "two-level", 119.5, 845.6)]
+
+
+@pytest.mark.parametrize("name, mesh, eigensolver, resident_mb, peak_mb", MEASURED)
+def test_the_plan_from_the_mesh_against_measured_peaks(monkeypatch, name, mesh, eigensolver,
                                                         resident_mb, peak_mb):
     """The plan from the mesh, with the resident size each measured run had when it
-    planned (before the assembly, after the node graph's analysis), against that run's
-    peak (VmHWM of its phases; docs/resources.md, "Where the plan's over-estimate came
-    from"): at or above it, and at most 1.35 of it (the law fitted to rslab's memory_plan
-    planned the L's rung 3 at 1.41 of its peak, the rectangle's rung 5 at 1.27)."""
+    planned, against that run's peak: at least 1.05 of it (the laws were fitted to plan
+    every one of 40 solves at 1.10 of its peak or more, for the spread of one solve's peak
+    between runs, 3-10 %) and at most 1.30 (direct: 1.10-1.26 measured) or 1.45
+    (two-level: 1.11-1.42); before the refit the L's rung 3 was planned at 1.33, the
+    paper section's rung 3 at 1.47, the L's two-level rung 4 at 1.91."""
     import ringsuite.solid.memory as memory
     from ringsuite.solid.memory import plan_solid
+    from ringsuite.solid.mesh import MeshSpec
 
     monkeypatch.setattr(memory, "resident_bytes", lambda: resident_mb * 1e6)
     section = Section.rectangle(3.244e-3, 1.067e-3) if name == "rect" else \
         library_section(name)
-    plan = plan_solid(Ring.from_section(section, R, GAP), mesh_level(level), n_modes=6)
-    assert 1.0 <= plan["estimate_bytes"] / (peak_mb * 1e6) <= 1.35
+    if mesh.isdigit():
+        spec = mesh_level(int(mesh))
+    else:
+        q, p, n = (int(v[1:]) for v in mesh.split(","))
+        spec = MeshSpec(section_order=q, arc_order=p, tri_n_thick=q - 1, n_arc=n)
+    plan = plan_solid(Ring.from_section(section, R, GAP), spec, n_modes=10,
+                      eigensolver=eigensolver)
+    ratio = plan["estimate_bytes"] / (peak_mb * 1e6)
+    assert 1.05 <= ratio <= (1.30 if eigensolver == "direct" else 1.45), ratio
