@@ -270,6 +270,30 @@ PLAN_FACTOR = (8.0, 32.7, 2480.0, 24.8e6)
 PLAN_MARGIN = 1.0
 
 
+#: Address space a native (rslab, CHOLMOD) solve maps beyond the resident bytes it adds
+#: [B]: a fixed part and a share of its planned resident growth. rslab's import maps
+#: 1.09 GB and keeps 20 MB resident; from the solid's plan on (rslab imported, the node
+#: graph analysed), VmPeak rose 0.03-1.8 GB in 40 solves planned to add 7-1 897 MB
+#: (thread arenas, buffers reserved and partly touched), at most 0.83 GB above 1.2 x
+#: their plan (rectangle, L, keystone, paper section; direct and two-level; rungs 1-6,
+#: the directions ladder's meshes, clamped-free; docs/resources.md, "Under an
+#: address-space limit"), rounded up.
+NATIVE_MAPPED_BYTES = 0.9e9
+NATIVE_MAPPED_PER_RESIDENT = 0.2
+RSLAB_IMPORT_MAPPED_BYTES = 1.1e9
+
+
+def native_mapped(added: float) -> float:
+    """The address space [B] a native solve that adds ``added`` [B] resident maps beyond
+    it (:data:`NATIVE_MAPPED_BYTES`; rslab's import's too while it is not imported), for
+    :func:`ringsuite.resources.memory.check_address_space`."""
+    import sys
+
+    return (NATIVE_MAPPED_BYTES + NATIVE_MAPPED_PER_RESIDENT * max(added, 0.0)
+            + (RSLAB_IMPORT_MAPPED_BYTES if "rslab" not in sys.modules else 0.0))
+
+
+
 def planned_factorization(n: int) -> str:
     """The factorisation ``"auto"`` takes for a matrix of ``n`` DOF in this process."""
     if n < CHOLMOD_MIN_DOF or _cholmod_fork_unsafe():
@@ -371,12 +395,15 @@ def factorize(held: list, factorization: str, memory: MemoryBudget | None = None
     """
     budget = budget_or_default(memory)
 
-    def check(what: str, heap: float) -> None:
-        estimate = resident_bytes() + heap + workspace_bytes + ESTIMATE_SLACK
+    def check(what: str, heap: float, native: bool = True) -> None:
+        # (native: rslab's or CHOLMOD's, which map more than they make resident)
+        added = heap + workspace_bytes + ESTIMATE_SLACK
+        estimate = resident_bytes() + added
         if report is not None:   # (the largest of the checks: the analysis's, the factor's)
             report["memory_estimate_bytes"] = max(estimate,
                                                   report.get("memory_estimate_bytes", 0.0))
-        budget.check(what, estimate, "a coarser mesh (fewer DOF)")
+        budget.check(what, estimate, "a coarser mesh (fewer DOF)",
+                     mapped=native_mapped(added) if native else 0.0)
 
     perm = None
     if factorization == "auto" and (held[0].shape[0] < CHOLMOD_MIN_DOF
@@ -394,7 +421,7 @@ def factorize(held: list, factorization: str, memory: MemoryBudget | None = None
             solve, entries = done
             return (solve if perm is None else _permuted_solve(solve, perm)), "ldlt", entries
     heap, how = _lu_bound(held[0])
-    check(f"SuperLU's LU of {held[0].shape[0]:,} DOF (bound from {how})", heap)
+    check(f"SuperLU's LU of {held[0].shape[0]:,} DOF (bound from {how})", heap, native=False)
     full = full_from_lower(held.pop())  # SuperLU's LU reads the whole matrix
     lu = spla.splu(full)
     del full

@@ -44,6 +44,7 @@ from ringsuite.modal.block import EXACT_CHUNK, GUARD
 from ringsuite.modal.factor import (
     CHOLMOD_MIN_DOF,
     block_factor_entries,
+    native_mapped,
     planned_factorization,
     planned_heap,
 )
@@ -134,27 +135,6 @@ def check_uniform_sweep(memory: MemoryBudget | None, ring, size: float,
     budget_or_default(memory).check(
         f"the 3D solid of about {n_dof:,} DOF (element size {size:.3g} m; its mesh, K and M "
         "alone)", resident_bytes() + SWEEP_BYTES_PER_DOF * n_dof, ADVICE)
-
-
-#: Address space a solve maps beyond the resident bytes it adds [B]: a fixed part and a
-#: share of its planned resident growth. rslab's import maps 1.09 GB and keeps 20 MB
-#: resident; from the plan's check on (rslab imported, the node graph analysed), VmPeak
-#: rose 0.03-1.8 GB in 40 solves planned to add 7-1 897 MB (thread arenas, buffers
-#: reserved and partly touched), at most 0.83 GB above 1.2 x their plan (rectangle, L,
-#: keystone, paper section; direct and two-level; rungs 1-6, the directions ladder's
-#: meshes, clamped-free; docs/resources.md, "Under an address-space limit"), rounded up.
-NATIVE_MAPPED_BYTES = 0.9e9
-NATIVE_MAPPED_PER_RESIDENT = 0.2
-RSLAB_IMPORT_MAPPED_BYTES = 1.1e9
-
-
-def native_mapped(added: float) -> float:
-    """The address space [B] a solve that adds ``added`` [B] resident maps beyond it
-    (:data:`NATIVE_MAPPED_BYTES`; rslab's import's too while it is not imported)."""
-    import sys
-
-    return (NATIVE_MAPPED_BYTES + NATIVE_MAPPED_PER_RESIDENT * max(added, 0.0)
-            + (RSLAB_IMPORT_MAPPED_BYTES if "rslab" not in sys.modules else 0.0))
 
 
 def _what(n_dof: int) -> str:
