@@ -283,13 +283,17 @@ NATIVE_MAPPED_PER_RESIDENT = 0.2
 RSLAB_IMPORT_MAPPED_BYTES = 1.1e9
 
 
-def native_mapped(added: float) -> float:
+def native_mapped(added: float, whole_solve: bool = True) -> float:
     """The address space [B] a native solve that adds ``added`` [B] resident maps beyond
-    it (:data:`NATIVE_MAPPED_BYTES`; rslab's import's too while it is not imported), for
-    :func:`ringsuite.resources.memory.check_address_space`."""
+    it, for :func:`ringsuite.resources.memory.check_address_space`: the share
+    :data:`NATIVE_MAPPED_PER_RESIDENT`, rslab's import's while it is not imported, and
+    for a whole solve planned before it starts (``whole_solve``: the solid's plan from its
+    mesh) :data:`NATIVE_MAPPED_BYTES`; a step inside a solve (:func:`factorize`'s checks)
+    finds most of that mapped already, in the size it starts from."""
     import sys
 
-    return (NATIVE_MAPPED_BYTES + NATIVE_MAPPED_PER_RESIDENT * max(added, 0.0)
+    return ((NATIVE_MAPPED_BYTES if whole_solve else 0.0)
+            + NATIVE_MAPPED_PER_RESIDENT * max(added, 0.0)
             + (RSLAB_IMPORT_MAPPED_BYTES if "rslab" not in sys.modules else 0.0))
 
 
@@ -403,7 +407,7 @@ def factorize(held: list, factorization: str, memory: MemoryBudget | None = None
             report["memory_estimate_bytes"] = max(estimate,
                                                   report.get("memory_estimate_bytes", 0.0))
         budget.check(what, estimate, "a coarser mesh (fewer DOF)",
-                     mapped=native_mapped(added) if native else 0.0)
+                     mapped=native_mapped(added, whole_solve=False) if native else 0.0)
 
     perm = None
     if factorization == "auto" and (held[0].shape[0] < CHOLMOD_MIN_DOF
