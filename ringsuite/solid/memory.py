@@ -164,12 +164,12 @@ def check_solid(memory: MemoryBudget | None, section_cells: np.ndarray, n_sectio
                       sec.nnz * arc.nnz, k_share)
     budget = budget_or_default(memory)
     if coarse is None:  # (the plan without its factor's entries: a lower bound of step 2's)
+        lower = resident + held + factor_plan(sec, arc, n_modes, analyse=False)["heap_bytes"]
         budget.check(f"{_what(3 * n_nodes)} (its mesh, K and M, and its factorisation "
-                     "before the factor's fill)",
-                     resident + held + factor_plan(sec, arc, n_modes, analyse=False)["heap_bytes"],
-                     ADVICE)
+                     "before the factor's fill)", lower, ADVICE)
     else:
-        budget.check(f"{_what(3 * n_nodes)} (its mesh, K and M alone)", resident + held, ADVICE)
+        lower = resident + held
+        budget.check(f"{_what(3 * n_nodes)} (its mesh, K and M alone)", lower, ADVICE)
     plan = (factor_plan(sec, arc, n_modes) if coarse is None
             else two_level_plan(sec, arc, coarse, n_modes, held))
     # (read again: what the analysis itself left resident counts too, e.g. 1.78 -> 1.84
@@ -360,30 +360,6 @@ def check_rungs(memory: MemoryBudget | None, ring, specs, bc: str, n_modes: int,
         except MemoryBudgetError as exc:
             raise MemoryBudgetError(f"{_rungs_named(specs, spec)}: {exc}", exc.estimate_bytes,
                                     exc.limit_bytes) from None
-
-
-def last_rung_that_fits(memory: MemoryBudget | None, ring, spec, bc: str, n_modes: int,
-                        max_dof: int, max_level: int, eigensolver: str = "direct",
-                        **mesh_options) -> tuple:
-    """``(rung, why)``: the highest rung above ``spec`` (climbing as
-    :meth:`ringsuite.solid.ladder.Ladder.climb` does) that is planned within the budget
-    and ``max_dof`` (3 DOF a node, before a clamp), with this process's resident size
-    now, and why the one above it is not (words; "" at the top of the ladder). Nothing
-    is swept: each rung's plan is :func:`check_rungs`'s."""
-    from ringsuite.solid.mesh import rung_name
-
-    while True:
-        nxt = spec.refined()
-        if nxt == spec or (nxt.level and nxt.level > max_level):
-            return spec, ""
-        n_dof = mesh_dof(ring, nxt, bc, **mesh_options)
-        if n_dof > max_dof:
-            return spec, f"{rung_name(nxt)} has {n_dof:,} DOF, above max_dof {max_dof:,}"
-        try:
-            check_rungs(memory, ring, [nxt], bc, n_modes, eigensolver, **mesh_options)
-        except MemoryBudgetError as exc:
-            return spec, str(exc)
-        spec = nxt
 
 
 def _rungs_named(specs, refused) -> str:

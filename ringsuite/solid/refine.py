@@ -35,8 +35,8 @@ from ringsuite.solid.estimates import (
     matched_frequencies,
 )
 from ringsuite.solid.ladder import DIRECTIONS_N_ARC, DirectionLadder, Ladder, next_rung_seconds
-from ringsuite.solid.memory import check_rungs, last_rung_that_fits, mesh_dof
-from ringsuite.solid.mesh import MESH_PRESETS, MeshSpec, rung_name
+from ringsuite.solid.memory import check_rungs, mesh_dof
+from ringsuite.solid.mesh import MESH_PRESETS, MeshSpec
 from ringsuite.solid.modes import check_bc, rigid_body_count, solid_modes
 
 __all__ = [
@@ -256,13 +256,6 @@ def converged_modes(
     check_rungs(options["memory"], ring, start, bc, n_modes + 2,
                 options.get("eigensolver", "direct"), **mesh_options)
     steps = Ladder(ring, bc, n_modes, options, progress, by_kind)
-    if tol is not None:  # where the budget and max_dof stop the climb, said before it
-        top, why = last_rung_that_fits(options["memory"], ring, spec, bc, n_modes + 2,
-                                       max_dof, max_level, options.get("eigensolver", "direct"),
-                                       **mesh_options)
-        steps.say(f"the ladder can climb to about {rung_name(top)} "
-                  f"({mesh_dof(ring, top, bc, **mesh_options):,} DOF)"
-                  + (f"; above it {why}" if why else ", the top of the ladder"))
     for s in start:
         steps.solve(s, tol)
     reason, converged = "no tolerance", True

@@ -156,7 +156,7 @@ def test_the_tol_ladder_stops_at_the_last_rung_that_fits(monkeypatch):
     """With the resident size held at 0 (so the plans do not depend on this process), a
     budget between rung 2's plan and rung 3's: the ladder solves up to rung 2, refuses
     rung 3 before its assembly and stops there (stop_reason "memory", the refusal's words
-    in stop_detail), with rung 2's modes; it says so before it climbs."""
+    in stop_detail), with rung 2's modes."""
     import ringsuite.modal.factor as factor
     import ringsuite.solid.memory as memory
     from ringsuite.solid.memory import plan_solid
@@ -167,12 +167,8 @@ def test_the_tol_ladder_stops_at_the_last_rung_that_fits(monkeypatch):
     p2, p3 = (plan_solid(ring, mesh_level(k), n_modes=4 + 2)["estimate_bytes"] for k in (2, 3))
     assert p3 > 1.5 * p2
     limit = 0.5 * (p2 + p3)
-    said = []
-    conv = converged_modes(ring, n_modes=4, mesh="coarse", tol=1e-9, progress=said.append,
+    conv = converged_modes(ring, n_modes=4, mesh="coarse", tol=1e-9,
                            memory=MemoryBudget(limit, "a test", "a larger test budget"))
-    # where the budget stops the climb, said before the first rung is solved
-    assert said[0].startswith("the ladder can climb to about medium (2,772 DOF); above it the "
-                              "mesh fine: the 3D solid of 5,535 DOF"), said[0]
     assert [r.spec.level for r in conv.rungs][-2:] == [1, 2]
     assert conv.stop_reason == "memory" and not conv.converged
     # the refused rung named, and those solved before it
