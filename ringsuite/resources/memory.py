@@ -12,7 +12,11 @@ from ``--max-memory`` (:mod:`ringsuite.cli.budget`) with its options' names as a
 
 An estimate is of the whole process's peak: its resident size now
 (:func:`resident_bytes`) plus what the step will add, so that what is already held (the
-interpreter, earlier results, the matrices alive) counts once and only once.
+interpreter, earlier results, the matrices alive) counts once and only once. Under an
+address-space limit (``ulimit -v``) a step is refused too when what it adds, and what it
+maps without making it resident (a native library's reservations), would pass the limit,
+whatever the budget (:func:`check_address_space`): there an allocation fails, and in
+native code it aborts the process.
 docs/resources.md measures the estimates against the peaks.
 """
 

@@ -22,7 +22,9 @@ size at that point plus what the next steps add:
    nodes (equal to the DOF-level analysis's count on the rectangle's rungs and the L's
    rungs 2–3, within 5 % elsewhere, measured: docs/resources.md), for a ninth of the
    analysis's work (20–40 ms against 0.5–1.6 s on the L). The factorisation's peak heap is
-   then :func:`ringsuite.modal.factor.planned_heap` of those entries.
+   then :func:`ringsuite.modal.factor.planned_heap` of those entries; the estimate is also
+   checked against the process's address-space limit with what rslab maps beyond it
+   (:func:`ringsuite.modal.factor.native_mapped`).
 3. **Before the numeric factorisation**, in :func:`ringsuite.modal.factor.factorize`, on
    the assembled K − σM: rslab's own ``memory_plan`` (exact), or SuperLU's bound.
 
