@@ -21,11 +21,12 @@ from ringsuite.ring import Ring
 def add_solid_refinement_options(p: argparse.ArgumentParser, tol_note: str = "") -> None:
     """``--tol`` and ``--max-dof``: climb the solid's preset ladder to a tolerance (``fea``,
     ``compare``; :func:`ringsuite.solid.refine.converged_modes`)."""
-    from ringsuite.solid.refine import MAX_DOF
+    from ringsuite.solid.refine import MAX_DOF, TOL_FLOOR
 
     p.add_argument("--tol", type=fraction, default=None,
                    help="refine the solid (climb the preset ladder) until every frequency's "
-                        f"relative error estimate is below TOL, in (0, 1), e.g. 5e-4{tol_note}")
+                        f"relative error estimate is below TOL, in [{TOL_FLOOR:g}, 1) (below, "
+                        f"the frequencies' round-off), e.g. 5e-4{tol_note}")
     p.add_argument("--max-dof", type=positive_int, default=None,
                    help=f"largest solid mesh --tol may solve (free DOF, default {MAX_DOF}; "
                         "needs --tol)")
