@@ -11,14 +11,20 @@ size at that point plus what the next steps add:
    along the arc, so its node graph is the Kronecker product of the section's and the
    arc's patterns and its size is known from those two small patterns: the nodes, the
    elements, K's upper triangle (9 entries per node pair off the diagonal, 6 on it) and
-   M_s (one per node pair). Nothing is allocated at the mesh's size before it.
+   M_s (one per node pair); for the direct solve also the factorisation's plan without
+   the factor's fill (the plan's terms in K's entries and the DOF: a lower bound of
+   step 2's), so that a mesh far above the budget is refused before the analysis of
+   step 2 runs (0.4-1.4 s on the presets ``finer``). Nothing is allocated at the mesh's
+   size before it.
 2. **The node graph's symbolic factorisation, before the assembly**
    (:func:`check_solid` too): the factor of K − σM has 3 × 3 blocks on the node
    graph's factor, so its entries are 9 f − 3 n for a node factor of f entries over n
    nodes (equal to the DOF-level analysis's count on the rectangle's rungs and the L's
    rungs 2–3, within 5 % elsewhere, measured: docs/resources.md), for a ninth of the
    analysis's work (20–40 ms against 0.5–1.6 s on the L). The factorisation's peak heap is
-   then :func:`ringsuite.modal.factor.planned_heap` of those entries.
+   then :func:`ringsuite.modal.factor.planned_heap` of those entries; the estimate is also
+   checked against the process's address-space limit with what rslab maps beyond it
+   (:func:`ringsuite.modal.factor.native_mapped`).
 3. **Before the numeric factorisation**, in :func:`ringsuite.modal.factor.factorize`, on
    the assembled K − σM: rslab's own ``memory_plan`` (exact), or SuperLU's bound.
 
@@ -40,6 +46,7 @@ from ringsuite.modal.block import EXACT_CHUNK, GUARD
 from ringsuite.modal.factor import (
     CHOLMOD_MIN_DOF,
     block_factor_entries,
+    native_mapped,
     planned_factorization,
     planned_heap,
 )
@@ -140,21 +147,6 @@ def _what(n_dof: int) -> str:
 ADVICE = "a coarser mesh, fewer arc elements or a larger memory budget"
 
 
-def check_counts(memory: MemoryBudget | None, section_cells: np.ndarray, n_section: int,
-                 layers: np.ndarray, n_stations: int) -> tuple[sp.csr_matrix, sp.csr_matrix]:
-    """Step 1 (module docstring): refuse a sweep whose mesh and matrices alone exceed the
-    budget; returns the section and arc patterns (for step 2)."""
-    sec, arc = sweep_patterns(section_cells, n_section, layers, n_stations)
-    n_nodes = n_section * n_stations
-    n_el = len(section_cells) * len(layers)
-    nen = section_cells.shape[1] * layers.shape[1]
-    pairs = sec.nnz * arc.nnz
-    need = resident_bytes() + held_bytes(n_nodes, n_el, nen, pairs)
-    budget_or_default(memory).check(f"{_what(3 * n_nodes)} (its mesh, K and M alone)", need,
-                                    ADVICE)
-    return sec, arc
-
-
 def check_solid(memory: MemoryBudget | None, section_cells: np.ndarray, n_section: int,
                 layers: np.ndarray, n_stations: int, n_modes: int,
                 coarse: tuple | None = None, k_share: float = 1.0) -> dict:
@@ -173,7 +165,13 @@ def check_solid(memory: MemoryBudget | None, section_cells: np.ndarray, n_sectio
     held = held_bytes(n_nodes, n_el, section_cells.shape[1] * layers.shape[1],
                       sec.nnz * arc.nnz, k_share)
     budget = budget_or_default(memory)
-    budget.check(f"{_what(3 * n_nodes)} (its mesh, K and M alone)", resident + held, ADVICE)
+    if coarse is None:  # (the plan without its factor's entries: a lower bound of step 2's)
+        lower = resident + held + factor_plan(sec, arc, n_modes, analyse=False)["heap_bytes"]
+        budget.check(f"{_what(3 * n_nodes)} (its mesh, K and M, and its factorisation "
+                     "before the factor's fill)", lower, ADVICE)
+    else:
+        lower = resident + held
+        budget.check(f"{_what(3 * n_nodes)} (its mesh, K and M alone)", lower, ADVICE)
     plan = (factor_plan(sec, arc, n_modes) if coarse is None
             else two_level_plan(sec, arc, coarse, n_modes, held))
     # (read again: what the analysis itself left resident counts too, e.g. 1.78 -> 1.84
@@ -181,26 +179,35 @@ def check_solid(memory: MemoryBudget | None, section_cells: np.ndarray, n_sectio
     need = max(resident, resident_bytes()) + held + plan["heap_bytes"]
     entries = plan["factor_entries"]
     note = f", {entries / 1e6:.3g}M factor entries" if entries else ""
-    budget.check(f"{_what(3 * n_nodes)} ({plan['factorization']}{note})", need, ADVICE)
-    return {**plan, "estimate_bytes": need}
+    budget.check(f"{_what(3 * n_nodes)} ({plan['factorization']}{note})", need, ADVICE,
+                 mapped=native_mapped(need - resident_bytes()))
+    return {**plan, "estimate_bytes": need, "held_bytes": held}
 
 
-def factor_plan(sec: sp.csr_matrix, arc: sp.csr_matrix, n_modes: int) -> dict:
+def factor_plan(sec: sp.csr_matrix, arc: sp.csr_matrix, n_modes: int,
+                analyse: bool = True) -> dict:
     """The factorisation planned for the solid of node patterns ``sec`` and ``arc``
     solved for ``n_modes`` modes: ``factorization`` (what ``"auto"`` takes),
     ``factor_entries`` (None: no symbolic analysis could run), ``heap_bytes`` (the
-    factorisation's and Lanczos's, beyond K − σM and M_s) [B]."""
+    factorisation's and Lanczos's, beyond K − σM and M_s) [B], ``heap_terms`` (its
+    parts), ``counts``. ``analyse=False``: the node graph's symbolic factorisation not
+    run, the factor counted empty (a lower bound of the plan, from the counts alone)."""
     n_nodes = sec.shape[0] * arc.shape[0]
     n = 3 * n_nodes
     k_entries, _ = matrix_entries(n_nodes, sec.nnz * arc.nnz)
     name = planned_factorization(n)
     entries = None
-    if n >= CHOLMOD_MIN_DOF:  # (below it SuperLU's dense bound needs no analysis)
+    if n >= CHOLMOD_MIN_DOF and not analyse:
+        entries = 0
+    elif n >= CHOLMOD_MIN_DOF:  # (below it SuperLU's dense bound needs no analysis)
         graph = sp.tril(sp.kron(arc, sec, format="csr")).tocsc()
         entries = block_factor_entries(graph, 3)
         del graph
-    heap = planned_heap(name, n, k_entries, entries) + lanczos_bytes(n, n_modes)
-    return {"factorization": name, "factor_entries": entries, "heap_bytes": heap}
+    terms = {"factorization": planned_heap(name, n, k_entries, entries),
+             "lanczos": lanczos_bytes(n, n_modes)}
+    return {"factorization": name, "factor_entries": entries,
+            "heap_bytes": sum(terms.values()), "heap_terms": terms,
+            "counts": {"dof": n, "lower_entries": k_entries}}
 
 
 #: The two-level solve's smoother: bytes per entry of a station block's factor and per
@@ -211,9 +218,19 @@ SMOOTHER_BYTES_PER_BLOCK = 0.4e6
 
 #: The two-level iteration's block vectors: DOF-long arrays per column of the block
 #: (n_modes + GUARD columns, the null space's among them): X, M X, K X, the
-#: preconditioned residuals W, the step D, the basis [X, W, D] three times over (V, M V,
-#: K V) and the temporaries of the products (18 measured on the L's rung 3, rounded up).
-BLOCK_VECTOR_ARRAYS = 24
+#: preconditioned residuals W, the step D, the basis [X, W, D] and the temporaries of
+#: the products; with :data:`COARSE_KEPT_BYTES_PER_ENTRY` and :data:`TWO_LEVEL_FIXED_BYTES`
+#: fitted to the iteration's peak (:func:`two_level_plan`, docs/resources.md "The plan's
+#: laws refitted": 10.5, rounded up; 24 counted before, 18 measured on the L's rung 3 by a
+#: trace when the fine K was still assembled).
+BLOCK_VECTOR_ARRAYS = 11
+
+#: The coarse pencil's factor held through the iteration [B per factor entry] (its values
+#: and indices and rslab's supernodal layout: 17.5 fitted, >= the 8 B of the values).
+COARSE_KEPT_BYTES_PER_ENTRY = 17.5
+
+#: The iteration's fixed share [B] (the fit's constant, 6.3 MB, rounded up).
+TWO_LEVEL_FIXED_BYTES = 6.5e6
 
 #: What the assembly leaves resident beyond K, M and the mesh, as a share of them: its
 #: freed temporaries the allocator keeps (resident after the assembly over the arrays:
@@ -243,12 +260,14 @@ def two_level_plan(sec: sp.csr_matrix, arc: sp.csr_matrix, coarse: tuple,
     """What the two-level solve of the fine node patterns ``sec`` and ``arc`` holds beyond
     the fine mesh and its K and M, for ``n_modes`` modes (rigid ones included), with its
     coarse mesh ``coarse`` (:func:`mesh_size`'s counts) [B]: the coarse mesh, K and M
-    (:func:`held_bytes`), its pencil's factor and Lanczos start (:func:`factor_plan` on
-    its own patterns), the prolongation, the smoother's station-block factors (each
-    block's factor counted by the symbolic analysis of the section's node graph) and the
-    block vectors (:data:`BLOCK_VECTOR_ARRAYS`; the last step's long-double K columns,
-    ``EXACT_CHUNK`` entries of 16 B and their indices), and :data:`ASSEMBLY_SLACK` of
-    ``held`` (the fine mesh, K and M, :func:`held_bytes`). Same keys as
+    (:func:`held_bytes`) and the larger of its two phases, (1) the coarse pencil's
+    factorisation and Lanczos start (:func:`factor_plan` on its own patterns) and (2) the
+    iteration: the coarse factor kept (:data:`COARSE_KEPT_BYTES_PER_ENTRY`), the
+    prolongation, the smoother's station-block factors (each block's factor counted by
+    the symbolic analysis of the section's node graph), the block vectors
+    (:data:`BLOCK_VECTOR_ARRAYS`; the last step's long-double K columns, ``EXACT_CHUNK``
+    entries of 16 B and their indices), :data:`ASSEMBLY_SLACK` of ``held`` (the fine mesh,
+    K and M, :func:`held_bytes`) and :data:`TWO_LEVEL_FIXED_BYTES`. Same keys as
     :func:`factor_plan` (``factorization`` names the coarse pencil's)."""
     cells_c, m_c, layers_c, n_st_c = coarse
     sec_c, arc_c = sweep_patterns(cells_c, m_c, layers_c, n_st_c)
@@ -261,11 +280,17 @@ def two_level_plan(sec: sp.csr_matrix, arc: sp.csr_matrix, coarse: tuple,
     entries = block_factor_entries(sp.tril(sec).tocsc(), 3)
     per_block = SMOOTHER_BYTES_PER_BLOCK + (SMOOTHER_BYTES_PER_ENTRY * entries if entries
                                             else 8.0 * (3 * m) ** 2)
-    vectors = 8.0 * BLOCK_VECTOR_ARRAYS * n * (n_modes + GUARD) + 20.0 * EXACT_CHUNK
-    heap = (ASSEMBLY_SLACK * held + held_c + start["heap_bytes"] + PROLONGATION_BYTES_PER_DOF * n
-            + blocks * per_block + vectors)
+    iteration = {"assembly_slack": ASSEMBLY_SLACK * held,
+                 "coarse_kept": COARSE_KEPT_BYTES_PER_ENTRY * (start["factor_entries"] or 0),
+                 "prolongation": PROLONGATION_BYTES_PER_DOF * n, "smoother": blocks * per_block,
+                 "block_vectors": 8.0 * BLOCK_VECTOR_ARRAYS * n * (n_modes + GUARD),
+                 "exact_chunk": 20.0 * EXACT_CHUNK, "fixed": TWO_LEVEL_FIXED_BYTES}
+    terms = {"coarse_held": held_c, "coarse_factor": start["heap_bytes"],
+             "iteration": sum(iteration.values()), **iteration}
     return {"factorization": f"two-level, coarse {start['factorization']}",
-            "factor_entries": start["factor_entries"], "heap_bytes": heap}
+            "factor_entries": start["factor_entries"],
+            "heap_bytes": held_c + max(start["heap_bytes"], terms["iteration"]),
+            "heap_terms": terms}
 
 
 class _Counted(Exception):
@@ -312,7 +337,7 @@ def plan_solid(ring, spec, bc: str = "free-free", n_modes: int = 8,
     cells, m, layers, n_st = mesh_size(ring, spec, bc, **mesh_options)
     coarse = (coarse_counts(ring, spec, cells, bc, **mesh_options)
               if eigensolver == "two-level" else None)
-    plan = check_solid(MemoryBudget(float("inf")), cells, m, layers, n_st,
+    plan = check_solid(MemoryBudget(float("inf"), address_space=False), cells, m, layers, n_st,
                        n_modes + rigid_body_count(bc), coarse,
                        swept_share(ring, bc, layers, eigensolver) if coarse else 1.0)
     return {**plan, "n_dof": 3 * m * n_st}
