@@ -232,6 +232,12 @@ def _check(params: dict) -> None:
         if given:
             raise ParamError(f"{given[0]!r} belongs to the installed ring: give 'in_bore' (the "
                              "bore diameter) or leave it out", given[0])
+        from ringsuite.solid.refine import check_tolerance
+
+        try:                    # when the file is read, not when the case runs
+            check_tolerance(params["tol"], "'tol'")
+        except RingsuiteError as exc:
+            raise ParamError(str(exc), "tol") from None
         return
     for key, default, why in (("bc", "free-free", "the installed ring's ends are the bore's"),
                               ("tol", PARAMS["tol"].default, "the in-bore solid has no error "

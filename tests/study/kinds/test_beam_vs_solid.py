@@ -223,6 +223,7 @@ def test_the_bore_keys_run_what_compare_in_bore_runs(tmp_path_factory, capsys):
     ('liner_load = "point"', "liner_load", ["'liner_load'", "in_bore"]),
     ('in_bore = "89mm"\nliner_load = "rolling"', "liner_load", ["liner_load", "rolling"]),
     ('bore_profile = "b.csv"', "bore_profile", ["'bore_profile'", "in_bore"]),
+    ('tol = 1e-12', "tol", ["'tol'", "1e-12", "1e-09"]),
     ('in_bore = "89mm"\nbore_profile = "no_such_bore.csv"', "bore_profile",
      ["bore_profile", "no_such_bore.csv"]),
 ])
