@@ -1,16 +1,16 @@
-"""The in-bore modes of a twisted flat-faced ring under three liner models (docs/bore.md,
-"The liner's patch in the statics"): the flush face (the whole face pressed, k at the face's
-middle, twist support k h_f²/12: main's ``patch`` before the face's turn was judged), the
-knife edge (``patch`` judged on the turn: the face lifted, K_t = 0, k kept at the face's
-middle: what the package does) and the lifted face's strip as the same Winkler energy gives
-it (the face on its pressed edge over a width c = √(2 q h_f/(k |φ|)), radial stiffness k c/h_f
-at the strip's centre, twist support k c³/(12 h_f) about it), each with the knife edge's
-load height.
+"""The in-bore modes of a twisted flat-faced ring under the liner's models (docs/bore.md,
+"The lifted face's strip, linearised"): the flush face (the whole face pressed, k h_f²/12),
+the knife edge (k on the pressed edge's line, K_t = 0: the package before) and the pressed
+strip point by point (k c/h_f at the strip's centre, k c³/(12 h_f) about it, c =
+√(2 q h_f/(k |φ|)) from the installed load and twist: the package), each with the knife
+edge's load height; and the strip on the linear twist (the 3D reference's state).
 
-    OPENBLAS_NUM_THREADS=1 python tools/bore_lifted_face_measure.py [modes,edge,solid]
+    OPENBLAS_NUM_THREADS=1 python tools/bore_lifted_face_measure.py [modes,centroid,edge,solid]
 
-``modes``: the internal bevel designed for a uniform pattern (45.1 mm outer, 12 mm gap,
-89 mm bore, the cast-iron liner), with and without the groove's 1e9 N/m². ``edge``: the
+``modes``: the internal bevel and step designed for a uniform pattern (45.1 mm outer, 12 mm
+gap, 89 mm bore, the cast-iron liner), with and without the groove's 1e9 N/m².
+``centroid``: the statics' load line moved from the pressed edge to the strip's centroid
+(c/3 from it, iterated) on the same rings. ``edge``: the
 statics with the contact line at the face's middle (the package) and moved to either edge
 of the flat face (the first-order contact of a face resting on an edge), the bevel and the
 step designed for a uniform pattern at Ft 12 N, Euler beam, rigid liner, ``point``: the
@@ -24,7 +24,6 @@ import math
 import sys
 
 import numpy as np
-import scipy.sparse as sp
 
 from ringsuite.bore import modes
 from ringsuite.bore.bore import Bore
@@ -38,66 +37,96 @@ D = 0.089
 PLAIN_FOUNDATION, PLAIN_PATCH = modes.contact_foundation, modes.liner_patch
 
 
-def strip(inst, installed, k):
-    """(c [m], ζ of the strip's centre from the shear centre [m]) at the quadrature points."""
-    ref, m = inst.ref, inst.mult
-    h = face_profile(ref.model.ring).height
-    q = np.maximum(modes._touching(inst, installed), 0.0)
-    phi, _ = modes.installed_twist(inst, installed, m.quad_s)
-    c = np.minimum(np.sqrt(2.0 * q * h / (k * np.maximum(np.abs(phi), 1e-300))), h)
-    zc = ref.geometry.z_contact - ref.model.ring.section.z_alpha
-    return c, zc + np.sign(phi) * (h - c) / 2, q, h     # the pressed edge: sign(φ) h/2
-
-
-def strip_foundation(inst, installed, stiffness):
-    m = inst.mult
-    c, zeta, q, h = strip(inst, installed, stiffness)
-    d = inst.ref.model.disc
-    N = d.evaluate(m.quad_s, "u", 0) + sp.diags(zeta) @ d.evaluate(m.quad_s, "phi", 0)
-    w = stiffness * (c / h) * m.quad_w * (q > 0)
-    Kf = N.T @ sp.diags(w) @ N
-    return ((Kf + Kf.T) * 0.5).tocsr()
-
-
-def strip_patch(inst, installed, stiffness=None, twist=None, F=None, P=None):
-    Kt, tips = PLAIN_PATCH(inst, installed, stiffness, twist, F, P)
-    k = stiffness if stiffness is not None else installed.bore.contact_stiffness
-    c, _, q, h = strip(inst, installed, k)
-    scale = 0.5 * inst.diameter / inst.ref.radius
-    flush = Kt > 0
-    lifted = (q > 0) & ~flush
-    Kt = Kt.copy()
-    Kt[lifted] = (k / h) * c[lifted] ** 3 / 12.0 * scale
-    return Kt, tips
-
-
 def flush_patch(inst, installed, stiffness=None, twist=None, F=None, P=None):
     n = inst.mult.quad_s.size
     return PLAIN_PATCH(inst, installed, stiffness, (np.zeros(n), np.zeros(2)), F, P)
 
 
-def run():
-    ring = Ring.from_section(library_section("internal_bevel"), 45.1e-3, 12e-3,
+def knife_edge(inst, installed, stiffness, strip=False):
+    """The package before the strip: k on the statics' line, K_t = 0 where lifted."""
+    return PLAIN_FOUNDATION(inst, installed, stiffness, strip=False)
+
+
+def designed(name):
+    return Ring.from_section(library_section(name), 45.1e-3, 12e-3,
                              radius_is="outer").with_free_shape("uniform", 0.3e-3, D)
+
+
+def _line(freqs, kinds):
+    return ", ".join(f"{f:.1f} {kd[:2]}" for f, kd in zip(freqs, kinds, strict=True))
+
+
+def run():
+    """The in-bore modes of the designed bevel and step on three liner models: the flush
+    face, the knife edge (the package before) and the pressed strip point by point (the
+    package: ``contact_foundation(..., strip=True)``); and the strip taken from the linear
+    twist (the 3D reference's state, which is linear) instead of the second-order one."""
     k = liner_stiffness(D)
-    inst = Installation(ring, D)
-    for groove in (0.0, 1e9):
-        state = inst.solve(Bore(D, contact_stiffness=k), groove_stiffness=groove)
-        c, _, q, h = strip(inst, state, k)
-        touching = q > 0
-        print(f"groove {groove:g}: strip width c/h_f {np.min(c[touching] / h):.3f}.."
-              f"{np.max(c[touching] / h):.3f}")
-        for label, found, patch in (("flush", PLAIN_FOUNDATION, flush_patch),
-                                    ("knife edge (the package)", PLAIN_FOUNDATION, PLAIN_PATCH),
-                                    ("lifted strip", strip_foundation, strip_patch)):
-            modes.contact_foundation, modes.liner_patch = found, patch
+    for name in ("internal_bevel", "internal_step"):
+        inst = Installation(designed(name), D)
+        for groove in (0.0, 1e9):
+            state = inst.solve(Bore(D, contact_stiffness=k), groove_stiffness=groove)
+            inst.use_line_of(state)
+            on = modes.lifted_face_strip(inst, state, k)
+            h = face_profile(inst.ref.model.ring).height
+            print(f"{name}, groove {groove:g}: lifted {on.lifted.mean():.3f} of the points, "
+                  f"strip c/h_f {np.min(on.width[on.lifted] / h):.3f}.."
+                  f"{np.max(on.width[on.lifted] / h):.3f}")
+            for label, found, patch, st in (
+                    ("flush", PLAIN_FOUNDATION, flush_patch, state),
+                    ("knife edge (before)", knife_edge, PLAIN_PATCH, state),
+                    ("the strip (the package)", PLAIN_FOUNDATION, PLAIN_PATCH, state),
+                    ("the strip on the linear twist", PLAIN_FOUNDATION, PLAIN_PATCH,
+                     dataclasses.replace(state, twist=state.linear_twist))):
+                modes.contact_foundation, modes.liner_patch = found, patch
+                try:
+                    r = modes.in_bore_modes(inst, st, 6, groove_stiffness=groove)
+                    print(f"  {label}: {_line(r.frequencies_hz, r.kinds)}")
+                except Exception as exc:
+                    print(f"  {label}: {str(exc)[:120]}")
+            modes.contact_foundation, modes.liner_patch = PLAIN_FOUNDATION, PLAIN_PATCH
+
+
+def centroid():
+    """The statics' load line moved from the pressed edge to the strip's centroid, c/3 from
+    the edge (c from the state, iterated), against the package's edge line: the back's
+    twist and the in-bore modes (the designed bevel and step, cast-iron liner)."""
+    from ringsuite.bore import install
+
+    k = liner_stiffness(D)
+    plain_mult, plain_offset = install.edge_multipliers, install.Installation.contact_offset
+    shift = {"c3": None}
+
+    def moved(offset):
+        c3 = shift["c3"]
+        return offset if c3 is None else offset - np.sign(offset) * c3
+
+    def mult(m, ref, offset):
+        return plain_mult(m, ref, moved(offset))
+
+    for name in ("internal_bevel", "internal_step"):
+        for groove in (0.0, 1e9):
+            shift["c3"] = None
+            install.edge_multipliers = mult
+            install.Installation.contact_offset = property(lambda self: moved(
+                plain_offset.fget(self)))
             try:
-                r = modes.in_bore_modes(inst, state, 6, groove_stiffness=groove)
-                print(f"  {label}: " + ", ".join(f"{f:.1f} {kd[:2]}" for f, kd in
-                                                 zip(r.frequencies_hz, r.kinds, strict=True)))
-            except Exception as exc:
-                print(f"  {label}: {str(exc)[:120]}")
-        modes.contact_foundation, modes.liner_patch = PLAIN_FOUNDATION, PLAIN_PATCH
+                inst = Installation(designed(name), D)
+                for it in range(4):
+                    inst._lines.clear()
+                    state = inst.solve(Bore(D, contact_stiffness=k), groove_stiffness=groove)
+                    back = int(np.argmin(np.abs(state.angle - math.pi)))
+                    r = modes.in_bore_modes(inst, state, 6, groove_stiffness=groove)
+                    on = modes.lifted_face_strip(inst, state, k)
+                    print(f"{name}, groove {groove:g}, load line "
+                          f"{'edge' if it == 0 else f'c/3, pass {it}'}: back twist "
+                          f"{math.degrees(state.twist[back]) * 60:.3f} arcmin (linear "
+                          f"{math.degrees(state.linear_twist[back]) * 60:.3f}), Lambda "
+                          f"{state.eversion_load_factor:.3f}; {_line(r.frequencies_hz, r.kinds)}")
+                    shift["c3"] = np.r_[on.width / 3.0, 0.0, 0.0]
+            finally:
+                install.edge_multipliers = plain_mult
+                install.Installation.contact_offset = plain_offset
 
 
 def edge():
@@ -169,4 +198,4 @@ def solid():
 
 if __name__ == "__main__":
     for part in (sys.argv[1].split(",") if len(sys.argv) > 1 else ["modes", "edge"]):
-        {"modes": run, "edge": edge, "solid": solid}[part]()
+        {"modes": run, "edge": edge, "solid": solid, "centroid": centroid}[part]()

@@ -16,6 +16,11 @@ face's edges the truncated integral.
 
 k_a = k / h_f: the liner's stiffness k [N/m²] per unit bore length spread over the face's
 height h_f, as the 3D solid's face contact.
+
+A flat face turned by φ off the liner rests on a strip of width c = √(2 q h_f/(k |φ|)) at
+its pressed edge (:func:`lifted_strip`); about that state the strip's tangent stiffness is
+k c/h_f radially at the strip's centre and k c³/(12 h_f) to the face's rotation about it,
+uncoupled there (docs/bore.md, "The lifted face's strip, linearised").
 """
 
 from __future__ import annotations
@@ -232,3 +237,64 @@ def pressed_edge(profile: FaceProfile, q: np.ndarray, k: float | None,
     sink = np.full(q.size, FLUSH_TURN) if rigid else np.maximum(q, 0.0) / float(k)
     lifted = np.abs(phi) * profile.height / 2.0 > sink
     return np.where(lifted, np.sign(phi), 0.0).astype(int)
+
+
+@dataclass(frozen=True)
+class LiftedStrip:
+    """The pressed strip of a flat face turned off a Winkler liner, per contact point (SI).
+
+    Attributes
+    ----------
+    lifted : numpy.ndarray
+        True where the face rests on an edge (:func:`pressed_edge` ≠ 0) and presses (q > 0).
+    width : numpy.ndarray
+        The strip's width c [m] from the pressed edge (0 where not ``lifted``).
+    centre : numpy.ndarray
+        The strip's centre [m] axially from the face's middle, sign(φ) (h_f − c)/2.
+    load_line : numpy.ndarray
+        The line of action of the load [m] from the face's middle, sign(φ) (h_f/2 − c/3)
+        (the centroid of the triangular pressure).
+    radial : numpy.ndarray
+        The strip's radial tangent stiffness k c/h_f [N/m²] at its centre.
+    twist : numpy.ndarray
+        The strip's tangent stiffness k c³/(12 h_f) [N·m/m per rad] to the face's rotation
+        about its centre.
+    """
+
+    lifted: np.ndarray
+    width: np.ndarray
+    centre: np.ndarray
+    load_line: np.ndarray
+    radial: np.ndarray
+    twist: np.ndarray
+
+
+def lifted_strip(profile: FaceProfile, q: np.ndarray, k: float,
+                 twist: np.ndarray) -> LiftedStrip:
+    """The strip a flat face pressed by the line load ``q`` [N/m] on the Winkler liner ``k``
+    [N/m²] (k_a = k/h_f) rests on where its turn ``twist`` [rad] lifts it (the
+    :func:`pressed_edge` rule), and its tangent stiffness about that state.
+
+    The face turned rigidly by φ presses k_a (δ_e − |φ| ξ)₊ at ξ from its pressed edge
+    (δ_e the edge's penetration): the strip c = δ_e/|φ|, q = k_a |φ| c²/2, so
+    c = √(2 q h_f/(k |φ|)), < h_f exactly where :func:`pressed_edge` says lifted. The
+    energy U = k_a δ_e³/(6 |φ|) gives the edge's load q = ∂U/∂δ_e, its moment about the
+    edge q c/3 and the Hessian [[k_a c, −k_a c²/2], [−k_a c²/2, k_a c³/3]] in (δ_e, |φ|):
+    the strip's width moves, but the pressure is 0 where it does, so the tangent is the
+    bonded strip's; about the strip's centre k_a c radially and k_a c³/12 to the rotation,
+    uncoupled. At c = h_f these are the flush face's k and k h_f²/12; as k → ∞ the knife
+    edge's (docs/bore.md, "The lifted face's strip, linearised"). A crowned face, or a
+    rigid liner, has no strip (``lifted`` all False)."""
+    q = np.atleast_1d(np.asarray(q, dtype=float))
+    phi = np.broadcast_to(np.asarray(twist, dtype=float), q.shape)
+    h = profile.height
+    lifted = np.zeros(q.size, dtype=bool)
+    if np.isinf(profile.crown_radius) and k is not None and not math.isinf(float(k)):
+        lifted = (q > 0.0) & (pressed_edge(profile, q, k, phi) != 0)
+    c, kk = np.zeros(q.size), 0.0
+    if lifted.any():
+        kk = float(k)
+        c[lifted] = np.sqrt(2.0 * q[lifted] * h / (kk * np.abs(phi[lifted])))
+    side = np.sign(phi) * lifted
+    return LiftedStrip(lifted, c, side * (h - c) / 2.0, side * (h / 2.0 - c / 3.0),
+                       kk * c / h, kk * c**3 / (12.0 * h))

@@ -40,7 +40,7 @@ from ringsuite.bore.face import (
     face_profile,
     liner_twist_support,
 )
-from ringsuite.bore.mortar import contact_rotation_operator, contact_rows
+from ringsuite.bore.mortar import contact_operator, contact_rotation_operator, contact_rows
 from ringsuite.bore.prestress import (
     _memo,
     assemble,
@@ -113,16 +113,82 @@ def _touching(inst, installed) -> np.ndarray:
     return q
 
 
-def contact_foundation(inst, installed, stiffness: float) -> sp.csr_matrix:
+def contact_foundation(inst, installed, stiffness: float, strip: bool = False
+                       ) -> sp.csr_matrix:
     """K_f over the reference beam's DOFs [N/m per DOF] (``installed``: an InstalledRing of
     ``inst``; the contact arcs are where its line load is positive), on the contact point's
     radial motion with the section's Poisson contraction (``contact_operator(...,
-    poisson=True)``)."""
+    poisson=True)``).
+
+    ``strip``: where the statics rest a flat face on an edge and its installed twist keeps
+    it lifted, the Winkler liner's own tangent there, the pressed strip's
+    (:func:`~ringsuite.bore.face.lifted_strip`): k c/h_f on the radial motion at the
+    strip's centre and k c³/(12 h_f) on the face's rotation
+    (:func:`~ringsuite.bore.mortar.contact_rotation_operator`), c from the installed load
+    and twist at each point; elsewhere, and without ``strip``, k on the statics' contact
+    line (the knife edge where lifted: docs/bore.md, "The lifted face's strip,
+    linearised")."""
     m = inst.mult
-    touching = (_touching(inst, installed) > 0.0).astype(float)
-    N = contact_rows(inst.ref, m.quad_s, _quad_offset(inst), poisson=True)
-    Kf = N.T @ sp.diags(stiffness * m.quad_w * touching) @ N
+    q = _touching(inst, installed)
+    touching = (q > 0.0).astype(float)
+    offset, radial, twist = _quad_offset(inst), np.full(q.size, float(stiffness)), None
+    if strip:
+        on = lifted_face_strip(inst, installed, stiffness, q)
+        if np.any(on.lifted):
+            offset = np.where(on.lifted, on.centre, 0.0 if offset is None else offset)
+            radial = np.where(on.lifted, on.radial, radial)
+            twist = on.twist
+    N = _rows_at(inst.ref, m.quad_s, offset, 0.5 * _profile(inst).height)
+    Kf = N.T @ sp.diags(radial * m.quad_w * touching) @ N
+    if twist is not None:
+        phi = _face_rotation(inst.ref, m.quad_s)
+        Kf = Kf + phi.T @ sp.diags(twist * m.quad_w * touching) @ phi
     return ((Kf + Kf.T) * 0.5).tocsr()
+
+
+def lifted_face_strip(inst, installed, stiffness: float, q: np.ndarray | None = None):
+    """:func:`~ringsuite.bore.face.lifted_strip` at the contact quadrature points, from the
+    installed line load ``q`` [N/m of bore] (default the installed state's) and twist
+    (:func:`installed_twist`), kept only where the statics' contact line is on the edge the
+    strip presses (``Installation.contact_edge``): where the statics kept the face's middle
+    the knife edge stays there."""
+    from ringsuite.bore.face import lifted_strip
+
+    m = inst.mult
+    q = _touching(inst, installed) if q is None else q
+    on = lifted_strip(_profile(inst), np.maximum(q, 0.0), stiffness,
+                      installed_twist(inst, installed, m.quad_s)[0])
+    edge = np.asarray(inst.contact_edge[:m.quad_s.size])
+    keep = on.lifted & (edge == np.sign(on.centre))
+    return dataclasses.replace(on, lifted=keep, **{f: np.where(keep, getattr(on, f), 0.0)
+                                                   for f in ("width", "centre", "load_line",
+                                                             "radial", "twist")})
+
+
+def _profile(inst):
+    """The running face's profile of ``inst``'s ring (memoised on it: the polygon's, once)."""
+    profile = inst.__dict__.get("_face_profile")
+    if profile is None:
+        profile = inst._face_profile = face_profile(inst.ref.model.ring)
+    return profile
+
+
+def _rows_at(ref, s: np.ndarray, offset: np.ndarray | None, half: float) -> sp.csr_matrix:
+    """The contact rows (``contact_operator(..., poisson=True)``) at the axial ``offset``
+    [m] from the face's middle, one per point (None: 0; ``half`` the face's half-height
+    h_f/2 [m]). On the middle and the edges :func:`~ringsuite.bore.mortar.contact_rows`;
+    otherwise (the pressed strips' centres, point by point) from the rows at the middle and
+    both edges: a face point's radial motion is quadratic in its offset (u + ζ φ and the
+    Poisson field's ζ²), so their quadratic interpolation is exact."""
+    if offset is None or np.all(np.isin(offset, (-half, 0.0, half))):
+        return contact_rows(ref, s, offset, poisson=True)
+    x = np.asarray(offset, dtype=float)
+    op = None
+    for dz, lw in ((-half, x * (x - half) / (2 * half**2)), (0.0, 1.0 - (x / half) ** 2),
+                   (half, x * (x + half) / (2 * half**2))):
+        part = sp.diags(lw) @ contact_operator(ref, s, True, dz)
+        op = part if op is None else op + part
+    return op.tocsr()
 
 
 def _quad_offset(inst) -> np.ndarray | None:
@@ -249,9 +315,7 @@ def liner_patch(inst, installed, stiffness: float | None = None,
         F = np.maximum(_touching(inst, installed), 0.0) * scale
     if P is None:
         P = np.asarray(installed.tip_forces, dtype=float)
-    profile = inst.__dict__.get("_face_profile")
-    if profile is None:                          # memoised: the polygon's, once
-        profile = inst._face_profile = face_profile(ref.model.ring)
+    profile = _profile(inst)
     phi_s, phi_t = installed_twist(inst, installed, m.quad_s) if twist is None else twist
     Kt = liner_twist_support(profile, F / scale, k, phi_s) * scale
     rho = profile.crown_radius
@@ -308,7 +372,9 @@ def in_bore_modes(inst, installed, n_modes: int = 10, stiffness: float | None = 
                               bool(prestress))
     inst.use_line_of(installed)      # the contact line it rests on (a flat face's edge)
     model = inst.ref.model
-    Kf = contact_foundation(inst, installed, settings.liner_stiffness)
+    # the liner's own tangent: on a lifted flat face the pressed strip's (with the patch)
+    Kf = contact_foundation(inst, installed, settings.liner_stiffness,
+                            strip=liner == "patch")
     K = model.K + Kf
     if settings.prestress:
         K = K + prestress_stiffness(inst, installed, liner=liner,

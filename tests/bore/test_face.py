@@ -252,3 +252,104 @@ def test_a_closed_rings_uniform_twist_on_either_edge_is_the_fourier_forms():
     r = inst.solve(Bore(D), second_order=False)
     assert r.contact_edges()["middle"] == 1.0
     assert float(np.mean(r.twist)) == pytest.approx(closed_form(z0), rel=1e-9)
+
+
+def _winkler_energy(k_a: float, h: float, a: float, b: float, n: int = 200001) -> float:
+    """½ ∫₀^h k_a (a − b ξ)₊² dξ on a dense trapezoid (ξ from the pressed edge): the liner's
+    energy under a flat face whose edge sinks a and which turns off the liner by b."""
+    xi = np.linspace(0.0, h, n)
+    return 0.5 * k_a * np.trapezoid(np.maximum(a - b * xi, 0.0) ** 2, xi)
+
+
+@pytest.mark.parametrize("sign", [-1.0, 1.0])
+def test_the_lifted_strips_tangent_is_the_winkler_energys(sign):
+    """A flat face (h_f 1.0717 mm) turned rigidly by |φ| = 30' on a Winkler liner k/h_f
+    (k 8.42e9 N/m²), pressed by q = 176 N/m: the edge's penetration δ_e from q = ∫ k_a
+    (δ_e − |φ| ξ)₊ dξ (a root on the dense integral, not the closed form), then the strip
+    ``lifted_strip`` returns is the energy's: c = δ_e/|φ|, the load's line at the pressure's
+    centroid (c/3 from the edge, sign(φ)(h_f/2 − c/3) from the middle), and the second
+    differences of the dense energy, the strip's width moving with the perturbation, in
+    (the radial motion at the strip's centre, the face's rotation) are k c/h_f, k c³/(12
+    h_f) and an uncoupled 0 (docs/bore.md, "The lifted face's strip, linearised")."""
+    from scipy.optimize import brentq
+
+    from ringsuite.bore.face import lifted_strip
+
+    h, k, q, phi = H, 8.42e9, 176.0, sign * math.radians(0.5)
+    k_a, b = k / h, abs(phi)
+    xi = np.linspace(0.0, h, 200001)
+
+    def load(a):
+        return k_a * np.trapezoid(np.maximum(a - b * xi, 0.0), xi)
+
+    a = brentq(lambda a: load(a) - q, 1e-12, b * h, xtol=1e-22)
+    flat = FaceProfile(xi - h / 2, np.zeros_like(xi), math.inf)
+    st = lifted_strip(flat, np.array([q]), k, np.array([phi]))
+    c = float(st.width[0])
+    assert st.lifted[0] and c == pytest.approx(a / b, rel=1e-6)
+    assert 0.05 < c / h < 0.2                                   # the bevel's strips
+    p = np.maximum(a - b * xi, 0.0)
+    centroid = np.trapezoid(p * xi, xi) / np.trapezoid(p, xi)
+    assert centroid == pytest.approx(c / 3, rel=1e-5)
+    assert st.load_line[0] == pytest.approx(sign * (h / 2 - centroid), rel=1e-6)
+    xi_m = h / 2 - sign * st.centre[0]                           # the centre, from the edge
+    assert xi_m == pytest.approx(c / 2, rel=1e-9)
+
+    def U(dr, dpsi):            # the centre moves out by dr, the face turns on by dpsi
+        return _winkler_energy(k_a, h, a + dr + dpsi * xi_m, b + dpsi)
+
+    dr, dp = 2e-3 * a, 2e-3 * b
+    K_rr = (U(dr, 0) - 2 * U(0, 0) + U(-dr, 0)) / dr**2
+    K_pp = (U(0, dp) - 2 * U(0, 0) + U(0, -dp)) / dp**2
+    K_rp = (U(dr, dp) - U(dr, -dp) - U(-dr, dp) + U(-dr, -dp)) / (4 * dr * dp)
+    assert K_rr == pytest.approx(st.radial[0], rel=1e-4)
+    assert K_pp == pytest.approx(st.twist[0], rel=1e-3)
+    assert abs(K_rp) < 1e-3 * math.sqrt(K_rr * K_pp)
+
+
+def test_the_strip_meets_the_flush_face_and_the_knife_edge():
+    """The strip is continuous with the flush face at the lift (c → h_f: k at the middle,
+    k h_f²/12, where ``liner_twist_support`` holds the flush patch just below the lift) and
+    tends to the knife edge on a stiffening liner: its twist support k c³/(12 h_f) ∝ k^(−½)
+    → 0 while its radial k c/h_f ∝ k^(½) grows; a crowned face and a rigid liner have no
+    strip."""
+    from ringsuite.bore.face import lifted_strip
+
+    rect = face_profile(Ring.from_section(library_section("paper_rectangle"), 44.5e-3, 12e-3))
+    q, k, h = 190.0, 8.42e9, rect.height
+    lift = 2 * q / (k * h)                                   # the twist that lifts an edge
+    st = lifted_strip(rect, np.full(3, q), k, np.array([0.999, 1.001, -1.001]) * lift)
+    assert st.lifted.tolist() == [False, True, True]
+    np.testing.assert_allclose(st.radial[1:], k, rtol=1e-3)
+    np.testing.assert_allclose(st.twist[1:], k * h**2 / 12, rtol=2e-3)
+    np.testing.assert_allclose(st.centre[1:], 0.0, atol=1e-3 * h)
+    flush = liner_twist_support(rect, np.full(1, q), k, np.array([0.999 * lift]))
+    assert flush[0] == pytest.approx(k * h**2 / 12, rel=1e-12)
+    ks = np.array([1e9, 1e11, 1e13])
+    tw = np.array([lifted_strip(rect, np.full(1, q), kk, np.full(1, 0.01)).twist[0]
+                   for kk in ks])
+    rad = np.array([lifted_strip(rect, np.full(1, q), kk, np.full(1, 0.01)).radial[0]
+                    for kk in ks])
+    np.testing.assert_allclose(tw[1:] / tw[:-1], 0.1, rtol=1e-9)
+    np.testing.assert_allclose(rad[1:] / rad[:-1], 10.0, rtol=1e-9)
+    crown = face_profile(Ring.from_section(library_section("paper_table3"), 44.5e-3, 12e-3))
+    assert not lifted_strip(crown, np.full(2, q), k, np.full(2, 0.01)).lifted.any()
+    assert not lifted_strip(rect, np.full(2, q), None, np.full(2, 0.01)).lifted.any()
+
+
+def test_the_contact_rows_at_any_offset_are_the_contact_operators(closed_flat):
+    """The strips' centres vary point by point; the rows there, interpolated from the
+    middle's and the edges', are ``contact_operator`` at each point's own offset to
+    round-off (the radial motion is quadratic in the offset)."""
+    from ringsuite.bore.modes import _rows_at
+    from ringsuite.bore.mortar import contact_operator
+
+    _, inst, _ = closed_flat
+    s = inst.mult.quad_s[:7]
+    half = 0.5 * face_profile(inst.ring).height
+    off = half * np.array([-1.0, -0.93, -0.4, 0.0, 0.17, 0.88, 1.0])
+    got = _rows_at(inst.ref, s, off, half).toarray()
+    want = np.vstack([contact_operator(inst.ref, s[i:i + 1], True, off[i]).toarray()
+                      for i in range(s.size)])
+    scale = np.abs(want).max()
+    np.testing.assert_allclose(got, want, rtol=0, atol=1e-12 * scale)
