@@ -104,10 +104,23 @@ def centroid():
     def mult(m, ref, offset):
         return plain_mult(m, ref, moved(offset))
 
+    plain_line = install.Installation._contact_line
+
+    def line(self, edge):           # the held mean plane neutral to the moved line too
+        out = plain_line(self, edge)
+        off = edge * (0.5 * self._face_profile.height)
+        m, n = out["mult"], out["mult"].quad_s.size
+        dz = float(m.quad_w @ (moved(off)[:n] - off[:n])) / float(m.quad_w.sum())
+        rig, R4 = self.ref.rigid, out["R4"].copy()
+        R4[:, 2] += dz * rig["translation_y"]
+        R4[:, 3] += dz * rig["translation_x"]
+        out.update(R4=R4, MR4=self.ref.model.M @ R4)
+        return out
+
     for name in ("internal_bevel", "internal_step"):
         for groove in (0.0, 1e9):
             shift["c3"] = None
-            install.edge_multipliers = mult
+            install.edge_multipliers, install.Installation._contact_line = mult, line
             install.Installation.contact_offset = property(lambda self: moved(
                 plain_offset.fget(self)))
             try:
@@ -123,9 +136,11 @@ def centroid():
                           f"{math.degrees(state.twist[back]) * 60:.3f} arcmin (linear "
                           f"{math.degrees(state.linear_twist[back]) * 60:.3f}), Lambda "
                           f"{state.eversion_load_factor:.3f}; {_line(r.frequencies_hz, r.kinds)}")
-                    shift["c3"] = np.r_[on.width / 3.0, 0.0, 0.0]
+                    # c/3 to 1 µm (a few lines: K_σ is assembled per distinct line)
+                    shift["c3"] = np.r_[np.round(on.width / 3.0, 6), 0.0, 0.0]
             finally:
                 install.edge_multipliers = plain_mult
+                install.Installation._contact_line = plain_line
                 install.Installation.contact_offset = plain_offset
 
 

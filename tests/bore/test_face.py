@@ -353,3 +353,16 @@ def test_the_contact_rows_at_any_offset_are_the_contact_operators(closed_flat):
                       for i in range(s.size)])
     scale = np.abs(want).max()
     np.testing.assert_allclose(got, want, rtol=0, atol=1e-12 * scale)
+
+
+def test_crowned_and_flush_faces_have_no_strip(closed_crowned, closed_flat):
+    """The strip is only where a flat face's turn lifts it: the crowned ring (paper_table3)
+    and the flush flat one (paper_rectangle, untwisted) keep the liner's K_f bit for bit."""
+    from ringsuite.bore.modes import contact_foundation, lifted_face_strip
+
+    for _, inst, state in (closed_crowned, closed_flat):
+        inst.use_line_of(state)
+        assert not lifted_face_strip(inst, state, 8.42e9).lifted.any()
+        a = contact_foundation(inst, state, 8.42e9, strip=True)
+        b = contact_foundation(inst, state, 8.42e9)
+        assert (a != b).nnz == 0

@@ -542,13 +542,16 @@ def test_compare_in_bore_on_the_bevel_is_like_for_like():
     six lowest pairs within 0.6 % and MAC > 0.99 (measured −0.09, −0.03, −0.06, −0.09,
     −0.20, −0.42 %, MAC ≥ 0.999; rung 3 within 0.03 %); with the liner over the flush face
     (before) they were −72 … −13 % apart, the first at MAC 0.75 (docs/bore.md, "The
-    liner follows the statics' contact state"). 3.6-8.6 s wall at load 3-9, 0.54 GB."""
+    liner follows the statics' contact state"). 3.6-8.6 s wall at load 3-9, 0.54 GB.
+    The beam on ``liner="point"``: the knife edge on the pressed edge is the solid's edge
+    line; its default ``patch`` rests a lifted face on the pressed strip, +2.90 … −0.07 %
+    above the edge line (docs/bore.md, "The lifted face's strip, linearised")."""
     from ringsuite.analysis.beam_vs_solid import compare_in_bore
 
     ring = Ring.from_section(library_section("internal_bevel"), 45.1e-3, 12e-3,
                              radius_is="outer").with_free_shape("uniform", 0.3e-3, D)
     cmp = compare_in_bore(ring, Bore(D, contact_stiffness=liner_stiffness(D)), 6,
-                          spec=mesh_level(2))
+                          spec=mesh_level(2), liner="point")
     rows = list(cmp.pairs.rows())
     diff = np.array([r[5] for r in rows])
     mac = np.array([r[6] for r in rows])
@@ -611,6 +614,37 @@ def test_the_solids_own_unilateral_contact_rests_on_the_pressed_edges_strip(desi
         d_solid, d_beam = (qs - q_solid)[mid].mean(), (qb - q_beam)[mid].mean()
         assert np.sign(d_beam) == -np.sign(a)
         assert d_solid / d_beam - 1 == pytest.approx(0.0, abs=0.1), (d_solid, d_beam)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("groove", [0.0, 1e9])
+def test_the_beams_pressed_strip_meets_the_solids_own_contact(groove):
+    """The beam's in-bore modes on the designed bevel (45.1 mm outer, 12 mm gap, 89 mm bore,
+    cast-iron liner), a lifted flat face linearised on its pressed strip (``patch``, the
+    default), against the reference, the solid in its own unilateral contact (rung 2).
+    Measured (beam − solid): no groove −5.71, −2.30, −1.28, −1.08, −0.81, −1.06 %; the
+    1e9 N/m² groove −1.98, −2.06, −2.41, −1.88, −0.95 (in plane), −1.83 %, every MAC
+    ≥ 0.99. On the knife edge (before) −8.45, −3.50, −1.85, −1.56, −1.10, −1.40 % and, with
+    the groove, −6.92 … −3.61 % and the in-plane pair +17.4 % at MAC 0.52 (its radial
+    support k, not the strip's k c/h_f): fails. What is left on the first mode is the
+    state: the reference's is linear (the back's twist −19.8′, its strip the wider), the
+    beam's second order (−29.1′; docs/bore.md, "The lifted face's strip, linearised").
+    3.8-4.8 s CPU: slow."""
+    from ringsuite.analysis.beam_vs_solid import compare_in_bore
+
+    ring = Ring.from_section(library_section("internal_bevel"), 45.1e-3, 12e-3,
+                             radius_is="outer").with_free_shape("uniform", 0.3e-3, D)
+    cmp = compare_in_bore(ring, Bore(D, contact_stiffness=liner_stiffness(D)), 6,
+                          spec=mesh_level(2), groove_stiffness=groove, contact="unilateral")
+    rows = list(cmp.pairs.rows())
+    diff = np.array([r[5] for r in rows])
+    mac = np.array([r[6] for r in rows])
+    assert np.all(mac > 0.98), mac
+    if groove:
+        assert np.all(np.abs(diff) < 3e-2), diff               # measured ≤ 2.41 %
+    else:
+        assert abs(diff[0]) < 6.5e-2, diff                     # measured 5.71 %
+        assert np.all(np.abs(diff[1:]) < 2.5e-2), diff         # 2.30 %
 
 
 def _own_contact(inst, bore):
