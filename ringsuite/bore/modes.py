@@ -6,7 +6,10 @@ Four stiffnesses join the reference beam's K:
   K_f = k ∫_contact N_cᵀ N_c dℓ on the contact line's radial motion u_c over the arcs where
   q > 0 (the mortar quadrature; dℓ the bore's length), the section's own Poisson
   contraction at the contact point included (the liner holds the face: the extensional
-  family's hoop strain carries ν ε η_c / R more, docs/bore.md);
+  family's hoop strain carries ν ε η_c / R more, docs/bore.md); on a flat face its
+  installed twist lifts, with ``liner="patch"``, the pressed strip's tangent instead:
+  k c/h_f at the strip's centre and k c³/(12 h_f) on the face's rotation
+  (:func:`contact_foundation`; docs/bore.md, "The lifted face's strip, linearised");
 * the geometric stiffness of the installed hoop force and moments
   (:mod:`ringsuite.bore.prestress`);
 * the load stiffness of the contact line load (directed at the bore's axis) and of the gas
@@ -351,7 +354,8 @@ def in_bore_modes(inst, installed, n_modes: int = 10, stiffness: float | None = 
     ``groove_stiffness`` [N/m²]: the groove's axial support (0: none); ``prestress``: the
     hoop force's geometric stiffness and the loads' stiffness; ``liner``: how the contact
     load follows the twisting section (:func:`prestress_stiffness`: ``"patch"``, the
-    default, the liner's patch on the face's profile: a crown rolls; ``"central"``, the
+    default, the liner's patch on the face's profile: a crown rolls, a lifted flat face
+    rests on its pressed strip (:func:`contact_foundation`); ``"central"``, the
     line of action through the shear centre; ``"point"``, the 3D solid's knife edge on its
     contact line).
 
