@@ -366,3 +366,56 @@ def test_crowned_and_flush_faces_have_no_strip(closed_crowned, closed_flat):
         a = contact_foundation(inst, state, 8.42e9, strip=True)
         b = contact_foundation(inst, state, 8.42e9)
         assert (a != b).nnz == 0
+
+
+def test_a_closed_rings_uniform_strip_is_the_fourier_forms(closed_flat):
+    """The closed flat ring (paper_rectangle, 1 µm over the bore, its uniform q) with a
+    uniform twist φ₀ = −7′ that lifts its face onto the lower edge all round: the beam's
+    K plus ``contact_foundation(strip=True)`` against the Fourier form of the same beam
+    with a uniform foundation k c/h_f on the radial motion (Poisson's included) of the face
+    point at the strip's centre, −(h_f − c)/2, and k c³/(12 h_f) on the face's rotation,
+    c = √(2 q h_f/(k |φ₀|)) (the closed form): every frequency of orders 2 and 3 within
+    1e-6 of the beam's nearest."""
+    import dataclasses
+
+    import scipy.linalg as la
+
+    from ringsuite.beam.strain_operators import poisson_radial_motion, strain_measures
+    from ringsuite.bore.modes import contact_foundation
+
+    ring, inst, state = closed_flat
+    k, phi0 = 8.42e9, -2e-3
+    lifted = dataclasses.replace(state, twist=np.full_like(state.twist, phi0),
+                                 contact_edge=np.full_like(state.contact_edge, -1))
+    inst.use_line_of(lifted)
+    try:
+        Kf = contact_foundation(inst, lifted, k, strip=True).toarray()
+    finally:
+        inst.use_line_of(state)
+    q = float(np.mean(state.line_load))
+    assert np.ptp(state.line_load) < 1e-6 * q
+    h = face_profile(ring).height
+    c = math.sqrt(2 * q * h / (k * abs(phi0)))
+    assert 0.1 < c / h < 0.5
+    model, ref = inst.ref.model, inst.ref
+    K = model.K.toarray() + Kf
+    T = model.T.toarray() if model.T is not None else np.eye(K.shape[0])
+    lam = la.eigh(T.T @ K @ T, T.T @ model.M.toarray() @ T, eigvals_only=True)
+    beam = np.sqrt(np.abs(lam)) / (2 * math.pi)
+    coef = beam_coefficients(ring, "curved", warping=model.warping, shear=False)
+    sec, nu = ring.section, ring.material.nu
+    eta = ref.geometry.outer - sec.y_alpha
+    zeta = ref.geometry.z_contact - sec.z_alpha - (h - c) / 2
+    rho = poisson_radial_motion(sec, nu, eta, zeta)
+    rot_c = poisson_face_rotation(sec, nu, eta, ref.geometry.z_contact - sec.z_alpha)
+    for n in (2, 3):
+        Kn, Mn, d, w = fourier.ring_matrices(coef, n, ref.fields)
+        wb = w * (D / 2) / ref.radius                            # bore length
+        eps = strain_measures(coef.curvature, d, coef.lam)
+        r = d["u", 0] + zeta * d["phi", 0]
+        for ci, name in zip(rho, ("extension", "kappa_ip", "kappa_op"), strict=True):
+            r = r + ci * eps.get(name, np.zeros_like(r))
+        Kn = (Kn + k * c / h * fourier.gram(wb, r)
+              + fourier.face_twist_foundation(coef, d, wb, k * c**3 / (12 * h), rot_c))
+        for f in fourier.frequencies(Kn, Mn):
+            assert beam[np.argmin(np.abs(beam - f))] == pytest.approx(f, rel=1e-6), (n, f)
