@@ -284,7 +284,7 @@ BAD = [
     (lambda ring, fs: rs.compare_in_bore(fs, "89mm", mesh="corse"),
      r"mesh must be one of coarse, .* got 'corse'"),
     (lambda ring, fs: rs.compare_in_bore(fs, "89mm", contact="edge"),
-     r"contact must be one of face, line, patch, got 'edge'"),
+     r"contact must be one of face, line, patch.* got 'edge'"),
     (lambda ring, fs: rs.conformability(fs, "89mm", orders=(2.5,)),
      r"orders must be integers in 2\.\.12, got \[2\.5\]"),
     (lambda ring, fs: rs.conformability(fs, "89mm", orders=(1,)), r"order 1 is not in 2\.\.12"),

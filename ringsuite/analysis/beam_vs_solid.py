@@ -329,6 +329,11 @@ class InBoreComparison:
         The groove's axial support [N/m²] (0: the mean plane held).
     prestress : bool
         Whether the pre-stress and the loads' stiffness are in both.
+    liner_load : str
+        The beam's liner load as the section twists (:func:`beam_liner_load`).
+    not_like_for_like : tuple of str
+        What differs between the two models beyond the beam's own error, one sentence
+        each (:func:`not_like_for_like`); empty where they are like for like.
     """
 
     pairs: ModePairs
@@ -337,18 +342,23 @@ class InBoreComparison:
     contact: str
     groove_stiffness: float
     prestress: bool
+    liner_load: str = ""
+    not_like_for_like: tuple[str, ...] = ()
 
     def to_dict(self) -> dict:
         """The pairs (:meth:`ModePairs.to_dict`), the settings and the installed state
         (without its sampled curves)."""
         return {**self.pairs.to_dict(), "contact": self.contact,
                 "groove_stiffness_N_per_m2": self.groove_stiffness, "prestress": self.prestress,
+                "liner_load": self.liner_load,
+                "not_like_for_like": list(self.not_like_for_like),
                 "installed": {k: v for k, v in self.installed.to_dict().items()
                               if k != "curves"}}
 
     def summary(self) -> str:
-        """The installed state's summary and the pairs' table."""
-        return f"{self.installed.summary()}\n{self.pairs.to_markdown()}"
+        """The installed state's summary, what is not like for like, the pairs' table."""
+        differs = "".join(f"not like for like: {line}\n" for line in self.not_like_for_like)
+        return f"{self.installed.summary()}\n{differs}{self.pairs.to_markdown()}"
 
     def __repr__(self) -> str:
         return (f"InBoreComparison({self.installed!r}, liner on the solid's {self.contact}; "
@@ -397,5 +407,25 @@ def compare_in_bore(ring: Ring, bore, n_modes: int, *, spec, groove_stiffness: f
     pairs = ModePairs(beam_hz=beam.frequencies_hz, beam_kinds=tuple(beam.kinds),
                       solid_index=best, solid_hz=solid.frequencies_hz[best], mac=best_mac,
                       mac_matrix=m, radius=float(inst.ref.radius), beam=beam, solid=solid)
+    differs = not_like_for_like(inst, state, contact, beam_liner, groove_stiffness,
+                                bore.contact_stiffness, prestress)
     return InBoreComparison(pairs, inst, state, contact, float(groove_stiffness),
-                            bool(prestress))
+                            bool(prestress), beam_liner, differs)
+
+
+def not_like_for_like(inst, installed, contact: str, liner: str, groove_stiffness: float,
+                      stiffness: float | None, prestress: bool) -> tuple[str, ...]:
+    """What differs between the beam's and the solid's in-bore models beyond the beam's
+    own error, one sentence each: a beam liner load ``liner`` that is not the solid
+    ``contact``'s like-for-like one, and what the solid's model has that the beam's has
+    not (:func:`ringsuite.bore.solid_modes.unlike_beam`). Printed by ``compare --in-bore``,
+    stored by the ``beam_vs_solid`` kind, shown by its report."""
+    from ringsuite.bore.solid_modes import unlike_beam
+
+    out = []
+    if liner != beam_liner_load(contact):
+        out.append(f"the beam's liner load {liner} beside the solid's {contact} contact (like "
+                   f"for like: {beam_liner_load(contact)}; the differences include the two "
+                   "liner models)")
+    return (*out, *unlike_beam(inst, installed, contact, groove_stiffness, stiffness,
+                               prestress))

@@ -247,26 +247,55 @@ SUPERLU_BYTES_PER_ENTRY = 50.0
 
 
 #: rslab's (and CHOLMOD's) planned peak heap from counts [B], the larger of two phases,
-#: each fitted (least squares, relative) to the measured peak resident size (VmHWM) of 14
-#: solid solves (the rectangle's rungs 2-6, the L's 1-3, the keystone's and the paper
-#: section's 1-3; docs/resources.md), above what the process held before the assembly:
+#: above what the process holds when the plan is made (after the node graph's analysis):
 #:
 #: * the symbolic analysis of A (``rslab.analyze`` copies A's pattern with 64-bit indices
 #:   and METIS works on it): ``PLAN_ANALYSIS`` = (a, c): a·(entries of A's lower
-#:   triangle) + c; the peak of the rectangle's rungs 3-6, where K is dense for its fill
-#:   (45-59 B per entry measured);
+#:   triangle) + c; the peak of the rectangle's rungs 3-6, where K is dense for its fill;
 #: * the numeric factorisation and its Lanczos solves: ``PLAN_FACTOR`` = (f, b, d, c):
 #:   f·(factor entries) + b·(entries of A's lower triangle) + d·n + c, f held at 8 B (the
-#:   factor's values, a floor a fit on these rungs may not go below), the peak of the
-#:   sections with more fill;
+#:   factor's values, a floor no fit may go below), the peak of the sections with more
+#:   fill (the L, the triangulated sections).
 #:
-#: times :data:`PLAN_MARGIN`. The fits are within 0.78-1.14 of each phase; the whole
-#: solve's plan from the mesh 1.03-1.31 of its peak on those rungs (was 1.04-1.41 with one
-#: law fitted to rslab's ``memory_plan``, which counts the analysis it runs after as
-#: allocated again and leaves out its transient).
-PLAN_ANALYSIS = (48.0, 16e6)
-PLAN_FACTOR = (8.0, 25.5, 3000.0, 20e6)
-PLAN_MARGIN = 1.3
+#: Fitted together (a linear programme: the worst plan/peak as small as it can be with
+#: every plan at least 1.10 of its peak, the run-to-run spread of one solve's peak, 3-10 %)
+#: to the peaks (VmHWM) of 24 direct solves: the rectangle's rungs 2-6, the L's 1-3, the
+#: keystone's and the paper section's 1-3, the directions ladder's meshes (section order
+#: 2-5 on 4 arc elements), clamped-free rungs; the plan from the mesh 1.10-1.26 of each
+#: (was 1.12-1.47 with the law before, 1.3 x two phases fitted by least squares;
+#: docs/resources.md, "The plan's laws refitted"). :data:`PLAN_MARGIN` is 1: the margin is
+#: the fit's.
+PLAN_ANALYSIS = (57.6, 22.4e6)
+PLAN_FACTOR = (8.0, 32.7, 2480.0, 24.8e6)
+PLAN_MARGIN = 1.0
+
+
+#: Address space a native (rslab, CHOLMOD) solve maps beyond the resident bytes it adds
+#: [B]: a fixed part and a share of its planned resident growth. rslab's import maps
+#: 1.09 GB and keeps 20 MB resident; from the solid's plan on (rslab imported, the node
+#: graph analysed), VmPeak rose 0.03-1.8 GB in 40 solves planned to add 7-1 897 MB
+#: (thread arenas, buffers reserved and partly touched), at most 0.83 GB above 1.2 x
+#: their plan (rectangle, L, keystone, paper section; direct and two-level; rungs 1-6,
+#: the directions ladder's meshes, clamped-free; docs/resources.md, "Under an
+#: address-space limit"), rounded up.
+NATIVE_MAPPED_BYTES = 0.9e9
+NATIVE_MAPPED_PER_RESIDENT = 0.2
+RSLAB_IMPORT_MAPPED_BYTES = 1.1e9
+
+
+def native_mapped(added: float, whole_solve: bool = True) -> float:
+    """The address space [B] a native solve that adds ``added`` [B] resident maps beyond
+    it, for :func:`ringsuite.resources.memory.check_address_space`: the share
+    :data:`NATIVE_MAPPED_PER_RESIDENT`, rslab's import's while it is not imported, and
+    for a whole solve planned before it starts (``whole_solve``: the solid's plan from its
+    mesh) :data:`NATIVE_MAPPED_BYTES`; a step inside a solve (:func:`factorize`'s checks)
+    finds most of that mapped already, in the size it starts from."""
+    import sys
+
+    return ((NATIVE_MAPPED_BYTES if whole_solve else 0.0)
+            + NATIVE_MAPPED_PER_RESIDENT * max(added, 0.0)
+            + (RSLAB_IMPORT_MAPPED_BYTES if "rslab" not in sys.modules else 0.0))
+
 
 
 def planned_factorization(n: int) -> str:
@@ -370,12 +399,15 @@ def factorize(held: list, factorization: str, memory: MemoryBudget | None = None
     """
     budget = budget_or_default(memory)
 
-    def check(what: str, heap: float) -> None:
-        estimate = resident_bytes() + heap + workspace_bytes + ESTIMATE_SLACK
+    def check(what: str, heap: float, native: bool = True) -> None:
+        # (native: rslab's or CHOLMOD's, which map more than they make resident)
+        added = heap + workspace_bytes + ESTIMATE_SLACK
+        estimate = resident_bytes() + added
         if report is not None:   # (the largest of the checks: the analysis's, the factor's)
             report["memory_estimate_bytes"] = max(estimate,
                                                   report.get("memory_estimate_bytes", 0.0))
-        budget.check(what, estimate, "a coarser mesh (fewer DOF)")
+        budget.check(what, estimate, "a coarser mesh (fewer DOF)",
+                     mapped=native_mapped(added, whole_solve=False) if native else 0.0)
 
     perm = None
     if factorization == "auto" and (held[0].shape[0] < CHOLMOD_MIN_DOF
@@ -393,7 +425,7 @@ def factorize(held: list, factorization: str, memory: MemoryBudget | None = None
             solve, entries = done
             return (solve if perm is None else _permuted_solve(solve, perm)), "ldlt", entries
     heap, how = _lu_bound(held[0])
-    check(f"SuperLU's LU of {held[0].shape[0]:,} DOF (bound from {how})", heap)
+    check(f"SuperLU's LU of {held[0].shape[0]:,} DOF (bound from {how})", heap, native=False)
     full = full_from_lower(held.pop())  # SuperLU's LU reads the whole matrix
     lu = spla.splu(full)
     del full
