@@ -376,8 +376,8 @@ def compare_in_bore(ring: Ring, bore: Bore | float | str, n_modes: int = 6, *,
     """The installed beam's modes beside the installed 3D solid's, paired by MAC
     (``ringsuite compare --in-bore``): :func:`~ringsuite.analysis.beam_vs_solid.compare_in_bore`
     on the mesh preset ``mesh``, the liner on the solid's ``contact`` (``face``, ``line``,
-    ``patch``, ``unilateral``), the beam's ``liner`` load (default the like-for-like one); the bore's
-    ``contact_stiffness``, default the cast-iron liner estimate. Returns an
+    ``patch``, ``unilateral``), the beam's ``liner`` load (default the like-for-like one);
+    the bore's ``contact_stiffness``, default the cast-iron liner estimate. Returns an
     :class:`~ringsuite.analysis.beam_vs_solid.InBoreComparison` (``.summary()``,
     ``.to_dict()``, ``.pairs``)."""
     from ringsuite.analysis.beam_vs_solid import beam_liner_load
