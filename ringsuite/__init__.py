@@ -33,9 +33,11 @@ API_NAMES = (
     "RecordAnalysis", "Ring", "Section", "SectionProperties", "analyse_record", "beam_modes",
     "build_model", "compare_beam_solid", "compare_in_bore",
     "conformability", "design_free_shape", "in_bore_modes",
-    "install", "library_names", "library_section", "load_section", "material", "open_study",
+    "install", "library_names", "library_section", "load_section", "material", "material_names",
+    "open_study",
     "paper_sweep", "pressure_pattern", "read_bore_profile", "read_free_shape", "read_record",
     "run_study", "section_properties", "solid_modes", "solve_modes", "sweep",
+    "write_report",
 )
 
 __all__ = ["PAPER_MATERIAL", "Material", "RingsuiteError", "__version__", *API_NAMES]

@@ -21,7 +21,8 @@ below load on first use (``ringsuite.__getattr__``).
 * the sweep: :func:`sweep` (from a clamped-free beam ``ModalResult`` alone: the one
   pipeline, its response frequencies classified), :func:`paper_sweep`;
 * records: :func:`read_record`, :func:`analyse_record` (wavelet, H1, f and ζ);
-* studies: :func:`run_study`, :func:`open_study`;
+* studies: :func:`run_study`, :func:`open_study`, :func:`write_report` (``ringsuite
+  report``); the material library's names, :func:`material_names` (``ringsuite materials``);
 * the real ring's free shape: :func:`design_free_shape` (a section, a bore, a closed gap
   and a :func:`pressure_pattern` to a :class:`FreeShapeDesign`), :func:`read_free_shape`
   (a measured contour file to a :class:`ContourFit`), :class:`FreeShape`,
@@ -71,8 +72,9 @@ from ringsuite.free_shape.contour import ContourFit
 from ringsuite.free_shape.design import FreeShapeDesign
 from ringsuite.free_shape.pattern import PressurePattern
 from ringsuite.free_shape.shape import FreeShape
-from ringsuite.materials import Material, material_from
+from ringsuite.materials import Material, material_from, material_names
 from ringsuite.modal.result import ModalResult
+from ringsuite.report.writer import write_report
 from ringsuite.resources import estimates
 from ringsuite.resources.memory import MemoryBudget, budget_or_default
 from ringsuite.ring import BeamSection, Ring
@@ -564,6 +566,7 @@ __all__ = [
     "library_section",
     "load_section",
     "material",
+    "material_names",
     "open_study",
     "paper_sweep",
     "pressure_pattern",
@@ -575,4 +578,5 @@ __all__ = [
     "solid_modes",
     "solve_modes",
     "sweep",
+    "write_report",
 ]

@@ -24,6 +24,7 @@ def test_import_is_cheap_and_every_name_resolves():
     for name in rs.API_NAMES:
         assert getattr(rs, name) is getattr(api, name)
     assert "beam_modes" in dir(rs)
+    assert "grey_cast_iron" in rs.material_names()          # ringsuite materials' names
     with pytest.raises(AttributeError, match="no attribute 'nope'"):
         rs.nope  # noqa: B018
 
@@ -323,6 +324,8 @@ BAD = [
     (lambda ring, fs: rs.Ring.from_section(RECT, "44.5mm", "10mm", material=3),
      r"a ring's material is a Material or a library name .* got 3"),
     (lambda ring, fs: rs.load_section(3), r"a drawing file or a shipped name .* got int"),
+    (lambda ring, fs: rs.write_report(3), r"write_report: results_dir must be a folder path"),
+    (lambda ring, fs: rs.write_report("results", dpi_=90), r"did you mean 'dpi'"),
     (lambda ring, fs: rs.read_free_shape("nope.txt", PAPER), r"contour nope\.txt: no such file"),
     (lambda ring, fs: rs.read_bore_profile("nope.csv", "89Hz"), r"diameter: unknown length"),
     # records: empty, not a dict, NaN, options that would be ignored

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import importlib
 import math
+import os
 import sys
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -31,7 +32,7 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
-from ringsuite.errors import RingsuiteError
+from ringsuite.errors import RingsuiteError, checked_call
 from ringsuite.report.figures import save_figure
 from ringsuite.report.numbers import fixed
 from ringsuite.study.store import StudyStore, open_study
@@ -320,6 +321,7 @@ def previous_stores(report: Path) -> set[str]:
     return names or {"/"}
 
 
+@checked_call
 def write_report(results_dir: str | Path, *, dpi: int = 110) -> Path:
     """Render every store in ``results_dir`` into ``results_dir/REPORT.md`` + PNGs.
 
@@ -328,6 +330,9 @@ def write_report(results_dir: str | Path, *, dpi: int = 110) -> Path:
     report whose store is missing now is named on stderr and in the report (a report is
     never shortened silently).
     """
+    if not isinstance(results_dir, (str, os.PathLike)):
+        raise RingsuiteError(f"write_report: results_dir must be a folder path, got "
+                             f"{type(results_dir).__name__}")
     d = Path(results_dir)
     stores, skipped = [], []
     for p in find_stores(d):
