@@ -33,7 +33,7 @@ from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from ringsuite.errors import RingsuiteError, read_text
+from ringsuite.errors import RingsuiteError, checked_call, read_text
 from ringsuite.materials import Material, material_from
 
 if TYPE_CHECKING:
@@ -286,6 +286,9 @@ class Ring:
             raise RingsuiteError("a ring needs its centroid radius [m]: Ring(section, material, "
                                  "radius, gap), or Ring.from_section(section, radius, gap, "
                                  "radius_is='outer') for the outer radius")
+        if not isinstance(self.material, Material):
+            raise RingsuiteError(f"a ring's material is a Material or a library name "
+                                 f"(ringsuite materials), got {self.material!r}")
         object.__setattr__(self, "radius", _positive("ring radius", self.radius))
         g = _finite("ring gap", self.gap)
         if g < 0.0:
@@ -388,6 +391,7 @@ class Ring:
                                  free_shape=design.free_shape)
 
     @classmethod
+    @checked_call
     def from_section(
         cls,
         section: Section | SectionProperties | BeamSection,
@@ -481,6 +485,14 @@ class Ring:
     def with_material(self, material: Material) -> Ring:
         """The same ring in another material."""
         return Ring(self.section, material, self.radius, self.gap, self.shape, self.free_shape)
+
+    def __repr__(self) -> str:
+        shape = "" if self.shape is None else f", polygon {self.shape.name or 'unnamed'}"
+        free = "" if self.free_shape is None else f", free shape {self.free_shape.source}"
+        return (f"Ring(R {self.radius * 1e3:.6g} mm (centroid), gap {self.gap * 1e3:.6g} mm, "
+                f"L {self.length * 1e3:.6g} mm, A {self.section.area * 1e6:.5g} mm^2, Izz "
+                f"{self.section.Izz * 1e12:.5g} mm^4, {self.material.name or 'material'} E "
+                f"{self.material.E / 1e9:.4g} GPa{shape}{free})")
 
     @property
     def length(self) -> float:
