@@ -161,6 +161,51 @@ def on_log_grid(value: float, per_decade: int = 4) -> float:
     return 10.0 ** (k / per_decade)
 
 
+# ------------------------------------------------------------------- an exact log scale
+#: An exact log transform rounds its result to a multiple of this (a power of two, in
+#: decades: 2e-10, far below a pixel).
+LOG_QUANTUM = 2.0 ** -32
+
+
+def _exact_log(log):
+    """``log`` (numpy's log10, log2 or log) with its result rounded to a multiple of
+    :data:`LOG_QUANTUM`: the same doubles on every machine. numpy's log loops take another
+    SIMD path on another CPU and may differ in the last bit; the rounding removes that
+    unless a result lies within it of a half-multiple. A coordinate on a log axis's grid
+    (:func:`snap_figure`: k · 2⁻ᵐ decades) is a multiple itself, its log a few ulps from it:
+    it comes back exactly. (Rounding to 10 significant digits instead was itself a tie for
+    such a k · 2⁻ᵐ with 11 decimals ending in 5: 26 of H1's 199 points.)"""
+    def exact(values, *args, **kw):
+        with np.errstate(invalid="ignore"):
+            return np.round(log(values, *args, **kw) / LOG_QUANTUM) * LOG_QUANTUM
+    exact.ringsuite_exact = True
+    return exact
+
+
+def _exact_log_transforms(fig) -> None:
+    """Make every log transform that places or colours something in ``fig`` exact
+    (:func:`_exact_log`): the log axes' scales (lines, markers, meshes and their dashes
+    are placed through them at draw time) and the colour norms of log colour scales. A
+    1-ulp difference of log10 there moved a dashed line's dashes and H1's curve on
+    another CPU (docs/reproducibility.md, "Figures across machines"). matplotlib keeps the
+    log function in ``LogTransform._log_funcs``; where it does not (another version), the
+    transform is left as it is and the determinism test says so."""
+    from matplotlib.scale import LogTransform
+
+    def exact(trf) -> None:
+        funcs = getattr(trf, "_log_funcs", None)
+        if isinstance(trf, LogTransform) and isinstance(funcs, dict):
+            trf._log_funcs = {b: f if getattr(f, "ringsuite_exact", False) else _exact_log(f)
+                              for b, f in funcs.items()}
+
+    for ax in fig.axes:
+        for axis in (ax.xaxis, ax.yaxis):
+            exact(axis.get_transform())
+        for m in list(ax.collections) + list(ax.images):
+            exact(getattr(getattr(m, "norm", None), "_trf", None))
+        ax.stale = True
+
+
 # ----------------------------------------------------------------------------- the grid
 class _Grid:
     """Rounding of one axis' data coordinates to :data:`GRID_PX` of its pixels."""
@@ -289,6 +334,7 @@ def snap_figure(fig, dpi: float) -> None:
     before the layout; a colour bar's own axes are left to its norm, axes other than
     rectilinear (polar, 3D) as they are. In place.
     """
+    _exact_log_transforms(fig)
     for ax in fig.axes:
         if hasattr(ax, "_colorbar") or ax.name != "rectilinear":
             continue

@@ -229,6 +229,26 @@ def _pngs(store, out) -> dict[str, bytes]:
             for stem, fig in figs.items()}
 
 
+_LOG10 = np.log10
+
+
+def _another_cpus_log10(x, *args, **kw):
+    """numpy's log10 as another CPU's SIMD loop may return it: every finite result moved by
+    one ulp, up or down in a fixed pattern, but the exact ones (log10 of a power of ten)
+    kept (measured: numpy's log10 and power under the emulated CPU of
+    docs/reproducibility.md differ in the last bit; matplotlib's log axes, LogNorm and the
+    figures' own grids call it)."""
+    out = _LOG10(x, *args, **kw)
+    a = np.asarray(out)
+    if a.dtype.kind != "f" or not a.size:
+        return out
+    s = perturb.fixed_signs("log10", a.size).reshape(a.shape)
+    nudged = np.where(np.isfinite(a) & (a != np.round(a)), np.nextafter(a, s * np.inf), a)
+    if np.ma.isMaskedArray(out):
+        return np.ma.masked_array(nudged, np.ma.getmaskarray(out))
+    return nudged if isinstance(out, np.ndarray) else type(out)(nudged)
+
+
 @pytest.mark.parametrize("build", BUILDERS, ids=lambda b: b.__name__)
 def test_figures_are_the_same_bytes_from_another_machines_store(build, tmp_path, monkeypatch):
     (tmp_path / "a").mkdir()
@@ -237,7 +257,10 @@ def test_figures_are_the_same_bytes_from_another_machines_store(build, tmp_path,
     moved = tmp_path / "b" / store.path.name
     shutil.copy(store.path, moved)
     _another_machine(moved, monkeypatch)
-    plain, other = _pngs(store, tmp_path / "pa"), _pngs(open_study(moved), tmp_path / "pb")
+    plain = _pngs(store, tmp_path / "pa")
+    with monkeypatch.context() as m:      # drawn as another CPU draws: log10's last bit
+        m.setattr(np, "log10", _another_cpus_log10)
+        other = _pngs(open_study(moved), tmp_path / "pb")
     assert plain and plain.keys() == other.keys()
     differ = [stem for stem in plain if plain[stem] != other[stem]]
     assert not differ, f"figures differ: {differ}"
