@@ -16,10 +16,12 @@ moved by that spread too (:data:`SPREADS`): a sweep's scalograms by 1.3e-6 of th
 the record's last tenth (measured on the 10 s sweep; 8e-8 before it, not covered), its
 free-end responses by up to 6.4e-6 of their largest value, growing with time (the phase
 of the frequencies' 1e-8 spread, measured), the 3D solid's section-series frequencies
-whose error is below 1e-5 by the measured 6e-7 of a ratio. Not covered
-(docs/reproducibility.md): the solid's arc errors, whose measured spread (5e-7 of the
-Richardson limit of mode 1) is up to 0.27 px on the figure, and the scalograms' 8e-8
-outside the cone of influence.
+whose error is below 1e-5 by the measured 6e-7 of a ratio. The other machine's store is
+also drawn as another CPU draws it: numpy's log10 (matplotlib's log axes and log colour
+scales call it at draw time) one ulp off (:func:`_another_cpus_log10`). Not covered
+(docs/reproducibility.md): the scalograms' 8e-8 outside the cone of influence. Known not
+to hold, a strict xfail: the solid's arc errors under their measured spread
+(:data:`SOLID_MEASURED`; 5.3e-7 of mode 1's Richardson limit, up to 0.2 px on the figure).
 """
 
 from __future__ import annotations
@@ -187,10 +189,11 @@ SPREADS = {
 }
 
 
-def _another_machine(path, monkeypatch) -> None:
-    """Rewrite the store at ``path`` as another machine might have written it."""
+def _another_machine(path, monkeypatch, spreads: dict | None = None) -> None:
+    """Rewrite the store at ``path`` as another machine might have written it (``spreads``:
+    dataset leaf -> its change, :data:`SPREADS` of the store's name by default)."""
     monkeypatch.setenv(perturb.ENV, EPS)
-    spreads = SPREADS.get(path.stem, {})
+    spreads = SPREADS.get(path.stem, {}) if spreads is None else spreads
 
     def visit(name, obj):
         for key, val in obj.attrs.items():
@@ -249,22 +252,57 @@ def _another_cpus_log10(x, *args, **kw):
     return nudged if isinstance(out, np.ndarray) else type(out)(nudged)
 
 
-@pytest.mark.parametrize("build", BUILDERS, ids=lambda b: b.__name__)
-def test_figures_are_the_same_bytes_from_another_machines_store(build, tmp_path, monkeypatch):
+def _differing_figures(build, tmp_path, monkeypatch, spreads: dict | None = None) -> list:
+    """The figures of the store ``build`` writes that come out as other bytes from its
+    copy as another machine wrote it (:func:`_another_machine`) and drawn as another CPU
+    draws (:func:`_another_cpus_log10`)."""
     (tmp_path / "a").mkdir()
     store = build(tmp_path / "a")
     (tmp_path / "b").mkdir()
     moved = tmp_path / "b" / store.path.name
     shutil.copy(store.path, moved)
-    _another_machine(moved, monkeypatch)
+    _another_machine(moved, monkeypatch, spreads)
     plain = _pngs(store, tmp_path / "pa")
     with monkeypatch.context() as m:      # drawn as another CPU draws: log10's last bit
         m.setattr(np, "log10", _another_cpus_log10)
         other = _pngs(open_study(moved), tmp_path / "pb")
     assert plain and plain.keys() == other.keys()
-    differ = [stem for stem in plain if plain[stem] != other[stem]]
-    assert not differ, f"figures differ: {differ}"
     assert all(b"matplotlib" not in png for png in plain.values())   # no version chunk
+    return [stem for stem in plain if plain[stem] != other[stem]]
+
+
+@pytest.mark.parametrize("build", BUILDERS, ids=lambda b: b.__name__)
+def test_figures_are_the_same_bytes_from_another_machines_store(build, tmp_path, monkeypatch):
+    differ = _differing_figures(build, tmp_path, monkeypatch)
+    assert not differ, f"figures differ: {differ}"
+
+
+#: The solid convergence study's stored frequencies (rows n_arc = 40, 60, 80, 100 at t = 2,
+#: then t = 1, 2, 3 at n_arc = 20; modes 1-4) and its reference under the emulated CPU of
+#: docs/reproducibility.md, relative to this machine's: measured between the stores of a
+#: plain and an emulated reproduce (0c0357c; 67a8ea6 writes the same bits). K and M
+#: differ in their last bits (BLAS), mode 1's frequencies by up to 3e-7, its A∞ by 5.3e-7.
+SOLID_MEASURED = np.array([[7.61e-09, -7.91e-09, 8.63e-10, -3.50e-09],
+                           [1.33e-08, -9.14e-09, 1.50e-09, -1.60e-09],
+                           [3.49e-08, -1.05e-08, 4.51e-09, -3.36e-09],
+                           [-1.09e-07, -1.37e-08, -1.51e-08, -3.69e-09],
+                           [2.60e-08, -2.34e-09, 3.01e-09, -2.26e-10],
+                           [-6.86e-08, 1.84e-08, -9.15e-09, 7.15e-09],
+                           [3.03e-07, 1.14e-08, 3.79e-08, -1.94e-09]])
+SOLID_REFERENCE_MEASURED = np.array([-1.58e-07, -2.62e-08, -2.49e-08, -1.34e-08])
+
+
+@pytest.mark.xfail(strict=True, reason="mode 1's arc errors (1e-4 .. 1e-3) move by 4e-4 .. "
+                   "4.5e-3 of themselves, 0.02 .. 0.2 px: no drawing of them as values at a "
+                   "resolution a reader accepts is bit-stable (docs/reproducibility.md)")
+def test_the_solid_arc_errors_under_their_measured_spread(tmp_path, monkeypatch):
+    """The solid convergence store moved by the spread measured against the emulated CPU
+    (:data:`SOLID_MEASURED`) draws other bytes: a known limit, kept as a strict xfail so
+    that a fix upstream (a smaller spread) or in the figure shows here."""
+    spreads = {"frequencies": lambda a: a * (1.0 + SOLID_MEASURED),
+               "reference": lambda a: a * (1.0 + SOLID_REFERENCE_MEASURED)}
+    differ = _differing_figures(solid_convergence_store, tmp_path, monkeypatch, spreads)
+    assert not differ, f"figures differ: {differ}"
 
 
 def test_the_perturbation_reaches_the_figures(tmp_path, monkeypatch):
