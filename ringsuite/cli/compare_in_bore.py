@@ -36,7 +36,9 @@ def add_solid_contact_option(p: argparse.ArgumentParser) -> None:
                         "face's height as k/h (face, the default; a cylindrical face), on "
                         "the beam's contact line (line: the beam's knife edge), or on a "
                         "crowned face's pressed patch under the installed load (patch: the "
-                        "beam's default liner load)")
+                        "beam's default liner load), each in the beam's contact state (a "
+                        "lifted flat face on its pressed edge's line); or the solid's own "
+                        "unilateral contact over the face (unilateral: the reference)")
 
 
 def check_in_bore_options(args: argparse.Namespace) -> None:
@@ -73,6 +75,7 @@ def run_compare_in_bore(args: argparse.Namespace) -> int:
                                                       "--max-memory"))
     pairs, inst, state, solid = cmp.pairs, cmp.installation, cmp.installed, cmp.pairs.solid
     ring = inst.ring
+    differs = cmp.not_like_for_like
     settings = {"liner_stiffness_N_per_m2": bore.contact_stiffness,
                 "groove_stiffness_N_per_m2": groove, "prestress": args.prestress,
                 "solid_contact": contact, "liner_load": liner}
@@ -86,7 +89,8 @@ def run_compare_in_bore(args: argparse.Namespace) -> int:
             "pairs": [{"mode": i, "kind": k, "beam_hz": fb, "solid_mode": j, "solid_hz": fs,
                        "difference": d, "mac": mm}
                       for (i, k, fb, j, fs, d, mm) in pairs.rows()],
-            "installed": {k: v for k, v in state.to_dict().items() if k != "curves"}}
+            "installed": {k: v for k, v in state.to_dict().items() if k != "curves"},
+            "not_like_for_like": list(differs)}
         material = {**ring.material.to_dict(), "G": ring.material.G_isotropic}
         print(json.dumps(json_document("compare", inputs, results,
                                        {"total": time.perf_counter() - t0}, ring=ring,
@@ -98,5 +102,8 @@ def run_compare_in_bore(args: argparse.Namespace) -> int:
           f"{bore.gas_pressure / 1e5:.4g} bar, pre-stress {'on' if args.prestress else 'off'}, "
           f"beam's liner load {liner}; "
           f"solid {solid.n_dof} DOF; beam G = E/2(1+nu)")
+    for line in differs:
+        print(f"not like for like: {line}")
     print(pairs.to_markdown())
     return 0
+

@@ -21,11 +21,12 @@ from ringsuite.ring import Ring
 def add_solid_refinement_options(p: argparse.ArgumentParser, tol_note: str = "") -> None:
     """``--tol`` and ``--max-dof``: climb the solid's preset ladder to a tolerance (``fea``,
     ``compare``; :func:`ringsuite.solid.refine.converged_modes`)."""
-    from ringsuite.solid.refine import MAX_DOF
+    from ringsuite.solid.refine import MAX_DOF, TOL_FLOOR
 
     p.add_argument("--tol", type=fraction, default=None,
                    help="refine the solid (climb the preset ladder) until every frequency's "
-                        f"relative error estimate is below TOL, in (0, 1), e.g. 5e-4{tol_note}")
+                        f"relative error estimate is below TOL, in [{TOL_FLOOR:g}, 1) (below, "
+                        f"the frequencies' round-off), e.g. 5e-4{tol_note}")
     p.add_argument("--max-dof", type=positive_int, default=None,
                    help=f"largest solid mesh --tol may solve (free DOF, default {MAX_DOF}; "
                         "needs --tol)")
@@ -34,11 +35,13 @@ def add_solid_refinement_options(p: argparse.ArgumentParser, tol_note: str = "")
 def refinement_from_options(args: argparse.Namespace) -> tuple[float | None, int]:
     """``(tol, max_dof)`` of :func:`add_solid_refinement_options`: ``--max-dof`` without
     ``--tol`` is refused (it bounds the climb only)."""
-    from ringsuite.solid.refine import MAX_DOF
+    from ringsuite.solid.refine import MAX_DOF, check_tolerance
 
     if args.max_dof is not None and args.tol is None:
         raise RingsuiteError(f"--max-dof {args.max_dof} bounds the refinement --tol climbs; "
                              "give --tol too, or drop --max-dof")
+    if args.tol is not None:
+        check_tolerance(args.tol, "--tol")  # (below the floor: before any mesh or solve)
     return args.tol, MAX_DOF if args.max_dof is None else args.max_dof
 
 
