@@ -297,8 +297,10 @@ SOLID_REFERENCE_MEASURED = np.array([-1.58e-07, -2.62e-08, -2.49e-08, -1.34e-08]
                    "resolution a reader accepts is bit-stable (docs/reproducibility.md)")
 def test_the_solid_arc_errors_under_their_measured_spread(tmp_path, monkeypatch):
     """The solid convergence store moved by the spread measured against the emulated CPU
-    (:data:`SOLID_MEASURED`) draws other bytes: a known limit, kept as a strict xfail so
-    that a fix upstream (a smaller spread) or in the figure shows here."""
+    (:data:`SOLID_MEASURED`) draws other bytes: a known limit, kept as a strict xfail.
+    The spread is the assembly's (K and M in other last bits); with a CPU-independent
+    assembly the frequencies agree to 1e-13 (docs/reproducibility.md): :data:`SOLID_MEASURED`
+    is then re-measured, and this passes and loses its mark."""
     spreads = {"frequencies": lambda a: a * (1.0 + SOLID_MEASURED),
                "reference": lambda a: a * (1.0 + SOLID_REFERENCE_MEASURED)}
     differ = _differing_figures(solid_convergence_store, tmp_path, monkeypatch, spreads)
