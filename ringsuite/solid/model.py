@@ -23,6 +23,8 @@ displacement component i (global X, Y, Z) of node n.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import scipy.sparse as sp
 
@@ -42,6 +44,27 @@ def lame(material: Material) -> tuple[float, float]:
     return E * nu / ((1 + nu) * (1 - 2 * nu)), E / (2 * (1 + nu))
 
 
+def _det_inv3(J: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """det and inverse of stacked 3x3 matrices by cofactors: elementwise IEEE operations,
+    the same bits on every CPU (LAPACK's LU takes the CPU's BLAS kernels)."""
+    a, b, c = J[..., 0, 0], J[..., 0, 1], J[..., 0, 2]
+    d, e, f = J[..., 1, 0], J[..., 1, 1], J[..., 1, 2]
+    g, h, i = J[..., 2, 0], J[..., 2, 1], J[..., 2, 2]
+    cof = np.stack([np.stack([e * i - f * h, c * h - b * i, b * f - c * e], axis=-1),
+                    np.stack([f * g - d * i, a * i - c * g, c * d - a * f], axis=-1),
+                    np.stack([d * h - e * g, b * g - a * h, a * e - b * d], axis=-1)], axis=-2)
+    det = a * cof[..., 0, 0] + b * cof[..., 1, 0] + c * cof[..., 2, 0]
+    return det, cof / det[..., None, None]
+
+
+def _cos_sin(theta) -> tuple[np.ndarray, np.ndarray]:
+    """cos and sin of ``theta`` by the C library, one value at a time (numpy's dispatched
+    SIMD loops give other last bits on another CPU)."""
+    t = np.asarray(theta, dtype=float)
+    return (np.array([math.cos(x) for x in t.ravel()]).reshape(t.shape),
+            np.array([math.sin(x) for x in t.ravel()]).reshape(t.shape))
+
+
 def element_geometry(mesh: SolidMesh, elements: np.ndarray):
     """Basis gradients (ne, nq, nen, 3) and quadrature weights x det J (ne, nq).
 
@@ -52,13 +75,13 @@ def element_geometry(mesh: SolidMesh, elements: np.ndarray):
     """
     ref = swept_element(mesh.section_cell_type, mesh.arc_order)
     X = mesh.nodes[elements]  # (ne, nen, 3)
-    J = np.einsum("eai,qad->eqid", X, ref.dN, optimize=True)
+    J = np.einsum("eai,qad->eqid", X, ref.dN, optimize=False)   # (numpy's loops, no BLAS)
     # (y, z, θ) -> (r, Z, θ) is a left-handed map (e_r x e_Z = -e_θ): det J < 0 throughout.
-    det = -np.linalg.det(J)
+    det, invJ = _det_inv3(J)
+    det = -det
     if np.any(det <= 0):
         raise RingsuiteError("degenerate or inverted solid element (det J >= 0) in the mesh")
-    invJ = np.linalg.inv(J)
-    grad = np.einsum("qad,eqdi->eqai", ref.dN, invJ, optimize=True)
+    grad = np.einsum("qad,eqdi->eqai", ref.dN, invJ, optimize=False)
     return grad, det * ref.weights[None, :], ref
 
 
@@ -82,7 +105,7 @@ def _element_matrices(mesh: SolidMesh, elements: np.ndarray, lam: float, mu: flo
         grad, wdet, ref = element_geometry(mesh, el)
         nc, nq = wdet.shape
         g = grad.reshape(nc, nq, 3 * nen)  # column a*3 + i
-        gram = np.matmul((g * wdet[:, :, None]).transpose(0, 2, 1), g)  # ∫ g_ai g_bj
+        gram = np.einsum("eqA,eqB->eAB", g * wdet[:, :, None], g, optimize=False)  # ∫ g g
         gram = gram.reshape(nc, nen, 3, nen, 3).transpose(0, 1, 3, 2, 4)  # (e, a, b, i, j)
         lap = np.trace(gram, axis1=3, axis2=4)
         ke = np.multiply(gram, lam)
@@ -91,13 +114,13 @@ def _element_matrices(mesh: SolidMesh, elements: np.ndarray, lam: float, mu: flo
             ke[..., i, i] += mu * lap
         ke_all[start : start + nc] = ke
         me_all[start : start + nc] = rho * np.einsum("eq,qa,qb->eab", wdet, ref.N, ref.N,
-                                                     optimize=True)
+                                                     optimize=False)
     return ke_all, me_all
 
 
 def _rotations(theta: np.ndarray) -> np.ndarray:
     """R(θ) (n, 3, 3) taking (radial, tangential, axial) components to global (X, Y, Z)."""
-    c, s = np.cos(theta), np.sin(theta)
+    c, s = _cos_sin(theta)
     r = np.zeros((len(theta), 3, 3))
     r[:, 0, 0], r[:, 0, 1], r[:, 1, 0], r[:, 1, 1], r[:, 2, 2] = c, -s, s, c, 1.0
     return r
@@ -108,8 +131,7 @@ def _rotate_blocks(b: np.ndarray, theta_a: np.ndarray, theta_b: np.ndarray) -> n
 
     Written out component by component: numpy's stacked 3x3 matmul is ~20x slower.
     """
-    ca, sa = np.cos(theta_a)[:, None], np.sin(theta_a)[:, None]
-    cb, sb = np.cos(theta_b)[:, None], np.sin(theta_b)[:, None]
+    (ca, sa), (cb, sb) = _cos_sin(theta_a[:, None]), _cos_sin(theta_b[:, None])
     r0, r1 = b[:, 0, :], b[:, 1, :]
     left = np.stack([ca * r0 - sa * r1, sa * r0 + ca * r1, b[:, 2, :]], axis=1)
     c0, c1 = left[:, :, 0], left[:, :, 1]
@@ -122,7 +144,7 @@ def _rotate_components(kb: np.ndarray, theta_a: np.ndarray, theta_b: np.ndarray)
     The same rotation as :func:`_rotate_blocks`, one component row at a time (peak
     memory a few n-vectors instead of several copies of the blocks).
     """
-    ca, sa, cb, sb = np.cos(theta_a), np.sin(theta_a), np.cos(theta_b), np.sin(theta_b)
+    (ca, sa), (cb, sb) = _cos_sin(theta_a), _cos_sin(theta_b)
     for j in range(3):  # rows 0 and 1 mix: B <- R(θ_a) B
         b0, b1 = kb[j].copy(), kb[3 + j]
         kb[j] = ca * b0 - sa * b1
@@ -203,7 +225,7 @@ def _group_sums(mesh: SolidMesh, rep: int, lam: float, mu: float, rho: float,
         el = mesh.elements[rep * nc + cells]
         ke, me = _element_matrices(mesh, el, lam, mu, rho)
         rot = _rotations(th[mesh.station[el]].ravel()).reshape(len(cells), nen, 3, 3)
-        ke = rot.transpose(0, 1, 3, 2)[:, :, None] @ ke @ rot[:, None]  # cylindrical
+        ke = np.einsum("eaji,eabjk,ebkl->eabil", rot, ke, rot, optimize=False)  # cylindrical
         del rot
         # sum over the cells into the section pattern, per arc-layer pair and component
         ke = ke.reshape(len(cells), p1, nsec, p1, nsec, 9).transpose(1, 3, 5, 0, 2, 4)

@@ -187,3 +187,24 @@ def test_csr_arrays_written_from_blocks_equal_bsr_and_kron():
     M_ref = sp.kron(sp.csr_matrix((mb, bcol, indptr), shape=(nn, nn)), np.eye(3)).toarray()
     assert np.array_equal(K.toarray(), K_ref) and np.array_equal(M.toarray(), M_ref)
     assert K.has_sorted_indices and M.has_sorted_indices
+
+
+def test_the_cpu_independent_kernels_are_det_inv_and_cos_sin():
+    """The assembly's own 3x3 det/inverse (cofactors) and cos/sin (the C library, one value
+    at a time), which keep K and M the same bits on another CPU, against numpy's LAPACK
+    and SIMD versions (independent): to round-off, on Jacobians of sheared, stretched and
+    left-handed cells."""
+    from ringsuite.solid.model import _cos_sin, _det_inv3
+
+    rng = np.random.default_rng(7)
+    J = rng.normal(size=(50, 8, 3, 3)) + 3.0 * np.eye(3)
+    J[::2, :, :, 0] *= -1.0                                   # left-handed, det < 0
+    det, inv = _det_inv3(J)
+    np.testing.assert_allclose(det, np.linalg.det(J), rtol=1e-12)
+    np.testing.assert_allclose(inv, np.linalg.inv(J), rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(inv @ J, np.broadcast_to(np.eye(3), J.shape), atol=1e-12)
+    t = np.linspace(-7.0, 7.0, 101).reshape(1, 101)
+    c, s = _cos_sin(t)
+    assert c.shape == s.shape == t.shape
+    np.testing.assert_allclose(c, np.cos(t), atol=1e-15)
+    np.testing.assert_allclose(s, np.sin(t), atol=1e-15)
