@@ -58,11 +58,13 @@ def _det_inv3(J: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _cos_sin(theta) -> tuple[np.ndarray, np.ndarray]:
-    """cos and sin of ``theta`` by the C library, one value at a time (numpy's dispatched
-    SIMD loops give other last bits on another CPU)."""
+    """cos and sin of ``theta`` by the C library, once per distinct angle (the stations'),
+    numpy's dispatched SIMD loops give other last bits on another CPU."""
     t = np.asarray(theta, dtype=float)
-    return (np.array([math.cos(x) for x in t.ravel()]).reshape(t.shape),
-            np.array([math.sin(x) for x in t.ravel()]).reshape(t.shape))
+    u, inv = np.unique(t, return_inverse=True)
+    c = np.array([math.cos(x) for x in u])
+    s = np.array([math.sin(x) for x in u])
+    return c[inv].reshape(t.shape), s[inv].reshape(t.shape)
 
 
 def element_geometry(mesh: SolidMesh, elements: np.ndarray):
