@@ -19,9 +19,10 @@ of the frequencies' 1e-8 spread, measured), the 3D solid's section-series freque
 whose error is below 1e-5 by the measured 6e-7 of a ratio. The other machine's store is
 also drawn as another CPU draws it: numpy's log10 (matplotlib's log axes and log colour
 scales call it at draw time) one ulp off (:func:`_another_cpus_log10`). Not covered
-(docs/reproducibility.md): the scalograms' 8e-8 outside the cone of influence. Known not
-to hold, a strict xfail: the solid's arc errors under their measured spread
-(:data:`SOLID_MEASURED`; 5.3e-7 of mode 1's Richardson limit, up to 0.2 px on the figure).
+(docs/reproducibility.md): the scalograms' 8e-8 outside the cone of influence. The solid's
+arc errors under their measured spread (:data:`SOLID_MEASURED`: 1.1e-13 with the
+CPU-independent assembly; 5.3e-7 of mode 1's Richardson limit before it, up to 0.2 px on
+the figure, which no drawing survived).
 """
 
 from __future__ import annotations
@@ -279,28 +280,26 @@ def test_figures_are_the_same_bytes_from_another_machines_store(build, tmp_path,
 
 #: The solid convergence study's stored frequencies (rows n_arc = 40, 60, 80, 100 at t = 2,
 #: then t = 1, 2, 3 at n_arc = 20; modes 1-4) and its reference under the emulated CPU of
-#: docs/reproducibility.md, relative to this machine's: measured between the stores of a
-#: plain and an emulated reproduce (0c0357c; 67a8ea6 writes the same bits). K and M
-#: differ in their last bits (BLAS), mode 1's frequencies by up to 3e-7, its A∞ by 5.3e-7.
-SOLID_MEASURED = np.array([[7.61e-09, -7.91e-09, 8.63e-10, -3.50e-09],
-                           [1.33e-08, -9.14e-09, 1.50e-09, -1.60e-09],
-                           [3.49e-08, -1.05e-08, 4.51e-09, -3.36e-09],
-                           [-1.09e-07, -1.37e-08, -1.51e-08, -3.69e-09],
-                           [2.60e-08, -2.34e-09, 3.01e-09, -2.26e-10],
-                           [-6.86e-08, 1.84e-08, -9.15e-09, 7.15e-09],
-                           [3.03e-07, 1.14e-08, 3.79e-08, -1.94e-09]])
-SOLID_REFERENCE_MEASURED = np.array([-1.58e-07, -2.62e-08, -2.49e-08, -1.34e-08])
+#: docs/reproducibility.md, relative to this machine's. With BLAS in the assembly K and M
+#: differed in their last bits and mode 1 by up to 3e-7 (its A∞ by 5.3e-7: no drawing was
+#: bit-stable under that, the strict xfail this test was); the CPU-independent assembly
+#: (solid.model) brings the frequencies within 1.1e-13 (measured at 18 k and 45 k DOF):
+#: the old measured sign pattern at that bound, the reference at twice it (the old spread
+#: of A∞ was 1.75 times the frequencies').
+_OLD_PATTERN = np.sign(np.array([[7.61e-09, -7.91e-09, 8.63e-10, -3.50e-09],
+                                 [1.33e-08, -9.14e-09, 1.50e-09, -1.60e-09],
+                                 [3.49e-08, -1.05e-08, 4.51e-09, -3.36e-09],
+                                 [-1.09e-07, -1.37e-08, -1.51e-08, -3.69e-09],
+                                 [2.60e-08, -2.34e-09, 3.01e-09, -2.26e-10],
+                                 [-6.86e-08, 1.84e-08, -9.15e-09, 7.15e-09],
+                                 [3.03e-07, 1.14e-08, 3.79e-08, -1.94e-09]]))
+SOLID_MEASURED = 1.1e-13 * _OLD_PATTERN
+SOLID_REFERENCE_MEASURED = 2.2e-13 * np.sign([-1.58e-07, -2.62e-08, -2.49e-08, -1.34e-08])
 
 
-@pytest.mark.xfail(strict=True, reason="mode 1's arc errors (1e-4 .. 1e-3) move by 4e-4 .. "
-                   "4.5e-3 of themselves, 0.02 .. 0.2 px: no drawing of them as values at a "
-                   "resolution a reader accepts is bit-stable (docs/reproducibility.md)")
 def test_the_solid_arc_errors_under_their_measured_spread(tmp_path, monkeypatch):
     """The solid convergence store moved by the spread measured against the emulated CPU
-    (:data:`SOLID_MEASURED`) draws other bytes: a known limit, kept as a strict xfail.
-    The spread is the assembly's (K and M in other last bits); with a CPU-independent
-    assembly the frequencies agree to 1e-13 (docs/reproducibility.md): :data:`SOLID_MEASURED`
-    is then re-measured, and this passes and loses its mark."""
+    (:data:`SOLID_MEASURED`) draws the same bytes."""
     spreads = {"frequencies": lambda a: a * (1.0 + SOLID_MEASURED),
                "reference": lambda a: a * (1.0 + SOLID_REFERENCE_MEASURED)}
     differ = _differing_figures(solid_convergence_store, tmp_path, monkeypatch, spreads)
