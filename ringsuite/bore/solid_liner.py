@@ -235,6 +235,11 @@ class LinerRows:
     rolling : (SectionLine, float) or None
         On a crowned ``patch``: the face's rotation at a tip and the crown radius ρ [m]
         (:func:`tip_rolling`); otherwise None (a knife edge at the tips).
+    springs : (scipy.sparse.csr_matrix, numpy.ndarray, numpy.ndarray) or None
+        Where the liner's springs are not the load's points: their radial rows
+        (springs, n_dof), mesh angles θ [rad] and measures [m] (k × measure is each
+        spring), a lifted flat face's pressed strip (:func:`lifted_strip_rows`) in place
+        of its edge's line; None: the springs on ``radial`` with ``measure``.
     holds_tilts : bool
         Whether the liner holds the ring's tilts elastically: it presses the face over its
         height (or its patch) somewhere, or acts on more than one axial line. False on one
@@ -251,6 +256,12 @@ class LinerRows:
     line_z: float
     rolling: tuple[SectionLine, float] | None = None
     holds_tilts: bool = True
+    springs: tuple[sp.csr_matrix, np.ndarray, np.ndarray] | None = None
+
+    def spring_rows(self) -> tuple[sp.csr_matrix, np.ndarray, np.ndarray]:
+        """The springs' radial rows, θ [rad] and measures [m] (``springs``, or the load's
+        points)."""
+        return self.springs or (self.radial, self.theta, self.measure)
 
 
 def _line_rows(mesh: SolidMesh, line: SectionLine, holds_tilts: bool = True) -> LinerRows:
@@ -472,6 +483,47 @@ def face_edge_point(mesh: SolidMesh, side: int) -> SectionLine:
                        "the running face's edge")
 
 
+def lifted_strip_rows(mesh: SolidMesh, inst, installed, k: float, code: np.ndarray
+                      ) -> tuple[sp.csr_matrix, np.ndarray, np.ndarray, np.ndarray]:
+    """The springs of a lifted flat face's pressed strip (the beam's ``liner="patch"``,
+    :func:`ringsuite.bore.modes.contact_foundation` with ``strip``): at each arc point
+    whose statics' contact line is on an edge (``code`` ±1, :func:`contact_state_at`) and
+    whose installed load and twist there lift the face onto that edge
+    (:func:`ringsuite.bore.face.lifted_strip`, q and φ interpolated as the beam's), springs
+    k/h_f per unit area over [pressed edge, pressed edge + c] on the running face's
+    section edges (Gauss points on each edge's part inside, :func:`_edge_points`): k c/h_f
+    per unit length, k c²/(2 h_f) about the edge, k c³/(12 h_f) about the strip's centre.
+    Returns the radial rows, θ [rad], measures (dz/h_f × r dθ [m]) and where (arc points)
+    the strip holds."""
+    from ringsuite.bore.face import face_profile, lifted_strip
+
+    profile = inst.__dict__.get("_face_profile") or face_profile(inst.ring)
+    arc = _arc_rows(mesh, None)
+    theta, dth = arc[2], arc[3]
+    on = lifted_strip(profile, np.maximum(installed_line_load_at(inst, installed, theta), 0.0),
+                      k, installed_line_load_at(inst, installed, theta, "twist"))
+    keep = on.lifted & (code != 0) & (code == np.sign(on.centre))
+    edges, ref, _ = running_face(mesh)
+    pts = mesh.section_points
+    z0, z1 = pts[edges[:, 0], 1], pts[edges[:, -1], 1]
+    lo_z, hi_z = float(min(z0.min(), z1.min())), float(max(z0.max(), z1.max()))
+    c = np.where(keep, on.width, 0.0)
+    lo = np.where(code > 0, hi_z - c, lo_z)
+    hi = np.where(code > 0, hi_z, lo_z + c)
+    near = (np.maximum(z0, z1) > lo.min()) & (np.minimum(z0, z1) < hi.max())
+    if not keep.any():
+        near[:] = False
+        near[0] = True
+    lx, dz, _, eta = _edge_points(pts, edges[near], ref, lo, hi)
+    n_pts = lx.shape[1]
+    sec_row = np.repeat(np.arange(n_pts), ref.size)
+    sec_col = np.repeat(edges[near], n_pts // int(near.sum()), axis=0).ravel()
+    B = _swept_operator(mesh, arc, sec_row, sec_col, lx.reshape(theta.size, -1), n_pts,
+                        "radial")
+    measure = dz / profile.height * dth[:, None] * (mesh.radius + eta)
+    return B, np.repeat(theta, n_pts), measure.ravel(), keep
+
+
 def on_contact_state(mesh: SolidMesh, rows: LinerRows, contact: str, inst, installed,
                      k: float) -> LinerRows:
     """``rows`` (the liner on ``contact`` over the whole arc) in the beam's contact state
@@ -499,12 +551,23 @@ def on_contact_state(mesh: SolidMesh, rows: LinerRows, contact: str, inst, insta
                  for i in range(2))
     used = set(np.unique(code).tolist()) - ({base} if rows.holds_tilts else set())
     holds = bool((rows.holds_tilts and np.any(code == base)) or len(used) > 1)
-    return LinerRows(sp.vstack([p.radial for p, _ in parts]).tocsr(),
-                     sp.vstack([p.tangential for p, _ in parts]).tocsr(),
-                     np.concatenate([p.theta for p, _ in parts]),
-                     np.concatenate([p.measure * on for p, on in parts]),
-                     np.concatenate([p.radius for p, _ in parts]), tips, line_z,
-                     rows.rolling, holds)
+    radial = sp.vstack([p.radial for p, _ in parts]).tocsr()
+    theta = np.concatenate([p.theta for p, _ in parts])
+    measure = np.concatenate([p.measure * on for p, on in parts])
+    springs = None
+    if contact != "line" and np.any(code != 0):   # a lifted face: the springs on its strip
+        Bs, th_s, w_s, strip = lifted_strip_rows(mesh, inst, installed, k, code)
+        if strip.any():
+            edge_line = np.concatenate([np.zeros(p.theta.size, bool) if c is None else
+                                        np.repeat(on & strip, p.theta.size // on.size)
+                                        for (p, on), c in zip(parts, [None, *lines],
+                                                              strict=True)])
+            springs = (sp.vstack([radial, Bs]).tocsr(), np.r_[theta, th_s],
+                       np.r_[np.where(edge_line, 0.0, measure),
+                             w_s * np.repeat(strip, th_s.size // strip.size)])
+    return LinerRows(radial, sp.vstack([p.tangential for p, _ in parts]).tocsr(), theta,
+                     measure, np.concatenate([p.radius for p, _ in parts]), tips, line_z,
+                     rows.rolling, holds, springs)
 
 
 def tip_operator(mesh: SolidMesh, rows: LinerRows, direction: str):
@@ -518,6 +581,9 @@ def tip_operator(mesh: SolidMesh, rows: LinerRows, direction: str):
             np.concatenate([mesh.radius + line.eta for line in rows.tips]))
 
 
-def installed_line_load_at(inst, installed, theta: np.ndarray) -> np.ndarray:
-    """The installed line load [N/m of bore] at the solid mesh's angles ``theta`` [rad]."""
-    return np.interp(inst.ref.theta_tip + theta, installed.angle, installed.line_load)
+def installed_line_load_at(inst, installed, theta: np.ndarray, field: str = "line_load"
+                           ) -> np.ndarray:
+    """The installed line load [N/m of bore] at the solid mesh's angles ``theta`` [rad]
+    (``field``: another of the state's samples at ``installed.angle``, its ``twist``
+    [rad]), interpolated as the beam's in-bore modes take it at their quadrature points."""
+    return np.interp(inst.ref.theta_tip + theta, installed.angle, getattr(installed, field))

@@ -172,7 +172,9 @@ def in_bore_solid(inst, installed, spec: MeshSpec | None = None,
         q = installed_line_load_at(inst, installed, rows.theta)
         P = np.zeros(2) if mesh.closed else np.asarray(installed.tip_forces, dtype=float)
         tip_r = None if mesh.closed else tip_operator(mesh, rows, "radial")
-    Kf = settings.liner_stiffness * weighted_gram(rows.radial, rows.measure * (q > 0.0))
+    Bs, th_s, w_s = rows.spring_rows()      # a lifted flat face: its pressed strip's
+    q_s = q if rows.springs is None else installed_line_load_at(inst, installed, th_s)
+    Kf = settings.liner_stiffness * weighted_gram(Bs, w_s * (q_s > 0.0))
     if settings.prestress:
         if u0 is None:
             u0 = _installed_displacement(mesh, ring, ref, installed, M_node, K,

@@ -511,6 +511,52 @@ def test_the_solids_liner_follows_the_statics_contact_state(designed_bevel, k, g
     assert np.allclose(tip_z, expected, atol=1e-7 * h), (tip_z, expected)
 
 
+def test_a_lifted_faces_springs_are_the_beams_pressed_strip(designed_bevel):
+    """Where the beam's statics rest the flat face on its lower edge and the installed load
+    and twist lift it there, the solid's ``face`` springs are the beam's strip (its
+    ``liner="patch"``): k/h_f per area over [edge, edge + c], c = √(2 q h_f/(k |φ|)), so at
+    each arc point they sum to k c/h_f per length and their first moment about the edge is
+    k c²/(2 h_f) (1e-10, the closed form, not ``face.lifted_strip``); where the twist turns
+    the other edge out, or is too small to lift the face (c ≥ h_f), the knife edge on the
+    lower edge's line (k per length, no moment), as the beam's. The load stays on the edge
+    line (its rows: weight 1). A synthetic state: the designed bevel's with q(θ) = 176 (1 +
+    ½ cos 3θ) N/m and φ(θ) = −6e-3 (sin(θ/2) − 0.15) rad (lifted onto the upper edge within
+    17° of the tips, c ≥ h_f about 17°). Before, the springs were the edge line everywhere."""
+    import dataclasses
+
+    from ringsuite.bore.face import face_profile
+    from ringsuite.bore.solid_liner import _arc_rows, liner_rows
+
+    inst, mesh = designed_bevel
+    k = liner_stiffness(D)
+    state = inst.solve(Bore(D, contact_stiffness=k), second_order=False)
+    assert np.all(state.contact_edge[:inst.mult.quad_s.size] == -1)
+    ang = state.angle - inst.ref.theta_tip
+    state = dataclasses.replace(state, line_load=176.0 * (1 + 0.5 * np.cos(3 * ang)),
+                                twist=-6e-3 * (np.sin(ang / 2) - 0.15))
+    rows = liner_rows(mesh, "face", inst, state, k)
+    springs = getattr(rows, "springs", None) or (rows.radial, rows.theta, rows.measure)
+    th, s0, zbar, _ = _spring_moments(mesh, dataclasses.replace(
+        rows, radial=springs[0], theta=springs[1], measure=springs[2]))
+    r_dth = 0.5 * D * _arc_rows(mesh, None)[3]
+    h = face_profile(inst.ring).height
+    pts = mesh.section_points
+    lower = pts[pts[:, 0] >= pts[:, 0].max() - 1e-12 * h, 1].min()
+    a = inst.ref.theta_tip + th
+    q = np.interp(a, state.angle, state.line_load)
+    phi = np.interp(a, state.angle, state.twist)
+    c = np.sqrt(2 * q * h / (k * np.abs(phi)))
+    strip = (phi < 0) & (c < h)
+    assert 0.05 < np.mean(~strip) < 0.2 and np.any(phi > 0) and np.any((phi < 0) & (c >= h))
+    per_length, moment = s0 / r_dth, s0 * (zbar - lower) / r_dth
+    assert np.allclose(per_length[strip], c[strip] / h, rtol=1e-10, atol=0)
+    assert np.allclose(moment[strip], c[strip] ** 2 / (2 * h), rtol=1e-10, atol=0)
+    assert np.allclose(per_length[~strip], 1.0, rtol=1e-10)
+    assert np.allclose(moment[~strip], 0.0, atol=1e-10 * h)
+    _, w, mean, _ = _spring_moments(mesh, rows)                 # the load: the edge line
+    assert np.allclose(w / r_dth, 1.0, rtol=1e-12) and np.allclose(mean, lower, atol=1e-7 * h)
+
+
 def test_what_the_solid_has_that_the_beam_has_not_is_said(paper_rectangle, designed_bevel):
     """``compare --in-bore`` names what differs between its two models: the flush rectangle's
     face holds the tilts elastically where the beam (no groove) holds its mean plane (or,
