@@ -3,10 +3,11 @@
 The section points the liner holds (the running face, its contact line, a crowned face's
 pressed patch whose half-width follows the installed load q(θ)), swept along the arc as
 sparse rows of the solid's DOFs, with the rolling of a pressing tip, in the beam's contact
-state: the node line of the edge a lifted flat face rests on where the statics put it there
-(docs/bore.md, "The 3D solid in the bore", "The crowned face rolls: the liner's patch",
-"The liner follows the statics' contact state"). :mod:`ringsuite.bore.solid_modes` joins
-them to the solid's K.
+state: the node line of the edge a lifted flat face rests on where the statics put it there,
+its springs on the pressed strip next to that edge (docs/bore.md, "The 3D solid in the
+bore", "The crowned face rolls: the liner's patch", "The liner follows the statics'
+contact state", "The solid's liner on the lifted face's strip").
+:mod:`ringsuite.bore.solid_modes` joins them to the solid's K.
 """
 
 from __future__ import annotations
@@ -422,8 +423,11 @@ def liner_rows(mesh: SolidMesh, contact: str, inst, installed, k: float) -> Line
     the node line of the edge a flat face rests on where the beam's statics put its
     contact line there, and the face's middle where its twist lifted the face but the
     statics kept the middle (the beam's knife edge there), weight 1 per unit length:
-    the springs' total there is the beam's k per length (docs/bore.md, "The 3D solid in
-    the bore", "The liner follows the statics' contact state")."""
+    the springs' total there is the beam's k per length; on ``face`` and ``patch`` the
+    springs of a face the installed load and twist lift onto its edge on the pressed strip
+    instead (:func:`lifted_strip_rows`, the beam's ``liner="patch"``), the load on the edge
+    line (docs/bore.md, "The 3D solid in the bore", "The liner follows the statics' contact
+    state", "The solid's liner on the lifted face's strip")."""
     line = contact_points(mesh, contact)
     if contact == "unilateral":                  # its own contact state, not the beam's
         return _line_rows(mesh, line)
@@ -529,8 +533,10 @@ def on_contact_state(mesh: SolidMesh, rows: LinerRows, contact: str, inst, insta
     """``rows`` (the liner on ``contact`` over the whole arc) in the beam's contact state
     (:func:`contact_state_at`): kept where the face is flush (on ``line``: where the line is
     at the face's middle), the node line of the pressed edge (or the face's middle) with
-    weight 1 elsewhere; ``rows`` itself where the state is flush all round (a crowned
-    face, a face pressed all over: unchanged)."""
+    weight 1 elsewhere, the springs there on the pressed strip where it holds (not on
+    ``line``: the knife edge, like for like with the beam's ``point``); ``rows`` itself
+    where the state is flush all round (a crowned face, a face pressed all over:
+    unchanged)."""
     chi = _arc_rows(mesh, None)[2]
     code, tip_code = contact_state_at(inst, installed, k, chi)
     base = 0 if contact == "line" else FLUSH

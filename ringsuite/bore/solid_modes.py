@@ -196,8 +196,9 @@ def in_bore_solid(inst, installed, spec: MeshSpec | None = None,
     K = K + Kf
     # the rotation about the axis and the axial translation; on the contact line also the
     # two tilts (each with the translation that keeps the line still; the patch's springs
-    # hold them, q ρ against the section's twist)
-    rigid = 2 if rows.holds_tilts else 4
+    # hold them, q ρ against the section's twist; a lifted face's strip k c³/(12 h_f):
+    # the bevel's tilts at 61 Hz without the pre-stress, rung 1)
+    rigid = 2 if rows.holds_tilts or rows.springs is not None else 4
     M = sp.kron(M_node, sp.identity(3), format="csr")
     held = None
     if settings.groove_stiffness > 0.0:
@@ -445,7 +446,8 @@ def unlike_beam(inst, installed, contact: str, groove_stiffness: float,
     what is left is the ring's tilts: without the groove the beam holds its mean plane
     (``prestress``) or counts the tilts rigid (without it), where the solid's face pressed
     over its height (or a crown's patch, without the pre-stress) holds them elastically
-    (docs/bore.md, "The liner follows the statics' contact state")."""
+    (docs/bore.md, "The liner follows the statics' contact state"; a lifted face's strip
+    holds them in both, "The solid's liner on the lifted face's strip")."""
     if contact == "unilateral":
         return ("the solid rests on the liner in its own contact state (springs over the "
                 "face's height where it presses: the reference both models approximate), "

@@ -581,23 +581,27 @@ def test_what_the_solid_has_that_the_beam_has_not_is_said(paper_rectangle, desig
 
 
 @pytest.mark.slow
-def test_compare_in_bore_on_the_bevel_is_like_for_like():
+@pytest.mark.parametrize("contact", ["face", "line"])
+def test_compare_in_bore_on_the_bevel_is_like_for_like(contact):
     """``compare --in-bore`` on the internal bevel designed for a uniform pattern (45.1 mm
-    outer, 12 mm gap, 89 mm bore, cast-iron liner, no groove, rung 2): the solid's liner on
-    the pressed edge the beam's statics rest on, the beam's patch there a knife edge. The
-    six lowest pairs within 0.6 % and MAC > 0.99 (measured −0.09, −0.03, −0.06, −0.09,
-    −0.20, −0.42 %, MAC ≥ 0.999; rung 3 within 0.03 %); with the liner over the flush face
-    (before) they were −72 … −13 % apart, the first at MAC 0.75 (docs/bore.md, "The
-    liner follows the statics' contact state"). 3.6-8.6 s wall at load 3-9, 0.54 GB.
-    The beam on ``liner="point"``: the knife edge on the pressed edge is the solid's edge
-    line; its default ``patch`` rests a lifted face on the pressed strip, +2.90 … −0.07 %
-    above the edge line (docs/bore.md, "The lifted face's strip, linearised")."""
+    outer, 12 mm gap, 89 mm bore, cast-iron liner, no groove, rung 2), each contact with its
+    like-for-like beam: ``face`` (springs on the lifted face's pressed strip, the load on
+    the pressed edge's line) beside the beam's default ``patch`` (the same strip), ``line``
+    (the knife edge on the pressed edge) beside the beam's ``point``. The six lowest pairs
+    within 0.6 % and MAC > 0.99, the first four within 0.15 % (measured: face −0.13,
+    −0.03, −0.05, −0.09, −0.20, −0.43 %, rung 3 within 0.03 %; before, the solid's knife
+    edge beside the beam's strip, +2.90 … −0.07 %; line −0.09 … −0.42 %), and nothing said
+    unlike (docs/bore.md, "The solid's liner on the lifted face's strip"; with the solid
+    over the flush face, as before "The liner follows the statics' contact state", −72 …
+    −13 %, the first at MAC 0.75). 3-9 s wall each at load 3-9, 0.54 GB."""
     from ringsuite.analysis.beam_vs_solid import compare_in_bore
 
     ring = Ring.from_section(library_section("internal_bevel"), 45.1e-3, 12e-3,
                              radius_is="outer").with_free_shape("uniform", 0.3e-3, D)
     cmp = compare_in_bore(ring, Bore(D, contact_stiffness=liner_stiffness(D)), 6,
-                          spec=mesh_level(2), liner="point")
+                          spec=mesh_level(2), contact=contact)
+    assert cmp.liner_load == ("patch" if contact == "face" else "point")
+    assert cmp.not_like_for_like == ()
     rows = list(cmp.pairs.rows())
     diff = np.array([r[5] for r in rows])
     mac = np.array([r[6] for r in rows])
