@@ -172,7 +172,9 @@ def in_bore_solid(inst, installed, spec: MeshSpec | None = None,
         q = installed_line_load_at(inst, installed, rows.theta)
         P = np.zeros(2) if mesh.closed else np.asarray(installed.tip_forces, dtype=float)
         tip_r = None if mesh.closed else tip_operator(mesh, rows, "radial")
-    Kf = settings.liner_stiffness * weighted_gram(rows.radial, rows.measure * (q > 0.0))
+    Bs, th_s, w_s = rows.spring_rows()      # a lifted flat face: its pressed strip's
+    q_s = q if rows.springs is None else installed_line_load_at(inst, installed, th_s)
+    Kf = settings.liner_stiffness * weighted_gram(Bs, w_s * (q_s > 0.0))
     if settings.prestress:
         if u0 is None:
             u0 = _installed_displacement(mesh, ring, ref, installed, M_node, K,
@@ -194,8 +196,9 @@ def in_bore_solid(inst, installed, spec: MeshSpec | None = None,
     K = K + Kf
     # the rotation about the axis and the axial translation; on the contact line also the
     # two tilts (each with the translation that keeps the line still; the patch's springs
-    # hold them, q ρ against the section's twist)
-    rigid = 2 if rows.holds_tilts else 4
+    # hold them, q ρ against the section's twist; a lifted face's strip k c³/(12 h_f):
+    # the bevel's tilts at 61 Hz without the pre-stress, rung 1)
+    rigid = 2 if rows.holds_tilts or rows.springs is not None else 4
     M = sp.kron(M_node, sp.identity(3), format="csr")
     held = None
     if settings.groove_stiffness > 0.0:
@@ -443,7 +446,8 @@ def unlike_beam(inst, installed, contact: str, groove_stiffness: float,
     what is left is the ring's tilts: without the groove the beam holds its mean plane
     (``prestress``) or counts the tilts rigid (without it), where the solid's face pressed
     over its height (or a crown's patch, without the pre-stress) holds them elastically
-    (docs/bore.md, "The liner follows the statics' contact state")."""
+    (docs/bore.md, "The liner follows the statics' contact state"; a lifted face's strip
+    holds them in both, "The solid's liner on the lifted face's strip")."""
     if contact == "unilateral":
         return ("the solid rests on the liner in its own contact state (springs over the "
                 "face's height where it presses: the reference both models approximate), "
