@@ -358,7 +358,7 @@ class Ring:
                 f"widths of the circumference 2*pi*R = {2e3 * math.pi * self.radius:.4g} mm "
                 "(check the gap, the radius and their units)")
 
-    def with_free_shape(self, pattern: str, closed_gap: float,
+    def with_free_shape(self, pattern: str, closed_gap: float | None = None,
                         bore: float | None = None) -> Ring:
         """This ring made with the free shape that presses on a round bore with ``pattern``.
 
@@ -366,11 +366,13 @@ class Ring:
         (:func:`ringsuite.free_shape.pattern.parse_pattern`). The level is this ring's free
         gap, measured as the free shape's is, tip to tip on the running face (the chord
         2 (R + e) sin(g / 2R) of this circle, e the centroid-to-running-face distance);
-        ``closed_gap`` [m] is the gap closed in the bore. The bore [m] defaults to the one a
+        ``closed_gap`` [m] is the gap closed in the bore (default
+        :data:`~ringsuite.free_shape.design.DEFAULT_CLOSED_GAP`). The bore [m] defaults to the one a
         ring of this developed length closes into, so that the two rings differ only in
         their shape (``docs/free_shape.md``). Needs the section polygon (``shape``).
         """
         from ringsuite.free_shape.design import (
+            DEFAULT_CLOSED_GAP,
             DesignSection,
             bore_for_length,
             design_free_shape,
@@ -382,6 +384,7 @@ class Ring:
                                  "ring has only properties")
         if self.free_shape is not None:
             raise RingsuiteError("this ring has a free shape already")
+        closed_gap = DEFAULT_CLOSED_GAP if closed_gap is None else closed_gap
         ds = DesignSection.from_section(self.shape)
         free_gap = 2.0 * (self.radius + ds.outer) * math.sin(0.5 * self.gap / self.radius)
         D = bore_for_length(self.length, closed_gap, ds) if bore is None else float(bore)

@@ -396,6 +396,8 @@ def in_bore_modes(inst, installed, n_modes: int = 10, stiffness: float | None = 
         # the groove's stiffness the groove holds the ring's mean plane, R₃ᵀ M x = 0
         held.append(inst.MR4[:, 1:].T)
         rigid = GROOVE_RIGID_MODES
+    else:
+        rigid = _free_rigid_motions(inst, K, model.M)
     tips = np.flatnonzero(np.asarray(installed.tip_forces) > 0.0)
     if tips.size:   # a tip pressing on the liner is a point contact, as in the statics
         ends = np.array([0.0, model.ring.length])[tips]
@@ -415,6 +417,21 @@ def in_bore_modes(inst, installed, n_modes: int = 10, stiffness: float | None = 
     # the bore holds the ring, not the reference beam's free-free ends: said so in the
     # summary, the figures' titles and the JSON (they read "free-free" before)
     return dataclasses.replace(result, bc=IN_BORE_BC)
+
+
+def _free_rigid_motions(inst, K: sp.spmatrix, M: sp.spmatrix) -> int:
+    """How many of the ring's four motions a radial liner alone leaves free (rotation,
+    axial, two tilts; :attr:`Installation.R4`) under ``K``, without the groove and the
+    pre-stress: a contact line or a pressed strip off the centroid's plane holds the two
+    tilts elastically (a tilt Ω moves a point ζ off that plane radially by ζ Ω·e_θ), so
+    2 on a lifted flat face, 4 on a symmetric one. A motion is free where its Rayleigh
+    quotient is at the round-off of K (its entries' 1e-12 relative), not a stiffness."""
+    import scipy.linalg
+
+    R = inst.R4
+    lam = scipy.linalg.eigh(R.T @ (K @ R), R.T @ (M @ R), eigvals_only=True)
+    scale = float(np.max(np.abs(K.diagonal()) / np.abs(M.diagonal())))
+    return int(np.sum(np.abs(lam) <= 1e-10 * scale))
 
 
 #: Above this many DOF the instability check's lowest eigenvalues come from a sparse

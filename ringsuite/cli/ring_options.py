@@ -19,6 +19,7 @@ from ringsuite.cli.material_options import (
 )
 from ringsuite.cli.values import naming, option_quantity, quantity_option
 from ringsuite.errors import RingsuiteError
+from ringsuite.free_shape.design import DEFAULT_CLOSED_GAP
 from ringsuite.ring import Ring, load_ring_properties
 
 
@@ -46,8 +47,6 @@ def add_geometry_options(p: argparse.ArgumentParser, *, props: bool = True,
     add_material_options(p, isotropic=isotropic, unused=unused_material)
 
 
-#: The closed gap of a free-shape design when none is given [m] (the study key's default).
-DEFAULT_CLOSED_GAP = 0.3e-3
 
 
 def add_free_shape_options(p: argparse.ArgumentParser, design_bore: bool = True) -> None:

@@ -86,6 +86,10 @@ class _Arc:
         return self.radius * (self.b - self.a)
 
 
+#: The closed gap of a free-shape design when none is given [m]: a typical 0.3 mm for a
+#: 90 mm bore (the command line's ``--closed-gap`` and the study keys' default).
+DEFAULT_CLOSED_GAP = 0.3e-3
+
 #: Largest closed gap, as a fraction of the bore, of a ring the thin-ring statics and the
 #: installation about the bore's circle take (a ring that nearly closes in its bore).
 MAX_CLOSED_GAP_FRACTION = 0.2

@@ -78,3 +78,21 @@ def test_the_instability_checks_lowest_eigenvalues_need_no_dense_matrix_above_it
     small = slice(0, UNSTABLE_DENSE_LIMIT)
     np.testing.assert_allclose(lowest_eigenvalues(K[small, small], M[small, small], 5, 2.0),
                                np.sort(d[small])[:5] / 2.0, atol=1e-10)
+
+
+def test_a_lifted_flat_face_holds_the_tilts_without_the_pre_stress():
+    """Without the groove and the pre-stress, a liner line or strip off the centroid's
+    plane holds the two tilts (a tilt Ω moves a point ζ off the plane radially by
+    ζ Ω·e_θ): the designed bevel, resting on an edge, has two free motions (rotation,
+    axial), the symmetric paper section on its face's middle four. Before, four were asked
+    for on the bevel and the solve refused it ("the largest is at 57.5 Hz")."""
+    from ringsuite.section import library_section
+
+    for name, free in (("internal_bevel", 2), ("paper_table3", 4)):
+        ring = Ring.from_section(library_section(name), 45.1e-3, 12e-3, radius_is="outer",
+                                 material=MAT).with_free_shape("uniform", bore=D)
+        inst = Installation(ring, D)
+        installed = inst.solve(Bore(D, contact_stiffness=8.42e9), second_order=False)
+        res = in_bore_modes(inst, installed, n_modes=4, prestress=False)
+        assert res.rigid_body_modes == free, name
+        assert np.all(np.asarray(res.frequencies_hz) > 1.0), name

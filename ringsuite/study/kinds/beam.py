@@ -39,6 +39,7 @@ from ringsuite.beam.modes import (
 )
 from ringsuite.beam.strain_operators import FORMULATIONS
 from ringsuite.errors import RingsuiteError
+from ringsuite.free_shape.design import DEFAULT_CLOSED_GAP
 from ringsuite.materials import PAPER_MATERIAL, Material, material_entry, material_from
 from ringsuite.modal.solve import DENSE_LIMIT
 from ringsuite.ring import BeamSection, Ring
@@ -102,8 +103,9 @@ SECTION_PARAMS = {
 FREE_SHAPE_PARAMS = {
     "free_shape": Param("str", "", "", "pressure pattern of the free shape: '' (the circle with "
                         "a gap), 'uniform', 'fourier:c2=-0.336' or a table file"),
-    "closed_gap": Param("float", "m", 0.3e-3, "gap closed in the bore (free shape only; a "
-                        "typical 0.3 mm for a 90 mm bore, not the paper's: it gives none)",
+    "closed_gap": Param("float", "m", DEFAULT_CLOSED_GAP,
+                        "gap closed in the bore (free shape only; a typical 0.3 mm for a "
+                        "90 mm bore, not the paper's: it gives none)",
                         min=0.0, unused_without="free_shape"),
     "bore": Param("float", "m", None, "bore diameter the free shape is designed for (default: "
                   "the bore a ring of this length closes into)", positive=True,

@@ -27,6 +27,7 @@ import math
 
 import numpy as np
 
+from ringsuite.free_shape.design import DEFAULT_CLOSED_GAP
 from ringsuite.section.library import library_version
 from ringsuite.study.case_result import CaseResult, Table
 from ringsuite.study.kinds.beam import (
@@ -52,8 +53,8 @@ PARAMS = {
     "free_shape": Param("str", "", "uniform", "pressure pattern of the free shape ('uniform', "
                         "'fourier:c2=-0.336', a table file) or 'circle' (the circle with a "
                         "gap)"),
-    "closed_gap": Param("float", "m", 0.3e-3, "gap closed in the bore (running face)",
-                        min=0.0),
+    "closed_gap": Param("float", "m", DEFAULT_CLOSED_GAP,
+                        "gap closed in the bore (running face)", min=0.0),
     "ft": Param("float", "N", None, "tangential force the free shape is designed for "
                 "(default: the circle's free gap sets the level)", positive=True),
     "orders": Param("int[]", "1", list(range(2, 13)), "distortion orders", min=2, max=12),
