@@ -113,7 +113,9 @@ def envelope(x, y, bins: int = ENVELOPE_BINS
     the bin's ends) and each sample's bin. The extremes move by at most the data's own
     change; a crossing is counted where ``y`` is steepest, so that another machine's bits
     (or phase) change the count only if a sample lies within their change of the
-    mid-range (the count of local extrema changed at 1e-12 where two samples were equal)."""
+    mid-range (the count of local extrema changed at 1e-12 where two samples were equal).
+    A run of bins of one crossing each between two dense bins is dense too (a period near
+    the bin's length: the 20 Hz clamp motion and the 27.8 Hz response in 40 ms bins)."""
     x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
     idx = np.arange(y.size) * bins // y.size
     starts = np.searchsorted(idx, np.arange(bins))
@@ -121,8 +123,27 @@ def envelope(x, y, bins: int = ENVELOPE_BINS
     lo, hi = np.minimum.reduceat(y, starts), np.maximum.reduceat(y, starts)
     above = y >= 0.5 * (lo + hi)[idx]
     cross = (above[1:] != above[:-1]) & (idx[1:] == idx[:-1])
-    dense = np.bincount(idx[1:], weights=cross, minlength=bins) >= 2
-    return edges, lo, hi, dense, idx
+    crossings = np.bincount(idx[1:], weights=cross, minlength=bins)
+    return edges, lo, hi, _dense(crossings, lo, hi), idx
+
+
+def _dense(crossings: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """Bins drawn as a band: two crossings or more, and every run of one-crossing bins
+    between two such bins whose ranges each overlap both neighbours' by at least half
+    their own (a period near the bin's length, where a bin can hold one crossing of
+    its mid-range: drawn as the line of its one stroke, such a run read as a white
+    break in the band). The overlap keeps a slow record's stroke from one turning point
+    to the next (ranges side by side, not overlapping) a line."""
+    dense = crossings >= 2
+    over = np.minimum(hi[1:], hi[:-1]) - np.maximum(lo[1:], lo[:-1])   # bins b, b + 1
+    half = 0.5 * (hi - lo)
+    one = (crossings == 1) & (np.r_[-np.inf, over] >= half) & (np.r_[over, -np.inf] >= half)
+    i = np.arange(crossings.size)
+    left = np.maximum.accumulate(np.where(one, -1, i))            # nearest bin not in a run
+    right = np.minimum.accumulate(np.where(one, crossings.size, i)[::-1])[::-1]
+    inside = one & (left >= 0) & (right < crossings.size)
+    inside[inside] &= dense[left[inside]] & dense[right[inside]]
+    return dense | inside
 
 
 def plot_envelope(ax, x, y, *, bins: int = ENVELOPE_BINS, resolution_px: float = 1.0,
@@ -131,26 +152,59 @@ def plot_envelope(ax, x, y, *, bins: int = ENVELOPE_BINS, resolution_px: float =
     ``ax.plot`` / ``fill_between``). With more than 4 samples a bin of ``bins``, the bins
     of its :func:`envelope` that hold a full oscillation as the band [min, max] (outlined
     with ``lw``) on a grid of ``resolution_px`` pixels, the others as the line through
-    every k-th sample (32 a bin) on a grid of half that (:func:`set_resolution`). For
-    records whose last samples carry a machine-to-machine spread (a long integration's
-    phase); measured on the 10 s sweep in docs/reproducibility.md. Returns the line (its
-    colour and label are the record's)."""
+    every k-th sample (32 a bin) on a grid of half that (:func:`set_resolution`); the
+    line runs on into the band at each join (:func:`envelope_line`), so the ink has no
+    break where the record has none. For records whose last samples carry a
+    machine-to-machine spread (a long integration's phase); measured on the 10 s sweep
+    in docs/reproducibility.md. Returns the line (its colour and label are the record's)."""
     x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
     if x.size <= 4 * bins:
         (line,) = ax.plot(x, y, lw=lw, **kw)
         return line
     edges, lo, hi, dense, idx = envelope(x, y, bins)
-    keep = np.arange(0, x.size, max(1, x.size // (32 * bins)))
-    sparse = ~dense[idx[keep]]     # the line (all NaN without sparse bins) takes the colour
-    (line,) = ax.plot(x[keep], np.where(sparse, y[keep], np.nan), lw=lw, **kw)
+    xl, yl = envelope_line(x, y, dense, idx)
+    (line,) = ax.plot(xl, yl, lw=lw, **kw)   # all NaN without sparse bins: it takes the colour
     set_resolution(line, 0.5 * resolution_px)
     if dense.any():
-        on = np.r_[dense, dense[-1]]
         kw = {k: v for k, v in kw.items() if k not in ("label", "color", "c")}
-        band = ax.fill_between(edges, np.r_[lo, lo[-1]], np.r_[hi, hi[-1]], where=on,
-                               step="post", lw=lw, color=line.get_color(), **kw)
+        xb, lob, hib, on = envelope_band(edges, lo, hi, dense)
+        band = ax.fill_between(xb, lob, hib, where=on, lw=lw, color=line.get_color(), **kw)
         set_resolution(band, resolution_px)
     return line
+
+
+def envelope_band(edges, lo, hi, dense) -> tuple[np.ndarray, np.ndarray, np.ndarray,
+                                                 np.ndarray]:
+    """(x, lo, hi, where) for ``fill_between`` (without ``step``): every bin as its two
+    corners [edges[b], edges[b + 1]] at its own extremes, ``where`` its ``dense`` flag
+    twice. A run of dense bins is one area from its first bin's left edge to its last
+    bin's right edge, a single dense bin its full width; ``fill_between(edges, ...,
+    where=dense, step="post")`` ends each run at its last bin's left edge (a lone dense
+    bin had no width: a white break in the band)."""
+    return (np.column_stack([edges[:-1], edges[1:]]).ravel(), np.repeat(lo, 2),
+            np.repeat(hi, 2), np.repeat(np.asarray(dense, dtype=bool), 2))
+
+
+def envelope_line(x, y, dense, idx, per_bin: int = 32) -> tuple[np.ndarray, np.ndarray]:
+    """(x, y) of the line :func:`plot_envelope` draws: every k-th sample (``per_bin`` a
+    bin) and each bin's first and last sample, NaN in the dense bins except where the line
+    joins a band: the dense bin's first sample after a sparse bin (on the band's left
+    edge, within its extremes) and its last sample before one (inside the band, the next
+    segment crossing its right edge). Without them the line stopped up to k samples short
+    of the band and read as a gap in the signal."""
+    x, y, idx = np.asarray(x, dtype=float), np.asarray(y, dtype=float), np.asarray(idx)
+    dense = np.asarray(dense, dtype=bool)
+    bins = dense.size
+    starts = np.searchsorted(idx, np.arange(bins))
+    keep = np.unique(np.r_[np.arange(0, x.size, max(1, x.size // (per_bin * bins))),
+                           starts, starts[1:] - 1, x.size - 1])
+    b = idx[keep]
+    sparse = ~dense
+    enters = (keep == starts[b]) & (b > 0) & sparse[np.maximum(b - 1, 0)]
+    nxt = np.minimum(b + 1, bins - 1)
+    leaves = (b + 1 < bins) & (keep == starts[nxt] - 1) & sparse[nxt]
+    shown = sparse[b] | enters | leaves
+    return x[keep], np.where(shown, y[keep], np.nan)
 
 
 def on_log_grid(value: float, per_decade: int = 4) -> float:
@@ -309,5 +363,6 @@ def snap_figure(fig, dpi: float) -> None:
 
 
 __all__ = ["BELOW_FLOOR_STYLE", "ENVELOPE_BINS", "GRID_LEVEL", "GRID_PX", "RESOLUTION_ATTR",
-           "envelope", "figure_metadata", "floor_line", "on_log_grid", "plot_envelope",
-           "plot_floored", "save_figure", "set_resolution", "snap_figure"]
+           "envelope", "envelope_band", "envelope_line", "figure_metadata", "floor_line",
+           "on_log_grid", "plot_envelope", "plot_floored", "save_figure", "set_resolution",
+           "snap_figure"]

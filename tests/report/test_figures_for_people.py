@@ -309,3 +309,78 @@ def test_a_store_of_two_kinds_is_laid_out_kind_by_kind(tmp_path):
     assert "| case | R (mm) |" in md and "| beam_modes-1 | 54.5 |" in md
     assert "| solid_modes-0 | 24.6, 42.3 (2) |" in md
     assert max(len(h) for h in _tables(md)) <= 12
+
+
+# ------------------------------------------------------------------ dense records
+
+
+def _covered(intervals, lo, hi, tol) -> list[tuple[float, float]]:
+    """The parts of [lo, hi] wider than ``tol`` that no interval covers."""
+    gaps, reach = [], lo
+    for a, b in sorted(intervals):
+        if a > reach + tol:
+            gaps.append((reach, a))
+        reach = max(reach, b)
+    if hi > reach + tol:
+        gaps.append((reach, hi))
+    return gaps
+
+
+def _band_and_line(ax):
+    """The band's areas as (x0, x1, y0, y1) and the line's drawn segments as x pairs."""
+    (band,) = ax.collections
+    areas = [(p.vertices[:, 0].min(), p.vertices[:, 0].max(), p.vertices[:, 1].min(),
+              p.vertices[:, 1].max()) for p in band.get_paths()]
+    xy = ax.get_lines()[0].get_xydata()
+    ok = np.isfinite(xy[:, 1])
+    segments = [(xy[i, 0], xy[i + 1, 0]) for i in np.flatnonzero(ok[:-1] & ok[1:])]
+    return areas, segments, xy[ok]
+
+
+def test_a_dense_record_is_drawn_without_a_break_between_band_and_line():
+    """A record that oscillates in some stretches (drawn as the band of its extremes) and
+    drifts slowly in the others (a line), among them one bin alone between slow
+    stretches: the band and the line together cover the whole record, each end of the
+    line that is not the record's lies on a band within its extremes, and the lone bin is
+    a band of its full width. With the band drawn by ``step="post"`` over the dense flags
+    the last bin of every run (the lone bin whole) was not filled and the line stopped up
+    to a k-th sample short of it: white breaks that read as gaps in the signal."""
+    from matplotlib.figure import Figure
+
+    from ringsuite.report.figures import envelope, plot_envelope
+
+    t = np.arange(100_000) / 10_000.0                 # 10 s at 10 kHz, 250 bins of 40 ms
+    fast = (((t > 2.0) & (t < 4.0)) | ((t >= 6.0) & (t < 6.04))
+            | ((t > 8.0) & (t < 9.0)))
+    y = np.where(fast, np.sin(2 * np.pi * 200.0 * t), 0.0) + 0.1 * t
+    dense = envelope(t, y, 250)[3]
+    assert dense[150] and not dense[149] and not dense[151]          # the lone bin
+    ax = Figure().subplots()
+    plot_envelope(ax, t, y)
+    areas, segments, ends = _band_and_line(ax)
+    step = t[1] - t[0]
+    gaps = _covered([a[:2] for a in areas] + segments, t[0], t[-1], 0.5 * step)
+    assert not gaps, f"parts of the record drawn by neither band nor line: {gaps}"
+    assert any(x0 <= 6.0 + step and x1 >= 6.04 - step for x0, x1, *_ in areas)
+    xy = ax.get_lines()[0].get_xydata()
+    for i in np.flatnonzero(np.diff(np.isfinite(xy[:, 1]).astype(int))):   # ends of NaN runs
+        x, v = xy[i] if np.isfinite(xy[i, 1]) else xy[i + 1]
+        assert any(x0 <= x <= x1 and y0 <= v <= y1 for x0, x1, y0, y1 in areas), (x, v)
+    assert ends[0, 0] == t[0] and ends[-1, 0] == t[-1]
+
+
+def test_a_period_near_the_bin_length_is_one_band_and_a_slow_stroke_stays_a_line():
+    """A 20 Hz sine in 40 ms bins (0.8 of a period each) crosses its bins' mid-range once
+    in 113 of them: drawn as lines between the others' bands they were white breaks; now
+    every bin but the record's two end bins is band. A 4 Hz sine (0.16 of a period a bin)
+    keeps its strokes as a line: only bins beside a turning point, t = (2k + 1)/16 s, are
+    band (the turn's ink)."""
+    from ringsuite.report.figures import envelope
+
+    t = np.arange(100_000) / 10_000.0
+    edges, *_, dense, _ = envelope(t, np.sin(2 * np.pi * 20.0 * t), 250)
+    assert np.flatnonzero(~dense).tolist() == [0, 249]
+    edges, *_, dense, _ = envelope(t, np.sin(2 * np.pi * 4.0 * t), 250)
+    turns = (2 * np.arange(80) + 1) / 16.0
+    mid = 0.5 * (edges[:-1] + edges[1:])[dense]
+    assert dense.any() and np.abs(mid[:, None] - turns).min(axis=1).max() <= 0.06
