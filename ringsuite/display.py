@@ -29,6 +29,7 @@ DISPLAY_UNITS: dict[str, tuple[str, float]] = {
     "m/s": ("mm/s", 1e3),
     "m/s^2": ("mm/s²", 1e3),
     "N/m": ("N/mm", 1e-3),
+    "N/m^2": ("N/m²", 1.0),
     "1/m": ("1/mm", 1e-3),
     "kg/m^3": ("kg/m³", 1.0),
     "Hz": ("Hz", 1.0),

@@ -155,7 +155,7 @@ class ComparisonTable:
                 cell = f"{d:.{diff_digits}f}"
             else:
                 cell = fixed(d, diff_digits, sign=True)   # no "-0.000" for a fitted value
-            body.append([r.label, _num(r.ours, digits), _num(r.paper, digits), cell])
+            body.append([r.label, cell_text(r.ours, digits), cell_text(r.paper, digits), cell])
         return markdown_table(header, body)
 
 
@@ -191,7 +191,9 @@ def comparison_table(rows: Iterable[Sequence[Any]], ours_label: str, paper_label
     return ComparisonTable(tuple(out), ours_label, paper_label, label_header, unit, absolute)
 
 
-def _num(v: Any, digits: int | None = None) -> str:
+def cell_text(v: Any, digits: int | None = None) -> str:
+    """The text :func:`markdown_table` writes for the cell ``v``: floats to 5 significant
+    digits (``digits`` decimals when given), booleans yes/no, None and non-finite —."""
     if v is None:
         return "—"
     if isinstance(v, bool):
@@ -209,7 +211,7 @@ def _num(v: Any, digits: int | None = None) -> str:
 
 def markdown_table(header: Sequence[str], rows: Iterable[Sequence[Any]]) -> str:
     """A Markdown pipe table; cells that are not strings are formatted (floats to 5 digits)."""
-    rows = [[c if isinstance(c, str) else _num(c) for c in r] for r in rows]
+    rows = [[c if isinstance(c, str) else cell_text(c) for c in r] for r in rows]
     lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
     lines += ["| " + " | ".join(c.replace("|", "\\|") for c in r) + " |" for r in rows]
     return "\n".join(lines)

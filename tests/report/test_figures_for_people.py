@@ -384,3 +384,36 @@ def test_a_period_near_the_bin_length_is_one_band_and_a_slow_stroke_stays_a_line
     turns = (2 * np.arange(80) + 1) / 16.0
     mid = 0.5 * (edges[:-1] + edges[1:])[dense]
     assert dense.any() and np.abs(mid[:, None] - turns).min(axis=1).max() <= 0.06
+
+
+def test_an_in_bore_store_without_its_renderer_is_read_in_bar_mpa_um_and_round_off_is_0(
+        tmp_path):
+    """A user's study of ``in_bore_modes`` cases (no ``renderer``): the installed state in
+    a table of its own, the gas in bar, p0 in MPa, the light gap in µm (the GPa of the
+    moduli made 2 bar 0.0002 and p0 5.9e-05); a value said once has the tables' digits
+    (R_centroid was 43.471920664614224); round-off of the largest of its unit (Iyz beside
+    Izz) and of a column (an out-of-plane mode's in-plane share) is 0, not 3.5e-17."""
+    cases = []
+    for i, (gas, gap) in enumerate(((0.0, 61.864e-6), (2e5, 14.796e-6))):
+        res = CaseResult(
+            attrs={"R_centroid": (0.043471920664614224, "m"), "gas_pressure": (gas, "Pa"),
+                   "p0": (58770.0, "Pa"), "largest_gap": (gap, "m"),
+                   "Izz": (3.07e-12, "m^4"), "Iyz": (-8.4e-30 * (1 + i), "m^4"),
+                   "liner_stiffness": (8.42e9, "N/m^2"), "contact_fraction": (0.35 + i / 4, "1")},
+            arrays={"frequencies": ([79.06, 240.7], "Hz")},
+            tables={"modes": Table.from_columns([("mode", [1, 2], ""),
+                                                 ("in_plane", [3.5e-17, 1.0], "1"),
+                                                 ("twist", [0.6335, 3.0e-17], "1")])})
+        cases.append(StoredCase(case_id=["cold", "gas"][i], kind="in_bore_modes",
+                                input_hash=f"h{i}", code_version="test", inputs={},
+                                input_units={}, result=res, elapsed_s=0.1))
+    write_store(tmp_path / "inb.h5", StudyHeader(name="inb", kinds=("in_bore_modes",)), cases)
+    md = generic_renderer(open_study(tmp_path / "inb.h5")).markdown
+    assert "R_centroid (mm) 43.472," in md and "p0 (MPa) 0.05877" in md
+    assert "liner_stiffness (N/m²) 8.42e+09" in md
+    assert "In the bore:" in md
+    assert "| case | gas_pressure (bar) | largest_gap (µm) | contact_fraction |" in md
+    assert "| gas | 2 | 14.796 | 0.6 |" in md
+    assert "Izz (mm⁴) 3.07, Iyz (mm⁴) 0," in md     # -8.4e-18 and -1.7e-17 mm⁴: both 0
+    assert "| 1 | 0 | 0.6335 |" in md and "| 2 | 1 | 0 |" in md
+    assert not re.search(r"\d[eE]-\d", md) and "GPa" not in md
