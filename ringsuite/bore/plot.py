@@ -10,6 +10,12 @@ import numpy as np
 
 from ringsuite.display import display_unit
 
+#: Twists below this [arcmin] are drawn as none (the section not turned, the twist axis
+#: at least ± it): a mirror-symmetric section's twist is round-off (9.6e-10 arcmin for
+#: paper_table3 in its bore), and turning it by 10° (× 6e11) drew noise as a tilt. The
+#: asymmetric sections' twists are tens of arcmin (docs/bore.md).
+TWIST_FLOOR_ARCMIN = 1e-3
+
 
 def _polar(theta: np.ndarray, values: np.ndarray, label: str, title: str):
     import matplotlib
@@ -47,7 +53,8 @@ def twist_figure(result, outline=None, title: str = ""):
     """The static twist φ(θ) [arcmin] around the ring (to second order, with the linear one
     dashed beside it; docs/bore.md, "The second-order twist") and, with ``outline`` (the section's
     polygon [m], radial y outward and axial z, any origin), the section where |φ| is
-    largest, drawn free (grey) and turned by φ times a stated factor (blue).
+    largest, drawn free (grey) and turned by φ times a stated factor (blue). A twist below
+    :data:`TWIST_FLOOR_ARCMIN` everywhere is said to be none and drawn so.
 
     φ is right-handed about the tangent e_θ: (e_r, e_θ, e_z) is right-handed, so a
     positive φ turns e_z toward e_r — the section's axial top moves outward.
@@ -67,8 +74,15 @@ def twist_figure(result, outline=None, title: str = ""):
     ax.axhline(0.0, color="0.6", lw=0.8)
     ax.set_xlabel("angle from the gap's centre θ [deg]")
     ax.set_ylabel("twist φ [arcmin] (right-handed about the tangent)")
-    ax.set_title(f"{title} static twist {arcmin.min():.3g} … {arcmin.max():.3g} arcmin".strip(),
-                 fontsize=10)
+    top = max((float(np.abs(ln.get_ydata()).max(initial=0.0)) for ln in ax.lines[:2]),
+              default=0.0)
+    if top < TWIST_FLOOR_ARCMIN:
+        ax.set_ylim(-2 * TWIST_FLOOR_ARCMIN, 2 * TWIST_FLOOR_ARCMIN)
+        what = (f"no static twist: |φ| ≤ {top:.2g} arcmin, below {TWIST_FLOOR_ARCMIN:g} "
+                "arcmin")
+    else:
+        what = f"static twist {arcmin.min():.3g} … {arcmin.max():.3g} arcmin"
+    ax.set_title(f"{title} {what}".strip(), fontsize=10)
     legend_if_several(ax)
     if outline is not None:
         _twisted_section(fig.add_subplot(1, 2, 2), np.asarray(outline, dtype=float),
@@ -81,14 +95,16 @@ def twist_figure(result, outline=None, title: str = ""):
 def _twisted_section(ax, outline: np.ndarray, deg: np.ndarray, twist: np.ndarray,
                      line: np.ndarray) -> None:
     """The outline (mm, about its area centroid) free and turned by φ × k at the largest
-    |φ|, k chosen so the drawn turn is 10° (stated in the title), and on it the statics'
-    contact line there (``line``: its offset [m] from the running face's middle per angle,
-    ``InstalledRing.contact_line_m``; the middle when empty)."""
+    |φ|, k chosen so the drawn turn is 10° (stated in the title; not turned below
+    :data:`TWIST_FLOOR_ARCMIN`), and on it the statics' contact line there (``line``: its
+    offset [m] from the running face's middle per angle, ``InstalledRing.contact_line_m``;
+    the middle when empty)."""
     from ringsuite.section.geometry import polygon_moments
 
     i = int(np.argmax(np.abs(twist)))
     phi = float(twist[i])
-    k = math.radians(10.0) / abs(phi) if phi != 0.0 else 1.0
+    below = abs(math.degrees(phi) * 60.0) < TWIST_FLOOR_ARCMIN
+    k = 0.0 if below else math.radians(10.0) / abs(phi)
     area, sy, sz = polygon_moments((outline,))[:3]
     p = (outline - [sy / area, sz / area]) * 1e3
     a = phi * k
@@ -97,7 +113,7 @@ def _twisted_section(ax, outline: np.ndarray, deg: np.ndarray, twist: np.ndarray
     closed = np.vstack([p, p[:1]])
     ax.plot(closed[:, 0], closed[:, 1], color="0.6", lw=1.0, label="free section")
     ax.plot(np.append(y, y[0]), np.append(z, z[0]), color="C0", lw=1.5,
-            label=f"turned by φ × {k:.3g}")
+            label="not turned (no twist)" if below else f"turned by φ × {k:.3g}")
     top = p[p[:, 0] >= p[:, 0].max() - 1e-6 * np.ptp(p[:, 0])]
     cy = float(top[:, 0].max())
     cz = 0.5 * (top[:, 1].min() + top[:, 1].max()) + (1e3 * line[i] if line.size else 0.0)
@@ -108,6 +124,7 @@ def _twisted_section(ax, outline: np.ndarray, deg: np.ndarray, twist: np.ndarray
     ax.set_aspect("equal")
     ax.set_xlabel("radial y [mm] (outward)")
     ax.set_ylabel("axial z [mm]")
-    ax.set_title(f"θ = {deg[i]:.1f}°: φ = {math.degrees(phi) * 60:.3g} arcmin "
-                 f"(drawn × {k:.3g})", fontsize=10)
+    ax.set_title("the section, not turned (no twist)" if below else
+                 f"θ = {deg[i]:.1f}°: φ = {math.degrees(phi) * 60:.3g} arcmin (drawn × {k:.3g})",
+                 fontsize=10)
     ax.legend(fontsize=8)

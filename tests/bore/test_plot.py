@@ -57,3 +57,27 @@ def test_the_contact_line_is_drawn_on_the_turned_face():
         assert (mark.get_xdata()[0], mark.get_ydata()[0]) == (
             pytest.approx(cy * math.cos(a) + cz * math.sin(a), abs=1e-12),
             pytest.approx(-cy * math.sin(a) + cz * math.cos(a), abs=1e-12))
+
+
+def test_a_round_off_twist_is_drawn_as_none():
+    """A mirror-symmetric section's twist in its bore is round-off (paper_table3: 9.6e-10
+    arcmin, 2.8e-13 rad): it was drawn as a 10° turn (× 6.25e+11) on an axis labelled in
+    units of 1e-9. Below TWIST_FLOOR_ARCMIN the title says there is none, the axis spans
+    at least ± the floor and the section is drawn as it is; 6.9 arcmin is still turned."""
+    from ringsuite.bore.plot import TWIST_FLOOR_ARCMIN
+
+    w, h = 3e-3, 1e-3
+    outline = np.array([[-w / 2, -h / 2], [w / 2, -h / 2], [w / 2, h / 2], [-w / 2, h / 2]])
+    res = _result(2.8e-13)
+    res.twist = res.twist * np.cos(res.angle)
+    ax_twist, ax_sec = twist_figure(res, outline).axes
+    assert ax_twist.get_title().startswith("no static twist: |φ| ≤ 9.6e-10 arcmin, below")
+    lo, hi = ax_twist.get_ylim()
+    assert lo <= -TWIST_FLOOR_ARCMIN and hi >= TWIST_FLOOR_ARCMIN
+    free, drawn = ax_sec.lines[0].get_xydata(), ax_sec.lines[1].get_xydata()
+    np.testing.assert_array_equal(free, drawn)
+    assert "not turned" in ax_sec.get_title() and "drawn ×" not in ax_sec.get_title()
+    assert ax_sec.lines[1].get_label() == "not turned (no twist)"
+    ax_twist, ax_sec = twist_figure(_result(2e-3), outline).axes
+    assert ax_twist.get_title().startswith("static twist 6.88")
+    assert "drawn × 87.3" in ax_sec.get_title()
