@@ -132,9 +132,12 @@ def run_in_bore(args: argparse.Namespace, plots, anim) -> int:
     if plots.enabled:
         from ringsuite.report.plot_modes import plot_mode_shapes
 
-        plots.draw("modes", lambda p: plot_mode_shapes(result, p, inst.ref.radius,
-                                                           inst.ref.model.ring.gap,
-                                                           count=min(args.modes, 6)))
+        radius, gap = inst.ref.radius, inst.ref.model.ring.gap
+        title = (f"{result.model}, in-bore modes in a {bore.diameter * 1e3:.5g} mm bore, "
+                 f"installed R = {radius * 1e3:.2f} mm, gap = {gap * 1e3:.2f} mm")
+        plots.draw("modes", lambda p: plot_mode_shapes(result, p, radius, gap,
+                                                           count=min(args.modes, 6),
+                                                           title=title))
     settings = {"liner_stiffness_N_per_m2": bore.contact_stiffness,
                 "groove_stiffness_N_per_m2": groove, "prestress": args.prestress,
                 "liner_load": liner_load(args)}

@@ -113,3 +113,23 @@ def test_animate_writes_one_gif_per_mode(argv, n_modes, tmp_path, capsys, monkey
         assert len(frames) == 4
         assert max(abs(f - frames[0]).max() for f in frames[1:]) > 0
     assert "PREFIX-mode01.gif" in _help(argv[0])
+
+
+def test_the_in_bore_modes_figure_says_it_is_in_the_bore(tmp_path, monkeypatch, capsys):
+    """``modes --in-bore 89mm --plot``: the figure of the installed ring's modes was titled
+    'beam, free-free, ...' (the result's own boundary condition), as if of the free ring."""
+    from ringsuite.report import plot_modes
+
+    seen = {}
+
+    def capture(result, path, radius, gap, count=6, title=None, **kw):
+        seen["title"] = title
+        return path
+
+    monkeypatch.setattr(plot_modes, "plot_mode_shapes", capture)
+    assert main(["modes", "--section", "paper_table3", "--radius", "44.5mm", "--gap", "12mm",
+                 "--free-shape", "uniform", "--in-bore", "89mm", "--modes", "2", "--nodes",
+                 "24", "--quiet", "--plot", str(tmp_path / "b")]) == 0
+    capsys.readouterr()
+    assert seen["title"].startswith("beam, in-bore modes in a 89 mm bore, installed R = ")
+    assert "free-free" not in seen["title"]
