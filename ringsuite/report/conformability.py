@@ -60,6 +60,8 @@ def _figure(designs):
         ax.grid(alpha=0.3, which="both")
         ax.legend(fontsize=7, loc="upper right")
     axes[0].set_ylabel("largest amplitude followed, A_n [µm]")
+    fig.suptitle("Conformability: the largest bore distortion each ring follows\n"
+                 "per order n (dashed: Dunaevsky's closed ring)", fontsize=10)
     fig.set_label("Conformability: the largest bore distortion a cos n(θ − φ) each ring "
                   "follows without light away from its tips (the worse of a crest and a "
                   "trough at the gap), against Dunaevsky's closed ring with the same "

@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from ringsuite.display import legend_if_several
+from ringsuite.display import legend_if_several, plain_log_ticks
 from ringsuite.report.figures import floor_line, on_log_grid, plot_floored
 from ringsuite.report.writer import Rendered, markdown_table, register_renderer
 
@@ -134,6 +134,8 @@ def beam_figure(store):
     fig = Figure(figsize=(4.6 * len(bcs), 4.8), layout="constrained")
     fig.set_label("Beam models: worst-mode frequency error versus DOF per boundary "
                   "condition")
+    fig.suptitle("Beam models: worst-mode frequency error against DOF "
+                 "(solid curved beam, dashed the paper's)", fontsize=10)
     axes = fig.subplots(1, len(bcs), squeeze=False)[0]
     colours = {"fd": "C0", "hermite3": "C1", "hermite5": "C2"}
     styles = {"curved": "-", "paper": "--"}
@@ -151,6 +153,7 @@ def beam_figure(store):
         floor_line(ax, BEAM_ERROR_FLOOR, "round-off")
         ax.set_title(bc, fontsize=9)
         ax.set_xlabel("DOF")
+        plain_log_ticks(ax.xaxis)
         ax.set_ylabel("max |f/f_ref − 1|")
         ax.axhline(1e-3, color="0.5", lw=0.8, ls=":")
         ax.grid(True, which="both", alpha=0.3)
@@ -311,10 +314,12 @@ def section_figure(store):
         return None
     from matplotlib.figure import Figure
 
-    fig = Figure(figsize=(5.0, 3.8), layout="constrained")
+    fig = Figure(figsize=(5.6, 5.0), layout="constrained")
     fig.set_label("Section J: relative error versus P2 nodes (uniform vs graded)")
     ax1 = fig.subplots(1, 1)
-    floors: set[float] = set()
+    ax1.set_title("Section J: relative error against P2 nodes (solid graded, dashed uniform)",
+                  fontsize=9)
+    floors: dict[float, list[str]] = {}
     for i, c in enumerate(cases):
         nodes, err = _a(c, "nodes"), _a(c, "errors")
         ls = "-" if c.inputs["grade"] else "--"
@@ -325,18 +330,19 @@ def section_figure(store):
         ax1.set_yscale("log")
         plot_floored(ax1, nodes, err, floor, ls=ls, marker="o", ms=3, color=f"C{i}",
                      label=lab)
-        floors.add(floor)
+        floors.setdefault(floor, []).append(c.inputs["section"])
     n = np.array([3e2, 3e4])
     for q, txt, y0 in ((2.0, r"$N^{-2}$", 3e-5), (2.0 / 3.0, r"$N^{-2/3}$", 1e-2)):
         ax1.loglog(n, y0 * (n / n[0]) ** -q, color="0.4", lw=1.0, ls=":")
         ax1.text(n[1] * 1.1, y0 * (n[1] / n[0]) ** -q, txt, fontsize=8, color="0.3")
     for floor in sorted(f for f in floors if f > 0):
-        floor_line(ax1, floor, "fine reference's (3 × rtol)")
+        names = ", ".join(dict.fromkeys(floors[floor]))
+        floor_line(ax1, floor, f"{names}: fine reference's (3 × rtol)")
     ax1.set_xlabel("P2 nodes N")
     ax1.set_ylabel("|J/J_ref − 1|")
     ax1.axhline(1e-3, color="0.5", lw=0.8, ls=":")
     ax1.grid(True, which="both", alpha=0.3)
-    ax1.legend(fontsize=7)
+    ax1.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2)
     return fig
 
 

@@ -91,6 +91,7 @@ def _length_figure(cases) -> dict:
     plain_log_ticks(ax.yaxis)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7)
+    ax.set_title("Euler–Bernoulli beam: bending frequencies against length", fontsize=10)
     return {"frequency_vs_length": fig}
 
 

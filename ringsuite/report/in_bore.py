@@ -91,6 +91,8 @@ def _campbell(case, cross: list[tuple]):
     ax.set_ylim(0.0, top)
     ax.set_xlabel("engine speed [rpm]")
     ax.set_ylabel("frequency [Hz]")
+    ax.set_title(f"Campbell diagram: in-bore frequencies (case {case.case_id}) against engine "
+                 "speed", fontsize=10)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7, loc="upper left", title="in the bore" if shown else
               "no in-bore mode below the orders' range", title_fontsize=7)

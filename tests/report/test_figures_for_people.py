@@ -215,6 +215,7 @@ def test_euler_chart_is_in_mm_and_hz_with_plain_ticks(tmp_path):
     assert_legend_where_several_lines(fig)
     ax = fig.axes[0]
     assert "mm" in ax.get_xlabel() and "Hz" in ax.get_ylabel()
+    assert ax.get_title() == "Euler–Bernoulli beam: bending frequencies against length"
     ticks = [t.get_text() for t in ax.get_xticklabels() + ax.get_yticklabels()]
     assert "250" in ticks and not [t for t in ticks if SCIENTIFIC.search(t)], ticks
 
@@ -417,3 +418,59 @@ def test_an_in_bore_store_without_its_renderer_is_read_in_bar_mpa_um_and_round_o
     assert "Izz (mm⁴) 3.07, Iyz (mm⁴) 0," in md     # -8.4e-18 and -1.7e-17 mm⁴: both 0
     assert "| 1 | 0 | 0.6335 |" in md and "| 2 | 1 | 0 |" in md
     assert not re.search(r"\d[eE]-\d", md) and "GPa" not in md
+
+
+# ------------------------------------------------------------------ titles and ticks
+
+
+def _section_convergence_store(path):
+    """Two sections' J series, each against its own fine reference (floors 3e-8, 3e-7)."""
+    from tests.report.test_digits import _case, _write
+
+    cases = []
+    for sec, grade, rtol in (("paper_rectangle", True, 1e-8), ("internal_step", False, 1e-7)):
+        nodes = np.array([60.0, 240.0, 960.0, 3840.0])
+        res = CaseResult(attrs={"nodes_for_0.1pct": (900.0, "1"), "order_in_h": (2.0, "1"),
+                                "nodes_for_1e-6": (9000.0, "1"), "rate_in_nodes": (1.0, "1"),
+                                "J_reference": (1.04e-12, "m^4")},
+                         arrays={"nodes": (nodes, "1"),
+                                 "errors": (2e-2 * (nodes / 60.0) ** -1.5, "1")})
+        cases.append(_case(f"{sec}-{grade}", "section_convergence",
+                           {"section": sec, "grade": grade, "reference": "fine",
+                            "reference_rtol": rtol}, res))
+    return _write(path, "convergence", ("section_convergence",), cases, "convergence")
+
+
+def test_report_figures_say_what_they_draw_and_count_in_plain_numbers(tmp_path):
+    """A figure read on its own (a PNG of results/) says what it draws: the conformability
+    chart, the Campbell diagram, the beam and section convergence figures had only axis
+    labels or a panel's end condition. The beam figure's DOF axis read 4×10¹, 6×10¹ over
+    less than a decade; the section figure's two floors were both 'fine reference's
+    floor' (which section's?) in a legend placed by 'best' over the data."""
+    from tests.report.test_digits import conformability_store, in_bore_store
+    from tests.report.test_figure_determinism import convergence_store
+
+    figs = {}
+    for i, build in enumerate((conformability_store, in_bore_store, convergence_store,
+                               _section_convergence_store)):
+        (tmp_path / str(i)).mkdir()
+        for r in render_study(build(tmp_path / str(i))):
+            figs.update(r.figures)
+    assert set(figs) == {"chart", "campbell", "beam", "section"}
+    for stem, fig in figs.items():
+        FigureCanvasAgg(fig)
+        fig.canvas.draw()
+        titles = [t for t in labels(fig) if t not in
+                  {ax.get_xlabel() for ax in fig.axes} | {ax.get_ylabel() for ax in fig.axes}]
+        assert any(len(t) > 25 for t in titles), (stem, titles)
+        assert_no_metres(fig)
+    for ax in figs["beam"].axes:
+        ticks = [t.get_text() for t in ax.get_xticklabels() if t.get_text()]
+        assert ticks and not [t for t in ticks if SCIENTIFIC.search(t)], ticks
+    (ax,) = figs["section"].axes
+    entries = legend_texts(ax)
+    assert any(e.startswith("paper_rectangle: fine reference's") and "3e-08" in e
+               for e in entries)
+    assert any(e.startswith("internal_step: fine reference's") and "3e-07" in e
+               for e in entries)
+    assert ax.get_legend()._loc != 0                         # not 'best': a fixed place
