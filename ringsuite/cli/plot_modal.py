@@ -61,15 +61,20 @@ def plot_stability(ident: ModalIdentification, path=None, *, title: str = "") ->
 
 
 def plot_fit(ident: ModalIdentification, path=None, *, title: str = "") -> Figure:
-    """|data| and |fitted model| of each response, modes marked."""
+    """|data| and |fitted model| of each response, modes marked; without an identified
+    mode the measured spectra alone, the title saying so (the fit's lines are zero: they
+    were legend entries for nothing drawn)."""
     names = list(ident.data)
     fig = _figure((8.0, 1.6 + 2.4 * len(names)))
     axes = np.atleast_1d(fig.subplots(len(names), 1, sharex=True))
     f = ident.frequencies_hz
+    if not ident.modes and not title:
+        title = "no mode identified: the measured spectra alone"
     for ax, name in zip(axes, names, strict=True):
         ax.semilogy(f, np.abs(ident.data[name]), lw=0.8, label="measured")
-        ax.semilogy(f, np.abs(ident.model[name]), lw=0.9, ls="--", label="fitted modes")
-        if ident.method == "lscf-h1":
+        if ident.modes:
+            ax.semilogy(f, np.abs(ident.model[name]), lw=0.9, ls="--", label="fitted modes")
+        if ident.modes and ident.method == "lscf-h1":
             ax.semilogy(f, np.abs(ident.fit[name]), lw=0.6, ls=":",
                         label="fitted modes + record transient / X")
         for m in ident.modes:

@@ -188,12 +188,14 @@ def _in_cone(t, cone) -> np.ndarray:
 def _mark_peaks(ax, sc, peaks) -> None:
     """Mark response frequencies on a scalogram: modes red dotted, a response that is not
     a mode (its ``kind``: end of sweep, record edge, other) grey dashed, each legend
-    entry once."""
+    entry once. A response without a kind (``analyse`` of a record: no model to classify
+    it against) is drawn like a mode but called "not classified", not a mode."""
     seen: set[str] = set()
     for p in peaks:
         kind = getattr(p, "kind", None)
         mode = is_mode(kind)
-        entry = "response frequency (mode)" if mode else artefact_label(kind)
+        entry = ("response frequency (not classified)" if kind is None
+                 else "response frequency (mode)" if mode else artefact_label(kind))
         ax.axhline(p.frequency_hz, gid="mode" if mode else "artefact",
                    label=None if entry in seen else entry,
                    **(MODE_STYLE if mode else ARTEFACT_STYLE))
@@ -210,27 +212,37 @@ def _mark_peaks(ax, sc, peaks) -> None:
 
 def plot_frf(frfs: Mapping, path=None, *, band=None, peaks: Mapping | None = None,
              title: str = "") -> Figure:
-    """|H1| (log) and coherence of each response against the excitation."""
+    """|H1| (log) and coherence of each response against the excitation, within ``band``
+    (Hz) when given; its ``peaks`` (per response) in that range marked ▼ (one legend
+    entry), a peak outside the drawn curve left out. The title says what H1 is unless
+    ``title`` says otherwise."""
     if not frfs:
         raise RingsuiteError("no FRF to plot")
     fig = _figure((8.0, 5.0))
     ax, axc = fig.subplots(2, 1, sharex=True, height_ratios=[3, 1])
+    marked = False
     for name, frf in frfs.items():
-        sel = slice(None)
+        sel = np.ones(frf.frequencies_hz.size, dtype=bool)
         if band is not None:
             sel = (frf.frequencies_hz >= band[0]) & (frf.frequencies_hz <= band[1])
-        ax.semilogy(frf.frequencies_hz[sel], np.abs(frf.h1[sel]), label=name, lw=0.9)
+        ax.semilogy(frf.frequencies_hz[sel], np.abs(frf.h1[sel]), label=f"|H1| {name}",
+                    lw=0.9)
         axc.plot(frf.frequencies_hz[sel], frf.coherence[sel], lw=0.8, label=name)
+        lo, hi = (frf.frequencies_hz[sel].min(), frf.frequencies_hz[sel].max()) if sel.any() \
+            else (np.inf, -np.inf)
         for p in (peaks or {}).get(name, []):
-            ax.plot(p.frequency_hz, p.magnitude, "kv", ms=4)
-    ax.set_ylabel("|H1|")
-    ax.legend()
+            if lo <= p.frequency_hz <= hi:
+                ax.plot(p.frequency_hz, p.magnitude, "kv", ms=4,
+                        label=None if marked else "H1 peak")
+                marked = True
+    ax.set_ylabel("|H1| (response / excitation)")
+    ax.legend(fontsize=8)
     axc.set_ylabel("γ²")
     axc.set_ylim(0, 1.05)
     legend_if_several(axc, fontsize=7)
     axc.set_xlabel("frequency [Hz]")
-    if title:
-        ax.set_title(title)
+    ax.set_title(title or "H1 = S_xy / S_xx (Welch) of each response against the excitation",
+                 fontsize=10)
     return _save(fig, path)
 
 

@@ -474,3 +474,37 @@ def test_report_figures_say_what_they_draw_and_count_in_plain_numbers(tmp_path):
     assert any(e.startswith("internal_step: fine reference's") and "3e-07" in e
                for e in entries)
     assert ax.get_legend()._loc != 0                         # not 'best': a fixed place
+
+
+def test_analyse_figures_mark_only_what_they_draw_and_claim_no_mode_unasked():
+    """``analyse --plot``: H1's peak beyond the band was a marker floating beside the
+    curve (115.6 Hz on a 1-100 Hz curve) and unexplained; the record's response
+    frequencies, which nothing classified, were 'response frequency (mode)'; with no mode
+    identified the fit figure listed 'fitted modes' lines it could not draw (zeros on a
+    log axis)."""
+    from ringsuite.cli.plot_modal import plot_fit
+    from ringsuite.report.plot_time import plot_frf
+
+    f = np.linspace(0.5, 120.0, 240)
+    frf = SimpleNamespace(frequencies_hz=f, h1=1.0 / np.abs(f - 50.0 + 0.5j),
+                          coherence=np.ones_like(f))
+    peaks = {"axial": [SimpleNamespace(frequency_hz=50.0, magnitude=2.0),
+                       SimpleNamespace(frequency_hz=115.6, magnitude=0.02)]}
+    ax = plot_frf({"axial": frf}, band=(1.0, 100.0), peaks=peaks).axes[0]
+    marks = [ln for ln in ax.get_lines() if ln.get_marker() == "v"]
+    assert [m.get_xdata()[0] for m in marks] == [50.0]
+    assert legend_texts(ax) == ["|H1| axial", "H1 peak"]
+    assert "H1 = S_xy / S_xx" in ax.get_title()
+
+    t, fs = np.linspace(0.0, 10.0, 50), np.geomspace(1.0, 100.0, 40)
+    sc = SimpleNamespace(t=t, frequencies_hz=fs, magnitude=np.ones((fs.size, t.size)))
+    ax = plot_scalogram(sc, peaks=[SimpleNamespace(frequency_hz=27.8, direction="axial")],
+                        unit="m").axes[0]
+    assert legend_texts(ax) == ["response frequency (not classified)"]
+
+    ident = SimpleNamespace(data={"axial": frf.h1}, model={"axial": 0 * f},
+                            fit={"axial": 0 * f}, modes=[], method="lscf-h1",
+                            frequencies_hz=f)
+    ax = plot_fit(ident).axes[0]
+    assert legend_texts(ax) == ["measured"]
+    assert len(ax.get_lines()) == 1 and ax.get_title().startswith("no mode identified")
