@@ -112,6 +112,8 @@ def _figure(beams: list[Point], solids: list[Point], E: float, rho: float):
     fig = Figure(figsize=(10, 0.6 + 2.6 * len(sections)), layout="constrained")
     fig.set_label(f"Design chart, {_material_label(E, rho)}: one row per section, lines the "
                   "beam model (colour = end condition, line style = D/a), markers 3D solid")
+    fig.suptitle(f"Design chart, {_material_label(E, rho)}: the first in-plane and "
+                 "out-of-plane frequencies against the outer diameter", fontsize=10)
     axes = fig.subplots(len(sections), 2, squeeze=False)
     for r, s in enumerate(sections):
         for col, (attr, label) in enumerate(_PLANES):

@@ -31,8 +31,9 @@ from ringsuite.study.runner import run_study
 from ringsuite.study.store import StoredCase, StudyHeader, open_study, write_store
 from tests.paths import STUDIES
 
-#: A unit in metres (or m², m⁴, m$^4$, m^4) in a label: "[m]", "(m)", "m⁴", "m$^4$", "m^2".
-METRES = re.compile(r"\[m\]|\(m\)|\bm[²³⁴⁵⁶]|\bm\$?\^")
+#: A unit in metres (or m², m⁴, m$^4$, m^4) in a label: "[m]", "(m)", "m⁴", "m$^4$", "m^2";
+#: not a density's kg/m³.
+METRES = re.compile(r"\[m\]|\(m\)|(?<!/)\bm[²³⁴⁵⁶]|\bm\$?\^")
 #: A tick label in scientific notation ("6×10¹", mathtext "6\times10^{1}", "1e+02").
 SCIENTIFIC = re.compile(r"×|\\times|\^|e[+-]\d")
 
@@ -166,6 +167,7 @@ def test_design_chart_is_small_multiples_with_plain_ticks_in_mm():
     fig = next(iter(figs.values()))
     FigureCanvasAgg(fig)
     fig.canvas.draw()
+    assert fig._suptitle.get_text().startswith("Design chart, ")    # read on its own
     panels = [ax for ax in fig.axes if ax.get_lines()]
     assert len(panels) > 1
     assert_no_metres(fig)
