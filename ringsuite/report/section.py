@@ -127,6 +127,8 @@ def outline_figure(cases):
     nrow = math.ceil(n / ncol)
     fig = Figure(figsize=(3.3 * ncol, 1.5 * nrow + 0.5), layout="constrained")
     fig.set_label("Section library: outlines (mm), centroid (+) and shear centre (×)")
+    fig.suptitle("Section library: outlines in mm (y radial outward, z axial), centroid "
+                 "and shear centre", fontsize=10)
     axes = fig.subplots(nrow, ncol, squeeze=False)
     for ax, c in zip(axes.flat, cases, strict=False):
         outer = 1e3 * np.asarray(c.result.arrays["outer"].value)

@@ -449,16 +449,16 @@ def test_report_figures_say_what_they_draw_and_count_in_plain_numbers(tmp_path):
     labels or a panel's end condition. The beam figure's DOF axis read 4×10¹, 6×10¹ over
     less than a decade; the section figure's two floors were both 'fine reference's
     floor' (which section's?) in a legend placed by 'best' over the data."""
-    from tests.report.test_digits import conformability_store, in_bore_store
+    from tests.report.test_digits import conformability_store, in_bore_store, sections_store
     from tests.report.test_figure_determinism import convergence_store
 
     figs = {}
     for i, build in enumerate((conformability_store, in_bore_store, convergence_store,
-                               _section_convergence_store)):
+                               _section_convergence_store, sections_store)):
         (tmp_path / str(i)).mkdir()
         for r in render_study(build(tmp_path / str(i))):
             figs.update(r.figures)
-    assert set(figs) == {"chart", "campbell", "beam", "section"}
+    assert set(figs) == {"chart", "campbell", "beam", "section", "outlines"}
     for stem, fig in figs.items():
         FigureCanvasAgg(fig)
         fig.canvas.draw()
