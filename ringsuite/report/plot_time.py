@@ -13,6 +13,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping
 from pathlib import Path
 
@@ -205,9 +206,18 @@ def _mark_peaks(ax, sc, peaks) -> None:
             label += f" ({p.direction})"
         if not mode:
             label += ", not a mode"
-        ax.annotate(label, (sc.t[-1], p.frequency_hz), xytext=(-4, 2),
-                    textcoords="offset points", ha="right", color="w" if mode else "0.8",
-                    fontsize=7)
+        # inside the axes (hanging below a line near the top), on a dark box over the lines
+        below = _near_top(ax, p.frequency_hz)
+        ax.annotate(label, (sc.t[-1], p.frequency_hz), xytext=(-4, -2 if below else 2),
+                    textcoords="offset points", ha="right", va="top" if below else "baseline",
+                    color="w" if mode else "0.8", fontsize=7,
+                    bbox={"boxstyle": "square,pad=0.1", "fc": "k", "alpha": 0.45, "lw": 0})
+
+
+def _near_top(ax, f: float, fraction: float = 0.94) -> bool:
+    """Whether ``f`` lies in the top (1 − ``fraction``) of ``ax``'s log frequency axis."""
+    lo, hi = ax.get_ylim()
+    return math.log(f / lo) > fraction * math.log(hi / lo) if 0 < lo < hi and f > 0 else False
 
 
 def plot_frf(frfs: Mapping, path=None, *, band=None, peaks: Mapping | None = None,

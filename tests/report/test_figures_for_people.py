@@ -510,3 +510,21 @@ def test_analyse_figures_mark_only_what_they_draw_and_claim_no_mode_unasked():
     ax = plot_fit(ident).axes[0]
     assert legend_texts(ax) == ["measured"]
     assert len(ax.get_lines()) == 1 and ax.get_title().startswith("no mode identified")
+
+
+def test_a_response_label_at_the_top_of_a_scalogram_stays_inside_it():
+    """The end-of-sweep response at 98.8 Hz on a 1–100 Hz scalogram: its label was written
+    above the line, over the axes' top edge; in the top 6 % of the axis it hangs below."""
+    t, fs = np.linspace(0.0, 10.0, 50), np.geomspace(1.0, 100.0, 40)
+    sc = SimpleNamespace(t=t, frequencies_hz=fs, magnitude=np.ones((fs.size, t.size)))
+    peaks = [SimpleNamespace(frequency_hz=98.8, direction="axial", kind="end_of_sweep"),
+             SimpleNamespace(frequency_hz=27.8, direction="axial", kind="mode")]
+    fig = plot_scalogram(sc, peaks=peaks, unit="m")
+    FigureCanvasAgg(fig)
+    fig.canvas.draw()
+    ax = fig.axes[0]
+    box = ax.get_window_extent()
+    (top,) = [a for a in ax.texts if a.get_text().startswith("98.8 Hz")]
+    (low,) = [a for a in ax.texts if a.get_text().startswith("27.8 Hz")]
+    assert top.get_window_extent().y1 <= box.y1
+    assert top.get_va() == "top" and low.get_va() == "baseline"
