@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from ringsuite.display import display_unit
+from ringsuite.display import ARTEFACT_NAMES, artefact_label, display_unit
 from ringsuite.report.writer import cell_text, markdown_table
 from ringsuite.study.case_result import Table
 from ringsuite.study.store import StoredCase, StudyStore
@@ -209,6 +209,9 @@ def table_layout(table: Table) -> list[str]:
     header = [_label(c, table.units[c]) for c in table.columns]
     columns = [_round_off_zero([_cell(v, c, table.units[c]) for v in table.data[c].tolist()],
                                [c] * len(table.data[c])) for c in table.columns]
+    if "kind" in table.columns:      # a response frequency's kind: what is not a mode says so
+        k = table.columns.index("kind")
+        columns[k] = [artefact_label(v) if v in ARTEFACT_NAMES else v for v in columns[k]]
     return narrow_tables(header, [list(r) for r in zip(*columns, strict=True)])
 
 

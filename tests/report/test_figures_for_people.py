@@ -256,6 +256,8 @@ def test_report_of_a_cli_sweep_folder_is_narrow_tables_in_mm_and_hz(sweep_folder
     assert any("mm⁴" in c for c in cells)
     bad = [c for c in cells if re.search(r"\((m|m\^\d|Pa)\)", c)]
     assert not bad, bad
+    assert "| end-of-sweep response (not a mode) |" in body      # its kind, not end_of_sweep
+    assert "end_of_sweep" not in body
 
 
 def test_sweep_figures_of_a_cli_store_are_in_one_unit(sweep_folder):
