@@ -462,12 +462,12 @@ def test_report_figures_say_what_they_draw_and_count_in_plain_numbers(tmp_path):
             figs.update(r.figures)
     assert set(figs) == {"chart", "campbell", "beam", "section", "outlines"}
     for stem, fig in figs.items():
-        FigureCanvasAgg(fig)
-        fig.canvas.draw()
         titles = [t for t in labels(fig) if t not in
                   {ax.get_xlabel() for ax in fig.axes} | {ax.get_ylabel() for ax in fig.axes}]
         assert any(len(t) > 25 for t in titles), (stem, titles)
         assert_no_metres(fig)
+    FigureCanvasAgg(figs["beam"])
+    figs["beam"].canvas.draw()                                    # the tick labels' text
     for ax in figs["beam"].axes:
         ticks = [t.get_text() for t in ax.get_xticklabels() if t.get_text()]
         assert ticks and not [t for t in ticks if SCIENTIFIC.search(t)], ticks
