@@ -330,14 +330,13 @@ def section_figure(store):
         ax1.set_yscale("log")
         plot_floored(ax1, nodes, err, floor, ls=ls, marker="o", ms=3, color=f"C{i}",
                      label=lab)
-        floors.setdefault(floor, []).append(c.inputs["section"])
+        floors.setdefault(floor, []).append(lab)
     n = np.array([3e2, 3e4])
     for q, txt, y0 in ((2.0, r"$N^{-2}$", 3e-5), (2.0 / 3.0, r"$N^{-2/3}$", 1e-2)):
         ax1.loglog(n, y0 * (n / n[0]) ** -q, color="0.4", lw=1.0, ls=":")
         ax1.text(n[1] * 1.1, y0 * (n[1] / n[0]) ** -q, txt, fontsize=8, color="0.3")
     for floor in sorted(f for f in floors if f > 0):
-        names = ", ".join(dict.fromkeys(floors[floor]))
-        floor_line(ax1, floor, f"{names}: fine reference's (3 × rtol)")
+        floor_line(ax1, floor, f"{'; '.join(floors[floor])}: fine reference's (3 × rtol)")
     ax1.set_xlabel("P2 nodes N")
     ax1.set_ylabel("|J/J_ref − 1|")
     ax1.axhline(1e-3, color="0.5", lw=0.8, ls=":")

@@ -450,7 +450,7 @@ def test_report_figures_say_what_they_draw_and_count_in_plain_numbers(tmp_path):
     chart, the Campbell diagram, the beam and section convergence figures had only axis
     labels or a panel's end condition. The beam figure's DOF axis read 4×10¹, 6×10¹ over
     less than a decade; the section figure's two floors were both 'fine reference's
-    floor' (which section's?) in a legend placed by 'best' over the data."""
+    floor' (which series'?) in a legend placed by 'best' over the data."""
     from tests.report.test_digits import conformability_store, in_bore_store, sections_store
     from tests.report.test_figure_determinism import convergence_store
 
@@ -473,9 +473,9 @@ def test_report_figures_say_what_they_draw_and_count_in_plain_numbers(tmp_path):
         assert ticks and not [t for t in ticks if SCIENTIFIC.search(t)], ticks
     (ax,) = figs["section"].axes
     entries = legend_texts(ax)
-    assert any(e.startswith("paper_rectangle: fine reference's") and "3e-08" in e
+    assert any(e.startswith("paper_rectangle, graded: fine reference's") and "3e-08" in e
                for e in entries)
-    assert any(e.startswith("internal_step: fine reference's") and "3e-07" in e
+    assert any(e.startswith("internal_step, uniform: fine reference's") and "3e-07" in e
                for e in entries)
     assert ax.get_legend()._loc != 0                         # not 'best': a fixed place
 
