@@ -314,7 +314,7 @@ def section_figure(store):
         return None
     from matplotlib.figure import Figure
 
-    fig = Figure(figsize=(5.6, 5.0), layout="constrained")
+    fig = Figure(figsize=(5.6, 5.8), layout="constrained")
     fig.set_label("Section J: relative error versus P2 nodes (uniform vs graded)")
     ax1 = fig.subplots(1, 1)
     ax1.set_title("Section J: relative error against P2 nodes (solid graded, dashed uniform)",
@@ -341,7 +341,7 @@ def section_figure(store):
     ax1.set_ylabel("|J/J_ref − 1|")
     ax1.axhline(1e-3, color="0.5", lw=0.8, ls=":")
     ax1.grid(True, which="both", alpha=0.3)
-    ax1.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2)
+    ax1.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=1)
     return fig
 
 
