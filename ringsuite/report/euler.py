@@ -90,7 +90,7 @@ def _length_figure(cases) -> dict:
     ax.set_ylabel("frequency (Hz)")
     plain_log_ticks(ax.yaxis)
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=7, loc="center left")    # between the modes' lines, not 'best'
     ax.set_title("Euler–Bernoulli beam: bending frequencies against length", fontsize=10)
     return {"frequency_vs_length": fig}
 

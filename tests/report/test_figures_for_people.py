@@ -218,6 +218,10 @@ def test_euler_chart_is_in_mm_and_hz_with_plain_ticks(tmp_path):
     ax = fig.axes[0]
     assert "mm" in ax.get_xlabel() and "Hz" in ax.get_ylabel()
     assert ax.get_title() == "Euler–Bernoulli beam: bending frequencies against length"
+    box = ax.get_legend().get_window_extent()          # placed between the lines, not 'best'
+    (stars,) = [ln for ln in ax.get_lines() if ln.get_marker() == "*"]
+    assert ax.get_legend()._loc != 0
+    assert not any(box.contains(*ax.transData.transform(p)) for p in stars.get_xydata())
     ticks = [t.get_text() for t in ax.get_xticklabels() + ax.get_yticklabels()]
     assert "250" in ticks and not [t for t in ticks if SCIENTIFIC.search(t)], ticks
 
