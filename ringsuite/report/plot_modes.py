@@ -101,14 +101,16 @@ def oriented(shapes: np.ndarray, frequencies_hz) -> np.ndarray:
 
 
 def draw_mode(ax, s: np.ndarray, shape: np.ndarray, kind: str, radius: float, gap: float,
-              drawn_mm: float, phase: float | None = None) -> None:
+              drawn_mm: float, phase: float | None = None, gain: float = 1.0) -> None:
     """Draw one mode shape (4, len(s)) on ``ax``, its largest displacement as ``drawn_mm``.
 
     In-plane: plan view in mm (the centroid line displaced radially by u and tangentially
     by v, the gap centred at the bottom, the end s = 0 marked). Out-of-plane: w and R·φ
     along the arc, normalised to 1 (a figure, ``phase`` None) or drawn in mm
     (an animation frame). ``phase`` (in [−1, 1]) scales the shape for a frame and fixes the
-    axes limits, so that the frames of one animation share them.
+    axes limits, so that the frames of one animation share them; ``gain`` is the frame's
+    enlargement, said on its axis (an axis in mm of w and R·φ drawn ×10 read as ten times
+    the displacement).
     """
     R = radius
     u, v, w, phi = shape
@@ -143,7 +145,7 @@ def draw_mode(ax, s: np.ndarray, shape: np.ndarray, kind: str, radius: float, ga
         ax.set_ylabel("normalised, max = 1")
     else:
         ax.set_ylim(-1.2 * drawn_mm, 1.2 * drawn_mm)
-        ax.set_ylabel("w, R·φ [mm]")
+        ax.set_ylabel("w, R·φ [mm]" if gain == 1.0 else f"w, R·φ × {gain:g} [mm]")
     ax.legend(fontsize=8, loc="upper right" if phase is not None else "best")
 
 
@@ -176,7 +178,7 @@ def animate_mode(s: np.ndarray, shape: np.ndarray, frequency_hz: float, kind: st
         for k in range(frames):
             ax.clear()
             draw_mode(ax, s, shape, kind, radius, gap, gain * peak_mm,
-                      phase=float(np.cos(2 * np.pi * k / frames)))
+                      phase=float(np.cos(2 * np.pi * k / frames)), gain=gain)
             ax.set_title(f"mode {index}: {frequency_hz:.1f} Hz ({kind})\n"
                          f"deformation ×{gain:g} (largest displacement {peak_mm:.3g} mm)",
                          fontsize=9)

@@ -534,3 +534,17 @@ def test_a_response_label_at_the_top_of_a_scalogram_stays_inside_it():
     (low,) = [a for a in ax.texts if a.get_text().startswith("27.8 Hz")]
     assert top.get_window_extent().y1 <= box.y1
     assert top.get_va() == "top" and low.get_va() == "baseline"
+
+
+def test_an_animation_frame_says_its_enlargement_on_its_axis():
+    """A GIF frame of an out-of-plane mode draws w and R·φ ten times enlarged on an axis in
+    mm: 'w, R·φ [mm]' read 4.45 mm for a largest displacement of 0.445 mm."""
+    from matplotlib.figure import Figure
+
+    from ringsuite.report.plot_modes import draw_mode
+
+    s, shapes, _, kinds, R, gap = _shapes()
+    ax = Figure().subplots()
+    draw_mode(ax, s, shapes[1], kinds[1], R, gap, 4.45, phase=1.0, gain=10)
+    assert ax.get_ylabel() == "w, R·φ × 10 [mm]"
+    assert np.abs(ax.get_lines()[1].get_ydata()).max() == pytest.approx(4.45)
