@@ -4,8 +4,8 @@ report table.
 SI inside, these units outside (lengths in mm, section properties in mm², mm⁴, mm⁶,
 frequencies in Hz, moduli in GPa, line loads in N/mm, a stiffness per length in N/m²):
 :func:`display_unit` and :func:`to_display` convert a value in an SI unit (as the stores
-spell it, ``"m^4"``) to the unit a figure or table shows, :func:`quantity_label` writes ``"R
-(mm)"``. Figures share :data:`MODE_STYLE` and :data:`ARTEFACT_STYLE` (a response that is not
+spell it, ``"m^4"``) to the unit a figure or table shows, :func:`quantity_label` writes
+``"R (mm)"``. Figures share :data:`MODE_STYLE` and :data:`ARTEFACT_STYLE` (a response that is not
 a mode is drawn grey dashed, never like a mode), :func:`artefact_label`,
 :func:`legend_if_several` (a legend on every panel with more than one labelled line),
 :func:`deformation_note` (the stated scale of every mode shape) and :func:`plain_log_ticks`
