@@ -19,9 +19,17 @@ import math
 from dataclasses import dataclass, field
 from importlib import resources
 
-from ringsuite.errors import RingsuiteError
+from ringsuite.errors import RingsuiteError, checked_call
 from ringsuite.reproducibility.perturb import perturb_value
 
+
+def _number(name: str, value: object) -> float:
+    """An override [SI] as a float; a string with units is the border's to read
+    (:func:`ringsuite.units.parse_quantity`, the CLI's ``--E 180GPa``, ``rs.material``)."""
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise RingsuiteError(f"material {name} must be a number in SI, got {value!r}") from None
 
 @dataclass(frozen=True)
 class Material:
@@ -59,6 +67,10 @@ class Material:
         if not (math.isfinite(self.nu) and -1.0 < self.nu < 0.5):
             raise RingsuiteError(f"Poisson's ratio must lie in (-1, 0.5), got {self.nu!r}")
 
+    def __repr__(self) -> str:
+        return (f"Material({self.name or 'unnamed'}: E {self.E / 1e9:.6g} GPa, G "
+                f"{self.G / 1e9:.6g} GPa, rho {self.rho:.6g} kg/m^3, nu {self.nu:.6g})")
+
     @property
     def G_isotropic(self) -> float:
         """E / 2(1 + ν) [Pa], the shear modulus 3D elasticity implies."""
@@ -74,19 +86,21 @@ class Material:
         """
         if all(v is None for v in (E, G, rho, nu)):
             return self
-        e = self.E if E is None else float(E)
-        n = self.nu if nu is None else float(nu)
+        E, G, rho, nu = (None if v is None else _number(k, v)
+                         for k, v in (("E", E), ("G", G), ("rho", rho), ("nu", nu)))
+        e = self.E if E is None else E
+        n = self.nu if nu is None else nu
         if G is not None:
-            g = float(G)
+            g = G
         elif e == self.E and n == self.nu:
             g = self.G
         else:
             g = e / (2.0 * (1.0 + n))
-        changed = (e, g, self.rho if rho is None else float(rho), n) != (self.E, self.G, self.rho,
-                                                                         self.nu)
+        changed = (e, g, self.rho if rho is None else rho, n) != (self.E, self.G, self.rho,
+                                                                  self.nu)
         name = (f"{self.name} (modified)" if changed and self.name and "(modified)" not in self.name
                 else self.name)
-        return Material(E=e, G=g, rho=self.rho if rho is None else float(rho), nu=n, name=name)
+        return Material(E=e, G=g, rho=self.rho if rho is None else rho, nu=n, name=name)
 
     def to_dict(self) -> dict:
         """JSON-ready record (SI): name, E, G, rho, nu."""
@@ -141,6 +155,7 @@ def material_entry(name: str) -> dict:
     return dict(lib[name])
 
 
+@checked_call
 def material_from(name: str | None = None, *, E: float | None = None, G: float | None = None,
                   rho: float | None = None, nu: float | None = None) -> Material:
     """A material from the library (default the paper's steel) with overrides [SI].

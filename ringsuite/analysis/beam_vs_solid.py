@@ -27,7 +27,7 @@ import numpy as np
 
 from ringsuite.beam.model import build_model
 from ringsuite.beam.modes import beam_centroid_line, solve_modes
-from ringsuite.errors import RingsuiteError
+from ringsuite.errors import RingsuiteError, checked_call
 from ringsuite.materials import Material
 from ringsuite.modal.fractions import CentroidLine
 from ringsuite.modal.mac import degenerate_groups, mac, subspace_mac
@@ -107,6 +107,36 @@ class ModePairs:
                     self.beam_kinds, self.beam_hz, self.solid_index, self.solid_hz,
                     self.difference, self.mac, strict=True))]
 
+    def pair_records(self) -> list[dict]:
+        """One JSON record per pair: ``mode``, ``kind``, ``beam_hz``, ``solid_mode``,
+        ``solid_hz``, ``difference``, ``mac`` (and ``solid_error_hz``,
+        ``solid_relative_error`` when the solid was refined): the ``pairs`` of ``ringsuite
+        compare --json``."""
+        est = self.solid_relative_error
+        return [{"mode": i, "kind": k, "beam_hz": fb, "solid_mode": j, "solid_hz": fs,
+                 "difference": d, "mac": m,
+                 **({} if est is None else {"solid_error_hz": float(self.solid_error_hz[n]),
+                                            "solid_relative_error": float(est[n])})}
+                for n, (i, k, fb, j, fs, d, m) in enumerate(self.rows())]
+
+    def to_dict(self) -> dict:
+        """``radius_m``, ``solid_n_dof``, ``pairs`` (:meth:`pair_records`) and the solid's
+        ``solid_error_estimate`` when it was refined."""
+        return {"radius_m": self.radius, "solid_n_dof": int(self.solid.n_dof),
+                "pairs": self.pair_records(),
+                **({} if self.solid_estimate is None
+                   else {"solid_error_estimate": self.solid_estimate})}
+
+    def summary(self) -> str:
+        """The pairs as the table :meth:`to_markdown` prints."""
+        return self.to_markdown()
+
+    def __repr__(self) -> str:
+        worst = float(np.max(np.abs(self.difference), initial=0.0))
+        return (f"ModePairs({self.beam_hz.size} beam modes paired with the solid's "
+                f"({self.solid.n_dof} DOF): largest |beam - solid| {100 * worst:.3g} %, "
+                f"least MAC {float(np.min(self.mac, initial=1.0)):.3f})")
+
     def to_markdown(self) -> str:
         """The pairs as a Markdown table (with the solid's error estimate when known)."""
         est = self.solid_relative_error
@@ -176,6 +206,7 @@ def pair_modes(beam_line: CentroidLine, solid_line: CentroidLine,
     return m, best, sub[np.arange(len(choice)), choice]
 
 
+@checked_call
 def compare_beam_solid(
     section: Section,
     radius: float | None,
@@ -298,6 +329,11 @@ class InBoreComparison:
         The groove's axial support [N/m²] (0: the mean plane held).
     prestress : bool
         Whether the pre-stress and the loads' stiffness are in both.
+    liner_load : str
+        The beam's liner load as the section twists (:func:`beam_liner_load`).
+    not_like_for_like : tuple of str
+        What differs between the two models beyond the beam's own error, one sentence
+        each (:func:`not_like_for_like`); empty where they are like for like.
     """
 
     pairs: ModePairs
@@ -306,6 +342,27 @@ class InBoreComparison:
     contact: str
     groove_stiffness: float
     prestress: bool
+    liner_load: str = ""
+    not_like_for_like: tuple[str, ...] = ()
+
+    def to_dict(self) -> dict:
+        """The pairs (:meth:`ModePairs.to_dict`), the settings and the installed state
+        (without its sampled curves)."""
+        return {**self.pairs.to_dict(), "contact": self.contact,
+                "groove_stiffness_N_per_m2": self.groove_stiffness, "prestress": self.prestress,
+                "liner_load": self.liner_load,
+                "not_like_for_like": list(self.not_like_for_like),
+                "installed": {k: v for k, v in self.installed.to_dict().items()
+                              if k != "curves"}}
+
+    def summary(self) -> str:
+        """The installed state's summary, what is not like for like, the pairs' table."""
+        differs = "".join(f"not like for like: {line}\n" for line in self.not_like_for_like)
+        return f"{self.installed.summary()}\n{differs}{self.pairs.to_markdown()}"
+
+    def __repr__(self) -> str:
+        return (f"InBoreComparison({self.installed!r}, liner on the solid's {self.contact}; "
+                f"{self.pairs!r})")
 
 
 def beam_liner_load(contact: str, liner: str | None = None) -> str:
@@ -350,5 +407,25 @@ def compare_in_bore(ring: Ring, bore, n_modes: int, *, spec, groove_stiffness: f
     pairs = ModePairs(beam_hz=beam.frequencies_hz, beam_kinds=tuple(beam.kinds),
                       solid_index=best, solid_hz=solid.frequencies_hz[best], mac=best_mac,
                       mac_matrix=m, radius=float(inst.ref.radius), beam=beam, solid=solid)
+    differs = not_like_for_like(inst, state, contact, beam_liner, groove_stiffness,
+                                bore.contact_stiffness, prestress)
     return InBoreComparison(pairs, inst, state, contact, float(groove_stiffness),
-                            bool(prestress))
+                            bool(prestress), beam_liner, differs)
+
+
+def not_like_for_like(inst, installed, contact: str, liner: str, groove_stiffness: float,
+                      stiffness: float | None, prestress: bool) -> tuple[str, ...]:
+    """What differs between the beam's and the solid's in-bore models beyond the beam's
+    own error, one sentence each: a beam liner load ``liner`` that is not the solid
+    ``contact``'s like-for-like one, and what the solid's model has that the beam's has
+    not (:func:`ringsuite.bore.solid_modes.unlike_beam`). Printed by ``compare --in-bore``,
+    stored by the ``beam_vs_solid`` kind, shown by its report."""
+    from ringsuite.bore.solid_modes import unlike_beam
+
+    out = []
+    if liner != beam_liner_load(contact):
+        out.append(f"the beam's liner load {liner} beside the solid's {contact} contact (like "
+                   f"for like: {beam_liner_load(contact)}; the differences include the two "
+                   "liner models)")
+    return (*out, *unlike_beam(inst, installed, contact, groove_stiffness, stiffness,
+                               prestress))

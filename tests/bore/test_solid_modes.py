@@ -422,3 +422,256 @@ def paper_table3_cold():
                                                                                0.3e-3, D)
     inst = Installation(ring, D)
     return inst, inst.solve(Bore(D, contact_stiffness=liner_stiffness(D)))
+
+
+@pytest.fixture(scope="module")
+def designed_bevel():
+    """The internal bevel designed for a uniform pattern (45.1 mm outer, 12 mm gap), a coarse
+    beam (48 elements) and the solid's rung 1 on its installed circle."""
+    from ringsuite.bore.solid_check import installed_circle_ring
+    from ringsuite.solid.mesh import build_mesh
+
+    ring = Ring.from_section(library_section("internal_bevel"), 45.1e-3, 12e-3,
+                             radius_is="outer").with_free_shape("uniform", 0.3e-3, D)
+    inst = Installation(ring, D, elements=48, intervals=60)
+    mesh = build_mesh(installed_circle_ring(ring, inst.ref.radius), mesh_level(1), "free-free")
+    return inst, mesh
+
+
+def _spring_moments(mesh, rows):
+    """Per arc point of the liner's rows: θ, Σ measure [m] (r dθ times the springs' share of
+    k per length), their mean axial position z̄ and Σ measure (z − z̄)² / Σ measure [m²], z
+    the points' axial position read through the rows (a field u_r = z over u_r = 1)."""
+    m = len(mesh.section_points)
+    z_node = mesh.section_points[np.arange(mesh.n_nodes) % m, 1]
+    x = mesh.nodes
+    e_r = x * [1.0, 1.0, 0.0] / np.hypot(x[:, 0], x[:, 1])[:, None]
+    one = rows.radial @ e_r.ravel()                  # the arc's interpolation: 1 ± 2e-4
+    z = (rows.radial @ (e_r * z_node[:, None]).ravel()) / np.where(one == 0.0, 1.0, one)
+    th, inv = np.unique(rows.theta, return_inverse=True)
+    w = np.bincount(inv, rows.measure)
+    mean = np.bincount(inv, rows.measure * z) / w
+    var = np.bincount(inv, rows.measure * (z - mean[inv]) ** 2) / w
+    return th, w, mean, var
+
+
+@pytest.mark.parametrize("k, gas, state_kind", [
+    (liner_stiffness(D), 0.0, "lower edge"),       # the designed bevel: lifted all round
+    (1e7, 0.0, "mixed"),                           # a soft liner: flush but near the tips
+    (liner_stiffness(D), 5e5, "middle")])          # 5 bar: the statics keep the middle
+def test_the_solids_liner_follows_the_statics_contact_state(designed_bevel, k, gas,
+                                                            state_kind):
+    """The solid's face contact puts the liner where the beam's statics have it (the one
+    rule, ``face.pressed_edge`` in ``Installation.solve``): on the lower edge's node line
+    where the twisted face rests on it, over the face's height where it stays flush (spread
+    z̄ at the face's middle, variance h_f²/12), at the face's middle on a knife edge where
+    the statics kept the middle but the twist lifts the face; the tips on the beam's tip
+    line. At every arc point the springs sum to the beam's k per length, so the total is k
+    times the contact length D/2 × the arc (full contact), the beam's k Σ w over its
+    contact quadrature to 1e-9. Before, the face contact was the flush face everywhere."""
+    from ringsuite.bore.face import face_profile
+    from ringsuite.bore.solid_liner import liner_rows, running_face_points
+
+    inst, mesh = designed_bevel
+    state = inst.solve(Bore(D, contact_stiffness=k, gas_pressure=gas),
+                       second_order=state_kind == "mixed")   # its tips: the pre-stressed twist
+    assert not state.light_gaps
+    rows = liner_rows(mesh, "face", inst, state, k)
+    th, w, mean, var = _spring_moments(mesh, rows)
+    from ringsuite.bore.solid_liner import _arc_rows
+
+    assert np.allclose(w / (0.5 * D * _arc_rows(mesh, None)[3]), 1.0, rtol=1e-12)
+    face = running_face_points(mesh)
+    middle = float(face.weights @ (face.interp @ mesh.section_points[:, 1]))
+    h = face_profile(inst.ring).height
+    lower = middle - h / 2
+    if state_kind == "lower edge":
+        assert np.allclose(mean, lower, atol=1e-7 * h) and np.all(var < 1e-9 * h**2)
+    elif state_kind == "middle":
+        assert np.allclose(mean, middle, atol=1e-7 * h) and np.all(var < 1e-9 * h**2)
+    else:                # where the statics' contact line is on the lower edge: that edge
+        beam = np.interp(inst.ref.theta_tip + th, state.angle, state.contact_line_m)
+        on_edge = beam < -0.49 * h
+        assert 0 < on_edge.sum() < 0.2 * th.size
+        assert np.allclose(mean[on_edge], lower, atol=1e-7 * h)
+        flush = np.abs(beam) < 1e-12 * h
+        assert flush.sum() > 0.8 * th.size
+        assert np.allclose(mean[flush], middle, atol=1e-7 * h)
+        assert np.allclose(var[flush], h**2 / 12, rtol=1e-6)
+    # the springs' total: k per length at every arc point, the beam's k Σ w in all
+    q = np.interp(inst.ref.theta_tip + rows.theta, state.angle, state.line_load)
+    total = float(rows.measure @ (q > 0.0))
+    assert total == pytest.approx(0.5 * D * mesh.arc_angle, rel=1e-9)
+    m = inst.mult
+    touching = np.interp(inst.ref.angle(m.quad_s), state.angle, state.line_load) > 0.0
+    assert total == pytest.approx(float(m.quad_w @ touching), rel=1e-9)
+    # the tips where the beam's are: its rigid point contacts rest on the lower edge
+    tip_z = [float(t.weights @ (t.interp @ mesh.section_points[:, 1])) for t in rows.tips]
+    expected = middle if state_kind == "middle" else lower
+    assert np.allclose(tip_z, expected, atol=1e-7 * h), (tip_z, expected)
+
+
+def test_what_the_solid_has_that_the_beam_has_not_is_said(paper_rectangle, designed_bevel):
+    """``compare --in-bore`` names what differs between its two models: the flush rectangle's
+    face holds the tilts elastically where the beam (no groove) holds its mean plane (or,
+    without the pre-stress, counts them rigid: the patch too); the designed bevel rests on
+    its edge line all round (the tilts held as the beam's), and the groove holds the tilts
+    of both: like for like. The unilateral reference says that it is one."""
+    from ringsuite.bore.solid_modes import unlike_beam
+
+    inst, state = paper_rectangle
+    assert len(unlike_beam(inst, state, "face", 0.0)) == 1
+    assert unlike_beam(inst, state, "face", 1e9) == ()
+    assert unlike_beam(inst, state, "patch", 0.0) == ()
+    assert unlike_beam(inst, state, "line", 0.0) == ()
+    # without the pre-stress the beam counts its tilts rigid, the patch holds them
+    assert len(unlike_beam(inst, state, "patch", 0.0, prestress=False)) == 1
+    assert unlike_beam(inst, state, "line", 0.0, prestress=False) == ()
+    assert len(unlike_beam(inst, state, "unilateral", 1e9)) == 1      # the reference
+    bevel, _ = designed_bevel
+    on_edge = bevel.solve(Bore(D, contact_stiffness=liner_stiffness(D)), second_order=False)
+    assert on_edge.contact_edges()["lower"] == 1.0
+    assert unlike_beam(bevel, on_edge, "face", 0.0) == ()
+
+
+@pytest.mark.slow
+def test_compare_in_bore_on_the_bevel_is_like_for_like():
+    """``compare --in-bore`` on the internal bevel designed for a uniform pattern (45.1 mm
+    outer, 12 mm gap, 89 mm bore, cast-iron liner, no groove, rung 2): the solid's liner on
+    the pressed edge the beam's statics rest on, the beam's patch there a knife edge. The
+    six lowest pairs within 0.6 % and MAC > 0.99 (measured −0.09, −0.03, −0.06, −0.09,
+    −0.20, −0.42 %, MAC ≥ 0.999; rung 3 within 0.03 %); with the liner over the flush face
+    (before) they were −72 … −13 % apart, the first at MAC 0.75 (docs/bore.md, "The
+    liner follows the statics' contact state"). 3.6-8.6 s wall at load 3-9, 0.54 GB.
+    The beam on ``liner="point"``: the knife edge on the pressed edge is the solid's edge
+    line; its default ``patch`` rests a lifted face on the pressed strip, +2.90 … −0.07 %
+    above the edge line (docs/bore.md, "The lifted face's strip, linearised")."""
+    from ringsuite.analysis.beam_vs_solid import compare_in_bore
+
+    ring = Ring.from_section(library_section("internal_bevel"), 45.1e-3, 12e-3,
+                             radius_is="outer").with_free_shape("uniform", 0.3e-3, D)
+    cmp = compare_in_bore(ring, Bore(D, contact_stiffness=liner_stiffness(D)), 6,
+                          spec=mesh_level(2), liner="point")
+    rows = list(cmp.pairs.rows())
+    diff = np.array([r[5] for r in rows])
+    mac = np.array([r[6] for r in rows])
+    assert [r[1] for r in rows] == ["out-of-plane"] * 6
+    assert np.all(np.abs(diff) < 6e-3), diff
+    assert np.all(np.abs(diff[:4]) < 1.5e-3), diff
+    assert np.all(mac > 0.99), mac
+
+
+@pytest.mark.slow
+def test_the_solids_own_unilateral_contact_rests_on_the_pressed_edges_strip(designed_bevel):
+    """The reference (``contact="unilateral"``): the designed bevel's solid closed onto a
+    Winkler liner k/h_f over its face, springs only where it presses, its mean plane held as
+    the beam's statics hold it. Against independent models: its line load is the beam's
+    statics' q within 1.5 % over the middle half of the arc, 3 % but for the tips' tenths
+    (measured 0.23 % at the back, 1.1 % and 2.2 %); its back twist the beam's linear twist
+    on the pressed edge within 4 % (measured −19.82 against −19.42 arcmin, rung 2 −19.98);
+    it presses a strip at the lower edge whose width at the back is the Winkler form
+    c = √(2 q h_f / (k |φ|)) of a rigidly turned face within 15 % (measured 7.2 % of h_f
+    against 8.3 %; rung 2 8.6 %), the rest of the face lifted; a distorted bore is its gap.
+    Rung 1, three states of nine factorisations each, 1.3-2.1 s at load 3: slow."""
+    from ringsuite.bore import solid_modes
+    from ringsuite.bore.face import face_profile
+    from ringsuite.bore.solid_liner import contact_points
+    from ringsuite.solid.modes import centroid_line
+
+    inst, _ = designed_bevel
+    k = liner_stiffness(D)
+    state, own, model, q_solid, q_beam, theta = _own_contact(inst, Bore(D, contact_stiffness=k))
+    mesh = model.mesh
+    assert own.settled and model.rigid_modes == 2
+    face = contact_points(mesh, "unilateral")
+    n = face.weights.size
+    z = face.interp @ mesh.section_points[:, 1]
+    rows = solid_modes.liner_rows(mesh, "unilateral", inst, state, k)
+    w = rows.measure.reshape(-1, n)
+    half = math.pi - inst.ref.theta_tip
+    err = np.abs(q_solid / q_beam - 1)
+    assert np.all(err[np.abs(theta - math.pi) < 0.5 * half] < 1.5e-2)  # measured 1.1 %
+    assert np.all(err[np.abs(theta - math.pi) < 0.8 * half] < 3e-2)    # 2.2 %
+    back = int(np.argmin(np.abs(theta - math.pi)))
+    pressed = own.penetration.reshape(-1, n)[back] > 0.0
+    h = face_profile(inst.ring).height
+    assert np.all(z[pressed] < z.min() + 0.2 * h)                 # the lower edge's strip
+    phi = centroid_line(mesh, own.displacement.reshape(1, -1, 3)).phi[0]
+    st = inst.ref.theta_tip + mesh.theta
+    j = int(np.argmin(np.abs(st - math.pi)))
+    beam = float(np.interp(math.pi, state.angle, state.linear_twist))
+    assert phi[j] / beam - 1 == pytest.approx(0.0, abs=4e-2)
+    c = float(w[back] @ pressed / w[back].sum()) * h
+    form = math.sqrt(2 * q_solid[back] * h / (k * abs(phi[j])))
+    assert c / form - 1 == pytest.approx(0.0, abs=0.15)
+    # the bore's distortion is the liner's gap: 20 µm narrower / wider (order 0) move the
+    # mean load over the middle half as the beam's (measured +3.01 / −3.02 N/m against
+    # +2.88 / −2.88, 4.5 %)
+    mid = np.abs(theta - math.pi) < 0.5 * half
+    for a in (-20e-6, 20e-6):
+        _, _, _, qs, qb, _ = _own_contact(inst, Bore(D, distortion=((0, a, 0.0),),
+                                                     contact_stiffness=k))
+        d_solid, d_beam = (qs - q_solid)[mid].mean(), (qb - q_beam)[mid].mean()
+        assert np.sign(d_beam) == -np.sign(a)
+        assert d_solid / d_beam - 1 == pytest.approx(0.0, abs=0.1), (d_solid, d_beam)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("groove", [0.0, 1e9])
+def test_the_beams_pressed_strip_meets_the_solids_own_contact(groove):
+    """The beam's in-bore modes on the designed bevel (45.1 mm outer, 12 mm gap, 89 mm bore,
+    cast-iron liner), a lifted flat face linearised on its pressed strip (``patch``, the
+    default), against the reference, the solid in its own unilateral contact (rung 2).
+    Measured (beam − solid): no groove −5.71, −2.30, −1.28, −1.08, −0.81, −1.06 %; the
+    1e9 N/m² groove −1.98, −2.06, −2.41, −1.88, −0.95 (in plane), −1.83 %, every MAC
+    ≥ 0.99. On the knife edge (before) −8.45, −3.50, −1.85, −1.56, −1.10, −1.40 % and, with
+    the groove, −6.92 … −3.61 % and the in-plane pair +17.4 % at MAC 0.52 (its radial
+    support k, not the strip's k c/h_f): fails. What is left on the first mode is the
+    state: the reference's is linear (the back's twist −19.8′, its strip the wider), the
+    beam's second order (−29.1′; docs/bore.md, "The lifted face's strip, linearised").
+    3.8-4.8 s CPU: slow."""
+    from ringsuite.analysis.beam_vs_solid import compare_in_bore
+
+    ring = Ring.from_section(library_section("internal_bevel"), 45.1e-3, 12e-3,
+                             radius_is="outer").with_free_shape("uniform", 0.3e-3, D)
+    cmp = compare_in_bore(ring, Bore(D, contact_stiffness=liner_stiffness(D)), 6,
+                          spec=mesh_level(2), groove_stiffness=groove, contact="unilateral")
+    rows = list(cmp.pairs.rows())
+    diff = np.array([r[5] for r in rows])
+    mac = np.array([r[6] for r in rows])
+    assert np.all(mac > 0.98), mac
+    if groove:
+        assert np.all(np.abs(diff) < 3e-2), diff               # measured ≤ 2.41 %
+    else:
+        assert abs(diff[0]) < 6.5e-2, diff                     # measured 5.71 %
+        assert np.all(np.abs(diff[1:]) < 2.5e-2), diff         # 2.30 %
+
+
+def _own_contact(inst, bore):
+    """The beam's linear state in ``bore`` and the solid's own unilateral contact (rung 1,
+    no pre-stress): (state, UnilateralState, model, the solid's q and the beam's q at the
+    solid's arc points, their angles θ [rad])."""
+    from ringsuite.bore import solid_modes
+    from ringsuite.bore.solid_liner import contact_points
+
+    state = inst.solve(bore, second_order=False)
+    seen = {}
+    unilateral = solid_modes.unilateral_state
+
+    def keep(*args):
+        seen["own"] = own = unilateral(*args)
+        seen["rows"] = args[3]
+        return own
+
+    try:
+        solid_modes.unilateral_state = keep
+        model = in_bore_solid(inst, state, mesh_level(1),
+                              InBoreSettings(bore.contact_stiffness, 0.0, False), "unilateral")
+    finally:
+        solid_modes.unilateral_state = unilateral
+    own, rows = seen["own"], seen["rows"]
+    n = contact_points(model.mesh, "unilateral").weights.size
+    theta = inst.ref.theta_tip + rows.theta.reshape(-1, n)[:, 0]
+    w = rows.measure.reshape(-1, n)
+    q_solid = (own.line_load.reshape(-1, n) * w).sum(1) / w.sum(1)
+    return state, own, model, q_solid, np.interp(theta, state.angle, state.line_load), theta
