@@ -23,13 +23,15 @@ from ringsuite.section.library import library_version
 from ringsuite.study.case_result import CaseResult
 from ringsuite.study.registry import Param, register_case_kind
 
-#: Unit of every key of ``SectionProperties.to_dict()``.
+#: Unit of every key of ``SectionProperties.to_dict()`` (each one: no key defaults to "1").
 PROPERTY_UNITS = {
     "area": "m^2", "centroid": "m", "Iyy": "m^4", "Izz": "m^4", "Iyz": "m^4",
     "I11": "m^4", "I22": "m^4", "principal_angle": "rad", "J": "m^4",
     "shear_centre": "m", "y_alpha": "m", "z_alpha": "m", "Is": "m^4",
     "shear_centre_trefftz": "m", "J_error_estimate": "m^4",
-    "shear_centre_error_estimate": "m", "nu": "1",
+    "shear_centre_error_estimate": "m", "Gamma": "m^6", "shear_area_y": "m^2",
+    "shear_area_z": "m^2", "shear_coupling": "1", "Iyyy": "m^5", "Iyyz": "m^5",
+    "Iyzz": "m^5", "Izzz": "m^5", "dJ_dk": "m^5", "nu": "1",
     "mesh_nodes": "1", "mesh_elements": "1", "name": "",
 }
 
@@ -51,7 +53,7 @@ def run_section_properties(params: dict) -> CaseResult:
     for key, value in data.items():
         if isinstance(value, np.generic):
             value = value.item()
-        attrs[key] = (value, PROPERTY_UNITS.get(key, "1"))
+        attrs[key] = (value, PROPERTY_UNITS[key])     # a new field needs its unit here
     attrs["J_relative_error_estimate"] = (float(props.J_error_estimate / props.J), "1")
     attrs["description"] = (sec.description or "", "")
     return CaseResult(attrs=attrs, arrays=section_polygon_arrays(sec))

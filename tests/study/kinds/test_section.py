@@ -123,3 +123,32 @@ def test_unknown_section_is_a_clear_error():
     with pytest.raises(RingsuiteError, match=r"x\.toml:5: .*rtol"):
         parse_study('[study]\nname = "x"\nkind = "section_properties"\n[[case]]\n'
                     'rtol = 0.5\nsection = "napier"\n', "x.toml")
+
+
+def test_every_stored_property_has_its_unit():
+    """Each field of SectionProperties has a unit in the kind's table (Gamma, the shear
+    areas, the third moments and dJ/dk were stored as '1' before), and the unit is the one
+    its scaling says: the section scaled by s = 2 about the origin multiplies a property of
+    unit m^n by s^n (an asymmetric section, so the third moments are not zero)."""
+    import re
+    from dataclasses import fields
+
+    from ringsuite.section import SectionProperties, library_section, section_properties
+    from ringsuite.section.shape import Section
+    from ringsuite.study.kinds.section import PROPERTY_UNITS
+
+    names = {f.name for f in fields(SectionProperties)}
+    assert names <= set(PROPERTY_UNITS), names - set(PROPERTY_UNITS)
+    sec = library_section("internal_bevel")
+    big = Section(2.0 * sec.outer, tuple(2.0 * h for h in sec.holes))
+    a = section_properties(sec, rtol=1e-3).to_dict()
+    b = section_properties(big, rtol=1e-3).to_dict()
+    for key, unit in PROPERTY_UNITS.items():
+        m = re.fullmatch(r"m(?:\^(\d))?", unit)
+        if m is None or key.endswith("error_estimate"):
+            continue
+        n = int(m.group(1) or 1)
+        x, y = np.ravel(a[key]).astype(float), np.ravel(b[key]).astype(float)
+        big_enough = np.abs(x) > 1e-6 * np.max(np.abs(x))
+        np.testing.assert_allclose(y[big_enough], 2.0**n * x[big_enough], rtol=2e-3,
+                                   err_msg=f"{key} [{unit}]")
