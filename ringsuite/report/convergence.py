@@ -44,11 +44,12 @@ def _fmt_err(e: float) -> str:
 BEAM_ERROR_FLOOR = 1e-6
 
 
-#: The 3D solid's frequencies are reproducible to ~3e-7 relative (sparse shift-invert on
-#: 18 k DOF, measured between two BLAS/SIMD paths: docs/reproducibility.md, "Figures
-#: across machines"), so an error of one frequency against another (or a Richardson
-#: limit of them) to ~6e-7: above this floor it is determined to better than 6 %; at
-#: 1.2e-6 (the section series' modes 2, 4, 7 at t = 1) it was not.
+#: The 3D solid's frequencies were reproducible to ~3e-7 relative with the BLAS assembly
+#: (18 k DOF, measured between two BLAS/SIMD paths: docs/reproducibility.md, "Figures
+#: across machines"; 1e-13 with the CPU-independent one), so an error of one frequency
+#: against another (or a Richardson limit of them) to ~6e-7: above this floor it is
+#: determined to better than 6 % on any assembly; at 1.2e-6 (the section series' modes
+#: 2, 4, 7 at t = 1) it was not.
 SOLID_ERROR_FLOOR = 1e-5
 
 
@@ -218,6 +219,8 @@ def solid_figure(store):
     fig.set_label("3D solid: arc discretisation error per mode versus arc elements (against "
                   "the arc series' Richardson limit), section discretisation error versus "
                   "section divisions (against the finest section mesh)")
+    fig.suptitle(f"3D solid ({c.inputs['section']}): frequency error per mode against arc "
+                 "elements and section divisions", fontsize=10)
     ax1, ax2 = fig.subplots(1, 2)
     arc, sec = series == "arc", series == "section"
     ref = _a(c, "reference")
@@ -241,6 +244,8 @@ def solid_figure(store):
     for p in (3.0, 4.0):
         ax1.loglog(n, start * (n / n[0]) ** -p, color="0.5", lw=0.8, ls=":")
         ax1.text(n[1], start * (n[1] / n[0]) ** -p, f"p={p:g}", fontsize=7)
+    plain_log_ticks(ax1.xaxis)              # plain numbers, not 4×10¹ ...
+    ax1.set_xticks(np.unique(n_arc[arc]))   # ... at the meshes drawn (40, 60, 80, 100)
     ax1.set_xlabel("arc elements n_arc")
     ax1.set_ylabel("|f/A∞ − 1|")
     ax1.set_title(f"arc series at t = {t_base}", fontsize=9)
@@ -253,7 +258,9 @@ def solid_figure(store):
             floor_line(ax, SOLID_ERROR_FLOOR, "round-off")
         ax.grid(True, which="both", alpha=0.3)
     ax1.legend(fontsize=6, ncols=2)
-    legend_if_several(ax2, fontsize=6, ncols=2)
+    # the section series falls from the top left to the right, above the floor: the
+    # legend in the empty lower left, clear of the floor's markers
+    legend_if_several(ax2, fontsize=6, ncols=2, loc="lower left", bbox_to_anchor=(0.0, 0.07))
     return fig
 
 

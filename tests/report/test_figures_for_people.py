@@ -548,3 +548,24 @@ def test_an_animation_frame_says_its_enlargement_on_its_axis():
     draw_mode(ax, s, shapes[1], kinds[1], R, gap, 4.45, phase=1.0, gain=10)
     assert ax.get_ylabel() == "w, R·φ × 10 [mm]"
     assert np.abs(ax.get_lines()[1].get_ydata()).max() == pytest.approx(4.45)
+
+
+def test_the_solid_convergence_figure_says_what_it_draws_in_plain_numbers(tmp_path):
+    """The 3D solid's convergence figure read on its own: a title naming the section, the
+    arc axis at its meshes in plain numbers (it read 4×10¹, 6×10¹), and the section panel's
+    legend at a fixed place (it sat by default over the falling lines)."""
+    from tests.report.test_figure_determinism import solid_convergence_store
+
+    figs = {}
+    for r in render_study(solid_convergence_store(tmp_path)):
+        figs.update(r.figures)
+    fig = next(f for f in figs.values() if f._suptitle is not None
+               and "3D solid" in f._suptitle.get_text())
+    assert "arc elements" in fig._suptitle.get_text()
+    FigureCanvasAgg(fig)
+    fig.canvas.draw()
+    arc, sec = fig.axes[:2]
+    ticks = [t.get_text() for t in arc.get_xticklabels() if t.get_text()]
+    assert ticks and not [t for t in ticks if SCIENTIFIC.search(t)], ticks
+    assert sec.get_legend() is not None and sec.get_legend()._loc != 0
+    assert_no_metres(fig)
