@@ -163,13 +163,15 @@ register_case_kind("test_parent", _table_case, {"x": Param("float", "m")}, repla
 register_case_kind("test_child", _table_case, {"x": Param("float", "m")}, replace=True)
 
 
-def test_a_subsection_study_continues_its_parent_section(tmp_path, capsys):
+def test_a_subsection_study_continues_its_parent_section(tmp_path, capsys, monkeypatch):
     """``Rendered.parent``: the child's ``###`` follows the parent's ``##`` (one heading,
-    not two); alone, it gets the parent's heading; a parent whose store is gone is named."""
-    from ringsuite.report.writer import register_renderer
+    not two); alone, it gets the parent's heading; a parent whose store is gone is named.
+    The two test renderers are this test's only (monkeypatched: registered for good they
+    made test_digits' every-renderer check fail when this file ran first)."""
+    from ringsuite.report import writer
 
-    register_renderer("test_parent", _render_parent, replace=True)
-    register_renderer("test_child", _render_child, replace=True)
+    monkeypatch.setitem(writer._RENDERERS, "test_parent", _render_parent)
+    monkeypatch.setitem(writer._RENDERERS, "test_child", _render_child)
     out = tmp_path / "res"
     for name, kind, order in (("p", "test_parent", 1), ("c", "test_child", 2)):
         study = tmp_path / f"{name}.toml"
