@@ -28,10 +28,11 @@ __version__ = "0.1.0"
 #: line and the study kinds do not pay for them, nor do their cache keys depend on them).
 API_NAMES = (
     "DEFAULT_MODES", "AnalysedSweep", "BeamSection", "Bore", "BoreProfile",
-    "ConformabilityLimits", "ContourFit", "FreeShape", "FreeShapeDesign", "InstalledRing",
+    "ConformabilityLimits", "ContourFit", "ConvergedModes", "FreeShape", "FreeShapeDesign",
+    "InstalledRing",
     "Installation", "LinearSweep", "MemoryBudget", "ModalResult", "PressurePattern",
     "RecordAnalysis", "Ring", "Section", "SectionProperties", "analyse_record", "beam_modes",
-    "build_model", "compare_beam_solid", "compare_in_bore",
+    "build_model", "compare_beam_solid", "compare_in_bore", "converged_modes",
     "conformability", "design_free_shape", "in_bore_modes",
     "install", "library_names", "library_section", "load_section", "material", "material_names",
     "open_study",

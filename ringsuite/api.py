@@ -17,7 +17,9 @@ below load on first use (``ringsuite.__getattr__``).
   material by name), :class:`BeamSection`, :class:`Material`, :func:`material`;
 * modes, beam and solid in one shape of call and result: :func:`beam_modes`,
   :func:`solid_modes` (both ``(ring, bc, n_modes=8, ...)`` to a
-  :class:`~ringsuite.modal.result.ModalResult`), :func:`compare_beam_solid`;
+  :class:`~ringsuite.modal.result.ModalResult`), :func:`compare_beam_solid`; the solid
+  refined to a tolerance with an error estimate per frequency, :func:`converged_modes`
+  (``ringsuite fea --tol``) to a :class:`ConvergedModes`;
 * the sweep: :func:`sweep` (from a clamped-free beam ``ModalResult`` alone: the one
   pipeline, its response frequencies classified), :func:`paper_sweep`;
 * records: :func:`read_record`, :func:`analyse_record` (wavelet, H1, f and ζ);
@@ -87,6 +89,7 @@ from ringsuite.section import (
     section_properties,
 )
 from ringsuite.solid.modes import solid_modes
+from ringsuite.solid.refine import ConvergedModes, converged_modes
 from ringsuite.study.runner import run_study
 from ringsuite.study.store import open_study
 from ringsuite.units import as_si
@@ -539,6 +542,7 @@ __all__ = [
     "BoreProfile",
     "ConformabilityLimits",
     "ContourFit",
+    "ConvergedModes",
     "FreeShape",
     "FreeShapeDesign",
     "Installation",
@@ -557,6 +561,7 @@ __all__ = [
     "beam_modes",
     "build_model",
     "compare_beam_solid",
+    "converged_modes",
     "compare_in_bore",
     "conformability",
     "design_free_shape",

@@ -347,3 +347,23 @@ def test_bad_arguments_are_one_error_naming_them(call, message, designed):
     with pytest.raises(RingsuiteError, match=message) as err:
         call(ring, designed[1])
     assert "\n" not in str(err.value)
+
+
+def test_the_solid_refined_to_a_tolerance_from_the_front_door():
+    """``rs.converged_modes`` is ``fea --tol``: the frequencies of the finest rung with an
+    estimate each, the estimate below the tolerance asked for when it says it is met, a
+    one-screen summary and a short repr; a tolerance below the solid's round-off floor and
+    a misspelt keyword are one error each."""
+    ring = rs.Ring.from_section(RECT, "44.5mm", "10mm", radius_is="outer")
+    conv = rs.converged_modes(ring, "free-free", 4, mesh="coarse", tol=2e-2)
+    assert isinstance(conv, rs.ConvergedModes) and len(conv.frequencies_hz) == 4
+    assert conv.converged == bool(np.all(conv.relative_error_estimate <= 2e-2))
+    lines = conv.summary().splitlines()
+    assert len(lines) == 4 + 2 and conv.stop_reason in lines[0]
+    assert f"{conv.frequencies_hz[0]:.3f}" in lines[2]
+    r = repr(conv)
+    assert len(r) < 250 and "array" not in r
+    with pytest.raises(RingsuiteError, match=r"tol 1e-12 is below"):
+        rs.converged_modes(ring, tol=1e-12)
+    with pytest.raises(RingsuiteError, match=r"converged_modes: .*'tool'; did you mean 'tol'"):
+        rs.converged_modes(ring, tool=1e-3)

@@ -22,7 +22,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from ringsuite.errors import RingsuiteError
+from ringsuite.errors import RingsuiteError, checked_call
 from ringsuite.modal.result import ModalResult
 from ringsuite.resources.memory import MemoryBudgetError, budget_or_default
 from ringsuite.ring import Ring
@@ -146,6 +146,35 @@ class ConvergedModes:
             ],
         }
 
+    def table(self) -> str:
+        """The modes as a text table: frequency, its estimated error (absolute and
+        relative) and kind."""
+        head = f"{'#':>3}  {'f [Hz]':>10}  {'± [Hz]':>9}  {'relative':>9}  kind"
+        rows = [head] + [
+            f"{i:>3}  {f:>10.3f}  {e:>9.2g}  {r:>9.1e}  {kind}"
+            for i, (f, e, r, kind) in enumerate(zip(
+                self.frequencies_hz, self.error_estimate_hz, self.relative_error_estimate,
+                self.result.kinds, strict=True), 1)]
+        return "\n".join(rows)
+
+    def summary(self) -> str:
+        """One screen: the finest rung, the ladder's stop and why, then :meth:`table`."""
+        tol = "no tolerance" if self.tol is None else f"tol {self.tol:g}"
+        met = "met" if self.converged else "NOT met"
+        detail = f" ({self.stop_detail})" if self.stop_detail else ""
+        return (f"3D solid modes, {self.result.bc}: {self.result.n_modes} elastic on "
+                f"{self.result.n_dof} DOF after {len(self.rungs)} rungs; {tol} {met}, "
+                f"stopped: {self.stop_reason}{detail}; estimate by "
+                f"{self.estimate_dict()['method']}\n{self.table()}")
+
+    def __repr__(self) -> str:
+        shown = ", ".join(f"{f:.2f}" for f in self.frequencies_hz[:8])
+        more = ", ..." if len(self.frequencies_hz) > 8 else ""
+        worst = float(np.max(self.relative_error_estimate, initial=0.0))
+        return (f"ConvergedModes(frequencies_hz=[{shown}{more}], worst relative estimate "
+                f"{worst:.1e}, converged={self.converged}, stop_reason={self.stop_reason!r}, "
+                f"n_dof={self.result.n_dof})")
+
     def to_dict(self) -> dict:
         """:meth:`ModalResult.to_dict` of the result plus ``"error_estimate"``."""
         out = self.result.to_dict()
@@ -161,6 +190,7 @@ def _spec_of(mesh: str | MeshSpec) -> MeshSpec:
     return MESH_PRESETS[mesh]
 
 
+@checked_call
 def converged_modes(
     ring: Ring,
     bc: str = "free-free",
@@ -215,10 +245,16 @@ def converged_modes(
         raise RingsuiteError(f"tol must be a positive number, got {tol!r}")
     if tol is not None:
         check_tolerance(tol)
-    unknown = set(options) - {"clamp_arc", "n_arc", "cell", "eigensolver", "memory"}
+    known = ("tol", "max_dof", "max_level", "ladder", "progress", "mesh",
+             "clamp_arc", "n_arc", "cell", "eigensolver", "memory")
+    unknown = sorted(set(options) - set(known))
     if unknown:
-        raise RingsuiteError(f"converged_modes got unknown option(s) {', '.join(sorted(unknown))}"
-                             " (clamp_arc, n_arc, cell, eigensolver, memory)")
+        import difflib
+
+        near = difflib.get_close_matches(unknown[0], known, n=1)
+        hint = f"; did you mean {near[0]!r}?" if near else ""
+        raise RingsuiteError(f"converged_modes: unknown keyword {', '.join(map(repr, unknown))}"
+                             f"{hint} (options: {', '.join(known[5:])})")
     options["memory"] = budget_or_default(options.get("memory"))  # one limit per ladder
     if ladder not in LADDERS:
         raise RingsuiteError(f"ladder must be one of {', '.join(LADDERS)}, got {ladder!r}")
