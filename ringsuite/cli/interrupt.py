@@ -25,7 +25,12 @@ Two ways, chosen per call:
   a call that holds the GIL delays it by its length. The abandoned thread is left
   computing (:data:`ABANDONED`, read by :func:`ringsuite.cli.main.main`).
 
-The work writes no files, so nothing is left half-written.
+Both ways hand over a stream of results as well as one (:func:`interruptible_stream`):
+the child sends each item as a frame (its length, then its pickle) as soon as it is made,
+so the study runner's serial loop records, shows and checkpoints each case while the next
+one computes in the same child (one fork for the whole loop: a fork per case would cost
+more than a small case). The work writes no files (the runner, in the parent, writes its
+checkpoints and store atomically), so nothing is left half-written.
 """
 
 from __future__ import annotations
@@ -36,11 +41,12 @@ import os
 import pickle
 import queue
 import signal
+import struct
 import sys
 import threading
 import traceback
 import types
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from typing import TypeVar
 
 from ringsuite.errors import RingsuiteError
@@ -74,13 +80,7 @@ class _Worker:
 
     def _loop(self) -> None:
         while True:
-            fn, args, kwargs, box, done = self.jobs.get()
-            try:
-                box["value"] = fn(*args, **kwargs)
-            except BaseException as exc:   # re-raised in the caller's thread
-                box["error"] = exc
-            finally:
-                done.set()
+            self.jobs.get()()
 
 
 _WORKER: list[_Worker] = []
@@ -92,21 +92,45 @@ def _worker() -> _Worker:
     return _WORKER[0]
 
 
-def _in_worker(fn: Callable[..., T], args: tuple, kwargs: dict) -> T:
-    """``fn(*args, **kwargs)`` computed in the worker thread, the main thread polling."""
-    box: dict = {}
-    done = threading.Event()
+def _in_worker(gen: Callable[..., Iterator[T]], args: tuple, kwargs: dict) -> Iterator[T]:
+    """The items of ``gen(*args, **kwargs)`` computed in the worker thread, the main
+    thread polling for each; the worker stops after its item when the caller stops."""
+    items: queue.Queue = queue.Queue()
+    stop = threading.Event()
+
+    def job() -> None:
+        try:
+            for item in gen(*args, **kwargs):
+                items.put(("value", item))
+                if stop.is_set():
+                    return
+            items.put(("end",))
+        except BaseException as exc:   # re-raised in the caller's thread
+            items.put(("error", exc))
+
     worker = _worker()
-    worker.jobs.put((fn, args, kwargs, box, done))
+    worker.jobs.put(job)
     try:
-        while not done.wait(POLL_SECONDS):
-            pass
+        while (sent := _next_item(items, worker))[0] == "value":
+            yield sent[1]
+    finally:
+        stop.set()
+    if sent[0] == "error":
+        raise sent[1]
+
+
+def _next_item(items: queue.Queue, worker: _Worker) -> tuple:
+    """The worker's next ``("value", item)``, ``("error", exception)`` or ``("end",)``,
+    waited for in :data:`POLL_SECONDS` polls; a Ctrl-C meanwhile abandons the worker."""
+    try:
+        while True:
+            try:
+                return items.get(timeout=POLL_SECONDS)
+            except queue.Empty:
+                continue
     except KeyboardInterrupt:
         ABANDONED.append(worker.thread)
         raise
-    if "error" in box:
-        raise box["error"]
-    return box["value"]
 
 
 def run_in_child_processes(enabled: bool = True) -> None:
@@ -169,33 +193,42 @@ def _dumps(sent: tuple) -> bytes:
     return buffer.getvalue()
 
 
-def _outcome(fn: Callable, args: tuple, kwargs: dict) -> bytes:
-    """The child's pickled ``("value", result)`` or ``("error", exception, traceback)``."""
-    try:
-        sent: tuple = ("value", fn(*args, **kwargs))
-    except BaseException as exc:   # re-raised in the parent
-        text = "".join(traceback.format_exception(type(exc), exc, exc.__traceback__))
-        sent = ("error", exc, text)
+def _frame(sent: tuple) -> bytes:
+    """``sent`` pickled, length first (8 bytes, little-endian): one item of the stream,
+    ``("value", item)``, ``("error", exception, traceback)`` or ``("end",)``."""
     try:
         payload = _dumps(sent)
         if sent[0] == "error":
             pickle.loads(payload)   # (not every exception class unpickles)
-        return payload
     except Exception as exc:
-        kind = RingsuiteError if isinstance(sent[1], RingsuiteError) else RuntimeError
+        kind = RingsuiteError if sent[0] == "error" and isinstance(sent[1], RingsuiteError) \
+            else RuntimeError
         what = sent[1] if sent[0] == "error" else f"its result could not be sent back ({exc})"
-        return pickle.dumps(("error", kind(str(what)), sent[2] if sent[0] == "error" else ""))
+        payload = pickle.dumps(("error", kind(str(what)), sent[2] if sent[0] == "error" else ""))
+    return struct.pack("<Q", len(payload)) + payload
 
 
-def _child(fn: Callable, args: tuple, kwargs: dict, parent: int, write_fd: int) -> None:
+def _send_all(gen: Callable, args: tuple, kwargs: dict, pipe) -> None:
+    """Compute ``gen``'s items and write each as a frame as soon as it is made."""
+    try:
+        for item in gen(*args, **kwargs):
+            pipe.write(_frame(("value", item)))
+            pipe.flush()
+        sent: tuple = ("end",)
+    except BaseException as exc:   # re-raised in the parent
+        sent = ("error", exc,
+                "".join(traceback.format_exception(type(exc), exc, exc.__traceback__)))
+    pipe.write(_frame(sent))
+
+
+def _child(gen: Callable, args: tuple, kwargs: dict, parent: int, write_fd: int) -> None:
     """The child's whole life: compute, send, flush, ``_exit`` (never returns)."""
     status = 1
     try:
         _die_with_parent(parent)
         signal.signal(signal.SIGINT, signal.SIG_DFL)   # a terminal's Ctrl-C ends it too
-        payload = _outcome(fn, args, kwargs)
         with os.fdopen(write_fd, "wb") as pipe:
-            pipe.write(payload)
+            _send_all(gen, args, kwargs, pipe)
         sys.stdout.flush()
         sys.stderr.flush()
         status = 0
@@ -217,9 +250,18 @@ def _died(status: int) -> BaseException:
                           f"{os.waitstatus_to_exitcode(status)} without a result")
 
 
-def _in_child(fn: Callable[..., T], args: tuple, kwargs: dict) -> T:
-    """``fn(*args, **kwargs)`` computed in a forked child, the main thread in a blocking
-    read of its result (a Ctrl-C there kills the child and is re-raised)."""
+def _read_frame(pipe) -> tuple | None:
+    """The next item the child sent, None at the end of the pipe (the child died)."""
+    head = pipe.read(8)
+    if len(head) < 8:
+        return None
+    return pickle.loads(pipe.read(struct.unpack("<Q", head)[0]))
+
+
+def _in_child(gen: Callable[..., Iterator[T]], args: tuple, kwargs: dict) -> Iterator[T]:
+    """The items of ``gen(*args, **kwargs)`` computed in a forked child, the main thread in
+    a blocking read of each (a Ctrl-C there kills the child and is re-raised; so does the
+    caller's stopping early)."""
     sys.stdout.flush()   # (else both processes would write what is buffered)
     sys.stderr.flush()
     parent = os.getpid()
@@ -228,26 +270,26 @@ def _in_child(fn: Callable[..., T], args: tuple, kwargs: dict) -> T:
     pid = os.fork()
     if pid == 0:
         os.close(read_fd)
-        _child(fn, args, kwargs, parent, write_fd)
+        _child(gen, args, kwargs, parent, write_fd)
     gc.unfreeze()
     os.close(write_fd)
+    reaped = False
     try:
         with os.fdopen(read_fd, "rb") as pipe:
-            payload = pipe.read()
+            while (sent := _read_frame(pipe)) is not None and sent[0] == "value":
+                yield sent[1]
         status = os.waitpid(pid, 0)[1]
-    except BaseException:   # Ctrl-C (or any error here): the child goes too
-        _kill(pid)
-        raise
-    if not payload:
+        reaped = True
+    finally:   # Ctrl-C, the caller stopping early, any error here: the child goes too
+        if not reaped:
+            _kill(pid)
+    if sent is None:
         raise _died(status)
-    sent = pickle.loads(payload)
-    del payload
-    if sent[0] == "value":
-        return sent[1]
-    exc = sent[1]
-    if not isinstance(exc, RingsuiteError) and sent[2]:
-        raise exc from ChildTraceback("in the computation's process:\n" + sent[2])
-    raise exc
+    if sent[0] == "error":
+        exc = sent[1]
+        if not isinstance(exc, RingsuiteError) and sent[2]:
+            raise exc from ChildTraceback("in the computation's process:\n" + sent[2])
+        raise exc
 
 
 def _kill(pid: int) -> None:
@@ -259,9 +301,25 @@ def _kill(pid: int) -> None:
         pass
 
 
+def interruptible_stream(gen: Callable[..., Iterator[T]], *args, **kwargs) -> Iterator[T]:
+    """The items of the generator ``gen(*args, **kwargs)``, each handed over as soon as it
+    is made, computed in a child process or the worker thread (the module docstring);
+    Ctrl-C acts at once, between items or inside one. Stopping early (``close()``, or
+    leaving a ``for`` loop over it) ends the computation: the child is killed, the worker
+    stops after its item. The study runner's serial loop reads its cases this way
+    (:func:`ringsuite.study.runner.run_study`'s ``stream``)."""
+    if _child_process_wanted():
+        return _in_child(gen, args, kwargs)
+    return _in_worker(gen, args, kwargs)
+
+
+def _one(fn: Callable[..., T], args: tuple, kwargs: dict) -> Iterator[T]:
+    yield fn(*args, **kwargs)
+
+
 def interruptible(fn: Callable[..., T], *args, **kwargs) -> T:
     """``fn(*args, **kwargs)``, computed in a child process or the worker thread (the
-    module docstring); Ctrl-C acts at once."""
-    if _child_process_wanted():
-        return _in_child(fn, args, kwargs)
-    return _in_worker(fn, args, kwargs)
+    module docstring); Ctrl-C acts at once. The one-item case of
+    :func:`interruptible_stream`, read to its end (the child's output flushed)."""
+    (value,) = interruptible_stream(_one, fn, args, kwargs)
+    return value

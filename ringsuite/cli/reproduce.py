@@ -8,14 +8,15 @@ import os
 import sys
 from pathlib import Path
 
+from ringsuite.cli.interrupt import interruptible_stream
 from ringsuite.cli.outputs import output_folder
-from ringsuite.cli.study import add_run_options, summary_dict, summary_line
+from ringsuite.cli.study import add_run_options, interrupted_note, summary_dict, summary_line
 from ringsuite.errors import RingsuiteError, read_text
 from ringsuite.report.writer import provenance_lines, write_report
 from ringsuite.study.executors import open_executor
 from ringsuite.study.file import tomllib
 from ringsuite.study.lock import FolderLock
-from ringsuite.study.runner import process_pool, run_study
+from ringsuite.study.runner import owned_pool, run_study
 
 #: Where the paper set is listed.
 PAPER_SET = Path("studies") / "paper.toml"
@@ -61,19 +62,25 @@ def run(args) -> int:
     output_folder(args.out)   # checked before any computing
     jobs = args.jobs or os.cpu_count() or 1
     summaries = []
-    with contextlib.ExitStack() as stack:
-        stack.enter_context(FolderLock(args.out))     # one run on the folder for the whole set
-        executor = stack.enter_context(open_executor(args.executor, jobs=jobs,
-                                                     scheduler=args.scheduler))
-        if executor is None and jobs > 1:
-            executor = process_pool(jobs)
-            stack.callback(executor.shutdown, wait=True, cancel_futures=True)
-        for f in files:
-            s = run_study(f, args.out, executor=executor, jobs=jobs, force=args.force,
-                          progress=not args.quiet, checkpoint_seconds=args.checkpoint_seconds)
-            summaries.append(s)
-            if not args.json:
-                print(summary_line(s))
+    current = files[0]
+    try:
+        with contextlib.ExitStack() as stack:
+            stack.enter_context(FolderLock(args.out))   # one run on the folder for the set
+            executor = stack.enter_context(open_executor(args.executor, jobs=jobs,
+                                                         scheduler=args.scheduler))
+            if executor is None and jobs > 1:   # (a Ctrl-C kills its workers: owned_pool)
+                executor = stack.enter_context(owned_pool(jobs))
+            for current in files:
+                s = run_study(current, args.out, executor=executor, jobs=jobs,
+                              force=args.force, progress=not args.quiet,
+                              checkpoint_seconds=args.checkpoint_seconds,
+                              stream=interruptible_stream)
+                summaries.append(s)
+                if not args.json:
+                    print(summary_line(s))
+    except KeyboardInterrupt:   # the studies before are written, this one's cases kept
+        print(interrupted_note(args.out, str(current)), file=sys.stderr)
+        return 130
     report = write_report(args.out)
     for line in provenance_lines(args.out):
         print(line, file=sys.stderr)

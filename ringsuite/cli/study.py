@@ -6,6 +6,7 @@ import json
 import os
 import sys
 
+from ringsuite.cli.interrupt import interruptible_stream
 from ringsuite.cli.outputs import output_folder
 from ringsuite.cli.parser import non_negative_float, positive_int
 from ringsuite.errors import RingsuiteError
@@ -87,7 +88,8 @@ def run(args) -> int:
     try:
         with open_executor(args.executor, jobs=args.jobs, scheduler=args.scheduler) as ex:
             s = run_study(args.file, args.out, executor=ex, jobs=args.jobs, force=args.force,
-                          progress=not args.quiet, checkpoint_seconds=args.checkpoint_seconds)
+                          progress=not args.quiet, checkpoint_seconds=args.checkpoint_seconds,
+                          stream=interruptible_stream)
     except KeyboardInterrupt:
         print(interrupted_note(args.out, args.file), file=sys.stderr)
         return 130

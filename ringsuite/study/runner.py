@@ -44,13 +44,15 @@ or runs serially in-process when that is 1.
 from __future__ import annotations
 
 import concurrent.futures as cf
+import contextlib
 import hashlib
 import json
 import os
 import shutil
+import signal
 import sys
 import time
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -73,7 +75,7 @@ from ringsuite.study.store import (
 )
 
 __all__ = ["CaseResult", "Param", "RunSummary", "Table", "case_hash", "checkpoint_dir",
-           "checkpoint_parts", "process_pool", "register_case_kind", "run_study",
+           "checkpoint_parts", "owned_pool", "process_pool", "register_case_kind", "run_study",
            "store_path"]
 
 
@@ -107,6 +109,11 @@ class RunSummary:
     elapsed_s: float
     resumed: tuple[str, ...] = ()
 
+
+#: A Ctrl-C with at least this many finished cases not yet checkpointed says, before it
+#: writes them, that it keeps them (measured 22 ms a case, docs/resources.md: from 100 on,
+#: seconds); fewer are written at once and the command's one note says where.
+KEEP_LINE_CASES = 100
 
 #: Values :func:`_canonical` returns as they are (checked first: the common case).
 _PLAIN = (float, int, str, bool, type(None))
@@ -194,6 +201,9 @@ def _exit_with_parent(parent: int) -> None:
         os._exit(1)
 
     threading.Thread(target=watch, name="exit-with-parent", daemon=True).start()
+    # a terminal's Ctrl-C reaches the whole process group: the owner stops the workers
+    # (owned_pool), which would otherwise stop inside their case when its C call returns
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 def process_pool(n_workers: int) -> cf.ProcessPoolExecutor:
@@ -211,6 +221,35 @@ def process_pool(n_workers: int) -> cf.ProcessPoolExecutor:
     ctx.set_forkserver_preload(["ringsuite.study.registry", "ringsuite.study.kinds"])
     return cf.ProcessPoolExecutor(max_workers=n_workers, mp_context=ctx,
                                   initializer=_exit_with_parent, initargs=(os.getpid(),))
+
+
+def _kill_workers(pool: cf.ProcessPoolExecutor) -> None:
+    """SIGKILL the pool's worker processes (Python 3.14's ``kill_workers``; before it, the
+    executor's table of its processes)."""
+    if hasattr(pool, "kill_workers"):
+        pool.kill_workers()
+        return
+    for proc in list((getattr(pool, "_processes", None) or {}).values()):
+        with contextlib.suppress(OSError, ValueError, AttributeError):
+            proc.kill()
+
+
+@contextlib.contextmanager
+def owned_pool(n_workers: int) -> Iterator[cf.ProcessPoolExecutor]:
+    """:func:`process_pool` of ``n_workers``, shut down on leaving the block; left by a
+    Ctrl-C (a ``BaseException`` that is no ``Exception``), its workers are killed first,
+    not waited for: a case inside a factorisation held the exit of ``study --jobs 2`` 57 s
+    (docs/resources.md, "Ctrl-C on every long command"). The runner's own pool and
+    ``ringsuite reproduce``'s, shared by its studies."""
+    pool = process_pool(n_workers)
+    try:
+        yield pool
+    except BaseException as exc:
+        if not isinstance(exc, Exception):
+            _kill_workers(pool)
+        raise
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
 
 
 def _find_reusable(paths: list[Path], wanted: set[str], log: Any
@@ -293,7 +332,7 @@ def _unchanged(old: StoreIndex | None, header: StudyHeader, cases: list[StoredCa
 def run_study(study: StudySpec | str | Path, out_dir: str | Path = "results", *,
               executor: Any = None, jobs: int | None = None, force: bool = False,
               progress: bool = True, checkpoint_seconds: float = 5.0,
-              share: bool = True) -> RunSummary:
+              share: bool = True, stream: Any = None) -> RunSummary:
     """Run (or resume) a study and write its store ``<out_dir>/<name>.h5``.
 
     Parameters
@@ -317,6 +356,12 @@ def run_study(study: StudySpec | str | Path, out_dir: str | Path = "results", *,
     share : bool
         Also reuse identical cases (same input hash) found in the other
         stores of ``out_dir``, e.g. a case two studies have in common.
+    stream : callable, optional
+        Where the serial loop (one job, no executor) computes its cases:
+        ``stream(gen, todo)`` returns the items of the generator ``gen(todo)``, computed
+        elsewhere, as they are made (:func:`ringsuite.cli.interrupt.interruptible_stream`,
+        the command line's: a child process a Ctrl-C stops at once, also inside a C call;
+        the finished cases are still checkpointed here). Default: this thread.
 
     Returns
     -------
@@ -342,12 +387,12 @@ def run_study(study: StudySpec | str | Path, out_dir: str | Path = "results", *,
             phases("reading the study file (importing the case kinds)", 0.0)
         spec = study if isinstance(study, StudySpec) else load_study(study, phases)
         return _locked_run(spec, out_dir, executor, jobs, force, progress,
-                           checkpoint_seconds, share, t_start, phases)
+                           checkpoint_seconds, share, t_start, phases, stream)
 
 
 def _locked_run(spec: StudySpec, out_dir: str | Path, executor: Any, jobs: int | None,
                 force: bool, progress: bool, checkpoint_seconds: float, share: bool,
-                t_start: float, phases: Any) -> RunSummary:
+                t_start: float, phases: Any, stream: Any) -> RunSummary:
     """:func:`run_study` after the study is read: the folder locked, quiet set for the
     cases' own bars."""
     quiet_before = os.environ.get(QUIET_ENV)
@@ -355,7 +400,7 @@ def _locked_run(spec: StudySpec, out_dir: str | Path, executor: Any, jobs: int |
     try:
         with FolderLock(out_dir):
             return _run(spec, Path(out_dir), executor, jobs, force, progress,
-                        checkpoint_seconds, share, t_start, phases)
+                        checkpoint_seconds, share, t_start, phases, stream)
     finally:
         if quiet_before is None:
             os.environ.pop(QUIET_ENV, None)
@@ -431,7 +476,7 @@ def _reuse(spec: StudySpec, hashes: dict[str, str], stores: list[Path], force: b
 
 def _run(spec: StudySpec, out_dir: Path, executor: Any, jobs: int | None, force: bool,
          progress: bool, checkpoint_seconds: float, share: bool, t_start: float,
-         phases: Any) -> RunSummary:
+         phases: Any, stream: Any) -> RunSummary:
     path = store_path(out_dir, spec.name)
     partial = checkpoint_dir(out_dir, spec.name)
     parts = checkpoint_parts(out_dir, spec.name)
@@ -492,32 +537,19 @@ def _run(spec: StudySpec, out_dir: Path, executor: Any, jobs: int | None, force:
                 spec.cases):
             checkpoint()
 
-    own_executor = None
+    pool: Any = contextlib.nullcontext(executor)
     if todo and executor is None:
         n_workers = min(jobs or os.cpu_count() or 1, len(todo))
         if n_workers > 1:
-            own_executor = executor = process_pool(n_workers)
+            pool = owned_pool(n_workers)
     try:
-        if todo and executor is None:
-            for c in todo:
-                try:
-                    result, elapsed = _execute(get_case_kind(c.kind).func, dict(c.params))
-                except Exception as exc:
-                    failures.append((c.case_id, exc))
-                    continue
-                record(c, result, elapsed)
-        elif todo:
-            futures: dict[Any, CaseSpec] = {}
-            try:
-                for c in todo:
-                    futures[executor.submit(_execute, get_case_kind(c.kind).func,
-                                            dict(c.params))] = c
-                _collect(futures, record, failures)
-            except BaseException:
-                _cancel(futures, record)
-                raise
+        with pool as executor:
+            if todo and executor is None:
+                _run_serial(todo, stream, record, failures)
+            elif todo:
+                _run_futures(executor, todo, record, failures)
     except BaseException as exc:
-        if isinstance(exc, KeyboardInterrupt) and unsaved:
+        if isinstance(exc, KeyboardInterrupt) and len(unsaved) >= KEEP_LINE_CASES:
             # writing thousands of small cases takes a while: say so (docs/resources.md)
             bar.close()
             print(f"{spec.name}: interrupted: keeping the {len(unsaved)} case(s) finished "
@@ -526,8 +558,6 @@ def _run(spec: StudySpec, out_dir: Path, executor: Any, jobs: int | None, force:
         checkpoint()
         raise
     finally:
-        if own_executor is not None:
-            own_executor.shutdown(wait=True, cancel_futures=True)
         bar.close()
 
     if failures:
@@ -545,6 +575,44 @@ def _run(spec: StudySpec, out_dir: Path, executor: Any, jobs: int | None, force:
     computed_ids = tuple(c.case_id for c in spec.cases if c.case_id in set(computed))
     return RunSummary(spec.name, path, computed_ids, reused, written,
                       time.perf_counter() - t_start, resumed)
+
+
+def _serial(todo: list[CaseSpec]) -> Iterator[tuple[str, Any]]:
+    """Each case of ``todo`` computed in turn: ``(case id, (result, elapsed))``, or
+    ``(case id, exception)`` for a case that failed."""
+    for c in todo:
+        try:
+            yield c.case_id, _execute(get_case_kind(c.kind).func, dict(c.params))
+        except Exception as exc:
+            yield c.case_id, exc
+
+
+def _run_serial(todo: list[CaseSpec], stream: Any, record: Any, failures: list) -> None:
+    """The serial loop: the cases of :func:`_serial`, computed in this thread or where
+    ``stream(_serial, todo)`` computes them, recorded as each arrives."""
+    by_id = {c.case_id: c for c in todo}
+    items = _serial(todo) if stream is None else stream(_serial, todo)
+    try:
+        for cid, outcome in items:
+            if isinstance(outcome, BaseException):
+                failures.append((cid, outcome))
+            else:
+                record(by_id[cid], *outcome)
+    finally:
+        items.close()   # (stopped early: the stream's computation ends)
+
+
+def _run_futures(executor: Any, todo: list[CaseSpec], record: Any, failures: list) -> None:
+    """Every case of ``todo`` submitted to ``executor``, recorded as each ends; on an
+    exception or Ctrl-C the outstanding ones are cancelled."""
+    futures: dict[Any, CaseSpec] = {}
+    try:
+        for c in todo:
+            futures[executor.submit(_execute, get_case_kind(c.kind).func, dict(c.params))] = c
+        _collect(futures, record, failures)
+    except BaseException:
+        _cancel(futures, record)
+        raise
 
 
 def _cancel(futures: dict, record: Any) -> None:

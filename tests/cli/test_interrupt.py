@@ -225,3 +225,168 @@ def test_the_program_solves_in_a_child_and_prints_the_same_result(capsys):
     assert child["results"]["extras"]["solver"]["factorization"] == "ldlt"
     assert [m["frequency_hz"] for m in child["results"]["modes"]] == \
         [m["frequency_hz"] for m in here["results"]["modes"]]
+
+
+def _counting(n):
+    for i in range(n):
+        yield os.getpid(), i
+
+
+def test_a_stream_hands_over_each_item_from_the_child(in_child):
+    """:func:`interruptible_stream` (the study's serial loop): the items arrive in order,
+    computed in one child; stopping early kills it."""
+    items = interrupt.interruptible_stream(_counting, 4)
+    got = list(items)
+    assert [i for _, i in got] == [0, 1, 2, 3]
+    assert len({pid for pid, _ in got}) == 1 and got[0][0] != os.getpid()
+    items = interrupt.interruptible_stream(_counting, 10 ** 9)
+    pid, first = next(items)
+    items.close()
+    assert first == 0 and not _running(pid)
+
+
+def test_a_stream_in_the_worker_thread_stops_when_the_caller_does():
+    items = interrupt.interruptible_stream(_counting, 10 ** 9)
+    assert [i for _, i in (next(items), next(items))] == [0, 1]
+    items.close()
+    with pytest.raises(ZeroDivisionError):
+        list(interrupt.interruptible_stream(map, lambda x: 1 / x, [1, 0]))
+
+
+#: ``ringsuite ARGS`` run as a program (the child way), the test's holding case kind known.
+STUDY_PROGRAM = """
+import sys
+import tests.cli.holding_kind
+from ringsuite.cli.main import main
+sys.argv = ["ringsuite", *sys.argv[1:]]
+sys.exit(main())
+"""
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def _session(sid: int) -> list[int]:
+    """The live processes of session ``sid`` (the study, its child, pool, fork server)."""
+    alive = []
+    for d in Path("/proc").iterdir():
+        try:
+            fields = (d / "stat").read_text().rsplit(")", 1)[1].split()
+        except (OSError, IndexError):
+            continue
+        if d.name.isdigit() and int(fields[3]) == sid and fields[0] != "Z":
+            alive.append(int(d.name))
+    return alive
+
+
+def _holding_study(tmp_path, jobs: int, holders: int):
+    """``ringsuite study`` of the holding kind, started in a session of its own, once
+    ``holders`` of its cases hold the GIL: (process, out folder, stderr file, study)."""
+    from tests.cli.holding_kind import HOLD_ENV, STUDY
+
+    study = tmp_path / "hold.toml"
+    study.write_text(STUDY)
+    out, err = tmp_path / "out", tmp_path / "err.txt"
+    with open(err, "w") as f:
+        p = subprocess.Popen(
+            [sys.executable, "-c", STUDY_PROGRAM, "study", str(study), "--out", str(out),
+             "--jobs", str(jobs), "--checkpoint-seconds", "0", "--quiet"],
+            stdout=subprocess.DEVNULL, stderr=f, cwd=REPO, start_new_session=True,
+            env={**os.environ, HOLD_ENV: "30"},
+            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    deadline = time.perf_counter() + 120
+    while err.read_text().count("holding") < holders:
+        assert p.poll() is None, err.read_text()
+        assert time.perf_counter() < deadline, "no case started holding"
+        time.sleep(0.02)
+    return p, out, err, study
+
+
+def _interrupt_study(tmp_path, jobs: int, holders: int, to_group: bool):
+    """SIGINT (to the group, as a terminal sends it, or to the study's process alone) 0.2 s
+    after ``holders`` cases hold: the study exits within 2 s with status 130, one line
+    on stderr, no process of its session left, and the fast first case kept; a re-run
+    resumes it and computes the rest."""
+    from ringsuite.study.runner import checkpoint_parts, run_study
+    from ringsuite.study.store import open_study
+
+    p, out, err, study = _holding_study(tmp_path, jobs, holders)
+    try:
+        time.sleep(0.2)
+        t0 = time.perf_counter()
+        (os.killpg if to_group else os.kill)(p.pid, signal.SIGINT)
+        p.wait(timeout=2.0)
+        seconds = time.perf_counter() - t0
+    finally:
+        if p.poll() is None:
+            os.killpg(p.pid, signal.SIGKILL)
+            p.wait()
+    lines = [ln for ln in err.read_text().splitlines()
+             if not ln.startswith(("warning", "holding"))]
+    assert seconds < 2.0 and p.returncode == 130, lines
+    assert lines == [f"interrupted: the finished cases are kept in {out / 'hold.partial'}; "
+                     "run the same command again to compute only the rest"]
+    deadline = time.perf_counter() + 2.0
+    while _session(p.pid) and time.perf_counter() < deadline:   # (the fork server's
+        time.sleep(0.05)                                          #  exit takes a moment)
+    assert _session(p.pid) == []
+    kept = {cid for part in checkpoint_parts(out, "hold") for cid in open_study(part).cases}
+    assert "sweep-001" in kept and "sweep-004" not in kept
+    assert sorted(os.listdir(out)) == ["hold.partial"]
+    s = run_study(study, out, jobs=1, progress=False)
+    assert set(s.resumed) == kept and len(s.computed) == 4 - len(kept)
+
+
+def test_ctrl_c_of_a_serial_study_acts_within_two_seconds_inside_a_case(in_child, tmp_path,
+                                                                       monkeypatch, capsys):
+    """``study --jobs 1`` ran its cases in its main thread, where a SIGINT waits for the C
+    call in progress (here 30 s; measured on the finer solid: docs/resources.md, "Ctrl-C
+    on every long command"): its cases now come from one child process
+    (:func:`interruptible_stream`), killed at once. The SIGINT sent to this process 0.2 s
+    into the hold of case 2; case 1 kept, the child gone, a re-run resumes."""
+    from ringsuite.study.runner import checkpoint_parts, run_study
+    from ringsuite.study.store import open_study
+    from tests.cli.holding_kind import HOLD_ENV, MARK_ENV, STUDY
+
+    study, out, mark = tmp_path / "hold.toml", tmp_path / "out", tmp_path / "holding"
+    study.write_text(STUDY)
+    monkeypatch.setenv(HOLD_ENV, "30")
+    monkeypatch.setenv(MARK_ENV, str(mark))
+    sent = []
+
+    def ctrl_c() -> None:
+        deadline = time.perf_counter() + 60
+        while not mark.exists() and time.perf_counter() < deadline:
+            time.sleep(0.01)
+        time.sleep(0.2)
+        sent.append(time.perf_counter())
+        os.kill(os.getpid(), signal.SIGINT)
+
+    import threading
+
+    threading.Thread(target=ctrl_c, daemon=True).start()
+    status = main(["study", str(study), "--out", str(out), "--jobs", "1", "--quiet",
+                   "--checkpoint-seconds", "3600"])
+    seconds = time.perf_counter() - sent[0]
+    assert status == 130 and seconds < 2.0
+    err = [ln for ln in capsys.readouterr().err.splitlines()
+           if not ln.startswith(("warning", "holding"))]
+    assert err == [f"interrupted: the finished cases are kept in {out / 'hold.partial'}; "
+                   "run the same command again to compute only the rest"]
+    holder = int(mark.read_text().split()[0])
+    assert holder != os.getpid() and not _running(holder)
+    kept = {cid for part in checkpoint_parts(out, "hold") for cid in open_study(part).cases}
+    assert kept == {"sweep-001"} and sorted(os.listdir(out)) == ["hold.partial"]
+    monkeypatch.delenv(HOLD_ENV)
+    s = run_study(study, out, jobs=1, progress=False)
+    assert s.resumed == ("sweep-001",) and len(s.computed) == 3
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("jobs", "to_group"), [(1, True), (1, False), (2, True), (2, False)])
+def test_ctrl_c_of_a_study_program_acts_within_two_seconds(tmp_path, jobs, to_group):
+    """``ringsuite study`` run as a program, SIGINT to its process group (a terminal's
+    Ctrl-C) or to it alone. The process pool (``--jobs 2``): its shutdown waited for the
+    running cases (57 s measured with the fine solid); now
+    :func:`~ringsuite.study.runner.owned_pool` kills its workers, which ignore the
+    terminal's SIGINT themselves. 3-5 s each at load 10."""
+    _interrupt_study(tmp_path, jobs=jobs, holders=jobs, to_group=to_group)

@@ -1,5 +1,6 @@
 import concurrent.futures as cf
 import io
+import shutil
 import threading
 import time
 
@@ -201,15 +202,25 @@ def test_interrupted_study_keeps_old_store_and_resumes(tmp_path):
     assert CALLS == [9.0, 8.0] and s.reused == ("sweep-001",)
 
 
-def test_ctrl_c_says_what_it_keeps_and_the_note_tells_the_truth(tmp_path, capsys):
-    """Ctrl-C with finished cases not yet checkpointed: one line says they are being kept
-    (writing thousands of cases takes seconds), the note names the checkpoint; with none
-    finished, the note says nothing was kept (the name read without expanding the grid)."""
+def test_ctrl_c_says_what_it_keeps_and_the_note_tells_the_truth(tmp_path, capsys,
+                                                               monkeypatch):
+    """Ctrl-C with finished cases not yet checkpointed: one line, the note naming the
+    checkpoint; with :data:`KEEP_LINE_CASES` or more to write (seconds of writing), a line
+    before says they are being kept; with none finished, the note says nothing was kept
+    (the name read without expanding the grid)."""
     from ringsuite.cli.main import main
+    from ringsuite.study import runner
 
     study = _write(tmp_path, STUDY.replace("[1.0, 2.0, 3.0, 4.0]", "[7.0, 8.0, 99.0]"))
     out = tmp_path / "r"
     argv = ["study", str(study), "--jobs", "1", "--quiet"]
+    assert main([*argv, "--out", str(out), "--checkpoint-seconds", "3600"]) == 130
+    err = [ln for ln in capsys.readouterr().err.splitlines() if not ln.startswith("warning")]
+    assert err == [f"interrupted: the finished cases are kept in {out / 'count.partial'}; "
+                   "run the same command again to compute only the rest"]
+    assert sorted(checkpointed(out)) == ["sweep-001", "sweep-002"]
+    monkeypatch.setattr(runner, "KEEP_LINE_CASES", 2)
+    shutil.rmtree(out)
     assert main([*argv, "--out", str(out), "--checkpoint-seconds", "3600"]) == 130
     err = capsys.readouterr().err
     assert f"count: interrupted: keeping the 2 case(s) finished since the last checkpoint " \

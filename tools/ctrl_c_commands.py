@@ -1,0 +1,105 @@
+"""Numbers quoted in docs/resources.md, "Ctrl-C on every long command": a SIGINT sent to a
+running ``ringsuite`` command, the seconds to its exit, its status, its stderr's last
+lines, the processes of its session left alive and the files left in a folder.
+
+    OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 python tools/ctrl_c_commands.py \
+        --to group --after "computing" --delay 3 --watch OUT -- study FILE --out OUT
+
+``--to group`` sends the SIGINT to the command's process group (what a terminal's Ctrl-C
+does: its pool workers and children get it too), ``--to parent`` to the command's process
+alone. ``--after TEXT``: wait for a stderr line containing TEXT (default: the first line),
+then ``--delay`` seconds. The command runs in a session of its own, SIGINT at its default.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+
+def _session_members(sid: int) -> list[tuple[int, str]]:
+    """(pid, command line) of every live process of session ``sid``."""
+    found = []
+    for d in Path("/proc").iterdir():
+        if not d.name.isdigit():
+            continue
+        try:
+            stat = (d / "stat").read_text()
+            fields = stat.rsplit(")", 1)[1].split()
+            if int(fields[3]) == sid and fields[0] != "Z":
+                cmd = (d / "cmdline").read_bytes().replace(b"\0", b" ").decode()[:120]
+                found.append((int(d.name), cmd))
+        except (OSError, IndexError, ValueError):
+            continue
+    return found
+
+
+def _files(folder: str | None) -> list[str]:
+    if not folder or not os.path.exists(folder):
+        return []
+    root = Path(folder)
+    return sorted(str(p.relative_to(root)) for p in root.rglob("*"))
+
+
+def measure(argv: list[str], to: str, after: str, delay: float, watch: str | None,
+            timeout: float) -> dict:
+    """Run ``ringsuite argv``, interrupt it, and say what happened."""
+    err_path = Path(f"/tmp/ctrl_c_commands.{os.getpid()}.err")
+    with open(err_path, "w") as err:
+        p = subprocess.Popen([sys.executable, "-m", "ringsuite", *argv], stdout=subprocess.DEVNULL,
+                             stderr=err, start_new_session=True,
+                             env={**os.environ, "PYTHONUNBUFFERED": "1"},
+                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    t_start = time.perf_counter()
+    while after not in err_path.read_text() and p.poll() is None:
+        time.sleep(0.02)
+    if p.poll() is not None:
+        return {"error": "ended before the signal", "status": p.returncode,
+                "stderr": err_path.read_text()[-2000:]}
+    time.sleep(delay)
+    before = _session_members(p.pid)
+    t0 = time.perf_counter()
+    if to == "group":
+        os.killpg(p.pid, signal.SIGINT)
+    else:
+        os.kill(p.pid, signal.SIGINT)
+    try:
+        status = p.wait(timeout=timeout)
+        seconds = time.perf_counter() - t0
+    except subprocess.TimeoutExpired:
+        status, seconds = None, None
+    time.sleep(1.0)
+    left = _session_members(p.pid)
+    if status is None or left:
+        os.killpg(p.pid, signal.SIGKILL)
+        p.wait()
+    text = err_path.read_text()
+    err_path.unlink()
+    after_signal = text.splitlines()
+    return {"argv": argv, "to": to, "signal_at_s": round(t0 - t_start, 2),
+            "exit_s": None if seconds is None else round(seconds, 2), "status": status,
+            "processes_before": len(before), "left": left, "files": _files(watch),
+            "stderr_tail": after_signal[-6:], "tracebacks": text.count("Traceback")}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--to", choices=("group", "parent"), default="group")
+    ap.add_argument("--after", default="", help="stderr text to wait for")
+    ap.add_argument("--delay", type=float, default=1.0)
+    ap.add_argument("--watch", default=None, help="a folder whose files to list after")
+    ap.add_argument("--timeout", type=float, default=120.0)
+    ap.add_argument("argv", nargs=argparse.REMAINDER)
+    a = ap.parse_args()
+    argv = a.argv[1:] if a.argv[:1] == ["--"] else a.argv
+    print(json.dumps(measure(argv, a.to, a.after, a.delay, a.watch, a.timeout), indent=1))
+
+
+if __name__ == "__main__":
+    main()
