@@ -5,20 +5,25 @@ lines, the processes of its session left alive and the files left in a folder.
     OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 python tools/ctrl_c_commands.py \
         --to group --after "computing" --delay 3 --watch OUT -- study FILE --out OUT
 
-``--to group`` sends the SIGINT to the command's process group (what a terminal's Ctrl-C
-does: its pool workers and children get it too), ``--to parent`` to the command's process
-alone. ``--after TEXT``: wait for a stderr line containing TEXT (default: the first line),
-then ``--delay`` seconds. The command runs in a session of its own, SIGINT at its default.
+Also: the seconds to the first stderr line, the longest stretch without one before the
+signal, and how many lines carry an ETA (a command that ends before the signal reports
+these alone). ``--to group`` sends the SIGINT to the command's process group (what a
+terminal's Ctrl-C does: its pool workers and children get it too), ``--to parent`` to the
+command's process alone. ``--after TEXT``: wait for a stderr line containing TEXT (default:
+the first line), then ``--delay`` seconds. The command runs in a session of its own, SIGINT
+at its default.
 """
 
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
 import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -47,22 +52,41 @@ def _files(folder: str | None) -> list[str]:
     return sorted(str(p.relative_to(root)) for p in root.rglob("*"))
 
 
+def _stamped(stream, lines: list, t_start: float) -> None:
+    """Append (seconds since the start, line) for every line of ``stream``."""
+    for line in stream:
+        lines.append((time.perf_counter() - t_start, line.rstrip("\n")))
+
+
+def _silences(stamps: list[float], t0: float, t1: float) -> float:
+    """The longest stretch without a line between ``t0`` and ``t1`` [s]."""
+    times = [t0, *[t for t in stamps if t0 <= t <= t1], t1]
+    return max(b - a for a, b in itertools.pairwise(times))
+
+
 def measure(argv: list[str], to: str, after: str, delay: float, watch: str | None,
             timeout: float) -> dict:
     """Run ``ringsuite argv``, interrupt it, and say what happened."""
-    err_path = Path(f"/tmp/ctrl_c_commands.{os.getpid()}.err")
-    with open(err_path, "w") as err:
-        p = subprocess.Popen([sys.executable, "-m", "ringsuite", *argv], stdout=subprocess.DEVNULL,
-                             stderr=err, start_new_session=True,
-                             env={**os.environ, "PYTHONUNBUFFERED": "1"},
-                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    p = subprocess.Popen([sys.executable, "-m", "ringsuite", *argv], stdout=subprocess.DEVNULL,
+                         stderr=subprocess.PIPE, text=True, start_new_session=True,
+                         env={**os.environ, "PYTHONUNBUFFERED": "1"},
+                         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     t_start = time.perf_counter()
-    while after not in err_path.read_text() and p.poll() is None:
+    lines: list = []
+    reader = threading.Thread(target=_stamped, args=(p.stderr, lines, t_start), daemon=True)
+    reader.start()
+    while not any(after in ln for _, ln in lines) and p.poll() is None:
         time.sleep(0.02)
-    if p.poll() is not None:
-        return {"error": "ended before the signal", "status": p.returncode,
-                "stderr": err_path.read_text()[-2000:]}
     time.sleep(delay)
+    if p.poll() is not None:
+        reader.join(5)
+        return {"argv": argv, "error": "ended before the signal", "status": p.returncode,
+                "seconds": round(time.perf_counter() - t_start, 2),
+                "first_line_s": lines[0][0] if lines else None,
+                "longest_silence_s": round(_silences([t for t, _ in lines], 0.0,
+                                                     time.perf_counter() - t_start), 2),
+                "eta_lines": sum(" ETA " in ln for _, ln in lines),
+                "stderr_tail": [ln for _, ln in lines][-6:]}
     before = _session_members(p.pid)
     t0 = time.perf_counter()
     if to == "group":
@@ -79,13 +103,18 @@ def measure(argv: list[str], to: str, after: str, delay: float, watch: str | Non
     if status is None or left:
         os.killpg(p.pid, signal.SIGKILL)
         p.wait()
-    text = err_path.read_text()
-    err_path.unlink()
-    after_signal = text.splitlines()
-    return {"argv": argv, "to": to, "signal_at_s": round(t0 - t_start, 2),
+    reader.join(5)
+    stamps = [t for t, _ in lines]
+    t_signal = t0 - t_start
+    return {"argv": argv, "to": to, "signal_at_s": round(t_signal, 2),
             "exit_s": None if seconds is None else round(seconds, 2), "status": status,
             "processes_before": len(before), "left": left, "files": _files(watch),
-            "stderr_tail": after_signal[-6:], "tracebacks": text.count("Traceback")}
+            "first_line_s": round(stamps[0], 2) if stamps else None,
+            "longest_silence_before_signal_s": round(_silences(stamps, 0.0, t_signal), 2),
+            "eta_lines": sum(" ETA " in ln for _, ln in lines),
+            "after_signal": [ln for t, ln in lines if t >= t_signal],
+            "last_before": [ln for t, ln in lines if t < t_signal][-3:],
+            "tracebacks": sum("Traceback" in ln for _, ln in lines)}
 
 
 def main() -> None:

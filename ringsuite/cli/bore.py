@@ -7,6 +7,7 @@ import json
 import math
 import time
 
+from ringsuite.cli.interrupt import interruptible
 from ringsuite.cli.options import (
     add_bore_option,
     add_geometry_options,
@@ -184,6 +185,18 @@ def _conformability(inst, bore, orders: list[int], quiet: bool) -> dict:
     return out
 
 
+def _installed(ring, bore, groove: float, orders: list[int], args: argparse.Namespace
+               ) -> tuple:
+    """The installation, its installed state and the conformability limits of ``orders``
+    (computed by :func:`~ringsuite.cli.interrupt.interruptible`)."""
+    from ringsuite.bore.install import Installation
+
+    inst = Installation(ring, bore.diameter, shear=args.shear)
+    with profile_named(args):
+        result = inst.solve(bore, groove_stiffness=groove, liner=liner_load(args))
+    return inst, result, _conformability(inst, bore, orders, args.quiet)
+
+
 def _finite(a: float) -> float | None:
     return None if math.isinf(a) else a
 
@@ -193,8 +206,6 @@ def _um(a: float) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ringsuite.bore.install import Installation
-
     plots = Plots.from_args(args)
     orders = _orders(args.conformability)
     t0 = time.perf_counter()
@@ -209,10 +220,8 @@ def run(args: argparse.Namespace) -> int:
     groove = quantity_option(args, "--groove-stiffness", "pressure") or 0.0
     progress = progress_printer(args, "bore")
     progress(f"the ring in its {bore.diameter * 1e3:g} mm bore: contact and twist ...")
-    inst = Installation(ring, bore.diameter, shear=args.shear)
-    with profile_named(args):
-        result = inst.solve(bore, groove_stiffness=groove, liner=liner_load(args))
-    conf = _conformability(inst, bore, orders, args.quiet)
+    # Ctrl-C at once, also inside a contact solve (cli/interrupt.py)
+    inst, result, conf = interruptible(_installed, ring, bore, groove, orders, args)
     total = time.perf_counter() - t0
     if plots.enabled:
         from ringsuite.bore.plot import gap_figure, line_load_figure, twist_figure

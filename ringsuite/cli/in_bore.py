@@ -22,7 +22,8 @@ from ringsuite.cli.bore import (
     liner_load,
     profile_named,
 )
-from ringsuite.cli.options import json_document, quantity_option, ring_inputs
+from ringsuite.cli.interrupt import interruptible
+from ringsuite.cli.options import json_document, progress_printer, quantity_option, ring_inputs
 from ringsuite.cli.plots import animate_modes, animation_paths
 from ringsuite.errors import RingsuiteError
 
@@ -115,19 +116,30 @@ def installed_from_options(args: argparse.Namespace, elements: int | None = None
     return ring, bore, groove, inst, state
 
 
-def run_in_bore(args: argparse.Namespace, plots, anim) -> int:
-    """Install, solve the in-bore modes and the free ring's, print or --json them; the
-    ``--plot`` figure and the ``--animate`` GIFs of the in-bore modes."""
+def _in_bore_solution(args: argparse.Namespace) -> tuple:
+    """The ring, bore, groove stiffness, installation, installed state, in-bore modes and
+    the free ring's modes of ``--in-bore`` (computed by :func:`interruptible`)."""
     from ringsuite.beam.model import build_model
     from ringsuite.beam.modes import solve_modes
     from ringsuite.bore.modes import in_bore_modes
 
-    t0 = time.perf_counter()
     ring, bore, groove, inst, state = installed_from_options(args, args.nodes)
     result = in_bore_modes(inst, state, args.modes, groove_stiffness=groove,
                            prestress=args.prestress, liner=liner_load(args))
     bc = "closed" if ring.gap == 0.0 and ring.free_shape is None else "free-free"
     free = solve_modes(build_model(ring, bc, shear=args.shear), args.modes)
+    return ring, bore, groove, inst, state, result, free
+
+
+def run_in_bore(args: argparse.Namespace, plots, anim) -> int:
+    """Install, solve the in-bore modes and the free ring's, print or --json them; the
+    ``--plot`` figure and the ``--animate`` GIFs of the in-bore modes."""
+    t0 = time.perf_counter()
+    progress_printer(args, "modes")(
+        f"the ring in its {quantity_option(args, '--in-bore', 'length') * 1e3:g} mm bore: "
+        f"the installed state, then its {args.modes} in-bore modes and the free ring's ...")
+    # Ctrl-C at once, also inside the dense solves of a fine --nodes (cli/interrupt.py)
+    ring, bore, groove, inst, state, result, free = interruptible(_in_bore_solution, args)
     total = time.perf_counter() - t0
     if plots.enabled:
         from ringsuite.report.plot_modes import plot_mode_shapes

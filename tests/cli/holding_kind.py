@@ -1,13 +1,16 @@
 """A case kind for the Ctrl-C tests of ``ringsuite study``: its cases from ``x = 2`` on
 hold the GIL in one C call (the C library's ``sleep`` through ``ctypes.PyDLL``) for
-``RINGSUITE_TEST_HOLD`` seconds, as rslab's analysis or a factorisation holds a case's
-process; the hold is read from the environment so that a re-run without it has the same
-cache keys. Importable by pool workers (the case function is sent by reference)."""
+``RINGSUITE_TEST_HOLD`` seconds with SIGINT blocked in their thread, as rslab's analysis
+or a factorisation holds a case's thread: a signal does not cut the call short (a plain
+``sleep`` in the main thread returns at the first signal). The hold is read from the
+environment so that a re-run without it has the same cache keys. Importable by pool
+workers (the case function is sent by reference)."""
 
 from __future__ import annotations
 
 import ctypes
 import os
+import signal
 import sys
 
 from ringsuite.study.registry import Param, register_case_kind
@@ -28,7 +31,11 @@ def holding_case(params: dict) -> CaseResult:
         if os.environ.get(MARK_ENV):
             with open(os.environ[MARK_ENV], "a") as f:
                 f.write(f"{os.getpid()}\n")
-        ctypes.PyDLL(None).sleep(seconds)
+        blocked = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+        try:
+            ctypes.PyDLL(None).sleep(seconds)
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, blocked)
     return CaseResult(attrs={"y": (params["x"] ** 2, "m^2")})
 
 

@@ -358,7 +358,7 @@ def test_ctrl_c_of_a_serial_study_acts_within_two_seconds_inside_a_case(in_child
         while not mark.exists() and time.perf_counter() < deadline:
             time.sleep(0.01)
         time.sleep(0.2)
-        sent.append(time.perf_counter())
+        sent.append(True)
         os.kill(os.getpid(), signal.SIGINT)
 
     import threading
@@ -366,8 +366,9 @@ def test_ctrl_c_of_a_serial_study_acts_within_two_seconds_inside_a_case(in_child
     threading.Thread(target=ctrl_c, daemon=True).start()
     status = main(["study", str(study), "--out", str(out), "--jobs", "1", "--quiet",
                    "--checkpoint-seconds", "3600"])
-    seconds = time.perf_counter() - sent[0]
-    assert status == 130 and seconds < 2.0
+    # from the hold's start (a hold in this process would also hold the signalling thread)
+    seconds = time.time() - mark.stat().st_mtime
+    assert status == 130 and sent and seconds < 2.2
     err = [ln for ln in capsys.readouterr().err.splitlines()
            if not ln.startswith(("warning", "holding"))]
     assert err == [f"interrupted: the finished cases are kept in {out / 'hold.partial'}; "
@@ -390,3 +391,41 @@ def test_ctrl_c_of_a_study_program_acts_within_two_seconds(tmp_path, jobs, to_gr
     :func:`~ringsuite.study.runner.owned_pool` kills its workers, which ignore the
     terminal's SIGINT themselves. 3-5 s each at load 10."""
     _interrupt_study(tmp_path, jobs=jobs, holders=jobs, to_group=to_group)
+
+
+def _untimed(doc):
+    if isinstance(doc, dict):
+        return {k: _untimed(v) for k, v in doc.items() if "timings" not in k}
+    return [_untimed(v) for v in doc] if isinstance(doc, list) else doc
+
+
+BORE_RING = ["--section", "paper_table3", "--radius", "45.1mm", "--radius-is", "outer",
+             "--gap", "12mm"]
+
+
+@pytest.mark.parametrize("argv", [
+    ["modes", *BORE_RING, "--in-bore", "89mm", "--modes", "2", "--nodes", "24"],
+    ["bore", *BORE_RING, "--bore", "89mm", "--conformability", "2"]])
+def test_the_installed_ring_is_solved_in_the_child_with_the_same_result(in_child, capsys,
+                                                                       argv, tmp_path,
+                                                                       monkeypatch):
+    """``modes --in-bore`` and ``bore`` solved in their main thread (a Ctrl-C waited for
+    the contact and dense solves); now through :func:`interruptible`: the installed state
+    is solved in the child, and its results, sent back pickled, print the JSON of the
+    in-process solve."""
+    from ringsuite.bore.install import Installation
+
+    solve, where = Installation.solve, tmp_path / "pids"
+
+    def spied(self, *args, **kwargs):
+        with open(where, "a") as f:
+            f.write(f"{os.getpid()}\n")
+        return solve(self, *args, **kwargs)
+
+    monkeypatch.setattr(Installation, "solve", spied)
+    assert main([*argv, "--json", "--quiet"]) == 0
+    child = json.loads(capsys.readouterr().out)
+    assert str(os.getpid()) not in where.read_text().split()
+    interrupt._CHILD_PROCESSES[0] = False
+    assert main([*argv, "--json", "--quiet"]) == 0
+    assert _untimed(json.loads(capsys.readouterr().out)) == _untimed(child)

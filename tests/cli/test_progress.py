@@ -98,3 +98,15 @@ def test_bore_says_its_solve_and_quiet_silences_it(capsys):
         "bore: the ring in its 89 mm bore: contact and twist ..."
     assert main([*args, "--quiet"]) == 0
     assert "bore:" not in capsys.readouterr().err
+
+
+def test_modes_in_bore_says_its_solve_and_quiet_silences_it(capsys):
+    """``modes --in-bore`` printed nothing until its table (the installed state and the
+    dense in-bore solve: 132 s silent at ``--nodes 2000``): a line before the work."""
+    args = ["modes", *RING, "--in-bore", "89mm", "--modes", "2", "--nodes", "24"]
+    assert main(args) == 0
+    assert capsys.readouterr().err.splitlines()[0] == (
+        "modes: the ring in its 89 mm bore: the installed state, then its 2 in-bore modes "
+        "and the free ring's ...")
+    assert main([*args, "--quiet"]) == 0
+    assert "modes:" not in capsys.readouterr().err
