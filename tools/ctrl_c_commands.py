@@ -77,16 +77,18 @@ def measure(argv: list[str], to: str, after: str, delay: float, watch: str | Non
     reader.start()
     while not any(after in ln for _, ln in lines) and p.poll() is None:
         time.sleep(0.02)
-    time.sleep(delay)
+    t_signal = time.perf_counter() + delay
+    while p.poll() is None and time.perf_counter() < t_signal:
+        time.sleep(0.01)
     if p.poll() is not None:
+        t_end = time.perf_counter() - t_start
         reader.join(5)
         return {"argv": argv, "error": "ended before the signal", "status": p.returncode,
-                "seconds": round(time.perf_counter() - t_start, 2),
-                "first_line_s": lines[0][0] if lines else None,
-                "longest_silence_s": round(_silences([t for t, _ in lines], 0.0,
-                                                     time.perf_counter() - t_start), 2),
+                "seconds": round(t_end, 2),
+                "first_line_s": round(lines[0][0], 2) if lines else None,
+                "longest_silence_s": round(_silences([t for t, _ in lines], 0.0, t_end), 2),
                 "eta_lines": sum(" ETA " in ln for _, ln in lines),
-                "stderr_tail": [ln for _, ln in lines][-6:]}
+                "stderr": [f"{t:7.2f} {ln}" for t, ln in lines]}
     before = _session_members(p.pid)
     t0 = time.perf_counter()
     if to == "group":

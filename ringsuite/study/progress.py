@@ -17,6 +17,7 @@ from __future__ import annotations
 import contextlib
 import os
 import sys
+import threading
 import time
 from collections.abc import Callable, Iterator
 from typing import TextIO
@@ -28,6 +29,11 @@ QUIET_ENV = "RINGSUITE_QUIET"
 #: Off a terminal, a phase's percent bar prints at most one line per this many seconds
 #: (and its first and last line always).
 LINE_SECONDS = 1.0
+
+#: Inside :meth:`Progress.keep_alive`, a bar silent this long [s] draws its line again (the
+#: time, and how long since the last item ended): a study of cases that each take minutes
+#: said nothing between them.
+ALIVE_SECONDS = 10.0
 
 
 class Progress:
@@ -59,7 +65,9 @@ class Progress:
         self.width = width
         self.done = 0
         self.start = time.perf_counter()
+        self.last_item = self.last_draw = self.start
         self._tty = bool(getattr(self.stream, "isatty", lambda: False)())
+        self._lock = threading.Lock()   # (the drawing thread and keep_alive's)
 
     def line(self, note: str = "") -> str:
         """The current status line (without newline)."""
@@ -77,22 +85,54 @@ class Progress:
     def update(self, n: int = 1, note: str = "") -> None:
         """Mark ``n`` more items done and redraw."""
         self.done = min(self.total, self.done + n)
+        self.last_item = time.perf_counter()
         self._emit(note)
 
     def _emit(self, note: str) -> None:
         if not self.enabled:
             return
-        if self._tty:
-            self.stream.write("\r" + self.line(note) + "\x1b[K")
-        else:
-            self.stream.write(self.line(note) + "\n")
-        self.stream.flush()
+        with self._lock:
+            if self._tty:
+                self.stream.write("\r" + self.line(note) + "\x1b[K")
+            else:
+                self.stream.write(self.line(note) + "\n")
+            self.stream.flush()
+            self.last_draw = time.perf_counter()
+
+    @contextlib.contextmanager
+    def keep_alive(self, seconds: float | None = None) -> Iterator[None]:
+        """While the block runs, draw the line again whenever nothing was drawn for
+        ``seconds`` (default :data:`ALIVE_SECONDS`), noting how long the current items
+        have run since the last one ended: ``3/8 cases 02:10 ETA 03:37 (still computing:
+        00:40 since the last case)``. A daemon thread; nothing when disabled."""
+        if not self.enabled:
+            yield
+            return
+        interval = ALIVE_SECONDS if seconds is None else seconds
+        stop = threading.Event()
+
+        def beat() -> None:
+            while not stop.wait(min(0.25, interval)):
+                now = time.perf_counter()
+                if now - self.last_draw >= interval and self.done < self.total:
+                    since = "" if self.done == 0 else \
+                        f": {_clock(now - self.last_item)} since the last {self.unit.rstrip('s')}"
+                    self._emit(f"(still computing{since})")
+
+        thread = threading.Thread(target=beat, name="progress-alive", daemon=True)
+        thread.start()
+        try:
+            yield
+        finally:
+            stop.set()
+            thread.join()
 
     def close(self, note: str = "") -> None:
         """Finish the bar (newline on a terminal)."""
         if self.enabled and self._tty:
-            self.stream.write("\r" + self.line(note) + "\x1b[K\n")
-            self.stream.flush()
+            with self._lock:
+                self.stream.write("\r" + self.line(note) + "\x1b[K\n")
+                self.stream.flush()
 
 
 def _clock(seconds: float) -> str:

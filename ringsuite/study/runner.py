@@ -543,7 +543,7 @@ def _run(spec: StudySpec, out_dir: Path, executor: Any, jobs: int | None, force:
         if n_workers > 1:
             pool = owned_pool(n_workers)
     try:
-        with pool as executor:
+        with pool as executor, bar.keep_alive():   # (a line while long cases run)
             if todo and executor is None:
                 _run_serial(todo, stream, record, failures)
             elif todo:

@@ -86,3 +86,41 @@ def test_the_phases_before_the_first_case_each_print_a_line(tmp_path, capsys, mo
                  "--quiet"]) == 0
     err = capsys.readouterr().err
     assert "reading the study" not in err and "expanding" not in err and "ETA" not in err
+
+
+def sleeping_case(params: dict) -> CaseResult:
+    """A case of ``seconds`` s (the GIL released), as a long solid case is for minutes."""
+    import time
+
+    time.sleep(params["seconds"])
+    return CaseResult(attrs={"seconds": (params["seconds"], "s")})
+
+
+register_case_kind("test_sleeping", sleeping_case, {"seconds": Param("float", "s")},
+                   replace=True)
+
+
+def test_long_cases_keep_the_bar_alive_and_quiet_silences_it(tmp_path, capsys, monkeypatch):
+    """The case bar drew its first line when the first case ended, then a line per case:
+    between them a study of minute-long cases said nothing (55 s measured at ``--jobs 2``
+    on the fine solid). Now the bar draws again after :data:`ALIVE_SECONDS` of silence,
+    with the time since the last case ended; the ETA once a case has ended."""
+    from ringsuite.study import progress
+
+    monkeypatch.setattr(progress, "ALIVE_SECONDS", 0.1)
+    monkeypatch.delenv(QUIET_ENV, raising=False)
+    study = tmp_path / "s.toml"
+    text = '[study]\nname = "s"\nkind = "test_sleeping"\n[sweep]\nseconds = {}\n'
+    study.write_text(text.format('["0.3s", "0.3s", "0.31s"]'))
+    argv = ["study", str(study), "--jobs", "1"]
+    assert main([*argv, "--out", str(tmp_path / "loud")]) == 0
+    bars = [ln for ln in capsys.readouterr().err.splitlines() if ln.startswith("s [")]
+    first = bars.index(next(ln for ln in bars if " 1/3 cases " in ln))
+    assert first >= 2 and all(ln.endswith(" 0/3 cases 00:00 (still computing)")
+                              for ln in bars[:first])
+    alive = [ln for ln in bars[first:] if "still computing" in ln]
+    assert alive and all(" ETA " in ln and ln.endswith("since the last case)")
+                         for ln in alive)
+    study.write_text(text.format('["0.3s"]'))
+    assert main([*argv, "--out", str(tmp_path / "quiet"), "--quiet"]) == 0
+    assert "still computing" not in capsys.readouterr().err
