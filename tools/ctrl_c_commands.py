@@ -10,8 +10,8 @@ signal, and how many lines carry an ETA (a command that ends before the signal r
 these alone). ``--to group`` sends the SIGINT to the command's process group (what a
 terminal's Ctrl-C does: its pool workers and children get it too), ``--to parent`` to the
 command's process alone. ``--after TEXT``: wait for a stderr line containing TEXT (default:
-the first line), then ``--delay`` seconds. The command runs in a session of its own, SIGINT
-at its default.
+the first line), then ``--delay`` seconds (``--at S``: S seconds after the start). The
+command runs in a session of its own, SIGINT at its default.
 """
 
 from __future__ import annotations
@@ -65,7 +65,7 @@ def _silences(stamps: list[float], t0: float, t1: float) -> float:
 
 
 def measure(argv: list[str], to: str, after: str, delay: float, watch: str | None,
-            timeout: float) -> dict:
+            timeout: float, at: float | None = None) -> dict:
     """Run ``ringsuite argv``, interrupt it, and say what happened."""
     p = subprocess.Popen([sys.executable, "-m", "ringsuite", *argv], stdout=subprocess.DEVNULL,
                          stderr=subprocess.PIPE, text=True, start_new_session=True,
@@ -75,9 +75,9 @@ def measure(argv: list[str], to: str, after: str, delay: float, watch: str | Non
     lines: list = []
     reader = threading.Thread(target=_stamped, args=(p.stderr, lines, t_start), daemon=True)
     reader.start()
-    while not any(after in ln for _, ln in lines) and p.poll() is None:
+    while at is None and not any(after in ln for _, ln in lines) and p.poll() is None:
         time.sleep(0.02)
-    t_signal = time.perf_counter() + delay
+    t_signal = (time.perf_counter() if at is None else t_start + at) + delay
     while p.poll() is None and time.perf_counter() < t_signal:
         time.sleep(0.01)
     if p.poll() is not None:
@@ -124,12 +124,15 @@ def main() -> None:
     ap.add_argument("--to", choices=("group", "parent"), default="group")
     ap.add_argument("--after", default="", help="stderr text to wait for")
     ap.add_argument("--delay", type=float, default=1.0)
+    ap.add_argument("--at", type=float, default=None,
+                    help="signal this many seconds after the start (+ --delay), whatever "
+                         "the command printed")
     ap.add_argument("--watch", default=None, help="a folder whose files to list after")
     ap.add_argument("--timeout", type=float, default=120.0)
     ap.add_argument("argv", nargs=argparse.REMAINDER)
     a = ap.parse_args()
     argv = a.argv[1:] if a.argv[:1] == ["--"] else a.argv
-    print(json.dumps(measure(argv, a.to, a.after, a.delay, a.watch, a.timeout), indent=1))
+    print(json.dumps(measure(argv, a.to, a.after, a.delay, a.watch, a.timeout, a.at), indent=1))
 
 
 if __name__ == "__main__":
