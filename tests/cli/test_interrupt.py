@@ -4,7 +4,9 @@ Run as a program, the CLI computes in a forked child and waits in a blocking rea
 call that holds the GIL (rslab's symbolic analysis: 2.4 s at 245,310 DOF;
 docs/resources.md, "Ctrl-C under load") cannot hold the Ctrl-C. The GIL-holding call here
 is the C library's ``sleep`` through ``ctypes.PyDLL``, which keeps the GIL: a hold of a
-known length, the same on every machine.
+known length, the same on every machine. ``ringsuite study`` (its serial loop in one child,
+its pool's workers killed) is interrupted inside a case of ``tests/cli/holding_kind.py``,
+which holds so with SIGINT blocked.
 """
 
 from __future__ import annotations
