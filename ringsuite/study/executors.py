@@ -10,7 +10,8 @@
   without an address, to a ``LocalCluster`` of ``jobs`` (default: all cores)
   single-threaded worker processes on this machine, closed on exit. Its futures
   are :class:`concurrent.futures.Future` objects whose ``cancel()`` cancels the
-  dask task, so the runner's Ctrl-C handling is the same for both.
+  dask task, so the runner's Ctrl-C handling is the same for both; on a Ctrl-C a
+  LocalCluster's worker processes are killed, not waited for (as the process pool's).
 
 dask and distributed are an optional dependency: ``pip install 'ringsuite[cluster]'``.
 """
@@ -87,7 +88,30 @@ def open_executor(name: str = "process", *, jobs: int | None = None,
     print(f"executor: {where}", file=log)
     try:
         yield client.get_executor(pure=False)
+    except BaseException as exc:
+        if not isinstance(exc, Exception) and cluster is not None:   # Ctrl-C
+            _drop_local_cluster(client, cluster)
+            client = cluster = None
+        raise
     finally:
-        client.close()
+        if client is not None:
+            client.close()
         if cluster is not None:
             cluster.close()
+
+
+def _drop_local_cluster(client: Any, cluster: Any) -> None:
+    """Stop a LocalCluster at once: its worker processes SIGKILLed (their running tasks
+    dropped, as the process pool's are), then the client and the cluster closed with
+    0.5 s timeouts. The graceful close waited 4.1 s for two running tasks (measured:
+    docs/resources.md, "Ctrl-C on every long command"); this one 0.1-0.6 s."""
+    import signal
+
+    for worker in list(cluster.workers.values()):
+        pid = getattr(worker, "pid", None)   # (a Nanny's worker process)
+        if pid:
+            with contextlib.suppress(OSError):
+                os.kill(pid, signal.SIGKILL)
+    for close in (client.close, cluster.close):
+        with contextlib.suppress(Exception):   # (a timeout: what is left dies with us)
+            close(timeout=0.5)

@@ -280,7 +280,7 @@ def _session(sid: int) -> list[int]:
     return alive
 
 
-def _holding_study(tmp_path, jobs: int, holders: int):
+def _holding_study(tmp_path, jobs: int, holders: int, executor: str = "process"):
     """``ringsuite study`` of the holding kind, started in a session of its own, once
     ``holders`` of its cases hold the GIL: (process, out folder, stderr file, study)."""
     from tests.cli.holding_kind import HOLD_ENV, STUDY
@@ -291,7 +291,8 @@ def _holding_study(tmp_path, jobs: int, holders: int):
     with open(err, "w") as f:
         p = subprocess.Popen(
             [sys.executable, "-c", STUDY_PROGRAM, "study", str(study), "--out", str(out),
-             "--jobs", str(jobs), "--checkpoint-seconds", "0", "--quiet"],
+             "--jobs", str(jobs), "--checkpoint-seconds", "0", "--quiet",
+             "--executor", executor],
             stdout=subprocess.DEVNULL, stderr=f, cwd=REPO, start_new_session=True,
             env={**os.environ, HOLD_ENV: "30"},
             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
@@ -303,7 +304,8 @@ def _holding_study(tmp_path, jobs: int, holders: int):
     return p, out, err, study
 
 
-def _interrupt_study(tmp_path, jobs: int, holders: int, to_group: bool):
+def _interrupt_study(tmp_path, jobs: int, holders: int, to_group: bool,
+                     executor: str = "process"):
     """SIGINT (to the group, as a terminal sends it, or to the study's process alone) 0.2 s
     after ``holders`` cases hold: the study exits within 2 s with status 130, one line
     on stderr, no process of its session left, and the fast first case kept; a re-run
@@ -311,9 +313,10 @@ def _interrupt_study(tmp_path, jobs: int, holders: int, to_group: bool):
     from ringsuite.study.runner import checkpoint_parts, run_study
     from ringsuite.study.store import open_study
 
-    p, out, err, study = _holding_study(tmp_path, jobs, holders)
+    p, out, err, study = _holding_study(tmp_path, jobs, holders, executor)
     try:
         time.sleep(0.2)
+        said = len(err.read_text())     # (what the command says from the signal on)
         t0 = time.perf_counter()
         (os.killpg if to_group else os.kill)(p.pid, signal.SIGINT)
         p.wait(timeout=2.0)
@@ -322,18 +325,19 @@ def _interrupt_study(tmp_path, jobs: int, holders: int, to_group: bool):
         if p.poll() is None:
             os.killpg(p.pid, signal.SIGKILL)
             p.wait()
-    lines = [ln for ln in err.read_text().splitlines()
-             if not ln.startswith(("warning", "holding"))]
+    lines = err.read_text()[said:].splitlines()
+    kept = {cid for part in checkpoint_parts(out, "hold") for cid in open_study(part).cases}
     assert seconds < 2.0 and p.returncode == 130, lines
     assert lines == [f"interrupted: the finished cases are kept in {out / 'hold.partial'}; "
-                     "run the same command again to compute only the rest"]
+                     "run the same command again to compute only the rest" if kept else
+                     "interrupted: no finished case was kept; run the same command again"]
     deadline = time.perf_counter() + 2.0
     while _session(p.pid) and time.perf_counter() < deadline:   # (the fork server's
         time.sleep(0.05)                                          #  exit takes a moment)
     assert _session(p.pid) == []
-    kept = {cid for part in checkpoint_parts(out, "hold") for cid in open_study(part).cases}
-    assert "sweep-001" in kept and "sweep-004" not in kept
-    assert sorted(os.listdir(out)) == ["hold.partial"]
+    assert "sweep-004" not in kept and (executor == "dask" or "sweep-001" in kept)
+    assert sorted(os.listdir(out)) == (["hold.partial"] if kept else [])   # (dask: its
+    #                                   scheduler may have queued case 1 behind a holder)
     s = run_study(study, out, jobs=1, progress=False)
     assert set(s.resumed) == kept and len(s.computed) == 4 - len(kept)
 
@@ -431,3 +435,4 @@ def test_the_installed_ring_is_solved_in_the_child_with_the_same_result(in_child
     interrupt._CHILD_PROCESSES[0] = False
     assert main([*argv, "--json", "--quiet"]) == 0
     assert _untimed(json.loads(capsys.readouterr().out)) == _untimed(child)
+
