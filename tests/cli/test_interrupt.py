@@ -342,6 +342,52 @@ def _interrupt_study(tmp_path, jobs: int, holders: int, to_group: bool,
     assert set(s.resumed) == kept and len(s.computed) == 4 - len(kept)
 
 
+def _ctrl_c_into_the_hold(mark: Path) -> list:
+    """A thread that sends SIGINT to this process 0.2 s after ``mark`` appears (a holding
+    case started); the list it appends True to when it has."""
+    sent: list = []
+
+    def ctrl_c() -> None:
+        deadline = time.perf_counter() + 60
+        while not mark.exists() and time.perf_counter() < deadline:
+            time.sleep(0.01)
+        time.sleep(0.2)
+        sent.append(True)
+        os.kill(os.getpid(), signal.SIGINT)
+
+    import threading
+
+    threading.Thread(target=ctrl_c, daemon=True).start()
+    return sent
+
+
+def test_ctrl_c_of_reproduce_names_the_study_it_was_in(in_child, tmp_path, monkeypatch,
+                                                       capsys):
+    """``reproduce`` interrupted in its second study: the first study's store is complete,
+    the second's finished case kept; exit 130 with the one line naming what was kept
+    (main: its case ran in the main thread, 30 s, and said only ``error: interrupted``)."""
+    from tests.cli.holding_kind import HOLD_ENV, MARK_ENV, STUDY
+
+    (tmp_path / "first.toml").write_text(STUDY.replace('"hold"', '"first"').replace(
+        '"1m", "2m", "3m", "4m"', '"0.5m"'))   # (none held, none shared with hold.toml)
+    (tmp_path / "hold.toml").write_text(STUDY)
+    (tmp_path / "paper.toml").write_text(
+        '[reproduce]\nstudies = ["first.toml", "hold.toml"]\n')
+    out, mark = tmp_path / "out", tmp_path / "holding"
+    monkeypatch.setenv(HOLD_ENV, "30")
+    monkeypatch.setenv(MARK_ENV, str(mark))
+    sent = _ctrl_c_into_the_hold(mark)
+    status = main(["reproduce", "--paper", str(tmp_path / "paper.toml"), "--out", str(out),
+                   "--jobs", "1", "--quiet"])
+    seconds = time.time() - mark.stat().st_mtime
+    assert status == 130 and sent and seconds < 2.2
+    err = [ln for ln in capsys.readouterr().err.splitlines()
+           if not ln.startswith(("warning", "holding"))]
+    assert err == [f"interrupted: the finished cases are kept in {out / 'hold.partial'}; "
+                   "run the same command again to compute only the rest"]
+    assert sorted(os.listdir(out)) == ["first.h5", "hold.partial"]
+
+
 def test_ctrl_c_of_a_serial_study_acts_within_two_seconds_inside_a_case(in_child, tmp_path,
                                                                        monkeypatch, capsys):
     """``study --jobs 1`` ran its cases in its main thread, where a SIGINT waits for the C
@@ -357,19 +403,7 @@ def test_ctrl_c_of_a_serial_study_acts_within_two_seconds_inside_a_case(in_child
     study.write_text(STUDY)
     monkeypatch.setenv(HOLD_ENV, "30")
     monkeypatch.setenv(MARK_ENV, str(mark))
-    sent = []
-
-    def ctrl_c() -> None:
-        deadline = time.perf_counter() + 60
-        while not mark.exists() and time.perf_counter() < deadline:
-            time.sleep(0.01)
-        time.sleep(0.2)
-        sent.append(True)
-        os.kill(os.getpid(), signal.SIGINT)
-
-    import threading
-
-    threading.Thread(target=ctrl_c, daemon=True).start()
+    sent = _ctrl_c_into_the_hold(mark)
     status = main(["study", str(study), "--out", str(out), "--jobs", "1", "--quiet",
                    "--checkpoint-seconds", "3600"])
     # from the hold's start (a hold in this process would also hold the signalling thread)
