@@ -103,8 +103,9 @@ def open_executor(name: str = "process", *, jobs: int | None = None,
 def _drop_local_cluster(client: Any, cluster: Any) -> None:
     """Stop a LocalCluster at once: its worker processes SIGKILLed (their running tasks
     dropped, as the process pool's are), then the client and the cluster closed with
-    0.5 s timeouts. The graceful close waited 4.1 s for two running tasks (measured:
-    docs/resources.md, "Ctrl-C on every long command"); this one 0.1-0.6 s."""
+    0.5 s timeouts, and not retried at exit. The graceful close waited 4.1 s for two
+    running tasks (measured: docs/resources.md, "Ctrl-C on every long command"); this one
+    0.1-0.6 s."""
     import signal
 
     for worker in list(cluster.workers.values()):
@@ -115,3 +116,6 @@ def _drop_local_cluster(client: Any, cluster: Any) -> None:
     for close in (client.close, cluster.close):
         with contextlib.suppress(Exception):   # (a timeout: what is left dies with us)
             close(timeout=0.5)
+    # a close that timed out is retried at exit for 10 s (distributed's close_clusters,
+    # for a cluster made with shutdown_on_close): 10.9 s to the exit in 1 run of 6
+    cluster.shutdown_on_close = False

@@ -470,3 +470,14 @@ def test_the_installed_ring_is_solved_in_the_child_with_the_same_result(in_child
     assert main([*argv, "--json", "--quiet"]) == 0
     assert _untimed(json.loads(capsys.readouterr().out)) == _untimed(child)
 
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("to_group", [True, False])
+def test_ctrl_c_of_a_dask_study_acts_within_two_seconds(tmp_path, to_group):
+    """``--executor dask``: the LocalCluster's graceful close waited 4.8 s for its running
+    tasks (measured with the fine solid), and a close that timed out was retried at exit
+    for 10 s; now its worker processes are killed and the close is not retried
+    (``executors._drop_local_cluster``). About 5 s each (the cluster's start)."""
+    pytest.importorskip("distributed")
+    _interrupt_study(tmp_path, jobs=2, holders=2, to_group=to_group, executor="dask")
