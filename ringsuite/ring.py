@@ -33,7 +33,7 @@ from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from ringsuite.errors import RingsuiteError, read_text
+from ringsuite.errors import RingsuiteError, checked_call, read_text
 from ringsuite.materials import Material, material_from
 
 if TYPE_CHECKING:
@@ -286,6 +286,9 @@ class Ring:
             raise RingsuiteError("a ring needs its centroid radius [m]: Ring(section, material, "
                                  "radius, gap), or Ring.from_section(section, radius, gap, "
                                  "radius_is='outer') for the outer radius")
+        if not isinstance(self.material, Material):
+            raise RingsuiteError(f"a ring's material is a Material or a library name "
+                                 f"(ringsuite materials), got {self.material!r}")
         object.__setattr__(self, "radius", _positive("ring radius", self.radius))
         g = _finite("ring gap", self.gap)
         if g < 0.0:
@@ -355,7 +358,7 @@ class Ring:
                 f"widths of the circumference 2*pi*R = {2e3 * math.pi * self.radius:.4g} mm "
                 "(check the gap, the radius and their units)")
 
-    def with_free_shape(self, pattern: str, closed_gap: float,
+    def with_free_shape(self, pattern: str, closed_gap: float | None = None,
                         bore: float | None = None) -> Ring:
         """This ring made with the free shape that presses on a round bore with ``pattern``.
 
@@ -363,11 +366,13 @@ class Ring:
         (:func:`ringsuite.free_shape.pattern.parse_pattern`). The level is this ring's free
         gap, measured as the free shape's is, tip to tip on the running face (the chord
         2 (R + e) sin(g / 2R) of this circle, e the centroid-to-running-face distance);
-        ``closed_gap`` [m] is the gap closed in the bore. The bore [m] defaults to the one a
+        ``closed_gap`` [m] is the gap closed in the bore (default
+        :data:`~ringsuite.free_shape.design.DEFAULT_CLOSED_GAP`). The bore [m] defaults to the one a
         ring of this developed length closes into, so that the two rings differ only in
         their shape (``docs/free_shape.md``). Needs the section polygon (``shape``).
         """
         from ringsuite.free_shape.design import (
+            DEFAULT_CLOSED_GAP,
             DesignSection,
             bore_for_length,
             design_free_shape,
@@ -379,6 +384,7 @@ class Ring:
                                  "ring has only properties")
         if self.free_shape is not None:
             raise RingsuiteError("this ring has a free shape already")
+        closed_gap = DEFAULT_CLOSED_GAP if closed_gap is None else closed_gap
         ds = DesignSection.from_section(self.shape)
         free_gap = 2.0 * (self.radius + ds.outer) * math.sin(0.5 * self.gap / self.radius)
         D = bore_for_length(self.length, closed_gap, ds) if bore is None else float(bore)
@@ -388,6 +394,7 @@ class Ring:
                                  free_shape=design.free_shape)
 
     @classmethod
+    @checked_call
     def from_section(
         cls,
         section: Section | SectionProperties | BeamSection,
@@ -481,6 +488,14 @@ class Ring:
     def with_material(self, material: Material) -> Ring:
         """The same ring in another material."""
         return Ring(self.section, material, self.radius, self.gap, self.shape, self.free_shape)
+
+    def __repr__(self) -> str:
+        shape = "" if self.shape is None else f", polygon {self.shape.name or 'unnamed'}"
+        free = "" if self.free_shape is None else f", free shape {self.free_shape.source}"
+        return (f"Ring(R {self.radius * 1e3:.6g} mm (centroid), gap {self.gap * 1e3:.6g} mm, "
+                f"L {self.length * 1e3:.6g} mm, A {self.section.area * 1e6:.5g} mm^2, Izz "
+                f"{self.section.Izz * 1e12:.5g} mm^4, {self.material.name or 'material'} E "
+                f"{self.material.E / 1e9:.4g} GPa{shape}{free})")
 
     @property
     def length(self) -> float:

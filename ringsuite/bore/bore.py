@@ -16,7 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ringsuite.errors import RingsuiteError
+from ringsuite.errors import RingsuiteError, checked_call
+from ringsuite.units import as_si
 
 #: Fourier orders a distortion may carry.
 DISTORTION_ORDERS = range(0, 13)
@@ -47,24 +48,34 @@ class Bore:
     gas_pressure: float = 0.0
 
     def __post_init__(self) -> None:
-        D = float(self.diameter)
+        D = as_si(self.diameter, "length", "bore diameter")
         if not (math.isfinite(D) and D > 0.0):
             raise RingsuiteError(f"bore diameter must be positive and finite, got "
                                  f"{self.diameter!r}")
         object.__setattr__(self, "diameter", D)
-        object.__setattr__(self, "distortion", checked_distortion(self.distortion))
+        dist = self.distortion
+        if isinstance(dist, str):         # the option's spelling, "2:10:0,4:3:45"
+            dist = parse_distortion(dist) if dist.strip() else ()
+        object.__setattr__(self, "distortion", checked_distortion(dist))
         k = self.contact_stiffness
         if k is not None:
-            k = float(k)
+            k = as_si(k, "pressure", "contact stiffness")
             if not (math.isfinite(k) and k > 0.0):
                 raise RingsuiteError(f"contact stiffness must be positive and finite (N/m^2; "
                                      f"leave it out for a rigid liner), got {k!r}")
             object.__setattr__(self, "contact_stiffness", k)
-        p = float(self.gas_pressure)
+        p = as_si(self.gas_pressure, "pressure", "gas pressure")
         if not (math.isfinite(p) and p >= 0.0):
             raise RingsuiteError(f"gas pressure must be >= 0 and finite (gauge, Pa), got "
                                  f"{self.gas_pressure!r}")
         object.__setattr__(self, "gas_pressure", p)
+
+    def __repr__(self) -> str:
+        liner = ("rigid liner" if self.contact_stiffness is None
+                 else f"liner {self.contact_stiffness:.4g} N/m^2")
+        return (f"Bore({self.diameter * 1e3:.6g} mm, distortion "
+                f"{spelled_distortion(self.distortion)} (order:um:deg), {liner}, gas "
+                f"{self.gas_pressure / 1e5:.4g} bar)")
 
     def deviation(self, theta: np.ndarray | float) -> np.ndarray:
         """r_b(θ) − D/2 [m] at ``theta`` [rad] from the gap's centre."""
@@ -83,11 +94,14 @@ class Bore:
         """``diameter_m``, ``distortion`` ([{order, amplitude_m, phase_deg}]),
         ``contact_stiffness_N_per_m2`` (None: rigid), ``gas_pressure_Pa``."""
         return {"diameter_m": self.diameter,
-                "distortion": [{"order": n, "amplitude_m": a, "phase_deg": math.degrees(ph)}
-                               for n, a, ph in self.distortion],
+                "distortion": distortion_records(self.distortion),
                 "contact_stiffness_N_per_m2": self.contact_stiffness,
                 "gas_pressure_Pa": self.gas_pressure}
 
+
+
+# a misspelt keyword of Bore(...) named with the nearest field (a notebook's call)
+Bore.__init__ = checked_call(Bore.__init__)
 
 
 def checked_distortion(items) -> tuple:
@@ -97,7 +111,12 @@ def checked_distortion(items) -> tuple:
     refused when it is read, not when its case runs)."""
     orders = []
     for item in items:
-        n, a, ph = item
+        try:
+            n, a, ph = item
+        except (TypeError, ValueError):
+            raise RingsuiteError(f"distortion item {item!r}: expected (order, amplitude [m], "
+                                 "phase [rad]), or the string '2:10:0,4:3:45' (um, deg)") \
+                from None
         if int(n) != n or int(n) not in DISTORTION_ORDERS:
             raise RingsuiteError(f"distortion order {n!r} is not in 0..12")
         a, ph = float(a), float(ph)
@@ -134,3 +153,20 @@ def parse_distortion(text: str) -> tuple:
     if not out:
         raise RingsuiteError(f"distortion {text!r}: no orders (e.g. 2:10:0,4:3:45)")
     return checked_distortion(out)
+
+
+def distortion_records(distortion) -> list[dict]:
+    """The orders as JSON records: ``[{order, amplitude_m, phase_deg}]``."""
+    return [{"order": n, "amplitude_m": a, "phase_deg": math.degrees(ph)}
+            for n, a, ph in distortion]
+
+
+def spelled_distortion(distortion) -> str:
+    """A bore distortion as its option spells it (``2:10:0,4:3:45``; ``none``), or, for a
+    measured profile's many orders, their count and the largest (a line, not a dump)."""
+    if len(distortion) > 4:
+        n, a, _ = max(distortion, key=lambda d: abs(d[1]))
+        return (f"of {len(distortion)} orders (the largest order {n}, {a * 1e6:.4g} um; "
+                "a measured profile?)")
+    return ",".join(f"{n}:{a * 1e6:g}:{math.degrees(ph):g}" for n, a, ph in distortion) \
+        or "none"

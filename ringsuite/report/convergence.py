@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from ringsuite.display import legend_if_several
+from ringsuite.display import legend_if_several, plain_log_ticks
 from ringsuite.report.figures import floor_line, on_log_grid, plot_floored
 from ringsuite.report.writer import Rendered, markdown_table, register_renderer
 
@@ -44,11 +44,12 @@ def _fmt_err(e: float) -> str:
 BEAM_ERROR_FLOOR = 1e-6
 
 
-#: The 3D solid's frequencies are reproducible to ~3e-7 relative (sparse shift-invert on
-#: 18 k DOF, measured between two BLAS/SIMD paths: docs/reproducibility.md, "Figures
-#: across machines"), so an error of one frequency against another (or a Richardson
-#: limit of them) to ~6e-7: above this floor it is determined to better than 6 %; at
-#: 1.2e-6 (the section series' modes 2, 4, 7 at t = 1) it was not.
+#: The 3D solid's frequencies were reproducible to ~3e-7 relative with the BLAS assembly
+#: (18 k DOF, measured between two BLAS/SIMD paths: docs/reproducibility.md, "Figures
+#: across machines"; 1e-13 with the CPU-independent one), so an error of one frequency
+#: against another (or a Richardson limit of them) to ~6e-7: above this floor it is
+#: determined to better than 6 % on any assembly; at 1.2e-6 (the section series' modes
+#: 2, 4, 7 at t = 1) it was not.
 SOLID_ERROR_FLOOR = 1e-5
 
 
@@ -134,6 +135,8 @@ def beam_figure(store):
     fig = Figure(figsize=(4.6 * len(bcs), 4.8), layout="constrained")
     fig.set_label("Beam models: worst-mode frequency error versus DOF per boundary "
                   "condition")
+    fig.suptitle("Beam models: worst-mode frequency error against DOF "
+                 "(solid curved beam, dashed the paper's)", fontsize=10)
     axes = fig.subplots(1, len(bcs), squeeze=False)[0]
     colours = {"fd": "C0", "hermite3": "C1", "hermite5": "C2"}
     styles = {"curved": "-", "paper": "--"}
@@ -151,6 +154,7 @@ def beam_figure(store):
         floor_line(ax, BEAM_ERROR_FLOOR, "round-off")
         ax.set_title(bc, fontsize=9)
         ax.set_xlabel("DOF")
+        plain_log_ticks(ax.xaxis)
         ax.set_ylabel("max |f/f_ref − 1|")
         ax.axhline(1e-3, color="0.5", lw=0.8, ls=":")
         ax.grid(True, which="both", alpha=0.3)
@@ -215,6 +219,8 @@ def solid_figure(store):
     fig.set_label("3D solid: arc discretisation error per mode versus arc elements (against "
                   "the arc series' Richardson limit), section discretisation error versus "
                   "section divisions (against the finest section mesh)")
+    fig.suptitle(f"3D solid ({c.inputs['section']}): frequency error per mode against arc "
+                 "elements and section divisions", fontsize=10)
     ax1, ax2 = fig.subplots(1, 2)
     arc, sec = series == "arc", series == "section"
     ref = _a(c, "reference")
@@ -238,6 +244,8 @@ def solid_figure(store):
     for p in (3.0, 4.0):
         ax1.loglog(n, start * (n / n[0]) ** -p, color="0.5", lw=0.8, ls=":")
         ax1.text(n[1], start * (n[1] / n[0]) ** -p, f"p={p:g}", fontsize=7)
+    plain_log_ticks(ax1.xaxis)              # plain numbers, not 4×10¹ ...
+    ax1.set_xticks(np.unique(n_arc[arc]))   # ... at the meshes drawn (40, 60, 80, 100)
     ax1.set_xlabel("arc elements n_arc")
     ax1.set_ylabel("|f/A∞ − 1|")
     ax1.set_title(f"arc series at t = {t_base}", fontsize=9)
@@ -250,7 +258,9 @@ def solid_figure(store):
             floor_line(ax, SOLID_ERROR_FLOOR, "round-off")
         ax.grid(True, which="both", alpha=0.3)
     ax1.legend(fontsize=6, ncols=2)
-    legend_if_several(ax2, fontsize=6, ncols=2)
+    # the section series falls from the top left to the right, above the floor: the
+    # legend in the empty lower left, clear of the floor's markers
+    legend_if_several(ax2, fontsize=6, ncols=2, loc="lower left", bbox_to_anchor=(0.0, 0.07))
     return fig
 
 
@@ -311,10 +321,12 @@ def section_figure(store):
         return None
     from matplotlib.figure import Figure
 
-    fig = Figure(figsize=(5.0, 3.8), layout="constrained")
+    fig = Figure(figsize=(5.6, 5.8), layout="constrained")
     fig.set_label("Section J: relative error versus P2 nodes (uniform vs graded)")
     ax1 = fig.subplots(1, 1)
-    floors: set[float] = set()
+    ax1.set_title("Section J: relative error against P2 nodes (solid graded, dashed uniform)",
+                  fontsize=9)
+    floors: dict[float, list[str]] = {}
     for i, c in enumerate(cases):
         nodes, err = _a(c, "nodes"), _a(c, "errors")
         ls = "-" if c.inputs["grade"] else "--"
@@ -325,18 +337,18 @@ def section_figure(store):
         ax1.set_yscale("log")
         plot_floored(ax1, nodes, err, floor, ls=ls, marker="o", ms=3, color=f"C{i}",
                      label=lab)
-        floors.add(floor)
+        floors.setdefault(floor, []).append(lab)
     n = np.array([3e2, 3e4])
     for q, txt, y0 in ((2.0, r"$N^{-2}$", 3e-5), (2.0 / 3.0, r"$N^{-2/3}$", 1e-2)):
         ax1.loglog(n, y0 * (n / n[0]) ** -q, color="0.4", lw=1.0, ls=":")
         ax1.text(n[1] * 1.1, y0 * (n[1] / n[0]) ** -q, txt, fontsize=8, color="0.3")
     for floor in sorted(f for f in floors if f > 0):
-        floor_line(ax1, floor, "fine reference's (3 × rtol)")
+        floor_line(ax1, floor, f"{'; '.join(floors[floor])}: fine reference's (3 × rtol)")
     ax1.set_xlabel("P2 nodes N")
     ax1.set_ylabel("|J/J_ref − 1|")
     ax1.axhline(1e-3, color="0.5", lw=0.8, ls=":")
     ax1.grid(True, which="both", alpha=0.3)
-    ax1.legend(fontsize=7)
+    ax1.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=1)
     return fig
 
 

@@ -32,12 +32,13 @@ import csv
 import io
 import json
 import math
+import os
 from pathlib import Path
 
 import numpy as np
 from shapely.geometry import Polygon
 
-from ringsuite.errors import RingsuiteError, read_text
+from ringsuite.errors import RingsuiteError, checked_call, read_text
 from ringsuite.section.shape import Section, signed_area
 from ringsuite.units import length_scale
 
@@ -58,6 +59,7 @@ _TRIMESH_UNITS = {
 }
 
 
+@checked_call
 def load_section(
     path: str | Path, units: str | None = None, chord_tol: float = DEFAULT_CHORD_TOL
 ) -> Section:
@@ -82,6 +84,9 @@ def load_section(
     FileNotFoundError
         If the file does not exist.
     """
+    if not isinstance(path, (str, os.PathLike)):
+        raise RingsuiteError(f"a section is a drawing file or a shipped name (str or Path), "
+                             f"got {type(path).__name__}")
     path = Path(path)
     if not path.exists():
         from ringsuite.section.library import library_names, library_section
