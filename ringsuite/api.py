@@ -348,6 +348,7 @@ def in_bore_modes(ring: Ring, bore: Bore | float | str, n_modes: int = DEFAULT_M
         ``bc = "in-bore"``; the rigid-body mode split off is the rotation about the bore's
         axis.
     """
+    from ringsuite.bore.modes import holds_mean_plane
     from ringsuite.bore.modes import in_bore_modes as modes_in_bore
     from ringsuite.bore.reference import DEFAULT_ELEMENTS
 
@@ -357,7 +358,7 @@ def in_bore_modes(ring: Ring, bore: Bore | float | str, n_modes: int = DEFAULT_M
     groove = _nonnegative("groove_stiffness", groove_stiffness, "pressure")
     prestress, liner = _flag("prestress", prestress), _choice("liner", liner)
     elements = DEFAULT_ELEMENTS if n is None else _count("n", n)
-    dense = ring.free_shape is not None and prestress
+    dense = holds_mean_plane(prestress, groove)
     budget_or_default(memory).check(
         f"the installed beam of {elements} elements and its {n_modes} in-bore modes",
         estimates.in_bore_bytes(elements, n_modes, dense), "a smaller n or fewer n_modes")

@@ -390,7 +390,7 @@ def in_bore_modes(inst, installed, n_modes: int = 10, stiffness: float | None = 
     if settings.groove_stiffness > 0.0:
         K = K + groove_support(inst, settings.groove_stiffness)
         rigid = GROOVE_RIGID_MODES
-    elif settings.prestress:
+    elif holds_mean_plane(settings.prestress, settings.groove_stiffness):
         # the held motions (axial, the two tilts) carry the pre-stress's energy (the liner's
         # load points at the axis, not into the ring's plane: a tilt is unstable); without
         # the groove's stiffness the groove holds the ring's mean plane, R₃ᵀ M x = 0
@@ -417,6 +417,14 @@ def in_bore_modes(inst, installed, n_modes: int = 10, stiffness: float | None = 
     # the bore holds the ring, not the reference beam's free-free ends: said so in the
     # summary, the figures' titles and the JSON (they read "free-free" before)
     return dataclasses.replace(result, bc=IN_BORE_BC)
+
+
+def holds_mean_plane(prestress: bool, groove_stiffness: float) -> bool:
+    """Whether the in-bore modes hold the ring's mean plane (axial, the two tilts) by
+    elimination: with the pre-stress and without the groove's stiffness. Those three rows
+    are dense in the beam's DOF, so is the reduced stiffness (its memory is counted by
+    :func:`ringsuite.resources.estimates.in_bore_bytes` with ``dense``)."""
+    return bool(prestress) and not groove_stiffness > 0.0
 
 
 def _free_rigid_motions(inst, K: sp.spmatrix, M: sp.spmatrix) -> int:

@@ -64,7 +64,11 @@ def run(args: argparse.Namespace) -> int:
         from ringsuite.bore.reference import DEFAULT_ELEMENTS
 
         elements = args.nodes or DEFAULT_ELEMENTS
-        dense = bool(getattr(args, "free_shape", None)) and getattr(args, "prestress", True)
+        from ringsuite.bore.modes import holds_mean_plane
+        from ringsuite.cli.values import quantity_option
+
+        groove = quantity_option(args, "--groove-stiffness", "pressure") or 0.0
+        dense = holds_mean_plane(getattr(args, "prestress", True), groove)
         budget.check(args, f"the installed beam of {elements} elements and its {args.modes} "
                            "in-bore modes", budget.in_bore_bytes(elements, args.modes, dense),
                      "fewer --nodes or --modes")

@@ -29,12 +29,16 @@ BEAM_BYTES_PER_NODE = 120e3
 #: sides, ~48 such arrays in all); measured 250 -> 2000 elements on paper_table3 in its
 #: 89 mm bore: 0.98-1.0 MB per element above ~150 MB (docs/resources.md).
 IN_BORE_BYTES_PER_ELEMENT = 1.1e6
-#: A free-shape ring's pre-stressed in-bore modes add a stiffness dense in the beam's DOF
-#: (K + K_sigma held in sparse form, 81.8M entries at 500 elements: an ArrayMemoryError
-#: traceback): peak RSS of ``modes --free-shape uniform --in-bore 89mm --nodes N`` 0.62,
-#: 1.63, 3.23 GB at N = 100, 200, 300, the law above plus 30.6, 30.3, 29.9 kB per element²
-#: (the circle 0.42 GB, --no-prestress 0.26 GB at 300; docs/resources.md).
-IN_BORE_FREE_SHAPE_BYTES_PER_ELEMENT2 = 33e3
+#: In-bore modes that hold the ring's mean plane (the pre-stress without the groove's
+#: stiffness: :func:`ringsuite.bore.modes.holds_mean_plane`) eliminate three constraint
+#: rows dense in the beam's DOF (Rᵀ M x = 0), so the reduced K is dense, held in sparse
+#: form (81.8M entries at 500 elements: an ArrayMemoryError traceback): peak RSS of ``modes
+#: --free-shape uniform --in-bore 89mm --nodes N`` 0.62, 1.63, 3.23 GB at N = 100, 200,
+#: 300, the law above plus 30.6, 30.3, 29.9 kB per element²; the circle (45.1 mm outer,
+#: 12 mm gap) the same, 0.53, 0.99, 2.30 GB at N = 96, 150, 250, and 0.47 GB at 250 with
+#: the groove's stiffness (no plane held: linear). Once attributed to the free shape, which
+#: let ``--nodes 2000`` on the circle past the check to the kernel's OOM kill at 21.7 GB.
+IN_BORE_HELD_PLANE_BYTES_PER_ELEMENT2 = 33e3
 
 #: The 3D solid's estimates are the library's own, from its mesh and its factor's symbolic
 #: analysis (:mod:`ringsuite.solid.memory`), checked against :func:`memory_budget`.
@@ -86,11 +90,12 @@ def beam_bytes(nodes: int, modes: int = 0) -> float:
 def in_bore_bytes(elements: int, modes: int = 0, dense: bool = False) -> float:
     """Peak bytes of ``modes --in-bore`` on ``elements`` beam elements: the installed
     state (:data:`IN_BORE_BYTES_PER_ELEMENT`) and the eigen solve of ``modes`` modes as in
-    :func:`beam_bytes` (the free ring's solve beside it is smaller); ``dense``: a free
-    shape's pre-stressed stiffness, :data:`IN_BORE_FREE_SHAPE_BYTES_PER_ELEMENT2`."""
+    :func:`beam_bytes` (the free ring's solve beside it is smaller); ``dense``: the mean
+    plane held (:func:`ringsuite.bore.modes.holds_mean_plane`), its reduced stiffness
+    dense, :data:`IN_BORE_HELD_PLANE_BYTES_PER_ELEMENT2`."""
     return (beam_bytes(elements, modes) - BEAM_BYTES_PER_NODE * elements
             + IN_BORE_BYTES_PER_ELEMENT * elements
-            + (IN_BORE_FREE_SHAPE_BYTES_PER_ELEMENT2 * float(elements) ** 2 if dense else 0.0))
+            + (IN_BORE_HELD_PLANE_BYTES_PER_ELEMENT2 * float(elements) ** 2 if dense else 0.0))
 
 
 def sweep_bytes(duration: float, rate: float, cutoff_hz: float) -> float:

@@ -31,6 +31,10 @@ CASES = [
     # ArrayMemoryError traceback at 500 before)
     ("modes-in-bore-free-shape", ["modes", *RING, "--free-shape", "uniform", "--in-bore",
                                   "89mm", "--nodes", "500"], ["500 elements", "--nodes"]),
+    # the held mean plane (pre-stress, no groove) makes the reduced K dense on the circle
+    # too: 8.5 GB at 500 elements past a linear estimate (counted as the free shape's)
+    ("modes-in-bore-mean-plane", ["modes", *RING, "--in-bore", "89mm", "--nodes", "500"],
+     ["500 elements", "--nodes"]),
     ("modes-in-bore", ["modes", *RING, "--in-bore", "89mm", "--groove-stiffness", "1e9",
                        "--nodes", "1500"], ["installed beam of 1500 elements", "--nodes"]),
     ("fea-n-arc", ["fea", *RING, "--n-arc", "100000"], ["3D solid", "--n-arc"]),
@@ -151,6 +155,21 @@ def test_a_free_shape_s_in_bore_estimate_is_above_its_measured_peak(elements, me
     paper_table3, peak RSS: its stiffness is dense, the peak grows as N²; the estimate at
     or above it, within 1.2x (the circle's law alone said 0.31-0.53 GB)."""
     assert 1.0 <= budget.in_bore_bytes(elements, 8, dense=True) / measured < 1.2
+
+
+@pytest.mark.parametrize("elements, measured", [(96, 525.6e6), (150, 988.9e6),
+                                               (250, 2302e6)])
+def test_the_held_mean_plane_s_estimate_is_above_its_measured_peak(elements, measured):
+    """``modes --section paper_table3 --radius 45.1mm --radius-is outer --gap 12mm
+    --in-bore 89mm --nodes N --modes 10`` (the circle, pre-stress on, no groove), peak RSS:
+    the mean plane held makes the reduced stiffness dense, the peak grows as N² as the free
+    shape's; the estimate at or above it, within 1.2x (``--nodes 2000`` passed a linear
+    estimate to the kernel's OOM kill at 21.7 GB). The condition is the modes' own."""
+    from ringsuite.bore.modes import holds_mean_plane
+
+    assert holds_mean_plane(True, 0.0) and not holds_mean_plane(True, 1e9)
+    assert not holds_mean_plane(False, 0.0)
+    assert 1.0 <= budget.in_bore_bytes(elements, 10, dense=True) / measured < 1.2
 
 
 def test_the_plain_sweep_fits_the_budget_its_truncation_check_exceeds():
