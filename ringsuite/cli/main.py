@@ -143,6 +143,14 @@ def main(argv: list[str] | None = None) -> int:
             sys.stdout.flush()
             os._exit(130)
         return 130
+    except MemoryError as exc:
+        # an allocation the estimates missed (or a limit below them, ulimit -v): one line,
+        # never NumPy's traceback; nothing was written (outputs are written after the work)
+        detail = f" ({exc})" if str(exc) else ""
+        print(f"error: out of memory{detail}: this run needs more than the machine or the "
+              "process limit gives; ask for less (fewer --nodes or --modes, a coarser --mesh, "
+              "a shorter --duration or lower --rate)", file=sys.stderr)
+        return 2
     except FileNotFoundError as exc:
         print(f"error: {exc.filename}: {exc.strerror or 'file not found'}", file=sys.stderr)
         return 2

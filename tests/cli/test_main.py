@@ -80,3 +80,21 @@ def test_the_cli_allocates_from_one_malloc_arena():
                              check=True, env={**os.environ, **env})
         counts.append(sum(line.startswith("Arena ") for line in out.stderr.splitlines()))
     assert counts == [1, 2]
+
+
+def test_an_allocation_that_fails_is_one_error_line(monkeypatch, capsys):
+    """A MemoryError the estimates missed (NumPy's ArrayMemoryError, here raised by the
+    section command itself) is one ``error:`` line naming it and what to ask for less of,
+    exit 2, no traceback (it printed NumPy's traceback through the child before)."""
+    import numpy as np
+
+    from ringsuite.cli import section
+
+    def oom(*_args, **_kwargs):
+        np.empty(2**62, dtype=np.uint8)           # numpy refuses it: ArrayMemoryError
+
+    monkeypatch.setattr(section, "section_properties", oom)
+    assert main(["section", "paper_table3", "--quiet"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("error: out of memory (Unable to allocate")
+    assert "Traceback" not in err[0]
