@@ -56,12 +56,13 @@ def test_every_room_has_a_rank_and_a_docstring():
 
 #: What ``report/`` may import: the stores, the result types, the modes' sign convention
 #: (a mode figure orients stored shapes by it), the paper's numbers and the display units
-#: and styles (it renders stores; it computes no model, sweep or analysis).
+#: and styles, and the writing of its files whole (it renders stores; it computes no model,
+#: sweep or analysis).
 REPORT_MAY_IMPORT = ("ringsuite.report", "ringsuite.study.store", "ringsuite.study.case_result",
                      "ringsuite.modal.result", "ringsuite.modal.fractions",
                      "ringsuite.modal.signs", "ringsuite.paper",
                      "ringsuite.errors", "ringsuite.units", "ringsuite.display",
-                     "ringsuite.materials")
+                     "ringsuite.materials", "ringsuite.resources.files")
 
 #: Imports of ``report/`` beyond those (file, module). A new one fails the test below; a
 #: fixed one must be struck from this list.

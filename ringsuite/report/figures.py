@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from ringsuite.report.numbers import snapped
+from ringsuite.resources.files import written_whole
 
 #: Every data coordinate is rounded to a grid of at most this fraction of a pixel (a power
 #: of two in data units, or in decades on a log axis, so the grid itself does not move
@@ -65,8 +66,8 @@ def save_figure(fig, path: str | Path, *, dpi: int = 120) -> Path:
     path = Path(path)
     fmt = path.suffix.lstrip(".").lower() or "png"
     snap_figure(fig, dpi)
-    with mpl.rc_context({"path.simplify": False}):
-        fig.savefig(path, dpi=dpi, format=fmt, metadata=figure_metadata(fmt))
+    with mpl.rc_context({"path.simplify": False}), written_whole(path) as tmp:
+        fig.savefig(tmp, dpi=dpi, format=fmt, metadata=figure_metadata(fmt))
     return path
 
 

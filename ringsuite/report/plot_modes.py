@@ -21,6 +21,7 @@ from ringsuite.errors import RingsuiteError
 from ringsuite.modal.result import ModalResult
 from ringsuite.modal.signs import canonical_modes, mode_sets
 from ringsuite.report.figures import save_figure
+from ringsuite.resources.files import written_whole
 
 #: The animation's reference amplitude, as a fraction of the radius R: each shape is
 #: normalised to a largest displacement of PEAK_FRACTION · R (the 1 % of R ``--vtu``
@@ -174,7 +175,7 @@ def animate_mode(s: np.ndarray, shape: np.ndarray, frequency_hz: float, kind: st
     ax = fig.subplots()
     out = Path(path)
     writer = PillowWriter(fps=fps)
-    with writer.saving(fig, out, dpi=fig.dpi):
+    with written_whole(out) as tmp, writer.saving(fig, tmp, dpi=fig.dpi):
         for k in range(frames):
             ax.clear()
             draw_mode(ax, s, shape, kind, radius, gap, gain * peak_mm,

@@ -41,6 +41,7 @@ import numpy as np
 
 from ringsuite.errors import RingsuiteError
 from ringsuite.materials import Material
+from ringsuite.resources.files import written_whole
 from ringsuite.ring import Ring
 from ringsuite.solid.mesh import SolidMesh
 
@@ -228,7 +229,8 @@ def write_ccx_deck(
         out += ["*BOUNDARY", "NCLAMP, 1, 3"]
     out += ["*END STEP", ""]
     path = Path(path)
-    path.write_text("\n".join(out))
+    with written_whole(path) as tmp:
+        tmp.write_text("\n".join(out))
     return path
 
 

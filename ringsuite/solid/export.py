@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ringsuite.resources.files import written_whole
 from ringsuite.solid.mesh import SolidMesh
 
 #: Linear sub-cells of the P2 triangle, in local section-node numbers.
@@ -77,9 +78,10 @@ def write_vtu(
             point_data[f"mode_{i + 1}"] = s * (scale * 0.01 * mesh.radius / peak)
     out = meshio.Mesh(mesh.nodes, [(kind, cells)], point_data=point_data)
     path = Path(path)
-    meshio.write(path, out, file_format="vtu")
-    if frequencies_hz is not None:
-        _add_field_data(path, "frequency_hz", np.asarray(frequencies_hz, dtype=float))
+    with written_whole(path) as tmp:
+        meshio.write(tmp, out, file_format="vtu")
+        if frequencies_hz is not None:
+            _add_field_data(tmp, "frequency_hz", np.asarray(frequencies_hz, dtype=float))
     return path
 
 
@@ -131,5 +133,6 @@ def write_stl(path: str | Path, mesh: SolidMesh) -> Path:
     tm = trimesh.Trimesh(mesh.nodes[used], remap[faces], process=True)
     trimesh.repair.fix_normals(tm)
     path = Path(path)
-    tm.export(path, file_type="stl")
+    with written_whole(path) as tmp:
+        tm.export(tmp, file_type="stl")
     return path

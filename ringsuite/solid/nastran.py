@@ -33,6 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from ringsuite.materials import Material
+from ringsuite.resources.files import written_whole
 from ringsuite.solid.calculix import deck_data, deck_mode_count
 from ringsuite.solid.mesh import SolidMesh
 
@@ -158,5 +159,6 @@ def write_nastran_deck(
         out += _card("SPC1", [str(SPC_ID), "123", *(str(int(n)) for n in number[fixed])])
     out += ["ENDDATA", ""]
     path = Path(path)
-    path.write_text("\n".join(out))
+    with written_whole(path) as tmp:
+        tmp.write_text("\n".join(out))
     return path
