@@ -42,6 +42,9 @@ class FRFRangeError(RingsuiteError):
         super().__init__(message)
         self.response = response
 
+    def __reduce__(self):
+        return type(self), (str(self), self.response)
+
 
 def times_power_of_two(values, exponent) -> np.ndarray:
     """``values · 2^exponent``, real or complex (``exponent`` an int or an array that

@@ -148,6 +148,11 @@ class MemoryBudgetError(RingsuiteError):
         self.estimate_bytes = float(estimate_bytes)
         self.limit_bytes = float(limit_bytes)
 
+    def __reduce__(self):
+        # rebuilt whole in another process (a study's pool worker refusing a case: the
+        # default pickling lost the two fields and broke the pool on unpickling)
+        return type(self), (str(self), self.estimate_bytes, self.limit_bytes)
+
 
 @dataclass(frozen=True)
 class MemoryBudget:

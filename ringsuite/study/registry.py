@@ -44,6 +44,9 @@ class ParamError(RingsuiteError):
         super().__init__(message)
         self.key = key
 
+    def __reduce__(self):
+        return type(self), (str(self), self.key)
+
 
 @dataclass(frozen=True)
 class Param:
