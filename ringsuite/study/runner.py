@@ -427,11 +427,16 @@ def _case_hashes(spec: StudySpec, progress: Any = None
 
 
 def _memory_error(exc: BaseException) -> BaseException:
-    """A case that asked for more memory than there is: the project's error, naming the
-    allocation (a case's sizes are its own parameters, not estimated here)."""
+    """A case that asked for more memory than there is, or whose worker the system killed:
+    the project's error, naming the allocation (a case's sizes are its own parameters, not
+    estimated here)."""
     if isinstance(exc, MemoryError):
         return RingsuiteError(f"out of memory ({exc}): lower the case's size parameters "
                               "(grid points n, modes, record length, mesh)")
+    if isinstance(exc, cf.process.BrokenProcessPool):   # a worker killed (the OOM killer)
+        return RingsuiteError("its worker process died while computing it (killed by the "
+                              "system, most often for lack of memory: `dmesg` says); run "
+                              "again with --jobs 1 or lower the case's size parameters")
     return exc
 
 

@@ -457,3 +457,16 @@ def test_ctrl_c_with_an_executor_cancels_the_queued_cases_and_keeps_the_finished
     ids = [f"sweep-{i:03d}" for i in range(1, len(xs) + 1)]
     assert sorted(CALLS) == sorted(x if x != 99.0 else 9.0
                                    for x, i in zip(xs, ids, strict=True) if i not in kept)
+
+
+def test_a_worker_killed_by_the_system_is_one_error_naming_the_case(tmp_path):
+    """A pool worker the OOM killer ended (BrokenProcessPool) is the study's one error
+    line naming the case and what to do, not concurrent.futures' traceback."""
+    import concurrent.futures.process as cfp
+
+    from ringsuite.study.runner import _raise_failures
+
+    with pytest.raises(RingsuiteError, match=r"study 's': 1 case\(s\) failed \(c1: its "
+                                             r"worker process died .* --jobs 1"):
+        _raise_failures("s", [("c1", cfp.BrokenProcessPool("terminated abruptly"))],
+                        tmp_path / "none")
