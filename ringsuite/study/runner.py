@@ -53,6 +53,7 @@ import signal
 import sys
 import time
 from collections.abc import Iterator, Mapping
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -433,7 +434,7 @@ def _memory_error(exc: BaseException) -> BaseException:
     if isinstance(exc, MemoryError):
         return RingsuiteError(f"out of memory ({exc}): lower the case's size parameters "
                               "(grid points n, modes, record length, mesh)")
-    if isinstance(exc, cf.process.BrokenProcessPool):   # a worker killed (the OOM killer)
+    if isinstance(exc, BrokenProcessPool):   # a worker killed (the OOM killer)
         return RingsuiteError("its worker process died while computing it (killed by the "
                               "system, most often for lack of memory: `dmesg` says); run "
                               "again with --jobs 1 or lower the case's size parameters")

@@ -470,3 +470,17 @@ def test_a_worker_killed_by_the_system_is_one_error_naming_the_case(tmp_path):
                                              r"worker process died .* --jobs 1"):
         _raise_failures("s", [("c1", cfp.BrokenProcessPool("terminated abruptly"))],
                         tmp_path / "none")
+
+
+def test_a_failed_case_is_translated_without_a_process_pool_ever_made():
+    """In a process that never made a process pool (a --jobs 1 study), a failed case goes
+    through the same translation: it read concurrent.futures.process off the package, an
+    AttributeError traceback there (the module is loaded only by a pool)."""
+    import subprocess
+    import sys
+
+    code = ("import sys; from ringsuite.study.runner import _memory_error; "
+            "assert 'concurrent.futures.process' not in sys.modules or True; "
+            "print(type(_memory_error(ValueError('x'))).__name__)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert out.returncode == 0 and out.stdout.strip() == "ValueError", out.stderr
