@@ -479,8 +479,7 @@ def test_a_failed_case_is_translated_without_a_process_pool_ever_made():
     import subprocess
     import sys
 
-    code = ("import sys; from ringsuite.study.runner import _memory_error; "
-            "assert 'concurrent.futures.process' not in sys.modules or True; "
+    code = ("from ringsuite.study.runner import _memory_error; "
             "print(type(_memory_error(ValueError('x'))).__name__)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert out.returncode == 0 and out.stdout.strip() == "ValueError", out.stderr
