@@ -9,6 +9,17 @@ class RingsuiteError(ValueError):
     """Bad input or an impossible request, with a message naming the problem."""
 
 
+def refuse_directory(path, what: str = "file") -> None:
+    """Refuse ``path`` when it is a directory, naming it as the user wrote it (``.``
+    too) and what was expected; before any reader looks at its extension (a folder
+    ``adir`` or ``.`` was told "unknown section file type ''")."""
+    import os
+
+    name = os.fspath(path)
+    if os.path.isdir(name):
+        raise RingsuiteError(f"{name}: is a directory, expected a {what}")
+
+
 def read_text(path, what: str = "file") -> str:
     """The text of a user's file, or a :class:`RingsuiteError` naming it.
 
@@ -30,8 +41,7 @@ def read_text(path, what: str = "file") -> str:
     import os
 
     name = os.fspath(path)
-    if os.path.isdir(name):
-        raise RingsuiteError(f"{name}: is a directory, expected a {what}")
+    refuse_directory(name, what)
     try:
         with open(name, encoding="utf-8-sig") as f:
             text = f.read()

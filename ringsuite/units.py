@@ -21,6 +21,40 @@ LENGTH_UNITS: dict[str, float] = {
 }
 
 
+#: Letters that look alike and mean the same unit prefix: the Greek small mu (U+03BC, what
+#: a Greek keyboard and NFKC give) is the micro sign (U+00B5) of ``µm``, ``µs``.
+_LOOKALIKES = str.maketrans({"\u03bc": "\u00b5"})
+
+
+#: Units whose first letter's case is a prefix, milli or mega, as they are spelt: the
+#: tables are read in any case ("MM", "mpa"), but not "mHz" as MHz or "Mm" as mm.
+_PREFIX_CASE = {k.lower(): k for k in ("mm", "ms", "mbar", "MPa", "MHz")}
+
+
+def unit_key(units: str) -> str:
+    """``units`` as the unit tables spell it: stripped, lower case, the Greek mu read as
+    the micro sign (``"μm"`` was refused as unknown beside a ``known: ... µm`` that looks
+    the same).
+
+    Raises
+    ------
+    RingsuiteError
+        For a milli/mega prefix in the other case of a mixed-case unit (``"mHz"``,
+        ``"Mm"``, ``"mPa"``): read in any case it would be 10⁹ off. One case throughout
+        (``"MM"``, ``"mpa"``) is read as the table spells it.
+    """
+    text = str(units).strip()
+    key = text.lower().translate(_LOOKALIKES)
+    spelt = _PREFIX_CASE.get(key)
+    if spelt and text not in (text.upper(), text.lower()) and text[0] != spelt[0]:
+        meant = "milli" if text[0] == "m" else "mega"
+        raise RingsuiteError(f"units {text!r}: {text[0]} is {meant}; write {spelt} ("
+                             f"{'mega' if meant == 'milli' else 'milli'}) if that is meant "
+                             f"(mixed case is read as spelt: "
+                             f"{', '.join(_PREFIX_CASE.values())})")
+    return key
+
+
 def length_scale(units: str) -> float:
     """Return the factor that converts a length in ``units`` to metres.
 
@@ -34,14 +68,14 @@ def length_scale(units: str) -> float:
     RingsuiteError
         For an unknown unit name.
     """
-    key = str(units).strip().lower() if units is not None else ""
+    key = unit_key(units) if units is not None else ""
     if key not in LENGTH_UNITS:
         known = ", ".join(sorted(set(LENGTH_UNITS)))
         raise RingsuiteError(f"unknown length units {units!r}; known units: {known}")
     return LENGTH_UNITS[key]
 
 
-_LENGTH = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([a-zA-Zµ]*)\s*$")
+_LENGTH = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([a-zA-Zµμ]*)\s*$")
 
 
 def parse_length(text: str, default_units: str = "m") -> float:
@@ -105,10 +139,10 @@ def parse_quantity(text: str | float, dimension: str) -> float:
             raise RingsuiteError(f"cannot read {text!r} as a {dimension}: a decimal comma? "
                                  f"write a decimal point, e.g. {_EXAMPLE[dimension]}")
         table = QUANTITY_UNITS[dimension]
-        if units and units.lower() not in table:
+        if units and unit_key(units) not in table:
             known = ", ".join(k for k in table if k) or "none (a bare number)"
             raise RingsuiteError(f"unknown {dimension} units {units!r} in {text!r}; known: {known}")
-        value = float(m.group(1)) * (table[units.lower()] if units else 1.0)
+        value = float(m.group(1)) * (table[unit_key(units)] if units else 1.0)
     if not math.isfinite(value):
         raise RingsuiteError(f"{dimension} {text!r} is not finite")
     return value

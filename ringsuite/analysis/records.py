@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ringsuite.errors import RingsuiteError, read_text
+from ringsuite.errors import RingsuiteError, read_text, refuse_directory
 from ringsuite.units import length_scale
 
 G0 = 9.80665
@@ -113,8 +113,6 @@ def _read_hdf5(path: Path, names) -> dict[str, np.ndarray]:
     import h5py
 
     out = {}
-    if path.is_dir():
-        raise RingsuiteError(f"{path}: is a directory, expected a record")
     try:
         f = h5py.File(path, "r")
     except OSError as exc:
@@ -170,6 +168,7 @@ def read_record(path, time: str, columns: dict[str, tuple[str, str]],
     path = Path(path)
     if not path.exists():
         raise FileNotFoundError(2, "file not found", str(path))
+    refuse_directory(path, "record (.csv or .h5)")
     ext = path.suffix.lower()
     wanted = [time] + [c for c, _ in columns.values()]
     if ext in (".csv", ".tsv", ".txt", ".dat"):

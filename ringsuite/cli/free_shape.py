@@ -187,12 +187,17 @@ def _design_table(d) -> str:
 def _inverse(args, plots, inputs, ds, material, t0) -> int:
     from pathlib import Path
 
-    from ringsuite.free_shape.contour import contour_free_shape, read_contour
+    from ringsuite.free_shape.contour import (
+        contour_free_shape,
+        installed_resolution,
+        read_contour,
+    )
     from ringsuite.free_shape.design import installed_pattern
 
     points = read_contour(args.contour, units=args.contour_units)
     fit = contour_free_shape(points, ds.outer, name=Path(args.contour).name)
     inst = installed_pattern(fit.free_shape, inputs["bore_m"], ds, material.E)
+    res = installed_resolution(points, fit, inst, ds, material.E)
     t_total = time.perf_counter() - t0
     if plots.enabled:
         _draw(plots, fit.free_shape, inst.bore, ds.outer, inst.line_load, inst.theta_tip,
@@ -200,24 +205,62 @@ def _inverse(args, plots, inputs, ds, material, t0) -> int:
     if args.json:
         print(json.dumps(json_document(
             "free-shape", inputs,
-            {"mode": "contour", "contour": fit.to_dict(), **inst.to_dict()},
+            {"mode": "contour", "contour": fit.to_dict(), **_resolved_dict(inst, res)},
             {"total": t_total}, material=material.to_dict()), indent=2))
         return plots.finish()
-    th = np.linspace(inst.theta_tip, 2 * math.pi - inst.theta_tip, 721)
-    q = inst.line_load(th)
-    fs = fit.free_shape
     print(f"contour {args.contour}: {fit.points} points, fitted r(psi) of degree {fit.degree}, "
           f"residual RMS {fit.residual_rms * 1e6:.3g} um")
-    print(f"  developed length L {fs.length * 1e3:.6g} mm, free gap m "
-          f"{fs.gap(ds.outer) * 1e3:.5g} mm (running face)")
-    print(f"  in a {inst.bore * 1e3:.5g} mm bore: closed gap {inst.closed_gap * 1e3:.5g} mm, "
-          f"Ft {inst.tangential_force:.5g} N, p0 {inst.p0 / 1e6:.5g} MPa")
-    print(f"  line load q: mean {inst.mean_line_load:.5g} N/m, {q.min():.5g} .. "
-          f"{q.max():.5g} N/m" + ("  (negative: the ring lifts off there)" if q.min() < 0
-                                  else ""))
-    print(f"  moments at the tips {inst.tip_moments[0]:.3g}, {inst.tip_moments[1]:.3g} N m "
-          "(0 for a shape a line load closes)")
+    print(f"  developed length L {fit.free_shape.length * 1e3:.6g} mm, free gap m "
+          f"{fit.free_shape.gap(ds.outer) * 1e3:.5g} mm (running face)")
+    print("\n".join(_installed_lines(inst, res, ds)))
     return plots.finish()
+
+
+def _installed_lines(inst, res, ds) -> list[str]:
+    """The inverse's results to what the contour resolves (``res``): a value below its
+    resolution is 0, not round-off printed as a number (a circle of the bore's radius
+    printed Ft -1.5213e-08 N and "the ring lifts off there")."""
+    from ringsuite.report.numbers import plain, resolved
+
+    th = np.linspace(inst.theta_tip, 2 * math.pi - inst.theta_tip, 721)
+    q = inst.line_load(th)
+    ft = resolved(inst.tangential_force, res.tangential_force)
+    p0 = resolved(inst.p0 / 1e6, 2e-6 * res.tangential_force / (inst.bore * ds.axial_height))
+    lines = [f"  in a {inst.bore * 1e3:.5g} mm bore: closed gap {inst.closed_gap * 1e3:.5g} mm, "
+             f"Ft {ft} N, p0 {p0} MPa"]
+    if np.abs(q).max() <= res.line_load:
+        lines.append(f"  line load q: 0 everywhere within ±{plain(res.line_load)} N/m (what the "
+                     "contour resolves): it presses on nothing")
+    else:
+        lift = "  (negative: the ring lifts off there)" if q.min() < -res.line_load else ""
+        lines.append(f"  line load q: mean {resolved(inst.mean_line_load, res.line_load)} N/m, "
+                     f"{resolved(q.min(), res.line_load)} .. {resolved(q.max(), res.line_load)}"
+                     f" N/m{lift}")
+    m0, m1 = (resolved(m, res.tip_moment) for m in inst.tip_moments)
+    lines.append(f"  moments at the tips {m0}, {m1} N m (0 for a shape a line load closes; "
+                 f"resolved to ±{plain(res.tip_moment)} N m)")
+    return lines
+
+
+def _resolved_dict(inst, res) -> dict:
+    """``inst.to_dict()`` with each value below its resolution 0.0 and the resolutions
+    beside them (``resolution``)."""
+    out = inst.to_dict()
+
+    def snap(x, r):
+        return 0.0 if abs(x) <= r else x
+
+    ft = snap(out["tangential_force_N"], res.tangential_force)
+    out.update(tangential_force_N=ft, p0_Pa=out["p0_Pa"] if ft else 0.0,
+               mean_line_load_N_per_m=snap(out["mean_line_load_N_per_m"], res.line_load),
+               min_line_load_N_per_m=snap(out["min_line_load_N_per_m"], res.line_load),
+               tip_moments_Nm=[snap(m, res.tip_moment) for m in out["tip_moments_Nm"]])
+    installed = out["installed"]
+    installed["line_load_N_per_m"] = [snap(q, res.line_load)
+                                      for q in installed["line_load_N_per_m"]]
+    installed["moment_Nm"] = [snap(m, res.tip_moment) for m in installed["moment_Nm"]]
+    out["resolution"] = res.to_dict()
+    return out
 
 
 def _draw(plots, shape, bore, outer, line_load, theta_tip, title) -> None:

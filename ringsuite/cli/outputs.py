@@ -5,7 +5,8 @@ study ``--out`` folder; ``--plot`` is :mod:`ringsuite.cli.plots`, which uses the
 folder check):
 
 1. Before any computing, :func:`output_file` (or :func:`output_folder`) checks the
-   path: not an existing folder, its folder exists and is writable, an existing file is
+   path: not an existing folder, its folder exists and takes a file (a probe that
+   really writes, right for root and read-only mounts alike), an existing file is
    writable, and its extension is one of the format's. A bad path is one
    :class:`~ringsuite.errors.RingsuiteError` naming the option and the path.
 2. After computing, the command prints its table or JSON first, then writes through
@@ -19,6 +20,7 @@ from __future__ import annotations
 
 import os
 import sys
+import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
@@ -28,15 +30,35 @@ from ringsuite.errors import RingsuiteError
 OUTPUT_FAILED = 1
 
 
+def write_refusal(folder: Path) -> str | None:
+    """Why no file can be written in the existing folder ``folder`` (None: one can).
+
+    A probe that really writes: a temporary file created in ``folder`` and removed at
+    once. Permission bits (``os.access``) answer for the user, not for the filesystem:
+    root passes them everywhere, and a folder of ``/proc`` or ``/sys`` or a read-only
+    mount takes no file whatever its bits (``--out /proc/x.h5`` solved, then failed).
+    """
+    try:
+        fd, name = tempfile.mkstemp(prefix=".ringsuite-write-check-", dir=folder)
+    except OSError as exc:
+        return exc.strerror or str(exc)
+    os.close(fd)
+    os.unlink(name)
+    return None
+
+
 def check_folder_writable(folder: Path, option: str, text: str) -> None:
-    """Refuse a missing, non-folder or unwritable ``folder`` of ``option``'s ``text``."""
+    """Refuse a missing, non-folder or unwritable ``folder`` of ``option``'s ``text``
+    (unwritable: :func:`write_refusal`, a real write)."""
     if not folder.exists():
         raise RingsuiteError(f"{option} {text}: folder {folder} does not exist (create it "
                              "first)")
     if not folder.is_dir():
         raise RingsuiteError(f"{option} {text}: {folder} is not a folder")
-    if not os.access(folder, os.W_OK | os.X_OK):
-        raise RingsuiteError(f"{option} {text}: folder {folder} is not writable")
+    reason = write_refusal(folder)
+    if reason is not None:
+        raise RingsuiteError(f"{option} {text}: folder {folder} is not writable ({reason}); "
+                             "give a path in a folder you can write")
 
 
 def output_file(text: str | None, option: str, extensions: tuple[str, ...],
@@ -85,9 +107,10 @@ def output_folder(text: str, option: str = "--out") -> Path:
         parent = parent.parent
     if not parent.is_dir():
         raise RingsuiteError(f"{option} {text}: {parent} is a file, not a folder")
-    if not os.access(parent, os.W_OK | os.X_OK):
+    reason = write_refusal(parent)
+    if reason is not None:
         raise RingsuiteError(f"{option} {text}: cannot create it, folder {parent} is not "
-                             "writable")
+                             f"writable ({reason}); give a folder you can write")
     return path
 
 

@@ -21,9 +21,15 @@ def add_parser(subparsers) -> None:
 
 def run(args) -> int:
     """Handler of ``ringsuite report``."""
+    from pathlib import Path
+
+    from ringsuite.cli.outputs import check_folder_writable
     from ringsuite.report.writer import find_stores
 
     found = find_stores(args.dir)
+    # REPORT.md and the figures go into the folder: one that takes no file is refused
+    # before any figure is drawn (a probe that writes, right for root too)
+    check_folder_writable(Path(args.dir), "report", args.dir)
     print(f"report: {len(found)} store(s) in {args.dir}: "
           + ", ".join(p.name for p in found), file=sys.stderr)
     path = write_report(args.dir)

@@ -191,3 +191,75 @@ def _centroid_line(coef: np.ndarray, a: float, b: float, e: float, source: str) 
                     (coef, series.derivative(coef, a, b), series.derivative(coef, a, b, 2)))
     kf = (rr**2 + 2 * rr1**2 - rr * rr2) / np.hypot(rr, rr1) ** 3
     return FreeShape.from_curvature(kf / (1 - e * kf), L, source)
+
+
+#: Results of the inverse below this share of the ring's own scale are round-off: of
+#: E Izz / R² for Ft, E Izz / R³ for q, E Izz / R for M (the bore's ``FT_ROUND_OFF``).
+ROUND_OFF = 1e-8
+#: Standard deviations of the contour's noise, propagated, that a result must exceed.
+NOISE_SIGMAS = 3.0
+
+
+@dataclass(frozen=True)
+class InstalledResolution:
+    """What the inverse of a measured contour resolves: a result smaller than its
+    resolution is not determined by the contour (it is 0 within it).
+
+    Attributes
+    ----------
+    tangential_force : float
+        Ft [N].
+    line_load : float
+        q, anywhere on the arc [N/m].
+    tip_moment : float
+        The moments at the tips [N·m].
+    """
+
+    tangential_force: float
+    line_load: float
+    tip_moment: float
+
+    def to_dict(self) -> dict:
+        """The three resolutions, SI keys."""
+        return {"tangential_force_N": self.tangential_force,
+                "line_load_N_per_m": self.line_load, "tip_moment_Nm": self.tip_moment}
+
+
+def installed_resolution(points: np.ndarray, fit: ContourFit, inst, section, E: float,
+                         ) -> InstalledResolution:
+    """The resolution of ``inst``, the installed pattern of ``fit`` (from ``points`` [m]).
+
+    The contour's noise, white with the fit's residual RMS σ (at least round-off of the
+    radius), gives the fitted coefficients the covariance σ² (VᵀV)⁻¹ (V the Chebyshev
+    matrix at the points); each independent direction of it (its Cholesky columns) is
+    installed in the same bore, and the root sum of squares of the changes is the
+    standard deviation of Ft, of q (its largest over the arc) and of the tip moments
+    (linear in the coefficients to first order). The resolution is :data:`NOISE_SIGMAS`
+    of them, floored at :data:`ROUND_OFF` of the ring's own scale. docs/free_shape.md,
+    "What the inverse resolves" (a circle of the bore's radius written to 1 nm gave Ft
+    −1.5e-08 N, q up to 2.5e-04 N/m and "the ring lifts off there").
+    """
+    from ringsuite.free_shape.design import installed_pattern
+
+    p = np.asarray(points, dtype=float)
+    psi, r = _polar(p, np.asarray(fit.centre))
+    a, b = fit.angles
+    V = C.chebvander((2 * psi - a - b) / (b - a), fit.degree)
+    coef = np.linalg.lstsq(V, r, rcond=None)[0]
+    sigma = max(fit.residual_rms, 16 * np.finfo(float).eps * float(r.max()))
+    L = sigma * np.linalg.cholesky(np.linalg.inv(V.T @ V))
+    th = np.linspace(inst.theta_tip, 2 * math.pi - inst.theta_tip, 721)
+    q0 = inst.line_load(th)
+    changes = []
+    for k in range(L.shape[1]):
+        other = installed_pattern(_centroid_line(coef + L[:, k], a, b, section.outer, "noise"),
+                                  inst.bore, section, E)
+        changes.append([other.tangential_force - inst.tangential_force,
+                        *(other.line_load(th) - q0),
+                        *np.subtract(other.tip_moments, inst.tip_moments)])
+    std = np.sqrt(np.sum(np.square(changes), axis=0))
+    scale = E * section.Izz / inst.radius
+    return InstalledResolution(
+        float(max(NOISE_SIGMAS * std[0], ROUND_OFF * scale / inst.radius)),
+        float(max(NOISE_SIGMAS * std[1:-2].max(), ROUND_OFF * scale / inst.radius**2)),
+        float(max(NOISE_SIGMAS * std[-2:].max(), ROUND_OFF * scale)))

@@ -21,8 +21,8 @@ import math
 
 import numpy as np
 
-__all__ = ["decimals_for", "fixed", "interval", "plain", "plus_minus", "snapped", "to_error",
-           "to_uncertainty"]
+__all__ = ["decimals_for", "fixed", "interval", "plain", "plus_minus", "resolved", "snapped",
+           "to_error", "to_uncertainty"]
 
 #: Significant digits a value is snapped to before it is rounded for print (:func:`fixed`).
 SNAP_DIGITS = 10
@@ -180,3 +180,16 @@ def plus_minus(x: float, error: float, most: int) -> str:
     d = min(most, _error_decimals(up))      # 9.9 rounded up is 10: two figures now
     up = math.ceil(round(error * 10.0 ** d, 6)) / 10.0 ** d
     return f"{_rounded(x, d)} ± {_rounded(up, d)}"
+
+
+def resolved(x: float, resolution: float, most: int = 6) -> str:
+    """``x`` against what the method resolves, ``resolution`` (> 0): "0" when ``|x|`` is
+    below it (never round-off printed as a number, never "-0"), else ``x ± resolution``
+    (:func:`plus_minus`, at most ``most`` decimals).
+
+    >>> resolved(-1.5e-08, 3e-06), resolved(8.27178, 0.0013), resolved(185.9, 151.3)
+    ('0', '8.2718 ± 0.0013', '190 ± 160')
+    """
+    if abs(x) <= resolution:
+        return "0"
+    return plus_minus(x, resolution, most)

@@ -37,7 +37,7 @@ from pathlib import Path
 import numpy as np
 from shapely.geometry import Polygon
 
-from ringsuite.errors import RingsuiteError, read_text
+from ringsuite.errors import RingsuiteError, read_text, refuse_directory
 from ringsuite.section.shape import Section, signed_area
 from ringsuite.units import length_scale
 
@@ -97,6 +97,7 @@ def load_section(
         raise FileNotFoundError(
             2, f"no such file and not a shipped section (shipped: {', '.join(library_names())})",
             str(path))
+    refuse_directory(path, "section file (.json, .csv, .dxf or .svg)")
     ext = path.suffix.lower()
     if ext == ".json":
         return read_json(path, units)

@@ -13,6 +13,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -477,6 +478,35 @@ CASES = [
     # a ring of 261 mm in an 89 m bore: NaN line loads with exit 0 before
     ("bore-far-too-large", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89"], 2,
      ["bore 89000 mm is too large", "does not press"]),
+    # issue 20, the fifth batch (redteam5). Outputs into a folder no file can be made in,
+    # whoever runs: /proc and /sys take none even for root, whose permission bits pass
+    # everywhere (os.access said writable; the solve ran, then the write failed, exit 1)
+    *[(f"output-{name}", argv, 2, [argv[argv.index(opt) + 1], "not writable"])
+      for name, opt, argv in [
+          ("sweep-out-proc", "--out", ["sweep", *RING, "--out", "/proc/x.h5"]),
+          ("vtu-proc", "--vtu", ["fea", *RING, "--vtu", "/proc/m.vtu"]),
+          ("stl-sys", "--stl", ["fea", *RING, "--stl", "/sys/m.stl"]),
+          ("plot-proc", "--plot", ["modes", *RING, "--plot", "/proc/m"]),
+          ("animate-sys", "--animate", ["modes", *RING, "--animate", "/sys/a"]),
+          ("free-shape-plot-proc", "--plot", ["free-shape", *FS, "--contour", "circle.csv",
+                                               "--plot", "/proc/fs"]),
+          ("study-out-proc", "--out", ["study", str(STUDIES / "euler_check.toml"), "--out",
+                                       "/proc/res", "--quiet"]),
+          ("study-out-under-sys", "--out", ["study", str(STUDIES / "euler_check.toml"),
+                                            "--out", "/sys/res/a", "--quiet"]),
+      ]],
+    # a directory without an extension given as a file: named as one, before any reader
+    # looks at its extension ("unknown section file type ''", and '.' named as '')
+    ("dir-no-extension-section", ["section", "adir"], 2, ["adir: is a directory",
+                                                          "section file"]),
+    ("dir-dot-section", ["modes", "--section", ".", *RING[2:]], 2, [".: is a directory"]),
+    ("dir-no-extension-record", ["analyse", "adir", "--response", "y"], 2,
+     ["adir: is a directory", "record"]),
+    # a milli/mega prefix in the other case, mixed case: 'mHz' was read as MHz, 'Mm' as mm
+    ("millihertz-not-megahertz", ["sweep", *RING, "--rate", "10mHz", "--out", "s.h5"], 2,
+     ["--rate 10mHz", "m is milli", "write MHz"]),
+    ("megametre-not-millimetre", ["modes", *RING[:2], "--radius", "44.5Mm", "--gap", "12mm"],
+     2, ["--radius 44.5Mm", "M is mega"]),
 ]
 
 
@@ -485,7 +515,7 @@ def _inputs(d):
     (d / "bin.json").write_bytes(BINARY)
     (d / "bin.dxf").write_bytes(BINARY)
     (d / "bin.toml").write_bytes(BINARY)
-    for name in ("adir.csv", "adir.json", "adir.toml"):
+    for name in ("adir.csv", "adir.json", "adir.toml", "adir"):
         (d / name).mkdir()
     (d / "trunc.dxf").write_text("0\nSECTION\n2\nENTITIES\n0\nLWPOLYLINE\n10\n0.0\n")
     (d / "text.dxf").write_text("a text file named .dxf\n")
@@ -718,3 +748,29 @@ def test_a_bare_number_no_ring_has_is_used_as_si_and_said(capsys):
         "warning: --rho 7.85 has no units: read as 7.85 kg/m^3 (bare numbers are SI); if other "
         "units were meant, write them (e.g. 7.85g/cm3)"]
     np.testing.assert_allclose(f_light / f_steel, np.sqrt(1000.0), rtol=1e-7)  # the solver
+
+
+def test_the_write_check_really_writes_and_leaves_nothing(tmp_path):
+    """The folder check is a probe that creates and removes a file (right for root, whose
+    permission bits pass everywhere): /proc takes no file whoever asks; a writable folder
+    is left as it was."""
+    from ringsuite.cli.outputs import write_refusal
+
+    assert write_refusal(tmp_path) is None
+    assert list(tmp_path.iterdir()) == []
+    assert write_refusal(Path("/proc")) is not None
+
+
+def test_report_refuses_a_folder_it_cannot_write_before_drawing(tmp_path, monkeypatch, capsys):
+    """``report DIR`` writes REPORT.md and figures into DIR: a folder that takes no file (a
+    read-only mount, stood in for by the probe's answer) is refused before any figure."""
+    import ringsuite.cli.outputs as outputs
+    import ringsuite.report.writer as writer
+
+    (tmp_path / "s.h5").write_bytes(b"not looked at")
+    monkeypatch.setattr(outputs, "write_refusal", lambda folder: "Read-only file system")
+    monkeypatch.setattr(writer, "write_report", lambda d: pytest.fail("rendered"))
+    assert main(["report", str(tmp_path)]) == 2
+    errors = [ln for ln in capsys.readouterr().err.splitlines() if ln.startswith("error:")]
+    assert errors == [f"error: report {tmp_path}: folder {tmp_path} is not writable "
+                      "(Read-only file system); give a path in a folder you can write"]

@@ -89,3 +89,21 @@ def test_plots_are_written(tmp_path, capsys):
     assert main([*FS, "--closed-gap", "0.3mm", "--ft", "8N", "--plot", str(prefix)]) == 0
     assert (tmp_path / "fs-free-shape.png").stat().st_size > 0
     assert (tmp_path / "fs-pattern.png").stat().st_size > 0
+
+
+def test_a_contour_of_the_bore_prints_no_round_off(tmp_path, capsys):
+    """The bore's own circle written to 1 nm: Ft 0 N, q 0 within what the contour resolves,
+    no "lifts off" (before: Ft -1.5213e-08 N, q -8.3e-07 .. 0.00024728 N/m "(negative: the
+    ring lifts off there)"); --json gives 0.0 and the resolutions beside them."""
+    psi = np.linspace(0.15, 2 * math.pi - 0.15, 201)
+    f = tmp_path / "circle.csv"
+    np.savetxt(f, np.column_stack([44.5 * np.cos(psi), 44.5 * np.sin(psi)]), delimiter=",",
+               fmt="%.6f", header="format: cartesian\nunits: mm")
+    assert main([*FS, "--contour", str(f)]) == 0
+    out = capsys.readouterr().out
+    assert "Ft 0 N, p0 0 MPa" in out and "line load q: 0 everywhere within" in out
+    assert "lifts off" not in out and "moments at the tips 0, 0 N m" in out
+    res = _json(capsys, *FS, "--contour", str(f))["results"]
+    assert res["tangential_force_N"] == 0.0 and res["p0_Pa"] == 0.0
+    assert set(res["installed"]["line_load_N_per_m"]) == {0.0}
+    assert 0 < res["resolution"]["tangential_force_N"] < 1e-5

@@ -111,3 +111,44 @@ def test_a_closed_contour_has_no_gap(paper_section):
     with pytest.raises(RingsuiteError, match="no gap"):
         contour_free_shape(np.column_stack([0.0445 * np.cos(t), 0.0445 * np.sin(t)]),
                            paper_section.outer)
+
+
+def _installed(points, section):
+    from ringsuite.free_shape.contour import installed_resolution
+    from ringsuite.free_shape.design import installed_pattern
+
+    fit = contour_free_shape(points, section.outer)
+    inst = installed_pattern(fit.free_shape, BORE, section, E)
+    return inst, installed_resolution(points, fit, inst, section, E)
+
+
+@pytest.mark.parametrize("decimals", [None, 6])
+def test_the_bore_s_own_circle_presses_with_nothing_the_inverse_resolves(paper_section,
+                                                                         decimals):
+    """A contour of the bore's radius (exact, or written to 1 nm as a file would: Ft
+    −1.5e-08 N, q up to 2.5e-04 N/m before) presses on nothing: Ft, q and the tip moments
+    all lie within their resolution, and the resolutions are far below the ring's scale
+    (Ft of a real ring ~10 N, q ~200 N/m)."""
+    psi = np.linspace(0.15, 2 * math.pi - 0.15, 201)
+    pts = 0.0445 * np.column_stack([np.cos(psi), np.sin(psi)])
+    if decimals is not None:
+        pts = np.round(pts * 1e3, decimals) * 1e-3
+    inst, res = _installed(pts, paper_section)
+    th = np.linspace(inst.theta_tip, 2 * math.pi - inst.theta_tip, 721)
+    assert abs(inst.tangential_force) <= res.tangential_force < 1e-5
+    assert np.abs(inst.line_load(th)).max() <= res.line_load < 1e-3
+    assert np.abs(inst.tip_moments).max() <= res.tip_moment < 1e-5
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3, 4])
+def test_the_resolution_bounds_the_noise_s_error_on_ft(paper_section, seed):
+    """2 µm of noise on the design's face at 1°: the installed Ft is the design's within
+    its resolution (3σ of the noise propagated through the fit; measured: errors 1.8e-4 to
+    9.6e-4 N against resolutions 1.3e-3 to 1.4e-3 N), itself a 1e-3 share of Ft."""
+    d = _design(paper_section)
+    psi, r = _sampled(d.free_shape, paper_section.outer)
+    noisy = r + NOISE * np.random.default_rng(seed).standard_normal(r.size)
+    inst, res = _installed(np.column_stack([noisy * np.cos(psi), noisy * np.sin(psi)]),
+                           paper_section)
+    assert abs(inst.tangential_force - d.tangential_force) <= res.tangential_force
+    assert res.tangential_force < 1e-3 * d.tangential_force
