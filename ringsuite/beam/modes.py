@@ -28,7 +28,7 @@ from ringsuite.beam.model import BeamModel
 from ringsuite.beam.model_error import model_error
 from ringsuite.beam.strain_operators import FIELDS, STIFFNESS_PARTS, beam_coefficients
 from ringsuite.errors import RingsuiteError
-from ringsuite.modal.fractions import CentroidLine
+from ringsuite.modal.fractions import CentroidLine, snap_shares
 from ringsuite.modal.result import ModalResult
 from ringsuite.modal.solve import first_bending_omega2, solve_eigenproblem
 
@@ -155,7 +155,8 @@ def _solve_and_classify(model: BeamModel, n_modes: int | None, cutoff_hz: float 
 def strain_energy_fractions(model: BeamModel, shapes: np.ndarray) -> np.ndarray:
     """Strain-energy fractions (k, 5) of shapes (k, ndof) in reduced DOFs.
 
-    Columns follow :data:`STRAIN_ENERGY_KEYS`; rows sum to 1.
+    Columns follow :data:`STRAIN_ENERGY_KEYS`; rows sum to 1 (a share below
+    :data:`ringsuite.modal.fractions.SHARE_ROUND_OFF` is 0).
     """
     X = np.asarray(shapes).T
     if X.shape[0] != model.ndof:
@@ -169,7 +170,7 @@ def strain_energy_fractions(model: BeamModel, shapes: np.ndarray) -> np.ndarray:
     cross = parts["bending_coupling"]
     cols = [parts["extension"], parts["bending_in_plane"] + 0.5 * cross,
             parts["bending_out_of_plane"] + 0.5 * cross, parts["twist"], clamp]
-    return np.stack(cols, axis=1) / total[:, None]
+    return snap_shares(np.stack(cols, axis=1) / total[:, None])
 
 
 def sample_fields(model: BeamModel, shapes: np.ndarray, s: np.ndarray) -> np.ndarray:

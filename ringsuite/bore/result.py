@@ -79,6 +79,10 @@ class InstalledRing:
     contact_edge : numpy.ndarray
         The same as −1, 0, +1 at the contact quadrature points, then the tips
         (``Installation.contact_edge``; what ``Installation.use_line_of`` restores).
+    twist_resolution : float
+        The smallest twist [rad] the solve resolves (:func:`_twist_floor`): a twist below
+        it is 0 in :meth:`summary` and :meth:`to_dict` (a symmetric section's twist came
+        out ±1e-9 arcmin, printed as a number).
     """
 
     bore: object
@@ -102,6 +106,7 @@ class InstalledRing:
     linear_twist: np.ndarray = field(default_factory=lambda: np.zeros(0))
     twist_order: str = "linear"
     eversion_load_factor: float = math.nan
+    twist_resolution: float = 0.0
     contact_line_m: np.ndarray = field(default_factory=lambda: np.zeros(0))
     contact_edge: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int8))
 
@@ -133,8 +138,10 @@ class InstalledRing:
                 "largest_gap_m": self.largest_gap,
                 "max_stress_Pa": self.max_stress,
                 "max_stress_angle_deg": math.degrees(self.max_stress_angle),
-                "twist_rad": _extremes(self.twist), "twist_order": self.twist_order,
-                "linear_twist_rad": _extremes(self.linear_twist),
+                "twist_rad": _extremes(self.resolved_twist(self.twist)),
+                "twist_order": self.twist_order,
+                "linear_twist_rad": _extremes(self.resolved_twist(self.linear_twist)),
+                "twist_resolution_rad": self.twist_resolution,
                 "eversion_load_factor": (self.eversion_load_factor
                                          if math.isfinite(self.eversion_load_factor) else None),
                 "translation_m": list(self.translation), "swaps": self.swaps,
@@ -143,8 +150,8 @@ class InstalledRing:
                 "curves": {"angle_deg": np.degrees(self.angle).tolist(),
                            "line_load_N_per_m": self.line_load.tolist(),
                            "gap_m": self.gap.tolist(), "moment_Nm": self.moment.tolist(),
-                           "twist_rad": self.twist.tolist(),
-                           "linear_twist_rad": self.linear_twist.tolist(),
+                           "twist_rad": self.resolved_twist(self.twist).tolist(),
+                           "linear_twist_rad": self.resolved_twist(self.linear_twist).tolist(),
                            "contact_line_m": self.contact_line_m.tolist()},
                 "timings_s": dict(self.timings_s)}
 
@@ -157,8 +164,8 @@ class InstalledRing:
                  f"closed gap {self.closed_gap * 1e3:.4f} mm, Ft {self.tangential_force:.4g} N, "
                  f"p0 {self.p0 / 1e6:.4g} MPa, max bending stress {self.max_stress / 1e6:.4g} MPa"
                  f" at {math.degrees(self.max_stress_angle):.1f} deg",
-                 f"twist {_arcmin(self.twist)} arcmin ({self.twist_order}; linear "
-                 f"{_arcmin(self.linear_twist)}; eversion at "
+                 f"twist {_arcmin(self.resolved_twist(self.twist))} arcmin ({self.twist_order}; "
+                 f"linear {_arcmin(self.resolved_twist(self.linear_twist))}; eversion at "
                  f"{self.eversion_load_factor:.3g} x the installed load)"]
         edges = self.contact_edges()
         if edges["middle"] < 1.0:
@@ -173,11 +180,18 @@ class InstalledRing:
         return "\n".join(lines)
 
 
+    def resolved_twist(self, twist: np.ndarray) -> np.ndarray:
+        """``twist`` [rad] with the values below :attr:`twist_resolution` set to 0."""
+        return np.where(np.abs(twist) <= self.twist_resolution, 0.0, twist)
+
+
 def _extremes(v: np.ndarray) -> dict:
     return {"min": float(v.min()), "max": float(v.max()), "mean": float(v.mean())}
 
 
 def _arcmin(v: np.ndarray) -> str:
+    if not np.any(v):
+        return "0"
     return f"{math.degrees(v.min()) * 60:.3g}..{math.degrees(v.max()) * 60:.3g}"
 
 
@@ -386,6 +400,13 @@ def prepare(inst) -> None:
         tangential_force(inst)
 
 
+def _twist_floor(clearance: np.ndarray, motion: np.ndarray, height: float) -> float:
+    """The smallest twist [rad] the solve resolves: a gap's round-off
+    (:func:`_gap_floor`) across the section's axial height, the lever a twist moves the
+    face by."""
+    return _gap_floor(clearance, motion) / height
+
+
 def recover(inst, bore, x: np.ndarray, sol, solve_s: float) -> InstalledRing:
     """The :class:`InstalledRing` of displacement ``x`` and contact solution ``sol``."""
     ref = inst.ref
@@ -419,4 +440,5 @@ def recover(inst, bore, x: np.ndarray, sol, solve_s: float) -> InstalledRing:
         2 * ft / (inst.diameter * ref.geometry.height), float(stress[k]), float(theta[k]),
         (float(sol.translation[0]), float(sol.translation[1])), sol.swaps,
         {"setup": inst.setup_s, "solve": solve_s}, ref.geometry.source, x, twist,
-        contact_line_m=line, contact_edge=inst.contact_edge.copy())
+        contact_line_m=line, contact_edge=inst.contact_edge.copy(),
+        twist_resolution=_twist_floor(opening, motion, ref.geometry.height))

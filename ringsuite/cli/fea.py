@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 import time
 
@@ -234,6 +235,19 @@ def _print_json(args, ring, res, conv, clamp, t0: float, t_solve: float,
                                    material=material)))
 
 
+def _estimated(f: float, est: float | None) -> tuple[str, str]:
+    """A mode's frequency [Hz] to the digits its error estimate determines, and the
+    estimate's columns (``± est``, relative): the estimate rounded up to one significant
+    figure (two when it is 1), the frequency to the same decimal (at most 4; before, 4
+    decimals always: "82.5967 ± 7.4137"). Without an estimate, 4 decimals and dashes."""
+    from ringsuite.report.numbers import plus_minus
+
+    if est is None or not math.isfinite(est):
+        return f"{f:.4f}", f"{'-':>11} {'-':>8}"
+    value, _, error = plus_minus(f, est, 4).partition(" ± ")
+    return value, f"{error or f'{est:.1g}':>11} {est / f:>8.1e}"
+
+
 def _print_table(args, ring, res, conv) -> None:
     """The human table: one line per mode, the estimate, the ladder."""
     ex = res.extras
@@ -247,8 +261,8 @@ def _print_table(args, ring, res, conv) -> None:
           f"{'radial':>7} {'tang.':>7} {'axial':>7} {'twist':>7}")
     rows = zip(res.frequencies_hz, res.kinds, res.fractions, strict=True)
     for i, (f, kind, fr) in enumerate(rows):
-        e = f"{est[i]:>11.4f} {est[i] / f:>8.1e}" if est is not None else f"{'-':>11} {'-':>8}"
-        print(f"{i + 1:>4} {f:>12.4f} {e} {kind:>13} {fr[0]:>7.3f} "
+        f_text, e = _estimated(f, None if est is None else est[i])
+        print(f"{i + 1:>4} {f_text:>12} {e} {kind:>13} {fr[0]:>7.3f} "
               f"{fr[1]:>7.3f} {fr[2]:>7.3f} {fr[3]:>7.3f}")
     if conv is not None:
         ladder = ", ".join(f"{r.n_dof} DOF" for r in conv.rungs)

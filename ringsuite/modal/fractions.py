@@ -28,6 +28,19 @@ from ringsuite.errors import RingsuiteError
 FRACTION_KEYS: tuple[str, ...] = ("radial", "tangential", "axial", "twist", "in_plane",
                                   "out_of_plane")
 
+#: An energy share below this is round-off (the eigenvector's residual, squared): 0 (an
+#: out-of-plane mode's radial share came out 2e-28, its strain energy in extension
+#: -2.4e-19, printed by ``--json`` as numbers).
+SHARE_ROUND_OFF = 1e-12
+
+
+def snap_shares(shares: np.ndarray) -> np.ndarray:
+    """``shares`` (k, n), rows summing to 1, with every entry of magnitude below
+    :data:`SHARE_ROUND_OFF` set to 0 and each row summing to 1 again."""
+    shares = np.atleast_2d(np.asarray(shares, dtype=float))
+    snapped = np.where(np.abs(shares) < SHARE_ROUND_OFF, 0.0, shares)
+    return snapped / snapped.sum(axis=1, keepdims=True)
+
 
 @dataclass(frozen=True)
 class CentroidLine:
@@ -122,13 +135,14 @@ def kinetic_parts(u: np.ndarray, v: np.ndarray, w: np.ndarray, phi: np.ndarray,
 def kinetic_shares(parts: np.ndarray) -> np.ndarray:
     """Fractions (k, 6) of :data:`FRACTION_KEYS` from kinetic parts (k, 4).
 
-    The four shares sum to 1 in each row; ``in_plane`` and ``out_of_plane`` are the sums
-    radial + tangential and axial + twist.
+    The four shares sum to 1 in each row (to :data:`SHARE_ROUND_OFF`, below which a share
+    is 0); ``in_plane`` and ``out_of_plane`` are the sums radial + tangential and axial +
+    twist.
     """
     parts = np.atleast_2d(np.asarray(parts, dtype=float))
     total = parts.sum(axis=1)
     if np.any(total <= 0):
         raise RingsuiteError("a mode with no kinetic energy on the centroid line has no "
                              "energy fractions")
-    sh = parts / total[:, None]
+    sh = snap_shares(parts / total[:, None])
     return np.column_stack([sh, sh[:, 0] + sh[:, 1], sh[:, 2] + sh[:, 3]])

@@ -55,6 +55,10 @@ def test_symmetric_section_modes_are_pure_in_both_energies():
     ip_strain = se[:, 0] + se[:, 1]
     assert np.all(np.minimum(ip_kin, 1 - ip_kin) < 1e-10)
     np.testing.assert_array_equal(np.rint(ip_kin), np.rint(ip_strain))
+    # the other plane's shares are 0, not round-off (2e-28, -2.4e-19 in --json before)
+    other = np.where(ip_strain[:, None] > 0.5, se[:, [2, 3]], se[:, [0, 1]])
+    assert np.all(other == 0.0)
+    assert np.all(np.minimum(ip_kin, 1 - ip_kin) == 0.0)
     assert res.kind_rule == "strain energy" and res.model == "beam"
     assert res.kinds == tuple("in-plane" if x > 0.5 else "out-of-plane" for x in ip_strain)
     d = res.to_dict()

@@ -91,6 +91,24 @@ def test_a_light_gap_is_only_what_the_solve_resolves():
     assert math.degrees(lit[0][0]) == pytest.approx(5.75, abs=0.01)     # 5.50 before
 
 
+def test_a_symmetric_section_s_twist_is_zero_not_round_off(circular):
+    """The paper's rectangle-like section (symmetric about its mid-plane, a face without a
+    crown) does not twist: its twist is 0 (before: "-2.35e-10..1.02e-09 arcmin" printed and
+    in --json), below the solve's resolution, a gap's round-off across the axial height;
+    the bevel's twist (measured -6.41..-1.07 arcmin) is far above it."""
+    _, inst = circular
+    r = inst.solve(Bore(D))
+    assert np.abs(r.twist).max() <= r.twist_resolution < 1e-8
+    assert "twist 0 arcmin" in r.summary() and "linear 0;" in r.summary()
+    d = r.to_dict()
+    assert d["twist_rad"] == {"min": 0.0, "max": 0.0, "mean": 0.0}
+    assert set(d["curves"]["twist_rad"]) == {0.0}
+    bevel = library_section("internal_bevel")
+    b = Installation(Ring.from_section(bevel, 45.1e-3, 12e-3, radius_is="outer",
+                                       material=MAT), D).solve(Bore(D))
+    assert np.abs(b.twist).max() > 1e6 * b.twist_resolution
+
+
 def _thin_designed(scale: float, pattern: dict, intervals: int):
     """max |q/q_design − 1|, light, tip forces / Ft of a rectangle × ``scale`` designed by
     thin-ring statics and installed (classical beam)."""

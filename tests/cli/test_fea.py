@@ -219,6 +219,14 @@ def test_unconverged_modes_are_flagged(capsys):
     cap = capsys.readouterr()
     assert "warning: 3 of 3 modes (from mode 1)" in cap.err and "above 1%" in cap.err
     assert cap.out.count("-plane") == 3
+    # each frequency to the digits its estimate determines: the same decimal as the
+    # estimate, itself one or two significant figures (before: "82.5967 ± 7.4137")
+    for row in (ln.split() for ln in cap.out.splitlines() if ln.endswith(
+            tuple("0123456789")) and "-plane" in ln):
+        f, e = row[1], row[2]
+        decimals = len(f.partition(".")[2])
+        assert decimals == len(e.partition(".")[2]), row
+        assert len(e.replace(".", "").strip("0")) <= 2, row
 
 
 def test_closed_ring_prints_its_error_estimate(capsys):

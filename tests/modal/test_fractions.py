@@ -70,3 +70,15 @@ def test_circumferential_orders_of_closed_ring_fields():
     phi = np.stack([zero, zero, np.sin(4 * th), zero, zero])
     line = CentroidLine(s=th, u=u, v=v, w=ww, phi=phi, weights=w, area=1.0, polar_moment=2.0)
     assert line.circumferential_orders().tolist() == [2, 3, 4, 5, 0]
+
+
+def test_a_share_below_round_off_is_zero():
+    """An out-of-plane mode's radial share came out 2e-28 (the eigenvector's residual,
+    squared) and was printed by --json as a number: below SHARE_ROUND_OFF it is 0; a
+    real small share (1e-6) is kept, and the four still sum to 1."""
+    from ringsuite.modal.fractions import SHARE_ROUND_OFF, kinetic_shares
+
+    sh = kinetic_shares(np.array([[2e-28, 3e-23, 0.999, 1e-6 * 0.999]]))[0]
+    assert sh[0] == 0.0 and sh[1] == 0.0 and sh[4] == 0.0
+    assert sh[3] == pytest.approx(1e-6, rel=1e-6)
+    assert abs(sh[:4].sum() - 1.0) < 4 * SHARE_ROUND_OFF
