@@ -174,7 +174,7 @@ def _design_table(d) -> str:
         ("curvature, back vs tips", f"{-100 * d.curvature_variation:.4g}", "%"),
         ("equivalent circle R_eq, gap", f"{fs.equivalent_radius * 1e3:.6g}, "
                                         f"{fs.equivalent_gap * 1e3:.5g}", "mm"),
-        ("first harmonic removed", f"{100 * d.equilibrium_correction:.3g}", "% of the mean"),
+        ("first harmonic removed", _share(d.equilibrium_correction), "% of the mean"),
     ]
     width = max(len(r[0]) for r in rows)
     lines = [f"free shape of the ring in a {d.bore * 1e3:.5g} mm bore (E {d.E / 1e9:.4g} GPa, "
@@ -182,6 +182,14 @@ def _design_table(d) -> str:
              "mm^3; SI with --json)"]
     lines += [f"  {n:<{width}}  {v}  {u}".rstrip() for n, v, u in rows]
     return "\n".join(lines)
+
+
+def _share(x: float) -> str:
+    """A share [-] in %, 0 below round-off (:data:`~ringsuite.free_shape.contour.ROUND_OFF`;
+    a closed gap of 0 printed "first harmonic removed 1.34e-14 %")."""
+    from ringsuite.free_shape.contour import ROUND_OFF
+
+    return "0" if abs(x) <= ROUND_OFF else f"{100 * x:.3g}"
 
 
 def _inverse(args, plots, inputs, ds, material, t0) -> int:

@@ -107,3 +107,15 @@ def test_a_contour_of_the_bore_prints_no_round_off(tmp_path, capsys):
     assert res["tangential_force_N"] == 0.0 and res["p0_Pa"] == 0.0
     assert set(res["installed"]["line_load_N_per_m"]) == {0.0}
     assert 0 < res["resolution"]["tangential_force_N"] < 1e-5
+
+
+def test_a_closed_gap_of_zero_removes_no_first_harmonic(capsys):
+    """The uniform pattern closing to no gap is in equilibrium as it is: the first harmonic
+    removed is 0 (printed "1.34e-14 %" before), the paper's 0.3 mm gap needs 0.215 %."""
+    import re
+
+    for gap, share in (("0mm", "0"), ("0.3mm", "0.215")):
+        assert main([*FS, "--closed-gap", gap, "--ft", "10N"]) == 0
+        line = next(ln for ln in capsys.readouterr().out.splitlines() if "first harmonic" in ln)
+        assert re.fullmatch(rf"\s*first harmonic removed\s+{re.escape(share)}  % of the mean",
+                            line), line
