@@ -19,9 +19,19 @@ from pathlib import Path
 import numpy as np
 
 from ringsuite.errors import RingsuiteError, read_text, refuse_directory
+from ringsuite.resources.memory import MemoryBudget, budget_or_default
 from ringsuite.units import length_scale
 
 G0 = 9.80665
+
+#: Peak bytes of reading a CSV record per byte of the file: its text, its lines and the
+#: rows of cells as Python strings before they are numbers (measured 9.96 for a 38 MB
+#: record of three columns, tracemalloc's peak; docs/resources.md, "The fifth batch").
+CSV_BYTES_PER_BYTE = 12.0
+#: Peak bytes of an HDF5 record per value read: the dataset's values and their float copy.
+HDF5_BYTES_PER_VALUE = 16.0
+#: What a refused record can change.
+RECORD_ADVICE = "a shorter record (or a part of it)"
 
 
 @dataclass(frozen=True)
@@ -109,7 +119,7 @@ def _read_csv(path: Path) -> dict[str, np.ndarray]:
     return cols
 
 
-def _read_hdf5(path: Path, names) -> dict[str, np.ndarray]:
+def _read_hdf5(path: Path, names, memory: MemoryBudget) -> dict[str, np.ndarray]:
     import h5py
 
     out = {}
@@ -121,15 +131,42 @@ def _read_hdf5(path: Path, names) -> dict[str, np.ndarray]:
         # a ringsuite store (``ringsuite sweep --out``): one case's arrays by their names
         cases = list(f["cases"]) if isinstance(f.get("cases"), h5py.Group) else []
         prefix = f"cases/{cases[0]}/arrays/" if len(cases) == 1 else ""
+        found = {}
         for name in names:
             where = name if name in f else prefix + name
             if where not in f or not isinstance(f[where], h5py.Dataset):
-                hint = (f"; a ringsuite store of {len(cases)} cases: name the dataset as "
-                        f"cases/<case>/arrays/{name} (cases: {', '.join(cases[:5])})"
-                        if len(cases) > 1 else "")
-                raise RingsuiteError(f"{path}: no dataset {name!r}{hint}")
+                raise RingsuiteError(f"{path}: no dataset {name!r}"
+                                     + _store_hint(f, cases, name))
+            found[name] = where
+        # the sizes a file claims are checked before its values are read (a few-kB file
+        # whose datasets claim 1e9 samples each asked NumPy for 7.45 GiB, a traceback)
+        sizes = {name: int(f[where].size) for name, where in found.items()}
+        memory.check(f"reading {path} ({len(sizes)} dataset(s) of up to "
+                     f"{max(sizes.values()):,} values)",
+                     HDF5_BYTES_PER_VALUE * sum(sizes.values()), RECORD_ADVICE)
+        for name, where in found.items():
             out[name] = _column(path, where, f[where])
     return out
+
+
+def _store_hint(f, cases: list[str], name: str) -> str:
+    """What a ringsuite study store holds instead of the dataset ``name``: the cases to
+    name it under when some hold it, else its kind and arrays (an euler_beam store was
+    told to name 'cases/<case>/arrays/t', which none of its cases has)."""
+    if not cases:
+        return ""
+    kinds = ", ".join(str(k) for k in np.atleast_1d(f.attrs.get("study_kinds", [])))
+    study = f"a ringsuite store of study {f.attrs.get('study_name', '?')!s} ({kinds})"
+    holding = [c for c in cases if f"cases/{c}/arrays/{name}" in f]
+    if holding:
+        return (f"; {study} of {len(cases)} cases: name the dataset as "
+                f"cases/<case>/arrays/{name} (cases holding it: {', '.join(holding[:5])})")
+    arrays = sorted({a for c in cases[:20] for a in f.get(f"cases/{c}/arrays", {})})
+    records = "t" in arrays       # a sweep's store: another of its arrays was meant
+    return (f"; {study}: none of its {len(cases)} case(s) holds an array {name!r}"
+            + (f" (its arrays: {', '.join(arrays[:12])})" if arrays else " (it has no arrays)")
+            + ("" if records else "; it holds no time record: analyse reads one, e.g. a "
+               "`ringsuite sweep --out` store"))
 
 
 def _column(path: Path, where: str, dataset) -> np.ndarray:
@@ -146,7 +183,7 @@ def _column(path: Path, where: str, dataset) -> np.ndarray:
 
 
 def read_record(path, time: str, columns: dict[str, tuple[str, str]],
-                time_units: str = "s") -> Record:
+                time_units: str = "s", memory: MemoryBudget | None = None) -> Record:
     """Read a record.
 
     Parameters
@@ -159,11 +196,17 @@ def read_record(path, time: str, columns: dict[str, tuple[str, str]],
         Output name → (column name, unit string), e.g. ``{"axial": ("v2", "mm/s")}``.
     time_units : str
         ``s`` or ``ms``.
+    memory : MemoryBudget, optional
+        The budget the reading is checked against before it starts (default: a share
+        of the available memory): a CSV by its file size (:data:`CSV_BYTES_PER_BYTE`), an
+        HDF5 file by the sizes its datasets claim (:data:`HDF5_BYTES_PER_VALUE`).
 
     Raises
     ------
     RingsuiteError
-        Unknown format or column, bad units, non-uniform or non-increasing time.
+        Unknown format or column, bad units, non-uniform or non-increasing time; a
+        :class:`~ringsuite.resources.memory.MemoryBudgetError` for a record above the
+        budget.
     """
     path = Path(path)
     if not path.exists():
@@ -171,14 +214,17 @@ def read_record(path, time: str, columns: dict[str, tuple[str, str]],
     refuse_directory(path, "record (.csv or .h5)")
     ext = path.suffix.lower()
     wanted = [time] + [c for c, _ in columns.values()]
+    memory = budget_or_default(memory)
     if ext in (".csv", ".tsv", ".txt", ".dat"):
+        memory.check(f"reading {path} ({path.stat().st_size:,} bytes of text)",
+                     CSV_BYTES_PER_BYTE * path.stat().st_size, RECORD_ADVICE)
         raw = _read_csv(path)
         missing = [w for w in wanted if w not in raw]
         if missing:
             known = ", ".join(k for k in raw if not k.isdigit()) or "(no header)"
             raise RingsuiteError(f"{path}: no column(s) {missing}; columns: {known}")
     elif ext in (".h5", ".hdf5", ".hdf"):
-        raw = _read_hdf5(path, wanted)
+        raw = _read_hdf5(path, wanted, memory)
     else:
         raise RingsuiteError(f"{path}: unknown record format {ext!r} (use .csv or .h5)")
     for name in wanted:

@@ -252,7 +252,8 @@ def run(args) -> int:
     responses, columns = _columns(args)
     progress = progress_printer(args, "analyse")
     progress(f"reading {args.file}")
-    rec = read_record(args.file, args.time, columns, time_units=args.time_units)
+    rec = read_record(args.file, args.time, columns, time_units=args.time_units,
+                      memory=budget.memory_budget(args, "a shorter record (or a part of it)"))
     exc = rec.columns.get("excitation")
     _check_band(args, rec)
     _check_content(args, rec, responses)

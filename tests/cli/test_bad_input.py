@@ -502,6 +502,15 @@ CASES = [
     ("dir-dot-section", ["modes", "--section", ".", *RING[2:]], 2, [".: is a directory"]),
     ("dir-no-extension-record", ["analyse", "adir", "--response", "y"], 2,
      ["adir: is a directory", "record"]),
+    # a record whose size is checked before it is read: a 1.7 kB HDF5 file whose datasets
+    # claim 1e9 samples each (NumPy's 7.45 GiB allocation traceback), a CSV by its size
+    ("record-claims-1e9-samples", ["analyse", "claims.h5", "--response", "y", "--no-modes",
+                                   "--max-memory", "8GB"], 2,
+     ["reading claims.h5", "1,000,000,000 values", "would need about 32 GB",
+      "a shorter record"]),
+    ("record-csv-above-the-budget", ["analyse", "rec.csv", "--response", "y", "--no-modes",
+                                     "--max-memory", "100kB"], 2,
+     ["reading rec.csv", "bytes of text", "above the memory budget of 100 kB (--max-memory)"]),
     # a milli/mega prefix in the other case, mixed case: 'mHz' was read as MHz, 'Mm' as mm
     ("millihertz-not-megahertz", ["sweep", *RING, "--rate", "10mHz", "--out", "s.h5"], 2,
      ["--rate 10mHz", "m is milli", "write MHz"]),
@@ -553,6 +562,9 @@ def _inputs(d):
 
     with h5py.File(d / "text.h5", "w") as f:
         f["t"], f["y"] = t, np.array([b"a"] * t.size)
+    with h5py.File(d / "claims.h5", "w") as f:      # chunks never written: 1.7 kB
+        for name in ("t", "y"):
+            f.create_dataset(name, shape=(1_000_000_000,), dtype="f8", chunks=(1 << 20,))
     with h5py.File(d / "twod.h5", "w") as f:
         f["t"], f["y"] = t, np.column_stack([y, y])
     back = np.column_stack([t, y])
@@ -774,3 +786,22 @@ def test_report_refuses_a_folder_it_cannot_write_before_drawing(tmp_path, monkey
     errors = [ln for ln in capsys.readouterr().err.splitlines() if ln.startswith("error:")]
     assert errors == [f"error: report {tmp_path}: folder {tmp_path} is not writable "
                       "(Read-only file system); give a path in a folder you can write"]
+
+
+def test_analyse_on_a_store_without_records_says_what_it_holds(tmp_path, monkeypatch, capsys):
+    """A study store of another kind (euler_beam: frequencies, no time record) given to
+    ``analyse``: the one error line names the study, its kind and its arrays (before: "name
+    the dataset as cases/<case>/arrays/t", which none of its cases has)."""
+    from tests.synthetic_studies import EULER_STUDY
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "e.toml").write_text(EULER_STUDY.format(name="e", length=0.26))
+    assert main(["study", "e.toml", "--out", "res", "--quiet", "--jobs", "1"]) == 0
+    capsys.readouterr()
+    assert main(["analyse", "res/e.h5", "--response", "y", "--no-modes"]) == 2
+    errors = [ln for ln in capsys.readouterr().err.splitlines() if ln.startswith("error:")]
+    assert len(errors) == 1
+    for words in ("no dataset 't'", "study e (euler_beam)", "its arrays: beta_L, frequencies",
+                  "holds no time record"):
+        assert words in errors[0], (words, errors[0])
+    assert "cases/<case>/arrays/t" not in errors[0]
