@@ -37,3 +37,20 @@ def test_a_prefix_in_the_other_case_is_refused(text, dimension):
                                                  ("5mbar", "pressure", 500.0)])
 def test_one_case_throughout_is_read_as_the_table_spells_it(text, dimension, si):
     assert parse_quantity(text, dimension) == pytest.approx(si, rel=1e-15)
+
+
+@pytest.mark.parametrize("text, dimension, si", [("7850kg/m\u00b3", "density", 7850.0),
+                                                 ("7.85g/cm\u00b3", "density", 7850.0),
+                                                 ("180000N/mm\u00b2", "pressure", 1.8e11),
+                                                 ("1.8e11N/m\u00b2", "pressure", 1.8e11)])
+def test_units_with_superscripts_as_the_tables_print_them(text, dimension, si):
+    """kg/m³ and N/mm² (how the tables and docs write them) were unknown units."""
+    assert parse_quantity(text, dimension) == pytest.approx(si, rel=1e-15)
+
+
+def test_an_unknown_unit_lists_the_units_as_they_are_written():
+    """The list named "mpa" and "khz" (the tables' lower-case keys): MPa and kHz now."""
+    with pytest.raises(RingsuiteError, match=r"known: Pa, kPa, MPa, GPa, N/m2"):
+        parse_quantity("5psi", "pressure")
+    with pytest.raises(RingsuiteError, match=r"known: Hz, kHz, MHz"):
+        parse_quantity("5rpm", "frequency")
