@@ -81,7 +81,11 @@ class Parser(argparse.ArgumentParser):
                     and type(action) not in _ONCE_CLASSES.values():
                 action.__class__ = _once(type(action))
         self._given = {}
-        namespace, extras = super().parse_known_args(args, namespace)
+        try:
+            namespace, extras = super().parse_known_args(args, namespace)
+        except RingsuiteError:
+            self._refuse_unknown_first(args)
+            raise
         for action in self._actions:
             value = getattr(namespace, action.dest, None)
             words = value if isinstance(value, (list, tuple)) else [value]
@@ -102,6 +106,29 @@ class Parser(argparse.ArgumentParser):
             parser.error(f"unrecognized arguments: {' '.join(extras)}"
                          + parser._nearest_options(extras))
         return namespace
+
+    def _refuse_unknown_first(self, args) -> None:
+        """An option this command does not have is the usage error said, before a missing
+        or conflicting one: ``modes --rect 3mm 1mm ...`` was told "one of the arguments
+        --section --props is required" (``--rect`` is fea's). A word is unknown when it
+        starts no option's name (a prefix is argparse's to judge); its values follow it."""
+        if args is None or any(isinstance(a, argparse._SubParsersAction)
+                               for a in self._actions):
+            return
+        known = [o for a in self._actions for o in a.option_strings]
+        words = [str(w) for w in args]
+        for i, word in enumerate(words):
+            name = word.split("=", 1)[0]
+            if word.startswith("--") and word != "--" and not any(
+                    o.startswith(name) for o in known):
+                values = []
+                for w in words[i + 1:]:
+                    if w.startswith("-") and not NEGATIVE_NUMBER.match(w):
+                        break
+                    values.append(w)
+                extras = [word, *values]
+                self.error(f"unrecognized arguments: {' '.join(extras)}"
+                           + self._nearest_options(extras))
 
     def _command_parser(self, namespace) -> Parser:
         """The (sub-)parser of the command ``namespace`` was parsed for (self at the

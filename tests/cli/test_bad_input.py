@@ -511,6 +511,13 @@ CASES = [
     ("record-csv-above-the-budget", ["analyse", "rec.csv", "--response", "y", "--no-modes",
                                      "--max-memory", "100kB"], 2,
      ["reading rec.csv", "bytes of text", "above the memory budget of 100 kB (--max-memory)"]),
+    # an option the command does not have is said before a required one is missing: fea's
+    # --rect given to modes, a typo of --section ("one of the arguments --section --props
+    # is required" before)
+    ("unknown-option-before-required", ["modes", "--rect", "3mm", "1mm", *RING[2:]], 2,
+     ["unrecognized arguments: --rect 3mm 1mm", "'ringsuite modes --help'"]),
+    ("typo-of-a-required-option", ["modes", "--sectoin", "paper_table3", *RING[2:]], 2,
+     ["unrecognized arguments: --sectoin paper_table3", "did you mean --section?"]),
     # a milli/mega prefix in the other case, mixed case: 'mHz' was read as MHz, 'Mm' as mm
     ("millihertz-not-megahertz", ["sweep", *RING, "--rate", "10mHz", "--out", "s.h5"], 2,
      ["--rate 10mHz", "m is milli", "write MHz"]),
