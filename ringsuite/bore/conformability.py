@@ -42,6 +42,11 @@ LOAD_FLOOR = 2e-3
 TIP_REACH = 2.0
 
 
+#: The search for a limit ends at this many times Dunaevsky's A_n (the amplitude inf:
+#: no light found up to there, which is not "no limit").
+SEARCH_LIMIT = 8.0
+
+
 @dataclass(frozen=True)
 class Conformability:
     """The largest distortion of one order and phase a ring follows.
@@ -63,6 +68,10 @@ class Conformability:
         Largest light gap [m] at the tips at ``amplitude``.
     solves : int
         Unilateral solves the bisection took.
+    searched_to : float
+        The largest amplitude solved without light [m]: with ``amplitude`` inf, the limit
+        is at least this (the search ends past :data:`SEARCH_LIMIT` A_n); else
+        ``amplitude``.
     """
 
     order: int
@@ -72,6 +81,7 @@ class Conformability:
     tip_arc: float
     tip_gap: float
     solves: int
+    searched_to: float = math.nan
 
 
 def preload(inst: Installation, bore: Bore) -> float:
@@ -161,7 +171,8 @@ def conformability_limit(inst: Installation, bore: Bore, order: int, phase: floa
     default :func:`preload`), each nudged up by ``rtol``/2, inside a bracket of the largest
     amplitude without light and the least with; ends when the bracket is narrower than
     ``rtol``. 0 when ``bore`` shows light away from the tips already; inf when no light is
-    found up to 8 A_n.
+    found before the search passes :data:`SEARCH_LIMIT` A_n (the limit is then at least
+    :attr:`Conformability.searched_to`).
     """
     if not 2 <= order <= 12:
         raise RingsuiteError(f"conformability order {order} is not in 2..12 (0 and 1 are a "
@@ -194,11 +205,11 @@ def conformability_limit(inst: Installation, bore: Bore, order: int, phase: floa
         guess *= 1.0 + 0.5 * rtol
         if not lo < guess < hi:
             guess = 0.5 * (lo + hi) if math.isfinite(hi) else 2.0 * max(lo, A)
-        if guess > 8.0 * A:
-            return Conformability(order, phase, math.inf, A, *below[-1][2:], solves)
+        if guess > SEARCH_LIMIT * A:
+            return Conformability(order, phase, math.inf, A, *below[-1][2:], solves, lo)
         a = guess
     best = max(below)
-    return Conformability(order, phase, best[0], A, best[2], best[3], solves)
+    return Conformability(order, phase, best[0], A, best[2], best[3], solves, best[0])
 
 
 __all__ = ["Conformability", "conformability_chart", "conformability_limit",

@@ -189,7 +189,19 @@ def _finite(a: float) -> float | None:
 
 
 def _um(a: float) -> str:
-    return "no limit" if math.isinf(a) else f"{a * 1e6:.4g} um"
+    return f"{a * 1e6:.4g} um"
+
+
+def _limit(c) -> str:
+    """A conformability limit; inf as the largest amplitude solved without light (it printed
+    "no limit", a claim the search does not make)."""
+    from ringsuite.bore.conformability import SEARCH_LIMIT
+
+    if math.isinf(c.amplitude):
+        return (f">= {_um(c.searched_to)} (solved without light up to there; the least "
+                f"line load extrapolates to a limit past {SEARCH_LIMIT:g} x Dunaevsky's, "
+                "not searched)")
+    return _um(c.amplitude)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -228,7 +240,10 @@ def run(args: argparse.Namespace) -> int:
         results = result.to_dict()
         results["conformability_m"] = {
             str(n): {"crest": _finite(c.amplitude), "trough": _finite(t.amplitude),
-                     "dunaevsky": c.dunaevsky} for n, (c, t) in conf.items()}
+                     "dunaevsky": c.dunaevsky,
+                     "at_least": {k: x.searched_to for k, x in (("crest", c), ("trough", t))
+                                  if math.isinf(x.amplitude)}}
+            for n, (c, t) in conf.items()}
         print(json.dumps(json_document("bore", inputs, results, ring=ring,
                                        timings_s={**result.timings_s, "total": total}),
                          indent=2))
@@ -239,6 +254,6 @@ def run(args: argparse.Namespace) -> int:
     print(result.summary())
     for n, (c, t) in conf.items():
         print(f"conformability order {n} (no light away from the tips): crest at the gap "
-              f"{_um(c.amplitude)}, trough {_um(t.amplitude)} (Dunaevsky's closed ring "
+              f"{_limit(c)}, trough {_limit(t)} (Dunaevsky's closed ring "
               f"{_um(c.dunaevsky)})")
     return plots.finish()

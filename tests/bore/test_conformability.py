@@ -95,3 +95,20 @@ def test_chart_states_bracket_the_limit(split):
     assert rows[0, 1] > rows[1, 1] > 0.0
     assert (rows[:, 2] > 0.0).all() and (rows[:, 3] > 0.0).all()
     assert rows[1, 3] == pytest.approx(c.tip_gap, rel=0.05)
+
+
+def test_a_limit_not_found_is_a_lower_bound_solved_without_light():
+    """The circular paper ring (light near its tips already) with an order-2 trough at the
+    gap: the search extrapolates its limit past 8 A_n and stops. It printed "no limit"; it
+    knows only that the largest amplitude solved shows no light away from the tips
+    (``searched_to``): solved again, and again at the first amplitude that was not, the
+    chart says so."""
+    ring = Ring.from_section(library_section("paper_table3"), 45.1e-3, 12e-3,
+                             radius_is="outer", material=MAT)
+    inst = Installation(ring, D)
+    c = conformability_limit(inst, Bore(D), 2, math.pi / 2)
+    assert math.isinf(c.amplitude) and 0 < c.searched_to <= 8 * c.dunaevsky
+    rows = conformability_chart(inst, Bore(D), 2, np.array([c.searched_to]), phase=math.pi / 2)
+    assert rows[0, 0] == 0.0                  # no light away from the tips there
+    found = conformability_limit(inst, Bore(D), 2, 0.0)
+    assert math.isfinite(found.amplitude) and found.searched_to == found.amplitude

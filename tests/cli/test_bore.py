@@ -86,3 +86,16 @@ def test_a_free_shape_pattern_is_designed_for_the_bore_it_is_installed_in(tmp_pa
                  "--bore", "89mm", "--json"]) == 0
     res = json.loads(capsys.readouterr().out)["results"]
     assert len(res["light_gaps"]) == 2     # a circular free ring lifts off between tips and back
+
+
+def test_a_conformability_limit_not_found_is_said_as_a_lower_bound(capsys):
+    """The circle's order-2 trough: "no limit" before (the search had stopped at its
+    extrapolation); now the lower bound solved without light, in text and --json."""
+    assert main(["bore", *RING, "--conformability", "2"]) == 0
+    out = capsys.readouterr().out
+    assert "no limit" not in out and "trough >= " in out and "not searched" in out
+    assert main(["bore", *RING, "--conformability", "2", "--json"]) == 0
+    conf = json.loads(capsys.readouterr().out)["results"]["conformability_m"]["2"]
+    assert conf["trough"] is None and conf["crest"] > 0
+    assert 0 < conf["at_least"]["trough"] <= 8 * conf["dunaevsky"]
+    assert "crest" not in conf["at_least"]
