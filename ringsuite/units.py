@@ -23,8 +23,9 @@ LENGTH_UNITS: dict[str, float] = {
 
 #: Letters that look alike and mean the same unit: the Greek small mu (U+03BC, what a
 #: Greek keyboard and NFKC give) is the micro sign (U+00B5) of ``µm``, ``µs``; the
-#: superscripts ² and ³ (``kg/m³``, ``N/mm²``, as the tables print units) are 2 and 3.
-_LOOKALIKES = str.maketrans({"\u03bc": "\u00b5", "\u00b2": "2", "\u00b3": "3"})
+#: superscripts ², ³ and ⁴ (``kg/m³``, ``N/mm²``, ``mm⁴``, as the tables print units) are
+#: 2, 3 and 4.
+_LOOKALIKES = str.maketrans({"\u03bc": "\u00b5", "\u00b2": "2", "\u00b3": "3", "\u2074": "4"})
 
 
 #: Units whose first letter's case is a prefix, milli or mega, as they are spelt: the
@@ -111,6 +112,11 @@ _SPELT = {"pa": "Pa", "kpa": "kPa", "mpa": "MPa", "gpa": "GPa", "n/m2": "N/m2",
           "n/m^2": "N/m^2", "n/mm2": "N/mm2", "n/mm^2": "N/mm^2", "hz": "Hz", "khz": "kHz",
           "mhz": "MHz", "n": "N", "kn": "kN"}
 
+def spelt(key: str) -> str:
+    """A unit table's key as it is written (``"mpa"`` → ``"MPa"``; others as they are)."""
+    return _SPELT.get(key, key)
+
+
 _QUANTITY = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([^\s\d+-][^\s]*)?\s*$")
 
 
@@ -147,7 +153,7 @@ def parse_quantity(text: str | float, dimension: str) -> float:
                                  f"write a decimal point, e.g. {_EXAMPLE[dimension]}")
         table = QUANTITY_UNITS[dimension]
         if units and unit_key(units) not in table:
-            known = ", ".join(_SPELT.get(k, k) for k in table if k) or "none (a bare number)"
+            known = ", ".join(spelt(k) for k in table if k) or "none (a bare number)"
             raise RingsuiteError(f"unknown {dimension} units {units!r} in {text!r}; known: {known}")
         value = float(m.group(1)) * (table[unit_key(units)] if units else 1.0)
     if not math.isfinite(value):

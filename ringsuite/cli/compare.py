@@ -140,5 +140,27 @@ def run(args: argparse.Namespace) -> int:
              f", solid error estimate by {pairs.solid_estimate['method']} "
              f"({pairs.solid_estimate['stop_reason']})")
           + "; beam G = E/2(1+nu)")
-    print(pairs.to_markdown())
+    print(pairs_table(pairs))
     return tolerance_status(pairs.solid_estimate or {})
+
+
+def pairs_table(pairs) -> str:
+    """The pairs (:class:`~ringsuite.analysis.beam_vs_solid.ModePairs`) as a Markdown
+    table; with the solid's error estimate, the solid's frequency ± it and the difference
+    to the same relative decimal (:func:`ringsuite.report.numbers.plus_minus`): a coarse
+    solid ± 8.9 % printed "beam − solid -1.692 %" before, digits its estimate does not
+    determine."""
+    from ringsuite.report.numbers import plus_minus
+
+    est = pairs.solid_relative_error
+    if est is None:
+        return pairs.to_markdown()
+    lines = ["| beam mode | kind | beam [Hz] | solid mode | solid [Hz] | solid ± (est.) | "
+             "beam − solid | MAC |", "|---|---|---|---|---|---|---|---|"]
+    for n, (i, k, fb, j, fs, d, m) in enumerate(pairs.rows()):
+        err = float(pairs.solid_error_hz[n])
+        diff = plus_minus(100 * d, 100 * est[n], 3).partition(" ± ")[0]
+        lines.append(f"| {i} | {k} | {fb:.3f} | {j} | {plus_minus(fs, err, 3)} | "
+                     f"{100 * est[n]:.2g} % | {'+' * (d > 0 and diff.strip('0.') != '')}"
+                     f"{diff} % | {m:.4f} |")
+    return "\n".join(lines)

@@ -98,5 +98,7 @@ def run_compare_in_bore(args: argparse.Namespace) -> int:
           f"{bore.gas_pressure / 1e5:.4g} bar, pre-stress {'on' if args.prestress else 'off'}, "
           f"beam's liner load {liner}; "
           f"solid {solid.n_dof} DOF; beam G = E/2(1+nu)")
-    print(pairs.to_markdown())
+    from ringsuite.cli.compare import pairs_table  # (compare imports this module)
+
+    print(pairs_table(pairs))
     return 0

@@ -83,8 +83,8 @@ class Parser(argparse.ArgumentParser):
         self._given = {}
         try:
             namespace, extras = super().parse_known_args(args, namespace)
-        except RingsuiteError:
-            self._refuse_unknown_first(args)
+        except RingsuiteError as exc:
+            self._refuse_unknown_first(args, str(exc))
             raise
         for action in self._actions:
             value = getattr(namespace, action.dest, None)
@@ -107,9 +107,9 @@ class Parser(argparse.ArgumentParser):
                          + parser._nearest_options(extras))
         return namespace
 
-    def _refuse_unknown_first(self, args) -> None:
-        """An option this command does not have is the usage error said, before a missing
-        or conflicting one: ``modes --rect 3mm 1mm ...`` was told "one of the arguments
+    def _refuse_unknown_first(self, args, error: str) -> None:
+        """An option this command does not have is said first, then the usage ``error``
+        it caused: ``modes --rect 3mm 1mm ...`` was told only "one of the arguments
         --section --props is required" (``--rect`` is fea's). A word is unknown when it
         starts no option's name (a prefix is argparse's to judge); its values follow it."""
         if args is None or any(isinstance(a, argparse._SubParsersAction)
@@ -127,8 +127,9 @@ class Parser(argparse.ArgumentParser):
                         break
                     values.append(w)
                 extras = [word, *values]
+                then = error.split(f" ('{self.prog} --help'", 1)[0]
                 self.error(f"unrecognized arguments: {' '.join(extras)}"
-                           + self._nearest_options(extras))
+                           + self._nearest_options(extras) + f"; and {then}")
 
     def _command_parser(self, namespace) -> Parser:
         """The (sub-)parser of the command ``namespace`` was parsed for (self at the

@@ -221,9 +221,12 @@ def free_shape_ring(args: argparse.Namespace) -> Ring:
     design = ("--radius", "--gap", "--closed-gap") + (
         ("--bore",) if getattr(args, "bore_is_design", True) else ())
     given = [o for o in design if getattr(args, o[2:].replace("-", "_"), None) is not None]
+    if getattr(args, "radius_is", None) not in (None, "centroid"):
+        given.append(f"--radius-is {args.radius_is}")   # says what a --radius measures
     if given:
         raise RingsuiteError(f"--free-shape {text} is a measured contour: it gives the ring "
-                             f"alone ({', '.join(given)} are for a circle or a design)")
+                             f"alone ({', '.join(given)} {'is' if len(given) == 1 else 'are'}"
+                             " for a circle or a design)")
     section = _section(args)
     fit = contour_free_shape(read_contour(text, units=args.contour_units),
                              DesignSection.from_section(section).outer, name=Path(text).name)

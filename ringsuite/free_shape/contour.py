@@ -124,11 +124,14 @@ def contour_free_shape(points: np.ndarray, outer: float, *, name: str = "contour
     """
     p = np.asarray(points, dtype=float)
     centre = _circle_centre(p)
-    psi, r = _polar(p, centre)
-    a, b = float(psi[0]), float(psi[-1])
-    x = (2 * psi - a - b) / (b - a)
-    n, coef, rss = _fit(x, r, degree)
-    shape = _centroid_line(coef, a, b, outer, f"contour {name}")
+    try:                                  # its errors named by the file it came from
+        psi, r = _polar(p, centre)
+        a, b = float(psi[0]), float(psi[-1])
+        x = (2 * psi - a - b) / (b - a)
+        n, coef, rss = _fit(x, r, degree)
+        shape = _centroid_line(coef, a, b, outer, f"contour {name}")
+    except RingsuiteError as exc:
+        raise RingsuiteError(str(exc).replace("contour:", f"contour {name}:", 1)) from None
     return ContourFit(shape, n, int(p.shape[0]), math.sqrt(rss / p.shape[0]),
                       (float(centre[0]), float(centre[1])), (a, b))
 

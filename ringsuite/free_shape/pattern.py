@@ -207,6 +207,12 @@ def _table_rows(path: Path) -> tuple[list[tuple[float, float]], tuple[float, flo
             continue
         if cells[0].startswith("#"):
             comment = ",".join(cells).lstrip("#").strip()
+            if comment.lower().startswith("format:"):   # read_contour's files declare it
+                raise RingsuiteError(
+                    f"{path.name}: a measured contour ('# {comment}'), not a pattern table "
+                    "(line load against angle, '# units: deg, N/m'): a contour gives the "
+                    "free shape itself (free-shape --contour, or --free-shape FILE of the "
+                    "ring commands)")
             if comment.lower().startswith("units:"):
                 units = _units(path, comment.split(":", 1)[1])
             continue

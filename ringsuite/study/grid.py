@@ -58,7 +58,7 @@ from typing import Any
 from ringsuite.errors import RingsuiteError
 from ringsuite.study.registry import Param, ParamError
 from ringsuite.units import QUANTITY_UNITS as BORDER_UNITS
-from ringsuite.units import parse_length
+from ringsuite.units import parse_length, spelt, unit_key
 from ringsuite.units import parse_quantity as parse_border
 
 #: The dimension of :func:`ringsuite.units.parse_quantity` that reads each parameter unit.
@@ -120,7 +120,10 @@ def parse_quantity(text: str, key: str = "") -> Quantity:
     if not unit:
         raise ParamError(f"{what}the quantity {text!r} has no unit: write it with one "
                          "(e.g. '30mm') or as a plain number in SI", key or None)
-    low = unit.lower()
+    try:             # as the command line reads it: µ/μ, ² ³ ⁴, a milli/mega prefix's case
+        low = unit_key(unit)
+    except RingsuiteError as exc:
+        raise ParamError(f"{what}{exc}", key or None) from None
     for si, dimension in DIMENSIONS.items():
         if low in BORDER_UNITS[dimension]:
             try:
@@ -135,8 +138,8 @@ def parse_quantity(text: str, key: str = "") -> Quantity:
             if not math.isfinite(value):
                 raise ParamError(f"{what}the quantity {text!r} is not finite", key or None)
             return Quantity(value, si, number, unit)
-    known = sorted({*(u for d in DIMENSIONS.values() for u in BORDER_UNITS[d] if u),
-                    *(u for t in SECTION_UNITS.values() for u in t)})
+    known = sorted({*(spelt(u) for d in DIMENSIONS.values() for u in BORDER_UNITS[d] if u),
+                    *(u for t in SECTION_UNITS.values() for u in t)}, key=str.lower)
     raise ParamError(f"{what}unknown unit {unit!r} in {text!r}; known units (any case): "
                      f"{', '.join(known)}", key or None)
 

@@ -518,6 +518,20 @@ CASES = [
      ["unrecognized arguments: --rect 3mm 1mm", "'ringsuite modes --help'"]),
     ("typo-of-a-required-option", ["modes", "--sectoin", "paper_table3", *RING[2:]], 2,
      ["unrecognized arguments: --sectoin paper_table3", "did you mean --section?"]),
+    # a measured contour gives the ring: --radius-is outer was silently unused (exit 0);
+    # a contour's shape error names its file ("contour: the running face ...")
+    ("contour-with-radius-is", ["bore", "--section", "paper_table3", "--free-shape",
+                                "circle.csv", "--bore", "89mm", "--radius-is", "outer"], 2,
+     ["--free-shape circle.csv is a measured contour", "--radius-is outer is for a circle"]),
+    ("contour-units-named", ["free-shape", *FS, "--contour", "circle.csv", "--contour-units",
+                             "um"], 2, ["contour circle.csv: the running face", "units"]),
+    # a contour file where a pressure pattern is read: named as a contour ("units 'mm':
+    # expected an angle unit" before), in a study when the file is read, not when it runs
+    ("pattern-is-a-contour", ["free-shape", *FS, "--closed-gap", "0.3mm", "--ft", "5N",
+                              "--pattern", "circle.csv"], 2,
+     ["circle.csv: a measured contour", "not a pattern table"]),
+    ("study-free-shape-contour", ["study", "fscont.toml", "--out", "res", "--quiet"], 2,
+     ["fscont.toml:7", "circle.csv: a measured contour"]),
     # a milli/mega prefix in the other case, mixed case: 'mHz' was read as MHz, 'Mm' as mm
     ("millihertz-not-megahertz", ["sweep", *RING, "--rate", "10mHz", "--out", "s.h5"], 2,
      ["--rate 10mHz", "m is milli", "write MHz"]),
@@ -611,6 +625,9 @@ def _inputs(d):
     (d / "orders_empty.toml").write_text(cf + "orders = []\n")
     (d / "orders_twice.toml").write_text(cf + "orders = [2, 2]\n")
     (d / "cf_gap.toml").write_text(cf + "gap = 0.02\n")
+    (d / "fscont.toml").write_text('[study]\nname = "f"\nkind = "beam_modes"\n[[case]]\n'
+                                   'id = "a"\nsection = "paper_table3"\n'
+                                   'free_shape = "circle.csv"\n')
     (d / "cgap.toml").write_text('[study]\nname = "b"\nkind = "beam_modes"\n[[case]]\nid = "a"\n'
                                  'section = "paper_table3"\nclosed_gap = 1e-3\n')
     (d / "typo.toml").write_text('[study]\nname = "typo"\nkind = "beam_modes"\n\n[[case]]\n'

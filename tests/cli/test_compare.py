@@ -2,6 +2,7 @@
 
 import itertools
 import json
+import math
 
 import numpy as np
 import pytest
@@ -69,6 +70,15 @@ def test_estimate_prints_the_solid_error_of_each_paired_mode(capsys):
     assert main([*ARGS, "--estimate"]) == 0
     text = capsys.readouterr().out
     assert "solid ± (est.)" in text and "error estimate by" in text
+    # the solid ± its estimate, the difference to the same relative decimal: no digit the
+    # estimate does not determine (a coarse solid ± 8.9 % printed "-1.692 %" before)
+    for row in (ln.split("|")[1:-1] for ln in text.splitlines() if ln.startswith("| ")
+                and "plane" in ln):
+        value, _, err = row[4].strip().partition(" ± ")
+        rel = float(row[5].strip(" %")) / 100
+        diff = row[6].strip(" %")
+        assert err and len(value.partition(".")[2]) == len(err.partition(".")[2]), row
+        assert len(diff.partition(".")[2]) <= max(0, 1 - math.floor(math.log10(100 * rel))), row
 
 
 def test_bad_modes_is_one_error_line(capsys):

@@ -192,3 +192,13 @@ R = "45kg/m^3"
     assert msg.startswith("studies/g.toml:16: parameter 'R' is in m, but 45 kg/m^3 is in kg/m^3")
     s = parse_study(text.split("[[case]]\nid = \"b\"")[0])
     assert s.cases[0].params["R"] == pytest.approx(0.0508) and s.cases[0].params["E"] == 110e9
+
+
+def test_a_study_reads_units_as_the_command_line_does():
+    """The study's quantities go through the same unit key as the command line: the Greek
+    mu is the micro sign ('44500μm' was an unknown unit), superscripts are digits
+    ('3.07mm⁴'), and a milli/mega prefix in the other case is refused ('10mHz' was 10 MHz)."""
+    assert parse_quantity("44500\u03bcm", "R").value == pytest.approx(0.0445, rel=1e-15)
+    assert parse_quantity("3.07mm\u2074", "Izz").value == pytest.approx(3.07e-12, rel=1e-15)
+    with pytest.raises(ParamError, match="m is milli"):
+        parse_quantity("10mHz", "f1_target")

@@ -452,6 +452,12 @@ def check_free_shape(params: dict) -> None:
                          "'section', not its properties", "free_shape")
     if params.get("bc") == "closed":
         raise ParamError("a closed ring has no free shape (bc = 'closed')", "free_shape")
+    from ringsuite.free_shape.pattern import parse_pattern
+
+    try:        # read with the file, not when the case runs (a contour file failed there)
+        parse_pattern(params["free_shape"])
+    except RingsuiteError as exc:
+        raise ParamError(str(exc), "free_shape") from None
 
 
 def _check_beam_modes(params: dict) -> None:
