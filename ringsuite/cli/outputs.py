@@ -62,7 +62,7 @@ def check_folder_writable(folder: Path, option: str, text: str) -> None:
 
 
 def output_file(text: str | None, option: str, extensions: tuple[str, ...],
-                what: str) -> Path | None:
+                what: str, replaces: Callable[[Path], str | None] | None = None) -> Path | None:
     """The checked path of an output file option (None when not given).
 
     Parameters
@@ -75,6 +75,9 @@ def output_file(text: str | None, option: str, extensions: tuple[str, ...],
         Extensions of the format, lower case without the dot (``("h5", "hdf5")``).
     what : str
         The format, for the message (``"VTK unstructured grid"``).
+    replaces : callable, optional
+        For an existing file: why it must not be written over (None: it may), e.g. an
+        HDF5 file that is not one of the command's stores (a measured record).
     """
     if text is None:
         return None
@@ -90,6 +93,10 @@ def output_file(text: str | None, option: str, extensions: tuple[str, ...],
     check_folder_writable(path.parent, option, text)
     if path.exists() and not os.access(path, os.W_OK):
         raise RingsuiteError(f"{option} {text}: the existing file is not writable")
+    why = replaces(path) if replaces is not None and path.exists() else None
+    if why is not None:
+        raise RingsuiteError(f"{option} {text}: the existing file is {why}: it would be "
+                             "written over; give another name (or remove it first)")
     return path
 
 

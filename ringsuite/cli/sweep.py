@@ -117,6 +117,21 @@ def _check_truncation_budget(args: argparse.Namespace, ring, params: dict) -> No
                  "a shorter --check-truncation")
 
 
+def not_a_store(path) -> str | None:
+    """Why the existing file ``path`` is not a ringsuite store that ``--out`` may replace
+    (None when it is one): a measured record in HDF5, or any other file, was written over
+    without a word."""
+    import h5py
+
+    try:
+        with h5py.File(path, "r") as f:
+            if "schema_version" in f.attrs and isinstance(f.get("cases"), h5py.Group):
+                return None
+    except OSError:
+        return "not an HDF5 file"
+    return "an HDF5 file that is not a ringsuite store (a measured record?)"
+
+
 def _check_sampling(duration: float, rate: float, band: tuple[float, float]) -> None:
     """Refuse, before the model, a record that cannot show the analysis ``band`` [Hz] (the
     paper's 1-100 Hz): ``--rate`` at or below twice its top (Nyquist), fewer samples than
@@ -155,7 +170,7 @@ def run(args: argparse.Namespace) -> int:
     from ringsuite.study.kinds.beam import stored_material
 
     plots = Plots.from_args(args)   # checked before any computing
-    path = output_file(args.out, "--out", STORE_EXTENSIONS, "HDF5 store")
+    path = output_file(args.out, "--out", STORE_EXTENSIONS, "HDF5 store", not_a_store)
     t0 = time.perf_counter()
     params, ring = _params(args)
     budget.check(args, f"a sweep of {params['duration'] * params['rate']:.3g} samples",

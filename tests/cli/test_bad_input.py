@@ -532,6 +532,12 @@ CASES = [
      ["circle.csv: a measured contour", "not a pattern table"]),
     ("study-free-shape-contour", ["study", "fscont.toml", "--out", "res", "--quiet"], 2,
      ["fscont.toml:7", "circle.csv: a measured contour"]),
+    # sweep --out onto an existing file that is not a ringsuite store (a measured record)
+    # wrote over it without a word; a store of its own is replaced as before
+    ("sweep-out-over-a-record", ["sweep", *RING, "--out", "text.h5"], 2,
+     ["--out text.h5", "not a ringsuite store", "give another name"]),
+    ("sweep-out-over-a-non-hdf5", ["sweep", *RING, "--out", "bad.h5"], 2,
+     ["--out bad.h5", "not an HDF5 file"]),
     # a milli/mega prefix in the other case, mixed case: 'mHz' was read as MHz, 'Mm' as mm
     ("millihertz-not-megahertz", ["sweep", *RING, "--rate", "10mHz", "--out", "s.h5"], 2,
      ["--rate 10mHz", "m is milli", "write MHz"]),
@@ -704,8 +710,9 @@ def test_a_tolerance_not_met_is_not_a_success(capsys):
 def test_analyse_reads_ringsuite_s_own_sweep_store(tmp_path, monkeypatch, capsys):
     """``analyse`` on the store ``sweep --out`` wrote finds its datasets by their names."""
     monkeypatch.chdir(tmp_path)
-    assert main(["sweep", *RING, "--duration", "0.5", "--rate", "1kHz", "--cutoff", "300",
-                 "--out", "s.h5"]) == 0
+    for _ in range(2):     # the second replaces the first: a store of its own may be
+        assert main(["sweep", *RING, "--duration", "0.5", "--rate", "1kHz", "--cutoff", "300",
+                     "--out", "s.h5"]) == 0
     capsys.readouterr()
     assert main(["analyse", "s.h5", "--excitation", "excitation", "--response", "axial=axial",
                  "--response", "radial=radial", "--no-modes", "--json"]) == 0
