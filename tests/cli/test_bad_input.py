@@ -710,10 +710,12 @@ def test_a_tolerance_not_met_is_not_a_success(capsys):
 def test_analyse_reads_ringsuite_s_own_sweep_store(tmp_path, monkeypatch, capsys):
     """``analyse`` on the store ``sweep --out`` wrote finds its datasets by their names."""
     monkeypatch.chdir(tmp_path)
-    for _ in range(2):     # the second replaces the first: a store of its own may be
-        assert main(["sweep", *RING, "--duration", "0.5", "--rate", "1kHz", "--cutoff", "300",
-                     "--out", "s.h5"]) == 0
+    assert main(["sweep", *RING, "--duration", "0.5", "--rate", "1kHz", "--cutoff", "300",
+                 "--out", "s.h5"]) == 0
     capsys.readouterr()
+    from ringsuite.cli.sweep import not_a_store
+
+    assert not_a_store(tmp_path / "s.h5") is None     # a store of its own may be replaced
     assert main(["analyse", "s.h5", "--excitation", "excitation", "--response", "axial=axial",
                  "--response", "radial=radial", "--no-modes", "--json"]) == 0
     import json
