@@ -61,11 +61,17 @@ def signal_scale(units: str) -> tuple[float, str]:
     u = str(units).strip().replace("²", "^2").replace(" ", "")
     if u.lower() == "g":
         return G0, "acceleration"
-    for suffix, kind in (("/s^2", "acceleration"), ("/s2", "acceleration"),
-                         ("/s", "velocity")):
-        if u.lower().endswith(suffix):
-            return length_scale(u[: -len(suffix)]), kind
-    return length_scale(u), "displacement"
+    try:
+        for suffix, kind in (("/s^2", "acceleration"), ("/s2", "acceleration"),
+                             ("/s", "velocity")):
+            if u.lower().endswith(suffix):
+                return length_scale(u[: -len(suffix)]), kind
+        return length_scale(u), "displacement"
+    except RingsuiteError:      # the forms a signal takes, not the length units alone
+        raise RingsuiteError(
+            f"unknown signal units {units!r}: a displacement LENGTH, a velocity LENGTH/s, an "
+            "acceleration LENGTH/s^2 (LENGTH one of m, cm, mm, um, in) or g (a voltage is "
+            "not read: scale the record to one of these first)") from None
 
 
 def time_scale(units: str) -> float:

@@ -80,7 +80,7 @@ def test_cli_errors_exit_2(record, capsys, tmp_path):
     assert "not found" in capsys.readouterr().err
     assert main(["analyse", str(csv_path), "--time", "time", "--response", "ldv_ax",
                  "--response-units", "furlong"]) == 2
-    assert "unknown length units" in capsys.readouterr().err
+    assert "unknown signal units 'furlong': a displacement LENGTH" in capsys.readouterr().err
     assert main(["analyse", str(csv_path), "--time", "time", "--response", "ldv_ax",
                  "--response", "ldv_rad"]) == 2
     assert "distinct" in capsys.readouterr().err

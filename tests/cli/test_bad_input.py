@@ -538,6 +538,11 @@ CASES = [
      ["--out text.h5", "not a ringsuite store", "give another name"]),
     ("sweep-out-over-a-non-hdf5", ["sweep", *RING, "--out", "bad.h5"], 2,
      ["--out bad.h5", "not an HDF5 file"]),
+    # a signal's units named as what a signal takes ("unknown length units 'V'; known
+    # units: cm, in, ..." before, though velocities, accelerations and g are read)
+    ("signal-units-volts", ["analyse", "rec.csv", "--response", "y", "--response-units", "V",
+                            "--no-modes"], 2,
+     ["--response-units V", "unknown signal units 'V'", "LENGTH/s^2", "or g"]),
     # a milli/mega prefix in the other case, mixed case: 'mHz' was read as MHz, 'Mm' as mm
     ("millihertz-not-megahertz", ["sweep", *RING, "--rate", "10mHz", "--out", "s.h5"], 2,
      ["--rate 10mHz", "m is milli", "write MHz"]),
