@@ -20,6 +20,7 @@ from ringsuite.cli.options import (
     add_material_options,
     add_section_options,
     bore_diameter,
+    drawing,
     json_document,
     material_from_options,
     material_inputs,
@@ -105,7 +106,6 @@ def run(args: argparse.Namespace) -> int:
     plots = Plots.from_args(args)   # checked before any computing
     t0 = time.perf_counter()
     from ringsuite.free_shape.design import DesignSection
-    from ringsuite.section import load_section
 
     if args.props is not None:
         raise RingsuiteError("--props has no section extents (the running face, the axial "
@@ -117,7 +117,7 @@ def run(args: argparse.Namespace) -> int:
         raise RingsuiteError("--contour-units gives the units of a --contour file; there is "
                              "no --contour")
     level = _level(args)
-    section = load_section(args.section, units=args.units)
+    section = drawing(args)
     ds = DesignSection.from_section(section)
     inputs = _inputs(args, level, _bore(args, ds.outer))
     material = material_from_options(args)

@@ -159,9 +159,7 @@ def _circle_ring(args: argparse.Namespace) -> Ring:
         section, material = load_ring_properties(args.props)
         return Ring.from_section(section, radius, gap,
                                  material=material_from_options(args, base=material))
-    from ringsuite.section import load_section
-
-    return Ring.from_section(load_section(args.section, units=args.units), radius, gap,
+    return Ring.from_section(drawing(args), radius, gap,
                              radius_is=args.radius_is, material=material_from_options(args))
 
 
@@ -250,9 +248,18 @@ def _section(args: argparse.Namespace):
         from ringsuite.section import Section
 
         return Section.rectangle(*_rect(args))
+    return drawing(args)
+
+
+def drawing(args: argparse.Namespace, text: str | None = None, **options):
+    """The section drawing ``text`` (default ``--section``) in ``--units``, its file read
+    only when its size fits the run's memory budget (``--max-memory``): a 72 MB point list
+    peaked at 940 MB before the torsion meshes' own check refused it."""
+    from ringsuite.cli.budget import memory_budget
     from ringsuite.section import load_section
 
-    return load_section(args.section, units=args.units)
+    return load_section(args.section if text is None else text, units=args.units,
+                        memory=memory_budget(args, "a drawing of fewer points"), **options)
 
 
 def is_contour_file(text: str) -> bool:

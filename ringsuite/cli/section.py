@@ -9,11 +9,11 @@ import math
 from ringsuite.cli import budget
 from ringsuite.cli.budget import add_memory_option
 from ringsuite.cli.interrupt import interruptible
-from ringsuite.cli.options import add_quiet_option, progress_printer
+from ringsuite.cli.options import add_quiet_option, drawing, progress_printer
 from ringsuite.cli.parser import fraction, poisson_ratio, positive_float
 from ringsuite.cli.plots import Plots, add_plot_option
 from ringsuite.errors import RingsuiteError
-from ringsuite.section import load_section, section_properties
+from ringsuite.section import section_properties
 from ringsuite.section.readers import DEFAULT_CHORD_TOL
 
 
@@ -106,7 +106,7 @@ def run(args: argparse.Namespace) -> int:
             raise RingsuiteError(f"--chord-tol applies to the arcs of DXF and SVG drawings; "
                                  f"{args.file} is a {kind or 'section'} point list")
         chord_tol = args.chord_tol
-    section = load_section(args.file, units=args.units, chord_tol=chord_tol)
+    section = drawing(args, args.file, chord_tol=chord_tol)
     from ringsuite.section.geometry import geometric_properties
     from ringsuite.section.mesh import thickness_scale
 

@@ -38,6 +38,7 @@ import numpy as np
 from shapely.geometry import Polygon
 
 from ringsuite.errors import RingsuiteError, read_text, refuse_directory
+from ringsuite.resources.memory import MemoryBudget, budget_or_default
 from ringsuite.section.shape import Section, signed_area
 from ringsuite.units import length_scale
 
@@ -58,8 +59,15 @@ _TRIMESH_UNITS = {
 }
 
 
+#: Peak bytes of reading a drawing per byte of its file: the text, its rows as Python
+#: strings, the points (measured 13: a 72 MB CSV of 3e6 points peaked at 940 MB resident,
+#: ``/usr/bin/time -f %M ringsuite section poly3m.csv``).
+READ_BYTES_PER_BYTE = 16.0
+
+
 def load_section(
-    path: str | Path, units: str | None = None, chord_tol: float = DEFAULT_CHORD_TOL
+    path: str | Path, units: str | None = None, chord_tol: float = DEFAULT_CHORD_TOL,
+    memory: MemoryBudget | None = None,
 ) -> Section:
     """Read a section file, dispatching on its extension.
 
@@ -74,6 +82,9 @@ def load_section(
         ``width`` / ``viewBox``). A file that declares none needs it.
     chord_tol : float
         Chord tolerance for arcs and splines in drawings [m].
+    memory : MemoryBudget, optional
+        The budget a file is checked against by its size before it is read
+        (:data:`READ_BYTES_PER_BYTE`; default: a share of the available memory).
 
     Raises
     ------
@@ -98,6 +109,9 @@ def load_section(
             2, f"no such file and not a shipped section (shipped: {', '.join(library_names())})",
             str(path))
     refuse_directory(path, "section file (.json, .csv, .dxf or .svg)")
+    size = path.stat().st_size
+    budget_or_default(memory).check(f"reading {path} ({size:,} bytes)",
+                                    READ_BYTES_PER_BYTE * size, "a drawing of fewer points")
     ext = path.suffix.lower()
     if ext == ".json":
         return read_json(path, units)

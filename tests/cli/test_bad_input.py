@@ -543,6 +543,11 @@ CASES = [
     ("signal-units-volts", ["analyse", "rec.csv", "--response", "y", "--response-units", "V",
                             "--no-modes"], 2,
      ["--response-units V", "unknown signal units 'V'", "LENGTH/s^2", "or g"]),
+    # a drawing's file checked by its size before it is read (a 72 MB point list peaked at
+    # 940 MB before the torsion meshes' estimate refused it at --max-memory 200MB)
+    ("drawing-above-the-budget", ["section", "poly.csv", "--max-memory", "100kB"], 2,
+     ["reading poly.csv", "bytes", "above the memory budget of 100 kB (--max-memory)",
+      "fewer points"]),
     # a milli/mega prefix in the other case, mixed case: 'mHz' was read as MHz, 'Mm' as mm
     ("millihertz-not-megahertz", ["sweep", *RING, "--rate", "10mHz", "--out", "s.h5"], 2,
      ["--rate 10mHz", "m is milli", "write MHz"]),
@@ -576,6 +581,9 @@ def _inputs(d):
         f"{a},45.5\n" for a in range(0, 360, 10)))
     (d / "prof_semi.csv").write_text("# units: mm\n" + "".join(
         f"{a};44.5\n" for a in range(0, 360, 10)))
+    ring = np.linspace(0, 2 * np.pi, 400, endpoint=False)       # 16 kB of points
+    np.savetxt(d / "poly.csv", np.column_stack([1.6 + 1.5 * np.cos(ring), 0.5 + 0.5 * np.sin(
+        ring)]), delimiter=",", header="units: mm", fmt="%.15f")
     (d / "tabs.csv").write_text("# units: mm\n0\t0\n3\t0\n3\t1\n0\t1\n")
     (d / "pat_semi.csv").write_text("# units: deg, N/m\n0;100\n180;100\n360;100\n")
     (d / "pat_zero.csv").write_text("# units: deg, N/m\n0,0\n180,0\n360,0\n")
