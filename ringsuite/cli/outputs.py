@@ -29,6 +29,11 @@ from ringsuite.errors import RingsuiteError
 #: Exit status of a command whose numbers were printed but an output failed.
 OUTPUT_FAILED = 1
 
+#: Extensions of files, which a new output folder's name does not end in (``study --out
+#: res.h5`` made a folder res.h5 holding res.h5/<study>.h5).
+FILE_EXTENSIONS = ("h5", "hdf5", "hdf", "csv", "json", "toml", "md", "txt", "png", "pdf",
+                   "svg", "vtu", "stl", "inp", "bdf")
+
 
 def write_refusal(folder: Path) -> str | None:
     """Why no file can be written in the existing folder ``folder`` (None: one can).
@@ -109,6 +114,10 @@ def output_folder(text: str, option: str = "--out") -> Path:
             raise RingsuiteError(f"{option} {text}: is an existing file, not a folder")
         check_folder_writable(path, option, text)
         return path
+    if path.suffix.lstrip(".").lower() in FILE_EXTENSIONS:
+        raise RingsuiteError(f"{option} {text}: names the folder the stores go into (as "
+                             f"{text}/<study>.h5), not a file: give a folder name, e.g. "
+                             f"{path.with_suffix('')}")
     parent = path.absolute().parent
     while not parent.exists():
         parent = parent.parent

@@ -548,6 +548,10 @@ CASES = [
     ("drawing-above-the-budget", ["section", "poly.csv", "--max-memory", "100kB"], 2,
      ["reading poly.csv", "bytes", "above the memory budget of 100 kB (--max-memory)",
       "fewer points"]),
+    # a new output folder named like a file: study --out res.h5 made a folder res.h5
+    ("study-out-named-like-a-file", ["study", str(STUDIES / "euler_check.toml"), "--out",
+                                     "res.h5", "--quiet"], 2,
+     ["--out res.h5", "names the folder the stores go into", "e.g. res"]),
     # a milli/mega prefix in the other case, mixed case: 'mHz' was read as MHz, 'Mm' as mm
     ("millihertz-not-megahertz", ["sweep", *RING, "--rate", "10mHz", "--out", "s.h5"], 2,
      ["--rate 10mHz", "m is milli", "write MHz"]),
