@@ -113,8 +113,8 @@ def _read_csv(path: Path) -> dict[str, np.ndarray]:
                              f"{len(header)}")
     try:
         data = np.array([[float(c) for c in r] for r in body], dtype=float)
-    except ValueError as exc:
-        raise RingsuiteError(f"{path}: non-numeric data ({exc})") from exc
+    except ValueError:
+        raise _not_a_number(path, header, body) from None
     twice = sorted({h for h in header if h and header.count(h) > 1})
     if twice:
         raise RingsuiteError(f"{path}: the header names column(s) {', '.join(twice)} more than "
@@ -153,6 +153,19 @@ def _read_hdf5(path: Path, names, memory: MemoryBudget) -> dict[str, np.ndarray]
         for name, where in found.items():
             out[name] = _column(path, where, f[where])
     return out
+
+
+def _not_a_number(path: Path, header: list[str], body: list[list[str]]) -> RingsuiteError:
+    """The first cell of ``body`` that is not a number, named by its data row and column
+    (before: "non-numeric data (could not convert string to float: ...)", no row)."""
+    for i, row in enumerate(body):
+        for j, cell in enumerate(row):
+            try:
+                float(cell)
+            except ValueError:
+                return RingsuiteError(f"{path}: data row {i + 1}, column {header[j]!r}: "
+                                      f"{cell!r} is not a number")
+    return RingsuiteError(f"{path}: non-numeric data")
 
 
 def _store_hint(f, cases: list[str], name: str) -> str:

@@ -552,6 +552,9 @@ CASES = [
     ("study-out-named-like-a-file", ["study", str(STUDIES / "euler_check.toml"), "--out",
                                      "res.h5", "--quiet"], 2,
      ["--out res.h5", "names the folder the stores go into", "e.g. res"]),
+    # a cell that is not a number named by its row and column, as a NaN is
+    ("record-text-cell", ["analyse", "textcell.csv", "--response", "y", "--no-modes"], 2,
+     ["textcell.csv: data row 3, column 'y': 'n/a' is not a number"]),
     # a milli/mega prefix in the other case, mixed case: 'mHz' was read as MHz, 'Mm' as mm
     ("millihertz-not-megahertz", ["sweep", *RING, "--rate", "10mHz", "--out", "s.h5"], 2,
      ["--rate 10mHz", "m is milli", "write MHz"]),
@@ -619,6 +622,7 @@ def _inputs(d):
     rows[6, 1] = np.nan
     np.savetxt(d / "nan.csv", rows, delimiter=",", header="t,y", comments="")
     (d / "header.csv").write_text("t,y\n")
+    (d / "textcell.csv").write_text("t,y\n0,1\n0.001,2\n0.002,n/a\n")
     (d / "ragged.csv").write_text("t,y\n0,1\n0.001,2\n0.002\n")
     (d / "drawing.json").write_text('{"units": "mm", "outer": [[0, 0], [3, 0], [3, 1], [0, 1]]}')
     (d / "colour.json").write_text('{"units": "mm", "outer": [[0, 0], [3, 0], [3, 1], [0, 1]], '
