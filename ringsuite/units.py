@@ -34,9 +34,9 @@ _PREFIX_CASE = {k.lower(): k for k in ("mm", "ms", "mbar", "MPa", "MHz")}
 
 
 def unit_key(units: str) -> str:
-    """``units`` as the unit tables spell it: stripped, lower case, the Greek mu read as
-    the micro sign (``"μm"`` was refused as unknown beside a ``known: ... µm`` that looks
-    the same).
+    """``units`` as the unit tables spell it: stripped, lower case, the look-alike letters
+    read as the table's (:data:`_LOOKALIKES`: ``"μm"`` was refused as unknown beside a
+    ``known: ... µm`` that looks the same; ``kg/m³``).
 
     Raises
     ------
@@ -111,6 +111,7 @@ QUANTITY_UNITS: dict[str, dict[str, float]] = {
 _SPELT = {"pa": "Pa", "kpa": "kPa", "mpa": "MPa", "gpa": "GPa", "n/m2": "N/m2",
           "n/m^2": "N/m^2", "n/mm2": "N/mm2", "n/mm^2": "N/mm^2", "hz": "Hz", "khz": "kHz",
           "mhz": "MHz", "n": "N", "kn": "kN"}
+
 
 def spelt(key: str) -> str:
     """A unit table's key as it is written (``"mpa"`` → ``"MPa"``; others as they are)."""
