@@ -182,8 +182,9 @@ class ModalDamping:
         Raises
         ------
         RingsuiteError
-            ``modes`` with fewer ratios than modes and no ``rest``; Rayleigh damping that
-            makes a mode critically or over-damped (the modal propagator is for ζ < 1).
+            ``modes`` with fewer ratios than modes and no ``rest``, or more ratios than
+            modes; Rayleigh damping that makes a mode critically or over-damped (the modal
+            propagator is for ζ < 1).
         """
         f = np.atleast_1d(np.asarray(frequencies_hz, dtype=float))
         if np.any(~np.isfinite(f)) or np.any(f <= 0):
@@ -195,8 +196,13 @@ class ModalDamping:
             return np.full(m, self.ratios[0])
         if self.kind == "modes":
             n = len(self.ratios)
+            shown = ", ".join(f"{v:.4g}" for v in f[:8]) + (", ..." if m > 8 else "")
+            if n > m:          # the ratios past the last mode were dropped without a word
+                raise RingsuiteError(
+                    f"damping gives {n} modal ratios but the model has only {m} mode(s) "
+                    f"below the cut-off ({shown} Hz): the last {n - m} would not be used; "
+                    f"give {m}, or raise the cut-off")
             if n < m and self.rest is None:
-                shown = ", ".join(f"{v:.4g}" for v in f[:8]) + (", ..." if m > 8 else "")
                 raise RingsuiteError(
                     f"damping gives {n} modal ratio(s) but the model has {m} mode(s) below the "
                     f"cut-off ({shown} Hz); give one per mode, add ',rest=Z', or lower the "

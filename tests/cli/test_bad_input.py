@@ -555,6 +555,11 @@ CASES = [
     # a cell that is not a number named by its row and column, as a NaN is
     ("record-text-cell", ["analyse", "textcell.csv", "--response", "y", "--no-modes"], 2,
      ["textcell.csv: data row 3, column 'y': 'n/a' is not a number"]),
+    # more damping ratios than modes below the cut-off: the rest were dropped, exit 0
+    ("damping-more-ratios-than-modes", ["sweep", *RING, "--duration", "0.3", "--rate", "1kHz",
+                                        "--cutoff", "300", "--damping",
+                                        "modes=" + ",".join(["0.01"] * 10), "--out", "s.h5"],
+     2, ["10 modal ratios but the model has only 7 mode(s)", "the last 3 would not be used"]),
     # a milli/mega prefix in the other case, mixed case: 'mHz' was read as MHz, 'Mm' as mm
     ("millihertz-not-megahertz", ["sweep", *RING, "--rate", "10mHz", "--out", "s.h5"], 2,
      ["--rate 10mHz", "m is milli", "write MHz"]),

@@ -73,3 +73,13 @@ def test_too_few_mode_ratios_and_overdamping_are_reported():
         ModalDamping("hysteretic")
     with pytest.raises(RingsuiteError, match="rayleigh' only"):
         ModalDamping("ratio", (0.01,), alpha=1.0)
+
+
+def test_more_ratios_than_modes_is_refused():
+    """Ratios past the last mode below the cut-off were dropped without a word (a sweep
+    given 10 with 7 modes exited 0)."""
+    with pytest.raises(RingsuiteError, match=r"5 modal ratios but the model has only 4 .*the "
+                                             "last 1 would not be used"):
+        ModalDamping.per_mode([1e-3] * 5).ratios_for(F)
+    np.testing.assert_array_equal(ModalDamping.per_mode([1e-3] * 4, rest=5e-3).ratios_for(F),
+                                  [1e-3] * 4)    # the rest is for a larger model's modes
