@@ -342,7 +342,24 @@ def _read_attrs(obj: h5py.HLObject) -> tuple[dict[str, Any], dict[str, str]]:
     return values, units
 
 
+#: Peak bytes of reading one store array per value: its values and a copy.
+READ_BYTES_PER_VALUE = 16.0
+#: Arrays up to this many values are read unchecked (64 MB: no budget refuses them).
+SMALL_ARRAY = 4_000_000
+
+
 def _read_array(ds: h5py.Dataset) -> np.ndarray:
+    """An array of a store, its size checked against the default memory budget first (a
+    store whose array claimed 1e9 values, chunks never written, ended ``report`` in
+    NumPy's 7.45 GiB allocation traceback)."""
+    if ds.size > SMALL_ARRAY:
+        from ringsuite.resources.memory import MemoryBudget, default_budget
+
+        budget = MemoryBudget(default_budget().limit_bytes, "half the memory available now")
+        budget.check(f"reading {Path(ds.file.filename).name}: its array {ds.name} of "
+                     f"{ds.size:,} values", READ_BYTES_PER_VALUE * ds.size,
+                     "the store is not one this machine can read (a damaged or foreign "
+                     "store?)")
     if h5py.check_string_dtype(ds.dtype) is not None:
         return np.asarray(ds.asstr()[()], dtype=object).astype(str)
     return np.asarray(ds[()])

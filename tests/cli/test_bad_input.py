@@ -864,3 +864,28 @@ def test_analyse_on_a_store_without_records_says_what_it_holds(tmp_path, monkeyp
                   "holds no time record"):
         assert words in errors[0], (words, errors[0])
     assert "cases/<case>/arrays/t" not in errors[0]
+
+
+def test_report_on_a_store_whose_array_claims_too_much(tmp_path, monkeypatch, capsys):
+    """A store whose array claims 1e12 values (chunks never written: a few kB on disk)
+    ended ``report`` in NumPy's allocation traceback; its size is checked before it is
+    read, and the store is skipped with that said."""
+    import h5py
+
+    from tests.synthetic_studies import EULER_STUDY
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "e.toml").write_text(EULER_STUDY.format(name="e", length=0.26))
+    assert main(["study", "e.toml", "--out", "res", "--quiet", "--jobs", "1"]) == 0
+    with h5py.File(tmp_path / "res" / "e.h5", "a") as f:
+        g = f["cases/a/arrays"]
+        attrs = dict(g["frequencies"].attrs)
+        del g["frequencies"]
+        d = g.create_dataset("frequencies", shape=(10**12,), dtype="f8", chunks=(1 << 20,))
+        d.attrs.update(attrs)
+    capsys.readouterr()
+    assert main(["report", "res"]) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    assert "its array /cases/a/arrays/frequencies of 1,000,000,000,000 values" in err
+    assert len([ln for ln in err.splitlines() if ln.startswith("error:")]) == 1
