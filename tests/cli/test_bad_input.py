@@ -555,6 +555,11 @@ CASES = [
     # a cell that is not a number named by its row and column, as a NaN is
     ("record-text-cell", ["analyse", "textcell.csv", "--response", "y", "--no-modes"], 2,
      ["textcell.csv: data row 3, column 'y': 'n/a' is not a number"]),
+    # a cut-off that keeps the grid's spectrum (684 of 686 modes, up to 2 MHz): 97 s, exit 0
+    ("sweep-cutoff-above-the-grid", ["sweep", *RING, "--duration", "0.5", "--rate", "1kHz",
+                                     "--cutoff", "1e9Hz", "--out", "s.h5"], 2,
+     ["modal cut-off 1e+09 Hz (--cutoff", "keeps 684 of the beam model's 686 modes",
+      "give a cut-off below"]),
     # more damping ratios than modes below the cut-off: the rest were dropped, exit 0
     ("damping-more-ratios-than-modes", ["sweep", *RING, "--duration", "0.3", "--rate", "1kHz",
                                         "--cutoff", "300", "--damping",

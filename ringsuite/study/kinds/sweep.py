@@ -72,6 +72,12 @@ def run_sweep_case(params: dict) -> CaseResult:
         return sweep_ring_case(ring_of(params), params, progress)[1]
 
 
+#: A cut-off may keep at most this share of the beam model's modes: the upper part of a
+#: discrete model's spectrum is the grid's, not the ring's (``--cutoff 1e9Hz`` kept 684
+#: of 686, up to 2.0 MHz, and ran 97 s).
+RESOLVED_SHARE = 0.5
+
+
 def sweep_ring_case(ring, params: dict, progress: ProgressHook | None = None
                     ) -> tuple[AnalysedSweep, CaseResult]:
     """Sweep ``ring`` as the ``ring_sweep`` case ``params`` says (model, cut-off, sweep):
@@ -88,6 +94,17 @@ def sweep_ring_case(ring, params: dict, progress: ProgressHook | None = None
                              f"key cutoff_hz) is below the first elastic mode at {first:.4g} "
                              "Hz: no mode to sweep; raise it above the band's top "
                              f"({params['band_hi']:g} Hz)")
+    kept = modes.frequencies_hz.size
+    if kept > RESOLVED_SHARE * model.ndof:
+        half = float(solve_modes(model, n_modes=int(RESOLVED_SHARE * model.ndof))
+                     .frequencies_hz[-1])
+        raise RingsuiteError(
+            f"the modal cut-off {params['cutoff_hz']:g} Hz (--cutoff, study key cutoff_hz) "
+            f"keeps {kept} of the beam model's {model.ndof} modes (up to "
+            f"{modes.frequencies_hz[-1]:.4g} Hz): the upper half of a grid's spectrum is "
+            "not the ring's (the grid does not resolve it) and costs the sweep most of its "
+            f"time; give a cut-off below {half:.3g} Hz (the default 2 kHz keeps what a "
+            "1-100 Hz sweep needs)")
     natural_error = frequency_error(ring, "clamped-free", params["formulation"],
                                     params["discretisation"], model.size, modes.frequencies_hz,
                                     **clamp_model_kwargs(params))
