@@ -155,6 +155,12 @@ def parse_quantity(text: str | float, dimension: str) -> float:
         table = QUANTITY_UNITS[dimension]
         if units and unit_key(units) not in table:
             known = ", ".join(spelt(k) for k in table if k) or "none (a bare number)"
+            other = next((d for d, t in QUANTITY_UNITS.items() if unit_key(units) in t), None)
+            if other is not None:       # a unit of another dimension: say whose it is
+                want = ("a bare number (no units)" if dimension == "dimensionless" else
+                        f"a {dimension} (known units: {known})")
+                raise RingsuiteError(f"{units!r} in {text!r} is a {other} unit; the value "
+                                     f"is {want}")
             raise RingsuiteError(f"unknown {dimension} units {units!r} in {text!r}; known: {known}")
         value = float(m.group(1)) * (table[unit_key(units)] if units else 1.0)
     if not math.isfinite(value):

@@ -67,8 +67,11 @@ def test_quantities_with_units(text, dim, si):
 
 
 def test_quantity_errors_name_the_problem():
-    with pytest.raises(RingsuiteError, match="unknown pressure units 'mm'"):
+    with pytest.raises(RingsuiteError, match="'mm' in '3mm' is a length unit; the value is "
+                                             "a pressure"):
         parse_quantity("3mm", "pressure")
+    with pytest.raises(RingsuiteError, match="unknown pressure units 'psi'"):
+        parse_quantity("3psi", "pressure")
     with pytest.raises(RingsuiteError, match="not finite"):
         parse_quantity("1e999", "time")
 

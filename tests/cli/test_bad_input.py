@@ -565,6 +565,11 @@ CASES = [
                                         "--cutoff", "300", "--damping",
                                         "modes=" + ",".join(["0.01"] * 10), "--out", "s.h5"],
      2, ["10 modal ratios but the model has only 7 mode(s)", "the last 3 would not be used"]),
+    # a unit of another dimension named as such ("unknown length units 'Hz'" before)
+    ("gap-in-hertz", ["modes", *RING[:4], "--gap", "3Hz"], 2,
+     ["--gap 3Hz", "'Hz' in '3Hz' is a frequency unit; the value is a length"]),
+    ("duration-in-millimetres", ["sweep", *RING, "--duration", "10mm", "--out", "s.h5"], 2,
+     ["--duration 10mm", "is a length unit; the value is a time (known units: s, ms"]),
     # a milli/mega prefix in the other case, mixed case: 'mHz' was read as MHz, 'Mm' as mm
     ("millihertz-not-megahertz", ["sweep", *RING, "--rate", "10mHz", "--out", "s.h5"], 2,
      ["--rate 10mHz", "m is milli", "write MHz"]),
