@@ -365,7 +365,9 @@ class Ring:
         2 (R + e) sin(g / 2R) of this circle, e the centroid-to-running-face distance);
         ``closed_gap`` [m] is the gap closed in the bore. The bore [m] defaults to the one a
         ring of this developed length closes into, so that the two rings differ only in
-        their shape (``docs/free_shape.md``). Needs the section polygon (``shape``).
+        their shape (``docs/free_shape.md``); a bore whose design differs from this ring's
+        length by more than its free gap is refused (``--bore 200mm`` made a 44.5 mm ring
+        617.8 mm long). Needs the section polygon (``shape``).
         """
         from ringsuite.free_shape.design import (
             DesignSection,
@@ -381,9 +383,19 @@ class Ring:
             raise RingsuiteError("this ring has a free shape already")
         ds = DesignSection.from_section(self.shape)
         free_gap = 2.0 * (self.radius + ds.outer) * math.sin(0.5 * self.gap / self.radius)
-        D = bore_for_length(self.length, closed_gap, ds) if bore is None else float(bore)
+        own = bore_for_length(self.length, closed_gap, ds)
+        D = own if bore is None else float(bore)
         design = design_free_shape(D, closed_gap, parse_pattern(pattern), ds, self.material.E,
                                    free_gap=free_gap)
+        if abs(design.free_shape.length - self.length) > free_gap:
+            raise RingsuiteError(
+                f"bore {D * 1e3:.5g} mm: the free shape designed for it is "
+                f"{design.free_shape.length * 1e3:.5g} mm long, the circle of radius "
+                f"{self.radius * 1e3:.5g} mm and gap {self.gap * 1e3:.5g} mm "
+                f"{self.length * 1e3:.5g} mm: they differ by more than the free gap "
+                f"({free_gap * 1e3:.4g} mm), not one ring in two shapes; give the bore this "
+                f"ring closes into (about {own * 1e3:.4g} mm, the default), or the radius "
+                "and gap of the ring meant")
         return Ring.from_section(self.shape, None, None, material=self.material,
                                  free_shape=design.free_shape)
 

@@ -565,6 +565,13 @@ CASES = [
                                         "--cutoff", "300", "--damping",
                                         "modes=" + ",".join(["0.01"] * 10), "--out", "s.h5"],
      2, ["10 modal ratios but the model has only 7 mode(s)", "the last 3 would not be used"]),
+    # a free shape for a bore its circle does not close into: the 44.5 mm ring was made
+    # 617.8 mm long for a 200 mm bore, its --radius and --gap silently replaced (exit 0);
+    # its own bore: (2π 44.5 − 12 + 0.3 closed) / π + 2 e (1.628) = 88.53 mm
+    ("free-shape-for-another-bore", ["modes", *RING, "--free-shape", "uniform", "--bore",
+                                     "200mm"], 2,
+     ["bore 200 mm", "617.79 mm long", "267.6 mm", "not one ring in two shapes",
+      "about 88.53 mm"]),
     # a unit of another dimension named as such ("unknown length units 'Hz'" before)
     ("gap-in-hertz", ["modes", *RING[:4], "--gap", "3Hz"], 2,
      ["--gap 3Hz", "'Hz' in '3Hz' is a frequency unit; the value is a length"]),
