@@ -362,16 +362,16 @@ class Installation:
                     "pressure or a larger ring")
             return
         ft = tangential_force(self)
-        if not ft > self._ft_floor():
+        if not ft > self.ft_floor():
             raise RingsuiteError(
                 f"the free ring is not larger than the {self.diameter * 1e3:.5g} mm bore: it "
                 f"does not press on the liner (Ft = {ft:.4g} N); give a smaller bore, a larger "
                 "ring or a gas pressure")
         widened = _widened(bore)
-        if widened > 0.0 and not self._widened_force(widened) > self._ft_floor():
+        if widened > 0.0 and not self._widened_force(widened) > self.ft_floor():
             self._refuse_widened(bore, ft)
 
-    def _ft_floor(self) -> float:
+    def ft_floor(self) -> float:
         """Ft [N] that is round-off: :data:`FT_ROUND_OFF` of the ring's force scale
         E Izz / R² (a measured contour of the bore's own radius gave Ft 8.1e-9 N, 2.7e-11 of
         its 300 N, and line loads of 3e-4 N/m with exit 0)."""

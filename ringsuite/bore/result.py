@@ -83,6 +83,10 @@ class InstalledRing:
         The smallest twist [rad] the solve resolves (:func:`_twist_floor`): a twist below
         it is 0 in :meth:`summary` and :meth:`to_dict` (a symmetric section's twist came
         out ±1e-9 arcmin, printed as a number).
+    force_resolution : float
+        The smallest tip force [N] the solve resolves (the installation's Ft round-off,
+        1e-8 E Izz / R²): below it a tip force is 0 in :meth:`summary` and :meth:`to_dict`
+        (a designed ring's tips printed 1.215e-10, 2.798e-11 N).
     """
 
     bore: object
@@ -107,6 +111,7 @@ class InstalledRing:
     twist_order: str = "linear"
     eversion_load_factor: float = math.nan
     twist_resolution: float = 0.0
+    force_resolution: float = 0.0
     contact_line_m: np.ndarray = field(default_factory=lambda: np.zeros(0))
     contact_edge: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int8))
 
@@ -132,7 +137,7 @@ class InstalledRing:
         """Scalars (SI, units in the keys) and the sampled curves."""
         return {"bore": self.bore.to_dict(), "closed_gap_m": self.closed_gap,
                 "tangential_force_N": self.tangential_force, "p0_Pa": self.p0,
-                "tip_forces_N": list(self.tip_forces),
+                "tip_forces_N": self.resolved_tip_forces(),
                 "light_gaps": [{"from_deg": math.degrees(a), "to_deg": math.degrees(b),
                                 "largest_gap_m": g} for a, b, g in self.light_gaps],
                 "largest_gap_m": self.largest_gap,
@@ -160,7 +165,7 @@ class InstalledRing:
         q = self.line_load
         lines = [f"bore {self.bore.diameter * 1e3:.5g} mm: line load {q.min():.4g}.."
                  f"{q.max():.4g} N/m (mean {q.mean():.4g}), tip forces "
-                 f"{self.tip_forces[0]:.4g}, {self.tip_forces[1]:.4g} N",
+                 + ", ".join(f"{f:.4g}" for f in self.resolved_tip_forces()) + " N",
                  f"closed gap {self.closed_gap * 1e3:.4f} mm, Ft {self.tangential_force:.4g} N, "
                  f"p0 {self.p0 / 1e6:.4g} MPa, max bending stress {self.max_stress / 1e6:.4g} MPa"
                  f" at {math.degrees(self.max_stress_angle):.1f} deg",
@@ -179,6 +184,10 @@ class InstalledRing:
             lines.append("no light gap")
         return "\n".join(lines)
 
+
+    def resolved_tip_forces(self) -> list[float]:
+        """The tip forces [N], 0 below :attr:`force_resolution`."""
+        return [0.0 if abs(f) <= self.force_resolution else float(f) for f in self.tip_forces]
 
     def resolved_twist(self, twist: np.ndarray) -> np.ndarray:
         """``twist`` [rad] with the values below :attr:`twist_resolution` set to 0."""
@@ -400,11 +409,17 @@ def prepare(inst) -> None:
         tangential_force(inst)
 
 
+#: A twist [rad] below this is round-off whatever the ring (measured: 3e-13 rad on the
+#: paper's circle, 7e-13 on its designed free shape, whose motion from the installed circle
+#: is itself near round-off; a bevel's twist is 1e-3 … 1e-2 rad).
+TWIST_ROUND_OFF = 1e-9
+
+
 def _twist_floor(clearance: np.ndarray, motion: np.ndarray, height: float) -> float:
     """The smallest twist [rad] the solve resolves: a gap's round-off
     (:func:`_gap_floor`) across the section's axial height, the lever a twist moves the
-    face by."""
-    return _gap_floor(clearance, motion) / height
+    face by, and at least :data:`TWIST_ROUND_OFF`."""
+    return max(_gap_floor(clearance, motion) / height, TWIST_ROUND_OFF)
 
 
 def recover(inst, bore, x: np.ndarray, sol, solve_s: float) -> InstalledRing:
@@ -441,4 +456,5 @@ def recover(inst, bore, x: np.ndarray, sol, solve_s: float) -> InstalledRing:
         (float(sol.translation[0]), float(sol.translation[1])), sol.swaps,
         {"setup": inst.setup_s, "solve": solve_s}, ref.geometry.source, x, twist,
         contact_line_m=line, contact_edge=inst.contact_edge.copy(),
-        twist_resolution=_twist_floor(opening, motion, ref.geometry.height))
+        twist_resolution=_twist_floor(opening, motion, ref.geometry.height),
+        force_resolution=inst.ft_floor())

@@ -109,6 +109,20 @@ def test_a_symmetric_section_s_twist_is_zero_not_round_off(circular):
     assert np.abs(b.twist).max() > 1e6 * b.twist_resolution
 
 
+def test_a_designed_ring_s_tip_forces_and_twist_are_zero_not_round_off(designed):
+    """The ring designed for its pattern presses with no tip force and, symmetric, does not
+    twist: "tip forces 0, 0 N" and "twist 0 arcmin" (before: 1.2e-10, 2.8e-11 N and
+    -1.74e-09..2.33e-09 arcmin: its motion from the installed circle is itself round-off,
+    so the gap's floor alone let the twist's through); both below their resolutions, which
+    lie far below a real tip force (the circle's 4.9 N) and twist (a bevel's 1e-3 rad)."""
+    _, inst = designed
+    r = inst.solve(Bore(D))
+    assert max(abs(f) for f in r.tip_forces) <= r.force_resolution < 1e-4
+    assert np.abs(r.twist).max() <= r.twist_resolution <= 1e-8
+    assert "tip forces 0, 0 N" in r.summary() and "twist 0 arcmin" in r.summary()
+    assert r.to_dict()["tip_forces_N"] == [0.0, 0.0]
+
+
 def _thin_designed(scale: float, pattern: dict, intervals: int):
     """max |q/q_design − 1|, light, tip forces / Ft of a rectangle × ``scale`` designed by
     thin-ring statics and installed (classical beam)."""
