@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ringsuite.errors import RingsuiteError, read_text, refuse_directory
+from ringsuite.errors import RingsuiteError, checked_call, read_text, refuse_directory
 from ringsuite.resources.memory import MemoryBudget, budget_or_default
 from ringsuite.units import length_scale
 
@@ -201,6 +201,7 @@ def _column(path: Path, where: str, dataset) -> np.ndarray:
     return np.asarray(dataset[...], dtype=float).ravel()
 
 
+@checked_call
 def read_record(path, time: str, columns: dict[str, tuple[str, str]],
                 time_units: str = "s", memory: MemoryBudget | None = None) -> Record:
     """Read a record.

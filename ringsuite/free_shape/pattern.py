@@ -79,7 +79,7 @@ class PressurePattern:
         return f(np.clip(th, self.angles[0], self.angles[-1]))
 
     def check(self, a: float, b: float) -> None:
-        """Refuse a pattern negative somewhere on the material arc [a, b] [rad], or a
+        """Refuse a pattern negative somewhere on the material arc from a to b [rad], or a
         table that does not reach within 10° of both tips."""
         if self.kind == "table" and (self.angles[0] > a + math.radians(10)
                                      or self.angles[-1] < b - math.radians(10)):
@@ -96,6 +96,9 @@ class PressurePattern:
                 f"pattern {self.name} is negative at {math.degrees(th[i]):.4g} deg from the gap "
                 f"({v[i]:.4g}{' N/m' if self.has_level else ' of the mean'}): a ring presses "
                 "on the liner, it cannot pull")
+
+    def __repr__(self) -> str:
+        return f"PressurePattern({self.kind}: {self.name})"
 
     def to_dict(self) -> dict:
         """``kind``, ``name`` and ``coefficients`` ({"c2": ...}) or the table

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import importlib
 import math
+import os
 import sys
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -31,7 +32,7 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
-from ringsuite.errors import RingsuiteError
+from ringsuite.errors import RingsuiteError, checked_call
 from ringsuite.report.figures import save_figure
 from ringsuite.report.numbers import fixed
 from ringsuite.study.store import StudyStore, open_study
@@ -155,7 +156,7 @@ class ComparisonTable:
                 cell = f"{d:.{diff_digits}f}"
             else:
                 cell = fixed(d, diff_digits, sign=True)   # no "-0.000" for a fitted value
-            body.append([r.label, _num(r.ours, digits), _num(r.paper, digits), cell])
+            body.append([r.label, cell_text(r.ours, digits), cell_text(r.paper, digits), cell])
         return markdown_table(header, body)
 
 
@@ -191,7 +192,9 @@ def comparison_table(rows: Iterable[Sequence[Any]], ours_label: str, paper_label
     return ComparisonTable(tuple(out), ours_label, paper_label, label_header, unit, absolute)
 
 
-def _num(v: Any, digits: int | None = None) -> str:
+def cell_text(v: Any, digits: int | None = None) -> str:
+    """The text :func:`markdown_table` writes for the cell ``v``: floats to 5 significant
+    digits (``digits`` decimals when given), booleans yes/no, None and non-finite —."""
     if v is None:
         return "—"
     if isinstance(v, bool):
@@ -209,7 +212,7 @@ def _num(v: Any, digits: int | None = None) -> str:
 
 def markdown_table(header: Sequence[str], rows: Iterable[Sequence[Any]]) -> str:
     """A Markdown pipe table; cells that are not strings are formatted (floats to 5 digits)."""
-    rows = [[c if isinstance(c, str) else _num(c) for c in r] for r in rows]
+    rows = [[c if isinstance(c, str) else cell_text(c) for c in r] for r in rows]
     lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
     lines += ["| " + " | ".join(c.replace("|", "\\|") for c in r) + " |" for r in rows]
     return "\n".join(lines)
@@ -320,6 +323,7 @@ def previous_stores(report: Path) -> set[str]:
     return names or {"/"}
 
 
+@checked_call
 def write_report(results_dir: str | Path, *, dpi: int = 110) -> Path:
     """Render every store in ``results_dir`` into ``results_dir/REPORT.md`` + PNGs.
 
@@ -328,6 +332,9 @@ def write_report(results_dir: str | Path, *, dpi: int = 110) -> Path:
     report whose store is missing now is named on stderr and in the report (a report is
     never shortened silently).
     """
+    if not isinstance(results_dir, (str, os.PathLike)):
+        raise RingsuiteError(f"write_report: results_dir must be a folder path, got "
+                             f"{type(results_dir).__name__}")
     d = Path(results_dir)
     stores, skipped = [], []
     for p in find_stores(d):

@@ -32,12 +32,13 @@ import csv
 import io
 import json
 import math
+import os
 from pathlib import Path
 
 import numpy as np
 from shapely.geometry import Polygon
 
-from ringsuite.errors import RingsuiteError, read_text, refuse_directory
+from ringsuite.errors import RingsuiteError, checked_call, read_text, refuse_directory
 from ringsuite.resources.memory import MemoryBudget, budget_or_default
 from ringsuite.section.shape import Section, signed_area
 from ringsuite.units import length_scale
@@ -65,6 +66,7 @@ _TRIMESH_UNITS = {
 READ_BYTES_PER_BYTE = 16.0
 
 
+@checked_call
 def load_section(
     path: str | Path, units: str | None = None, chord_tol: float = DEFAULT_CHORD_TOL,
     memory: MemoryBudget | None = None,
@@ -93,6 +95,9 @@ def load_section(
     FileNotFoundError
         If the file does not exist.
     """
+    if not isinstance(path, (str, os.PathLike)):
+        raise RingsuiteError(f"a section is a drawing file or a shipped name (str or Path), "
+                             f"got {type(path).__name__}")
     path = Path(path)
     if not path.exists():
         from ringsuite.section.library import library_names, library_section

@@ -511,6 +511,52 @@ def test_the_solids_liner_follows_the_statics_contact_state(designed_bevel, k, g
     assert np.allclose(tip_z, expected, atol=1e-7 * h), (tip_z, expected)
 
 
+def test_a_lifted_faces_springs_are_the_beams_pressed_strip(designed_bevel):
+    """Where the beam's statics rest the flat face on its lower edge and the installed load
+    and twist lift it there, the solid's ``face`` springs are the beam's strip (its
+    ``liner="patch"``): k/h_f per area over [edge, edge + c], c = √(2 q h_f/(k |φ|)), so at
+    each arc point they sum to k c/h_f per length and their first moment about the edge is
+    k c²/(2 h_f) (1e-10, the closed form, not ``face.lifted_strip``); where the twist turns
+    the other edge out, or is too small to lift the face (c ≥ h_f), the knife edge on the
+    lower edge's line (k per length, no moment), as the beam's. The load stays on the edge
+    line (its rows: weight 1). A synthetic state: the designed bevel's with q(θ) = 176 (1 +
+    ½ cos 3θ) N/m and φ(θ) = −6e-3 (sin(θ/2) − 0.15) rad (lifted onto the upper edge within
+    17° of the tips, c ≥ h_f about 17°). Before, the springs were the edge line everywhere."""
+    import dataclasses
+
+    from ringsuite.bore.face import face_profile
+    from ringsuite.bore.solid_liner import _arc_rows, liner_rows
+
+    inst, mesh = designed_bevel
+    k = liner_stiffness(D)
+    state = inst.solve(Bore(D, contact_stiffness=k), second_order=False)
+    assert np.all(state.contact_edge[:inst.mult.quad_s.size] == -1)
+    ang = state.angle - inst.ref.theta_tip
+    state = dataclasses.replace(state, line_load=176.0 * (1 + 0.5 * np.cos(3 * ang)),
+                                twist=-6e-3 * (np.sin(ang / 2) - 0.15))
+    rows = liner_rows(mesh, "face", inst, state, k)
+    springs = getattr(rows, "springs", None) or (rows.radial, rows.theta, rows.measure)
+    th, s0, zbar, _ = _spring_moments(mesh, dataclasses.replace(
+        rows, radial=springs[0], theta=springs[1], measure=springs[2]))
+    r_dth = 0.5 * D * _arc_rows(mesh, None)[3]
+    h = face_profile(inst.ring).height
+    pts = mesh.section_points
+    lower = pts[pts[:, 0] >= pts[:, 0].max() - 1e-12 * h, 1].min()
+    a = inst.ref.theta_tip + th
+    q = np.interp(a, state.angle, state.line_load)
+    phi = np.interp(a, state.angle, state.twist)
+    c = np.sqrt(2 * q * h / (k * np.abs(phi)))
+    strip = (phi < 0) & (c < h)
+    assert 0.05 < np.mean(~strip) < 0.2 and np.any(phi > 0) and np.any((phi < 0) & (c >= h))
+    per_length, moment = s0 / r_dth, s0 * (zbar - lower) / r_dth
+    assert np.allclose(per_length[strip], c[strip] / h, rtol=1e-10, atol=0)
+    assert np.allclose(moment[strip], c[strip] ** 2 / (2 * h), rtol=1e-10, atol=0)
+    assert np.allclose(per_length[~strip], 1.0, rtol=1e-10)
+    assert np.allclose(moment[~strip], 0.0, atol=1e-10 * h)
+    _, w, mean, _ = _spring_moments(mesh, rows)                 # the load: the edge line
+    assert np.allclose(w / r_dth, 1.0, rtol=1e-12) and np.allclose(mean, lower, atol=1e-7 * h)
+
+
 def test_what_the_solid_has_that_the_beam_has_not_is_said(paper_rectangle, designed_bevel):
     """``compare --in-bore`` names what differs between its two models: the flush rectangle's
     face holds the tilts elastically where the beam (no groove) holds its mean plane (or,
@@ -535,20 +581,27 @@ def test_what_the_solid_has_that_the_beam_has_not_is_said(paper_rectangle, desig
 
 
 @pytest.mark.slow
-def test_compare_in_bore_on_the_bevel_is_like_for_like():
+@pytest.mark.parametrize("contact", ["face", "line"])
+def test_compare_in_bore_on_the_bevel_is_like_for_like(contact):
     """``compare --in-bore`` on the internal bevel designed for a uniform pattern (45.1 mm
-    outer, 12 mm gap, 89 mm bore, cast-iron liner, no groove, rung 2): the solid's liner on
-    the pressed edge the beam's statics rest on, the beam's patch there a knife edge. The
-    six lowest pairs within 0.6 % and MAC > 0.99 (measured −0.09, −0.03, −0.06, −0.09,
-    −0.20, −0.42 %, MAC ≥ 0.999; rung 3 within 0.03 %); with the liner over the flush face
-    (before) they were −72 … −13 % apart, the first at MAC 0.75 (docs/bore.md, "The
-    liner follows the statics' contact state"). 3.6-8.6 s wall at load 3-9, 0.54 GB."""
+    outer, 12 mm gap, 89 mm bore, cast-iron liner, no groove, rung 2), each contact with its
+    like-for-like beam: ``face`` (springs on the lifted face's pressed strip, the load on
+    the pressed edge's line) beside the beam's default ``patch`` (the same strip), ``line``
+    (the knife edge on the pressed edge) beside the beam's ``point``. The six lowest pairs
+    within 0.6 % and MAC > 0.99, the first four within 0.15 % (measured: face −0.13,
+    −0.03, −0.05, −0.09, −0.20, −0.43 %, rung 3 within 0.03 %; before, the solid's knife
+    edge beside the beam's strip, +2.90 … −0.07 %; line −0.09 … −0.42 %), and nothing said
+    unlike (docs/bore.md, "The solid's liner on the lifted face's strip"; with the solid
+    over the flush face, as before "The liner follows the statics' contact state", −72 …
+    −13 %, the first at MAC 0.75). 3-9 s wall each at load 3-9, 0.54 GB."""
     from ringsuite.analysis.beam_vs_solid import compare_in_bore
 
     ring = Ring.from_section(library_section("internal_bevel"), 45.1e-3, 12e-3,
                              radius_is="outer").with_free_shape("uniform", 0.3e-3, D)
     cmp = compare_in_bore(ring, Bore(D, contact_stiffness=liner_stiffness(D)), 6,
-                          spec=mesh_level(2))
+                          spec=mesh_level(2), contact=contact)
+    assert cmp.liner_load == ("patch" if contact == "face" else "point")
+    assert cmp.not_like_for_like == ()
     rows = list(cmp.pairs.rows())
     diff = np.array([r[5] for r in rows])
     mac = np.array([r[6] for r in rows])
@@ -611,6 +664,37 @@ def test_the_solids_own_unilateral_contact_rests_on_the_pressed_edges_strip(desi
         d_solid, d_beam = (qs - q_solid)[mid].mean(), (qb - q_beam)[mid].mean()
         assert np.sign(d_beam) == -np.sign(a)
         assert d_solid / d_beam - 1 == pytest.approx(0.0, abs=0.1), (d_solid, d_beam)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("groove", [0.0, 1e9])
+def test_the_beams_pressed_strip_meets_the_solids_own_contact(groove):
+    """The beam's in-bore modes on the designed bevel (45.1 mm outer, 12 mm gap, 89 mm bore,
+    cast-iron liner), a lifted flat face linearised on its pressed strip (``patch``, the
+    default), against the reference, the solid in its own unilateral contact (rung 2).
+    Measured (beam − solid): no groove −5.71, −2.30, −1.28, −1.08, −0.81, −1.06 %; the
+    1e9 N/m² groove −1.98, −2.06, −2.41, −1.88, −0.95 (in plane), −1.83 %, every MAC
+    ≥ 0.99. On the knife edge (before) −8.45, −3.50, −1.85, −1.56, −1.10, −1.40 % and, with
+    the groove, −6.92 … −3.61 % and the in-plane pair +17.4 % at MAC 0.52 (its radial
+    support k, not the strip's k c/h_f): fails. What is left on the first mode is the
+    state: the reference's is linear (the back's twist −19.8′, its strip the wider), the
+    beam's second order (−29.1′; docs/bore.md, "The lifted face's strip, linearised").
+    3.8-4.8 s CPU: slow."""
+    from ringsuite.analysis.beam_vs_solid import compare_in_bore
+
+    ring = Ring.from_section(library_section("internal_bevel"), 45.1e-3, 12e-3,
+                             radius_is="outer").with_free_shape("uniform", 0.3e-3, D)
+    cmp = compare_in_bore(ring, Bore(D, contact_stiffness=liner_stiffness(D)), 6,
+                          spec=mesh_level(2), groove_stiffness=groove, contact="unilateral")
+    rows = list(cmp.pairs.rows())
+    diff = np.array([r[5] for r in rows])
+    mac = np.array([r[6] for r in rows])
+    assert np.all(mac > 0.98), mac
+    if groove:
+        assert np.all(np.abs(diff) < 3e-2), diff               # measured ≤ 2.41 %
+    else:
+        assert abs(diff[0]) < 6.5e-2, diff                     # measured 5.71 %
+        assert np.all(np.abs(diff[1:]) < 2.5e-2), diff         # 2.30 %
 
 
 def _own_contact(inst, bore):

@@ -31,8 +31,9 @@ from ringsuite.study.runner import run_study
 from ringsuite.study.store import StoredCase, StudyHeader, open_study, write_store
 from tests.paths import STUDIES
 
-#: A unit in metres (or m², m⁴, m$^4$, m^4) in a label: "[m]", "(m)", "m⁴", "m$^4$", "m^2".
-METRES = re.compile(r"\[m\]|\(m\)|\bm[²³⁴⁵⁶]|\bm\$?\^")
+#: A unit in metres (or m², m⁴, m$^4$, m^4) in a label: "[m]", "(m)", "m⁴", "m$^4$", "m^2";
+#: not a density's kg/m³.
+METRES = re.compile(r"\[m\]|\(m\)|(?<!/)\bm[²³⁴⁵⁶]|\bm\$?\^")
 #: A tick label in scientific notation ("6×10¹", mathtext "6\times10^{1}", "1e+02").
 SCIENTIFIC = re.compile(r"×|\\times|\^|e[+-]\d")
 
@@ -166,6 +167,7 @@ def test_design_chart_is_small_multiples_with_plain_ticks_in_mm():
     fig = next(iter(figs.values()))
     FigureCanvasAgg(fig)
     fig.canvas.draw()
+    assert fig._suptitle.get_text().startswith("Design chart, ")    # read on its own
     panels = [ax for ax in fig.axes if ax.get_lines()]
     assert len(panels) > 1
     assert_no_metres(fig)
@@ -215,6 +217,11 @@ def test_euler_chart_is_in_mm_and_hz_with_plain_ticks(tmp_path):
     assert_legend_where_several_lines(fig)
     ax = fig.axes[0]
     assert "mm" in ax.get_xlabel() and "Hz" in ax.get_ylabel()
+    assert ax.get_title() == "Euler–Bernoulli beam: bending frequencies against length"
+    box = ax.get_legend().get_window_extent()          # placed between the lines, not 'best'
+    (stars,) = [ln for ln in ax.get_lines() if ln.get_marker() == "*"]
+    assert ax.get_legend()._loc != 0
+    assert not any(box.contains(*ax.transData.transform(p)) for p in stars.get_xydata())
     ticks = [t.get_text() for t in ax.get_xticklabels() + ax.get_yticklabels()]
     assert "250" in ticks and not [t for t in ticks if SCIENTIFIC.search(t)], ticks
 
@@ -253,6 +260,8 @@ def test_report_of_a_cli_sweep_folder_is_narrow_tables_in_mm_and_hz(sweep_folder
     assert any("mm⁴" in c for c in cells)
     bad = [c for c in cells if re.search(r"\((m|m\^\d|Pa)\)", c)]
     assert not bad, bad
+    assert "| end-of-sweep response (not a mode) |" in body      # its kind, not end_of_sweep
+    assert "end_of_sweep" not in body
 
 
 def test_sweep_figures_of_a_cli_store_are_in_one_unit(sweep_folder):
@@ -309,3 +318,233 @@ def test_a_store_of_two_kinds_is_laid_out_kind_by_kind(tmp_path):
     assert "| case | R (mm) |" in md and "| beam_modes-1 | 54.5 |" in md
     assert "| solid_modes-0 | 24.6, 42.3 (2) |" in md
     assert max(len(h) for h in _tables(md)) <= 12
+
+
+# ------------------------------------------------------------------ dense records
+
+
+def _covered(intervals, lo, hi, tol) -> list[tuple[float, float]]:
+    """The parts of [lo, hi] wider than ``tol`` that no interval covers."""
+    gaps, reach = [], lo
+    for a, b in sorted(intervals):
+        if a > reach + tol:
+            gaps.append((reach, a))
+        reach = max(reach, b)
+    if hi > reach + tol:
+        gaps.append((reach, hi))
+    return gaps
+
+
+def _band_and_line(ax):
+    """The band's areas as (x0, x1, y0, y1) and the line's drawn segments as x pairs."""
+    (band,) = ax.collections
+    areas = [(p.vertices[:, 0].min(), p.vertices[:, 0].max(), p.vertices[:, 1].min(),
+              p.vertices[:, 1].max()) for p in band.get_paths()]
+    xy = ax.get_lines()[0].get_xydata()
+    ok = np.isfinite(xy[:, 1])
+    segments = [(xy[i, 0], xy[i + 1, 0]) for i in np.flatnonzero(ok[:-1] & ok[1:])]
+    return areas, segments, xy[ok]
+
+
+def test_a_dense_record_is_drawn_without_a_break_between_band_and_line():
+    """A record that oscillates in some stretches (drawn as the band of its extremes) and
+    drifts slowly in the others (a line), among them one bin alone between slow
+    stretches: the band and the line together cover the whole record, each end of the
+    line that is not the record's lies on a band within its extremes, and the lone bin is
+    a band of its full width. With the band drawn by ``step="post"`` over the dense flags
+    the last bin of every run (the lone bin whole) was not filled and the line stopped up
+    to a k-th sample short of it: white breaks that read as gaps in the signal."""
+    from matplotlib.figure import Figure
+
+    from ringsuite.report.figures import envelope, plot_envelope
+
+    t = np.arange(100_000) / 10_000.0                 # 10 s at 10 kHz, 250 bins of 40 ms
+    fast = (((t > 2.0) & (t < 4.0)) | ((t >= 6.0) & (t < 6.04))
+            | ((t > 8.0) & (t < 9.0)))
+    y = np.where(fast, np.sin(2 * np.pi * 200.0 * t), 0.0) + 0.1 * t
+    dense = envelope(t, y, 250)[3]
+    assert dense[150] and not dense[149] and not dense[151]          # the lone bin
+    ax = Figure().subplots()
+    plot_envelope(ax, t, y)
+    areas, segments, ends = _band_and_line(ax)
+    step = t[1] - t[0]
+    gaps = _covered([a[:2] for a in areas] + segments, t[0], t[-1], 0.5 * step)
+    assert not gaps, f"parts of the record drawn by neither band nor line: {gaps}"
+    assert any(x0 <= 6.0 + step and x1 >= 6.04 - step for x0, x1, *_ in areas)
+    xy = ax.get_lines()[0].get_xydata()
+    for i in np.flatnonzero(np.diff(np.isfinite(xy[:, 1]).astype(int))):   # ends of NaN runs
+        x, v = xy[i] if np.isfinite(xy[i, 1]) else xy[i + 1]
+        assert any(x0 <= x <= x1 and y0 <= v <= y1 for x0, x1, y0, y1 in areas), (x, v)
+    assert ends[0, 0] == t[0] and ends[-1, 0] == t[-1]
+
+
+def test_a_period_near_the_bin_length_is_one_band_and_a_slow_stroke_stays_a_line():
+    """A 20 Hz sine in 40 ms bins (0.8 of a period each) crosses its bins' mid-range once
+    in 113 of them: drawn as lines between the others' bands they were white breaks; now
+    every bin but the record's two end bins is band. A 4 Hz sine (0.16 of a period a bin)
+    keeps its strokes as a line: only bins beside a turning point, t = (2k + 1)/16 s, are
+    band (the turn's ink)."""
+    from ringsuite.report.figures import envelope
+
+    t = np.arange(100_000) / 10_000.0
+    edges, *_, dense, _ = envelope(t, np.sin(2 * np.pi * 20.0 * t), 250)
+    assert np.flatnonzero(~dense).tolist() == [0, 249]
+    edges, *_, dense, _ = envelope(t, np.sin(2 * np.pi * 4.0 * t), 250)
+    turns = (2 * np.arange(80) + 1) / 16.0
+    mid = 0.5 * (edges[:-1] + edges[1:])[dense]
+    assert dense.any() and np.abs(mid[:, None] - turns).min(axis=1).max() <= 0.06
+
+
+def test_an_in_bore_store_without_its_renderer_is_read_in_bar_mpa_um_and_round_off_is_0(
+        tmp_path):
+    """A user's study of ``in_bore_modes`` cases (no ``renderer``): the installed state in
+    a table of its own, the gas in bar, p0 in MPa, the light gap in µm (the GPa of the
+    moduli made 2 bar 0.0002 and p0 5.9e-05); a value said once has the tables' digits
+    (R_centroid was 43.471920664614224); round-off of the largest of its unit (Iyz beside
+    Izz) and of a column (an out-of-plane mode's in-plane share) is 0, not 3.5e-17."""
+    cases = []
+    for i, (gas, gap) in enumerate(((0.0, 61.864e-6), (2e5, 14.796e-6))):
+        res = CaseResult(
+            attrs={"R_centroid": (0.043471920664614224, "m"), "gas_pressure": (gas, "Pa"),
+                   "p0": (58770.0, "Pa"), "largest_gap": (gap, "m"),
+                   "Izz": (3.07e-12, "m^4"), "Iyz": (-8.4e-30 * (1 + i), "m^4"),
+                   "liner_stiffness": (8.42e9, "N/m^2"), "contact_fraction": (0.35 + i / 4, "1")},
+            arrays={"frequencies": ([79.06, 240.7], "Hz")},
+            tables={"modes": Table.from_columns([("mode", [1, 2], ""),
+                                                 ("in_plane", [3.5e-17, 1.0], "1"),
+                                                 ("twist", [0.6335, 3.0e-17], "1")])})
+        cases.append(StoredCase(case_id=["cold", "gas"][i], kind="in_bore_modes",
+                                input_hash=f"h{i}", code_version="test", inputs={},
+                                input_units={}, result=res, elapsed_s=0.1))
+    write_store(tmp_path / "inb.h5", StudyHeader(name="inb", kinds=("in_bore_modes",)), cases)
+    md = generic_renderer(open_study(tmp_path / "inb.h5")).markdown
+    assert "R_centroid (mm) 43.472," in md and "p0 (MPa) 0.05877" in md
+    assert "liner_stiffness (N/m²) 8.42e+09" in md
+    assert "In the bore:" in md
+    assert "| case | gas_pressure (bar) | largest_gap (µm) | contact_fraction |" in md
+    assert "| gas | 2 | 14.796 | 0.6 |" in md
+    assert "Izz (mm⁴) 3.07, Iyz (mm⁴) 0," in md     # -8.4e-18 and -1.7e-17 mm⁴: both 0
+    assert "| 1 | 0 | 0.6335 |" in md and "| 2 | 1 | 0 |" in md
+    assert not re.search(r"\d[eE]-\d", md) and "GPa" not in md
+
+
+# ------------------------------------------------------------------ titles and ticks
+
+
+def _section_convergence_store(path):
+    """Two sections' J series, each against its own fine reference (floors 3e-8, 3e-7)."""
+    from tests.report.test_digits import _case, _write
+
+    cases = []
+    for sec, grade, rtol in (("paper_rectangle", True, 1e-8), ("internal_step", False, 1e-7)):
+        nodes = np.array([60.0, 240.0, 960.0, 3840.0])
+        res = CaseResult(attrs={"nodes_for_0.1pct": (900.0, "1"), "order_in_h": (2.0, "1"),
+                                "nodes_for_1e-6": (9000.0, "1"), "rate_in_nodes": (1.0, "1"),
+                                "J_reference": (1.04e-12, "m^4")},
+                         arrays={"nodes": (nodes, "1"),
+                                 "errors": (2e-2 * (nodes / 60.0) ** -1.5, "1")})
+        cases.append(_case(f"{sec}-{grade}", "section_convergence",
+                           {"section": sec, "grade": grade, "reference": "fine",
+                            "reference_rtol": rtol}, res))
+    return _write(path, "convergence", ("section_convergence",), cases, "convergence")
+
+
+def test_report_figures_say_what_they_draw_and_count_in_plain_numbers(tmp_path):
+    """A figure read on its own (a PNG of results/) says what it draws: the conformability
+    chart, the Campbell diagram, the beam and section convergence figures had only axis
+    labels or a panel's end condition. The beam figure's DOF axis read 4×10¹, 6×10¹ over
+    less than a decade; the section figure's two floors were both 'fine reference's
+    floor' (which series'?) in a legend placed by 'best' over the data."""
+    from tests.report.test_digits import conformability_store, in_bore_store, sections_store
+    from tests.report.test_figure_determinism import convergence_store
+
+    figs = {}
+    for i, build in enumerate((conformability_store, in_bore_store, convergence_store,
+                               _section_convergence_store, sections_store)):
+        (tmp_path / str(i)).mkdir()
+        for r in render_study(build(tmp_path / str(i))):
+            figs.update(r.figures)
+    assert set(figs) == {"chart", "campbell", "beam", "section", "outlines"}
+    for stem, fig in figs.items():
+        titles = [t for t in labels(fig) if t not in
+                  {ax.get_xlabel() for ax in fig.axes} | {ax.get_ylabel() for ax in fig.axes}]
+        assert any(len(t) > 25 for t in titles), (stem, titles)
+        assert_no_metres(fig)
+    FigureCanvasAgg(figs["beam"])
+    figs["beam"].canvas.draw()                                    # the tick labels' text
+    for ax in figs["beam"].axes:
+        ticks = [t.get_text() for t in ax.get_xticklabels() if t.get_text()]
+        assert ticks and not [t for t in ticks if SCIENTIFIC.search(t)], ticks
+    (ax,) = figs["section"].axes
+    entries = legend_texts(ax)
+    assert any(e.startswith("paper_rectangle, graded: fine reference's") and "3e-08" in e
+               for e in entries)
+    assert any(e.startswith("internal_step, uniform: fine reference's") and "3e-07" in e
+               for e in entries)
+    assert ax.get_legend()._loc != 0                         # not 'best': a fixed place
+
+
+def test_analyse_figures_mark_only_what_they_draw_and_claim_no_mode_unasked():
+    """``analyse --plot``: H1's peak beyond the band was a marker floating beside the
+    curve (115.6 Hz on a 1-100 Hz curve) and unexplained; the record's response
+    frequencies, which nothing classified, were 'response frequency (mode)'; with no mode
+    identified the fit figure listed 'fitted modes' lines it could not draw (zeros on a
+    log axis)."""
+    from ringsuite.cli.plot_modal import plot_fit
+    from ringsuite.report.plot_time import plot_frf
+
+    f = np.linspace(0.5, 120.0, 240)
+    frf = SimpleNamespace(frequencies_hz=f, h1=1.0 / np.abs(f - 50.0 + 0.5j),
+                          coherence=np.ones_like(f))
+    peaks = {"axial": [SimpleNamespace(frequency_hz=50.0, magnitude=2.0),
+                       SimpleNamespace(frequency_hz=115.6, magnitude=0.02)]}
+    ax = plot_frf({"axial": frf}, band=(1.0, 100.0), peaks=peaks).axes[0]
+    marks = [ln for ln in ax.get_lines() if ln.get_marker() == "v"]
+    assert [m.get_xdata()[0] for m in marks] == [50.0]
+    assert legend_texts(ax) == ["|H1| axial", "H1 peak"]
+    assert "H1 = S_xy / S_xx" in ax.get_title()
+
+    t, fs = np.linspace(0.0, 10.0, 50), np.geomspace(1.0, 100.0, 40)
+    sc = SimpleNamespace(t=t, frequencies_hz=fs, magnitude=np.ones((fs.size, t.size)))
+    ax = plot_scalogram(sc, peaks=[SimpleNamespace(frequency_hz=27.8, direction="axial")],
+                        unit="m").axes[0]
+    assert legend_texts(ax) == ["response frequency (not classified)"]
+
+    ident = SimpleNamespace(data={"axial": frf.h1}, model={"axial": 0 * f},
+                            fit={"axial": 0 * f}, modes=[], method="lscf-h1",
+                            frequencies_hz=f)
+    ax = plot_fit(ident).axes[0]
+    assert legend_texts(ax) == ["measured"]
+    assert len(ax.get_lines()) == 1 and ax.get_title().startswith("no mode identified")
+
+
+def test_a_response_label_at_the_top_of_a_scalogram_stays_inside_it():
+    """The end-of-sweep response at 98.8 Hz on a 1–100 Hz scalogram: its label was written
+    above the line, over the axes' top edge; in the top 6 % of the axis it hangs below."""
+    t, fs = np.linspace(0.0, 10.0, 50), np.geomspace(1.0, 100.0, 40)
+    sc = SimpleNamespace(t=t, frequencies_hz=fs, magnitude=np.ones((fs.size, t.size)))
+    peaks = [SimpleNamespace(frequency_hz=98.8, direction="axial", kind="end_of_sweep"),
+             SimpleNamespace(frequency_hz=27.8, direction="axial", kind="mode")]
+    fig = plot_scalogram(sc, peaks=peaks, unit="m")
+    FigureCanvasAgg(fig)
+    fig.canvas.draw()
+    ax = fig.axes[0]
+    box = ax.get_window_extent()
+    (top,) = [a for a in ax.texts if a.get_text().startswith("98.8 Hz")]
+    (low,) = [a for a in ax.texts if a.get_text().startswith("27.8 Hz")]
+    assert top.get_window_extent().y1 <= box.y1
+    assert top.get_va() == "top" and low.get_va() == "baseline"
+
+
+def test_an_animation_frame_says_its_enlargement_on_its_axis():
+    """A GIF frame of an out-of-plane mode draws w and R·φ ten times enlarged on an axis in
+    mm: 'w, R·φ [mm]' read 4.45 mm for a largest displacement of 0.445 mm."""
+    from matplotlib.figure import Figure
+
+    from ringsuite.report.plot_modes import draw_mode
+
+    s, shapes, _, kinds, R, gap = _shapes()
+    ax = Figure().subplots()
+    draw_mode(ax, s, shapes[1], kinds[1], R, gap, 4.45, phase=1.0, gain=10)
+    assert ax.get_ylabel() == "w, R·φ × 10 [mm]"
+    assert np.abs(ax.get_lines()[1].get_ydata()).max() == pytest.approx(4.45)
