@@ -240,7 +240,8 @@ def test_the_front_door_checks_the_memory_budget_as_the_cli(designed):
 #: ``ring`` is the rectangle's circle ring, ``fs`` the uniform design's free-shape ring.
 BAD = [
     # units of another dimension, negative, NaN, wrong types, for a length
-    (lambda ring, fs: rs.Bore("3Hz"), r"bore diameter: unknown length units 'Hz'"),
+    (lambda ring, fs: rs.Bore("3Hz"),
+     r"bore diameter: 'Hz' in '3Hz' is a frequency unit; the value is a length"),
     (lambda ring, fs: rs.Bore("-1mm"), r"bore diameter must be positive .* '-1mm'"),
     (lambda ring, fs: rs.Bore(float("nan")), r"bore diameter must be positive .* nan"),
     (lambda ring, fs: rs.Bore([89]), r"bore diameter must be a number .* \[89\]"),
@@ -259,7 +260,7 @@ BAD = [
     (lambda ring, fs: rs.install(fs, rs.Bore("89mm", "2:2000:0")),
      r"distortion 2:2000:0 is larger than the closed gap allows"),
     (lambda ring, fs: rs.design_free_shape(PAPER, "89mm", "0.3mm", ft="3Hz"),
-     r"ft: unknown force units 'Hz'"),
+     r"ft: 'Hz' in '3Hz' is a frequency unit; the value is a force"),
     (lambda ring, fs: rs.design_free_shape(PAPER, "89mm", "-0.3mm", ft="8N"),
      r"closed_gap must be >= 0 .* '-0\.3mm'"),
     (lambda ring, fs: rs.design_free_shape(PAPER, "89mm", "0.3mm"),
@@ -290,7 +291,8 @@ BAD = [
      r"orders must be integers in 2\.\.12, got \[2\.5\]"),
     (lambda ring, fs: rs.conformability(fs, "89mm", orders=(1,)), r"order 1 is not in 2\.\.12"),
     (lambda ring, fs: rs.conformability(fs, "89mm", orders=()), r"no orders given"),
-    (lambda ring, fs: rs.beam_modes(ring, cutoff_hz="3mm"), r"cutoff_hz: unknown frequency"),
+    (lambda ring, fs: rs.beam_modes(ring, cutoff_hz="3mm"),
+     r"cutoff_hz: 'mm' in '3mm' is a length unit; the value is a frequency"),
     (lambda ring, fs: rs.beam_modes(ring, "free"), r"unknown boundary condition 'free'"),
     # an allocation nobody estimated
     (lambda ring, fs: rs.beam_modes(ring, n=10**7), r"beam model of 10000000 nodes .* memory "
@@ -319,15 +321,18 @@ BAD = [
                                truncation_window="-1s"),
      r"truncation_window must be positive and finite, got '-1s'"),
     (lambda ring, fs: rs.sweep(rs.beam_modes(ring, "clamped-free", cutoff_hz=200.0),
-                               rate="8kHz", duration="3Hz"), r"duration: unknown time units"),
-    (lambda ring, fs: rs.material("grey_cast_iron", E="100mm"), r"E: unknown pressure units"),
+                               rate="8kHz", duration="3Hz"),
+     r"duration: 'Hz' in '3Hz' is a frequency unit; the value is a time"),
+    (lambda ring, fs: rs.material("grey_cast_iron", E="100mm"),
+     r"E: 'mm' in '100mm' is a length unit; the value is a pressure"),
     (lambda ring, fs: rs.Ring.from_section(RECT, "44.5mm", "10mm", material=3),
      r"a ring's material is a Material or a library name .* got 3"),
     (lambda ring, fs: rs.load_section(3), r"a drawing file or a shipped name .* got int"),
     (lambda ring, fs: rs.write_report(3), r"write_report: results_dir must be a folder path"),
     (lambda ring, fs: rs.write_report("results", dpi_=90), r"did you mean 'dpi'"),
     (lambda ring, fs: rs.read_free_shape("nope.txt", PAPER), r"contour nope\.txt: no such file"),
-    (lambda ring, fs: rs.read_bore_profile("nope.csv", "89Hz"), r"diameter: unknown length"),
+    (lambda ring, fs: rs.read_bore_profile("nope.csv", "89Hz"),
+     r"diameter: 'Hz' in '89Hz' is a frequency unit; the value is a length"),
     # records: empty, not a dict, NaN, options that would be ignored
     (lambda ring, fs: rs.analyse_record({"axial": np.array([])}, 1000.0),
      r"the response 'axial' must be a 1-D record of 8 samples or more, got shape \(0,\)"),
