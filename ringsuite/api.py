@@ -17,7 +17,9 @@ below load on first use (``ringsuite.__getattr__``).
   material by name), :class:`BeamSection`, :class:`Material`, :func:`material`;
 * modes, beam and solid in one shape of call and result: :func:`beam_modes`,
   :func:`solid_modes` (both ``(ring, bc, n_modes=8, ...)`` to a
-  :class:`~ringsuite.modal.result.ModalResult`), :func:`compare_beam_solid`;
+  :class:`~ringsuite.modal.result.ModalResult`), :func:`compare_beam_solid`; the solid
+  refined to a tolerance with an error estimate per frequency, :func:`converged_modes`
+  (``ringsuite fea --tol``) to a :class:`ConvergedModes`;
 * the sweep: :func:`sweep` (from a clamped-free beam ``ModalResult`` alone: the one
   pipeline, its response frequencies classified), :func:`paper_sweep`;
 * records: :func:`read_record`, :func:`analyse_record` (wavelet, H1, f and ζ);
@@ -87,6 +89,7 @@ from ringsuite.section import (
     section_properties,
 )
 from ringsuite.solid.modes import solid_modes
+from ringsuite.solid.refine import ConvergedModes, converged_modes
 from ringsuite.study.runner import run_study
 from ringsuite.study.store import open_study
 from ringsuite.units import as_si
@@ -345,6 +348,7 @@ def in_bore_modes(ring: Ring, bore: Bore | float | str, n_modes: int = DEFAULT_M
         ``bc = "in-bore"``; the rigid-body mode split off is the rotation about the bore's
         axis.
     """
+    from ringsuite.bore.modes import holds_mean_plane
     from ringsuite.bore.modes import in_bore_modes as modes_in_bore
     from ringsuite.bore.reference import DEFAULT_ELEMENTS
 
@@ -354,7 +358,7 @@ def in_bore_modes(ring: Ring, bore: Bore | float | str, n_modes: int = DEFAULT_M
     groove = _nonnegative("groove_stiffness", groove_stiffness, "pressure")
     prestress, liner = _flag("prestress", prestress), _choice("liner", liner)
     elements = DEFAULT_ELEMENTS if n is None else _count("n", n)
-    dense = ring.free_shape is not None and prestress
+    dense = holds_mean_plane(prestress, groove)
     budget_or_default(memory).check(
         f"the installed beam of {elements} elements and its {n_modes} in-bore modes",
         estimates.in_bore_bytes(elements, n_modes, dense), "a smaller n or fewer n_modes")
@@ -539,6 +543,7 @@ __all__ = [
     "BoreProfile",
     "ConformabilityLimits",
     "ContourFit",
+    "ConvergedModes",
     "FreeShape",
     "FreeShapeDesign",
     "Installation",
@@ -559,6 +564,7 @@ __all__ = [
     "compare_beam_solid",
     "compare_in_bore",
     "conformability",
+    "converged_modes",
     "design_free_shape",
     "in_bore_modes",
     "install",
