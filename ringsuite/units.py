@@ -22,6 +22,42 @@ LENGTH_UNITS: dict[str, float] = {
 }
 
 
+#: Letters that look alike and mean the same unit: the Greek small mu (U+03BC, what a
+#: Greek keyboard and NFKC give) is the micro sign (U+00B5) of ``µm``, ``µs``; the
+#: superscripts ², ³ and ⁴ (``kg/m³``, ``N/mm²``, ``mm⁴``, as the tables print units) are
+#: 2, 3 and 4.
+_LOOKALIKES = str.maketrans({"\u03bc": "\u00b5", "\u00b2": "2", "\u00b3": "3", "\u2074": "4"})
+
+
+#: Units whose first letter's case is a prefix, milli or mega, as they are spelt: the
+#: tables are read in any case ("MM", "mpa"), but not "mHz" as MHz or "Mm" as mm.
+_PREFIX_CASE = {k.lower(): k for k in ("mm", "ms", "mbar", "MPa", "MHz")}
+
+
+def unit_key(units: str) -> str:
+    """``units`` as the unit tables spell it: stripped, lower case, the look-alike letters
+    read as the table's (:data:`_LOOKALIKES`: ``"μm"`` was refused as unknown beside a
+    ``known: ... µm`` that looks the same; ``kg/m³``).
+
+    Raises
+    ------
+    RingsuiteError
+        For a milli/mega prefix in the other case of a mixed-case unit (``"mHz"``,
+        ``"Mm"``, ``"mPa"``): read in any case it would be 10⁹ off. One case throughout
+        (``"MM"``, ``"mpa"``) is read as the table spells it.
+    """
+    text = str(units).strip()
+    key = text.lower().translate(_LOOKALIKES)
+    spelt = _PREFIX_CASE.get(key)
+    if spelt and text not in (text.upper(), text.lower()) and text[0] != spelt[0]:
+        meant = "milli" if text[0] == "m" else "mega"
+        raise RingsuiteError(f"units {text!r}: {text[0]} is {meant}; write {spelt} ("
+                             f"{'mega' if meant == 'milli' else 'milli'}) if that is meant "
+                             f"(mixed case is read as spelt: "
+                             f"{', '.join(_PREFIX_CASE.values())})")
+    return key
+
+
 def length_scale(units: str) -> float:
     """Return the factor that converts a length in ``units`` to metres.
 
@@ -35,14 +71,14 @@ def length_scale(units: str) -> float:
     RingsuiteError
         For an unknown unit name.
     """
-    key = str(units).strip().lower() if units is not None else ""
+    key = unit_key(units) if units is not None else ""
     if key not in LENGTH_UNITS:
         known = ", ".join(sorted(set(LENGTH_UNITS)))
         raise RingsuiteError(f"unknown length units {units!r}; known units: {known}")
     return LENGTH_UNITS[key]
 
 
-_LENGTH = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([a-zA-Zµ]*)\s*$")
+_LENGTH = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([a-zA-Zµμ]*)\s*$")
 
 
 def parse_length(text: str, default_units: str = "m") -> float:
@@ -70,6 +106,18 @@ QUANTITY_UNITS: dict[str, dict[str, float]] = {
     "force": {"n": 1.0, "kn": 1e3},
     "dimensionless": {"": 1.0},
 }
+
+#: The unit tables' keys as they are written (the tables are read in any case; the
+#: message of an unknown unit lists these, not "mpa" for MPa).
+_SPELT = {"pa": "Pa", "kpa": "kPa", "mpa": "MPa", "gpa": "GPa", "n/m2": "N/m2",
+          "n/m^2": "N/m^2", "n/mm2": "N/mm2", "n/mm^2": "N/mm^2", "hz": "Hz", "khz": "kHz",
+          "mhz": "MHz", "n": "N", "kn": "kN"}
+
+
+def spelt(key: str) -> str:
+    """A unit table's key as it is written (``"mpa"`` → ``"MPa"``; others as they are)."""
+    return _SPELT.get(key, key)
+
 
 _QUANTITY = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*([^\s\d+-][^\s]*)?\s*$")
 
@@ -106,10 +154,16 @@ def parse_quantity(text: str | float, dimension: str) -> float:
             raise RingsuiteError(f"cannot read {text!r} as a {dimension}: a decimal comma? "
                                  f"write a decimal point, e.g. {_EXAMPLE[dimension]}")
         table = QUANTITY_UNITS[dimension]
-        if units and units.lower() not in table:
-            known = ", ".join(k for k in table if k) or "none (a bare number)"
+        if units and unit_key(units) not in table:
+            known = ", ".join(spelt(k) for k in table if k) or "none (a bare number)"
+            other = next((d for d, t in QUANTITY_UNITS.items() if unit_key(units) in t), None)
+            if other is not None:       # a unit of another dimension: say whose it is
+                want = ("a bare number (no units)" if dimension == "dimensionless" else
+                        f"a {dimension} (known units: {known})")
+                raise RingsuiteError(f"{units!r} in {text!r} is a {other} unit; the value "
+                                     f"is {want}")
             raise RingsuiteError(f"unknown {dimension} units {units!r} in {text!r}; known: {known}")
-        value = float(m.group(1)) * (table[units.lower()] if units else 1.0)
+        value = float(m.group(1)) * (table[unit_key(units)] if units else 1.0)
     if not math.isfinite(value):
         raise RingsuiteError(f"{dimension} {text!r} is not finite")
     return value

@@ -42,6 +42,11 @@ LOAD_FLOOR = 2e-3
 TIP_REACH = 2.0
 
 
+#: The search for a limit ends at this many times Dunaevsky's A_n (the amplitude inf:
+#: no light found up to there, which is not "no limit").
+SEARCH_LIMIT = 8.0
+
+
 @dataclass(frozen=True)
 class Conformability:
     """The largest distortion of one order and phase a ring follows.
@@ -63,6 +68,10 @@ class Conformability:
         Largest light gap [m] at the tips at ``amplitude``.
     solves : int
         Unilateral solves the bisection took.
+    searched_to : float
+        The largest amplitude solved without light [m]: with ``amplitude`` inf, the limit
+        is at least this (the search ends past :data:`SEARCH_LIMIT` A_n); else
+        ``amplitude``.
     """
 
     order: int
@@ -72,6 +81,7 @@ class Conformability:
     tip_arc: float
     tip_gap: float
     solves: int
+    searched_to: float = math.nan
 
 
 def preload(inst: Installation, bore: Bore) -> float:
@@ -161,7 +171,8 @@ def conformability_limit(inst: Installation, bore: Bore, order: int, phase: floa
     default :func:`preload`), each nudged up by ``rtol``/2, inside a bracket of the largest
     amplitude without light and the least with; ends when the bracket is narrower than
     ``rtol``. 0 when ``bore`` shows light away from the tips already; inf when no light is
-    found up to 8 A_n.
+    found before the search passes :data:`SEARCH_LIMIT` A_n (the limit is then at least
+    :attr:`Conformability.searched_to`).
     """
     if not 2 <= order <= 12:
         raise RingsuiteError(f"conformability order {order} is not in 2..12 (0 and 1 are a "
@@ -194,11 +205,11 @@ def conformability_limit(inst: Installation, bore: Bore, order: int, phase: floa
         guess *= 1.0 + 0.5 * rtol
         if not lo < guess < hi:
             guess = 0.5 * (lo + hi) if math.isfinite(hi) else 2.0 * max(lo, A)
-        if guess > 8.0 * A:
-            return Conformability(order, phase, math.inf, A, *below[-1][2:], solves)
+        if guess > SEARCH_LIMIT * A:
+            return Conformability(order, phase, math.inf, A, *below[-1][2:], solves, lo)
         a = guess
     best = max(below)
-    return Conformability(order, phase, best[0], A, best[2], best[3], solves)
+    return Conformability(order, phase, best[0], A, best[2], best[3], solves, best[0])
 
 
 #: Where a distortion's crest sits, as a phase of order n: at the gap's centre (crest) and
@@ -229,18 +240,24 @@ class ConformabilityLimits:
         return tuple(c.order for c, _ in self.limits)
 
     def to_dict(self) -> dict:
-        """``{"n": {"crest", "trough", "dunaevsky"}}`` [m] (None: no limit found), the
-        ``conformability_m`` of ``ringsuite bore --json``."""
+        """``{"n": {"crest", "trough", "dunaevsky", "at_least"}}`` [m], the
+        ``conformability_m`` of ``ringsuite bore --json``: None where the search found no
+        limit, and then ``at_least[crest or trough]``, the largest amplitude solved without
+        light (a lower bound, not "no limit")."""
         return {str(c.order): {"crest": _finite(c.amplitude), "trough": _finite(t.amplitude),
-                               "dunaevsky": c.dunaevsky} for c, t in self.limits}
+                               "dunaevsky": c.dunaevsky,
+                               "at_least": {k: x.searched_to for k, x in
+                                            (("crest", c), ("trough", t))
+                                            if math.isinf(x.amplitude)}}
+                for c, t in self.limits}
 
     def summary(self) -> str:
         """One line per order, in µm: the limits to the digits the search's bracket
         (:data:`RTOL`) determines, Dunaevsky's closed form to four."""
         return "\n".join(
             f"conformability order {c.order} (no light away from the tips): crest at the gap "
-            f"{_um(c.amplitude, _SEARCH_DIGITS)}, trough {_um(t.amplitude, _SEARCH_DIGITS)} "
-            f"(Dunaevsky's closed ring {_um(c.dunaevsky)})" for c, t in self.limits)
+            f"{_limit(c)}, trough {_limit(t)} (Dunaevsky's closed ring {_um(c.dunaevsky)})"
+            for c, t in self.limits)
 
     def __repr__(self) -> str:
         rows = ", ".join(f"{c.order}: {_um(min(c.amplitude, t.amplitude), _SEARCH_DIGITS)}"
@@ -278,12 +295,23 @@ def _finite(a: float) -> float | None:
     return None if math.isinf(a) else a
 
 
+def _limit(c: Conformability) -> str:
+    """A limit to the digits its search determines; inf as the largest amplitude solved
+    without light (it printed "no limit", a claim the search does not make: its secant
+    step had passed :data:`SEARCH_LIMIT` A_n, after one solve at A_n)."""
+    if math.isinf(c.amplitude):
+        return (f">= {_um(c.searched_to, _SEARCH_DIGITS)} (solved without light up to "
+                f"there; the least line load extrapolates to a limit past {SEARCH_LIMIT:g} x "
+                "Dunaevsky's, not searched)")
+    return _um(c.amplitude, _SEARCH_DIGITS)
+
+
 #: Significant digits a limit searched to :data:`RTOL` determines.
 _SEARCH_DIGITS = math.ceil(-math.log10(RTOL))
 
 
 def _um(a: float, digits: int = 4) -> str:
-    return "no limit" if math.isinf(a) else f"{a * 1e6:.{digits}g} um"
+    return "none found" if math.isinf(a) else f"{a * 1e6:.{digits}g} um"
 
 
 __all__ = ["PLACES", "Conformability", "ConformabilityLimits", "conformability_chart",

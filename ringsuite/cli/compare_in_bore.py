@@ -100,8 +100,10 @@ def run_compare_in_bore(args: argparse.Namespace) -> int:
           f"{bore.gas_pressure / 1e5:.4g} bar, pre-stress {'on' if args.prestress else 'off'}, "
           f"beam's liner load {liner}; "
           f"solid {solid.n_dof} DOF; beam G = E/2(1+nu)")
+    from ringsuite.cli.compare import pairs_table  # (compare imports this module)
+
     for line in differs:
         print(f"not like for like: {line}")
-    print(pairs.to_markdown())
+    print(pairs_table(pairs))
     return 0
 

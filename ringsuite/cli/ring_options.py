@@ -158,9 +158,7 @@ def _circle_ring(args: argparse.Namespace) -> Ring:
         section, material = load_ring_properties(args.props)
         return Ring.from_section(section, radius, gap,
                                  material=material_from_options(args, base=material))
-    from ringsuite.section import load_section
-
-    return Ring.from_section(load_section(args.section, units=args.units), radius, gap,
+    return Ring.from_section(drawing(args), radius, gap,
                              radius_is=args.radius_is, material=material_from_options(args))
 
 
@@ -220,9 +218,12 @@ def free_shape_ring(args: argparse.Namespace) -> Ring:
     design = ("--radius", "--gap", "--closed-gap") + (
         ("--bore",) if getattr(args, "bore_is_design", True) else ())
     given = [o for o in design if getattr(args, o[2:].replace("-", "_"), None) is not None]
+    if getattr(args, "radius_is", None) not in (None, "centroid"):
+        given.append(f"--radius-is {args.radius_is}")   # says what a --radius measures
     if given:
         raise RingsuiteError(f"--free-shape {text} is a measured contour: it gives the ring "
-                             f"alone ({', '.join(given)} are for a circle or a design)")
+                             f"alone ({', '.join(given)} {'is' if len(given) == 1 else 'are'}"
+                             " for a circle or a design)")
     section = _section(args)
     fit = contour_free_shape(read_contour(text, units=args.contour_units),
                              DesignSection.from_section(section).outer, name=Path(text).name)
@@ -246,9 +247,18 @@ def _section(args: argparse.Namespace):
         from ringsuite.section import Section
 
         return Section.rectangle(*_rect(args))
+    return drawing(args)
+
+
+def drawing(args: argparse.Namespace, text: str | None = None, **options):
+    """The section drawing ``text`` (default ``--section``) in ``--units``, its file read
+    only when its size fits the run's memory budget (``--max-memory``): a 72 MB point list
+    peaked at 940 MB before the torsion meshes' own check refused it."""
+    from ringsuite.cli.budget import memory_budget
     from ringsuite.section import load_section
 
-    return load_section(args.section, units=args.units)
+    return load_section(args.section if text is None else text, units=args.units,
+                        memory=memory_budget(args, "a drawing of fewer points"), **options)
 
 
 def is_contour_file(text: str) -> bool:

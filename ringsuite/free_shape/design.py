@@ -109,6 +109,16 @@ def _arc(bore: float, closed_gap: float, section: DesignSection) -> _Arc:
     return _Arc(bore, R, ta, 2 * math.pi - ta)
 
 
+#: A share [-] below this is round-off (a closed gap of 0 printed "first harmonic removed
+#: 1.34e-14 %").
+SHARE_ROUND_OFF = 1e-8
+
+
+def _share(x: float) -> str:
+    """A share [-] in %, 0 below :data:`SHARE_ROUND_OFF`."""
+    return "0" if abs(x) <= SHARE_ROUND_OFF else f"{100 * x:.3g}"
+
+
 def _equilibrated(g: np.ndarray, arc: _Arc) -> tuple[np.ndarray, float]:
     """``g`` minus the first harmonic A cos θ + B sin θ that makes its resultant on the
     material arc zero (the ring is in equilibrium on the liner), and |(A, B)|."""
@@ -281,8 +291,7 @@ class FreeShapeDesign:
             ("curvature, back vs tips", f"{-100 * d.curvature_variation:.4g}", "%"),
             ("equivalent circle R_eq, gap", f"{fs.equivalent_radius * 1e3:.6g}, "
                                             f"{fs.equivalent_gap * 1e3:.5g}", "mm"),
-            ("first harmonic removed", f"{100 * d.equilibrium_correction:.3g}",
-             "% of the mean"),
+            ("first harmonic removed", _share(d.equilibrium_correction), "% of the mean"),
         ]
         width = max(len(r[0]) for r in rows)
         lines = [f"free shape of the ring in a {d.bore * 1e3:.5g} mm bore (E {d.E / 1e9:.4g} "

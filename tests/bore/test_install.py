@@ -91,6 +91,38 @@ def test_a_light_gap_is_only_what_the_solve_resolves():
     assert math.degrees(lit[0][0]) == pytest.approx(5.75, abs=0.01)     # 5.50 before
 
 
+def test_a_symmetric_section_s_twist_is_zero_not_round_off(circular):
+    """The paper's rectangle-like section (symmetric about its mid-plane, a face without a
+    crown) does not twist: its twist is 0 (before: "-2.35e-10..1.02e-09 arcmin" printed and
+    in --json), below the solve's resolution, a gap's round-off across the axial height;
+    the bevel's twist (measured -6.41..-1.07 arcmin) is far above it."""
+    _, inst = circular
+    r = inst.solve(Bore(D))
+    assert np.abs(r.twist).max() <= r.twist_resolution < 1e-8
+    assert "twist 0.000..0.000 arcmin" in r.summary() and "linear 0.000..0.000;" in r.summary()
+    d = r.to_dict()
+    assert d["twist_rad"] == {"min": 0.0, "max": 0.0, "mean": 0.0}
+    assert set(d["curves"]["twist_rad"]) == {0.0}
+    bevel = library_section("internal_bevel")
+    b = Installation(Ring.from_section(bevel, 45.1e-3, 12e-3, radius_is="outer",
+                                       material=MAT), D).solve(Bore(D))
+    assert np.abs(b.twist).max() > 1e6 * b.twist_resolution
+
+
+def test_a_designed_ring_s_tip_forces_and_twist_are_zero_not_round_off(designed):
+    """The ring designed for its pattern presses with no tip force and, symmetric, does not
+    twist: "tip forces 0, 0 N" and "twist 0.000..0.000 arcmin" (before: 1.2e-10, 2.8e-11 N and
+    -1.74e-09..2.33e-09 arcmin: its motion from the installed circle is itself round-off,
+    so the gap's floor alone let the twist's through); both below their resolutions, which
+    lie far below a real tip force (the circle's 4.9 N) and twist (a bevel's 1e-3 rad)."""
+    _, inst = designed
+    r = inst.solve(Bore(D))
+    assert max(abs(f) for f in r.tip_forces) <= r.force_resolution < 1e-4
+    assert np.abs(r.twist).max() <= r.twist_resolution <= 1e-8
+    assert "tip forces 0, 0 N" in r.summary() and "twist 0.000..0.000 arcmin" in r.summary()
+    assert r.to_dict()["tip_forces_N"] == [0.0, 0.0]
+
+
 def _thin_designed(scale: float, pattern: dict, intervals: int):
     """max |q/q_design − 1|, light, tip forces / Ft of a rectangle × ``scale`` designed by
     thin-ring statics and installed (classical beam)."""

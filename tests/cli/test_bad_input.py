@@ -13,6 +13,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -477,6 +478,110 @@ CASES = [
     # a ring of 261 mm in an 89 m bore: NaN line loads with exit 0 before
     ("bore-far-too-large", ["bore", *BORE_RING, "--radius", "45.1mm", "--bore", "89"], 2,
      ["bore 89000 mm is too large", "does not press"]),
+    # issue 20, the fifth batch (redteam5). Outputs into a folder no file can be made in,
+    # whoever runs: /proc and /sys take none even for root, whose permission bits pass
+    # everywhere (os.access said writable; the solve ran, then the write failed, exit 1)
+    *[(f"output-{name}", argv, 2, [argv[argv.index(opt) + 1], "not writable"])
+      for name, opt, argv in [
+          ("sweep-out-proc", "--out", ["sweep", *RING, "--out", "/proc/x.h5"]),
+          ("vtu-proc", "--vtu", ["fea", *RING, "--vtu", "/proc/m.vtu"]),
+          ("stl-sys", "--stl", ["fea", *RING, "--stl", "/sys/m.stl"]),
+          ("plot-proc", "--plot", ["modes", *RING, "--plot", "/proc/m"]),
+          ("animate-sys", "--animate", ["modes", *RING, "--animate", "/sys/a"]),
+          ("free-shape-plot-proc", "--plot", ["free-shape", *FS, "--contour", "circle.csv",
+                                               "--plot", "/proc/fs"]),
+          ("study-out-proc", "--out", ["study", str(STUDIES / "euler_check.toml"), "--out",
+                                       "/proc/res", "--quiet"]),
+          ("study-out-under-sys", "--out", ["study", str(STUDIES / "euler_check.toml"),
+                                            "--out", "/sys/res/a", "--quiet"]),
+      ]],
+    # a directory without an extension given as a file: named as one, before any reader
+    # looks at its extension ("unknown section file type ''", and '.' named as '')
+    ("dir-no-extension-section", ["section", "adir"], 2, ["adir: is a directory",
+                                                          "section file"]),
+    ("dir-dot-section", ["modes", "--section", ".", *RING[2:]], 2, [".: is a directory"]),
+    ("dir-no-extension-record", ["analyse", "adir", "--response", "y"], 2,
+     ["adir: is a directory", "record"]),
+    # a record whose size is checked before it is read: a 1.7 kB HDF5 file whose datasets
+    # claim 1e9 samples each (NumPy's 7.45 GiB allocation traceback), a CSV by its size
+    ("record-claims-1e9-samples", ["analyse", "claims.h5", "--response", "y", "--no-modes",
+                                   "--max-memory", "8GB"], 2,
+     ["reading claims.h5", "1,000,000,000 values", "would need about 32 GB",
+      "a shorter record"]),
+    ("record-csv-above-the-budget", ["analyse", "rec.csv", "--response", "y", "--no-modes",
+                                     "--max-memory", "100kB"], 2,
+     ["reading rec.csv", "bytes of text", "above the memory budget of 100 kB (--max-memory)"]),
+    # an option the command does not have is said before a required one is missing: fea's
+    # --rect given to modes, a typo of --section ("one of the arguments --section --props
+    # is required" before)
+    ("unknown-option-before-required", ["modes", "--rect", "3mm", "1mm", *RING[2:]], 2,
+     ["unrecognized arguments: --rect 3mm 1mm", "'ringsuite modes --help'"]),
+    ("typo-of-a-required-option", ["modes", "--sectoin", "paper_table3", *RING[2:]], 2,
+     ["unrecognized arguments: --sectoin paper_table3", "did you mean --section?"]),
+    # a measured contour gives the ring: --radius-is outer was silently unused (exit 0);
+    # a contour's shape error names its file ("contour: the running face ...")
+    ("contour-with-radius-is", ["bore", "--section", "paper_table3", "--free-shape",
+                                "circle.csv", "--bore", "89mm", "--radius-is", "outer"], 2,
+     ["--free-shape circle.csv is a measured contour", "--radius-is outer is for a circle"]),
+    ("contour-units-named", ["free-shape", *FS, "--contour", "circle.csv", "--contour-units",
+                             "um"], 2, ["contour circle.csv: the running face", "units"]),
+    # a contour file where a pressure pattern is read: named as a contour ("units 'mm':
+    # expected an angle unit" before), in a study when the file is read, not when it runs
+    ("pattern-is-a-contour", ["free-shape", *FS, "--closed-gap", "0.3mm", "--ft", "5N",
+                              "--pattern", "circle.csv"], 2,
+     ["circle.csv: a measured contour", "not a pattern table"]),
+    ("study-free-shape-contour", ["study", "fscont.toml", "--out", "res", "--quiet"], 2,
+     ["fscont.toml:7", "circle.csv: a measured contour"]),
+    # sweep --out onto an existing file that is not a ringsuite store (a measured record)
+    # wrote over it without a word; a store of its own is replaced as before
+    ("sweep-out-over-a-record", ["sweep", *RING, "--out", "text.h5"], 2,
+     ["--out text.h5", "not a ringsuite store", "give another name"]),
+    ("sweep-out-over-a-non-hdf5", ["sweep", *RING, "--out", "bad.h5"], 2,
+     ["--out bad.h5", "not an HDF5 file"]),
+    # a signal's units named as what a signal takes ("unknown length units 'V'; known
+    # units: cm, in, ..." before, though velocities, accelerations and g are read)
+    ("signal-units-volts", ["analyse", "rec.csv", "--response", "y", "--response-units", "V",
+                            "--no-modes"], 2,
+     ["--response-units V", "unknown signal units 'V'", "LENGTH/s^2", "or g"]),
+    # a drawing's file checked by its size before it is read (a 72 MB point list peaked at
+    # 940 MB before the torsion meshes' estimate refused it at --max-memory 200MB)
+    ("drawing-above-the-budget", ["section", "poly.csv", "--max-memory", "100kB"], 2,
+     ["reading poly.csv", "bytes", "above the memory budget of 100 kB (--max-memory)",
+      "fewer points"]),
+    # a new output folder named like a file: study --out res.h5 made a folder res.h5
+    ("study-out-named-like-a-file", ["study", str(STUDIES / "euler_check.toml"), "--out",
+                                     "res.h5", "--quiet"], 2,
+     ["--out res.h5", "names the folder the stores go into", "e.g. res"]),
+    # a cell that is not a number named by its row and column, as a NaN is
+    ("record-text-cell", ["analyse", "textcell.csv", "--response", "y", "--no-modes"], 2,
+     ["textcell.csv: data row 3, column 'y': 'n/a' is not a number"]),
+    # a cut-off that keeps the grid's spectrum (684 of 686 modes, up to 2 MHz): 97 s, exit 0
+    ("sweep-cutoff-above-the-grid", ["sweep", *RING, "--duration", "0.5", "--rate", "1kHz",
+                                     "--cutoff", "1e9Hz", "--out", "s.h5"], 2,
+     ["modal cut-off 1e+09 Hz (--cutoff", "keeps 684 of the beam model's 686 modes",
+      "give a cut-off below"]),
+    # more damping ratios than modes below the cut-off: the rest were dropped, exit 0
+    ("damping-more-ratios-than-modes", ["sweep", *RING, "--duration", "0.3", "--rate", "1kHz",
+                                        "--cutoff", "300", "--damping",
+                                        "modes=" + ",".join(["0.01"] * 10), "--out", "s.h5"],
+     2, ["10 modal ratios but the model has only 7 mode(s)", "the last 3 would not be used"]),
+    # a free shape for a bore its circle does not close into: the 44.5 mm ring was made
+    # 617.8 mm long for a 200 mm bore, its --radius and --gap silently replaced (exit 0);
+    # its own bore: (2π 44.5 − 12 + 0.3 closed) / π + 2 e (1.628) = 88.53 mm
+    ("free-shape-for-another-bore", ["modes", *RING, "--free-shape", "uniform", "--bore",
+                                     "200mm"], 2,
+     ["bore 200 mm", "617.79 mm long", "267.6 mm", "not one ring in two shapes",
+      "about 88.53 mm"]),
+    # a unit of another dimension named as such ("unknown length units 'Hz'" before)
+    ("gap-in-hertz", ["modes", *RING[:4], "--gap", "3Hz"], 2,
+     ["--gap 3Hz", "'Hz' in '3Hz' is a frequency unit; the value is a length"]),
+    ("duration-in-millimetres", ["sweep", *RING, "--duration", "10mm", "--out", "s.h5"], 2,
+     ["--duration 10mm", "is a length unit; the value is a time (known units: s, ms"]),
+    # a milli/mega prefix in the other case, mixed case: 'mHz' was read as MHz, 'Mm' as mm
+    ("millihertz-not-megahertz", ["sweep", *RING, "--rate", "10mHz", "--out", "s.h5"], 2,
+     ["--rate 10mHz", "m is milli", "write MHz"]),
+    ("megametre-not-millimetre", ["modes", *RING[:2], "--radius", "44.5Mm", "--gap", "12mm"],
+     2, ["--radius 44.5Mm", "M is mega"]),
 ]
 
 
@@ -485,7 +590,7 @@ def _inputs(d):
     (d / "bin.json").write_bytes(BINARY)
     (d / "bin.dxf").write_bytes(BINARY)
     (d / "bin.toml").write_bytes(BINARY)
-    for name in ("adir.csv", "adir.json", "adir.toml"):
+    for name in ("adir.csv", "adir.json", "adir.toml", "adir"):
         (d / name).mkdir()
     (d / "trunc.dxf").write_text("0\nSECTION\n2\nENTITIES\n0\nLWPOLYLINE\n10\n0.0\n")
     (d / "text.dxf").write_text("a text file named .dxf\n")
@@ -505,6 +610,9 @@ def _inputs(d):
         f"{a},45.5\n" for a in range(0, 360, 10)))
     (d / "prof_semi.csv").write_text("# units: mm\n" + "".join(
         f"{a};44.5\n" for a in range(0, 360, 10)))
+    ring = np.linspace(0, 2 * np.pi, 400, endpoint=False)       # 16 kB of points
+    np.savetxt(d / "poly.csv", np.column_stack([1.6 + 1.5 * np.cos(ring), 0.5 + 0.5 * np.sin(
+        ring)]), delimiter=",", header="units: mm", fmt="%.15f")
     (d / "tabs.csv").write_text("# units: mm\n0\t0\n3\t0\n3\t1\n0\t1\n")
     (d / "pat_semi.csv").write_text("# units: deg, N/m\n0;100\n180;100\n360;100\n")
     (d / "pat_zero.csv").write_text("# units: deg, N/m\n0,0\n180,0\n360,0\n")
@@ -523,6 +631,9 @@ def _inputs(d):
 
     with h5py.File(d / "text.h5", "w") as f:
         f["t"], f["y"] = t, np.array([b"a"] * t.size)
+    with h5py.File(d / "claims.h5", "w") as f:      # chunks never written: 1.7 kB
+        for name in ("t", "y"):
+            f.create_dataset(name, shape=(1_000_000_000,), dtype="f8", chunks=(1 << 20,))
     with h5py.File(d / "twod.h5", "w") as f:
         f["t"], f["y"] = t, np.column_stack([y, y])
     back = np.column_stack([t, y])
@@ -533,6 +644,7 @@ def _inputs(d):
     rows[6, 1] = np.nan
     np.savetxt(d / "nan.csv", rows, delimiter=",", header="t,y", comments="")
     (d / "header.csv").write_text("t,y\n")
+    (d / "textcell.csv").write_text("t,y\n0,1\n0.001,2\n0.002,n/a\n")
     (d / "ragged.csv").write_text("t,y\n0,1\n0.001,2\n0.002\n")
     (d / "drawing.json").write_text('{"units": "mm", "outer": [[0, 0], [3, 0], [3, 1], [0, 1]]}')
     (d / "colour.json").write_text('{"units": "mm", "outer": [[0, 0], [3, 0], [3, 1], [0, 1]], '
@@ -562,6 +674,9 @@ def _inputs(d):
     (d / "orders_empty.toml").write_text(cf + "orders = []\n")
     (d / "orders_twice.toml").write_text(cf + "orders = [2, 2]\n")
     (d / "cf_gap.toml").write_text(cf + "gap = 0.02\n")
+    (d / "fscont.toml").write_text('[study]\nname = "f"\nkind = "beam_modes"\n[[case]]\n'
+                                   'id = "a"\nsection = "paper_table3"\n'
+                                   'free_shape = "circle.csv"\n')
     (d / "cgap.toml").write_text('[study]\nname = "b"\nkind = "beam_modes"\n[[case]]\nid = "a"\n'
                                  'section = "paper_table3"\nclosed_gap = 1e-3\n')
     (d / "typo.toml").write_text('[study]\nname = "typo"\nkind = "beam_modes"\n\n[[case]]\n'
@@ -641,6 +756,9 @@ def test_analyse_reads_ringsuite_s_own_sweep_store(tmp_path, monkeypatch, capsys
     assert main(["sweep", *RING, "--duration", "0.5", "--rate", "1kHz", "--cutoff", "300",
                  "--out", "s.h5"]) == 0
     capsys.readouterr()
+    from ringsuite.cli.sweep import not_a_store
+
+    assert not_a_store(tmp_path / "s.h5") is None     # a store of its own may be replaced
     assert main(["analyse", "s.h5", "--excitation", "excitation", "--response", "axial=axial",
                  "--response", "radial=radial", "--no-modes", "--json"]) == 0
     import json
@@ -718,3 +836,73 @@ def test_a_bare_number_no_ring_has_is_used_as_si_and_said(capsys):
         "warning: --rho 7.85 has no units: read as 7.85 kg/m^3 (bare numbers are SI); if other "
         "units were meant, write them (e.g. 7.85g/cm3)"]
     np.testing.assert_allclose(f_light / f_steel, np.sqrt(1000.0), rtol=1e-7)  # the solver
+
+
+def test_the_write_check_really_writes_and_leaves_nothing(tmp_path):
+    """The folder check is a probe that creates and removes a file (right for root, whose
+    permission bits pass everywhere): /proc takes no file whoever asks; a writable folder
+    is left as it was."""
+    from ringsuite.cli.outputs import write_refusal
+
+    assert write_refusal(tmp_path) is None
+    assert list(tmp_path.iterdir()) == []
+    assert write_refusal(Path("/proc")) is not None
+
+
+def test_report_refuses_a_folder_it_cannot_write_before_drawing(tmp_path, monkeypatch, capsys):
+    """``report DIR`` writes REPORT.md and figures into DIR: a folder that takes no file (a
+    read-only mount, stood in for by the probe's answer) is refused before any figure."""
+    import ringsuite.cli.outputs as outputs
+    import ringsuite.report.writer as writer
+
+    (tmp_path / "s.h5").write_bytes(b"not looked at")
+    monkeypatch.setattr(outputs, "write_refusal", lambda folder: "Read-only file system")
+    monkeypatch.setattr(writer, "write_report", lambda d: pytest.fail("rendered"))
+    assert main(["report", str(tmp_path)]) == 2
+    errors = [ln for ln in capsys.readouterr().err.splitlines() if ln.startswith("error:")]
+    assert errors == [f"error: report {tmp_path}: folder {tmp_path} is not writable "
+                      "(Read-only file system); give a path in a folder you can write"]
+
+
+def test_analyse_on_a_store_without_records_says_what_it_holds(tmp_path, monkeypatch, capsys):
+    """A study store of another kind (euler_beam: frequencies, no time record) given to
+    ``analyse``: the one error line names the study, its kind and its arrays (before: "name
+    the dataset as cases/<case>/arrays/t", which none of its cases has)."""
+    from tests.synthetic_studies import EULER_STUDY
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "e.toml").write_text(EULER_STUDY.format(name="e", length=0.26))
+    assert main(["study", "e.toml", "--out", "res", "--quiet", "--jobs", "1"]) == 0
+    capsys.readouterr()
+    assert main(["analyse", "res/e.h5", "--response", "y", "--no-modes"]) == 2
+    errors = [ln for ln in capsys.readouterr().err.splitlines() if ln.startswith("error:")]
+    assert len(errors) == 1
+    for words in ("no dataset 't'", "study e (euler_beam)", "its arrays: beta_L, frequencies",
+                  "holds no time record"):
+        assert words in errors[0], (words, errors[0])
+    assert "cases/<case>/arrays/t" not in errors[0]
+
+
+def test_report_on_a_store_whose_array_claims_too_much(tmp_path, monkeypatch, capsys):
+    """A store whose array claims 1e12 values (chunks never written: a few kB on disk)
+    ended ``report`` in NumPy's allocation traceback; its size is checked before it is
+    read, and the store is skipped with that said."""
+    import h5py
+
+    from tests.synthetic_studies import EULER_STUDY
+
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "e.toml").write_text(EULER_STUDY.format(name="e", length=0.26))
+    assert main(["study", "e.toml", "--out", "res", "--quiet", "--jobs", "1"]) == 0
+    with h5py.File(tmp_path / "res" / "e.h5", "a") as f:
+        g = f["cases/a/arrays"]
+        attrs = dict(g["frequencies"].attrs)
+        del g["frequencies"]
+        d = g.create_dataset("frequencies", shape=(10**12,), dtype="f8", chunks=(1 << 20,))
+        d.attrs.update(attrs)
+    capsys.readouterr()
+    assert main(["report", "res"]) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    assert "its array /cases/a/arrays/frequencies of 1,000,000,000,000 values" in err
+    assert len([ln for ln in err.splitlines() if ln.startswith("error:")]) == 1
