@@ -53,6 +53,7 @@ from ringsuite.resources.memory import (  # noqa: F401 (the budget's parts, read
     _address_space_left,
     available_memory,
     format_bytes,
+    total_memory,
 )
 
 _BYTES = {"b": 1, "kb": 1e3, "mb": 1e6, "gb": 1e9, "tb": 1e12, "kib": 2**10, "mib": 2**20,
@@ -66,9 +67,12 @@ def parse_bytes(text: str) -> float:
     unit = (m.group(3) or "b").lower() if m else ""
     if not m or unit not in _BYTES:
         raise RingsuiteError(f"--max-memory: cannot read {text!r} as a size, e.g. 4GB, 512MB")
-    value = float(m.group(1)) * 10 ** int(m.group(2) or 0) * _BYTES[unit]
+    try:
+        value = float(m.group(1)) * 10.0 ** int(m.group(2) or 0) * _BYTES[unit]
+    except OverflowError:               # 1e400: a traceback before
+        value = math.inf
     if not (math.isfinite(value) and value > 0):
-        raise RingsuiteError(f"--max-memory must be a positive size, got {text!r}")
+        raise RingsuiteError(f"--max-memory must be a positive finite size, got {text!r}")
     return value
 
 
@@ -91,7 +95,12 @@ def memory_budget(args: argparse.Namespace, advice: str | None = None) -> Memory
     large steps against it (the 3D solid's matrices and factor)."""
     text = getattr(args, "max_memory", None)
     if text is not None:
-        return MemoryBudget(parse_bytes(text), "--max-memory", advice)
+        limit, machine = parse_bytes(text), total_memory()
+        if limit > machine:     # a step planned above it is killed, not run (1TB passed)
+            raise RingsuiteError(f"--max-memory {text} is above this machine's memory "
+                                 f"({machine / 1e9:.3g} GB with swap): a step planned above "
+                                 f"it cannot run here; give at most {machine / 1e9:.3g}GB")
+        return MemoryBudget(limit, "--max-memory", advice)
     return MemoryBudget(DEFAULT_FRACTION * available_memory(),
                         f"{DEFAULT_FRACTION:.0%} of the available memory; --max-memory "
                         "changes it", advice)

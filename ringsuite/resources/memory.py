@@ -39,6 +39,23 @@ def available_memory() -> float:
     return min(_machine_memory(), _address_space_left())
 
 
+def total_memory() -> float:
+    """The machine's memory [B]: ``MemTotal`` plus ``SwapTotal`` (Linux), else the physical
+    pages, else inf (unknown: nothing is refused on its account)."""
+    try:
+        with open("/proc/meminfo", encoding="ascii") as f:
+            sizes = {line.split(":")[0]: float(line.split()[1]) * 1024 for line in f
+                     if line.startswith(("MemTotal:", "SwapTotal:"))}
+        if "MemTotal" in sizes:
+            return sizes["MemTotal"] + sizes.get("SwapTotal", 0.0)
+    except (OSError, ValueError, IndexError):
+        pass
+    try:
+        return float(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
+    except (ValueError, OSError, AttributeError):
+        return math.inf
+
+
 def _machine_memory() -> float:
     try:
         with open("/proc/meminfo", encoding="ascii") as f:

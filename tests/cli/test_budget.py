@@ -196,7 +196,7 @@ def test_the_truncation_check_estimate_follows_the_measured_peaks(window, rate, 
 
 
 def test_a_budget_large_enough_runs(capsys):
-    assert main(["modes", *RING, "--modes", "2", "--max-memory", "100GB"]) == 0
+    assert main(["modes", *RING, "--modes", "2", "--max-memory", "2GB"]) == 0
     assert main(["modes", *RING, "--modes", "2", "--max-memory", "10MB"]) == 2
     assert "above the memory budget of 10 MB" in capsys.readouterr().err
 
@@ -297,7 +297,7 @@ def test_a_tolerance_no_mesh_can_meet_is_refused_before_any_solve(capsys, monkey
 
 def test_a_solve_past_the_address_space_limit_is_refused_not_aborted():
     """Under ``ulimit -v`` (RLIMIT_AS 2.2 GB) with a memory budget far above it
-    (``--max-memory 20GB``), the L's rung 3 (1.8 GB resident, 4.0 GB mapped when solved,
+    (``--max-memory 12GB``), the L's rung 3 (1.8 GB resident, 4.0 GB mapped when solved,
     docs/resources.md "Under an address-space limit") is refused at its plan, before the
     assembly, with one error line naming the limit: before, NumPy's allocation traceback
     (or an abort inside rslab, a native allocation failure)."""
@@ -311,7 +311,7 @@ def test_a_solve_past_the_address_space_limit_is_refused_not_aborted():
 
     env = {**os.environ, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
     argv = ["fea", "--section", "l_headland", "--radius", "44.5mm", "--gap", "12mm",
-            "--mesh", "fine", "--no-estimate", "--max-memory", "20GB", "--quiet"]
+            "--mesh", "fine", "--no-estimate", "--max-memory", "12GB", "--quiet"]
     proc = subprocess.run([sys.executable, "-m", "ringsuite", *argv], env=env, text=True,
                           capture_output=True, preexec_fn=limit, timeout=120)
     assert proc.returncode == 2, proc.stderr[-2000:]
@@ -320,3 +320,16 @@ def test_a_solve_past_the_address_space_limit_is_refused_not_aborted():
     for w in ("3D solid of 71,955 DOF", "of address space", "ulimit -v", "--mesh"):
         assert w in lines[0], (w, lines[0])
 
+
+
+@pytest.mark.parametrize("size, words", [
+    ("1e400", ["--max-memory must be a positive finite size", "1e400"]),   # a traceback
+    ("1TB", ["--max-memory 1TB is above this machine's memory", "give at most"]),
+])
+def test_a_budget_no_machine_here_has_is_refused(size, words, capsys):
+    """``--max-memory`` above the machine's memory and swap (1TB: a step planned at 26 GiB
+    was let through to a failed or OOM-killed allocation) or beyond the float range
+    (1e400: an OverflowError traceback) is one error naming it."""
+    assert main(["modes", *RING, "--modes", "2", "--max-memory", size]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and all(w in err[0] for w in words), err
