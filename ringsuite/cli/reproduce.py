@@ -10,7 +10,13 @@ from pathlib import Path
 
 from ringsuite.cli.interrupt import interruptible_stream
 from ringsuite.cli.outputs import output_folder
-from ringsuite.cli.study import add_run_options, interrupted_note, summary_dict, summary_line
+from ringsuite.cli.study import (
+    add_run_options,
+    check_jobs,
+    interrupted_note,
+    summary_dict,
+    summary_line,
+)
 from ringsuite.errors import RingsuiteError, read_text
 from ringsuite.report.writer import provenance_lines, write_report
 from ringsuite.study.executors import open_executor
@@ -60,6 +66,7 @@ def run(args) -> int:
     """Handler of ``ringsuite reproduce``."""
     files = paper_studies(args.paper)
     output_folder(args.out)   # checked before any computing
+    check_jobs(args)
     jobs = args.jobs or os.cpu_count() or 1
     summaries = []
     current = files[0]

@@ -81,9 +81,23 @@ def interrupted_note(out: str, study_file: str) -> str:
             "the same command again to compute only the rest")
 
 
+def check_jobs(args) -> None:
+    """``--jobs N`` workers, each a process of about ``BASE_BYTES`` (the interpreter,
+    NumPy, SciPy, the library), checked against the memory budget before any starts (a
+    dask LocalCluster of 1000 workers started with no estimate)."""
+    from ringsuite.cli import budget
+
+    if args.jobs is not None and args.jobs > 1:   # (no --max-memory here: the cases size
+        share = budget.DEFAULT_FRACTION             # their own steps in their workers)
+        budget.MemoryBudget(share * budget.available_memory(),
+                            f"{share:.0%} of the available memory", "fewer --jobs").check(
+            f"{args.jobs} worker processes", args.jobs * budget.BASE_BYTES)
+
+
 def run(args) -> int:
     """Handler of ``ringsuite study``."""
     output_folder(args.out)   # checked before any computing
+    check_jobs(args)
     fresh = not os.path.exists(args.out)
     try:
         with open_executor(args.executor, jobs=args.jobs, scheduler=args.scheduler) as ex:

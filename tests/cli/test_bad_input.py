@@ -264,6 +264,13 @@ CASES = [
                              "--checkpoint-seconds=-1"], 2, ["--checkpoint-seconds", ">= 0"]),
     ("jobs-0", ["study", str(STUDIES / "euler_check.toml"), "--out", "res", "--jobs", "0"], 2,
      ["--jobs", "positive"]),
+    # a worker process of ~200 MB each, counted before any starts (dask started 1000)
+    ("jobs-1e6", ["study", str(STUDIES / "euler_check.toml"), "--out", "res", "--jobs",
+                  "1000000", "--executor", "dask"], 2, ["1000000 worker processes",
+                                                        "fewer --jobs"]),
+    ("reproduce-jobs-1e6", ["reproduce", "--paper", str(STUDIES / "paper.toml"), "--out",
+                            "res", "--jobs", "1000000"], 2,
+     ["1000000 worker processes", "fewer --jobs"]),
     ("section-rtol-2", ["section", "paper_rectangle", "--rtol", "2"], 2, ["--rtol", "(0, 1)"]),
     ("section-nu", ["section", "paper_rectangle", "--nu", "0.7"], 2, ["--nu", "Poisson"]),
     # issue 20: messages that help
