@@ -28,6 +28,7 @@ from ringsuite.cli.options import (
 from ringsuite.cli.outputs import Outputs, output_file
 from ringsuite.cli.plots import Plots, add_plot_option
 from ringsuite.errors import RingsuiteError
+from ringsuite.study.store import not_a_store
 
 #: Extensions ``--out`` takes (the HDF5 store ``ringsuite analyse`` and ``report`` read).
 STORE_EXTENSIONS = ("h5", "hdf5")
@@ -115,21 +116,6 @@ def _check_truncation_budget(args: argparse.Namespace, ring, params: dict) -> No
                  budget.sweep_bytes(params["duration"], params["rate"], params["cutoff_hz"])
                  + budget.truncation_bytes(floats, n_dof),
                  "a shorter --check-truncation")
-
-
-def not_a_store(path) -> str | None:
-    """Why the existing file ``path`` is not a ringsuite store that ``--out`` may replace
-    (None when it is one): a measured record in HDF5, or any other file, was written over
-    without a word."""
-    import h5py
-
-    try:
-        with h5py.File(path, "r") as f:
-            if "schema_version" in f.attrs and isinstance(f.get("cases"), h5py.Group):
-                return None
-    except OSError:
-        return "not an HDF5 file"
-    return "an HDF5 file that is not a ringsuite store (a measured record?)"
 
 
 def _check_sampling(duration: float, rate: float, band: tuple[float, float]) -> None:

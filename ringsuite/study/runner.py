@@ -70,6 +70,7 @@ from ringsuite.study.store import (
     StoredCase,
     StoreIndex,
     StudyHeader,
+    not_a_store,
     read_cases,
     read_index,
     write_store,
@@ -485,6 +486,10 @@ def _run(spec: StudySpec, out_dir: Path, executor: Any, jobs: int | None, force:
          progress: bool, checkpoint_seconds: float, share: bool, t_start: float,
          phases: Any, stream: Any) -> RunSummary:
     path = store_path(out_dir, spec.name)
+    foreign = not_a_store(path) if path.exists() else None
+    if foreign is not None:      # (it warned, then wrote the store over the user's file)
+        raise RingsuiteError(f"{path}: the existing file is {foreign}: the study's store "
+                             "would be written over it; move it or give another --out")
     partial = checkpoint_dir(out_dir, spec.name)
     parts = checkpoint_parts(out_dir, spec.name)
     header = _header(spec)

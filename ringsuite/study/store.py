@@ -319,6 +319,19 @@ def write_store(path: str | Path, header: StudyHeader, cases: Iterable[StoredCas
     return path
 
 
+def not_a_store(path: str | Path) -> str | None:
+    """Why the existing file ``path`` is not a ringsuite store that a writer may replace
+    (None when it is one, whatever its state): a measured record in HDF5, or any other
+    file, must not be written over without a word (``sweep --out``, a study's store)."""
+    try:
+        with h5py.File(path, "r") as f:
+            if "schema_version" in f.attrs and isinstance(f.get("cases"), h5py.Group):
+                return None
+    except OSError:
+        return "not an HDF5 file"
+    return "an HDF5 file that is not a ringsuite store (a measured record?)"
+
+
 # --------------------------------------------------------------------------- reading
 
 

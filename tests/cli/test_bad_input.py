@@ -763,7 +763,7 @@ def test_analyse_reads_ringsuite_s_own_sweep_store(tmp_path, monkeypatch, capsys
     assert main(["sweep", *RING, "--duration", "0.5", "--rate", "1kHz", "--cutoff", "300",
                  "--out", "s.h5"]) == 0
     capsys.readouterr()
-    from ringsuite.cli.sweep import not_a_store
+    from ringsuite.study.store import not_a_store
 
     assert not_a_store(tmp_path / "s.h5") is None     # a store of its own may be replaced
     assert main(["analyse", "s.h5", "--excitation", "excitation", "--response", "axial=axial",

@@ -251,13 +251,17 @@ def test_progress_line():
     assert lines[1].endswith("4/4 cases 00:00 done")
 
 
-def test_unreadable_old_store_is_ignored_and_replaced(tmp_path, capsys):
+def test_a_file_that_is_not_a_store_is_never_written_over(tmp_path):
+    """A file at the store's path that is not a ringsuite store (the stores are written
+    whole, so not one of ours: a user's file, a measured record) is refused before any
+    case runs and left as it was; it was warned about and then replaced (data lost)."""
     out = tmp_path / "r"
     out.mkdir()
-    (out / "count.h5").write_text("garbage from a crashed tool")
-    s = run_study(_write(tmp_path), out, jobs=1, progress=False)
-    assert len(s.computed) == 4 and validate_store(s.store) == []
-    assert "warning: ignoring unreadable store" in capsys.readouterr().err
+    (out / "count.h5").write_text("a user's notes")
+    with pytest.raises(RingsuiteError, match=r"count\.h5: the existing file is not an HDF5 "
+                                             r"file: the study's store would be written over"):
+        run_study(_write(tmp_path), out, jobs=1, progress=False)
+    assert (out / "count.h5").read_text() == "a user's notes"
 
 
 def test_several_kinds_in_one_study(tmp_path):
