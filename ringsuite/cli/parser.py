@@ -161,6 +161,10 @@ class Parser(argparse.ArgumentParser):
 
 
 def _number(text: str, kind: type) -> float | int:
+    if "_" in text or not text.isascii():   # Python reads 1_00 as 100 and "１２" as 12;
+        what = "an integer" if kind is int else "a number"   # the units parser refuses them
+        raise argparse.ArgumentTypeError(f"expected {what} in plain digits (no '_', no "
+                                         f"non-ASCII digits), got {text!r}")
     try:
         value = kind(text)
     except ValueError:

@@ -264,6 +264,11 @@ CASES = [
                              "--checkpoint-seconds=-1"], 2, ["--checkpoint-seconds", ">= 0"]),
     ("jobs-0", ["study", str(STUDIES / "euler_check.toml"), "--out", "res", "--jobs", "0"], 2,
      ["--jobs", "positive"]),
+    # Python's int() reads 1_00 as 100 and full-width digits as ASCII; the units refuse both
+    ("nodes-underscore", ["modes", "--section", "paper_table3", "--radius", "44.5mm", "--gap",
+                          "12mm", "--nodes", "1_00"], 2, ["--nodes", "plain digits", "1_00"]),
+    ("modes-fullwidth", ["modes", "--section", "paper_table3", "--radius", "44.5mm", "--gap",
+                         "12mm", "--modes", "\uff14"], 2, ["--modes", "plain digits"]),
     # a worker process of ~200 MB each, counted before any starts (dask started 1000)
     ("jobs-1e6", ["study", str(STUDIES / "euler_check.toml"), "--out", "res", "--jobs",
                   "1000000", "--executor", "dask"], 2, ["1000000 worker processes",
