@@ -379,13 +379,19 @@ def test_ctrl_c_of_reproduce_names_the_study_it_was_in(in_child, tmp_path, monke
     sent = _ctrl_c_into_the_hold(mark)
     status = main(["reproduce", "--paper", str(tmp_path / "paper.toml"), "--out", str(out),
                    "--jobs", "1", "--quiet"])
+    _assert_interrupted_in_the_hold(status, sent, mark, out, capsys)
+    assert sorted(os.listdir(out)) == ["first.h5", "hold.partial"]
+
+
+def _assert_interrupted_in_the_hold(status, sent, mark, out, capsys) -> None:
+    """Exit 130 within 2.2 s of the hold's start (a hold in this process would also hold
+    the signalling thread), and the one line saying where the finished cases are kept."""
     seconds = time.time() - mark.stat().st_mtime
     assert status == 130 and sent and seconds < 2.2
     err = [ln for ln in capsys.readouterr().err.splitlines()
            if not ln.startswith(("warning", "holding"))]
     assert err == [f"interrupted: the finished cases are kept in {out / 'hold.partial'}; "
                    "run the same command again to compute only the rest"]
-    assert sorted(os.listdir(out)) == ["first.h5", "hold.partial"]
 
 
 def test_ctrl_c_of_a_serial_study_acts_within_two_seconds_inside_a_case(in_child, tmp_path,
@@ -406,13 +412,7 @@ def test_ctrl_c_of_a_serial_study_acts_within_two_seconds_inside_a_case(in_child
     sent = _ctrl_c_into_the_hold(mark)
     status = main(["study", str(study), "--out", str(out), "--jobs", "1", "--quiet",
                    "--checkpoint-seconds", "3600"])
-    # from the hold's start (a hold in this process would also hold the signalling thread)
-    seconds = time.time() - mark.stat().st_mtime
-    assert status == 130 and sent and seconds < 2.2
-    err = [ln for ln in capsys.readouterr().err.splitlines()
-           if not ln.startswith(("warning", "holding"))]
-    assert err == [f"interrupted: the finished cases are kept in {out / 'hold.partial'}; "
-                   "run the same command again to compute only the rest"]
+    _assert_interrupted_in_the_hold(status, sent, mark, out, capsys)
     holder = int(mark.read_text().split()[0])
     assert holder != os.getpid() and not _running(holder)
     kept = {cid for part in checkpoint_parts(out, "hold") for cid in open_study(part).cases}
