@@ -162,7 +162,7 @@ def _inverse(args, plots, inputs, ds, material, t0) -> int:
         installed_resolution,
         read_contour,
     )
-    from ringsuite.free_shape.design import installed_pattern
+    from ringsuite.free_shape.installed import installed_pattern
 
     points = read_contour(args.contour, units=args.contour_units)
     fit = contour_free_shape(points, ds.outer, name=Path(args.contour).name)

@@ -11,8 +11,9 @@ that, closed into the bore, it presses on the liner with a prescribed pattern
 * :mod:`~ringsuite.free_shape.pattern` -- :class:`PressurePattern` (uniform, Fourier,
   a table of line load against angle);
 * :mod:`~ringsuite.free_shape.design` -- pattern → free shape (:func:`design_free_shape`,
-  :class:`FreeShapeDesign`) and free shape → installed pattern
-  (:func:`installed_pattern`);
+  :class:`FreeShapeDesign`);
+* :mod:`~ringsuite.free_shape.installed` -- free shape → installed pattern
+  (:func:`installed_pattern`, :class:`InstalledPattern`);
 * :mod:`~ringsuite.free_shape.contour` -- a measured running-face contour file → FreeShape;
 * :mod:`~ringsuite.free_shape.plot` -- the free shape beside the circle, the pattern.
 
@@ -34,8 +35,8 @@ EXPORTS = {
     "DesignSection": "design",
     "FreeShapeDesign": "design",
     "design_free_shape": "design",
-    "InstalledPattern": "design",
-    "installed_pattern": "design",
+    "InstalledPattern": "installed",
+    "installed_pattern": "installed",
     "ContourFit": "contour",
     "read_contour": "contour",
     "contour_free_shape": "contour",

@@ -255,7 +255,7 @@ def installed_resolution(points: np.ndarray, fit: ContourFit, inst, section, E: 
     "What the inverse resolves" (a circle of the bore's radius written to 1 nm gave Ft
     −1.5e-08 N, q up to 2.5e-04 N/m and "the ring lifts off there").
     """
-    from ringsuite.free_shape.design import installed_pattern
+    from ringsuite.free_shape.installed import installed_pattern
 
     p = np.asarray(points, dtype=float)
     psi, r = _polar(p, np.asarray(fit.centre))

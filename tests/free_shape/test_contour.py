@@ -115,7 +115,7 @@ def test_a_closed_contour_has_no_gap(paper_section):
 
 def _installed(points, section):
     from ringsuite.free_shape.contour import installed_resolution
-    from ringsuite.free_shape.design import installed_pattern
+    from ringsuite.free_shape.installed import installed_pattern
 
     fit = contour_free_shape(points, section.outer)
     inst = installed_pattern(fit.free_shape, BORE, section, E)

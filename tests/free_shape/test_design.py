@@ -13,8 +13,8 @@ from ringsuite.free_shape.design import (
     DesignSection,
     design_free_shape,
     free_ovality,
-    installed_pattern,
 )
+from ringsuite.free_shape.installed import installed_pattern
 from ringsuite.free_shape.pattern import UNIFORM, parse_pattern, read_table
 from tests.free_shape.conftest import BORE, THIN, E
 
