@@ -528,6 +528,10 @@ def test_rslab_s_analysis_above_the_budget_is_refused_before_it_runs(monkeypatch
     monkeypatch.setattr(factor, "_ldlt_analysis",
                         lambda r, A: (_ for _ in ()).throw(AssertionError("analysed")))
     lower = sp.tril(K).nnz
+    # the solve returns the free heap to the system before its check (malloc_trim): do it
+    # here first, or a long test process's resident size drops by more than the half
+    # analysis between this reading and the check's (flaky in the full run: "analysed")
+    factor.return_free_heap()
     budget = MemoryBudget(resident_bytes() + 0.5 * factor.analysis_heap(lower))
     with pytest.raises(MemoryBudgetError, match=r"rslab's symbolic analysis of 3,000 DOF"):
         solve_eigenproblem(K, M, n_modes=3, factorization="ldlt", memory=budget,
