@@ -101,9 +101,9 @@ def memory_budget(args: argparse.Namespace, advice: str | None = None) -> Memory
                                  f"({machine / 1e9:.3g} GB with swap): a step planned above "
                                  f"it cannot run here; give at most {machine / 1e9:.3g}GB")
         return MemoryBudget(limit, "--max-memory", advice)
+    change = "; --max-memory changes it" if hasattr(args, "max_memory") else ""
     return MemoryBudget(DEFAULT_FRACTION * available_memory(),
-                        f"{DEFAULT_FRACTION:.0%} of the available memory; --max-memory "
-                        "changes it", advice)
+                        f"{DEFAULT_FRACTION:.0%} of the available memory{change}", advice)
 
 
 def solid_advice(args: argparse.Namespace) -> str:

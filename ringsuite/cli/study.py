@@ -87,11 +87,9 @@ def check_jobs(args) -> None:
     dask LocalCluster of 1000 workers started with no estimate)."""
     from ringsuite.cli import budget
 
-    if args.jobs is not None and args.jobs > 1:   # (no --max-memory here: the cases size
-        share = budget.DEFAULT_FRACTION             # their own steps in their workers)
-        budget.MemoryBudget(share * budget.available_memory(),
-                            f"{share:.0%} of the available memory", "fewer --jobs").check(
-            f"{args.jobs} worker processes", args.jobs * budget.BASE_BYTES)
+    if args.jobs is not None and args.jobs > 1:   # (the default budget: no --max-memory
+        budget.check(args, f"{args.jobs} worker processes",   # here, the cases size their
+                     args.jobs * budget.BASE_BYTES, "fewer --jobs")  # own steps)
 
 
 def run(args) -> int:

@@ -69,6 +69,9 @@ def check_tolerance(tol: float, name: str = "tol") -> None:
             f"tolerance is {TOL_FLOOR:g}")
 
 
+#: The keyword options :func:`converged_modes` passes on to each rung's solve.
+SOLID_OPTIONS = ("clamp_arc", "n_arc", "cell", "eigensolver", "memory")
+
 #: The refinement ladders of :func:`converged_modes`.
 LADDERS = ("rungs", "directions")
 
@@ -245,16 +248,17 @@ def converged_modes(
         raise RingsuiteError(f"tol must be a positive number, got {tol!r}")
     if tol is not None:
         check_tolerance(tol)
-    known = ("tol", "max_dof", "max_level", "ladder", "progress", "mesh",
-             "clamp_arc", "n_arc", "cell", "eigensolver", "memory")
-    unknown = sorted(set(options) - set(known))
-    if unknown:
+    unknown = sorted(set(options) - set(SOLID_OPTIONS))
+    if unknown:                # (a misspelt named argument lands here too: suggest those)
         import difflib
+        import inspect
 
-        near = difflib.get_close_matches(unknown[0], known, n=1)
+        named = [p for p in inspect.signature(converged_modes).parameters if p != "options"]
+        near = difflib.get_close_matches(unknown[0], [*named, *SOLID_OPTIONS], n=1)
         hint = f"; did you mean {near[0]!r}?" if near else ""
         raise RingsuiteError(f"converged_modes: unknown keyword {', '.join(map(repr, unknown))}"
-                             f"{hint} (options: {', '.join(known[5:])})")
+                             f"{hint} (options passed to each rung's solve: "
+                             f"{', '.join(SOLID_OPTIONS)})")
     options["memory"] = budget_or_default(options.get("memory"))  # one limit per ladder
     if ladder not in LADDERS:
         raise RingsuiteError(f"ladder must be one of {', '.join(LADDERS)}, got {ladder!r}")

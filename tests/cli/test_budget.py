@@ -333,3 +333,16 @@ def test_a_budget_no_machine_here_has_is_refused(size, words, capsys):
     assert main(["modes", *RING, "--modes", "2", "--max-memory", size]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and all(w in err[0] for w in words), err
+
+
+def test_a_refusal_names_max_memory_only_where_the_command_has_it(capsys):
+    """The default budget's words point to ``--max-memory`` only on a command that has the
+    option: ``study --jobs`` is checked against the default budget and has none."""
+    from tests.paths import STUDIES
+
+    assert main(["study", str(STUDIES / "euler_check.toml"), "--jobs", "1000000",
+                 "--out", "unused"]) == 2
+    err = capsys.readouterr().err
+    assert "1000000 worker processes" in err and "--max-memory" not in err
+    assert main(["modes", *RING, "--nodes", "200000"]) == 2
+    assert "--max-memory changes it" in capsys.readouterr().err
